@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.25)
+project(underact VERSION 0.1.0 DESCRIPTION "Computed-torque control of under-actuated multibody systems in natural coordinates" LANGUAGES CXX)
+
+option(UNDERACT_BUILD_TESTS "Build the test suite" ON)
+option(UNDERACT_BUILD_CLI "Build the underact command-line tool" ON)
+option(UNDERACT_BUILD_BENCHMARKS "Build the Google Benchmark targets in bench/" OFF)
+option(UNDERACT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+set(UNDERACT_WARNINGS -Wall -Wextra -Wpedantic)
+if(UNDERACT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_library(underact
+  src/error.cpp
+  src/linear_expr.cpp
+  src/model.cpp
+  src/elements.cpp
+  src/builder.cpp
+  src/simulator.cpp
+  src/analysis.cpp
+  src/derivative_check.cpp
+  src/io/model_yaml.cpp
+  src/io/csv.cpp
+  src/io/yaml_reader.cpp
+)
+add_library(underact::underact ALIAS underact)
+target_include_directories(underact PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(underact PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_compile_options(underact PRIVATE ${UNDERACT_WARNINGS})
+target_compile_features(underact PUBLIC cxx_std_20)
+set_target_properties(underact PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(UNDERACT_BUILD_CLI)
+  add_subdirectory(apps/underact)
+endif()
+
+if(UNDERACT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(UNDERACT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# Install rules and the exported CMake package (find_package(underact)).
+install(TARGETS underact EXPORT underactTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/underact DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT underactTargets NAMESPACE underact:: FILE underactTargets.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/underact)
+configure_package_config_file(cmake/underactConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/underactConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/underact)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/underactConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/underactConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/underactConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/underact)

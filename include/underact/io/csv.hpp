@@ -1,0 +1,43 @@
+#pragma once
+/// \file io/csv.hpp
+/// CSV input time series and a streaming CSV writer.
+
+#include <Eigen/Core>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "underact/model.hpp"
+
+namespace underact::io {
+
+/// Input time series: row k holds u(t_k), held constant until t_{k+1}.
+struct InputSeries {
+  std::vector<double> t;  ///< strictly increasing sample times, s
+  Eigen::MatrixXd u;      ///< rows = samples, columns = the model's inputs in model order
+};
+
+/// Reads a CSV with a header `t,<input>,...` naming every input of the model exactly once (in
+/// any order). Throws underact::Error naming the file, line and column on a wrong or missing
+/// column, a non-numeric field, a short row or non-increasing time.
+InputSeries read_input_csv(const std::string& path, const Model& model);
+
+/// Writes a CSV row by row, flushing every row so that a run that stops early keeps what it
+/// computed. Numbers are written with 17 significant digits.
+class CsvWriter {
+ public:
+  /// Opens (truncates) `path` and writes the header; throws underact::Error if it cannot.
+  CsvWriter(const std::string& path, const std::vector<std::string>& header);
+  /// Appends one row; `values` must have as many entries as the header.
+  void row(const std::vector<double>& values);
+  /// Appends one row whose last column is text (e.g. a status name).
+  void row(const std::vector<double>& values, const std::string& last);
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  size_t columns_;
+  std::ofstream out_;
+};
+
+}  // namespace underact::io

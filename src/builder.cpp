@@ -1,0 +1,499 @@
+#include "underact/builder.hpp"
+
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <cmath>
+#include <map>
+
+#include "underact/error.hpp"
+#include "underact/linear_expr.hpp"
+
+namespace underact {
+namespace {
+
+// A mass-carrying element: kinetic energy 1/2 s'^T Mb s' of the stacked basic-point
+// coordinates s = [p_1; p_2; ...] and generalized gravity fb on them.
+struct MassRecord {
+  std::vector<PointMap> points;
+  Eigen::MatrixXd Mb;
+  Eigen::MatrixXd G;  // generalized gravity on s is G g (g applied at build time)
+};
+
+struct BodyRecord {
+  RigidBody2DSpec spec;
+  const PointMap* pi;
+  const PointMap* pj;
+};
+
+void require_positive(double v, const char* field, const char* what) {
+  if (!std::isfinite(v) || v <= 0.0)
+    throw Error(std::string(what) + " must be positive (got " + std::to_string(v) + ")", field);
+}
+
+void require_nonnegative(double v, const char* field, const char* what) {
+  if (!std::isfinite(v) || v < 0.0)
+    throw Error(std::string(what) + " must not be negative (got " + std::to_string(v) + ")",
+                field);
+}
+
+// +90 degree rotation in the model plane (x, z) -> (-z, x).
+SpatialMatrix planar_rotation() {
+  SpatialMatrix R(2, 2);
+  R << 0.0, -1.0, 1.0, 0.0;
+  return R;
+}
+
+}  // namespace
+
+struct ModelBuilder::Impl {
+  Model model;
+  int dim;
+  std::vector<MassRecord> masses;
+  std::vector<std::pair<int, double>> drums;
+  std::map<std::string, BodyRecord> bodies;
+  std::vector<std::pair<std::string, std::string>> outputs;  // name, expression
+  std::vector<double> q0, v0;
+  // Points in definition order; std::map node addresses are stable.
+  std::map<std::string, PointMap> point_by_name;
+  std::vector<std::string> point_order;
+  std::vector<std::pair<std::string, std::pair<std::string, std::string>>> cable_points;
+
+  void check_new_name(const std::string& name, const char* field) const {
+    if (name.empty()) throw Error("name must not be empty", field);
+  }
+  int new_coordinate(const std::string& name, const char* field) {
+    check_new_name(name, field);
+    for (const auto& c : model.coordinates_)
+      if (c == name) throw Error("coordinate '" + name + "' is defined twice", field);
+    model.coordinates_.push_back(name);
+    q0.push_back(0.0);
+    v0.push_back(0.0);
+    return static_cast<int>(model.coordinates_.size()) - 1;
+  }
+  void new_point(PointMap p, const char* field) {
+    check_new_name(p.name, field);
+    if (point_by_name.count(p.name)) throw Error("point '" + p.name + "' is defined twice", field);
+    point_order.push_back(p.name);
+    point_by_name.emplace(p.name, std::move(p));
+  }
+  const PointMap& point(const std::string& name, const char* field) const {
+    auto it = point_by_name.find(name);
+    if (it == point_by_name.end())
+      throw Error("unknown point '" + name + "' (points must be defined before use)", field);
+    return it->second;
+  }
+  int coordinate(const std::string& name, const char* field) const {
+    for (size_t i = 0; i < model.coordinates_.size(); ++i)
+      if (model.coordinates_[i] == name) return static_cast<int>(i);
+    throw Error("unknown coordinate '" + name + "' (coordinates must be defined before use)",
+                field);
+  }
+  void check_unique_constraint(const std::string& name) const {
+    for (const auto& c : model.constraints_)
+      if (c->name() == name) throw Error("constraint '" + name + "' is defined twice", "name");
+  }
+  void check_unique_input(const std::string& name) const {
+    for (const auto& c : model.inputs_)
+      if (c->name() == name) throw Error("input '" + name + "' is defined twice", "name");
+  }
+  void check_two_points(const std::string& a, const std::string& b) const {
+    point(a, "points[0]");
+    point(b, "points[1]");
+    if (a == b) throw Error("the two end points are the same point '" + a + "'", "points");
+  }
+  SpatialVector spatial(const SpatialVector& v, const char* field) const {
+    if (v.size() != dim)
+      throw Error("expected " + std::to_string(dim) + " components, got " +
+                      std::to_string(v.size()),
+                  field);
+    for (int i = 0; i < dim; ++i)
+      if (!std::isfinite(v[i])) throw Error("components must be finite", field);
+    return v;
+  }
+};
+
+ModelBuilder::ModelBuilder(int dim, std::string name) : impl_(std::make_unique<Impl>()) {
+  if (dim != 2 && dim != 3) throw Error("must be 2 or 3 (got " + std::to_string(dim) + ")",
+                                        "dimension");
+  impl_->dim = dim;
+  impl_->model.dim_ = dim;
+  impl_->model.name_ = std::move(name);
+  set_gravity(9.81);
+}
+
+ModelBuilder::~ModelBuilder() = default;
+
+ModelBuilder& ModelBuilder::set_gravity(double g) {
+  if (!std::isfinite(g)) throw Error("must be finite", "gravity");
+  SpatialVector v = SpatialVector::Zero(impl_->dim);
+  v[impl_->dim - 1] = -g;
+  impl_->model.gravity_ = v;
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::set_gravity(const SpatialVector& g) {
+  impl_->model.gravity_ = impl_->spatial(g, "gravity");
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_point(const std::string& name,
+                                      const std::vector<std::string>& coordinates, double mass) {
+  auto& I = *impl_;
+  if (static_cast<int>(coordinates.size()) != I.dim)
+    throw Error("a point of a " + std::to_string(I.dim) + "D model needs " +
+                    std::to_string(I.dim) + " coordinates, got " +
+                    std::to_string(coordinates.size()),
+                "coordinates");
+  require_nonnegative(mass, "mass", "mass");
+  PointMap p;
+  p.name = name;
+  p.offset = SpatialVector::Zero(I.dim);
+  I.check_new_name(name, "name");
+  if (I.point_by_name.count(name)) throw Error("point '" + name + "' is defined twice", "name");
+  for (int k = 0; k < I.dim; ++k) {
+    const int idx = I.new_coordinate(coordinates[k], "coordinates");
+    SpatialVector e = SpatialVector::Zero(I.dim);
+    e[k] = 1.0;
+    p.terms.push_back({idx, e});
+  }
+  if (mass > 0.0) {
+    I.masses.push_back({{p},
+                        mass * Eigen::MatrixXd::Identity(I.dim, I.dim),
+                        mass * Eigen::MatrixXd::Identity(I.dim, I.dim)});
+    I.model.bodies_.push_back({name, "point_mass", mass});
+  }
+  I.new_point(std::move(p), "name");
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_anchor(const std::string& name, const SpatialVector& position) {
+  PointMap p;
+  p.name = name;
+  p.offset = impl_->spatial(position, "position");
+  impl_->new_point(std::move(p), "name");
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_carriage(const std::string& name, const std::string& coordinate,
+                                         double mass, const SpatialVector& origin,
+                                         const SpatialVector& direction) {
+  auto& I = *impl_;
+  require_positive(mass, "mass", "mass");
+  SpatialVector o = I.spatial(origin, "origin");
+  SpatialVector d = I.spatial(direction, "direction");
+  if (d.norm() < 1e-12) throw Error("rail direction must not be zero", "direction");
+  d.normalize();
+  if (I.point_by_name.count(name)) throw Error("point '" + name + "' is defined twice", "name");
+  const int idx = I.new_coordinate(coordinate, "coordinate");
+  PointMap p;
+  p.name = name;
+  p.offset = o;
+  p.terms.push_back({idx, d});
+  I.masses.push_back({{p},
+                      mass * Eigen::MatrixXd::Identity(I.dim, I.dim),
+                      mass * Eigen::MatrixXd::Identity(I.dim, I.dim)});
+  I.model.bodies_.push_back({name, "carriage", mass});
+  I.new_point(std::move(p), "name");
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_drum(const std::string& coordinate, double inertia) {
+  require_positive(inertia, "inertia", "drum inertia");
+  const int idx = impl_->new_coordinate(coordinate, "coordinate");
+  impl_->drums.push_back({idx, inertia});
+  impl_->model.bodies_.push_back({coordinate, "drum", inertia});
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_rigid_body_2d(const RigidBody2DSpec& s) {
+  auto& I = *impl_;
+  if (I.dim != 2)
+    throw Error("rigid_body_2d needs a planar (dimension 2) model", "kind");
+  I.check_new_name(s.name, "name");
+  if (I.bodies.count(s.name)) throw Error("body '" + s.name + "' is defined twice", "name");
+  require_positive(s.mass, "mass", "mass");
+  require_positive(s.length, "length", "body length (distance of its two points)");
+  require_nonnegative(s.inertia, "inertia", "moment of inertia");
+  if (!std::isfinite(s.cg_xi) || !std::isfinite(s.cg_eta)) throw Error("must be finite", "cg");
+  I.check_two_points(s.point_i, s.point_j);
+  const PointMap& pi = I.point(s.point_i, "points[0]");
+  const PointMap& pj = I.point(s.point_j, "points[1]");
+
+  // Material point r = (1-a) r_i + a r_j + b R (r_j - r_i), a = xi/L, b = eta/L, so
+  // r = C(a, b) [r_i; r_j] with C = C0 + a Ca + b Cb, C0 = [I 0], Ca = [-I I], Cb = [-R R].
+  // Integrating C^T C over the body: M_b = m C0'C0 + m a_g (C0'Ca + Ca'C0)
+  //   + m b_g (C0'Cb + Cb'C0) + (J_i / L^2) Ca'Ca, the a*b and (a^2 - b^2) moments cancel
+  // because R^T R = I and R^T = -R (derivation in docs/model.md).
+  const double L = s.length;
+  const double a_g = s.cg_xi / L, b_g = s.cg_eta / L;
+  const double J_i = s.inertia + s.mass * (s.cg_xi * s.cg_xi + s.cg_eta * s.cg_eta);
+  const Eigen::Matrix2d Id = Eigen::Matrix2d::Identity();
+  const Eigen::Matrix2d R = planar_rotation();
+  Eigen::Matrix<double, 2, 4> C0, Ca, Cb;
+  C0 << Id, Eigen::Matrix2d::Zero();
+  Ca << -Id, Id;
+  Cb << -R, R;
+  Eigen::Matrix4d Mb = s.mass * C0.transpose() * C0 +
+                       s.mass * a_g * (C0.transpose() * Ca + Ca.transpose() * C0) +
+                       s.mass * b_g * (C0.transpose() * Cb + Cb.transpose() * C0) +
+                       (J_i / (L * L)) * Ca.transpose() * Ca;
+  const Eigen::Matrix<double, 2, 4> Cg = C0 + a_g * Ca + b_g * Cb;
+  I.masses.push_back({{pi, pj}, Mb, s.mass * Cg.transpose()});
+  I.model.bodies_.push_back({s.name, "rigid_body_2d", s.mass});
+  I.bodies.emplace(s.name, BodyRecord{s, &pi, &pj});
+
+  const std::string cname = s.constraint.empty() ? s.name : s.constraint;
+  I.check_unique_constraint(cname);
+  I.model.constraints_.push_back(std::make_unique<DistanceConstraint>(cname, pi, pj, L));
+  // The centre of gravity as a named point, usable in outputs (e.g. SU.cg.x).
+  add_body_point(s.name + ".cg", s.name, s.cg_xi, s.cg_eta);
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_body_point(const std::string& name, const std::string& body,
+                                           double xi, double eta) {
+  auto& I = *impl_;
+  auto it = I.bodies.find(body);
+  if (it == I.bodies.end()) throw Error("unknown body '" + body + "'", "body");
+  if (!std::isfinite(xi) || !std::isfinite(eta)) throw Error("must be finite", "position");
+  const double L = it->second.spec.length;
+  const PointMap perp =
+      PointMap::difference(*it->second.pj, *it->second.pi).transformed(planar_rotation());
+  PointMap p = PointMap::combination(
+      {{1.0 - xi / L, it->second.pi}, {xi / L, it->second.pj}, {eta / L, &perp}}, 2);
+  p.name = name;
+  I.new_point(std::move(p), "name");
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_distance(const std::string& name, const std::string& a,
+                                         const std::string& b, double length) {
+  auto& I = *impl_;
+  I.check_new_name(name, "name");
+  I.check_unique_constraint(name);
+  I.check_two_points(a, b);
+  require_positive(length, "length", "link length");
+  I.model.constraints_.push_back(
+      std::make_unique<DistanceConstraint>(name, I.point(a, "points"), I.point(b, "points"),
+                                           length));
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_rope(const std::string& name, const std::string& a,
+                                     const std::string& b, const std::string& drum, double radius,
+                                     double offset) {
+  auto& I = *impl_;
+  I.check_new_name(name, "name");
+  I.check_unique_constraint(name);
+  I.check_two_points(a, b);
+  require_positive(radius, "radius", "drum radius");
+  if (!std::isfinite(offset)) throw Error("must be finite", "offset");
+  const int d = I.coordinate(drum, "drum");
+  bool is_drum = false;
+  for (const auto& [idx, inertia] : I.drums) is_drum |= (idx == d);
+  if (!is_drum) throw Error("coordinate '" + drum + "' is not a drum", "drum");
+  I.model.constraints_.push_back(std::make_unique<RopeConstraint>(
+      name, I.point(a, "points"), I.point(b, "points"), d, radius, offset));
+  I.cable_points.push_back({name, {a, b}});
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_cable(const std::string& name, const std::string& a,
+                                      const std::string& b) {
+  auto& I = *impl_;
+  I.check_new_name(name, "name");
+  I.check_unique_input(name);
+  I.check_two_points(a, b);
+  I.model.inputs_.push_back(
+      std::make_unique<CableInput>(name, I.point(a, "points"), I.point(b, "points")));
+  I.cable_points.push_back({name, {a, b}});
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_force(const std::string& name, const std::string& coordinate) {
+  auto& I = *impl_;
+  I.check_new_name(name, "name");
+  I.check_unique_input(name);
+  I.model.inputs_.push_back(
+      std::make_unique<ForceInput>(name, I.coordinate(coordinate, "coordinate")));
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_point_force(const std::string& name, const std::string& point,
+                                            const SpatialVector& direction) {
+  auto& I = *impl_;
+  I.check_new_name(name, "name");
+  I.check_unique_input(name);
+  SpatialVector d = I.spatial(direction, "direction");
+  if (d.norm() < 1e-12) throw Error("force direction must not be zero", "direction");
+  I.model.inputs_.push_back(
+      std::make_unique<ForceInput>(name, I.point(point, "point"), d.normalized()));
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_constraint(std::unique_ptr<ConstraintElement> e) {
+  if (!e) throw Error("null constraint element", "constraint");
+  impl_->check_unique_constraint(e->name());
+  impl_->model.constraints_.push_back(std::move(e));
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_input(std::unique_ptr<InputElement> e) {
+  if (!e) throw Error("null input element", "input");
+  impl_->check_unique_input(e->name());
+  impl_->model.inputs_.push_back(std::move(e));
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_output(const std::string& name, const std::string& expression) {
+  impl_->check_new_name(name, "name");
+  for (const auto& o : impl_->outputs)
+    if (o.first == name) throw Error("output '" + name + "' is defined twice", "name");
+  if (expression.empty()) throw Error("expression must not be empty", "expression");
+  impl_->outputs.push_back({name, expression});
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::set_initial_position(const std::string& coordinate, double position) {
+  const int i = impl_->coordinate(coordinate, "initial.positions");
+  if (!std::isfinite(position)) throw Error("must be finite", "initial.positions." + coordinate);
+  impl_->q0[i] = position;
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::set_initial_velocity(const std::string& coordinate, double velocity) {
+  const int i = impl_->coordinate(coordinate, "initial.velocities");
+  if (!std::isfinite(velocity)) throw Error("must be finite", "initial.velocities." + coordinate);
+  impl_->v0[i] = velocity;
+  return *this;
+}
+
+int ModelBuilder::coordinate(const std::string& name) const {
+  return impl_->coordinate(name, "coordinate");
+}
+
+const PointMap& ModelBuilder::point(const std::string& name) const {
+  return impl_->point(name, "point");
+}
+
+int ModelBuilder::coordinate_count() const {
+  return static_cast<int>(impl_->model.coordinates_.size());
+}
+
+Model ModelBuilder::build() {
+  auto& I = *impl_;
+  Model& md = I.model;
+  const int n = static_cast<int>(md.coordinates_.size());
+  if (n == 0) throw Error("the model has no coordinates", "elements");
+
+  md.M_ = Eigen::MatrixXd::Zero(n, n);
+  md.Qg_ = Eigen::VectorXd::Zero(n);
+  for (const auto& rec : I.masses) {
+    Eigen::MatrixXd T(rec.points.size() * I.dim, n);
+    for (size_t k = 0; k < rec.points.size(); ++k)
+      T.middleRows(k * I.dim, I.dim) = rec.points[k].matrix(n);
+    md.M_ += T.transpose() * rec.Mb * T;
+    md.Qg_ += T.transpose() * (rec.G * Eigen::VectorXd(md.gravity_));
+  }
+  for (const auto& [idx, inertia] : I.drums) md.M_(idx, idx) += inertia;
+
+  md.m_ = 0;
+  md.constraint_rows_.clear();
+  md.constraint_names_.clear();
+  for (const auto& c : md.constraints_) {
+    md.constraint_rows_.push_back(md.m_);
+    if (c->rows() == 1) {
+      md.constraint_names_.push_back(c->name());
+    } else {
+      for (int r = 0; r < c->rows(); ++r)
+        md.constraint_names_.push_back(c->name() + "." + std::to_string(r));
+    }
+    md.m_ += c->rows();
+  }
+  md.input_names_.clear();
+  for (const auto& u : md.inputs_) md.input_names_.push_back(u->name());
+
+  for (const auto& name : I.point_order) md.points_.push_back(I.point_by_name.at(name));
+
+  md.q0_ = Eigen::Map<const Eigen::VectorXd>(I.q0.data(), n);
+  md.v0_ = Eigen::Map<const Eigen::VectorXd>(I.v0.data(), n);
+
+  // Servo outputs.
+  const char* comp2[] = {"x", "z"};
+  const char* comp3[] = {"x", "y", "z"};
+  NameResolver resolve = [&](const std::string& name, LinearForm& f) {
+    for (int i = 0; i < n; ++i) {
+      if (md.coordinates_[i] == name) {
+        f.coefficients = Eigen::VectorXd::Unit(n, i);
+        f.constant = 0.0;
+        return true;
+      }
+    }
+    const auto dot = name.rfind('.');
+    if (dot == std::string::npos) return false;
+    const std::string pname = name.substr(0, dot), comp = name.substr(dot + 1);
+    const PointMap* p = md.point(pname);
+    if (!p) return false;
+    for (int k = 0; k < I.dim; ++k) {
+      if (comp == (I.dim == 2 ? comp2[k] : comp3[k])) {
+        f.coefficients = p->matrix(n).row(k).transpose();
+        f.constant = p->offset[k];
+        return true;
+      }
+    }
+    return false;
+  };
+  md.A_h_.resize(static_cast<Eigen::Index>(I.outputs.size()), n);
+  md.b_h_.resize(static_cast<Eigen::Index>(I.outputs.size()));
+  for (size_t k = 0; k < I.outputs.size(); ++k) {
+    LinearForm f;
+    try {
+      f = parse_linear_expression(I.outputs[k].second, n, resolve);
+    } catch (const Error& e) {
+      throw Error(e.description(), "outputs[" + std::to_string(k) + "]." + I.outputs[k].first);
+    }
+    md.outputs_.push_back({I.outputs[k].first, I.outputs[k].second, f.coefficients, f.constant});
+    md.A_h_.row(static_cast<Eigen::Index>(k)) = f.coefficients.transpose();
+    md.b_h_[static_cast<Eigen::Index>(k)] = f.constant;
+  }
+
+  // Checks at the nominal initial configuration.
+  for (const auto& [name, pts] : I.cable_points) {
+    const SpatialVector d =
+        I.point_by_name.at(pts.second).position(md.q0_) - I.point_by_name.at(pts.first).position(md.q0_);
+    if (d.norm() < 1e-9)
+      throw Error("the end points '" + pts.first + "' and '" + pts.second +
+                      "' coincide at the initial configuration (cable direction undefined)",
+                  name);
+  }
+  const int m = md.m_;
+  if (m > n) throw Error("more constraint equations (" + std::to_string(m) +
+                             ") than coordinates (" + std::to_string(n) + ")",
+                         "elements");
+  Eigen::MatrixXd Phi_q(m, n);
+  md.constraint_jacobian(md.q0_, 0.0, Phi_q);
+  if (m > 0) {
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(Phi_q);
+    if (lu.rank() < m)
+      throw Error("the constraints are dependent at the initial configuration (rank of Phi_q " +
+                      std::to_string(lu.rank()) + " < m = " + std::to_string(m) + ")",
+                  "initial");
+  }
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
+  K.topLeftCorner(n, n) = md.M_;
+  K.topRightCorner(n, m) = Phi_q.transpose();
+  K.bottomLeftCorner(m, n) = Phi_q;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
+  if (lu.rank() < n + m)
+    throw Error(
+        "the constrained mass matrix is singular at the initial configuration: some motion the "
+        "constraints allow carries no inertia (a massless point not tied to a body?)",
+        "elements");
+
+  Model out = std::move(md);
+  impl_ = std::make_unique<Impl>();
+  impl_->dim = out.dim_;
+  return out;
+}
+
+}  // namespace underact

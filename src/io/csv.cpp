@@ -1,0 +1,134 @@
+#include "underact/io/csv.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "underact/error.hpp"
+
+namespace underact::io {
+namespace {
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  for (auto& s : out) {
+    const auto b = s.find_first_not_of(" \t");
+    const auto e = s.find_last_not_of(" \t");
+    s = b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  }
+  return out;
+}
+
+}  // namespace
+
+InputSeries read_input_csv(const std::string& path, const Model& model) {
+  std::ifstream in(path);
+  if (!in) throw Error("cannot open file", "", path, 0);
+  std::string line;
+  int lineno = 0;
+  // header (skip blank and comment lines)
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#') continue;
+    header = split(line);
+    break;
+  }
+  if (header.empty()) throw Error("empty file: expected a header 't,<input>,...'", "", path, 0);
+  if (header[0] != "t")
+    throw Error("first column must be 't' (time, s), got '" + header[0] + "'", "t", path, lineno);
+  const int l = model.l();
+  std::vector<int> column_of(header.size(), -1);
+  std::vector<bool> seen(l, false);
+  for (size_t c = 1; c < header.size(); ++c) {
+    std::string name = header[c];
+    if (name.rfind("u:", 0) == 0) name = name.substr(2);
+    const int k = model.input_index(name);
+    if (k < 0) {
+      std::string list;
+      for (const auto& s : model.input_names()) list += (list.empty() ? "" : ", ") + s;
+      throw Error("unknown input column (the model's inputs are: " + list + ")", header[c], path,
+                  lineno);
+    }
+    if (seen[k]) throw Error("column appears twice", header[c], path, lineno);
+    seen[k] = true;
+    column_of[c] = k;
+  }
+  for (int k = 0; k < l; ++k)
+    if (!seen[k])
+      throw Error("missing input column", model.input_names()[k], path, lineno);
+
+  InputSeries s;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#' || line == "\r") continue;
+    const auto f = split(line);
+    if (f.size() != header.size())
+      throw Error("expected " + std::to_string(header.size()) + " fields, got " +
+                      std::to_string(f.size()),
+                  "", path, lineno);
+    std::vector<double> u(l);
+    double t = 0.0;
+    for (size_t c = 0; c < f.size(); ++c) {
+      const char* b = f[c].c_str();
+      char* e = nullptr;
+      errno = 0;
+      const double v = std::strtod(b, &e);
+      if (e == b || *e != '\0' || errno == ERANGE || !std::isfinite(v))
+        throw Error("not a finite number: '" + f[c] + "'", header[c], path, lineno);
+      if (c == 0) t = v;
+      else u[column_of[c]] = v;
+    }
+    if (!s.t.empty() && !(t > s.t.back()))
+      throw Error("time must increase strictly (previous " + std::to_string(s.t.back()) + ")", "t",
+                  path, lineno);
+    s.t.push_back(t);
+    rows.push_back(std::move(u));
+  }
+  if (s.t.size() < 2) throw Error("need at least two rows (a start and an end time)", "", path, lineno);
+  s.u.resize(static_cast<Eigen::Index>(rows.size()), l);
+  for (size_t i = 0; i < rows.size(); ++i)
+    for (int k = 0; k < l; ++k) s.u(static_cast<Eigen::Index>(i), k) = rows[i][k];
+  return s;
+}
+
+CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
+    : path_(path), columns_(header.size()), out_(path) {
+  if (!out_) throw Error("cannot write file", "", path, 0);
+  out_.precision(17);
+  for (size_t i = 0; i < header.size(); ++i) out_ << (i ? "," : "") << header[i];
+  out_ << '\n';
+  out_.flush();
+}
+
+void CsvWriter::row(const std::vector<double>& values) {
+  if (values.size() != columns_)
+    throw Error("CSV row has " + std::to_string(values.size()) + " values for " +
+                    std::to_string(columns_) + " columns",
+                "", path_, 0);
+  for (size_t i = 0; i < values.size(); ++i) out_ << (i ? "," : "") << values[i];
+  out_ << '\n';
+  out_.flush();
+}
+
+void CsvWriter::row(const std::vector<double>& values, const std::string& last) {
+  if (values.size() + 1 != columns_)
+    throw Error("CSV row has the wrong number of values", "", path_, 0);
+  for (size_t i = 0; i < values.size(); ++i) out_ << values[i] << ',';
+  out_ << last << '\n';
+  out_.flush();
+}
+
+}  // namespace underact::io

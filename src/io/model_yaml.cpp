@@ -1,0 +1,210 @@
+#include "underact/io/model_yaml.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "underact/builder.hpp"
+#include "yaml_reader.hpp"
+
+namespace underact::io {
+namespace {
+
+SpatialVector to_spatial(const std::vector<double>& v) {
+  SpatialVector s(static_cast<Eigen::Index>(v.size()));
+  for (size_t i = 0; i < v.size(); ++i) s[static_cast<Eigen::Index>(i)] = v[i];
+  return s;
+}
+
+void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std::string& path,
+                  int dim) {
+  r.require_map(e, path);
+  const std::string kind = r.string(r.require(e, "kind", path), YamlReader::join(path, "kind"));
+  auto str = [&](const char* key) { return r.string(r.require(e, key, path), YamlReader::join(path, key)); };
+  auto num = [&](const char* key) { return r.number(r.require(e, key, path), YamlReader::join(path, key)); };
+  auto vec = [&](const char* key) {
+    return to_spatial(r.numbers(r.require(e, key, path), YamlReader::join(path, key), dim));
+  };
+  auto two_points = [&]() { return r.strings(r.require(e, "points", path), YamlReader::join(path, "points"), 2); };
+
+  if (kind == "point") {
+    r.check_keys(e, {"kind", "name", "coordinates", "mass"}, path);
+    b.add_point(str("name"),
+                r.strings(r.require(e, "coordinates", path), YamlReader::join(path, "coordinates"), dim),
+                r.number(e, "mass", path, 0.0));
+  } else if (kind == "anchor") {
+    r.check_keys(e, {"kind", "name", "position"}, path);
+    b.add_anchor(str("name"), vec("position"));
+  } else if (kind == "carriage") {
+    r.check_keys(e, {"kind", "name", "coordinate", "mass", "origin", "direction"}, path);
+    b.add_carriage(str("name"), str("coordinate"), num("mass"), vec("origin"), vec("direction"));
+  } else if (kind == "drum") {
+    r.check_keys(e, {"kind", "coordinate", "inertia"}, path);
+    b.add_drum(str("coordinate"), num("inertia"));
+  } else if (kind == "rigid_body_2d") {
+    r.check_keys(e, {"kind", "name", "points", "mass", "cg", "inertia", "length", "constraint"},
+                 path);
+    RigidBody2DSpec s;
+    s.name = str("name");
+    const auto pts = two_points();
+    s.point_i = pts[0];
+    s.point_j = pts[1];
+    s.mass = num("mass");
+    s.length = num("length");
+    s.inertia = num("inertia");
+    const auto cg = r.numbers(r.require(e, "cg", path), YamlReader::join(path, "cg"), 2);
+    s.cg_xi = cg[0];
+    s.cg_eta = cg[1];
+    if (e["constraint"].IsDefined()) s.constraint = str("constraint");
+    b.add_rigid_body_2d(s);
+  } else if (kind == "body_point") {
+    r.check_keys(e, {"kind", "name", "body", "position"}, path);
+    const auto p = r.numbers(r.require(e, "position", path), YamlReader::join(path, "position"), 2);
+    b.add_body_point(str("name"), str("body"), p[0], p[1]);
+  } else if (kind == "distance") {
+    r.check_keys(e, {"kind", "name", "points", "length"}, path);
+    const auto pts = two_points();
+    b.add_distance(str("name"), pts[0], pts[1], num("length"));
+  } else if (kind == "rope") {
+    r.check_keys(e, {"kind", "name", "points", "drum", "radius", "offset"}, path);
+    const auto pts = two_points();
+    b.add_rope(str("name"), pts[0], pts[1], str("drum"), num("radius"),
+               r.number(e, "offset", path, 0.0));
+  } else if (kind == "cable") {
+    r.check_keys(e, {"kind", "name", "points"}, path);
+    const auto pts = two_points();
+    b.add_cable(str("name"), pts[0], pts[1]);
+  } else if (kind == "force") {
+    r.check_keys(e, {"kind", "name", "coordinate", "point", "direction"}, path);
+    if (e["coordinate"].IsDefined()) {
+      if (e["point"].IsDefined())
+        r.fail(e, path, "give either 'coordinate' or 'point' with 'direction', not both");
+      b.add_force(str("name"), str("coordinate"));
+    } else {
+      b.add_point_force(str("name"), str("point"), vec("direction"));
+    }
+  } else {
+    r.fail(e["kind"], YamlReader::join(path, "kind"),
+           "unknown element kind '" + kind +
+               "' (known: point, anchor, carriage, drum, rigid_body_2d, body_point, distance, "
+               "rope, cable, force)");
+  }
+}
+
+Model read_model(YamlReader& r, const YAML::Node& root) {
+  r.check_keys(root, {"name", "dimension", "gravity", "parameters", "elements", "outputs",
+                      "initial", "description", "units"},
+               "");
+  if (root["parameters"].IsDefined()) r.read_parameters(root["parameters"], "parameters");
+  const int dim = r.integer(r.require(root, "dimension", ""), "dimension");
+  const std::string name =
+      root["name"].IsDefined() ? r.string(root["name"], "name") : std::string("model");
+  std::unique_ptr<ModelBuilder> bp;
+  try {
+    bp = std::make_unique<ModelBuilder>(dim, name);
+  } catch (const Error& e) {
+    throw e.located(r.file(), YamlReader::line(root["dimension"]), "");
+  }
+  ModelBuilder& b = *bp;
+  if (YAML::Node g = root["gravity"]; g.IsDefined()) {
+    if (g.IsSequence())
+      b.set_gravity(to_spatial(r.numbers(g, "gravity", dim)));
+    else
+      b.set_gravity(r.number(g, "gravity"));
+  }
+  const YAML::Node elements = r.require(root, "elements", "");
+  if (!elements.IsSequence()) r.fail(elements, "elements", "expected a list of elements");
+  for (size_t i = 0; i < elements.size(); ++i) {
+    const std::string path = YamlReader::index("elements", i);
+    try {
+      read_element(r, b, elements[i], path, dim);
+    } catch (const Error& e) {
+      throw e.located(r.file(), YamlReader::line(elements[i]), path);
+    }
+  }
+  if (YAML::Node outs = root["outputs"]; outs.IsDefined()) {
+    r.require_map(outs, "outputs");
+    for (auto it = outs.begin(); it != outs.end(); ++it) {
+      const std::string key = it->first.Scalar();
+      try {
+        b.add_output(key, r.string(it->second, YamlReader::join("outputs", key)));
+      } catch (const Error& e) {
+        throw e.located(r.file(), YamlReader::line(it->second), "outputs." + key);
+      }
+    }
+  }
+  if (YAML::Node init = root["initial"]; init.IsDefined()) {
+    r.check_keys(init, {"positions", "velocities"}, "initial");
+    for (const char* part : {"positions", "velocities"}) {
+      YAML::Node vals = init[part];
+      if (!vals.IsDefined()) continue;
+      const std::string path = std::string("initial.") + part;
+      r.require_map(vals, path);
+      for (auto it = vals.begin(); it != vals.end(); ++it) {
+        const std::string key = it->first.Scalar();
+        const double x = r.number(it->second, YamlReader::join(path, key));
+        try {
+          if (std::string(part) == "positions")
+            b.set_initial_position(key, x);
+          else
+            b.set_initial_velocity(key, x);
+        } catch (const Error& e) {
+          r.fail(it->first, YamlReader::join(path, key), e.description());
+        }
+      }
+    }
+  }
+  try {
+    return b.build();
+  } catch (const Error& e) {
+    // Build-time checks refer to element names or top-level fields; place them at the
+    // element that defines that name when we can find it.
+    int line = YamlReader::line(root);
+    for (size_t i = 0; i < elements.size(); ++i) {
+      YAML::Node nm = elements[i]["name"];
+      if (nm.IsDefined() && nm.IsScalar() && nm.Scalar() == e.field()) {
+        throw Error(e.description(), YamlReader::index("elements", i), r.file(),
+                    YamlReader::line(elements[i]));
+      }
+    }
+    if (e.field() == "initial" && root["initial"].IsDefined()) line = YamlReader::line(root["initial"]);
+    if (e.field().rfind("outputs", 0) == 0 && root["outputs"].IsDefined())
+      line = YamlReader::line(root["outputs"]);
+    throw e.located(r.file(), line, "");
+  }
+}
+
+}  // namespace
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot open file", "", path, 0);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Model load_model_string(const std::string& yaml, const std::string& source) {
+  YamlReader r(source);
+  YAML::Node root = r.parse(yaml);
+  if (!root.IsMap()) r.fail(root, "", "expected a mapping at the top of the model file");
+  return read_model(r, root);
+}
+
+Model load_model_file(const std::string& path) {
+  YamlReader r(path);
+  YAML::Node root = r.parse(read_text_file(path));
+  if (!root.IsMap()) r.fail(root, "", "expected a mapping at the top of the model file");
+  if (YAML::Node m = root["model"]; m.IsDefined()) {
+    if (m.IsScalar()) {
+      const auto p = std::filesystem::path(path).parent_path() / m.Scalar();
+      return load_model_file(p.string());
+    }
+    YamlReader inner(path);
+    if (root["parameters"].IsDefined()) inner.read_parameters(root["parameters"], "parameters");
+    return read_model(inner, m);
+  }
+  return read_model(r, root);
+}
+
+}  // namespace underact::io

@@ -1,0 +1,69 @@
+#pragma once
+// Private helper: typed, located access to yaml-cpp nodes. Every failure throws underact::Error
+// naming the file, the 1-based line and the dotted field path.
+
+#include <yaml-cpp/yaml.h>
+
+#include <initializer_list>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "underact/error.hpp"
+
+namespace underact::io {
+
+class YamlReader {
+ public:
+  explicit YamlReader(std::string file) : file_(std::move(file)) {}
+
+  /// Parses a whole document (file contents already read); syntax errors are located.
+  YAML::Node parse(const std::string& text) const;
+
+  const std::string& file() const { return file_; }
+  static int line(const YAML::Node& n);
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& field,
+                         const std::string& what) const;
+
+  /// The child `key` of the mapping `map` (at path `path`); throws if missing.
+  YAML::Node require(const YAML::Node& map, const std::string& key,
+                     const std::string& path) const;
+  /// Rejects keys outside `allowed` (catches typos such as `mas:`).
+  void check_keys(const YAML::Node& map, std::initializer_list<const char*> allowed,
+                  const std::string& path) const;
+  void require_map(const YAML::Node& node, const std::string& path) const;
+
+  /// A number: a YAML number, or a string expression of parameters (+ - * / ^, parentheses,
+  /// `pi`, sqrt(), e.g. "m_SU * L34^2 / 12").
+  double number(const YAML::Node& node, const std::string& path) const;
+  double number(const YAML::Node& map, const std::string& key, const std::string& path,
+                double fallback) const;
+  int integer(const YAML::Node& node, const std::string& path) const;
+  std::string string(const YAML::Node& node, const std::string& path) const;
+  bool boolean(const YAML::Node& node, const std::string& path) const;
+  /// A list of numbers; `size` < 0 accepts any length.
+  std::vector<double> numbers(const YAML::Node& node, const std::string& path, int size) const;
+  std::vector<std::string> strings(const YAML::Node& node, const std::string& path,
+                                   int size) const;
+
+  /// Named constants usable in number expressions.
+  void set_parameter(const std::string& name, double value) { params_[name] = value; }
+  const std::map<std::string, double>& parameters() const { return params_; }
+  /// Reads a `parameters:` mapping (values may refer to earlier parameters).
+  void read_parameters(const YAML::Node& node, const std::string& path);
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  static std::string index(const std::string& path, size_t i) {
+    return path + "[" + std::to_string(i) + "]";
+  }
+
+ private:
+  double evaluate(const std::string& text, const YAML::Node& at, const std::string& path) const;
+  std::string file_;
+  std::map<std::string, double> params_;
+};
+
+}  // namespace underact::io
