@@ -1,1 +1,265 @@
-int main(){}
+// underact command-line tool: parse, load, call the library, write. All printing and exit
+// codes live here; the library itself never prints and never exits.
+//
+// Exit codes: 0 success, 1 the run failed (slack cable, integrator failure, ...; partial
+// results are written), 2 bad input (model, scenario or CSV file, or command line).
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "underact/analysis.hpp"
+#include "underact/error.hpp"
+#include "underact/io/csv.hpp"
+#include "underact/io/model_yaml.hpp"
+#include "underact/simulator.hpp"
+
+namespace fs = std::filesystem;
+using underact::Error;
+using underact::Model;
+
+namespace {
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+int cmd_check(const std::string& path) {
+  const Model model = underact::io::load_model_file(path);
+  std::cout << "model '" << model.name() << "' (" << path << "): valid\n"
+            << "  dimension           " << model.dim() << (model.dim() == 2 ? " (x, z)" : " (x, y, z)")
+            << "\n"
+            << "  n (coordinates)     " << model.n() << ": " << join(model.coordinate_names()) << "\n"
+            << "  m (constraints)     " << model.m() << ": " << join(model.constraint_names()) << "\n"
+            << "  l (inputs)          " << model.l() << ": " << join(model.input_names()) << "\n"
+            << "  degrees of freedom  " << model.dof() << " (n - m)\n"
+            << "  under-actuation     " << model.underactuation() << " (n - m - l)\n";
+  std::cout << "  servo outputs       " << model.output_count();
+  for (const auto& o : model.outputs()) std::cout << "\n    " << o.name << " = " << o.expression;
+  std::cout << "\n  bodies             ";
+  for (const auto& b : model.bodies())
+    std::cout << " " << b.name << " (" << b.kind << ", " << b.mass
+              << (b.kind == "drum" ? " kg m^2)" : " kg)");
+  std::cout << "\n";
+  if (model.output_count() != model.l())
+    std::cout << "  note: " << model.output_count() << " servo outputs for " << model.l()
+              << " inputs; computed-torque control needs as many outputs as inputs\n";
+  return 0;
+}
+
+int cmd_equilibrium(const std::string& path, const std::string& out_csv, double t_end, double dt) {
+  const Model model = underact::io::load_model_file(path);
+  Eigen::VectorXd q = model.initial_positions(), v = Eigen::VectorXd::Zero(model.n());
+  underact::project_onto_constraints(model, 0.0, q, v);
+  const auto eq = underact::static_equilibrium(model, q);
+  std::cout << "static equilibrium at the initial configuration of '" << model.name() << "'\n";
+  for (int k = 0; k < model.l(); ++k)
+    std::cout << "  u:" << model.input_names()[k] << " = " << eq.u[k] << "\n";
+  for (int k = 0; k < model.m(); ++k)
+    std::cout << "  lambda:" << model.constraint_names()[k] << " = " << eq.lambda[k] << "\n";
+  std::cout << "  residual |Q_g + H u - Phi_q^T lambda| = " << eq.residual << " N\n";
+  if (eq.rank < model.l() + model.m())
+    std::cout << "  note: the equilibrium inputs are not unique (rank " << eq.rank << " < l + m = "
+              << model.l() + model.m() << "); the minimum-norm solution is shown\n";
+  const auto lin = underact::linearise(model, q, eq.u, eq.lambda);
+  std::cout << "open-loop eigenvalues with these inputs held constant (1/s):\n";
+  for (int i = 0; i < lin.eigenvalues.size(); ++i)
+    std::cout << "  " << lin.eigenvalues[i].real() << (lin.eigenvalues[i].imag() < 0 ? " - " : " + ")
+              << std::abs(lin.eigenvalues[i].imag()) << "i\n";
+  std::cout << "  largest real part " << lin.max_real_part()
+            << (lin.max_real_part() > 1e-6 ? " (unstable)" : "") << "\n";
+  if (!out_csv.empty()) {
+    if (!(dt > 0.0) || !(t_end > 0.0)) throw Error("--t-end and --dt must be positive", "--dt");
+    std::vector<std::string> header{"t"};
+    for (const auto& s : model.input_names()) header.push_back(s);
+    underact::io::CsvWriter w(out_csv, header);
+    const long steps = std::lround(t_end / dt);
+    for (long k = 0; k <= steps; ++k) {
+      std::vector<double> row{k * dt};
+      for (int i = 0; i < model.l(); ++i) row.push_back(eq.u[i]);
+      w.row(row);
+    }
+    std::cout << "wrote " << out_csv << " (" << steps + 1 << " rows, dt = " << dt << " s)\n";
+  }
+  return 0;
+}
+
+struct OpenLoopOptions {
+  std::string model, inputs, out_dir = "out", integrator = "rk4";
+  int substeps = 10;
+  double rtol = 1e-9, atol = 1e-12, alpha = 10.0, beta = 10.0;
+  std::vector<std::string> perturb;
+};
+
+int cmd_simulate_open(const OpenLoopOptions& o) {
+  const Model model = underact::io::load_model_file(o.model);
+  const auto series = underact::io::read_input_csv(o.inputs, model);
+  underact::SimulatorSettings s;
+  if (o.integrator == "rk4") s.integrator = underact::Integrator::RK4;
+  else if (o.integrator == "dopri45") s.integrator = underact::Integrator::DormandPrince45;
+  else throw Error("must be rk4 or dopri45 (got '" + o.integrator + "')", "--integrator");
+  s.substeps = o.substeps;
+  s.rtol = o.rtol;
+  s.atol = o.atol;
+  s.alpha = o.alpha;
+  s.beta = o.beta;
+  underact::Simulator sim(model, s);
+
+  Eigen::VectorXd q0 = model.initial_positions(), v0 = model.initial_velocities();
+  for (const auto& p : o.perturb) {
+    const auto eq = p.find('=');
+    const std::string name = p.substr(0, eq);
+    const int i = model.coordinate_index(name);
+    if (eq == std::string::npos || i < 0)
+      throw Error("expected COORDINATE=DELTA with a coordinate of the model (" +
+                      join(model.coordinate_names()) + "), got '" + p + "'",
+                  "--perturb");
+    try {
+      q0[i] += std::stod(p.substr(eq + 1));
+    } catch (const std::exception&) {
+      throw Error("not a number in '" + p + "'", "--perturb");
+    }
+  }
+  sim.reset(q0, v0, series.t.front(), true);
+
+  fs::create_directories(o.out_dir);
+  const std::string csv = (fs::path(o.out_dir) / "timeseries.csv").string();
+  std::vector<std::string> header{"t"};
+  for (const auto& c : model.coordinate_names()) header.push_back("q:" + c);
+  for (const auto& c : model.coordinate_names()) header.push_back("v:" + c);
+  for (const auto& c : model.input_names()) header.push_back("u:" + c);
+  for (const auto& c : model.constraint_names()) header.push_back("lambda:" + c);
+  for (const auto& c : model.constraint_names()) header.push_back("phi:" + c);
+  for (const auto& c : model.outputs()) header.push_back("h:" + c.name);
+  header.push_back("status");
+  underact::io::CsvWriter w(csv, header);
+
+  Eigen::VectorXd phi(model.m()), h(model.output_count());
+  double phi_max = 0.0;
+  auto write_row = [&](int k, const std::string& status) {
+    std::vector<double> row{sim.t()};
+    for (int i = 0; i < model.n(); ++i) row.push_back(sim.q()[i]);
+    for (int i = 0; i < model.n(); ++i) row.push_back(sim.v()[i]);
+    for (int i = 0; i < model.l(); ++i) row.push_back(series.u(k, i));
+    for (int i = 0; i < model.m(); ++i) row.push_back(sim.lambda()[i]);
+    model.phi(sim.q(), sim.t(), phi);
+    for (int i = 0; i < model.m(); ++i) row.push_back(phi[i]);
+    if (model.m() > 0) phi_max = std::max(phi_max, phi.cwiseAbs().maxCoeff());
+    model.outputs(sim.q(), h);
+    for (int i = 0; i < model.output_count(); ++i) row.push_back(h[i]);
+    w.row(row, status);
+  };
+
+  std::string status = "ok", reason;
+  const size_t N = series.t.size();
+  int steps = 0;
+  for (size_t k = 0; k + 1 < N; ++k) {
+    if (k == 0) {
+      // multipliers at the start under the first input
+      Eigen::VectorXd qdd(model.n()), lam(model.m());
+      sim.accelerations(sim.t(), sim.q(), sim.v(), series.u.row(0).transpose(), qdd, lam);
+      std::vector<double> dummy;
+      (void)dummy;
+    }
+    if (k == 0) write_row(0, "ok");
+    const underact::Status st = sim.advance(series.u.row(static_cast<Eigen::Index>(k)).transpose(),
+                                            series.t[k + 1] - series.t[k]);
+    if (st != underact::Status::Ok) {
+      status = underact::to_string(st);
+      if (st == underact::Status::SlackCable) {
+        const int i = sim.report().slack_input;
+        reason = "cable '" + model.input_names()[i] + "' is given tension " +
+                 std::to_string(series.u(static_cast<Eigen::Index>(k), i)) + " N <= 0 at t = " +
+                 std::to_string(series.t[k]) + " s (" + o.inputs + " data row " +
+                 std::to_string(k + 1) + "): cables only pull";
+      } else {
+        reason = std::string("integration failed (") + status + ") on [" +
+                 std::to_string(series.t[k]) + ", " + std::to_string(series.t[k + 1]) + "] s";
+      }
+      break;
+    }
+    ++steps;
+    write_row(static_cast<int>(k + 1), "ok");
+  }
+
+  nlohmann::json j;
+  j["status"] = status;
+  if (!reason.empty()) j["reason"] = reason;
+  j["model"] = model.name();
+  j["t_end"] = sim.t();
+  j["steps"] = steps;
+  j["constraint_violation_max"] = phi_max;
+  j["integrator"] = o.integrator;
+  const std::string summary = (fs::path(o.out_dir) / "summary.json").string();
+  std::ofstream(summary) << j.dump(2) << "\n";
+  std::cout << "wrote " << csv << " (" << steps + 1 << " rows) and " << summary << "\n"
+            << "  t_end = " << sim.t() << " s, max |phi| = " << phi_max << "\n";
+  if (status != "ok") {
+    std::cerr << "underact: run stopped: " << reason << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "underact: inverse dynamics and computed-torque control of under-actuated multibody "
+      "systems in natural coordinates"};
+  app.require_subcommand(1);
+
+  std::string model_path;
+  auto* check = app.add_subcommand("check", "Validate a model file and print n, m, l, the "
+                                            "degrees of freedom and the degree of under-actuation");
+  check->add_option("MODEL", model_path, "model file (YAML)")->required();
+
+  std::string eq_csv;
+  double eq_t_end = 2.0, eq_dt = 0.01;
+  auto* equil = app.add_subcommand(
+      "equilibrium",
+      "Inputs that hold the initial configuration at rest, and the open-loop eigenvalues with "
+      "them held constant; optionally write them as an input CSV for simulate-open");
+  equil->add_option("MODEL", model_path, "model file (YAML)")->required();
+  equil->add_option("-o,--output", eq_csv, "write a constant input CSV here");
+  equil->add_option("--t-end", eq_t_end, "duration of the CSV, s")->capture_default_str();
+  equil->add_option("--dt", eq_dt, "sampling period of the CSV, s")->capture_default_str();
+
+  OpenLoopOptions ol;
+  auto* sim = app.add_subcommand(
+      "simulate-open",
+      "Forward simulation under a given input time series (zero-order hold); writes "
+      "timeseries.csv (t, q, q', u, lambda, phi, h) and summary.json");
+  sim->add_option("MODEL", ol.model, "model file (YAML)")->required();
+  sim->add_option("--inputs", ol.inputs, "input CSV: header t,<input names>")->required();
+  sim->add_option("-o,--output", ol.out_dir, "output directory")->capture_default_str();
+  sim->add_option("--integrator", ol.integrator, "rk4 (fixed step) or dopri45 (adaptive)")
+      ->capture_default_str();
+  sim->add_option("--substeps", ol.substeps, "RK4 steps per sampling period")->capture_default_str();
+  sim->add_option("--rtol", ol.rtol, "dopri45 relative tolerance")->capture_default_str();
+  sim->add_option("--atol", ol.atol, "dopri45 absolute tolerance")->capture_default_str();
+  sim->add_option("--alpha", ol.alpha, "Baumgarte alpha of (51), 1/s")->capture_default_str();
+  sim->add_option("--beta", ol.beta, "Baumgarte beta of (51), 1/s")->capture_default_str();
+  sim->add_option("--perturb", ol.perturb,
+                  "COORD=DELTA added to the initial position before projection (repeatable)");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (check->parsed()) return cmd_check(model_path);
+    if (equil->parsed()) return cmd_equilibrium(model_path, eq_csv, eq_t_end, eq_dt);
+    if (sim->parsed()) return cmd_simulate_open(ol);
+  } catch (const Error& e) {
+    std::cerr << "underact: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "underact: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,38 @@
+# Planar ACROBOTER model: Zelei, Kovacs, Stepan (2011), Section 6, Fig. 4; SPEC section 3.
+# q = [x1, x2, z2, x3, z3, x4, z4], z up, ceiling rail at z = 0; u = [F_L, F1, F2, F3].
+# SI units throughout (m, kg, s, N).
+name: acroboter_planar
+dimension: 2            # planar: point components x and z
+gravity: 9.81           # m/s^2, along -z
+parameters:
+  m_CU: 1.0             # kg, climber unit (assumed: the paper gives no value)
+  m_CC: 0.5             # kg, cable connector, point mass (paper)
+  m_SU: 5.0             # kg, swinging unit (paper)
+  L34: 0.5              # m, distance of the cable outlet points P3-P4 (assumed)
+elements:
+  # Climber unit: linear drive on the rail, its cable outlet is the point CU = (x1, 0).
+  - {kind: carriage, name: CU, coordinate: x1, mass: m_CU, origin: [0, 0], direction: [1, 0]}
+  - {kind: force, name: F_L, coordinate: x1}             # linear drive force, N
+  - {kind: point, name: P2, coordinates: [x2, z2], mass: m_CC}   # cable connector
+  - {kind: point, name: P3, coordinates: [x3, z3]}       # outlet points of the secondary cables
+  - {kind: point, name: P4, coordinates: [x4, z4]}
+  # Swinging unit: rigid body through P3, P4; CG at the midpoint, inertia m L^2/12 (assumed).
+  # Adds the geometric constraint (48) named L34.
+  - kind: rigid_body_2d
+    name: SU
+    points: [P3, P4]
+    mass: m_SU
+    length: L34
+    cg: [L34/2, 0]
+    inertia: m_SU*L34^2/12
+    constraint: L34
+  - {kind: cable, name: F1, points: [CU, P2]}   # main cable tension, N
+  - {kind: cable, name: F2, points: [P2, P3]}   # secondary cable tensions, N
+  - {kind: cable, name: F3, points: [P2, P4]}
+outputs:                # servo outputs h(q), (49)
+  x: (x3 + x4)/2        # midpoint of P3-P4, horizontal
+  z: (z3 + z4)/2        # midpoint of P3-P4, vertical
+  h_cc: z2 - (z3 + z4)/2   # elevation of the cable connector above the swinging unit
+  tilt: z3 - z4
+initial:                # H0, the paper's characteristic equilibrium configuration
+  positions: {x1: 0, x2: 0, z2: -1, x3: -L34/2, z3: -1.5, x4: L34/2, z4: -1.5}

@@ -1,0 +1,26 @@
+# Overhead crane with a winch-wound rope: the standard servo-constraint benchmark (SPEC section 6).
+# A trolley runs on a rail at z = 0 and carries a winch drum; the rope runs from the trolley to a
+# point-mass load, its length being radius x drum angle (a geometric constraint).
+# q = [x_t, theta, x_L, z_L]; u = [F_t, tau]; servo outputs: the load position.
+# Parameters are ours (a laboratory-scale crane), documented in docs/assumptions.md.
+name: overhead_crane
+dimension: 2
+gravity: 9.81
+parameters:
+  m_t: 5.0              # kg, trolley
+  J_d: 0.01             # kg m^2, drum inertia about its axis
+  r_d: 0.05             # m, drum radius
+  m_L: 2.0              # kg, load
+  l_0: 1.0              # m, initial rope length
+elements:
+  - {kind: carriage, name: trolley, coordinate: x_t, mass: m_t, origin: [0, 0], direction: [1, 0]}
+  - {kind: force, name: F_t, coordinate: x_t}          # trolley drive force, N
+  - {kind: drum, coordinate: theta, inertia: J_d}       # drum angle, rad (rope paid out r theta)
+  - {kind: force, name: tau, coordinate: theta}         # drum torque, N m
+  - {kind: point, name: load, coordinates: [x_L, z_L], mass: m_L}
+  - {kind: rope, name: rope, points: [trolley, load], drum: theta, radius: r_d}
+outputs:
+  x_load: x_L
+  z_load: z_L
+initial:
+  positions: {x_t: 0, theta: l_0/r_d, x_L: 0, z_L: -l_0}
