@@ -450,7 +450,7 @@ Model ModelBuilder::build() {
     try {
       f = parse_linear_expression(I.outputs[k].second, n, resolve);
     } catch (const Error& e) {
-      throw Error(e.description(), "outputs[" + std::to_string(k) + "]." + I.outputs[k].first);
+      throw Error(e.description(), "outputs." + I.outputs[k].first);
     }
     md.outputs_.push_back({I.outputs[k].first, I.outputs[k].second, f.coefficients, f.constant});
     md.A_h_.row(static_cast<Eigen::Index>(k)) = f.coefficients.transpose();

@@ -1,1 +1,48 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_executable(underact_tests
+  test_elements.cpp
+  test_linear_expr.cpp
+  test_simulator.cpp
+  test_acroboter.cpp
+  test_crane.cpp
+  test_bad_input.cpp
+)
+target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
+target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})
+target_compile_definitions(underact_tests PRIVATE
+  UNDERACT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  UNDERACT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(underact_tests DISCOVERY_TIMEOUT 60)
+
+# End-to-end checks of the command-line tool: exit code and message.
+set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
+set(DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(EX ${PROJECT_SOURCE_DIR}/examples)
+set(CLI $<TARGET_FILE:underact_cli>)
+function(cli_test name code regex)
+  add_test(NAME cli.${name} COMMAND bash ${EXPECT} ${code} "${regex}" ${CLI} ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES LABELS "cli;bad_input")
+endfunction()
+cli_test(check_acroboter 0 "n \\(coordinates\\) +7.*m \\(constraints\\) +1.*l \\(inputs\\) +4.*degrees of freedom +6.*under-actuation +2" check ${EX}/acroboter_planar.yaml)
+cli_test(check_crane 0 "under-actuation +1" check ${EX}/overhead_crane.yaml)
+cli_test(malformed_yaml 2 "malformed.yaml:5: .*malformed YAML" check ${DATA}/bad/malformed.yaml)
+cli_test(unknown_kind 2 "unknown_kind.yaml:9: field 'elements\\[1\\].kind': unknown element kind 'spring'" check ${DATA}/bad/unknown_kind.yaml)
+cli_test(missing_field 2 "missing_field.yaml:5: field 'elements\\[0\\].coordinates': missing required field" check ${DATA}/bad/missing_field.yaml)
+cli_test(mistyped_field 2 "mistyped_field.yaml:6: field 'elements\\[0\\].mass': not a number" check ${DATA}/bad/mistyped_field.yaml)
+cli_test(negative_mass 2 "negative_mass.yaml:6: field 'elements\\[0\\].mass': mass must not be negative" check ${DATA}/bad/negative_mass.yaml)
+cli_test(zero_length_link 2 "zero_length_link.yaml:10: field 'elements\\[2\\].length': link length must be positive" check ${DATA}/bad/zero_length_link.yaml)
+cli_test(cable_same_point 2 "cable_same_point.yaml:9: field 'elements\\[2\\].points': the two end points are the same point 'A'" check ${DATA}/bad/cable_same_point.yaml)
+cli_test(cable_coincident 2 "cable_coincident.yaml:7: field 'elements\\[2\\]': the end points 'A' and 'B' coincide" check ${DATA}/bad/cable_coincident.yaml)
+cli_test(csv_wrong_column 2 "wrong_columns.csv:1: field 'F9': unknown input column" simulate-open ${EX}/acroboter_planar.yaml --inputs ${DATA}/bad/wrong_columns.csv -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/wrong_columns)
+cli_test(csv_bad_number 2 "bad_number.csv:3: field 'F2': not a finite number: 'abc'" simulate-open ${EX}/acroboter_planar.yaml --inputs ${DATA}/bad/bad_number.csv -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/bad_number)
+cli_test(missing_file 2 "no_such_file.yaml: cannot open file" check ${DATA}/bad/no_such_file.yaml)
+cli_test(slack_cable_keeps_results 1 "cable 'F2' is given tension -1.* at t = 0.03" simulate-open ${EX}/acroboter_planar.yaml --inputs ${DATA}/slack_inputs.csv -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/slack)
+add_test(NAME cli.slack_cable_partial_csv COMMAND bash -c "test $(wc -l < ${CMAKE_CURRENT_BINARY_DIR}/cli_out/slack/timeseries.csv) -eq 5 && grep -q '\"status\": \"slack_cable\"' ${CMAKE_CURRENT_BINARY_DIR}/cli_out/slack/summary.json")
+set_tests_properties(cli.slack_cable_partial_csv PROPERTIES DEPENDS cli.slack_cable_keeps_results LABELS "cli")
+
+# A downstream project builds against the installed package with find_package(underact).
+add_test(NAME install.find_package_consumer
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
+set_tests_properties(install.find_package_consumer PROPERTIES LABELS "install" TIMEOUT 600)

@@ -119,7 +119,12 @@ Model read_model(YamlReader& r, const YAML::Node& root) {
     try {
       read_element(r, b, elements[i], path, dim);
     } catch (const Error& e) {
-      throw e.located(r.file(), YamlReader::line(elements[i]), path);
+      // Point at the offending field's own line where the element has it.
+      int ln = YamlReader::line(elements[i]);
+      const std::string base = e.field().substr(0, e.field().find_first_of(".["));
+      if (e.file().empty() && !base.empty() && elements[i].IsMap() && elements[i][base].IsDefined())
+        ln = YamlReader::line(elements[i][base]);
+      throw e.located(r.file(), ln, path);
     }
   }
   if (YAML::Node outs = root["outputs"]; outs.IsDefined()) {
@@ -168,8 +173,11 @@ Model read_model(YamlReader& r, const YAML::Node& root) {
       }
     }
     if (e.field() == "initial" && root["initial"].IsDefined()) line = YamlReader::line(root["initial"]);
-    if (e.field().rfind("outputs", 0) == 0 && root["outputs"].IsDefined())
+    if (e.field().rfind("outputs.", 0) == 0 && root["outputs"].IsMap()) {
       line = YamlReader::line(root["outputs"]);
+      const YAML::Node o = root["outputs"][e.field().substr(8)];
+      if (o.IsDefined()) line = YamlReader::line(o);
+    }
     throw e.located(r.file(), line, "");
   }
 }

@@ -1,0 +1,8 @@
+# mass is not a number
+name: mistyped
+dimension: 2
+elements:
+  - kind: point
+    mass: heavy
+    name: A
+    coordinates: [xa, za]

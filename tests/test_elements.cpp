@@ -1,0 +1,181 @@
+// Every element's analytic derivatives against central finite differences at seeded random
+// configurations, and the rigid body's mass matrix against the textbook kinetic energy.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "helpers.hpp"
+#include "underact/builder.hpp"
+#include "underact/derivative_check.hpp"
+#include "underact/io/model_yaml.hpp"
+
+using namespace underact;
+using test::vec;
+
+namespace {
+
+// Central differences with step h = 1e-6: the truncation error h^2 |f'''| / 6 is below 1e-11
+// for these elements on configurations whose point distances stay >= 0.3 m, and the round-off
+// error eps |f| / h is about 1e-9 for |f| <= 10. A tolerance of 1e-7, relative to
+// max(1, |analytic|), sits 100x above both; a wrong derivative (a missing factor 2, a sign, a
+// transposed index) gives errors of order 1.
+constexpr double kStep = 1e-6;
+constexpr double kTol = 1e-7;
+
+void check_random(const Model& m, unsigned seed, int trials = 25, double spread = 0.3) {
+  std::mt19937 rng(seed);
+  for (int k = 0; k < trials; ++k) {
+    const Eigen::VectorXd q = m.initial_positions() + test::random_vector(rng, m.n(), spread);
+    const Eigen::VectorXd v = test::random_vector(rng, m.n(), 2.0);
+    const Eigen::VectorXd lambda = test::random_vector(rng, m.m(), 20.0);
+    const Eigen::VectorXd u = test::random_vector(rng, m.l(), 50.0);
+    const DerivativeErrors e = check_derivatives(m, q, v, lambda, u, 0.3, kStep);
+    EXPECT_LT(e.worst_relative(), kTol)
+        << "trial " << k << ": Phi_q " << e.phi_q << ", phi_t " << e.phi_t << ", gamma "
+        << e.gamma << ", dPhiT_lambda " << e.dPhiT_lambda << ", dHu " << e.dHu;
+    EXPECT_EQ(e.step, kStep);
+  }
+}
+
+Model chain(int dim) {
+  ModelBuilder b(dim, "chain");
+  b.add_anchor("O", dim == 2 ? vec({0, 0}) : vec({0, 0, 0}));
+  if (dim == 2) {
+    b.add_point("A", {"xa", "za"}, 1.0).add_point("B", {"xb", "zb"}, 2.0);
+    b.set_initial_position("xa", 0.6).set_initial_position("za", -0.8);
+    b.set_initial_position("xb", 1.2).set_initial_position("zb", -1.6);
+  } else {
+    b.add_point("A", {"xa", "ya", "za"}, 1.0).add_point("B", {"xb", "yb", "zb"}, 2.0);
+    b.set_initial_position("xa", 0.6).set_initial_position("ya", 0.3).set_initial_position("za", -0.8);
+    b.set_initial_position("xb", 1.2).set_initial_position("yb", -0.4).set_initial_position("zb", -1.6);
+  }
+  b.add_distance("OA", "O", "A", 1.0).add_distance("AB", "A", "B", 1.1);
+  return b.build();
+}
+
+Model crane(int dim) {
+  ModelBuilder b(dim, "crane");
+  const SpatialVector o = dim == 2 ? vec({0, 0}) : vec({0, 0, 0});
+  const SpatialVector d = dim == 2 ? vec({1, 0.2}) : vec({1, 0.5, 0.1});
+  b.add_carriage("T", "s", 3.0, o, d);
+  b.add_drum("theta", 0.02);
+  if (dim == 2) {
+    b.add_point("L", {"xl", "zl"}, 2.0).set_initial_position("zl", -1.0);
+  } else {
+    b.add_point("L", {"xl", "yl", "zl"}, 2.0).set_initial_position("zl", -1.0);
+  }
+  b.set_initial_position("theta", 18.0);
+  b.add_rope("rope", "T", "L", "theta", 0.05, 0.1);
+  b.add_force("F", "s").add_force("tau", "theta");
+  b.add_cable("aux", "T", "L");
+  return b.build();
+}
+
+Model body_with_cables() {
+  ModelBuilder b(2, "body");
+  b.add_anchor("O", vec({0, 0}));
+  b.add_point("P2", {"x2", "z2"}, 0.5);
+  b.add_point("P3", {"x3", "z3"}).add_point("P4", {"x4", "z4"});
+  RigidBody2DSpec s;
+  s.name = "SU";
+  s.point_i = "P3";
+  s.point_j = "P4";
+  s.mass = 5.0;
+  s.length = 0.5;
+  s.cg_xi = 0.2;
+  s.cg_eta = 0.07;  // off the axis, so the rotation R enters the mass matrix
+  s.inertia = 0.12;
+  b.add_rigid_body_2d(s);
+  b.add_body_point("tip", "SU", 0.6, -0.15);
+  b.set_initial_position("z2", -1.0).set_initial_position("x3", -0.25).set_initial_position("z3", -1.5);
+  b.set_initial_position("x4", 0.25).set_initial_position("z4", -1.5);
+  b.add_cable("F1", "O", "P2").add_cable("F2", "P2", "P3").add_cable("F3", "P2", "tip");
+  b.add_point_force("fan", "SU.cg", vec({1, 0.3}));
+  return b.build();
+}
+
+}  // namespace
+
+TEST(ElementDerivatives, Distance2D) { check_random(chain(2), 11); }
+TEST(ElementDerivatives, Distance3D) { check_random(chain(3), 12); }
+TEST(ElementDerivatives, RopeCarriageDrumCable2D) { check_random(crane(2), 13); }
+TEST(ElementDerivatives, RopeCarriageDrumCable3D) { check_random(crane(3), 14); }
+TEST(ElementDerivatives, RigidBody2DBodyPointsCablesPointForce) {
+  check_random(body_with_cables(), 15);
+}
+TEST(ElementDerivatives, ShippedExampleModels) {
+  check_random(io::load_model_file(test::example("acroboter_planar.yaml")), 16, 25, 0.1);
+  check_random(io::load_model_file(test::example("overhead_crane.yaml")), 17, 25, 0.1);
+}
+
+// A constraint with a deliberately wrong Jacobian: the checker must flag it (it can fail).
+class WrongConstraint final : public ConstraintElement {
+ public:
+  const std::string& name() const override { return name_; }
+  const char* kind() const override { return "wrong"; }
+  void phi(const VecIn& q, double, VecOut out) const override { out[0] = q[0] * q[0] - 1.0; }
+  void add_jacobian(const VecIn& q, double, MatOut J) const override { J(0, 0) += q[0]; }
+  void gamma(const VecIn&, const VecIn& v, double, VecOut out) const override {
+    out[0] = 2.0 * v[0] * v[0];
+  }
+  void add_dPhiT_lambda_dq(const VecIn&, double, const VecIn& l, MatOut K) const override {
+    K(0, 0) += 2.0 * l[0];
+  }
+
+ private:
+  std::string name_ = "wrong";
+};
+
+TEST(ElementDerivatives, CheckerDetectsAWrongJacobian) {
+  ModelBuilder b(2, "wrong");
+  b.add_point("A", {"x", "z"}, 1.0);
+  b.set_initial_position("x", 1.0);
+  b.add_constraint(std::make_unique<WrongConstraint>());
+  const Model m = b.build();
+  Eigen::VectorXd q = m.initial_positions(), v = Eigen::VectorXd::Ones(2), lam = Eigen::VectorXd::Ones(1);
+  const auto e = check_derivatives(m, q, v, lam, Eigen::VectorXd(0), 0.0, kStep);
+  EXPECT_GT(e.phi_q, 0.5);  // analytic q0 = 1 against the true 2 q0 = 2
+}
+
+// Mass matrix and gravity of the planar rigid body against T = 1/2 m |v_cg|^2 + 1/2 J w^2 and
+// the power of gravity m g . v_cg, for random rigid motions of the two basic points.
+TEST(RigidBody2D, KineticEnergyAndGravityMatchTextbookForms) {
+  const double m = 5.0, L = 0.5, xi = 0.2, eta = 0.07, J = 0.12, g = 9.81;
+  ModelBuilder b(2, "bar");
+  b.add_point("P3", {"x3", "z3"}).add_point("P4", {"x4", "z4"});
+  RigidBody2DSpec s{"SU", "P3", "P4", m, xi, eta, J, L, ""};
+  b.add_rigid_body_2d(s);
+  b.set_initial_position("x4", L);
+  const Model model = b.build();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  for (int k = 0; k < 20; ++k) {
+    const double th = U(rng), w = U(rng);
+    const Eigen::Vector2d ri(U(rng), U(rng)), vi(U(rng), U(rng));
+    const Eigen::Vector2d e(std::cos(th), std::sin(th)), Re(-std::sin(th), std::cos(th));
+    Eigen::VectorXd q(4), v(4);
+    q << ri, ri + L * e;
+    v << vi, vi + L * w * Re;
+    const Eigen::Vector2d v_cg = vi + w * (xi * Re - eta * e);
+    const double T_ref = 0.5 * m * v_cg.squaredNorm() + 0.5 * J * w * w;
+    const double T = 0.5 * v.dot(model.mass_matrix() * v);
+    EXPECT_NEAR(T, T_ref, 1e-12 * std::max(1.0, T_ref));
+    const double P_ref = m * (-g) * v_cg[1];
+    EXPECT_NEAR(model.gravity_force().dot(v), P_ref, 1e-12 * std::max(1.0, std::abs(P_ref)));
+    // the body's CG point map places the centre of gravity where the body frame says
+    const Eigen::Vector2d r_cg = ri + xi * e + eta * Re;
+    EXPECT_LT((Eigen::Vector2d(model.point("SU.cg")->position(q)) - r_cg).norm(), 1e-14);
+  }
+}
+
+TEST(RigidBody2D, UniformBarHasTheClassicalMassMatrix) {
+  // CG at the midpoint, J = m L^2/12: M = m/6 [[2I, I], [I, 2I]] (de Jalon & Bayo 1994).
+  ModelBuilder b(2, "bar");
+  b.add_point("P3", {"x3", "z3"}).add_point("P4", {"x4", "z4"});
+  b.add_rigid_body_2d({"SU", "P3", "P4", 6.0, 0.25, 0.0, 6.0 * 0.25 / 12.0, 0.5, ""});
+  b.set_initial_position("x4", 0.5);
+  const Model model = b.build();
+  Eigen::MatrixXd ref(4, 4);
+  ref << 2, 0, 1, 0, 0, 2, 0, 1, 1, 0, 2, 0, 0, 1, 0, 2;
+  EXPECT_LT((model.mass_matrix() - ref).cwiseAbs().maxCoeff(), 1e-14);
+}

@@ -1,0 +1,151 @@
+// Forward dynamics: conservation, constraint drift, convergence order, projection.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "helpers.hpp"
+#include "underact/builder.hpp"
+#include "underact/error.hpp"
+#include "underact/simulator.hpp"
+
+using namespace underact;
+using test::vec;
+
+namespace {
+
+// Passive double pendulum from two distance constraints, point masses m1, m2, links L1, L2.
+Model double_pendulum(double th1, double th2) {
+  const double L1 = 1.0, L2 = 0.8;
+  ModelBuilder b(2, "double_pendulum");
+  b.add_anchor("O", vec({0, 0}));
+  b.add_point("P1", {"x1", "z1"}, 1.0).add_point("P2", {"x2", "z2"}, 1.5);
+  b.add_distance("L1", "O", "P1", L1).add_distance("L2", "P1", "P2", L2);
+  b.set_initial_position("x1", L1 * std::sin(th1)).set_initial_position("z1", -L1 * std::cos(th1));
+  b.set_initial_position("x2", L1 * std::sin(th1) + L2 * std::sin(th2));
+  b.set_initial_position("z2", -L1 * std::cos(th1) - L2 * std::cos(th2));
+  return b.build();
+}
+
+}  // namespace
+
+TEST(Simulator, PassiveDoublePendulumConservesEnergyAndConstraints) {
+  const Model m = double_pendulum(1.0, 2.0);  // large swings: chaotic motion
+  SimulatorSettings s;
+  s.integrator = Integrator::DormandPrince45;
+  s.rtol = 1e-12;
+  s.atol = 1e-14;
+  Simulator sim(m, s);
+  sim.reset(m.initial_positions(), m.initial_velocities());
+  // Energy measured above the hanging rest position q_rest, where V = 0.
+  Eigen::VectorXd q_rest(4);
+  q_rest << 0, -1.0, 0, -1.8;
+  auto energy = [&] { return m.energy(sim.q(), sim.v()) + m.gravity_force().dot(q_rest); };
+  const double E0 = energy();
+  ASSERT_GT(E0, 10.0);
+  double drift = 0.0, violation = 0.0, speed = 0.0;
+  Eigen::VectorXd phi(2);
+  for (int k = 0; k < 1000; ++k) {  // 10 s in sampling periods of 10 ms
+    ASSERT_EQ(sim.advance(Eigen::VectorXd(0), 0.01), Status::Ok) << "at t = " << sim.t();
+    drift = std::max(drift, std::abs(energy() - E0) / E0);
+    m.phi(sim.q(), sim.t(), phi);
+    violation = std::max(violation, phi.cwiseAbs().maxCoeff());
+    speed = std::max(speed, sim.v().cwiseAbs().maxCoeff());
+  }
+  RecordProperty("relative_energy_drift", std::to_string(drift));
+  RecordProperty("constraint_violation", std::to_string(violation));
+  std::cout << "[ figures  ] double pendulum 10 s: relative energy drift " << drift
+            << ", max |phi| " << violation << " m^2\n";
+  EXPECT_NEAR(sim.t(), 10.0, 1e-12);
+  EXPECT_GT(speed, 3.0);  // it really swung
+  EXPECT_LT(drift, 1e-8);
+  EXPECT_LT(violation, 1e-10);
+}
+
+TEST(Simulator, RK4IsFourthOrder) {
+  // Error at t = 2 s against a tight adaptive reference; halving the step must divide the
+  // error by about 2^4 = 16 (accept 12..20 for the asymptotic range).
+  const Model m = double_pendulum(0.5, 0.9);
+  SimulatorSettings ref_s;
+  ref_s.integrator = Integrator::DormandPrince45;
+  ref_s.rtol = 1e-13;
+  ref_s.atol = 1e-15;
+  Simulator ref(m, ref_s);
+  ref.reset(m.initial_positions(), m.initial_velocities());
+  for (int k = 0; k < 100; ++k) ASSERT_EQ(ref.advance(Eigen::VectorXd(0), 0.02), Status::Ok);
+  double err[2];
+  for (int i = 0; i < 2; ++i) {
+    SimulatorSettings s;
+    s.substeps = 4 << i;
+    Simulator sim(m, s);
+    sim.reset(m.initial_positions(), m.initial_velocities());
+    for (int k = 0; k < 100; ++k) ASSERT_EQ(sim.advance(Eigen::VectorXd(0), 0.02), Status::Ok);
+    err[i] = (sim.q() - ref.q()).cwiseAbs().maxCoeff();
+  }
+  const double ratio = err[0] / err[1];
+  std::cout << "[ figures  ] RK4 error h = 5 ms: " << err[0] << ", h = 2.5 ms: " << err[1]
+            << ", ratio " << ratio << "\n";
+  EXPECT_GT(ratio, 12.0);
+  EXPECT_LT(ratio, 20.0);
+}
+
+TEST(Simulator, SmallOscillationPeriodOfASinglePendulum) {
+  // Physics check: T = 2 pi sqrt(L/g) for small amplitude (0.01 rad: amplitude correction
+  // 1 + th^2/16 ~ 6e-6 relative).
+  const double L = 0.7, g = 9.81, th = 0.01;
+  ModelBuilder b(2, "pendulum");
+  b.add_anchor("O", vec({0, 0})).add_point("P", {"x", "z"}, 2.0).add_distance("rod", "O", "P", L);
+  b.set_initial_position("x", L * std::sin(th)).set_initial_position("z", -L * std::cos(th));
+  const Model m = b.build();
+  SimulatorSettings s;
+  s.substeps = 20;
+  Simulator sim(m, s);
+  sim.reset(m.initial_positions(), m.initial_velocities());
+  double prev_x = sim.q()[0], t_cross = -1.0;
+  const double dt = 0.001;
+  // the first upward zero crossing of x is at 3/4 of the period
+  while (sim.t() < 2.0) {
+    ASSERT_EQ(sim.advance(Eigen::VectorXd(0), dt), Status::Ok);
+    const double x = sim.q()[0];
+    if (prev_x < 0.0 && x >= 0.0) {
+      t_cross = sim.t() - dt * x / (x - prev_x);
+      break;
+    }
+    prev_x = x;
+  }
+  const double T = 2.0 * std::numbers::pi * std::sqrt(L / g);
+  EXPECT_NEAR(t_cross, 0.75 * T, 1e-4 * T);
+}
+
+TEST(Simulator, ProjectionPutsPositionsAndVelocitiesOnTheManifold) {
+  const Model m = double_pendulum(0.3, -0.4);
+  Eigen::VectorXd q = m.initial_positions(), v(4);
+  q += Eigen::Vector4d(0.02, -0.03, 0.01, 0.05);
+  v << 0.3, -0.2, 1.0, 0.5;
+  const double err = project_onto_constraints(m, 0.0, q, v);
+  Eigen::VectorXd phi(2);
+  Eigen::MatrixXd J(2, 4);
+  m.phi(q, 0.0, phi);
+  m.constraint_jacobian(q, 0.0, J);
+  EXPECT_LT(err, 1e-13);
+  EXPECT_LT(phi.cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_LT((J * v).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_LT((q - m.initial_positions()).norm(), 0.1);
+}
+
+TEST(Simulator, RejectsBadSettingsAndNonPositiveTension) {
+  ModelBuilder b(2, "hang");
+  b.add_anchor("O", vec({0, 0})).add_point("P", {"x", "z"}, 1.0).add_cable("T", "O", "P");
+  b.set_initial_position("z", -1.0);
+  const Model m = b.build();
+  SimulatorSettings bad;
+  bad.substeps = 0;
+  EXPECT_THROW(Simulator(m, bad), Error);
+  Simulator sim(m);
+  sim.reset(m.initial_positions(), m.initial_velocities());
+  EXPECT_EQ(sim.advance(Eigen::VectorXd::Constant(1, -1.0), 0.01), Status::SlackCable);
+  EXPECT_EQ(sim.report().slack_input, 0);
+  EXPECT_EQ(sim.t(), 0.0);  // state untouched
+  EXPECT_EQ(sim.advance(Eigen::VectorXd::Constant(1, 9.81), 0.01), Status::Ok);
+  EXPECT_LT((sim.q() - m.initial_positions()).norm(), 1e-12);  // held exactly by m g
+}
