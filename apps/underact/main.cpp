@@ -160,13 +160,9 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
   int steps = 0;
   for (size_t k = 0; k + 1 < N; ++k) {
     if (k == 0) {
-      // multipliers at the start under the first input
-      Eigen::VectorXd qdd(model.n()), lam(model.m());
-      sim.accelerations(sim.t(), sim.q(), sim.v(), series.u.row(0).transpose(), qdd, lam);
-      std::vector<double> dummy;
-      (void)dummy;
+      sim.refresh(series.u.row(0).transpose());  // multipliers at the start under u(t_0)
+      write_row(0, "ok");
     }
-    if (k == 0) write_row(0, "ok");
     const underact::Status st = sim.advance(series.u.row(static_cast<Eigen::Index>(k)).transpose(),
                                             series.t[k + 1] - series.t[k]);
     if (st != underact::Status::Ok) {

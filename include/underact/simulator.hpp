@@ -63,6 +63,10 @@ class Simulator {
   /// (else Status::SlackCable and the state is left unchanged). No allocation.
   Status advance(const VecIn& u, double dt);
 
+  /// Recomputes qdd() and lambda() at the current state under the input u (l), e.g. to report
+  /// the multipliers at the initial instant. No allocation.
+  void refresh(const VecIn& u) { refresh_lambda(u); }
+
   /// Accelerations q'' (n) and multipliers lambda (m) of (51) at (t, q, v) under u.
   /// Returns false if the KKT matrix is singular. No allocation.
   bool accelerations(double t, const VecIn& q, const VecIn& v, const VecIn& u, VecOut qdd,

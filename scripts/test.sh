@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is missing, builds the dev preset and runs the whole
+# test suite, then builds the asan preset (AddressSanitizer + UBSan) and runs the suite again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install_deps.sh
+cmake --preset dev
+cmake --build --preset dev
+ctest --preset dev
+if [ "${UNDERACT_SKIP_ASAN:-0}" != "1" ]; then
+  cmake --preset asan
+  cmake --build --preset asan
+  ctest --preset asan -E install
+fi
