@@ -23,7 +23,9 @@ Equilibrium static_equilibrium(const Model& model, const VecIn& q) {
   return e;
 }
 
-double Linearisation::max_real_part() const { return eigenvalues[dominant()].real(); }
+double Linearisation::max_real_part() const {
+  return eigenvalues[dominant()].real();
+}
 
 int Linearisation::dominant() const {
   int k = 0;

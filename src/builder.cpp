@@ -32,8 +32,7 @@ void require_positive(double v, const char* field, const char* what) {
 
 void require_nonnegative(double v, const char* field, const char* what) {
   if (!std::isfinite(v) || v < 0.0)
-    throw Error(std::string(what) + " must not be negative (got " + std::to_string(v) + ")",
-                field);
+    throw Error(std::string(what) + " must not be negative (got " + std::to_string(v) + ")", field);
 }
 
 // +90 degree rotation in the model plane (x, z) -> (-z, x).
@@ -103,9 +102,9 @@ struct ModelBuilder::Impl {
   }
   SpatialVector spatial(const SpatialVector& v, const char* field) const {
     if (v.size() != dim)
-      throw Error("expected " + std::to_string(dim) + " components, got " +
-                      std::to_string(v.size()),
-                  field);
+      throw Error(
+          "expected " + std::to_string(dim) + " components, got " + std::to_string(v.size()),
+          field);
     for (int i = 0; i < dim; ++i)
       if (!std::isfinite(v[i])) throw Error("components must be finite", field);
     return v;
@@ -113,8 +112,8 @@ struct ModelBuilder::Impl {
 };
 
 ModelBuilder::ModelBuilder(int dim, std::string name) : impl_(std::make_unique<Impl>()) {
-  if (dim != 2 && dim != 3) throw Error("must be 2 or 3 (got " + std::to_string(dim) + ")",
-                                        "dimension");
+  if (dim != 2 && dim != 3)
+    throw Error("must be 2 or 3 (got " + std::to_string(dim) + ")", "dimension");
   impl_->dim = dim;
   impl_->model.dim_ = dim;
   impl_->model.name_ = std::move(name);
@@ -140,9 +139,8 @@ ModelBuilder& ModelBuilder::add_point(const std::string& name,
                                       const std::vector<std::string>& coordinates, double mass) {
   auto& I = *impl_;
   if (static_cast<int>(coordinates.size()) != I.dim)
-    throw Error("a point of a " + std::to_string(I.dim) + "D model needs " +
-                    std::to_string(I.dim) + " coordinates, got " +
-                    std::to_string(coordinates.size()),
+    throw Error("a point of a " + std::to_string(I.dim) + "D model needs " + std::to_string(I.dim) +
+                    " coordinates, got " + std::to_string(coordinates.size()),
                 "coordinates");
   require_nonnegative(mass, "mass", "mass");
   PointMap p;
@@ -207,8 +205,7 @@ ModelBuilder& ModelBuilder::add_drum(const std::string& coordinate, double inert
 
 ModelBuilder& ModelBuilder::add_rigid_body_2d(const RigidBody2DSpec& s) {
   auto& I = *impl_;
-  if (I.dim != 2)
-    throw Error("rigid_body_2d needs a planar (dimension 2) model", "kind");
+  if (I.dim != 2) throw Error("rigid_body_2d needs a planar (dimension 2) model", "kind");
   I.check_new_name(s.name, "name");
   if (I.bodies.count(s.name)) throw Error("body '" + s.name + "' is defined twice", "name");
   require_positive(s.mass, "mass", "mass");
@@ -273,9 +270,8 @@ ModelBuilder& ModelBuilder::add_distance(const std::string& name, const std::str
   I.check_unique_constraint(name);
   I.check_two_points(a, b);
   require_positive(length, "length", "link length");
-  I.model.constraints_.push_back(
-      std::make_unique<DistanceConstraint>(name, I.point(a, "points"), I.point(b, "points"),
-                                           length));
+  I.model.constraints_.push_back(std::make_unique<DistanceConstraint>(
+      name, I.point(a, "points"), I.point(b, "points"), length));
   return *this;
 }
 
@@ -459,17 +455,18 @@ Model ModelBuilder::build() {
 
   // Checks at the nominal initial configuration.
   for (const auto& [name, pts] : I.cable_points) {
-    const SpatialVector d =
-        I.point_by_name.at(pts.second).position(md.q0_) - I.point_by_name.at(pts.first).position(md.q0_);
+    const SpatialVector d = I.point_by_name.at(pts.second).position(md.q0_) -
+                            I.point_by_name.at(pts.first).position(md.q0_);
     if (d.norm() < 1e-9)
       throw Error("the end points '" + pts.first + "' and '" + pts.second +
                       "' coincide at the initial configuration (cable direction undefined)",
                   name);
   }
   const int m = md.m_;
-  if (m > n) throw Error("more constraint equations (" + std::to_string(m) +
-                             ") than coordinates (" + std::to_string(n) + ")",
-                         "elements");
+  if (m > n)
+    throw Error("more constraint equations (" + std::to_string(m) + ") than coordinates (" +
+                    std::to_string(n) + ")",
+                "elements");
   Eigen::MatrixXd Phi_q(m, n);
   md.constraint_jacobian(md.q0_, 0.0, Phi_q);
   if (m > 0) {

@@ -85,7 +85,9 @@ SpatialMatrix normal_projector(const SpatialVector& nu, double len) {
 
 }  // namespace
 
-void ConstraintElement::phi_t(const VecIn&, double, VecOut out) const { out.setZero(); }
+void ConstraintElement::phi_t(const VecIn&, double, VecOut out) const {
+  out.setZero();
+}
 
 // ---- DistanceConstraint ---------------------------------------------------------------------
 
@@ -154,7 +156,9 @@ void RopeConstraint::add_dPhiT_lambda_dq(const VecIn& q, double, const VecIn& la
 CableInput::CableInput(std::string name, const PointMap& pi, const PointMap& pj)
     : name_(std::move(name)), d_(PointMap::difference(pj, pi)) {}
 
-double CableInput::length(const VecIn& q) const { return d_.position(q).norm(); }
+double CableInput::length(const VecIn& q) const {
+  return d_.position(q).norm();
+}
 
 void CableInput::column(const VecIn& q, VecOut col) const {
   col.setZero();

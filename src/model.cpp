@@ -6,13 +6,20 @@ namespace underact {
 
 const char* to_string(Status s) {
   switch (s) {
-    case Status::Ok: return "ok";
-    case Status::MaxIterations: return "max_iterations";
-    case Status::SingularJacobian: return "singular_jacobian";
-    case Status::NonFinite: return "non_finite";
-    case Status::SlackCable: return "slack_cable";
-    case Status::StepSizeTooSmall: return "step_size_too_small";
-    case Status::Diverged: return "diverged";
+    case Status::Ok:
+      return "ok";
+    case Status::MaxIterations:
+      return "max_iterations";
+    case Status::SingularJacobian:
+      return "singular_jacobian";
+    case Status::NonFinite:
+      return "non_finite";
+    case Status::SlackCable:
+      return "slack_cable";
+    case Status::StepSizeTooSmall:
+      return "step_size_too_small";
+    case Status::Diverged:
+      return "diverged";
   }
   return "unknown";
 }
@@ -82,6 +89,8 @@ void Model::dHu_dq(const VecIn& q, const VecIn& u, MatOut out) const {
   for (int k = 0; k < l(); ++k) inputs_[k]->add_dHu_dq(q, u[k], out);
 }
 
-void Model::outputs(const VecIn& q, VecOut out) const { out.noalias() = A_h_ * q + b_h_; }
+void Model::outputs(const VecIn& q, VecOut out) const {
+  out.noalias() = A_h_ * q + b_h_;
+}
 
 }  // namespace underact

@@ -27,7 +27,8 @@ double project_onto_constraints(const Model& model, double t, Eigen::VectorXd& q
   for (;; ++it) {
     model.phi(q, t, phi);
     err = phi.cwiseAbs().maxCoeff();
-    if (!std::isfinite(err)) throw Error("non-finite constraint residual while projecting", "initial");
+    if (!std::isfinite(err))
+      throw Error("non-finite constraint residual while projecting", "initial");
     if (err <= tolerance) break;
     if (it >= max_iterations)
       throw Error("could not project the initial positions onto the constraints (|phi| = " +
@@ -83,8 +84,8 @@ void Simulator::reset(const VecIn& q, const VecIn& v, double t, bool project) {
   refresh_lambda(Eigen::VectorXd::Zero(model_.l()));
 }
 
-bool Simulator::accelerations(double t, const VecIn& q, const VecIn& v, const VecIn& u,
-                              VecOut qdd, VecOut lambda) {
+bool Simulator::accelerations(double t, const VecIn& q, const VecIn& v, const VecIn& u, VecOut qdd,
+                              VecOut lambda) {
   kkt_.topLeftCorner(n_, n_) = model_.mass_matrix();
   model_.input_matrix(q, H_);
   Hu_.noalias() = H_ * u;
@@ -176,12 +177,12 @@ Status Simulator::dopri(const VecIn& u, double dt) {
   constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
   constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561,
                    a54 = -212.0 / 729;
-  constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247,
-                   a64 = 49.0 / 176, a65 = -5103.0 / 18656;
+  constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                   a65 = -5103.0 / 18656;
   constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784,
                    b6 = 11.0 / 84;
-  constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
-                   e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
+  constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                   e6 = 22.0 / 525, e7 = -1.0 / 40;
 
   y_.head(n_) = q_;
   y_.tail(n_) = v_;
@@ -226,8 +227,10 @@ Status Simulator::dopri(const VecIn& u, double dt) {
       k_[0].swap(k_[6]);  // first-same-as-last
       ++steps;
       report_.step = h;
-      if (!last) h_ = h * factor;
-      else if (h_ <= 0.0) h_ = h;
+      if (!last)
+        h_ = h * factor;
+      else if (h_ <= 0.0)
+        h_ = h;
       h = h_ > 0.0 ? h_ : h * factor;
     } else {
       ++rejected;

@@ -47,11 +47,11 @@ TEST(Acroboter, StaticEquilibriumAtH0) {
   const double T2 = 0.5 * m_SU * g * l2 / 0.5;
   EXPECT_EQ(f.eq.rank, 5);  // (u, lambda) unique
   EXPECT_LT(f.eq.residual, 1e-12);
-  EXPECT_NEAR(u[0], 0.0, 1e-12);                  // F_L
-  EXPECT_NEAR(u[1], (m_SU + m_CC) * g, 1e-12);    // F1 = 53.955 N
+  EXPECT_NEAR(u[0], 0.0, 1e-12);                // F_L
+  EXPECT_NEAR(u[1], (m_SU + m_CC) * g, 1e-12);  // F1 = 53.955 N
   EXPECT_NEAR(u[2], T2, 1e-12);
   EXPECT_NEAR(u[3], T2, 1e-12);
-  EXPECT_NEAR(u[2], 27.42, 0.005);                // SPEC: 27.42 N for L34 = 0.5 m
+  EXPECT_NEAR(u[2], 27.42, 0.005);  // SPEC: 27.42 N for L34 = 0.5 m
   EXPECT_NEAR(u[2], u[3], 1e-12);
   (void)L34;
 }
@@ -79,7 +79,7 @@ TEST(Acroboter, OpenLoopTiltInstabilityGrowsAtTheLinearisedRate) {
   const int k = lin.dominant();
   const double s = lin.eigenvalues[k].real();
   EXPECT_LT(std::abs(lin.eigenvalues[k].imag()), 1e-9);  // a real eigenvalue
-  EXPECT_NEAR(s, 7.4, 0.1);                               // SPEC section 4: about +7.4 1/s
+  EXPECT_NEAR(s, 7.4, 0.1);                              // SPEC section 4: about +7.4 1/s
   // The unstable mode is the tilt: z3 and z4 move in opposite directions, and more than any
   // other coordinate.
   const Eigen::VectorXd shape = lin.mode_shapes.col(k).real();
@@ -110,8 +110,8 @@ TEST(Acroboter, OpenLoopTiltInstabilityGrowsAtTheLinearisedRate) {
     if (i == 130) tilt2 = tilt();
   }
   const double rate = std::log(tilt2 / tilt1) / 0.4;
-  std::cout << "[ figures  ] linearised eigenvalue " << s << " 1/s, simulated growth rate "
-            << rate << " 1/s (relative difference " << std::abs(rate - s) / s << ")\n";
+  std::cout << "[ figures  ] linearised eigenvalue " << s << " 1/s, simulated growth rate " << rate
+            << " 1/s (relative difference " << std::abs(rate - s) / s << ")\n";
   EXPECT_GT(tilt2 / tilt1, 1.0);
   EXPECT_NEAR(rate, s, 0.02 * s);
 }

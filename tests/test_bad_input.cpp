@@ -36,9 +36,9 @@ Error string_error(const std::string& yaml) {
 void expect_located(const Error& e, const std::string& file_suffix, int line,
                     const std::string& field, const std::string& words) {
   const std::string what = e.what();
-  EXPECT_TRUE(e.file().size() >= file_suffix.size() &&
-              e.file().compare(e.file().size() - file_suffix.size(), file_suffix.size(),
-                               file_suffix) == 0)
+  EXPECT_TRUE(
+      e.file().size() >= file_suffix.size() &&
+      e.file().compare(e.file().size() - file_suffix.size(), file_suffix.size(), file_suffix) == 0)
       << what;
   EXPECT_EQ(e.line(), line) << what;
   EXPECT_EQ(e.field(), field) << what;
@@ -92,8 +92,9 @@ TEST(BadInput, MoreModelMistakes) {
                               "  - {kind: point, name: A, coordinates: [x, z], mas: 1}\n"),
                  "inline.yaml", 4, "elements[0].mas", "unknown field");
   // wrong dimension of a vector
-  expect_located(string_error(std::string(kHeader) + "  - {kind: anchor, name: O, position: [0, 0, 0]}\n"),
-                 "inline.yaml", 4, "elements[0].position", "expected 2 numbers, got 3");
+  expect_located(
+      string_error(std::string(kHeader) + "  - {kind: anchor, name: O, position: [0, 0, 0]}\n"),
+      "inline.yaml", 4, "elements[0].position", "expected 2 numbers, got 3");
   // unknown point reference
   expect_located(string_error(std::string(kHeader) +
                               "  - {kind: point, name: A, coordinates: [x, z], mass: 1}\n"
@@ -117,7 +118,8 @@ TEST(BadInput, MoreModelMistakes) {
                               "  - {kind: point, name: A, coordinates: [x, z], mass: 2*m_A}\n"),
                  "inline.yaml", 4, "elements[0].mass", "unknown parameter 'm_A'");
   // a massless point: the constrained mass matrix is singular
-  const Error e = string_error(std::string(kHeader) + "  - {kind: point, name: A, coordinates: [x, z]}\n");
+  const Error e =
+      string_error(std::string(kHeader) + "  - {kind: point, name: A, coordinates: [x, z]}\n");
   EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
   EXPECT_EQ(e.file(), "inline.yaml");
   // dependent constraints

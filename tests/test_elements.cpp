@@ -31,8 +31,8 @@ void check_random(const Model& m, unsigned seed, int trials = 25, double spread 
     const Eigen::VectorXd u = test::random_vector(rng, m.l(), 50.0);
     const DerivativeErrors e = check_derivatives(m, q, v, lambda, u, 0.3, kStep);
     EXPECT_LT(e.worst_relative(), kTol)
-        << "trial " << k << ": Phi_q " << e.phi_q << ", phi_t " << e.phi_t << ", gamma "
-        << e.gamma << ", dPhiT_lambda " << e.dPhiT_lambda << ", dHu " << e.dHu;
+        << "trial " << k << ": Phi_q " << e.phi_q << ", phi_t " << e.phi_t << ", gamma " << e.gamma
+        << ", dPhiT_lambda " << e.dPhiT_lambda << ", dHu " << e.dHu;
     EXPECT_EQ(e.step, kStep);
   }
 }
@@ -46,8 +46,11 @@ Model chain(int dim) {
     b.set_initial_position("xb", 1.2).set_initial_position("zb", -1.6);
   } else {
     b.add_point("A", {"xa", "ya", "za"}, 1.0).add_point("B", {"xb", "yb", "zb"}, 2.0);
-    b.set_initial_position("xa", 0.6).set_initial_position("ya", 0.3).set_initial_position("za", -0.8);
-    b.set_initial_position("xb", 1.2).set_initial_position("yb", -0.4).set_initial_position("zb", -1.6);
+    b.set_initial_position("xa", 0.6).set_initial_position("ya", 0.3).set_initial_position("za",
+                                                                                           -0.8);
+    b.set_initial_position("xb", 1.2)
+        .set_initial_position("yb", -0.4)
+        .set_initial_position("zb", -1.6);
   }
   b.add_distance("OA", "O", "A", 1.0).add_distance("AB", "A", "B", 1.1);
   return b.build();
@@ -87,7 +90,9 @@ Model body_with_cables() {
   s.inertia = 0.12;
   b.add_rigid_body_2d(s);
   b.add_body_point("tip", "SU", 0.6, -0.15);
-  b.set_initial_position("z2", -1.0).set_initial_position("x3", -0.25).set_initial_position("z3", -1.5);
+  b.set_initial_position("z2", -1.0)
+      .set_initial_position("x3", -0.25)
+      .set_initial_position("z3", -1.5);
   b.set_initial_position("x4", 0.25).set_initial_position("z4", -1.5);
   b.add_cable("F1", "O", "P2").add_cable("F2", "P2", "P3").add_cable("F3", "P2", "tip");
   b.add_point_force("fan", "SU.cg", vec({1, 0.3}));
@@ -96,10 +101,18 @@ Model body_with_cables() {
 
 }  // namespace
 
-TEST(ElementDerivatives, Distance2D) { check_random(chain(2), 11); }
-TEST(ElementDerivatives, Distance3D) { check_random(chain(3), 12); }
-TEST(ElementDerivatives, RopeCarriageDrumCable2D) { check_random(crane(2), 13); }
-TEST(ElementDerivatives, RopeCarriageDrumCable3D) { check_random(crane(3), 14); }
+TEST(ElementDerivatives, Distance2D) {
+  check_random(chain(2), 11);
+}
+TEST(ElementDerivatives, Distance3D) {
+  check_random(chain(3), 12);
+}
+TEST(ElementDerivatives, RopeCarriageDrumCable2D) {
+  check_random(crane(2), 13);
+}
+TEST(ElementDerivatives, RopeCarriageDrumCable3D) {
+  check_random(crane(3), 14);
+}
 TEST(ElementDerivatives, RigidBody2DBodyPointsCablesPointForce) {
   check_random(body_with_cables(), 15);
 }
@@ -132,7 +145,8 @@ TEST(ElementDerivatives, CheckerDetectsAWrongJacobian) {
   b.set_initial_position("x", 1.0);
   b.add_constraint(std::make_unique<WrongConstraint>());
   const Model m = b.build();
-  Eigen::VectorXd q = m.initial_positions(), v = Eigen::VectorXd::Ones(2), lam = Eigen::VectorXd::Ones(1);
+  Eigen::VectorXd q = m.initial_positions(), v = Eigen::VectorXd::Ones(2),
+                  lam = Eigen::VectorXd::Ones(1);
   const auto e = check_derivatives(m, q, v, lam, Eigen::VectorXd(0), 0.0, kStep);
   EXPECT_GT(e.phi_q, 0.5);  // analytic q0 = 1 against the true 2 q0 = 2
 }

@@ -11,11 +11,17 @@ LinearForm parse(const std::string& s) {
   NameResolver r = [](const std::string& name, LinearForm& f) {
     f.coefficients = Eigen::VectorXd::Zero(3);
     f.constant = 0.0;
-    if (name == "a") f.coefficients[0] = 1;
-    else if (name == "b") f.coefficients[1] = 1;
-    else if (name == "c") f.coefficients[2] = 1;
-    else if (name == "P.z") { f.coefficients[0] = 2; f.constant = -1; }
-    else return false;
+    if (name == "a")
+      f.coefficients[0] = 1;
+    else if (name == "b")
+      f.coefficients[1] = 1;
+    else if (name == "c")
+      f.coefficients[2] = 1;
+    else if (name == "P.z") {
+      f.coefficients[0] = 2;
+      f.constant = -1;
+    } else
+      return false;
     return true;
   };
   return parse_linear_expression(s, 3, r);

@@ -32,10 +32,12 @@ std::string join(const std::vector<std::string>& v) {
 int cmd_check(const std::string& path) {
   const Model model = underact::io::load_model_file(path);
   std::cout << "model '" << model.name() << "' (" << path << "): valid\n"
-            << "  dimension           " << model.dim() << (model.dim() == 2 ? " (x, z)" : " (x, y, z)")
+            << "  dimension           " << model.dim()
+            << (model.dim() == 2 ? " (x, z)" : " (x, y, z)") << "\n"
+            << "  n (coordinates)     " << model.n() << ": " << join(model.coordinate_names())
             << "\n"
-            << "  n (coordinates)     " << model.n() << ": " << join(model.coordinate_names()) << "\n"
-            << "  m (constraints)     " << model.m() << ": " << join(model.constraint_names()) << "\n"
+            << "  m (constraints)     " << model.m() << ": " << join(model.constraint_names())
+            << "\n"
             << "  l (inputs)          " << model.l() << ": " << join(model.input_names()) << "\n"
             << "  degrees of freedom  " << model.dof() << " (n - m)\n"
             << "  under-actuation     " << model.underactuation() << " (n - m - l)\n";
@@ -64,12 +66,14 @@ int cmd_equilibrium(const std::string& path, const std::string& out_csv, double 
     std::cout << "  lambda:" << model.constraint_names()[k] << " = " << eq.lambda[k] << "\n";
   std::cout << "  residual |Q_g + H u - Phi_q^T lambda| = " << eq.residual << " N\n";
   if (eq.rank < model.l() + model.m())
-    std::cout << "  note: the equilibrium inputs are not unique (rank " << eq.rank << " < l + m = "
-              << model.l() + model.m() << "); the minimum-norm solution is shown\n";
+    std::cout << "  note: the equilibrium inputs are not unique (rank " << eq.rank
+              << " < l + m = " << model.l() + model.m()
+              << "); the minimum-norm solution is shown\n";
   const auto lin = underact::linearise(model, q, eq.u, eq.lambda);
   std::cout << "open-loop eigenvalues with these inputs held constant (1/s):\n";
   for (int i = 0; i < lin.eigenvalues.size(); ++i)
-    std::cout << "  " << lin.eigenvalues[i].real() << (lin.eigenvalues[i].imag() < 0 ? " - " : " + ")
+    std::cout << "  " << lin.eigenvalues[i].real()
+              << (lin.eigenvalues[i].imag() < 0 ? " - " : " + ")
               << std::abs(lin.eigenvalues[i].imag()) << "i\n";
   std::cout << "  largest real part " << lin.max_real_part()
             << (lin.max_real_part() > 1e-6 ? " (unstable)" : "") << "\n";
@@ -100,9 +104,12 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
   const Model model = underact::io::load_model_file(o.model);
   const auto series = underact::io::read_input_csv(o.inputs, model);
   underact::SimulatorSettings s;
-  if (o.integrator == "rk4") s.integrator = underact::Integrator::RK4;
-  else if (o.integrator == "dopri45") s.integrator = underact::Integrator::DormandPrince45;
-  else throw Error("must be rk4 or dopri45 (got '" + o.integrator + "')", "--integrator");
+  if (o.integrator == "rk4")
+    s.integrator = underact::Integrator::RK4;
+  else if (o.integrator == "dopri45")
+    s.integrator = underact::Integrator::DormandPrince45;
+  else
+    throw Error("must be rk4 or dopri45 (got '" + o.integrator + "')", "--integrator");
   s.substeps = o.substeps;
   s.rtol = o.rtol;
   s.atol = o.atol;
@@ -170,9 +177,9 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
       if (st == underact::Status::SlackCable) {
         const int i = sim.report().slack_input;
         reason = "cable '" + model.input_names()[i] + "' is given tension " +
-                 std::to_string(series.u(static_cast<Eigen::Index>(k), i)) + " N <= 0 at t = " +
-                 std::to_string(series.t[k]) + " s (" + o.inputs + " data row " +
-                 std::to_string(k + 1) + "): cables only pull";
+                 std::to_string(series.u(static_cast<Eigen::Index>(k), i)) +
+                 " N <= 0 at t = " + std::to_string(series.t[k]) + " s (" + o.inputs +
+                 " data row " + std::to_string(k + 1) + "): cables only pull";
       } else {
         reason = std::string("integration failed (") + status + ") on [" +
                  std::to_string(series.t[k]) + ", " + std::to_string(series.t[k + 1]) + "] s";
@@ -211,8 +218,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string model_path;
-  auto* check = app.add_subcommand("check", "Validate a model file and print n, m, l, the "
-                                            "degrees of freedom and the degree of under-actuation");
+  auto* check = app.add_subcommand("check",
+                                   "Validate a model file and print n, m, l, the "
+                                   "degrees of freedom and the degree of under-actuation");
   check->add_option("MODEL", model_path, "model file (YAML)")->required();
 
   std::string eq_csv;
@@ -236,7 +244,8 @@ int main(int argc, char** argv) {
   sim->add_option("-o,--output", ol.out_dir, "output directory")->capture_default_str();
   sim->add_option("--integrator", ol.integrator, "rk4 (fixed step) or dopri45 (adaptive)")
       ->capture_default_str();
-  sim->add_option("--substeps", ol.substeps, "RK4 steps per sampling period")->capture_default_str();
+  sim->add_option("--substeps", ol.substeps, "RK4 steps per sampling period")
+      ->capture_default_str();
   sim->add_option("--rtol", ol.rtol, "dopri45 relative tolerance")->capture_default_str();
   sim->add_option("--atol", ol.atol, "dopri45 absolute tolerance")->capture_default_str();
   sim->add_option("--alpha", ol.alpha, "Baumgarte alpha of (51), 1/s")->capture_default_str();

@@ -24,18 +24,17 @@ Equilibrium static_equilibrium(const Model& model, const VecIn& q);
 /// lambda0: on the constraint manifold, with dq = N eta (N an orthonormal basis of
 /// ker Phi_q), N^T M N eta'' + N^T K N eta = 0, K = d(Phi_q^T lambda0)/dq - d(H u0)/dq.
 struct Linearisation {
-  Eigen::MatrixXd N;                  ///< n x (n - m) null-space basis
-  Eigen::MatrixXd mass, stiffness;    ///< reduced N^T M N and N^T K N
-  Eigen::MatrixXd A;                  ///< first-order state matrix (2(n-m) square)
-  Eigen::VectorXcd eigenvalues;       ///< eigenvalues of A (1/s)
-  Eigen::MatrixXcd mode_shapes;       ///< n x 2(n-m): each eigenvector mapped back to dq
+  Eigen::MatrixXd N;                ///< n x (n - m) null-space basis
+  Eigen::MatrixXd mass, stiffness;  ///< reduced N^T M N and N^T K N
+  Eigen::MatrixXd A;                ///< first-order state matrix (2(n-m) square)
+  Eigen::VectorXcd eigenvalues;     ///< eigenvalues of A (1/s)
+  Eigen::MatrixXcd mode_shapes;     ///< n x 2(n-m): each eigenvector mapped back to dq
   /// Largest real part of the eigenvalues (1/s): positive means exponential growth.
   double max_real_part() const;
   /// Index of the eigenvalue with the largest real part.
   int dominant() const;
 };
 
-Linearisation linearise(const Model& model, const VecIn& q0, const VecIn& u0,
-                        const VecIn& lambda0);
+Linearisation linearise(const Model& model, const VecIn& q0, const VecIn& u0, const VecIn& lambda0);
 
 }  // namespace underact

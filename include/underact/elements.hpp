@@ -69,8 +69,7 @@ class DistanceConstraint final : public ConstraintElement {
   void phi(const VecIn& q, double t, VecOut out) const override;
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
-  void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda,
-                           MatOut K) const override;
+  void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
   double length() const { return length_; }
 
  private:
@@ -91,8 +90,7 @@ class RopeConstraint final : public ConstraintElement {
   void phi(const VecIn& q, double t, VecOut out) const override;
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
-  void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda,
-                           MatOut K) const override;
+  void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
 
  private:
   std::string name_;

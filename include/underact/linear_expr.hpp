@@ -3,10 +3,9 @@
 /// Parser for expressions linear in q, used for servo outputs h(q) = A_h q + b_h, e.g.
 /// `0.5*(x3 + x4)`, `z2 - (z3 + z4)/2`, `P3.z - P4.z`.
 
+#include <Eigen/Core>
 #include <functional>
 #include <string>
-
-#include <Eigen/Core>
 
 namespace underact {
 

@@ -29,8 +29,8 @@ struct OutputDefinition {
 /// A mass-carrying element, kept for reports (its effect is already in M and Q_g).
 struct BodyInfo {
   std::string name;
-  std::string kind;  ///< "point_mass", "carriage", "drum", "rigid_body_2d"
-  double mass = 0.0;     ///< kg (or kg m^2 for a drum)
+  std::string kind;   ///< "point_mass", "carriage", "drum", "rigid_body_2d"
+  double mass = 0.0;  ///< kg (or kg m^2 for a drum)
 };
 
 class ModelBuilder;

@@ -23,23 +23,23 @@ enum class Integrator {
 /// Settings of the forward simulator (plain struct; validate() throws underact::Error).
 struct SimulatorSettings {
   Integrator integrator = Integrator::RK4;
-  int substeps = 10;            ///< RK4 steps per sampling period, >= 1
-  double rtol = 1e-9;           ///< adaptive: relative tolerance
-  double atol = 1e-12;          ///< adaptive: absolute tolerance (m, m/s)
-  double min_step = 1e-12;      ///< adaptive: smallest step before StepSizeTooSmall, s
-  int max_steps = 1000000;      ///< adaptive: step budget of one advance() call
-  double alpha = 10.0;          ///< Baumgarte velocity gain of (51), 1/s
-  double beta = 10.0;           ///< Baumgarte position gain of (51), 1/s
+  int substeps = 10;        ///< RK4 steps per sampling period, >= 1
+  double rtol = 1e-9;       ///< adaptive: relative tolerance
+  double atol = 1e-12;      ///< adaptive: absolute tolerance (m, m/s)
+  double min_step = 1e-12;  ///< adaptive: smallest step before StepSizeTooSmall, s
+  int max_steps = 1000000;  ///< adaptive: step budget of one advance() call
+  double alpha = 10.0;      ///< Baumgarte velocity gain of (51), 1/s
+  double beta = 10.0;       ///< Baumgarte position gain of (51), 1/s
   void validate() const;
 };
 
 /// Per-advance report.
 struct SimulatorReport {
   Status status = Status::Ok;
-  int steps = 0;          ///< accepted integration steps in the last advance()
-  int rejected = 0;       ///< rejected adaptive steps in the last advance()
-  double step = 0.0;      ///< last step size, s
-  int slack_input = -1;   ///< index of the offending tension input for Status::SlackCable
+  int steps = 0;         ///< accepted integration steps in the last advance()
+  int rejected = 0;      ///< rejected adaptive steps in the last advance()
+  double step = 0.0;     ///< last step size, s
+  int slack_input = -1;  ///< index of the offending tension input for Status::SlackCable
 };
 
 /// Newton projection of positions onto phi(q, t) = 0 (minimum-norm corrections

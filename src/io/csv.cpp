@@ -66,8 +66,7 @@ InputSeries read_input_csv(const std::string& path, const Model& model) {
     column_of[c] = k;
   }
   for (int k = 0; k < l; ++k)
-    if (!seen[k])
-      throw Error("missing input column", model.input_names()[k], path, lineno);
+    if (!seen[k]) throw Error("missing input column", model.input_names()[k], path, lineno);
 
   InputSeries s;
   std::vector<std::vector<double>> rows;
@@ -76,9 +75,9 @@ InputSeries read_input_csv(const std::string& path, const Model& model) {
     if (line.empty() || line[0] == '#' || line == "\r") continue;
     const auto f = split(line);
     if (f.size() != header.size())
-      throw Error("expected " + std::to_string(header.size()) + " fields, got " +
-                      std::to_string(f.size()),
-                  "", path, lineno);
+      throw Error(
+          "expected " + std::to_string(header.size()) + " fields, got " + std::to_string(f.size()),
+          "", path, lineno);
     std::vector<double> u(l);
     double t = 0.0;
     for (size_t c = 0; c < f.size(); ++c) {
@@ -88,8 +87,10 @@ InputSeries read_input_csv(const std::string& path, const Model& model) {
       const double v = std::strtod(b, &e);
       if (e == b || *e != '\0' || errno == ERANGE || !std::isfinite(v))
         throw Error("not a finite number: '" + f[c] + "'", header[c], path, lineno);
-      if (c == 0) t = v;
-      else u[column_of[c]] = v;
+      if (c == 0)
+        t = v;
+      else
+        u[column_of[c]] = v;
     }
     if (!s.t.empty() && !(t > s.t.back()))
       throw Error("time must increase strictly (previous " + std::to_string(s.t.back()) + ")", "t",
@@ -97,7 +98,8 @@ InputSeries read_input_csv(const std::string& path, const Model& model) {
     s.t.push_back(t);
     rows.push_back(std::move(u));
   }
-  if (s.t.size() < 2) throw Error("need at least two rows (a start and an end time)", "", path, lineno);
+  if (s.t.size() < 2)
+    throw Error("need at least two rows (a start and an end time)", "", path, lineno);
   s.u.resize(static_cast<Eigen::Index>(rows.size()), l);
   for (size_t i = 0; i < rows.size(); ++i)
     for (int k = 0; k < l; ++k) s.u(static_cast<Eigen::Index>(i), k) = rows[i][k];

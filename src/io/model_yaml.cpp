@@ -20,18 +20,25 @@ void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std
                   int dim) {
   r.require_map(e, path);
   const std::string kind = r.string(r.require(e, "kind", path), YamlReader::join(path, "kind"));
-  auto str = [&](const char* key) { return r.string(r.require(e, key, path), YamlReader::join(path, key)); };
-  auto num = [&](const char* key) { return r.number(r.require(e, key, path), YamlReader::join(path, key)); };
+  auto str = [&](const char* key) {
+    return r.string(r.require(e, key, path), YamlReader::join(path, key));
+  };
+  auto num = [&](const char* key) {
+    return r.number(r.require(e, key, path), YamlReader::join(path, key));
+  };
   auto vec = [&](const char* key) {
     return to_spatial(r.numbers(r.require(e, key, path), YamlReader::join(path, key), dim));
   };
-  auto two_points = [&]() { return r.strings(r.require(e, "points", path), YamlReader::join(path, "points"), 2); };
+  auto two_points = [&]() {
+    return r.strings(r.require(e, "points", path), YamlReader::join(path, "points"), 2);
+  };
 
   if (kind == "point") {
     r.check_keys(e, {"kind", "name", "coordinates", "mass"}, path);
-    b.add_point(str("name"),
-                r.strings(r.require(e, "coordinates", path), YamlReader::join(path, "coordinates"), dim),
-                r.number(e, "mass", path, 0.0));
+    b.add_point(
+        str("name"),
+        r.strings(r.require(e, "coordinates", path), YamlReader::join(path, "coordinates"), dim),
+        r.number(e, "mass", path, 0.0));
   } else if (kind == "anchor") {
     r.check_keys(e, {"kind", "name", "position"}, path);
     b.add_anchor(str("name"), vec("position"));
@@ -92,8 +99,9 @@ void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std
 }
 
 Model read_model(YamlReader& r, const YAML::Node& root) {
-  r.check_keys(root, {"name", "dimension", "gravity", "parameters", "elements", "outputs",
-                      "initial", "description", "units"},
+  r.check_keys(root,
+               {"name", "dimension", "gravity", "parameters", "elements", "outputs", "initial",
+                "description", "units"},
                "");
   if (root["parameters"].IsDefined()) r.read_parameters(root["parameters"], "parameters");
   const int dim = r.integer(r.require(root, "dimension", ""), "dimension");
@@ -172,7 +180,8 @@ Model read_model(YamlReader& r, const YAML::Node& root) {
                     YamlReader::line(elements[i]));
       }
     }
-    if (e.field() == "initial" && root["initial"].IsDefined()) line = YamlReader::line(root["initial"]);
+    if (e.field() == "initial" && root["initial"].IsDefined())
+      line = YamlReader::line(root["initial"]);
     if (e.field().rfind("outputs.", 0) == 0 && root["outputs"].IsMap()) {
       line = YamlReader::line(root["outputs"]);
       const YAML::Node o = root["outputs"][e.field().substr(8)];

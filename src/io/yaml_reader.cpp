@@ -82,17 +82,23 @@ class Expr {
   double sum() {
     double v = product();
     for (;;) {
-      if (eat('+')) v += product();
-      else if (eat('-')) v -= product();
-      else return v;
+      if (eat('+'))
+        v += product();
+      else if (eat('-'))
+        v -= product();
+      else
+        return v;
     }
   }
   double product() {
     double v = power();
     for (;;) {
-      if (eat('*')) v *= power();
-      else if (eat('/')) v /= power();
-      else return v;
+      if (eat('*'))
+        v *= power();
+      else if (eat('/'))
+        v /= power();
+      else
+        return v;
     }
   }
   double power() {
@@ -123,8 +129,7 @@ class Expr {
     }
     if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
       const size_t st = i_;
-      while (i_ < s_.size() &&
-             (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_'))
+      while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_'))
         ++i_;
       const std::string name = s_.substr(st, i_ - st);
       if (name == "sqrt") {

@@ -27,8 +27,7 @@ class YamlReader {
                          const std::string& what) const;
 
   /// The child `key` of the mapping `map` (at path `path`); throws if missing.
-  YAML::Node require(const YAML::Node& map, const std::string& key,
-                     const std::string& path) const;
+  YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& path) const;
   /// Rejects keys outside `allowed` (catches typos such as `mas:`).
   void check_keys(const YAML::Node& map, std::initializer_list<const char*> allowed,
                   const std::string& path) const;
@@ -44,8 +43,7 @@ class YamlReader {
   bool boolean(const YAML::Node& node, const std::string& path) const;
   /// A list of numbers; `size` < 0 accepts any length.
   std::vector<double> numbers(const YAML::Node& node, const std::string& path, int size) const;
-  std::vector<std::string> strings(const YAML::Node& node, const std::string& path,
-                                   int size) const;
+  std::vector<std::string> strings(const YAML::Node& node, const std::string& path, int size) const;
 
   /// Named constants usable in number expressions.
   void set_parameter(const std::string& name, double value) { params_[name] = value; }
