@@ -57,6 +57,12 @@ struct ModelBuilder::Impl {
   std::vector<std::string> point_order;
   std::vector<std::pair<std::string, std::pair<std::string, std::string>>> cable_points;
 
+  // A point mass on the point map p: M += m A^T A, Q_g += m A^T g.
+  void add_point_mass(const PointMap& p, double mass, const char* kind) {
+    const Eigen::MatrixXd mI = mass * Eigen::MatrixXd::Identity(dim, dim);
+    masses.push_back({{p}, mI, mI});
+    model.bodies_.push_back({p.name, kind, mass});
+  }
   void check_new_name(const std::string& name, const char* field) const {
     if (name.empty()) throw Error("name must not be empty", field);
   }
@@ -154,12 +160,7 @@ ModelBuilder& ModelBuilder::add_point(const std::string& name,
     e[k] = 1.0;
     p.terms.push_back({idx, e});
   }
-  if (mass > 0.0) {
-    I.masses.push_back({{p},
-                        mass * Eigen::MatrixXd::Identity(I.dim, I.dim),
-                        mass * Eigen::MatrixXd::Identity(I.dim, I.dim)});
-    I.model.bodies_.push_back({name, "point_mass", mass});
-  }
+  if (mass > 0.0) I.add_point_mass(p, mass, "point_mass");
   I.new_point(std::move(p), "name");
   return *this;
 }
@@ -187,10 +188,7 @@ ModelBuilder& ModelBuilder::add_carriage(const std::string& name, const std::str
   p.name = name;
   p.offset = o;
   p.terms.push_back({idx, d});
-  I.masses.push_back({{p},
-                      mass * Eigen::MatrixXd::Identity(I.dim, I.dim),
-                      mass * Eigen::MatrixXd::Identity(I.dim, I.dim)});
-  I.model.bodies_.push_back({name, "carriage", mass});
+  I.add_point_mass(p, mass, "carriage");
   I.new_point(std::move(p), "name");
   return *this;
 }

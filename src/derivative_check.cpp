@@ -3,6 +3,23 @@
 #include <algorithm>
 
 namespace underact {
+namespace {
+
+// out.col(j) = (f(q + h e_j) - f(q - h e_j)) / 2h, with f(q, result) writing out.rows() values.
+template <class F>
+void central_columns(const VecIn& q, double h, Eigen::MatrixXd& out, F f) {
+  Eigen::VectorXd qp = q, qm = q, fp(out.rows()), fm(out.rows());
+  for (Eigen::Index j = 0; j < q.size(); ++j) {
+    qp[j] += h;
+    qm[j] -= h;
+    f(qp, fp);
+    f(qm, fm);
+    out.col(j) = (fp - fm) / (2 * h);
+    qp[j] = qm[j] = q[j];
+  }
+}
+
+}  // namespace
 
 double DerivativeErrors::worst_relative() const {
   auto rel = [](double e, double s) { return e / std::max(1.0, s); };
@@ -22,15 +39,8 @@ DerivativeErrors check_derivatives(const Model& model, const VecIn& q, const Vec
 
   model.constraint_jacobian(q, t, J);
   Eigen::MatrixXd Jfd(m, n);
-  for (int j = 0; j < n; ++j) {
-    qp = q;
-    qm = q;
-    qp[j] += h;
-    qm[j] -= h;
-    model.phi(qp, t, fp);
-    model.phi(qm, t, fm);
-    Jfd.col(j) = (fp - fm) / (2 * h);
-  }
+  central_columns(q, h, Jfd,
+                  [&](const Eigen::VectorXd& x, Eigen::VectorXd& f) { model.phi(x, t, f); });
   if (m > 0) {
     r.phi_q = (J - Jfd).cwiseAbs().maxCoeff();
     r.phi_q_scale = J.cwiseAbs().maxCoeff();
@@ -57,29 +67,19 @@ DerivativeErrors check_derivatives(const Model& model, const VecIn& q, const Vec
     r.gamma_scale = g.cwiseAbs().maxCoeff();
 
     model.dPhiT_lambda_dq(q, t, lambda, K);
-    for (int j = 0; j < n; ++j) {
-      qp = q;
-      qm = q;
-      qp[j] += h;
-      qm[j] -= h;
-      model.constraint_jacobian(qp, t, Jp);
-      model.constraint_jacobian(qm, t, Jm);
-      Kfd.col(j) = (Jp.transpose() * lambda - Jm.transpose() * lambda) / (2 * h);
-    }
+    central_columns(q, h, Kfd, [&](const Eigen::VectorXd& x, Eigen::VectorXd& f) {
+      model.constraint_jacobian(x, t, Jp);
+      f = Jp.transpose() * lambda;
+    });
     r.dPhiT_lambda = (K - Kfd).cwiseAbs().maxCoeff();
     r.dPhiT_lambda_scale = K.cwiseAbs().maxCoeff();
   }
   if (l > 0) {
     model.dHu_dq(q, u, K);
-    for (int j = 0; j < n; ++j) {
-      qp = q;
-      qm = q;
-      qp[j] += h;
-      qm[j] -= h;
-      model.input_matrix(qp, Hp);
-      model.input_matrix(qm, Hm);
-      Kfd.col(j) = (Hp * u - Hm * u) / (2 * h);
-    }
+    central_columns(q, h, Kfd, [&](const Eigen::VectorXd& x, Eigen::VectorXd& f) {
+      model.input_matrix(x, Hp);
+      f = Hp * u;
+    });
     r.dHu = (K - Kfd).cwiseAbs().maxCoeff();
     r.dHu_scale = K.cwiseAbs().maxCoeff();
   }
