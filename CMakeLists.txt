@@ -34,6 +34,7 @@ add_library(underact
   src/builder.cpp
   src/simulator.cpp
   src/analysis.cpp
+  src/trajectory.cpp
   src/derivative_check.cpp
   src/io/model_yaml.cpp
   src/io/csv.cpp

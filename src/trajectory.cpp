@@ -1,0 +1,228 @@
+#include "underact/trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "underact/error.hpp"
+
+namespace underact {
+namespace {
+
+class Constant final : public Trajectory {
+ public:
+  explicit Constant(double v) : v_(v) {}
+  Taylor expand(double) const override { return Taylor::constant(v_); }
+
+ private:
+  double v_;
+};
+
+class Polynomial final : public Trajectory {
+ public:
+  Polynomial(std::vector<double> c, double t0) : c_(std::move(c)), t0_(t0) {}
+  Taylor expand(double t) const override {
+    const Taylor x = Taylor::variable(t - t0_);
+    Taylor r;
+    for (auto it = c_.rbegin(); it != c_.rend(); ++it) r = r * x + *it;  // Horner
+    return r;
+  }
+
+ private:
+  std::vector<double> c_;
+  double t0_;
+};
+
+class AtanStep final : public Trajectory {
+ public:
+  AtanStep(double a, double r, double c) : a_(a), r_(r), c_(c) {}
+  Taylor expand(double t) const override {
+    return (a_ * 2.0 / std::numbers::pi) * atan(r_ * (Taylor::variable(t) - c_));
+  }
+
+ private:
+  double a_, r_, c_;
+};
+
+class RestToRest final : public Trajectory {
+ public:
+  RestToRest(double t0, double t1, double p0, double p1, int order)
+      : t0_(t0), t1_(t1), p0_(p0), p1_(p1), a_(rest_to_rest_coefficients(order)) {}
+  Taylor expand(double t) const override {
+    if (t < t0_) return Taylor::constant(p0_);
+    if (t >= t1_) return Taylor::constant(p1_);
+    return move(t);
+  }
+  Taylor expand_left(double t) const override {
+    if (t <= t0_) return Taylor::constant(p0_);
+    if (t > t1_) return Taylor::constant(p1_);
+    return move(t);
+  }
+
+ private:
+  Taylor move(double t) const {
+    const double T = t1_ - t0_;
+    Taylor s;
+    s.c[0] = (t - t0_) / T;
+    s.c[1] = 1.0 / T;
+    Taylor r;
+    for (auto it = a_.rbegin(); it != a_.rend(); ++it) r = r * s + *it;
+    return r * (p1_ - p0_) + p0_;
+  }
+  double t0_, t1_, p0_, p1_;
+  std::vector<double> a_;
+};
+
+class Sum final : public Trajectory {
+ public:
+  explicit Sum(std::vector<TrajectoryPtr> t) : terms_(std::move(t)) {}
+  Taylor expand(double t) const override {
+    Taylor r;
+    for (const auto& p : terms_) r += p->expand(t);
+    return r;
+  }
+  Taylor expand_left(double t) const override {
+    Taylor r;
+    for (const auto& p : terms_) r += p->expand_left(t);
+    return r;
+  }
+
+ private:
+  std::vector<TrajectoryPtr> terms_;
+};
+
+class Affine final : public Trajectory {
+ public:
+  Affine(TrajectoryPtr p, double s, double o) : p_(std::move(p)), s_(s), o_(o) {}
+  Taylor expand(double t) const override { return p_->expand(t) * s_ + o_; }
+  Taylor expand_left(double t) const override { return p_->expand_left(t) * s_ + o_; }
+
+ private:
+  TrajectoryPtr p_;
+  double s_, o_;
+};
+
+void require_finite(double v, const char* field) {
+  if (!std::isfinite(v)) throw Error("must be finite", field);
+}
+
+}  // namespace
+
+std::vector<double> rest_to_rest_coefficients(int k) {
+  if (k < 1 || k > kMaxDerivative)
+    throw Error("continuity order must be 1..6 (got " + std::to_string(k) + ")", "order");
+  // p(s) = (2k+1)!/(k!)^2 * integral_0^s u^k (1-u)^k du: zero derivatives 1..k at both ends,
+  // p(1) = 1 (the regularised incomplete beta function). Expanding (1-u)^k gives
+  // a_{k+1+j} = (2k+1)!/(k!)^2 * C(k, j) (-1)^j / (k+1+j).
+  auto fact = [](int n) {
+    double f = 1.0;
+    for (int i = 2; i <= n; ++i) f *= i;
+    return f;
+  };
+  const double lead = fact(2 * k + 1) / (fact(k) * fact(k));
+  std::vector<double> a(2 * k + 2, 0.0);
+  for (int j = 0; j <= k; ++j) {
+    const double binom = fact(k) / (fact(j) * fact(k - j));
+    a[k + 1 + j] = lead * binom * (j % 2 ? -1.0 : 1.0) / (k + 1 + j);
+  }
+  return a;
+}
+
+TrajectoryPtr constant(double value) {
+  require_finite(value, "value");
+  return std::make_shared<Constant>(value);
+}
+
+TrajectoryPtr ramp(double value, double slope, double t0) {
+  require_finite(value, "value");
+  require_finite(slope, "slope");
+  require_finite(t0, "t0");
+  return std::make_shared<Polynomial>(std::vector<double>{value, slope}, t0);
+}
+
+TrajectoryPtr atan_step(double amplitude, double rate, double centre) {
+  require_finite(amplitude, "amplitude");
+  require_finite(rate, "rate");
+  require_finite(centre, "centre");
+  return std::make_shared<AtanStep>(amplitude, rate, centre);
+}
+
+TrajectoryPtr polynomial(std::vector<double> coefficients, double t0) {
+  if (coefficients.empty()) throw Error("needs at least one coefficient", "coefficients");
+  for (double c : coefficients) require_finite(c, "coefficients");
+  require_finite(t0, "t0");
+  return std::make_shared<Polynomial>(std::move(coefficients), t0);
+}
+
+TrajectoryPtr rest_to_rest(double t0, double t1, double p0, double p1, int order) {
+  require_finite(t0, "t0");
+  require_finite(t1, "t1");
+  require_finite(p0, "from");
+  require_finite(p1, "to");
+  if (!(t1 > t0)) throw Error("end time must be after the start time", "t1");
+  return std::make_shared<RestToRest>(t0, t1, p0, p1, order);
+}
+
+TrajectoryPtr sum(std::vector<TrajectoryPtr> terms) {
+  for (const auto& t : terms)
+    if (!t) throw Error("null trajectory", "terms");
+  return std::make_shared<Sum>(std::move(terms));
+}
+
+TrajectoryPtr affine(TrajectoryPtr p, double scale, double offset) {
+  if (!p) throw Error("null trajectory", "trajectory");
+  require_finite(scale, "scale");
+  require_finite(offset, "offset");
+  return std::make_shared<Affine>(std::move(p), scale, offset);
+}
+
+Piecewise::Piecewise(std::vector<double> starts, std::vector<TrajectoryPtr> pieces)
+    : starts_(std::move(starts)), pieces_(std::move(pieces)) {
+  if (pieces_.empty() || starts_.size() != pieces_.size())
+    throw Error("needs one start time per piece, and at least one piece", "pieces");
+  for (size_t i = 0; i < pieces_.size(); ++i) {
+    if (!pieces_[i]) throw Error("null trajectory", "pieces[" + std::to_string(i) + "]");
+    require_finite(starts_[i], "starts");
+    if (i > 0 && !(starts_[i] > starts_[i - 1]))
+      throw Error("start times must increase strictly", "pieces[" + std::to_string(i) + "]");
+  }
+}
+
+Taylor Piecewise::expand(double t) const {
+  // the last piece whose start is <= t (the first before all starts)
+  const auto it = std::upper_bound(starts_.begin(), starts_.end(), t);
+  const size_t i = it == starts_.begin() ? 0 : static_cast<size_t>(it - starts_.begin()) - 1;
+  return pieces_[i]->expand(t);
+}
+
+Taylor Piecewise::expand_left(double t) const {
+  // the last piece whose start is < t
+  const auto it = std::lower_bound(starts_.begin(), starts_.end(), t);
+  const size_t i = it == starts_.begin() ? 0 : static_cast<size_t>(it - starts_.begin()) - 1;
+  return pieces_[i]->expand_left(t);
+}
+
+std::vector<double> Piecewise::joins() const {
+  return std::vector<double>(starts_.begin() + 1, starts_.end());
+}
+
+int Piecewise::continuity_at_join(size_t j, double tolerance) const {
+  const double t = starts_.at(j + 1);
+  return continuity_order(pieces_[j]->expand_left(t), pieces_[j + 1]->expand(t), tolerance);
+}
+
+int Piecewise::continuity(double tolerance) const {
+  int k = kMaxDerivative;
+  for (size_t j = 0; j + 1 < pieces_.size(); ++j) k = std::min(k, continuity_at_join(j, tolerance));
+  return k;
+}
+
+int continuity_order(const Taylor& left, const Taylor& right, double tolerance) {
+  for (int i = 0; i <= kMaxDerivative; ++i) {
+    const double a = left.derivative(i), b = right.derivative(i);
+    if (std::abs(a - b) > tolerance * std::max({1.0, std::abs(a), std::abs(b)})) return i - 1;
+  }
+  return kMaxDerivative;
+}
+
+}  // namespace underact

@@ -1,0 +1,149 @@
+// Trajectory primitives: exact derivatives against hand values and against high-order finite
+// differences of the next lower derivative; continuity at joins.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "underact/error.hpp"
+#include "underact/trajectory.hpp"
+
+using namespace underact;
+
+namespace {
+
+// Fourth-order central difference of derivative k-1, compared with derivative k, for
+// k = 1..6 at seeded random times in [a, b]. Step h = 1e-3: truncation h^4/30 |p^(k+4)| and
+// round-off ~ 1e-16 |p^(k-1)| / h; the tolerance 1e-6 relative to max(1, |p^(k)|) covers
+// both for the slopes used here (rates <= 2.5 1/s, moves over >= 1 s), and a wrong coefficient
+// anywhere shows up as an O(1) relative error.
+void check_fd(const Trajectory& p, double a, double b, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(a, b);
+  const double h = 1e-3;
+  for (int trial = 0; trial < 30; ++trial) {
+    const double t = U(rng);
+    for (int k = 1; k <= kMaxDerivative; ++k) {
+      auto f = [&](double s) { return p.derivative(s, k - 1); };
+      const double fd = (f(t - 2 * h) - 8 * f(t - h) + 8 * f(t + h) - f(t + 2 * h)) / (12 * h);
+      const double an = p.derivative(t, k);
+      EXPECT_NEAR(an, fd, 1e-6 * std::max(1.0, std::abs(an))) << "order " << k << " at t = " << t;
+    }
+  }
+}
+
+}  // namespace
+
+TEST(Trajectory, AtanStepMatchesHandDerivatives) {
+  // The paper's x^d = 0.25 (2/pi) atan(2.5 (t - 6)). At t = 6.4, x = r (t - c) = 1:
+  // atan = pi/4, atan' = 1/2, atan'' = -2x/(1+x^2)^2 = -1/2, atan''' = (6x^2-2)/(1+x^2)^3 = 1/2.
+  const auto p = atan_step(0.25, 2.5, 6.0);
+  const double A = 0.25 * 2 / std::numbers::pi, r = 2.5;
+  const double t = 6.4;
+  EXPECT_NEAR(p->value(t), 0.125, 1e-15);
+  EXPECT_NEAR(p->derivative(t, 1), A * r * 0.5, 1e-14);
+  EXPECT_NEAR(p->derivative(t, 2), A * r * r * -0.5, 1e-13);
+  EXPECT_NEAR(p->derivative(t, 3), A * r * r * r * 0.5, 1e-12);
+  // at the centre: odd derivatives of atan at 0 are (-1)^j (2j)!: 1, -2, 24
+  EXPECT_NEAR(p->derivative(6.0, 1), A * r, 1e-14);
+  EXPECT_NEAR(p->derivative(6.0, 3), A * std::pow(r, 3) * -2.0, 1e-12);
+  EXPECT_NEAR(p->derivative(6.0, 5), A * std::pow(r, 5) * 24.0, 1e-10);
+  EXPECT_NEAR(p->derivative(6.0, 2), 0.0, 1e-14);
+  EXPECT_NEAR(p->derivative(6.0, 6), 0.0, 1e-10);
+  check_fd(*p, 0.0, 12.0, 1);
+}
+
+TEST(Trajectory, PolynomialRampConstant) {
+  const auto p = polynomial({1, 2, 3, 4, 5, 6, 7}, 0.5);
+  for (int k = 0; k <= 6; ++k) {
+    double f = 1;
+    for (int i = 2; i <= k; ++i) f *= i;
+    EXPECT_DOUBLE_EQ(p->derivative(0.5, k), f * (k + 1));  // k! c_k at t0
+  }
+  EXPECT_DOUBLE_EQ(p->derivative(3.0, 6), 720.0 * 7);  // 6! * 7 everywhere
+  check_fd(*polynomial({0.3, -1, 0.5, 0.2, -0.1, 0.05, 0.01, -0.002}), -2.0, 2.0, 2);
+  const auto r = ramp(-1.5, 0.02);
+  EXPECT_DOUBLE_EQ(r->value(10.0), -1.3);
+  EXPECT_DOUBLE_EQ(r->derivative(10.0, 1), 0.02);
+  EXPECT_DOUBLE_EQ(r->derivative(10.0, 2), 0.0);
+  EXPECT_DOUBLE_EQ(constant(0.5)->value(3.0), 0.5);
+  EXPECT_DOUBLE_EQ(constant(0.5)->derivative(3.0, 1), 0.0);
+}
+
+TEST(Trajectory, RestToRestCoefficientsAreTheKnownPolynomials) {
+  const std::vector<double> c2 = {0, 0, 0, 10, -15, 6};
+  const std::vector<double> c4 = {0, 0, 0, 0, 0, 126, -420, 540, -315, 70};
+  EXPECT_EQ(rest_to_rest_coefficients(2), c2);
+  EXPECT_EQ(rest_to_rest_coefficients(4), c4);
+  EXPECT_THROW(rest_to_rest_coefficients(0), Error);
+  EXPECT_THROW(rest_to_rest_coefficients(7), Error);
+}
+
+TEST(Trajectory, RestToRestMoves) {
+  for (int k : {1, 2, 3, 4, 5, 6}) {
+    const auto p = rest_to_rest(1.0, 3.0, 0.2, -0.1, k);
+    EXPECT_DOUBLE_EQ(p->value(0.0), 0.2);
+    EXPECT_DOUBLE_EQ(p->value(5.0), -0.1);
+    EXPECT_NEAR(p->value(2.0), 0.05, 1e-15);  // symmetric about the midpoint
+    for (int i = 1; i <= k; ++i) {
+      EXPECT_NEAR(p->derivative(1.0, i), 0.0, 1e-12) << "k " << k << " order " << i;
+      EXPECT_NEAR(p->expand_left(3.0).derivative(i), 0.0, 1e-10) << "k " << k << " order " << i;
+    }
+    if (k < kMaxDerivative) {
+      EXPECT_GT(std::abs(p->derivative(1.0, k + 1)), 1e-3);
+    }
+    check_fd(*p, 1.05, 2.95, 3 + k);
+  }
+  EXPECT_THROW(rest_to_rest(1.0, 1.0, 0, 1, 2), Error);
+}
+
+TEST(Trajectory, ContinuityAtJoins) {
+  // Two C2 (quintic) moves of different size: C2 at the join, C2 overall.
+  Piecewise c2({0.0, 1.0}, {rest_to_rest(0, 1, 0, 1, 2), rest_to_rest(1, 2.5, 1, 3, 2)});
+  EXPECT_EQ(c2.continuity_at_join(0), 2);
+  // Two C4 (degree 9) moves: C4.
+  Piecewise c4({0.0, 1.0}, {rest_to_rest(0, 1, 0, 1, 4), rest_to_rest(1, 2.5, 1, 3, 4)});
+  EXPECT_EQ(c4.continuity_at_join(0), 4);
+  // A C4 move followed by rest: C4. A jump: -1. A kink: C0. Smooth pieces: C6 (the highest
+  // order carried).
+  Piecewise rest({0.0, 1.0}, {rest_to_rest(0, 1, 0, 1, 4), constant(1.0)});
+  EXPECT_EQ(rest.continuity(), 4);
+  Piecewise jump({0.0, 1.0}, {constant(0.0), constant(1.0)});
+  EXPECT_EQ(jump.continuity(), -1);
+  Piecewise kink({0.0, 1.0}, {ramp(0, 1), ramp(1, -1, 1)});
+  EXPECT_EQ(kink.continuity(), 0);
+  Piecewise same({0.0, 1.0}, {atan_step(1, 2, 0.5), atan_step(1, 2, 0.5)});
+  EXPECT_EQ(same.continuity(), 6);
+  // evaluation picks the right piece, and the left limit the left one
+  EXPECT_DOUBLE_EQ(kink.value(0.5), 0.5);
+  EXPECT_DOUBLE_EQ(kink.value(1.5), 0.5);
+  EXPECT_DOUBLE_EQ(kink.expand(1.0).derivative(1), -1.0);
+  EXPECT_DOUBLE_EQ(kink.expand_left(1.0).derivative(1), 1.0);
+  EXPECT_THROW(Piecewise({1.0, 1.0}, {constant(0), constant(1)}), Error);
+}
+
+TEST(Trajectory, SumsAndOffsetsBuildSequences) {
+  // x: 0 -> 0.3 on [0, 2], hold, -> 0.1 on [3, 5]: the sum of two rest-to-rest moves.
+  const auto x = sum({rest_to_rest(0, 2, 0, 0.3, 4), rest_to_rest(3, 5, 0, -0.2, 4)});
+  EXPECT_DOUBLE_EQ(x->value(2.5), 0.3);
+  EXPECT_NEAR(x->value(6.0), 0.1, 1e-15);
+  check_fd(*x, 0.05, 1.95, 20);
+  const auto y = affine(atan_step(0.25, 2.5, 6), 2.0, -1.0);
+  EXPECT_NEAR(y->value(6.0), -1.0, 1e-15);
+  EXPECT_NEAR(y->derivative(6.0, 1), 2.0 * 0.25 * 2 / std::numbers::pi * 2.5, 1e-14);
+  check_fd(*y, 0.0, 12.0, 21);
+}
+
+TEST(Taylor, ArithmeticMatchesKnownSeries) {
+  // 1/(1 - t) about 0 has all coefficients 1; sqrt(1 + t)^2 = 1 + t.
+  const Taylor t = Taylor::variable(0.0);
+  const Taylor g = Taylor::constant(1.0) / (Taylor::constant(1.0) - t);
+  for (double c : g.c) EXPECT_DOUBLE_EQ(c, 1.0);
+  const Taylor s = sqrt(t + 1.0);
+  const Taylor s2 = s * s;
+  EXPECT_DOUBLE_EQ(s2.c[0], 1.0);
+  EXPECT_DOUBLE_EQ(s2.c[1], 1.0);
+  for (int k = 2; k <= kMaxDerivative; ++k) EXPECT_NEAR(s2.c[k], 0.0, 1e-15);
+  EXPECT_DOUBLE_EQ(s.c[2], -1.0 / 8.0);  // sqrt(1+t) = 1 + t/2 - t^2/8 + ...
+}
