@@ -35,10 +35,14 @@ add_library(underact
   src/simulator.cpp
   src/analysis.cpp
   src/trajectory.cpp
+  src/closed_form.cpp
+  src/pendulum.cpp
   src/derivative_check.cpp
   src/io/model_yaml.cpp
   src/io/csv.cpp
   src/io/yaml_reader.cpp
+  src/io/trajectory_yaml.cpp
+  src/io/scenario.cpp
 )
 add_library(underact::underact ALIAS underact)
 target_include_directories(underact PUBLIC

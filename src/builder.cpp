@@ -325,6 +325,31 @@ ModelBuilder& ModelBuilder::add_point_force(const std::string& name, const std::
   return *this;
 }
 
+ModelBuilder& ModelBuilder::add_coordinate_drive(const std::string& name,
+                                                 const std::string& coordinate, TrajectoryPtr p) {
+  auto& I = *impl_;
+  I.check_new_name(name, "name");
+  I.check_unique_constraint(name);
+  if (!p) throw Error("missing trajectory", "trajectory");
+  const int i = I.coordinate(coordinate, "coordinate");
+  I.model.constraints_.push_back(
+      std::make_unique<LinearDrive>(name, std::vector<std::pair<int, double>>{{i, 1.0}}, p));
+  return *this;
+}
+
+ModelBuilder& ModelBuilder::add_length_drive(const std::string& name, const std::string& a,
+                                             const std::string& b, TrajectoryPtr length) {
+  auto& I = *impl_;
+  I.check_new_name(name, "name");
+  I.check_unique_constraint(name);
+  I.check_two_points(a, b);
+  if (!length) throw Error("missing trajectory", "trajectory");
+  I.model.constraints_.push_back(
+      std::make_unique<LengthDrive>(name, I.point(a, "points"), I.point(b, "points"), length));
+  I.cable_points.push_back({name, {a, b}});
+  return *this;
+}
+
 ModelBuilder& ModelBuilder::add_constraint(std::unique_ptr<ConstraintElement> e) {
   if (!e) throw Error("null constraint element", "constraint");
   impl_->check_unique_constraint(e->name());

@@ -188,4 +188,62 @@ void ForceInput::column(const VecIn&, VecOut col) const {
   }
 }
 
+// ---- LinearDrive -----------------------------------------------------------------------------
+
+LinearDrive::LinearDrive(std::string name, std::vector<std::pair<int, double>> coefficients,
+                         TrajectoryPtr p)
+    : name_(std::move(name)), c_(std::move(coefficients)), p_(std::move(p)) {}
+
+void LinearDrive::phi(const VecIn& q, double t, VecOut out) const {
+  double s = -p_->value(t);
+  for (const auto& [i, c] : c_) s += c * q[i];
+  out[0] = s;
+}
+
+void LinearDrive::add_jacobian(const VecIn&, double, MatOut J) const {
+  for (const auto& [i, c] : c_) J(0, i) += c;
+}
+
+void LinearDrive::phi_t(const VecIn&, double t, VecOut out) const {
+  out[0] = -p_->derivative(t, 1);
+}
+
+void LinearDrive::gamma(const VecIn&, const VecIn&, double t, VecOut out) const {
+  out[0] = -p_->derivative(t, 2);
+}
+
+// ---- LengthDrive -----------------------------------------------------------------------------
+
+LengthDrive::LengthDrive(std::string name, const PointMap& pi, const PointMap& pj,
+                         TrajectoryPtr length)
+    : name_(std::move(name)), d_(PointMap::difference(pj, pi)), l_(std::move(length)) {}
+
+void LengthDrive::phi(const VecIn& q, double t, VecOut out) const {
+  out[0] = d_.position(q).norm() - l_->value(t);
+}
+
+void LengthDrive::add_jacobian(const VecIn& q, double, MatOut J) const {
+  const SpatialVector d = d_.position(q);
+  const SpatialVector nu = d / d.norm();
+  for (const auto& t : d_.terms) J(0, t.index) += nu.dot(t.direction);
+}
+
+void LengthDrive::phi_t(const VecIn&, double t, VecOut out) const {
+  out[0] = -l_->derivative(t, 1);
+}
+
+void LengthDrive::gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const {
+  const SpatialVector d = d_.position(q);
+  const double len = d.norm();
+  const SpatialVector w = d_.velocity(v);
+  const double wn = w.dot(d) / len;
+  out[0] = (w.squaredNorm() - wn * wn) / len - l_->derivative(t, 2);
+}
+
+void LengthDrive::add_dPhiT_lambda_dq(const VecIn& q, double, const VecIn& lambda, MatOut K) const {
+  const SpatialVector d = d_.position(q);
+  const double len = d.norm();
+  add_gram(d_, normal_projector(d / len, len), lambda[0], K);
+}
+
 }  // namespace underact

@@ -46,8 +46,8 @@ class AtanStep final : public Trajectory {
 
 class RestToRest final : public Trajectory {
  public:
-  RestToRest(double t0, double t1, double p0, double p1, int order)
-      : t0_(t0), t1_(t1), p0_(p0), p1_(p1), a_(rest_to_rest_coefficients(order)) {}
+  RestToRest(double t0, double t1, double p0, double p1, std::vector<double> a)
+      : t0_(t0), t1_(t1), p0_(p0), p1_(p1), a_(std::move(a)) {}
   Taylor expand(double t) const override {
     if (t < t0_) return Taylor::constant(p0_);
     if (t >= t1_) return Taylor::constant(p1_);
@@ -160,7 +160,41 @@ TrajectoryPtr rest_to_rest(double t0, double t1, double p0, double p1, int order
   require_finite(p0, "from");
   require_finite(p1, "to");
   if (!(t1 > t0)) throw Error("end time must be after the start time", "t1");
-  return std::make_shared<RestToRest>(t0, t1, p0, p1, order);
+  return std::make_shared<RestToRest>(t0, t1, p0, p1, rest_to_rest_coefficients(order));
+}
+
+TrajectoryPtr sixth_degree_fit(double t0, double t1, double p0, double p1,
+                               const std::vector<std::pair<double, double>>& data) {
+  require_finite(t0, "t0");
+  require_finite(t1, "t1");
+  require_finite(p0, "from");
+  require_finite(p1, "to");
+  if (!(t1 > t0)) throw Error("end time must be after the start time", "t1");
+  // Every degree-6 polynomial with the six rest conditions is q5(s) + c s^3 (1-s)^3, q5 the
+  // quintic. Least squares over the data: c = sum b_i (f_i - q5_i) / sum b_i^2.
+  const std::vector<double> q5 = rest_to_rest_coefficients(2);
+  auto poly = [](const std::vector<double>& a, double s) {
+    double r = 0.0;
+    for (auto it = a.rbegin(); it != a.rend(); ++it) r = r * s + *it;
+    return r;
+  };
+  double num = 0.0, den = 0.0;
+  for (const auto& [s, f] : data) {
+    require_finite(s, "data");
+    require_finite(f, "data");
+    const double b = s * s * s * (1 - s) * (1 - s) * (1 - s);
+    num += b * (f - poly(q5, s));
+    den += b * b;
+  }
+  const double c = den > 0.0 ? num / den : 0.0;
+  // s^3 (1-s)^3 = s^3 - 3 s^4 + 3 s^5 - s^6
+  std::vector<double> a = q5;
+  a.resize(7, 0.0);
+  a[3] += c;
+  a[4] -= 3 * c;
+  a[5] += 3 * c;
+  a[6] -= c;
+  return std::make_shared<RestToRest>(t0, t1, p0, p1, std::move(a));
 }
 
 TrajectoryPtr sum(std::vector<TrajectoryPtr> terms) {

@@ -9,6 +9,7 @@ add_executable(underact_tests
   test_crane.cpp
   test_bad_input.cpp
   test_trajectory.cpp
+  test_closed_form.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})

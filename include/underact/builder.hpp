@@ -71,6 +71,12 @@ class ModelBuilder {
   /// Force input (N) along a fixed direction applied at a point.
   ModelBuilder& add_point_force(const std::string& name, const std::string& point,
                                 const SpatialVector& direction);
+  /// Prescribed motion: coordinate follows p(t) (a position-controlled drive).
+  ModelBuilder& add_coordinate_drive(const std::string& name, const std::string& coordinate,
+                                     TrajectoryPtr p);
+  /// Prescribed motion: |p_j - p_i| follows l(t) (a position-controlled winch).
+  ModelBuilder& add_length_drive(const std::string& name, const std::string& point_i,
+                                 const std::string& point_j, TrajectoryPtr length);
   /// A user-defined constraint element (coordinates are referred to by index).
   ModelBuilder& add_constraint(std::unique_ptr<ConstraintElement> element);
   /// A user-defined input element.

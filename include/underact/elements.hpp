@@ -13,6 +13,7 @@
 #include <string>
 
 #include "underact/point_map.hpp"
+#include "underact/trajectory.hpp"
 #include "underact/types.hpp"
 
 namespace underact {
@@ -135,6 +136,45 @@ class ForceInput final : public InputElement {
   PointMap map_;  // the force's line of action as a map of one "point"
   SpatialVector direction_;
   int index_ = -1;
+};
+
+/// Driving constraint (prescribed motion): a linear function of q follows a trajectory,
+/// phi = c . q - p(t), with c given as (index, coefficient) pairs. A position-controlled
+/// carriage is c = e_i. phi_t = -p', gamma = -p''.
+class LinearDrive final : public ConstraintElement {
+ public:
+  LinearDrive(std::string name, std::vector<std::pair<int, double>> coefficients, TrajectoryPtr p);
+  const std::string& name() const override { return name_; }
+  const char* kind() const override { return "linear_drive"; }
+  void phi(const VecIn& q, double t, VecOut out) const override;
+  void add_jacobian(const VecIn& q, double t, MatOut J) const override;
+  void phi_t(const VecIn& q, double t, VecOut out) const override;
+  void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
+  void add_dPhiT_lambda_dq(const VecIn&, double, const VecIn&, MatOut) const override {}
+
+ private:
+  std::string name_;
+  std::vector<std::pair<int, double>> c_;
+  TrajectoryPtr p_;
+};
+
+/// Driving constraint: the distance between two points follows a trajectory (a
+/// position-controlled winch): phi = |p_j - p_i| - l(t), multiplier = rope tension (N).
+class LengthDrive final : public ConstraintElement {
+ public:
+  LengthDrive(std::string name, const PointMap& pi, const PointMap& pj, TrajectoryPtr length);
+  const std::string& name() const override { return name_; }
+  const char* kind() const override { return "length_drive"; }
+  void phi(const VecIn& q, double t, VecOut out) const override;
+  void add_jacobian(const VecIn& q, double t, MatOut J) const override;
+  void phi_t(const VecIn& q, double t, VecOut out) const override;
+  void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
+  void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
+
+ private:
+  std::string name_;
+  PointMap d_;
+  TrajectoryPtr l_;
 };
 
 }  // namespace underact

@@ -74,6 +74,16 @@ inline Taylor operator-(Taylor a, double s) {
   return a;
 }
 
+inline Taylor operator+(double s, Taylor a) {
+  return a + s;
+}
+inline Taylor operator-(double s, const Taylor& a) {
+  return -a + s;
+}
+inline Taylor operator/(Taylor a, double s) {
+  return a *= 1.0 / s;
+}
+
 /// Cauchy product.
 inline Taylor operator*(const Taylor& a, const Taylor& b) {
   Taylor r;

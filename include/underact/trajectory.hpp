@@ -45,6 +45,15 @@ TrajectoryPtr polynomial(std::vector<double> coefficients, double t0 = 0.0);
 /// k = 4: degree 9, continuity C4). Requires t1 > t0 and 1 <= k <= 6.
 TrajectoryPtr rest_to_rest(double t0, double t1, double p0, double p1, int order);
 
+/// The paper's sixth-degree rest-to-rest segment (Section 7, Fig. 3): a polynomial of degree 6
+/// in s = (t - t0)/(t1 - t0) meeting the six rest conditions p = p0, p' = p'' = 0 at t0 and
+/// p = p1, p' = p'' = 0 at t1, its one remaining coefficient (of s^3 (1 - s)^3) fitted by least
+/// squares to the data points (crosses) `data`, given as pairs (s_i, f_i) of normalised time
+/// and normalised position (p = p0 + f (p1 - p0)). Continuity C2 at both ends. Held constant
+/// outside [t0, t1]. Symmetric data (f(1 - s) = 1 - f(s)) give the C2 quintic exactly.
+TrajectoryPtr sixth_degree_fit(double t0, double t1, double p0, double p1,
+                               const std::vector<std::pair<double, double>>& data);
+
 /// The sum of trajectories.
 TrajectoryPtr sum(std::vector<TrajectoryPtr> terms);
 /// scale * p(t) + offset.

@@ -1,0 +1,65 @@
+#pragma once
+/// \file closed_form.hpp
+/// Closed-form inverse dynamics of the simplified ACROBOTER models (paper Section 4), derived
+/// afresh in docs/closed_forms.md (the printed (24) has a sign error). All inputs and outputs
+/// are Taylor expansions about one time instant, so the results carry their exact time
+/// derivatives: the climber position of the single pendulum is exact to order 4, that of the
+/// double pendulum to order 2 (it involves the cable connector's acceleration).
+///
+/// Frame: z up, the climber unit moves in the ceiling plane z = 0; SU below it (z < 0).
+
+#include "underact/status.hpp"
+#include "underact/taylor.hpp"
+
+namespace underact {
+
+/// Desired path of the swinging unit's centre of gravity (m) and, for the double pendulum, the
+/// cable connector's elevation h_CC above it (m), each as a Taylor expansion in time.
+struct PendulumPath {
+  Taylor x, y, z, h_cc;
+};
+
+/// Single pendulum (13)-(17): point mass m_SU hanging from the climber unit on one cable.
+struct SinglePendulumSolution {
+  Taylor x_cu, y_cu;  ///< climber unit position, m
+  Taylor l;           ///< cable length, m
+  Taylor F_c;         ///< cable tension, N
+  Taylor F_x, F_y;    ///< horizontal forces on the (massless) climber unit, N
+};
+
+/// Double pendulum (20)-(26): SU (m_SU) below the cable connector (m_CC) below the climber.
+struct DoublePendulumSolution {
+  Taylor x_cc, y_cc, z_cc;  ///< cable connector, m
+  Taylor x_cu, y_cu;        ///< climber unit, m
+  Taylor l1, l2;            ///< main cable (CU-CC) and lower cable (CC-SU) lengths, m
+  Taylor F_c1, F_c2;        ///< their tensions, N
+  Taylor F_x, F_y;          ///< horizontal forces on the (massless) climber unit, N
+};
+
+/// Complete planar model (27)-(32): a horizontal swinging unit of mass m with two orienting
+/// cables from the outlet points P3 = (x - a, z + c) and P4 = (x + b, z + c) up to the cable
+/// connector at elevation h above the outlets.
+struct PlanarConnectorSolution {
+  Taylor xi;      ///< connector position measured from P3 along the unit (32), m
+  Taylor x_cc;    ///< connector x = x - a + xi, m
+  Taylor z_cc;    ///< connector z = z + c + h, m
+  Taylor F1, F2;  ///< tensions of the cables at P3 and P4, N
+};
+
+/// Solves the single pendulum for a path (x, y, z); returns Status::SlackCable where
+/// z'' + g <= 0 (the cable cannot pull), leaving `out` unspecified.
+Status solve_single_pendulum(const PendulumPath& p, double m_su, double g,
+                             SinglePendulumSolution& out);
+
+/// Solves the double pendulum for a path (x, y, z, h_cc); Status::SlackCable where either
+/// cable would need a tension <= 0.
+Status solve_double_pendulum(const PendulumPath& p, double m_su, double m_cc, double g,
+                             DoublePendulumSolution& out);
+
+/// Solves the complete planar model for a path (x, z) with connector elevation h (above the
+/// outlets), unit dimensions a, b (> 0) and outlet height c above the CG; Status::SlackCable
+/// where a tension would be <= 0.
+Status solve_planar_connector(const Taylor& x, const Taylor& z, const Taylor& h, double a, double b,
+                              double c, double m, double g, PlanarConnectorSolution& out);
+
+}  // namespace underact

@@ -1,0 +1,82 @@
+#include "underact/closed_form.hpp"
+
+namespace underact {
+namespace {
+Taylor dd(const Taylor& a) {
+  return differentiate(differentiate(a));
+}
+Taylor hypot3(const Taylor& a, const Taylor& b, const Taylor& c) {
+  return sqrt(a * a + b * b + c * c);
+}
+}  // namespace
+
+Status solve_single_pendulum(const PendulumPath& p, double m, double g, SinglePendulumSolution& o) {
+  // Bob: m r'' = F_c (r_cu - r)/l + m g_vec; the vertical row gives F_c/l = m (z''+g)/(-z).
+  const Taylor zg = dd(p.z) + g;
+  if (!(zg.c[0] > 0.0) || !(p.z.c[0] < 0.0)) return Status::SlackCable;
+  const Taylor k = zg / (-p.z);  // F_c / (m l)
+  o.x_cu = p.x + dd(p.x) / k;    // (13): x_cu = x - x'' z / (z'' + g)
+  o.y_cu = p.y + dd(p.y) / k;    // (14)
+  o.l = hypot3(o.x_cu - p.x, o.y_cu - p.y, p.z);
+  o.F_c = m * o.l * k;  // (17): F_c = -m l (z'' + g) / z
+  o.F_x = m * dd(p.x);  // (15): massless climber, F_x balances the cable's pull
+  o.F_y = m * dd(p.y);  // (16)
+  return Status::Ok;
+}
+
+Status solve_double_pendulum(const PendulumPath& p, double m_su, double m_cc, double g,
+                             DoublePendulumSolution& o) {
+  const Taylor zg = dd(p.z) + g;
+  if (!(zg.c[0] > 0.0) || !(p.h_cc.c[0] > 0.0)) return Status::SlackCable;
+  // Lower pendulum (SU hanging from CC at height h above it): F_c2 / l2 = m_su (z''+g)/h.
+  const Taylor k2 = zg / p.h_cc;
+  o.x_cc = p.x + dd(p.x) / k2;  // (20)
+  o.y_cc = p.y + dd(p.y) / k2;  // (21)
+  o.z_cc = p.z + p.h_cc;        // (22)
+  if (!(o.z_cc.c[0] < 0.0)) return Status::SlackCable;
+  o.l2 = hypot3(p.x - o.x_cc, p.y - o.y_cc, p.h_cc);
+  o.F_c2 = m_su * o.l2 * k2;  // (23)
+  // Cable connector: m_cc r_cc'' = F_c1 (r_cu - r_cc)/l1 + F_c2 (r - r_cc)/l2 + m_cc g_vec.
+  // Vertical row: F_c1 (-z_cc)/l1 = m_cc (z_cc'' + g) + F_c2 h / l2  =: V  (the weight of CC
+  // plus the pull of the lower cable), so F_c1 / l1 = V / (-z_cc).
+  const Taylor f2 = o.F_c2 / o.l2;  // F_c2 / l2
+  const Taylor V = m_cc * (dd(o.z_cc) + g) + f2 * p.h_cc;
+  if (!(V.c[0] > 0.0)) return Status::SlackCable;
+  const Taylor k1 = V / (-o.z_cc);  // F_c1 / l1
+  // Horizontal rows: x_cu - x_cc = (m_cc x_cc'' - f2 (x - x_cc)) / k1. This is (24) with the
+  // denominator's sign corrected: m_cc l2 (z''+h''+g) + F_c2 h (the paper prints "- F_c2 h").
+  o.x_cu = o.x_cc + (m_cc * dd(o.x_cc) - f2 * (p.x - o.x_cc)) / k1;
+  o.y_cu = o.y_cc + (m_cc * dd(o.y_cc) - f2 * (p.y - o.y_cc)) / k1;  // (25), corrected
+  o.l1 = hypot3(o.x_cu - o.x_cc, o.y_cu - o.y_cc, o.z_cc);
+  o.F_c1 = k1 * o.l1;  // (26)
+  // Massless climber: F_x balances the main cable, = m_su x'' + m_cc x_cc'' (momentum).
+  o.F_x = k1 * (o.x_cu - o.x_cc);
+  o.F_y = k1 * (o.y_cu - o.y_cc);
+  return Status::Ok;
+}
+
+Status solve_planar_connector(const Taylor& x, const Taylor& z, const Taylor& h, double a, double b,
+                              double c, double m, double g, PlanarConnectorSolution& o) {
+  // No rotation: the resultant of the two cable forces, (m x'', m (z''+g)), must pass through
+  // the CG; both cables meet at the connector, so the connector lies on that line:
+  // x_cc - x = x'' (c + h) / (z'' + g)  ->  (32) xi = a + (c + h) x'' / (z'' + g).
+  const Taylor zg = dd(z) + g;
+  if (!(zg.c[0] > 0.0) || !(h.c[0] > 0.0)) return Status::SlackCable;
+  const Taylor xdd = dd(x);
+  o.xi = a + (h + c) * xdd / zg;
+  o.x_cc = x - a + o.xi;
+  o.z_cc = z + c + h;
+  // Tensions from the two translation rows (27), (28) with the cable directions
+  // e1 = (xi, h)/l3 from P3 and e2 = (-(a + b - xi), h)/l4 from P4:
+  //   F1 e1 + F2 e2 = m (x'', z'' + g).
+  const Taylor d1x = o.xi, d2x = (a + b) - o.xi;
+  const Taylor l3 = sqrt(d1x * d1x + h * h), l4 = sqrt(d2x * d2x + h * h);
+  // Cramer's rule on [[d1x/l3, -d2x/l4], [h/l3, h/l4]] [F1; F2] = m [x''; z''+g].
+  const Taylor det = (d1x + d2x) * h / (l3 * l4);
+  o.F1 = m * (xdd * h / l4 + d2x / l4 * zg) / det;
+  o.F2 = m * (d1x / l3 * zg - h / l3 * xdd) / det;
+  if (!(o.F1.c[0] > 0.0) || !(o.F2.c[0] > 0.0)) return Status::SlackCable;
+  return Status::Ok;
+}
+
+}  // namespace underact

@@ -1,0 +1,122 @@
+#include "trajectory_yaml.hpp"
+
+namespace underact::io {
+namespace {
+
+// The crosses of the sixth-degree fit when the file gives none: the segment's end points and
+// the midpoint, (s, f) = (0, 0), (1/2, 1/2), (1, 1) (symmetric: the fit is the C2 quintic).
+const std::vector<std::pair<double, double>> kDefaultCrosses = {{0, 0}, {0.5, 0.5}, {1, 1}};
+
+TrajectoryPtr segment(const YamlReader& r, const YAML::Node& node, const std::string& path,
+                      const std::string& shape, double t0, double t1, double p0, double p1,
+                      const std::vector<std::pair<double, double>>& crosses) {
+  try {
+    if (shape == "sixth_degree") return sixth_degree_fit(t0, t1, p0, p1, crosses);
+    if (shape.size() == 2 && shape[0] == 'c' && shape[1] >= '1' && shape[1] <= '6')
+      return rest_to_rest(t0, t1, p0, p1, shape[1] - '0');
+  } catch (const Error& e) {
+    r.fail(node, path, e.description());
+  }
+  r.fail(
+      node, YamlReader::join(path, "shape"),
+      "unknown shape '" + shape + "' (known: c1 .. c6, c2 = quintic, c4 = degree 9, sixth_degree)");
+}
+
+std::vector<std::pair<double, double>> read_crosses(const YamlReader& r, const YAML::Node& n,
+                                                    const std::string& path) {
+  if (!n.IsDefined()) return kDefaultCrosses;
+  if (!n.IsSequence()) r.fail(n, path, "expected a list of [s, f] pairs");
+  std::vector<std::pair<double, double>> out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const auto v = r.numbers(n[i], YamlReader::index(path, i), 2);
+    out.push_back({v[0], v[1]});
+  }
+  return out;
+}
+
+}  // namespace
+
+TrajectoryPtr read_trajectory(const YamlReader& r, const YAML::Node& node, const std::string& path,
+                              const std::string& default_shape) {
+  if (!node.IsDefined() || node.IsNull()) r.fail(node, path, "missing trajectory");
+  if (node.IsScalar()) return constant(r.number(node, path));
+  if (node.IsSequence()) r.fail(node, path, "expected a number or a mapping with 'kind'");
+  const std::string kind = r.string(r.require(node, "kind", path), YamlReader::join(path, "kind"));
+  auto num = [&](const char* key) {
+    return r.number(r.require(node, key, path), YamlReader::join(path, key));
+  };
+  auto opt = [&](const char* key, double fallback) { return r.number(node, key, path, fallback); };
+  try {
+    if (kind == "constant") {
+      r.check_keys(node, {"kind", "value"}, path);
+      return constant(num("value"));
+    }
+    if (kind == "ramp") {
+      r.check_keys(node, {"kind", "value", "slope", "t0"}, path);
+      return ramp(num("value"), num("slope"), opt("t0", 0.0));
+    }
+    if (kind == "atan_step") {
+      r.check_keys(node, {"kind", "amplitude", "rate", "centre", "offset"}, path);
+      return affine(atan_step(num("amplitude"), num("rate"), num("centre")), 1.0,
+                    opt("offset", 0.0));
+    }
+    if (kind == "polynomial") {
+      r.check_keys(node, {"kind", "coefficients", "t0"}, path);
+      return polynomial(r.numbers(r.require(node, "coefficients", path),
+                                  YamlReader::join(path, "coefficients"), -1),
+                        opt("t0", 0.0));
+    }
+    if (kind == "rest_to_rest") {
+      r.check_keys(node, {"kind", "t0", "t1", "from", "to", "shape", "crosses"}, path);
+      const std::string shape = node["shape"].IsDefined()
+                                    ? r.string(node["shape"], YamlReader::join(path, "shape"))
+                                    : default_shape;
+      return segment(r, node, path, shape, num("t0"), num("t1"), num("from"), num("to"),
+                     read_crosses(r, node["crosses"], YamlReader::join(path, "crosses")));
+    }
+    if (kind == "moves") {
+      // A sequence of rest-to-rest moves [t0, t1, to] from `from`, holding in between.
+      r.check_keys(node, {"kind", "from", "shape", "moves", "crosses"}, path);
+      const std::string shape = node["shape"].IsDefined()
+                                    ? r.string(node["shape"], YamlReader::join(path, "shape"))
+                                    : default_shape;
+      const auto crosses = read_crosses(r, node["crosses"], YamlReader::join(path, "crosses"));
+      double p = num("from");
+      const YAML::Node moves = r.require(node, "moves", path);
+      if (!moves.IsSequence() || moves.size() == 0)
+        r.fail(moves, YamlReader::join(path, "moves"), "expected a list of [t0, t1, to]");
+      std::vector<double> starts;
+      std::vector<TrajectoryPtr> pieces;
+      double last_end = -1e300;
+      for (size_t i = 0; i < moves.size(); ++i) {
+        const std::string mp = YamlReader::index(YamlReader::join(path, "moves"), i);
+        const auto m = r.numbers(moves[i], mp, 3);
+        if (!(m[0] >= last_end))
+          r.fail(moves[i], mp, "moves must not overlap and must be in order");
+        starts.push_back(m[0]);
+        pieces.push_back(segment(r, moves[i], mp, shape, m[0], m[1], p, m[2], crosses));
+        p = m[2];
+        last_end = m[1];
+      }
+      return std::make_shared<Piecewise>(std::move(starts), std::move(pieces));
+    }
+    if (kind == "sum") {
+      r.check_keys(node, {"kind", "terms"}, path);
+      const YAML::Node t = r.require(node, "terms", path);
+      if (!t.IsSequence()) r.fail(t, YamlReader::join(path, "terms"), "expected a list");
+      std::vector<TrajectoryPtr> terms;
+      for (size_t i = 0; i < t.size(); ++i)
+        terms.push_back(read_trajectory(
+            r, t[i], YamlReader::index(YamlReader::join(path, "terms"), i), default_shape));
+      return sum(std::move(terms));
+    }
+  } catch (const Error& e) {
+    if (!e.file().empty()) throw;
+    r.fail(node, YamlReader::join(path, e.field()), e.description());
+  }
+  r.fail(node["kind"], YamlReader::join(path, "kind"),
+         "unknown trajectory kind '" + kind +
+             "' (known: constant, ramp, atan_step, polynomial, rest_to_rest, moves, sum)");
+}
+
+}  // namespace underact::io
