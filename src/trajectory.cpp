@@ -9,6 +9,17 @@
 namespace underact {
 namespace {
 
+std::vector<double> merged_breakpoints(const std::vector<TrajectoryPtr>& parts) {
+  std::vector<double> b;
+  for (const auto& p : parts) {
+    const auto v = p->breakpoints();
+    b.insert(b.end(), v.begin(), v.end());
+  }
+  std::sort(b.begin(), b.end());
+  b.erase(std::unique(b.begin(), b.end()), b.end());
+  return b;
+}
+
 class Constant final : public Trajectory {
  public:
   explicit Constant(double v) : v_(v) {}
@@ -58,6 +69,7 @@ class RestToRest final : public Trajectory {
     if (t > t1_) return Taylor::constant(p1_);
     return move(t);
   }
+  std::vector<double> breakpoints() const override { return {t0_, t1_}; }
 
  private:
   Taylor move(double t) const {
@@ -86,6 +98,10 @@ class Sum final : public Trajectory {
     for (const auto& p : terms_) r += p->expand_left(t);
     return r;
   }
+  std::vector<double> breakpoints() const override {
+    std::vector<TrajectoryPtr> v(terms_.begin(), terms_.end());
+    return merged_breakpoints(v);
+  }
 
  private:
   std::vector<TrajectoryPtr> terms_;
@@ -96,6 +112,7 @@ class Affine final : public Trajectory {
   Affine(TrajectoryPtr p, double s, double o) : p_(std::move(p)), s_(s), o_(o) {}
   Taylor expand(double t) const override { return p_->expand(t) * s_ + o_; }
   Taylor expand_left(double t) const override { return p_->expand_left(t) * s_ + o_; }
+  std::vector<double> breakpoints() const override { return p_->breakpoints(); }
 
  private:
   TrajectoryPtr p_;
@@ -234,6 +251,24 @@ Taylor Piecewise::expand_left(double t) const {
   const auto it = std::lower_bound(starts_.begin(), starts_.end(), t);
   const size_t i = it == starts_.begin() ? 0 : static_cast<size_t>(it - starts_.begin()) - 1;
   return pieces_[i]->expand_left(t);
+}
+
+std::vector<double> Piecewise::breakpoints() const {
+  // joins, and each piece's own breakpoints inside the interval where it is used
+  std::vector<double> b = joins();
+  for (size_t i = 0; i < pieces_.size(); ++i) {
+    const double lo = starts_[i];
+    const double hi = i + 1 < pieces_.size() ? starts_[i + 1] : 1e300;
+    for (double t : pieces_[i]->breakpoints())
+      if ((t > lo || i == 0) && t < hi) b.push_back(t);
+  }
+  std::sort(b.begin(), b.end());
+  b.erase(std::unique(b.begin(), b.end()), b.end());
+  return b;
+}
+
+int Trajectory::continuity_at(double t, double tolerance) const {
+  return continuity_order(expand_left(t), expand(t), tolerance);
 }
 
 std::vector<double> Piecewise::joins() const {

@@ -48,3 +48,26 @@ set_tests_properties(cli.slack_cable_partial_csv PROPERTIES DEPENDS cli.slack_ca
 add_test(NAME install.find_package_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
 set_tests_properties(install.find_package_consumer PROPERTIES LABELS "install" TIMEOUT 600)
+
+# Closed-form scenarios end to end (plots skipped: they are checked by the README commands).
+set(CF_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+add_test(NAME scenario.rectangle_experiment COMMAND ${CMAKE_COMMAND} -E env UNDERACT_NO_PLOTS=1
+  ${CLI} closed-form ${EX}/rectangle_experiment.yaml -o ${CF_OUT}/rectangle)
+add_test(NAME scenario.rectangle_summary COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
+  ${CF_OUT}/rectangle/summary.json
+  "s['status'] == 'ok'"
+  "s['sixth_degree']['path_continuity_at_corners'] == 2"
+  "s['c4']['path_continuity_at_corners'] == 4"
+  "s['sixth_degree']['single_climber_acceleration_jump_max'] > 1e-2"
+  "s['c4']['single_climber_acceleration_jump_max'] < 1e-9"
+  "s['c6']['double_climber_acceleration_jump_max'] < 1e-9"
+  "s['c6']['open_loop_feedforward_double']['deviation_max_m'] < 1e-8"
+  "max(s[k]['open_loop_feedforward_' + f]['deviation_max_m'] for k in ('sixth_degree', 'c4') for f in ('single', 'double')) < 0.06")
+set_tests_properties(scenario.rectangle_summary PROPERTIES DEPENDS scenario.rectangle_experiment)
+add_test(NAME scenario.pendulum_fig3 COMMAND ${CMAKE_COMMAND} -E env UNDERACT_NO_PLOTS=1
+  ${CLI} closed-form ${EX}/pendulum_fig3.yaml -o ${CF_OUT}/fig3)
+add_test(NAME scenario.pendulum_fig3_summary COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
+  ${CF_OUT}/fig3/summary.json "s['status'] == 'ok'" "s['path']['single_vs_double_x_cu_abs_max'] > 0")
+set_tests_properties(scenario.pendulum_fig3_summary PROPERTIES DEPENDS scenario.pendulum_fig3)
+cli_test(closed_form_slack 1 "single pendulum: a cable would go slack at t = 0.5 s" closed-form ${DATA}/bad/slack_path.yaml -o ${CF_OUT}/slack)
+cli_test(bad_trajectory_kind 2 "bad_trajectory.yaml:7: field 'closed_form.path.x.kind': unknown trajectory kind 'spline'" closed-form ${DATA}/bad/bad_trajectory.yaml -o ${CF_OUT}/bad)

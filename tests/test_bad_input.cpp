@@ -172,3 +172,29 @@ TEST(BadInput, BuilderNamesTheArgument) {
   EXPECT_THROW(b.add_carriage("c", "s", 1.0, test::vec({0, 0}), test::vec({0, 0})), Error);
   EXPECT_THROW(ModelBuilder(2).build(), Error);
 }
+
+TEST(ModelYaml, DrivingConstraintsFromTheFile) {
+  // A position-controlled crane: trolley and rope length prescribed; the load swings freely.
+  const Model m = io::load_model_string(
+      "dimension: 2\n"
+      "elements:\n"
+      "  - {kind: carriage, name: T, coordinate: s, mass: 5, origin: [0, 0], direction: [1, 0]}\n"
+      "  - {kind: point, name: L, coordinates: [x, z], mass: 2}\n"
+      "  - {kind: coordinate_drive, name: trolley, coordinate: s,\n"
+      "     trajectory: {kind: rest_to_rest, t0: 0, t1: 2, from: 0, to: 1, shape: c4}}\n"
+      "  - {kind: length_drive, name: hoist, points: [T, L], trajectory: {kind: ramp, value: 1, "
+      "slope: -0.1}}\n"
+      "initial: {positions: {z: -1}}\n",
+      "drives.yaml");
+  EXPECT_EQ(m.m(), 2);
+  EXPECT_EQ(m.dof(), 1);
+  Eigen::VectorXd phi(2), q(3);
+  q << 1.0, 1.0, -0.8;  // at t = 2 s: trolley at 1, rope 0.8 m
+  m.phi(q, 2.0, phi);
+  EXPECT_NEAR(phi.norm(), 0.0, 1e-15);
+  expect_located(string_error(std::string(kHeader) +
+                              "  - {kind: point, name: A, coordinates: [x, z], mass: 1}\n"
+                              "  - {kind: coordinate_drive, name: d, coordinate: x,\n"
+                              "     trajectory: {kind: ramp, value: 1}}\n"),
+                 "inline.yaml", 6, "elements[1].trajectory.slope", "missing required field");
+}

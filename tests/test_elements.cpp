@@ -99,7 +99,30 @@ Model body_with_cables() {
   return b.build();
 }
 
+// Prescribed motion: a driven carriage and a driven rope length, time-dependent.
+Model driven(int dim) {
+  ModelBuilder b(dim, "driven");
+  const SpatialVector o = dim == 2 ? vec({0, 0}) : vec({0, 0, 0});
+  const SpatialVector d = dim == 2 ? vec({1, 0}) : vec({1, 0.3, 0});
+  b.add_carriage("T", "s", 3.0, o, d);
+  if (dim == 2) {
+    b.add_point("L", {"xl", "zl"}, 2.0).set_initial_position("zl", -1.0);
+  } else {
+    b.add_point("L", {"xl", "yl", "zl"}, 2.0).set_initial_position("zl", -1.0);
+  }
+  b.add_coordinate_drive("drive", "s", atan_step(0.3, 2.0, 0.2));
+  b.add_length_drive("winch", "T", "L", sum({constant(1.0), atan_step(0.1, 1.5, 0.5)}));
+  return b.build();
+}
+
 }  // namespace
+
+TEST(ElementDerivatives, DrivingConstraints2D) {
+  check_random(driven(2), 18);
+}
+TEST(ElementDerivatives, DrivingConstraints3D) {
+  check_random(driven(3), 19);
+}
 
 TEST(ElementDerivatives, Distance2D) {
   check_random(chain(2), 11);

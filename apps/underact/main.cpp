@@ -11,6 +11,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "commands.hpp"
 #include "underact/analysis.hpp"
 #include "underact/error.hpp"
 #include "underact/io/csv.hpp"
@@ -253,12 +254,23 @@ int main(int argc, char** argv) {
   sim->add_option("--perturb", ol.perturb,
                   "COORD=DELTA added to the initial position before projection (repeatable)");
 
+  std::string cf_scenario, cf_out = "out/closed_form";
+  auto* cf = app.add_subcommand(
+      "closed-form",
+      "Closed-form inverse dynamics of the single and double pendulum models along a "
+      "scenario's path (CSV, summary.json, plots); with open_loop, runs of a "
+      "position-controlled double-pendulum plant fed by them");
+  cf->add_option("SCENARIO", cf_scenario, "scenario file (YAML) with a closed_form section")
+      ->required();
+  cf->add_option("-o,--output", cf_out, "output directory")->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (check->parsed()) return cmd_check(model_path);
     if (equil->parsed()) return cmd_equilibrium(model_path, eq_csv, eq_t_end, eq_dt);
     if (sim->parsed()) return cmd_simulate_open(ol);
+    if (cf->parsed()) return cmd_closed_form(cf_scenario, cf_out);
   } catch (const Error& e) {
     std::cerr << "underact: error: " << e.what() << "\n";
     return 2;

@@ -21,6 +21,10 @@ class Trajectory {
   virtual Taylor expand(double t) const = 0;
   /// The left limit at t (differs from expand(t) only at break points of piecewise forms).
   virtual Taylor expand_left(double t) const { return expand(t); }
+  /// Times where the definition changes (joins of pieces, ends of rest-to-rest moves), sorted.
+  virtual std::vector<double> breakpoints() const { return {}; }
+  /// Continuity order at time t: continuity_order(expand_left(t), expand(t)).
+  int continuity_at(double t, double tolerance = 1e-9) const;
   /// p^(k)(t), k = 0..6.
   double derivative(double t, int k) const { return expand(t).derivative(k); }
   /// p(t).
@@ -67,6 +71,7 @@ class Piecewise final : public Trajectory {
   Piecewise(std::vector<double> starts, std::vector<TrajectoryPtr> pieces);
   Taylor expand(double t) const override;
   Taylor expand_left(double t) const override;
+  std::vector<double> breakpoints() const override;
   /// Join times (starts[1..]).
   std::vector<double> joins() const;
   /// Continuity order at join j (between pieces j and j+1): the largest k <= 6 such that the

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "trajectory_yaml.hpp"
 #include "underact/builder.hpp"
 #include "yaml_reader.hpp"
 
@@ -90,11 +91,22 @@ void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std
     } else {
       b.add_point_force(str("name"), str("point"), vec("direction"));
     }
+  } else if (kind == "coordinate_drive") {
+    r.check_keys(e, {"kind", "name", "coordinate", "trajectory"}, path);
+    b.add_coordinate_drive(
+        str("name"), str("coordinate"),
+        read_trajectory(r, r.require(e, "trajectory", path), YamlReader::join(path, "trajectory")));
+  } else if (kind == "length_drive") {
+    r.check_keys(e, {"kind", "name", "points", "trajectory"}, path);
+    const auto pts = two_points();
+    b.add_length_drive(
+        str("name"), pts[0], pts[1],
+        read_trajectory(r, r.require(e, "trajectory", path), YamlReader::join(path, "trajectory")));
   } else {
     r.fail(e["kind"], YamlReader::join(path, "kind"),
            "unknown element kind '" + kind +
                "' (known: point, anchor, carriage, drum, rigid_body_2d, body_point, distance, "
-               "rope, cable, force)");
+               "rope, cable, force, coordinate_drive, length_drive)");
   }
 }
 

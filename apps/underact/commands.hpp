@@ -1,0 +1,10 @@
+#pragma once
+// Subcommands implemented outside main.cpp.
+#include <string>
+
+/// `underact closed-form SCENARIO -o DIR`; returns the exit code (0 ok, 1 run failed).
+int cmd_closed_form(const std::string& scenario, const std::string& out_dir);
+
+/// Runs a plotting script from scripts/ with /usr/bin/python3; prints a note and returns
+/// false when the interpreter or matplotlib is missing (results are kept either way).
+bool run_plot_script(const std::string& script, const std::string& args);
