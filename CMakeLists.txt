@@ -37,6 +37,10 @@ add_library(underact
   src/trajectory.cpp
   src/closed_form.cpp
   src/pendulum.cpp
+  src/task.cpp
+  src/inverse_dynamics.cpp
+  src/closed_loop.cpp
+  src/stability.cpp
   src/derivative_check.cpp
   src/io/model_yaml.cpp
   src/io/csv.cpp

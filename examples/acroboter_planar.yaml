@@ -36,3 +36,43 @@ outputs:                # servo outputs h(q), (49)
   tilt: z3 - z4
 initial:                # H0, the paper's characteristic equilibrium configuration
   positions: {x1: 0, x2: 0, z2: -1, x3: -L34/2, z3: -1.5, x4: L34/2, z4: -1.5}
+
+# ---- the Section 6 scenario: task, computed-torque controller, plant (SPEC sections 3-5) ----
+task:
+  outputs:              # p(t), (50)
+    x: {kind: atan_step, amplitude: 0.25, rate: 2.5, centre: 6}   # m
+    z: {kind: ramp, value: -1.5, slope: 0.02}                     # m
+    h_cc: 0.5                                                     # m
+    tilt: 0
+  controlled:           # q_c from the servo constraints and (48), Section 6
+    z2: z + h_cc
+    x3: x - L34/2
+    z3: z + tilt/2
+    z4: z - tilt/2
+controller:
+  formulation: partitioned       # the paper's (40)-(45); or full
+  dt: 0.01                       # s, sampling period
+  gains:                         # K_P = H0 diag(P) Ktilde, K_D = H0 diag(D) Ktilde (SPEC 4)
+    configuration: initial       # H0 = H(q) at the initial positions above
+    P: [0.25, 10, 10, 10]        # N/m per input (default gains, SPEC section 4)
+    D: [0.2, 1, 0.3, 0.3]        # N s/m per input
+    K_tilde:                     # (52)
+      - [120, -30, 0, 5, 0, 5, 0]
+      - [0, 0, 20, 0, 0, 0, 0]
+      - [0, 0, 0, 0, 10, 0, 0]
+      - [0, 0, 0, 0, 0, 0, 10]
+  newton: {max_iterations: 20, tolerance: 1.0e-10}
+plant:
+  integrator: rk4
+  substeps: 10                   # RK4 steps per sampling period
+  alpha: 10                      # 1/s, Baumgarte (51)
+  beta: 10
+  initial_offset: {x3: 0.01, x4: 0.01}   # the swinging unit starts 1 cm off in x
+run:
+  t_start: 0
+  t_end: 12
+  divergence_limit: 0.5          # m: stop once max |q - q^d| exceeds it
+reference:                       # closed-form climber trajectories for Fig. 5a
+  closed_form: {climber: x1, x: x, z: z, h_cc: h_cc, m_su: m_SU, m_cc: m_CC}
+stability:
+  outputs: {x: 0, z: -1.5, h_cc: 0.5, tilt: 0}   # linearise about the rest at H0

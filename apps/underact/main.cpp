@@ -264,6 +264,30 @@ int main(int argc, char** argv) {
       ->required();
   cf->add_option("-o,--output", cf_out, "output directory")->capture_default_str();
 
+  std::string sc, sc_out = "out/run";
+  double inv_dt = 0.0, inv_t_end = 0.0;
+  auto* simc = app.add_subcommand(
+      "simulate",
+      "Closed loop: the computed-torque controller (backward Euler inverse dynamics with PD) "
+      "and the plant side by side; timeseries.csv, summary.json and the Fig. 5 plots");
+  simc->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
+  simc->add_option("-o,--output", sc_out, "output directory")->capture_default_str();
+  auto* inv = app.add_subcommand(
+      "inverse",
+      "Feedforward inverse dynamics only (measured = desired): desired q, q', u, "
+      "lambda over the task; timeseries.csv and summary.json");
+  inv->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
+  inv->add_option("-o,--output", sc_out, "output directory")->capture_default_str();
+  inv->add_option("--dt", inv_dt, "override the controller's sampling period, s");
+  inv->add_option("--t-end", inv_t_end, "override the end time, s");
+  std::string st_out;
+  auto* stab = app.add_subcommand(
+      "stability",
+      "Eigenvalues of the sampled closed loop linearised about a resting reference, the "
+      "spectral radius and the dominant mode");
+  stab->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
+  stab->add_option("-o,--output", st_out, "also write stability.json here");
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -271,6 +295,9 @@ int main(int argc, char** argv) {
     if (equil->parsed()) return cmd_equilibrium(model_path, eq_csv, eq_t_end, eq_dt);
     if (sim->parsed()) return cmd_simulate_open(ol);
     if (cf->parsed()) return cmd_closed_form(cf_scenario, cf_out);
+    if (simc->parsed()) return cmd_simulate(sc, sc_out);
+    if (inv->parsed()) return cmd_inverse(sc, sc_out, inv_dt, inv_t_end);
+    if (stab->parsed()) return cmd_stability(sc, st_out);
   } catch (const Error& e) {
     std::cerr << "underact: error: " << e.what() << "\n";
     return 2;

@@ -111,10 +111,13 @@ void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std
 }
 
 Model read_model(YamlReader& r, const YAML::Node& root) {
-  r.check_keys(root,
-               {"name", "dimension", "gravity", "parameters", "elements", "outputs", "initial",
-                "description", "units"},
-               "");
+  // A scenario file holds the model and its task, controller, plant, run, reference and
+  // stability sections (read by load_control_scenario).
+  r.check_keys(
+      root,
+      {"name", "dimension", "gravity", "parameters", "elements", "outputs", "initial",
+       "description", "units", "task", "controller", "plant", "run", "reference", "stability"},
+      "");
   if (root["parameters"].IsDefined()) r.read_parameters(root["parameters"], "parameters");
   const int dim = r.integer(r.require(root, "dimension", ""), "dimension");
   const std::string name =

@@ -1,0 +1,59 @@
+#pragma once
+/// \file closed_loop.hpp
+/// Controller (sampling period dt, zero-order hold) and plant (the forward simulator, whose
+/// model may differ from the controller's) side by side; the measured q, q' enter the PD
+/// compensator of (33).
+
+#include <functional>
+#include <random>
+#include <string>
+
+#include "underact/inverse_dynamics.hpp"
+#include "underact/simulator.hpp"
+
+namespace underact {
+
+/// Settings of a closed-loop run.
+struct ClosedLoopSettings {
+  double t_end = 12.0;            ///< s (the run starts at the controller's t)
+  double divergence_limit = 0.5;  ///< m: stop once max |q - q^d| exceeds it (Status::Diverged)
+  double position_noise = 0.0;    ///< std. deviation of additive measurement noise on q, m
+  double velocity_noise = 0.0;    ///< on q', m/s
+  unsigned seed = 1;              ///< noise generator seed
+  int delay_samples = 0;          ///< 0, or 1: the input computed at t_k is applied at t_{k+1}
+  void validate() const;
+};
+
+/// One sampling instant, passed to the run's sink.
+struct ClosedLoopSample {
+  double t;
+  const Eigen::VectorXd& q;       ///< plant positions (n)
+  const Eigen::VectorXd& v;       ///< plant velocities (n)
+  const Eigen::VectorXd& qd;      ///< controller's desired positions (n)
+  const Eigen::VectorXd& vd;      ///< controller's desired velocities (n)
+  const Eigen::VectorXd& u;       ///< input applied from t on (l)
+  const Eigen::VectorXd& lambda;  ///< controller's multipliers (m)
+  const Eigen::VectorXd& phi;     ///< plant constraint violation (m)
+  const Eigen::VectorXd& h;       ///< plant servo outputs (outputs)
+  const Eigen::VectorXd& p;       ///< desired servo outputs (outputs)
+  int iterations;                 ///< Newton iterations of the controller step at t
+  Status status;
+  double step_time_us;  ///< wall time of the controller step at t, microseconds
+};
+
+/// Outcome of a run.
+struct ClosedLoopOutcome {
+  Status status = Status::Ok;
+  double t = 0.0;      ///< time reached
+  int steps = 0;       ///< controller steps taken
+  std::string reason;  ///< empty when ok
+};
+
+/// Runs controller and plant from the controller's current time (call initialise() and
+/// plant.reset() first) to settings.t_end, calling `sink` at every sampling instant
+/// (including the first). Stops at the first failure with a reason naming what and when.
+ClosedLoopOutcome run_closed_loop(InverseDynamicsSolver& controller, Simulator& plant,
+                                  const Task& task, double dt, const ClosedLoopSettings& settings,
+                                  const std::function<void(const ClosedLoopSample&)>& sink);
+
+}  // namespace underact

@@ -1,0 +1,171 @@
+#pragma once
+/// \file inverse_dynamics.hpp
+/// Computed-torque inverse dynamics by backward Euler (paper Section 5).
+///
+/// Control law (33)-(34): M q''^d + Phi_q(q^d)^T lambda = Q_g + H(q^d) u - K_P (q^d - q)
+/// - K_D (q'^d - q'), phi(q^d) = 0, with q, q' measured. Two formulations:
+/// - PartitionedInverseDynamics: the paper's (40)-(45) with q = S_c q_c + S_u q_u, q_c^d from
+///   the task in closed form; unknowns z = [q_u, y_u, u, lambda] (2n - l + m).
+/// - FullInverseDynamics: all of q, y = q', u, lambda unknown, with phi(q) = 0 and
+///   h(q) - p(t) = 0 as algebraic equations (2n + l + m unknowns); no closed-form q_c needed.
+/// Both solve the step by Newton-Raphson with the analytic Jacobian assembled from the model's
+/// element derivatives, with row and unknown scaling, an SVD fallback, warm start and a bounded
+/// number of iterations. step() never throws and never allocates.
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+
+#include "underact/model.hpp"
+#include "underact/status.hpp"
+#include "underact/task.hpp"
+
+namespace underact {
+
+/// Newton-Raphson settings (validate() throws underact::Error).
+struct NewtonSettings {
+  int max_iterations = 20;   ///< bound on iterations per step (worst-case time)
+  double tolerance = 1e-10;  ///< on the row-scaled residual's max norm
+  /// Switch to the SVD when the scaled matrix's reciprocal condition estimate falls below this.
+  double svd_rcond = 1e-14;
+  /// SVD truncation: singular values below svd_truncation * sigma_max are dropped.
+  double svd_truncation = 1e-13;
+  bool scaling = true;  ///< row and unknown scaling (equilibration) before solving
+  void validate() const;
+};
+
+/// PD gains of (33), n x n each (units N/m and N s/m on position coordinates).
+struct Gains {
+  Eigen::MatrixXd K_P, K_D;
+};
+
+/// K_P = H0 diag(P) Ktilde, K_D = H0 diag(D) Ktilde (paper after (51); SPEC section 4), H0 the
+/// input matrix at the configuration q0. P, D have l entries (a single entry is broadcast),
+/// Ktilde is l x n.
+Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::VectorXd& P,
+                        const Eigen::VectorXd& D, const Eigen::MatrixXd& Ktilde);
+
+/// Per-step report.
+struct InverseDynamicsReport {
+  Status status = Status::Ok;
+  int iterations = 0;      ///< Newton iterations of the last step
+  double residual = 0.0;   ///< final row-scaled residual max norm
+  double condition = 0.0;  ///< 1/rcond estimate of the (scaled) Newton matrix
+  bool used_svd = false;   ///< the SVD fallback was used in the last step
+  int slack_input = -1;    ///< index of a tension input <= 0 (Status::SlackCable)
+};
+
+/// Common interface of the two formulations, as used by the closed loop.
+class InverseDynamicsSolver {
+ public:
+  virtual ~InverseDynamicsSolver() = default;
+  /// Consistent initial values at t0 (quasi-static: uncontrolled accelerations zero, the
+  /// velocities of minimum norm satisfying the velocity constraints); throws underact::Error
+  /// if it does not converge. Sets desired q, q', u, lambda at t0.
+  virtual void initialise(double t0) = 0;
+  /// One backward Euler step to t + dt with the measured q, q' (n each). No allocation.
+  virtual Status step(const VecIn& q_measured, const VecIn& v_measured) = 0;
+  virtual const Eigen::VectorXd& q_desired() const = 0;
+  virtual const Eigen::VectorXd& v_desired() const = 0;
+  virtual const Eigen::VectorXd& u() const = 0;
+  virtual const Eigen::VectorXd& lambda() const = 0;
+  virtual double t() const = 0;
+  virtual const InverseDynamicsReport& report() const = 0;
+  /// Size of the Newton system.
+  virtual int unknowns() const = 0;
+  /// The current unknowns and, for tests, residual and Jacobian at any unknowns z (as used in
+  /// the last step: same time, previous values and measurements).
+  virtual const Eigen::VectorXd& z() const = 0;
+  virtual void residual(const VecIn& z, VecOut F) = 0;
+  virtual void jacobian(const VecIn& z, MatOut J) = 0;
+  /// The controller's memory between steps: [q_u, y_u] (partitioned) or [q, y] (full).
+  virtual Eigen::VectorXd memory() const = 0;
+  /// Restores time, memory and the Newton start point z (for the stability analysis).
+  virtual void set_memory(double t, const VecIn& memory, const VecIn& z) = 0;
+};
+
+/// The paper's partitioned formulation (40)-(45).
+class PartitionedInverseDynamics final : public InverseDynamicsSolver {
+ public:
+  /// The model, task and gains must outlive the solver. Throws underact::Error on inconsistent
+  /// dimensions, a singular mass matrix, or bad settings.
+  PartitionedInverseDynamics(const Model& model, const Task& task, const Gains& gains, double dt,
+                             const NewtonSettings& settings = {});
+  void initialise(double t0) override;
+  Status step(const VecIn& q_measured, const VecIn& v_measured) override;
+  const Eigen::VectorXd& q_desired() const override { return qd_; }
+  const Eigen::VectorXd& v_desired() const override { return vd_; }
+  const Eigen::VectorXd& u() const override { return u_; }
+  const Eigen::VectorXd& lambda() const override { return lambda_; }
+  double t() const override { return t_; }
+  const InverseDynamicsReport& report() const override { return report_; }
+  int unknowns() const override { return N_; }
+  const Eigen::VectorXd& z() const override { return z_; }
+  void residual(const VecIn& z, VecOut F) override;
+  void jacobian(const VecIn& z, MatOut J) override;
+  Eigen::VectorXd memory() const override;
+  void set_memory(double t, const VecIn& memory, const VecIn& z) override;
+  /// The task time step h.
+  double dt() const { return h_; }
+
+ private:
+  void assemble(const VecIn& z);  // qd_, vd_, u_, lambda_ from z and the current q_c
+  const Model& model_;
+  const Task& task_;
+  const Gains& gains_;
+  double h_;
+  NewtonSettings settings_;
+  int n_, m_, l_, nc_, nu_, N_;
+  std::vector<int> ic_, iu_;
+  Eigen::MatrixXd Minv_;
+  double t_ = 0.0;
+  // controller memory and current values
+  Eigen::VectorXd qu_prev_, yu_prev_, z_, qc_, yc_, ac_, qm_, vm_;
+  Eigen::VectorXd qd_, vd_, u_, lambda_;
+  // workspace
+  Eigen::MatrixXd Phi_q_, H_, K1_, K2_, G_, AG_, J_, Js_, MH_, MPt_, MKD_;
+  Eigen::VectorXd R_, AR_, phi_, F_, Fs_, dz_, rs_, cs_, tmp_n_, tmp_m_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
+  InverseDynamicsReport report_;
+};
+
+/// The full formulation: unknowns Z = [q, y, u, lambda],
+///   q - q_prev - h y = 0,
+///   M (y - y_prev)/h + Phi_q^T lambda - Q_g - H u + K_P (q - q_meas) + K_D (y - v_meas) = 0,
+///   phi(q) = 0,   h(q) - p(t) = 0.
+class FullInverseDynamics final : public InverseDynamicsSolver {
+ public:
+  FullInverseDynamics(const Model& model, const Task& task, const Gains& gains, double dt,
+                      const NewtonSettings& settings = {});
+  void initialise(double t0) override;
+  Status step(const VecIn& q_measured, const VecIn& v_measured) override;
+  const Eigen::VectorXd& q_desired() const override { return qd_; }
+  const Eigen::VectorXd& v_desired() const override { return vd_; }
+  const Eigen::VectorXd& u() const override { return u_; }
+  const Eigen::VectorXd& lambda() const override { return lambda_; }
+  double t() const override { return t_; }
+  const InverseDynamicsReport& report() const override { return report_; }
+  int unknowns() const override { return N_; }
+  const Eigen::VectorXd& z() const override { return z_; }
+  void residual(const VecIn& z, VecOut F) override;
+  void jacobian(const VecIn& z, MatOut J) override;
+  Eigen::VectorXd memory() const override;
+  void set_memory(double t, const VecIn& memory, const VecIn& z) override;
+
+ private:
+  const Model& model_;
+  const Task& task_;
+  const Gains& gains_;
+  double h_;
+  NewtonSettings settings_;
+  int n_, m_, l_, N_;
+  double t_ = 0.0;
+  Eigen::VectorXd q_prev_, y_prev_, z_, p_, qm_, vm_, qd_, vd_, u_, lambda_;
+  Eigen::MatrixXd Phi_q_, H_, K1_, K2_, J_, Js_;
+  Eigen::VectorXd phi_, hq_, F_, Fs_, dz_, rs_, cs_, tmp_n_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
+  InverseDynamicsReport report_;
+};
+
+}  // namespace underact

@@ -1,0 +1,108 @@
+#include "underact/closed_loop.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "underact/error.hpp"
+
+namespace underact {
+
+void ClosedLoopSettings::validate() const {
+  if (!(divergence_limit > 0.0)) throw Error("must be positive", "run.divergence_limit");
+  if (!(position_noise >= 0.0) || !(velocity_noise >= 0.0))
+    throw Error("must not be negative", "plant.measurement_noise");
+  if (delay_samples != 0 && delay_samples != 1)
+    throw Error("must be 0 or 1", "plant.delay_samples");
+}
+
+namespace {
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+}  // namespace
+
+ClosedLoopOutcome run_closed_loop(InverseDynamicsSolver& ctrl, Simulator& plant, const Task& task,
+                                  double dt, const ClosedLoopSettings& s,
+                                  const std::function<void(const ClosedLoopSample&)>& sink) {
+  s.validate();
+  const Model& model = plant.model();
+  const int n = model.n(), m = model.m(), no = model.output_count();
+  Eigen::VectorXd phi(m), h(no), p(no), qm(n), vm(n);
+  Eigen::VectorXd u_applied = ctrl.u(), u_prev = ctrl.u();
+  std::mt19937 rng(s.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  ClosedLoopOutcome out;
+  int iterations = 0;
+  double step_us = 0.0;
+  Status status = ctrl.report().status;
+  auto emit = [&]() {
+    model.phi(plant.q(), plant.t(), phi);
+    model.outputs(plant.q(), h);
+    task.desired_outputs(plant.t(), 0, p);
+    sink({plant.t(), plant.q(), plant.v(), ctrl.q_desired(), ctrl.v_desired(), u_applied,
+          ctrl.lambda(), phi, h, p, iterations, status, step_us});
+  };
+  auto fail = [&](Status st, const std::string& why) {
+    out.status = st;
+    out.reason = why;
+    out.t = plant.t();
+    return out;
+  };
+  if (status == Status::SlackCable) {
+    const int k = ctrl.report().slack_input;
+    emit();
+    return fail(status, "cable '" + model.input_names()[k] + "' would need tension " +
+                            num(ctrl.u()[k]) + " N <= 0 at t = " + num(plant.t()) + " s");
+  }
+  emit();
+  const long steps = std::lround((s.t_end - plant.t()) / dt);
+  for (long k = 0; k < steps; ++k) {
+    const Status ps = plant.advance(u_applied, dt);
+    if (ps != Status::Ok) {
+      emit();
+      return fail(ps, std::string("plant integration failed (") + to_string(ps) +
+                          ") at t = " + num(plant.t()) + " s");
+    }
+    qm = plant.q();
+    vm = plant.v();
+    if (s.position_noise > 0.0)
+      for (int i = 0; i < n; ++i) qm[i] += s.position_noise * gauss(rng);
+    if (s.velocity_noise > 0.0)
+      for (int i = 0; i < n; ++i) vm[i] += s.velocity_noise * gauss(rng);
+    const auto t0 = std::chrono::steady_clock::now();
+    status = ctrl.step(qm, vm);
+    step_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    iterations = ctrl.report().iterations;
+    ++out.steps;
+    if (s.delay_samples == 1) {
+      u_applied = u_prev;
+      u_prev = ctrl.u();
+    } else {
+      u_applied = ctrl.u();
+    }
+    emit();
+    if (status == Status::SlackCable) {
+      const int i = ctrl.report().slack_input;
+      return fail(status, "cable '" + model.input_names()[i] + "' would need tension " +
+                              num(ctrl.u()[i]) + " N <= 0 at t = " + num(plant.t()) +
+                              " s: cables only pull");
+    }
+    if (status != Status::Ok)
+      return fail(status, std::string("controller step failed (") + to_string(status) +
+                              ", residual " + num(ctrl.report().residual) + " after " +
+                              std::to_string(iterations) + " iterations) at t = " + num(plant.t()) +
+                              " s");
+    const double err = (plant.q() - ctrl.q_desired()).cwiseAbs().maxCoeff();
+    if (!(err <= s.divergence_limit))
+      return fail(Status::Diverged, "diverged at t = " + num(plant.t()) +
+                                        " s: max |q - q^d| = " + num(err) +
+                                        " m exceeds the limit " + num(s.divergence_limit) + " m");
+  }
+  out.t = plant.t();
+  return out;
+}
+
+}  // namespace underact

@@ -1,0 +1,561 @@
+#include "underact/inverse_dynamics.hpp"
+
+#include <Eigen/QR>
+#include <cmath>
+
+#include "underact/error.hpp"
+
+namespace underact {
+
+void NewtonSettings::validate() const {
+  if (max_iterations < 1) throw Error("must be >= 1", "controller.newton.max_iterations");
+  if (!(tolerance > 0.0)) throw Error("must be positive", "controller.newton.tolerance");
+  if (!(svd_rcond >= 0.0) || !(svd_truncation >= 0.0))
+    throw Error("must not be negative", "controller.newton.svd");
+}
+
+Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::VectorXd& P,
+                        const Eigen::VectorXd& D, const Eigen::MatrixXd& Kt) {
+  const int n = model.n(), l = model.l();
+  if (Kt.rows() != l || Kt.cols() != n)
+    throw Error("Ktilde must be l x n = " + std::to_string(l) + " x " + std::to_string(n),
+                "controller.gains.K_tilde");
+  auto diag = [&](const Eigen::VectorXd& v, const char* f) {
+    if (v.size() == 1) return Eigen::VectorXd(Eigen::VectorXd::Constant(l, v[0]));
+    if (v.size() != l) throw Error("needs 1 or l = " + std::to_string(l) + " entries", f);
+    return v;
+  };
+  Eigen::MatrixXd H0(n, l);
+  model.input_matrix(q0, H0);
+  Gains g;
+  g.K_P = H0 * diag(P, "controller.gains.P").asDiagonal() * Kt;
+  g.K_D = H0 * diag(D, "controller.gains.D").asDiagonal() * Kt;
+  return g;
+}
+
+namespace {
+
+// Newton-Raphson with row/unknown equilibration, LU with an SVD fallback. `res(z, F)` and
+// `jac(z, J)` evaluate the system; everything else is preallocated workspace.
+template <class Res, class Jac>
+Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s, Eigen::MatrixXd& J,
+              Eigen::MatrixXd& Js, Eigen::VectorXd& F, Eigen::VectorXd& Fs, Eigen::VectorXd& dz,
+              Eigen::VectorXd& rs, Eigen::VectorXd& cs, Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+              Eigen::JacobiSVD<Eigen::MatrixXd>& svd, InverseDynamicsReport& rep) {
+  const Eigen::Index N = z.size();
+  rep.used_svd = false;
+  for (int it = 0;; ++it) {
+    res(z, F);
+    if (!F.allFinite()) {
+      rep.iterations = it;
+      return Status::NonFinite;
+    }
+    jac(z, J);
+    if (s.scaling) {
+      for (Eigen::Index i = 0; i < N; ++i) {
+        const double mx = J.row(i).cwiseAbs().maxCoeff();
+        rs[i] = mx > 0.0 ? 1.0 / mx : 1.0;
+      }
+      Js = rs.asDiagonal() * J;
+      for (Eigen::Index j = 0; j < N; ++j) {
+        const double mx = Js.col(j).cwiseAbs().maxCoeff();
+        cs[j] = mx > 0.0 ? 1.0 / mx : 1.0;
+      }
+      Js = Js * cs.asDiagonal();
+    } else {
+      rs.setOnes();
+      cs.setOnes();
+      Js = J;
+    }
+    Fs = rs.cwiseProduct(F);
+    rep.residual = Fs.cwiseAbs().maxCoeff();
+    rep.iterations = it;
+    if (rep.residual <= s.tolerance) return Status::Ok;
+    if (it >= s.max_iterations) return Status::MaxIterations;
+    lu.compute(Js);
+    // Condition estimate: ratio of the largest to the smallest pivot (a lower bound of the
+    // 2-norm condition number, allocation-free).
+    const auto piv = lu.matrixLU().diagonal().cwiseAbs();
+    const double pmax = piv.maxCoeff(), pmin = piv.minCoeff();
+    rep.condition = pmin > 0.0 ? pmax / pmin : INFINITY;
+    if (!(pmin > s.svd_rcond * pmax)) {
+      // Truncated SVD: drop singular values below svd_truncation * sigma_max.
+      svd.compute(Js);
+      const auto& sv = svd.singularValues();
+      if (!(sv[0] > 0.0) || !std::isfinite(sv[0])) return Status::SingularJacobian;
+      dz.noalias() = svd.matrixU().transpose() * Fs;
+      for (Eigen::Index i = 0; i < N; ++i)
+        dz[i] = sv[i] > s.svd_truncation * sv[0] ? -dz[i] / sv[i] : 0.0;
+      Fs.noalias() = svd.matrixV() * dz;  // reuse Fs as the scaled step
+      dz = Fs;
+      rep.used_svd = true;
+      rep.condition = sv[N - 1] > 0.0 ? sv[0] / sv[N - 1] : INFINITY;
+    } else {
+      dz.noalias() = lu.solve(Fs);
+      dz = -dz;
+    }
+    z += cs.cwiseProduct(dz);
+  }
+}
+
+void check_tensions(const Model& model, const Eigen::VectorXd& u, InverseDynamicsReport& rep) {
+  for (int k = 0; k < model.l(); ++k) {
+    if (model.inputs()[k]->tension_only() && !(u[k] > 0.0)) {
+      rep.status = Status::SlackCable;
+      rep.slack_input = k;
+      return;
+    }
+  }
+}
+
+// Plain Newton for the initialisation systems (allocating, run once).
+template <class Sys>
+Eigen::VectorXd solve_init(Eigen::VectorXd w, Sys&& sys, const char* what) {
+  Eigen::VectorXd F;
+  Eigen::MatrixXd J;
+  for (int it = 0; it < 50; ++it) {
+    sys(w, F, J);
+    Eigen::VectorXd r(J.rows()), c(J.cols());
+    for (Eigen::Index i = 0; i < J.rows(); ++i) {
+      const double mx = J.row(i).cwiseAbs().maxCoeff();
+      r[i] = mx > 0 ? 1 / mx : 1;
+    }
+    const Eigen::MatrixXd Jr = r.asDiagonal() * J;
+    for (Eigen::Index j = 0; j < J.cols(); ++j) {
+      const double mx = Jr.col(j).cwiseAbs().maxCoeff();
+      c[j] = mx > 0 ? 1 / mx : 1;
+    }
+    const Eigen::VectorXd Fr = r.cwiseProduct(F);
+    if (!Fr.allFinite()) break;
+    if (Fr.cwiseAbs().maxCoeff() < 1e-12) return w;
+    const Eigen::MatrixXd Js = Jr * c.asDiagonal();
+    w -= c.cwiseProduct(Js.completeOrthogonalDecomposition().solve(Fr));
+  }
+  throw Error(std::string("consistent initialisation did not converge (") + what +
+                  "): check the task's first values and the model's initial positions",
+              "task");
+}
+
+}  // namespace
+
+// ===== partitioned ==============================================================================
+
+PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const Task& task,
+                                                       const Gains& gains, double dt,
+                                                       const NewtonSettings& settings)
+    : model_(model), task_(task), gains_(gains), h_(dt), settings_(settings) {
+  settings_.validate();
+  task.validate(model, true);
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("must be positive", "controller.dt");
+  n_ = model.n();
+  m_ = model.m();
+  l_ = model.l();
+  nc_ = static_cast<int>(task.controlled.size());
+  nu_ = n_ - nc_;
+  N_ = 2 * nu_ + nc_ + m_;
+  if (gains.K_P.rows() != n_ || gains.K_P.cols() != n_ || gains.K_D.rows() != n_ ||
+      gains.K_D.cols() != n_)
+    throw Error("gain matrices must be n x n", "controller.gains");
+  ic_ = task.controlled;
+  iu_ = task.uncontrolled(n_);
+  Eigen::FullPivLU<Eigen::MatrixXd> mlu(model.mass_matrix());
+  if (!mlu.isInvertible())
+    throw Error(
+        "the partitioned formulation needs an invertible mass matrix (use the full "
+        "formulation)",
+        "controller.formulation");
+  Minv_ = mlu.inverse();
+  qu_prev_ = yu_prev_ = Eigen::VectorXd::Zero(nu_);
+  z_ = Eigen::VectorXd::Zero(N_);
+  qc_ = yc_ = ac_ = Eigen::VectorXd::Zero(nc_);
+  qm_ = vm_ = qd_ = vd_ = Eigen::VectorXd::Zero(n_);
+  u_ = Eigen::VectorXd::Zero(l_);
+  lambda_ = Eigen::VectorXd::Zero(m_);
+  Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
+  H_ = Eigen::MatrixXd::Zero(n_, l_);
+  K1_ = K2_ = G_ = AG_ = Eigen::MatrixXd::Zero(n_, n_);
+  J_ = Js_ = Eigen::MatrixXd::Zero(N_, N_);
+  R_ = AR_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
+  phi_ = tmp_m_ = Eigen::VectorXd::Zero(m_);
+  F_ = Fs_ = dz_ = rs_ = cs_ = Eigen::VectorXd::Zero(N_);
+  lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(N_);
+  svd_ = Eigen::JacobiSVD<Eigen::MatrixXd>(N_, N_, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  MH_ = Eigen::MatrixXd::Zero(n_, l_);
+  MPt_ = Eigen::MatrixXd::Zero(n_, m_);
+  MKD_ = Minv_ * gains.K_D;
+}
+
+void PartitionedInverseDynamics::assemble(const VecIn& z) {
+  for (int i = 0; i < nc_; ++i) {
+    qd_[ic_[i]] = qc_[i];
+    vd_[ic_[i]] = yc_[i];
+  }
+  for (int j = 0; j < nu_; ++j) {
+    qd_[iu_[j]] = z[j];
+    vd_[iu_[j]] = z[nu_ + j];
+  }
+  u_ = z.segment(2 * nu_, l_);
+  lambda_ = z.segment(2 * nu_ + l_, m_);
+}
+
+void PartitionedInverseDynamics::residual(const VecIn& z, VecOut F) {
+  assemble(z);
+  const double t = t_;
+  model_.constraint_jacobian(qd_, t, Phi_q_);
+  model_.input_matrix(qd_, H_);
+  model_.phi(qd_, t, phi_);
+  // R = -Phi_q^T lambda + Q_g + H u - K_P (q^d - q) - K_D (y^d - q')    (41), (42)
+  R_ = model_.gravity_force();
+  R_.noalias() -= Phi_q_.transpose() * lambda_;
+  R_.noalias() += H_ * u_;
+  tmp_n_ = qd_ - qm_;
+  R_.noalias() -= gains_.K_P * tmp_n_;
+  tmp_n_ = vd_ - vm_;
+  R_.noalias() -= gains_.K_D * tmp_n_;
+  AR_.noalias() = Minv_ * R_;
+  for (int j = 0; j < nu_; ++j) {
+    F[j] = z[j] - qu_prev_[j] - h_ * z[nu_ + j];               // (40)
+    F[nu_ + j] = z[nu_ + j] - yu_prev_[j] - h_ * AR_[iu_[j]];  // (41)
+  }
+  for (int i = 0; i < nc_; ++i) F[2 * nu_ + i] = ac_[i] - AR_[ic_[i]];  // (42), S_c
+  F.segment(2 * nu_ + nc_, m_) = phi_;                                  // (43)
+}
+
+void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
+  assemble(z);
+  const double t = t_;
+  model_.constraint_jacobian(qd_, t, Phi_q_);
+  model_.input_matrix(qd_, H_);
+  model_.dPhiT_lambda_dq(qd_, t, lambda_, K1_);
+  model_.dHu_dq(qd_, u_, K2_);
+  // G = d(Phi_q^T lambda - H u)/dq + K_P; the blocks of (45) are M^-1 G S_u etc.
+  G_ = K1_ - K2_ + gains_.K_P;
+  AG_.noalias() = Minv_ * G_;
+  MH_.noalias() = Minv_ * H_;
+  MPt_.noalias() = Minv_ * Phi_q_.transpose();
+  J.setZero();
+  const int cu = 2 * nu_, cl = 2 * nu_ + l_;
+  for (int j = 0; j < nu_; ++j) {
+    J(j, j) = 1.0;
+    J(j, nu_ + j) = -h_;
+    const int r = nu_ + j, a = iu_[j];
+    for (int k = 0; k < nu_; ++k) {
+      J(r, k) = h_ * AG_(a, iu_[k]);
+      J(r, nu_ + k) = (j == k ? 1.0 : 0.0) + h_ * MKD_(a, iu_[k]);
+    }
+    for (int c = 0; c < l_; ++c) J(r, cu + c) = -h_ * MH_(a, c);
+    for (int c = 0; c < m_; ++c) J(r, cl + c) = h_ * MPt_(a, c);
+  }
+  for (int i = 0; i < nc_; ++i) {
+    const int r = 2 * nu_ + i, a = ic_[i];
+    for (int k = 0; k < nu_; ++k) {
+      J(r, k) = AG_(a, iu_[k]);
+      J(r, nu_ + k) = MKD_(a, iu_[k]);
+    }
+    for (int c = 0; c < l_; ++c) J(r, cu + c) = -MH_(a, c);
+    for (int c = 0; c < m_; ++c) J(r, cl + c) = MPt_(a, c);
+  }
+  for (int r = 0; r < m_; ++r)
+    for (int k = 0; k < nu_; ++k) J(2 * nu_ + nc_ + r, k) = Phi_q_(r, iu_[k]);
+}
+
+void PartitionedInverseDynamics::initialise(double t0) {
+  // Quasi-static start: q_u'' = 0, so M S_c q_c'' + Phi_q^T lambda - Q_g - H u = 0 and
+  // phi = 0 determine (q_u, u, lambda): n + m equations, n_u + l + m = n + m unknowns.
+  Eigen::VectorXd q(n_);
+  // Uncontrolled accelerations of minimum norm that keep the acceleration-level constraints,
+  // Phi_q (S_c a_c + S_u a_u) + gamma = 0 (a rigid body's far point accelerates with it), at
+  // the configuration q with velocities of minimum norm likewise.
+  auto min_norm_u = [&](const Eigen::MatrixXd& Pq, const Eigen::VectorXd& rhs) {
+    Eigen::MatrixXd Au(m_, nu_);
+    for (int j = 0; j < nu_; ++j) Au.col(j) = Pq.col(iu_[j]);
+    return m_ > 0 ? Eigen::VectorXd(Au.completeOrthogonalDecomposition().solve(rhs))
+                  : Eigen::VectorXd(Eigen::VectorXd::Zero(nu_));
+  };
+  auto consistent_acc = [&](double t, const Eigen::VectorXd& qq) {
+    Eigen::VectorXd yc(nc_), ac(nc_), v = Eigen::VectorXd::Zero(n_), a = Eigen::VectorXd::Zero(n_);
+    task_.controlled_coordinates(t, 1, yc);
+    task_.controlled_coordinates(t, 2, ac);
+    Eigen::MatrixXd Pq(m_, n_);
+    Eigen::VectorXd pt(m_), gam(m_);
+    model_.constraint_jacobian(qq, t, Pq);
+    model_.phi_t(qq, t, pt);
+    for (int i = 0; i < nc_; ++i) v[ic_[i]] = yc[i];
+    Eigen::VectorXd yu = min_norm_u(Pq, -pt - Pq * v);
+    for (int j = 0; j < nu_; ++j) v[iu_[j]] = yu[j];
+    model_.gamma(qq, v, t, gam);
+    for (int i = 0; i < nc_; ++i) a[ic_[i]] = ac[i];
+    const Eigen::VectorXd au = min_norm_u(Pq, -gam - Pq * a);
+    for (int j = 0; j < nu_; ++j) a[iu_[j]] = au[j];
+    return a;
+  };
+  Eigen::VectorXd acc_fixed = Eigen::VectorXd::Zero(n_);
+  auto quasi_static = [&](double t, Eigen::VectorXd w) {
+    Eigen::VectorXd qc(nc_), ac(nc_), acc = acc_fixed;
+    task_.controlled_coordinates(t, 0, qc);
+    task_.controlled_coordinates(t, 2, ac);
+    for (int i = 0; i < nc_; ++i) acc[ic_[i]] = ac[i];
+    const Eigen::VectorXd Ma = model_.mass_matrix() * acc;
+    auto config = [&](const Eigen::VectorXd& ww) {
+      for (int i = 0; i < nc_; ++i) q[ic_[i]] = qc[i];
+      for (int j = 0; j < nu_; ++j) q[iu_[j]] = ww[j];
+    };
+    w = solve_init(
+        w,
+        [&](const Eigen::VectorXd& ww, Eigen::VectorXd& F, Eigen::MatrixXd& J) {
+          config(ww);
+          const Eigen::VectorXd u = ww.segment(nu_, l_), lam = ww.segment(nu_ + l_, m_);
+          Eigen::MatrixXd Pq(m_, n_), H(n_, l_), K1(n_, n_), K2(n_, n_);
+          Eigen::VectorXd ph(m_);
+          model_.constraint_jacobian(q, t, Pq);
+          model_.input_matrix(q, H);
+          model_.phi(q, t, ph);
+          model_.dPhiT_lambda_dq(q, t, lam, K1);
+          model_.dHu_dq(q, u, K2);
+          F.resize(n_ + m_);
+          F.head(n_) = Ma + Pq.transpose() * lam - model_.gravity_force() - H * u;
+          F.tail(m_) = ph;
+          J = Eigen::MatrixXd::Zero(n_ + m_, nu_ + l_ + m_);
+          const Eigen::MatrixXd K = K1 - K2;
+          for (int j = 0; j < nu_; ++j) {
+            J.block(0, j, n_, 1) = K.col(iu_[j]);
+            J.block(n_, j, m_, 1) = Pq.col(iu_[j]);
+          }
+          J.block(0, nu_, n_, l_) = -H;
+          J.block(0, nu_ + l_, n_, m_) = Pq.transpose();
+        },
+        "partitioned");
+    config(w);
+    return w;
+  };
+  Eigen::VectorXd w0 = Eigen::VectorXd::Zero(nu_ + l_ + m_);
+  for (int j = 0; j < nu_; ++j) w0[j] = model_.initial_positions()[iu_[j]];
+  w0 = quasi_static(t0, w0);
+  // second pass with the uncontrolled accelerations the constraints demand
+  acc_fixed = consistent_acc(t0, q);
+  w0 = quasi_static(t0, w0);
+  // Velocities as backward Euler would have left them had the previous step been quasi-static
+  // too: y_u = (q_u(t0) - q_u(t0 - h)) / h. Any other value makes the second differences of
+  // the next steps (the climber's acceleration) spike: a 2 mm/s mismatch gives tens of N.
+  Eigen::VectorXd w1 = quasi_static(t0 - h_, w0);
+  acc_fixed = consistent_acc(t0 - h_, q);
+  w1 = quasi_static(t0 - h_, w1);
+  acc_fixed = consistent_acc(t0, q);
+  const Eigen::VectorXd yu = (w0.head(nu_) - w1.head(nu_)) / h_;
+  w0 = quasi_static(t0, w0);  // leaves q at t0
+  t_ = t0;
+  task_.controlled_coordinates(t0, 0, qc_);
+  task_.controlled_coordinates(t0, 1, yc_);
+  task_.controlled_coordinates(t0, 2, ac_);
+  z_.segment(0, nu_) = w0.head(nu_);
+  z_.segment(nu_, nu_) = yu;
+  z_.segment(2 * nu_, l_) = w0.segment(nu_, l_);
+  z_.segment(2 * nu_ + l_, m_) = w0.segment(nu_ + l_, m_);
+  qu_prev_ = w0.head(nu_);
+  yu_prev_ = yu;
+  assemble(z_);
+  report_ = InverseDynamicsReport{};
+  check_tensions(model_, u_, report_);
+}
+
+Status PartitionedInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
+  report_.slack_input = -1;
+  if (!q_measured.allFinite() || !v_measured.allFinite()) {
+    report_.status = Status::NonFinite;
+    return report_.status;
+  }
+  qm_ = q_measured;
+  vm_ = v_measured;
+  t_ += h_;
+  task_.controlled_coordinates(t_, 0, qc_);
+  task_.controlled_coordinates(t_, 1, yc_);
+  task_.controlled_coordinates(t_, 2, ac_);
+  // warm start: the previous solution, positions extrapolated by h y_u
+  z_.head(nu_) = qu_prev_ + h_ * yu_prev_;
+  auto res = [this](const Eigen::VectorXd& z, Eigen::VectorXd& F) { residual(z, F); };
+  auto jac = [this](const Eigen::VectorXd& z, Eigen::MatrixXd& J) { jacobian(z, J); };
+  report_.status =
+      newton(z_, res, jac, settings_, J_, Js_, F_, Fs_, dz_, rs_, cs_, lu_, svd_, report_);
+  assemble(z_);
+  if (report_.status == Status::Ok) {
+    check_tensions(model_, u_, report_);
+    qu_prev_ = z_.head(nu_);
+    yu_prev_ = z_.segment(nu_, nu_);
+  }
+  return report_.status;
+}
+
+Eigen::VectorXd PartitionedInverseDynamics::memory() const {
+  Eigen::VectorXd m(2 * nu_);
+  m << qu_prev_, yu_prev_;
+  return m;
+}
+
+void PartitionedInverseDynamics::set_memory(double t, const VecIn& memory, const VecIn& z) {
+  t_ = t;
+  qu_prev_ = memory.head(nu_);
+  yu_prev_ = memory.tail(nu_);
+  z_ = z;
+}
+
+// ===== full ===================================================================================
+
+FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, const Gains& gains,
+                                         double dt, const NewtonSettings& settings)
+    : model_(model), task_(task), gains_(gains), h_(dt), settings_(settings) {
+  settings_.validate();
+  task.validate(model, false);
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("must be positive", "controller.dt");
+  n_ = model.n();
+  m_ = model.m();
+  l_ = model.l();
+  N_ = 2 * n_ + l_ + m_;
+  if (gains.K_P.rows() != n_ || gains.K_P.cols() != n_ || gains.K_D.rows() != n_ ||
+      gains.K_D.cols() != n_)
+    throw Error("gain matrices must be n x n", "controller.gains");
+  q_prev_ = y_prev_ = qm_ = vm_ = qd_ = vd_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
+  z_ = F_ = Fs_ = dz_ = rs_ = cs_ = Eigen::VectorXd::Zero(N_);
+  p_ = hq_ = Eigen::VectorXd::Zero(l_);
+  u_ = Eigen::VectorXd::Zero(l_);
+  lambda_ = phi_ = Eigen::VectorXd::Zero(m_);
+  Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
+  H_ = Eigen::MatrixXd::Zero(n_, l_);
+  K1_ = K2_ = Eigen::MatrixXd::Zero(n_, n_);
+  J_ = Js_ = Eigen::MatrixXd::Zero(N_, N_);
+  lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(N_);
+  svd_ = Eigen::JacobiSVD<Eigen::MatrixXd>(N_, N_, Eigen::ComputeFullU | Eigen::ComputeFullV);
+}
+
+void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
+  const auto q = z.segment(0, n_), y = z.segment(n_, n_);
+  const auto u = z.segment(2 * n_, l_), lam = z.segment(2 * n_ + l_, m_);
+  qd_ = q;
+  model_.constraint_jacobian(qd_, t_, Phi_q_);
+  model_.input_matrix(qd_, H_);
+  model_.phi(qd_, t_, phi_);
+  model_.outputs(qd_, hq_);
+  F.segment(0, n_) = q - q_prev_ - h_ * y;
+  auto G2 = F.segment(n_, n_);
+  tmp_n_ = (y - y_prev_) / h_;
+  G2.noalias() = model_.mass_matrix() * tmp_n_;
+  G2.noalias() += Phi_q_.transpose() * lam;
+  G2 -= model_.gravity_force();
+  G2.noalias() -= H_ * u;
+  tmp_n_ = q - qm_;
+  G2.noalias() += gains_.K_P * tmp_n_;
+  tmp_n_ = y - vm_;
+  G2.noalias() += gains_.K_D * tmp_n_;
+  F.segment(2 * n_, m_) = phi_;
+  F.segment(2 * n_ + m_, l_) = hq_ - p_;
+}
+
+void FullInverseDynamics::jacobian(const VecIn& z, MatOut J) {
+  qd_ = z.segment(0, n_);
+  u_ = z.segment(2 * n_, l_);
+  lambda_ = z.segment(2 * n_ + l_, m_);
+  model_.constraint_jacobian(qd_, t_, Phi_q_);
+  model_.input_matrix(qd_, H_);
+  model_.dPhiT_lambda_dq(qd_, t_, lambda_, K1_);
+  model_.dHu_dq(qd_, u_, K2_);
+  J.setZero();
+  J.block(0, 0, n_, n_).setIdentity();
+  J.block(0, n_, n_, n_).diagonal().setConstant(-h_);
+  J.block(n_, 0, n_, n_) = K1_ - K2_ + gains_.K_P;
+  J.block(n_, n_, n_, n_) = model_.mass_matrix() / h_ + gains_.K_D;
+  J.block(n_, 2 * n_, n_, l_) = -H_;
+  J.block(n_, 2 * n_ + l_, n_, m_) = Phi_q_.transpose();
+  J.block(2 * n_, 0, m_, n_) = Phi_q_;
+  J.block(2 * n_ + m_, 0, l_, n_) = model_.output_matrix();
+}
+
+void FullInverseDynamics::initialise(double t0) {
+  // Quasi-static start: q'' = 0; (q, u, lambda) from the equations of motion at rest, phi = 0
+  // and h(q) = p(t).
+  auto quasi_static = [&](double t, Eigen::VectorXd w) {
+    Eigen::VectorXd p(l_);
+    task_.desired_outputs(t, 0, p);
+    return solve_init(
+        w,
+        [&](const Eigen::VectorXd& ww, Eigen::VectorXd& F, Eigen::MatrixXd& J) {
+          const Eigen::VectorXd q = ww.head(n_), u = ww.segment(n_, l_), lam = ww.tail(m_);
+          Eigen::MatrixXd Pq(m_, n_), H(n_, l_), K1(n_, n_), K2(n_, n_);
+          Eigen::VectorXd ph(m_), hq(l_);
+          model_.constraint_jacobian(q, t, Pq);
+          model_.input_matrix(q, H);
+          model_.phi(q, t, ph);
+          model_.outputs(q, hq);
+          model_.dPhiT_lambda_dq(q, t, lam, K1);
+          model_.dHu_dq(q, u, K2);
+          F.resize(n_ + m_ + l_);
+          F.head(n_) = Pq.transpose() * lam - model_.gravity_force() - H * u;
+          F.segment(n_, m_) = ph;
+          F.tail(l_) = hq - p;
+          J = Eigen::MatrixXd::Zero(n_ + m_ + l_, n_ + l_ + m_);
+          J.block(0, 0, n_, n_) = K1 - K2;
+          J.block(0, n_, n_, l_) = -H;
+          J.block(0, n_ + l_, n_, m_) = Pq.transpose();
+          J.block(n_, 0, m_, n_) = Pq;
+          J.block(n_ + m_, 0, l_, n_) = model_.output_matrix();
+        },
+        "full");
+  };
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(n_ + l_ + m_);
+  w.head(n_) = model_.initial_positions();
+  w = quasi_static(t0, w);
+  // velocities as backward Euler would have left them (see the partitioned formulation)
+  const Eigen::VectorXd w1 = quasi_static(t0 - h_, w);
+  const Eigen::VectorXd q = w.head(n_), y = (q - w1.head(n_)) / h_;
+  t_ = t0;
+  task_.desired_outputs(t0, 0, p_);
+  z_ << q, y, w.segment(n_, l_), w.tail(m_);
+  q_prev_ = q;
+  y_prev_ = y;
+  qd_ = q;
+  vd_ = y;
+  u_ = w.segment(n_, l_);
+  lambda_ = w.tail(m_);
+  report_ = InverseDynamicsReport{};
+  check_tensions(model_, u_, report_);
+}
+
+Status FullInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
+  report_.slack_input = -1;
+  if (!q_measured.allFinite() || !v_measured.allFinite()) {
+    report_.status = Status::NonFinite;
+    return report_.status;
+  }
+  qm_ = q_measured;
+  vm_ = v_measured;
+  t_ += h_;
+  task_.desired_outputs(t_, 0, p_);
+  z_.head(n_) = q_prev_ + h_ * y_prev_;
+  auto res = [this](const Eigen::VectorXd& z, Eigen::VectorXd& F) { residual(z, F); };
+  auto jac = [this](const Eigen::VectorXd& z, Eigen::MatrixXd& J) { jacobian(z, J); };
+  report_.status =
+      newton(z_, res, jac, settings_, J_, Js_, F_, Fs_, dz_, rs_, cs_, lu_, svd_, report_);
+  qd_ = z_.head(n_);
+  vd_ = z_.segment(n_, n_);
+  u_ = z_.segment(2 * n_, l_);
+  lambda_ = z_.segment(2 * n_ + l_, m_);
+  if (report_.status == Status::Ok) {
+    check_tensions(model_, u_, report_);
+    q_prev_ = qd_;
+    y_prev_ = vd_;
+  }
+  return report_.status;
+}
+
+Eigen::VectorXd FullInverseDynamics::memory() const {
+  Eigen::VectorXd m(2 * n_);
+  m << q_prev_, y_prev_;
+  return m;
+}
+
+void FullInverseDynamics::set_memory(double t, const VecIn& memory, const VecIn& z) {
+  t_ = t;
+  q_prev_ = memory.head(n_);
+  y_prev_ = memory.tail(n_);
+  z_ = z;
+}
+
+}  // namespace underact

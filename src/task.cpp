@@ -1,0 +1,60 @@
+#include "underact/task.hpp"
+
+#include <algorithm>
+
+#include "underact/error.hpp"
+
+namespace underact {
+
+std::vector<int> Task::uncontrolled(int n) const {
+  std::vector<int> u;
+  for (int i = 0; i < n; ++i)
+    if (std::find(controlled.begin(), controlled.end(), i) == controlled.end()) u.push_back(i);
+  return u;
+}
+
+void Task::desired_outputs(double t, int k, Eigen::VectorXd& out) const {
+  for (size_t i = 0; i < outputs.size(); ++i)
+    out[static_cast<Eigen::Index>(i)] = outputs[i]->derivative(t, k);
+}
+
+void Task::controlled_coordinates(double t, int k, Eigen::VectorXd& out) const {
+  out.setZero();
+  for (size_t j = 0; j < outputs.size(); ++j) {
+    const double pj = outputs[j]->derivative(t, k);
+    for (Eigen::Index i = 0; i < out.size(); ++i) out[i] += C(i, static_cast<Eigen::Index>(j)) * pj;
+  }
+  if (k == 0) out += c0;
+}
+
+void Task::validate(const Model& model, bool partitioned) const {
+  if (static_cast<int>(outputs.size()) != model.output_count())
+    throw Error("the task gives " + std::to_string(outputs.size()) +
+                    " desired outputs, the model declares " + std::to_string(model.output_count()),
+                "task.outputs");
+  for (const auto& p : outputs)
+    if (!p) throw Error("missing trajectory", "task.outputs");
+  if (model.output_count() != model.l())
+    throw Error("computed-torque control needs as many servo outputs (" +
+                    std::to_string(model.output_count()) + ") as inputs (" +
+                    std::to_string(model.l()) + ")",
+                "task.outputs");
+  if (!partitioned) return;
+  if (static_cast<int>(controlled.size()) != model.l())
+    throw Error("the partitioned formulation needs as many controlled coordinates as inputs (" +
+                    std::to_string(model.l()) + "), got " + std::to_string(controlled.size()),
+                "task.controlled");
+  for (size_t i = 0; i < controlled.size(); ++i) {
+    if (controlled[i] < 0 || controlled[i] >= model.n())
+      throw Error("coordinate index out of range", "task.controlled");
+    for (size_t j = 0; j < i; ++j)
+      if (controlled[j] == controlled[i])
+        throw Error("coordinate '" + model.coordinate_names()[controlled[i]] + "' listed twice",
+                    "task.controlled");
+  }
+  if (C.rows() != static_cast<Eigen::Index>(controlled.size()) ||
+      C.cols() != model.output_count() || c0.size() != C.rows())
+    throw Error("C must be n_c x outputs and c0 n_c", "task.controlled");
+}
+
+}  // namespace underact
