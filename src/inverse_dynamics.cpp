@@ -10,6 +10,7 @@ namespace underact {
 void NewtonSettings::validate() const {
   if (max_iterations < 1) throw Error("must be >= 1", "controller.newton.max_iterations");
   if (!(tolerance > 0.0)) throw Error("must be positive", "controller.newton.tolerance");
+  if (!(step_tolerance > 0.0)) throw Error("must be positive", "controller.newton.step_tolerance");
   if (!(svd_rcond >= 0.0) || !(svd_truncation >= 0.0))
     throw Error("must not be negative", "controller.newton.svd");
 }
@@ -44,6 +45,7 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s,
               Eigen::JacobiSVD<Eigen::MatrixXd>& svd, InverseDynamicsReport& rep) {
   const Eigen::Index N = z.size();
   rep.used_svd = false;
+  double last_step = INFINITY;  // relative size of the last update
   for (int it = 0;; ++it) {
     res(z, F);
     if (!F.allFinite()) {
@@ -70,7 +72,11 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s,
     Fs = rs.cwiseProduct(F);
     rep.residual = Fs.cwiseAbs().maxCoeff();
     rep.iterations = it;
-    if (rep.residual <= s.tolerance) return Status::Ok;
+    // Converged when the residual is small AND the last update was: the Newton matrix is badly
+    // conditioned (about dt^-6), so a small residual alone leaves errors of cond * residual in
+    // the most sensitive unknowns (the climber force); after a step of relative size d the
+    // error is O(d^2).
+    if (rep.residual <= s.tolerance && last_step <= s.step_tolerance) return Status::Ok;
     if (it >= s.max_iterations) return Status::MaxIterations;
     lu.compute(Js);
     // Condition estimate: ratio of the largest to the smallest pivot (a lower bound of the
@@ -94,7 +100,11 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s,
       dz.noalias() = lu.solve(Fs);
       dz = -dz;
     }
-    z += cs.cwiseProduct(dz);
+    dz = cs.cwiseProduct(dz);
+    last_step = 0.0;
+    for (Eigen::Index i = 0; i < N; ++i)
+      last_step = std::max(last_step, std::abs(dz[i]) / std::max(1.0, std::abs(z[i])));
+    z += dz;
   }
 }
 
@@ -469,11 +479,31 @@ void FullInverseDynamics::jacobian(const VecIn& z, MatOut J) {
 }
 
 void FullInverseDynamics::initialise(double t0) {
-  // Quasi-static start: q'' = 0; (q, u, lambda) from the equations of motion at rest, phi = 0
-  // and h(q) = p(t).
+  // Quasi-static start: (q, u, lambda) from the equations of motion with the accelerations of
+  // minimum norm the constraints and outputs allow, phi = 0 and h(q) = p(t).
+  // Accelerations of minimum norm consistent with the constraints and the outputs,
+  // [Phi_q; A_h] a = [-gamma; p''], at q with velocities likewise.
+  Eigen::VectorXd acc = Eigen::VectorXd::Zero(n_);
+  auto consistent = [&](double t, const Eigen::VectorXd& q, int order) {
+    Eigen::MatrixXd Pq(m_, n_), A(m_ + l_, n_);
+    Eigen::VectorXd pt(m_), pd(l_), pdd(l_), gam(m_), rhs(m_ + l_);
+    model_.constraint_jacobian(q, t, Pq);
+    model_.phi_t(q, t, pt);
+    task_.desired_outputs(t, 1, pd);
+    task_.desired_outputs(t, 2, pdd);
+    A << Pq, model_.output_matrix();
+    const auto cod = A.completeOrthogonalDecomposition();
+    rhs << -pt, pd;
+    const Eigen::VectorXd v = cod.solve(rhs);
+    if (order == 1) return v;
+    model_.gamma(q, v, t, gam);
+    rhs << -gam, pdd;
+    return Eigen::VectorXd(cod.solve(rhs));
+  };
   auto quasi_static = [&](double t, Eigen::VectorXd w) {
     Eigen::VectorXd p(l_);
     task_.desired_outputs(t, 0, p);
+    const Eigen::VectorXd Ma = model_.mass_matrix() * acc;
     return solve_init(
         w,
         [&](const Eigen::VectorXd& ww, Eigen::VectorXd& F, Eigen::MatrixXd& J) {
@@ -487,7 +517,7 @@ void FullInverseDynamics::initialise(double t0) {
           model_.dPhiT_lambda_dq(q, t, lam, K1);
           model_.dHu_dq(q, u, K2);
           F.resize(n_ + m_ + l_);
-          F.head(n_) = Pq.transpose() * lam - model_.gravity_force() - H * u;
+          F.head(n_) = Ma + Pq.transpose() * lam - model_.gravity_force() - H * u;
           F.segment(n_, m_) = ph;
           F.tail(l_) = hq - p;
           J = Eigen::MatrixXd::Zero(n_ + m_ + l_, n_ + l_ + m_);
@@ -502,8 +532,12 @@ void FullInverseDynamics::initialise(double t0) {
   Eigen::VectorXd w = Eigen::VectorXd::Zero(n_ + l_ + m_);
   w.head(n_) = model_.initial_positions();
   w = quasi_static(t0, w);
+  acc = consistent(t0, w.head(n_), 2);
+  w = quasi_static(t0, w);
   // velocities as backward Euler would have left them (see the partitioned formulation)
+  acc = consistent(t0 - h_, w.head(n_), 2);
   const Eigen::VectorXd w1 = quasi_static(t0 - h_, w);
+  acc = consistent(t0, w.head(n_), 2);
   const Eigen::VectorXd q = w.head(n_), y = (q - w1.head(n_)) / h_;
   t_ = t0;
   task_.desired_outputs(t0, 0, p_);

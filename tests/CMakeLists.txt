@@ -10,6 +10,7 @@ add_executable(underact_tests
   test_bad_input.cpp
   test_trajectory.cpp
   test_closed_form.cpp
+  test_inverse_dynamics.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})
@@ -25,7 +26,7 @@ set(EX ${PROJECT_SOURCE_DIR}/examples)
 set(CLI $<TARGET_FILE:underact_cli>)
 function(cli_test name code regex)
   add_test(NAME cli.${name} COMMAND bash ${EXPECT} ${code} "${regex}" ${CLI} ${ARGN})
-  set_tests_properties(cli.${name} PROPERTIES LABELS "cli;bad_input")
+  set_tests_properties(cli.${name} PROPERTIES LABELS "cli;bad_input" ENVIRONMENT UNDERACT_NO_PLOTS=1)
 endfunction()
 cli_test(check_acroboter 0 "n \\(coordinates\\) +7.*m \\(constraints\\) +1.*l \\(inputs\\) +4.*degrees of freedom +6.*under-actuation +2" check ${EX}/acroboter_planar.yaml)
 cli_test(check_crane 0 "under-actuation +1" check ${EX}/overhead_crane.yaml)
@@ -71,3 +72,26 @@ add_test(NAME scenario.pendulum_fig3_summary COMMAND /usr/bin/python3 ${CMAKE_CU
 set_tests_properties(scenario.pendulum_fig3_summary PROPERTIES DEPENDS scenario.pendulum_fig3)
 cli_test(closed_form_slack 1 "single pendulum: a cable would go slack at t = 0.5 s" closed-form ${DATA}/bad/slack_path.yaml -o ${CF_OUT}/slack)
 cli_test(bad_trajectory_kind 2 "bad_trajectory.yaml:7: field 'closed_form.path.x.kind': unknown trajectory kind 'spline'" closed-form ${DATA}/bad/bad_trajectory.yaml -o ${CF_OUT}/bad)
+
+# The Section 6 scenario end to end: the SPEC section 5 figures from the tool's own summary.
+# Tolerances are the SPEC's; the values reached are quoted in the issue notes.
+add_test(NAME scenario.acroboter_simulate COMMAND ${CMAKE_COMMAND} -E env UNDERACT_NO_PLOTS=1
+  ${CLI} simulate ${EX}/acroboter_planar.yaml -o ${CF_OUT}/acroboter)
+add_test(NAME scenario.acroboter_spec_figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
+  ${CF_OUT}/acroboter/summary.json
+  "s['status'] == 'ok'"
+  "abs(s['t_end'] - 12) < 1e-9"
+  "s['constraint_violation_max_after_1s'] < 1e-10"
+  "s['cable_tension_min'] > 20"
+  "s['input_abs_max']['F_L'] < 10"
+  "s['output_error_abs_max_last_1s']['z'] < 1e-3"
+  "s['output_error_abs_max_last_1s']['x'] < 1e-3"
+  "s['output_error_abs_max']['tilt'] < 5e-3"
+  "s['newton_iterations_max'] <= 20")
+set_tests_properties(scenario.acroboter_spec_figures PROPERTIES DEPENDS scenario.acroboter_simulate)
+cli_test(paper_gains_diverge 1 "diverged at t = [0-9.]+ s: max \\|q - q\\^d\\|" simulate ${EX}/acroboter_planar_paper_gains.yaml -o ${CF_OUT}/paper_gains)
+add_test(NAME cli.paper_gains_partial_results COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
+  ${CF_OUT}/paper_gains/summary.json "s['status_code'] == 'diverged'" "2 < s['t_end'] < 12" "s['steps'] > 100")
+set_tests_properties(cli.paper_gains_partial_results PROPERTIES DEPENDS cli.paper_gains_diverge)
+cli_test(stability_default 0 "spectral radius 0\\.9[0-9]+: asymptotically stable" stability ${EX}/acroboter_planar.yaml)
+cli_test(stability_paper_gains 0 "spectral radius 1\\.[0-9]+: UNSTABLE.*moves most: z[34] \\(1\\.00\\), z[34] \\(1\\.00, [+-]180 deg\\)" stability ${EX}/acroboter_planar_paper_gains.yaml)

@@ -6,4 +6,4 @@ target_link_libraries(underact_cli PRIVATE underact::underact CLI11::CLI11 nlohm
 target_compile_options(underact_cli PRIVATE ${UNDERACT_WARNINGS})
 install(TARGETS underact_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_compile_definitions(underact_cli PRIVATE UNDERACT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts" UNDERACT_INSTALLED_SCRIPTS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/underact/scripts")
-install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_timeseries.py ${PROJECT_SOURCE_DIR}/scripts/plot_closed_form.py DESTINATION ${CMAKE_INSTALL_DATADIR}/underact/scripts)
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_timeseries.py ${PROJECT_SOURCE_DIR}/scripts/plot_closed_form.py ${PROJECT_SOURCE_DIR}/scripts/plot_fig5.py DESTINATION ${CMAKE_INSTALL_DATADIR}/underact/scripts)

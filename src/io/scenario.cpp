@@ -229,11 +229,15 @@ ControlScenario load_control_scenario(const std::string& file) {
     }
   }
   if (const YAML::Node nw = ctl["newton"]; nw.IsDefined()) {
-    r.check_keys(nw, {"max_iterations", "tolerance", "svd_rcond", "svd_truncation", "scaling"},
-                 "controller.newton");
+    r.check_keys(
+        nw,
+        {"max_iterations", "tolerance", "step_tolerance", "svd_rcond", "svd_truncation", "scaling"},
+        "controller.newton");
     if (nw["max_iterations"].IsDefined())
       s.newton.max_iterations = r.integer(nw["max_iterations"], "controller.newton.max_iterations");
     s.newton.tolerance = r.number(nw, "tolerance", "controller.newton", s.newton.tolerance);
+    s.newton.step_tolerance =
+        r.number(nw, "step_tolerance", "controller.newton", s.newton.step_tolerance);
     s.newton.svd_rcond = r.number(nw, "svd_rcond", "controller.newton", s.newton.svd_rcond);
     s.newton.svd_truncation =
         r.number(nw, "svd_truncation", "controller.newton", s.newton.svd_truncation);

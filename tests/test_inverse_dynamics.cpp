@@ -1,0 +1,226 @@
+// The computed-torque controller: Jacobian (45) against finite differences, convergence of the
+// feedforward to the double-pendulum closed form, agreement of the two formulations,
+// consistent initialisation, stability of the sampled closed loop.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "helpers.hpp"
+#include "underact/closed_form.hpp"
+#include "underact/io/scenario.hpp"
+#include "underact/stability.hpp"
+
+using namespace underact;
+
+namespace {
+
+io::ControlScenario scenario(const char* name) {
+  return io::load_control_scenario(test::example(name));
+}
+
+Gains zero_gains(int n) {
+  return {Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
+}
+
+// Max |x1^d - x1 of the double-pendulum closed form| of a feedforward run over [0, 12] s.
+struct FeedforwardRun {
+  double climber_error = 0.0;
+  Eigen::MatrixXd u, qd;  // rows: samples at multiples of 0.04 s
+  bool ok = true;
+};
+
+FeedforwardRun feedforward(const io::ControlScenario& s, const std::string& formulation,
+                           double dt) {
+  io::ControlScenario sc = s;
+  sc.formulation = formulation;
+  const Gains g = zero_gains(s.model->n());
+  auto ctrl = io::make_solver(sc, s.task, g, dt);
+  ctrl->initialise(0.0);
+  FeedforwardRun r;
+  const int every = static_cast<int>(std::lround(0.04 / dt));
+  const long steps = std::lround(12.0 / dt);
+  r.u.resize(steps / every + 1, s.model->l());
+  r.qd.resize(steps / every + 1, s.model->n());
+  const auto& R = s.reference;
+  for (long k = 0; k <= steps; ++k) {
+    if (k > 0) {
+      const Eigen::VectorXd qd = ctrl->q_desired(), vd = ctrl->v_desired();
+      if (ctrl->step(qd, vd) != Status::Ok) {
+        r.ok = false;
+        return r;
+      }
+    }
+    const double t = ctrl->t();
+    const PendulumPath p{s.task.outputs[R.x]->expand(t), Taylor::constant(0.0),
+                         s.task.outputs[R.z]->expand(t), s.task.outputs[R.h_cc]->expand(t)};
+    DoublePendulumSolution d;
+    EXPECT_EQ(solve_double_pendulum(p, R.m_su, R.m_cc, R.g, d), Status::Ok);
+    r.climber_error =
+        std::max(r.climber_error, std::abs(ctrl->q_desired()[R.climber] - d.x_cu.c[0]));
+    if (k % every == 0) {
+      r.u.row(k / every) = ctrl->u().transpose();
+      r.qd.row(k / every) = ctrl->q_desired().transpose();
+    }
+  }
+  return r;
+}
+
+void check_jacobian(InverseDynamicsSolver& c, unsigned seed) {
+  // Central differences of the residual (44) with step 1e-6 (unknowns of order 1e-2..1e2):
+  // truncation ~1e-12 |F'''|, round-off ~1e-16 |F| / 1e-6 ~ 1e-8 for |F| ~ 1e2. Tolerance 1e-6
+  // relative to max(1, |J|); a wrong block or sign of (45) shows as an O(1) error.
+  std::mt19937 rng(seed);
+  const int N = c.unknowns();
+  const Eigen::VectorXd z0 = c.z();
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd z =
+        z0 +
+        test::random_vector(rng, N, 1e-2).cwiseProduct(z0.cwiseAbs() + Eigen::VectorXd::Ones(N));
+    Eigen::MatrixXd J(N, N), Jfd(N, N);
+    Eigen::VectorXd fp(N), fm(N);
+    c.jacobian(z, J);
+    const double h = 1e-6;
+    for (int j = 0; j < N; ++j) {
+      Eigen::VectorXd zp = z, zm = z;
+      zp[j] += h;
+      zm[j] -= h;
+      c.residual(zp, fp);
+      c.residual(zm, fm);
+      Jfd.col(j) = (fp - fm) / (2 * h);
+    }
+    const double err = (J - Jfd).cwiseAbs().maxCoeff();
+    EXPECT_LT(err, 1e-6 * std::max(1.0, J.cwiseAbs().maxCoeff())) << "trial " << trial;
+  }
+}
+
+}  // namespace
+
+TEST(InverseDynamics, AnalyticJacobianMatchesFiniteDifferences) {
+  const auto s = scenario("acroboter_planar.yaml");
+  for (const char* f : {"partitioned", "full"}) {
+    io::ControlScenario sc = s;
+    sc.formulation = f;
+    auto c = io::make_solver(sc, s.task, s.gains, 0.01);
+    c->initialise(0.0);
+    // a few closed-loop-like steps with a perturbed measurement, so that the PD terms act
+    Eigen::VectorXd q = c->q_desired(), v = c->v_desired();
+    q[3] += 0.01;
+    q[5] += 0.01;
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(c->step(q, v), Status::Ok) << f;
+    check_jacobian(*c, 5);
+  }
+}
+
+TEST(InverseDynamics, FeedforwardClimberConvergesToTheDoublePendulumClosedForm) {
+  // SPEC section 5: below 2.5e-3 m at dt = 0.01 s, and first order in dt.
+  const auto s = scenario("acroboter_planar.yaml");
+  const double dts[] = {0.04, 0.02, 0.01, 0.005};
+  double err[4];
+  for (int i = 0; i < 4; ++i) {
+    const auto r = feedforward(s, "partitioned", dts[i]);
+    ASSERT_TRUE(r.ok) << "dt " << dts[i];
+    err[i] = r.climber_error;
+  }
+  std::cout << "[ figures  ] max |x1^d - x1 double closed form|: ";
+  for (int i = 0; i < 4; ++i) std::cout << "dt " << dts[i] << ": " << err[i] << "  ";
+  std::cout << "\n[ figures  ] ratios " << err[0] / err[1] << " " << err[1] / err[2] << " "
+            << err[2] / err[3] << "\n";
+  EXPECT_LT(err[2], 2.5e-3);
+  for (int i = 0; i < 3; ++i) {
+    // first order: halving dt halves the error (ratio 2; accept 1.7 .. 2.3)
+    EXPECT_GT(err[i] / err[i + 1], 1.7);
+    EXPECT_LT(err[i] / err[i + 1], 2.3);
+  }
+}
+
+TEST(InverseDynamics, WorksFromDt0002To005) {
+  const auto s = scenario("acroboter_planar.yaml");
+  for (double dt : {0.002, 0.05}) {
+    const auto r = feedforward(s, "partitioned", dt);
+    EXPECT_TRUE(r.ok) << "dt " << dt;
+    EXPECT_LT(r.climber_error, 0.02) << "dt " << dt;
+  }
+}
+
+TEST(InverseDynamics, PartitionedAndFullFormulationsAgreeToFirstOrder) {
+  const auto s = scenario("acroboter_planar.yaml");
+  double du[2], dq[2];
+  const double dts[] = {0.01, 0.005};
+  for (int i = 0; i < 2; ++i) {
+    const auto a = feedforward(s, "partitioned", dts[i]);
+    const auto b = feedforward(s, "full", dts[i]);
+    ASSERT_TRUE(a.ok && b.ok);
+    // Inputs compared from t = 0.12 s on: the two quasi-static starts differ by O(dt) in the
+    // controller memory, which the second differences turn into a start-up wiggle of a few
+    // steps (|F_L| <= 3.3 N at dt = 0.005) before it dies out.
+    const Eigen::Index r0 = 3, rows = a.u.rows() - r0;
+    du[i] = (a.u.bottomRows(rows) - b.u.bottomRows(rows)).cwiseAbs().maxCoeff();
+    dq[i] = (a.qd - b.qd).cwiseAbs().maxCoeff();
+  }
+  std::cout << "[ figures  ] partitioned vs full: max |du| " << du[0] << " N, " << du[1]
+            << " N; max |dq| " << dq[0] << " m, " << dq[1] << " m (dt 0.01, 0.005)\n";
+  EXPECT_LT(dq[0], 5e-3);
+  EXPECT_GT(dq[0] / dq[1], 1.6);  // O(dt)
+  EXPECT_GT(du[0] / du[1], 1.6);
+}
+
+TEST(InverseDynamics, ConsistentInitialisationAvoidsTheStartUpSpike) {
+  // A naive start, the controller's memory at H0 at rest while the task starts at
+  // x^d(0) = -0.239 m, against the consistent quasi-static start.
+  const auto s = scenario("acroboter_planar.yaml");
+  const Gains g = zero_gains(7);
+  PartitionedInverseDynamics c(*s.model, s.task, g, 0.01, s.newton);
+  c.initialise(0.0);
+  const Eigen::VectorXd z_good = c.z(), mem_good = c.memory();
+  double fl_good = 0.0, fl_naive = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd qd = c.q_desired(), vd = c.v_desired();
+    ASSERT_EQ(c.step(qd, vd), Status::Ok);
+    fl_good = std::max(fl_good, std::abs(c.u()[0]));
+  }
+  Eigen::VectorXd mem_naive = Eigen::VectorXd::Zero(6);  // [x1, x2, x4] at H0, at rest
+  mem_naive << 0.0, 0.0, 0.25, 0.0, 0.0, 0.0;
+  Eigen::VectorXd z = z_good;
+  z.head(6) = mem_naive;
+  c.set_memory(0.0, mem_naive, z);
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd qd = c.q_desired(), vd = c.v_desired();
+    const Status st = c.step(qd, vd);  // a slack cable is reported, the forces still shown
+    fl_naive = std::max(fl_naive, std::abs(c.u()[0]));
+    if (st != Status::Ok && st != Status::SlackCable) break;
+  }
+  std::cout << "[ figures  ] max |F_L| over the first 0.2 s: consistent start " << fl_good
+            << " N, naive start " << fl_naive << " N\n";
+  EXPECT_LT(fl_good, 10.0);
+  EXPECT_GT(fl_naive, 100.0);
+  (void)mem_good;
+}
+
+TEST(Stability, DefaultGainsStablePaperGainsUnstableInTheTilt) {
+  auto rho = [](const char* file, StabilityResult& r) {
+    const auto s = scenario(file);
+    Task rest = s.task;
+    for (int k = 0; k < s.model->output_count(); ++k)
+      rest.outputs[k] = constant(s.stability_outputs[k]);
+    auto c = io::make_solver(s, rest, s.gains, s.dt);
+    Simulator plant(*s.plant_model, s.plant);
+    r = analyse_stability(*c, plant, s.dt, 0.0);
+    return r.spectral_radius;
+  };
+  StabilityResult a, b;
+  const double r_default = rho("acroboter_planar.yaml", a);
+  const double r_paper = rho("acroboter_planar_paper_gains.yaml", b);
+  std::cout << "[ figures  ] spectral radius: default gains " << r_default << ", paper gains "
+            << r_paper << " (dominant: " << describe_mode(b.dominant_mode) << ")\n";
+  EXPECT_LT(r_default, 1.0);
+  EXPECT_GT(r_paper, 1.05);
+  // the paper gains' dominant mode is the swinging unit's tilt: z3 and z4 in antiphase
+  ASSERT_GE(b.dominant_mode.size(), 2u);
+  const auto& m0 = b.dominant_mode[0];
+  const auto& m1 = b.dominant_mode[1];
+  EXPECT_TRUE((m0.coordinate == "z3" && m1.coordinate == "z4") ||
+              (m0.coordinate == "z4" && m1.coordinate == "z3"));
+  EXPECT_NEAR(m1.magnitude, 1.0, 1e-3);
+  EXPECT_NEAR(std::abs(m1.phase_deg), 180.0, 1.0);
+}
