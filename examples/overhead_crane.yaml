@@ -24,3 +24,20 @@ outputs:
   z_load: z_L
 initial:
   positions: {x_t: 0, theta: l_0/r_d, x_L: 0, z_L: -l_0}
+
+# ---- inverse dynamics with the full formulation (no closed-form q_c needed) ----
+# The load moves 1 m in x while being hoisted 0.3 m, both rest-to-rest (C4, so the trolley's
+# acceleration is continuous: the trolley follows the single-pendulum closed form (13)).
+#   underact inverse examples/overhead_crane.yaml -o out/crane
+task:
+  outputs:
+    x_load: {kind: rest_to_rest, t0: 0.5, t1: 4.5, from: 0, to: 1.0, shape: c4}
+    z_load: {kind: rest_to_rest, t0: 1.0, t1: 4.0, from: -l_0, to: -l_0 + 0.3, shape: c4}
+controller:
+  formulation: full
+  dt: 0.01
+  gains:                         # PD gains of (33) per coordinate, N/m and N s/m
+    K_P: [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]
+    K_D: [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]
+run:
+  t_end: 6

@@ -95,3 +95,19 @@ add_test(NAME cli.paper_gains_partial_results COMMAND /usr/bin/python3 ${CMAKE_C
 set_tests_properties(cli.paper_gains_partial_results PROPERTIES DEPENDS cli.paper_gains_diverge)
 cli_test(stability_default 0 "spectral radius 0\\.9[0-9]+: asymptotically stable" stability ${EX}/acroboter_planar.yaml)
 cli_test(stability_paper_gains 0 "spectral radius 1\\.[0-9]+: UNSTABLE.*moves most: z[34] \\(1\\.00\\), z[34] \\(1\\.00, [+-]180 deg\\)" stability ${EX}/acroboter_planar_paper_gains.yaml)
+cli_test(simulate_slack_cable 1 "cable 'F[123]' would need tension -[0-9.e-]+ N <= 0 at t = 0.4 s: cables only pull" simulate ${DATA}/slack_scenario.yaml -o ${CF_OUT}/slack_sim)
+add_test(NAME cli.simulate_slack_partial_results COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
+  ${CF_OUT}/slack_sim/summary.json "s['status_code'] == 'slack_cable'" "s['steps'] == 40"
+  "sum(1 for _ in open('${CF_OUT}/slack_sim/timeseries.csv')) == 42")
+set_tests_properties(cli.simulate_slack_partial_results PROPERTIES DEPENDS cli.simulate_slack_cable)
+add_test(NAME scenario.crane_inverse_full COMMAND ${CMAKE_COMMAND} -E env UNDERACT_NO_PLOTS=1
+  ${CLI} inverse ${EX}/overhead_crane.yaml -o ${CF_OUT}/crane)
+add_test(NAME scenario.crane_inverse_summary COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
+  ${CF_OUT}/crane/summary.json "s['status'] == 'ok'" "s['formulation'] == 'full'" "s['steps'] == 600")
+set_tests_properties(scenario.crane_inverse_summary PROPERTIES DEPENDS scenario.crane_inverse_full)
+add_test(NAME scenario.acroboter_inverse COMMAND ${CMAKE_COMMAND} -E env UNDERACT_NO_PLOTS=1
+  ${CLI} inverse ${EX}/acroboter_planar.yaml -o ${CF_OUT}/acroboter_inverse)
+add_test(NAME scenario.acroboter_inverse_summary COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
+  ${CF_OUT}/acroboter_inverse/summary.json "s['status'] == 'ok'"
+  "s['climber_vs_double_pendulum_closed_form_abs_max'] < 2.5e-3" "s['input_abs_max']['F_L'] < 10")
+set_tests_properties(scenario.acroboter_inverse_summary PROPERTIES DEPENDS scenario.acroboter_inverse)

@@ -224,3 +224,34 @@ TEST(Stability, DefaultGainsStablePaperGainsUnstableInTheTilt) {
   EXPECT_NEAR(m1.magnitude, 1.0, 1e-3);
   EXPECT_NEAR(std::abs(m1.phase_deg), 180.0, 1.0);
 }
+
+TEST(InverseDynamics, CraneFullFormulationFollowsTheSinglePendulumClosedForm) {
+  // The crane's load hangs from the trolley on one rope: the trolley position and the rope
+  // tension of the full formulation must approach (13) and (17) at first order in dt.
+  const auto s = scenario("overhead_crane.yaml");
+  ASSERT_EQ(s.formulation, "full");
+  double ex[2], ef[2];
+  const double dts[] = {0.01, 0.005};
+  for (int i = 0; i < 2; ++i) {
+    auto c = io::make_solver(s, s.task, s.gains, dts[i]);
+    c->initialise(0.0);
+    ex[i] = ef[i] = 0.0;
+    const long steps = std::lround(6.0 / dts[i]);
+    for (long k = 0; k < steps; ++k) {
+      const Eigen::VectorXd qd = c->q_desired(), vd = c->v_desired();
+      ASSERT_EQ(c->step(qd, vd), Status::Ok) << "t " << c->t();
+      const double t = c->t();
+      const PendulumPath p{s.task.outputs[0]->expand(t), Taylor::constant(0.0),
+                           s.task.outputs[1]->expand(t), Taylor::constant(1.0)};
+      SinglePendulumSolution a;
+      ASSERT_EQ(solve_single_pendulum(p, 2.0, 9.81, a), Status::Ok);
+      ex[i] = std::max(ex[i], std::abs(c->q_desired()[0] - a.x_cu.c[0]));
+      ef[i] = std::max(ef[i], std::abs(c->lambda()[0] - a.F_c.c[0]));
+    }
+  }
+  std::cout << "[ figures  ] crane (full formulation): trolley vs (13) " << ex[0] << " m, " << ex[1]
+            << " m; rope tension vs (17) " << ef[0] << " N, " << ef[1] << " N (dt 0.01, 0.005)\n";
+  EXPECT_LT(ex[0], 5e-3);
+  EXPECT_GT(ex[0] / ex[1], 1.7);
+  EXPECT_GT(ef[0] / ef[1], 1.7);
+}
