@@ -5,6 +5,7 @@ option(UNDERACT_BUILD_TESTS "Build the test suite" ON)
 option(UNDERACT_BUILD_CLI "Build the underact command-line tool" ON)
 option(UNDERACT_BUILD_BENCHMARKS "Build the Google Benchmark targets in bench/" OFF)
 option(UNDERACT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(UNDERACT_EIGEN_MALLOC_CHECK "Define EIGEN_RUNTIME_NO_MALLOC (the allocation fence of the tests)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -22,7 +23,8 @@ find_package(yaml-cpp REQUIRED)
 
 set(UNDERACT_WARNINGS -Wall -Wextra -Wpedantic)
 if(UNDERACT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1 as the ASan documentation recommends for speed; asserts stay on (Debug, no NDEBUG).
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -55,6 +57,10 @@ target_include_directories(underact PUBLIC
 target_link_libraries(underact PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
 target_compile_options(underact PRIVATE ${UNDERACT_WARNINGS})
 target_compile_features(underact PUBLIC cxx_std_20)
+if(UNDERACT_EIGEN_MALLOC_CHECK)
+  # PUBLIC: the library and every target using it must agree on Eigen's allocation hooks.
+  target_compile_definitions(underact PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+endif()
 set_target_properties(underact PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(UNDERACT_BUILD_CLI)

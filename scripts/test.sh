@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The README's test command: installs what is missing, builds the dev preset and runs the whole
-# test suite, then builds the asan preset (AddressSanitizer + UBSan) and runs the suite again.
+# test suite, then builds the asan preset (AddressSanitizer + UBSan) and runs the suite again
+# (all but the install test and the one long scenario labelled slow).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -10,5 +11,5 @@ ctest --preset dev
 if [ "${UNDERACT_SKIP_ASAN:-0}" != "1" ]; then
   cmake --preset asan
   cmake --build --preset asan
-  ctest --preset asan -E install
+  ctest --preset asan -E install -LE slow
 fi

@@ -23,15 +23,39 @@ std::string num(double v) {
 }
 }  // namespace
 
+ClosedLoop::ClosedLoop(InverseDynamicsSolver& ctrl, Simulator& plant, const Task& task, double dt,
+                       const ClosedLoopSettings& s)
+    : ctrl_(ctrl), plant_(plant), task_(task), dt_(dt), s_(s), rng_(s.seed) {
+  s.validate();
+  const Model& model = plant.model();
+  phi_.resize(model.m());
+  h_.resize(model.output_count());
+  p_.resize(model.output_count());
+  qm_.resize(model.n());
+  vm_.resize(model.n());
+  u_applied_.resize(model.l());
+  u_prev_.resize(model.l());
+}
+
 ClosedLoopOutcome run_closed_loop(InverseDynamicsSolver& ctrl, Simulator& plant, const Task& task,
                                   double dt, const ClosedLoopSettings& s,
                                   const std::function<void(const ClosedLoopSample&)>& sink) {
-  s.validate();
+  return ClosedLoop(ctrl, plant, task, dt, s).run(sink);
+}
+
+ClosedLoopOutcome ClosedLoop::run(const std::function<void(const ClosedLoopSample&)>& sink) {
+  InverseDynamicsSolver& ctrl = ctrl_;
+  Simulator& plant = plant_;
+  const Task& task = task_;
+  const double dt = dt_;
+  const ClosedLoopSettings& s = s_;
   const Model& model = plant.model();
-  const int n = model.n(), m = model.m(), no = model.output_count();
-  Eigen::VectorXd phi(m), h(no), p(no), qm(n), vm(n);
-  Eigen::VectorXd u_applied = ctrl.u(), u_prev = ctrl.u();
-  std::mt19937 rng(s.seed);
+  const int n = model.n();
+  Eigen::VectorXd &phi = phi_, &h = h_, &p = p_, &qm = qm_, &vm = vm_;
+  Eigen::VectorXd &u_applied = u_applied_, &u_prev = u_prev_;
+  u_applied = ctrl.u();
+  u_prev = ctrl.u();
+  std::mt19937& rng = rng_;
   std::normal_distribution<double> gauss(0.0, 1.0);
   ClosedLoopOutcome out;
   int iterations = 0;

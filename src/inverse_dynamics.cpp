@@ -108,6 +108,23 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s,
   }
 }
 
+// Central-difference Newton matrix (the benchmark baseline): column j from residuals at
+// z +- h_j e_j, h_j = 1e-7 max(1, |z_j|). fp, fm, zt are workspace of size N.
+template <class Res>
+void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, Res&& res, Eigen::VectorXd& fp,
+                 Eigen::VectorXd& fm, Eigen::VectorXd& zt) {
+  zt = z;
+  for (Eigen::Index j = 0; j < z.size(); ++j) {
+    const double h = 1e-7 * std::max(1.0, std::abs(z[j]));
+    zt[j] = z[j] + h;
+    res(zt, fp);
+    zt[j] = z[j] - h;
+    res(zt, fm);
+    zt[j] = z[j];
+    J.col(j) = (fp - fm) / (2.0 * h);
+  }
+}
+
 void check_tensions(const Model& model, const Eigen::VectorXd& u, InverseDynamicsReport& rep) {
   for (int k = 0; k < model.l(); ++k) {
     if (model.inputs()[k]->tension_only() && !(u[k] > 0.0)) {
@@ -187,7 +204,7 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
   J_ = Js_ = Eigen::MatrixXd::Zero(N_, N_);
   R_ = AR_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
   phi_ = tmp_m_ = Eigen::VectorXd::Zero(m_);
-  F_ = Fs_ = dz_ = rs_ = cs_ = Eigen::VectorXd::Zero(N_);
+  F_ = Fs_ = dz_ = rs_ = cs_ = fp_ = fm_ = zt_ = Eigen::VectorXd::Zero(N_);
   lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(N_);
   svd_ = Eigen::JacobiSVD<Eigen::MatrixXd>(N_, N_, Eigen::ComputeFullU | Eigen::ComputeFullV);
   MH_ = Eigen::MatrixXd::Zero(n_, l_);
@@ -383,7 +400,12 @@ Status PartitionedInverseDynamics::step(const VecIn& q_measured, const VecIn& v_
   // warm start: the previous solution, positions extrapolated by h y_u
   z_.head(nu_) = qu_prev_ + h_ * yu_prev_;
   auto res = [this](const Eigen::VectorXd& z, Eigen::VectorXd& F) { residual(z, F); };
-  auto jac = [this](const Eigen::VectorXd& z, Eigen::MatrixXd& J) { jacobian(z, J); };
+  auto jac = [&](const Eigen::VectorXd& z, Eigen::MatrixXd& J) {
+    if (settings_.finite_difference_jacobian)
+      fd_jacobian(z, J, res, fp_, fm_, zt_);
+    else
+      jacobian(z, J);
+  };
   report_.status =
       newton(z_, res, jac, settings_, J_, Js_, F_, Fs_, dz_, rs_, cs_, lu_, svd_, report_);
   assemble(z_);
@@ -424,7 +446,7 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
       gains.K_D.cols() != n_)
     throw Error("gain matrices must be n x n", "controller.gains");
   q_prev_ = y_prev_ = qm_ = vm_ = qd_ = vd_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
-  z_ = F_ = Fs_ = dz_ = rs_ = cs_ = Eigen::VectorXd::Zero(N_);
+  z_ = F_ = Fs_ = dz_ = rs_ = cs_ = fp_ = fm_ = zt_ = Eigen::VectorXd::Zero(N_);
   p_ = hq_ = Eigen::VectorXd::Zero(l_);
   u_ = Eigen::VectorXd::Zero(l_);
   lambda_ = phi_ = Eigen::VectorXd::Zero(m_);
@@ -564,7 +586,12 @@ Status FullInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measure
   task_.desired_outputs(t_, 0, p_);
   z_.head(n_) = q_prev_ + h_ * y_prev_;
   auto res = [this](const Eigen::VectorXd& z, Eigen::VectorXd& F) { residual(z, F); };
-  auto jac = [this](const Eigen::VectorXd& z, Eigen::MatrixXd& J) { jacobian(z, J); };
+  auto jac = [&](const Eigen::VectorXd& z, Eigen::MatrixXd& J) {
+    if (settings_.finite_difference_jacobian)
+      fd_jacobian(z, J, res, fp_, fm_, zt_);
+    else
+      jacobian(z, J);
+  };
   report_.status =
       newton(z_, res, jac, settings_, J_, Js_, F_, Fs_, dz_, rs_, cs_, lu_, svd_, report_);
   qd_ = z_.head(n_);

@@ -90,7 +90,8 @@ void Model::dHu_dq(const VecIn& q, const VecIn& u, MatOut out) const {
 }
 
 void Model::outputs(const VecIn& q, VecOut out) const {
-  out.noalias() = A_h_ * q + b_h_;
+  out.noalias() = A_h_ * q;  // product alone: "A q + b" in one expression needs a temporary
+  out += b_h_;
 }
 
 }  // namespace underact

@@ -19,6 +19,15 @@ target_compile_definitions(underact_tests PRIVATE
   UNDERACT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(underact_tests DISCOVERY_TIMEOUT 60)
 
+# The allocation fence (a separate binary: it interposes malloc).
+add_executable(underact_alloc_tests test_allocation.cpp)
+target_link_libraries(underact_alloc_tests PRIVATE underact::underact GTest::gtest_main)
+target_compile_definitions(underact_alloc_tests PRIVATE
+  UNDERACT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  UNDERACT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  $<$<NOT:$<BOOL:${UNDERACT_SANITIZE}>>:UNDERACT_COUNT_MALLOC>)
+gtest_discover_tests(underact_alloc_tests DISCOVERY_TIMEOUT 60)
+
 # End-to-end checks of the command-line tool: exit code and message.
 set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
 set(DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
@@ -65,6 +74,8 @@ add_test(NAME scenario.rectangle_summary COMMAND /usr/bin/python3 ${CMAKE_CURREN
   "s['c6']['open_loop_feedforward_double']['deviation_max_m'] < 1e-8"
   "max(s[k]['open_loop_feedforward_' + f]['deviation_max_m'] for k in ('sixth_degree', 'c4') for f in ('single', 'double')) < 0.06")
 set_tests_properties(scenario.rectangle_summary PROPERTIES DEPENDS scenario.rectangle_experiment)
+# the longest scenario (six 12.5 s plant runs): skipped under the sanitizers (scripts/test.sh)
+set_tests_properties(scenario.rectangle_experiment scenario.rectangle_summary PROPERTIES LABELS slow)
 add_test(NAME scenario.pendulum_fig3 COMMAND ${CMAKE_COMMAND} -E env UNDERACT_NO_PLOTS=1
   ${CLI} closed-form ${EX}/pendulum_fig3.yaml -o ${CF_OUT}/fig3)
 add_test(NAME scenario.pendulum_fig3_summary COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py

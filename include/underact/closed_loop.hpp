@@ -49,9 +49,29 @@ struct ClosedLoopOutcome {
   std::string reason;  ///< empty when ok
 };
 
-/// Runs controller and plant from the controller's current time (call initialise() and
-/// plant.reset() first) to settings.t_end, calling `sink` at every sampling instant
-/// (including the first). Stops at the first failure with a reason naming what and when.
+/// Controller and plant side by side, with the workspace of the loop sized at construction
+/// (the controller, plant and task must outlive it).
+class ClosedLoop {
+ public:
+  ClosedLoop(InverseDynamicsSolver& controller, Simulator& plant, const Task& task, double dt,
+             const ClosedLoopSettings& settings);
+  /// Runs from the controller's current time (call initialise() and plant.reset() first) to
+  /// settings.t_end, calling `sink` at every sampling instant (including the first). Stops at
+  /// the first failure with a reason naming what and when. Allocates nothing unless it fails
+  /// (the reason's text).
+  ClosedLoopOutcome run(const std::function<void(const ClosedLoopSample&)>& sink);
+
+ private:
+  InverseDynamicsSolver& ctrl_;
+  Simulator& plant_;
+  const Task& task_;
+  double dt_;
+  ClosedLoopSettings s_;
+  Eigen::VectorXd phi_, h_, p_, qm_, vm_, u_applied_, u_prev_;
+  std::mt19937 rng_;
+};
+
+/// ClosedLoop(controller, plant, task, dt, settings).run(sink).
 ClosedLoopOutcome run_closed_loop(InverseDynamicsSolver& controller, Simulator& plant,
                                   const Task& task, double dt, const ClosedLoopSettings& settings,
                                   const std::function<void(const ClosedLoopSample&)>& sink);

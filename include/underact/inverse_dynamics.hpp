@@ -32,6 +32,9 @@ struct NewtonSettings {
   /// SVD truncation: singular values below svd_truncation * sigma_max are dropped.
   double svd_truncation = 1e-13;
   bool scaling = true;  ///< row and unknown scaling (equilibration) before solving
+  /// Newton matrix from central finite differences of the residual (step 1e-7 max(1, |z_j|))
+  /// instead of the analytic (45): the baseline for benchmarks, 2N residual evaluations.
+  bool finite_difference_jacobian = false;
   void validate() const;
 };
 
@@ -125,7 +128,7 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   Eigen::VectorXd qd_, vd_, u_, lambda_;
   // workspace
   Eigen::MatrixXd Phi_q_, H_, K1_, K2_, G_, AG_, J_, Js_, MH_, MPt_, MKD_;
-  Eigen::VectorXd R_, AR_, phi_, F_, Fs_, dz_, rs_, cs_, tmp_n_, tmp_m_;
+  Eigen::VectorXd R_, AR_, phi_, F_, Fs_, dz_, rs_, cs_, tmp_n_, tmp_m_, fp_, fm_, zt_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
   InverseDynamicsReport report_;
@@ -164,7 +167,7 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   double t_ = 0.0;
   Eigen::VectorXd q_prev_, y_prev_, z_, p_, qm_, vm_, qd_, vd_, u_, lambda_;
   Eigen::MatrixXd Phi_q_, H_, K1_, K2_, J_, Js_;
-  Eigen::VectorXd phi_, hq_, F_, Fs_, dz_, rs_, cs_, tmp_n_;
+  Eigen::VectorXd phi_, hq_, F_, Fs_, dz_, rs_, cs_, tmp_n_, fp_, fm_, zt_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
   InverseDynamicsReport report_;

@@ -1,0 +1,133 @@
+// Controller and plant timings on the Section 6 scenario (Google Benchmark).
+// Each controller benchmark replays the measured states of one default closed-loop run, so
+// every step solves the same problem as in the run; per-step wall times are collected and
+// their median and worst reported as counters (microseconds), besides the pass time.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "underact/closed_loop.hpp"
+#include "underact/io/scenario.hpp"
+
+using namespace underact;
+
+namespace {
+
+struct Recording {
+  io::ControlScenario s;
+  std::vector<Eigen::VectorXd> q, v, u;  // measured states at t_1 .. t_N and applied inputs
+};
+
+Recording record(const std::string& formulation) {
+  Recording r{
+      io::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/acroboter_planar.yaml"),
+      {},
+      {},
+      {}};
+  r.s.formulation = formulation;
+  auto ctrl = io::make_solver(r.s, r.s.task, r.s.gains, r.s.dt);
+  ctrl->initialise(r.s.t_start);
+  Simulator plant(*r.s.plant_model, r.s.plant);
+  plant.reset(ctrl->q_desired() + r.s.initial_offset, ctrl->v_desired(), r.s.t_start, true);
+  bool first = true;
+  run_closed_loop(*ctrl, plant, r.s.task, r.s.dt, r.s.loop, [&](const ClosedLoopSample& x) {
+    if (!first) {
+      r.q.push_back(x.q);
+      r.v.push_back(x.v);
+    }
+    r.u.push_back(x.u);
+    first = false;
+  });
+  return r;
+}
+
+const Recording& recording(const std::string& formulation) {
+  static const Recording part = record("partitioned");
+  static const Recording full = record("full");
+  return formulation == "full" ? full : part;
+}
+
+void report(benchmark::State& state, std::vector<double>& us) {
+  std::sort(us.begin(), us.end());
+  state.counters["median_us"] = us[us.size() / 2];
+  state.counters["p99_us"] = us[us.size() * 99 / 100];
+  state.counters["worst_us"] = us.back();
+  state.counters["steps"] = static_cast<double>(us.size());
+}
+
+void controller_steps(benchmark::State& state, const std::string& formulation, bool fd) {
+  const Recording& r = recording(formulation);
+  io::ControlScenario s = r.s;
+  s.newton.finite_difference_jacobian = fd;
+  auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
+  std::vector<double> us;
+  us.reserve(r.q.size() * 64);
+  for (auto _ : state) {
+    state.PauseTiming();
+    ctrl->initialise(s.t_start);
+    state.ResumeTiming();
+    for (size_t k = 0; k < r.q.size(); ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const Status st = ctrl->step(r.q[k], r.v[k]);
+      us.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      if (st != Status::Ok) state.SkipWithError("controller step failed");
+    }
+  }
+  report(state, us);
+}
+
+void BM_ControllerStepAnalytic(benchmark::State& state) {
+  controller_steps(state, "partitioned", false);
+}
+void BM_ControllerStepFiniteDifference(benchmark::State& state) {
+  controller_steps(state, "partitioned", true);
+}
+void BM_FullFormulationStep(benchmark::State& state) {
+  controller_steps(state, "full", false);
+}
+
+void BM_PlantStep(benchmark::State& state) {
+  const Recording& r = recording("partitioned");
+  Simulator plant(*r.s.plant_model, r.s.plant);
+  std::vector<double> us;
+  us.reserve(r.u.size() * 64);
+  const Eigen::VectorXd q0 = r.q.front(), v0 = r.v.front();
+  for (auto _ : state) {
+    state.PauseTiming();
+    plant.reset(q0, v0, 0.0, false);
+    state.ResumeTiming();
+    for (size_t k = 0; k + 1 < r.u.size(); ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      plant.advance(r.u[k], r.s.dt);
+      us.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    }
+  }
+  report(state, us);
+}
+
+void BM_ClosedLoopRun12s(benchmark::State& state) {
+  const Recording& r = recording("partitioned");
+  auto ctrl = io::make_solver(r.s, r.s.task, r.s.gains, r.s.dt);
+  Simulator plant(*r.s.plant_model, r.s.plant);
+  const std::function<void(const ClosedLoopSample&)> sink = [](const ClosedLoopSample&) {};
+  for (auto _ : state) {
+    ctrl->initialise(r.s.t_start);
+    plant.reset(ctrl->q_desired() + r.s.initial_offset, ctrl->v_desired(), r.s.t_start, true);
+    const ClosedLoopOutcome out = run_closed_loop(*ctrl, plant, r.s.task, r.s.dt, r.s.loop, sink);
+    if (out.status != Status::Ok) state.SkipWithError(out.reason.c_str());
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_ControllerStepAnalytic)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ControllerStepFiniteDifference)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_FullFormulationStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_PlantStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ClosedLoopRun12s)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_MAIN();
