@@ -8,6 +8,7 @@
 
 #include "helpers.hpp"
 #include "underact/closed_form.hpp"
+#include "underact/closed_loop.hpp"
 #include "underact/io/scenario.hpp"
 #include "underact/stability.hpp"
 
@@ -254,4 +255,37 @@ TEST(InverseDynamics, CraneFullFormulationFollowsTheSinglePendulumClosedForm) {
   EXPECT_LT(ex[0], 5e-3);
   EXPECT_GT(ex[0] / ex[1], 1.7);
   EXPECT_GT(ef[0] / ef[1], 1.7);
+}
+
+TEST(ClosedLoop, MeasurementNoiseAndOneSampleDelayForRobustnessStudies) {
+  // The default scenario with 0.1 mm / 1 mm/s Gaussian measurement noise and a one-sample
+  // delay still tracks (last-second errors below 1 mm), and a seed makes it reproducible.
+  auto run = [](unsigned seed, int delay, double& err) {
+    auto s = scenario("acroboter_planar.yaml");
+    s.loop.position_noise = 1e-4;
+    s.loop.velocity_noise = 1e-3;
+    s.loop.seed = seed;
+    s.loop.delay_samples = delay;
+    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    c->initialise(0.0);
+    Simulator plant(*s.plant_model, s.plant);
+    plant.reset(c->q_desired() + s.initial_offset, c->v_desired(), 0.0, true);
+    err = 0.0;
+    double last_x = 0.0;
+    const auto out =
+        run_closed_loop(*c, plant, s.task, s.dt, s.loop, [&](const ClosedLoopSample& x) {
+          if (x.t >= 11.0 - 1e-9) err = std::max(err, (x.h - x.p).cwiseAbs().maxCoeff());
+          last_x = x.q[0];
+        });
+    EXPECT_EQ(out.status, Status::Ok) << out.reason;
+    return last_x;
+  };
+  double e1, e2, e3;
+  const double a = run(3, 1, e1), b = run(3, 1, e2), c = run(4, 0, e3);
+  EXPECT_EQ(a, b);  // same seed, same run
+  EXPECT_NE(a, c);
+  EXPECT_LT(e1, 1e-3);
+  EXPECT_LT(e3, 1e-3);
+  std::cout << "[ figures  ] noise 0.1 mm, 1 mm/s: last-second max output error " << e3
+            << " m; with one-sample delay " << e1 << " m\n";
 }
