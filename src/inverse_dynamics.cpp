@@ -34,15 +34,39 @@ Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::Vector
   return g;
 }
 
+void NewtonWorkspace::resize(int N) {
+  J = Js = Eigen::MatrixXd::Zero(N, N);
+  F = Fs = dz = rs = cs = fp = fm = zt = Eigen::VectorXd::Zero(N);
+  lu = Eigen::PartialPivLU<Eigen::MatrixXd>(N);
+  svd = Eigen::JacobiSVD<Eigen::MatrixXd>(N, N, Eigen::ComputeFullU | Eigen::ComputeFullV);
+}
+
 namespace {
+
+template <class Res>
+void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, Res&& res, Eigen::VectorXd& fp,
+                 Eigen::VectorXd& fm, Eigen::VectorXd& zt) {
+  zt = z;
+  for (Eigen::Index j = 0; j < z.size(); ++j) {
+    const double h = 1e-7 * std::max(1.0, std::abs(z[j]));
+    zt[j] = z[j] + h;
+    res(zt, fp);
+    zt[j] = z[j] - h;
+    res(zt, fm);
+    zt[j] = z[j];
+    J.col(j) = (fp - fm) / (2.0 * h);
+  }
+}
 
 // Newton-Raphson with row/unknown equilibration, LU with an SVD fallback. `res(z, F)` and
 // `jac(z, J)` evaluate the system; everything else is preallocated workspace.
 template <class Res, class Jac>
-Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s, Eigen::MatrixXd& J,
-              Eigen::MatrixXd& Js, Eigen::VectorXd& F, Eigen::VectorXd& Fs, Eigen::VectorXd& dz,
-              Eigen::VectorXd& rs, Eigen::VectorXd& cs, Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
-              Eigen::JacobiSVD<Eigen::MatrixXd>& svd, InverseDynamicsReport& rep) {
+Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s, NewtonWorkspace& w,
+              InverseDynamicsReport& rep) {
+  Eigen::MatrixXd &J = w.J, &Js = w.Js;
+  Eigen::VectorXd &F = w.F, &Fs = w.Fs, &dz = w.dz, &rs = w.rs, &cs = w.cs;
+  auto& lu = w.lu;
+  auto& svd = w.svd;
   const Eigen::Index N = z.size();
   rep.used_svd = false;
   double last_step = INFINITY;  // relative size of the last update
@@ -52,7 +76,10 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s,
       rep.iterations = it;
       return Status::NonFinite;
     }
-    jac(z, J);
+    if (s.finite_difference_jacobian)
+      fd_jacobian(z, J, res, w.fp, w.fm, w.zt);
+    else
+      jac(z, J);
     if (s.scaling) {
       for (Eigen::Index i = 0; i < N; ++i) {
         const double mx = J.row(i).cwiseAbs().maxCoeff();
@@ -110,20 +137,6 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s,
 
 // Central-difference Newton matrix (the benchmark baseline): column j from residuals at
 // z +- h_j e_j, h_j = 1e-7 max(1, |z_j|). fp, fm, zt are workspace of size N.
-template <class Res>
-void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, Res&& res, Eigen::VectorXd& fp,
-                 Eigen::VectorXd& fm, Eigen::VectorXd& zt) {
-  zt = z;
-  for (Eigen::Index j = 0; j < z.size(); ++j) {
-    const double h = 1e-7 * std::max(1.0, std::abs(z[j]));
-    zt[j] = z[j] + h;
-    res(zt, fp);
-    zt[j] = z[j] - h;
-    res(zt, fm);
-    zt[j] = z[j];
-    J.col(j) = (fp - fm) / (2.0 * h);
-  }
-}
 
 void check_tensions(const Model& model, const Eigen::VectorXd& u, InverseDynamicsReport& rep) {
   for (int k = 0; k < model.l(); ++k) {
@@ -201,12 +214,9 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
   Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
   H_ = Eigen::MatrixXd::Zero(n_, l_);
   K1_ = K2_ = G_ = AG_ = Eigen::MatrixXd::Zero(n_, n_);
-  J_ = Js_ = Eigen::MatrixXd::Zero(N_, N_);
   R_ = AR_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
   phi_ = tmp_m_ = Eigen::VectorXd::Zero(m_);
-  F_ = Fs_ = dz_ = rs_ = cs_ = fp_ = fm_ = zt_ = Eigen::VectorXd::Zero(N_);
-  lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(N_);
-  svd_ = Eigen::JacobiSVD<Eigen::MatrixXd>(N_, N_, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  ws_.resize(N_);
   MH_ = Eigen::MatrixXd::Zero(n_, l_);
   MPt_ = Eigen::MatrixXd::Zero(n_, m_);
   MKD_ = Minv_ * gains.K_D;
@@ -400,14 +410,8 @@ Status PartitionedInverseDynamics::step(const VecIn& q_measured, const VecIn& v_
   // warm start: the previous solution, positions extrapolated by h y_u
   z_.head(nu_) = qu_prev_ + h_ * yu_prev_;
   auto res = [this](const Eigen::VectorXd& z, Eigen::VectorXd& F) { residual(z, F); };
-  auto jac = [&](const Eigen::VectorXd& z, Eigen::MatrixXd& J) {
-    if (settings_.finite_difference_jacobian)
-      fd_jacobian(z, J, res, fp_, fm_, zt_);
-    else
-      jacobian(z, J);
-  };
-  report_.status =
-      newton(z_, res, jac, settings_, J_, Js_, F_, Fs_, dz_, rs_, cs_, lu_, svd_, report_);
+  auto jac = [this](const Eigen::VectorXd& z, Eigen::MatrixXd& J) { jacobian(z, J); };
+  report_.status = newton(z_, res, jac, settings_, ws_, report_);
   assemble(z_);
   if (report_.status == Status::Ok) {
     check_tensions(model_, u_, report_);
@@ -446,16 +450,14 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
       gains.K_D.cols() != n_)
     throw Error("gain matrices must be n x n", "controller.gains");
   q_prev_ = y_prev_ = qm_ = vm_ = qd_ = vd_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
-  z_ = F_ = Fs_ = dz_ = rs_ = cs_ = fp_ = fm_ = zt_ = Eigen::VectorXd::Zero(N_);
+  z_ = Eigen::VectorXd::Zero(N_);
   p_ = hq_ = Eigen::VectorXd::Zero(l_);
   u_ = Eigen::VectorXd::Zero(l_);
   lambda_ = phi_ = Eigen::VectorXd::Zero(m_);
   Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
   H_ = Eigen::MatrixXd::Zero(n_, l_);
   K1_ = K2_ = Eigen::MatrixXd::Zero(n_, n_);
-  J_ = Js_ = Eigen::MatrixXd::Zero(N_, N_);
-  lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(N_);
-  svd_ = Eigen::JacobiSVD<Eigen::MatrixXd>(N_, N_, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  ws_.resize(N_);
 }
 
 void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
@@ -586,14 +588,8 @@ Status FullInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measure
   task_.desired_outputs(t_, 0, p_);
   z_.head(n_) = q_prev_ + h_ * y_prev_;
   auto res = [this](const Eigen::VectorXd& z, Eigen::VectorXd& F) { residual(z, F); };
-  auto jac = [&](const Eigen::VectorXd& z, Eigen::MatrixXd& J) {
-    if (settings_.finite_difference_jacobian)
-      fd_jacobian(z, J, res, fp_, fm_, zt_);
-    else
-      jacobian(z, J);
-  };
-  report_.status =
-      newton(z_, res, jac, settings_, J_, Js_, F_, Fs_, dz_, rs_, cs_, lu_, svd_, report_);
+  auto jac = [this](const Eigen::VectorXd& z, Eigen::MatrixXd& J) { jacobian(z, J); };
+  report_.status = newton(z_, res, jac, settings_, ws_, report_);
   qd_ = z_.head(n_);
   vd_ = z_.segment(n_, n_);
   u_ = z_.segment(2 * n_, l_);

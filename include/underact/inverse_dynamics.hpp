@@ -59,6 +59,16 @@ struct InverseDynamicsReport {
   int slack_input = -1;    ///< index of a tension input <= 0 (Status::SlackCable)
 };
 
+/// Workspace of the Newton-Raphson iteration (sized once, reused every step).
+struct NewtonWorkspace {
+  Eigen::MatrixXd J, Js;                          ///< Newton matrix, and scaled
+  Eigen::VectorXd F, Fs, dz, rs, cs, fp, fm, zt;  ///< residuals, step, scales, FD scratch
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd;
+  /// Sizes everything for N unknowns.
+  void resize(int N);
+};
+
 /// Common interface of the two formulations, as used by the closed loop.
 class InverseDynamicsSolver {
  public:
@@ -127,10 +137,9 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   Eigen::VectorXd qu_prev_, yu_prev_, z_, qc_, yc_, ac_, qm_, vm_;
   Eigen::VectorXd qd_, vd_, u_, lambda_;
   // workspace
-  Eigen::MatrixXd Phi_q_, H_, K1_, K2_, G_, AG_, J_, Js_, MH_, MPt_, MKD_;
-  Eigen::VectorXd R_, AR_, phi_, F_, Fs_, dz_, rs_, cs_, tmp_n_, tmp_m_, fp_, fm_, zt_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
+  Eigen::MatrixXd Phi_q_, H_, K1_, K2_, G_, AG_, MH_, MPt_, MKD_;
+  Eigen::VectorXd R_, AR_, phi_, tmp_n_, tmp_m_;
+  NewtonWorkspace ws_;
   InverseDynamicsReport report_;
 };
 
@@ -166,10 +175,9 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   int n_, m_, l_, N_;
   double t_ = 0.0;
   Eigen::VectorXd q_prev_, y_prev_, z_, p_, qm_, vm_, qd_, vd_, u_, lambda_;
-  Eigen::MatrixXd Phi_q_, H_, K1_, K2_, J_, Js_;
-  Eigen::VectorXd phi_, hq_, F_, Fs_, dz_, rs_, cs_, tmp_n_, fp_, fm_, zt_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
+  Eigen::MatrixXd Phi_q_, H_, K1_, K2_;
+  Eigen::VectorXd phi_, hq_, tmp_n_;
+  NewtonWorkspace ws_;
   InverseDynamicsReport report_;
 };
 
