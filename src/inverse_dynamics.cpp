@@ -267,9 +267,10 @@ void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
   model_.dHu_dq(qd_, u_, K2_);
   // G = d(Phi_q^T lambda - H u)/dq + K_P; the blocks of (45) are M^-1 G S_u etc.
   G_ = K1_ - K2_ + gains_.K_P;
-  AG_.noalias() = Minv_ * G_;
-  MH_.noalias() = Minv_ * H_;
-  MPt_.noalias() = Minv_ * Phi_q_.transpose();
+  // coefficient-based products: GEMM blocking costs more than it saves at these sizes
+  AG_.noalias() = Minv_.lazyProduct(G_);
+  MH_.noalias() = Minv_.lazyProduct(H_);
+  MPt_.noalias() = Minv_.lazyProduct(Phi_q_.transpose());
   J.setZero();
   const int cu = 2 * nu_, cl = 2 * nu_ + l_;
   for (int j = 0; j < nu_; ++j) {
