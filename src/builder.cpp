@@ -228,10 +228,13 @@ ModelBuilder& ModelBuilder::add_rigid_body_2d(const RigidBody2DSpec& s) {
   C0 << Id, Eigen::Matrix2d::Zero();
   Ca << -Id, Id;
   Cb << -R, R;
-  Eigen::Matrix4d Mb = s.mass * C0.transpose() * C0 +
-                       s.mass * a_g * (C0.transpose() * Ca + Ca.transpose() * C0) +
-                       s.mass * b_g * (C0.transpose() * Cb + Cb.transpose() * C0) +
-                       (J_i / (L * L)) * Ca.transpose() * Ca;
+  // Term by term (one long expression trips GCC 12's -Wmaybe-uninitialized inside Eigen).
+  const Eigen::Matrix<double, 4, 2> C0t = C0.transpose(), Cat = Ca.transpose(),
+                                    Cbt = Cb.transpose();
+  Eigen::Matrix4d Mb = s.mass * (C0t * C0);
+  Mb += (s.mass * a_g) * (C0t * Ca + Cat * C0);
+  Mb += (s.mass * b_g) * (C0t * Cb + Cbt * C0);
+  Mb += (J_i / (L * L)) * (Cat * Ca);
   const Eigen::Matrix<double, 2, 4> Cg = C0 + a_g * Ca + b_g * Cb;
   I.masses.push_back({{pi, pj}, Mb, s.mass * Cg.transpose()});
   I.model.bodies_.push_back({s.name, "rigid_body_2d", s.mass});

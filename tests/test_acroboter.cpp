@@ -12,7 +12,7 @@
 using namespace underact;
 
 namespace {
-constexpr double g = 9.81, m_SU = 5.0, m_CC = 0.5, L34 = 0.5;
+constexpr double g = 9.81, m_SU = 5.0, m_CC = 0.5;
 
 struct Fixture {
   Model model = io::load_model_file(test::example("acroboter_planar.yaml"));
@@ -53,7 +53,6 @@ TEST(Acroboter, StaticEquilibriumAtH0) {
   EXPECT_NEAR(u[3], T2, 1e-12);
   EXPECT_NEAR(u[2], 27.42, 0.005);  // SPEC: 27.42 N for L34 = 0.5 m
   EXPECT_NEAR(u[2], u[3], 1e-12);
-  (void)L34;
 }
 
 TEST(Acroboter, HeldEquilibriumStaysAtRest) {

@@ -173,7 +173,7 @@ TEST(InverseDynamics, ConsistentInitialisationAvoidsTheStartUpSpike) {
   const Gains g = zero_gains(7);
   PartitionedInverseDynamics c(*s.model, s.task, g, 0.01, s.newton);
   c.initialise(0.0);
-  const Eigen::VectorXd z_good = c.z(), mem_good = c.memory();
+  const Eigen::VectorXd z_good = c.z();
   double fl_good = 0.0, fl_naive = 0.0;
   for (int k = 0; k < 20; ++k) {
     const Eigen::VectorXd qd = c.q_desired(), vd = c.v_desired();
@@ -195,7 +195,6 @@ TEST(InverseDynamics, ConsistentInitialisationAvoidsTheStartUpSpike) {
             << " N, naive start " << fl_naive << " N\n";
   EXPECT_LT(fl_good, 10.0);
   EXPECT_GT(fl_naive, 100.0);
-  (void)mem_good;
 }
 
 TEST(Stability, DefaultGainsStablePaperGainsUnstableInTheTilt) {
