@@ -178,24 +178,54 @@ Eigen::VectorXd solve_init(Eigen::VectorXd w, Sys&& sys, const char* what) {
 
 }  // namespace
 
+// ===== shared =================================================================================
+
+InverseDynamicsSolver::InverseDynamicsSolver(const Model& model, const Task& task,
+                                             const Gains& gains, double dt,
+                                             const NewtonSettings& settings)
+    : model_(model), task_(task), gains_(gains), h_(dt), settings_(settings) {
+  settings_.validate();
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("must be positive", "controller.dt");
+  n_ = model.n();
+  m_ = model.m();
+  l_ = model.l();
+  if (gains.K_P.rows() != n_ || gains.K_P.cols() != n_ || gains.K_D.rows() != n_ ||
+      gains.K_D.cols() != n_)
+    throw Error("gain matrices must be n x n", "controller.gains");
+  qm_ = vm_ = qd_ = vd_ = Eigen::VectorXd::Zero(n_);
+  u_ = Eigen::VectorXd::Zero(l_);
+  lambda_ = Eigen::VectorXd::Zero(m_);
+}
+
+bool InverseDynamicsSolver::begin_step(const VecIn& q_measured, const VecIn& v_measured) {
+  report_.slack_input = -1;
+  if (!q_measured.allFinite() || !v_measured.allFinite()) {
+    report_.status = Status::NonFinite;
+    return false;
+  }
+  qm_ = q_measured;
+  vm_ = v_measured;
+  t_ += h_;
+  return true;
+}
+
+Status InverseDynamicsSolver::solve() {
+  auto res = [this](const Eigen::VectorXd& z, Eigen::VectorXd& F) { residual(z, F); };
+  auto jac = [this](const Eigen::VectorXd& z, Eigen::MatrixXd& J) { jacobian(z, J); };
+  report_.status = newton(z_, res, jac, settings_, ws_, report_);
+  return report_.status;
+}
+
 // ===== partitioned ==============================================================================
 
 PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const Task& task,
                                                        const Gains& gains, double dt,
                                                        const NewtonSettings& settings)
-    : model_(model), task_(task), gains_(gains), h_(dt), settings_(settings) {
-  settings_.validate();
+    : InverseDynamicsSolver(model, task, gains, dt, settings) {
   task.validate(model, true);
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("must be positive", "controller.dt");
-  n_ = model.n();
-  m_ = model.m();
-  l_ = model.l();
   nc_ = static_cast<int>(task.controlled.size());
   nu_ = n_ - nc_;
   N_ = 2 * nu_ + nc_ + m_;
-  if (gains.K_P.rows() != n_ || gains.K_P.cols() != n_ || gains.K_D.rows() != n_ ||
-      gains.K_D.cols() != n_)
-    throw Error("gain matrices must be n x n", "controller.gains");
   ic_ = task.controlled;
   iu_ = task.uncontrolled(n_);
   Eigen::FullPivLU<Eigen::MatrixXd> mlu(model.mass_matrix());
@@ -208,9 +238,6 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
   qu_prev_ = yu_prev_ = Eigen::VectorXd::Zero(nu_);
   z_ = Eigen::VectorXd::Zero(N_);
   qc_ = yc_ = ac_ = Eigen::VectorXd::Zero(nc_);
-  qm_ = vm_ = qd_ = vd_ = Eigen::VectorXd::Zero(n_);
-  u_ = Eigen::VectorXd::Zero(l_);
-  lambda_ = Eigen::VectorXd::Zero(m_);
   Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
   H_ = Eigen::MatrixXd::Zero(n_, l_);
   K1_ = K2_ = G_ = AG_ = Eigen::MatrixXd::Zero(n_, n_);
@@ -397,22 +424,13 @@ void PartitionedInverseDynamics::initialise(double t0) {
 }
 
 Status PartitionedInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
-  report_.slack_input = -1;
-  if (!q_measured.allFinite() || !v_measured.allFinite()) {
-    report_.status = Status::NonFinite;
-    return report_.status;
-  }
-  qm_ = q_measured;
-  vm_ = v_measured;
-  t_ += h_;
+  if (!begin_step(q_measured, v_measured)) return report_.status;
   task_.controlled_coordinates(t_, 0, qc_);
   task_.controlled_coordinates(t_, 1, yc_);
   task_.controlled_coordinates(t_, 2, ac_);
   // warm start: the previous solution, positions extrapolated by h y_u
   z_.head(nu_) = qu_prev_ + h_ * yu_prev_;
-  auto res = [this](const Eigen::VectorXd& z, Eigen::VectorXd& F) { residual(z, F); };
-  auto jac = [this](const Eigen::VectorXd& z, Eigen::MatrixXd& J) { jacobian(z, J); };
-  report_.status = newton(z_, res, jac, settings_, ws_, report_);
+  solve();
   assemble(z_);
   if (report_.status == Status::Ok) {
     check_tensions(model_, u_, report_);
@@ -439,22 +457,13 @@ void PartitionedInverseDynamics::set_memory(double t, const VecIn& memory, const
 
 FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, const Gains& gains,
                                          double dt, const NewtonSettings& settings)
-    : model_(model), task_(task), gains_(gains), h_(dt), settings_(settings) {
-  settings_.validate();
+    : InverseDynamicsSolver(model, task, gains, dt, settings) {
   task.validate(model, false);
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("must be positive", "controller.dt");
-  n_ = model.n();
-  m_ = model.m();
-  l_ = model.l();
   N_ = 2 * n_ + l_ + m_;
-  if (gains.K_P.rows() != n_ || gains.K_P.cols() != n_ || gains.K_D.rows() != n_ ||
-      gains.K_D.cols() != n_)
-    throw Error("gain matrices must be n x n", "controller.gains");
-  q_prev_ = y_prev_ = qm_ = vm_ = qd_ = vd_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
+  q_prev_ = y_prev_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
   z_ = Eigen::VectorXd::Zero(N_);
   p_ = hq_ = Eigen::VectorXd::Zero(l_);
-  u_ = Eigen::VectorXd::Zero(l_);
-  lambda_ = phi_ = Eigen::VectorXd::Zero(m_);
+  phi_ = Eigen::VectorXd::Zero(m_);
   Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
   H_ = Eigen::MatrixXd::Zero(n_, l_);
   K1_ = K2_ = Eigen::MatrixXd::Zero(n_, n_);
@@ -578,19 +587,10 @@ void FullInverseDynamics::initialise(double t0) {
 }
 
 Status FullInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
-  report_.slack_input = -1;
-  if (!q_measured.allFinite() || !v_measured.allFinite()) {
-    report_.status = Status::NonFinite;
-    return report_.status;
-  }
-  qm_ = q_measured;
-  vm_ = v_measured;
-  t_ += h_;
+  if (!begin_step(q_measured, v_measured)) return report_.status;
   task_.desired_outputs(t_, 0, p_);
   z_.head(n_) = q_prev_ + h_ * y_prev_;
-  auto res = [this](const Eigen::VectorXd& z, Eigen::VectorXd& F) { residual(z, F); };
-  auto jac = [this](const Eigen::VectorXd& z, Eigen::MatrixXd& J) { jacobian(z, J); };
-  report_.status = newton(z_, res, jac, settings_, ws_, report_);
+  solve();
   qd_ = z_.head(n_);
   vd_ = z_.segment(n_, n_);
   u_ = z_.segment(2 * n_, l_);

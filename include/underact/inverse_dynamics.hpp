@@ -69,33 +69,57 @@ struct NewtonWorkspace {
   void resize(int N);
 };
 
-/// Common interface of the two formulations, as used by the closed loop.
+/// Common interface and state of the two formulations, as used by the closed loop.
 class InverseDynamicsSolver {
  public:
   virtual ~InverseDynamicsSolver() = default;
-  /// Consistent initial values at t0 (quasi-static: uncontrolled accelerations zero, the
-  /// velocities of minimum norm satisfying the velocity constraints); throws underact::Error
-  /// if it does not converge. Sets desired q, q', u, lambda at t0.
+  /// Consistent initial values at t0 (quasi-static: uncontrolled accelerations of minimum norm,
+  /// velocities as backward Euler would hold them); throws underact::Error if it does not
+  /// converge. Sets desired q, q', u, lambda at t0.
   virtual void initialise(double t0) = 0;
   /// One backward Euler step to t + dt with the measured q, q' (n each). No allocation.
   virtual Status step(const VecIn& q_measured, const VecIn& v_measured) = 0;
-  virtual const Eigen::VectorXd& q_desired() const = 0;
-  virtual const Eigen::VectorXd& v_desired() const = 0;
-  virtual const Eigen::VectorXd& u() const = 0;
-  virtual const Eigen::VectorXd& lambda() const = 0;
-  virtual double t() const = 0;
-  virtual const InverseDynamicsReport& report() const = 0;
-  /// Size of the Newton system.
-  virtual int unknowns() const = 0;
-  /// The current unknowns and, for tests, residual and Jacobian at any unknowns z (as used in
-  /// the last step: same time, previous values and measurements).
-  virtual const Eigen::VectorXd& z() const = 0;
+  /// Residual and Jacobian at any unknowns z, as used in the last step (same time, previous
+  /// values and measurements); for tests.
   virtual void residual(const VecIn& z, VecOut F) = 0;
   virtual void jacobian(const VecIn& z, MatOut J) = 0;
   /// The controller's memory between steps: [q_u, y_u] (partitioned) or [q, y] (full).
   virtual Eigen::VectorXd memory() const = 0;
   /// Restores time, memory and the Newton start point z (for the stability analysis).
   virtual void set_memory(double t, const VecIn& memory, const VecIn& z) = 0;
+
+  /// Desired positions and velocities (n), inputs (l), multipliers (m) at t().
+  const Eigen::VectorXd& q_desired() const { return qd_; }
+  const Eigen::VectorXd& v_desired() const { return vd_; }
+  const Eigen::VectorXd& u() const { return u_; }
+  const Eigen::VectorXd& lambda() const { return lambda_; }
+  double t() const { return t_; }
+  /// The time step h.
+  double dt() const { return h_; }
+  const InverseDynamicsReport& report() const { return report_; }
+  /// Size of the Newton system, and its current unknowns.
+  int unknowns() const { return static_cast<int>(z_.size()); }
+  const Eigen::VectorXd& z() const { return z_; }
+
+ protected:
+  /// Validates settings, dt and the gains' dimensions (throws underact::Error).
+  InverseDynamicsSolver(const Model& model, const Task& task, const Gains& gains, double dt,
+                        const NewtonSettings& settings);
+  /// Shared start of step(): rejects non-finite measurements, stores them, advances t.
+  bool begin_step(const VecIn& q_measured, const VecIn& v_measured);
+  /// Newton on z_ for the formulation's residual and Jacobian; sets report_.status.
+  Status solve();
+
+  const Model& model_;
+  const Task& task_;
+  const Gains& gains_;
+  double h_;
+  NewtonSettings settings_;
+  int n_, m_, l_;
+  double t_ = 0.0;
+  Eigen::VectorXd z_, qm_, vm_, qd_, vd_, u_, lambda_;
+  NewtonWorkspace ws_;
+  InverseDynamicsReport report_;
 };
 
 /// The paper's partitioned formulation (40)-(45).
@@ -107,40 +131,21 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
                              const NewtonSettings& settings = {});
   void initialise(double t0) override;
   Status step(const VecIn& q_measured, const VecIn& v_measured) override;
-  const Eigen::VectorXd& q_desired() const override { return qd_; }
-  const Eigen::VectorXd& v_desired() const override { return vd_; }
-  const Eigen::VectorXd& u() const override { return u_; }
-  const Eigen::VectorXd& lambda() const override { return lambda_; }
-  double t() const override { return t_; }
-  const InverseDynamicsReport& report() const override { return report_; }
-  int unknowns() const override { return N_; }
-  const Eigen::VectorXd& z() const override { return z_; }
   void residual(const VecIn& z, VecOut F) override;
   void jacobian(const VecIn& z, MatOut J) override;
   Eigen::VectorXd memory() const override;
   void set_memory(double t, const VecIn& memory, const VecIn& z) override;
-  /// The task time step h.
-  double dt() const { return h_; }
 
  private:
   void assemble(const VecIn& z);  // qd_, vd_, u_, lambda_ from z and the current q_c
-  const Model& model_;
-  const Task& task_;
-  const Gains& gains_;
-  double h_;
-  NewtonSettings settings_;
-  int n_, m_, l_, nc_, nu_, N_;
+  int nc_, nu_, N_;
   std::vector<int> ic_, iu_;
   Eigen::MatrixXd Minv_;
-  double t_ = 0.0;
-  // controller memory and current values
-  Eigen::VectorXd qu_prev_, yu_prev_, z_, qc_, yc_, ac_, qm_, vm_;
-  Eigen::VectorXd qd_, vd_, u_, lambda_;
+  // controller memory and the controlled coordinates at the current time
+  Eigen::VectorXd qu_prev_, yu_prev_, qc_, yc_, ac_;
   // workspace
   Eigen::MatrixXd Phi_q_, H_, K1_, K2_, G_, AG_, MH_, MPt_, MKD_;
   Eigen::VectorXd R_, AR_, phi_, tmp_n_, tmp_m_;
-  NewtonWorkspace ws_;
-  InverseDynamicsReport report_;
 };
 
 /// The full formulation: unknowns Z = [q, y, u, lambda],
@@ -153,32 +158,16 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
                       const NewtonSettings& settings = {});
   void initialise(double t0) override;
   Status step(const VecIn& q_measured, const VecIn& v_measured) override;
-  const Eigen::VectorXd& q_desired() const override { return qd_; }
-  const Eigen::VectorXd& v_desired() const override { return vd_; }
-  const Eigen::VectorXd& u() const override { return u_; }
-  const Eigen::VectorXd& lambda() const override { return lambda_; }
-  double t() const override { return t_; }
-  const InverseDynamicsReport& report() const override { return report_; }
-  int unknowns() const override { return N_; }
-  const Eigen::VectorXd& z() const override { return z_; }
   void residual(const VecIn& z, VecOut F) override;
   void jacobian(const VecIn& z, MatOut J) override;
   Eigen::VectorXd memory() const override;
   void set_memory(double t, const VecIn& memory, const VecIn& z) override;
 
  private:
-  const Model& model_;
-  const Task& task_;
-  const Gains& gains_;
-  double h_;
-  NewtonSettings settings_;
-  int n_, m_, l_, N_;
-  double t_ = 0.0;
-  Eigen::VectorXd q_prev_, y_prev_, z_, p_, qm_, vm_, qd_, vd_, u_, lambda_;
+  int N_;
+  Eigen::VectorXd q_prev_, y_prev_, p_;
   Eigen::MatrixXd Phi_q_, H_, K1_, K2_;
   Eigen::VectorXd phi_, hq_, tmp_n_;
-  NewtonWorkspace ws_;
-  InverseDynamicsReport report_;
 };
 
 }  // namespace underact
