@@ -58,13 +58,16 @@ void report(benchmark::State& state, std::vector<double>& us) {
   state.counters["steps"] = static_cast<double>(us.size());
 }
 
-void controller_steps(benchmark::State& state, const std::string& formulation, bool fd) {
+void controller_steps(benchmark::State& state, const std::string& formulation, bool fd,
+                      bool reuse) {
   const Recording& r = recording(formulation);
   io::ControlScenario s = r.s;
   s.newton.finite_difference_jacobian = fd;
+  s.newton.reuse_jacobian = reuse;
   auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
   std::vector<double> us;
   us.reserve(r.q.size() * 64);
+  double jacobians = 0.0, iterations = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
     ctrl->initialise(s.t_start);
@@ -75,19 +78,33 @@ void controller_steps(benchmark::State& state, const std::string& formulation, b
       us.push_back(
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
       if (st != Status::Ok) state.SkipWithError("controller step failed");
+      jacobians += ctrl->report().jacobians;
+      iterations += ctrl->report().iterations;
     }
   }
   report(state, us);
+  state.counters["jacobians_per_step"] = jacobians / static_cast<double>(us.size());
+  state.counters["iterations_per_step"] = iterations / static_cast<double>(us.size());
 }
 
+// The production setting: analytic (45), Newton matrix reused across iterations and steps.
 void BM_ControllerStepAnalytic(benchmark::State& state) {
-  controller_steps(state, "partitioned", false);
+  controller_steps(state, "partitioned", false, true);
 }
+// Analytic (45), a new Newton matrix every iteration (full Newton).
+void BM_ControllerStepAnalyticFullNewton(benchmark::State& state) {
+  controller_steps(state, "partitioned", false, false);
+}
+// The baseline a user without (45) would write: finite-difference Newton matrix, full Newton.
 void BM_ControllerStepFiniteDifference(benchmark::State& state) {
-  controller_steps(state, "partitioned", true);
+  controller_steps(state, "partitioned", true, false);
+}
+// Finite differences with the same reuse as the production setting.
+void BM_ControllerStepFiniteDifferenceReuse(benchmark::State& state) {
+  controller_steps(state, "partitioned", true, true);
 }
 void BM_FullFormulationStep(benchmark::State& state) {
-  controller_steps(state, "full", false);
+  controller_steps(state, "full", false, true);
 }
 
 void BM_PlantStep(benchmark::State& state) {
@@ -126,7 +143,9 @@ void BM_ClosedLoopRun12s(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_ControllerStepAnalytic)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ControllerStepAnalyticFullNewton)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ControllerStepFiniteDifference)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ControllerStepFiniteDifferenceReuse)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_FullFormulationStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_PlantStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ClosedLoopRun12s)->Unit(benchmark::kMillisecond)->MinTime(1.0);

@@ -8,20 +8,41 @@ namespace underact {
 
 // ---- PointMap ------------------------------------------------------------------------------
 
+// The per-point loops below run over raw components: with at most 3 of them, Eigen's
+// runtime-sized expressions cost more in dispatch than in arithmetic (callgrind).
 SpatialVector PointMap::position(const VecIn& q) const {
   SpatialVector p = offset;
-  for (const auto& t : terms) p += t.direction * q[t.index];
+  double* pp = p.data();
+  const Eigen::Index dim = p.size();
+  for (const auto& t : terms) {
+    const double qi = q[t.index];
+    const double* d = t.direction.data();
+    for (Eigen::Index k = 0; k < dim; ++k) pp[k] += d[k] * qi;
+  }
   return p;
 }
 
 SpatialVector PointMap::velocity(const VecIn& v) const {
   SpatialVector w = SpatialVector::Zero(offset.size());
-  for (const auto& t : terms) w += t.direction * v[t.index];
+  double* pw = w.data();
+  const Eigen::Index dim = w.size();
+  for (const auto& t : terms) {
+    const double vi = v[t.index];
+    const double* d = t.direction.data();
+    for (Eigen::Index k = 0; k < dim; ++k) pw[k] += d[k] * vi;
+  }
   return w;
 }
 
 void PointMap::add_transpose_times(const SpatialVector& f, VecOut out) const {
-  for (const auto& t : terms) out[t.index] += t.direction.dot(f);
+  const double* pf = f.data();
+  const Eigen::Index dim = f.size();
+  for (const auto& t : terms) {
+    const double* d = t.direction.data();
+    double s = 0.0;
+    for (Eigen::Index k = 0; k < dim; ++k) s += d[k] * pf[k];
+    out[t.index] += s;
+  }
 }
 
 Eigen::MatrixXd PointMap::matrix(int n) const {
@@ -69,11 +90,21 @@ PointMap PointMap::transformed(const SpatialMatrix& R) const {
 
 namespace {
 
-// K(a, b) += c * dir_a^T W dir_b over all term pairs of the difference map d.
+// K(a, b) += c * dir_a^T W dir_b over all term pairs of the difference map d (W symmetric).
 void add_gram(const PointMap& d, const SpatialMatrix& W, double c, MatOut K) {
+  const Eigen::Index dim = W.rows();
   for (const auto& ta : d.terms) {
-    const SpatialVector Wa = W * ta.direction;
-    for (const auto& tb : d.terms) K(ta.index, tb.index) += c * Wa.dot(tb.direction);
+    double wa[3] = {0.0, 0.0, 0.0};  // c W dir_a
+    for (Eigen::Index i = 0; i < dim; ++i) {
+      double s = 0.0;
+      for (Eigen::Index k = 0; k < dim; ++k) s += W(i, k) * ta.direction[k];
+      wa[i] = c * s;
+    }
+    for (const auto& tb : d.terms) {
+      double s = 0.0;
+      for (Eigen::Index i = 0; i < dim; ++i) s += wa[i] * tb.direction[i];
+      K(ta.index, tb.index) += s;
+    }
   }
 }
 
@@ -103,6 +134,12 @@ void DistanceConstraint::phi(const VecIn& q, double, VecOut out) const {
 void DistanceConstraint::add_jacobian(const VecIn& q, double, MatOut J) const {
   const SpatialVector d = d_.position(q);
   for (const auto& t : d_.terms) J(0, t.index) += 2.0 * d.dot(t.direction);
+}
+
+void DistanceConstraint::add_jacobian_transpose_times(const VecIn& q, double, const VecIn& lambda,
+                                                      VecOut f) const {
+  const SpatialVector d = d_.position(q);
+  d_.add_transpose_times((2.0 * lambda[0]) * d, f);
 }
 
 void DistanceConstraint::gamma(const VecIn&, const VecIn& v, double, VecOut out) const {
@@ -136,6 +173,13 @@ void RopeConstraint::add_jacobian(const VecIn& q, double, MatOut J) const {
   J(0, drum_) -= radius_;
 }
 
+void RopeConstraint::add_jacobian_transpose_times(const VecIn& q, double, const VecIn& lambda,
+                                                  VecOut f) const {
+  const SpatialVector d = d_.position(q);
+  d_.add_transpose_times((lambda[0] / d.norm()) * d, f);
+  f[drum_] -= radius_ * lambda[0];
+}
+
 void RopeConstraint::gamma(const VecIn& q, const VecIn& v, double, VecOut out) const {
   const SpatialVector d = d_.position(q);
   const double len = d.norm();
@@ -166,6 +210,11 @@ void CableInput::column(const VecIn& q, VecOut col) const {
   d_.add_transpose_times(-d / d.norm(), col);
 }
 
+void CableInput::add_column_times(const VecIn& q, double u, VecOut f) const {
+  const SpatialVector d = d_.position(q);
+  d_.add_transpose_times((-u / d.norm()) * d, f);
+}
+
 void CableInput::add_dHu_dq(const VecIn& q, double u, MatOut K) const {
   const SpatialVector d = d_.position(q);
   const double len = d.norm();
@@ -188,6 +237,13 @@ void ForceInput::column(const VecIn&, VecOut col) const {
   }
 }
 
+void ForceInput::add_column_times(const VecIn&, double u, VecOut f) const {
+  if (index_ >= 0)
+    f[index_] += u;
+  else
+    map_.add_transpose_times(u * direction_, f);
+}
+
 // ---- LinearDrive -----------------------------------------------------------------------------
 
 LinearDrive::LinearDrive(std::string name, std::vector<std::pair<int, double>> coefficients,
@@ -202,6 +258,11 @@ void LinearDrive::phi(const VecIn& q, double t, VecOut out) const {
 
 void LinearDrive::add_jacobian(const VecIn&, double, MatOut J) const {
   for (const auto& [i, c] : c_) J(0, i) += c;
+}
+
+void LinearDrive::add_jacobian_transpose_times(const VecIn&, double, const VecIn& lambda,
+                                               VecOut f) const {
+  for (const auto& [i, c] : c_) f[i] += c * lambda[0];
 }
 
 void LinearDrive::phi_t(const VecIn&, double t, VecOut out) const {
@@ -226,6 +287,12 @@ void LengthDrive::add_jacobian(const VecIn& q, double, MatOut J) const {
   const SpatialVector d = d_.position(q);
   const SpatialVector nu = d / d.norm();
   for (const auto& t : d_.terms) J(0, t.index) += nu.dot(t.direction);
+}
+
+void LengthDrive::add_jacobian_transpose_times(const VecIn& q, double, const VecIn& lambda,
+                                               VecOut f) const {
+  const SpatialVector d = d_.position(q);
+  d_.add_transpose_times((lambda[0] / d.norm()) * d, f);
 }
 
 void LengthDrive::phi_t(const VecIn&, double t, VecOut out) const {

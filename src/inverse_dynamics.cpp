@@ -13,6 +13,8 @@ void NewtonSettings::validate() const {
   if (!(step_tolerance > 0.0)) throw Error("must be positive", "controller.newton.step_tolerance");
   if (!(svd_rcond >= 0.0) || !(svd_truncation >= 0.0))
     throw Error("must not be negative", "controller.newton.svd");
+  if (!(reuse_contraction > 0.0 && reuse_contraction < 1.0))
+    throw Error("must be in (0, 1)", "controller.newton.reuse_contraction");
 }
 
 Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::VectorXd& P,
@@ -39,10 +41,13 @@ void NewtonWorkspace::resize(int N) {
   F = Fs = dz = rs = cs = fp = fm = zt = Eigen::VectorXd::Zero(N);
   lu = Eigen::PartialPivLU<Eigen::MatrixXd>(N);
   svd = Eigen::JacobiSVD<Eigen::MatrixXd>(N, N, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  scaled = factored = use_svd = false;
 }
 
 namespace {
 
+// Central-difference Newton matrix (the benchmark baseline): column j from residuals at
+// z +- h_j e_j, h_j = 1e-7 max(1, |z_j|). fp, fm, zt are workspace of size N.
 template <class Res>
 void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, Res&& res, Eigen::VectorXd& fp,
                  Eigen::VectorXd& fm, Eigen::VectorXd& zt) {
@@ -58,85 +63,135 @@ void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, Res&& res, Eigen:
   }
 }
 
-// Newton-Raphson with row/unknown equilibration, LU with an SVD fallback. `res(z, F)` and
-// `jac(z, J)` evaluate the system; everything else is preallocated workspace.
+// x = A^-1 b from PA = LU by plain substitution loops: at these sizes Eigen's blocked
+// triangular solves spend more on dispatch than on arithmetic. x and b must not alias.
+void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& b,
+              Eigen::VectorXd& x) {
+  const Eigen::MatrixXd& LU = lu.matrixLU();
+  const auto& perm = lu.permutationP().indices();
+  const Eigen::Index N = b.size();
+  for (Eigen::Index i = 0; i < N; ++i) x[perm[i]] = b[i];  // x = P b
+  for (Eigen::Index j = 0; j < N; ++j) {                   // L (unit diagonal), by columns
+    const double xj = x[j];
+    for (Eigen::Index i = j + 1; i < N; ++i) x[i] -= LU(i, j) * xj;
+  }
+  for (Eigen::Index j = N - 1; j >= 0; --j) {  // U, by columns
+    x[j] /= LU(j, j);
+    const double xj = x[j];
+    for (Eigen::Index i = 0; i < j; ++i) x[i] -= LU(i, j) * xj;
+  }
+}
+
+// Evaluates the Newton matrix at z, equilibrates it (row scales rs, unknown scales cs) and
+// factorises it: LU, or a truncated SVD when the pivots say it is numerically singular.
+// Returns false if even the SVD finds no usable matrix.
+template <class Res, class Jac>
+bool factorise(const Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s,
+               NewtonWorkspace& w, InverseDynamicsReport& rep) {
+  Eigen::MatrixXd &J = w.J, &Js = w.Js;
+  Eigen::VectorXd &rs = w.rs, &cs = w.cs;
+  const Eigen::Index N = z.size();
+  if (s.finite_difference_jacobian)
+    fd_jacobian(z, J, res, w.fp, w.fm, w.zt);
+  else
+    jac(z, J);
+  ++rep.jacobians;
+  if (s.scaling) {
+    for (Eigen::Index i = 0; i < N; ++i) {
+      const double mx = J.row(i).cwiseAbs().maxCoeff();
+      rs[i] = mx > 0.0 ? 1.0 / mx : 1.0;
+    }
+    Js = rs.asDiagonal() * J;
+    for (Eigen::Index j = 0; j < N; ++j) {
+      const double mx = Js.col(j).cwiseAbs().maxCoeff();
+      cs[j] = mx > 0.0 ? 1.0 / mx : 1.0;
+    }
+    Js = Js * cs.asDiagonal();
+  } else {
+    rs.setOnes();
+    cs.setOnes();
+    Js = J;
+  }
+  w.scaled = true;
+  w.factored = false;
+  w.lu.compute(Js);
+  // Condition estimate: ratio of the largest to the smallest pivot (a lower bound of the
+  // 2-norm condition number, allocation-free).
+  const auto piv = w.lu.matrixLU().diagonal().cwiseAbs();
+  const double pmax = piv.maxCoeff(), pmin = piv.minCoeff();
+  rep.condition = pmin > 0.0 ? pmax / pmin : INFINITY;
+  w.use_svd = !(pmin > s.svd_rcond * pmax);
+  if (w.use_svd) {
+    w.svd.compute(Js);
+    const auto& sv = w.svd.singularValues();
+    if (!(sv[0] > 0.0) || !std::isfinite(sv[0])) return false;
+    rep.condition = sv[N - 1] > 0.0 ? sv[0] / sv[N - 1] : INFINITY;
+  }
+  w.factored = true;
+  return true;
+}
+
+// Newton-Raphson on res(z) = 0 with the held factorisation of the equilibrated Newton matrix.
+// Full Newton (reuse_jacobian off) refactorises at every iterate that needs an update; the
+// simplified Newton (on) keeps the factorisation across iterations and steps and refreshes it
+// when an update contracts by less than reuse_contraction. Everything is preallocated.
 template <class Res, class Jac>
 Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s, NewtonWorkspace& w,
               InverseDynamicsReport& rep) {
-  Eigen::MatrixXd &J = w.J, &Js = w.Js;
-  Eigen::VectorXd &F = w.F, &Fs = w.Fs, &dz = w.dz, &rs = w.rs, &cs = w.cs;
-  auto& lu = w.lu;
-  auto& svd = w.svd;
+  Eigen::VectorXd &F = w.F, &Fs = w.Fs, &dz = w.dz;
   const Eigen::Index N = z.size();
-  rep.used_svd = false;
+  rep.jacobians = 0;
   double last_step = INFINITY;  // relative size of the last update
   for (int it = 0;; ++it) {
     res(z, F);
+    rep.iterations = it;
     if (!F.allFinite()) {
-      rep.iterations = it;
+      w.factored = w.scaled = false;
       return Status::NonFinite;
     }
-    if (s.finite_difference_jacobian)
-      fd_jacobian(z, J, res, w.fp, w.fm, w.zt);
-    else
-      jac(z, J);
-    if (s.scaling) {
-      for (Eigen::Index i = 0; i < N; ++i) {
-        const double mx = J.row(i).cwiseAbs().maxCoeff();
-        rs[i] = mx > 0.0 ? 1.0 / mx : 1.0;
-      }
-      Js = rs.asDiagonal() * J;
-      for (Eigen::Index j = 0; j < N; ++j) {
-        const double mx = Js.col(j).cwiseAbs().maxCoeff();
-        cs[j] = mx > 0.0 ? 1.0 / mx : 1.0;
-      }
-      Js = Js * cs.asDiagonal();
-    } else {
-      rs.setOnes();
-      cs.setOnes();
-      Js = J;
-    }
-    Fs = rs.cwiseProduct(F);
+    if (!w.scaled && !factorise(z, res, jac, s, w, rep)) return Status::SingularJacobian;
+    // The residual is measured with the row scales of the latest Newton matrix.
+    Fs = w.rs.cwiseProduct(F);
     rep.residual = Fs.cwiseAbs().maxCoeff();
-    rep.iterations = it;
     // Converged when the residual is small AND the last update was: the Newton matrix is badly
     // conditioned (about dt^-6), so a small residual alone leaves errors of cond * residual in
-    // the most sensitive unknowns (the climber force); after a step of relative size d the
-    // error is O(d^2).
-    if (rep.residual <= s.tolerance && last_step <= s.step_tolerance) return Status::Ok;
-    if (it >= s.max_iterations) return Status::MaxIterations;
-    lu.compute(Js);
-    // Condition estimate: ratio of the largest to the smallest pivot (a lower bound of the
-    // 2-norm condition number, allocation-free).
-    const auto piv = lu.matrixLU().diagonal().cwiseAbs();
-    const double pmax = piv.maxCoeff(), pmin = piv.minCoeff();
-    rep.condition = pmin > 0.0 ? pmax / pmin : INFINITY;
-    if (!(pmin > s.svd_rcond * pmax)) {
+    // the most sensitive unknowns (the climber force); after a full Newton step of relative
+    // size d the error is O(d^2), after a simplified one O(theta d), theta < reuse_contraction.
+    if (rep.residual <= s.tolerance && last_step <= s.step_tolerance) break;
+    if (it >= s.max_iterations) {
+      w.factored = false;  // start the next step from a fresh matrix
+      return Status::MaxIterations;
+    }
+    if (!w.factored) {
+      if (!factorise(z, res, jac, s, w, rep)) return Status::SingularJacobian;
+      Fs = w.rs.cwiseProduct(F);
+    }
+    if (w.use_svd) {
       // Truncated SVD: drop singular values below svd_truncation * sigma_max.
-      svd.compute(Js);
-      const auto& sv = svd.singularValues();
-      if (!(sv[0] > 0.0) || !std::isfinite(sv[0])) return Status::SingularJacobian;
-      dz.noalias() = svd.matrixU().transpose() * Fs;
+      const auto& sv = w.svd.singularValues();
+      dz.noalias() = w.svd.matrixU().transpose() * Fs;
       for (Eigen::Index i = 0; i < N; ++i)
         dz[i] = sv[i] > s.svd_truncation * sv[0] ? -dz[i] / sv[i] : 0.0;
-      Fs.noalias() = svd.matrixV() * dz;  // reuse Fs as the scaled step
+      Fs.noalias() = w.svd.matrixV() * dz;  // reuse Fs as the scaled step
       dz = Fs;
-      rep.used_svd = true;
-      rep.condition = sv[N - 1] > 0.0 ? sv[0] / sv[N - 1] : INFINITY;
     } else {
-      dz.noalias() = lu.solve(Fs);
+      lu_solve(w.lu, Fs, dz);
       dz = -dz;
     }
-    dz = cs.cwiseProduct(dz);
+    dz = w.cs.cwiseProduct(dz);
+    const double previous = last_step;
     last_step = 0.0;
     for (Eigen::Index i = 0; i < N; ++i)
       last_step = std::max(last_step, std::abs(dz[i]) / std::max(1.0, std::abs(z[i])));
     z += dz;
+    // Full Newton: a new matrix at the next iterate. Simplified: only if this update shrank by
+    // less than the contraction bound (the held matrix is too far from the current one).
+    if (!s.reuse_jacobian || (it > 0 && last_step > s.reuse_contraction * previous))
+      w.factored = false;
   }
+  rep.used_svd = w.factored && w.use_svd;
+  return Status::Ok;
 }
-
-// Central-difference Newton matrix (the benchmark baseline): column j from residuals at
-// z +- h_j e_j, h_j = 1e-7 max(1, |z_j|). fp, fm, zt are workspace of size N.
 
 void check_tensions(const Model& model, const Eigen::VectorXd& u, InverseDynamicsReport& rep) {
   for (int k = 0; k < model.l(); ++k) {
@@ -209,6 +264,24 @@ bool InverseDynamicsSolver::begin_step(const VecIn& q_measured, const VecIn& v_m
   return true;
 }
 
+void InverseDynamicsSolver::set_newton_settings(const NewtonSettings& settings) {
+  settings.validate();
+  settings_ = settings;
+  ws_.scaled = ws_.factored = false;
+}
+
+void InverseDynamicsSolver::extrapolate() {
+  if (!have_last_) {  // first step since initialise() or set_memory()
+    z_last_ = z_;
+    have_last_ = true;
+    return;
+  }
+  z_tmp_ = z_;
+  z_ *= 2.0;
+  z_ -= z_last_;
+  z_last_ = z_tmp_;
+}
+
 Status InverseDynamicsSolver::solve() {
   auto res = [this](const Eigen::VectorXd& z, Eigen::VectorXd& F) { residual(z, F); };
   auto jac = [this](const Eigen::VectorXd& z, Eigen::MatrixXd& J) { jacobian(z, J); };
@@ -244,6 +317,7 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
   R_ = AR_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
   phi_ = tmp_m_ = Eigen::VectorXd::Zero(m_);
   ws_.resize(N_);
+  z_last_ = z_tmp_ = Eigen::VectorXd::Zero(N_);
   MH_ = Eigen::MatrixXd::Zero(n_, l_);
   MPt_ = Eigen::MatrixXd::Zero(n_, m_);
   MKD_ = Minv_ * gains.K_D;
@@ -265,18 +339,19 @@ void PartitionedInverseDynamics::assemble(const VecIn& z) {
 void PartitionedInverseDynamics::residual(const VecIn& z, VecOut F) {
   assemble(z);
   const double t = t_;
-  model_.constraint_jacobian(qd_, t, Phi_q_);
-  model_.input_matrix(qd_, H_);
   model_.phi(qd_, t, phi_);
   // R = -Phi_q^T lambda + Q_g + H u - K_P (q^d - q) - K_D (y^d - q')    (41), (42)
+  // matrix-free force products; coefficient-based products at these sizes (no GEMV dispatch)
   R_ = model_.gravity_force();
-  R_.noalias() -= Phi_q_.transpose() * lambda_;
-  R_.noalias() += H_ * u_;
+  model_.constraint_forces(qd_, t, lambda_, tmp_n_);
+  R_ -= tmp_n_;
+  model_.input_forces(qd_, u_, tmp_n_);
+  R_ += tmp_n_;
   tmp_n_ = qd_ - qm_;
-  R_.noalias() -= gains_.K_P * tmp_n_;
+  R_.noalias() -= gains_.K_P.lazyProduct(tmp_n_);
   tmp_n_ = vd_ - vm_;
-  R_.noalias() -= gains_.K_D * tmp_n_;
-  AR_.noalias() = Minv_ * R_;
+  R_.noalias() -= gains_.K_D.lazyProduct(tmp_n_);
+  AR_.noalias() = Minv_.lazyProduct(R_);
   for (int j = 0; j < nu_; ++j) {
     F[j] = z[j] - qu_prev_[j] - h_ * z[nu_ + j];               // (40)
     F[nu_ + j] = z[nu_ + j] - yu_prev_[j] - h_ * AR_[iu_[j]];  // (41)
@@ -420,16 +495,17 @@ void PartitionedInverseDynamics::initialise(double t0) {
   yu_prev_ = yu;
   assemble(z_);
   report_ = InverseDynamicsReport{};
+  ws_.scaled = ws_.factored = false;  // a new run starts from a fresh Newton matrix
+  have_last_ = false;
   check_tensions(model_, u_, report_);
 }
 
 Status PartitionedInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
   if (!begin_step(q_measured, v_measured)) return report_.status;
-  task_.controlled_coordinates(t_, 0, qc_);
-  task_.controlled_coordinates(t_, 1, yc_);
-  task_.controlled_coordinates(t_, 2, ac_);
+  task_.controlled_state(t_, qc_, yc_, ac_);
   // warm start: the previous solution, positions extrapolated by h y_u
-  z_.head(nu_) = qu_prev_ + h_ * yu_prev_;
+  extrapolate();
+  z_.head(nu_) = qu_prev_ + h_ * z_.segment(nu_, nu_);
   solve();
   assemble(z_);
   if (report_.status == Status::Ok) {
@@ -448,6 +524,8 @@ Eigen::VectorXd PartitionedInverseDynamics::memory() const {
 
 void PartitionedInverseDynamics::set_memory(double t, const VecIn& memory, const VecIn& z) {
   t_ = t;
+  ws_.scaled = ws_.factored = false;
+  have_last_ = false;
   qu_prev_ = memory.head(nu_);
   yu_prev_ = memory.tail(nu_);
   z_ = z;
@@ -468,27 +546,30 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
   H_ = Eigen::MatrixXd::Zero(n_, l_);
   K1_ = K2_ = Eigen::MatrixXd::Zero(n_, n_);
   ws_.resize(N_);
+  z_last_ = z_tmp_ = Eigen::VectorXd::Zero(N_);
 }
 
 void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   const auto q = z.segment(0, n_), y = z.segment(n_, n_);
   const auto u = z.segment(2 * n_, l_), lam = z.segment(2 * n_ + l_, m_);
   qd_ = q;
-  model_.constraint_jacobian(qd_, t_, Phi_q_);
-  model_.input_matrix(qd_, H_);
+  u_ = u;
+  lambda_ = lam;
   model_.phi(qd_, t_, phi_);
   model_.outputs(qd_, hq_);
   F.segment(0, n_) = q - q_prev_ - h_ * y;
   auto G2 = F.segment(n_, n_);
   tmp_n_ = (y - y_prev_) / h_;
-  G2.noalias() = model_.mass_matrix() * tmp_n_;
-  G2.noalias() += Phi_q_.transpose() * lam;
+  G2.noalias() = model_.mass_matrix().lazyProduct(tmp_n_);
+  model_.constraint_forces(qd_, t_, lambda_, tmp_n_);
+  G2 += tmp_n_;
   G2 -= model_.gravity_force();
-  G2.noalias() -= H_ * u;
+  model_.input_forces(qd_, u_, tmp_n_);
+  G2 -= tmp_n_;
   tmp_n_ = q - qm_;
-  G2.noalias() += gains_.K_P * tmp_n_;
+  G2.noalias() += gains_.K_P.lazyProduct(tmp_n_);
   tmp_n_ = y - vm_;
-  G2.noalias() += gains_.K_D * tmp_n_;
+  G2.noalias() += gains_.K_D.lazyProduct(tmp_n_);
   F.segment(2 * n_, m_) = phi_;
   F.segment(2 * n_ + m_, l_) = hq_ - p_;
 }
@@ -583,13 +664,16 @@ void FullInverseDynamics::initialise(double t0) {
   u_ = w.segment(n_, l_);
   lambda_ = w.tail(m_);
   report_ = InverseDynamicsReport{};
+  ws_.scaled = ws_.factored = false;  // a new run starts from a fresh Newton matrix
+  have_last_ = false;
   check_tensions(model_, u_, report_);
 }
 
 Status FullInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
   if (!begin_step(q_measured, v_measured)) return report_.status;
   task_.desired_outputs(t_, 0, p_);
-  z_.head(n_) = q_prev_ + h_ * y_prev_;
+  extrapolate();
+  z_.head(n_) = q_prev_ + h_ * z_.segment(n_, n_);
   solve();
   qd_ = z_.head(n_);
   vd_ = z_.segment(n_, n_);
@@ -611,6 +695,8 @@ Eigen::VectorXd FullInverseDynamics::memory() const {
 
 void FullInverseDynamics::set_memory(double t, const VecIn& memory, const VecIn& z) {
   t_ = t;
+  ws_.scaled = ws_.factored = false;
+  have_last_ = false;
   q_prev_ = memory.head(n_);
   y_prev_ = memory.tail(n_);
   z_ = z;

@@ -63,6 +63,13 @@ void Model::constraint_jacobian(const VecIn& q, double t, MatOut out) const {
                                   out.middleRows(constraint_rows_[e], constraints_[e]->rows()));
 }
 
+void Model::constraint_forces(const VecIn& q, double t, const VecIn& lambda, VecOut out) const {
+  out.setZero();
+  for (size_t e = 0; e < constraints_.size(); ++e)
+    constraints_[e]->add_jacobian_transpose_times(
+        q, t, lambda.segment(constraint_rows_[e], constraints_[e]->rows()), out);
+}
+
 void Model::phi_t(const VecIn& q, double t, VecOut out) const {
   for (size_t e = 0; e < constraints_.size(); ++e)
     constraints_[e]->phi_t(q, t, out.segment(constraint_rows_[e], constraints_[e]->rows()));
@@ -82,6 +89,11 @@ void Model::dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOu
 
 void Model::input_matrix(const VecIn& q, MatOut out) const {
   for (int k = 0; k < l(); ++k) inputs_[k]->column(q, out.col(k));
+}
+
+void Model::input_forces(const VecIn& q, const VecIn& u, VecOut out) const {
+  out.setZero();
+  for (int k = 0; k < l(); ++k) inputs_[k]->add_column_times(q, u[k], out);
 }
 
 void Model::dHu_dq(const VecIn& q, const VecIn& u, MatOut out) const {

@@ -14,6 +14,16 @@ StabilityResult analyse_stability(InverseDynamicsSolver& ctrl, Simulator& plant,
                                   double t0, double eps) {
   const Model& model = plant.model();
   const int n = model.n(), m = model.m();
+  // Full Newton for the linearisation: a simplified Newton step leaves an error of
+  // O(reuse_contraction * step_tolerance) that central differences would see as signal.
+  struct Restore {  // the caller's settings come back however this function leaves
+    InverseDynamicsSolver& c;
+    NewtonSettings s;
+    ~Restore() { c.set_newton_settings(s); }
+  } restore{ctrl, ctrl.newton_settings()};
+  NewtonSettings full = restore.s;
+  full.reuse_jacobian = false;
+  ctrl.set_newton_settings(full);
   ctrl.initialise(t0);
   const Eigen::VectorXd q_ref = ctrl.q_desired();
   const Eigen::VectorXd v_ref = Eigen::VectorXd::Zero(n);

@@ -27,6 +27,23 @@ void Task::controlled_coordinates(double t, int k, Eigen::VectorXd& out) const {
   if (k == 0) out += c0;
 }
 
+void Task::controlled_state(double t, Eigen::VectorXd& q, Eigen::VectorXd& v,
+                            Eigen::VectorXd& a) const {
+  q = c0;
+  v.setZero();
+  a.setZero();
+  for (size_t j = 0; j < outputs.size(); ++j) {
+    const Taylor p = outputs[j]->expand(t);
+    const double p0 = p.derivative(0), p1 = p.derivative(1), p2 = p.derivative(2);
+    const auto col = C.col(static_cast<Eigen::Index>(j));
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      q[i] += col[i] * p0;
+      v[i] += col[i] * p1;
+      a[i] += col[i] * p2;
+    }
+  }
+}
+
 void Task::validate(const Model& model, bool partitioned) const {
   if (static_cast<int>(outputs.size()) != model.output_count())
     throw Error("the task gives " + std::to_string(outputs.size()) +

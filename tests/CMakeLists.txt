@@ -81,7 +81,7 @@ add_test(NAME scenario.pendulum_fig3 COMMAND ${CMAKE_COMMAND} -E env UNDERACT_NO
 add_test(NAME scenario.pendulum_fig3_summary COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
   ${CF_OUT}/fig3/summary.json "s['status'] == 'ok'" "s['path']['single_vs_double_x_cu_abs_max'] > 0")
 set_tests_properties(scenario.pendulum_fig3_summary PROPERTIES DEPENDS scenario.pendulum_fig3)
-cli_test(closed_form_slack 1 "single pendulum: a cable would go slack at t = 0.5 s" closed-form ${DATA}/bad/slack_path.yaml -o ${CF_OUT}/slack)
+cli_test(closed_form_slack 1 "single pendulum: a cable would go slack at t = 0.5 s" closed-form ${DATA}/bad/slack_path.yaml -o ${CF_OUT}/closed_form_slack)
 cli_test(bad_trajectory_kind 2 "bad_trajectory.yaml:7: field 'closed_form.path.x.kind': unknown trajectory kind 'spline'" closed-form ${DATA}/bad/bad_trajectory.yaml -o ${CF_OUT}/bad)
 
 # The Section 6 scenario end to end: the SPEC section 5 figures from the tool's own summary.

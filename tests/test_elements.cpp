@@ -34,6 +34,21 @@ void check_random(const Model& m, unsigned seed, int trials = 25, double spread 
         << "trial " << k << ": Phi_q " << e.phi_q << ", phi_t " << e.phi_t << ", gamma " << e.gamma
         << ", dPhiT_lambda " << e.dPhiT_lambda << ", dHu " << e.dHu;
     EXPECT_EQ(e.step, kStep);
+    // The matrix-free products equal the products with the assembled matrices: the same sums
+    // in another order, so they agree to round-off (1e-12 relative to the largest term).
+    Eigen::MatrixXd Pq(m.m(), m.n()), H(m.n(), m.l());
+    Eigen::VectorXd fc(m.n()), fu(m.n());
+    m.constraint_jacobian(q, 0.3, Pq);
+    m.input_matrix(q, H);
+    m.constraint_forces(q, 0.3, lambda, fc);
+    m.input_forces(q, u, fu);
+    const Eigen::VectorXd fc_ref = Pq.transpose() * lambda, fu_ref = H * u;
+    EXPECT_LE((fc - fc_ref).lpNorm<Eigen::Infinity>(),
+              1e-12 * std::max(1.0, (Pq.cwiseAbs().transpose() * lambda.cwiseAbs()).maxCoeff()))
+        << "trial " << k;
+    EXPECT_LE((fu - fu_ref).lpNorm<Eigen::Infinity>(),
+              1e-12 * std::max(1.0, (H.cwiseAbs() * u.cwiseAbs()).maxCoeff()))
+        << "trial " << k;
   }
 }
 
@@ -151,6 +166,10 @@ class WrongConstraint final : public ConstraintElement {
   const char* kind() const override { return "wrong"; }
   void phi(const VecIn& q, double, VecOut out) const override { out[0] = q[0] * q[0] - 1.0; }
   void add_jacobian(const VecIn& q, double, MatOut J) const override { J(0, 0) += q[0]; }
+  void add_jacobian_transpose_times(const VecIn& q, double, const VecIn& l,
+                                    VecOut f) const override {
+    f[0] += q[0] * l[0];
+  }
   void gamma(const VecIn&, const VecIn& v, double, VecOut out) const override {
     out[0] = 2.0 * v[0] * v[0];
   }

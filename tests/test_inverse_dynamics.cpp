@@ -9,6 +9,7 @@
 #include "helpers.hpp"
 #include "underact/closed_form.hpp"
 #include "underact/closed_loop.hpp"
+#include "underact/error.hpp"
 #include "underact/io/scenario.hpp"
 #include "underact/stability.hpp"
 
@@ -287,4 +288,62 @@ TEST(ClosedLoop, MeasurementNoiseAndOneSampleDelayForRobustnessStudies) {
   EXPECT_LT(e3, 1e-3);
   std::cout << "[ figures  ] noise 0.1 mm, 1 mm/s: last-second max output error " << e3
             << " m; with one-sample delay " << e1 << " m\n";
+}
+
+TEST(InverseDynamics, ReusedNewtonMatrixGivesTheFullNewtonInputsWithFewerFactorisations) {
+  // The default closed-loop run, once with full Newton (a new Newton matrix every iteration)
+  // and once with the Newton matrix kept across iterations and steps. Both stop on the same
+  // tests (scaled residual 1e-10 and last update 1e-6 relative), so each step's solution
+  // differs by at most about theta/(1-theta) * 1e-6 * max(1, |z|) < 2e-5 N for theta <= 0.2 and
+  // |u| < 60 N; the stable loop (spectral radius 0.995) carries such differences along without
+  // growth beyond that order. A broken reuse (a stale matrix accepted without convergence,
+  // a wrong scale) shows as differences of mN and more.
+  struct Run {
+    std::vector<Eigen::VectorXd> u;
+    long jacobians = 0, iterations = 0, steps = 0;
+  };
+  auto run = [](bool reuse) {
+    auto s = scenario("acroboter_planar.yaml");
+    s.newton.reuse_jacobian = reuse;
+    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    c->initialise(0.0);
+    Simulator plant(*s.plant_model, s.plant);
+    plant.reset(c->q_desired() + s.initial_offset, c->v_desired(), 0.0, true);
+    Run r;
+    const auto out =
+        run_closed_loop(*c, plant, s.task, s.dt, s.loop, [&](const ClosedLoopSample& x) {
+          r.u.push_back(x.u);
+          if (x.t > 0.0) {
+            r.jacobians += c->report().jacobians;
+            r.iterations += c->report().iterations;
+            ++r.steps;
+          }
+        });
+    EXPECT_EQ(out.status, Status::Ok) << out.reason;
+    return r;
+  };
+  const Run full = run(false), reuse = run(true);
+  ASSERT_EQ(full.u.size(), reuse.u.size());
+  double du = 0.0;
+  for (size_t k = 0; k < full.u.size(); ++k)
+    du = std::max(du, (full.u[k] - reuse.u[k]).cwiseAbs().maxCoeff());
+  EXPECT_LT(du, 2e-5);
+  // Full Newton factorises once per update; reuse at most once every few steps.
+  EXPECT_EQ(full.jacobians, full.iterations);
+  EXPECT_LT(reuse.jacobians * 4, reuse.steps);
+  std::cout << "[ figures  ] reuse vs full Newton over 12 s: max |du| " << du << " N; Newton "
+            << "matrices per step " << double(reuse.jacobians) / reuse.steps << " vs "
+            << double(full.jacobians) / full.steps << ", iterations per step "
+            << double(reuse.iterations) / reuse.steps << " vs "
+            << double(full.iterations) / full.steps << "\n";
+}
+
+TEST(InverseDynamics, NewtonSettingsAreValidated) {
+  NewtonSettings s;
+  s.reuse_contraction = 1.0;
+  EXPECT_THROW(s.validate(), Error);
+  s.reuse_contraction = 0.0;
+  EXPECT_THROW(s.validate(), Error);
+  s.reuse_contraction = 0.5;
+  EXPECT_NO_THROW(s.validate());
 }

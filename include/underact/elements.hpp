@@ -33,6 +33,10 @@ class ConstraintElement {
   /// Adds the element's rows of Phi_q = d phi / dq into `J` (rows() x n); J is zeroed by the
   /// caller.
   virtual void add_jacobian(const VecIn& q, double t, MatOut J) const = 0;
+  /// f += Phi_q^T lambda for this element's multipliers `lambda` (rows()), f of size n: the
+  /// constraint force without forming Phi_q.
+  virtual void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
+                                            VecOut f) const = 0;
   /// Partial time derivative phi_t (rows()); zero for scleronomic constraints.
   virtual void phi_t(const VecIn& q, double t, VecOut out) const;
   /// gamma = d/dt(Phi_q) q' + 2 Phi_qt q' + phi_tt (rows()), so that the second time
@@ -55,6 +59,8 @@ class InputElement {
   virtual bool tension_only() const { return false; }
   /// Writes the column H_k(q) (n) into `col` (overwrites).
   virtual void column(const VecIn& q, VecOut col) const = 0;
+  /// f += H_k(q) u (n): the input's generalized force without forming the column.
+  virtual void add_column_times(const VecIn& q, double u, VecOut f) const = 0;
   /// K += d(H_k(q) u_k)/dq (n x n).
   virtual void add_dHu_dq(const VecIn& q, double u, MatOut K) const = 0;
 };
@@ -69,6 +75,8 @@ class DistanceConstraint final : public ConstraintElement {
   const char* kind() const override { return "distance"; }
   void phi(const VecIn& q, double t, VecOut out) const override;
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
+  void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
+                                    VecOut f) const override;
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
   double length() const { return length_; }
@@ -90,6 +98,8 @@ class RopeConstraint final : public ConstraintElement {
   const char* kind() const override { return "rope"; }
   void phi(const VecIn& q, double t, VecOut out) const override;
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
+  void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
+                                    VecOut f) const override;
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
 
@@ -109,6 +119,7 @@ class CableInput final : public InputElement {
   const char* kind() const override { return "cable"; }
   bool tension_only() const override { return true; }
   void column(const VecIn& q, VecOut col) const override;
+  void add_column_times(const VecIn& q, double u, VecOut f) const override;
   void add_dHu_dq(const VecIn& q, double u, MatOut K) const override;
   /// Current cable length |p_j - p_i| (m).
   double length(const VecIn& q) const;
@@ -129,6 +140,7 @@ class ForceInput final : public InputElement {
   const std::string& name() const override { return name_; }
   const char* kind() const override { return "force"; }
   void column(const VecIn& q, VecOut col) const override;
+  void add_column_times(const VecIn& q, double u, VecOut f) const override;
   void add_dHu_dq(const VecIn&, double, MatOut) const override {}
 
  private:
@@ -148,6 +160,8 @@ class LinearDrive final : public ConstraintElement {
   const char* kind() const override { return "linear_drive"; }
   void phi(const VecIn& q, double t, VecOut out) const override;
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
+  void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
+                                    VecOut f) const override;
   void phi_t(const VecIn& q, double t, VecOut out) const override;
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn&, double, const VecIn&, MatOut) const override {}
@@ -167,6 +181,8 @@ class LengthDrive final : public ConstraintElement {
   const char* kind() const override { return "length_drive"; }
   void phi(const VecIn& q, double t, VecOut out) const override;
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
+  void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
+                                    VecOut f) const override;
   void phi_t(const VecIn& q, double t, VecOut out) const override;
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;

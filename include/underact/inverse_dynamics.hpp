@@ -35,6 +35,11 @@ struct NewtonSettings {
   /// Newton matrix from central finite differences of the residual (step 1e-7 max(1, |z_j|))
   /// instead of the analytic (45): the baseline for benchmarks, 2N residual evaluations.
   bool finite_difference_jacobian = false;
+  /// Simplified Newton: keep the factorised Newton matrix across iterations and steps, and
+  /// evaluate and factorise a new one only when an update shrinks by less than
+  /// reuse_contraction times the one before (off: full Newton, a new matrix every iteration).
+  bool reuse_jacobian = true;
+  double reuse_contraction = 0.2;  ///< in (0, 1)
   void validate() const;
 };
 
@@ -52,7 +57,8 @@ Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::Vector
 /// Per-step report.
 struct InverseDynamicsReport {
   Status status = Status::Ok;
-  int iterations = 0;      ///< Newton iterations of the last step
+  int iterations = 0;      ///< Newton iterations (updates) of the last step
+  int jacobians = 0;       ///< Newton matrices evaluated and factorised in the last step
   double residual = 0.0;   ///< final row-scaled residual max norm
   double condition = 0.0;  ///< 1/rcond estimate of the (scaled) Newton matrix
   bool used_svd = false;   ///< the SVD fallback was used in the last step
@@ -65,7 +71,10 @@ struct NewtonWorkspace {
   Eigen::VectorXd F, Fs, dz, rs, cs, fp, fm, zt;  ///< residuals, step, scales, FD scratch
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd;
-  /// Sizes everything for N unknowns.
+  bool scaled = false;    ///< rs, cs hold the scales of an evaluated Newton matrix
+  bool factored = false;  ///< lu (or svd, if use_svd) holds a factorisation to reuse
+  bool use_svd = false;
+  /// Sizes everything for N unknowns and forgets any factorisation.
   void resize(int N);
 };
 
@@ -97,6 +106,10 @@ class InverseDynamicsSolver {
   /// The time step h.
   double dt() const { return h_; }
   const InverseDynamicsReport& report() const { return report_; }
+  const NewtonSettings& newton_settings() const { return settings_; }
+  /// Replaces the Newton settings (validated; throws underact::Error) and forgets the held
+  /// Newton matrix.
+  void set_newton_settings(const NewtonSettings& settings);
   /// Size of the Newton system, and its current unknowns.
   int unknowns() const { return static_cast<int>(z_.size()); }
   const Eigen::VectorXd& z() const { return z_; }
@@ -107,6 +120,9 @@ class InverseDynamicsSolver {
                         const NewtonSettings& settings);
   /// Shared start of step(): rejects non-finite measurements, stores them, advances t.
   bool begin_step(const VecIn& q_measured, const VecIn& v_measured);
+  /// Warm start: z_ (the last solution) becomes the linear extrapolation of the last two
+  /// solutions; the formulation then sets the positions consistently with (40).
+  void extrapolate();
   /// Newton on z_ for the formulation's residual and Jacobian; sets report_.status.
   Status solve();
 
@@ -118,6 +134,8 @@ class InverseDynamicsSolver {
   int n_, m_, l_;
   double t_ = 0.0;
   Eigen::VectorXd z_, qm_, vm_, qd_, vd_, u_, lambda_;
+  Eigen::VectorXd z_last_, z_tmp_;  ///< previous step's solution (if have_last_), scratch
+  bool have_last_ = false;
   NewtonWorkspace ws_;
   InverseDynamicsReport report_;
 };

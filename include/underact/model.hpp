@@ -106,6 +106,8 @@ class Model {
   void phi(const VecIn& q, double t, VecOut out) const;
   /// Phi_q(q, t) (m x n).
   void constraint_jacobian(const VecIn& q, double t, MatOut out) const;
+  /// Phi_q(q, t)^T lambda (n, overwritten), without forming Phi_q.
+  void constraint_forces(const VecIn& q, double t, const VecIn& lambda, VecOut out) const;
   /// phi_t(q, t) (m).
   void phi_t(const VecIn& q, double t, VecOut out) const;
   /// gamma(q, v, t) = d/dt(Phi_q) v + 2 Phi_qt v + phi_tt (m).
@@ -114,6 +116,8 @@ class Model {
   void dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut out) const;
   /// H(q) (n x l).
   void input_matrix(const VecIn& q, MatOut out) const;
+  /// H(q) u (n, overwritten), without forming H.
+  void input_forces(const VecIn& q, const VecIn& u, VecOut out) const;
   /// d(H(q) u)/dq (n x n, overwritten).
   void dHu_dq(const VecIn& q, const VecIn& u, MatOut out) const;
   /// Servo outputs h(q) (output_count()).

@@ -29,6 +29,8 @@ struct Task {
   void desired_outputs(double t, int k, Eigen::VectorXd& out) const;
   /// k-th time derivative of q_c^d at t (k = 0: positions; the offset only enters k = 0).
   void controlled_coordinates(double t, int k, Eigen::VectorXd& out) const;
+  /// q_c^d, its first and second derivatives at t from one expansion of each output.
+  void controlled_state(double t, Eigen::VectorXd& q, Eigen::VectorXd& v, Eigen::VectorXd& a) const;
   /// Checks dimensions against the model (throws underact::Error): one trajectory per output,
   /// as many outputs as inputs, n_c = l distinct coordinates.
   void validate(const Model& model, bool partitioned) const;

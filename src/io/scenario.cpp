@@ -229,10 +229,10 @@ ControlScenario load_control_scenario(const std::string& file) {
     }
   }
   if (const YAML::Node nw = ctl["newton"]; nw.IsDefined()) {
-    r.check_keys(
-        nw,
-        {"max_iterations", "tolerance", "step_tolerance", "svd_rcond", "svd_truncation", "scaling"},
-        "controller.newton");
+    r.check_keys(nw,
+                 {"max_iterations", "tolerance", "step_tolerance", "svd_rcond", "svd_truncation",
+                  "scaling", "reuse_jacobian", "reuse_contraction"},
+                 "controller.newton");
     if (nw["max_iterations"].IsDefined())
       s.newton.max_iterations = r.integer(nw["max_iterations"], "controller.newton.max_iterations");
     s.newton.tolerance = r.number(nw, "tolerance", "controller.newton", s.newton.tolerance);
@@ -243,6 +243,10 @@ ControlScenario load_control_scenario(const std::string& file) {
         r.number(nw, "svd_truncation", "controller.newton", s.newton.svd_truncation);
     if (nw["scaling"].IsDefined())
       s.newton.scaling = r.boolean(nw["scaling"], "controller.newton.scaling");
+    if (nw["reuse_jacobian"].IsDefined())
+      s.newton.reuse_jacobian = r.boolean(nw["reuse_jacobian"], "controller.newton.reuse_jacobian");
+    s.newton.reuse_contraction =
+        r.number(nw, "reuse_contraction", "controller.newton", s.newton.reuse_contraction);
     try {
       s.newton.validate();
     } catch (const Error& e) {
