@@ -1,23 +1,71 @@
 #!/usr/bin/env python3
-"""Prints the benchmark JSON of scripts/bench.sh as a Markdown table, per-step figures in
-microseconds, whole runs in milliseconds, with the finite-difference / analytic ratio."""
+"""Prints the benchmark JSON of scripts/bench.sh as Markdown: the controller table (per-step
+median, p99 and worst in microseconds, Newton matrices and iterations per step), the ratios of
+benchmarks run side by side in this one process, and the scaling table (median and worst step
+against n, dense and sparse LU, with the crossover)."""
 import json
 import sys
 
 b = json.load(open(sys.argv[1]))
-rows = {x["name"]: x for x in b["benchmarks"]}
-print(f"host: {b['context'].get('host_name', '?')}, {b['context'].get('num_cpus', '?')} cpus, "
-      f"{b['context'].get('date', '')}")
+runs = [x for x in b["benchmarks"] if x.get("run_type", "iteration") == "iteration"]
+rows = {x["name"].split("/")[0]: x for x in runs if not x["name"].startswith("BM_Scaling")}
+ctx = b["context"]
+print(f"host {ctx.get('host_name', '?')}, {ctx.get('num_cpus', '?')} cpus, {ctx.get('date', '')}")
 print()
-print("| benchmark | median per step [us] | p99 [us] | worst [us] | per pass / run [ms] |")
-print("|---|---|---|---|---|")
+print("| benchmark | median per step [us] | p99 [us] | worst [us] | Newton matrices / step "
+      "| iterations / step | pass [ms] |")
+print("|---|---|---|---|---|---|---|")
 for name, x in rows.items():
     ms = x["real_time"] if x.get("time_unit") == "ms" else x["real_time"] / 1e6
     if "median_us" in x:
-        print(f"| {name} | {x['median_us']:.2f} | {x['p99_us']:.2f} | {x['worst_us']:.1f} | {ms:.2f} |")
+        jac = f"{x['jacobians_per_step']:.3f}" if "jacobians_per_step" in x else ""
+        it = f"{x['iterations_per_step']:.2f}" if "iterations_per_step" in x else ""
+        print(f"| {name} | {x['median_us']:.2f} | {x['p99_us']:.2f} | {x['worst_us']:.1f} "
+              f"| {jac} | {it} | {ms:.2f} |")
     else:
-        print(f"| {name} | | | | {ms:.2f} |")
-a, f = rows.get("BM_ControllerStepAnalytic"), rows.get("BM_ControllerStepFiniteDifference")
-if a and f:
+        print(f"| {name} | | | | | | {ms:.2f} |")
+
+
+def ratio(num, den, what):
+    a, c = rows.get(num), rows.get(den)
+    if a and c:
+        print(f"- {what}: {a['median_us'] / c['median_us']:.1f}x (median step {a['median_us']:.2f} "
+              f"/ {c['median_us']:.2f} us; per pass {a['real_time'] / c['real_time']:.1f}x)")
+
+
+print()
+ratio("BM_ControllerStepFiniteDifference", "BM_ControllerStepAnalytic",
+      "finite-difference baseline (full Newton) / production step (analytic (45), reused matrix)")
+ratio("BM_ControllerStepFiniteDifference", "BM_ControllerStepAnalyticFullNewton",
+      "same Newton strategy (full Newton): finite differences / analytic (45)")
+ratio("BM_ControllerStepFiniteDifferenceReuse", "BM_ControllerStepAnalytic",
+      "same Newton strategy (reused matrix): finite differences / analytic (45)")
+ratio("BM_ControllerStepAnalyticFullNewton", "BM_ControllerStepAnalytic",
+      "full Newton / reused matrix, both analytic")
+
+scal = [x for x in runs if x["name"].startswith("BM_Scaling")]
+if scal:
+    series = {}
+    for x in scal:
+        series.setdefault(x["label"], {})[int(x["K"])] = x
+    labels = sorted(series)
+    Ks = sorted({int(x["K"]) for x in scal})
     print()
-    print(f"finite-difference / analytic Jacobian, median step: {f['median_us'] / a['median_us']:.2f}x")
+    print("Scaling, median (worst) step [us]:")
+    print()
+    print("| K | n | " + " | ".join(labels) + " |")
+    print("|---|---|" + "---|" * len(labels))
+    for K in Ks:
+        cells = []
+        for lab in labels:
+            x = series[lab].get(K)
+            cells.append(f"{x['median_us']:.1f} ({x['worst_us']:.0f})" if x else "")
+        print(f"| {K} | {7 * K} | " + " | ".join(cells) + " |")
+    print()
+    for mode in ("reuse", "full_newton"):
+        sp = series.get(f"full_sparse/{mode}", {})
+        dense = [series.get(f"partitioned_dense/{mode}", {}), series.get(f"full_dense/{mode}", {})]
+        cross = next((K for K in Ks if K in sp and all(
+            K in d and sp[K]["median_us"] < d[K]["median_us"] for d in dense)), None)
+        where = f"K = {cross} (n = {7 * cross})" if cross else "not within K <= 32"
+        print(f"- sparse LU faster than both dense variants ({mode}, median step) from {where}")

@@ -1,7 +1,11 @@
 #include "underact/inverse_dynamics.hpp"
 
+#include <Eigen/OrderingMethods>
 #include <Eigen/QR>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 #include <cmath>
+#include <random>
 
 #include "underact/error.hpp"
 
@@ -13,6 +17,9 @@ void NewtonSettings::validate() const {
   if (!(step_tolerance > 0.0)) throw Error("must be positive", "controller.newton.step_tolerance");
   if (!(svd_rcond >= 0.0) || !(svd_truncation >= 0.0))
     throw Error("must not be negative", "controller.newton.svd");
+  if (linear_solver == LinearSolver::Sparse && finite_difference_jacobian)
+    throw Error("the sparse linear solver needs the analytic Newton matrix",
+                "controller.newton.linear_solver");
   if (!(reuse_contraction > 0.0 && reuse_contraction < 1.0))
     throw Error("must be in (0, 1)", "controller.newton.reuse_contraction");
 }
@@ -35,6 +42,27 @@ Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::Vector
   g.K_D = H0 * diag(D, "controller.gains.D").asDiagonal() * Kt;
   return g;
 }
+
+// The sparse Newton matrix: pattern fixed at construction, values gathered from the model's
+// dense derivative blocks through `entries` (value = constant + ca *a + cb *b), one entry per
+// stored nonzero in CSC order.
+struct SparseNewton {
+  struct Entry {
+    double constant = 0.0;
+    const double* a = nullptr;
+    double ca = 0.0;
+    const double* b = nullptr;
+    double cb = 0.0;
+  };
+  Eigen::SparseMatrix<double> J, Js;  // Newton matrix and its equilibrated copy (same pattern)
+  std::vector<Entry> entries;
+  Eigen::SparseMatrix<double> M, KP, KD;  // constant matrices of the residual, sparse
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  bool analysed = false;
+};
+
+NewtonWorkspace::NewtonWorkspace() = default;
+NewtonWorkspace::~NewtonWorkspace() = default;
 
 void NewtonWorkspace::resize(int N) {
   J = Js = Eigen::MatrixXd::Zero(N, N);
@@ -85,9 +113,56 @@ void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::Vecto
 // Evaluates the Newton matrix at z, equilibrates it (row scales rs, unknown scales cs) and
 // factorises it: LU, or a truncated SVD when the pivots say it is numerically singular.
 // Returns false if even the SVD finds no usable matrix.
-template <class Res, class Jac>
-bool factorise(const Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s,
-               NewtonWorkspace& w, InverseDynamicsReport& rep) {
+// Sparse counterpart of factorise(): values from jacv(z, values), the same equilibration over
+// the stored entries, SparseLU (pattern analysed once).
+template <class JacValues>
+bool factorise_sparse(const Eigen::VectorXd& z, JacValues&& jacv, const NewtonSettings& s,
+                      NewtonWorkspace& w, InverseDynamicsReport& rep) {
+  SparseNewton& sp = *w.sparse;
+  Eigen::VectorXd &rs = w.rs, &cs = w.cs;
+  jacv(z, sp.J.valuePtr());
+  ++rep.jacobians;
+  const Eigen::Index N = z.size();
+  const double* v = sp.J.valuePtr();
+  const int* outer = sp.J.outerIndexPtr();
+  const int* inner = sp.J.innerIndexPtr();
+  double* vs = sp.Js.valuePtr();
+  if (s.scaling) {
+    rs.setZero();
+    for (Eigen::Index j = 0; j < N; ++j)
+      for (int k = outer[j]; k < outer[j + 1]; ++k)
+        rs[inner[k]] = std::max(rs[inner[k]], std::abs(v[k]));
+    for (Eigen::Index i = 0; i < N; ++i) rs[i] = rs[i] > 0.0 ? 1.0 / rs[i] : 1.0;
+    for (Eigen::Index j = 0; j < N; ++j) {
+      double mx = 0.0;
+      for (int k = outer[j]; k < outer[j + 1]; ++k)
+        mx = std::max(mx, std::abs(rs[inner[k]] * v[k]));
+      cs[j] = mx > 0.0 ? 1.0 / mx : 1.0;
+      for (int k = outer[j]; k < outer[j + 1]; ++k) vs[k] = rs[inner[k]] * v[k] * cs[j];
+    }
+  } else {
+    rs.setOnes();
+    cs.setOnes();
+    std::copy(v, v + sp.J.nonZeros(), vs);
+  }
+  w.scaled = true;
+  w.factored = false;
+  w.use_svd = false;
+  if (!sp.analysed) {
+    sp.lu.analyzePattern(sp.Js);
+    sp.analysed = true;
+  }
+  sp.lu.factorize(sp.Js);
+  rep.condition = NAN;  // no estimate from SparseLU
+  if (sp.lu.info() != Eigen::Success) return false;
+  w.factored = true;
+  return true;
+}
+
+template <class Res, class Jac, class JacValues>
+bool factorise(const Eigen::VectorXd& z, Res&& res, Jac&& jac, JacValues&& jacv,
+               const NewtonSettings& s, NewtonWorkspace& w, InverseDynamicsReport& rep) {
+  if (w.sparse) return factorise_sparse(z, jacv, s, w, rep);
   Eigen::MatrixXd &J = w.J, &Js = w.Js;
   Eigen::VectorXd &rs = w.rs, &cs = w.cs;
   const Eigen::Index N = z.size();
@@ -135,9 +210,9 @@ bool factorise(const Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSetti
 // Full Newton (reuse_jacobian off) refactorises at every iterate that needs an update; the
 // simplified Newton (on) keeps the factorisation across iterations and steps and refreshes it
 // when an update contracts by less than reuse_contraction. Everything is preallocated.
-template <class Res, class Jac>
-Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s, NewtonWorkspace& w,
-              InverseDynamicsReport& rep) {
+template <class Res, class Jac, class JacValues>
+Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, JacValues&& jacv, const NewtonSettings& s,
+              NewtonWorkspace& w, InverseDynamicsReport& rep) {
   Eigen::VectorXd &F = w.F, &Fs = w.Fs, &dz = w.dz;
   const Eigen::Index N = z.size();
   rep.jacobians = 0;
@@ -149,7 +224,7 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s,
       w.factored = w.scaled = false;
       return Status::NonFinite;
     }
-    if (!w.scaled && !factorise(z, res, jac, s, w, rep)) return Status::SingularJacobian;
+    if (!w.scaled && !factorise(z, res, jac, jacv, s, w, rep)) return Status::SingularJacobian;
     // The residual is measured with the row scales of the latest Newton matrix.
     Fs = w.rs.cwiseProduct(F);
     rep.residual = Fs.cwiseAbs().maxCoeff();
@@ -163,10 +238,13 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, const NewtonSettings& s,
       return Status::MaxIterations;
     }
     if (!w.factored) {
-      if (!factorise(z, res, jac, s, w, rep)) return Status::SingularJacobian;
+      if (!factorise(z, res, jac, jacv, s, w, rep)) return Status::SingularJacobian;
       Fs = w.rs.cwiseProduct(F);
     }
-    if (w.use_svd) {
+    if (w.sparse) {
+      dz = w.sparse->lu.solve(Fs);
+      dz = -dz;
+    } else if (w.use_svd) {
       // Truncated SVD: drop singular values below svd_truncation * sigma_max.
       const auto& sv = w.svd.singularValues();
       dz.noalias() = w.svd.matrixU().transpose() * Fs;
@@ -266,8 +344,23 @@ bool InverseDynamicsSolver::begin_step(const VecIn& q_measured, const VecIn& v_m
 
 void InverseDynamicsSolver::set_newton_settings(const NewtonSettings& settings) {
   settings.validate();
+  if (settings.linear_solver != settings_.linear_solver)
+    throw Error("the linear solver is fixed when the solver is built",
+                "controller.newton.linear_solver");
   settings_ = settings;
   ws_.scaled = ws_.factored = false;
+}
+
+void InverseDynamicsSolver::jacobian_values(const VecIn&, double*) {
+  // only formulations that set up ws_.sparse are ever asked
+}
+
+Eigen::MatrixXd InverseDynamicsSolver::sparse_jacobian_dense(const VecIn& z) {
+  if (!ws_.sparse)
+    throw Error("the solver was not built with the sparse linear solver",
+                "controller.newton.linear_solver");
+  jacobian_values(z, ws_.sparse->J.valuePtr());
+  return Eigen::MatrixXd(ws_.sparse->J);
 }
 
 void InverseDynamicsSolver::extrapolate() {
@@ -285,7 +378,8 @@ void InverseDynamicsSolver::extrapolate() {
 Status InverseDynamicsSolver::solve() {
   auto res = [this](const Eigen::VectorXd& z, Eigen::VectorXd& F) { residual(z, F); };
   auto jac = [this](const Eigen::VectorXd& z, Eigen::MatrixXd& J) { jacobian(z, J); };
-  report_.status = newton(z_, res, jac, settings_, ws_, report_);
+  auto jacv = [this](const Eigen::VectorXd& z, double* values) { jacobian_values(z, values); };
+  report_.status = newton(z_, res, jac, jacv, settings_, ws_, report_);
   return report_.status;
 }
 
@@ -296,6 +390,11 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
                                                        const NewtonSettings& settings)
     : InverseDynamicsSolver(model, task, gains, dt, settings) {
   task.validate(model, true);
+  if (settings.linear_solver == LinearSolver::Sparse)
+    throw Error(
+        "the sparse linear solver works on the full formulation's Newton matrix (the "
+        "partitioned one is dense through M^-1): use formulation: full",
+        "controller.newton.linear_solver");
   nc_ = static_cast<int>(task.controlled.size());
   nu_ = n_ - nc_;
   N_ = 2 * nu_ + nc_ + m_;
@@ -547,6 +646,96 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
   K1_ = K2_ = Eigen::MatrixXd::Zero(n_, n_);
   ws_.resize(N_);
   z_last_ = z_tmp_ = Eigen::VectorXd::Zero(N_);
+  if (settings.linear_solver == LinearSolver::Sparse) build_sparse_pattern();
+}
+
+void FullInverseDynamics::build_sparse_pattern() {
+  // Structural nonzeros of the configuration-dependent blocks, from the union over a few
+  // random configurations near the initial one with random multipliers and inputs (an entry
+  // that vanishes at all of them is zero generically; the exact rest configuration is avoided,
+  // where e.g. a vertical cable's projector has exact zeros).
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(m_, n_), H = Eigen::MatrixXd::Zero(n_, l_),
+                  K = Eigen::MatrixXd::Zero(n_, n_);
+  {
+    std::mt19937 rng(12345);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    Eigen::MatrixXd Pq(m_, n_), Hq(n_, l_), K1(n_, n_), K2(n_, n_);
+    Eigen::VectorXd q(n_), lam(m_), u(l_);
+    for (int probe = 0; probe < 3; ++probe) {
+      for (int i = 0; i < n_; ++i) q[i] = model_.initial_positions()[i] + 0.05 * U(rng);
+      for (int i = 0; i < m_; ++i) lam[i] = 1.0 + U(rng);
+      for (int i = 0; i < l_; ++i) u[i] = 1.0 + U(rng);
+      model_.constraint_jacobian(q, 0.0, Pq);
+      model_.input_matrix(q, Hq);
+      model_.dPhiT_lambda_dq(q, 0.0, lam, K1);
+      model_.dHu_dq(q, u, K2);
+      P += Pq.cwiseAbs();
+      H += Hq.cwiseAbs();
+      K += K1.cwiseAbs() + K2.cwiseAbs();
+    }
+  }
+  const Eigen::MatrixXd& M = model_.mass_matrix();
+  const Eigen::MatrixXd& A = model_.output_matrix();
+  using Entry = SparseNewton::Entry;
+  std::vector<Entry> entries;
+  std::vector<Eigen::Triplet<double>> trip;
+  auto add = [&](int r, int c, const Entry& e) {
+    entries.push_back(e);
+    trip.emplace_back(r, c, static_cast<double>(entries.size()));  // 1-based entry id
+  };
+  for (int i = 0; i < n_; ++i) {
+    add(i, i, {1.0});       // dF1/dq = I
+    add(i, n_ + i, {-h_});  // dF1/dy = -h I
+  }
+  for (int i = 0; i < n_; ++i) {
+    const int r = n_ + i;
+    for (int j = 0; j < n_; ++j) {  // d(Phi_q^T lambda - H u)/dq + K_P
+      if (K(i, j) != 0.0 || gains_.K_P(i, j) != 0.0)
+        add(r, j, {gains_.K_P(i, j), K1_.data() + i + j * n_, 1.0, K2_.data() + i + j * n_, -1.0});
+      const double c = M(i, j) / h_ + gains_.K_D(i, j);  // M / h + K_D
+      if (c != 0.0) add(r, n_ + j, {c});
+    }
+    for (int c = 0; c < l_; ++c)
+      if (H(i, c) != 0.0) add(r, 2 * n_ + c, {0.0, H_.data() + i + c * n_, -1.0});
+    for (int c = 0; c < m_; ++c)
+      if (P(c, i) != 0.0) add(r, 2 * n_ + l_ + c, {0.0, Phi_q_.data() + c + i * m_, 1.0});
+  }
+  for (int r = 0; r < m_; ++r)
+    for (int j = 0; j < n_; ++j)
+      if (P(r, j) != 0.0) add(2 * n_ + r, j, {0.0, Phi_q_.data() + r + j * m_, 1.0});
+  for (int r = 0; r < l_; ++r)
+    for (int j = 0; j < n_; ++j)
+      if (A(r, j) != 0.0) add(2 * n_ + m_ + r, j, {A(r, j)});
+  auto sp = std::make_unique<SparseNewton>();
+  sp->J.resize(N_, N_);
+  sp->J.setFromTriplets(trip.begin(), trip.end());  // positions unique: no sums
+  sp->J.makeCompressed();
+  sp->entries.resize(entries.size());
+  for (Eigen::Index k = 0; k < sp->J.nonZeros(); ++k)
+    sp->entries[k] = entries[static_cast<size_t>(sp->J.valuePtr()[k]) - 1];
+  sp->Js = sp->J;
+  sp->M = model_.mass_matrix().sparseView();
+  sp->KP = gains_.K_P.sparseView();
+  sp->KD = gains_.K_D.sparseView();
+  ws_.sparse = std::move(sp);
+}
+
+void FullInverseDynamics::jacobian_values(const VecIn& z, double* values) {
+  qd_ = z.segment(0, n_);
+  u_ = z.segment(2 * n_, l_);
+  lambda_ = z.segment(2 * n_ + l_, m_);
+  model_.constraint_jacobian(qd_, t_, Phi_q_);
+  model_.input_matrix(qd_, H_);
+  model_.dPhiT_lambda_dq(qd_, t_, lambda_, K1_);
+  model_.dHu_dq(qd_, u_, K2_);
+  const auto& entries = ws_.sparse->entries;
+  for (size_t k = 0; k < entries.size(); ++k) {
+    const auto& e = entries[k];
+    double v = e.constant;
+    if (e.a) v += e.ca * *e.a;
+    if (e.b) v += e.cb * *e.b;
+    values[k] = v;
+  }
 }
 
 void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
@@ -559,17 +748,27 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   model_.outputs(qd_, hq_);
   F.segment(0, n_) = q - q_prev_ - h_ * y;
   auto G2 = F.segment(n_, n_);
+  const SparseNewton* sp = ws_.sparse.get();  // sparse products for large models
   tmp_n_ = (y - y_prev_) / h_;
-  G2.noalias() = model_.mass_matrix().lazyProduct(tmp_n_);
+  if (sp)
+    G2.noalias() = sp->M * tmp_n_;
+  else
+    G2.noalias() = model_.mass_matrix().lazyProduct(tmp_n_);
   model_.constraint_forces(qd_, t_, lambda_, tmp_n_);
   G2 += tmp_n_;
   G2 -= model_.gravity_force();
   model_.input_forces(qd_, u_, tmp_n_);
   G2 -= tmp_n_;
   tmp_n_ = q - qm_;
-  G2.noalias() += gains_.K_P.lazyProduct(tmp_n_);
+  if (sp)
+    G2.noalias() += sp->KP * tmp_n_;
+  else
+    G2.noalias() += gains_.K_P.lazyProduct(tmp_n_);
   tmp_n_ = y - vm_;
-  G2.noalias() += gains_.K_D.lazyProduct(tmp_n_);
+  if (sp)
+    G2.noalias() += sp->KD * tmp_n_;
+  else
+    G2.noalias() += gains_.K_D.lazyProduct(tmp_n_);
   F.segment(2 * n_, m_) = phi_;
   F.segment(2 * n_ + m_, l_) = hq_ - p_;
 }

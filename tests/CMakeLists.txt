@@ -14,6 +14,7 @@ add_executable(underact_tests
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})
+target_include_directories(underact_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)  # fleet.hpp
 target_compile_definitions(underact_tests PRIVATE
   UNDERACT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
   UNDERACT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

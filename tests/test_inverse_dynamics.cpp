@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <random>
 
+#include "fleet.hpp"
 #include "helpers.hpp"
 #include "underact/closed_form.hpp"
 #include "underact/closed_loop.hpp"
@@ -346,4 +348,95 @@ TEST(InverseDynamics, NewtonSettingsAreValidated) {
   EXPECT_THROW(s.validate(), Error);
   s.reuse_contraction = 0.5;
   EXPECT_NO_THROW(s.validate());
+}
+
+// ---- sparse linear algebra and the fleet of the scaling study ------------------------------
+
+io::ControlScenario fleet_scenario(int K, const std::string& formulation,
+                                   const std::string& solver) {
+  const std::string file = testing::TempDir() + "fleet_" + std::to_string(K) + "_" + formulation +
+                           "_" + solver + ".yaml";
+  std::ofstream(file) << underact::fleet::scenario_yaml(K, formulation, solver);
+  return io::load_control_scenario(file);
+}
+
+// Inputs of the inverse-dynamics run (the controller fed its own desired state) over [0, T].
+std::vector<Eigen::VectorXd> inverse_run(io::ControlScenario s, bool reuse, double T) {
+  s.newton.reuse_jacobian = reuse;
+  auto c = io::make_solver(s, s.task, s.gains, s.dt);
+  c->initialise(0.0);
+  std::vector<Eigen::VectorXd> u{c->u()};
+  for (int k = 0; k < static_cast<int>(std::lround(T / s.dt)); ++k) {
+    const Eigen::VectorXd q = c->q_desired(), v = c->v_desired();
+    EXPECT_EQ(c->step(q, v), Status::Ok) << "step " << k;
+    u.push_back(c->u());
+  }
+  return u;
+}
+
+TEST(SparseNewton, AssembledMatrixEqualsTheDenseNewtonMatrix) {
+  // The sparse pattern is found by probing; an entry it missed would be absent here while the
+  // dense matrix has it. Random unknowns around the initial solution; the two assemblies add
+  // the same terms in another order, so they agree to round-off.
+  for (const auto& s : {fleet_scenario(3, "full", "sparse"), [] {
+                          auto c = scenario("overhead_crane.yaml");
+                          c.newton.linear_solver = LinearSolver::Sparse;
+                          return c;
+                        }()}) {
+    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    c->initialise(0.0);
+    std::mt19937 rng(7);
+    const int N = c->unknowns();
+    for (int trial = 0; trial < 5; ++trial) {
+      const Eigen::VectorXd z = c->z() + test::random_vector(rng, N, 0.05);
+      Eigen::MatrixXd Jd(N, N);
+      c->jacobian(z, Jd);
+      const Eigen::MatrixXd Js = c->sparse_jacobian_dense(z);
+      EXPECT_LE((Jd - Js).cwiseAbs().maxCoeff(), 1e-13 * Jd.cwiseAbs().maxCoeff())
+          << s.name << " trial " << trial;
+    }
+  }
+}
+
+TEST(SparseNewton, RejectedWhereItCannotWork) {
+  auto s = scenario("acroboter_planar.yaml");  // partitioned
+  s.newton.linear_solver = LinearSolver::Sparse;
+  EXPECT_THROW(io::make_solver(s, s.task, s.gains, s.dt), Error);
+  s.formulation = "full";
+  s.newton.finite_difference_jacobian = true;
+  EXPECT_THROW(io::make_solver(s, s.task, s.gains, s.dt), Error);
+}
+
+TEST(Fleet, UnitsAreIndependentAndSparseEqualsDense) {
+  // Full Newton in all runs (no reuse). The cable tensions are well conditioned: after the
+  // last update (<= 1e-6 relative) their error is O(1e-12) relative, plus LU round-off of about
+  // cond * eps * |u| ~ 1e4 * 1e-16 * 60 N; 1e-9 N sits above both. The climber force F_L is the
+  // ill-conditioned unknown (docs/control.md): it is resolved only to about the step tolerance,
+  // 1e-6 N absolute for |F_L| < 1 N, and two runs that round differently can stop on either
+  // side of it; 1e-5 N allows ten times that. Coupled units or a wrong sparse solve show as
+  // differences of mN and more.
+  const double T = 2.0;
+  const auto one = inverse_run(fleet_scenario(1, "full", "dense"), false, T);
+  const auto dense = inverse_run(fleet_scenario(2, "full", "dense"), false, T);
+  const auto sparse = inverse_run(fleet_scenario(2, "full", "sparse"), false, T);
+  ASSERT_EQ(one.size(), dense.size());
+  ASSERT_EQ(dense.size(), sparse.size());
+  double fl_units = 0.0, cable_units = 0.0, fl_sparse = 0.0, cable_sparse = 0.0;
+  for (size_t k = 0; k < dense.size(); ++k)
+    for (int r = 0; r < 8; ++r) {
+      const bool fl = r % 4 == 0;  // u = [F_L, F1, F2, F3] per unit
+      const double ds = std::abs(dense[k][r] - sparse[k][r]);
+      (fl ? fl_sparse : cable_sparse) = std::max(fl ? fl_sparse : cable_sparse, ds);
+      if (r < 4) {
+        const double du = std::abs(one[k][r] - dense[k][r]);
+        (fl ? fl_units : cable_units) = std::max(fl ? fl_units : cable_units, du);
+      }
+    }
+  EXPECT_LT(cable_units, 1e-9);
+  EXPECT_LT(fl_units, 1e-5);
+  EXPECT_LT(cable_sparse, 1e-9);
+  EXPECT_LT(fl_sparse, 1e-5);
+  std::cout << "[ figures  ] fleet, unit 0 alone vs beside unit 1: max |du| cables " << cable_units
+            << " N, F_L " << fl_units << " N; sparse vs dense LU: cables " << cable_sparse
+            << " N, F_L " << fl_sparse << " N\n";
 }

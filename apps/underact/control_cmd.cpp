@@ -20,6 +20,10 @@ using nlohmann::json;
 
 namespace {
 
+const char* linear_solver_name(const io::ControlScenario& s) {
+  return s.newton.linear_solver == LinearSolver::Sparse ? "sparse" : "dense";
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -101,6 +105,7 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
   Eigen::VectorXd u_max = Eigen::VectorXd::Zero(l), e_max = Eigen::VectorXd::Zero(no),
                   e_last = Eigen::VectorXd::Zero(no);
   std::vector<double> iters, times;
+  double jacobians = 0.0;
   const double t_last = s.loop.t_end - 1.0 - 1e-9;
   std::vector<double> row;
   auto sink = [&](const ClosedLoopSample& x) {
@@ -136,6 +141,7 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
     if (x.t > s.t_start) {
       iters.push_back(x.iterations);
       times.push_back(x.step_time_us);
+      jacobians += ctrl->report().jacobians;
     }
   };
   const ClosedLoopOutcome out = run_closed_loop(*ctrl, plant, s.task, s.dt, s.loop, sink);
@@ -161,6 +167,8 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
   j["output_error_abs_max_last_1s"] = el;
   j["newton_iterations_median"] = median(iters);
   j["newton_iterations_max"] = iters.empty() ? 0.0 : *std::max_element(iters.begin(), iters.end());
+  j["newton_matrices_per_step"] = iters.empty() ? 0.0 : jacobians / double(iters.size());
+  j["linear_solver"] = linear_solver_name(s);
   j["step_time_median_us"] = median(times);
   j["step_time_worst_us"] = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
   j["units"] = "SI: m, s, N; step times in microseconds (wall clock, this machine)";
@@ -203,6 +211,7 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir, double 
   Eigen::VectorXd p(model.output_count()), u_max = Eigen::VectorXd::Zero(l);
   double cf_single = 0.0, cf_double = 0.0, cond_max = 0.0, tension_min = INFINITY;
   std::vector<double> iters, times, row;
+  double jacobians = 0.0;
   std::string status = "ok";
   Status code = ctrl->report().status;
   double t_reached = s.t_start;
@@ -248,6 +257,7 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir, double 
     iters.push_back(ctrl->report().iterations);
     times.push_back(us);
     cond_max = std::max(cond_max, ctrl->report().condition);
+    jacobians += ctrl->report().jacobians;
     emit(us);
     ++done;
   }
@@ -274,7 +284,11 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir, double 
   j["cable_tension_min"] = std::isfinite(tension_min) ? json(tension_min) : json(nullptr);
   j["newton_iterations_median"] = median(iters);
   j["newton_iterations_max"] = iters.empty() ? 0.0 : *std::max_element(iters.begin(), iters.end());
-  j["newton_condition_estimate_max"] = cond_max;
+  j["newton_matrices_per_step"] = iters.empty() ? 0.0 : jacobians / double(iters.size());
+  j["linear_solver"] = linear_solver_name(s);
+  // SparseLU gives no estimate
+  j["newton_condition_estimate_max"] =
+      s.newton.linear_solver == LinearSolver::Sparse ? json(nullptr) : json(cond_max);
   j["step_time_median_us"] = median(times);
   j["step_time_worst_us"] = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
   if (s.reference.enabled) {

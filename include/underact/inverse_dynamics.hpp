@@ -14,12 +14,22 @@
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <memory>
 
 #include "underact/model.hpp"
 #include "underact/status.hpp"
 #include "underact/task.hpp"
 
 namespace underact {
+
+/// Linear algebra of the Newton steps.
+enum class LinearSolver {
+  Dense,  ///< partial-pivoting LU (SVD fallback); allocation-free
+  /// Eigen's SparseLU (COLAMD ordering) on the full formulation's Newton matrix, whose pattern
+  /// is fixed when the solver is built: for large models. No SVD fallback and no condition
+  /// estimate; Eigen's factorisation and solve allocate.
+  Sparse
+};
 
 /// Newton-Raphson settings (validate() throws underact::Error).
 struct NewtonSettings {
@@ -40,6 +50,7 @@ struct NewtonSettings {
   /// reuse_contraction times the one before (off: full Newton, a new matrix every iteration).
   bool reuse_jacobian = true;
   double reuse_contraction = 0.2;  ///< in (0, 1)
+  LinearSolver linear_solver = LinearSolver::Dense;
   void validate() const;
 };
 
@@ -65,8 +76,12 @@ struct InverseDynamicsReport {
   int slack_input = -1;    ///< index of a tension input <= 0 (Status::SlackCable)
 };
 
+struct SparseNewton;  // the sparse Newton matrix, its LU and assembly map (src/)
+
 /// Workspace of the Newton-Raphson iteration (sized once, reused every step).
 struct NewtonWorkspace {
+  NewtonWorkspace();
+  ~NewtonWorkspace();
   Eigen::MatrixXd J, Js;                          ///< Newton matrix, and scaled
   Eigen::VectorXd F, Fs, dz, rs, cs, fp, fm, zt;  ///< residuals, step, scales, FD scratch
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
@@ -74,6 +89,7 @@ struct NewtonWorkspace {
   bool scaled = false;    ///< rs, cs hold the scales of an evaluated Newton matrix
   bool factored = false;  ///< lu (or svd, if use_svd) holds a factorisation to reuse
   bool use_svd = false;
+  std::unique_ptr<SparseNewton> sparse;  ///< set for LinearSolver::Sparse
   /// Sizes everything for N unknowns and forgets any factorisation.
   void resize(int N);
 };
@@ -92,6 +108,9 @@ class InverseDynamicsSolver {
   /// values and measurements); for tests.
   virtual void residual(const VecIn& z, VecOut F) = 0;
   virtual void jacobian(const VecIn& z, MatOut J) = 0;
+  /// The Newton matrix at z as a sparse matrix (LinearSolver::Sparse only; else throws
+  /// underact::Error); for tests.
+  Eigen::MatrixXd sparse_jacobian_dense(const VecIn& z);
   /// The controller's memory between steps: [q_u, y_u] (partitioned) or [q, y] (full).
   virtual Eigen::VectorXd memory() const = 0;
   /// Restores time, memory and the Newton start point z (for the stability analysis).
@@ -118,6 +137,9 @@ class InverseDynamicsSolver {
   /// Validates settings, dt and the gains' dimensions (throws underact::Error).
   InverseDynamicsSolver(const Model& model, const Task& task, const Gains& gains, double dt,
                         const NewtonSettings& settings);
+  /// Sparse Newton matrix values at z, in the CSC order of the pattern the formulation gave
+  /// ws_.sparse (LinearSolver::Sparse).
+  virtual void jacobian_values(const VecIn& z, double* values);
   /// Shared start of step(): rejects non-finite measurements, stores them, advances t.
   bool begin_step(const VecIn& q_measured, const VecIn& v_measured);
   /// Warm start: z_ (the last solution) becomes the linear extrapolation of the last two
@@ -182,6 +204,8 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   void set_memory(double t, const VecIn& memory, const VecIn& z) override;
 
  private:
+  void jacobian_values(const VecIn& z, double* values) override;
+  void build_sparse_pattern();
   int N_;
   Eigen::VectorXd q_prev_, y_prev_, p_;
   Eigen::MatrixXd Phi_q_, H_, K1_, K2_;

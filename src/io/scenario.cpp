@@ -231,7 +231,7 @@ ControlScenario load_control_scenario(const std::string& file) {
   if (const YAML::Node nw = ctl["newton"]; nw.IsDefined()) {
     r.check_keys(nw,
                  {"max_iterations", "tolerance", "step_tolerance", "svd_rcond", "svd_truncation",
-                  "scaling", "reuse_jacobian", "reuse_contraction"},
+                  "scaling", "reuse_jacobian", "reuse_contraction", "linear_solver"},
                  "controller.newton");
     if (nw["max_iterations"].IsDefined())
       s.newton.max_iterations = r.integer(nw["max_iterations"], "controller.newton.max_iterations");
@@ -247,6 +247,15 @@ ControlScenario load_control_scenario(const std::string& file) {
       s.newton.reuse_jacobian = r.boolean(nw["reuse_jacobian"], "controller.newton.reuse_jacobian");
     s.newton.reuse_contraction =
         r.number(nw, "reuse_contraction", "controller.newton", s.newton.reuse_contraction);
+    if (nw["linear_solver"].IsDefined()) {
+      const std::string ls = r.string(nw["linear_solver"], "controller.newton.linear_solver");
+      if (ls != "dense" && ls != "sparse")
+        r.fail(nw["linear_solver"], "controller.newton.linear_solver", "must be dense or sparse");
+      s.newton.linear_solver = ls == "sparse" ? LinearSolver::Sparse : LinearSolver::Dense;
+      if (s.newton.linear_solver == LinearSolver::Sparse && s.formulation != "full")
+        r.fail(nw["linear_solver"], "controller.newton.linear_solver",
+               "the sparse linear solver needs formulation: full");
+    }
     try {
       s.newton.validate();
     } catch (const Error& e) {
