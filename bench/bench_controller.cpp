@@ -107,6 +107,54 @@ void BM_FullFormulationStep(benchmark::State& state) {
   controller_steps(state, "full", false, true);
 }
 
+// One Newton matrix at the solution of every step of the run: analytic (45) against central
+// differences of the residual (2N residuals, step 1e-7 max(1, |z_j|), as the library's
+// finite-difference option).
+void newton_matrix(benchmark::State& state, bool fd) {
+  const Recording& r = recording("partitioned");
+  auto ctrl = io::make_solver(r.s, r.s.task, r.s.gains, r.s.dt);
+  const int N = ctrl->unknowns();
+  Eigen::MatrixXd J(N, N);
+  Eigen::VectorXd zt(N), fp(N), fm(N);
+  std::vector<double> us;
+  for (auto _ : state) {
+    state.PauseTiming();
+    ctrl->initialise(r.s.t_start);
+    state.ResumeTiming();
+    for (size_t k = 0; k < r.q.size(); ++k) {
+      state.PauseTiming();
+      ctrl->step(r.q[k], r.v[k]);
+      const Eigen::VectorXd z = ctrl->z();
+      state.ResumeTiming();
+      const auto t0 = std::chrono::steady_clock::now();
+      if (fd) {
+        zt = z;
+        for (int j = 0; j < N; ++j) {
+          const double h = 1e-7 * std::max(1.0, std::abs(z[j]));
+          zt[j] = z[j] + h;
+          ctrl->residual(zt, fp);
+          zt[j] = z[j] - h;
+          ctrl->residual(zt, fm);
+          zt[j] = z[j];
+          J.col(j) = (fp - fm) / (2.0 * h);
+        }
+      } else {
+        ctrl->jacobian(z, J);
+      }
+      us.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      benchmark::DoNotOptimize(J.data());
+    }
+  }
+  report(state, us);
+}
+void BM_NewtonMatrixAnalytic(benchmark::State& state) {
+  newton_matrix(state, false);
+}
+void BM_NewtonMatrixFiniteDifference(benchmark::State& state) {
+  newton_matrix(state, true);
+}
+
 void BM_PlantStep(benchmark::State& state) {
   const Recording& r = recording("partitioned");
   Simulator plant(*r.s.plant_model, r.s.plant);
@@ -147,6 +195,8 @@ BENCHMARK(BM_ControllerStepAnalyticFullNewton)->Unit(benchmark::kMillisecond)->M
 BENCHMARK(BM_ControllerStepFiniteDifference)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ControllerStepFiniteDifferenceReuse)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_FullFormulationStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_NewtonMatrixAnalytic)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_NewtonMatrixFiniteDifference)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_PlantStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ClosedLoopRun12s)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_MAIN();

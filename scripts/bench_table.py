@@ -40,6 +40,8 @@ ratio("BM_ControllerStepFiniteDifference", "BM_ControllerStepAnalyticFullNewton"
       "same Newton strategy (full Newton): finite differences / analytic (45)")
 ratio("BM_ControllerStepFiniteDifferenceReuse", "BM_ControllerStepAnalytic",
       "same Newton strategy (reused matrix): finite differences / analytic (45)")
+ratio("BM_NewtonMatrixFiniteDifference", "BM_NewtonMatrixAnalytic",
+      "one Newton matrix: finite differences (22 residuals) / analytic (45)")
 ratio("BM_ControllerStepAnalyticFullNewton", "BM_ControllerStepAnalytic",
       "full Newton / reused matrix, both analytic")
 

@@ -8,40 +8,62 @@ namespace underact {
 
 // ---- PointMap ------------------------------------------------------------------------------
 
-// The per-point loops below run over raw components: with at most 3 of them, Eigen's
-// runtime-sized expressions cost more in dispatch than in arithmetic (callgrind).
+namespace {
+// p += sum_t dir_t x[index_t] and s_t = dir_t . f over the terms, with the dimension fixed at
+// compile time so the component loops unroll.
+template <int D>
+void accumulate(const std::vector<PointTerm>& terms, const double* x, double* p) {
+  for (const auto& t : terms) {
+    const double xi = x[t.index];
+    const double* d = t.direction.data();
+    for (int k = 0; k < D; ++k) p[k] += d[k] * xi;
+  }
+}
+template <int D>
+void transpose_times(const std::vector<PointTerm>& terms, const double* f, double* out) {
+  for (const auto& t : terms) {
+    const double* d = t.direction.data();
+    double s = 0.0;
+    for (int k = 0; k < D; ++k) s += d[k] * f[k];
+    out[t.index] += s;
+  }
+}
+void accumulate(const std::vector<PointTerm>& terms, const VecIn& x, SpatialVector& p) {
+  switch (p.size()) {
+    case 2:
+      accumulate<2>(terms, x.data(), p.data());
+      break;
+    case 3:
+      accumulate<3>(terms, x.data(), p.data());
+      break;
+    default:
+      accumulate<1>(terms, x.data(), p.data());
+  }
+}
+}  // namespace
+
 SpatialVector PointMap::position(const VecIn& q) const {
   SpatialVector p = offset;
-  double* pp = p.data();
-  const Eigen::Index dim = p.size();
-  for (const auto& t : terms) {
-    const double qi = q[t.index];
-    const double* d = t.direction.data();
-    for (Eigen::Index k = 0; k < dim; ++k) pp[k] += d[k] * qi;
-  }
+  accumulate(terms, q, p);
   return p;
 }
 
 SpatialVector PointMap::velocity(const VecIn& v) const {
   SpatialVector w = SpatialVector::Zero(offset.size());
-  double* pw = w.data();
-  const Eigen::Index dim = w.size();
-  for (const auto& t : terms) {
-    const double vi = v[t.index];
-    const double* d = t.direction.data();
-    for (Eigen::Index k = 0; k < dim; ++k) pw[k] += d[k] * vi;
-  }
+  accumulate(terms, v, w);
   return w;
 }
 
 void PointMap::add_transpose_times(const SpatialVector& f, VecOut out) const {
-  const double* pf = f.data();
-  const Eigen::Index dim = f.size();
-  for (const auto& t : terms) {
-    const double* d = t.direction.data();
-    double s = 0.0;
-    for (Eigen::Index k = 0; k < dim; ++k) s += d[k] * pf[k];
-    out[t.index] += s;
+  switch (f.size()) {
+    case 2:
+      transpose_times<2>(terms, f.data(), out.data());
+      break;
+    case 3:
+      transpose_times<3>(terms, f.data(), out.data());
+      break;
+    default:
+      transpose_times<1>(terms, f.data(), out.data());
   }
 }
 
@@ -90,28 +112,40 @@ PointMap PointMap::transformed(const SpatialMatrix& R) const {
 
 namespace {
 
-// K(a, b) += c * dir_a^T W dir_b over all term pairs of the difference map d (W symmetric).
-void add_gram(const PointMap& d, const SpatialMatrix& W, double c, MatOut K) {
-  const Eigen::Index dim = W.rows();
-  for (const auto& ta : d.terms) {
-    double wa[3] = {0.0, 0.0, 0.0};  // c W dir_a
-    for (Eigen::Index i = 0; i < dim; ++i) {
-      double s = 0.0;
-      for (Eigen::Index k = 0; k < dim; ++k) s += W(i, k) * ta.direction[k];
-      wa[i] = c * s;
-    }
-    for (const auto& tb : d.terms) {
-      double s = 0.0;
-      for (Eigen::Index i = 0; i < dim; ++i) s += wa[i] * tb.direction[i];
-      K(ta.index, tb.index) += s;
-    }
-  }
+// dir_a . dir_b over all term pairs of d (row-major, terms x terms): constant per element.
+std::vector<double> term_gram(const PointMap& d) {
+  std::vector<double> g;
+  for (const auto& ta : d.terms)
+    for (const auto& tb : d.terms) g.push_back(ta.direction.dot(tb.direction));
+  return g;
 }
 
-// Projector onto the plane normal to the unit vector nu, divided by the length: (I - nu nu^T)/len.
-SpatialMatrix normal_projector(const SpatialVector& nu, double len) {
-  const int dim = static_cast<int>(nu.size());
-  return (SpatialMatrix::Identity(dim, dim) - nu * nu.transpose()) / len;
+// K(a, b) += c * dir_a^T dir_b over all term pairs of d (W = I).
+void add_gram(const PointMap& d, const std::vector<double>& gram, double c, MatOut K) {
+  const size_t T = d.terms.size();
+  for (size_t a = 0; a < T; ++a)
+    for (size_t b = 0; b < T; ++b) K(d.terms[a].index, d.terms[b].index) += c * gram[a * T + b];
+}
+
+// K(a, b) += c * dir_a^T (I - nu nu^T) dir_b / len over all term pairs of d: the derivative of
+// a unit vector along d, times a force c, with the constant dir_a . dir_b precomputed.
+void add_projected_gram(const PointMap& d, const std::vector<double>& gram, const SpatialVector& nu,
+                        double len, double c, MatOut K) {
+  const size_t T = d.terms.size();
+  // dir_a . nu; two points with their own coordinates give 4 (2D) or 6 (3D) terms, two points
+  // fixed on different planar bodies 8; only maps of more than 16 terms touch the heap
+  double s[16];
+  double* sp = T <= 16 ? s : nullptr;
+  std::vector<double> heap;
+  if (!sp) {
+    heap.resize(T);
+    sp = heap.data();
+  }
+  for (size_t a = 0; a < T; ++a) sp[a] = d.terms[a].direction.dot(nu);
+  const double f = c / len;
+  for (size_t a = 0; a < T; ++a)
+    for (size_t b = 0; b < T; ++b)
+      K(d.terms[a].index, d.terms[b].index) += f * (gram[a * T + b] - sp[a] * sp[b]);
 }
 
 }  // namespace
@@ -124,7 +158,10 @@ void ConstraintElement::phi_t(const VecIn&, double, VecOut out) const {
 
 DistanceConstraint::DistanceConstraint(std::string name, const PointMap& pi, const PointMap& pj,
                                        double length)
-    : name_(std::move(name)), d_(PointMap::difference(pj, pi)), length_(length) {}
+    : name_(std::move(name)),
+      d_(PointMap::difference(pj, pi)),
+      gram_(term_gram(d_)),
+      length_(length) {}
 
 void DistanceConstraint::phi(const VecIn& q, double, VecOut out) const {
   const SpatialVector d = d_.position(q);
@@ -148,8 +185,7 @@ void DistanceConstraint::gamma(const VecIn&, const VecIn& v, double, VecOut out)
 
 void DistanceConstraint::add_dPhiT_lambda_dq(const VecIn&, double, const VecIn& lambda,
                                              MatOut K) const {
-  const int dim = static_cast<int>(d_.offset.size());
-  add_gram(d_, SpatialMatrix::Identity(dim, dim), 2.0 * lambda[0], K);
+  add_gram(d_, gram_, 2.0 * lambda[0], K);
 }
 
 // ---- RopeConstraint --------------------------------------------------------------------------
@@ -158,6 +194,7 @@ RopeConstraint::RopeConstraint(std::string name, const PointMap& pi, const Point
                                int drum_index, double radius, double offset)
     : name_(std::move(name)),
       d_(PointMap::difference(pj, pi)),
+      gram_(term_gram(d_)),
       drum_(drum_index),
       radius_(radius),
       offset_(offset) {}
@@ -192,13 +229,13 @@ void RopeConstraint::add_dPhiT_lambda_dq(const VecIn& q, double, const VecIn& la
                                          MatOut K) const {
   const SpatialVector d = d_.position(q);
   const double len = d.norm();
-  add_gram(d_, normal_projector(d / len, len), lambda[0], K);
+  add_projected_gram(d_, gram_, d / len, len, lambda[0], K);
 }
 
 // ---- CableInput ------------------------------------------------------------------------------
 
 CableInput::CableInput(std::string name, const PointMap& pi, const PointMap& pj)
-    : name_(std::move(name)), d_(PointMap::difference(pj, pi)) {}
+    : name_(std::move(name)), d_(PointMap::difference(pj, pi)), gram_(term_gram(d_)) {}
 
 double CableInput::length(const VecIn& q) const {
   return d_.position(q).norm();
@@ -218,7 +255,7 @@ void CableInput::add_column_times(const VecIn& q, double u, VecOut f) const {
 void CableInput::add_dHu_dq(const VecIn& q, double u, MatOut K) const {
   const SpatialVector d = d_.position(q);
   const double len = d.norm();
-  add_gram(d_, normal_projector(d / len, len), -u, K);
+  add_projected_gram(d_, gram_, d / len, len, -u, K);
 }
 
 // ---- ForceInput ------------------------------------------------------------------------------
@@ -277,7 +314,10 @@ void LinearDrive::gamma(const VecIn&, const VecIn&, double t, VecOut out) const 
 
 LengthDrive::LengthDrive(std::string name, const PointMap& pi, const PointMap& pj,
                          TrajectoryPtr length)
-    : name_(std::move(name)), d_(PointMap::difference(pj, pi)), l_(std::move(length)) {}
+    : name_(std::move(name)),
+      d_(PointMap::difference(pj, pi)),
+      gram_(term_gram(d_)),
+      l_(std::move(length)) {}
 
 void LengthDrive::phi(const VecIn& q, double t, VecOut out) const {
   out[0] = d_.position(q).norm() - l_->value(t);
@@ -310,7 +350,7 @@ void LengthDrive::gamma(const VecIn& q, const VecIn& v, double t, VecOut out) co
 void LengthDrive::add_dPhiT_lambda_dq(const VecIn& q, double, const VecIn& lambda, MatOut K) const {
   const SpatialVector d = d_.position(q);
   const double len = d.norm();
-  add_gram(d_, normal_projector(d / len, len), lambda[0], K);
+  add_projected_gram(d_, gram_, d / len, len, lambda[0], K);
 }
 
 }  // namespace underact

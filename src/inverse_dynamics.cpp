@@ -65,7 +65,7 @@ NewtonWorkspace::NewtonWorkspace() = default;
 NewtonWorkspace::~NewtonWorkspace() = default;
 
 void NewtonWorkspace::resize(int N) {
-  J = Js = Eigen::MatrixXd::Zero(N, N);
+  J = Js = Jinv = Eigen::MatrixXd::Zero(N, N);
   F = Fs = dz = rs = cs = fp = fm = zt = Eigen::VectorXd::Zero(N);
   lu = Eigen::PartialPivLU<Eigen::MatrixXd>(N);
   svd = Eigen::JacobiSVD<Eigen::MatrixXd>(N, N, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -95,24 +95,24 @@ void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, Res&& res, Eigen:
 // triangular solves spend more on dispatch than on arithmetic. x and b must not alias.
 void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& b,
               Eigen::VectorXd& x) {
-  const Eigen::MatrixXd& LU = lu.matrixLU();
-  const auto& perm = lu.permutationP().indices();
+  const double* LU = lu.matrixLU().data();  // column-major, N x N
+  const int* perm = lu.permutationP().indices().data();
   const Eigen::Index N = b.size();
-  for (Eigen::Index i = 0; i < N; ++i) x[perm[i]] = b[i];  // x = P b
-  for (Eigen::Index j = 0; j < N; ++j) {                   // L (unit diagonal), by columns
-    const double xj = x[j];
-    for (Eigen::Index i = j + 1; i < N; ++i) x[i] -= LU(i, j) * xj;
+  double* xp = x.data();
+  for (Eigen::Index i = 0; i < N; ++i) xp[perm[i]] = b[i];  // x = P b
+  for (Eigen::Index j = 0; j < N; ++j) {                    // L (unit diagonal), by columns
+    const double xj = xp[j];
+    const double* col = LU + j * N;
+    for (Eigen::Index i = j + 1; i < N; ++i) xp[i] -= col[i] * xj;
   }
   for (Eigen::Index j = N - 1; j >= 0; --j) {  // U, by columns
-    x[j] /= LU(j, j);
-    const double xj = x[j];
-    for (Eigen::Index i = 0; i < j; ++i) x[i] -= LU(i, j) * xj;
+    const double* col = LU + j * N;
+    xp[j] /= col[j];
+    const double xj = xp[j];
+    for (Eigen::Index i = 0; i < j; ++i) xp[i] -= col[i] * xj;
   }
 }
 
-// Evaluates the Newton matrix at z, equilibrates it (row scales rs, unknown scales cs) and
-// factorises it: LU, or a truncated SVD when the pivots say it is numerically singular.
-// Returns false if even the SVD finds no usable matrix.
 // Sparse counterpart of factorise(): values from jacv(z, values), the same equilibration over
 // the stored entries, SparseLU (pattern analysed once).
 template <class JacValues>
@@ -201,6 +201,17 @@ bool factorise(const Eigen::VectorXd& z, Res&& res, Jac&& jac, JacValues&& jacv,
     const auto& sv = w.svd.singularValues();
     if (!(sv[0] > 0.0) || !std::isfinite(sv[0])) return false;
     rep.condition = sv[N - 1] > 0.0 ? sv[0] / sv[N - 1] : INFINITY;
+  } else if (s.reuse_jacobian) {
+    // The explicit inverse, column by column from the LU: the simplified Newton reuses the
+    // factorisation for many corrections, each then a single product. Its forward error is of
+    // the LU solve's order (cond * eps), and it only shapes the corrections: convergence is
+    // judged on the true residual. (Full Newton solves once per factorisation: LU solve.)
+    for (Eigen::Index j = 0; j < N; ++j) {
+      w.fp.setZero();
+      w.fp[j] = 1.0;
+      lu_solve(w.lu, w.fp, w.fm);
+      w.Jinv.col(j) = w.fm;
+    }
   }
   w.factored = true;
   return true;
@@ -252,9 +263,18 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, JacValues&& jacv, const 
         dz[i] = sv[i] > s.svd_truncation * sv[0] ? -dz[i] / sv[i] : 0.0;
       Fs.noalias() = w.svd.matrixV() * dz;  // reuse Fs as the scaled step
       dz = Fs;
-    } else {
+    } else if (!s.reuse_jacobian) {
       lu_solve(w.lu, Fs, dz);
       dz = -dz;
+    } else {
+      // dz = -Jinv Fs, by columns (coefficient loops beat GEMV dispatch at these sizes)
+      dz.setZero();
+      const double* Ji = w.Jinv.data();
+      for (Eigen::Index j = 0; j < N; ++j) {
+        const double f = -Fs[j];
+        const double* col = Ji + j * N;
+        for (Eigen::Index i = 0; i < N; ++i) dz[i] += col[i] * f;
+      }
     }
     dz = w.cs.cwiseProduct(dz);
     const double previous = last_step;
@@ -407,19 +427,57 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
         "formulation)",
         "controller.formulation");
   Minv_ = mlu.inverse();
+  // Exact zeros of M^-1 follow from M's block structure (one block per body); entries at
+  // round-off level of the largest are treated as zero too.
+  const double minv_max = Minv_.cwiseAbs().maxCoeff();
+  for (int j = 0; j < n_; ++j)
+    for (int i = 0; i < n_; ++i)
+      if (std::abs(Minv_(i, j)) > 1e-14 * minv_max) minv_nz_.push_back({i, j, Minv_(i, j)});
   qu_prev_ = yu_prev_ = Eigen::VectorXd::Zero(nu_);
   z_ = Eigen::VectorXd::Zero(N_);
   qc_ = yc_ = ac_ = Eigen::VectorXd::Zero(nc_);
   Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
   H_ = Eigen::MatrixXd::Zero(n_, l_);
-  K1_ = K2_ = G_ = AG_ = Eigen::MatrixXd::Zero(n_, n_);
+  K1_ = K2_ = Eigen::MatrixXd::Zero(n_, n_);
+  G_ = AG_ = Eigen::MatrixXd::Zero(n_, nu_);
   R_ = AR_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
   phi_ = tmp_m_ = Eigen::VectorXd::Zero(m_);
   ws_.resize(N_);
   z_last_ = z_tmp_ = Eigen::VectorXd::Zero(N_);
   MH_ = Eigen::MatrixXd::Zero(n_, l_);
-  MPt_ = Eigen::MatrixXd::Zero(n_, m_);
+  MPt_ = Pt_ = Eigen::MatrixXd::Zero(n_, m_);
   MKD_ = Minv_ * gains.K_D;
+  KPu_ = KDu_ = Eigen::MatrixXd::Zero(n_, nu_);
+  for (int j = 0; j < nu_; ++j) {
+    KPu_.col(j) = gains.K_P.col(iu_[j]);
+    KDu_.col(j) = gains.K_D.col(iu_[j]);
+  }
+  c_step_ = Eigen::VectorXd::Zero(n_);
+}
+
+void PartitionedInverseDynamics::minv_times(const Eigen::MatrixXd& in, Eigen::MatrixXd& out) const {
+  out.setZero();
+  for (Eigen::Index c = 0; c < in.cols(); ++c) {
+    const double* x = in.col(c).data();
+    double* y = out.col(c).data();
+    for (const auto& e : minv_nz_) y[e.row] += e.value * x[e.col];
+  }
+}
+
+void PartitionedInverseDynamics::minv_times(const Eigen::VectorXd& in, Eigen::VectorXd& out) const {
+  out.setZero();
+  for (const auto& e : minv_nz_) out[e.row] += e.value * in[e.col];
+}
+
+void PartitionedInverseDynamics::refresh_step_constants() {
+  // -K_P (q^d - q) = K_P (q - S_c q_c^d) - K_P S_u q_u^d, likewise for K_D
+  c_step_ = model_.gravity_force();
+  tmp_n_ = qm_;
+  for (int i = 0; i < nc_; ++i) tmp_n_[ic_[i]] -= qc_[i];
+  c_step_.noalias() += gains_.K_P.lazyProduct(tmp_n_);
+  tmp_n_ = vm_;
+  for (int i = 0; i < nc_; ++i) tmp_n_[ic_[i]] -= yc_[i];
+  c_step_.noalias() += gains_.K_D.lazyProduct(tmp_n_);
 }
 
 void PartitionedInverseDynamics::assemble(const VecIn& z) {
@@ -441,16 +499,14 @@ void PartitionedInverseDynamics::residual(const VecIn& z, VecOut F) {
   model_.phi(qd_, t, phi_);
   // R = -Phi_q^T lambda + Q_g + H u - K_P (q^d - q) - K_D (y^d - q')    (41), (42)
   // matrix-free force products; coefficient-based products at these sizes (no GEMV dispatch)
-  R_ = model_.gravity_force();
+  R_ = c_step_;
   model_.constraint_forces(qd_, t, lambda_, tmp_n_);
   R_ -= tmp_n_;
   model_.input_forces(qd_, u_, tmp_n_);
   R_ += tmp_n_;
-  tmp_n_ = qd_ - qm_;
-  R_.noalias() -= gains_.K_P.lazyProduct(tmp_n_);
-  tmp_n_ = vd_ - vm_;
-  R_.noalias() -= gains_.K_D.lazyProduct(tmp_n_);
-  AR_.noalias() = Minv_.lazyProduct(R_);
+  R_.noalias() -= KPu_.lazyProduct(z.head(nu_));
+  R_.noalias() -= KDu_.lazyProduct(z.segment(nu_, nu_));
+  minv_times(R_, AR_);
   for (int j = 0; j < nu_; ++j) {
     F[j] = z[j] - qu_prev_[j] - h_ * z[nu_ + j];               // (40)
     F[nu_ + j] = z[nu_ + j] - yu_prev_[j] - h_ * AR_[iu_[j]];  // (41)
@@ -466,12 +522,13 @@ void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
   model_.input_matrix(qd_, H_);
   model_.dPhiT_lambda_dq(qd_, t, lambda_, K1_);
   model_.dHu_dq(qd_, u_, K2_);
-  // G = d(Phi_q^T lambda - H u)/dq + K_P; the blocks of (45) are M^-1 G S_u etc.
-  G_ = K1_ - K2_ + gains_.K_P;
-  // coefficient-based products: GEMM blocking costs more than it saves at these sizes
-  AG_.noalias() = Minv_.lazyProduct(G_);
-  MH_.noalias() = Minv_.lazyProduct(H_);
-  MPt_.noalias() = Minv_.lazyProduct(Phi_q_.transpose());
+  // G = (d(Phi_q^T lambda - H u)/dq + K_P) S_u: (45) needs only the uncontrolled columns
+  for (int k = 0; k < nu_; ++k)
+    G_.col(k) = K1_.col(iu_[k]) - K2_.col(iu_[k]) + gains_.K_P.col(iu_[k]);
+  minv_times(G_, AG_);
+  minv_times(H_, MH_);
+  Pt_ = Phi_q_.transpose();
+  minv_times(Pt_, MPt_);
   J.setZero();
   const int cu = 2 * nu_, cl = 2 * nu_ + l_;
   for (int j = 0; j < nu_; ++j) {
@@ -479,7 +536,7 @@ void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
     J(j, nu_ + j) = -h_;
     const int r = nu_ + j, a = iu_[j];
     for (int k = 0; k < nu_; ++k) {
-      J(r, k) = h_ * AG_(a, iu_[k]);
+      J(r, k) = h_ * AG_(a, k);
       J(r, nu_ + k) = (j == k ? 1.0 : 0.0) + h_ * MKD_(a, iu_[k]);
     }
     for (int c = 0; c < l_; ++c) J(r, cu + c) = -h_ * MH_(a, c);
@@ -488,7 +545,7 @@ void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
   for (int i = 0; i < nc_; ++i) {
     const int r = 2 * nu_ + i, a = ic_[i];
     for (int k = 0; k < nu_; ++k) {
-      J(r, k) = AG_(a, iu_[k]);
+      J(r, k) = AG_(a, k);
       J(r, nu_ + k) = MKD_(a, iu_[k]);
     }
     for (int c = 0; c < l_; ++c) J(r, cu + c) = -MH_(a, c);
@@ -586,6 +643,7 @@ void PartitionedInverseDynamics::initialise(double t0) {
   task_.controlled_coordinates(t0, 0, qc_);
   task_.controlled_coordinates(t0, 1, yc_);
   task_.controlled_coordinates(t0, 2, ac_);
+  refresh_step_constants();
   z_.segment(0, nu_) = w0.head(nu_);
   z_.segment(nu_, nu_) = yu;
   z_.segment(2 * nu_, l_) = w0.segment(nu_, l_);
@@ -602,6 +660,7 @@ void PartitionedInverseDynamics::initialise(double t0) {
 Status PartitionedInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
   if (!begin_step(q_measured, v_measured)) return report_.status;
   task_.controlled_state(t_, qc_, yc_, ac_);
+  refresh_step_constants();
   // warm start: the previous solution, positions extrapolated by h y_u
   extrapolate();
   z_.head(nu_) = qu_prev_ + h_ * z_.segment(nu_, nu_);

@@ -75,10 +75,13 @@ struct Fence {
   }
 };
 
-long fenced_run(const char* file, const std::string& formulation, bool fd_jacobian) {
+long fenced_run(const char* file, const std::string& formulation, bool fd_jacobian,
+                bool reuse = true, LinearSolver solver = LinearSolver::Dense) {
   io::ControlScenario s = io::load_control_scenario(test::example(file));
   if (!formulation.empty()) s.formulation = formulation;
   s.newton.finite_difference_jacobian = fd_jacobian;
+  s.newton.reuse_jacobian = reuse;
+  s.newton.linear_solver = solver;
   auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
   ctrl->initialise(s.t_start);
   Simulator plant(*s.plant_model, s.plant);
@@ -123,4 +126,11 @@ TEST(Allocation, DefaultClosedLoopRunAllocatesNothing) {
 TEST(Allocation, FullFormulationAndFiniteDifferenceBaselineAllocateNothing) {
   EXPECT_EQ(fenced_run("acroboter_planar.yaml", "full", false), 0);
   EXPECT_EQ(fenced_run("acroboter_planar.yaml", "", true), 0);
+}
+
+TEST(Allocation, FullNewtonAllocatesNothing) {
+  // a new Newton matrix, its scaling and LU every iteration (the reused path factorises
+  // only about once in ten steps)
+  EXPECT_EQ(fenced_run("acroboter_planar.yaml", "", false, false), 0);
+  EXPECT_EQ(fenced_run("acroboter_planar.yaml", "full", false, false), 0);
 }

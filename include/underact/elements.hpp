@@ -83,7 +83,8 @@ class DistanceConstraint final : public ConstraintElement {
 
  private:
   std::string name_;
-  PointMap d_;  // p_j - p_i
+  PointMap d_;                // p_j - p_i
+  std::vector<double> gram_;  // dir_a . dir_b over the term pairs of d_ (constant)
   double length_;
 };
 
@@ -106,6 +107,7 @@ class RopeConstraint final : public ConstraintElement {
  private:
   std::string name_;
   PointMap d_;
+  std::vector<double> gram_;  // dir_a . dir_b over the term pairs of d_ (constant)
   int drum_;
   double radius_, offset_;
 };
@@ -127,6 +129,7 @@ class CableInput final : public InputElement {
  private:
   std::string name_;
   PointMap d_;
+  std::vector<double> gram_;  // dir_a . dir_b over the term pairs of d_ (constant)
 };
 
 /// A generalized force on a scalar coordinate (drive force in N on a carriage, torque in N m
@@ -190,6 +193,7 @@ class LengthDrive final : public ConstraintElement {
  private:
   std::string name_;
   PointMap d_;
+  std::vector<double> gram_;  // dir_a . dir_b over the term pairs of d_ (constant)
   TrajectoryPtr l_;
 };
 

@@ -82,7 +82,8 @@ struct SparseNewton;  // the sparse Newton matrix, its LU and assembly map (src/
 struct NewtonWorkspace {
   NewtonWorkspace();
   ~NewtonWorkspace();
-  Eigen::MatrixXd J, Js;                          ///< Newton matrix, and scaled
+  Eigen::MatrixXd J, Js;  ///< Newton matrix, and scaled
+  Eigen::MatrixXd Jinv;   ///< inverse of Js from its LU: every reuse is then one product
   Eigen::VectorXd F, Fs, dz, rs, cs, fp, fm, zt;  ///< residuals, step, scales, FD scratch
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd;
@@ -184,8 +185,21 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   // controller memory and the controlled coordinates at the current time
   Eigen::VectorXd qu_prev_, yu_prev_, qc_, yc_, ac_;
   // workspace
-  Eigen::MatrixXd Phi_q_, H_, K1_, K2_, G_, AG_, MH_, MPt_, MKD_;
+  Eigen::MatrixXd Phi_q_, Pt_, H_, K1_, K2_, G_, AG_, MH_, MPt_, MKD_;
   Eigen::VectorXd R_, AR_, phi_, tmp_n_, tmp_m_;
+  // the residual's parts that are constant within a step: K_P S_u, K_D S_u, and
+  // Q_g + K_P (q - S_c q_c^d) + K_D (q' - S_c y_c^d)
+  Eigen::MatrixXd KPu_, KDu_;
+  Eigen::VectorXd c_step_;
+  void refresh_step_constants();
+  // the nonzeros of M^-1 (block diagonal by body): products by them cost O(nonzeros)
+  struct Nonzero {
+    int row, col;
+    double value;
+  };
+  std::vector<Nonzero> minv_nz_;
+  void minv_times(const Eigen::MatrixXd& in, Eigen::MatrixXd& out) const;  // out = M^-1 in
+  void minv_times(const Eigen::VectorXd& in, Eigen::VectorXd& out) const;
 };
 
 /// The full formulation: unknowns Z = [q, y, u, lambda],
