@@ -58,7 +58,13 @@ void BM_Scaling(benchmark::State& state) {
       us.push_back(
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
       jacobians += ctrl->report().jacobians;
-      if (st != Status::Ok) state.SkipWithError("controller step failed");
+      if (st != Status::Ok) {
+        const std::string why = std::string("controller step ") + std::to_string(k) +
+                                " failed: " + to_string(st) + ", residual " +
+                                std::to_string(ctrl->report().residual);
+        state.SkipWithError(why.c_str());
+        break;
+      }
     }
   }
   const double steps = static_cast<double>(us.size());

@@ -8,6 +8,10 @@ import sys
 
 b = json.load(open(sys.argv[1]))
 runs = [x for x in b["benchmarks"] if x.get("run_type", "iteration") == "iteration"]
+for x in runs:
+    if x.get("error_occurred"):
+        print(f"FAILED: {x['name']}: {x.get('error_message', '')}", file=sys.stderr)
+runs = [x for x in runs if not x.get("error_occurred")]
 rows = {x["name"].split("/")[0]: x for x in runs if not x["name"].startswith("BM_Scaling")}
 ctx = b["context"]
 print(f"host {ctx.get('host_name', '?')}, {ctx.get('num_cpus', '?')} cpus, {ctx.get('date', '')}")

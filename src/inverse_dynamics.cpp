@@ -91,6 +91,11 @@ void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, Res&& res, Eigen:
   }
 }
 
+// Up to this many unknowns the reused factorisation is kept as an explicit inverse (N LU
+// solves once, then one product per correction); above, the N^3 inversion would cost more than
+// the substitutions it saves.
+constexpr Eigen::Index kExplicitInverseMax = 64;
+
 // x = A^-1 b from PA = LU by plain substitution loops: at these sizes Eigen's blocked
 // triangular solves spend more on dispatch than on arithmetic. x and b must not alias.
 void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& b,
@@ -201,7 +206,7 @@ bool factorise(const Eigen::VectorXd& z, Res&& res, Jac&& jac, JacValues&& jacv,
     const auto& sv = w.svd.singularValues();
     if (!(sv[0] > 0.0) || !std::isfinite(sv[0])) return false;
     rep.condition = sv[N - 1] > 0.0 ? sv[0] / sv[N - 1] : INFINITY;
-  } else if (s.reuse_jacobian) {
+  } else if (s.reuse_jacobian && N <= kExplicitInverseMax) {
     // The explicit inverse, column by column from the LU: the simplified Newton reuses the
     // factorisation for many corrections, each then a single product. Its forward error is of
     // the LU solve's order (cond * eps), and it only shapes the corrections: convergence is
@@ -227,7 +232,10 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, JacValues&& jacv, const 
   Eigen::VectorXd &F = w.F, &Fs = w.Fs, &dz = w.dz;
   const Eigen::Index N = z.size();
   rep.jacobians = 0;
-  double last_step = INFINITY;  // relative size of the last update
+  rep.round_off_floor = false;
+  double last_step = INFINITY;                    // relative size of the last update
+  double step_before = INFINITY;                  // ... and of the one before
+  bool fresh_last = false, fresh_before = false;  // ... made with a matrix evaluated there
   for (int it = 0;; ++it) {
     res(z, F);
     rep.iterations = it;
@@ -244,14 +252,26 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, JacValues&& jacv, const 
     // the most sensitive unknowns (the climber force); after a full Newton step of relative
     // size d the error is O(d^2), after a simplified one O(theta d), theta < reuse_contraction.
     if (rep.residual <= s.tolerance && last_step <= s.step_tolerance) break;
+    // Round-off floor: the residual is within tolerance, but two successive full Newton updates
+    // (each with a matrix evaluated at its own iterate, so quadratic near the solution) have
+    // stopped shrinking. What is left is noise of the ill-conditioned unknowns (cond * eps:
+    // the climber forces of large models), which more iterations cannot reduce.
+    if (rep.residual <= s.tolerance && fresh_last && fresh_before &&
+        last_step <= 100.0 * s.step_tolerance && last_step >= 0.5 * step_before) {
+      rep.round_off_floor = true;
+      break;
+    }
     if (it >= s.max_iterations) {
       w.factored = false;  // start the next step from a fresh matrix
       return Status::MaxIterations;
     }
-    if (!w.factored) {
+    const bool fresh = !w.factored;  // this update uses a matrix evaluated at z
+    if (fresh) {
       if (!factorise(z, res, jac, jacv, s, w, rep)) return Status::SingularJacobian;
       Fs = w.rs.cwiseProduct(F);
     }
+    fresh_before = fresh_last;
+    fresh_last = fresh;
     if (w.sparse) {
       dz = w.sparse->lu.solve(Fs);
       dz = -dz;
@@ -263,7 +283,7 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, JacValues&& jacv, const 
         dz[i] = sv[i] > s.svd_truncation * sv[0] ? -dz[i] / sv[i] : 0.0;
       Fs.noalias() = w.svd.matrixV() * dz;  // reuse Fs as the scaled step
       dz = Fs;
-    } else if (!s.reuse_jacobian) {
+    } else if (!s.reuse_jacobian || N > kExplicitInverseMax) {
       lu_solve(w.lu, Fs, dz);
       dz = -dz;
     } else {
@@ -278,6 +298,7 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, JacValues&& jacv, const 
     }
     dz = w.cs.cwiseProduct(dz);
     const double previous = last_step;
+    step_before = previous;
     last_step = 0.0;
     for (Eigen::Index i = 0; i < N; ++i)
       last_step = std::max(last_step, std::abs(dz[i]) / std::max(1.0, std::abs(z[i])));

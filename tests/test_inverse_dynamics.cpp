@@ -440,3 +440,39 @@ TEST(Fleet, UnitsAreIndependentAndSparseEqualsDense) {
             << " N, F_L " << fl_units << " N; sparse vs dense LU: cables " << cable_sparse
             << " N, F_L " << fl_sparse << " N\n";
 }
+
+TEST(InverseDynamics, RoundOffFloorIsAcceptedNotIteratedForever) {
+  // A step tolerance of 1e-12 is below what the climber force F_L can be resolved to in double
+  // precision, so some steps reach residuals at round-off with full Newton updates that no
+  // longer shrink: they are accepted at the round-off floor (flagged) instead of running into
+  // the iteration bound, and the inputs stay those of the default tolerance to within the
+  // default tolerance's own resolution of F_L (about 1e-6 N; 1e-5 N allowed).
+  auto run = [](double step_tol, long& floor_steps) {
+    auto s = scenario("acroboter_planar.yaml");
+    s.newton.step_tolerance = step_tol;
+    s.loop.t_end = 0.5;
+    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    c->initialise(0.0);
+    Simulator plant(*s.plant_model, s.plant);
+    plant.reset(c->q_desired() + s.initial_offset, c->v_desired(), 0.0, true);
+    std::vector<Eigen::VectorXd> u;
+    floor_steps = 0;
+    const auto out =
+        run_closed_loop(*c, plant, s.task, s.dt, s.loop, [&](const ClosedLoopSample& x) {
+          u.push_back(x.u);
+          if (x.t > 0.0 && c->report().round_off_floor) ++floor_steps;
+        });
+    EXPECT_EQ(out.status, Status::Ok) << out.reason;
+    return u;
+  };
+  long floor_default = 0, floor_tight = 0;
+  const auto a = run(1e-6, floor_default), b = run(1e-12, floor_tight);
+  EXPECT_EQ(floor_default, 0);
+  EXPECT_GT(floor_tight, 0);
+  ASSERT_EQ(a.size(), b.size());
+  double du = 0.0;
+  for (size_t k = 0; k < a.size(); ++k) du = std::max(du, (a[k] - b[k]).cwiseAbs().maxCoeff());
+  EXPECT_LT(du, 1e-5);
+  std::cout << "[ figures  ] step tolerance 1e-12: " << floor_tight << " of 50 steps accepted at "
+            << "the round-off floor; max |du| against the default 1e-6: " << du << " N\n";
+}

@@ -106,6 +106,7 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
                   e_last = Eigen::VectorXd::Zero(no);
   std::vector<double> iters, times;
   double jacobians = 0.0;
+  long floor_steps = 0;  // steps accepted at the round-off floor
   const double t_last = s.loop.t_end - 1.0 - 1e-9;
   std::vector<double> row;
   auto sink = [&](const ClosedLoopSample& x) {
@@ -142,6 +143,7 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
       iters.push_back(x.iterations);
       times.push_back(x.step_time_us);
       jacobians += ctrl->report().jacobians;
+      floor_steps += ctrl->report().round_off_floor ? 1 : 0;
     }
   };
   const ClosedLoopOutcome out = run_closed_loop(*ctrl, plant, s.task, s.dt, s.loop, sink);
@@ -169,6 +171,7 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
   j["newton_iterations_max"] = iters.empty() ? 0.0 : *std::max_element(iters.begin(), iters.end());
   j["newton_matrices_per_step"] = iters.empty() ? 0.0 : jacobians / double(iters.size());
   j["linear_solver"] = linear_solver_name(s);
+  j["newton_round_off_floor_steps"] = floor_steps;
   j["step_time_median_us"] = median(times);
   j["step_time_worst_us"] = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
   j["units"] = "SI: m, s, N; step times in microseconds (wall clock, this machine)";
@@ -212,6 +215,7 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir, double 
   double cf_single = 0.0, cf_double = 0.0, cond_max = 0.0, tension_min = INFINITY;
   std::vector<double> iters, times, row;
   double jacobians = 0.0;
+  long floor_steps = 0;  // steps accepted at the round-off floor
   std::string status = "ok";
   Status code = ctrl->report().status;
   double t_reached = s.t_start;
@@ -258,6 +262,7 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir, double 
     times.push_back(us);
     cond_max = std::max(cond_max, ctrl->report().condition);
     jacobians += ctrl->report().jacobians;
+    floor_steps += ctrl->report().round_off_floor ? 1 : 0;
     emit(us);
     ++done;
   }
@@ -286,6 +291,7 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir, double 
   j["newton_iterations_max"] = iters.empty() ? 0.0 : *std::max_element(iters.begin(), iters.end());
   j["newton_matrices_per_step"] = iters.empty() ? 0.0 : jacobians / double(iters.size());
   j["linear_solver"] = linear_solver_name(s);
+  j["newton_round_off_floor_steps"] = floor_steps;
   // SparseLU gives no estimate
   j["newton_condition_estimate_max"] =
       s.newton.linear_solver == LinearSolver::Sparse ? json(nullptr) : json(cond_max);

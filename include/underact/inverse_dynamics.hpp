@@ -73,7 +73,10 @@ struct InverseDynamicsReport {
   double residual = 0.0;   ///< final row-scaled residual max norm
   double condition = 0.0;  ///< 1/rcond estimate of the (scaled) Newton matrix
   bool used_svd = false;   ///< the SVD fallback was used in the last step
-  int slack_input = -1;    ///< index of a tension input <= 0 (Status::SlackCable)
+  /// The last step stopped at the round-off floor: residual within tolerance, updates no
+  /// longer shrinking and within 100 step_tolerance (noise of ill-conditioned unknowns).
+  bool round_off_floor = false;
+  int slack_input = -1;  ///< index of a tension input <= 0 (Status::SlackCable)
 };
 
 struct SparseNewton;  // the sparse Newton matrix, its LU and assembly map (src/)
