@@ -62,7 +62,6 @@ Simulator::Simulator(const Model& model, const SimulatorSettings& settings)
   qdd_ = Eigen::VectorXd::Zero(n_);
   kkt_ = Eigen::MatrixXd::Zero(n_ + m_, n_ + m_);
   Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
-  H_ = Eigen::MatrixXd::Zero(n_, model.l());
   rhs_ = Eigen::VectorXd::Zero(n_ + m_);
   sol_ = rhs_;
   phi_ = phit_ = gam_ = Eigen::VectorXd::Zero(m_);
@@ -87,8 +86,7 @@ void Simulator::reset(const VecIn& q, const VecIn& v, double t, bool project) {
 bool Simulator::accelerations(double t, const VecIn& q, const VecIn& v, const VecIn& u, VecOut qdd,
                               VecOut lambda) {
   kkt_.topLeftCorner(n_, n_) = model_.mass_matrix();
-  model_.input_matrix(q, H_);
-  Hu_.noalias() = H_ * u;
+  model_.input_forces(q, u, Hu_);  // H(q) u without forming H
   rhs_.head(n_) = model_.gravity_force() + Hu_;
   if (m_ > 0) {
     model_.constraint_jacobian(q, t, Phi_q_);

@@ -96,7 +96,7 @@ class Simulator {
   double t_ = 0.0;
   Eigen::VectorXd q_, v_, lambda_, qdd_;
   // workspace
-  Eigen::MatrixXd kkt_, Phi_q_, H_;
+  Eigen::MatrixXd kkt_, Phi_q_;
   Eigen::VectorXd rhs_, sol_, phi_, phit_, gam_, Hu_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   Eigen::VectorXd y_, y_new_, y_tmp_, err_;
