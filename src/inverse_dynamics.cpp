@@ -233,6 +233,7 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, JacValues&& jacv, const 
   const Eigen::Index N = z.size();
   rep.jacobians = 0;
   rep.round_off_floor = false;
+  rep.used_svd = false;
   double last_step = INFINITY;                    // relative size of the last update
   double step_before = INFINITY;                  // ... and of the one before
   bool fresh_last = false, fresh_before = false;  // ... made with a matrix evaluated there
@@ -421,6 +422,7 @@ Status InverseDynamicsSolver::solve() {
   auto jac = [this](const Eigen::VectorXd& z, Eigen::MatrixXd& J) { jacobian(z, J); };
   auto jacv = [this](const Eigen::VectorXd& z, double* values) { jacobian_values(z, values); };
   report_.status = newton(z_, res, jac, jacv, settings_, ws_, report_);
+  if (report_.status != Status::Ok) have_last_ = false;  // no extrapolation from a failed z
   return report_.status;
 }
 
