@@ -1,6 +1,7 @@
 #include "underact/elements.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "underact/error.hpp"
 
@@ -28,17 +29,19 @@ void transpose_times(const std::vector<PointTerm>& terms, const double* f, doubl
     out[t.index] += s;
   }
 }
+// Calls f(std::integral_constant<int, D>) for the dimension D (1, 2 or 3) of a spatial vector.
+template <class F>
+void with_dimension(Eigen::Index dim, F&& f) {
+  if (dim == 2)
+    f(std::integral_constant<int, 2>{});
+  else if (dim == 3)
+    f(std::integral_constant<int, 3>{});
+  else
+    f(std::integral_constant<int, 1>{});
+}
 void accumulate(const std::vector<PointTerm>& terms, const VecIn& x, SpatialVector& p) {
-  switch (p.size()) {
-    case 2:
-      accumulate<2>(terms, x.data(), p.data());
-      break;
-    case 3:
-      accumulate<3>(terms, x.data(), p.data());
-      break;
-    default:
-      accumulate<1>(terms, x.data(), p.data());
-  }
+  with_dimension(p.size(),
+                 [&](auto D) { accumulate<decltype(D)::value>(terms, x.data(), p.data()); });
 }
 }  // namespace
 
@@ -55,16 +58,8 @@ SpatialVector PointMap::velocity(const VecIn& v) const {
 }
 
 void PointMap::add_transpose_times(const SpatialVector& f, VecOut out) const {
-  switch (f.size()) {
-    case 2:
-      transpose_times<2>(terms, f.data(), out.data());
-      break;
-    case 3:
-      transpose_times<3>(terms, f.data(), out.data());
-      break;
-    default:
-      transpose_times<1>(terms, f.data(), out.data());
-  }
+  with_dimension(f.size(),
+                 [&](auto D) { transpose_times<decltype(D)::value>(terms, f.data(), out.data()); });
 }
 
 Eigen::MatrixXd PointMap::matrix(int n) const {

@@ -802,7 +802,7 @@ void FullInverseDynamics::build_sparse_pattern() {
   ws_.sparse = std::move(sp);
 }
 
-void FullInverseDynamics::jacobian_values(const VecIn& z, double* values) {
+void FullInverseDynamics::derivative_blocks(const VecIn& z) {
   qd_ = z.segment(0, n_);
   u_ = z.segment(2 * n_, l_);
   lambda_ = z.segment(2 * n_ + l_, m_);
@@ -810,6 +810,10 @@ void FullInverseDynamics::jacobian_values(const VecIn& z, double* values) {
   model_.input_matrix(qd_, H_);
   model_.dPhiT_lambda_dq(qd_, t_, lambda_, K1_);
   model_.dHu_dq(qd_, u_, K2_);
+}
+
+void FullInverseDynamics::jacobian_values(const VecIn& z, double* values) {
+  derivative_blocks(z);
   const auto& entries = ws_.sparse->entries;
   for (size_t k = 0; k < entries.size(); ++k) {
     const auto& e = entries[k];
@@ -856,13 +860,7 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
 }
 
 void FullInverseDynamics::jacobian(const VecIn& z, MatOut J) {
-  qd_ = z.segment(0, n_);
-  u_ = z.segment(2 * n_, l_);
-  lambda_ = z.segment(2 * n_ + l_, m_);
-  model_.constraint_jacobian(qd_, t_, Phi_q_);
-  model_.input_matrix(qd_, H_);
-  model_.dPhiT_lambda_dq(qd_, t_, lambda_, K1_);
-  model_.dHu_dq(qd_, u_, K2_);
+  derivative_blocks(z);
   J.setZero();
   J.block(0, 0, n_, n_).setIdentity();
   J.block(0, n_, n_, n_).diagonal().setConstant(-h_);

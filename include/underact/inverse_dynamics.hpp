@@ -222,6 +222,8 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
 
  private:
   void jacobian_values(const VecIn& z, double* values) override;
+  /// Phi_q, H, d(Phi_q^T lambda)/dq and d(Hu)/dq at the unknowns z (both matrix assemblies).
+  void derivative_blocks(const VecIn& z);
   void build_sparse_pattern();
   int N_;
   Eigen::VectorXd q_prev_, y_prev_, p_;
