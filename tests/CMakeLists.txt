@@ -50,6 +50,7 @@ cli_test(cable_same_point 2 "cable_same_point.yaml:9: field 'elements\\[2\\].poi
 cli_test(cable_coincident 2 "cable_coincident.yaml:7: field 'elements\\[2\\]': the end points 'A' and 'B' coincide" check ${DATA}/bad/cable_coincident.yaml)
 cli_test(csv_wrong_column 2 "wrong_columns.csv:1: field 'F9': unknown input column" simulate-open ${EX}/acroboter_planar.yaml --inputs ${DATA}/bad/wrong_columns.csv -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/wrong_columns)
 cli_test(csv_bad_number 2 "bad_number.csv:3: field 'F2': not a finite number: 'abc'" simulate-open ${EX}/acroboter_planar.yaml --inputs ${DATA}/bad/bad_number.csv -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/bad_number)
+cli_test(sparse_needs_full 2 "sparse_partitioned.yaml:13: field .controller.newton.linear_solver.: the sparse linear solver needs formulation: full" simulate ${DATA}/bad/sparse_partitioned.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/sparse_partitioned)
 cli_test(missing_file 2 "no_such_file.yaml: cannot open file" check ${DATA}/bad/no_such_file.yaml)
 cli_test(slack_cable_keeps_results 1 "cable 'F2' is given tension -1.* at t = 0.03" simulate-open ${EX}/acroboter_planar.yaml --inputs ${DATA}/slack_inputs.csv -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/slack)
 add_test(NAME cli.slack_cable_partial_csv COMMAND bash -c "test $(wc -l < ${CMAKE_CURRENT_BINARY_DIR}/cli_out/slack/timeseries.csv) -eq 5 && grep -q '\"status\": \"slack_cable\"' ${CMAKE_CURRENT_BINARY_DIR}/cli_out/slack/summary.json")
