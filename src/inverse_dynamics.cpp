@@ -449,13 +449,13 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
         "the partitioned formulation needs an invertible mass matrix (use the full "
         "formulation)",
         "controller.formulation");
-  Minv_ = mlu.inverse();
+  const Eigen::MatrixXd Minv = mlu.inverse();
   // Exact zeros of M^-1 follow from M's block structure (one block per body); entries at
   // round-off level of the largest are treated as zero too.
-  const double minv_max = Minv_.cwiseAbs().maxCoeff();
+  const double minv_max = Minv.cwiseAbs().maxCoeff();
   for (int j = 0; j < n_; ++j)
     for (int i = 0; i < n_; ++i)
-      if (std::abs(Minv_(i, j)) > 1e-14 * minv_max) minv_nz_.push_back({i, j, Minv_(i, j)});
+      if (std::abs(Minv(i, j)) > 1e-14 * minv_max) minv_nz_.push_back({i, j, Minv(i, j)});
   qu_prev_ = yu_prev_ = Eigen::VectorXd::Zero(nu_);
   z_ = Eigen::VectorXd::Zero(N_);
   qc_ = yc_ = ac_ = Eigen::VectorXd::Zero(nc_);
@@ -469,7 +469,7 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
   z_last_ = z_tmp_ = Eigen::VectorXd::Zero(N_);
   MH_ = Eigen::MatrixXd::Zero(n_, l_);
   MPt_ = Pt_ = Eigen::MatrixXd::Zero(n_, m_);
-  MKD_ = Minv_ * gains.K_D;
+  MKD_ = Minv * gains.K_D;
   KPu_ = KDu_ = Eigen::MatrixXd::Zero(n_, nu_);
   for (int j = 0; j < nu_; ++j) {
     KPu_.col(j) = gains.K_P.col(iu_[j]);
@@ -684,7 +684,7 @@ Status PartitionedInverseDynamics::step(const VecIn& q_measured, const VecIn& v_
   if (!begin_step(q_measured, v_measured)) return report_.status;
   task_.controlled_state(t_, qc_, yc_, ac_);
   refresh_step_constants();
-  // warm start: the previous solution, positions extrapolated by h y_u
+  // warm start: the last two solutions extrapolated, positions from them by (40)
   extrapolate();
   z_.head(nu_) = qu_prev_ + h_ * z_.segment(nu_, nu_);
   solve();

@@ -184,7 +184,6 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   void assemble(const VecIn& z);  // qd_, vd_, u_, lambda_ from z and the current q_c
   int nc_, nu_, N_;
   std::vector<int> ic_, iu_;
-  Eigen::MatrixXd Minv_;
   // controller memory and the controlled coordinates at the current time
   Eigen::VectorXd qu_prev_, yu_prev_, qc_, yc_, ac_;
   // workspace
