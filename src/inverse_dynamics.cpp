@@ -663,9 +663,7 @@ void PartitionedInverseDynamics::initialise(double t0) {
   const Eigen::VectorXd yu = (w0.head(nu_) - w1.head(nu_)) / h_;
   w0 = quasi_static(t0, w0);  // leaves q at t0
   t_ = t0;
-  task_.controlled_coordinates(t0, 0, qc_);
-  task_.controlled_coordinates(t0, 1, yc_);
-  task_.controlled_coordinates(t0, 2, ac_);
+  task_.controlled_state(t0, qc_, yc_, ac_);
   refresh_step_constants();
   z_.segment(0, nu_) = w0.head(nu_);
   z_.segment(nu_, nu_) = yu;

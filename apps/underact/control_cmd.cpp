@@ -20,15 +20,22 @@ using nlohmann::json;
 
 namespace {
 
-const char* linear_solver_name(const io::ControlScenario& s) {
-  return s.newton.linear_solver == LinearSolver::Sparse ? "sparse" : "dense";
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
   const size_t k = v.size() / 2;
   return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
+}
+
+// The Newton figures of summary.json, shared by simulate and inverse: iterations per step,
+// Newton matrices per step (mean), steps accepted at the round-off floor, the linear solver.
+void newton_summary(json& j, const io::ControlScenario& s, const std::vector<double>& iters,
+                    double jacobians, long floor_steps) {
+  j["newton_iterations_median"] = median(iters);
+  j["newton_iterations_max"] = iters.empty() ? 0.0 : *std::max_element(iters.begin(), iters.end());
+  j["newton_matrices_per_step"] = iters.empty() ? 0.0 : jacobians / double(iters.size());
+  j["linear_solver"] = s.newton.linear_solver == LinearSolver::Sparse ? "sparse" : "dense";
+  j["newton_round_off_floor_steps"] = floor_steps;
 }
 
 // The closed-form climber positions (single, double) along the task's outputs at t.
@@ -167,11 +174,7 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
   j["input_abs_max"] = um;
   j["output_error_abs_max"] = em;
   j["output_error_abs_max_last_1s"] = el;
-  j["newton_iterations_median"] = median(iters);
-  j["newton_iterations_max"] = iters.empty() ? 0.0 : *std::max_element(iters.begin(), iters.end());
-  j["newton_matrices_per_step"] = iters.empty() ? 0.0 : jacobians / double(iters.size());
-  j["linear_solver"] = linear_solver_name(s);
-  j["newton_round_off_floor_steps"] = floor_steps;
+  newton_summary(j, s, iters, jacobians, floor_steps);
   j["step_time_median_us"] = median(times);
   j["step_time_worst_us"] = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
   j["units"] = "SI: m, s, N; step times in microseconds (wall clock, this machine)";
@@ -287,11 +290,7 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir, double 
   for (int k = 0; k < l; ++k) um[model.input_names()[k]] = u_max[k];
   j["input_abs_max"] = um;
   j["cable_tension_min"] = std::isfinite(tension_min) ? json(tension_min) : json(nullptr);
-  j["newton_iterations_median"] = median(iters);
-  j["newton_iterations_max"] = iters.empty() ? 0.0 : *std::max_element(iters.begin(), iters.end());
-  j["newton_matrices_per_step"] = iters.empty() ? 0.0 : jacobians / double(iters.size());
-  j["linear_solver"] = linear_solver_name(s);
-  j["newton_round_off_floor_steps"] = floor_steps;
+  newton_summary(j, s, iters, jacobians, floor_steps);
   // SparseLU gives no estimate
   j["newton_condition_estimate_max"] =
       s.newton.linear_solver == LinearSolver::Sparse ? json(nullptr) : json(cond_max);
