@@ -34,6 +34,7 @@ add_library(underact
   src/model.cpp
   src/elements.cpp
   src/builder.cpp
+  src/model_checks.cpp
   src/simulator.cpp
   src/analysis.cpp
   src/trajectory.cpp
@@ -48,7 +49,10 @@ add_library(underact
   src/io/csv.cpp
   src/io/yaml_reader.cpp
   src/io/trajectory_yaml.cpp
-  src/io/scenario.cpp
+  src/io/text_file.cpp
+  src/io/closed_form_scenario.cpp
+  src/io/control_scenario.cpp
+  src/io/locate.cpp
 )
 add_library(underact::underact ALIAS underact)
 target_include_directories(underact PUBLIC

@@ -1,11 +1,13 @@
 #include "underact/builder.hpp"
 
-#include <Eigen/LU>
-#include <Eigen/QR>
 #include <cmath>
 #include <map>
+#include <set>
+#include <unordered_map>
 
+#include "model_checks.hpp"
 #include "underact/error.hpp"
+#include "underact/limits.hpp"
 #include "underact/linear_expr.hpp"
 
 namespace underact {
@@ -28,6 +30,20 @@ struct BodyRecord {
 void require_positive(double v, const char* field, const char* what) {
   if (!std::isfinite(v) || v <= 0.0)
     throw Error(std::string(what) + " must be positive (got " + std::to_string(v) + ")", field);
+}
+
+// A length in metres: positive and within limits::kMaxPosition.
+void require_length(double v, const char* field, const char* what) {
+  require_positive(v, field, what);
+  if (v > limits::kMaxPosition)
+    throw Error(std::string(what) + " beyond 1e6 m (got " + std::to_string(v) + ")", field);
+}
+
+// A position or velocity component: finite and within limits::kMaxPosition.
+void require_position(double v, const std::string& field) {
+  if (!std::isfinite(v)) throw Error("must be finite", field);
+  if (std::abs(v) > limits::kMaxPosition)
+    throw Error("beyond 1e6 (m or m/s) (got " + std::to_string(v) + ")", field);
 }
 
 void require_nonnegative(double v, const char* field, const char* what) {
@@ -56,6 +72,10 @@ struct ModelBuilder::Impl {
   std::map<std::string, PointMap> point_by_name;
   std::vector<std::string> point_order;
   std::vector<std::pair<std::string, std::pair<std::string, std::string>>> cable_points;
+  // Name lookups in constant time, so that building is linear in the model's size.
+  std::unordered_map<std::string, int> coordinate_index;
+  std::vector<std::string> coordinate_owner;  // the element that introduced each coordinate
+  std::set<std::string> constraint_names, input_names, output_names;
 
   // A point mass on the point map p: M += m A^T A, Q_g += m A^T g.
   void add_point_mass(const PointMap& p, double mass, const char* kind) {
@@ -66,10 +86,16 @@ struct ModelBuilder::Impl {
   void check_new_name(const std::string& name, const char* field) const {
     if (name.empty()) throw Error("name must not be empty", field);
   }
-  int new_coordinate(const std::string& name, const char* field) {
+  int new_coordinate(const std::string& name, const char* field, const std::string& owner) {
     check_new_name(name, field);
-    for (const auto& c : model.coordinates_)
-      if (c == name) throw Error("coordinate '" + name + "' is defined twice", field);
+    if (coordinate_index.count(name))
+      throw Error("coordinate '" + name + "' is defined twice", field);
+    if (static_cast<int>(model.coordinates_.size()) >= limits::kMaxCoordinates)
+      throw Error("more than " + std::to_string(limits::kMaxCoordinates) +
+                      " coordinates: the limit of underact's dense model matrices",
+                  field);
+    coordinate_index.emplace(name, static_cast<int>(model.coordinates_.size()));
+    coordinate_owner.push_back(owner);
     model.coordinates_.push_back(name);
     q0.push_back(0.0);
     v0.push_back(0.0);
@@ -88,18 +114,20 @@ struct ModelBuilder::Impl {
     return it->second;
   }
   int coordinate(const std::string& name, const char* field) const {
-    for (size_t i = 0; i < model.coordinates_.size(); ++i)
-      if (model.coordinates_[i] == name) return static_cast<int>(i);
-    throw Error("unknown coordinate '" + name + "' (coordinates must be defined before use)",
-                field);
+    const auto it = coordinate_index.find(name);
+    if (it == coordinate_index.end())
+      throw Error("unknown coordinate '" + name + "' (coordinates must be defined before use)",
+                  field);
+    return it->second;
   }
-  void check_unique_constraint(const std::string& name) const {
-    for (const auto& c : model.constraints_)
-      if (c->name() == name) throw Error("constraint '" + name + "' is defined twice", "name");
+  // Records the name; throws if it is taken.
+  void check_unique_constraint(const std::string& name) {
+    if (!constraint_names.insert(name).second)
+      throw Error("constraint '" + name + "' is defined twice", "name");
   }
-  void check_unique_input(const std::string& name) const {
-    for (const auto& c : model.inputs_)
-      if (c->name() == name) throw Error("input '" + name + "' is defined twice", "name");
+  void check_unique_input(const std::string& name) {
+    if (!input_names.insert(name).second)
+      throw Error("input '" + name + "' is defined twice", "name");
   }
   void check_two_points(const std::string& a, const std::string& b) const {
     point(a, "points[0]");
@@ -111,8 +139,7 @@ struct ModelBuilder::Impl {
       throw Error(
           "expected " + std::to_string(dim) + " components, got " + std::to_string(v.size()),
           field);
-    for (int i = 0; i < dim; ++i)
-      if (!std::isfinite(v[i])) throw Error("components must be finite", field);
+    for (int i = 0; i < dim; ++i) require_position(v[i], field);
     return v;
   }
 };
@@ -155,7 +182,7 @@ ModelBuilder& ModelBuilder::add_point(const std::string& name,
   I.check_new_name(name, "name");
   if (I.point_by_name.count(name)) throw Error("point '" + name + "' is defined twice", "name");
   for (int k = 0; k < I.dim; ++k) {
-    const int idx = I.new_coordinate(coordinates[k], "coordinates");
+    const int idx = I.new_coordinate(coordinates[k], "coordinates", name);
     SpatialVector e = SpatialVector::Zero(I.dim);
     e[k] = 1.0;
     p.terms.push_back({idx, e});
@@ -183,7 +210,7 @@ ModelBuilder& ModelBuilder::add_carriage(const std::string& name, const std::str
   if (d.norm() < 1e-12) throw Error("rail direction must not be zero", "direction");
   d.normalize();
   if (I.point_by_name.count(name)) throw Error("point '" + name + "' is defined twice", "name");
-  const int idx = I.new_coordinate(coordinate, "coordinate");
+  const int idx = I.new_coordinate(coordinate, "coordinate", name);
   PointMap p;
   p.name = name;
   p.offset = o;
@@ -195,7 +222,7 @@ ModelBuilder& ModelBuilder::add_carriage(const std::string& name, const std::str
 
 ModelBuilder& ModelBuilder::add_drum(const std::string& coordinate, double inertia) {
   require_positive(inertia, "inertia", "drum inertia");
-  const int idx = impl_->new_coordinate(coordinate, "coordinate");
+  const int idx = impl_->new_coordinate(coordinate, "coordinate", coordinate);
   impl_->drums.push_back({idx, inertia});
   impl_->model.bodies_.push_back({coordinate, "drum", inertia});
   return *this;
@@ -207,9 +234,10 @@ ModelBuilder& ModelBuilder::add_rigid_body_2d(const RigidBody2DSpec& s) {
   I.check_new_name(s.name, "name");
   if (I.bodies.count(s.name)) throw Error("body '" + s.name + "' is defined twice", "name");
   require_positive(s.mass, "mass", "mass");
-  require_positive(s.length, "length", "body length (distance of its two points)");
+  require_length(s.length, "length", "body length (distance of its two points)");
   require_nonnegative(s.inertia, "inertia", "moment of inertia");
-  if (!std::isfinite(s.cg_xi) || !std::isfinite(s.cg_eta)) throw Error("must be finite", "cg");
+  require_position(s.cg_xi, "cg");
+  require_position(s.cg_eta, "cg");
   I.check_two_points(s.point_i, s.point_j);
   const PointMap& pi = I.point(s.point_i, "points[0]");
   const PointMap& pj = I.point(s.point_j, "points[1]");
@@ -253,7 +281,8 @@ ModelBuilder& ModelBuilder::add_body_point(const std::string& name, const std::s
   auto& I = *impl_;
   auto it = I.bodies.find(body);
   if (it == I.bodies.end()) throw Error("unknown body '" + body + "'", "body");
-  if (!std::isfinite(xi) || !std::isfinite(eta)) throw Error("must be finite", "position");
+  require_position(xi, "position");
+  require_position(eta, "position");
   const double L = it->second.spec.length;
   const PointMap perp =
       PointMap::difference(*it->second.pj, *it->second.pi).transformed(planar_rotation());
@@ -270,7 +299,7 @@ ModelBuilder& ModelBuilder::add_distance(const std::string& name, const std::str
   I.check_new_name(name, "name");
   I.check_unique_constraint(name);
   I.check_two_points(a, b);
-  require_positive(length, "length", "link length");
+  require_length(length, "length", "link length");
   I.model.constraints_.push_back(std::make_unique<DistanceConstraint>(
       name, I.point(a, "points"), I.point(b, "points"), length));
   return *this;
@@ -283,8 +312,8 @@ ModelBuilder& ModelBuilder::add_rope(const std::string& name, const std::string&
   I.check_new_name(name, "name");
   I.check_unique_constraint(name);
   I.check_two_points(a, b);
-  require_positive(radius, "radius", "drum radius");
-  if (!std::isfinite(offset)) throw Error("must be finite", "offset");
+  require_length(radius, "radius", "drum radius");
+  require_position(offset, "offset");
   const int d = I.coordinate(drum, "drum");
   bool is_drum = false;
   for (const auto& [idx, inertia] : I.drums) is_drum |= (idx == d);
@@ -369,8 +398,8 @@ ModelBuilder& ModelBuilder::add_input(std::unique_ptr<InputElement> e) {
 
 ModelBuilder& ModelBuilder::add_output(const std::string& name, const std::string& expression) {
   impl_->check_new_name(name, "name");
-  for (const auto& o : impl_->outputs)
-    if (o.first == name) throw Error("output '" + name + "' is defined twice", "name");
+  if (!impl_->output_names.insert(name).second)
+    throw Error("output '" + name + "' is defined twice", "name");
   if (expression.empty()) throw Error("expression must not be empty", "expression");
   impl_->outputs.push_back({name, expression});
   return *this;
@@ -378,14 +407,14 @@ ModelBuilder& ModelBuilder::add_output(const std::string& name, const std::strin
 
 ModelBuilder& ModelBuilder::set_initial_position(const std::string& coordinate, double position) {
   const int i = impl_->coordinate(coordinate, "initial.positions");
-  if (!std::isfinite(position)) throw Error("must be finite", "initial.positions." + coordinate);
+  require_position(position, "initial.positions." + coordinate);
   impl_->q0[i] = position;
   return *this;
 }
 
 ModelBuilder& ModelBuilder::set_initial_velocity(const std::string& coordinate, double velocity) {
   const int i = impl_->coordinate(coordinate, "initial.velocities");
-  if (!std::isfinite(velocity)) throw Error("must be finite", "initial.velocities." + coordinate);
+  require_position(velocity, "initial.velocities." + coordinate);
   impl_->v0[i] = velocity;
   return *this;
 }
@@ -408,14 +437,23 @@ Model ModelBuilder::build() {
   const int n = static_cast<int>(md.coordinates_.size());
   if (n == 0) throw Error("the model has no coordinates", "elements");
 
+  // M = sum over bodies of T^T Mb T and Q_g = sum T^T (G g), T stacking the bodies' point maps,
+  // scattered term by term (a body touches a handful of coordinates).
   md.M_ = Eigen::MatrixXd::Zero(n, n);
   md.Qg_ = Eigen::VectorXd::Zero(n);
+  const int d = I.dim;
   for (const auto& rec : I.masses) {
-    Eigen::MatrixXd T(rec.points.size() * I.dim, n);
-    for (size_t k = 0; k < rec.points.size(); ++k)
-      T.middleRows(k * I.dim, I.dim) = rec.points[k].matrix(n);
-    md.M_ += T.transpose() * rec.Mb * T;
-    md.Qg_ += T.transpose() * (rec.G * Eigen::VectorXd(md.gravity_));
+    const Eigen::VectorXd fg = rec.G * Eigen::VectorXd(md.gravity_);
+    for (size_t a = 0; a < rec.points.size(); ++a) {
+      for (const auto& ta : rec.points[a].terms) {
+        md.Qg_[ta.index] += ta.direction.dot(fg.segment(a * d, d));
+        for (size_t b = 0; b < rec.points.size(); ++b) {
+          const SpatialMatrix Mab = rec.Mb.block(a * d, b * d, d, d);
+          for (const auto& tb : rec.points[b].terms)
+            md.M_(ta.index, tb.index) += ta.direction.dot(Mab * tb.direction);
+        }
+      }
+    }
   }
   for (const auto& [idx, inertia] : I.drums) md.M_(idx, idx) += inertia;
 
@@ -444,18 +482,17 @@ Model ModelBuilder::build() {
   const char* comp2[] = {"x", "z"};
   const char* comp3[] = {"x", "y", "z"};
   NameResolver resolve = [&](const std::string& name, LinearForm& f) {
-    for (int i = 0; i < n; ++i) {
-      if (md.coordinates_[i] == name) {
-        f.coefficients = Eigen::VectorXd::Unit(n, i);
-        f.constant = 0.0;
-        return true;
-      }
+    if (const auto c = I.coordinate_index.find(name); c != I.coordinate_index.end()) {
+      f.coefficients = Eigen::VectorXd::Unit(n, c->second);
+      f.constant = 0.0;
+      return true;
     }
     const auto dot = name.rfind('.');
     if (dot == std::string::npos) return false;
     const std::string pname = name.substr(0, dot), comp = name.substr(dot + 1);
-    const PointMap* p = md.point(pname);
-    if (!p) return false;
+    const auto found = I.point_by_name.find(pname);
+    if (found == I.point_by_name.end()) return false;
+    const PointMap* p = &found->second;
     for (int k = 0; k < I.dim; ++k) {
       if (comp == (I.dim == 2 ? comp2[k] : comp3[k])) {
         f.coefficients = p->matrix(n).row(k).transpose();
@@ -488,30 +525,11 @@ Model ModelBuilder::build() {
                       "' coincide at the initial configuration (cable direction undefined)",
                   name);
   }
-  const int m = md.m_;
-  if (m > n)
-    throw Error("more constraint equations (" + std::to_string(m) + ") than coordinates (" +
+  if (md.m_ > n)
+    throw Error("more constraint equations (" + std::to_string(md.m_) + ") than coordinates (" +
                     std::to_string(n) + ")",
                 "elements");
-  Eigen::MatrixXd Phi_q(m, n);
-  md.constraint_jacobian(md.q0_, 0.0, Phi_q);
-  if (m > 0) {
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(Phi_q);
-    if (lu.rank() < m)
-      throw Error("the constraints are dependent at the initial configuration (rank of Phi_q " +
-                      std::to_string(lu.rank()) + " < m = " + std::to_string(m) + ")",
-                  "initial");
-  }
-  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
-  K.topLeftCorner(n, n) = md.M_;
-  K.topRightCorner(n, m) = Phi_q.transpose();
-  K.bottomLeftCorner(m, n) = Phi_q;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
-  if (lu.rank() < n + m)
-    throw Error(
-        "the constrained mass matrix is singular at the initial configuration: some motion the "
-        "constraints allow carries no inertia (a massless point not tied to a body?)",
-        "elements");
+  check_initial_configuration(md, I.coordinate_owner);
 
   Model out = std::move(md);
   impl_ = std::make_unique<Impl>();

@@ -12,8 +12,9 @@ Taylor hypot3(const Taylor& a, const Taylor& b, const Taylor& c) {
 
 Status solve_single_pendulum(const PendulumPath& p, double m, double g, SinglePendulumSolution& o) {
   // Bob: m r'' = F_c (r_cu - r)/l + m g_vec; the vertical row gives F_c/l = m (z''+g)/(-z).
+  if (!(p.z.c[0] < 0.0)) return Status::InfeasibleGeometry;  // at or above the ceiling
   const Taylor zg = dd(p.z) + g;
-  if (!(zg.c[0] > 0.0) || !(p.z.c[0] < 0.0)) return Status::SlackCable;
+  if (!(zg.c[0] > 0.0)) return Status::SlackCable;
   const Taylor k = zg / (-p.z);  // F_c / (m l)
   o.x_cu = p.x + dd(p.x) / k;    // (13): x_cu = x - x'' z / (z'' + g)
   o.y_cu = p.y + dd(p.y) / k;    // (14)
@@ -26,14 +27,15 @@ Status solve_single_pendulum(const PendulumPath& p, double m, double g, SinglePe
 
 Status solve_double_pendulum(const PendulumPath& p, double m_su, double m_cc, double g,
                              DoublePendulumSolution& o) {
+  // the connector above the swinging unit, both below the ceiling
+  if (!(p.h_cc.c[0] > 0.0) || !(p.z.c[0] + p.h_cc.c[0] < 0.0)) return Status::InfeasibleGeometry;
   const Taylor zg = dd(p.z) + g;
-  if (!(zg.c[0] > 0.0) || !(p.h_cc.c[0] > 0.0)) return Status::SlackCable;
+  if (!(zg.c[0] > 0.0)) return Status::SlackCable;
   // Lower pendulum (SU hanging from CC at height h above it): F_c2 / l2 = m_su (z''+g)/h.
   const Taylor k2 = zg / p.h_cc;
   o.x_cc = p.x + dd(p.x) / k2;  // (20)
   o.y_cc = p.y + dd(p.y) / k2;  // (21)
   o.z_cc = p.z + p.h_cc;        // (22)
-  if (!(o.z_cc.c[0] < 0.0)) return Status::SlackCable;
   o.l2 = hypot3(p.x - o.x_cc, p.y - o.y_cc, p.h_cc);
   o.F_c2 = m_su * o.l2 * k2;  // (23)
   // Cable connector: m_cc r_cc'' = F_c1 (r_cu - r_cc)/l1 + F_c2 (r - r_cc)/l2 + m_cc g_vec.
@@ -60,8 +62,9 @@ Status solve_planar_connector(const Taylor& x, const Taylor& z, const Taylor& h,
   // No rotation: the resultant of the two cable forces, (m x'', m (z''+g)), must pass through
   // the CG; both cables meet at the connector, so the connector lies on that line:
   // x_cc - x = x'' (c + h) / (z'' + g)  ->  (32) xi = a + (c + h) x'' / (z'' + g).
+  if (!(h.c[0] > 0.0)) return Status::InfeasibleGeometry;
   const Taylor zg = dd(z) + g;
-  if (!(zg.c[0] > 0.0) || !(h.c[0] > 0.0)) return Status::SlackCable;
+  if (!(zg.c[0] > 0.0)) return Status::SlackCable;
   const Taylor xdd = dd(x);
   o.xi = a + (h + c) * xdd / zg;
   o.x_cc = x - a + o.xi;

@@ -8,11 +8,19 @@
 namespace underact {
 
 void ClosedLoopSettings::validate() const {
-  if (!(divergence_limit > 0.0)) throw Error("must be positive", "run.divergence_limit");
-  if (!(position_noise >= 0.0) || !(velocity_noise >= 0.0))
-    throw Error("must not be negative", "plant.measurement_noise");
+  if (!(divergence_limit > 0.0) || !std::isfinite(divergence_limit))
+    throw Error("must be positive and finite", "run.divergence_limit");
+  if (!std::isfinite(t_end)) throw Error("must be finite", "run.t_end");
+  if (!(position_noise >= 0.0) || !std::isfinite(position_noise))
+    throw Error("a standard deviation must be finite and not negative",
+                "plant.measurement_noise.position");
+  if (!(velocity_noise >= 0.0) || !std::isfinite(velocity_noise))
+    throw Error("a standard deviation must be finite and not negative",
+                "plant.measurement_noise.velocity");
+  if (!(max_steps >= 0.0) || !(max_steps <= 1e15)) throw Error("must be in [0, 1e15]", "max_steps");
   if (delay_samples != 0 && delay_samples != 1)
-    throw Error("must be 0 or 1", "plant.delay_samples");
+    throw Error("must be 0 or 1 (got " + std::to_string(delay_samples) + ")",
+                "plant.delay_samples");
 }
 
 namespace {
@@ -80,8 +88,15 @@ ClosedLoopOutcome ClosedLoop::run(const std::function<void(const ClosedLoopSampl
     return fail(status, "cable '" + model.input_names()[k] + "' would need tension " +
                             num(ctrl.u()[k]) + " N <= 0 at t = " + num(plant.t()) + " s");
   }
+  const double span = (s.t_end - plant.t()) / dt;  // sampling periods to go
+  if (!(span <= s.max_steps)) {
+    emit();
+    return fail(Status::LimitExceeded,
+                "the run would take " + num(span) +
+                    " sampling periods, more than max_steps = " + num(s.max_steps));
+  }
   emit();
-  const long steps = std::lround((s.t_end - plant.t()) / dt);
+  const long steps = std::lround(span);
   for (long k = 0; k < steps; ++k) {
     const Status ps = plant.advance(u_applied, dt);
     if (ps != Status::Ok) {
@@ -113,6 +128,13 @@ ClosedLoopOutcome ClosedLoop::run(const std::function<void(const ClosedLoopSampl
       return fail(status, "cable '" + model.input_names()[i] + "' would need tension " +
                               num(ctrl.u()[i]) + " N <= 0 at t = " + num(plant.t()) +
                               " s: cables only pull");
+    }
+    if (status == Status::OutputMismatch) {
+      const int k = ctrl.report().unmet_output;
+      return fail(status,
+                  "the controlled coordinates (task.controlled) do not meet servo output '" +
+                      model.outputs()[k].name + "' at t = " + num(plant.t()) +
+                      " s: q_c must solve the servo constraints with phi = 0");
     }
     if (status != Status::Ok)
       return fail(status, std::string("controller step failed (") + to_string(status) +

@@ -1,5 +1,7 @@
 #include "underact/error.hpp"
 
+#include "underact/limits.hpp"
+
 namespace underact {
 
 Error::Error(std::string what, std::string field, std::string file, int line)
@@ -27,6 +29,12 @@ Error Error::located(const std::string& file, int line, const std::string& prefi
   std::string f = prefix;
   if (!field_.empty()) f = prefix.empty() ? field_ : prefix + "." + field_;
   return Error(what_, f, file, line);
+}
+
+std::string excerpt(std::string_view text) {
+  if (text.size() <= limits::kMaxEcho) return std::string(text);
+  return std::string(text.substr(0, limits::kMaxEcho)) + "... (" + std::to_string(text.size()) +
+         " characters)";
 }
 
 }  // namespace underact

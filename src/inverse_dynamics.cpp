@@ -8,6 +8,7 @@
 #include <random>
 
 #include "underact/error.hpp"
+#include "underact/limits.hpp"
 
 namespace underact {
 
@@ -64,11 +65,21 @@ struct SparseNewton {
 NewtonWorkspace::NewtonWorkspace() = default;
 NewtonWorkspace::~NewtonWorkspace() = default;
 
-void NewtonWorkspace::resize(int N) {
-  J = Js = Jinv = Eigen::MatrixXd::Zero(N, N);
+void NewtonWorkspace::resize(int N, bool dense) {
+  // about eight dense N x N matrices: J, Js, Jinv, the LU and the SVD's U, V and work copies
+  const double bytes = dense ? 8.0 * 8.0 * double(N) * double(N) : 0.0;
+  if (bytes > double(limits::kMaxWorkspaceBytes))
+    throw Error("the dense Newton workspace of " + std::to_string(N) + " unknowns would take " +
+                    std::to_string(long(bytes / double(1 << 20))) +
+                    " MiB, more than the limit of " +
+                    std::to_string(limits::kMaxWorkspaceBytes >> 20) +
+                    " MiB: use formulation: full with linear_solver: sparse",
+                "controller.newton.linear_solver");
+  const int D = dense ? N : 0;
+  J = Js = Jinv = Eigen::MatrixXd::Zero(D, D);
   F = Fs = dz = rs = cs = fp = fm = zt = Eigen::VectorXd::Zero(N);
-  lu = Eigen::PartialPivLU<Eigen::MatrixXd>(N);
-  svd = Eigen::JacobiSVD<Eigen::MatrixXd>(N, N, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  lu = Eigen::PartialPivLU<Eigen::MatrixXd>(D);
+  svd = Eigen::JacobiSVD<Eigen::MatrixXd>(D, D, Eigen::ComputeFullU | Eigen::ComputeFullV);
   scaled = factored = use_svd = false;
 }
 
@@ -370,10 +381,12 @@ InverseDynamicsSolver::InverseDynamicsSolver(const Model& model, const Task& tas
   qm_ = vm_ = qd_ = vd_ = Eigen::VectorXd::Zero(n_);
   u_ = Eigen::VectorXd::Zero(l_);
   lambda_ = Eigen::VectorXd::Zero(m_);
+  h_check_ = p_check_ = Eigen::VectorXd::Zero(model.output_count());
 }
 
 bool InverseDynamicsSolver::begin_step(const VecIn& q_measured, const VecIn& v_measured) {
   report_.slack_input = -1;
+  report_.unmet_output = -1;
   if (!q_measured.allFinite() || !v_measured.allFinite()) {
     report_.status = Status::NonFinite;
     return false;
@@ -382,6 +395,16 @@ bool InverseDynamicsSolver::begin_step(const VecIn& q_measured, const VecIn& v_m
   vm_ = v_measured;
   t_ += h_;
   return true;
+}
+
+int InverseDynamicsSolver::unmet_output() {
+  // h(q^d) - p(t) against 1e-6 max(1, |p|): a consistent q_c map meets the outputs to the
+  // Newton tolerance (~1e-10 m); a wrong one misses by the size of a motion.
+  model_.outputs(qd_, h_check_);
+  for (int k = 0; k < p_check_.size(); ++k)
+    if (!(std::abs(h_check_[k] - p_check_[k]) <= 1e-6 * std::max(1.0, std::abs(p_check_[k]))))
+      return k;
+  return -1;
 }
 
 void InverseDynamicsSolver::set_newton_settings(const NewtonSettings& settings) {
@@ -465,7 +488,7 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
   G_ = AG_ = Eigen::MatrixXd::Zero(n_, nu_);
   R_ = AR_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
   phi_ = tmp_m_ = Eigen::VectorXd::Zero(m_);
-  ws_.resize(N_);
+  ws_.resize(N_, true);
   z_last_ = z_tmp_ = Eigen::VectorXd::Zero(N_);
   MH_ = Eigen::MatrixXd::Zero(n_, l_);
   MPt_ = Pt_ = Eigen::MatrixXd::Zero(n_, m_);
@@ -663,7 +686,7 @@ void PartitionedInverseDynamics::initialise(double t0) {
   const Eigen::VectorXd yu = (w0.head(nu_) - w1.head(nu_)) / h_;
   w0 = quasi_static(t0, w0);  // leaves q at t0
   t_ = t0;
-  task_.controlled_state(t0, qc_, yc_, ac_);
+  task_.controlled_state(t0, qc_, yc_, ac_, &p_check_);
   refresh_step_constants();
   z_.segment(0, nu_) = w0.head(nu_);
   z_.segment(nu_, nu_) = yu;
@@ -675,12 +698,18 @@ void PartitionedInverseDynamics::initialise(double t0) {
   report_ = InverseDynamicsReport{};
   ws_.scaled = ws_.factored = false;  // a new run starts from a fresh Newton matrix
   have_last_ = false;
+  if (const int k = unmet_output(); k >= 0)
+    throw Error("the controlled coordinates do not meet servo output '" + model_.outputs()[k].name +
+                    "' at t = " + std::to_string(t0) +
+                    " s: h(q^d) - p = " + std::to_string(h_check_[k] - p_check_[k]) +
+                    " (q_c must solve the servo constraints together with phi = 0)",
+                "task.controlled");
   check_tensions(model_, u_, report_);
 }
 
 Status PartitionedInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
   if (!begin_step(q_measured, v_measured)) return report_.status;
-  task_.controlled_state(t_, qc_, yc_, ac_);
+  task_.controlled_state(t_, qc_, yc_, ac_, &p_check_);
   refresh_step_constants();
   // warm start: the last two solutions extrapolated, positions from them by (40)
   extrapolate();
@@ -688,6 +717,11 @@ Status PartitionedInverseDynamics::step(const VecIn& q_measured, const VecIn& v_
   solve();
   assemble(z_);
   if (report_.status == Status::Ok) {
+    if ((report_.unmet_output = unmet_output()) >= 0) {
+      report_.status = Status::OutputMismatch;
+      have_last_ = false;
+      return report_.status;
+    }
     check_tensions(model_, u_, report_);
     qu_prev_ = z_.head(nu_);
     yu_prev_ = z_.segment(nu_, nu_);
@@ -724,7 +758,7 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
   Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
   H_ = Eigen::MatrixXd::Zero(n_, l_);
   K1_ = K2_ = Eigen::MatrixXd::Zero(n_, n_);
-  ws_.resize(N_);
+  ws_.resize(N_, settings.linear_solver == LinearSolver::Dense);
   z_last_ = z_tmp_ = Eigen::VectorXd::Zero(N_);
   if (settings.linear_solver == LinearSolver::Sparse) build_sparse_pattern();
 }

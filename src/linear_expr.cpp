@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "underact/error.hpp"
+#include "underact/limits.hpp"
 
 namespace underact {
 namespace {
@@ -13,6 +14,9 @@ class Parser {
   Parser(const std::string& s, int n, const NameResolver& r) : s_(s), n_(n), resolve_(r) {}
 
   LinearForm parse() {
+    if (s_.size() > limits::kMaxExpressionLength)
+      throw Error("expression longer than " + std::to_string(limits::kMaxExpressionLength) +
+                  " characters ('" + excerpt(s_) + "')");
     LinearForm f = expr();
     skip();
     if (pos_ != s_.size()) fail("unexpected '" + std::string(1, s_[pos_]) + "'");
@@ -21,8 +25,17 @@ class Parser {
 
  private:
   [[noreturn]] void fail(const std::string& what) const {
-    throw Error("in expression '" + s_ + "' at column " + std::to_string(pos_ + 1) + ": " + what);
+    throw Error("in expression '" + excerpt(s_) + "' at column " + std::to_string(pos_ + 1) + ": " +
+                what);
   }
+  struct Nest {  // one level of recursion, bounded
+    Nest(Parser& p) : p_(p) {
+      if (++p_.depth_ > limits::kMaxExpressionDepth)
+        p_.fail("nested deeper than " + std::to_string(limits::kMaxExpressionDepth) + " levels");
+    }
+    ~Nest() { --p_.depth_; }
+    Parser& p_;
+  };
   void skip() {
     while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
   }
@@ -30,6 +43,7 @@ class Parser {
   static bool is_constant(const LinearForm& f) { return f.coefficients.isZero(0.0); }
 
   LinearForm expr() {
+    Nest guard(*this);
     LinearForm f = term();
     for (;;) {
       skip();
@@ -83,6 +97,7 @@ class Parser {
   }
 
   LinearForm factor() {
+    Nest guard(*this);
     skip();
     if (pos_ >= s_.size()) fail("expression ends early");
     const char c = s_[pos_];
@@ -120,7 +135,8 @@ class Parser {
       LinearForm f = constant(0.0);
       if (!resolve_(name, f)) {
         pos_ = start;
-        fail("unknown name '" + name + "' (expected a coordinate or a point component like P.x)");
+        fail("unknown name '" + excerpt(name) +
+             "' (expected a coordinate or a point component like P.x)");
       }
       return f;
     }
@@ -131,6 +147,7 @@ class Parser {
   int n_;
   const NameResolver& resolve_;
   size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 }  // namespace

@@ -20,6 +20,12 @@ const char* to_string(Status s) {
       return "step_size_too_small";
     case Status::Diverged:
       return "diverged";
+    case Status::OutputMismatch:
+      return "output_mismatch";
+    case Status::InfeasibleGeometry:
+      return "infeasible_geometry";
+    case Status::LimitExceeded:
+      return "limit_exceeded";
   }
   return "unknown";
 }

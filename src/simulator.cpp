@@ -4,11 +4,15 @@
 #include <cmath>
 
 #include "underact/error.hpp"
+#include "underact/limits.hpp"
 
 namespace underact {
 
 void SimulatorSettings::validate() const {
-  if (substeps < 1) throw Error("must be >= 1", "plant.substeps");
+  if (substeps < 1 || substeps > limits::kMaxSubsteps)
+    throw Error("must be in [1, " + std::to_string(limits::kMaxSubsteps) + "] (got " +
+                    std::to_string(substeps) + "); for finer steps use integrator: dopri45",
+                "plant.substeps");
   if (!(rtol > 0.0) || !(atol > 0.0)) throw Error("tolerances must be positive", "plant.rtol");
   if (!(min_step > 0.0)) throw Error("must be positive", "plant.min_step");
   if (max_steps < 1) throw Error("must be >= 1", "plant.max_steps");

@@ -1,5 +1,6 @@
 #include "underact/task.hpp"
 
+#include <Eigen/QR>
 #include <algorithm>
 
 #include "underact/error.hpp"
@@ -27,20 +28,48 @@ void Task::controlled_coordinates(double t, int k, Eigen::VectorXd& out) const {
   if (k == 0) out += c0;
 }
 
-void Task::controlled_state(double t, Eigen::VectorXd& q, Eigen::VectorXd& v,
-                            Eigen::VectorXd& a) const {
+void Task::controlled_state(double t, Eigen::VectorXd& q, Eigen::VectorXd& v, Eigen::VectorXd& a,
+                            Eigen::VectorXd* p_out) const {
   q = c0;
   v.setZero();
   a.setZero();
   for (size_t j = 0; j < outputs.size(); ++j) {
     const Taylor p = outputs[j]->expand(t);
     const double p0 = p.derivative(0), p1 = p.derivative(1), p2 = p.derivative(2);
+    if (p_out) (*p_out)[static_cast<Eigen::Index>(j)] = p0;
     const auto col = C.col(static_cast<Eigen::Index>(j));
     for (Eigen::Index i = 0; i < q.size(); ++i) {
       q[i] += col[i] * p0;
       v[i] += col[i] * p1;
       a[i] += col[i] * p2;
     }
+  }
+}
+
+void check_outputs_independent(const Model& model) {
+  // rank [Phi_q(q0); A_h] = m + outputs: each output moves a degree of freedom the constraints
+  // leave and the other outputs do not. The first output that adds no rank is named.
+  const int n = model.n(), m = model.m(), no = model.output_count();
+  Eigen::MatrixXd S(m + no, n);
+  model.constraint_jacobian(model.initial_positions(), 0.0, S.topRows(m));
+  S.bottomRows(no) = model.output_matrix();
+  auto rank = [&](int rows) {
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(S.topRows(rows));
+    qr.setThreshold(1e-9);  // relative to the largest pivot
+    return static_cast<int>(qr.rank());
+  };
+  if (rank(m + no) == m + no) return;
+  for (int k = 0; k < no; ++k) {
+    const auto& o = model.outputs()[k];
+    if (o.coefficients.cwiseAbs().maxCoeff() == 0.0)
+      throw Error("servo output '" + o.name + "' (" + o.expression +
+                      ") does not depend on the coordinates: no input can steer it",
+                  "outputs." + o.name);
+    if (rank(m + k + 1) < m + k + 1)
+      throw Error("servo output '" + o.name + "' (" + o.expression +
+                      ") is fixed by the constraints and the outputs before it: the servo "
+                      "constraints must be independent",
+                  "outputs." + o.name);
   }
 }
 
@@ -56,6 +85,7 @@ void Task::validate(const Model& model, bool partitioned) const {
                     std::to_string(model.output_count()) + ") as inputs (" +
                     std::to_string(model.l()) + ")",
                 "task.outputs");
+  check_outputs_independent(model);
   if (!partitioned) return;
   if (static_cast<int>(controlled.size()) != model.l())
     throw Error("the partitioned formulation needs as many controlled coordinates as inputs (" +

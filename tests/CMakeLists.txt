@@ -124,3 +124,23 @@ add_test(NAME scenario.acroboter_inverse_summary COMMAND /usr/bin/python3 ${CMAK
   ${CF_OUT}/acroboter_inverse/summary.json "s['status'] == 'ok'"
   "s['climber_vs_double_pendulum_closed_form_abs_max'] < 2.5e-3" "s['input_abs_max']['F_L'] < 10")
 set_tests_properties(scenario.acroboter_inverse_summary PROPERTIES DEPENDS scenario.acroboter_inverse)
+
+# The hostile-input suite (tests/hostile/cases.py, docs/reliability.md): one CTest test per case,
+# listed when CMake configures.
+set(HOSTILE ${CMAKE_CURRENT_SOURCE_DIR}/hostile)
+if(EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 ${HOSTILE}/run.py ${CLI} --list
+    OUTPUT_VARIABLE hostile_cases RESULT_VARIABLE hostile_rc OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${HOSTILE}/cases.py ${HOSTILE}/run.py)
+  if(NOT hostile_rc EQUAL 0)
+    message(FATAL_ERROR "tests/hostile/run.py --list failed")
+  endif()
+  string(REPLACE "\n" ";" hostile_cases "${hostile_cases}")
+  foreach(c IN LISTS hostile_cases)
+    add_test(NAME hostile.${c} COMMAND /usr/bin/python3 ${HOSTILE}/run.py ${CLI} --case ${c})
+    set_tests_properties(hostile.${c} PROPERTIES LABELS "hostile;bad_input" TIMEOUT 300)
+    if(UNDERACT_SANITIZE)
+      set_tests_properties(hostile.${c} PROPERTIES ENVIRONMENT UNDERACT_SANITIZED=1)
+    endif()
+  endforeach()
+endif()

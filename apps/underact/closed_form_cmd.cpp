@@ -2,13 +2,15 @@
 // plots, and optionally the open-loop runs of a position-controlled double-pendulum plant.
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli_support.hpp"
 #include "commands.hpp"
+#include "underact/io/closed_form_scenario.hpp"
 #include "underact/io/csv.hpp"
-#include "underact/io/scenario.hpp"
+#include "underact/io/locate.hpp"
+#include "underact/io/text_file.hpp"
 #include "underact/pendulum.hpp"
 #include "underact/simulator.hpp"
 
@@ -44,6 +46,25 @@ struct RunOutcome {
   bool ok = true;
   std::string reason;
 };
+
+// Why a pendulum model has no solution at t: the geometry (checked first, as the solvers do)
+// or a cable that would have to push.
+std::string no_solution(const char* model, Status st, const PendulumPath& p, double g, double t) {
+  std::string why;
+  if (st == Status::InfeasibleGeometry) {
+    if (!(p.z.c[0] < 0.0))
+      why = "the swinging unit is not below the ceiling (z = " + fmt(p.z.c[0]) + " m >= 0)";
+    else if (!(p.h_cc.c[0] > 0.0))
+      why = "the cable connector is not above the swinging unit (h_cc = " + fmt(p.h_cc.c[0]) +
+            " m <= 0)";
+    else
+      why = "the cable connector is not below the ceiling (z + h_cc = " +
+            fmt(p.z.c[0] + p.h_cc.c[0]) + " m >= 0)";
+    return std::string(model) + " pendulum: an impossible geometry at t = " + fmt(t) + " s: " + why;
+  }
+  return std::string(model) + " pendulum: a cable would go slack at t = " + fmt(t) +
+         " s (required z'' + g = " + fmt(p.z.derivative(2) + g) + " m/s^2; cables only pull)";
+}
 
 // The closed-form table of one path variant; fills `v` with its figures.
 RunOutcome closed_form_table(const io::ClosedFormScenario& s, const PathTrajectories& path,
@@ -85,14 +106,10 @@ RunOutcome closed_form_table(const io::ClosedFormScenario& s, const PathTrajecto
     const PendulumPath p = path.at(t);
     SinglePendulumSolution a;
     DoublePendulumSolution d;
-    const bool ok1 = solve_single_pendulum(p, s.m_su, s.g, a) == Status::Ok;
-    const bool ok2 = ok1 && solve_double_pendulum(p, s.m_su, s.m_cc, s.g, d) == Status::Ok;
-    if (!ok2) {
-      return {false, std::string(ok1 ? "double" : "single") +
-                         " pendulum: a cable would go slack at t = " + fmt(t) +
-                         " s (required z'' + g = " + fmt(p.z.derivative(2) + s.g) +
-                         " m/s^2; cables only pull)"};
-    }
+    if (const Status st = solve_single_pendulum(p, s.m_su, s.g, a); st != Status::Ok)
+      return {false, no_solution("single", st, p, s.g, t)};
+    if (const Status st = solve_double_pendulum(p, s.m_su, s.m_cc, s.g, d); st != Status::Ok)
+      return {false, no_solution("double", st, p, s.g, t)};
     w.row({t,
            p.x.c[0],
            p.y.c[0],
@@ -211,7 +228,12 @@ RunOutcome open_loop_run(const io::ClosedFormScenario& s, const PathTrajectories
 
 int cmd_closed_form(const std::string& scenario, const std::string& out_dir) {
   const io::ClosedFormScenario s = io::load_closed_form_scenario(scenario);
-  fs::create_directories(out_dir);
+  try {
+    cli::checked_steps(s.t_start, s.t_end, s.dt, "closed_form.time.end", "closed_form.time.step");
+  } catch (const Error& e) {
+    throw io::locate_in_file(e, scenario);
+  }
+  io::make_output_directory(out_dir);
   nlohmann::json summary;
   summary["scenario"] = s.name;
   summary["m_su"] = s.m_su;
@@ -245,13 +267,11 @@ int cmd_closed_form(const std::string& scenario, const std::string& out_dir) {
     summary[key] = v;
   }
   summary["status"] = status;
-  const std::string sj = (fs::path(out_dir) / "summary.json").string();
-  std::ofstream(sj) << summary.dump(2) << "\n";
-  std::cout << "wrote " << sj << "\n";
-  run_plot_script("plot_closed_form.py", "\"" + out_dir + "\"");
+  cli::write_json((fs::path(out_dir) / "summary.json").string(), summary);
+  cli::run_plot_script("plot_closed_form.py", {out_dir});
   if (status != "ok") {
     std::cerr << "underact: run stopped: " << status << "\n";
-    return 1;
+    return int(cli::kRunFailed);
   }
-  return 0;
+  return int(cli::kOk);
 }

@@ -1,17 +1,20 @@
 #pragma once
-// Subcommands implemented outside main.cpp.
+// Subcommands implemented outside main.cpp; each returns the exit code (cli_support.hpp).
 #include <string>
 
-/// `underact closed-form SCENARIO -o DIR`; returns the exit code (0 ok, 1 run failed).
+/// `underact closed-form SCENARIO -o DIR`.
 int cmd_closed_form(const std::string& scenario, const std::string& out_dir);
-
-/// Runs a plotting script from scripts/ with /usr/bin/python3; prints a note and returns
-/// false when the interpreter or matplotlib is missing (results are kept either way).
-bool run_plot_script(const std::string& script, const std::string& args);
 
 /// `underact simulate SCENARIO -o DIR` (closed loop).
 int cmd_simulate(const std::string& scenario, const std::string& out_dir);
-/// `underact inverse SCENARIO -o DIR` (feedforward only); overrides when > 0.
-int cmd_inverse(const std::string& scenario, const std::string& out_dir, double dt, double t_end);
+
+/// Command-line overrides of `inverse`: used when given (and then checked).
+struct InverseOverrides {
+  double dt = 0.0, t_end = 0.0;
+  bool dt_given = false, t_end_given = false;
+};
+/// `underact inverse SCENARIO -o DIR` (feedforward only).
+int cmd_inverse(const std::string& scenario, const std::string& out_dir,
+                const InverseOverrides& over);
 /// `underact stability SCENARIO [-o DIR]`.
 int cmd_stability(const std::string& scenario, const std::string& out_dir);

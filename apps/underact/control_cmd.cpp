@@ -3,15 +3,17 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli_support.hpp"
 #include "commands.hpp"
 #include "underact/closed_form.hpp"
 #include "underact/closed_loop.hpp"
+#include "underact/io/control_scenario.hpp"
 #include "underact/io/csv.hpp"
-#include "underact/io/scenario.hpp"
+#include "underact/io/locate.hpp"
+#include "underact/io/text_file.hpp"
 #include "underact/stability.hpp"
 
 namespace fs = std::filesystem;
@@ -73,293 +75,337 @@ void append(std::vector<double>& a, const Eigen::VectorXd& b) {
 }
 
 void write_summary(const std::string& dir, const json& j) {
-  const std::string path = (fs::path(dir) / "summary.json").string();
-  std::ofstream(path) << j.dump(2) << "\n";
-  std::cout << "wrote " << path << "\n";
+  cli::write_json((fs::path(dir) / "summary.json").string(), j);
+}
+
+// Runs a command's body; an error it raises after loading (a solver's settings, the
+// initialisation, the linearisation) names a scenario field: it is placed at that field's line.
+template <class Body>
+int located(const std::string& scenario, Body&& body) {
+  try {
+    return body();
+  } catch (const io::OutputError&) {
+    throw;
+  } catch (const Error& e) {
+    throw io::locate_in_file(e, scenario);
+  }
+}
+
+// The message for a failed inverse-dynamics step at time t.
+std::string step_failure(const Model& model, const InverseDynamicsSolver& c, Status code) {
+  const std::string at = " at t = " + std::to_string(c.t()) + " s";
+  if (code == Status::SlackCable) {
+    const int i = c.report().slack_input;
+    return "cable '" + model.input_names()[i] + "' would need tension " + std::to_string(c.u()[i]) +
+           " N <= 0" + at + ": cables only pull";
+  }
+  if (code == Status::OutputMismatch)
+    return "the controlled coordinates (task.controlled) do not meet servo output '" +
+           model.outputs()[c.report().unmet_output].name + "'" + at +
+           ": q_c must solve the servo constraints with phi = 0";
+  return std::string("inverse dynamics failed (") + to_string(code) + ")" + at;
 }
 
 }  // namespace
 
 int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
-  const io::ControlScenario s = io::load_control_scenario(scenario);
-  const Model& model = *s.model;
-  auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
-  ctrl->initialise(s.t_start);
-  Simulator plant(*s.plant_model, s.plant);
-  plant.reset(ctrl->q_desired() + s.initial_offset, ctrl->v_desired(), s.t_start, true);
+  return located(scenario, [&] {
+    const io::ControlScenario s = io::load_control_scenario(scenario);
+    const Model& model = *s.model;
+    cli::checked_steps(s.t_start, s.loop.t_end, s.dt, "run.t_end", "controller.dt");
+    auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
+    ctrl->initialise(s.t_start);
+    Simulator plant(*s.plant_model, s.plant);
+    plant.reset(ctrl->q_desired() + s.initial_offset, ctrl->v_desired(), s.t_start, true);
 
-  fs::create_directories(out_dir);
-  const std::string csv = (fs::path(out_dir) / "timeseries.csv").string();
-  const auto& cn = model.coordinate_names();
-  std::vector<std::string> header{"t"};
-  append(header, prefixed("q:", cn));
-  append(header, prefixed("v:", cn));
-  append(header, prefixed("qd:", cn));
-  append(header, prefixed("vd:", cn));
-  append(header, prefixed("u:", model.input_names()));
-  append(header, prefixed("lambda:", model.constraint_names()));
-  append(header, prefixed("phi:", model.constraint_names()));
-  append(header, prefixed("h:", output_names(model)));
-  append(header, prefixed("p:", output_names(model)));
-  if (s.reference.enabled)
-    append(header, {"cf:" + cn[s.reference.climber] + "_single",
-                    "cf:" + cn[s.reference.climber] + "_double"});
-  append(header, {"newton_iterations", "step_time_us", "status"});
-  io::CsvWriter w(csv, header);
+    io::make_output_directory(out_dir);
+    const std::string csv = (fs::path(out_dir) / "timeseries.csv").string();
+    const auto& cn = model.coordinate_names();
+    std::vector<std::string> header{"t"};
+    append(header, prefixed("q:", cn));
+    append(header, prefixed("v:", cn));
+    append(header, prefixed("qd:", cn));
+    append(header, prefixed("vd:", cn));
+    append(header, prefixed("u:", model.input_names()));
+    append(header, prefixed("lambda:", model.constraint_names()));
+    append(header, prefixed("phi:", model.constraint_names()));
+    append(header, prefixed("h:", output_names(model)));
+    append(header, prefixed("p:", output_names(model)));
+    if (s.reference.enabled)
+      append(header, {"cf:" + cn[s.reference.climber] + "_single",
+                      "cf:" + cn[s.reference.climber] + "_double"});
+    append(header, {"newton_iterations", "step_time_us", "status"});
+    io::CsvWriter w(csv, header);
 
-  const int l = model.l(), no = model.output_count();
-  double phi_after_1s = 0.0, tension_min = INFINITY;
-  Eigen::VectorXd u_max = Eigen::VectorXd::Zero(l), e_max = Eigen::VectorXd::Zero(no),
-                  e_last = Eigen::VectorXd::Zero(no);
-  std::vector<double> iters, times;
-  double jacobians = 0.0;
-  long floor_steps = 0;  // steps accepted at the round-off floor
-  const double t_last = s.loop.t_end - 1.0 - 1e-9;
-  std::vector<double> row;
-  auto sink = [&](const ClosedLoopSample& x) {
-    row.clear();
-    row.push_back(x.t);
-    append(row, x.q);
-    append(row, x.v);
-    append(row, x.qd);
-    append(row, x.vd);
-    append(row, x.u);
-    append(row, x.lambda);
-    append(row, x.phi);
-    append(row, x.h);
-    append(row, x.p);
-    if (s.reference.enabled) {
-      double a = NAN, b = NAN;
-      closed_form_climber(s, x.t, a, b);
-      row.push_back(a);
-      row.push_back(b);
-    }
-    row.push_back(x.iterations);
-    row.push_back(x.step_time_us);
-    w.row(row, to_string(x.status));
-    if (x.t >= 1.0 - 1e-9 && x.phi.size() > 0)
-      phi_after_1s = std::max(phi_after_1s, x.phi.cwiseAbs().maxCoeff());
-    for (int k = 0; k < l; ++k) {
-      u_max[k] = std::max(u_max[k], std::abs(x.u[k]));
-      if (model.inputs()[k]->tension_only()) tension_min = std::min(tension_min, x.u[k]);
-    }
-    const Eigen::VectorXd e = (x.h - x.p).cwiseAbs();
-    e_max = e_max.cwiseMax(e);
-    if (x.t >= t_last) e_last = e_last.cwiseMax(e);
-    if (x.t > s.t_start) {
-      iters.push_back(x.iterations);
-      times.push_back(x.step_time_us);
-      jacobians += ctrl->report().jacobians;
-      floor_steps += ctrl->report().round_off_floor ? 1 : 0;
-    }
-  };
-  const ClosedLoopOutcome out = run_closed_loop(*ctrl, plant, s.task, s.dt, s.loop, sink);
+    const int l = model.l(), no = model.output_count();
+    double phi_after_1s = 0.0, tension_min = INFINITY;
+    Eigen::VectorXd u_max = Eigen::VectorXd::Zero(l), e_max = Eigen::VectorXd::Zero(no),
+                    e_last = Eigen::VectorXd::Zero(no);
+    std::vector<double> iters, times;
+    double jacobians = 0.0;
+    long floor_steps = 0;  // steps accepted at the round-off floor
+    const double t_last = s.loop.t_end - 1.0 - 1e-9;
+    std::vector<double> row;
+    auto sink = [&](const ClosedLoopSample& x) {
+      row.clear();
+      row.push_back(x.t);
+      append(row, x.q);
+      append(row, x.v);
+      append(row, x.qd);
+      append(row, x.vd);
+      append(row, x.u);
+      append(row, x.lambda);
+      append(row, x.phi);
+      append(row, x.h);
+      append(row, x.p);
+      if (s.reference.enabled) {
+        double a = NAN, b = NAN;
+        closed_form_climber(s, x.t, a, b);
+        row.push_back(a);
+        row.push_back(b);
+      }
+      row.push_back(x.iterations);
+      row.push_back(x.step_time_us);
+      w.row(row, to_string(x.status));
+      if (x.t >= 1.0 - 1e-9 && x.phi.size() > 0)
+        phi_after_1s = std::max(phi_after_1s, x.phi.cwiseAbs().maxCoeff());
+      for (int k = 0; k < l; ++k) {
+        u_max[k] = std::max(u_max[k], std::abs(x.u[k]));
+        if (model.inputs()[k]->tension_only()) tension_min = std::min(tension_min, x.u[k]);
+      }
+      const Eigen::VectorXd e = (x.h - x.p).cwiseAbs();
+      e_max = e_max.cwiseMax(e);
+      if (x.t >= t_last) e_last = e_last.cwiseMax(e);
+      if (x.t > s.t_start) {
+        iters.push_back(x.iterations);
+        times.push_back(x.step_time_us);
+        jacobians += ctrl->report().jacobians;
+        floor_steps += ctrl->report().round_off_floor ? 1 : 0;
+      }
+    };
+    const ClosedLoopOutcome out = run_closed_loop(*ctrl, plant, s.task, s.dt, s.loop, sink);
 
-  json j;
-  j["status"] = out.status == Status::Ok ? std::string("ok") : out.reason;
-  j["status_code"] = to_string(out.status);
-  j["scenario"] = s.name;
-  j["formulation"] = s.formulation;
-  j["dt"] = s.dt;
-  j["t_end"] = out.t;
-  j["steps"] = out.steps;
-  j["constraint_violation_max_after_1s"] = phi_after_1s;
-  j["cable_tension_min"] = std::isfinite(tension_min) ? json(tension_min) : json(nullptr);
-  json um, em, el;
-  for (int k = 0; k < l; ++k) um[model.input_names()[k]] = u_max[k];
-  for (int k = 0; k < no; ++k) {
-    em[model.outputs()[k].name] = e_max[k];
-    el[model.outputs()[k].name] = e_last[k];
-  }
-  j["input_abs_max"] = um;
-  j["output_error_abs_max"] = em;
-  j["output_error_abs_max_last_1s"] = el;
-  newton_summary(j, s, iters, jacobians, floor_steps);
-  j["step_time_median_us"] = median(times);
-  j["step_time_worst_us"] = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
-  j["units"] = "SI: m, s, N; step times in microseconds (wall clock, this machine)";
-  write_summary(out_dir, j);
-  std::cout << "wrote " << csv << " (" << out.steps + 1 << " rows)\n";
-  run_plot_script("plot_fig5.py", "\"" + csv + "\"");
-  if (out.status != Status::Ok) {
-    std::cerr << "underact: run stopped: " << out.reason << "\n";
-    return 1;
-  }
-  return 0;
+    json j;
+    j["status"] = out.status == Status::Ok ? std::string("ok") : out.reason;
+    j["status_code"] = to_string(out.status);
+    j["scenario"] = s.name;
+    j["formulation"] = s.formulation;
+    j["dt"] = s.dt;
+    j["t_end"] = out.t;
+    j["steps"] = out.steps;
+    j["constraint_violation_max_after_1s"] = phi_after_1s;
+    j["cable_tension_min"] = std::isfinite(tension_min) ? json(tension_min) : json(nullptr);
+    json um, em, el;
+    for (int k = 0; k < l; ++k) um[model.input_names()[k]] = u_max[k];
+    for (int k = 0; k < no; ++k) {
+      em[model.outputs()[k].name] = e_max[k];
+      el[model.outputs()[k].name] = e_last[k];
+    }
+    j["input_abs_max"] = um;
+    j["output_error_abs_max"] = em;
+    j["output_error_abs_max_last_1s"] = el;
+    newton_summary(j, s, iters, jacobians, floor_steps);
+    j["step_time_median_us"] = median(times);
+    j["step_time_worst_us"] = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
+    j["units"] = "SI: m, s, N; step times in microseconds (wall clock, this machine)";
+    write_summary(out_dir, j);
+    std::cout << "wrote " << csv << " (" << out.steps + 1 << " rows)\n";
+    cli::run_plot_script("plot_fig5.py", {csv});
+    if (out.status != Status::Ok) {
+      std::cerr << "underact: run stopped: " << out.reason << "\n";
+      return int(cli::kRunFailed);
+    }
+    return int(cli::kOk);
+  });
 }
 
-int cmd_inverse(const std::string& scenario, const std::string& out_dir, double dt_override,
-                double t_end_override) {
-  const io::ControlScenario s = io::load_control_scenario(scenario);
-  const Model& model = *s.model;
-  const double dt = dt_override > 0.0 ? dt_override : s.dt;
-  const double t_end = t_end_override > 0.0 ? t_end_override : s.loop.t_end;
-  // Feedforward only: measured = desired, so the PD terms of (33) vanish.
-  Gains zero{Eigen::MatrixXd::Zero(model.n(), model.n()),
-             Eigen::MatrixXd::Zero(model.n(), model.n())};
-  auto ctrl = io::make_solver(s, s.task, zero, dt);
-  ctrl->initialise(s.t_start);
-  fs::create_directories(out_dir);
-  const std::string csv = (fs::path(out_dir) / "timeseries.csv").string();
-  const auto& cn = model.coordinate_names();
-  std::vector<std::string> header{"t"};
-  append(header, prefixed("qd:", cn));
-  append(header, prefixed("vd:", cn));
-  append(header, prefixed("u:", model.input_names()));
-  append(header, prefixed("lambda:", model.constraint_names()));
-  append(header, prefixed("p:", output_names(model)));
-  if (s.reference.enabled)
-    append(header, {"cf:" + cn[s.reference.climber] + "_single",
-                    "cf:" + cn[s.reference.climber] + "_double"});
-  append(header, {"newton_iterations", "condition", "step_time_us", "status"});
-  io::CsvWriter w(csv, header);
-  const int l = model.l();
-  Eigen::VectorXd p(model.output_count()), u_max = Eigen::VectorXd::Zero(l);
-  double cf_single = 0.0, cf_double = 0.0, cond_max = 0.0, tension_min = INFINITY;
-  std::vector<double> iters, times, row;
-  double jacobians = 0.0;
-  long floor_steps = 0;  // steps accepted at the round-off floor
-  std::string status = "ok";
-  Status code = ctrl->report().status;
-  double t_reached = s.t_start;
-  auto emit = [&](double us) {
-    const double t = ctrl->t();
-    s.task.desired_outputs(t, 0, p);
-    row.clear();
-    row.push_back(t);
-    append(row, ctrl->q_desired());
-    append(row, ctrl->v_desired());
-    append(row, ctrl->u());
-    append(row, ctrl->lambda());
-    append(row, p);
-    if (s.reference.enabled) {
-      double a = NAN, b = NAN;
-      if (closed_form_climber(s, t, a, b)) {
-        const double x1 = ctrl->q_desired()[s.reference.climber];
-        cf_single = std::max(cf_single, std::abs(x1 - a));
-        cf_double = std::max(cf_double, std::abs(x1 - b));
+int cmd_inverse(const std::string& scenario, const std::string& out_dir,
+                const InverseOverrides& over) {
+  return located(scenario, [&] {
+    const io::ControlScenario s = io::load_control_scenario(scenario);
+    const Model& model = *s.model;
+    const double dt = over.dt_given ? over.dt : s.dt;
+    const double t_end = over.t_end_given ? over.t_end : s.loop.t_end;
+    if (over.dt_given && !(std::isfinite(dt) && dt > 0.0))
+      throw Error("must be a positive number of seconds (got " + std::to_string(dt) + ")", "--dt");
+    if (over.t_end_given && !(std::isfinite(t_end) && t_end > s.t_start))
+      throw Error("must be a finite time after the scenario's t_start = " +
+                      std::to_string(s.t_start) + " s (got " + std::to_string(t_end) + ")",
+                  "--t-end");
+    const long steps =
+        cli::checked_steps(s.t_start, t_end, dt, over.t_end_given ? "--t-end" : "run.t_end",
+                           over.dt_given ? "--dt" : "controller.dt");
+    // Feedforward only: measured = desired, so the PD terms of (33) vanish.
+    Gains zero{Eigen::MatrixXd::Zero(model.n(), model.n()),
+               Eigen::MatrixXd::Zero(model.n(), model.n())};
+    auto ctrl = io::make_solver(s, s.task, zero, dt);
+    ctrl->initialise(s.t_start);
+    io::make_output_directory(out_dir);
+    const std::string csv = (fs::path(out_dir) / "timeseries.csv").string();
+    const auto& cn = model.coordinate_names();
+    std::vector<std::string> header{"t"};
+    append(header, prefixed("qd:", cn));
+    append(header, prefixed("vd:", cn));
+    append(header, prefixed("u:", model.input_names()));
+    append(header, prefixed("lambda:", model.constraint_names()));
+    append(header, prefixed("p:", output_names(model)));
+    if (s.reference.enabled)
+      append(header, {"cf:" + cn[s.reference.climber] + "_single",
+                      "cf:" + cn[s.reference.climber] + "_double"});
+    append(header, {"newton_iterations", "condition", "step_time_us", "status"});
+    io::CsvWriter w(csv, header);
+    const int l = model.l();
+    Eigen::VectorXd p(model.output_count()), u_max = Eigen::VectorXd::Zero(l);
+    double cf_single = 0.0, cf_double = 0.0, cond_max = 0.0, tension_min = INFINITY;
+    long cf_undefined = 0;  // instants where the closed form has no solution (slack, geometry)
+    std::vector<double> iters, times, row;
+    double jacobians = 0.0;
+    long floor_steps = 0;  // steps accepted at the round-off floor
+    std::string status = "ok";
+    Status code = ctrl->report().status;
+    double t_reached = s.t_start;
+    auto emit = [&](double us) {
+      const double t = ctrl->t();
+      s.task.desired_outputs(t, 0, p);
+      row.clear();
+      row.push_back(t);
+      append(row, ctrl->q_desired());
+      append(row, ctrl->v_desired());
+      append(row, ctrl->u());
+      append(row, ctrl->lambda());
+      append(row, p);
+      if (s.reference.enabled) {
+        double a = NAN, b = NAN;
+        if (closed_form_climber(s, t, a, b)) {
+          const double x1 = ctrl->q_desired()[s.reference.climber];
+          cf_single = std::max(cf_single, std::abs(x1 - a));
+          cf_double = std::max(cf_double, std::abs(x1 - b));
+        } else {
+          ++cf_undefined;
+        }
+        row.push_back(a);
+        row.push_back(b);
       }
-      row.push_back(a);
-      row.push_back(b);
+      row.push_back(ctrl->report().iterations);
+      row.push_back(ctrl->report().condition);
+      row.push_back(us);
+      w.row(row, to_string(ctrl->report().status));
+      for (int k = 0; k < l; ++k) {
+        u_max[k] = std::max(u_max[k], std::abs(ctrl->u()[k]));
+        if (model.inputs()[k]->tension_only()) tension_min = std::min(tension_min, ctrl->u()[k]);
+      }
+      t_reached = t;
+    };
+    emit(0.0);
+    long done = 0;
+    for (long k = 0; k < steps && code == Status::Ok; ++k) {
+      const Eigen::VectorXd qd = ctrl->q_desired(), vd = ctrl->v_desired();
+      const auto t0 = std::chrono::steady_clock::now();
+      code = ctrl->step(qd, vd);
+      const double us =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      iters.push_back(ctrl->report().iterations);
+      times.push_back(us);
+      cond_max = std::max(cond_max, ctrl->report().condition);
+      jacobians += ctrl->report().jacobians;
+      floor_steps += ctrl->report().round_off_floor ? 1 : 0;
+      emit(us);
+      ++done;
     }
-    row.push_back(ctrl->report().iterations);
-    row.push_back(ctrl->report().condition);
-    row.push_back(us);
-    w.row(row, to_string(ctrl->report().status));
-    for (int k = 0; k < l; ++k) {
-      u_max[k] = std::max(u_max[k], std::abs(ctrl->u()[k]));
-      if (model.inputs()[k]->tension_only()) tension_min = std::min(tension_min, ctrl->u()[k]);
+    if (code != Status::Ok) status = step_failure(model, *ctrl, code);
+    json j;
+    j["status"] = status;
+    j["status_code"] = to_string(code);
+    j["scenario"] = s.name;
+    j["formulation"] = s.formulation;
+    j["dt"] = dt;
+    j["t_end"] = t_reached;
+    j["steps"] = done;
+    json um;
+    for (int k = 0; k < l; ++k) um[model.input_names()[k]] = u_max[k];
+    j["input_abs_max"] = um;
+    j["cable_tension_min"] = std::isfinite(tension_min) ? json(tension_min) : json(nullptr);
+    newton_summary(j, s, iters, jacobians, floor_steps);
+    // SparseLU gives no estimate
+    j["newton_condition_estimate_max"] =
+        s.newton.linear_solver == LinearSolver::Sparse ? json(nullptr) : json(cond_max);
+    j["step_time_median_us"] = median(times);
+    j["step_time_worst_us"] = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
+    if (s.reference.enabled) {
+      // null where the closed form was defined nowhere: no figure rather than a false 0
+      const bool any = cf_undefined < done + 1;
+      j["climber_vs_single_pendulum_closed_form_abs_max"] = any ? json(cf_single) : json(nullptr);
+      j["climber_vs_double_pendulum_closed_form_abs_max"] = any ? json(cf_double) : json(nullptr);
+      j["climber_closed_form_undefined_rows"] = cf_undefined;
     }
-    t_reached = t;
-  };
-  emit(0.0);
-  const long steps = std::lround((t_end - s.t_start) / dt);
-  long done = 0;
-  for (long k = 0; k < steps && code == Status::Ok; ++k) {
-    const Eigen::VectorXd qd = ctrl->q_desired(), vd = ctrl->v_desired();
-    const auto t0 = std::chrono::steady_clock::now();
-    code = ctrl->step(qd, vd);
-    const double us =
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-    iters.push_back(ctrl->report().iterations);
-    times.push_back(us);
-    cond_max = std::max(cond_max, ctrl->report().condition);
-    jacobians += ctrl->report().jacobians;
-    floor_steps += ctrl->report().round_off_floor ? 1 : 0;
-    emit(us);
-    ++done;
-  }
-  if (code == Status::SlackCable) {
-    const int i = ctrl->report().slack_input;
-    status = "cable '" + model.input_names()[i] + "' would need tension " +
-             std::to_string(ctrl->u()[i]) + " N <= 0 at t = " + std::to_string(ctrl->t()) +
-             " s: cables only pull";
-  } else if (code != Status::Ok) {
-    status = std::string("inverse dynamics failed (") + to_string(code) +
-             ") at t = " + std::to_string(ctrl->t()) + " s";
-  }
-  json j;
-  j["status"] = status;
-  j["status_code"] = to_string(code);
-  j["scenario"] = s.name;
-  j["formulation"] = s.formulation;
-  j["dt"] = dt;
-  j["t_end"] = t_reached;
-  j["steps"] = done;
-  json um;
-  for (int k = 0; k < l; ++k) um[model.input_names()[k]] = u_max[k];
-  j["input_abs_max"] = um;
-  j["cable_tension_min"] = std::isfinite(tension_min) ? json(tension_min) : json(nullptr);
-  newton_summary(j, s, iters, jacobians, floor_steps);
-  // SparseLU gives no estimate
-  j["newton_condition_estimate_max"] =
-      s.newton.linear_solver == LinearSolver::Sparse ? json(nullptr) : json(cond_max);
-  j["step_time_median_us"] = median(times);
-  j["step_time_worst_us"] = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
-  if (s.reference.enabled) {
-    j["climber_vs_single_pendulum_closed_form_abs_max"] = cf_single;
-    j["climber_vs_double_pendulum_closed_form_abs_max"] = cf_double;
-  }
-  write_summary(out_dir, j);
-  std::cout << "wrote " << csv << " (" << done + 1 << " rows)\n";
-  if (status != "ok") {
-    std::cerr << "underact: run stopped: " << status << "\n";
-    return 1;
-  }
-  return 0;
+    write_summary(out_dir, j);
+    std::cout << "wrote " << csv << " (" << done + 1 << " rows)\n";
+    if (cf_undefined > 0)
+      std::cerr << "underact: note: the closed-form reference has no solution at " << cf_undefined
+                << " of " << done + 1 << " instants (a slack cable or an impossible geometry); "
+                << "its columns are empty there\n";
+    if (status != "ok") {
+      std::cerr << "underact: run stopped: " << status << "\n";
+      return int(cli::kRunFailed);
+    }
+    return int(cli::kOk);
+  });
 }
 
 int cmd_stability(const std::string& scenario, const std::string& out_dir) {
-  const io::ControlScenario s = io::load_control_scenario(scenario);
-  const Model& model = *s.model;
-  Task rest = s.task;
-  for (int k = 0; k < model.output_count(); ++k) rest.outputs[k] = constant(s.stability_outputs[k]);
-  auto ctrl = io::make_solver(s, rest, s.gains, s.dt);
-  Simulator plant(*s.plant_model, s.plant);
-  const StabilityResult r = analyse_stability(*ctrl, plant, s.dt, s.t_start);
-  // how the dominant mode shows in the servo outputs
-  std::cout << "sampled closed loop of '" << s.name << "' (dt = " << s.dt
-            << " s), linearised about the rest at";
-  for (int k = 0; k < model.output_count(); ++k)
-    std::cout << " " << model.outputs()[k].name << " = " << s.stability_outputs[k];
-  std::cout << "\n  state dimension " << r.state_dimension
-            << " (plant positions and velocities on the constraint manifold, controller memory)\n";
-  std::vector<int> order(r.eigenvalues.size());
-  for (int i = 0; i < static_cast<int>(order.size()); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return std::abs(r.eigenvalues[a]) > std::abs(r.eigenvalues[b]); });
-  std::cout << "  largest eigenvalues (modulus, growth rate ln|mu|/dt in 1/s):\n";
-  for (int i = 0; i < std::min<int>(8, static_cast<int>(order.size())); ++i) {
-    const auto mu = r.eigenvalues[order[i]];
-    std::printf("    %+.6f %+.6fi   |mu| = %.6f   %+.3f 1/s\n", mu.real(), mu.imag(), std::abs(mu),
-                std::log(std::abs(mu)) / s.dt);
-  }
-  const bool stable = r.spectral_radius < 1.0;
-  std::printf("  spectral radius %.6f: %s\n", r.spectral_radius,
-              stable ? "asymptotically stable" : "UNSTABLE");
-  std::cout << "  dominant mode (growth " << r.growth_rate << " 1/s, frequency " << r.frequency
-            << " rad/s) moves most: " << describe_mode(r.dominant_mode) << "\n";
-  // the dominant mode's effect on the servo outputs (real part of A_h x shape)
-  json j;
-  j["scenario"] = s.name;
-  j["dt"] = s.dt;
-  j["spectral_radius"] = r.spectral_radius;
-  j["stable"] = stable;
-  j["dominant_growth_rate"] = r.growth_rate;
-  j["dominant_frequency"] = r.frequency;
-  json mode = json::array();
-  for (const auto& c : r.dominant_mode)
-    mode.push_back(
-        {{"coordinate", c.coordinate}, {"magnitude", c.magnitude}, {"phase_deg", c.phase_deg}});
-  j["dominant_mode"] = mode;
-  json ev = json::array();
-  for (int i : order) ev.push_back({r.eigenvalues[i].real(), r.eigenvalues[i].imag()});
-  j["eigenvalues"] = ev;
-  if (!out_dir.empty()) {
-    fs::create_directories(out_dir);
-    const std::string path = (fs::path(out_dir) / "stability.json").string();
-    std::ofstream(path) << j.dump(2) << "\n";
-    std::cout << "wrote " << path << "\n";
-  }
-  return 0;
+  return located(scenario, [&] {
+    const io::ControlScenario s = io::load_control_scenario(scenario);
+    const Model& model = *s.model;
+    Task rest = s.task;
+    for (int k = 0; k < model.output_count(); ++k)
+      rest.outputs[k] = constant(s.stability_outputs[k]);
+    auto ctrl = io::make_solver(s, rest, s.gains, s.dt);
+    Simulator plant(*s.plant_model, s.plant);
+    const StabilityResult r = analyse_stability(*ctrl, plant, s.dt, s.t_start);
+    // how the dominant mode shows in the servo outputs
+    std::cout << "sampled closed loop of '" << s.name << "' (dt = " << s.dt
+              << " s), linearised about the rest at";
+    for (int k = 0; k < model.output_count(); ++k)
+      std::cout << " " << model.outputs()[k].name << " = " << s.stability_outputs[k];
+    std::cout
+        << "\n  state dimension " << r.state_dimension
+        << " (plant positions and velocities on the constraint manifold, controller memory)\n";
+    std::vector<int> order(r.eigenvalues.size());
+    for (int i = 0; i < static_cast<int>(order.size()); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return std::abs(r.eigenvalues[a]) > std::abs(r.eigenvalues[b]);
+    });
+    std::cout << "  largest eigenvalues (modulus, growth rate ln|mu|/dt in 1/s):\n";
+    for (int i = 0; i < std::min<int>(8, static_cast<int>(order.size())); ++i) {
+      const auto mu = r.eigenvalues[order[i]];
+      std::printf("    %+.6f %+.6fi   |mu| = %.6f   %+.3f 1/s\n", mu.real(), mu.imag(),
+                  std::abs(mu), std::log(std::abs(mu)) / s.dt);
+    }
+    const bool stable = r.spectral_radius < 1.0;
+    std::printf("  spectral radius %.6f: %s\n", r.spectral_radius,
+                stable ? "asymptotically stable" : "UNSTABLE");
+    std::cout << "  dominant mode (growth " << r.growth_rate << " 1/s, frequency " << r.frequency
+              << " rad/s) moves most: " << describe_mode(r.dominant_mode) << "\n";
+    // the dominant mode's effect on the servo outputs (real part of A_h x shape)
+    json j;
+    j["scenario"] = s.name;
+    j["dt"] = s.dt;
+    j["spectral_radius"] = r.spectral_radius;
+    j["stable"] = stable;
+    j["dominant_growth_rate"] = r.growth_rate;
+    j["dominant_frequency"] = r.frequency;
+    json mode = json::array();
+    for (const auto& c : r.dominant_mode)
+      mode.push_back(
+          {{"coordinate", c.coordinate}, {"magnitude", c.magnitude}, {"phase_deg", c.phase_deg}});
+    j["dominant_mode"] = mode;
+    json ev = json::array();
+    for (int i : order) ev.push_back({r.eigenvalues[i].real(), r.eigenvalues[i].imag()});
+    j["eigenvalues"] = ev;
+    if (!out_dir.empty()) {
+      io::make_output_directory(out_dir);
+      cli::write_json((fs::path(out_dir) / "stability.json").string(), j);
+    }
+    return int(cli::kOk);
+  });
 }

@@ -1,21 +1,26 @@
 // underact command-line tool: parse, load, call the library, write. All printing and exit
 // codes live here; the library itself never prints and never exits.
 //
-// Exit codes: 0 success, 1 the run failed (slack cable, integrator failure, ...; partial
-// results are written), 2 bad input (model, scenario or CSV file, or command line).
+// Exit codes (cli_support.hpp, docs/reliability.md): 0 success, 1 the run failed (slack cable,
+// integrator failure, ...; partial results are written), 2 bad input (model, scenario, CSV
+// file or command line), 3 results could not be written, 4 an unexpected failure.
 
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
+#include <new>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
+#include "cli_support.hpp"
 #include "commands.hpp"
 #include "underact/analysis.hpp"
 #include "underact/error.hpp"
 #include "underact/io/csv.hpp"
 #include "underact/io/model_yaml.hpp"
+#include "underact/io/text_file.hpp"
+#include "underact/limits.hpp"
 #include "underact/simulator.hpp"
 
 namespace fs = std::filesystem;
@@ -24,10 +29,13 @@ using underact::Model;
 
 namespace {
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
+using cli::join;
+
+// The first `count` names, then how many there are in all: a large model's listing stays short.
+std::string list(const std::vector<std::string>& v, size_t count = 16) {
+  if (v.size() <= count) return join(v);
+  return join(std::vector<std::string>(v.begin(), v.begin() + static_cast<long>(count))) +
+         ", ... (" + std::to_string(v.size()) + " in all)";
 }
 
 int cmd_check(const std::string& path) {
@@ -35,20 +43,25 @@ int cmd_check(const std::string& path) {
   std::cout << "model '" << model.name() << "' (" << path << "): valid\n"
             << "  dimension           " << model.dim()
             << (model.dim() == 2 ? " (x, z)" : " (x, y, z)") << "\n"
-            << "  n (coordinates)     " << model.n() << ": " << join(model.coordinate_names())
+            << "  n (coordinates)     " << model.n() << ": " << list(model.coordinate_names())
             << "\n"
-            << "  m (constraints)     " << model.m() << ": " << join(model.constraint_names())
+            << "  m (constraints)     " << model.m() << ": " << list(model.constraint_names())
             << "\n"
-            << "  l (inputs)          " << model.l() << ": " << join(model.input_names()) << "\n"
+            << "  l (inputs)          " << model.l() << ": " << list(model.input_names()) << "\n"
             << "  degrees of freedom  " << model.dof() << " (n - m)\n"
             << "  under-actuation     " << model.underactuation() << " (n - m - l)\n";
   std::cout << "  servo outputs       " << model.output_count();
-  for (const auto& o : model.outputs()) std::cout << "\n    " << o.name << " = " << o.expression;
-  std::cout << "\n  bodies             ";
-  for (const auto& b : model.bodies())
-    std::cout << " " << b.name << " (" << b.kind << ", " << b.mass
-              << (b.kind == "drum" ? " kg m^2)" : " kg)");
-  std::cout << "\n";
+  for (int k = 0; k < std::min(model.output_count(), 16); ++k)
+    std::cout << "\n    " << model.outputs()[k].name << " = "
+              << underact::excerpt(model.outputs()[k].expression);
+  if (model.output_count() > 16) std::cout << "\n    ...";
+  std::vector<std::string> bodies;
+  for (const auto& b : model.bodies()) {
+    std::ostringstream t;
+    t << b.name << " (" << b.kind << ", " << b.mass << (b.kind == "drum" ? " kg m^2)" : " kg)");
+    bodies.push_back(t.str());
+  }
+  std::cout << "\n  bodies              " << list(bodies, 8) << "\n";
   if (model.output_count() != model.l())
     std::cout << "  note: " << model.output_count() << " servo outputs for " << model.l()
               << " inputs; computed-torque control needs as many outputs as inputs\n";
@@ -79,11 +92,12 @@ int cmd_equilibrium(const std::string& path, const std::string& out_csv, double 
   std::cout << "  largest real part " << lin.max_real_part()
             << (lin.max_real_part() > 1e-6 ? " (unstable)" : "") << "\n";
   if (!out_csv.empty()) {
-    if (!(dt > 0.0) || !(t_end > 0.0)) throw Error("--t-end and --dt must be positive", "--dt");
+    const long steps = cli::checked_steps(0.0, t_end, dt, "--t-end", "--dt");
     std::vector<std::string> header{"t"};
     for (const auto& s : model.input_names()) header.push_back(s);
+    if (const auto dir = fs::path(out_csv).parent_path(); !dir.empty())
+      underact::io::make_output_directory(dir.string());
     underact::io::CsvWriter w(out_csv, header);
-    const long steps = std::lround(t_end / dt);
     for (long k = 0; k <= steps; ++k) {
       std::vector<double> row{k * dt};
       for (int i = 0; i < model.l(); ++i) row.push_back(eq.u[i]);
@@ -104,6 +118,11 @@ struct OpenLoopOptions {
 int cmd_simulate_open(const OpenLoopOptions& o) {
   const Model model = underact::io::load_model_file(o.model);
   const auto series = underact::io::read_input_csv(o.inputs, model);
+  if (static_cast<long>(series.t.size()) > cli::max_rows())
+    throw Error("the run would write " + std::to_string(series.t.size()) +
+                    " rows (one per input row); the limit is " + std::to_string(cli::max_rows()) +
+                    ": raise it with --max-rows",
+                "--inputs");
   underact::SimulatorSettings s;
   if (o.integrator == "rk4")
     s.integrator = underact::Integrator::RK4;
@@ -125,17 +144,16 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
     const int i = model.coordinate_index(name);
     if (eq == std::string::npos || i < 0)
       throw Error("expected COORDINATE=DELTA with a coordinate of the model (" +
-                      join(model.coordinate_names()) + "), got '" + p + "'",
+                      join(model.coordinate_names()) + "), got '" + underact::excerpt(p) + "'",
                   "--perturb");
-    try {
-      q0[i] += std::stod(p.substr(eq + 1));
-    } catch (const std::exception&) {
-      throw Error("not a number in '" + p + "'", "--perturb");
-    }
+    const double d = cli::parse_number(p.substr(eq + 1), "--perturb " + name);
+    if (std::abs(d) > underact::limits::kMaxPosition)
+      throw Error("a displacement beyond 1e6 m", "--perturb " + name);
+    q0[i] += d;
   }
   sim.reset(q0, v0, series.t.front(), true);
 
-  fs::create_directories(o.out_dir);
+  underact::io::make_output_directory(o.out_dir);
   const std::string csv = (fs::path(o.out_dir) / "timeseries.csv").string();
   std::vector<std::string> header{"t"};
   for (const auto& c : model.coordinate_names()) header.push_back("q:" + c);
@@ -199,9 +217,8 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
   j["steps"] = steps;
   j["constraint_violation_max"] = phi_max;
   j["integrator"] = o.integrator;
-  const std::string summary = (fs::path(o.out_dir) / "summary.json").string();
-  std::ofstream(summary) << j.dump(2) << "\n";
-  std::cout << "wrote " << csv << " (" << steps + 1 << " rows) and " << summary << "\n"
+  cli::write_json((fs::path(o.out_dir) / "summary.json").string(), j);
+  std::cout << "wrote " << csv << " (" << steps + 1 << " rows)\n"
             << "  t_end = " << sim.t() << " s, max |phi| = " << phi_max << "\n";
   if (status != "ok") {
     std::cerr << "underact: run stopped: " << reason << "\n";
@@ -217,6 +234,10 @@ int main(int argc, char** argv) {
       "underact: inverse dynamics and computed-torque control of under-actuated multibody "
       "systems in natural coordinates"};
   app.require_subcommand(1);
+  app.fallthrough();  // --max-rows may follow the subcommand
+  double max_rows = double(cli::max_rows());
+  app.add_option("--max-rows", max_rows, "the most rows a command may write to one CSV file")
+      ->capture_default_str();
 
   std::string model_path;
   auto* check = app.add_subcommand("check",
@@ -265,7 +286,7 @@ int main(int argc, char** argv) {
   cf->add_option("-o,--output", cf_out, "output directory")->capture_default_str();
 
   std::string sc, sc_out = "out/run";
-  double inv_dt = 0.0, inv_t_end = 0.0;
+  InverseOverrides over;
   auto* simc = app.add_subcommand(
       "simulate",
       "Closed loop: the computed-torque controller (backward Euler inverse dynamics with PD) "
@@ -278,8 +299,8 @@ int main(int argc, char** argv) {
       "lambda over the task; timeseries.csv and summary.json");
   inv->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
   inv->add_option("-o,--output", sc_out, "output directory")->capture_default_str();
-  inv->add_option("--dt", inv_dt, "override the controller's sampling period, s");
-  inv->add_option("--t-end", inv_t_end, "override the end time, s");
+  auto* dt_opt = inv->add_option("--dt", over.dt, "override the controller's sampling period, s");
+  auto* te_opt = inv->add_option("--t-end", over.t_end, "override the end time, s");
   std::string st_out;
   auto* stab = app.add_subcommand(
       "stability",
@@ -288,7 +309,20 @@ int main(int argc, char** argv) {
   stab->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
   stab->add_option("-o,--output", st_out, "also write stability.json here");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);  // prints help (rc 0) or the usage error
+    return rc == 0 ? cli::kOk : cli::kBadInput;
+  }
+  if (!(max_rows >= 1.0 && max_rows <= 1e12) || max_rows != std::floor(max_rows)) {
+    std::cerr << "underact: error: field '--max-rows': a whole number in [1, 1e12] (got "
+              << max_rows << ")\n";
+    return cli::kBadInput;
+  }
+  cli::max_rows() = static_cast<long>(max_rows);
+  over.dt_given = dt_opt->count() > 0;
+  over.t_end_given = te_opt->count() > 0;
 
   try {
     if (check->parsed()) return cmd_check(model_path);
@@ -296,14 +330,20 @@ int main(int argc, char** argv) {
     if (sim->parsed()) return cmd_simulate_open(ol);
     if (cf->parsed()) return cmd_closed_form(cf_scenario, cf_out);
     if (simc->parsed()) return cmd_simulate(sc, sc_out);
-    if (inv->parsed()) return cmd_inverse(sc, sc_out, inv_dt, inv_t_end);
+    if (inv->parsed()) return cmd_inverse(sc, sc_out, over);
     if (stab->parsed()) return cmd_stability(sc, st_out);
+  } catch (const underact::io::OutputError& e) {
+    std::cerr << "underact: error: cannot write the results: " << e.what() << "\n";
+    return cli::kOutputError;
   } catch (const Error& e) {
     std::cerr << "underact: error: " << e.what() << "\n";
-    return 2;
+    return cli::kBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "underact: error: out of memory\n";
+    return cli::kInternal;
   } catch (const std::exception& e) {
-    std::cerr << "underact: error: " << e.what() << "\n";
-    return 2;
+    std::cerr << "underact: internal error: " << e.what() << "\n";
+    return cli::kInternal;
   }
-  return 0;
+  return cli::kOk;
 }

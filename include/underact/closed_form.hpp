@@ -46,19 +46,21 @@ struct PlanarConnectorSolution {
   Taylor F1, F2;  ///< tensions of the cables at P3 and P4, N
 };
 
-/// Solves the single pendulum for a path (x, y, z); returns Status::SlackCable where
-/// z'' + g <= 0 (the cable cannot pull), leaving `out` unspecified.
+/// Solves the single pendulum for a path (x, y, z); returns Status::InfeasibleGeometry where
+/// z >= 0 (the unit at or above the ceiling) and Status::SlackCable where z'' + g <= 0 (the
+/// cable cannot pull), leaving `out` unspecified.
 Status solve_single_pendulum(const PendulumPath& p, double m_su, double g,
                              SinglePendulumSolution& out);
 
-/// Solves the double pendulum for a path (x, y, z, h_cc); Status::SlackCable where either
-/// cable would need a tension <= 0.
+/// Solves the double pendulum for a path (x, y, z, h_cc); Status::InfeasibleGeometry where
+/// h_cc <= 0 or z + h_cc >= 0 (the connector not above the unit, or not below the ceiling),
+/// Status::SlackCable where either cable would need a tension <= 0.
 Status solve_double_pendulum(const PendulumPath& p, double m_su, double m_cc, double g,
                              DoublePendulumSolution& out);
 
 /// Solves the complete planar model for a path (x, z) with connector elevation h (above the
-/// outlets), unit dimensions a, b (> 0) and outlet height c above the CG; Status::SlackCable
-/// where a tension would be <= 0.
+/// outlets), unit dimensions a, b (> 0) and outlet height c above the CG;
+/// Status::InfeasibleGeometry where h <= 0, Status::SlackCable where a tension would be <= 0.
 Status solve_planar_connector(const Taylor& x, const Taylor& z, const Taylor& h, double a, double b,
                               double c, double m, double g, PlanarConnectorSolution& out);
 

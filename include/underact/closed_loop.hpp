@@ -21,6 +21,9 @@ struct ClosedLoopSettings {
   double velocity_noise = 0.0;    ///< on q', m/s
   unsigned seed = 1;              ///< noise generator seed
   int delay_samples = 0;          ///< 0, or 1: the input computed at t_k is applied at t_{k+1}
+  /// Most sampling periods a run may take; a longer one stops before its first step with
+  /// Status::LimitExceeded.
+  double max_steps = 1e9;
   void validate() const;
 };
 

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace underact {
 
@@ -38,5 +39,10 @@ class Error : public std::runtime_error {
   std::string what_, field_, file_;
   int line_;
 };
+
+/// A piece of input text for an error message: the text itself when it is short, else its first
+/// limits::kMaxEcho characters and its length ("1234567... (10485760 characters)"), so that a
+/// huge field never floods the terminal.
+std::string excerpt(std::string_view text);
 
 }  // namespace underact

@@ -76,7 +76,8 @@ struct InverseDynamicsReport {
   /// The last step stopped at the round-off floor: residual within tolerance, updates no
   /// longer shrinking and within 100 step_tolerance (noise of ill-conditioned unknowns).
   bool round_off_floor = false;
-  int slack_input = -1;  ///< index of a tension input <= 0 (Status::SlackCable)
+  int slack_input = -1;   ///< index of a tension input <= 0 (Status::SlackCable)
+  int unmet_output = -1;  ///< index of the servo output missed (Status::OutputMismatch)
 };
 
 struct SparseNewton;  // the sparse Newton matrix, its LU and assembly map (src/)
@@ -94,8 +95,10 @@ struct NewtonWorkspace {
   bool factored = false;  ///< lu (or svd, if use_svd) holds a factorisation to reuse
   bool use_svd = false;
   std::unique_ptr<SparseNewton> sparse;  ///< set for LinearSolver::Sparse
-  /// Sizes everything for N unknowns and forgets any factorisation.
-  void resize(int N);
+  /// Sizes everything for N unknowns (the dense matrices only if `dense`) and forgets any
+  /// factorisation. Throws underact::Error when the dense matrices would exceed
+  /// limits::kMaxWorkspaceBytes.
+  void resize(int N, bool dense);
 };
 
 /// Common interface and state of the two formulations, as used by the closed loop.
@@ -151,6 +154,10 @@ class InverseDynamicsSolver {
   void extrapolate();
   /// Newton on z_ for the formulation's residual and Jacobian; sets report_.status.
   Status solve();
+  /// The first servo output that the desired positions q^d miss (|h(q^d) - p| above
+  /// 1e-6 max(1, |p|), p the desired outputs at t in p_check_), or -1: the partitioned
+  /// formulation's check of its q_c map.
+  int unmet_output();
 
   const Model& model_;
   const Task& task_;
@@ -160,7 +167,8 @@ class InverseDynamicsSolver {
   int n_, m_, l_;
   double t_ = 0.0;
   Eigen::VectorXd z_, qm_, vm_, qd_, vd_, u_, lambda_;
-  Eigen::VectorXd z_last_, z_tmp_;  ///< previous step's solution (if have_last_), scratch
+  Eigen::VectorXd z_last_, z_tmp_;     ///< previous step's solution (if have_last_), scratch
+  Eigen::VectorXd h_check_, p_check_;  ///< h(q^d), and p(t) as set by the formulation
   bool have_last_ = false;
   NewtonWorkspace ws_;
   InverseDynamicsReport report_;

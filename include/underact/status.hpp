@@ -13,6 +13,14 @@ enum class Status {
   SlackCable,        ///< a tension-only cable was given or asked for a tension <= 0
   StepSizeTooSmall,  ///< the adaptive integrator could not meet its tolerance
   Diverged,          ///< a run exceeded its divergence criterion
+  /// the controlled coordinates of the task (the partitioned formulation's q_c = C p + c0) do
+  /// not meet the servo outputs: h(q^d) differs from p(t)
+  OutputMismatch,
+  /// a closed form's geometry is impossible (a unit at or above the ceiling, a cable connector
+  /// not above the swinging unit)
+  InfeasibleGeometry,
+  /// a run would take more steps than its settings allow (ClosedLoopSettings::max_steps)
+  LimitExceeded,
 };
 
 /// Short machine-readable name of a status ("ok", "max_iterations", ...).

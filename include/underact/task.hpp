@@ -29,11 +29,20 @@ struct Task {
   void desired_outputs(double t, int k, Eigen::VectorXd& out) const;
   /// k-th time derivative of q_c^d at t (k = 0: positions; the offset only enters k = 0).
   void controlled_coordinates(double t, int k, Eigen::VectorXd& out) const;
-  /// q_c^d, its first and second derivatives at t from one expansion of each output.
-  void controlled_state(double t, Eigen::VectorXd& q, Eigen::VectorXd& v, Eigen::VectorXd& a) const;
+  /// q_c^d, its first and second derivatives at t from one expansion of each output; with
+  /// `p`, also the outputs p(t) themselves.
+  void controlled_state(double t, Eigen::VectorXd& q, Eigen::VectorXd& v, Eigen::VectorXd& a,
+                        Eigen::VectorXd* p = nullptr) const;
   /// Checks dimensions against the model (throws underact::Error): one trajectory per output,
-  /// as many outputs as inputs, n_c = l distinct coordinates.
+  /// as many outputs as inputs, independent outputs (check_outputs_independent), n_c = l
+  /// distinct coordinates.
   void validate(const Model& model, bool partitioned) const;
 };
+
+/// Throws underact::Error (field `outputs.<name>`) unless the servo outputs are independent of
+/// each other and of the geometric constraints at the model's initial configuration,
+/// rank [Phi_q(q0); A_h] = m + outputs: an output that is constant, or that the constraints and
+/// the other outputs already fix, could never be steered and would be met or missed silently.
+void check_outputs_independent(const Model& model);
 
 }  // namespace underact

@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "underact/error.hpp"
+#include "underact/io/text_file.hpp"
+#include "underact/limits.hpp"
 
 namespace underact::io {
 namespace {
@@ -33,8 +35,12 @@ std::vector<std::string> split(const std::string& line) {
 }  // namespace
 
 InputSeries read_input_csv(const std::string& path, const Model& model) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot open file", "", path, 0);
+  return read_input_csv_text(read_text_file(path, limits::kMaxCsvBytes), path, model);
+}
+
+InputSeries read_input_csv_text(const std::string& text, const std::string& path,
+                                const Model& model) {
+  std::istringstream in(text);
   std::string line;
   int lineno = 0;
   // header (skip blank and comment lines)
@@ -47,7 +53,8 @@ InputSeries read_input_csv(const std::string& path, const Model& model) {
   }
   if (header.empty()) throw Error("empty file: expected a header 't,<input>,...'", "", path, 0);
   if (header[0] != "t")
-    throw Error("first column must be 't' (time, s), got '" + header[0] + "'", "t", path, lineno);
+    throw Error("first column must be 't' (time, s), got '" + excerpt(header[0]) + "'", "t", path,
+                lineno);
   const int l = model.l();
   std::vector<int> column_of(header.size(), -1);
   std::vector<bool> seen(l, false);
@@ -58,10 +65,10 @@ InputSeries read_input_csv(const std::string& path, const Model& model) {
     if (k < 0) {
       std::string list;
       for (const auto& s : model.input_names()) list += (list.empty() ? "" : ", ") + s;
-      throw Error("unknown input column (the model's inputs are: " + list + ")", header[c], path,
-                  lineno);
+      throw Error("unknown input column (the model's inputs are: " + list + ")", excerpt(header[c]),
+                  path, lineno);
     }
-    if (seen[k]) throw Error("column appears twice", header[c], path, lineno);
+    if (seen[k]) throw Error("column appears twice", excerpt(header[c]), path, lineno);
     seen[k] = true;
     column_of[c] = k;
   }
@@ -86,7 +93,8 @@ InputSeries read_input_csv(const std::string& path, const Model& model) {
       errno = 0;
       const double v = std::strtod(b, &e);
       if (e == b || *e != '\0' || errno == ERANGE || !std::isfinite(v))
-        throw Error("not a finite number: '" + f[c] + "'", header[c], path, lineno);
+        throw Error("not a finite number: '" + excerpt(f[c]) + "'", excerpt(header[c]), path,
+                    lineno);
       if (c == 0)
         t = v;
       else
@@ -107,12 +115,20 @@ InputSeries read_input_csv(const std::string& path, const Model& model) {
 }
 
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
-    : path_(path), columns_(header.size()), out_(path) {
-  if (!out_) throw Error("cannot write file", "", path, 0);
+    : path_(path), columns_(header.size()) {
+  errno = 0;
+  out_.open(path);
+  if (!out_) throw OutputError(system_reason("cannot write file"), "", path, 0);
   out_.precision(17);
   for (size_t i = 0; i < header.size(); ++i) out_ << (i ? "," : "") << header[i];
   out_ << '\n';
+  flush();
+}
+
+void CsvWriter::flush() {
+  errno = 0;
   out_.flush();
+  if (!out_) throw OutputError(system_reason("could not write"), "", path_, 0);
 }
 
 void CsvWriter::row(const std::vector<double>& values) {
@@ -122,7 +138,7 @@ void CsvWriter::row(const std::vector<double>& values) {
                 "", path_, 0);
   for (size_t i = 0; i < values.size(); ++i) out_ << (i ? "," : "") << values[i];
   out_ << '\n';
-  out_.flush();
+  flush();
 }
 
 void CsvWriter::row(const std::vector<double>& values, const std::string& last) {
@@ -130,7 +146,7 @@ void CsvWriter::row(const std::vector<double>& values, const std::string& last) 
     throw Error("CSV row has the wrong number of values", "", path_, 0);
   for (size_t i = 0; i < values.size(); ++i) out_ << values[i] << ',';
   out_ << last << '\n';
-  out_.flush();
+  flush();
 }
 
 }  // namespace underact::io

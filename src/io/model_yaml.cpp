@@ -1,12 +1,15 @@
 #include "underact/io/model_yaml.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "model_document.hpp"
 #include "trajectory_yaml.hpp"
 #include "underact/builder.hpp"
-#include "yaml_reader.hpp"
+#include "underact/io/text_file.hpp"
+#include "underact/limits.hpp"
 
 namespace underact::io {
 namespace {
@@ -104,22 +107,29 @@ void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std
         read_trajectory(r, r.require(e, "trajectory", path), YamlReader::join(path, "trajectory")));
   } else {
     r.fail(e["kind"], YamlReader::join(path, "kind"),
-           "unknown element kind '" + kind +
+           "unknown element kind '" + excerpt(kind) +
                "' (known: point, anchor, carriage, drum, rigid_body_2d, body_point, distance, "
                "rope, cable, force, coordinate_drive, length_drive)");
   }
 }
 
-Model read_model(YamlReader& r, const YAML::Node& root) {
-  // A scenario file holds the model and its task, controller, plant, run, reference and
-  // stability sections (read by load_control_scenario).
-  r.check_keys(
-      root,
-      {"name", "dimension", "gravity", "parameters", "elements", "outputs", "initial",
-       "description", "units", "task", "controller", "plant", "run", "reference", "stability"},
-      "");
-  if (root["parameters"].IsDefined()) r.read_parameters(root["parameters"], "parameters");
-  const int dim = r.integer(r.require(root, "dimension", ""), "dimension");
+// The keys of a model mapping, and those a scenario file adds beside them.
+#define UNDERACT_MODEL_KEYS                                                                      \
+  "name", "dimension", "gravity", "parameters", "elements", "outputs", "initial", "description", \
+      "units"
+#define UNDERACT_SCENARIO_KEYS "task", "controller", "plant", "run", "reference", "stability"
+
+// `scenario_root`: the mapping is a whole file, which may hold a scenario's sections too (read
+// by load_control_scenario); an inline `model:` mapping holds the model keys only.
+Model read_model(YamlReader& r, const YAML::Node& root, bool scenario_root) {
+  if (scenario_root)
+    r.check_keys(root, {UNDERACT_MODEL_KEYS, UNDERACT_SCENARIO_KEYS}, "");
+  else
+    r.check_keys(root, {UNDERACT_MODEL_KEYS}, "model");
+  const std::string at = scenario_root ? "" : "model";
+  if (root["parameters"].IsDefined())
+    r.read_parameters(root["parameters"], YamlReader::join(at, "parameters"));
+  const int dim = r.integer(r.require(root, "dimension", at), YamlReader::join(at, "dimension"));
   const std::string name =
       root["name"].IsDefined() ? r.string(root["name"], "name") : std::string("model");
   std::unique_ptr<ModelBuilder> bp;
@@ -137,6 +147,10 @@ Model read_model(YamlReader& r, const YAML::Node& root) {
   }
   const YAML::Node elements = r.require(root, "elements", "");
   if (!elements.IsSequence()) r.fail(elements, "elements", "expected a list of elements");
+  if (elements.size() > static_cast<size_t>(limits::kMaxElements))
+    r.fail(elements, "elements",
+           std::to_string(elements.size()) + " elements: more than the limit of " +
+               std::to_string(limits::kMaxElements));
   for (size_t i = 0; i < elements.size(); ++i) {
     const std::string path = YamlReader::index("elements", i);
     try {
@@ -189,12 +203,14 @@ Model read_model(YamlReader& r, const YAML::Node& root) {
     // element that defines that name when we can find it.
     int line = YamlReader::line(root);
     for (size_t i = 0; i < elements.size(); ++i) {
-      YAML::Node nm = elements[i]["name"];
-      if (nm.IsDefined() && nm.IsScalar() && nm.Scalar() == e.field()) {
-        throw Error(e.description(), YamlReader::index("elements", i), r.file(),
-                    YamlReader::line(elements[i]));
+      for (const char* key : {"name", "coordinate"}) {  // a drum is known by its coordinate
+        const YAML::Node nm = elements[i][key];
+        if (nm.IsDefined() && nm.IsScalar() && nm.Scalar() == e.field())
+          throw Error(e.description(), YamlReader::index("elements", i), r.file(),
+                      YamlReader::line(elements[i]));
       }
     }
+    if (e.field() == "elements") line = YamlReader::line(elements);
     if (e.field() == "initial" && root["initial"].IsDefined())
       line = YamlReader::line(root["initial"]);
     if (e.field().rfind("outputs.", 0) == 0 && root["outputs"].IsMap()) {
@@ -206,37 +222,99 @@ Model read_model(YamlReader& r, const YAML::Node& root) {
   }
 }
 
+// Where a `model:` reference was made: its file and line.
+struct Reference {
+  std::string file;
+  int line = 0;
+};
+
+bool is_model_key(const std::string& k) {
+  for (const char* m : {"dimension", "gravity", "elements", "outputs", "initial"})
+    if (k == m) return true;
+  return false;
+}
+
+// Loads the model of the file `path`, following `model:` references (cycle-checked, at most
+// limits::kMaxModelChain long). Returns the model, a reader of `path` holding every parameter
+// its sections may use (the model's, then the file's own), and the file's root.
+LoadedModel load_document(const std::string& path, std::vector<std::string>& chain,
+                          const Reference* from, const std::string* given_text = nullptr) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string key = fs::weakly_canonical(path, ec).string();
+  auto chain_text = [&](const std::string& last) {
+    std::string t;
+    for (const auto& c : chain) t += fs::path(c).filename().string() + " -> ";
+    return t + fs::path(last).filename().string();
+  };
+  if (from && std::find(chain.begin(), chain.end(), key) != chain.end())
+    throw Error("'" + path + "' refers back to a file that refers to it (" + chain_text(key) +
+                    "): model references must not form a cycle",
+                "model", from->file, from->line);
+  if (static_cast<int>(chain.size()) >= limits::kMaxModelChain)
+    throw Error("more than " + std::to_string(limits::kMaxModelChain) +
+                    " files in a chain of model references",
+                "model", from ? from->file : path, from ? from->line : 0);
+  std::string text;
+  try {
+    text = given_text ? *given_text : read_text_file(path);
+  } catch (const Error& e) {
+    if (!from) throw;
+    throw Error("the model file '" + path + "': " + e.description(), "model", from->file,
+                from->line);
+  }
+  YamlReader r(path);
+  YAML::Node root = r.parse(text);
+  if (!root.IsMap()) r.fail(root, "", "expected a mapping at the top of the model file");
+  const YAML::Node m = root["model"];
+  if (!m.IsDefined()) {
+    Model model = read_model(r, root, true);
+    return {std::move(model), std::move(r), root};
+  }
+  for (auto it = root.begin(); it != root.end(); ++it)
+    if (is_model_key(it->first.Scalar()))
+      r.fail(it->first, it->first.Scalar(),
+             "given together with 'model:' (line " + std::to_string(YamlReader::line(m)) +
+                 "), which defines the model: put it there");
+  if (m.IsScalar()) {
+    const std::string other = (fs::path(path).parent_path() / m.Scalar()).string();
+    chain.push_back(key);
+    const Reference here{path, YamlReader::line(m)};
+    LoadedModel inner = load_document(other, chain, &here);
+    chain.pop_back();
+    for (const auto& [name, value] : inner.reader.parameters()) r.set_parameter(name, value);
+    if (root["parameters"].IsDefined()) r.read_parameters(root["parameters"], "parameters");
+    return {std::move(inner.model), std::move(r), root};
+  }
+  if (!m.IsMap()) r.fail(m, "model", "expected a model file name or a model mapping");
+  if (root["parameters"].IsDefined()) r.read_parameters(root["parameters"], "parameters");
+  Model model = read_model(r, m, false);
+  return {std::move(model), std::move(r), root};
+}
+
 }  // namespace
 
-std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot open file", "", path, 0);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+LoadedModel load_model_document(const std::string& path) {
+  std::vector<std::string> chain;
+  return load_document(path, chain, nullptr);
+}
+
+LoadedModel load_model_text(const std::string& text, const std::string& source) {
+  std::vector<std::string> chain;
+  return load_document(source, chain, nullptr, &text);
 }
 
 Model load_model_string(const std::string& yaml, const std::string& source) {
   YamlReader r(source);
   YAML::Node root = r.parse(yaml);
   if (!root.IsMap()) r.fail(root, "", "expected a mapping at the top of the model file");
-  return read_model(r, root);
+  if (root["model"].IsDefined())
+    r.fail(root["model"], "model", "a model given as text cannot refer to another file");
+  return read_model(r, root, true);
 }
 
 Model load_model_file(const std::string& path) {
-  YamlReader r(path);
-  YAML::Node root = r.parse(read_text_file(path));
-  if (!root.IsMap()) r.fail(root, "", "expected a mapping at the top of the model file");
-  if (YAML::Node m = root["model"]; m.IsDefined()) {
-    if (m.IsScalar()) {
-      const auto p = std::filesystem::path(path).parent_path() / m.Scalar();
-      return load_model_file(p.string());
-    }
-    YamlReader inner(path);
-    if (root["parameters"].IsDefined()) inner.read_parameters(root["parameters"], "parameters");
-    return read_model(inner, m);
-  }
-  return read_model(r, root);
+  return load_model_document(path).model;
 }
 
 }  // namespace underact::io

@@ -1,5 +1,7 @@
 #include "trajectory_yaml.hpp"
 
+#include "underact/limits.hpp"
+
 namespace underact::io {
 namespace {
 
@@ -15,11 +17,13 @@ TrajectoryPtr segment(const YamlReader& r, const YAML::Node& node, const std::st
     if (shape.size() == 2 && shape[0] == 'c' && shape[1] >= '1' && shape[1] <= '6')
       return rest_to_rest(t0, t1, p0, p1, shape[1] - '0');
   } catch (const Error& e) {
-    r.fail(node, path, e.description());
+    const bool keyed = node.IsMap() && !e.field().empty() && node[e.field()].IsDefined();
+    r.fail(keyed ? node[e.field()] : node, keyed ? YamlReader::join(path, e.field()) : path,
+           e.description());
   }
-  r.fail(
-      node, YamlReader::join(path, "shape"),
-      "unknown shape '" + shape + "' (known: c1 .. c6, c2 = quintic, c4 = degree 9, sixth_degree)");
+  r.fail(node, YamlReader::join(path, "shape"),
+         "unknown shape '" + excerpt(shape) +
+             "' (known: c1 .. c6, c2 = quintic, c4 = degree 9, sixth_degree)");
 }
 
 std::vector<std::pair<double, double>> read_crosses(const YamlReader& r, const YAML::Node& n,
@@ -41,7 +45,8 @@ TrajectoryPtr read_trajectory(const YamlReader& r, const YAML::Node& node, const
   if (!node.IsDefined() || node.IsNull()) r.fail(node, path, "missing trajectory");
   if (node.IsScalar()) return constant(r.number(node, path));
   if (node.IsSequence()) r.fail(node, path, "expected a number or a mapping with 'kind'");
-  const std::string kind = r.string(r.require(node, "kind", path), YamlReader::join(path, "kind"));
+  const std::string kind =
+      excerpt(r.string(r.require(node, "kind", path), YamlReader::join(path, "kind")));
   auto num = [&](const char* key) {
     return r.number(r.require(node, key, path), YamlReader::join(path, key));
   };
@@ -62,9 +67,12 @@ TrajectoryPtr read_trajectory(const YamlReader& r, const YAML::Node& node, const
     }
     if (kind == "polynomial") {
       r.check_keys(node, {"kind", "coefficients", "t0"}, path);
-      return polynomial(r.numbers(r.require(node, "coefficients", path),
-                                  YamlReader::join(path, "coefficients"), -1),
-                        opt("t0", 0.0));
+      const YAML::Node c = r.require(node, "coefficients", path);
+      if (c.IsSequence() && c.size() > static_cast<size_t>(limits::kMaxPolynomialCoefficients))
+        r.fail(c, YamlReader::join(path, "coefficients"),
+               std::to_string(c.size()) + " coefficients: at most " +
+                   std::to_string(limits::kMaxPolynomialCoefficients));
+      return polynomial(r.numbers(c, YamlReader::join(path, "coefficients"), -1), opt("t0", 0.0));
     }
     if (kind == "rest_to_rest") {
       r.check_keys(node, {"kind", "t0", "t1", "from", "to", "shape", "crosses"}, path);
@@ -85,6 +93,9 @@ TrajectoryPtr read_trajectory(const YamlReader& r, const YAML::Node& node, const
       const YAML::Node moves = r.require(node, "moves", path);
       if (!moves.IsSequence() || moves.size() == 0)
         r.fail(moves, YamlReader::join(path, "moves"), "expected a list of [t0, t1, to]");
+      if (moves.size() > static_cast<size_t>(limits::kMaxTrajectoryParts))
+        r.fail(moves, YamlReader::join(path, "moves"),
+               "more than " + std::to_string(limits::kMaxTrajectoryParts) + " moves");
       std::vector<double> starts;
       std::vector<TrajectoryPtr> pieces;
       double last_end = -1e300;
@@ -103,7 +114,11 @@ TrajectoryPtr read_trajectory(const YamlReader& r, const YAML::Node& node, const
     if (kind == "sum") {
       r.check_keys(node, {"kind", "terms"}, path);
       const YAML::Node t = r.require(node, "terms", path);
-      if (!t.IsSequence()) r.fail(t, YamlReader::join(path, "terms"), "expected a list");
+      if (!t.IsSequence() || t.size() == 0)
+        r.fail(t, YamlReader::join(path, "terms"), "expected a list of trajectories");
+      if (t.size() > static_cast<size_t>(limits::kMaxTrajectoryParts))
+        r.fail(t, YamlReader::join(path, "terms"),
+               "more than " + std::to_string(limits::kMaxTrajectoryParts) + " terms");
       std::vector<TrajectoryPtr> terms;
       for (size_t i = 0; i < t.size(); ++i)
         terms.push_back(read_trajectory(

@@ -17,7 +17,10 @@ class YamlReader {
  public:
   explicit YamlReader(std::string file) : file_(std::move(file)) {}
 
-  /// Parses a whole document (file contents already read); syntax errors are located.
+  /// Parses a whole file's text (already read). Syntax errors are located; so are a second
+  /// document (`---`), nesting deeper than limits::kMaxYamlDepth, more than
+  /// limits::kMaxYamlNodes nodes (alias expansion included), a key given twice in one mapping and a
+  /// key that is not a plain name.
   YAML::Node parse(const std::string& text) const;
 
   const std::string& file() const { return file_; }
@@ -25,6 +28,13 @@ class YamlReader {
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& field,
                          const std::string& what) const;
+  /// Fails at the deepest node of `root` along the dotted `field` (e.g. `plant.delay_samples`,
+  /// `elements[2].mass`) that exists: for checks made after the field was read.
+  [[noreturn]] void fail_at(const YAML::Node& root, const std::string& field,
+                            const std::string& what) const;
+  /// The line of the deepest key (or list entry) of `root` along the dotted path `field` that
+  /// exists.
+  static int line_of(const YAML::Node& root, const std::string& field);
 
   /// The child `key` of the mapping `map` (at path `path`); throws if missing.
   YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& path) const;
@@ -34,11 +44,13 @@ class YamlReader {
   void require_map(const YAML::Node& node, const std::string& path) const;
 
   /// A number: a YAML number, or a string expression of parameters (+ - * / ^, parentheses,
-  /// `pi`, sqrt(), e.g. "m_SU * L34^2 / 12").
+  /// `pi`, sqrt(), e.g. "m_SU * L34^2 / 12"). Finite and at most limits::kMaxNumber in size.
   double number(const YAML::Node& node, const std::string& path) const;
   double number(const YAML::Node& map, const std::string& key, const std::string& path,
                 double fallback) const;
-  int integer(const YAML::Node& node, const std::string& path) const;
+  /// A whole number in [lo, hi].
+  int integer(const YAML::Node& node, const std::string& path, int lo = -1000000000,
+              int hi = 1000000000) const;
   std::string string(const YAML::Node& node, const std::string& path) const;
   bool boolean(const YAML::Node& node, const std::string& path) const;
   /// A list of numbers; `size` < 0 accepts any length.
@@ -48,7 +60,9 @@ class YamlReader {
   /// Named constants usable in number expressions.
   void set_parameter(const std::string& name, double value) { params_[name] = value; }
   const std::map<std::string, double>& parameters() const { return params_; }
-  /// Reads a `parameters:` mapping (values may refer to earlier parameters).
+  /// Reads a `parameters:` mapping (values may refer to earlier parameters). A name must be an
+  /// identifier, not a reserved word (pi, sqrt), and not one already defined (a scenario may
+  /// add parameters to its model's, not change them).
   void read_parameters(const YAML::Node& node, const std::string& path);
 
   static std::string join(const std::string& path, const std::string& key) {

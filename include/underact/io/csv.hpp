@@ -20,13 +20,18 @@ struct InputSeries {
 /// Reads a CSV with a header `t,<input>,...` naming every input of the model exactly once (in
 /// any order). Throws underact::Error naming the file, line and column on a wrong or missing
 /// column, a non-numeric field, a short row or non-increasing time.
+/// The file is read up to limits::kMaxCsvBytes.
 InputSeries read_input_csv(const std::string& path, const Model& model);
+/// The same from the text of a file named `source`.
+InputSeries read_input_csv_text(const std::string& text, const std::string& source,
+                                const Model& model);
 
 /// Writes a CSV row by row, flushing every row so that a run that stops early keeps what it
-/// computed. Numbers are written with 17 significant digits.
+/// computed. Numbers are written with 17 significant digits. A row that cannot be written (a
+/// full disk) throws io::OutputError.
 class CsvWriter {
  public:
-  /// Opens (truncates) `path` and writes the header; throws underact::Error if it cannot.
+  /// Opens (truncates) `path` and writes the header; throws io::OutputError if it cannot.
   CsvWriter(const std::string& path, const std::vector<std::string>& header);
   /// Appends one row; `values` must have as many entries as the header.
   void row(const std::vector<double>& values);
@@ -35,6 +40,7 @@ class CsvWriter {
   const std::string& path() const { return path_; }
 
  private:
+  void flush();
   std::string path_;
   size_t columns_;
   std::ofstream out_;

@@ -9,14 +9,12 @@
 namespace underact::io {
 
 /// Loads and validates a model file. A scenario file whose `model:` key holds a mapping (the
-/// model inline) or a path (relative to the scenario file) is accepted too.
+/// model inline) or a path (relative to the scenario file; chains of such references are
+/// followed, cycles refused) is accepted too.
 /// Throws underact::Error naming the file, line and field of the first problem.
 Model load_model_file(const std::string& path);
 
 /// The same from YAML text; `source` names it in error messages.
 Model load_model_string(const std::string& yaml, const std::string& source = "<string>");
-
-/// Reads a whole text file; throws underact::Error if it cannot be read.
-std::string read_text_file(const std::string& path);
 
 }  // namespace underact::io

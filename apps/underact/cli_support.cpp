@@ -1,0 +1,124 @@
+#include "cli_support.hpp"
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "underact/error.hpp"
+#include "underact/io/text_file.hpp"
+#include "underact/limits.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace cli {
+
+long& max_rows() {
+  static long rows = underact::limits::kDefaultMaxRows;
+  return rows;
+}
+
+long checked_steps(double t0, double t1, double dt, const std::string& end_field,
+                   const std::string& step_field) {
+  using underact::Error;
+  if (!std::isfinite(dt)) throw Error("the time step must be finite", step_field);
+  if (!std::isfinite(t0) || !std::isfinite(t1))
+    throw Error("the time grid must be finite (start " + std::to_string(t0) + " s, end " +
+                    std::to_string(t1) + " s)",
+                end_field);
+  if (!(dt > 0.0)) throw Error("the time step must be positive", step_field);
+  if (!(t1 > t0)) throw Error("the end time must be after the start time", end_field);
+  if (dt > t1 - t0)
+    throw Error("the time step (" + std::to_string(dt) + " s) is longer than the run (" +
+                    std::to_string(t1 - t0) + " s)",
+                step_field);
+  const double rows = (t1 - t0) / dt + 1.0;
+  if (rows > double(max_rows())) {
+    const std::string& field = dt < 1e-4 ? step_field : end_field;
+    char b[160];
+    std::snprintf(b, sizeof b,
+                  "the run would write %.3g rows (%.6g s at %.3g s); the limit is %ld: raise it "
+                  "with --max-rows",
+                  rows, t1 - t0, dt, max_rows());
+    throw Error(b, field);
+  }
+  return std::lround(rows - 1.0);
+}
+
+void write_json(const std::string& path, const nlohmann::json& j) {
+  underact::io::write_text_file(path, j.dump(2) + "\n");
+  std::cout << "wrote " << path << "\n";
+}
+
+bool run_plot_script(const std::string& script, const std::vector<std::string>& args) {
+  if (const char* e = std::getenv("UNDERACT_NO_PLOTS"); e && std::string(e) == "1") return false;
+  fs::path p = fs::path(UNDERACT_SCRIPTS_DIR) / script;
+  if (!fs::exists(p)) p = fs::path(UNDERACT_INSTALLED_SCRIPTS_DIR) / script;
+  const std::string py = "/usr/bin/python3";
+  if (!fs::exists(py) || !fs::exists(p)) {
+    std::cerr << "underact: note: plots skipped (" << py << " or " << p << " not found)\n";
+    return false;
+  }
+  // argv for execve: the interpreter, the script, the arguments as they are
+  std::vector<std::string> argv_s{py, p.string()};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  pid_t pid = 0;
+  if (posix_spawn(&pid, py.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
+    std::cerr << "underact: note: plots skipped (could not start " << py << ")\n";
+    return false;
+  }
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::seconds(kPlotTimeoutSeconds);
+  int status = 0;
+  for (;;) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) return false;
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      std::cerr << "underact: note: plotting took longer than " << kPlotTimeoutSeconds
+                << " s and was stopped; the CSV results are complete\n";
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::cerr << "underact: note: plotting failed (is python3-matplotlib installed?); the CSV "
+                 "results are complete\n";
+    return false;
+  }
+  return true;
+}
+
+double parse_number(const std::string& text, const std::string& option) {
+  const char* b = text.c_str();
+  char* e = nullptr;
+  errno = 0;
+  const double v = std::strtod(b, &e);
+  if (e == b || *e != '\0' || errno == ERANGE || !std::isfinite(v))
+    throw underact::Error("not a finite number: '" + underact::excerpt(text) + "'", option);
+  return v;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+}  // namespace cli

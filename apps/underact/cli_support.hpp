@@ -1,0 +1,48 @@
+#pragma once
+// What every subcommand of the command-line tool shares: the bound on rows written, checked
+// writing of summaries, plots drawn by a child process, and the reading of numbers from the
+// command line.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace cli {
+
+/// Exit codes of the tool (docs/reliability.md).
+enum ExitCode {
+  kOk = 0,           ///< success
+  kRunFailed = 1,    ///< the run failed physically (slack cable, divergence, ...); rows kept
+  kBadInput = 2,     ///< a model, scenario, trajectory or CSV file, or the command line
+  kOutputError = 3,  ///< results could not be written (full disk, not a directory, ...)
+  kInternal = 4,     ///< an unexpected failure (out of memory, a bug)
+};
+
+/// The most rows one command may write to one CSV file (`--max-rows`).
+long& max_rows();
+
+/// Throws underact::Error when a time grid from t0 to t1 with step dt would write more than
+/// max_rows() rows, or is not a grid at all (non-finite, dt <= 0, t1 <= t0, dt longer than the
+/// span). The error names `step_field` when the step is the odd one out (dt <= 0, or below
+/// 0.1 ms in a grid too long), else `end_field`. Returns the number of steps (rows - 1).
+long checked_steps(double t0, double t1, double dt, const std::string& end_field,
+                   const std::string& step_field);
+
+/// Writes a JSON object to `path` (checked: io::OutputError) and says so on stdout.
+void write_json(const std::string& path, const nlohmann::json& j);
+
+/// Runs a plotting script from scripts/ with /usr/bin/python3 and these arguments, as a child
+/// process started without a shell (no argument is ever interpreted) and stopped after
+/// kPlotTimeoutSeconds. A missing interpreter or matplotlib, a failure or a timeout cost the
+/// pictures, never the results: a note is printed and false returned. UNDERACT_NO_PLOTS=1
+/// skips them.
+bool run_plot_script(const std::string& script, const std::vector<std::string>& args);
+inline constexpr int kPlotTimeoutSeconds = 300;
+
+/// A finite number from a command-line value (the whole text must be the number); throws
+/// underact::Error naming `option`.
+double parse_number(const std::string& text, const std::string& option);
+
+/// "a, b, c"
+std::string join(const std::vector<std::string>& v);
+
+}  // namespace cli

@@ -1,0 +1,51 @@
+#pragma once
+/// \file io/control_scenario.hpp
+/// Control scenario files (docs/scenario_format.md): a model with its task, controller, plant,
+/// run and optional reference and stability sections.
+
+#include <memory>
+#include <string>
+
+#include "underact/closed_loop.hpp"
+#include "underact/inverse_dynamics.hpp"
+#include "underact/task.hpp"
+
+namespace underact::io {
+
+/// A control scenario: the model (inline, or `model: file.yaml`) with `task`, `controller`,
+/// `plant`, `run`, and optional `reference` and `stability` sections (docs/scenario_format.md).
+struct ControlScenario {
+  std::string name, file;
+  std::shared_ptr<const Model> model;        ///< the controller's model
+  std::shared_ptr<const Model> plant_model;  ///< the plant's (the same unless `plant.model`)
+  Task task;
+  std::string formulation = "partitioned";  ///< or "full"
+  double dt = 0.01, t_start = 0.0;
+  Gains gains;
+  NewtonSettings newton;
+  SimulatorSettings plant;
+  Eigen::VectorXd initial_offset;  ///< added to the plant's initial positions (n), m
+  ClosedLoopSettings loop;
+  /// Closed-form reference of the climber coordinate (paper Fig. 5a): the double and single
+  /// pendulum models along the task's x, z, h_cc outputs.
+  struct Reference {
+    bool enabled = false;
+    int climber = -1;               ///< coordinate index
+    int x = -1, z = -1, h_cc = -1;  ///< output indices
+    double m_su = 0.0, m_cc = 0.0, g = 9.81;
+  } reference;
+  /// Constant outputs of the resting reference for `stability` (default p(t_start)).
+  Eigen::VectorXd stability_outputs;
+};
+
+/// Loads a control scenario; throws underact::Error naming file, line and field.
+ControlScenario load_control_scenario(const std::string& path);
+/// The same from the text of a file named `source` (`model:` and `plant.model` references are
+/// resolved relative to it).
+ControlScenario load_control_scenario_text(const std::string& text, const std::string& source);
+
+/// A solver of the scenario's formulation for the given task and gains.
+std::unique_ptr<InverseDynamicsSolver> make_solver(const ControlScenario& s, const Task& task,
+                                                   const Gains& gains, double dt);
+
+}  // namespace underact::io

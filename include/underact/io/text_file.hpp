@@ -1,0 +1,38 @@
+#pragma once
+/// \file io/text_file.hpp
+/// Bounded, checked reading and writing of whole text files.
+
+#include <cstddef>
+#include <string>
+
+#include "underact/error.hpp"
+#include "underact/limits.hpp"
+
+namespace underact::io {
+
+/// Results could not be written (a full disk, a missing directory, no permission): an
+/// underact::Error of its own kind, so that a tool can tell it from bad input.
+class OutputError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// Reads a whole text file of at most `max_bytes`. Throws underact::Error naming the file when it
+/// cannot be opened (with the system's reason), is a directory, is larger than `max_bytes`
+/// (`/dev/zero` included: it is read no further than the limit) or holds a NUL byte.
+std::string read_text_file(const std::string& path, std::size_t max_bytes = limits::kMaxFileBytes);
+
+/// Writes `text` to `path`, replacing it. Throws OutputError naming the file and the system's
+/// reason when it cannot be written completely (a full disk, /dev/full, a directory, no
+/// permission).
+void write_text_file(const std::string& path, const std::string& text);
+
+/// Creates the directory `dir` (and its parents) for results; throws OutputError when it cannot,
+/// or when `dir` exists and is not a directory.
+void make_output_directory(const std::string& dir);
+
+/// `what` with the reason of the last failed system call (errno), e.g. "cannot write file (No
+/// space left on device)".
+std::string system_reason(const char* what);
+
+}  // namespace underact::io

@@ -1,0 +1,381 @@
+#include "underact/io/control_scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "model_document.hpp"
+#include "trajectory_yaml.hpp"
+#include "underact/io/model_yaml.hpp"
+#include "underact/io/text_file.hpp"
+#include "underact/limits.hpp"
+#include "underact/linear_expr.hpp"
+#include "yaml_reader.hpp"
+
+namespace underact::io {
+namespace {
+
+Eigen::MatrixXd read_matrix(const YamlReader& r, const YAML::Node& n, const std::string& path,
+                            int rows, int cols) {
+  if (!n.IsSequence() || static_cast<int>(n.size()) != rows)
+    r.fail(n, path, "expected " + std::to_string(rows) + " rows of " + std::to_string(cols));
+  Eigen::MatrixXd M(rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    const auto row = r.numbers(n[i], YamlReader::index(path, i), cols);
+    for (int j = 0; j < cols; ++j) M(i, j) = row[j];
+  }
+  return M;
+}
+
+Eigen::VectorXd read_vector(const YamlReader& r, const YAML::Node& n, const std::string& path) {
+  if (n.IsScalar()) return Eigen::VectorXd::Constant(1, r.number(n, path));
+  const auto v = r.numbers(n, path, -1);
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+int output_index(const Model& m, const std::string& name) {
+  for (int i = 0; i < m.output_count(); ++i)
+    if (m.outputs()[i].name == name) return i;
+  return -1;
+}
+
+// A position or length read from a scenario: within limits::kMaxPosition.
+double position(const YamlReader& r, const YAML::Node& n, const std::string& path) {
+  const double v = r.number(n, path);
+  if (std::abs(v) > limits::kMaxPosition)
+    r.fail(n, path, "a position beyond 1e6 m (got " + excerpt(n.Scalar()) + ")");
+  return v;
+}
+
+void read_task(const YamlReader& r, const YAML::Node& root, const Model& model, Task& task) {
+  const YAML::Node node = r.require(root, "task", "");
+  r.check_keys(node, {"outputs", "controlled"}, "task");
+  const YAML::Node outs = r.require(node, "outputs", "task");
+  r.require_map(outs, "task.outputs");
+  task.outputs.assign(model.output_count(), nullptr);
+  for (auto it = outs.begin(); it != outs.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    const int k = output_index(model, key);
+    if (k < 0) r.fail(it->first, "task.outputs." + excerpt(key), "not a servo output of the model");
+    task.outputs[k] = read_trajectory(r, it->second, "task.outputs." + key);
+  }
+  for (int k = 0; k < model.output_count(); ++k)
+    if (!task.outputs[k])
+      r.fail(outs, "task.outputs." + model.outputs()[k].name, "missing desired trajectory");
+  const YAML::Node c = node["controlled"];
+  if (!c.IsDefined()) return;
+  r.require_map(c, "task.controlled");
+  const int no = model.output_count();
+  std::vector<Eigen::VectorXd> rows;
+  std::vector<double> offs;
+  for (auto it = c.begin(); it != c.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    const std::string field = "task.controlled." + excerpt(key);
+    const int i = model.coordinate_index(key);
+    if (i < 0) r.fail(it->first, field, "not a coordinate of the model");
+    const std::string expr = r.string(it->second, field);
+    NameResolver res = [&](const std::string& name, LinearForm& f) {
+      f.coefficients = Eigen::VectorXd::Zero(no);
+      f.constant = 0.0;
+      const int k = output_index(model, name);
+      if (k >= 0) {
+        f.coefficients[k] = 1.0;
+        return true;
+      }
+      auto p = r.parameters().find(name);
+      if (p == r.parameters().end()) return false;
+      f.constant = p->second;
+      return true;
+    };
+    try {
+      const LinearForm f = parse_linear_expression(expr, no, res);
+      rows.push_back(f.coefficients);
+      offs.push_back(f.constant);
+    } catch (const Error& e) {
+      r.fail(it->second, field, e.description() + " (use servo output names and parameters)");
+    }
+    task.controlled.push_back(i);
+  }
+  task.C.resize(static_cast<Eigen::Index>(rows.size()), no);
+  task.c0.resize(static_cast<Eigen::Index>(rows.size()));
+  for (size_t i = 0; i < rows.size(); ++i) {
+    task.C.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
+    task.c0[static_cast<Eigen::Index>(i)] = offs[i];
+  }
+}
+
+// H0 = H(q) at `gains.configuration`: `initial` (the model's initial positions, the default) or
+// a mapping of coordinate positions (the others initial).
+Eigen::VectorXd gain_configuration(const YamlReader& r, const YAML::Node& g, const Model& model) {
+  Eigen::VectorXd q = model.initial_positions();
+  const YAML::Node c = g["configuration"];
+  const std::string path = "controller.gains.configuration";
+  if (!c.IsDefined()) return q;
+  if (c.IsScalar()) {
+    if (c.Scalar() != "initial")
+      r.fail(c, path, "expected 'initial' or a mapping of coordinate positions");
+    return q;
+  }
+  r.require_map(c, path);
+  for (auto it = c.begin(); it != c.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    const int i = model.coordinate_index(key);
+    if (i < 0) r.fail(it->first, path + "." + excerpt(key), "not a coordinate of the model");
+    q[i] = position(r, it->second, path + "." + key);
+  }
+  return q;
+}
+
+void read_controller(const YamlReader& r, const YAML::Node& root, const Model& model,
+                     ControlScenario& s) {
+  const int n = model.n();
+  const YAML::Node ctl = r.require(root, "controller", "");
+  r.check_keys(ctl, {"formulation", "dt", "gains", "newton"}, "controller");
+  if (ctl["formulation"].IsDefined())
+    s.formulation = r.string(ctl["formulation"], "controller.formulation");
+  if (s.formulation != "partitioned" && s.formulation != "full")
+    r.fail(ctl["formulation"], "controller.formulation", "must be partitioned or full");
+  if (s.formulation == "partitioned" && s.task.controlled.empty())
+    r.fail(root["task"], "task.controlled",
+           "the partitioned formulation needs the controlled coordinates");
+  s.dt = r.number(ctl, "dt", "controller", 0.01);
+  if (!(s.dt > 0.0)) r.fail(ctl["dt"], "controller.dt", "must be positive");
+  const YAML::Node g = r.require(ctl, "gains", "controller");
+  r.check_keys(g, {"P", "D", "K_tilde", "configuration", "K_P", "K_D"}, "controller.gains");
+  if (g["K_P"].IsDefined() || g["K_D"].IsDefined()) {
+    for (const char* k : {"P", "D", "K_tilde", "configuration"})
+      if (g[k].IsDefined())
+        r.fail(g[k], std::string("controller.gains.") + k,
+               "give either K_P and K_D, or P, D and K_tilde, not both");
+    s.gains.K_P =
+        read_matrix(r, r.require(g, "K_P", "controller.gains"), "controller.gains.K_P", n, n);
+    s.gains.K_D =
+        read_matrix(r, r.require(g, "K_D", "controller.gains"), "controller.gains.K_D", n, n);
+  } else {
+    const Eigen::MatrixXd Kt = read_matrix(r, r.require(g, "K_tilde", "controller.gains"),
+                                           "controller.gains.K_tilde", model.l(), n);
+    const Eigen::VectorXd P =
+        read_vector(r, r.require(g, "P", "controller.gains"), "controller.gains.P");
+    const Eigen::VectorXd D =
+        read_vector(r, r.require(g, "D", "controller.gains"), "controller.gains.D");
+    try {
+      s.gains = gains_from_ktilde(model, gain_configuration(r, g, model), P, D, Kt);
+    } catch (const Error& e) {
+      if (!e.file().empty()) throw;
+      r.fail_at(root, e.field(), e.description());
+    }
+  }
+  const YAML::Node nw = ctl["newton"];
+  if (!nw.IsDefined()) return;
+  const std::string np = "controller.newton";
+  r.check_keys(nw,
+               {"max_iterations", "tolerance", "step_tolerance", "svd_rcond", "svd_truncation",
+                "scaling", "reuse_jacobian", "reuse_contraction", "linear_solver"},
+               np);
+  if (nw["max_iterations"].IsDefined())
+    s.newton.max_iterations = r.integer(nw["max_iterations"], np + ".max_iterations", 1, 1000);
+  s.newton.tolerance = r.number(nw, "tolerance", np, s.newton.tolerance);
+  s.newton.step_tolerance = r.number(nw, "step_tolerance", np, s.newton.step_tolerance);
+  s.newton.svd_rcond = r.number(nw, "svd_rcond", np, s.newton.svd_rcond);
+  s.newton.svd_truncation = r.number(nw, "svd_truncation", np, s.newton.svd_truncation);
+  if (nw["scaling"].IsDefined()) s.newton.scaling = r.boolean(nw["scaling"], np + ".scaling");
+  if (nw["reuse_jacobian"].IsDefined())
+    s.newton.reuse_jacobian = r.boolean(nw["reuse_jacobian"], np + ".reuse_jacobian");
+  s.newton.reuse_contraction = r.number(nw, "reuse_contraction", np, s.newton.reuse_contraction);
+  if (nw["linear_solver"].IsDefined()) {
+    const std::string ls = r.string(nw["linear_solver"], np + ".linear_solver");
+    if (ls != "dense" && ls != "sparse")
+      r.fail(nw["linear_solver"], np + ".linear_solver", "must be dense or sparse");
+    s.newton.linear_solver = ls == "sparse" ? LinearSolver::Sparse : LinearSolver::Dense;
+    if (s.newton.linear_solver == LinearSolver::Sparse && s.formulation != "full")
+      r.fail(nw["linear_solver"], np + ".linear_solver",
+             "the sparse linear solver needs formulation: full");
+  }
+  try {
+    s.newton.validate();
+  } catch (const Error& e) {
+    r.fail_at(root, e.field(), e.description());
+  }
+}
+
+void read_plant(const YamlReader& r, const YAML::Node& root, const Model& model,
+                ControlScenario& s) {
+  s.initial_offset = Eigen::VectorXd::Zero(model.n());
+  s.plant_model = s.model;
+  const YAML::Node pl = root["plant"];
+  if (!pl.IsDefined()) return;
+  r.check_keys(pl,
+               {"model", "integrator", "substeps", "rtol", "atol", "alpha", "beta",
+                "initial_offset", "measurement_noise", "delay_samples"},
+               "plant");
+  if (pl["model"].IsDefined()) {
+    const auto other =
+        (std::filesystem::path(s.file).parent_path() / r.string(pl["model"], "plant.model"))
+            .string();
+    try {
+      s.plant_model = std::make_shared<Model>(load_model_file(other));
+    } catch (const Error& e) {
+      if (e.line() > 0) throw;  // a problem inside the plant's model file
+      r.fail(pl["model"], "plant.model",
+             "the plant model file '" + other + "': " + e.description());
+    }
+    if (s.plant_model->coordinate_names() != model.coordinate_names() ||
+        s.plant_model->input_names() != model.input_names())
+      r.fail(pl["model"], "plant.model",
+             "the plant model must have the controller model's coordinates and inputs");
+  }
+  if (pl["integrator"].IsDefined()) {
+    const std::string in = r.string(pl["integrator"], "plant.integrator");
+    if (in == "rk4")
+      s.plant.integrator = Integrator::RK4;
+    else if (in == "dopri45")
+      s.plant.integrator = Integrator::DormandPrince45;
+    else
+      r.fail(pl["integrator"], "plant.integrator", "must be rk4 or dopri45");
+  }
+  if (pl["substeps"].IsDefined())
+    s.plant.substeps = r.integer(pl["substeps"], "plant.substeps", 1, limits::kMaxSubsteps);
+  s.plant.rtol = r.number(pl, "rtol", "plant", s.plant.rtol);
+  s.plant.atol = r.number(pl, "atol", "plant", s.plant.atol);
+  s.plant.alpha = r.number(pl, "alpha", "plant", s.plant.alpha);
+  s.plant.beta = r.number(pl, "beta", "plant", s.plant.beta);
+  try {
+    s.plant.validate();
+  } catch (const Error& e) {
+    r.fail_at(root, e.field(), e.description());
+  }
+  if (const YAML::Node off = pl["initial_offset"]; off.IsDefined()) {
+    r.require_map(off, "plant.initial_offset");
+    for (auto it = off.begin(); it != off.end(); ++it) {
+      const std::string key = it->first.Scalar();
+      const int i = model.coordinate_index(key);
+      if (i < 0)
+        r.fail(it->first, "plant.initial_offset." + excerpt(key), "not a coordinate of the model");
+      s.initial_offset[i] = position(r, it->second, "plant.initial_offset." + key);
+    }
+  }
+  if (const YAML::Node nz = pl["measurement_noise"]; nz.IsDefined()) {
+    const std::string np = "plant.measurement_noise";
+    r.check_keys(nz, {"position", "velocity", "seed"}, np);
+    s.loop.position_noise = r.number(nz, "position", np, 0.0);
+    s.loop.velocity_noise = r.number(nz, "velocity", np, 0.0);
+    if (nz["seed"].IsDefined())
+      s.loop.seed = static_cast<unsigned>(r.integer(nz["seed"], np + ".seed", 0, 2147483647));
+  }
+  if (pl["delay_samples"].IsDefined())
+    s.loop.delay_samples = r.integer(pl["delay_samples"], "plant.delay_samples");
+}
+
+void read_reference(const YamlReader& r, const YAML::Node& root, const Model& model,
+                    ControlScenario& s) {
+  const YAML::Node ref = root["reference"];
+  if (!ref.IsDefined()) return;
+  r.check_keys(ref, {"closed_form"}, "reference");
+  const YAML::Node cf = r.require(ref, "closed_form", "reference");
+  const std::string base = "reference.closed_form";
+  r.check_keys(cf, {"climber", "x", "z", "h_cc", "m_su", "m_cc", "g"}, base);
+  auto& R = s.reference;
+  R.enabled = true;
+  R.climber = model.coordinate_index(r.string(r.require(cf, "climber", base), base + ".climber"));
+  if (R.climber < 0) r.fail(cf["climber"], base + ".climber", "not a coordinate of the model");
+  auto out = [&](const char* key) {
+    const int k = output_index(model, r.string(r.require(cf, key, base), base + "." + key));
+    if (k < 0) r.fail(cf[key], base + "." + key, "not a servo output of the model");
+    return k;
+  };
+  R.x = out("x");
+  R.z = out("z");
+  R.h_cc = out("h_cc");
+  auto positive = [&](const YAML::Node& n, const std::string& path) {
+    const double v = r.number(n, path);
+    if (!(v > 0.0)) r.fail(n, path, "must be positive (got " + excerpt(n.Scalar()) + ")");
+    return v;
+  };
+  R.m_su = positive(r.require(cf, "m_su", base), base + ".m_su");
+  R.m_cc = positive(r.require(cf, "m_cc", base), base + ".m_cc");
+  R.g = cf["g"].IsDefined() ? positive(cf["g"], base + ".g") : 9.81;
+}
+
+ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
+  ControlScenario s;
+  s.file = file;
+  const YamlReader& r = doc.reader;
+  const YAML::Node& root = doc.root;
+  if (root["model"].IsDefined())
+    r.check_keys(root,
+                 {"name", "description", "units", "parameters", "model", "task", "controller",
+                  "plant", "run", "reference", "stability"},
+                 "");
+  s.model = std::make_shared<Model>(std::move(doc.model));
+  const Model& model = *s.model;
+  // A parameter named like a servo output would make task.controlled ambiguous.
+  for (const auto& o : model.outputs())
+    if (r.parameters().count(o.name))
+      r.fail_at(root, "parameters." + o.name,
+                "names the servo output '" + o.name +
+                    "' too: task.controlled could not tell them "
+                    "apart; rename the parameter");
+  s.name = root["name"].IsDefined() ? r.string(root["name"], "name") : model.name();
+  read_task(r, root, model, s.task);
+  read_controller(r, root, model, s);
+  read_plant(r, root, model, s);
+  if (const YAML::Node run = root["run"]; run.IsDefined()) {
+    r.check_keys(run, {"t_start", "t_end", "divergence_limit"}, "run");
+    s.t_start = r.number(run, "t_start", "run", 0.0);
+    s.loop.t_end = r.number(run, "t_end", "run", s.loop.t_end);
+    s.loop.divergence_limit = r.number(run, "divergence_limit", "run", s.loop.divergence_limit);
+  }
+  if (!(s.loop.t_end > s.t_start))
+    r.fail_at(root, "run.t_end",
+              "the end time (" + std::to_string(s.loop.t_end) + " s) must be after t_start (" +
+                  std::to_string(s.t_start) + " s)");
+  if (s.dt > s.loop.t_end - s.t_start)
+    r.fail_at(root, "controller.dt",
+              "the sampling period (" + std::to_string(s.dt) + " s) is longer than the run (" +
+                  std::to_string(s.loop.t_end - s.t_start) + " s)");
+  try {
+    s.loop.validate();
+  } catch (const Error& e) {
+    r.fail_at(root, e.field(), e.description());
+  }
+  read_reference(r, root, model, s);
+  // ---- stability reference
+  s.stability_outputs.resize(model.output_count());
+  s.task.desired_outputs(s.t_start, 0, s.stability_outputs);
+  if (const YAML::Node st = root["stability"]; st.IsDefined()) {
+    r.check_keys(st, {"outputs"}, "stability");
+    if (const YAML::Node o = st["outputs"]; o.IsDefined()) {
+      r.require_map(o, "stability.outputs");
+      for (auto it = o.begin(); it != o.end(); ++it) {
+        const std::string key = "stability.outputs." + excerpt(it->first.Scalar());
+        const int k = output_index(model, it->first.Scalar());
+        if (k < 0) r.fail(it->first, key, "not a servo output");
+        s.stability_outputs[k] = position(r, it->second, key);
+      }
+    }
+  }
+  try {
+    s.task.validate(model, s.formulation == "partitioned");
+  } catch (const Error& e) {
+    r.fail_at(root, e.field(), e.description());
+  }
+  return s;
+}
+
+}  // namespace
+
+ControlScenario load_control_scenario(const std::string& file) {
+  return read_scenario(load_model_document(file), file);
+}
+
+ControlScenario load_control_scenario_text(const std::string& text, const std::string& source) {
+  return read_scenario(load_model_text(text, source), source);
+}
+
+std::unique_ptr<InverseDynamicsSolver> make_solver(const ControlScenario& s, const Task& task,
+                                                   const Gains& gains, double dt) {
+  if (s.formulation == "full")
+    return std::make_unique<FullInverseDynamics>(*s.model, task, gains, dt, s.newton);
+  return std::make_unique<PartitionedInverseDynamics>(*s.model, task, gains, dt, s.newton);
+}
+
+}  // namespace underact::io
