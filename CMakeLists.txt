@@ -5,6 +5,7 @@ option(UNDERACT_BUILD_TESTS "Build the test suite" ON)
 option(UNDERACT_BUILD_CLI "Build the underact command-line tool" ON)
 option(UNDERACT_BUILD_BENCHMARKS "Build the Google Benchmark targets in bench/" OFF)
 option(UNDERACT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(UNDERACT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; sanitizers on)" OFF)
 option(UNDERACT_EIGEN_MALLOC_CHECK "Define EIGEN_RUNTIME_NO_MALLOC (the allocation fence of the tests)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -25,6 +26,15 @@ set(UNDERACT_WARNINGS -Wall -Wextra -Wpedantic)
 if(UNDERACT_SANITIZE)
   # -O1 as the ASan documentation recommends for speed; asserts stay on (Debug, no NDEBUG).
   add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(UNDERACT_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "UNDERACT_BUILD_FUZZERS needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  # coverage for libFuzzer in every object; ASan and UBSan abort on the first finding
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -78,6 +88,10 @@ endif()
 
 if(UNDERACT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(UNDERACT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # Install rules and the exported CMake package (find_package(underact)).

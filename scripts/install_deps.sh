@@ -2,7 +2,8 @@
 # Installs the Debian packages underact needs, only those that are missing.
 set -euo pipefail
 pkgs=(cmake g++ make libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-      libgtest-dev libbenchmark-dev python3-matplotlib python3-numpy)
+      libgtest-dev libbenchmark-dev python3-matplotlib python3-numpy
+      clang-14 libclang-rt-14-dev libfuzzer-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -45,12 +45,15 @@ StabilityResult analyse_stability(InverseDynamicsSolver& ctrl, Simulator& plant,
     ctrl.set_memory(t0, mem_ref + x.tail(nm), z_ref);
     const Status s = ctrl.step(q, v);
     if (s != Status::Ok && s != Status::SlackCable)
-      throw Error(std::string("controller step failed in the linearisation (") + to_string(s) + ")",
+      throw Error(std::string("the controller step failed (") + to_string(s) +
+                      ") while linearising the closed loop about the resting reference",
                   "stability");
     // project the perturbed state on the manifold before integrating (first-order exact)
     plant.reset(q, v, t0, true);
-    if (plant.advance(ctrl.u(), dt) != Status::Ok)
-      throw Error("plant step failed in the linearisation", "stability");
+    if (const Status ps = plant.advance(ctrl.u(), dt); ps != Status::Ok)
+      throw Error(std::string("the plant's integration failed (") + to_string(ps) +
+                      ") while linearising the closed loop: check the plant's settings",
+                  "plant");
     out.resize(D);
     out.head(d) = N.transpose() * (plant.q() - q_ref);
     out.segment(d, d) = N.transpose() * plant.v();

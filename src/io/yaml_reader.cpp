@@ -1,11 +1,13 @@
 #include "yaml_reader.hpp"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
+#include <sstream>
 
 #include "underact/limits.hpp"
 
@@ -54,6 +56,55 @@ class TreeCheck {
   const YamlReader& r_;
   long count_ = 0;
 };
+
+// Counts the nodes of one document (events of yaml-cpp's parser) and notes where it starts.
+class DocumentProbe : public YAML::EventHandler {
+ public:
+  int nodes = 0, line = 0;
+  void OnDocumentStart(const YAML::Mark& m) override { line = m.line + 1; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { note(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { note(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    note(m);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    note(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    note(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void note(const YAML::Mark& m) {
+    if (nodes++ == 0) line = m.line + 1;
+  }
+};
+
+// The line where a second document with content starts, or 0. yaml-cpp 0.7's LoadAll never
+// returns on some malformed inputs (its parser keeps reporting empty documents), so the first
+// document is loaded alone and the parser is asked for at most one more, only when the text
+// has a document marker at the start of a line.
+int second_document_line(const std::string& text) {
+  const bool marker = text.rfind("---", 0) == 0 || text.rfind("...", 0) == 0 ||
+                      text.find("\n---") != std::string::npos ||
+                      text.find("\n...") != std::string::npos;
+  if (!marker) return 0;
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentProbe first, second;
+    if (!parser.HandleNextDocument(first) || !parser.HandleNextDocument(second)) return 0;
+    return second.nodes > 0 ? std::max(second.line, 1) : 0;
+  } catch (const YAML::Exception&) {
+    return 0;  // what follows the first document is malformed: not a document
+  }
+}
 
 // Recursive-descent evaluator for number expressions; the nesting depth is bounded.
 class Expr {
@@ -169,20 +220,19 @@ class Expr {
 }  // namespace
 
 YAML::Node YamlReader::parse(const std::string& text) const {
-  std::vector<YAML::Node> docs;
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    root = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
     throw Error("nested deeper than " + std::to_string(limits::kMaxYamlDepth) + " levels", "",
                 file_, e.mark.is_null() ? 0 : e.mark.line + 1);
   } catch (const YAML::ParserException& e) {
     throw Error("malformed YAML: " + e.msg, "", file_, e.mark.is_null() ? 0 : e.mark.line + 1);
   }
-  if (docs.size() > 1)
-    fail(docs[1], "",
-         "a second YAML document ('---'): a file holds one model or scenario, its first "
-         "document");
-  YAML::Node root = docs.empty() ? YAML::Node() : docs[0];
+  if (const int line = second_document_line(text); line > 0)
+    throw Error(
+        "a second YAML document ('---'): a file holds one model or scenario, its first document",
+        "", file_, line);
   TreeCheck(*this).walk(root, "", 0);
   return root;
 }

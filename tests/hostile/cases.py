@@ -357,6 +357,13 @@ case("cli_help", K, ["--help"], rc=0, words="Subcommands")
 case("initialisation_fails_located", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "    tilt: 0\n", "    tilt: 5\n")},
      where=("m.yaml", "task:", "task"), words="consistent initialisation did not converge")
+case("stability_plant_fails_located", K, ["stability", "m.yaml"],
+     {"m.yaml": edit(ACRO, "  integrator: rk4", "  integrator: dopri45\n  rtol: 1e-300\n  atol: 1e-300")},
+     where=("m.yaml", "plant:", "plant"), words="the plant's integration failed \\(non_finite\\)")
+case("simulate_plant_fails_keeps_rows", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(SHORT, "  integrator: rk4", "  integrator: dopri45\n  rtol: 1e-300\n  atol: 1e-300")},
+     rc=1, words="plant integration failed \\(non_finite\\) at t = 0 s",
+     check=rows_kept("out/timeseries.csv", 0))
 case("massless_point_located", K, ["check", "m.yaml"],
      {"m.yaml": TINY + "  - {kind: point, name: B, coordinates: [u, w]}\n"},
      where=("m.yaml", "name: B", "elements[1]"), words="'u' and 'w'.*carries no inertia")
@@ -470,6 +477,13 @@ case("trajectory_missing_field", K, ["inverse", "m.yaml", "-o", "out"],
      where=("m.yaml", "kind: atan_step", "task.outputs.x.amplitude"), words="missing required field")
 
 K = "malformed: model and scenario files"
+FUZZ = os.path.join(HERE, "..", "data", "fuzz")
+with open(os.path.join(FUZZ, "yaml_endless_documents.yaml"), "rb") as f:
+    ENDLESS = f.read()  # found by fuzz_model: yaml-cpp's LoadAll never returned on it
+case("fuzz_endless_documents_model", K, ["check", "m.yaml"], {"m.yaml": ENDLESS},
+     where=("m.yaml", 1, None), words="expected a mapping")
+case("fuzz_endless_documents_scenario", K, ["simulate", "m.yaml", "-o", "out"], {"m.yaml": ENDLESS},
+     where=("m.yaml", 1, None), words="expected a mapping")
 case("nul_byte_in_model", K, ["check", "m.yaml"], {"m.yaml": b"dimension: 2\nelements: []\x00\n"},
      where=("m.yaml", 2, None), words="not a text file")
 case("empty_model", K, ["check", "m.yaml"], {"m.yaml": ""}, where=("m.yaml", None, None),

@@ -1,0 +1,25 @@
+// Fuzz target: the scenario loaders. The first byte picks the control scenario loader (even) or
+// the closed-form one (odd); the rest is the file's text. `model:` references resolve inside a
+// directory that does not exist.
+#include "fuzz_common.hpp"
+#include "underact/error.hpp"
+#include "underact/io/closed_form_scenario.hpp"
+#include "underact/io/control_scenario.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size < 1) return 0;
+  const std::string text = fuzz::text(data + 1, size - 1);
+  if (fuzz::names_system_files(text)) return 0;
+  const std::string source = "/nonexistent-fuzz-dir/scenario.yaml";
+  try {
+    if (data[0] % 2 == 0) {
+      const auto s = underact::io::load_control_scenario_text(text, source);
+      (void)s.dt;
+    } else {
+      const auto s = underact::io::load_closed_form_scenario_text(text, source);
+      (void)s.dt;
+    }
+  } catch (const underact::Error&) {
+  }
+  return 0;
+}
