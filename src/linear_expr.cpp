@@ -43,7 +43,6 @@ class Parser {
   static bool is_constant(const LinearForm& f) { return f.coefficients.isZero(0.0); }
 
   LinearForm expr() {
-    Nest guard(*this);
     LinearForm f = term();
     for (;;) {
       skip();
@@ -96,13 +95,14 @@ class Parser {
     }
   }
 
+  // One level of nesting each: a parenthesis, a sign.
   LinearForm factor() {
-    Nest guard(*this);
     skip();
     if (pos_ >= s_.size()) fail("expression ends early");
     const char c = s_[pos_];
     if (c == '+' || c == '-') {
       ++pos_;
+      Nest guard(*this);
       LinearForm f = factor();
       if (c == '-') {
         f.coefficients = -f.coefficients;
@@ -112,6 +112,7 @@ class Parser {
     }
     if (c == '(') {
       ++pos_;
+      Nest guard(*this);
       LinearForm f = expr();
       skip();
       if (pos_ >= s_.size() || s_[pos_] != ')') fail("missing ')'");

@@ -2,11 +2,16 @@
 // (the asan preset runs these too).
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <tuple>
+
 #include "helpers.hpp"
 #include "underact/builder.hpp"
 #include "underact/error.hpp"
+#include "underact/io/control_scenario.hpp"
 #include "underact/io/csv.hpp"
 #include "underact/io/model_yaml.hpp"
+#include "underact/io/text_file.hpp"
 
 using namespace underact;
 
@@ -81,11 +86,6 @@ TEST(BadInput, CableBetweenCoincidentPoints) {
   expect_located(load_error("cable_coincident.yaml"), "cable_coincident.yaml", 7, "elements[2]",
                  "coincide at the initial configuration");
 }
-TEST(BadInput, MissingFile) {
-  const Error e = load_error("does_not_exist.yaml");
-  EXPECT_NE(std::string(e.what()).find("cannot open file"), std::string::npos);
-}
-
 TEST(BadInput, MoreModelMistakes) {
   // typo in a field name
   expect_located(string_error(std::string(kHeader) +
@@ -197,4 +197,151 @@ TEST(ModelYaml, DrivingConstraintsFromTheFile) {
                               "  - {kind: coordinate_drive, name: d, coordinate: x,\n"
                               "     trajectory: {kind: ramp, value: 1}}\n"),
                  "inline.yaml", 6, "elements[1].trajectory.slope", "missing required field");
+}
+
+// ---- hostile input at the library's interfaces (the CLI cases are in tests/hostile/)
+
+TEST(HostileInput, ExpressionNestingIsBoundedAtTheStatedDepth) {
+  auto nested = [](int levels, const std::string& core) {
+    return std::string(levels, '(') + core + std::string(levels, ')');
+  };
+  // 200 levels of parentheses evaluate, 201 are refused, in numbers and in output expressions
+  EXPECT_NO_THROW(io::load_model_string(
+      "dimension: 2\nparameters: {a: \"" + nested(200, "2") + "\"}\nelements:\n" +
+      "  - {kind: point, name: A, coordinates: [x, z], mass: a}\n"));
+  const Error e =
+      string_error("dimension: 2\nparameters: {a: \"" + nested(201, "2") + "\"}\nelements: []\n");
+  expect_located(e, "inline.yaml", 2, "parameters.a", "nested deeper than 200 levels");
+  const std::string pt = "  - {kind: point, name: A, coordinates: [x, z], mass: 1}\n";
+  EXPECT_NO_THROW(io::load_model_string(std::string(kHeader) + pt + "outputs: {h: \"" +
+                                        nested(200, "x") + "\"}\n"));
+  expect_located(
+      string_error(std::string(kHeader) + pt + "outputs: {h: \"" + nested(201, "x") + "\"}\n"),
+      "inline.yaml", 5, "outputs.h", "nested deeper than 200 levels");
+  // signs nest too
+  expect_located(string_error("dimension: 2\nparameters: {a: \"" + std::string(201, '-') +
+                              "1\"}\nelements: []\n"),
+                 "inline.yaml", 2, "parameters.a", "nested deeper than 200 levels");
+}
+
+TEST(HostileInput, MissingFileMessageNamesThePath) {
+  const std::string path = test::data("bad/does_not_exist.yaml");
+  try {
+    io::load_model_file(path);
+    FAIL() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(std::string(e.what()).find(path + ": cannot open file (No such file"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(HostileInput, InputCsvRejectsNonFiniteNumbers) {
+  const Model model = io::load_model_file(test::example("acroboter_planar.yaml"));
+  for (const std::string v : {"inf", "-inf", "nan", "NAN", "infinity", "1e400", "-1e999"}) {
+    const std::string text = "t,F_L,F1,F2,F3\n0,0,1,1,1\n0.01,0," + v + ",1,1\n";
+    try {
+      io::read_input_csv_text(text, "u.csv", model);
+      ADD_FAILURE() << v << " was accepted";
+    } catch (const Error& e) {
+      expect_located(e, "u.csv", 3, "F1", "not a finite number: '" + v + "'");
+    }
+  }
+  // and in the time column
+  EXPECT_THROW(io::read_input_csv_text("t,F_L,F1,F2,F3\n0,0,1,1,1\ninf,0,1,1,1\n", "u.csv", model),
+               Error);
+}
+
+TEST(HostileInput, ModelReferencesMustNotFormACycle) {
+  const auto dir = std::filesystem::temp_directory_path() / "underact_cycle_test";
+  std::filesystem::create_directories(dir);
+  io::write_text_file((dir / "a.yaml").string(), "name: a\nmodel: b.yaml\n");
+  io::write_text_file((dir / "b.yaml").string(), "name: b\n\nmodel: a.yaml\n");
+  try {
+    io::load_model_file((dir / "a.yaml").string());
+    FAIL() << "loaded";
+  } catch (const Error& e) {
+    expect_located(e, "b.yaml", 3, "model", "a.yaml -> b.yaml -> a.yaml");
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(HostileInput, ServoOutputsMustBeIndependent) {
+  const std::string model = std::string(kHeader) +
+                            "  - {kind: point, name: A, coordinates: [x, z], mass: 1}\n"
+                            "  - {kind: force, name: f1, coordinate: x}\n"
+                            "  - {kind: force, name: f2, coordinate: z}\n";
+  EXPECT_NO_THROW(
+      check_outputs_independent(io::load_model_string(model + "outputs: {a: x, b: z - x}\n")));
+  for (const auto& [outputs, field, words] :
+       {std::tuple<std::string, std::string, std::string>{"{a: x, b: 5}", "outputs.b",
+                                                          "does not depend"},
+        {"{a: x, b: 2*x + 1}", "outputs.b", "fixed by the constraints and the outputs"}}) {
+    try {
+      check_outputs_independent(io::load_model_string(model + "outputs: " + outputs + "\n"));
+      ADD_FAILURE() << outputs << " accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(HostileInput, WriteErrorsAreReportedNotIgnored) {
+  // /dev/full accepts the open and fails every write: "No space left on device"
+  EXPECT_THROW(
+      {
+        io::CsvWriter w("/dev/full", {"t", "x"});
+        for (int k = 0; k < 10000; ++k) w.row({double(k), 1.0});
+      },
+      io::OutputError);
+  EXPECT_THROW(io::write_text_file("/dev/full", std::string(100000, 'x')), io::OutputError);
+  EXPECT_THROW(io::make_output_directory("/dev/full"), io::OutputError);
+}
+
+TEST(HostileInput, FileReadsAreBounded) {
+  try {
+    io::read_text_file("/dev/zero", 1 << 20);
+    FAIL() << "read /dev/zero";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than the limit of 1 MiB"), std::string::npos);
+  }
+  EXPECT_THROW(io::read_text_file(UNDERACT_TEST_DATA_DIR), Error);  // a directory
+}
+
+TEST(HostileInput, ControlledCoordinatesThatMissTheOutputsAreCaught) {
+  const std::string text = io::read_text_file(test::example("acroboter_planar.yaml"));
+  auto edited = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  // wrong at the start: the initialisation refuses it
+  {
+    const auto s = io::load_control_scenario_text(edited("x3: x - L34/2", "x3: x - L34"),
+                                                  test::example("bad_map.yaml"));
+    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    try {
+      c->initialise(0.0);
+      FAIL() << "initialised";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.field(), "task.controlled");
+      EXPECT_NE(std::string(e.what()).find("servo output 'x'"), std::string::npos) << e.what();
+    }
+  }
+  // right at the start, wrong once the tilt moves: the step reports OutputMismatch
+  {
+    std::string t = edited("z3: z + tilt/2", "z3: z + tilt");
+    const auto at = t.find("    tilt: 0\n");
+    ASSERT_NE(at, std::string::npos);
+    t.replace(at, 12, "    tilt: {kind: ramp, value: 0, slope: 0.01}\n");
+    const auto s = io::load_control_scenario_text(t, test::example("bad_map.yaml"));
+    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    c->initialise(0.0);
+    const Status st = c->step(c->q_desired(), c->v_desired());
+    EXPECT_EQ(st, Status::OutputMismatch);
+    EXPECT_GE(c->report().unmet_output, 0);
+  }
 }

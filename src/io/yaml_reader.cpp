@@ -141,8 +141,8 @@ class Expr {
     }
     return false;
   }
+  // One level of nesting each: a parenthesis, a sign, a power's exponent.
   double sum() {
-    Nest guard(depth_);
     double v = product();
     for (;;) {
       if (eat('+'))
@@ -165,20 +165,28 @@ class Expr {
     }
   }
   double power() {
-    Nest guard(depth_);
     const double b = unary();
-    if (eat('^')) return std::pow(b, power());
+    if (eat('^')) {
+      Nest guard(depth_);
+      return std::pow(b, power());
+    }
     return b;
   }
   double unary() {
-    Nest guard(depth_);
-    if (eat('-')) return -unary();
-    if (eat('+')) return unary();
+    if (eat('-')) {
+      Nest guard(depth_);
+      return -unary();
+    }
+    if (eat('+')) {
+      Nest guard(depth_);
+      return unary();
+    }
     return atom();
   }
   double atom() {
     skip();
     if (eat('(')) {
+      Nest guard(depth_);
       const double v = sum();
       if (!eat(')')) throw std::string("missing ')'");
       return v;
@@ -200,6 +208,7 @@ class Expr {
       const std::string name = s_.substr(st, i_ - st);
       if (name == "sqrt") {
         if (!eat('(')) throw std::string("expected '(' after sqrt");
+        Nest guard(depth_);
         const double v = sum();
         if (!eat(')')) throw std::string("missing ')'");
         return std::sqrt(v);
