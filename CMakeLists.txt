@@ -51,6 +51,7 @@ add_library(underact
   src/closed_form.cpp
   src/pendulum.cpp
   src/task.cpp
+  src/consistent_start.cpp
   src/inverse_dynamics.cpp
   src/closed_loop.cpp
   src/stability.cpp

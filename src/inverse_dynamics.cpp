@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "consistent_start.hpp"
 #include "underact/error.hpp"
 #include "underact/limits.hpp"
 
@@ -334,34 +335,6 @@ void check_tensions(const Model& model, const Eigen::VectorXd& u, InverseDynamic
   }
 }
 
-// Plain Newton for the initialisation systems (allocating, run once).
-template <class Sys>
-Eigen::VectorXd solve_init(Eigen::VectorXd w, Sys&& sys, const char* what) {
-  Eigen::VectorXd F;
-  Eigen::MatrixXd J;
-  for (int it = 0; it < 50; ++it) {
-    sys(w, F, J);
-    Eigen::VectorXd r(J.rows()), c(J.cols());
-    for (Eigen::Index i = 0; i < J.rows(); ++i) {
-      const double mx = J.row(i).cwiseAbs().maxCoeff();
-      r[i] = mx > 0 ? 1 / mx : 1;
-    }
-    const Eigen::MatrixXd Jr = r.asDiagonal() * J;
-    for (Eigen::Index j = 0; j < J.cols(); ++j) {
-      const double mx = Jr.col(j).cwiseAbs().maxCoeff();
-      c[j] = mx > 0 ? 1 / mx : 1;
-    }
-    const Eigen::VectorXd Fr = r.cwiseProduct(F);
-    if (!Fr.allFinite()) break;
-    if (Fr.cwiseAbs().maxCoeff() < 1e-12) return w;
-    const Eigen::MatrixXd Js = Jr * c.asDiagonal();
-    w -= c.cwiseProduct(Js.completeOrthogonalDecomposition().solve(Fr));
-  }
-  throw Error(std::string("consistent initialisation did not converge (") + what +
-                  "): check the task's first values and the model's initial positions",
-              "task");
-}
-
 }  // namespace
 
 // ===== shared =================================================================================
@@ -602,50 +575,48 @@ void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
 }
 
 void PartitionedInverseDynamics::initialise(double t0) {
-  // Quasi-static start: q_u'' = 0, so M S_c q_c'' + Phi_q^T lambda - Q_g - H u = 0 and
-  // phi = 0 determine (q_u, u, lambda): n + m equations, n_u + l + m = n + m unknowns.
-  Eigen::VectorXd q(n_);
-  // Uncontrolled accelerations of minimum norm that keep the acceleration-level constraints,
-  // Phi_q (S_c a_c + S_u a_u) + gamma = 0 (a rigid body's far point accelerates with it), at
-  // the configuration q with velocities of minimum norm likewise.
-  auto min_norm_u = [&](const Eigen::MatrixXd& Pq, const Eigen::VectorXd& rhs) {
+  // Quasi-static start (consistent_start.hpp): M a + Phi_q^T lambda - Q_g - H u = 0 and phi = 0
+  // determine w = (q_u, u, lambda), n + m equations in n_u + l + m = n + m unknowns, for given
+  // accelerations a; q_c from the task.
+  auto config = [&](double t, const Eigen::VectorXd& w) {
+    Eigen::VectorXd q(n_), qc(nc_);
+    task_.controlled_coordinates(t, 0, qc);
+    for (int i = 0; i < nc_; ++i) q[ic_[i]] = qc[i];
+    for (int j = 0; j < nu_; ++j) q[iu_[j]] = w[j];
+    return q;
+  };
+  // The uncontrolled columns of Phi_q, which the least-change corrections act on.
+  auto uncontrolled = [&](const Eigen::MatrixXd& Pq) {
     Eigen::MatrixXd Au(m_, nu_);
     for (int j = 0; j < nu_; ++j) Au.col(j) = Pq.col(iu_[j]);
-    return m_ > 0 ? Eigen::VectorXd(Au.completeOrthogonalDecomposition().solve(rhs))
-                  : Eigen::VectorXd(Eigen::VectorXd::Zero(nu_));
+    return Au;
   };
-  auto consistent_acc = [&](double t, const Eigen::VectorXd& qq) {
-    Eigen::VectorXd yc(nc_), ac(nc_), v = Eigen::VectorXd::Zero(n_), a = Eigen::VectorXd::Zero(n_);
+  detail::StartProblem problem;
+  problem.positions = config;
+  problem.consistent = [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v_est,
+                           const Eigen::VectorXd& a_est) {
+    Eigen::VectorXd yc(nc_), ac(nc_), v = v_est, a = a_est, pt(m_), gam(m_);
     task_.controlled_coordinates(t, 1, yc);
     task_.controlled_coordinates(t, 2, ac);
     Eigen::MatrixXd Pq(m_, n_);
-    Eigen::VectorXd pt(m_), gam(m_);
-    model_.constraint_jacobian(qq, t, Pq);
-    model_.phi_t(qq, t, pt);
+    model_.constraint_jacobian(q, t, Pq);
+    model_.phi_t(q, t, pt);
+    const Eigen::MatrixXd Au = uncontrolled(Pq);
     for (int i = 0; i < nc_; ++i) v[ic_[i]] = yc[i];
-    Eigen::VectorXd yu = min_norm_u(Pq, -pt - Pq * v);
-    for (int j = 0; j < nu_; ++j) v[iu_[j]] = yu[j];
-    model_.gamma(qq, v, t, gam);
+    const Eigen::VectorXd dv = detail::min_norm_correction(Au, -pt - Pq * v);
+    for (int j = 0; j < nu_; ++j) v[iu_[j]] += dv[j];
+    model_.gamma(q, v, t, gam);
     for (int i = 0; i < nc_; ++i) a[ic_[i]] = ac[i];
-    const Eigen::VectorXd au = min_norm_u(Pq, -gam - Pq * a);
-    for (int j = 0; j < nu_; ++j) a[iu_[j]] = au[j];
+    const Eigen::VectorXd da = detail::min_norm_correction(Au, -gam - Pq * a);
+    for (int j = 0; j < nu_; ++j) a[iu_[j]] += da[j];
     return a;
   };
-  Eigen::VectorXd acc_fixed = Eigen::VectorXd::Zero(n_);
-  auto quasi_static = [&](double t, Eigen::VectorXd w) {
-    Eigen::VectorXd qc(nc_), ac(nc_), acc = acc_fixed;
-    task_.controlled_coordinates(t, 0, qc);
-    task_.controlled_coordinates(t, 2, ac);
-    for (int i = 0; i < nc_; ++i) acc[ic_[i]] = ac[i];
+  problem.solve = [&](double t, const Eigen::VectorXd& w, const Eigen::VectorXd& acc) {
     const Eigen::VectorXd Ma = model_.mass_matrix() * acc;
-    auto config = [&](const Eigen::VectorXd& ww) {
-      for (int i = 0; i < nc_; ++i) q[ic_[i]] = qc[i];
-      for (int j = 0; j < nu_; ++j) q[iu_[j]] = ww[j];
-    };
-    w = solve_init(
+    return detail::solve_start_system(
         w,
         [&](const Eigen::VectorXd& ww, Eigen::VectorXd& F, Eigen::MatrixXd& J) {
-          config(ww);
+          const Eigen::VectorXd q = config(t, ww);
           const Eigen::VectorXd u = ww.segment(nu_, l_), lam = ww.segment(nu_ + l_, m_);
           Eigen::MatrixXd Pq(m_, n_), H(n_, l_), K1(n_, n_), K2(n_, n_);
           Eigen::VectorXd ph(m_);
@@ -667,24 +638,15 @@ void PartitionedInverseDynamics::initialise(double t0) {
           J.block(0, nu_ + l_, n_, m_) = Pq.transpose();
         },
         "partitioned");
-    config(w);
-    return w;
   };
-  Eigen::VectorXd w0 = Eigen::VectorXd::Zero(nu_ + l_ + m_);
-  for (int j = 0; j < nu_; ++j) w0[j] = model_.initial_positions()[iu_[j]];
-  w0 = quasi_static(t0, w0);
-  // second pass with the uncontrolled accelerations the constraints demand
-  acc_fixed = consistent_acc(t0, q);
-  w0 = quasi_static(t0, w0);
+  Eigen::VectorXd guess = Eigen::VectorXd::Zero(nu_ + l_ + m_);
+  for (int j = 0; j < nu_; ++j) guess[j] = model_.initial_positions()[iu_[j]];
+  const auto W = detail::start_stencil(problem, t0, h_, guess);
+  const Eigen::VectorXd& w0 = W[2];
   // Velocities as backward Euler would have left them had the previous step been quasi-static
   // too: y_u = (q_u(t0) - q_u(t0 - h)) / h. Any other value makes the second differences of
   // the next steps (the climber's acceleration) spike: a 2 mm/s mismatch gives tens of N.
-  Eigen::VectorXd w1 = quasi_static(t0 - h_, w0);
-  acc_fixed = consistent_acc(t0 - h_, q);
-  w1 = quasi_static(t0 - h_, w1);
-  acc_fixed = consistent_acc(t0, q);
-  const Eigen::VectorXd yu = (w0.head(nu_) - w1.head(nu_)) / h_;
-  w0 = quasi_static(t0, w0);  // leaves q at t0
+  const Eigen::VectorXd yu = (w0.head(nu_) - W[1].head(nu_)) / h_;
   t_ = t0;
   task_.controlled_state(t0, qc_, yc_, ac_, &p_check_);
   refresh_step_constants();
@@ -905,12 +867,14 @@ void FullInverseDynamics::jacobian(const VecIn& z, MatOut J) {
 }
 
 void FullInverseDynamics::initialise(double t0) {
-  // Quasi-static start: (q, u, lambda) from the equations of motion with the accelerations of
-  // minimum norm the constraints and outputs allow, phi = 0 and h(q) = p(t).
-  // Accelerations of minimum norm consistent with the constraints and the outputs,
-  // [Phi_q; A_h] a = [-gamma; p''], at q with velocities likewise.
-  Eigen::VectorXd acc = Eigen::VectorXd::Zero(n_);
-  auto consistent = [&](double t, const Eigen::VectorXd& q, int order) {
+  // Quasi-static start (consistent_start.hpp): w = (q, u, lambda) from the equations of motion
+  // with the accelerations given, phi = 0 and h(q) = p(t); n + m + l equations and unknowns.
+  detail::StartProblem problem;
+  problem.positions = [&](double, const Eigen::VectorXd& w) { return Eigen::VectorXd(w.head(n_)); };
+  problem.consistent = [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v_est,
+                           const Eigen::VectorXd& a_est) {
+    // the least change of the estimates with [Phi_q; A_h] v = [-phi_t; p'] and
+    // [Phi_q; A_h] a = [-gamma; p'']
     Eigen::MatrixXd Pq(m_, n_), A(m_ + l_, n_);
     Eigen::VectorXd pt(m_), pd(l_), pdd(l_), gam(m_), rhs(m_ + l_);
     model_.constraint_jacobian(q, t, Pq);
@@ -918,19 +882,17 @@ void FullInverseDynamics::initialise(double t0) {
     task_.desired_outputs(t, 1, pd);
     task_.desired_outputs(t, 2, pdd);
     A << Pq, model_.output_matrix();
-    const auto cod = A.completeOrthogonalDecomposition();
     rhs << -pt, pd;
-    const Eigen::VectorXd v = cod.solve(rhs);
-    if (order == 1) return v;
+    const Eigen::VectorXd v = v_est + detail::min_norm_correction(A, rhs - A * v_est);
     model_.gamma(q, v, t, gam);
     rhs << -gam, pdd;
-    return Eigen::VectorXd(cod.solve(rhs));
+    return Eigen::VectorXd(a_est + detail::min_norm_correction(A, rhs - A * a_est));
   };
-  auto quasi_static = [&](double t, Eigen::VectorXd w) {
+  problem.solve = [&](double t, const Eigen::VectorXd& w, const Eigen::VectorXd& acc) {
     Eigen::VectorXd p(l_);
     task_.desired_outputs(t, 0, p);
     const Eigen::VectorXd Ma = model_.mass_matrix() * acc;
-    return solve_init(
+    return detail::solve_start_system(
         w,
         [&](const Eigen::VectorXd& ww, Eigen::VectorXd& F, Eigen::MatrixXd& J) {
           const Eigen::VectorXd q = ww.head(n_), u = ww.segment(n_, l_), lam = ww.tail(m_);
@@ -955,16 +917,12 @@ void FullInverseDynamics::initialise(double t0) {
         },
         "full");
   };
-  Eigen::VectorXd w = Eigen::VectorXd::Zero(n_ + l_ + m_);
-  w.head(n_) = model_.initial_positions();
-  w = quasi_static(t0, w);
-  acc = consistent(t0, w.head(n_), 2);
-  w = quasi_static(t0, w);
+  Eigen::VectorXd guess = Eigen::VectorXd::Zero(n_ + l_ + m_);
+  guess.head(n_) = model_.initial_positions();
+  const auto W = detail::start_stencil(problem, t0, h_, guess);
+  const Eigen::VectorXd& w = W[2];
   // velocities as backward Euler would have left them (see the partitioned formulation)
-  acc = consistent(t0 - h_, w.head(n_), 2);
-  const Eigen::VectorXd w1 = quasi_static(t0 - h_, w);
-  acc = consistent(t0, w.head(n_), 2);
-  const Eigen::VectorXd q = w.head(n_), y = (q - w1.head(n_)) / h_;
+  const Eigen::VectorXd q = w.head(n_), y = (q - W[1].head(n_)) / h_;
   t_ = t0;
   task_.desired_outputs(t0, 0, p_);
   z_ << q, y, w.segment(n_, l_), w.tail(m_);

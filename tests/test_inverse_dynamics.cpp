@@ -100,19 +100,52 @@ void check_jacobian(InverseDynamicsSolver& c, unsigned seed) {
 
 }  // namespace
 
+// Dense random gains (entries in [-50, 50] N/m, N s/m): every block of (45) is then nonzero,
+// the M^-1 K_D rows of (41)-(42) included (the shipped gains leave some exactly zero).
+Gains random_gains(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  return {50.0 * test::random_vector(rng, n * n, 1.0).reshaped(n, n),
+          50.0 * test::random_vector(rng, n * n, 1.0).reshaped(n, n)};
+}
+
+// The crane with the partitioned formulation: the load coordinates are the outputs themselves.
+Task crane_partitioned_task(const io::ControlScenario& s) {
+  Task t = s.task;
+  t.controlled = {s.model->coordinate_index("x_L"), s.model->coordinate_index("z_L")};
+  t.C = Eigen::MatrixXd::Identity(2, 2);
+  t.c0 = Eigen::VectorXd::Zero(2);
+  return t;
+}
+
 TEST(InverseDynamics, AnalyticJacobianMatchesFiniteDifferences) {
-  const auto s = scenario("acroboter_planar.yaml");
-  for (const char* f : {"partitioned", "full"}) {
-    io::ControlScenario sc = s;
-    sc.formulation = f;
-    auto c = io::make_solver(sc, s.task, s.gains, 0.01);
-    c->initialise(0.0);
-    // a few closed-loop-like steps with a perturbed measurement, so that the PD terms act
-    Eigen::VectorXd q = c->q_desired(), v = c->v_desired();
-    q[3] += 0.01;
-    q[5] += 0.01;
-    for (int k = 0; k < 3; ++k) ASSERT_EQ(c->step(q, v), Status::Ok) << f;
-    check_jacobian(*c, 5);
+  // Every shipped control model with every formulation, dense random gains, and several
+  // configurations: a few steps from a randomly perturbed measurement, then five random
+  // unknowns around each (check_jacobian).
+  struct Case {
+    const char* file;
+    const char* formulation;
+  };
+  for (const Case& k :
+       {Case{"acroboter_planar.yaml", "partitioned"}, Case{"acroboter_planar.yaml", "full"},
+        Case{"overhead_crane.yaml", "partitioned"}, Case{"overhead_crane.yaml", "full"}}) {
+    io::ControlScenario s = scenario(k.file);
+    s.formulation = k.formulation;
+    const Task task = std::string(k.file) == "overhead_crane.yaml" && s.formulation == "partitioned"
+                          ? crane_partitioned_task(s)
+                          : s.task;
+    for (unsigned seed : {1u, 2u, 3u}) {
+      SCOPED_TRACE(std::string(k.file) + " " + k.formulation + " seed " + std::to_string(seed));
+      const Gains g = random_gains(s.model->n(), seed);
+      auto c = io::make_solver(s, task, g, 0.01);
+      c->initialise(0.5 * seed);
+      std::mt19937 rng(seed);
+      const Eigen::VectorXd dq = test::random_vector(rng, s.model->n(), 0.01);
+      for (int step = 0; step < 3; ++step) {
+        const Eigen::VectorXd q = c->q_desired() + dq, v = c->v_desired();
+        c->step(q, v);  // the status does not matter: only the residual's derivative does
+      }
+      check_jacobian(*c, seed);
+    }
   }
 }
 
@@ -198,6 +231,47 @@ TEST(InverseDynamics, ConsistentInitialisationAvoidsTheStartUpSpike) {
             << " N, naive start " << fl_naive << " N\n";
   EXPECT_LT(fl_good, 10.0);
   EXPECT_GT(fl_naive, 100.0);
+}
+
+TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
+  // Started at t0 while the outputs accelerate, the quasi-static start must use p''(t0): its
+  // inputs then agree with those of a run started at 0 and carried to t0, both being O(h)
+  // approximations of the exact inputs, so the difference halves with h. A start that ignored
+  // p'' would be off by the inertia forces (m p'', newtons here) at any h.
+  struct Case {
+    const char* file;
+    const char* formulation;
+    double t0;
+  };
+  for (const Case& k :
+       {Case{"acroboter_planar.yaml", "partitioned", 5.8},
+        Case{"acroboter_planar.yaml", "full", 5.8}, Case{"overhead_crane.yaml", "partitioned", 1.5},
+        Case{"overhead_crane.yaml", "full", 1.5}}) {
+    io::ControlScenario s = scenario(k.file);
+    s.formulation = k.formulation;
+    const Task task = std::string(k.file) == "overhead_crane.yaml" && s.formulation == "partitioned"
+                          ? crane_partitioned_task(s)
+                          : s.task;
+    const Gains g = zero_gains(s.model->n());
+    double diff[2];
+    const double hs[] = {0.01, 0.005};
+    for (int i = 0; i < 2; ++i) {
+      auto run = io::make_solver(s, task, g, hs[i]);
+      run->initialise(0.0);
+      for (long j = 0; j < std::lround(k.t0 / hs[i]); ++j) {
+        const Eigen::VectorXd q = run->q_desired(), v = run->v_desired();
+        ASSERT_EQ(run->step(q, v), Status::Ok);
+      }
+      ASSERT_NEAR(run->t(), k.t0, 1e-9);
+      auto start = io::make_solver(s, task, g, hs[i]);
+      start->initialise(k.t0);
+      diff[i] = (run->u() - start->u()).cwiseAbs().maxCoeff();
+    }
+    std::cout << "[ figures  ] " << k.file << " " << k.formulation << ": start at t0 = " << k.t0
+              << " s vs a run carried there: max |du| " << diff[0] << " N (h 0.01), " << diff[1]
+              << " N (h 0.005)\n";
+    EXPECT_LT(diff[1], 0.65 * diff[0]) << k.file << " " << k.formulation;
+  }
 }
 
 TEST(Stability, DefaultGainsStablePaperGainsUnstableInTheTilt) {
