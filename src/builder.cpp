@@ -120,14 +120,21 @@ struct ModelBuilder::Impl {
                   field);
     return it->second;
   }
-  // Records the name; throws if it is taken.
-  void check_unique_constraint(const std::string& name) {
-    if (!constraint_names.insert(name).second)
+  void check_unique_constraint(const std::string& name) const {
+    if (constraint_names.count(name))
       throw Error("constraint '" + name + "' is defined twice", "name");
   }
-  void check_unique_input(const std::string& name) {
-    if (!input_names.insert(name).second)
-      throw Error("input '" + name + "' is defined twice", "name");
+  void check_unique_input(const std::string& name) const {
+    if (input_names.count(name)) throw Error("input '" + name + "' is defined twice", "name");
+  }
+  // Adds an element once every check has passed (a failed call leaves the builder unchanged).
+  void push(std::unique_ptr<ConstraintElement> e) {
+    constraint_names.insert(e->name());
+    model.constraints_.push_back(std::move(e));
+  }
+  void push(std::unique_ptr<InputElement> e) {
+    input_names.insert(e->name());
+    model.inputs_.push_back(std::move(e));
   }
   void check_two_points(const std::string& a, const std::string& b) const {
     point(a, "points[0]");
@@ -239,6 +246,10 @@ ModelBuilder& ModelBuilder::add_rigid_body_2d(const RigidBody2DSpec& s) {
   require_position(s.cg_xi, "cg");
   require_position(s.cg_eta, "cg");
   I.check_two_points(s.point_i, s.point_j);
+  const std::string cname = s.constraint.empty() ? s.name : s.constraint;
+  I.check_unique_constraint(cname);
+  if (I.point_by_name.count(s.name + ".cg"))
+    throw Error("point '" + s.name + ".cg' is defined already", "name");
   const PointMap& pi = I.point(s.point_i, "points[0]");
   const PointMap& pj = I.point(s.point_j, "points[1]");
 
@@ -268,9 +279,7 @@ ModelBuilder& ModelBuilder::add_rigid_body_2d(const RigidBody2DSpec& s) {
   I.model.bodies_.push_back({s.name, "rigid_body_2d", s.mass});
   I.bodies.emplace(s.name, BodyRecord{s, &pi, &pj});
 
-  const std::string cname = s.constraint.empty() ? s.name : s.constraint;
-  I.check_unique_constraint(cname);
-  I.model.constraints_.push_back(std::make_unique<DistanceConstraint>(cname, pi, pj, L));
+  I.push(std::make_unique<DistanceConstraint>(cname, pi, pj, L));
   // The centre of gravity as a named point, usable in outputs (e.g. SU.cg.x).
   add_body_point(s.name + ".cg", s.name, s.cg_xi, s.cg_eta);
   return *this;
@@ -300,8 +309,8 @@ ModelBuilder& ModelBuilder::add_distance(const std::string& name, const std::str
   I.check_unique_constraint(name);
   I.check_two_points(a, b);
   require_length(length, "length", "link length");
-  I.model.constraints_.push_back(std::make_unique<DistanceConstraint>(
-      name, I.point(a, "points"), I.point(b, "points"), length));
+  I.push(std::make_unique<DistanceConstraint>(name, I.point(a, "points"), I.point(b, "points"),
+                                              length));
   return *this;
 }
 
@@ -318,8 +327,8 @@ ModelBuilder& ModelBuilder::add_rope(const std::string& name, const std::string&
   bool is_drum = false;
   for (const auto& [idx, inertia] : I.drums) is_drum |= (idx == d);
   if (!is_drum) throw Error("coordinate '" + drum + "' is not a drum", "drum");
-  I.model.constraints_.push_back(std::make_unique<RopeConstraint>(
-      name, I.point(a, "points"), I.point(b, "points"), d, radius, offset));
+  I.push(std::make_unique<RopeConstraint>(name, I.point(a, "points"), I.point(b, "points"), d,
+                                          radius, offset));
   I.cable_points.push_back({name, {a, b}});
   return *this;
 }
@@ -330,8 +339,7 @@ ModelBuilder& ModelBuilder::add_cable(const std::string& name, const std::string
   I.check_new_name(name, "name");
   I.check_unique_input(name);
   I.check_two_points(a, b);
-  I.model.inputs_.push_back(
-      std::make_unique<CableInput>(name, I.point(a, "points"), I.point(b, "points")));
+  I.push(std::make_unique<CableInput>(name, I.point(a, "points"), I.point(b, "points")));
   I.cable_points.push_back({name, {a, b}});
   return *this;
 }
@@ -340,8 +348,7 @@ ModelBuilder& ModelBuilder::add_force(const std::string& name, const std::string
   auto& I = *impl_;
   I.check_new_name(name, "name");
   I.check_unique_input(name);
-  I.model.inputs_.push_back(
-      std::make_unique<ForceInput>(name, I.coordinate(coordinate, "coordinate")));
+  I.push(std::make_unique<ForceInput>(name, I.coordinate(coordinate, "coordinate")));
   return *this;
 }
 
@@ -352,8 +359,7 @@ ModelBuilder& ModelBuilder::add_point_force(const std::string& name, const std::
   I.check_unique_input(name);
   SpatialVector d = I.spatial(direction, "direction");
   if (d.norm() < 1e-12) throw Error("force direction must not be zero", "direction");
-  I.model.inputs_.push_back(
-      std::make_unique<ForceInput>(name, I.point(point, "point"), d.normalized()));
+  I.push(std::make_unique<ForceInput>(name, I.point(point, "point"), d.normalized()));
   return *this;
 }
 
@@ -364,8 +370,7 @@ ModelBuilder& ModelBuilder::add_coordinate_drive(const std::string& name,
   I.check_unique_constraint(name);
   if (!p) throw Error("missing trajectory", "trajectory");
   const int i = I.coordinate(coordinate, "coordinate");
-  I.model.constraints_.push_back(
-      std::make_unique<LinearDrive>(name, std::vector<std::pair<int, double>>{{i, 1.0}}, p));
+  I.push(std::make_unique<LinearDrive>(name, std::vector<std::pair<int, double>>{{i, 1.0}}, p));
   return *this;
 }
 
@@ -376,8 +381,7 @@ ModelBuilder& ModelBuilder::add_length_drive(const std::string& name, const std:
   I.check_unique_constraint(name);
   I.check_two_points(a, b);
   if (!length) throw Error("missing trajectory", "trajectory");
-  I.model.constraints_.push_back(
-      std::make_unique<LengthDrive>(name, I.point(a, "points"), I.point(b, "points"), length));
+  I.push(std::make_unique<LengthDrive>(name, I.point(a, "points"), I.point(b, "points"), length));
   I.cable_points.push_back({name, {a, b}});
   return *this;
 }
@@ -385,14 +389,14 @@ ModelBuilder& ModelBuilder::add_length_drive(const std::string& name, const std:
 ModelBuilder& ModelBuilder::add_constraint(std::unique_ptr<ConstraintElement> e) {
   if (!e) throw Error("null constraint element", "constraint");
   impl_->check_unique_constraint(e->name());
-  impl_->model.constraints_.push_back(std::move(e));
+  impl_->push(std::move(e));
   return *this;
 }
 
 ModelBuilder& ModelBuilder::add_input(std::unique_ptr<InputElement> e) {
   if (!e) throw Error("null input element", "input");
   impl_->check_unique_input(e->name());
-  impl_->model.inputs_.push_back(std::move(e));
+  impl_->push(std::move(e));
   return *this;
 }
 

@@ -75,20 +75,23 @@ struct Fence {
   }
 };
 
+// Runs the default closed loop (optionally changed by `edit`) inside the fence; returns the
+// allocations the counter saw and, in `svd_steps`, the steps that used the SVD fallback.
 long fenced_run(const char* file, const std::string& formulation, bool fd_jacobian,
-                bool reuse = true, LinearSolver solver = LinearSolver::Dense) {
+                bool reuse = true, double svd_rcond = -1.0, long* svd_steps = nullptr) {
   io::ControlScenario s = io::load_control_scenario(test::example(file));
   if (!formulation.empty()) s.formulation = formulation;
   s.newton.finite_difference_jacobian = fd_jacobian;
   s.newton.reuse_jacobian = reuse;
-  s.newton.linear_solver = solver;
+  if (svd_rcond >= 0.0) s.newton.svd_rcond = svd_rcond;
   auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
   ctrl->initialise(s.t_start);
   Simulator plant(*s.plant_model, s.plant);
   plant.reset(ctrl->q_desired() + s.initial_offset, ctrl->v_desired(), s.t_start, true);
-  long samples = 0;
+  long samples = 0, svd = 0;
   const std::function<void(const ClosedLoopSample&)> sink = [&](const ClosedLoopSample&) {
     ++samples;
+    svd += ctrl->report().used_svd ? 1 : 0;
   };
   ClosedLoop loop(*ctrl, plant, s.task, s.dt, s.loop);  // sizes its workspace
   ClosedLoopOutcome out;
@@ -100,8 +103,20 @@ long fenced_run(const char* file, const std::string& formulation, bool fd_jacobi
   }
   EXPECT_EQ(out.status, Status::Ok) << out.reason;
   EXPECT_EQ(samples, out.steps + 1);
+  if (svd_steps) *svd_steps = svd;
   return allocations;
 }
+
+// Without the malloc counter (sanitizer builds bring their own allocator) a fenced run is
+// checked by Eigen's EIGEN_RUNTIME_NO_MALLOC assertion alone: the test says so.
+#ifdef UNDERACT_COUNT_MALLOC
+#define UNDERACT_COUNTER_OR_SKIP()
+#else
+#define UNDERACT_COUNTER_OR_SKIP()                                                            \
+  GTEST_SKIP() << "the malloc counter is compiled out under the sanitizers: only Eigen's "    \
+                  "EIGEN_RUNTIME_NO_MALLOC assertion fenced this run (other allocations are " \
+                  "counted in the dev build)"
+#endif
 
 }  // namespace
 
@@ -121,11 +136,13 @@ TEST(Allocation, CounterSeesAnAllocation) {
 
 TEST(Allocation, DefaultClosedLoopRunAllocatesNothing) {
   EXPECT_EQ(fenced_run("acroboter_planar.yaml", "", false), 0);
+  UNDERACT_COUNTER_OR_SKIP();
 }
 
 TEST(Allocation, FullFormulationAndFiniteDifferenceBaselineAllocateNothing) {
   EXPECT_EQ(fenced_run("acroboter_planar.yaml", "full", false), 0);
   EXPECT_EQ(fenced_run("acroboter_planar.yaml", "", true), 0);
+  UNDERACT_COUNTER_OR_SKIP();
 }
 
 TEST(Allocation, FullNewtonAllocatesNothing) {
@@ -133,4 +150,16 @@ TEST(Allocation, FullNewtonAllocatesNothing) {
   // only about once in ten steps)
   EXPECT_EQ(fenced_run("acroboter_planar.yaml", "", false, false), 0);
   EXPECT_EQ(fenced_run("acroboter_planar.yaml", "full", false, false), 0);
+  UNDERACT_COUNTER_OR_SKIP();
+}
+
+TEST(Allocation, SvdFallbackAllocatesNothing) {
+  // svd_rcond = 1 sends every factorisation to the SVD fallback (its reciprocal pivot ratio is
+  // always below 1): the fenced run must take that path, and allocate nothing on it.
+  for (const char* f : {"partitioned", "full"}) {
+    long svd_steps = 0;
+    EXPECT_EQ(fenced_run("acroboter_planar.yaml", f, false, true, 1.0, &svd_steps), 0) << f;
+    EXPECT_GT(svd_steps, 1000) << f << ": the SVD path was not taken";
+  }
+  UNDERACT_COUNTER_OR_SKIP();
 }

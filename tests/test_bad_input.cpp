@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <tuple>
 
 #include "helpers.hpp"
@@ -160,17 +161,35 @@ TEST(BadInput, InputCsv) {
 }
 
 TEST(BadInput, BuilderNamesTheArgument) {
+  // every builder call names its offending argument in field(), and no file (it is not one)
+  auto field_of = [](const std::function<void()>& call) {
+    try {
+      call();
+    } catch (const Error& e) {
+      EXPECT_TRUE(e.file().empty()) << e.what();
+      return e.field();
+    }
+    return std::string("(no error)");
+  };
   ModelBuilder b(2);
-  try {
-    b.add_point("A", {"x", "z"}, -2.0);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.field(), "mass");
-    EXPECT_TRUE(e.file().empty());
-  }
-  EXPECT_THROW(b.add_distance("d", "A", "B", 1.0), Error);
-  EXPECT_THROW(b.add_carriage("c", "s", 1.0, test::vec({0, 0}), test::vec({0, 0})), Error);
-  EXPECT_THROW(ModelBuilder(2).build(), Error);
+  EXPECT_EQ(field_of([&] { b.add_point("A", {"x", "z"}, -2.0); }), "mass");
+  b.add_point("A", {"x", "z"}, 1.0);
+  EXPECT_EQ(field_of([&] { b.add_distance("d", "A", "B", 1.0); }), "points[1]");
+  EXPECT_EQ(field_of([&] { b.add_distance("d", "A", "A", 1.0); }), "points");
+  EXPECT_EQ(field_of([&] {
+              b.add_carriage("c", "s", 1.0, test::vec({0, 0}), test::vec({0, 0}));
+            }),
+            "direction");
+  EXPECT_EQ(field_of([&] {
+              b.add_carriage("c", "s", 1.0, test::vec({0, 0, 0}), test::vec({1, 0}));
+            }),
+            "origin");
+  EXPECT_EQ(field_of([&] { b.add_point("B", {"x", "w"}, 1.0); }), "coordinates");
+  EXPECT_EQ(field_of([&] { b.add_drum("theta", 0.0); }), "inertia");
+  EXPECT_EQ(field_of([&] { b.set_initial_position("q", 1.0); }), "initial.positions");
+  EXPECT_EQ(field_of([&] { b.set_initial_position("x", 1e9); }), "initial.positions.x");
+  EXPECT_EQ(field_of([] { ModelBuilder(4); }), "dimension");
+  EXPECT_EQ(field_of([] { ModelBuilder(2).build(); }), "elements");
 }
 
 TEST(ModelYaml, DrivingConstraintsFromTheFile) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <random>
 
 #include "fleet.hpp"
@@ -172,11 +173,22 @@ TEST(InverseDynamics, FeedforwardClimberConvergesToTheDoublePendulumClosedForm) 
 }
 
 TEST(InverseDynamics, WorksFromDt0002To005) {
+  // SPEC section 5: the solver works from dt = 2 ms to 50 ms (the Newton matrix's condition
+  // grows like dt^-6 at the small end). Working means converging to the closed form at first
+  // order over the whole range: the error is C dt with C from the 10 ms run; at 2 ms and 50 ms
+  // it must lie within 0.7 .. 1.3 C dt (the higher-order terms: halving dt changes the ratio
+  // err/dt by 2 .. 9 % between 40 and 5 ms, FeedforwardClimberConvergesToTheDoublePendulum...).
   const auto s = scenario("acroboter_planar.yaml");
+  const auto ref = feedforward(s, "partitioned", 0.01);
+  ASSERT_TRUE(ref.ok);
+  const double C = ref.climber_error / 0.01;
   for (double dt : {0.002, 0.05}) {
     const auto r = feedforward(s, "partitioned", dt);
-    EXPECT_TRUE(r.ok) << "dt " << dt;
-    EXPECT_LT(r.climber_error, 0.02) << "dt " << dt;
+    ASSERT_TRUE(r.ok) << "dt " << dt;
+    std::cout << "[ figures  ] climber error at dt " << dt << ": " << r.climber_error
+              << " m = " << r.climber_error / (C * dt) << " C dt\n";
+    EXPECT_GT(r.climber_error, 0.7 * C * dt) << "dt " << dt;
+    EXPECT_LT(r.climber_error, 1.3 * C * dt) << "dt " << dt;
   }
 }
 
@@ -415,13 +427,41 @@ TEST(InverseDynamics, ReusedNewtonMatrixGivesTheFullNewtonInputsWithFewerFactori
 }
 
 TEST(InverseDynamics, NewtonSettingsAreValidated) {
-  NewtonSettings s;
-  s.reuse_contraction = 1.0;
-  EXPECT_THROW(s.validate(), Error);
-  s.reuse_contraction = 0.0;
-  EXPECT_THROW(s.validate(), Error);
-  s.reuse_contraction = 0.5;
-  EXPECT_NO_THROW(s.validate());
+  // each rule of NewtonSettings::validate() on its own, with the field it names
+  struct Rule {
+    std::function<void(NewtonSettings&)> set;
+    const char* field;
+  };
+  const Rule rules[] = {
+      {[](NewtonSettings& s) { s.max_iterations = 0; }, "controller.newton.max_iterations"},
+      {[](NewtonSettings& s) { s.tolerance = 0.0; }, "controller.newton.tolerance"},
+      {[](NewtonSettings& s) { s.tolerance = NAN; }, "controller.newton.tolerance"},
+      {[](NewtonSettings& s) { s.step_tolerance = -1e-6; }, "controller.newton.step_tolerance"},
+      {[](NewtonSettings& s) { s.svd_rcond = -1.0; }, "controller.newton.svd"},
+      {[](NewtonSettings& s) { s.svd_truncation = NAN; }, "controller.newton.svd"},
+      {[](NewtonSettings& s) {
+         s.linear_solver = LinearSolver::Sparse;
+         s.finite_difference_jacobian = true;
+       },
+       "controller.newton.linear_solver"},
+      {[](NewtonSettings& s) { s.reuse_contraction = 1.0; }, "controller.newton.reuse_contraction"},
+      {[](NewtonSettings& s) { s.reuse_contraction = 0.0; }, "controller.newton.reuse_contraction"},
+  };
+  EXPECT_NO_THROW(NewtonSettings{}.validate());
+  for (const Rule& r : rules) {
+    NewtonSettings s;
+    r.set(s);
+    try {
+      s.validate();
+      ADD_FAILURE() << r.field << ": accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.field(), r.field) << e.what();
+    }
+  }
+  NewtonSettings ok;
+  ok.reuse_contraction = 0.5;
+  ok.svd_rcond = 0.0;
+  EXPECT_NO_THROW(ok.validate());
 }
 
 // ---- sparse linear algebra and the fleet of the scaling study ------------------------------

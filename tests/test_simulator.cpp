@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "helpers.hpp"
@@ -148,4 +149,46 @@ TEST(Simulator, RejectsBadSettingsAndNonPositiveTension) {
   EXPECT_EQ(sim.t(), 0.0);  // state untouched
   EXPECT_EQ(sim.advance(Eigen::VectorXd::Constant(1, 9.81), 0.01), Status::Ok);
   EXPECT_LT((sim.q() - m.initial_positions()).norm(), 1e-12);  // held exactly by m g
+}
+
+TEST(Simulator, BaumgarteStabilisationDecaysAsItsGainsSay) {
+  // (51) imposes phi'' + 2 alpha phi' + beta^2 phi = 0 on the constraint residual exactly (the
+  // acceleration-level equation is linear in q''). A pendulum started off its constraint, at
+  // rest, must follow its solution: for alpha = 3, beta = 5 1/s the roots are -3 +- 4i,
+  // phi(t) = e^{-3t} (phi0 cos 4t + 3/4 phi0 sin 4t); for alpha = beta = 10 (critical damping)
+  // phi(t) = phi0 (1 + 10 t) e^{-10 t}. RK4 at h = 0.1 ms: local error ~(h omega)^5 / 120 ~ 1e-17
+  // per step for omega <= 10 1/s, ~1e-13 over the 10^4 steps with round-off: 1e-11 allowed.
+  ModelBuilder b(2, "pendulum");
+  b.add_anchor("O", vec({0, 0})).add_point("P", {"x", "z"}, 1.0).add_distance("rod", "O", "P", 1.0);
+  b.set_initial_position("x", 0.6).set_initial_position("z", -0.9);  // |P|^2 = 1.17: off by 0.17
+  const Model m = b.build();
+  struct Gains {
+    double alpha, beta;
+    std::function<double(double)> phi;  // over phi0
+  };
+  for (const Gains& g :
+       {Gains{
+            3.0, 5.0,
+            [](double t) { return std::exp(-3 * t) * (std::cos(4 * t) + 0.75 * std::sin(4 * t)); }},
+        Gains{10.0, 10.0, [](double t) { return (1 + 10 * t) * std::exp(-10 * t); }}}) {
+    SimulatorSettings s;
+    s.alpha = g.alpha;
+    s.beta = g.beta;
+    s.substeps = 100;
+    Simulator sim(m, s);
+    sim.reset(m.initial_positions(), Eigen::VectorXd::Zero(2), 0.0, false);
+    Eigen::VectorXd phi(1);
+    m.phi(sim.q(), 0.0, phi);
+    const double phi0 = phi[0];
+    ASSERT_NEAR(phi0, 0.17, 1e-12);
+    double err = 0.0;
+    for (int k = 1; k <= 100; ++k) {
+      ASSERT_EQ(sim.advance(Eigen::VectorXd(0), 0.01), Status::Ok);
+      m.phi(sim.q(), sim.t(), phi);
+      err = std::max(err, std::abs(phi[0] / phi0 - g.phi(sim.t())));
+    }
+    std::cout << "[ figures  ] Baumgarte alpha " << g.alpha << ", beta " << g.beta
+              << ": max |phi/phi0 - closed form| over 1 s " << err << "\n";
+    EXPECT_LT(err, 1e-11);
+  }
 }
