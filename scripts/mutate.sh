@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Usage: scripts/mutate.sh [PATTERN]
+# The mutation check (docs/testing.md): applies each patch of tests/mutations/ (those whose name
+# contains PATTERN) one at a time to a scratch copy of the tree in build/mutate/src, rebuilds it
+# incrementally, runs the whole test suite (all of CTest but the install test), and prints
+# "caught" with the first tests that failed, or NOT CAUGHT. A mutation that no longer applies or
+# does not compile is reported as such. Exits 1 if any mutation was not caught.
+# Run by hand: about 40 minutes on 2 cores (a baseline build of 5 minutes, then about a minute
+# per mutation). Not part of CI.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+pattern=${1:-}
+root=$(pwd)
+work=$root/build/mutate
+src=$work/src
+build=$work/build
+log=$work/log
+mkdir -p "$work" "$log"
+
+# the scratch copy: the tracked and untracked (not ignored) files of this tree
+rm -rf "$src"
+mkdir -p "$src"
+git ls-files -co --exclude-standard | rsync -a --files-from=- . "$src"
+cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUNDERACT_BUILD_TESTS=ON \
+  -DUNDERACT_EIGEN_MALLOC_CHECK=ON >"$log/configure.txt"
+run_suite() {  # $1: log file; prints the names of failed tests
+  ctest --test-dir "$build" -j2 -E '^install\.' --timeout 300 >"$1" 2>&1 || true
+  grep -E '^\s+[0-9]+ - ' "$1" | sed -E 's/^\s+[0-9]+ - ([^ ]+).*/\1/' || true
+}
+echo "baseline: building and testing the unmutated copy"
+cmake --build "$build" -j2 >"$log/baseline_build.txt" 2>&1
+failed=$(run_suite "$log/baseline_tests.txt")
+if [ -n "$failed" ]; then
+  echo "the unmutated tree fails its own tests: $failed" >&2
+  exit 2
+fi
+
+results=()
+not_caught=0
+start_all=$(date +%s)
+for p in tests/mutations/*.patch; do
+  name=$(basename "$p" .patch)
+  [[ -n "$pattern" && "$name" != *"$pattern"* ]] && continue
+  what=$(head -1 "$p" | sed 's/^# //')
+  t0=$(date +%s)
+  if ! patch -p1 -d "$src" --dry-run -s <"$p" >/dev/null 2>&1; then
+    results+=("| $name | $what | DOES NOT APPLY | | |")
+    not_caught=$((not_caught + 1))
+    continue
+  fi
+  patch -p1 -d "$src" -s <"$p"
+  if ! cmake --build "$build" -j2 >"$log/$name.build.txt" 2>&1; then
+    result="DOES NOT COMPILE"
+    by=""
+    not_caught=$((not_caught + 1))
+  else
+    failed=$(run_suite "$log/$name.tests.txt")
+    if [ -n "$failed" ]; then
+      result="caught"
+      n=$(echo "$failed" | wc -l)
+      by="$(echo "$failed" | head -3 | paste -sd ' ' -)$([ "$n" -gt 3 ] && echo " (+$((n - 3)) more)")"
+    else
+      result="NOT CAUGHT"
+      by=""
+      not_caught=$((not_caught + 1))
+    fi
+  fi
+  patch -p1 -R -d "$src" -s <"$p"
+  secs=$(($(date +%s) - t0))
+  results+=("| $name | $what | $result | $by | $secs |")
+  echo "$name: $result ${by:+by $by} (${secs} s)"
+done
+# leave the copy built unmutated, so that the next run starts incrementally
+cmake --build "$build" -j2 >"$log/final_build.txt" 2>&1 || true
+
+echo
+echo "| mutation | what | result | caught by (first tests) | s |"
+echo "|---|---|---|---|---|"
+printf '%s\n' "${results[@]}"
+echo
+echo "${#results[@]} mutations, $((${#results[@]} - not_caught)) caught, $not_caught not; $(($(date +%s) - start_all)) s"
+[ "$not_caught" -eq 0 ]
