@@ -2,7 +2,8 @@
 """Prints the benchmark JSON of scripts/bench.sh as Markdown: the controller table (per-step
 median, p99 and worst in microseconds, Newton matrices and iterations per step), the ratios of
 benchmarks run side by side in this one process, and the scaling table (median and worst step
-against n, dense and sparse LU, with the crossover)."""
+against n, dense and sparse LU, with the crossover), and the cost of loading and checking a
+model against its number of elements."""
 import json
 import sys
 
@@ -12,7 +13,8 @@ for x in runs:
     if x.get("error_occurred"):
         print(f"FAILED: {x['name']}: {x.get('error_message', '')}", file=sys.stderr)
 runs = [x for x in runs if not x.get("error_occurred")]
-rows = {x["name"].split("/")[0]: x for x in runs if not x["name"].startswith("BM_Scaling")}
+rows = {x["name"].split("/")[0]: x for x in runs
+        if not x["name"].startswith(("BM_Scaling", "BM_ModelCheck"))}
 ctx = b["context"]
 print(f"host {ctx.get('host_name', '?')}, {ctx.get('num_cpus', '?')} cpus, {ctx.get('date', '')}")
 print()
@@ -75,3 +77,15 @@ if scal:
             K in d and sp[K]["median_us"] < d[K]["median_us"] for d in dense)), None)
         where = f"K = {cross} (n = {7 * cross})" if cross else "not within K <= 32"
         print(f"- sparse LU faster than both dense variants ({mode}, median step) from {where}")
+
+check = [x for x in runs if x["name"].startswith("BM_ModelCheck")]
+if check:
+    print()
+    print("Loading and checking a model (the planar ACROBOTER with extra point masses):")
+    print()
+    print("| elements | n | load + check [ms] | per element [us] |")
+    print("|---|---|---|---|")
+    for x in sorted(check, key=lambda x: x["elements"]):
+        ms = x["real_time"] if x.get("time_unit") == "ms" else x["real_time"] / 1e6
+        per = 1000.0 * ms / x["elements"]
+        print(f"| {int(x['elements'])} | {int(x['n'])} | {ms:.2f} | {per:.1f} |")

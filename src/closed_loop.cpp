@@ -83,10 +83,8 @@ ClosedLoopOutcome ClosedLoop::run(const std::function<void(const ClosedLoopSampl
     return out;
   };
   if (status == Status::SlackCable) {
-    const int k = ctrl.report().slack_input;
     emit();
-    return fail(status, "cable '" + model.input_names()[k] + "' would need tension " +
-                            num(ctrl.u()[k]) + " N <= 0 at t = " + num(plant.t()) + " s");
+    return fail(status, describe_failure(ctrl, status));
   }
   const double span = (s.t_end - plant.t()) / dt;  // sampling periods to go
   if (!(span <= s.max_steps)) {
@@ -123,24 +121,7 @@ ClosedLoopOutcome ClosedLoop::run(const std::function<void(const ClosedLoopSampl
       u_applied = ctrl.u();
     }
     emit();
-    if (status == Status::SlackCable) {
-      const int i = ctrl.report().slack_input;
-      return fail(status, "cable '" + model.input_names()[i] + "' would need tension " +
-                              num(ctrl.u()[i]) + " N <= 0 at t = " + num(plant.t()) +
-                              " s: cables only pull");
-    }
-    if (status == Status::OutputMismatch) {
-      const int k = ctrl.report().unmet_output;
-      return fail(status,
-                  "the controlled coordinates (task.controlled) do not meet servo output '" +
-                      model.outputs()[k].name + "' at t = " + num(plant.t()) +
-                      " s: q_c must solve the servo constraints with phi = 0");
-    }
-    if (status != Status::Ok)
-      return fail(status, std::string("controller step failed (") + to_string(status) +
-                              ", residual " + num(ctrl.report().residual) + " after " +
-                              std::to_string(iterations) + " iterations) at t = " + num(plant.t()) +
-                              " s");
+    if (status != Status::Ok) return fail(status, describe_failure(ctrl, status));
     const double err = (plant.q() - ctrl.q_desired()).cwiseAbs().maxCoeff();
     if (!(err <= s.divergence_limit))
       return fail(Status::Diverged, "diverged at t = " + num(plant.t()) +

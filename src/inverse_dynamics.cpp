@@ -5,6 +5,7 @@
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "consistent_start.hpp"
@@ -378,6 +379,26 @@ int InverseDynamicsSolver::unmet_output() {
     if (!(std::abs(h_check_[k] - p_check_[k]) <= 1e-6 * std::max(1.0, std::abs(p_check_[k]))))
       return k;
   return -1;
+}
+
+std::string describe_failure(const InverseDynamicsSolver& c, Status status) {
+  char at[64];
+  std::snprintf(at, sizeof at, " at t = %.6g s", c.t());
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  const InverseDynamicsReport& r = c.report();
+  if (status == Status::SlackCable && r.slack_input >= 0)
+    return "cable '" + c.model().input_names()[r.slack_input] + "' would need tension " +
+           num(c.u()[r.slack_input]) + " N <= 0" + at + ": cables only pull";
+  if (status == Status::OutputMismatch && r.unmet_output >= 0)
+    return "the controlled coordinates (task.controlled) do not meet servo output '" +
+           c.model().outputs()[r.unmet_output].name + "'" + at +
+           ": q_c must solve the servo constraints with phi = 0";
+  return std::string("controller step failed (") + to_string(status) + ", residual " +
+         num(r.residual) + " after " + std::to_string(r.iterations) + " iterations)" + at;
 }
 
 void InverseDynamicsSolver::set_newton_settings(const NewtonSettings& settings) {

@@ -91,21 +91,6 @@ int located(const std::string& scenario, Body&& body) {
   }
 }
 
-// The message for a failed inverse-dynamics step at time t.
-std::string step_failure(const Model& model, const InverseDynamicsSolver& c, Status code) {
-  const std::string at = " at t = " + std::to_string(c.t()) + " s";
-  if (code == Status::SlackCable) {
-    const int i = c.report().slack_input;
-    return "cable '" + model.input_names()[i] + "' would need tension " + std::to_string(c.u()[i]) +
-           " N <= 0" + at + ": cables only pull";
-  }
-  if (code == Status::OutputMismatch)
-    return "the controlled coordinates (task.controlled) do not meet servo output '" +
-           model.outputs()[c.report().unmet_output].name + "'" + at +
-           ": q_c must solve the servo constraints with phi = 0";
-  return std::string("inverse dynamics failed (") + to_string(code) + ")" + at;
-}
-
 }  // namespace
 
 int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
@@ -312,7 +297,7 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir,
       emit(us);
       ++done;
     }
-    if (code != Status::Ok) status = step_failure(model, *ctrl, code);
+    if (code != Status::Ok) status = describe_failure(*ctrl, code);
     json j;
     j["status"] = status;
     j["status_code"] = to_string(code);

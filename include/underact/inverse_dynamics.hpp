@@ -15,6 +15,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <memory>
+#include <string>
 
 #include "underact/model.hpp"
 #include "underact/status.hpp"
@@ -133,6 +134,8 @@ class InverseDynamicsSolver {
   double dt() const { return h_; }
   const InverseDynamicsReport& report() const { return report_; }
   const NewtonSettings& newton_settings() const { return settings_; }
+  /// The controller's model.
+  const Model& model() const { return model_; }
   /// Replaces the Newton settings (validated; throws underact::Error) and forgets the held
   /// Newton matrix.
   void set_newton_settings(const NewtonSettings& settings);
@@ -211,6 +214,11 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   void minv_times(const Eigen::MatrixXd& in, Eigen::MatrixXd& out) const;  // out = M^-1 in
   void minv_times(const Eigen::VectorXd& in, Eigen::VectorXd& out) const;
 };
+
+/// Why the controller's last step (or its start) ended with `status`, in words, at its time t():
+/// the cable that would have to push and the tension asked of it, the servo output its
+/// controlled coordinates miss, or Newton's status with the residual and the iterations.
+std::string describe_failure(const InverseDynamicsSolver& controller, Status status);
 
 /// The full formulation: unknowns Z = [q, y, u, lambda],
 ///   q - q_prev - h y = 0,
