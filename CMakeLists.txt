@@ -54,6 +54,8 @@ add_library(underact
   src/consistent_start.cpp
   src/inverse_dynamics.cpp
   src/closed_loop.cpp
+  src/sampled_loop.cpp
+  src/gain_design.cpp
   src/stability.cpp
   src/derivative_check.cpp
   src/io/model_yaml.cpp

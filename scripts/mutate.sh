@@ -17,10 +17,16 @@ build=$work/build
 log=$work/log
 mkdir -p "$work" "$log"
 
-# the scratch copy: the tracked and untracked (not ignored) files of this tree
-rm -rf "$src"
+# The scratch copy: the tracked and untracked (not ignored) files of this tree. Only files that
+# differ are copied, with a new time stamp, so that the kept build rebuilds exactly those (a
+# copy that kept the original's older time would hide a mutant left by an interrupted run).
 mkdir -p "$src"
-git ls-files -co --exclude-standard | rsync -a --files-from=- . "$src"
+git ls-files -co --exclude-standard -z | while IFS= read -r -d '' f; do
+  if [ -f "$f" ] && ! cmp -s "$f" "$src/$f"; then
+    mkdir -p "$src/$(dirname "$f")"
+    cp "$f" "$src/$f"
+  fi
+done
 cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUNDERACT_BUILD_TESTS=ON \
   -DUNDERACT_EIGEN_MALLOC_CHECK=ON >"$log/configure.txt"
 run_suite() {  # $1: log file; prints the names of failed tests
@@ -58,7 +64,8 @@ for p in tests/mutations/*.patch; do
     if [ -n "$failed" ]; then
       result="caught"
       n=$(echo "$failed" | wc -l)
-      by="$(echo "$failed" | head -3 | paste -sd ' ' -)$([ "$n" -gt 3 ] && echo " (+$((n - 3)) more)")"
+      by=$(echo "$failed" | head -3 | paste -sd ' ' -)
+      if [ "$n" -gt 3 ]; then by="$by (+$((n - 3)) more)"; fi
     else
       result="NOT CAUGHT"
       by=""

@@ -327,12 +327,9 @@ Status newton(Eigen::VectorXd& z, Res&& res, Jac&& jac, JacValues&& jacv, const 
 }
 
 void check_tensions(const Model& model, const Eigen::VectorXd& u, InverseDynamicsReport& rep) {
-  for (int k = 0; k < model.l(); ++k) {
-    if (model.inputs()[k]->tension_only() && !(u[k] > 0.0)) {
-      rep.status = Status::SlackCable;
-      rep.slack_input = k;
-      return;
-    }
+  if (const int k = model.slack_input(u); k >= 0) {
+    rep.status = Status::SlackCable;
+    rep.slack_input = k;
   }
 }
 
@@ -712,6 +709,24 @@ Status PartitionedInverseDynamics::step(const VecIn& q_measured, const VecIn& v_
   return report_.status;
 }
 
+void PartitionedInverseDynamics::input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const {
+  // R depends on the measurement through K_P q + K_D q' (refresh_step_constants): the rows (41)
+  // carry -h M^-1 of it on the uncontrolled coordinates, the rows (42) -M^-1 on the controlled;
+  // the memory enters (40) and (41) with -I.
+  Eigen::MatrixXd MK(n_, n_), K = gains_.K_P;
+  F_q.setZero();
+  F_v.setZero();
+  F_mem.setZero();
+  for (int pass = 0; pass < 2; ++pass) {
+    minv_times(K, MK);
+    MatOut F = pass == 0 ? F_q : F_v;
+    for (int j = 0; j < nu_; ++j) F.row(nu_ + j) = -h_ * MK.row(iu_[j]);
+    for (int i = 0; i < nc_; ++i) F.row(2 * nu_ + i) = -MK.row(ic_[i]);
+    K = gains_.K_D;
+  }
+  for (int j = 0; j < 2 * nu_; ++j) F_mem(j, j) = -1.0;
+}
+
 Eigen::VectorXd PartitionedInverseDynamics::memory() const {
   Eigen::VectorXd m(2 * nu_);
   m << qu_prev_, yu_prev_;
@@ -975,6 +990,17 @@ Status FullInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measure
     y_prev_ = vd_;
   }
   return report_.status;
+}
+
+void FullInverseDynamics::input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const {
+  // q - q_prev - h y = 0 and M (y - y_prev)/h + ... + K_P (q - q_m) + K_D (y - v_m) = 0
+  F_q.setZero();
+  F_v.setZero();
+  F_mem.setZero();
+  F_q.middleRows(n_, n_) = -gains_.K_P;
+  F_v.middleRows(n_, n_) = -gains_.K_D;
+  F_mem.topLeftCorner(n_, n_).diagonal().setConstant(-1.0);
+  F_mem.block(n_, n_, n_, n_) = -model_.mass_matrix() / h_;
 }
 
 Eigen::VectorXd FullInverseDynamics::memory() const {

@@ -107,6 +107,12 @@ void Model::dHu_dq(const VecIn& q, const VecIn& u, MatOut out) const {
   for (int k = 0; k < l(); ++k) inputs_[k]->add_dHu_dq(q, u[k], out);
 }
 
+int Model::slack_input(const VecIn& u) const {
+  for (int k = 0; k < l(); ++k)
+    if (inputs_[k]->tension_only() && !(u[k] > 0.0)) return k;
+  return -1;
+}
+
 void Model::outputs(const VecIn& q, VecOut out) const {
   out.noalias() = A_h_ * q;  // product alone: "A q + b" in one expression needs a temporary
   out += b_h_;

@@ -130,12 +130,10 @@ Status Simulator::advance(const VecIn& u, double dt) {
     report_.status = Status::NonFinite;
     return report_.status;
   }
-  for (int k = 0; k < model_.l(); ++k) {
-    if (model_.inputs()[k]->tension_only() && !(u[k] > 0.0)) {
-      report_.status = Status::SlackCable;
-      report_.slack_input = k;
-      return report_.status;
-    }
+  if (const int k = model_.slack_input(u); k >= 0) {
+    report_.status = Status::SlackCable;
+    report_.slack_input = k;
+    return report_.status;
   }
   const Status s = settings_.integrator == Integrator::RK4 ? rk4(u, dt) : dopri(u, dt);
   report_.status = s;

@@ -14,6 +14,7 @@
 #include "underact/closed_loop.hpp"
 #include "underact/error.hpp"
 #include "underact/io/scenario.hpp"
+#include "underact/sampled_loop.hpp"
 #include "underact/stability.hpp"
 
 using namespace underact;
@@ -589,4 +590,36 @@ TEST(InverseDynamics, RoundOffFloorIsAcceptedNotIteratedForever) {
   EXPECT_LT(du, 1e-5);
   std::cout << "[ figures  ] step tolerance 1e-12: " << floor_tight << " of 50 steps accepted at "
             << "the round-off floor; max |du| against the default 1e-6: " << du << " N\n";
+}
+
+TEST(SampledLoop, AnalyticEqualsDifferences) {
+  // The controller's linearisation from its Newton matrix and the residual's derivatives
+  // against central differences of whole steps (step 1e-6; Newton solved to round-off with full
+  // Newton, so the differences carry ~1e-16 / 1e-6 relative noise and O(eps^2) truncation):
+  // equal to 1e-6 relative to the largest entry, on every shipped model and formulation with
+  // dense random gains. A wrong derivative block shows as an O(1) difference.
+  for (const char* file : {"acroboter_planar.yaml", "overhead_crane.yaml"})
+    for (const char* f : {"partitioned", "full"}) {
+      SCOPED_TRACE(std::string(file) + " " + f);
+      io::ControlScenario s = scenario(file);
+      s.formulation = f;
+      Task rest = std::string(file) == "overhead_crane.yaml" && s.formulation == "partitioned"
+                      ? crane_partitioned_task(s)
+                      : s.task;
+      for (int k = 0; k < s.model->output_count(); ++k)
+        rest.outputs[k] = constant(s.stability_outputs[k]);
+      const Gains g = random_gains(s.model->n(), 4);
+      auto c = io::make_solver(s, rest, g, s.dt);
+      Simulator plant(*s.plant_model, s.plant);
+      const SampledLoop L =
+          linearise_sampled_loop(*c, plant, s.dt, 0.0, 1e-6, Linearisation::Differences);
+      SampledLoop A = L;
+      relinearise_controller(A, *c, 0.0, Linearisation::Analytic);
+      const Eigen::MatrixXd &Cq = A.Cq, &Cv = A.Cv, &Cm = A.Cm;
+      const double scale = std::max(
+          {L.Cq.cwiseAbs().maxCoeff(), L.Cv.cwiseAbs().maxCoeff(), L.Cm.cwiseAbs().maxCoeff()});
+      EXPECT_LT((Cq - L.Cq).cwiseAbs().maxCoeff(), 1e-6 * scale);
+      EXPECT_LT((Cv - L.Cv).cwiseAbs().maxCoeff(), 1e-6 * scale);
+      EXPECT_LT((Cm - L.Cm).cwiseAbs().maxCoeff(), 1e-6 * scale);
+    }
 }

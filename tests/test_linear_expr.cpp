@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "underact/builder.hpp"
 #include "underact/error.hpp"
 #include "underact/linear_expr.hpp"
 
@@ -54,4 +55,24 @@ TEST(LinearExpression, RejectsNonlinearAndMalformedText) {
     EXPECT_NE(std::string(e.what()).find("unknown name 'q7'"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("column 5"), std::string::npos) << e.what();
   }
+}
+
+TEST(LinearExpr, ModelOutputsCarryTheirConstants) {
+  // h(q) = A_h q + b_h with b_h from numbers in the expression and from points with an offset
+  // (a carriage's rail origin): the shipped models' outputs have b_h = 0, so this is where a
+  // dropped constant shows.
+  ModelBuilder b(2, "offsets");
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1> origin(2), dir(2);
+  origin << 0.3, -0.2;
+  dir << 1.0, 0.0;
+  b.add_carriage("C", "s", 1.0, origin, dir);
+  b.add_point("P", {"x", "z"}, 1.0);
+  b.add_output("a", "x + 2").add_output("b", "C.z - P.z / 2").add_output("c", "3*(s - 0.1)");
+  const Model m = b.build();
+  Eigen::VectorXd q(3), h(3);
+  q << 0.5, 1.0, -4.0;  // s, x, z
+  m.outputs(q, h);
+  EXPECT_DOUBLE_EQ(h[0], 3.0);
+  EXPECT_DOUBLE_EQ(h[1], -0.2 + 2.0);
+  EXPECT_DOUBLE_EQ(h[2], 3.0 * (0.5 - 0.1));
 }

@@ -147,6 +147,12 @@ TEST(Simulator, RejectsBadSettingsAndNonPositiveTension) {
   EXPECT_EQ(sim.advance(Eigen::VectorXd::Constant(1, -1.0), 0.01), Status::SlackCable);
   EXPECT_EQ(sim.report().slack_input, 0);
   EXPECT_EQ(sim.t(), 0.0);  // state untouched
+  // a tension of exactly 0 is slack too (cables only pull), the smallest positive one is not
+  EXPECT_EQ(sim.advance(Eigen::VectorXd::Constant(1, 0.0), 0.01), Status::SlackCable);
+  EXPECT_EQ(m.slack_input(Eigen::VectorXd::Constant(1, 0.0)), 0);
+  EXPECT_EQ(m.slack_input(Eigen::VectorXd::Constant(1, -0.0)), 0);
+  EXPECT_EQ(m.slack_input(Eigen::VectorXd::Constant(1, NAN)), 0);
+  EXPECT_EQ(m.slack_input(Eigen::VectorXd::Constant(1, 1e-300)), -1);
   EXPECT_EQ(sim.advance(Eigen::VectorXd::Constant(1, 9.81), 0.01), Status::Ok);
   EXPECT_LT((sim.q() - m.initial_positions()).norm(), 1e-12);  // held exactly by m g
 }

@@ -18,3 +18,5 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir,
                 const InverseOverrides& over);
 /// `underact stability SCENARIO [-o DIR]`.
 int cmd_stability(const std::string& scenario, const std::string& out_dir);
+/// `underact design-gains SCENARIO [-o FILE]`.
+int cmd_design_gains(const std::string& scenario, const std::string& out_file);

@@ -309,6 +309,15 @@ int main(int argc, char** argv) {
   stab->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
   stab->add_option("-o,--output", st_out, "also write stability.json here");
 
+  std::string dg_out;
+  auto* dgain = app.add_subcommand(
+      "design-gains",
+      "PD gains from the model: K_P = H0 A, K_D = H0 B minimising an LQ cost of the sampled "
+      "closed loop under a bound on its spectral radius (the scenario's design: section); "
+      "prints their figures beside the scenario's gains' and writes a gains file");
+  dgain->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
+  dgain->add_option("-o,--output", dg_out, "write the gains here (YAML; else to stdout)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -332,6 +341,7 @@ int main(int argc, char** argv) {
     if (simc->parsed()) return cmd_simulate(sc, sc_out);
     if (inv->parsed()) return cmd_inverse(sc, sc_out, over);
     if (stab->parsed()) return cmd_stability(sc, st_out);
+    if (dgain->parsed()) return cmd_design_gains(sc, dg_out);
   } catch (const underact::io::OutputError& e) {
     std::cerr << "underact: error: cannot write the results: " << e.what() << "\n";
     return cli::kOutputError;

@@ -123,6 +123,15 @@ class InverseDynamicsSolver {
   virtual Eigen::VectorXd memory() const = 0;
   /// Restores time, memory and the Newton start point z (for the stability analysis).
   virtual void set_memory(double t, const VecIn& memory, const VecIn& z) = 0;
+  /// Derivatives of the residual, at the last step, with respect to the measured positions and
+  /// velocities (N x n each) and to the memory the step started from (N x memory size). With
+  /// the Newton matrix J they give the step's linearisation dz = -J^{-1} (F_q dq + F_v dv +
+  /// F_mem dmem) (sampled_loop.hpp); tested against finite differences of whole steps.
+  virtual void input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const = 0;
+  /// Where the inputs and the next step's memory sit in z: u = z.segment(input_offset(), l),
+  /// memory = z.segment(memory_offset(), memory size).
+  virtual int input_offset() const = 0;
+  virtual int memory_offset() const = 0;
 
   /// Desired positions and velocities (n), inputs (l), multipliers (m) at t().
   const Eigen::VectorXd& q_desired() const { return qd_; }
@@ -190,6 +199,9 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   void jacobian(const VecIn& z, MatOut J) override;
   Eigen::VectorXd memory() const override;
   void set_memory(double t, const VecIn& memory, const VecIn& z) override;
+  void input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const override;
+  int input_offset() const override { return 2 * nu_; }
+  int memory_offset() const override { return 0; }
 
  private:
   void assemble(const VecIn& z);  // qd_, vd_, u_, lambda_ from z and the current q_c
@@ -234,6 +246,9 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   void jacobian(const VecIn& z, MatOut J) override;
   Eigen::VectorXd memory() const override;
   void set_memory(double t, const VecIn& memory, const VecIn& z) override;
+  void input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const override;
+  int input_offset() const override { return 2 * n_; }
+  int memory_offset() const override { return 0; }
 
  private:
   void jacobian_values(const VecIn& z, double* values) override;

@@ -38,6 +38,12 @@ struct StabilityResult {
 StabilityResult analyse_stability(InverseDynamicsSolver& controller, Simulator& plant, double dt,
                                   double t0, double step = 1e-6);
 
+struct SampledLoop;
+
+/// The eigenvalues and the dominant mode of a linearised sampled loop (sampled_loop.hpp), with
+/// `delay` samples of input delay.
+StabilityResult stability_of(const SampledLoop& loop, const Model& model, int delay = 0);
+
 /// A short description of a mode: the two or three coordinates it moves most, e.g.
 /// "z3 (1.00), z4 (1.00, 180 deg)".
 std::string describe_mode(const std::vector<ModeComponent>& mode, int count = 3);

@@ -1,5 +1,6 @@
 #include "underact/io/control_scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -140,9 +141,31 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
   s.dt = r.number(ctl, "dt", "controller", 0.01);
   if (!(s.dt > 0.0)) r.fail(ctl["dt"], "controller.dt", "must be positive");
   const YAML::Node g = r.require(ctl, "gains", "controller");
-  r.check_keys(g, {"P", "D", "K_tilde", "configuration", "K_P", "K_D"}, "controller.gains");
-  if (g["K_P"].IsDefined() || g["K_D"].IsDefined()) {
-    for (const char* k : {"P", "D", "K_tilde", "configuration"})
+  r.check_keys(g, {"P", "D", "K_tilde", "configuration", "K_P", "K_D", "file"}, "controller.gains");
+  s.gain_configuration = gain_configuration(r, g, model);
+  if (g["file"].IsDefined()) {
+    // gains from a file of their own (what `underact design-gains -o` writes): K_P and K_D
+    for (const char* k : {"P", "D", "K_tilde", "K_P", "K_D"})
+      if (g[k].IsDefined())
+        r.fail(g[k], std::string("controller.gains.") + k,
+               "give the gains either in the file named by 'file' or here, not both");
+    const std::string other =
+        (std::filesystem::path(s.file).parent_path() / r.string(g["file"], "controller.gains.file"))
+            .string();
+    std::string text;
+    try {
+      text = read_text_file(other);
+    } catch (const Error& e) {
+      r.fail(g["file"], "controller.gains.file",
+             "the gains file '" + other + "': " + e.description());
+    }
+    YamlReader gr(other);
+    const YAML::Node root_g = gr.parse(text);
+    gr.check_keys(root_g, {"K_P", "K_D", "A", "B", "figures"}, "");
+    s.gains.K_P = read_matrix(gr, gr.require(root_g, "K_P", ""), "K_P", n, n);
+    s.gains.K_D = read_matrix(gr, gr.require(root_g, "K_D", ""), "K_D", n, n);
+  } else if (g["K_P"].IsDefined() || g["K_D"].IsDefined()) {
+    for (const char* k : {"P", "D", "K_tilde"})
       if (g[k].IsDefined())
         r.fail(g[k], std::string("controller.gains.") + k,
                "give either K_P and K_D, or P, D and K_tilde, not both");
@@ -158,7 +181,7 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
     const Eigen::VectorXd D =
         read_vector(r, r.require(g, "D", "controller.gains"), "controller.gains.D");
     try {
-      s.gains = gains_from_ktilde(model, gain_configuration(r, g, model), P, D, Kt);
+      s.gains = gains_from_ktilde(model, s.gain_configuration, P, D, Kt);
     } catch (const Error& e) {
       if (!e.file().empty()) throw;
       r.fail_at(root, e.field(), e.description());
@@ -295,6 +318,53 @@ void read_reference(const YamlReader& r, const YAML::Node& root, const Model& mo
   R.g = cf["g"].IsDefined() ? positive(cf["g"], base + ".g") : 9.81;
 }
 
+// The `design:` section: what `design-gains` optimises (gain_design.hpp).
+void read_design(const YamlReader& r, const YAML::Node& root, const Model& model,
+                 GainDesignSettings& d) {
+  const YAML::Node node = root["design"];
+  if (!node.IsDefined()) return;
+  const std::string base = "design";
+  r.check_keys(node, {"spectral_radius", "output_weights", "input_weights", "noise", "iterations"},
+               base);
+  d.spectral_radius = r.number(node, "spectral_radius", base, d.spectral_radius);
+  auto weights = [&](const char* key, const std::vector<std::string>& names, double fallback) {
+    Eigen::VectorXd w =
+        Eigen::VectorXd::Constant(static_cast<Eigen::Index>(names.size()), fallback);
+    const YAML::Node m = node[key];
+    if (!m.IsDefined()) return w;
+    const std::string path = base + "." + key;
+    r.require_map(m, path);
+    for (auto it = m.begin(); it != m.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      const auto at = std::find(names.begin(), names.end(), name);
+      if (at == names.end())
+        r.fail(it->first, path + "." + excerpt(name),
+               std::string("not ") + (names.size() == static_cast<size_t>(model.l())
+                                          ? "an input of the model"
+                                          : "a servo output of the model"));
+      w[at - names.begin()] = r.number(it->second, path + "." + name);
+    }
+    return w;
+  };
+  std::vector<std::string> outs;
+  for (const auto& o : model.outputs()) outs.push_back(o.name);
+  d.output_weights = weights("output_weights", outs, 1e6);
+  d.input_weights = weights("input_weights", model.input_names(), 1.0);
+  if (const YAML::Node nz = node["noise"]; nz.IsDefined()) {
+    r.check_keys(nz, {"position", "velocity", "weight"}, base + ".noise");
+    d.position_noise = r.number(nz, "position", base + ".noise", d.position_noise);
+    d.velocity_noise = r.number(nz, "velocity", base + ".noise", d.velocity_noise);
+    d.noise_weight = r.number(nz, "weight", base + ".noise", d.noise_weight);
+  }
+  if (node["iterations"].IsDefined())
+    d.iterations = r.integer(node["iterations"], base + ".iterations", 1, 10000);
+  try {
+    d.validate();
+  } catch (const Error& e) {
+    r.fail_at(root, e.field(), e.description());
+  }
+}
+
 ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
   ControlScenario s;
   s.file = file;
@@ -303,7 +373,7 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
   if (root["model"].IsDefined())
     r.check_keys(root,
                  {"name", "description", "units", "parameters", "model", "task", "controller",
-                  "plant", "run", "reference", "stability"},
+                  "plant", "run", "reference", "stability", "design"},
                  "");
   s.model = std::make_shared<Model>(std::move(doc.model));
   const Model& model = *s.model;
@@ -353,6 +423,7 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
       }
     }
   }
+  read_design(r, root, model, s.design);
   try {
     s.task.validate(model, s.formulation == "partitioned");
   } catch (const Error& e) {

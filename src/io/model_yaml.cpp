@@ -117,7 +117,8 @@ void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std
 #define UNDERACT_MODEL_KEYS                                                                      \
   "name", "dimension", "gravity", "parameters", "elements", "outputs", "initial", "description", \
       "units"
-#define UNDERACT_SCENARIO_KEYS "task", "controller", "plant", "run", "reference", "stability"
+#define UNDERACT_SCENARIO_KEYS \
+  "task", "controller", "plant", "run", "reference", "stability", "design"
 
 // `scenario_root`: the mapping is a whole file, which may hold a scenario's sections too (read
 // by load_control_scenario); an inline `model:` mapping holds the model keys only.

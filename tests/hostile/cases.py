@@ -311,9 +311,21 @@ case("gains_configuration_unknown_coordinate", K, ["simulate", "m.yaml", "-o", "
      {"m.yaml": edit(ACRO, "configuration: initial ", "configuration: {q7: 0} ")},
      where=("m.yaml", "configuration: {q7", "controller.gains.configuration.q7"),
      words="not a coordinate")
-case("gains_configuration_with_k_p", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, "  gains:  ", "  gains:\n    configuration: initial\n  ")},
-     where=("c.yaml", "configuration: initial", "controller.gains.configuration"), words="not both")
+case("gains_file_beside_k_p", K, ["inverse", "c.yaml", "-o", "out"],
+     {"c.yaml": edit(CRANE, "  gains:  ", "  gains:\n    file: g.yaml\n  ")},
+     where=("c.yaml", "    K_P:", "controller.gains.K_P"), words="not both")
+case("gains_file_beside_p", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "    configuration: initial ", "    file: nowhere.yaml\n    configuration: initial ")},
+     where=("m.yaml", "    P: [0.25", "controller.gains.P"), words="not both")
+case("gains_file_missing", K, ["inverse", "c.yaml", "-o", "out"],
+     {"c.yaml": edit(edit(CRANE, "    K_P: [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]\n", "    file: nowhere.yaml\n"),
+                     "    K_D: [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]\n", "")},
+     where=("c.yaml", "file: nowhere", "controller.gains.file"), words="nowhere.yaml': cannot open file")
+case("gains_file_bad_matrix", K, ["inverse", "c.yaml", "-o", "out"],
+     {"c.yaml": edit(edit(CRANE, "    K_P: [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]\n", "    file: g.yaml\n"),
+                     "    K_D: [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]\n", ""),
+      "g.yaml": "K_P: [[1, 2], [3, 4]]\nK_D: [[0]]\n"},
+     where=("g.yaml", 1, "K_P"), words="expected 4 rows of 4")
 case("reference_negative_mass", K, ["inverse", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "m_su: m_SU, m_cc: m_CC}", "m_su: -1, m_cc: m_CC}")},
      where=("m.yaml", "m_su: -1", "reference.closed_form.m_su"), words="must be positive")

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "underact/closed_loop.hpp"
+#include "underact/gain_design.hpp"
 #include "underact/inverse_dynamics.hpp"
 #include "underact/task.hpp"
 
@@ -22,6 +23,8 @@ struct ControlScenario {
   std::string formulation = "partitioned";  ///< or "full"
   double dt = 0.01, t_start = 0.0;
   Gains gains;
+  /// The configuration of H0 in K_P = H0 A, K_D = H0 B (`gains.configuration`; n), m.
+  Eigen::VectorXd gain_configuration;
   NewtonSettings newton;
   SimulatorSettings plant;
   Eigen::VectorXd initial_offset;  ///< added to the plant's initial positions (n), m
@@ -36,6 +39,8 @@ struct ControlScenario {
   } reference;
   /// Constant outputs of the resting reference for `stability` (default p(t_start)).
   Eigen::VectorXd stability_outputs;
+  /// What `design-gains` asks for (the `design:` section).
+  GainDesignSettings design;
 };
 
 /// Loads a control scenario; throws underact::Error naming file, line and field.
