@@ -21,6 +21,7 @@ include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
 
 set(UNDERACT_WARNINGS -Wall -Wextra -Wpedantic)
 if(UNDERACT_SANITIZE)
@@ -56,6 +57,7 @@ add_library(underact
   src/closed_loop.cpp
   src/sampled_loop.cpp
   src/gain_design.cpp
+  src/parallel.cpp
   src/stability.cpp
   src/derivative_check.cpp
   src/io/model_yaml.cpp
@@ -71,7 +73,7 @@ add_library(underact::underact ALIAS underact)
 target_include_directories(underact PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(underact PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(underact PUBLIC Eigen3::Eigen Threads::Threads PRIVATE yaml-cpp)
 target_compile_options(underact PRIVATE ${UNDERACT_WARNINGS})
 target_compile_features(underact PUBLIC cxx_std_20)
 if(UNDERACT_EIGEN_MALLOC_CHECK)

@@ -2,6 +2,7 @@
 // scenario's own, and a gains file the scenario can use (`gains: {file: ...}`).
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -32,26 +33,54 @@ std::string matrix_yaml(const Eigen::MatrixXd& M) {
   return o.str();
 }
 
-std::string noise_text(const Eigen::VectorXd& v, const Model& m) {
+std::string per_input(const Eigen::VectorXd& v, const std::vector<std::string>& names, int prec) {
   std::ostringstream o;
-  o.precision(3);
-  for (int k = 0; k < v.size(); ++k) o << (k ? ", " : "") << m.input_names()[k] << " " << v[k];
+  o.precision(prec);
+  for (int k = 0; k < v.size(); ++k) o << (k ? ", " : "") << names[k] << " " << v[k];
   return o.str();
 }
 
-void print_figures(const char* label, const GainFigures& f, const Model& m) {
-  std::printf("  %-9s spectral radius %.6f (slowest decay %.3f 1/s), LQ cost %.4g\n", label,
-              f.spectral_radius, f.decay_rate, f.lq_cost);
-  if (f.input_noise_std.size())
-    std::printf("            input noise std at rest (N): %s\n",
-                noise_text(f.input_noise_std, m).c_str());
-  if (f.task_noise_std.size())
-    std::printf("            largest input noise std along the task (N): %s\n",
-                noise_text(f.task_noise_std, m).c_str());
-  std::printf("            trajectory cost %.4g\n", f.trajectory_cost);
-  std::printf("            gain margin x%.3f .. x%.3f%s, delay margin %d sample%s\n",
-              f.gain_margin_low, f.gain_margin_high, f.gain_margin_high >= 64 ? " (or more)" : "",
-              f.delay_margin, f.delay_margin == 1 ? "" : "s");
+// the figures of the scenario's gains and of the designed ones, side by side
+void print_figures(const GainFigures& a, const GainFigures& b, const Model& m, double settle) {
+  std::vector<std::string> outs;
+  for (const auto& o : m.outputs()) outs.push_back(o.name);
+  const auto& ins = m.input_names();
+  auto row = [](const char* what, const std::string& x, const std::string& y) {
+    std::printf("  %-44s %-26s %s\n", what, x.c_str(), y.c_str());
+  };
+  auto num = [](double v, int prec = 4) {
+    std::ostringstream o;
+    o.precision(prec);
+    o << v;
+    return o.str();
+  };
+  row("", "scenario's gains", "designed");
+  row("spectral radius at rest", num(a.spectral_radius, 6), num(b.spectral_radius, 6));
+  row("slowest decay, 1/s", num(a.decay_rate), num(b.decay_rate));
+  row("dominant mode", a.dominant_mode, b.dominant_mode);
+  row("gain margin (gains x kappa stable for)",
+      num(a.gain_margin_low, 3) + " .. " + num(a.gain_margin_high, 3),
+      num(b.gain_margin_low, 3) + " .. " + num(b.gain_margin_high, 3));
+  row("delay margin, samples", std::to_string(a.delay_margin), std::to_string(b.delay_margin));
+  row("J_run from the initial offset", num(a.run_cost), num(b.run_cost));
+  row("J_run with noise and delay (mean)", num(a.noise_cost), num(b.noise_cost));
+  for (int k = 0; k < m.output_count(); ++k)
+    row(("|error| of " + outs[k] + " after " + num(settle, 3) + " s, mm").c_str(),
+        num(1e3 * a.output_error_peak[k], 3), num(1e3 * b.output_error_peak[k], 3));
+  for (int k = 0; k < m.l(); ++k) {
+    row(("range of " + ins[k] + ", N").c_str(),
+        num(a.input_min[k], 4) + " .. " + num(a.input_max[k], 4),
+        num(b.input_min[k], 4) + " .. " + num(b.input_max[k], 4));
+    row(("  with noise: peak |" + ins[k] + "|, rms deviation, N").c_str(),
+        num(a.noisy_input_peak[k], 4) + ", " + num(a.noisy_input_rms[k], 3),
+        num(b.noisy_input_peak[k], 4) + ", " + num(b.noisy_input_rms[k], 3));
+  }
+  if (a.input_noise_std.size() && b.input_noise_std.size())
+    std::printf("  noise gain at rest (input std, N):\n    scenario's: %s\n    designed:   %s\n",
+                per_input(a.input_noise_std, ins, 3).c_str(),
+                per_input(b.input_noise_std, ins, 3).c_str());
+  if (!a.run_failure.empty()) std::printf("  scenario's gains: %s\n", a.run_failure.c_str());
+  if (!b.run_failure.empty()) std::printf("  designed gains: %s\n", b.run_failure.c_str());
 }
 
 }  // namespace
@@ -63,30 +92,34 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file) {
     Task rest = s.task;
     for (int k = 0; k < model.output_count(); ++k)
       rest.outputs[k] = constant(s.stability_outputs[k]);
-    Simulator plant(*s.plant_model, s.plant);
+    // the design's plant is the controller's model: the design knows no other
     GainDesigner designer(
-        model, [&](const Task& t, const Gains& g) { return io::make_solver(s, t, g, s.dt); }, plant,
-        rest, s.task, s.gain_configuration, s.gains, s.dt, s.t_start, s.loop.t_end,
+        model, [&](const Task& t, const Gains& g) { return io::make_solver(s, t, g, s.dt); },
+        s.plant, rest, s.task, s.gain_configuration, s.gains, s.dt, s.t_start, s.loop,
         s.initial_offset, s.design);
     const auto [A0, B0] = designer.structure_of(s.gains);
-    const GainFigures before = designer.figures(A0, B0, true);
     const bool tty = isatty(2);
-    const GainDesign d = designer.design(A0, B0, [&](int stage, int it, double J, double rho) {
+    if (tty) std::fprintf(stderr, "  evaluating the scenario's gains ...");
+    const GainFigures before = designer.figures(A0, B0, true);
+    const auto t_start = std::chrono::steady_clock::now();
+    const GainDesign d = designer.design(A0, B0, [&](int it, double J, double rho) {
       if (tty)
-        std::fprintf(stderr, "\r  stage %d, iteration %3d: J = %.6g, rho = %.6f   ", stage, it, J,
-                     rho);
+        std::fprintf(stderr, "\r  iteration %3d of at most %d: J = %.6g, rho = %.6f   ", it + 1,
+                     s.design.iterations, J, rho);
     });
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     if (tty) std::fprintf(stderr, "\n");
     std::printf("gains designed for '%s' (dt = %g s): K_P = H0 A, K_D = H0 B, A and B %d x %d\n",
                 s.name.c_str(), s.dt, model.l(), model.n());
     std::printf(
-        "  objective: spectral radius < %g, LQ weights on the outputs and inputs, noise "
-        "%g m, %g m/s (weight %g)\n",
-        s.design.spectral_radius, s.design.position_noise, s.design.velocity_noise,
-        s.design.noise_weight);
-    print_figures("scenario", before, model);
-    print_figures("designed", d.figures, model);
-    std::printf("  %d linearisations of the controller\n", d.evaluations);
+        "  objective: J_run + %g x J_run(noise %g m, %g m/s, delay %d, %d runs), spectral radius "
+        "< %g\n",
+        s.design.noise_weight, s.design.position_noise, s.design.velocity_noise,
+        s.design.delay_samples, s.design.noise_runs, s.design.spectral_radius);
+    print_figures(before, d.figures, model, s.design.settle_time);
+    std::printf("  %d gains evaluated in %.1f s on %d threads\n", d.evaluations, secs,
+                designer.threads());
     std::ostringstream y;
     y << "# PD gains designed by `underact design-gains " << scenario << "`:\n"
       << "# spectral radius " << d.figures.spectral_radius << " (scenario's "

@@ -3,56 +3,69 @@
 /// PD gains of (33) designed from the model rather than by trial and error (docs/control.md,
 /// "Gain design"). The gains keep the structure the controller accepts, K_P = H0 A and
 /// K_D = H0 B with A, B free l x n: every input may act on every position and velocity error.
-/// A and B minimise a linear-quadratic cost of the sampled closed loop under a bound on its
-/// spectral radius at rest. The loop is linearised twice (sampled_loop.hpp): about a resting
-/// reference, where the spectral radius is measured, and along the task (time-varying), where
-/// the loop's sensitivity to errors and noise can be many times that at rest (the climber force
-/// follows the second differences of the connector's forces: 9000 N/m of F_L per metre of
-/// swinging-unit error during the Section 6 move, none at rest). With e the servo output
-/// errors and du the inputs' deviation,
-///   J = sum_k (e_k^T W_y e_k + du_k^T W_u du_k) over the rest loop scaled by 1/rho_max, for
-///       initial plant errors of 1 cm, 1 cm/s (finite only if rho < rho_max)
-///     + (1/K) sum_k E[e_k^T W_y e_k + du_k^T W_u du_k] along the task's K steps, from the
-///       scenario's initial offset, with the measurement noise (position, velocity std)
-///       weighted by w_n in the inputs' part.
+///
+/// A and B minimise
+///   J = J_run(initial offset) + w_n * mean over noise seeds of J_run(noise, delay)
+///       + a penalty that keeps the spectral radius at rest below its bound,
+/// where J_run = (1/K) sum_k (e_k^T W_y e_k + du_k^T W_u du_k) over the K steps of a closed-loop
+/// run of the model along the scenario's task (e the servo output errors, du the inputs'
+/// deviation from the feedforward). The spectral radius, its dominant mode, the noise gain at
+/// rest and the margins come from the linearised sampled loop about the resting reference
+/// (sampled_loop.hpp). The runs are there because that linearisation does not see the task:
+/// during the Section 6 move the climber force reacts with 9000 N/m to the swinging unit's
+/// error, at rest with none, and gains designed at rest alone (radius 0.979) slackened a cable
+/// 4.6 s into the run.
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "underact/closed_loop.hpp"
 #include "underact/inverse_dynamics.hpp"
 #include "underact/sampled_loop.hpp"
+#include "underact/simulator.hpp"
 
 namespace underact {
 
 /// What the design asks for (a scenario's `design:` section; validate() throws
 /// underact::Error naming the field).
 struct GainDesignSettings {
-  double spectral_radius = 0.99;   ///< the designed loop's spectral radius stays below this
+  double spectral_radius = 0.99;   ///< the designed loop's spectral radius at rest stays below
   Eigen::VectorXd output_weights;  ///< W_y per servo output, 1/m^2 (empty: 1/(1 mm)^2 each)
   Eigen::VectorXd input_weights;   ///< W_u per input, 1/N^2 (empty: 1/(1 N)^2 each)
-  double position_noise = 1e-4;    ///< measurement noise std, m
-  double velocity_noise = 1e-3;    ///< measurement noise std, m/s
+  double position_noise = 1e-4;    ///< measurement noise std of the noisy runs, m
+  double velocity_noise = 1e-3;    ///< m/s
+  int delay_samples = 1;           ///< input delay of the noisy runs (0 or 1)
+  int noise_runs = 4;              ///< noisy runs per evaluation (seeds 1 .. noise_runs)
   double noise_weight = 1.0;       ///< w_n
-  int iterations = 60;             ///< bound on quasi-Newton iterations per stage
+  int iterations = 40;             ///< bound on quasi-Newton iterations
+  double settle_time = 3.0;        ///< s: the figures' output error peak counts from t0 + this
+  int threads = 0;                 ///< runs in parallel (0: all cores)
   void validate() const;
 };
 
-/// Figures of a gain: of the linearised loop and of its noise response.
+/// Figures of a gain: of the linearised loop at rest, and of its runs along the task.
 struct GainFigures {
   double spectral_radius = 0.0;
-  double decay_rate = 0.0;  ///< -ln(rho)/dt, 1/s: the slowest mode's decay
-  double lq_cost = 0.0;     ///< the first term of J (unscaled loop)
+  double decay_rate = 0.0;    ///< -ln(rho)/dt, 1/s: the slowest mode's decay
+  std::string dominant_mode;  ///< the coordinates the slowest mode moves most (describe_mode)
   /// Std of each input's response to the measurement noise at rest, N (the noise gain).
   Eigen::VectorXd input_noise_std;
-  /// Its largest value along the task, N (where the loop is most sensitive).
-  Eigen::VectorXd task_noise_std;
-  double trajectory_cost = 0.0;  ///< the second term of J
   /// Gain margin: the loop stays stable for the gains scaled by kappa in (low, high).
   double gain_margin_low = 0.0, gain_margin_high = 0.0;
   /// Delay margin: the largest input delay in samples (0 .. 5) the loop stays stable with.
   int delay_margin = 0;
+  double run_cost = 0.0;    ///< J_run of the run from the initial offset (inf: it failed)
+  double noise_cost = 0.0;  ///< mean J_run of the noisy runs (inf: one failed)
+  std::string run_failure;  ///< why a run failed (empty: all ran)
+  /// The run from the initial offset: each output's largest |error| from t0 + settle_time, m,
+  /// and each input's smallest and largest value, N.
+  Eigen::VectorXd output_error_peak, input_min, input_max;
+  /// The noisy runs: each input's largest |u| and the RMS of its deviation from the
+  /// feedforward (the noise gain along the task), N.
+  Eigen::VectorXd noisy_input_peak, noisy_input_rms;
 };
 
 /// A designed gain with its figures.
@@ -60,24 +73,26 @@ struct GainDesign {
   Eigen::MatrixXd A, B;  ///< l x n
   Gains gains;           ///< K_P = H0 A, K_D = H0 B (n x n)
   GainFigures figures;
-  int evaluations = 0;  ///< linearisations of the controller made
+  int evaluations = 0;  ///< gains evaluated
 };
 
-/// Designs and evaluates gains for one model, task, reference and plant. `make_controller`
-/// builds a controller of the scenario's formulation for the given gains (which outlive it).
+/// Designs and evaluates gains for one model, task and plant. Thread-safe to evaluate: every
+/// run builds its own controller and plant.
 class GainDesigner {
  public:
-  /// Builds a controller of the scenario's formulation for a task and gains (both outlive it).
+  /// Builds a controller of the scenario's formulation for a task and gains (both outlive it);
+  /// called from several threads at once.
   using ControllerFactory =
       std::function<std::unique_ptr<InverseDynamicsSolver>(const Task&, const Gains&)>;
-  /// Linearises the plant once about the resting reference (`rest`: the task with constant
-  /// outputs, the controller with `initial_gains` at t0) and along `task` from t0 to t_end
-  /// (its feedforward, which no gain changes: the plant there is where the controller wants
-  /// it); H0 = H(q_h0) is the input matrix the structure K = H0 A uses; `initial_offset` (n, m)
-  /// is the plant's initial error of the trajectory cost.
-  GainDesigner(const Model& model, ControllerFactory make_controller, Simulator& plant,
-               const Task& rest, const Task& task, const VecIn& q_h0, const Gains& initial_gains,
-               double dt, double t0, double t_end, const VecIn& initial_offset,
+  /// `plant_model` with `plant` settings is the plant of the runs and of the linearisation
+  /// (the controller's own model: the design knows no other); `rest` is the task with
+  /// constant outputs about which the loop is linearised at t0 (with `initial_gains`);
+  /// H0 = H(q_h0); `run` bounds the runs (t_end, divergence limit); `initial_offset` (n, m)
+  /// is the plant's initial error of the first run.
+  GainDesigner(const Model& plant_model, ControllerFactory make_controller,
+               const SimulatorSettings& plant, const Task& rest, const Task& task,
+               const VecIn& q_h0, const Gains& initial_gains, double dt, double t0,
+               const ClosedLoopSettings& run, const VecIn& initial_offset,
                const GainDesignSettings& settings);
 
   /// A and B of the gains `g` in the structure (least squares for gains not of that form).
@@ -86,42 +101,38 @@ class GainDesigner {
   Gains gains_of(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const;
   /// Figures of A, B (margins included when `margins`).
   GainFigures figures(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, bool margins) const;
-  /// The design from A0, B0 (a stage per spectral radius bound, tightened from a little above
-  /// the start's towards the settings'). `progress`, if set, gets (stage, iteration, J, rho).
+  /// The spectral radius at rest of A, B.
+  double spectral_radius(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const;
+  /// The design from A0, B0. `progress`, if set, gets (iteration, J, rho) after each iteration.
   GainDesign design(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& B0,
-                    const std::function<void(int, int, double, double)>& progress = {}) const;
+                    const std::function<void(int, double, double)>& progress = {}) const;
 
   const SampledLoop& loop() const { return loop_; }
+  int threads() const { return threads_; }
 
  private:
-  // J and rho of A, B for a spectral radius bound rho_max (J infinite at or beyond it)
-  double cost(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double rho_max,
-              double* rho = nullptr, GainFigures* figures = nullptr) const;
+  struct RunFigures;
+  // J_run of one run (noise seed 0: none, from the initial offset); figures if asked
+  double run_cost(const Gains& g, unsigned seed, RunFigures* f) const;
+  // J of A, B and its spectral radius (the runs in parallel when `parallel`)
+  double cost(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double* rho, bool parallel) const;
   SampledLoop with(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const;
-  // the trajectory term of J for the gains g; also the peak of each input's noise std
-  double trajectory_cost(const Gains& g, Eigen::VectorXd* peak_noise_std) const;
 
   const Model& model_;
   ControllerFactory make_;
+  SimulatorSettings plant_;
   const Task& rest_;
   const Task& task_;
-  // the task's feedforward: per step k the controller's memory and unknowns before and after,
-  // the measured (= desired) state, and the plant's linearisation over the next period
-  struct TrajectoryStep {
-    double t0;  // the step starts at t0, ends at t0 + dt
-    Eigen::VectorXd mem0, z1, q1, v1;
-    Eigen::MatrixXd N1;      // tangent basis at the step's end (n x d)
-    Eigen::MatrixXd Px, Pu;  // the plant from the step's end over one period
-  };
-  std::vector<TrajectoryStep> traj_;
-  Eigen::VectorXd x0_;  // initial plant error, tangent coordinates (2d)
   double dt_, t0_;
+  ClosedLoopSettings run_;
+  Eigen::VectorXd offset_;
   GainDesignSettings s_;
+  int threads_ = 1;
   Eigen::MatrixXd H0_, H0pinv_;
   SampledLoop loop_;
-  Eigen::MatrixXd E_;  // output errors of the plant's tangent state (outputs x 2d)
+  std::vector<Eigen::VectorXd> feedforward_;  // the task's inputs at each step
   Eigen::VectorXd Wy_, Wu_;
-  mutable int evaluations_ = 0;
+  mutable std::atomic<int> evaluations_{0};
 };
 
 /// Sums sum_k A^k Q (A^k)^T (the discrete Lyapunov equation X = A X A^T + Q) by doubling;

@@ -324,7 +324,9 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   const YAML::Node node = root["design"];
   if (!node.IsDefined()) return;
   const std::string base = "design";
-  r.check_keys(node, {"spectral_radius", "output_weights", "input_weights", "noise", "iterations"},
+  r.check_keys(node,
+               {"spectral_radius", "output_weights", "input_weights", "noise", "iterations",
+                "settle_time", "threads"},
                base);
   d.spectral_radius = r.number(node, "spectral_radius", base, d.spectral_radius);
   auto weights = [&](const char* key, const std::vector<std::string>& names, double fallback) {
@@ -351,13 +353,19 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   d.output_weights = weights("output_weights", outs, 1e6);
   d.input_weights = weights("input_weights", model.input_names(), 1.0);
   if (const YAML::Node nz = node["noise"]; nz.IsDefined()) {
-    r.check_keys(nz, {"position", "velocity", "weight"}, base + ".noise");
+    r.check_keys(nz, {"position", "velocity", "weight", "delay_samples", "runs"}, base + ".noise");
     d.position_noise = r.number(nz, "position", base + ".noise", d.position_noise);
     d.velocity_noise = r.number(nz, "velocity", base + ".noise", d.velocity_noise);
     d.noise_weight = r.number(nz, "weight", base + ".noise", d.noise_weight);
+    if (nz["delay_samples"].IsDefined())
+      d.delay_samples = r.integer(nz["delay_samples"], base + ".noise.delay_samples", 0, 1);
+    if (nz["runs"].IsDefined()) d.noise_runs = r.integer(nz["runs"], base + ".noise.runs", 0, 1000);
   }
   if (node["iterations"].IsDefined())
     d.iterations = r.integer(node["iterations"], base + ".iterations", 1, 10000);
+  d.settle_time = r.number(node, "settle_time", base, d.settle_time);
+  if (node["threads"].IsDefined())
+    d.threads = r.integer(node["threads"], base + ".threads", 0, 1024);
   try {
     d.validate();
   } catch (const Error& e) {
