@@ -58,6 +58,7 @@ add_library(underact
   src/sampled_loop.cpp
   src/gain_design.cpp
   src/parallel.cpp
+  src/sweep.cpp
   src/stability.cpp
   src/derivative_check.cpp
   src/io/model_yaml.cpp

@@ -76,3 +76,8 @@ reference:                       # closed-form climber trajectories for Fig. 5a
   closed_form: {climber: x1, x: x, z: z, h_cc: h_cc, m_su: m_SU, m_cc: m_CC}
 stability:
   outputs: {x: 0, z: -1.5, h_cc: 0.5, tilt: 0}   # linearise about the rest at H0
+sweep:                           # `underact sweep`: the plant's parameters off the model's
+  runs: 500
+  parameters: {m_SU: 0.2, m_CC: 0.5, L34: 0.05}  # relative errors, uniform in +-20 %, ...
+  noise: {position: 1.0e-4, velocity: 1.0e-3}    # m, m/s (std of the measurement noise)
+  delay_samples: [0, 1]

@@ -70,6 +70,15 @@ cli_test(missing_file 2 "bad/no_such_file.yaml: cannot open file \\(No such file
 cli_test(slack_cable_keeps_results 1 "cable 'F2' is given tension -1.* at t = 0.03" simulate-open ${EX}/acroboter_planar.yaml --inputs ${DATA}/slack_inputs.csv -o ${OUT}/slack_cable_keeps_results)
 check_test(cli.slack_cable_partial_csv slack_cable_keeps_results bash -c "test $(wc -l < ${OUT}/slack_cable_keeps_results/timeseries.csv) -eq 5 && grep -q '\"status\": \"slack_cable\"' ${OUT}/slack_cable_keeps_results/summary.json")
 
+# A small robustness sweep end to end: both gain sets on the same 8 draws; the scenario's gains
+# survive every draw of the example's section (500 of 500 in docs/control.md).
+cli_test(sweep_small 0 "runs to the end \\(success rate\\) +8 \\(100 %\\)" sweep ${EX}/acroboter_planar.yaml --runs 8 -o ${OUT}/sweep_small)
+check_test(scenario.sweep_small_summary sweep_small ${CHECK} ${OUT}/sweep_small/summary.json
+  "s['runs'] == 8" "s['gains']['scenario']['success_rate'] == 1.0"
+  "0 < s['gains']['scenario']['output_error_peak']['x']['median'] < 0.1"
+  "s['gains']['scenario']['tension_min']['min'] > 0")
+check_test(cli.sweep_small_rows sweep_small bash -c "test $(wc -l < ${OUT}/sweep_small/runs_scenario.csv) -eq 9")
+
 # A downstream project builds against the installed package with find_package(underact).
 add_test(NAME install.find_package_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)

@@ -1,4 +1,5 @@
-// Gain design (gain_design.hpp) and the thread pool it runs on (parallel.hpp).
+// Gain design (gain_design.hpp), robustness sweeps (sweep.hpp) and the thread pool they run on
+// (parallel.hpp).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -8,8 +9,10 @@
 #include "underact/error.hpp"
 #include "underact/gain_design.hpp"
 #include "underact/io/control_scenario.hpp"
+#include "underact/io/model_yaml.hpp"
 #include "underact/parallel.hpp"
 #include "underact/stability.hpp"
+#include "underact/sweep.hpp"
 
 using namespace underact;
 
@@ -122,4 +125,109 @@ TEST(GainDesign, SettingsAreValidatedWithTheirField) {
   EXPECT_EQ(field([](auto& d) { d.input_weights = Eigen::VectorXd::Zero(4); }),
             "design.input_weights");
   EXPECT_EQ(field([](auto&) {}), "(accepted)");
+}
+
+TEST(Sweep, DrawsAreReproducibleAndWithinTheirBounds) {
+  SweepSettings w;
+  w.runs = 200;
+  w.parameters = {{"m_SU", 0.2}, {"L34", 0.05}};
+  const auto a = sample_sweep(w), b = sample_sweep(w);
+  ASSERT_EQ(a.size(), 200u);
+  int delayed = 0;
+  double lo = 2, hi = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].factors, b[i].factors);
+    EXPECT_EQ(a[i].noise_seed, b[i].noise_seed);
+    ASSERT_EQ(a[i].factors.size(), 2u);
+    EXPECT_GE(a[i].factors[0], 0.8);
+    EXPECT_LE(a[i].factors[0], 1.2);
+    EXPECT_GE(a[i].factors[1], 0.95);
+    EXPECT_LE(a[i].factors[1], 1.05);
+    lo = std::min(lo, a[i].factors[0]);
+    hi = std::max(hi, a[i].factors[0]);
+    delayed += a[i].delay;
+  }
+  // 200 uniform draws cover most of the interval, and both delays come up (binomial(200, 1/2))
+  EXPECT_LT(lo, 0.85);
+  EXPECT_GT(hi, 1.15);
+  EXPECT_GT(delayed, 60);
+  EXPECT_LT(delayed, 140);
+  w.seed = 2;
+  EXPECT_NE(sample_sweep(w)[0].factors, a[0].factors);
+}
+
+TEST(Sweep, StatisticsAreQuantilesOfTheRunsThatRan) {
+  std::vector<SweepRun> runs(5);
+  for (int i = 0; i < 5; ++i) {
+    runs[i].output_error_peak = Eigen::VectorXd::Constant(1, i + 1.0);  // 1 .. 5
+    runs[i].input_peak = Eigen::VectorXd::Constant(1, 10.0 * (i + 1));
+    runs[i].tension_min = 20.0 - i;
+  }
+  runs[4].status = Status::SlackCable;  // left out: 1 .. 4 remain
+  const SweepStatistics st = sweep_statistics(runs);
+  EXPECT_EQ(st.runs, 5);
+  EXPECT_EQ(st.succeeded, 4);
+  EXPECT_DOUBLE_EQ(st.output_error_peak[0].median, 2.5);
+  EXPECT_DOUBLE_EQ(st.output_error_peak[0].p95, 1.0 + 0.95 * 3.0);  // linear interpolation
+  EXPECT_DOUBLE_EQ(st.output_error_peak[0].max, 4.0);
+  EXPECT_DOUBLE_EQ(st.input_peak[0].max, 40.0);
+  EXPECT_DOUBLE_EQ(st.tension_min.max, 17.0);  // the least tension's minimum
+  EXPECT_DOUBLE_EQ(st.tension_min.p95, 17.0 + 0.05 * 3.0);
+}
+
+TEST(Sweep, ScaledParametersChangeThePlantAsTheirExpressions) {
+  // m_SU enters the swinging unit's mass and inertia (m_SU L34^2 / 12): its block of the mass
+  // matrix scales with it; L34 enters the constraint (48) and the initial positions.
+  const std::string file = std::string(UNDERACT_EXAMPLES_DIR) + "/acroboter_planar.yaml";
+  const Model nominal = io::load_model_file(file);
+  const Model heavy = io::load_model_file(file, {{"m_SU", 1.2}});
+  const Eigen::MatrixXd M0 = nominal.mass_matrix(), M1 = heavy.mass_matrix();
+  const auto& c = nominal.coordinate_names();
+  for (int i = 0; i < nominal.n(); ++i)
+    for (int j = 0; j < nominal.n(); ++j) {
+      const bool su = c[i][1] >= '3' && c[j][1] >= '3';  // x3, z3, x4, z4
+      EXPECT_NEAR(M1(i, j), (su ? 1.2 : 1.0) * M0(i, j), 1e-12) << c[i] << ", " << c[j];
+    }
+  const Model wide = io::load_model_file(file, {{"L34", 1.1}});
+  EXPECT_NEAR(wide.initial_positions()[5] - wide.initial_positions()[3], 0.55, 1e-12);  // x4 - x3
+  try {
+    io::load_model_file(file, {{"m_XX", 1.1}});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.field(), "parameters");
+    EXPECT_NE(std::string(e.what()).find("m_XX"), std::string::npos);
+  }
+}
+
+TEST(Sweep, ARunWithoutParameterErrorsIsTheClosedLoopWithItsNoiseAndDelay) {
+  // Two draws: the sweep's figures must be those of the closed loop run directly with the
+  // draw's seed and delay (the same code path, so equal to the last bit).
+  io::ControlScenario s = planar();
+  s.sweep.runs = 2;
+  s.sweep.delays = {1};
+  s.sweep.parameters.clear();
+  const auto draws = sample_sweep(s.sweep);
+  Sweep sweep([&](const std::vector<double>&) { return s.plant_model; },
+              [&](const Task& t, const Gains& g) { return io::make_solver(s, t, g, s.dt); },
+              s.plant, s.task, s.dt, s.t_start, s.loop, s.initial_offset, s.sweep);
+  const auto runs = sweep.run(s.gains, draws);
+  for (size_t i = 0; i < draws.size(); ++i) {
+    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    Simulator plant(*s.plant_model, s.plant);
+    c->initialise(s.t_start);
+    plant.reset(c->q_desired() + s.initial_offset, c->v_desired(), s.t_start, true);
+    ClosedLoopSettings L = s.loop;
+    L.position_noise = s.sweep.position_noise;
+    L.velocity_noise = s.sweep.velocity_noise;
+    L.seed = draws[i].noise_seed;
+    L.delay_samples = 1;
+    double peak = 0.0;
+    const auto out = run_closed_loop(*c, plant, s.task, s.dt, L, [&](const ClosedLoopSample& x) {
+      peak = std::max(peak, std::abs(x.u[0]));
+    });
+    EXPECT_EQ(out.status, runs[i].status);
+    EXPECT_EQ(peak, runs[i].input_peak[0]);
+    EXPECT_GT(peak, 10.0);  // the noise is there: F_L stays within 3.2 N without it
+  }
+  EXPECT_NE(runs[0].input_peak[0], runs[1].input_peak[0]);  // two seeds, two runs
 }

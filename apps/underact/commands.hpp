@@ -1,6 +1,7 @@
 #pragma once
 // Subcommands implemented outside main.cpp; each returns the exit code (cli_support.hpp).
 #include <string>
+#include <vector>
 
 /// `underact closed-form SCENARIO -o DIR`.
 int cmd_closed_form(const std::string& scenario, const std::string& out_dir);
@@ -20,3 +21,6 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir,
 int cmd_stability(const std::string& scenario, const std::string& out_dir);
 /// `underact design-gains SCENARIO [-o FILE]`.
 int cmd_design_gains(const std::string& scenario, const std::string& out_file);
+/// `underact sweep SCENARIO [--runs N] [--threads K] [--gains FILE]... -o DIR`.
+int cmd_sweep(const std::string& scenario, const std::string& out_dir, int runs, int threads,
+              const std::vector<std::string>& gains_files);

@@ -312,11 +312,28 @@ int main(int argc, char** argv) {
   std::string dg_out;
   auto* dgain = app.add_subcommand(
       "design-gains",
-      "PD gains from the model: K_P = H0 A, K_D = H0 B minimising an LQ cost of the sampled "
-      "closed loop under a bound on its spectral radius (the scenario's design: section); "
-      "prints their figures beside the scenario's gains' and writes a gains file");
+      "PD gains from the model: K_P = H0 A, K_D = H0 B minimising an LQ cost of closed-loop "
+      "runs of the model, with and without noise, under a bound on the spectral radius at rest "
+      "(the scenario's design: section); prints their figures beside the scenario's gains' and "
+      "writes a gains file");
   dgain->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
   dgain->add_option("-o,--output", dg_out, "write the gains here (YAML; else to stdout)");
+
+  std::string sw_out = "out/sweep";
+  int sw_runs = 0, sw_threads = 0;
+  std::vector<std::string> sw_gains;
+  auto* swc = app.add_subcommand(
+      "sweep",
+      "Robustness: closed-loop runs with sampled plant parameter errors, noise seeds and delays "
+      "(the scenario's sweep: section), for the scenario's gains and each --gains file on the "
+      "same draws; a table, runs_<gains>.csv, summary.json and histograms (sweep.png)");
+  swc->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
+  swc->add_option("-o,--output", sw_out, "output directory")->capture_default_str();
+  swc->add_option("--runs", sw_runs, "number of runs (default: sweep.runs)")
+      ->check(CLI::Range(1, 1000000));
+  swc->add_option("--threads", sw_threads, "threads (default: sweep.threads, 0 = all cores)")
+      ->check(CLI::Range(1, 1024));
+  swc->add_option("--gains", sw_gains, "a gains file (design-gains -o) to compare; repeatable");
 
   try {
     app.parse(argc, argv);
@@ -342,6 +359,7 @@ int main(int argc, char** argv) {
     if (inv->parsed()) return cmd_inverse(sc, sc_out, over);
     if (stab->parsed()) return cmd_stability(sc, st_out);
     if (dgain->parsed()) return cmd_design_gains(sc, dg_out);
+    if (swc->parsed()) return cmd_sweep(sc, sw_out, sw_runs, sw_threads, sw_gains);
   } catch (const underact::io::OutputError& e) {
     std::cerr << "underact: error: cannot write the results: " << e.what() << "\n";
     return cli::kOutputError;

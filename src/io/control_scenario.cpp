@@ -152,18 +152,13 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
     const std::string other =
         (std::filesystem::path(s.file).parent_path() / r.string(g["file"], "controller.gains.file"))
             .string();
-    std::string text;
     try {
-      text = read_text_file(other);
+      s.gains = load_gains_file(other, n);
     } catch (const Error& e) {
+      if (e.line() > 0) throw;  // a problem inside the gains file
       r.fail(g["file"], "controller.gains.file",
              "the gains file '" + other + "': " + e.description());
     }
-    YamlReader gr(other);
-    const YAML::Node root_g = gr.parse(text);
-    gr.check_keys(root_g, {"K_P", "K_D", "A", "B", "figures"}, "");
-    s.gains.K_P = read_matrix(gr, gr.require(root_g, "K_P", ""), "K_P", n, n);
-    s.gains.K_D = read_matrix(gr, gr.require(root_g, "K_D", ""), "K_D", n, n);
   } else if (g["K_P"].IsDefined() || g["K_D"].IsDefined()) {
     for (const char* k : {"P", "D", "K_tilde"})
       if (g[k].IsDefined())
@@ -224,6 +219,7 @@ void read_plant(const YamlReader& r, const YAML::Node& root, const Model& model,
                 ControlScenario& s) {
   s.initial_offset = Eigen::VectorXd::Zero(model.n());
   s.plant_model = s.model;
+  s.plant_model_file = s.file;
   const YAML::Node pl = root["plant"];
   if (!pl.IsDefined()) return;
   r.check_keys(pl,
@@ -236,6 +232,7 @@ void read_plant(const YamlReader& r, const YAML::Node& root, const Model& model,
             .string();
     try {
       s.plant_model = std::make_shared<Model>(load_model_file(other));
+      s.plant_model_file = other;
     } catch (const Error& e) {
       if (e.line() > 0) throw;  // a problem inside the plant's model file
       r.fail(pl["model"], "plant.model",
@@ -373,6 +370,62 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   }
 }
 
+// The `sweep:` section: what `underact sweep` samples (sweep.hpp). The parameters must be the
+// plant model's: checked by loading it once with them.
+void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s) {
+  const YAML::Node node = root["sweep"];
+  if (!node.IsDefined()) return;
+  const std::string base = "sweep";
+  SweepSettings& w = s.sweep;
+  r.check_keys(node,
+               {"runs", "seed", "parameters", "noise", "delay_samples", "settle_time", "threads"},
+               base);
+  if (node["runs"].IsDefined()) w.runs = r.integer(node["runs"], base + ".runs", 1, 1000000);
+  if (node["seed"].IsDefined())
+    w.seed = static_cast<unsigned>(r.integer(node["seed"], base + ".seed", 0, 2147483647));
+  if (const YAML::Node p = node["parameters"]; p.IsDefined()) {
+    r.require_map(p, base + ".parameters");
+    std::map<std::string, double> ones;
+    for (auto it = p.begin(); it != p.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      const std::string field = base + ".parameters." + excerpt(name);
+      w.parameters.emplace_back(name, r.number(it->second, field));
+      ones[name] = 1.0;
+    }
+    try {
+      (void)load_model_file(s.plant_model_file, ones);
+    } catch (const Error& e) {
+      if (e.field() != "parameters") throw;
+      for (auto it = p.begin(); it != p.end(); ++it)
+        if (e.description().find("'" + it->first.Scalar() + "'") != std::string::npos)
+          r.fail(it->first, base + ".parameters." + excerpt(it->first.Scalar()), e.description());
+      r.fail(p, base + ".parameters", e.description());
+    }
+  }
+  if (const YAML::Node nz = node["noise"]; nz.IsDefined()) {
+    r.check_keys(nz, {"position", "velocity"}, base + ".noise");
+    w.position_noise = r.number(nz, "position", base + ".noise", w.position_noise);
+    w.velocity_noise = r.number(nz, "velocity", base + ".noise", w.velocity_noise);
+  }
+  if (const YAML::Node d = node["delay_samples"]; d.IsDefined()) {
+    w.delays.clear();
+    if (d.IsSequence()) {
+      for (size_t i = 0; i < d.size(); ++i)
+        w.delays.push_back(r.integer(d[i], YamlReader::index(base + ".delay_samples", i), 0, 1));
+    } else {
+      w.delays.push_back(r.integer(d, base + ".delay_samples", 0, 1));
+    }
+  }
+  w.settle_time = r.number(node, "settle_time", base, w.settle_time);
+  if (node["threads"].IsDefined())
+    w.threads = r.integer(node["threads"], base + ".threads", 0, 1024);
+  try {
+    w.validate();
+  } catch (const Error& e) {
+    r.fail_at(root, e.field(), e.description());
+  }
+}
+
 ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
   ControlScenario s;
   s.file = file;
@@ -381,7 +434,7 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
   if (root["model"].IsDefined())
     r.check_keys(root,
                  {"name", "description", "units", "parameters", "model", "task", "controller",
-                  "plant", "run", "reference", "stability", "design"},
+                  "plant", "run", "reference", "stability", "design", "sweep"},
                  "");
   s.model = std::make_shared<Model>(std::move(doc.model));
   const Model& model = *s.model;
@@ -432,6 +485,7 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
     }
   }
   read_design(r, root, model, s.design);
+  read_sweep(r, root, s);
   try {
     s.task.validate(model, s.formulation == "partitioned");
   } catch (const Error& e) {
@@ -441,6 +495,18 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
 }
 
 }  // namespace
+
+Gains load_gains_file(const std::string& path, int n) {
+  const std::string text = read_text_file(path);
+  YamlReader gr(path);
+  const YAML::Node root = gr.parse(text);
+  if (!root.IsMap()) gr.fail(root, "", "expected a mapping with K_P and K_D");
+  gr.check_keys(root, {"K_P", "K_D", "A", "B", "figures"}, "");
+  Gains g;
+  g.K_P = read_matrix(gr, gr.require(root, "K_P", ""), "K_P", n, n);
+  g.K_D = read_matrix(gr, gr.require(root, "K_D", ""), "K_D", n, n);
+  return g;
+}
 
 ControlScenario load_control_scenario(const std::string& file) {
   return read_scenario(load_model_document(file), file);

@@ -1,5 +1,6 @@
 #pragma once
 // Private: a model file read with its `model:` references resolved, for the scenario loader.
+#include <set>
 #include <string>
 
 #include "underact/model.hpp"
@@ -14,6 +15,10 @@ struct LoadedModel {
   /// (from the file it refers to, or its own) and the file's own, none defined twice.
   YamlReader reader;
   YAML::Node root;  ///< the file's top-level mapping
+  /// The parameters multiplied by factors as they were read (load_model_file with factors), and
+  /// the file that defines the model.
+  std::set<std::string> scaled;
+  std::string defined_in;
 };
 
 /// Loads the model of a model or scenario file, following `model:` (a file name relative to

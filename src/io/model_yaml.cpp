@@ -118,7 +118,7 @@ void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std
   "name", "dimension", "gravity", "parameters", "elements", "outputs", "initial", "description", \
       "units"
 #define UNDERACT_SCENARIO_KEYS \
-  "task", "controller", "plant", "run", "reference", "stability", "design"
+  "task", "controller", "plant", "run", "reference", "stability", "design", "sweep"
 
 // `scenario_root`: the mapping is a whole file, which may hold a scenario's sections too (read
 // by load_control_scenario); an inline `model:` mapping holds the model keys only.
@@ -239,7 +239,8 @@ bool is_model_key(const std::string& k) {
 // limits::kMaxModelChain long). Returns the model, a reader of `path` holding every parameter
 // its sections may use (the model's, then the file's own), and the file's root.
 LoadedModel load_document(const std::string& path, std::vector<std::string>& chain,
-                          const Reference* from, const std::string* given_text = nullptr) {
+                          const Reference* from, const std::string* given_text = nullptr,
+                          const std::map<std::string, double>* factors = nullptr) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const std::string key = fs::weakly_canonical(path, ec).string();
@@ -268,9 +269,12 @@ LoadedModel load_document(const std::string& path, std::vector<std::string>& cha
   YAML::Node root = r.parse(text);
   if (!root.IsMap()) r.fail(root, "", "expected a mapping at the top of the model file");
   const YAML::Node m = root["model"];
+  // the factors apply to the parameters of the file that defines the model
+  if (factors && !m.IsScalar()) r.scale_parameters(*factors);
   if (!m.IsDefined()) {
     Model model = read_model(r, root, true);
-    return {std::move(model), std::move(r), root};
+    std::set<std::string> scaled = r.scaled();
+    return {std::move(model), std::move(r), root, std::move(scaled), path};
   }
   for (auto it = root.begin(); it != root.end(); ++it)
     if (is_model_key(it->first.Scalar()))
@@ -281,16 +285,18 @@ LoadedModel load_document(const std::string& path, std::vector<std::string>& cha
     const std::string other = (fs::path(path).parent_path() / m.Scalar()).string();
     chain.push_back(key);
     const Reference here{path, YamlReader::line(m)};
-    LoadedModel inner = load_document(other, chain, &here);
+    LoadedModel inner = load_document(other, chain, &here, nullptr, factors);
     chain.pop_back();
     for (const auto& [name, value] : inner.reader.parameters()) r.set_parameter(name, value);
     if (root["parameters"].IsDefined()) r.read_parameters(root["parameters"], "parameters");
-    return {std::move(inner.model), std::move(r), root};
+    return {std::move(inner.model), std::move(r), root, std::move(inner.scaled),
+            std::move(inner.defined_in)};
   }
   if (!m.IsMap()) r.fail(m, "model", "expected a model file name or a model mapping");
   if (root["parameters"].IsDefined()) r.read_parameters(root["parameters"], "parameters");
   Model model = read_model(r, m, false);
-  return {std::move(model), std::move(r), root};
+  std::set<std::string> scaled = r.scaled();
+  return {std::move(model), std::move(r), root, std::move(scaled), path};
 }
 
 }  // namespace
@@ -316,6 +322,17 @@ Model load_model_string(const std::string& yaml, const std::string& source) {
 
 Model load_model_file(const std::string& path) {
   return load_model_document(path).model;
+}
+
+Model load_model_file(const std::string& path, const std::map<std::string, double>& factors) {
+  std::vector<std::string> chain;
+  LoadedModel d = load_document(path, chain, nullptr, nullptr, &factors);
+  for (const auto& [name, f] : factors)
+    if (!d.scaled.count(name))
+      throw Error(
+          "'" + name + "' is not a parameter of the model (defined in '" + d.defined_in + "')",
+          "parameters");
+  return std::move(d.model);
 }
 
 }  // namespace underact::io

@@ -420,6 +420,10 @@ void YamlReader::read_parameters(const YAML::Node& node, const std::string& path
                "' is defined already (by this file or by the model it refers to); give it "
                "another name");
     params_[key] = number(it->second, field);
+    if (const auto f = factors_.find(key); f != factors_.end()) {
+      params_[key] *= f->second;
+      scaled_.insert(key);
+    }
   }
 }
 

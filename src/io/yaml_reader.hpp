@@ -6,6 +6,7 @@
 
 #include <initializer_list>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,10 @@ class YamlReader {
   /// identifier, not a reserved word (pi, sqrt), and not one already defined (a scenario may
   /// add parameters to its model's, not change them).
   void read_parameters(const YAML::Node& node, const std::string& path);
+  /// Factors by which read_parameters multiplies the parameters of these names as it reads them
+  /// (a perturbed plant of a robustness sweep); `scaled()` names those met so far.
+  void scale_parameters(const std::map<std::string, double>& factors) { factors_ = factors; }
+  const std::set<std::string>& scaled() const { return scaled_; }
 
   static std::string join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
@@ -76,6 +81,8 @@ class YamlReader {
   double evaluate(const std::string& text, const YAML::Node& at, const std::string& path) const;
   std::string file_;
   std::map<std::string, double> params_;
+  std::map<std::string, double> factors_;
+  std::set<std::string> scaled_;
 };
 
 }  // namespace underact::io

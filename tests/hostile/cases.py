@@ -326,6 +326,20 @@ case("gains_file_bad_matrix", K, ["inverse", "c.yaml", "-o", "out"],
                      "    K_D: [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]\n", ""),
       "g.yaml": "K_P: [[1, 2], [3, 4]]\nK_D: [[0]]\n"},
      where=("g.yaml", 1, "K_P"), words="expected 4 rows of 4")
+case("sweep_unknown_parameter", K, ["sweep", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "parameters: {m_SU: 0.2,", "parameters: {m_XX: 0.2,")},
+     where=("m.yaml", "m_XX: 0.2", "sweep.parameters.m_XX"), words="not a parameter of the model")
+case("sweep_error_of_100_percent", K, ["sweep", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "m_CC: 0.5, L34: 0.05}", "m_CC: 1.0, L34: 0.05}")},
+     where=("m.yaml", "m_CC: 1.0", "sweep.parameters.m_CC"), words=r"in \[0, 1\)")
+case("sweep_delay_2", K, ["sweep", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "delay_samples: [0, 1]", "delay_samples: [0, 2]")},
+     where=("m.yaml", "delay_samples: [0, 2]", "sweep.delay_samples[1]"), words="[0, 1]")
+case("sweep_runs_zero_on_the_command_line", K, ["sweep", "m.yaml", "--runs", "0", "-o", "out"],
+     {"m.yaml": ACRO}, words="--runs: Value 0 not in range")
+case("design_unknown_key", K, ["design-gains", "m.yaml"],
+     {"m.yaml": edit(ACRO, "stability:\n", "design: {spectral_radius: 0.99, noise: {seed: 3}}\nstability:\n")},
+     where=("m.yaml", "seed: 3", "design.noise.seed"), words="unknown field")
 case("reference_negative_mass", K, ["inverse", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "m_su: m_SU, m_cc: m_CC}", "m_su: -1, m_cc: m_CC}")},
      where=("m.yaml", "m_su: -1", "reference.closed_form.m_su"), words="must be positive")

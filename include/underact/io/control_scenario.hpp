@@ -9,6 +9,7 @@
 #include "underact/closed_loop.hpp"
 #include "underact/gain_design.hpp"
 #include "underact/inverse_dynamics.hpp"
+#include "underact/sweep.hpp"
 #include "underact/task.hpp"
 
 namespace underact::io {
@@ -19,6 +20,7 @@ struct ControlScenario {
   std::string name, file;
   std::shared_ptr<const Model> model;        ///< the controller's model
   std::shared_ptr<const Model> plant_model;  ///< the plant's (the same unless `plant.model`)
+  std::string plant_model_file;              ///< the file defining the plant's model
   Task task;
   std::string formulation = "partitioned";  ///< or "full"
   double dt = 0.01, t_start = 0.0;
@@ -41,6 +43,8 @@ struct ControlScenario {
   Eigen::VectorXd stability_outputs;
   /// What `design-gains` asks for (the `design:` section).
   GainDesignSettings design;
+  /// What `sweep` samples (the `sweep:` section).
+  SweepSettings sweep;
 };
 
 /// Loads a control scenario; throws underact::Error naming file, line and field.
@@ -48,6 +52,10 @@ ControlScenario load_control_scenario(const std::string& path);
 /// The same from the text of a file named `source` (`model:` and `plant.model` references are
 /// resolved relative to it).
 ControlScenario load_control_scenario_text(const std::string& text, const std::string& source);
+
+/// Gains from a file of their own (what `design-gains -o` writes): K_P and K_D, n x n (A and B
+/// are allowed and not read). Throws underact::Error naming file, line and field.
+Gains load_gains_file(const std::string& path, int n);
 
 /// A solver of the scenario's formulation for the given task and gains.
 std::unique_ptr<InverseDynamicsSolver> make_solver(const ControlScenario& s, const Task& task,

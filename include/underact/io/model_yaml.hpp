@@ -2,6 +2,7 @@
 /// \file io/model_yaml.hpp
 /// Loading models from YAML files (format: docs/model_format.md).
 
+#include <map>
 #include <string>
 
 #include "underact/model.hpp"
@@ -13,6 +14,12 @@ namespace underact::io {
 /// followed, cycles refused) is accepted too.
 /// Throws underact::Error naming the file, line and field of the first problem.
 Model load_model_file(const std::string& path);
+
+/// The same with the model's parameters of the given names multiplied by their factors as they
+/// are read (expressions of them follow: a plant with a heavier swinging unit or longer plate for
+/// a robustness sweep). A name that is not a parameter of the file defining the model is an
+/// Error (field "parameters").
+Model load_model_file(const std::string& path, const std::map<std::string, double>& factors);
 
 /// The same from YAML text; `source` names it in error messages.
 Model load_model_string(const std::string& yaml, const std::string& source = "<string>");
