@@ -95,7 +95,7 @@ int cmd_sweep(const std::string& scenario, const std::string& out_dir, int runs,
           if (factors.empty()) return s.plant_model;
           std::map<std::string, double> f;
           for (size_t i = 0; i < factors.size(); ++i) f[names[i]] = factors[i];
-          return std::make_shared<Model>(io::load_model_file(s.plant_model_file, f));
+          return io::plant_model_with(s, f);
         },
         [&](const Task& t, const Gains& g) { return io::make_solver(s, t, g, s.dt); }, s.plant,
         s.task, s.dt, s.t_start, s.loop, s.initial_offset, s.sweep);

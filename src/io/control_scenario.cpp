@@ -393,7 +393,7 @@ void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s)
       ones[name] = 1.0;
     }
     try {
-      (void)load_model_file(s.plant_model_file, ones);
+      (void)plant_model_with(s, ones);
     } catch (const Error& e) {
       if (e.field() != "parameters") throw;
       for (auto it = p.begin(); it != p.end(); ++it)
@@ -426,9 +426,10 @@ void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s)
   }
 }
 
-ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
+ControlScenario read_scenario(LoadedModel doc, const std::string& file, const std::string* text) {
   ControlScenario s;
   s.file = file;
+  if (text) s.text = *text;
   const YamlReader& r = doc.reader;
   const YAML::Node& root = doc.root;
   if (root["model"].IsDefined())
@@ -496,6 +497,13 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
 
 }  // namespace
 
+std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
+                                              const std::map<std::string, double>& factors) {
+  if (s.plant_model_file == s.file && !s.text.empty())
+    return std::make_shared<Model>(load_model_file(s.file, factors, &s.text));
+  return std::make_shared<Model>(load_model_file(s.plant_model_file, factors));
+}
+
 Gains load_gains_file(const std::string& path, int n) {
   const std::string text = read_text_file(path);
   YamlReader gr(path);
@@ -509,11 +517,11 @@ Gains load_gains_file(const std::string& path, int n) {
 }
 
 ControlScenario load_control_scenario(const std::string& file) {
-  return read_scenario(load_model_document(file), file);
+  return read_scenario(load_model_document(file), file, nullptr);
 }
 
 ControlScenario load_control_scenario_text(const std::string& text, const std::string& source) {
-  return read_scenario(load_model_text(text, source), source);
+  return read_scenario(load_model_text(text, source), source, &text);
 }
 
 std::unique_ptr<InverseDynamicsSolver> make_solver(const ControlScenario& s, const Task& task,

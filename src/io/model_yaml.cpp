@@ -324,9 +324,10 @@ Model load_model_file(const std::string& path) {
   return load_model_document(path).model;
 }
 
-Model load_model_file(const std::string& path, const std::map<std::string, double>& factors) {
+Model load_model_file(const std::string& path, const std::map<std::string, double>& factors,
+                      const std::string* text) {
   std::vector<std::string> chain;
-  LoadedModel d = load_document(path, chain, nullptr, nullptr, &factors);
+  LoadedModel d = load_document(path, chain, nullptr, text, &factors);
   for (const auto& [name, f] : factors)
     if (!d.scaled.count(name))
       throw Error(

@@ -3,6 +3,7 @@
 /// Control scenario files (docs/scenario_format.md): a model with its task, controller, plant,
 /// run and optional reference and stability sections.
 
+#include <map>
 #include <memory>
 #include <string>
 
@@ -18,6 +19,7 @@ namespace underact::io {
 /// `plant`, `run`, and optional `reference` and `stability` sections (docs/scenario_format.md).
 struct ControlScenario {
   std::string name, file;
+  std::string text;  ///< the scenario's text when it was loaded from text (else empty)
   std::shared_ptr<const Model> model;        ///< the controller's model
   std::shared_ptr<const Model> plant_model;  ///< the plant's (the same unless `plant.model`)
   std::string plant_model_file;              ///< the file defining the plant's model
@@ -52,6 +54,11 @@ ControlScenario load_control_scenario(const std::string& path);
 /// The same from the text of a file named `source` (`model:` and `plant.model` references are
 /// resolved relative to it).
 ControlScenario load_control_scenario_text(const std::string& text, const std::string& source);
+
+/// The plant's model with its parameters of the given names multiplied by their factors (a
+/// robustness sweep's draw): read again from its file, or from the scenario's text.
+std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
+                                              const std::map<std::string, double>& factors);
 
 /// Gains from a file of their own (what `design-gains -o` writes): K_P and K_D, n x n (A and B
 /// are allowed and not read). Throws underact::Error naming file, line and field.

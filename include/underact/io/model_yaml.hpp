@@ -18,8 +18,9 @@ Model load_model_file(const std::string& path);
 /// The same with the model's parameters of the given names multiplied by their factors as they
 /// are read (expressions of them follow: a plant with a heavier swinging unit or longer plate for
 /// a robustness sweep). A name that is not a parameter of the file defining the model is an
-/// Error (field "parameters").
-Model load_model_file(const std::string& path, const std::map<std::string, double>& factors);
+/// Error (field "parameters"). With `text`, that is the file's text (it is not read).
+Model load_model_file(const std::string& path, const std::map<std::string, double>& factors,
+                      const std::string* text = nullptr);
 
 /// The same from YAML text; `source` names it in error messages.
 Model load_model_string(const std::string& yaml, const std::string& source = "<string>");
