@@ -68,7 +68,8 @@ GainDesigner::GainDesigner(const Model& plant_model, ControllerFactory make_cont
                            const SimulatorSettings& plant, const Task& rest, const Task& task,
                            const VecIn& q_h0, const Gains& initial_gains, double dt, double t0,
                            const ClosedLoopSettings& run, const VecIn& initial_offset,
-                           const GainDesignSettings& settings)
+                           const GainDesignSettings& settings,
+                           std::vector<std::shared_ptr<const Model>> noisy_plants)
     : model_(plant_model),
       make_(std::move(make_controller)),
       plant_(plant),
@@ -78,9 +79,12 @@ GainDesigner::GainDesigner(const Model& plant_model, ControllerFactory make_cont
       t0_(t0),
       run_(run),
       offset_(initial_offset),
-      s_(settings) {
+      s_(settings),
+      noisy_plants_(std::move(noisy_plants)) {
   s_.validate();
   threads_ = thread_count(s_.threads);
+  if (!noisy_plants_.empty() && static_cast<int>(noisy_plants_.size()) != s_.noise_runs)
+    throw Error("needs one plant per noisy run", "design.noise.runs");
   const int n = model_.n(), l = model_.l(), no = model_.output_count();
   H0_.resize(n, l);
   model_.input_matrix(q_h0, H0_);
@@ -109,7 +113,8 @@ GainDesigner::GainDesigner(const Model& plant_model, ControllerFactory make_cont
 double GainDesigner::run_cost(const Gains& g, unsigned seed, RunFigures* f) const {
   const int l = model_.l(), no = model_.output_count();
   auto c = make_(task_, g);
-  Simulator plant(model_, plant_);
+  const Model& pm = seed == 0 || noisy_plants_.empty() ? model_ : *noisy_plants_[seed - 1];
+  Simulator plant(pm, plant_);
   c->initialise(t0_);
   if (seed == 0)
     plant.reset(c->q_desired() + offset_, c->v_desired(), t0_, true);

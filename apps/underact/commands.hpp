@@ -19,8 +19,15 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir,
                 const InverseOverrides& over);
 /// `underact stability SCENARIO [-o DIR]`.
 int cmd_stability(const std::string& scenario, const std::string& out_dir);
+/// Command-line overrides of the scenario's design: section (negative or false: not given).
+struct DesignOverrides {
+  double noise_weight = -1.0, spectral_radius = -1.0;
+  int iterations = -1;
+  bool robust = false;
+};
 /// `underact design-gains SCENARIO [-o FILE]`.
-int cmd_design_gains(const std::string& scenario, const std::string& out_file);
+int cmd_design_gains(const std::string& scenario, const std::string& out_file,
+                     const DesignOverrides& over);
 /// `underact sweep SCENARIO [--runs N] [--threads K] [--gains FILE]... -o DIR`.
 int cmd_sweep(const std::string& scenario, const std::string& out_dir, int runs, int threads,
               const std::vector<std::string>& gains_files);

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli_support.hpp"
@@ -19,6 +21,7 @@
 
 namespace fs = std::filesystem;
 using namespace underact;
+using nlohmann::json;
 
 namespace {
 
@@ -83,20 +86,71 @@ void print_figures(const GainFigures& a, const GainFigures& b, const Model& m, d
   if (!b.run_failure.empty()) std::printf("  designed gains: %s\n", b.run_failure.c_str());
 }
 
+json figures_json(const GainFigures& f, const Model& m) {
+  json j;
+  j["spectral_radius"] = f.spectral_radius;
+  j["decay_rate"] = f.decay_rate;
+  j["dominant_mode"] = f.dominant_mode;
+  j["gain_margin"] = {f.gain_margin_low, f.gain_margin_high};
+  j["delay_margin"] = f.delay_margin;
+  j["run_cost"] = f.run_cost;
+  j["noise_cost"] = f.noise_cost;
+  j["run_failure"] = f.run_failure;
+  for (int k = 0; k < m.output_count() && k < f.output_error_peak.size(); ++k)
+    j["output_error_peak"][m.outputs()[k].name] = f.output_error_peak[k];
+  for (int k = 0; k < m.l(); ++k) {
+    const std::string& u = m.input_names()[k];
+    if (k < f.input_min.size()) j["input_range"][u] = {f.input_min[k], f.input_max[k]};
+    if (k < f.noisy_input_peak.size()) j["noisy_input_peak"][u] = f.noisy_input_peak[k];
+    if (k < f.noisy_input_rms.size()) j["noisy_input_rms"][u] = f.noisy_input_rms[k];
+    if (k < f.input_noise_std.size()) j["rest_input_noise_std"][u] = f.input_noise_std[k];
+  }
+  return j;
+}
+
 }  // namespace
 
-int cmd_design_gains(const std::string& scenario, const std::string& out_file) {
+int cmd_design_gains(const std::string& scenario, const std::string& out_file,
+                     const DesignOverrides& over) {
   try {
-    const io::ControlScenario s = io::load_control_scenario(scenario);
+    io::ControlScenario s = io::load_control_scenario(scenario);
+    if (over.noise_weight >= 0.0) s.design.noise_weight = over.noise_weight;
+    if (over.spectral_radius > 0.0) s.design.spectral_radius = over.spectral_radius;
+    if (over.iterations > 0) s.design.iterations = over.iterations;
+    if (over.robust) {
+      if (s.sweep.parameters.empty())
+        throw Error(
+            "the robust design draws its plants from the sweep: section's parameters, "
+            "which has none",
+            "--robust");
+      s.design.robust = true;
+    }
     const Model& model = *s.model;
     Task rest = s.task;
     for (int k = 0; k < model.output_count(); ++k)
       rest.outputs[k] = constant(s.stability_outputs[k]);
     // the design's plant is the controller's model: the design knows no other
+    // the robust design's noisy runs: plants of the sweep's first draws
+    std::vector<std::shared_ptr<const Model>> plants;
+    std::string family;
+    if (s.design.robust && s.design.noise_runs > 0) {
+      SweepSettings w = s.sweep;
+      w.runs = s.design.noise_runs;
+      for (const SweepSample& x : sample_sweep(w)) {
+        std::map<std::string, double> f;
+        for (size_t i = 0; i < x.factors.size(); ++i) f[w.parameters[i].first] = x.factors[i];
+        plants.push_back(io::plant_model_with(s, f));
+      }
+      for (const auto& p : w.parameters)
+        family += (family.empty() ? "" : ", ") + p.first + " +-" +
+                  std::to_string(int(std::lround(100 * p.second))) + " %";
+      family = ", plants of the sweep's draws (" +
+               (family.empty() ? "no parameter errors" : family) + ")";
+    }
     GainDesigner designer(
         model, [&](const Task& t, const Gains& g) { return io::make_solver(s, t, g, s.dt); },
         s.plant, rest, s.task, s.gain_configuration, s.gains, s.dt, s.t_start, s.loop,
-        s.initial_offset, s.design);
+        s.initial_offset, s.design, plants);
     const auto [A0, B0] = designer.structure_of(s.gains);
     const bool tty = isatty(2);
     if (tty) std::fprintf(stderr, "  evaluating the scenario's gains ...");
@@ -113,10 +167,10 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file) {
     std::printf("gains designed for '%s' (dt = %g s): K_P = H0 A, K_D = H0 B, A and B %d x %d\n",
                 s.name.c_str(), s.dt, model.l(), model.n());
     std::printf(
-        "  objective: J_run + %g x J_run(noise %g m, %g m/s, delay %d, %d runs), spectral radius "
-        "< %g\n",
+        "  objective: J_run + %g x J_run(noise %g m, %g m/s, delay %d, %d runs%s), spectral "
+        "radius < %g\n",
         s.design.noise_weight, s.design.position_noise, s.design.velocity_noise,
-        s.design.delay_samples, s.design.noise_runs, s.design.spectral_radius);
+        s.design.delay_samples, s.design.noise_runs, family.c_str(), s.design.spectral_radius);
     print_figures(before, d.figures, model, s.design.settle_time);
     std::printf("  %d gains evaluated in %.1f s on %d threads\n", d.evaluations, secs,
                 designer.threads());
@@ -140,6 +194,21 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file) {
         io::make_output_directory(dir.string());
       io::write_text_file(out_file, y.str());
       std::cout << "wrote " << out_file << "\n";
+      json j;
+      j["scenario"] = s.name;
+      j["settings"] = {{"spectral_radius", s.design.spectral_radius},
+                       {"noise_weight", s.design.noise_weight},
+                       {"noise_runs", s.design.noise_runs},
+                       {"position_noise", s.design.position_noise},
+                       {"velocity_noise", s.design.velocity_noise},
+                       {"delay_samples", s.design.delay_samples},
+                       {"robust", s.design.robust}};
+      j["scenario_gains"] = figures_json(before, model);
+      j["designed"] = figures_json(d.figures, model);
+      j["evaluations"] = d.evaluations;
+      j["seconds"] = secs;
+      j["units"] = "SI: m, N, 1/s; output error peaks from t_start + settle_time";
+      cli::write_json(fs::path(out_file).replace_extension(".json").string(), j);
     }
     return d.figures.spectral_radius < 1.0 ? int(cli::kOk) : int(cli::kRunFailed);
   } catch (const io::OutputError&) {

@@ -317,7 +317,18 @@ int main(int argc, char** argv) {
       "(the scenario's design: section); prints their figures beside the scenario's gains' and "
       "writes a gains file");
   dgain->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
-  dgain->add_option("-o,--output", dg_out, "write the gains here (YAML; else to stdout)");
+  dgain->add_option("-o,--output", dg_out,
+                    "write the gains here (YAML; else to stdout) and their figures beside it "
+                    "(.json)");
+  DesignOverrides dover;
+  dgain->add_option("--noise-weight", dover.noise_weight, "override design.noise.weight")
+      ->check(CLI::Range(0.0, 1e12));
+  dgain->add_option("--spectral-radius", dover.spectral_radius, "override design.spectral_radius")
+      ->check(CLI::Range(1e-6, 1.0));
+  dgain->add_option("--iterations", dover.iterations, "override design.iterations")
+      ->check(CLI::Range(1, 10000));
+  dgain->add_flag("--robust", dover.robust,
+                  "design for the plants of the sweep: section's draws (design.robust)");
 
   std::string sw_out = "out/sweep";
   int sw_runs = 0, sw_threads = 0;
@@ -358,7 +369,7 @@ int main(int argc, char** argv) {
     if (simc->parsed()) return cmd_simulate(sc, sc_out);
     if (inv->parsed()) return cmd_inverse(sc, sc_out, over);
     if (stab->parsed()) return cmd_stability(sc, st_out);
-    if (dgain->parsed()) return cmd_design_gains(sc, dg_out);
+    if (dgain->parsed()) return cmd_design_gains(sc, dg_out, dover);
     if (swc->parsed()) return cmd_sweep(sc, sw_out, sw_runs, sw_threads, sw_gains);
   } catch (const underact::io::OutputError& e) {
     std::cerr << "underact: error: cannot write the results: " << e.what() << "\n";

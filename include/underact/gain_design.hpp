@@ -39,10 +39,13 @@ struct GainDesignSettings {
   double velocity_noise = 1e-3;    ///< m/s
   int delay_samples = 1;           ///< input delay of the noisy runs (0 or 1)
   int noise_runs = 4;              ///< noisy runs per evaluation (seeds 1 .. noise_runs)
-  double noise_weight = 1.0;       ///< w_n
-  int iterations = 40;             ///< bound on quasi-Newton iterations
-  double settle_time = 3.0;        ///< s: the figures' output error peak counts from t0 + this
-  int threads = 0;                 ///< runs in parallel (0: all cores)
+  /// The noisy runs' plants carry the parameter errors of the scenario's `sweep:` draws (the
+  /// first noise_runs of them): gains designed for a family of plants, not one.
+  bool robust = false;
+  double noise_weight = 1.0;  ///< w_n
+  int iterations = 40;        ///< bound on quasi-Newton iterations
+  double settle_time = 3.0;   ///< s: the figures' output error peak counts from t0 + this
+  int threads = 0;            ///< runs in parallel (0: all cores)
   void validate() const;
 };
 
@@ -88,12 +91,14 @@ class GainDesigner {
   /// (the controller's own model: the design knows no other); `rest` is the task with
   /// constant outputs about which the loop is linearised at t0 (with `initial_gains`);
   /// H0 = H(q_h0); `run` bounds the runs (t_end, divergence limit); `initial_offset` (n, m)
-  /// is the plant's initial error of the first run.
+  /// is the plant's initial error of the first run. `noisy_plants`, if not empty, are the
+  /// plants of the noisy runs (one per run: the robust design), else the model itself.
   GainDesigner(const Model& plant_model, ControllerFactory make_controller,
                const SimulatorSettings& plant, const Task& rest, const Task& task,
                const VecIn& q_h0, const Gains& initial_gains, double dt, double t0,
                const ClosedLoopSettings& run, const VecIn& initial_offset,
-               const GainDesignSettings& settings);
+               const GainDesignSettings& settings,
+               std::vector<std::shared_ptr<const Model>> noisy_plants = {});
 
   /// A and B of the gains `g` in the structure (least squares for gains not of that form).
   std::pair<Eigen::MatrixXd, Eigen::MatrixXd> structure_of(const Gains& g) const;
@@ -131,6 +136,7 @@ class GainDesigner {
   Eigen::MatrixXd H0_, H0pinv_;
   SampledLoop loop_;
   std::vector<Eigen::VectorXd> feedforward_;  // the task's inputs at each step
+  std::vector<std::shared_ptr<const Model>> noisy_plants_;
   Eigen::VectorXd Wy_, Wu_;
   mutable std::atomic<int> evaluations_{0};
 };

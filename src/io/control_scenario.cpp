@@ -323,7 +323,7 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   const std::string base = "design";
   r.check_keys(node,
                {"spectral_radius", "output_weights", "input_weights", "noise", "iterations",
-                "settle_time", "threads"},
+                "settle_time", "threads", "robust"},
                base);
   d.spectral_radius = r.number(node, "spectral_radius", base, d.spectral_radius);
   auto weights = [&](const char* key, const std::vector<std::string>& names, double fallback) {
@@ -363,6 +363,10 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   d.settle_time = r.number(node, "settle_time", base, d.settle_time);
   if (node["threads"].IsDefined())
     d.threads = r.integer(node["threads"], base + ".threads", 0, 1024);
+  if (node["robust"].IsDefined()) d.robust = r.boolean(node["robust"], base + ".robust");
+  if (d.robust && !root["sweep"].IsDefined())
+    r.fail(node["robust"], base + ".robust",
+           "the robust design draws its plants from the sweep: section, which is missing");
   try {
     d.validate();
   } catch (const Error& e) {

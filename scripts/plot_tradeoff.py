@@ -1,0 +1,49 @@
+#!/usr/bin/env python3
+"""The gain design's trade-off: for the designs DIR/w<w>.json (scripts/tradeoff.sh), the
+slowest decay rate at rest (1/s) against the noise gain (the rms deviation of each input from
+the feedforward in the noisy runs, N), one point per noise weight w_n, the scenario's own gains
+as a star. Usage: plot_tradeoff.py DIR W...; writes DIR/tradeoff.png."""
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main():
+    out, weights = sys.argv[1], sys.argv[2:]
+    designs = []
+    for w in weights:
+        with open(os.path.join(out, "w%s.json" % w)) as f:
+            designs.append((w, json.load(f)))
+    base = designs[0][1]["scenario_gains"]
+    inputs = list(base["noisy_input_rms"].keys())
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    # the input with the largest noise response, and the sum over inputs
+    worst = max(inputs, key=lambda u: base["noisy_input_rms"][u])
+    for ax, what in zip(axes, [worst, "all"]):
+        def gain(fig_):
+            r = fig_["noisy_input_rms"]
+            return r[worst] if what != "all" else sum(v * v for v in r.values()) ** 0.5
+        xs = [gain(d["designed"]) for _, d in designs]
+        ys = [d["designed"]["decay_rate"] for _, d in designs]
+        ax.plot(xs, ys, "o-", label="designed")
+        for (w, _), x, y in zip(designs, xs, ys):
+            ax.annotate("w_n = %s" % w, (x, y), textcoords="offset points", xytext=(5, 4),
+                        fontsize=8)
+        ax.plot([gain(base)], [base["decay_rate"]], "*", ms=12, label="scenario's gains")
+        label = "rms of %s" % worst if what != "all" else "rms over all inputs"
+        ax.set_xlabel("noise gain: %s under measurement noise, N" % label)
+        ax.set_ylabel("slowest decay at rest, 1/s")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("gain design: decay rate against noise gain (%s)" % designs[0][1]["scenario"])
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "tradeoff.png"), dpi=110)
+
+
+if __name__ == "__main__":
+    main()
