@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""The gain design's trade-off: for the designs DIR/w<w>.json (scripts/tradeoff.sh), the
-slowest decay rate at rest (1/s) against the noise gain (the rms deviation of each input from
-the feedforward in the noisy runs, N), one point per noise weight w_n, the scenario's own gains
-as a star. Usage: plot_tradeoff.py DIR W...; writes DIR/tradeoff.png."""
+"""The gain design's trade-off: for the designs DIR/NAME.json (scripts/tradeoff.sh), the
+slowest decay rate at rest (1/s) against the noise gain (the rms deviation of the inputs from
+the feedforward in the noisy runs, N), one point per design labelled with its radius bound and
+noise weight, the scenario's own gains as a star. Usage: plot_tradeoff.py DIR NAME...; writes
+DIR/tradeoff.png."""
 import json
 import os
 import sys
@@ -14,11 +15,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def main():
-    out, weights = sys.argv[1], sys.argv[2:]
+    out, names = sys.argv[1], sys.argv[2:]
     designs = []
-    for w in weights:
-        with open(os.path.join(out, "w%s.json" % w)) as f:
-            designs.append((w, json.load(f)))
+    for name in names:
+        with open(os.path.join(out, "%s.json" % name)) as f:
+            d = json.load(f)
+        st = d["settings"]
+        designs.append(("rho < %g, w_n = %g" % (st["spectral_radius"], st["noise_weight"]), d))
     base = designs[0][1]["scenario_gains"]
     inputs = list(base["noisy_input_rms"].keys())
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
@@ -32,10 +35,10 @@ def main():
         ys = [d["designed"]["decay_rate"] for _, d in designs]
         ax.plot(xs, ys, "o-", label="designed")
         for (w, _), x, y in zip(designs, xs, ys):
-            ax.annotate("w_n = %s" % w, (x, y), textcoords="offset points", xytext=(5, 4),
-                        fontsize=8)
+            ax.annotate(w, (x, y), textcoords="offset points", xytext=(5, 4), fontsize=7)
         ax.plot([gain(base)], [base["decay_rate"]], "*", ms=12, label="scenario's gains")
         label = "rms of %s" % worst if what != "all" else "rms over all inputs"
+        ax.set_xscale("log")
         ax.set_xlabel("noise gain: %s under measurement noise, N" % label)
         ax.set_ylabel("slowest decay at rest, 1/s")
         ax.grid(True, alpha=0.3)

@@ -24,6 +24,7 @@ struct DesignOverrides {
   double noise_weight = -1.0, spectral_radius = -1.0;
   int iterations = -1;
   bool robust = false;
+  std::string start;  ///< a gains file to start from (empty: the scenario's gains)
 };
 /// `underact design-gains SCENARIO [-o FILE]`.
 int cmd_design_gains(const std::string& scenario, const std::string& out_file,

@@ -10,6 +10,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -126,6 +127,8 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
       s.design.robust = true;
     }
     const Model& model = *s.model;
+    Gains start;  // read first: a bad file fails before any work
+    if (!over.start.empty()) start = io::load_gains_file(over.start, model.n());
     Task rest = s.task;
     for (int k = 0; k < model.output_count(); ++k)
       rest.outputs[k] = constant(s.stability_outputs[k]);
@@ -155,8 +158,14 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
     const bool tty = isatty(2);
     if (tty) std::fprintf(stderr, "  evaluating the scenario's gains ...");
     const GainFigures before = designer.figures(A0, B0, true);
+    // the start: the scenario's gains, or a gains file (a continuation from another design)
+    Eigen::MatrixXd As = A0, Bs = B0;
+    if (!over.start.empty()) {
+      std::tie(As, Bs) = designer.structure_of(start);
+      std::printf("starting from the gains of %s\n", over.start.c_str());
+    }
     const auto t_start = std::chrono::steady_clock::now();
-    const GainDesign d = designer.design(A0, B0, [&](int it, double J, double rho) {
+    const GainDesign d = designer.design(As, Bs, [&](int it, double J, double rho) {
       if (tty)
         std::fprintf(stderr, "\r  iteration %3d of at most %d: J = %.6g, rho = %.6f   ", it + 1,
                      s.design.iterations, J, rho);

@@ -340,6 +340,11 @@ case("sweep_runs_zero_on_the_command_line", K, ["sweep", "m.yaml", "--runs", "0"
 case("design_unknown_key", K, ["design-gains", "m.yaml"],
      {"m.yaml": edit(ACRO, "stability:\n", "design: {spectral_radius: 0.99, noise: {seed: 3}}\nstability:\n")},
      where=("m.yaml", "seed: 3", "design.noise.seed"), words="unknown field")
+case("design_start_missing", K, ["design-gains", "m.yaml", "--start", "nowhere.yaml"],
+     {"m.yaml": ACRO}, words="nowhere.yaml: cannot open file")
+case("design_start_bad_matrix", K, ["design-gains", "m.yaml", "--start", "g.yaml"],
+     {"m.yaml": ACRO, "g.yaml": "K_P: [[1, 2], [3, 4]]\nK_D: [[0]]\n"},
+     where=("g.yaml", 1, "K_P"), words="expected 7 rows of 7")
 case("reference_negative_mass", K, ["inverse", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "m_su: m_SU, m_cc: m_CC}", "m_su: -1, m_cc: m_CC}")},
      where=("m.yaml", "m_su: -1", "reference.closed_form.m_su"), words="must be positive")
