@@ -25,24 +25,21 @@ def main():
     base = designs[0][1]["scenario_gains"]
     inputs = list(base["noisy_input_rms"].keys())
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    # the input with the largest noise response, and the sum over inputs
+    # the input with the largest noise response: its rms deviation and its peak
     worst = max(inputs, key=lambda u: base["noisy_input_rms"][u])
-    for ax, what in zip(axes, [worst, "all"]):
-        def gain(fig_):
-            r = fig_["noisy_input_rms"]
-            return r[worst] if what != "all" else sum(v * v for v in r.values()) ** 0.5
-        xs = [gain(d["designed"]) for _, d in designs]
+    for ax, key, what in zip(axes, ["noisy_input_rms", "noisy_input_peak"],
+                             ["rms deviation of %s" % worst, "peak |%s|" % worst]):
+        xs = [d["designed"][key][worst] for _, d in designs]
         ys = [d["designed"]["decay_rate"] for _, d in designs]
-        ax.plot(xs, ys, "o-", label="designed")
+        ax.plot(xs, ys, "o:", label="designed (in the order given)")
         for (w, _), x, y in zip(designs, xs, ys):
             ax.annotate(w, (x, y), textcoords="offset points", xytext=(5, 4), fontsize=7)
-        ax.plot([gain(base)], [base["decay_rate"]], "*", ms=12, label="scenario's gains")
-        label = "rms of %s" % worst if what != "all" else "rms over all inputs"
+        ax.plot([base[key][worst]], [base["decay_rate"]], "*", ms=12, label="scenario's gains")
         ax.set_xscale("log")
-        ax.set_xlabel("noise gain: %s under measurement noise, N" % label)
+        ax.set_xlabel("%s under measurement noise and delay, N" % what)
         ax.set_ylabel("slowest decay at rest, 1/s")
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="lower right")
     fig.suptitle("gain design: decay rate against noise gain (%s)" % designs[0][1]["scenario"])
     fig.tight_layout()
     fig.savefig(os.path.join(out, "tradeoff.png"), dpi=110)

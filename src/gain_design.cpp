@@ -13,6 +13,7 @@ namespace underact {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kFailedStep = 1e4;  // (100 mm)^2 / (1 mm)^2
 
 double radius_of(const Eigen::MatrixXd& A) {
   return Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues().cwiseAbs().maxCoeff();
@@ -157,8 +158,11 @@ double GainDesigner::run_cost(const Gains& g, unsigned seed, RunFigures* f) cons
         }
       });
   if (out.status != Status::Ok) {
+    // finite, so that the design can start from gains that fail on some plant and move away:
+    // each step the run did not reach costs kFailedStep (an error of 10 cm held for a step)
     if (f) f->failure = out.reason;
-    return kInf;
+    const double K = static_cast<double>(std::max(feedforward_.size(), k + 1));
+    return (J + kFailedStep * (K - static_cast<double>(k))) / K;
   }
   return k ? J / static_cast<double>(k) : 0.0;
 }
@@ -323,7 +327,7 @@ GainDesign GainDesigner::design(const Eigen::MatrixXd& A0, const Eigen::MatrixXd
     J0 = cost(A, B, &rho, true);
   }
   if (!std::isfinite(J0))
-    throw Error("the starting gains' closed-loop run fails or their loop is unstable at rest (" +
+    throw Error("the starting gains' loop is unstable at rest (spectral radius " +
                     std::to_string(rho) + "): start from stabilising gains",
                 "controller.gains");
   double fy = f(y, &rho, true);
@@ -339,7 +343,30 @@ GainDesign GainDesigner::design(const Eigen::MatrixXd& A0, const Eigen::MatrixXd
     });
     return g;
   };
-  // BFGS with a backtracking (Armijo) line search, steps bounded to 0.5 in the scaled unknowns
+  // A compass search round (the cost is not smooth where two modes share the largest modulus,
+  // as it is at a minimised radius; there quasi-Newton steps stall): y +- sigma e_i for every
+  // unknown, the best taken if it decreases the cost. Returns whether it did.
+  double sigma = 0.05;
+  auto compass = [&]() {
+    while (sigma >= 1e-3) {
+      std::vector<double> fc(static_cast<size_t>(2 * P));
+      parallel_for(static_cast<int>(2 * P), threads_, [&](int k) {
+        Eigen::VectorXd yc = y;
+        yc[k / 2] += (k % 2 ? -sigma : sigma);
+        fc[static_cast<size_t>(k)] = f(yc, nullptr, false);
+      });
+      const auto best = std::min_element(fc.begin(), fc.end()) - fc.begin();
+      if (fc[static_cast<size_t>(best)] < fy) {
+        y[best / 2] += (best % 2 ? -sigma : sigma);
+        fy = f(y, &rho, true);
+        return true;
+      }
+      sigma *= 0.5;
+    }
+    return false;
+  };
+  // BFGS with a backtracking (Armijo) line search, steps bounded to 0.5 in the scaled unknowns;
+  // a compass round when it stalls, then BFGS afresh
   Eigen::MatrixXd Hinv = Eigen::MatrixXd::Identity(P, P);
   Eigen::VectorXd g = gradient(y, fy);
   for (int it = 0; it < s_.iterations; ++it) {
@@ -357,7 +384,13 @@ GainDesign GainDesigner::design(const Eigen::MatrixXd& A0, const Eigen::MatrixXd
       if (f_new <= fy + 1e-4 * alpha * g.dot(dir)) break;
       alpha *= 0.5;
     }
-    if (!(f_new < fy)) break;  // no decrease along the search direction
+    if (!(f_new < fy)) {  // no decrease along the search direction
+      if (!compass()) break;
+      Hinv.setIdentity();
+      g = gradient(y, fy);
+      if (progress) progress(it, fy, rho);
+      continue;
+    }
     const Eigen::VectorXd g_new = gradient(y_new, f_new);
     const Eigen::VectorXd s = y_new - y, q = g_new - g;
     const double sq = s.dot(q);
@@ -372,7 +405,11 @@ GainDesign GainDesigner::design(const Eigen::MatrixXd& A0, const Eigen::MatrixXd
     g = g_new;
     rho = rho_new;
     if (progress) progress(it, fy, rho);
-    if (rel < 1e-6) break;
+    if (rel < 1e-6) {
+      if (!compass()) break;
+      Hinv.setIdentity();
+      g = gradient(y, fy);
+    }
   }
   GainDesign out;
   unpack(y, out.A, out.B);

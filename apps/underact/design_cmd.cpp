@@ -219,7 +219,9 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
       j["units"] = "SI: m, N, 1/s; output error peaks from t_start + settle_time";
       cli::write_json(fs::path(out_file).replace_extension(".json").string(), j);
     }
-    return d.figures.spectral_radius < 1.0 ? int(cli::kOk) : int(cli::kRunFailed);
+    // exit 1 when the designed loop is unstable or one of its runs failed (the file is written)
+    return d.figures.spectral_radius < 1.0 && d.figures.run_failure.empty() ? int(cli::kOk)
+                                                                            : int(cli::kRunFailed);
   } catch (const io::OutputError&) {
     throw;
   } catch (const Error& e) {

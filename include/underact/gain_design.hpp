@@ -60,8 +60,10 @@ struct GainFigures {
   double gain_margin_low = 0.0, gain_margin_high = 0.0;
   /// Delay margin: the largest input delay in samples (0 .. 5) the loop stays stable with.
   int delay_margin = 0;
-  double run_cost = 0.0;    ///< J_run of the run from the initial offset (inf: it failed)
-  double noise_cost = 0.0;  ///< mean J_run of the noisy runs (inf: one failed)
+  /// J_run of the run from the initial offset; a run that fails is charged 1e4 for each step it
+  /// did not reach (see run_failure)
+  double run_cost = 0.0;
+  double noise_cost = 0.0;  ///< mean J_run of the noisy runs
   std::string run_failure;  ///< why a run failed (empty: all ran)
   /// The run from the initial offset: each output's largest |error| from t0 + settle_time, m,
   /// and each input's smallest and largest value, N.
