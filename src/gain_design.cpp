@@ -326,10 +326,45 @@ GainDesign GainDesigner::design(const Eigen::MatrixXd& A0, const Eigen::MatrixXd
     unpack(y, A, B);
     J0 = cost(A, B, &rho, true);
   }
-  if (!std::isfinite(J0))
-    throw Error("the starting gains' loop is unstable at rest (spectral radius " +
-                    std::to_string(rho) + "): start from stabilising gains",
-                "controller.gains");
+  if (!std::isfinite(J0)) {
+    // A start that does not stabilise the loop (zero gains on a pendulum: radius 1): first the
+    // radius alone, by compass rounds on the linearisation at rest (no runs; the step doubled
+    // after a success, halved after a failure) until it is below 0.999 and the bound.
+    const double goal = std::min(0.999, s_.spectral_radius);
+    auto radius = [&](const Eigen::VectorXd& yy) {
+      Eigen::MatrixXd A, B;
+      unpack(yy, A, B);
+      ++evaluations_;
+      return spectral_radius(A, B);
+    };
+    double r = radius(y), step = 0.5;
+    for (int round = 0; round < 500 && !(r < goal) && step >= 1e-4; ++round) {
+      std::vector<double> rc(static_cast<size_t>(2 * P));
+      parallel_for(static_cast<int>(2 * P), threads_, [&](int k) {
+        Eigen::VectorXd yc = y;
+        yc[k / 2] += (k % 2 ? -step : step);
+        rc[static_cast<size_t>(k)] = radius(yc);
+      });
+      const auto best = std::min_element(rc.begin(), rc.end()) - rc.begin();
+      if (rc[static_cast<size_t>(best)] < r) {
+        y[best / 2] += (best % 2 ? -step : step);
+        r = rc[static_cast<size_t>(best)];
+        step = std::min(2.0 * step, 8.0);
+        if (progress) progress(-1, kInf, r);
+      } else {
+        step *= 0.5;
+      }
+    }
+    Eigen::MatrixXd A, B;
+    unpack(y, A, B);
+    J0 = cost(A, B, &rho, true);
+    if (!std::isfinite(J0))
+      throw Error(
+          "the starting gains' loop is unstable at rest and no nearby gains stabilise it "
+          "(spectral radius " +
+              std::to_string(r) + " at best): start from stabilising gains",
+          "controller.gains");
+  }
   double fy = f(y, &rho, true);
   // the gradient by forward differences (relative step 1e-4), its components in parallel
   auto gradient = [&](const Eigen::VectorXd& yy, double fyy) {

@@ -85,22 +85,32 @@ TEST(GainDesign, DesignedRadiusIsBelowTheDefaultsAndMatchesTheStabilityAnalysis)
   EXPECT_NEAR(r.spectral_radius, d.figures.spectral_radius, 1e-6);
 }
 
-TEST(GainDesign, UnstableStartingGainsAreRefusedNamingTheGains) {
+TEST(GainDesign, UnstableStartingGainsAreStabilisedFirst) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "a hundred closed-loop runs: too slow under the sanitizers; the dev preset "
+                  "runs it";
+#endif
+  // Four times the default K_P: radius 1.025 at rest. The design lowers the radius alone on
+  // the linearisation first, to below 0.999, then runs one iteration of the full cost, which
+  // must keep the loop stable. (Its runs need not reach the end yet: after one iteration a
+  // cable still slackens at 4.98 s; the run's failure is charged, not fatal.)
   io::ControlScenario s = planar();
   const Task rest = resting(s);
-  const Gains wild{4.0 * s.gains.K_P, s.gains.K_D};  // four times K_P: radius 1.025
+  s.design.iterations = 1;
+  s.design.noise_runs = 1;
+  const Gains wild{4.0 * s.gains.K_P, s.gains.K_D};
   GainDesigner designer(
       *s.model, [&](const Task& t, const Gains& g) { return io::make_solver(s, t, g, s.dt); },
       s.plant, rest, s.task, s.gain_configuration, wild, s.dt, s.t_start, s.loop, s.initial_offset,
       s.design);
   const auto [A0, B0] = designer.structure_of(wild);
-  EXPECT_GT(designer.spectral_radius(A0, B0), 1.0);
-  try {
-    designer.design(A0, B0);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.field(), "controller.gains");
-  }
+  EXPECT_GT(designer.spectral_radius(A0, B0), 1.02);
+  double stage_rho = 2.0;
+  const GainDesign d = designer.design(A0, B0, [&](int it, double, double rho) {
+    if (it < 0) stage_rho = rho;
+  });
+  EXPECT_LT(stage_rho, 0.999);
+  EXPECT_LT(d.figures.spectral_radius, 1.0);
 }
 
 TEST(GainDesign, SettingsAreValidatedWithTheirField) {

@@ -166,7 +166,9 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
     }
     const auto t_start = std::chrono::steady_clock::now();
     const GainDesign d = designer.design(As, Bs, [&](int it, double J, double rho) {
-      if (tty)
+      if (tty && it < 0)
+        std::fprintf(stderr, "\r  stabilising first: rho = %.6f   ", rho);
+      else if (tty)
         std::fprintf(stderr, "\r  iteration %3d of at most %d: J = %.6g, rho = %.6f   ", it + 1,
                      s.design.iterations, J, rho);
     });

@@ -110,7 +110,9 @@ class GainDesigner {
   GainFigures figures(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, bool margins) const;
   /// The spectral radius at rest of A, B.
   double spectral_radius(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const;
-  /// The design from A0, B0. `progress`, if set, gets (iteration, J, rho) after each iteration.
+  /// The design from A0, B0 (if they do not stabilise the loop at rest, the radius alone is
+  /// lowered first). `progress`, if set, gets (iteration, J, rho) after each iteration
+  /// (iteration -1, J infinite: the stabilising stage).
   GainDesign design(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& B0,
                     const std::function<void(int, double, double)>& progress = {}) const;
 
