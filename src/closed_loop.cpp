@@ -45,6 +45,12 @@ ClosedLoop::ClosedLoop(InverseDynamicsSolver& ctrl, Simulator& plant, const Task
   u_prev_.resize(model.l());
 }
 
+void start_closed_loop(InverseDynamicsSolver& ctrl, Simulator& plant, double t0,
+                       const VecIn& offset) {
+  ctrl.initialise(t0);
+  plant.reset(ctrl.q_desired() + offset, ctrl.v_desired(), t0, true);
+}
+
 ClosedLoopOutcome run_closed_loop(InverseDynamicsSolver& ctrl, Simulator& plant, const Task& task,
                                   double dt, const ClosedLoopSettings& s,
                                   const std::function<void(const ClosedLoopSample&)>& sink) {

@@ -116,11 +116,8 @@ double GainDesigner::run_cost(const Gains& g, unsigned seed, RunFigures* f) cons
   auto c = make_(task_, g);
   const Model& pm = seed == 0 || noisy_plants_.empty() ? model_ : *noisy_plants_[seed - 1];
   Simulator plant(pm, plant_);
-  c->initialise(t0_);
-  if (seed == 0)
-    plant.reset(c->q_desired() + offset_, c->v_desired(), t0_, true);
-  else
-    plant.reset(c->q_desired(), c->v_desired(), t0_, true);
+  start_closed_loop(*c, plant, t0_,
+                    seed == 0 ? offset_ : Eigen::VectorXd::Zero(offset_.size()).eval());
   ClosedLoopSettings L = run_;
   if (seed != 0) {
     L.position_noise = s_.position_noise;
@@ -310,14 +307,17 @@ GainDesign GainDesigner::design(const Eigen::MatrixXd& A0, const Eigen::MatrixXd
   // The radius bound as an exact penalty beyond a margin below it (so that the optimum lands
   // under the bound), scaled by the start's cost: (rho - rho_max + 5e-4)_+ / 1e-3 squared.
   double J0 = 0.0;
+  auto penalised = [&](double J, double r) {
+    const double ex = std::max(0.0, r - (s_.spectral_radius - 5e-4)) / 1e-3;
+    return J + 10.0 * J0 * ex * ex;
+  };
   auto f = [&](const Eigen::VectorXd& y, double* rho, bool parallel) {
     Eigen::MatrixXd A, B;
     unpack(y, A, B);
     double r = 0.0;
     const double J = cost(A, B, &r, parallel);
     if (rho) *rho = r;
-    const double ex = std::max(0.0, r - (s_.spectral_radius - 5e-4)) / 1e-3;
-    return J + 10.0 * J0 * ex * ex;
+    return penalised(J, r);
   };
   Eigen::VectorXd y = th0.cwiseQuotient(scale);
   double rho = 0.0;
@@ -337,7 +337,7 @@ GainDesign GainDesigner::design(const Eigen::MatrixXd& A0, const Eigen::MatrixXd
       ++evaluations_;
       return spectral_radius(A, B);
     };
-    double r = radius(y), step = 0.5;
+    double r = rho, step = 0.5;  // the radius of y, from the cost just evaluated
     for (int round = 0; round < 500 && !(r < goal) && step >= 1e-4; ++round) {
       std::vector<double> rc(static_cast<size_t>(2 * P));
       parallel_for(static_cast<int>(2 * P), threads_, [&](int k) {
@@ -365,7 +365,7 @@ GainDesign GainDesigner::design(const Eigen::MatrixXd& A0, const Eigen::MatrixXd
               std::to_string(r) + " at best): start from stabilising gains",
           "controller.gains");
   }
-  double fy = f(y, &rho, true);
+  double fy = penalised(J0, rho);
   // the gradient by forward differences (relative step 1e-4), its components in parallel
   auto gradient = [&](const Eigen::VectorXd& yy, double fyy) {
     Eigen::VectorXd g(P);
@@ -384,16 +384,17 @@ GainDesign GainDesigner::design(const Eigen::MatrixXd& A0, const Eigen::MatrixXd
   double sigma = 0.05;
   auto compass = [&]() {
     while (sigma >= 1e-3) {
-      std::vector<double> fc(static_cast<size_t>(2 * P));
+      std::vector<double> fc(static_cast<size_t>(2 * P)), rc(fc.size());
       parallel_for(static_cast<int>(2 * P), threads_, [&](int k) {
         Eigen::VectorXd yc = y;
         yc[k / 2] += (k % 2 ? -sigma : sigma);
-        fc[static_cast<size_t>(k)] = f(yc, nullptr, false);
+        fc[static_cast<size_t>(k)] = f(yc, &rc[static_cast<size_t>(k)], false);
       });
       const auto best = std::min_element(fc.begin(), fc.end()) - fc.begin();
       if (fc[static_cast<size_t>(best)] < fy) {
         y[best / 2] += (best % 2 ? -sigma : sigma);
-        fy = f(y, &rho, true);
+        fy = fc[static_cast<size_t>(best)];
+        rho = rc[static_cast<size_t>(best)];
         return true;
       }
       sigma *= 0.5;

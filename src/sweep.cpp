@@ -5,6 +5,7 @@
 #include <limits>
 #include <mutex>
 #include <random>
+#include <sstream>
 
 #include "underact/error.hpp"
 #include "underact/parallel.hpp"
@@ -43,6 +44,17 @@ void SweepSettings::validate() const {
   if (threads < 0 || threads > 1024) throw Error("must be in [0, 1024]", "sweep.threads");
 }
 
+std::string describe_parameter_errors(const SweepSettings& s) {
+  std::string t;
+  for (const auto& [name, w] : s.parameters) {
+    std::ostringstream o;
+    o.precision(3);
+    o << 100.0 * w;
+    t += (t.empty() ? "" : ", ") + name + " +-" + o.str() + " %";
+  }
+  return t.empty() ? "none" : t;
+}
+
 std::vector<SweepSample> sample_sweep(const SweepSettings& s) {
   s.validate();
   std::mt19937_64 rng(s.seed);
@@ -79,9 +91,7 @@ SweepRun Sweep::one(const Gains& gains, const SweepSample& x) const {
   const std::shared_ptr<const Model> model = plant_of_(x.factors);
   auto c = make_(task_, gains);
   Simulator plant(*model, plant_);
-  c->initialise(t0_);
-  // the controller's desired start, moved onto the plant's own constraints
-  plant.reset(c->q_desired() + offset_, c->v_desired(), t0_, true);
+  start_closed_loop(*c, plant, t0_, offset_);
   ClosedLoopSettings L = run_;
   L.position_noise = s_.position_noise;
   L.velocity_noise = s_.velocity_noise;

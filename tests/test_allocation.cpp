@@ -85,9 +85,8 @@ long fenced_run(const char* file, const std::string& formulation, bool fd_jacobi
   s.newton.reuse_jacobian = reuse;
   if (svd_rcond >= 0.0) s.newton.svd_rcond = svd_rcond;
   auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
-  ctrl->initialise(s.t_start);
   Simulator plant(*s.plant_model, s.plant);
-  plant.reset(ctrl->q_desired() + s.initial_offset, ctrl->v_desired(), s.t_start, true);
+  start_closed_loop(*ctrl, plant, s.t_start, s.initial_offset);
   long samples = 0, svd = 0;
   const std::function<void(const ClosedLoopSample&)> sink = [&](const ClosedLoopSample&) {
     ++samples;

@@ -22,12 +22,18 @@ io::ControlScenario planar() {
   return io::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/acroboter_planar.yaml");
 }
 
-Task resting(const io::ControlScenario& s) {
-  Task rest = s.task;
-  for (int k = 0; k < s.model->output_count(); ++k)
-    rest.outputs[k] = constant(s.stability_outputs[k]);
-  return rest;
-}
+// The designer of a scenario from gains `g`, with the resting task it refers to (neither moves).
+struct Design {
+  Task rest;
+  GainDesigner designer;
+  Design(const io::ControlScenario& s, const Gains& g)
+      : rest(io::resting_task(s)),
+        designer(
+            *s.model,
+            [&s](const Task& t, const Gains& k) { return io::make_solver(s, t, k, s.dt); }, s.plant,
+            rest, s.task, s.gain_configuration, g, s.dt, s.t_start, s.loop, s.initial_offset,
+            s.design) {}
+};
 
 }  // namespace
 
@@ -57,13 +63,10 @@ TEST(GainDesign, DesignedRadiusIsBelowTheDefaultsAndMatchesTheStabilityAnalysis)
                   "runs it";
 #endif
   io::ControlScenario s = planar();
-  const Task rest = resting(s);
   s.design.iterations = 4;
   s.design.noise_runs = 1;
-  GainDesigner designer(
-      *s.model, [&](const Task& t, const Gains& g) { return io::make_solver(s, t, g, s.dt); },
-      s.plant, rest, s.task, s.gain_configuration, s.gains, s.dt, s.t_start, s.loop,
-      s.initial_offset, s.design);
+  Design D(s, s.gains);
+  const GainDesigner& designer = D.designer;
   const auto [A0, B0] = designer.structure_of(s.gains);
   // the default gains are of the structure: K = H0 A reproduces them
   const Gains back = designer.gains_of(A0, B0);
@@ -79,7 +82,7 @@ TEST(GainDesign, DesignedRadiusIsBelowTheDefaultsAndMatchesTheStabilityAnalysis)
   EXPECT_GT(d.figures.gain_margin_high, 1.0);
   EXPECT_LT(d.figures.gain_margin_low, 1.0);
 
-  auto c = io::make_solver(s, rest, d.gains, s.dt);
+  auto c = io::make_solver(s, D.rest, d.gains, s.dt);
   Simulator plant(*s.model, s.plant);
   const StabilityResult r = analyse_stability(*c, plant, s.dt, s.t_start);
   EXPECT_NEAR(r.spectral_radius, d.figures.spectral_radius, 1e-6);
@@ -95,14 +98,11 @@ TEST(GainDesign, UnstableStartingGainsAreStabilisedFirst) {
   // must keep the loop stable. (Its runs need not reach the end yet: after one iteration a
   // cable still slackens at 4.98 s; the run's failure is charged, not fatal.)
   io::ControlScenario s = planar();
-  const Task rest = resting(s);
   s.design.iterations = 1;
   s.design.noise_runs = 1;
   const Gains wild{4.0 * s.gains.K_P, s.gains.K_D};
-  GainDesigner designer(
-      *s.model, [&](const Task& t, const Gains& g) { return io::make_solver(s, t, g, s.dt); },
-      s.plant, rest, s.task, s.gain_configuration, wild, s.dt, s.t_start, s.loop, s.initial_offset,
-      s.design);
+  Design D(s, wild);
+  const GainDesigner& designer = D.designer;
   const auto [A0, B0] = designer.structure_of(wild);
   EXPECT_GT(designer.spectral_radius(A0, B0), 1.02);
   double stage_rho = 2.0;
@@ -224,8 +224,7 @@ TEST(Sweep, ARunWithoutParameterErrorsIsTheClosedLoopWithItsNoiseAndDelay) {
   for (size_t i = 0; i < draws.size(); ++i) {
     auto c = io::make_solver(s, s.task, s.gains, s.dt);
     Simulator plant(*s.plant_model, s.plant);
-    c->initialise(s.t_start);
-    plant.reset(c->q_desired() + s.initial_offset, c->v_desired(), s.t_start, true);
+    start_closed_loop(*c, plant, s.t_start, s.initial_offset);
     ClosedLoopSettings L = s.loop;
     L.position_noise = s.sweep.position_noise;
     L.velocity_noise = s.sweep.velocity_noise;

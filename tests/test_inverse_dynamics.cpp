@@ -290,9 +290,7 @@ TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
 TEST(Stability, DefaultGainsStablePaperGainsUnstableInTheTilt) {
   auto rho = [](const char* file, StabilityResult& r) {
     const auto s = scenario(file);
-    Task rest = s.task;
-    for (int k = 0; k < s.model->output_count(); ++k)
-      rest.outputs[k] = constant(s.stability_outputs[k]);
+    const Task rest = io::resting_task(s);
     auto c = io::make_solver(s, rest, s.gains, s.dt);
     Simulator plant(*s.plant_model, s.plant);
     r = analyse_stability(*c, plant, s.dt, 0.0);

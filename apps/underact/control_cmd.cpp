@@ -99,9 +99,8 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
     const Model& model = *s.model;
     cli::checked_steps(s.t_start, s.loop.t_end, s.dt, "run.t_end", "controller.dt");
     auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
-    ctrl->initialise(s.t_start);
     Simulator plant(*s.plant_model, s.plant);
-    plant.reset(ctrl->q_desired() + s.initial_offset, ctrl->v_desired(), s.t_start, true);
+    start_closed_loop(*ctrl, plant, s.t_start, s.initial_offset);
 
     io::make_output_directory(out_dir);
     const std::string csv = (fs::path(out_dir) / "timeseries.csv").string();
@@ -341,9 +340,7 @@ int cmd_stability(const std::string& scenario, const std::string& out_dir) {
   return located(scenario, [&] {
     const io::ControlScenario s = io::load_control_scenario(scenario);
     const Model& model = *s.model;
-    Task rest = s.task;
-    for (int k = 0; k < model.output_count(); ++k)
-      rest.outputs[k] = constant(s.stability_outputs[k]);
+    const Task rest = io::resting_task(s);
     auto ctrl = io::make_solver(s, rest, s.gains, s.dt);
     Simulator plant(*s.plant_model, s.plant);
     const StabilityResult r = analyse_stability(*ctrl, plant, s.dt, s.t_start);

@@ -129,9 +129,7 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
     const Model& model = *s.model;
     Gains start;  // read first: a bad file fails before any work
     if (!over.start.empty()) start = io::load_gains_file(over.start, model.n());
-    Task rest = s.task;
-    for (int k = 0; k < model.output_count(); ++k)
-      rest.outputs[k] = constant(s.stability_outputs[k]);
+    const Task rest = io::resting_task(s);
     // the design's plant is the controller's model: the design knows no other
     // the robust design's noisy runs: plants of the sweep's first draws
     std::vector<std::shared_ptr<const Model>> plants;
@@ -139,16 +137,10 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
     if (s.design.robust && s.design.noise_runs > 0) {
       SweepSettings w = s.sweep;
       w.runs = s.design.noise_runs;
-      for (const SweepSample& x : sample_sweep(w)) {
-        std::map<std::string, double> f;
-        for (size_t i = 0; i < x.factors.size(); ++i) f[w.parameters[i].first] = x.factors[i];
-        plants.push_back(io::plant_model_with(s, f));
-      }
-      for (const auto& p : w.parameters)
-        family += (family.empty() ? "" : ", ") + p.first + " +-" +
-                  std::to_string(int(std::lround(100 * p.second))) + " %";
-      family = ", plants of the sweep's draws (" +
-               (family.empty() ? "no parameter errors" : family) + ")";
+      for (const SweepSample& x : sample_sweep(w))
+        plants.push_back(io::plant_model_with(s, x.factors));
+      family =
+          ", plants of the sweep's draws (parameter errors " + describe_parameter_errors(w) + ")";
     }
     GainDesigner designer(
         model, [&](const Task& t, const Gains& g) { return io::make_solver(s, t, g, s.dt); },

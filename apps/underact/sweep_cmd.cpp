@@ -88,15 +88,8 @@ int cmd_sweep(const std::string& scenario, const std::string& out_dir, int runs,
       sets.push_back({label, io::load_gains_file(f, model.n()), {}, {}});
     }
     const std::vector<SweepSample> samples = sample_sweep(s.sweep);
-    std::vector<std::string> names;
-    for (const auto& p : s.sweep.parameters) names.push_back(p.first);
     Sweep sweep(
-        [&](const std::vector<double>& factors) -> std::shared_ptr<const Model> {
-          if (factors.empty()) return s.plant_model;
-          std::map<std::string, double> f;
-          for (size_t i = 0; i < factors.size(); ++i) f[names[i]] = factors[i];
-          return io::plant_model_with(s, f);
-        },
+        [&](const std::vector<double>& factors) { return io::plant_model_with(s, factors); },
         [&](const Task& t, const Gains& g) { return io::make_solver(s, t, g, s.dt); }, s.plant,
         s.task, s.dt, s.t_start, s.loop, s.initial_offset, s.sweep);
     io::make_output_directory(out_dir);
@@ -121,13 +114,10 @@ int cmd_sweep(const std::string& scenario, const std::string& out_dir, int runs,
     // the table
     std::vector<std::string> outs;
     for (const auto& o : model.outputs()) outs.push_back(o.name);
-    std::string params;
-    for (const auto& p : s.sweep.parameters)
-      params += (params.empty() ? "" : ", ") + p.first + " +-" + num(100 * p.second, 3) + " %";
     std::printf(
         "\nsweep of '%s': %d runs; plant parameter errors %s; noise %g m, %g m/s; delay %s "
         "samples\n",
-        s.name.c_str(), s.sweep.runs, params.empty() ? "none" : params.c_str(),
+        s.name.c_str(), s.sweep.runs, describe_parameter_errors(s.sweep).c_str(),
         s.sweep.position_noise, s.sweep.velocity_noise,
         [&] {
           std::string d;

@@ -74,6 +74,11 @@ class ClosedLoop {
   std::mt19937 rng_;
 };
 
+/// The start of a run at t0: the controller initialised there, the plant at its desired state
+/// with the positions moved by `offset` (n, m) and then onto the plant's own constraints.
+void start_closed_loop(InverseDynamicsSolver& controller, Simulator& plant, double t0,
+                       const VecIn& offset);
+
 /// ClosedLoop(controller, plant, task, dt, settings).run(sink).
 ClosedLoopOutcome run_closed_loop(InverseDynamicsSolver& controller, Simulator& plant,
                                   const Task& task, double dt, const ClosedLoopSettings& settings,

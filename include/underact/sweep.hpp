@@ -38,6 +38,9 @@ struct SweepSample {
   int delay = 0;
 };
 
+/// The parameter errors in words, e.g. "m_SU +-20 %, L34 +-5 %" ("none").
+std::string describe_parameter_errors(const SweepSettings& settings);
+
 /// The draws of a sweep: deterministic in settings.seed.
 std::vector<SweepSample> sample_sweep(const SweepSettings& settings);
 

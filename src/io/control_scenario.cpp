@@ -389,15 +389,13 @@ void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s)
     w.seed = static_cast<unsigned>(r.integer(node["seed"], base + ".seed", 0, 2147483647));
   if (const YAML::Node p = node["parameters"]; p.IsDefined()) {
     r.require_map(p, base + ".parameters");
-    std::map<std::string, double> ones;
     for (auto it = p.begin(); it != p.end(); ++it) {
       const std::string name = it->first.Scalar();
       const std::string field = base + ".parameters." + excerpt(name);
       w.parameters.emplace_back(name, r.number(it->second, field));
-      ones[name] = 1.0;
     }
     try {
-      (void)plant_model_with(s, ones);
+      (void)plant_model_with(s, std::vector<double>(w.parameters.size(), 1.0));
     } catch (const Error& e) {
       if (e.field() != "parameters") throw;
       for (auto it = p.begin(); it != p.end(); ++it)
@@ -502,10 +500,22 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file, const st
 }  // namespace
 
 std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
-                                              const std::map<std::string, double>& factors) {
+                                              const std::vector<double>& factors) {
+  if (s.sweep.parameters.empty()) return s.plant_model;
+  if (factors.size() != s.sweep.parameters.size())
+    throw Error("needs one factor per parameter of the sweep", "sweep.parameters");
+  std::map<std::string, double> f;
+  for (size_t i = 0; i < factors.size(); ++i) f[s.sweep.parameters[i].first] = factors[i];
   if (s.plant_model_file == s.file && !s.text.empty())
-    return std::make_shared<Model>(load_model_file(s.file, factors, &s.text));
-  return std::make_shared<Model>(load_model_file(s.plant_model_file, factors));
+    return std::make_shared<Model>(load_model_file(s.file, f, &s.text));
+  return std::make_shared<Model>(load_model_file(s.plant_model_file, f));
+}
+
+Task resting_task(const ControlScenario& s) {
+  Task rest = s.task;
+  for (int k = 0; k < s.model->output_count(); ++k)
+    rest.outputs[k] = constant(s.stability_outputs[k]);
+  return rest;
 }
 
 Gains load_gains_file(const std::string& path, int n) {

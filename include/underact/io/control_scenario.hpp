@@ -55,10 +55,15 @@ ControlScenario load_control_scenario(const std::string& path);
 /// resolved relative to it).
 ControlScenario load_control_scenario_text(const std::string& text, const std::string& source);
 
-/// The plant's model with its parameters of the given names multiplied by their factors (a
-/// robustness sweep's draw): read again from its file, or from the scenario's text.
+/// The plant's model with the `sweep.parameters` multiplied by `factors` (one each, in their
+/// order: a robustness sweep's draw), read again from its file or from the scenario's text; the
+/// plant's model itself when the sweep names no parameter.
 std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
-                                              const std::map<std::string, double>& factors);
+                                              const std::vector<double>& factors);
+
+/// The task with its outputs held at `stability.outputs`: the resting reference about which
+/// `stability` and `design-gains` linearise the loop.
+Task resting_task(const ControlScenario& s);
 
 /// Gains from a file of their own (what `design-gains -o` writes): K_P and K_D, n x n (A and B
 /// are allowed and not read). Throws underact::Error naming file, line and field.
