@@ -21,14 +21,21 @@ target_compile_definitions(underact_tests PRIVATE
   UNDERACT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(underact_tests DISCOVERY_TIMEOUT 60)
 
-# The allocation fence (a separate binary: it interposes malloc).
-add_executable(underact_alloc_tests test_allocation.cpp)
-target_link_libraries(underact_alloc_tests PRIVATE underact::underact GTest::gtest_main)
-target_compile_definitions(underact_alloc_tests PRIVATE
-  UNDERACT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
-  UNDERACT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  $<$<NOT:$<BOOL:${UNDERACT_SANITIZE}>>:UNDERACT_COUNT_MALLOC>)
-gtest_discover_tests(underact_alloc_tests DISCOVERY_TIMEOUT 60)
+# The allocation fence (a separate binary: it interposes malloc). It needs Eigen's allocation
+# hooks, EIGEN_RUNTIME_NO_MALLOC (UNDERACT_EIGEN_MALLOC_CHECK, on in the dev and asan presets);
+# a plain build with default options leaves it out and says so.
+if(UNDERACT_EIGEN_MALLOC_CHECK)
+  add_executable(underact_alloc_tests test_allocation.cpp)
+  target_link_libraries(underact_alloc_tests PRIVATE underact::underact GTest::gtest_main)
+  target_compile_definitions(underact_alloc_tests PRIVATE
+    UNDERACT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+    UNDERACT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    $<$<NOT:$<BOOL:${UNDERACT_SANITIZE}>>:UNDERACT_COUNT_MALLOC>)
+  gtest_discover_tests(underact_alloc_tests DISCOVERY_TIMEOUT 60)
+else()
+  message(STATUS "underact: the allocation tests need -DUNDERACT_EIGEN_MALLOC_CHECK=ON "
+                 "(the dev preset); left out")
+endif()
 
 # End-to-end checks of the command-line tool: exit code and message. Every command that writes
 # results gets a directory of its own under cli_out/, emptied before it runs (cli_expect.sh
