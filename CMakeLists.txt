@@ -53,7 +53,12 @@ add_library(underact
   src/pendulum.cpp
   src/task.cpp
   src/consistent_start.cpp
+  src/newton.cpp
+  src/discretisation.cpp
   src/inverse_dynamics.cpp
+  src/partitioned_inverse_dynamics.cpp
+  src/full_inverse_dynamics.cpp
+  src/feedforward.cpp
   src/closed_loop.cpp
   src/sampled_loop.cpp
   src/gain_design.cpp

@@ -26,13 +26,17 @@ initial:
   positions: {x_t: 0, theta: l_0/r_d, x_L: 0, z_L: -l_0}
 
 # ---- inverse dynamics with the full formulation (no closed-form q_c needed) ----
-# The load moves 1 m in x while being hoisted 0.3 m, both rest-to-rest (C4, so the trolley's
-# acceleration is continuous: the trolley follows the single-pendulum closed form (13)).
+# The load moves 1 m in x while being hoisted 0.3 m, both rest-to-rest with six continuous
+# derivatives (c6): the trolley follows the single-pendulum closed form (13), which takes the
+# load's acceleration, so its force F_t involves the path's fourth derivative. With c6 F_t has
+# two continuous derivatives and second-order discretisations converge at order 2; with c4 it
+# has a kink where a move starts or ends, and every fixed-step method is first order there
+# (docs/control.md, "Discretisation").
 #   underact inverse examples/overhead_crane.yaml -o out/crane
 task:
   outputs:
-    x_load: {kind: rest_to_rest, t0: 0.5, t1: 4.5, from: 0, to: 1.0, shape: c4}
-    z_load: {kind: rest_to_rest, t0: 1.0, t1: 4.0, from: -l_0, to: -l_0 + 0.3, shape: c4}
+    x_load: {kind: rest_to_rest, t0: 0.5, t1: 4.5, from: 0, to: 1.0, shape: c6}
+    z_load: {kind: rest_to_rest, t0: 1.0, t1: 4.0, from: -l_0, to: -l_0 + 0.3, shape: c6}
 controller:
   formulation: full
   dt: 0.01

@@ -25,6 +25,23 @@ Status solve_single_pendulum(const PendulumPath& p, double m, double g, SinglePe
   return Status::Ok;
 }
 
+Status solve_crane(const Taylor& x, const Taylor& z, double m_t, double J, double r, double m_L,
+                   double g, CraneSolution& o) {
+  SinglePendulumSolution sp;
+  const Status st =
+      solve_single_pendulum({x, Taylor::constant(0.0), z, Taylor::constant(0.0)}, m_L, g, sp);
+  if (st != Status::Ok) return st;
+  o.x_t = sp.x_cu;
+  o.theta = sp.l / r;
+  o.T = sp.F_c;
+  // trolley: m_t x_t'' = F_t + T (x - x_t)/l, and the load's horizontal row
+  // m_L x'' = T (x_t - x)/l, so F_t = m_t x_t'' + m_L x''
+  o.F_t = m_t * dd(o.x_t) + m_L * dd(x);
+  // drum: J theta'' = tau + r T (the rope unwinds it)
+  o.tau = J * dd(o.theta) - r * o.T;
+  return Status::Ok;
+}
+
 Status solve_double_pendulum(const PendulumPath& p, double m_su, double m_cc, double g,
                              DoublePendulumSolution& o) {
   // the connector above the swinging unit, both below the ceiling

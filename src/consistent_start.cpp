@@ -12,10 +12,10 @@ Eigen::VectorXd min_norm_correction(const Eigen::MatrixXd& A, const Eigen::Vecto
 }
 
 std::vector<Eigen::VectorXd> start_stencil(const StartProblem& p, double t0, double h,
-                                           const Eigen::VectorXd& guess, int passes) {
-  constexpr int S = 5;
+                                           const Eigen::VectorXd& guess, int back, int passes) {
+  const int S = back + 3;
   std::vector<Eigen::VectorXd> W(S), Q(S);
-  auto t_of = [&](int j) { return t0 + (j - 2) * h; };
+  auto t_of = [&](int j) { return t0 + (j - back) * h; };
   // Start: the accelerations only the task and the constraints demand (the rest zero), twice so
   // that they are evaluated at the solution's own positions.
   for (int j = 0; j < S; ++j) {

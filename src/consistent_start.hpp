@@ -27,14 +27,15 @@ struct StartProblem {
       consistent;
 };
 
-/// Quasi-static solutions at t0 + j h, j = -2 .. 2 (index 2 is t0), each with accelerations from
+/// Quasi-static solutions at t0 + j h, j = -back .. 2 (index `back` is t0; back >= 2), each with accelerations from
 /// the second differences of the stencil's own positions (one-sided extrapolations at its ends)
 /// made consistent at its own time. In the middle of a motion the uncontrolled coordinates
 /// accelerate (a trolley under a swinging load); their positions depend on the accelerations of
 /// others only along a chain of bounded depth (the climber on the connector's, the connector on
 /// the swinging unit's), so `passes` passes settle the centre to O(h^2).
 std::vector<Eigen::VectorXd> start_stencil(const StartProblem& p, double t0, double h,
-                                           const Eigen::VectorXd& guess, int passes = 4);
+                                           const Eigen::VectorXd& guess, int back = 2,
+                                           int passes = 4);
 
 /// Damped Newton for a square or least-squares system sys(w, F, J) (allocating; used once per
 /// start): equilibrated least-squares steps, halved until the scaled residual decreases.

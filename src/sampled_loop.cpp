@@ -195,8 +195,13 @@ void controller_linearisation(const InverseDynamicsSolver& ctrl, Eigen::MatrixXd
   c.jacobian(ctrl.z(), J);
   ctrl.input_derivatives(F.leftCols(n), F.middleCols(n, n), F.rightCols(mem));
   const Eigen::MatrixXd dz = -J.fullPivLu().solve(F);  // N x (2n + mem)
-  Eigen::MatrixXd rows(l + mem, 2 * n + mem);
-  rows << dz.middleRows(ctrl.input_offset(), l), dz.middleRows(ctrl.memory_offset(), mem);
+  // the inputs and the newest memory block from z; the older blocks are the previous memory's
+  // shifted down by one (the discretisation's k > 1)
+  const int block = ctrl.memory_block();
+  Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(l + mem, 2 * n + mem);
+  rows.topRows(l) = dz.middleRows(ctrl.input_offset(), l);
+  rows.middleRows(l, block) = dz.middleRows(ctrl.memory_offset(), block);
+  for (int i = 0; i < mem - block; ++i) rows(l + block + i, 2 * n + i) = 1.0;
   Cq = rows.leftCols(n);
   Cv = rows.middleCols(n, n);
   Cm = rows.rightCols(mem);

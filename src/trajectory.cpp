@@ -57,8 +57,9 @@ class AtanStep final : public Trajectory {
 
 class RestToRest final : public Trajectory {
  public:
-  RestToRest(double t0, double t1, double p0, double p1, std::vector<double> a)
-      : t0_(t0), t1_(t1), p0_(p0), p1_(p1), a_(std::move(a)) {}
+  /// `symmetric`: the shape satisfies sigma(1 - s) = 1 - sigma(s) (the c1 .. c6 shapes).
+  RestToRest(double t0, double t1, double p0, double p1, std::vector<double> a, bool symmetric)
+      : t0_(t0), t1_(t1), p0_(p0), p1_(p1), a_(std::move(a)), symmetric_(symmetric) {}
   Taylor expand(double t) const override {
     if (t < t0_) return Taylor::constant(p0_);
     if (t >= t1_) return Taylor::constant(p1_);
@@ -74,15 +75,21 @@ class RestToRest final : public Trajectory {
  private:
   Taylor move(double t) const {
     const double T = t1_ - t0_;
+    // The monomials a_k s^k, k > order, are all small near s = 0, so Horner's sum is accurate
+    // there; near s = 1 they cancel to the last digits (sum |a_k| ~ 1e4 for c6), and the
+    // servo constraints' differences would amplify that noise like eps / h^k. A symmetric
+    // shape is evaluated there from the other end: sigma(s) = 1 - sigma(1 - s).
+    const bool from_end = symmetric_ && t - t0_ > t1_ - t;
     Taylor s;
-    s.c[0] = (t - t0_) / T;
-    s.c[1] = 1.0 / T;
+    s.c[0] = from_end ? (t1_ - t) / T : (t - t0_) / T;
+    s.c[1] = from_end ? -1.0 / T : 1.0 / T;
     Taylor r;
     for (auto it = a_.rbegin(); it != a_.rend(); ++it) r = r * s + *it;
-    return r * (p1_ - p0_) + p0_;
+    return from_end ? p1_ - r * (p1_ - p0_) : r * (p1_ - p0_) + p0_;
   }
   double t0_, t1_, p0_, p1_;
   std::vector<double> a_;
+  bool symmetric_;
 };
 
 class Sum final : public Trajectory {
@@ -177,7 +184,7 @@ TrajectoryPtr rest_to_rest(double t0, double t1, double p0, double p1, int order
   require_finite(p0, "from");
   require_finite(p1, "to");
   if (!(t1 > t0)) throw Error("end time must be after the start time", "t1");
-  return std::make_shared<RestToRest>(t0, t1, p0, p1, rest_to_rest_coefficients(order));
+  return std::make_shared<RestToRest>(t0, t1, p0, p1, rest_to_rest_coefficients(order), true);
 }
 
 TrajectoryPtr sixth_degree_fit(double t0, double t1, double p0, double p1,
@@ -211,7 +218,7 @@ TrajectoryPtr sixth_degree_fit(double t0, double t1, double p0, double p1,
   a[4] -= 3 * c;
   a[5] += 3 * c;
   a[6] -= c;
-  return std::make_shared<RestToRest>(t0, t1, p0, p1, std::move(a));
+  return std::make_shared<RestToRest>(t0, t1, p0, p1, std::move(a), false);
 }
 
 TrajectoryPtr sum(std::vector<TrajectoryPtr> terms) {

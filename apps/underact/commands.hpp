@@ -13,6 +13,8 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir);
 struct InverseOverrides {
   double dt = 0.0, t_end = 0.0;
   bool dt_given = false, t_end_given = false;
+  std::string discretisation;  ///< empty: the scenario's
+  std::string servo;           ///< empty: the scenario's (or the discretisation's default)
 };
 /// `underact inverse SCENARIO -o DIR` (feedforward only).
 int cmd_inverse(const std::string& scenario, const std::string& out_dir,

@@ -174,6 +174,10 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
     j["status_code"] = to_string(out.status);
     j["scenario"] = s.name;
     j["formulation"] = s.formulation;
+    j["discretisation"] = s.discretisation.name();
+    if (s.formulation == "full")
+      j["servo_constraints"] =
+          s.servo_constraints == ServoConstraints::Position ? "position" : "minimal_extension";
     j["dt"] = s.dt;
     j["t_end"] = out.t;
     j["steps"] = out.steps;
@@ -206,7 +210,20 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
 int cmd_inverse(const std::string& scenario, const std::string& out_dir,
                 const InverseOverrides& over) {
   return located(scenario, [&] {
-    const io::ControlScenario s = io::load_control_scenario(scenario);
+    io::ControlScenario s = io::load_control_scenario(scenario);
+    if (!over.discretisation.empty()) {
+      s.discretisation = Discretisation::parse(over.discretisation, "--discretisation");
+      s.servo_constraints = default_servo_constraints(s.discretisation);
+    }
+    if (!over.servo.empty()) {
+      if (over.servo != "position" && over.servo != "minimal_extension")
+        throw Error("must be position or minimal_extension (got '" + over.servo + "')",
+                    "--servo-constraints");
+      if (s.formulation != "full")
+        throw Error("applies to formulation: full", "--servo-constraints");
+      s.servo_constraints = over.servo == "position" ? ServoConstraints::Position
+                                                     : ServoConstraints::MinimalExtension;
+    }
     const Model& model = *s.model;
     const double dt = over.dt_given ? over.dt : s.dt;
     const double t_end = over.t_end_given ? over.t_end : s.loop.t_end;
@@ -302,6 +319,10 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir,
     j["status_code"] = to_string(code);
     j["scenario"] = s.name;
     j["formulation"] = s.formulation;
+    j["discretisation"] = s.discretisation.name();
+    if (s.formulation == "full")
+      j["servo_constraints"] =
+          s.servo_constraints == ServoConstraints::Position ? "position" : "minimal_extension";
     j["dt"] = dt;
     j["t_end"] = t_reached;
     j["steps"] = done;

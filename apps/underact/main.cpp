@@ -301,6 +301,11 @@ int main(int argc, char** argv) {
   inv->add_option("-o,--output", sc_out, "output directory")->capture_default_str();
   auto* dt_opt = inv->add_option("--dt", over.dt, "override the controller's sampling period, s");
   auto* te_opt = inv->add_option("--t-end", over.t_end, "override the end time, s");
+  inv->add_option("--discretisation", over.discretisation,
+                  "override controller.discretisation: backward_euler, bdf2 or bdf3");
+  inv->add_option("--servo-constraints", over.servo,
+                  "override controller.servo_constraints (full formulation): position or "
+                  "minimal_extension");
   std::string st_out;
   auto* stab = app.add_subcommand(
       "stability",

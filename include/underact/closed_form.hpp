@@ -46,6 +46,22 @@ struct PlanarConnectorSolution {
   Taylor F1, F2;  ///< tensions of the cables at P3 and P4, N
 };
 
+/// Overhead crane with a winch (examples/overhead_crane.yaml; docs/closed_forms.md, "The
+/// overhead crane"): a trolley of mass m_t on a rail at z = 0 carries a drum (inertia J, radius
+/// r) whose angle theta pays out the rope length r theta to a point load m_L; the load follows
+/// the path (x, z). The load is a single pendulum hanging from the trolley.
+struct CraneSolution {
+  Taylor x_t;    ///< trolley position (13), m
+  Taylor theta;  ///< drum angle l / r, rad
+  Taylor T;      ///< rope tension (17), N (the rope's multiplier)
+  Taylor F_t;    ///< trolley force m_t x_t'' + m_L x'', N
+  Taylor tau;    ///< drum torque J theta'' - r T, N m
+};
+
+/// Solves the crane for a load path (x, z); the single pendulum's statuses.
+Status solve_crane(const Taylor& x, const Taylor& z, double m_t, double J, double r, double m_L,
+                   double g, CraneSolution& out);
+
 /// Solves the single pendulum for a path (x, y, z); returns Status::InfeasibleGeometry where
 /// z >= 0 (the unit at or above the ceiling) and Status::SlackCable where z'' + g <= 0 (the
 /// cable cannot pull), leaving `out` unspecified.

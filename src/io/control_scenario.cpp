@@ -130,7 +130,8 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
                      ControlScenario& s) {
   const int n = model.n();
   const YAML::Node ctl = r.require(root, "controller", "");
-  r.check_keys(ctl, {"formulation", "dt", "gains", "newton"}, "controller");
+  r.check_keys(ctl, {"formulation", "dt", "gains", "newton", "discretisation", "servo_constraints"},
+               "controller");
   if (ctl["formulation"].IsDefined())
     s.formulation = r.string(ctl["formulation"], "controller.formulation");
   if (s.formulation != "partitioned" && s.formulation != "full")
@@ -140,6 +141,28 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
            "the partitioned formulation needs the controlled coordinates");
   s.dt = r.number(ctl, "dt", "controller", 0.01);
   if (!(s.dt > 0.0)) r.fail(ctl["dt"], "controller.dt", "must be positive");
+  if (ctl["discretisation"].IsDefined()) {
+    const std::string f = "controller.discretisation";
+    try {
+      s.discretisation = Discretisation::parse(r.string(ctl["discretisation"], f), f);
+    } catch (const Error& e) {
+      r.fail(ctl["discretisation"], f, e.description());
+    }
+  }
+  s.servo_constraints = default_servo_constraints(s.discretisation);
+  if (ctl["servo_constraints"].IsDefined()) {
+    const std::string f = "controller.servo_constraints";
+    const std::string v = r.string(ctl["servo_constraints"], f);
+    if (v != "position" && v != "minimal_extension")
+      r.fail(ctl["servo_constraints"], f,
+             "must be position or minimal_extension (got '" + v + "')");
+    if (s.formulation != "full")
+      r.fail(ctl["servo_constraints"], f,
+             "applies to formulation: full (the partitioned formulation takes the controlled "
+             "coordinates' derivatives from the task already)");
+    s.servo_constraints =
+        v == "position" ? ServoConstraints::Position : ServoConstraints::MinimalExtension;
+  }
   const YAML::Node g = r.require(ctl, "gains", "controller");
   r.check_keys(g, {"P", "D", "K_tilde", "configuration", "K_P", "K_D", "file"}, "controller.gains");
   s.gain_configuration = gain_configuration(r, g, model);
@@ -541,8 +564,10 @@ ControlScenario load_control_scenario_text(const std::string& text, const std::s
 std::unique_ptr<InverseDynamicsSolver> make_solver(const ControlScenario& s, const Task& task,
                                                    const Gains& gains, double dt) {
   if (s.formulation == "full")
-    return std::make_unique<FullInverseDynamics>(*s.model, task, gains, dt, s.newton);
-  return std::make_unique<PartitionedInverseDynamics>(*s.model, task, gains, dt, s.newton);
+    return std::make_unique<FullInverseDynamics>(*s.model, task, gains, dt, s.newton,
+                                                 s.discretisation, s.servo_constraints);
+  return std::make_unique<PartitionedInverseDynamics>(*s.model, task, gains, dt, s.newton,
+                                                      s.discretisation);
 }
 
 }  // namespace underact::io
