@@ -59,11 +59,13 @@ void report(benchmark::State& state, std::vector<double>& us) {
 }
 
 void controller_steps(benchmark::State& state, const std::string& formulation, bool fd,
-                      bool reuse) {
+                      bool reuse, DiscretisationKind kind = DiscretisationKind::BackwardEuler) {
   const Recording& r = recording(formulation);
   io::ControlScenario s = r.s;
   s.newton.finite_difference_jacobian = fd;
   s.newton.reuse_jacobian = reuse;
+  s.discretisation = Discretisation::of(kind);
+  if (s.formulation == "full") s.servo_constraints = default_servo_constraints(s.discretisation);
   auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
   std::vector<double> us;
   us.reserve(r.q.size() * 64);
@@ -105,6 +107,17 @@ void BM_ControllerStepFiniteDifferenceReuse(benchmark::State& state) {
 }
 void BM_FullFormulationStep(benchmark::State& state) {
   controller_steps(state, "full", false, true);
+}
+// The other discretisations, production setting, replaying the same measured states (the
+// full formulation's with the minimal extension, their default).
+void BM_ControllerStepBdf2(benchmark::State& state) {
+  controller_steps(state, "partitioned", false, true, DiscretisationKind::Bdf2);
+}
+void BM_ControllerStepBdf3(benchmark::State& state) {
+  controller_steps(state, "partitioned", false, true, DiscretisationKind::Bdf3);
+}
+void BM_FullFormulationStepBdf2(benchmark::State& state) {
+  controller_steps(state, "full", false, true, DiscretisationKind::Bdf2);
 }
 
 // One Newton matrix at the solution of every step of the run: analytic (45) against central
@@ -195,6 +208,9 @@ BENCHMARK(BM_ControllerStepAnalyticFullNewton)->Unit(benchmark::kMillisecond)->M
 BENCHMARK(BM_ControllerStepFiniteDifference)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ControllerStepFiniteDifferenceReuse)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_FullFormulationStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ControllerStepBdf2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ControllerStepBdf3)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_FullFormulationStepBdf2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_NewtonMatrixAnalytic)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_NewtonMatrixFiniteDifference)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_PlantStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);

@@ -50,6 +50,12 @@ ratio("BM_NewtonMatrixFiniteDifference", "BM_NewtonMatrixAnalytic",
       "one Newton matrix: finite differences (22 residuals) / analytic (45)")
 ratio("BM_ControllerStepAnalyticFullNewton", "BM_ControllerStepAnalytic",
       "full Newton / reused matrix, both analytic")
+ratio("BM_ControllerStepBdf2", "BM_ControllerStepAnalytic",
+      "BDF2 / backward Euler (partitioned, production setting)")
+ratio("BM_ControllerStepBdf3", "BM_ControllerStepAnalytic",
+      "BDF3 / backward Euler (partitioned, production setting)")
+ratio("BM_FullFormulationStepBdf2", "BM_FullFormulationStep",
+      "BDF2 with the minimal extension / backward Euler (full formulation)")
 
 scal = [x for x in runs if x["name"].startswith("BM_Scaling")]
 if scal:

@@ -11,6 +11,7 @@ add_executable(underact_tests
   test_trajectory.cpp
   test_closed_form.cpp
   test_inverse_dynamics.cpp
+  test_discretisation.cpp
   test_gain_design.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)

@@ -78,9 +78,13 @@ struct Fence {
 // Runs the default closed loop (optionally changed by `edit`) inside the fence; returns the
 // allocations the counter saw and, in `svd_steps`, the steps that used the SVD fallback.
 long fenced_run(const char* file, const std::string& formulation, bool fd_jacobian,
-                bool reuse = true, double svd_rcond = -1.0, long* svd_steps = nullptr) {
+                bool reuse = true, double svd_rcond = -1.0, long* svd_steps = nullptr,
+                const char* discretisation = "backward_euler") {
   io::ControlScenario s = io::load_control_scenario(test::example(file));
   if (!formulation.empty()) s.formulation = formulation;
+  s.discretisation = Discretisation::parse(discretisation, "test");
+  s.servo_constraints = s.formulation == "full" ? default_servo_constraints(s.discretisation)
+                                                : ServoConstraints::Position;
   s.newton.finite_difference_jacobian = fd_jacobian;
   s.newton.reuse_jacobian = reuse;
   if (svd_rcond >= 0.0) s.newton.svd_rcond = svd_rcond;
@@ -141,6 +145,15 @@ TEST(Allocation, DefaultClosedLoopRunAllocatesNothing) {
 TEST(Allocation, FullFormulationAndFiniteDifferenceBaselineAllocateNothing) {
   EXPECT_EQ(fenced_run("acroboter_planar.yaml", "full", false), 0);
   EXPECT_EQ(fenced_run("acroboter_planar.yaml", "", true), 0);
+  UNDERACT_COUNTER_OR_SKIP();
+}
+
+TEST(Allocation, Bdf2AndBdf3AllocateNothing) {
+  // their deeper memory shifts in place; the full formulation with the minimal extension
+  for (const char* d : {"bdf2", "bdf3"})
+    for (const char* f : {"partitioned", "full"})
+      EXPECT_EQ(fenced_run("acroboter_planar.yaml", f, false, true, -1.0, nullptr, d), 0)
+          << d << " " << f;
   UNDERACT_COUNTER_OR_SKIP();
 }
 

@@ -102,6 +102,29 @@ void check_jacobian(InverseDynamicsSolver& c, unsigned seed) {
 
 }  // namespace
 
+// The discretisations and servo-constraint treatments a formulation can run with: backward
+// Euler as shipped, BDF2 and BDF3 (the full formulation's with the minimal extension, their
+// default, and backward Euler's with it too).
+struct Variant {
+  const char* name;
+  DiscretisationKind kind;
+  ServoConstraints servo;
+  void apply(io::ControlScenario& s) const {
+    s.discretisation = Discretisation::of(kind);
+    s.servo_constraints = s.formulation == "full" ? servo : ServoConstraints::Position;
+  }
+};
+std::vector<Variant> variants(const std::string& formulation) {
+  std::vector<Variant> v{{"backward_euler", DiscretisationKind::BackwardEuler,
+                          ServoConstraints::Position},
+                         {"bdf2", DiscretisationKind::Bdf2, ServoConstraints::MinimalExtension},
+                         {"bdf3", DiscretisationKind::Bdf3, ServoConstraints::MinimalExtension}};
+  if (formulation == "full")
+    v.push_back({"backward_euler+minimal_extension", DiscretisationKind::BackwardEuler,
+                 ServoConstraints::MinimalExtension});
+  return v;
+}
+
 // Dense random gains (entries in [-50, 50] N/m, N s/m): every block of (45) is then nonzero,
 // the M^-1 K_D rows of (41)-(42) included (the shipped gains leave some exactly zero).
 Gains random_gains(int n, unsigned seed) {
@@ -129,14 +152,17 @@ TEST(InverseDynamics, AnalyticJacobianMatchesFiniteDifferences) {
   };
   for (const Case& k :
        {Case{"acroboter_planar.yaml", "partitioned"}, Case{"acroboter_planar.yaml", "full"},
-        Case{"overhead_crane.yaml", "partitioned"}, Case{"overhead_crane.yaml", "full"}}) {
+        Case{"overhead_crane.yaml", "partitioned"}, Case{"overhead_crane.yaml", "full"}})
+    for (const Variant& v : variants(k.formulation)) {
     io::ControlScenario s = scenario(k.file);
     s.formulation = k.formulation;
+    v.apply(s);
     const Task task = std::string(k.file) == "overhead_crane.yaml" && s.formulation == "partitioned"
                           ? crane_partitioned_task(s)
                           : s.task;
     for (unsigned seed : {1u, 2u, 3u}) {
-      SCOPED_TRACE(std::string(k.file) + " " + k.formulation + " seed " + std::to_string(seed));
+      SCOPED_TRACE(std::string(k.file) + " " + k.formulation + " " + v.name + " seed " +
+                   std::to_string(seed));
       const Gains g = random_gains(s.model->n(), seed);
       auto c = io::make_solver(s, task, g, 0.01);
       c->initialise(0.5 * seed);
@@ -491,11 +517,17 @@ TEST(SparseNewton, AssembledMatrixEqualsTheDenseNewtonMatrix) {
   // The sparse pattern is found by probing; an entry it missed would be absent here while the
   // dense matrix has it. Random unknowns around the initial solution; the two assemblies add
   // the same terms in another order, so they agree to round-off.
-  for (const auto& s : {fleet_scenario(3, "full", "sparse"), [] {
-                          auto c = scenario("overhead_crane.yaml");
-                          c.newton.linear_solver = LinearSolver::Sparse;
-                          return c;
-                        }()}) {
+  auto sparse_crane = [](DiscretisationKind kind, ServoConstraints servo) {
+    auto c = scenario("overhead_crane.yaml");
+    c.newton.linear_solver = LinearSolver::Sparse;
+    c.discretisation = Discretisation::of(kind);
+    c.servo_constraints = servo;
+    return c;
+  };
+  for (const auto& s :
+       {fleet_scenario(3, "full", "sparse"),
+        sparse_crane(DiscretisationKind::BackwardEuler, ServoConstraints::Position),
+        sparse_crane(DiscretisationKind::Bdf2, ServoConstraints::MinimalExtension)}) {
     auto c = io::make_solver(s, s.task, s.gains, s.dt);
     c->initialise(0.0);
     std::mt19937 rng(7);
@@ -592,15 +624,21 @@ TEST(InverseDynamics, RoundOffFloorIsAcceptedNotIteratedForever) {
 
 TEST(SampledLoop, AnalyticEqualsDifferences) {
   // The controller's linearisation from its Newton matrix and the residual's derivatives
-  // against central differences of whole steps (step 1e-6; Newton solved to round-off with full
-  // Newton, so the differences carry ~1e-16 / 1e-6 relative noise and O(eps^2) truncation):
-  // equal to 1e-6 relative to the largest entry, on every shipped model and formulation with
-  // dense random gains. A wrong derivative block shows as an O(1) difference.
+  // against central differences of whole steps (Newton solved to round-off with full Newton):
+  // equal to 1e-6 relative to the largest entry, on every shipped model, formulation and
+  // discretisation with dense random gains. A wrong derivative block shows as an O(1)
+  // difference. The step is 5e-9: the climber force depends on the memory with slopes up to
+  // 7e6 N per m/s (BDF2; backward Euler's are (3/2)^k smaller) and strongly nonlinearly, and the
+  // differences' truncation error, O(step^2), measured 2.2e4, 2.0e3 and 2.2e2 at steps 1e-6,
+  // 3e-7 and 1e-7 against the tolerance 7: at 5e-9 it is ~0.5. Round-off adds
+  // ~|u| 1e-16 / 5e-9 ~ 1e-6 N.
   for (const char* file : {"acroboter_planar.yaml", "overhead_crane.yaml"})
-    for (const char* f : {"partitioned", "full"}) {
-      SCOPED_TRACE(std::string(file) + " " + f);
+    for (const char* f : {"partitioned", "full"})
+      for (const Variant& v : variants(f)) {
+      SCOPED_TRACE(std::string(file) + " " + f + " " + v.name);
       io::ControlScenario s = scenario(file);
       s.formulation = f;
+      v.apply(s);
       Task rest = std::string(file) == "overhead_crane.yaml" && s.formulation == "partitioned"
                       ? crane_partitioned_task(s)
                       : s.task;
@@ -610,7 +648,7 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
       auto c = io::make_solver(s, rest, g, s.dt);
       Simulator plant(*s.plant_model, s.plant);
       const SampledLoop L =
-          linearise_sampled_loop(*c, plant, s.dt, 0.0, 1e-6, Linearisation::Differences);
+          linearise_sampled_loop(*c, plant, s.dt, 0.0, 5e-9, Linearisation::Differences);
       SampledLoop A = L;
       relinearise_controller(A, *c, 0.0, Linearisation::Analytic);
       const Eigen::MatrixXd &Cq = A.Cq, &Cv = A.Cv, &Cm = A.Cm;

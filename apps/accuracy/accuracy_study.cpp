@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
       const int x = 0, z = 1;  // the outputs x_load, z_load
       for (DiscretisationKind kind : kinds)
         for (ServoConstraints servo : {ServoConstraints::Position, ServoConstraints::MinimalExtension})
-          for (double dt : {0.01, 0.005, 0.0025, 0.00125}) {
+          for (double dt : {0.01, 0.005, 0.0025, 0.00125, 0.001}) {
             io::ControlScenario s = base;
             s.discretisation = Discretisation::of(kind);
             s.servo_constraints = servo;

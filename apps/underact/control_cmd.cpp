@@ -366,8 +366,8 @@ int cmd_stability(const std::string& scenario, const std::string& out_dir) {
     Simulator plant(*s.plant_model, s.plant);
     const StabilityResult r = analyse_stability(*ctrl, plant, s.dt, s.t_start);
     // how the dominant mode shows in the servo outputs
-    std::cout << "sampled closed loop of '" << s.name << "' (dt = " << s.dt
-              << " s), linearised about the rest at";
+    std::cout << "sampled closed loop of '" << s.name << "' (dt = " << s.dt << " s, "
+              << s.discretisation.name() << "), linearised about the rest at";
     for (int k = 0; k < model.output_count(); ++k)
       std::cout << " " << model.outputs()[k].name << " = " << s.stability_outputs[k];
     std::cout
@@ -393,6 +393,7 @@ int cmd_stability(const std::string& scenario, const std::string& out_dir) {
     json j;
     j["scenario"] = s.name;
     j["dt"] = s.dt;
+    j["discretisation"] = s.discretisation.name();
     j["spectral_radius"] = r.spectral_radius;
     j["stable"] = stable;
     j["dominant_growth_rate"] = r.growth_rate;

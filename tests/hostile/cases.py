@@ -548,6 +548,12 @@ case("gains_wrong_shape", K, ["simulate", "m.yaml", "-o", "out"],
 case("formulation_unknown", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "  formulation: partitioned ", "  formulation: magic ")},
      where=("m.yaml", "formulation: magic", "controller.formulation"), words="must be partitioned or full")
+case("discretisation_unknown", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "  formulation: partitioned ", "  formulation: partitioned\n  discretisation: bdf4\n ")},
+     where=("m.yaml", "discretisation: bdf4", "controller.discretisation"), words="must be backward_euler, bdf2 or bdf3")
+case("servo_constraints_on_partitioned", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "  formulation: partitioned ", "  formulation: partitioned\n  servo_constraints: minimal_extension\n ")},
+     where=("m.yaml", "servo_constraints: minimal_extension", "controller.servo_constraints"), words="applies to formulation: full")
 case("stability_unknown_output", K, ["stability", "m.yaml"],
      {"m.yaml": edit(ACRO, "  outputs: {x: 0, z: -1.5,", "  outputs: {w: 0, z: -1.5,")},
      where=("m.yaml", "outputs: {w: 0", "stability.outputs.w"), words="not a servo output")

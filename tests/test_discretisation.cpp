@@ -1,0 +1,187 @@
+// The discretisations (discretisation.hpp) and the minimal extension of the servo constraints:
+// the formulas' exactness, second-order convergence of the ACROBOTER's climber to the
+// double-pendulum closed form and of the crane's inputs to theirs, no round-off floor down to
+// 1.25 ms, the closed loop with BDF2 (docs/control.md, "Discretisation").
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "helpers.hpp"
+#include "underact/closed_form.hpp"
+#include "underact/closed_loop.hpp"
+#include "underact/error.hpp"
+#include "underact/feedforward.hpp"
+#include "underact/io/scenario.hpp"
+#include "underact/stability.hpp"
+
+using namespace underact;
+
+namespace {
+
+io::ControlScenario with(const char* file, DiscretisationKind kind) {
+  io::ControlScenario s = io::load_control_scenario(test::example(file));
+  s.discretisation = Discretisation::of(kind);
+  s.servo_constraints = default_servo_constraints(s.discretisation);
+  return s;
+}
+
+FeedforwardRun feedforward(const io::ControlScenario& s, double dt) {
+  const int n = s.model->n();
+  const Gains zero{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
+  auto c = io::make_solver(s, s.task, zero, dt);
+  return run_feedforward(*c, s.t_start, s.loop.t_end);
+}
+
+double climber_error(const io::ControlScenario& s, double dt) {
+  const FeedforwardRun r = feedforward(s, dt);
+  EXPECT_EQ(r.status, Status::Ok) << "dt " << dt;
+  const auto& R = s.reference;
+  return climber_closed_form_error(r, s.task, R.climber, R.x, R.z, R.h_cc, R.m_su, R.m_cc, R.g);
+}
+
+}  // namespace
+
+TEST(Discretisation, FormulasDifferentiatePolynomialsOfTheirOrderExactly) {
+  // BDF-k is exact for polynomials of degree <= k and not for degree k + 1: the coefficients
+  // are checked against x = (t/h)^d at t = h, 0, -h, ... (the derivative of the newest value).
+  for (DiscretisationKind kind :
+       {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2, DiscretisationKind::Bdf3}) {
+    const Discretisation d = Discretisation::of(kind);
+    for (int degree = 0; degree <= d.order() + 1; ++degree) {
+      auto x = [&](int j) { return std::pow(1.0 - j, degree); };  // x at t = (1 - j) h, h = 1
+      double lhs = x(0);
+      for (int j = 1; j <= d.steps; ++j) lhs -= d.a[j - 1] * x(j);
+      const double derivative = degree == 0 ? 0.0 : degree;  // d/dt t^d at t = 1
+      if (degree <= d.order())
+        EXPECT_NEAR(lhs / d.beta, derivative, 1e-13) << d.name() << " degree " << degree;
+      else
+        EXPECT_GT(std::abs(lhs / d.beta - derivative), 0.1) << d.name() << " degree " << degree;
+    }
+  }
+}
+
+TEST(Discretisation, NamesParseAndOthersAreRejectedWithTheField) {
+  EXPECT_EQ(Discretisation::parse("bdf2", "f").kind, DiscretisationKind::Bdf2);
+  EXPECT_STREQ(Discretisation::parse("backward_euler", "f").name(), "backward_euler");
+  try {
+    Discretisation::parse("bdf4", "controller.discretisation");
+    FAIL() << "bdf4 accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.field(), "controller.discretisation");
+  }
+  // the shipped scenarios keep backward Euler with the position-level servo constraints
+  const auto s = io::load_control_scenario(test::example("overhead_crane.yaml"));
+  EXPECT_EQ(s.discretisation.kind, DiscretisationKind::BackwardEuler);
+  EXPECT_EQ(s.servo_constraints, ServoConstraints::Position);
+  EXPECT_EQ(default_servo_constraints(Discretisation::of(DiscretisationKind::Bdf2)),
+            ServoConstraints::MinimalExtension);
+}
+
+TEST(Discretisation, Bdf2ClimberMeetsTheClosedFormAtSecondOrder) {
+  // Issue 12: BDF2 at 10 ms within 1e-4 m of the double-pendulum closed form (backward Euler:
+  // 1.9e-3 m), measured order >= 1.9 between successive halvings of 40 .. 5 ms; BDF3 at third
+  // order (>= 2.8). Both formulations (the full one with the minimal extension, its default).
+  const double dts[] = {0.04, 0.02, 0.01, 0.005};
+  for (const char* formulation : {"partitioned", "full"})
+    for (DiscretisationKind kind : {DiscretisationKind::Bdf2, DiscretisationKind::Bdf3}) {
+      io::ControlScenario s = with("acroboter_planar.yaml", kind);
+      s.formulation = formulation;
+      s.servo_constraints = default_servo_constraints(s.discretisation);
+      double err[4];
+      for (int i = 0; i < 4; ++i) err[i] = climber_error(s, dts[i]);
+      std::cout << "[ figures  ] climber vs closed form, " << formulation << " "
+                << s.discretisation.name() << ": " << err[0] << " " << err[1] << " " << err[2]
+                << " " << err[3] << " m at 40, 20, 10, 5 ms\n";
+      const double min_order = kind == DiscretisationKind::Bdf2 ? 1.9 : 2.8;
+      for (int i = 0; i < 3; ++i)
+        EXPECT_GE(std::log2(err[i] / err[i + 1]), min_order)
+            << formulation << " " << s.discretisation.name() << " " << dts[i + 1];
+      if (kind == DiscretisationKind::Bdf2) EXPECT_LE(err[2], 1e-4) << formulation;
+    }
+}
+
+TEST(Discretisation, CraneInputsConvergeWithoutARoundOffFloor) {
+  // Issue 12 on examples/overhead_crane.yaml, against the closed form (13)/(17): BDF2 (with
+  // the minimal extension) within 1e-3 relative at 10 ms and 1e-4 at 2.5 ms, and smaller at
+  // every smaller step, 10 .. 1.25 ms. The roughness of F_t (largest second difference over the
+  // move) at 1.25 ms is that of the exact force, h^2 max |F_t''| (mean value theorem), to 5 %:
+  // no noise on top.
+  const io::ControlScenario s = with("overhead_crane.yaml", DiscretisationKind::Bdf2);
+  ASSERT_EQ(s.formulation, "full");
+  const double dts[] = {0.01, 0.005, 0.0025, 0.00125};
+  double rel[4], rough = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    const FeedforwardRun r = feedforward(s, dts[i]);
+    ASSERT_EQ(r.status, Status::Ok) << dts[i];
+    const CraneInputError e = crane_input_error(r, s.task, 0, 1, CraneParameters{}, 0.5, 4.5);
+    rel[i] = e.relative;
+    rough = e.roughness;
+  }
+  std::cout << "[ figures  ] crane relative input error, bdf2: " << rel[0] << " " << rel[1] << " "
+            << rel[2] << " " << rel[3] << " at 10, 5, 2.5, 1.25 ms; roughness at 1.25 ms "
+            << rough << " N\n";
+  EXPECT_LE(rel[0], 1e-3);
+  EXPECT_LE(rel[2], 1e-4);
+  for (int i = 0; i < 3; ++i) EXPECT_LT(rel[i + 1], rel[i]) << dts[i + 1];
+  // max |F_t''| of the closed form over the move, sampled finely
+  double fpp = 0.0;
+  for (double t = 0.5; t <= 4.5; t += 1e-4) {
+    CraneSolution c;
+    ASSERT_EQ(solve_crane(s.task.outputs[0]->expand(t), s.task.outputs[1]->expand(t), 5.0, 0.01,
+                          0.05, 2.0, 9.81, c),
+              Status::Ok);
+    fpp = std::max(fpp, std::abs(c.F_t.derivative(2)));
+  }
+  const double smooth = 0.00125 * 0.00125 * fpp;
+  std::cout << "[ figures  ] h^2 max |F_t''| at 1.25 ms: " << smooth << " N\n";
+  EXPECT_LE(rough, 1.05 * smooth);
+}
+
+TEST(Discretisation, PositionLevelServoConstraintsHaveTheFloorTheExtensionRemoves) {
+  // The same crane with the servo constraints at position level only: round-off amplified like
+  // eps / h^4 makes F_t rough at 1.25 ms, 100 times more than with the minimal extension.
+  io::ControlScenario s = with("overhead_crane.yaml", DiscretisationKind::Bdf2);
+  s.servo_constraints = ServoConstraints::Position;
+  const FeedforwardRun r = feedforward(s, 0.00125);
+  ASSERT_EQ(r.status, Status::Ok);
+  const double position = crane_input_error(r, s.task, 0, 1, {}, 0.5, 4.5).roughness;
+  s.servo_constraints = ServoConstraints::MinimalExtension;
+  const double extended =
+      crane_input_error(feedforward(s, 0.00125), s.task, 0, 1, {}, 0.5, 4.5).roughness;
+  std::cout << "[ figures  ] F_t roughness at 1.25 ms, bdf2: position level " << position
+            << " N, minimal extension " << extended << " N\n";
+  EXPECT_GT(position, 100.0 * extended);
+}
+
+TEST(Discretisation, Bdf2ClosedLoopIsStableWithTheDefaultGains) {
+  // Issue 12, item 3: the sampled closed loop of Section 6 with BDF2 (its memory two blocks
+  // deep) and the default gains: spectral radius below 1, reported; and the 12 s run against
+  // the plant with its initial offset: every step ok, cables taut, the constraints met to
+  // round-off after 1 s (the plant's Baumgarte-stabilised RK4 gives ~1e-14).
+  for (DiscretisationKind kind : {DiscretisationKind::Bdf2, DiscretisationKind::Bdf3}) {
+    const io::ControlScenario s = with("acroboter_planar.yaml", kind);
+    const Task rest = io::resting_task(s);
+    auto c = io::make_solver(s, rest, s.gains, s.dt);
+    Simulator plant(*s.plant_model, s.plant);
+    const StabilityResult r = analyse_stability(*c, plant, s.dt, 0.0);
+    std::cout << "[ figures  ] spectral radius with " << s.discretisation.name() << ": "
+              << r.spectral_radius << " (state " << c->memory().size() << " memory values)\n";
+    EXPECT_LT(r.spectral_radius, 1.0);
+    EXPECT_EQ(c->memory().size(), c->discretisation().steps * c->memory_block());
+    auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
+    Simulator sim(*s.plant_model, s.plant);
+    start_closed_loop(*ctrl, sim, s.t_start, s.initial_offset);
+    double tension = INFINITY, violation = 0.0;
+    const ClosedLoopOutcome out =
+        run_closed_loop(*ctrl, sim, s.task, s.dt, s.loop, [&](const ClosedLoopSample& x) {
+          tension = std::min(tension, x.u.tail(3).minCoeff());  // u = [F_L, F1, F2, F3]
+          if (x.t > 1.0) violation = std::max(violation, x.phi.cwiseAbs().maxCoeff());
+        });
+    std::cout << "[ figures  ] closed loop with " << s.discretisation.name() << ": "
+              << out.steps << " steps, tensions >= " << tension << " N, |phi| after 1 s <= "
+              << violation << "\n";
+    EXPECT_EQ(out.status, Status::Ok) << out.reason;
+    EXPECT_GT(tension, 0.0);
+    EXPECT_LT(violation, 1e-10);
+  }
+}
