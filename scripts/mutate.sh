@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Usage: scripts/mutate.sh [PATTERN]
+# Usage: scripts/mutate.sh [PATTERN...]
 # The mutation check (docs/testing.md): applies each patch of tests/mutations/ (those whose name
-# contains PATTERN) one at a time to a scratch copy of the tree in build/mutate/src, rebuilds it
+# contains one of the PATTERNs; all without one) one at a time to a scratch copy of the tree in build/mutate/src, rebuilds it
 # incrementally, runs the whole test suite (all of CTest but the install test), and prints
 # "caught" with the first tests that failed, or NOT CAUGHT. A mutation that no longer applies or
 # does not compile is reported as such. Exits 1 if any mutation was not caught.
@@ -9,7 +9,7 @@
 # per mutation). Not part of CI.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-pattern=${1:-}
+patterns=("$@")
 root=$(pwd)
 work=$root/build/mutate
 src=$work/src
@@ -46,7 +46,11 @@ not_caught=0
 start_all=$(date +%s)
 for p in tests/mutations/*.patch; do
   name=$(basename "$p" .patch)
-  [[ -n "$pattern" && "$name" != *"$pattern"* ]] && continue
+  if ((${#patterns[@]} > 0)); then
+    wanted=0
+    for pat in "${patterns[@]}"; do [[ "$name" == *"$pat"* ]] && wanted=1; done
+    ((wanted)) || continue
+  fi
   what=$(head -1 "$p" | sed 's/^# //')
   t0=$(date +%s)
   if ! patch -p1 -d "$src" --dry-run -s <"$p" >/dev/null 2>&1; then

@@ -282,12 +282,16 @@ TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
     const char* formulation;
     double t0;
   };
+  // With BDF2 both are O(h^2): the difference falls by 4 (<= 0.35 accepted).
   for (const Case& k :
        {Case{"acroboter_planar.yaml", "partitioned", 5.8},
         Case{"acroboter_planar.yaml", "full", 5.8}, Case{"overhead_crane.yaml", "partitioned", 1.5},
-        Case{"overhead_crane.yaml", "full", 1.5}}) {
+        Case{"overhead_crane.yaml", "full", 1.5}})
+    for (DiscretisationKind kind : {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2}) {
     io::ControlScenario s = scenario(k.file);
     s.formulation = k.formulation;
+    s.discretisation = Discretisation::of(kind);
+    if (s.formulation == "full") s.servo_constraints = default_servo_constraints(s.discretisation);
     const Task task = std::string(k.file) == "overhead_crane.yaml" && s.formulation == "partitioned"
                           ? crane_partitioned_task(s)
                           : s.task;
@@ -306,10 +310,12 @@ TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
       start->initialise(k.t0);
       diff[i] = (run->u() - start->u()).cwiseAbs().maxCoeff();
     }
-    std::cout << "[ figures  ] " << k.file << " " << k.formulation << ": start at t0 = " << k.t0
+    std::cout << "[ figures  ] " << k.file << " " << k.formulation << " "
+              << s.discretisation.name() << ": start at t0 = " << k.t0
               << " s vs a run carried there: max |du| " << diff[0] << " N (h 0.01), " << diff[1]
               << " N (h 0.005)\n";
-    EXPECT_LT(diff[1], 0.65 * diff[0]) << k.file << " " << k.formulation;
+    EXPECT_LT(diff[1], (kind == DiscretisationKind::Bdf2 ? 0.35 : 0.65) * diff[0])
+        << k.file << " " << k.formulation << " " << s.discretisation.name();
   }
 }
 
