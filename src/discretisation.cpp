@@ -36,6 +36,31 @@ Discretisation Discretisation::parse(const std::string& name, const std::string&
   throw Error("must be backward_euler, bdf2 or bdf3 (got '" + name + "')", field);
 }
 
+void Discretisation::history(const VecIn& memory, int block, int offset, VecOut out) const {
+  // Backward Euler: out = 1.0 * the newest block, exactly the previous value.
+  out = a[0] * memory.segment(offset, out.size());
+  for (int j = 1; j < steps; ++j) out += a[j] * memory.segment(j * block + offset, out.size());
+}
+
+void Discretisation::push(VecOut memory, const VecIn& newest) const {
+  const Eigen::Index block = newest.size();
+  for (int j = steps - 1; j > 0; --j)
+    memory.segment(j * block, block) = memory.segment((j - 1) * block, block);
+  memory.head(block) = newest;
+}
+
+void Discretisation::start(const std::vector<Eigen::VectorXd>& Q, int centre, double h,
+                           VecOut memory) const {
+  const Eigen::Index half = memory.size() / (2 * steps), block = 2 * half;
+  for (int i = 0; i < steps; ++i) {
+    const Eigen::VectorXd& x = Q[centre - i];
+    Eigen::VectorXd v = x;
+    for (int j = 1; j <= steps; ++j) v -= a[j - 1] * Q[centre - i - j];
+    memory.segment(i * block, half) = x;
+    memory.segment(i * block + half, half) = v / (beta * h);
+  }
+}
+
 const char* Discretisation::name() const {
   switch (kind) {
     case DiscretisationKind::BackwardEuler:

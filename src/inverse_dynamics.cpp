@@ -143,34 +143,20 @@ Status InverseDynamicsSolver::solve() {
 
 void InverseDynamicsSolver::size_memory(int block) {
   block_ = block;
-  mem_ = mem_tmp_ = Eigen::VectorXd::Zero(disc_.steps * block);
+  mem_ = Eigen::VectorXd::Zero(disc_.steps * block);
 }
 
 void InverseDynamicsSolver::history(int offset, VecOut out) const {
-  // Backward Euler: out = 1.0 * the newest block, exactly the previous value.
-  out = disc_.a[0] * mem_.segment(offset, out.size());
-  for (int j = 1; j < disc_.steps; ++j)
-    out += disc_.a[j] * mem_.segment(j * block_ + offset, out.size());
+  disc_.history(mem_, block_, offset, out);
 }
 
 void InverseDynamicsSolver::push_memory() {
-  for (int j = disc_.steps - 1; j > 0; --j)
-    mem_.segment(j * block_, block_) = mem_.segment((j - 1) * block_, block_);
-  mem_.head(block_) = z_.segment(memory_offset(), block_);
+  disc_.push(mem_, z_.segment(memory_offset(), block_));
   refresh_history();
 }
 
 void InverseDynamicsSolver::start_memory(const std::vector<Eigen::VectorXd>& Q, int centre) {
-  // block i (time t0 - i h): the positions there and the velocities that the discretisation's
-  // formula gives from them and the k positions before, (x_i - sum_j a_j x_{i+j}) / (beta h).
-  const int half = block_ / 2;
-  for (int i = 0; i < disc_.steps; ++i) {
-    const Eigen::VectorXd& x = Q[centre - i];
-    Eigen::VectorXd v = x;
-    for (int j = 1; j <= disc_.steps; ++j) v -= disc_.a[j - 1] * Q[centre - i - j];
-    mem_.segment(i * block_, half) = x;
-    mem_.segment(i * block_ + half, half) = v / hb_;
-  }
+  disc_.start(Q, centre, h_, mem_);
   refresh_history();
 }
 

@@ -96,7 +96,9 @@ TEST(Discretisation, Bdf2ClimberMeetsTheClosedFormAtSecondOrder) {
       for (int i = 0; i < 3; ++i)
         EXPECT_GE(std::log2(err[i] / err[i + 1]), min_order)
             << formulation << " " << s.discretisation.name() << " " << dts[i + 1];
-      if (kind == DiscretisationKind::Bdf2) EXPECT_LE(err[2], 1e-4) << formulation;
+      if (kind == DiscretisationKind::Bdf2) {
+        EXPECT_LE(err[2], 1e-4) << formulation;
+      }
     }
 }
 

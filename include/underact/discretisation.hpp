@@ -7,8 +7,13 @@
 /// difference equations, their memory (the last k values of the positions and velocities) and
 /// their start-up from here (docs/control.md, "Discretisation").
 
+#include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <string>
+#include <vector>
+
+#include "underact/types.hpp"
 
 namespace underact {
 
@@ -33,6 +38,19 @@ struct Discretisation {
   const char* name() const;
   /// The order of accuracy (= k).
   int order() const { return steps; }
+
+  // ---- the memory: k blocks of `block` values, newest first, each [positions, velocities]
+  /// out = sum_j a_j (block j-1 of memory).segment(offset, out.size()): the history term of
+  /// the difference equations.
+  void history(const VecIn& memory, int block, int offset, VecOut out) const;
+  /// After a converged step: the blocks shift down by one, `newest` (block values) on top.
+  void push(VecOut memory, const VecIn& newest) const;
+  /// The memory of a start from positions Q[j] at t0 + (j - centre) h: block i holds the
+  /// positions at t0 - i h and the velocities the formula itself gives from them and the k
+  /// positions before, (x_{-i} - sum_j a_j x_{-i-j}) / (beta h). Needs centre >= 2k - 1.
+  void start(const std::vector<Eigen::VectorXd>& Q, int centre, double h, VecOut memory) const;
+  /// How far back a start's positions must reach (>= 2, the consistent start's stencil).
+  int start_back() const { return std::max(2, 2 * steps - 1); }
 };
 
 }  // namespace underact

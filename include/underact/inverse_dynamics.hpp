@@ -13,7 +13,6 @@
 /// the model's element derivatives, and a warm start. step() never throws and never allocates.
 /// Their difference equations, memory and start-up come from one Discretisation.
 
-#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -134,17 +133,16 @@ class InverseDynamicsSolver : public NewtonSystem {
   // ---- the discretisation's memory -------------------------------------------------------
   /// Sizes the memory for blocks of `block` values ([positions, velocities], half each).
   void size_memory(int block);
-  /// out = sum_j a_j (block j-1 of the memory).segment(offset, out.size()): the history term
-  /// of the difference equations.
+  /// The discretisation's history term at `offset` of the memory's blocks (Discretisation).
   void history(int offset, VecOut out) const;
-  /// After a converged step: the blocks shift down by one, the newest from z.
+  /// After a converged step: the memory shifted, the newest block from z.
   void push_memory();
-  /// The memory of a start at t0 from positions Q[j] at t0 + (j - centre) h (the formulation's
-  /// block's positions): each block's velocities by the discretisation's own formula, so that
+  /// The memory of a start at t0 from the formulation's block positions Q[j] at
+  /// t0 + (j - centre) h: each block's velocities by the discretisation's own formula, so that
   /// the first steps' second differences are those of the quasi-static motion.
   void start_memory(const std::vector<Eigen::VectorXd>& Q, int centre);
-  /// How far back the start's stencil reaches: the oldest block's velocity needs k more values.
-  int start_back() const { return std::max(2, 2 * disc_.steps - 1); }
+  /// How far back the start's stencil reaches.
+  int start_back() const { return disc_.start_back(); }
   /// The formulation's history terms from mem_ (after it changed).
   virtual void refresh_history() = 0;
 
@@ -160,7 +158,7 @@ class InverseDynamicsSolver : public NewtonSystem {
   Eigen::VectorXd z_, qm_, vm_, qd_, vd_, u_, lambda_;
   Eigen::VectorXd z_last_, z_tmp_;     ///< previous step's solution (if have_last_), scratch
   Eigen::VectorXd h_check_, p_check_;  ///< h(q^d), and p(t) as set by the formulation
-  Eigen::VectorXd mem_, mem_tmp_;      ///< the memory (k blocks, newest first), scratch
+  Eigen::VectorXd mem_;                ///< the memory (k blocks, newest first)
   int block_ = 0;
   bool have_last_ = false;
   NewtonWorkspace ws_;
