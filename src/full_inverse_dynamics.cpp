@@ -287,22 +287,21 @@ void FullInverseDynamics::initialise(double t0) {
   };
   Eigen::VectorXd guess = Eigen::VectorXd::Zero(n_ + l_ + m_);
   guess.head(n_) = model_.initial_positions();
-  const int back = start_back();
-  const auto W = detail::start_stencil(problem, t0, h_, guess, back);
-  const Eigen::VectorXd& w = W[back];
-  // the memory's velocities as the discretisation would have left them (see the partitioned
-  // formulation)
-  std::vector<Eigen::VectorXd> Q(W.size());
-  for (size_t j = 0; j < W.size(); ++j) Q[j] = W[j].head(n_);
-  start_memory(Q, back);
+  const Eigen::VectorXd w = start_from(problem, t0, guess, n_);
   t_ = t0;
   task_.desired_outputs(t0, 0, p_);
   z_.head(2 * n_) = mem_.head(2 * n_);
   z_.segment(2 * n_, l_) = w.segment(n_, l_);
   z_.segment(2 * n_ + l_, m_) = w.tail(m_);
-  for (size_t c = 0; c < ic_.size(); ++c) {  // a_c: the stencil's second difference
-    const int i = ic_[c];
-    z_[2 * n_ + l_ + m_ + c] = (Q[back + 1][i] - 2.0 * Q[back][i] + Q[back - 1][i]) / (h_ * h_);
+  // a_c starts at p'' of the prescribed coordinates' own outputs where A_c is the identity;
+  // in general Newton finds it in one update (the equations are linear in a_c)
+  z_.tail(ic_.size()).setZero();
+  if (!ic_.empty()) {
+    Eigen::VectorXd pdd(l_);
+    task_.desired_outputs(t0, 2, pdd);
+    const Eigen::MatrixXd& A = model_.output_matrix();
+    for (size_t c = 0; c < ic_.size(); ++c)
+      if (A(c, ic_[c]) != 0.0) z_[2 * n_ + l_ + m_ + c] = pdd[c] / A(c, ic_[c]);
   }
   qd_ = z_.head(n_);
   vd_ = z_.segment(n_, n_);

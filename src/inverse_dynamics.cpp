@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "consistent_start.hpp"
 #include "newton.hpp"
 #include "underact/error.hpp"
 
@@ -158,6 +159,20 @@ void InverseDynamicsSolver::push_memory() {
 void InverseDynamicsSolver::start_memory(const std::vector<Eigen::VectorXd>& Q, int centre) {
   disc_.start(Q, centre, h_, mem_);
   refresh_history();
+}
+
+Eigen::VectorXd InverseDynamicsSolver::start_from(const detail::StartProblem& problem, double t0,
+                                                  const Eigen::VectorXd& guess, int positions) {
+  // The memory's velocities as the discretisation would have left them had the previous steps
+  // been quasi-static too: backward Euler's y = (q(t0) - q(t0 - h)) / h. Any other value makes
+  // the second differences of the next steps (the climber's acceleration) spike: a 2 mm/s
+  // mismatch gives tens of N.
+  const int back = disc_.start_back();
+  const auto W = detail::start_stencil(problem, t0, h_, guess, back);
+  std::vector<Eigen::VectorXd> Q(W.size());
+  for (size_t j = 0; j < W.size(); ++j) Q[j] = W[j].head(positions);
+  start_memory(Q, back);
+  return W[back];
 }
 
 void InverseDynamicsSolver::set_memory(double t, const VecIn& memory, const VecIn& z) {

@@ -229,16 +229,7 @@ void PartitionedInverseDynamics::initialise(double t0) {
   };
   Eigen::VectorXd guess = Eigen::VectorXd::Zero(nu_ + l_ + m_);
   for (int j = 0; j < nu_; ++j) guess[j] = model_.initial_positions()[iu_[j]];
-  const int back = start_back();
-  const auto W = detail::start_stencil(problem, t0, h_, guess, back);
-  const Eigen::VectorXd& w0 = W[back];
-  // The memory's velocities as the discretisation would have left them had the previous steps
-  // been quasi-static too: backward Euler's y_u = (q_u(t0) - q_u(t0 - h)) / h. Any other value
-  // makes the second differences of the next steps (the climber's acceleration) spike: a 2 mm/s
-  // mismatch gives tens of N.
-  std::vector<Eigen::VectorXd> Q(W.size());
-  for (size_t j = 0; j < W.size(); ++j) Q[j] = W[j].head(nu_);
-  start_memory(Q, back);
+  const Eigen::VectorXd w0 = start_from(problem, t0, guess, nu_);
   t_ = t0;
   task_.controlled_state(t0, qc_, yc_, ac_, &p_check_);
   refresh_step_constants();

@@ -24,6 +24,10 @@
 
 namespace underact {
 
+namespace detail {
+struct StartProblem;  // src/consistent_start.hpp
+}
+
 /// PD gains of (33), n x n each (units N/m and N s/m on position coordinates).
 struct Gains {
   Eigen::MatrixXd K_P, K_D;
@@ -141,8 +145,11 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// t0 + (j - centre) h: each block's velocities by the discretisation's own formula, so that
   /// the first steps' second differences are those of the quasi-static motion.
   void start_memory(const std::vector<Eigen::VectorXd>& Q, int centre);
-  /// How far back the start's stencil reaches.
-  int start_back() const { return disc_.start_back(); }
+  /// The consistent start (consistent_start.hpp): the quasi-static stencil of `problem` from
+  /// `guess`, reaching back as far as the discretisation needs; the memory from the stencil's
+  /// first `positions` values of each solution (start_memory). Returns the solution at t0.
+  Eigen::VectorXd start_from(const detail::StartProblem& problem, double t0,
+                             const Eigen::VectorXd& guess, int positions);
   /// The formulation's history terms from mem_ (after it changed).
   virtual void refresh_history() = 0;
 
