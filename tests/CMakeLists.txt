@@ -144,6 +144,12 @@ cli_test(crane_inverse 0 "wrote" inverse ${EX}/overhead_crane.yaml -o ${OUT}/cra
 check_test(scenario.crane_inverse_summary crane_inverse ${CHECK} ${OUT}/crane_inverse/summary.json
   "s['status'] == 'ok'" "s['formulation'] == 'full'" "s['steps'] == 600"
   "s['newton_iterations_max'] <= 6" "s['newton_matrices_per_step'] < 0.5")
+# the discretisation chosen on the command line, with its default servo-constraint treatment
+cli_test(crane_inverse_bdf2 0 "wrote" inverse ${EX}/overhead_crane.yaml --discretisation bdf2 --dt 0.005 -o ${OUT}/crane_inverse_bdf2)
+check_test(scenario.crane_inverse_bdf2_summary crane_inverse_bdf2 ${CHECK} ${OUT}/crane_inverse_bdf2/summary.json
+  "s['status'] == 'ok'" "s['discretisation'] == 'bdf2'" "s['servo_constraints'] == 'minimal_extension'"
+  "s['steps'] == 1200")
+cli_test(inverse_bad_discretisation 2 "field '--discretisation': must be backward_euler, bdf2 or bdf3" inverse ${EX}/overhead_crane.yaml --discretisation rk4 -o ${OUT}/inverse_bad_discretisation)
 # the equations of motion of the crane, written out independently (examples/overhead_crane.yaml:
 # m_t 5 kg, J_d 0.01 kg m^2, r_d 0.05 m, m_L 2 kg, g 9.81), hold at every step
 check_test(scenario.crane_inverse_newton crane_inverse /usr/bin/python3

@@ -4,6 +4,7 @@
 // 1.25 ms, the closed loop with BDF2 (docs/control.md, "Discretisation").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "helpers.hpp"
@@ -12,6 +13,7 @@
 #include "underact/error.hpp"
 #include "underact/feedforward.hpp"
 #include "underact/io/scenario.hpp"
+#include "underact/io/text_file.hpp"
 #include "underact/stability.hpp"
 
 using namespace underact;
@@ -75,6 +77,22 @@ TEST(Discretisation, NamesParseAndOthersAreRejectedWithTheField) {
   EXPECT_EQ(s.servo_constraints, ServoConstraints::Position);
   EXPECT_EQ(default_servo_constraints(Discretisation::of(DiscretisationKind::Bdf2)),
             ServoConstraints::MinimalExtension);
+  // as written in a scenario: formulation full and discretisation bdf2 run the extension
+  std::string text = io::read_text_file(test::example("overhead_crane.yaml"));
+  const std::string key = "  formulation: full\n";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), key + "  discretisation: bdf2\n");
+  const auto b = io::load_control_scenario_text(text, test::example("overhead_crane.yaml"));
+  EXPECT_EQ(b.discretisation.kind, DiscretisationKind::Bdf2);
+  EXPECT_EQ(b.servo_constraints, ServoConstraints::MinimalExtension);
+  auto c = io::make_solver(b, b.task, b.gains, b.dt);
+  const auto* full = dynamic_cast<const FullInverseDynamics*>(c.get());
+  ASSERT_NE(full, nullptr);
+  EXPECT_EQ(full->servo_constraints(), ServoConstraints::MinimalExtension);
+  // the load's coordinates x_L, z_L are the ones the outputs prescribe
+  std::vector<int> pc = full->prescribed_coordinates();
+  std::sort(pc.begin(), pc.end());
+  EXPECT_EQ(pc, (std::vector<int>{2, 3}));
 }
 
 TEST(Discretisation, Bdf2ClimberMeetsTheClosedFormAtSecondOrder) {
