@@ -50,8 +50,11 @@ def table(title, data, value, unit, extra=None):
         rs = sorted(rs, key=lambda r: -r["dt"])
         cells = []
         for k, r in enumerate(rs):
+            if r["status"] != "ok":
+                cells.append(f"fails ({r['status']})")
+                continue
             c = f"{r[value]:.3g}"
-            if value == "error" and k > 0:
+            if value == "error" and k > 0 and rs[k - 1]["status"] == "ok":
                 c += f" ({order(rs, k):.2f})"
             cells.append(c)
         print(f"| {key} | " + " | ".join(cells) + " |")

@@ -120,6 +120,22 @@ TEST(Discretisation, Bdf2ClimberMeetsTheClosedFormAtSecondOrder) {
     }
 }
 
+TEST(Discretisation, FullBdf2ClimberKeepsConvergingDownTo1ms) {
+  // Issue 12, "no round-off floor" on Section 6: the full formulation with BDF2 and the minimal
+  // extension keeps its second order below 5 ms, down to 1 ms: each step's error at least
+  // (h_before / h)^1.8 times smaller (2.5 -> 1.25 -> 1 ms).
+  io::ControlScenario s = with("acroboter_planar.yaml", DiscretisationKind::Bdf2);
+  s.formulation = "full";
+  s.servo_constraints = ServoConstraints::MinimalExtension;
+  const double dts[] = {0.0025, 0.00125, 0.001};
+  double err[3];
+  for (int i = 0; i < 3; ++i) err[i] = climber_error(s, dts[i]);
+  std::cout << "[ figures  ] climber vs closed form, full bdf2: " << err[0] << " " << err[1] << " "
+            << err[2] << " m at 2.5, 1.25, 1 ms\n";
+  for (int i = 0; i < 2; ++i)
+    EXPECT_GE(std::log(err[i] / err[i + 1]) / std::log(dts[i] / dts[i + 1]), 1.8) << dts[i + 1];
+}
+
 TEST(Discretisation, CraneInputsConvergeWithoutARoundOffFloor) {
   // Issue 12 on examples/overhead_crane.yaml, against the closed form (13)/(17): BDF2 (with
   // the minimal extension) within 1e-3 relative at 10 ms and 1e-4 at 2.5 ms, and smaller at

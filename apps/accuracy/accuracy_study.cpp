@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
       const auto& R = base.reference;
       for (const char* formulation : {"partitioned", "full"})
         for (DiscretisationKind kind : kinds)
-          for (double dt : {0.04, 0.02, 0.01, 0.005}) {
+          for (double dt : {0.04, 0.02, 0.01, 0.005, 0.0025, 0.00125, 0.001}) {
             io::ControlScenario s = base;
             s.formulation = formulation;
             s.discretisation = Discretisation::of(kind);
