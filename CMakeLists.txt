@@ -90,6 +90,7 @@ set_target_properties(underact PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(UNDERACT_BUILD_CLI)
   add_subdirectory(apps/underact)
+  add_subdirectory(apps/accuracy)
 endif()
 
 if(UNDERACT_BUILD_TESTS)

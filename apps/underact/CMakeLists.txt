@@ -8,9 +8,3 @@ target_compile_options(underact_cli PRIVATE ${UNDERACT_WARNINGS})
 install(TARGETS underact_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_compile_definitions(underact_cli PRIVATE UNDERACT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts" UNDERACT_INSTALLED_SCRIPTS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/underact/scripts")
 install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_timeseries.py ${PROJECT_SOURCE_DIR}/scripts/plot_closed_form.py ${PROJECT_SOURCE_DIR}/scripts/plot_fig5.py DESTINATION ${CMAKE_INSTALL_DATADIR}/underact/scripts)
-
-# The convergence study of the discretisations (scripts/accuracy.sh; not installed).
-add_executable(underact_accuracy ${PROJECT_SOURCE_DIR}/apps/accuracy/accuracy_study.cpp)
-set_target_properties(underact_accuracy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(underact_accuracy PRIVATE underact::underact)
-target_compile_options(underact_accuracy PRIVATE ${UNDERACT_WARNINGS})
