@@ -13,6 +13,7 @@ FeedforwardRun run_feedforward(InverseDynamicsSolver& c, double t0, double t_end
   const long steps = std::lround((t_end - t0) / c.dt());
   const Model& model = c.model();
   r.q.resize(steps + 1, model.n());
+  r.v.resize(steps + 1, model.n());
   r.u.resize(steps + 1, model.l());
   r.lambda.resize(steps + 1, model.m());
   Eigen::VectorXd qd(model.n()), vd(model.n());
@@ -24,6 +25,7 @@ FeedforwardRun run_feedforward(InverseDynamicsSolver& c, double t0, double t_end
       if (s != Status::Ok) {
         r.status = s;
         r.q.conservativeResize(k, Eigen::NoChange);
+        r.v.conservativeResize(k, Eigen::NoChange);
         r.u.conservativeResize(k, Eigen::NoChange);
         r.lambda.conservativeResize(k, Eigen::NoChange);
         return r;
@@ -33,6 +35,7 @@ FeedforwardRun run_feedforward(InverseDynamicsSolver& c, double t0, double t_end
     }
     r.t.push_back(c.t());
     r.q.row(k) = c.q_desired().transpose();
+    r.v.row(k) = c.v_desired().transpose();
     r.u.row(k) = c.u().transpose();
     r.lambda.row(k) = c.lambda().transpose();
   }

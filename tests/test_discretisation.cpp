@@ -173,6 +173,35 @@ TEST(Discretisation, CraneInputsConvergeWithoutARoundOffFloor) {
   EXPECT_LE(rough, 1.05 * smooth);
 }
 
+TEST(Discretisation, MinimalExtensionMeetsTheServoConstraintsAtEveryLevel) {
+  // The desired state the extension hands to the PD terms: A q = p and A y = p' at every step
+  // to Newton's accuracy (the trajectories' exact values; the position level alone leaves
+  // A y a difference quotient, off by O(h)), on the crane and the ACROBOTER. Newton stops once
+  // an update is below step_tolerance = 1e-6 relative; with the reused matrix the error left is
+  // at most reuse_contraction = 0.2 times that: 2e-7 (measured 2.4e-9 m/s on the ACROBOTER).
+  for (const char* file : {"overhead_crane.yaml", "acroboter_planar.yaml"}) {
+    io::ControlScenario s = with(file, DiscretisationKind::Bdf2);
+    s.formulation = "full";
+    s.servo_constraints = ServoConstraints::MinimalExtension;
+    const FeedforwardRun r = feedforward(s, 0.005);
+    ASSERT_EQ(r.status, Status::Ok) << file;
+    const Eigen::MatrixXd& A = s.model->output_matrix();
+    Eigen::VectorXd p(A.rows()), pd(A.rows()), h(A.rows());
+    double ep = 0.0, ev = 0.0;
+    for (size_t k = 0; k < r.t.size(); ++k) {
+      s.task.desired_outputs(r.t[k], 0, p);
+      s.task.desired_outputs(r.t[k], 1, pd);
+      s.model->outputs(r.q.row(k).transpose(), h);
+      ep = std::max(ep, (h - p).cwiseAbs().maxCoeff());
+      ev = std::max(ev, (A * r.v.row(k).transpose() - pd).cwiseAbs().maxCoeff());
+    }
+    std::cout << "[ figures  ] " << file << " full bdf2: max |h(q) - p| " << ep
+              << " m, max |A y - p'| " << ev << " m/s\n";
+    EXPECT_LT(ep, 2e-7) << file;
+    EXPECT_LT(ev, 2e-7) << file;
+  }
+}
+
 TEST(Discretisation, PositionLevelServoConstraintsHaveTheFloorTheExtensionRemoves) {
   // The same crane with the servo constraints at position level only: round-off amplified like
   // eps / h^4 makes F_t rough at 1.25 ms, 100 times more than with the minimal extension.
@@ -194,13 +223,21 @@ TEST(Discretisation, Bdf2ClosedLoopIsStableWithTheDefaultGains) {
   // deep) and the default gains: spectral radius below 1, reported; and the 12 s run against
   // the plant with its initial offset: every step ok, cables taut, the constraints met to
   // round-off after 1 s (the plant's Baumgarte-stabilised RK4 gives ~1e-14).
-  for (DiscretisationKind kind : {DiscretisationKind::Bdf2, DiscretisationKind::Bdf3}) {
-    const io::ControlScenario s = with("acroboter_planar.yaml", kind);
+  struct Case {
+    DiscretisationKind kind;
+    const char* formulation;
+  };
+  for (const Case& k : {Case{DiscretisationKind::Bdf2, "partitioned"},
+                        Case{DiscretisationKind::Bdf3, "partitioned"},
+                        Case{DiscretisationKind::Bdf2, "full"}}) {
+    io::ControlScenario s = with("acroboter_planar.yaml", k.kind);
+    s.formulation = k.formulation;
     const Task rest = io::resting_task(s);
     auto c = io::make_solver(s, rest, s.gains, s.dt);
     Simulator plant(*s.plant_model, s.plant);
     const StabilityResult r = analyse_stability(*c, plant, s.dt, 0.0);
-    std::cout << "[ figures  ] spectral radius with " << s.discretisation.name() << ": "
+    std::cout << "[ figures  ] spectral radius, " << s.formulation << " "
+              << s.discretisation.name() << ": "
               << r.spectral_radius << " (state " << c->memory().size() << " memory values)\n";
     EXPECT_LT(r.spectral_radius, 1.0);
     EXPECT_EQ(c->memory().size(), c->discretisation().steps * c->memory_block());
@@ -213,7 +250,8 @@ TEST(Discretisation, Bdf2ClosedLoopIsStableWithTheDefaultGains) {
           tension = std::min(tension, x.u.tail(3).minCoeff());  // u = [F_L, F1, F2, F3]
           if (x.t > 1.0) violation = std::max(violation, x.phi.cwiseAbs().maxCoeff());
         });
-    std::cout << "[ figures  ] closed loop with " << s.discretisation.name() << ": "
+    std::cout << "[ figures  ] closed loop, " << s.formulation << " " << s.discretisation.name()
+              << ": "
               << out.steps << " steps, tensions >= " << tension << " N, |phi| after 1 s <= "
               << violation << "\n";
     EXPECT_EQ(out.status, Status::Ok) << out.reason;

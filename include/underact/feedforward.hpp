@@ -15,7 +15,8 @@ namespace underact {
 struct FeedforwardRun {
   Status status = Status::Ok;  ///< Ok, or the status of the step that failed (the run ends)
   std::vector<double> t;       ///< t0, t0 + h, ...
-  Eigen::MatrixXd q, u, lambda;  ///< one row per time: desired positions, inputs, multipliers
+  /// one row per time: desired positions, velocities, inputs, multipliers
+  Eigen::MatrixXd q, v, u, lambda;
   /// the largest condition estimate of the scaled Newton matrix over the steps (pivot ratio of
   /// its LU, InverseDynamicsReport::condition)
   double max_condition = 0.0;
