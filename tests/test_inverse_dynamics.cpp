@@ -665,3 +665,39 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
       EXPECT_LT((Cm - L.Cm).cwiseAbs().maxCoeff(), 1e-6 * scale);
     }
 }
+
+TEST(InverseDynamics, SolversOwnTheirTaskAndGains) {
+  // Issue 13: `PartitionedInverseDynamics(model, task, gains_from_ktilde(...), dt)` kept a
+  // reference to the temporary gains (a segfault under ASan, garbage otherwise). The solvers
+  // copy the task and the gains: built from temporaries, and with the caller's objects changed
+  // or destroyed afterwards, they run exactly as a solver whose arguments stayed put.
+  const auto s = scenario("acroboter_planar.yaml");
+  const Model& model = *s.model;
+  Eigen::VectorXd P(4), D(4);
+  P << 0.25, 10, 10, 10;
+  D << 0.2, 1, 0.3, 0.3;
+  const Eigen::MatrixXd Kt = Eigen::MatrixXd::Identity(model.l(), model.n());
+  const Gains kept = gains_from_ktilde(model, model.initial_positions(), P, D, Kt);
+  PartitionedInverseDynamics reference(model, s.task, kept, 0.01);
+  PartitionedInverseDynamics from_temporaries(
+      model, Task(s.task), gains_from_ktilde(model, model.initial_positions(), P, D, Kt), 0.01);
+  Task task = s.task;
+  Gains gains = kept;
+  FullInverseDynamics full_reference(model, s.task, kept, 0.01);
+  FullInverseDynamics full(model, task, gains, 0.01);
+  task.outputs[0] = constant(1.0);  // the caller's objects change after construction
+  gains.K_P.setConstant(NAN);
+  for (InverseDynamicsSolver* c : std::initializer_list<InverseDynamicsSolver*>{
+           &reference, &from_temporaries, &full_reference, &full})
+    c->initialise(0.0);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::VectorXd q = reference.q_desired() + Eigen::VectorXd::Constant(model.n(), 1e-3);
+    const Eigen::VectorXd v = reference.v_desired();
+    ASSERT_EQ(reference.step(q, v), Status::Ok);
+    ASSERT_EQ(from_temporaries.step(q, v), Status::Ok);
+    ASSERT_EQ(full_reference.step(q, v), Status::Ok);
+    ASSERT_EQ(full.step(q, v), Status::Ok);
+    EXPECT_EQ(reference.u(), from_temporaries.u()) << "step " << k;
+    EXPECT_EQ(full_reference.u(), full.u()) << "step " << k;
+  }
+}

@@ -85,7 +85,7 @@ struct GainDesign {
 /// run builds its own controller and plant.
 class GainDesigner {
  public:
-  /// Builds a controller of the scenario's formulation for a task and gains (both outlive it);
+  /// Builds a controller of the scenario's formulation for a task and gains (it copies both);
   /// called from several threads at once.
   using ControllerFactory =
       std::function<std::unique_ptr<InverseDynamicsSolver>(const Task&, const Gains&)>;

@@ -154,8 +154,8 @@ class InverseDynamicsSolver : public NewtonSystem {
   virtual void refresh_history() = 0;
 
   const Model& model_;
-  const Task& task_;
-  const Gains& gains_;
+  const Task task_;    ///< the solver's own copy: a temporary task cannot dangle
+  const Gains gains_;  ///< likewise (gains_from_ktilde(...) passed straight in)
   double h_;
   NewtonSettings settings_;
   Discretisation disc_;
@@ -175,8 +175,8 @@ class InverseDynamicsSolver : public NewtonSystem {
 /// The paper's partitioned formulation (40)-(45).
 class PartitionedInverseDynamics final : public InverseDynamicsSolver {
  public:
-  /// The model, task and gains must outlive the solver. Throws underact::Error on inconsistent
-  /// dimensions, a singular mass matrix, or bad settings.
+  /// The model must outlive the solver; the task and the gains are copied. Throws
+  /// underact::Error on inconsistent dimensions, a singular mass matrix, or bad settings.
   PartitionedInverseDynamics(const Model& model, const Task& task, const Gains& gains, double dt,
                              const NewtonSettings& settings = {},
                              const Discretisation& disc = {});
