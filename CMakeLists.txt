@@ -1,8 +1,10 @@
 cmake_minimum_required(VERSION 3.25)
 project(underact VERSION 0.1.0 DESCRIPTION "Computed-torque control of under-actuated multibody systems in natural coordinates" LANGUAGES CXX)
 
-option(UNDERACT_BUILD_TESTS "Build the test suite" ON)
-option(UNDERACT_BUILD_CLI "Build the underact command-line tool" ON)
+# The test suite and the CLI are built by default only when underact is the top-level project:
+# a project that pulls it in with add_subdirectory or FetchContent gets the library alone.
+option(UNDERACT_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(UNDERACT_BUILD_CLI "Build the underact command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(UNDERACT_BUILD_BENCHMARKS "Build the Google Benchmark targets in bench/" OFF)
 option(UNDERACT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UNDERACT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; sanitizers on)" OFF)
@@ -12,7 +14,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 

@@ -91,6 +91,13 @@ check_test(cli.sweep_small_rows sweep_small bash -c "test $(wc -l < ${OUT}/sweep
 add_test(NAME install.find_package_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
 set_tests_properties(install.find_package_consumer PROPERTIES LABELS "install" TIMEOUT 600)
+# underact inside another project (add_subdirectory, FetchContent): the library target only,
+# no tests and no CLI (configure only: the build is the find_package consumer's)
+add_test(NAME subproject.add_subdirectory_consumer
+  COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer_subdirectory
+          -B ${CMAKE_CURRENT_BINARY_DIR}/consumer_subdirectory_work -DUNDERACT_SOURCE=${PROJECT_SOURCE_DIR})
+set_tests_properties(subproject.add_subdirectory_consumer PROPERTIES
+  PASS_REGULAR_EXPRESSION "underact as a subproject: the library only" TIMEOUT 120)
 
 # Closed-form scenarios end to end (plots skipped: they are checked by the README commands).
 cli_test(rectangle_experiment 0 "wrote" closed-form ${EX}/rectangle_experiment.yaml -o ${OUT}/rectangle_experiment)
