@@ -58,7 +58,8 @@ enum class ServoConstraints {
 };
 
 /// The default servo-constraint treatment of a discretisation: Position for backward Euler
-/// (today's results bit for bit), MinimalExtension for BDF2 and BDF3.
+/// (the position-level (43), as before the discretisations existed), MinimalExtension for BDF2
+/// and BDF3.
 ServoConstraints default_servo_constraints(const Discretisation& d);
 
 /// Common interface and state of the two formulations, as used by the closed loop.
