@@ -58,8 +58,8 @@ void report(benchmark::State& state, std::vector<double>& us) {
   state.counters["steps"] = static_cast<double>(us.size());
 }
 
-void controller_steps(benchmark::State& state, const std::string& formulation, bool fd,
-                      bool reuse, DiscretisationKind kind = DiscretisationKind::BackwardEuler) {
+void controller_steps(benchmark::State& state, const std::string& formulation, bool fd, bool reuse,
+                      DiscretisationKind kind = DiscretisationKind::BackwardEuler) {
   const Recording& r = recording(formulation);
   io::ControlScenario s = r.s;
   s.newton.finite_difference_jacobian = fd;

@@ -27,12 +27,12 @@ struct StartProblem {
       consistent;
 };
 
-/// Quasi-static solutions at t0 + j h, j = -back .. 2 (index `back` is t0; back >= 2), each with accelerations from
-/// the second differences of the stencil's own positions (one-sided extrapolations at its ends)
-/// made consistent at its own time. In the middle of a motion the uncontrolled coordinates
-/// accelerate (a trolley under a swinging load); their positions depend on the accelerations of
-/// others only along a chain of bounded depth (the climber on the connector's, the connector on
-/// the swinging unit's), so `passes` passes settle the centre to O(h^2).
+/// Quasi-static solutions at t0 + j h, j = -back .. 2 (index `back` is t0; back >= 2), each with
+/// accelerations from the second differences of the stencil's own positions (one-sided
+/// extrapolations at its ends) made consistent at its own time. In the middle of a motion the
+/// uncontrolled coordinates accelerate (a trolley under a swinging load); their positions depend on
+/// the accelerations of others only along a chain of bounded depth (the climber on the connector's,
+/// the connector on the swinging unit's), so `passes` passes settle the centre to O(h^2).
 std::vector<Eigen::VectorXd> start_stencil(const StartProblem& p, double t0, double h,
                                            const Eigen::VectorXd& guess, int back = 2,
                                            int passes = 4);

@@ -64,8 +64,8 @@ CraneInputError crane_input_error(const FeedforwardRun& run, const Task& task, i
   for (Eigen::Index k = 0; k < K; ++k) {
     const double t = run.t[k];
     CraneSolution s;
-    if (solve_crane(task.outputs[x]->expand(t), task.outputs[z]->expand(t), p.m_t, p.J, p.r,
-                    p.m_L, p.g, s) != Status::Ok) {
+    if (solve_crane(task.outputs[x]->expand(t), task.outputs[z]->expand(t), p.m_t, p.J, p.r, p.m_L,
+                    p.g, s) != Status::Ok) {
       const double nan = std::numeric_limits<double>::quiet_NaN();
       return {nan, nan};
     }

@@ -30,6 +30,12 @@ Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::Vector
   return g;
 }
 
+ServoConstraints parse_servo_constraints(const std::string& name, const std::string& field) {
+  if (name == "position") return ServoConstraints::Position;
+  if (name == "minimal_extension") return ServoConstraints::MinimalExtension;
+  throw Error("must be position or minimal_extension (got '" + name + "')", field);
+}
+
 ServoConstraints default_servo_constraints(const Discretisation& d) {
   return d.kind == DiscretisationKind::BackwardEuler ? ServoConstraints::Position
                                                      : ServoConstraints::MinimalExtension;

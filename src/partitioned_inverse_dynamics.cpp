@@ -9,7 +9,6 @@
 
 namespace underact {
 
-
 PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const Task& task,
                                                        const Gains& gains, double dt,
                                                        const NewtonSettings& settings,

@@ -154,8 +154,8 @@ TEST(Discretisation, CraneInputsConvergeWithoutARoundOffFloor) {
     rough = e.roughness;
   }
   std::cout << "[ figures  ] crane relative input error, bdf2: " << rel[0] << " " << rel[1] << " "
-            << rel[2] << " " << rel[3] << " at 10, 5, 2.5, 1.25 ms; roughness at 1.25 ms "
-            << rough << " N\n";
+            << rel[2] << " " << rel[3] << " at 10, 5, 2.5, 1.25 ms; roughness at 1.25 ms " << rough
+            << " N\n";
   EXPECT_LE(rel[0], 1e-3);
   EXPECT_LE(rel[2], 1e-4);
   for (int i = 0; i < 3; ++i) EXPECT_LT(rel[i + 1], rel[i]) << dts[i + 1];
@@ -227,18 +227,18 @@ TEST(Discretisation, Bdf2ClosedLoopIsStableWithTheDefaultGains) {
     DiscretisationKind kind;
     const char* formulation;
   };
-  for (const Case& k : {Case{DiscretisationKind::Bdf2, "partitioned"},
-                        Case{DiscretisationKind::Bdf3, "partitioned"},
-                        Case{DiscretisationKind::Bdf2, "full"}}) {
+  for (const Case& k :
+       {Case{DiscretisationKind::Bdf2, "partitioned"},
+        Case{DiscretisationKind::Bdf3, "partitioned"}, Case{DiscretisationKind::Bdf2, "full"}}) {
     io::ControlScenario s = with("acroboter_planar.yaml", k.kind);
     s.formulation = k.formulation;
     const Task rest = io::resting_task(s);
     auto c = io::make_solver(s, rest, s.gains, s.dt);
     Simulator plant(*s.plant_model, s.plant);
     const StabilityResult r = analyse_stability(*c, plant, s.dt, 0.0);
-    std::cout << "[ figures  ] spectral radius, " << s.formulation << " "
-              << s.discretisation.name() << ": "
-              << r.spectral_radius << " (state " << c->memory().size() << " memory values)\n";
+    std::cout << "[ figures  ] spectral radius, " << s.formulation << " " << s.discretisation.name()
+              << ": " << r.spectral_radius << " (state " << c->memory().size()
+              << " memory values)\n";
     EXPECT_LT(r.spectral_radius, 1.0);
     EXPECT_EQ(c->memory().size(), c->discretisation().steps * c->memory_block());
     auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
@@ -251,9 +251,8 @@ TEST(Discretisation, Bdf2ClosedLoopIsStableWithTheDefaultGains) {
           if (x.t > 1.0) violation = std::max(violation, x.phi.cwiseAbs().maxCoeff());
         });
     std::cout << "[ figures  ] closed loop, " << s.formulation << " " << s.discretisation.name()
-              << ": "
-              << out.steps << " steps, tensions >= " << tension << " N, |phi| after 1 s <= "
-              << violation << "\n";
+              << ": " << out.steps << " steps, tensions >= " << tension
+              << " N, |phi| after 1 s <= " << violation << "\n";
     EXPECT_EQ(out.status, Status::Ok) << out.reason;
     EXPECT_GT(tension, 0.0);
     EXPECT_LT(violation, 1e-10);

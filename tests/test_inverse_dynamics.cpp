@@ -115,10 +115,10 @@ struct Variant {
   }
 };
 std::vector<Variant> variants(const std::string& formulation) {
-  std::vector<Variant> v{{"backward_euler", DiscretisationKind::BackwardEuler,
-                          ServoConstraints::Position},
-                         {"bdf2", DiscretisationKind::Bdf2, ServoConstraints::MinimalExtension},
-                         {"bdf3", DiscretisationKind::Bdf3, ServoConstraints::MinimalExtension}};
+  std::vector<Variant> v{
+      {"backward_euler", DiscretisationKind::BackwardEuler, ServoConstraints::Position},
+      {"bdf2", DiscretisationKind::Bdf2, ServoConstraints::MinimalExtension},
+      {"bdf3", DiscretisationKind::Bdf3, ServoConstraints::MinimalExtension}};
   if (formulation == "full")
     v.push_back({"backward_euler+minimal_extension", DiscretisationKind::BackwardEuler,
                  ServoConstraints::MinimalExtension});
@@ -154,27 +154,28 @@ TEST(InverseDynamics, AnalyticJacobianMatchesFiniteDifferences) {
        {Case{"acroboter_planar.yaml", "partitioned"}, Case{"acroboter_planar.yaml", "full"},
         Case{"overhead_crane.yaml", "partitioned"}, Case{"overhead_crane.yaml", "full"}})
     for (const Variant& v : variants(k.formulation)) {
-    io::ControlScenario s = scenario(k.file);
-    s.formulation = k.formulation;
-    v.apply(s);
-    const Task task = std::string(k.file) == "overhead_crane.yaml" && s.formulation == "partitioned"
-                          ? crane_partitioned_task(s)
-                          : s.task;
-    for (unsigned seed : {1u, 2u, 3u}) {
-      SCOPED_TRACE(std::string(k.file) + " " + k.formulation + " " + v.name + " seed " +
-                   std::to_string(seed));
-      const Gains g = random_gains(s.model->n(), seed);
-      auto c = io::make_solver(s, task, g, 0.01);
-      c->initialise(0.5 * seed);
-      std::mt19937 rng(seed);
-      const Eigen::VectorXd dq = test::random_vector(rng, s.model->n(), 0.01);
-      for (int step = 0; step < 3; ++step) {
-        const Eigen::VectorXd q = c->q_desired() + dq, v = c->v_desired();
-        c->step(q, v);  // the status does not matter: only the residual's derivative does
+      io::ControlScenario s = scenario(k.file);
+      s.formulation = k.formulation;
+      v.apply(s);
+      const Task task =
+          std::string(k.file) == "overhead_crane.yaml" && s.formulation == "partitioned"
+              ? crane_partitioned_task(s)
+              : s.task;
+      for (unsigned seed : {1u, 2u, 3u}) {
+        SCOPED_TRACE(std::string(k.file) + " " + k.formulation + " " + v.name + " seed " +
+                     std::to_string(seed));
+        const Gains g = random_gains(s.model->n(), seed);
+        auto c = io::make_solver(s, task, g, 0.01);
+        c->initialise(0.5 * seed);
+        std::mt19937 rng(seed);
+        const Eigen::VectorXd dq = test::random_vector(rng, s.model->n(), 0.01);
+        for (int step = 0; step < 3; ++step) {
+          const Eigen::VectorXd q = c->q_desired() + dq, v = c->v_desired();
+          c->step(q, v);  // the status does not matter: only the residual's derivative does
+        }
+        check_jacobian(*c, seed);
       }
-      check_jacobian(*c, seed);
     }
-  }
 }
 
 TEST(InverseDynamics, FeedforwardClimberConvergesToTheDoublePendulumClosedForm) {
@@ -288,35 +289,37 @@ TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
         Case{"acroboter_planar.yaml", "full", 5.8}, Case{"overhead_crane.yaml", "partitioned", 1.5},
         Case{"overhead_crane.yaml", "full", 1.5}})
     for (DiscretisationKind kind : {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2}) {
-    io::ControlScenario s = scenario(k.file);
-    s.formulation = k.formulation;
-    s.discretisation = Discretisation::of(kind);
-    if (s.formulation == "full") s.servo_constraints = default_servo_constraints(s.discretisation);
-    const Task task = std::string(k.file) == "overhead_crane.yaml" && s.formulation == "partitioned"
-                          ? crane_partitioned_task(s)
-                          : s.task;
-    const Gains g = zero_gains(s.model->n());
-    double diff[2];
-    const double hs[] = {0.01, 0.005};
-    for (int i = 0; i < 2; ++i) {
-      auto run = io::make_solver(s, task, g, hs[i]);
-      run->initialise(0.0);
-      for (long j = 0; j < std::lround(k.t0 / hs[i]); ++j) {
-        const Eigen::VectorXd q = run->q_desired(), v = run->v_desired();
-        ASSERT_EQ(run->step(q, v), Status::Ok);
+      io::ControlScenario s = scenario(k.file);
+      s.formulation = k.formulation;
+      s.discretisation = Discretisation::of(kind);
+      if (s.formulation == "full")
+        s.servo_constraints = default_servo_constraints(s.discretisation);
+      const Task task =
+          std::string(k.file) == "overhead_crane.yaml" && s.formulation == "partitioned"
+              ? crane_partitioned_task(s)
+              : s.task;
+      const Gains g = zero_gains(s.model->n());
+      double diff[2];
+      const double hs[] = {0.01, 0.005};
+      for (int i = 0; i < 2; ++i) {
+        auto run = io::make_solver(s, task, g, hs[i]);
+        run->initialise(0.0);
+        for (long j = 0; j < std::lround(k.t0 / hs[i]); ++j) {
+          const Eigen::VectorXd q = run->q_desired(), v = run->v_desired();
+          ASSERT_EQ(run->step(q, v), Status::Ok);
+        }
+        ASSERT_NEAR(run->t(), k.t0, 1e-9);
+        auto start = io::make_solver(s, task, g, hs[i]);
+        start->initialise(k.t0);
+        diff[i] = (run->u() - start->u()).cwiseAbs().maxCoeff();
       }
-      ASSERT_NEAR(run->t(), k.t0, 1e-9);
-      auto start = io::make_solver(s, task, g, hs[i]);
-      start->initialise(k.t0);
-      diff[i] = (run->u() - start->u()).cwiseAbs().maxCoeff();
+      std::cout << "[ figures  ] " << k.file << " " << k.formulation << " "
+                << s.discretisation.name() << ": start at t0 = " << k.t0
+                << " s vs a run carried there: max |du| " << diff[0] << " N (h 0.01), " << diff[1]
+                << " N (h 0.005)\n";
+      EXPECT_LT(diff[1], (kind == DiscretisationKind::Bdf2 ? 0.35 : 0.65) * diff[0])
+          << k.file << " " << k.formulation << " " << s.discretisation.name();
     }
-    std::cout << "[ figures  ] " << k.file << " " << k.formulation << " "
-              << s.discretisation.name() << ": start at t0 = " << k.t0
-              << " s vs a run carried there: max |du| " << diff[0] << " N (h 0.01), " << diff[1]
-              << " N (h 0.005)\n";
-    EXPECT_LT(diff[1], (kind == DiscretisationKind::Bdf2 ? 0.35 : 0.65) * diff[0])
-        << k.file << " " << k.formulation << " " << s.discretisation.name();
-  }
 }
 
 TEST(Stability, DefaultGainsStablePaperGainsUnstableInTheTilt) {
@@ -641,29 +644,29 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
   for (const char* file : {"acroboter_planar.yaml", "overhead_crane.yaml"})
     for (const char* f : {"partitioned", "full"})
       for (const Variant& v : variants(f)) {
-      SCOPED_TRACE(std::string(file) + " " + f + " " + v.name);
-      io::ControlScenario s = scenario(file);
-      s.formulation = f;
-      v.apply(s);
-      Task rest = std::string(file) == "overhead_crane.yaml" && s.formulation == "partitioned"
-                      ? crane_partitioned_task(s)
-                      : s.task;
-      for (int k = 0; k < s.model->output_count(); ++k)
-        rest.outputs[k] = constant(s.stability_outputs[k]);
-      const Gains g = random_gains(s.model->n(), 4);
-      auto c = io::make_solver(s, rest, g, s.dt);
-      Simulator plant(*s.plant_model, s.plant);
-      const SampledLoop L =
-          linearise_sampled_loop(*c, plant, s.dt, 0.0, 5e-9, Linearisation::Differences);
-      SampledLoop A = L;
-      relinearise_controller(A, *c, 0.0, Linearisation::Analytic);
-      const Eigen::MatrixXd &Cq = A.Cq, &Cv = A.Cv, &Cm = A.Cm;
-      const double scale = std::max(
-          {L.Cq.cwiseAbs().maxCoeff(), L.Cv.cwiseAbs().maxCoeff(), L.Cm.cwiseAbs().maxCoeff()});
-      EXPECT_LT((Cq - L.Cq).cwiseAbs().maxCoeff(), 1e-6 * scale);
-      EXPECT_LT((Cv - L.Cv).cwiseAbs().maxCoeff(), 1e-6 * scale);
-      EXPECT_LT((Cm - L.Cm).cwiseAbs().maxCoeff(), 1e-6 * scale);
-    }
+        SCOPED_TRACE(std::string(file) + " " + f + " " + v.name);
+        io::ControlScenario s = scenario(file);
+        s.formulation = f;
+        v.apply(s);
+        Task rest = std::string(file) == "overhead_crane.yaml" && s.formulation == "partitioned"
+                        ? crane_partitioned_task(s)
+                        : s.task;
+        for (int k = 0; k < s.model->output_count(); ++k)
+          rest.outputs[k] = constant(s.stability_outputs[k]);
+        const Gains g = random_gains(s.model->n(), 4);
+        auto c = io::make_solver(s, rest, g, s.dt);
+        Simulator plant(*s.plant_model, s.plant);
+        const SampledLoop L =
+            linearise_sampled_loop(*c, plant, s.dt, 0.0, 5e-9, Linearisation::Differences);
+        SampledLoop A = L;
+        relinearise_controller(A, *c, 0.0, Linearisation::Analytic);
+        const Eigen::MatrixXd &Cq = A.Cq, &Cv = A.Cv, &Cm = A.Cm;
+        const double scale = std::max(
+            {L.Cq.cwiseAbs().maxCoeff(), L.Cv.cwiseAbs().maxCoeff(), L.Cm.cwiseAbs().maxCoeff()});
+        EXPECT_LT((Cq - L.Cq).cwiseAbs().maxCoeff(), 1e-6 * scale);
+        EXPECT_LT((Cv - L.Cv).cwiseAbs().maxCoeff(), 1e-6 * scale);
+        EXPECT_LT((Cm - L.Cm).cwiseAbs().maxCoeff(), 1e-6 * scale);
+      }
 }
 
 TEST(InverseDynamics, SolversOwnTheirTaskAndGains) {

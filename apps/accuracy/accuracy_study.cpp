@@ -52,8 +52,9 @@ int main(int argc, char** argv) {
   const std::string dir = argv[1];
   const bool progress = isatty(2);
   try {
-    std::printf("case,formulation,discretisation,servo_constraints,dt,error,roughness,condition,"
-                "status\n");
+    std::printf(
+        "case,formulation,discretisation,servo_constraints,dt,error,roughness,condition,"
+        "status\n");
     const DiscretisationKind kinds[] = {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2,
                                         DiscretisationKind::Bdf3};
     {
@@ -71,8 +72,8 @@ int main(int argc, char** argv) {
                            s.discretisation.name(), dt);
             const FeedforwardRun r = feedforward(s, dt);
             const double e = r.status == Status::Ok
-                                 ? climber_closed_form_error(r, s.task, R.climber, R.x, R.z,
-                                                             R.h_cc, R.m_su, R.m_cc, R.g)
+                                 ? climber_closed_form_error(r, s.task, R.climber, R.x, R.z, R.h_cc,
+                                                             R.m_su, R.m_cc, R.g)
                                  : NAN;
             row(s, "acroboter", dt, e, NAN, r);
           }
@@ -80,14 +81,16 @@ int main(int argc, char** argv) {
     // the crane as shipped (c6 paths), and with c4 paths (a kink in F_t where a move starts)
     const std::string crane = dir + "/overhead_crane.yaml";
     std::string c4 = io::read_text_file(crane);
-    for (size_t at; (at = c4.find("shape: c6")) != std::string::npos;) c4.replace(at, 9, "shape: c4");
+    for (size_t at; (at = c4.find("shape: c6")) != std::string::npos;)
+      c4.replace(at, 9, "shape: c4");
     for (const char* what : {"crane", "crane_c4"}) {
       const io::ControlScenario base = std::string(what) == "crane"
                                            ? io::load_control_scenario(crane)
                                            : io::load_control_scenario_text(c4, crane);
       const int x = 0, z = 1;  // the outputs x_load, z_load
       for (DiscretisationKind kind : kinds)
-        for (ServoConstraints servo : {ServoConstraints::Position, ServoConstraints::MinimalExtension})
+        for (ServoConstraints servo :
+             {ServoConstraints::Position, ServoConstraints::MinimalExtension})
           for (double dt : {0.01, 0.005, 0.0025, 0.00125, 0.001}) {
             io::ControlScenario s = base;
             s.discretisation = Discretisation::of(kind);

@@ -216,13 +216,9 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir,
       s.servo_constraints = default_servo_constraints(s.discretisation);
     }
     if (!over.servo.empty()) {
-      if (over.servo != "position" && over.servo != "minimal_extension")
-        throw Error("must be position or minimal_extension (got '" + over.servo + "')",
-                    "--servo-constraints");
+      s.servo_constraints = parse_servo_constraints(over.servo, "--servo-constraints");
       if (s.formulation != "full")
         throw Error("applies to formulation: full", "--servo-constraints");
-      s.servo_constraints = over.servo == "position" ? ServoConstraints::Position
-                                                     : ServoConstraints::MinimalExtension;
     }
     const Model& model = *s.model;
     const double dt = over.dt_given ? over.dt : s.dt;

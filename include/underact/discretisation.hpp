@@ -25,8 +25,8 @@ enum class DiscretisationKind {
 
 struct Discretisation {
   DiscretisationKind kind = DiscretisationKind::BackwardEuler;
-  int steps = 1;                            ///< k: past values the formula uses
-  double beta = 1.0;                        ///< the derivative's weight
+  int steps = 1;                           ///< k: past values the formula uses
+  double beta = 1.0;                       ///< the derivative's weight
   std::array<double, 3> a{1.0, 0.0, 0.0};  ///< a_1 .. a_k (the rest zero)
 
   /// The coefficients of `kind`.

@@ -57,6 +57,10 @@ enum class ServoConstraints {
   MinimalExtension
 };
 
+/// From its scenario name (position, minimal_extension); throws underact::Error naming `field`
+/// otherwise.
+ServoConstraints parse_servo_constraints(const std::string& name, const std::string& field);
+
 /// The default servo-constraint treatment of a discretisation: Position for backward Euler
 /// (the position-level (43), as before the discretisations existed), MinimalExtension for BDF2
 /// and BDF3.
@@ -179,8 +183,7 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   /// The model must outlive the solver; the task and the gains are copied. Throws
   /// underact::Error on inconsistent dimensions, a singular mass matrix, or bad settings.
   PartitionedInverseDynamics(const Model& model, const Task& task, const Gains& gains, double dt,
-                             const NewtonSettings& settings = {},
-                             const Discretisation& disc = {});
+                             const NewtonSettings& settings = {}, const Discretisation& disc = {});
   void initialise(double t0) override;
   Status step(const VecIn& q_measured, const VecIn& v_measured) override;
   void residual(const VecIn& z, VecOut F) override;
@@ -253,8 +256,8 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   void build_sparse_pattern();
   ServoConstraints servo_;
   int N_;
-  std::vector<int> ic_;         ///< prescribed coordinates (minimal extension)
-  std::vector<char> free_;      ///< per coordinate: 1 if its difference equations hold
+  std::vector<int> ic_;     ///< prescribed coordinates (minimal extension)
+  std::vector<char> free_;  ///< per coordinate: 1 if its difference equations hold
   Eigen::VectorXd q_hist_, y_hist_, p_, pd_, pdd_, acc_;
   Eigen::MatrixXd Phi_q_, H_, K1_, K2_;
   Eigen::VectorXd phi_, hq_, tmp_n_, tmp_l_;

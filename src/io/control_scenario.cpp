@@ -152,16 +152,15 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
   s.servo_constraints = default_servo_constraints(s.discretisation);
   if (ctl["servo_constraints"].IsDefined()) {
     const std::string f = "controller.servo_constraints";
-    const std::string v = r.string(ctl["servo_constraints"], f);
-    if (v != "position" && v != "minimal_extension")
-      r.fail(ctl["servo_constraints"], f,
-             "must be position or minimal_extension (got '" + v + "')");
+    try {
+      s.servo_constraints = parse_servo_constraints(r.string(ctl["servo_constraints"], f), f);
+    } catch (const Error& e) {
+      r.fail(ctl["servo_constraints"], f, e.description());
+    }
     if (s.formulation != "full")
       r.fail(ctl["servo_constraints"], f,
              "applies to formulation: full (the partitioned formulation takes the controlled "
              "coordinates' derivatives from the task already)");
-    s.servo_constraints =
-        v == "position" ? ServoConstraints::Position : ServoConstraints::MinimalExtension;
   }
   const YAML::Node g = r.require(ctl, "gains", "controller");
   r.check_keys(g, {"P", "D", "K_tilde", "configuration", "K_P", "K_D", "file"}, "controller.gains");

@@ -25,7 +25,7 @@ struct ControlScenario {
   std::string plant_model_file;              ///< the file defining the plant's model
   Task task;
   std::string formulation = "partitioned";  ///< or "full"
-  Discretisation discretisation;             ///< `controller.discretisation`
+  Discretisation discretisation;            ///< `controller.discretisation`
   /// `controller.servo_constraints` (full formulation); default by the discretisation
   ServoConstraints servo_constraints = ServoConstraints::Position;
   double dt = 0.01, t_start = 0.0;
