@@ -47,6 +47,8 @@ add_library(underact
   src/model.cpp
   src/elements.cpp
   src/builder.cpp
+  src/builder_3d.cpp
+  src/body_inputs.cpp
   src/model_checks.cpp
   src/simulator.cpp
   src/analysis.cpp

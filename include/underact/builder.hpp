@@ -26,6 +26,20 @@ struct RigidBody2DSpec {
   std::string constraint;        ///< name of the length constraint; defaults to `name`
 };
 
+/// A spatial rigid body on four non-coplanar basic points (natural coordinates, de Jalon &
+/// Bayo). The body frame is the user's: `positions` gives each basic point's coordinates in it,
+/// and `cg` and `inertia` are in the same frame. The body adds its constant mass matrix, its
+/// gravity, the six distance constraints that keep the four points rigid (named
+/// `<name>.<point>-<point>`) and a point `<name>.cg`.
+struct RigidBody3DSpec {
+  std::string name;
+  std::vector<std::string> points;       ///< the four basic points (already defined)
+  std::vector<SpatialVector> positions;  ///< their body-frame coordinates (4 x 3), m
+  double mass = 0.0;                     ///< kg, > 0
+  SpatialVector cg;                      ///< centre of gravity in the body frame (3), m
+  SpatialMatrix inertia;  ///< inertia tensor about the CG in body axes (3 x 3), kg m^2
+};
+
 /// Builds a Model element by element. Names of coordinates, points, constraints and inputs must
 /// be unique; elements may only refer to names defined before them. The order in which
 /// coordinates and inputs are introduced is their order in q and u.
@@ -56,6 +70,23 @@ class ModelBuilder {
   /// A point fixed on a planar rigid body at body coordinates (xi, eta), m.
   ModelBuilder& add_body_point(const std::string& name, const std::string& body, double xi,
                                double eta);
+  /// A point moving in a plane: two new coordinates (s1, s2) (m), the point origin + s1 e1 +
+  /// s2 e2 with e1, e2 the two directions made orthonormal (e2 loses its part along e1);
+  /// optionally a point mass (kg).
+  ModelBuilder& add_plane_point(const std::string& name,
+                                const std::vector<std::string>& coordinates, double mass,
+                                const SpatialVector& origin, const SpatialVector& e1,
+                                const SpatialVector& e2);
+  /// A spatial rigid body on four basic points (dim must be 3); also adds its six rigidity
+  /// constraints and the point `<name>.cg`.
+  ModelBuilder& add_rigid_body_3d(const RigidBody3DSpec& spec);
+  /// A point fixed on a rigid body (planar: (xi, eta); spatial: three body-frame numbers), m.
+  ModelBuilder& add_body_point(const std::string& name, const std::string& body,
+                               const SpatialVector& position);
+  /// A unit vector fixed on a spatial rigid body along `direction` (body frame), usable in
+  /// outputs as `<name>.x`, `<name>.y`, `<name>.z`: its components are linear in q.
+  ModelBuilder& add_body_vector(const std::string& name, const std::string& body,
+                                const SpatialVector& direction);
   /// Fixed distance |p_j - p_i| = length (m, > 0).
   ModelBuilder& add_distance(const std::string& name, const std::string& point_i,
                              const std::string& point_j, double length);
@@ -71,6 +102,25 @@ class ModelBuilder {
   /// Force input (N) along a fixed direction applied at a point.
   ModelBuilder& add_point_force(const std::string& name, const std::string& point,
                                 const SpatialVector& direction);
+  /// Force input (N) along a body-fixed unit direction (body frame) at a body-fixed point
+  /// (body frame, m) of a spatial rigid body: a thruster or a ducted fan.
+  ModelBuilder& add_body_force(const std::string& name, const std::string& body,
+                               const SpatialVector& position, const SpatialVector& direction);
+  /// Torque input (N m) about a body-fixed unit axis (body frame) of a spatial rigid body.
+  ModelBuilder& add_body_torque(const std::string& name, const std::string& body,
+                                const SpatialVector& axis);
+  /// Torque input (N m) of a revolute joint with the fixed axis `axis` (3D; ignored in 2D,
+  /// where the axis is normal to the plane): +tau turns the link pivot -> tip, and -tau the
+  /// reaction link (optional: empty names for a joint on the ground). The links may be
+  /// massless; their ends carry the forces.
+  ModelBuilder& add_joint_torque(const std::string& name, const std::string& pivot,
+                                 const std::string& tip, const SpatialVector& axis,
+                                 const std::string& reaction_pivot = "",
+                                 const std::string& reaction_tip = "");
+  /// Signed force input (N) along the line of two points (a telescopic link or a strut):
+  /// positive pushes them apart.
+  ModelBuilder& add_link_force(const std::string& name, const std::string& point_i,
+                               const std::string& point_j);
   /// Prescribed motion: coordinate follows p(t) (a position-controlled drive).
   ModelBuilder& add_coordinate_drive(const std::string& name, const std::string& coordinate,
                                      TrajectoryPtr p);

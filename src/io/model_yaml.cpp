@@ -20,6 +20,25 @@ SpatialVector to_spatial(const std::vector<double>& v) {
   return s;
 }
 
+// An inertia tensor: three principal moments [Ixx, Iyy, Izz] (body axes principal), or the
+// full symmetric 3 x 3 matrix as three rows.
+SpatialMatrix inertia_tensor(YamlReader& r, const YAML::Node& node, const std::string& path) {
+  if (!node.IsSequence() || node.size() != 3)
+    r.fail(node, path, "expected 3 principal moments, or 3 rows of 3 numbers (kg m^2)");
+  SpatialMatrix J = SpatialMatrix::Zero(3, 3);
+  if (node[0].IsSequence()) {
+    for (size_t i = 0; i < 3; ++i) {
+      const auto row = r.numbers(node[i], YamlReader::index(path, i), 3);
+      for (size_t j = 0; j < 3; ++j)
+        J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = row[j];
+    }
+  } else {
+    const auto d = r.numbers(node, path, 3);
+    for (int i = 0; i < 3; ++i) J(i, i) = d[static_cast<size_t>(i)];
+  }
+  return J;
+}
+
 void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std::string& path,
                   int dim) {
   r.require_map(e, path);
@@ -32,6 +51,21 @@ void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std
   };
   auto vec = [&](const char* key) {
     return to_spatial(r.numbers(r.require(e, key, path), YamlReader::join(path, key), dim));
+  };
+  // A list of numbers of any length (a body-frame position: 2 on a planar body, 3 in space).
+  auto free_vec = [&](const char* key) {
+    return to_spatial(r.numbers(r.require(e, key, path), YamlReader::join(path, key), -1));
+  };
+  // `count` rows of 3 numbers (body-frame positions, directions).
+  auto rows = [&](const char* key, size_t count) {
+    const YAML::Node node = r.require(e, key, path);
+    const std::string at = YamlReader::join(path, key);
+    if (!node.IsSequence() || node.size() != count)
+      r.fail(node, at, "expected a list of " + std::to_string(count) + " rows of 3 numbers");
+    std::vector<SpatialVector> out;
+    for (size_t k = 0; k < count; ++k)
+      out.push_back(to_spatial(r.numbers(node[k], YamlReader::index(at, k), 3)));
+    return out;
   };
   auto two_points = [&]() {
     return r.strings(r.require(e, "points", path), YamlReader::join(path, "points"), 2);
@@ -68,10 +102,52 @@ void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std
     s.cg_eta = cg[1];
     if (e["constraint"].IsDefined()) s.constraint = str("constraint");
     b.add_rigid_body_2d(s);
+  } else if (kind == "rigid_body_3d") {
+    r.check_keys(e, {"kind", "name", "points", "positions", "mass", "cg", "inertia"}, path);
+    RigidBody3DSpec s;
+    s.name = str("name");
+    s.points = r.strings(r.require(e, "points", path), YamlReader::join(path, "points"), 4);
+    s.positions = rows("positions", 4);
+    s.mass = num("mass");
+    s.cg = to_spatial(r.numbers(r.require(e, "cg", path), YamlReader::join(path, "cg"), 3));
+    s.inertia = inertia_tensor(r, r.require(e, "inertia", path), YamlReader::join(path, "inertia"));
+    b.add_rigid_body_3d(s);
   } else if (kind == "body_point") {
     r.check_keys(e, {"kind", "name", "body", "position"}, path);
-    const auto p = r.numbers(r.require(e, "position", path), YamlReader::join(path, "position"), 2);
-    b.add_body_point(str("name"), str("body"), p[0], p[1]);
+    b.add_body_point(str("name"), str("body"), free_vec("position"));
+  } else if (kind == "plane_point") {
+    r.check_keys(e, {"kind", "name", "coordinates", "mass", "origin", "directions"}, path);
+    const auto dirs = rows("directions", 2);
+    b.add_plane_point(
+        str("name"),
+        r.strings(r.require(e, "coordinates", path), YamlReader::join(path, "coordinates"), 2),
+        r.number(e, "mass", path, 0.0), vec("origin"), dirs[0], dirs[1]);
+  } else if (kind == "body_vector") {
+    r.check_keys(e, {"kind", "name", "body", "direction"}, path);
+    b.add_body_vector(str("name"), str("body"), free_vec("direction"));
+  } else if (kind == "body_force") {
+    r.check_keys(e, {"kind", "name", "body", "position", "direction"}, path);
+    b.add_body_force(str("name"), str("body"), free_vec("position"), free_vec("direction"));
+  } else if (kind == "body_torque") {
+    r.check_keys(e, {"kind", "name", "body", "axis"}, path);
+    b.add_body_torque(str("name"), str("body"), free_vec("axis"));
+  } else if (kind == "joint_torque") {
+    r.check_keys(e, {"kind", "name", "link", "reaction", "axis"}, path);
+    const auto link = r.strings(r.require(e, "link", path), YamlReader::join(path, "link"), 2);
+    std::vector<std::string> reaction(2);
+    if (e["reaction"].IsDefined())
+      reaction = r.strings(e["reaction"], YamlReader::join(path, "reaction"), 2);
+    SpatialVector axis(0);
+    if (dim == 3)
+      axis = vec("axis");
+    else if (e["axis"].IsDefined())
+      r.fail(e["axis"], YamlReader::join(path, "axis"),
+             "a planar model's joints turn about the plane's normal: give no axis");
+    b.add_joint_torque(str("name"), link[0], link[1], axis, reaction[0], reaction[1]);
+  } else if (kind == "link_force") {
+    r.check_keys(e, {"kind", "name", "points"}, path);
+    const auto pts = two_points();
+    b.add_link_force(str("name"), pts[0], pts[1]);
   } else if (kind == "distance") {
     r.check_keys(e, {"kind", "name", "points", "length"}, path);
     const auto pts = two_points();
@@ -109,7 +185,8 @@ void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std
     r.fail(e["kind"], YamlReader::join(path, "kind"),
            "unknown element kind '" + excerpt(kind) +
                "' (known: point, anchor, carriage, drum, rigid_body_2d, body_point, distance, "
-               "rope, cable, force, coordinate_drive, length_drive)");
+               "rope, cable, force, coordinate_drive, length_drive, plane_point, "
+               "rigid_body_3d, body_vector, body_force, body_torque, joint_torque, link_force)");
   }
 }
 

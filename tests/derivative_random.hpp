@@ -1,0 +1,52 @@
+#pragma once
+// check_random: every analytic derivative of a model against central differences at seeded
+// random states, shared by the element tests of every dimension.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "helpers.hpp"
+#include "underact/derivative_check.hpp"
+
+namespace test {
+
+// Central differences with step h = 1e-6: the truncation error h^2 |f'''| / 6 is below 1e-11
+// for these elements on configurations whose point distances stay >= 0.3 m, and the round-off
+// error eps |f| / h is about 1e-9 for |f| <= 10. A tolerance of 1e-7, relative to
+// max(1, |analytic|), sits 100x above both; a wrong derivative (a missing factor 2, a sign, a
+// transposed index) gives errors of order 1.
+inline constexpr double kStep = 1e-6;
+inline constexpr double kTol = 1e-7;
+
+inline void check_random(const underact::Model& m, unsigned seed, int trials = 25,
+                         double spread = 0.3) {
+  std::mt19937 rng(seed);
+  for (int k = 0; k < trials; ++k) {
+    const Eigen::VectorXd q = m.initial_positions() + test::random_vector(rng, m.n(), spread);
+    const Eigen::VectorXd v = test::random_vector(rng, m.n(), 2.0);
+    const Eigen::VectorXd lambda = test::random_vector(rng, m.m(), 20.0);
+    const Eigen::VectorXd u = test::random_vector(rng, m.l(), 50.0);
+    const underact::DerivativeErrors e = check_derivatives(m, q, v, lambda, u, 0.3, kStep);
+    EXPECT_LT(e.worst_relative(), kTol)
+        << "trial " << k << ": Phi_q " << e.phi_q << ", phi_t " << e.phi_t << ", gamma " << e.gamma
+        << ", dPhiT_lambda " << e.dPhiT_lambda << ", dHu " << e.dHu;
+    EXPECT_EQ(e.step, kStep);
+    // The matrix-free products equal the products with the assembled matrices: the same sums
+    // in another order, so they agree to round-off (1e-12 relative to the largest term).
+    Eigen::MatrixXd Pq(m.m(), m.n()), H(m.n(), m.l());
+    Eigen::VectorXd fc(m.n()), fu(m.n());
+    m.constraint_jacobian(q, 0.3, Pq);
+    m.input_matrix(q, H);
+    m.constraint_forces(q, 0.3, lambda, fc);
+    m.input_forces(q, u, fu);
+    const Eigen::VectorXd fc_ref = Pq.transpose() * lambda, fu_ref = H * u;
+    EXPECT_LE((fc - fc_ref).lpNorm<Eigen::Infinity>(),
+              1e-12 * std::max(1.0, (Pq.cwiseAbs().transpose() * lambda.cwiseAbs()).maxCoeff()))
+        << "trial " << k;
+    EXPECT_LE((fu - fu_ref).lpNorm<Eigen::Infinity>(),
+              1e-12 * std::max(1.0, (H.cwiseAbs() * u.cwiseAbs()).maxCoeff()))
+        << "trial " << k;
+  }
+}
+
+}  // namespace test
