@@ -323,4 +323,11 @@ TEST(SpatialAcroboter, StaticTensionsAndOpenLoopModes) {
   EXPECT_LT(lin.max_real_part(), 1e-5);
   EXPECT_GT(lin.eigenvalues.imag().maxCoeff(), 18.0);
   EXPECT_LT(lin.eigenvalues.imag().maxCoeff(), 20.0);
+  // ... and that mode moves the connector horizontally most
+  Eigen::Index fastest;
+  lin.eigenvalues.imag().maxCoeff(&fastest);
+  Eigen::Index biggest;
+  lin.mode_shapes.col(fastest).cwiseAbs().maxCoeff(&biggest);
+  const std::string moved = model.coordinate_names()[biggest];
+  EXPECT_TRUE(moved == "xC" || moved == "yC") << moved;
 }

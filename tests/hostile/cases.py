@@ -29,6 +29,7 @@ def edit(text, old, new):
 
 ACRO = example("acroboter_planar.yaml")
 CRANE = example("overhead_crane.yaml")
+SPATIAL = example("acroboter_spatial.yaml")
 FIG3 = example("pendulum_fig3.yaml")
 SHORT = edit(ACRO, "  t_end: 12\n", "  t_end: 0.3\n")  # a short closed-loop run
 TINY = "name: tiny\ndimension: 2\nelements:\n  - {kind: point, name: A, coordinates: [x, z], mass: 1}\n"
@@ -542,6 +543,30 @@ case("newton_tolerance_negative", K, ["simulate", "m.yaml", "-o", "out"],
 case("noise_seed_negative", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "  alpha: 10 ", "  measurement_noise: {position: 0.001, seed: -4}\n  alpha: 10 ")},
      where=("m.yaml", "seed: -4", "plant.measurement_noise.seed"), words="must be in \\[0, 2147483647\\]")
+case("rigid_body_3d_coplanar_points", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL, "      - [0, 0, -d]\n", "      - [0.1, 0.1, 0]\n")},
+     where=("m.yaml", "      - [R, 0, 0]", "elements[13].positions"), words="coplanar")
+case("rigid_body_3d_impossible_inertia", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL, "inertia: [0.129, 0.129, 0.225]", "inertia: [0.1, 0.1, 0.3]")},
+     where=("m.yaml", "inertia: [0.1, 0.1, 0.3]", "elements[13].inertia"), words="triangle inequality")
+case("rigid_body_3d_asymmetric_inertia", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL, "inertia: [0.129, 0.129, 0.225]", "inertia: [[0.129, 0.01, 0], [0, 0.129, 0], [0, 0, 0.225]]")},
+     where=("m.yaml", "inertia: [[0.129", "elements[13].inertia"), words="symmetric")
+case("rigid_body_3d_three_positions", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL, "      - [0, 0, -d]\n", "")},
+     where=("m.yaml", "      - [R, 0, 0]", "elements[13].positions"), words="list of 4 rows of 3")
+case("rigid_body_3d_in_a_planar_model", K, ["check", "m.yaml"],
+     {"m.yaml": "dimension: 2\nelements:\n  - {kind: rigid_body_3d, name: B, points: [a, b, c, d], positions: [[0,0,0],[1,0,0],[0,1,0],[0,0,1]], mass: 1, cg: [0,0,0], inertia: [1,1,1]}\n"},
+     where=("m.yaml", 3, "elements[0].kind"), words="needs a spatial")
+case("body_force_unknown_body", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL, "name: F_xi, body: SU,", "name: F_xi, body: SV,")},
+     where=("m.yaml", "name: F_xi, body: SV", "elements[20].body"), words="unknown spatial rigid body 'SV'")
+case("joint_torque_axis_zero", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL, "name: tau1, link: [A, J], axis: [0, 0, 1]", "name: tau1, link: [A, J], axis: [0, 0, 0]")},
+     where=("m.yaml", "name: tau1", "elements[4].axis"), words="axis must not be zero")
+case("plane_point_parallel_directions", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL, "directions: [[1, 0, 0], [0, 1, 0]]}", "directions: [[1, 0, 0], [2, 0, 0]]}")},
+     where=("m.yaml", "directions: [[1, 0, 0], [2, 0, 0]]", "elements[1].directions"), words="parallel")
 case("gains_wrong_shape", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "      - [0, 0, 0, 0, 0, 0, 10]\n", "")},
      where=("m.yaml", "      - [120, -30", "controller.gains.K_tilde"), words="expected 4 rows of 7")
