@@ -44,15 +44,25 @@ FeedforwardRun run_feedforward(InverseDynamicsSolver& c, double t0, double t_end
 
 double climber_closed_form_error(const FeedforwardRun& run, const Task& task, int climber, int x,
                                  int z, int h_cc, double m_su, double m_cc, double g) {
+  return climber_closed_form_error(run, task, climber, -1, x, -1, z, h_cc, m_su, m_cc, g);
+}
+
+double climber_closed_form_error(const FeedforwardRun& run, const Task& task, int climber_x,
+                                 int climber_y, int x, int y, int z, int h_cc, double m_su,
+                                 double m_cc, double g) {
   double err = 0.0;
   for (size_t k = 0; k < run.t.size(); ++k) {
     const double t = run.t[k];
-    const PendulumPath p{task.outputs[x]->expand(t), Taylor::constant(0.0),
+    const PendulumPath p{task.outputs[x]->expand(t),
+                         y >= 0 ? task.outputs[y]->expand(t) : Taylor::constant(0.0),
                          task.outputs[z]->expand(t), task.outputs[h_cc]->expand(t)};
     DoublePendulumSolution d;
     if (solve_double_pendulum(p, m_su, m_cc, g, d) != Status::Ok)
       return std::numeric_limits<double>::quiet_NaN();
-    err = std::max(err, std::abs(run.q(static_cast<Eigen::Index>(k), climber) - d.x_cu.c[0]));
+    const auto row = static_cast<Eigen::Index>(k);
+    const double ex = run.q(row, climber_x) - d.x_cu.c[0];
+    const double ey = climber_y >= 0 ? run.q(row, climber_y) - d.y_cu.c[0] : 0.0;
+    err = std::max(err, std::hypot(ex, ey));
   }
   return err;
 }

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(underact_tests
   test_elements.cpp
   test_spatial.cpp
+  test_spatial_control.cpp
   test_linear_expr.cpp
   test_simulator.cpp
   test_acroboter.cpp

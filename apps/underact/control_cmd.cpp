@@ -40,19 +40,50 @@ void newton_summary(json& j, const io::ControlScenario& s, const std::vector<dou
   j["newton_round_off_floor_steps"] = floor_steps;
 }
 
-// The closed-form climber positions (single, double) along the task's outputs at t.
-bool closed_form_climber(const io::ControlScenario& s, double t, double& single, double& dbl) {
+void append(std::vector<std::string>& a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+}
+void append(std::vector<double>& a, const Eigen::VectorXd& b) {
+  a.insert(a.end(), b.data(), b.data() + b.size());
+}
+
+// The closed-form climber positions of the single and the double pendulum along the task's
+// outputs at t: x (and y for a spatial model); false where either has no solution.
+struct ClimberClosedForm {
+  double single_x = NAN, double_x = NAN, single_y = NAN, double_y = NAN;
+};
+bool closed_form_climber(const io::ControlScenario& s, double t, ClimberClosedForm& c) {
   const auto& R = s.reference;
-  const PendulumPath p{s.task.outputs[R.x]->expand(t), Taylor::constant(0.0),
+  const PendulumPath p{s.task.outputs[R.x]->expand(t),
+                       R.y >= 0 ? s.task.outputs[R.y]->expand(t) : Taylor::constant(0.0),
                        s.task.outputs[R.z]->expand(t), s.task.outputs[R.h_cc]->expand(t)};
   SinglePendulumSolution a;
   DoublePendulumSolution d;
   if (solve_single_pendulum(p, R.m_su, R.g, a) != Status::Ok ||
       solve_double_pendulum(p, R.m_su, R.m_cc, R.g, d) != Status::Ok)
     return false;
-  single = a.x_cu.c[0];
-  dbl = d.x_cu.c[0];
+  c = {a.x_cu.c[0], d.x_cu.c[0], a.y_cu.c[0], d.y_cu.c[0]};
   return true;
+}
+
+// The CSV columns of the closed-form reference.
+std::vector<std::string> closed_form_columns(const io::ControlScenario& s,
+                                             const std::vector<std::string>& cn) {
+  const auto& R = s.reference;
+  std::vector<std::string> v{"cf:" + cn[R.climber] + "_single", "cf:" + cn[R.climber] + "_double"};
+  if (R.climber_y >= 0)
+    append(v, {"cf:" + cn[R.climber_y] + "_single", "cf:" + cn[R.climber_y] + "_double"});
+  return v;
+}
+
+void append_closed_form(const io::ControlScenario& s, const ClimberClosedForm& c,
+                        std::vector<double>& row) {
+  row.push_back(c.single_x);
+  row.push_back(c.double_x);
+  if (s.reference.climber_y >= 0) {
+    row.push_back(c.single_y);
+    row.push_back(c.double_y);
+  }
 }
 
 std::vector<std::string> prefixed(const char* prefix, const std::vector<std::string>& names) {
@@ -65,13 +96,6 @@ std::vector<std::string> output_names(const Model& m) {
   std::vector<std::string> v;
   for (const auto& o : m.outputs()) v.push_back(o.name);
   return v;
-}
-
-void append(std::vector<std::string>& a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-}
-void append(std::vector<double>& a, const Eigen::VectorXd& b) {
-  a.insert(a.end(), b.data(), b.data() + b.size());
 }
 
 void write_summary(const std::string& dir, const json& j) {
@@ -115,9 +139,7 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
     append(header, prefixed("phi:", model.constraint_names()));
     append(header, prefixed("h:", output_names(model)));
     append(header, prefixed("p:", output_names(model)));
-    if (s.reference.enabled)
-      append(header, {"cf:" + cn[s.reference.climber] + "_single",
-                      "cf:" + cn[s.reference.climber] + "_double"});
+    if (s.reference.enabled) append(header, closed_form_columns(s, cn));
     append(header, {"newton_iterations", "step_time_us", "status"});
     io::CsvWriter w(csv, header);
 
@@ -143,10 +165,9 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
       append(row, x.h);
       append(row, x.p);
       if (s.reference.enabled) {
-        double a = NAN, b = NAN;
-        closed_form_climber(s, x.t, a, b);
-        row.push_back(a);
-        row.push_back(b);
+        ClimberClosedForm c;
+        closed_form_climber(s, x.t, c);
+        append_closed_form(s, c, row);
       }
       row.push_back(x.iterations);
       row.push_back(x.step_time_us);
@@ -246,9 +267,7 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir,
     append(header, prefixed("u:", model.input_names()));
     append(header, prefixed("lambda:", model.constraint_names()));
     append(header, prefixed("p:", output_names(model)));
-    if (s.reference.enabled)
-      append(header, {"cf:" + cn[s.reference.climber] + "_single",
-                      "cf:" + cn[s.reference.climber] + "_double"});
+    if (s.reference.enabled) append(header, closed_form_columns(s, cn));
     append(header, {"newton_iterations", "condition", "step_time_us", "status"});
     io::CsvWriter w(csv, header);
     const int l = model.l();
@@ -272,16 +291,20 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir,
       append(row, ctrl->lambda());
       append(row, p);
       if (s.reference.enabled) {
-        double a = NAN, b = NAN;
-        if (closed_form_climber(s, t, a, b)) {
-          const double x1 = ctrl->q_desired()[s.reference.climber];
-          cf_single = std::max(cf_single, std::abs(x1 - a));
-          cf_double = std::max(cf_double, std::abs(x1 - b));
+        ClimberClosedForm c;
+        if (closed_form_climber(s, t, c)) {
+          // the climber's distance from the closed form (in the ceiling plane for a spatial
+          // model)
+          const auto& R = s.reference;
+          const Eigen::VectorXd& qd = ctrl->q_desired();
+          const double ey_s = R.climber_y >= 0 ? qd[R.climber_y] - c.single_y : 0.0;
+          const double ey_d = R.climber_y >= 0 ? qd[R.climber_y] - c.double_y : 0.0;
+          cf_single = std::max(cf_single, std::hypot(qd[R.climber] - c.single_x, ey_s));
+          cf_double = std::max(cf_double, std::hypot(qd[R.climber] - c.double_x, ey_d));
         } else {
           ++cf_undefined;
         }
-        row.push_back(a);
-        row.push_back(b);
+        append_closed_form(s, c, row);
       }
       row.push_back(ctrl->report().iterations);
       row.push_back(ctrl->report().condition);

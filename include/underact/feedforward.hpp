@@ -30,6 +30,11 @@ FeedforwardRun run_feedforward(InverseDynamicsSolver& controller, double t0, dou
 /// along the task's outputs x, z, h_cc (indices); NaN where the closed form has no solution.
 double climber_closed_form_error(const FeedforwardRun& run, const Task& task, int climber, int x,
                                  int z, int h_cc, double m_su, double m_cc, double g);
+/// The spatial form: max over the run of the distance in the ceiling plane between the climber
+/// (coordinates climber_x, climber_y) and (x_cu, y_cu) along the outputs x, y, z, h_cc.
+double climber_closed_form_error(const FeedforwardRun& run, const Task& task, int climber_x,
+                                 int climber_y, int x, int y, int z, int h_cc, double m_su,
+                                 double m_cc, double g);
 
 /// The overhead crane of examples/overhead_crane.yaml: inputs [F_t, tau], the load's outputs.
 struct CraneParameters {

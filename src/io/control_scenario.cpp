@@ -163,45 +163,57 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
              "coordinates' derivatives from the task already)");
   }
   const YAML::Node g = r.require(ctl, "gains", "controller");
-  r.check_keys(g, {"P", "D", "K_tilde", "configuration", "K_P", "K_D", "file"}, "controller.gains");
-  s.gain_configuration = gain_configuration(r, g, model);
-  if (g["file"].IsDefined()) {
-    // gains from a file of their own (what `underact design-gains -o` writes): K_P and K_D
-    for (const char* k : {"P", "D", "K_tilde", "K_P", "K_D"})
-      if (g[k].IsDefined())
-        r.fail(g[k], std::string("controller.gains.") + k,
-               "give the gains either in the file named by 'file' or here, not both");
-    const std::string other =
-        (std::filesystem::path(s.file).parent_path() / r.string(g["file"], "controller.gains.file"))
-            .string();
-    try {
-      s.gains = load_gains_file(other, n);
-    } catch (const Error& e) {
-      if (e.line() > 0) throw;  // a problem inside the gains file
-      r.fail(g["file"], "controller.gains.file",
-             "the gains file '" + other + "': " + e.description());
-    }
-  } else if (g["K_P"].IsDefined() || g["K_D"].IsDefined()) {
-    for (const char* k : {"P", "D", "K_tilde"})
-      if (g[k].IsDefined())
-        r.fail(g[k], std::string("controller.gains.") + k,
-               "give either K_P and K_D, or P, D and K_tilde, not both");
-    s.gains.K_P =
-        read_matrix(r, r.require(g, "K_P", "controller.gains"), "controller.gains.K_P", n, n);
-    s.gains.K_D =
-        read_matrix(r, r.require(g, "K_D", "controller.gains"), "controller.gains.K_D", n, n);
+  if (g.IsScalar()) {
+    // `gains: none`: K_P = K_D = 0, the feedforward alone (what `inverse` computes; a closed
+    // loop then has no feedback)
+    if (g.Scalar() != "none")
+      r.fail(g, "controller.gains",
+             "expected 'none' or a mapping (P, D and K_tilde; K_P and K_D; or file)");
+    s.gain_configuration = model.initial_positions();
+    s.gains.K_P = Eigen::MatrixXd::Zero(n, n);
+    s.gains.K_D = Eigen::MatrixXd::Zero(n, n);
   } else {
-    const Eigen::MatrixXd Kt = read_matrix(r, r.require(g, "K_tilde", "controller.gains"),
-                                           "controller.gains.K_tilde", model.l(), n);
-    const Eigen::VectorXd P =
-        read_vector(r, r.require(g, "P", "controller.gains"), "controller.gains.P");
-    const Eigen::VectorXd D =
-        read_vector(r, r.require(g, "D", "controller.gains"), "controller.gains.D");
-    try {
-      s.gains = gains_from_ktilde(model, s.gain_configuration, P, D, Kt);
-    } catch (const Error& e) {
-      if (!e.file().empty()) throw;
-      r.fail_at(root, e.field(), e.description());
+    r.check_keys(g, {"P", "D", "K_tilde", "configuration", "K_P", "K_D", "file"},
+                 "controller.gains");
+    s.gain_configuration = gain_configuration(r, g, model);
+    if (g["file"].IsDefined()) {
+      // gains from a file of their own (what `underact design-gains -o` writes): K_P and K_D
+      for (const char* k : {"P", "D", "K_tilde", "K_P", "K_D"})
+        if (g[k].IsDefined())
+          r.fail(g[k], std::string("controller.gains.") + k,
+                 "give the gains either in the file named by 'file' or here, not both");
+      const std::string other = (std::filesystem::path(s.file).parent_path() /
+                                 r.string(g["file"], "controller.gains.file"))
+                                    .string();
+      try {
+        s.gains = load_gains_file(other, n);
+      } catch (const Error& e) {
+        if (e.line() > 0) throw;  // a problem inside the gains file
+        r.fail(g["file"], "controller.gains.file",
+               "the gains file '" + other + "': " + e.description());
+      }
+    } else if (g["K_P"].IsDefined() || g["K_D"].IsDefined()) {
+      for (const char* k : {"P", "D", "K_tilde"})
+        if (g[k].IsDefined())
+          r.fail(g[k], std::string("controller.gains.") + k,
+                 "give either K_P and K_D, or P, D and K_tilde, not both");
+      s.gains.K_P =
+          read_matrix(r, r.require(g, "K_P", "controller.gains"), "controller.gains.K_P", n, n);
+      s.gains.K_D =
+          read_matrix(r, r.require(g, "K_D", "controller.gains"), "controller.gains.K_D", n, n);
+    } else {
+      const Eigen::MatrixXd Kt = read_matrix(r, r.require(g, "K_tilde", "controller.gains"),
+                                             "controller.gains.K_tilde", model.l(), n);
+      const Eigen::VectorXd P =
+          read_vector(r, r.require(g, "P", "controller.gains"), "controller.gains.P");
+      const Eigen::VectorXd D =
+          read_vector(r, r.require(g, "D", "controller.gains"), "controller.gains.D");
+      try {
+        s.gains = gains_from_ktilde(model, s.gain_configuration, P, D, Kt);
+      } catch (const Error& e) {
+        if (!e.file().empty()) throw;
+        r.fail_at(root, e.field(), e.description());
+      }
     }
   }
   const YAML::Node nw = ctl["newton"];
@@ -314,17 +326,30 @@ void read_reference(const YamlReader& r, const YAML::Node& root, const Model& mo
   r.check_keys(ref, {"closed_form"}, "reference");
   const YAML::Node cf = r.require(ref, "closed_form", "reference");
   const std::string base = "reference.closed_form";
-  r.check_keys(cf, {"climber", "x", "z", "h_cc", "m_su", "m_cc", "g"}, base);
+  r.check_keys(cf, {"climber", "x", "y", "z", "h_cc", "m_su", "m_cc", "g"}, base);
   auto& R = s.reference;
   R.enabled = true;
-  R.climber = model.coordinate_index(r.string(r.require(cf, "climber", base), base + ".climber"));
-  if (R.climber < 0) r.fail(cf["climber"], base + ".climber", "not a coordinate of the model");
+  const YAML::Node cl = r.require(cf, "climber", base);
+  const std::string cpath = base + ".climber";
+  const bool spatial = model.dim() == 3;
+  const std::vector<std::string> cnames =
+      spatial ? r.strings(cl, cpath, 2) : std::vector<std::string>{r.string(cl, cpath)};
+  for (size_t i = 0; i < cnames.size(); ++i) {
+    const int c = model.coordinate_index(cnames[i]);
+    if (c < 0)
+      r.fail(cl, spatial ? YamlReader::index(cpath, i) : cpath, "not a coordinate of the model");
+    (i == 0 ? R.climber : R.climber_y) = c;
+  }
   auto out = [&](const char* key) {
     const int k = output_index(model, r.string(r.require(cf, key, base), base + "." + key));
     if (k < 0) r.fail(cf[key], base + "." + key, "not a servo output of the model");
     return k;
   };
   R.x = out("x");
+  if (spatial)
+    R.y = out("y");
+  else if (cf["y"].IsDefined())
+    r.fail(cf["y"], base + ".y", "a planar model's reference has no y");
   R.z = out("z");
   R.h_cc = out("h_cc");
   auto positive = [&](const YAML::Node& n, const std::string& path) {

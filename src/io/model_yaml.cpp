@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "model_document.hpp"
@@ -197,9 +198,21 @@ void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std
 #define UNDERACT_SCENARIO_KEYS \
   "task", "controller", "plant", "run", "reference", "stability", "design", "sweep"
 
+// A variant of a model file made by the file that refers to it (`model: {file, without,
+// outputs}`): elements left out by name, and servo outputs that replace the file's. Its nodes
+// belong to the referring file, and so do the errors about them.
+struct Variant {
+  std::string file;    // the referring file
+  YAML::Node without;  // a list of element names (or undefined)
+  YAML::Node outputs;  // a mapping name: expression (or undefined)
+  std::set<std::string> left_out;
+  std::set<std::string> met;  // the names of `without` that matched an element
+};
+
 // `scenario_root`: the mapping is a whole file, which may hold a scenario's sections too (read
 // by load_control_scenario); an inline `model:` mapping holds the model keys only.
-Model read_model(YamlReader& r, const YAML::Node& root, bool scenario_root) {
+Model read_model(YamlReader& r, const YAML::Node& root, bool scenario_root,
+                 Variant* variant = nullptr) {
   if (scenario_root)
     r.check_keys(root, {UNDERACT_MODEL_KEYS, UNDERACT_SCENARIO_KEYS}, "");
   else
@@ -231,6 +244,11 @@ Model read_model(YamlReader& r, const YAML::Node& root, bool scenario_root) {
                std::to_string(limits::kMaxElements));
   for (size_t i = 0; i < elements.size(); ++i) {
     const std::string path = YamlReader::index("elements", i);
+    if (variant && elements[i].IsMap() && elements[i]["name"].IsScalar() &&
+        variant->left_out.count(elements[i]["name"].Scalar())) {
+      variant->met.insert(elements[i]["name"].Scalar());
+      continue;
+    }
     try {
       read_element(r, b, elements[i], path, dim);
     } catch (const Error& e) {
@@ -242,14 +260,28 @@ Model read_model(YamlReader& r, const YAML::Node& root, bool scenario_root) {
       throw e.located(r.file(), ln, path);
     }
   }
-  if (YAML::Node outs = root["outputs"]; outs.IsDefined()) {
-    r.require_map(outs, "outputs");
-    for (auto it = outs.begin(); it != outs.end(); ++it) {
+  if (variant && variant->without.IsDefined())
+    for (const auto& name : variant->left_out)
+      if (!variant->met.count(name))
+        throw Error("no element named '" + excerpt(name) + "' in '" + r.file() + "' to leave out",
+                    "model.without", variant->file, YamlReader::line(variant->without));
+  const bool own_outputs = !(variant && variant->outputs.IsDefined());
+  const std::string outputs_file = own_outputs ? r.file() : variant->file;
+  const YAML::Node outputs_node = own_outputs ? root["outputs"] : variant->outputs;
+  const std::string outputs_path = own_outputs ? "outputs" : "model.outputs";
+  if (outputs_node.IsDefined()) {
+    if (!outputs_node.IsMap())
+      throw Error("expected a mapping", outputs_path, outputs_file, YamlReader::line(outputs_node));
+    for (auto it = outputs_node.begin(); it != outputs_node.end(); ++it) {
       const std::string key = it->first.Scalar();
       try {
-        b.add_output(key, r.string(it->second, YamlReader::join("outputs", key)));
+        if (!it->second.IsDefined() || it->second.IsNull())
+          throw Error("missing required text", key);
+        if (!it->second.IsScalar()) throw Error("expected a name (text)", key);
+        b.add_output(key, it->second.Scalar());
       } catch (const Error& e) {
-        throw e.located(r.file(), YamlReader::line(it->second), "outputs." + key);
+        throw Error(e.description(), outputs_path + "." + key, outputs_file,
+                    YamlReader::line(it->second));
       }
     }
   }
@@ -291,10 +323,11 @@ Model read_model(YamlReader& r, const YAML::Node& root, bool scenario_root) {
     if (e.field() == "elements") line = YamlReader::line(elements);
     if (e.field() == "initial" && root["initial"].IsDefined())
       line = YamlReader::line(root["initial"]);
-    if (e.field().rfind("outputs.", 0) == 0 && root["outputs"].IsMap()) {
-      line = YamlReader::line(root["outputs"]);
-      const YAML::Node o = root["outputs"][e.field().substr(8)];
+    if (e.field().rfind("outputs.", 0) == 0 && outputs_node.IsMap()) {
+      line = YamlReader::line(outputs_node);
+      const YAML::Node o = outputs_node[e.field().substr(8)];
       if (o.IsDefined()) line = YamlReader::line(o);
+      if (!own_outputs) throw Error(e.description(), "model." + e.field(), outputs_file, line);
     }
     throw e.located(r.file(), line, "");
   }
@@ -317,7 +350,8 @@ bool is_model_key(const std::string& k) {
 // its sections may use (the model's, then the file's own), and the file's root.
 LoadedModel load_document(const std::string& path, std::vector<std::string>& chain,
                           const Reference* from, const std::string* given_text = nullptr,
-                          const std::map<std::string, double>* factors = nullptr) {
+                          const std::map<std::string, double>* factors = nullptr,
+                          Variant* variant = nullptr) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const std::string key = fs::weakly_canonical(path, ec).string();
@@ -347,9 +381,10 @@ LoadedModel load_document(const std::string& path, std::vector<std::string>& cha
   if (!root.IsMap()) r.fail(root, "", "expected a mapping at the top of the model file");
   const YAML::Node m = root["model"];
   // the factors apply to the parameters of the file that defines the model
-  if (factors && !m.IsScalar()) r.scale_parameters(*factors);
+  const bool is_variant = m.IsMap() && m["file"].IsDefined();
+  if (factors && !m.IsScalar() && !is_variant) r.scale_parameters(*factors);
   if (!m.IsDefined()) {
-    Model model = read_model(r, root, true);
+    Model model = read_model(r, root, true, variant);
     std::set<std::string> scaled = r.scaled();
     return {std::move(model), std::move(r), root, std::move(scaled), path};
   }
@@ -358,11 +393,28 @@ LoadedModel load_document(const std::string& path, std::vector<std::string>& cha
       r.fail(it->first, it->first.Scalar(),
              "given together with 'model:' (line " + std::to_string(YamlReader::line(m)) +
                  "), which defines the model: put it there");
-  if (m.IsScalar()) {
-    const std::string other = (fs::path(path).parent_path() / m.Scalar()).string();
+  // `model: {file: other.yaml, without: [...], outputs: {...}}`: a variant of another file.
+  std::optional<Variant> mine;
+  if (is_variant) {
+    if (variant)
+      r.fail(m, "model",
+             "a variant (model: {file: ...}) of a file that is itself a variant: refer to the "
+             "model file directly");
+    r.check_keys(m, {"file", "without", "outputs"}, "model");
+    mine = Variant{path, m["without"], m["outputs"], {}, {}};
+    if (mine->without.IsDefined())
+      for (const auto& name : r.strings(mine->without, "model.without", -1))
+        mine->left_out.insert(name);
+  }
+  if (m.IsScalar() || is_variant) {
+    const YAML::Node target = is_variant ? m["file"] : m;
+    const std::string other =
+        (fs::path(path).parent_path() / r.string(target, is_variant ? "model.file" : "model"))
+            .string();
     chain.push_back(key);
-    const Reference here{path, YamlReader::line(m)};
-    LoadedModel inner = load_document(other, chain, &here, nullptr, factors);
+    const Reference here{path, YamlReader::line(target)};
+    LoadedModel inner =
+        load_document(other, chain, &here, nullptr, factors, mine ? &*mine : variant);
     chain.pop_back();
     for (const auto& [name, value] : inner.reader.parameters()) r.set_parameter(name, value);
     if (root["parameters"].IsDefined()) r.read_parameters(root["parameters"], "parameters");
@@ -371,7 +423,7 @@ LoadedModel load_document(const std::string& path, std::vector<std::string>& cha
   }
   if (!m.IsMap()) r.fail(m, "model", "expected a model file name or a model mapping");
   if (root["parameters"].IsDefined()) r.read_parameters(root["parameters"], "parameters");
-  Model model = read_model(r, m, false);
+  Model model = read_model(r, m, false, variant);
   std::set<std::string> scaled = r.scaled();
   return {std::move(model), std::move(r), root, std::move(scaled), path};
 }

@@ -30,6 +30,7 @@ def edit(text, old, new):
 ACRO = example("acroboter_planar.yaml")
 CRANE = example("overhead_crane.yaml")
 SPATIAL = example("acroboter_spatial.yaml")
+SPATIAL6 = example("acroboter_spatial_section6.yaml")
 FIG3 = example("pendulum_fig3.yaml")
 SHORT = edit(ACRO, "  t_end: 12\n", "  t_end: 0.3\n")  # a short closed-loop run
 TINY = "name: tiny\ndimension: 2\nelements:\n  - {kind: point, name: A, coordinates: [x, z], mass: 1}\n"
@@ -567,6 +568,21 @@ case("joint_torque_axis_zero", K, ["check", "m.yaml"],
 case("plane_point_parallel_directions", K, ["check", "m.yaml"],
      {"m.yaml": edit(SPATIAL, "directions: [[1, 0, 0], [0, 1, 0]]}", "directions: [[1, 0, 0], [2, 0, 0]]}")},
      where=("m.yaml", "directions: [[1, 0, 0], [2, 0, 0]]", "elements[1].directions"), words="parallel")
+case("variant_leaves_out_unknown_element", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL6, "without: [F_xi, F_eta]", "without: [F_xi, F_zz]"),
+      "acroboter_spatial.yaml": SPATIAL},
+     where=("m.yaml", "without: [F_xi, F_zz]", "model.without"), words="no element named 'F_zz'")
+case("variant_output_unknown_point", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL6, "    yaw: e1.y ", "    yaw: e9.y "),
+      "acroboter_spatial.yaml": SPATIAL},
+     where=("m.yaml", "    yaw: e9.y", "model.outputs.yaw"), words="e9")
+case("variant_key_unknown", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL6, "  without: [F_xi, F_eta]", "  withot: [F_xi, F_eta]"),
+      "acroboter_spatial.yaml": SPATIAL},
+     where=("m.yaml", "withot", "model.withot"), words="unknown")
+case("gains_scalar_not_none", K, ["inverse", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(SPATIAL6, "  gains: none ", "  gains: off "), "acroboter_spatial.yaml": SPATIAL},
+     where=("m.yaml", "gains: off", "controller.gains"), words="expected 'none'")
 case("gains_wrong_shape", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "      - [0, 0, 0, 0, 0, 0, 10]\n", "")},
      where=("m.yaml", "      - [120, -30", "controller.gains.K_tilde"), words="expected 4 rows of 7")

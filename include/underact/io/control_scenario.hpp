@@ -37,11 +37,14 @@ struct ControlScenario {
   Eigen::VectorXd initial_offset;  ///< added to the plant's initial positions (n), m
   ClosedLoopSettings loop;
   /// Closed-form reference of the climber coordinate (paper Fig. 5a): the double and single
-  /// pendulum models along the task's x, z, h_cc outputs.
+  /// pendulum models along the task's x, (y,) z, h_cc outputs. A spatial model's climber has
+  /// two coordinates (x and y) and the task a y output.
   struct Reference {
     bool enabled = false;
-    int climber = -1;               ///< coordinate index
+    int climber = -1;               ///< coordinate index (x)
+    int climber_y = -1;             ///< coordinate index of the climber's y (-1: planar)
     int x = -1, z = -1, h_cc = -1;  ///< output indices
+    int y = -1;                     ///< output index of y (-1: planar)
     double m_su = 0.0, m_cc = 0.0, g = 9.81;
   } reference;
   /// Constant outputs of the resting reference for `stability` (default p(t_start)).

@@ -1,0 +1,43 @@
+# Section 6 in space (SPEC_SPATIAL, task 1), the paper-style output set: the spatial ACROBOTER
+# of acroboter_spatial.yaml without the fan forces (8 inputs: tau1, tau2, F3, T0..T3, M_zeta),
+# servo outputs the SU's CG, its tilt (n_x, n_y), its yaw (e1 . y), h_cc and the elbow's xJ.
+# The climber's end effector E is not prescribed: the inverse dynamics computes it (as x1 in
+# Section 6), and `reference:` compares it with the spatial double pendulum's closed form.
+name: acroboter_spatial_section6
+model:
+  file: acroboter_spatial.yaml
+  without: [F_xi, F_eta]
+  outputs:
+    x: SU.cg.x            # m
+    y: SU.cg.y
+    z: SU.cg.z
+    n_x: n.x              # the plate normal's horizontal components (tilt)
+    n_y: n.y
+    yaw: e1.y             # yaw measure
+    h_cc: zC - SU.cg.z    # m, the connector above the CG
+    xJ: xJ                # m, the elbow: resolves the RRT's redundancy
+task:
+  outputs:
+    x: {kind: atan_step, amplitude: 0.25, rate: 2.5, centre: 6}   # m, as in the paper
+    y: {kind: atan_step, amplitude: 0.15, rate: 2.5, centre: 6}   # m
+    z: {kind: ramp, value: -1.5, slope: 0.02}                     # m
+    n_x: 0
+    n_y: 0
+    yaw: 0
+    h_cc: 0.5
+    xJ: -0.4
+controller:
+  formulation: full      # the SU's points are not affine in the outputs (its orientation)
+  dt: 0.01
+  gains: none            # the feedforward alone: closed-loop gains come from design-gains
+plant:
+  integrator: rk4
+  substeps: 10
+  initial_offset: {x1: 0.01, x2: 0.01, x3: 0.01, x4: 0.01}   # the SU starts 1 cm off in x
+run:
+  t_end: 12
+  divergence_limit: 0.5
+reference:
+  closed_form: {climber: [xE, yE], x: x, y: y, z: z, h_cc: h_cc, m_su: 5.0, m_cc: 0.5}
+stability:
+  outputs: {x: 0, y: 0, z: -1.5, n_x: 0, n_y: 0, yaw: 0, h_cc: 0.5, xJ: -0.4}
