@@ -120,6 +120,39 @@ void BM_FullFormulationStepBdf2(benchmark::State& state) {
   controller_steps(state, "full", false, true, DiscretisationKind::Bdf2);
 }
 
+// The spatial ACROBOTER, Section 6 in space (examples/acroboter_spatial_section6.yaml: n = 19,
+// 8 inputs, full formulation): the 1200 steps of its feedforward, each measuring the
+// controller's own desired state. Without designed gains yet (issue 11) K_P = K_D = 0; gains
+// change the Newton matrix's entries, not its size or sparsity.
+void spatial_steps(benchmark::State& state, DiscretisationKind kind) {
+  io::ControlScenario s = io::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) +
+                                                    "/acroboter_spatial_section6.yaml");
+  s.discretisation = Discretisation::of(kind);
+  s.servo_constraints = default_servo_constraints(s.discretisation);
+  auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
+  std::vector<double> us;
+  for (auto _ : state) {
+    state.PauseTiming();
+    ctrl->initialise(s.t_start);
+    state.ResumeTiming();
+    while (ctrl->t() < s.loop.t_end - 0.5 * s.dt) {
+      const Eigen::VectorXd q = ctrl->q_desired(), v = ctrl->v_desired();
+      const auto t0 = std::chrono::steady_clock::now();
+      const Status st = ctrl->step(q, v);
+      us.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      if (st != Status::Ok) state.SkipWithError("controller step failed");
+    }
+  }
+  report(state, us);
+}
+void BM_SpatialControllerStep(benchmark::State& state) {
+  spatial_steps(state, DiscretisationKind::BackwardEuler);
+}
+void BM_SpatialControllerStepBdf2(benchmark::State& state) {
+  spatial_steps(state, DiscretisationKind::Bdf2);
+}
+
 // One Newton matrix at the solution of every step of the run: analytic (45) against central
 // differences of the residual (2N residuals, step 1e-7 max(1, |z_j|), as the library's
 // finite-difference option).
@@ -211,6 +244,8 @@ BENCHMARK(BM_FullFormulationStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ControllerStepBdf2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ControllerStepBdf3)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_FullFormulationStepBdf2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_SpatialControllerStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_SpatialControllerStepBdf2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_NewtonMatrixAnalytic)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_NewtonMatrixFiniteDifference)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_PlantStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
