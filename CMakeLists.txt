@@ -66,6 +66,7 @@ add_library(underact
   src/closed_loop.cpp
   src/sampled_loop.cpp
   src/gain_design.cpp
+  src/lqr.cpp
   src/parallel.cpp
   src/sweep.cpp
   src/stability.cpp

@@ -29,7 +29,8 @@ task:
 controller:
   formulation: full      # the SU's points are not affine in the outputs (its orientation)
   dt: 0.01
-  gains: none            # the feedforward alone: closed-loop gains come from design-gains
+  gains: lqr             # designed from the model when read: the LQR of the sampled plant
+                         # at rest (design: below; docs/control.md, "LQR on the sampled plant")
 plant:
   integrator: rk4
   substeps: 10
@@ -41,3 +42,5 @@ reference:
   closed_form: {climber: [xE, yE], x: x, y: y, z: z, h_cc: h_cc, m_su: 5.0, m_cc: 0.5}
 stability:
   outputs: {x: 0, y: 0, z: -1.5, n_x: 0, n_y: 0, yaw: 0, h_cc: 0.5, xJ: -0.4}
+design:
+  spectral_radius: 0.99  # every mode of the loop at rest decays at least 1 %/step (1.0 1/s)

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "underact/error.hpp"
+#include "underact/lqr.hpp"
 #include "underact/parallel.hpp"
 #include "underact/stability.hpp"
 
@@ -43,6 +44,29 @@ void GainDesignSettings::validate() const {
   if (!(settle_time >= 0.0) || !std::isfinite(settle_time))
     throw Error("must be finite and not negative", "design.settle_time");
   if (threads < 0 || threads > 1024) throw Error("must be in [0, 1024]", "design.threads");
+  if (!(rate_time >= 0.0) || !std::isfinite(rate_time))
+    throw Error("must be finite and not negative", "design.rate_time");
+  if (!(regularisation > 0.0) || !(regularisation <= 1.0))
+    throw Error("must be in (0, 1]", "design.regularisation");
+}
+
+LqrWeights GainDesignSettings::lqr_weights(int outputs, int inputs) const {
+  LqrWeights w;
+  w.outputs = output_weights.size() ? output_weights : Eigen::VectorXd::Constant(outputs, 1e6);
+  w.inputs = input_weights.size() ? input_weights : Eigen::VectorXd::Ones(inputs);
+  w.rate_time = rate_time;
+  w.regularisation = regularisation;
+  return w;
+}
+
+GainDesign GainDesigner::design_lqr() const {
+  const LqrWeights w = s_.lqr_weights(model_.output_count(), model_.l());
+  GainDesign d;
+  lqr_structure(loop_, model_.output_matrix(), w, s_.spectral_radius, d.A, d.B);
+  d.gains = gains_of(d.A, d.B);
+  d.figures = figures(d.A, d.B, true);
+  d.evaluations = 1;
+  return d;
 }
 
 bool lyapunov_sum(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q, Eigen::MatrixXd& X) {
@@ -95,8 +119,9 @@ GainDesigner::GainDesigner(const Model& plant_model, ControllerFactory make_cont
     auto c = make_(rest_, initial_gains);
     loop_ = linearise_sampled_loop(*c, sim, dt, t0);
   }
-  Wy_ = s_.output_weights.size() ? s_.output_weights : Eigen::VectorXd::Constant(no, 1e6);
-  Wu_ = s_.input_weights.size() ? s_.input_weights : Eigen::VectorXd::Ones(l);
+  const LqrWeights w = s_.lqr_weights(no, l);
+  Wy_ = w.outputs;
+  Wu_ = w.inputs;
   if (Wy_.size() != no) throw Error("needs one weight per servo output", "design.output_weights");
   if (Wu_.size() != l) throw Error("needs one weight per input", "design.input_weights");
   // The task's feedforward (measured = desired: no gain changes it), the inputs' reference.

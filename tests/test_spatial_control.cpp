@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "helpers.hpp"
+#include "underact/closed_form.hpp"
+#include "underact/closed_loop.hpp"
 #include "underact/feedforward.hpp"
 #include "underact/io/scenario.hpp"
 
@@ -73,4 +75,57 @@ TEST(SpatialControl, FeedforwardClimberConvergesToTheSpatialClosedForm) {
         "tension %.2f N\n",
         s.discretisation.name(), a.climber_error, b.climber_error, order, a.tension_min);
   }
+}
+
+// Section 6 in space, closed loop, 12 s (SPEC_SPATIAL task 1; issue 10's "Must show"), with the
+// LQR gains designed when the scenario is read (gains: lqr): the plant's constraints hold after
+// 1 s, every cable pulls, each output's error in the last second is below 1e-4 (m, or the
+// direction cosines' measure), and the plant's climber converges to the spatial double
+// pendulum's closed form from t = 3 s on (after the 1 cm start error has decayed) at the
+// order of backward Euler, 5 ms against 10 ms with the same gains.
+TEST(SpatialControl, Section6ClosedLoopWithDesignedGains) {
+  double climber[2];
+  for (int run = 0; run < 2; ++run) {
+    io::ControlScenario s =
+        io::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
+    ASSERT_TRUE(s.gains_designed);
+    if (run == 1) {
+      s.dt = 0.005;  // the same PD gains (N/m, N s/m), designed for 10 ms, sampled twice as fast
+    }
+    const Model& m = *s.model;
+    auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
+    Simulator plant(*s.plant_model, s.plant);
+    start_closed_loop(*ctrl, plant, s.t_start, s.initial_offset);
+    const auto& R = s.reference;
+    double phi = 0.0, tension = INFINITY, cf = 0.0;
+    Eigen::VectorXd last = Eigen::VectorXd::Zero(m.output_count());
+    const ClosedLoopOutcome out =
+        run_closed_loop(*ctrl, plant, s.task, s.dt, s.loop, [&](const ClosedLoopSample& k) {
+          if (k.t >= 1.0 - 1e-9) phi = std::max(phi, k.phi.cwiseAbs().maxCoeff());
+          if (k.t >= s.loop.t_end - 1.0 - 1e-9) last = last.cwiseMax((k.h - k.p).cwiseAbs());
+          for (int i = 0; i < m.l(); ++i)
+            if (m.inputs()[i]->tension_only()) tension = std::min(tension, k.u[i]);
+          if (k.t < 3.0 - 1e-9) return;
+          const PendulumPath p{s.task.outputs[R.x]->expand(k.t), s.task.outputs[R.y]->expand(k.t),
+                               s.task.outputs[R.z]->expand(k.t),
+                               s.task.outputs[R.h_cc]->expand(k.t)};
+          DoublePendulumSolution d;
+          ASSERT_EQ(solve_double_pendulum(p, R.m_su, R.m_cc, R.g, d), Status::Ok);
+          cf = std::max(cf,
+                        std::hypot(k.q[R.climber] - d.x_cu.c[0], k.q[R.climber_y] - d.y_cu.c[0]));
+        });
+    ASSERT_EQ(out.status, Status::Ok) << out.reason;
+    EXPECT_LE(phi, 1e-10);
+    EXPECT_GT(tension, 0.0);
+    for (int k = 0; k < m.output_count(); ++k) EXPECT_LE(last[k], 1e-4) << m.outputs()[k].name;
+    climber[run] = cf;
+    std::printf(
+        "dt %.3f s: max |phi| after 1 s %.2g, least tension %.2f N, largest last-second "
+        "error %.2g, climber vs closed form from 3 s %.3g m\n",
+        s.dt, phi, tension, last.maxCoeff(), cf);
+  }
+  const double order = std::log2(climber[0] / climber[1]);
+  EXPECT_GT(order, 0.85);
+  EXPECT_LT(order, 1.3);
+  std::printf("closed-loop climber order %.2f\n", order);
 }

@@ -24,6 +24,8 @@ int cmd_stability(const std::string& scenario, const std::string& out_dir);
 /// Command-line overrides of the scenario's design: section (negative or false: not given).
 struct DesignOverrides {
   double noise_weight = -1.0, spectral_radius = -1.0;
+  double input_weight = -1.0;  ///< every input's W_u (negative: the scenario's)
+  std::string method;          ///< lqr or runs (empty: the scenario's)
   int iterations = -1;
   bool robust = false;
   std::string start;  ///< a gains file to start from (empty: the scenario's gains)

@@ -87,6 +87,12 @@ void print_figures(const GainFigures& a, const GainFigures& b, const Model& m, d
   if (!b.run_failure.empty()) std::printf("  designed gains: %s\n", b.run_failure.c_str());
 }
 
+// W_u as the design uses it (the default: 1/(1 N)^2 for each input)
+Eigen::VectorXd designer_input_weights(const io::ControlScenario& s) {
+  return s.design.input_weights.size() ? s.design.input_weights
+                                       : Eigen::VectorXd::Ones(s.model->l());
+}
+
 json figures_json(const GainFigures& f, const Model& m) {
   json j;
   j["spectral_radius"] = f.spectral_radius;
@@ -118,6 +124,13 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
     if (over.noise_weight >= 0.0) s.design.noise_weight = over.noise_weight;
     if (over.spectral_radius > 0.0) s.design.spectral_radius = over.spectral_radius;
     if (over.iterations > 0) s.design.iterations = over.iterations;
+    if (!over.method.empty())
+      s.design.method = over.method == "runs" ? GainMethod::Runs : GainMethod::Lqr;
+    if (over.input_weight > 0.0)
+      s.design.input_weights = Eigen::VectorXd::Constant(s.model->l(), over.input_weight);
+    const bool lqr = s.design.method == GainMethod::Lqr;
+    if (lqr && !over.start.empty())
+      throw Error("a start applies to the method runs (the LQR needs none)", "--start");
     if (over.robust) {
       if (s.sweep.parameters.empty())
         throw Error(
@@ -157,23 +170,33 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
       std::printf("starting from the gains of %s\n", over.start.c_str());
     }
     const auto t_start = std::chrono::steady_clock::now();
-    const GainDesign d = designer.design(As, Bs, [&](int it, double J, double rho) {
-      if (tty && it < 0)
-        std::fprintf(stderr, "\r  stabilising first: rho = %.6f   ", rho);
-      else if (tty)
-        std::fprintf(stderr, "\r  iteration %3d of at most %d: J = %.6g, rho = %.6f   ", it + 1,
-                     s.design.iterations, J, rho);
-    });
+    if (tty && lqr) std::fprintf(stderr, "\r  the LQR design and its figures ...      ");
+    const GainDesign d =
+        lqr ? designer.design_lqr() : designer.design(As, Bs, [&](int it, double J, double rho) {
+          if (tty && it < 0)
+            std::fprintf(stderr, "\r  stabilising first: rho = %.6f   ", rho);
+          else if (tty)
+            std::fprintf(stderr, "\r  iteration %3d of at most %d: J = %.6g, rho = %.6f   ", it + 1,
+                         s.design.iterations, J, rho);
+        });
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     if (tty) std::fprintf(stderr, "\n");
     std::printf("gains designed for '%s' (dt = %g s): K_P = H0 A, K_D = H0 B, A and B %d x %d\n",
                 s.name.c_str(), s.dt, model.l(), model.n());
-    std::printf(
-        "  objective: J_run + %g x J_run(noise %g m, %g m/s, delay %d, %d runs%s), spectral "
-        "radius < %g\n",
-        s.design.noise_weight, s.design.position_noise, s.design.velocity_noise,
-        s.design.delay_samples, s.design.noise_runs, family.c_str(), s.design.spectral_radius);
+    if (lqr)
+      std::printf(
+          "  method lqr: the LQR of the sampled plant at rest, outputs weighted by W_y (rates "
+          "W_y x %g s^2), inputs by W_u (%s), every mode inside %g\n",
+          s.design.rate_time * s.design.rate_time,
+          per_input(designer_input_weights(s), model.input_names(), 3).c_str(),
+          s.design.spectral_radius);
+    else
+      std::printf(
+          "  objective: J_run + %g x J_run(noise %g m, %g m/s, delay %d, %d runs%s), spectral "
+          "radius < %g\n",
+          s.design.noise_weight, s.design.position_noise, s.design.velocity_noise,
+          s.design.delay_samples, s.design.noise_runs, family.c_str(), s.design.spectral_radius);
     print_figures(before, d.figures, model, s.design.settle_time);
     std::printf("  %d gains evaluated in %.1f s on %d threads\n", d.evaluations, secs,
                 designer.threads());
@@ -199,7 +222,9 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
       std::cout << "wrote " << out_file << "\n";
       json j;
       j["scenario"] = s.name;
-      j["settings"] = {{"spectral_radius", s.design.spectral_radius},
+      j["settings"] = {{"method", lqr ? "lqr" : "runs"},
+                       {"input_weight_first", designer_input_weights(s)[0]},
+                       {"spectral_radius", s.design.spectral_radius},
                        {"noise_weight", s.design.noise_weight},
                        {"noise_runs", s.design.noise_runs},
                        {"position_noise", s.design.position_noise},

@@ -317,15 +317,21 @@ int main(int argc, char** argv) {
   std::string dg_out;
   auto* dgain = app.add_subcommand(
       "design-gains",
-      "PD gains from the model: K_P = H0 A, K_D = H0 B minimising an LQ cost of closed-loop "
-      "runs of the model, with and without noise, under a bound on the spectral radius at rest "
-      "(the scenario's design: section); prints their figures beside the scenario's gains' and "
-      "writes a gains file");
+      "PD gains from the model, K_P = H0 A, K_D = H0 B, under a bound on the spectral radius "
+      "at rest: the LQR of the sampled plant (method lqr, the default) or the minimisation of an "
+      "LQ cost of closed-loop runs with and without noise (method runs); the scenario's design: "
+      "section. Prints their figures beside the scenario's gains' and writes a gains file");
   dgain->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
   dgain->add_option("-o,--output", dg_out,
                     "write the gains here (YAML; else to stdout) and their figures beside it "
                     "(.json)");
   DesignOverrides dover;
+  dgain->add_option("--method", dover.method, "override design.method")
+      ->check(CLI::IsMember({"lqr", "runs"}));
+  dgain
+      ->add_option("--input-weight", dover.input_weight,
+                   "override design.input_weights: W_u for every input, 1/N^2")
+      ->check(CLI::Range(1e-12, 1e12));
   dgain->add_option("--noise-weight", dover.noise_weight, "override design.noise.weight")
       ->check(CLI::Range(0.0, 1e12));
   dgain->add_option("--spectral-radius", dover.spectral_radius, "override design.spectral_radius")

@@ -24,14 +24,20 @@
 
 #include "underact/closed_loop.hpp"
 #include "underact/inverse_dynamics.hpp"
+#include "underact/lqr.hpp"
 #include "underact/sampled_loop.hpp"
 #include "underact/simulator.hpp"
 
 namespace underact {
 
+/// How the gains are designed: the LQR of the sampled plant at rest (lqr.hpp; seconds), or
+/// the minimisation of the closed-loop runs' cost below (minutes).
+enum class GainMethod { Lqr, Runs };
+
 /// What the design asks for (a scenario's `design:` section; validate() throws
 /// underact::Error naming the field).
 struct GainDesignSettings {
+  GainMethod method = GainMethod::Lqr;
   double spectral_radius = 0.99;   ///< the designed loop's spectral radius at rest stays below
   Eigen::VectorXd output_weights;  ///< W_y per servo output, 1/m^2 (empty: 1/(1 mm)^2 each)
   Eigen::VectorXd input_weights;   ///< W_u per input, 1/N^2 (empty: 1/(1 N)^2 each)
@@ -42,11 +48,16 @@ struct GainDesignSettings {
   /// The noisy runs' plants carry the parameter errors of the scenario's `sweep:` draws (the
   /// first noise_runs of them): gains designed for a family of plants, not one.
   bool robust = false;
-  double noise_weight = 1.0;  ///< w_n
-  int iterations = 40;        ///< bound on quasi-Newton iterations
-  double settle_time = 3.0;   ///< s: the figures' output error peak counts from t0 + this
-  int threads = 0;            ///< runs in parallel (0: all cores)
+  double noise_weight = 1.0;     ///< w_n
+  double rate_time = 0.1;        ///< LQR: the outputs' rates weighted as W_y T^2, T in s
+  double regularisation = 1e-4;  ///< LQR: the internal coordinates' weight relative to W_y
+  int iterations = 40;           ///< bound on quasi-Newton iterations
+  double settle_time = 3.0;      ///< s: the figures' output error peak counts from t0 + this
+  int threads = 0;               ///< runs in parallel (0: all cores)
   void validate() const;
+  /// The LQR's weights for a model of `outputs` servo outputs and `inputs` inputs: W_y
+  /// (default 1/(1 mm)^2 each), W_u (default 1/(1 N)^2 each), rate_time, regularisation.
+  LqrWeights lqr_weights(int outputs, int inputs) const;
 };
 
 /// Figures of a gain: of the linearised loop at rest, and of its runs along the task.
@@ -110,6 +121,10 @@ class GainDesigner {
   GainFigures figures(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, bool margins) const;
   /// The spectral radius at rest of A, B.
   double spectral_radius(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const;
+  /// The LQR design (method Lqr): the gain of the sampled plant at rest for the weights W_y,
+  /// W_u with every mode inside the spectral radius bound, in the controller's structure
+  /// (lqr_structure), with its figures.
+  GainDesign design_lqr() const;
   /// The design from A0, B0 (if they do not stabilise the loop at rest, the radius alone is
   /// lowered first). `progress`, if set, gets (iteration, J, rho) after each iteration
   /// (iteration -1, J infinite: the stabilising stage).

@@ -10,6 +10,7 @@
 #include "underact/io/text_file.hpp"
 #include "underact/limits.hpp"
 #include "underact/linear_expr.hpp"
+#include "underact/sampled_loop.hpp"
 #include "yaml_reader.hpp"
 
 namespace underact::io {
@@ -165,10 +166,11 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
   const YAML::Node g = r.require(ctl, "gains", "controller");
   if (g.IsScalar()) {
     // `gains: none`: K_P = K_D = 0, the feedforward alone (what `inverse` computes; a closed
-    // loop then has no feedback)
-    if (g.Scalar() != "none")
+    // loop then has no feedback). `gains: lqr`: designed once the scenario is read.
+    if (g.Scalar() != "none" && g.Scalar() != "lqr")
       r.fail(g, "controller.gains",
-             "expected 'none' or a mapping (P, D and K_tilde; K_P and K_D; or file)");
+             "expected 'none', 'lqr' or a mapping (P, D and K_tilde; K_P and K_D; or file)");
+    s.gains_designed = g.Scalar() == "lqr";
     s.gain_configuration = model.initial_positions();
     s.gains.K_P = Eigen::MatrixXd::Zero(n, n);
     s.gains.K_D = Eigen::MatrixXd::Zero(n, n);
@@ -369,8 +371,8 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   if (!node.IsDefined()) return;
   const std::string base = "design";
   r.check_keys(node,
-               {"spectral_radius", "output_weights", "input_weights", "noise", "iterations",
-                "settle_time", "threads", "robust"},
+               {"method", "spectral_radius", "output_weights", "input_weights", "noise",
+                "iterations", "settle_time", "threads", "robust", "rate_time", "regularisation"},
                base);
   d.spectral_radius = r.number(node, "spectral_radius", base, d.spectral_radius);
   auto weights = [&](const char* key, const std::vector<std::string>& names, double fallback) {
@@ -408,6 +410,13 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   if (node["iterations"].IsDefined())
     d.iterations = r.integer(node["iterations"], base + ".iterations", 1, 10000);
   d.settle_time = r.number(node, "settle_time", base, d.settle_time);
+  d.rate_time = r.number(node, "rate_time", base, d.rate_time);
+  d.regularisation = r.number(node, "regularisation", base, d.regularisation);
+  if (node["method"].IsDefined()) {
+    const std::string m = r.string(node["method"], base + ".method");
+    if (m != "lqr" && m != "runs") r.fail(node["method"], base + ".method", "must be lqr or runs");
+    d.method = m == "lqr" ? GainMethod::Lqr : GainMethod::Runs;
+  }
   if (node["threads"].IsDefined())
     d.threads = r.integer(node["threads"], base + ".threads", 0, 1024);
   if (node["robust"].IsDefined()) d.robust = r.boolean(node["robust"], base + ".robust");
@@ -541,10 +550,35 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file, const st
   } catch (const Error& e) {
     r.fail_at(root, e.field(), e.description());
   }
+  if (s.gains_designed) {
+    try {
+      s.gains = lqr_gains(s);
+    } catch (const Error& e) {
+      r.fail_at(root, "controller.gains", e.description());
+    }
+  }
   return s;
 }
 
 }  // namespace
+
+Gains lqr_gains(const ControlScenario& s) {
+  // The plant's part of the sampled loop at rest (the controller's model: the design knows no
+  // other); any gains give the same plant part.
+  const Model& model = *s.model;
+  const Task rest = resting_task(s);
+  const int n = model.n();
+  auto ctrl =
+      make_solver(s, rest, {Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)}, s.dt);
+  Simulator plant(model, s.plant);
+  const SampledLoop loop = linearise_sampled_loop(*ctrl, plant, s.dt, s.t_start);
+  Eigen::MatrixXd A, B;
+  lqr_structure(loop, model.output_matrix(), s.design.lqr_weights(model.output_count(), model.l()),
+                s.design.spectral_radius, A, B);
+  Eigen::MatrixXd H0(n, model.l());
+  model.input_matrix(s.gain_configuration, H0);
+  return {H0 * A, H0 * B};
+}
 
 std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
                                               const std::vector<double>& factors) {

@@ -581,7 +581,7 @@ case("variant_key_unknown", K, ["check", "m.yaml"],
       "acroboter_spatial.yaml": SPATIAL},
      where=("m.yaml", "withot", "model.withot"), words="unknown")
 case("gains_scalar_not_none", K, ["inverse", "m.yaml", "-o", "out"],
-     {"m.yaml": edit(SPATIAL6, "  gains: none ", "  gains: off "), "acroboter_spatial.yaml": SPATIAL},
+     {"m.yaml": edit(SPATIAL6, "  gains: lqr ", "  gains: off "), "acroboter_spatial.yaml": SPATIAL},
      where=("m.yaml", "gains: off", "controller.gains"), words="expected 'none'")
 case("gains_wrong_shape", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "      - [0, 0, 0, 0, 0, 0, 10]\n", "")},

@@ -30,6 +30,9 @@ struct ControlScenario {
   ServoConstraints servo_constraints = ServoConstraints::Position;
   double dt = 0.01, t_start = 0.0;
   Gains gains;
+  /// `controller.gains: lqr`: the gains were designed when the scenario was read, by the LQR of
+  /// the sampled plant with the design: section's weights and bound (gain_design.hpp).
+  bool gains_designed = false;
   /// The configuration of H0 in K_P = H0 A, K_D = H0 B (`gains.configuration`; n), m.
   Eigen::VectorXd gain_configuration;
   NewtonSettings newton;
@@ -54,6 +57,11 @@ struct ControlScenario {
   /// What `sweep` samples (the `sweep:` section).
   SweepSettings sweep;
 };
+
+/// The LQR gains of the scenario (`controller.gains: lqr`): the sampled plant at rest about the
+/// stability outputs, the design: section's weights and spectral radius bound, mapped onto
+/// K_P = H0 A, K_D = H0 B (lqr.hpp). Throws underact::Error if no such gain exists.
+Gains lqr_gains(const ControlScenario& s);
 
 /// Loads a control scenario; throws underact::Error naming file, line and field.
 ControlScenario load_control_scenario(const std::string& path);
