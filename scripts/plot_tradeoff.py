@@ -3,7 +3,7 @@
 slowest decay rate at rest (1/s) against the noise gain (the rms deviation of the inputs from
 the feedforward in the noisy runs, N), one point per design labelled with its radius bound and
 noise weight, the scenario's own gains as a star. Usage: plot_tradeoff.py DIR NAME...; writes
-DIR/tradeoff.png."""
+DIR/tradeoff.png. Also for the LQR designs of scripts/tradeoff_lqr.sh (labelled by W_u)."""
 import json
 import os
 import sys
@@ -21,7 +21,11 @@ def main():
         with open(os.path.join(out, "%s.json" % name)) as f:
             d = json.load(f)
         st = d["settings"]
-        designs.append(("rho < %g, w_n = %g" % (st["spectral_radius"], st["noise_weight"]), d))
+        if st.get("method") == "lqr":
+            label = "LQR, W_u = %g" % st["input_weight_first"]
+        else:
+            label = "rho < %g, w_n = %g" % (st["spectral_radius"], st["noise_weight"])
+        designs.append((label, d))
     base = designs[0][1]["scenario_gains"]
     inputs = list(base["noisy_input_rms"].keys())
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))

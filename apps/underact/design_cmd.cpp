@@ -126,11 +126,13 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
     if (over.iterations > 0) s.design.iterations = over.iterations;
     if (!over.method.empty())
       s.design.method = over.method == "runs" ? GainMethod::Runs : GainMethod::Lqr;
+    else if (!over.start.empty())
+      s.design.method = GainMethod::Runs;  // a start is where the runs' minimisation begins
     if (over.input_weight > 0.0)
       s.design.input_weights = Eigen::VectorXd::Constant(s.model->l(), over.input_weight);
     const bool lqr = s.design.method == GainMethod::Lqr;
     if (lqr && !over.start.empty())
-      throw Error("a start applies to the method runs (the LQR needs none)", "--start");
+      throw Error("a start applies to --method runs (the LQR needs none)", "--start");
     if (over.robust) {
       if (s.sweep.parameters.empty())
         throw Error(

@@ -338,8 +338,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-6, 1.0));
   dgain->add_option("--iterations", dover.iterations, "override design.iterations")
       ->check(CLI::Range(1, 10000));
-  dgain->add_option("--start", dover.start,
-                    "start from these gains (a design-gains file) instead of the scenario's");
+  dgain->add_option(
+      "--start", dover.start,
+      "start from these gains (a design-gains file) instead of the scenario's (the method "
+      "runs; implied)");
   dgain->add_flag("--robust", dover.robust,
                   "design for the plants of the sweep: section's draws (design.robust)");
 
