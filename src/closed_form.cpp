@@ -1,5 +1,11 @@
 #include "underact/closed_form.hpp"
 
+#include <algorithm>
+#include <limits>
+#include <vector>
+
+#include "underact/error.hpp"
+
 namespace underact {
 namespace {
 Taylor dd(const Taylor& a) {
@@ -97,6 +103,60 @@ Status solve_planar_connector(const Taylor& x, const Taylor& z, const Taylor& h,
   o.F2 = m * (d1x / l3 * zg - h / l3 * xdd) / det;
   if (!(o.F1.c[0] > 0.0) || !(o.F2.c[0] > 0.0)) return Status::SlackCable;
   return Status::Ok;
+}
+
+namespace {
+
+class DoublePendulumClimber final : public Trajectory {
+ public:
+  DoublePendulumClimber(std::vector<TrajectoryPtr> path, double m_su, double m_cc, double g,
+                        int component)
+      : path_(std::move(path)), m_su_(m_su), m_cc_(m_cc), g_(g), component_(component) {}
+  Taylor expand(double t) const override { return of(t, false); }
+  Taylor expand_left(double t) const override { return of(t, true); }
+  std::vector<double> breakpoints() const override {
+    std::vector<double> b;
+    for (const auto& p : path_) {
+      const auto v = p->breakpoints();
+      b.insert(b.end(), v.begin(), v.end());
+    }
+    std::sort(b.begin(), b.end());
+    b.erase(std::unique(b.begin(), b.end()), b.end());
+    return b;
+  }
+
+ private:
+  Taylor of(double t, bool left) const {
+    auto e = [&](int i) { return left ? path_[i]->expand_left(t) : path_[i]->expand(t); };
+    DoublePendulumSolution d;
+    Taylor r;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (solve_double_pendulum({e(0), e(1), e(2), e(3)}, m_su_, m_cc_, g_, d) != Status::Ok) {
+      r.c.fill(nan);
+      return r;
+    }
+    r = component_ == 0 ? d.x_cu : d.y_cu;
+    for (int k = 3; k <= kMaxDerivative; ++k) r.c[k] = nan;  // not exact beyond order 2
+    return r;
+  }
+  std::vector<TrajectoryPtr> path_;
+  double m_su_, m_cc_, g_;
+  int component_;
+};
+
+}  // namespace
+
+TrajectoryPtr double_pendulum_climber(TrajectoryPtr x, TrajectoryPtr y, TrajectoryPtr z,
+                                      TrajectoryPtr h_cc, double m_su, double m_cc, double g,
+                                      int component) {
+  if (!x || !y || !z || !h_cc) throw Error("missing trajectory", "path");
+  if (!(m_su > 0.0) || !(m_cc > 0.0) || !(g > 0.0) || !std::isfinite(m_su) ||
+      !std::isfinite(m_cc) || !std::isfinite(g))
+    throw Error("the masses and g must be positive and finite", "m_su");
+  if (component != 0 && component != 1) throw Error("must be x or y", "component");
+  return std::make_shared<DoublePendulumClimber>(
+      std::vector<TrajectoryPtr>{std::move(x), std::move(y), std::move(z), std::move(h_cc)}, m_su,
+      m_cc, g, component);
 }
 
 }  // namespace underact

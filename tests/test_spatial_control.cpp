@@ -9,6 +9,7 @@
 #include "underact/closed_form.hpp"
 #include "underact/closed_loop.hpp"
 #include "underact/feedforward.hpp"
+#include "underact/input_limits.hpp"
 #include "underact/io/scenario.hpp"
 
 using namespace underact;
@@ -128,4 +129,80 @@ TEST(SpatialControl, Section6ClosedLoopWithDesignedGains) {
   EXPECT_GT(order, 0.85);
   EXPECT_LT(order, 1.3);
   std::printf("closed-loop climber order %.2f\n", order);
+}
+
+// The prescribed climber of the fans set: the closed form as a trajectory. Its value is the
+// closed form's; its first and second derivatives match central differences of its value (step
+// 1e-3 s: truncation h^2 |x'''|/6 and h^2 |x''''|/12 of order 1e-6 here, round-off 1e-16/h^2
+// = 1e-10); beyond the second derivative it is NaN, not a wrong number.
+TEST(SpatialControl, ClimberClosedFormTrajectoryCarriesTwoExactDerivatives) {
+  const auto x = atan_step(0.25, 2.5, 6.0), y = atan_step(0.15, 2.5, 6.0), z = ramp(-1.5, 0.02),
+             h = constant(0.5);
+  const auto cx = double_pendulum_climber(x, y, z, h, 5.0, 0.5, 9.81, 0);
+  const auto cy = double_pendulum_climber(x, y, z, h, 5.0, 0.5, 9.81, 1);
+  const double dt = 1e-3;
+  for (double t : {2.0, 5.5, 6.0, 6.3, 9.0}) {
+    DoublePendulumSolution d;
+    ASSERT_EQ(solve_double_pendulum({x->expand(t), y->expand(t), z->expand(t), h->expand(t)}, 5.0,
+                                    0.5, 9.81, d),
+              Status::Ok);
+    EXPECT_EQ(cx->value(t), d.x_cu.c[0]);
+    EXPECT_EQ(cy->value(t), d.y_cu.c[0]);
+    for (const auto& c : {cx, cy}) {
+      const double fm = c->value(t - dt), f0 = c->value(t), fp = c->value(t + dt);
+      EXPECT_NEAR(c->derivative(t, 1), (fp - fm) / (2 * dt), 1e-5) << t;
+      EXPECT_NEAR(c->derivative(t, 2), (fp - 2 * f0 + fm) / (dt * dt), 1e-4) << t;
+      EXPECT_TRUE(std::isnan(c->derivative(t, 3)));
+    }
+  }
+}
+
+// The Section 7 experiment in space with the fans (SPEC_SPATIAL task 2): the SU's CG stays
+// within 1 mm of the slanted rectangle (the paper's open-loop experiment: 60 mm), every cable
+// pulls, and the fans stay far inside their limits, checked at every step.
+TEST(SpatialControl, RectangleWithFansStaysWithinAMillimetre) {
+  const io::ControlScenario s =
+      io::load_control_scenario(test::example("acroboter_spatial_rectangle.yaml"));
+  ASSERT_EQ(s.input_limits.size(), 3u);
+  const Model& m = *s.model;
+  auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
+  Simulator plant(*s.plant_model, s.plant);
+  start_closed_loop(*ctrl, plant, s.t_start, s.initial_offset);
+  InputLimitMonitor limits(s.input_limits);
+  double deviation = 0.0, tension = INFINITY, phi = 0.0;
+  const ClosedLoopOutcome out =
+      run_closed_loop(*ctrl, plant, s.task, s.dt, s.loop, [&](const ClosedLoopSample& k) {
+        limits.observe(k.t, k.u);
+        deviation = std::max(deviation, (k.h.head<3>() - k.p.head<3>()).norm());  // x, y, z
+        if (k.t >= 1.0 - 1e-9) phi = std::max(phi, k.phi.cwiseAbs().maxCoeff());
+        for (int i = 0; i < m.l(); ++i)
+          if (m.inputs()[i]->tension_only()) tension = std::min(tension, k.u[i]);
+      });
+  ASSERT_EQ(out.status, Status::Ok) << out.reason;
+  EXPECT_LE(deviation, 1e-3);
+  EXPECT_GT(tension, 0.0);
+  EXPECT_LE(phi, 1e-10);
+  for (const auto& r : limits.reports()) {
+    EXPECT_EQ(r.steps_over, 0) << m.input_names()[r.bound.input];
+    EXPECT_LT(r.peak, 0.1 * r.bound.limit) << m.input_names()[r.bound.input];
+    std::printf("%s: peak %.3g (limit %g) at t = %.2f s\n", m.input_names()[r.bound.input].c_str(),
+                r.peak, r.bound.limit, r.peak_t);
+  }
+  std::printf("rectangle: largest CG deviation from the path %.3f mm, least tension %.2f N\n",
+              1e3 * deviation, tension);
+}
+
+TEST(InputLimits, MonitorReportsWhenWhatAndHowMuch) {
+  InputLimitMonitor mon({{1, 2.0}});
+  Eigen::VectorXd u(2);
+  const double us[][2] = {{9, 1}, {9, -2.5}, {9, 1.5}, {9, 3.0}};
+  for (int k = 0; k < 4; ++k) {
+    u << us[k][0], us[k][1];
+    mon.observe(0.1 * k, u);
+  }
+  const auto& r = mon.reports().at(0);
+  EXPECT_EQ(r.steps_over, 2);
+  EXPECT_DOUBLE_EQ(r.first_over_t, 0.1);
+  EXPECT_DOUBLE_EQ(r.peak, 3.0);
+  EXPECT_DOUBLE_EQ(r.peak_t, 0.30000000000000004);
 }

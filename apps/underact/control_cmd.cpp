@@ -86,6 +86,25 @@ void append_closed_form(const io::ControlScenario& s, const ClimberClosedForm& c
   }
 }
 
+// The input limits' figures into the summary, and a note on stderr for each that was exceeded
+// (which input, when first, how often, the peak and when).
+void report_input_limits(const InputLimitMonitor& m, const Model& model, json& j) {
+  for (const auto& r : m.reports()) {
+    const std::string& name = model.input_names()[r.bound.input];
+    json e;
+    e["limit"] = r.bound.limit;
+    e["peak"] = r.peak;
+    e["peak_t"] = r.peak_t;
+    e["steps_over"] = r.steps_over;
+    e["first_over_t"] = r.steps_over ? json(r.first_over_t) : json(nullptr);
+    j["input_limits"][name] = e;
+    if (r.steps_over)
+      std::cerr << "underact: note: input '" << name << "' exceeded its limit " << r.bound.limit
+                << " at " << r.steps_over << " instants from t = " << r.first_over_t
+                << " s; its peak |" << name << "| = " << r.peak << " at t = " << r.peak_t << " s\n";
+  }
+}
+
 std::vector<std::string> prefixed(const char* prefix, const std::vector<std::string>& names) {
   std::vector<std::string> v;
   for (const auto& n : names) v.push_back(prefix + n);
@@ -152,7 +171,9 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
     long floor_steps = 0;  // steps accepted at the round-off floor
     const double t_last = s.loop.t_end - 1.0 - 1e-9;
     std::vector<double> row;
+    InputLimitMonitor limits(s.input_limits);
     auto sink = [&](const ClosedLoopSample& x) {
+      limits.observe(x.t, x.u);
       row.clear();
       row.push_back(x.t);
       append(row, x.q);
@@ -217,6 +238,7 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
     j["step_time_median_us"] = median(times);
     j["step_time_worst_us"] = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
     j["units"] = "SI: m, s, N; step times in microseconds (wall clock, this machine)";
+    report_input_limits(limits, model, j);
     write_summary(out_dir, j);
     std::cout << "wrote " << csv << " (" << out.steps + 1 << " rows)\n";
     cli::run_plot_script("plot_fig5.py", {csv});
@@ -280,8 +302,10 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir,
     std::string status = "ok";
     Status code = ctrl->report().status;
     double t_reached = s.t_start;
+    InputLimitMonitor limits(s.input_limits);
     auto emit = [&](double us) {
       const double t = ctrl->t();
+      limits.observe(t, ctrl->u());
       s.task.desired_outputs(t, 0, p);
       row.clear();
       row.push_back(t);
@@ -362,6 +386,7 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir,
       j["climber_vs_double_pendulum_closed_form_abs_max"] = any ? json(cf_double) : json(nullptr);
       j["climber_closed_form_undefined_rows"] = cf_undefined;
     }
+    report_input_limits(limits, model, j);
     write_summary(out_dir, j);
     std::cout << "wrote " << csv << " (" << done + 1 << " rows)\n";
     if (cf_undefined > 0)

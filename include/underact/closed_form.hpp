@@ -10,6 +10,7 @@
 
 #include "underact/status.hpp"
 #include "underact/taylor.hpp"
+#include "underact/trajectory.hpp"
 
 namespace underact {
 
@@ -79,5 +80,15 @@ Status solve_double_pendulum(const PendulumPath& p, double m_su, double m_cc, do
 /// Status::InfeasibleGeometry where h <= 0, Status::SlackCable where a tension would be <= 0.
 Status solve_planar_connector(const Taylor& x, const Taylor& z, const Taylor& h, double a, double b,
                               double c, double m, double g, PlanarConnectorSolution& out);
+
+/// The climber's position along one axis (`component` 0: x, 1: y) from the double pendulum's
+/// closed form (20)-(26) along the swinging unit's path (x, y, z, h_cc) as a trajectory, e.g. the
+/// prescribed end effector of the spatial robot with fans. It involves the path's fourth
+/// derivative, so it is exact to its second derivative: its Taylor coefficients of order 3 and
+/// above are NaN (a consumer that needs them fails loudly), and so is its value where the closed
+/// form has no solution. Break points: the path's.
+TrajectoryPtr double_pendulum_climber(TrajectoryPtr x, TrajectoryPtr y, TrajectoryPtr z,
+                                      TrajectoryPtr h_cc, double m_su, double m_cc, double g,
+                                      int component);
 
 }  // namespace underact

@@ -509,8 +509,19 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file, const st
   read_controller(r, root, model, s);
   read_plant(r, root, model, s);
   if (const YAML::Node run = root["run"]; run.IsDefined()) {
-    r.check_keys(run, {"t_start", "t_end", "divergence_limit"}, "run");
+    r.check_keys(run, {"t_start", "t_end", "divergence_limit", "input_limits"}, "run");
     s.t_start = r.number(run, "t_start", "run", 0.0);
+    if (const YAML::Node lim = run["input_limits"]; lim.IsDefined()) {
+      r.require_map(lim, "run.input_limits");
+      for (auto it = lim.begin(); it != lim.end(); ++it) {
+        const std::string key = "run.input_limits." + excerpt(it->first.Scalar());
+        const int k = model.input_index(it->first.Scalar());
+        if (k < 0) r.fail(it->first, key, "not an input of the model");
+        const double v = r.number(it->second, key);
+        if (!(v > 0.0)) r.fail(it->second, key, "a limit must be positive");
+        s.input_limits.push_back({k, v});
+      }
+    }
     s.loop.t_end = r.number(run, "t_end", "run", s.loop.t_end);
     s.loop.divergence_limit = r.number(run, "divergence_limit", "run", s.loop.divergence_limit);
   }

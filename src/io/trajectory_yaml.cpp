@@ -1,5 +1,6 @@
 #include "trajectory_yaml.hpp"
 
+#include "underact/closed_form.hpp"
 #include "underact/limits.hpp"
 
 namespace underact::io {
@@ -125,13 +126,29 @@ TrajectoryPtr read_trajectory(const YamlReader& r, const YAML::Node& node, const
             r, t[i], YamlReader::index(YamlReader::join(path, "terms"), i), default_shape));
       return sum(std::move(terms));
     }
+    if (kind == "double_pendulum_climber") {
+      // the climber of the double pendulum's closed form along a path given inline (YAML
+      // anchors and aliases can share the task's own trajectories)
+      r.check_keys(node, {"kind", "component", "x", "y", "z", "h_cc", "m_su", "m_cc", "g"}, path);
+      const std::string c =
+          r.string(r.require(node, "component", path), YamlReader::join(path, "component"));
+      if (c != "x" && c != "y")
+        r.fail(node["component"], YamlReader::join(path, "component"), "must be x or y");
+      auto part = [&](const char* key) {
+        return read_trajectory(r, r.require(node, key, path), YamlReader::join(path, key),
+                               default_shape);
+      };
+      return double_pendulum_climber(part("x"), part("y"), part("z"), part("h_cc"), num("m_su"),
+                                     num("m_cc"), opt("g", 9.81), c == "x" ? 0 : 1);
+    }
   } catch (const Error& e) {
     if (!e.file().empty()) throw;
     r.fail(node, YamlReader::join(path, e.field()), e.description());
   }
   r.fail(node["kind"], YamlReader::join(path, "kind"),
          "unknown trajectory kind '" + kind +
-             "' (known: constant, ramp, atan_step, polynomial, rest_to_rest, moves, sum)");
+             "' (known: constant, ramp, atan_step, polynomial, rest_to_rest, moves, sum, "
+             "double_pendulum_climber)");
 }
 
 }  // namespace underact::io

@@ -31,6 +31,7 @@ ACRO = example("acroboter_planar.yaml")
 CRANE = example("overhead_crane.yaml")
 SPATIAL = example("acroboter_spatial.yaml")
 SPATIAL6 = example("acroboter_spatial_section6.yaml")
+RECT3 = example("acroboter_spatial_rectangle.yaml")
 FIG3 = example("pendulum_fig3.yaml")
 SHORT = edit(ACRO, "  t_end: 12\n", "  t_end: 0.3\n")  # a short closed-loop run
 TINY = "name: tiny\ndimension: 2\nelements:\n  - {kind: point, name: A, coordinates: [x, z], mass: 1}\n"
@@ -583,6 +584,17 @@ case("variant_key_unknown", K, ["check", "m.yaml"],
 case("gains_scalar_not_none", K, ["inverse", "m.yaml", "-o", "out"],
      {"m.yaml": edit(SPATIAL6, "  gains: lqr ", "  gains: off "), "acroboter_spatial.yaml": SPATIAL},
      where=("m.yaml", "gains: off", "controller.gains"), words="expected 'none'")
+case("input_limit_unknown_input", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(RECT3, "input_limits: {F_xi: 2,", "input_limits: {F_xx: 2,"),
+      "acroboter_spatial.yaml": SPATIAL},
+     where=("m.yaml", "input_limits: {F_xx", "run.input_limits.F_xx"), words="not an input")
+case("input_limit_negative", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(RECT3, "input_limits: {F_xi: 2,", "input_limits: {F_xi: -2,"),
+      "acroboter_spatial.yaml": SPATIAL},
+     where=("m.yaml", "input_limits: {F_xi: -2", "run.input_limits.F_xi"), words="must be positive")
+case("climber_closed_form_bad_component", K, ["inverse", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(RECT3, "component: y,", "component: z,"), "acroboter_spatial.yaml": SPATIAL},
+     where=("m.yaml", "component: z", "task.outputs.yE.component"), words="must be x or y")
 case("gains_wrong_shape", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "      - [0, 0, 0, 0, 0, 0, 10]\n", "")},
      where=("m.yaml", "      - [120, -30", "controller.gains.K_tilde"), words="expected 4 rows of 7")

@@ -9,6 +9,7 @@
 
 #include "underact/closed_loop.hpp"
 #include "underact/gain_design.hpp"
+#include "underact/input_limits.hpp"
 #include "underact/inverse_dynamics.hpp"
 #include "underact/sweep.hpp"
 #include "underact/task.hpp"
@@ -39,6 +40,8 @@ struct ControlScenario {
   SimulatorSettings plant;
   Eigen::VectorXd initial_offset;  ///< added to the plant's initial positions (n), m
   ClosedLoopSettings loop;
+  /// `run.input_limits`: |u| bounds checked and reported at every step (the run goes on).
+  std::vector<InputLimit> input_limits;
   /// Closed-form reference of the climber coordinate (paper Fig. 5a): the double and single
   /// pendulum models along the task's x, (y,) z, h_cc outputs. A spatial model's climber has
   /// two coordinates (x and y) and the task a y output.
