@@ -21,12 +21,10 @@ struct Recording {
   std::vector<Eigen::VectorXd> q, v, u;  // measured states at t_1 .. t_N and applied inputs
 };
 
-Recording record(const std::string& formulation) {
+Recording record(const std::string& formulation,
+                 const std::string& file = "acroboter_planar.yaml") {
   Recording r{
-      io::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/acroboter_planar.yaml"),
-      {},
-      {},
-      {}};
+      io::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/" + file), {}, {}, {}};
   r.s.formulation = formulation;
   auto ctrl = io::make_solver(r.s, r.s.task, r.s.gains, r.s.dt);
   ctrl->initialise(r.s.t_start);
@@ -121,30 +119,31 @@ void BM_FullFormulationStepBdf2(benchmark::State& state) {
 }
 
 // The spatial ACROBOTER, Section 6 in space (examples/acroboter_spatial_section6.yaml: n = 19,
-// 8 inputs, full formulation): the 1200 steps of its feedforward, each measuring the
-// controller's own desired state. Without designed gains yet (issue 11) K_P = K_D = 0; gains
-// change the Newton matrix's entries, not its size or sparsity.
+// 8 inputs, full formulation, the LQR gains designed when the scenario is read): the measured
+// states of one closed-loop run replayed, as for the planar benchmarks.
 void spatial_steps(benchmark::State& state, DiscretisationKind kind) {
-  io::ControlScenario s = io::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) +
-                                                    "/acroboter_spatial_section6.yaml");
+  static const Recording r = record("full", "acroboter_spatial_section6.yaml");
+  io::ControlScenario s = r.s;
   s.discretisation = Discretisation::of(kind);
   s.servo_constraints = default_servo_constraints(s.discretisation);
   auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
   std::vector<double> us;
+  double iterations = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
     ctrl->initialise(s.t_start);
     state.ResumeTiming();
-    while (ctrl->t() < s.loop.t_end - 0.5 * s.dt) {
-      const Eigen::VectorXd q = ctrl->q_desired(), v = ctrl->v_desired();
+    for (size_t k = 0; k < r.q.size(); ++k) {
       const auto t0 = std::chrono::steady_clock::now();
-      const Status st = ctrl->step(q, v);
+      const Status st = ctrl->step(r.q[k], r.v[k]);
       us.push_back(
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
       if (st != Status::Ok) state.SkipWithError("controller step failed");
+      iterations += ctrl->report().iterations;
     }
   }
   report(state, us);
+  state.counters["iterations_per_step"] = iterations / static_cast<double>(us.size());
 }
 void BM_SpatialControllerStep(benchmark::State& state) {
   spatial_steps(state, DiscretisationKind::BackwardEuler);

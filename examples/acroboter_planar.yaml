@@ -76,6 +76,11 @@ reference:                       # closed-form climber trajectories for Fig. 5a
   closed_form: {climber: x1, x: x, z: z, h_cc: h_cc, m_su: m_SU, m_cc: m_CC}
 stability:
   outputs: {x: 0, z: -1.5, h_cc: 0.5, tilt: 0}   # linearise about the rest at H0
+design:                          # `underact design-gains` (docs/control.md, "LQR on the sampled plant")
+  spectral_radius: 0.99          # every mode at rest inside 0.99 (decay >= 1.0 1/s)
+  lqr:                           # the LQR's weights: issue 11's targets (radius, tracking, noise)
+    output_weights: {x: 1.0e8}   # 1/m^2: x as 1/(0.1 mm)^2, the other outputs 1/(1 mm)^2
+    input_weights: {F_L: 100, F1: 1.0e5, F2: 1.0e5, F3: 1.0e5}   # 1/N^2: soft cable gains
 sweep:                           # `underact sweep`: the plant's parameters off the model's
   runs: 500
   parameters: {m_SU: 0.2, m_CC: 0.5, L34: 0.05}  # relative errors, uniform in +-20 %, ...

@@ -21,7 +21,9 @@ def main():
         with open(os.path.join(out, "%s.json" % name)) as f:
             d = json.load(f)
         st = d["settings"]
-        if st.get("method") == "lqr":
+        if st.get("method") == "lqr" and name == "scenario":
+            label = "LQR, the scenario's design.lqr weights"
+        elif st.get("method") == "lqr":
             label = "LQR, W_u = %g" % st["input_weight_first"]
         else:
             label = "rho < %g, w_n = %g" % (st["spectral_radius"], st["noise_weight"])

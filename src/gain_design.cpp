@@ -45,15 +45,23 @@ void GainDesignSettings::validate() const {
     throw Error("must be finite and not negative", "design.settle_time");
   if (threads < 0 || threads > 1024) throw Error("must be in [0, 1024]", "design.threads");
   if (!(rate_time >= 0.0) || !std::isfinite(rate_time))
-    throw Error("must be finite and not negative", "design.rate_time");
+    throw Error("must be finite and not negative", "design.lqr.rate_time");
   if (!(regularisation > 0.0) || !(regularisation <= 1.0))
-    throw Error("must be in (0, 1]", "design.regularisation");
+    throw Error("must be in (0, 1]", "design.lqr.regularisation");
+  for (const Eigen::VectorXd* v : {&lqr_output_weights, &lqr_input_weights})
+    for (int i = 0; i < v->size(); ++i)
+      if (!((*v)[i] > 0.0) || !std::isfinite((*v)[i]))
+        throw Error("weights must be positive and finite", "design.lqr");
 }
 
 LqrWeights GainDesignSettings::lqr_weights(int outputs, int inputs) const {
   LqrWeights w;
-  w.outputs = output_weights.size() ? output_weights : Eigen::VectorXd::Constant(outputs, 1e6);
-  w.inputs = input_weights.size() ? input_weights : Eigen::VectorXd::Ones(inputs);
+  w.outputs = lqr_output_weights.size() ? lqr_output_weights
+              : output_weights.size()   ? output_weights
+                                        : Eigen::VectorXd::Constant(outputs, 1e6);
+  w.inputs = lqr_input_weights.size() ? lqr_input_weights
+             : input_weights.size()   ? input_weights
+                                      : Eigen::VectorXd::Ones(inputs);
   w.rate_time = rate_time;
   w.regularisation = regularisation;
   return w;
@@ -119,9 +127,8 @@ GainDesigner::GainDesigner(const Model& plant_model, ControllerFactory make_cont
     auto c = make_(rest_, initial_gains);
     loop_ = linearise_sampled_loop(*c, sim, dt, t0);
   }
-  const LqrWeights w = s_.lqr_weights(no, l);
-  Wy_ = w.outputs;
-  Wu_ = w.inputs;
+  Wy_ = s_.output_weights.size() ? s_.output_weights : Eigen::VectorXd::Constant(no, 1e6);
+  Wu_ = s_.input_weights.size() ? s_.input_weights : Eigen::VectorXd::Ones(l);
   if (Wy_.size() != no) throw Error("needs one weight per servo output", "design.output_weights");
   if (Wu_.size() != l) throw Error("needs one weight per input", "design.input_weights");
   // The task's feedforward (measured = desired: no gain changes it), the inputs' reference.

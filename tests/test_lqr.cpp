@@ -124,38 +124,41 @@ TEST(Lqr, StructuredGainRealisesTheStateFeedbackInTheWholeLoop) {
   }
 }
 
-// Issue 11's targets on the planar Section 6 scenario, with LQR gains designed from the model
-// (W_y = 1/(1 mm)^2, W_u = 10/N^2, bound 0.99): spectral radius <= 0.990 and below the
-// defaults' 0.9955; in the 12 s run from the 1 cm offset |x error| <= 1 mm from t = 3 s on,
-// through the move, every cable >= 5 N and |F_L| <= 10 N.
-TEST(Lqr, PlanarDesignMeetsTheRadiusAndTrackingTargets) {
-  io::ControlScenario s = scenario("acroboter_planar.yaml");
-  const double rho_default = loop_radius(s, s.gains);
-  s.design.input_weights = Eigen::VectorXd::Constant(s.model->l(), 10.0);
-  s.design.spectral_radius = 0.99;
-  const Gains g = io::lqr_gains(s);
-  const double rho = loop_radius(s, g);
-  EXPECT_LE(rho, 0.990);
-  EXPECT_LT(rho, rho_default);
-  auto ctrl = io::make_solver(s, s.task, g, s.dt);
+// Issue 11's targets on the planar Section 6 scenario, with the LQR gains of the scenario's
+// design: section (x weighted as 1/(0.1 mm)^2, soft cable gains; bound 0.99): spectral radius
+// <= 0.990 and below the defaults' 0.9955; in the 12 s run from the 1 cm offset |x error| <= 1 mm
+// from t = 3 s on, through the move, every cable >= 5 N and |F_L| <= 10 N; and under the noise
+// and delay study (0.1 mm, 1 mm/s, one-sample delay, four seeds, the same for both gain sets)
+// the peak |F_L| at most half of the default gains'.
+TEST(Lqr, PlanarDesignMeetsIssue11Targets) {
+  const io::ControlScenario s = scenario("acroboter_planar.yaml");
+  ASSERT_EQ(s.design.method, GainMethod::Lqr);
+  ASSERT_EQ(s.design.noise_runs, 4);
+  ASSERT_EQ(s.design.delay_samples, 1);
+  const Task rest = io::resting_task(s);
+  const GainDesigner designer(
+      *s.model, [&s](const Task& t, const Gains& k) { return io::make_solver(s, t, k, s.dt); },
+      s.plant, rest, s.task, s.gain_configuration, s.gains, s.dt, s.t_start, s.loop,
+      s.initial_offset, s.design);
+  const auto [A0, B0] = designer.structure_of(s.gains);
+  const GainFigures before = designer.figures(A0, B0, false);
+  const GainDesign d = designer.design_lqr();
+  const GainFigures& f = d.figures;
   const Model& m = *s.model;
-  Simulator plant(m, s.plant);
-  start_closed_loop(*ctrl, plant, s.t_start, s.initial_offset);
-  double x_err = 0.0, tension = INFINITY, f_l = 0.0;
-  const int x = 0, F_L = m.input_index("F_L");
-  const ClosedLoopOutcome r =
-      run_closed_loop(*ctrl, plant, s.task, s.dt, s.loop, [&](const ClosedLoopSample& k) {
-        if (k.t >= 3.0 - 1e-9) x_err = std::max(x_err, std::abs(k.h[x] - k.p[x]));
-        for (int i = 0; i < m.l(); ++i)
-          if (m.inputs()[i]->tension_only()) tension = std::min(tension, k.u[i]);
-        f_l = std::max(f_l, std::abs(k.u[F_L]));
-      });
-  EXPECT_EQ(r.status, Status::Ok);
-  EXPECT_LE(x_err, 1e-3);
-  EXPECT_GE(tension, 5.0);
-  EXPECT_LE(f_l, 10.0);
+  const int F_L = m.input_index("F_L"), x = 0;
+  EXPECT_TRUE(f.run_failure.empty()) << f.run_failure;
+  EXPECT_LE(f.spectral_radius, 0.990);
+  EXPECT_LT(f.spectral_radius, before.spectral_radius);
+  EXPECT_NEAR(f.spectral_radius, loop_radius(s, d.gains), 1e-6);  // the written gains' radius
+  EXPECT_LE(f.output_error_peak[x], 1e-3);
+  EXPECT_LE(std::max(-f.input_min[F_L], f.input_max[F_L]), 10.0);
+  for (int i = 0; i < m.l(); ++i)
+    if (m.inputs()[i]->tension_only()) EXPECT_GE(f.input_min[i], 5.0) << m.input_names()[i];
+  EXPECT_LE(f.noisy_input_peak[F_L], 0.5 * before.noisy_input_peak[F_L]);
   std::printf(
-      "planar LQR (W_u 10): radius %.6f (defaults %.6f), x error from 3 s %.3f mm, least "
-      "tension %.2f N, |F_L| <= %.2f N\n",
-      rho, rho_default, 1e3 * x_err, tension, f_l);
+      "planar LQR: radius %.6f (defaults %.6f), x error from 3 s %.3f mm (%.3f), F_L %.2f .. %.2f "
+      "N, least tension %.2f N, F_L under noise and delay %.1f N (defaults %.1f N)\n",
+      f.spectral_radius, before.spectral_radius, 1e3 * f.output_error_peak[x],
+      1e3 * before.output_error_peak[x], f.input_min[F_L], f.input_max[F_L],
+      f.input_min.tail(3).minCoeff(), f.noisy_input_peak[F_L], before.noisy_input_peak[F_L]);
 }

@@ -89,6 +89,8 @@ void print_figures(const GainFigures& a, const GainFigures& b, const Model& m, d
 
 // W_u as the design uses it (the default: 1/(1 N)^2 for each input)
 Eigen::VectorXd designer_input_weights(const io::ControlScenario& s) {
+  if (s.design.method == GainMethod::Lqr)
+    return s.design.lqr_weights(s.model->output_count(), s.model->l()).inputs;
   return s.design.input_weights.size() ? s.design.input_weights
                                        : Eigen::VectorXd::Ones(s.model->l());
 }
@@ -128,8 +130,11 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
       s.design.method = over.method == "runs" ? GainMethod::Runs : GainMethod::Lqr;
     else if (!over.start.empty())
       s.design.method = GainMethod::Runs;  // a start is where the runs' minimisation begins
-    if (over.input_weight > 0.0)
-      s.design.input_weights = Eigen::VectorXd::Constant(s.model->l(), over.input_weight);
+    if (over.input_weight > 0.0) {
+      const Eigen::VectorXd w = Eigen::VectorXd::Constant(s.model->l(), over.input_weight);
+      (s.design.method == GainMethod::Lqr ? s.design.lqr_input_weights : s.design.input_weights) =
+          w;
+    }
     const bool lqr = s.design.method == GainMethod::Lqr;
     if (lqr && !over.start.empty())
       throw Error("a start applies to --method runs (the LQR needs none)", "--start");

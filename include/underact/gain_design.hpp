@@ -48,7 +48,9 @@ struct GainDesignSettings {
   /// The noisy runs' plants carry the parameter errors of the scenario's `sweep:` draws (the
   /// first noise_runs of them): gains designed for a family of plants, not one.
   bool robust = false;
-  double noise_weight = 1.0;     ///< w_n
+  double noise_weight = 1.0;  ///< w_n
+  /// The LQR's own weights (`design.lqr`; empty: output_weights and input_weights above).
+  Eigen::VectorXd lqr_output_weights, lqr_input_weights;
   double rate_time = 0.1;        ///< LQR: the outputs' rates weighted as W_y T^2, T in s
   double regularisation = 1e-4;  ///< LQR: the internal coordinates' weight relative to W_y
   int iterations = 40;           ///< bound on quasi-Newton iterations

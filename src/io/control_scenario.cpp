@@ -372,15 +372,16 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   const std::string base = "design";
   r.check_keys(node,
                {"method", "spectral_radius", "output_weights", "input_weights", "noise",
-                "iterations", "settle_time", "threads", "robust", "rate_time", "regularisation"},
+                "iterations", "settle_time", "threads", "robust", "lqr"},
                base);
   d.spectral_radius = r.number(node, "spectral_radius", base, d.spectral_radius);
-  auto weights = [&](const char* key, const std::vector<std::string>& names, double fallback) {
+  auto weights = [&](const YAML::Node& parent, const std::string& at, const char* key,
+                     const std::vector<std::string>& names, double fallback) {
     Eigen::VectorXd w =
         Eigen::VectorXd::Constant(static_cast<Eigen::Index>(names.size()), fallback);
-    const YAML::Node m = node[key];
+    const YAML::Node m = parent[key];
     if (!m.IsDefined()) return w;
-    const std::string path = base + "." + key;
+    const std::string path = at + "." + key;
     r.require_map(m, path);
     for (auto it = m.begin(); it != m.end(); ++it) {
       const std::string name = it->first.Scalar();
@@ -396,8 +397,19 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   };
   std::vector<std::string> outs;
   for (const auto& o : model.outputs()) outs.push_back(o.name);
-  d.output_weights = weights("output_weights", outs, 1e6);
-  d.input_weights = weights("input_weights", model.input_names(), 1.0);
+  d.output_weights = weights(node, base, "output_weights", outs, 1e6);
+  d.input_weights = weights(node, base, "input_weights", model.input_names(), 1.0);
+  if (const YAML::Node lq = node["lqr"]; lq.IsDefined()) {
+    // the LQR's own weights (per sampling step, unlike the runs' mean cost), else the above
+    const std::string at = base + ".lqr";
+    r.check_keys(lq, {"output_weights", "input_weights", "rate_time", "regularisation"}, at);
+    if (lq["output_weights"].IsDefined())
+      d.lqr_output_weights = weights(lq, at, "output_weights", outs, 1e6);
+    if (lq["input_weights"].IsDefined())
+      d.lqr_input_weights = weights(lq, at, "input_weights", model.input_names(), 1.0);
+    d.rate_time = r.number(lq, "rate_time", at, d.rate_time);
+    d.regularisation = r.number(lq, "regularisation", at, d.regularisation);
+  }
   if (const YAML::Node nz = node["noise"]; nz.IsDefined()) {
     r.check_keys(nz, {"position", "velocity", "weight", "delay_samples", "runs"}, base + ".noise");
     d.position_noise = r.number(nz, "position", base + ".noise", d.position_noise);
@@ -410,8 +422,6 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   if (node["iterations"].IsDefined())
     d.iterations = r.integer(node["iterations"], base + ".iterations", 1, 10000);
   d.settle_time = r.number(node, "settle_time", base, d.settle_time);
-  d.rate_time = r.number(node, "rate_time", base, d.rate_time);
-  d.regularisation = r.number(node, "regularisation", base, d.regularisation);
   if (node["method"].IsDefined()) {
     const std::string m = r.string(node["method"], base + ".method");
     if (m != "lqr" && m != "runs") r.fail(node["method"], base + ".method", "must be lqr or runs");
