@@ -56,9 +56,10 @@ void report(benchmark::State& state, std::vector<double>& us) {
   state.counters["steps"] = static_cast<double>(us.size());
 }
 
-void controller_steps(benchmark::State& state, const std::string& formulation, bool fd, bool reuse,
-                      DiscretisationKind kind = DiscretisationKind::BackwardEuler) {
-  const Recording& r = recording(formulation);
+// Replays the recording's measured states through a controller of its scenario, `kind`
+// discretising, with the Newton options given; per-step times and Newton counts as counters.
+void replay(benchmark::State& state, const Recording& r, bool fd, bool reuse,
+            DiscretisationKind kind) {
   io::ControlScenario s = r.s;
   s.newton.finite_difference_jacobian = fd;
   s.newton.reuse_jacobian = reuse;
@@ -85,6 +86,11 @@ void controller_steps(benchmark::State& state, const std::string& formulation, b
   report(state, us);
   state.counters["jacobians_per_step"] = jacobians / static_cast<double>(us.size());
   state.counters["iterations_per_step"] = iterations / static_cast<double>(us.size());
+}
+
+void controller_steps(benchmark::State& state, const std::string& formulation, bool fd, bool reuse,
+                      DiscretisationKind kind = DiscretisationKind::BackwardEuler) {
+  replay(state, recording(formulation), fd, reuse, kind);
 }
 
 // The production setting: analytic (45), Newton matrix reused across iterations and steps.
@@ -123,27 +129,7 @@ void BM_FullFormulationStepBdf2(benchmark::State& state) {
 // states of one closed-loop run replayed, as for the planar benchmarks.
 void spatial_steps(benchmark::State& state, DiscretisationKind kind) {
   static const Recording r = record("full", "acroboter_spatial_section6.yaml");
-  io::ControlScenario s = r.s;
-  s.discretisation = Discretisation::of(kind);
-  s.servo_constraints = default_servo_constraints(s.discretisation);
-  auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
-  std::vector<double> us;
-  double iterations = 0.0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    ctrl->initialise(s.t_start);
-    state.ResumeTiming();
-    for (size_t k = 0; k < r.q.size(); ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const Status st = ctrl->step(r.q[k], r.v[k]);
-      us.push_back(
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-      if (st != Status::Ok) state.SkipWithError("controller step failed");
-      iterations += ctrl->report().iterations;
-    }
-  }
-  report(state, us);
-  state.counters["iterations_per_step"] = iterations / static_cast<double>(us.size());
+  replay(state, r, false, true, kind);
 }
 void BM_SpatialControllerStep(benchmark::State& state) {
   spatial_steps(state, DiscretisationKind::BackwardEuler);

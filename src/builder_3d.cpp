@@ -26,6 +26,14 @@ Eigen::Vector3d unit(const Eigen::Vector3d& v, const char* field, const char* wh
   return v / len;
 }
 
+// The spatial rigid body named `body`, or an error naming the field.
+const Body3DRecord& spatial_body(const std::map<std::string, Body3DRecord>& bodies,
+                                 const std::string& body) {
+  const auto it = bodies.find(body);
+  if (it == bodies.end()) throw Error("unknown spatial rigid body '" + body + "'", "body");
+  return it->second;
+}
+
 // The combination sum_k w_k P_k of the body's basic points.
 PointMap weighted(const Body3DRecord& body, const Eigen::Vector4d& w) {
   std::vector<std::pair<double, const PointMap*>> parts;
@@ -187,13 +195,12 @@ ModelBuilder& ModelBuilder::add_body_point(const std::string& name, const std::s
 ModelBuilder& ModelBuilder::add_body_vector(const std::string& name, const std::string& body,
                                             const SpatialVector& direction) {
   auto& I = *impl_;
-  const auto it = I.bodies_3d.find(body);
-  if (it == I.bodies_3d.end()) throw Error("unknown spatial rigid body '" + body + "'", "body");
+  const Body3DRecord& rec = spatial_body(I.bodies_3d, body);
   I.check_new_name(name, "name");
   if (I.point_by_name.count(name) || I.vector_by_name.count(name))
     throw Error("'" + name + "' is defined already (points and vectors share names)", "name");
   const Eigen::Vector3d d = unit(body_vector3(direction, "direction"), "direction", "direction");
-  PointMap v = weighted(it->second, it->second.W * d);
+  PointMap v = weighted(rec, rec.W * d);
   v.name = name;
   I.vector_by_name.emplace(name, std::move(v));
   return *this;
@@ -205,9 +212,7 @@ ModelBuilder& ModelBuilder::add_body_force(const std::string& name, const std::s
   auto& I = *impl_;
   I.check_new_name(name, "name");
   I.check_unique_input(name);
-  const auto it = I.bodies_3d.find(body);
-  if (it == I.bodies_3d.end()) throw Error("unknown spatial rigid body '" + body + "'", "body");
-  const Body3DRecord& rec = it->second;
+  const Body3DRecord& rec = spatial_body(I.bodies_3d, body);
   const Eigen::Vector3d rho = body_vector3(position, "position");
   const Eigen::Vector3d d = unit(body_vector3(direction, "direction"), "direction", "direction");
   I.push(std::make_unique<BodyForceInput>(name, weighted(rec, rec.w0 + rec.W * rho),
@@ -220,9 +225,7 @@ ModelBuilder& ModelBuilder::add_body_torque(const std::string& name, const std::
   auto& I = *impl_;
   I.check_new_name(name, "name");
   I.check_unique_input(name);
-  const auto it = I.bodies_3d.find(body);
-  if (it == I.bodies_3d.end()) throw Error("unknown spatial rigid body '" + body + "'", "body");
-  const Body3DRecord& rec = it->second;
+  const Body3DRecord& rec = spatial_body(I.bodies_3d, body);
   const Eigen::Vector3d a = unit(body_vector3(axis, "axis"), "axis", "axis");
   // e1 normal to a (from the basis vector least aligned with it), e2 = a x e1: e1 x e2 = a.
   Eigen::Index least;
