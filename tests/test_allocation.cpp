@@ -175,3 +175,15 @@ TEST(Allocation, SvdFallbackAllocatesNothing) {
   }
   UNDERACT_COUNTER_OR_SKIP();
 }
+
+// The spatial robot's controller and plant (bodies on four points, body-fixed fan forces and
+// torques, joint torques, plane points) in closed loop with their LQR gains: Section 6 in space
+// (backward Euler; with BDF2 these gains slacken cable T3 at 6.28 s) and the rectangle with the
+// fans (backward Euler and BDF2 with the minimal extension).
+TEST(Allocation, SpatialClosedLoopsAllocateNothing) {
+  EXPECT_EQ(fenced_run("acroboter_spatial_section6.yaml", "", false), 0);
+  for (const char* d : {"backward_euler", "bdf2"})
+    EXPECT_EQ(fenced_run("acroboter_spatial_rectangle.yaml", "", false, true, -1.0, nullptr, d), 0)
+        << d;
+  UNDERACT_COUNTER_OR_SKIP();
+}
