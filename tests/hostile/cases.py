@@ -341,7 +341,7 @@ case("sweep_delay_2", K, ["sweep", "m.yaml", "-o", "out"],
 case("sweep_runs_zero_on_the_command_line", K, ["sweep", "m.yaml", "--runs", "0", "-o", "out"],
      {"m.yaml": ACRO}, words="--runs: Value 0 not in range")
 case("design_unknown_key", K, ["design-gains", "m.yaml"],
-     {"m.yaml": edit(ACRO, "stability:\n", "design: {spectral_radius: 0.99, noise: {seed: 3}}\nstability:\n")},
+     {"m.yaml": edit(ACRO, "  spectral_radius: 0.99 ", "  noise: {seed: 3}\n  spectral_radius: 0.99 ")},
      where=("m.yaml", "seed: 3", "design.noise.seed"), words="unknown field")
 case("design_start_missing", K, ["design-gains", "m.yaml", "--start", "nowhere.yaml"],
      {"m.yaml": ACRO}, words="nowhere.yaml: cannot open file")
