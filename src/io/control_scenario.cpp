@@ -127,43 +127,11 @@ Eigen::VectorXd gain_configuration(const YamlReader& r, const YAML::Node& g, con
   return q;
 }
 
-void read_controller(const YamlReader& r, const YAML::Node& root, const Model& model,
-                     ControlScenario& s) {
+// `controller.gains`: none, lqr (designed once the whole scenario is read), a gains file,
+// K_P and K_D, or P, D and K_tilde.
+void read_gains(const YamlReader& r, const YAML::Node& root, const YAML::Node& g,
+                const Model& model, ControlScenario& s) {
   const int n = model.n();
-  const YAML::Node ctl = r.require(root, "controller", "");
-  r.check_keys(ctl, {"formulation", "dt", "gains", "newton", "discretisation", "servo_constraints"},
-               "controller");
-  if (ctl["formulation"].IsDefined())
-    s.formulation = r.string(ctl["formulation"], "controller.formulation");
-  if (s.formulation != "partitioned" && s.formulation != "full")
-    r.fail(ctl["formulation"], "controller.formulation", "must be partitioned or full");
-  if (s.formulation == "partitioned" && s.task.controlled.empty())
-    r.fail(root["task"], "task.controlled",
-           "the partitioned formulation needs the controlled coordinates");
-  s.dt = r.number(ctl, "dt", "controller", 0.01);
-  if (!(s.dt > 0.0)) r.fail(ctl["dt"], "controller.dt", "must be positive");
-  if (ctl["discretisation"].IsDefined()) {
-    const std::string f = "controller.discretisation";
-    try {
-      s.discretisation = Discretisation::parse(r.string(ctl["discretisation"], f), f);
-    } catch (const Error& e) {
-      r.fail(ctl["discretisation"], f, e.description());
-    }
-  }
-  s.servo_constraints = default_servo_constraints(s.discretisation);
-  if (ctl["servo_constraints"].IsDefined()) {
-    const std::string f = "controller.servo_constraints";
-    try {
-      s.servo_constraints = parse_servo_constraints(r.string(ctl["servo_constraints"], f), f);
-    } catch (const Error& e) {
-      r.fail(ctl["servo_constraints"], f, e.description());
-    }
-    if (s.formulation != "full")
-      r.fail(ctl["servo_constraints"], f,
-             "applies to formulation: full (the partitioned formulation takes the controlled "
-             "coordinates' derivatives from the task already)");
-  }
-  const YAML::Node g = r.require(ctl, "gains", "controller");
   if (g.IsScalar()) {
     // `gains: none`: K_P = K_D = 0, the feedforward alone (what `inverse` computes; a closed
     // loop then has no feedback). `gains: lqr`: designed once the scenario is read.
@@ -218,6 +186,44 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
       }
     }
   }
+}
+
+void read_controller(const YamlReader& r, const YAML::Node& root, const Model& model,
+                     ControlScenario& s) {
+  const YAML::Node ctl = r.require(root, "controller", "");
+  r.check_keys(ctl, {"formulation", "dt", "gains", "newton", "discretisation", "servo_constraints"},
+               "controller");
+  if (ctl["formulation"].IsDefined())
+    s.formulation = r.string(ctl["formulation"], "controller.formulation");
+  if (s.formulation != "partitioned" && s.formulation != "full")
+    r.fail(ctl["formulation"], "controller.formulation", "must be partitioned or full");
+  if (s.formulation == "partitioned" && s.task.controlled.empty())
+    r.fail(root["task"], "task.controlled",
+           "the partitioned formulation needs the controlled coordinates");
+  s.dt = r.number(ctl, "dt", "controller", 0.01);
+  if (!(s.dt > 0.0)) r.fail(ctl["dt"], "controller.dt", "must be positive");
+  if (ctl["discretisation"].IsDefined()) {
+    const std::string f = "controller.discretisation";
+    try {
+      s.discretisation = Discretisation::parse(r.string(ctl["discretisation"], f), f);
+    } catch (const Error& e) {
+      r.fail(ctl["discretisation"], f, e.description());
+    }
+  }
+  s.servo_constraints = default_servo_constraints(s.discretisation);
+  if (ctl["servo_constraints"].IsDefined()) {
+    const std::string f = "controller.servo_constraints";
+    try {
+      s.servo_constraints = parse_servo_constraints(r.string(ctl["servo_constraints"], f), f);
+    } catch (const Error& e) {
+      r.fail(ctl["servo_constraints"], f, e.description());
+    }
+    if (s.formulation != "full")
+      r.fail(ctl["servo_constraints"], f,
+             "applies to formulation: full (the partitioned formulation takes the controlled "
+             "coordinates' derivatives from the task already)");
+  }
+  read_gains(r, root, r.require(ctl, "gains", "controller"), model, s);
   const YAML::Node nw = ctl["newton"];
   if (!nw.IsDefined()) return;
   const std::string np = "controller.newton";
