@@ -152,8 +152,11 @@ TEST(Lqr, PlanarDesignMeetsIssue11Targets) {
   EXPECT_NEAR(f.spectral_radius, loop_radius(s, d.gains), 1e-6);  // the written gains' radius
   EXPECT_LE(f.output_error_peak[x], 1e-3);
   EXPECT_LE(std::max(-f.input_min[F_L], f.input_max[F_L]), 10.0);
-  for (int i = 0; i < m.l(); ++i)
-    if (m.inputs()[i]->tension_only()) EXPECT_GE(f.input_min[i], 5.0) << m.input_names()[i];
+  for (int i = 0; i < m.l(); ++i) {
+    if (m.inputs()[i]->tension_only()) {
+      EXPECT_GE(f.input_min[i], 5.0) << m.input_names()[i];
+    }
+  }
   EXPECT_LE(f.noisy_input_peak[F_L], 0.5 * before.noisy_input_peak[F_L]);
   std::printf(
       "planar LQR: radius %.6f (defaults %.6f), x error from 3 s %.3f mm (%.3f), F_L %.2f .. %.2f "

@@ -5,6 +5,7 @@
 /// report says so (SPEC_SPATIAL: "a run that needs more must say so").
 
 #include <Eigen/Core>
+#include <cmath>
 #include <limits>
 #include <vector>
 
