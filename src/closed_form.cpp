@@ -1,6 +1,5 @@
 #include "underact/closed_form.hpp"
 
-#include <algorithm>
 #include <limits>
 #include <vector>
 
@@ -114,16 +113,7 @@ class DoublePendulumClimber final : public Trajectory {
       : path_(std::move(path)), m_su_(m_su), m_cc_(m_cc), g_(g), component_(component) {}
   Taylor expand(double t) const override { return of(t, false); }
   Taylor expand_left(double t) const override { return of(t, true); }
-  std::vector<double> breakpoints() const override {
-    std::vector<double> b;
-    for (const auto& p : path_) {
-      const auto v = p->breakpoints();
-      b.insert(b.end(), v.begin(), v.end());
-    }
-    std::sort(b.begin(), b.end());
-    b.erase(std::unique(b.begin(), b.end()), b.end());
-    return b;
-  }
+  std::vector<double> breakpoints() const override { return merged_breakpoints(path_); }
 
  private:
   Taylor of(double t, bool left) const {

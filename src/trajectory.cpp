@@ -7,7 +7,6 @@
 #include "underact/error.hpp"
 
 namespace underact {
-namespace {
 
 std::vector<double> merged_breakpoints(const std::vector<TrajectoryPtr>& parts) {
   std::vector<double> b;
@@ -19,6 +18,8 @@ std::vector<double> merged_breakpoints(const std::vector<TrajectoryPtr>& parts) 
   b.erase(std::unique(b.begin(), b.end()), b.end());
   return b;
 }
+
+namespace {
 
 class Constant final : public Trajectory {
  public:

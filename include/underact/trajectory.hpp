@@ -33,6 +33,9 @@ class Trajectory {
 
 using TrajectoryPtr = std::shared_ptr<const Trajectory>;
 
+/// The break points of all of `parts`, sorted, each once (for trajectories built from others).
+std::vector<double> merged_breakpoints(const std::vector<TrajectoryPtr>& parts);
+
 /// p = value.
 TrajectoryPtr constant(double value);
 /// p = value + slope (t - t0).
