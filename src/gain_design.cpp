@@ -54,14 +54,18 @@ void GainDesignSettings::validate() const {
         throw Error("weights must be positive and finite", "design.lqr");
 }
 
+Eigen::VectorXd GainDesignSettings::run_output_weights(int outputs) const {
+  return output_weights.size() ? output_weights : Eigen::VectorXd::Constant(outputs, 1e6);
+}
+
+Eigen::VectorXd GainDesignSettings::run_input_weights(int inputs) const {
+  return input_weights.size() ? input_weights : Eigen::VectorXd::Ones(inputs);
+}
+
 LqrWeights GainDesignSettings::lqr_weights(int outputs, int inputs) const {
   LqrWeights w;
-  w.outputs = lqr_output_weights.size() ? lqr_output_weights
-              : output_weights.size()   ? output_weights
-                                        : Eigen::VectorXd::Constant(outputs, 1e6);
-  w.inputs = lqr_input_weights.size() ? lqr_input_weights
-             : input_weights.size()   ? input_weights
-                                      : Eigen::VectorXd::Ones(inputs);
+  w.outputs = lqr_output_weights.size() ? lqr_output_weights : run_output_weights(outputs);
+  w.inputs = lqr_input_weights.size() ? lqr_input_weights : run_input_weights(inputs);
   w.rate_time = rate_time;
   w.regularisation = regularisation;
   return w;
@@ -127,8 +131,8 @@ GainDesigner::GainDesigner(const Model& plant_model, ControllerFactory make_cont
     auto c = make_(rest_, initial_gains);
     loop_ = linearise_sampled_loop(*c, sim, dt, t0);
   }
-  Wy_ = s_.output_weights.size() ? s_.output_weights : Eigen::VectorXd::Constant(no, 1e6);
-  Wu_ = s_.input_weights.size() ? s_.input_weights : Eigen::VectorXd::Ones(l);
+  Wy_ = s_.run_output_weights(no);
+  Wu_ = s_.run_input_weights(l);
   if (Wy_.size() != no) throw Error("needs one weight per servo output", "design.output_weights");
   if (Wu_.size() != l) throw Error("needs one weight per input", "design.input_weights");
   // The task's feedforward (measured = desired: no gain changes it), the inputs' reference.

@@ -91,8 +91,7 @@ void print_figures(const GainFigures& a, const GainFigures& b, const Model& m, d
 Eigen::VectorXd designer_input_weights(const io::ControlScenario& s) {
   if (s.design.method == GainMethod::Lqr)
     return s.design.lqr_weights(s.model->output_count(), s.model->l()).inputs;
-  return s.design.input_weights.size() ? s.design.input_weights
-                                       : Eigen::VectorXd::Ones(s.model->l());
+  return s.design.run_input_weights(s.model->l());
 }
 
 json figures_json(const GainFigures& f, const Model& m) {

@@ -57,8 +57,12 @@ struct GainDesignSettings {
   double settle_time = 3.0;      ///< s: the figures' output error peak counts from t0 + this
   int threads = 0;               ///< runs in parallel (0: all cores)
   void validate() const;
-  /// The LQR's weights for a model of `outputs` servo outputs and `inputs` inputs: W_y
-  /// (default 1/(1 mm)^2 each), W_u (default 1/(1 N)^2 each), rate_time, regularisation.
+  /// The runs' W_y for a model of `outputs` servo outputs (default 1/(1 mm)^2 each) and W_u for
+  /// `inputs` inputs (default 1/(1 N)^2 each).
+  Eigen::VectorXd run_output_weights(int outputs) const;
+  Eigen::VectorXd run_input_weights(int inputs) const;
+  /// The LQR's weights: design.lqr's where given, else the runs' above; rate_time,
+  /// regularisation.
   LqrWeights lqr_weights(int outputs, int inputs) const;
 };
 
