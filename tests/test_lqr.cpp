@@ -38,16 +38,6 @@ io::ControlScenario scenario(const char* file) {
   return io::load_control_scenario(test::example(file));
 }
 
-// The plant's part of a scenario's sampled loop at rest.
-SampledLoop plant_loop(const io::ControlScenario& s) {
-  const int n = s.model->n();
-  const Task rest = io::resting_task(s);
-  auto c =
-      io::make_solver(s, rest, {Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)}, s.dt);
-  Simulator plant(*s.model, s.plant);
-  return linearise_sampled_loop(*c, plant, s.dt, s.t_start);
-}
-
 double loop_radius(const io::ControlScenario& s, const Gains& g) {
   auto c = io::make_solver(s, io::resting_task(s), g, s.dt);
   Simulator plant(*s.model, s.plant);
@@ -108,7 +98,7 @@ TEST(Lqr, PrescribedDegreeOfStabilityBoundsTheRadius) {
 TEST(Lqr, StructuredGainRealisesTheStateFeedbackInTheWholeLoop) {
   for (const char* file : {"acroboter_planar.yaml", "acroboter_spatial_section6.yaml"}) {
     const io::ControlScenario s = scenario(file);
-    const SampledLoop L = plant_loop(s);
+    const SampledLoop L = io::resting_plant_loop(s);
     const LqrWeights w = s.design.lqr_weights(s.model->output_count(), s.model->l());
     Eigen::MatrixXd A, B;
     lqr_structure(L, s.model->output_matrix(), w, 0.99, A, B);

@@ -589,16 +589,21 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file, const st
 
 }  // namespace
 
-Gains lqr_gains(const ControlScenario& s) {
-  // The plant's part of the sampled loop at rest (the controller's model: the design knows no
-  // other); any gains give the same plant part.
+SampledLoop resting_plant_loop(const ControlScenario& s) {
+  // the controller's model as the plant: the design knows no other; any gains give the same
+  // plant part, zero ones the cheapest controller part
   const Model& model = *s.model;
-  const Task rest = resting_task(s);
   const int n = model.n();
-  auto ctrl =
-      make_solver(s, rest, {Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)}, s.dt);
+  auto ctrl = make_solver(s, resting_task(s),
+                          {Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)}, s.dt);
   Simulator plant(model, s.plant);
-  const SampledLoop loop = linearise_sampled_loop(*ctrl, plant, s.dt, s.t_start);
+  return linearise_sampled_loop(*ctrl, plant, s.dt, s.t_start);
+}
+
+Gains lqr_gains(const ControlScenario& s) {
+  const Model& model = *s.model;
+  const int n = model.n();
+  const SampledLoop loop = resting_plant_loop(s);
   Eigen::MatrixXd A, B;
   lqr_structure(loop, model.output_matrix(), s.design.lqr_weights(model.output_count(), model.l()),
                 s.design.spectral_radius, A, B);

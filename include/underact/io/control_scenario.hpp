@@ -11,6 +11,7 @@
 #include "underact/gain_design.hpp"
 #include "underact/input_limits.hpp"
 #include "underact/inverse_dynamics.hpp"
+#include "underact/sampled_loop.hpp"
 #include "underact/sweep.hpp"
 #include "underact/task.hpp"
 
@@ -60,6 +61,10 @@ struct ControlScenario {
   /// What `sweep` samples (the `sweep:` section).
   SweepSettings sweep;
 };
+
+/// The sampled loop of the scenario linearised about its resting reference (the stability
+/// outputs) with zero gains: its plant part Px, Pu, N is what the LQR designs on.
+SampledLoop resting_plant_loop(const ControlScenario& s);
 
 /// The LQR gains of the scenario (`controller.gains: lqr`): the sampled plant at rest about the
 /// stability outputs, the design: section's weights and spectral radius bound, mapped onto
