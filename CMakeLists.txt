@@ -54,6 +54,7 @@ add_library(underact
   src/analysis.cpp
   src/trajectory.cpp
   src/closed_form.cpp
+  src/closed_form_table.cpp
   src/pendulum.cpp
   src/task.cpp
   src/consistent_start.cpp
@@ -62,6 +63,8 @@ add_library(underact
   src/inverse_dynamics.cpp
   src/partitioned_inverse_dynamics.cpp
   src/full_inverse_dynamics.cpp
+  src/controller.cpp
+  src/runs.cpp
   src/feedforward.cpp
   src/closed_loop.cpp
   src/sampled_loop.cpp

@@ -4,6 +4,8 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
+#include "underact/simulator.hpp"
+
 namespace underact {
 
 Equilibrium static_equilibrium(const Model& model, const VecIn& q) {
@@ -60,6 +62,16 @@ Linearisation linearise(const Model& model, const VecIn& q0, const VecIn& u0,
   L.eigenvalues = es.eigenvalues();
   L.mode_shapes = L.N.cast<std::complex<double>>() * es.eigenvectors().topRows(d);
   return L;
+}
+
+RestAnalysis analyse_initial_rest(const Model& model) {
+  RestAnalysis r;
+  r.q = model.initial_positions();
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(model.n());
+  project_onto_constraints(model, 0.0, r.q, v);
+  r.equilibrium = static_equilibrium(model, r.q);
+  r.linearisation = linearise(model, r.q, r.equilibrium.u, r.equilibrium.lambda);
+  return r;
 }
 
 }  // namespace underact

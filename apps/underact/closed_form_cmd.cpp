@@ -7,6 +7,7 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "underact/closed_form_table.hpp"
 #include "underact/io/closed_form_scenario.hpp"
 #include "underact/io/csv.hpp"
 #include "underact/io/locate.hpp"
@@ -26,157 +27,31 @@ std::string fmt(double v) {
   return s.str();
 }
 
-// Corners of the path: every axis's breakpoints, with the smallest continuity order there.
-std::vector<double> path_corners(const PathTrajectories& p, int& continuity) {
-  std::vector<double> b;
-  continuity = kMaxDerivative;
-  for (const auto& axis : {p.x, p.y, p.z, p.h_cc}) {
-    const auto v = axis->breakpoints();
-    b.insert(b.end(), v.begin(), v.end());
-  }
-  std::sort(b.begin(), b.end());
-  b.erase(std::unique(b.begin(), b.end()), b.end());
-  for (double t : b)
-    for (const auto& axis : {p.x, p.y, p.z, p.h_cc})
-      continuity = std::min(continuity, axis->continuity_at(t));
-  return b;
-}
-
 struct RunOutcome {
   bool ok = true;
   std::string reason;
 };
 
-// Why a pendulum model has no solution at t: the geometry (checked first, as the solvers do)
-// or a cable that would have to push.
-std::string no_solution(const char* model, Status st, const PendulumPath& p, double g, double t) {
-  std::string why;
-  if (st == Status::InfeasibleGeometry) {
-    if (!(p.z.c[0] < 0.0))
-      why = "the swinging unit is not below the ceiling (z = " + fmt(p.z.c[0]) + " m >= 0)";
-    else if (!(p.h_cc.c[0] > 0.0))
-      why = "the cable connector is not above the swinging unit (h_cc = " + fmt(p.h_cc.c[0]) +
-            " m <= 0)";
-    else
-      why = "the cable connector is not below the ceiling (z + h_cc = " +
-            fmt(p.z.c[0] + p.h_cc.c[0]) + " m >= 0)";
-    return std::string(model) + " pendulum: an impossible geometry at t = " + fmt(t) + " s: " + why;
-  }
-  return std::string(model) + " pendulum: a cable would go slack at t = " + fmt(t) +
-         " s (required z'' + g = " + fmt(p.z.derivative(2) + g) + " m/s^2; cables only pull)";
-}
-
-// The closed-form table of one path variant; fills `v` with its figures.
-RunOutcome closed_form_table(const io::ClosedFormScenario& s, const PathTrajectories& path,
-                             const std::string& csv, nlohmann::json& v) {
-  io::CsvWriter w(csv, {"t",
-                        "p:x",
-                        "p:y",
-                        "p:z",
-                        "p:h_cc",
-                        "single:x_cu",
-                        "single:y_cu",
-                        "single:l",
-                        "single:F_c",
-                        "double:x_cc",
-                        "double:y_cc",
-                        "double:z_cc",
-                        "double:x_cu",
-                        "double:y_cu",
-                        "double:l1",
-                        "double:l2",
-                        "double:F_c1",
-                        "double:F_c2",
-                        "single:vx_cu",
-                        "single:vy_cu",
-                        "single:ax_cu",
-                        "single:ay_cu",
-                        "double:vx_cu",
-                        "double:vy_cu",
-                        "double:ax_cu",
-                        "double:ay_cu",
-                        "double:vx_cc",
-                        "double:ax_cc",
-                        "single:F_x",
-                        "double:F_x"});
-  double diff_x = 0, diff_y = 0, fc_min = 1e300, fc1_min = 1e300, fc2_min = 1e300;
-  const long n = std::lround((s.t_end - s.t_start) / s.dt);
-  for (long k = 0; k <= n; ++k) {
-    const double t = s.t_start + k * s.dt;
-    const PendulumPath p = path.at(t);
-    SinglePendulumSolution a;
-    DoublePendulumSolution d;
-    if (const Status st = solve_single_pendulum(p, s.m_su, s.g, a); st != Status::Ok)
-      return {false, no_solution("single", st, p, s.g, t)};
-    if (const Status st = solve_double_pendulum(p, s.m_su, s.m_cc, s.g, d); st != Status::Ok)
-      return {false, no_solution("double", st, p, s.g, t)};
-    w.row({t,
-           p.x.c[0],
-           p.y.c[0],
-           p.z.c[0],
-           p.h_cc.c[0],
-           a.x_cu.c[0],
-           a.y_cu.c[0],
-           a.l.c[0],
-           a.F_c.c[0],
-           d.x_cc.c[0],
-           d.y_cc.c[0],
-           d.z_cc.c[0],
-           d.x_cu.c[0],
-           d.y_cu.c[0],
-           d.l1.c[0],
-           d.l2.c[0],
-           d.F_c1.c[0],
-           d.F_c2.c[0],
-           a.x_cu.derivative(1),
-           a.y_cu.derivative(1),
-           a.x_cu.derivative(2),
-           a.y_cu.derivative(2),
-           d.x_cu.derivative(1),
-           d.y_cu.derivative(1),
-           d.x_cu.derivative(2),
-           d.y_cu.derivative(2),
-           d.x_cc.derivative(1),
-           d.x_cc.derivative(2),
-           a.F_x.c[0],
-           d.F_x.c[0]});
-    diff_x = std::max(diff_x, std::abs(a.x_cu.c[0] - d.x_cu.c[0]));
-    diff_y = std::max(diff_y, std::abs(a.y_cu.c[0] - d.y_cu.c[0]));
-    fc_min = std::min(fc_min, a.F_c.c[0]);
-    fc1_min = std::min(fc1_min, d.F_c1.c[0]);
-    fc2_min = std::min(fc2_min, d.F_c2.c[0]);
-  }
-  v["single_vs_double_x_cu_abs_max"] = diff_x;
-  v["single_vs_double_y_cu_abs_max"] = diff_y;
-  v["single_F_c_min"] = fc_min;
-  v["double_F_c1_min"] = fc1_min;
-  v["double_F_c2_min"] = fc2_min;
-
-  // Jumps of the climber's velocity and acceleration at the path's joins (left/right limits).
-  int continuity = 0;
-  const auto joins = path_corners(path, continuity);
-  double s_acc = 0, d_vel = 0, d_acc = 0;
-  for (double t : joins) {
-    SinglePendulumSolution al, ar;
-    DoublePendulumSolution dl, dr;
-    if (solve_single_pendulum(path.at(t, true), s.m_su, s.g, al) != Status::Ok ||
-        solve_single_pendulum(path.at(t, false), s.m_su, s.g, ar) != Status::Ok ||
-        solve_double_pendulum(path.at(t, true), s.m_su, s.m_cc, s.g, dl) != Status::Ok ||
-        solve_double_pendulum(path.at(t, false), s.m_su, s.m_cc, s.g, dr) != Status::Ok)
-      continue;
-    auto jump = [](const Taylor& l, const Taylor& r, int k) {
-      return std::abs(l.derivative(k) - r.derivative(k));
-    };
-    s_acc = std::max({s_acc, jump(al.x_cu, ar.x_cu, 2), jump(al.y_cu, ar.y_cu, 2)});
-    d_vel = std::max({d_vel, jump(dl.x_cu, dr.x_cu, 1), jump(dl.y_cu, dr.y_cu, 1)});
-    d_acc = std::max({d_acc, jump(dl.x_cu, dr.x_cu, 2), jump(dl.y_cu, dr.y_cu, 2)});
-  }
-  v["corners"] = joins.size();
-  v["path_continuity_at_corners"] =
-      joins.empty() ? nlohmann::json(nullptr) : nlohmann::json(continuity);
-  v["single_climber_acceleration_jump_max"] = s_acc;
-  v["double_climber_velocity_jump_max"] = d_vel;
-  v["double_climber_acceleration_jump_max"] = d_acc;
+// The closed-form table of one path variant (closed_form_table.hpp) to `csv`; its figures
+// into `v`.
+RunOutcome write_closed_form_table(const io::ClosedFormScenario& s, const PathTrajectories& path,
+                                   const std::string& csv, nlohmann::json& v) {
+  io::CsvRowSink rows(csv);
+  const ClosedFormTable r =
+      closed_form_table(path, {s.m_su, s.m_cc, s.g, s.t_start, s.t_end, s.dt}, &rows);
+  if (!r.ok) return {false, r.reason};
+  v["single_vs_double_x_cu_abs_max"] = r.single_vs_double_x_cu_abs_max;
+  v["single_vs_double_y_cu_abs_max"] = r.single_vs_double_y_cu_abs_max;
+  v["single_F_c_min"] = r.single_F_c_min;
+  v["double_F_c1_min"] = r.double_F_c1_min;
+  v["double_F_c2_min"] = r.double_F_c2_min;
+  v["corners"] = r.corners;
+  v["path_continuity_at_corners"] = r.path_continuity_at_corners < 0
+                                        ? nlohmann::json(nullptr)
+                                        : nlohmann::json(r.path_continuity_at_corners);
+  v["single_climber_acceleration_jump_max"] = r.single_climber_acceleration_jump_max;
+  v["double_climber_velocity_jump_max"] = r.double_climber_velocity_jump_max;
+  v["double_climber_acceleration_jump_max"] = r.double_climber_acceleration_jump_max;
   return {};
 }
 
@@ -244,7 +119,7 @@ int cmd_closed_form(const std::string& scenario, const std::string& out_dir) {
     const std::string key = s.shapes[i].empty() ? "path" : s.shapes[i];
     nlohmann::json v;
     const std::string csv = (fs::path(out_dir) / ("closed_form" + tag + ".csv")).string();
-    RunOutcome r = closed_form_table(s, s.paths[i], csv, v);
+    RunOutcome r = write_closed_form_table(s, s.paths[i], csv, v);
     std::cout << "wrote " << csv << "\n";
     if (!r.ok) {
       status = r.reason;

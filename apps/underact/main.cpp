@@ -21,6 +21,7 @@
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
 #include "underact/limits.hpp"
+#include "underact/runs.hpp"
 #include "underact/simulator.hpp"
 
 namespace fs = std::filesystem;
@@ -70,9 +71,8 @@ int cmd_check(const std::string& path) {
 
 int cmd_equilibrium(const std::string& path, const std::string& out_csv, double t_end, double dt) {
   const Model model = underact::io::load_model_file(path);
-  Eigen::VectorXd q = model.initial_positions(), v = Eigen::VectorXd::Zero(model.n());
-  underact::project_onto_constraints(model, 0.0, q, v);
-  const auto eq = underact::static_equilibrium(model, q);
+  const underact::RestAnalysis rest = underact::analyse_initial_rest(model);
+  const auto& eq = rest.equilibrium;
   std::cout << "static equilibrium at the initial configuration of '" << model.name() << "'\n";
   for (int k = 0; k < model.l(); ++k)
     std::cout << "  u:" << model.input_names()[k] << " = " << eq.u[k] << "\n";
@@ -83,7 +83,7 @@ int cmd_equilibrium(const std::string& path, const std::string& out_csv, double 
     std::cout << "  note: the equilibrium inputs are not unique (rank " << eq.rank
               << " < l + m = " << model.l() + model.m()
               << "); the minimum-norm solution is shown\n";
-  const auto lin = underact::linearise(model, q, eq.u, eq.lambda);
+  const auto& lin = rest.linearisation;
   std::cout << "open-loop eigenvalues with these inputs held constant (1/s):\n";
   for (int i = 0; i < lin.eigenvalues.size(); ++i)
     std::cout << "  " << lin.eigenvalues[i].real()
@@ -154,74 +154,22 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
   sim.reset(q0, v0, series.t.front(), true);
 
   underact::io::make_output_directory(o.out_dir);
-  const std::string csv = (fs::path(o.out_dir) / "timeseries.csv").string();
-  std::vector<std::string> header{"t"};
-  for (const auto& c : model.coordinate_names()) header.push_back("q:" + c);
-  for (const auto& c : model.coordinate_names()) header.push_back("v:" + c);
-  for (const auto& c : model.input_names()) header.push_back("u:" + c);
-  for (const auto& c : model.constraint_names()) header.push_back("lambda:" + c);
-  for (const auto& c : model.constraint_names()) header.push_back("phi:" + c);
-  for (const auto& c : model.outputs()) header.push_back("h:" + c.name);
-  header.push_back("status");
-  underact::io::CsvWriter w(csv, header);
-
-  Eigen::VectorXd phi(model.m()), h(model.output_count());
-  double phi_max = 0.0;
-  auto write_row = [&](int k, const std::string& status) {
-    std::vector<double> row{sim.t()};
-    for (int i = 0; i < model.n(); ++i) row.push_back(sim.q()[i]);
-    for (int i = 0; i < model.n(); ++i) row.push_back(sim.v()[i]);
-    for (int i = 0; i < model.l(); ++i) row.push_back(series.u(k, i));
-    for (int i = 0; i < model.m(); ++i) row.push_back(sim.lambda()[i]);
-    model.phi(sim.q(), sim.t(), phi);
-    for (int i = 0; i < model.m(); ++i) row.push_back(phi[i]);
-    if (model.m() > 0) phi_max = std::max(phi_max, phi.cwiseAbs().maxCoeff());
-    model.outputs(sim.q(), h);
-    for (int i = 0; i < model.output_count(); ++i) row.push_back(h[i]);
-    w.row(row, status);
-  };
-
-  std::string status = "ok", reason;
-  const size_t N = series.t.size();
-  int steps = 0;
-  for (size_t k = 0; k + 1 < N; ++k) {
-    if (k == 0) {
-      sim.refresh(series.u.row(0).transpose());  // multipliers at the start under u(t_0)
-      write_row(0, "ok");
-    }
-    const underact::Status st = sim.advance(series.u.row(static_cast<Eigen::Index>(k)).transpose(),
-                                            series.t[k + 1] - series.t[k]);
-    if (st != underact::Status::Ok) {
-      status = underact::to_string(st);
-      if (st == underact::Status::SlackCable) {
-        const int i = sim.report().slack_input;
-        reason = "cable '" + model.input_names()[i] + "' is given tension " +
-                 std::to_string(series.u(static_cast<Eigen::Index>(k), i)) +
-                 " N <= 0 at t = " + std::to_string(series.t[k]) + " s (" + o.inputs +
-                 " data row " + std::to_string(k + 1) + "): cables only pull";
-      } else {
-        reason = std::string("integration failed (") + status + ") on [" +
-                 std::to_string(series.t[k]) + ", " + std::to_string(series.t[k + 1]) + "] s";
-      }
-      break;
-    }
-    ++steps;
-    write_row(static_cast<int>(k + 1), "ok");
-  }
-
+  underact::io::CsvRowSink rows((fs::path(o.out_dir) / "timeseries.csv").string());
+  const underact::RunSummary r = underact::run_open_loop(sim, series, {{}, {}, &rows});
+  const bool ok = r.status == underact::Status::Ok;
   nlohmann::json j;
-  j["status"] = status;
-  if (!reason.empty()) j["reason"] = reason;
+  j["status"] = ok ? "ok" : underact::to_string(r.status);
+  if (!ok) j["reason"] = r.reason;
   j["model"] = model.name();
-  j["t_end"] = sim.t();
-  j["steps"] = steps;
-  j["constraint_violation_max"] = phi_max;
+  j["t_end"] = r.t_end;
+  j["steps"] = r.steps;
+  j["constraint_violation_max"] = r.constraint_violation_max;
   j["integrator"] = o.integrator;
   cli::write_json((fs::path(o.out_dir) / "summary.json").string(), j);
-  std::cout << "wrote " << csv << " (" << steps + 1 << " rows)\n"
-            << "  t_end = " << sim.t() << " s, max |phi| = " << phi_max << "\n";
-  if (status != "ok") {
-    std::cerr << "underact: run stopped: " << reason << "\n";
+  std::cout << "wrote " << rows.path() << " (" << rows.rows() << " rows)\n"
+            << "  t_end = " << r.t_end << " s, max |phi| = " << r.constraint_violation_max << "\n";
+  if (!ok) {
+    std::cerr << "underact: run stopped: " << r.reason << "\n";
     return 1;
   }
   return 0;

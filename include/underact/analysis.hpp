@@ -37,4 +37,14 @@ struct Linearisation {
 
 Linearisation linearise(const Model& model, const VecIn& q0, const VecIn& u0, const VecIn& lambda0);
 
+/// The model's initial configuration projected onto phi = 0, the inputs that hold it at rest,
+/// and the open-loop linearisation with them held constant (`underact equilibrium`).
+struct RestAnalysis {
+  Eigen::VectorXd q;  ///< the projected initial positions (n), m
+  Equilibrium equilibrium;
+  Linearisation linearisation;
+};
+/// Throws underact::Error if the initial positions cannot be projected onto the constraints.
+RestAnalysis analyse_initial_rest(const Model& model);
+
 }  // namespace underact

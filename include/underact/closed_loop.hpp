@@ -53,7 +53,7 @@ struct ClosedLoopOutcome {
 };
 
 /// Controller and plant side by side, with the workspace of the loop sized at construction
-/// (the controller, plant and task must outlive it).
+/// (the controller and the plant must outlive it; the task is copied).
 class ClosedLoop {
  public:
   ClosedLoop(InverseDynamicsSolver& controller, Simulator& plant, const Task& task, double dt,
@@ -67,7 +67,7 @@ class ClosedLoop {
  private:
   InverseDynamicsSolver& ctrl_;
   Simulator& plant_;
-  const Task& task_;
+  const Task task_;
   double dt_;
   ClosedLoopSettings s_;
   Eigen::VectorXd phi_, h_, p_, qm_, vm_, u_applied_, u_prev_;

@@ -113,6 +113,8 @@ class InverseDynamicsSolver : public NewtonSystem {
   const NewtonSettings& newton_settings() const { return settings_; }
   /// The controller's model.
   const Model& model() const { return model_; }
+  /// The controller's own copy of its task.
+  const Task& task() const { return task_; }
   /// Replaces the Newton settings (validated; throws underact::Error) and forgets the held
   /// Newton matrix.
   void set_newton_settings(const NewtonSettings& settings);
@@ -184,6 +186,10 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   /// underact::Error on inconsistent dimensions, a singular mass matrix, or bad settings.
   PartitionedInverseDynamics(const Model& model, const Task& task, const Gains& gains, double dt,
                              const NewtonSettings& settings = {}, const Discretisation& disc = {});
+  /// A temporary model would dangle: refused at compile time.
+  PartitionedInverseDynamics(const Model&& model, const Task& task, const Gains& gains, double dt,
+                             const NewtonSettings& settings = {},
+                             const Discretisation& disc = {}) = delete;
   void initialise(double t0) override;
   Status step(const VecIn& q_measured, const VecIn& v_measured) override;
   void residual(const VecIn& z, VecOut F) override;
@@ -236,6 +242,10 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   FullInverseDynamics(const Model& model, const Task& task, const Gains& gains, double dt,
                       const NewtonSettings& settings = {}, const Discretisation& disc = {},
                       ServoConstraints servo = ServoConstraints::Position);
+  /// A temporary model would dangle: refused at compile time.
+  FullInverseDynamics(const Model&& model, const Task& task, const Gains& gains, double dt,
+                      const NewtonSettings& settings = {}, const Discretisation& disc = {},
+                      ServoConstraints servo = ServoConstraints::Position) = delete;
   void initialise(double t0) override;
   Status step(const VecIn& q_measured, const VecIn& v_measured) override;
   void residual(const VecIn& z, VecOut F) override;

@@ -54,6 +54,8 @@ class Simulator {
  public:
   /// The model must outlive the simulator.
   explicit Simulator(const Model& model, const SimulatorSettings& settings = {});
+  /// A temporary model would dangle: refused at compile time.
+  explicit Simulator(const Model&& model, const SimulatorSettings& settings = {}) = delete;
 
   /// Sets the state at time t; with `project`, positions and velocities are first projected
   /// onto the constraint manifold (project_onto_constraints).

@@ -75,7 +75,7 @@ class Sweep {
   PlantFactory plant_of_;
   ControllerFactory make_;
   SimulatorSettings plant_;
-  const Task& task_;
+  const Task task_;  ///< copied: a temporary task cannot dangle
   double dt_, t0_;
   ClosedLoopSettings run_;
   Eigen::VectorXd offset_;

@@ -651,13 +651,24 @@ ControlScenario load_control_scenario_text(const std::string& text, const std::s
   return read_scenario(load_model_text(text, source), source, &text);
 }
 
+StabilityResult scenario_stability(const ControlScenario& s) {
+  auto ctrl = make_solver(s, resting_task(s), s.gains, s.dt);
+  Simulator plant(*s.plant_model, s.plant);
+  return analyse_stability(*ctrl, plant, s.dt, s.t_start);
+}
+
+ControllerSettings controller_settings(const ControlScenario& s) {
+  ControllerSettings c;
+  c.formulation = parse_formulation(s.formulation, "controller.formulation");
+  c.discretisation = s.discretisation;
+  c.servo_constraints = s.servo_constraints;
+  c.newton = s.newton;
+  return c;
+}
+
 std::unique_ptr<InverseDynamicsSolver> make_solver(const ControlScenario& s, const Task& task,
                                                    const Gains& gains, double dt) {
-  if (s.formulation == "full")
-    return std::make_unique<FullInverseDynamics>(*s.model, task, gains, dt, s.newton,
-                                                 s.discretisation, s.servo_constraints);
-  return std::make_unique<PartitionedInverseDynamics>(*s.model, task, gains, dt, s.newton,
-                                                      s.discretisation);
+  return make_controller(*s.model, task, gains, dt, controller_settings(s));
 }
 
 }  // namespace underact::io

@@ -76,6 +76,7 @@ InputSeries read_input_csv_text(const std::string& text, const std::string& path
     if (!seen[k]) throw Error("missing input column", model.input_names()[k], path, lineno);
 
   InputSeries s;
+  s.source = path;
   std::vector<std::vector<double>> rows;
   while (std::getline(in, line)) {
     ++lineno;
@@ -147,6 +148,19 @@ void CsvWriter::row(const std::vector<double>& values, const std::string& last) 
   for (size_t i = 0; i < values.size(); ++i) out_ << values[i] << ',';
   out_ << last << '\n';
   flush();
+}
+
+CsvRowSink::CsvRowSink(std::string path) : path_(std::move(path)) {}
+
+void CsvRowSink::begin(const std::vector<std::string>& columns) {
+  std::vector<std::string> header = columns;
+  header.push_back("status");
+  writer_ = std::make_unique<CsvWriter>(path_, header);
+}
+
+void CsvRowSink::row(const std::vector<double>& values, Status status) {
+  writer_->row(values, to_string(status));
+  ++rows_;
 }
 
 }  // namespace underact::io

@@ -8,10 +8,13 @@
 #include <string>
 
 #include "underact/closed_loop.hpp"
+#include "underact/controller.hpp"
 #include "underact/gain_design.hpp"
 #include "underact/input_limits.hpp"
 #include "underact/inverse_dynamics.hpp"
+#include "underact/runs.hpp"
 #include "underact/sampled_loop.hpp"
+#include "underact/stability.hpp"
 #include "underact/sweep.hpp"
 #include "underact/task.hpp"
 
@@ -43,17 +46,8 @@ struct ControlScenario {
   ClosedLoopSettings loop;
   /// `run.input_limits`: |u| bounds checked and reported at every step (the run goes on).
   std::vector<InputLimit> input_limits;
-  /// Closed-form reference of the climber coordinate (paper Fig. 5a): the double and single
-  /// pendulum models along the task's x, (y,) z, h_cc outputs. A spatial model's climber has
-  /// two coordinates (x and y) and the task a y output.
-  struct Reference {
-    bool enabled = false;
-    int climber = -1;               ///< coordinate index (x)
-    int climber_y = -1;             ///< coordinate index of the climber's y (-1: planar)
-    int x = -1, z = -1, h_cc = -1;  ///< output indices
-    int y = -1;                     ///< output index of y (-1: planar)
-    double m_su = 0.0, m_cc = 0.0, g = 9.81;
-  } reference;
+  /// Closed-form reference of the climber coordinate (paper Fig. 5a), `reference:`.
+  ClimberReference reference;
   /// Constant outputs of the resting reference for `stability` (default p(t_start)).
   Eigen::VectorXd stability_outputs;
   /// What `design-gains` asks for (the `design:` section).
@@ -91,7 +85,15 @@ Task resting_task(const ControlScenario& s);
 /// are allowed and not read). Throws underact::Error naming file, line and field.
 Gains load_gains_file(const std::string& path, int n);
 
-/// A solver of the scenario's formulation for the given task and gains.
+/// The sampled closed loop of the scenario linearised about its resting reference (the
+/// stability outputs) with the scenario's gains (`underact stability`).
+StabilityResult scenario_stability(const ControlScenario& s);
+
+/// The scenario's controller settings: formulation, discretisation, servo constraints, Newton.
+ControllerSettings controller_settings(const ControlScenario& s);
+
+/// A solver of the scenario's formulation for the given task and gains (make_controller with
+/// controller_settings(s)); the scenario's model must outlive it.
 std::unique_ptr<InverseDynamicsSolver> make_solver(const ControlScenario& s, const Task& task,
                                                    const Gains& gains, double dt);
 

@@ -4,18 +4,17 @@
 
 #include <Eigen/Core>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "underact/model.hpp"
+#include "underact/runs.hpp"
 
 namespace underact::io {
 
-/// Input time series: row k holds u(t_k), held constant until t_{k+1}.
-struct InputSeries {
-  std::vector<double> t;  ///< strictly increasing sample times, s
-  Eigen::MatrixXd u;      ///< rows = samples, columns = the model's inputs in model order
-};
+/// Input time series (runs.hpp); read_input_csv sets its source to the file's name.
+using underact::InputSeries;
 
 /// Reads a CSV with a header `t,<input>,...` naming every input of the model exactly once (in
 /// any order). Throws underact::Error naming the file, line and column on a wrong or missing
@@ -44,6 +43,22 @@ class CsvWriter {
   std::string path_;
   size_t columns_;
   std::ofstream out_;
+};
+
+/// A run's rows (runs.hpp) to a CSV file, the status of each instant as its last column
+/// `status`; the file is opened (truncated) when the run begins.
+class CsvRowSink final : public RowSink {
+ public:
+  explicit CsvRowSink(std::string path);
+  void begin(const std::vector<std::string>& columns) override;
+  void row(const std::vector<double>& values, Status status) override;
+  const std::string& path() const { return path_; }
+  long rows() const { return rows_; }
+
+ private:
+  std::string path_;
+  std::unique_ptr<CsvWriter> writer_;
+  long rows_ = 0;
 };
 
 }  // namespace underact::io
