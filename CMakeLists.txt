@@ -5,6 +5,7 @@ project(underact VERSION 0.1.0 DESCRIPTION "Computed-torque control of under-act
 # a project that pulls it in with add_subdirectory or FetchContent gets the library alone.
 option(UNDERACT_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(UNDERACT_BUILD_CLI "Build the underact command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(UNDERACT_BUILD_PYTHON "Build the Python module (pybind11, python3-dev)" ${PROJECT_IS_TOP_LEVEL})
 option(UNDERACT_BUILD_BENCHMARKS "Build the Google Benchmark targets in bench/" OFF)
 option(UNDERACT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UNDERACT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; sanitizers on)" OFF)
@@ -104,6 +105,10 @@ endif()
 if(UNDERACT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(UNDERACT_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(UNDERACT_BUILD_BENCHMARKS)

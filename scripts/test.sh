@@ -1,14 +1,19 @@
 #!/usr/bin/env bash
-# The README's test command: installs what is missing, builds the dev preset and runs the whole
-# test suite, then builds the asan preset (AddressSanitizer + UBSan) and runs the suite again
-# (all but the install test and the one long scenario labelled slow), then builds the libFuzzer
-# targets and runs each for 60 s (scripts/fuzz.sh; UNDERACT_FUZZ_SECONDS=0 skips them).
+# The README's test command: installs what is missing, then
+#  1. the plain CMake build with default options (Release, the tests, the CLI and the Python
+#     module, as a new user gets from `cmake -S . -B build`) and its whole test suite: the
+#     GoogleTest suites, the allocation fence (malloc counter), the CLI and hostile-input
+#     checks, pytest on the Python module, the install and add_subdirectory consumers;
+#  2. the asan preset (AddressSanitizer + UBSan, Eigen's allocation assertion on) and the suite
+#     again (all but the install test, the long scenarios labelled slow, and Python);
+#  3. the libFuzzer targets, 60 s each (scripts/fuzz.sh; UNDERACT_FUZZ_SECONDS=0 skips them).
+# The dev preset (RelWithDebInfo, Eigen's allocation hooks) is for working on the code.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
-cmake --preset dev
-cmake --build --preset dev
-ctest --preset dev
+cmake -S . -B build/default
+cmake --build build/default -j2
+ctest --test-dir build/default -j2 --output-on-failure
 if [ "${UNDERACT_SKIP_ASAN:-0}" != "1" ]; then
   cmake --preset asan
   cmake --build --preset asan

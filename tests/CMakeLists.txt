@@ -25,10 +25,11 @@ target_compile_definitions(underact_tests PRIVATE
   UNDERACT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(underact_tests DISCOVERY_TIMEOUT 60)
 
-# The allocation fence (a separate binary: it interposes malloc). It needs Eigen's allocation
-# hooks, EIGEN_RUNTIME_NO_MALLOC (UNDERACT_EIGEN_MALLOC_CHECK, on in the dev and asan presets);
-# a plain build with default options leaves it out and says so.
-if(UNDERACT_EIGEN_MALLOC_CHECK)
+# The allocation fence (a separate binary: it interposes malloc). It counts allocations with
+# its own malloc where there are no sanitizers (which bring their own allocator), and uses
+# Eigen's EIGEN_RUNTIME_NO_MALLOC assertion where UNDERACT_EIGEN_MALLOC_CHECK is on (the dev and
+# asan presets); a sanitizer build without the latter has no fence and leaves it out.
+if(UNDERACT_EIGEN_MALLOC_CHECK OR NOT UNDERACT_SANITIZE)
   add_executable(underact_alloc_tests test_allocation.cpp)
   target_link_libraries(underact_alloc_tests PRIVATE underact::underact GTest::gtest_main)
   target_compile_definitions(underact_alloc_tests PRIVATE
@@ -37,8 +38,8 @@ if(UNDERACT_EIGEN_MALLOC_CHECK)
     $<$<NOT:$<BOOL:${UNDERACT_SANITIZE}>>:UNDERACT_COUNT_MALLOC>)
   gtest_discover_tests(underact_alloc_tests DISCOVERY_TIMEOUT 60)
 else()
-  message(STATUS "underact: the allocation tests need -DUNDERACT_EIGEN_MALLOC_CHECK=ON "
-                 "(the dev preset); left out")
+  message(STATUS "underact: the allocation tests under the sanitizers need "
+                 "-DUNDERACT_EIGEN_MALLOC_CHECK=ON (the asan preset); left out")
 endif()
 
 # End-to-end checks of the command-line tool: exit code and message. Every command that writes

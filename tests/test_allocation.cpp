@@ -11,8 +11,8 @@
 #include "underact/closed_loop.hpp"
 #include "underact/io/scenario.hpp"
 
-#ifndef EIGEN_RUNTIME_NO_MALLOC
-#error "the allocation test needs EIGEN_RUNTIME_NO_MALLOC (UNDERACT_EIGEN_MALLOC_CHECK)"
+#if !defined(EIGEN_RUNTIME_NO_MALLOC) && !defined(UNDERACT_COUNT_MALLOC)
+#error "the allocation test needs the malloc counter or EIGEN_RUNTIME_NO_MALLOC"
 #endif
 
 namespace {
@@ -66,12 +66,16 @@ struct Fence {
     const char* trap = std::getenv("UNDERACT_ALLOC_TRAP");
     g_trap = trap && trap[0] == '1';
     g_allocations = 0;
+#ifdef EIGEN_RUNTIME_NO_MALLOC
     Eigen::internal::set_is_malloc_allowed(false);
+#endif
     g_counting = true;
   }
   ~Fence() {
     g_counting = false;
+#ifdef EIGEN_RUNTIME_NO_MALLOC
     Eigen::internal::set_is_malloc_allowed(true);
+#endif
   }
 };
 

@@ -36,7 +36,7 @@ struct RunOutcome {
 // into `v`.
 RunOutcome write_closed_form_table(const io::ClosedFormScenario& s, const PathTrajectories& path,
                                    const std::string& csv, nlohmann::json& v) {
-  io::CsvRowSink rows(csv);
+  io::CsvRowSink rows(csv, false);  // the table has no status column
   const ClosedFormTable r =
       closed_form_table(path, {s.m_su, s.m_cc, s.g, s.t_start, s.t_end, s.dt}, &rows);
   if (!r.ok) return {false, r.reason};

@@ -150,16 +150,20 @@ void CsvWriter::row(const std::vector<double>& values, const std::string& last) 
   flush();
 }
 
-CsvRowSink::CsvRowSink(std::string path) : path_(std::move(path)) {}
+CsvRowSink::CsvRowSink(std::string path, bool with_status)
+    : path_(std::move(path)), with_status_(with_status) {}
 
 void CsvRowSink::begin(const std::vector<std::string>& columns) {
   std::vector<std::string> header = columns;
-  header.push_back("status");
+  if (with_status_) header.push_back("status");
   writer_ = std::make_unique<CsvWriter>(path_, header);
 }
 
 void CsvRowSink::row(const std::vector<double>& values, Status status) {
-  writer_->row(values, to_string(status));
+  if (with_status_)
+    writer_->row(values, to_string(status));
+  else
+    writer_->row(values);
   ++rows_;
 }
 

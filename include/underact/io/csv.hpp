@@ -46,10 +46,11 @@ class CsvWriter {
 };
 
 /// A run's rows (runs.hpp) to a CSV file, the status of each instant as its last column
-/// `status`; the file is opened (truncated) when the run begins.
+/// `status` (unless `with_status` is false); the file is opened (truncated) when the run
+/// begins.
 class CsvRowSink final : public RowSink {
  public:
-  explicit CsvRowSink(std::string path);
+  explicit CsvRowSink(std::string path, bool with_status = true);
   void begin(const std::vector<std::string>& columns) override;
   void row(const std::vector<double>& values, Status status) override;
   const std::string& path() const { return path_; }
@@ -57,6 +58,7 @@ class CsvRowSink final : public RowSink {
 
  private:
   std::string path_;
+  bool with_status_;
   std::unique_ptr<CsvWriter> writer_;
   long rows_ = 0;
 };

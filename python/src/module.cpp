@@ -1,0 +1,61 @@
+// PYBIND11_MODULE(_underact): the error type, the models, the scenarios, controllers, plants
+// and runs (bind_*.cpp).
+#include "bindings.hpp"
+#include "underact/error.hpp"
+
+namespace underact::python {
+
+void TableSink::row(const std::vector<double>& values, Status status) {
+  values_.insert(values_.end(), values.begin(), values.end());
+  status_.push_back(to_string(status));
+}
+
+py::dict TableSink::to_python() const {
+  const auto cols = static_cast<py::ssize_t>(columns_.size());
+  const auto rows = static_cast<py::ssize_t>(status_.size());
+  py::array_t<double> data({rows, cols});
+  std::copy(values_.begin(), values_.end(), data.mutable_data());
+  py::dict d;
+  d["columns"] = columns_;
+  d["data"] = data;
+  d["status"] = status_;
+  return d;
+}
+
+py::object number_or_none(double v) {
+  return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none());
+}
+
+py::dict by_name(const Eigen::VectorXd& v, const std::vector<std::string>& names) {
+  py::dict d;
+  for (Eigen::Index k = 0; k < v.size(); ++k) d[py::str(names[size_t(k)])] = v[k];
+  return d;
+}
+
+void bind_errors(py::module_& m) {
+  // underact.Error (a ValueError) with the file, line and field of the message.
+  static py::exception<Error> type(m, "Error", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const Error& e) {
+      py::object err = py::reinterpret_borrow<py::object>(type.ptr())(e.what());
+      err.attr("file") = e.file();
+      err.attr("line") = e.line();
+      err.attr("field") = e.field();
+      err.attr("description") = e.description();
+      PyErr_SetObject(type.ptr(), err.ptr());
+    }
+  });
+}
+
+}  // namespace underact::python
+
+PYBIND11_MODULE(_underact, m) {
+  m.doc() =
+      "underact: inverse dynamics and computed-torque control of under-actuated multibody "
+      "systems in natural coordinates (the compiled core; use the package `underact`)";
+  underact::python::bind_errors(m);
+  underact::python::bind_model(m);
+  underact::python::bind_control(m);
+}

@@ -1,0 +1,216 @@
+"""The Python module against the command-line tool and the library's own loop.
+
+Run by ctest (python.pytest) with PYTHONPATH at the built package, UNDERACT_CLI the built
+`underact` and UNDERACT_ROOT the source tree.
+"""
+
+import csv
+import json
+import math
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import underact
+
+ROOT = os.environ.get("UNDERACT_ROOT", os.path.join(os.path.dirname(__file__), "..", ".."))
+CLI = os.environ.get("UNDERACT_CLI", os.path.join(ROOT, "build", "dev", "underact"))
+SECTION6 = os.path.join(ROOT, "examples", "acroboter_planar.yaml")
+
+
+def run_cli(tmp_path, *args):
+    env = dict(os.environ, UNDERACT_NO_PLOTS="1")
+    out = tmp_path / "out"
+    p = subprocess.run([CLI, *args, "-o", str(out)], env=env, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    return out
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]
+
+
+def same(a, b, what):
+    """Equal to round-off: both sides run the same library code on the same machine, and the
+    CLI writes 17 significant digits, so they should agree to the last bit; 4 ulp of slack
+    allows for nothing but the decimal round trip."""
+    if a is None or b is None:
+        assert a is None and b is None, what
+        return
+    assert math.isclose(a, b, rel_tol=4 * np.finfo(float).eps, abs_tol=1e-300), (what, a, b)
+
+
+def same_figures(py, cli, keys):
+    for k in keys:
+        if isinstance(cli[k], dict):
+            assert set(py[k]) == set(cli[k]), k
+            for name in cli[k]:
+                same(py[k][name], cli[k][name], f"{k}.{name}")
+        else:
+            same(py[k], cli[k], k)
+
+
+def test_section6_closed_loop_gives_the_cli_summary_and_table(tmp_path):
+    run = underact.simulate(SECTION6)
+    assert run.ok
+    out = run_cli(tmp_path, "simulate", SECTION6)
+    cli = json.load(open(out / "summary.json"))
+    assert run.summary["steps"] == cli["steps"] == 1200
+    same_figures(run.summary, cli, [
+        "t_end", "constraint_violation_max_after_1s", "cable_tension_min", "input_abs_max",
+        "output_error_abs_max", "output_error_abs_max_last_1s", "newton_iterations_median",
+        "newton_iterations_max", "newton_matrices_per_step"])
+    # every value of every row, but the wall-clock step times
+    header, rows = read_csv(out / "timeseries.csv")
+    assert header[:-1] == run.columns and header[-1] == "status"
+    assert [r[-1] for r in rows] == run.status
+    table = np.array([[float(x) for x in r[:-1]] for r in rows])
+    keep = [i for i, c in enumerate(run.columns) if c != "step_time_us"]
+    np.testing.assert_array_equal(table[:, keep], run.data[:, keep])
+    # the paper's Section 6 figures, as the README quotes them
+    assert run.summary["constraint_violation_max_after_1s"] < 1e-12
+    assert run.summary["cable_tension_min"] > 26.0
+
+
+def test_section6_feedforward_gives_the_cli_summary(tmp_path):
+    run = underact.inverse(SECTION6)
+    out = run_cli(tmp_path, "inverse", SECTION6)
+    cli = json.load(open(out / "summary.json"))
+    same_figures(run.summary, cli, [
+        "t_end", "steps", "cable_tension_min", "input_abs_max",
+        "climber_vs_single_pendulum_closed_form_abs_max",
+        "climber_vs_double_pendulum_closed_form_abs_max", "newton_condition_estimate_max"])
+    assert len(run) == 1201 and run.columns[0] == "t"
+
+
+def test_stability_gives_the_cli_spectral_radius(tmp_path):
+    py = underact.stability(underact.load_scenario(SECTION6))
+    out = run_cli(tmp_path, "stability", SECTION6)
+    cli = json.load(open(out / "stability.json"))
+    same(py["spectral_radius"], cli["spectral_radius"], "spectral_radius")
+    assert py["stable"] and py["eigenvalues"].dtype == complex
+
+
+def test_controller_stepped_from_python_matches_simulate():
+    """The loop of closed_loop.cpp written in Python: hold the input over a period, measure,
+    step. Same operations in the same order, so the same numbers to the last bit."""
+    sc = underact.load_scenario(SECTION6)
+    ref = underact.simulate(sc)
+    ctrl, plant = sc.controller(), sc.plant()
+    underact.start(ctrl, plant, sc.t_start, sc.initial_offset)
+    q_cols = [ref.columns.index("q:" + c) for c in sc.model.coordinates]
+    u_cols = [ref.columns.index("u:" + c) for c in sc.model.inputs]
+    np.testing.assert_array_equal(plant.q, ref.data[0, q_cols])
+    u = ctrl.u
+    steps = round((sc.t_end - sc.t_start) / sc.dt)
+    worst = 0.0
+    for k in range(1, steps + 1):
+        assert plant.advance(u, sc.dt) == "ok"
+        assert ctrl.step(plant.q, plant.v) == "ok"
+        u = ctrl.u
+        worst = max(worst, np.max(np.abs(plant.q - ref.data[k, q_cols])),
+                    np.max(np.abs(u - ref.data[k, u_cols])))
+    assert steps == len(ref) - 1
+    assert worst == 0.0
+
+
+def test_a_bad_file_raises_with_file_line_and_field(tmp_path):
+    bad = os.path.join(ROOT, "tests", "data", "bad", "negative_mass.yaml")
+    with pytest.raises(underact.Error) as e:
+        underact.load_model(bad)
+    assert e.value.file == bad and e.value.line == 6
+    assert e.value.field == "elements[0].mass" and "negative" in e.value.description
+    assert f"{bad}:6:" in str(e.value)
+    assert isinstance(e.value, ValueError)
+    # a scenario: the line of the offending field in the scenario's own text
+    text = open(SECTION6).read().replace("dt: 0.01", "dt: -0.01", 1)
+    assert "dt: -0.01" in text
+    path = tmp_path / "bad_dt.yaml"
+    path.write_text(text)
+    with pytest.raises(underact.Error) as e:
+        underact.load_scenario(str(path))
+    line = 1 + text.splitlines().index(next(l for l in text.splitlines() if "dt: -0.01" in l))
+    assert e.value.file == str(path) and e.value.line == line and e.value.field == "controller.dt"
+    with pytest.raises(underact.Error) as e:
+        underact.load_scenario_text(text, str(path))
+    assert e.value.line == line
+
+
+def test_model_built_in_code_runs_open_loop():
+    """A pendulum of 1 kg on a 1 m rod, built in code, released at rest from 0.6 rad: energy
+    is conserved to RK4's error, and the rod keeps its length (Baumgarte)."""
+    b = underact.ModelBuilder(2, "pendulum")
+    b.add_anchor("O", [0, 0]).add_point("P", ["x", "z"], 1.0).add_distance("rod", "O", "P", 1.0)
+    b.add_point_force("F", "P", [1, 0]).add_output("x", "x")
+    b.set_initial_position("x", math.sin(0.6)).set_initial_position("z", -math.cos(0.6))
+    m = b.build()
+    info = underact.check(m)
+    assert (info["n"], info["m"], info["l"], info["dof"], info["underactuation"]) == (2, 1, 1, 1, 0)
+    t = np.linspace(0, 2, 201)
+    run = underact.simulate_open(m, t, np.zeros((len(t), 1)), substeps=10)
+    assert run.ok and len(run) == 201
+    x, z, vx, vz = run["q:x"], run["q:z"], run["v:x"], run["v:z"]
+    energy = 0.5 * (vx**2 + vz**2) + 9.81 * z
+    assert np.max(np.abs(energy - energy[0])) < 1e-6
+    assert np.max(np.abs(np.hypot(x, z) - 1.0)) < 1e-9
+    assert run.summary["constraint_violation_max"] < 1e-9
+
+
+def test_a_slack_cable_stops_the_open_loop_and_keeps_the_rows():
+    m = underact.load_model(SECTION6)
+    eq = underact.equilibrium(m)
+    u = np.array([[eq["u"][k] for k in m.inputs]] * 50)
+    u[20:, m.inputs.index("F2")] = -1.0
+    run = underact.simulate_open(m, np.arange(50) * 0.01, u)
+    assert not run.ok and run.summary["status_code"] == "slack_cable"
+    assert "cable 'F2'" in run.summary["status"] and len(run) == 21
+
+
+def test_closed_form_tables(tmp_path):
+    path = os.path.join(ROOT, "examples", "pendulum_fig3.yaml")
+    runs = underact.closed_form(path)
+    out = run_cli(tmp_path, "closed-form", path)
+    cli = json.load(open(out / "summary.json"))
+    header, rows = read_csv(out / "closed_form.csv")
+    assert header == runs[0].columns
+    np.testing.assert_array_equal(np.array(rows, float), runs[0].data)
+    same(runs[0].summary["single_vs_double_x_cu_abs_max"],
+         cli["path"]["single_vs_double_x_cu_abs_max"], "single_vs_double")
+
+
+def test_sweep_draw_runs_like_the_cli(tmp_path):
+    sc = underact.load_scenario(SECTION6)
+    draws = underact.sweep_samples(sc, 3)
+    out = run_cli(tmp_path, "sweep", SECTION6, "--runs", "3", "--threads", "1")
+    header, rows = read_csv(out / "runs_scenario.csv")
+    for d, row in zip(draws, rows):
+        r = underact.sweep_run(sc, d["factors"], d["noise_seed"], d["delay"])
+        cli = dict(zip(header, row))
+        assert r["ok"] == (cli["ok"] == "1")
+        for name, v in r["output_error_peak"].items():
+            same(v, float(cli["error_peak:" + name]), name)
+
+
+def test_dask_example_runs_the_sweep_on_a_local_cluster():
+    """examples/python/dask_sweep.py's code on a LocalCluster of 2 workers: the same runs, in
+    the draws' order, as in this process (each run is deterministic in its draw)."""
+    import importlib.util
+
+    from dask.distributed import Client, LocalCluster
+
+    spec = importlib.util.spec_from_file_location(
+        "dask_sweep", os.path.join(ROOT, "examples", "python", "dask_sweep.py"))
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    text = open(SECTION6).read()
+    draws = underact.sweep_samples(underact.load_scenario_text(text, SECTION6), 6)
+    serial = example.run_chunk(text, SECTION6, draws)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        runs, seconds = example.sweep_on(client, text, SECTION6, draws, chunk=2)
+    assert runs == serial and seconds > 0
+    assert example.statistics(runs)["runs"] == 6

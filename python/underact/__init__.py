@@ -1,0 +1,121 @@
+"""underact: inverse dynamics and computed-torque control of under-actuated multibody systems
+modelled by natural coordinates (Zelei, Kovacs & Stepan 2011, the ACROBOTER platform).
+
+The compiled core is ``underact._underact``; this package adds the run results as numpy arrays
+with column names (a pandas DataFrame when pandas is installed).
+
+    import underact
+    sc = underact.load_scenario("examples/acroboter_planar.yaml")
+    run = underact.simulate(sc)          # the closed loop of `underact simulate`
+    run.summary["cable_tension_min"]     # the figures of summary.json (SI units)
+    run["q:x1"]                          # one column as a numpy array
+    run.frame()                          # every column as a pandas DataFrame
+
+Errors in files are raised as ``underact.Error`` (a ValueError) with ``file``, ``line`` and
+``field``.
+"""
+
+import numpy as _np
+
+from ._underact import (  # noqa: F401  (the public names of the core)
+    Controller,
+    Error,
+    Model,
+    ModelBuilder,
+    Plant,
+    Scenario,
+    check,
+    equilibrium,
+    load_model,
+    load_model_text,
+    load_scenario,
+    load_scenario_text,
+    stability,
+    start,
+    sweep_run,
+    sweep_samples,
+)
+from . import _underact
+
+__all__ = [
+    "Controller", "Error", "Model", "ModelBuilder", "Plant", "Run", "Scenario", "check",
+    "closed_form", "equilibrium", "inverse", "load_model", "load_model_text", "load_scenario",
+    "load_scenario_text", "simulate", "simulate_open", "stability", "start", "sweep_run",
+    "sweep_samples",
+]
+
+
+class Run:
+    """A run's table and summary.
+
+    ``columns``: the column names (as in the CLI's timeseries.csv: ``t``, ``q:<coordinate>``,
+    ``u:<input>`` ...); ``data``: a float array, one row per sampling instant; ``status``: the
+    status of each row ('ok' ...); ``summary``: the figures of the CLI's summary.json.
+    """
+
+    def __init__(self, raw):
+        table = raw["table"]
+        self.columns = list(table["columns"])
+        self.data = _np.asarray(table["data"])
+        self.status = list(table["status"])
+        self.summary = dict(raw["summary"])
+        self._index = {c: i for i, c in enumerate(self.columns)}
+
+    @property
+    def ok(self):
+        """True when the run reached its end."""
+        return self.summary.get("status") == "ok"
+
+    def __getitem__(self, column):
+        """One column by name, as a numpy array."""
+        try:
+            return self.data[:, self._index[column]]
+        except KeyError:
+            raise KeyError(f"no column '{column}' (columns: {', '.join(self.columns)})") from None
+
+    def __len__(self):
+        return self.data.shape[0]
+
+    def frame(self):
+        """The table as a pandas DataFrame with a ``status`` column (needs pandas)."""
+        import pandas as pd
+
+        df = pd.DataFrame(self.data, columns=self.columns)
+        df["status"] = self.status
+        return df
+
+    def __repr__(self):
+        return (f"<underact.Run {len(self)} rows x {len(self.columns)} columns, "
+                f"status {self.summary.get('status')!r}>")
+
+
+def _scenario(s):
+    return load_scenario(s) if isinstance(s, str) else s
+
+
+def inverse(scenario, dt=None, t_end=None):
+    """The feedforward (``underact inverse``): the controller stepped with the measurement equal
+    to its desired state. ``scenario``: a Scenario or a file name; ``dt``, ``t_end`` (s)
+    override the scenario's."""
+    return Run(_underact._inverse(_scenario(scenario), dt, t_end))
+
+
+def simulate(scenario):
+    """The closed loop of controller and plant (``underact simulate``)."""
+    return Run(_underact._simulate(_scenario(scenario)))
+
+
+def simulate_open(model, t, u, q0=None, v0=None, integrator="rk4", substeps=10):
+    """The plant under the input series ``u`` (rows: the sample times ``t``, columns: the
+    model's inputs), zero-order hold (``underact simulate-open``)."""
+    if isinstance(model, str):
+        model = load_model(model)
+    return Run(_underact._simulate_open(model, list(map(float, t)), _np.asarray(u, float), q0, v0,
+                                        integrator, substeps))
+
+
+def closed_form(scenario_file):
+    """The single and double pendulum closed forms along a closed-form scenario's path (the
+    table of ``underact closed-form``): one Run per path shape, its ``summary["shape"]``
+    naming it."""
+    return [Run(r) for r in _underact._closed_form(scenario_file)]
