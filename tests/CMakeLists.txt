@@ -188,3 +188,15 @@ if(EXISTS /usr/bin/python3)
     endif()
   endforeach()
 endif()
+
+# The README's C++ example: Section 6 built in code (no YAML), compared with the CLI's run of the
+# example file, figure by figure.
+add_executable(underact_example_section6 ${PROJECT_SOURCE_DIR}/examples/cpp/section6.cpp)
+target_link_libraries(underact_example_section6 PRIVATE underact::underact)
+target_compile_options(underact_example_section6 PRIVATE ${UNDERACT_WARNINGS})
+add_test(NAME examples.cpp_section6
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_cpp_example.py
+          $<TARGET_FILE:underact_example_section6> $<TARGET_FILE:underact_cli>
+          ${PROJECT_SOURCE_DIR}/examples/acroboter_planar.yaml ${CMAKE_CURRENT_BINARY_DIR}/cpp_example_out)
+set_tests_properties(examples.cpp_section6 PROPERTIES
+  PASS_REGULAR_EXPRESSION "the C\\+\\+ example equals the CLI's summary")
