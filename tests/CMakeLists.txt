@@ -16,6 +16,7 @@ add_executable(underact_tests
   test_discretisation.cpp
   test_gain_design.cpp
   test_lqr.cpp
+  test_runs.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})
