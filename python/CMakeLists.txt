@@ -15,7 +15,7 @@ endif()
 
 set(UNDERACT_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
 set(UNDERACT_PYTHON_INSTALL_DIR
-    "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
+    "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
     CACHE STRING "Where cmake --install puts the package underact (relative to the prefix)")
 
 pybind11_add_module(_underact MODULE src/module.cpp src/bind_model.cpp src/bind_control.cpp)
@@ -33,4 +33,12 @@ if(UNDERACT_BUILD_TESTS AND TARGET underact_cli)
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python.pytest PROPERTIES LABELS "python" TIMEOUT 900
     ENVIRONMENT "PYTHONPATH=${UNDERACT_PYTHON_DIR};UNDERACT_ROOT=${PROJECT_SOURCE_DIR};UNDERACT_CLI=$<TARGET_FILE:underact_cli>;UNDERACT_TEST_OUT=${PROJECT_BINARY_DIR}/python_test_out")
+endif()
+if(UNDERACT_BUILD_TESTS)
+  # cmake --install puts the package where UNDERACT_PYTHON_INSTALL_DIR says, importable there.
+  add_test(NAME install.python_module
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_check.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_BINARY_DIR}/python_install_work ${Python_EXECUTABLE} ${UNDERACT_PYTHON_INSTALL_DIR})
+  set_tests_properties(install.python_module PROPERTIES LABELS "install" TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "installed underact imported from .*/prefix/")
 endif()
