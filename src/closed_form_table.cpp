@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "underact/closed_form.hpp"
+#include "underact/simulator.hpp"
 
 namespace underact {
 
@@ -179,6 +180,49 @@ ClosedFormTable closed_form_table(const PathTrajectories& path, const ClosedForm
   v.double_F_c2_min = fc2_min;
   if (v.ok) corner_jumps(path, s, v);
   return v;
+}
+
+DrivenPendulumRun driven_pendulum_run(const PathTrajectories& path, PendulumModel model,
+                                      const ClosedFormGrid& s, const DrivenPlant& d,
+                                      RowSink* rows) {
+  const auto ff = pendulum_feedforward(model, path, s.m_su, s.m_cc, s.g);
+  const Model plant = driven_double_pendulum(ff, d.m_cu, d.m_cc, s.m_su, s.g, s.t_start);
+  SimulatorSettings st;
+  st.substeps = d.substeps;
+  Simulator sim(plant, st);
+  sim.reset(plant.initial_positions(), plant.initial_velocities(), s.t_start);
+  if (rows)
+    rows->begin({"t", "p:x", "p:y", "p:z", "q:xs", "q:ys", "q:zs", "deviation", "q:xu", "q:yu",
+                 "q:xc", "q:yc", "q:zc", "lambda:cable_1", "lambda:cable_2"});
+  Eigen::VectorXd h(3);
+  DrivenPendulumRun out;
+  out.cable_tension_min = 1e300;
+  const long n = std::lround((s.t_end - s.t_start) / s.dt);
+  for (long k = 0; k <= n; ++k) {
+    if (k > 0) {
+      const Status st2 = sim.advance(Eigen::VectorXd(0), s.dt);
+      if (st2 != Status::Ok) {
+        out.ok = false;
+        out.reason =
+            std::string("open-loop plant stopped at t = ") + fmt(sim.t()) + " s: " + to_string(st2);
+        break;
+      }
+    }
+    const double t = sim.t();
+    plant.outputs(sim.q(), h);
+    const Eigen::Vector3d p(path.x->value(t), path.y->value(t), path.z->value(t));
+    const double dev = (h - p).norm();
+    out.deviation_max = std::max(out.deviation_max, dev);
+    out.deviation_end = dev;
+    const auto& q = sim.q();
+    const auto& lam = sim.lambda();
+    out.cable_tension_min = std::min({out.cable_tension_min, lam[3], lam[4]});
+    if (rows)
+      rows->row({t, p[0], p[1], p[2], h[0], h[1], h[2], dev, q[0], q[1], q[3], q[4], q[5], lam[3],
+                 lam[4]},
+                Status::Ok);
+  }
+  return out;
 }
 
 }  // namespace underact

@@ -13,7 +13,6 @@
 #include "underact/io/locate.hpp"
 #include "underact/io/text_file.hpp"
 #include "underact/pendulum.hpp"
-#include "underact/simulator.hpp"
 
 namespace fs = std::filesystem;
 using namespace underact;
@@ -58,45 +57,15 @@ RunOutcome write_closed_form_table(const io::ClosedFormScenario& s, const PathTr
 // Open-loop run of the position-controlled double pendulum plant fed by one closed form.
 RunOutcome open_loop_run(const io::ClosedFormScenario& s, const PathTrajectories& path,
                          PendulumModel model, const std::string& csv, nlohmann::json& v) {
-  const auto ff = pendulum_feedforward(model, path, s.m_su, s.m_cc, s.g);
-  const Model plant =
-      driven_double_pendulum(ff, s.plant_m_cu, s.plant_m_cc, s.m_su, s.g, s.t_start);
-  SimulatorSettings st;
-  st.substeps = s.substeps;
-  Simulator sim(plant, st);
-  sim.reset(plant.initial_positions(), plant.initial_velocities(), s.t_start);
-  io::CsvWriter w(csv, {"t", "p:x", "p:y", "p:z", "q:xs", "q:ys", "q:zs", "deviation", "q:xu",
-                        "q:yu", "q:xc", "q:yc", "q:zc", "lambda:cable_1", "lambda:cable_2"});
-  Eigen::VectorXd h(3);
-  double dev_max = 0.0, dev_end = 0.0, tension_min = 1e300;
-  const long n = std::lround((s.t_end - s.t_start) / s.dt);
-  RunOutcome out;
-  for (long k = 0; k <= n; ++k) {
-    if (k > 0) {
-      const Status st2 = sim.advance(Eigen::VectorXd(0), s.dt);
-      if (st2 != Status::Ok) {
-        out = {false, std::string("open-loop plant stopped at t = ") + fmt(sim.t()) +
-                          " s: " + to_string(st2)};
-        break;
-      }
-    }
-    const double t = sim.t();
-    plant.outputs(sim.q(), h);
-    const Eigen::Vector3d d(path.x->value(t), path.y->value(t), path.z->value(t));
-    const double dev = (h - d).norm();
-    dev_max = std::max(dev_max, dev);
-    dev_end = dev;
-    const auto& q = sim.q();
-    const auto& lam = sim.lambda();
-    tension_min = std::min({tension_min, lam[3], lam[4]});
-    w.row(
-        {t, d[0], d[1], d[2], h[0], h[1], h[2], dev, q[0], q[1], q[3], q[4], q[5], lam[3], lam[4]});
-  }
-  v["deviation_max_m"] = dev_max;
-  v["deviation_end_m"] = dev_end;
-  v["cable_tension_min_N"] = tension_min;
-  if (!out.ok) v["status"] = out.reason;
-  return out;
+  io::CsvRowSink rows(csv, false);
+  const DrivenPendulumRun r =
+      driven_pendulum_run(path, model, {s.m_su, s.m_cc, s.g, s.t_start, s.t_end, s.dt},
+                          {s.plant_m_cu, s.plant_m_cc, s.substeps}, &rows);
+  v["deviation_max_m"] = r.deviation_max;
+  v["deviation_end_m"] = r.deviation_end;
+  v["cable_tension_min_N"] = r.cable_tension_min;
+  if (!r.ok) v["status"] = r.reason;
+  return {r.ok, r.reason};
 }
 
 }  // namespace

@@ -38,4 +38,25 @@ struct ClosedFormTable {
 ClosedFormTable closed_form_table(const PathTrajectories& path, const ClosedFormGrid& grid,
                                   RowSink* rows = nullptr);
 
+/// The Section 7 experiment's open-loop run: a double-pendulum plant whose climber and winches
+/// follow one closed form's trajectories (pendulum_feedforward, driven_double_pendulum) from
+/// t_start, sampled on the grid; how far the swinging unit strays from the path.
+struct DrivenPendulumRun {
+  bool ok = true;
+  std::string reason;              ///< why the plant stopped (empty: it reached t_end)
+  double deviation_max = 0.0;      ///< max |SU - path|, m
+  double deviation_end = 0.0;      ///< at the last instant, m
+  double cable_tension_min = 0.0;  ///< the least tension of the two cables, N
+};
+/// The plant's masses: the climber's (prescribed: only conditioning) and the connector's, kg.
+struct DrivenPlant {
+  double m_cu = 1.0, m_cc = 0.5;
+  int substeps = 10;  ///< RK4 steps per sampling period
+};
+/// Columns: t, p:x, p:y, p:z (the path), q:xs, q:ys, q:zs (the swinging unit), deviation, q:xu,
+/// q:yu (the climber), q:xc, q:yc, q:zc (the connector), lambda:cable_1, lambda:cable_2.
+DrivenPendulumRun driven_pendulum_run(const PathTrajectories& path, PendulumModel feedforward,
+                                      const ClosedFormGrid& grid, const DrivenPlant& plant,
+                                      RowSink* rows = nullptr);
+
 }  // namespace underact
