@@ -16,10 +16,17 @@ std::string Error::format(const std::string& what, const std::string& field,
   std::string s;
   if (!file.empty()) {
     s += file;
-    if (line > 0) s += ":" + std::to_string(line);
+    if (line > 0) {  // two appends: `":" + to_string` trips GCC 12's -Wrestrict (bug 105329)
+      s += ':';
+      s += std::to_string(line);
+    }
     s += ": ";
   }
-  if (!field.empty()) s += "field '" + field + "': ";
+  if (!field.empty()) {
+    s += "field '";
+    s += field;
+    s += "': ";
+  }
   s += what;
   return s;
 }

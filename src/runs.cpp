@@ -101,6 +101,48 @@ struct NewtonStatistics {
 
 }  // namespace
 
+std::vector<SummaryFigure> summary_figures(const RunSummary& r, const Model& model) {
+  std::vector<SummaryFigure> f;
+  auto add = [&](const char* name, double v) { f.push_back({name, v, {}, false}); };
+  auto count = [&](const char* name, long v) { f.push_back({name, double(v), {}, true}); };
+  auto named = [&](const char* name, const Eigen::VectorXd& v,
+                   const std::vector<std::string>& names) {
+    SummaryFigure x{name, kNaN, {}, false};
+    for (Eigen::Index k = 0; k < v.size(); ++k) x.by_name.emplace_back(names[size_t(k)], v[k]);
+    f.push_back(std::move(x));
+  };
+  std::vector<std::string> outputs;
+  for (const auto& o : model.outputs()) outputs.push_back(o.name);
+  add("t_end", r.t_end);
+  count("steps", r.steps);
+  named("input_abs_max", r.input_abs_max, model.input_names());
+  add("cable_tension_min", r.cable_tension_min);
+  if (r.kind == RunKind::OpenLoop) {
+    add("constraint_violation_max", r.constraint_violation_max);
+    return f;
+  }
+  if (r.kind == RunKind::Simulate) {
+    add("constraint_violation_max_after_1s", r.constraint_violation_max);
+    named("output_error_abs_max", r.output_error_abs_max, outputs);
+    named("output_error_abs_max_last_1s", r.output_error_abs_max_last_1s, outputs);
+  }
+  add("newton_iterations_median", r.newton_iterations_median);
+  add("newton_iterations_max", r.newton_iterations_max);
+  add("newton_matrices_per_step", r.newton_matrices_per_step);
+  count("newton_round_off_floor_steps", r.round_off_floor_steps);
+  add("step_time_median_us", r.step_time_median_us);
+  add("step_time_worst_us", r.step_time_worst_us);
+  if (r.kind == RunKind::Inverse) {
+    add("newton_condition_estimate_max", r.condition_max);
+    if (r.reference) {
+      add("climber_vs_single_pendulum_closed_form_abs_max", r.climber_vs_single);
+      add("climber_vs_double_pendulum_closed_form_abs_max", r.climber_vs_double);
+      count("climber_closed_form_undefined_rows", r.closed_form_undefined_rows);
+    }
+  }
+  return f;
+}
+
 bool climber_closed_form(const ClimberReference& r, const Task& task, double t,
                          ClimberClosedForm& c) {
   c = ClimberClosedForm{};
@@ -134,6 +176,8 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
     o.rows->begin(c);
   }
   RunSummary s;
+  s.kind = RunKind::Inverse;
+  s.reference = R.enabled;
   InputStatistics inputs(model, o.input_limits);
   NewtonStatistics newton;
   Eigen::VectorXd p(model.output_count());
@@ -216,6 +260,8 @@ RunSummary run_simulate(InverseDynamicsSolver& ctrl, Simulator& plant, double t0
     o.rows->begin(c);
   }
   RunSummary s;
+  s.kind = RunKind::Simulate;
+  s.reference = R.enabled;
   InputStatistics inputs(model, o.input_limits);
   NewtonStatistics newton;
   const int no = model.output_count();
@@ -272,6 +318,7 @@ RunSummary run_open_loop(Simulator& sim, const InputSeries& series, const RunOpt
     o.rows->begin(c);
   }
   RunSummary s;
+  s.kind = RunKind::OpenLoop;
   s.t_end = sim.t();
   InputStatistics inputs(model, o.input_limits);
   Eigen::VectorXd phi(model.m()), h(model.output_count()), u(model.l());

@@ -55,6 +55,20 @@ long checked_steps(double t0, double t1, double dt, const std::string& end_field
   return std::lround(rows - 1.0);
 }
 
+void add_figures(nlohmann::json& j, const underact::RunSummary& r, const underact::Model& model) {
+  using nlohmann::json;
+  auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  for (const underact::SummaryFigure& f : underact::summary_figures(r, model)) {
+    if (!f.by_name.empty()) {
+      json by;
+      for (const auto& [name, v] : f.by_name) by[name] = number(v);
+      j[f.name] = by;
+    } else {
+      j[f.name] = f.count ? json(long(f.value)) : number(f.value);
+    }
+  }
+}
+
 void write_json(const std::string& path, const nlohmann::json& j) {
   underact::io::write_text_file(path, j.dump(2) + "\n");
   std::cout << "wrote " << path << "\n";

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "underact/runs.hpp"
+
 namespace cli {
 
 /// Exit codes of the tool (docs/reliability.md).
@@ -26,6 +28,10 @@ long& max_rows();
 /// 0.1 ms in a grid too long), else `end_field`. Returns the number of steps (rows - 1).
 long checked_steps(double t0, double t1, double dt, const std::string& end_field,
                    const std::string& step_field);
+
+/// A run's figures (underact::summary_figures) into a summary: NaN as null, counts as integers,
+/// per-name figures as objects.
+void add_figures(nlohmann::json& j, const underact::RunSummary& r, const underact::Model& model);
 
 /// Writes a JSON object to `path` (checked: io::OutputError) and says so on stdout.
 void write_json(const std::string& path, const nlohmann::json& j);

@@ -21,26 +21,8 @@ using nlohmann::json;
 
 namespace {
 
-// A figure that may be undefined (NaN): null in the summary rather than a false number.
-json number_or_null(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
-
-json by_name(const Eigen::VectorXd& v, const std::vector<std::string>& names) {
-  json j;
-  for (Eigen::Index k = 0; k < v.size(); ++k) j[names[size_t(k)]] = v[k];
-  return j;
-}
-
-std::vector<std::string> output_names(const Model& m) {
-  std::vector<std::string> v;
-  for (const auto& o : m.outputs()) v.push_back(o.name);
-  return v;
-}
-
-// The summary.json keys that simulate and inverse share.
+// The summary.json of a run: what the scenario was, and the run's figures (runs.hpp).
 json run_json(const io::ControlScenario& s, const RunSummary& r, double dt) {
-  const Model& model = *s.model;
   json j;
   j["status"] = r.status == Status::Ok ? std::string("ok") : r.reason;
   j["status_code"] = to_string(r.status);
@@ -51,17 +33,8 @@ json run_json(const io::ControlScenario& s, const RunSummary& r, double dt) {
     j["servo_constraints"] =
         s.servo_constraints == ServoConstraints::Position ? "position" : "minimal_extension";
   j["dt"] = dt;
-  j["t_end"] = r.t_end;
-  j["steps"] = r.steps;
-  j["input_abs_max"] = by_name(r.input_abs_max, model.input_names());
-  j["cable_tension_min"] = number_or_null(r.cable_tension_min);
-  j["newton_iterations_median"] = r.newton_iterations_median;
-  j["newton_iterations_max"] = r.newton_iterations_max;
-  j["newton_matrices_per_step"] = r.newton_matrices_per_step;
   j["linear_solver"] = s.newton.linear_solver == LinearSolver::Sparse ? "sparse" : "dense";
-  j["newton_round_off_floor_steps"] = r.round_off_floor_steps;
-  j["step_time_median_us"] = r.step_time_median_us;
-  j["step_time_worst_us"] = r.step_time_worst_us;
+  cli::add_figures(j, r, *s.model);
   return j;
 }
 
@@ -126,10 +99,6 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
     const RunSummary r = run_simulate(*ctrl, plant, s.t_start, s.initial_offset, s.loop,
                                       {s.reference, s.input_limits, &rows});
     json j = run_json(s, r, s.dt);
-    j["constraint_violation_max_after_1s"] = r.constraint_violation_max;
-    j["output_error_abs_max"] = by_name(r.output_error_abs_max, output_names(model));
-    j["output_error_abs_max_last_1s"] =
-        by_name(r.output_error_abs_max_last_1s, output_names(model));
     j["units"] = "SI: m, s, N; step times in microseconds (wall clock, this machine)";
     finish(out_dir, rows, r, j, model);
     cli::run_plot_script("plot_fig5.py", {rows.path()});
@@ -167,13 +136,6 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir,
     io::CsvRowSink rows((fs::path(out_dir) / "timeseries.csv").string());
     const RunSummary r = run_inverse(*ctrl, s.t_start, t_end, {s.reference, s.input_limits, &rows});
     json j = run_json(s, r, dt);
-    j["newton_condition_estimate_max"] = number_or_null(r.condition_max);
-    if (s.reference.enabled) {
-      // null where the closed form was defined nowhere: no figure rather than a false 0
-      j["climber_vs_single_pendulum_closed_form_abs_max"] = number_or_null(r.climber_vs_single);
-      j["climber_vs_double_pendulum_closed_form_abs_max"] = number_or_null(r.climber_vs_double);
-      j["climber_closed_form_undefined_rows"] = r.closed_form_undefined_rows;
-    }
     finish(out_dir, rows, r, j, model);
     if (r.closed_form_undefined_rows > 0)
       std::cerr << "underact: note: the closed-form reference has no solution at "

@@ -161,10 +161,8 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
   j["status"] = ok ? "ok" : underact::to_string(r.status);
   if (!ok) j["reason"] = r.reason;
   j["model"] = model.name();
-  j["t_end"] = r.t_end;
-  j["steps"] = r.steps;
-  j["constraint_violation_max"] = r.constraint_violation_max;
   j["integrator"] = o.integrator;
+  cli::add_figures(j, r, model);
   cli::write_json((fs::path(o.out_dir) / "summary.json").string(), j);
   std::cout << "wrote " << rows.path() << " (" << rows.rows() << " rows)\n"
             << "  t_end = " << r.t_end << " s, max |phi| = " << r.constraint_violation_max << "\n";

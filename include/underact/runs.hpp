@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "underact/closed_loop.hpp"
@@ -57,9 +58,14 @@ struct RunOptions {
   RowSink* rows = nullptr;               ///< not owned; may be null
 };
 
+/// Which run a summary is of.
+enum class RunKind { Inverse, Simulate, OpenLoop };
+
 /// A run's figures (SI units: m, s, N; step times in microseconds of wall clock). Fields that a
 /// kind of run does not measure keep their defaults (NaN, empty).
 struct RunSummary {
+  RunKind kind = RunKind::Simulate;
+  bool reference = false;  ///< the climber's closed-form reference was evaluated
   Status status = Status::Ok;
   std::string reason;             ///< why the run stopped (empty: it reached its end)
   double t_end = 0.0;             ///< time reached, s
@@ -85,6 +91,18 @@ struct RunSummary {
   long closed_form_undefined_rows = 0;
   std::vector<InputLimitReport> input_limits;
 };
+
+/// One figure of a summary under its name in the CLI's summary.json (and the Python module's
+/// summary dict): a number (NaN where it is undefined: null, None), or one number per input or
+/// output name.
+struct SummaryFigure {
+  std::string name;
+  double value = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::pair<std::string, double>> by_name;  ///< non-empty: a figure per name
+  bool count = false;                                   ///< an integer (steps, rows)
+};
+/// The figures a run of its kind measures, named; `model` gives the input and output names.
+std::vector<SummaryFigure> summary_figures(const RunSummary& summary, const Model& model);
 
 /// The feedforward from t0 to t_end (steps: round((t_end - t0) / dt)): the controller
 /// initialised at t0 (throws underact::Error if that fails) and stepped with the measurement

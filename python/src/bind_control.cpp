@@ -58,7 +58,8 @@ SimulatorSettings plant_settings(const std::string& integrator, int substeps, do
   return s;
 }
 
-// The summary figures, under the keys of the CLI's summary.json.
+// The summary: what the scenario was, and the run's figures under the keys of the CLI's
+// summary.json (summary_figures).
 py::dict summary(const Scenario* s, const Model& model, const RunSummary& r) {
   py::dict d;
   d["status"] = r.status == Status::Ok ? std::string("ok") : r.reason;
@@ -68,16 +69,17 @@ py::dict summary(const Scenario* s, const Model& model, const RunSummary& r) {
     d["formulation"] = s->formulation;
     d["discretisation"] = s->discretisation.name();
   }
-  d["t_end"] = r.t_end;
-  d["steps"] = r.steps;
-  d["input_abs_max"] = by_name(r.input_abs_max, model.input_names());
-  d["cable_tension_min"] = number_or_none(r.cable_tension_min);
-  d["newton_iterations_median"] = r.newton_iterations_median;
-  d["newton_iterations_max"] = r.newton_iterations_max;
-  d["newton_matrices_per_step"] = r.newton_matrices_per_step;
-  d["newton_round_off_floor_steps"] = r.round_off_floor_steps;
-  d["step_time_median_us"] = r.step_time_median_us;
-  d["step_time_worst_us"] = r.step_time_worst_us;
+  for (const SummaryFigure& f : summary_figures(r, model)) {
+    if (!f.by_name.empty()) {
+      py::dict by;
+      for (const auto& [name, v] : f.by_name) by[py::str(name)] = number_or_none(v);
+      d[py::str(f.name)] = by;
+    } else if (f.count) {
+      d[py::str(f.name)] = static_cast<long>(f.value);
+    } else {
+      d[py::str(f.name)] = number_or_none(f.value);
+    }
+  }
   py::dict limits;
   for (const auto& l : r.input_limits) {
     py::dict e;
@@ -115,12 +117,6 @@ py::dict inverse(const ScenarioPtr& s, std::optional<double> dt_in,
   }
   py::dict d = summary(s.get(), *s->model, r);
   d["dt"] = dt;
-  d["newton_condition_estimate_max"] = number_or_none(r.condition_max);
-  if (s->reference.enabled) {
-    d["climber_vs_single_pendulum_closed_form_abs_max"] = number_or_none(r.climber_vs_single);
-    d["climber_vs_double_pendulum_closed_form_abs_max"] = number_or_none(r.climber_vs_double);
-    d["climber_closed_form_undefined_rows"] = r.closed_form_undefined_rows;
-  }
   return result(rows, d);
 }
 
@@ -136,10 +132,6 @@ py::dict simulate(const ScenarioPtr& s) {
   }
   py::dict d = summary(s.get(), *s->model, r);
   d["dt"] = s->dt;
-  d["constraint_violation_max_after_1s"] = r.constraint_violation_max;
-  d["output_error_abs_max"] = by_name(r.output_error_abs_max, output_names(*s->model));
-  d["output_error_abs_max_last_1s"] =
-      by_name(r.output_error_abs_max_last_1s, output_names(*s->model));
   return result(rows, d);
 }
 
@@ -166,7 +158,6 @@ py::dict simulate_open(const std::shared_ptr<Model>& model, const std::vector<do
   }
   py::dict d = summary(nullptr, *model, r);
   d["model"] = model->name();
-  d["constraint_violation_max"] = r.constraint_violation_max;
   return result(rows, d);
 }
 
