@@ -59,16 +59,16 @@ Model body_with_cables() {
   b.add_anchor("O", vec({0, 0}));
   b.add_point("P2", {"x2", "z2"}, 0.5);
   b.add_point("P3", {"x3", "z3"}).add_point("P4", {"x4", "z4"});
-  RigidBody2DSpec s;
-  s.name = "SU";
-  s.point_i = "P3";
-  s.point_j = "P4";
-  s.mass = 5.0;
-  s.length = 0.5;
-  s.cg_xi = 0.2;
-  s.cg_eta = 0.07;  // off the axis, so the rotation R enters the mass matrix
-  s.inertia = 0.12;
-  b.add_rigid_body_2d(s);
+  // cg_eta off the axis, so that the rotation R enters the mass matrix
+  b.add_rigid_body_2d({.name = "SU",
+                       .point_i = "P3",
+                       .point_j = "P4",
+                       .mass = 5.0,
+                       .cg_xi = 0.2,
+                       .cg_eta = 0.07,
+                       .inertia = 0.12,
+                       .length = 0.5,
+                       .constraint = ""});
   b.add_body_point("tip", "SU", 0.6, -0.15);
   b.set_initial_position("z2", -1.0)
       .set_initial_position("x3", -0.25)

@@ -91,7 +91,7 @@ TEST(Api, FactoryBuildsTheFormulationAndDiscretisationAsked) {
   ControllerSettings c;
   auto p = make_controller(*s.model, s.task, s.gains, s.dt, c);
   EXPECT_NE(dynamic_cast<PartitionedInverseDynamics*>(p.get()), nullptr);
-  EXPECT_EQ(p->discretisation().name(), "backward_euler");
+  EXPECT_STREQ(p->discretisation().name(), "backward_euler");
   c.formulation = Formulation::Full;
   c.discretisation = Discretisation::parse("bdf2", "test");
   auto f = make_controller(*s.model, s.task, s.gains, 0.005, c);

@@ -84,7 +84,10 @@ int cmd_sweep(const std::string& scenario, const std::string& out_dir, int runs,
     for (const std::string& f : gains_files) {
       std::string label = fs::path(f).stem().string();
       for (const auto& g : sets)
-        if (g.label == label) label += "_" + std::to_string(sets.size());
+        if (g.label == label) {  // two appends: "_" + to_string trips GCC 12's -Wrestrict
+          label += '_';
+          label += std::to_string(sets.size());
+        }
       sets.push_back({label, io::load_gains_file(f, model.n()), {}, {}});
     }
     const std::vector<SweepSample> samples = sample_sweep(s.sweep);
