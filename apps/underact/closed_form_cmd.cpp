@@ -19,13 +19,6 @@ using namespace underact;
 
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
-
 struct RunOutcome {
   bool ok = true;
   std::string reason;
@@ -103,8 +96,8 @@ int cmd_closed_form(const std::string& scenario, const std::string& out_dir) {
         nlohmann::json o;
         RunOutcome ro = open_loop_run(s, s.paths[i], m, ocsv, o);
         v["open_loop_feedforward_" + ff] = o;
-        std::cout << "wrote " << ocsv << " (max deviation "
-                  << fmt(o["deviation_max_m"].get<double>()) << " m)\n";
+        std::cout << "wrote " << ocsv << " (max deviation " << o["deviation_max_m"].get<double>()
+                  << " m)\n";  // 6 digits
         if (!ro.ok) status = ro.reason;
       }
     }

@@ -332,10 +332,10 @@ void bind_control(py::module_& m) {
                              [](const Controller& c) { return c.solver->report().iterations; })
       .def(
           "describe_failure",
-          [](const Controller& c, const std::string&) {
+          [](const Controller& c) {
             return describe_failure(*c.solver, c.solver->report().status);
           },
-          py::arg("status") = "");
+          "Why the last step failed, in words (after step() returned something other than 'ok')");
 
   py::class_<Plant>(m, "Plant", "The forward simulator of a model (Baumgarte-stabilised (51))")
       .def(py::init([](const std::shared_ptr<Model>& model, const std::string& integrator,
