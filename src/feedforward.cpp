@@ -42,6 +42,11 @@ FeedforwardRun run_feedforward(InverseDynamicsSolver& c, double t0, double t_end
   return r;
 }
 
+PendulumPath climber_path(const Task& task, int x, int y, int z, int h_cc, double t) {
+  return {task.outputs[x]->expand(t), y >= 0 ? task.outputs[y]->expand(t) : Taylor::constant(0.0),
+          task.outputs[z]->expand(t), task.outputs[h_cc]->expand(t)};
+}
+
 double climber_closed_form_error(const FeedforwardRun& run, const Task& task, int climber, int x,
                                  int z, int h_cc, double m_su, double m_cc, double g) {
   return climber_closed_form_error(run, task, climber, -1, x, -1, z, h_cc, m_su, m_cc, g);
@@ -53,11 +58,8 @@ double climber_closed_form_error(const FeedforwardRun& run, const Task& task, in
   double err = 0.0;
   for (size_t k = 0; k < run.t.size(); ++k) {
     const double t = run.t[k];
-    const PendulumPath p{task.outputs[x]->expand(t),
-                         y >= 0 ? task.outputs[y]->expand(t) : Taylor::constant(0.0),
-                         task.outputs[z]->expand(t), task.outputs[h_cc]->expand(t)};
     DoublePendulumSolution d;
-    if (solve_double_pendulum(p, m_su, m_cc, g, d) != Status::Ok)
+    if (solve_double_pendulum(climber_path(task, x, y, z, h_cc, t), m_su, m_cc, g, d) != Status::Ok)
       return std::numeric_limits<double>::quiet_NaN();
     const auto row = static_cast<Eigen::Index>(k);
     const double ex = run.q(row, climber_x) - d.x_cu.c[0];

@@ -41,6 +41,12 @@ int Model::coordinate_index(const std::string& name) const {
   return -1;
 }
 
+std::vector<std::string> Model::output_names() const {
+  std::vector<std::string> v;
+  for (const auto& o : outputs_) v.push_back(o.name);
+  return v;
+}
+
 int Model::input_index(const std::string& name) const {
   for (int i = 0; i < l(); ++i)
     if (input_names_[i] == name) return i;

@@ -6,6 +6,7 @@
 #include <initializer_list>
 
 #include "underact/closed_form.hpp"
+#include "underact/feedforward.hpp"
 
 namespace underact {
 
@@ -28,11 +29,6 @@ void append(std::vector<std::string>& a, const char* prefix, const std::vector<s
 }
 void append(std::vector<double>& a, const Eigen::VectorXd& b) {
   a.insert(a.end(), b.data(), b.data() + b.size());
-}
-std::vector<std::string> output_names(const Model& m) {
-  std::vector<std::string> v;
-  for (const auto& o : m.outputs()) v.push_back(o.name);
-  return v;
 }
 
 // The cf: columns of a reference, and their values.
@@ -111,8 +107,7 @@ std::vector<SummaryFigure> summary_figures(const RunSummary& r, const Model& mod
     for (Eigen::Index k = 0; k < v.size(); ++k) x.by_name.emplace_back(names[size_t(k)], v[k]);
     f.push_back(std::move(x));
   };
-  std::vector<std::string> outputs;
-  for (const auto& o : model.outputs()) outputs.push_back(o.name);
+  const std::vector<std::string> outputs = model.output_names();
   add("t_end", r.t_end);
   count("steps", r.steps);
   named("input_abs_max", r.input_abs_max, model.input_names());
@@ -146,9 +141,7 @@ std::vector<SummaryFigure> summary_figures(const RunSummary& r, const Model& mod
 bool climber_closed_form(const ClimberReference& r, const Task& task, double t,
                          ClimberClosedForm& c) {
   c = ClimberClosedForm{};
-  const PendulumPath p{task.outputs[r.x]->expand(t),
-                       r.y >= 0 ? task.outputs[r.y]->expand(t) : Taylor::constant(0.0),
-                       task.outputs[r.z]->expand(t), task.outputs[r.h_cc]->expand(t)};
+  const PendulumPath p = climber_path(task, r.x, r.y, r.z, r.h_cc, t);
   SinglePendulumSolution a;
   DoublePendulumSolution d;
   if (solve_single_pendulum(p, r.m_su, r.g, a) != Status::Ok ||
@@ -170,7 +163,7 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
     append(c, "vd:", model.coordinate_names());
     append(c, "u:", model.input_names());
     append(c, "lambda:", model.constraint_names());
-    append(c, "p:", output_names(model));
+    append(c, "p:", model.output_names());
     reference_columns(R, model, c);
     c.insert(c.end(), {"newton_iterations", "condition", "step_time_us"});
     o.rows->begin(c);
@@ -253,8 +246,8 @@ RunSummary run_simulate(InverseDynamicsSolver& ctrl, Simulator& plant, double t0
     append(c, "u:", model.input_names());
     append(c, "lambda:", model.constraint_names());
     append(c, "phi:", model.constraint_names());
-    append(c, "h:", output_names(model));
-    append(c, "p:", output_names(model));
+    append(c, "h:", model.output_names());
+    append(c, "p:", model.output_names());
     reference_columns(R, model, c);
     c.insert(c.end(), {"newton_iterations", "step_time_us"});
     o.rows->begin(c);
@@ -314,7 +307,7 @@ RunSummary run_open_loop(Simulator& sim, const InputSeries& series, const RunOpt
     append(c, "u:", model.input_names());
     append(c, "lambda:", model.constraint_names());
     append(c, "phi:", model.constraint_names());
-    append(c, "h:", output_names(model));
+    append(c, "h:", model.output_names());
     o.rows->begin(c);
   }
   RunSummary s;

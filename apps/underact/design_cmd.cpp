@@ -46,8 +46,7 @@ std::string per_input(const Eigen::VectorXd& v, const std::vector<std::string>& 
 
 // the figures of the scenario's gains and of the designed ones, side by side
 void print_figures(const GainFigures& a, const GainFigures& b, const Model& m, double settle) {
-  std::vector<std::string> outs;
-  for (const auto& o : m.outputs()) outs.push_back(o.name);
+  const std::vector<std::string> outs = m.output_names();
   const auto& ins = m.input_names();
   auto row = [](const char* what, const std::string& x, const std::string& y) {
     std::printf("  %-44s %-26s %s\n", what, x.c_str(), y.c_str());

@@ -115,8 +115,7 @@ int cmd_sweep(const std::string& scenario, const std::string& out_dir, int runs,
       std::printf("wrote %s (%d rows)\n", csv.c_str(), s.sweep.runs);
     }
     // the table
-    std::vector<std::string> outs;
-    for (const auto& o : model.outputs()) outs.push_back(o.name);
+    const std::vector<std::string> outs = model.output_names();
     std::printf(
         "\nsweep of '%s': %d runs; plant parameter errors %s; noise %g m, %g m/s; delay %s "
         "samples\n",

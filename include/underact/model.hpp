@@ -62,6 +62,8 @@ class Model {
   /// Names of the m constraint equations (an element with several rows gives name.0, name.1 ...).
   const std::vector<std::string>& constraint_names() const { return constraint_names_; }
   const std::vector<std::string>& input_names() const { return input_names_; }
+  /// Names of the servo outputs, in their order (outputs()[k].name).
+  std::vector<std::string> output_names() const;
   /// Index of a coordinate by name, -1 if absent.
   int coordinate_index(const std::string& name) const;
   /// Index of an input by name, -1 if absent.

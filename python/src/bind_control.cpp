@@ -19,12 +19,6 @@ std::shared_ptr<Model> mutable_model(const std::shared_ptr<const Model>& m) {
   return std::const_pointer_cast<Model>(m);
 }
 
-std::vector<std::string> output_names(const Model& m) {
-  std::vector<std::string> v;
-  for (const auto& o : m.outputs()) v.push_back(o.name);
-  return v;
-}
-
 // A controller with what it refers to: the scenario keeps its model alive.
 struct Controller {
   ScenarioPtr scenario;
@@ -247,7 +241,7 @@ py::dict sweep_run(const ScenarioPtr& s, const std::vector<double>& factors, uns
   d["status"] = to_string(r.status);
   d["reason"] = r.reason;
   d["t"] = r.t;
-  d["output_error_peak"] = by_name(r.output_error_peak, output_names(*s->model));
+  d["output_error_peak"] = by_name(r.output_error_peak, s->model->output_names());
   d["input_peak"] = by_name(r.input_peak, s->model->input_names());
   d["tension_min"] = number_or_none(r.tension_min);
   return d;

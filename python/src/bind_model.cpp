@@ -14,12 +14,6 @@ SpatialVector vec(const std::vector<double>& v) {
   return s;
 }
 
-std::vector<std::string> output_names(const Model& m) {
-  std::vector<std::string> v;
-  for (const auto& o : m.outputs()) v.push_back(o.name);
-  return v;
-}
-
 py::dict check(const Model& m) {
   py::dict d;
   d["name"] = m.name();
@@ -70,7 +64,7 @@ void bind_model(py::module_& m) {
       .def_property_readonly("coordinates", &Model::coordinate_names)
       .def_property_readonly("constraints", &Model::constraint_names)
       .def_property_readonly("inputs", &Model::input_names)
-      .def_property_readonly("outputs", [](const Model& x) { return output_names(x); })
+      .def_property_readonly("outputs", [](const Model& x) { return x.output_names(); })
       .def_property_readonly("mass_matrix", &Model::mass_matrix)
       .def_property_readonly("gravity_force", &Model::gravity_force)
       .def_property_readonly("initial_positions", &Model::initial_positions)
