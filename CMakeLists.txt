@@ -10,6 +10,16 @@ option(UNDERACT_BUILD_BENCHMARKS "Build the Google Benchmark targets in bench/" 
 option(UNDERACT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UNDERACT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; sanitizers on)" OFF)
 option(UNDERACT_EIGEN_MALLOC_CHECK "Define EIGEN_RUNTIME_NO_MALLOC (the allocation fence of the tests)" OFF)
+option(UNDERACT_CCACHE "Compile through ccache when it is installed and no launcher is set" ${PROJECT_IS_TOP_LEVEL})
+
+# ccache: rebuilds of an unchanged file, in this tree or a clone elsewhere (scripts/test.sh sets
+# CCACHE_BASEDIR), come from its cache.
+if(UNDERACT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(UNDERACT_CCACHE_PROGRAM ccache)
+  if(UNDERACT_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${UNDERACT_CCACHE_PROGRAM})
+  endif()
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -43,46 +53,46 @@ if(UNDERACT_BUILD_FUZZERS)
 endif()
 
 add_library(underact
-  src/error.cpp
-  src/linear_expr.cpp
-  src/model.cpp
-  src/elements.cpp
-  src/builder.cpp
-  src/builder_3d.cpp
-  src/body_inputs.cpp
-  src/model_checks.cpp
-  src/simulator.cpp
-  src/analysis.cpp
-  src/trajectory.cpp
-  src/closed_form.cpp
-  src/closed_form_table.cpp
-  src/pendulum.cpp
-  src/task.cpp
-  src/consistent_start.cpp
-  src/newton.cpp
-  src/discretisation.cpp
-  src/inverse_dynamics.cpp
-  src/partitioned_inverse_dynamics.cpp
-  src/full_inverse_dynamics.cpp
-  src/controller.cpp
-  src/runs.cpp
-  src/feedforward.cpp
-  src/closed_loop.cpp
-  src/sampled_loop.cpp
-  src/gain_design.cpp
-  src/lqr.cpp
-  src/parallel.cpp
-  src/sweep.cpp
-  src/stability.cpp
-  src/derivative_check.cpp
-  src/io/model_yaml.cpp
-  src/io/csv.cpp
-  src/io/yaml_reader.cpp
-  src/io/trajectory_yaml.cpp
-  src/io/text_file.cpp
+  src/core/error.cpp
+  src/core/parallel.cpp
+  src/model/body_inputs.cpp
+  src/model/builder.cpp
+  src/model/builder_3d.cpp
+  src/model/derivative_check.cpp
+  src/model/elements.cpp
+  src/model/linear_expr.cpp
+  src/model/model.cpp
+  src/model/model_checks.cpp
+  src/model/trajectory.cpp
+  src/dynamics/analysis.cpp
+  src/dynamics/simulator.cpp
+  src/control/closed_loop.cpp
+  src/control/consistent_start.cpp
+  src/control/controller.cpp
+  src/control/discretisation.cpp
+  src/control/full_inverse_dynamics.cpp
+  src/control/inverse_dynamics.cpp
+  src/control/newton.cpp
+  src/control/partitioned_inverse_dynamics.cpp
+  src/control/runs.cpp
+  src/control/sampled_loop.cpp
+  src/control/stability.cpp
+  src/control/task.cpp
+  src/design/gain_design.cpp
+  src/design/lqr.cpp
+  src/design/sweep.cpp
+  src/studies/closed_form.cpp
+  src/studies/closed_form_table.cpp
+  src/studies/feedforward.cpp
+  src/studies/pendulum.cpp
   src/io/closed_form_scenario.cpp
   src/io/control_scenario.cpp
+  src/io/csv.cpp
   src/io/locate.cpp
+  src/io/model_yaml.cpp
+  src/io/text_file.cpp
+  src/io/trajectory_yaml.cpp
+  src/io/yaml_reader.cpp
 )
 add_library(underact::underact ALIAS underact)
 target_include_directories(underact PUBLIC

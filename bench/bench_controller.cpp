@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "underact/closed_loop.hpp"
+#include "underact/control/closed_loop.hpp"
 #include "underact/io/scenario.hpp"
 
 using namespace underact;

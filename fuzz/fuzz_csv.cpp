@@ -1,6 +1,6 @@
 // Fuzz target: the input CSV reader, against the planar ACROBOTER model's inputs.
 #include "fuzz_common.hpp"
-#include "underact/error.hpp"
+#include "underact/core/error.hpp"
 #include "underact/io/csv.hpp"
 #include "underact/io/model_yaml.hpp"
 

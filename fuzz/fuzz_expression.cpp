@@ -5,8 +5,8 @@
 
 #include "fuzz_common.hpp"
 #include "io/yaml_reader.hpp"
-#include "underact/error.hpp"
-#include "underact/linear_expr.hpp"
+#include "underact/core/error.hpp"
+#include "underact/model/linear_expr.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;

@@ -1,6 +1,6 @@
 // Fuzz target: the model loader (YAML text -> validated Model).
 #include "fuzz_common.hpp"
-#include "underact/error.hpp"
+#include "underact/core/error.hpp"
 #include "underact/io/model_yaml.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -2,7 +2,7 @@
 // the closed-form one (odd); the rest is the file's text. `model:` references resolve inside a
 // directory that does not exist.
 #include "fuzz_common.hpp"
-#include "underact/error.hpp"
+#include "underact/core/error.hpp"
 #include "underact/io/closed_form_scenario.hpp"
 #include "underact/io/control_scenario.hpp"
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages underact needs, only those that are missing.
 set -euo pipefail
-pkgs=(cmake g++ make libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+pkgs=(cmake g++ make ccache libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
       libgtest-dev libbenchmark-dev python3-matplotlib python3-numpy
       python3-dev pybind11-dev python3-pytest python3-pandas python3-distributed
       clang-14 libclang-rt-14-dev libfuzzer-14-dev)

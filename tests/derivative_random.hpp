@@ -6,7 +6,7 @@
 #include <random>
 
 #include "helpers.hpp"
-#include "underact/derivative_check.hpp"
+#include "underact/model/derivative_check.hpp"
 
 namespace test {
 

@@ -4,7 +4,7 @@
 #include <random>
 #include <string>
 
-#include "underact/types.hpp"
+#include "underact/core/types.hpp"
 
 namespace test {
 

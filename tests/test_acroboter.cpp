@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "helpers.hpp"
-#include "underact/analysis.hpp"
+#include "underact/dynamics/analysis.hpp"
 #include "underact/io/model_yaml.hpp"
-#include "underact/simulator.hpp"
+#include "underact/dynamics/simulator.hpp"
 
 using namespace underact;
 

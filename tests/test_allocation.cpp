@@ -8,7 +8,7 @@
 #include <cstdlib>
 
 #include "helpers.hpp"
-#include "underact/closed_loop.hpp"
+#include "underact/control/closed_loop.hpp"
 #include "underact/io/scenario.hpp"
 
 #if !defined(EIGEN_RUNTIME_NO_MALLOC) && !defined(UNDERACT_COUNT_MALLOC)

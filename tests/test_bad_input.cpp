@@ -7,8 +7,8 @@
 #include <tuple>
 
 #include "helpers.hpp"
-#include "underact/builder.hpp"
-#include "underact/error.hpp"
+#include "underact/model/builder.hpp"
+#include "underact/core/error.hpp"
 #include "underact/io/control_scenario.hpp"
 #include "underact/io/csv.hpp"
 #include "underact/io/model_yaml.hpp"

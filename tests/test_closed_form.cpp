@@ -6,10 +6,10 @@
 #include <cmath>
 
 #include "helpers.hpp"
-#include "underact/closed_form.hpp"
+#include "underact/studies/closed_form.hpp"
 #include "underact/io/model_yaml.hpp"
-#include "underact/pendulum.hpp"
-#include "underact/simulator.hpp"
+#include "underact/studies/pendulum.hpp"
+#include "underact/dynamics/simulator.hpp"
 
 using namespace underact;
 

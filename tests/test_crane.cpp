@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
 #include "helpers.hpp"
-#include "underact/analysis.hpp"
+#include "underact/dynamics/analysis.hpp"
 #include "underact/io/model_yaml.hpp"
-#include "underact/simulator.hpp"
+#include "underact/dynamics/simulator.hpp"
 
 using namespace underact;
 

@@ -8,13 +8,13 @@
 #include <cmath>
 
 #include "helpers.hpp"
-#include "underact/closed_form.hpp"
-#include "underact/closed_loop.hpp"
-#include "underact/error.hpp"
-#include "underact/feedforward.hpp"
+#include "underact/studies/closed_form.hpp"
+#include "underact/control/closed_loop.hpp"
+#include "underact/core/error.hpp"
+#include "underact/studies/feedforward.hpp"
 #include "underact/io/scenario.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/stability.hpp"
+#include "underact/control/stability.hpp"
 
 using namespace underact;
 

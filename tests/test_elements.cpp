@@ -6,8 +6,8 @@
 
 #include "derivative_random.hpp"
 #include "helpers.hpp"
-#include "underact/builder.hpp"
-#include "underact/derivative_check.hpp"
+#include "underact/model/builder.hpp"
+#include "underact/model/derivative_check.hpp"
 #include "underact/io/model_yaml.hpp"
 
 using namespace underact;

@@ -6,13 +6,13 @@
 #include <stdexcept>
 #include <vector>
 
-#include "underact/error.hpp"
-#include "underact/gain_design.hpp"
+#include "underact/core/error.hpp"
+#include "underact/design/gain_design.hpp"
 #include "underact/io/control_scenario.hpp"
 #include "underact/io/model_yaml.hpp"
-#include "underact/parallel.hpp"
-#include "underact/stability.hpp"
-#include "underact/sweep.hpp"
+#include "underact/core/parallel.hpp"
+#include "underact/control/stability.hpp"
+#include "underact/design/sweep.hpp"
 
 using namespace underact;
 

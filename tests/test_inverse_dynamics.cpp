@@ -10,12 +10,12 @@
 
 #include "fleet.hpp"
 #include "helpers.hpp"
-#include "underact/closed_form.hpp"
-#include "underact/closed_loop.hpp"
-#include "underact/error.hpp"
+#include "underact/studies/closed_form.hpp"
+#include "underact/control/closed_loop.hpp"
+#include "underact/core/error.hpp"
 #include "underact/io/scenario.hpp"
-#include "underact/sampled_loop.hpp"
-#include "underact/stability.hpp"
+#include "underact/control/sampled_loop.hpp"
+#include "underact/control/stability.hpp"
 
 using namespace underact;
 

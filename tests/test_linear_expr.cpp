@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "underact/builder.hpp"
-#include "underact/error.hpp"
-#include "underact/linear_expr.hpp"
+#include "underact/model/builder.hpp"
+#include "underact/core/error.hpp"
+#include "underact/model/linear_expr.hpp"
 
 using namespace underact;
 

@@ -9,13 +9,13 @@
 #include <random>
 
 #include "helpers.hpp"
-#include "underact/closed_loop.hpp"
-#include "underact/error.hpp"
-#include "underact/gain_design.hpp"
+#include "underact/control/closed_loop.hpp"
+#include "underact/core/error.hpp"
+#include "underact/design/gain_design.hpp"
 #include "underact/io/control_scenario.hpp"
-#include "underact/lqr.hpp"
-#include "underact/sampled_loop.hpp"
-#include "underact/stability.hpp"
+#include "underact/design/lqr.hpp"
+#include "underact/control/sampled_loop.hpp"
+#include "underact/control/stability.hpp"
 
 using namespace underact;
 

@@ -7,10 +7,10 @@
 #include <utility>
 
 #include "helpers.hpp"
-#include "underact/controller.hpp"
-#include "underact/error.hpp"
+#include "underact/control/controller.hpp"
+#include "underact/core/error.hpp"
 #include "underact/io/control_scenario.hpp"
-#include "underact/runs.hpp"
+#include "underact/control/runs.hpp"
 
 using namespace underact;
 

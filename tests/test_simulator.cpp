@@ -6,9 +6,9 @@
 #include <numbers>
 
 #include "helpers.hpp"
-#include "underact/builder.hpp"
-#include "underact/error.hpp"
-#include "underact/simulator.hpp"
+#include "underact/model/builder.hpp"
+#include "underact/core/error.hpp"
+#include "underact/dynamics/simulator.hpp"
 
 using namespace underact;
 using test::vec;

@@ -11,10 +11,10 @@
 
 #include "derivative_random.hpp"
 #include "helpers.hpp"
-#include "underact/analysis.hpp"
-#include "underact/builder.hpp"
+#include "underact/dynamics/analysis.hpp"
+#include "underact/model/builder.hpp"
 #include "underact/io/model_yaml.hpp"
-#include "underact/simulator.hpp"
+#include "underact/dynamics/simulator.hpp"
 
 using namespace underact;
 using test::check_random;

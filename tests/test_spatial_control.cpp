@@ -6,10 +6,10 @@
 #include <cmath>
 
 #include "helpers.hpp"
-#include "underact/closed_form.hpp"
-#include "underact/closed_loop.hpp"
-#include "underact/feedforward.hpp"
-#include "underact/input_limits.hpp"
+#include "underact/studies/closed_form.hpp"
+#include "underact/control/closed_loop.hpp"
+#include "underact/studies/feedforward.hpp"
+#include "underact/control/actuator_limits.hpp"
 #include "underact/io/scenario.hpp"
 
 using namespace underact;

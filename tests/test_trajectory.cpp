@@ -6,8 +6,8 @@
 #include <numbers>
 #include <random>
 
-#include "underact/error.hpp"
-#include "underact/trajectory.hpp"
+#include "underact/core/error.hpp"
+#include "underact/model/trajectory.hpp"
 
 using namespace underact;
 

@@ -13,8 +13,8 @@
 #include <iostream>
 #include <string>
 
-#include "underact/error.hpp"
-#include "underact/feedforward.hpp"
+#include "underact/core/error.hpp"
+#include "underact/studies/feedforward.hpp"
 #include "underact/io/scenario.hpp"
 #include "underact/io/text_file.hpp"
 

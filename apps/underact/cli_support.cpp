@@ -13,9 +13,9 @@
 #include <iostream>
 #include <thread>
 
-#include "underact/error.hpp"
+#include "underact/core/error.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/limits.hpp"
+#include "underact/core/resource_limits.hpp"
 
 extern char** environ;
 

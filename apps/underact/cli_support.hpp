@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "underact/runs.hpp"
+#include "underact/control/runs.hpp"
 
 namespace cli {
 

@@ -7,12 +7,12 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "underact/closed_form_table.hpp"
+#include "underact/studies/closed_form_table.hpp"
 #include "underact/io/closed_form_scenario.hpp"
 #include "underact/io/csv.hpp"
 #include "underact/io/locate.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/pendulum.hpp"
+#include "underact/studies/pendulum.hpp"
 
 namespace fs = std::filesystem;
 using namespace underact;

@@ -7,13 +7,13 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "underact/closed_loop.hpp"
+#include "underact/control/closed_loop.hpp"
 #include "underact/io/control_scenario.hpp"
 #include "underact/io/csv.hpp"
 #include "underact/io/locate.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/runs.hpp"
-#include "underact/stability.hpp"
+#include "underact/control/runs.hpp"
+#include "underact/control/stability.hpp"
 
 namespace fs = std::filesystem;
 using namespace underact;

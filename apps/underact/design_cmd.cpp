@@ -14,11 +14,11 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "underact/gain_design.hpp"
+#include "underact/design/gain_design.hpp"
 #include "underact/io/control_scenario.hpp"
 #include "underact/io/locate.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/stability.hpp"
+#include "underact/control/stability.hpp"
 
 namespace fs = std::filesystem;
 using namespace underact;

@@ -15,14 +15,14 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "underact/analysis.hpp"
-#include "underact/error.hpp"
+#include "underact/dynamics/analysis.hpp"
+#include "underact/core/error.hpp"
 #include "underact/io/csv.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/limits.hpp"
-#include "underact/runs.hpp"
-#include "underact/simulator.hpp"
+#include "underact/core/resource_limits.hpp"
+#include "underact/control/runs.hpp"
+#include "underact/dynamics/simulator.hpp"
 
 namespace fs = std::filesystem;
 using underact::Error;

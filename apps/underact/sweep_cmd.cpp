@@ -17,8 +17,8 @@
 #include "underact/io/locate.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/parallel.hpp"
-#include "underact/sweep.hpp"
+#include "underact/core/parallel.hpp"
+#include "underact/design/sweep.hpp"
 
 namespace fs = std::filesystem;
 using namespace underact;

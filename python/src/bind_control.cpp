@@ -1,12 +1,12 @@
 // Scenarios, controllers and plants to step from Python, and the runs of the tool: inverse,
 // simulate, simulate_open, stability, closed_form, and one sweep draw at a time.
 #include "bindings.hpp"
-#include "underact/closed_form_table.hpp"
-#include "underact/controller.hpp"
-#include "underact/error.hpp"
+#include "underact/studies/closed_form_table.hpp"
+#include "underact/control/controller.hpp"
+#include "underact/core/error.hpp"
 #include "underact/io/closed_form_scenario.hpp"
 #include "underact/io/control_scenario.hpp"
-#include "underact/sweep.hpp"
+#include "underact/design/sweep.hpp"
 
 namespace underact::python {
 

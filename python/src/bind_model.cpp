@@ -1,7 +1,7 @@
 // Models: loading from a file or a string, building in code, check and equilibrium.
 #include "bindings.hpp"
-#include "underact/analysis.hpp"
-#include "underact/builder.hpp"
+#include "underact/dynamics/analysis.hpp"
+#include "underact/model/builder.hpp"
 #include "underact/io/model_yaml.hpp"
 
 namespace underact::python {

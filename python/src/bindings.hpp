@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "underact/runs.hpp"
+#include "underact/control/runs.hpp"
 
 namespace underact::python {
 

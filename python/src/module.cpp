@@ -1,7 +1,7 @@
 // PYBIND11_MODULE(_underact): the error type, the models, the scenarios, controllers, plants
 // and runs (bind_*.cpp).
 #include "bindings.hpp"
-#include "underact/error.hpp"
+#include "underact/core/error.hpp"
 
 namespace underact::python {
 

@@ -4,7 +4,7 @@
 
 #include "trajectory_yaml.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/limits.hpp"
+#include "underact/core/resource_limits.hpp"
 #include "yaml_reader.hpp"
 
 namespace underact::io {

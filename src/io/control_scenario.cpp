@@ -8,9 +8,9 @@
 #include "trajectory_yaml.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/limits.hpp"
-#include "underact/linear_expr.hpp"
-#include "underact/sampled_loop.hpp"
+#include "underact/core/resource_limits.hpp"
+#include "underact/model/linear_expr.hpp"
+#include "underact/control/sampled_loop.hpp"
 #include "yaml_reader.hpp"
 
 namespace underact::io {

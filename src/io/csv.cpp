@@ -5,9 +5,9 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "underact/error.hpp"
+#include "underact/core/error.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/limits.hpp"
+#include "underact/core/resource_limits.hpp"
 
 namespace underact::io {
 namespace {

@@ -3,7 +3,7 @@
 #include <set>
 #include <string>
 
-#include "underact/model.hpp"
+#include "underact/model/model.hpp"
 #include "yaml_reader.hpp"
 
 namespace underact::io {

@@ -8,9 +8,9 @@
 
 #include "model_document.hpp"
 #include "trajectory_yaml.hpp"
-#include "underact/builder.hpp"
+#include "underact/model/builder.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/limits.hpp"
+#include "underact/core/resource_limits.hpp"
 
 namespace underact::io {
 namespace {

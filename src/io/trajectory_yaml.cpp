@@ -1,7 +1,7 @@
 #include "trajectory_yaml.hpp"
 
-#include "underact/closed_form.hpp"
-#include "underact/limits.hpp"
+#include "underact/studies/closed_form.hpp"
+#include "underact/core/resource_limits.hpp"
 
 namespace underact::io {
 namespace {

@@ -2,7 +2,7 @@
 // Private: trajectories from YAML nodes (grammar in docs/scenario_format.md).
 #include <string>
 
-#include "underact/trajectory.hpp"
+#include "underact/model/trajectory.hpp"
 #include "yaml_reader.hpp"
 
 namespace underact::io {

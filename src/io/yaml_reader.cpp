@@ -9,7 +9,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "underact/limits.hpp"
+#include "underact/core/resource_limits.hpp"
 
 namespace underact::io {
 namespace {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "underact/error.hpp"
+#include "underact/core/error.hpp"
 
 namespace underact::io {
 

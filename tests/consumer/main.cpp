@@ -1,5 +1,5 @@
 // Builds a simple pendulum with the installed library and checks its dimensions.
-#include <underact/builder.hpp>
+#include <underact/model/builder.hpp>
 
 int main() {
   underact::ModelBuilder b(2, "pendulum");

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "underact/pendulum.hpp"
+#include "underact/studies/pendulum.hpp"
 
 namespace underact::io {
 

@@ -7,16 +7,16 @@
 #include <memory>
 #include <string>
 
-#include "underact/closed_loop.hpp"
-#include "underact/controller.hpp"
-#include "underact/gain_design.hpp"
-#include "underact/input_limits.hpp"
-#include "underact/inverse_dynamics.hpp"
-#include "underact/runs.hpp"
-#include "underact/sampled_loop.hpp"
-#include "underact/stability.hpp"
-#include "underact/sweep.hpp"
-#include "underact/task.hpp"
+#include "underact/control/closed_loop.hpp"
+#include "underact/control/controller.hpp"
+#include "underact/design/gain_design.hpp"
+#include "underact/control/actuator_limits.hpp"
+#include "underact/control/inverse_dynamics.hpp"
+#include "underact/control/runs.hpp"
+#include "underact/control/sampled_loop.hpp"
+#include "underact/control/stability.hpp"
+#include "underact/design/sweep.hpp"
+#include "underact/control/task.hpp"
 
 namespace underact::io {
 

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "underact/error.hpp"
+#include "underact/core/error.hpp"
 
 namespace underact::io {
 

@@ -5,7 +5,7 @@
 #include <map>
 #include <string>
 
-#include "underact/model.hpp"
+#include "underact/model/model.hpp"
 
 namespace underact::io {
 

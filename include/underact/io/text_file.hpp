@@ -5,8 +5,8 @@
 #include <cstddef>
 #include <string>
 
-#include "underact/error.hpp"
-#include "underact/limits.hpp"
+#include "underact/core/error.hpp"
+#include "underact/core/resource_limits.hpp"
 
 namespace underact::io {
 

@@ -1,0 +1,55 @@
+#pragma once
+/// \file control/controller.hpp
+/// One place to build a computed-torque controller: the formulation, the discretisation and the
+/// Newton settings as data (ControllerSettings), and make_controller() to turn them, a model, a
+/// task and gains into a solver. The scenario reader (io/control_scenario.hpp), the CLI, the
+/// gain design, the sweeps and the Python module all build their controllers here.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "underact/control/inverse_dynamics.hpp"
+
+namespace underact {
+
+/// The two formulations of inverse_dynamics.hpp.
+enum class Formulation {
+  Partitioned,  ///< the paper's (40)-(45): q_c from the task in closed form
+  Full          ///< every coordinate unknown, the servo constraints as equations
+};
+
+/// "partitioned" or "full".
+const char* to_string(Formulation f);
+/// From its scenario name; throws underact::Error naming `field` otherwise.
+Formulation parse_formulation(const std::string& name, const std::string& field);
+
+/// How to build a controller.
+struct ControllerSettings {
+  Formulation formulation = Formulation::Partitioned;
+  Discretisation discretisation;  ///< backward Euler (the paper's) by default
+  /// Full formulation only: how the servo constraints are imposed; unset, the discretisation's
+  /// default (default_servo_constraints).
+  std::optional<ServoConstraints> servo_constraints;
+  NewtonSettings newton;
+  /// The servo-constraint treatment that applies (the set one, else the default).
+  ServoConstraints servo() const {
+    return servo_constraints ? *servo_constraints : default_servo_constraints(discretisation);
+  }
+};
+
+/// The controller of `settings` for `model`, `task` and `gains` at sampling period dt, s. The
+/// task and the gains are copied; the model must outlive the controller (a temporary model is
+/// refused at compile time). Throws underact::Error on inconsistent dimensions, a singular mass
+/// matrix or bad settings (the field named).
+std::unique_ptr<InverseDynamicsSolver> make_controller(const Model& model, const Task& task,
+                                                       const Gains& gains, double dt,
+                                                       const ControllerSettings& settings = {});
+std::unique_ptr<InverseDynamicsSolver> make_controller(
+    const Model&& model, const Task& task, const Gains& gains, double dt,
+    const ControllerSettings& settings = {}) = delete;
+
+/// Zero gains (n x n): the feedforward alone, where the PD terms of (33) vanish anyway.
+Gains zero_gains(const Model& model);
+
+}  // namespace underact

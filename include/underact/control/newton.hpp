@@ -1,0 +1,98 @@
+#pragma once
+/// \file control/newton.hpp
+/// The Newton-Raphson engine of the controller steps: it knows residuals and Newton matrices,
+/// no formulation and no discretisation. Row and unknown scaling, an SVD fallback, a reused
+/// (simplified-Newton) factorisation, a dense or a sparse LU, and a bounded number of
+/// iterations; solve_newton() never allocates with the dense solver.
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <memory>
+
+#include "underact/core/status.hpp"
+#include "underact/core/types.hpp"
+
+namespace underact {
+
+/// Linear algebra of the Newton steps.
+enum class LinearSolver {
+  Dense,  ///< partial-pivoting LU (SVD fallback); allocation-free
+  /// Eigen's SparseLU (COLAMD ordering) on the full formulation's Newton matrix, whose pattern
+  /// is fixed when the solver is built: for large models. No SVD fallback and no condition
+  /// estimate; Eigen's factorisation and solve allocate.
+  Sparse
+};
+
+/// Newton-Raphson settings (validate() throws underact::Error).
+struct NewtonSettings {
+  int max_iterations = 20;   ///< bound on iterations per step (worst-case time)
+  double tolerance = 1e-10;  ///< on the row-scaled residual's max norm
+  /// ... and on the last update, max |dz_i| / max(1, |z_i|): at least one update per step.
+  double step_tolerance = 1e-6;
+  /// Switch to the SVD when the scaled matrix's reciprocal condition estimate falls below this.
+  double svd_rcond = 1e-14;
+  /// SVD truncation: singular values below svd_truncation * sigma_max are dropped.
+  double svd_truncation = 1e-13;
+  bool scaling = true;  ///< row and unknown scaling (equilibration) before solving
+  /// Newton matrix from central finite differences of the residual (step 1e-7 max(1, |z_j|))
+  /// instead of the analytic (45): the baseline for benchmarks, 2N residual evaluations.
+  bool finite_difference_jacobian = false;
+  /// Simplified Newton: keep the factorised Newton matrix across iterations and steps, and
+  /// evaluate and factorise a new one only when an update shrinks by less than
+  /// reuse_contraction times the one before (off: full Newton, a new matrix every iteration).
+  bool reuse_jacobian = true;
+  double reuse_contraction = 0.2;  ///< in (0, 1)
+  LinearSolver linear_solver = LinearSolver::Dense;
+  void validate() const;
+};
+
+/// What the last Newton solve did.
+struct NewtonReport {
+  int iterations = 0;      ///< Newton iterations (updates) of the last step
+  int jacobians = 0;       ///< Newton matrices evaluated and factorised in the last step
+  double residual = 0.0;   ///< final row-scaled residual max norm
+  double condition = 0.0;  ///< 1/rcond estimate of the (scaled) Newton matrix
+  bool used_svd = false;   ///< the SVD fallback was used in the last step
+  /// The last step stopped at the round-off floor: residual within tolerance, updates no
+  /// longer shrinking and within 100 step_tolerance (noise of ill-conditioned unknowns).
+  bool round_off_floor = false;
+};
+
+/// A square system F(z) = 0 with its Newton matrix.
+class NewtonSystem {
+ public:
+  virtual ~NewtonSystem() = default;
+  virtual void residual(const VecIn& z, VecOut F) = 0;
+  virtual void jacobian(const VecIn& z, MatOut J) = 0;
+  /// The Newton matrix's values at z in the CSC order of the pattern held by the workspace's
+  /// sparse matrix (LinearSolver::Sparse only).
+  virtual void jacobian_values(const VecIn& z, double* values);
+};
+
+struct SparseNewton;  // the sparse Newton matrix, its LU and assembly map (src/newton.hpp)
+
+/// Workspace of the Newton-Raphson iteration (sized once, reused every step).
+struct NewtonWorkspace {
+  NewtonWorkspace();
+  ~NewtonWorkspace();
+  Eigen::MatrixXd J, Js;  ///< Newton matrix, and scaled
+  Eigen::MatrixXd Jinv;   ///< inverse of Js from its LU: every reuse is then one product
+  Eigen::VectorXd F, Fs, dz, rs, cs, fp, fm, zt;  ///< residuals, step, scales, FD scratch
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd;
+  bool scaled = false;    ///< rs, cs hold the scales of an evaluated Newton matrix
+  bool factored = false;  ///< lu (or svd, if use_svd) holds a factorisation to reuse
+  bool use_svd = false;
+  std::unique_ptr<SparseNewton> sparse;  ///< set for LinearSolver::Sparse
+  /// Sizes everything for N unknowns (the dense matrices only if `dense`) and forgets any
+  /// factorisation. Throws underact::Error when the dense matrices would exceed
+  /// limits::kMaxWorkspaceBytes.
+  void resize(int N, bool dense);
+};
+
+/// Newton-Raphson on sys(z) = 0 from z, with the factorisation held in `w` (kept across calls
+/// when settings.reuse_jacobian). Returns Ok, MaxIterations, SingularJacobian or NonFinite.
+Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& settings,
+                    NewtonWorkspace& w, NewtonReport& report);
+
+}  // namespace underact

@@ -1,0 +1,51 @@
+#pragma once
+/// \file core/resource_limits.hpp
+/// The explicit bounds underact puts on what it reads and builds, so that no input, however
+/// malformed or hostile, can crash it, hang it or exhaust the machine. Each is checked up front
+/// and reported as an underact::Error naming the file, line and field; docs/reliability.md lists
+/// them with the reasons for their values.
+
+#include <cstddef>
+
+namespace underact::limits {
+
+/// Largest model, scenario or trajectory file read, bytes (the shipped examples are < 4 KiB).
+inline constexpr std::size_t kMaxFileBytes = std::size_t{16} << 20;
+/// Largest input CSV read, bytes.
+inline constexpr std::size_t kMaxCsvBytes = std::size_t{256} << 20;
+/// Deepest nesting of YAML mappings and lists in a file.
+inline constexpr int kMaxYamlDepth = 64;
+/// Most YAML nodes in a file, an alias counted at every use (an alias "bomb" is refused, not
+/// expanded).
+inline constexpr long kMaxYamlNodes = 1000000;
+/// Deepest nesting of parentheses, signs and powers in a number or output expression.
+inline constexpr int kMaxExpressionDepth = 200;
+/// Longest expression text, characters.
+inline constexpr std::size_t kMaxExpressionLength = 4096;
+/// Longest chain of `model:` references (a file naming a file naming a file ...).
+inline constexpr int kMaxModelChain = 16;
+/// Most elements in a model.
+inline constexpr int kMaxElements = 10000;
+/// Most descriptor coordinates n. Models, solvers and simulators hold dense n x n matrices
+/// (8 n^2 bytes each: 128 MB at the limit).
+inline constexpr int kMaxCoordinates = 4000;
+/// Largest magnitude of any number read from a file. Beyond it squares overflow long before a
+/// physical figure of this field is reached.
+inline constexpr double kMaxNumber = 1e12;
+/// Largest magnitude of a position, length or velocity of a model (m, m/s): at 1e6 m a double
+/// still resolves 1e-10 m, the constraint tolerance of the solvers.
+inline constexpr double kMaxPosition = 1e6;
+/// Most coefficients of a polynomial trajectory (degree 63: the rest-to-rest shapes need 13).
+inline constexpr int kMaxPolynomialCoefficients = 64;
+/// Most pieces of a `moves` trajectory or terms of a `sum`.
+inline constexpr int kMaxTrajectoryParts = 10000;
+/// RK4 substeps per sampling period.
+inline constexpr int kMaxSubsteps = 10000;
+/// Default bound on the rows one command writes to one CSV file (`--max-rows`).
+inline constexpr long kDefaultMaxRows = 1000000;
+/// Largest dense workspace a solver may allocate, bytes.
+inline constexpr std::size_t kMaxWorkspaceBytes = std::size_t{2} << 30;
+/// Longest piece of the input echoed in an error message, characters.
+inline constexpr std::size_t kMaxEcho = 60;
+
+}  // namespace underact::limits

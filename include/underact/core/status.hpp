@@ -1,0 +1,29 @@
+#pragma once
+/// \file core/status.hpp
+/// Status codes returned by solver and simulator steps (steps never throw).
+
+namespace underact {
+
+/// Outcome of one solver or simulator step.
+enum class Status {
+  Ok,                ///< step completed (Newton converged, integration accepted)
+  MaxIterations,     ///< Newton reached its iteration bound without meeting the tolerance
+  SingularJacobian,  ///< a linear system could not be solved
+  NonFinite,         ///< a NaN or infinity appeared in the state, inputs or residual
+  SlackCable,        ///< a tension-only cable was given or asked for a tension <= 0
+  StepSizeTooSmall,  ///< the adaptive integrator could not meet its tolerance
+  Diverged,          ///< a run exceeded its divergence criterion
+  /// the controlled coordinates of the task (the partitioned formulation's q_c = C p + c0) do
+  /// not meet the servo outputs: h(q^d) differs from p(t)
+  OutputMismatch,
+  /// a closed form's geometry is impossible (a unit at or above the ceiling, a cable connector
+  /// not above the swinging unit)
+  InfeasibleGeometry,
+  /// a run would take more steps than its settings allow (ClosedLoopSettings::max_steps)
+  LimitExceeded,
+};
+
+/// Short machine-readable name of a status ("ok", "max_iterations", ...).
+const char* to_string(Status s);
+
+}  // namespace underact

@@ -1,0 +1,97 @@
+#pragma once
+/// \file design/sweep.hpp
+/// Robustness sweeps (Monte Carlo): closed-loop runs whose plant differs from the controller's
+/// model by sampled parameter errors, with measurement noise of its own seed and a sampled
+/// input delay; the runs are independent and go in parallel. The same samples serve every gain
+/// compared (common random numbers), so that differences between gains are not sampling noise.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "underact/control/closed_loop.hpp"
+#include "underact/control/inverse_dynamics.hpp"
+#include "underact/dynamics/simulator.hpp"
+
+namespace underact {
+
+/// What a sweep samples (a scenario's `sweep:` section).
+struct SweepSettings {
+  int runs = 100;
+  unsigned seed = 1;  ///< of the sampling (each run's noise has a seed drawn from it)
+  /// Parameters of the plant model and the relative half-width of their uniform errors: the
+  /// plant's value is the nominal times 1 + r, r uniform in [-w, w].
+  std::vector<std::pair<std::string, double>> parameters;
+  double position_noise = 1e-4;      ///< measurement noise std, m
+  double velocity_noise = 1e-3;      ///< m/s
+  std::vector<int> delays = {0, 1};  ///< input delay in samples, drawn uniformly from these
+  double settle_time = 3.0;          ///< s: output error peaks count from t_start + this
+  int threads = 0;                   ///< 0: all cores
+  void validate() const;
+};
+
+/// One run's draw.
+struct SweepSample {
+  std::vector<double> factors;  ///< per SweepSettings::parameters: 1 + r
+  unsigned noise_seed = 1;
+  int delay = 0;
+};
+
+/// The parameter errors in words, e.g. "m_SU +-20 %, L34 +-5 %" ("none").
+std::string describe_parameter_errors(const SweepSettings& settings);
+
+/// The draws of a sweep: deterministic in settings.seed.
+std::vector<SweepSample> sample_sweep(const SweepSettings& settings);
+
+/// One run's outcome.
+struct SweepRun {
+  Status status = Status::Ok;
+  double t = 0.0;      ///< time reached, s
+  std::string reason;  ///< why it stopped (empty: ok)
+  /// Each output's largest |error| from t_start + settle_time, m; each input's largest |u|, N;
+  /// the smallest tension of the tension-only inputs, N (infinite without any).
+  Eigen::VectorXd output_error_peak, input_peak;
+  double tension_min = 0.0;
+};
+
+/// The runs of one sweep for one set of gains: `plant_of(factors)` builds the plant's model for
+/// a draw (it may be called from several threads at once), `make_controller` the controller.
+/// `progress`, if set, is called after each run with the number done (from the calling thread
+/// or a worker; serialised).
+class Sweep {
+ public:
+  using PlantFactory = std::function<std::shared_ptr<const Model>(const std::vector<double>&)>;
+  using ControllerFactory =
+      std::function<std::unique_ptr<InverseDynamicsSolver>(const Task&, const Gains&)>;
+  Sweep(PlantFactory plant_of, ControllerFactory make_controller, const SimulatorSettings& plant,
+        const Task& task, double dt, double t0, const ClosedLoopSettings& run,
+        const VecIn& initial_offset, const SweepSettings& settings);
+  std::vector<SweepRun> run(const Gains& gains, const std::vector<SweepSample>& samples,
+                            const std::function<void(int)>& progress = {}) const;
+
+ private:
+  SweepRun one(const Gains& gains, const SweepSample& sample) const;
+  PlantFactory plant_of_;
+  ControllerFactory make_;
+  SimulatorSettings plant_;
+  const Task task_;  ///< copied: a temporary task cannot dangle
+  double dt_, t0_;
+  ClosedLoopSettings run_;
+  Eigen::VectorXd offset_;
+  SweepSettings s_;
+};
+
+/// Statistics of a sweep: the share of runs that ran to the end, and over those the median,
+/// 95th percentile and maximum of each figure.
+struct SweepStatistics {
+  int runs = 0, succeeded = 0;
+  struct Quantiles {
+    double median = 0.0, p95 = 0.0, max = 0.0;
+  };
+  std::vector<Quantiles> output_error_peak, input_peak;
+  Quantiles tension_min;  ///< the lower quantiles: median, 5th percentile (in p95), minimum
+};
+SweepStatistics sweep_statistics(const std::vector<SweepRun>& runs);
+
+}  // namespace underact

@@ -1,0 +1,50 @@
+#pragma once
+/// \file dynamics/analysis.hpp
+/// Static equilibrium and linearisation of a Model about a configuration.
+
+#include <Eigen/Core>
+
+#include "underact/model/model.hpp"
+
+namespace underact {
+
+/// Inputs and multipliers that hold a configuration at rest.
+struct Equilibrium {
+  Eigen::VectorXd u;       ///< inputs (l)
+  Eigen::VectorXd lambda;  ///< multipliers (m)
+  double residual = 0.0;   ///< |Q_g + H u - Phi_q^T lambda| (N); ~0 when the rest is possible
+  int rank = 0;            ///< rank of [H, -Phi_q^T]; l + m when (u, lambda) is unique
+};
+
+/// Solves Q_g + H(q) u - Phi_q(q)^T lambda = 0 for (u, lambda) in the least-squares sense
+/// (equation (6) with q'' = 0). A residual above round-off means no input holds q at rest.
+Equilibrium static_equilibrium(const Model& model, const VecIn& q);
+
+/// Linearisation of (6)-(7) about a configuration q0 with inputs held at u0 and multipliers
+/// lambda0: on the constraint manifold, with dq = N eta (N an orthonormal basis of
+/// ker Phi_q), N^T M N eta'' + N^T K N eta = 0, K = d(Phi_q^T lambda0)/dq - d(H u0)/dq.
+struct Linearisation {
+  Eigen::MatrixXd N;                ///< n x (n - m) null-space basis
+  Eigen::MatrixXd mass, stiffness;  ///< reduced N^T M N and N^T K N
+  Eigen::MatrixXd A;                ///< first-order state matrix (2(n-m) square)
+  Eigen::VectorXcd eigenvalues;     ///< eigenvalues of A (1/s)
+  Eigen::MatrixXcd mode_shapes;     ///< n x 2(n-m): each eigenvector mapped back to dq
+  /// Largest real part of the eigenvalues (1/s): positive means exponential growth.
+  double max_real_part() const;
+  /// Index of the eigenvalue with the largest real part.
+  int dominant() const;
+};
+
+Linearisation linearise(const Model& model, const VecIn& q0, const VecIn& u0, const VecIn& lambda0);
+
+/// The model's initial configuration projected onto phi = 0, the inputs that hold it at rest,
+/// and the open-loop linearisation with them held constant (`underact equilibrium`).
+struct RestAnalysis {
+  Eigen::VectorXd q;  ///< the projected initial positions (n), m
+  Equilibrium equilibrium;
+  Linearisation linearisation;
+};
+/// Throws underact::Error if the initial positions cannot be projected onto the constraints.
+RestAnalysis analyse_initial_rest(const Model& model);
+
+}  // namespace underact

@@ -1,0 +1,158 @@
+#pragma once
+/// \file model/builder.hpp
+/// C++ construction of a Model, the same vocabulary as the YAML format (docs/model_format.md).
+/// Every method validates its arguments and throws underact::Error whose field() names the
+/// offending argument; build() validates the whole model at its initial configuration.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "underact/model/model.hpp"
+
+namespace underact {
+
+/// A planar rigid body defined by two basic points (natural coordinates, de Jalon & Bayo).
+/// Body frame: origin at point_i, xi axis towards point_j, eta axis xi rotated by +90 degrees
+/// in the model plane (from x towards z).
+struct RigidBody2DSpec {
+  std::string name;
+  std::string point_i, point_j;  ///< the two basic points (already defined)
+  double mass = 0.0;             ///< kg, > 0
+  double cg_xi = 0.0;            ///< centre of gravity along the body axis from point_i, m
+  double cg_eta = 0.0;           ///< centre of gravity off the axis, m
+  double inertia = 0.0;          ///< moment of inertia about the centre of gravity, kg m^2, >= 0
+  double length = 0.0;           ///< |p_j - p_i|, m, > 0; adds the constraint (48)
+  std::string constraint;        ///< name of the length constraint; defaults to `name`
+};
+
+/// A spatial rigid body on four non-coplanar basic points (natural coordinates, de Jalon &
+/// Bayo). The body frame is the user's: `positions` gives each basic point's coordinates in it,
+/// and `cg` and `inertia` are in the same frame. The body adds its constant mass matrix, its
+/// gravity, the six distance constraints that keep the four points rigid (named
+/// `<name>.<point>-<point>`) and a point `<name>.cg`.
+struct RigidBody3DSpec {
+  std::string name;
+  std::vector<std::string> points;       ///< the four basic points (already defined)
+  std::vector<SpatialVector> positions;  ///< their body-frame coordinates (4 x 3), m
+  double mass = 0.0;                     ///< kg, > 0
+  SpatialVector cg;                      ///< centre of gravity in the body frame (3), m
+  SpatialMatrix inertia;  ///< inertia tensor about the CG in body axes (3 x 3), kg m^2
+};
+
+/// Builds a Model element by element. Names of coordinates, points, constraints and inputs must
+/// be unique; elements may only refer to names defined before them. The order in which
+/// coordinates and inputs are introduced is their order in q and u.
+class ModelBuilder {
+ public:
+  /// \param dim  2 (planar, components x and z, z up) or 3 (x, y, z, z up)
+  explicit ModelBuilder(int dim, std::string name = "model");
+  ~ModelBuilder();
+
+  /// Gravity of magnitude g (m/s^2) along -z. Default 9.81.
+  ModelBuilder& set_gravity(double g);
+  /// Gravity vector (dim), m/s^2.
+  ModelBuilder& set_gravity(const SpatialVector& g);
+
+  /// A point with its own dim coordinates (natural coordinates), optionally a point mass (kg).
+  ModelBuilder& add_point(const std::string& name, const std::vector<std::string>& coordinates,
+                          double mass = 0.0);
+  /// A fixed anchor point at `position` (dim, m).
+  ModelBuilder& add_anchor(const std::string& name, const SpatialVector& position);
+  /// A carriage: scalar coordinate s (m) along a rail, defining the point origin + dir * s;
+  /// `direction` is normalised; mass in kg (gravity acts along the rail component).
+  ModelBuilder& add_carriage(const std::string& name, const std::string& coordinate, double mass,
+                             const SpatialVector& origin, const SpatialVector& direction);
+  /// A winch drum: scalar angle coordinate (rad) with rotary inertia (kg m^2).
+  ModelBuilder& add_drum(const std::string& coordinate, double inertia);
+  /// A planar rigid body by two points (dim must be 2); also adds its length constraint.
+  ModelBuilder& add_rigid_body_2d(const RigidBody2DSpec& spec);
+  /// A point fixed on a planar rigid body at body coordinates (xi, eta), m.
+  ModelBuilder& add_body_point(const std::string& name, const std::string& body, double xi,
+                               double eta);
+  /// A point moving in a plane: two new coordinates (s1, s2) (m), the point origin + s1 e1 +
+  /// s2 e2 with e1, e2 the two directions made orthonormal (e2 loses its part along e1);
+  /// optionally a point mass (kg).
+  ModelBuilder& add_plane_point(const std::string& name,
+                                const std::vector<std::string>& coordinates, double mass,
+                                const SpatialVector& origin, const SpatialVector& e1,
+                                const SpatialVector& e2);
+  /// A spatial rigid body on four basic points (dim must be 3); also adds its six rigidity
+  /// constraints and the point `<name>.cg`.
+  ModelBuilder& add_rigid_body_3d(const RigidBody3DSpec& spec);
+  /// A point fixed on a rigid body (planar: (xi, eta); spatial: three body-frame numbers), m.
+  ModelBuilder& add_body_point(const std::string& name, const std::string& body,
+                               const SpatialVector& position);
+  /// A unit vector fixed on a spatial rigid body along `direction` (body frame), usable in
+  /// outputs as `<name>.x`, `<name>.y`, `<name>.z`: its components are linear in q.
+  ModelBuilder& add_body_vector(const std::string& name, const std::string& body,
+                                const SpatialVector& direction);
+  /// Fixed distance |p_j - p_i| = length (m, > 0).
+  ModelBuilder& add_distance(const std::string& name, const std::string& point_i,
+                             const std::string& point_j, double length);
+  /// Winch rope: |p_j - p_i| = offset + radius * theta for the drum coordinate theta.
+  ModelBuilder& add_rope(const std::string& name, const std::string& point_i,
+                         const std::string& point_j, const std::string& drum, double radius,
+                         double offset = 0.0);
+  /// Tension cable input (N) between two distinct points.
+  ModelBuilder& add_cable(const std::string& name, const std::string& point_i,
+                          const std::string& point_j);
+  /// Generalized force input on a scalar coordinate (N on a carriage, N m on a drum).
+  ModelBuilder& add_force(const std::string& name, const std::string& coordinate);
+  /// Force input (N) along a fixed direction applied at a point.
+  ModelBuilder& add_point_force(const std::string& name, const std::string& point,
+                                const SpatialVector& direction);
+  /// Force input (N) along a body-fixed unit direction (body frame) at a body-fixed point
+  /// (body frame, m) of a spatial rigid body: a thruster or a ducted fan.
+  ModelBuilder& add_body_force(const std::string& name, const std::string& body,
+                               const SpatialVector& position, const SpatialVector& direction);
+  /// Torque input (N m) about a body-fixed unit axis (body frame) of a spatial rigid body.
+  ModelBuilder& add_body_torque(const std::string& name, const std::string& body,
+                                const SpatialVector& axis);
+  /// Torque input (N m) of a revolute joint with the fixed axis `axis` (3D; ignored in 2D,
+  /// where the axis is normal to the plane): +tau turns the link pivot -> tip, and -tau the
+  /// reaction link (optional: empty names for a joint on the ground). The links may be
+  /// massless; their ends carry the forces.
+  ModelBuilder& add_joint_torque(const std::string& name, const std::string& pivot,
+                                 const std::string& tip, const SpatialVector& axis,
+                                 const std::string& reaction_pivot = "",
+                                 const std::string& reaction_tip = "");
+  /// Signed force input (N) along the line of two points (a telescopic link or a strut):
+  /// positive pushes them apart.
+  ModelBuilder& add_link_force(const std::string& name, const std::string& point_i,
+                               const std::string& point_j);
+  /// Prescribed motion: coordinate follows p(t) (a position-controlled drive).
+  ModelBuilder& add_coordinate_drive(const std::string& name, const std::string& coordinate,
+                                     TrajectoryPtr p);
+  /// Prescribed motion: |p_j - p_i| follows l(t) (a position-controlled winch).
+  ModelBuilder& add_length_drive(const std::string& name, const std::string& point_i,
+                                 const std::string& point_j, TrajectoryPtr length);
+  /// A user-defined constraint element (coordinates are referred to by index).
+  ModelBuilder& add_constraint(std::unique_ptr<ConstraintElement> element);
+  /// A user-defined input element.
+  ModelBuilder& add_input(std::unique_ptr<InputElement> element);
+  /// A servo output h(q) given as a linear expression of coordinates and point components.
+  ModelBuilder& add_output(const std::string& name, const std::string& expression);
+  /// Nominal initial position of a coordinate (unset ones are 0).
+  ModelBuilder& set_initial_position(const std::string& coordinate, double position);
+  /// Nominal initial velocity of a coordinate (unset ones are 0).
+  ModelBuilder& set_initial_velocity(const std::string& coordinate, double velocity);
+
+  /// Index of a coordinate defined so far, or throws.
+  int coordinate(const std::string& name) const;
+  /// Point map defined so far, or throws.
+  const PointMap& point(const std::string& name) const;
+  /// Number of coordinates defined so far.
+  int coordinate_count() const;
+
+  /// Validates and returns the model; the builder is left empty. Checks, at the initial
+  /// configuration: cable end points apart, Phi_q of full row rank, and the constrained mass
+  /// matrix nonsingular (every motion the constraints allow has inertia).
+  Model build();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace underact

@@ -1,0 +1,200 @@
+#pragma once
+/// \file model/elements.hpp
+/// Element interfaces and the element kinds that carry constraints and inputs.
+///
+/// Mass-carrying elements (point masses, carriages, drums, planar rigid bodies) only add to the
+/// constant mass matrix M and the generalized gravity Q_g when the model is built; they live in
+/// builder.hpp. The elements here are evaluated at run time: each supplies its share of
+/// phi (7), Phi_q, d(Phi_q^T lambda)/dq, the acceleration term Phi_q' q' of (51), and for inputs
+/// its columns of H(q) (6) and d(H u)/dq. All evaluations write into caller-provided storage and
+/// never allocate.
+
+#include <memory>
+#include <string>
+
+#include "underact/model/point_map.hpp"
+#include "underact/model/trajectory.hpp"
+#include "underact/core/types.hpp"
+
+namespace underact {
+
+/// A geometric constraint contributing `rows()` equations phi(q, t) = 0.
+class ConstraintElement {
+ public:
+  virtual ~ConstraintElement() = default;
+  /// Name of the constraint (used for `lambda:<name>` and `phi:<name>` columns).
+  virtual const std::string& name() const = 0;
+  /// Short kind name ("distance", "rope", ...).
+  virtual const char* kind() const = 0;
+  /// Number of scalar equations.
+  virtual int rows() const { return 1; }
+  /// phi(q, t) (rows()).
+  virtual void phi(const VecIn& q, double t, VecOut out) const = 0;
+  /// Adds the element's rows of Phi_q = d phi / dq into `J` (rows() x n); J is zeroed by the
+  /// caller.
+  virtual void add_jacobian(const VecIn& q, double t, MatOut J) const = 0;
+  /// f += Phi_q^T lambda for this element's multipliers `lambda` (rows()), f of size n: the
+  /// constraint force without forming Phi_q.
+  virtual void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
+                                            VecOut f) const = 0;
+  /// Partial time derivative phi_t (rows()); zero for scleronomic constraints.
+  virtual void phi_t(const VecIn& q, double t, VecOut out) const;
+  /// gamma = d/dt(Phi_q) q' + 2 Phi_qt q' + phi_tt (rows()), so that the second time
+  /// derivative of phi is Phi_q q'' + gamma; (51) uses -gamma on its right-hand side.
+  virtual void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const = 0;
+  /// K += d(Phi_q^T lambda)/dq for this element's multipliers `lambda` (rows()); K is n x n.
+  virtual void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda,
+                                   MatOut K) const = 0;
+};
+
+/// A control input u_k contributing one column of H(q).
+class InputElement {
+ public:
+  virtual ~InputElement() = default;
+  /// Name of the input (used for `u:<name>` columns).
+  virtual const std::string& name() const = 0;
+  /// Short kind name ("cable", "force", ...).
+  virtual const char* kind() const = 0;
+  /// True for tension-only cables: a value <= 0 is infeasible.
+  virtual bool tension_only() const { return false; }
+  /// Writes the column H_k(q) (n) into `col` (overwrites).
+  virtual void column(const VecIn& q, VecOut col) const = 0;
+  /// f += H_k(q) u (n): the input's generalized force without forming the column.
+  virtual void add_column_times(const VecIn& q, double u, VecOut f) const = 0;
+  /// K += d(H_k(q) u_k)/dq (n x n).
+  virtual void add_dHu_dq(const VecIn& q, double u, MatOut K) const = 0;
+};
+
+/// Fixed-length distance between two points (the paper's (48) form):
+/// phi = |p_j - p_i|^2 - L^2. Its multiplier has units N/m (the force on p_j along
+/// p_j - p_i is -2 lambda |p_j - p_i|).
+class DistanceConstraint final : public ConstraintElement {
+ public:
+  DistanceConstraint(std::string name, const PointMap& pi, const PointMap& pj, double length);
+  const std::string& name() const override { return name_; }
+  const char* kind() const override { return "distance"; }
+  void phi(const VecIn& q, double t, VecOut out) const override;
+  void add_jacobian(const VecIn& q, double t, MatOut J) const override;
+  void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
+                                    VecOut f) const override;
+  void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
+  void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
+  double length() const { return length_; }
+
+ private:
+  std::string name_;
+  PointMap d_;                // p_j - p_i
+  std::vector<double> gram_;  // dir_a . dir_b over the term pairs of d_ (constant)
+  double length_;
+};
+
+/// Winch rope: the distance between two points equals the wound-off length
+/// `offset + radius * theta` of a drum coordinate theta: phi = |p_j - p_i| - offset - r theta
+/// (units m). Its multiplier is the rope tension in N (positive when the rope pulls).
+class RopeConstraint final : public ConstraintElement {
+ public:
+  RopeConstraint(std::string name, const PointMap& pi, const PointMap& pj, int drum_index,
+                 double radius, double offset);
+  const std::string& name() const override { return name_; }
+  const char* kind() const override { return "rope"; }
+  void phi(const VecIn& q, double t, VecOut out) const override;
+  void add_jacobian(const VecIn& q, double t, MatOut J) const override;
+  void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
+                                    VecOut f) const override;
+  void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
+  void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
+
+ private:
+  std::string name_;
+  PointMap d_;
+  std::vector<double> gram_;  // dir_a . dir_b over the term pairs of d_ (constant)
+  int drum_;
+  double radius_, offset_;
+};
+
+/// Tension cable between two points: the input is the tension T (N), pulling the two points
+/// towards each other: generalized force -D^T n T with n = (p_j - p_i)/|p_j - p_i|.
+class CableInput final : public InputElement {
+ public:
+  CableInput(std::string name, const PointMap& pi, const PointMap& pj);
+  const std::string& name() const override { return name_; }
+  const char* kind() const override { return "cable"; }
+  bool tension_only() const override { return true; }
+  void column(const VecIn& q, VecOut col) const override;
+  void add_column_times(const VecIn& q, double u, VecOut f) const override;
+  void add_dHu_dq(const VecIn& q, double u, MatOut K) const override;
+  /// Current cable length |p_j - p_i| (m).
+  double length(const VecIn& q) const;
+
+ private:
+  std::string name_;
+  PointMap d_;
+  std::vector<double> gram_;  // dir_a . dir_b over the term pairs of d_ (constant)
+};
+
+/// A generalized force on a scalar coordinate (drive force in N on a carriage, torque in N m
+/// on a drum), or a force along a fixed direction applied at a point. H_k is constant.
+class ForceInput final : public InputElement {
+ public:
+  /// Force on coordinate `index`.
+  ForceInput(std::string name, int index);
+  /// Force along the unit vector `direction` applied at the point `p`.
+  ForceInput(std::string name, const PointMap& p, const SpatialVector& direction);
+  const std::string& name() const override { return name_; }
+  const char* kind() const override { return "force"; }
+  void column(const VecIn& q, VecOut col) const override;
+  void add_column_times(const VecIn& q, double u, VecOut f) const override;
+  void add_dHu_dq(const VecIn&, double, MatOut) const override {}
+
+ private:
+  std::string name_;
+  PointMap map_;  // the force's line of action as a map of one "point"
+  SpatialVector direction_;
+  int index_ = -1;
+};
+
+/// Driving constraint (prescribed motion): a linear function of q follows a trajectory,
+/// phi = c . q - p(t), with c given as (index, coefficient) pairs. A position-controlled
+/// carriage is c = e_i. phi_t = -p', gamma = -p''.
+class LinearDrive final : public ConstraintElement {
+ public:
+  LinearDrive(std::string name, std::vector<std::pair<int, double>> coefficients, TrajectoryPtr p);
+  const std::string& name() const override { return name_; }
+  const char* kind() const override { return "linear_drive"; }
+  void phi(const VecIn& q, double t, VecOut out) const override;
+  void add_jacobian(const VecIn& q, double t, MatOut J) const override;
+  void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
+                                    VecOut f) const override;
+  void phi_t(const VecIn& q, double t, VecOut out) const override;
+  void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
+  void add_dPhiT_lambda_dq(const VecIn&, double, const VecIn&, MatOut) const override {}
+
+ private:
+  std::string name_;
+  std::vector<std::pair<int, double>> c_;
+  TrajectoryPtr p_;
+};
+
+/// Driving constraint: the distance between two points follows a trajectory (a
+/// position-controlled winch): phi = |p_j - p_i| - l(t), multiplier = rope tension (N).
+class LengthDrive final : public ConstraintElement {
+ public:
+  LengthDrive(std::string name, const PointMap& pi, const PointMap& pj, TrajectoryPtr length);
+  const std::string& name() const override { return name_; }
+  const char* kind() const override { return "length_drive"; }
+  void phi(const VecIn& q, double t, VecOut out) const override;
+  void add_jacobian(const VecIn& q, double t, MatOut J) const override;
+  void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
+                                    VecOut f) const override;
+  void phi_t(const VecIn& q, double t, VecOut out) const override;
+  void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
+  void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
+
+ private:
+  std::string name_;
+  PointMap d_;
+  std::vector<double> gram_;  // dir_a . dir_b over the term pairs of d_ (constant)
+  TrajectoryPtr l_;
+};
+
+}  // namespace underact

@@ -1,0 +1,138 @@
+#pragma once
+/// \file model/taylor.hpp
+/// Truncated Taylor arithmetic: exact time derivatives of compositions of elementary
+/// functions, up to order 6 (trajectories need them for the closed forms and the controller).
+
+#include <array>
+#include <cmath>
+
+namespace underact {
+
+/// Highest derivative order carried.
+inline constexpr int kMaxDerivative = 6;
+
+/// The Taylor coefficients c_k = f^(k)(t0)/k!, k = 0..6, of a function about a point t0.
+/// Arithmetic on them is exact up to the truncation order (no finite differences).
+struct Taylor {
+  std::array<double, kMaxDerivative + 1> c{};
+
+  /// A constant.
+  static Taylor constant(double v) {
+    Taylor r;
+    r.c[0] = v;
+    return r;
+  }
+  /// The independent variable t about t0: t0 + 1 * eps.
+  static Taylor variable(double t0) {
+    Taylor r;
+    r.c[0] = t0;
+    r.c[1] = 1.0;
+    return r;
+  }
+  /// The k-th derivative k! c_k.
+  double derivative(int k) const {
+    double f = 1.0;
+    for (int i = 2; i <= k; ++i) f *= i;
+    return f * c[k];
+  }
+
+  Taylor& operator+=(const Taylor& b) {
+    for (int k = 0; k <= kMaxDerivative; ++k) c[k] += b.c[k];
+    return *this;
+  }
+  Taylor& operator-=(const Taylor& b) {
+    for (int k = 0; k <= kMaxDerivative; ++k) c[k] -= b.c[k];
+    return *this;
+  }
+  Taylor& operator*=(double s) {
+    for (double& x : c) x *= s;
+    return *this;
+  }
+};
+
+inline Taylor operator+(Taylor a, const Taylor& b) {
+  return a += b;
+}
+inline Taylor operator-(Taylor a, const Taylor& b) {
+  return a -= b;
+}
+inline Taylor operator-(Taylor a) {
+  return a *= -1.0;
+}
+inline Taylor operator*(Taylor a, double s) {
+  return a *= s;
+}
+inline Taylor operator*(double s, Taylor a) {
+  return a *= s;
+}
+inline Taylor operator+(Taylor a, double s) {
+  a.c[0] += s;
+  return a;
+}
+inline Taylor operator-(Taylor a, double s) {
+  a.c[0] -= s;
+  return a;
+}
+
+inline Taylor operator+(double s, Taylor a) {
+  return a + s;
+}
+inline Taylor operator-(double s, const Taylor& a) {
+  return -a + s;
+}
+inline Taylor operator/(Taylor a, double s) {
+  return a *= 1.0 / s;
+}
+
+/// Cauchy product.
+inline Taylor operator*(const Taylor& a, const Taylor& b) {
+  Taylor r;
+  for (int k = 0; k <= kMaxDerivative; ++k)
+    for (int i = 0; i <= k; ++i) r.c[k] += a.c[i] * b.c[k - i];
+  return r;
+}
+
+/// Series division (b.c[0] must be nonzero).
+inline Taylor operator/(const Taylor& a, const Taylor& b) {
+  Taylor q;
+  for (int k = 0; k <= kMaxDerivative; ++k) {
+    double s = a.c[k];
+    for (int i = 1; i <= k; ++i) s -= b.c[i] * q.c[k - i];
+    q.c[k] = s / b.c[0];
+  }
+  return q;
+}
+
+/// d/d eps of the series (the top coefficient is lost to truncation and set to 0).
+inline Taylor differentiate(const Taylor& a) {
+  Taylor r;
+  for (int k = 0; k < kMaxDerivative; ++k) r.c[k] = (k + 1) * a.c[k + 1];
+  return r;
+}
+
+/// Integral with constant term `c0`.
+inline Taylor integrate(const Taylor& a, double c0) {
+  Taylor r;
+  r.c[0] = c0;
+  for (int k = 1; k <= kMaxDerivative; ++k) r.c[k] = a.c[k - 1] / k;
+  return r;
+}
+
+/// atan(u): atan(u0) + integral of u'/(1 + u^2).
+inline Taylor atan(const Taylor& u) {
+  return integrate(differentiate(u) / (Taylor::constant(1.0) + u * u), std::atan(u.c[0]));
+}
+
+/// sqrt(u), u0 > 0: s0 = sqrt(u0), s_k = (u_k - sum_{i=1}^{k-1} s_i s_{k-i}) / (2 s0).
+inline Taylor sqrt(const Taylor& u) {
+  Taylor s;
+  s.c[0] = std::sqrt(u.c[0]);
+  for (int k = 1; k <= kMaxDerivative; ++k) {
+    double v = u.c[k];
+    for (int i = 1; i < k; ++i) v -= s.c[i] * s.c[k - i];
+    s.c[k] = v / (2.0 * s.c[0]);
+  }
+  return s;
+}
+
+}  // namespace underact

@@ -1,0 +1,32 @@
+#include "underact/control/controller.hpp"
+
+#include "underact/core/error.hpp"
+
+namespace underact {
+
+const char* to_string(Formulation f) {
+  return f == Formulation::Full ? "full" : "partitioned";
+}
+
+Formulation parse_formulation(const std::string& name, const std::string& field) {
+  if (name == "partitioned") return Formulation::Partitioned;
+  if (name == "full") return Formulation::Full;
+  throw Error("must be partitioned or full (got '" + excerpt(name) + "')", field);
+}
+
+std::unique_ptr<InverseDynamicsSolver> make_controller(const Model& model, const Task& task,
+                                                       const Gains& gains, double dt,
+                                                       const ControllerSettings& s) {
+  if (s.formulation == Formulation::Full)
+    return std::make_unique<FullInverseDynamics>(model, task, gains, dt, s.newton, s.discretisation,
+                                                 s.servo());
+  return std::make_unique<PartitionedInverseDynamics>(model, task, gains, dt, s.newton,
+                                                      s.discretisation);
+}
+
+Gains zero_gains(const Model& model) {
+  const int n = model.n();
+  return {Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
+}
+
+}  // namespace underact

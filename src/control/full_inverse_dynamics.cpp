@@ -1,0 +1,359 @@
+// The full formulation: all coordinates, their velocities, the inputs and the multipliers
+// unknown, the servo constraints as algebraic equations, at position level or by the minimal
+// extension (docs/control.md, "No round-off floor").
+#include <Eigen/QR>
+#include <random>
+
+#include "consistent_start.hpp"
+#include "sparse_newton.hpp"
+#include "underact/core/error.hpp"
+#include "underact/control/inverse_dynamics.hpp"
+
+namespace underact {
+
+FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, const Gains& gains,
+                                         double dt, const NewtonSettings& settings,
+                                         const Discretisation& disc, ServoConstraints servo)
+    : InverseDynamicsSolver(model, task, gains, dt, settings, disc), servo_(servo) {
+  task.validate(model, false);
+  free_.assign(n_, 1);
+  if (servo_ == ServoConstraints::MinimalExtension && l_ > 0) {
+    // The prescribed coordinates: l columns of A chosen by column-pivoted QR (the best
+    // conditioned A_c it finds greedily); A_c must be invertible, which independent outputs
+    // guarantee for some choice.
+    const Eigen::MatrixXd& A = model.output_matrix();
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+    if (qr.rank() < l_)
+      throw Error("the minimal extension needs independent servo outputs (rank of A " +
+                      std::to_string(qr.rank()) + " < l = " + std::to_string(l_) + ")",
+                  "controller.servo_constraints");
+    for (int c = 0; c < l_; ++c) {
+      ic_.push_back(qr.colsPermutation().indices()[c]);
+      free_[ic_.back()] = 0;
+    }
+  }
+  const int ne = static_cast<int>(ic_.size());
+  N_ = 2 * n_ + l_ + m_ + ne;
+  q_hist_ = y_hist_ = tmp_n_ = acc_ = Eigen::VectorXd::Zero(n_);
+  z_ = Eigen::VectorXd::Zero(N_);
+  p_ = pd_ = pdd_ = hq_ = tmp_l_ = Eigen::VectorXd::Zero(l_);
+  phi_ = Eigen::VectorXd::Zero(m_);
+  Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
+  H_ = Eigen::MatrixXd::Zero(n_, l_);
+  K1_ = K2_ = Eigen::MatrixXd::Zero(n_, n_);
+  size_memory(2 * n_);
+  ws_.resize(N_, settings.linear_solver == LinearSolver::Dense);
+  z_last_ = z_tmp_ = Eigen::VectorXd::Zero(N_);
+  if (settings.linear_solver == LinearSolver::Sparse) build_sparse_pattern();
+}
+
+void FullInverseDynamics::refresh_history() {
+  history(0, q_hist_);
+  history(n_, y_hist_);
+}
+
+void FullInverseDynamics::build_sparse_pattern() {
+  // Structural nonzeros of the configuration-dependent blocks, from the union over a few
+  // random configurations near the initial one with random multipliers and inputs (an entry
+  // that vanishes at all of them is zero generically; the exact rest configuration is avoided,
+  // where e.g. a vertical cable's projector has exact zeros).
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(m_, n_), H = Eigen::MatrixXd::Zero(n_, l_),
+                  K = Eigen::MatrixXd::Zero(n_, n_);
+  {
+    std::mt19937 rng(12345);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    Eigen::MatrixXd Pq(m_, n_), Hq(n_, l_), K1(n_, n_), K2(n_, n_);
+    Eigen::VectorXd q(n_), lam(m_), u(l_);
+    for (int probe = 0; probe < 3; ++probe) {
+      for (int i = 0; i < n_; ++i) q[i] = model_.initial_positions()[i] + 0.05 * U(rng);
+      for (int i = 0; i < m_; ++i) lam[i] = 1.0 + U(rng);
+      for (int i = 0; i < l_; ++i) u[i] = 1.0 + U(rng);
+      model_.constraint_jacobian(q, 0.0, Pq);
+      model_.input_matrix(q, Hq);
+      model_.dPhiT_lambda_dq(q, 0.0, lam, K1);
+      model_.dHu_dq(q, u, K2);
+      P += Pq.cwiseAbs();
+      H += Hq.cwiseAbs();
+      K += K1.cwiseAbs() + K2.cwiseAbs();
+    }
+  }
+  const Eigen::MatrixXd& M = model_.mass_matrix();
+  const Eigen::MatrixXd& A = model_.output_matrix();
+  const int ne = static_cast<int>(ic_.size()), ca = 2 * n_ + l_ + m_;  // a_c's columns
+  using Entry = SparseNewton::Entry;
+  std::vector<Entry> entries;
+  std::vector<Eigen::Triplet<double>> trip;
+  auto add = [&](int r, int c, const Entry& e) {
+    entries.push_back(e);
+    trip.emplace_back(r, c, static_cast<double>(entries.size()));  // 1-based entry id
+  };
+  for (int i = 0; i < n_; ++i) {
+    if (!free_[i]) continue;
+    add(i, i, {1.0});        // dF1/dq = I
+    add(i, n_ + i, {-hb_});  // dF1/dy = -beta h I
+  }
+  for (int c = 0; c < ne; ++c)  // A y - p' on the prescribed coordinates' rows
+    for (int j = 0; j < n_; ++j)
+      if (A(c, j) != 0.0) add(ic_[c], n_ + j, {A(c, j)});
+  for (int i = 0; i < n_; ++i) {
+    const int r = n_ + i;
+    for (int j = 0; j < n_; ++j) {  // d(Phi_q^T lambda - H u)/dq + K_P
+      if (K(i, j) != 0.0 || gains_.K_P(i, j) != 0.0)
+        add(r, j, {gains_.K_P(i, j), K1_.data() + i + j * n_, 1.0, K2_.data() + i + j * n_, -1.0});
+      const double c = (free_[j] ? M(i, j) / hb_ : 0.0) + gains_.K_D(i, j);  // M / (beta h) + K_D
+      if (c != 0.0) add(r, n_ + j, {c});
+    }
+    for (int c = 0; c < l_; ++c)
+      if (H(i, c) != 0.0) add(r, 2 * n_ + c, {0.0, H_.data() + i + c * n_, -1.0});
+    for (int c = 0; c < m_; ++c)
+      if (P(c, i) != 0.0) add(r, 2 * n_ + l_ + c, {0.0, Phi_q_.data() + c + i * m_, 1.0});
+    for (int c = 0; c < ne; ++c)
+      if (M(i, ic_[c]) != 0.0) add(r, ca + c, {M(i, ic_[c])});
+  }
+  for (int r = 0; r < m_; ++r)
+    for (int j = 0; j < n_; ++j)
+      if (P(r, j) != 0.0) add(2 * n_ + r, j, {0.0, Phi_q_.data() + r + j * m_, 1.0});
+  for (int r = 0; r < l_; ++r)
+    for (int j = 0; j < n_; ++j)
+      if (A(r, j) != 0.0) add(2 * n_ + m_ + r, j, {A(r, j)});
+  for (int r = 0; r < ne; ++r) {  // A a - p''
+    for (int j = 0; j < n_; ++j)
+      if (free_[j] && A(r, j) != 0.0) add(ca + r, n_ + j, {A(r, j) / hb_});
+    for (int c = 0; c < ne; ++c)
+      if (A(r, ic_[c]) != 0.0) add(ca + r, ca + c, {A(r, ic_[c])});
+  }
+  auto sp = std::make_unique<SparseNewton>();
+  sp->J.resize(N_, N_);
+  sp->J.setFromTriplets(trip.begin(), trip.end());  // positions unique: no sums
+  sp->J.makeCompressed();
+  sp->entries.resize(entries.size());
+  for (Eigen::Index k = 0; k < sp->J.nonZeros(); ++k)
+    sp->entries[k] = entries[static_cast<size_t>(sp->J.valuePtr()[k]) - 1];
+  sp->Js = sp->J;
+  sp->M = model_.mass_matrix().sparseView();
+  sp->KP = gains_.K_P.sparseView();
+  sp->KD = gains_.K_D.sparseView();
+  ws_.sparse = std::move(sp);
+}
+
+void FullInverseDynamics::derivative_blocks(const VecIn& z) {
+  qd_ = z.segment(0, n_);
+  u_ = z.segment(2 * n_, l_);
+  lambda_ = z.segment(2 * n_ + l_, m_);
+  model_.constraint_jacobian(qd_, t_, Phi_q_);
+  model_.input_matrix(qd_, H_);
+  model_.dPhiT_lambda_dq(qd_, t_, lambda_, K1_);
+  model_.dHu_dq(qd_, u_, K2_);
+}
+
+void FullInverseDynamics::jacobian_values(const VecIn& z, double* values) {
+  derivative_blocks(z);
+  const auto& entries = ws_.sparse->entries;
+  for (size_t k = 0; k < entries.size(); ++k) {
+    const auto& e = entries[k];
+    double v = e.constant;
+    if (e.a) v += e.ca * *e.a;
+    if (e.b) v += e.cb * *e.b;
+    values[k] = v;
+  }
+}
+
+void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
+  const auto q = z.segment(0, n_), y = z.segment(n_, n_);
+  const auto u = z.segment(2 * n_, l_), lam = z.segment(2 * n_ + l_, m_);
+  const int ne = static_cast<int>(ic_.size()), ca = 2 * n_ + l_ + m_;
+  qd_ = q;
+  u_ = u;
+  lambda_ = lam;
+  model_.phi(qd_, t_, phi_);
+  model_.outputs(qd_, hq_);
+  F.segment(0, n_) = q - q_hist_ - hb_ * y;
+  acc_ = (y - y_hist_) / hb_;
+  if (ne > 0) {
+    // the minimal extension: A y = p' replaces the prescribed coordinates' difference equation
+    // (40); their accelerations are the unknowns a_c
+    tmp_l_.noalias() = model_.output_matrix().lazyProduct(y);
+    for (int c = 0; c < ne; ++c) {
+      F[ic_[c]] = tmp_l_[c] - pd_[c];
+      acc_[ic_[c]] = z[ca + c];
+    }
+  }
+  auto G2 = F.segment(n_, n_);
+  const SparseNewton* sp = ws_.sparse.get();  // sparse products for large models
+  if (sp)
+    G2.noalias() = sp->M * acc_;
+  else
+    G2.noalias() = model_.mass_matrix().lazyProduct(acc_);
+  model_.constraint_forces(qd_, t_, lambda_, tmp_n_);
+  G2 += tmp_n_;
+  G2 -= model_.gravity_force();
+  model_.input_forces(qd_, u_, tmp_n_);
+  G2 -= tmp_n_;
+  tmp_n_ = q - qm_;
+  if (sp)
+    G2.noalias() += sp->KP * tmp_n_;
+  else
+    G2.noalias() += gains_.K_P.lazyProduct(tmp_n_);
+  tmp_n_ = y - vm_;
+  if (sp)
+    G2.noalias() += sp->KD * tmp_n_;
+  else
+    G2.noalias() += gains_.K_D.lazyProduct(tmp_n_);
+  F.segment(2 * n_, m_) = phi_;
+  F.segment(2 * n_ + m_, l_) = hq_ - p_;
+  if (ne > 0) {
+    tmp_l_.noalias() = model_.output_matrix().lazyProduct(acc_);
+    F.segment(ca, ne) = tmp_l_ - pdd_;
+  }
+}
+
+void FullInverseDynamics::jacobian(const VecIn& z, MatOut J) {
+  derivative_blocks(z);
+  const Eigen::MatrixXd &M = model_.mass_matrix(), &A = model_.output_matrix();
+  const int ne = static_cast<int>(ic_.size()), ca = 2 * n_ + l_ + m_;
+  J.setZero();
+  J.block(0, 0, n_, n_).setIdentity();
+  J.block(0, n_, n_, n_).diagonal().setConstant(-hb_);
+  J.block(n_, 0, n_, n_) = K1_ - K2_ + gains_.K_P;
+  J.block(n_, n_, n_, n_) = M / hb_ + gains_.K_D;
+  J.block(n_, 2 * n_, n_, l_) = -H_;
+  J.block(n_, 2 * n_ + l_, n_, m_) = Phi_q_.transpose();
+  J.block(2 * n_, 0, m_, n_) = Phi_q_;
+  J.block(2 * n_ + m_, 0, l_, n_) = A;
+  for (int c = 0; c < ne; ++c) {
+    const int i = ic_[c];
+    J.row(i).setZero();
+    J.block(i, n_, 1, n_) = A.row(c);
+    J.block(n_, n_ + i, n_, 1) = gains_.K_D.col(i);
+    J.block(n_, ca + c, n_, 1) = M.col(i);
+  }
+  for (int r = 0; r < ne; ++r) {
+    for (int j = 0; j < n_; ++j)
+      if (free_[j]) J(ca + r, n_ + j) = A(r, j) / hb_;
+    for (int c = 0; c < ne; ++c) J(ca + r, ca + c) = A(r, ic_[c]);
+  }
+}
+
+void FullInverseDynamics::initialise(double t0) {
+  // Quasi-static start (consistent_start.hpp): w = (q, u, lambda) from the equations of motion
+  // with the accelerations given, phi = 0 and h(q) = p(t); n + m + l equations and unknowns.
+  detail::StartProblem problem;
+  problem.positions = [&](double, const Eigen::VectorXd& w) { return Eigen::VectorXd(w.head(n_)); };
+  problem.consistent = [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v_est,
+                           const Eigen::VectorXd& a_est) {
+    // the least change of the estimates with [Phi_q; A_h] v = [-phi_t; p'] and
+    // [Phi_q; A_h] a = [-gamma; p'']
+    Eigen::MatrixXd Pq(m_, n_), A(m_ + l_, n_);
+    Eigen::VectorXd pt(m_), pd(l_), pdd(l_), gam(m_), rhs(m_ + l_);
+    model_.constraint_jacobian(q, t, Pq);
+    model_.phi_t(q, t, pt);
+    task_.desired_outputs(t, 1, pd);
+    task_.desired_outputs(t, 2, pdd);
+    A << Pq, model_.output_matrix();
+    rhs << -pt, pd;
+    const Eigen::VectorXd v = v_est + detail::min_norm_correction(A, rhs - A * v_est);
+    model_.gamma(q, v, t, gam);
+    rhs << -gam, pdd;
+    return Eigen::VectorXd(a_est + detail::min_norm_correction(A, rhs - A * a_est));
+  };
+  problem.solve = [&](double t, const Eigen::VectorXd& w, const Eigen::VectorXd& acc) {
+    Eigen::VectorXd p(l_);
+    task_.desired_outputs(t, 0, p);
+    const Eigen::VectorXd Ma = model_.mass_matrix() * acc;
+    return detail::solve_start_system(
+        w,
+        [&](const Eigen::VectorXd& ww, Eigen::VectorXd& F, Eigen::MatrixXd& J) {
+          const Eigen::VectorXd q = ww.head(n_), u = ww.segment(n_, l_), lam = ww.tail(m_);
+          Eigen::MatrixXd Pq(m_, n_), H(n_, l_), K1(n_, n_), K2(n_, n_);
+          Eigen::VectorXd ph(m_), hq(l_);
+          model_.constraint_jacobian(q, t, Pq);
+          model_.input_matrix(q, H);
+          model_.phi(q, t, ph);
+          model_.outputs(q, hq);
+          model_.dPhiT_lambda_dq(q, t, lam, K1);
+          model_.dHu_dq(q, u, K2);
+          F.resize(n_ + m_ + l_);
+          F.head(n_) = Ma + Pq.transpose() * lam - model_.gravity_force() - H * u;
+          F.segment(n_, m_) = ph;
+          F.tail(l_) = hq - p;
+          J = Eigen::MatrixXd::Zero(n_ + m_ + l_, n_ + l_ + m_);
+          J.block(0, 0, n_, n_) = K1 - K2;
+          J.block(0, n_, n_, l_) = -H;
+          J.block(0, n_ + l_, n_, m_) = Pq.transpose();
+          J.block(n_, 0, m_, n_) = Pq;
+          J.block(n_ + m_, 0, l_, n_) = model_.output_matrix();
+        },
+        "full");
+  };
+  Eigen::VectorXd guess = Eigen::VectorXd::Zero(n_ + l_ + m_);
+  guess.head(n_) = model_.initial_positions();
+  const Eigen::VectorXd w = start_from(problem, t0, guess, n_);
+  t_ = t0;
+  task_.desired_outputs(t0, 0, p_);
+  z_.head(2 * n_) = mem_.head(2 * n_);
+  z_.segment(2 * n_, l_) = w.segment(n_, l_);
+  z_.segment(2 * n_ + l_, m_) = w.tail(m_);
+  // a_c starts at p'' of the prescribed coordinates' own outputs where A_c is the identity;
+  // in general Newton finds it in one update (the equations are linear in a_c)
+  z_.tail(ic_.size()).setZero();
+  if (!ic_.empty()) {
+    Eigen::VectorXd pdd(l_);
+    task_.desired_outputs(t0, 2, pdd);
+    const Eigen::MatrixXd& A = model_.output_matrix();
+    for (size_t c = 0; c < ic_.size(); ++c)
+      if (A(c, ic_[c]) != 0.0) z_[2 * n_ + l_ + m_ + c] = pdd[c] / A(c, ic_[c]);
+  }
+  qd_ = z_.head(n_);
+  vd_ = z_.segment(n_, n_);
+  u_ = w.segment(n_, l_);
+  lambda_ = w.tail(m_);
+  report_ = InverseDynamicsReport{};
+  ws_.scaled = ws_.factored = false;  // a new run starts from a fresh Newton matrix
+  have_last_ = false;
+  check_tensions();
+}
+
+Status FullInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
+  if (!begin_step(q_measured, v_measured)) return report_.status;
+  task_.desired_outputs(t_, 0, p_);
+  if (!ic_.empty()) {
+    task_.desired_outputs(t_, 1, pd_);
+    task_.desired_outputs(t_, 2, pdd_);
+  }
+  extrapolate();
+  z_.head(n_) = q_hist_ + hb_ * z_.segment(n_, n_);
+  solve();
+  qd_ = z_.head(n_);
+  vd_ = z_.segment(n_, n_);
+  u_ = z_.segment(2 * n_, l_);
+  lambda_ = z_.segment(2 * n_ + l_, m_);
+  if (report_.status == Status::Ok) {
+    check_tensions();
+    push_memory();
+  }
+  return report_.status;
+}
+
+void FullInverseDynamics::input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const {
+  // q - sum a_j q_j - beta h y = 0 and M (y - sum a_j y_j)/(beta h) + ... + K_P (q - q_m)
+  // + K_D (y - v_m) = 0 (and A (y - sum a_j y_j)/(beta h) on the free coordinates for the
+  // minimal extension's acceleration rows)
+  const Eigen::MatrixXd &M = model_.mass_matrix(), &A = model_.output_matrix();
+  const int ne = static_cast<int>(ic_.size()), ca = 2 * n_ + l_ + m_;
+  F_q.setZero();
+  F_v.setZero();
+  F_mem.setZero();
+  F_q.middleRows(n_, n_) = -gains_.K_P;
+  F_v.middleRows(n_, n_) = -gains_.K_D;
+  for (int b = 0; b < disc_.steps; ++b) {
+    const double a = disc_.a[b];
+    for (int j = 0; j < n_; ++j) {
+      if (!free_[j]) continue;
+      F_mem(j, b * block_ + j) = -a;
+      F_mem.block(n_, b * block_ + n_ + j, n_, 1) = -a / hb_ * M.col(j);
+      if (ne > 0) F_mem.block(ca, b * block_ + n_ + j, ne, 1) = -a / hb_ * A.col(j);
+    }
+  }
+}
+
+}  // namespace underact

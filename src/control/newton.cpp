@@ -1,0 +1,288 @@
+#include "sparse_newton.hpp"
+
+#include <cmath>
+
+#include "underact/core/error.hpp"
+#include "underact/core/resource_limits.hpp"
+
+namespace underact {
+
+void NewtonSettings::validate() const {
+  if (max_iterations < 1) throw Error("must be >= 1", "controller.newton.max_iterations");
+  if (!(tolerance > 0.0)) throw Error("must be positive", "controller.newton.tolerance");
+  if (!(step_tolerance > 0.0)) throw Error("must be positive", "controller.newton.step_tolerance");
+  if (!(svd_rcond >= 0.0) || !(svd_truncation >= 0.0))
+    throw Error("must not be negative", "controller.newton.svd");
+  if (linear_solver == LinearSolver::Sparse && finite_difference_jacobian)
+    throw Error("the sparse linear solver needs the analytic Newton matrix",
+                "controller.newton.linear_solver");
+  if (!(reuse_contraction > 0.0 && reuse_contraction < 1.0))
+    throw Error("must be in (0, 1)", "controller.newton.reuse_contraction");
+}
+
+void NewtonSystem::jacobian_values(const VecIn&, double*) {
+  // only systems that set up the workspace's sparse matrix are ever asked
+}
+
+NewtonWorkspace::NewtonWorkspace() = default;
+NewtonWorkspace::~NewtonWorkspace() = default;
+
+void NewtonWorkspace::resize(int N, bool dense) {
+  // about eight dense N x N matrices: J, Js, Jinv, the LU and the SVD's U, V and work copies
+  const double bytes = dense ? 8.0 * 8.0 * double(N) * double(N) : 0.0;
+  if (bytes > double(limits::kMaxWorkspaceBytes))
+    throw Error("the dense Newton workspace of " + std::to_string(N) + " unknowns would take " +
+                    std::to_string(long(bytes / double(1 << 20))) +
+                    " MiB, more than the limit of " +
+                    std::to_string(limits::kMaxWorkspaceBytes >> 20) +
+                    " MiB: use formulation: full with linear_solver: sparse",
+                "controller.newton.linear_solver");
+  const int D = dense ? N : 0;
+  J = Js = Jinv = Eigen::MatrixXd::Zero(D, D);
+  F = Fs = dz = rs = cs = fp = fm = zt = Eigen::VectorXd::Zero(N);
+  lu = Eigen::PartialPivLU<Eigen::MatrixXd>(D);
+  svd = Eigen::JacobiSVD<Eigen::MatrixXd>(D, D, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  scaled = factored = use_svd = false;
+}
+
+namespace {
+
+// Central-difference Newton matrix (the benchmark baseline): column j from residuals at
+// z +- h_j e_j, h_j = 1e-7 max(1, |z_j|). fp, fm, zt are workspace of size N.
+void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, NewtonSystem& sys,
+                 Eigen::VectorXd& fp, Eigen::VectorXd& fm, Eigen::VectorXd& zt) {
+  zt = z;
+  for (Eigen::Index j = 0; j < z.size(); ++j) {
+    const double h = 1e-7 * std::max(1.0, std::abs(z[j]));
+    zt[j] = z[j] + h;
+    sys.residual(zt, fp);
+    zt[j] = z[j] - h;
+    sys.residual(zt, fm);
+    zt[j] = z[j];
+    J.col(j) = (fp - fm) / (2.0 * h);
+  }
+}
+
+// Up to this many unknowns the reused factorisation is kept as an explicit inverse (N LU
+// solves once, then one product per correction); above, the N^3 inversion would cost more than
+// the substitutions it saves.
+constexpr Eigen::Index kExplicitInverseMax = 64;
+
+// x = A^-1 b from PA = LU by plain substitution loops: at these sizes Eigen's blocked
+// triangular solves spend more on dispatch than on arithmetic. x and b must not alias.
+void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& b,
+              Eigen::VectorXd& x) {
+  const double* LU = lu.matrixLU().data();  // column-major, N x N
+  const int* perm = lu.permutationP().indices().data();
+  const Eigen::Index N = b.size();
+  double* xp = x.data();
+  for (Eigen::Index i = 0; i < N; ++i) xp[perm[i]] = b[i];  // x = P b
+  for (Eigen::Index j = 0; j < N; ++j) {                    // L (unit diagonal), by columns
+    const double xj = xp[j];
+    const double* col = LU + j * N;
+    for (Eigen::Index i = j + 1; i < N; ++i) xp[i] -= col[i] * xj;
+  }
+  for (Eigen::Index j = N - 1; j >= 0; --j) {  // U, by columns
+    const double* col = LU + j * N;
+    xp[j] /= col[j];
+    const double xj = xp[j];
+    for (Eigen::Index i = 0; i < j; ++i) xp[i] -= col[i] * xj;
+  }
+}
+
+// Sparse counterpart of factorise(): values from sys.jacobian_values, the same equilibration over
+// the stored entries, SparseLU (pattern analysed once).
+bool factorise_sparse(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& s,
+                      NewtonWorkspace& w, NewtonReport& rep) {
+  SparseNewton& sp = *w.sparse;
+  Eigen::VectorXd &rs = w.rs, &cs = w.cs;
+  sys.jacobian_values(z, sp.J.valuePtr());
+  ++rep.jacobians;
+  const Eigen::Index N = z.size();
+  const double* v = sp.J.valuePtr();
+  const int* outer = sp.J.outerIndexPtr();
+  const int* inner = sp.J.innerIndexPtr();
+  double* vs = sp.Js.valuePtr();
+  if (s.scaling) {
+    rs.setZero();
+    for (Eigen::Index j = 0; j < N; ++j)
+      for (int k = outer[j]; k < outer[j + 1]; ++k)
+        rs[inner[k]] = std::max(rs[inner[k]], std::abs(v[k]));
+    for (Eigen::Index i = 0; i < N; ++i) rs[i] = rs[i] > 0.0 ? 1.0 / rs[i] : 1.0;
+    for (Eigen::Index j = 0; j < N; ++j) {
+      double mx = 0.0;
+      for (int k = outer[j]; k < outer[j + 1]; ++k)
+        mx = std::max(mx, std::abs(rs[inner[k]] * v[k]));
+      cs[j] = mx > 0.0 ? 1.0 / mx : 1.0;
+      for (int k = outer[j]; k < outer[j + 1]; ++k) vs[k] = rs[inner[k]] * v[k] * cs[j];
+    }
+  } else {
+    rs.setOnes();
+    cs.setOnes();
+    std::copy(v, v + sp.J.nonZeros(), vs);
+  }
+  w.scaled = true;
+  w.factored = false;
+  w.use_svd = false;
+  if (!sp.analysed) {
+    sp.lu.analyzePattern(sp.Js);
+    sp.analysed = true;
+  }
+  sp.lu.factorize(sp.Js);
+  rep.condition = NAN;  // no estimate from SparseLU
+  if (sp.lu.info() != Eigen::Success) return false;
+  w.factored = true;
+  return true;
+}
+
+bool factorise(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& s,
+               NewtonWorkspace& w, NewtonReport& rep) {
+  if (w.sparse) return factorise_sparse(z, sys, s, w, rep);
+  Eigen::MatrixXd &J = w.J, &Js = w.Js;
+  Eigen::VectorXd &rs = w.rs, &cs = w.cs;
+  const Eigen::Index N = z.size();
+  if (s.finite_difference_jacobian)
+    fd_jacobian(z, J, sys, w.fp, w.fm, w.zt);
+  else
+    sys.jacobian(z, J);
+  ++rep.jacobians;
+  if (s.scaling) {
+    for (Eigen::Index i = 0; i < N; ++i) {
+      const double mx = J.row(i).cwiseAbs().maxCoeff();
+      rs[i] = mx > 0.0 ? 1.0 / mx : 1.0;
+    }
+    Js = rs.asDiagonal() * J;
+    for (Eigen::Index j = 0; j < N; ++j) {
+      const double mx = Js.col(j).cwiseAbs().maxCoeff();
+      cs[j] = mx > 0.0 ? 1.0 / mx : 1.0;
+    }
+    Js = Js * cs.asDiagonal();
+  } else {
+    rs.setOnes();
+    cs.setOnes();
+    Js = J;
+  }
+  w.scaled = true;
+  w.factored = false;
+  w.lu.compute(Js);
+  // Condition estimate: ratio of the largest to the smallest pivot (a lower bound of the
+  // 2-norm condition number, allocation-free).
+  const auto piv = w.lu.matrixLU().diagonal().cwiseAbs();
+  const double pmax = piv.maxCoeff(), pmin = piv.minCoeff();
+  rep.condition = pmin > 0.0 ? pmax / pmin : INFINITY;
+  w.use_svd = !(pmin > s.svd_rcond * pmax);
+  if (w.use_svd) {
+    w.svd.compute(Js);
+    const auto& sv = w.svd.singularValues();
+    if (!(sv[0] > 0.0) || !std::isfinite(sv[0])) return false;
+    rep.condition = sv[N - 1] > 0.0 ? sv[0] / sv[N - 1] : INFINITY;
+  } else if (s.reuse_jacobian && N <= kExplicitInverseMax) {
+    // The explicit inverse, column by column from the LU: the simplified Newton reuses the
+    // factorisation for many corrections, each then a single product. Its forward error is of
+    // the LU solve's order (cond * eps), and it only shapes the corrections: convergence is
+    // judged on the true residual. (Full Newton solves once per factorisation: LU solve.)
+    for (Eigen::Index j = 0; j < N; ++j) {
+      w.fp.setZero();
+      w.fp[j] = 1.0;
+      lu_solve(w.lu, w.fp, w.fm);
+      w.Jinv.col(j) = w.fm;
+    }
+  }
+  w.factored = true;
+  return true;
+}
+
+}  // namespace
+
+// Newton-Raphson on sys(z) = 0 with the held factorisation of the equilibrated Newton matrix.
+// Full Newton (reuse_jacobian off) refactorises at every iterate that needs an update; the
+// simplified Newton (on) keeps the factorisation across iterations and steps and refreshes it
+// when an update contracts by less than reuse_contraction. Everything is preallocated.
+
+Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& s,
+                    NewtonWorkspace& w, NewtonReport& rep) {
+  Eigen::VectorXd &F = w.F, &Fs = w.Fs, &dz = w.dz;
+  const Eigen::Index N = z.size();
+  rep.jacobians = 0;
+  rep.round_off_floor = false;
+  rep.used_svd = false;
+  double last_step = INFINITY;                    // relative size of the last update
+  double step_before = INFINITY;                  // ... and of the one before
+  bool fresh_last = false, fresh_before = false;  // ... made with a matrix evaluated there
+  for (int it = 0;; ++it) {
+    sys.residual(z, F);
+    rep.iterations = it;
+    if (!F.allFinite()) {
+      w.factored = w.scaled = false;
+      return Status::NonFinite;
+    }
+    if (!w.scaled && !factorise(z, sys, s, w, rep)) return Status::SingularJacobian;
+    // The residual is measured with the row scales of the latest Newton matrix.
+    Fs = w.rs.cwiseProduct(F);
+    rep.residual = Fs.cwiseAbs().maxCoeff();
+    // Converged when the residual is small AND the last update was: the Newton matrix is badly
+    // conditioned (about dt^-6), so a small residual alone leaves errors of cond * residual in
+    // the most sensitive unknowns (the climber force); after a full Newton step of relative
+    // size d the error is O(d^2), after a simplified one O(theta d), theta < reuse_contraction.
+    if (rep.residual <= s.tolerance && last_step <= s.step_tolerance) break;
+    // Round-off floor: the residual is within tolerance, but two successive full Newton updates
+    // (each with a matrix evaluated at its own iterate, so quadratic near the solution) have
+    // stopped shrinking. What is left is noise of the ill-conditioned unknowns (cond * eps:
+    // the climber forces of large models), which more iterations cannot reduce.
+    if (rep.residual <= s.tolerance && fresh_last && fresh_before &&
+        last_step <= 100.0 * s.step_tolerance && last_step >= 0.5 * step_before) {
+      rep.round_off_floor = true;
+      break;
+    }
+    if (it >= s.max_iterations) {
+      w.factored = false;  // start the next step from a fresh matrix
+      return Status::MaxIterations;
+    }
+    const bool fresh = !w.factored;  // this update uses a matrix evaluated at z
+    if (fresh) {
+      if (!factorise(z, sys, s, w, rep)) return Status::SingularJacobian;
+      Fs = w.rs.cwiseProduct(F);
+    }
+    fresh_before = fresh_last;
+    fresh_last = fresh;
+    if (w.sparse) {
+      dz = w.sparse->lu.solve(Fs);
+      dz = -dz;
+    } else if (w.use_svd) {
+      // Truncated SVD: drop singular values below svd_truncation * sigma_max.
+      const auto& sv = w.svd.singularValues();
+      dz.noalias() = w.svd.matrixU().transpose() * Fs;
+      for (Eigen::Index i = 0; i < N; ++i)
+        dz[i] = sv[i] > s.svd_truncation * sv[0] ? -dz[i] / sv[i] : 0.0;
+      Fs.noalias() = w.svd.matrixV() * dz;  // reuse Fs as the scaled step
+      dz = Fs;
+    } else if (!s.reuse_jacobian || N > kExplicitInverseMax) {
+      lu_solve(w.lu, Fs, dz);
+      dz = -dz;
+    } else {
+      // dz = -Jinv Fs, by columns (coefficient loops beat GEMV dispatch at these sizes)
+      dz.setZero();
+      const double* Ji = w.Jinv.data();
+      for (Eigen::Index j = 0; j < N; ++j) {
+        const double f = -Fs[j];
+        const double* col = Ji + j * N;
+        for (Eigen::Index i = 0; i < N; ++i) dz[i] += col[i] * f;
+      }
+    }
+    dz = w.cs.cwiseProduct(dz);
+    const double previous = last_step;
+    step_before = previous;
+    last_step = 0.0;
+    for (Eigen::Index i = 0; i < N; ++i)
+      last_step = std::max(last_step, std::abs(dz[i]) / std::max(1.0, std::abs(z[i])));
+    z += dz;
+    // Full Newton: a new matrix at the next iterate. Simplified: only if this update shrank by
+    // less than the contraction bound (the held matrix is too far from the current one).
+    if (!s.reuse_jacobian || (it > 0 && last_step > s.reuse_contraction * previous))
+      w.factored = false;
+  }
+  rep.used_svd = w.factored && w.use_svd;
+  return Status::Ok;
+}
+
+}  // namespace underact

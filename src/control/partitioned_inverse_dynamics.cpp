@@ -1,0 +1,296 @@
+// The paper's partitioned formulation (40)-(45): unknowns [q_u, y_u, u, lambda], the controlled
+// coordinates q_c and their derivatives from the task in closed form.
+#include <Eigen/LU>
+#include <cmath>
+
+#include "consistent_start.hpp"
+#include "underact/core/error.hpp"
+#include "underact/control/inverse_dynamics.hpp"
+
+namespace underact {
+
+PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const Task& task,
+                                                       const Gains& gains, double dt,
+                                                       const NewtonSettings& settings,
+                                                       const Discretisation& disc)
+    : InverseDynamicsSolver(model, task, gains, dt, settings, disc) {
+  task.validate(model, true);
+  if (settings.linear_solver == LinearSolver::Sparse)
+    throw Error(
+        "the sparse linear solver works on the full formulation's Newton matrix (the "
+        "partitioned one is dense through M^-1): use formulation: full",
+        "controller.newton.linear_solver");
+  nc_ = static_cast<int>(task.controlled.size());
+  nu_ = n_ - nc_;
+  N_ = 2 * nu_ + nc_ + m_;
+  ic_ = task.controlled;
+  iu_ = task.uncontrolled(n_);
+  Eigen::FullPivLU<Eigen::MatrixXd> mlu(model.mass_matrix());
+  if (!mlu.isInvertible())
+    throw Error(
+        "the partitioned formulation needs an invertible mass matrix (use the full "
+        "formulation)",
+        "controller.formulation");
+  const Eigen::MatrixXd Minv = mlu.inverse();
+  // Exact zeros of M^-1 follow from M's block structure (one block per body); entries at
+  // round-off level of the largest are treated as zero too.
+  const double minv_max = Minv.cwiseAbs().maxCoeff();
+  for (int j = 0; j < n_; ++j)
+    for (int i = 0; i < n_; ++i)
+      if (std::abs(Minv(i, j)) > 1e-14 * minv_max) minv_nz_.push_back({i, j, Minv(i, j)});
+  qu_hist_ = yu_hist_ = Eigen::VectorXd::Zero(nu_);
+  size_memory(2 * nu_);
+  z_ = Eigen::VectorXd::Zero(N_);
+  qc_ = yc_ = ac_ = Eigen::VectorXd::Zero(nc_);
+  Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
+  H_ = Eigen::MatrixXd::Zero(n_, l_);
+  K1_ = K2_ = Eigen::MatrixXd::Zero(n_, n_);
+  G_ = AG_ = Eigen::MatrixXd::Zero(n_, nu_);
+  R_ = AR_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
+  phi_ = tmp_m_ = Eigen::VectorXd::Zero(m_);
+  ws_.resize(N_, true);
+  z_last_ = z_tmp_ = Eigen::VectorXd::Zero(N_);
+  MH_ = Eigen::MatrixXd::Zero(n_, l_);
+  MPt_ = Pt_ = Eigen::MatrixXd::Zero(n_, m_);
+  MKD_ = Minv * gains.K_D;
+  KPu_ = KDu_ = Eigen::MatrixXd::Zero(n_, nu_);
+  for (int j = 0; j < nu_; ++j) {
+    KPu_.col(j) = gains.K_P.col(iu_[j]);
+    KDu_.col(j) = gains.K_D.col(iu_[j]);
+  }
+  c_step_ = Eigen::VectorXd::Zero(n_);
+}
+
+void PartitionedInverseDynamics::minv_times(const Eigen::MatrixXd& in, Eigen::MatrixXd& out) const {
+  out.setZero();
+  for (Eigen::Index c = 0; c < in.cols(); ++c) {
+    const double* x = in.col(c).data();
+    double* y = out.col(c).data();
+    for (const auto& e : minv_nz_) y[e.row] += e.value * x[e.col];
+  }
+}
+
+void PartitionedInverseDynamics::minv_times(const Eigen::VectorXd& in, Eigen::VectorXd& out) const {
+  out.setZero();
+  for (const auto& e : minv_nz_) out[e.row] += e.value * in[e.col];
+}
+
+void PartitionedInverseDynamics::refresh_step_constants() {
+  // -K_P (q^d - q) = K_P (q - S_c q_c^d) - K_P S_u q_u^d, likewise for K_D
+  c_step_ = model_.gravity_force();
+  tmp_n_ = qm_;
+  for (int i = 0; i < nc_; ++i) tmp_n_[ic_[i]] -= qc_[i];
+  c_step_.noalias() += gains_.K_P.lazyProduct(tmp_n_);
+  tmp_n_ = vm_;
+  for (int i = 0; i < nc_; ++i) tmp_n_[ic_[i]] -= yc_[i];
+  c_step_.noalias() += gains_.K_D.lazyProduct(tmp_n_);
+}
+
+void PartitionedInverseDynamics::assemble(const VecIn& z) {
+  for (int i = 0; i < nc_; ++i) {
+    qd_[ic_[i]] = qc_[i];
+    vd_[ic_[i]] = yc_[i];
+  }
+  for (int j = 0; j < nu_; ++j) {
+    qd_[iu_[j]] = z[j];
+    vd_[iu_[j]] = z[nu_ + j];
+  }
+  u_ = z.segment(2 * nu_, l_);
+  lambda_ = z.segment(2 * nu_ + l_, m_);
+}
+
+void PartitionedInverseDynamics::residual(const VecIn& z, VecOut F) {
+  assemble(z);
+  const double t = t_;
+  model_.phi(qd_, t, phi_);
+  // R = -Phi_q^T lambda + Q_g + H u - K_P (q^d - q) - K_D (y^d - q')    (41), (42)
+  // matrix-free force products; coefficient-based products at these sizes (no GEMV dispatch)
+  R_ = c_step_;
+  model_.constraint_forces(qd_, t, lambda_, tmp_n_);
+  R_ -= tmp_n_;
+  model_.input_forces(qd_, u_, tmp_n_);
+  R_ += tmp_n_;
+  R_.noalias() -= KPu_.lazyProduct(z.head(nu_));
+  R_.noalias() -= KDu_.lazyProduct(z.segment(nu_, nu_));
+  minv_times(R_, AR_);
+  for (int j = 0; j < nu_; ++j) {
+    F[j] = z[j] - qu_hist_[j] - hb_ * z[nu_ + j];               // (40)
+    F[nu_ + j] = z[nu_ + j] - yu_hist_[j] - hb_ * AR_[iu_[j]];  // (41)
+  }
+  for (int i = 0; i < nc_; ++i) F[2 * nu_ + i] = ac_[i] - AR_[ic_[i]];  // (42), S_c
+  F.segment(2 * nu_ + nc_, m_) = phi_;                                  // (43)
+}
+
+void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
+  assemble(z);
+  const double t = t_;
+  model_.constraint_jacobian(qd_, t, Phi_q_);
+  model_.input_matrix(qd_, H_);
+  model_.dPhiT_lambda_dq(qd_, t, lambda_, K1_);
+  model_.dHu_dq(qd_, u_, K2_);
+  // G = (d(Phi_q^T lambda - H u)/dq + K_P) S_u: (45) needs only the uncontrolled columns
+  for (int k = 0; k < nu_; ++k)
+    G_.col(k) = K1_.col(iu_[k]) - K2_.col(iu_[k]) + gains_.K_P.col(iu_[k]);
+  minv_times(G_, AG_);
+  minv_times(H_, MH_);
+  Pt_ = Phi_q_.transpose();
+  minv_times(Pt_, MPt_);
+  J.setZero();
+  const int cu = 2 * nu_, cl = 2 * nu_ + l_;
+  for (int j = 0; j < nu_; ++j) {
+    J(j, j) = 1.0;
+    J(j, nu_ + j) = -hb_;
+    const int r = nu_ + j, a = iu_[j];
+    for (int k = 0; k < nu_; ++k) {
+      J(r, k) = hb_ * AG_(a, k);
+      J(r, nu_ + k) = (j == k ? 1.0 : 0.0) + hb_ * MKD_(a, iu_[k]);
+    }
+    for (int c = 0; c < l_; ++c) J(r, cu + c) = -hb_ * MH_(a, c);
+    for (int c = 0; c < m_; ++c) J(r, cl + c) = hb_ * MPt_(a, c);
+  }
+  for (int i = 0; i < nc_; ++i) {
+    const int r = 2 * nu_ + i, a = ic_[i];
+    for (int k = 0; k < nu_; ++k) {
+      J(r, k) = AG_(a, k);
+      J(r, nu_ + k) = MKD_(a, iu_[k]);
+    }
+    for (int c = 0; c < l_; ++c) J(r, cu + c) = -MH_(a, c);
+    for (int c = 0; c < m_; ++c) J(r, cl + c) = MPt_(a, c);
+  }
+  for (int r = 0; r < m_; ++r)
+    for (int k = 0; k < nu_; ++k) J(2 * nu_ + nc_ + r, k) = Phi_q_(r, iu_[k]);
+}
+
+void PartitionedInverseDynamics::initialise(double t0) {
+  // Quasi-static start (consistent_start.hpp): M a + Phi_q^T lambda - Q_g - H u = 0 and phi = 0
+  // determine w = (q_u, u, lambda), n + m equations in n_u + l + m = n + m unknowns, for given
+  // accelerations a; q_c from the task.
+  auto config = [&](double t, const Eigen::VectorXd& w) {
+    Eigen::VectorXd q(n_), qc(nc_);
+    task_.controlled_coordinates(t, 0, qc);
+    for (int i = 0; i < nc_; ++i) q[ic_[i]] = qc[i];
+    for (int j = 0; j < nu_; ++j) q[iu_[j]] = w[j];
+    return q;
+  };
+  // The uncontrolled columns of Phi_q, which the least-change corrections act on.
+  auto uncontrolled = [&](const Eigen::MatrixXd& Pq) {
+    Eigen::MatrixXd Au(m_, nu_);
+    for (int j = 0; j < nu_; ++j) Au.col(j) = Pq.col(iu_[j]);
+    return Au;
+  };
+  detail::StartProblem problem;
+  problem.positions = config;
+  problem.consistent = [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v_est,
+                           const Eigen::VectorXd& a_est) {
+    Eigen::VectorXd yc(nc_), ac(nc_), v = v_est, a = a_est, pt(m_), gam(m_);
+    task_.controlled_coordinates(t, 1, yc);
+    task_.controlled_coordinates(t, 2, ac);
+    Eigen::MatrixXd Pq(m_, n_);
+    model_.constraint_jacobian(q, t, Pq);
+    model_.phi_t(q, t, pt);
+    const Eigen::MatrixXd Au = uncontrolled(Pq);
+    for (int i = 0; i < nc_; ++i) v[ic_[i]] = yc[i];
+    const Eigen::VectorXd dv = detail::min_norm_correction(Au, -pt - Pq * v);
+    for (int j = 0; j < nu_; ++j) v[iu_[j]] += dv[j];
+    model_.gamma(q, v, t, gam);
+    for (int i = 0; i < nc_; ++i) a[ic_[i]] = ac[i];
+    const Eigen::VectorXd da = detail::min_norm_correction(Au, -gam - Pq * a);
+    for (int j = 0; j < nu_; ++j) a[iu_[j]] += da[j];
+    return a;
+  };
+  problem.solve = [&](double t, const Eigen::VectorXd& w, const Eigen::VectorXd& acc) {
+    const Eigen::VectorXd Ma = model_.mass_matrix() * acc;
+    return detail::solve_start_system(
+        w,
+        [&](const Eigen::VectorXd& ww, Eigen::VectorXd& F, Eigen::MatrixXd& J) {
+          const Eigen::VectorXd q = config(t, ww);
+          const Eigen::VectorXd u = ww.segment(nu_, l_), lam = ww.segment(nu_ + l_, m_);
+          Eigen::MatrixXd Pq(m_, n_), H(n_, l_), K1(n_, n_), K2(n_, n_);
+          Eigen::VectorXd ph(m_);
+          model_.constraint_jacobian(q, t, Pq);
+          model_.input_matrix(q, H);
+          model_.phi(q, t, ph);
+          model_.dPhiT_lambda_dq(q, t, lam, K1);
+          model_.dHu_dq(q, u, K2);
+          F.resize(n_ + m_);
+          F.head(n_) = Ma + Pq.transpose() * lam - model_.gravity_force() - H * u;
+          F.tail(m_) = ph;
+          J = Eigen::MatrixXd::Zero(n_ + m_, nu_ + l_ + m_);
+          const Eigen::MatrixXd K = K1 - K2;
+          for (int j = 0; j < nu_; ++j) {
+            J.block(0, j, n_, 1) = K.col(iu_[j]);
+            J.block(n_, j, m_, 1) = Pq.col(iu_[j]);
+          }
+          J.block(0, nu_, n_, l_) = -H;
+          J.block(0, nu_ + l_, n_, m_) = Pq.transpose();
+        },
+        "partitioned");
+  };
+  Eigen::VectorXd guess = Eigen::VectorXd::Zero(nu_ + l_ + m_);
+  for (int j = 0; j < nu_; ++j) guess[j] = model_.initial_positions()[iu_[j]];
+  const Eigen::VectorXd w0 = start_from(problem, t0, guess, nu_);
+  t_ = t0;
+  task_.controlled_state(t0, qc_, yc_, ac_, &p_check_);
+  refresh_step_constants();
+  z_.segment(0, 2 * nu_) = mem_.head(2 * nu_);
+  z_.segment(2 * nu_, l_) = w0.segment(nu_, l_);
+  z_.segment(2 * nu_ + l_, m_) = w0.segment(nu_ + l_, m_);
+  assemble(z_);
+  report_ = InverseDynamicsReport{};
+  ws_.scaled = ws_.factored = false;  // a new run starts from a fresh Newton matrix
+  have_last_ = false;
+  if (const int k = unmet_output(); k >= 0)
+    throw Error("the controlled coordinates do not meet servo output '" + model_.outputs()[k].name +
+                    "' at t = " + std::to_string(t0) +
+                    " s: h(q^d) - p = " + std::to_string(h_check_[k] - p_check_[k]) +
+                    " (q_c must solve the servo constraints together with phi = 0)",
+                "task.controlled");
+  check_tensions();
+}
+
+Status PartitionedInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
+  if (!begin_step(q_measured, v_measured)) return report_.status;
+  task_.controlled_state(t_, qc_, yc_, ac_, &p_check_);
+  refresh_step_constants();
+  // warm start: the last two solutions extrapolated, positions from them by (40)
+  extrapolate();
+  z_.head(nu_) = qu_hist_ + hb_ * z_.segment(nu_, nu_);
+  solve();
+  assemble(z_);
+  if (report_.status == Status::Ok) {
+    if ((report_.unmet_output = unmet_output()) >= 0) {
+      report_.status = Status::OutputMismatch;
+      have_last_ = false;
+      return report_.status;
+    }
+    check_tensions();
+    push_memory();
+  }
+  return report_.status;
+}
+
+void PartitionedInverseDynamics::input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const {
+  // R depends on the measurement through K_P q + K_D q' (refresh_step_constants): the rows (41)
+  // carry -beta h M^-1 of it on the uncontrolled coordinates, the rows (42) -M^-1 on the
+  // controlled; memory block j enters (40) and (41) with -a_j I.
+  Eigen::MatrixXd MK(n_, n_), K = gains_.K_P;
+  F_q.setZero();
+  F_v.setZero();
+  F_mem.setZero();
+  for (int pass = 0; pass < 2; ++pass) {
+    minv_times(K, MK);
+    MatOut F = pass == 0 ? F_q : F_v;
+    for (int j = 0; j < nu_; ++j) F.row(nu_ + j) = -hb_ * MK.row(iu_[j]);
+    for (int i = 0; i < nc_; ++i) F.row(2 * nu_ + i) = -MK.row(ic_[i]);
+    K = gains_.K_D;
+  }
+  for (int b = 0; b < disc_.steps; ++b)
+    for (int j = 0; j < 2 * nu_; ++j) F_mem(j, b * block_ + j) = -disc_.a[b];
+}
+
+void PartitionedInverseDynamics::refresh_history() {
+  history(0, qu_hist_);
+  history(nu_, yu_hist_);
+}
+
+}  // namespace underact

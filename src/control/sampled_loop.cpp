@@ -1,0 +1,210 @@
+#include "underact/control/sampled_loop.hpp"
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+
+#include "underact/core/error.hpp"
+
+namespace underact {
+namespace {
+
+// Full Newton while linearising: a simplified Newton step leaves an error of
+// O(reuse_contraction * step_tolerance) that central differences would see as signal. The
+// caller's settings come back however the function leaves.
+struct FullNewton {
+  explicit FullNewton(InverseDynamicsSolver& c) : c_(c), saved_(c.newton_settings()) {
+    NewtonSettings full = saved_;
+    full.reuse_jacobian = false;
+    c_.set_newton_settings(full);
+  }
+  ~FullNewton() { c_.set_newton_settings(saved_); }
+  InverseDynamicsSolver& c_;
+  NewtonSettings saved_;
+};
+
+}  // namespace
+
+Eigen::MatrixXd SampledLoop::map(int delay) const {
+  const int D = state_size(delay), s = 2 * d + memory;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(D, D);
+  // the controller's map from the state [eta, zeta, memory]
+  Eigen::MatrixXd C(l + memory, s);
+  C << Cq * N, Cv * N, Cm;
+  A.topLeftCorner(2 * d, 2 * d) = Px;
+  A.block(2 * d, 0, memory, s) = C.bottomRows(memory);
+  if (delay == 0) {
+    A.topLeftCorner(2 * d, s) += Pu * C.topRows(l);
+  } else {
+    A.block(0, s, 2 * d, l) = Pu;  // the oldest input still to be applied
+    for (int k = 1; k < delay; ++k) A.block(s + (k - 1) * l, s + k * l, l, l).setIdentity();
+    A.block(s + (delay - 1) * l, 0, l, s) = C.topRows(l);  // the newest
+  }
+  return A;
+}
+
+Eigen::MatrixXd SampledLoop::noise_input(int delay) const {
+  const int s = 2 * d + memory;
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(state_size(delay), 2 * n);
+  Eigen::MatrixXd Cn(l + memory, 2 * n);
+  Cn << Cq, Cv;
+  G.middleRows(2 * d, memory) = Cn.bottomRows(memory);
+  if (delay == 0)
+    G.topRows(2 * d) = Pu * Cn.topRows(l);
+  else
+    G.middleRows(s + (delay - 1) * l, l) = Cn.topRows(l);
+  return G;
+}
+
+Eigen::MatrixXd SampledLoop::input_of_state(int delay) const {
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(l, state_size(delay));
+  E.leftCols(2 * d + memory) << Cq.topRows(l) * N, Cv.topRows(l) * N, Cm.topRows(l);
+  return E;
+}
+
+Eigen::MatrixXd SampledLoop::input_of_noise() const {
+  Eigen::MatrixXd E(l, 2 * n);
+  E << Cq.topRows(l), Cv.topRows(l);
+  return E;
+}
+
+SampledLoop linearise_sampled_loop(InverseDynamicsSolver& ctrl, Simulator& plant, double dt,
+                                   double t0, double eps, Linearisation how) {
+  const Model& model = plant.model();
+  SampledLoop L;
+  L.dt = dt;
+  L.n = model.n();
+  L.l = model.l();
+  const int m = model.m();
+  {
+    FullNewton full(ctrl);
+    ctrl.initialise(t0);
+  }
+  L.q_ref = ctrl.q_desired();
+  L.u_ref = ctrl.u();
+  L.mem_ref = ctrl.memory();
+  L.memory = static_cast<int>(L.mem_ref.size());
+  L.N = Eigen::MatrixXd::Identity(L.n, L.n);
+  if (m > 0) {
+    Eigen::MatrixXd J(m, L.n);
+    model.constraint_jacobian(L.q_ref, t0, J);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+    L.N = svd.matrixV().rightCols(L.n - m);
+  }
+  L.d = L.n - m;
+  const int d = L.d;
+  // the plant over one period from (eta, zeta) under u_ref + du, positions projected onto the
+  // manifold first (exact to first order)
+  auto plant_map = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& du) {
+    plant.reset(L.q_ref + L.N * x.head(d), L.N * x.tail(d), t0, true);
+    if (const Status ps = plant.advance(L.u_ref + du, dt); ps != Status::Ok)
+      throw Error(std::string("the plant's integration failed (") + to_string(ps) +
+                      ") while linearising the closed loop: check the plant's settings",
+                  "plant");
+    Eigen::VectorXd out(2 * d);
+    out << L.N.transpose() * (plant.q() - L.q_ref), L.N.transpose() * plant.v();
+    return out;
+  };
+  L.Px.resize(2 * d, 2 * d);
+  L.Pu.resize(2 * d, L.l);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * d), du = Eigen::VectorXd::Zero(L.l);
+  for (int j = 0; j < 2 * d; ++j) {
+    x[j] = eps;
+    const Eigen::VectorXd fp = plant_map(x, du);
+    x[j] = -eps;
+    L.Px.col(j) = (fp - plant_map(x, du)) / (2 * eps);
+    x[j] = 0.0;
+  }
+  // inputs are of order 10 N: a step of eps N resolves them as well as eps m does positions
+  for (int k = 0; k < L.l; ++k) {
+    du[k] = eps;
+    const Eigen::VectorXd fp = plant_map(x, du);
+    du[k] = -eps;
+    L.Pu.col(k) = (fp - plant_map(x, du)) / (2 * eps);
+    du[k] = 0.0;
+  }
+  plant.reset(L.q_ref, Eigen::VectorXd::Zero(L.n), t0, false);
+  relinearise_controller(L, ctrl, t0, how, eps);
+  return L;
+}
+
+void relinearise_controller(SampledLoop& L, InverseDynamicsSolver& ctrl, double t0,
+                            Linearisation how, double eps) {
+  FullNewton full(ctrl);
+  ctrl.initialise(t0);
+  if ((ctrl.q_desired() - L.q_ref).cwiseAbs().maxCoeff() > 1e-9 || ctrl.memory().size() != L.memory)
+    throw Error("the controller rests elsewhere than the loop it is to be part of", "stability");
+  const Eigen::VectorXd z_ref = ctrl.z();
+  if (how == Linearisation::Analytic) {
+    // the step at the reference, then its linearisation there
+    ctrl.set_memory(t0, L.mem_ref, z_ref);
+    const Status s = ctrl.step(L.q_ref, Eigen::VectorXd::Zero(L.n));
+    if (s != Status::Ok && s != Status::SlackCable)
+      throw Error(
+          std::string("the controller step failed (") + to_string(s) + ") at the resting reference",
+          "stability");
+    controller_linearisation(ctrl, L.Cq, L.Cv, L.Cm);
+    ctrl.set_memory(t0, L.mem_ref, z_ref);
+    return;
+  }
+  const int n = L.n, rows = L.l + L.memory;
+  // one controller step from the reference with the measurement and memory perturbed
+  auto step = [&](const Eigen::VectorXd& dq, const Eigen::VectorXd& dv,
+                  const Eigen::VectorXd& dmem) {
+    ctrl.set_memory(t0, L.mem_ref + dmem, z_ref);
+    const Status s = ctrl.step(L.q_ref + dq, dv);
+    if (s != Status::Ok && s != Status::SlackCable)
+      throw Error(std::string("the controller step failed (") + to_string(s) +
+                      ") while linearising the closed loop about the resting reference",
+                  "stability");
+    Eigen::VectorXd out(rows);
+    out << ctrl.u() - L.u_ref, ctrl.memory() - L.mem_ref;
+    return out;
+  };
+  Eigen::VectorXd zq = Eigen::VectorXd::Zero(n), zv = zq, zm = Eigen::VectorXd::Zero(L.memory);
+  L.Cq.resize(rows, n);
+  L.Cv.resize(rows, n);
+  L.Cm.resize(rows, L.memory);
+  for (int j = 0; j < n; ++j) {
+    zq[j] = eps;
+    const Eigen::VectorXd fp = step(zq, zv, zm);
+    zq[j] = -eps;
+    L.Cq.col(j) = (fp - step(zq, zv, zm)) / (2 * eps);
+    zq[j] = 0.0;
+    zv[j] = eps;
+    const Eigen::VectorXd gp = step(zq, zv, zm);
+    zv[j] = -eps;
+    L.Cv.col(j) = (gp - step(zq, zv, zm)) / (2 * eps);
+    zv[j] = 0.0;
+  }
+  for (int j = 0; j < L.memory; ++j) {
+    zm[j] = eps;
+    const Eigen::VectorXd fp = step(zq, zv, zm);
+    zm[j] = -eps;
+    L.Cm.col(j) = (fp - step(zq, zv, zm)) / (2 * eps);
+    zm[j] = 0.0;
+  }
+  ctrl.set_memory(t0, L.mem_ref, z_ref);
+}
+
+void controller_linearisation(const InverseDynamicsSolver& ctrl, Eigen::MatrixXd& Cq,
+                              Eigen::MatrixXd& Cv, Eigen::MatrixXd& Cm) {
+  auto& c = const_cast<InverseDynamicsSolver&>(ctrl);  // jacobian() reuses its workspace
+  const int N = ctrl.unknowns(), n = ctrl.model().n(), l = ctrl.model().l();
+  const int mem = static_cast<int>(ctrl.memory().size());
+  Eigen::MatrixXd J(N, N), F(N, 2 * n + mem);
+  c.jacobian(ctrl.z(), J);
+  ctrl.input_derivatives(F.leftCols(n), F.middleCols(n, n), F.rightCols(mem));
+  const Eigen::MatrixXd dz = -J.fullPivLu().solve(F);  // N x (2n + mem)
+  // the inputs and the newest memory block from z; the older blocks are the previous memory's
+  // shifted down by one (the discretisation's k > 1)
+  const int block = ctrl.memory_block();
+  Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(l + mem, 2 * n + mem);
+  rows.topRows(l) = dz.middleRows(ctrl.input_offset(), l);
+  rows.middleRows(l, block) = dz.middleRows(ctrl.memory_offset(), block);
+  for (int i = 0; i < mem - block; ++i) rows(l + block + i, 2 * n + i) = 1.0;
+  Cq = rows.leftCols(n);
+  Cv = rows.middleCols(n, n);
+  Cm = rows.rightCols(mem);
+}
+
+}  // namespace underact

@@ -1,0 +1,61 @@
+#include "underact/control/stability.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "underact/core/error.hpp"
+#include "underact/control/sampled_loop.hpp"
+
+namespace underact {
+
+StabilityResult stability_of(const SampledLoop& loop, const Model& model, int delay) {
+  const Eigen::MatrixXd A = loop.map(delay);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+  StabilityResult r;
+  r.state_dimension = static_cast<int>(A.rows());
+  r.eigenvalues = es.eigenvalues();
+  for (int i = 0; i < r.state_dimension; ++i)
+    if (std::abs(r.eigenvalues[i]) > std::abs(r.eigenvalues[r.dominant])) r.dominant = i;
+  const std::complex<double> mu = r.eigenvalues[r.dominant];
+  r.spectral_radius = std::abs(mu);
+  r.growth_rate = std::log(r.spectral_radius) / loop.dt;
+  r.frequency = std::abs(std::arg(mu)) / loop.dt;
+  const Eigen::VectorXcd shape =
+      loop.N.cast<std::complex<double>>() * es.eigenvectors().col(r.dominant).head(loop.d);
+  Eigen::Index imax = 0;
+  shape.cwiseAbs().maxCoeff(&imax);
+  const std::complex<double> ref = shape[imax];
+  for (int i = 0; i < loop.n; ++i) {
+    const std::complex<double> c = ref != 0.0 ? shape[i] / ref : 0.0;
+    r.dominant_mode.push_back(
+        {model.coordinate_names()[i], std::abs(c), std::arg(c) * 180.0 / std::numbers::pi});
+  }
+  std::sort(
+      r.dominant_mode.begin(), r.dominant_mode.end(),
+      [](const ModeComponent& a, const ModeComponent& b) { return a.magnitude > b.magnitude; });
+  return r;
+}
+
+StabilityResult analyse_stability(InverseDynamicsSolver& ctrl, Simulator& plant, double dt,
+                                  double t0, double eps) {
+  return stability_of(linearise_sampled_loop(ctrl, plant, dt, t0, eps), plant.model(), 0);
+}
+
+std::string describe_mode(const std::vector<ModeComponent>& mode, int count) {
+  std::string s;
+  char b[96];
+  for (int i = 0; i < count && i < static_cast<int>(mode.size()); ++i) {
+    if (i == 0)
+      std::snprintf(b, sizeof b, "%s (%.2f)", mode[i].coordinate.c_str(), mode[i].magnitude);
+    else
+      std::snprintf(b, sizeof b, ", %s (%.2f, %+.0f deg)", mode[i].coordinate.c_str(),
+                    mode[i].magnitude, mode[i].phase_deg);
+    s += b;
+  }
+  return s;
+}
+
+}  // namespace underact

@@ -1,0 +1,77 @@
+#include "underact/dynamics/analysis.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+#include <Eigen/SVD>
+
+#include "underact/dynamics/simulator.hpp"
+
+namespace underact {
+
+Equilibrium static_equilibrium(const Model& model, const VecIn& q) {
+  const int n = model.n(), m = model.m(), l = model.l();
+  Eigen::MatrixXd H(n, l), J(m, n);
+  model.input_matrix(q, H);
+  model.constraint_jacobian(q, 0.0, J);
+  Eigen::MatrixXd B(n, l + m);
+  B << H, -J.transpose();
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(B);
+  const Eigen::VectorXd x = cod.solve(-model.gravity_force());
+  Equilibrium e;
+  e.u = x.head(l);
+  e.lambda = x.tail(m);
+  e.residual = (model.gravity_force() + B * x).norm();
+  e.rank = static_cast<int>(cod.rank());
+  return e;
+}
+
+double Linearisation::max_real_part() const {
+  return eigenvalues[dominant()].real();
+}
+
+int Linearisation::dominant() const {
+  int k = 0;
+  for (int i = 1; i < eigenvalues.size(); ++i)
+    if (eigenvalues[i].real() > eigenvalues[k].real()) k = i;
+  return k;
+}
+
+Linearisation linearise(const Model& model, const VecIn& q0, const VecIn& u0,
+                        const VecIn& lambda0) {
+  const int n = model.n(), m = model.m();
+  Linearisation L;
+  Eigen::MatrixXd J(m, n);
+  model.constraint_jacobian(q0, 0.0, J);
+  if (m > 0) {
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+    L.N = svd.matrixV().rightCols(n - m);
+  } else {
+    L.N = Eigen::MatrixXd::Identity(n, n);
+  }
+  Eigen::MatrixXd K1(n, n), K2(n, n);
+  model.dPhiT_lambda_dq(q0, 0.0, lambda0, K1);
+  model.dHu_dq(q0, u0, K2);
+  const Eigen::MatrixXd K = K1 - K2;
+  L.mass = L.N.transpose() * model.mass_matrix() * L.N;
+  L.stiffness = L.N.transpose() * K * L.N;
+  const int d = n - m;
+  L.A = Eigen::MatrixXd::Zero(2 * d, 2 * d);
+  L.A.topRightCorner(d, d).setIdentity();
+  L.A.bottomLeftCorner(d, d) = -L.mass.ldlt().solve(L.stiffness);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(L.A);
+  L.eigenvalues = es.eigenvalues();
+  L.mode_shapes = L.N.cast<std::complex<double>>() * es.eigenvectors().topRows(d);
+  return L;
+}
+
+RestAnalysis analyse_initial_rest(const Model& model) {
+  RestAnalysis r;
+  r.q = model.initial_positions();
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(model.n());
+  project_onto_constraints(model, 0.0, r.q, v);
+  r.equilibrium = static_equilibrium(model, r.q);
+  r.linearisation = linearise(model, r.q, r.equilibrium.u, r.equilibrium.lambda);
+  return r;
+}
+
+}  // namespace underact

@@ -1,0 +1,249 @@
+#include "underact/dynamics/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "underact/core/error.hpp"
+#include "underact/core/resource_limits.hpp"
+
+namespace underact {
+
+void SimulatorSettings::validate() const {
+  if (substeps < 1 || substeps > limits::kMaxSubsteps)
+    throw Error("must be in [1, " + std::to_string(limits::kMaxSubsteps) + "] (got " +
+                    std::to_string(substeps) + "); for finer steps use integrator: dopri45",
+                "plant.substeps");
+  if (!(rtol > 0.0) || !(atol > 0.0)) throw Error("tolerances must be positive", "plant.rtol");
+  if (!(min_step > 0.0)) throw Error("must be positive", "plant.min_step");
+  if (max_steps < 1) throw Error("must be >= 1", "plant.max_steps");
+  if (!(alpha >= 0.0) || !(beta >= 0.0) || !std::isfinite(alpha) || !std::isfinite(beta))
+    throw Error("Baumgarte gains must be finite and >= 0", "plant.baumgarte");
+}
+
+double project_onto_constraints(const Model& model, double t, Eigen::VectorXd& q,
+                                Eigen::VectorXd& v, double tolerance, int max_iterations) {
+  const int n = model.n(), m = model.m();
+  if (m == 0) return 0.0;
+  Eigen::VectorXd phi(m), phit(m);
+  Eigen::MatrixXd J(m, n);
+  double err = 0.0;
+  int it = 0;
+  for (;; ++it) {
+    model.phi(q, t, phi);
+    err = phi.cwiseAbs().maxCoeff();
+    if (!std::isfinite(err))
+      throw Error("non-finite constraint residual while projecting", "initial");
+    if (err <= tolerance) break;
+    if (it >= max_iterations)
+      throw Error("could not project the initial positions onto the constraints (|phi| = " +
+                      std::to_string(err) + " after " + std::to_string(it) + " iterations)",
+                  "initial");
+    model.constraint_jacobian(q, t, J);
+    const Eigen::MatrixXd JJt = J * J.transpose();
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(JJt);
+    if (lu.rank() < m) throw Error("dependent constraints while projecting", "initial");
+    q -= J.transpose() * lu.solve(phi);
+    // Stop iterating once round-off dominates: no further progress possible.
+    if (it > 5 && err < 1e3 * tolerance) {
+      model.phi(q, t, phi);
+      err = phi.cwiseAbs().maxCoeff();
+      break;
+    }
+  }
+  model.constraint_jacobian(q, t, J);
+  model.phi_t(q, t, phit);
+  const Eigen::MatrixXd JJt = J * J.transpose();
+  v -= J.transpose() * JJt.fullPivLu().solve(J * v + phit);
+  return err;
+}
+
+Simulator::Simulator(const Model& model, const SimulatorSettings& settings)
+    : model_(model), settings_(settings), n_(model.n()), m_(model.m()) {
+  settings_.validate();
+  q_ = model.initial_positions();
+  v_ = model.initial_velocities();
+  lambda_ = Eigen::VectorXd::Zero(m_);
+  qdd_ = Eigen::VectorXd::Zero(n_);
+  kkt_ = Eigen::MatrixXd::Zero(n_ + m_, n_ + m_);
+  Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
+  rhs_ = Eigen::VectorXd::Zero(n_ + m_);
+  sol_ = rhs_;
+  phi_ = phit_ = gam_ = Eigen::VectorXd::Zero(m_);
+  Hu_ = Eigen::VectorXd::Zero(n_);
+  lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(n_ + m_);
+  y_ = y_new_ = y_tmp_ = err_ = Eigen::VectorXd::Zero(2 * n_);
+  for (auto& k : k_) k = Eigen::VectorXd::Zero(2 * n_);
+}
+
+void Simulator::reset(const VecIn& q, const VecIn& v, double t, bool project) {
+  if (q.size() != n_ || v.size() != n_)
+    throw Error("state has the wrong size (expected n = " + std::to_string(n_) + ")", "initial");
+  Eigen::VectorXd qq = q, vv = v;
+  if (project) project_onto_constraints(model_, t, qq, vv);
+  q_ = qq;
+  v_ = vv;
+  t_ = t;
+  h_ = 0.0;
+  refresh_lambda(Eigen::VectorXd::Zero(model_.l()));
+}
+
+bool Simulator::accelerations(double t, const VecIn& q, const VecIn& v, const VecIn& u, VecOut qdd,
+                              VecOut lambda) {
+  kkt_.topLeftCorner(n_, n_) = model_.mass_matrix();
+  model_.input_forces(q, u, Hu_);  // H(q) u without forming H
+  rhs_.head(n_) = model_.gravity_force() + Hu_;
+  if (m_ > 0) {
+    model_.constraint_jacobian(q, t, Phi_q_);
+    model_.phi(q, t, phi_);
+    model_.phi_t(q, t, phit_);
+    model_.gamma(q, v, t, gam_);
+    kkt_.topRightCorner(n_, m_) = Phi_q_.transpose();
+    kkt_.bottomLeftCorner(m_, n_) = Phi_q_;
+    const double a = settings_.alpha, b = settings_.beta;
+    gam_ += 2.0 * a * phit_ + b * b * phi_;
+    rhs_.tail(m_) = -gam_;
+    rhs_.tail(m_).noalias() -= (2.0 * a) * Phi_q_ * v;
+  }
+  lu_.compute(kkt_);
+  sol_.noalias() = lu_.solve(rhs_);
+  if (!sol_.allFinite()) return false;
+  qdd = sol_.head(n_);
+  lambda = sol_.tail(m_);
+  return true;
+}
+
+bool Simulator::rhs(double t, const Eigen::VectorXd& y, const VecIn& u, Eigen::VectorXd& dy) {
+  dy.head(n_) = y.tail(n_);
+  return accelerations(t, y.head(n_), y.tail(n_), u, dy.tail(n_), lambda_);
+}
+
+void Simulator::refresh_lambda(const VecIn& u) {
+  if (!accelerations(t_, q_, v_, u, qdd_, lambda_)) {
+    qdd_.setConstant(std::nan(""));
+    lambda_.setConstant(std::nan(""));
+  }
+}
+
+Status Simulator::advance(const VecIn& u, double dt) {
+  report_ = SimulatorReport{};
+  if (!(dt > 0.0) || !std::isfinite(dt) || !u.allFinite()) {
+    report_.status = Status::NonFinite;
+    return report_.status;
+  }
+  if (const int k = model_.slack_input(u); k >= 0) {
+    report_.status = Status::SlackCable;
+    report_.slack_input = k;
+    return report_.status;
+  }
+  const Status s = settings_.integrator == Integrator::RK4 ? rk4(u, dt) : dopri(u, dt);
+  report_.status = s;
+  if (s == Status::Ok) refresh_lambda(u);
+  if (s == Status::Ok && !(q_.allFinite() && v_.allFinite() && lambda_.allFinite()))
+    report_.status = Status::NonFinite;
+  return report_.status;
+}
+
+Status Simulator::rk4(const VecIn& u, double dt) {
+  const int ns = settings_.substeps;
+  const double h = dt / ns;
+  y_.head(n_) = q_;
+  y_.tail(n_) = v_;
+  const double t0 = t_;
+  for (int s = 0; s < ns; ++s) {
+    const double t = t0 + s * h;
+    if (!rhs(t, y_, u, k_[0])) return Status::SingularJacobian;
+    y_tmp_ = y_ + 0.5 * h * k_[0];
+    if (!rhs(t + 0.5 * h, y_tmp_, u, k_[1])) return Status::SingularJacobian;
+    y_tmp_ = y_ + 0.5 * h * k_[1];
+    if (!rhs(t + 0.5 * h, y_tmp_, u, k_[2])) return Status::SingularJacobian;
+    y_tmp_ = y_ + h * k_[2];
+    if (!rhs(t + h, y_tmp_, u, k_[3])) return Status::SingularJacobian;
+    y_ += (h / 6.0) * (k_[0] + 2.0 * k_[1] + 2.0 * k_[2] + k_[3]);
+    if (!y_.allFinite()) return Status::NonFinite;
+  }
+  q_ = y_.head(n_);
+  v_ = y_.tail(n_);
+  t_ = t0 + dt;
+  report_.steps = ns;
+  report_.step = h;
+  return Status::Ok;
+}
+
+// Dormand & Prince (1980) RK5(4)7M coefficients, with the 5th-order solution propagated.
+Status Simulator::dopri(const VecIn& u, double dt) {
+  constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+  constexpr double a21 = 1.0 / 5;
+  constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
+  constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+  constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561,
+                   a54 = -212.0 / 729;
+  constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                   a65 = -5103.0 / 18656;
+  constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784,
+                   b6 = 11.0 / 84;
+  constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                   e6 = 22.0 / 525, e7 = -1.0 / 40;
+
+  y_.head(n_) = q_;
+  y_.tail(n_) = v_;
+  double t = t_;
+  const double t_end = t_ + dt;
+  double h = h_ > 0.0 ? std::min(h_, dt) : std::min(dt, 1e-3);
+  if (!rhs(t, y_, u, k_[0])) return Status::SingularJacobian;
+  int steps = 0, rejected = 0;
+  while (t < t_end) {
+    if (steps + rejected >= settings_.max_steps) return Status::StepSizeTooSmall;
+    bool last = false;
+    if (t + h >= t_end - 1e-14 * std::max(1.0, std::abs(t_end))) {
+      h = t_end - t;
+      last = true;
+    }
+    y_tmp_ = y_ + h * a21 * k_[0];
+    if (!rhs(t + c2 * h, y_tmp_, u, k_[1])) return Status::SingularJacobian;
+    y_tmp_ = y_ + h * (a31 * k_[0] + a32 * k_[1]);
+    if (!rhs(t + c3 * h, y_tmp_, u, k_[2])) return Status::SingularJacobian;
+    y_tmp_ = y_ + h * (a41 * k_[0] + a42 * k_[1] + a43 * k_[2]);
+    if (!rhs(t + c4 * h, y_tmp_, u, k_[3])) return Status::SingularJacobian;
+    y_tmp_ = y_ + h * (a51 * k_[0] + a52 * k_[1] + a53 * k_[2] + a54 * k_[3]);
+    if (!rhs(t + c5 * h, y_tmp_, u, k_[4])) return Status::SingularJacobian;
+    y_tmp_ = y_ + h * (a61 * k_[0] + a62 * k_[1] + a63 * k_[2] + a64 * k_[3] + a65 * k_[4]);
+    if (!rhs(t + h, y_tmp_, u, k_[5])) return Status::SingularJacobian;
+    y_new_ = y_ + h * (b1 * k_[0] + b3 * k_[2] + b4 * k_[3] + b5 * k_[4] + b6 * k_[5]);
+    if (!rhs(t + h, y_new_, u, k_[6])) return Status::SingularJacobian;
+    err_ = h * (e1 * k_[0] + e3 * k_[2] + e4 * k_[3] + e5 * k_[4] + e6 * k_[5] + e7 * k_[6]);
+    double sum = 0.0;
+    for (int i = 0; i < 2 * n_; ++i) {
+      const double sc =
+          settings_.atol + settings_.rtol * std::max(std::abs(y_[i]), std::abs(y_new_[i]));
+      const double r = err_[i] / sc;
+      sum += r * r;
+    }
+    const double en = std::sqrt(sum / (2 * n_));
+    if (!std::isfinite(en)) return Status::NonFinite;
+    const double factor = std::clamp(0.9 * std::pow(std::max(en, 1e-10), -0.2), 0.2, 5.0);
+    if (en <= 1.0) {
+      t = last ? t_end : t + h;
+      y_.swap(y_new_);
+      k_[0].swap(k_[6]);  // first-same-as-last
+      ++steps;
+      report_.step = h;
+      if (!last)
+        h_ = h * factor;
+      else if (h_ <= 0.0)
+        h_ = h;
+      h = h_ > 0.0 ? h_ : h * factor;
+    } else {
+      ++rejected;
+      h *= std::max(factor, 0.2);
+      if (h < settings_.min_step) return Status::StepSizeTooSmall;
+    }
+  }
+  q_ = y_.head(n_);
+  v_ = y_.tail(n_);
+  t_ = t_end;
+  report_.steps = steps;
+  report_.rejected = rejected;
+  return Status::Ok;
+}
+
+}  // namespace underact

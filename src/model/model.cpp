@@ -1,0 +1,127 @@
+#include "underact/model/model.hpp"
+
+#include "underact/core/status.hpp"
+
+namespace underact {
+
+const char* to_string(Status s) {
+  switch (s) {
+    case Status::Ok:
+      return "ok";
+    case Status::MaxIterations:
+      return "max_iterations";
+    case Status::SingularJacobian:
+      return "singular_jacobian";
+    case Status::NonFinite:
+      return "non_finite";
+    case Status::SlackCable:
+      return "slack_cable";
+    case Status::StepSizeTooSmall:
+      return "step_size_too_small";
+    case Status::Diverged:
+      return "diverged";
+    case Status::OutputMismatch:
+      return "output_mismatch";
+    case Status::InfeasibleGeometry:
+      return "infeasible_geometry";
+    case Status::LimitExceeded:
+      return "limit_exceeded";
+  }
+  return "unknown";
+}
+
+Model::Model() = default;
+Model::Model(Model&&) noexcept = default;
+Model& Model::operator=(Model&&) noexcept = default;
+Model::~Model() = default;
+
+int Model::coordinate_index(const std::string& name) const {
+  for (int i = 0; i < n(); ++i)
+    if (coordinates_[i] == name) return i;
+  return -1;
+}
+
+std::vector<std::string> Model::output_names() const {
+  std::vector<std::string> v;
+  for (const auto& o : outputs_) v.push_back(o.name);
+  return v;
+}
+
+int Model::input_index(const std::string& name) const {
+  for (int i = 0; i < l(); ++i)
+    if (input_names_[i] == name) return i;
+  return -1;
+}
+
+const PointMap* Model::point(const std::string& name) const {
+  for (const auto& p : points_)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+double Model::energy(const VecIn& q, const VecIn& v) const {
+  return 0.5 * v.dot(M_ * v) - Qg_.dot(q);
+}
+
+void Model::phi(const VecIn& q, double t, VecOut out) const {
+  for (size_t e = 0; e < constraints_.size(); ++e)
+    constraints_[e]->phi(q, t, out.segment(constraint_rows_[e], constraints_[e]->rows()));
+}
+
+void Model::constraint_jacobian(const VecIn& q, double t, MatOut out) const {
+  out.setZero();
+  for (size_t e = 0; e < constraints_.size(); ++e)
+    constraints_[e]->add_jacobian(q, t,
+                                  out.middleRows(constraint_rows_[e], constraints_[e]->rows()));
+}
+
+void Model::constraint_forces(const VecIn& q, double t, const VecIn& lambda, VecOut out) const {
+  out.setZero();
+  for (size_t e = 0; e < constraints_.size(); ++e)
+    constraints_[e]->add_jacobian_transpose_times(
+        q, t, lambda.segment(constraint_rows_[e], constraints_[e]->rows()), out);
+}
+
+void Model::phi_t(const VecIn& q, double t, VecOut out) const {
+  for (size_t e = 0; e < constraints_.size(); ++e)
+    constraints_[e]->phi_t(q, t, out.segment(constraint_rows_[e], constraints_[e]->rows()));
+}
+
+void Model::gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const {
+  for (size_t e = 0; e < constraints_.size(); ++e)
+    constraints_[e]->gamma(q, v, t, out.segment(constraint_rows_[e], constraints_[e]->rows()));
+}
+
+void Model::dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut out) const {
+  out.setZero();
+  for (size_t e = 0; e < constraints_.size(); ++e)
+    constraints_[e]->add_dPhiT_lambda_dq(
+        q, t, lambda.segment(constraint_rows_[e], constraints_[e]->rows()), out);
+}
+
+void Model::input_matrix(const VecIn& q, MatOut out) const {
+  for (int k = 0; k < l(); ++k) inputs_[k]->column(q, out.col(k));
+}
+
+void Model::input_forces(const VecIn& q, const VecIn& u, VecOut out) const {
+  out.setZero();
+  for (int k = 0; k < l(); ++k) inputs_[k]->add_column_times(q, u[k], out);
+}
+
+void Model::dHu_dq(const VecIn& q, const VecIn& u, MatOut out) const {
+  out.setZero();
+  for (int k = 0; k < l(); ++k) inputs_[k]->add_dHu_dq(q, u[k], out);
+}
+
+int Model::slack_input(const VecIn& u) const {
+  for (int k = 0; k < l(); ++k)
+    if (inputs_[k]->tension_only() && !(u[k] > 0.0)) return k;
+  return -1;
+}
+
+void Model::outputs(const VecIn& q, VecOut out) const {
+  out.noalias() = A_h_ * q;  // product alone: "A q + b" in one expression needs a temporary
+  out += b_h_;
+}
+
+}  // namespace underact

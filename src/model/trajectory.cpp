@@ -1,0 +1,305 @@
+#include "underact/model/trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "underact/core/error.hpp"
+
+namespace underact {
+
+std::vector<double> merged_breakpoints(const std::vector<TrajectoryPtr>& parts) {
+  std::vector<double> b;
+  for (const auto& p : parts) {
+    const auto v = p->breakpoints();
+    b.insert(b.end(), v.begin(), v.end());
+  }
+  std::sort(b.begin(), b.end());
+  b.erase(std::unique(b.begin(), b.end()), b.end());
+  return b;
+}
+
+namespace {
+
+class Constant final : public Trajectory {
+ public:
+  explicit Constant(double v) : v_(v) {}
+  Taylor expand(double) const override { return Taylor::constant(v_); }
+
+ private:
+  double v_;
+};
+
+class Polynomial final : public Trajectory {
+ public:
+  Polynomial(std::vector<double> c, double t0) : c_(std::move(c)), t0_(t0) {}
+  Taylor expand(double t) const override {
+    const Taylor x = Taylor::variable(t - t0_);
+    Taylor r;
+    for (auto it = c_.rbegin(); it != c_.rend(); ++it) r = r * x + *it;  // Horner
+    return r;
+  }
+
+ private:
+  std::vector<double> c_;
+  double t0_;
+};
+
+class AtanStep final : public Trajectory {
+ public:
+  AtanStep(double a, double r, double c) : a_(a), r_(r), c_(c) {}
+  Taylor expand(double t) const override {
+    return (a_ * 2.0 / std::numbers::pi) * atan(r_ * (Taylor::variable(t) - c_));
+  }
+
+ private:
+  double a_, r_, c_;
+};
+
+class RestToRest final : public Trajectory {
+ public:
+  /// `symmetric`: the shape satisfies sigma(1 - s) = 1 - sigma(s) (the c1 .. c6 shapes).
+  RestToRest(double t0, double t1, double p0, double p1, std::vector<double> a, bool symmetric)
+      : t0_(t0), t1_(t1), p0_(p0), p1_(p1), a_(std::move(a)), symmetric_(symmetric) {}
+  Taylor expand(double t) const override {
+    if (t < t0_) return Taylor::constant(p0_);
+    if (t >= t1_) return Taylor::constant(p1_);
+    return move(t);
+  }
+  Taylor expand_left(double t) const override {
+    if (t <= t0_) return Taylor::constant(p0_);
+    if (t > t1_) return Taylor::constant(p1_);
+    return move(t);
+  }
+  std::vector<double> breakpoints() const override { return {t0_, t1_}; }
+
+ private:
+  Taylor move(double t) const {
+    const double T = t1_ - t0_;
+    // The monomials a_k s^k, k > order, are all small near s = 0, so Horner's sum is accurate
+    // there; near s = 1 they cancel to the last digits (sum |a_k| ~ 1e4 for c6), and the
+    // servo constraints' differences would amplify that noise like eps / h^k. A symmetric
+    // shape is evaluated there from the other end: sigma(s) = 1 - sigma(1 - s).
+    const bool from_end = symmetric_ && t - t0_ > t1_ - t;
+    Taylor s;
+    s.c[0] = from_end ? (t1_ - t) / T : (t - t0_) / T;
+    s.c[1] = from_end ? -1.0 / T : 1.0 / T;
+    Taylor r;
+    for (auto it = a_.rbegin(); it != a_.rend(); ++it) r = r * s + *it;
+    return from_end ? p1_ - r * (p1_ - p0_) : r * (p1_ - p0_) + p0_;
+  }
+  double t0_, t1_, p0_, p1_;
+  std::vector<double> a_;
+  bool symmetric_;
+};
+
+class Sum final : public Trajectory {
+ public:
+  explicit Sum(std::vector<TrajectoryPtr> t) : terms_(std::move(t)) {}
+  Taylor expand(double t) const override {
+    Taylor r;
+    for (const auto& p : terms_) r += p->expand(t);
+    return r;
+  }
+  Taylor expand_left(double t) const override {
+    Taylor r;
+    for (const auto& p : terms_) r += p->expand_left(t);
+    return r;
+  }
+  std::vector<double> breakpoints() const override {
+    std::vector<TrajectoryPtr> v(terms_.begin(), terms_.end());
+    return merged_breakpoints(v);
+  }
+
+ private:
+  std::vector<TrajectoryPtr> terms_;
+};
+
+class Affine final : public Trajectory {
+ public:
+  Affine(TrajectoryPtr p, double s, double o) : p_(std::move(p)), s_(s), o_(o) {}
+  Taylor expand(double t) const override { return p_->expand(t) * s_ + o_; }
+  Taylor expand_left(double t) const override { return p_->expand_left(t) * s_ + o_; }
+  std::vector<double> breakpoints() const override { return p_->breakpoints(); }
+
+ private:
+  TrajectoryPtr p_;
+  double s_, o_;
+};
+
+void require_finite(double v, const char* field) {
+  if (!std::isfinite(v)) throw Error("must be finite", field);
+}
+
+}  // namespace
+
+std::vector<double> rest_to_rest_coefficients(int k) {
+  if (k < 1 || k > kMaxDerivative)
+    throw Error("continuity order must be 1..6 (got " + std::to_string(k) + ")", "order");
+  // p(s) = (2k+1)!/(k!)^2 * integral_0^s u^k (1-u)^k du: zero derivatives 1..k at both ends,
+  // p(1) = 1 (the regularised incomplete beta function). Expanding (1-u)^k gives
+  // a_{k+1+j} = (2k+1)!/(k!)^2 * C(k, j) (-1)^j / (k+1+j).
+  auto fact = [](int n) {
+    double f = 1.0;
+    for (int i = 2; i <= n; ++i) f *= i;
+    return f;
+  };
+  const double lead = fact(2 * k + 1) / (fact(k) * fact(k));
+  std::vector<double> a(2 * k + 2, 0.0);
+  for (int j = 0; j <= k; ++j) {
+    const double binom = fact(k) / (fact(j) * fact(k - j));
+    a[k + 1 + j] = lead * binom * (j % 2 ? -1.0 : 1.0) / (k + 1 + j);
+  }
+  return a;
+}
+
+TrajectoryPtr constant(double value) {
+  require_finite(value, "value");
+  return std::make_shared<Constant>(value);
+}
+
+TrajectoryPtr ramp(double value, double slope, double t0) {
+  require_finite(value, "value");
+  require_finite(slope, "slope");
+  require_finite(t0, "t0");
+  return std::make_shared<Polynomial>(std::vector<double>{value, slope}, t0);
+}
+
+TrajectoryPtr atan_step(double amplitude, double rate, double centre) {
+  require_finite(amplitude, "amplitude");
+  require_finite(rate, "rate");
+  require_finite(centre, "centre");
+  return std::make_shared<AtanStep>(amplitude, rate, centre);
+}
+
+TrajectoryPtr polynomial(std::vector<double> coefficients, double t0) {
+  if (coefficients.empty()) throw Error("needs at least one coefficient", "coefficients");
+  for (double c : coefficients) require_finite(c, "coefficients");
+  require_finite(t0, "t0");
+  return std::make_shared<Polynomial>(std::move(coefficients), t0);
+}
+
+TrajectoryPtr rest_to_rest(double t0, double t1, double p0, double p1, int order) {
+  require_finite(t0, "t0");
+  require_finite(t1, "t1");
+  require_finite(p0, "from");
+  require_finite(p1, "to");
+  if (!(t1 > t0)) throw Error("end time must be after the start time", "t1");
+  return std::make_shared<RestToRest>(t0, t1, p0, p1, rest_to_rest_coefficients(order), true);
+}
+
+TrajectoryPtr sixth_degree_fit(double t0, double t1, double p0, double p1,
+                               const std::vector<std::pair<double, double>>& data) {
+  require_finite(t0, "t0");
+  require_finite(t1, "t1");
+  require_finite(p0, "from");
+  require_finite(p1, "to");
+  if (!(t1 > t0)) throw Error("end time must be after the start time", "t1");
+  // Every degree-6 polynomial with the six rest conditions is q5(s) + c s^3 (1-s)^3, q5 the
+  // quintic. Least squares over the data: c = sum b_i (f_i - q5_i) / sum b_i^2.
+  const std::vector<double> q5 = rest_to_rest_coefficients(2);
+  auto poly = [](const std::vector<double>& a, double s) {
+    double r = 0.0;
+    for (auto it = a.rbegin(); it != a.rend(); ++it) r = r * s + *it;
+    return r;
+  };
+  double num = 0.0, den = 0.0;
+  for (const auto& [s, f] : data) {
+    require_finite(s, "data");
+    require_finite(f, "data");
+    const double b = s * s * s * (1 - s) * (1 - s) * (1 - s);
+    num += b * (f - poly(q5, s));
+    den += b * b;
+  }
+  const double c = den > 0.0 ? num / den : 0.0;
+  // s^3 (1-s)^3 = s^3 - 3 s^4 + 3 s^5 - s^6
+  std::vector<double> a = q5;
+  a.resize(7, 0.0);
+  a[3] += c;
+  a[4] -= 3 * c;
+  a[5] += 3 * c;
+  a[6] -= c;
+  return std::make_shared<RestToRest>(t0, t1, p0, p1, std::move(a), false);
+}
+
+TrajectoryPtr sum(std::vector<TrajectoryPtr> terms) {
+  for (const auto& t : terms)
+    if (!t) throw Error("null trajectory", "terms");
+  return std::make_shared<Sum>(std::move(terms));
+}
+
+TrajectoryPtr affine(TrajectoryPtr p, double scale, double offset) {
+  if (!p) throw Error("null trajectory", "trajectory");
+  require_finite(scale, "scale");
+  require_finite(offset, "offset");
+  return std::make_shared<Affine>(std::move(p), scale, offset);
+}
+
+Piecewise::Piecewise(std::vector<double> starts, std::vector<TrajectoryPtr> pieces)
+    : starts_(std::move(starts)), pieces_(std::move(pieces)) {
+  if (pieces_.empty() || starts_.size() != pieces_.size())
+    throw Error("needs one start time per piece, and at least one piece", "pieces");
+  for (size_t i = 0; i < pieces_.size(); ++i) {
+    if (!pieces_[i]) throw Error("null trajectory", "pieces[" + std::to_string(i) + "]");
+    require_finite(starts_[i], "starts");
+    if (i > 0 && !(starts_[i] > starts_[i - 1]))
+      throw Error("start times must increase strictly", "pieces[" + std::to_string(i) + "]");
+  }
+}
+
+Taylor Piecewise::expand(double t) const {
+  // the last piece whose start is <= t (the first before all starts)
+  const auto it = std::upper_bound(starts_.begin(), starts_.end(), t);
+  const size_t i = it == starts_.begin() ? 0 : static_cast<size_t>(it - starts_.begin()) - 1;
+  return pieces_[i]->expand(t);
+}
+
+Taylor Piecewise::expand_left(double t) const {
+  // the last piece whose start is < t
+  const auto it = std::lower_bound(starts_.begin(), starts_.end(), t);
+  const size_t i = it == starts_.begin() ? 0 : static_cast<size_t>(it - starts_.begin()) - 1;
+  return pieces_[i]->expand_left(t);
+}
+
+std::vector<double> Piecewise::breakpoints() const {
+  // joins, and each piece's own breakpoints inside the interval where it is used
+  std::vector<double> b = joins();
+  for (size_t i = 0; i < pieces_.size(); ++i) {
+    const double lo = starts_[i];
+    const double hi = i + 1 < pieces_.size() ? starts_[i + 1] : 1e300;
+    for (double t : pieces_[i]->breakpoints())
+      if ((t > lo || i == 0) && t < hi) b.push_back(t);
+  }
+  std::sort(b.begin(), b.end());
+  b.erase(std::unique(b.begin(), b.end()), b.end());
+  return b;
+}
+
+int Trajectory::continuity_at(double t, double tolerance) const {
+  return continuity_order(expand_left(t), expand(t), tolerance);
+}
+
+std::vector<double> Piecewise::joins() const {
+  return std::vector<double>(starts_.begin() + 1, starts_.end());
+}
+
+int Piecewise::continuity_at_join(size_t j, double tolerance) const {
+  const double t = starts_.at(j + 1);
+  return continuity_order(pieces_[j]->expand_left(t), pieces_[j + 1]->expand(t), tolerance);
+}
+
+int Piecewise::continuity(double tolerance) const {
+  int k = kMaxDerivative;
+  for (size_t j = 0; j + 1 < pieces_.size(); ++j) k = std::min(k, continuity_at_join(j, tolerance));
+  return k;
+}
+
+int continuity_order(const Taylor& left, const Taylor& right, double tolerance) {
+  for (int i = 0; i <= kMaxDerivative; ++i) {
+    const double a = left.derivative(i), b = right.derivative(i);
+    if (std::abs(a - b) > tolerance * std::max({1.0, std::abs(a), std::abs(b)})) return i - 1;
+  }
+  return kMaxDerivative;
+}
+
+}  // namespace underact
