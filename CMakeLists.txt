@@ -55,6 +55,7 @@ endif()
 add_library(underact
   src/core/error.cpp
   src/core/parallel.cpp
+  src/core/record.cpp
   src/model/body_inputs.cpp
   src/model/builder.cpp
   src/model/builder_3d.cpp
@@ -81,6 +82,7 @@ add_library(underact
   src/design/gain_design.cpp
   src/design/lqr.cpp
   src/design/sweep.cpp
+  src/studies/climber_reference.cpp
   src/studies/closed_form.cpp
   src/studies/closed_form_table.cpp
   src/studies/feedforward.cpp

@@ -124,8 +124,9 @@ TEST(Runs, ClosedLoopStatisticsAreThoseOfItsRows) {
   auto c = io::make_solver(s, s.task, s.gains, s.dt);
   Simulator plant(*s.plant_model, s.plant);
   Rows rows;
+  ClimberClosedForms ref(s.reference, s.task, m);
   const RunSummary r =
-      run_simulate(*c, plant, s.t_start, s.initial_offset, s.loop, {s.reference, {}, &rows});
+      run_simulate(*c, plant, s.t_start, s.initial_offset, s.loop, {&ref, {}, &rows});
   ASSERT_EQ(r.status, Status::Ok) << r.reason;
   ASSERT_EQ(rows.rows.size(), size_t(r.steps + 1));
   EXPECT_EQ(r.steps, 1200);
@@ -170,7 +171,8 @@ TEST(Runs, FeedforwardClimberErrorIsThatOfItsRows) {
   const auto s = scenario("acroboter_planar.yaml");
   auto c = io::make_solver(s, s.task, zero_gains(*s.model), s.dt);
   Rows rows;
-  const RunSummary r = run_inverse(*c, s.t_start, s.loop.t_end, {s.reference, {}, &rows});
+  ClimberClosedForms ref(s.reference, s.task, *s.model);
+  const RunSummary r = run_inverse(*c, s.t_start, s.loop.t_end, {&ref, {}, &rows});
   ASSERT_EQ(r.status, Status::Ok);
   ASSERT_EQ(rows.rows.size(), 1201u);
   double single = 0, dbl = 0;
@@ -178,9 +180,13 @@ TEST(Runs, FeedforwardClimberErrorIsThatOfItsRows) {
     single = std::max(single, std::abs(rows.at(i, "qd:x1") - rows.at(i, "cf:x1_single")));
     dbl = std::max(dbl, std::abs(rows.at(i, "qd:x1") - rows.at(i, "cf:x1_double")));
   }
-  EXPECT_EQ(r.climber_vs_single, single);
-  EXPECT_EQ(r.climber_vs_double, dbl);
-  EXPECT_EQ(r.closed_form_undefined_rows, 0);
+  EXPECT_EQ(ref.vs_single(), single);
+  EXPECT_EQ(ref.vs_double(), dbl);
+  EXPECT_EQ(ref.undefined_rows(), 0);
+  // and the summary carries them under their names
+  const Record f = run_figures(r, *s.model);
+  ASSERT_NE(f.find("climber_vs_double_pendulum_closed_form_abs_max"), nullptr);
+  EXPECT_EQ(f.find("climber_vs_double_pendulum_closed_form_abs_max")->value, dbl);
   EXPECT_LT(dbl, single);  // the double pendulum is the better reference (docs/control.md)
   // the rows' u are the controller's, and p the task's
   Eigen::VectorXd p(s.model->output_count());

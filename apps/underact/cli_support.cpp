@@ -55,16 +55,33 @@ long checked_steps(double t0, double t1, double dt, const std::string& end_field
   return std::lround(rows - 1.0);
 }
 
-void add_figures(nlohmann::json& j, const underact::RunSummary& r, const underact::Model& model) {
+void add_record(nlohmann::json& j, const underact::Record& r) {
   using nlohmann::json;
+  using Kind = underact::Record::Kind;
   auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
-  for (const underact::SummaryFigure& f : underact::summary_figures(r, model)) {
-    if (!f.by_name.empty()) {
-      json by;
-      for (const auto& [name, v] : f.by_name) by[name] = number(v);
-      j[f.name] = by;
-    } else {
-      j[f.name] = f.count ? json(long(f.value)) : number(f.value);
+  for (const underact::Record::Entry& e : r.entries()) {
+    json& x = j[e.name];
+    switch (e.kind) {
+      case Kind::Number: x = number(e.value); break;
+      case Kind::Integer: x = e.count; break;
+      case Kind::Flag: x = e.flag; break;
+      case Kind::Text: x = e.text; break;
+      case Kind::Numbers:
+        x = json::array();
+        for (double v : e.values) x.push_back(number(v));
+        break;
+      case Kind::Nested:
+        x = json::object();
+        add_record(x, e.records.front());
+        break;
+      case Kind::List:
+        x = json::array();
+        for (const auto& rec : e.records) {
+          json item = json::object();
+          add_record(item, rec);
+          x.push_back(item);
+        }
+        break;
     }
   }
 }

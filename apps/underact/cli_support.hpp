@@ -29,9 +29,9 @@ long& max_rows();
 long checked_steps(double t0, double t1, double dt, const std::string& end_field,
                    const std::string& step_field);
 
-/// A run's figures (underact::summary_figures) into a summary: NaN as null, counts as integers,
-/// per-name figures as objects.
-void add_figures(nlohmann::json& j, const underact::RunSummary& r, const underact::Model& model);
+/// A record's figures into a JSON object: NaN as null, integers as integers, nested records as
+/// objects, lists of records as arrays.
+void add_record(nlohmann::json& j, const underact::Record& r);
 
 /// Writes a JSON object to `path` (checked: io::OutputError) and says so on stdout.
 void write_json(const std::string& path, const nlohmann::json& j);

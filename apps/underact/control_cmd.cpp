@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -34,22 +35,15 @@ json run_json(const io::ControlScenario& s, const RunSummary& r, double dt) {
         s.servo_constraints == ServoConstraints::Position ? "position" : "minimal_extension";
   j["dt"] = dt;
   j["linear_solver"] = s.newton.linear_solver == LinearSolver::Sparse ? "sparse" : "dense";
-  cli::add_figures(j, r, *s.model);
+  cli::add_record(j, run_figures(r, *s.model));
   return j;
 }
 
-// The input limits' figures into the summary, and a note on stderr for each that was exceeded
-// (which input, when first, how often, the peak and when).
-void report_input_limits(const RunSummary& run, const Model& model, json& j) {
+// A note on stderr for each input that exceeded its limit (which, when first, how often, the peak
+// and when); the figures are in the summary (run_figures).
+void report_input_limits(const RunSummary& run, const Model& model) {
   for (const auto& r : run.input_limits) {
     const std::string& name = model.input_names()[r.bound.input];
-    json e;
-    e["limit"] = r.bound.limit;
-    e["peak"] = r.peak;
-    e["peak_t"] = r.peak_t;
-    e["steps_over"] = r.steps_over;
-    e["first_over_t"] = r.steps_over ? json(r.first_over_t) : json(nullptr);
-    j["input_limits"][name] = e;
     if (r.steps_over)
       std::cerr << "underact: note: input '" << name << "' exceeded its limit " << r.bound.limit
                 << " at " << r.steps_over << " instants from t = " << r.first_over_t
@@ -60,7 +54,7 @@ void report_input_limits(const RunSummary& run, const Model& model, json& j) {
 // summary.json and the line on stdout.
 void finish(const std::string& dir, const io::CsvRowSink& rows, const RunSummary& r, json& j,
             const Model& model) {
-  report_input_limits(r, model, j);
+  report_input_limits(r, model);
   cli::write_json((fs::path(dir) / "summary.json").string(), j);
   std::cout << "wrote " << rows.path() << " (" << rows.rows() << " rows)\n";
 }
@@ -96,8 +90,10 @@ int cmd_simulate(const std::string& scenario, const std::string& out_dir) {
     Simulator plant(*s.plant_model, s.plant);
     io::make_output_directory(out_dir);
     io::CsvRowSink rows((fs::path(out_dir) / "timeseries.csv").string());
+    std::optional<ClimberClosedForms> ref;
+    if (s.reference.enabled) ref.emplace(s.reference, s.task, model);
     const RunSummary r = run_simulate(*ctrl, plant, s.t_start, s.initial_offset, s.loop,
-                                      {s.reference, s.input_limits, &rows});
+                                      {ref ? &*ref : nullptr, s.input_limits, &rows});
     json j = run_json(s, r, s.dt);
     j["units"] = "SI: m, s, N; step times in microseconds (wall clock, this machine)";
     finish(out_dir, rows, r, j, model);
@@ -134,12 +130,15 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir,
     auto ctrl = io::make_solver(s, s.task, zero_gains(model), dt);
     io::make_output_directory(out_dir);
     io::CsvRowSink rows((fs::path(out_dir) / "timeseries.csv").string());
-    const RunSummary r = run_inverse(*ctrl, s.t_start, t_end, {s.reference, s.input_limits, &rows});
+    std::optional<ClimberClosedForms> ref;
+    if (s.reference.enabled) ref.emplace(s.reference, s.task, model);
+    const RunSummary r =
+        run_inverse(*ctrl, s.t_start, t_end, {ref ? &*ref : nullptr, s.input_limits, &rows});
     json j = run_json(s, r, dt);
     finish(out_dir, rows, r, j, model);
-    if (r.closed_form_undefined_rows > 0)
+    if (ref && ref->undefined_rows() > 0)
       std::cerr << "underact: note: the closed-form reference has no solution at "
-                << r.closed_form_undefined_rows << " of " << rows.rows()
+                << ref->undefined_rows() << " of " << rows.rows()
                 << " instants (a slack cable or an impossible geometry); its columns are empty "
                    "there\n";
     return stopped(r);

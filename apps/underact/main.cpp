@@ -162,7 +162,7 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
   if (!ok) j["reason"] = r.reason;
   j["model"] = model.name();
   j["integrator"] = o.integrator;
-  cli::add_figures(j, r, model);
+  cli::add_record(j, underact::run_figures(r, model));
   cli::write_json((fs::path(o.out_dir) / "summary.json").string(), j);
   std::cout << "wrote " << rows.path() << " (" << rows.rows() << " rows)\n"
             << "  t_end = " << r.t_end << " s, max |phi| = " << r.constraint_violation_max << "\n";

@@ -53,7 +53,7 @@ SimulatorSettings plant_settings(const std::string& integrator, int substeps, do
 }
 
 // The summary: what the scenario was, and the run's figures under the keys of the CLI's
-// summary.json (summary_figures).
+// summary.json (run_figures).
 py::dict summary(const Scenario* s, const Model& model, const RunSummary& r) {
   py::dict d;
   d["status"] = r.status == Status::Ok ? std::string("ok") : r.reason;
@@ -63,28 +63,7 @@ py::dict summary(const Scenario* s, const Model& model, const RunSummary& r) {
     d["formulation"] = s->formulation;
     d["discretisation"] = s->discretisation.name();
   }
-  for (const SummaryFigure& f : summary_figures(r, model)) {
-    if (!f.by_name.empty()) {
-      py::dict by;
-      for (const auto& [name, v] : f.by_name) by[py::str(name)] = number_or_none(v);
-      d[py::str(f.name)] = by;
-    } else if (f.count) {
-      d[py::str(f.name)] = static_cast<long>(f.value);
-    } else {
-      d[py::str(f.name)] = number_or_none(f.value);
-    }
-  }
-  py::dict limits;
-  for (const auto& l : r.input_limits) {
-    py::dict e;
-    e["limit"] = l.bound.limit;
-    e["peak"] = l.peak;
-    e["peak_t"] = l.peak_t;
-    e["steps_over"] = l.steps_over;
-    e["first_over_t"] = number_or_none(l.first_over_t);
-    limits[py::str(model.input_names()[size_t(l.bound.input)])] = e;
-  }
-  if (!r.input_limits.empty()) d["input_limits"] = limits;
+  for (const auto& [key, value] : to_dict(run_figures(r, model))) d[key] = value;
   return d;
 }
 
@@ -103,11 +82,13 @@ py::dict inverse(const ScenarioPtr& s, std::optional<double> dt_in,
   if (!(std::isfinite(t_end) && t_end > s->t_start))
     throw Error("must be a finite time after the scenario's t_start", "t_end");
   auto ctrl = io::make_solver(*s, s->task, zero_gains(*s->model), dt);
+  std::optional<ClimberClosedForms> ref;
+  if (s->reference.enabled) ref.emplace(s->reference, s->task, *s->model);
   TableSink rows;
   RunSummary r;
   {
     py::gil_scoped_release free;
-    r = run_inverse(*ctrl, s->t_start, t_end, {s->reference, s->input_limits, &rows});
+    r = run_inverse(*ctrl, s->t_start, t_end, {ref ? &*ref : nullptr, s->input_limits, &rows});
   }
   py::dict d = summary(s.get(), *s->model, r);
   d["dt"] = dt;
@@ -117,12 +98,14 @@ py::dict inverse(const ScenarioPtr& s, std::optional<double> dt_in,
 py::dict simulate(const ScenarioPtr& s) {
   auto ctrl = io::make_solver(*s, s->task, s->gains, s->dt);
   Simulator plant(*s->plant_model, s->plant);
+  std::optional<ClimberClosedForms> ref;
+  if (s->reference.enabled) ref.emplace(s->reference, s->task, *s->model);
   TableSink rows;
   RunSummary r;
   {
     py::gil_scoped_release free;
     r = run_simulate(*ctrl, plant, s->t_start, s->initial_offset, s->loop,
-                     {s->reference, s->input_limits, &rows});
+                     {ref ? &*ref : nullptr, s->input_limits, &rows});
   }
   py::dict d = summary(s.get(), *s->model, r);
   d["dt"] = s->dt;

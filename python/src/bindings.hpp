@@ -31,6 +31,9 @@ class TableSink final : public RowSink {
 
 /// A figure that may be undefined: None for NaN.
 py::object number_or_none(double v);
+/// A record (core/record.hpp) as a dict: NaN as None, nested records as dicts, lists of records
+/// as lists of dicts.
+py::dict to_dict(const Record& r);
 /// A vector as {name: value}.
 py::dict by_name(const Eigen::VectorXd& v, const std::vector<std::string>& names);
 

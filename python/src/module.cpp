@@ -26,6 +26,34 @@ py::object number_or_none(double v) {
   return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none());
 }
 
+py::dict to_dict(const Record& r) {
+  using Kind = Record::Kind;
+  py::dict d;
+  for (const Record::Entry& e : r.entries()) {
+    const py::str key(e.name);
+    switch (e.kind) {
+      case Kind::Number: d[key] = number_or_none(e.value); break;
+      case Kind::Integer: d[key] = e.count; break;
+      case Kind::Flag: d[key] = e.flag; break;
+      case Kind::Text: d[key] = e.text; break;
+      case Kind::Numbers: {
+        py::list l;
+        for (double v : e.values) l.append(number_or_none(v));
+        d[key] = l;
+        break;
+      }
+      case Kind::Nested: d[key] = to_dict(e.records.front()); break;
+      case Kind::List: {
+        py::list l;
+        for (const Record& x : e.records) l.append(to_dict(x));
+        d[key] = l;
+        break;
+      }
+    }
+  }
+  return d;
+}
+
 py::dict by_name(const Eigen::VectorXd& v, const std::vector<std::string>& names) {
   py::dict d;
   for (Eigen::Index k = 0; k < v.size(); ++k) d[py::str(names[size_t(k)])] = v[k];

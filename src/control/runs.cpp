@@ -5,8 +5,6 @@
 #include <cmath>
 #include <initializer_list>
 
-#include "underact/studies/closed_form.hpp"
-#include "underact/studies/feedforward.hpp"
 
 namespace underact {
 
@@ -31,25 +29,24 @@ void append(std::vector<double>& a, const Eigen::VectorXd& b) {
   a.insert(a.end(), b.data(), b.data() + b.size());
 }
 
-// The cf: columns of a reference, and their values.
-void reference_columns(const ClimberReference& r, const Model& m, std::vector<std::string>& c) {
-  if (!r.enabled) return;
-  const auto& cn = m.coordinate_names();
-  c.push_back("cf:" + cn[r.climber] + "_single");
-  c.push_back("cf:" + cn[r.climber] + "_double");
-  if (r.climber_y >= 0) {
-    c.push_back("cf:" + cn[r.climber_y] + "_single");
-    c.push_back("cf:" + cn[r.climber_y] + "_double");
-  }
+// The reference's columns after the run's own.
+void reference_columns(const RunReference* r, std::vector<std::string>& c) {
+  if (!r) return;
+  const std::vector<std::string> own = r->columns();
+  c.insert(c.end(), own.begin(), own.end());
 }
-void reference_values(const ClimberReference& r, const ClimberClosedForm& c,
-                      std::vector<double>& row) {
-  row.push_back(c.single_x);
-  row.push_back(c.double_x);
-  if (r.climber_y >= 0) {
-    row.push_back(c.single_y);
-    row.push_back(c.double_y);
+
+// The reference's values at an instant, appended to the row (or, without a row, observed only).
+void reference_values(RunReference* r, double t, const Eigen::VectorXd& qd, bool compare,
+                      std::vector<double>* row) {
+  if (!r) return;
+  if (!row) {
+    r->observe(t, qd, compare, nullptr);
+    return;
   }
+  const size_t at = row->size();
+  row->resize(at + r->columns().size());
+  r->observe(t, qd, compare, row->data() + at);
 }
 
 // The statistics every run keeps: input peaks, least tension, input limits.
@@ -97,64 +94,54 @@ struct NewtonStatistics {
 
 }  // namespace
 
-std::vector<SummaryFigure> summary_figures(const RunSummary& r, const Model& model) {
-  std::vector<SummaryFigure> f;
-  auto add = [&](const char* name, double v) { f.push_back({name, v, {}, false}); };
-  auto count = [&](const char* name, long v) { f.push_back({name, double(v), {}, true}); };
-  auto named = [&](const char* name, const Eigen::VectorXd& v,
-                   const std::vector<std::string>& names) {
-    SummaryFigure x{name, kNaN, {}, false};
-    for (Eigen::Index k = 0; k < v.size(); ++k) x.by_name.emplace_back(names[size_t(k)], v[k]);
-    f.push_back(std::move(x));
-  };
+Record run_figures(const RunSummary& r, const Model& model) {
+  Record f;
   const std::vector<std::string> outputs = model.output_names();
-  add("t_end", r.t_end);
-  count("steps", r.steps);
-  named("input_abs_max", r.input_abs_max, model.input_names());
-  add("cable_tension_min", r.cable_tension_min);
+  f.number("t_end", r.t_end);
+  f.integer("steps", r.steps);
+  f.per_name("input_abs_max", r.input_abs_max, model.input_names());
+  f.number("cable_tension_min", r.cable_tension_min);
+  if (!r.input_limits.empty()) {
+    Record& limits = f.nested("input_limits");
+    for (const InputLimitReport& l : r.input_limits)
+      limits.nested(model.input_names()[size_t(l.bound.input)])
+          .number("limit", l.bound.limit)
+          .number("peak", l.peak)
+          .number("peak_t", l.peak_t)
+          .integer("steps_over", l.steps_over)
+          .number("first_over_t", l.first_over_t);
+  }
   if (r.kind == RunKind::OpenLoop) {
-    add("constraint_violation_max", r.constraint_violation_max);
+    f.number("constraint_violation_max", r.constraint_violation_max);
     return f;
   }
   if (r.kind == RunKind::Simulate) {
-    add("constraint_violation_max_after_1s", r.constraint_violation_max);
-    named("output_error_abs_max", r.output_error_abs_max, outputs);
-    named("output_error_abs_max_last_1s", r.output_error_abs_max_last_1s, outputs);
+    f.number("constraint_violation_max_after_1s", r.constraint_violation_max);
+    f.per_name("output_error_abs_max", r.output_error_abs_max, outputs);
+    f.per_name("output_error_abs_max_last_1s", r.output_error_abs_max_last_1s, outputs);
   }
-  add("newton_iterations_median", r.newton_iterations_median);
-  add("newton_iterations_max", r.newton_iterations_max);
-  add("newton_matrices_per_step", r.newton_matrices_per_step);
-  count("newton_round_off_floor_steps", r.round_off_floor_steps);
-  add("step_time_median_us", r.step_time_median_us);
-  add("step_time_worst_us", r.step_time_worst_us);
+  f.number("newton_iterations_median", r.newton_iterations_median);
+  f.number("newton_iterations_max", r.newton_iterations_max);
+  f.number("newton_matrices_per_step", r.newton_matrices_per_step);
+  f.integer("newton_round_off_floor_steps", r.round_off_floor_steps);
+  f.number("step_time_median_us", r.step_time_median_us);
+  f.number("step_time_worst_us", r.step_time_worst_us);
   if (r.kind == RunKind::Inverse) {
-    add("newton_condition_estimate_max", r.condition_max);
-    if (r.reference) {
-      add("climber_vs_single_pendulum_closed_form_abs_max", r.climber_vs_single);
-      add("climber_vs_double_pendulum_closed_form_abs_max", r.climber_vs_double);
-      count("climber_closed_form_undefined_rows", r.closed_form_undefined_rows);
+    f.number("newton_condition_estimate_max", r.condition_max);
+    for (const auto& e : r.reference_figures.entries()) {
+      if (e.kind == Record::Kind::Integer)
+        f.integer(e.name, e.count);
+      else
+        f.number(e.name, e.value);
     }
   }
   return f;
 }
 
-bool climber_closed_form(const ClimberReference& r, const Task& task, double t,
-                         ClimberClosedForm& c) {
-  c = ClimberClosedForm{};
-  const PendulumPath p = climber_path(task, r.x, r.y, r.z, r.h_cc, t);
-  SinglePendulumSolution a;
-  DoublePendulumSolution d;
-  if (solve_single_pendulum(p, r.m_su, r.g, a) != Status::Ok ||
-      solve_double_pendulum(p, r.m_su, r.m_cc, r.g, d) != Status::Ok)
-    return false;
-  c = {a.x_cu.c[0], d.x_cu.c[0], a.y_cu.c[0], d.y_cu.c[0]};
-  return true;
-}
-
 RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, const RunOptions& o) {
   const Model& model = ctrl.model();
   const Task& task = ctrl.task();
-  const ClimberReference& R = o.reference;
+  RunReference* R = o.reference;
   const long steps = std::lround((t_end - t0) / ctrl.dt());
   ctrl.initialise(t0);
   if (o.rows) {
@@ -164,36 +151,26 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
     append(c, "u:", model.input_names());
     append(c, "lambda:", model.constraint_names());
     append(c, "p:", model.output_names());
-    reference_columns(R, model, c);
+    reference_columns(R, c);
     c.insert(c.end(), {"newton_iterations", "condition", "step_time_us"});
     o.rows->begin(c);
   }
   RunSummary s;
   s.kind = RunKind::Inverse;
-  s.reference = R.enabled;
+  if (R) R->begin();
   InputStatistics inputs(model, o.input_limits);
   NewtonStatistics newton;
   Eigen::VectorXd p(model.output_count());
   std::vector<double> row;
-  double cf_single = 0.0, cf_double = 0.0, cond_max = 0.0;
+  double cond_max = 0.0;
   auto emit = [&](double us) {
     const double t = ctrl.t();
     inputs.observe(t, ctrl.u());
-    ClimberClosedForm c;
-    if (R.enabled) {
-      if (climber_closed_form(R, task, t, c)) {
-        // the climber's distance from the closed form (in the ceiling plane if spatial)
-        const Eigen::VectorXd& qd = ctrl.q_desired();
-        const double ey_s = R.climber_y >= 0 ? qd[R.climber_y] - c.single_y : 0.0;
-        const double ey_d = R.climber_y >= 0 ? qd[R.climber_y] - c.double_y : 0.0;
-        cf_single = std::max(cf_single, std::hypot(qd[R.climber] - c.single_x, ey_s));
-        cf_double = std::max(cf_double, std::hypot(qd[R.climber] - c.double_x, ey_d));
-      } else {
-        ++s.closed_form_undefined_rows;
-      }
-    }
     s.t_end = t;
-    if (!o.rows) return;
+    if (!o.rows) {
+      reference_values(R, t, ctrl.q_desired(), true, nullptr);
+      return;
+    }
     task.desired_outputs(t, 0, p);
     row.assign(1, t);
     append(row, ctrl.q_desired());
@@ -201,7 +178,7 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
     append(row, ctrl.u());
     append(row, ctrl.lambda());
     append(row, p);
-    if (R.enabled) reference_values(R, c, row);
+    reference_values(R, t, ctrl.q_desired(), true, &row);
     row.insert(row.end(), {double(ctrl.report().iterations), ctrl.report().condition, us});
     o.rows->row(row, ctrl.report().status);
   };
@@ -226,10 +203,7 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
   newton.into(s);
   // the sparse LU gives no estimate
   s.condition_max = ctrl.newton_settings().linear_solver == LinearSolver::Sparse ? kNaN : cond_max;
-  if (R.enabled && s.closed_form_undefined_rows < s.steps + 1) {
-    s.climber_vs_single = cf_single;
-    s.climber_vs_double = cf_double;
-  }
+  if (R) R->add_figures(s.reference_figures);
   return s;
 }
 
@@ -237,7 +211,7 @@ RunSummary run_simulate(InverseDynamicsSolver& ctrl, Simulator& plant, double t0
                         const VecIn& offset, const ClosedLoopSettings& loop, const RunOptions& o) {
   const Model& model = ctrl.model();
   const Task& task = ctrl.task();
-  const ClimberReference& R = o.reference;
+  RunReference* R = o.reference;
   start_closed_loop(ctrl, plant, t0, offset);
   if (o.rows) {
     const auto& cn = model.coordinate_names();
@@ -248,13 +222,13 @@ RunSummary run_simulate(InverseDynamicsSolver& ctrl, Simulator& plant, double t0
     append(c, "phi:", model.constraint_names());
     append(c, "h:", model.output_names());
     append(c, "p:", model.output_names());
-    reference_columns(R, model, c);
+    reference_columns(R, c);
     c.insert(c.end(), {"newton_iterations", "step_time_us"});
     o.rows->begin(c);
   }
   RunSummary s;
   s.kind = RunKind::Simulate;
-  s.reference = R.enabled;
+  if (R) R->begin();
   InputStatistics inputs(model, o.input_limits);
   NewtonStatistics newton;
   const int no = model.output_count();
@@ -277,11 +251,7 @@ RunSummary run_simulate(InverseDynamicsSolver& ctrl, Simulator& plant, double t0
     for (const Eigen::VectorXd* v : std::initializer_list<const Eigen::VectorXd*>{
              &x.q, &x.v, &x.qd, &x.vd, &x.u, &x.lambda, &x.phi, &x.h, &x.p})
       append(row, *v);
-    if (R.enabled) {
-      ClimberClosedForm c;
-      climber_closed_form(R, task, x.t, c);
-      reference_values(R, c, row);
-    }
+    reference_values(R, x.t, x.qd, false, &row);
     row.insert(row.end(), {double(x.iterations), x.step_time_us});
     o.rows->row(row, x.status);
   };

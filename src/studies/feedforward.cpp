@@ -42,11 +42,6 @@ FeedforwardRun run_feedforward(InverseDynamicsSolver& c, double t0, double t_end
   return r;
 }
 
-PendulumPath climber_path(const Task& task, int x, int y, int z, int h_cc, double t) {
-  return {task.outputs[x]->expand(t), y >= 0 ? task.outputs[y]->expand(t) : Taylor::constant(0.0),
-          task.outputs[z]->expand(t), task.outputs[h_cc]->expand(t)};
-}
-
 double climber_closed_form_error(const FeedforwardRun& run, const Task& task, int climber, int x,
                                  int z, int h_cc, double m_su, double m_cc, double g) {
   return climber_closed_form_error(run, task, climber, -1, x, -1, z, h_cc, m_su, m_cc, g);

@@ -14,46 +14,36 @@
 #include <vector>
 
 #include "underact/control/closed_loop.hpp"
+#include "underact/core/record.hpp"
+#include "underact/core/table.hpp"
 #include "underact/control/actuator_limits.hpp"
 #include "underact/control/inverse_dynamics.hpp"
 #include "underact/dynamics/simulator.hpp"
 
 namespace underact {
 
-/// Closed-form reference of the climber coordinate (paper Fig. 5a): the single and double
-/// pendulum models (closed_form.hpp) along the task's x, (y,) z, h_cc outputs. A spatial model's
-/// climber has two coordinates (x and y) and the task a y output.
-struct ClimberReference {
-  bool enabled = false;
-  int climber = -1;               ///< coordinate index (x)
-  int climber_y = -1;             ///< coordinate index of the climber's y (-1: planar)
-  int x = -1, z = -1, h_cc = -1;  ///< output indices
-  int y = -1;                     ///< output index of y (-1: planar)
-  double m_su = 0.0, m_cc = 0.0, g = 9.81;
-};
-
-/// The climber positions of both closed forms at t (NaN where a model has no solution: a
-/// slack cable, an impossible geometry).
-struct ClimberClosedForm {
-  double single_x = std::numeric_limits<double>::quiet_NaN(), double_x = single_x,
-         single_y = single_x, double_y = single_x;
-};
-/// Evaluates both closed forms of `r` along `task` at t; false (and NaNs) where either has none.
-bool climber_closed_form(const ClimberReference& r, const Task& task, double t,
-                         ClimberClosedForm& out);
-
-/// Receives a run's table: the column names once, then one row per sampling instant with the
-/// status of that instant (the CLI's CSV has it as its last column, `status`).
-class RowSink {
+/// A reference computed beside a run: columns of its own in the run's rows and figures of its
+/// own in its summary (the climber's pendulum closed forms, studies/climber_reference.hpp).
+class RunReference {
  public:
-  virtual ~RowSink() = default;
-  virtual void begin(const std::vector<std::string>& columns) = 0;
-  virtual void row(const std::vector<double>& values, Status status) = 0;
+  virtual ~RunReference() = default;
+  /// The names of its columns, written after the run's p:* columns.
+  virtual std::vector<std::string> columns() const = 0;
+  /// A run begins: forget what earlier runs observed.
+  virtual void begin() = 0;
+  /// At the run's instant t with the controller's desired positions (n): its values
+  /// (columns().size() of them, NaN where it is undefined) into `values` unless that is null.
+  /// `compare`: the run is the feedforward, whose desired positions are its result, to be
+  /// compared with the reference in its figures.
+  virtual void observe(double t, const Eigen::VectorXd& q_desired, bool compare,
+                       double* values) = 0;
+  /// Its figures, added to the feedforward's summary.
+  virtual void add_figures(Record& figures) const = 0;
 };
 
 /// What a run records besides its statistics.
 struct RunOptions {
-  ClimberReference reference;            ///< adds the cf:<climber>_single/_double columns
+  RunReference* reference = nullptr;     ///< adds its columns and figures; not owned
   std::vector<InputLimit> input_limits;  ///< checked at every instant (the run goes on)
   RowSink* rows = nullptr;               ///< not owned; may be null
 };
@@ -65,7 +55,6 @@ enum class RunKind { Inverse, Simulate, OpenLoop };
 /// kind of run does not measure keep their defaults (NaN, empty).
 struct RunSummary {
   RunKind kind = RunKind::Simulate;
-  bool reference = false;  ///< the climber's closed-form reference was evaluated
   Status status = Status::Ok;
   std::string reason;             ///< why the run stopped (empty: it reached its end)
   double t_end = 0.0;             ///< time reached, s
@@ -84,25 +73,14 @@ struct RunSummary {
   long round_off_floor_steps = 0;
   double condition_max = std::numeric_limits<double>::quiet_NaN();
   double step_time_median_us = 0.0, step_time_worst_us = 0.0;
-  /// inverse with a reference: the climber's largest distance from each closed form (NaN if
-  /// the closed form was defined nowhere) and the instants where it was not defined
-  double climber_vs_single = std::numeric_limits<double>::quiet_NaN();
-  double climber_vs_double = std::numeric_limits<double>::quiet_NaN();
-  long closed_form_undefined_rows = 0;
+  /// the feedforward with a reference: the reference's figures (RunReference::add_figures)
+  Record reference_figures;
   std::vector<InputLimitReport> input_limits;
 };
 
-/// One figure of a summary under its name in the CLI's summary.json (and the Python module's
-/// summary dict): a number (NaN where it is undefined: null, None), or one number per input or
-/// output name.
-struct SummaryFigure {
-  std::string name;
-  double value = std::numeric_limits<double>::quiet_NaN();
-  std::vector<std::pair<std::string, double>> by_name;  ///< non-empty: a figure per name
-  bool count = false;                                   ///< an integer (steps, rows)
-};
-/// The figures a run of its kind measures, named; `model` gives the input and output names.
-std::vector<SummaryFigure> summary_figures(const RunSummary& summary, const Model& model);
+/// The figures a run of its kind measures, named as the CLI's summary.json and the Python
+/// module's summary dict name them; `model` gives the input and output names.
+Record run_figures(const RunSummary& summary, const Model& model);
 
 /// The feedforward from t0 to t_end (steps: round((t_end - t0) / dt)): the controller
 /// initialised at t0 (throws underact::Error if that fails) and stepped with the measurement

@@ -17,6 +17,7 @@
 #include "underact/control/stability.hpp"
 #include "underact/design/sweep.hpp"
 #include "underact/control/task.hpp"
+#include "underact/studies/climber_reference.hpp"
 
 namespace underact::io {
 

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "underact/studies/climber_reference.hpp"
 #include "underact/studies/closed_form.hpp"
 #include "underact/control/inverse_dynamics.hpp"
 
@@ -26,10 +27,6 @@ struct FeedforwardRun {
 /// Initialises `controller` at t0 (throws underact::Error if the start fails) and steps it to
 /// t_end.
 FeedforwardRun run_feedforward(InverseDynamicsSolver& controller, double t0, double t_end);
-
-/// The swinging unit's path along the task's outputs x, y, z, h_cc (indices; y < 0: planar,
-/// y = 0) at t, as the pendulum closed forms (closed_form.hpp) take it.
-PendulumPath climber_path(const Task& task, int x, int y, int z, int h_cc, double t);
 
 /// max over the run of |q_climber - x_cu| with x_cu the double-pendulum closed form (20)-(26)
 /// along the task's outputs x, z, h_cc (indices); NaN where the closed form has no solution.
