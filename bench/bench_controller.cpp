@@ -25,7 +25,7 @@ Recording record(const std::string& formulation,
                  const std::string& file = "acroboter_planar.yaml") {
   Recording r{
       io::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/" + file), {}, {}, {}};
-  r.s.formulation = formulation;
+  r.s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
   auto ctrl = io::make_solver(r.s, r.s.task, r.s.gains, r.s.dt);
   ctrl->initialise(r.s.t_start);
   Simulator plant(*r.s.plant_model, r.s.plant);
@@ -61,10 +61,10 @@ void report(benchmark::State& state, std::vector<double>& us) {
 void replay(benchmark::State& state, const Recording& r, bool fd, bool reuse,
             DiscretisationKind kind) {
   io::ControlScenario s = r.s;
-  s.newton.finite_difference_jacobian = fd;
-  s.newton.reuse_jacobian = reuse;
-  s.discretisation = Discretisation::of(kind);
-  if (s.formulation == "full") s.servo_constraints = default_servo_constraints(s.discretisation);
+  s.controller.newton.finite_difference_jacobian = fd;
+  s.controller.newton.reuse_jacobian = reuse;
+  s.controller.discretisation = Discretisation::of(kind);
+  if (s.controller.formulation == Formulation::Full) s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
   auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
   std::vector<double> us;
   us.reserve(r.q.size() * 64);

@@ -40,7 +40,7 @@ void BM_Scaling(benchmark::State& state) {
   const int variant = static_cast<int>(state.range(1));
   const bool reuse = state.range(2) != 0;
   io::ControlScenario s = load_fleet(K, variant);
-  s.newton.reuse_jacobian = reuse;
+  s.controller.newton.reuse_jacobian = reuse;
   auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
   constexpr int kSteps = 100;
   std::vector<double> us;
@@ -60,7 +60,7 @@ void BM_Scaling(benchmark::State& state) {
       jacobians += ctrl->report().jacobians;
       if (st != Status::Ok) {
         const std::string why = std::string("controller step ") + std::to_string(k) +
-                                " failed: " + to_string(st) + ", residual " +
+                                " failed: " + name_of(st) + ", residual " +
                                 std::to_string(ctrl->report().residual);
         state.SkipWithError(why.c_str());
         break;

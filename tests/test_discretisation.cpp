@@ -22,8 +22,8 @@ namespace {
 
 io::ControlScenario with(const char* file, DiscretisationKind kind) {
   io::ControlScenario s = io::load_control_scenario(test::example(file));
-  s.discretisation = Discretisation::of(kind);
-  s.servo_constraints = default_servo_constraints(s.discretisation);
+  s.controller.discretisation = Discretisation::of(kind);
+  s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
   return s;
 }
 
@@ -63,18 +63,20 @@ TEST(Discretisation, FormulasDifferentiatePolynomialsOfTheirOrderExactly) {
 }
 
 TEST(Discretisation, NamesParseAndOthersAreRejectedWithTheField) {
-  EXPECT_EQ(Discretisation::parse("bdf2", "f").kind, DiscretisationKind::Bdf2);
-  EXPECT_STREQ(Discretisation::parse("backward_euler", "f").name(), "backward_euler");
+  EXPECT_EQ(Discretisation::of(parse_name<DiscretisationKind>("bdf2", "f")).kind,
+            DiscretisationKind::Bdf2);
+  EXPECT_STREQ(Discretisation::of(parse_name<DiscretisationKind>("backward_euler", "f")).name(),
+               "backward_euler");
   try {
-    Discretisation::parse("bdf4", "controller.discretisation");
+    Discretisation::of(parse_name<DiscretisationKind>("bdf4", "controller.discretisation"));
     FAIL() << "bdf4 accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.field(), "controller.discretisation");
   }
   // the shipped scenarios keep backward Euler with the position-level servo constraints
   const auto s = io::load_control_scenario(test::example("overhead_crane.yaml"));
-  EXPECT_EQ(s.discretisation.kind, DiscretisationKind::BackwardEuler);
-  EXPECT_EQ(s.servo_constraints, ServoConstraints::Position);
+  EXPECT_EQ(s.controller.discretisation.kind, DiscretisationKind::BackwardEuler);
+  EXPECT_EQ(s.controller.servo(), ServoConstraints::Position);
   EXPECT_EQ(default_servo_constraints(Discretisation::of(DiscretisationKind::Bdf2)),
             ServoConstraints::MinimalExtension);
   // as written in a scenario: formulation full and discretisation bdf2 run the extension
@@ -83,8 +85,8 @@ TEST(Discretisation, NamesParseAndOthersAreRejectedWithTheField) {
   ASSERT_NE(text.find(key), std::string::npos);
   text.replace(text.find(key), key.size(), key + "  discretisation: bdf2\n");
   const auto b = io::load_control_scenario_text(text, test::example("overhead_crane.yaml"));
-  EXPECT_EQ(b.discretisation.kind, DiscretisationKind::Bdf2);
-  EXPECT_EQ(b.servo_constraints, ServoConstraints::MinimalExtension);
+  EXPECT_EQ(b.controller.discretisation.kind, DiscretisationKind::Bdf2);
+  EXPECT_EQ(b.controller.servo(), ServoConstraints::MinimalExtension);
   auto c = io::make_solver(b, b.task, b.gains, b.dt);
   const auto* full = dynamic_cast<const FullInverseDynamics*>(c.get());
   ASSERT_NE(full, nullptr);
@@ -103,17 +105,17 @@ TEST(Discretisation, Bdf2ClimberMeetsTheClosedFormAtSecondOrder) {
   for (const char* formulation : {"partitioned", "full"})
     for (DiscretisationKind kind : {DiscretisationKind::Bdf2, DiscretisationKind::Bdf3}) {
       io::ControlScenario s = with("acroboter_planar.yaml", kind);
-      s.formulation = formulation;
-      s.servo_constraints = default_servo_constraints(s.discretisation);
+      s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
+      s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
       double err[4];
       for (int i = 0; i < 4; ++i) err[i] = climber_error(s, dts[i]);
       std::cout << "[ figures  ] climber vs closed form, " << formulation << " "
-                << s.discretisation.name() << ": " << err[0] << " " << err[1] << " " << err[2]
+                << s.controller.discretisation.name() << ": " << err[0] << " " << err[1] << " " << err[2]
                 << " " << err[3] << " m at 40, 20, 10, 5 ms\n";
       const double min_order = kind == DiscretisationKind::Bdf2 ? 1.9 : 2.8;
       for (int i = 0; i < 3; ++i)
         EXPECT_GE(std::log2(err[i] / err[i + 1]), min_order)
-            << formulation << " " << s.discretisation.name() << " " << dts[i + 1];
+            << formulation << " " << s.controller.discretisation.name() << " " << dts[i + 1];
       if (kind == DiscretisationKind::Bdf2) {
         EXPECT_LE(err[2], 1e-4) << formulation;
       }
@@ -125,8 +127,8 @@ TEST(Discretisation, FullBdf2ClimberKeepsConvergingDownTo1ms) {
   // extension keeps its second order below 5 ms, down to 1 ms: each step's error at least
   // (h_before / h)^1.8 times smaller (2.5 -> 1.25 -> 1 ms).
   io::ControlScenario s = with("acroboter_planar.yaml", DiscretisationKind::Bdf2);
-  s.formulation = "full";
-  s.servo_constraints = ServoConstraints::MinimalExtension;
+  s.controller.formulation = Formulation::Full;
+  s.controller.servo_constraints = ServoConstraints::MinimalExtension;
   const double dts[] = {0.0025, 0.00125, 0.001};
   double err[3];
   for (int i = 0; i < 3; ++i) err[i] = climber_error(s, dts[i]);
@@ -143,7 +145,7 @@ TEST(Discretisation, CraneInputsConvergeWithoutARoundOffFloor) {
   // move) at 1.25 ms is that of the exact force, h^2 max |F_t''| (mean value theorem), to 5 %:
   // no noise on top.
   const io::ControlScenario s = with("overhead_crane.yaml", DiscretisationKind::Bdf2);
-  ASSERT_EQ(s.formulation, "full");
+  ASSERT_EQ(s.controller.formulation, Formulation::Full);
   const double dts[] = {0.01, 0.005, 0.0025, 0.00125};
   double rel[4], rough = 0.0;
   for (int i = 0; i < 4; ++i) {
@@ -181,8 +183,8 @@ TEST(Discretisation, MinimalExtensionMeetsTheServoConstraintsAtEveryLevel) {
   // at most reuse_contraction = 0.2 times that: 2e-7 (measured 2.4e-9 m/s on the ACROBOTER).
   for (const char* file : {"overhead_crane.yaml", "acroboter_planar.yaml"}) {
     io::ControlScenario s = with(file, DiscretisationKind::Bdf2);
-    s.formulation = "full";
-    s.servo_constraints = ServoConstraints::MinimalExtension;
+    s.controller.formulation = Formulation::Full;
+    s.controller.servo_constraints = ServoConstraints::MinimalExtension;
     const FeedforwardRun r = feedforward(s, 0.005);
     ASSERT_EQ(r.status, Status::Ok) << file;
     const Eigen::MatrixXd& A = s.model->output_matrix();
@@ -206,11 +208,11 @@ TEST(Discretisation, PositionLevelServoConstraintsHaveTheFloorTheExtensionRemove
   // The same crane with the servo constraints at position level only: round-off amplified like
   // eps / h^4 makes F_t rough at 1.25 ms, 100 times more than with the minimal extension.
   io::ControlScenario s = with("overhead_crane.yaml", DiscretisationKind::Bdf2);
-  s.servo_constraints = ServoConstraints::Position;
+  s.controller.servo_constraints = ServoConstraints::Position;
   const FeedforwardRun r = feedforward(s, 0.00125);
   ASSERT_EQ(r.status, Status::Ok);
   const double position = crane_input_error(r, s.task, 0, 1, {}, 0.5, 4.5).roughness;
-  s.servo_constraints = ServoConstraints::MinimalExtension;
+  s.controller.servo_constraints = ServoConstraints::MinimalExtension;
   const double extended =
       crane_input_error(feedforward(s, 0.00125), s.task, 0, 1, {}, 0.5, 4.5).roughness;
   std::cout << "[ figures  ] F_t roughness at 1.25 ms, bdf2: position level " << position
@@ -231,12 +233,12 @@ TEST(Discretisation, Bdf2ClosedLoopIsStableWithTheDefaultGains) {
        {Case{DiscretisationKind::Bdf2, "partitioned"},
         Case{DiscretisationKind::Bdf3, "partitioned"}, Case{DiscretisationKind::Bdf2, "full"}}) {
     io::ControlScenario s = with("acroboter_planar.yaml", k.kind);
-    s.formulation = k.formulation;
+    s.controller.formulation = parse_name<Formulation>(k.formulation, "formulation");
     const Task rest = io::resting_task(s);
     auto c = io::make_solver(s, rest, s.gains, s.dt);
     Simulator plant(*s.plant_model, s.plant);
     const StabilityResult r = analyse_stability(*c, plant, s.dt, 0.0);
-    std::cout << "[ figures  ] spectral radius, " << s.formulation << " " << s.discretisation.name()
+    std::cout << "[ figures  ] spectral radius, " << name_of(s.controller.formulation) << " " << s.controller.discretisation.name()
               << ": " << r.spectral_radius << " (state " << c->memory().size()
               << " memory values)\n";
     EXPECT_LT(r.spectral_radius, 1.0);
@@ -250,7 +252,7 @@ TEST(Discretisation, Bdf2ClosedLoopIsStableWithTheDefaultGains) {
           tension = std::min(tension, x.u.tail(3).minCoeff());  // u = [F_L, F1, F2, F3]
           if (x.t > 1.0) violation = std::max(violation, x.phi.cwiseAbs().maxCoeff());
         });
-    std::cout << "[ figures  ] closed loop, " << s.formulation << " " << s.discretisation.name()
+    std::cout << "[ figures  ] closed loop, " << name_of(s.controller.formulation) << " " << s.controller.discretisation.name()
               << ": " << out.steps << " steps, tensions >= " << tension
               << " N, |phi| after 1 s <= " << violation << "\n";
     EXPECT_EQ(out.status, Status::Ok) << out.reason;

@@ -39,7 +39,7 @@ struct FeedforwardRun {
 FeedforwardRun feedforward(const io::ControlScenario& s, const std::string& formulation,
                            double dt) {
   io::ControlScenario sc = s;
-  sc.formulation = formulation;
+  sc.controller.formulation = parse_name<Formulation>(formulation, "formulation");
   const Gains g = zero_gains(s.model->n());
   auto ctrl = io::make_solver(sc, s.task, g, dt);
   ctrl->initialise(0.0);
@@ -110,8 +110,8 @@ struct Variant {
   DiscretisationKind kind;
   ServoConstraints servo;
   void apply(io::ControlScenario& s) const {
-    s.discretisation = Discretisation::of(kind);
-    s.servo_constraints = s.formulation == "full" ? servo : ServoConstraints::Position;
+    s.controller.discretisation = Discretisation::of(kind);
+    s.controller.servo_constraints = s.controller.formulation == Formulation::Full ? servo : ServoConstraints::Position;
   }
 };
 std::vector<Variant> variants(const std::string& formulation) {
@@ -155,10 +155,10 @@ TEST(InverseDynamics, AnalyticJacobianMatchesFiniteDifferences) {
         Case{"overhead_crane.yaml", "partitioned"}, Case{"overhead_crane.yaml", "full"}})
     for (const Variant& v : variants(k.formulation)) {
       io::ControlScenario s = scenario(k.file);
-      s.formulation = k.formulation;
+      s.controller.formulation = parse_name<Formulation>(k.formulation, "formulation");
       v.apply(s);
       const Task task =
-          std::string(k.file) == "overhead_crane.yaml" && s.formulation == "partitioned"
+          std::string(k.file) == "overhead_crane.yaml" && s.controller.formulation == Formulation::Partitioned
               ? crane_partitioned_task(s)
               : s.task;
       for (unsigned seed : {1u, 2u, 3u}) {
@@ -247,7 +247,7 @@ TEST(InverseDynamics, ConsistentInitialisationAvoidsTheStartUpSpike) {
   // x^d(0) = -0.239 m, against the consistent quasi-static start.
   const auto s = scenario("acroboter_planar.yaml");
   const Gains g = zero_gains(7);
-  PartitionedInverseDynamics c(*s.model, s.task, g, 0.01, s.newton);
+  PartitionedInverseDynamics c(*s.model, s.task, g, 0.01, s.controller.newton);
   c.initialise(0.0);
   const Eigen::VectorXd z_good = c.z();
   double fl_good = 0.0, fl_naive = 0.0;
@@ -290,12 +290,12 @@ TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
         Case{"overhead_crane.yaml", "full", 1.5}})
     for (DiscretisationKind kind : {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2}) {
       io::ControlScenario s = scenario(k.file);
-      s.formulation = k.formulation;
-      s.discretisation = Discretisation::of(kind);
-      if (s.formulation == "full")
-        s.servo_constraints = default_servo_constraints(s.discretisation);
+      s.controller.formulation = parse_name<Formulation>(k.formulation, "formulation");
+      s.controller.discretisation = Discretisation::of(kind);
+      if (s.controller.formulation == Formulation::Full)
+        s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
       const Task task =
-          std::string(k.file) == "overhead_crane.yaml" && s.formulation == "partitioned"
+          std::string(k.file) == "overhead_crane.yaml" && s.controller.formulation == Formulation::Partitioned
               ? crane_partitioned_task(s)
               : s.task;
       const Gains g = zero_gains(s.model->n());
@@ -314,11 +314,11 @@ TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
         diff[i] = (run->u() - start->u()).cwiseAbs().maxCoeff();
       }
       std::cout << "[ figures  ] " << k.file << " " << k.formulation << " "
-                << s.discretisation.name() << ": start at t0 = " << k.t0
+                << s.controller.discretisation.name() << ": start at t0 = " << k.t0
                 << " s vs a run carried there: max |du| " << diff[0] << " N (h 0.01), " << diff[1]
                 << " N (h 0.005)\n";
       EXPECT_LT(diff[1], (kind == DiscretisationKind::Bdf2 ? 0.35 : 0.65) * diff[0])
-          << k.file << " " << k.formulation << " " << s.discretisation.name();
+          << k.file << " " << k.formulation << " " << s.controller.discretisation.name();
     }
 }
 
@@ -352,7 +352,7 @@ TEST(InverseDynamics, CraneFullFormulationFollowsTheSinglePendulumClosedForm) {
   // The crane's load hangs from the trolley on one rope: the trolley position and the rope
   // tension of the full formulation must approach (13) and (17) at first order in dt.
   const auto s = scenario("overhead_crane.yaml");
-  ASSERT_EQ(s.formulation, "full");
+  ASSERT_EQ(s.controller.formulation, Formulation::Full);
   double ex[2], ef[2];
   const double dts[] = {0.01, 0.005};
   for (int i = 0; i < 2; ++i) {
@@ -426,7 +426,7 @@ TEST(InverseDynamics, ReusedNewtonMatrixGivesTheFullNewtonInputsWithFewerFactori
   };
   auto run = [](bool reuse) {
     auto s = scenario("acroboter_planar.yaml");
-    s.newton.reuse_jacobian = reuse;
+    s.controller.newton.reuse_jacobian = reuse;
     auto c = io::make_solver(s, s.task, s.gains, s.dt);
     c->initialise(0.0);
     Simulator plant(*s.plant_model, s.plant);
@@ -510,7 +510,7 @@ io::ControlScenario fleet_scenario(int K, const std::string& formulation,
 
 // Inputs of the inverse-dynamics run (the controller fed its own desired state) over [0, T].
 std::vector<Eigen::VectorXd> inverse_run(io::ControlScenario s, bool reuse, double T) {
-  s.newton.reuse_jacobian = reuse;
+  s.controller.newton.reuse_jacobian = reuse;
   auto c = io::make_solver(s, s.task, s.gains, s.dt);
   c->initialise(0.0);
   std::vector<Eigen::VectorXd> u{c->u()};
@@ -528,9 +528,9 @@ TEST(SparseNewton, AssembledMatrixEqualsTheDenseNewtonMatrix) {
   // the same terms in another order, so they agree to round-off.
   auto sparse_crane = [](DiscretisationKind kind, ServoConstraints servo) {
     auto c = scenario("overhead_crane.yaml");
-    c.newton.linear_solver = LinearSolver::Sparse;
-    c.discretisation = Discretisation::of(kind);
-    c.servo_constraints = servo;
+    c.controller.newton.linear_solver = LinearSolver::Sparse;
+    c.controller.discretisation = Discretisation::of(kind);
+    c.controller.servo_constraints = servo;
     return c;
   };
   for (const auto& s :
@@ -554,10 +554,10 @@ TEST(SparseNewton, AssembledMatrixEqualsTheDenseNewtonMatrix) {
 
 TEST(SparseNewton, RejectedWhereItCannotWork) {
   auto s = scenario("acroboter_planar.yaml");  // partitioned
-  s.newton.linear_solver = LinearSolver::Sparse;
+  s.controller.newton.linear_solver = LinearSolver::Sparse;
   EXPECT_THROW(io::make_solver(s, s.task, s.gains, s.dt), Error);
-  s.formulation = "full";
-  s.newton.finite_difference_jacobian = true;
+  s.controller.formulation = Formulation::Full;
+  s.controller.newton.finite_difference_jacobian = true;
   EXPECT_THROW(io::make_solver(s, s.task, s.gains, s.dt), Error);
 }
 
@@ -603,7 +603,7 @@ TEST(InverseDynamics, RoundOffFloorIsAcceptedNotIteratedForever) {
   // default tolerance's own resolution of F_L (about 1e-6 N; 1e-5 N allowed).
   auto run = [](double step_tol, long& floor_steps) {
     auto s = scenario("acroboter_planar.yaml");
-    s.newton.step_tolerance = step_tol;
+    s.controller.newton.step_tolerance = step_tol;
     s.loop.t_end = 0.5;
     auto c = io::make_solver(s, s.task, s.gains, s.dt);
     c->initialise(0.0);
@@ -646,9 +646,9 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
       for (const Variant& v : variants(f)) {
         SCOPED_TRACE(std::string(file) + " " + f + " " + v.name);
         io::ControlScenario s = scenario(file);
-        s.formulation = f;
+        s.controller.formulation = parse_name<Formulation>(f, "formulation");
         v.apply(s);
-        Task rest = std::string(file) == "overhead_crane.yaml" && s.formulation == "partitioned"
+        Task rest = std::string(file) == "overhead_crane.yaml" && s.controller.formulation == Formulation::Partitioned
                         ? crane_partitioned_task(s)
                         : s.task;
         for (int k = 0; k < s.model->output_count(); ++k)
@@ -657,9 +657,9 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
         auto c = io::make_solver(s, rest, g, s.dt);
         Simulator plant(*s.plant_model, s.plant);
         const SampledLoop L =
-            linearise_sampled_loop(*c, plant, s.dt, 0.0, 5e-9, Linearisation::Differences);
+            linearise_sampled_loop(*c, plant, s.dt, 0.0, 5e-9, LinearisationMethod::Differences);
         SampledLoop A = L;
-        relinearise_controller(A, *c, 0.0, Linearisation::Analytic);
+        relinearise_controller(A, *c, 0.0, LinearisationMethod::Analytic);
         const Eigen::MatrixXd &Cq = A.Cq, &Cv = A.Cv, &Cm = A.Cm;
         const double scale = std::max(
             {L.Cq.cwiseAbs().maxCoeff(), L.Cv.cwiseAbs().maxCoeff(), L.Cm.cwiseAbs().maxCoeff()});

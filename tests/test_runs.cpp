@@ -93,7 +93,7 @@ TEST(Api, FactoryBuildsTheFormulationAndDiscretisationAsked) {
   EXPECT_NE(dynamic_cast<PartitionedInverseDynamics*>(p.get()), nullptr);
   EXPECT_STREQ(p->discretisation().name(), "backward_euler");
   c.formulation = Formulation::Full;
-  c.discretisation = Discretisation::parse("bdf2", "test");
+  c.discretisation = Discretisation::of(parse_name<DiscretisationKind>("bdf2", "test"));
   auto f = make_controller(*s.model, s.task, s.gains, 0.005, c);
   auto* full = dynamic_cast<FullInverseDynamics*>(f.get());
   ASSERT_NE(full, nullptr);
@@ -103,9 +103,9 @@ TEST(Api, FactoryBuildsTheFormulationAndDiscretisationAsked) {
   auto fp = make_controller(*s.model, s.task, s.gains, s.dt, c);
   EXPECT_EQ(dynamic_cast<FullInverseDynamics&>(*fp).servo_constraints(),
             ServoConstraints::Position);
-  EXPECT_EQ(parse_formulation("full", "f"), Formulation::Full);
+  EXPECT_EQ(parse_name<Formulation>("full", "f"), Formulation::Full);
   try {
-    parse_formulation("diagonal", "controller.formulation");
+    parse_name<Formulation>("diagonal", "controller.formulation");
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.field(), "controller.formulation");

@@ -19,8 +19,8 @@ namespace {
 io::ControlScenario section6(DiscretisationKind kind) {
   io::ControlScenario s =
       io::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
-  s.discretisation = Discretisation::of(kind);
-  s.servo_constraints = default_servo_constraints(s.discretisation);
+  s.controller.discretisation = Discretisation::of(kind);
+  s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
   return s;
 }
 
@@ -64,17 +64,17 @@ TEST(SpatialControl, FeedforwardClimberConvergesToTheSpatialClosedForm) {
     const io::ControlScenario s = section6(kind);
     const Figures a = feedforward_figures(s, 0.01), b = feedforward_figures(s, 0.005);
     const double order = std::log2(a.climber_error / b.climber_error);
-    const int expected = s.discretisation.order();
-    EXPECT_GT(order, expected - 0.15) << s.discretisation.name();
-    EXPECT_LT(order, expected + 0.3) << s.discretisation.name();
-    EXPECT_LT(a.climber_error, expected == 1 ? 6e-3 : 2e-4) << s.discretisation.name();
+    const int expected = s.controller.discretisation.order();
+    EXPECT_GT(order, expected - 0.15) << s.controller.discretisation.name();
+    EXPECT_LT(order, expected + 0.3) << s.controller.discretisation.name();
+    EXPECT_LT(a.climber_error, expected == 1 ? 6e-3 : 2e-4) << s.controller.discretisation.name();
     // the servo constraints hold to Newton's tolerance, and every cable pulls
     EXPECT_LT(a.servo_error, 1e-9);
     EXPECT_GT(a.tension_min, 15.0);
     std::printf(
         "%s: climber vs closed form %.3g m (10 ms), %.3g m (5 ms), order %.2f; least "
         "tension %.2f N\n",
-        s.discretisation.name(), a.climber_error, b.climber_error, order, a.tension_min);
+        s.controller.discretisation.name(), a.climber_error, b.climber_error, order, a.tension_min);
   }
 }
 

@@ -23,8 +23,8 @@ using namespace underact;
 namespace {
 
 const char* servo_name(const io::ControlScenario& s) {
-  if (s.formulation != "full") return "task";
-  return s.servo_constraints == ServoConstraints::Position ? "position" : "minimal_extension";
+  if (s.controller.formulation != Formulation::Full) return "task";
+  return name_of(s.controller.servo());
 }
 
 FeedforwardRun feedforward(const io::ControlScenario& s, double dt) {
@@ -36,9 +36,9 @@ FeedforwardRun feedforward(const io::ControlScenario& s, double dt) {
 
 void row(const io::ControlScenario& s, const char* what, double dt, double err, double rough,
          const FeedforwardRun& r) {
-  std::printf("%s,%s,%s,%s,%.6g,%.6e,%.6e,%.3e,%s\n", what, s.formulation.c_str(),
-              s.discretisation.name(), servo_name(s), dt, err, rough, r.max_condition,
-              to_string(r.status));
+  std::printf("%s,%s,%s,%s,%.6g,%.6e,%.6e,%.3e,%s\n", what, name_of(s.controller.formulation),
+              s.controller.discretisation.name(), servo_name(s), dt, err, rough, r.max_condition,
+              name_of(r.status));
   std::fflush(stdout);
 }
 
@@ -64,12 +64,12 @@ int main(int argc, char** argv) {
         for (DiscretisationKind kind : kinds)
           for (double dt : {0.04, 0.02, 0.01, 0.005, 0.0025, 0.00125, 0.001}) {
             io::ControlScenario s = base;
-            s.formulation = formulation;
-            s.discretisation = Discretisation::of(kind);
-            s.servo_constraints = default_servo_constraints(s.discretisation);
+            s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
+            s.controller.discretisation = Discretisation::of(kind);
+            s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
             if (progress)
               std::fprintf(stderr, "\racroboter %s %s dt %g s      ", formulation,
-                           s.discretisation.name(), dt);
+                           s.controller.discretisation.name(), dt);
             const FeedforwardRun r = feedforward(s, dt);
             const double e = r.status == Status::Ok
                                  ? climber_closed_form_error(r, s.task, R.climber, R.x, R.z, R.h_cc,
@@ -93,10 +93,10 @@ int main(int argc, char** argv) {
              {ServoConstraints::Position, ServoConstraints::MinimalExtension})
           for (double dt : {0.01, 0.005, 0.0025, 0.00125, 0.001}) {
             io::ControlScenario s = base;
-            s.discretisation = Discretisation::of(kind);
-            s.servo_constraints = servo;
+            s.controller.discretisation = Discretisation::of(kind);
+            s.controller.servo_constraints = servo;
             if (progress)
-              std::fprintf(stderr, "\r%s %s %s dt %g s      ", what, s.discretisation.name(),
+              std::fprintf(stderr, "\r%s %s %s dt %g s      ", what, s.controller.discretisation.name(),
                            servo_name(s), dt);
             const FeedforwardRun r = feedforward(s, dt);
             const CraneInputError e =

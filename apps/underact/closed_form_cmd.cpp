@@ -90,7 +90,7 @@ int cmd_closed_form(const std::string& scenario, const std::string& out_dir) {
     }
     if (s.open_loop) {
       for (PendulumModel m : s.feedforward) {
-        const std::string ff = m == PendulumModel::Single ? "single" : "double";
+        const std::string ff = name_of(m);
         const std::string ocsv =
             (fs::path(out_dir) / ("open_loop" + tag + "_" + ff + ".csv")).string();
         nlohmann::json o;

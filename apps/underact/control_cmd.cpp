@@ -26,15 +26,14 @@ namespace {
 json run_json(const io::ControlScenario& s, const RunSummary& r, double dt) {
   json j;
   j["status"] = r.status == Status::Ok ? std::string("ok") : r.reason;
-  j["status_code"] = to_string(r.status);
+  j["status_code"] = name_of(r.status);
   j["scenario"] = s.name;
-  j["formulation"] = s.formulation;
-  j["discretisation"] = s.discretisation.name();
-  if (s.formulation == "full")
-    j["servo_constraints"] =
-        s.servo_constraints == ServoConstraints::Position ? "position" : "minimal_extension";
+  j["formulation"] = name_of(s.controller.formulation);
+  j["discretisation"] = s.controller.discretisation.name();
+  if (s.controller.formulation == Formulation::Full)
+    j["servo_constraints"] = name_of(s.controller.servo());
   j["dt"] = dt;
-  j["linear_solver"] = s.newton.linear_solver == LinearSolver::Sparse ? "sparse" : "dense";
+  j["linear_solver"] = name_of(s.controller.newton.linear_solver);
   cli::add_record(j, run_figures(r, *s.model));
   return j;
 }
@@ -107,12 +106,13 @@ int cmd_inverse(const std::string& scenario, const std::string& out_dir,
   return located(scenario, [&] {
     io::ControlScenario s = io::load_control_scenario(scenario);
     if (!over.discretisation.empty()) {
-      s.discretisation = Discretisation::parse(over.discretisation, "--discretisation");
-      s.servo_constraints = default_servo_constraints(s.discretisation);
+      s.controller.discretisation =
+          Discretisation::of(parse_name<DiscretisationKind>(over.discretisation, "--discretisation"));
+      s.controller.servo_constraints.reset();  // the new discretisation's default
     }
     if (!over.servo.empty()) {
-      s.servo_constraints = parse_servo_constraints(over.servo, "--servo-constraints");
-      if (s.formulation != "full")
+      s.controller.servo_constraints = parse_name<ServoConstraints>(over.servo, "--servo-constraints");
+      if (s.controller.formulation != Formulation::Full)
         throw Error("applies to formulation: full", "--servo-constraints");
     }
     const Model& model = *s.model;
@@ -152,7 +152,7 @@ int cmd_stability(const std::string& scenario, const std::string& out_dir) {
     const StabilityResult r = io::scenario_stability(s);
     // how the dominant mode shows in the servo outputs
     std::cout << "sampled closed loop of '" << s.name << "' (dt = " << s.dt << " s, "
-              << s.discretisation.name() << "), linearised about the rest at";
+              << s.controller.discretisation.name() << "), linearised about the rest at";
     for (int k = 0; k < model.output_count(); ++k)
       std::cout << " " << model.outputs()[k].name << " = " << s.stability_outputs[k];
     std::cout
@@ -178,7 +178,7 @@ int cmd_stability(const std::string& scenario, const std::string& out_dir) {
     json j;
     j["scenario"] = s.name;
     j["dt"] = s.dt;
-    j["discretisation"] = s.discretisation.name();
+    j["discretisation"] = s.controller.discretisation.name();
     j["spectral_radius"] = r.spectral_radius;
     j["stable"] = stable;
     j["dominant_growth_rate"] = r.growth_rate;

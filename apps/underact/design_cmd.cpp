@@ -125,7 +125,7 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
     if (over.spectral_radius > 0.0) s.design.spectral_radius = over.spectral_radius;
     if (over.iterations > 0) s.design.iterations = over.iterations;
     if (!over.method.empty())
-      s.design.method = over.method == "runs" ? GainMethod::Runs : GainMethod::Lqr;
+      s.design.method = parse_name<GainMethod>(over.method, "--method");
     else if (!over.start.empty())
       s.design.method = GainMethod::Runs;  // a start is where the runs' minimisation begins
     if (over.input_weight > 0.0) {
@@ -227,7 +227,7 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
       std::cout << "wrote " << out_file << "\n";
       json j;
       j["scenario"] = s.name;
-      j["settings"] = {{"method", lqr ? "lqr" : "runs"},
+      j["settings"] = {{"method", name_of(s.design.method)},
                        {"input_weight_first", designer_input_weights(s)[0]},
                        {"spectral_radius", s.design.spectral_radius},
                        {"noise_weight", s.design.noise_weight},

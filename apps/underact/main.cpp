@@ -22,6 +22,7 @@
 #include "underact/io/text_file.hpp"
 #include "underact/core/resource_limits.hpp"
 #include "underact/control/runs.hpp"
+#include "underact/design/gain_design.hpp"
 #include "underact/dynamics/simulator.hpp"
 
 namespace fs = std::filesystem;
@@ -124,12 +125,7 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
                     ": raise it with --max-rows",
                 "--inputs");
   underact::SimulatorSettings s;
-  if (o.integrator == "rk4")
-    s.integrator = underact::Integrator::RK4;
-  else if (o.integrator == "dopri45")
-    s.integrator = underact::Integrator::DormandPrince45;
-  else
-    throw Error("must be rk4 or dopri45 (got '" + o.integrator + "')", "--integrator");
+  s.integrator = underact::parse_name<underact::Integrator>(o.integrator, "--integrator");
   s.substeps = o.substeps;
   s.rtol = o.rtol;
   s.atol = o.atol;
@@ -158,7 +154,7 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
   const underact::RunSummary r = underact::run_open_loop(sim, series, {{}, {}, &rows});
   const bool ok = r.status == underact::Status::Ok;
   nlohmann::json j;
-  j["status"] = ok ? "ok" : underact::to_string(r.status);
+  j["status"] = ok ? "ok" : underact::name_of(r.status);
   if (!ok) j["reason"] = r.reason;
   j["model"] = model.name();
   j["integrator"] = o.integrator;
@@ -248,7 +244,8 @@ int main(int argc, char** argv) {
   auto* dt_opt = inv->add_option("--dt", over.dt, "override the controller's sampling period, s");
   auto* te_opt = inv->add_option("--t-end", over.t_end, "override the end time, s");
   inv->add_option("--discretisation", over.discretisation,
-                  "override controller.discretisation: backward_euler, bdf2 or bdf3");
+                  "override controller.discretisation: " +
+                      underact::name_choices<underact::DiscretisationKind>());
   inv->add_option("--servo-constraints", over.servo,
                   "override controller.servo_constraints (full formulation): position or "
                   "minimal_extension");
@@ -273,7 +270,7 @@ int main(int argc, char** argv) {
                     "(.json)");
   DesignOverrides dover;
   dgain->add_option("--method", dover.method, "override design.method")
-      ->check(CLI::IsMember({"lqr", "runs"}));
+      ->check(CLI::IsMember(underact::names_of<underact::GainMethod>()));
   dgain
       ->add_option("--input-weight", dover.input_weight,
                    "override design.input_weights: W_u for every input, 1/N^2")

@@ -62,7 +62,7 @@ void write_runs(const std::string& path, const io::ControlScenario& s,
       row.push_back(r.output_error_peak[k]);
     for (Eigen::Index k = 0; k < r.input_peak.size(); ++k) row.push_back(r.input_peak[k]);
     row.push_back(std::isfinite(r.tension_min) ? r.tension_min : std::nan(""));
-    w.row(row, to_string(r.status));
+    w.row(row, name_of(r.status));
   }
 }
 
@@ -181,7 +181,7 @@ int cmd_sweep(const std::string& scenario, const std::string& out_dir, int runs,
       if (g.stats.succeeded) x["tension_min"] = quantiles(g.stats.tension_min, "p5", "min");
       std::map<std::string, int> failures;
       for (const auto& r : g.runs)
-        if (r.status != Status::Ok) ++failures[to_string(r.status)];
+        if (r.status != Status::Ok) ++failures[name_of(r.status)];
       x["failures"] = failures;
     }
     cli::write_json((fs::path(out_dir) / "summary.json").string(), j);

@@ -40,12 +40,7 @@ Plant make_plant(std::shared_ptr<const Model> model, const SimulatorSettings& s)
 SimulatorSettings plant_settings(const std::string& integrator, int substeps, double alpha,
                                  double beta) {
   SimulatorSettings s;
-  if (integrator == "rk4")
-    s.integrator = Integrator::RK4;
-  else if (integrator == "dopri45")
-    s.integrator = Integrator::DormandPrince45;
-  else
-    throw Error("must be rk4 or dopri45 (got '" + excerpt(integrator) + "')", "integrator");
+  s.integrator = parse_name<Integrator>(integrator, "integrator");
   s.substeps = substeps;
   s.alpha = alpha;
   s.beta = beta;
@@ -57,11 +52,11 @@ SimulatorSettings plant_settings(const std::string& integrator, int substeps, do
 py::dict summary(const Scenario* s, const Model& model, const RunSummary& r) {
   py::dict d;
   d["status"] = r.status == Status::Ok ? std::string("ok") : r.reason;
-  d["status_code"] = to_string(r.status);
+  d["status_code"] = name_of(r.status);
   if (s) {
     d["scenario"] = s->name;
-    d["formulation"] = s->formulation;
-    d["discretisation"] = s->discretisation.name();
+    d["formulation"] = name_of(s->controller.formulation);
+    d["discretisation"] = s->controller.discretisation.name();
   }
   for (const auto& [key, value] : to_dict(run_figures(r, model))) d[key] = value;
   return d;
@@ -221,7 +216,7 @@ py::dict sweep_run(const ScenarioPtr& s, const std::vector<double>& factors, uns
   const SweepRun& r = runs.front();
   py::dict d;
   d["ok"] = r.status == Status::Ok;
-  d["status"] = to_string(r.status);
+  d["status"] = name_of(r.status);
   d["reason"] = r.reason;
   d["t"] = r.t;
   d["output_error_peak"] = by_name(r.output_error_peak, s->model->output_names());
@@ -240,12 +235,14 @@ void bind_control(py::module_& m) {
       .def_property_readonly("model", [](const Scenario& s) { return mutable_model(s.model); })
       .def_property_readonly("plant_model",
                              [](const Scenario& s) { return mutable_model(s.plant_model); })
-      .def_readonly("formulation", &Scenario::formulation)
+      .def_property_readonly("formulation",
+                             [](const Scenario& s) { return name_of(s.controller.formulation); })
       .def_property(
-          "discretisation", [](const Scenario& s) { return s.discretisation.name(); },
+          "discretisation", [](const Scenario& s) { return s.controller.discretisation.name(); },
           [](Scenario& s, const std::string& name) {
-            s.discretisation = Discretisation::parse(name, "discretisation");
-            s.servo_constraints = default_servo_constraints(s.discretisation);
+            s.controller.discretisation =
+                Discretisation::of(parse_name<DiscretisationKind>(name, "discretisation"));
+            s.controller.servo_constraints.reset();  // the new discretisation's default
           })
       .def_readwrite("dt", &Scenario::dt, "sampling period of the controller, s")
       .def_readonly("t_start", &Scenario::t_start)
@@ -270,7 +267,7 @@ void bind_control(py::module_& m) {
           "plant", [](const ScenarioPtr& s) { return make_plant(s->plant_model, s->plant); },
           "The scenario's plant (its own model and integrator settings)")
       .def("__repr__", [](const Scenario& s) {
-        return "<underact.Scenario '" + s.name + "' " + s.formulation +
+        return "<underact.Scenario '" + s.name + "' " + name_of(s.controller.formulation) +
                ", dt=" + std::to_string(s.dt) + " s>";
       });
 
@@ -295,7 +292,7 @@ void bind_control(py::module_& m) {
       .def(
           "step",
           [](Controller& c, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
-            return std::string(to_string(c.solver->step(q, v)));
+            return std::string(name_of(c.solver->step(q, v)));
           },
           py::arg("q"), py::arg("v"),
           "One step to t + dt with the measured q, q'; returns the status ('ok' when fine)")
@@ -330,7 +327,7 @@ void bind_control(py::module_& m) {
       .def(
           "advance",
           [](Plant& p, const Eigen::VectorXd& u, double dt) {
-            return std::string(to_string(p.sim->advance(u, dt)));
+            return std::string(name_of(p.sim->advance(u, dt)));
           },
           py::arg("u"), py::arg("dt"),
           "Integrates over [t, t + dt] with u held; returns the status ('ok' when fine)")

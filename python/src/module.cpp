@@ -7,7 +7,7 @@ namespace underact::python {
 
 void TableSink::row(const std::vector<double>& values, Status status) {
   values_.insert(values_.end(), values.begin(), values.end());
-  status_.push_back(to_string(status));
+  status_.push_back(name_of(status));
 }
 
 py::dict TableSink::to_python() const {

@@ -105,7 +105,7 @@ ClosedLoopOutcome ClosedLoop::run(const std::function<void(const ClosedLoopSampl
     const Status ps = plant.advance(u_applied, dt);
     if (ps != Status::Ok) {
       emit();
-      return fail(ps, std::string("plant integration failed (") + to_string(ps) +
+      return fail(ps, std::string("plant integration failed (") + name_of(ps) +
                           ") at t = " + num(plant.t()) + " s");
     }
     qm = plant.q();

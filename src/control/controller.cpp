@@ -4,16 +4,6 @@
 
 namespace underact {
 
-const char* to_string(Formulation f) {
-  return f == Formulation::Full ? "full" : "partitioned";
-}
-
-Formulation parse_formulation(const std::string& name, const std::string& field) {
-  if (name == "partitioned") return Formulation::Partitioned;
-  if (name == "full") return Formulation::Full;
-  throw Error("must be partitioned or full (got '" + excerpt(name) + "')", field);
-}
-
 std::unique_ptr<InverseDynamicsSolver> make_controller(const Model& model, const Task& task,
                                                        const Gains& gains, double dt,
                                                        const ControllerSettings& s) {

@@ -1,7 +1,5 @@
 #include "underact/control/discretisation.hpp"
 
-#include "underact/core/error.hpp"
-
 namespace underact {
 
 Discretisation Discretisation::of(DiscretisationKind kind) {
@@ -29,13 +27,6 @@ Discretisation Discretisation::of(DiscretisationKind kind) {
   return d;
 }
 
-Discretisation Discretisation::parse(const std::string& name, const std::string& field) {
-  if (name == "backward_euler") return of(DiscretisationKind::BackwardEuler);
-  if (name == "bdf2") return of(DiscretisationKind::Bdf2);
-  if (name == "bdf3") return of(DiscretisationKind::Bdf3);
-  throw Error("must be backward_euler, bdf2 or bdf3 (got '" + name + "')", field);
-}
-
 void Discretisation::history(const VecIn& memory, int block, int offset, VecOut out) const {
   // Backward Euler: out = 1.0 * the newest block, exactly the previous value.
   out = a[0] * memory.segment(offset, out.size());
@@ -59,18 +50,6 @@ void Discretisation::start(const std::vector<Eigen::VectorXd>& Q, int centre, do
     memory.segment(i * block, half) = x;
     memory.segment(i * block + half, half) = v / (beta * h);
   }
-}
-
-const char* Discretisation::name() const {
-  switch (kind) {
-    case DiscretisationKind::BackwardEuler:
-      return "backward_euler";
-    case DiscretisationKind::Bdf2:
-      return "bdf2";
-    case DiscretisationKind::Bdf3:
-      return "bdf3";
-  }
-  return "?";
 }
 
 }  // namespace underact

@@ -30,12 +30,6 @@ Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::Vector
   return g;
 }
 
-ServoConstraints parse_servo_constraints(const std::string& name, const std::string& field) {
-  if (name == "position") return ServoConstraints::Position;
-  if (name == "minimal_extension") return ServoConstraints::MinimalExtension;
-  throw Error("must be position or minimal_extension (got '" + name + "')", field);
-}
-
 ServoConstraints default_servo_constraints(const Discretisation& d) {
   return d.kind == DiscretisationKind::BackwardEuler ? ServoConstraints::Position
                                                      : ServoConstraints::MinimalExtension;
@@ -107,7 +101,7 @@ std::string describe_failure(const InverseDynamicsSolver& c, Status status) {
     return "the controlled coordinates (task.controlled) do not meet servo output '" +
            c.model().outputs()[r.unmet_output].name + "'" + at +
            ": q_c must solve the servo constraints with phi = 0";
-  return std::string("controller step failed (") + to_string(status) + ", residual " +
+  return std::string("controller step failed (") + name_of(status) + ", residual " +
          num(r.residual) + " after " + std::to_string(r.iterations) + " iterations)" + at;
 }
 

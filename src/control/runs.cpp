@@ -319,7 +319,7 @@ RunSummary run_open_loop(Simulator& sim, const InputSeries& series, const RunOpt
                    " N <= 0 at t = " + std::to_string(series.t[k]) + " s (" + from + " row " +
                    std::to_string(k + 1) + "): cables only pull";
       } else {
-        s.reason = std::string("integration failed (") + to_string(st) + ") on [" +
+        s.reason = std::string("integration failed (") + name_of(st) + ") on [" +
                    std::to_string(series.t[k]) + ", " + std::to_string(series.t[k + 1]) + "] s";
       }
       break;

@@ -68,7 +68,7 @@ Eigen::MatrixXd SampledLoop::input_of_noise() const {
 }
 
 SampledLoop linearise_sampled_loop(InverseDynamicsSolver& ctrl, Simulator& plant, double dt,
-                                   double t0, double eps, Linearisation how) {
+                                   double t0, double eps, LinearisationMethod how) {
   const Model& model = plant.model();
   SampledLoop L;
   L.dt = dt;
@@ -97,7 +97,7 @@ SampledLoop linearise_sampled_loop(InverseDynamicsSolver& ctrl, Simulator& plant
   auto plant_map = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& du) {
     plant.reset(L.q_ref + L.N * x.head(d), L.N * x.tail(d), t0, true);
     if (const Status ps = plant.advance(L.u_ref + du, dt); ps != Status::Ok)
-      throw Error(std::string("the plant's integration failed (") + to_string(ps) +
+      throw Error(std::string("the plant's integration failed (") + name_of(ps) +
                       ") while linearising the closed loop: check the plant's settings",
                   "plant");
     Eigen::VectorXd out(2 * d);
@@ -128,19 +128,19 @@ SampledLoop linearise_sampled_loop(InverseDynamicsSolver& ctrl, Simulator& plant
 }
 
 void relinearise_controller(SampledLoop& L, InverseDynamicsSolver& ctrl, double t0,
-                            Linearisation how, double eps) {
+                            LinearisationMethod how, double eps) {
   FullNewton full(ctrl);
   ctrl.initialise(t0);
   if ((ctrl.q_desired() - L.q_ref).cwiseAbs().maxCoeff() > 1e-9 || ctrl.memory().size() != L.memory)
     throw Error("the controller rests elsewhere than the loop it is to be part of", "stability");
   const Eigen::VectorXd z_ref = ctrl.z();
-  if (how == Linearisation::Analytic) {
+  if (how == LinearisationMethod::Analytic) {
     // the step at the reference, then its linearisation there
     ctrl.set_memory(t0, L.mem_ref, z_ref);
     const Status s = ctrl.step(L.q_ref, Eigen::VectorXd::Zero(L.n));
     if (s != Status::Ok && s != Status::SlackCable)
       throw Error(
-          std::string("the controller step failed (") + to_string(s) + ") at the resting reference",
+          std::string("the controller step failed (") + name_of(s) + ") at the resting reference",
           "stability");
     controller_linearisation(ctrl, L.Cq, L.Cv, L.Cm);
     ctrl.set_memory(t0, L.mem_ref, z_ref);
@@ -153,7 +153,7 @@ void relinearise_controller(SampledLoop& L, InverseDynamicsSolver& ctrl, double 
     ctrl.set_memory(t0, L.mem_ref + dmem, z_ref);
     const Status s = ctrl.step(L.q_ref + dq, dv);
     if (s != Status::Ok && s != Status::SlackCable)
-      throw Error(std::string("the controller step failed (") + to_string(s) +
+      throw Error(std::string("the controller step failed (") + name_of(s) +
                       ") while linearising the closed loop about the resting reference",
                   "stability");
     Eigen::VectorXd out(rows);

@@ -81,16 +81,11 @@ ClosedFormScenario load_closed_form_scenario_text(const std::string& text,
           r.integer(ol["substeps"], "closed_form.open_loop.substeps", 1, limits::kMaxSubsteps);
     if (ol["feedforward"].IsDefined()) {
       s.feedforward.clear();
-      const auto names = r.strings(ol["feedforward"], "closed_form.open_loop.feedforward", -1);
-      for (size_t i = 0; i < names.size(); ++i) {
-        if (names[i] == "single")
-          s.feedforward.push_back(PendulumModel::Single);
-        else if (names[i] == "double")
-          s.feedforward.push_back(PendulumModel::Double);
-        else
-          r.fail(ol["feedforward"][i], YamlReader::index("closed_form.open_loop.feedforward", i),
-                 "expected single or double");
-      }
+      const std::string at = "closed_form.open_loop.feedforward";
+      const YAML::Node ff = ol["feedforward"];
+      if (!ff.IsSequence()) r.fail(ff, at, "expected a list of names (single, double)");
+      for (size_t i = 0; i < ff.size(); ++i)
+        s.feedforward.push_back(r.choice<PendulumModel>(ff[i], YamlReader::index(at, i)));
     }
   }
   return s;

@@ -194,31 +194,20 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
   r.check_keys(ctl, {"formulation", "dt", "gains", "newton", "discretisation", "servo_constraints"},
                "controller");
   if (ctl["formulation"].IsDefined())
-    s.formulation = r.string(ctl["formulation"], "controller.formulation");
-  if (s.formulation != "partitioned" && s.formulation != "full")
-    r.fail(ctl["formulation"], "controller.formulation", "must be partitioned or full");
-  if (s.formulation == "partitioned" && s.task.controlled.empty())
+    s.controller.formulation = r.choice<Formulation>(ctl["formulation"], "controller.formulation");
+  if (s.controller.formulation == Formulation::Partitioned && s.task.controlled.empty())
     r.fail(root["task"], "task.controlled",
            "the partitioned formulation needs the controlled coordinates");
   s.dt = r.number(ctl, "dt", "controller", 0.01);
   if (!(s.dt > 0.0)) r.fail(ctl["dt"], "controller.dt", "must be positive");
   if (ctl["discretisation"].IsDefined()) {
-    const std::string f = "controller.discretisation";
-    try {
-      s.discretisation = Discretisation::parse(r.string(ctl["discretisation"], f), f);
-    } catch (const Error& e) {
-      r.fail(ctl["discretisation"], f, e.description());
-    }
+    s.controller.discretisation = Discretisation::of(
+        r.choice<DiscretisationKind>(ctl["discretisation"], "controller.discretisation"));
   }
-  s.servo_constraints = default_servo_constraints(s.discretisation);
   if (ctl["servo_constraints"].IsDefined()) {
     const std::string f = "controller.servo_constraints";
-    try {
-      s.servo_constraints = parse_servo_constraints(r.string(ctl["servo_constraints"], f), f);
-    } catch (const Error& e) {
-      r.fail(ctl["servo_constraints"], f, e.description());
-    }
-    if (s.formulation != "full")
+    s.controller.servo_constraints = r.choice<ServoConstraints>(ctl["servo_constraints"], f);
+    if (s.controller.formulation != Formulation::Full)
       r.fail(ctl["servo_constraints"], f,
              "applies to formulation: full (the partitioned formulation takes the controlled "
              "coordinates' derivatives from the task already)");
@@ -232,26 +221,24 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
                 "scaling", "reuse_jacobian", "reuse_contraction", "linear_solver"},
                np);
   if (nw["max_iterations"].IsDefined())
-    s.newton.max_iterations = r.integer(nw["max_iterations"], np + ".max_iterations", 1, 1000);
-  s.newton.tolerance = r.number(nw, "tolerance", np, s.newton.tolerance);
-  s.newton.step_tolerance = r.number(nw, "step_tolerance", np, s.newton.step_tolerance);
-  s.newton.svd_rcond = r.number(nw, "svd_rcond", np, s.newton.svd_rcond);
-  s.newton.svd_truncation = r.number(nw, "svd_truncation", np, s.newton.svd_truncation);
-  if (nw["scaling"].IsDefined()) s.newton.scaling = r.boolean(nw["scaling"], np + ".scaling");
+    s.controller.newton.max_iterations = r.integer(nw["max_iterations"], np + ".max_iterations", 1, 1000);
+  s.controller.newton.tolerance = r.number(nw, "tolerance", np, s.controller.newton.tolerance);
+  s.controller.newton.step_tolerance = r.number(nw, "step_tolerance", np, s.controller.newton.step_tolerance);
+  s.controller.newton.svd_rcond = r.number(nw, "svd_rcond", np, s.controller.newton.svd_rcond);
+  s.controller.newton.svd_truncation = r.number(nw, "svd_truncation", np, s.controller.newton.svd_truncation);
+  if (nw["scaling"].IsDefined()) s.controller.newton.scaling = r.boolean(nw["scaling"], np + ".scaling");
   if (nw["reuse_jacobian"].IsDefined())
-    s.newton.reuse_jacobian = r.boolean(nw["reuse_jacobian"], np + ".reuse_jacobian");
-  s.newton.reuse_contraction = r.number(nw, "reuse_contraction", np, s.newton.reuse_contraction);
+    s.controller.newton.reuse_jacobian = r.boolean(nw["reuse_jacobian"], np + ".reuse_jacobian");
+  s.controller.newton.reuse_contraction = r.number(nw, "reuse_contraction", np, s.controller.newton.reuse_contraction);
   if (nw["linear_solver"].IsDefined()) {
-    const std::string ls = r.string(nw["linear_solver"], np + ".linear_solver");
-    if (ls != "dense" && ls != "sparse")
-      r.fail(nw["linear_solver"], np + ".linear_solver", "must be dense or sparse");
-    s.newton.linear_solver = ls == "sparse" ? LinearSolver::Sparse : LinearSolver::Dense;
-    if (s.newton.linear_solver == LinearSolver::Sparse && s.formulation != "full")
+    s.controller.newton.linear_solver =
+        r.choice<LinearSolver>(nw["linear_solver"], np + ".linear_solver");
+    if (s.controller.newton.linear_solver == LinearSolver::Sparse && s.controller.formulation != Formulation::Full)
       r.fail(nw["linear_solver"], np + ".linear_solver",
              "the sparse linear solver needs formulation: full");
   }
   try {
-    s.newton.validate();
+    s.controller.newton.validate();
   } catch (const Error& e) {
     r.fail_at(root, e.field(), e.description());
   }
@@ -286,13 +273,7 @@ void read_plant(const YamlReader& r, const YAML::Node& root, const Model& model,
              "the plant model must have the controller model's coordinates and inputs");
   }
   if (pl["integrator"].IsDefined()) {
-    const std::string in = r.string(pl["integrator"], "plant.integrator");
-    if (in == "rk4")
-      s.plant.integrator = Integrator::RK4;
-    else if (in == "dopri45")
-      s.plant.integrator = Integrator::DormandPrince45;
-    else
-      r.fail(pl["integrator"], "plant.integrator", "must be rk4 or dopri45");
+    s.plant.integrator = r.choice<Integrator>(pl["integrator"], "plant.integrator");
   }
   if (pl["substeps"].IsDefined())
     s.plant.substeps = r.integer(pl["substeps"], "plant.substeps", 1, limits::kMaxSubsteps);
@@ -427,9 +408,7 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
     d.iterations = r.integer(node["iterations"], base + ".iterations", 1, 10000);
   d.settle_time = r.number(node, "settle_time", base, d.settle_time);
   if (node["method"].IsDefined()) {
-    const std::string m = r.string(node["method"], base + ".method");
-    if (m != "lqr" && m != "runs") r.fail(node["method"], base + ".method", "must be lqr or runs");
-    d.method = m == "lqr" ? GainMethod::Lqr : GainMethod::Runs;
+    d.method = r.choice<GainMethod>(node["method"], base + ".method");
   }
   if (node["threads"].IsDefined())
     d.threads = r.integer(node["threads"], base + ".threads", 0, 1024);
@@ -571,7 +550,7 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file, const st
   read_design(r, root, model, s.design);
   read_sweep(r, root, s);
   try {
-    s.task.validate(model, s.formulation == "partitioned");
+    s.task.validate(model, s.controller.formulation == Formulation::Partitioned);
   } catch (const Error& e) {
     r.fail_at(root, e.field(), e.description());
   }
@@ -655,18 +634,9 @@ StabilityResult scenario_stability(const ControlScenario& s) {
   return analyse_stability(*ctrl, plant, s.dt, s.t_start);
 }
 
-ControllerSettings controller_settings(const ControlScenario& s) {
-  ControllerSettings c;
-  c.formulation = parse_formulation(s.formulation, "controller.formulation");
-  c.discretisation = s.discretisation;
-  c.servo_constraints = s.servo_constraints;
-  c.newton = s.newton;
-  return c;
-}
-
 std::unique_ptr<InverseDynamicsSolver> make_solver(const ControlScenario& s, const Task& task,
                                                    const Gains& gains, double dt) {
-  return make_controller(*s.model, task, gains, dt, controller_settings(s));
+  return make_controller(*s.model, task, gains, dt, s.controller);
 }
 
 }  // namespace underact::io

@@ -161,7 +161,7 @@ void CsvRowSink::begin(const std::vector<std::string>& columns) {
 
 void CsvRowSink::row(const std::vector<double>& values, Status status) {
   if (with_status_)
-    writer_->row(values, to_string(status));
+    writer_->row(values, name_of(status));
   else
     writer_->row(values);
   ++rows_;

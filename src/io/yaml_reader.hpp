@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "underact/core/error.hpp"
+#include "underact/core/names.hpp"
 
 namespace underact::io {
 
@@ -53,6 +54,16 @@ class YamlReader {
   int integer(const YAML::Node& node, const std::string& path, int lo = -1000000000,
               int hi = 1000000000) const;
   std::string string(const YAML::Node& node, const std::string& path) const;
+  /// One of the names of E's name table (core/names.hpp).
+  template <class E>
+  E choice(const YAML::Node& node, const std::string& path) const {
+    const std::string text = string(node, path);
+    try {
+      return parse_name<E>(text, path);
+    } catch (const Error& e) {
+      fail(node, path, e.description());
+    }
+  }
   bool boolean(const YAML::Node& node, const std::string& path) const;
   /// A list of numbers; `size` < 0 accepts any length.
   std::vector<double> numbers(const YAML::Node& node, const std::string& path, int size) const;

@@ -4,32 +4,6 @@
 
 namespace underact {
 
-const char* to_string(Status s) {
-  switch (s) {
-    case Status::Ok:
-      return "ok";
-    case Status::MaxIterations:
-      return "max_iterations";
-    case Status::SingularJacobian:
-      return "singular_jacobian";
-    case Status::NonFinite:
-      return "non_finite";
-    case Status::SlackCable:
-      return "slack_cable";
-    case Status::StepSizeTooSmall:
-      return "step_size_too_small";
-    case Status::Diverged:
-      return "diverged";
-    case Status::OutputMismatch:
-      return "output_mismatch";
-    case Status::InfeasibleGeometry:
-      return "infeasible_geometry";
-    case Status::LimitExceeded:
-      return "limit_exceeded";
-  }
-  return "unknown";
-}
-
 Model::Model() = default;
 Model::Model(Model&&) noexcept = default;
 Model& Model::operator=(Model&&) noexcept = default;

@@ -204,7 +204,7 @@ DrivenPendulumRun driven_pendulum_run(const PathTrajectories& path, PendulumMode
       if (st2 != Status::Ok) {
         out.ok = false;
         out.reason =
-            std::string("open-loop plant stopped at t = ") + fmt(sim.t()) + " s: " + to_string(st2);
+            std::string("open-loop plant stopped at t = ") + fmt(sim.t()) + " s: " + name_of(st2);
         break;
       }
     }

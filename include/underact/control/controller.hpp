@@ -19,10 +19,11 @@ enum class Formulation {
   Full          ///< every coordinate unknown, the servo constraints as equations
 };
 
-/// "partitioned" or "full".
-const char* to_string(Formulation f);
-/// From its scenario name; throws underact::Error naming `field` otherwise.
-Formulation parse_formulation(const std::string& name, const std::string& field);
+template <>
+struct NameTable<Formulation> {
+  static constexpr std::pair<Formulation, const char*> entries[] = {
+      {Formulation::Partitioned, "partitioned"}, {Formulation::Full, "full"}};
+};
 
 /// How to build a controller.
 struct ControllerSettings {

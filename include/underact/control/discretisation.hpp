@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "underact/core/names.hpp"
 #include "underact/core/types.hpp"
 
 namespace underact {
@@ -21,6 +22,13 @@ enum class DiscretisationKind {
   BackwardEuler,  ///< first order, k = 1 (the paper's (40)-(45)); the default
   Bdf2,           ///< second order, k = 2, A-stable
   Bdf3            ///< third order, k = 3, A(86 deg)-stable
+};
+template <>
+struct NameTable<DiscretisationKind> {
+  static constexpr std::pair<DiscretisationKind, const char*> entries[] = {
+      {DiscretisationKind::BackwardEuler, "backward_euler"},
+      {DiscretisationKind::Bdf2, "bdf2"},
+      {DiscretisationKind::Bdf3, "bdf3"}};
 };
 
 struct Discretisation {
@@ -31,11 +39,8 @@ struct Discretisation {
 
   /// The coefficients of `kind`.
   static Discretisation of(DiscretisationKind kind);
-  /// From its scenario name (backward_euler, bdf2, bdf3); throws underact::Error naming
-  /// `field` otherwise.
-  static Discretisation parse(const std::string& name, const std::string& field);
-  /// The scenario name.
-  const char* name() const;
+  /// The scenario name (NameTable<DiscretisationKind>).
+  const char* name() const { return name_of(kind); }
   /// The order of accuracy (= k).
   int order() const { return steps; }
 

@@ -57,9 +57,12 @@ enum class ServoConstraints {
   MinimalExtension
 };
 
-/// From its scenario name (position, minimal_extension); throws underact::Error naming `field`
-/// otherwise.
-ServoConstraints parse_servo_constraints(const std::string& name, const std::string& field);
+template <>
+struct NameTable<ServoConstraints> {
+  static constexpr std::pair<ServoConstraints, const char*> entries[] = {
+      {ServoConstraints::Position, "position"},
+      {ServoConstraints::MinimalExtension, "minimal_extension"}};
+};
 
 /// The default servo-constraint treatment of a discretisation: Position for backward Euler
 /// (the position-level (43), as before the discretisations existed), MinimalExtension for BDF2

@@ -22,6 +22,11 @@ enum class LinearSolver {
   /// estimate; Eigen's factorisation and solve allocate.
   Sparse
 };
+template <>
+struct NameTable<LinearSolver> {
+  static constexpr std::pair<LinearSolver, const char*> entries[] = {
+      {LinearSolver::Dense, "dense"}, {LinearSolver::Sparse, "sparse"}};
+};
 
 /// Newton-Raphson settings (validate() throws underact::Error).
 struct NewtonSettings {

@@ -41,7 +41,7 @@ struct SampledLoop {
 /// How the controller's part is linearised: from its Newton matrix and the residual's
 /// derivatives (one factorisation), or by central differences of whole steps (2 (2n + memory)
 /// Newton solves; the reference of the test).
-enum class Linearisation { Analytic, Differences };
+enum class LinearisationMethod { Analytic, Differences };
 
 /// Linearises the loop about the controller's reference by central differences (step `eps`,
 /// m and m/s): the controller (constructed for a task whose outputs are constant) is
@@ -50,12 +50,12 @@ enum class Linearisation { Analytic, Differences };
 /// "stability" or "plant") when a step fails.
 SampledLoop linearise_sampled_loop(InverseDynamicsSolver& controller, Simulator& plant, double dt,
                                    double t0, double eps = 1e-6,
-                                   Linearisation how = Linearisation::Analytic);
+                                   LinearisationMethod how = LinearisationMethod::Analytic);
 
 /// The controller's part again, for another controller of the same model and task (other gains)
 /// about the same reference; the plant's part of `loop` is kept.
 void relinearise_controller(SampledLoop& loop, InverseDynamicsSolver& controller, double t0,
-                            Linearisation how = Linearisation::Analytic, double eps = 1e-6);
+                            LinearisationMethod how = LinearisationMethod::Analytic, double eps = 1e-6);
 
 /// The controller's linearisation at its last step, from its Newton matrix and the residual's
 /// derivatives (InverseDynamicsSolver::input_derivatives): [du; dmem+] = Cq dq + Cv dv + Cm dmem

@@ -2,6 +2,10 @@
 /// \file core/status.hpp
 /// Status codes returned by solver and simulator steps (steps never throw).
 
+#include <utility>
+
+#include "underact/core/names.hpp"
+
 namespace underact {
 
 /// Outcome of one solver or simulator step.
@@ -23,7 +27,20 @@ enum class Status {
   LimitExceeded,
 };
 
-/// Short machine-readable name of a status ("ok", "max_iterations", ...).
-const char* to_string(Status s);
+/// The statuses' names ("ok", "max_iterations", ...): summaries, CSV rows, Python.
+template <>
+struct NameTable<Status> {
+  static constexpr std::pair<Status, const char*> entries[] = {
+      {Status::Ok, "ok"},
+      {Status::MaxIterations, "max_iterations"},
+      {Status::SingularJacobian, "singular_jacobian"},
+      {Status::NonFinite, "non_finite"},
+      {Status::SlackCable, "slack_cable"},
+      {Status::StepSizeTooSmall, "step_size_too_small"},
+      {Status::Diverged, "diverged"},
+      {Status::OutputMismatch, "output_mismatch"},
+      {Status::InfeasibleGeometry, "infeasible_geometry"},
+      {Status::LimitExceeded, "limit_exceeded"}};
+};
 
 }  // namespace underact

@@ -33,6 +33,11 @@ namespace underact {
 /// How the gains are designed: the LQR of the sampled plant at rest (lqr.hpp; seconds), or
 /// the minimisation of the closed-loop runs' cost below (minutes).
 enum class GainMethod { Lqr, Runs };
+template <>
+struct NameTable<GainMethod> {
+  static constexpr std::pair<GainMethod, const char*> entries[] = {{GainMethod::Lqr, "lqr"},
+                                                                   {GainMethod::Runs, "runs"}};
+};
 
 /// What the design asks for (a scenario's `design:` section; validate() throws
 /// underact::Error naming the field).

@@ -19,6 +19,11 @@ enum class Integrator {
   RK4,              ///< classical 4th-order Runge-Kutta, `substeps` equal steps per period
   DormandPrince45,  ///< embedded 5(4) pair with error control (rtol, atol)
 };
+template <>
+struct NameTable<Integrator> {
+  static constexpr std::pair<Integrator, const char*> entries[] = {
+      {Integrator::RK4, "rk4"}, {Integrator::DormandPrince45, "dopri45"}};
+};
 
 /// Settings of the forward simulator (plain struct; validate() throws underact::Error).
 struct SimulatorSettings {

@@ -30,10 +30,8 @@ struct ControlScenario {
   std::shared_ptr<const Model> plant_model;  ///< the plant's (the same unless `plant.model`)
   std::string plant_model_file;              ///< the file defining the plant's model
   Task task;
-  std::string formulation = "partitioned";  ///< or "full"
-  Discretisation discretisation;            ///< `controller.discretisation`
-  /// `controller.servo_constraints` (full formulation); default by the discretisation
-  ServoConstraints servo_constraints = ServoConstraints::Position;
+  /// `controller`: the formulation, the discretisation, the servo constraints and Newton
+  ControllerSettings controller;
   double dt = 0.01, t_start = 0.0;
   Gains gains;
   /// `controller.gains: lqr`: the gains were designed when the scenario was read, by the LQR of
@@ -41,7 +39,6 @@ struct ControlScenario {
   bool gains_designed = false;
   /// The configuration of H0 in K_P = H0 A, K_D = H0 B (`gains.configuration`; n), m.
   Eigen::VectorXd gain_configuration;
-  NewtonSettings newton;
   SimulatorSettings plant;
   Eigen::VectorXd initial_offset;  ///< added to the plant's initial positions (n), m
   ClosedLoopSettings loop;
@@ -89,9 +86,6 @@ Gains load_gains_file(const std::string& path, int n);
 /// The sampled closed loop of the scenario linearised about its resting reference (the
 /// stability outputs) with the scenario's gains (`underact stability`).
 StabilityResult scenario_stability(const ControlScenario& s);
-
-/// The scenario's controller settings: formulation, discretisation, servo constraints, Newton.
-ControllerSettings controller_settings(const ControlScenario& s);
 
 /// A solver of the scenario's formulation for the given task and gains (make_controller with
 /// controller_settings(s)); the scenario's model must outlive it.

@@ -21,6 +21,11 @@ struct PathTrajectories {
 
 /// Which closed form provides the feedforward.
 enum class PendulumModel { Single, Double };
+template <>
+struct NameTable<PendulumModel> {
+  static constexpr std::pair<PendulumModel, const char*> entries[] = {
+      {PendulumModel::Single, "single"}, {PendulumModel::Double, "double"}};
+};
 
 /// Climber position and cable lengths as trajectories (valid to derivative order 2). For the
 /// single pendulum the one cable of length l is split as l1 = l - h_cc (main cable) and
