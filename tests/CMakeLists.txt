@@ -17,13 +17,15 @@ add_executable(underact_tests
   test_gain_design.cpp
   test_lqr.cpp
   test_runs.cpp
+  test_vocabulary.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})
 target_include_directories(underact_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)  # fleet.hpp
 target_compile_definitions(underact_tests PRIVATE
   UNDERACT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
-  UNDERACT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  UNDERACT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  UNDERACT_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 gtest_discover_tests(underact_tests DISCOVERY_TIMEOUT 60)
 
 # The allocation fence (a separate binary: it interposes malloc). It counts allocations with

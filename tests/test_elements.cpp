@@ -128,7 +128,6 @@ TEST(ElementDerivatives, ShippedExampleModels) {
 class WrongConstraint final : public ConstraintElement {
  public:
   const std::string& name() const override { return name_; }
-  const char* kind() const override { return "wrong"; }
   void phi(const VecIn& q, double, VecOut out) const override { out[0] = q[0] * q[0] - 1.0; }
   void add_jacobian(const VecIn& q, double, MatOut J) const override { J(0, 0) += q[0]; }
   void add_jacobian_transpose_times(const VecIn& q, double, const VecIn& l,

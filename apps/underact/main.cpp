@@ -60,7 +60,8 @@ int cmd_check(const std::string& path) {
   std::vector<std::string> bodies;
   for (const auto& b : model.bodies()) {
     std::ostringstream t;
-    t << b.name << " (" << b.kind << ", " << b.mass << (b.kind == "drum" ? " kg m^2)" : " kg)");
+    t << b.name << " (" << underact::name_of(b.kind) << ", " << b.mass
+      << (b.rotary_inertia() ? " kg m^2)" : " kg)");
     bodies.push_back(t.str());
   }
   std::cout << "\n  bodies              " << list(bodies, 8) << "\n";

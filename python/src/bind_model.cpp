@@ -30,7 +30,7 @@ py::dict check(const Model& m) {
   for (const auto& o : m.outputs()) outputs[py::str(o.name)] = o.expression;
   d["outputs"] = outputs;
   py::list bodies;
-  for (const auto& b : m.bodies()) bodies.append(py::make_tuple(b.name, b.kind, b.mass));
+  for (const auto& b : m.bodies()) bodies.append(py::make_tuple(b.name, name_of(b.kind), b.mass));
   d["bodies"] = bodies;
   return d;
 }

@@ -40,155 +40,187 @@ SpatialMatrix inertia_tensor(YamlReader& r, const YAML::Node& node, const std::s
   return J;
 }
 
+// One element's mapping, read field by field: every accessor names the field in its errors.
+struct ElementFields {
+  YamlReader& r;
+  const YAML::Node& e;
+  const std::string& path;
+  int dim;
+
+  std::string at(const char* key) const { return YamlReader::join(path, key); }
+  YAML::Node need(const char* key) const { return r.require(e, key, path); }
+  bool has(const char* key) const { return e[key].IsDefined(); }
+  std::string str(const char* key) const { return r.string(need(key), at(key)); }
+  double num(const char* key) const { return r.number(need(key), at(key)); }
+  double num(const char* key, double fallback) const { return r.number(e, key, path, fallback); }
+  std::vector<std::string> names(const char* key, int count) const {
+    return r.strings(need(key), at(key), count);
+  }
+  /// `dim` numbers (a position or direction in the model's frame).
+  SpatialVector vec(const char* key) const { return to_spatial(r.numbers(need(key), at(key), dim)); }
+  /// Numbers of any length (a body-frame position: 2 on a planar body, 3 in space).
+  SpatialVector free_vec(const char* key) const {
+    return to_spatial(r.numbers(need(key), at(key), -1));
+  }
+  /// `count` rows of 3 numbers (body-frame positions, directions).
+  std::vector<SpatialVector> rows(const char* key, size_t count) const {
+    const YAML::Node node = need(key);
+    if (!node.IsSequence() || node.size() != count)
+      r.fail(node, at(key), "expected a list of " + std::to_string(count) + " rows of 3 numbers");
+    std::vector<SpatialVector> out;
+    for (size_t k = 0; k < count; ++k)
+      out.push_back(to_spatial(r.numbers(node[k], YamlReader::index(at(key), k), 3)));
+    return out;
+  }
+  std::vector<std::string> two_points() const { return names("points", 2); }
+  TrajectoryPtr trajectory() const { return read_trajectory(r, need("trajectory"), at("trajectory")); }
+};
+
+void read_rigid_body_2d(const ElementFields& f, ModelBuilder& b) {
+  RigidBody2DSpec s;
+  s.name = f.str("name");
+  const auto pts = f.two_points();
+  s.point_i = pts[0];
+  s.point_j = pts[1];
+  s.mass = f.num("mass");
+  s.length = f.num("length");
+  s.inertia = f.num("inertia");
+  const auto cg = f.r.numbers(f.need("cg"), f.at("cg"), 2);
+  s.cg_xi = cg[0];
+  s.cg_eta = cg[1];
+  if (f.has("constraint")) s.constraint = f.str("constraint");
+  b.add_rigid_body_2d(s);
+}
+
+void read_rigid_body_3d(const ElementFields& f, ModelBuilder& b) {
+  RigidBody3DSpec s;
+  s.name = f.str("name");
+  s.points = f.names("points", 4);
+  s.positions = f.rows("positions", 4);
+  s.mass = f.num("mass");
+  s.cg = to_spatial(f.r.numbers(f.need("cg"), f.at("cg"), 3));
+  s.inertia = inertia_tensor(f.r, f.need("inertia"), f.at("inertia"));
+  b.add_rigid_body_3d(s);
+}
+
+void read_joint_torque(const ElementFields& f, ModelBuilder& b) {
+  const auto link = f.names("link", 2);
+  std::vector<std::string> reaction(2);
+  if (f.has("reaction")) reaction = f.names("reaction", 2);
+  SpatialVector axis(0);
+  if (f.dim == 3)
+    axis = f.vec("axis");
+  else if (f.has("axis"))
+    f.r.fail(f.e["axis"], f.at("axis"),
+             "a planar model's joints turn about the plane's normal: give no axis");
+  b.add_joint_torque(f.str("name"), link[0], link[1], axis, reaction[0], reaction[1]);
+}
+
+void read_force(const ElementFields& f, ModelBuilder& b) {
+  if (f.has("coordinate")) {
+    if (f.has("point"))
+      f.r.fail(f.e, f.path, "give either 'coordinate' or 'point' with 'direction', not both");
+    b.add_force(f.str("name"), f.str("coordinate"));
+  } else {
+    b.add_point_force(f.str("name"), f.str("point"), f.vec("direction"));
+  }
+}
+
+// Each kind of element: the keys it takes besides `kind` (in the order of
+// docs/model_format.md) and how it is read into the builder.
+struct ElementReader {
+  ElementKind kind;
+  std::vector<std::string> keys;
+  void (*read)(const ElementFields&, ModelBuilder&);
+};
+
+const std::vector<ElementReader>& element_readers() {
+  using F = const ElementFields&;
+  using B = ModelBuilder&;
+  static const std::vector<ElementReader> table = {
+      {ElementKind::Point, {"name", "coordinates", "mass"},
+       [](F f, B b) { b.add_point(f.str("name"), f.names("coordinates", f.dim), f.num("mass", 0.0)); }},
+      {ElementKind::Anchor, {"name", "position"},
+       [](F f, B b) { b.add_anchor(f.str("name"), f.vec("position")); }},
+      {ElementKind::Carriage, {"name", "coordinate", "mass", "origin", "direction"},
+       [](F f, B b) {
+         b.add_carriage(f.str("name"), f.str("coordinate"), f.num("mass"), f.vec("origin"),
+                        f.vec("direction"));
+       }},
+      {ElementKind::Drum, {"coordinate", "inertia"},
+       [](F f, B b) { b.add_drum(f.str("coordinate"), f.num("inertia")); }},
+      {ElementKind::RigidBody2D,
+       {"name", "points", "mass", "length", "cg", "inertia", "constraint"},
+       read_rigid_body_2d},
+      {ElementKind::BodyPoint, {"name", "body", "position"},
+       [](F f, B b) { b.add_body_point(f.str("name"), f.str("body"), f.free_vec("position")); }},
+      {ElementKind::Distance, {"name", "points", "length"},
+       [](F f, B b) {
+         const auto p = f.two_points();
+         b.add_distance(f.str("name"), p[0], p[1], f.num("length"));
+       }},
+      {ElementKind::Rope, {"name", "points", "drum", "radius", "offset"},
+       [](F f, B b) {
+         const auto p = f.two_points();
+         b.add_rope(f.str("name"), p[0], p[1], f.str("drum"), f.num("radius"),
+                    f.num("offset", 0.0));
+       }},
+      {ElementKind::Cable, {"name", "points"},
+       [](F f, B b) {
+         const auto p = f.two_points();
+         b.add_cable(f.str("name"), p[0], p[1]);
+       }},
+      {ElementKind::Force, {"name", "coordinate", "point", "direction"}, read_force},
+      {ElementKind::CoordinateDrive, {"name", "coordinate", "trajectory"},
+       [](F f, B b) { b.add_coordinate_drive(f.str("name"), f.str("coordinate"), f.trajectory()); }},
+      {ElementKind::LengthDrive, {"name", "points", "trajectory"},
+       [](F f, B b) {
+         const auto p = f.two_points();
+         b.add_length_drive(f.str("name"), p[0], p[1], f.trajectory());
+       }},
+      {ElementKind::PlanePoint, {"name", "coordinates", "mass", "origin", "directions"},
+       [](F f, B b) {
+         const auto dirs = f.rows("directions", 2);
+         b.add_plane_point(f.str("name"), f.names("coordinates", 2), f.num("mass", 0.0),
+                           f.vec("origin"), dirs[0], dirs[1]);
+       }},
+      {ElementKind::RigidBody3D, {"name", "points", "positions", "mass", "cg", "inertia"},
+       read_rigid_body_3d},
+      {ElementKind::BodyVector, {"name", "body", "direction"},
+       [](F f, B b) { b.add_body_vector(f.str("name"), f.str("body"), f.free_vec("direction")); }},
+      {ElementKind::BodyForce, {"name", "body", "position", "direction"},
+       [](F f, B b) {
+         b.add_body_force(f.str("name"), f.str("body"), f.free_vec("position"),
+                          f.free_vec("direction"));
+       }},
+      {ElementKind::BodyTorque, {"name", "body", "axis"},
+       [](F f, B b) { b.add_body_torque(f.str("name"), f.str("body"), f.free_vec("axis")); }},
+      {ElementKind::JointTorque, {"name", "link", "reaction", "axis"}, read_joint_torque},
+      {ElementKind::LinkForce, {"name", "points"},
+       [](F f, B b) {
+         const auto p = f.two_points();
+         b.add_link_force(f.str("name"), p[0], p[1]);
+       }},
+  };
+  return table;
+}
+
 void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std::string& path,
                   int dim) {
   r.require_map(e, path);
   const std::string kind = r.string(r.require(e, "kind", path), YamlReader::join(path, "kind"));
-  auto str = [&](const char* key) {
-    return r.string(r.require(e, key, path), YamlReader::join(path, key));
-  };
-  auto num = [&](const char* key) {
-    return r.number(r.require(e, key, path), YamlReader::join(path, key));
-  };
-  auto vec = [&](const char* key) {
-    return to_spatial(r.numbers(r.require(e, key, path), YamlReader::join(path, key), dim));
-  };
-  // A list of numbers of any length (a body-frame position: 2 on a planar body, 3 in space).
-  auto free_vec = [&](const char* key) {
-    return to_spatial(r.numbers(r.require(e, key, path), YamlReader::join(path, key), -1));
-  };
-  // `count` rows of 3 numbers (body-frame positions, directions).
-  auto rows = [&](const char* key, size_t count) {
-    const YAML::Node node = r.require(e, key, path);
-    const std::string at = YamlReader::join(path, key);
-    if (!node.IsSequence() || node.size() != count)
-      r.fail(node, at, "expected a list of " + std::to_string(count) + " rows of 3 numbers");
-    std::vector<SpatialVector> out;
-    for (size_t k = 0; k < count; ++k)
-      out.push_back(to_spatial(r.numbers(node[k], YamlReader::index(at, k), 3)));
-    return out;
-  };
-  auto two_points = [&]() {
-    return r.strings(r.require(e, "points", path), YamlReader::join(path, "points"), 2);
-  };
-
-  if (kind == "point") {
-    r.check_keys(e, {"kind", "name", "coordinates", "mass"}, path);
-    b.add_point(
-        str("name"),
-        r.strings(r.require(e, "coordinates", path), YamlReader::join(path, "coordinates"), dim),
-        r.number(e, "mass", path, 0.0));
-  } else if (kind == "anchor") {
-    r.check_keys(e, {"kind", "name", "position"}, path);
-    b.add_anchor(str("name"), vec("position"));
-  } else if (kind == "carriage") {
-    r.check_keys(e, {"kind", "name", "coordinate", "mass", "origin", "direction"}, path);
-    b.add_carriage(str("name"), str("coordinate"), num("mass"), vec("origin"), vec("direction"));
-  } else if (kind == "drum") {
-    r.check_keys(e, {"kind", "coordinate", "inertia"}, path);
-    b.add_drum(str("coordinate"), num("inertia"));
-  } else if (kind == "rigid_body_2d") {
-    r.check_keys(e, {"kind", "name", "points", "mass", "cg", "inertia", "length", "constraint"},
-                 path);
-    RigidBody2DSpec s;
-    s.name = str("name");
-    const auto pts = two_points();
-    s.point_i = pts[0];
-    s.point_j = pts[1];
-    s.mass = num("mass");
-    s.length = num("length");
-    s.inertia = num("inertia");
-    const auto cg = r.numbers(r.require(e, "cg", path), YamlReader::join(path, "cg"), 2);
-    s.cg_xi = cg[0];
-    s.cg_eta = cg[1];
-    if (e["constraint"].IsDefined()) s.constraint = str("constraint");
-    b.add_rigid_body_2d(s);
-  } else if (kind == "rigid_body_3d") {
-    r.check_keys(e, {"kind", "name", "points", "positions", "mass", "cg", "inertia"}, path);
-    RigidBody3DSpec s;
-    s.name = str("name");
-    s.points = r.strings(r.require(e, "points", path), YamlReader::join(path, "points"), 4);
-    s.positions = rows("positions", 4);
-    s.mass = num("mass");
-    s.cg = to_spatial(r.numbers(r.require(e, "cg", path), YamlReader::join(path, "cg"), 3));
-    s.inertia = inertia_tensor(r, r.require(e, "inertia", path), YamlReader::join(path, "inertia"));
-    b.add_rigid_body_3d(s);
-  } else if (kind == "body_point") {
-    r.check_keys(e, {"kind", "name", "body", "position"}, path);
-    b.add_body_point(str("name"), str("body"), free_vec("position"));
-  } else if (kind == "plane_point") {
-    r.check_keys(e, {"kind", "name", "coordinates", "mass", "origin", "directions"}, path);
-    const auto dirs = rows("directions", 2);
-    b.add_plane_point(
-        str("name"),
-        r.strings(r.require(e, "coordinates", path), YamlReader::join(path, "coordinates"), 2),
-        r.number(e, "mass", path, 0.0), vec("origin"), dirs[0], dirs[1]);
-  } else if (kind == "body_vector") {
-    r.check_keys(e, {"kind", "name", "body", "direction"}, path);
-    b.add_body_vector(str("name"), str("body"), free_vec("direction"));
-  } else if (kind == "body_force") {
-    r.check_keys(e, {"kind", "name", "body", "position", "direction"}, path);
-    b.add_body_force(str("name"), str("body"), free_vec("position"), free_vec("direction"));
-  } else if (kind == "body_torque") {
-    r.check_keys(e, {"kind", "name", "body", "axis"}, path);
-    b.add_body_torque(str("name"), str("body"), free_vec("axis"));
-  } else if (kind == "joint_torque") {
-    r.check_keys(e, {"kind", "name", "link", "reaction", "axis"}, path);
-    const auto link = r.strings(r.require(e, "link", path), YamlReader::join(path, "link"), 2);
-    std::vector<std::string> reaction(2);
-    if (e["reaction"].IsDefined())
-      reaction = r.strings(e["reaction"], YamlReader::join(path, "reaction"), 2);
-    SpatialVector axis(0);
-    if (dim == 3)
-      axis = vec("axis");
-    else if (e["axis"].IsDefined())
-      r.fail(e["axis"], YamlReader::join(path, "axis"),
-             "a planar model's joints turn about the plane's normal: give no axis");
-    b.add_joint_torque(str("name"), link[0], link[1], axis, reaction[0], reaction[1]);
-  } else if (kind == "link_force") {
-    r.check_keys(e, {"kind", "name", "points"}, path);
-    const auto pts = two_points();
-    b.add_link_force(str("name"), pts[0], pts[1]);
-  } else if (kind == "distance") {
-    r.check_keys(e, {"kind", "name", "points", "length"}, path);
-    const auto pts = two_points();
-    b.add_distance(str("name"), pts[0], pts[1], num("length"));
-  } else if (kind == "rope") {
-    r.check_keys(e, {"kind", "name", "points", "drum", "radius", "offset"}, path);
-    const auto pts = two_points();
-    b.add_rope(str("name"), pts[0], pts[1], str("drum"), num("radius"),
-               r.number(e, "offset", path, 0.0));
-  } else if (kind == "cable") {
-    r.check_keys(e, {"kind", "name", "points"}, path);
-    const auto pts = two_points();
-    b.add_cable(str("name"), pts[0], pts[1]);
-  } else if (kind == "force") {
-    r.check_keys(e, {"kind", "name", "coordinate", "point", "direction"}, path);
-    if (e["coordinate"].IsDefined()) {
-      if (e["point"].IsDefined())
-        r.fail(e, path, "give either 'coordinate' or 'point' with 'direction', not both");
-      b.add_force(str("name"), str("coordinate"));
-    } else {
-      b.add_point_force(str("name"), str("point"), vec("direction"));
-    }
-  } else if (kind == "coordinate_drive") {
-    r.check_keys(e, {"kind", "name", "coordinate", "trajectory"}, path);
-    b.add_coordinate_drive(
-        str("name"), str("coordinate"),
-        read_trajectory(r, r.require(e, "trajectory", path), YamlReader::join(path, "trajectory")));
-  } else if (kind == "length_drive") {
-    r.check_keys(e, {"kind", "name", "points", "trajectory"}, path);
-    const auto pts = two_points();
-    b.add_length_drive(
-        str("name"), pts[0], pts[1],
-        read_trajectory(r, r.require(e, "trajectory", path), YamlReader::join(path, "trajectory")));
-  } else {
-    r.fail(e["kind"], YamlReader::join(path, "kind"),
-           "unknown element kind '" + excerpt(kind) +
-               "' (known: point, anchor, carriage, drum, rigid_body_2d, body_point, distance, "
-               "rope, cable, force, coordinate_drive, length_drive, plane_point, "
-               "rigid_body_3d, body_vector, body_force, body_torque, joint_torque, link_force)");
+  for (const ElementReader& reader : element_readers()) {
+    if (kind != name_of(reader.kind)) continue;
+    std::vector<std::string> allowed{"kind"};
+    allowed.insert(allowed.end(), reader.keys.begin(), reader.keys.end());
+    r.check_keys(e, allowed, path);
+    reader.read(ElementFields{r, e, path, dim}, b);
+    return;
   }
+  std::string known;
+  for (const std::string& n : names_of<ElementKind>()) known += (known.empty() ? "" : ", ") + n;
+  r.fail(e["kind"], YamlReader::join(path, "kind"),
+         "unknown element kind '" + excerpt(kind) + "' (known: " + known + ")");
 }
 
 // The keys of a model mapping, and those a scenario file adds beside them.
@@ -429,6 +461,15 @@ LoadedModel load_document(const std::string& path, std::vector<std::string>& cha
 }
 
 }  // namespace
+
+const std::vector<ElementSchema>& element_schemas() {
+  static const std::vector<ElementSchema> schemas = [] {
+    std::vector<ElementSchema> v;
+    for (const ElementReader& r : element_readers()) v.push_back({r.kind, r.keys});
+    return v;
+  }();
+  return schemas;
+}
 
 LoadedModel load_model_document(const std::string& path) {
   std::vector<std::string> chain;

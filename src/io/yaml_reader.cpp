@@ -309,16 +309,16 @@ YAML::Node YamlReader::require(const YAML::Node& map, const std::string& key,
   return n;
 }
 
-void YamlReader::check_keys(const YAML::Node& map, std::initializer_list<const char*> allowed,
+void YamlReader::check_keys(const YAML::Node& map, const std::vector<std::string>& allowed,
                             const std::string& path) const {
   require_map(map, path);
   for (auto it = map.begin(); it != map.end(); ++it) {
     const std::string key = it->first.Scalar();
     bool ok = false;
-    for (const char* a : allowed) ok |= (key == a);
+    for (const std::string& a : allowed) ok |= (key == a);
     if (!ok) {
       std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
       fail(it->first, join(path, excerpt(key)), "unknown field (allowed here: " + list + ")");
     }
   }

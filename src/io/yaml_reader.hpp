@@ -41,8 +41,12 @@ class YamlReader {
   /// The child `key` of the mapping `map` (at path `path`); throws if missing.
   YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& path) const;
   /// Rejects keys outside `allowed` (catches typos such as `mas:`).
-  void check_keys(const YAML::Node& map, std::initializer_list<const char*> allowed,
+  void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed,
                   const std::string& path) const;
+  void check_keys(const YAML::Node& map, std::initializer_list<const char*> allowed,
+                  const std::string& path) const {
+    check_keys(map, std::vector<std::string>(allowed.begin(), allowed.end()), path);
+  }
   void require_map(const YAML::Node& node, const std::string& path) const;
 
   /// A number: a YAML number, or a string expression of parameters (+ - * / ^, parentheses,

@@ -50,7 +50,7 @@ ModelBuilder& ModelBuilder::add_point(const std::string& name,
     e[k] = 1.0;
     p.terms.push_back({idx, e});
   }
-  if (mass > 0.0) I.add_point_mass(p, mass, "point_mass");
+  if (mass > 0.0) I.add_point_mass(p, mass, ElementKind::Point);
   I.new_point(std::move(p), "name");
   return *this;
 }
@@ -78,7 +78,7 @@ ModelBuilder& ModelBuilder::add_carriage(const std::string& name, const std::str
   p.name = name;
   p.offset = o;
   p.terms.push_back({idx, d});
-  I.add_point_mass(p, mass, "carriage");
+  I.add_point_mass(p, mass, ElementKind::Carriage);
   I.new_point(std::move(p), "name");
   return *this;
 }
@@ -87,7 +87,7 @@ ModelBuilder& ModelBuilder::add_drum(const std::string& coordinate, double inert
   require_positive(inertia, "inertia", "drum inertia");
   const int idx = impl_->new_coordinate(coordinate, "coordinate", coordinate);
   impl_->drums.push_back({idx, inertia});
-  impl_->model.bodies_.push_back({coordinate, "drum", inertia});
+  impl_->model.bodies_.push_back({coordinate, ElementKind::Drum, inertia});
   return *this;
 }
 
@@ -132,7 +132,7 @@ ModelBuilder& ModelBuilder::add_rigid_body_2d(const RigidBody2DSpec& s) {
   Mb += (J_i / (L * L)) * (Cat * Ca);
   const Eigen::Matrix<double, 2, 4> Cg = C0 + a_g * Ca + b_g * Cb;
   I.masses.push_back({{pi, pj}, Mb, s.mass * Cg.transpose()});
-  I.model.bodies_.push_back({s.name, "rigid_body_2d", s.mass});
+  I.model.bodies_.push_back({s.name, ElementKind::RigidBody2D, s.mass});
   I.bodies.emplace(s.name, BodyRecord{s, &pi, &pj});
 
   I.push(std::make_unique<DistanceConstraint>(cname, pi, pj, L));

@@ -74,7 +74,7 @@ ModelBuilder& ModelBuilder::add_plane_point(const std::string& name,
   p.offset = o;
   p.terms.push_back({I.new_coordinate(coordinates[0], "coordinates", name), u1});
   p.terms.push_back({I.new_coordinate(coordinates[1], "coordinates", name), u2});
-  if (mass > 0.0) I.add_point_mass(p, mass, "plane_point");
+  if (mass > 0.0) I.add_point_mass(p, mass, ElementKind::PlanePoint);
   I.new_point(std::move(p), "name");
   return *this;
 }
@@ -161,7 +161,7 @@ ModelBuilder& ModelBuilder::add_rigid_body_3d(const RigidBody3DSpec& s) {
       Mb.block<3, 3>(3 * i, 3 * j) = Mw(i, j) * Eigen::Matrix3d::Identity();
   }
   I.masses.push_back({{*basic[0], *basic[1], *basic[2], *basic[3]}, Mb, G});
-  I.model.bodies_.push_back({s.name, "rigid_body_3d", s.mass});
+  I.model.bodies_.push_back({s.name, ElementKind::RigidBody3D, s.mass});
   I.bodies_3d.emplace(s.name, rec);
 
   int c = 0;

@@ -94,7 +94,7 @@ struct ModelBuilder::Impl {
   std::set<std::string> constraint_names, input_names, output_names;
 
   // A point mass on the point map p: M += m A^T A, Q_g += m A^T g.
-  void add_point_mass(const PointMap& p, double mass, const char* kind) {
+  void add_point_mass(const PointMap& p, double mass, ElementKind kind) {
     const Eigen::MatrixXd mI = mass * Eigen::MatrixXd::Identity(dim, dim);
     masses.push_back({{p}, mI, mI});
     model.bodies_.push_back({p.name, kind, mass});

@@ -4,10 +4,21 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
+#include "underact/model/element_kind.hpp"
 #include "underact/model/model.hpp"
 
 namespace underact::io {
+
+/// An element kind of the model format and the keys it takes besides `kind`.
+struct ElementSchema {
+  ElementKind kind;
+  std::vector<std::string> keys;
+};
+/// Every element kind the reader accepts, with its keys, in the order of
+/// docs/model_format.md (a test holds the docs to this table).
+const std::vector<ElementSchema>& element_schemas();
 
 /// Loads and validates a model file. A scenario file whose `model:` key holds a mapping (the
 /// model inline) or a path (relative to the scenario file; chains of such references are

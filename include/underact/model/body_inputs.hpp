@@ -19,7 +19,6 @@ class BodyForceInput final : public InputElement {
  public:
   BodyForceInput(std::string name, const PointMap& point, const PointMap& direction);
   const std::string& name() const override { return name_; }
-  const char* kind() const override { return "body_force"; }
   void column(const VecIn& q, VecOut col) const override;
   void add_column_times(const VecIn& q, double u, VecOut f) const override;
   void add_dHu_dq(const VecIn& q, double u, MatOut K) const override;
@@ -37,7 +36,6 @@ class BodyTorqueInput final : public InputElement {
  public:
   BodyTorqueInput(std::string name, const PointMap& e1, const PointMap& e2);
   const std::string& name() const override { return name_; }
-  const char* kind() const override { return "body_torque"; }
   void column(const VecIn& q, VecOut col) const override;
   void add_column_times(const VecIn& q, double u, VecOut f) const override;
   void add_dHu_dq(const VecIn& q, double u, MatOut K) const override;
@@ -60,7 +58,6 @@ class JointTorqueInput final : public InputElement {
   JointTorqueInput(std::string name, const PointMap& link, const PointMap* reaction,
                    const SpatialMatrix& cross, const SpatialMatrix& projector);
   const std::string& name() const override { return name_; }
-  const char* kind() const override { return "joint_torque"; }
   void column(const VecIn& q, VecOut col) const override;
   void add_column_times(const VecIn& q, double u, VecOut f) const override;
   void add_dHu_dq(const VecIn& q, double u, MatOut K) const override;
@@ -81,7 +78,6 @@ class LinkForceInput final : public InputElement {
  public:
   LinkForceInput(std::string name, const PointMap& pi, const PointMap& pj);
   const std::string& name() const override { return name_; }
-  const char* kind() const override { return "link_force"; }
   void column(const VecIn& q, VecOut col) const override;
   void add_column_times(const VecIn& q, double u, VecOut f) const override;
   void add_dHu_dq(const VecIn& q, double u, MatOut K) const override;

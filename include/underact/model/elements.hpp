@@ -24,8 +24,6 @@ class ConstraintElement {
   virtual ~ConstraintElement() = default;
   /// Name of the constraint (used for `lambda:<name>` and `phi:<name>` columns).
   virtual const std::string& name() const = 0;
-  /// Short kind name ("distance", "rope", ...).
-  virtual const char* kind() const = 0;
   /// Number of scalar equations.
   virtual int rows() const { return 1; }
   /// phi(q, t) (rows()).
@@ -53,8 +51,6 @@ class InputElement {
   virtual ~InputElement() = default;
   /// Name of the input (used for `u:<name>` columns).
   virtual const std::string& name() const = 0;
-  /// Short kind name ("cable", "force", ...).
-  virtual const char* kind() const = 0;
   /// True for tension-only cables: a value <= 0 is infeasible.
   virtual bool tension_only() const { return false; }
   /// Writes the column H_k(q) (n) into `col` (overwrites).
@@ -72,7 +68,6 @@ class DistanceConstraint final : public ConstraintElement {
  public:
   DistanceConstraint(std::string name, const PointMap& pi, const PointMap& pj, double length);
   const std::string& name() const override { return name_; }
-  const char* kind() const override { return "distance"; }
   void phi(const VecIn& q, double t, VecOut out) const override;
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
   void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
@@ -96,7 +91,6 @@ class RopeConstraint final : public ConstraintElement {
   RopeConstraint(std::string name, const PointMap& pi, const PointMap& pj, int drum_index,
                  double radius, double offset);
   const std::string& name() const override { return name_; }
-  const char* kind() const override { return "rope"; }
   void phi(const VecIn& q, double t, VecOut out) const override;
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
   void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
@@ -118,7 +112,6 @@ class CableInput final : public InputElement {
  public:
   CableInput(std::string name, const PointMap& pi, const PointMap& pj);
   const std::string& name() const override { return name_; }
-  const char* kind() const override { return "cable"; }
   bool tension_only() const override { return true; }
   void column(const VecIn& q, VecOut col) const override;
   void add_column_times(const VecIn& q, double u, VecOut f) const override;
@@ -141,7 +134,6 @@ class ForceInput final : public InputElement {
   /// Force along the unit vector `direction` applied at the point `p`.
   ForceInput(std::string name, const PointMap& p, const SpatialVector& direction);
   const std::string& name() const override { return name_; }
-  const char* kind() const override { return "force"; }
   void column(const VecIn& q, VecOut col) const override;
   void add_column_times(const VecIn& q, double u, VecOut f) const override;
   void add_dHu_dq(const VecIn&, double, MatOut) const override {}
@@ -160,7 +152,6 @@ class LinearDrive final : public ConstraintElement {
  public:
   LinearDrive(std::string name, std::vector<std::pair<int, double>> coefficients, TrajectoryPtr p);
   const std::string& name() const override { return name_; }
-  const char* kind() const override { return "linear_drive"; }
   void phi(const VecIn& q, double t, VecOut out) const override;
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
   void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
@@ -181,7 +172,6 @@ class LengthDrive final : public ConstraintElement {
  public:
   LengthDrive(std::string name, const PointMap& pi, const PointMap& pj, TrajectoryPtr length);
   const std::string& name() const override { return name_; }
-  const char* kind() const override { return "length_drive"; }
   void phi(const VecIn& q, double t, VecOut out) const override;
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
   void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "underact/model/element_kind.hpp"
 #include "underact/model/elements.hpp"
 #include "underact/model/point_map.hpp"
 #include "underact/core/types.hpp"
@@ -29,8 +30,10 @@ struct OutputDefinition {
 /// A mass-carrying element, kept for reports (its effect is already in M and Q_g).
 struct BodyInfo {
   std::string name;
-  std::string kind;   ///< "point_mass", "carriage", "drum", "rigid_body_2d"
-  double mass = 0.0;  ///< kg (or kg m^2 for a drum)
+  ElementKind kind = ElementKind::Point;  ///< point, plane_point, carriage, drum, rigid_body_*
+  double mass = 0.0;                      ///< kg (kg m^2 for a drum: rotary_inertia())
+  /// A drum's "mass" is its rotary inertia, kg m^2.
+  bool rotary_inertia() const { return kind == ElementKind::Drum; }
 };
 
 class ModelBuilder;
