@@ -64,7 +64,9 @@ add_library(underact
   src/model/linear_expr.cpp
   src/model/model.cpp
   src/model/model_checks.cpp
+  src/model/point_map.cpp
   src/model/trajectory.cpp
+  src/model/two_point_length.cpp
   src/dynamics/analysis.cpp
   src/dynamics/simulator.cpp
   src/control/closed_loop.cpp

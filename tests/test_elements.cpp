@@ -199,3 +199,48 @@ TEST(RigidBody2D, UniformBarHasTheClassicalMassMatrix) {
   ref << 2, 0, 1, 0, 0, 2, 0, 1, 1, 0, 2, 0, 0, 1, 0, 2;
   EXPECT_LT((model.mass_matrix() - ref).cwiseAbs().maxCoeff(), 1e-14);
 }
+
+TEST(TwoPointLength, DerivativesAgainstCentralDifferences) {
+  // Two points with their own coordinates in 3D, the second also moved along q[6]: the length's
+  // gradient, Hessian and curvature term against central differences of the length itself.
+  // Step 1e-5: truncation O(h^2) ~ 1e-10 on curvatures of order 1, round-off O(eps/h^2) ~ 1e-6
+  // for second differences, hence the tolerances.
+  PointMap pi{"i", SpatialVector::Zero(3), {}}, pj{"j", SpatialVector::Zero(3), {}};
+  for (int k = 0; k < 3; ++k) {
+    SpatialVector e = SpatialVector::Zero(3);
+    e[k] = 1.0;
+    pi.terms.push_back({k, e});
+    pj.terms.push_back({3 + k, e});
+  }
+  SpatialVector w(3);
+  w << 0.3, -0.2, 0.5;
+  pj.terms.push_back({6, w});
+  const TwoPointLength line(pi, pj);
+  Eigen::VectorXd q(7), v(7);
+  q << 0.1, -0.4, 0.2, 0.9, 0.3, -1.1, 0.25;
+  v << 0.7, -0.1, 0.3, -0.5, 0.2, 0.4, -0.6;
+  const double h = 1e-5;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(1, 7), K = Eigen::MatrixXd::Zero(7, 7);
+  line.add_gradient(q, J);
+  line.add_hessian(q, 1.0, K);
+  auto gradient = [&](const Eigen::VectorXd& x) {
+    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(1, 7);
+    line.add_gradient(x, g);
+    return Eigen::VectorXd(g.transpose());
+  };
+  for (int j = 0; j < 7; ++j) {
+    Eigen::VectorXd qp = q, qm = q;
+    qp[j] += h;
+    qm[j] -= h;
+    EXPECT_NEAR(J(0, j), (line.length(qp) - line.length(qm)) / (2 * h), 1e-9) << j;
+    const Eigen::VectorXd dK = (gradient(qp) - gradient(qm)) / (2 * h);
+    for (int i = 0; i < 7; ++i) EXPECT_NEAR(K(i, j), dK[i], 1e-8) << i << ", " << j;
+  }
+  // d2L/dt2 along q(t) = q + t v, with no acceleration, is the curvature term
+  const double d2 = (line.length(q + h * v) - 2 * line.length(q) + line.length(q - h * v)) / (h * h);
+  EXPECT_NEAR(line.curvature_term(q, v), d2, 1e-5);
+  // the force along the line is c times the gradient
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(7);
+  line.add_along(q, 2.5, f);
+  EXPECT_LT((f - 2.5 * J.row(0).transpose()).cwiseAbs().maxCoeff(), 1e-14);
+}

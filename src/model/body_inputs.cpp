@@ -92,20 +92,23 @@ void JointTorqueInput::add_dHu_dq(const VecIn& q, double u, MatOut K) const {
 
 // ---- LinkForceInput --------------------------------------------------------------------------
 
+// The force u pushes p_j away from p_i: the generalized force u (dL/dq)^T, a cable's with the
+// opposite sign.
 LinkForceInput::LinkForceInput(std::string name, const PointMap& pi, const PointMap& pj)
-    : name_(std::move(name)), cable_(name_, pi, pj) {}
+    : name_(std::move(name)), line_(pi, pj) {}
 
 void LinkForceInput::column(const VecIn& q, VecOut col) const {
-  cable_.column(q, col);
-  col = -col;
+  col.setZero();
+  const SpatialVector d = line_.difference(q);
+  line_.add_transpose_times(d / d.norm(), col);
 }
 
 void LinkForceInput::add_column_times(const VecIn& q, double u, VecOut f) const {
-  cable_.add_column_times(q, -u, f);
+  line_.add_along(q, u, f);
 }
 
 void LinkForceInput::add_dHu_dq(const VecIn& q, double u, MatOut K) const {
-  cable_.add_dHu_dq(q, -u, K);
+  line_.add_hessian(q, u, K);
 }
 
 }  // namespace underact

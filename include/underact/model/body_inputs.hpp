@@ -84,7 +84,7 @@ class LinkForceInput final : public InputElement {
 
  private:
   std::string name_;
-  CableInput cable_;  // the same line of action with the opposite sign
+  TwoPointLength line_;
 };
 
 }  // namespace underact

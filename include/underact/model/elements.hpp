@@ -13,6 +13,7 @@
 #include <string>
 
 #include "underact/model/point_map.hpp"
+#include "underact/model/two_point_length.hpp"
 #include "underact/model/trajectory.hpp"
 #include "underact/core/types.hpp"
 
@@ -78,8 +79,7 @@ class DistanceConstraint final : public ConstraintElement {
 
  private:
   std::string name_;
-  PointMap d_;                // p_j - p_i
-  std::vector<double> gram_;  // dir_a . dir_b over the term pairs of d_ (constant)
+  TwoPointLength line_;
   double length_;
 };
 
@@ -100,8 +100,7 @@ class RopeConstraint final : public ConstraintElement {
 
  private:
   std::string name_;
-  PointMap d_;
-  std::vector<double> gram_;  // dir_a . dir_b over the term pairs of d_ (constant)
+  TwoPointLength line_;
   int drum_;
   double radius_, offset_;
 };
@@ -121,8 +120,7 @@ class CableInput final : public InputElement {
 
  private:
   std::string name_;
-  PointMap d_;
-  std::vector<double> gram_;  // dir_a . dir_b over the term pairs of d_ (constant)
+  TwoPointLength line_;
 };
 
 /// A generalized force on a scalar coordinate (drive force in N on a carriage, torque in N m
@@ -182,8 +180,7 @@ class LengthDrive final : public ConstraintElement {
 
  private:
   std::string name_;
-  PointMap d_;
-  std::vector<double> gram_;  // dir_a . dir_b over the term pairs of d_ (constant)
+  TwoPointLength line_;
   TrajectoryPtr l_;
 };
 
