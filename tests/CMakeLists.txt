@@ -12,6 +12,7 @@ add_executable(underact_tests
   test_bad_input.cpp
   test_trajectory.cpp
   test_closed_form.cpp
+  test_controller_state.cpp
   test_inverse_dynamics.cpp
   test_discretisation.cpp
   test_gain_design.cpp

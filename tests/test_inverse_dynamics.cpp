@@ -249,7 +249,7 @@ TEST(InverseDynamics, ConsistentInitialisationAvoidsTheStartUpSpike) {
   const Gains g = zero_gains(7);
   PartitionedInverseDynamics c(*s.model, s.task, g, 0.01, s.controller.newton);
   c.initialise(0.0);
-  const Eigen::VectorXd z_good = c.z();
+  const ControllerState start = c.state();
   double fl_good = 0.0, fl_naive = 0.0;
   for (int k = 0; k < 20; ++k) {
     const Eigen::VectorXd qd = c.q_desired(), vd = c.v_desired();
@@ -258,9 +258,10 @@ TEST(InverseDynamics, ConsistentInitialisationAvoidsTheStartUpSpike) {
   }
   Eigen::VectorXd mem_naive = Eigen::VectorXd::Zero(6);  // [x1, x2, x4] at H0, at rest
   mem_naive << 0.0, 0.0, 0.25, 0.0, 0.0, 0.0;
-  Eigen::VectorXd z = z_good;
-  z.head(6) = mem_naive;
-  c.set_memory(0.0, mem_naive, z);
+  ControllerState naive = start;  // the same start, its memory replaced (zero gains: the
+  naive.memory = mem_naive;         // measurement plays no part)
+  naive.z.head(6) = mem_naive;
+  c.restore(naive);
   for (int k = 0; k < 20; ++k) {
     const Eigen::VectorXd qd = c.q_desired(), vd = c.v_desired();
     const Status st = c.step(qd, vd);  // a slack cable is reported, the forces still shown

@@ -14,9 +14,4 @@ std::unique_ptr<InverseDynamicsSolver> make_controller(const Model& model, const
                                                       s.discretisation);
 }
 
-Gains zero_gains(const Model& model) {
-  const int n = model.n();
-  return {Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
-}
-
 }  // namespace underact

@@ -7,7 +7,7 @@
 #include "consistent_start.hpp"
 #include "sparse_newton.hpp"
 #include "underact/core/error.hpp"
-#include "underact/control/inverse_dynamics.hpp"
+#include "underact/control/full_inverse_dynamics.hpp"
 
 namespace underact {
 
@@ -35,7 +35,7 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
   const int ne = static_cast<int>(ic_.size());
   N_ = 2 * n_ + l_ + m_ + ne;
   q_hist_ = y_hist_ = tmp_n_ = acc_ = Eigen::VectorXd::Zero(n_);
-  z_ = Eigen::VectorXd::Zero(N_);
+  state_.z = Eigen::VectorXd::Zero(N_);
   p_ = pd_ = pdd_ = hq_ = tmp_l_ = Eigen::VectorXd::Zero(l_);
   phi_ = Eigen::VectorXd::Zero(m_);
   Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
@@ -43,7 +43,8 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
   K1_ = K2_ = Eigen::MatrixXd::Zero(n_, n_);
   size_memory(2 * n_);
   ws_.resize(N_, settings.linear_solver == LinearSolver::Dense);
-  z_last_ = z_tmp_ = Eigen::VectorXd::Zero(N_);
+  state_.newton.resize(N_, settings.linear_solver == LinearSolver::Dense);
+  state_.z_previous = z_tmp_ = Eigen::VectorXd::Zero(N_);
   if (settings.linear_solver == LinearSolver::Sparse) build_sparse_pattern();
 }
 
@@ -133,17 +134,19 @@ void FullInverseDynamics::build_sparse_pattern() {
   sp->M = model_.mass_matrix().sparseView();
   sp->KP = gains_.K_P.sparseView();
   sp->KD = gains_.K_D.sparseView();
+  state_.newton.sparse_values = Eigen::VectorXd::Zero(sp->J.nonZeros());
   ws_.sparse = std::move(sp);
 }
 
 void FullInverseDynamics::derivative_blocks(const VecIn& z) {
-  qd_ = z.segment(0, n_);
-  u_ = z.segment(2 * n_, l_);
-  lambda_ = z.segment(2 * n_ + l_, m_);
-  model_.constraint_jacobian(qd_, t_, Phi_q_);
-  model_.input_matrix(qd_, H_);
-  model_.dPhiT_lambda_dq(qd_, t_, lambda_, K1_);
-  model_.dHu_dq(qd_, u_, K2_);
+  wq_ = z.segment(0, n_);
+  wu_ = z.segment(2 * n_, l_);
+  wl_ = z.segment(2 * n_ + l_, m_);
+  const double t = state_.t;
+  model_.constraint_jacobian(wq_, t, Phi_q_);
+  model_.input_matrix(wq_, H_);
+  model_.dPhiT_lambda_dq(wq_, t, wl_, K1_);
+  model_.dHu_dq(wq_, wu_, K2_);
 }
 
 void FullInverseDynamics::jacobian_values(const VecIn& z, double* values) {
@@ -162,11 +165,12 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   const auto q = z.segment(0, n_), y = z.segment(n_, n_);
   const auto u = z.segment(2 * n_, l_), lam = z.segment(2 * n_ + l_, m_);
   const int ne = static_cast<int>(ic_.size()), ca = 2 * n_ + l_ + m_;
-  qd_ = q;
-  u_ = u;
-  lambda_ = lam;
-  model_.phi(qd_, t_, phi_);
-  model_.outputs(qd_, hq_);
+  const double t = state_.t;
+  wq_ = q;
+  wu_ = u;
+  wl_ = lam;
+  model_.phi(wq_, t, phi_);
+  model_.outputs(wq_, hq_);
   F.segment(0, n_) = q - q_hist_ - hb_ * y;
   acc_ = (y - y_hist_) / hb_;
   if (ne > 0) {
@@ -184,17 +188,17 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
     G2.noalias() = sp->M * acc_;
   else
     G2.noalias() = model_.mass_matrix().lazyProduct(acc_);
-  model_.constraint_forces(qd_, t_, lambda_, tmp_n_);
+  model_.constraint_forces(wq_, t, wl_, tmp_n_);
   G2 += tmp_n_;
   G2 -= model_.gravity_force();
-  model_.input_forces(qd_, u_, tmp_n_);
+  model_.input_forces(wq_, wu_, tmp_n_);
   G2 -= tmp_n_;
-  tmp_n_ = q - qm_;
+  tmp_n_ = q - state_.q_measured;
   if (sp)
     G2.noalias() += sp->KP * tmp_n_;
   else
     G2.noalias() += gains_.K_P.lazyProduct(tmp_n_);
-  tmp_n_ = y - vm_;
+  tmp_n_ = y - state_.v_measured;
   if (sp)
     G2.noalias() += sp->KD * tmp_n_;
   else
@@ -288,50 +292,54 @@ void FullInverseDynamics::initialise(double t0) {
   Eigen::VectorXd guess = Eigen::VectorXd::Zero(n_ + l_ + m_);
   guess.head(n_) = model_.initial_positions();
   const Eigen::VectorXd w = start_from(problem, t0, guess, n_);
-  t_ = t0;
+  ControllerState& s = state_;
+  s.t = t0;
   task_.desired_outputs(t0, 0, p_);
-  z_.head(2 * n_) = mem_.head(2 * n_);
-  z_.segment(2 * n_, l_) = w.segment(n_, l_);
-  z_.segment(2 * n_ + l_, m_) = w.tail(m_);
+  s.z.head(2 * n_) = s.memory.head(2 * n_);
+  s.z.segment(2 * n_, l_) = w.segment(n_, l_);
+  s.z.segment(2 * n_ + l_, m_) = w.tail(m_);
   // a_c starts at p'' of the prescribed coordinates' own outputs where A_c is the identity;
   // in general Newton finds it in one update (the equations are linear in a_c)
-  z_.tail(ic_.size()).setZero();
+  s.z.tail(ic_.size()).setZero();
   if (!ic_.empty()) {
     Eigen::VectorXd pdd(l_);
     task_.desired_outputs(t0, 2, pdd);
     const Eigen::MatrixXd& A = model_.output_matrix();
     for (size_t c = 0; c < ic_.size(); ++c)
-      if (A(c, ic_[c]) != 0.0) z_[2 * n_ + l_ + m_ + c] = pdd[c] / A(c, ic_[c]);
+      if (A(c, ic_[c]) != 0.0) s.z[2 * n_ + l_ + m_ + c] = pdd[c] / A(c, ic_[c]);
   }
-  qd_ = z_.head(n_);
-  vd_ = z_.segment(n_, n_);
-  u_ = w.segment(n_, l_);
-  lambda_ = w.tail(m_);
-  report_ = InverseDynamicsReport{};
-  ws_.scaled = ws_.factored = false;  // a new run starts from a fresh Newton matrix
-  have_last_ = false;
+  s.q_desired = s.z.head(n_);
+  s.v_desired = s.z.segment(n_, n_);
+  s.u = w.segment(n_, l_);
+  s.lambda = w.tail(m_);
+  begin_run();
   check_tensions();
 }
 
 Status FullInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
-  if (!begin_step(q_measured, v_measured)) return report_.status;
-  task_.desired_outputs(t_, 0, p_);
-  if (!ic_.empty()) {
-    task_.desired_outputs(t_, 1, pd_);
-    task_.desired_outputs(t_, 2, pdd_);
-  }
+  ControllerState& s = state_;
+  if (!begin_step(q_measured, v_measured)) return s.report.status;
+  refresh_step();
   extrapolate();
-  z_.head(n_) = q_hist_ + hb_ * z_.segment(n_, n_);
+  s.z.head(n_) = q_hist_ + hb_ * s.z.segment(n_, n_);
   solve();
-  qd_ = z_.head(n_);
-  vd_ = z_.segment(n_, n_);
-  u_ = z_.segment(2 * n_, l_);
-  lambda_ = z_.segment(2 * n_ + l_, m_);
-  if (report_.status == Status::Ok) {
+  s.q_desired = s.z.head(n_);
+  s.v_desired = s.z.segment(n_, n_);
+  s.u = s.z.segment(2 * n_, l_);
+  s.lambda = s.z.segment(2 * n_ + l_, m_);
+  if (s.report.status == Status::Ok) {
     check_tensions();
     push_memory();
   }
-  return report_.status;
+  return s.report.status;
+}
+
+void FullInverseDynamics::refresh_step() {
+  task_.desired_outputs(state_.t, 0, p_);
+  if (!ic_.empty()) {
+    task_.desired_outputs(state_.t, 1, pd_);
+    task_.desired_outputs(state_.t, 2, pdd_);
+  }
 }
 
 void FullInverseDynamics::input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const {

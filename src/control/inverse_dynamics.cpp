@@ -11,6 +11,11 @@
 
 namespace underact {
 
+Gains zero_gains(const Model& model) {
+  const int n = model.n();
+  return {Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
+}
+
 Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::VectorXd& P,
                         const Eigen::VectorXd& D, const Eigen::MatrixXd& Kt) {
   const int n = model.n(), l = model.l();
@@ -49,29 +54,39 @@ InverseDynamicsSolver::InverseDynamicsSolver(const Model& model, const Task& tas
   if (gains.K_P.rows() != n_ || gains.K_P.cols() != n_ || gains.K_D.rows() != n_ ||
       gains.K_D.cols() != n_)
     throw Error("gain matrices must be n x n", "controller.gains");
-  qm_ = vm_ = qd_ = vd_ = Eigen::VectorXd::Zero(n_);
-  u_ = Eigen::VectorXd::Zero(l_);
-  lambda_ = Eigen::VectorXd::Zero(m_);
+  state_.q_measured = state_.v_measured = state_.q_desired = state_.v_desired =
+      Eigen::VectorXd::Zero(n_);
+  state_.u = Eigen::VectorXd::Zero(l_);
+  state_.lambda = Eigen::VectorXd::Zero(m_);
+  wq_ = wv_ = Eigen::VectorXd::Zero(n_);
+  wu_ = Eigen::VectorXd::Zero(l_);
+  wl_ = Eigen::VectorXd::Zero(m_);
   h_check_ = p_check_ = Eigen::VectorXd::Zero(model.output_count());
 }
 
 bool InverseDynamicsSolver::begin_step(const VecIn& q_measured, const VecIn& v_measured) {
-  report_.slack_input = -1;
-  report_.unmet_output = -1;
+  state_.report.slack_input = -1;
+  state_.report.unmet_output = -1;
   if (!q_measured.allFinite() || !v_measured.allFinite()) {
-    report_.status = Status::NonFinite;
+    state_.report.status = Status::NonFinite;
     return false;
   }
-  qm_ = q_measured;
-  vm_ = v_measured;
-  t_ += h_;
+  state_.q_measured = q_measured;
+  state_.v_measured = v_measured;
+  state_.t += h_;
   return true;
+}
+
+void InverseDynamicsSolver::begin_run() {
+  state_.report = InverseDynamicsReport{};
+  state_.newton.forget();  // a new run starts from a fresh Newton matrix
+  state_.have_previous = false;
 }
 
 int InverseDynamicsSolver::unmet_output() {
   // h(q^d) - p(t) against 1e-6 max(1, |p|): a consistent q_c map meets the outputs to the
   // Newton tolerance (~1e-10 m); a wrong one misses by the size of a motion.
-  model_.outputs(qd_, h_check_);
+  model_.outputs(state_.q_desired, h_check_);
   for (int k = 0; k < p_check_.size(); ++k)
     if (!(std::abs(h_check_[k] - p_check_[k]) <= 1e-6 * std::max(1.0, std::abs(p_check_[k]))))
       return k;
@@ -79,9 +94,9 @@ int InverseDynamicsSolver::unmet_output() {
 }
 
 void InverseDynamicsSolver::check_tensions() {
-  if (const int k = model_.slack_input(u_); k >= 0) {
-    report_.status = Status::SlackCable;
-    report_.slack_input = k;
+  if (const int k = model_.slack_input(state_.u); k >= 0) {
+    state_.report.status = Status::SlackCable;
+    state_.report.slack_input = k;
   }
 }
 
@@ -111,7 +126,24 @@ void InverseDynamicsSolver::set_newton_settings(const NewtonSettings& settings) 
     throw Error("the linear solver is fixed when the solver is built",
                 "controller.newton.linear_solver");
   settings_ = settings;
-  ws_.scaled = ws_.factored = false;
+}
+
+void InverseDynamicsSolver::restore(const ControllerState& s) {
+  const auto sized = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return a.size() == b.size();
+  };
+  const ControllerState& c = state_;
+  if (!sized(s.z, c.z) || !sized(s.z_previous, c.z_previous) || !sized(s.memory, c.memory) ||
+      !sized(s.q_measured, c.q_measured) || !sized(s.v_measured, c.v_measured) ||
+      !sized(s.q_desired, c.q_desired) || !sized(s.v_desired, c.v_desired) || !sized(s.u, c.u) ||
+      !sized(s.lambda, c.lambda) || !sized(s.newton.rs, c.newton.rs) ||
+      s.newton.Js.rows() != c.newton.Js.rows() ||
+      !sized(s.newton.sparse_values, c.newton.sparse_values))
+    throw Error("the state is not one of this controller (its sizes differ)", "state");
+  state_ = s;
+  ws_.factors_current = false;  // the factors are those of the held matrix again, if any
+  refresh_history();
+  refresh_step();
 }
 
 Eigen::MatrixXd InverseDynamicsSolver::sparse_jacobian_dense(const VecIn& z) {
@@ -123,41 +155,43 @@ Eigen::MatrixXd InverseDynamicsSolver::sparse_jacobian_dense(const VecIn& z) {
 }
 
 void InverseDynamicsSolver::extrapolate() {
-  if (!have_last_) {  // first step since initialise() or set_memory()
-    z_last_ = z_;
-    have_last_ = true;
+  ControllerState& s = state_;
+  if (!s.have_previous) {  // first step since initialise() or a failed step
+    s.z_previous = s.z;
+    s.have_previous = true;
     return;
   }
-  z_tmp_ = z_;
-  z_ *= 2.0;
-  z_ -= z_last_;
-  z_last_ = z_tmp_;
+  z_tmp_ = s.z;
+  s.z *= 2.0;
+  s.z -= s.z_previous;
+  s.z_previous = z_tmp_;
 }
 
 Status InverseDynamicsSolver::solve() {
-  report_.status = solve_newton(z_, *this, settings_, ws_, report_);
-  if (report_.status != Status::Ok) have_last_ = false;  // no extrapolation from a failed z
-  return report_.status;
+  ControllerState& s = state_;
+  s.report.status = solve_newton(s.z, *this, settings_, s.newton, ws_, s.report);
+  if (s.report.status != Status::Ok) s.have_previous = false;  // no extrapolation from a failed z
+  return s.report.status;
 }
 
 // ---- the discretisation's memory ----------------------------------------------------------
 
 void InverseDynamicsSolver::size_memory(int block) {
   block_ = block;
-  mem_ = Eigen::VectorXd::Zero(disc_.steps * block);
+  state_.memory = Eigen::VectorXd::Zero(disc_.steps * block);
 }
 
 void InverseDynamicsSolver::history(int offset, VecOut out) const {
-  disc_.history(mem_, block_, offset, out);
+  disc_.history(state_.memory, block_, offset, out);
 }
 
 void InverseDynamicsSolver::push_memory() {
-  disc_.push(mem_, z_.segment(memory_offset(), block_));
+  disc_.push(state_.memory, state_.z.segment(memory_offset(), block_));
   refresh_history();
 }
 
 void InverseDynamicsSolver::start_memory(const std::vector<Eigen::VectorXd>& Q, int centre) {
-  disc_.start(Q, centre, h_, mem_);
+  disc_.start(Q, centre, h_, state_.memory);
   refresh_history();
 }
 
@@ -175,13 +209,5 @@ Eigen::VectorXd InverseDynamicsSolver::start_from(const detail::StartProblem& pr
   return W[back];
 }
 
-void InverseDynamicsSolver::set_memory(double t, const VecIn& memory, const VecIn& z) {
-  t_ = t;
-  ws_.scaled = ws_.factored = false;
-  have_last_ = false;
-  mem_ = memory;
-  z_ = z;
-  refresh_history();
-}
 
 }  // namespace underact

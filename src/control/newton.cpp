@@ -27,6 +27,14 @@ void NewtonSystem::jacobian_values(const VecIn&, double*) {
 NewtonWorkspace::NewtonWorkspace() = default;
 NewtonWorkspace::~NewtonWorkspace() = default;
 
+void NewtonMatrix::resize(int N, bool dense) {
+  const int D = dense ? N : 0;
+  Js = Eigen::MatrixXd::Zero(D, D);
+  rs = cs = Eigen::VectorXd::Zero(N);
+  forget();
+  use_svd = false;
+}
+
 void NewtonWorkspace::resize(int N, bool dense) {
   // about eight dense N x N matrices: J, Js, Jinv, the LU and the SVD's U, V and work copies
   const double bytes = dense ? 8.0 * 8.0 * double(N) * double(N) : 0.0;
@@ -38,11 +46,11 @@ void NewtonWorkspace::resize(int N, bool dense) {
                     " MiB: use formulation: full with linear_solver: sparse",
                 "controller.newton.linear_solver");
   const int D = dense ? N : 0;
-  J = Js = Jinv = Eigen::MatrixXd::Zero(D, D);
-  F = Fs = dz = rs = cs = fp = fm = zt = Eigen::VectorXd::Zero(N);
+  J = Jinv = Eigen::MatrixXd::Zero(D, D);
+  F = Fs = dz = fp = fm = zt = Eigen::VectorXd::Zero(N);
   lu = Eigen::PartialPivLU<Eigen::MatrixXd>(D);
   svd = Eigen::JacobiSVD<Eigen::MatrixXd>(D, D, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  scaled = factored = use_svd = false;
+  factors_current = false;
 }
 
 namespace {
@@ -90,92 +98,38 @@ void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::Vecto
   }
 }
 
-// Sparse counterpart of factorise(): values from sys.jacobian_values, the same equilibration over
-// the stored entries, SparseLU (pattern analysed once).
-bool factorise_sparse(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& s,
-                      NewtonWorkspace& w, NewtonReport& rep) {
-  SparseNewton& sp = *w.sparse;
-  Eigen::VectorXd &rs = w.rs, &cs = w.cs;
-  sys.jacobian_values(z, sp.J.valuePtr());
-  ++rep.jacobians;
-  const Eigen::Index N = z.size();
-  const double* v = sp.J.valuePtr();
-  const int* outer = sp.J.outerIndexPtr();
-  const int* inner = sp.J.innerIndexPtr();
-  double* vs = sp.Js.valuePtr();
-  if (s.scaling) {
-    rs.setZero();
-    for (Eigen::Index j = 0; j < N; ++j)
-      for (int k = outer[j]; k < outer[j + 1]; ++k)
-        rs[inner[k]] = std::max(rs[inner[k]], std::abs(v[k]));
-    for (Eigen::Index i = 0; i < N; ++i) rs[i] = rs[i] > 0.0 ? 1.0 / rs[i] : 1.0;
-    for (Eigen::Index j = 0; j < N; ++j) {
-      double mx = 0.0;
-      for (int k = outer[j]; k < outer[j + 1]; ++k)
-        mx = std::max(mx, std::abs(rs[inner[k]] * v[k]));
-      cs[j] = mx > 0.0 ? 1.0 / mx : 1.0;
-      for (int k = outer[j]; k < outer[j + 1]; ++k) vs[k] = rs[inner[k]] * v[k] * cs[j];
+// The factors of the held matrix in the workspace: the sparse LU (pattern analysed once); or the
+// dense LU, and then the SVD where the matrix is ill-conditioned or the explicit inverse where
+// the simplified Newton will reuse it. Sets held.use_svd and the condition estimate.
+bool factor_held(NewtonMatrix& h, NewtonWorkspace& w, const NewtonSettings& s, double& condition) {
+  w.factors_current = false;
+  if (w.sparse) {
+    SparseNewton& sp = *w.sparse;
+    std::copy(h.sparse_values.data(), h.sparse_values.data() + h.sparse_values.size(),
+              sp.Js.valuePtr());
+    if (!sp.analysed) {
+      sp.lu.analyzePattern(sp.Js);
+      sp.analysed = true;
     }
-  } else {
-    rs.setOnes();
-    cs.setOnes();
-    std::copy(v, v + sp.J.nonZeros(), vs);
+    sp.lu.factorize(sp.Js);
+    condition = NAN;  // no estimate from SparseLU
+    if (sp.lu.info() != Eigen::Success) return false;
+    w.factors_current = true;
+    return true;
   }
-  w.scaled = true;
-  w.factored = false;
-  w.use_svd = false;
-  if (!sp.analysed) {
-    sp.lu.analyzePattern(sp.Js);
-    sp.analysed = true;
-  }
-  sp.lu.factorize(sp.Js);
-  rep.condition = NAN;  // no estimate from SparseLU
-  if (sp.lu.info() != Eigen::Success) return false;
-  w.factored = true;
-  return true;
-}
-
-bool factorise(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& s,
-               NewtonWorkspace& w, NewtonReport& rep) {
-  if (w.sparse) return factorise_sparse(z, sys, s, w, rep);
-  Eigen::MatrixXd &J = w.J, &Js = w.Js;
-  Eigen::VectorXd &rs = w.rs, &cs = w.cs;
-  const Eigen::Index N = z.size();
-  if (s.finite_difference_jacobian)
-    fd_jacobian(z, J, sys, w.fp, w.fm, w.zt);
-  else
-    sys.jacobian(z, J);
-  ++rep.jacobians;
-  if (s.scaling) {
-    for (Eigen::Index i = 0; i < N; ++i) {
-      const double mx = J.row(i).cwiseAbs().maxCoeff();
-      rs[i] = mx > 0.0 ? 1.0 / mx : 1.0;
-    }
-    Js = rs.asDiagonal() * J;
-    for (Eigen::Index j = 0; j < N; ++j) {
-      const double mx = Js.col(j).cwiseAbs().maxCoeff();
-      cs[j] = mx > 0.0 ? 1.0 / mx : 1.0;
-    }
-    Js = Js * cs.asDiagonal();
-  } else {
-    rs.setOnes();
-    cs.setOnes();
-    Js = J;
-  }
-  w.scaled = true;
-  w.factored = false;
-  w.lu.compute(Js);
+  const Eigen::Index N = h.Js.rows();
+  w.lu.compute(h.Js);
   // Condition estimate: ratio of the largest to the smallest pivot (a lower bound of the
   // 2-norm condition number, allocation-free).
   const auto piv = w.lu.matrixLU().diagonal().cwiseAbs();
   const double pmax = piv.maxCoeff(), pmin = piv.minCoeff();
-  rep.condition = pmin > 0.0 ? pmax / pmin : INFINITY;
-  w.use_svd = !(pmin > s.svd_rcond * pmax);
-  if (w.use_svd) {
-    w.svd.compute(Js);
+  condition = pmin > 0.0 ? pmax / pmin : INFINITY;
+  h.use_svd = !(pmin > s.svd_rcond * pmax);
+  if (h.use_svd) {
+    w.svd.compute(h.Js);
     const auto& sv = w.svd.singularValues();
     if (!(sv[0] > 0.0) || !std::isfinite(sv[0])) return false;
-    rep.condition = sv[N - 1] > 0.0 ? sv[0] / sv[N - 1] : INFINITY;
+    condition = sv[N - 1] > 0.0 ? sv[0] / sv[N - 1] : INFINITY;
   } else if (s.reuse_jacobian && N <= kExplicitInverseMax) {
     // The explicit inverse, column by column from the LU: the simplified Newton reuses the
     // factorisation for many corrections, each then a single product. Its forward error is of
@@ -188,7 +142,70 @@ bool factorise(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings
       w.Jinv.col(j) = w.fm;
     }
   }
-  w.factored = true;
+  w.factors_current = true;
+  return true;
+}
+
+// A new Newton matrix at z, equilibrated into the held matrix and factorised.
+bool factorise(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& s,
+               NewtonMatrix& h, NewtonWorkspace& w, NewtonReport& rep) {
+  Eigen::VectorXd &rs = h.rs, &cs = h.cs;
+  const Eigen::Index N = z.size();
+  if (w.sparse) {
+    // values from sys.jacobian_values, the same equilibration over the stored entries
+    SparseNewton& sp = *w.sparse;
+    sys.jacobian_values(z, sp.J.valuePtr());
+    ++rep.jacobians;
+    const double* v = sp.J.valuePtr();
+    const int* outer = sp.J.outerIndexPtr();
+    const int* inner = sp.J.innerIndexPtr();
+    double* vs = h.sparse_values.data();
+    if (s.scaling) {
+      rs.setZero();
+      for (Eigen::Index j = 0; j < N; ++j)
+        for (int k = outer[j]; k < outer[j + 1]; ++k)
+          rs[inner[k]] = std::max(rs[inner[k]], std::abs(v[k]));
+      for (Eigen::Index i = 0; i < N; ++i) rs[i] = rs[i] > 0.0 ? 1.0 / rs[i] : 1.0;
+      for (Eigen::Index j = 0; j < N; ++j) {
+        double mx = 0.0;
+        for (int k = outer[j]; k < outer[j + 1]; ++k)
+          mx = std::max(mx, std::abs(rs[inner[k]] * v[k]));
+        cs[j] = mx > 0.0 ? 1.0 / mx : 1.0;
+        for (int k = outer[j]; k < outer[j + 1]; ++k) vs[k] = rs[inner[k]] * v[k] * cs[j];
+      }
+    } else {
+      rs.setOnes();
+      cs.setOnes();
+      std::copy(v, v + sp.J.nonZeros(), vs);
+    }
+  } else {
+    Eigen::MatrixXd &J = w.J, &Js = h.Js;
+    if (s.finite_difference_jacobian)
+      fd_jacobian(z, J, sys, w.fp, w.fm, w.zt);
+    else
+      sys.jacobian(z, J);
+    ++rep.jacobians;
+    if (s.scaling) {
+      for (Eigen::Index i = 0; i < N; ++i) {
+        const double mx = J.row(i).cwiseAbs().maxCoeff();
+        rs[i] = mx > 0.0 ? 1.0 / mx : 1.0;
+      }
+      Js = rs.asDiagonal() * J;
+      for (Eigen::Index j = 0; j < N; ++j) {
+        const double mx = Js.col(j).cwiseAbs().maxCoeff();
+        cs[j] = mx > 0.0 ? 1.0 / mx : 1.0;
+      }
+      Js = Js * cs.asDiagonal();
+    } else {
+      rs.setOnes();
+      cs.setOnes();
+      Js = J;
+    }
+  }
+  h.scaled = true;
+  h.factored = false;
+  if (!factor_held(h, w, s, rep.condition)) return false;
+  h.factored = true;
   return true;
 }
 
@@ -200,9 +217,14 @@ bool factorise(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings
 // when an update contracts by less than reuse_contraction. Everything is preallocated.
 
 Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& s,
-                    NewtonWorkspace& w, NewtonReport& rep) {
+                    NewtonMatrix& held, NewtonWorkspace& w, NewtonReport& rep) {
   Eigen::VectorXd &F = w.F, &Fs = w.Fs, &dz = w.dz;
   const Eigen::Index N = z.size();
+  if (held.factored && !w.factors_current) {
+    // a restored state: the factors of its matrix again (the same matrix, the same factors)
+    double ignored = 0.0;
+    if (!factor_held(held, w, s, ignored)) held.forget();
+  }
   rep.jacobians = 0;
   rep.round_off_floor = false;
   rep.used_svd = false;
@@ -213,12 +235,12 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     sys.residual(z, F);
     rep.iterations = it;
     if (!F.allFinite()) {
-      w.factored = w.scaled = false;
+      held.forget();
       return Status::NonFinite;
     }
-    if (!w.scaled && !factorise(z, sys, s, w, rep)) return Status::SingularJacobian;
+    if (!held.scaled && !factorise(z, sys, s, held, w, rep)) return Status::SingularJacobian;
     // The residual is measured with the row scales of the latest Newton matrix.
-    Fs = w.rs.cwiseProduct(F);
+    Fs = held.rs.cwiseProduct(F);
     rep.residual = Fs.cwiseAbs().maxCoeff();
     // Converged when the residual is small AND the last update was: the Newton matrix is badly
     // conditioned (about dt^-6), so a small residual alone leaves errors of cond * residual in
@@ -235,20 +257,20 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
       break;
     }
     if (it >= s.max_iterations) {
-      w.factored = false;  // start the next step from a fresh matrix
+      held.factored = false;  // start the next step from a fresh matrix
       return Status::MaxIterations;
     }
-    const bool fresh = !w.factored;  // this update uses a matrix evaluated at z
+    const bool fresh = !held.factored;  // this update uses a matrix evaluated at z
     if (fresh) {
-      if (!factorise(z, sys, s, w, rep)) return Status::SingularJacobian;
-      Fs = w.rs.cwiseProduct(F);
+      if (!factorise(z, sys, s, held, w, rep)) return Status::SingularJacobian;
+      Fs = held.rs.cwiseProduct(F);
     }
     fresh_before = fresh_last;
     fresh_last = fresh;
     if (w.sparse) {
       dz = w.sparse->lu.solve(Fs);
       dz = -dz;
-    } else if (w.use_svd) {
+    } else if (held.use_svd) {
       // Truncated SVD: drop singular values below svd_truncation * sigma_max.
       const auto& sv = w.svd.singularValues();
       dz.noalias() = w.svd.matrixU().transpose() * Fs;
@@ -269,7 +291,7 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
         for (Eigen::Index i = 0; i < N; ++i) dz[i] += col[i] * f;
       }
     }
-    dz = w.cs.cwiseProduct(dz);
+    dz = held.cs.cwiseProduct(dz);
     const double previous = last_step;
     step_before = previous;
     last_step = 0.0;
@@ -279,9 +301,9 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     // Full Newton: a new matrix at the next iterate. Simplified: only if this update shrank by
     // less than the contraction bound (the held matrix is too far from the current one).
     if (!s.reuse_jacobian || (it > 0 && last_step > s.reuse_contraction * previous))
-      w.factored = false;
+      held.factored = false;
   }
-  rep.used_svd = w.factored && w.use_svd;
+  rep.used_svd = held.factored && held.use_svd;
   return Status::Ok;
 }
 

@@ -5,7 +5,7 @@
 
 #include "consistent_start.hpp"
 #include "underact/core/error.hpp"
-#include "underact/control/inverse_dynamics.hpp"
+#include "underact/control/partitioned_inverse_dynamics.hpp"
 
 namespace underact {
 
@@ -40,7 +40,7 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
       if (std::abs(Minv(i, j)) > 1e-14 * minv_max) minv_nz_.push_back({i, j, Minv(i, j)});
   qu_hist_ = yu_hist_ = Eigen::VectorXd::Zero(nu_);
   size_memory(2 * nu_);
-  z_ = Eigen::VectorXd::Zero(N_);
+  state_.z = Eigen::VectorXd::Zero(N_);
   qc_ = yc_ = ac_ = Eigen::VectorXd::Zero(nc_);
   Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
   H_ = Eigen::MatrixXd::Zero(n_, l_);
@@ -49,7 +49,8 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
   R_ = AR_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
   phi_ = tmp_m_ = Eigen::VectorXd::Zero(m_);
   ws_.resize(N_, true);
-  z_last_ = z_tmp_ = Eigen::VectorXd::Zero(N_);
+  state_.newton.resize(N_, true);
+  state_.z_previous = z_tmp_ = Eigen::VectorXd::Zero(N_);
   MH_ = Eigen::MatrixXd::Zero(n_, l_);
   MPt_ = Pt_ = Eigen::MatrixXd::Zero(n_, m_);
   MKD_ = Minv * gains.K_D;
@@ -78,37 +79,38 @@ void PartitionedInverseDynamics::minv_times(const Eigen::VectorXd& in, Eigen::Ve
 void PartitionedInverseDynamics::refresh_step_constants() {
   // -K_P (q^d - q) = K_P (q - S_c q_c^d) - K_P S_u q_u^d, likewise for K_D
   c_step_ = model_.gravity_force();
-  tmp_n_ = qm_;
+  tmp_n_ = state_.q_measured;
   for (int i = 0; i < nc_; ++i) tmp_n_[ic_[i]] -= qc_[i];
   c_step_.noalias() += gains_.K_P.lazyProduct(tmp_n_);
-  tmp_n_ = vm_;
+  tmp_n_ = state_.v_measured;
   for (int i = 0; i < nc_; ++i) tmp_n_[ic_[i]] -= yc_[i];
   c_step_.noalias() += gains_.K_D.lazyProduct(tmp_n_);
 }
 
-void PartitionedInverseDynamics::assemble(const VecIn& z) {
+void PartitionedInverseDynamics::assemble(const VecIn& z, Eigen::VectorXd& q, Eigen::VectorXd& v,
+                                          Eigen::VectorXd& u, Eigen::VectorXd& lambda) const {
   for (int i = 0; i < nc_; ++i) {
-    qd_[ic_[i]] = qc_[i];
-    vd_[ic_[i]] = yc_[i];
+    q[ic_[i]] = qc_[i];
+    v[ic_[i]] = yc_[i];
   }
   for (int j = 0; j < nu_; ++j) {
-    qd_[iu_[j]] = z[j];
-    vd_[iu_[j]] = z[nu_ + j];
+    q[iu_[j]] = z[j];
+    v[iu_[j]] = z[nu_ + j];
   }
-  u_ = z.segment(2 * nu_, l_);
-  lambda_ = z.segment(2 * nu_ + l_, m_);
+  u = z.segment(2 * nu_, l_);
+  lambda = z.segment(2 * nu_ + l_, m_);
 }
 
 void PartitionedInverseDynamics::residual(const VecIn& z, VecOut F) {
-  assemble(z);
-  const double t = t_;
-  model_.phi(qd_, t, phi_);
+  assemble(z, wq_, wv_, wu_, wl_);
+  const double t = state_.t;
+  model_.phi(wq_, t, phi_);
   // R = -Phi_q^T lambda + Q_g + H u - K_P (q^d - q) - K_D (y^d - q')    (41), (42)
   // matrix-free force products; coefficient-based products at these sizes (no GEMV dispatch)
   R_ = c_step_;
-  model_.constraint_forces(qd_, t, lambda_, tmp_n_);
+  model_.constraint_forces(wq_, t, wl_, tmp_n_);
   R_ -= tmp_n_;
-  model_.input_forces(qd_, u_, tmp_n_);
+  model_.input_forces(wq_, wu_, tmp_n_);
   R_ += tmp_n_;
   R_.noalias() -= KPu_.lazyProduct(z.head(nu_));
   R_.noalias() -= KDu_.lazyProduct(z.segment(nu_, nu_));
@@ -122,12 +124,12 @@ void PartitionedInverseDynamics::residual(const VecIn& z, VecOut F) {
 }
 
 void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
-  assemble(z);
-  const double t = t_;
-  model_.constraint_jacobian(qd_, t, Phi_q_);
-  model_.input_matrix(qd_, H_);
-  model_.dPhiT_lambda_dq(qd_, t, lambda_, K1_);
-  model_.dHu_dq(qd_, u_, K2_);
+  assemble(z, wq_, wv_, wu_, wl_);
+  const double t = state_.t;
+  model_.constraint_jacobian(wq_, t, Phi_q_);
+  model_.input_matrix(wq_, H_);
+  model_.dPhiT_lambda_dq(wq_, t, wl_, K1_);
+  model_.dHu_dq(wq_, wu_, K2_);
   // G = (d(Phi_q^T lambda - H u)/dq + K_P) S_u: (45) needs only the uncontrolled columns
   for (int k = 0; k < nu_; ++k)
     G_.col(k) = K1_.col(iu_[k]) - K2_.col(iu_[k]) + gains_.K_P.col(iu_[k]);
@@ -229,16 +231,15 @@ void PartitionedInverseDynamics::initialise(double t0) {
   Eigen::VectorXd guess = Eigen::VectorXd::Zero(nu_ + l_ + m_);
   for (int j = 0; j < nu_; ++j) guess[j] = model_.initial_positions()[iu_[j]];
   const Eigen::VectorXd w0 = start_from(problem, t0, guess, nu_);
-  t_ = t0;
+  ControllerState& s = state_;
+  s.t = t0;
   task_.controlled_state(t0, qc_, yc_, ac_, &p_check_);
   refresh_step_constants();
-  z_.segment(0, 2 * nu_) = mem_.head(2 * nu_);
-  z_.segment(2 * nu_, l_) = w0.segment(nu_, l_);
-  z_.segment(2 * nu_ + l_, m_) = w0.segment(nu_ + l_, m_);
-  assemble(z_);
-  report_ = InverseDynamicsReport{};
-  ws_.scaled = ws_.factored = false;  // a new run starts from a fresh Newton matrix
-  have_last_ = false;
+  s.z.segment(0, 2 * nu_) = s.memory.head(2 * nu_);
+  s.z.segment(2 * nu_, l_) = w0.segment(nu_, l_);
+  s.z.segment(2 * nu_ + l_, m_) = w0.segment(nu_ + l_, m_);
+  assemble(s.z, s.q_desired, s.v_desired, s.u, s.lambda);
+  begin_run();
   if (const int k = unmet_output(); k >= 0)
     throw Error("the controlled coordinates do not meet servo output '" + model_.outputs()[k].name +
                     "' at t = " + std::to_string(t0) +
@@ -249,24 +250,29 @@ void PartitionedInverseDynamics::initialise(double t0) {
 }
 
 Status PartitionedInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
-  if (!begin_step(q_measured, v_measured)) return report_.status;
-  task_.controlled_state(t_, qc_, yc_, ac_, &p_check_);
-  refresh_step_constants();
+  ControllerState& s = state_;
+  if (!begin_step(q_measured, v_measured)) return s.report.status;
+  refresh_step();
   // warm start: the last two solutions extrapolated, positions from them by (40)
   extrapolate();
-  z_.head(nu_) = qu_hist_ + hb_ * z_.segment(nu_, nu_);
+  s.z.head(nu_) = qu_hist_ + hb_ * s.z.segment(nu_, nu_);
   solve();
-  assemble(z_);
-  if (report_.status == Status::Ok) {
-    if ((report_.unmet_output = unmet_output()) >= 0) {
-      report_.status = Status::OutputMismatch;
-      have_last_ = false;
-      return report_.status;
+  assemble(s.z, s.q_desired, s.v_desired, s.u, s.lambda);
+  if (s.report.status == Status::Ok) {
+    if ((s.report.unmet_output = unmet_output()) >= 0) {
+      s.report.status = Status::OutputMismatch;
+      s.have_previous = false;
+      return s.report.status;
     }
     check_tensions();
     push_memory();
   }
-  return report_.status;
+  return s.report.status;
+}
+
+void PartitionedInverseDynamics::refresh_step() {
+  task_.controlled_state(state_.t, qc_, yc_, ac_, &p_check_);
+  refresh_step_constants();
 }
 
 void PartitionedInverseDynamics::input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const {

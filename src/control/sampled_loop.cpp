@@ -133,24 +133,26 @@ void relinearise_controller(SampledLoop& L, InverseDynamicsSolver& ctrl, double 
   ctrl.initialise(t0);
   if ((ctrl.q_desired() - L.q_ref).cwiseAbs().maxCoeff() > 1e-9 || ctrl.memory().size() != L.memory)
     throw Error("the controller rests elsewhere than the loop it is to be part of", "stability");
-  const Eigen::VectorXd z_ref = ctrl.z();
+  // the state at the reference: every step below starts from it (with its memory moved)
+  const ControllerState reference = ctrl.state();
   if (how == LinearisationMethod::Analytic) {
     // the step at the reference, then its linearisation there
-    ctrl.set_memory(t0, L.mem_ref, z_ref);
     const Status s = ctrl.step(L.q_ref, Eigen::VectorXd::Zero(L.n));
     if (s != Status::Ok && s != Status::SlackCable)
       throw Error(
           std::string("the controller step failed (") + name_of(s) + ") at the resting reference",
           "stability");
     controller_linearisation(ctrl, L.Cq, L.Cv, L.Cm);
-    ctrl.set_memory(t0, L.mem_ref, z_ref);
+    ctrl.restore(reference);
     return;
   }
   const int n = L.n, rows = L.l + L.memory;
   // one controller step from the reference with the measurement and memory perturbed
+  ControllerState moved = reference;
   auto step = [&](const Eigen::VectorXd& dq, const Eigen::VectorXd& dv,
                   const Eigen::VectorXd& dmem) {
-    ctrl.set_memory(t0, L.mem_ref + dmem, z_ref);
+    moved.memory = L.mem_ref + dmem;
+    ctrl.restore(moved);
     const Status s = ctrl.step(L.q_ref + dq, dv);
     if (s != Status::Ok && s != Status::SlackCable)
       throw Error(std::string("the controller step failed (") + name_of(s) +
@@ -183,16 +185,15 @@ void relinearise_controller(SampledLoop& L, InverseDynamicsSolver& ctrl, double 
     L.Cm.col(j) = (fp - step(zq, zv, zm)) / (2 * eps);
     zm[j] = 0.0;
   }
-  ctrl.set_memory(t0, L.mem_ref, z_ref);
+  ctrl.restore(reference);
 }
 
-void controller_linearisation(const InverseDynamicsSolver& ctrl, Eigen::MatrixXd& Cq,
+void controller_linearisation(InverseDynamicsSolver& ctrl, Eigen::MatrixXd& Cq,
                               Eigen::MatrixXd& Cv, Eigen::MatrixXd& Cm) {
-  auto& c = const_cast<InverseDynamicsSolver&>(ctrl);  // jacobian() reuses its workspace
   const int N = ctrl.unknowns(), n = ctrl.model().n(), l = ctrl.model().l();
   const int mem = static_cast<int>(ctrl.memory().size());
   Eigen::MatrixXd J(N, N), F(N, 2 * n + mem);
-  c.jacobian(ctrl.z(), J);
+  ctrl.jacobian(ctrl.z(), J);
   ctrl.input_derivatives(F.leftCols(n), F.middleCols(n, n), F.rightCols(mem));
   const Eigen::MatrixXd dz = -J.fullPivLu().solve(F);  // N x (2n + mem)
   // the inputs and the newest memory block from z; the older blocks are the previous memory's

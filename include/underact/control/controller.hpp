@@ -9,11 +9,12 @@
 #include <optional>
 #include <string>
 
-#include "underact/control/inverse_dynamics.hpp"
+#include "underact/control/full_inverse_dynamics.hpp"
+#include "underact/control/partitioned_inverse_dynamics.hpp"
 
 namespace underact {
 
-/// The two formulations of inverse_dynamics.hpp.
+/// The two formulations (partitioned_inverse_dynamics.hpp, full_inverse_dynamics.hpp).
 enum class Formulation {
   Partitioned,  ///< the paper's (40)-(45): q_c from the task in closed form
   Full          ///< every coordinate unknown, the servo constraints as equations
@@ -50,7 +51,5 @@ std::unique_ptr<InverseDynamicsSolver> make_controller(
     const Model&& model, const Task& task, const Gains& gains, double dt,
     const ControllerSettings& settings = {}) = delete;
 
-/// Zero gains (n x n): the feedforward alone, where the PD terms of (33) vanish anyway.
-Gains zero_gains(const Model& model);
 
 }  // namespace underact

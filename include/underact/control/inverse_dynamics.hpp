@@ -16,7 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "underact/control/controller_state.hpp"
 #include "underact/control/discretisation.hpp"
+#include "underact/control/gains.hpp"
 #include "underact/model/model.hpp"
 #include "underact/control/newton.hpp"
 #include "underact/core/status.hpp"
@@ -25,26 +27,8 @@
 namespace underact {
 
 namespace detail {
-struct StartProblem;  // src/consistent_start.hpp
+struct StartProblem;  // src/control/consistent_start.hpp
 }
-
-/// PD gains of (33), n x n each (units N/m and N s/m on position coordinates).
-struct Gains {
-  Eigen::MatrixXd K_P, K_D;
-};
-
-/// K_P = H0 diag(P) Ktilde, K_D = H0 diag(D) Ktilde (paper after (51); SPEC section 4), H0 the
-/// input matrix at the configuration q0. P, D have l entries (a single entry is broadcast),
-/// Ktilde is l x n.
-Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::VectorXd& P,
-                        const Eigen::VectorXd& D, const Eigen::MatrixXd& Ktilde);
-
-/// Per-step report: Newton's figures and what the step found.
-struct InverseDynamicsReport : NewtonReport {
-  Status status = Status::Ok;
-  int slack_input = -1;   ///< index of a tension input <= 0 (Status::SlackCable)
-  int unmet_output = -1;  ///< index of the servo output missed (Status::OutputMismatch)
-};
 
 /// How the full formulation imposes the servo constraints h(q) = A q = p(t).
 enum class ServoConstraints {
@@ -69,7 +53,11 @@ struct NameTable<ServoConstraints> {
 /// and BDF3.
 ServoConstraints default_servo_constraints(const Discretisation& d);
 
-/// Common interface and state of the two formulations, as used by the closed loop.
+/// Common interface of the two formulations, as used by the closed loop. Each is made of its
+/// settings (the model, referred to and never changed; its own copies of the task and the gains;
+/// the period, the discretisation and Newton's settings), its state (ControllerState, a value
+/// that state() copies and restore() sets) and its workspace (scratch that every call may
+/// overwrite: residual() and jacobian() write there, never into the state).
 class InverseDynamicsSolver : public NewtonSystem {
  public:
   /// Consistent initial values at t0 (quasi-static: uncontrolled accelerations of minimum norm,
@@ -80,18 +68,23 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// One step to t + dt with the measured q, q' (n each). No allocation.
   virtual Status step(const VecIn& q_measured, const VecIn& v_measured) = 0;
   /// Residual and Jacobian at any unknowns z, as used in the last step (same time, previous
-  /// values and measurements); for tests.
+  /// values and measurements); they write the workspace only.
   void residual(const VecIn& z, VecOut F) override = 0;
   void jacobian(const VecIn& z, MatOut J) override = 0;
   /// The Newton matrix at z as a sparse matrix (LinearSolver::Sparse only; else throws
   /// underact::Error); for tests.
   Eigen::MatrixXd sparse_jacobian_dense(const VecIn& z);
+  /// The state between steps: a copy restores this controller where it was.
+  const ControllerState& state() const { return state_; }
+  /// Goes on from `state`, a state of this controller (or of one built with the same model,
+  /// task and settings) with its memory or measurement perhaps changed: the next step is what it
+  /// would have been from there. Throws underact::Error when its sizes are not this
+  /// controller's.
+  void restore(const ControllerState& state);
   /// The controller's memory between steps: the discretisation's k last states, newest first,
   /// each a block of memory_block() values: [q_u, y_u] (partitioned) or [q, y] (full).
-  const Eigen::VectorXd& memory() const { return mem_; }
+  const Eigen::VectorXd& memory() const { return state_.memory; }
   int memory_block() const { return block_; }
-  /// Restores time, memory and the Newton start point z (for the stability analysis).
-  void set_memory(double t, const VecIn& memory, const VecIn& z);
   /// Derivatives of the residual, at the last step, with respect to the measured positions and
   /// velocities (N x n each) and to the memory the step started from (N x memory size). With
   /// the Newton matrix J they give the step's linearisation dz = -J^{-1} (F_q dq + F_v dv +
@@ -104,15 +97,15 @@ class InverseDynamicsSolver : public NewtonSystem {
   virtual int memory_offset() const = 0;
 
   /// Desired positions and velocities (n), inputs (l), multipliers (m) at t().
-  const Eigen::VectorXd& q_desired() const { return qd_; }
-  const Eigen::VectorXd& v_desired() const { return vd_; }
-  const Eigen::VectorXd& u() const { return u_; }
-  const Eigen::VectorXd& lambda() const { return lambda_; }
-  double t() const { return t_; }
+  const Eigen::VectorXd& q_desired() const { return state_.q_desired; }
+  const Eigen::VectorXd& v_desired() const { return state_.v_desired; }
+  const Eigen::VectorXd& u() const { return state_.u; }
+  const Eigen::VectorXd& lambda() const { return state_.lambda; }
+  double t() const { return state_.t; }
   /// The time step h.
   double dt() const { return h_; }
   const Discretisation& discretisation() const { return disc_; }
-  const InverseDynamicsReport& report() const { return report_; }
+  const InverseDynamicsReport& report() const { return state_.report; }
   const NewtonSettings& newton_settings() const { return settings_; }
   /// The controller's model.
   const Model& model() const { return model_; }
@@ -122,8 +115,8 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// Newton matrix.
   void set_newton_settings(const NewtonSettings& settings);
   /// Size of the Newton system, and its current unknowns.
-  int unknowns() const { return static_cast<int>(z_.size()); }
-  const Eigen::VectorXd& z() const { return z_; }
+  int unknowns() const { return static_cast<int>(state_.z.size()); }
+  const Eigen::VectorXd& z() const { return state_.z; }
 
  protected:
   /// Validates settings, dt and the gains' dimensions (throws underact::Error).
@@ -131,18 +124,20 @@ class InverseDynamicsSolver : public NewtonSystem {
                         const NewtonSettings& settings, const Discretisation& disc);
   /// Shared start of step(): rejects non-finite measurements, stores them, advances t.
   bool begin_step(const VecIn& q_measured, const VecIn& v_measured);
-  /// Warm start: z_ (the last solution) becomes the linear extrapolation of the last two
+  /// Warm start: z (the last solution) becomes the linear extrapolation of the last two
   /// solutions; the formulation then sets the positions consistently with the difference
   /// equation (40).
   void extrapolate();
-  /// Newton on z_ for the formulation's residual and Jacobian; sets report_.status.
+  /// Newton on z for the formulation's residual and Jacobian; sets the report's status.
   Status solve();
   /// The first servo output that the desired positions q^d miss (|h(q^d) - p| above
   /// 1e-6 max(1, |p|), p the desired outputs at t in p_check_), or -1: the partitioned
   /// formulation's check of its q_c map.
   int unmet_output();
-  /// Sets report_.status to SlackCable (and slack_input) when u_ asks a cable to push.
+  /// Sets the report's status to SlackCable (and slack_input) when u asks a cable to push.
   void check_tensions();
+  /// The start of a run: the report cleared, no Newton matrix and no previous solution.
+  void begin_run();
 
   // ---- the discretisation's memory -------------------------------------------------------
   /// Sizes the memory for blocks of `block` values ([positions, velocities], half each).
@@ -160,9 +155,13 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// first `positions` values of each solution (start_memory). Returns the solution at t0.
   Eigen::VectorXd start_from(const detail::StartProblem& problem, double t0,
                              const Eigen::VectorXd& guess, int positions);
-  /// The formulation's history terms from mem_ (after it changed).
+  /// The formulation's history terms from the memory (after it changed).
   virtual void refresh_history() = 0;
+  /// After restore(): the formulation's terms of the step at the state's time (the task's values
+  /// there, the measurement's terms), as the step that made the state had them.
+  virtual void refresh_step() = 0;
 
+  // ---- settings (fixed when the controller is built) ---------------------------------------
   const Model& model_;
   const Task task_;    ///< the solver's own copy: a temporary task cannot dangle
   const Gains gains_;  ///< likewise (gains_from_ktilde(...) passed straight in)
@@ -171,109 +170,20 @@ class InverseDynamicsSolver : public NewtonSystem {
   Discretisation disc_;
   double hb_;  ///< beta h: the step of the difference equations
   int n_, m_, l_;
-  double t_ = 0.0;
-  Eigen::VectorXd z_, qm_, vm_, qd_, vd_, u_, lambda_;
-  Eigen::VectorXd z_last_, z_tmp_;     ///< previous step's solution (if have_last_), scratch
+  int block_ = 0;  ///< values per memory block
+  // ---- state -------------------------------------------------------------------------------
+  ControllerState state_;
+  // ---- workspace ---------------------------------------------------------------------------
+  Eigen::VectorXd z_tmp_;
   Eigen::VectorXd h_check_, p_check_;  ///< h(q^d), and p(t) as set by the formulation
-  Eigen::VectorXd mem_;                ///< the memory (k blocks, newest first)
-  int block_ = 0;
-  bool have_last_ = false;
+  /// the desired state, inputs and multipliers of the unknowns a residual or Jacobian is at
+  Eigen::VectorXd wq_, wv_, wu_, wl_;
   NewtonWorkspace ws_;
-  InverseDynamicsReport report_;
-};
-
-/// The paper's partitioned formulation (40)-(45).
-class PartitionedInverseDynamics final : public InverseDynamicsSolver {
- public:
-  /// The model must outlive the solver; the task and the gains are copied. Throws
-  /// underact::Error on inconsistent dimensions, a singular mass matrix, or bad settings.
-  PartitionedInverseDynamics(const Model& model, const Task& task, const Gains& gains, double dt,
-                             const NewtonSettings& settings = {}, const Discretisation& disc = {});
-  /// A temporary model would dangle: refused at compile time.
-  PartitionedInverseDynamics(const Model&& model, const Task& task, const Gains& gains, double dt,
-                             const NewtonSettings& settings = {},
-                             const Discretisation& disc = {}) = delete;
-  void initialise(double t0) override;
-  Status step(const VecIn& q_measured, const VecIn& v_measured) override;
-  void residual(const VecIn& z, VecOut F) override;
-  void jacobian(const VecIn& z, MatOut J) override;
-  void input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const override;
-  int input_offset() const override { return 2 * nu_; }
-  int memory_offset() const override { return 0; }
-
- private:
-  void refresh_history() override;
-  void assemble(const VecIn& z);  // qd_, vd_, u_, lambda_ from z and the current q_c
-  int nc_, nu_, N_;
-  std::vector<int> ic_, iu_;
-  // history terms of (40), (41) and the controlled coordinates at the current time
-  Eigen::VectorXd qu_hist_, yu_hist_, qc_, yc_, ac_;
-  // workspace
-  Eigen::MatrixXd Phi_q_, Pt_, H_, K1_, K2_, G_, AG_, MH_, MPt_, MKD_;
-  Eigen::VectorXd R_, AR_, phi_, tmp_n_, tmp_m_;
-  // the residual's parts that are constant within a step: K_P S_u, K_D S_u, and
-  // Q_g + K_P (q - S_c q_c^d) + K_D (q' - S_c y_c^d)
-  Eigen::MatrixXd KPu_, KDu_;
-  Eigen::VectorXd c_step_;
-  void refresh_step_constants();
-  // the nonzeros of M^-1 (block diagonal by body): products by them cost O(nonzeros)
-  struct Nonzero {
-    int row, col;
-    double value;
-  };
-  std::vector<Nonzero> minv_nz_;
-  void minv_times(const Eigen::MatrixXd& in, Eigen::MatrixXd& out) const;  // out = M^-1 in
-  void minv_times(const Eigen::VectorXd& in, Eigen::VectorXd& out) const;
 };
 
 /// Why the controller's last step (or its start) ended with `status`, in words, at its time t():
 /// the cable that would have to push and the tension asked of it, the servo output its
 /// controlled coordinates miss, or Newton's status with the residual and the iterations.
 std::string describe_failure(const InverseDynamicsSolver& controller, Status status);
-
-/// The full formulation: unknowns Z = [q, y, u, lambda] (and, with the minimal extension, the
-/// accelerations a_c of the l coordinates it prescribes),
-///   q - sum a_j q_{-j} - beta h y = 0,
-///   M (y - sum a_j y_{-j})/(beta h) + Phi_q^T lambda - Q_g - H u + K_P (q - q_meas)
-///     + K_D (y - v_meas) = 0,
-///   phi(q) = 0,   h(q) - p(t) = 0;
-/// with ServoConstraints::MinimalExtension the first rows of the l prescribed coordinates
-/// become A y - p'(t) = 0, their accelerations in the second are a_c, and A a - p''(t) = 0
-/// is added.
-class FullInverseDynamics final : public InverseDynamicsSolver {
- public:
-  FullInverseDynamics(const Model& model, const Task& task, const Gains& gains, double dt,
-                      const NewtonSettings& settings = {}, const Discretisation& disc = {},
-                      ServoConstraints servo = ServoConstraints::Position);
-  /// A temporary model would dangle: refused at compile time.
-  FullInverseDynamics(const Model&& model, const Task& task, const Gains& gains, double dt,
-                      const NewtonSettings& settings = {}, const Discretisation& disc = {},
-                      ServoConstraints servo = ServoConstraints::Position) = delete;
-  void initialise(double t0) override;
-  Status step(const VecIn& q_measured, const VecIn& v_measured) override;
-  void residual(const VecIn& z, VecOut F) override;
-  void jacobian(const VecIn& z, MatOut J) override;
-  void input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const override;
-  int input_offset() const override { return 2 * n_; }
-  int memory_offset() const override { return 0; }
-  ServoConstraints servo_constraints() const { return servo_; }
-  /// The coordinates whose difference equations the minimal extension replaces (empty with
-  /// ServoConstraints::Position).
-  const std::vector<int>& prescribed_coordinates() const { return ic_; }
-
- private:
-  void refresh_history() override;
-  void jacobian_values(const VecIn& z, double* values) override;
-  /// Phi_q, H, d(Phi_q^T lambda)/dq and d(Hu)/dq at the unknowns z (both matrix assemblies).
-  void derivative_blocks(const VecIn& z);
-  void build_sparse_pattern();
-  ServoConstraints servo_;
-  int N_;
-  std::vector<int> ic_;     ///< prescribed coordinates (minimal extension)
-  std::vector<char> free_;  ///< per coordinate: 1 if its difference equations hold
-  Eigen::VectorXd q_hist_, y_hist_, p_, pd_, pdd_, acc_;
-  Eigen::MatrixXd Phi_q_, H_, K1_, K2_;
-  Eigen::VectorXd phi_, hq_, tmp_n_, tmp_l_;
-};
 
 }  // namespace underact

@@ -74,30 +74,48 @@ class NewtonSystem {
   virtual void jacobian_values(const VecIn& z, double* values);
 };
 
-struct SparseNewton;  // the sparse Newton matrix, its LU and assembly map (src/newton.hpp)
+struct SparseNewton;  // the sparse Newton matrix, its LU and assembly map (src/control)
 
-/// Workspace of the Newton-Raphson iteration (sized once, reused every step).
+/// The Newton matrix that the simplified Newton keeps across iterations and steps, as data: its
+/// row and column scales and the equilibrated matrix itself. Part of a controller's state
+/// (a copy of it continues bit for bit), while its factors are workspace, computed again from it
+/// where they are missing (NewtonWorkspace::factors_current).
+struct NewtonMatrix {
+  bool scaled = false;    ///< rs, cs hold the scales of an evaluated Newton matrix
+  bool factored = false;  ///< Js is the matrix to reuse (its factors in the workspace)
+  bool use_svd = false;   ///< ... and it is factorised by the SVD (ill-conditioned)
+  Eigen::VectorXd rs, cs;  ///< row and column scales
+  Eigen::MatrixXd Js;      ///< the equilibrated matrix (dense solver)
+  Eigen::VectorXd sparse_values;  ///< its values in the pattern's order (sparse solver)
+  /// Sizes it for N unknowns (the dense matrix only if `dense`) and forgets any matrix.
+  void resize(int N, bool dense);
+  /// Forgets the matrix: the next solve evaluates a new one.
+  void forget() { scaled = factored = false; }
+};
+
+/// Scratch of the Newton-Raphson iteration and the factors of the held matrix (sized once,
+/// reused every step).
 struct NewtonWorkspace {
   NewtonWorkspace();
   ~NewtonWorkspace();
-  Eigen::MatrixXd J, Js;  ///< Newton matrix, and scaled
-  Eigen::MatrixXd Jinv;   ///< inverse of Js from its LU: every reuse is then one product
-  Eigen::VectorXd F, Fs, dz, rs, cs, fp, fm, zt;  ///< residuals, step, scales, FD scratch
+  Eigen::MatrixXd J;     ///< the Newton matrix as evaluated
+  Eigen::MatrixXd Jinv;  ///< inverse of the held matrix from its LU: every reuse is one product
+  Eigen::VectorXd F, Fs, dz, fp, fm, zt;  ///< residuals, step, FD scratch
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd;
-  bool scaled = false;    ///< rs, cs hold the scales of an evaluated Newton matrix
-  bool factored = false;  ///< lu (or svd, if use_svd) holds a factorisation to reuse
-  bool use_svd = false;
+  /// lu, Jinv and svd (or the sparse LU) are the factors of the held NewtonMatrix; false after
+  /// a state was restored, when they are computed again from it.
+  bool factors_current = false;
   std::unique_ptr<SparseNewton> sparse;  ///< set for LinearSolver::Sparse
-  /// Sizes everything for N unknowns (the dense matrices only if `dense`) and forgets any
-  /// factorisation. Throws underact::Error when the dense matrices would exceed
-  /// limits::kMaxWorkspaceBytes.
+  /// Sizes everything for N unknowns (the dense matrices only if `dense`). Throws
+  /// underact::Error when the dense matrices would exceed limits::kMaxWorkspaceBytes.
   void resize(int N, bool dense);
 };
 
-/// Newton-Raphson on sys(z) = 0 from z, with the factorisation held in `w` (kept across calls
-/// when settings.reuse_jacobian). Returns Ok, MaxIterations, SingularJacobian or NonFinite.
+/// Newton-Raphson on sys(z) = 0 from z, with the Newton matrix held in `held` (kept across calls
+/// when settings.reuse_jacobian) and factorised in `w`. Returns Ok, MaxIterations,
+/// SingularJacobian or NonFinite.
 Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& settings,
-                    NewtonWorkspace& w, NewtonReport& report);
+                    NewtonMatrix& held, NewtonWorkspace& w, NewtonReport& report);
 
 }  // namespace underact

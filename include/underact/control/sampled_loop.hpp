@@ -60,8 +60,9 @@ void relinearise_controller(SampledLoop& loop, InverseDynamicsSolver& controller
 /// The controller's linearisation at its last step, from its Newton matrix and the residual's
 /// derivatives (InverseDynamicsSolver::input_derivatives): [du; dmem+] = Cq dq + Cv dv + Cm dmem
 /// (rows l + memory). It equals the differences of whole steps to their accuracy (test
-/// SampledLoop.AnalyticEqualsDifferences).
-void controller_linearisation(const InverseDynamicsSolver& controller, Eigen::MatrixXd& Cq,
+/// SampledLoop.AnalyticEqualsDifferences). It evaluates the Newton matrix in the controller's
+/// workspace; the controller's state is left as it is.
+void controller_linearisation(InverseDynamicsSolver& controller, Eigen::MatrixXd& Cq,
                               Eigen::MatrixXd& Cv, Eigen::MatrixXd& Cm);
 
 }  // namespace underact

@@ -1,0 +1,37 @@
+#pragma once
+/// \file control/controller_state.hpp
+/// What a computed-torque controller carries from one step to the next, as a value: copy it to
+/// keep a snapshot, restore it (InverseDynamicsSolver::restore) to go on from there bit for bit.
+/// The controller itself is its settings (model, task, gains, period, formulation, Newton), fixed
+/// when it is built, this state, and scratch memory that each call overwrites.
+
+#include <Eigen/Core>
+
+#include "underact/control/newton.hpp"
+#include "underact/core/status.hpp"
+
+namespace underact {
+
+/// Per-step report: Newton's figures and what the step found.
+struct InverseDynamicsReport : NewtonReport {
+  Status status = Status::Ok;
+  int slack_input = -1;   ///< index of a tension input <= 0 (Status::SlackCable)
+  int unmet_output = -1;  ///< index of the servo output missed (Status::OutputMismatch)
+};
+
+/// A controller's state between steps.
+struct ControllerState {
+  double t = 0.0;                 ///< time of the last step (or of the start), s
+  Eigen::VectorXd z;              ///< the last step's unknowns: its solution
+  Eigen::VectorXd z_previous;     ///< the step's before: the warm start extrapolates from both
+  bool have_previous = false;     ///< z_previous holds a converged step's solution
+  /// The discretisation's memory: its k last [positions, velocities] blocks, newest first.
+  Eigen::VectorXd memory;
+  Eigen::VectorXd q_measured, v_measured;  ///< the last step's measurement (n each)
+  /// The last step's result: desired positions and velocities (n), inputs (l), multipliers (m).
+  Eigen::VectorXd q_desired, v_desired, u, lambda;
+  InverseDynamicsReport report;  ///< what the last step did
+  NewtonMatrix newton;           ///< the Newton matrix the simplified Newton reuses
+};
+
+}  // namespace underact

@@ -1,0 +1,59 @@
+#pragma once
+/// \file control/partitioned_inverse_dynamics.hpp
+/// The paper's partitioned formulation (40)-(45) of the inverse dynamics: q = S_c q_c + S_u q_u,
+/// q_c^d from the task in closed form; unknowns z = [q_u, y_u, u, lambda] (2n - l + m).
+
+#include <vector>
+
+#include "underact/control/inverse_dynamics.hpp"
+
+namespace underact {
+
+/// The paper's partitioned formulation (40)-(45).
+class PartitionedInverseDynamics final : public InverseDynamicsSolver {
+ public:
+  /// The model must outlive the solver; the task and the gains are copied. Throws
+  /// underact::Error on inconsistent dimensions, a singular mass matrix, or bad settings.
+  PartitionedInverseDynamics(const Model& model, const Task& task, const Gains& gains, double dt,
+                             const NewtonSettings& settings = {}, const Discretisation& disc = {});
+  /// A temporary model would dangle: refused at compile time.
+  PartitionedInverseDynamics(const Model&& model, const Task& task, const Gains& gains, double dt,
+                             const NewtonSettings& settings = {},
+                             const Discretisation& disc = {}) = delete;
+  void initialise(double t0) override;
+  Status step(const VecIn& q_measured, const VecIn& v_measured) override;
+  void residual(const VecIn& z, VecOut F) override;
+  void jacobian(const VecIn& z, MatOut J) override;
+  void input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const override;
+  int input_offset() const override { return 2 * nu_; }
+  int memory_offset() const override { return 0; }
+
+ private:
+  void refresh_history() override;
+  void refresh_step() override;
+  // q^d, y^d, u, lambda from z and the current q_c
+  void assemble(const VecIn& z, Eigen::VectorXd& q, Eigen::VectorXd& v, Eigen::VectorXd& u,
+                Eigen::VectorXd& lambda) const;
+  int nc_, nu_, N_;
+  std::vector<int> ic_, iu_;
+  // history terms of (40), (41) and the controlled coordinates at the current time
+  Eigen::VectorXd qu_hist_, yu_hist_, qc_, yc_, ac_;
+  // workspace
+  Eigen::MatrixXd Phi_q_, Pt_, H_, K1_, K2_, G_, AG_, MH_, MPt_, MKD_;
+  Eigen::VectorXd R_, AR_, phi_, tmp_n_, tmp_m_;
+  // the residual's parts that are constant within a step: K_P S_u, K_D S_u, and
+  // Q_g + K_P (q - S_c q_c^d) + K_D (q' - S_c y_c^d)
+  Eigen::MatrixXd KPu_, KDu_;
+  Eigen::VectorXd c_step_;
+  void refresh_step_constants();
+  // the nonzeros of M^-1 (block diagonal by body): products by them cost O(nonzeros)
+  struct Nonzero {
+    int row, col;
+    double value;
+  };
+  std::vector<Nonzero> minv_nz_;
+  void minv_times(const Eigen::MatrixXd& in, Eigen::MatrixXd& out) const;  // out = M^-1 in
+  void minv_times(const Eigen::VectorXd& in, Eigen::VectorXd& out) const;
+};
+
+}  // namespace underact

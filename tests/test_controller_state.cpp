@@ -1,0 +1,98 @@
+// A controller's state (control/controller_state.hpp) is a value: restored, the controller goes
+// on bit for bit as it would have, the Newton matrix it was reusing included.
+#include <gtest/gtest.h>
+
+#include "helpers.hpp"
+#include "underact/control/closed_loop.hpp"
+#include "underact/control/controller.hpp"
+#include "underact/core/error.hpp"
+#include "underact/io/scenario.hpp"
+
+using namespace underact;
+
+namespace {
+
+// The measurements of a closed-loop run of the scenario (the plant's q, q' at each instant).
+std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> measurements(
+    const io::ControlScenario& s, int steps) {
+  auto c = io::make_solver(s, s.task, s.gains, s.dt);
+  Simulator plant(*s.plant_model, s.plant);
+  start_closed_loop(*c, plant, s.t_start, s.initial_offset);
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> m;
+  for (int k = 0; k < steps; ++k) {
+    EXPECT_EQ(plant.advance(c->u(), s.dt), Status::Ok);
+    m.emplace_back(plant.q(), plant.v());
+    EXPECT_EQ(c->step(plant.q(), plant.v()), Status::Ok) << k;
+  }
+  return m;
+}
+
+void expect_restored_run_repeats(io::ControlScenario s, int steps, int snapshot_at) {
+  const auto m = measurements(s, steps);
+  auto c = io::make_solver(s, s.task, s.gains, s.dt);
+  c->initialise(s.t_start);
+  ControllerState snapshot;
+  std::vector<Eigen::VectorXd> first;
+  long matrices = 0;
+  for (int k = 0; k < steps; ++k) {
+    if (k == snapshot_at) snapshot = c->state();
+    ASSERT_EQ(c->step(m[k].first, m[k].second), Status::Ok);
+    if (k >= snapshot_at) {
+      first.push_back(c->u());
+      matrices += c->report().jacobians;
+    }
+  }
+  // steps that reused the held matrix: the snapshot must carry it for the repeat to be exact
+  EXPECT_LT(matrices, steps - snapshot_at);
+  c->restore(snapshot);
+  EXPECT_EQ(c->t(), snapshot.t);
+  long again = 0;  // a restore that forgot the held matrix would evaluate more
+  for (int k = snapshot_at; k < steps; ++k) {
+    ASSERT_EQ(c->step(m[k].first, m[k].second), Status::Ok);
+    ASSERT_EQ(c->u(), first[size_t(k - snapshot_at)]) << "step " << k;
+    again += c->report().jacobians;
+  }
+  EXPECT_EQ(again, matrices);
+  // and on a second controller built alike
+  auto d = io::make_solver(s, s.task, s.gains, s.dt);
+  d->initialise(s.t_start);
+  d->restore(snapshot);
+  for (int k = snapshot_at; k < steps; ++k) {
+    ASSERT_EQ(d->step(m[k].first, m[k].second), Status::Ok);
+    ASSERT_EQ(d->u(), first[size_t(k - snapshot_at)]) << "second controller, step " << k;
+  }
+}
+
+}  // namespace
+
+TEST(ControllerState, RestoredPartitionedControllerRepeatsItsStepsExactly) {
+  expect_restored_run_repeats(io::load_control_scenario(test::example("acroboter_planar.yaml")),
+                              300, 120);
+}
+
+TEST(ControllerState, RestoredFullControllerRepeatsItsStepsExactly) {
+  auto s = io::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
+  s.controller.discretisation = Discretisation::of(DiscretisationKind::Bdf2);  // the extension
+  expect_restored_run_repeats(s, 200, 80);
+}
+
+TEST(ControllerState, RestoredSparseControllerRepeatsItsStepsExactly) {
+  auto s = io::load_control_scenario(test::example("overhead_crane.yaml"));
+  s.controller.newton.linear_solver = LinearSolver::Sparse;
+  expect_restored_run_repeats(s, 200, 50);
+}
+
+TEST(ControllerState, AStateOfAnotherControllerIsRefused) {
+  const auto a = io::load_control_scenario(test::example("acroboter_planar.yaml"));
+  const auto b = io::load_control_scenario(test::example("overhead_crane.yaml"));
+  auto ca = io::make_solver(a, a.task, a.gains, a.dt);
+  auto cb = io::make_solver(b, b.task, b.gains, b.dt);
+  ca->initialise(a.t_start);
+  cb->initialise(b.t_start);
+  try {
+    ca->restore(cb->state());
+    FAIL() << "a state of another size was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.field(), "state");
+  }
+}
