@@ -64,6 +64,7 @@ add_library(underact
   src/model/linear_expr.cpp
   src/model/model.cpp
   src/model/model_checks.cpp
+  src/model/parametric_model.cpp
   src/model/point_map.cpp
   src/model/trajectory.cpp
   src/model/two_point_length.cpp

@@ -17,6 +17,7 @@ add_executable(underact_tests
   test_discretisation.cpp
   test_gain_design.cpp
   test_lqr.cpp
+  test_parametric_model.cpp
   test_runs.cpp
   test_vocabulary.cpp
 )

@@ -185,30 +185,6 @@ TEST(Sweep, StatisticsAreQuantilesOfTheRunsThatRan) {
   EXPECT_DOUBLE_EQ(st.tension_min.p95, 17.0 + 0.05 * 3.0);
 }
 
-TEST(Sweep, ScaledParametersChangeThePlantAsTheirExpressions) {
-  // m_SU enters the swinging unit's mass and inertia (m_SU L34^2 / 12): its block of the mass
-  // matrix scales with it; L34 enters the constraint (48) and the initial positions.
-  const std::string file = std::string(UNDERACT_EXAMPLES_DIR) + "/acroboter_planar.yaml";
-  const Model nominal = io::load_model_file(file);
-  const Model heavy = io::load_model_file(file, {{"m_SU", 1.2}});
-  const Eigen::MatrixXd M0 = nominal.mass_matrix(), M1 = heavy.mass_matrix();
-  const auto& c = nominal.coordinate_names();
-  for (int i = 0; i < nominal.n(); ++i)
-    for (int j = 0; j < nominal.n(); ++j) {
-      const bool su = c[i][1] >= '3' && c[j][1] >= '3';  // x3, z3, x4, z4
-      EXPECT_NEAR(M1(i, j), (su ? 1.2 : 1.0) * M0(i, j), 1e-12) << c[i] << ", " << c[j];
-    }
-  const Model wide = io::load_model_file(file, {{"L34", 1.1}});
-  EXPECT_NEAR(wide.initial_positions()[5] - wide.initial_positions()[3], 0.55, 1e-12);  // x4 - x3
-  try {
-    io::load_model_file(file, {{"m_XX", 1.1}});
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.field(), "parameters");
-    EXPECT_NE(std::string(e.what()).find("m_XX"), std::string::npos);
-  }
-}
-
 TEST(Sweep, ARunWithoutParameterErrorsIsTheClosedLoopWithItsNoiseAndDelay) {
   // Two draws: the sweep's figures must be those of the closed loop run directly with the
   // draw's seed and delay (the same code path, so equal to the last bit).

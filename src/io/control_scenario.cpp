@@ -248,7 +248,7 @@ void read_plant(const YamlReader& r, const YAML::Node& root, const Model& model,
                 ControlScenario& s) {
   s.initial_offset = Eigen::VectorXd::Zero(model.n());
   s.plant_model = s.model;
-  s.plant_model_file = s.file;
+  s.plant_family = s.model_family;
   const YAML::Node pl = root["plant"];
   if (!pl.IsDefined()) return;
   r.check_keys(pl,
@@ -260,8 +260,9 @@ void read_plant(const YamlReader& r, const YAML::Node& root, const Model& model,
         (std::filesystem::path(s.file).parent_path() / r.string(pl["model"], "plant.model"))
             .string();
     try {
-      s.plant_model = std::make_shared<Model>(load_model_file(other));
-      s.plant_model_file = other;
+      LoadedModel plant = load_model_document(other);
+      s.plant_model = std::make_shared<Model>(std::move(plant.model));
+      s.plant_family = std::move(plant.family);
     } catch (const Error& e) {
       if (e.line() > 0) throw;  // a problem inside the plant's model file
       r.fail(pl["model"], "plant.model",
@@ -443,15 +444,15 @@ void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s)
       const std::string field = base + ".parameters." + excerpt(name);
       w.parameters.emplace_back(name, r.number(it->second, field));
     }
-    try {
-      (void)plant_model_with(s, std::vector<double>(w.parameters.size(), 1.0));
-    } catch (const Error& e) {
-      if (e.field() != "parameters") throw;
-      for (auto it = p.begin(); it != p.end(); ++it)
-        if (e.description().find("'" + it->first.Scalar() + "'") != std::string::npos)
+    // the plant model's parameters (of the file that defines it)
+    for (auto it = p.begin(); it != p.end(); ++it)
+      if (!s.plant_family.has(it->first.Scalar())) {
+        try {
+          s.plant_family.nominal(it->first.Scalar());
+        } catch (const Error& e) {
           r.fail(it->first, base + ".parameters." + excerpt(it->first.Scalar()), e.description());
-      r.fail(p, base + ".parameters", e.description());
-    }
+        }
+      }
   }
   if (const YAML::Node nz = node["noise"]; nz.IsDefined()) {
     r.check_keys(nz, {"position", "velocity"}, base + ".noise");
@@ -477,10 +478,9 @@ void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s)
   }
 }
 
-ControlScenario read_scenario(LoadedModel doc, const std::string& file, const std::string* text) {
+ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
   ControlScenario s;
   s.file = file;
-  if (text) s.text = *text;
   const YamlReader& r = doc.reader;
   const YAML::Node& root = doc.root;
   if (root["model"].IsDefined())
@@ -489,6 +489,7 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file, const st
                   "plant", "run", "reference", "stability", "design", "sweep"},
                  "");
   s.model = std::make_shared<Model>(std::move(doc.model));
+  s.model_family = std::move(doc.family);
   const Model& model = *s.model;
   // A parameter named like a servo output would make task.controlled ambiguous.
   for (const auto& o : model.outputs())
@@ -594,11 +595,9 @@ std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
   if (s.sweep.parameters.empty()) return s.plant_model;
   if (factors.size() != s.sweep.parameters.size())
     throw Error("needs one factor per parameter of the sweep", "sweep.parameters");
-  std::map<std::string, double> f;
-  for (size_t i = 0; i < factors.size(); ++i) f[s.sweep.parameters[i].first] = factors[i];
-  if (s.plant_model_file == s.file && !s.text.empty())
-    return std::make_shared<Model>(load_model_file(s.file, f, &s.text));
-  return std::make_shared<Model>(load_model_file(s.plant_model_file, f));
+  std::vector<std::pair<std::string, double>> f;
+  for (size_t i = 0; i < factors.size(); ++i) f.emplace_back(s.sweep.parameters[i].first, factors[i]);
+  return std::make_shared<Model>(s.plant_family.scaled(f));
 }
 
 Task resting_task(const ControlScenario& s) {
@@ -621,11 +620,11 @@ Gains load_gains_file(const std::string& path, int n) {
 }
 
 ControlScenario load_control_scenario(const std::string& file) {
-  return read_scenario(load_model_document(file), file, nullptr);
+  return read_scenario(load_model_document(file), file);
 }
 
 ControlScenario load_control_scenario_text(const std::string& text, const std::string& source) {
-  return read_scenario(load_model_text(text, source), source, &text);
+  return read_scenario(load_model_text(text, source), source);
 }
 
 StabilityResult scenario_stability(const ControlScenario& s) {

@@ -1,9 +1,14 @@
 #pragma once
 // Private: a model file read with its `model:` references resolved, for the scenario loader.
+#include <map>
+#include <memory>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "underact/model/model.hpp"
+#include "underact/model/parametric_model.hpp"
 #include "yaml_reader.hpp"
 
 namespace underact::io {
@@ -15,10 +20,14 @@ struct LoadedModel {
   /// (from the file it refers to, or its own) and the file's own, none defined twice.
   YamlReader reader;
   YAML::Node root;  ///< the file's top-level mapping
-  /// The parameters multiplied by factors as they were read (load_model_file with factors), and
-  /// the file that defines the model.
-  std::set<std::string> scaled;
+  /// The file that defines the model, and its parameters in their order with the values the
+  /// model was built with.
   std::string defined_in;
+  std::vector<std::pair<std::string, double>> parameters;
+  /// The parameters given other values (the builds of the model's ParametricModel).
+  std::set<std::string> overridden;
+  /// The model as a function of those parameters: built again from the parsed files.
+  ParametricModel family;
 };
 
 /// Loads the model of a model or scenario file, following `model:` (a file name relative to

@@ -377,12 +377,18 @@ bool is_model_key(const std::string& k) {
   return false;
 }
 
+// The files a model was read from, parsed once: its rebuilds with other parameters walk these
+// trees again instead of reading and parsing the files.
+using ParsedFiles = std::map<std::string, YAML::Node>;
+
 // Loads the model of the file `path`, following `model:` references (cycle-checked, at most
 // limits::kMaxModelChain long). Returns the model, a reader of `path` holding every parameter
-// its sections may use (the model's, then the file's own), and the file's root.
+// its sections may use (the model's, then the file's own), and the file's root. `values` set
+// parameters of the file that defines the model; `files` holds (or receives) the parsed files.
 LoadedModel load_document(const std::string& path, std::vector<std::string>& chain,
-                          const Reference* from, const std::string* given_text = nullptr,
-                          const std::map<std::string, double>* factors = nullptr,
+                          const Reference* from, ParsedFiles& files,
+                          const std::string* given_text = nullptr,
+                          const std::map<std::string, double>* values = nullptr,
                           Variant* variant = nullptr) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -400,26 +406,34 @@ LoadedModel load_document(const std::string& path, std::vector<std::string>& cha
     throw Error("more than " + std::to_string(limits::kMaxModelChain) +
                     " files in a chain of model references",
                 "model", from ? from->file : path, from ? from->line : 0);
-  std::string text;
-  try {
-    text = given_text ? *given_text : read_text_file(path);
-  } catch (const Error& e) {
-    if (!from) throw;
-    throw Error("the model file '" + path + "': " + e.description(), "model", from->file,
-                from->line);
-  }
   YamlReader r(path);
-  YAML::Node root = r.parse(text);
+  YAML::Node root;
+  if (const auto parsed = files.find(key); parsed != files.end()) {
+    root = parsed->second;
+  } else {
+    std::string text;
+    try {
+      text = given_text ? *given_text : read_text_file(path);
+    } catch (const Error& e) {
+      if (!from) throw;
+      throw Error("the model file '" + path + "': " + e.description(), "model", from->file,
+                  from->line);
+    }
+    root = r.parse(text);
+    files.emplace(key, root);
+  }
   if (!root.IsMap()) r.fail(root, "", "expected a mapping at the top of the model file");
   const YAML::Node m = root["model"];
-  // the factors apply to the parameters of the file that defines the model
+  // the values apply to the parameters of the file that defines the model
   const bool is_variant = m.IsMap() && m["file"].IsDefined();
-  if (factors && !m.IsScalar() && !is_variant) r.scale_parameters(*factors);
-  if (!m.IsDefined()) {
-    Model model = read_model(r, root, true, variant);
-    std::set<std::string> scaled = r.scaled();
-    return {std::move(model), std::move(r), root, std::move(scaled), path};
-  }
+  if (values && !m.IsScalar() && !is_variant) r.override_parameters(*values);
+  auto defined_here = [&](Model model) {
+    LoadedModel d{std::move(model), std::move(r), root, path, {}, {}, {}};
+    d.parameters = d.reader.own_parameters();
+    d.overridden = d.reader.overridden();
+    return d;
+  };
+  if (!m.IsDefined()) return defined_here(read_model(r, root, true, variant));
   for (auto it = root.begin(); it != root.end(); ++it)
     if (is_model_key(it->first.Scalar()))
       r.fail(it->first, it->first.Scalar(),
@@ -446,18 +460,37 @@ LoadedModel load_document(const std::string& path, std::vector<std::string>& cha
     chain.push_back(key);
     const Reference here{path, YamlReader::line(target)};
     LoadedModel inner =
-        load_document(other, chain, &here, nullptr, factors, mine ? &*mine : variant);
+        load_document(other, chain, &here, files, nullptr, values, mine ? &*mine : variant);
     chain.pop_back();
     for (const auto& [name, value] : inner.reader.parameters()) r.set_parameter(name, value);
     if (root["parameters"].IsDefined()) r.read_parameters(root["parameters"], "parameters");
-    return {std::move(inner.model), std::move(r), root, std::move(inner.scaled),
-            std::move(inner.defined_in)};
+    inner.reader = std::move(r);
+    inner.root = root;
+    return inner;
   }
   if (!m.IsMap()) r.fail(m, "model", "expected a model file name or a model mapping");
   if (root["parameters"].IsDefined()) r.read_parameters(root["parameters"], "parameters");
-  Model model = read_model(r, m, false, variant);
-  std::set<std::string> scaled = r.scaled();
-  return {std::move(model), std::move(r), root, std::move(scaled), path};
+  return defined_here(read_model(r, m, false, variant));
+}
+
+// The model of `path` with its parameters as a ParametricModel over the parsed files.
+LoadedModel load_with_family(const std::string& path, const std::string* text) {
+  auto files = std::make_shared<ParsedFiles>();
+  std::vector<std::string> chain;
+  LoadedModel d = load_document(path, chain, nullptr, *files, text);
+  const std::string defined_in = d.defined_in;
+  d.family = ParametricModel(
+      d.parameters, [files, path, defined_in](const std::map<std::string, double>& values) {
+        std::vector<std::string> rebuild;
+        LoadedModel again = load_document(path, rebuild, nullptr, *files, nullptr, &values);
+        for (const auto& [name, v] : values)
+          if (!again.overridden.count(name))
+            throw Error("'" + name + "' is not a parameter of the model (defined in '" +
+                            defined_in + "')",
+                        "parameters." + name);
+        return std::move(again.model);
+      });
+  return d;
 }
 
 }  // namespace
@@ -472,13 +505,11 @@ const std::vector<ElementSchema>& element_schemas() {
 }
 
 LoadedModel load_model_document(const std::string& path) {
-  std::vector<std::string> chain;
-  return load_document(path, chain, nullptr);
+  return load_with_family(path, nullptr);
 }
 
 LoadedModel load_model_text(const std::string& text, const std::string& source) {
-  std::vector<std::string> chain;
-  return load_document(source, chain, nullptr, &text);
+  return load_with_family(source, &text);
 }
 
 Model load_model_string(const std::string& yaml, const std::string& source) {
@@ -494,16 +525,8 @@ Model load_model_file(const std::string& path) {
   return load_model_document(path).model;
 }
 
-Model load_model_file(const std::string& path, const std::map<std::string, double>& factors,
-                      const std::string* text) {
-  std::vector<std::string> chain;
-  LoadedModel d = load_document(path, chain, nullptr, text, &factors);
-  for (const auto& [name, f] : factors)
-    if (!d.scaled.count(name))
-      throw Error(
-          "'" + name + "' is not a parameter of the model (defined in '" + d.defined_in + "')",
-          "parameters");
-  return std::move(d.model);
+ParametricModel load_model_family(const std::string& path) {
+  return load_model_document(path).family;
 }
 
 }  // namespace underact::io

@@ -420,10 +420,11 @@ void YamlReader::read_parameters(const YAML::Node& node, const std::string& path
                "' is defined already (by this file or by the model it refers to); give it "
                "another name");
     params_[key] = number(it->second, field);
-    if (const auto f = factors_.find(key); f != factors_.end()) {
-      params_[key] *= f->second;
-      scaled_.insert(key);
+    if (const auto o = overrides_.find(key); o != overrides_.end()) {
+      params_[key] = o->second;
+      overridden_.insert(key);
     }
+    own_.emplace_back(key, params_[key]);
   }
 }
 

@@ -80,10 +80,12 @@ class YamlReader {
   /// identifier, not a reserved word (pi, sqrt), and not one already defined (a scenario may
   /// add parameters to its model's, not change them).
   void read_parameters(const YAML::Node& node, const std::string& path);
-  /// Factors by which read_parameters multiplies the parameters of these names as it reads them
-  /// (a perturbed plant of a robustness sweep); `scaled()` names those met so far.
-  void scale_parameters(const std::map<std::string, double>& factors) { factors_ = factors; }
-  const std::set<std::string>& scaled() const { return scaled_; }
+  /// Values that read_parameters gives the parameters of these names instead of the file's (a
+  /// model built again with other parameters); `overridden()` names those met so far.
+  void override_parameters(const std::map<std::string, double>& values) { overrides_ = values; }
+  const std::set<std::string>& overridden() const { return overridden_; }
+  /// The parameters read_parameters read from this file, in their order, with their values.
+  const std::vector<std::pair<std::string, double>>& own_parameters() const { return own_; }
 
   static std::string join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
@@ -96,8 +98,9 @@ class YamlReader {
   double evaluate(const std::string& text, const YAML::Node& at, const std::string& path) const;
   std::string file_;
   std::map<std::string, double> params_;
-  std::map<std::string, double> factors_;
-  std::set<std::string> scaled_;
+  std::map<std::string, double> overrides_;
+  std::set<std::string> overridden_;
+  std::vector<std::pair<std::string, double>> own_;
 };
 
 }  // namespace underact::io

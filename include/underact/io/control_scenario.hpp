@@ -17,6 +17,7 @@
 #include "underact/control/stability.hpp"
 #include "underact/design/sweep.hpp"
 #include "underact/control/task.hpp"
+#include "underact/model/parametric_model.hpp"
 #include "underact/studies/climber_reference.hpp"
 
 namespace underact::io {
@@ -25,10 +26,11 @@ namespace underact::io {
 /// `plant`, `run`, and optional `reference` and `stability` sections (docs/scenario_format.md).
 struct ControlScenario {
   std::string name, file;
-  std::string text;  ///< the scenario's text when it was loaded from text (else empty)
   std::shared_ptr<const Model> model;        ///< the controller's model
   std::shared_ptr<const Model> plant_model;  ///< the plant's (the same unless `plant.model`)
-  std::string plant_model_file;              ///< the file defining the plant's model
+  /// Both as functions of the parameters of the files that define them (sweeps, robust
+  /// design): built again from the files as parsed, without reading them again.
+  ParametricModel model_family, plant_family;
   Task task;
   /// `controller`: the formulation, the discretisation, the servo constraints and Newton
   ControllerSettings controller;
@@ -70,8 +72,8 @@ ControlScenario load_control_scenario(const std::string& path);
 ControlScenario load_control_scenario_text(const std::string& text, const std::string& source);
 
 /// The plant's model with the `sweep.parameters` multiplied by `factors` (one each, in their
-/// order: a robustness sweep's draw), read again from its file or from the scenario's text; the
-/// plant's model itself when the sweep names no parameter.
+/// order: a robustness sweep's draw), built by its ParametricModel; the plant's model itself
+/// when the sweep names no parameter.
 std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
                                               const std::vector<double>& factors);
 

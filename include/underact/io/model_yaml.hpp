@@ -8,6 +8,7 @@
 
 #include "underact/model/element_kind.hpp"
 #include "underact/model/model.hpp"
+#include "underact/model/parametric_model.hpp"
 
 namespace underact::io {
 
@@ -26,12 +27,10 @@ const std::vector<ElementSchema>& element_schemas();
 /// Throws underact::Error naming the file, line and field of the first problem.
 Model load_model_file(const std::string& path);
 
-/// The same with the model's parameters of the given names multiplied by their factors as they
-/// are read (expressions of them follow: a plant with a heavier swinging unit or longer plate for
-/// a robustness sweep). A name that is not a parameter of the file defining the model is an
-/// Error (field "parameters"). With `text`, that is the file's text (it is not read).
-Model load_model_file(const std::string& path, const std::map<std::string, double>& factors,
-                      const std::string* text = nullptr);
+/// The model of a model or scenario file as a function of the parameters of the file that
+/// defines it (`parameters:`; expressions of them follow): built again with other values from
+/// the files as parsed once, without reading them again.
+ParametricModel load_model_family(const std::string& path);
 
 /// The same from YAML text; `source` names it in error messages.
 Model load_model_string(const std::string& yaml, const std::string& source = "<string>");
