@@ -93,11 +93,14 @@ add_library(underact
   src/io/closed_form_scenario.cpp
   src/io/control_scenario.cpp
   src/io/csv.cpp
+  src/io/gains_file.cpp
   src/io/locate.cpp
   src/io/model_yaml.cpp
   src/io/text_file.cpp
   src/io/trajectory_yaml.cpp
   src/io/yaml_reader.cpp
+  src/scenario/closed_form_study.cpp
+  src/scenario/control_scenario.cpp
 )
 add_library(underact::underact ALIAS underact)
 target_include_directories(underact PUBLIC

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/io/scenario.hpp"
 
@@ -17,16 +18,16 @@ using namespace underact;
 namespace {
 
 struct Recording {
-  io::ControlScenario s;
+  scenario::ControlScenario s;
   std::vector<Eigen::VectorXd> q, v, u;  // measured states at t_1 .. t_N and applied inputs
 };
 
 Recording record(const std::string& formulation,
                  const std::string& file = "acroboter_planar.yaml") {
   Recording r{
-      io::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/" + file), {}, {}, {}};
+      scenario::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/" + file), {}, {}, {}};
   r.s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
-  auto ctrl = io::make_solver(r.s, r.s.task, r.s.gains, r.s.dt);
+  auto ctrl = scenario::make_controller(r.s, r.s.task, r.s.gains, r.s.dt);
   ctrl->initialise(r.s.t_start);
   Simulator plant(*r.s.plant_model, r.s.plant);
   plant.reset(ctrl->q_desired() + r.s.initial_offset, ctrl->v_desired(), r.s.t_start, true);
@@ -60,12 +61,12 @@ void report(benchmark::State& state, std::vector<double>& us) {
 // discretising, with the Newton options given; per-step times and Newton counts as counters.
 void replay(benchmark::State& state, const Recording& r, bool fd, bool reuse,
             DiscretisationKind kind) {
-  io::ControlScenario s = r.s;
+  scenario::ControlScenario s = r.s;
   s.controller.newton.finite_difference_jacobian = fd;
   s.controller.newton.reuse_jacobian = reuse;
   s.controller.discretisation = Discretisation::of(kind);
   if (s.controller.formulation == Formulation::Full) s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
-  auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
+  auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
   std::vector<double> us;
   us.reserve(r.q.size() * 64);
   double jacobians = 0.0, iterations = 0.0;
@@ -143,7 +144,7 @@ void BM_SpatialControllerStepBdf2(benchmark::State& state) {
 // finite-difference option).
 void newton_matrix(benchmark::State& state, bool fd) {
   const Recording& r = recording("partitioned");
-  auto ctrl = io::make_solver(r.s, r.s.task, r.s.gains, r.s.dt);
+  auto ctrl = scenario::make_controller(r.s, r.s.task, r.s.gains, r.s.dt);
   const int N = ctrl->unknowns();
   Eigen::MatrixXd J(N, N);
   Eigen::VectorXd zt(N), fp(N), fm(N);
@@ -208,7 +209,7 @@ void BM_PlantStep(benchmark::State& state) {
 
 void BM_ClosedLoopRun12s(benchmark::State& state) {
   const Recording& r = recording("partitioned");
-  auto ctrl = io::make_solver(r.s, r.s.task, r.s.gains, r.s.dt);
+  auto ctrl = scenario::make_controller(r.s, r.s.task, r.s.gains, r.s.dt);
   Simulator plant(*r.s.plant_model, r.s.plant);
   const std::function<void(const ClosedLoopSample&)> sink = [](const ClosedLoopSample&) {};
   for (auto _ : state) {

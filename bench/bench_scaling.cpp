@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "fleet.hpp"
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/io/scenario.hpp"
 
 using namespace underact;
@@ -24,7 +25,7 @@ namespace {
 
 constexpr const char* kVariants[] = {"partitioned_dense", "full_dense", "full_sparse"};
 
-io::ControlScenario load_fleet(int K, int variant) {
+scenario::ControlScenario load_fleet(int K, int variant) {
   const bool partitioned = variant == 0;
   const std::string file =
       (std::filesystem::temp_directory_path() /
@@ -32,16 +33,16 @@ io::ControlScenario load_fleet(int K, int variant) {
           .string();
   std::ofstream(file) << fleet::scenario_yaml(K, partitioned ? "partitioned" : "full",
                                               variant == 2 ? "sparse" : "dense");
-  return io::load_control_scenario(file);
+  return scenario::load_control_scenario(file);
 }
 
 void BM_Scaling(benchmark::State& state) {
   const int K = static_cast<int>(state.range(0));
   const int variant = static_cast<int>(state.range(1));
   const bool reuse = state.range(2) != 0;
-  io::ControlScenario s = load_fleet(K, variant);
+  scenario::ControlScenario s = load_fleet(K, variant);
   s.controller.newton.reuse_jacobian = reuse;
-  auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
+  auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
   constexpr int kSteps = 100;
   std::vector<double> us;
   double jacobians = 0.0;

@@ -2,6 +2,7 @@
 // the closed-form one (odd); the rest is the file's text. `model:` references resolve inside a
 // directory that does not exist.
 #include "fuzz_common.hpp"
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/core/error.hpp"
 #include "underact/io/closed_form_scenario.hpp"
 #include "underact/io/control_scenario.hpp"
@@ -13,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string source = "/nonexistent-fuzz-dir/scenario.yaml";
   try {
     if (data[0] % 2 == 0) {
-      const auto s = underact::io::load_control_scenario_text(text, source);
+      const auto s = underact::scenario::load_control_scenario_text(text, source);
       (void)s.dt;
     } else {
       const auto s = underact::io::load_closed_form_scenario_text(text, source);

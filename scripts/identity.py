@@ -9,8 +9,11 @@ binary built before it and the one built after it, then comparing. Compared: eve
 commands write (CSV cell by cell as text, JSON value by value) and what they print on stdout
 and stderr. Left out, because they are wall-clock times of this machine: the CSV column
 `step_time_us`, the JSON keys `step_time_median_us`, `step_time_worst_us` and `seconds`, and
-printed lines that report how long something took. `--rename OLD=NEW` (repeatable) maps a
-JSON key of DIR_A to its new name in DIR_B, for changes that rename a figure on purpose.
+printed lines that report how long something took. For changes that rename or add figures on
+purpose: `--rename OLD=NEW` (repeatable) maps a JSON key of DIR_A to its new name in DIR_B;
+`--new-key KEY` (repeatable) is a key that DIR_A's summaries may lack (left out of both);
+`--status-reason` reads DIR_A's summaries as holding the reason text under `status` and the status under `status_code`
+(DIR_B: the status under `status`, the reason under `reason`).
 Exit code 0 when everything is identical, 1 otherwise (each difference printed).
 """
 import json
@@ -81,12 +84,18 @@ def csv_rows(path):
             for row in lines]
 
 
-def strip(j, rename):
+def strip(j, rename, drop=(), status_reason=False):
     if isinstance(j, dict):
-        return {rename.get(k, k): strip(v, rename) for k, v in j.items()
-                if k not in WALL_CLOCK_KEYS}
+        if status_reason and "status_code" in j:
+            j = dict(j)
+            code, text = j.pop("status_code"), j.pop("status")
+            j["status"] = code
+            if code != "ok":
+                j["reason"] = text
+        return {rename.get(k, k): strip(v, rename, drop, status_reason) for k, v in j.items()
+                if k not in WALL_CLOCK_KEYS and k not in drop}
     if isinstance(j, list):
-        return [strip(v, rename) for v in j]
+        return [strip(v, rename, drop, status_reason) for v in j]
     return j
 
 
@@ -95,7 +104,7 @@ def log_lines(path):
         return [l for l in f.read().splitlines() if not WALL_CLOCK_LINE.search(l)]
 
 
-def compare(a, b, rename):
+def compare(a, b, rename, new_keys=(), status_reason=False):
     differences = 0
     files = []
     for root, _, names in os.walk(a):
@@ -116,7 +125,8 @@ def compare(a, b, rename):
                 differences += 1
         elif rel.endswith(".json"):
             with open(pa) as fa, open(pb) as fb:
-                ja, jb = strip(json.load(fa), rename), strip(json.load(fb), {})
+                ja = strip(json.load(fa), rename, new_keys, status_reason)
+                jb = strip(json.load(fb), {}, new_keys)
             if ja != jb:
                 keys = sorted(set(ja) ^ set(jb)) if isinstance(ja, dict) else []
                 changed = sorted(k for k in ja if k in jb and ja[k] != jb[k]) \
@@ -146,16 +156,21 @@ def main():
         run(os.path.abspath(args[1]), os.path.abspath(args[2]))
         return 0
     if len(args) >= 3 and args[0] == "compare":
-        rename = {}
+        rename, new_keys, status_reason = {}, set(), False
         rest = args[3:]
         while rest:
-            if rest[0] != "--rename" or len(rest) < 2 or "=" not in rest[1]:
+            if rest[0] == "--status-reason":
+                status_reason, rest = True, rest[1:]
+            elif rest[0] == "--rename" and len(rest) >= 2 and "=" in rest[1]:
+                old, new = rest[1].split("=", 1)
+                rename[old], rest = new, rest[2:]
+            elif rest[0] == "--new-key" and len(rest) >= 2:
+                new_keys.add(rest[1])
+                rest = rest[2:]
+            else:
                 print(__doc__)
                 return 2
-            old, new = rest[1].split("=", 1)
-            rename[old] = new
-            rest = rest[2:]
-        return 0 if compare(args[1], args[2], rename) else 1
+        return 0 if compare(args[1], args[2], rename, new_keys, status_reason) else 1
     print(__doc__)
     return 2
 

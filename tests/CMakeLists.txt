@@ -146,12 +146,12 @@ check_test(scenario.acroboter_spec_figures acroboter_simulate ${CHECK} ${OUT}/ac
   "s['newton_iterations_max'] <= 20")
 cli_test(paper_gains_diverge 1 "diverged at t = [0-9.]+ s: max \\|q - q\\^d\\|" simulate ${EX}/acroboter_planar_paper_gains.yaml -o ${OUT}/paper_gains_diverge)
 check_test(cli.paper_gains_partial_results paper_gains_diverge ${CHECK} ${OUT}/paper_gains_diverge/summary.json
-  "s['status_code'] == 'diverged'" "2 < s['t_end'] < 12" "s['steps'] > 100")
+  "s['status'] == 'diverged'" "2 < s['t_end'] < 12" "s['steps'] > 100")
 cli_test(stability_default 0 "spectral radius 0\\.9[0-9]+: asymptotically stable" stability ${EX}/acroboter_planar.yaml)
 cli_test(stability_paper_gains 0 "spectral radius 1\\.[0-9]+: UNSTABLE.*moves most: z[34] \\(1\\.00\\), z[34] \\(1\\.00, [+-]180 deg\\)" stability ${EX}/acroboter_planar_paper_gains.yaml)
 cli_test(simulate_slack_cable 1 "cable 'F[123]' would need tension -[0-9.e-]+ N <= 0 at t = 0.4 s: cables only pull" simulate ${DATA}/slack_scenario.yaml -o ${OUT}/simulate_slack_cable)
 check_test(cli.simulate_slack_partial_results simulate_slack_cable ${CHECK} ${OUT}/simulate_slack_cable/summary.json
-  "s['status_code'] == 'slack_cable'" "s['steps'] == 40"
+  "s['status'] == 'slack_cable'" "s['steps'] == 40"
   "sum(1 for _ in open('${OUT}/simulate_slack_cable/timeseries.csv')) == 42")
 cli_test(crane_inverse 0 "wrote" inverse ${EX}/overhead_crane.yaml -o ${OUT}/crane_inverse)
 # Simplified Newton from the extrapolated warm start: a correct Newton matrix contracts each

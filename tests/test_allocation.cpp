@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "helpers.hpp"
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/io/scenario.hpp"
 
@@ -84,7 +85,7 @@ struct Fence {
 long fenced_run(const char* file, const std::string& formulation, bool fd_jacobian,
                 bool reuse = true, double svd_rcond = -1.0, long* svd_steps = nullptr,
                 const char* discretisation = "backward_euler") {
-  io::ControlScenario s = io::load_control_scenario(test::example(file));
+  scenario::ControlScenario s = scenario::load_control_scenario(test::example(file));
   if (!formulation.empty()) s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
   s.controller.discretisation = Discretisation::of(parse_name<DiscretisationKind>(discretisation, "test"));
   s.controller.servo_constraints = s.controller.formulation == Formulation::Full ? default_servo_constraints(s.controller.discretisation)
@@ -92,7 +93,7 @@ long fenced_run(const char* file, const std::string& formulation, bool fd_jacobi
   s.controller.newton.finite_difference_jacobian = fd_jacobian;
   s.controller.newton.reuse_jacobian = reuse;
   if (svd_rcond >= 0.0) s.controller.newton.svd_rcond = svd_rcond;
-  auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
+  auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
   Simulator plant(*s.plant_model, s.plant);
   start_closed_loop(*ctrl, plant, s.t_start, s.initial_offset);
   long samples = 0, svd = 0;

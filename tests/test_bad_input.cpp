@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "helpers.hpp"
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/model/builder.hpp"
 #include "underact/core/error.hpp"
 #include "underact/io/control_scenario.hpp"
@@ -294,9 +295,9 @@ TEST(HostileInput, ServoOutputsMustBeIndependent) {
   EXPECT_NO_THROW(
       check_outputs_independent(io::load_model_string(model + "outputs: {a: x, b: z - x}\n")));
   for (const auto& [outputs, field, words] :
-       {std::tuple<std::string, std::string, std::string>{"{a: x, b: 5}", "outputs.b",
+       {std::tuple<std::string, std::string, std::string>{"{a: x, b: 5}", "model.outputs.b",
                                                           "does not depend"},
-        {"{a: x, b: 2*x + 1}", "outputs.b", "fixed by the constraints and the outputs"}}) {
+        {"{a: x, b: 2*x + 1}", "model.outputs.b", "fixed by the constraints and the outputs"}}) {
     try {
       check_outputs_independent(io::load_model_string(model + "outputs: " + outputs + "\n"));
       ADD_FAILURE() << outputs << " accepted";
@@ -339,9 +340,9 @@ TEST(HostileInput, ControlledCoordinatesThatMissTheOutputsAreCaught) {
   };
   // wrong at the start: the initialisation refuses it
   {
-    const auto s = io::load_control_scenario_text(edited("x3: x - L34/2", "x3: x - L34"),
+    const auto s = scenario::load_control_scenario_text(edited("x3: x - L34/2", "x3: x - L34"),
                                                   test::example("bad_map.yaml"));
-    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
     try {
       c->initialise(0.0);
       FAIL() << "initialised";
@@ -356,8 +357,8 @@ TEST(HostileInput, ControlledCoordinatesThatMissTheOutputsAreCaught) {
     const auto at = t.find("    tilt: 0\n");
     ASSERT_NE(at, std::string::npos);
     t.replace(at, 12, "    tilt: {kind: ramp, value: 0, slope: 0.01}\n");
-    const auto s = io::load_control_scenario_text(t, test::example("bad_map.yaml"));
-    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    const auto s = scenario::load_control_scenario_text(t, test::example("bad_map.yaml"));
+    auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
     c->initialise(0.0);
     const Status st = c->step(c->q_desired(), c->v_desired());
     EXPECT_EQ(st, Status::OutputMismatch);

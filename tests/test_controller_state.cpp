@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "helpers.hpp"
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/control/controller.hpp"
 #include "underact/core/error.hpp"
@@ -14,8 +15,8 @@ namespace {
 
 // The measurements of a closed-loop run of the scenario (the plant's q, q' at each instant).
 std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> measurements(
-    const io::ControlScenario& s, int steps) {
-  auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    const scenario::ControlScenario& s, int steps) {
+  auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
   Simulator plant(*s.plant_model, s.plant);
   start_closed_loop(*c, plant, s.t_start, s.initial_offset);
   std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> m;
@@ -27,9 +28,9 @@ std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> measurements(
   return m;
 }
 
-void expect_restored_run_repeats(io::ControlScenario s, int steps, int snapshot_at) {
+void expect_restored_run_repeats(scenario::ControlScenario s, int steps, int snapshot_at) {
   const auto m = measurements(s, steps);
-  auto c = io::make_solver(s, s.task, s.gains, s.dt);
+  auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
   c->initialise(s.t_start);
   ControllerState snapshot;
   std::vector<Eigen::VectorXd> first;
@@ -54,7 +55,7 @@ void expect_restored_run_repeats(io::ControlScenario s, int steps, int snapshot_
   }
   EXPECT_EQ(again, matrices);
   // and on a second controller built alike
-  auto d = io::make_solver(s, s.task, s.gains, s.dt);
+  auto d = scenario::make_controller(s, s.task, s.gains, s.dt);
   d->initialise(s.t_start);
   d->restore(snapshot);
   for (int k = snapshot_at; k < steps; ++k) {
@@ -66,27 +67,27 @@ void expect_restored_run_repeats(io::ControlScenario s, int steps, int snapshot_
 }  // namespace
 
 TEST(ControllerState, RestoredPartitionedControllerRepeatsItsStepsExactly) {
-  expect_restored_run_repeats(io::load_control_scenario(test::example("acroboter_planar.yaml")),
+  expect_restored_run_repeats(scenario::load_control_scenario(test::example("acroboter_planar.yaml")),
                               300, 120);
 }
 
 TEST(ControllerState, RestoredFullControllerRepeatsItsStepsExactly) {
-  auto s = io::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
+  auto s = scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
   s.controller.discretisation = Discretisation::of(DiscretisationKind::Bdf2);  // the extension
   expect_restored_run_repeats(s, 200, 80);
 }
 
 TEST(ControllerState, RestoredSparseControllerRepeatsItsStepsExactly) {
-  auto s = io::load_control_scenario(test::example("overhead_crane.yaml"));
+  auto s = scenario::load_control_scenario(test::example("overhead_crane.yaml"));
   s.controller.newton.linear_solver = LinearSolver::Sparse;
   expect_restored_run_repeats(s, 200, 50);
 }
 
 TEST(ControllerState, AStateOfAnotherControllerIsRefused) {
-  const auto a = io::load_control_scenario(test::example("acroboter_planar.yaml"));
-  const auto b = io::load_control_scenario(test::example("overhead_crane.yaml"));
-  auto ca = io::make_solver(a, a.task, a.gains, a.dt);
-  auto cb = io::make_solver(b, b.task, b.gains, b.dt);
+  const auto a = scenario::load_control_scenario(test::example("acroboter_planar.yaml"));
+  const auto b = scenario::load_control_scenario(test::example("overhead_crane.yaml"));
+  auto ca = scenario::make_controller(a, a.task, a.gains, a.dt);
+  auto cb = scenario::make_controller(b, b.task, b.gains, b.dt);
   ca->initialise(a.t_start);
   cb->initialise(b.t_start);
   try {

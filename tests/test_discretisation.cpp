@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "helpers.hpp"
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/studies/closed_form.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/core/error.hpp"
@@ -20,21 +21,21 @@ using namespace underact;
 
 namespace {
 
-io::ControlScenario with(const char* file, DiscretisationKind kind) {
-  io::ControlScenario s = io::load_control_scenario(test::example(file));
+scenario::ControlScenario with(const char* file, DiscretisationKind kind) {
+  scenario::ControlScenario s = scenario::load_control_scenario(test::example(file));
   s.controller.discretisation = Discretisation::of(kind);
   s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
   return s;
 }
 
-FeedforwardRun feedforward(const io::ControlScenario& s, double dt) {
+FeedforwardRun feedforward(const scenario::ControlScenario& s, double dt) {
   const int n = s.model->n();
   const Gains zero{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
-  auto c = io::make_solver(s, s.task, zero, dt);
+  auto c = scenario::make_controller(s, s.task, zero, dt);
   return run_feedforward(*c, s.t_start, s.loop.t_end);
 }
 
-double climber_error(const io::ControlScenario& s, double dt) {
+double climber_error(const scenario::ControlScenario& s, double dt) {
   const FeedforwardRun r = feedforward(s, dt);
   EXPECT_EQ(r.status, Status::Ok) << "dt " << dt;
   const auto& R = s.reference;
@@ -74,7 +75,7 @@ TEST(Discretisation, NamesParseAndOthersAreRejectedWithTheField) {
     EXPECT_EQ(e.field(), "controller.discretisation");
   }
   // the shipped scenarios keep backward Euler with the position-level servo constraints
-  const auto s = io::load_control_scenario(test::example("overhead_crane.yaml"));
+  const auto s = scenario::load_control_scenario(test::example("overhead_crane.yaml"));
   EXPECT_EQ(s.controller.discretisation.kind, DiscretisationKind::BackwardEuler);
   EXPECT_EQ(s.controller.servo(), ServoConstraints::Position);
   EXPECT_EQ(default_servo_constraints(Discretisation::of(DiscretisationKind::Bdf2)),
@@ -84,10 +85,10 @@ TEST(Discretisation, NamesParseAndOthersAreRejectedWithTheField) {
   const std::string key = "  formulation: full\n";
   ASSERT_NE(text.find(key), std::string::npos);
   text.replace(text.find(key), key.size(), key + "  discretisation: bdf2\n");
-  const auto b = io::load_control_scenario_text(text, test::example("overhead_crane.yaml"));
+  const auto b = scenario::load_control_scenario_text(text, test::example("overhead_crane.yaml"));
   EXPECT_EQ(b.controller.discretisation.kind, DiscretisationKind::Bdf2);
   EXPECT_EQ(b.controller.servo(), ServoConstraints::MinimalExtension);
-  auto c = io::make_solver(b, b.task, b.gains, b.dt);
+  auto c = scenario::make_controller(b, b.task, b.gains, b.dt);
   const auto* full = dynamic_cast<const FullInverseDynamics*>(c.get());
   ASSERT_NE(full, nullptr);
   EXPECT_EQ(full->servo_constraints(), ServoConstraints::MinimalExtension);
@@ -104,7 +105,7 @@ TEST(Discretisation, Bdf2ClimberMeetsTheClosedFormAtSecondOrder) {
   const double dts[] = {0.04, 0.02, 0.01, 0.005};
   for (const char* formulation : {"partitioned", "full"})
     for (DiscretisationKind kind : {DiscretisationKind::Bdf2, DiscretisationKind::Bdf3}) {
-      io::ControlScenario s = with("acroboter_planar.yaml", kind);
+      scenario::ControlScenario s = with("acroboter_planar.yaml", kind);
       s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
       s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
       double err[4];
@@ -126,7 +127,7 @@ TEST(Discretisation, FullBdf2ClimberKeepsConvergingDownTo1ms) {
   // Issue 12, "no round-off floor" on Section 6: the full formulation with BDF2 and the minimal
   // extension keeps its second order below 5 ms, down to 1 ms: each step's error at least
   // (h_before / h)^1.8 times smaller (2.5 -> 1.25 -> 1 ms).
-  io::ControlScenario s = with("acroboter_planar.yaml", DiscretisationKind::Bdf2);
+  scenario::ControlScenario s = with("acroboter_planar.yaml", DiscretisationKind::Bdf2);
   s.controller.formulation = Formulation::Full;
   s.controller.servo_constraints = ServoConstraints::MinimalExtension;
   const double dts[] = {0.0025, 0.00125, 0.001};
@@ -144,7 +145,7 @@ TEST(Discretisation, CraneInputsConvergeWithoutARoundOffFloor) {
   // every smaller step, 10 .. 1.25 ms. The roughness of F_t (largest second difference over the
   // move) at 1.25 ms is that of the exact force, h^2 max |F_t''| (mean value theorem), to 5 %:
   // no noise on top.
-  const io::ControlScenario s = with("overhead_crane.yaml", DiscretisationKind::Bdf2);
+  const scenario::ControlScenario s = with("overhead_crane.yaml", DiscretisationKind::Bdf2);
   ASSERT_EQ(s.controller.formulation, Formulation::Full);
   const double dts[] = {0.01, 0.005, 0.0025, 0.00125};
   double rel[4], rough = 0.0;
@@ -182,7 +183,7 @@ TEST(Discretisation, MinimalExtensionMeetsTheServoConstraintsAtEveryLevel) {
   // an update is below step_tolerance = 1e-6 relative; with the reused matrix the error left is
   // at most reuse_contraction = 0.2 times that: 2e-7 (measured 2.4e-9 m/s on the ACROBOTER).
   for (const char* file : {"overhead_crane.yaml", "acroboter_planar.yaml"}) {
-    io::ControlScenario s = with(file, DiscretisationKind::Bdf2);
+    scenario::ControlScenario s = with(file, DiscretisationKind::Bdf2);
     s.controller.formulation = Formulation::Full;
     s.controller.servo_constraints = ServoConstraints::MinimalExtension;
     const FeedforwardRun r = feedforward(s, 0.005);
@@ -207,7 +208,7 @@ TEST(Discretisation, MinimalExtensionMeetsTheServoConstraintsAtEveryLevel) {
 TEST(Discretisation, PositionLevelServoConstraintsHaveTheFloorTheExtensionRemoves) {
   // The same crane with the servo constraints at position level only: round-off amplified like
   // eps / h^4 makes F_t rough at 1.25 ms, 100 times more than with the minimal extension.
-  io::ControlScenario s = with("overhead_crane.yaml", DiscretisationKind::Bdf2);
+  scenario::ControlScenario s = with("overhead_crane.yaml", DiscretisationKind::Bdf2);
   s.controller.servo_constraints = ServoConstraints::Position;
   const FeedforwardRun r = feedforward(s, 0.00125);
   ASSERT_EQ(r.status, Status::Ok);
@@ -232,10 +233,10 @@ TEST(Discretisation, Bdf2ClosedLoopIsStableWithTheDefaultGains) {
   for (const Case& k :
        {Case{DiscretisationKind::Bdf2, "partitioned"},
         Case{DiscretisationKind::Bdf3, "partitioned"}, Case{DiscretisationKind::Bdf2, "full"}}) {
-    io::ControlScenario s = with("acroboter_planar.yaml", k.kind);
+    scenario::ControlScenario s = with("acroboter_planar.yaml", k.kind);
     s.controller.formulation = parse_name<Formulation>(k.formulation, "formulation");
-    const Task rest = io::resting_task(s);
-    auto c = io::make_solver(s, rest, s.gains, s.dt);
+    const Task rest = scenario::resting_task(s);
+    auto c = scenario::make_controller(s, rest, s.gains, s.dt);
     Simulator plant(*s.plant_model, s.plant);
     const StabilityResult r = analyse_stability(*c, plant, s.dt, 0.0);
     std::cout << "[ figures  ] spectral radius, " << name_of(s.controller.formulation) << " " << s.controller.discretisation.name()
@@ -243,7 +244,7 @@ TEST(Discretisation, Bdf2ClosedLoopIsStableWithTheDefaultGains) {
               << " memory values)\n";
     EXPECT_LT(r.spectral_radius, 1.0);
     EXPECT_EQ(c->memory().size(), c->discretisation().steps * c->memory_block());
-    auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
+    auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
     Simulator sim(*s.plant_model, s.plant);
     start_closed_loop(*ctrl, sim, s.t_start, s.initial_offset);
     double tension = INFINITY, violation = 0.0;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/core/error.hpp"
 #include "underact/design/gain_design.hpp"
 #include "underact/io/control_scenario.hpp"
@@ -18,21 +19,16 @@ using namespace underact;
 
 namespace {
 
-io::ControlScenario planar() {
-  return io::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/acroboter_planar.yaml");
+scenario::ControlScenario planar() {
+  return scenario::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/acroboter_planar.yaml");
 }
 
-// The designer of a scenario from gains `g`, with the resting task it refers to (neither moves).
+// The designer of a scenario from gains `g`.
 struct Design {
-  Task rest;
   GainDesigner designer;
-  Design(const io::ControlScenario& s, const Gains& g)
-      : rest(io::resting_task(s)),
-        designer(
-            *s.model,
-            [&s](const Task& t, const Gains& k) { return io::make_solver(s, t, k, s.dt); }, s.plant,
-            rest, s.task, s.gain_configuration, g, s.dt, s.t_start, s.loop, s.initial_offset,
-            s.design) {}
+  Design(const scenario::ControlScenario& s, const Gains& g)
+      : designer(scenario::closed_loop_problem(s), scenario::resting_task(s), s.gain_configuration,
+                 g, s.design) {}
 };
 
 }  // namespace
@@ -62,7 +58,7 @@ TEST(GainDesign, DesignedRadiusIsBelowTheDefaultsAndMatchesTheStabilityAnalysis)
   GTEST_SKIP() << "about 1700 closed-loop runs: too slow under the sanitizers; the dev preset "
                   "runs it";
 #endif
-  io::ControlScenario s = planar();
+  scenario::ControlScenario s = planar();
   s.design.iterations = 4;
   s.design.noise_runs = 1;
   Design D(s, s.gains);
@@ -82,7 +78,7 @@ TEST(GainDesign, DesignedRadiusIsBelowTheDefaultsAndMatchesTheStabilityAnalysis)
   EXPECT_GT(d.figures.gain_margin_high, 1.0);
   EXPECT_LT(d.figures.gain_margin_low, 1.0);
 
-  auto c = io::make_solver(s, D.rest, d.gains, s.dt);
+  auto c = scenario::make_controller(s, scenario::resting_task(s), d.gains, s.dt);
   Simulator plant(*s.model, s.plant);
   const StabilityResult r = analyse_stability(*c, plant, s.dt, s.t_start);
   EXPECT_NEAR(r.spectral_radius, d.figures.spectral_radius, 1e-6);
@@ -97,7 +93,7 @@ TEST(GainDesign, UnstableStartingGainsAreStabilisedFirst) {
   // the linearisation first, to below 0.999, then runs one iteration of the full cost, which
   // must keep the loop stable. (Its runs need not reach the end yet: after one iteration a
   // cable still slackens at 4.98 s; the run's failure is charged, not fatal.)
-  io::ControlScenario s = planar();
+  scenario::ControlScenario s = planar();
   s.design.iterations = 1;
   s.design.noise_runs = 1;
   const Gains wild{4.0 * s.gains.K_P, s.gains.K_D};
@@ -114,26 +110,31 @@ TEST(GainDesign, UnstableStartingGainsAreStabilisedFirst) {
 }
 
 TEST(GainDesign, SettingsAreValidatedWithTheirField) {
+  // the settings' own field, and where a scenario file has it
   auto field = [](auto change) {
     GainDesignSettings d;
     change(d);
     try {
       d.validate();
     } catch (const Error& e) {
-      return e.field();
+      return e.field() + " = " + io::in_scenario(e, io::ScenarioPart::Design).field();
     }
     return std::string("(accepted)");
   };
-  EXPECT_EQ(field([](auto& d) { d.spectral_radius = 1.5; }), "design.spectral_radius");
-  EXPECT_EQ(field([](auto& d) { d.delay_samples = 2; }), "design.noise.delay_samples");
-  EXPECT_EQ(field([](auto& d) { d.noise_runs = -1; }), "design.noise.runs");
-  EXPECT_EQ(field([](auto& d) { d.noise_weight = -1; }), "design.noise.weight");
-  EXPECT_EQ(field([](auto& d) { d.position_noise = -1; }), "design.noise");
-  EXPECT_EQ(field([](auto& d) { d.iterations = 0; }), "design.iterations");
-  EXPECT_EQ(field([](auto& d) { d.settle_time = -1; }), "design.settle_time");
-  EXPECT_EQ(field([](auto& d) { d.threads = -1; }), "design.threads");
+  EXPECT_EQ(field([](auto& d) { d.spectral_radius = 1.5; }),
+            "spectral_radius = design.spectral_radius");
+  EXPECT_EQ(field([](auto& d) { d.delay_samples = 2; }),
+            "delay_samples = design.noise.delay_samples");
+  EXPECT_EQ(field([](auto& d) { d.noise_runs = -1; }), "noise_runs = design.noise.runs");
+  EXPECT_EQ(field([](auto& d) { d.noise_weight = -1; }), "noise_weight = design.noise.weight");
+  EXPECT_EQ(field([](auto& d) { d.position_noise = -1; }),
+            "position_noise = design.noise.position");
+  EXPECT_EQ(field([](auto& d) { d.iterations = 0; }), "iterations = design.iterations");
+  EXPECT_EQ(field([](auto& d) { d.settle_time = -1; }), "settle_time = design.settle_time");
+  EXPECT_EQ(field([](auto& d) { d.threads = -1; }), "threads = design.threads");
+  EXPECT_EQ(field([](auto& d) { d.rate_time = -1; }), "rate_time = design.lqr.rate_time");
   EXPECT_EQ(field([](auto& d) { d.input_weights = Eigen::VectorXd::Zero(4); }),
-            "design.input_weights");
+            "input_weights = design.input_weights");
   EXPECT_EQ(field([](auto&) {}), "(accepted)");
 }
 
@@ -188,17 +189,15 @@ TEST(Sweep, StatisticsAreQuantilesOfTheRunsThatRan) {
 TEST(Sweep, ARunWithoutParameterErrorsIsTheClosedLoopWithItsNoiseAndDelay) {
   // Two draws: the sweep's figures must be those of the closed loop run directly with the
   // draw's seed and delay (the same code path, so equal to the last bit).
-  io::ControlScenario s = planar();
+  scenario::ControlScenario s = planar();
   s.sweep.runs = 2;
   s.sweep.delays = {1};
   s.sweep.parameters.clear();
   const auto draws = sample_sweep(s.sweep);
-  Sweep sweep([&](const std::vector<double>&) { return s.plant_model; },
-              [&](const Task& t, const Gains& g) { return io::make_solver(s, t, g, s.dt); },
-              s.plant, s.task, s.dt, s.t_start, s.loop, s.initial_offset, s.sweep);
+  const Sweep sweep = scenario::sweep(s);
   const auto runs = sweep.run(s.gains, draws);
   for (size_t i = 0; i < draws.size(); ++i) {
-    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
     Simulator plant(*s.plant_model, s.plant);
     start_closed_loop(*c, plant, s.t_start, s.initial_offset);
     ClosedLoopSettings L = s.loop;

@@ -10,6 +10,7 @@
 
 #include "fleet.hpp"
 #include "helpers.hpp"
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/studies/closed_form.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/core/error.hpp"
@@ -21,8 +22,8 @@ using namespace underact;
 
 namespace {
 
-io::ControlScenario scenario(const char* name) {
-  return io::load_control_scenario(test::example(name));
+scenario::ControlScenario example_scenario(const char* name) {
+  return scenario::load_control_scenario(test::example(name));
 }
 
 Gains zero_gains(int n) {
@@ -36,12 +37,12 @@ struct FeedforwardRun {
   bool ok = true;
 };
 
-FeedforwardRun feedforward(const io::ControlScenario& s, const std::string& formulation,
+FeedforwardRun feedforward(const scenario::ControlScenario& s, const std::string& formulation,
                            double dt) {
-  io::ControlScenario sc = s;
+  scenario::ControlScenario sc = s;
   sc.controller.formulation = parse_name<Formulation>(formulation, "formulation");
   const Gains g = zero_gains(s.model->n());
-  auto ctrl = io::make_solver(sc, s.task, g, dt);
+  auto ctrl = scenario::make_controller(sc, s.task, g, dt);
   ctrl->initialise(0.0);
   FeedforwardRun r;
   const int every = static_cast<int>(std::lround(0.04 / dt));
@@ -109,7 +110,7 @@ struct Variant {
   const char* name;
   DiscretisationKind kind;
   ServoConstraints servo;
-  void apply(io::ControlScenario& s) const {
+  void apply(scenario::ControlScenario& s) const {
     s.controller.discretisation = Discretisation::of(kind);
     s.controller.servo_constraints = s.controller.formulation == Formulation::Full ? servo : ServoConstraints::Position;
   }
@@ -134,7 +135,7 @@ Gains random_gains(int n, unsigned seed) {
 }
 
 // The crane with the partitioned formulation: the load coordinates are the outputs themselves.
-Task crane_partitioned_task(const io::ControlScenario& s) {
+Task crane_partitioned_task(const scenario::ControlScenario& s) {
   Task t = s.task;
   t.controlled = {s.model->coordinate_index("x_L"), s.model->coordinate_index("z_L")};
   t.C = Eigen::MatrixXd::Identity(2, 2);
@@ -154,7 +155,7 @@ TEST(InverseDynamics, AnalyticJacobianMatchesFiniteDifferences) {
        {Case{"acroboter_planar.yaml", "partitioned"}, Case{"acroboter_planar.yaml", "full"},
         Case{"overhead_crane.yaml", "partitioned"}, Case{"overhead_crane.yaml", "full"}})
     for (const Variant& v : variants(k.formulation)) {
-      io::ControlScenario s = scenario(k.file);
+      scenario::ControlScenario s = example_scenario(k.file);
       s.controller.formulation = parse_name<Formulation>(k.formulation, "formulation");
       v.apply(s);
       const Task task =
@@ -165,7 +166,7 @@ TEST(InverseDynamics, AnalyticJacobianMatchesFiniteDifferences) {
         SCOPED_TRACE(std::string(k.file) + " " + k.formulation + " " + v.name + " seed " +
                      std::to_string(seed));
         const Gains g = random_gains(s.model->n(), seed);
-        auto c = io::make_solver(s, task, g, 0.01);
+        auto c = scenario::make_controller(s, task, g, 0.01);
         c->initialise(0.5 * seed);
         std::mt19937 rng(seed);
         const Eigen::VectorXd dq = test::random_vector(rng, s.model->n(), 0.01);
@@ -180,7 +181,7 @@ TEST(InverseDynamics, AnalyticJacobianMatchesFiniteDifferences) {
 
 TEST(InverseDynamics, FeedforwardClimberConvergesToTheDoublePendulumClosedForm) {
   // SPEC section 5: below 2.5e-3 m at dt = 0.01 s, and first order in dt.
-  const auto s = scenario("acroboter_planar.yaml");
+  const auto s = example_scenario("acroboter_planar.yaml");
   const double dts[] = {0.04, 0.02, 0.01, 0.005};
   double err[4];
   for (int i = 0; i < 4; ++i) {
@@ -206,7 +207,7 @@ TEST(InverseDynamics, WorksFromDt0002To005) {
   // order over the whole range: the error is C dt with C from the 10 ms run; at 2 ms and 50 ms
   // it must lie within 0.7 .. 1.3 C dt (the higher-order terms: halving dt changes the ratio
   // err/dt by 2 .. 9 % between 40 and 5 ms, FeedforwardClimberConvergesToTheDoublePendulum...).
-  const auto s = scenario("acroboter_planar.yaml");
+  const auto s = example_scenario("acroboter_planar.yaml");
   const auto ref = feedforward(s, "partitioned", 0.01);
   ASSERT_TRUE(ref.ok);
   const double C = ref.climber_error / 0.01;
@@ -221,7 +222,7 @@ TEST(InverseDynamics, WorksFromDt0002To005) {
 }
 
 TEST(InverseDynamics, PartitionedAndFullFormulationsAgreeToFirstOrder) {
-  const auto s = scenario("acroboter_planar.yaml");
+  const auto s = example_scenario("acroboter_planar.yaml");
   double du[2], dq[2];
   const double dts[] = {0.01, 0.005};
   for (int i = 0; i < 2; ++i) {
@@ -245,7 +246,7 @@ TEST(InverseDynamics, PartitionedAndFullFormulationsAgreeToFirstOrder) {
 TEST(InverseDynamics, ConsistentInitialisationAvoidsTheStartUpSpike) {
   // A naive start, the controller's memory at H0 at rest while the task starts at
   // x^d(0) = -0.239 m, against the consistent quasi-static start.
-  const auto s = scenario("acroboter_planar.yaml");
+  const auto s = example_scenario("acroboter_planar.yaml");
   const Gains g = zero_gains(7);
   PartitionedInverseDynamics c(*s.model, s.task, g, 0.01, s.controller.newton);
   c.initialise(0.0);
@@ -290,7 +291,7 @@ TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
         Case{"acroboter_planar.yaml", "full", 5.8}, Case{"overhead_crane.yaml", "partitioned", 1.5},
         Case{"overhead_crane.yaml", "full", 1.5}})
     for (DiscretisationKind kind : {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2}) {
-      io::ControlScenario s = scenario(k.file);
+      scenario::ControlScenario s = example_scenario(k.file);
       s.controller.formulation = parse_name<Formulation>(k.formulation, "formulation");
       s.controller.discretisation = Discretisation::of(kind);
       if (s.controller.formulation == Formulation::Full)
@@ -303,14 +304,14 @@ TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
       double diff[2];
       const double hs[] = {0.01, 0.005};
       for (int i = 0; i < 2; ++i) {
-        auto run = io::make_solver(s, task, g, hs[i]);
+        auto run = scenario::make_controller(s, task, g, hs[i]);
         run->initialise(0.0);
         for (long j = 0; j < std::lround(k.t0 / hs[i]); ++j) {
           const Eigen::VectorXd q = run->q_desired(), v = run->v_desired();
           ASSERT_EQ(run->step(q, v), Status::Ok);
         }
         ASSERT_NEAR(run->t(), k.t0, 1e-9);
-        auto start = io::make_solver(s, task, g, hs[i]);
+        auto start = scenario::make_controller(s, task, g, hs[i]);
         start->initialise(k.t0);
         diff[i] = (run->u() - start->u()).cwiseAbs().maxCoeff();
       }
@@ -325,9 +326,9 @@ TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
 
 TEST(Stability, DefaultGainsStablePaperGainsUnstableInTheTilt) {
   auto rho = [](const char* file, StabilityResult& r) {
-    const auto s = scenario(file);
-    const Task rest = io::resting_task(s);
-    auto c = io::make_solver(s, rest, s.gains, s.dt);
+    const auto s = example_scenario(file);
+    const Task rest = scenario::resting_task(s);
+    auto c = scenario::make_controller(s, rest, s.gains, s.dt);
     Simulator plant(*s.plant_model, s.plant);
     r = analyse_stability(*c, plant, s.dt, 0.0);
     return r.spectral_radius;
@@ -352,12 +353,12 @@ TEST(Stability, DefaultGainsStablePaperGainsUnstableInTheTilt) {
 TEST(InverseDynamics, CraneFullFormulationFollowsTheSinglePendulumClosedForm) {
   // The crane's load hangs from the trolley on one rope: the trolley position and the rope
   // tension of the full formulation must approach (13) and (17) at first order in dt.
-  const auto s = scenario("overhead_crane.yaml");
+  const auto s = example_scenario("overhead_crane.yaml");
   ASSERT_EQ(s.controller.formulation, Formulation::Full);
   double ex[2], ef[2];
   const double dts[] = {0.01, 0.005};
   for (int i = 0; i < 2; ++i) {
-    auto c = io::make_solver(s, s.task, s.gains, dts[i]);
+    auto c = scenario::make_controller(s, s.task, s.gains, dts[i]);
     c->initialise(0.0);
     ex[i] = ef[i] = 0.0;
     const long steps = std::lround(6.0 / dts[i]);
@@ -384,12 +385,12 @@ TEST(ClosedLoop, MeasurementNoiseAndOneSampleDelayForRobustnessStudies) {
   // The default scenario with 0.1 mm / 1 mm/s Gaussian measurement noise and a one-sample
   // delay still tracks (last-second errors below 1 mm), and a seed makes it reproducible.
   auto run = [](unsigned seed, int delay, double& err) {
-    auto s = scenario("acroboter_planar.yaml");
+    auto s = example_scenario("acroboter_planar.yaml");
     s.loop.position_noise = 1e-4;
     s.loop.velocity_noise = 1e-3;
     s.loop.seed = seed;
     s.loop.delay_samples = delay;
-    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
     c->initialise(0.0);
     Simulator plant(*s.plant_model, s.plant);
     plant.reset(c->q_desired() + s.initial_offset, c->v_desired(), 0.0, true);
@@ -426,9 +427,9 @@ TEST(InverseDynamics, ReusedNewtonMatrixGivesTheFullNewtonInputsWithFewerFactori
     long jacobians = 0, iterations = 0, steps = 0;
   };
   auto run = [](bool reuse) {
-    auto s = scenario("acroboter_planar.yaml");
+    auto s = example_scenario("acroboter_planar.yaml");
     s.controller.newton.reuse_jacobian = reuse;
-    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
     c->initialise(0.0);
     Simulator plant(*s.plant_model, s.plant);
     plant.reset(c->q_desired() + s.initial_offset, c->v_desired(), 0.0, true);
@@ -462,27 +463,29 @@ TEST(InverseDynamics, ReusedNewtonMatrixGivesTheFullNewtonInputsWithFewerFactori
 }
 
 TEST(InverseDynamics, NewtonSettingsAreValidated) {
-  // each rule of NewtonSettings::validate() on its own, with the field it names
+  // each rule of NewtonSettings::validate() on its own, with the field it names (the settings'
+  // own), and that field as a controller's (its `newton`) and a scenario's
   struct Rule {
     std::function<void(NewtonSettings&)> set;
     const char* field;
   };
   const Rule rules[] = {
-      {[](NewtonSettings& s) { s.max_iterations = 0; }, "controller.newton.max_iterations"},
-      {[](NewtonSettings& s) { s.tolerance = 0.0; }, "controller.newton.tolerance"},
-      {[](NewtonSettings& s) { s.tolerance = NAN; }, "controller.newton.tolerance"},
-      {[](NewtonSettings& s) { s.step_tolerance = -1e-6; }, "controller.newton.step_tolerance"},
-      {[](NewtonSettings& s) { s.svd_rcond = -1.0; }, "controller.newton.svd"},
-      {[](NewtonSettings& s) { s.svd_truncation = NAN; }, "controller.newton.svd"},
+      {[](NewtonSettings& s) { s.max_iterations = 0; }, "max_iterations"},
+      {[](NewtonSettings& s) { s.tolerance = 0.0; }, "tolerance"},
+      {[](NewtonSettings& s) { s.tolerance = NAN; }, "tolerance"},
+      {[](NewtonSettings& s) { s.step_tolerance = -1e-6; }, "step_tolerance"},
+      {[](NewtonSettings& s) { s.svd_rcond = -1.0; }, "svd_rcond"},
+      {[](NewtonSettings& s) { s.svd_truncation = NAN; }, "svd_truncation"},
       {[](NewtonSettings& s) {
          s.linear_solver = LinearSolver::Sparse;
          s.finite_difference_jacobian = true;
        },
-       "controller.newton.linear_solver"},
-      {[](NewtonSettings& s) { s.reuse_contraction = 1.0; }, "controller.newton.reuse_contraction"},
-      {[](NewtonSettings& s) { s.reuse_contraction = 0.0; }, "controller.newton.reuse_contraction"},
+       "linear_solver"},
+      {[](NewtonSettings& s) { s.reuse_contraction = 1.0; }, "reuse_contraction"},
+      {[](NewtonSettings& s) { s.reuse_contraction = 0.0; }, "reuse_contraction"},
   };
   EXPECT_NO_THROW(NewtonSettings{}.validate());
+  const auto sc = example_scenario("acroboter_planar.yaml");
   for (const Rule& r : rules) {
     NewtonSettings s;
     r.set(s);
@@ -491,6 +494,15 @@ TEST(InverseDynamics, NewtonSettingsAreValidated) {
       ADD_FAILURE() << r.field << ": accepted";
     } catch (const Error& e) {
       EXPECT_EQ(e.field(), r.field) << e.what();
+    }
+    auto bad = sc;
+    bad.controller.newton = s;
+    if (s.linear_solver == LinearSolver::Sparse) bad.controller.formulation = Formulation::Full;
+    try {
+      scenario::make_controller(bad, bad.task, bad.gains, bad.dt);
+      ADD_FAILURE() << r.field << ": accepted by the controller";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.field(), std::string("controller.newton.") + r.field) << e.what();
     }
   }
   NewtonSettings ok;
@@ -501,18 +513,18 @@ TEST(InverseDynamics, NewtonSettingsAreValidated) {
 
 // ---- sparse linear algebra and the fleet of the scaling study ------------------------------
 
-io::ControlScenario fleet_scenario(int K, const std::string& formulation,
+scenario::ControlScenario fleet_scenario(int K, const std::string& formulation,
                                    const std::string& solver) {
   const std::string file = testing::TempDir() + "fleet_" + std::to_string(K) + "_" + formulation +
                            "_" + solver + ".yaml";
   std::ofstream(file) << underact::fleet::scenario_yaml(K, formulation, solver);
-  return io::load_control_scenario(file);
+  return scenario::load_control_scenario(file);
 }
 
 // Inputs of the inverse-dynamics run (the controller fed its own desired state) over [0, T].
-std::vector<Eigen::VectorXd> inverse_run(io::ControlScenario s, bool reuse, double T) {
+std::vector<Eigen::VectorXd> inverse_run(scenario::ControlScenario s, bool reuse, double T) {
   s.controller.newton.reuse_jacobian = reuse;
-  auto c = io::make_solver(s, s.task, s.gains, s.dt);
+  auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
   c->initialise(0.0);
   std::vector<Eigen::VectorXd> u{c->u()};
   for (int k = 0; k < static_cast<int>(std::lround(T / s.dt)); ++k) {
@@ -528,7 +540,7 @@ TEST(SparseNewton, AssembledMatrixEqualsTheDenseNewtonMatrix) {
   // dense matrix has it. Random unknowns around the initial solution; the two assemblies add
   // the same terms in another order, so they agree to round-off.
   auto sparse_crane = [](DiscretisationKind kind, ServoConstraints servo) {
-    auto c = scenario("overhead_crane.yaml");
+    auto c = example_scenario("overhead_crane.yaml");
     c.controller.newton.linear_solver = LinearSolver::Sparse;
     c.controller.discretisation = Discretisation::of(kind);
     c.controller.servo_constraints = servo;
@@ -538,7 +550,7 @@ TEST(SparseNewton, AssembledMatrixEqualsTheDenseNewtonMatrix) {
        {fleet_scenario(3, "full", "sparse"),
         sparse_crane(DiscretisationKind::BackwardEuler, ServoConstraints::Position),
         sparse_crane(DiscretisationKind::Bdf2, ServoConstraints::MinimalExtension)}) {
-    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
     c->initialise(0.0);
     std::mt19937 rng(7);
     const int N = c->unknowns();
@@ -554,12 +566,12 @@ TEST(SparseNewton, AssembledMatrixEqualsTheDenseNewtonMatrix) {
 }
 
 TEST(SparseNewton, RejectedWhereItCannotWork) {
-  auto s = scenario("acroboter_planar.yaml");  // partitioned
+  auto s = example_scenario("acroboter_planar.yaml");  // partitioned
   s.controller.newton.linear_solver = LinearSolver::Sparse;
-  EXPECT_THROW(io::make_solver(s, s.task, s.gains, s.dt), Error);
+  EXPECT_THROW(scenario::make_controller(s, s.task, s.gains, s.dt), Error);
   s.controller.formulation = Formulation::Full;
   s.controller.newton.finite_difference_jacobian = true;
-  EXPECT_THROW(io::make_solver(s, s.task, s.gains, s.dt), Error);
+  EXPECT_THROW(scenario::make_controller(s, s.task, s.gains, s.dt), Error);
 }
 
 TEST(Fleet, UnitsAreIndependentAndSparseEqualsDense) {
@@ -603,10 +615,10 @@ TEST(InverseDynamics, RoundOffFloorIsAcceptedNotIteratedForever) {
   // the iteration bound, and the inputs stay those of the default tolerance to within the
   // default tolerance's own resolution of F_L (about 1e-6 N; 1e-5 N allowed).
   auto run = [](double step_tol, long& floor_steps) {
-    auto s = scenario("acroboter_planar.yaml");
+    auto s = example_scenario("acroboter_planar.yaml");
     s.controller.newton.step_tolerance = step_tol;
     s.loop.t_end = 0.5;
-    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
     c->initialise(0.0);
     Simulator plant(*s.plant_model, s.plant);
     plant.reset(c->q_desired() + s.initial_offset, c->v_desired(), 0.0, true);
@@ -646,7 +658,7 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
     for (const char* f : {"partitioned", "full"})
       for (const Variant& v : variants(f)) {
         SCOPED_TRACE(std::string(file) + " " + f + " " + v.name);
-        io::ControlScenario s = scenario(file);
+        scenario::ControlScenario s = example_scenario(file);
         s.controller.formulation = parse_name<Formulation>(f, "formulation");
         v.apply(s);
         Task rest = std::string(file) == "overhead_crane.yaml" && s.controller.formulation == Formulation::Partitioned
@@ -655,7 +667,7 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
         for (int k = 0; k < s.model->output_count(); ++k)
           rest.outputs[k] = constant(s.stability_outputs[k]);
         const Gains g = random_gains(s.model->n(), 4);
-        auto c = io::make_solver(s, rest, g, s.dt);
+        auto c = scenario::make_controller(s, rest, g, s.dt);
         Simulator plant(*s.plant_model, s.plant);
         const SampledLoop L =
             linearise_sampled_loop(*c, plant, s.dt, 0.0, 5e-9, LinearisationMethod::Differences);
@@ -675,7 +687,7 @@ TEST(InverseDynamics, SolversOwnTheirTaskAndGains) {
   // reference to the temporary gains (a segfault under ASan, garbage otherwise). The solvers
   // copy the task and the gains: built from temporaries, and with the caller's objects changed
   // or destroyed afterwards, they run exactly as a solver whose arguments stayed put.
-  const auto s = scenario("acroboter_planar.yaml");
+  const auto s = example_scenario("acroboter_planar.yaml");
   const Model& model = *s.model;
   Eigen::VectorXd P(4), D(4);
   P << 0.25, 10, 10, 10;

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "helpers.hpp"
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/core/error.hpp"
 #include "underact/design/gain_design.hpp"
@@ -34,12 +35,12 @@ void random_plant(unsigned seed, int n, int l, Eigen::MatrixXd& A, Eigen::Matrix
   B = test::random_vector(rng, n * l, 1.0).reshaped(n, l);
 }
 
-io::ControlScenario scenario(const char* file) {
-  return io::load_control_scenario(test::example(file));
+scenario::ControlScenario example_scenario(const char* file) {
+  return scenario::load_control_scenario(test::example(file));
 }
 
-double loop_radius(const io::ControlScenario& s, const Gains& g) {
-  auto c = io::make_solver(s, io::resting_task(s), g, s.dt);
+double loop_radius(const scenario::ControlScenario& s, const Gains& g) {
+  auto c = scenario::make_controller(s, scenario::resting_task(s), g, s.dt);
   Simulator plant(*s.model, s.plant);
   return analyse_stability(*c, plant, s.dt, s.t_start).spectral_radius;
 }
@@ -97,8 +98,8 @@ TEST(Lqr, PrescribedDegreeOfStabilityBoundsTheRadius) {
 // at rest applies du = A e + B e' exactly. Both formulations, planar and spatial.
 TEST(Lqr, StructuredGainRealisesTheStateFeedbackInTheWholeLoop) {
   for (const char* file : {"acroboter_planar.yaml", "acroboter_spatial_section6.yaml"}) {
-    const io::ControlScenario s = scenario(file);
-    const SampledLoop L = io::resting_plant_loop(s);
+    const scenario::ControlScenario s = example_scenario(file);
+    const SampledLoop L = scenario::resting_plant_loop(s);
     const LqrWeights w = s.design.lqr_weights(s.model->output_count(), s.model->l());
     Eigen::MatrixXd A, B;
     lqr_structure(L, s.model->output_matrix(), w, 0.99, A, B);
@@ -114,22 +115,18 @@ TEST(Lqr, StructuredGainRealisesTheStateFeedbackInTheWholeLoop) {
   }
 }
 
-// Issue 11's targets on the planar Section 6 scenario, with the LQR gains of the scenario's
+// The LQR's targets on the planar Section 6 scenario, with the LQR gains of the scenario's
 // design: section (x weighted as 1/(0.1 mm)^2, soft cable gains; bound 0.99): spectral radius
 // <= 0.990 and below the defaults' 0.9955; in the 12 s run from the 1 cm offset |x error| <= 1 mm
 // from t = 3 s on, through the move, every cable >= 5 N and |F_L| <= 10 N; and under the noise
 // and delay study (0.1 mm, 1 mm/s, one-sample delay, four seeds, the same for both gain sets)
 // the peak |F_L| at most half of the default gains'.
-TEST(Lqr, PlanarDesignMeetsIssue11Targets) {
-  const io::ControlScenario s = scenario("acroboter_planar.yaml");
+TEST(Lqr, PlanarDesignMeetsItsTargets) {
+  const scenario::ControlScenario s = example_scenario("acroboter_planar.yaml");
   ASSERT_EQ(s.design.method, GainMethod::Lqr);
   ASSERT_EQ(s.design.noise_runs, 4);
   ASSERT_EQ(s.design.delay_samples, 1);
-  const Task rest = io::resting_task(s);
-  const GainDesigner designer(
-      *s.model, [&s](const Task& t, const Gains& k) { return io::make_solver(s, t, k, s.dt); },
-      s.plant, rest, s.task, s.gain_configuration, s.gains, s.dt, s.t_start, s.loop,
-      s.initial_offset, s.design);
+  const GainDesigner designer = scenario::gain_designer(s);
   const auto [A0, B0] = designer.structure_of(s.gains);
   const GainFigures before = designer.figures(A0, B0, false);
   const GainDesign d = designer.design_lqr();

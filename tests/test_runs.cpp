@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "helpers.hpp"
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/control/controller.hpp"
 #include "underact/core/error.hpp"
 #include "underact/io/control_scenario.hpp"
@@ -16,8 +17,8 @@ using namespace underact;
 
 namespace {
 
-io::ControlScenario scenario(const char* name) {
-  return io::load_control_scenario(test::example(name));
+scenario::ControlScenario example_scenario(const char* name) {
+  return scenario::load_control_scenario(test::example(name));
 }
 
 // A sink that keeps everything, to recompute the statistics from the rows.
@@ -67,12 +68,12 @@ TEST(Api, TemporaryModelsAreRefusedAtCompileTime) {
 TEST(Api, ClosedLoopOwnsItsTask) {
   // The closed loop evaluates p(t) from its own copy of the task: built from a temporary copy
   // it runs as one built from the scenario's task.
-  const auto s = scenario("acroboter_planar.yaml");
+  const auto s = example_scenario("acroboter_planar.yaml");
   ClosedLoopSettings loop = s.loop;
   loop.t_end = 2.0;
   std::vector<double> ref, tmp;
   for (std::vector<double>* out : {&ref, &tmp}) {
-    auto c = io::make_solver(s, s.task, s.gains, s.dt);
+    auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
     Simulator plant(*s.plant_model, s.plant);
     start_closed_loop(*c, plant, s.t_start, s.initial_offset);
     ClosedLoop cl = out == &ref ? ClosedLoop(*c, plant, s.task, s.dt, loop)
@@ -87,7 +88,7 @@ TEST(Api, ClosedLoopOwnsItsTask) {
 }
 
 TEST(Api, FactoryBuildsTheFormulationAndDiscretisationAsked) {
-  const auto s = scenario("acroboter_planar.yaml");
+  const auto s = example_scenario("acroboter_planar.yaml");
   ControllerSettings c;
   auto p = make_controller(*s.model, s.task, s.gains, s.dt, c);
   EXPECT_NE(dynamic_cast<PartitionedInverseDynamics*>(p.get()), nullptr);
@@ -119,9 +120,9 @@ TEST(Runs, ClosedLoopStatisticsAreThoseOfItsRows) {
   // The summary of run_simulate recomputed from the rows it streamed: the constraint violation
   // after the first second, the least tension, each input's peak, each output's error over the
   // run and its last second.
-  const auto s = scenario("acroboter_planar.yaml");
+  const auto s = example_scenario("acroboter_planar.yaml");
   const Model& m = *s.model;
-  auto c = io::make_solver(s, s.task, s.gains, s.dt);
+  auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
   Simulator plant(*s.plant_model, s.plant);
   Rows rows;
   ClimberClosedForms ref(s.reference, s.task, m);
@@ -160,7 +161,7 @@ TEST(Runs, ClosedLoopStatisticsAreThoseOfItsRows) {
   EXPECT_LT(e1.maxCoeff(), e.maxCoeff());  // the last second is not the whole run
   EXPECT_GT(r.newton_iterations_median, 0.0);
   // without a sink: the same figures
-  auto c2 = io::make_solver(s, s.task, s.gains, s.dt);
+  auto c2 = scenario::make_controller(s, s.task, s.gains, s.dt);
   Simulator plant2(*s.plant_model, s.plant);
   const RunSummary q = run_simulate(*c2, plant2, s.t_start, s.initial_offset, s.loop);
   EXPECT_EQ(q.output_error_abs_max, r.output_error_abs_max);
@@ -168,8 +169,8 @@ TEST(Runs, ClosedLoopStatisticsAreThoseOfItsRows) {
 }
 
 TEST(Runs, FeedforwardClimberErrorIsThatOfItsRows) {
-  const auto s = scenario("acroboter_planar.yaml");
-  auto c = io::make_solver(s, s.task, zero_gains(*s.model), s.dt);
+  const auto s = example_scenario("acroboter_planar.yaml");
+  auto c = scenario::make_controller(s, s.task, zero_gains(*s.model), s.dt);
   Rows rows;
   ClimberClosedForms ref(s.reference, s.task, *s.model);
   const RunSummary r = run_inverse(*c, s.t_start, s.loop.t_end, {&ref, {}, &rows});
@@ -199,8 +200,8 @@ TEST(Runs, FeedforwardClimberErrorIsThatOfItsRows) {
 
 TEST(Runs, AFailedRunStopsWithItsReasonAndKeepsItsRows) {
   // The paper's printed gains: unstable, the run stops at 3.82 s (docs/control.md).
-  const auto s = scenario("acroboter_planar_paper_gains.yaml");
-  auto c = io::make_solver(s, s.task, s.gains, s.dt);
+  const auto s = example_scenario("acroboter_planar_paper_gains.yaml");
+  auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
   Simulator plant(*s.plant_model, s.plant);
   Rows rows;
   const RunSummary r =
@@ -214,7 +215,7 @@ TEST(Runs, AFailedRunStopsWithItsReasonAndKeepsItsRows) {
 }
 
 TEST(Runs, OpenLoopReportsASlackCableWithItsRow) {
-  const auto s = scenario("acroboter_planar.yaml");
+  const auto s = example_scenario("acroboter_planar.yaml");
   const Model& m = *s.model;
   InputSeries series;
   series.source = "u.csv";

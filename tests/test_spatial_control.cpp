@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "helpers.hpp"
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/studies/closed_form.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/studies/feedforward.hpp"
@@ -16,9 +17,9 @@ using namespace underact;
 
 namespace {
 
-io::ControlScenario section6(DiscretisationKind kind) {
-  io::ControlScenario s =
-      io::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
+scenario::ControlScenario section6(DiscretisationKind kind) {
+  scenario::ControlScenario s =
+      scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
   s.controller.discretisation = Discretisation::of(kind);
   s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
   return s;
@@ -30,10 +31,10 @@ struct Figures {
   double tension_min = 0.0;    // N, the least cable tension
 };
 
-Figures feedforward_figures(const io::ControlScenario& s, double dt) {
+Figures feedforward_figures(const scenario::ControlScenario& s, double dt) {
   const int n = s.model->n();
   const Gains zero{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
-  auto c = io::make_solver(s, s.task, zero, dt);
+  auto c = scenario::make_controller(s, s.task, zero, dt);
   const FeedforwardRun r = run_feedforward(*c, s.t_start, s.loop.t_end);
   EXPECT_EQ(r.status, Status::Ok) << "dt " << dt;
   const auto& R = s.reference;
@@ -61,7 +62,7 @@ Figures feedforward_figures(const io::ControlScenario& s, double dt) {
 // 2^order (measured: backward Euler 4.78 -> 2.35 mm, BDF2 110 -> 27.5 um).
 TEST(SpatialControl, FeedforwardClimberConvergesToTheSpatialClosedForm) {
   for (DiscretisationKind kind : {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2}) {
-    const io::ControlScenario s = section6(kind);
+    const scenario::ControlScenario s = section6(kind);
     const Figures a = feedforward_figures(s, 0.01), b = feedforward_figures(s, 0.005);
     const double order = std::log2(a.climber_error / b.climber_error);
     const int expected = s.controller.discretisation.order();
@@ -87,14 +88,14 @@ TEST(SpatialControl, FeedforwardClimberConvergesToTheSpatialClosedForm) {
 TEST(SpatialControl, Section6ClosedLoopWithDesignedGains) {
   double climber[2];
   for (int run = 0; run < 2; ++run) {
-    io::ControlScenario s =
-        io::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
-    ASSERT_TRUE(s.gains_designed);
+    scenario::ControlScenario s =
+        scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
+    ASSERT_EQ(s.gains_source, io::GainsSource::Lqr);
     if (run == 1) {
       s.dt = 0.005;  // the same PD gains (N/m, N s/m), designed for 10 ms, sampled twice as fast
     }
     const Model& m = *s.model;
-    auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
+    auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
     Simulator plant(*s.plant_model, s.plant);
     start_closed_loop(*ctrl, plant, s.t_start, s.initial_offset);
     const auto& R = s.reference;
@@ -161,11 +162,11 @@ TEST(SpatialControl, ClimberClosedFormTrajectoryCarriesTwoExactDerivatives) {
 // within 1 mm of the slanted rectangle (the paper's open-loop experiment: 60 mm), every cable
 // pulls, and the fans stay far inside their limits, checked at every step.
 TEST(SpatialControl, RectangleWithFansStaysWithinAMillimetre) {
-  const io::ControlScenario s =
-      io::load_control_scenario(test::example("acroboter_spatial_rectangle.yaml"));
+  const scenario::ControlScenario s =
+      scenario::load_control_scenario(test::example("acroboter_spatial_rectangle.yaml"));
   ASSERT_EQ(s.input_limits.size(), 3u);
   const Model& m = *s.model;
-  auto ctrl = io::make_solver(s, s.task, s.gains, s.dt);
+  auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
   Simulator plant(*s.plant_model, s.plant);
   start_closed_loop(*ctrl, plant, s.t_start, s.initial_offset);
   InputLimitMonitor limits(s.input_limits);

@@ -13,6 +13,7 @@
 #include <iostream>
 #include <string>
 
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/core/error.hpp"
 #include "underact/studies/feedforward.hpp"
 #include "underact/io/scenario.hpp"
@@ -22,19 +23,19 @@ using namespace underact;
 
 namespace {
 
-const char* servo_name(const io::ControlScenario& s) {
+const char* servo_name(const scenario::ControlScenario& s) {
   if (s.controller.formulation != Formulation::Full) return "task";
   return name_of(s.controller.servo());
 }
 
-FeedforwardRun feedforward(const io::ControlScenario& s, double dt) {
+FeedforwardRun feedforward(const scenario::ControlScenario& s, double dt) {
   const int n = s.model->n();
   const Gains zero{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
-  auto c = io::make_solver(s, s.task, zero, dt);
+  auto c = scenario::make_controller(s, s.task, zero, dt);
   return run_feedforward(*c, s.t_start, s.loop.t_end);
 }
 
-void row(const io::ControlScenario& s, const char* what, double dt, double err, double rough,
+void row(const scenario::ControlScenario& s, const char* what, double dt, double err, double rough,
          const FeedforwardRun& r) {
   std::printf("%s,%s,%s,%s,%.6g,%.6e,%.6e,%.3e,%s\n", what, name_of(s.controller.formulation),
               s.controller.discretisation.name(), servo_name(s), dt, err, rough, r.max_condition,
@@ -58,12 +59,12 @@ int main(int argc, char** argv) {
     const DiscretisationKind kinds[] = {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2,
                                         DiscretisationKind::Bdf3};
     {
-      const io::ControlScenario base = io::load_control_scenario(dir + "/acroboter_planar.yaml");
+      const scenario::ControlScenario base = scenario::load_control_scenario(dir + "/acroboter_planar.yaml");
       const auto& R = base.reference;
       for (const char* formulation : {"partitioned", "full"})
         for (DiscretisationKind kind : kinds)
           for (double dt : {0.04, 0.02, 0.01, 0.005, 0.0025, 0.00125, 0.001}) {
-            io::ControlScenario s = base;
+            scenario::ControlScenario s = base;
             s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
             s.controller.discretisation = Discretisation::of(kind);
             s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
@@ -84,15 +85,15 @@ int main(int argc, char** argv) {
     for (size_t at; (at = c4.find("shape: c6")) != std::string::npos;)
       c4.replace(at, 9, "shape: c4");
     for (const char* what : {"crane", "crane_c4"}) {
-      const io::ControlScenario base = std::string(what) == "crane"
-                                           ? io::load_control_scenario(crane)
-                                           : io::load_control_scenario_text(c4, crane);
+      const scenario::ControlScenario base = std::string(what) == "crane"
+                                           ? scenario::load_control_scenario(crane)
+                                           : scenario::load_control_scenario_text(c4, crane);
       const int x = 0, z = 1;  // the outputs x_load, z_load
       for (DiscretisationKind kind : kinds)
         for (ServoConstraints servo :
              {ServoConstraints::Position, ServoConstraints::MinimalExtension})
           for (double dt : {0.01, 0.005, 0.0025, 0.00125, 0.001}) {
-            io::ControlScenario s = base;
+            scenario::ControlScenario s = base;
             s.controller.discretisation = Discretisation::of(kind);
             s.controller.servo_constraints = servo;
             if (progress)

@@ -70,6 +70,17 @@ void add_record(nlohmann::json& j, const underact::Record& r) {
         x = json::array();
         for (double v : e.values) x.push_back(number(v));
         break;
+      case Kind::Integers:
+        x = e.counts;
+        break;
+      case Kind::Rows:
+        x = json::array();
+        for (const auto& row : e.rows) {
+          json r = json::array();
+          for (double v : row) r.push_back(number(v));
+          x.push_back(r);
+        }
+        break;
       case Kind::Nested:
         x = json::object();
         add_record(x, e.records.front());

@@ -15,7 +15,8 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "underact/design/gain_design.hpp"
-#include "underact/io/control_scenario.hpp"
+#include "underact/io/gains_file.hpp"
+#include "underact/scenario/control_scenario.hpp"
 #include "underact/io/locate.hpp"
 #include "underact/io/text_file.hpp"
 #include "underact/control/stability.hpp"
@@ -25,17 +26,6 @@ using namespace underact;
 using nlohmann::json;
 
 namespace {
-
-std::string matrix_yaml(const Eigen::MatrixXd& M) {
-  std::ostringstream o;
-  o.precision(10);
-  for (Eigen::Index i = 0; i < M.rows(); ++i) {
-    o << "  - [";
-    for (Eigen::Index j = 0; j < M.cols(); ++j) o << (j ? ", " : "") << M(i, j);
-    o << "]\n";
-  }
-  return o.str();
-}
 
 std::string per_input(const Eigen::VectorXd& v, const std::vector<std::string>& names, int prec) {
   std::ostringstream o;
@@ -86,84 +76,33 @@ void print_figures(const GainFigures& a, const GainFigures& b, const Model& m, d
   if (!b.run_failure.empty()) std::printf("  designed gains: %s\n", b.run_failure.c_str());
 }
 
-// W_u as the design uses it (the default: 1/(1 N)^2 for each input)
-Eigen::VectorXd designer_input_weights(const io::ControlScenario& s) {
-  if (s.design.method == GainMethod::Lqr)
-    return s.design.lqr_weights(s.model->output_count(), s.model->l()).inputs;
-  return s.design.run_input_weights(s.model->l());
-}
-
-json figures_json(const GainFigures& f, const Model& m) {
-  json j;
-  j["spectral_radius"] = f.spectral_radius;
-  j["decay_rate"] = f.decay_rate;
-  j["dominant_mode"] = f.dominant_mode;
-  j["gain_margin"] = {f.gain_margin_low, f.gain_margin_high};
-  j["delay_margin"] = f.delay_margin;
-  j["run_cost"] = f.run_cost;
-  j["noise_cost"] = f.noise_cost;
-  j["run_failure"] = f.run_failure;
-  for (int k = 0; k < m.output_count() && k < f.output_error_peak.size(); ++k)
-    j["output_error_peak"][m.outputs()[k].name] = f.output_error_peak[k];
-  for (int k = 0; k < m.l(); ++k) {
-    const std::string& u = m.input_names()[k];
-    if (k < f.input_min.size()) j["input_range"][u] = {f.input_min[k], f.input_max[k]};
-    if (k < f.noisy_input_peak.size()) j["noisy_input_peak"][u] = f.noisy_input_peak[k];
-    if (k < f.noisy_input_rms.size()) j["noisy_input_rms"][u] = f.noisy_input_rms[k];
-    if (k < f.input_noise_std.size()) j["rest_input_noise_std"][u] = f.input_noise_std[k];
-  }
-  return j;
-}
-
 }  // namespace
 
-int cmd_design_gains(const std::string& scenario, const std::string& out_file,
+int cmd_design_gains(const std::string& file, const std::string& out_file,
                      const DesignOverrides& over) {
   try {
-    io::ControlScenario s = io::load_control_scenario(scenario);
-    if (over.noise_weight >= 0.0) s.design.noise_weight = over.noise_weight;
-    if (over.spectral_radius > 0.0) s.design.spectral_radius = over.spectral_radius;
-    if (over.iterations > 0) s.design.iterations = over.iterations;
-    if (!over.method.empty())
-      s.design.method = parse_name<GainMethod>(over.method, "--method");
-    else if (!over.start.empty())
-      s.design.method = GainMethod::Runs;  // a start is where the runs' minimisation begins
-    if (over.input_weight > 0.0) {
-      const Eigen::VectorXd w = Eigen::VectorXd::Constant(s.model->l(), over.input_weight);
-      (s.design.method == GainMethod::Lqr ? s.design.lqr_input_weights : s.design.input_weights) =
-          w;
-    }
+    scenario::DesignOptions o;
+    if (!over.method.empty()) o.method = parse_name<GainMethod>(over.method, "--method");
+    if (over.input_weight > 0.0) o.input_weight = over.input_weight;
+    if (over.noise_weight >= 0.0) o.noise_weight = over.noise_weight;
+    if (over.spectral_radius > 0.0) o.spectral_radius = over.spectral_radius;
+    if (over.iterations > 0) o.iterations = over.iterations;
+    o.robust = over.robust;
+    o.start = !over.start.empty();
+    const scenario::ControlScenario s =
+        scenario::with_options(scenario::load_control_scenario(file), o);
     const bool lqr = s.design.method == GainMethod::Lqr;
-    if (lqr && !over.start.empty())
-      throw Error("a start applies to --method runs (the LQR needs none)", "--start");
-    if (over.robust) {
-      if (s.sweep.parameters.empty())
-        throw Error(
-            "the robust design draws its plants from the sweep: section's parameters, "
-            "which has none",
-            "--robust");
-      s.design.robust = true;
-    }
     const Model& model = *s.model;
     Gains start;  // read first: a bad file fails before any work
     if (!over.start.empty()) start = io::load_gains_file(over.start, model.n());
-    const Task rest = io::resting_task(s);
-    // the design's plant is the controller's model: the design knows no other
-    // the robust design's noisy runs: plants of the sweep's first draws
-    std::vector<std::shared_ptr<const Model>> plants;
     std::string family;
     if (s.design.robust && s.design.noise_runs > 0) {
       SweepSettings w = s.sweep;
       w.runs = s.design.noise_runs;
-      for (const SweepSample& x : sample_sweep(w))
-        plants.push_back(io::plant_model_with(s, x.factors));
       family =
           ", plants of the sweep's draws (parameter errors " + describe_parameter_errors(w) + ")";
     }
-    GainDesigner designer(
-        model, [&](const Task& t, const Gains& g) { return io::make_solver(s, t, g, s.dt); },
-        s.plant, rest, s.task, s.gain_configuration, s.gains, s.dt, s.t_start, s.loop,
-        s.initial_offset, s.design, plants);
+    const GainDesigner designer = scenario::gain_designer(s);
     const auto [A0, B0] = designer.structure_of(s.gains);
     const bool tty = isatty(2);
     if (tty) std::fprintf(stderr, "  evaluating the scenario's gains ...");
@@ -194,7 +133,7 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
           "  method lqr: the LQR of the sampled plant at rest, outputs weighted by W_y (rates "
           "W_y x %g s^2), inputs by W_u (%s), every mode inside %g\n",
           s.design.rate_time * s.design.rate_time,
-          per_input(designer_input_weights(s), model.input_names(), 3).c_str(),
+          per_input(scenario::design_input_weights(s), model.input_names(), 3).c_str(),
           s.design.spectral_radius);
     else
       std::printf(
@@ -205,42 +144,25 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
     print_figures(before, d.figures, model, s.design.settle_time);
     std::printf("  %d gains evaluated in %.1f s on %d threads\n", d.evaluations, secs,
                 designer.threads());
-    std::ostringstream y;
-    y << "# PD gains designed by `underact design-gains " << scenario << "`:\n"
-      << "# spectral radius " << d.figures.spectral_radius << " (scenario's "
-      << before.spectral_radius << "), slowest decay " << d.figures.decay_rate << " 1/s,\n"
-      << "# gain margin x" << d.figures.gain_margin_low << " .. x" << d.figures.gain_margin_high
-      << ", delay margin " << d.figures.delay_margin << " samples.\n"
-      << "# Use it in a scenario as  controller: {gains: {file: <this file>}}  (K_P, K_D: n x n,\n"
-      << "# N/m and N s/m in the coordinates' order; A, B: l x n with K_P = H0 A, K_D = H0 B).\n"
-      << "K_P:\n"
-      << matrix_yaml(d.gains.K_P) << "K_D:\n"
-      << matrix_yaml(d.gains.K_D) << "A:\n"
-      << matrix_yaml(d.A) << "B:\n"
-      << matrix_yaml(d.B);
+    std::ostringstream comment;
+    comment << "PD gains designed by `underact design-gains " << file << "`:\n"
+            << "spectral radius " << d.figures.spectral_radius << " (scenario's "
+            << before.spectral_radius << "), slowest decay " << d.figures.decay_rate << " 1/s,\n"
+            << "gain margin x" << d.figures.gain_margin_low << " .. x" << d.figures.gain_margin_high
+            << ", delay margin " << d.figures.delay_margin << " samples.\n"
+            << "Use it in a scenario as  controller: {gains: {file: <this file>}}  (K_P, K_D: n x "
+               "n,\n"
+            << "N/m and N s/m in the coordinates' order; A, B: l x n with K_P = H0 A, K_D = H0 B).";
+    const std::string text = io::gains_file_text(d.gains, d.A, d.B, comment.str());
     if (out_file.empty()) {
-      std::cout << y.str();
+      std::cout << text;
     } else {
       if (const auto dir = fs::path(out_file).parent_path(); !dir.empty())
         io::make_output_directory(dir.string());
-      io::write_text_file(out_file, y.str());
+      io::write_text_file(out_file, text);
       std::cout << "wrote " << out_file << "\n";
       json j;
-      j["scenario"] = s.name;
-      j["settings"] = {{"method", name_of(s.design.method)},
-                       {"input_weight_first", designer_input_weights(s)[0]},
-                       {"spectral_radius", s.design.spectral_radius},
-                       {"noise_weight", s.design.noise_weight},
-                       {"noise_runs", s.design.noise_runs},
-                       {"position_noise", s.design.position_noise},
-                       {"velocity_noise", s.design.velocity_noise},
-                       {"delay_samples", s.design.delay_samples},
-                       {"robust", s.design.robust}};
-      j["scenario_gains"] = figures_json(before, model);
-      j["designed"] = figures_json(d.figures, model);
-      j["evaluations"] = d.evaluations;
-      j["seconds"] = secs;
-      j["units"] = "SI: m, N, 1/s; output error peaks from t_start + settle_time";
+      cli::add_record(j, scenario::design_record(s, before, d, secs));
       cli::write_json(fs::path(out_file).replace_extension(".json").string(), j);
     }
     // exit 1 when the designed loop is unstable or one of its runs failed (the file is written)
@@ -249,6 +171,6 @@ int cmd_design_gains(const std::string& scenario, const std::string& out_file,
   } catch (const io::OutputError&) {
     throw;
   } catch (const Error& e) {
-    throw io::locate_in_file(e, scenario);
+    throw io::locate_in_file(e, file);
   }
 }

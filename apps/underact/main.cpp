@@ -155,11 +155,7 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
   const underact::RunSummary r = underact::run_open_loop(sim, series, {{}, {}, &rows});
   const bool ok = r.status == underact::Status::Ok;
   nlohmann::json j;
-  j["status"] = ok ? "ok" : underact::name_of(r.status);
-  if (!ok) j["reason"] = r.reason;
-  j["model"] = model.name();
-  j["integrator"] = o.integrator;
-  cli::add_record(j, underact::run_figures(r, model));
+  cli::add_record(j, underact::open_loop_record(r, model, s));
   cli::write_json((fs::path(o.out_dir) / "summary.json").string(), j);
   std::cout << "wrote " << rows.path() << " (" << rows.rows() << " rows)\n"
             << "  t_end = " << r.t_end << " s, max |phi| = " << r.constraint_violation_max << "\n";

@@ -1,23 +1,23 @@
-// Scenarios, controllers and plants to step from Python, and the runs of the tool: inverse,
-// simulate, simulate_open, stability, closed_form, and one sweep draw at a time.
+// Scenarios, controllers and plants to step from Python, and the studies of the tool through the
+// scenario layer (inverse, simulate, simulate_open, stability, closed_form, design_gains, sweep):
+// the figures are the library's records, as the CLI writes them.
+#include <cmath>
+#include <map>
+
 #include "bindings.hpp"
-#include "underact/studies/closed_form_table.hpp"
 #include "underact/control/controller.hpp"
 #include "underact/core/error.hpp"
 #include "underact/io/closed_form_scenario.hpp"
-#include "underact/io/control_scenario.hpp"
-#include "underact/design/sweep.hpp"
+#include "underact/io/gains_file.hpp"
+#include "underact/scenario/closed_form_study.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 namespace underact::python {
 
 namespace {
 
-using Scenario = io::ControlScenario;
+using Scenario = scenario::ControlScenario;
 using ScenarioPtr = std::shared_ptr<Scenario>;
-
-std::shared_ptr<Model> mutable_model(const std::shared_ptr<const Model>& m) {
-  return std::const_pointer_cast<Model>(m);
-}
 
 // A controller with what it refers to: the scenario keeps its model alive.
 struct Controller {
@@ -27,90 +27,63 @@ struct Controller {
 
 // A plant: the simulator with its model.
 struct Plant {
-  std::shared_ptr<const Model> model;
+  SharedModel model;
   std::unique_ptr<Simulator> sim;
 };
 
-Plant make_plant(std::shared_ptr<const Model> model, const SimulatorSettings& s) {
+Plant make_plant(SharedModel model, const SimulatorSettings& s) {
   Plant p{std::move(model), nullptr};
   p.sim = std::make_unique<Simulator>(*p.model, s);
   return p;
 }
 
 SimulatorSettings plant_settings(const std::string& integrator, int substeps, double alpha,
-                                 double beta) {
+                                 double beta, double rtol, double atol) {
   SimulatorSettings s;
   s.integrator = parse_name<Integrator>(integrator, "integrator");
   s.substeps = substeps;
   s.alpha = alpha;
   s.beta = beta;
+  s.rtol = rtol;
+  s.atol = atol;
+  s.validate();
   return s;
 }
 
-// The summary: what the scenario was, and the run's figures under the keys of the CLI's
-// summary.json (run_figures).
-py::dict summary(const Scenario* s, const Model& model, const RunSummary& r) {
-  py::dict d;
-  d["status"] = r.status == Status::Ok ? std::string("ok") : r.reason;
-  d["status_code"] = name_of(r.status);
-  if (s) {
-    d["scenario"] = s->name;
-    d["formulation"] = name_of(s->controller.formulation);
-    d["discretisation"] = s->controller.discretisation.name();
-  }
-  for (const auto& [key, value] : to_dict(run_figures(r, model))) d[key] = value;
-  return d;
-}
-
-py::dict result(TableSink& rows, py::dict s) {
+py::dict result(TableSink& rows, const Record& summary) {
   py::dict d;
   d["table"] = rows.to_python();
-  d["summary"] = s;
+  d["summary"] = to_dict(summary);
   return d;
 }
 
-py::dict inverse(const ScenarioPtr& s, std::optional<double> dt_in,
-                 std::optional<double> t_end_in) {
-  const double dt = dt_in.value_or(s->dt);
-  const double t_end = t_end_in.value_or(s->loop.t_end);
-  if (!(std::isfinite(dt) && dt > 0.0)) throw Error("must be a positive number of seconds", "dt");
-  if (!(std::isfinite(t_end) && t_end > s->t_start))
-    throw Error("must be a finite time after the scenario's t_start", "t_end");
-  auto ctrl = io::make_solver(*s, s->task, zero_gains(*s->model), dt);
-  std::optional<ClimberClosedForms> ref;
-  if (s->reference.enabled) ref.emplace(s->reference, s->task, *s->model);
+py::dict inverse(const ScenarioPtr& s, std::optional<double> dt, std::optional<double> t_end) {
+  scenario::InverseOptions o;
+  o.dt = dt;
+  o.t_end = t_end;
+  const Scenario sc = scenario::with_options(*s, o);
   TableSink rows;
   RunSummary r;
   {
     py::gil_scoped_release free;
-    r = run_inverse(*ctrl, s->t_start, t_end, {ref ? &*ref : nullptr, s->input_limits, &rows});
+    r = scenario::run_inverse(sc, &rows).summary;
   }
-  py::dict d = summary(s.get(), *s->model, r);
-  d["dt"] = dt;
-  return result(rows, d);
+  return result(rows, scenario::run_record(sc, r));
 }
 
 py::dict simulate(const ScenarioPtr& s) {
-  auto ctrl = io::make_solver(*s, s->task, s->gains, s->dt);
-  Simulator plant(*s->plant_model, s->plant);
-  std::optional<ClimberClosedForms> ref;
-  if (s->reference.enabled) ref.emplace(s->reference, s->task, *s->model);
   TableSink rows;
   RunSummary r;
   {
     py::gil_scoped_release free;
-    r = run_simulate(*ctrl, plant, s->t_start, s->initial_offset, s->loop,
-                     {ref ? &*ref : nullptr, s->input_limits, &rows});
+    r = scenario::run_simulate(*s, &rows).summary;
   }
-  py::dict d = summary(s.get(), *s->model, r);
-  d["dt"] = s->dt;
-  return result(rows, d);
+  return result(rows, scenario::run_record(*s, r));
 }
 
-py::dict simulate_open(const std::shared_ptr<Model>& model, const std::vector<double>& t,
+py::dict simulate_open(const SharedModel& model, const std::vector<double>& t,
                        const Eigen::MatrixXd& u, std::optional<Eigen::VectorXd> q0,
-                       std::optional<Eigen::VectorXd> v0, const std::string& integrator,
-                       int substeps) {
+                       std::optional<Eigen::VectorXd> v0, const SimulatorSettings& settings) {
   if (t.size() < 2) throw Error("needs at least two sample times", "t");
   if (u.rows() != Eigen::Index(t.size()) || u.cols() != model->l())
     throw Error("must have one row per sample time and one column per input (" +
@@ -119,69 +92,49 @@ py::dict simulate_open(const std::shared_ptr<Model>& model, const std::vector<do
   for (size_t k = 0; k + 1 < t.size(); ++k)
     if (!(t[k + 1] > t[k]) || !std::isfinite(t[k + 1]))
       throw Error("sample times must be finite and increasing", "t");
-  Simulator sim(*model, plant_settings(integrator, substeps, 10.0, 10.0));
+  Simulator sim(*model, settings);
   sim.reset(q0.value_or(model->initial_positions()), v0.value_or(model->initial_velocities()),
             t.front(), true);
   TableSink rows;
   RunSummary r;
   {
     py::gil_scoped_release free;
-    r = run_open_loop(sim, {t, u, "u"}, {{}, {}, &rows});
+    r = run_open_loop(sim, {t, u, "u"}, {nullptr, {}, &rows});
   }
-  py::dict d = summary(nullptr, *model, r);
-  d["model"] = model->name();
-  return result(rows, d);
+  return result(rows, open_loop_record(r, *model, settings));
 }
 
-py::dict stability(const ScenarioPtr& s) {
-  const StabilityResult r = io::scenario_stability(*s);
-  py::dict d;
-  d["scenario"] = s->name;
-  d["dt"] = s->dt;
-  d["spectral_radius"] = r.spectral_radius;
-  d["stable"] = r.spectral_radius < 1.0;
-  d["dominant_growth_rate"] = r.growth_rate;
-  d["dominant_frequency"] = r.frequency;
-  d["eigenvalues"] = Eigen::VectorXcd(r.eigenvalues);
-  py::list mode;
-  for (const auto& c : r.dominant_mode) {
-    py::dict e;
-    e["coordinate"] = c.coordinate;
-    e["magnitude"] = c.magnitude;
-    e["phase_deg"] = c.phase_deg;
-    mode.append(e);
-  }
-  d["dominant_mode"] = mode;
-  return d;
-}
-
-py::list closed_form(const std::string& path) {
-  const io::ClosedFormScenario s = io::load_closed_form_scenario(path);
-  py::list out;
-  for (size_t i = 0; i < s.paths.size(); ++i) {
-    TableSink rows;
-    const ClosedFormTable r =
-        closed_form_table(s.paths[i], {s.m_su, s.m_cc, s.g, s.t_start, s.t_end, s.dt}, &rows);
+// The tables of a closed-form study kept in memory, by name.
+class TableSinks final : public scenario::StudyTables {
+ public:
+  RowSink* open(const std::string& name, bool) override { return &tables_[name]; }
+  py::dict to_python() {
     py::dict d;
-    d["shape"] = s.shapes[i];
-    d["status"] = r.ok ? std::string("ok") : r.reason;
-    d["single_vs_double_x_cu_abs_max"] = r.single_vs_double_x_cu_abs_max;
-    d["single_vs_double_y_cu_abs_max"] = r.single_vs_double_y_cu_abs_max;
-    d["single_F_c_min"] = r.single_F_c_min;
-    d["double_F_c1_min"] = r.double_F_c1_min;
-    d["double_F_c2_min"] = r.double_F_c2_min;
-    d["corners"] = r.corners;
-    d["double_climber_velocity_jump_max"] = r.double_climber_velocity_jump_max;
-    d["double_climber_acceleration_jump_max"] = r.double_climber_acceleration_jump_max;
-    out.append(result(rows, d));
+    for (auto& [name, t] : tables_) d[py::str(name)] = t.to_python();
+    return d;
   }
-  return out;
+
+ private:
+  std::map<std::string, TableSink> tables_;
+};
+
+py::dict closed_form(const std::string& path) {
+  const io::ClosedFormScenario s = io::load_closed_form_scenario(path);
+  TableSinks tables;
+  scenario::ClosedFormStudy study;
+  {
+    py::gil_scoped_release free;
+    study = scenario::run_closed_form_study(s, tables);
+  }
+  py::dict d;
+  d["summary"] = to_dict(study.summary);
+  d["tables"] = tables.to_python();
+  return d;
 }
 
 py::list sweep_samples(const ScenarioPtr& s, std::optional<int> runs) {
   SweepSettings w = s->sweep;
   if (runs) w.runs = *runs;
-  w.validate();
   py::list out;
   for (const SweepSample& x : sample_sweep(w)) {
     py::dict d;
@@ -193,21 +146,25 @@ py::list sweep_samples(const ScenarioPtr& s, std::optional<int> runs) {
   return out;
 }
 
+Gains gains_or_scenario(const Scenario& s, const std::optional<Eigen::MatrixXd>& K_P,
+                        const std::optional<Eigen::MatrixXd>& K_D) {
+  Gains g = s.gains;
+  if (K_P) g.K_P = *K_P;
+  if (K_D) g.K_D = *K_D;
+  return g;
+}
+
 py::dict sweep_run(const ScenarioPtr& s, const std::vector<double>& factors, unsigned noise_seed,
                    int delay, std::optional<Eigen::MatrixXd> K_P,
                    std::optional<Eigen::MatrixXd> K_D) {
-  SweepSettings w = s->sweep;
-  w.threads = 1;
-  if (factors.size() != w.parameters.size())
-    throw Error("one factor per sweep parameter (" + std::to_string(w.parameters.size()) + ")",
-                "factors");
-  Gains g = s->gains;
-  if (K_P) g.K_P = *K_P;
-  if (K_D) g.K_D = *K_D;
-  const Scenario& sc = *s;
-  Sweep sweep([&](const std::vector<double>& f) { return io::plant_model_with(sc, f); },
-              [&](const Task& t, const Gains& k) { return io::make_solver(sc, t, k, sc.dt); },
-              sc.plant, sc.task, sc.dt, sc.t_start, sc.loop, sc.initial_offset, w);
+  Scenario sc = *s;
+  sc.sweep.threads = 1;
+  if (factors.size() != sc.sweep.parameters.size())
+    throw Error(
+        "one factor per sweep parameter (" + std::to_string(sc.sweep.parameters.size()) + ")",
+        "factors");
+  const Sweep sweep = scenario::sweep(sc);
+  const Gains g = gains_or_scenario(sc, K_P, K_D);
   std::vector<SweepRun> runs;
   {
     py::gil_scoped_release free;
@@ -225,16 +182,83 @@ py::dict sweep_run(const ScenarioPtr& s, const std::vector<double>& factors, uns
   return d;
 }
 
+// `underact sweep`: the scenario's gains and any others (label -> (K_P, K_D)) on the same draws.
+py::dict sweep(const ScenarioPtr& s, std::optional<int> runs, std::optional<int> threads,
+               const std::map<std::string, std::pair<Eigen::MatrixXd, Eigen::MatrixXd>>& others) {
+  Scenario sc = *s;
+  if (runs) sc.sweep.runs = *runs;
+  if (threads) sc.sweep.threads = *threads;
+  const Sweep sw = scenario::sweep(sc);
+  std::vector<scenario::SweepGains> sets{{"scenario", sc.gains, {}, {}}};
+  for (const auto& [label, k] : others) sets.push_back({label, {k.first, k.second}, {}, {}});
+  const std::vector<SweepSample> samples = sample_sweep(sc.sweep);
+  py::dict tables;
+  {
+    py::gil_scoped_release free;
+    for (auto& g : sets) {
+      g.runs = sw.run(g.gains, samples);
+      g.statistics = sweep_statistics(g.runs);
+    }
+  }
+  for (auto& g : sets) {
+    TableSink t;
+    sweep_table(sc.sweep, samples, g.runs, *sc.model, t);
+    tables[py::str(g.label)] = t.to_python();
+  }
+  py::dict d;
+  d["summary"] = to_dict(scenario::sweep_summary(sc, sets));
+  d["tables"] = tables;
+  return d;
+}
+
+// `underact design-gains`: the design of the scenario's design: section with the options.
+py::dict design_gains(const ScenarioPtr& s, std::optional<std::string> method,
+                      std::optional<double> input_weight, std::optional<double> noise_weight,
+                      std::optional<double> spectral_radius, std::optional<int> iterations,
+                      bool robust, std::optional<Eigen::MatrixXd> start_K_P,
+                      std::optional<Eigen::MatrixXd> start_K_D) {
+  scenario::DesignOptions o;
+  if (method) o.method = parse_name<GainMethod>(*method, "method");
+  o.input_weight = input_weight;
+  o.noise_weight = noise_weight;
+  o.spectral_radius = spectral_radius;
+  o.iterations = iterations;
+  o.robust = robust;
+  o.start = start_K_P.has_value() || start_K_D.has_value();
+  const Scenario sc = scenario::with_options(*s, o);
+  const Gains start = gains_or_scenario(sc, start_K_P, start_K_D);
+  py::dict d;
+  {
+    py::gil_scoped_release free;
+    const GainDesigner designer = scenario::gain_designer(sc);
+    const auto [A0, B0] = designer.structure_of(sc.gains);
+    const GainFigures before = designer.figures(A0, B0, true);
+    const auto [As, Bs] = designer.structure_of(start);
+    const GainDesign g =
+        sc.design.method == GainMethod::Lqr ? designer.design_lqr() : designer.design(As, Bs);
+    py::gil_scoped_acquire hold;
+    d["K_P"] = g.gains.K_P;
+    d["K_D"] = g.gains.K_D;
+    d["A"] = g.A;
+    d["B"] = g.B;
+    d["report"] = to_dict(scenario::design_record(sc, before, g, NAN));
+    d["file_text"] = io::gains_file_text(g.gains, g.A, g.B, "PD gains designed from Python");
+  }
+  return d;
+}
+
 }  // namespace
 
 void bind_control(py::module_& m) {
+  py::class_<ControllerState>(m, "ControllerState",
+                              "A controller's state between steps: restore() goes on from it");
   py::class_<Scenario, ScenarioPtr>(m, "Scenario",
                                     "A control scenario: model, task, controller, plant, run")
       .def_readonly("name", &Scenario::name)
       .def_readonly("file", &Scenario::file)
-      .def_property_readonly("model", [](const Scenario& s) { return mutable_model(s.model); })
+      .def_property_readonly("model", [](const Scenario& s) { return SharedModel{s.model}; })
       .def_property_readonly("plant_model",
-                             [](const Scenario& s) { return mutable_model(s.plant_model); })
+                             [](const Scenario& s) { return SharedModel{s.plant_model}; })
       .def_property_readonly("formulation",
                              [](const Scenario& s) { return name_of(s.controller.formulation); })
       .def_property(
@@ -251,20 +275,31 @@ void bind_control(py::module_& m) {
           [](Scenario& s, double t) { s.loop.t_end = t; }, "end of the run, s")
       .def_property_readonly("K_P", [](const Scenario& s) { return s.gains.K_P; })
       .def_property_readonly("K_D", [](const Scenario& s) { return s.gains.K_D; })
-      .def_readonly("gains_designed", &Scenario::gains_designed)
+      .def_property_readonly(
+          "gains_designed",
+          [](const Scenario& s) { return s.gains_source == io::GainsSource::Lqr; })
       .def_readonly("initial_offset", &Scenario::initial_offset)
+      .def_property_readonly(
+          "parameters",
+          [](const Scenario& s) {
+            py::dict d;
+            for (const auto& [name, v] : s.plant_family.parameters()) d[py::str(name)] = v;
+            return d;
+          },
+          "The plant model's parameters and their nominal values (a sweep varies them)")
       .def(
           "controller",
           [](const ScenarioPtr& s, bool feedforward) {
             Controller c{s, nullptr};
-            c.solver =
-                io::make_solver(*s, s->task, feedforward ? zero_gains(*s->model) : s->gains, s->dt);
+            c.solver = scenario::make_controller(
+                *s, s->task, feedforward ? zero_gains(*s->model) : s->gains, s->dt);
             return c;
           },
           py::arg("feedforward") = false,
           "The scenario's controller (its gains, or zero gains with feedforward=True)")
       .def(
-          "plant", [](const ScenarioPtr& s) { return make_plant(s->plant_model, s->plant); },
+          "plant",
+          [](const ScenarioPtr& s) { return make_plant(SharedModel{s->plant_model}, s->plant); },
           "The scenario's plant (its own model and integrator settings)")
       .def("__repr__", [](const Scenario& s) {
         return "<underact.Scenario '" + s.name + "' " + name_of(s.controller.formulation) +
@@ -274,13 +309,13 @@ void bind_control(py::module_& m) {
   m.def(
       "load_scenario",
       [](const std::string& path) {
-        return std::make_shared<Scenario>(io::load_control_scenario(path));
+        return std::make_shared<Scenario>(scenario::load_control_scenario(path));
       },
-      py::arg("path"), "Loads a control scenario; raises underact.Error with file, line, field");
+      py::arg("path"), "Loads a control scenario file (YAML)");
   m.def(
       "load_scenario_text",
       [](const std::string& text, const std::string& source) {
-        return std::make_shared<Scenario>(io::load_control_scenario_text(text, source));
+        return std::make_shared<Scenario>(scenario::load_control_scenario_text(text, source));
       },
       py::arg("text"), py::arg("source") = "<string>",
       "Loads a control scenario from YAML text (model files relative to `source`)");
@@ -296,6 +331,12 @@ void bind_control(py::module_& m) {
           },
           py::arg("q"), py::arg("v"),
           "One step to t + dt with the measured q, q'; returns the status ('ok' when fine)")
+      .def(
+          "state", [](const Controller& c) { return c.solver->state(); },
+          "A copy of the state between steps (restore() goes on from it, bit for bit)")
+      .def(
+          "restore", [](Controller& c, const ControllerState& s) { c.solver->restore(s); },
+          py::arg("state"), "Goes on from a state of this controller")
       .def_property_readonly("u", [](const Controller& c) { return c.solver->u(); })
       .def_property_readonly("q_desired", [](const Controller& c) { return c.solver->q_desired(); })
       .def_property_readonly("v_desired", [](const Controller& c) { return c.solver->v_desired(); })
@@ -312,12 +353,13 @@ void bind_control(py::module_& m) {
           "Why the last step failed, in words (after step() returned something other than 'ok')");
 
   py::class_<Plant>(m, "Plant", "The forward simulator of a model (Baumgarte-stabilised (51))")
-      .def(py::init([](const std::shared_ptr<Model>& model, const std::string& integrator,
-                       int substeps, double alpha, double beta) {
-             return make_plant(model, plant_settings(integrator, substeps, alpha, beta));
+      .def(py::init([](const SharedModel& model, const std::string& integrator, int substeps,
+                       double alpha, double beta, double rtol, double atol) {
+             return make_plant(model, plant_settings(integrator, substeps, alpha, beta, rtol, atol));
            }),
            py::arg("model"), py::arg("integrator") = "rk4", py::arg("substeps") = 10,
-           py::arg("alpha") = 10.0, py::arg("beta") = 10.0)
+           py::arg("alpha") = 10.0, py::arg("beta") = 10.0, py::arg("rtol") = 1e-9,
+           py::arg("atol") = 1e-12)
       .def(
           "reset",
           [](Plant& p, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t, bool project) {
@@ -335,7 +377,7 @@ void bind_control(py::module_& m) {
       .def_property_readonly("v", [](const Plant& p) { return p.sim->v(); })
       .def_property_readonly("t", [](const Plant& p) { return p.sim->t(); })
       .def_property_readonly("multipliers", [](const Plant& p) { return p.sim->lambda(); })
-      .def_property_readonly("model", [](const Plant& p) { return mutable_model(p.model); });
+      .def_property_readonly("model", [](const Plant& p) { return p.model; });
 
   m.def(
       "start",
@@ -347,17 +389,48 @@ void bind_control(py::module_& m) {
   m.def("_inverse", &inverse, py::arg("scenario"), py::arg("dt") = py::none(),
         py::arg("t_end") = py::none());
   m.def("_simulate", &simulate, py::arg("scenario"));
-  m.def("_simulate_open", &simulate_open, py::arg("model"), py::arg("t"), py::arg("u"),
-        py::arg("q0") = py::none(), py::arg("v0") = py::none(), py::arg("integrator") = "rk4",
-        py::arg("substeps") = 10);
-  m.def("stability", &stability, py::arg("scenario"),
-        "The sampled closed loop linearised about the scenario's resting reference");
+  m.def(
+      "_simulate_open",
+      [](const SharedModel& model, const std::vector<double>& t, const Eigen::MatrixXd& u,
+         std::optional<Eigen::VectorXd> q0, std::optional<Eigen::VectorXd> v0,
+         const std::string& integrator, int substeps, double alpha, double beta, double rtol,
+         double atol) {
+        return simulate_open(model, t, u, q0, v0,
+                             plant_settings(integrator, substeps, alpha, beta, rtol, atol));
+      },
+      py::arg("model"), py::arg("t"), py::arg("u"), py::arg("q0") = py::none(),
+      py::arg("v0") = py::none(), py::arg("integrator") = "rk4", py::arg("substeps") = 10,
+      py::arg("alpha") = 10.0, py::arg("beta") = 10.0, py::arg("rtol") = 1e-9,
+      py::arg("atol") = 1e-12);
+  m.def(
+      "stability",
+      [](const ScenarioPtr& s) {
+        StabilityResult r;
+        {
+          py::gil_scoped_release free;
+          r = scenario::stability(*s);
+        }
+        return to_dict(scenario::stability_record(*s, r));
+      },
+      py::arg("scenario"),
+      "The sampled closed loop linearised about the scenario's resting reference (the figures "
+      "of `underact stability`'s stability.json)");
   m.def("_closed_form", &closed_form, py::arg("path"));
   m.def("sweep_samples", &sweep_samples, py::arg("scenario"), py::arg("runs") = py::none(),
         "The draws of the scenario's sweep: section (deterministic in its seed)");
   m.def("sweep_run", &sweep_run, py::arg("scenario"), py::arg("factors"), py::arg("noise_seed"),
         py::arg("delay"), py::arg("K_P") = py::none(), py::arg("K_D") = py::none(),
         "One closed-loop run of a sweep draw (the scenario's gains, or K_P and K_D)");
+  m.def("_sweep", &sweep, py::arg("scenario"), py::arg("runs") = py::none(),
+        py::arg("threads") = py::none(),
+        py::arg("gains") = std::map<std::string, std::pair<Eigen::MatrixXd, Eigen::MatrixXd>>{});
+  m.def("design_gains", &design_gains, py::arg("scenario"), py::arg("method") = py::none(),
+        py::arg("input_weight") = py::none(), py::arg("noise_weight") = py::none(),
+        py::arg("spectral_radius") = py::none(), py::arg("iterations") = py::none(),
+        py::arg("robust") = false, py::arg("start_K_P") = py::none(),
+        py::arg("start_K_D") = py::none(),
+        "The gains of the scenario's design: section (`underact design-gains`): K_P, K_D, A, B, "
+        "the report of design-gains' JSON, and the text of a gains file");
 }
 
 }  // namespace underact::python

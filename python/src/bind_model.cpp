@@ -52,58 +52,61 @@ py::dict equilibrium(const Model& m) {
 }  // namespace
 
 void bind_model(py::module_& m) {
-  py::class_<Model, std::shared_ptr<Model>>(m, "Model",
-                                            "A validated, immutable model in natural coordinates")
-      .def_property_readonly("name", &Model::name)
-      .def_property_readonly("dim", &Model::dim)
-      .def_property_readonly("n", &Model::n)
-      .def_property_readonly("m", &Model::m)
-      .def_property_readonly("l", &Model::l)
-      .def_property_readonly("dof", &Model::dof)
-      .def_property_readonly("underactuation", &Model::underactuation)
-      .def_property_readonly("coordinates", &Model::coordinate_names)
-      .def_property_readonly("constraints", &Model::constraint_names)
-      .def_property_readonly("inputs", &Model::input_names)
-      .def_property_readonly("outputs", [](const Model& x) { return x.output_names(); })
-      .def_property_readonly("mass_matrix", &Model::mass_matrix)
-      .def_property_readonly("gravity_force", &Model::gravity_force)
-      .def_property_readonly("initial_positions", &Model::initial_positions)
-      .def_property_readonly("initial_velocities", &Model::initial_velocities)
+  using M = SharedModel;
+  py::class_<M>(m, "Model", "A validated, immutable model in natural coordinates")
+      .def_property_readonly("name", [](const M& x) { return x->name(); })
+      .def_property_readonly("dim", [](const M& x) { return x->dim(); })
+      .def_property_readonly("n", [](const M& x) { return x->n(); })
+      .def_property_readonly("m", [](const M& x) { return x->m(); })
+      .def_property_readonly("l", [](const M& x) { return x->l(); })
+      .def_property_readonly("dof", [](const M& x) { return x->dof(); })
+      .def_property_readonly("underactuation", [](const M& x) { return x->underactuation(); })
+      .def_property_readonly("coordinates", [](const M& x) { return x->coordinate_names(); })
+      .def_property_readonly("constraints", [](const M& x) { return x->constraint_names(); })
+      .def_property_readonly("inputs", [](const M& x) { return x->input_names(); })
+      .def_property_readonly("outputs", [](const M& x) { return x->output_names(); })
+      .def_property_readonly("mass_matrix", [](const M& x) { return x->mass_matrix(); })
+      .def_property_readonly("gravity_force", [](const M& x) { return x->gravity_force(); })
+      .def_property_readonly("initial_positions",
+                             [](const M& x) { return x->initial_positions(); })
+      .def_property_readonly("initial_velocities",
+                             [](const M& x) { return x->initial_velocities(); })
       .def(
           "phi",
-          [](const Model& x, const Eigen::VectorXd& q, double t) {
-            Eigen::VectorXd out(x.m());
-            x.phi(q, t, out);
+          [](const M& x, const Eigen::VectorXd& q, double t) {
+            Eigen::VectorXd out(x->m());
+            x->phi(q, t, out);
             return out;
           },
           py::arg("q"), py::arg("t") = 0.0, "constraint violation phi(q, t) (m)")
       .def(
           "h",
-          [](const Model& x, const Eigen::VectorXd& q) {
-            Eigen::VectorXd out(x.output_count());
-            x.outputs(q, out);
+          [](const M& x, const Eigen::VectorXd& q) {
+            Eigen::VectorXd out(x->output_count());
+            x->outputs(q, out);
             return out;
           },
           py::arg("q"), "servo outputs h(q) (m)")
-      .def("__repr__", [](const Model& x) {
-        return "<underact.Model '" + x.name() + "' n=" + std::to_string(x.n()) +
-               " m=" + std::to_string(x.m()) + " l=" + std::to_string(x.l()) + ">";
+      .def("__repr__", [](const M& x) {
+        return "<underact.Model '" + x->name() + "' n=" + std::to_string(x->n()) +
+               " m=" + std::to_string(x->m()) + " l=" + std::to_string(x->l()) + ">";
       });
 
   m.def(
-      "load_model",
-      [](const std::string& path) { return std::make_shared<Model>(io::load_model_file(path)); },
+      "load_model", [](const std::string& path) { return share(io::load_model_file(path)); },
       py::arg("path"), "Loads a model file (YAML); raises underact.Error with file, line, field");
   m.def(
       "load_model_text",
       [](const std::string& text, const std::string& source) {
-        return std::make_shared<Model>(io::load_model_string(text, source));
+        return share(io::load_model_string(text, source));
       },
       py::arg("text"), py::arg("source") = "<string>", "Loads a model from YAML text");
-  m.def("check", &check, py::arg("model"),
-        "n, m, l, degrees of freedom, under-actuation, names and outputs of a model");
-  m.def("equilibrium", &equilibrium, py::arg("model"),
-        "Inputs holding the initial configuration at rest, and the open-loop eigenvalues");
+  m.def(
+      "check", [](const M& x) { return check(*x); }, py::arg("model"),
+      "n, m, l, degrees of freedom, under-actuation, names and outputs of a model");
+  m.def(
+      "equilibrium", [](const M& x) { return equilibrium(*x); }, py::arg("model"),
+      "Inputs holding the initial configuration at rest, and the open-loop eigenvalues");
 
   using B = ModelBuilder;
   constexpr auto self = py::return_value_policy::reference;
@@ -187,7 +190,7 @@ void bind_model(py::module_& m) {
           [](B& b, const std::string& c, double v) -> B& { return b.set_initial_velocity(c, v); },
           self, py::arg("coordinate"), py::arg("velocity"))
       .def(
-          "build", [](B& b) { return std::make_shared<Model>(b.build()); },
+          "build", [](B& b) { return share(b.build()); },
           "Validates and returns the model (the builder is left empty)");
 }
 

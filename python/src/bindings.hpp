@@ -15,6 +15,14 @@ namespace underact::python {
 
 namespace py = pybind11;
 
+/// A model as Python holds it: shared and never changed (the library's models are immutable).
+struct SharedModel {
+  std::shared_ptr<const Model> model;
+  const Model& operator*() const { return *model; }
+  const Model* operator->() const { return model.get(); }
+};
+inline SharedModel share(Model m) { return {std::make_shared<const Model>(std::move(m))}; }
+
 /// A run's table kept in memory: column names, a row-major block of values, a status per row.
 class TableSink final : public RowSink {
  public:

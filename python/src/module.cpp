@@ -42,6 +42,17 @@ py::dict to_dict(const Record& r) {
         d[key] = l;
         break;
       }
+      case Kind::Integers: d[key] = e.counts; break;
+      case Kind::Rows: {
+        py::list l;
+        for (const auto& row : e.rows) {
+          py::list r;
+          for (double v : row) r.append(number_or_none(v));
+          l.append(r);
+        }
+        d[key] = l;
+        break;
+      }
       case Kind::Nested: d[key] = to_dict(e.records.front()); break;
       case Kind::List: {
         py::list l;

@@ -92,7 +92,7 @@ def test_stability_gives_the_cli_spectral_radius(tmp_path):
     out = run_cli(tmp_path, "stability", SECTION6)
     cli = json.load(open(out / "stability.json"))
     same(py["spectral_radius"], cli["spectral_radius"], "spectral_radius")
-    assert py["stable"] and py["eigenvalues"].dtype == complex
+    assert py["stable"] and py == cli  # every figure, under the same names
 
 
 def test_controller_stepped_from_python_matches_simulate():
@@ -166,20 +166,21 @@ def test_a_slack_cable_stops_the_open_loop_and_keeps_the_rows():
     u = np.array([[eq["u"][k] for k in m.inputs]] * 50)
     u[20:, m.inputs.index("F2")] = -1.0
     run = underact.simulate_open(m, np.arange(50) * 0.01, u)
-    assert not run.ok and run.summary["status_code"] == "slack_cable"
-    assert "cable 'F2'" in run.summary["status"] and len(run) == 21
+    assert not run.ok and run.summary["status"] == "slack_cable"
+    assert "cable 'F2'" in run.summary["reason"] and len(run) == 21
 
 
 def test_closed_form_tables(tmp_path):
     path = os.path.join(ROOT, "examples", "pendulum_fig3.yaml")
-    runs = underact.closed_form(path)
+    study = underact.closed_form(path)
     out = run_cli(tmp_path, "closed-form", path)
     cli = json.load(open(out / "summary.json"))
     header, rows = read_csv(out / "closed_form.csv")
-    assert header == runs[0].columns
-    np.testing.assert_array_equal(np.array(rows, float), runs[0].data)
-    same(runs[0].summary["single_vs_double_x_cu_abs_max"],
-         cli["path"]["single_vs_double_x_cu_abs_max"], "single_vs_double")
+    table = study.tables["closed_form"]
+    assert header == table.columns
+    np.testing.assert_array_equal(np.array(rows, float), table.data)
+    assert study.ok and study.summary == cli  # every figure, under the same names
+    assert study.summary["path"]["path_continuity_at_corners"] == 2
 
 
 def test_sweep_draw_runs_like_the_cli(tmp_path):
@@ -193,6 +194,29 @@ def test_sweep_draw_runs_like_the_cli(tmp_path):
         assert r["ok"] == (cli["ok"] == "1")
         for name, v in r["output_error_peak"].items():
             same(v, float(cli["error_peak:" + name]), name)
+
+
+def test_sweep_and_gain_design_give_the_cli_figures(tmp_path):
+    """underact.sweep and underact.design_gains present the library's figures as the CLI
+    writes them: the same summaries, every value."""
+    sc = underact.load_scenario(SECTION6)
+    sw = underact.sweep(sc, runs=4, threads=1)
+    out = run_cli(tmp_path, "sweep", SECTION6, "--runs", "4", "--threads", "1")
+    assert sw.summary == json.load(open(out / "summary.json"))
+    header, rows = read_csv(out / "runs_scenario.csv")
+    assert header[:-1] == sw.tables["scenario"].columns
+    np.testing.assert_array_equal(np.array([r[:-1] for r in rows], float),
+                                  sw.tables["scenario"].data)
+    design = underact.design_gains(sc)
+    (tmp_path / "d").mkdir()
+    gains_file = run_cli(tmp_path / "d", "design-gains", SECTION6)  # writes d/out and d/out.json
+    cli = json.load(open(tmp_path / "d" / "out.json"))
+    report = dict(design["report"])
+    assert report.pop("seconds") is None and cli.pop("seconds") > 0  # wall clock
+    assert report == cli
+    # the designed gains compared with the scenario's on the same draws
+    both = underact.sweep(sc, runs=2, threads=1, gains={"lqr": design})
+    assert set(both.summary["gains"]) == {"scenario", "lqr"}
 
 
 def test_dask_example_runs_the_sweep_on_a_local_cluster():

@@ -19,12 +19,14 @@ import numpy as _np
 
 from ._underact import (  # noqa: F401  (the public names of the core)
     Controller,
+    ControllerState,
     Error,
     Model,
     ModelBuilder,
     Plant,
     Scenario,
     check,
+    design_gains,
     equilibrium,
     load_model,
     load_model_text,
@@ -38,10 +40,10 @@ from ._underact import (  # noqa: F401  (the public names of the core)
 from . import _underact
 
 __all__ = [
-    "Controller", "Error", "Model", "ModelBuilder", "Plant", "Run", "Scenario", "check",
-    "closed_form", "equilibrium", "inverse", "load_model", "load_model_text", "load_scenario",
-    "load_scenario_text", "simulate", "simulate_open", "stability", "start", "sweep_run",
-    "sweep_samples",
+    "ClosedFormStudy", "Controller", "ControllerState", "Error", "Model", "ModelBuilder", "Plant",
+    "Run", "Scenario", "Sweep", "check", "closed_form", "design_gains", "equilibrium", "inverse",
+    "load_model", "load_model_text", "load_scenario", "load_scenario_text", "simulate",
+    "simulate_open", "stability", "start", "sweep", "sweep_run", "sweep_samples",
 ]
 
 
@@ -53,12 +55,12 @@ class Run:
     status of each row ('ok' ...); ``summary``: the figures of the CLI's summary.json.
     """
 
-    def __init__(self, raw):
-        table = raw["table"]
+    def __init__(self, raw, summary=None):
+        table = raw["table"] if summary is None else raw
         self.columns = list(table["columns"])
         self.data = _np.asarray(table["data"])
         self.status = list(table["status"])
-        self.summary = dict(raw["summary"])
+        self.summary = dict(raw["summary"] if summary is None else summary)
         self._index = {c: i for i, c in enumerate(self.columns)}
 
     @property
@@ -105,17 +107,51 @@ def simulate(scenario):
     return Run(_underact._simulate(_scenario(scenario)))
 
 
-def simulate_open(model, t, u, q0=None, v0=None, integrator="rk4", substeps=10):
+def simulate_open(model, t, u, q0=None, v0=None, integrator="rk4", substeps=10, alpha=10.0,
+                  beta=10.0, rtol=1e-9, atol=1e-12):
     """The plant under the input series ``u`` (rows: the sample times ``t``, columns: the
-    model's inputs), zero-order hold (``underact simulate-open``)."""
+    model's inputs), zero-order hold (``underact simulate-open``, with its options:
+    ``integrator`` rk4 or dopri45, ``substeps``, the Baumgarte ``alpha`` and ``beta`` in 1/s,
+    dopri45's ``rtol`` and ``atol``)."""
     if isinstance(model, str):
         model = load_model(model)
     return Run(_underact._simulate_open(model, list(map(float, t)), _np.asarray(u, float), q0, v0,
-                                        integrator, substeps))
+                                        integrator, substeps, alpha, beta, rtol, atol))
+
+
+class ClosedFormStudy:
+    """A closed-form scenario's study (``underact closed-form``): ``summary``, the figures of
+    its summary.json; ``tables``, each table (``closed_form``, ``open_loop_<model>``, with the
+    path's shape in the name where it has several) as a Run whose summary is the study's."""
+
+    def __init__(self, raw):
+        self.summary = dict(raw["summary"])
+        self.tables = {name: Run(t, self.summary) for name, t in raw["tables"].items()}
+
+    @property
+    def ok(self):
+        return self.summary.get("status") == "ok"
 
 
 def closed_form(scenario_file):
-    """The single and double pendulum closed forms along a closed-form scenario's path (the
-    table of ``underact closed-form``): one Run per path shape, its ``summary["shape"]``
-    naming it."""
-    return [Run(r) for r in _underact._closed_form(scenario_file)]
+    """The single and double pendulum closed forms along a closed-form scenario's path, and
+    the open-loop runs of the plant they drive where it asks for them."""
+    return ClosedFormStudy(_underact._closed_form(scenario_file))
+
+
+class Sweep:
+    """A robustness sweep (``underact sweep``): ``summary``, the figures of its summary.json;
+    ``tables``, each gain set's runs (as runs_<label>.csv) as a Run."""
+
+    def __init__(self, raw):
+        self.summary = dict(raw["summary"])
+        self.tables = {name: Run(t, self.summary) for name, t in raw["tables"].items()}
+
+
+def sweep(scenario, runs=None, threads=None, gains=None):
+    """The scenario's sweep: section for its own gains and for each of ``gains``, a mapping
+    label -> (K_P, K_D) or label -> the dict design_gains() returns, on the same draws."""
+    other = {}
+    for label, g in (gains or {}).items():
+        other[label] = (g["K_P"], g["K_D"]) if isinstance(g, dict) else tuple(g)
+    return Sweep(_underact._sweep(_scenario(scenario), runs, threads, other))

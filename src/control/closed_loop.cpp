@@ -9,18 +9,15 @@ namespace underact {
 
 void ClosedLoopSettings::validate() const {
   if (!(divergence_limit > 0.0) || !std::isfinite(divergence_limit))
-    throw Error("must be positive and finite", "run.divergence_limit");
-  if (!std::isfinite(t_end)) throw Error("must be finite", "run.t_end");
+    throw Error("must be positive and finite", "divergence_limit");
+  if (!std::isfinite(t_end)) throw Error("must be finite", "t_end");
   if (!(position_noise >= 0.0) || !std::isfinite(position_noise))
-    throw Error("a standard deviation must be finite and not negative",
-                "plant.measurement_noise.position");
+    throw Error("a standard deviation must be finite and not negative", "position_noise");
   if (!(velocity_noise >= 0.0) || !std::isfinite(velocity_noise))
-    throw Error("a standard deviation must be finite and not negative",
-                "plant.measurement_noise.velocity");
+    throw Error("a standard deviation must be finite and not negative", "velocity_noise");
   if (!(max_steps >= 0.0) || !(max_steps <= 1e15)) throw Error("must be in [0, 1e15]", "max_steps");
   if (delay_samples != 0 && delay_samples != 1)
-    throw Error("must be 0 or 1 (got " + std::to_string(delay_samples) + ")",
-                "plant.delay_samples");
+    throw Error("must be 0 or 1 (got " + std::to_string(delay_samples) + ")", "delay_samples");
 }
 
 namespace {

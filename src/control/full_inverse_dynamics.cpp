@@ -15,7 +15,7 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
                                          double dt, const NewtonSettings& settings,
                                          const Discretisation& disc, ServoConstraints servo)
     : InverseDynamicsSolver(model, task, gains, dt, settings, disc), servo_(servo) {
-  task.validate(model, false);
+  validate_task(model, false);
   free_.assign(n_, 1);
   if (servo_ == ServoConstraints::MinimalExtension && l_ > 0) {
     // The prescribed coordinates: l columns of A chosen by column-pivoted QR (the best
@@ -26,7 +26,7 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
     if (qr.rank() < l_)
       throw Error("the minimal extension needs independent servo outputs (rank of A " +
                       std::to_string(qr.rank()) + " < l = " + std::to_string(l_) + ")",
-                  "controller.servo_constraints");
+                  "servo_constraints");
     for (int c = 0; c < l_; ++c) {
       ic_.push_back(qr.colsPermutation().indices()[c]);
       free_[ic_.back()] = 0;

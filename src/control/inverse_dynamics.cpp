@@ -21,7 +21,7 @@ Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::Vector
   const int n = model.n(), l = model.l();
   if (Kt.rows() != l || Kt.cols() != n)
     throw Error("Ktilde must be l x n = " + std::to_string(l) + " x " + std::to_string(n),
-                "controller.gains.K_tilde");
+                "K_tilde");
   auto diag = [&](const Eigen::VectorXd& v, const char* f) {
     if (v.size() == 1) return Eigen::VectorXd(Eigen::VectorXd::Constant(l, v[0]));
     if (v.size() != l) throw Error("needs 1 or l = " + std::to_string(l) + " entries", f);
@@ -30,8 +30,8 @@ Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::Vector
   Eigen::MatrixXd H0(n, l);
   model.input_matrix(q0, H0);
   Gains g;
-  g.K_P = H0 * diag(P, "controller.gains.P").asDiagonal() * Kt;
-  g.K_D = H0 * diag(D, "controller.gains.D").asDiagonal() * Kt;
+  g.K_P = H0 * diag(P, "P").asDiagonal() * Kt;
+  g.K_D = H0 * diag(D, "D").asDiagonal() * Kt;
   return g;
 }
 
@@ -45,15 +45,19 @@ InverseDynamicsSolver::InverseDynamicsSolver(const Model& model, const Task& tas
                                              const NewtonSettings& settings,
                                              const Discretisation& disc)
     : model_(model), task_(task), gains_(gains), h_(dt), settings_(settings), disc_(disc) {
-  settings_.validate();
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("must be positive", "controller.dt");
+  try {
+    settings_.validate();
+  } catch (const Error& e) {
+    throw e.within("newton");
+  }
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("must be positive", "dt");
   hb_ = disc_.beta * h_;
   n_ = model.n();
   m_ = model.m();
   l_ = model.l();
   if (gains.K_P.rows() != n_ || gains.K_P.cols() != n_ || gains.K_D.rows() != n_ ||
       gains.K_D.cols() != n_)
-    throw Error("gain matrices must be n x n", "controller.gains");
+    throw Error("gain matrices must be n x n", "gains");
   state_.q_measured = state_.v_measured = state_.q_desired = state_.v_desired =
       Eigen::VectorXd::Zero(n_);
   state_.u = Eigen::VectorXd::Zero(l_);
@@ -120,11 +124,24 @@ std::string describe_failure(const InverseDynamicsSolver& c, Status status) {
          num(r.residual) + " after " + std::to_string(r.iterations) + " iterations)" + at;
 }
 
+void InverseDynamicsSolver::validate_task(const Model& model, bool partitioned) const {
+  try {
+    task_.validate(model, partitioned);
+  } catch (const Error& e) {
+    if (e.field().rfind("model.", 0) == 0) throw;  // the model's outputs
+    throw e.within("task");
+  }
+}
+
 void InverseDynamicsSolver::set_newton_settings(const NewtonSettings& settings) {
-  settings.validate();
+  try {
+    settings.validate();
+  } catch (const Error& e) {
+    throw e.within("newton");
+  }
   if (settings.linear_solver != settings_.linear_solver)
     throw Error("the linear solver is fixed when the solver is built",
-                "controller.newton.linear_solver");
+                "newton.linear_solver");
   settings_ = settings;
 }
 
@@ -149,7 +166,7 @@ void InverseDynamicsSolver::restore(const ControllerState& s) {
 Eigen::MatrixXd InverseDynamicsSolver::sparse_jacobian_dense(const VecIn& z) {
   if (!ws_.sparse)
     throw Error("the solver was not built with the sparse linear solver",
-                "controller.newton.linear_solver");
+                "newton.linear_solver");
   jacobian_values(z, ws_.sparse->J.valuePtr());
   return Eigen::MatrixXd(ws_.sparse->J);
 }

@@ -8,16 +8,15 @@
 namespace underact {
 
 void NewtonSettings::validate() const {
-  if (max_iterations < 1) throw Error("must be >= 1", "controller.newton.max_iterations");
-  if (!(tolerance > 0.0)) throw Error("must be positive", "controller.newton.tolerance");
-  if (!(step_tolerance > 0.0)) throw Error("must be positive", "controller.newton.step_tolerance");
-  if (!(svd_rcond >= 0.0) || !(svd_truncation >= 0.0))
-    throw Error("must not be negative", "controller.newton.svd");
+  if (max_iterations < 1) throw Error("must be >= 1", "max_iterations");
+  if (!(tolerance > 0.0)) throw Error("must be positive", "tolerance");
+  if (!(step_tolerance > 0.0)) throw Error("must be positive", "step_tolerance");
+  if (!(svd_rcond >= 0.0)) throw Error("must not be negative", "svd_rcond");
+  if (!(svd_truncation >= 0.0)) throw Error("must not be negative", "svd_truncation");
   if (linear_solver == LinearSolver::Sparse && finite_difference_jacobian)
-    throw Error("the sparse linear solver needs the analytic Newton matrix",
-                "controller.newton.linear_solver");
+    throw Error("the sparse linear solver needs the analytic Newton matrix", "linear_solver");
   if (!(reuse_contraction > 0.0 && reuse_contraction < 1.0))
-    throw Error("must be in (0, 1)", "controller.newton.reuse_contraction");
+    throw Error("must be in (0, 1)", "reuse_contraction");
 }
 
 void NewtonSystem::jacobian_values(const VecIn&, double*) {
@@ -44,7 +43,7 @@ void NewtonWorkspace::resize(int N, bool dense) {
                     " MiB, more than the limit of " +
                     std::to_string(limits::kMaxWorkspaceBytes >> 20) +
                     " MiB: use formulation: full with linear_solver: sparse",
-                "controller.newton.linear_solver");
+                "newton.linear_solver");
   const int D = dense ? N : 0;
   J = Jinv = Eigen::MatrixXd::Zero(D, D);
   F = Fs = dz = fp = fm = zt = Eigen::VectorXd::Zero(N);

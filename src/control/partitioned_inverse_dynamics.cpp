@@ -14,12 +14,12 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
                                                        const NewtonSettings& settings,
                                                        const Discretisation& disc)
     : InverseDynamicsSolver(model, task, gains, dt, settings, disc) {
-  task.validate(model, true);
+  validate_task(model, true);
   if (settings.linear_solver == LinearSolver::Sparse)
     throw Error(
         "the sparse linear solver works on the full formulation's Newton matrix (the "
         "partitioned one is dense through M^-1): use formulation: full",
-        "controller.newton.linear_solver");
+        "newton.linear_solver");
   nc_ = static_cast<int>(task.controlled.size());
   nu_ = n_ - nc_;
   N_ = 2 * nu_ + nc_ + m_;
@@ -30,7 +30,7 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
     throw Error(
         "the partitioned formulation needs an invertible mass matrix (use the full "
         "formulation)",
-        "controller.formulation");
+        "formulation");
   const Eigen::MatrixXd Minv = mlu.inverse();
   // Exact zeros of M^-1 follow from M's block structure (one block per body); entries at
   // round-off level of the largest are treated as zero too.

@@ -96,6 +96,8 @@ struct NewtonStatistics {
 
 Record run_figures(const RunSummary& r, const Model& model) {
   Record f;
+  f.text("status", name_of(r.status));
+  if (r.status != Status::Ok) f.text("reason", r.reason);
   const std::vector<std::string> outputs = model.output_names();
   f.number("t_end", r.t_end);
   f.integer("steps", r.steps);
@@ -135,6 +137,14 @@ Record run_figures(const RunSummary& r, const Model& model) {
         f.number(e.name, e.value);
     }
   }
+  return f;
+}
+
+Record open_loop_record(const RunSummary& r, const Model& model, const SimulatorSettings& plant) {
+  Record f;
+  f.text("model", model.name());
+  f.text("integrator", name_of(plant.integrator));
+  f.update(run_figures(r, model));
   return f;
 }
 

@@ -64,12 +64,12 @@ void check_outputs_independent(const Model& model) {
     if (o.coefficients.cwiseAbs().maxCoeff() == 0.0)
       throw Error("servo output '" + o.name + "' (" + o.expression +
                       ") does not depend on the coordinates: no input can steer it",
-                  "outputs." + o.name);
+                  "model.outputs." + o.name);
     if (rank(m + k + 1) < m + k + 1)
       throw Error("servo output '" + o.name + "' (" + o.expression +
                       ") is fixed by the constraints and the outputs before it: the servo "
                       "constraints must be independent",
-                  "outputs." + o.name);
+                  "model.outputs." + o.name);
   }
 }
 
@@ -77,31 +77,31 @@ void Task::validate(const Model& model, bool partitioned) const {
   if (static_cast<int>(outputs.size()) != model.output_count())
     throw Error("the task gives " + std::to_string(outputs.size()) +
                     " desired outputs, the model declares " + std::to_string(model.output_count()),
-                "task.outputs");
+                "outputs");
   for (const auto& p : outputs)
-    if (!p) throw Error("missing trajectory", "task.outputs");
+    if (!p) throw Error("missing trajectory", "outputs");
   if (model.output_count() != model.l())
     throw Error("computed-torque control needs as many servo outputs (" +
                     std::to_string(model.output_count()) + ") as inputs (" +
                     std::to_string(model.l()) + ")",
-                "task.outputs");
+                "outputs");
   check_outputs_independent(model);
   if (!partitioned) return;
   if (static_cast<int>(controlled.size()) != model.l())
     throw Error("the partitioned formulation needs as many controlled coordinates as inputs (" +
                     std::to_string(model.l()) + "), got " + std::to_string(controlled.size()),
-                "task.controlled");
+                "controlled");
   for (size_t i = 0; i < controlled.size(); ++i) {
     if (controlled[i] < 0 || controlled[i] >= model.n())
-      throw Error("coordinate index out of range", "task.controlled");
+      throw Error("coordinate index out of range", "controlled");
     for (size_t j = 0; j < i; ++j)
       if (controlled[j] == controlled[i])
         throw Error("coordinate '" + model.coordinate_names()[controlled[i]] + "' listed twice",
-                    "task.controlled");
+                    "controlled");
   }
   if (C.rows() != static_cast<Eigen::Index>(controlled.size()) ||
       C.cols() != model.output_count() || c0.size() != C.rows())
-    throw Error("C must be n_c x outputs and c0 n_c", "task.controlled");
+    throw Error("C must be n_c x outputs and c0 n_c", "controlled");
 }
 
 }  // namespace underact

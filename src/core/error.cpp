@@ -38,6 +38,11 @@ Error Error::located(const std::string& file, int line, const std::string& prefi
   return Error(what_, f, file, line);
 }
 
+Error Error::within(const std::string& prefix) const {
+  if (!file_.empty()) return *this;
+  return Error(what_, field_.empty() ? prefix : prefix + "." + field_, file_, line_);
+}
+
 std::string excerpt(std::string_view text) {
   if (text.size() <= limits::kMaxEcho) return std::string(text);
   return std::string(text.substr(0, limits::kMaxEcho)) + "... (" + std::to_string(text.size()) +

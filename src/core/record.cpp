@@ -54,6 +54,21 @@ Record& Record::numbers(const std::string& name, std::vector<double> values) {
   return *this;
 }
 
+Record& Record::integers(const std::string& name, std::vector<long> values) {
+  slot(name, Kind::Integers).counts = std::move(values);
+  return *this;
+}
+
+Record& Record::rows(const std::string& name, std::vector<std::vector<double>> rows) {
+  slot(name, Kind::Rows).rows = std::move(rows);
+  return *this;
+}
+
+Record& Record::update(const Record& other) {
+  for (const Entry& e : other.entries_) slot(e.name, e.kind) = e;
+  return *this;
+}
+
 Record& Record::per_name(const std::string& name, const Eigen::VectorXd& values,
                          const std::vector<std::string>& names) {
   Record& r = nested(name);

@@ -24,34 +24,37 @@ double radius_of(const Eigen::MatrixXd& A) {
 
 void GainDesignSettings::validate() const {
   if (!(spectral_radius > 0.0 && spectral_radius <= 1.0))
-    throw Error("must be in (0, 1]", "design.spectral_radius");
+    throw Error("must be in (0, 1]", "spectral_radius");
   for (int i = 0; i < output_weights.size(); ++i)
     if (!(output_weights[i] >= 0.0) || !std::isfinite(output_weights[i]))
-      throw Error("weights must be finite and not negative", "design.output_weights");
+      throw Error("weights must be finite and not negative", "output_weights");
   for (int i = 0; i < input_weights.size(); ++i)
     if (!(input_weights[i] > 0.0) || !std::isfinite(input_weights[i]))
-      throw Error("weights must be positive and finite", "design.input_weights");
-  if (!(position_noise >= 0.0) || !(velocity_noise >= 0.0) || !std::isfinite(position_noise) ||
-      !std::isfinite(velocity_noise))
-    throw Error("a standard deviation must be finite and not negative", "design.noise");
+      throw Error("weights must be positive and finite", "input_weights");
+  if (!(position_noise >= 0.0) || !std::isfinite(position_noise))
+    throw Error("a standard deviation must be finite and not negative", "position_noise");
+  if (!(velocity_noise >= 0.0) || !std::isfinite(velocity_noise))
+    throw Error("a standard deviation must be finite and not negative", "velocity_noise");
   if (!(noise_weight >= 0.0) || !std::isfinite(noise_weight))
-    throw Error("must be finite and not negative", "design.noise.weight");
+    throw Error("must be finite and not negative", "noise_weight");
   if (delay_samples < 0 || delay_samples > 1)
-    throw Error("must be 0 or 1", "design.noise.delay_samples");
-  if (noise_runs < 0 || noise_runs > 1000) throw Error("must be in [0, 1000]", "design.noise.runs");
+    throw Error("must be 0 or 1", "delay_samples");
+  if (noise_runs < 0 || noise_runs > 1000) throw Error("must be in [0, 1000]", "noise_runs");
   if (iterations < 1 || iterations > 10000)
-    throw Error("must be in [1, 10000]", "design.iterations");
+    throw Error("must be in [1, 10000]", "iterations");
   if (!(settle_time >= 0.0) || !std::isfinite(settle_time))
-    throw Error("must be finite and not negative", "design.settle_time");
-  if (threads < 0 || threads > 1024) throw Error("must be in [0, 1024]", "design.threads");
+    throw Error("must be finite and not negative", "settle_time");
+  if (threads < 0 || threads > 1024) throw Error("must be in [0, 1024]", "threads");
   if (!(rate_time >= 0.0) || !std::isfinite(rate_time))
-    throw Error("must be finite and not negative", "design.lqr.rate_time");
+    throw Error("must be finite and not negative", "rate_time");
   if (!(regularisation > 0.0) || !(regularisation <= 1.0))
-    throw Error("must be in (0, 1]", "design.lqr.regularisation");
-  for (const Eigen::VectorXd* v : {&lqr_output_weights, &lqr_input_weights})
-    for (int i = 0; i < v->size(); ++i)
-      if (!((*v)[i] > 0.0) || !std::isfinite((*v)[i]))
-        throw Error("weights must be positive and finite", "design.lqr");
+    throw Error("must be in (0, 1]", "regularisation");
+  for (int i = 0; i < lqr_output_weights.size(); ++i)
+    if (!(lqr_output_weights[i] > 0.0) || !std::isfinite(lqr_output_weights[i]))
+      throw Error("weights must be positive and finite", "lqr_output_weights");
+  for (int i = 0; i < lqr_input_weights.size(); ++i)
+    if (!(lqr_input_weights[i] > 0.0) || !std::isfinite(lqr_input_weights[i]))
+      throw Error("weights must be positive and finite", "lqr_input_weights");
 }
 
 Eigen::VectorXd GainDesignSettings::run_output_weights(int outputs) const {
@@ -101,45 +104,37 @@ struct GainDesigner::RunFigures {
   int steps = 0;
 };
 
-GainDesigner::GainDesigner(const Model& plant_model, ControllerFactory make_controller,
-                           const SimulatorSettings& plant, const Task& rest, const Task& task,
-                           const VecIn& q_h0, const Gains& initial_gains, double dt, double t0,
-                           const ClosedLoopSettings& run, const VecIn& initial_offset,
-                           const GainDesignSettings& settings,
+GainDesigner::GainDesigner(const ClosedLoopProblem& problem, const Task& rest, const VecIn& q_h0,
+                           const Gains& initial_gains, const GainDesignSettings& settings,
                            std::vector<std::shared_ptr<const Model>> noisy_plants)
-    : model_(plant_model),
-      make_(std::move(make_controller)),
-      plant_(plant),
+    : p_(problem),
+      model_(*p_.model),
       rest_(rest),
-      task_(task),
-      dt_(dt),
-      t0_(t0),
-      run_(run),
-      offset_(initial_offset),
       s_(settings),
       noisy_plants_(std::move(noisy_plants)) {
+  const double dt = p_.dt, t0 = p_.t_start;
   s_.validate();
   threads_ = thread_count(s_.threads);
   if (!noisy_plants_.empty() && static_cast<int>(noisy_plants_.size()) != s_.noise_runs)
-    throw Error("needs one plant per noisy run", "design.noise.runs");
+    throw Error("needs one plant per noisy run", "noise_runs");
   const int n = model_.n(), l = model_.l(), no = model_.output_count();
   H0_.resize(n, l);
   model_.input_matrix(q_h0, H0_);
   H0pinv_ = H0_.completeOrthogonalDecomposition().pseudoInverse();
   {
-    Simulator sim(model_, plant_);
-    auto c = make_(rest_, initial_gains);
+    Simulator sim(model_, p_.plant);
+    auto c = p_.make_controller(rest_, initial_gains);
     loop_ = linearise_sampled_loop(*c, sim, dt, t0);
   }
   Wy_ = s_.run_output_weights(no);
   Wu_ = s_.run_input_weights(l);
-  if (Wy_.size() != no) throw Error("needs one weight per servo output", "design.output_weights");
-  if (Wu_.size() != l) throw Error("needs one weight per input", "design.input_weights");
+  if (Wy_.size() != no) throw Error("needs one weight per servo output", "output_weights");
+  if (Wu_.size() != l) throw Error("needs one weight per input", "input_weights");
   // The task's feedforward (measured = desired: no gain changes it), the inputs' reference.
   const Gains zero{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
-  auto ff = make_(task_, zero);
+  auto ff = p_.make_controller(p_.task, zero);
   ff->initialise(t0);
-  const long K = std::lround((run_.t_end - t0) / dt);
+  const long K = std::lround((p_.loop.t_end - t0) / dt);
   feedforward_.push_back(ff->u());
   for (long k = 0; k < K; ++k) {
     if (ff->step(ff->q_desired(), ff->v_desired()) != Status::Ok) break;
@@ -149,12 +144,14 @@ GainDesigner::GainDesigner(const Model& plant_model, ControllerFactory make_cont
 
 double GainDesigner::run_cost(const Gains& g, unsigned seed, RunFigures* f) const {
   const int l = model_.l(), no = model_.output_count();
-  auto c = make_(task_, g);
+  auto c = p_.make_controller(p_.task, g);
   const Model& pm = seed == 0 || noisy_plants_.empty() ? model_ : *noisy_plants_[seed - 1];
-  Simulator plant(pm, plant_);
-  start_closed_loop(*c, plant, t0_,
-                    seed == 0 ? offset_ : Eigen::VectorXd::Zero(offset_.size()).eval());
-  ClosedLoopSettings L = run_;
+  Simulator plant(pm, p_.plant);
+  const double t0 = p_.t_start;
+  start_closed_loop(*c, plant, t0,
+                    seed == 0 ? p_.initial_offset
+                              : Eigen::VectorXd::Zero(p_.initial_offset.size()).eval());
+  ClosedLoopSettings L = p_.loop;
   if (seed != 0) {
     L.position_noise = s_.position_noise;
     L.velocity_noise = s_.velocity_noise;
@@ -175,13 +172,13 @@ double GainDesigner::run_cost(const Gains& g, unsigned seed, RunFigures* f) cons
   size_t k = 0;
   Eigen::VectorXd e(no), du(l);
   const ClosedLoopOutcome out =
-      run_closed_loop(*c, plant, task_, dt_, L, [&](const ClosedLoopSample& x) {
+      run_closed_loop(*c, plant, p_.task, p_.dt, L, [&](const ClosedLoopSample& x) {
         e = x.h - x.p;
         du = x.u - feedforward_[std::min(k, feedforward_.size() - 1)];
         J += e.dot(Wy_.cwiseProduct(e)) + du.dot(Wu_.cwiseProduct(du));
         ++k;
         if (f) {
-          if (x.t >= t0_ + s_.settle_time - 1e-9)
+          if (x.t >= t0 + s_.settle_time - 1e-9)
             f->error_peak = f->error_peak.cwiseMax(e.cwiseAbs());
           f->u_min = f->u_min.cwiseMin(x.u);
           f->u_max = f->u_max.cwiseMax(x.u);
@@ -211,8 +208,8 @@ Gains GainDesigner::gains_of(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B)
 SampledLoop GainDesigner::with(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const {
   SampledLoop L = loop_;
   const Gains g = gains_of(A, B);  // outlives the controller, which keeps a reference
-  auto c = make_(rest_, g);
-  relinearise_controller(L, *c, t0_);
+  auto c = p_.make_controller(rest_, g);
+  relinearise_controller(L, *c, p_.t_start);
   return L;
 }
 
@@ -256,7 +253,7 @@ GainFigures GainDesigner::figures(const Eigen::MatrixXd& A, const Eigen::MatrixX
   const Eigen::MatrixXd Phi = L.map(0);
   const StabilityResult st = stability_of(L, model_);
   f.spectral_radius = st.spectral_radius;
-  f.decay_rate = -std::log(f.spectral_radius) / dt_;
+  f.decay_rate = -std::log(f.spectral_radius) / p_.dt;
   f.dominant_mode = describe_mode(st.dominant_mode);
   // the noise gain at rest: the state's covariance under measurement noise, then the inputs'
   if (f.spectral_radius < 1.0) {
@@ -399,7 +396,7 @@ GainDesign GainDesigner::design(const Eigen::MatrixXd& A0, const Eigen::MatrixXd
           "the starting gains' loop is unstable at rest and no nearby gains stabilise it "
           "(spectral radius " +
               std::to_string(r) + " at best): start from stabilising gains",
-          "controller.gains");
+          "gains");
   }
   double fy = penalised(J0, rho);
   // the gradient by forward differences (relative step 1e-4), its components in parallel
@@ -489,6 +486,37 @@ GainDesign GainDesigner::design(const Eigen::MatrixXd& A0, const Eigen::MatrixXd
   out.figures = figures(out.A, out.B, true);
   out.evaluations = evaluations_;
   return out;
+}
+
+}  // namespace underact
+
+namespace underact {
+
+Record gain_figures_record(const GainFigures& f, const Model& m) {
+  Record r;
+  r.number("spectral_radius", f.spectral_radius);
+  r.number("decay_rate", f.decay_rate);
+  r.text("dominant_mode", f.dominant_mode);
+  r.numbers("gain_margin", {f.gain_margin_low, f.gain_margin_high});
+  r.integer("delay_margin", f.delay_margin);
+  r.number("run_cost", f.run_cost);
+  r.number("noise_cost", f.noise_cost);
+  r.text("run_failure", f.run_failure);
+  const std::vector<std::string> outputs = m.output_names();
+  const auto& inputs = m.input_names();
+  // the run figures exist where the runs ran (a gain whose loop fails at rest has none)
+  auto per = [&](const char* name, const Eigen::VectorXd& v, const std::vector<std::string>& names) {
+    if (v.size() == static_cast<Eigen::Index>(names.size())) r.per_name(name, v, names);
+  };
+  per("output_error_peak", f.output_error_peak, outputs);
+  if (f.input_min.size() == m.l()) {
+    Record& range = r.nested("input_range");
+    for (int k = 0; k < m.l(); ++k) range.numbers(inputs[k], {f.input_min[k], f.input_max[k]});
+  }
+  per("noisy_input_peak", f.noisy_input_peak, inputs);
+  per("noisy_input_rms", f.noisy_input_rms, inputs);
+  per("rest_input_noise_std", f.input_noise_std, inputs);
+  return r;
 }
 
 }  // namespace underact

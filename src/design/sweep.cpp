@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <random>
 #include <sstream>
@@ -28,20 +29,21 @@ double quantile(std::vector<double> v, double q) {
 }  // namespace
 
 void SweepSettings::validate() const {
-  if (runs < 1 || runs > 1000000) throw Error("must be in [1, 1000000]", "sweep.runs");
+  if (runs < 1 || runs > 1000000) throw Error("must be in [1, 1000000]", "runs");
   for (const auto& [name, w] : parameters)
     if (!(w >= 0.0 && w < 1.0))
       throw Error("a relative error must be in [0, 1) (the plant's value stays positive)",
-                  "sweep.parameters." + name);
-  if (!(position_noise >= 0.0) || !(velocity_noise >= 0.0) || !std::isfinite(position_noise) ||
-      !std::isfinite(velocity_noise))
-    throw Error("a standard deviation must be finite and not negative", "sweep.noise");
-  if (delays.empty()) throw Error("needs at least one delay", "sweep.delay_samples");
+                  "parameters." + name);
+  if (!(position_noise >= 0.0) || !std::isfinite(position_noise))
+    throw Error("a standard deviation must be finite and not negative", "position_noise");
+  if (!(velocity_noise >= 0.0) || !std::isfinite(velocity_noise))
+    throw Error("a standard deviation must be finite and not negative", "velocity_noise");
+  if (delays.empty()) throw Error("needs at least one delay", "delays");
   for (int d : delays)
-    if (d < 0 || d > 1) throw Error("each delay must be 0 or 1", "sweep.delay_samples");
+    if (d < 0 || d > 1) throw Error("each delay must be 0 or 1", "delays");
   if (!(settle_time >= 0.0) || !std::isfinite(settle_time))
-    throw Error("must be finite and not negative", "sweep.settle_time");
-  if (threads < 0 || threads > 1024) throw Error("must be in [0, 1024]", "sweep.threads");
+    throw Error("must be finite and not negative", "settle_time");
+  if (threads < 0 || threads > 1024) throw Error("must be in [0, 1024]", "threads");
 }
 
 std::string describe_parameter_errors(const SweepSettings& s) {
@@ -70,29 +72,28 @@ std::vector<SweepSample> sample_sweep(const SweepSettings& s) {
   return out;
 }
 
-Sweep::Sweep(PlantFactory plant_of, ControllerFactory make_controller,
-             const SimulatorSettings& plant, const Task& task, double dt, double t0,
-             const ClosedLoopSettings& run, const VecIn& initial_offset,
+Sweep::Sweep(const ClosedLoopProblem& problem, ParametricModel plants,
              const SweepSettings& settings)
-    : plant_of_(std::move(plant_of)),
-      make_(std::move(make_controller)),
-      plant_(plant),
-      task_(task),
-      dt_(dt),
-      t0_(t0),
-      run_(run),
-      offset_(initial_offset),
-      s_(settings) {
+    : p_(problem), plants_(std::move(plants)), s_(settings) {
   s_.validate();
+  for (const auto& [name, w] : s_.parameters) plants_.nominal(name);  // a parameter of the plant
+}
+
+std::shared_ptr<const Model> Sweep::plant_of(const SweepSample& x) const {
+  if (s_.parameters.empty()) return p_.plant_model;
+  std::vector<std::pair<std::string, double>> f;
+  for (size_t i = 0; i < s_.parameters.size(); ++i) f.emplace_back(s_.parameters[i].first, x.factors[i]);
+  return std::make_shared<Model>(plants_.scaled(f));
 }
 
 SweepRun Sweep::one(const Gains& gains, const SweepSample& x) const {
   SweepRun r;
-  const std::shared_ptr<const Model> model = plant_of_(x.factors);
-  auto c = make_(task_, gains);
-  Simulator plant(*model, plant_);
-  start_closed_loop(*c, plant, t0_, offset_);
-  ClosedLoopSettings L = run_;
+  const std::shared_ptr<const Model> model = plant_of(x);
+  auto c = p_.make_controller(p_.task, gains);
+  Simulator plant(*model, p_.plant);
+  const double t0 = p_.t_start;
+  start_closed_loop(*c, plant, t0, p_.initial_offset);
+  ClosedLoopSettings L = p_.loop;
   L.position_noise = s_.position_noise;
   L.velocity_noise = s_.velocity_noise;
   L.seed = x.noise_seed;
@@ -105,8 +106,8 @@ SweepRun Sweep::one(const Gains& gains, const SweepSample& x) const {
   for (int k = 0; k < l; ++k)
     if (model->inputs()[k]->tension_only()) tension.push_back(k);
   const ClosedLoopOutcome out =
-      run_closed_loop(*c, plant, task_, dt_, L, [&](const ClosedLoopSample& s) {
-        if (s.t >= t0_ + s_.settle_time - 1e-9)
+      run_closed_loop(*c, plant, p_.task, p_.dt, L, [&](const ClosedLoopSample& s) {
+        if (s.t >= t0 + s_.settle_time - 1e-9)
           r.output_error_peak = r.output_error_peak.cwiseMax((s.h - s.p).cwiseAbs());
         r.input_peak = r.input_peak.cwiseMax(s.u.cwiseAbs());
         for (int k : tension) r.tension_min = std::min(r.tension_min, s.u[k]);
@@ -160,6 +161,54 @@ SweepStatistics sweep_statistics(const std::vector<SweepRun>& runs) {
   for (const SweepRun* r : ok) t.push_back(r->tension_min);
   st.tension_min = {quantile(t, 0.5), quantile(t, 0.05), quantile(t, 0.0)};
   return st;
+}
+
+void sweep_table(const SweepSettings& settings, const std::vector<SweepSample>& samples,
+                 const std::vector<SweepRun>& runs, const Model& m, RowSink& rows) {
+  std::vector<std::string> h{"run"};
+  for (const auto& p : settings.parameters) h.push_back("factor:" + p.first);
+  h.insert(h.end(), {"noise_seed", "delay_samples", "ok", "t"});
+  for (const auto& name : m.output_names()) h.push_back("error_peak:" + name);
+  for (const auto& u : m.input_names()) h.push_back("input_peak:" + u);
+  h.push_back("tension_min");
+  rows.begin(h);
+  std::vector<double> row;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const SweepRun& r = runs[i];
+    row.assign(1, double(i));
+    for (double f : samples[i].factors) row.push_back(f);
+    row.insert(row.end(), {double(samples[i].noise_seed), double(samples[i].delay),
+                           r.status == Status::Ok ? 1.0 : 0.0, r.t});
+    for (Eigen::Index k = 0; k < r.output_error_peak.size(); ++k)
+      row.push_back(r.output_error_peak[k]);
+    for (Eigen::Index k = 0; k < r.input_peak.size(); ++k) row.push_back(r.input_peak[k]);
+    row.push_back(std::isfinite(r.tension_min) ? r.tension_min : std::nan(""));
+    rows.row(row, r.status);
+  }
+}
+
+Record sweep_record(const SweepStatistics& st, const std::vector<SweepRun>& runs,
+                    const Model& m) {
+  Record x;
+  x.integer("succeeded", st.succeeded);
+  x.number("success_rate", double(st.succeeded) / st.runs);
+  auto quantiles = [](Record& r, const SweepStatistics::Quantiles& q, const char* a,
+                      const char* b) {
+    r.number("median", q.median).number(a, q.p95).number(b, q.max);
+  };
+  const std::vector<std::string> outs = m.output_names();
+  for (size_t k = 0; k < st.output_error_peak.size(); ++k)
+    quantiles(x.nested("output_error_peak").nested(outs[k]), st.output_error_peak[k], "p95",
+              "max");
+  for (size_t k = 0; k < st.input_peak.size(); ++k)
+    quantiles(x.nested("input_peak").nested(m.input_names()[k]), st.input_peak[k], "p95", "max");
+  if (st.succeeded) quantiles(x.nested("tension_min"), st.tension_min, "p5", "min");
+  Record& failures = x.nested("failures");
+  std::map<std::string, long> count;
+  for (const auto& r : runs)
+    if (r.status != Status::Ok) ++count[name_of(r.status)];
+  for (const auto& [name, c] : count) failures.integer(name, c);
+  return x;
 }
 
 }  // namespace underact

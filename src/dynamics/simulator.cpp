@@ -12,12 +12,15 @@ void SimulatorSettings::validate() const {
   if (substeps < 1 || substeps > limits::kMaxSubsteps)
     throw Error("must be in [1, " + std::to_string(limits::kMaxSubsteps) + "] (got " +
                     std::to_string(substeps) + "); for finer steps use integrator: dopri45",
-                "plant.substeps");
-  if (!(rtol > 0.0) || !(atol > 0.0)) throw Error("tolerances must be positive", "plant.rtol");
-  if (!(min_step > 0.0)) throw Error("must be positive", "plant.min_step");
-  if (max_steps < 1) throw Error("must be >= 1", "plant.max_steps");
-  if (!(alpha >= 0.0) || !(beta >= 0.0) || !std::isfinite(alpha) || !std::isfinite(beta))
-    throw Error("Baumgarte gains must be finite and >= 0", "plant.baumgarte");
+                "substeps");
+  if (!(rtol > 0.0)) throw Error("tolerances must be positive", "rtol");
+  if (!(atol > 0.0)) throw Error("tolerances must be positive", "atol");
+  if (!(min_step > 0.0)) throw Error("must be positive", "min_step");
+  if (max_steps < 1) throw Error("must be >= 1", "max_steps");
+  if (!(alpha >= 0.0) || !std::isfinite(alpha))
+    throw Error("Baumgarte gains must be finite and >= 0", "alpha");
+  if (!(beta >= 0.0) || !std::isfinite(beta))
+    throw Error("Baumgarte gains must be finite and >= 0", "beta");
 }
 
 double project_onto_constraints(const Model& model, double t, Eigen::VectorXd& q,

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "model_document.hpp"
+#include "underact/io/gains_file.hpp"
 #include "trajectory_yaml.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
@@ -15,18 +16,6 @@
 
 namespace underact::io {
 namespace {
-
-Eigen::MatrixXd read_matrix(const YamlReader& r, const YAML::Node& n, const std::string& path,
-                            int rows, int cols) {
-  if (!n.IsSequence() || static_cast<int>(n.size()) != rows)
-    r.fail(n, path, "expected " + std::to_string(rows) + " rows of " + std::to_string(cols));
-  Eigen::MatrixXd M(rows, cols);
-  for (int i = 0; i < rows; ++i) {
-    const auto row = r.numbers(n[i], YamlReader::index(path, i), cols);
-    for (int j = 0; j < cols; ++j) M(i, j) = row[j];
-  }
-  return M;
-}
 
 Eigen::VectorXd read_vector(const YamlReader& r, const YAML::Node& n, const std::string& path) {
   if (n.IsScalar()) return Eigen::VectorXd::Constant(1, r.number(n, path));
@@ -138,7 +127,7 @@ void read_gains(const YamlReader& r, const YAML::Node& root, const YAML::Node& g
     if (g.Scalar() != "none" && g.Scalar() != "lqr")
       r.fail(g, "controller.gains",
              "expected 'none', 'lqr' or a mapping (P, D and K_tilde; K_P and K_D; or file)");
-    s.gains_designed = g.Scalar() == "lqr";
+    s.gains_source = g.Scalar() == "lqr" ? GainsSource::Lqr : GainsSource::None;
     s.gain_configuration = model.initial_positions();
     s.gains.K_P = Eigen::MatrixXd::Zero(n, n);
     s.gains.K_D = Eigen::MatrixXd::Zero(n, n);
@@ -168,11 +157,11 @@ void read_gains(const YamlReader& r, const YAML::Node& root, const YAML::Node& g
           r.fail(g[k], std::string("controller.gains.") + k,
                  "give either K_P and K_D, or P, D and K_tilde, not both");
       s.gains.K_P =
-          read_matrix(r, r.require(g, "K_P", "controller.gains"), "controller.gains.K_P", n, n);
+          r.matrix(r.require(g, "K_P", "controller.gains"), "controller.gains.K_P", n, n);
       s.gains.K_D =
-          read_matrix(r, r.require(g, "K_D", "controller.gains"), "controller.gains.K_D", n, n);
+          r.matrix(r.require(g, "K_D", "controller.gains"), "controller.gains.K_D", n, n);
     } else {
-      const Eigen::MatrixXd Kt = read_matrix(r, r.require(g, "K_tilde", "controller.gains"),
+      const Eigen::MatrixXd Kt = r.matrix(r.require(g, "K_tilde", "controller.gains"),
                                              "controller.gains.K_tilde", model.l(), n);
       const Eigen::VectorXd P =
           read_vector(r, r.require(g, "P", "controller.gains"), "controller.gains.P");
@@ -182,7 +171,7 @@ void read_gains(const YamlReader& r, const YAML::Node& root, const YAML::Node& g
         s.gains = gains_from_ktilde(model, s.gain_configuration, P, D, Kt);
       } catch (const Error& e) {
         if (!e.file().empty()) throw;
-        r.fail_at(root, e.field(), e.description());
+        r.fail_at(root, "controller.gains." + e.field(), e.description());
       }
     }
   }
@@ -240,7 +229,7 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
   try {
     s.controller.newton.validate();
   } catch (const Error& e) {
-    r.fail_at(root, e.field(), e.description());
+    r.fail_at(root, "controller.newton." + e.field(), e.description());
   }
 }
 
@@ -285,7 +274,7 @@ void read_plant(const YamlReader& r, const YAML::Node& root, const Model& model,
   try {
     s.plant.validate();
   } catch (const Error& e) {
-    r.fail_at(root, e.field(), e.description());
+    r.fail_at(root, in_scenario(e, ScenarioPart::Plant).field(), e.description());
   }
   if (const YAML::Node off = pl["initial_offset"]; off.IsDefined()) {
     r.require_map(off, "plant.initial_offset");
@@ -420,7 +409,7 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   try {
     d.validate();
   } catch (const Error& e) {
-    r.fail_at(root, e.field(), e.description());
+    r.fail_at(root, in_scenario(e, ScenarioPart::Design).field(), e.description());
   }
 }
 
@@ -474,7 +463,7 @@ void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s)
   try {
     w.validate();
   } catch (const Error& e) {
-    r.fail_at(root, e.field(), e.description());
+    r.fail_at(root, in_scenario(e, ScenarioPart::Sweep).field(), e.description());
   }
 }
 
@@ -530,7 +519,7 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
   try {
     s.loop.validate();
   } catch (const Error& e) {
-    r.fail_at(root, e.field(), e.description());
+    r.fail_at(root, in_scenario(e, ScenarioPart::Loop).field(), e.description());
   }
   read_reference(r, root, model, s);
   // ---- stability reference
@@ -553,89 +542,72 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
   try {
     s.task.validate(model, s.controller.formulation == Formulation::Partitioned);
   } catch (const Error& e) {
-    r.fail_at(root, e.field(), e.description());
-  }
-  if (s.gains_designed) {
-    try {
-      s.gains = lqr_gains(s);
-    } catch (const Error& e) {
-      r.fail_at(root, "controller.gains", e.description());
-    }
+    // the task's fields, or the model's outputs (its `outputs:`)
+    const bool of_model = e.field().rfind("model.", 0) == 0;
+    r.fail_at(root, of_model ? e.field().substr(6) : "task." + e.field(), e.description());
   }
   return s;
 }
 
 }  // namespace
 
-SampledLoop resting_plant_loop(const ControlScenario& s) {
-  // the controller's model as the plant: the design knows no other; any gains give the same
-  // plant part, zero ones the cheapest controller part
-  const Model& model = *s.model;
-  const int n = model.n();
-  auto ctrl = make_solver(s, resting_task(s),
-                          {Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)}, s.dt);
-  Simulator plant(model, s.plant);
-  return linearise_sampled_loop(*ctrl, plant, s.dt, s.t_start);
-}
-
-Gains lqr_gains(const ControlScenario& s) {
-  const Model& model = *s.model;
-  const int n = model.n();
-  const SampledLoop loop = resting_plant_loop(s);
-  Eigen::MatrixXd A, B;
-  lqr_structure(loop, model.output_matrix(), s.design.lqr_weights(model.output_count(), model.l()),
-                s.design.spectral_radius, A, B);
-  Eigen::MatrixXd H0(n, model.l());
-  model.input_matrix(s.gain_configuration, H0);
-  return {H0 * A, H0 * B};
-}
-
-std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
-                                              const std::vector<double>& factors) {
-  if (s.sweep.parameters.empty()) return s.plant_model;
-  if (factors.size() != s.sweep.parameters.size())
-    throw Error("needs one factor per parameter of the sweep", "sweep.parameters");
-  std::vector<std::pair<std::string, double>> f;
-  for (size_t i = 0; i < factors.size(); ++i) f.emplace_back(s.sweep.parameters[i].first, factors[i]);
-  return std::make_shared<Model>(s.plant_family.scaled(f));
-}
-
-Task resting_task(const ControlScenario& s) {
-  Task rest = s.task;
-  for (int k = 0; k < s.model->output_count(); ++k)
-    rest.outputs[k] = constant(s.stability_outputs[k]);
-  return rest;
-}
-
-Gains load_gains_file(const std::string& path, int n) {
-  const std::string text = read_text_file(path);
-  YamlReader gr(path);
-  const YAML::Node root = gr.parse(text);
-  if (!root.IsMap()) gr.fail(root, "", "expected a mapping with K_P and K_D");
-  gr.check_keys(root, {"K_P", "K_D", "A", "B", "figures"}, "");
-  Gains g;
-  g.K_P = read_matrix(gr, gr.require(root, "K_P", ""), "K_P", n, n);
-  g.K_D = read_matrix(gr, gr.require(root, "K_D", ""), "K_D", n, n);
-  return g;
-}
-
-ControlScenario load_control_scenario(const std::string& file) {
+ControlScenario read_control_scenario(const std::string& file) {
   return read_scenario(load_model_document(file), file);
 }
 
-ControlScenario load_control_scenario_text(const std::string& text, const std::string& source) {
+ControlScenario read_control_scenario_text(const std::string& text, const std::string& source) {
   return read_scenario(load_model_text(text, source), source);
 }
 
-StabilityResult scenario_stability(const ControlScenario& s) {
-  auto ctrl = make_solver(s, resting_task(s), s.gains, s.dt);
-  Simulator plant(*s.plant_model, s.plant);
-  return analyse_stability(*ctrl, plant, s.dt, s.t_start);
-}
-
-std::unique_ptr<InverseDynamicsSolver> make_solver(const ControlScenario& s, const Task& task,
-                                                   const Gains& gains, double dt) {
-  return make_controller(*s.model, task, gains, dt, s.controller);
+Error in_scenario(const Error& e, ScenarioPart part) {
+  if (!e.file().empty()) return e;
+  const std::string& f = e.field();
+  // the settings' fields that the file keeps elsewhere than under the part's own section
+  static const std::map<ScenarioPart, std::map<std::string, std::string>> moved = {
+      {ScenarioPart::Loop,
+       {{"t_end", "run.t_end"},
+        {"divergence_limit", "run.divergence_limit"},
+        {"position_noise", "plant.measurement_noise.position"},
+        {"velocity_noise", "plant.measurement_noise.velocity"},
+        {"seed", "plant.measurement_noise.seed"},
+        {"delay_samples", "plant.delay_samples"},
+        {"max_steps", "run"}}},
+      {ScenarioPart::Design,
+       {{"position_noise", "design.noise.position"},
+        {"velocity_noise", "design.noise.velocity"},
+        {"noise_weight", "design.noise.weight"},
+        {"delay_samples", "design.noise.delay_samples"},
+        {"noise_runs", "design.noise.runs"},
+        {"rate_time", "design.lqr.rate_time"},
+        {"regularisation", "design.lqr.regularisation"},
+        {"lqr_output_weights", "design.lqr.output_weights"},
+        {"lqr_input_weights", "design.lqr.input_weights"},
+        {"gains", "controller.gains"}}},
+      {ScenarioPart::Sweep,
+       {{"position_noise", "sweep.noise.position"},
+        {"velocity_noise", "sweep.noise.velocity"},
+        {"delays", "sweep.delay_samples"}}},
+  };
+  if (const auto it = moved.find(part); it != moved.end())
+    if (const auto m = it->second.find(f); m != it->second.end())
+      return Error(e.description(), m->second);
+  switch (part) {
+    case ScenarioPart::Controller:
+      // a controller's fields; its task's are the scenario's task's, and the model's outputs
+      // are the model's own `outputs:`
+      if (f.rfind("task.", 0) == 0) return e;
+      if (f.rfind("model.", 0) == 0) return Error(e.description(), f.substr(6));
+      return e.within("controller");
+    case ScenarioPart::Plant:
+      return e.within("plant");
+    case ScenarioPart::Loop:
+      return e.within("run");
+    case ScenarioPart::Design:
+      return e.within("design");
+    case ScenarioPart::Sweep:
+      return e.within("sweep");
+  }
+  return e;
 }
 
 }  // namespace underact::io

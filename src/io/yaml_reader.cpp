@@ -404,6 +404,18 @@ std::vector<std::string> YamlReader::strings(const YAML::Node& node, const std::
   return v;
 }
 
+Eigen::MatrixXd YamlReader::matrix(const YAML::Node& n, const std::string& path, int rows,
+                                   int cols) const {
+  if (!n.IsSequence() || static_cast<int>(n.size()) != rows)
+    fail(n, path, "expected " + std::to_string(rows) + " rows of " + std::to_string(cols));
+  Eigen::MatrixXd M(rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    const auto row = numbers(n[i], index(path, i), cols);
+    for (int j = 0; j < cols; ++j) M(i, j) = row[j];
+  }
+  return M;
+}
+
 void YamlReader::read_parameters(const YAML::Node& node, const std::string& path) {
   require_map(node, path);
   for (auto it = node.begin(); it != node.end(); ++it) {

@@ -4,6 +4,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Core>
+
 #include <initializer_list>
 #include <map>
 #include <set>
@@ -72,6 +74,9 @@ class YamlReader {
   /// A list of numbers; `size` < 0 accepts any length.
   std::vector<double> numbers(const YAML::Node& node, const std::string& path, int size) const;
   std::vector<std::string> strings(const YAML::Node& node, const std::string& path, int size) const;
+  /// A rows x cols matrix as a list of `rows` lists of `cols` numbers.
+  Eigen::MatrixXd matrix(const YAML::Node& node, const std::string& path, int rows,
+                         int cols) const;
 
   /// Named constants usable in number expressions.
   void set_parameter(const std::string& name, double value) { params_[name] = value; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "underact/studies/closed_form.hpp"
@@ -223,6 +224,33 @@ DrivenPendulumRun driven_pendulum_run(const PathTrajectories& path, PendulumMode
                 Status::Ok);
   }
   return out;
+}
+
+Record closed_form_record(const ClosedFormTable& r) {
+  Record v;
+  v.number("single_vs_double_x_cu_abs_max", r.single_vs_double_x_cu_abs_max);
+  v.number("single_vs_double_y_cu_abs_max", r.single_vs_double_y_cu_abs_max);
+  v.number("single_F_c_min", r.single_F_c_min);
+  v.number("double_F_c1_min", r.double_F_c1_min);
+  v.number("double_F_c2_min", r.double_F_c2_min);
+  v.integer("corners", static_cast<long>(r.corners));
+  if (r.path_continuity_at_corners < 0)
+    v.number("path_continuity_at_corners", std::numeric_limits<double>::quiet_NaN());
+  else
+    v.integer("path_continuity_at_corners", r.path_continuity_at_corners);
+  v.number("single_climber_acceleration_jump_max", r.single_climber_acceleration_jump_max);
+  v.number("double_climber_velocity_jump_max", r.double_climber_velocity_jump_max);
+  v.number("double_climber_acceleration_jump_max", r.double_climber_acceleration_jump_max);
+  return v;
+}
+
+Record driven_run_record(const DrivenPendulumRun& r) {
+  Record v;
+  v.number("deviation_max_m", r.deviation_max);
+  v.number("deviation_end_m", r.deviation_end);
+  v.number("cable_tension_min_N", r.cable_tension_min);
+  if (!r.ok) v.text("status", r.reason);
+  return v;
 }
 
 }  // namespace underact

@@ -122,6 +122,8 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// Validates settings, dt and the gains' dimensions (throws underact::Error).
   InverseDynamicsSolver(const Model& model, const Task& task, const Gains& gains, double dt,
                         const NewtonSettings& settings, const Discretisation& disc);
+  /// Task::validate with the task's fields as the solver's (`task.controlled`).
+  void validate_task(const Model& model, bool partitioned) const;
   /// Shared start of step(): rejects non-finite measurements, stores them, advances t.
   bool begin_step(const VecIn& q_measured, const VecIn& v_measured);
   /// Warm start: z (the last solution) becomes the linear extrapolation of the last two

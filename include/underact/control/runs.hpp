@@ -79,8 +79,13 @@ struct RunSummary {
 };
 
 /// The figures a run of its kind measures, named as the CLI's summary.json and the Python
-/// module's summary dict name them; `model` gives the input and output names.
+/// module's summary dict name them: `status` ("ok" or the status's name), `reason` (why it
+/// stopped, if it did), then the figures; `model` gives the input and output names.
 Record run_figures(const RunSummary& summary, const Model& model);
+/// The summary of an open-loop run (`simulate-open`): the status, the model's name, the
+/// integrator, then the run's figures.
+Record open_loop_record(const RunSummary& summary, const Model& model,
+                        const SimulatorSettings& plant);
 
 /// The feedforward from t0 to t_end (steps: round((t_end - t0) / dt)): the controller
 /// initialised at t0 (throws underact::Error if that fails) and stepped with the measurement

@@ -32,6 +32,9 @@ class Error : public std::runtime_error {
   /// The same error placed in a file at a line, with `prefix` prepended to its field path
   /// (`prefix.field`). Fields already located in a file are kept.
   Error located(const std::string& file, int line, const std::string& prefix) const;
+  /// The same error with `prefix` prepended to its field path, unless it is located in a file
+  /// already: a field of a part (`dt`) as a field of the whole (`controller.dt`).
+  Error within(const std::string& prefix) const;
 
  private:
   static std::string format(const std::string& what, const std::string& field,

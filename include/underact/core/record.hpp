@@ -12,11 +12,12 @@
 namespace underact {
 
 /// An ordered list of named values. A value is a number (NaN where it is undefined: null in
-/// JSON, None in Python), an integer, a flag, a text, a list of numbers, a nested record, or a
-/// list of records. Setting a name again replaces its value (a record is a mapping).
+/// JSON, None in Python), an integer, a flag, a text, a list of numbers or of integers, a list
+/// of lists of numbers, a nested record, or a list of records. Setting a name again replaces
+/// its value (a record is a mapping).
 class Record {
  public:
-  enum class Kind { Number, Integer, Flag, Text, Numbers, Nested, List };
+  enum class Kind { Number, Integer, Flag, Text, Numbers, Integers, Rows, Nested, List };
   struct Entry;
 
   Record();
@@ -31,6 +32,9 @@ class Record {
   Record& flag(const std::string& name, bool value);
   Record& text(const std::string& name, std::string value);
   Record& numbers(const std::string& name, std::vector<double> values);
+  Record& integers(const std::string& name, std::vector<long> values);
+  /// A list of lists of numbers (e.g. complex numbers as [real, imaginary]).
+  Record& rows(const std::string& name, std::vector<std::vector<double>> rows);
   /// One number per name, as a nested record `name: {names[k]: values[k]}`.
   Record& per_name(const std::string& name, const Eigen::VectorXd& values,
                    const std::vector<std::string>& names);
@@ -38,6 +42,8 @@ class Record {
   Record& nested(const std::string& name);
   /// Appends an empty record to the list under `name` (created where absent) and returns it.
   Record& append(const std::string& name);
+  /// Sets every entry of `other` here, in its order (replacing those of the same names).
+  Record& update(const Record& other);
 
   const std::vector<Entry>& entries() const { return entries_; }
   bool empty() const { return entries_.empty(); }
@@ -58,6 +64,8 @@ struct Record::Entry {
   bool flag = false;             ///< Flag
   std::string text;              ///< Text
   std::vector<double> values;    ///< Numbers
+  std::vector<long> counts;      ///< Integers
+  std::vector<std::vector<double>> rows;  ///< Rows
   std::vector<Record> records;   ///< Nested (one), List (any number)
 };
 

@@ -22,8 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "underact/control/closed_loop.hpp"
+#include "underact/control/closed_loop_problem.hpp"
 #include "underact/control/inverse_dynamics.hpp"
+#include "underact/core/record.hpp"
 #include "underact/design/lqr.hpp"
 #include "underact/control/sampled_loop.hpp"
 #include "underact/dynamics/simulator.hpp"
@@ -103,25 +104,22 @@ struct GainDesign {
   int evaluations = 0;  ///< gains evaluated
 };
 
-/// Designs and evaluates gains for one model, task and plant. Thread-safe to evaluate: every
-/// run builds its own controller and plant.
+/// A gain's figures under their names (the CLI's JSON, the Python module's dict); `model` names
+/// the outputs and inputs.
+Record gain_figures_record(const GainFigures& figures, const Model& model);
+
+/// Designs and evaluates gains for one closed-loop problem. Thread-safe to evaluate: every run
+/// builds its own controller and plant.
 class GainDesigner {
  public:
-  /// Builds a controller of the scenario's formulation for a task and gains (it copies both);
-  /// called from several threads at once.
-  using ControllerFactory =
-      std::function<std::unique_ptr<InverseDynamicsSolver>(const Task&, const Gains&)>;
-  /// `plant_model` with `plant` settings is the plant of the runs and of the linearisation
-  /// (the controller's own model: the design knows no other); `rest` is the task with
-  /// constant outputs about which the loop is linearised at t0 (with `initial_gains`);
-  /// H0 = H(q_h0); `run` bounds the runs (t_end, divergence limit); `initial_offset` (n, m)
-  /// is the plant's initial error of the first run. `noisy_plants`, if not empty, are the
-  /// plants of the noisy runs (one per run: the robust design), else the model itself.
-  GainDesigner(const Model& plant_model, ControllerFactory make_controller,
-               const SimulatorSettings& plant, const Task& rest, const Task& task,
-               const VecIn& q_h0, const Gains& initial_gains, double dt, double t0,
-               const ClosedLoopSettings& run, const VecIn& initial_offset,
-               const GainDesignSettings& settings,
+  /// The problem's controller model, with its plant settings, is the plant of the runs and of
+  /// the linearisation (the design knows no other); its task, period, start, run bounds and
+  /// initial offset make the runs. `rest` is the task with constant outputs about which the
+  /// loop is linearised at t_start (with `initial_gains`); H0 = H(q_h0). `noisy_plants`, if not
+  /// empty, are the plants of the noisy runs (one per run: the robust design), else the model
+  /// itself. It copies the problem and the task.
+  GainDesigner(const ClosedLoopProblem& problem, const Task& rest, const VecIn& q_h0,
+               const Gains& initial_gains, const GainDesignSettings& settings,
                std::vector<std::shared_ptr<const Model>> noisy_plants = {});
 
   /// A and B of the gains `g` in the structure (least squares for gains not of that form).
@@ -153,14 +151,9 @@ class GainDesigner {
   double cost(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double* rho, bool parallel) const;
   SampledLoop with(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const;
 
-  const Model& model_;
-  ControllerFactory make_;
-  SimulatorSettings plant_;
-  const Task& rest_;
-  const Task& task_;
-  double dt_, t0_;
-  ClosedLoopSettings run_;
-  Eigen::VectorXd offset_;
+  ClosedLoopProblem p_;
+  const Model& model_;  ///< *p_.model
+  Task rest_;
   GainDesignSettings s_;
   int threads_ = 1;
   Eigen::MatrixXd H0_, H0pinv_;

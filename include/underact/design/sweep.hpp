@@ -10,7 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "underact/control/closed_loop.hpp"
+#include "underact/control/closed_loop_problem.hpp"
+#include "underact/core/record.hpp"
+#include "underact/core/table.hpp"
+#include "underact/model/parametric_model.hpp"
 #include "underact/control/inverse_dynamics.hpp"
 #include "underact/dynamics/simulator.hpp"
 
@@ -55,32 +58,33 @@ struct SweepRun {
   double tension_min = 0.0;
 };
 
-/// The runs of one sweep for one set of gains: `plant_of(factors)` builds the plant's model for
-/// a draw (it may be called from several threads at once), `make_controller` the controller.
-/// `progress`, if set, is called after each run with the number done (from the calling thread
-/// or a worker; serialised).
+/// The runs of one sweep of a closed-loop problem: each draw's plant is `plants` built with the
+/// settings' parameters multiplied by the draw's factors (the problem's plant model itself when
+/// the settings name no parameter). It copies the problem, the plants and the settings.
 class Sweep {
  public:
-  using PlantFactory = std::function<std::shared_ptr<const Model>(const std::vector<double>&)>;
-  using ControllerFactory =
-      std::function<std::unique_ptr<InverseDynamicsSolver>(const Task&, const Gains&)>;
-  Sweep(PlantFactory plant_of, ControllerFactory make_controller, const SimulatorSettings& plant,
-        const Task& task, double dt, double t0, const ClosedLoopSettings& run,
-        const VecIn& initial_offset, const SweepSettings& settings);
+  Sweep(const ClosedLoopProblem& problem, ParametricModel plants, const SweepSettings& settings);
+  /// The draw's plant model.
+  std::shared_ptr<const Model> plant_of(const SweepSample& sample) const;
+  /// The runs of the draws with these gains, in parallel (settings.threads). `progress`, if set,
+  /// is called after each run with the number done (from the calling thread or a worker;
+  /// serialised).
   std::vector<SweepRun> run(const Gains& gains, const std::vector<SweepSample>& samples,
                             const std::function<void(int)>& progress = {}) const;
+  const SweepSettings& settings() const { return s_; }
 
  private:
   SweepRun one(const Gains& gains, const SweepSample& sample) const;
-  PlantFactory plant_of_;
-  ControllerFactory make_;
-  SimulatorSettings plant_;
-  const Task task_;  ///< copied: a temporary task cannot dangle
-  double dt_, t0_;
-  ClosedLoopSettings run_;
-  Eigen::VectorXd offset_;
+  ClosedLoopProblem p_;
+  ParametricModel plants_;
   SweepSettings s_;
 };
+
+/// The runs as a table, one row per draw: run, factor:<parameter>..., noise_seed,
+/// delay_samples, ok, t, error_peak:<output>..., input_peak:<input>..., tension_min (NaN without
+/// a tension-only input), and each run's status.
+void sweep_table(const SweepSettings& settings, const std::vector<SweepSample>& samples,
+                 const std::vector<SweepRun>& runs, const Model& model, RowSink& rows);
 
 /// Statistics of a sweep: the share of runs that ran to the end, and over those the median,
 /// 95th percentile and maximum of each figure.
@@ -93,5 +97,10 @@ struct SweepStatistics {
   Quantiles tension_min;  ///< the lower quantiles: median, 5th percentile (in p95), minimum
 };
 SweepStatistics sweep_statistics(const std::vector<SweepRun>& runs);
+/// A sweep's figures for one set of gains under their names: succeeded, success_rate, the
+/// quantiles of each output's error peak and each input's peak ({median, p95, max}), of the
+/// least tension ({median, p5, min}) and the failures counted by status.
+Record sweep_record(const SweepStatistics& statistics, const std::vector<SweepRun>& runs,
+                    const Model& model);
 
 }  // namespace underact

@@ -1,26 +1,33 @@
 #pragma once
 /// \file io/control_scenario.hpp
 /// Control scenario files (docs/scenario_format.md): a model with its task, controller, plant,
-/// run and optional reference and stability sections.
+/// run and optional reference, stability, design and sweep sections, read into a
+/// ControlScenario as they are written. Resolving what they ask for (`gains: lqr`: gains
+/// designed) is the scenario layer's (scenario/control_scenario.hpp).
 
 #include <map>
 #include <memory>
 #include <string>
 
+#include "underact/control/actuator_limits.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/control/controller.hpp"
-#include "underact/design/gain_design.hpp"
-#include "underact/control/actuator_limits.hpp"
-#include "underact/control/inverse_dynamics.hpp"
-#include "underact/control/runs.hpp"
-#include "underact/control/sampled_loop.hpp"
-#include "underact/control/stability.hpp"
-#include "underact/design/sweep.hpp"
 #include "underact/control/task.hpp"
+#include "underact/core/error.hpp"
+#include "underact/design/gain_design.hpp"
+#include "underact/design/sweep.hpp"
+#include "underact/dynamics/simulator.hpp"
 #include "underact/model/parametric_model.hpp"
 #include "underact/studies/climber_reference.hpp"
 
 namespace underact::io {
+
+/// How a scenario's gains are given (`controller.gains`).
+enum class GainsSource {
+  Given,  ///< K_P and K_D, or P, D and K_tilde, or a gains file
+  None,   ///< `none`: zero gains, the feedforward alone
+  Lqr     ///< `lqr`: to be designed (scenario::resolve) by the LQR of the sampled plant at rest
+};
 
 /// A control scenario: the model (inline, or `model: file.yaml`) with `task`, `controller`,
 /// `plant`, `run`, and optional `reference` and `stability` sections (docs/scenario_format.md).
@@ -36,9 +43,8 @@ struct ControlScenario {
   ControllerSettings controller;
   double dt = 0.01, t_start = 0.0;
   Gains gains;
-  /// `controller.gains: lqr`: the gains were designed when the scenario was read, by the LQR of
-  /// the sampled plant with the design: section's weights and bound (gain_design.hpp).
-  bool gains_designed = false;
+  /// Where the gains come from; with Lqr they are zero until scenario::resolve designs them.
+  GainsSource gains_source = GainsSource::Given;
   /// The configuration of H0 in K_P = H0 A, K_D = H0 B (`gains.configuration`; n), m.
   Eigen::VectorXd gain_configuration;
   SimulatorSettings plant;
@@ -56,42 +62,19 @@ struct ControlScenario {
   SweepSettings sweep;
 };
 
-/// The sampled loop of the scenario linearised about its resting reference (the stability
-/// outputs) with zero gains: its plant part Px, Pu, N is what the LQR designs on.
-SampledLoop resting_plant_loop(const ControlScenario& s);
-
-/// The LQR gains of the scenario (`controller.gains: lqr`): the sampled plant at rest about the
-/// stability outputs, the design: section's weights and spectral radius bound, mapped onto
-/// K_P = H0 A, K_D = H0 B (lqr.hpp). Throws underact::Error if no such gain exists.
-Gains lqr_gains(const ControlScenario& s);
-
-/// Loads a control scenario; throws underact::Error naming file, line and field.
-ControlScenario load_control_scenario(const std::string& path);
+/// Reads a control scenario as it is written (its `gains: lqr` not yet designed: see
+/// scenario::load_control_scenario); throws underact::Error naming file, line and field.
+ControlScenario read_control_scenario(const std::string& path);
 /// The same from the text of a file named `source` (`model:` and `plant.model` references are
 /// resolved relative to it).
-ControlScenario load_control_scenario_text(const std::string& text, const std::string& source);
+ControlScenario read_control_scenario_text(const std::string& text, const std::string& source);
 
-/// The plant's model with the `sweep.parameters` multiplied by `factors` (one each, in their
-/// order: a robustness sweep's draw), built by its ParametricModel; the plant's model itself
-/// when the sweep names no parameter.
-std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
-                                              const std::vector<double>& factors);
-
-/// The task with its outputs held at `stability.outputs`: the resting reference about which
-/// `stability` and `design-gains` linearise the loop.
-Task resting_task(const ControlScenario& s);
-
-/// Gains from a file of their own (what `design-gains -o` writes): K_P and K_D, n x n (A and B
-/// are allowed and not read). Throws underact::Error naming file, line and field.
-Gains load_gains_file(const std::string& path, int n);
-
-/// The sampled closed loop of the scenario linearised about its resting reference (the
-/// stability outputs) with the scenario's gains (`underact stability`).
-StabilityResult scenario_stability(const ControlScenario& s);
-
-/// A solver of the scenario's formulation for the given task and gains (make_controller with
-/// controller_settings(s)); the scenario's model must outlive it.
-std::unique_ptr<InverseDynamicsSolver> make_solver(const ControlScenario& s, const Task& task,
-                                                   const Gains& gains, double dt);
+/// Which settings of a scenario an error of the library names a field of.
+enum class ScenarioPart { Controller, Plant, Loop, Design, Sweep };
+/// The error with its field, a field of the part's settings as the library names it (`dt`,
+/// `newton.tolerance`, `position_noise`), as the scenario file's path (`controller.dt`,
+/// `controller.newton.tolerance`, `plant.measurement_noise.position`), for locate_in_file to
+/// find its line. Errors located in a file already are returned as they are.
+Error in_scenario(const Error& e, ScenarioPart part);
 
 }  // namespace underact::io

@@ -8,7 +8,8 @@
 #include <string>
 
 #include "underact/studies/pendulum.hpp"
-#include "underact/control/runs.hpp"
+#include "underact/core/record.hpp"
+#include "underact/core/table.hpp"
 
 namespace underact {
 
@@ -37,6 +38,8 @@ struct ClosedFormTable {
 /// double:ax_cc) and the horizontal climber forces single:F_x, double:F_x.
 ClosedFormTable closed_form_table(const PathTrajectories& path, const ClosedFormGrid& grid,
                                   RowSink* rows = nullptr);
+/// A table's figures under their names (the closed-form summary's, per path shape).
+Record closed_form_record(const ClosedFormTable& table);
 
 /// The Section 7 experiment's open-loop run: a double-pendulum plant whose climber and winches
 /// follow one closed form's trajectories (pendulum_feedforward, driven_double_pendulum) from
@@ -58,5 +61,8 @@ struct DrivenPlant {
 DrivenPendulumRun driven_pendulum_run(const PathTrajectories& path, PendulumModel feedforward,
                                       const ClosedFormGrid& grid, const DrivenPlant& plant,
                                       RowSink* rows = nullptr);
+/// A run's figures under their names: deviation_max_m, deviation_end_m, cable_tension_min_N,
+/// and status (the reason) when the plant stopped.
+Record driven_run_record(const DrivenPendulumRun& run);
 
 }  // namespace underact

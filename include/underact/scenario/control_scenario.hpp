@@ -1,0 +1,124 @@
+#pragma once
+/// \file scenario/control_scenario.hpp
+/// The scenario layer: a control scenario as read (io/control_scenario.hpp) made whole and
+/// turned into the library's problems. It designs the gains a scenario asks to be designed
+/// (`gains: lqr`), builds its controllers, plants and the plants of its sweeps, and runs its
+/// feedforward, closed loop, stability analysis, gain design and sweep, with their figures as
+/// the front ends present them. Errors name the scenario's fields (`controller.dt`), for the
+/// file's line to be found (io::locate_in_file).
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "underact/control/closed_loop_problem.hpp"
+#include "underact/control/runs.hpp"
+#include "underact/control/sampled_loop.hpp"
+#include "underact/control/stability.hpp"
+#include "underact/core/record.hpp"
+#include "underact/design/gain_design.hpp"
+#include "underact/design/sweep.hpp"
+#include "underact/io/control_scenario.hpp"
+
+namespace underact::scenario {
+
+using io::ControlScenario;
+
+/// Reads a control scenario file and resolves it (resolve()): the scenario as the tool runs it.
+/// Throws underact::Error naming the file, line and field.
+ControlScenario load_control_scenario(const std::string& path);
+/// The same from the text of a file named `source`.
+ControlScenario load_control_scenario_text(const std::string& text, const std::string& source);
+/// Designs the gains of a scenario that asks for them (`gains: lqr`: lqr_gains). Throws
+/// underact::Error naming `controller.gains` when no such gain exists.
+void resolve(ControlScenario& s);
+
+/// A controller of the scenario's model and settings for a task and gains at dt.
+std::unique_ptr<InverseDynamicsSolver> make_controller(const ControlScenario& s, const Task& task,
+                                                       const Gains& gains, double dt);
+/// The scenario's closed-loop problem: its models, task, controller settings, period, start,
+/// plant, run and initial offset.
+ClosedLoopProblem closed_loop_problem(const ControlScenario& s);
+/// The task with its outputs held at `stability.outputs`: the resting reference about which
+/// `stability` and `design-gains` linearise the loop.
+Task resting_task(const ControlScenario& s);
+/// The sampled loop linearised about the resting reference with zero gains: its plant part
+/// Px, Pu, N is what the LQR designs on.
+SampledLoop resting_plant_loop(const ControlScenario& s);
+/// The LQR gains of the scenario: the sampled plant at rest, the design: section's weights and
+/// spectral radius bound, mapped onto K_P = H0 A, K_D = H0 B (design/lqr.hpp).
+Gains lqr_gains(const ControlScenario& s);
+/// The sampled closed loop linearised about its resting reference with the scenario's gains
+/// (`underact stability`).
+StabilityResult stability(const ControlScenario& s);
+/// The stability analysis's figures under their names (stability.json, Python's dict).
+Record stability_record(const ControlScenario& s, const StabilityResult& r);
+
+/// What `inverse` may change of a scenario (each unset: the scenario's).
+struct InverseOptions {
+  std::optional<double> dt, t_end;
+  std::optional<DiscretisationKind> discretisation;  ///< its default servo constraints with it
+  std::optional<ServoConstraints> servo_constraints;  ///< full formulation only
+};
+/// The scenario with the options applied (checked: throws underact::Error naming the option).
+ControlScenario with_options(const ControlScenario& s, const InverseOptions& o);
+
+/// A run of a scenario: its summary and the climber's closed-form reference where it has one.
+struct ScenarioRun {
+  RunSummary summary;
+  /// the reference's figures: instants where its closed forms were undefined
+  long reference_undefined_rows = 0;
+};
+/// The feedforward of the scenario (run_inverse), rows to `rows` if set.
+ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows = nullptr);
+/// The closed loop of the scenario (run_simulate), rows to `rows` if set.
+ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows = nullptr);
+/// A run's summary as summary.json and Python's summary dict hold it: status ("ok" or the
+/// status's name), reason (when it stopped), the scenario's name, formulation, discretisation,
+/// servo constraints (full formulation), dt, linear solver, and the run's figures.
+Record run_record(const ControlScenario& s, const RunSummary& r);
+
+/// What `design-gains` may change of a scenario's design: section (each unset: the
+/// scenario's).
+struct DesignOptions {
+  std::optional<GainMethod> method;
+  std::optional<double> input_weight;     ///< W_u of every input, 1/N^2
+  std::optional<double> noise_weight;     ///< design.noise.weight
+  std::optional<double> spectral_radius;  ///< design.spectral_radius
+  std::optional<int> iterations;          ///< design.iterations
+  bool robust = false;                    ///< design.robust: the sweep's plants
+  bool start = false;  ///< the design starts from other gains (then method runs, unless set)
+};
+/// The scenario with the options applied (checked: throws underact::Error naming the option).
+ControlScenario with_options(const ControlScenario& s, const DesignOptions& o);
+
+/// The gain designer of the scenario (its design: section; the robust design's noisy runs on
+/// the plants of the sweep's first draws), about its resting reference from its gains.
+GainDesigner gain_designer(const ControlScenario& s);
+/// A design's report under its names (design-gains' JSON, Python's dict): the scenario, the
+/// design's settings, the figures of the scenario's gains and of the designed ones, the gains
+/// evaluated and the seconds taken.
+Record design_record(const ControlScenario& s, const GainFigures& scenario_gains,
+                     const GainDesign& designed, double seconds);
+/// W_u as the scenario's design uses it (per input, 1/N^2).
+Eigen::VectorXd design_input_weights(const ControlScenario& s);
+/// The sweep of the scenario (its sweep: section, the plants its plant family makes).
+Sweep sweep(const ControlScenario& s);
+/// One set of gains a sweep compares, and what its runs gave.
+struct SweepGains {
+  std::string label;  ///< "scenario", or the name a gains file gives it
+  Gains gains;
+  std::vector<SweepRun> runs;
+  SweepStatistics statistics;
+};
+/// The sweep's summary as `underact sweep` writes it (summary.json, Python's dict): the
+/// scenario, the runs and their seed, the parameter errors, the noise, the delays, the settle
+/// time, and each gain set's figures (sweep_record) under its label.
+Record sweep_summary(const ControlScenario& s, const std::vector<SweepGains>& sets);
+
+/// The scenario's plant model with the sweep's parameters multiplied by `factors` (a draw).
+std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
+                                              const std::vector<double>& factors);
+
+}  // namespace underact::scenario

@@ -1,0 +1,49 @@
+#include "underact/scenario/closed_form_study.hpp"
+
+#include <limits>
+
+#include "underact/studies/closed_form_table.hpp"
+
+namespace underact::scenario {
+
+ClosedFormStudy run_closed_form_study(const io::ClosedFormScenario& s, StudyTables& tables) {
+  ClosedFormStudy out;
+  out.summary.text("scenario", s.name);
+  out.summary.number("m_su", s.m_su);
+  out.summary.number("m_cc", s.m_cc);
+  const ClosedFormGrid grid{s.m_su, s.m_cc, s.g, s.t_start, s.t_end, s.dt};
+  for (size_t i = 0; i < s.shapes.size(); ++i) {
+    const std::string tag = s.shapes[i].empty() ? "" : "_" + s.shapes[i];
+    const std::string key = s.shapes[i].empty() ? "path" : s.shapes[i];
+    const std::string table = "closed_form" + tag;
+    const ClosedFormTable r = closed_form_table(s.paths[i], grid, tables.open(table, false));
+    if (!r.ok) {
+      out.summary.number(key, std::numeric_limits<double>::quiet_NaN());  // null: no figures
+      tables.closed(table, Record{});
+      out.ok = false;
+      out.reason = r.reason;
+      break;
+    }
+    Record& v = out.summary.nested(key);
+    v = closed_form_record(r);
+    tables.closed(table, v);
+    if (!s.open_loop) continue;
+    for (PendulumModel m : s.feedforward) {
+      const std::string ff = name_of(m);
+      const std::string run = "open_loop" + tag + "_" + ff;
+      const DrivenPendulumRun d = driven_pendulum_run(
+          s.paths[i], m, grid, {s.plant_m_cu, s.plant_m_cc, s.substeps}, tables.open(run, false));
+      const Record figures = driven_run_record(d);
+      v.nested("open_loop_feedforward_" + ff) = figures;
+      tables.closed(run, figures);
+      if (!d.ok) {
+        out.ok = false;
+        out.reason = d.reason;
+      }
+    }
+  }
+  out.summary.text("status", out.ok ? std::string("ok") : out.reason);
+  return out;
+}
+
+}  // namespace underact::scenario

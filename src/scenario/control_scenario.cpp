@@ -1,0 +1,290 @@
+#include "underact/scenario/control_scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "underact/control/controller.hpp"
+#include "underact/design/lqr.hpp"
+#include "underact/studies/climber_reference.hpp"
+
+namespace underact::scenario {
+
+namespace {
+
+// Runs `body`, its errors (fields of the part's settings) named as the scenario's fields.
+template <class F>
+auto in(io::ScenarioPart part, F&& body) -> decltype(body()) {
+  try {
+    return body();
+  } catch (const Error& e) {
+    throw io::in_scenario(e, part);
+  }
+}
+
+}  // namespace
+
+void resolve(ControlScenario& s) {
+  if (s.gains_source != io::GainsSource::Lqr) return;
+  try {
+    s.gains = lqr_gains(s);
+  } catch (const Error& e) {
+    throw Error(e.description(), "controller.gains");
+  }
+}
+
+ControlScenario load_control_scenario(const std::string& path) {
+  ControlScenario s = io::read_control_scenario(path);
+  resolve(s);
+  return s;
+}
+
+ControlScenario load_control_scenario_text(const std::string& text, const std::string& source) {
+  ControlScenario s = io::read_control_scenario_text(text, source);
+  resolve(s);
+  return s;
+}
+
+std::unique_ptr<InverseDynamicsSolver> make_controller(const ControlScenario& s, const Task& task,
+                                                       const Gains& gains, double dt) {
+  return in(io::ScenarioPart::Controller,
+            [&] { return underact::make_controller(*s.model, task, gains, dt, s.controller); });
+}
+
+ClosedLoopProblem closed_loop_problem(const ControlScenario& s) {
+  ClosedLoopProblem p;
+  p.model = s.model;
+  p.plant_model = s.plant_model;
+  p.task = s.task;
+  p.controller = s.controller;
+  p.dt = s.dt;
+  p.t_start = s.t_start;
+  p.plant = s.plant;
+  p.loop = s.loop;
+  p.initial_offset = s.initial_offset;
+  return p;
+}
+
+Task resting_task(const ControlScenario& s) {
+  Task rest = s.task;
+  for (int k = 0; k < s.model->output_count(); ++k)
+    rest.outputs[k] = constant(s.stability_outputs[k]);
+  return rest;
+}
+
+SampledLoop resting_plant_loop(const ControlScenario& s) {
+  // the controller's model as the plant: the design knows no other; any gains give the same
+  // plant part, zero ones the cheapest controller part
+  const Model& model = *s.model;
+  auto ctrl = make_controller(s, resting_task(s), zero_gains(model), s.dt);
+  Simulator plant(model, s.plant);
+  return linearise_sampled_loop(*ctrl, plant, s.dt, s.t_start);
+}
+
+Gains lqr_gains(const ControlScenario& s) {
+  const Model& model = *s.model;
+  const int n = model.n();
+  const SampledLoop loop = resting_plant_loop(s);
+  Eigen::MatrixXd A, B;
+  lqr_structure(loop, model.output_matrix(), s.design.lqr_weights(model.output_count(), model.l()),
+                s.design.spectral_radius, A, B);
+  Eigen::MatrixXd H0(n, model.l());
+  model.input_matrix(s.gain_configuration, H0);
+  return {H0 * A, H0 * B};
+}
+
+StabilityResult stability(const ControlScenario& s) {
+  auto ctrl = make_controller(s, resting_task(s), s.gains, s.dt);
+  Simulator plant(*s.plant_model, s.plant);
+  return analyse_stability(*ctrl, plant, s.dt, s.t_start);
+}
+
+Record stability_record(const ControlScenario& s, const StabilityResult& r) {
+  Record j;
+  j.text("scenario", s.name);
+  j.number("dt", s.dt);
+  j.text("discretisation", s.controller.discretisation.name());
+  j.number("spectral_radius", r.spectral_radius);
+  j.flag("stable", r.spectral_radius < 1.0);
+  j.number("dominant_growth_rate", r.growth_rate);
+  j.number("dominant_frequency", r.frequency);
+  for (const auto& c : r.dominant_mode)
+    j.append("dominant_mode")
+        .text("coordinate", c.coordinate)
+        .number("magnitude", c.magnitude)
+        .number("phase_deg", c.phase_deg);
+  // the eigenvalues, largest modulus first, as [real, imaginary]
+  std::vector<int> order(static_cast<size_t>(r.eigenvalues.size()));
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return std::abs(r.eigenvalues[a]) > std::abs(r.eigenvalues[b]);
+  });
+  std::vector<std::vector<double>> ev;
+  for (int i : order) ev.push_back({r.eigenvalues[i].real(), r.eigenvalues[i].imag()});
+  j.rows("eigenvalues", ev);
+  return j;
+}
+
+ControlScenario with_options(const ControlScenario& base, const InverseOptions& o) {
+  ControlScenario s = base;
+  if (o.discretisation) {
+    s.controller.discretisation = Discretisation::of(*o.discretisation);
+    s.controller.servo_constraints.reset();  // the new discretisation's default
+  }
+  if (o.servo_constraints) {
+    if (s.controller.formulation != Formulation::Full)
+      throw Error("applies to formulation: full", "--servo-constraints");
+    s.controller.servo_constraints = *o.servo_constraints;
+  }
+  if (o.dt) {
+    if (!(std::isfinite(*o.dt) && *o.dt > 0.0))
+      throw Error("must be a positive number of seconds (got " + std::to_string(*o.dt) + ")",
+                  "--dt");
+    s.dt = *o.dt;
+  }
+  if (o.t_end) {
+    if (!(std::isfinite(*o.t_end) && *o.t_end > s.t_start))
+      throw Error("must be a finite time after the scenario's t_start = " +
+                      std::to_string(s.t_start) + " s (got " + std::to_string(*o.t_end) + ")",
+                  "--t-end");
+    s.loop.t_end = *o.t_end;
+  }
+  return s;
+}
+
+ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows) {
+  // feedforward only: measured = desired, so the PD terms of (33) vanish
+  auto ctrl = make_controller(s, s.task, zero_gains(*s.model), s.dt);
+  std::optional<ClimberClosedForms> ref;
+  if (s.reference.enabled) ref.emplace(s.reference, s.task, *s.model);
+  ScenarioRun r;
+  r.summary = underact::run_inverse(*ctrl, s.t_start, s.loop.t_end,
+                                    {ref ? &*ref : nullptr, s.input_limits, rows});
+  if (ref) r.reference_undefined_rows = ref->undefined_rows();
+  return r;
+}
+
+ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows) {
+  auto ctrl = make_controller(s, s.task, s.gains, s.dt);
+  Simulator plant(*s.plant_model, s.plant);
+  std::optional<ClimberClosedForms> ref;
+  if (s.reference.enabled) ref.emplace(s.reference, s.task, *s.model);
+  ScenarioRun r;
+  r.summary = underact::run_simulate(*ctrl, plant, s.t_start, s.initial_offset, s.loop,
+                                     {ref ? &*ref : nullptr, s.input_limits, rows});
+  return r;
+}
+
+Record run_record(const ControlScenario& s, const RunSummary& r) {
+  Record j;
+  j.text("scenario", s.name);
+  j.text("formulation", name_of(s.controller.formulation));
+  j.text("discretisation", s.controller.discretisation.name());
+  if (s.controller.formulation == Formulation::Full)
+    j.text("servo_constraints", name_of(s.controller.servo()));
+  j.number("dt", s.dt);
+  j.text("linear_solver", name_of(s.controller.newton.linear_solver));
+  j.text("units", "SI: m, s, N; step times in microseconds (wall clock, this machine)");
+  j.update(run_figures(r, *s.model));
+  return j;
+}
+
+ControlScenario with_options(const ControlScenario& base, const DesignOptions& o) {
+  ControlScenario s = base;
+  GainDesignSettings& d = s.design;
+  if (o.noise_weight) d.noise_weight = *o.noise_weight;
+  if (o.spectral_radius) d.spectral_radius = *o.spectral_radius;
+  if (o.iterations) d.iterations = *o.iterations;
+  if (o.method)
+    d.method = *o.method;
+  else if (o.start)
+    d.method = GainMethod::Runs;  // a start is where the runs' minimisation begins
+  if (o.input_weight) {
+    const Eigen::VectorXd w = Eigen::VectorXd::Constant(s.model->l(), *o.input_weight);
+    (d.method == GainMethod::Lqr ? d.lqr_input_weights : d.input_weights) = w;
+  }
+  if (d.method == GainMethod::Lqr && o.start)
+    throw Error("a start applies to --method runs (the LQR needs none)", "--start");
+  if (o.robust) {
+    if (s.sweep.parameters.empty())
+      throw Error(
+          "the robust design draws its plants from the sweep: section's parameters, which has "
+          "none",
+          "--robust");
+    d.robust = true;
+  }
+  return s;
+}
+
+Eigen::VectorXd design_input_weights(const ControlScenario& s) {
+  if (s.design.method == GainMethod::Lqr)
+    return s.design.lqr_weights(s.model->output_count(), s.model->l()).inputs;
+  return s.design.run_input_weights(s.model->l());
+}
+
+Record design_record(const ControlScenario& s, const GainFigures& before, const GainDesign& d,
+                     double seconds) {
+  Record j;
+  j.text("scenario", s.name);
+  j.nested("settings")
+      .text("method", name_of(s.design.method))
+      .number("input_weight_first", design_input_weights(s)[0])
+      .number("spectral_radius", s.design.spectral_radius)
+      .number("noise_weight", s.design.noise_weight)
+      .integer("noise_runs", s.design.noise_runs)
+      .number("position_noise", s.design.position_noise)
+      .number("velocity_noise", s.design.velocity_noise)
+      .integer("delay_samples", s.design.delay_samples)
+      .flag("robust", s.design.robust);
+  j.nested("scenario_gains") = gain_figures_record(before, *s.model);
+  j.nested("designed") = gain_figures_record(d.figures, *s.model);
+  j.integer("evaluations", d.evaluations);
+  j.number("seconds", seconds);
+  j.text("units", "SI: m, N, 1/s; output error peaks from t_start + settle_time");
+  return j;
+}
+
+GainDesigner gain_designer(const ControlScenario& s) {
+  std::vector<std::shared_ptr<const Model>> plants;
+  if (s.design.robust && s.design.noise_runs > 0) {
+    SweepSettings w = s.sweep;
+    w.runs = s.design.noise_runs;
+    for (const SweepSample& x : sample_sweep(w)) plants.push_back(plant_model_with(s, x.factors));
+  }
+  return in(io::ScenarioPart::Design, [&] {
+    return GainDesigner(closed_loop_problem(s), resting_task(s), s.gain_configuration, s.gains,
+                        s.design, plants);
+  });
+}
+
+Sweep sweep(const ControlScenario& s) {
+  return in(io::ScenarioPart::Sweep,
+            [&] { return Sweep(closed_loop_problem(s), s.plant_family, s.sweep); });
+}
+
+Record sweep_summary(const ControlScenario& s, const std::vector<SweepGains>& sets) {
+  Record j;
+  const SweepSettings& w = s.sweep;
+  j.text("scenario", s.name);
+  j.integer("runs", w.runs);
+  j.integer("seed", w.seed);
+  for (const auto& [name, e] : w.parameters) j.nested("parameter_relative_error").number(name, e);
+  j.nested("noise").number("position", w.position_noise).number("velocity", w.velocity_noise);
+  j.integers("delay_samples", std::vector<long>(w.delays.begin(), w.delays.end()));
+  j.number("settle_time", w.settle_time);
+  j.text("units", "SI: m, N; output errors from t_start + settle_time");
+  for (const SweepGains& g : sets)
+    j.nested("gains").nested(g.label) = sweep_record(g.statistics, g.runs, *s.model);
+  return j;
+}
+
+std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
+                                              const std::vector<double>& factors) {
+  if (s.sweep.parameters.empty()) return s.plant_model;
+  if (factors.size() != s.sweep.parameters.size())
+    throw Error("needs one factor per parameter of the sweep", "sweep.parameters");
+  std::vector<std::pair<std::string, double>> f;
+  for (size_t i = 0; i < factors.size(); ++i) f.emplace_back(s.sweep.parameters[i].first, factors[i]);
+  return std::make_shared<Model>(s.plant_family.scaled(f));
+}
+
+}  // namespace underact::scenario
