@@ -96,6 +96,7 @@ add_library(underact
   src/io/gains_file.cpp
   src/io/locate.cpp
   src/io/model_yaml.cpp
+  src/io/scenario_sections.cpp
   src/io/text_file.cpp
   src/io/trajectory_yaml.cpp
   src/io/yaml_reader.cpp

@@ -34,7 +34,7 @@ TEST(Acroboter, LoadsWithThePapersDimensions) {
   EXPECT_LT(std::abs(phi[0]), 1e-15);
   // servo outputs (49) at H0: x = 0, z = -1.5, h_cc = 0.5, tilt = 0
   Eigen::VectorXd h(4);
-  f.model.outputs(f.q0, h);
+  f.model.output_values(f.q0, h);
   EXPECT_LT((h - Eigen::Vector4d(0, -1.5, 0.5, 0)).cwiseAbs().maxCoeff(), 1e-15);
 }
 

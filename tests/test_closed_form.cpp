@@ -45,7 +45,7 @@ double round_trip_error(const Model& plant, const PathTrajectories& path) {
   double err = 0.0;
   for (int k = 0; k < 300; ++k) {
     EXPECT_EQ(sim.advance(Eigen::VectorXd(0), 0.01), Status::Ok);
-    plant.outputs(sim.q(), h);
+    plant.output_values(sim.q(), h);
     const double t = sim.t();
     const Eigen::Vector3d d(path.x->value(t), path.y->value(t), path.z->value(t));
     err = std::max(err, (h - d).norm());

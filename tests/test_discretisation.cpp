@@ -194,7 +194,7 @@ TEST(Discretisation, MinimalExtensionMeetsTheServoConstraintsAtEveryLevel) {
     for (size_t k = 0; k < r.t.size(); ++k) {
       s.task.desired_outputs(r.t[k], 0, p);
       s.task.desired_outputs(r.t[k], 1, pd);
-      s.model->outputs(r.q.row(k).transpose(), h);
+      s.model->output_values(r.q.row(k).transpose(), h);
       ep = std::max(ep, (h - p).cwiseAbs().maxCoeff());
       ev = std::max(ev, (A * r.v.row(k).transpose() - pd).cwiseAbs().maxCoeff());
     }

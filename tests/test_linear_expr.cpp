@@ -71,7 +71,7 @@ TEST(LinearExpr, ModelOutputsCarryTheirConstants) {
   const Model m = b.build();
   Eigen::VectorXd q(3), h(3);
   q << 0.5, 1.0, -4.0;  // s, x, z
-  m.outputs(q, h);
+  m.output_values(q, h);
   EXPECT_DOUBLE_EQ(h[0], 3.0);
   EXPECT_DOUBLE_EQ(h[1], -0.2 + 2.0);
   EXPECT_DOUBLE_EQ(h[2], 3.0 * (0.5 - 0.1));

@@ -193,7 +193,7 @@ TEST(RigidBody3D, KineticEnergyGravityAndBodyPointsMatchTextbookForms) {
     EXPECT_LT((e3(model.point("tip")->position(q)) - tip).norm(), 1e-13);
     // the output axis.x is the x component of the rotated unit vector
     Eigen::VectorXd h(1);
-    model.outputs(q, h);
+    model.output_values(q, h);
     EXPECT_NEAR(h[0], (s.R * Eigen::Vector3d(0.2, -0.4, 1.0).normalized()).x(), 1e-13);
   }
 }

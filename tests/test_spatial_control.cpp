@@ -45,7 +45,7 @@ Figures feedforward_figures(const scenario::ControlScenario& s, double dt) {
   Eigen::VectorXd h(m.output_count()), p(m.output_count());
   f.tension_min = INFINITY;
   for (Eigen::Index k = 0; k < r.u.rows(); ++k) {
-    m.outputs(r.q.row(k).transpose(), h);
+    m.output_values(r.q.row(k).transpose(), h);
     s.task.desired_outputs(r.t[static_cast<size_t>(k)], 0, p);
     f.servo_error = std::max(f.servo_error, (h - p).cwiseAbs().maxCoeff());
     for (int i = 0; i < m.l(); ++i)

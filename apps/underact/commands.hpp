@@ -3,6 +3,21 @@
 #include <string>
 #include <vector>
 
+/// `underact check MODEL`.
+int cmd_check(const std::string& model);
+/// `underact equilibrium MODEL [-o CSV --t-end T --dt DT]`.
+int cmd_equilibrium(const std::string& model, const std::string& out_csv, double t_end,
+                    double dt);
+/// Options of `simulate-open`.
+struct OpenLoopOptions {
+  std::string model, inputs, out_dir = "out", integrator = "rk4";
+  int substeps = 10;
+  double rtol = 1e-9, atol = 1e-12, alpha = 10.0, beta = 10.0;
+  std::vector<std::string> perturb;
+};
+/// `underact simulate-open MODEL --inputs CSV -o DIR`.
+int cmd_simulate_open(const OpenLoopOptions& o);
+
 /// `underact closed-form SCENARIO -o DIR`.
 int cmd_closed_form(const std::string& scenario, const std::string& out_dir);
 

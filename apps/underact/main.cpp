@@ -7,166 +7,17 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 #include <new>
-#include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "underact/dynamics/analysis.hpp"
+#include "underact/control/discretisation.hpp"
 #include "underact/core/error.hpp"
-#include "underact/io/csv.hpp"
-#include "underact/io/model_yaml.hpp"
-#include "underact/io/text_file.hpp"
-#include "underact/core/resource_limits.hpp"
-#include "underact/control/runs.hpp"
 #include "underact/design/gain_design.hpp"
-#include "underact/dynamics/simulator.hpp"
+#include "underact/io/text_file.hpp"
 
-namespace fs = std::filesystem;
 using underact::Error;
-using underact::Model;
-
-namespace {
-
-using cli::join;
-
-// The first `count` names, then how many there are in all: a large model's listing stays short.
-std::string list(const std::vector<std::string>& v, size_t count = 16) {
-  if (v.size() <= count) return join(v);
-  return join(std::vector<std::string>(v.begin(), v.begin() + static_cast<long>(count))) +
-         ", ... (" + std::to_string(v.size()) + " in all)";
-}
-
-int cmd_check(const std::string& path) {
-  const Model model = underact::io::load_model_file(path);
-  std::cout << "model '" << model.name() << "' (" << path << "): valid\n"
-            << "  dimension           " << model.dim()
-            << (model.dim() == 2 ? " (x, z)" : " (x, y, z)") << "\n"
-            << "  n (coordinates)     " << model.n() << ": " << list(model.coordinate_names())
-            << "\n"
-            << "  m (constraints)     " << model.m() << ": " << list(model.constraint_names())
-            << "\n"
-            << "  l (inputs)          " << model.l() << ": " << list(model.input_names()) << "\n"
-            << "  degrees of freedom  " << model.dof() << " (n - m)\n"
-            << "  under-actuation     " << model.underactuation() << " (n - m - l)\n";
-  std::cout << "  servo outputs       " << model.output_count();
-  for (int k = 0; k < std::min(model.output_count(), 16); ++k)
-    std::cout << "\n    " << model.outputs()[k].name << " = "
-              << underact::excerpt(model.outputs()[k].expression);
-  if (model.output_count() > 16) std::cout << "\n    ...";
-  std::vector<std::string> bodies;
-  for (const auto& b : model.bodies()) {
-    std::ostringstream t;
-    t << b.name << " (" << underact::name_of(b.kind) << ", " << b.mass
-      << (b.rotary_inertia() ? " kg m^2)" : " kg)");
-    bodies.push_back(t.str());
-  }
-  std::cout << "\n  bodies              " << list(bodies, 8) << "\n";
-  if (model.output_count() != model.l())
-    std::cout << "  note: " << model.output_count() << " servo outputs for " << model.l()
-              << " inputs; computed-torque control needs as many outputs as inputs\n";
-  return 0;
-}
-
-int cmd_equilibrium(const std::string& path, const std::string& out_csv, double t_end, double dt) {
-  const Model model = underact::io::load_model_file(path);
-  const underact::RestAnalysis rest = underact::analyse_initial_rest(model);
-  const auto& eq = rest.equilibrium;
-  std::cout << "static equilibrium at the initial configuration of '" << model.name() << "'\n";
-  for (int k = 0; k < model.l(); ++k)
-    std::cout << "  u:" << model.input_names()[k] << " = " << eq.u[k] << "\n";
-  for (int k = 0; k < model.m(); ++k)
-    std::cout << "  lambda:" << model.constraint_names()[k] << " = " << eq.lambda[k] << "\n";
-  std::cout << "  residual |Q_g + H u - Phi_q^T lambda| = " << eq.residual << " N\n";
-  if (eq.rank < model.l() + model.m())
-    std::cout << "  note: the equilibrium inputs are not unique (rank " << eq.rank
-              << " < l + m = " << model.l() + model.m()
-              << "); the minimum-norm solution is shown\n";
-  const auto& lin = rest.linearisation;
-  std::cout << "open-loop eigenvalues with these inputs held constant (1/s):\n";
-  for (int i = 0; i < lin.eigenvalues.size(); ++i)
-    std::cout << "  " << lin.eigenvalues[i].real()
-              << (lin.eigenvalues[i].imag() < 0 ? " - " : " + ")
-              << std::abs(lin.eigenvalues[i].imag()) << "i\n";
-  std::cout << "  largest real part " << lin.max_real_part()
-            << (lin.max_real_part() > 1e-6 ? " (unstable)" : "") << "\n";
-  if (!out_csv.empty()) {
-    const long steps = cli::checked_steps(0.0, t_end, dt, "--t-end", "--dt");
-    std::vector<std::string> header{"t"};
-    for (const auto& s : model.input_names()) header.push_back(s);
-    if (const auto dir = fs::path(out_csv).parent_path(); !dir.empty())
-      underact::io::make_output_directory(dir.string());
-    underact::io::CsvWriter w(out_csv, header);
-    for (long k = 0; k <= steps; ++k) {
-      std::vector<double> row{k * dt};
-      for (int i = 0; i < model.l(); ++i) row.push_back(eq.u[i]);
-      w.row(row);
-    }
-    std::cout << "wrote " << out_csv << " (" << steps + 1 << " rows, dt = " << dt << " s)\n";
-  }
-  return 0;
-}
-
-struct OpenLoopOptions {
-  std::string model, inputs, out_dir = "out", integrator = "rk4";
-  int substeps = 10;
-  double rtol = 1e-9, atol = 1e-12, alpha = 10.0, beta = 10.0;
-  std::vector<std::string> perturb;
-};
-
-int cmd_simulate_open(const OpenLoopOptions& o) {
-  const Model model = underact::io::load_model_file(o.model);
-  const auto series = underact::io::read_input_csv(o.inputs, model);
-  if (static_cast<long>(series.t.size()) > cli::max_rows())
-    throw Error("the run would write " + std::to_string(series.t.size()) +
-                    " rows (one per input row); the limit is " + std::to_string(cli::max_rows()) +
-                    ": raise it with --max-rows",
-                "--inputs");
-  underact::SimulatorSettings s;
-  s.integrator = underact::parse_name<underact::Integrator>(o.integrator, "--integrator");
-  s.substeps = o.substeps;
-  s.rtol = o.rtol;
-  s.atol = o.atol;
-  s.alpha = o.alpha;
-  s.beta = o.beta;
-  underact::Simulator sim(model, s);
-
-  Eigen::VectorXd q0 = model.initial_positions(), v0 = model.initial_velocities();
-  for (const auto& p : o.perturb) {
-    const auto eq = p.find('=');
-    const std::string name = p.substr(0, eq);
-    const int i = model.coordinate_index(name);
-    if (eq == std::string::npos || i < 0)
-      throw Error("expected COORDINATE=DELTA with a coordinate of the model (" +
-                      join(model.coordinate_names()) + "), got '" + underact::excerpt(p) + "'",
-                  "--perturb");
-    const double d = cli::parse_number(p.substr(eq + 1), "--perturb " + name);
-    if (std::abs(d) > underact::limits::kMaxPosition)
-      throw Error("a displacement beyond 1e6 m", "--perturb " + name);
-    q0[i] += d;
-  }
-  sim.reset(q0, v0, series.t.front(), true);
-
-  underact::io::make_output_directory(o.out_dir);
-  underact::io::CsvRowSink rows((fs::path(o.out_dir) / "timeseries.csv").string());
-  const underact::RunSummary r = underact::run_open_loop(sim, series, {{}, {}, &rows});
-  const bool ok = r.status == underact::Status::Ok;
-  nlohmann::json j;
-  cli::add_record(j, underact::open_loop_record(r, model, s));
-  cli::write_json((fs::path(o.out_dir) / "summary.json").string(), j);
-  std::cout << "wrote " << rows.path() << " (" << rows.rows() << " rows)\n"
-            << "  t_end = " << r.t_end << " s, max |phi| = " << r.constraint_violation_max << "\n";
-  if (!ok) {
-    std::cerr << "underact: run stopped: " << r.reason << "\n";
-    return 1;
-  }
-  return 0;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{

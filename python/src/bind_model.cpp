@@ -83,7 +83,7 @@ void bind_model(py::module_& m) {
           "h",
           [](const M& x, const Eigen::VectorXd& q) {
             Eigen::VectorXd out(x->output_count());
-            x->outputs(q, out);
+            x->output_values(q, out);
             return out;
           },
           py::arg("q"), "servo outputs h(q) (m)")

@@ -74,7 +74,7 @@ ClosedLoopOutcome ClosedLoop::run(const std::function<void(const ClosedLoopSampl
   Status status = ctrl.report().status;
   auto emit = [&]() {
     model.phi(plant.q(), plant.t(), phi);
-    model.outputs(plant.q(), h);
+    model.output_values(plant.q(), h);
     task.desired_outputs(plant.t(), 0, p);
     sink({plant.t(), plant.q(), plant.v(), ctrl.q_desired(), ctrl.v_desired(), u_applied,
           ctrl.lambda(), phi, h, p, iterations, status, step_us});

@@ -170,7 +170,7 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   wu_ = u;
   wl_ = lam;
   model_.phi(wq_, t, phi_);
-  model_.outputs(wq_, hq_);
+  model_.output_values(wq_, hq_);
   F.segment(0, n_) = q - q_hist_ - hb_ * y;
   acc_ = (y - y_hist_) / hb_;
   if (ne > 0) {
@@ -273,7 +273,7 @@ void FullInverseDynamics::initialise(double t0) {
           model_.constraint_jacobian(q, t, Pq);
           model_.input_matrix(q, H);
           model_.phi(q, t, ph);
-          model_.outputs(q, hq);
+          model_.output_values(q, hq);
           model_.dPhiT_lambda_dq(q, t, lam, K1);
           model_.dHu_dq(q, u, K2);
           F.resize(n_ + m_ + l_);

@@ -90,7 +90,7 @@ void InverseDynamicsSolver::begin_run() {
 int InverseDynamicsSolver::unmet_output() {
   // h(q^d) - p(t) against 1e-6 max(1, |p|): a consistent q_c map meets the outputs to the
   // Newton tolerance (~1e-10 m); a wrong one misses by the size of a motion.
-  model_.outputs(state_.q_desired, h_check_);
+  model_.output_values(state_.q_desired, h_check_);
   for (int k = 0; k < p_check_.size(); ++k)
     if (!(std::abs(h_check_[k] - p_check_[k]) <= 1e-6 * std::max(1.0, std::abs(p_check_[k]))))
       return k;

@@ -304,7 +304,7 @@ RunSummary run_open_loop(Simulator& sim, const InputSeries& series, const RunOpt
       s.constraint_violation_max = std::max(s.constraint_violation_max, phi.cwiseAbs().maxCoeff());
     s.t_end = sim.t();
     if (!o.rows) return;
-    model.outputs(sim.q(), h);
+    model.output_values(sim.q(), h);
     row.assign(1, sim.t());
     for (const Eigen::VectorXd* v : std::initializer_list<const Eigen::VectorXd*>{
              &sim.q(), &sim.v(), &u, &sim.lambda(), &phi, &h})

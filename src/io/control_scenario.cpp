@@ -5,37 +5,21 @@
 #include <filesystem>
 
 #include "model_document.hpp"
+#include "scenario_reader.hpp"
 #include "underact/io/gains_file.hpp"
 #include "trajectory_yaml.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
 #include "underact/core/resource_limits.hpp"
 #include "underact/model/linear_expr.hpp"
-#include "underact/control/sampled_loop.hpp"
 #include "yaml_reader.hpp"
 
 namespace underact::io {
 namespace {
 
-Eigen::VectorXd read_vector(const YamlReader& r, const YAML::Node& n, const std::string& path) {
-  if (n.IsScalar()) return Eigen::VectorXd::Constant(1, r.number(n, path));
-  const auto v = r.numbers(n, path, -1);
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-
-int output_index(const Model& m, const std::string& name) {
-  for (int i = 0; i < m.output_count(); ++i)
-    if (m.outputs()[i].name == name) return i;
-  return -1;
-}
-
-// A position or length read from a scenario: within limits::kMaxPosition.
-double position(const YamlReader& r, const YAML::Node& n, const std::string& path) {
-  const double v = r.number(n, path);
-  if (std::abs(v) > limits::kMaxPosition)
-    r.fail(n, path, "a position beyond 1e6 m (got " + excerpt(n.Scalar()) + ")");
-  return v;
-}
+using detail::output_index;
+using detail::position;
+using detail::read_vector;
 
 void read_task(const YamlReader& r, const YAML::Node& root, const Model& model, Task& task) {
   const YAML::Node node = r.require(root, "task", "");
@@ -298,175 +282,6 @@ void read_plant(const YamlReader& r, const YAML::Node& root, const Model& model,
     s.loop.delay_samples = r.integer(pl["delay_samples"], "plant.delay_samples");
 }
 
-void read_reference(const YamlReader& r, const YAML::Node& root, const Model& model,
-                    ControlScenario& s) {
-  const YAML::Node ref = root["reference"];
-  if (!ref.IsDefined()) return;
-  r.check_keys(ref, {"closed_form"}, "reference");
-  const YAML::Node cf = r.require(ref, "closed_form", "reference");
-  const std::string base = "reference.closed_form";
-  r.check_keys(cf, {"climber", "x", "y", "z", "h_cc", "m_su", "m_cc", "g"}, base);
-  auto& R = s.reference;
-  R.enabled = true;
-  const YAML::Node cl = r.require(cf, "climber", base);
-  const std::string cpath = base + ".climber";
-  const bool spatial = model.dim() == 3;
-  const std::vector<std::string> cnames =
-      spatial ? r.strings(cl, cpath, 2) : std::vector<std::string>{r.string(cl, cpath)};
-  for (size_t i = 0; i < cnames.size(); ++i) {
-    const int c = model.coordinate_index(cnames[i]);
-    if (c < 0)
-      r.fail(cl, spatial ? YamlReader::index(cpath, i) : cpath, "not a coordinate of the model");
-    (i == 0 ? R.climber : R.climber_y) = c;
-  }
-  auto out = [&](const char* key) {
-    const int k = output_index(model, r.string(r.require(cf, key, base), base + "." + key));
-    if (k < 0) r.fail(cf[key], base + "." + key, "not a servo output of the model");
-    return k;
-  };
-  R.x = out("x");
-  if (spatial)
-    R.y = out("y");
-  else if (cf["y"].IsDefined())
-    r.fail(cf["y"], base + ".y", "a planar model's reference has no y");
-  R.z = out("z");
-  R.h_cc = out("h_cc");
-  auto positive = [&](const YAML::Node& n, const std::string& path) {
-    const double v = r.number(n, path);
-    if (!(v > 0.0)) r.fail(n, path, "must be positive (got " + excerpt(n.Scalar()) + ")");
-    return v;
-  };
-  R.m_su = positive(r.require(cf, "m_su", base), base + ".m_su");
-  R.m_cc = positive(r.require(cf, "m_cc", base), base + ".m_cc");
-  R.g = cf["g"].IsDefined() ? positive(cf["g"], base + ".g") : 9.81;
-}
-
-// The `design:` section: what `design-gains` optimises (gain_design.hpp).
-void read_design(const YamlReader& r, const YAML::Node& root, const Model& model,
-                 GainDesignSettings& d) {
-  const YAML::Node node = root["design"];
-  if (!node.IsDefined()) return;
-  const std::string base = "design";
-  r.check_keys(node,
-               {"method", "spectral_radius", "output_weights", "input_weights", "noise",
-                "iterations", "settle_time", "threads", "robust", "lqr"},
-               base);
-  d.spectral_radius = r.number(node, "spectral_radius", base, d.spectral_radius);
-  auto weights = [&](const YAML::Node& parent, const std::string& at, const char* key,
-                     const std::vector<std::string>& names, double fallback) {
-    Eigen::VectorXd w =
-        Eigen::VectorXd::Constant(static_cast<Eigen::Index>(names.size()), fallback);
-    const YAML::Node m = parent[key];
-    if (!m.IsDefined()) return w;
-    const std::string path = at + "." + key;
-    r.require_map(m, path);
-    for (auto it = m.begin(); it != m.end(); ++it) {
-      const std::string name = it->first.Scalar();
-      const auto at = std::find(names.begin(), names.end(), name);
-      if (at == names.end())
-        r.fail(it->first, path + "." + excerpt(name),
-               std::string("not ") + (names.size() == static_cast<size_t>(model.l())
-                                          ? "an input of the model"
-                                          : "a servo output of the model"));
-      w[at - names.begin()] = r.number(it->second, path + "." + name);
-    }
-    return w;
-  };
-  d.output_weights = weights(node, base, "output_weights", model.output_names(), 1e6);
-  d.input_weights = weights(node, base, "input_weights", model.input_names(), 1.0);
-  if (const YAML::Node lq = node["lqr"]; lq.IsDefined()) {
-    // the LQR's own weights (per sampling step, unlike the runs' mean cost), else the above
-    const std::string at = base + ".lqr";
-    r.check_keys(lq, {"output_weights", "input_weights", "rate_time", "regularisation"}, at);
-    if (lq["output_weights"].IsDefined())
-      d.lqr_output_weights = weights(lq, at, "output_weights", model.output_names(), 1e6);
-    if (lq["input_weights"].IsDefined())
-      d.lqr_input_weights = weights(lq, at, "input_weights", model.input_names(), 1.0);
-    d.rate_time = r.number(lq, "rate_time", at, d.rate_time);
-    d.regularisation = r.number(lq, "regularisation", at, d.regularisation);
-  }
-  if (const YAML::Node nz = node["noise"]; nz.IsDefined()) {
-    r.check_keys(nz, {"position", "velocity", "weight", "delay_samples", "runs"}, base + ".noise");
-    d.position_noise = r.number(nz, "position", base + ".noise", d.position_noise);
-    d.velocity_noise = r.number(nz, "velocity", base + ".noise", d.velocity_noise);
-    d.noise_weight = r.number(nz, "weight", base + ".noise", d.noise_weight);
-    if (nz["delay_samples"].IsDefined())
-      d.delay_samples = r.integer(nz["delay_samples"], base + ".noise.delay_samples", 0, 1);
-    if (nz["runs"].IsDefined()) d.noise_runs = r.integer(nz["runs"], base + ".noise.runs", 0, 1000);
-  }
-  if (node["iterations"].IsDefined())
-    d.iterations = r.integer(node["iterations"], base + ".iterations", 1, 10000);
-  d.settle_time = r.number(node, "settle_time", base, d.settle_time);
-  if (node["method"].IsDefined()) {
-    d.method = r.choice<GainMethod>(node["method"], base + ".method");
-  }
-  if (node["threads"].IsDefined())
-    d.threads = r.integer(node["threads"], base + ".threads", 0, 1024);
-  if (node["robust"].IsDefined()) d.robust = r.boolean(node["robust"], base + ".robust");
-  if (d.robust && !root["sweep"].IsDefined())
-    r.fail(node["robust"], base + ".robust",
-           "the robust design draws its plants from the sweep: section, which is missing");
-  try {
-    d.validate();
-  } catch (const Error& e) {
-    r.fail_at(root, in_scenario(e, ScenarioPart::Design).field(), e.description());
-  }
-}
-
-// The `sweep:` section: what `underact sweep` samples (sweep.hpp). The parameters must be the
-// plant model's: checked by loading it once with them.
-void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s) {
-  const YAML::Node node = root["sweep"];
-  if (!node.IsDefined()) return;
-  const std::string base = "sweep";
-  SweepSettings& w = s.sweep;
-  r.check_keys(node,
-               {"runs", "seed", "parameters", "noise", "delay_samples", "settle_time", "threads"},
-               base);
-  if (node["runs"].IsDefined()) w.runs = r.integer(node["runs"], base + ".runs", 1, 1000000);
-  if (node["seed"].IsDefined())
-    w.seed = static_cast<unsigned>(r.integer(node["seed"], base + ".seed", 0, 2147483647));
-  if (const YAML::Node p = node["parameters"]; p.IsDefined()) {
-    r.require_map(p, base + ".parameters");
-    for (auto it = p.begin(); it != p.end(); ++it) {
-      const std::string name = it->first.Scalar();
-      const std::string field = base + ".parameters." + excerpt(name);
-      w.parameters.emplace_back(name, r.number(it->second, field));
-    }
-    // the plant model's parameters (of the file that defines it)
-    for (auto it = p.begin(); it != p.end(); ++it)
-      if (!s.plant_family.has(it->first.Scalar())) {
-        try {
-          s.plant_family.nominal(it->first.Scalar());
-        } catch (const Error& e) {
-          r.fail(it->first, base + ".parameters." + excerpt(it->first.Scalar()), e.description());
-        }
-      }
-  }
-  if (const YAML::Node nz = node["noise"]; nz.IsDefined()) {
-    r.check_keys(nz, {"position", "velocity"}, base + ".noise");
-    w.position_noise = r.number(nz, "position", base + ".noise", w.position_noise);
-    w.velocity_noise = r.number(nz, "velocity", base + ".noise", w.velocity_noise);
-  }
-  if (const YAML::Node d = node["delay_samples"]; d.IsDefined()) {
-    w.delays.clear();
-    if (d.IsSequence()) {
-      for (size_t i = 0; i < d.size(); ++i)
-        w.delays.push_back(r.integer(d[i], YamlReader::index(base + ".delay_samples", i), 0, 1));
-    } else {
-      w.delays.push_back(r.integer(d, base + ".delay_samples", 0, 1));
-    }
-  }
-  w.settle_time = r.number(node, "settle_time", base, w.settle_time);
-  if (node["threads"].IsDefined())
-    w.threads = r.integer(node["threads"], base + ".threads", 0, 1024);
-  try {
-    w.validate();
-  } catch (const Error& e) {
-    r.fail_at(root, in_scenario(e, ScenarioPart::Sweep).field(), e.description());
-  }
-}
-
 ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
   ControlScenario s;
   s.file = file;
@@ -521,7 +336,7 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
   } catch (const Error& e) {
     r.fail_at(root, in_scenario(e, ScenarioPart::Loop).field(), e.description());
   }
-  read_reference(r, root, model, s);
+  detail::read_reference(r, root, model, s);
   // ---- stability reference
   s.stability_outputs.resize(model.output_count());
   s.task.desired_outputs(s.t_start, 0, s.stability_outputs);
@@ -537,8 +352,8 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
       }
     }
   }
-  read_design(r, root, model, s.design);
-  read_sweep(r, root, s);
+  detail::read_design(r, root, model, s.design);
+  detail::read_sweep(r, root, s);
   try {
     s.task.validate(model, s.controller.formulation == Formulation::Partitioned);
   } catch (const Error& e) {
@@ -557,57 +372,6 @@ ControlScenario read_control_scenario(const std::string& file) {
 
 ControlScenario read_control_scenario_text(const std::string& text, const std::string& source) {
   return read_scenario(load_model_text(text, source), source);
-}
-
-Error in_scenario(const Error& e, ScenarioPart part) {
-  if (!e.file().empty()) return e;
-  const std::string& f = e.field();
-  // the settings' fields that the file keeps elsewhere than under the part's own section
-  static const std::map<ScenarioPart, std::map<std::string, std::string>> moved = {
-      {ScenarioPart::Loop,
-       {{"t_end", "run.t_end"},
-        {"divergence_limit", "run.divergence_limit"},
-        {"position_noise", "plant.measurement_noise.position"},
-        {"velocity_noise", "plant.measurement_noise.velocity"},
-        {"seed", "plant.measurement_noise.seed"},
-        {"delay_samples", "plant.delay_samples"},
-        {"max_steps", "run"}}},
-      {ScenarioPart::Design,
-       {{"position_noise", "design.noise.position"},
-        {"velocity_noise", "design.noise.velocity"},
-        {"noise_weight", "design.noise.weight"},
-        {"delay_samples", "design.noise.delay_samples"},
-        {"noise_runs", "design.noise.runs"},
-        {"rate_time", "design.lqr.rate_time"},
-        {"regularisation", "design.lqr.regularisation"},
-        {"lqr_output_weights", "design.lqr.output_weights"},
-        {"lqr_input_weights", "design.lqr.input_weights"},
-        {"gains", "controller.gains"}}},
-      {ScenarioPart::Sweep,
-       {{"position_noise", "sweep.noise.position"},
-        {"velocity_noise", "sweep.noise.velocity"},
-        {"delays", "sweep.delay_samples"}}},
-  };
-  if (const auto it = moved.find(part); it != moved.end())
-    if (const auto m = it->second.find(f); m != it->second.end())
-      return Error(e.description(), m->second);
-  switch (part) {
-    case ScenarioPart::Controller:
-      // a controller's fields; its task's are the scenario's task's, and the model's outputs
-      // are the model's own `outputs:`
-      if (f.rfind("task.", 0) == 0) return e;
-      if (f.rfind("model.", 0) == 0) return Error(e.description(), f.substr(6));
-      return e.within("controller");
-    case ScenarioPart::Plant:
-      return e.within("plant");
-    case ScenarioPart::Loop:
-      return e.within("run");
-    case ScenarioPart::Design:
-      return e.within("design");
-    case ScenarioPart::Sweep:
-      return e.within("sweep");
-  }
-  return e;
 }
 
 }  // namespace underact::io

@@ -185,7 +185,7 @@ ModelBuilder& ModelBuilder::add_rope(const std::string& name, const std::string&
   if (!is_drum) throw Error("coordinate '" + drum + "' is not a drum", "drum");
   I.push(std::make_unique<RopeConstraint>(name, I.point(a, "points"), I.point(b, "points"), d,
                                           radius, offset));
-  I.cable_points.push_back({name, {a, b}});
+  I.line_ends.push_back({name, {a, b}});
   return *this;
 }
 
@@ -196,7 +196,7 @@ ModelBuilder& ModelBuilder::add_cable(const std::string& name, const std::string
   I.check_unique_input(name);
   I.check_two_points(a, b);
   I.push(std::make_unique<CableInput>(name, I.point(a, "points"), I.point(b, "points")));
-  I.cable_points.push_back({name, {a, b}});
+  I.line_ends.push_back({name, {a, b}});
   return *this;
 }
 
@@ -238,7 +238,7 @@ ModelBuilder& ModelBuilder::add_length_drive(const std::string& name, const std:
   I.check_two_points(a, b);
   if (!length) throw Error("missing trajectory", "trajectory");
   I.push(std::make_unique<LengthDrive>(name, I.point(a, "points"), I.point(b, "points"), length));
-  I.cable_points.push_back({name, {a, b}});
+  I.line_ends.push_back({name, {a, b}});
   return *this;
 }
 
@@ -381,7 +381,7 @@ Model ModelBuilder::build() {
   }
 
   // Checks at the nominal initial configuration.
-  for (const auto& [name, pts] : I.cable_points) {
+  for (const auto& [name, pts] : I.line_ends) {
     const SpatialVector d = I.point_by_name.at(pts.second).position(md.q0_) -
                             I.point_by_name.at(pts.first).position(md.q0_);
     if (d.norm() < 1e-9)

@@ -271,8 +271,8 @@ ModelBuilder& ModelBuilder::add_joint_torque(const std::string& name, const std:
   }
   I.push(std::make_unique<JointTorqueInput>(name, link, reaction ? &*reaction : nullptr, cross,
                                             projector));
-  I.cable_points.push_back({name, {pivot, tip}});
-  if (reaction) I.cable_points.push_back({name, {reaction_pivot, reaction_tip}});
+  I.line_ends.push_back({name, {pivot, tip}});
+  if (reaction) I.line_ends.push_back({name, {reaction_pivot, reaction_tip}});
   return *this;
 }
 
@@ -283,7 +283,7 @@ ModelBuilder& ModelBuilder::add_link_force(const std::string& name, const std::s
   I.check_unique_input(name);
   I.check_two_points(a, b);
   I.push(std::make_unique<LinkForceInput>(name, I.point(a, "points"), I.point(b, "points")));
-  I.cable_points.push_back({name, {a, b}});
+  I.line_ends.push_back({name, {a, b}});
   return *this;
 }
 

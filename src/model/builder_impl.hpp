@@ -87,7 +87,9 @@ struct ModelBuilder::Impl {
   // Points in definition order; std::map node addresses are stable.
   std::map<std::string, PointMap> point_by_name;
   std::vector<std::string> point_order;
-  std::vector<std::pair<std::string, std::pair<std::string, std::string>>> cable_points;
+  // The two points of every element that acts along a line (ropes, drives, cables, joint torques,
+  // link forces): they must be apart at the initial configuration.
+  std::vector<std::pair<std::string, std::pair<std::string, std::string>>> line_ends;
   // Name lookups in constant time, so that building is linear in the model's size.
   std::unordered_map<std::string, int> coordinate_index;
   std::vector<std::string> coordinate_owner;  // the element that introduced each coordinate

@@ -93,7 +93,7 @@ int Model::slack_input(const VecIn& u) const {
   return -1;
 }
 
-void Model::outputs(const VecIn& q, VecOut out) const {
+void Model::output_values(const VecIn& q, VecOut out) const {
   out.noalias() = A_h_ * q;  // product alone: "A q + b" in one expression needs a temporary
   out += b_h_;
 }

@@ -210,7 +210,7 @@ DrivenPendulumRun driven_pendulum_run(const PathTrajectories& path, PendulumMode
       }
     }
     const double t = sim.t();
-    plant.outputs(sim.q(), h);
+    plant.output_values(sim.q(), h);
     const Eigen::Vector3d p(path.x->value(t), path.y->value(t), path.z->value(t));
     const double dev = (h - p).norm();
     out.deviation_max = std::max(out.deviation_max, dev);

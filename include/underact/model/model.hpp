@@ -126,7 +126,7 @@ class Model {
   /// d(H(q) u)/dq (n x n, overwritten).
   void dHu_dq(const VecIn& q, const VecIn& u, MatOut out) const;
   /// Servo outputs h(q) (output_count()).
-  void outputs(const VecIn& q, VecOut out) const;
+  void output_values(const VecIn& q, VecOut out) const;
   /// The first tension-only input (a cable) whose value in u (l) is not positive, -1 if none:
   /// cables only pull, and a tension of exactly 0 (or NaN) is as infeasible as a push.
   int slack_input(const VecIn& u) const;
