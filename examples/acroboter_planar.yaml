@@ -1,4 +1,4 @@
-# Planar ACROBOTER model: Zelei, Kovacs, Stepan (2011), Section 6, Fig. 4; SPEC section 3.
+# Planar ACROBOTER model: Zelei, Kovacs, Stepan (2011), Section 6, Fig. 4; docs/assumptions.md.
 # q = [x1, x2, z2, x3, z3, x4, z4], z up, ceiling rail at z = 0; u = [F_L, F1, F2, F3].
 # SI units throughout (m, kg, s, N).
 name: acroboter_planar
@@ -37,7 +37,7 @@ outputs:                # servo outputs h(q), (49)
 initial:                # H0, the paper's characteristic equilibrium configuration
   positions: {x1: 0, x2: 0, z2: -1, x3: -L34/2, z3: -1.5, x4: L34/2, z4: -1.5}
 
-# ---- the Section 6 scenario: task, computed-torque controller, plant (SPEC sections 3-5) ----
+# ---- the Section 6 scenario: task, computed-torque controller, plant (docs/assumptions.md) ----
 task:
   outputs:              # p(t), (50)
     x: {kind: atan_step, amplitude: 0.25, rate: 2.5, centre: 6}   # m
@@ -52,9 +52,9 @@ task:
 controller:
   formulation: partitioned       # the paper's (40)-(45); or full
   dt: 0.01                       # s, sampling period
-  gains:                         # K_P = H0 diag(P) Ktilde, K_D = H0 diag(D) Ktilde (SPEC 4)
+  gains:                         # K_P = H0 diag(P) Ktilde, K_D = H0 diag(D) Ktilde (paper, after (51))
     configuration: initial       # H0 = H(q) at the initial positions above
-    P: [0.25, 10, 10, 10]        # N/m per input (default gains, SPEC section 4)
+    P: [0.25, 10, 10, 10]        # N/m per input (the default gains, docs/assumptions.md)
     D: [0.2, 1, 0.3, 0.3]        # N s/m per input
     K_tilde:                     # (52)
       - [120, -30, 0, 5, 0, 5, 0]
@@ -78,7 +78,7 @@ stability:
   outputs: {x: 0, z: -1.5, h_cc: 0.5, tilt: 0}   # linearise about the rest at H0
 design:                          # `underact design-gains` (docs/control.md, "LQR on the sampled plant")
   spectral_radius: 0.99          # every mode at rest inside 0.99 (decay >= 1.0 1/s)
-  lqr:                           # the LQR's weights: issue 11's targets (radius, tracking, noise)
+  lqr:                           # the LQR's weights: its targets (radius, tracking, noise)
     output_weights: {x: 1.0e8}   # 1/m^2: x as 1/(0.1 mm)^2, the other outputs 1/(1 mm)^2
     input_weights: {F_L: 100, F1: 1.0e5, F2: 1.0e5, F3: 1.0e5}   # 1/N^2: soft cable gains
 sweep:                           # `underact sweep`: the plant's parameters off the model's

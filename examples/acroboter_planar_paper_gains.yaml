@@ -1,6 +1,6 @@
 # The Section 6 scenario with the gains printed in the paper: K_P = P H0 Ktilde,
 # K_D = D H0 Ktilde with P = 0.25 N/m, D = 0.02 N s/m for every input. With force-controlled
-# cables the tilt of the swinging unit is open-loop unstable (about +7.4 1/s, SPEC section 4)
+# cables the tilt of the swinging unit is open-loop unstable (about +7.4 1/s, docs/assumptions.md)
 # and these gains do not overcome it: the run diverges, and `underact stability` shows the
 # unstable mode. Same model, task and plant as acroboter_planar.yaml.
 name: acroboter_planar_paper_gains

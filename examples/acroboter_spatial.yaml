@@ -1,4 +1,4 @@
-# The spatial ACROBOTER (Zelei, Kovacs, Stepan 2011, Section 2; SPEC_SPATIAL): an RRT climber
+# The spatial ACROBOTER (Zelei, Kovacs, Stepan 2011, Section 2; docs/assumptions.md): an RRT climber
 # on the ceiling, the cable connector (CC) on the main cable, and the swinging unit (SU), a rigid
 # body on three orienting cables with ducted fans. z up, ceiling at z = 0, SI units.
 #   q = [xJ, yJ, xE, yE, xC, yC, zC, x1, y1, z1, x2, y2, z2, x3, y3, z3, x4, y4, z4]  (n = 19)
@@ -59,7 +59,7 @@ elements:
   - {kind: body_force, name: F_xi, body: SU, position: [0, 0, 0], direction: [1, 0, 0]}   # N
   - {kind: body_force, name: F_eta, body: SU, position: [0, 0, 0], direction: [0, 1, 0]}  # N
   - {kind: body_torque, name: M_zeta, body: SU, axis: [0, 0, 1]}                        # N m
-outputs:                # the fans set (SPEC_SPATIAL "With fans"): all linear in q
+outputs:                # the fans set (docs/assumptions.md, "with fans"): all linear in q
   x: SU.cg.x
   y: SU.cg.y
   z: SU.cg.z

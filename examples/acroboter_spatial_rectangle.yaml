@@ -1,4 +1,4 @@
-# The Section 7 experiment in space (SPEC_SPATIAL, task 2), the fans output set: the swinging
+# The Section 7 experiment in space (docs/assumptions.md), the fans output set: the swinging
 # unit's CG traverses the slanted rectangle, 300 mm x 400 mm on the horizontal plane and rising
 # 130 mm along the 400 mm sides, each edge a C6 rest-to-rest move (2.5 s, 0.5 s rests; the
 # timing of examples/rectangle_experiment.yaml). The climber's end effector E is prescribed by

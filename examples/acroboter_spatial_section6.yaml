@@ -1,4 +1,4 @@
-# Section 6 in space (SPEC_SPATIAL, task 1), the paper-style output set: the spatial ACROBOTER
+# Section 6 in space (docs/assumptions.md), the paper-style output set: the spatial ACROBOTER
 # of acroboter_spatial.yaml without the fan forces (8 inputs: tau1, tau2, F3, T0..T3, M_zeta),
 # servo outputs the SU's CG, its tilt (n_x, n_y), its yaw (e1 . y), h_cc and the elbow's xJ.
 # The climber's end effector E is not prescribed: the inverse dynamics computes it (as x1 in

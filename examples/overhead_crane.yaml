@@ -1,4 +1,4 @@
-# Overhead crane with a winch-wound rope: the standard servo-constraint benchmark (SPEC section 6).
+# Overhead crane with a winch-wound rope: the standard servo-constraint benchmark.
 # A trolley runs on a rail at z = 0 and carries a winch drum; the rope runs from the trolley to a
 # point-mass load, its length being radius x drum angle (a geometric constraint).
 # q = [x_t, theta, x_L, z_L]; u = [F_t, tau]; servo outputs: the load position.

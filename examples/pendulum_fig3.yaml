@@ -1,6 +1,6 @@
 # Fig. 3 of the paper (Section 4.2): closed-form climber-unit trajectories of the single and the
 # double pendulum model for a sixth-degree rest-to-rest move of the swinging unit in x, with
-# y^d = 0, z^d = -1.5 m and h_cc^d = 0.35 m. SPEC section 6. Run:
+# y^d = 0, z^d = -1.5 m and h_cc^d = 0.35 m. Run:
 #   underact closed-form examples/pendulum_fig3.yaml -o out/pendulum_fig3
 # The move itself (0.4 m in 3 s) is our choice: the paper's figure gives no numbers.
 name: pendulum_fig3

@@ -1,4 +1,4 @@
-# The experiment of Section 7 (Fig. 6), SPEC section 6: the swinging unit's centre of gravity
+# The experiment of Section 7 (Fig. 6): the swinging unit's centre of gravity
 # traverses a slanted rectangle, 300 mm x 400 mm projected on the horizontal plane and rising
 # 130 mm in z along the 400 mm sides, each edge rest-to-rest. Single pendulum l = 0.82 m,
 # m = 2.8 kg, h_cc = 0.5 m. The path is evaluated three times: with the paper's sixth-degree

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The spatial ACROBOTER (issue 10; README "5d"): installs what is missing, builds the release
+# The spatial ACROBOTER (README "5d"): installs what is missing, builds the release
 # preset, checks the model, prints its static tensions and open-loop modes, runs Section 6 in
 # space in closed loop (gains designed from the model when the scenario is read) and its
 # feedforward alone, and draws the 3-D paths, the inputs and errors, and an animation:

@@ -96,6 +96,10 @@ check_test(scenario.sweep_small_summary sweep_small ${CHECK} ${OUT}/sweep_small/
   "s['gains']['scenario']['tension_min']['min'] > 0")
 check_test(cli.sweep_small_rows sweep_small bash -c "test $(wc -l < ${OUT}/sweep_small/runs_scenario.csv) -eq 9")
 
+# The layers drawn in docs/architecture.md against every include of the library.
+add_test(NAME architecture.layers
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py ${PROJECT_SOURCE_DIR})
+
 # A downstream project builds against the installed package with find_package(underact).
 add_test(NAME install.find_package_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
@@ -131,8 +135,9 @@ check_test(scenario.pendulum_fig3_newton pendulum_fig3 /usr/bin/python3
 cli_test(closed_form_slack 1 "single pendulum: a cable would go slack at t = 0.5 s" closed-form ${DATA}/bad/slack_path.yaml -o ${OUT}/closed_form_slack)
 cli_test(bad_trajectory_kind 2 "bad_trajectory.yaml:7: field 'closed_form.path.x.kind': unknown trajectory kind 'spline'" closed-form ${DATA}/bad/bad_trajectory.yaml -o ${OUT}/bad_trajectory_kind)
 
-# The Section 6 scenario end to end: the SPEC section 5 figures from the tool's own summary.
-# Tolerances are the SPEC's; the values reached are quoted in the issue notes.
+# The Section 6 scenario end to end: the figures it must reach (docs/assumptions.md, "The
+# figures the Section 6 run is held to") from the tool's own summary; the values reached are in
+# docs/control.md.
 cli_test(acroboter_simulate 0 "wrote" simulate ${EX}/acroboter_planar.yaml -o ${OUT}/acroboter_simulate)
 check_test(scenario.acroboter_spec_figures acroboter_simulate ${CHECK} ${OUT}/acroboter_simulate/summary.json
   "s['status'] == 'ok'"

@@ -1,5 +1,5 @@
-// The planar ACROBOTER model of SPEC section 3: static equilibrium at H0 and the open-loop tilt
-// instability of SPEC section 4.
+// The planar ACROBOTER model (docs/assumptions.md): static equilibrium at H0 and the open-loop
+// tilt instability of force-controlled cables.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,7 +51,7 @@ TEST(Acroboter, StaticEquilibriumAtH0) {
   EXPECT_NEAR(u[1], (m_SU + m_CC) * g, 1e-12);  // F1 = 53.955 N
   EXPECT_NEAR(u[2], T2, 1e-12);
   EXPECT_NEAR(u[3], T2, 1e-12);
-  EXPECT_NEAR(u[2], 27.42, 0.005);  // SPEC: 27.42 N for L34 = 0.5 m
+  EXPECT_NEAR(u[2], 27.42, 0.005);  // docs/assumptions.md: 27.42 N for L34 = 0.5 m
   EXPECT_NEAR(u[2], u[3], 1e-12);
 }
 
@@ -78,7 +78,7 @@ TEST(Acroboter, OpenLoopTiltInstabilityGrowsAtTheLinearisedRate) {
   const int k = lin.dominant();
   const double s = lin.eigenvalues[k].real();
   EXPECT_LT(std::abs(lin.eigenvalues[k].imag()), 1e-9);  // a real eigenvalue
-  EXPECT_NEAR(s, 7.4, 0.1);                              // SPEC section 4: about +7.4 1/s
+  EXPECT_NEAR(s, 7.4, 0.1);                              // docs/assumptions.md: about +7.4 1/s
   // The unstable mode is the tilt: z3 and z4 move in opposite directions, and more than any
   // other coordinate.
   const Eigen::VectorXd shape = lin.mode_shapes.col(k).real();

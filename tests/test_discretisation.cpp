@@ -99,7 +99,7 @@ TEST(Discretisation, NamesParseAndOthersAreRejectedWithTheField) {
 }
 
 TEST(Discretisation, Bdf2ClimberMeetsTheClosedFormAtSecondOrder) {
-  // Issue 12: BDF2 at 10 ms within 1e-4 m of the double-pendulum closed form (backward Euler:
+  // BDF2 at 10 ms within 1e-4 m of the double-pendulum closed form (backward Euler:
   // 1.9e-3 m), measured order >= 1.9 between successive halvings of 40 .. 5 ms; BDF3 at third
   // order (>= 2.8). Both formulations (the full one with the minimal extension, its default).
   const double dts[] = {0.04, 0.02, 0.01, 0.005};
@@ -124,7 +124,7 @@ TEST(Discretisation, Bdf2ClimberMeetsTheClosedFormAtSecondOrder) {
 }
 
 TEST(Discretisation, FullBdf2ClimberKeepsConvergingDownTo1ms) {
-  // Issue 12, "no round-off floor" on Section 6: the full formulation with BDF2 and the minimal
+  // No round-off floor on Section 6: the full formulation with BDF2 and the minimal
   // extension keeps its second order below 5 ms, down to 1 ms: each step's error at least
   // (h_before / h)^1.8 times smaller (2.5 -> 1.25 -> 1 ms).
   scenario::ControlScenario s = with("acroboter_planar.yaml", DiscretisationKind::Bdf2);
@@ -140,7 +140,7 @@ TEST(Discretisation, FullBdf2ClimberKeepsConvergingDownTo1ms) {
 }
 
 TEST(Discretisation, CraneInputsConvergeWithoutARoundOffFloor) {
-  // Issue 12 on examples/overhead_crane.yaml, against the closed form (13)/(17): BDF2 (with
+  // On examples/overhead_crane.yaml, against the closed form (13)/(17): BDF2 (with
   // the minimal extension) within 1e-3 relative at 10 ms and 1e-4 at 2.5 ms, and smaller at
   // every smaller step, 10 .. 1.25 ms. The roughness of F_t (largest second difference over the
   // move) at 1.25 ms is that of the exact force, h^2 max |F_t''| (mean value theorem), to 5 %:
@@ -222,7 +222,7 @@ TEST(Discretisation, PositionLevelServoConstraintsHaveTheFloorTheExtensionRemove
 }
 
 TEST(Discretisation, Bdf2ClosedLoopIsStableWithTheDefaultGains) {
-  // Issue 12, item 3: the sampled closed loop of Section 6 with BDF2 (its memory two blocks
+  // The sampled closed loop of Section 6 with BDF2 (its memory two blocks
   // deep) and the default gains: spectral radius below 1, reported; and the 12 s run against
   // the plant with its initial offset: every step ok, cables taut, the constraints met to
   // round-off after 1 s (the plant's Baumgarte-stabilised RK4 gives ~1e-14).

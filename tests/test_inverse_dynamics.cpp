@@ -180,7 +180,8 @@ TEST(InverseDynamics, AnalyticJacobianMatchesFiniteDifferences) {
 }
 
 TEST(InverseDynamics, FeedforwardClimberConvergesToTheDoublePendulumClosedForm) {
-  // SPEC section 5: below 2.5e-3 m at dt = 0.01 s, and first order in dt.
+  // The feedforward target (docs/assumptions.md): below 2.5e-3 m at dt = 0.01 s, first order in
+  // dt.
   const auto s = example_scenario("acroboter_planar.yaml");
   const double dts[] = {0.04, 0.02, 0.01, 0.005};
   double err[4];
@@ -202,7 +203,7 @@ TEST(InverseDynamics, FeedforwardClimberConvergesToTheDoublePendulumClosedForm) 
 }
 
 TEST(InverseDynamics, WorksFromDt0002To005) {
-  // SPEC section 5: the solver works from dt = 2 ms to 50 ms (the Newton matrix's condition
+  // docs/assumptions.md: the solver works from dt = 2 ms to 50 ms (the Newton matrix's condition
   // grows like dt^-6 at the small end). Working means converging to the closed form at first
   // order over the whole range: the error is C dt with C from the 10 ms run; at 2 ms and 50 ms
   // it must lie within 0.7 .. 1.3 C dt (the higher-order terms: halving dt changes the ratio
@@ -683,7 +684,7 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
 }
 
 TEST(InverseDynamics, SolversOwnTheirTaskAndGains) {
-  // Issue 13: `PartitionedInverseDynamics(model, task, gains_from_ktilde(...), dt)` kept a
+  // `PartitionedInverseDynamics(model, task, gains_from_ktilde(...), dt)` once kept a
   // reference to the temporary gains (a segfault under ASan, garbage otherwise). The solvers
   // copy the task and the gains: built from temporaries, and with the caller's objects changed
   // or destroyed afterwards, they run exactly as a solver whose arguments stayed put.

@@ -1,6 +1,6 @@
 // The LQR of the sampled plant (lqr.hpp): the Riccati solver against the definition of its
 // solution, the prescribed degree of stability, the mapping onto K_P = H0 A, K_D = H0 B against
-// the stability analysis of the whole loop, and the planar Section 6 targets of issue 11 with
+// the stability analysis of the whole loop, and the planar Section 6 targets of the LQR with
 // the designed gains.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The C++ API of issue 13: the controller factory, the runs of runs.hpp with their statistics
+// The C++ API: the controller factory, the runs of runs.hpp with their statistics
 // and row sinks, and what the solvers, the closed loop and the simulator own.
 #include <gtest/gtest.h>
 

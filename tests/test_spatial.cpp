@@ -2,7 +2,7 @@
 // forces and torques, points moving in a plane, joint torques and link forces. Each element's
 // derivatives against finite differences; the mass matrix against the textbook kinetic energy;
 // every input's column against the power it must deliver on a rigid motion; a free body's
-// energy and angular momentum; and the spatial ACROBOTER's static tensions (SPEC_SPATIAL).
+// energy and angular momentum; and the spatial ACROBOTER's static tensions (docs/assumptions.md).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -298,7 +298,7 @@ TEST(RigidBody3D, FreeBodyConservesEnergyAndAngularMomentum) {
       drift_E[0], drift_E[1], drift_L[0], drift_L[1], E0, L0.norm());
 }
 
-// SPEC_SPATIAL's static check: at the nominal configuration the main cable carries the CC and
+// The static check of docs/assumptions.md: at the nominal configuration the main cable carries the CC and
 // the SU, T0 = (m_CC + m_SU) g, and each orienting cable a third of the SU's weight along its
 // slant, T_k = m_SU g L_k / (3 * 0.4) with L_k = sqrt(R^2 + 0.4^2); every other input is 0.
 TEST(SpatialAcroboter, StaticTensionsAndOpenLoopModes) {

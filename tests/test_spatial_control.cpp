@@ -1,4 +1,4 @@
-// The spatial ACROBOTER under computed-torque control (SPEC_SPATIAL, task 1, the paper-style
+// The spatial ACROBOTER under computed-torque control (docs/assumptions.md: Section 6 in space, the paper-style
 // output set): the feedforward's climber path against the spatial double pendulum's closed form,
 // its order, the servo constraints and the cables along the run.
 #include <gtest/gtest.h>
@@ -79,7 +79,7 @@ TEST(SpatialControl, FeedforwardClimberConvergesToTheSpatialClosedForm) {
   }
 }
 
-// Section 6 in space, closed loop, 12 s (SPEC_SPATIAL task 1; issue 10's "Must show"), with the
+// Section 6 in space, closed loop, 12 s (docs/assumptions.md), with the
 // LQR gains designed when the scenario is read (gains: lqr): the plant's constraints hold after
 // 1 s, every cable pulls, each output's error in the last second is below 1e-4 (m, or the
 // direction cosines' measure), and the plant's climber converges to the spatial double
@@ -158,7 +158,7 @@ TEST(SpatialControl, ClimberClosedFormTrajectoryCarriesTwoExactDerivatives) {
   }
 }
 
-// The Section 7 experiment in space with the fans (SPEC_SPATIAL task 2): the SU's CG stays
+// The Section 7 experiment in space with the fans (docs/assumptions.md): the SU's CG stays
 // within 1 mm of the slanted rectangle (the paper's open-loop experiment: 60 mm), every cable
 // pulls, and the fans stay far inside their limits, checked at every step.
 TEST(SpatialControl, RectangleWithFansStaysWithinAMillimetre) {

@@ -6,7 +6,8 @@ The drawing in docs/architecture.md (the block between `<!-- layers -->` and
 layer per line; folders on one line are siblings. An include may go to the file's own folder or
 to a lower layer, never up and never sideways to a sibling. Checked for every header in
 include/underact/ and every source in src/ (a source belongs to the folder it mirrors); the
-front ends (apps/, python/) stand above every layer. Exit 1 with each offending include.
+front ends drawn on top (apps/underact/, python/) stand above every layer and are not checked.
+Exit 1 with each offending include.
 """
 import os
 import re
@@ -22,10 +23,12 @@ def layers():
     if not m:
         sys.exit("docs/architecture.md has no <!-- layers --> drawing")
     rank = {}
+    front_ends = {"apps", "underact", "python"}
     lines = [l for l in m.group(1).splitlines() if re.search(r"\b[a-z]+/", l)]
     for i, line in enumerate(reversed(lines)):
         for folder in re.findall(r"\b([a-z]+)/", line):
-            rank[folder] = i
+            if folder not in front_ends:
+                rank[folder] = i
     return rank
 
 

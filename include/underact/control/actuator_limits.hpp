@@ -2,7 +2,8 @@
 /// \file control/actuator_limits.hpp
 /// Limits on inputs (the fans' |F| <= 2 N, a motor's torque) checked at every step of a run:
 /// what exceeded its limit, when first, how often and by how much at worst. The run goes on; a
-/// report says so (SPEC_SPATIAL: "a run that needs more must say so").
+/// report says so: a run that needs more than an input can give must say which input, when and
+/// how much.
 
 #include <Eigen/Core>
 #include <cmath>
