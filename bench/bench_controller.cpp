@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "underact/scenario/control_scenario.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/io/scenario.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 using namespace underact;
 
@@ -65,7 +65,8 @@ void replay(benchmark::State& state, const Recording& r, bool fd, bool reuse,
   s.controller.newton.finite_difference_jacobian = fd;
   s.controller.newton.reuse_jacobian = reuse;
   s.controller.discretisation = Discretisation::of(kind);
-  if (s.controller.formulation == Formulation::Full) s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
+  if (s.controller.formulation == Formulation::Full)
+    s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
   auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
   std::vector<double> us;
   us.reserve(r.q.size() * 64);

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "fleet.hpp"
-#include "underact/scenario/control_scenario.hpp"
 #include "underact/io/scenario.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 using namespace underact;
 

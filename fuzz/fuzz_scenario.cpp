@@ -2,10 +2,10 @@
 // the closed-form one (odd); the rest is the file's text. `model:` references resolve inside a
 // directory that does not exist.
 #include "fuzz_common.hpp"
-#include "underact/scenario/control_scenario.hpp"
 #include "underact/core/error.hpp"
 #include "underact/io/closed_form_scenario.hpp"
 #include "underact/io/control_scenario.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;

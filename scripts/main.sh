@@ -5,9 +5,7 @@
 # stability analysis of the sampled closed loop.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install_deps.sh
-cmake --preset release
-cmake --build --preset release
+bash scripts/release_build.sh
 bin=build/release/underact
 scenario=examples/acroboter_planar.yaml
 out=out/acroboter_planar

@@ -7,9 +7,7 @@
 # with timeseries.csv, summary.json, paths.png, timeseries.png, robot.gif.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install_deps.sh
-cmake --preset release
-cmake --build --preset release
+bash scripts/release_build.sh
 bin=build/release/underact
 out=out/spatial
 mkdir -p "$out"

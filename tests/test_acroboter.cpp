@@ -6,8 +6,8 @@
 
 #include "helpers.hpp"
 #include "underact/dynamics/analysis.hpp"
-#include "underact/io/model_yaml.hpp"
 #include "underact/dynamics/simulator.hpp"
+#include "underact/io/model_yaml.hpp"
 
 using namespace underact;
 

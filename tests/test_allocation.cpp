@@ -8,9 +8,9 @@
 #include <cstdlib>
 
 #include "helpers.hpp"
-#include "underact/scenario/control_scenario.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/io/scenario.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 #if !defined(EIGEN_RUNTIME_NO_MALLOC) && !defined(UNDERACT_COUNT_MALLOC)
 #error "the allocation test needs the malloc counter or EIGEN_RUNTIME_NO_MALLOC"
@@ -86,10 +86,13 @@ long fenced_run(const char* file, const std::string& formulation, bool fd_jacobi
                 bool reuse = true, double svd_rcond = -1.0, long* svd_steps = nullptr,
                 const char* discretisation = "backward_euler") {
   scenario::ControlScenario s = scenario::load_control_scenario(test::example(file));
-  if (!formulation.empty()) s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
-  s.controller.discretisation = Discretisation::of(parse_name<DiscretisationKind>(discretisation, "test"));
-  s.controller.servo_constraints = s.controller.formulation == Formulation::Full ? default_servo_constraints(s.controller.discretisation)
-                                                : ServoConstraints::Position;
+  if (!formulation.empty())
+    s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
+  s.controller.discretisation =
+      Discretisation::of(parse_name<DiscretisationKind>(discretisation, "test"));
+  s.controller.servo_constraints = s.controller.formulation == Formulation::Full
+                                       ? default_servo_constraints(s.controller.discretisation)
+                                       : ServoConstraints::Position;
   s.controller.newton.finite_difference_jacobian = fd_jacobian;
   s.controller.newton.reuse_jacobian = reuse;
   if (svd_rcond >= 0.0) s.controller.newton.svd_rcond = svd_rcond;

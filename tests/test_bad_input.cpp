@@ -7,13 +7,13 @@
 #include <tuple>
 
 #include "helpers.hpp"
-#include "underact/scenario/control_scenario.hpp"
-#include "underact/model/builder.hpp"
 #include "underact/core/error.hpp"
 #include "underact/io/control_scenario.hpp"
 #include "underact/io/csv.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
+#include "underact/model/builder.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 using namespace underact;
 
@@ -341,7 +341,7 @@ TEST(HostileInput, ControlledCoordinatesThatMissTheOutputsAreCaught) {
   // wrong at the start: the initialisation refuses it
   {
     const auto s = scenario::load_control_scenario_text(edited("x3: x - L34/2", "x3: x - L34"),
-                                                  test::example("bad_map.yaml"));
+                                                        test::example("bad_map.yaml"));
     auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
     try {
       c->initialise(0.0);

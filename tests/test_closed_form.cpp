@@ -6,10 +6,10 @@
 #include <cmath>
 
 #include "helpers.hpp"
-#include "underact/studies/closed_form.hpp"
-#include "underact/io/model_yaml.hpp"
-#include "underact/studies/pendulum.hpp"
 #include "underact/dynamics/simulator.hpp"
+#include "underact/io/model_yaml.hpp"
+#include "underact/studies/closed_form.hpp"
+#include "underact/studies/pendulum.hpp"
 
 using namespace underact;
 

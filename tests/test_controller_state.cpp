@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "helpers.hpp"
-#include "underact/scenario/control_scenario.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/control/controller.hpp"
 #include "underact/core/error.hpp"
 #include "underact/io/scenario.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 using namespace underact;
 
@@ -67,8 +67,8 @@ void expect_restored_run_repeats(scenario::ControlScenario s, int steps, int sna
 }  // namespace
 
 TEST(ControllerState, RestoredPartitionedControllerRepeatsItsStepsExactly) {
-  expect_restored_run_repeats(scenario::load_control_scenario(test::example("acroboter_planar.yaml")),
-                              300, 120);
+  expect_restored_run_repeats(
+      scenario::load_control_scenario(test::example("acroboter_planar.yaml")), 300, 120);
 }
 
 TEST(ControllerState, RestoredFullControllerRepeatsItsStepsExactly) {

@@ -8,14 +8,14 @@
 #include <cmath>
 
 #include "helpers.hpp"
-#include "underact/scenario/control_scenario.hpp"
-#include "underact/studies/closed_form.hpp"
 #include "underact/control/closed_loop.hpp"
+#include "underact/control/stability.hpp"
 #include "underact/core/error.hpp"
-#include "underact/studies/feedforward.hpp"
 #include "underact/io/scenario.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/control/stability.hpp"
+#include "underact/scenario/control_scenario.hpp"
+#include "underact/studies/closed_form.hpp"
+#include "underact/studies/feedforward.hpp"
 
 using namespace underact;
 
@@ -111,8 +111,8 @@ TEST(Discretisation, Bdf2ClimberMeetsTheClosedFormAtSecondOrder) {
       double err[4];
       for (int i = 0; i < 4; ++i) err[i] = climber_error(s, dts[i]);
       std::cout << "[ figures  ] climber vs closed form, " << formulation << " "
-                << s.controller.discretisation.name() << ": " << err[0] << " " << err[1] << " " << err[2]
-                << " " << err[3] << " m at 40, 20, 10, 5 ms\n";
+                << s.controller.discretisation.name() << ": " << err[0] << " " << err[1] << " "
+                << err[2] << " " << err[3] << " m at 40, 20, 10, 5 ms\n";
       const double min_order = kind == DiscretisationKind::Bdf2 ? 1.9 : 2.8;
       for (int i = 0; i < 3; ++i)
         EXPECT_GE(std::log2(err[i] / err[i + 1]), min_order)
@@ -239,9 +239,9 @@ TEST(Discretisation, Bdf2ClosedLoopIsStableWithTheDefaultGains) {
     auto c = scenario::make_controller(s, rest, s.gains, s.dt);
     Simulator plant(*s.plant_model, s.plant);
     const StabilityResult r = analyse_stability(*c, plant, s.dt, 0.0);
-    std::cout << "[ figures  ] spectral radius, " << name_of(s.controller.formulation) << " " << s.controller.discretisation.name()
-              << ": " << r.spectral_radius << " (state " << c->memory().size()
-              << " memory values)\n";
+    std::cout << "[ figures  ] spectral radius, " << name_of(s.controller.formulation) << " "
+              << s.controller.discretisation.name() << ": " << r.spectral_radius << " (state "
+              << c->memory().size() << " memory values)\n";
     EXPECT_LT(r.spectral_radius, 1.0);
     EXPECT_EQ(c->memory().size(), c->discretisation().steps * c->memory_block());
     auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
@@ -253,9 +253,10 @@ TEST(Discretisation, Bdf2ClosedLoopIsStableWithTheDefaultGains) {
           tension = std::min(tension, x.u.tail(3).minCoeff());  // u = [F_L, F1, F2, F3]
           if (x.t > 1.0) violation = std::max(violation, x.phi.cwiseAbs().maxCoeff());
         });
-    std::cout << "[ figures  ] closed loop, " << name_of(s.controller.formulation) << " " << s.controller.discretisation.name()
-              << ": " << out.steps << " steps, tensions >= " << tension
-              << " N, |phi| after 1 s <= " << violation << "\n";
+    std::cout << "[ figures  ] closed loop, " << name_of(s.controller.formulation) << " "
+              << s.controller.discretisation.name() << ": " << out.steps
+              << " steps, tensions >= " << tension << " N, |phi| after 1 s <= " << violation
+              << "\n";
     EXPECT_EQ(out.status, Status::Ok) << out.reason;
     EXPECT_GT(tension, 0.0);
     EXPECT_LT(violation, 1e-10);

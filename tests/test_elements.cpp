@@ -6,9 +6,9 @@
 
 #include "derivative_random.hpp"
 #include "helpers.hpp"
+#include "underact/io/model_yaml.hpp"
 #include "underact/model/builder.hpp"
 #include "underact/model/derivative_check.hpp"
-#include "underact/io/model_yaml.hpp"
 
 using namespace underact;
 using test::check_random;
@@ -237,7 +237,8 @@ TEST(TwoPointLength, DerivativesAgainstCentralDifferences) {
     for (int i = 0; i < 7; ++i) EXPECT_NEAR(K(i, j), dK[i], 1e-8) << i << ", " << j;
   }
   // d2L/dt2 along q(t) = q + t v, with no acceleration, is the curvature term
-  const double d2 = (line.length(q + h * v) - 2 * line.length(q) + line.length(q - h * v)) / (h * h);
+  const double d2 =
+      (line.length(q + h * v) - 2 * line.length(q) + line.length(q - h * v)) / (h * h);
   EXPECT_NEAR(line.curvature_term(q, v), d2, 1e-5);
   // the force along the line is c times the gradient
   Eigen::VectorXd f = Eigen::VectorXd::Zero(7);

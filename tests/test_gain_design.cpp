@@ -6,21 +6,22 @@
 #include <stdexcept>
 #include <vector>
 
-#include "underact/scenario/control_scenario.hpp"
+#include "underact/control/stability.hpp"
 #include "underact/core/error.hpp"
+#include "underact/core/parallel.hpp"
 #include "underact/design/gain_design.hpp"
+#include "underact/design/sweep.hpp"
 #include "underact/io/control_scenario.hpp"
 #include "underact/io/model_yaml.hpp"
-#include "underact/core/parallel.hpp"
-#include "underact/control/stability.hpp"
-#include "underact/design/sweep.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 using namespace underact;
 
 namespace {
 
 scenario::ControlScenario planar() {
-  return scenario::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/acroboter_planar.yaml");
+  return scenario::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) +
+                                         "/acroboter_planar.yaml");
 }
 
 // The designer of a scenario from gains `g`.

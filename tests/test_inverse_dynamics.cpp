@@ -10,13 +10,13 @@
 
 #include "fleet.hpp"
 #include "helpers.hpp"
-#include "underact/scenario/control_scenario.hpp"
-#include "underact/studies/closed_form.hpp"
 #include "underact/control/closed_loop.hpp"
-#include "underact/core/error.hpp"
-#include "underact/io/scenario.hpp"
 #include "underact/control/sampled_loop.hpp"
 #include "underact/control/stability.hpp"
+#include "underact/core/error.hpp"
+#include "underact/io/scenario.hpp"
+#include "underact/scenario/control_scenario.hpp"
+#include "underact/studies/closed_form.hpp"
 
 using namespace underact;
 
@@ -112,7 +112,8 @@ struct Variant {
   ServoConstraints servo;
   void apply(scenario::ControlScenario& s) const {
     s.controller.discretisation = Discretisation::of(kind);
-    s.controller.servo_constraints = s.controller.formulation == Formulation::Full ? servo : ServoConstraints::Position;
+    s.controller.servo_constraints =
+        s.controller.formulation == Formulation::Full ? servo : ServoConstraints::Position;
   }
 };
 std::vector<Variant> variants(const std::string& formulation) {
@@ -158,10 +159,10 @@ TEST(InverseDynamics, AnalyticJacobianMatchesFiniteDifferences) {
       scenario::ControlScenario s = example_scenario(k.file);
       s.controller.formulation = parse_name<Formulation>(k.formulation, "formulation");
       v.apply(s);
-      const Task task =
-          std::string(k.file) == "overhead_crane.yaml" && s.controller.formulation == Formulation::Partitioned
-              ? crane_partitioned_task(s)
-              : s.task;
+      const Task task = std::string(k.file) == "overhead_crane.yaml" &&
+                                s.controller.formulation == Formulation::Partitioned
+                            ? crane_partitioned_task(s)
+                            : s.task;
       for (unsigned seed : {1u, 2u, 3u}) {
         SCOPED_TRACE(std::string(k.file) + " " + k.formulation + " " + v.name + " seed " +
                      std::to_string(seed));
@@ -261,7 +262,7 @@ TEST(InverseDynamics, ConsistentInitialisationAvoidsTheStartUpSpike) {
   Eigen::VectorXd mem_naive = Eigen::VectorXd::Zero(6);  // [x1, x2, x4] at H0, at rest
   mem_naive << 0.0, 0.0, 0.25, 0.0, 0.0, 0.0;
   ControllerState naive = start;  // the same start, its memory replaced (zero gains: the
-  naive.memory = mem_naive;         // measurement plays no part)
+  naive.memory = mem_naive;       // measurement plays no part)
   naive.z.head(6) = mem_naive;
   c.restore(naive);
   for (int k = 0; k < 20; ++k) {
@@ -297,10 +298,10 @@ TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
       s.controller.discretisation = Discretisation::of(kind);
       if (s.controller.formulation == Formulation::Full)
         s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
-      const Task task =
-          std::string(k.file) == "overhead_crane.yaml" && s.controller.formulation == Formulation::Partitioned
-              ? crane_partitioned_task(s)
-              : s.task;
+      const Task task = std::string(k.file) == "overhead_crane.yaml" &&
+                                s.controller.formulation == Formulation::Partitioned
+                            ? crane_partitioned_task(s)
+                            : s.task;
       const Gains g = zero_gains(s.model->n());
       double diff[2];
       const double hs[] = {0.01, 0.005};
@@ -515,7 +516,7 @@ TEST(InverseDynamics, NewtonSettingsAreValidated) {
 // ---- sparse linear algebra and the fleet of the scaling study ------------------------------
 
 scenario::ControlScenario fleet_scenario(int K, const std::string& formulation,
-                                   const std::string& solver) {
+                                         const std::string& solver) {
   const std::string file = testing::TempDir() + "fleet_" + std::to_string(K) + "_" + formulation +
                            "_" + solver + ".yaml";
   std::ofstream(file) << underact::fleet::scenario_yaml(K, formulation, solver);
@@ -662,7 +663,8 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
         scenario::ControlScenario s = example_scenario(file);
         s.controller.formulation = parse_name<Formulation>(f, "formulation");
         v.apply(s);
-        Task rest = std::string(file) == "overhead_crane.yaml" && s.controller.formulation == Formulation::Partitioned
+        Task rest = std::string(file) == "overhead_crane.yaml" &&
+                            s.controller.formulation == Formulation::Partitioned
                         ? crane_partitioned_task(s)
                         : s.task;
         for (int k = 0; k < s.model->output_count(); ++k)

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "underact/model/builder.hpp"
 #include "underact/core/error.hpp"
+#include "underact/model/builder.hpp"
 #include "underact/model/linear_expr.hpp"
 
 using namespace underact;

@@ -9,14 +9,14 @@
 #include <random>
 
 #include "helpers.hpp"
-#include "underact/scenario/control_scenario.hpp"
 #include "underact/control/closed_loop.hpp"
-#include "underact/core/error.hpp"
-#include "underact/design/gain_design.hpp"
-#include "underact/io/control_scenario.hpp"
-#include "underact/design/lqr.hpp"
 #include "underact/control/sampled_loop.hpp"
 #include "underact/control/stability.hpp"
+#include "underact/core/error.hpp"
+#include "underact/design/gain_design.hpp"
+#include "underact/design/lqr.hpp"
+#include "underact/io/control_scenario.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 using namespace underact;
 

@@ -7,11 +7,11 @@
 #include <utility>
 
 #include "helpers.hpp"
-#include "underact/scenario/control_scenario.hpp"
 #include "underact/control/controller.hpp"
+#include "underact/control/runs.hpp"
 #include "underact/core/error.hpp"
 #include "underact/io/control_scenario.hpp"
-#include "underact/control/runs.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 using namespace underact;
 

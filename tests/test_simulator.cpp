@@ -6,9 +6,9 @@
 #include <numbers>
 
 #include "helpers.hpp"
-#include "underact/model/builder.hpp"
 #include "underact/core/error.hpp"
 #include "underact/dynamics/simulator.hpp"
+#include "underact/model/builder.hpp"
 
 using namespace underact;
 using test::vec;

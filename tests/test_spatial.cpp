@@ -12,9 +12,9 @@
 #include "derivative_random.hpp"
 #include "helpers.hpp"
 #include "underact/dynamics/analysis.hpp"
-#include "underact/model/builder.hpp"
-#include "underact/io/model_yaml.hpp"
 #include "underact/dynamics/simulator.hpp"
+#include "underact/io/model_yaml.hpp"
+#include "underact/model/builder.hpp"
 
 using namespace underact;
 using test::check_random;
@@ -298,9 +298,9 @@ TEST(RigidBody3D, FreeBodyConservesEnergyAndAngularMomentum) {
       drift_E[0], drift_E[1], drift_L[0], drift_L[1], E0, L0.norm());
 }
 
-// The static check of docs/assumptions.md: at the nominal configuration the main cable carries the CC and
-// the SU, T0 = (m_CC + m_SU) g, and each orienting cable a third of the SU's weight along its
-// slant, T_k = m_SU g L_k / (3 * 0.4) with L_k = sqrt(R^2 + 0.4^2); every other input is 0.
+// The static check of docs/assumptions.md: at the nominal configuration the main cable carries the
+// CC and the SU, T0 = (m_CC + m_SU) g, and each orienting cable a third of the SU's weight along
+// its slant, T_k = m_SU g L_k / (3 * 0.4) with L_k = sqrt(R^2 + 0.4^2); every other input is 0.
 TEST(SpatialAcroboter, StaticTensionsAndOpenLoopModes) {
   const Model model = io::load_model_file(test::example("acroboter_spatial.yaml"));
   EXPECT_EQ(model.n(), 19);

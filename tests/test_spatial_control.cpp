@@ -1,17 +1,17 @@
-// The spatial ACROBOTER under computed-torque control (docs/assumptions.md: Section 6 in space, the paper-style
-// output set): the feedforward's climber path against the spatial double pendulum's closed form,
-// its order, the servo constraints and the cables along the run.
+// The spatial ACROBOTER under computed-torque control (docs/assumptions.md: Section 6 in space, the
+// paper-style output set): the feedforward's climber path against the spatial double pendulum's
+// closed form, its order, the servo constraints and the cables along the run.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "helpers.hpp"
+#include "underact/control/actuator_limits.hpp"
+#include "underact/control/closed_loop.hpp"
+#include "underact/io/scenario.hpp"
 #include "underact/scenario/control_scenario.hpp"
 #include "underact/studies/closed_form.hpp"
-#include "underact/control/closed_loop.hpp"
 #include "underact/studies/feedforward.hpp"
-#include "underact/control/actuator_limits.hpp"
-#include "underact/io/scenario.hpp"
 
 using namespace underact;
 

@@ -13,11 +13,11 @@
 #include <iostream>
 #include <string>
 
-#include "underact/scenario/control_scenario.hpp"
 #include "underact/core/error.hpp"
-#include "underact/studies/feedforward.hpp"
 #include "underact/io/scenario.hpp"
 #include "underact/io/text_file.hpp"
+#include "underact/scenario/control_scenario.hpp"
+#include "underact/studies/feedforward.hpp"
 
 using namespace underact;
 
@@ -59,7 +59,8 @@ int main(int argc, char** argv) {
     const DiscretisationKind kinds[] = {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2,
                                         DiscretisationKind::Bdf3};
     {
-      const scenario::ControlScenario base = scenario::load_control_scenario(dir + "/acroboter_planar.yaml");
+      const scenario::ControlScenario base =
+          scenario::load_control_scenario(dir + "/acroboter_planar.yaml");
       const auto& R = base.reference;
       for (const char* formulation : {"partitioned", "full"})
         for (DiscretisationKind kind : kinds)
@@ -86,8 +87,8 @@ int main(int argc, char** argv) {
       c4.replace(at, 9, "shape: c4");
     for (const char* what : {"crane", "crane_c4"}) {
       const scenario::ControlScenario base = std::string(what) == "crane"
-                                           ? scenario::load_control_scenario(crane)
-                                           : scenario::load_control_scenario_text(c4, crane);
+                                                 ? scenario::load_control_scenario(crane)
+                                                 : scenario::load_control_scenario_text(c4, crane);
       const int x = 0, z = 1;  // the outputs x_load, z_load
       for (DiscretisationKind kind : kinds)
         for (ServoConstraints servo :
@@ -97,8 +98,8 @@ int main(int argc, char** argv) {
             s.controller.discretisation = Discretisation::of(kind);
             s.controller.servo_constraints = servo;
             if (progress)
-              std::fprintf(stderr, "\r%s %s %s dt %g s      ", what, s.controller.discretisation.name(),
-                           servo_name(s), dt);
+              std::fprintf(stderr, "\r%s %s %s dt %g s      ", what,
+                           s.controller.discretisation.name(), servo_name(s), dt);
             const FeedforwardRun r = feedforward(s, dt);
             const CraneInputError e =
                 crane_input_error(r, s.task, x, z, CraneParameters{}, 0.5, 4.5);

@@ -14,8 +14,8 @@
 #include <thread>
 
 #include "underact/core/error.hpp"
-#include "underact/io/text_file.hpp"
 #include "underact/core/resource_limits.hpp"
+#include "underact/io/text_file.hpp"
 
 extern char** environ;
 
@@ -59,27 +59,35 @@ void add_record(nlohmann::json& j, const underact::Record& r) {
   using nlohmann::json;
   using Kind = underact::Record::Kind;
   auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  auto numbers = [&](const std::vector<double>& v) {
+    json a = json::array();
+    for (double x : v) a.push_back(number(x));
+    return a;
+  };
   for (const underact::Record::Entry& e : r.entries()) {
     json& x = j[e.name];
     switch (e.kind) {
-      case Kind::Number: x = number(e.value); break;
-      case Kind::Integer: x = e.count; break;
-      case Kind::Flag: x = e.flag; break;
-      case Kind::Text: x = e.text; break;
+      case Kind::Number:
+        x = number(e.value);
+        break;
+      case Kind::Integer:
+        x = e.count;
+        break;
+      case Kind::Flag:
+        x = e.flag;
+        break;
+      case Kind::Text:
+        x = e.text;
+        break;
       case Kind::Numbers:
-        x = json::array();
-        for (double v : e.values) x.push_back(number(v));
+        x = numbers(e.values);
         break;
       case Kind::Integers:
         x = e.counts;
         break;
       case Kind::Rows:
         x = json::array();
-        for (const auto& row : e.rows) {
-          json r = json::array();
-          for (double v : row) r.push_back(number(v));
-          x.push_back(r);
-        }
+        for (const auto& row : e.rows) x.push_back(numbers(row));
         break;
       case Kind::Nested:
         x = json::object();

@@ -6,8 +6,7 @@
 /// `underact check MODEL`.
 int cmd_check(const std::string& model);
 /// `underact equilibrium MODEL [-o CSV --t-end T --dt DT]`.
-int cmd_equilibrium(const std::string& model, const std::string& out_csv, double t_end,
-                    double dt);
+int cmd_equilibrium(const std::string& model, const std::string& out_csv, double t_end, double dt);
 /// Options of `simulate-open`.
 struct OpenLoopOptions {
   std::string model, inputs, out_dir = "out", integrator = "rk4";

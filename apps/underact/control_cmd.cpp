@@ -75,8 +75,7 @@ int cmd_simulate(const std::string& file, const std::string& out_dir) {
   });
 }
 
-int cmd_inverse(const std::string& file, const std::string& out_dir,
-                const InverseOverrides& over) {
+int cmd_inverse(const std::string& file, const std::string& out_dir, const InverseOverrides& over) {
   return located(file, [&] {
     scenario::InverseOptions o;
     if (!over.discretisation.empty())

@@ -14,12 +14,12 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "underact/control/stability.hpp"
 #include "underact/design/gain_design.hpp"
 #include "underact/io/gains_file.hpp"
-#include "underact/scenario/control_scenario.hpp"
 #include "underact/io/locate.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/control/stability.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 namespace fs = std::filesystem;
 using namespace underact;

@@ -103,7 +103,6 @@ int cmd_equilibrium(const std::string& path, const std::string& out_csv, double 
   return 0;
 }
 
-
 int cmd_simulate_open(const OpenLoopOptions& o) {
   const Model model = underact::io::load_model_file(o.model);
   const auto series = underact::io::read_input_csv(o.inputs, model);
@@ -152,4 +151,3 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
   }
   return 0;
 }
-

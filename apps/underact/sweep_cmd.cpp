@@ -12,14 +12,14 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "underact/io/gains_file.hpp"
-#include "underact/scenario/control_scenario.hpp"
+#include "underact/core/parallel.hpp"
+#include "underact/design/sweep.hpp"
 #include "underact/io/csv.hpp"
+#include "underact/io/gains_file.hpp"
 #include "underact/io/locate.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/core/parallel.hpp"
-#include "underact/design/sweep.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 namespace fs = std::filesystem;
 using namespace underact;
@@ -113,13 +113,15 @@ int cmd_sweep(const std::string& file, const std::string& out_dir, int runs, int
     for (int k = 0; k < model.l(); ++k) {
       std::printf("  %-40s", ("peak |" + model.input_names()[k] + "|, N").c_str());
       for (const auto& g : sets)
-        std::printf(" %-26s",
-                    g.statistics.input_peak.empty() ? "-" : triple(g.statistics.input_peak[k], 1).c_str());
+        std::printf(" %-26s", g.statistics.input_peak.empty()
+                                  ? "-"
+                                  : triple(g.statistics.input_peak[k], 1).c_str());
       std::printf("\n");
     }
     std::printf("  %-40s", "least tension, N (median / 5th pct / min)");
     for (const auto& g : sets)
-      std::printf(" %-26s", g.statistics.succeeded ? triple(g.statistics.tension_min, 1).c_str() : "-");
+      std::printf(" %-26s",
+                  g.statistics.succeeded ? triple(g.statistics.tension_min, 1).c_str() : "-");
     std::printf("\n\n");
     json j;
     cli::add_record(j, scenario::sweep_summary(s, sets));

@@ -4,9 +4,9 @@
 // `underact simulate examples/acroboter_planar.yaml` writes to summary.json (the test
 // examples.cpp_section6 compares them).
 #include <cstdio>
-#include <underact/model/builder.hpp>
 #include <underact/control/controller.hpp>
 #include <underact/control/runs.hpp>
+#include <underact/model/builder.hpp>
 
 using namespace underact;
 

@@ -355,7 +355,8 @@ void bind_control(py::module_& m) {
   py::class_<Plant>(m, "Plant", "The forward simulator of a model (Baumgarte-stabilised (51))")
       .def(py::init([](const SharedModel& model, const std::string& integrator, int substeps,
                        double alpha, double beta, double rtol, double atol) {
-             return make_plant(model, plant_settings(integrator, substeps, alpha, beta, rtol, atol));
+             return make_plant(model,
+                               plant_settings(integrator, substeps, alpha, beta, rtol, atol));
            }),
            py::arg("model"), py::arg("integrator") = "rk4", py::arg("substeps") = 10,
            py::arg("alpha") = 10.0, py::arg("beta") = 10.0, py::arg("rtol") = 1e-9,

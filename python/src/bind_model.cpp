@@ -1,18 +1,12 @@
 // Models: loading from a file or a string, building in code, check and equilibrium.
 #include "bindings.hpp"
 #include "underact/dynamics/analysis.hpp"
-#include "underact/model/builder.hpp"
 #include "underact/io/model_yaml.hpp"
+#include "underact/model/builder.hpp"
 
 namespace underact::python {
 
 namespace {
-
-SpatialVector vec(const std::vector<double>& v) {
-  SpatialVector s(static_cast<Eigen::Index>(v.size()));
-  for (size_t i = 0; i < v.size(); ++i) s[static_cast<Eigen::Index>(i)] = v[i];
-  return s;
-}
 
 py::dict check(const Model& m) {
   py::dict d;
@@ -67,8 +61,7 @@ void bind_model(py::module_& m) {
       .def_property_readonly("outputs", [](const M& x) { return x->output_names(); })
       .def_property_readonly("mass_matrix", [](const M& x) { return x->mass_matrix(); })
       .def_property_readonly("gravity_force", [](const M& x) { return x->gravity_force(); })
-      .def_property_readonly("initial_positions",
-                             [](const M& x) { return x->initial_positions(); })
+      .def_property_readonly("initial_positions", [](const M& x) { return x->initial_positions(); })
       .def_property_readonly("initial_velocities",
                              [](const M& x) { return x->initial_velocities(); })
       .def(
@@ -122,14 +115,15 @@ void bind_model(py::module_& m) {
       .def(
           "add_anchor",
           [](B& b, const std::string& name, const std::vector<double>& p) -> B& {
-            return b.add_anchor(name, vec(p));
+            return b.add_anchor(name, spatial_vector(p));
           },
           self, py::arg("name"), py::arg("position"))
       .def(
           "add_carriage",
           [](B& b, const std::string& name, const std::string& coordinate, double mass,
              const std::vector<double>& origin, const std::vector<double>& direction) -> B& {
-            return b.add_carriage(name, coordinate, mass, vec(origin), vec(direction));
+            return b.add_carriage(name, coordinate, mass, spatial_vector(origin),
+                                  spatial_vector(direction));
           },
           self, py::arg("name"), py::arg("coordinate"), py::arg("mass"), py::arg("origin"),
           py::arg("direction"))
@@ -172,7 +166,7 @@ void bind_model(py::module_& m) {
           "add_point_force",
           [](B& b, const std::string& name, const std::string& point,
              const std::vector<double>& direction) -> B& {
-            return b.add_point_force(name, point, vec(direction));
+            return b.add_point_force(name, point, spatial_vector(direction));
           },
           self, py::arg("name"), py::arg("point"), py::arg("direction"))
       .def(

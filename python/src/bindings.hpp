@@ -21,7 +21,9 @@ struct SharedModel {
   const Model& operator*() const { return *model; }
   const Model* operator->() const { return model.get(); }
 };
-inline SharedModel share(Model m) { return {std::make_shared<const Model>(std::move(m))}; }
+inline SharedModel share(Model m) {
+  return {std::make_shared<const Model>(std::move(m))};
+}
 
 /// A run's table kept in memory: column names, a row-major block of values, a status per row.
 class TableSink final : public RowSink {

@@ -28,32 +28,42 @@ py::object number_or_none(double v) {
 
 py::dict to_dict(const Record& r) {
   using Kind = Record::Kind;
+  auto numbers = [](const std::vector<double>& v) {
+    py::list l;
+    for (double x : v) l.append(number_or_none(x));
+    return l;
+  };
   py::dict d;
   for (const Record::Entry& e : r.entries()) {
     const py::str key(e.name);
     switch (e.kind) {
-      case Kind::Number: d[key] = number_or_none(e.value); break;
-      case Kind::Integer: d[key] = e.count; break;
-      case Kind::Flag: d[key] = e.flag; break;
-      case Kind::Text: d[key] = e.text; break;
-      case Kind::Numbers: {
-        py::list l;
-        for (double v : e.values) l.append(number_or_none(v));
-        d[key] = l;
+      case Kind::Number:
+        d[key] = number_or_none(e.value);
         break;
-      }
-      case Kind::Integers: d[key] = e.counts; break;
+      case Kind::Integer:
+        d[key] = e.count;
+        break;
+      case Kind::Flag:
+        d[key] = e.flag;
+        break;
+      case Kind::Text:
+        d[key] = e.text;
+        break;
+      case Kind::Numbers:
+        d[key] = numbers(e.values);
+        break;
+      case Kind::Integers:
+        d[key] = e.counts;
+        break;
       case Kind::Rows: {
         py::list l;
-        for (const auto& row : e.rows) {
-          py::list r;
-          for (double v : row) r.append(number_or_none(v));
-          l.append(r);
-        }
+        for (const auto& row : e.rows) l.append(numbers(row));
         d[key] = l;
         break;
       }
-      case Kind::Nested: d[key] = to_dict(e.records.front()); break;
+      case Kind::Nested:
+        d[key] = to_dict(e.records.front());
+        break;
       case Kind::List: {
         py::list l;
         for (const Record& x : e.records) l.append(to_dict(x));

@@ -1,13 +1,14 @@
 // The full formulation: all coordinates, their velocities, the inputs and the multipliers
 // unknown, the servo constraints as algebraic equations, at position level or by the minimal
 // extension (docs/control.md, "No round-off floor").
+#include "underact/control/full_inverse_dynamics.hpp"
+
 #include <Eigen/QR>
 #include <random>
 
 #include "consistent_start.hpp"
 #include "sparse_newton.hpp"
 #include "underact/core/error.hpp"
-#include "underact/control/full_inverse_dynamics.hpp"
 
 namespace underact {
 
@@ -316,22 +317,16 @@ void FullInverseDynamics::initialise(double t0) {
   check_tensions();
 }
 
-Status FullInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
+void FullInverseDynamics::warm_start_positions() {
+  state_.z.head(n_) = q_hist_ + hb_ * state_.z.segment(n_, n_);
+}
+
+void FullInverseDynamics::take_solution() {
   ControllerState& s = state_;
-  if (!begin_step(q_measured, v_measured)) return s.report.status;
-  refresh_step();
-  extrapolate();
-  s.z.head(n_) = q_hist_ + hb_ * s.z.segment(n_, n_);
-  solve();
   s.q_desired = s.z.head(n_);
   s.v_desired = s.z.segment(n_, n_);
   s.u = s.z.segment(2 * n_, l_);
   s.lambda = s.z.segment(2 * n_ + l_, m_);
-  if (s.report.status == Status::Ok) {
-    check_tensions();
-    push_memory();
-  }
-  return s.report.status;
 }
 
 void FullInverseDynamics::refresh_step() {

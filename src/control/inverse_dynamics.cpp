@@ -81,6 +81,23 @@ bool InverseDynamicsSolver::begin_step(const VecIn& q_measured, const VecIn& v_m
   return true;
 }
 
+Status InverseDynamicsSolver::step(const VecIn& q_measured, const VecIn& v_measured) {
+  ControllerState& s = state_;
+  if (!begin_step(q_measured, v_measured)) return s.report.status;
+  refresh_step();
+  // warm start: the last two solutions extrapolated, positions from them by (40)
+  extrapolate();
+  warm_start_positions();
+  solve();
+  take_solution();
+  if (s.report.status == Status::Ok) {
+    if (!solution_holds()) return s.report.status;
+    check_tensions();
+    push_memory();
+  }
+  return s.report.status;
+}
+
 void InverseDynamicsSolver::begin_run() {
   state_.report = InverseDynamicsReport{};
   state_.newton.forget();  // a new run starts from a fresh Newton matrix
@@ -140,8 +157,7 @@ void InverseDynamicsSolver::set_newton_settings(const NewtonSettings& settings) 
     throw e.within("newton");
   }
   if (settings.linear_solver != settings_.linear_solver)
-    throw Error("the linear solver is fixed when the solver is built",
-                "newton.linear_solver");
+    throw Error("the linear solver is fixed when the solver is built", "newton.linear_solver");
   settings_ = settings;
 }
 
@@ -165,8 +181,7 @@ void InverseDynamicsSolver::restore(const ControllerState& s) {
 
 Eigen::MatrixXd InverseDynamicsSolver::sparse_jacobian_dense(const VecIn& z) {
   if (!ws_.sparse)
-    throw Error("the solver was not built with the sparse linear solver",
-                "newton.linear_solver");
+    throw Error("the solver was not built with the sparse linear solver", "newton.linear_solver");
   jacobian_values(z, ws_.sparse->J.valuePtr());
   return Eigen::MatrixXd(ws_.sparse->J);
 }
@@ -225,6 +240,5 @@ Eigen::VectorXd InverseDynamicsSolver::start_from(const detail::StartProblem& pr
   start_memory(Q, back);
   return W[back];
 }
-
 
 }  // namespace underact

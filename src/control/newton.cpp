@@ -1,7 +1,6 @@
-#include "sparse_newton.hpp"
-
 #include <cmath>
 
+#include "sparse_newton.hpp"
 #include "underact/core/error.hpp"
 #include "underact/core/resource_limits.hpp"
 

@@ -1,11 +1,12 @@
 // The paper's partitioned formulation (40)-(45): unknowns [q_u, y_u, u, lambda], the controlled
 // coordinates q_c and their derivatives from the task in closed form.
+#include "underact/control/partitioned_inverse_dynamics.hpp"
+
 #include <Eigen/LU>
 #include <cmath>
 
 #include "consistent_start.hpp"
 #include "underact/core/error.hpp"
-#include "underact/control/partitioned_inverse_dynamics.hpp"
 
 namespace underact {
 
@@ -249,25 +250,21 @@ void PartitionedInverseDynamics::initialise(double t0) {
   check_tensions();
 }
 
-Status PartitionedInverseDynamics::step(const VecIn& q_measured, const VecIn& v_measured) {
+void PartitionedInverseDynamics::warm_start_positions() {
+  state_.z.head(nu_) = qu_hist_ + hb_ * state_.z.segment(nu_, nu_);
+}
+
+void PartitionedInverseDynamics::take_solution() {
   ControllerState& s = state_;
-  if (!begin_step(q_measured, v_measured)) return s.report.status;
-  refresh_step();
-  // warm start: the last two solutions extrapolated, positions from them by (40)
-  extrapolate();
-  s.z.head(nu_) = qu_hist_ + hb_ * s.z.segment(nu_, nu_);
-  solve();
   assemble(s.z, s.q_desired, s.v_desired, s.u, s.lambda);
-  if (s.report.status == Status::Ok) {
-    if ((s.report.unmet_output = unmet_output()) >= 0) {
-      s.report.status = Status::OutputMismatch;
-      s.have_previous = false;
-      return s.report.status;
-    }
-    check_tensions();
-    push_memory();
-  }
-  return s.report.status;
+}
+
+bool PartitionedInverseDynamics::solution_holds() {
+  ControllerState& s = state_;
+  if ((s.report.unmet_output = unmet_output()) < 0) return true;
+  s.report.status = Status::OutputMismatch;
+  s.have_previous = false;
+  return false;
 }
 
 void PartitionedInverseDynamics::refresh_step() {

@@ -188,8 +188,8 @@ void relinearise_controller(SampledLoop& L, InverseDynamicsSolver& ctrl, double 
   ctrl.restore(reference);
 }
 
-void controller_linearisation(InverseDynamicsSolver& ctrl, Eigen::MatrixXd& Cq,
-                              Eigen::MatrixXd& Cv, Eigen::MatrixXd& Cm) {
+void controller_linearisation(InverseDynamicsSolver& ctrl, Eigen::MatrixXd& Cq, Eigen::MatrixXd& Cv,
+                              Eigen::MatrixXd& Cm) {
   const int N = ctrl.unknowns(), n = ctrl.model().n(), l = ctrl.model().l();
   const int mem = static_cast<int>(ctrl.memory().size());
   Eigen::MatrixXd J(N, N), F(N, 2 * n + mem);

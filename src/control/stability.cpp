@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "underact/core/error.hpp"
 #include "underact/control/sampled_loop.hpp"
+#include "underact/core/error.hpp"
 
 namespace underact {
 

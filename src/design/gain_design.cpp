@@ -5,10 +5,10 @@
 #include <cmath>
 #include <limits>
 
-#include "underact/core/error.hpp"
-#include "underact/design/lqr.hpp"
-#include "underact/core/parallel.hpp"
 #include "underact/control/stability.hpp"
+#include "underact/core/error.hpp"
+#include "underact/core/parallel.hpp"
+#include "underact/design/lqr.hpp"
 
 namespace underact {
 namespace {
@@ -37,11 +37,9 @@ void GainDesignSettings::validate() const {
     throw Error("a standard deviation must be finite and not negative", "velocity_noise");
   if (!(noise_weight >= 0.0) || !std::isfinite(noise_weight))
     throw Error("must be finite and not negative", "noise_weight");
-  if (delay_samples < 0 || delay_samples > 1)
-    throw Error("must be 0 or 1", "delay_samples");
+  if (delay_samples < 0 || delay_samples > 1) throw Error("must be 0 or 1", "delay_samples");
   if (noise_runs < 0 || noise_runs > 1000) throw Error("must be in [0, 1000]", "noise_runs");
-  if (iterations < 1 || iterations > 10000)
-    throw Error("must be in [1, 10000]", "iterations");
+  if (iterations < 1 || iterations > 10000) throw Error("must be in [1, 10000]", "iterations");
   if (!(settle_time >= 0.0) || !std::isfinite(settle_time))
     throw Error("must be finite and not negative", "settle_time");
   if (threads < 0 || threads > 1024) throw Error("must be in [0, 1024]", "threads");
@@ -148,9 +146,9 @@ double GainDesigner::run_cost(const Gains& g, unsigned seed, RunFigures* f) cons
   const Model& pm = seed == 0 || noisy_plants_.empty() ? model_ : *noisy_plants_[seed - 1];
   Simulator plant(pm, p_.plant);
   const double t0 = p_.t_start;
-  start_closed_loop(*c, plant, t0,
-                    seed == 0 ? p_.initial_offset
-                              : Eigen::VectorXd::Zero(p_.initial_offset.size()).eval());
+  start_closed_loop(
+      *c, plant, t0,
+      seed == 0 ? p_.initial_offset : Eigen::VectorXd::Zero(p_.initial_offset.size()).eval());
   ClosedLoopSettings L = p_.loop;
   if (seed != 0) {
     L.position_noise = s_.position_noise;
@@ -505,7 +503,8 @@ Record gain_figures_record(const GainFigures& f, const Model& m) {
   const std::vector<std::string> outputs = m.output_names();
   const auto& inputs = m.input_names();
   // the run figures exist where the runs ran (a gain whose loop fails at rest has none)
-  auto per = [&](const char* name, const Eigen::VectorXd& v, const std::vector<std::string>& names) {
+  auto per = [&](const char* name, const Eigen::VectorXd& v,
+                 const std::vector<std::string>& names) {
     if (v.size() == static_cast<Eigen::Index>(names.size())) r.per_name(name, v, names);
   };
   per("output_error_peak", f.output_error_peak, outputs);

@@ -3,8 +3,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "underact/core/error.hpp"
 #include "underact/control/sampled_loop.hpp"
+#include "underact/core/error.hpp"
 
 namespace underact {
 

@@ -82,7 +82,8 @@ Sweep::Sweep(const ClosedLoopProblem& problem, ParametricModel plants,
 std::shared_ptr<const Model> Sweep::plant_of(const SweepSample& x) const {
   if (s_.parameters.empty()) return p_.plant_model;
   std::vector<std::pair<std::string, double>> f;
-  for (size_t i = 0; i < s_.parameters.size(); ++i) f.emplace_back(s_.parameters[i].first, x.factors[i]);
+  for (size_t i = 0; i < s_.parameters.size(); ++i)
+    f.emplace_back(s_.parameters[i].first, x.factors[i]);
   return std::make_shared<Model>(plants_.scaled(f));
 }
 
@@ -187,8 +188,7 @@ void sweep_table(const SweepSettings& settings, const std::vector<SweepSample>& 
   }
 }
 
-Record sweep_record(const SweepStatistics& st, const std::vector<SweepRun>& runs,
-                    const Model& m) {
+Record sweep_record(const SweepStatistics& st, const std::vector<SweepRun>& runs, const Model& m) {
   Record x;
   x.integer("succeeded", st.succeeded);
   x.number("success_rate", double(st.succeeded) / st.runs);
@@ -198,8 +198,7 @@ Record sweep_record(const SweepStatistics& st, const std::vector<SweepRun>& runs
   };
   const std::vector<std::string> outs = m.output_names();
   for (size_t k = 0; k < st.output_error_peak.size(); ++k)
-    quantiles(x.nested("output_error_peak").nested(outs[k]), st.output_error_peak[k], "p95",
-              "max");
+    quantiles(x.nested("output_error_peak").nested(outs[k]), st.output_error_peak[k], "p95", "max");
   for (size_t k = 0; k < st.input_peak.size(); ++k)
     quantiles(x.nested("input_peak").nested(m.input_names()[k]), st.input_peak[k], "p95", "max");
   if (st.succeeded) quantiles(x.nested("tension_min"), st.tension_min, "p5", "min");

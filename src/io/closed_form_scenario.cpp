@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "trajectory_yaml.hpp"
-#include "underact/io/text_file.hpp"
 #include "underact/core/resource_limits.hpp"
+#include "underact/io/text_file.hpp"
 #include "yaml_reader.hpp"
 
 namespace underact::io {

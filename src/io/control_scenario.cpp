@@ -6,11 +6,11 @@
 
 #include "model_document.hpp"
 #include "scenario_reader.hpp"
-#include "underact/io/gains_file.hpp"
 #include "trajectory_yaml.hpp"
+#include "underact/core/resource_limits.hpp"
+#include "underact/io/gains_file.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/core/resource_limits.hpp"
 #include "underact/model/linear_expr.hpp"
 #include "yaml_reader.hpp"
 
@@ -140,13 +140,11 @@ void read_gains(const YamlReader& r, const YAML::Node& root, const YAML::Node& g
         if (g[k].IsDefined())
           r.fail(g[k], std::string("controller.gains.") + k,
                  "give either K_P and K_D, or P, D and K_tilde, not both");
-      s.gains.K_P =
-          r.matrix(r.require(g, "K_P", "controller.gains"), "controller.gains.K_P", n, n);
-      s.gains.K_D =
-          r.matrix(r.require(g, "K_D", "controller.gains"), "controller.gains.K_D", n, n);
+      s.gains.K_P = r.matrix(r.require(g, "K_P", "controller.gains"), "controller.gains.K_P", n, n);
+      s.gains.K_D = r.matrix(r.require(g, "K_D", "controller.gains"), "controller.gains.K_D", n, n);
     } else {
       const Eigen::MatrixXd Kt = r.matrix(r.require(g, "K_tilde", "controller.gains"),
-                                             "controller.gains.K_tilde", model.l(), n);
+                                          "controller.gains.K_tilde", model.l(), n);
       const Eigen::VectorXd P =
           read_vector(r, r.require(g, "P", "controller.gains"), "controller.gains.P");
       const Eigen::VectorXd D =
@@ -194,19 +192,25 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
                 "scaling", "reuse_jacobian", "reuse_contraction", "linear_solver"},
                np);
   if (nw["max_iterations"].IsDefined())
-    s.controller.newton.max_iterations = r.integer(nw["max_iterations"], np + ".max_iterations", 1, 1000);
+    s.controller.newton.max_iterations =
+        r.integer(nw["max_iterations"], np + ".max_iterations", 1, 1000);
   s.controller.newton.tolerance = r.number(nw, "tolerance", np, s.controller.newton.tolerance);
-  s.controller.newton.step_tolerance = r.number(nw, "step_tolerance", np, s.controller.newton.step_tolerance);
+  s.controller.newton.step_tolerance =
+      r.number(nw, "step_tolerance", np, s.controller.newton.step_tolerance);
   s.controller.newton.svd_rcond = r.number(nw, "svd_rcond", np, s.controller.newton.svd_rcond);
-  s.controller.newton.svd_truncation = r.number(nw, "svd_truncation", np, s.controller.newton.svd_truncation);
-  if (nw["scaling"].IsDefined()) s.controller.newton.scaling = r.boolean(nw["scaling"], np + ".scaling");
+  s.controller.newton.svd_truncation =
+      r.number(nw, "svd_truncation", np, s.controller.newton.svd_truncation);
+  if (nw["scaling"].IsDefined())
+    s.controller.newton.scaling = r.boolean(nw["scaling"], np + ".scaling");
   if (nw["reuse_jacobian"].IsDefined())
     s.controller.newton.reuse_jacobian = r.boolean(nw["reuse_jacobian"], np + ".reuse_jacobian");
-  s.controller.newton.reuse_contraction = r.number(nw, "reuse_contraction", np, s.controller.newton.reuse_contraction);
+  s.controller.newton.reuse_contraction =
+      r.number(nw, "reuse_contraction", np, s.controller.newton.reuse_contraction);
   if (nw["linear_solver"].IsDefined()) {
     s.controller.newton.linear_solver =
         r.choice<LinearSolver>(nw["linear_solver"], np + ".linear_solver");
-    if (s.controller.newton.linear_solver == LinearSolver::Sparse && s.controller.formulation != Formulation::Full)
+    if (s.controller.newton.linear_solver == LinearSolver::Sparse &&
+        s.controller.formulation != Formulation::Full)
       r.fail(nw["linear_solver"], np + ".linear_solver",
              "the sparse linear solver needs formulation: full");
   }

@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "underact/core/error.hpp"
-#include "underact/io/text_file.hpp"
 #include "underact/core/resource_limits.hpp"
+#include "underact/io/text_file.hpp"
 
 namespace underact::io {
 namespace {

@@ -8,18 +8,12 @@
 
 #include "model_document.hpp"
 #include "trajectory_yaml.hpp"
-#include "underact/model/builder.hpp"
-#include "underact/io/text_file.hpp"
 #include "underact/core/resource_limits.hpp"
+#include "underact/io/text_file.hpp"
+#include "underact/model/builder.hpp"
 
 namespace underact::io {
 namespace {
-
-SpatialVector to_spatial(const std::vector<double>& v) {
-  SpatialVector s(static_cast<Eigen::Index>(v.size()));
-  for (size_t i = 0; i < v.size(); ++i) s[static_cast<Eigen::Index>(i)] = v[i];
-  return s;
-}
 
 // An inertia tensor: three principal moments [Ixx, Iyy, Izz] (body axes principal), or the
 // full symmetric 3 x 3 matrix as three rows.
@@ -57,10 +51,12 @@ struct ElementFields {
     return r.strings(need(key), at(key), count);
   }
   /// `dim` numbers (a position or direction in the model's frame).
-  SpatialVector vec(const char* key) const { return to_spatial(r.numbers(need(key), at(key), dim)); }
+  SpatialVector vec(const char* key) const {
+    return spatial_vector(r.numbers(need(key), at(key), dim));
+  }
   /// Numbers of any length (a body-frame position: 2 on a planar body, 3 in space).
   SpatialVector free_vec(const char* key) const {
-    return to_spatial(r.numbers(need(key), at(key), -1));
+    return spatial_vector(r.numbers(need(key), at(key), -1));
   }
   /// `count` rows of 3 numbers (body-frame positions, directions).
   std::vector<SpatialVector> rows(const char* key, size_t count) const {
@@ -69,11 +65,13 @@ struct ElementFields {
       r.fail(node, at(key), "expected a list of " + std::to_string(count) + " rows of 3 numbers");
     std::vector<SpatialVector> out;
     for (size_t k = 0; k < count; ++k)
-      out.push_back(to_spatial(r.numbers(node[k], YamlReader::index(at(key), k), 3)));
+      out.push_back(spatial_vector(r.numbers(node[k], YamlReader::index(at(key), k), 3)));
     return out;
   }
   std::vector<std::string> two_points() const { return names("points", 2); }
-  TrajectoryPtr trajectory() const { return read_trajectory(r, need("trajectory"), at("trajectory")); }
+  TrajectoryPtr trajectory() const {
+    return read_trajectory(r, need("trajectory"), at("trajectory"));
+  }
 };
 
 void read_rigid_body_2d(const ElementFields& f, ModelBuilder& b) {
@@ -98,7 +96,7 @@ void read_rigid_body_3d(const ElementFields& f, ModelBuilder& b) {
   s.points = f.names("points", 4);
   s.positions = f.rows("positions", 4);
   s.mass = f.num("mass");
-  s.cg = to_spatial(f.r.numbers(f.need("cg"), f.at("cg"), 3));
+  s.cg = spatial_vector(f.r.numbers(f.need("cg"), f.at("cg"), 3));
   s.inertia = inertia_tensor(f.r, f.need("inertia"), f.at("inertia"));
   b.add_rigid_body_3d(s);
 }
@@ -138,65 +136,85 @@ const std::vector<ElementReader>& element_readers() {
   using F = const ElementFields&;
   using B = ModelBuilder&;
   static const std::vector<ElementReader> table = {
-      {ElementKind::Point, {"name", "coordinates", "mass"},
-       [](F f, B b) { b.add_point(f.str("name"), f.names("coordinates", f.dim), f.num("mass", 0.0)); }},
-      {ElementKind::Anchor, {"name", "position"},
+      {ElementKind::Point,
+       {"name", "coordinates", "mass"},
+       [](F f, B b) {
+         b.add_point(f.str("name"), f.names("coordinates", f.dim), f.num("mass", 0.0));
+       }},
+      {ElementKind::Anchor,
+       {"name", "position"},
        [](F f, B b) { b.add_anchor(f.str("name"), f.vec("position")); }},
-      {ElementKind::Carriage, {"name", "coordinate", "mass", "origin", "direction"},
+      {ElementKind::Carriage,
+       {"name", "coordinate", "mass", "origin", "direction"},
        [](F f, B b) {
          b.add_carriage(f.str("name"), f.str("coordinate"), f.num("mass"), f.vec("origin"),
                         f.vec("direction"));
        }},
-      {ElementKind::Drum, {"coordinate", "inertia"},
+      {ElementKind::Drum,
+       {"coordinate", "inertia"},
        [](F f, B b) { b.add_drum(f.str("coordinate"), f.num("inertia")); }},
       {ElementKind::RigidBody2D,
        {"name", "points", "mass", "length", "cg", "inertia", "constraint"},
        read_rigid_body_2d},
-      {ElementKind::BodyPoint, {"name", "body", "position"},
+      {ElementKind::BodyPoint,
+       {"name", "body", "position"},
        [](F f, B b) { b.add_body_point(f.str("name"), f.str("body"), f.free_vec("position")); }},
-      {ElementKind::Distance, {"name", "points", "length"},
+      {ElementKind::Distance,
+       {"name", "points", "length"},
        [](F f, B b) {
          const auto p = f.two_points();
          b.add_distance(f.str("name"), p[0], p[1], f.num("length"));
        }},
-      {ElementKind::Rope, {"name", "points", "drum", "radius", "offset"},
+      {ElementKind::Rope,
+       {"name", "points", "drum", "radius", "offset"},
        [](F f, B b) {
          const auto p = f.two_points();
          b.add_rope(f.str("name"), p[0], p[1], f.str("drum"), f.num("radius"),
                     f.num("offset", 0.0));
        }},
-      {ElementKind::Cable, {"name", "points"},
+      {ElementKind::Cable,
+       {"name", "points"},
        [](F f, B b) {
          const auto p = f.two_points();
          b.add_cable(f.str("name"), p[0], p[1]);
        }},
       {ElementKind::Force, {"name", "coordinate", "point", "direction"}, read_force},
-      {ElementKind::CoordinateDrive, {"name", "coordinate", "trajectory"},
-       [](F f, B b) { b.add_coordinate_drive(f.str("name"), f.str("coordinate"), f.trajectory()); }},
-      {ElementKind::LengthDrive, {"name", "points", "trajectory"},
+      {ElementKind::CoordinateDrive,
+       {"name", "coordinate", "trajectory"},
+       [](F f, B b) {
+         b.add_coordinate_drive(f.str("name"), f.str("coordinate"), f.trajectory());
+       }},
+      {ElementKind::LengthDrive,
+       {"name", "points", "trajectory"},
        [](F f, B b) {
          const auto p = f.two_points();
          b.add_length_drive(f.str("name"), p[0], p[1], f.trajectory());
        }},
-      {ElementKind::PlanePoint, {"name", "coordinates", "mass", "origin", "directions"},
+      {ElementKind::PlanePoint,
+       {"name", "coordinates", "mass", "origin", "directions"},
        [](F f, B b) {
          const auto dirs = f.rows("directions", 2);
          b.add_plane_point(f.str("name"), f.names("coordinates", 2), f.num("mass", 0.0),
                            f.vec("origin"), dirs[0], dirs[1]);
        }},
-      {ElementKind::RigidBody3D, {"name", "points", "positions", "mass", "cg", "inertia"},
+      {ElementKind::RigidBody3D,
+       {"name", "points", "positions", "mass", "cg", "inertia"},
        read_rigid_body_3d},
-      {ElementKind::BodyVector, {"name", "body", "direction"},
+      {ElementKind::BodyVector,
+       {"name", "body", "direction"},
        [](F f, B b) { b.add_body_vector(f.str("name"), f.str("body"), f.free_vec("direction")); }},
-      {ElementKind::BodyForce, {"name", "body", "position", "direction"},
+      {ElementKind::BodyForce,
+       {"name", "body", "position", "direction"},
        [](F f, B b) {
          b.add_body_force(f.str("name"), f.str("body"), f.free_vec("position"),
                           f.free_vec("direction"));
        }},
-      {ElementKind::BodyTorque, {"name", "body", "axis"},
+      {ElementKind::BodyTorque,
+       {"name", "body", "axis"},
        [](F f, B b) { b.add_body_torque(f.str("name"), f.str("body"), f.free_vec("axis")); }},
       {ElementKind::JointTorque, {"name", "link", "reaction", "axis"}, read_joint_torque},
-      {ElementKind::LinkForce, {"name", "points"},
+      {ElementKind::LinkForce,
+       {"name", "points"},
        [](F f, B b) {
          const auto p = f.two_points();
          b.add_link_force(f.str("name"), p[0], p[1]);
@@ -264,7 +282,7 @@ Model read_model(YamlReader& r, const YAML::Node& root, bool scenario_root,
   ModelBuilder& b = *bp;
   if (YAML::Node g = root["gravity"]; g.IsDefined()) {
     if (g.IsSequence())
-      b.set_gravity(to_spatial(r.numbers(g, "gravity", dim)));
+      b.set_gravity(spatial_vector(r.numbers(g, "gravity", dim)));
     else
       b.set_gravity(r.number(g, "gravity"));
   }
@@ -485,9 +503,9 @@ LoadedModel load_with_family(const std::string& path, const std::string* text) {
         LoadedModel again = load_document(path, rebuild, nullptr, *files, nullptr, &values);
         for (const auto& [name, v] : values)
           if (!again.overridden.count(name))
-            throw Error("'" + name + "' is not a parameter of the model (defined in '" +
-                            defined_in + "')",
-                        "parameters." + name);
+            throw Error(
+                "'" + name + "' is not a parameter of the model (defined in '" + defined_in + "')",
+                "parameters." + name);
         return std::move(again.model);
       });
   return d;

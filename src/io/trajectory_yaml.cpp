@@ -1,7 +1,7 @@
 #include "trajectory_yaml.hpp"
 
-#include "underact/studies/closed_form.hpp"
 #include "underact/core/resource_limits.hpp"
+#include "underact/studies/closed_form.hpp"
 
 namespace underact::io {
 namespace {

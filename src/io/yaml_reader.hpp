@@ -5,7 +5,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
-
 #include <initializer_list>
 #include <map>
 #include <set>
@@ -75,8 +74,7 @@ class YamlReader {
   std::vector<double> numbers(const YAML::Node& node, const std::string& path, int size) const;
   std::vector<std::string> strings(const YAML::Node& node, const std::string& path, int size) const;
   /// A rows x cols matrix as a list of `rows` lists of `cols` numbers.
-  Eigen::MatrixXd matrix(const YAML::Node& node, const std::string& path, int rows,
-                         int cols) const;
+  Eigen::MatrixXd matrix(const YAML::Node& node, const std::string& path, int rows, int cols) const;
 
   /// Named constants usable in number expressions.
   void set_parameter(const std::string& name, double value) { params_[name] = value; }

@@ -10,9 +10,9 @@
 #include <string>
 #include <unordered_map>
 
-#include "underact/model/builder.hpp"
 #include "underact/core/error.hpp"
 #include "underact/core/resource_limits.hpp"
+#include "underact/model/builder.hpp"
 
 namespace underact {
 namespace builder_detail {

@@ -4,9 +4,10 @@
 
 namespace underact {
 
-ParametricModel::ParametricModel(std::vector<std::pair<std::string, double>> nominal,
-                                 Builder build)
-    : nominal_(std::move(nominal)), build_(std::move(build)), lock_(std::make_shared<std::mutex>()) {}
+ParametricModel::ParametricModel(std::vector<std::pair<std::string, double>> nominal, Builder build)
+    : nominal_(std::move(nominal)),
+      build_(std::move(build)),
+      lock_(std::make_shared<std::mutex>()) {}
 
 bool ParametricModel::has(const std::string& name) const {
   for (const auto& p : nominal_)

@@ -44,8 +44,7 @@ double TwoPointLength::curvature_term(const VecIn& q, const VecIn& v) const {
 void TwoPointLength::add_gram(double c, MatOut K) const {
   const size_t T = d_.terms.size();
   for (size_t a = 0; a < T; ++a)
-    for (size_t b = 0; b < T; ++b)
-      K(d_.terms[a].index, d_.terms[b].index) += c * gram_[a * T + b];
+    for (size_t b = 0; b < T; ++b) K(d_.terms[a].index, d_.terms[b].index) += c * gram_[a * T + b];
 }
 
 void TwoPointLength::add_hessian(const VecIn& q, double c, MatOut K) const {

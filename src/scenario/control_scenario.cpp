@@ -115,9 +115,8 @@ Record stability_record(const ControlScenario& s, const StabilityResult& r) {
   // the eigenvalues, largest modulus first, as [real, imaginary]
   std::vector<int> order(static_cast<size_t>(r.eigenvalues.size()));
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return std::abs(r.eigenvalues[a]) > std::abs(r.eigenvalues[b]);
-  });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return std::abs(r.eigenvalues[a]) > std::abs(r.eigenvalues[b]); });
   std::vector<std::vector<double>> ev;
   for (int i : order) ev.push_back({r.eigenvalues[i].real(), r.eigenvalues[i].imag()});
   j.rows("eigenvalues", ev);
@@ -283,7 +282,8 @@ std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
   if (factors.size() != s.sweep.parameters.size())
     throw Error("needs one factor per parameter of the sweep", "sweep.parameters");
   std::vector<std::pair<std::string, double>> f;
-  for (size_t i = 0; i < factors.size(); ++i) f.emplace_back(s.sweep.parameters[i].first, factors[i]);
+  for (size_t i = 0; i < factors.size(); ++i)
+    f.emplace_back(s.sweep.parameters[i].first, factors[i]);
   return std::make_shared<Model>(s.plant_family.scaled(f));
 }
 

@@ -5,8 +5,8 @@
 #include <limits>
 #include <sstream>
 
-#include "underact/studies/closed_form.hpp"
 #include "underact/dynamics/simulator.hpp"
+#include "underact/studies/closed_form.hpp"
 
 namespace underact {
 

@@ -17,12 +17,12 @@ struct ClosedLoopProblem {
   /// The controller's model and the nominal plant's (often the same); shared, so that the
   /// problem and whatever copies it keep them alive.
   std::shared_ptr<const Model> model, plant_model;
-  Task task;                      ///< what the servo outputs are to follow
-  ControllerSettings controller;  ///< formulation, discretisation, servo constraints, Newton
-  double dt = 0.01;               ///< sampling period, s
-  double t_start = 0.0;           ///< s
-  SimulatorSettings plant;        ///< the plant's integration
-  ClosedLoopSettings loop;        ///< the end of the run, its divergence limit, noise, delay
+  Task task;                       ///< what the servo outputs are to follow
+  ControllerSettings controller;   ///< formulation, discretisation, servo constraints, Newton
+  double dt = 0.01;                ///< sampling period, s
+  double t_start = 0.0;            ///< s
+  SimulatorSettings plant;         ///< the plant's integration
+  ClosedLoopSettings loop;         ///< the end of the run, its divergence limit, noise, delay
   Eigen::VectorXd initial_offset;  ///< the plant's initial position error (n), m
 
   /// A controller of the problem's model and settings for `task` and `gains` at dt (it copies

@@ -51,5 +51,4 @@ std::unique_ptr<InverseDynamicsSolver> make_controller(
     const Model&& model, const Task& task, const Gains& gains, double dt,
     const ControllerSettings& settings = {}) = delete;
 
-
 }  // namespace underact

@@ -21,10 +21,10 @@ struct InverseDynamicsReport : NewtonReport {
 
 /// A controller's state between steps.
 struct ControllerState {
-  double t = 0.0;                 ///< time of the last step (or of the start), s
-  Eigen::VectorXd z;              ///< the last step's unknowns: its solution
-  Eigen::VectorXd z_previous;     ///< the step's before: the warm start extrapolates from both
-  bool have_previous = false;     ///< z_previous holds a converged step's solution
+  double t = 0.0;              ///< time of the last step (or of the start), s
+  Eigen::VectorXd z;           ///< the last step's unknowns: its solution
+  Eigen::VectorXd z_previous;  ///< the step's before: the warm start extrapolates from both
+  bool have_previous = false;  ///< z_previous holds a converged step's solution
   /// The discretisation's memory: its k last [positions, velocities] blocks, newest first.
   Eigen::VectorXd memory;
   Eigen::VectorXd q_measured, v_measured;  ///< the last step's measurement (n each)

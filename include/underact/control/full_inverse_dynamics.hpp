@@ -29,7 +29,6 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
                       const NewtonSettings& settings = {}, const Discretisation& disc = {},
                       ServoConstraints servo = ServoConstraints::Position) = delete;
   void initialise(double t0) override;
-  Status step(const VecIn& q_measured, const VecIn& v_measured) override;
   void residual(const VecIn& z, VecOut F) override;
   void jacobian(const VecIn& z, MatOut J) override;
   void input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const override;
@@ -43,6 +42,8 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
  private:
   void refresh_history() override;
   void refresh_step() override;
+  void warm_start_positions() override;
+  void take_solution() override;
   void jacobian_values(const VecIn& z, double* values) override;
   /// Phi_q, H, d(Phi_q^T lambda)/dq and d(Hu)/dq at the unknowns z (both matrix assemblies).
   void derivative_blocks(const VecIn& z);

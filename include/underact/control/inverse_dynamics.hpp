@@ -19,10 +19,10 @@
 #include "underact/control/controller_state.hpp"
 #include "underact/control/discretisation.hpp"
 #include "underact/control/gains.hpp"
-#include "underact/model/model.hpp"
 #include "underact/control/newton.hpp"
-#include "underact/core/status.hpp"
 #include "underact/control/task.hpp"
+#include "underact/core/status.hpp"
+#include "underact/model/model.hpp"
 
 namespace underact {
 
@@ -65,8 +65,9 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// positions); throws underact::Error if it does not converge. Sets desired q, q', u, lambda
   /// at t0.
   virtual void initialise(double t0) = 0;
-  /// One step to t + dt with the measured q, q' (n each). No allocation.
-  virtual Status step(const VecIn& q_measured, const VecIn& v_measured) = 0;
+  /// One step to t + dt with the measured q, q' (n each): the task at the new time, the warm
+  /// start, Newton, and the solution checked and taken into the state. No allocation.
+  Status step(const VecIn& q_measured, const VecIn& v_measured);
   /// Residual and Jacobian at any unknowns z, as used in the last step (same time, previous
   /// values and measurements); they write the workspace only.
   void residual(const VecIn& z, VecOut F) override = 0;
@@ -159,6 +160,13 @@ class InverseDynamicsSolver : public NewtonSystem {
                              const Eigen::VectorXd& guess, int positions);
   /// The formulation's history terms from the memory (after it changed).
   virtual void refresh_history() = 0;
+  /// The warm start's positions from its velocities by the difference equation (40).
+  virtual void warm_start_positions() = 0;
+  /// The desired state, inputs and multipliers of the state's z into the state.
+  virtual void take_solution() = 0;
+  /// A converged solution's own check (the partitioned formulation's q_c map): false, with the
+  /// report's status set, when it fails.
+  virtual bool solution_holds() { return true; }
   /// After restore(): the formulation's terms of the step at the state's time (the task's values
   /// there, the measurement's terms), as the step that made the state had them.
   virtual void refresh_step() = 0;

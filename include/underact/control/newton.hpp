@@ -81,11 +81,11 @@ struct SparseNewton;  // the sparse Newton matrix, its LU and assembly map (src/
 /// (a copy of it continues bit for bit), while its factors are workspace, computed again from it
 /// where they are missing (NewtonWorkspace::factors_current).
 struct NewtonMatrix {
-  bool scaled = false;    ///< rs, cs hold the scales of an evaluated Newton matrix
-  bool factored = false;  ///< Js is the matrix to reuse (its factors in the workspace)
-  bool use_svd = false;   ///< ... and it is factorised by the SVD (ill-conditioned)
-  Eigen::VectorXd rs, cs;  ///< row and column scales
-  Eigen::MatrixXd Js;      ///< the equilibrated matrix (dense solver)
+  bool scaled = false;            ///< rs, cs hold the scales of an evaluated Newton matrix
+  bool factored = false;          ///< Js is the matrix to reuse (its factors in the workspace)
+  bool use_svd = false;           ///< ... and it is factorised by the SVD (ill-conditioned)
+  Eigen::VectorXd rs, cs;         ///< row and column scales
+  Eigen::MatrixXd Js;             ///< the equilibrated matrix (dense solver)
   Eigen::VectorXd sparse_values;  ///< its values in the pattern's order (sparse solver)
   /// Sizes it for N unknowns (the dense matrix only if `dense`) and forgets any matrix.
   void resize(int N, bool dense);

@@ -21,7 +21,6 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
                              const NewtonSettings& settings = {},
                              const Discretisation& disc = {}) = delete;
   void initialise(double t0) override;
-  Status step(const VecIn& q_measured, const VecIn& v_measured) override;
   void residual(const VecIn& z, VecOut F) override;
   void jacobian(const VecIn& z, MatOut J) override;
   void input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const override;
@@ -31,6 +30,9 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
  private:
   void refresh_history() override;
   void refresh_step() override;
+  void warm_start_positions() override;
+  void take_solution() override;
+  bool solution_holds() override;
   // q^d, y^d, u, lambda from z and the current q_c
   void assemble(const VecIn& z, Eigen::VectorXd& q, Eigen::VectorXd& v, Eigen::VectorXd& u,
                 Eigen::VectorXd& lambda) const;

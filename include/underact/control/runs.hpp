@@ -13,11 +13,11 @@
 #include <utility>
 #include <vector>
 
+#include "underact/control/actuator_limits.hpp"
 #include "underact/control/closed_loop.hpp"
+#include "underact/control/inverse_dynamics.hpp"
 #include "underact/core/record.hpp"
 #include "underact/core/table.hpp"
-#include "underact/control/actuator_limits.hpp"
-#include "underact/control/inverse_dynamics.hpp"
 #include "underact/dynamics/simulator.hpp"
 
 namespace underact {

@@ -55,7 +55,8 @@ SampledLoop linearise_sampled_loop(InverseDynamicsSolver& controller, Simulator&
 /// The controller's part again, for another controller of the same model and task (other gains)
 /// about the same reference; the plant's part of `loop` is kept.
 void relinearise_controller(SampledLoop& loop, InverseDynamicsSolver& controller, double t0,
-                            LinearisationMethod how = LinearisationMethod::Analytic, double eps = 1e-6);
+                            LinearisationMethod how = LinearisationMethod::Analytic,
+                            double eps = 1e-6);
 
 /// The controller's linearisation at its last step, from its Newton matrix and the residual's
 /// derivatives (InverseDynamicsSolver::input_derivatives): [du; dmem+] = Cq dq + Cv dv + Cm dmem

@@ -59,14 +59,14 @@ class Record {
 struct Record::Entry {
   std::string name;
   Kind kind = Kind::Number;
-  double value = 0.0;            ///< Number
-  long count = 0;                ///< Integer
-  bool flag = false;             ///< Flag
-  std::string text;              ///< Text
-  std::vector<double> values;    ///< Numbers
-  std::vector<long> counts;      ///< Integers
+  double value = 0.0;                     ///< Number
+  long count = 0;                         ///< Integer
+  bool flag = false;                      ///< Flag
+  std::string text;                       ///< Text
+  std::vector<double> values;             ///< Numbers
+  std::vector<long> counts;               ///< Integers
   std::vector<std::vector<double>> rows;  ///< Rows
-  std::vector<Record> records;   ///< Nested (one), List (any number)
+  std::vector<Record> records;            ///< Nested (one), List (any number)
 };
 
 }  // namespace underact

@@ -3,6 +3,7 @@
 /// Vector and matrix aliases used throughout underact.
 
 #include <Eigen/Core>
+#include <vector>
 
 namespace underact {
 
@@ -11,6 +12,13 @@ namespace underact {
 using SpatialVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
 /// A small spatial matrix (at most 3x3), never allocating.
 using SpatialMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+
+/// A spatial vector from a list of numbers (its size is the list's).
+inline SpatialVector spatial_vector(const std::vector<double>& v) {
+  SpatialVector s(static_cast<Eigen::Index>(v.size()));
+  for (size_t i = 0; i < v.size(); ++i) s[static_cast<Eigen::Index>(i)] = v[i];
+  return s;
+}
 
 /// Read-only vector argument.
 using VecIn = Eigen::Ref<const Eigen::VectorXd>;

@@ -24,9 +24,9 @@
 
 #include "underact/control/closed_loop_problem.hpp"
 #include "underact/control/inverse_dynamics.hpp"
+#include "underact/control/sampled_loop.hpp"
 #include "underact/core/record.hpp"
 #include "underact/design/lqr.hpp"
-#include "underact/control/sampled_loop.hpp"
 #include "underact/dynamics/simulator.hpp"
 
 namespace underact {

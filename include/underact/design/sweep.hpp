@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "underact/control/closed_loop_problem.hpp"
+#include "underact/control/inverse_dynamics.hpp"
 #include "underact/core/record.hpp"
 #include "underact/core/table.hpp"
-#include "underact/model/parametric_model.hpp"
-#include "underact/control/inverse_dynamics.hpp"
 #include "underact/dynamics/simulator.hpp"
+#include "underact/model/parametric_model.hpp"
 
 namespace underact {
 

@@ -9,8 +9,8 @@
 #include <Eigen/LU>
 #include <string>
 
-#include "underact/model/model.hpp"
 #include "underact/core/status.hpp"
+#include "underact/model/model.hpp"
 
 namespace underact {
 

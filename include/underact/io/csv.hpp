@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "underact/model/model.hpp"
 #include "underact/control/runs.hpp"
+#include "underact/model/model.hpp"
 
 namespace underact::io {
 

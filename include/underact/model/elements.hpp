@@ -12,10 +12,10 @@
 #include <memory>
 #include <string>
 
-#include "underact/model/point_map.hpp"
-#include "underact/model/two_point_length.hpp"
-#include "underact/model/trajectory.hpp"
 #include "underact/core/types.hpp"
+#include "underact/model/point_map.hpp"
+#include "underact/model/trajectory.hpp"
+#include "underact/model/two_point_length.hpp"
 
 namespace underact {
 

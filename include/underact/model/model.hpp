@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "underact/core/types.hpp"
 #include "underact/model/element_kind.hpp"
 #include "underact/model/elements.hpp"
 #include "underact/model/point_map.hpp"
-#include "underact/core/types.hpp"
 
 namespace underact {
 

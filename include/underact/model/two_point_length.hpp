@@ -28,9 +28,7 @@ class TwoPointLength {
   /// c < 0 (n entries).
   void add_along(const VecIn& q, double c, VecOut f) const;
   /// f += D^T x for a spatial vector x.
-  void add_transpose_times(const SpatialVector& x, VecOut f) const {
-    d_.add_transpose_times(x, f);
-  }
+  void add_transpose_times(const SpatialVector& x, VecOut f) const { d_.add_transpose_times(x, f); }
   /// J(row, :) += dL/dq = nu^T D.
   void add_gradient(const VecIn& q, MatOut J, int row = 0) const;
   /// J(row, :) += 2 d^T D = d|d|^2/dq.

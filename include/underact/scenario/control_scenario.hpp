@@ -58,7 +58,7 @@ Record stability_record(const ControlScenario& s, const StabilityResult& r);
 /// What `inverse` may change of a scenario (each unset: the scenario's).
 struct InverseOptions {
   std::optional<double> dt, t_end;
-  std::optional<DiscretisationKind> discretisation;  ///< its default servo constraints with it
+  std::optional<DiscretisationKind> discretisation;   ///< its default servo constraints with it
   std::optional<ServoConstraints> servo_constraints;  ///< full formulation only
 };
 /// The scenario with the options applied (checked: throws underact::Error naming the option).

@@ -7,9 +7,9 @@
 #include <cstddef>
 #include <string>
 
-#include "underact/studies/pendulum.hpp"
 #include "underact/core/record.hpp"
 #include "underact/core/table.hpp"
+#include "underact/studies/pendulum.hpp"
 
 namespace underact {
 

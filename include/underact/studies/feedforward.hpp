@@ -8,9 +8,9 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "underact/control/inverse_dynamics.hpp"
 #include "underact/studies/climber_reference.hpp"
 #include "underact/studies/closed_form.hpp"
-#include "underact/control/inverse_dynamics.hpp"
 
 namespace underact {
 

@@ -6,9 +6,9 @@
 
 #include <string>
 
-#include "underact/studies/closed_form.hpp"
 #include "underact/model/model.hpp"
 #include "underact/model/trajectory.hpp"
+#include "underact/studies/closed_form.hpp"
 
 namespace underact {
 
