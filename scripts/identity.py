@@ -13,7 +13,10 @@ printed lines that report how long something took. For changes that rename or ad
 purpose: `--rename OLD=NEW` (repeatable) maps a JSON key of DIR_A to its new name in DIR_B;
 `--new-key KEY` (repeatable) is a key that DIR_A's summaries may lack (left out of both);
 `--status-reason` reads DIR_A's summaries as holding the reason text under `status` and the status under `status_code`
-(DIR_B: the status under `status`, the reason under `reason`).
+(DIR_B: the status under `status`, the reason under `reason`). `--numeric` also says, for each
+CSV that differs, by how much: the largest difference of a value relative to its column's
+largest magnitude, or to 1e-6 for a column at round-off level (for changes that move round-off
+on purpose).
 Exit code 0 when everything is identical, 1 otherwise (each difference printed).
 """
 import json
@@ -104,7 +107,30 @@ def log_lines(path):
         return [l for l in f.read().splitlines() if not WALL_CLOCK_LINE.search(l)]
 
 
-def compare(a, b, rename, new_keys=(), status_reason=False):
+def numeric_difference(ra, rb):
+    """The largest |a - b| / max(|column|, 1e-6) over the rows, and its column's name: a column
+    at round-off level (a constraint violation of 1e-15) counts against 1e-6, and Newton's
+    counts and condition estimates are not results."""
+    worst, where = 0.0, ""
+    header = ra[0]
+    skip = {"newton_iterations", "condition"}
+    cols = list(zip(*[r for r in ra[1:] if len(r) == len(header)]))
+    colsb = list(zip(*[r for r in rb[1:] if len(r) == len(header)]))
+    for name, x, y in zip(header, cols, colsb):
+        if name in skip:
+            continue
+        try:
+            xs, ys = [float(v) for v in x], [float(v) for v in y]
+        except ValueError:
+            continue
+        scale = max(max((abs(v) for v in xs if v == v), default=0.0), 1e-6)
+        d = max((abs(p - q) for p, q in zip(xs, ys) if p == p and q == q), default=0.0) / scale
+        if d > worst:
+            worst, where = d, name
+    return worst, where
+
+
+def compare(a, b, rename, new_keys=(), status_reason=False, numeric=False):
     differences = 0
     files = []
     for root, _, names in os.walk(a):
@@ -122,6 +148,9 @@ def compare(a, b, rename, new_keys=(), status_reason=False):
                 first = next((i for i, (x, y) in enumerate(zip(ra, rb)) if x != y),
                              min(len(ra), len(rb)))
                 print(f"{rel}: differs from row {first} ({len(ra)} and {len(rb)} rows)")
+                if numeric and len(ra) == len(rb):
+                    d, col = numeric_difference(ra, rb)
+                    print(f"    largest difference {d:.3g} of its column's magnitude ({col})")
                 differences += 1
         elif rel.endswith(".json"):
             with open(pa) as fa, open(pb) as fb:
@@ -156,11 +185,13 @@ def main():
         run(os.path.abspath(args[1]), os.path.abspath(args[2]))
         return 0
     if len(args) >= 3 and args[0] == "compare":
-        rename, new_keys, status_reason = {}, set(), False
+        rename, new_keys, status_reason, numeric = {}, set(), False, False
         rest = args[3:]
         while rest:
             if rest[0] == "--status-reason":
                 status_reason, rest = True, rest[1:]
+            elif rest[0] == "--numeric":
+                numeric, rest = True, rest[1:]
             elif rest[0] == "--rename" and len(rest) >= 2 and "=" in rest[1]:
                 old, new = rest[1].split("=", 1)
                 rename[old], rest = new, rest[2:]
@@ -170,7 +201,7 @@ def main():
             else:
                 print(__doc__)
                 return 2
-        return 0 if compare(args[1], args[2], rename, new_keys, status_reason) else 1
+        return 0 if compare(args[1], args[2], rename, new_keys, status_reason, numeric) else 1
     print(__doc__)
     return 2
 

@@ -1,6 +1,7 @@
 // Bad input gives an underact::Error naming the file, the line and the field; nothing crashes
 // (the asan preset runs these too).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <functional>
@@ -320,14 +321,41 @@ TEST(HostileInput, WriteErrorsAreReportedNotIgnored) {
   EXPECT_THROW(io::make_output_directory("/dev/full"), io::OutputError);
 }
 
-TEST(HostileInput, FileReadsAreBounded) {
+TEST(HostileInput, FileReadsAreBoundedAndRegular) {
+  // a device, a directory and a FIFO are refused before anything is read (a FIFO without a
+  // writer would block an ordinary open forever); a file over the limit is refused by its size
   try {
     io::read_text_file("/dev/zero", 1 << 20);
     FAIL() << "read /dev/zero";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("larger than the limit of 1 MiB"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("a character device, not a regular file"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(io::read_text_file(UNDERACT_TEST_DATA_DIR), Error);  // a directory
+  const auto dir = std::filesystem::temp_directory_path() / "underact_fifo_test";
+  std::filesystem::create_directories(dir);
+  const std::string fifo = (dir / "pipe").string();
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    io::read_text_file(fifo);
+    FAIL() << "read a FIFO";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("FIFO"), std::string::npos) << e.what();
+    EXPECT_EQ(e.file(), fifo);
+  }
+  EXPECT_THROW(io::write_text_file(fifo, "x"), io::OutputError);
+  std::filesystem::remove(fifo);
+  const std::string big = (dir / "big.yaml").string();
+  io::write_text_file(big, std::string((1 << 20) + 1, 'x'));
+  try {
+    io::read_text_file(big, 1 << 20);
+    FAIL() << "read a file over the limit";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than the limit of 1 MiB"), std::string::npos);
+  }
+  std::filesystem::remove(big);
 }
 
 TEST(HostileInput, ControlledCoordinatesThatMissTheOutputsAreCaught) {

@@ -68,6 +68,18 @@ int cmd_equilibrium(const std::string& path, const std::string& out_csv, double 
   const Model model = underact::io::load_model_file(path);
   const underact::RestAnalysis rest = underact::analyse_initial_rest(model);
   const auto& eq = rest.equilibrium;
+  if (!eq.holds) {
+    // no input holds the configuration: the least-squares fit is not an equilibrium
+    std::cerr << "underact: no static equilibrium at the initial configuration of '"
+              << model.name() << "': ";
+    if (eq.slack_input >= 0)
+      std::cerr << "cable '" << model.input_names()[eq.slack_input] << "' would have to push ("
+                << "tension " << eq.u[eq.slack_input] << " N); cables only pull\n";
+    else
+      std::cerr << "the inputs leave a residual force of " << eq.residual
+                << " N (|Q_g + H u - Phi_q^T lambda| at its least): no input holds it at rest\n";
+    return cli::kRunFailed;
+  }
   std::cout << "static equilibrium at the initial configuration of '" << model.name() << "'\n";
   for (int k = 0; k < model.l(); ++k)
     std::cout << "  u:" << model.input_names()[k] << " = " << eq.u[k] << "\n";

@@ -374,6 +374,13 @@ void bind_control(py::module_& m) {
           },
           py::arg("u"), py::arg("dt"),
           "Integrates over [t, t + dt] with u held; returns the status ('ok' when fine)")
+      .def(
+          "advance_to",
+          [](Plant& p, const Eigen::VectorXd& u, double t) {
+            return std::string(name_of(p.sim->advance_to(u, t)));
+          },
+          py::arg("u"), py::arg("t"),
+          "Integrates to the time t with u held (a run's grid t0 + k dt, as simulate steps)")
       .def_property_readonly("q", [](const Plant& p) { return p.sim->q(); })
       .def_property_readonly("v", [](const Plant& p) { return p.sim->v(); })
       .def_property_readonly("t", [](const Plant& p) { return p.sim->t(); })

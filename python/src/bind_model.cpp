@@ -36,10 +36,14 @@ py::dict equilibrium(const Model& m) {
   d["u"] = by_name(r.equilibrium.u, m.input_names());
   d["lambda"] = by_name(r.equilibrium.lambda, m.constraint_names());
   d["residual"] = r.equilibrium.residual;
+  d["holds"] = r.equilibrium.holds;
+  d["slack_input"] = r.equilibrium.slack_input >= 0
+                         ? py::object(py::str(m.input_names()[size_t(r.equilibrium.slack_input)]))
+                         : py::object(py::none());
   d["rank"] = r.equilibrium.rank;
   d["unique"] = r.equilibrium.rank == m.l() + m.m();
   d["eigenvalues"] = Eigen::VectorXcd(r.linearisation.eigenvalues);
-  d["max_real_part"] = r.linearisation.max_real_part();
+  d["max_real_part"] = number_or_none(r.linearisation.max_real_part());
   return d;
 }
 

@@ -109,7 +109,7 @@ def test_controller_stepped_from_python_matches_simulate():
     steps = round((sc.t_end - sc.t_start) / sc.dt)
     worst = 0.0
     for k in range(1, steps + 1):
-        assert plant.advance(u, sc.dt) == "ok"
+        assert plant.advance_to(u, sc.t_start + k * sc.dt) == "ok"  # simulate's grid
         assert ctrl.step(plant.q, plant.v) == "ok"
         u = ctrl.u
         worst = max(worst, np.max(np.abs(plant.q - ref.data[k, q_cols])),

@@ -98,8 +98,9 @@ ClosedLoopOutcome ClosedLoop::run(const std::function<void(const ClosedLoopSampl
   }
   emit();
   const long steps = std::lround(span);
+  const double t_start = plant.t();  // the grid: t_k = t_start + k dt, no rounded sums
   for (long k = 0; k < steps; ++k) {
-    const Status ps = plant.advance(u_applied, dt);
+    const Status ps = plant.advance_to(u_applied, t_start + static_cast<double>(k + 1) * dt);
     if (ps != Status::Ok) {
       emit();
       return fail(ps, std::string("plant integration failed (") + name_of(ps) +

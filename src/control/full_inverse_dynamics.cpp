@@ -294,7 +294,8 @@ void FullInverseDynamics::initialise(double t0) {
   guess.head(n_) = model_.initial_positions();
   const Eigen::VectorXd w = start_from(problem, t0, guess, n_);
   ControllerState& s = state_;
-  s.t = t0;
+  s.t = s.t_start = t0;
+  s.steps = 0;
   task_.desired_outputs(t0, 0, p_);
   s.z.head(2 * n_) = s.memory.head(2 * n_);
   s.z.segment(2 * n_, l_) = w.segment(n_, l_);

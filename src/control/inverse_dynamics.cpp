@@ -71,13 +71,18 @@ InverseDynamicsSolver::InverseDynamicsSolver(const Model& model, const Task& tas
 bool InverseDynamicsSolver::begin_step(const VecIn& q_measured, const VecIn& v_measured) {
   state_.report.slack_input = -1;
   state_.report.unmet_output = -1;
+  if (q_measured.size() != n_ || v_measured.size() != n_) {
+    state_.report.status = Status::InvalidArgument;
+    return false;
+  }
   if (!q_measured.allFinite() || !v_measured.allFinite()) {
     state_.report.status = Status::NonFinite;
     return false;
   }
   state_.q_measured = q_measured;
   state_.v_measured = v_measured;
-  state_.t += h_;
+  ++state_.steps;
+  state_.t = state_.t_start + static_cast<double>(state_.steps) * h_;
   return true;
 }
 
@@ -133,6 +138,9 @@ std::string describe_failure(const InverseDynamicsSolver& c, Status status) {
   if (status == Status::SlackCable && r.slack_input >= 0)
     return "cable '" + c.model().input_names()[r.slack_input] + "' would need tension " +
            num(c.u()[r.slack_input]) + " N <= 0" + at + ": cables only pull";
+  if (status == Status::InvalidArgument)
+    return "controller step given a measurement of the wrong size (q and q' need n = " +
+           std::to_string(c.model().n()) + " entries each)" + at;
   if (status == Status::OutputMismatch && r.unmet_output >= 0)
     return "the controlled coordinates (task.controlled) do not meet servo output '" +
            c.model().outputs()[r.unmet_output].name + "'" + at +

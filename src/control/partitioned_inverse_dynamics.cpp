@@ -233,7 +233,8 @@ void PartitionedInverseDynamics::initialise(double t0) {
   for (int j = 0; j < nu_; ++j) guess[j] = model_.initial_positions()[iu_[j]];
   const Eigen::VectorXd w0 = start_from(problem, t0, guess, nu_);
   ControllerState& s = state_;
-  s.t = t0;
+  s.t = s.t_start = t0;
+  s.steps = 0;
   task_.controlled_state(t0, qc_, yc_, ac_, &p_check_);
   refresh_step_constants();
   s.z.segment(0, 2 * nu_) = s.memory.head(2 * nu_);

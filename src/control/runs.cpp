@@ -318,7 +318,7 @@ RunSummary run_open_loop(Simulator& sim, const InputSeries& series, const RunOpt
       sim.refresh(series.u.row(0).transpose());  // the multipliers at the start under u(t_0)
       emit(0);
     }
-    const Status st = sim.advance(series.u.row(i).transpose(), series.t[k + 1] - series.t[k]);
+    const Status st = sim.advance_to(series.u.row(i).transpose(), series.t[k + 1]);
     if (st != Status::Ok) {
       s.status = st;
       if (st == Status::SlackCable) {

@@ -74,6 +74,8 @@ void check_outputs_independent(const Model& model) {
 }
 
 void Task::validate(const Model& model, bool partitioned) const {
+  if (model.l() == 0)
+    throw Error("the model has no inputs: computed-torque control needs at least one", "outputs");
   if (static_cast<int>(outputs.size()) != model.output_count())
     throw Error("the task gives " + std::to_string(outputs.size()) +
                     " desired outputs, the model declares " + std::to_string(model.output_count()),

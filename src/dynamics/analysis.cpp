@@ -1,6 +1,8 @@
 #include "underact/dynamics/analysis.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <limits>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
@@ -10,23 +12,29 @@ namespace underact {
 
 Equilibrium static_equilibrium(const Model& model, const VecIn& q) {
   const int n = model.n(), m = model.m(), l = model.l();
-  Eigen::MatrixXd H(n, l), J(m, n);
-  model.input_matrix(q, H);
-  model.constraint_jacobian(q, 0.0, J);
-  Eigen::MatrixXd B(n, l + m);
-  B << H, -J.transpose();
-  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(B);
-  const Eigen::VectorXd x = cod.solve(-model.gravity_force());
   Equilibrium e;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(l + m);
+  Eigen::MatrixXd B(n, l + m);
+  if (l + m > 0) {
+    Eigen::MatrixXd H(n, l), J(m, n);
+    model.input_matrix(q, H);
+    model.constraint_jacobian(q, 0.0, J);
+    B << H, -J.transpose();
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(B);
+    x = cod.solve(-model.gravity_force());
+    e.rank = static_cast<int>(cod.rank());
+  }
   e.u = x.head(l);
   e.lambda = x.tail(m);
   e.residual = (model.gravity_force() + B * x).norm();
-  e.rank = static_cast<int>(cod.rank());
+  e.slack_input = model.slack_input(e.u);
+  e.holds = e.residual <= 1e-9 * std::max(1.0, model.gravity_force().norm()) && e.slack_input < 0;
   return e;
 }
 
 double Linearisation::max_real_part() const {
-  return eigenvalues[dominant()].real();
+  return eigenvalues.size() ? eigenvalues[dominant()].real()
+                            : std::numeric_limits<double>::quiet_NaN();
 }
 
 int Linearisation::dominant() const {
@@ -70,7 +78,8 @@ RestAnalysis analyse_initial_rest(const Model& model) {
   Eigen::VectorXd v = Eigen::VectorXd::Zero(model.n());
   project_onto_constraints(model, 0.0, r.q, v);
   r.equilibrium = static_equilibrium(model, r.q);
-  r.linearisation = linearise(model, r.q, r.equilibrium.u, r.equilibrium.lambda);
+  if (r.equilibrium.holds)
+    r.linearisation = linearise(model, r.q, r.equilibrium.u, r.equilibrium.lambda);
   return r;
 }
 

@@ -128,7 +128,19 @@ void Simulator::refresh_lambda(const VecIn& u) {
 }
 
 Status Simulator::advance(const VecIn& u, double dt) {
+  return integrate(u, dt, t_ + dt);
+}
+
+Status Simulator::advance_to(const VecIn& u, double t_next) {
+  return integrate(u, t_next - t_, t_next);
+}
+
+Status Simulator::integrate(const VecIn& u, double dt, double t_next) {
   report_ = SimulatorReport{};
+  if (u.size() != model_.l()) {
+    report_.status = Status::InvalidArgument;
+    return report_.status;
+  }
   if (!(dt > 0.0) || !std::isfinite(dt) || !u.allFinite()) {
     report_.status = Status::NonFinite;
     return report_.status;
@@ -138,15 +150,19 @@ Status Simulator::advance(const VecIn& u, double dt) {
     report_.slack_input = k;
     return report_.status;
   }
-  const Status s = settings_.integrator == Integrator::RK4 ? rk4(u, dt) : dopri(u, dt);
+  const Status s =
+      settings_.integrator == Integrator::RK4 ? rk4(u, dt, t_next) : dopri(u, dt, t_next);
   report_.status = s;
   if (s == Status::Ok) refresh_lambda(u);
   if (s == Status::Ok && !(q_.allFinite() && v_.allFinite() && lambda_.allFinite()))
     report_.status = Status::NonFinite;
+  else if (s == Status::Ok && (q_.cwiseAbs().maxCoeff() > limits::kMaxPosition ||
+                               v_.cwiseAbs().maxCoeff() > limits::kMaxPosition))
+    report_.status = Status::Diverged;  // beyond the range any model of the tool has
   return report_.status;
 }
 
-Status Simulator::rk4(const VecIn& u, double dt) {
+Status Simulator::rk4(const VecIn& u, double dt, double t_end) {
   const int ns = settings_.substeps;
   const double h = dt / ns;
   y_.head(n_) = q_;
@@ -166,14 +182,14 @@ Status Simulator::rk4(const VecIn& u, double dt) {
   }
   q_ = y_.head(n_);
   v_ = y_.tail(n_);
-  t_ = t0 + dt;
+  t_ = t_end;
   report_.steps = ns;
   report_.step = h;
   return Status::Ok;
 }
 
 // Dormand & Prince (1980) RK5(4)7M coefficients, with the 5th-order solution propagated.
-Status Simulator::dopri(const VecIn& u, double dt) {
+Status Simulator::dopri(const VecIn& u, double dt, double t_end) {
   constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
   constexpr double a21 = 1.0 / 5;
   constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
@@ -190,7 +206,6 @@ Status Simulator::dopri(const VecIn& u, double dt) {
   y_.head(n_) = q_;
   y_.tail(n_) = v_;
   double t = t_;
-  const double t_end = t_ + dt;
   double h = h_ > 0.0 ? std::min(h_, dt) : std::min(dt, 1e-3);
   if (!rhs(t, y_, u, k_[0])) return Status::SingularJacobian;
   int steps = 0, rejected = 0;

@@ -117,6 +117,7 @@ InputSeries read_input_csv_text(const std::string& text, const std::string& path
 
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
     : path_(path), columns_(header.size()) {
+  refuse_pipe(path);
   errno = 0;
   out_.open(path);
   if (!out_) throw OutputError(system_reason("cannot write file"), "", path, 0);

@@ -172,14 +172,14 @@ case("duplicate_shapes", K, ["closed-form", "f.yaml", "-o", "out"],
                      "shape: sixth_degree, ", "")},
      where=("f.yaml", "shapes:", "closed_form.shapes[2]"), words="listed twice")
 case("dev_zero_as_model", K, ["check", "/dev/zero"], where=("/dev/zero", None, None),
-     words="larger than the limit of 16 MiB")
+     words="a character device, not a regular file")
 case("dev_zero_as_model_reference", K, ["check", "s.yaml"], {"s.yaml": "model: /dev/zero\n"},
-     where=("s.yaml", "model:", "model"), words="larger than the limit of 16 MiB")
+     where=("s.yaml", "model:", "model"), words="not a regular file")
 case("dev_zero_as_inputs", K, ["simulate-open", "m.yaml", "--inputs", "/dev/zero", "-o", "out"],
-     {"m.yaml": ACRO}, where=("/dev/zero", None, None), words="larger than the limit of 256 MiB")
+     {"m.yaml": ACRO}, where=("/dev/zero", None, None), words="not a regular file")
 case("dev_zero_as_plant_model", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "  integrator: rk4", "  model: /dev/zero\n  integrator: rk4")},
-     where=("m.yaml", "  model: /dev/zero", "plant.model"), words="larger than the limit")
+     where=("m.yaml", "  model: /dev/zero", "plant.model"), words="not a regular file")
 case("check_1000_extra_points", K, ["check", "m.yaml"],
      {"m.yaml": ACRO.replace("outputs:", "".join(
          f"  - {{kind: point, name: E{i}, coordinates: [ex{i}, ez{i}], mass: 1}}\n"

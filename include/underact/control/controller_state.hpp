@@ -22,6 +22,10 @@ struct InverseDynamicsReport : NewtonReport {
 /// A controller's state between steps.
 struct ControllerState {
   double t = 0.0;              ///< time of the last step (or of the start), s
+  /// The start's time and the steps since: t = t_start + steps h exactly (a grid of whole
+  /// steps, no sum of rounded increments).
+  double t_start = 0.0;
+  long steps = 0;
   Eigen::VectorXd z;           ///< the last step's unknowns: its solution
   Eigen::VectorXd z_previous;  ///< the step's before: the warm start extrapolates from both
   bool have_previous = false;  ///< z_previous holds a converged step's solution

@@ -25,6 +25,8 @@ enum class Status {
   InfeasibleGeometry,
   /// a run would take more steps than its settings allow (ClosedLoopSettings::max_steps)
   LimitExceeded,
+  /// a step was given an argument of the wrong size (a measurement of n entries, an input of l)
+  InvalidArgument,
 };
 
 /// The statuses' names ("ok", "max_iterations", ...): summaries, CSV rows, Python.
@@ -40,7 +42,8 @@ struct NameTable<Status> {
       {Status::Diverged, "diverged"},
       {Status::OutputMismatch, "output_mismatch"},
       {Status::InfeasibleGeometry, "infeasible_geometry"},
-      {Status::LimitExceeded, "limit_exceeded"}};
+      {Status::LimitExceeded, "limit_exceeded"},
+      {Status::InvalidArgument, "invalid_argument"}};
 };
 
 }  // namespace underact

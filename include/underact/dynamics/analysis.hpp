@@ -14,10 +14,18 @@ struct Equilibrium {
   Eigen::VectorXd lambda;  ///< multipliers (m)
   double residual = 0.0;   ///< |Q_g + H u - Phi_q^T lambda| (N); ~0 when the rest is possible
   int rank = 0;            ///< rank of [H, -Phi_q^T]; l + m when (u, lambda) is unique
+  /// The cable (tension-only input) the least-squares inputs ask to push, -1 if none.
+  int slack_input = -1;
+  /// Whether the inputs hold the configuration: the residual at round-off (relative 1e-9 of
+  /// |Q_g|) and no cable asked to push. When false, no equilibrium exists there and u, lambda
+  /// are only the least-squares fit.
+  bool holds = false;
 };
 
 /// Solves Q_g + H(q) u - Phi_q(q)^T lambda = 0 for (u, lambda) in the least-squares sense
-/// (equation (6) with q'' = 0). A residual above round-off means no input holds q at rest.
+/// (equation (6) with q'' = 0); a model without inputs and constraints has none to solve for.
+/// A residual above round-off, or a cable that would have to push, means that no input holds q
+/// at rest (Equilibrium::holds).
 Equilibrium static_equilibrium(const Model& model, const VecIn& q);
 
 /// Linearisation of (6)-(7) about a configuration q0 with inputs held at u0 and multipliers
@@ -29,7 +37,8 @@ struct Linearisation {
   Eigen::MatrixXd A;                ///< first-order state matrix (2(n-m) square)
   Eigen::VectorXcd eigenvalues;     ///< eigenvalues of A (1/s)
   Eigen::MatrixXcd mode_shapes;     ///< n x 2(n-m): each eigenvector mapped back to dq
-  /// Largest real part of the eigenvalues (1/s): positive means exponential growth.
+  /// Largest real part of the eigenvalues (1/s): positive means exponential growth (NaN without
+  /// eigenvalues).
   double max_real_part() const;
   /// Index of the eigenvalue with the largest real part.
   int dominant() const;
@@ -38,7 +47,8 @@ struct Linearisation {
 Linearisation linearise(const Model& model, const VecIn& q0, const VecIn& u0, const VecIn& lambda0);
 
 /// The model's initial configuration projected onto phi = 0, the inputs that hold it at rest,
-/// and the open-loop linearisation with them held constant (`underact equilibrium`).
+/// and the open-loop linearisation with them held constant (`underact equilibrium`); without an
+/// equilibrium (Equilibrium::holds false) there is no linearisation (no eigenvalues).
 struct RestAnalysis {
   Eigen::VectorXd q;  ///< the projected initial positions (n), m
   Equilibrium equilibrium;

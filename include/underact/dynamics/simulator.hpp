@@ -67,8 +67,14 @@ class Simulator {
   void reset(const VecIn& q, const VecIn& v, double t = 0.0, bool project = true);
 
   /// Integrates over [t, t + dt] with u (l) held constant. Tension-only inputs must be > 0
-  /// (else Status::SlackCable and the state is left unchanged). No allocation.
+  /// (else Status::SlackCable and the state is left unchanged); u of another size is
+  /// Status::InvalidArgument, a non-finite u or dt Status::NonFinite. A state that leaves the
+  /// model's range (a position or velocity beyond limits::kMaxPosition) is Status::Diverged.
+  /// No allocation.
   Status advance(const VecIn& u, double dt);
+  /// The same to the time t_next (> t): the plant's time is t_next exactly afterwards, so that
+  /// a run's times are its grid's t0 + k dt, not sums of rounded increments.
+  Status advance_to(const VecIn& u, double t_next);
 
   /// Recomputes qdd() and lambda() at the current state under the input u (l), e.g. to report
   /// the multipliers at the initial instant. No allocation.
@@ -93,8 +99,10 @@ class Simulator {
 
  private:
   bool rhs(double t, const Eigen::VectorXd& y, const VecIn& u, Eigen::VectorXd& dy);
-  Status rk4(const VecIn& u, double dt);
-  Status dopri(const VecIn& u, double dt);
+  // [t, t_end] of length dt (t_end - t as given, or dt as given: advance() integrates by its dt)
+  Status integrate(const VecIn& u, double dt, double t_end);
+  Status rk4(const VecIn& u, double dt, double t_end);
+  Status dopri(const VecIn& u, double dt, double t_end);
   void refresh_lambda(const VecIn& u);
 
   const Model& model_;

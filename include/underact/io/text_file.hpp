@@ -18,9 +18,14 @@ class OutputError : public Error {
 };
 
 /// Reads a whole text file of at most `max_bytes`. Throws underact::Error naming the file when it
-/// cannot be opened (with the system's reason), is a directory, is larger than `max_bytes`
-/// (`/dev/zero` included: it is read no further than the limit) or holds a NUL byte.
+/// cannot be opened (with the system's reason), is not a regular file (a directory, a FIFO, a
+/// device such as `/dev/zero`: it is opened without blocking and never read), is larger than
+/// `max_bytes` or holds a NUL byte.
 std::string read_text_file(const std::string& path, std::size_t max_bytes = limits::kMaxFileBytes);
+
+/// Throws OutputError when `path` is a FIFO (named pipe): opening it to write would wait for a
+/// reader forever. Other paths pass (a device such as /dev/full fails when written).
+void refuse_pipe(const std::string& path);
 
 /// Writes `text` to `path`, replacing it. Throws OutputError naming the file and the system's
 /// reason when it cannot be written completely (a full disk, /dev/full, a directory, no
