@@ -53,9 +53,11 @@ if(UNDERACT_BUILD_FUZZERS)
 endif()
 
 add_library(underact
+  src/core/budget.cpp
   src/core/error.cpp
   src/core/parallel.cpp
   src/core/record.cpp
+  src/core/time_grid.cpp
   src/model/body_inputs.cpp
   src/model/builder.cpp
   src/model/builder_3d.cpp

@@ -15,6 +15,7 @@
 
 #include "underact/core/error.hpp"
 #include "underact/core/resource_limits.hpp"
+#include "underact/core/time_grid.hpp"
 #include "underact/io/text_file.hpp"
 
 extern char** environ;
@@ -23,36 +24,26 @@ namespace fs = std::filesystem;
 
 namespace cli {
 
-long& max_rows() {
-  static long rows = underact::limits::kDefaultMaxRows;
-  return rows;
+underact::Budget& budget() {
+  static underact::Budget b;
+  return b;
 }
 
 long checked_steps(double t0, double t1, double dt, const std::string& end_field,
                    const std::string& step_field) {
-  using underact::Error;
-  if (!std::isfinite(dt)) throw Error("the time step must be finite", step_field);
-  if (!std::isfinite(t0) || !std::isfinite(t1))
-    throw Error("the time grid must be finite (start " + std::to_string(t0) + " s, end " +
-                    std::to_string(t1) + " s)",
-                end_field);
-  if (!(dt > 0.0)) throw Error("the time step must be positive", step_field);
-  if (!(t1 > t0)) throw Error("the end time must be after the start time", end_field);
-  if (dt > t1 - t0)
-    throw Error("the time step (" + std::to_string(dt) + " s) is longer than the run (" +
-                    std::to_string(t1 - t0) + " s)",
-                step_field);
+  // the rows first: a step too small for the span is most often a budget matter
   const double rows = (t1 - t0) / dt + 1.0;
-  if (rows > double(max_rows())) {
+  if (std::isfinite(t0) && std::isfinite(t1) && dt > 0.0 && t1 > t0 &&
+      rows > double(budget().rows)) {
     const std::string& field = dt < 1e-4 ? step_field : end_field;
     char b[160];
     std::snprintf(b, sizeof b,
-                  "the run would write %.3g rows (%.6g s at %.3g s); the limit is %ld: raise it "
-                  "with --max-rows",
-                  rows, t1 - t0, dt, max_rows());
-    throw Error(b, field);
+                  "the run would write %.3g rows (%.6g s at %.3g s); the budget allows %ld rows a "
+                  "table",
+                  rows, t1 - t0, dt, budget().rows);
+    throw underact::BudgetExceeded(b, field);
   }
-  return std::lround(rows - 1.0);
+  return underact::grid_steps(t0, t1, dt, end_field, step_field);
 }
 
 void add_record(nlohmann::json& j, const underact::Record& r) {

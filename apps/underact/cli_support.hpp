@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "underact/control/runs.hpp"
+#include "underact/core/budget.hpp"
 
 namespace cli {
 
@@ -19,13 +20,12 @@ enum ExitCode {
   kInternal = 4,     ///< an unexpected failure (out of memory, a bug)
 };
 
-/// The most rows one command may write to one CSV file (`--max-rows`).
-long& max_rows();
+/// The budget of the command (`--max-rows`, `--max-work`; core/budget.hpp).
+underact::Budget& budget();
 
-/// Throws underact::Error when a time grid from t0 to t1 with step dt would write more than
-/// max_rows() rows, or is not a grid at all (non-finite, dt <= 0, t1 <= t0, dt longer than the
-/// span). The error names `step_field` when the step is the odd one out (dt <= 0, or below
-/// 0.1 ms in a grid too long), else `end_field`. Returns the number of steps (rows - 1).
+/// The steps of the time grid from t0 to t1 with step dt (underact::grid_steps), and at most the
+/// budget's rows: else underact::BudgetExceeded, naming `step_field` when the step is below
+/// 0.1 ms in a grid too long, else `end_field`.
 long checked_steps(double t0, double t1, double dt, const std::string& end_field,
                    const std::string& step_field);
 

@@ -52,7 +52,13 @@ int cmd_closed_form(const std::string& file, const std::string& out_dir) {
   }
   io::make_output_directory(out_dir);
   CsvTables tables(out_dir);
-  const scenario::ClosedFormStudy study = scenario::run_closed_form_study(s, tables);
+  const scenario::ClosedFormStudy study = [&] {
+    try {
+      return scenario::run_closed_form_study(s, tables, cli::budget());
+    } catch (const BudgetExceeded& e) {
+      throw BudgetExceeded(io::locate_in_file(e, file));
+    }
+  }();
   nlohmann::json summary;
   cli::add_record(summary, study.summary);
   cli::write_json((fs::path(out_dir) / "summary.json").string(), summary);

@@ -1,5 +1,6 @@
 #pragma once
 // Subcommands implemented outside main.cpp; each returns the exit code (cli_support.hpp).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,29 +21,27 @@ int cmd_simulate_open(const OpenLoopOptions& o);
 /// `underact closed-form SCENARIO -o DIR`.
 int cmd_closed_form(const std::string& scenario, const std::string& out_dir);
 
-/// `underact simulate SCENARIO -o DIR` (closed loop).
-int cmd_simulate(const std::string& scenario, const std::string& out_dir);
-
-/// Command-line overrides of `inverse`: used when given (and then checked).
-struct InverseOverrides {
-  double dt = 0.0, t_end = 0.0;
-  bool dt_given = false, t_end_given = false;
-  std::string discretisation;  ///< empty: the scenario's
-  std::string servo;           ///< empty: the scenario's (or the discretisation's default)
+/// Command-line overrides of a scenario's controller and run (`inverse`, `simulate`): each one
+/// given replaces the scenario's (and is checked).
+struct RunOverrides {
+  std::optional<double> dt, t_end;
+  std::optional<std::string> discretisation;  ///< with its default servo constraints
+  std::optional<std::string> servo;           ///< full formulation only
 };
+/// `underact simulate SCENARIO -o DIR` (closed loop).
+int cmd_simulate(const std::string& scenario, const std::string& out_dir, const RunOverrides& over);
 /// `underact inverse SCENARIO -o DIR` (feedforward only).
-int cmd_inverse(const std::string& scenario, const std::string& out_dir,
-                const InverseOverrides& over);
+int cmd_inverse(const std::string& scenario, const std::string& out_dir, const RunOverrides& over);
 /// `underact stability SCENARIO [-o DIR]`.
 int cmd_stability(const std::string& scenario, const std::string& out_dir);
-/// Command-line overrides of the scenario's design: section (negative or false: not given).
+/// Command-line overrides of the scenario's design: section (each unset: the scenario's).
 struct DesignOverrides {
-  double noise_weight = -1.0, spectral_radius = -1.0;
-  double input_weight = -1.0;  ///< every input's W_u (negative: the scenario's)
-  std::string method;          ///< lqr or runs (empty: the scenario's)
-  int iterations = -1;
+  std::optional<double> noise_weight, spectral_radius;
+  std::optional<double> input_weight;  ///< every input's W_u
+  std::optional<std::string> method;   ///< lqr or runs
+  std::optional<int> iterations;
   bool robust = false;
-  std::string start;  ///< a gains file to start from (empty: the scenario's gains)
+  std::optional<std::string> start;  ///< a gains file to start from
 };
 /// `underact design-gains SCENARIO [-o FILE]`.
 int cmd_design_gains(const std::string& scenario, const std::string& out_file,

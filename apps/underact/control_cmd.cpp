@@ -55,42 +55,61 @@ int located(const std::string& scenario, Body&& body) {
     return body();
   } catch (const io::OutputError&) {
     throw;
+  } catch (const BudgetExceeded& e) {
+    throw BudgetExceeded(io::locate_in_file(e, scenario));
   } catch (const Error& e) {
     throw io::locate_in_file(e, scenario);
   }
 }
 
+// The scenario with the command line's overrides applied; an option found wrong is named as
+// typed. The run's rows are checked against the budget here, blamed on the option when given.
+scenario::ControlScenario with_overrides(const scenario::ControlScenario& base,
+                                         const RunOverrides& over) {
+  scenario::RunOptions o;
+  o.dt = over.dt;
+  o.t_end = over.t_end;
+  if (over.discretisation)
+    o.discretisation = parse_name<DiscretisationKind>(*over.discretisation, "--discretisation");
+  if (over.servo)
+    o.servo_constraints = parse_name<ServoConstraints>(*over.servo, "--servo-constraints");
+  scenario::ControlScenario s;
+  try {
+    s = scenario::with_options(base, o);
+  } catch (const Error& e) {
+    for (const auto& [field, option] : {std::pair{"dt", "--dt"},
+                                        {"t_end", "--t-end"},
+                                        {"servo_constraints", "--servo-constraints"}})
+      if (e.field() == field) throw Error(e.description(), option);
+    throw;
+  }
+  cli::checked_steps(s.t_start, s.loop.t_end, s.dt, over.t_end ? "--t-end" : "run.t_end",
+                     over.dt ? "--dt" : "controller.dt");
+  if (over.dt && base.gains_source == io::GainsSource::Lqr)
+    std::cout << "gains: lqr designed for dt = " << s.dt << " s\n";
+  return s;
+}
+
 }  // namespace
 
-int cmd_simulate(const std::string& file, const std::string& out_dir) {
+int cmd_simulate(const std::string& file, const std::string& out_dir, const RunOverrides& over) {
   return located(file, [&] {
-    const scenario::ControlScenario s = scenario::load_control_scenario(file);
-    cli::checked_steps(s.t_start, s.loop.t_end, s.dt, "run.t_end", "controller.dt");
+    const scenario::ControlScenario s = with_overrides(scenario::load_control_scenario(file), over);
     io::make_output_directory(out_dir);
     io::CsvRowSink rows((fs::path(out_dir) / "timeseries.csv").string());
-    const RunSummary r = scenario::run_simulate(s, &rows).summary;
+    const RunSummary r = scenario::run_simulate(s, &rows, cli::budget()).summary;
     finish(out_dir, rows, s, r);
     cli::run_plot_script("plot_fig5.py", {rows.path()});
     return stopped(r);
   });
 }
 
-int cmd_inverse(const std::string& file, const std::string& out_dir, const InverseOverrides& over) {
+int cmd_inverse(const std::string& file, const std::string& out_dir, const RunOverrides& over) {
   return located(file, [&] {
-    scenario::InverseOptions o;
-    if (!over.discretisation.empty())
-      o.discretisation = parse_name<DiscretisationKind>(over.discretisation, "--discretisation");
-    if (!over.servo.empty())
-      o.servo_constraints = parse_name<ServoConstraints>(over.servo, "--servo-constraints");
-    if (over.dt_given) o.dt = over.dt;
-    if (over.t_end_given) o.t_end = over.t_end;
-    const scenario::ControlScenario s =
-        scenario::with_options(scenario::load_control_scenario(file), o);
-    cli::checked_steps(s.t_start, s.loop.t_end, s.dt, over.t_end_given ? "--t-end" : "run.t_end",
-                       over.dt_given ? "--dt" : "controller.dt");
+    const scenario::ControlScenario s = with_overrides(scenario::load_control_scenario(file), over);
     io::make_output_directory(out_dir);
     io::CsvRowSink rows((fs::path(out_dir) / "timeseries.csv").string());
-    const scenario::ScenarioRun run = scenario::run_inverse(s, &rows);
+    const scenario::ScenarioRun run = scenario::run_inverse(s, &rows, cli::budget());
     finish(out_dir, rows, s, run.summary);
     if (run.reference_undefined_rows > 0)
       std::cerr << "underact: note: the closed-form reference has no solution at "

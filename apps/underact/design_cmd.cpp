@@ -76,25 +76,42 @@ void print_figures(const GainFigures& a, const GainFigures& b, const Model& m, d
   if (!b.run_failure.empty()) std::printf("  designed gains: %s\n", b.run_failure.c_str());
 }
 
+// The scenario with the command line's overrides applied; an option found wrong is named as
+// typed.
+scenario::ControlScenario with_overrides(const scenario::ControlScenario& base,
+                                         const DesignOverrides& over) {
+  scenario::DesignOptions o;
+  if (over.method) o.method = parse_name<GainMethod>(*over.method, "--method");
+  o.input_weight = over.input_weight;
+  o.noise_weight = over.noise_weight;
+  o.spectral_radius = over.spectral_radius;
+  o.iterations = over.iterations;
+  o.robust = over.robust;
+  o.start = over.start.has_value();
+  try {
+    return scenario::with_options(base, o);
+  } catch (const Error& e) {
+    for (const auto& [field, option] : {std::pair{"input_weight", "--input-weight"},
+                                        {"noise_weight", "--noise-weight"},
+                                        {"spectral_radius", "--spectral-radius"},
+                                        {"iterations", "--iterations"},
+                                        {"start", "--start"},
+                                        {"robust", "--robust"}})
+      if (e.field() == field) throw Error(e.description(), option);
+    throw;
+  }
+}
+
 }  // namespace
 
 int cmd_design_gains(const std::string& file, const std::string& out_file,
                      const DesignOverrides& over) {
   try {
-    scenario::DesignOptions o;
-    if (!over.method.empty()) o.method = parse_name<GainMethod>(over.method, "--method");
-    if (over.input_weight > 0.0) o.input_weight = over.input_weight;
-    if (over.noise_weight >= 0.0) o.noise_weight = over.noise_weight;
-    if (over.spectral_radius > 0.0) o.spectral_radius = over.spectral_radius;
-    if (over.iterations > 0) o.iterations = over.iterations;
-    o.robust = over.robust;
-    o.start = !over.start.empty();
-    const scenario::ControlScenario s =
-        scenario::with_options(scenario::load_control_scenario(file), o);
+    const scenario::ControlScenario s = with_overrides(scenario::load_control_scenario(file), over);
     const bool lqr = s.design.method == GainMethod::Lqr;
     const Model& model = *s.model;
     Gains start;  // read first: a bad file fails before any work
-    if (!over.start.empty()) start = io::load_gains_file(over.start, model.n());
+    if (over.start) start = io::load_gains_file(*over.start, model.n());
     std::string family;
     if (s.design.robust && s.design.noise_runs > 0) {
       SweepSettings w = s.sweep;
@@ -102,16 +119,16 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
       family =
           ", plants of the sweep's draws (parameter errors " + describe_parameter_errors(w) + ")";
     }
-    const GainDesigner designer = scenario::gain_designer(s);
+    const GainDesigner designer = scenario::gain_designer(s, cli::budget());
     const auto [A0, B0] = designer.structure_of(s.gains);
     const bool tty = isatty(2);
     if (tty) std::fprintf(stderr, "  evaluating the scenario's gains ...");
     const GainFigures before = designer.figures(A0, B0, true);
     // the start: the scenario's gains, or a gains file (a continuation from another design)
     Eigen::MatrixXd As = A0, Bs = B0;
-    if (!over.start.empty()) {
+    if (over.start) {
       std::tie(As, Bs) = designer.structure_of(start);
-      std::printf("starting from the gains of %s\n", over.start.c_str());
+      std::printf("starting from the gains of %s\n", over.start->c_str());
     }
     const auto t_start = std::chrono::steady_clock::now();
     if (tty && lqr) std::fprintf(stderr, "\r  the LQR design and its figures ...      ");
@@ -170,6 +187,8 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
                                                                             : int(cli::kRunFailed);
   } catch (const io::OutputError&) {
     throw;
+  } catch (const BudgetExceeded& e) {
+    throw BudgetExceeded(io::locate_in_file(e, file));
   } catch (const Error& e) {
     throw io::locate_in_file(e, file);
   }

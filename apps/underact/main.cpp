@@ -9,6 +9,8 @@
 #include <cmath>
 #include <iostream>
 #include <new>
+#include <optional>
+#include <sstream>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -19,15 +21,76 @@
 
 using underact::Error;
 
+namespace {
+
+// A number option's check: the whole text a finite number in [lo, hi] (CLI11's Range lets NaN
+// through).
+CLI::Validator finite_in(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        try {
+          const double v = cli::parse_number(text, "");
+          if (v >= lo && v <= hi) return "";
+        } catch (const Error&) {
+        }
+        std::ostringstream o;
+        o << "must be a finite number in [" << lo << ", " << hi << "] (got '"
+          << underact::excerpt(text) << "')";
+        return o.str();
+      },
+      "NUMBER");
+}
+
+// A text option's check: not empty (an empty value is a mistake, not "the scenario's").
+const CLI::Validator kNotEmpty(
+    [](std::string& text) -> std::string {
+      return text.empty() ? "must not be empty (leave the option out for the scenario's)" : "";
+    },
+    "TEXT");
+
+// The message of a command-line error with every long word cut short (a 100 000-character value
+// is not echoed whole).
+std::string shortened(const std::string& what) {
+  std::string out, word;
+  auto flush = [&] {
+    out += underact::excerpt(word);
+    word.clear();
+  };
+  for (char c : what) {
+    if (c == ' ' || c == '\n') {
+      flush();
+      out += c;
+    } else {
+      word += c;
+    }
+  }
+  flush();
+  return out;
+}
+
+// The value of an option that was given, unset otherwise.
+template <class T>
+std::optional<T> given(const CLI::Option* o, const T& v) {
+  return o->count() > 0 ? std::optional<T>(v) : std::nullopt;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "underact: inverse dynamics and computed-torque control of under-actuated multibody "
       "systems in natural coordinates"};
   app.require_subcommand(1);
-  app.fallthrough();  // --max-rows may follow the subcommand
-  double max_rows = double(cli::max_rows());
-  app.add_option("--max-rows", max_rows, "the most rows a command may write to one CSV file")
-      ->capture_default_str();
+  app.fallthrough();  // --max-rows and --max-work may follow the subcommand
+  double max_rows = double(cli::budget().rows), max_work = cli::budget().work;
+  app.add_option("--max-rows", max_rows, "the most rows a command may write to one table")
+      ->capture_default_str()
+      ->check(finite_in(1, 1e12));
+  app.add_option("--max-work", max_work,
+                 "the most work a command may do, in work units (one evaluation of the model's "
+                 "dynamics or one controller step, about a microsecond)")
+      ->capture_default_str()
+      ->check(finite_in(1, 1e15));
 
   std::string model_path;
   auto* check = app.add_subcommand("check",
@@ -76,7 +139,6 @@ int main(int argc, char** argv) {
   cf->add_option("-o,--output", cf_out, "output directory")->capture_default_str();
 
   std::string sc, sc_out = "out/run";
-  InverseOverrides over;
   auto* simc = app.add_subcommand(
       "simulate",
       "Closed loop: the computed-torque controller (backward Euler inverse dynamics with PD) "
@@ -89,14 +151,24 @@ int main(int argc, char** argv) {
       "lambda over the task; timeseries.csv and summary.json");
   inv->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
   inv->add_option("-o,--output", sc_out, "output directory")->capture_default_str();
-  auto* dt_opt = inv->add_option("--dt", over.dt, "override the controller's sampling period, s");
-  auto* te_opt = inv->add_option("--t-end", over.t_end, "override the end time, s");
-  inv->add_option("--discretisation", over.discretisation,
-                  "override controller.discretisation: " +
-                      underact::name_choices<underact::DiscretisationKind>());
-  inv->add_option("--servo-constraints", over.servo,
-                  "override controller.servo_constraints (full formulation): position or "
-                  "minimal_extension");
+  // the overrides of the controller and the run, the same on both commands
+  double o_dt = 0.0, o_t_end = 0.0;
+  std::string o_disc, o_servo;
+  std::vector<CLI::Option*> o_dts, o_t_ends, o_discs, o_servos;
+  for (CLI::App* c : {simc, inv}) {
+    o_dts.push_back(c->add_option("--dt", o_dt, "override the controller's sampling period, s")
+                        ->check(finite_in(1e-9, 1e6)));
+    o_t_ends.push_back(c->add_option("--t-end", o_t_end, "override the end time, s")
+                           ->check(finite_in(-1e12, 1e12)));
+    o_discs.push_back(c->add_option("--discretisation", o_disc,
+                                    "override controller.discretisation: " +
+                                        underact::name_choices<underact::DiscretisationKind>())
+                          ->check(kNotEmpty));
+    o_servos.push_back(c->add_option("--servo-constraints", o_servo,
+                                     "override controller.servo_constraints (full formulation): " +
+                                         underact::name_choices<underact::ServoConstraints>())
+                           ->check(kNotEmpty));
+  }
   std::string st_out;
   auto* stab = app.add_subcommand(
       "stability",
@@ -117,22 +189,29 @@ int main(int argc, char** argv) {
                     "write the gains here (YAML; else to stdout) and their figures beside it "
                     "(.json)");
   DesignOverrides dover;
-  dgain->add_option("--method", dover.method, "override design.method")
-      ->check(CLI::IsMember(underact::names_of<underact::GainMethod>()));
-  dgain
-      ->add_option("--input-weight", dover.input_weight,
-                   "override design.input_weights: W_u for every input, 1/N^2")
-      ->check(CLI::Range(1e-12, 1e12));
-  dgain->add_option("--noise-weight", dover.noise_weight, "override design.noise.weight")
-      ->check(CLI::Range(0.0, 1e12));
-  dgain->add_option("--spectral-radius", dover.spectral_radius, "override design.spectral_radius")
-      ->check(CLI::Range(1e-6, 1.0));
-  dgain->add_option("--iterations", dover.iterations, "override design.iterations")
-      ->check(CLI::Range(1, 10000));
-  dgain->add_option(
-      "--start", dover.start,
-      "start from these gains (a design-gains file) instead of the scenario's (the method "
-      "runs; implied)");
+  std::string d_method, d_start;
+  double d_input_weight = 0.0, d_noise_weight = 0.0, d_radius = 0.0;
+  int d_iterations = 0;
+  auto* d_method_opt = dgain->add_option("--method", d_method, "override design.method")
+                           ->check(CLI::IsMember(underact::names_of<underact::GainMethod>()));
+  auto* d_input_opt = dgain
+                          ->add_option("--input-weight", d_input_weight,
+                                       "override design.input_weights: W_u for every input, 1/N^2")
+                          ->check(finite_in(1e-12, 1e12));
+  auto* d_noise_opt =
+      dgain->add_option("--noise-weight", d_noise_weight, "override design.noise.weight")
+          ->check(finite_in(0.0, 1e12));
+  auto* d_radius_opt =
+      dgain->add_option("--spectral-radius", d_radius, "override design.spectral_radius")
+          ->check(finite_in(1e-6, 1.0));
+  auto* d_iter_opt = dgain->add_option("--iterations", d_iterations, "override design.iterations")
+                         ->check(CLI::Range(1, 10000));
+  auto* d_start_opt =
+      dgain
+          ->add_option("--start", d_start,
+                       "start from these gains (a design-gains file) instead of the scenario's "
+                       "(the method runs; implied)")
+          ->check(kNotEmpty);
   dgain->add_flag("--robust", dover.robust,
                   "design for the plants of the sweep: section's draws (design.robust)");
 
@@ -154,25 +233,48 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e) == 0 ? cli::kOk : cli::kBadInput;
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e) == 0 ? cli::kOk : cli::kBadInput;
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);  // prints help (rc 0) or the usage error
-    return rc == 0 ? cli::kOk : cli::kBadInput;
-  }
-  if (!(max_rows >= 1.0 && max_rows <= 1e12) || max_rows != std::floor(max_rows)) {
-    std::cerr << "underact: error: field '--max-rows': a whole number in [1, 1e12] (got "
-              << max_rows << ")\n";
+    // a value refused by its check ("--dt: must be ...") in the form of every other error
+    std::string what = shortened(e.what());
+    if (const auto colon = what.find(": ");
+        colon != std::string::npos && what.rfind("--", 0) == 0 && what.find(' ') > colon)
+      what = "field '" + what.substr(0, colon) + "'" + what.substr(colon);
+    std::cerr << "underact: error: " << what << "\n"
+              << "run 'underact --help' (or 'underact COMMAND --help') for the options\n";
     return cli::kBadInput;
   }
-  cli::max_rows() = static_cast<long>(max_rows);
-  over.dt_given = dt_opt->count() > 0;
-  over.t_end_given = te_opt->count() > 0;
+  for (const auto& [value, name] : {std::pair{max_rows, "--max-rows"}, {max_work, "--max-work"}})
+    if (value != std::floor(value)) {
+      std::cerr << "underact: error: field '" << name << "': must be a whole number (got " << value
+                << ")\n";
+      return cli::kBadInput;
+    }
+  cli::budget().rows = static_cast<long>(max_rows);
+  cli::budget().work = max_work;
+  RunOverrides over;
+  for (size_t i = 0; i < o_dts.size(); ++i) {
+    if (!over.dt) over.dt = given(o_dts[i], o_dt);
+    if (!over.t_end) over.t_end = given(o_t_ends[i], o_t_end);
+    if (!over.discretisation) over.discretisation = given(o_discs[i], o_disc);
+    if (!over.servo) over.servo = given(o_servos[i], o_servo);
+  }
+  dover.method = given(d_method_opt, d_method);
+  dover.input_weight = given(d_input_opt, d_input_weight);
+  dover.noise_weight = given(d_noise_opt, d_noise_weight);
+  dover.spectral_radius = given(d_radius_opt, d_radius);
+  dover.iterations = given(d_iter_opt, d_iterations);
+  dover.start = given(d_start_opt, d_start);
 
   try {
     if (check->parsed()) return cmd_check(model_path);
     if (equil->parsed()) return cmd_equilibrium(model_path, eq_csv, eq_t_end, eq_dt);
     if (sim->parsed()) return cmd_simulate_open(ol);
     if (cf->parsed()) return cmd_closed_form(cf_scenario, cf_out);
-    if (simc->parsed()) return cmd_simulate(sc, sc_out);
+    if (simc->parsed()) return cmd_simulate(sc, sc_out, over);
     if (inv->parsed()) return cmd_inverse(sc, sc_out, over);
     if (stab->parsed()) return cmd_stability(sc, st_out);
     if (dgain->parsed()) return cmd_design_gains(sc, dg_out, dover);
@@ -180,6 +282,11 @@ int main(int argc, char** argv) {
   } catch (const underact::io::OutputError& e) {
     std::cerr << "underact: error: cannot write the results: " << e.what() << "\n";
     return cli::kOutputError;
+  } catch (const underact::BudgetExceeded& e) {
+    std::cerr << "underact: error: " << e.what()
+              << "\n(raise the budget with --max-rows N or --max-work W, before or after the "
+                 "command)\n";
+    return cli::kBadInput;
   } catch (const Error& e) {
     std::cerr << "underact: error: " << e.what() << "\n";
     return cli::kBadInput;

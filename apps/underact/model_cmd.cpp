@@ -70,8 +70,8 @@ int cmd_equilibrium(const std::string& path, const std::string& out_csv, double 
   const auto& eq = rest.equilibrium;
   if (!eq.holds) {
     // no input holds the configuration: the least-squares fit is not an equilibrium
-    std::cerr << "underact: no static equilibrium at the initial configuration of '"
-              << model.name() << "': ";
+    std::cerr << "underact: no static equilibrium at the initial configuration of '" << model.name()
+              << "': ";
     if (eq.slack_input >= 0)
       std::cerr << "cable '" << model.input_names()[eq.slack_input] << "' would have to push ("
                 << "tension " << eq.u[eq.slack_input] << " N); cables only pull\n";
@@ -118,11 +118,6 @@ int cmd_equilibrium(const std::string& path, const std::string& out_csv, double 
 int cmd_simulate_open(const OpenLoopOptions& o) {
   const Model model = underact::io::load_model_file(o.model);
   const auto series = underact::io::read_input_csv(o.inputs, model);
-  if (static_cast<long>(series.t.size()) > cli::max_rows())
-    throw Error("the run would write " + std::to_string(series.t.size()) +
-                    " rows (one per input row); the limit is " + std::to_string(cli::max_rows()) +
-                    ": raise it with --max-rows",
-                "--inputs");
   underact::SimulatorSettings s;
   s.integrator = underact::parse_name<underact::Integrator>(o.integrator, "--integrator");
   s.substeps = o.substeps;
@@ -130,6 +125,14 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
   s.atol = o.atol;
   s.alpha = o.alpha;
   s.beta = o.beta;
+  try {  // the settings' fields are the options
+    s.validate();
+  } catch (const Error& e) {
+    throw Error(e.description(), "--" + e.field());
+  }
+  // one row per input row, each a sampling period of the plant
+  cli::budget().check(static_cast<double>(series.t.size()), s.work_per_period(),
+                      "the open-loop run", "--inputs");
   underact::Simulator sim(model, s);
 
   Eigen::VectorXd q0 = model.initial_positions(), v0 = model.initial_velocities();

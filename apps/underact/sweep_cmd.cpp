@@ -53,7 +53,14 @@ int cmd_sweep(const std::string& file, const std::string& out_dir, int runs, int
         }
       sets.push_back({label, io::load_gains_file(f, model.n()), {}, {}});
     }
-    const Sweep sweep = scenario::sweep(s);
+    const Sweep sweep = [&] {
+      try {
+        return scenario::sweep(s, cli::budget(), static_cast<int>(sets.size()));
+      } catch (const BudgetExceeded& e) {
+        if (runs > 0) throw BudgetExceeded(Error(e.description(), "--runs"));
+        throw;
+      }
+    }();
     const std::vector<SweepSample> samples = sample_sweep(s.sweep);
     io::make_output_directory(out_dir);
     const bool tty = isatty(2);
@@ -133,6 +140,8 @@ int cmd_sweep(const std::string& file, const std::string& out_dir, int runs, int
     return cli::kOk;
   } catch (const io::OutputError&) {
     throw;
+  } catch (const BudgetExceeded& e) {
+    throw BudgetExceeded(io::locate_in_file(e, file));
   } catch (const Error& e) {
     throw io::locate_in_file(e, file);
   }

@@ -7,6 +7,7 @@
 #include "bindings.hpp"
 #include "underact/control/controller.hpp"
 #include "underact/core/error.hpp"
+#include "underact/core/resource_limits.hpp"
 #include "underact/io/closed_form_scenario.hpp"
 #include "underact/io/gains_file.hpp"
 #include "underact/scenario/closed_form_study.hpp"
@@ -58,7 +59,7 @@ py::dict result(TableSink& rows, const Record& summary) {
 }
 
 py::dict inverse(const ScenarioPtr& s, std::optional<double> dt, std::optional<double> t_end) {
-  scenario::InverseOptions o;
+  scenario::RunOptions o;
   o.dt = dt;
   o.t_end = t_end;
   const Scenario sc = scenario::with_options(*s, o);
@@ -66,7 +67,7 @@ py::dict inverse(const ScenarioPtr& s, std::optional<double> dt, std::optional<d
   RunSummary r;
   {
     py::gil_scoped_release free;
-    r = scenario::run_inverse(sc, &rows).summary;
+    r = scenario::run_inverse(sc, &rows, budget()).summary;
   }
   return result(rows, scenario::run_record(sc, r));
 }
@@ -76,7 +77,7 @@ py::dict simulate(const ScenarioPtr& s) {
   RunSummary r;
   {
     py::gil_scoped_release free;
-    r = scenario::run_simulate(*s, &rows).summary;
+    r = scenario::run_simulate(*s, &rows, budget()).summary;
   }
   return result(rows, scenario::run_record(*s, r));
 }
@@ -85,13 +86,16 @@ py::dict simulate_open(const SharedModel& model, const std::vector<double>& t,
                        const Eigen::MatrixXd& u, std::optional<Eigen::VectorXd> q0,
                        std::optional<Eigen::VectorXd> v0, const SimulatorSettings& settings) {
   if (t.size() < 2) throw Error("needs at least two sample times", "t");
-  if (u.rows() != Eigen::Index(t.size()) || u.cols() != model->l())
-    throw Error("must have one row per sample time and one column per input (" +
-                    std::to_string(t.size()) + " x " + std::to_string(model->l()) + ")",
-                "u");
-  for (size_t k = 0; k + 1 < t.size(); ++k)
-    if (!(t[k + 1] > t[k]) || !std::isfinite(t[k + 1]))
-      throw Error("sample times must be finite and increasing", "t");
+  expect_shape(u, Eigen::Index(t.size()), model->l(), "u",
+               "one row per sample time, one column per input");
+  for (size_t k = 0; k < t.size(); ++k) {
+    expect_time(t[k], "t");
+    if (k > 0 && !(t[k] > t[k - 1])) throw Error("sample times must be increasing", "t");
+  }
+  if (q0) expect_length(*q0, model->n(), "q0", "one per coordinate");
+  if (v0) expect_length(*v0, model->n(), "v0", "one per coordinate");
+  budget().check(static_cast<double>(t.size()), settings.work_per_period(), "the open-loop run",
+                 "t");
   Simulator sim(*model, settings);
   sim.reset(q0.value_or(model->initial_positions()), v0.value_or(model->initial_velocities()),
             t.front(), true);
@@ -124,7 +128,7 @@ py::dict closed_form(const std::string& path) {
   scenario::ClosedFormStudy study;
   {
     py::gil_scoped_release free;
-    study = scenario::run_closed_form_study(s, tables);
+    study = scenario::run_closed_form_study(s, tables, budget());
   }
   py::dict d;
   d["summary"] = to_dict(study.summary);
@@ -132,7 +136,16 @@ py::dict closed_form(const std::string& path) {
   return d;
 }
 
+// A sweep's runs and threads as the sweep: section holds them.
+void expect_sweep_counts(std::optional<int> runs, std::optional<int> threads) {
+  if (runs && !(*runs >= 1 && *runs <= 1000000)) throw Error("must be in [1, 1000000]", "runs");
+  if (threads && !(*threads >= 0 && *threads <= 1024))
+    throw Error("must be in [0, 1024]", "threads");
+}
+
 py::list sweep_samples(const ScenarioPtr& s, std::optional<int> runs) {
+  expect_sweep_counts(runs, std::nullopt);
+  budget().check(runs.value_or(s->sweep.runs), 1.0, "the draws", "runs");
   SweepSettings w = s->sweep;
   if (runs) w.runs = *runs;
   py::list out;
@@ -147,8 +160,12 @@ py::list sweep_samples(const ScenarioPtr& s, std::optional<int> runs) {
 }
 
 Gains gains_or_scenario(const Scenario& s, const std::optional<Eigen::MatrixXd>& K_P,
-                        const std::optional<Eigen::MatrixXd>& K_D) {
+                        const std::optional<Eigen::MatrixXd>& K_D, const char* arg_P = "K_P",
+                        const char* arg_D = "K_D") {
   Gains g = s.gains;
+  const Eigen::Index n = s.model->n();
+  if (K_P) expect_shape(*K_P, n, n, arg_P, "n x n, the model's coordinates");
+  if (K_D) expect_shape(*K_D, n, n, arg_D, "n x n, the model's coordinates");
   if (K_P) g.K_P = *K_P;
   if (K_D) g.K_D = *K_D;
   return g;
@@ -163,8 +180,14 @@ py::dict sweep_run(const ScenarioPtr& s, const std::vector<double>& factors, uns
     throw Error(
         "one factor per sweep parameter (" + std::to_string(sc.sweep.parameters.size()) + ")",
         "factors");
-  const Sweep sweep = scenario::sweep(sc);
+  for (double f : factors)
+    if (!(f > 0.0 && f <= limits::kMaxNumber))
+      throw Error("each factor must be positive and finite (a plant parameter's multiple)",
+                  "factors");
+  if (delay < 0 || delay > 1) throw Error("must be 0 or 1 (samples)", "delay");
   const Gains g = gains_or_scenario(sc, K_P, K_D);
+  sc.sweep.runs = 1;
+  const Sweep sweep = scenario::sweep(sc, budget());
   std::vector<SweepRun> runs;
   {
     py::gil_scoped_release free;
@@ -185,12 +208,20 @@ py::dict sweep_run(const ScenarioPtr& s, const std::vector<double>& factors, uns
 // `underact sweep`: the scenario's gains and any others (label -> (K_P, K_D)) on the same draws.
 py::dict sweep(const ScenarioPtr& s, std::optional<int> runs, std::optional<int> threads,
                const std::map<std::string, std::pair<Eigen::MatrixXd, Eigen::MatrixXd>>& others) {
+  expect_sweep_counts(runs, threads);
   Scenario sc = *s;
   if (runs) sc.sweep.runs = *runs;
   if (threads) sc.sweep.threads = *threads;
-  const Sweep sw = scenario::sweep(sc);
   std::vector<scenario::SweepGains> sets{{"scenario", sc.gains, {}, {}}};
-  for (const auto& [label, k] : others) sets.push_back({label, {k.first, k.second}, {}, {}});
+  for (const auto& [label, k] : others) {
+    const std::string arg = "gains['" + excerpt(label) + "']";
+    sets.push_back(
+        {label,
+         gains_or_scenario(sc, k.first, k.second, (arg + "[0]").c_str(), (arg + "[1]").c_str()),
+         {},
+         {}});
+  }
+  const Sweep sw = scenario::sweep(sc, budget(), static_cast<int>(sets.size()));
   const std::vector<SweepSample> samples = sample_sweep(sc.sweep);
   py::dict tables;
   {
@@ -226,11 +257,11 @@ py::dict design_gains(const ScenarioPtr& s, std::optional<std::string> method,
   o.robust = robust;
   o.start = start_K_P.has_value() || start_K_D.has_value();
   const Scenario sc = scenario::with_options(*s, o);
-  const Gains start = gains_or_scenario(sc, start_K_P, start_K_D);
+  const Gains start = gains_or_scenario(sc, start_K_P, start_K_D, "start_K_P", "start_K_D");
   py::dict d;
   {
     py::gil_scoped_release free;
-    const GainDesigner designer = scenario::gain_designer(sc);
+    const GainDesigner designer = scenario::gain_designer(sc, budget());
     const auto [A0, B0] = designer.structure_of(sc.gains);
     const GainFigures before = designer.figures(A0, B0, true);
     const auto [As, Bs] = designer.structure_of(start);
@@ -264,15 +295,28 @@ void bind_control(py::module_& m) {
       .def_property(
           "discretisation", [](const Scenario& s) { return s.controller.discretisation.name(); },
           [](Scenario& s, const std::string& name) {
-            s.controller.discretisation =
-                Discretisation::of(parse_name<DiscretisationKind>(name, "discretisation"));
-            s.controller.servo_constraints.reset();  // the new discretisation's default
-          })
-      .def_readwrite("dt", &Scenario::dt, "sampling period of the controller, s")
+            scenario::RunOptions o;
+            o.discretisation = parse_name<DiscretisationKind>(name, "discretisation");
+            s = scenario::with_options(s, o);  // its default servo constraints; lqr re-designed
+          },
+          "the controller's discretisation (backward_euler, bdf2, bdf3)")
+      .def_property(
+          "dt", [](const Scenario& s) { return s.dt; },
+          [](Scenario& s, double dt) {
+            scenario::RunOptions o;
+            o.dt = dt;
+            s = scenario::with_options(s, o);  // checked as the reader checks; lqr re-designed
+          },
+          "sampling period of the controller, s")
       .def_readonly("t_start", &Scenario::t_start)
       .def_property(
           "t_end", [](const Scenario& s) { return s.loop.t_end; },
-          [](Scenario& s, double t) { s.loop.t_end = t; }, "end of the run, s")
+          [](Scenario& s, double t) {
+            scenario::RunOptions o;
+            o.t_end = t;
+            s = scenario::with_options(s, o);
+          },
+          "end of the run, s")
       .def_property_readonly("K_P", [](const Scenario& s) { return s.gains.K_P; })
       .def_property_readonly("K_D", [](const Scenario& s) { return s.gains.K_D; })
       .def_property_readonly(
@@ -322,11 +366,18 @@ void bind_control(py::module_& m) {
 
   py::class_<Controller>(m, "Controller", "A computed-torque controller to step from Python")
       .def(
-          "initialise", [](Controller& c, double t0) { c.solver->initialise(t0); }, py::arg("t0"),
-          "Consistent start at t0 (raises underact.Error if it fails)")
+          "initialise",
+          [](Controller& c, double t0) {
+            expect_time(t0, "t0");
+            c.solver->initialise(t0);
+          },
+          py::arg("t0"), "Consistent start at t0 (raises underact.Error if it fails)")
       .def(
           "step",
           [](Controller& c, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+            const int n = c.solver->model().n();
+            expect_length(q, n, "q", "one per coordinate");
+            expect_length(v, n, "v", "one per coordinate");
             return std::string(name_of(c.solver->step(q, v)));
           },
           py::arg("q"), py::arg("v"),
@@ -364,12 +415,19 @@ void bind_control(py::module_& m) {
       .def(
           "reset",
           [](Plant& p, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t, bool project) {
+            expect_length(q, p.model->n(), "q", "one per coordinate");
+            expect_length(v, p.model->n(), "v", "one per coordinate");
+            expect_time(t, "t");
             p.sim->reset(q, v, t, project);
           },
           py::arg("q"), py::arg("v"), py::arg("t") = 0.0, py::arg("project") = true)
       .def(
           "advance",
           [](Plant& p, const Eigen::VectorXd& u, double dt) {
+            expect_length(u, p.model->l(), "u", "one per input");
+            if (!(dt > 0.0 && dt <= limits::kMaxNumber))
+              throw Error("must be a positive, finite step, s (got " + std::to_string(dt) + ")",
+                          "dt");
             return std::string(name_of(p.sim->advance(u, dt)));
           },
           py::arg("u"), py::arg("dt"),
@@ -377,6 +435,11 @@ void bind_control(py::module_& m) {
       .def(
           "advance_to",
           [](Plant& p, const Eigen::VectorXd& u, double t) {
+            expect_length(u, p.model->l(), "u", "one per input");
+            expect_time(t, "t");
+            if (!(t > p.sim->t()))
+              throw Error("must be after the plant's time " + std::to_string(p.sim->t()) + " s",
+                          "t");
             return std::string(name_of(p.sim->advance_to(u, t)));
           },
           py::arg("u"), py::arg("t"),
@@ -390,6 +453,13 @@ void bind_control(py::module_& m) {
   m.def(
       "start",
       [](Controller& c, Plant& p, double t0, const Eigen::VectorXd& offset) {
+        const int n = c.solver->model().n();
+        if (p.model->n() != n)
+          throw Error("has " + std::to_string(p.model->n()) +
+                          " coordinates, the controller's model " + std::to_string(n),
+                      "plant");
+        expect_time(t0, "t0");
+        expect_length(offset, n, "offset", "one per coordinate");
         start_closed_loop(*c.solver, *p.sim, t0, offset);
       },
       py::arg("controller"), py::arg("plant"), py::arg("t0"), py::arg("offset"),

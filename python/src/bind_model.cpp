@@ -71,6 +71,8 @@ void bind_model(py::module_& m) {
       .def(
           "phi",
           [](const M& x, const Eigen::VectorXd& q, double t) {
+            expect_length(q, x->n(), "q", "one per coordinate");
+            expect_time(t, "t");
             Eigen::VectorXd out(x->m());
             x->phi(q, t, out);
             return out;
@@ -79,6 +81,7 @@ void bind_model(py::module_& m) {
       .def(
           "h",
           [](const M& x, const Eigen::VectorXd& q) {
+            expect_length(q, x->n(), "q", "one per coordinate");
             Eigen::VectorXd out(x->output_count());
             x->output_values(q, out);
             return out;

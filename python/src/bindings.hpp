@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "underact/control/runs.hpp"
+#include "underact/core/budget.hpp"
 
 namespace underact::python {
 
@@ -46,6 +47,21 @@ py::object number_or_none(double v);
 py::dict to_dict(const Record& r);
 /// A vector as {name: value}.
 py::dict by_name(const Eigen::VectorXd& v, const std::vector<std::string>& names);
+
+/// The module's budget (core/budget.hpp), set by underact.set_budget: every run, sweep, design
+/// and study called from Python is held to it, as the CLI's commands are to --max-rows and
+/// --max-work.
+Budget& budget();
+
+/// The checks at the module's boundary: an argument of the wrong length or shape, or not finite,
+/// raises underact.Error (a ValueError) naming the argument, its length and the expected one.
+/// `what` says what the entries are ("one per coordinate").
+void expect_length(const Eigen::VectorXd& v, Eigen::Index n, const char* arg, const char* what);
+void expect_shape(const Eigen::MatrixXd& a, Eigen::Index rows, Eigen::Index cols, const char* arg,
+                  const char* what);
+void expect_finite(const Eigen::MatrixXd& a, const char* arg);
+/// A time: finite and within the model's range (|t| <= 1e12 s).
+void expect_time(double t, const char* arg);
 
 void bind_errors(py::module_& m);
 void bind_model(py::module_& m);

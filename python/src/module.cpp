@@ -2,6 +2,7 @@
 // and runs (bind_*.cpp).
 #include "bindings.hpp"
 #include "underact/core/error.hpp"
+#include "underact/core/resource_limits.hpp"
 
 namespace underact::python {
 
@@ -81,6 +82,40 @@ py::dict by_name(const Eigen::VectorXd& v, const std::vector<std::string>& names
   return d;
 }
 
+Budget& budget() {
+  static Budget b;
+  return b;
+}
+
+void expect_length(const Eigen::VectorXd& v, Eigen::Index n, const char* arg, const char* what) {
+  if (v.size() != n)
+    throw Error("has length " + std::to_string(v.size()) + ", expected " + std::to_string(n) +
+                    " (" + what + ")",
+                arg);
+  expect_finite(v, arg);
+}
+
+void expect_shape(const Eigen::MatrixXd& a, Eigen::Index rows, Eigen::Index cols, const char* arg,
+                  const char* what) {
+  if (a.rows() != rows || a.cols() != cols)
+    throw Error("has shape (" + std::to_string(a.rows()) + ", " + std::to_string(a.cols()) +
+                    "), expected (" + std::to_string(rows) + ", " + std::to_string(cols) + ") (" +
+                    what + ")",
+                arg);
+  expect_finite(a, arg);
+}
+
+void expect_finite(const Eigen::MatrixXd& a, const char* arg) {
+  if (!a.allFinite()) throw Error("must be finite (it holds a NaN or an infinity)", arg);
+}
+
+void expect_time(double t, const char* arg) {
+  if (!(std::abs(t) <= limits::kMaxNumber))
+    throw Error(
+        "must be a finite time of at most 1e12 s in magnitude (got " + std::to_string(t) + ")",
+        arg);
+}
+
 void bind_errors(py::module_& m) {
   // underact.Error (a ValueError) with the file, line and field of the message.
   static py::exception<Error> type(m, "Error", PyExc_ValueError);
@@ -105,6 +140,36 @@ PYBIND11_MODULE(_underact, m) {
       "underact: inverse dynamics and computed-torque control of under-actuated multibody "
       "systems in natural coordinates (the compiled core; use the package `underact`)";
   underact::python::bind_errors(m);
+  m.def(
+      "set_budget",
+      [](std::optional<double> rows, std::optional<double> work) {
+        underact::Budget b = underact::python::budget();
+        if (rows) {
+          if (!(*rows >= 1.0 && *rows <= 1e12) || *rows != std::floor(*rows))
+            throw underact::Error("must be a whole number in [1, 1e12]", "rows");
+          b.rows = static_cast<long>(*rows);
+        }
+        if (work) b.work = *work;
+        try {
+          b.validate();
+        } catch (const underact::Error& e) {
+          throw underact::Error(e.description(), e.field() == "budget.work" ? "work" : "rows");
+        }
+        underact::python::budget() = b;
+      },
+      pybind11::arg("rows") = pybind11::none(), pybind11::arg("work") = pybind11::none(),
+      "The budget of every later call: the most rows of one table and the most work units "
+      "(one evaluation of the dynamics or one controller step, about a microsecond); each unset "
+      "is kept (the defaults are the CLI's, 1e6 rows and 2e9 units)");
+  m.def(
+      "budget",
+      [] {
+        pybind11::dict d;
+        d["rows"] = underact::python::budget().rows;
+        d["work"] = underact::python::budget().work;
+        return d;
+      },
+      "The budget as {rows, work}");
   underact::python::bind_model(m);
   underact::python::bind_control(m);
 }

@@ -25,6 +25,7 @@ from ._underact import (  # noqa: F401  (the public names of the core)
     ModelBuilder,
     Plant,
     Scenario,
+    budget,
     check,
     design_gains,
     equilibrium,
@@ -32,6 +33,7 @@ from ._underact import (  # noqa: F401  (the public names of the core)
     load_model_text,
     load_scenario,
     load_scenario_text,
+    set_budget,
     stability,
     start,
     sweep_run,
@@ -41,8 +43,8 @@ from . import _underact
 
 __all__ = [
     "ClosedFormStudy", "Controller", "ControllerState", "Error", "Model", "ModelBuilder", "Plant",
-    "Run", "Scenario", "Sweep", "check", "closed_form", "design_gains", "equilibrium", "inverse",
-    "load_model", "load_model_text", "load_scenario", "load_scenario_text", "simulate",
+    "Run", "Scenario", "Sweep", "budget", "check", "closed_form", "design_gains", "equilibrium", "inverse",
+    "load_model", "load_model_text", "load_scenario", "load_scenario_text", "set_budget", "simulate",
     "simulate_open", "stability", "start", "sweep", "sweep_run", "sweep_samples",
 ]
 

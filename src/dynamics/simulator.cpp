@@ -13,9 +13,12 @@ void SimulatorSettings::validate() const {
     throw Error("must be in [1, " + std::to_string(limits::kMaxSubsteps) + "] (got " +
                     std::to_string(substeps) + "); for finer steps use integrator: dopri45",
                 "substeps");
-  if (!(rtol > 0.0)) throw Error("tolerances must be positive", "rtol");
-  if (!(atol > 0.0)) throw Error("tolerances must be positive", "atol");
-  if (!(min_step > 0.0)) throw Error("must be positive", "min_step");
+  if (!(rtol > 0.0) || !std::isfinite(rtol))
+    throw Error("tolerances must be positive and finite", "rtol");
+  if (!(atol > 0.0) || !std::isfinite(atol))
+    throw Error("tolerances must be positive and finite", "atol");
+  if (!(min_step > 0.0) || !std::isfinite(min_step))
+    throw Error("must be positive and finite", "min_step");
   if (max_steps < 1) throw Error("must be >= 1", "max_steps");
   if (!(alpha >= 0.0) || !std::isfinite(alpha))
     throw Error("Baumgarte gains must be finite and >= 0", "alpha");
@@ -81,6 +84,10 @@ Simulator::Simulator(const Model& model, const SimulatorSettings& settings)
 void Simulator::reset(const VecIn& q, const VecIn& v, double t, bool project) {
   if (q.size() != n_ || v.size() != n_)
     throw Error("state has the wrong size (expected n = " + std::to_string(n_) + ")", "initial");
+  if (!q.allFinite() || !v.allFinite() || !(q.cwiseAbs().maxCoeff() <= limits::kMaxPosition) ||
+      !(v.cwiseAbs().maxCoeff() <= limits::kMaxPosition))
+    throw Error("the state must be finite and within 1e6 m, 1e6 m/s", "initial");
+  if (!(std::abs(t) <= limits::kMaxNumber)) throw Error("must be finite, |t| <= 1e12 s", "t");
   Eigen::VectorXd qq = q, vv = v;
   if (project) project_onto_constraints(model_, t, qq, vv);
   q_ = qq;

@@ -2,11 +2,23 @@
 
 #include <limits>
 
+#include "underact/core/time_grid.hpp"
 #include "underact/studies/closed_form_table.hpp"
 
 namespace underact::scenario {
 
-ClosedFormStudy run_closed_form_study(const io::ClosedFormScenario& s, StudyTables& tables) {
+ClosedFormStudy run_closed_form_study(const io::ClosedFormScenario& s, StudyTables& tables,
+                                      const Budget& budget) {
+  const double rows =
+      static_cast<double>(
+          grid_steps(s.t_start, s.t_end, s.dt, "closed_form.time.end", "closed_form.time.step")) +
+      1.0;
+  const double shapes = static_cast<double>(s.shapes.size());
+  budget.check(rows, 1.0, "the closed-form table", "closed_form.time.end", shapes);
+  if (s.open_loop)
+    budget.check(rows, 4.0 * s.substeps, "the open-loop plant runs",
+                 "closed_form.open_loop.substeps",
+                 shapes * static_cast<double>(s.feedforward.size()));
   ClosedFormStudy out;
   out.summary.text("scenario", s.name);
   out.summary.number("m_su", s.m_su);

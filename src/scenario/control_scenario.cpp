@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "underact/control/controller.hpp"
+#include "underact/core/time_grid.hpp"
 #include "underact/design/lqr.hpp"
 #include "underact/studies/climber_reference.hpp"
 
@@ -123,7 +124,7 @@ Record stability_record(const ControlScenario& s, const StabilityResult& r) {
   return j;
 }
 
-ControlScenario with_options(const ControlScenario& base, const InverseOptions& o) {
+ControlScenario with_options(const ControlScenario& base, const RunOptions& o) {
   ControlScenario s = base;
   if (o.discretisation) {
     s.controller.discretisation = Discretisation::of(*o.discretisation);
@@ -131,26 +132,36 @@ ControlScenario with_options(const ControlScenario& base, const InverseOptions& 
   }
   if (o.servo_constraints) {
     if (s.controller.formulation != Formulation::Full)
-      throw Error("applies to formulation: full", "--servo-constraints");
+      throw Error("applies to formulation: full only (the scenario's is " +
+                      std::string(name_of(s.controller.formulation)) + ")",
+                  "servo_constraints");
     s.controller.servo_constraints = *o.servo_constraints;
   }
-  if (o.dt) {
-    if (!(std::isfinite(*o.dt) && *o.dt > 0.0))
-      throw Error("must be a positive number of seconds (got " + std::to_string(*o.dt) + ")",
-                  "--dt");
-    s.dt = *o.dt;
-  }
-  if (o.t_end) {
-    if (!(std::isfinite(*o.t_end) && *o.t_end > s.t_start))
-      throw Error("must be a finite time after the scenario's t_start = " +
-                      std::to_string(s.t_start) + " s (got " + std::to_string(*o.t_end) + ")",
-                  "--t-end");
-    s.loop.t_end = *o.t_end;
-  }
+  if (o.dt) s.dt = *o.dt;
+  if (o.t_end) s.loop.t_end = *o.t_end;
+  if (o.dt || o.t_end)  // the new grid, blamed on what was given
+    grid_steps(s.t_start, s.loop.t_end, s.dt, o.t_end ? "t_end" : "run.t_end",
+               o.dt ? "dt" : "controller.dt");
+  if (o.dt || o.discretisation || o.servo_constraints) resolve(s);  // lqr: for this loop
   return s;
 }
 
-ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows) {
+namespace {
+
+// The rows of the scenario's run (its grid checked) and what a closed-loop row costs.
+double run_rows(const ControlScenario& s) {
+  return static_cast<double>(
+             grid_steps(s.t_start, s.loop.t_end, s.dt, "run.t_end", "controller.dt")) +
+         1.0;
+}
+double closed_loop_row(const ControlScenario& s) {
+  return 1.0 + s.plant.work_per_period();
+}
+
+}  // namespace
+
+ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows, const Budget& budget) {
+  budget.check(run_rows(s), 1.0, "the feedforward", "run.t_end");
   // feedforward only: measured = desired, so the PD terms of (33) vanish
   auto ctrl = make_controller(s, s.task, zero_gains(*s.model), s.dt);
   std::optional<ClimberClosedForms> ref;
@@ -162,7 +173,8 @@ ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows) {
   return r;
 }
 
-ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows) {
+ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows, const Budget& budget) {
+  budget.check(run_rows(s), closed_loop_row(s), "the closed loop", "run.t_end");
   auto ctrl = make_controller(s, s.task, s.gains, s.dt);
   Simulator plant(*s.plant_model, s.plant);
   std::optional<ClimberClosedForms> ref;
@@ -202,14 +214,20 @@ ControlScenario with_options(const ControlScenario& base, const DesignOptions& o
     (d.method == GainMethod::Lqr ? d.lqr_input_weights : d.input_weights) = w;
   }
   if (d.method == GainMethod::Lqr && o.start)
-    throw Error("a start applies to --method runs (the LQR needs none)", "--start");
+    throw Error("a start applies to method runs (the LQR needs none)", "start");
   if (o.robust) {
     if (s.sweep.parameters.empty())
       throw Error(
           "the robust design draws its plants from the sweep: section's parameters, which has "
           "none",
-          "--robust");
+          "robust");
     d.robust = true;
+  }
+  try {  // the options' values (the scenario's own were checked when read)
+    d.validate();
+  } catch (const Error& e) {
+    const bool weight = e.field() == "input_weights" || e.field() == "lqr_input_weights";
+    throw Error(e.description(), weight ? "input_weight" : e.field());
   }
   return s;
 }
@@ -242,7 +260,15 @@ Record design_record(const ControlScenario& s, const GainFigures& before, const 
   return j;
 }
 
-GainDesigner gain_designer(const ControlScenario& s) {
+GainDesigner gain_designer(const ControlScenario& s, const Budget& budget) {
+  // what the design will run: its runs (the one from the offset and the noisy ones) for the
+  // figures, and for the method runs every gradient and line search of every iteration
+  const GainDesignSettings& d = s.design;
+  const double unknowns = 2.0 * s.model->l() * s.model->n();
+  const double evaluations =
+      d.method == GainMethod::Lqr ? 2.0 : 2.0 + d.iterations * (unknowns + 11.0);
+  budget.check(run_rows(s), closed_loop_row(s), "the gain design", "design.iterations",
+               evaluations * (1.0 + d.noise_runs));
   std::vector<std::shared_ptr<const Model>> plants;
   if (s.design.robust && s.design.noise_runs > 0) {
     SweepSettings w = s.sweep;
@@ -255,7 +281,10 @@ GainDesigner gain_designer(const ControlScenario& s) {
   });
 }
 
-Sweep sweep(const ControlScenario& s) {
+Sweep sweep(const ControlScenario& s, const Budget& budget, int gain_sets) {
+  budget.check(s.sweep.runs, 1.0, "the sweep's table of runs", "sweep.runs");
+  budget.check(run_rows(s), closed_loop_row(s), "the sweep", "sweep.runs",
+               static_cast<double>(s.sweep.runs) * gain_sets);
   return in(io::ScenarioPart::Sweep,
             [&] { return Sweep(closed_loop_problem(s), s.plant_family, s.sweep); });
 }

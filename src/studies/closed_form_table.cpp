@@ -125,12 +125,26 @@ ClosedFormTable closed_form_table(const PathTrajectories& path, const ClosedForm
   for (long k = 0; k <= n; ++k) {
     const double t = s.t_start + k * s.dt;
     const PendulumPath p = path.at(t);
+    if (!(std::isfinite(p.x.c[0]) && std::isfinite(p.y.c[0]) && std::isfinite(p.z.c[0]) &&
+          std::isfinite(p.h_cc.c[0]))) {
+      // a path that is not a number (a closed form's climber used as a path, beyond its end)
+      v.ok = false;
+      v.reason = "the path is not defined at t = " + fmt(t) + " s (its value is not a number)";
+      break;
+    }
     SinglePendulumSolution a;
     DoublePendulumSolution d;
     Status st = solve_single_pendulum(p, s.m_su, s.g, a);
     if (st != Status::Ok) v.reason = no_solution("single", st, p, s.g, t);
     if (st == Status::Ok && (st = solve_double_pendulum(p, s.m_su, s.m_cc, s.g, d)) != Status::Ok)
       v.reason = no_solution("double", st, p, s.g, t);
+    if (st == Status::Ok &&
+        !(std::isfinite(a.x_cu.c[0]) && std::isfinite(a.l.c[0]) && std::isfinite(a.F_c.c[0]) &&
+          std::isfinite(d.x_cu.c[0]) && std::isfinite(d.l1.c[0]) && std::isfinite(d.l2.c[0]) &&
+          std::isfinite(d.F_c1.c[0]) && std::isfinite(d.F_c2.c[0]))) {
+      st = Status::NonFinite;
+      v.reason = "the closed forms are not numbers at t = " + fmt(t) + " s";
+    }
     if (st != Status::Ok) {
       v.ok = false;
       break;
@@ -201,7 +215,7 @@ DrivenPendulumRun driven_pendulum_run(const PathTrajectories& path, PendulumMode
   const long n = std::lround((s.t_end - s.t_start) / s.dt);
   for (long k = 0; k <= n; ++k) {
     if (k > 0) {
-      const Status st2 = sim.advance(Eigen::VectorXd(0), s.dt);
+      const Status st2 = sim.advance_to(Eigen::VectorXd(0), s.t_start + k * s.dt);
       if (st2 != Status::Ok) {
         out.ok = false;
         out.reason =

@@ -156,7 +156,7 @@ case("inverse_t_end_1e9", K, ["inverse", "m.yaml", "-o", "out", "--t-end", "1e9"
 case("inverse_dt_1e-9", K, ["inverse", "m.yaml", "-o", "out", "--dt", "1e-9"],
      {"m.yaml": ACRO}, field="--dt", words="would write 1.2e\\+10 rows")
 case("max_rows_lowered", K, ["--max-rows", "100", "inverse", "m.yaml", "-o", "out"],
-     {"m.yaml": ACRO}, where=("m.yaml", "  t_end: 12", "run.t_end"), words="1.2e\\+03 rows.*limit is 100")
+     {"m.yaml": ACRO}, where=("m.yaml", "  t_end: 12", "run.t_end"), words="1.2e\\+03 rows.*budget allows 100 rows")
 case("max_rows_raised", K, ["inverse", "m.yaml", "-o", "out", "--t-end", "2", "--max-rows", "1e6"],
      {"m.yaml": ACRO}, rc=0, check=rows_kept("out/timeseries.csv", 200))
 case("plant_substeps_1e9", K, ["simulate", "m.yaml", "-o", "out"],
@@ -229,8 +229,8 @@ case("stability_json_dev_full", K, ["stability", "m.yaml", "-o", "out"], {"m.yam
      setup=symlink("/dev/full", "out/stability.json"), words="No space left on device")
 case("output_dir_is_a_file", K, ["closed-form", "f.yaml", "-o", "f.yaml"], {"f.yaml": FIG3}, rc=3,
      where=("f.yaml", None, None), words="exists and is not a directory")
-for opt, val, words in [("--dt", "0", "positive"), ("--dt", "nan", "positive"),
-                        ("--dt", "-0.01", "positive"), ("--t-end", "-5", "after"),
+for opt, val, words in [("--dt", "0", "in \\[1e-09"), ("--dt", "nan", "finite number"),
+                        ("--dt", "-0.01", "in \\[1e-09"), ("--t-end", "-5", "after"),
                         ("--t-end", "nan", "finite"), ("--t-end", "inf", "finite"),
                         ("--t-end", "0", "after")]:
     case(f"inverse_{opt[2:].replace('-', '_')}_{val.replace('-', 'minus_')}", K,
@@ -339,7 +339,7 @@ case("sweep_delay_2", K, ["sweep", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "delay_samples: [0, 1]", "delay_samples: [0, 2]")},
      where=("m.yaml", "delay_samples: [0, 2]", "sweep.delay_samples[1]"), words="[0, 1]")
 case("sweep_runs_zero_on_the_command_line", K, ["sweep", "m.yaml", "--runs", "0", "-o", "out"],
-     {"m.yaml": ACRO}, words="--runs: Value 0 not in range")
+     {"m.yaml": ACRO}, field="--runs", words="Value 0 not in range")
 case("design_unknown_key", K, ["design-gains", "m.yaml"],
      {"m.yaml": edit(ACRO, "  spectral_radius: 0.99 ", "  noise: {seed: 3}\n  spectral_radius: 0.99 ")},
      where=("m.yaml", "seed: 3", "design.noise.seed"), words="unknown field")

@@ -41,8 +41,13 @@ inline constexpr int kMaxPolynomialCoefficients = 64;
 inline constexpr int kMaxTrajectoryParts = 10000;
 /// RK4 substeps per sampling period.
 inline constexpr int kMaxSubsteps = 10000;
-/// Default bound on the rows one command writes to one CSV file (`--max-rows`).
+/// Default bound on the rows one command writes to one table (`--max-rows`).
 inline constexpr long kDefaultMaxRows = 1000000;
+/// Default bound on the work one command does, in work units (`--max-work`; core/budget.hpp):
+/// one unit is one evaluation of a model's dynamics or one controller step, about 0.5 us for the
+/// planar ACROBOTER and 3 us for the spatial one on a 2-core machine of 2026, so that the
+/// default is some 20 minutes to 2 hours of one core.
+inline constexpr double kDefaultMaxWork = 2e9;
 /// Largest dense workspace a solver may allocate, bytes.
 inline constexpr std::size_t kMaxWorkspaceBytes = std::size_t{2} << 30;
 /// Longest piece of the input echoed in an error message, characters.

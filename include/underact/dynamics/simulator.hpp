@@ -36,6 +36,10 @@ struct SimulatorSettings {
   double alpha = 10.0;      ///< Baumgarte velocity gain of (51), 1/s
   double beta = 10.0;       ///< Baumgarte position gain of (51), 1/s
   void validate() const;
+  /// The work of one sampling period in the units of core/budget.hpp (evaluations of the
+  /// dynamics): four per RK4 substep; 60 for the adaptive integrator (ten steps of six, what
+  /// it takes on the shipped models at their periods).
+  double work_per_period() const { return integrator == Integrator::RK4 ? 4.0 * substeps : 60.0; }
 };
 
 /// Per-advance report.

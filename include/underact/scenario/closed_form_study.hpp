@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "underact/core/budget.hpp"
 #include "underact/core/record.hpp"
 #include "underact/core/table.hpp"
 #include "underact/io/closed_form_scenario.hpp"
@@ -31,7 +32,9 @@ struct ClosedFormStudy {
   std::string reason;
 };
 
-/// Runs the study; stops at the first shape whose closed forms have no solution.
-ClosedFormStudy run_closed_form_study(const io::ClosedFormScenario& s, StudyTables& tables);
+/// Runs the study, within the budget (its grid and its plant runs checked first); stops at the
+/// first shape whose closed forms have no solution.
+ClosedFormStudy run_closed_form_study(const io::ClosedFormScenario& s, StudyTables& tables,
+                                      const Budget& budget = {});
 
 }  // namespace underact::scenario

@@ -16,6 +16,7 @@
 #include "underact/control/runs.hpp"
 #include "underact/control/sampled_loop.hpp"
 #include "underact/control/stability.hpp"
+#include "underact/core/budget.hpp"
 #include "underact/core/record.hpp"
 #include "underact/design/gain_design.hpp"
 #include "underact/design/sweep.hpp"
@@ -55,14 +56,17 @@ StabilityResult stability(const ControlScenario& s);
 /// The stability analysis's figures under their names (stability.json, Python's dict).
 Record stability_record(const ControlScenario& s, const StabilityResult& r);
 
-/// What `inverse` may change of a scenario (each unset: the scenario's).
-struct InverseOptions {
+/// What `inverse` and `simulate` may change of a scenario (each unset: the scenario's). A new dt
+/// re-designs `gains: lqr` for it (the LQR's sampled plant is the one of that period).
+struct RunOptions {
   std::optional<double> dt, t_end;
   std::optional<DiscretisationKind> discretisation;   ///< its default servo constraints with it
   std::optional<ServoConstraints> servo_constraints;  ///< full formulation only
 };
-/// The scenario with the options applied (checked: throws underact::Error naming the option).
-ControlScenario with_options(const ControlScenario& s, const InverseOptions& o);
+/// The scenario with the options applied (checked: throws underact::Error naming the option by
+/// its field here, dt, t_end or servo_constraints, or the scenario's field the new grid
+/// conflicts with).
+ControlScenario with_options(const ControlScenario& s, const RunOptions& o);
 
 /// A run of a scenario: its summary and the climber's closed-form reference where it has one.
 struct ScenarioRun {
@@ -70,10 +74,13 @@ struct ScenarioRun {
   /// the reference's figures: instants where its closed forms were undefined
   long reference_undefined_rows = 0;
 };
-/// The feedforward of the scenario (run_inverse), rows to `rows` if set.
-ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows = nullptr);
-/// The closed loop of the scenario (run_simulate), rows to `rows` if set.
-ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows = nullptr);
+/// The feedforward of the scenario (run_inverse), rows to `rows` if set; within the budget
+/// (checked first: BudgetExceeded naming run.t_end).
+ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows = nullptr,
+                        const Budget& budget = {});
+/// The closed loop of the scenario (run_simulate), rows to `rows` if set, within the budget.
+ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows = nullptr,
+                         const Budget& budget = {});
 /// A run's summary as summary.json and Python's summary dict hold it: status ("ok" or the
 /// status's name), reason (when it stopped), the scenario's name, formulation, discretisation,
 /// servo constraints (full formulation), dt, linear solver, and the run's figures.
@@ -90,12 +97,13 @@ struct DesignOptions {
   bool robust = false;                    ///< design.robust: the sweep's plants
   bool start = false;  ///< the design starts from other gains (then method runs, unless set)
 };
-/// The scenario with the options applied (checked: throws underact::Error naming the option).
+/// The scenario with the options applied (checked: throws underact::Error naming the option by
+/// its field here: input_weight, noise_weight, spectral_radius, iterations, start, robust).
 ControlScenario with_options(const ControlScenario& s, const DesignOptions& o);
 
 /// The gain designer of the scenario (its design: section; the robust design's noisy runs on
 /// the plants of the sweep's first draws), about its resting reference from its gains.
-GainDesigner gain_designer(const ControlScenario& s);
+GainDesigner gain_designer(const ControlScenario& s, const Budget& budget = {});
 /// A design's report under its names (design-gains' JSON, Python's dict): the scenario, the
 /// design's settings, the figures of the scenario's gains and of the designed ones, the gains
 /// evaluated and the seconds taken.
@@ -103,8 +111,9 @@ Record design_record(const ControlScenario& s, const GainFigures& scenario_gains
                      const GainDesign& designed, double seconds);
 /// W_u as the scenario's design uses it (per input, 1/N^2).
 Eigen::VectorXd design_input_weights(const ControlScenario& s);
-/// The sweep of the scenario (its sweep: section, the plants its plant family makes).
-Sweep sweep(const ControlScenario& s);
+/// The sweep of the scenario (its sweep: section, the plants its plant family makes), its runs
+/// for `gain_sets` sets of gains within the budget (BudgetExceeded naming sweep.runs).
+Sweep sweep(const ControlScenario& s, const Budget& budget = {}, int gain_sets = 1);
 /// One set of gains a sweep compares, and what its runs gave.
 struct SweepGains {
   std::string label;  ///< "scenario", or the name a gains file gives it
