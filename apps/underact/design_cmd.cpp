@@ -41,7 +41,8 @@ void print_figures(const GainFigures& a, const GainFigures& b, const Model& m, d
   auto row = [](const char* what, const std::string& x, const std::string& y) {
     std::printf("  %-44s %-26s %s\n", what, x.c_str(), y.c_str());
   };
-  auto num = [](double v, int prec = 4) {
+  auto num = [](double v, int prec = 4) -> std::string {
+    if (std::isnan(v)) return "-";  // a figure the runs did not define (an empty window)
     std::ostringstream o;
     o.precision(prec);
     o << v;

@@ -81,8 +81,9 @@ int main(int argc, char** argv) {
       "underact: inverse dynamics and computed-torque control of under-actuated multibody "
       "systems in natural coordinates"};
   app.require_subcommand(1);
-  app.fallthrough();  // --max-rows and --max-work may follow the subcommand
-  double max_rows = double(cli::budget().rows), max_work = cli::budget().work;
+  app.fallthrough();  // the budget's options may follow the subcommand
+  double max_rows = double(cli::budget().rows), max_work = cli::budget().work,
+         max_values = cli::budget().values;
   app.add_option("--max-rows", max_rows, "the most rows a command may write to one table")
       ->capture_default_str()
       ->check(finite_in(1, 1e12));
@@ -91,6 +92,10 @@ int main(int argc, char** argv) {
                  "dynamics or one controller step, about a microsecond)")
       ->capture_default_str()
       ->check(finite_in(1, 1e15));
+  app.add_option("--max-values", max_values,
+                 "the most values (rows x columns) a command may write to one table")
+      ->capture_default_str()
+      ->check(finite_in(1, 1e13));
 
   std::string model_path;
   auto* check = app.add_subcommand("check",
@@ -247,7 +252,9 @@ int main(int argc, char** argv) {
               << "run 'underact --help' (or 'underact COMMAND --help') for the options\n";
     return cli::kBadInput;
   }
-  for (const auto& [value, name] : {std::pair{max_rows, "--max-rows"}, {max_work, "--max-work"}})
+  for (const auto& [value, name] : {std::pair{max_rows, "--max-rows"},
+                                    {max_work, "--max-work"},
+                                    {max_values, "--max-values"}})
     if (value != std::floor(value)) {
       std::cerr << "underact: error: field '" << name << "': must be a whole number (got " << value
                 << ")\n";
@@ -255,6 +262,7 @@ int main(int argc, char** argv) {
     }
   cli::budget().rows = static_cast<long>(max_rows);
   cli::budget().work = max_work;
+  cli::budget().values = max_values;
   RunOverrides over;
   for (size_t i = 0; i < o_dts.size(); ++i) {
     if (!over.dt) over.dt = given(o_dts[i], o_dt);
@@ -284,8 +292,8 @@ int main(int argc, char** argv) {
     return cli::kOutputError;
   } catch (const underact::BudgetExceeded& e) {
     std::cerr << "underact: error: " << e.what()
-              << "\n(raise the budget with --max-rows N or --max-work W, before or after the "
-                 "command)\n";
+              << "\n(raise the budget with --max-rows, --max-work or --max-values, before or "
+                 "after the command)\n";
     return cli::kBadInput;
   } catch (const Error& e) {
     std::cerr << "underact: error: " << e.what() << "\n";

@@ -100,6 +100,8 @@ int cmd_equilibrium(const std::string& path, const std::string& out_csv, double 
             << (lin.max_real_part() > 1e-6 ? " (unstable)" : "") << "\n";
   if (!out_csv.empty()) {
     const long steps = cli::checked_steps(0.0, t_end, dt, "--t-end", "--dt");
+    cli::budget().check_values(static_cast<double>(steps + 1), 1.0 + model.l(),
+                               "the input table", "--t-end");
     std::vector<std::string> header{"t"};
     for (const auto& s : model.input_names()) header.push_back(s);
     if (const auto dir = fs::path(out_csv).parent_path(); !dir.empty())
@@ -153,7 +155,9 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
 
   underact::io::make_output_directory(o.out_dir);
   underact::io::CsvRowSink rows((fs::path(o.out_dir) / "timeseries.csv").string());
-  const underact::RunSummary r = underact::run_open_loop(sim, series, {{}, {}, &rows});
+  underact::BudgetedRows sized(rows, cli::budget(), static_cast<double>(series.t.size()),
+                               "the open-loop table", "--inputs");
+  const underact::RunSummary r = underact::run_open_loop(sim, series, {{}, {}, &sized});
   const bool ok = r.status == underact::Status::Ok;
   nlohmann::json j;
   cli::add_record(j, underact::open_loop_record(r, model, s));

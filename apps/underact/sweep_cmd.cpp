@@ -103,7 +103,8 @@ int cmd_sweep(const std::string& file, const std::string& out_dir, int runs, int
                              num(100.0 * g.statistics.succeeded / g.statistics.runs, 4) + " %)")
                                 .c_str());
     std::printf("\n");
-    auto triple = [](const SweepStatistics::Quantiles& q, double scale) {
+    auto triple = [](const SweepStatistics::Quantiles& q, double scale) -> std::string {
+      if (std::isnan(q.median)) return "- (no sample)";  // a window no run reached
       return num(scale * q.median, 3) + " / " + num(scale * q.p95, 3) + " / " +
              num(scale * q.max, 3);
     };

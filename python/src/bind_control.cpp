@@ -103,7 +103,8 @@ py::dict simulate_open(const SharedModel& model, const std::vector<double>& t,
   RunSummary r;
   {
     py::gil_scoped_release free;
-    r = run_open_loop(sim, {t, u, "u"}, {nullptr, {}, &rows});
+    BudgetedRows sized(rows, budget(), static_cast<double>(t.size()), "the open-loop table", "t");
+    r = run_open_loop(sim, {t, u, "u"}, {nullptr, {}, &sized});
   }
   return result(rows, open_loop_record(r, *model, settings));
 }

@@ -142,7 +142,7 @@ PYBIND11_MODULE(_underact, m) {
   underact::python::bind_errors(m);
   m.def(
       "set_budget",
-      [](std::optional<double> rows, std::optional<double> work) {
+      [](std::optional<double> rows, std::optional<double> work, std::optional<double> values) {
         underact::Budget b = underact::python::budget();
         if (rows) {
           if (!(*rows >= 1.0 && *rows <= 1e12) || *rows != std::floor(*rows))
@@ -150,23 +150,27 @@ PYBIND11_MODULE(_underact, m) {
           b.rows = static_cast<long>(*rows);
         }
         if (work) b.work = *work;
+        if (values) b.values = *values;
         try {
           b.validate();
         } catch (const underact::Error& e) {
-          throw underact::Error(e.description(), e.field() == "budget.work" ? "work" : "rows");
+          throw underact::Error(e.description(), e.field().substr(e.field().find('.') + 1));
         }
         underact::python::budget() = b;
       },
       pybind11::arg("rows") = pybind11::none(), pybind11::arg("work") = pybind11::none(),
-      "The budget of every later call: the most rows of one table and the most work units "
-      "(one evaluation of the dynamics or one controller step, about a microsecond); each unset "
-      "is kept (the defaults are the CLI's, 1e6 rows and 2e9 units)");
+      pybind11::arg("values") = pybind11::none(),
+      "The budget of every later call: the most rows of one table, the most work units (one "
+      "evaluation of the dynamics or one controller step, about a microsecond) and the most "
+      "values (rows x columns) of one table; each unset is kept (the defaults are the CLI's: "
+      "1e6 rows, 2e9 units, 5e6 values)");
   m.def(
       "budget",
       [] {
         pybind11::dict d;
         d["rows"] = underact::python::budget().rows;
         d["work"] = underact::python::budget().work;
+        d["values"] = underact::python::budget().values;
         return d;
       },
       "The budget as {rows, work}");

@@ -271,6 +271,8 @@ RunSummary run_simulate(InverseDynamicsSolver& ctrl, Simulator& plant, double t0
   s.steps = out.steps;
   s.output_error_abs_max = e_max;
   s.output_error_abs_max_last_1s = e_last;
+  if (!(out.t >= t0 + 1.0 - 1e-9))  // the run ended within its first second: no figure
+    s.constraint_violation_max = std::numeric_limits<double>::quiet_NaN();
   inputs.into(s);
   newton.into(s);
   return s;

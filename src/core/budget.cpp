@@ -25,11 +25,25 @@ void Budget::check(double n_rows, double work_per_row, const std::string& what,
   }
 }
 
+void Budget::check_values(double n_rows, double columns, const std::string& what,
+                          const std::string& field) const {
+  if (n_rows * columns <= values) return;
+  char b[256];
+  std::snprintf(b, sizeof b,
+                "%s would hold %.3g values (%.3g rows x %.0f columns, some %.0f MB of CSV); the "
+                "budget allows %.3g values a table",
+                what.c_str(), n_rows * columns, n_rows, columns, n_rows * columns * 20e-6,
+                values);
+  throw BudgetExceeded(b, field);
+}
+
 void Budget::validate() const {
   if (!(rows >= 1 && rows <= 1000000000000L))
     throw Error("must be a whole number in [1, 1e12]", "budget.rows");
   if (!(work >= 1.0 && work <= 1e15) || work != std::floor(work))
     throw Error("must be a whole number in [1, 1e15]", "budget.work");
+  if (!(values >= 1.0 && values <= 1e13) || values != std::floor(values))
+    throw Error("must be a whole number in [1, 1e13]", "budget.values");
 }
 
 }  // namespace underact

@@ -8,6 +8,7 @@
 #include "underact/control/stability.hpp"
 #include "underact/core/error.hpp"
 #include "underact/core/parallel.hpp"
+#include "underact/core/window_peak.hpp"
 #include "underact/design/lqr.hpp"
 
 namespace underact {
@@ -159,8 +160,8 @@ double GainDesigner::run_cost(const Gains& g, unsigned seed, RunFigures* f) cons
     L.position_noise = L.velocity_noise = 0.0;
     L.delay_samples = 0;
   }
+  WindowPeak settled(no);  // the error after the settling time (absent if the run ends first)
   if (f) {
-    f->error_peak = Eigen::VectorXd::Zero(no);
     f->u_min = Eigen::VectorXd::Constant(l, kInf);
     f->u_max = f->u_peak = Eigen::VectorXd::Constant(l, -kInf);
     f->du_sq = Eigen::VectorXd::Zero(l);
@@ -176,8 +177,7 @@ double GainDesigner::run_cost(const Gains& g, unsigned seed, RunFigures* f) cons
         J += e.dot(Wy_.cwiseProduct(e)) + du.dot(Wu_.cwiseProduct(du));
         ++k;
         if (f) {
-          if (x.t >= t0 + s_.settle_time - 1e-9)
-            f->error_peak = f->error_peak.cwiseMax(e.cwiseAbs());
+          if (x.t >= t0 + s_.settle_time - 1e-9) settled.observe(e);
           f->u_min = f->u_min.cwiseMin(x.u);
           f->u_max = f->u_max.cwiseMax(x.u);
           f->u_peak = f->u_peak.cwiseMax(x.u.cwiseAbs());
@@ -185,6 +185,7 @@ double GainDesigner::run_cost(const Gains& g, unsigned seed, RunFigures* f) cons
           ++f->steps;
         }
       });
+  if (f) f->error_peak = settled.value();
   if (out.status != Status::Ok) {
     // finite, so that the design can start from gains that fail on some plant and move away:
     // each step the run did not reach costs kFailedStep (an error of 10 cm held for a step)

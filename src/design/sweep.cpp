@@ -10,11 +10,13 @@
 
 #include "underact/core/error.hpp"
 #include "underact/core/parallel.hpp"
+#include "underact/core/window_peak.hpp"
 
 namespace underact {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The q-quantile of v (0 <= q <= 1) by linear interpolation between order statistics.
 double quantile(std::vector<double> v, double q) {
@@ -100,7 +102,7 @@ SweepRun Sweep::one(const Gains& gains, const SweepSample& x) const {
   L.seed = x.noise_seed;
   L.delay_samples = x.delay;
   const int no = model->output_count(), l = model->l();
-  r.output_error_peak = Eigen::VectorXd::Zero(no);
+  WindowPeak settled(no);  // the error after the settling time (absent if the run ends first)
   r.input_peak = Eigen::VectorXd::Zero(l);
   r.tension_min = kInf;
   std::vector<int> tension;
@@ -108,11 +110,11 @@ SweepRun Sweep::one(const Gains& gains, const SweepSample& x) const {
     if (model->inputs()[k]->tension_only()) tension.push_back(k);
   const ClosedLoopOutcome out =
       run_closed_loop(*c, plant, p_.task, p_.dt, L, [&](const ClosedLoopSample& s) {
-        if (s.t >= t0 + s_.settle_time - 1e-9)
-          r.output_error_peak = r.output_error_peak.cwiseMax((s.h - s.p).cwiseAbs());
+        if (s.t >= t0 + s_.settle_time - 1e-9) settled.observe(s.h - s.p);
         r.input_peak = r.input_peak.cwiseMax(s.u.cwiseAbs());
         for (int k : tension) r.tension_min = std::min(r.tension_min, s.u[k]);
       });
+  r.output_error_peak = settled.value();
   r.status = out.status;
   r.t = out.t;
   r.reason = out.reason;
@@ -148,9 +150,11 @@ SweepStatistics sweep_statistics(const std::vector<SweepRun>& runs) {
     if (r.status == Status::Ok) ok.push_back(&r);
   st.succeeded = static_cast<int>(ok.size());
   if (ok.empty()) return st;
-  auto quantiles = [&](auto get) {
+  auto quantiles = [&](auto get) {  // over the runs where the figure is defined, else absent
     std::vector<double> v;
-    for (const SweepRun* r : ok) v.push_back(get(*r));
+    for (const SweepRun* r : ok)
+      if (const double x = get(*r); !std::isnan(x)) v.push_back(x);
+    if (v.empty()) return SweepStatistics::Quantiles{kNaN, kNaN, kNaN};
     return SweepStatistics::Quantiles{quantile(v, 0.5), quantile(v, 0.95), quantile(v, 1.0)};
   };
   for (Eigen::Index k = 0; k < ok.front()->output_error_peak.size(); ++k)

@@ -22,7 +22,7 @@ ClosedFormScenario load_closed_form_scenario_text(const std::string& text,
   const YAML::Node cf = r.require(root, "closed_form", "");
   r.check_keys(cf, {"m_su", "m_cc", "g", "time", "shapes", "path", "open_loop"}, "closed_form");
   auto positive = [&](const YAML::Node& n, const char* key, double fallback) {
-    const double v = r.number(n, key, YamlReader::join("closed_form", key), fallback);
+    const double v = r.number(n, key, "closed_form", fallback);
     if (!(v > 0.0)) r.fail(n[key], YamlReader::join("closed_form", key), "must be positive");
     return v;
   };

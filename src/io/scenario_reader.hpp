@@ -14,6 +14,8 @@ namespace underact::io::detail {
 Eigen::VectorXd read_vector(const YamlReader& r, const YAML::Node& n, const std::string& path);
 /// The index of a servo output by name, -1 if absent.
 int output_index(const Model& m, const std::string& name);
+/// "a, b, c"
+std::string join_names(const std::vector<std::string>& names);
 /// A position or length read from a scenario: within limits::kMaxPosition.
 double position(const YamlReader& r, const YAML::Node& n, const std::string& path);
 

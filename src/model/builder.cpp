@@ -131,7 +131,7 @@ ModelBuilder& ModelBuilder::add_rigid_body_2d(const RigidBody2DSpec& s) {
   Mb += (s.mass * b_g) * (C0t * Cb + Cbt * C0);
   Mb += (J_i / (L * L)) * (Cat * Ca);
   const Eigen::Matrix<double, 2, 4> Cg = C0 + a_g * Ca + b_g * Cb;
-  I.masses.push_back({{pi, pj}, Mb, s.mass * Cg.transpose()});
+  I.masses.push_back({{pi, pj}, Mb, s.mass * Cg.transpose(), s.name});
   I.model.bodies_.push_back({s.name, ElementKind::RigidBody2D, s.mass});
   I.bodies.emplace(s.name, BodyRecord{s, &pi, &pj});
 
@@ -393,7 +393,14 @@ Model ModelBuilder::build() {
     throw Error("more constraint equations (" + std::to_string(md.m_) + ") than coordinates (" +
                     std::to_string(n) + ")",
                 "elements");
-  check_initial_configuration(md, I.coordinate_owner);
+  // the rigid body each coordinate belongs to (a body's inertia is the likelier culprit of a
+  // singular mass matrix than the point that introduced the coordinate)
+  std::vector<std::string> body_of(static_cast<size_t>(n));
+  for (const auto& rec : I.masses)
+    if (rec.points.size() > 1)
+      for (const auto& p : rec.points)
+        for (const auto& t : p.terms) body_of[static_cast<size_t>(t.index)] = rec.body;
+  check_initial_configuration(md, I.coordinate_owner, body_of);
 
   Model out = std::move(md);
   impl_ = std::make_unique<Impl>();

@@ -160,7 +160,7 @@ ModelBuilder& ModelBuilder::add_rigid_body_3d(const RigidBody3DSpec& s) {
     for (int j = 0; j < 4; ++j)
       Mb.block<3, 3>(3 * i, 3 * j) = Mw(i, j) * Eigen::Matrix3d::Identity();
   }
-  I.masses.push_back({{*basic[0], *basic[1], *basic[2], *basic[3]}, Mb, G});
+  I.masses.push_back({{*basic[0], *basic[1], *basic[2], *basic[3]}, Mb, G, s.name});
   I.model.bodies_.push_back({s.name, ElementKind::RigidBody3D, s.mass});
   I.bodies_3d.emplace(s.name, rec);
 

@@ -56,6 +56,7 @@ struct MassRecord {
   std::vector<PointMap> points;
   Eigen::MatrixXd Mb;
   Eigen::MatrixXd G;  // generalized gravity on s is G g (g applied at build time)
+  std::string body;   // the element (a point mass or a body), for the messages
 };
 
 struct BodyRecord {
@@ -98,7 +99,7 @@ struct ModelBuilder::Impl {
   // A point mass on the point map p: M += m A^T A, Q_g += m A^T g.
   void add_point_mass(const PointMap& p, double mass, ElementKind kind) {
     const Eigen::MatrixXd mI = mass * Eigen::MatrixXd::Identity(dim, dim);
-    masses.push_back({{p}, mI, mI});
+    masses.push_back({{p}, mI, mI, p.name});
     model.bodies_.push_back({p.name, kind, mass});
   }
   void check_new_name(const std::string& name, const char* field) const {

@@ -39,7 +39,8 @@ std::string largest(const Eigen::VectorXd& v, const std::vector<std::string>& na
 
 }  // namespace
 
-void check_initial_configuration(const Model& model, const std::vector<std::string>& owner) {
+void check_initial_configuration(const Model& model, const std::vector<std::string>& owner,
+                                 const std::vector<std::string>& body) {
   const int n = model.n(), m = model.m();
   const Eigen::MatrixXd& M = model.mass_matrix();
   Eigen::MatrixXd Phi_q(m, n);
@@ -62,11 +63,30 @@ void check_initial_configuration(const Model& model, const std::vector<std::stri
   std::vector<std::vector<int>> cols(static_cast<size_t>(n)), rows(static_cast<size_t>(n));
   for (int j = 0; j < n; ++j) cols[sets.find(j)].push_back(j);
   for (int r = 0; r < m; ++r) {
-    if (row_first[r] < 0)
+    if (row_first[r] < 0) {
+      // named by its element (the reader places that at the element's line)
+      int e = 0;
+      while (e + 1 < static_cast<int>(model.constraints().size()) &&
+             model.constraint_row(e + 1) <= r)
+        ++e;
       throw Error("constraint '" + model.constraint_names()[r] +
-                      "' does not depend on any coordinate at the initial configuration",
-                  "initial");
+                      "' does not depend on any coordinate at the initial configuration (its row "
+                      "of Phi_q is zero: it constrains nothing)",
+                  model.constraints()[static_cast<size_t>(e)]->name());
+    }
     rows[sets.find(row_first[r])].push_back(r);
+  }
+  // an input whose column of H is zero acts on nothing (a joint torque whose reaction link is its
+  // own link, a force between two fixed points): the controller could not use it
+  const int l = model.l();
+  Eigen::VectorXd Hk(n);
+  for (int k = 0; k < l; ++k) {
+    model.input_forces(model.initial_positions(), Eigen::VectorXd::Unit(l, k), Hk);
+    if (!(Hk.cwiseAbs().maxCoeff() > 1e-12))
+      throw Error("input '" + model.input_names()[static_cast<size_t>(k)] +
+                      "' acts on no coordinate at the initial configuration (its column of H is "
+                      "zero: a torque reacting on its own link, or a force between fixed points)",
+                  model.inputs()[static_cast<size_t>(k)]->name());
   }
 
   Eigen::VectorXd free_motion = Eigen::VectorXd::Zero(n);  // weight of each in a kernel
@@ -104,12 +124,17 @@ void check_initial_configuration(const Model& model, const std::vector<std::stri
   if (n > 0 && free_motion.maxCoeff() > 0.0) {
     Eigen::Index top = 0;
     free_motion.maxCoeff(&top);
-    throw Error(
+    const std::string motion =
         "the constrained mass matrix is singular at the initial configuration: a motion of " +
-            largest(free_motion, model.coordinate_names()) +
-            " that the constraints allow carries no inertia (a massless point not tied to a "
-            "body?)",
-        owner[top]);
+        largest(free_motion, model.coordinate_names()) +
+        " that the constraints allow carries no inertia";
+    const std::string& b = body[static_cast<size_t>(top)];
+    if (!b.empty())
+      throw Error(motion + " (the body '" + b +
+                      "' moves with it: does it need a moment of inertia about its centre of "
+                      "mass?)",
+                  b);
+    throw Error(motion + " (a massless point not tied to a body?)", owner[top]);
   }
 }
 

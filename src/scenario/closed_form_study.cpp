@@ -1,6 +1,7 @@
 #include "underact/scenario/closed_form_study.hpp"
 
 #include <limits>
+#include <optional>
 
 #include "underact/core/time_grid.hpp"
 #include "underact/studies/closed_form_table.hpp"
@@ -28,7 +29,15 @@ ClosedFormStudy run_closed_form_study(const io::ClosedFormScenario& s, StudyTabl
     const std::string tag = s.shapes[i].empty() ? "" : "_" + s.shapes[i];
     const std::string key = s.shapes[i].empty() ? "path" : s.shapes[i];
     const std::string table = "closed_form" + tag;
-    const ClosedFormTable r = closed_form_table(s.paths[i], grid, tables.open(table, false));
+    // each table's width checked against the budget when it begins
+    auto sized = [&](const std::string& name) {
+      RowSink* sink = tables.open(name, false);
+      return sink ? std::optional<BudgetedRows>(std::in_place, *sink, budget, rows,
+                                                "the table " + name, "closed_form.time.end")
+                  : std::nullopt;
+    };
+    std::optional<BudgetedRows> cf_rows = sized(table);
+    const ClosedFormTable r = closed_form_table(s.paths[i], grid, cf_rows ? &*cf_rows : nullptr);
     if (!r.ok) {
       out.summary.number(key, std::numeric_limits<double>::quiet_NaN());  // null: no figures
       tables.closed(table, Record{});
@@ -43,8 +52,10 @@ ClosedFormStudy run_closed_form_study(const io::ClosedFormScenario& s, StudyTabl
     for (PendulumModel m : s.feedforward) {
       const std::string ff = name_of(m);
       const std::string run = "open_loop" + tag + "_" + ff;
-      const DrivenPendulumRun d = driven_pendulum_run(
-          s.paths[i], m, grid, {s.plant_m_cu, s.plant_m_cc, s.substeps}, tables.open(run, false));
+      std::optional<BudgetedRows> run_rows = sized(run);
+      const DrivenPendulumRun d =
+          driven_pendulum_run(s.paths[i], m, grid, {s.plant_m_cu, s.plant_m_cc, s.substeps},
+                              run_rows ? &*run_rows : nullptr);
       const Record figures = driven_run_record(d);
       v.nested("open_loop_feedforward_" + ff) = figures;
       tables.closed(run, figures);

@@ -162,6 +162,8 @@ double closed_loop_row(const ControlScenario& s) {
 
 ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows, const Budget& budget) {
   budget.check(run_rows(s), 1.0, "the feedforward", "run.t_end");
+  std::optional<BudgetedRows> sized;  // its width checked when known
+  if (rows) rows = &sized.emplace(*rows, budget, run_rows(s), "the feedforward's table", "run.t_end");
   // feedforward only: measured = desired, so the PD terms of (33) vanish
   auto ctrl = make_controller(s, s.task, zero_gains(*s.model), s.dt);
   std::optional<ClimberClosedForms> ref;
@@ -175,6 +177,8 @@ ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows, const Budget& b
 
 ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows, const Budget& budget) {
   budget.check(run_rows(s), closed_loop_row(s), "the closed loop", "run.t_end");
+  std::optional<BudgetedRows> sized;
+  if (rows) rows = &sized.emplace(*rows, budget, run_rows(s), "the closed loop's table", "run.t_end");
   auto ctrl = make_controller(s, s.task, s.gains, s.dt);
   Simulator plant(*s.plant_model, s.plant);
   std::optional<ClimberClosedForms> ref;

@@ -48,6 +48,11 @@ inline constexpr long kDefaultMaxRows = 1000000;
 /// planar ACROBOTER and 3 us for the spatial one on a 2-core machine of 2026, so that the
 /// default is some 20 minutes to 2 hours of one core.
 inline constexpr double kDefaultMaxWork = 2e9;
+/// Default bound on the values (rows x columns) of one table (`--max-values`): some 100 MB of
+/// CSV at about 20 characters a value, 40 MB as doubles in Python. The Section 6 closed loops
+/// hold 5.8e4 (planar, 48 columns) and 1.5e5 (spatial, 122 columns) at 10 ms, the spatial one
+/// 1.5e6 at 1 kHz.
+inline constexpr double kDefaultMaxValues = 5e6;
 /// Largest dense workspace a solver may allocate, bytes.
 inline constexpr std::size_t kMaxWorkspaceBytes = std::size_t{2} << 30;
 /// Longest piece of the input echoed in an error message, characters.
