@@ -42,6 +42,7 @@ ClosedFormStudy run_closed_form_study(const io::ClosedFormScenario& s, StudyTabl
       out.summary.number(key, std::numeric_limits<double>::quiet_NaN());  // null: no figures
       tables.closed(table, Record{});
       out.ok = false;
+      out.status = r.status;
       out.reason = r.reason;
       break;
     }
@@ -59,13 +60,15 @@ ClosedFormStudy run_closed_form_study(const io::ClosedFormScenario& s, StudyTabl
       const Record figures = driven_run_record(d);
       v.nested("open_loop_feedforward_" + ff) = figures;
       tables.closed(run, figures);
-      if (!d.ok) {
+      if (!d.ok && out.ok) {
         out.ok = false;
+        out.status = d.status;
         out.reason = d.reason;
       }
     }
   }
-  out.summary.text("status", out.ok ? std::string("ok") : out.reason);
+  out.summary.text("status", name_of(out.status));
+  if (!out.ok) out.summary.text("reason", out.reason);
   return out;
 }
 

@@ -129,6 +129,7 @@ ClosedFormTable closed_form_table(const PathTrajectories& path, const ClosedForm
           std::isfinite(p.h_cc.c[0]))) {
       // a path that is not a number (a closed form's climber used as a path, beyond its end)
       v.ok = false;
+      v.status = Status::NonFinite;
       v.reason = "the path is not defined at t = " + fmt(t) + " s (its value is not a number)";
       break;
     }
@@ -147,6 +148,7 @@ ClosedFormTable closed_form_table(const PathTrajectories& path, const ClosedForm
     }
     if (st != Status::Ok) {
       v.ok = false;
+      v.status = st;
       break;
     }
     if (rows) {
@@ -218,6 +220,7 @@ DrivenPendulumRun driven_pendulum_run(const PathTrajectories& path, PendulumMode
       const Status st2 = sim.advance_to(Eigen::VectorXd(0), s.t_start + k * s.dt);
       if (st2 != Status::Ok) {
         out.ok = false;
+        out.status = st2;
         out.reason =
             std::string("open-loop plant stopped at t = ") + fmt(sim.t()) + " s: " + name_of(st2);
         break;
@@ -263,7 +266,8 @@ Record driven_run_record(const DrivenPendulumRun& r) {
   v.number("deviation_max_m", r.deviation_max);
   v.number("deviation_end_m", r.deviation_end);
   v.number("cable_tension_min_N", r.cable_tension_min);
-  if (!r.ok) v.text("status", r.reason);
+  v.text("status", name_of(r.status));
+  if (!r.ok) v.text("reason", r.reason);
   return v;
 }
 
