@@ -5,8 +5,8 @@
 # incrementally, runs the whole test suite (all of CTest but the install test), and prints
 # "caught" with the first tests that failed, or NOT CAUGHT. A mutation that no longer applies or
 # does not compile is reported as such. Exits 1 if any mutation was not caught.
-# Run by hand: about 40 minutes on 2 cores (a baseline build of 5 minutes, then about a minute
-# per mutation). Not part of CI.
+# Run by hand: about two hours on 2 cores (a baseline build and suite of some 10 minutes, then
+# about a minute and a half per mutation). Not part of CI.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 patterns=("$@")
@@ -29,9 +29,18 @@ git ls-files -co --exclude-standard -z | while IFS= read -r -d '' f; do
 done
 cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUNDERACT_BUILD_TESTS=ON \
   -DUNDERACT_EIGEN_MALLOC_CHECK=ON >"$log/configure.txt"
-run_suite() {  # $1: log file; prints the names of failed tests
-  ctest --test-dir "$build" -j2 -E '^install\.' --timeout 300 >"$1" 2>&1 || true
+run_suite() {  # $1: log file, [$2: more ctest arguments]; prints the names of failed tests
+  ctest --test-dir "$build" -j2 -E '^install\.' --timeout 300 ${2:-} >"$1" 2>&1 || true
   grep -E '^\s+[0-9]+ - ' "$1" | sed -E 's/^\s+[0-9]+ - ([^ ]+).*/\1/' || true
+}
+# A mutant is first run against the suite without the input-checking tests (labels hostile and
+# bad_input, which take most of the time and test the readers, not the mathematics), and against
+# the whole suite only if that catches nothing: the verdict is the whole suite's either way.
+run_mutant() {  # $1: log file stem
+  local failed
+  failed=$(run_suite "$1.tests.txt" "-LE hostile|bad_input")
+  [ -n "$failed" ] || failed=$(run_suite "$1.tests_all.txt")
+  echo "$failed"
 }
 echo "baseline: building and testing the unmutated copy"
 cmake --build "$build" -j2 >"$log/baseline_build.txt" 2>&1
@@ -64,7 +73,7 @@ for p in tests/mutations/*.patch; do
     by=""
     not_caught=$((not_caught + 1))
   else
-    failed=$(run_suite "$log/$name.tests.txt")
+    failed=$(run_mutant "$log/$name")
     if [ -n "$failed" ]; then
       result="caught"
       n=$(echo "$failed" | wc -l)

@@ -20,6 +20,7 @@ add_executable(underact_tests
   test_parametric_model.cpp
   test_runs.cpp
   test_vocabulary.cpp
+  test_budget.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})

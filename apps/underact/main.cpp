@@ -49,11 +49,11 @@ const CLI::Validator kNotEmpty(
     "TEXT");
 
 // The message of a command-line error with every long word cut short (a 100 000-character value
-// is not echoed whole).
+// is not echoed whole). A word cut already (quotes and "..." around kMaxEcho characters) is kept.
 std::string shortened(const std::string& what) {
   std::string out, word;
   auto flush = [&] {
-    out += underact::excerpt(word);
+    out += word.size() > underact::limits::kMaxEcho + 8 ? underact::excerpt(word) : word;
     word.clear();
   };
   for (char c : what) {
@@ -252,9 +252,8 @@ int main(int argc, char** argv) {
               << "run 'underact --help' (or 'underact COMMAND --help') for the options\n";
     return cli::kBadInput;
   }
-  for (const auto& [value, name] : {std::pair{max_rows, "--max-rows"},
-                                    {max_work, "--max-work"},
-                                    {max_values, "--max-values"}})
+  for (const auto& [value, name] :
+       {std::pair{max_rows, "--max-rows"}, {max_work, "--max-work"}, {max_values, "--max-values"}})
     if (value != std::floor(value)) {
       std::cerr << "underact: error: field '" << name << "': must be a whole number (got " << value
                 << ")\n";
@@ -288,21 +287,21 @@ int main(int argc, char** argv) {
     if (dgain->parsed()) return cmd_design_gains(sc, dg_out, dover);
     if (swc->parsed()) return cmd_sweep(sc, sw_out, sw_runs, sw_threads, sw_gains);
   } catch (const underact::io::OutputError& e) {
-    std::cerr << "underact: error: cannot write the results: " << e.what() << "\n";
+    std::cerr << "underact: error: cannot write the results: " << shortened(e.what()) << "\n";
     return cli::kOutputError;
   } catch (const underact::BudgetExceeded& e) {
-    std::cerr << "underact: error: " << e.what()
+    std::cerr << "underact: error: " << shortened(e.what())
               << "\n(raise the budget with --max-rows, --max-work or --max-values, before or "
                  "after the command)\n";
     return cli::kBadInput;
   } catch (const Error& e) {
-    std::cerr << "underact: error: " << e.what() << "\n";
+    std::cerr << "underact: error: " << shortened(e.what()) << "\n";
     return cli::kBadInput;
   } catch (const std::bad_alloc&) {
     std::cerr << "underact: error: out of memory\n";
     return cli::kInternal;
   } catch (const std::exception& e) {
-    std::cerr << "underact: internal error: " << e.what() << "\n";
+    std::cerr << "underact: internal error: " << shortened(e.what()) << "\n";
     return cli::kInternal;
   }
   return cli::kOk;

@@ -427,8 +427,7 @@ void bind_control(py::module_& m) {
           [](Plant& p, const Eigen::VectorXd& u, double dt) {
             expect_length(u, p.model->l(), "u", "one per input");
             if (!(dt > 0.0 && dt <= limits::kMaxNumber))
-              throw Error("must be a positive, finite step, s (got " + std::to_string(dt) + ")",
-                          "dt");
+              throw Error("must be a positive, finite step, s (got " + number_text(dt) + ")", "dt");
             return std::string(name_of(p.sim->advance(u, dt)));
           },
           py::arg("u"), py::arg("dt"),
@@ -439,8 +438,7 @@ void bind_control(py::module_& m) {
             expect_length(u, p.model->l(), "u", "one per input");
             expect_time(t, "t");
             if (!(t > p.sim->t()))
-              throw Error("must be after the plant's time " + std::to_string(p.sim->t()) + " s",
-                          "t");
+              throw Error("must be after the plant's time " + number_text(p.sim->t()) + " s", "t");
             return std::string(name_of(p.sim->advance_to(u, t)));
           },
           py::arg("u"), py::arg("t"),

@@ -1,5 +1,7 @@
 #include "underact/core/error.hpp"
 
+#include <cstdio>
+
 #include "underact/core/resource_limits.hpp"
 
 namespace underact {
@@ -47,6 +49,12 @@ std::string excerpt(std::string_view text) {
   if (text.size() <= limits::kMaxEcho) return std::string(text);
   return std::string(text.substr(0, limits::kMaxEcho)) + "... (" + std::to_string(text.size()) +
          " characters)";
+}
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
 }
 
 }  // namespace underact

@@ -6,7 +6,8 @@
 namespace underact::io {
 
 Error locate_in_file(const Error& e, const std::string& file) {
-  if (!e.file().empty()) return e;
+  // located already, or a command-line option ("--runs"), which no line of the file holds
+  if (!e.file().empty() || e.field().rfind("--", 0) == 0) return e;
   YAML::Node root;
   try {
     root = YamlReader(file).parse(read_text_file(file));

@@ -101,20 +101,22 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
       const auto at = std::find(names.begin(), names.end(), name);
       if (at == names.end())
         r.fail(it->first, path + "." + excerpt(name),
-               std::string("not ") + kind + " of the model (its " + kind + "s: " +
-                   excerpt(join_names(names)) + ")");
+               std::string(kind[0] == 'i' ? "not an " : "not a ") + kind + " of the model (its " +
+                   kind + "s: " + excerpt(join_names(names)) + ")");
       w[at - names.begin()] = r.number(it->second, path + "." + name);
     }
     return w;
   };
-  d.output_weights = weights(node, base, "output_weights", model.output_names(), "servo output", 1e6);
+  d.output_weights =
+      weights(node, base, "output_weights", model.output_names(), "servo output", 1e6);
   d.input_weights = weights(node, base, "input_weights", model.input_names(), "input", 1.0);
   if (const YAML::Node lq = node["lqr"]; lq.IsDefined()) {
     // the LQR's own weights (per sampling step, unlike the runs' mean cost), else the above
     const std::string at = base + ".lqr";
     r.check_keys(lq, {"output_weights", "input_weights", "rate_time", "regularisation"}, at);
     if (lq["output_weights"].IsDefined())
-      d.lqr_output_weights = weights(lq, at, "output_weights", model.output_names(), "servo output", 1e6);
+      d.lqr_output_weights =
+          weights(lq, at, "output_weights", model.output_names(), "servo output", 1e6);
     if (lq["input_weights"].IsDefined())
       d.lqr_input_weights = weights(lq, at, "input_weights", model.input_names(), "input", 1.0);
     d.rate_time = r.number(lq, "rate_time", at, d.rate_time);

@@ -19,26 +19,26 @@ namespace builder_detail {
 
 inline void require_positive(double v, const char* field, const char* what) {
   if (!std::isfinite(v) || v <= 0.0)
-    throw Error(std::string(what) + " must be positive (got " + std::to_string(v) + ")", field);
+    throw Error(std::string(what) + " must be positive (got " + number_text(v) + ")", field);
 }
 
 // A length in metres: positive and within limits::kMaxPosition.
 inline void require_length(double v, const char* field, const char* what) {
   require_positive(v, field, what);
   if (v > limits::kMaxPosition)
-    throw Error(std::string(what) + " beyond 1e6 m (got " + std::to_string(v) + ")", field);
+    throw Error(std::string(what) + " beyond 1e6 m (got " + number_text(v) + ")", field);
 }
 
 // A position or velocity component: finite and within limits::kMaxPosition.
 inline void require_position(double v, const std::string& field) {
   if (!std::isfinite(v)) throw Error("must be finite", field);
   if (std::abs(v) > limits::kMaxPosition)
-    throw Error("beyond 1e6 (m or m/s) (got " + std::to_string(v) + ")", field);
+    throw Error("beyond 1e6 (m or m/s) (got " + number_text(v) + ")", field);
 }
 
 inline void require_nonnegative(double v, const char* field, const char* what) {
   if (!std::isfinite(v) || v < 0.0)
-    throw Error(std::string(what) + " must not be negative (got " + std::to_string(v) + ")", field);
+    throw Error(std::string(what) + " must not be negative (got " + number_text(v) + ")", field);
 }
 
 // +90 degree rotation in the model plane (x, z) -> (-z, x).

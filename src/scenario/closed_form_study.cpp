@@ -16,8 +16,11 @@ ClosedFormStudy run_closed_form_study(const io::ClosedFormScenario& s, StudyTabl
       1.0;
   const double shapes = static_cast<double>(s.shapes.size());
   budget.check(rows, 1.0, "the closed-form table", "closed_form.time.end", shapes);
+  // an RK4 substep evaluates the driven plant four times, each with the climber's closed form
+  // and its derivatives along the path: about 50 us a substep measured (some 12 units an
+  // evaluation), so 40 units a substep
   if (s.open_loop)
-    budget.check(rows, 4.0 * s.substeps, "the open-loop plant runs",
+    budget.check(rows, 40.0 * s.substeps, "the open-loop plant runs",
                  "closed_form.open_loop.substeps",
                  shapes * static_cast<double>(s.feedforward.size()));
   ClosedFormStudy out;

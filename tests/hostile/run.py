@@ -22,6 +22,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cases  # noqa: E402
+import surfaces  # noqa: E402,F401  (appends the later surfaces' cases to cases.CASES)
 
 TIMEOUT_S = 120          # far above any case's need: a hang shows as a failure, not a stall
 MAX_FILE_BYTES = 256 << 20

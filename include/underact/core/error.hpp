@@ -48,4 +48,7 @@ class Error : public std::runtime_error {
 /// huge field never floods the terminal.
 std::string excerpt(std::string_view text);
 
+/// A number for an error message, to six significant digits ("0", "2.5e-07", "nan").
+std::string number_text(double v);
+
 }  // namespace underact

@@ -1,0 +1,183 @@
+"""Hostile-input cases of the later surfaces (docs/reliability.md): models without inputs, the
+gain design, the sweep, the discretisations, the spatial vocabulary, model variants and the
+work budget. Appended to cases.CASES, with the helpers of cases.py; the Python module's cases
+are python/tests/test_hostile.py.
+"""
+import json
+import os
+
+from cases import (ACRO, FIG3, SPATIAL, SPATIAL6, TINY, case, absent, edit, example)
+
+RECT_EXP = example("rectangle_experiment.yaml")
+INPUTS = "t,F_L,F1,F2,F3\n0,0,53.955,27.42,27.42\n0.01,0,53.955,27.42,27.42\n"
+# a scenario on a model with one free point mass: no inputs, no constraints
+TINY_SCENARIO = TINY + ("outputs:\n  xa: x\ntask:\n  outputs:\n    xa: 0\ncontroller:\n"
+                        "  formulation: full\n  dt: 0.01\n  gains: lqr\nrun:\n  t_end: 1\n")
+LONG = "x" * 100000
+
+
+def fifo(name):
+    def setup(work):
+        os.mkfifo(os.path.join(work, name))
+    return setup
+
+
+def summary_says(file, expected):
+    """The summary `file` holds each key (a.b.c) with the value given (None: JSON null)."""
+    def check(work, out):
+        p = os.path.join(work, file)
+        if not os.path.exists(p):
+            return f"{file} was not written"
+        with open(p) as f:
+            s = json.load(f)
+        for key, want in expected.items():
+            node = s
+            for part in key.split("."):
+                if not isinstance(node, dict) or part not in node:
+                    return f"{file} has no {key}"
+                node = node[part]
+            if node != want:
+                return f"{file}: {key} is {node!r}, expected {want!r}"
+        return None
+    return check
+
+
+# ---------------------------------------------------------------- crash: degenerate models
+K = "crash: models without inputs or constraints"
+case("equilibrium_without_inputs", K, ["equilibrium", "m.yaml"], {"m.yaml": TINY}, rc=1,
+     words="no static equilibrium.*residual force of 9.81 N")
+for cmd in ["design-gains", "stability", "inverse", "simulate", "sweep"]:
+    case(f"{cmd.replace('-', '_')}_without_inputs", K, [cmd, "s.yaml", "-o", "out"],
+         {"s.yaml": TINY_SCENARIO}, where=("s.yaml", 8, "task.outputs"),
+         words="the model has no inputs", check=absent("out"))
+
+# ---------------------------------------------------------------- hang: special files, work
+K = "hang: special files, work"
+case("fifo_as_model", K, ["check", "f"], setup=fifo("f"), where=("f", None, None),
+     words="FIFO \\(named pipe\\), not a regular file")
+case("fifo_as_variant_file", K, ["check", "s.yaml"],
+     {"s.yaml": edit(SPATIAL6, "  file: acroboter_spatial.yaml", "  file: f")}, setup=fifo("f"),
+     where=("s.yaml", "  file: f", "model"), words="the model file 'f': is a FIFO")
+case("fifo_as_inputs", K, ["simulate-open", "m.yaml", "--inputs", "f", "-o", "out"],
+     {"m.yaml": ACRO}, setup=fifo("f"), where=("f", None, None), words="FIFO",
+     check=absent("out"))
+case("fifo_as_gains_file", K, ["simulate", "s.yaml", "-o", "out"],
+     {"s.yaml": edit(SPATIAL6, "  gains: lqr ", "  gains: {file: f} "),
+      "acroboter_spatial.yaml": SPATIAL}, setup=fifo("f"),
+     where=("s.yaml", "gains: {file: f}", "controller.gains.file"), words="the gains file 'f': is a FIFO")
+case("fifo_as_sweep_gains", K, ["sweep", "s.yaml", "--runs", "2", "--gains", "f", "-o", "out"],
+     {"s.yaml": ACRO}, setup=fifo("f"), where=("f", None, None), words="FIFO")
+case("fifo_as_output", K, ["inverse", "s.yaml", "-o", "f"], {"s.yaml": ACRO}, setup=fifo("f"),
+     rc=3, words="not a directory")
+case("device_as_model", K, ["check", "/dev/zero"], where=("/dev/zero", None, None),
+     words="character device, not a regular file")
+case("sweep_a_million_runs", K, ["sweep", "s.yaml", "--runs", "1000000", "-o", "out"],
+     {"s.yaml": ACRO}, field="--runs", words="work units.*--max-work", check=absent("out"))
+case("closed_form_substeps_10000", K, ["closed-form", "s.yaml", "-o", "out"],
+     {"s.yaml": edit(RECT_EXP, "    substeps: 10  ", "    substeps: 10000  ")},
+     where=("s.yaml", "substeps: 10000", "closed_form.open_loop.substeps"),
+     words="work units", check=absent("out/closed_form_sixth_degree.csv"))
+case("design_runs_iterations_budget", K,
+     ["--max-work", "1e6", "design-gains", "s.yaml", "--method", "runs", "-o", "out"],
+     {"s.yaml": ACRO}, words="work units", check=absent("out"))
+case("max_work_raised_lets_a_sweep_run", K,
+     ["--max-work", "1e12", "sweep", "s.yaml", "--runs", "2", "-o", "out"], {"s.yaml": ACRO},
+     rc=0, check=summary_says("out/summary.json", {"runs": 2}))
+
+# ---------------------------------------------------------------- huge: output budget
+K = "huge: tables beyond the budget"
+case("closed_form_grid_of_a_million_rows", K, ["closed-form", "s.yaml", "-o", "out"],
+     {"s.yaml": edit(FIG3, "time: {start: 0, end: 4, step: 0.01}",
+                     "time: {start: 0, end: 9999.99, step: 0.01}")},
+     where=("s.yaml", "  time: {", "closed_form.time.end"), words="values.*--max-values",
+     check=absent("out/closed_form.csv"))
+case("max_values_lowered", K, ["--max-values", "100", "inverse", "s.yaml", "-o", "out"],
+     {"s.yaml": ACRO}, where=("s.yaml", "  t_end: 12", "run.t_end"), words="the budget allows 100 values",
+     check=absent("out/timeseries.csv"))
+case("equilibrium_series_too_long", K,
+     ["equilibrium", "m.yaml", "-o", "u.csv", "--t-end", "1e9", "--dt", "1e-3"], {"m.yaml": ACRO},
+     field="--t-end", words="rows", check=absent("u.csv"))
+
+# ---------------------------------------------------------------- silently wrong
+K = "silently wrong: options, grids, statistics, equilibria, inputs"
+for opt in ["--input-weight", "--spectral-radius", "--noise-weight"]:
+    case(f"design_option_nan{opt.replace('-', '_')}", K,
+         ["design-gains", "s.yaml", opt, "nan", "-o", "out"], {"s.yaml": ACRO}, field=opt,
+         words="finite number", check=absent("out"))
+for opt in ["--discretisation", "--servo-constraints"]:
+    case(f"inverse_option_empty{opt.replace('-', '_')}", K,
+         ["inverse", "s.yaml", opt, "", "-o", "out"], {"s.yaml": ACRO}, field=opt,
+         words="must not be empty", check=absent("out"))
+case("sweep_runs_over_max_rows", K, ["--max-rows", "2", "sweep", "s.yaml", "--runs", "5", "-o", "out"],
+     {"s.yaml": ACRO}, field="--runs", words="5 rows; the budget allows 2", check=absent("out"))
+case("run_near_1e12_seconds", K, ["inverse", "s.yaml", "--dt", "1e-4", "-o", "out"],
+     {"s.yaml": edit(ACRO, "  t_start: 0\n  t_end: 12", "  t_start: 999999999999\n  t_end: 1000000000000")},
+     field="--dt", words="not resolved at times of 1e\\+12 s", check=absent("out"))
+case("run_near_1e12_seconds_scenario_step", K, ["inverse", "s.yaml", "-o", "out"],
+     {"s.yaml": edit(ACRO, "  t_start: 0\n  t_end: 12", "  t_start: 999999999999\n  t_end: 1000000000000")},
+     where=("s.yaml", "  dt: 0.01", "controller.dt"), words="not resolved", check=absent("out"))
+case("closed_form_path_not_a_number", K, ["closed-form", "s.yaml", "-o", "out"],
+     {"s.yaml": edit(FIG3, "    h_cc: 0.35",
+                     "    h_cc: {kind: double_pendulum_climber, component: x, x: 0.0, y: 0.0, "
+                     "z: 0.0, h_cc: 0.0, m_su: 5, m_cc: 0.5}")},
+     rc=1, words="not defined at t = 0 s",
+     check=summary_says("out/summary.json", {"status": "non_finite", "path": None}))
+case("sweep_statistics_of_an_empty_window", K, ["sweep", "s.yaml", "--runs", "2", "-o", "out"],
+     {"s.yaml": edit(ACRO, "  runs: 500\n", "  runs: 500\n  settle_time: 1000\n")}, rc=0,
+     check=summary_says("out/summary.json", {"gains.scenario.output_error_peak.x.median": None}))
+case("equilibrium_needs_a_cable_to_push", K, ["equilibrium", "m.yaml", "-o", "u.csv"],
+     {"m.yaml": edit(ACRO, "gravity: 9.81", "gravity: -9.81")}, rc=1,
+     words="cable 'F1' would have to push", check=absent("u.csv"))
+case("equilibrium_leaves_a_residual", K, ["equilibrium", "s.yaml"],
+     {"s.yaml": "name: v\nmodel:\n  file: acroboter_planar.yaml\n  without: [F2, F3]\n",
+      "acroboter_planar.yaml": ACRO}, rc=1, words="residual force of [0-9.]+ N")
+case("joint_torque_reacting_on_its_own_link", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL, "link: [J, E], reaction: [A, J]", "link: [J, E], reaction: [J, E]")},
+     where=("m.yaml", "name: tau2", "elements[5]"), words="acts on no coordinate")
+case("link_force_between_two_anchors", K, ["check", "m.yaml"],
+     {"m.yaml": edit(edit(SPATIAL, "{kind: link_force, name: F3, points: [J, E]}",
+                          "{kind: link_force, name: F3, points: [A, A2]}"),
+                     "  - {kind: anchor, name: A, position: [-0.6, 0, 0]}\n",
+                     "  - {kind: anchor, name: A, position: [-0.6, 0, 0]}\n"
+                     "  - {kind: anchor, name: A2, position: [0.6, 0, 0]}\n")},
+     where=("m.yaml", "name: F3", "elements[7]"), words="acts on no coordinate")
+case("constraint_between_anchors", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL, "  - {kind: distance, name: L1, points: [A, J], length: L1}\n",
+                     "  - {kind: distance, name: L1, points: [A, J], length: L1}\n"
+                     "  - {kind: anchor, name: A2, position: [-0.2, 0, 0]}\n"
+                     "  - {kind: distance, name: L0, points: [A, A2], length: 0.4}\n")},
+     where=("m.yaml", "name: L0", None), words="")
+
+# ---------------------------------------------------------------- misleading messages
+K = "unclear: messages in the user's terms"
+case("rtol_named_as_typed", K, ["simulate-open", "m.yaml", "--inputs", "u.csv", "--rtol", "-1", "-o", "out"],
+     {"m.yaml": ACRO, "u.csv": INPUTS}, field="--rtol", words="positive and finite",
+     check=lambda w, out: "plant.rtol" in out and "the message names plant.rtol" or None)
+case("unknown_output_weight_is_not_an_input", K, ["design-gains", "s.yaml", "-o", "out"],
+     {"s.yaml": edit(ACRO, "output_weights: {x: 1.0e8}", "output_weights: {w: 1.0e8}")},
+     where=("s.yaml", "output_weights: {w", "design.lqr.output_weights.w"),
+     words="not a servo output of the model",
+     check=lambda w, out: "not an input" in out and "called an input" or None)
+case("unknown_input_weight", K, ["design-gains", "s.yaml", "-o", "out"],
+     {"s.yaml": edit(ACRO, "input_weights: {F_L: 100,", "input_weights: {F_X: 100,")},
+     where=("s.yaml", "input_weights: {F_X", "design.lqr.input_weights.F_X"),
+     words="not an input of the model.*F_L")
+case("body_without_inertia_blamed_on_the_body", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL, "inertia: [0.129, 0.129, 0.225]", "inertia: [0, 0, 0]")},
+     where=("m.yaml", "  - kind: rigid_body_3d", "elements[13]"), words="the body 'SU' moves",
+     check=lambda w, out: "massless point" in out and "blamed on a massless point" or None)
+case("mass_zero_printed_as_typed", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL, "    mass: m_SU\n", "    mass: 0\n")},
+     where=("m.yaml", "    mass: 0", "elements[13].mass"), words="must be positive \\(got 0\\)")
+case("closed_form_mass_path_not_doubled", K, ["closed-form", "s.yaml", "-o", "out"],
+     {"s.yaml": edit(FIG3, "  m_su: 5.0 ", "  m_su: -5.0 ")},
+     where=("s.yaml", "  m_su: -5.0", "closed_form.m_su"),
+     check=lambda w, out: "m_su.m_su" in out and "the field path is doubled" or None)
+case("option_value_of_100000_characters", K, ["inverse", "s.yaml", "--discretisation", LONG, "-o", "out"],
+     {"s.yaml": ACRO}, field="--discretisation", words="\\(100000 characters\\)", max_stderr=600,
+     check=lambda w, out: "(64 characters)" in out and "the value is cut twice" or None)
+case("file_name_of_100000_characters", K, ["check", LONG + ".yaml"],
+     words="[.][.][.] \\(10000[0-9] characters\\) cannot open", max_stderr=600)
+case("budget_option_not_located_in_the_file", K,
+     ["--max-rows", "2", "sweep", "s.yaml", "--runs", "5", "-o", "out"], {"s.yaml": ACRO},
+     field="--runs", check=lambda w, out: "s.yaml:" in out and "an option located in the file" or None)
