@@ -18,7 +18,8 @@ set(UNDERACT_PYTHON_INSTALL_DIR
     "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
     CACHE STRING "Where cmake --install puts the package underact (relative to the prefix)")
 
-pybind11_add_module(_underact MODULE NO_EXTRAS src/module.cpp src/bind_model.cpp src/bind_control.cpp)
+pybind11_add_module(_underact MODULE NO_EXTRAS src/module.cpp src/bind_model.cpp src/bind_control.cpp
+  src/calls.cpp)
 target_link_libraries(_underact PRIVATE underact::underact)
 target_compile_options(_underact PRIVATE ${UNDERACT_WARNINGS})
 set_target_properties(_underact PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${UNDERACT_PYTHON_DIR}/underact)

@@ -21,7 +21,7 @@ bin=${UNDERACT_FUZZ_BIN:-build/fuzz/fuzz}
 work=${UNDERACT_FUZZ_WORK:-build/fuzz/run}
 findings=$work/findings
 mkdir -p "$work" "$findings"
-targets=(model scenario expression csv)
+targets=(model scenario expression csv arrays)
 
 # seed corpora (regenerated each run; the corpora the fuzzers grow are kept between runs)
 seed() { mkdir -p "$work/seed_$1" "$work/corpus_$1"; }
@@ -41,6 +41,14 @@ for e in "(x + z)/2" "P.z - 2*x" "-(x - 3*(z + 1))/4" "x*2 - P.x/0.5"; do
   printf '\001%s' "$e" > "$work/seed_expression/l$i"; i=$((i + 1))
 done
 for f in tests/data/*.csv tests/data/bad/*.csv; do cp "$f" "$work/seed_csv/"; done
+# arrays: scenario byte, call byte, then lengths and numbers (fuzz/fuzz_arrays.cpp); one seed per
+# call and scenario, every array at its length and near the initial state
+for sc in 0 1; do
+  for c in 0 1 2 3 4 5 6; do
+    { printf "\\$(printf %03o $sc)\\$(printf %03o $c)"; head -c 256 /dev/zero | tr '\000' '\100'; } \
+      > "$work/seed_arrays/s${sc}c${c}"
+  done
+done
 
 run() {
   local t=$1

@@ -16,6 +16,7 @@
 #include "underact/core/error.hpp"
 #include "underact/core/resource_limits.hpp"
 #include "underact/core/time_grid.hpp"
+#include "underact/io/locate.hpp"
 #include "underact/io/text_file.hpp"
 
 extern char** environ;
@@ -44,6 +45,18 @@ long checked_steps(double t0, double t1, double dt, const std::string& end_field
     throw underact::BudgetExceeded(b, field);
   }
   return underact::grid_steps(t0, t1, dt, end_field, step_field);
+}
+
+void rethrow_located(const std::string& file) {
+  try {
+    throw;
+  } catch (const underact::io::OutputError&) {
+    throw;
+  } catch (const underact::BudgetExceeded& e) {
+    throw underact::BudgetExceeded(underact::io::locate_in_file(e, file));
+  } catch (const underact::Error& e) {
+    throw underact::io::locate_in_file(e, file);
+  }
 }
 
 void add_record(nlohmann::json& j, const underact::Record& r) {

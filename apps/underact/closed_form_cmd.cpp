@@ -55,8 +55,8 @@ int cmd_closed_form(const std::string& file, const std::string& out_dir) {
   const scenario::ClosedFormStudy study = [&] {
     try {
       return scenario::run_closed_form_study(s, tables, cli::budget());
-    } catch (const BudgetExceeded& e) {
-      throw BudgetExceeded(io::locate_in_file(e, file));
+    } catch (...) {
+      cli::rethrow_located(file);
     }
   }();
   nlohmann::json summary;

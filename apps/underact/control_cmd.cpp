@@ -53,12 +53,8 @@ template <class Body>
 int located(const std::string& scenario, Body&& body) {
   try {
     return body();
-  } catch (const io::OutputError&) {
-    throw;
-  } catch (const BudgetExceeded& e) {
-    throw BudgetExceeded(io::locate_in_file(e, scenario));
-  } catch (const Error& e) {
-    throw io::locate_in_file(e, scenario);
+  } catch (...) {
+    cli::rethrow_located(scenario);
   }
 }
 

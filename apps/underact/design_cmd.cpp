@@ -186,11 +186,7 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
     // exit 1 when the designed loop is unstable or one of its runs failed (the file is written)
     return d.figures.spectral_radius < 1.0 && d.figures.run_failure.empty() ? int(cli::kOk)
                                                                             : int(cli::kRunFailed);
-  } catch (const io::OutputError&) {
-    throw;
-  } catch (const BudgetExceeded& e) {
-    throw BudgetExceeded(io::locate_in_file(e, file));
-  } catch (const Error& e) {
-    throw io::locate_in_file(e, file);
+  } catch (...) {
+    cli::rethrow_located(file);
   }
 }

@@ -100,8 +100,8 @@ int cmd_equilibrium(const std::string& path, const std::string& out_csv, double 
             << (lin.max_real_part() > 1e-6 ? " (unstable)" : "") << "\n";
   if (!out_csv.empty()) {
     const long steps = cli::checked_steps(0.0, t_end, dt, "--t-end", "--dt");
-    cli::budget().check_values(static_cast<double>(steps + 1), 1.0 + model.l(),
-                               "the input table", "--t-end");
+    cli::budget().check_values(static_cast<double>(steps + 1), 1.0 + model.l(), "the input table",
+                               "--t-end");
     std::vector<std::string> header{"t"};
     for (const auto& s : model.input_names()) header.push_back(s);
     if (const auto dir = fs::path(out_csv).parent_path(); !dir.empty())

@@ -139,11 +139,7 @@ int cmd_sweep(const std::string& file, const std::string& out_dir, int runs, int
     if (cli::run_plot_script("plot_sweep.py", args))
       std::printf("wrote %s\n", (fs::path(out_dir) / "sweep.png").string().c_str());
     return cli::kOk;
-  } catch (const io::OutputError&) {
-    throw;
-  } catch (const BudgetExceeded& e) {
-    throw BudgetExceeded(io::locate_in_file(e, file));
-  } catch (const Error& e) {
-    throw io::locate_in_file(e, file);
+  } catch (...) {
+    cli::rethrow_located(file);
   }
 }

@@ -18,38 +18,6 @@ namespace underact::python {
 namespace {
 
 using Scenario = scenario::ControlScenario;
-using ScenarioPtr = std::shared_ptr<Scenario>;
-
-// A controller with what it refers to: the scenario keeps its model alive.
-struct Controller {
-  ScenarioPtr scenario;
-  std::unique_ptr<InverseDynamicsSolver> solver;
-};
-
-// A plant: the simulator with its model.
-struct Plant {
-  SharedModel model;
-  std::unique_ptr<Simulator> sim;
-};
-
-Plant make_plant(SharedModel model, const SimulatorSettings& s) {
-  Plant p{std::move(model), nullptr};
-  p.sim = std::make_unique<Simulator>(*p.model, s);
-  return p;
-}
-
-SimulatorSettings plant_settings(const std::string& integrator, int substeps, double alpha,
-                                 double beta, double rtol, double atol) {
-  SimulatorSettings s;
-  s.integrator = parse_name<Integrator>(integrator, "integrator");
-  s.substeps = substeps;
-  s.alpha = alpha;
-  s.beta = beta;
-  s.rtol = rtol;
-  s.atol = atol;
-  s.validate();
-  return s;
-}
 
 py::dict result(TableSink& rows, const Record& summary) {
   py::dict d;
@@ -85,26 +53,11 @@ py::dict simulate(const ScenarioPtr& s) {
 py::dict simulate_open(const SharedModel& model, const std::vector<double>& t,
                        const Eigen::MatrixXd& u, std::optional<Eigen::VectorXd> q0,
                        std::optional<Eigen::VectorXd> v0, const SimulatorSettings& settings) {
-  if (t.size() < 2) throw Error("needs at least two sample times", "t");
-  expect_shape(u, Eigen::Index(t.size()), model->l(), "u",
-               "one row per sample time, one column per input");
-  for (size_t k = 0; k < t.size(); ++k) {
-    expect_time(t[k], "t");
-    if (k > 0 && !(t[k] > t[k - 1])) throw Error("sample times must be increasing", "t");
-  }
-  if (q0) expect_length(*q0, model->n(), "q0", "one per coordinate");
-  if (v0) expect_length(*v0, model->n(), "v0", "one per coordinate");
-  budget().check(static_cast<double>(t.size()), settings.work_per_period(), "the open-loop run",
-                 "t");
-  Simulator sim(*model, settings);
-  sim.reset(q0.value_or(model->initial_positions()), v0.value_or(model->initial_velocities()),
-            t.front(), true);
   TableSink rows;
   RunSummary r;
   {
     py::gil_scoped_release free;
-    BudgetedRows sized(rows, budget(), static_cast<double>(t.size()), "the open-loop table", "t");
-    r = run_open_loop(sim, {t, u, "u"}, {nullptr, {}, &sized});
+    r = simulate_open_run(*model, t, u, q0, v0, settings, rows, budget());
   }
   return result(rows, open_loop_record(r, *model, settings));
 }
@@ -334,12 +287,7 @@ void bind_control(py::module_& m) {
           "The plant model's parameters and their nominal values (a sweep varies them)")
       .def(
           "controller",
-          [](const ScenarioPtr& s, bool feedforward) {
-            Controller c{s, nullptr};
-            c.solver = scenario::make_controller(
-                *s, s->task, feedforward ? zero_gains(*s->model) : s->gains, s->dt);
-            return c;
-          },
+          [](const ScenarioPtr& s, bool feedforward) { return make_controller(s, feedforward); },
           py::arg("feedforward") = false,
           "The scenario's controller (its gains, or zero gains with feedforward=True)")
       .def(
@@ -367,19 +315,12 @@ void bind_control(py::module_& m) {
 
   py::class_<Controller>(m, "Controller", "A computed-torque controller to step from Python")
       .def(
-          "initialise",
-          [](Controller& c, double t0) {
-            expect_time(t0, "t0");
-            c.solver->initialise(t0);
-          },
+          "initialise", [](Controller& c, double t0) { controller_initialise(c, t0); },
           py::arg("t0"), "Consistent start at t0 (raises underact.Error if it fails)")
       .def(
           "step",
           [](Controller& c, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
-            const int n = c.solver->model().n();
-            expect_length(q, n, "q", "one per coordinate");
-            expect_length(v, n, "v", "one per coordinate");
-            return std::string(name_of(c.solver->step(q, v)));
+            return std::string(name_of(controller_step(c, q, v)));
           },
           py::arg("q"), py::arg("v"),
           "One step to t + dt with the measured q, q'; returns the status ('ok' when fine)")
@@ -416,30 +357,20 @@ void bind_control(py::module_& m) {
       .def(
           "reset",
           [](Plant& p, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t, bool project) {
-            expect_length(q, p.model->n(), "q", "one per coordinate");
-            expect_length(v, p.model->n(), "v", "one per coordinate");
-            expect_time(t, "t");
-            p.sim->reset(q, v, t, project);
+            plant_reset(p, q, v, t, project);
           },
           py::arg("q"), py::arg("v"), py::arg("t") = 0.0, py::arg("project") = true)
       .def(
           "advance",
           [](Plant& p, const Eigen::VectorXd& u, double dt) {
-            expect_length(u, p.model->l(), "u", "one per input");
-            if (!(dt > 0.0 && dt <= limits::kMaxNumber))
-              throw Error("must be a positive, finite step, s (got " + number_text(dt) + ")", "dt");
-            return std::string(name_of(p.sim->advance(u, dt)));
+            return std::string(name_of(plant_advance(p, u, dt)));
           },
           py::arg("u"), py::arg("dt"),
           "Integrates over [t, t + dt] with u held; returns the status ('ok' when fine)")
       .def(
           "advance_to",
           [](Plant& p, const Eigen::VectorXd& u, double t) {
-            expect_length(u, p.model->l(), "u", "one per input");
-            expect_time(t, "t");
-            if (!(t > p.sim->t()))
-              throw Error("must be after the plant's time " + number_text(p.sim->t()) + " s", "t");
-            return std::string(name_of(p.sim->advance_to(u, t)));
+            return std::string(name_of(plant_advance_to(p, u, t)));
           },
           py::arg("u"), py::arg("t"),
           "Integrates to the time t with u held (a run's grid t0 + k dt, as simulate steps)")
@@ -452,14 +383,7 @@ void bind_control(py::module_& m) {
   m.def(
       "start",
       [](Controller& c, Plant& p, double t0, const Eigen::VectorXd& offset) {
-        const int n = c.solver->model().n();
-        if (p.model->n() != n)
-          throw Error("has " + std::to_string(p.model->n()) +
-                          " coordinates, the controller's model " + std::to_string(n),
-                      "plant");
-        expect_time(t0, "t0");
-        expect_length(offset, n, "offset", "one per coordinate");
-        start_closed_loop(*c.solver, *p.sim, t0, offset);
+        start(c, p, t0, offset);
       },
       py::arg("controller"), py::arg("plant"), py::arg("t0"), py::arg("offset"),
       "The controller initialised at t0, the plant at its desired state moved by offset");

@@ -69,24 +69,11 @@ void bind_model(py::module_& m) {
       .def_property_readonly("initial_velocities",
                              [](const M& x) { return x->initial_velocities(); })
       .def(
-          "phi",
-          [](const M& x, const Eigen::VectorXd& q, double t) {
-            expect_length(q, x->n(), "q", "one per coordinate");
-            expect_time(t, "t");
-            Eigen::VectorXd out(x->m());
-            x->phi(q, t, out);
-            return out;
-          },
+          "phi", [](const M& x, const Eigen::VectorXd& q, double t) { return model_phi(*x, q, t); },
           py::arg("q"), py::arg("t") = 0.0, "constraint violation phi(q, t) (m)")
       .def(
-          "h",
-          [](const M& x, const Eigen::VectorXd& q) {
-            expect_length(q, x->n(), "q", "one per coordinate");
-            Eigen::VectorXd out(x->output_count());
-            x->output_values(q, out);
-            return out;
-          },
-          py::arg("q"), "servo outputs h(q) (m)")
+          "h", [](const M& x, const Eigen::VectorXd& q) { return model_h(*x, q); }, py::arg("q"),
+          "servo outputs h(q) (m)")
       .def("__repr__", [](const M& x) {
         return "<underact.Model '" + x->name() + "' n=" + std::to_string(x->n()) +
                " m=" + std::to_string(x->m()) + " l=" + std::to_string(x->l()) + ">";

@@ -9,22 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "calls.hpp"
 #include "underact/control/runs.hpp"
 #include "underact/core/budget.hpp"
 
 namespace underact::python {
 
 namespace py = pybind11;
-
-/// A model as Python holds it: shared and never changed (the library's models are immutable).
-struct SharedModel {
-  std::shared_ptr<const Model> model;
-  const Model& operator*() const { return *model; }
-  const Model* operator->() const { return model.get(); }
-};
-inline SharedModel share(Model m) {
-  return {std::make_shared<const Model>(std::move(m))};
-}
 
 /// A run's table kept in memory: column names, a row-major block of values, a status per row.
 class TableSink final : public RowSink {
@@ -52,16 +43,6 @@ py::dict by_name(const Eigen::VectorXd& v, const std::vector<std::string>& names
 /// and study called from Python is held to it, as the CLI's commands are to --max-rows and
 /// --max-work.
 Budget& budget();
-
-/// The checks at the module's boundary: an argument of the wrong length or shape, or not finite,
-/// raises underact.Error (a ValueError) naming the argument, its length and the expected one.
-/// `what` says what the entries are ("one per coordinate").
-void expect_length(const Eigen::VectorXd& v, Eigen::Index n, const char* arg, const char* what);
-void expect_shape(const Eigen::MatrixXd& a, Eigen::Index rows, Eigen::Index cols, const char* arg,
-                  const char* what);
-void expect_finite(const Eigen::MatrixXd& a, const char* arg);
-/// A time: finite and within the model's range (|t| <= 1e12 s).
-void expect_time(double t, const char* arg);
 
 void bind_errors(py::module_& m);
 void bind_model(py::module_& m);

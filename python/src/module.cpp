@@ -87,35 +87,6 @@ Budget& budget() {
   return b;
 }
 
-void expect_length(const Eigen::VectorXd& v, Eigen::Index n, const char* arg, const char* what) {
-  if (v.size() != n)
-    throw Error("has length " + std::to_string(v.size()) + ", expected " + std::to_string(n) +
-                    " (" + what + ")",
-                arg);
-  expect_finite(v, arg);
-}
-
-void expect_shape(const Eigen::MatrixXd& a, Eigen::Index rows, Eigen::Index cols, const char* arg,
-                  const char* what) {
-  if (a.rows() != rows || a.cols() != cols)
-    throw Error("has shape (" + std::to_string(a.rows()) + ", " + std::to_string(a.cols()) +
-                    "), expected (" + std::to_string(rows) + ", " + std::to_string(cols) + ") (" +
-                    what + ")",
-                arg);
-  expect_finite(a, arg);
-}
-
-void expect_finite(const Eigen::MatrixXd& a, const char* arg) {
-  if (!a.allFinite()) throw Error("must be finite (it holds a NaN or an infinity)", arg);
-}
-
-void expect_time(double t, const char* arg) {
-  if (!(std::abs(t) <= limits::kMaxNumber))
-    throw Error(
-        "must be a finite time of at most 1e12 s in magnitude (got " + std::to_string(t) + ")",
-        arg);
-}
-
 void bind_errors(py::module_& m) {
   // underact.Error (a ValueError) with the file, line and field of the message.
   static py::exception<Error> type(m, "Error", PyExc_ValueError);

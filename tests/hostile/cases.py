@@ -67,14 +67,19 @@ def absent(name):
     return check
 
 
-def rows_kept(path, at_least):
+def file_check(path, problem):
+    """A check that `path` was written and that problem(full path) finds nothing wrong in it."""
     def check(work, out):
         p = os.path.join(work, path)
-        if not os.path.exists(p):
-            return f"{path} was not kept"
+        return problem(p) if os.path.exists(p) else f"{path} was not kept"
+    return check
+
+
+def rows_kept(path, at_least):
+    def problem(p):
         n = sum(1 for _ in open(p)) - 1
         return None if n >= at_least else f"{path} holds {n} rows, expected >= {at_least}"
-    return check
+    return file_check(path, problem)
 
 
 def symlink(target, name):

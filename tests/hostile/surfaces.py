@@ -6,7 +6,7 @@ are python/tests/test_hostile.py.
 import json
 import os
 
-from cases import (ACRO, FIG3, SPATIAL, SPATIAL6, TINY, case, absent, edit, example)
+from cases import (ACRO, FIG3, SPATIAL, SPATIAL6, TINY, absent, case, edit, example, file_check)
 
 RECT_EXP = example("rectangle_experiment.yaml")
 INPUTS = "t,F_L,F1,F2,F3\n0,0,53.955,27.42,27.42\n0.01,0,53.955,27.42,27.42\n"
@@ -24,10 +24,7 @@ def fifo(name):
 
 def summary_says(file, expected):
     """The summary `file` holds each key (a.b.c) with the value given (None: JSON null)."""
-    def check(work, out):
-        p = os.path.join(work, file)
-        if not os.path.exists(p):
-            return f"{file} was not written"
+    def problem(p):
         with open(p) as f:
             s = json.load(f)
         for key, want in expected.items():
@@ -39,7 +36,7 @@ def summary_says(file, expected):
             if node != want:
                 return f"{file}: {key} is {node!r}, expected {want!r}"
         return None
-    return check
+    return file_check(file, problem)
 
 
 # ---------------------------------------------------------------- crash: degenerate models
