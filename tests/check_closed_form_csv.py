@@ -11,7 +11,11 @@ main cable's tension (26). Each residual must stay below 1e-4 (m or N): a force 
 ~50 N off by 2 % misses by 1 N."""
 import csv
 import math
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from residuals import Residuals  # noqa: E402
 
 rows = list(csv.DictReader(open(sys.argv[1])))
 m_su, m_cc, g = map(float, sys.argv[2:5])
@@ -29,11 +33,8 @@ def dd(v, i):
     return (v[i + 1] - 2 * v[i] + v[i - 1]) / (h * h)
 
 
-worst = {}
-
-
-def check(name, value):
-    worst[name] = max(worst.get(name, 0.0), abs(value))
+residuals = Residuals()
+check = residuals.check
 
 
 for i in range(1, len(rows) - 1):
@@ -52,9 +53,4 @@ for i in range(1, len(rows) - 1):
                                          + F2[i] * (X[i] - xcc[i]) / l2[i]))
     check("connector z", m_cc * azcc - (F1[i] * (0.0 - zcc[i]) / l1[i]
                                          + F2[i] * (Z[i] - zcc[i]) / l2[i] - m_cc * g))
-ok = True
-for name, w in worst.items():
-    good = w < 1e-4
-    ok &= good
-    print(("PASS " if good else "FAIL ") + f"{name}: max residual {w:.3g}")
-sys.exit(0 if ok and worst else 1)
+sys.exit(residuals.verdict(1e-4))

@@ -12,7 +12,11 @@ to the Newton tolerance (scaled residual 1e-10, row scales ~M/h: ~1e-7 N); 1e-6 
 Wrong dynamics of 2 % miss by tens of mN."""
 import csv
 import math
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from residuals import Residuals  # noqa: E402
 
 rows = list(csv.DictReader(open(sys.argv[1])))
 m_t, J, r, m_L, g = map(float, sys.argv[2:7])
@@ -22,11 +26,8 @@ h = t[1] - t[0]
 xt, th, xL, zL = col("qd:x_t"), col("qd:theta"), col("qd:x_L"), col("qd:z_L")
 vt, vth, vxL, vzL = col("vd:x_t"), col("vd:theta"), col("vd:x_L"), col("vd:z_L")
 Ft, tau, lam = col("u:F_t"), col("u:tau"), col("lambda:rope")
-worst = {}
-
-
-def check(name, value):
-    worst[name] = max(worst.get(name, 0.0), abs(value))
+residuals = Residuals()
+check = residuals.check
 
 
 for k in range(1, len(rows)):
@@ -39,9 +40,4 @@ for k in range(1, len(rows)):
     check("drum", tau[k] - (J * ath - r * lam[k]))
     check("load x", m_L * ax + lam[k] * (xL[k] - xt[k]) / l)
     check("load z", m_L * (az + g) + lam[k] * zL[k] / l)
-ok = True
-for name, w in worst.items():
-    good = w < 1e-6
-    ok &= good
-    print(("PASS " if good else "FAIL ") + f"{name}: max residual {w:.3g}")
-sys.exit(0 if ok and worst else 1)
+sys.exit(residuals.verdict(1e-6))
