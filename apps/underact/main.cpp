@@ -48,12 +48,13 @@ const CLI::Validator kNotEmpty(
     },
     "TEXT");
 
-// The message of a command-line error with every long word cut short (a 100 000-character value
-// is not echoed whole). A word cut already (quotes and "..." around kMaxEcho characters) is kept.
+// The message of an error with every word longer than 1024 characters cut short: a 100 000-
+// character value or file name is not echoed whole, while a file's path (however deep the
+// directory) and the values the checks quoted already (cut to kMaxEcho) are kept.
 std::string shortened(const std::string& what) {
   std::string out, word;
   auto flush = [&] {
-    out += word.size() > underact::limits::kMaxEcho + 8 ? underact::excerpt(word) : word;
+    out += word.size() > 1024 ? underact::excerpt(word) : word;
     word.clear();
   };
   for (char c : what) {

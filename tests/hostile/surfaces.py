@@ -178,3 +178,7 @@ case("file_name_of_100000_characters", K, ["check", LONG + ".yaml"],
 case("budget_option_not_located_in_the_file", K,
      ["--max-rows", "2", "sweep", "s.yaml", "--runs", "5", "-o", "out"], {"s.yaml": ACRO},
      field="--runs", check=lambda w, out: "s.yaml:" in out and "an option located in the file" or None)
+DEEP_DIR = "d" * 200
+case("deep_path_named_whole", K, ["check", DEEP_DIR + "/m.yaml"],
+     {DEEP_DIR + "/m.yaml": edit(SPATIAL, "    mass: m_SU\n", "    mass: 0\n")},
+     where=(DEEP_DIR + "/m.yaml", "    mass: 0", "elements[13].mass"))
