@@ -5,6 +5,7 @@
 // state (to reach the Newton iterations and the integrators) or any bit pattern (NaN, infinities,
 // 1e300, subnormals). underact::Error is the expected answer; a crash, a leak, undefined
 // behaviour, a hang or another exception is a finding.
+#include <climits>
 #include <cstring>
 #include <optional>
 
@@ -127,9 +128,14 @@ void call(Reader& in, const ScenarioPtr& s) {
     }
     default: {  // the plant's settings as Python passes them
       const char* names[] = {"rk4", "dopri45", "euler", ""};
-      const auto settings = underact::python::plant_settings(
-          names[in.byte() % 4], static_cast<int8_t>(in.byte()) * (1 + in.byte()), in.number(10.0),
-          in.number(10.0), in.number(1e-9), in.number(1e-12));
+      // substeps: small ones (the cost of an advance grows with them: 10 000 RK4 substeps of the
+      // spatial robot take seconds under the sanitizers, by design) and those beside the limits
+      const int edges[] = {0, -1, 10001, INT_MIN, INT_MAX, 1};
+      const uint8_t sb = in.byte();
+      const int substeps = sb < 200 ? 1 + sb % 20 : edges[sb % 6];
+      const auto settings =
+          underact::python::plant_settings(names[in.byte() % 4], substeps, in.number(10.0),
+                                           in.number(10.0), in.number(1e-9), in.number(1e-12));
       Plant p = underact::python::make_plant({s->plant_model}, settings);
       (void)underact::python::plant_advance(p, in.vector(held_inputs(model)), 0.01);
     }
