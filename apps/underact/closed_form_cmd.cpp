@@ -63,7 +63,7 @@ int cmd_closed_form(const std::string& file, const std::string& out_dir) {
   cli::add_record(summary, study.summary);
   cli::write_json((fs::path(out_dir) / "summary.json").string(), summary);
   cli::run_plot_script("plot_closed_form.py", {out_dir});
-  if (!study.ok) {
+  if (!study.ok()) {
     std::cerr << "underact: run stopped: " << study.reason << "\n";
     return int(cli::kRunFailed);
   }

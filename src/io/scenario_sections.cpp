@@ -87,9 +87,10 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
                 "iterations", "settle_time", "threads", "robust", "lqr"},
                base);
   d.spectral_radius = r.number(node, "spectral_radius", base, d.spectral_radius);
-  // `kind` says what the names are ("an input", "a servo output")
+  // `a_kind` says what one name is ("an input"), `kinds` what they are ("inputs")
   auto weights = [&](const YAML::Node& parent, const std::string& at, const char* key,
-                     const std::vector<std::string>& names, const char* kind, double fallback) {
+                     const std::vector<std::string>& names, const char* a_kind, const char* kinds,
+                     double fallback) {
     Eigen::VectorXd w =
         Eigen::VectorXd::Constant(static_cast<Eigen::Index>(names.size()), fallback);
     const YAML::Node m = parent[key];
@@ -101,24 +102,26 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
       const auto at = std::find(names.begin(), names.end(), name);
       if (at == names.end())
         r.fail(it->first, path + "." + excerpt(name),
-               std::string(kind[0] == 'i' ? "not an " : "not a ") + kind + " of the model (its " +
-                   kind + "s: " + excerpt(join_names(names)) + ")");
+               std::string("not ") + a_kind + " of the model (its " + kinds + ": " +
+                   excerpt(join_names(names)) + ")");
       w[at - names.begin()] = r.number(it->second, path + "." + name);
     }
     return w;
   };
-  d.output_weights =
-      weights(node, base, "output_weights", model.output_names(), "servo output", 1e6);
-  d.input_weights = weights(node, base, "input_weights", model.input_names(), "input", 1.0);
+  d.output_weights = weights(node, base, "output_weights", model.output_names(), "a servo output",
+                             "servo outputs", 1e6);
+  d.input_weights =
+      weights(node, base, "input_weights", model.input_names(), "an input", "inputs", 1.0);
   if (const YAML::Node lq = node["lqr"]; lq.IsDefined()) {
     // the LQR's own weights (per sampling step, unlike the runs' mean cost), else the above
     const std::string at = base + ".lqr";
     r.check_keys(lq, {"output_weights", "input_weights", "rate_time", "regularisation"}, at);
     if (lq["output_weights"].IsDefined())
-      d.lqr_output_weights =
-          weights(lq, at, "output_weights", model.output_names(), "servo output", 1e6);
+      d.lqr_output_weights = weights(lq, at, "output_weights", model.output_names(),
+                                     "a servo output", "servo outputs", 1e6);
     if (lq["input_weights"].IsDefined())
-      d.lqr_input_weights = weights(lq, at, "input_weights", model.input_names(), "input", 1.0);
+      d.lqr_input_weights =
+          weights(lq, at, "input_weights", model.input_names(), "an input", "inputs", 1.0);
     d.rate_time = r.number(lq, "rate_time", at, d.rate_time);
     d.regularisation = r.number(lq, "regularisation", at, d.regularisation);
   }

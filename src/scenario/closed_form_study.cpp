@@ -41,10 +41,9 @@ ClosedFormStudy run_closed_form_study(const io::ClosedFormScenario& s, StudyTabl
     };
     std::optional<BudgetedRows> cf_rows = sized(table);
     const ClosedFormTable r = closed_form_table(s.paths[i], grid, cf_rows ? &*cf_rows : nullptr);
-    if (!r.ok) {
+    if (!r.ok()) {
       out.summary.number(key, std::numeric_limits<double>::quiet_NaN());  // null: no figures
       tables.closed(table, Record{});
-      out.ok = false;
       out.status = r.status;
       out.reason = r.reason;
       break;
@@ -63,15 +62,14 @@ ClosedFormStudy run_closed_form_study(const io::ClosedFormScenario& s, StudyTabl
       const Record figures = driven_run_record(d);
       v.nested("open_loop_feedforward_" + ff) = figures;
       tables.closed(run, figures);
-      if (!d.ok && out.ok) {
-        out.ok = false;
+      if (!d.ok() && out.ok()) {
         out.status = d.status;
         out.reason = d.reason;
       }
     }
   }
   out.summary.text("status", name_of(out.status));
-  if (!out.ok) out.summary.text("reason", out.reason);
+  if (!out.ok()) out.summary.text("reason", out.reason);
   return out;
 }
 

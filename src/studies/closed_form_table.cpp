@@ -128,7 +128,6 @@ ClosedFormTable closed_form_table(const PathTrajectories& path, const ClosedForm
     if (!(std::isfinite(p.x.c[0]) && std::isfinite(p.y.c[0]) && std::isfinite(p.z.c[0]) &&
           std::isfinite(p.h_cc.c[0]))) {
       // a path that is not a number (a closed form's climber used as a path, beyond its end)
-      v.ok = false;
       v.status = Status::NonFinite;
       v.reason = "the path is not defined at t = " + fmt(t) + " s (its value is not a number)";
       break;
@@ -147,7 +146,6 @@ ClosedFormTable closed_form_table(const PathTrajectories& path, const ClosedForm
       v.reason = "the closed forms are not numbers at t = " + fmt(t) + " s";
     }
     if (st != Status::Ok) {
-      v.ok = false;
       v.status = st;
       break;
     }
@@ -195,7 +193,7 @@ ClosedFormTable closed_form_table(const PathTrajectories& path, const ClosedForm
   v.single_F_c_min = fc_min;
   v.double_F_c1_min = fc1_min;
   v.double_F_c2_min = fc2_min;
-  if (v.ok) corner_jumps(path, s, v);
+  if (v.ok()) corner_jumps(path, s, v);
   return v;
 }
 
@@ -219,7 +217,6 @@ DrivenPendulumRun driven_pendulum_run(const PathTrajectories& path, PendulumMode
     if (k > 0) {
       const Status st2 = sim.advance_to(Eigen::VectorXd(0), s.t_start + k * s.dt);
       if (st2 != Status::Ok) {
-        out.ok = false;
         out.status = st2;
         out.reason =
             std::string("open-loop plant stopped at t = ") + fmt(sim.t()) + " s: " + name_of(st2);
@@ -267,7 +264,7 @@ Record driven_run_record(const DrivenPendulumRun& r) {
   v.number("deviation_end_m", r.deviation_end);
   v.number("cable_tension_min_N", r.cable_tension_min);
   v.text("status", name_of(r.status));
-  if (!r.ok) v.text("reason", r.reason);
+  if (!r.ok()) v.text("reason", r.reason);
   return v;
 }
 

@@ -27,9 +27,9 @@ class StudyTables {
 /// What a study found: its summary (the scenario, the masses, each shape's figures, and status:
 /// "ok" or the first reason a closed form or a plant stopped) and whether it reached its end.
 struct ClosedFormStudy {
-  Record summary;  ///< with status (ok or the first failure's status name) and reason
-  bool ok = true;
-  Status status = Status::Ok;
+  Record summary;              ///< with status (ok or the first failure's status name) and reason
+  Status status = Status::Ok;  ///< the first failure's, else ok
+  bool ok() const { return status == Status::Ok; }
   std::string reason;
 };
 

@@ -21,9 +21,9 @@ struct ClosedFormGrid {
 
 /// What a table found (lengths m, forces N, velocities m/s, accelerations m/s^2).
 struct ClosedFormTable {
-  bool ok = true;
   Status status = Status::Ok;  ///< why it stopped (no_solution, infeasible_geometry, ...)
-  std::string reason;          ///< the first instant where a model has no solution, and why
+  bool ok() const { return status == Status::Ok; }
+  std::string reason;  ///< the first instant where a model has no solution, and why
   double single_vs_double_x_cu_abs_max = 0.0, single_vs_double_y_cu_abs_max = 0.0;
   double single_F_c_min = 0.0, double_F_c1_min = 0.0, double_F_c2_min = 0.0;
   std::size_t corners = 0;              ///< joins of the path's pieces
@@ -46,8 +46,8 @@ Record closed_form_record(const ClosedFormTable& table);
 /// follow one closed form's trajectories (pendulum_feedforward, driven_double_pendulum) from
 /// t_start, sampled on the grid; how far the swinging unit strays from the path.
 struct DrivenPendulumRun {
-  bool ok = true;
-  Status status = Status::Ok;      ///< the plant's status where it stopped
+  Status status = Status::Ok;  ///< the plant's status where it stopped
+  bool ok() const { return status == Status::Ok; }
   std::string reason;              ///< why the plant stopped (empty: it reached t_end)
   double deviation_max = 0.0;      ///< max |SU - path|, m
   double deviation_end = 0.0;      ///< at the last instant, m
