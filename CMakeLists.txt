@@ -76,6 +76,7 @@ add_library(underact
   src/control/consistent_start.cpp
   src/control/controller.cpp
   src/control/discretisation.cpp
+  src/control/error_estimate.cpp
   src/control/full_inverse_dynamics.cpp
   src/control/inverse_dynamics.cpp
   src/control/newton.cpp

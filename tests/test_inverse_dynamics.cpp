@@ -278,16 +278,20 @@ TEST(InverseDynamics, ConsistentInitialisationAvoidsTheStartUpSpike) {
 }
 
 TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
-  // Started at t0 while the outputs accelerate, the quasi-static start must use p''(t0): its
-  // inputs then agree with those of a run started at 0 and carried to t0, both being O(h)
-  // approximations of the exact inputs, so the difference halves with h. A start that ignored
-  // p'' would be off by the inertia forces (m p'', newtons here) at any h.
+  // Started at t0 while the outputs accelerate, the start must use p''(t0) and must leave the
+  // scheme's own memory: its inputs then agree with those of a run started at 0 and carried to
+  // t0. A start that ignored p'' would be off by the inertia forces (m p'', newtons here) at
+  // any h; the quasi-static start alone, consistent with the motion but not with the scheme,
+  // was off by O(h) (0.11 N with backward Euler, 0.029 N with BDF2 at 10 ms on the planar
+  // ACROBOTER). The settled start (settling steps before t0) must be off by less than 1e-2 N:
+  // a tenth of the scheme's own error at 10 ms (0.09 N on F_L), so that what remains is the
+  // round-off of the carried run (3e-3 N for the partitioned BDF2 at 5 ms, whatever the number
+  // of settling steps), not the start.
   struct Case {
     const char* file;
     const char* formulation;
     double t0;
   };
-  // With BDF2 both are O(h^2): the difference falls by 4 (<= 0.35 accepted).
   for (const Case& k :
        {Case{"acroboter_planar.yaml", "partitioned", 5.8},
         Case{"acroboter_planar.yaml", "full", 5.8}, Case{"overhead_crane.yaml", "partitioned", 1.5},
@@ -321,8 +325,9 @@ TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
                 << s.controller.discretisation.name() << ": start at t0 = " << k.t0
                 << " s vs a run carried there: max |du| " << diff[0] << " N (h 0.01), " << diff[1]
                 << " N (h 0.005)\n";
-      EXPECT_LT(diff[1], (kind == DiscretisationKind::Bdf2 ? 0.35 : 0.65) * diff[0])
-          << k.file << " " << k.formulation << " " << s.controller.discretisation.name();
+      for (int i = 0; i < 2; ++i)
+        EXPECT_LT(diff[i], 1e-2) << k.file << " " << k.formulation << " "
+                                 << s.controller.discretisation.name() << " h " << hs[i];
     }
 }
 

@@ -85,7 +85,7 @@ std::vector<std::pair<std::string, std::vector<std::string>>> documented_kinds()
 }  // namespace
 
 TEST(Vocabulary, EveryNameTableRoundTrips) {
-  expect_round_trip<Status>(11);
+  expect_round_trip<Status>(12);
   expect_round_trip<Formulation>(2);
   expect_round_trip<DiscretisationKind>(3);
   expect_round_trip<ServoConstraints>(2);

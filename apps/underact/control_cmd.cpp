@@ -43,7 +43,11 @@ void finish(const std::string& dir, const io::CsvRowSink& rows, const scenario::
 // The exit code; a stopped run's reason on stderr.
 int stopped(const RunSummary& r) {
   if (r.status == Status::Ok) return int(cli::kOk);
-  std::cerr << "underact: run stopped: " << r.reason << "\n";
+  // a feedforward that reached its end but whose rows its error estimate does not vouch for
+  if (r.status == Status::Inaccurate)
+    std::cerr << "underact: the feedforward reached its end, but " << r.reason << "\n";
+  else
+    std::cerr << "underact: run stopped: " << r.reason << "\n";
   return int(cli::kRunFailed);
 }
 

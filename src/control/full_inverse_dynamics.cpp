@@ -239,7 +239,7 @@ void FullInverseDynamics::jacobian(const VecIn& z, MatOut J) {
   }
 }
 
-void FullInverseDynamics::initialise(double t0) {
+void FullInverseDynamics::start_at(double t0) {
   // Quasi-static start (consistent_start.hpp): w = (q, u, lambda) from the equations of motion
   // with the accelerations given, phi = 0 and h(q) = p(t); n + m + l equations and unknowns.
   detail::StartProblem problem;

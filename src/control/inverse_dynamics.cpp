@@ -103,6 +103,47 @@ Status InverseDynamicsSolver::step(const VecIn& q_measured, const VecIn& v_measu
   return s.report.status;
 }
 
+void InverseDynamicsSolver::initialise(double t0) {
+  // The quasi-static start is consistent with the motion but not with the scheme: the discrete
+  // solution lags it by O(h), so the first steps correct a memory error of O(h) through
+  // differences of differences, a transient of O(h^(1-k)) over a few steps (|F_L| 0.21 N at
+  // 10 ms, 206 N at 1 ms, on the planar ACROBOTER). Started K steps early, the transient dies
+  // before t0, where the scheme's own memory is left.
+  const int K = settling_steps();
+  const bool gains = !gains_.K_P.isZero(0.0) || !gains_.K_D.isZero(0.0);
+  bool settled = true;
+  try {
+    start_at(t0 - K * h_);
+    settled = state_.report.status == Status::Ok;
+  } catch (const Error&) {
+    settled = false;
+  }
+  Eigen::VectorXd qm(n_), vm(n_);
+  for (int k = 0; k < K && settled; ++k) {
+    // The measurement is the step's own result, so that the gains play no part: with gains,
+    // the step is taken once from the desired state carried forward, then again from there.
+    qm = state_.q_desired + h_ * state_.v_desired;
+    vm = state_.v_desired;
+    if (gains) {
+      const ControllerState before = state_;
+      settled = step(qm, vm) == Status::Ok;
+      qm = state_.q_desired;
+      vm = state_.v_desired;
+      restore(before);
+    }
+    settled = settled && step(qm, vm) == Status::Ok;
+  }
+  if (!settled) {
+    start_at(t0);  // the quasi-static start, transient and all (throws if it fails)
+    return;
+  }
+  // The grid restarts at t0: t = t0 + k h from here, as after a start there.
+  state_.t = state_.t_start = t0;
+  state_.steps = 0;
+  state_.report = InverseDynamicsReport{};
+  refresh_step();
+}
+
 void InverseDynamicsSolver::begin_run() {
   state_.report = InverseDynamicsReport{};
   state_.newton.forget();  // a new run starts from a fresh Newton matrix

@@ -164,7 +164,7 @@ void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
     for (int k = 0; k < nu_; ++k) J(2 * nu_ + nc_ + r, k) = Phi_q_(r, iu_[k]);
 }
 
-void PartitionedInverseDynamics::initialise(double t0) {
+void PartitionedInverseDynamics::start_at(double t0) {
   // Quasi-static start (consistent_start.hpp): M a + Phi_q^T lambda - Q_g - H u = 0 and phi = 0
   // determine w = (q_u, u, lambda), n + m equations in n_u + l + m = n + m unknowns, for given
   // accelerations a; q_c from the task.

@@ -91,6 +91,22 @@ struct NewtonStatistics {
   long floor_steps = 0;
 };
 
+// Why a feedforward that reached its end is not vouched for, in words.
+std::string describe_inaccuracy(const ErrorEstimateReport& e, const Model& model) {
+  std::string r = std::to_string(e.rows_over) + " of " + std::to_string(e.rows) +
+                  " rows are not vouched for by the error estimate (the same run at half the "
+                  "step), the first at t = " +
+                  number_text(e.first_over_t) + " s";
+  if (e.worst_input >= 0)
+    r += "; the largest estimate is " + number_text(e.worst_ratio) + " times the size of '" +
+         model.input_names()[size_t(e.worst_input)] + "' at t = " + number_text(e.worst_t) +
+         " s (tolerance " + number_text(e.tolerance) + ")";
+  if (e.half_step_status != Status::Ok)
+    r += "; the half-step run failed at t = " + number_text(e.half_step_failed_t) +
+         " s: " + e.half_step_reason;
+  return r;
+}
+
 }  // namespace
 
 Record run_figures(const RunSummary& r, const Model& model) {
@@ -129,6 +145,22 @@ Record run_figures(const RunSummary& r, const Model& model) {
   f.number("step_time_worst_us", r.step_time_worst_us);
   if (r.kind == RunKind::Inverse) {
     f.number("newton_condition_estimate_max", r.condition_max);
+    if (const ErrorEstimateReport& e = r.error_estimate; e.rows > 0) {
+      Record& x = f.nested("error_estimate");
+      x.number("tolerance", e.tolerance);
+      x.per_name("input_max", e.estimate_max, model.input_names());
+      x.integer("rows", e.rows);
+      x.integer("rows_over", e.rows_over);
+      x.number("first_over_t", e.first_over_t);
+      x.number("worst_ratio", e.worst_ratio);
+      x.number("worst_t", e.worst_t);
+      if (e.worst_input >= 0) x.text("worst_input", model.input_names()[size_t(e.worst_input)]);
+      x.text("half_step_status", name_of(e.half_step_status));
+      if (e.half_step_status != Status::Ok) {
+        x.number("half_step_failed_t", e.half_step_failed_t);
+        x.text("half_step_reason", e.half_step_reason);
+      }
+    }
     for (const auto& e : r.reference_figures.entries()) {
       if (e.kind == Record::Kind::Integer)
         f.integer(e.name, e.count);
@@ -151,8 +183,10 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
   const Model& model = ctrl.model();
   const Task& task = ctrl.task();
   RunReference* R = o.reference;
+  HalfStepEstimate* E = o.error_estimate;
   const long steps = std::lround((t_end - t0) / ctrl.dt());
   ctrl.initialise(t0);
+  if (E) E->initialise(t0);
   if (o.rows) {
     std::vector<std::string> c{"t"};
     append(c, "qd:", model.coordinate_names());
@@ -161,6 +195,7 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
     append(c, "lambda:", model.constraint_names());
     append(c, "p:", model.output_names());
     reference_columns(R, c);
+    if (E) append(c, "uerr:", model.input_names());
     c.insert(c.end(), {"newton_iterations", "condition", "step_time_us"});
     o.rows->begin(c);
   }
@@ -170,12 +205,14 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
   InputStatistics inputs(model, o.input_limits);
   NewtonStatistics newton;
   Eigen::VectorXd p(model.output_count());
-  std::vector<double> row;
+  std::vector<double> row, held;
+  std::vector<Status> held_status;
   double cond_max = 0.0;
   auto emit = [&](double us) {
     const double t = ctrl.t();
     inputs.observe(t, ctrl.u());
     s.t_end = t;
+    if (E) E->observe(t, ctrl.u());
     if (!o.rows) {
       reference_values(R, t, ctrl.q_desired(), true, nullptr);
       return;
@@ -188,8 +225,15 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
     append(row, ctrl.lambda());
     append(row, p);
     reference_values(R, t, ctrl.q_desired(), true, &row);
+    if (E) append(row, E->estimate());
     row.insert(row.end(), {double(ctrl.report().iterations), ctrl.report().condition, us});
-    o.rows->row(row, ctrl.report().status);
+    if (!E) {
+      o.rows->row(row, ctrl.report().status);
+      return;
+    }
+    // held until the estimate can judge them (it needs the inputs' sizes over the run)
+    held.insert(held.end(), row.begin(), row.end());
+    held_status.push_back(ctrl.report().status);
   };
   emit(0.0);
   Status code = ctrl.report().status;
@@ -213,6 +257,22 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
   // the sparse LU gives no estimate
   s.condition_max = ctrl.newton_settings().linear_solver == LinearSolver::Sparse ? kNaN : cond_max;
   if (R) R->add_figures(s.reference_figures);
+  if (E) {
+    const std::vector<bool> vouched = E->finish();
+    if (o.rows) {
+      const size_t width = held_status.empty() ? 0 : held.size() / held_status.size();
+      for (size_t k = 0; k < held_status.size(); ++k) {
+        row.assign(held.begin() + long(k * width), held.begin() + long((k + 1) * width));
+        const Status st = held_status[k];
+        o.rows->row(row, st == Status::Ok && !vouched[k] ? Status::Inaccurate : st);
+      }
+    }
+    s.error_estimate = E->report();
+    if (s.status == Status::Ok && s.error_estimate.rows_over > 0) {
+      s.status = Status::Inaccurate;
+      s.reason = describe_inaccuracy(s.error_estimate, model);
+    }
+  }
   return s;
 }
 

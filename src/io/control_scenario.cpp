@@ -311,7 +311,17 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
   read_controller(r, root, model, s);
   read_plant(r, root, model, s);
   if (const YAML::Node run = root["run"]; run.IsDefined()) {
-    r.check_keys(run, {"t_start", "t_end", "divergence_limit", "input_limits"}, "run");
+    r.check_keys(run,
+                 {"t_start", "t_end", "divergence_limit", "input_limits", "error_estimate",
+                  "error_tolerance"},
+                 "run");
+    if (const YAML::Node e = run["error_estimate"]; e.IsDefined())
+      s.error_estimate.enabled = r.boolean(e, "run.error_estimate");
+    if (const YAML::Node e = run["error_tolerance"]; e.IsDefined()) {
+      s.error_estimate.tolerance = r.number(e, "run.error_tolerance");
+      if (!(s.error_estimate.tolerance > 0.0))
+        r.fail(e, "run.error_tolerance", "the tolerance must be positive (a fraction, 0.1 = 10 %)");
+    }
     s.t_start = r.number(run, "t_start", "run", 0.0);
     if (const YAML::Node lim = run["input_limits"]; lim.IsDefined()) {
       r.require_map(lim, "run.input_limits");

@@ -161,16 +161,26 @@ double closed_loop_row(const ControlScenario& s) {
 }  // namespace
 
 ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows, const Budget& budget) {
-  budget.check(run_rows(s), 1.0, "the feedforward", "run.t_end");
+  // a row costs one step, and two more of the half-step run that estimates its error
+  const bool estimated = s.error_estimate.enabled;
+  budget.check(run_rows(s), estimated ? 3.0 : 1.0, "the feedforward", "run.t_end");
   std::optional<BudgetedRows> sized;  // its width checked when known
-  if (rows) rows = &sized.emplace(*rows, budget, run_rows(s), "the feedforward's table", "run.t_end");
+  if (rows)
+    rows = &sized.emplace(*rows, budget, run_rows(s), "the feedforward's table", "run.t_end");
   // feedforward only: measured = desired, so the PD terms of (33) vanish
   auto ctrl = make_controller(s, s.task, zero_gains(*s.model), s.dt);
   std::optional<ClimberClosedForms> ref;
   if (s.reference.enabled) ref.emplace(s.reference, s.task, *s.model);
+  std::unique_ptr<InverseDynamicsSolver> half;
+  std::optional<HalfStepEstimate> estimate;
+  if (estimated) {
+    half = make_controller(s, s.task, zero_gains(*s.model), 0.5 * s.dt);
+    estimate.emplace(*half, s.error_estimate.tolerance);
+  }
   ScenarioRun r;
-  r.summary = underact::run_inverse(*ctrl, s.t_start, s.loop.t_end,
-                                    {ref ? &*ref : nullptr, s.input_limits, rows});
+  r.summary = underact::run_inverse(
+      *ctrl, s.t_start, s.loop.t_end,
+      {ref ? &*ref : nullptr, s.input_limits, rows, estimate ? &*estimate : nullptr});
   if (ref) r.reference_undefined_rows = ref->undefined_rows();
   return r;
 }
@@ -178,7 +188,8 @@ ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows, const Budget& b
 ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows, const Budget& budget) {
   budget.check(run_rows(s), closed_loop_row(s), "the closed loop", "run.t_end");
   std::optional<BudgetedRows> sized;
-  if (rows) rows = &sized.emplace(*rows, budget, run_rows(s), "the closed loop's table", "run.t_end");
+  if (rows)
+    rows = &sized.emplace(*rows, budget, run_rows(s), "the closed loop's table", "run.t_end");
   auto ctrl = make_controller(s, s.task, s.gains, s.dt);
   Simulator plant(*s.plant_model, s.plant);
   std::optional<ClimberClosedForms> ref;

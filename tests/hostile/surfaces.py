@@ -119,6 +119,14 @@ case("closed_form_path_not_a_number", K, ["closed-form", "s.yaml", "-o", "out"],
                      "z: 0.0, h_cc: 0.0, m_su: 5, m_cc: 0.5}")},
      rc=1, words="not defined at t = 0 s",
      check=summary_says("out/summary.json", {"status": "non_finite", "path": None}))
+case("inverse_small_steps_not_vouched_for", K,
+     ["inverse", "s.yaml", "--discretisation", "bdf2", "--dt", "1e-4", "--t-end", "0.5", "-o", "out"],
+     {"s.yaml": ACRO}, rc=1, words="not vouched for by the error estimate",
+     check=summary_says("out/summary.json", {"status": "inaccurate"}))
+case("inverse_error_tolerance_zero", K, ["inverse", "s.yaml", "-o", "out"],
+     {"s.yaml": edit(ACRO, "  t_end: 12", "  t_end: 12\n  error_tolerance: 0")},
+     where=("s.yaml", "error_tolerance: 0", "run.error_tolerance"), words="must be positive",
+     check=absent("out"))
 case("sweep_statistics_of_an_empty_window", K, ["sweep", "s.yaml", "--runs", "2", "-o", "out"],
      {"s.yaml": edit(ACRO, "  runs: 500\n", "  runs: 500\n  settle_time: 1000\n")}, rc=0,
      check=summary_says("out/summary.json", {"gains.scenario.output_error_peak.x.median": None}))

@@ -28,7 +28,6 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   FullInverseDynamics(const Model&& model, const Task& task, const Gains& gains, double dt,
                       const NewtonSettings& settings = {}, const Discretisation& disc = {},
                       ServoConstraints servo = ServoConstraints::Position) = delete;
-  void initialise(double t0) override;
   void residual(const VecIn& z, VecOut F) override;
   void jacobian(const VecIn& z, MatOut J) override;
   void input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const override;
@@ -40,6 +39,7 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   const std::vector<int>& prescribed_coordinates() const { return ic_; }
 
  private:
+  void start_at(double t0) override;
   void refresh_history() override;
   void refresh_step() override;
   void warm_start_positions() override;

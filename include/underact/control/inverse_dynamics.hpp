@@ -60,11 +60,15 @@ ServoConstraints default_servo_constraints(const Discretisation& d);
 /// overwrite: residual() and jacobian() write there, never into the state).
 class InverseDynamicsSolver : public NewtonSystem {
  public:
-  /// Consistent initial values at t0 (quasi-static: uncontrolled accelerations of minimum norm,
-  /// the memory's velocities as the discretisation would have made them from the quasi-static
-  /// positions); throws underact::Error if it does not converge. Sets desired q, q', u, lambda
-  /// at t0.
-  virtual void initialise(double t0) = 0;
+  /// Consistent initial values at t0: the quasi-static start (start_at) at t0 - K h, K =
+  /// settling_steps(), then K steps of the controller's own scheme with its desired state as the
+  /// measurement, so that the scheme's start-up transient (a few steps that ring like eps / h^k)
+  /// dies before t0 and the memory at t0 is the scheme's own (docs/control.md,
+  /// "Initialisation"). Falls back on the quasi-static start at t0 when a settling step fails.
+  /// Throws underact::Error if the start does not converge. Sets desired q, q', u, lambda at t0.
+  void initialise(double t0);
+  /// The steps initialise() runs before t0: 8 per step of the discretisation's memory.
+  int settling_steps() const { return 8 * disc_.steps; }
   /// One step to t + dt with the measured q, q' (n each): the task at the new time, the warm
   /// start, Newton, and the solution checked and taken into the state. No allocation.
   Status step(const VecIn& q_measured, const VecIn& v_measured);
@@ -158,6 +162,11 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// first `positions` values of each solution (start_memory). Returns the solution at t0.
   Eigen::VectorXd start_from(const detail::StartProblem& problem, double t0,
                              const Eigen::VectorXd& guess, int positions);
+  /// The quasi-static start at t0 (consistent_start.hpp: uncontrolled accelerations from a
+  /// stencil of quasi-static solutions, the memory's velocities as the discretisation would
+  /// have made them from the stencil's positions); throws underact::Error if it does not
+  /// converge.
+  virtual void start_at(double t0) = 0;
   /// The formulation's history terms from the memory (after it changed).
   virtual void refresh_history() = 0;
   /// The warm start's positions from its velocities by the difference equation (40).

@@ -20,7 +20,6 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   PartitionedInverseDynamics(const Model&& model, const Task& task, const Gains& gains, double dt,
                              const NewtonSettings& settings = {},
                              const Discretisation& disc = {}) = delete;
-  void initialise(double t0) override;
   void residual(const VecIn& z, VecOut F) override;
   void jacobian(const VecIn& z, MatOut J) override;
   void input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const override;
@@ -28,6 +27,7 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   int memory_offset() const override { return 0; }
 
  private:
+  void start_at(double t0) override;
   void refresh_history() override;
   void refresh_step() override;
   void warm_start_positions() override;

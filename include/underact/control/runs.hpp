@@ -15,6 +15,7 @@
 
 #include "underact/control/actuator_limits.hpp"
 #include "underact/control/closed_loop.hpp"
+#include "underact/control/error_estimate.hpp"
 #include "underact/control/inverse_dynamics.hpp"
 #include "underact/core/record.hpp"
 #include "underact/core/table.hpp"
@@ -46,6 +47,9 @@ struct RunOptions {
   RunReference* reference = nullptr;     ///< adds its columns and figures; not owned
   std::vector<InputLimit> input_limits;  ///< checked at every instant (the run goes on)
   RowSink* rows = nullptr;               ///< not owned; may be null
+  /// the feedforward's error estimate (run_inverse only): adds uerr:* columns, flags the rows
+  /// it cannot vouch for and makes a run with such rows Inaccurate; not owned; may be null
+  HalfStepEstimate* error_estimate = nullptr;
 };
 
 /// Which run a summary is of.
@@ -76,6 +80,8 @@ struct RunSummary {
   /// the feedforward with a reference: the reference's figures (RunReference::add_figures)
   Record reference_figures;
   std::vector<InputLimitReport> input_limits;
+  /// the feedforward with an error estimate: what it found (rows == 0 without one)
+  ErrorEstimateReport error_estimate;
 };
 
 /// The figures a run of its kind measures, named as the CLI's summary.json and the Python
@@ -90,7 +96,9 @@ Record open_loop_record(const RunSummary& summary, const Model& model,
 /// The feedforward from t0 to t_end (steps: round((t_end - t0) / dt)): the controller
 /// initialised at t0 (throws underact::Error if that fails) and stepped with the measurement
 /// equal to its desired state, so that its gains play no part. Columns: t, qd:*, vd:*, u:*,
-/// lambda:*, p:*, [cf:*], newton_iterations, condition, step_time_us.
+/// lambda:*, p:*, [cf:*], [uerr:*], newton_iterations, condition, step_time_us. With an error
+/// estimate (options.error_estimate), a converged row it cannot vouch for has status
+/// Inaccurate, and so has the run that reaches its end with such rows (its reason says where).
 RunSummary run_inverse(InverseDynamicsSolver& controller, double t0, double t_end,
                        const RunOptions& options = {});
 

@@ -27,6 +27,10 @@ enum class Status {
   LimitExceeded,
   /// a step was given an argument of the wrong size (a measurement of n entries, an input of l)
   InvalidArgument,
+  /// a feedforward row whose inputs its error estimate cannot vouch for (error_estimate.hpp):
+  /// the step is converged, but a run at half the step disagrees with it by more than the
+  /// tolerance, or has failed
+  Inaccurate,
 };
 
 /// The statuses' names ("ok", "max_iterations", ...): summaries, CSV rows, Python.
@@ -43,7 +47,8 @@ struct NameTable<Status> {
       {Status::OutputMismatch, "output_mismatch"},
       {Status::InfeasibleGeometry, "infeasible_geometry"},
       {Status::LimitExceeded, "limit_exceeded"},
-      {Status::InvalidArgument, "invalid_argument"}};
+      {Status::InvalidArgument, "invalid_argument"},
+      {Status::Inaccurate, "inaccurate"}};
 };
 
 }  // namespace underact

@@ -12,6 +12,7 @@
 #include "underact/control/actuator_limits.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/control/controller.hpp"
+#include "underact/control/error_estimate.hpp"
 #include "underact/control/task.hpp"
 #include "underact/core/error.hpp"
 #include "underact/design/gain_design.hpp"
@@ -52,6 +53,8 @@ struct ControlScenario {
   ClosedLoopSettings loop;
   /// `run.input_limits`: |u| bounds checked and reported at every step (the run goes on).
   std::vector<InputLimit> input_limits;
+  /// `run.error_estimate`, `run.error_tolerance`: the feedforward's half-step error estimate.
+  ErrorEstimateSettings error_estimate;
   /// Closed-form reference of the climber coordinate (paper Fig. 5a), `reference:`.
   ClimberReference reference;
   /// Constant outputs of the resting reference for `stability` (default p(t_start)).

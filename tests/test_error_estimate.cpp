@@ -1,0 +1,184 @@
+// The feedforward's error estimate (control/error_estimate.hpp) and the settled start at small
+// steps (InverseDynamicsSolver::initialise).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "helpers.hpp"
+#include "underact/control/error_estimate.hpp"
+#include "underact/control/runs.hpp"
+#include "underact/scenario/control_scenario.hpp"
+
+using namespace underact;
+
+namespace {
+
+scenario::ControlScenario example_scenario(const char* name, double dt, DiscretisationKind kind) {
+  scenario::RunOptions o;
+  o.dt = dt;
+  o.discretisation = kind;
+  return scenario::with_options(scenario::load_control_scenario(test::example(name)), o);
+}
+
+struct Rows final : RowSink {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  std::vector<Status> status;
+  void begin(const std::vector<std::string>& c) override { columns = c; }
+  void row(const std::vector<double>& v, Status s) override {
+    rows.push_back(v);
+    status.push_back(s);
+  }
+  size_t col(const std::string& name) const {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    EXPECT_NE(it, columns.end()) << "no column " << name;
+    return static_cast<size_t>(it - columns.begin());
+  }
+};
+
+// The feedforward's F_L (the planar climber's force) at every row.
+std::vector<double> feedforward_FL(const scenario::ControlScenario& s) {
+  Rows rows;
+  scenario::ControlScenario t = s;
+  t.error_estimate.enabled = false;
+  EXPECT_EQ(scenario::run_inverse(t, &rows).summary.status, Status::Ok);
+  std::vector<double> f;
+  for (const auto& r : rows.rows) f.push_back(r[rows.col("u:F_L")]);
+  return f;
+}
+
+}  // namespace
+
+TEST(ErrorEstimate, RichardsonFactorsOfTheOrders) {
+  // e(h) = C h^p, u(h) - u(h/2) = C h^p (1 - 2^-p): e(h) = (u(h) - u(h/2)) 2^p / (2^p - 1)
+  EXPECT_DOUBLE_EQ(HalfStepEstimate::factor(1), 2.0);
+  EXPECT_DOUBLE_EQ(HalfStepEstimate::factor(2), 4.0 / 3.0);
+  EXPECT_DOUBLE_EQ(HalfStepEstimate::factor(3), 8.0 / 7.0);
+}
+
+TEST(ErrorEstimate, TracksTheErrorAgainstAFinerRun) {
+  // Backward Euler at 10 ms on the planar ACROBOTER: the estimate (from 5 ms) against the
+  // error measured with an independent pair, 10 ms and 2.5 ms (Richardson with a ratio of 4:
+  // e(h) = (u(h) - u(h/4)) 4 / 3). In the asymptotic range the two agree to O(h) relative: on
+  // the rows where the error matters (above a tenth of its peak), their median ratio within
+  // 10 % of one and nine rows in ten within 25 %; the rest lie where the error changes sign,
+  // both estimates small and their ratio not (0.6 to 1.5 there).
+  const auto s = example_scenario("acroboter_planar.yaml", 0.01, DiscretisationKind::BackwardEuler);
+  Rows rows;
+  const RunSummary r = scenario::run_inverse(s, &rows).summary;
+  ASSERT_EQ(r.status, Status::Ok) << r.reason;
+  const std::vector<double> fine = feedforward_FL(
+      example_scenario("acroboter_planar.yaml", 0.0025, DiscretisationKind::BackwardEuler));
+  ASSERT_EQ(fine.size(), 4 * (rows.rows.size() - 1) + 1);
+  double peak = 0.0;
+  std::vector<double> measured(rows.rows.size());
+  for (size_t k = 0; k < rows.rows.size(); ++k) {
+    measured[k] = 4.0 / 3.0 * std::abs(rows.rows[k][rows.col("u:F_L")] - fine[4 * k]);
+    peak = std::max(peak, measured[k]);
+  }
+  ASSERT_GT(peak, 0.01);  // first order at 10 ms: a visible error (0.09 N)
+  std::vector<double> ratio;
+  for (size_t k = 0; k < rows.rows.size(); ++k)
+    if (measured[k] >= 0.1 * peak)
+      ratio.push_back(rows.rows[k][rows.col("uerr:F_L")] / measured[k]);
+  ASSERT_GT(ratio.size(), 50u);
+  std::sort(ratio.begin(), ratio.end());
+  EXPECT_NEAR(ratio[ratio.size() / 2], 1.0, 0.1);
+  const auto within =
+      std::count_if(ratio.begin(), ratio.end(), [](double r) { return std::abs(r - 1.0) <= 0.25; });
+  EXPECT_GE(double(within), 0.9 * double(ratio.size()));
+  EXPECT_NEAR(r.error_estimate.estimate_max[0], peak, 0.25 * peak);
+  for (Status st : rows.status) EXPECT_EQ(st, Status::Ok);
+}
+
+TEST(ErrorEstimate, NoRowClaimsOkWhenTheInputsAreWrong) {
+  // BDF2 at 1 ms on the planar ACROBOTER: the partitioned formulation's climber force grows
+  // to tens of newtons where the exact peak is 3.0 N (10 ms: 3.02 N). Every row whose F_L is
+  // off by more than a newton from the 10 ms run there must be flagged, and the run is
+  // Inaccurate.
+  const auto s = example_scenario("acroboter_planar.yaml", 0.001, DiscretisationKind::Bdf2);
+  Rows rows;
+  const RunSummary r = scenario::run_inverse(s, &rows).summary;
+  EXPECT_EQ(r.status, Status::Inaccurate);
+  EXPECT_NE(r.reason.find("not vouched for"), std::string::npos) << r.reason;
+  EXPECT_GT(r.error_estimate.rows_over, 0);
+  const std::vector<double> coarse =
+      feedforward_FL(example_scenario("acroboter_planar.yaml", 0.01, DiscretisationKind::Bdf2));
+  int wrong = 0;
+  for (size_t k = 0; k < rows.rows.size(); k += 10) {
+    const double f = rows.rows[k][rows.col("u:F_L")];
+    if (std::abs(f - coarse[k / 10]) <= 1.0) continue;
+    ++wrong;
+    EXPECT_EQ(rows.status[k], Status::Inaccurate) << "t = " << rows.rows[k][0] << " F_L " << f;
+  }
+  EXPECT_GT(wrong, 10);  // the case is one where rows are wrong
+}
+
+TEST(ErrorEstimate, AFailedHalfStepRunVouchesForNothingAfterIt) {
+  // The spatial Section 6 feedforward runs at 5 ms with backward Euler, but not at 2.5 ms:
+  // from where the half-step run fails, no row is vouched for, and the reason says why.
+  const auto s =
+      example_scenario("acroboter_spatial_section6.yaml", 0.005, DiscretisationKind::BackwardEuler);
+  Rows rows;
+  const RunSummary r = scenario::run_inverse(s, &rows).summary;
+  const ErrorEstimateReport& e = r.error_estimate;
+  ASSERT_NE(e.half_step_status, Status::Ok);
+  EXPECT_EQ(r.status, Status::Inaccurate);
+  EXPECT_NE(r.reason.find("half-step run failed"), std::string::npos) << r.reason;
+  for (size_t k = 0; k < rows.rows.size(); ++k)
+    if (rows.rows[k][0] >= e.half_step_failed_t) {
+      EXPECT_EQ(rows.status[k], Status::Inaccurate) << "t = " << rows.rows[k][0];
+      EXPECT_TRUE(std::isnan(rows.rows[k][rows.col("uerr:F3")]));
+    }
+}
+
+TEST(ErrorEstimate, OffLeavesTheRunAsItWas) {
+  // run.error_estimate: false: no uerr columns and the same rows, bit for bit.
+  auto s = example_scenario("acroboter_planar.yaml", 0.01, DiscretisationKind::Bdf2);
+  Rows with, without;
+  scenario::run_inverse(s, &with);
+  s.error_estimate.enabled = false;
+  const RunSummary r = scenario::run_inverse(s, &without).summary;
+  EXPECT_EQ(r.error_estimate.rows, 0);
+  ASSERT_EQ(with.rows.size(), without.rows.size());
+  for (const auto& c : without.columns) EXPECT_NE(c.rfind("uerr:", 0), 0u) << c;
+  const size_t fl = without.col("u:F_L"), fl_with = with.col("u:F_L");
+  for (size_t k = 0; k < with.rows.size(); ++k)
+    EXPECT_EQ(with.rows[k][fl_with], without.rows[k][fl]);
+}
+
+TEST(ErrorEstimate, TheToleranceMustBePositive) {
+  auto s = example_scenario("acroboter_planar.yaml", 0.01, DiscretisationKind::Bdf2);
+  auto half = scenario::make_controller(s, s.task, zero_gains(*s.model), 0.005);
+  for (double bad : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
+    try {
+      HalfStepEstimate e(*half, bad);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const Error& err) {
+      EXPECT_EQ(err.field(), "run.error_tolerance");
+    }
+  }
+}
+
+TEST(InverseDynamics, TheStartHoldsAtSmallSteps) {
+  // The quasi-static start alone rang through the first steps like O(h^(1-k)): max |F_L| over
+  // the first 0.2 s was 0.21 N at 10 ms, 1.7 N at 5 ms, 13 N at 2.5 ms and 206 N at 1 ms
+  // (backward Euler), where the motion itself asks 0.004 N. Settled, the start gives the
+  // motion's value within 0.01 N, a twentieth of the old ringing at 10 ms. Below that what is
+  // left is the partitioned formulation's round-off, which grows through the whole run, not
+  // only at its start, and which the error estimate flags: 2e-3 N with backward Euler at
+  // 2.5 ms, 0.1 N with BDF2 at 2.5 ms (so BDF2 is held to 10 and 5 ms here).
+  for (DiscretisationKind kind : {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2})
+    for (double dt : {0.01, 0.005, 0.0025}) {
+      if (kind == DiscretisationKind::Bdf2 && dt < 0.005) continue;
+      auto s = example_scenario("acroboter_planar.yaml", dt, kind);
+      s.loop.t_end = 0.2;
+      const std::vector<double> f = feedforward_FL(s);
+      double worst = 0.0;
+      for (double x : f) worst = std::max(worst, std::abs(x - 0.004));
+      std::cout << "[ figures  ] " << name_of(kind) << " dt " << dt
+                << " s: max |F_L - 0.004 N| over the first 0.2 s " << worst << " N\n";
+      EXPECT_LT(worst, 1e-2) << name_of(kind) << " dt " << dt;
+    }
+}
