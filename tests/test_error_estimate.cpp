@@ -8,17 +8,22 @@
 #include "helpers.hpp"
 #include "underact/control/error_estimate.hpp"
 #include "underact/control/runs.hpp"
+#include "underact/io/control_scenario.hpp"
 #include "underact/scenario/control_scenario.hpp"
 
 using namespace underact;
 
 namespace {
 
+// A shipped scenario at another period and discretisation. The feedforward does not use the
+// gains, so `gains: lqr` is not designed again for the new period.
 scenario::ControlScenario example_scenario(const char* name, double dt, DiscretisationKind kind) {
   scenario::RunOptions o;
   o.dt = dt;
   o.discretisation = kind;
-  return scenario::with_options(scenario::load_control_scenario(test::example(name)), o);
+  scenario::ControlScenario s = io::read_control_scenario(test::example(name));  // not designed
+  s.gains_source = io::GainsSource::Given;
+  return scenario::with_options(s, o);
 }
 
 struct Rows final : RowSink {
@@ -116,10 +121,12 @@ TEST(ErrorEstimate, NoRowClaimsOkWhenTheInputsAreWrong) {
 }
 
 TEST(ErrorEstimate, AFailedHalfStepRunVouchesForNothingAfterIt) {
-  // The spatial Section 6 feedforward runs at 5 ms with backward Euler, but not at 2.5 ms:
-  // from where the half-step run fails, no row is vouched for, and the reason says why.
-  const auto s =
-      example_scenario("acroboter_spatial_section6.yaml", 0.005, DiscretisationKind::BackwardEuler);
+  // The spatial Section 6 feedforward runs at 2 ms with backward Euler, but not at 1 ms (its
+  // Newton stalls at 0.015 s): from where the half-step run fails, no row is vouched for, and
+  // the reason says why.
+  auto s =
+      example_scenario("acroboter_spatial_section6.yaml", 0.002, DiscretisationKind::BackwardEuler);
+  s.loop.t_end = 1.0;
   Rows rows;
   const RunSummary r = scenario::run_inverse(s, &rows).summary;
   const ErrorEstimateReport& e = r.error_estimate;
@@ -181,4 +188,23 @@ TEST(InverseDynamics, TheStartHoldsAtSmallSteps) {
                 << " s: max |F_L - 0.004 N| over the first 0.2 s " << worst << " N\n";
       EXPECT_LT(worst, 1e-2) << name_of(kind) << " dt " << dt;
     }
+}
+
+TEST(InverseDynamics, NewtonAtRoundOffStopsInsteadOfFailing) {
+  // The spatial Section 6 feedforward at 5 ms: steps whose row-scaled residual has reached
+  // round-off (1e-16 .. 7e-14) while the updates of the ill-conditioned unknowns no longer
+  // shrink used to iterate to max_iterations and fail the run (backward Euler at 4.78 s, BDF2
+  // at 0.005 s at 2.5 ms). They are accepted and counted, and the run, which reaches its end,
+  // is vouched for by its error estimate throughout.
+  for (DiscretisationKind kind : {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2}) {
+    const auto s = example_scenario("acroboter_spatial_section6.yaml", 0.005, kind);
+    const RunSummary r = scenario::run_inverse(s).summary;
+    EXPECT_EQ(r.status, Status::Ok) << name_of(kind) << ": " << r.reason;
+    EXPECT_NEAR(r.t_end, 12.0, 1e-9);
+    EXPECT_GT(r.round_off_floor_steps, 0) << name_of(kind);
+    std::cout << "[ figures  ] spatial Section 6 at 5 ms, " << name_of(kind) << ": "
+              << r.round_off_floor_steps << " of " << r.steps
+              << " steps accepted at round-off; worst estimate ratio "
+              << r.error_estimate.worst_ratio << "\n";
+  }
 }

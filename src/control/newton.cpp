@@ -1,4 +1,5 @@
 #include <cmath>
+#include <limits>
 
 #include "sparse_newton.hpp"
 #include "underact/core/error.hpp"
@@ -73,6 +74,10 @@ void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, NewtonSystem& sys
 // solves once, then one product per correction); above, the N^3 inversion would cost more than
 // the substitutions it saves.
 constexpr Eigen::Index kExplicitInverseMax = 64;
+// A row-scaled residual this small is at round-off: each scaled row sums terms of up to the
+// unknowns' size, and the failures this admits stalled at 1e-16 to 7e-14 (300 eps). 1024 eps
+// (2.3e-13) is still 400 times below the default tolerance.
+constexpr double kResidualAtRoundOff = 1024.0 * std::numeric_limits<double>::epsilon();
 
 // x = A^-1 b from PA = LU by plain substitution loops: at these sizes Eigen's blocked
 // triangular solves spend more on dispatch than on arithmetic. x and b must not alias.
@@ -229,6 +234,8 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
   double last_step = INFINITY;                    // relative size of the last update
   double step_before = INFINITY;                  // ... and of the one before
   bool fresh_last = false, fresh_before = false;  // ... made with a matrix evaluated there
+  double smallest_at_floor = INFINITY;            // the smallest full update made at round-off
+  int stalls = 0;                                 // full updates at round-off that did not halve it
   for (int it = 0;; ++it) {
     sys.residual(z, F);
     rep.iterations = it;
@@ -253,6 +260,21 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
         last_step <= 100.0 * s.step_tolerance && last_step >= 0.5 * step_before) {
       rep.round_off_floor = true;
       break;
+    }
+    // At round-off itself: the scaled residual as small as it can be evaluated, and two full
+    // updates there that did not halve the smallest one made there, however large they are. They
+    // are noise of the ill-conditioned unknowns (cond * eps exceeds 100 step_tolerance when the
+    // matrix's condition passes 1e12, at small steps), which more updates cannot reduce: a step
+    // that iterated to max_iterations with residuals of 1e-16 failed for nothing. Accepted, and
+    // counted. (Updates that still shrink go on: they refine the sensitive unknowns.)
+    if (rep.residual <= kResidualAtRoundOff && fresh_last) {
+      // a full update that did not halve the smallest one seen at round-off is a stall
+      if (last_step >= 0.5 * smallest_at_floor) ++stalls;
+      smallest_at_floor = std::min(smallest_at_floor, last_step);
+      if (stalls >= 2) {
+        rep.round_off_floor = true;
+        break;
+      }
     }
     if (it >= s.max_iterations) {
       held.factored = false;  // start the next step from a fresh matrix
