@@ -99,7 +99,12 @@ int cmd_simulate(const std::string& file, const std::string& out_dir, const RunO
     io::CsvRowSink rows((fs::path(out_dir) / "timeseries.csv").string());
     const RunSummary r = scenario::run_simulate(s, &rows, cli::budget()).summary;
     finish(out_dir, rows, s, r);
-    cli::run_plot_script("plot_fig5.py", {rows.path()});
+    // the plane: the paper's Fig. 5 layout; space: the 3-D paths and the inputs and errors
+    // (scripts/spatial.sh adds the animation)
+    if (s.model->dim() == 3)
+      cli::run_plot_script("plot_spatial.py", {out_dir, "--no-animation"});
+    else
+      cli::run_plot_script("plot_fig5.py", {rows.path()});
     return stopped(r);
   });
 }

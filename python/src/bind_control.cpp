@@ -26,11 +26,25 @@ py::dict result(TableSink& rows, const Record& summary) {
   return d;
 }
 
-py::dict inverse(const ScenarioPtr& s, std::optional<double> dt, std::optional<double> t_end) {
+// What `inverse` and `simulate` may change of a scenario, as the CLI's --dt, --t-end,
+// --discretisation and --servo-constraints (errors name the argument).
+struct Overrides {
+  std::optional<double> dt, t_end;
+  std::optional<std::string> discretisation, servo_constraints;
+};
+Scenario with_overrides(const Scenario& s, const Overrides& v) {
   scenario::RunOptions o;
-  o.dt = dt;
-  o.t_end = t_end;
-  const Scenario sc = scenario::with_options(*s, o);
+  o.dt = v.dt;
+  o.t_end = v.t_end;
+  if (v.discretisation)
+    o.discretisation = parse_name<DiscretisationKind>(*v.discretisation, "discretisation");
+  if (v.servo_constraints)
+    o.servo_constraints = parse_name<ServoConstraints>(*v.servo_constraints, "servo_constraints");
+  return scenario::with_options(s, o);
+}
+
+py::dict inverse(const ScenarioPtr& s, const Overrides& v) {
+  const Scenario sc = with_overrides(*s, v);
   TableSink rows;
   RunSummary r;
   {
@@ -40,14 +54,15 @@ py::dict inverse(const ScenarioPtr& s, std::optional<double> dt, std::optional<d
   return result(rows, scenario::run_record(sc, r));
 }
 
-py::dict simulate(const ScenarioPtr& s) {
+py::dict simulate(const ScenarioPtr& s, const Overrides& v) {
+  const Scenario sc = with_overrides(*s, v);
   TableSink rows;
   RunSummary r;
   {
     py::gil_scoped_release free;
-    r = scenario::run_simulate(*s, &rows, budget()).summary;
+    r = scenario::run_simulate(sc, &rows, budget()).summary;
   }
-  return result(rows, scenario::run_record(*s, r));
+  return result(rows, scenario::run_record(sc, r));
 }
 
 py::dict simulate_open(const SharedModel& model, const std::vector<double>& t,
@@ -387,9 +402,17 @@ void bind_control(py::module_& m) {
       },
       py::arg("controller"), py::arg("plant"), py::arg("t0"), py::arg("offset"),
       "The controller initialised at t0, the plant at its desired state moved by offset");
-  m.def("_inverse", &inverse, py::arg("scenario"), py::arg("dt") = py::none(),
-        py::arg("t_end") = py::none());
-  m.def("_simulate", &simulate, py::arg("scenario"));
+  for (const char* name : {"_inverse", "_simulate"})
+    m.def(
+        name,
+        [name](const ScenarioPtr& s, std::optional<double> dt, std::optional<double> t_end,
+               std::optional<std::string> discretisation,
+               std::optional<std::string> servo_constraints) {
+          const Overrides v{dt, t_end, discretisation, servo_constraints};
+          return std::string(name) == "_inverse" ? inverse(s, v) : simulate(s, v);
+        },
+        py::arg("scenario"), py::arg("dt") = py::none(), py::arg("t_end") = py::none(),
+        py::arg("discretisation") = py::none(), py::arg("servo_constraints") = py::none());
   m.def(
       "_simulate_open",
       [](const SharedModel& model, const std::vector<double>& t, const Eigen::MatrixXd& u,

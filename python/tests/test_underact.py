@@ -104,6 +104,28 @@ def test_the_feedforward_estimates_its_error_as_the_cli_does(tmp_path):
     assert "inaccurate" in fine.status
 
 
+def test_the_runs_take_the_cli_overrides(tmp_path):
+    # simulate and inverse with --dt, --discretisation (and --servo-constraints, full
+    # formulation only) give the CLI's figures; a wrong name is refused with the argument named.
+    py = underact.simulate(SECTION6, dt=0.005, t_end=2.0, discretisation="bdf2")
+    env = dict(os.environ, UNDERACT_NO_PLOTS="1")
+    out = tmp_path / "o"
+    p = subprocess.run([CLI, "simulate", SECTION6, "--dt", "0.005", "--t-end", "2",
+                        "--discretisation", "bdf2", "-o", str(out)], env=env,
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    cli = json.load(open(out / "summary.json"))
+    assert py.summary["dt"] == cli["dt"] == 0.005 and py.summary["discretisation"] == "bdf2"
+    assert py.summary["steps"] == cli["steps"] == 400
+    same_figures(py.summary, cli, ["output_error_abs_max", "input_abs_max", "cable_tension_min"])
+    ff = underact.inverse(SECTION6, discretisation="bdf3", t_end=1.0)
+    assert ff.summary["discretisation"] == "bdf3"
+    with pytest.raises(ValueError, match="discretisation"):
+        underact.simulate(SECTION6, discretisation="bdf4")
+    with pytest.raises(ValueError, match="servo_constraints"):
+        underact.inverse(SECTION6, servo_constraints="minimal_extension")
+
+
 def test_stability_gives_the_cli_spectral_radius(tmp_path):
     py = underact.stability(underact.load_scenario(SECTION6))
     out = run_cli(tmp_path, "stability", SECTION6)

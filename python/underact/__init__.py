@@ -97,16 +97,21 @@ def _scenario(s):
     return load_scenario(s) if isinstance(s, str) else s
 
 
-def inverse(scenario, dt=None, t_end=None):
+def inverse(scenario, dt=None, t_end=None, discretisation=None, servo_constraints=None):
     """The feedforward (``underact inverse``): the controller stepped with the measurement equal
-    to its desired state. ``scenario``: a Scenario or a file name; ``dt``, ``t_end`` (s)
-    override the scenario's."""
-    return Run(_underact._inverse(_scenario(scenario), dt, t_end))
+    to its desired state. ``scenario``: a Scenario or a file name; ``dt``, ``t_end`` (s),
+    ``discretisation`` ('backward_euler', 'bdf2', 'bdf3') and ``servo_constraints`` ('position',
+    'minimal_extension'; the full formulation) override the scenario's, as the CLI's options
+    do (a new ``dt`` designs ``gains: lqr`` again for it)."""
+    return Run(_underact._inverse(_scenario(scenario), dt, t_end, discretisation,
+                                  servo_constraints))
 
 
-def simulate(scenario):
-    """The closed loop of controller and plant (``underact simulate``)."""
-    return Run(_underact._simulate(_scenario(scenario)))
+def simulate(scenario, dt=None, t_end=None, discretisation=None, servo_constraints=None):
+    """The closed loop of controller and plant (``underact simulate``), with the overrides of
+    ``inverse``."""
+    return Run(_underact._simulate(_scenario(scenario), dt, t_end, discretisation,
+                                   servo_constraints))
 
 
 def simulate_open(model, t, u, q0=None, v0=None, integrator="rk4", substeps=10, alpha=10.0,
