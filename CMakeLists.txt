@@ -81,6 +81,7 @@ add_library(underact
   src/control/inverse_dynamics.cpp
   src/control/newton.cpp
   src/control/partitioned_inverse_dynamics.cpp
+  src/control/path_stability.cpp
   src/control/runs.cpp
   src/control/sampled_loop.cpp
   src/control/stability.cpp

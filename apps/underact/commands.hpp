@@ -32,8 +32,14 @@ struct RunOverrides {
 int cmd_simulate(const std::string& scenario, const std::string& out_dir, const RunOverrides& over);
 /// `underact inverse SCENARIO -o DIR` (feedforward only).
 int cmd_inverse(const std::string& scenario, const std::string& out_dir, const RunOverrides& over);
-/// `underact stability SCENARIO [-o DIR]`.
-int cmd_stability(const std::string& scenario, const std::string& out_dir);
+/// What `stability` analyses: the rest (the default), or the loop along the task.
+struct StabilityOptions {
+  bool along_path = false;
+  int every = 1;  ///< sampling periods between the instants analysed along the path
+};
+/// `underact stability SCENARIO [-o DIR] [--along-path [--every N]]`.
+int cmd_stability(const std::string& scenario, const std::string& out_dir,
+                  const StabilityOptions& options, const RunOverrides& over);
 /// Command-line overrides of the scenario's design: section (each unset: the scenario's).
 struct DesignOverrides {
   std::optional<double> noise_weight, spectral_radius;

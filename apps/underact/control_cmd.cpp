@@ -1,4 +1,4 @@
-// underact inverse / simulate / stability: the computed-torque controller of Section 5.
+// underact inverse / simulate: the computed-torque controller of Section 5.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -7,6 +7,7 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "run_overrides.hpp"
 #include "underact/io/csv.hpp"
 #include "underact/io/locate.hpp"
 #include "underact/io/text_file.hpp"
@@ -62,10 +63,12 @@ int located(const std::string& scenario, Body&& body) {
   }
 }
 
+}  // namespace
+
 // The scenario with the command line's overrides applied; an option found wrong is named as
 // typed. The run's rows are checked against the budget here, blamed on the option when given.
-scenario::ControlScenario with_overrides(const scenario::ControlScenario& base,
-                                         const RunOverrides& over) {
+scenario::ControlScenario with_run_overrides(const scenario::ControlScenario& base,
+                                             const RunOverrides& over) {
   scenario::RunOptions o;
   o.dt = over.dt;
   o.t_end = over.t_end;
@@ -90,11 +93,10 @@ scenario::ControlScenario with_overrides(const scenario::ControlScenario& base,
   return s;
 }
 
-}  // namespace
-
 int cmd_simulate(const std::string& file, const std::string& out_dir, const RunOverrides& over) {
   return located(file, [&] {
-    const scenario::ControlScenario s = with_overrides(scenario::load_control_scenario(file), over);
+    const scenario::ControlScenario s =
+        with_run_overrides(scenario::load_control_scenario(file), over);
     io::make_output_directory(out_dir);
     io::CsvRowSink rows((fs::path(out_dir) / "timeseries.csv").string());
     const RunSummary r = scenario::run_simulate(s, &rows, cli::budget()).summary;
@@ -111,7 +113,8 @@ int cmd_simulate(const std::string& file, const std::string& out_dir, const RunO
 
 int cmd_inverse(const std::string& file, const std::string& out_dir, const RunOverrides& over) {
   return located(file, [&] {
-    const scenario::ControlScenario s = with_overrides(scenario::load_control_scenario(file), over);
+    const scenario::ControlScenario s =
+        with_run_overrides(scenario::load_control_scenario(file), over);
     io::make_output_directory(out_dir);
     io::CsvRowSink rows((fs::path(out_dir) / "timeseries.csv").string());
     const scenario::ScenarioRun run = scenario::run_inverse(s, &rows, cli::budget());
@@ -122,43 +125,5 @@ int cmd_inverse(const std::string& file, const std::string& out_dir, const RunOv
                 << " instants (a slack cable or an impossible geometry); its columns are empty "
                    "there\n";
     return stopped(run.summary);
-  });
-}
-
-int cmd_stability(const std::string& file, const std::string& out_dir) {
-  return located(file, [&] {
-    const scenario::ControlScenario s = scenario::load_control_scenario(file);
-    const Model& model = *s.model;
-    const StabilityResult r = scenario::stability(s);
-    std::cout << "sampled closed loop of '" << s.name << "' (dt = " << s.dt << " s, "
-              << s.controller.discretisation.name() << "), linearised about the rest at";
-    for (int k = 0; k < model.output_count(); ++k)
-      std::cout << " " << model.outputs()[k].name << " = " << s.stability_outputs[k];
-    std::cout
-        << "\n  state dimension " << r.state_dimension
-        << " (plant positions and velocities on the constraint manifold, controller memory)\n";
-    std::vector<int> order(r.eigenvalues.size());
-    for (int i = 0; i < static_cast<int>(order.size()); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
-      return std::abs(r.eigenvalues[a]) > std::abs(r.eigenvalues[b]);
-    });
-    std::cout << "  largest eigenvalues (modulus, growth rate ln|mu|/dt in 1/s):\n";
-    for (int i = 0; i < std::min<int>(8, static_cast<int>(order.size())); ++i) {
-      const auto mu = r.eigenvalues[order[i]];
-      std::printf("    %+.6f %+.6fi   |mu| = %.6f   %+.3f 1/s\n", mu.real(), mu.imag(),
-                  std::abs(mu), std::log(std::abs(mu)) / s.dt);
-    }
-    const bool stable = r.spectral_radius < 1.0;
-    std::printf("  spectral radius %.6f: %s\n", r.spectral_radius,
-                stable ? "asymptotically stable" : "UNSTABLE");
-    std::cout << "  dominant mode (growth " << r.growth_rate << " 1/s, frequency " << r.frequency
-              << " rad/s) moves most: " << describe_mode(r.dominant_mode) << "\n";
-    if (!out_dir.empty()) {
-      io::make_output_directory(out_dir);
-      json j;
-      cli::add_record(j, scenario::stability_record(s, r));
-      cli::write_json((fs::path(out_dir) / "stability.json").string(), j);
-    }
-    return int(cli::kOk);
   });
 }

@@ -161,7 +161,12 @@ int main(int argc, char** argv) {
   double o_dt = 0.0, o_t_end = 0.0;
   std::string o_disc, o_servo;
   std::vector<CLI::Option*> o_dts, o_t_ends, o_discs, o_servos;
-  for (CLI::App* c : {simc, inv}) {
+  std::string st_out;
+  auto* stab = app.add_subcommand(
+      "stability",
+      "Eigenvalues of the sampled closed loop linearised about a resting reference, the "
+      "spectral radius and the dominant mode; or, with --along-path, along the task");
+  for (CLI::App* c : {simc, inv, stab}) {
     o_dts.push_back(c->add_option("--dt", o_dt, "override the controller's sampling period, s")
                         ->check(finite_in(1e-9, 1e6)));
     o_t_ends.push_back(c->add_option("--t-end", o_t_end, "override the end time, s")
@@ -175,13 +180,17 @@ int main(int argc, char** argv) {
                                          underact::name_choices<underact::ServoConstraints>())
                            ->check(kNotEmpty));
   }
-  std::string st_out;
-  auto* stab = app.add_subcommand(
-      "stability",
-      "Eigenvalues of the sampled closed loop linearised about a resting reference, the "
-      "spectral radius and the dominant mode");
   stab->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
-  stab->add_option("-o,--output", st_out, "also write stability.json here");
+  stab->add_option("-o,--output", st_out,
+                   "also write stability.json here (along the path: stability_path.json, "
+                   "stability_path.csv and its plot)");
+  StabilityOptions st_opts;
+  stab->add_flag("--along-path", st_opts.along_path,
+                 "linearise the loop at instants along the task (its motion, the scenario's "
+                 "gains), not about a rest: the frozen spectral radius at each instant");
+  stab->add_option("--every", st_opts.every,
+                   "with --along-path: analyse every N-th sampling instant (default 1)")
+      ->check(CLI::Range(1, 1000000));
 
   std::string dg_out;
   auto* dgain = app.add_subcommand(
@@ -284,7 +293,7 @@ int main(int argc, char** argv) {
     if (cf->parsed()) return cmd_closed_form(cf_scenario, cf_out);
     if (simc->parsed()) return cmd_simulate(sc, sc_out, over);
     if (inv->parsed()) return cmd_inverse(sc, sc_out, over);
-    if (stab->parsed()) return cmd_stability(sc, st_out);
+    if (stab->parsed()) return cmd_stability(sc, st_out, st_opts, over);
     if (dgain->parsed()) return cmd_design_gains(sc, dg_out, dover);
     if (swc->parsed()) return cmd_sweep(sc, sw_out, sw_runs, sw_threads, sw_gains);
   } catch (const underact::io::OutputError& e) {

@@ -22,6 +22,16 @@ auto in(io::ScenarioPart part, F&& body) -> decltype(body()) {
   }
 }
 
+// The rows of the scenario's run (its grid checked) and what a closed-loop row costs.
+double run_rows(const ControlScenario& s) {
+  return static_cast<double>(
+             grid_steps(s.t_start, s.loop.t_end, s.dt, "run.t_end", "controller.dt")) +
+         1.0;
+}
+double closed_loop_row(const ControlScenario& s) {
+  return 1.0 + s.plant.work_per_period();
+}
+
 }  // namespace
 
 void resolve(ControlScenario& s) {
@@ -99,6 +109,46 @@ StabilityResult stability(const ControlScenario& s) {
   return analyse_stability(*ctrl, plant, s.dt, s.t_start);
 }
 
+PathStability stability_along_path(const ControlScenario& s, int every, const Budget& budget,
+                                   const std::string& every_field,
+                                   const std::function<void(double)>& progress) {
+  if (every < 1) throw Error("must be a whole number of sampling periods, at least 1", every_field);
+  // an instant: two controller steps, and the plant over one period 2 (2 (n - m) + l) times
+  const Model& m = *s.plant_model;
+  const double per_instant =
+      2.0 + 2.0 * (2.0 * (m.n() - m.m()) + m.l()) * (1.0 + s.plant.work_per_period());
+  budget.check(run_rows(s) / every, per_instant, "the stability along the path", every_field);
+  auto ctrl = make_controller(s, s.task, s.gains, s.dt);
+  Simulator plant(*s.plant_model, s.plant);
+  return analyse_stability_along_path(*ctrl, plant, s.t_start, s.loop.t_end, every,
+                                      s.loop.delay_samples, progress);
+}
+
+Record path_stability_record(const ControlScenario& s, const PathStability& r, int every) {
+  Record j;
+  j.text("scenario", s.name);
+  j.number("dt", s.dt);
+  j.text("discretisation", s.controller.discretisation.name());
+  j.integer("every", every);
+  j.text("status", name_of(r.status));
+  if (r.status != Status::Ok) j.text("reason", r.reason);
+  j.integer("state_dimension", r.state_dimension);
+  j.integer("instants", static_cast<long>(r.points.size()));
+  j.number("spectral_radius_max", r.radius_max);
+  j.number("spectral_radius_max_t", r.radius_max_t);
+  j.flag("stable_along_path", r.status == Status::Ok && r.radius_max < 1.0);
+  // the intervals where the frozen loop is unstable, [from, to] in s
+  std::vector<std::vector<double>> above;
+  for (size_t k = 0; k < r.points.size(); ++k) {
+    if (!(r.points[k].spectral_radius >= 1.0)) continue;
+    if (k == 0 || !(r.points[k - 1].spectral_radius >= 1.0))
+      above.push_back({r.points[k].t, r.points[k].t});
+    above.back()[1] = r.points[k].t;
+  }
+  j.rows("unstable_intervals", above);
+  return j;
+}
+
 Record stability_record(const ControlScenario& s, const StabilityResult& r) {
   Record j;
   j.text("scenario", s.name);
@@ -145,20 +195,6 @@ ControlScenario with_options(const ControlScenario& base, const RunOptions& o) {
   if (o.dt || o.discretisation || o.servo_constraints) resolve(s);  // lqr: for this loop
   return s;
 }
-
-namespace {
-
-// The rows of the scenario's run (its grid checked) and what a closed-loop row costs.
-double run_rows(const ControlScenario& s) {
-  return static_cast<double>(
-             grid_steps(s.t_start, s.loop.t_end, s.dt, "run.t_end", "controller.dt")) +
-         1.0;
-}
-double closed_loop_row(const ControlScenario& s) {
-  return 1.0 + s.plant.work_per_period();
-}
-
-}  // namespace
 
 ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows, const Budget& budget) {
   // a row costs one step, and two more of the half-step run that estimates its error

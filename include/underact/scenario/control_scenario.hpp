@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "underact/control/closed_loop_problem.hpp"
+#include "underact/control/path_stability.hpp"
 #include "underact/control/runs.hpp"
 #include "underact/control/sampled_loop.hpp"
 #include "underact/control/stability.hpp"
@@ -55,6 +56,15 @@ Gains lqr_gains(const ControlScenario& s);
 StabilityResult stability(const ControlScenario& s);
 /// The stability analysis's figures under their names (stability.json, Python's dict).
 Record stability_record(const ControlScenario& s, const StabilityResult& r);
+/// The sampled closed loop linearised along the scenario's task, at every `every`-th sampling
+/// instant from t_start to run.t_end, with the scenario's gains (`underact stability
+/// --along-path`); within the budget (BudgetExceeded naming `every_field`). `progress` as
+/// analyse_stability_along_path's.
+PathStability stability_along_path(const ControlScenario& s, int every, const Budget& budget = {},
+                                   const std::string& every_field = "every",
+                                   const std::function<void(double)>& progress = {});
+/// Its figures: the largest frozen radius and where, the intervals above 1 and the points.
+Record path_stability_record(const ControlScenario& s, const PathStability& r, int every);
 
 /// What `inverse` and `simulate` may change of a scenario (each unset: the scenario's). A new dt
 /// re-designs `gains: lqr` for it (the LQR's sampled plant is the one of that period).
