@@ -127,6 +127,12 @@ case("inverse_error_tolerance_zero", K, ["inverse", "s.yaml", "-o", "out"],
      {"s.yaml": edit(ACRO, "  t_end: 12", "  t_end: 12\n  error_tolerance: 0")},
      where=("s.yaml", "error_tolerance: 0", "run.error_tolerance"), words="must be positive",
      check=absent("out"))
+case("stability_along_path_every_zero", K,
+     ["stability", "s.yaml", "--along-path", "--every", "0", "-o", "out"], {"s.yaml": ACRO},
+     field="--every", words="not in range", check=absent("out"))
+case("stability_along_path_beyond_the_budget", K,
+     ["--max-work", "1000", "stability", "s.yaml", "--along-path", "-o", "out"], {"s.yaml": ACRO},
+     field="--every", words="work units", check=absent("out"))
 case("sweep_statistics_of_an_empty_window", K, ["sweep", "s.yaml", "--runs", "2", "-o", "out"],
      {"s.yaml": edit(ACRO, "  runs: 500\n", "  runs: 500\n  settle_time: 1000\n")}, rc=0,
      check=summary_says("out/summary.json", {"gains.scenario.output_error_peak.x.median": None}))
