@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "helpers.hpp"
+#include "rows.hpp"
 #include "underact/control/error_estimate.hpp"
 #include "underact/control/path_stability.hpp"
 #include "underact/control/runs.hpp"
@@ -27,21 +28,7 @@ scenario::ControlScenario example_scenario(const char* name, double dt, Discreti
   return scenario::with_options(s, o);
 }
 
-struct Rows final : RowSink {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  std::vector<Status> status;
-  void begin(const std::vector<std::string>& c) override { columns = c; }
-  void row(const std::vector<double>& v, Status s) override {
-    rows.push_back(v);
-    status.push_back(s);
-  }
-  size_t col(const std::string& name) const {
-    const auto it = std::find(columns.begin(), columns.end(), name);
-    EXPECT_NE(it, columns.end()) << "no column " << name;
-    return static_cast<size_t>(it - columns.begin());
-  }
-};
+using test::Rows;
 
 // The feedforward's F_L (the planar climber's force) at every row.
 std::vector<double> feedforward_FL(const scenario::ControlScenario& s) {

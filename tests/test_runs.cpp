@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "helpers.hpp"
+#include "rows.hpp"
 #include "underact/control/controller.hpp"
 #include "underact/control/runs.hpp"
 #include "underact/core/error.hpp"
@@ -21,25 +22,7 @@ scenario::ControlScenario example_scenario(const char* name) {
   return scenario::load_control_scenario(test::example(name));
 }
 
-// A sink that keeps everything, to recompute the statistics from the rows.
-struct Rows final : RowSink {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  std::vector<Status> status;
-  void begin(const std::vector<std::string>& c) override { columns = c; }
-  void row(const std::vector<double>& v, Status s) override {
-    EXPECT_EQ(v.size(), columns.size());
-    rows.push_back(v);
-    status.push_back(s);
-  }
-  int col(const std::string& name) const {
-    for (size_t i = 0; i < columns.size(); ++i)
-      if (columns[i] == name) return static_cast<int>(i);
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-  double at(size_t r, const std::string& name) const { return rows[r][size_t(col(name))]; }
-};
+using test::Rows;  // keeps everything, to recompute the statistics from the rows
 
 // Whether a controller (or simulator) can be made from a model of value category M.
 template <class M>
@@ -132,7 +115,7 @@ TEST(Runs, ClosedLoopStatisticsAreThoseOfItsRows) {
   ASSERT_EQ(rows.rows.size(), size_t(r.steps + 1));
   EXPECT_EQ(r.steps, 1200);
   EXPECT_EQ(rows.columns.front(), "t");
-  EXPECT_EQ(rows.col("cf:x1_double") + 3, int(rows.columns.size()));
+  EXPECT_EQ(int(rows.col("cf:x1_double")) + 3, int(rows.columns.size()));
   double phi = 0, tension = INFINITY;
   Eigen::VectorXd u = Eigen::VectorXd::Zero(m.l()), e = Eigen::VectorXd::Zero(m.output_count()),
                   e1 = e;

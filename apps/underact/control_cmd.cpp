@@ -69,13 +69,9 @@ int located(const std::string& scenario, Body&& body) {
 // typed. The run's rows are checked against the budget here, blamed on the option when given.
 scenario::ControlScenario with_run_overrides(const scenario::ControlScenario& base,
                                              const RunOverrides& over) {
-  scenario::RunOptions o;
-  o.dt = over.dt;
-  o.t_end = over.t_end;
-  if (over.discretisation)
-    o.discretisation = parse_name<DiscretisationKind>(*over.discretisation, "--discretisation");
-  if (over.servo)
-    o.servo_constraints = parse_name<ServoConstraints>(*over.servo, "--servo-constraints");
+  const scenario::RunOptions o =
+      scenario::run_options(over.dt, over.t_end, over.discretisation, over.servo,
+                            "--discretisation", "--servo-constraints");
   scenario::ControlScenario s;
   try {
     s = scenario::with_options(base, o);

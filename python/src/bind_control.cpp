@@ -33,14 +33,8 @@ struct Overrides {
   std::optional<std::string> discretisation, servo_constraints;
 };
 Scenario with_overrides(const Scenario& s, const Overrides& v) {
-  scenario::RunOptions o;
-  o.dt = v.dt;
-  o.t_end = v.t_end;
-  if (v.discretisation)
-    o.discretisation = parse_name<DiscretisationKind>(*v.discretisation, "discretisation");
-  if (v.servo_constraints)
-    o.servo_constraints = parse_name<ServoConstraints>(*v.servo_constraints, "servo_constraints");
-  return scenario::with_options(s, o);
+  return scenario::with_options(
+      s, scenario::run_options(v.dt, v.t_end, v.discretisation, v.servo_constraints));
 }
 
 py::dict inverse(const ScenarioPtr& s, const Overrides& v) {

@@ -66,31 +66,7 @@ PathStability analyse_stability_along_path(InverseDynamicsSolver& ctrl, Simulato
     }
     // the plant over [t_k, t_k + dt] from the desired state moved in the tangent coordinates of
     // t_k (frozen: the next instant's coordinates differ by O(dt)), under u_k + du
-    bool plant_ok = true;
-    auto plant_map = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& du) {
-      plant.reset(L.q_ref + L.N * x.head(d), v_ref + L.N * x.tail(d), t, true);
-      if (plant.advance(L.u_ref + du, dt) != Status::Ok) plant_ok = false;
-      Eigen::VectorXd o(2 * d);
-      o << L.N.transpose() * (plant.q() - L.q_ref), L.N.transpose() * (plant.v() - v_ref);
-      return o;
-    };
-    L.Px.resize(2 * d, 2 * d);
-    L.Pu.resize(2 * d, L.l);
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * d), du = Eigen::VectorXd::Zero(L.l);
-    for (int j = 0; j < 2 * d; ++j) {
-      x[j] = eps;
-      const Eigen::VectorXd fp = plant_map(x, du);
-      x[j] = -eps;
-      L.Px.col(j) = (fp - plant_map(x, du)) / (2 * eps);
-      x[j] = 0.0;
-    }
-    for (int i = 0; i < L.l; ++i) {
-      du[i] = eps;
-      const Eigen::VectorXd fp = plant_map(x, du);
-      du[i] = -eps;
-      L.Pu.col(i) = (fp - plant_map(x, du)) / (2 * eps);
-      du[i] = 0.0;
-    }
+    const bool plant_ok = linearise_plant(plant, L, v_ref, t, eps) == Status::Ok;
     if (!plant_ok) {
       out.status = Status::SlackCable;
       out.reason = "the plant's integration failed about the motion at t = " + number_text(t) +

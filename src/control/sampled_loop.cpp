@@ -67,6 +67,41 @@ Eigen::MatrixXd SampledLoop::input_of_noise() const {
   return E;
 }
 
+Status linearise_plant(Simulator& plant, SampledLoop& L, const VecIn& v_ref, double t, double eps) {
+  const int d = L.d;
+  Status failed = Status::Ok;
+  // the plant over one period from (eta, zeta) under u_ref + du, positions projected onto the
+  // manifold first (exact to first order)
+  auto plant_map = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& du) {
+    plant.reset(L.q_ref + L.N * x.head(d), v_ref + L.N * x.tail(d), t, true);
+    if (const Status ps = plant.advance(L.u_ref + du, L.dt);
+        ps != Status::Ok && failed == Status::Ok)
+      failed = ps;
+    Eigen::VectorXd out(2 * d);
+    out << L.N.transpose() * (plant.q() - L.q_ref), L.N.transpose() * (plant.v() - v_ref);
+    return out;
+  };
+  L.Px.resize(2 * d, 2 * d);
+  L.Pu.resize(2 * d, L.l);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * d), du = Eigen::VectorXd::Zero(L.l);
+  for (int j = 0; j < 2 * d; ++j) {
+    x[j] = eps;
+    const Eigen::VectorXd fp = plant_map(x, du);
+    x[j] = -eps;
+    L.Px.col(j) = (fp - plant_map(x, du)) / (2 * eps);
+    x[j] = 0.0;
+  }
+  // inputs are of order 10 N: a step of eps N resolves them as well as eps m does positions
+  for (int k = 0; k < L.l; ++k) {
+    du[k] = eps;
+    const Eigen::VectorXd fp = plant_map(x, du);
+    du[k] = -eps;
+    L.Pu.col(k) = (fp - plant_map(x, du)) / (2 * eps);
+    du[k] = 0.0;
+  }
+  return failed;
+}
+
 SampledLoop linearise_sampled_loop(InverseDynamicsSolver& ctrl, Simulator& plant, double dt,
                                    double t0, double eps, LinearisationMethod how) {
   const Model& model = plant.model();
@@ -91,37 +126,11 @@ SampledLoop linearise_sampled_loop(InverseDynamicsSolver& ctrl, Simulator& plant
     L.N = svd.matrixV().rightCols(L.n - m);
   }
   L.d = L.n - m;
-  const int d = L.d;
-  // the plant over one period from (eta, zeta) under u_ref + du, positions projected onto the
-  // manifold first (exact to first order)
-  auto plant_map = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& du) {
-    plant.reset(L.q_ref + L.N * x.head(d), L.N * x.tail(d), t0, true);
-    if (const Status ps = plant.advance(L.u_ref + du, dt); ps != Status::Ok)
-      throw Error(std::string("the plant's integration failed (") + name_of(ps) +
-                      ") while linearising the closed loop: check the plant's settings",
-                  "plant");
-    Eigen::VectorXd out(2 * d);
-    out << L.N.transpose() * (plant.q() - L.q_ref), L.N.transpose() * plant.v();
-    return out;
-  };
-  L.Px.resize(2 * d, 2 * d);
-  L.Pu.resize(2 * d, L.l);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * d), du = Eigen::VectorXd::Zero(L.l);
-  for (int j = 0; j < 2 * d; ++j) {
-    x[j] = eps;
-    const Eigen::VectorXd fp = plant_map(x, du);
-    x[j] = -eps;
-    L.Px.col(j) = (fp - plant_map(x, du)) / (2 * eps);
-    x[j] = 0.0;
-  }
-  // inputs are of order 10 N: a step of eps N resolves them as well as eps m does positions
-  for (int k = 0; k < L.l; ++k) {
-    du[k] = eps;
-    const Eigen::VectorXd fp = plant_map(x, du);
-    du[k] = -eps;
-    L.Pu.col(k) = (fp - plant_map(x, du)) / (2 * eps);
-    du[k] = 0.0;
-  }
+  if (const Status ps = linearise_plant(plant, L, Eigen::VectorXd::Zero(L.n), t0, eps);
+      ps != Status::Ok)
+    throw Error(std::string("the plant's integration failed (") + name_of(ps) +
+                    ") while linearising the closed loop: check the plant's settings",
+                "plant");
   plant.reset(L.q_ref, Eigen::VectorXd::Zero(L.n), t0, false);
   relinearise_controller(L, ctrl, t0, how, eps);
   return L;

@@ -174,6 +174,20 @@ Record stability_record(const ControlScenario& s, const StabilityResult& r) {
   return j;
 }
 
+RunOptions run_options(std::optional<double> dt, std::optional<double> t_end,
+                       const std::optional<std::string>& discretisation,
+                       const std::optional<std::string>& servo_constraints,
+                       const std::string& discretisation_field, const std::string& servo_field) {
+  RunOptions o;
+  o.dt = dt;
+  o.t_end = t_end;
+  if (discretisation)
+    o.discretisation = parse_name<DiscretisationKind>(*discretisation, discretisation_field);
+  if (servo_constraints)
+    o.servo_constraints = parse_name<ServoConstraints>(*servo_constraints, servo_field);
+  return o;
+}
+
 ControlScenario with_options(const ControlScenario& base, const RunOptions& o) {
   ControlScenario s = base;
   if (o.discretisation) {

@@ -52,6 +52,13 @@ SampledLoop linearise_sampled_loop(InverseDynamicsSolver& controller, Simulator&
                                    double t0, double eps = 1e-6,
                                    LinearisationMethod how = LinearisationMethod::Analytic);
 
+/// The plant's part of `loop` (Px, Pu) about the state (loop.q_ref, v_ref) at t under
+/// loop.u_ref, over loop.dt, in the tangent coordinates loop.N (loop.d of them; q from q_ref +
+/// N eta projected onto the manifold, q' = v_ref + N zeta), by central differences of step eps.
+/// Returns the status of the first integration that failed (Ok when none did).
+Status linearise_plant(Simulator& plant, SampledLoop& loop, const VecIn& v_ref, double t,
+                       double eps);
+
 /// The controller's part again, for another controller of the same model and task (other gains)
 /// about the same reference; the plant's part of `loop` is kept.
 void relinearise_controller(SampledLoop& loop, InverseDynamicsSolver& controller, double t0,

@@ -77,6 +77,14 @@ struct RunOptions {
 /// its field here, dt, t_end or servo_constraints, or the scenario's field the new grid
 /// conflicts with).
 ControlScenario with_options(const ControlScenario& s, const RunOptions& o);
+/// The options as a front end takes them, the discretisation and the servo constraints by
+/// name (`bdf2`, `minimal_extension`); a name that is neither throws underact::Error naming
+/// `discretisation_field` or `servo_field`.
+RunOptions run_options(std::optional<double> dt, std::optional<double> t_end,
+                       const std::optional<std::string>& discretisation,
+                       const std::optional<std::string>& servo_constraints,
+                       const std::string& discretisation_field = "discretisation",
+                       const std::string& servo_field = "servo_constraints");
 
 /// A run of a scenario: its summary and the climber's closed-form reference where it has one.
 struct ScenarioRun {
