@@ -22,6 +22,7 @@ add_executable(underact_tests
   test_vocabulary.cpp
   test_budget.cpp
   test_error_estimate.cpp
+  test_path_stability.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})

@@ -8,7 +8,6 @@
 #include "helpers.hpp"
 #include "rows.hpp"
 #include "underact/control/error_estimate.hpp"
-#include "underact/control/path_stability.hpp"
 #include "underact/control/runs.hpp"
 #include "underact/io/control_scenario.hpp"
 #include "underact/scenario/control_scenario.hpp"
@@ -194,42 +193,5 @@ TEST(InverseDynamics, NewtonAtRoundOffStopsInsteadOfFailing) {
               << r.round_off_floor_steps << " of " << r.steps
               << " steps accepted at round-off; worst estimate ratio "
               << r.error_estimate.worst_ratio << "\n";
-  }
-}
-
-TEST(PathStability, PredictsTheSpatialFailureAtFiveMilliseconds) {
-  // The spatial Section 6 closed loop with `gains: lqr` designed at 5 ms loses a cable (T1 at
-  // 5.775 s) after its climber inputs alternate in sign and grow by about 1.65 a step;
-  // at rest the loop is stable (radius 0.979). Linearised along the task the frozen loop must
-  // show it before the run: a radius above 1 (a negative real eigenvalue, frequency pi/dt)
-  // between 5.5 and 5.9 s, of the climber's end point; and at 10 ms, none. (From t = 5 s to 6 s,
-  // every 5th instant: the start settles there as anywhere.)
-  for (double dt : {0.005, 0.01}) {
-    scenario::ControlScenario s =
-        scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
-    scenario::RunOptions o;
-    o.dt = dt;
-    s = scenario::with_options(s, o);  // the gains designed again for dt
-    s.t_start = 5.0;
-    s.loop.t_end = 6.0;
-    const PathStability r = scenario::stability_along_path(s, 5);
-    ASSERT_EQ(r.status, Status::Ok) << r.reason;
-    ASSERT_FALSE(r.points.empty());
-    std::cout << "[ figures  ] spatial Section 6 at " << dt << " s along the path: largest radius "
-              << r.radius_max << " at t = " << r.radius_max_t << " s\n";
-    if (dt == 0.01) {
-      EXPECT_LT(r.radius_max, 1.0);
-      continue;
-    }
-    EXPECT_GT(r.radius_max, 1.3);
-    EXPECT_GT(r.radius_max_t, 5.5);
-    EXPECT_LT(r.radius_max_t, 5.9);
-    for (const auto& p : r.points) {
-      if (p.t != r.radius_max_t) continue;
-      EXPECT_NEAR(p.frequency, M_PI / dt, 1e-6 / dt);  // sign-alternating
-      EXPECT_EQ(p.dominant_mode.rfind("xE", 0), 0u) << p.dominant_mode;
-    }
-    // before the motion the frozen loop is the rest's
-    EXPECT_LT(r.points.front().spectral_radius, 1.0);
   }
 }

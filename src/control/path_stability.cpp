@@ -9,23 +9,9 @@
 
 namespace underact {
 
-namespace {
-
-// The step to the next instant measured at its own result, so that the gains' terms vanish:
-// once from the desired state carried forward, then again from the first step's result.
-Status nominal_step(InverseDynamicsSolver& c) {
-  const ControllerState before = c.state();
-  const Eigen::VectorXd q = c.q_desired() + c.dt() * c.v_desired(), v = c.v_desired();
-  if (const Status s = c.step(q, v); s != Status::Ok) return s;
-  const Eigen::VectorXd qm = c.q_desired(), vm = c.v_desired();
-  c.restore(before);
-  return c.step(qm, vm);
-}
-
-}  // namespace
-
-PathStability analyse_stability_along_path(InverseDynamicsSolver& ctrl, Simulator& plant, double t0,
-                                           double t_end, int every, int delay,
+PathStability analyse_stability_along_path(InverseDynamicsSolver& ctrl,
+                                           InverseDynamicsSolver& feedforward, Simulator& plant,
+                                           double t0, double t_end, int every, int delay,
                                            const std::function<void(double)>& progress,
                                            double eps) {
   if (every < 1) throw Error("every must be at least 1", "stability.every");
@@ -33,7 +19,7 @@ PathStability analyse_stability_along_path(InverseDynamicsSolver& ctrl, Simulato
   const double dt = ctrl.dt();
   const long steps = std::lround((t_end - t0) / dt);
   PathStability out;
-  ctrl.initialise(t0);
+  feedforward.initialise(t0);
   SampledLoop L;
   L.dt = dt;
   L.n = model.n();
@@ -42,14 +28,31 @@ PathStability analyse_stability_along_path(InverseDynamicsSolver& ctrl, Simulato
   const int d = L.d, m = model.m();
   Eigen::MatrixXd J(m, L.n);
   Eigen::VectorXd v_ref;
+  Eigen::VectorXd qm(L.n), vm(L.n);
   for (long k = 1; k <= steps; ++k) {
-    const ControllerState before = ctrl.state();
-    if (const Status s = nominal_step(ctrl); s != Status::Ok) {
+    // the nominal motion: the feedforward, measured at its own desired state
+    const ControllerState before = feedforward.state();
+    qm = feedforward.q_desired();
+    vm = feedforward.v_desired();
+    if (const Status s = feedforward.step(qm, vm); s != Status::Ok) {
+      out.status = s;
+      out.reason = describe_failure(feedforward, s);
+      break;
+    }
+    if (k % every != 0) continue;
+    // the controller's step from the same state, measured where the feedforward arrived: the
+    // gains' terms vanish and its solution is the feedforward's (its own Newton matrix, with
+    // the gains' terms: the feedforward's held one lacks them)
+    ControllerState from = before;
+    from.newton.forget();
+    ctrl.restore(from);
+    qm = feedforward.q_desired();
+    vm = feedforward.v_desired();
+    if (const Status s = ctrl.step(qm, vm); s != Status::Ok) {
       out.status = s;
       out.reason = describe_failure(ctrl, s);
       break;
     }
-    if (k % every != 0) continue;
     const double t = ctrl.t();
     // the controller's step at t_k, linearised in its measurement and the memory it started from
     controller_linearisation(ctrl, L.Cq, L.Cv, L.Cm);

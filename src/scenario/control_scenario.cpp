@@ -120,7 +120,8 @@ PathStability stability_along_path(const ControlScenario& s, int every, const Bu
   budget.check(run_rows(s) / every, per_instant, "the stability along the path", every_field);
   auto ctrl = make_controller(s, s.task, s.gains, s.dt);
   Simulator plant(*s.plant_model, s.plant);
-  return analyse_stability_along_path(*ctrl, plant, s.t_start, s.loop.t_end, every,
+  auto feedforward = make_controller(s, s.task, zero_gains(*s.model), s.dt);
+  return analyse_stability_along_path(*ctrl, *feedforward, plant, s.t_start, s.loop.t_end, every,
                                       s.loop.delay_samples, progress);
 }
 

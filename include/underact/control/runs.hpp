@@ -98,7 +98,9 @@ Record open_loop_record(const RunSummary& summary, const Model& model,
 /// equal to its desired state, so that its gains play no part. Columns: t, qd:*, vd:*, u:*,
 /// lambda:*, p:*, [cf:*], [uerr:*], newton_iterations, condition, step_time_us. With an error
 /// estimate (options.error_estimate), a converged row it cannot vouch for has status
-/// Inaccurate, and so has the run that reaches its end with such rows (its reason says where).
+/// Inaccurate, and so has the run that reaches its end with such rows (its reason says where);
+/// its rows are then handed on when the run ends, failed or not, since the verdicts need the
+/// inputs' sizes over the whole run.
 RunSummary run_inverse(InverseDynamicsSolver& controller, double t0, double t_end,
                        const RunOptions& options = {});
 

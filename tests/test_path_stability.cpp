@@ -1,0 +1,81 @@
+// Stability along the path (control/path_stability.hpp): the sampled closed loop linearised at
+// instants of the task, on the spatial ACROBOTER whose loop fails at 5 ms while the rest is
+// stable.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "helpers.hpp"
+#include "underact/control/path_stability.hpp"
+#include "underact/scenario/control_scenario.hpp"
+
+using namespace underact;
+
+TEST(PathStability, PredictsTheSpatialFailureAtFiveMilliseconds) {
+  // The spatial Section 6 closed loop with `gains: lqr` designed at 5 ms loses a cable (T1 at
+  // 5.775 s) after its climber inputs alternate in sign and grow by about 1.65 a step;
+  // at rest the loop is stable (radius 0.979). Linearised along the task the frozen loop must
+  // show it before the run: a radius above 1 (a negative real eigenvalue, frequency pi/dt)
+  // between 5.5 and 5.9 s, of the climber's end point; and at 10 ms, none. (From t = 5 s to 6 s,
+  // every 5th instant: the start settles there as anywhere.)
+  for (double dt : {0.005, 0.01}) {
+    scenario::ControlScenario s =
+        scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
+    scenario::RunOptions o;
+    o.dt = dt;
+    s = scenario::with_options(s, o);  // the gains designed again for dt
+    s.t_start = 5.0;
+    s.loop.t_end = 6.0;
+    const PathStability r = scenario::stability_along_path(s, 5);
+    ASSERT_EQ(r.status, Status::Ok) << r.reason;
+    ASSERT_FALSE(r.points.empty());
+    std::cout << "[ figures  ] spatial Section 6 at " << dt << " s along the path: largest radius "
+              << r.radius_max << " at t = " << r.radius_max_t << " s\n";
+    if (dt == 0.01) {
+      EXPECT_LT(r.radius_max, 1.0);
+      continue;
+    }
+    EXPECT_GT(r.radius_max, 1.3);
+    EXPECT_GT(r.radius_max_t, 5.5);
+    EXPECT_LT(r.radius_max_t, 5.9);
+    for (const auto& p : r.points) {
+      if (p.t != r.radius_max_t) continue;
+      EXPECT_NEAR(p.frequency, M_PI / dt, 1e-6 / dt);  // sign-alternating
+      EXPECT_EQ(p.dominant_mode.rfind("xE", 0), 0u) << p.dominant_mode;
+    }
+    // before the motion the frozen loop is the rest's
+    EXPECT_LT(r.points.front().spectral_radius, 1.0);
+  }
+}
+
+TEST(PathStability, TheGainsMappedAtTheMovingConfigurationHoldThere) {
+  // The cause of the 5 ms growth: the gains K_P = H0 A, K_D = H0 B are mapped with H0 = H(q) at
+  // the initial configuration, and the climber's links turn away from it during the
+  // transition. Mapped with H at the configuration the feedforward has at 5.75 s (the same
+  // LQR A, B), the frozen loop there is the rest's again (radius below 1), where with the
+  // initial H0 it is 1.60.
+  scenario::ControlScenario s =
+      scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
+  scenario::RunOptions o;
+  o.dt = 0.005;
+  s = scenario::with_options(s, o);
+  auto ff = scenario::make_controller(s, s.task, zero_gains(*s.model), s.dt);
+  ff->initialise(s.t_start);
+  while (ff->t() < 5.75 - 1e-9) {
+    const Eigen::VectorXd q = ff->q_desired(), v = ff->v_desired();
+    ASSERT_EQ(ff->step(q, v), Status::Ok);
+  }
+  s.t_start = 5.745;
+  s.loop.t_end = 5.755;
+  const PathStability initial = scenario::stability_along_path(s, 1);
+  s.gain_configuration = ff->q_desired();
+  s.gains = scenario::lqr_gains(s);
+  const PathStability moving = scenario::stability_along_path(s, 1);
+  ASSERT_EQ(initial.status, Status::Ok) << initial.reason;
+  ASSERT_EQ(moving.status, Status::Ok) << moving.reason;
+  std::cout << "[ figures  ] frozen radius over [5.745, 5.755] s at 5 ms: H0 initial "
+            << initial.radius_max << ", H0 at the 5.75 s configuration " << moving.radius_max
+            << "\n";
+  EXPECT_GT(initial.radius_max, 1.3);
+  EXPECT_LT(moving.radius_max, 1.0);
+}
