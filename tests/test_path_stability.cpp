@@ -28,21 +28,19 @@ TEST(PathStability, PredictsTheSpatialFailureAtFiveMilliseconds) {
     s.loop.t_end = 6.0;
     const PathStability r = scenario::stability_along_path(s, 5);
     ASSERT_EQ(r.status, Status::Ok) << r.reason;
-    ASSERT_FALSE(r.points.empty());
+    ASSERT_NE(r.worst(), nullptr);
+    const PathStabilityPoint& worst = *r.worst();
     std::cout << "[ figures  ] spatial Section 6 at " << dt << " s along the path: largest radius "
-              << r.radius_max << " at t = " << r.radius_max_t << " s\n";
+              << worst.spectral_radius << " at t = " << worst.t << " s\n";
     if (dt == 0.01) {
-      EXPECT_LT(r.radius_max, 1.0);
+      EXPECT_LT(worst.spectral_radius, 1.0);
       continue;
     }
-    EXPECT_GT(r.radius_max, 1.3);
-    EXPECT_GT(r.radius_max_t, 5.5);
-    EXPECT_LT(r.radius_max_t, 5.9);
-    for (const auto& p : r.points) {
-      if (p.t != r.radius_max_t) continue;
-      EXPECT_NEAR(p.frequency, M_PI / dt, 1e-6 / dt);  // sign-alternating
-      EXPECT_EQ(p.dominant_mode.rfind("xE", 0), 0u) << p.dominant_mode;
-    }
+    EXPECT_GT(worst.spectral_radius, 1.3);
+    EXPECT_GT(worst.t, 5.5);
+    EXPECT_LT(worst.t, 5.9);
+    EXPECT_NEAR(worst.frequency, M_PI / dt, 1e-6 / dt);  // sign-alternating
+    EXPECT_EQ(worst.dominant_mode.rfind("xE", 0), 0u) << worst.dominant_mode;
     // before the motion the frozen loop is the rest's
     EXPECT_LT(r.points.front().spectral_radius, 1.0);
   }
@@ -73,9 +71,10 @@ TEST(PathStability, TheGainsMappedAtTheMovingConfigurationHoldThere) {
   const PathStability moving = scenario::stability_along_path(s, 1);
   ASSERT_EQ(initial.status, Status::Ok) << initial.reason;
   ASSERT_EQ(moving.status, Status::Ok) << moving.reason;
+  ASSERT_TRUE(initial.worst() && moving.worst());
   std::cout << "[ figures  ] frozen radius over [5.745, 5.755] s at 5 ms: H0 initial "
-            << initial.radius_max << ", H0 at the 5.75 s configuration " << moving.radius_max
-            << "\n";
-  EXPECT_GT(initial.radius_max, 1.3);
-  EXPECT_LT(moving.radius_max, 1.0);
+            << initial.worst()->spectral_radius << ", H0 at the 5.75 s configuration "
+            << moving.worst()->spectral_radius << "\n";
+  EXPECT_GT(initial.worst()->spectral_radius, 1.3);
+  EXPECT_LT(moving.worst()->spectral_radius, 1.0);
 }

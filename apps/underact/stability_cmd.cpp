@@ -60,7 +60,7 @@ int at_rest(const scenario::ControlScenario& s, const std::string& out_dir) {
 }
 
 // Along the task: the frozen radius at each instant, the largest and where, the intervals
-// above 1; stability_path.csv and its plot, stability.json.
+// above 1; stability_path.csv and its plot, stability_path.json.
 int along_path(const scenario::ControlScenario& s, const std::string& out_dir, int every) {
   const bool tty = isatty(2);
   const double span = s.loop.t_end - s.t_start;
@@ -80,12 +80,9 @@ int along_path(const scenario::ControlScenario& s, const std::string& out_dir, i
       s.name.c_str(), s.dt, s.controller.discretisation.name(), r.points.size(), every,
       r.state_dimension);
   const Record rec = scenario::path_stability_record(s, r, every);
-  if (r.points.empty()) {
+  if (const PathStabilityPoint* worst = r.worst(); !worst) {
     std::printf("  no instant analysed\n");
   } else {
-    const auto worst = std::max_element(r.points.begin(), r.points.end(), [](auto& a, auto& b) {
-      return a.spectral_radius < b.spectral_radius;
-    });
     std::printf("  largest frozen spectral radius %.6f at t = %.4f s: %s\n", worst->spectral_radius,
                 worst->t,
                 worst->spectral_radius < 1.0 ? "stable along the path" : "UNSTABLE there");

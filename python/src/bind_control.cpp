@@ -396,14 +396,15 @@ void bind_control(py::module_& m) {
       },
       py::arg("controller"), py::arg("plant"), py::arg("t0"), py::arg("offset"),
       "The controller initialised at t0, the plant at its desired state moved by offset");
-  for (const char* name : {"_inverse", "_simulate"})
+  using Run = py::dict (*)(const ScenarioPtr&, const Overrides&);
+  for (const auto& [name, run] : {std::pair<const char*, Run>{"_inverse", &inverse},
+                                  std::pair<const char*, Run>{"_simulate", &simulate}})
     m.def(
         name,
-        [name](const ScenarioPtr& s, std::optional<double> dt, std::optional<double> t_end,
-               std::optional<std::string> discretisation,
-               std::optional<std::string> servo_constraints) {
-          const Overrides v{dt, t_end, discretisation, servo_constraints};
-          return std::string(name) == "_inverse" ? inverse(s, v) : simulate(s, v);
+        [run = run](const ScenarioPtr& s, std::optional<double> dt, std::optional<double> t_end,
+                    std::optional<std::string> discretisation,
+                    std::optional<std::string> servo_constraints) {
+          return run(s, Overrides{dt, t_end, discretisation, servo_constraints});
         },
         py::arg("scenario"), py::arg("dt") = py::none(), py::arg("t_end") = py::none(),
         py::arg("discretisation") = py::none(), py::arg("servo_constraints") = py::none());

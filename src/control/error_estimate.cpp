@@ -83,8 +83,16 @@ std::vector<bool> HalfStepEstimate::finish() {
       }
       env[k * l + i] = m;
     }
+  // the inputs' sizes over the rows vouched for (or all rows), and the floor they set
+  double floor = 0.0;
+  auto measure = [&](bool all_rows) {
+    std::fill(size.begin(), size.end(), 0.0);
+    for (size_t k = 0; k < rows; ++k)
+      if (all_rows || vouched[k])
+        for (size_t i = 0; i < l; ++i) size[i] = std::max(size[i], std::abs(u_[k * l + i]));
+    floor = l > 0 ? kSizeFloor * *std::max_element(size.begin(), size.end()) : 0.0;
+  };
   auto ratio = [&](size_t k, size_t i) {
-    const double floor = kSizeFloor * *std::max_element(size.begin(), size.end());
     const double scale = std::max(size[i], floor), e = env[k * l + i];
     if (std::isnan(e)) return std::numeric_limits<double>::quiet_NaN();
     return scale > 0.0 ? e / scale : (e > 0.0 ? INFINITY : 0.0);
@@ -98,10 +106,7 @@ std::vector<bool> HalfStepEstimate::finish() {
   constexpr size_t kMaxRounds = 64;
   if (l > 0) {
     for (size_t round = 0; round < kMaxRounds; ++round) {
-      std::fill(size.begin(), size.end(), 0.0);
-      for (size_t k = 0; k < rows; ++k)
-        if (vouched[k])
-          for (size_t i = 0; i < l; ++i) size[i] = std::max(size[i], std::abs(u_[k * l + i]));
+      measure(false);
       bool changed = false;
       for (size_t k = 0; k < rows; ++k) {
         if (!vouched[k]) continue;
@@ -116,9 +121,7 @@ std::vector<bool> HalfStepEstimate::finish() {
     }
   }
   // With no row vouched for the sizes are all zero: the report measures against all rows.
-  if (std::all_of(vouched.begin(), vouched.end(), [](bool v) { return !v; }))
-    for (size_t k = 0; k < rows; ++k)
-      for (size_t i = 0; i < l; ++i) size[i] = std::max(size[i], std::abs(u_[k * l + i]));
+  if (std::all_of(vouched.begin(), vouched.end(), [](bool v) { return !v; })) measure(true);
   report_.rows = static_cast<long>(rows);
   report_.estimate_max = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(l));
   for (size_t k = 0; k < rows; ++k) {

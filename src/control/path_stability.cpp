@@ -1,13 +1,20 @@
 #include "underact/control/path_stability.hpp"
 
-#include <Eigen/SVD>
 #include <cmath>
 
 #include "underact/control/sampled_loop.hpp"
 #include "underact/control/stability.hpp"
 #include "underact/core/error.hpp"
+#include "underact/dynamics/analysis.hpp"
 
 namespace underact {
+
+const PathStabilityPoint* PathStability::worst() const {
+  const PathStabilityPoint* w = nullptr;
+  for (const PathStabilityPoint& p : points)
+    if (!w || !(p.spectral_radius <= w->spectral_radius)) w = &p;  // a NaN radius shows
+  return w;
+}
 
 PathStability analyse_stability_along_path(InverseDynamicsSolver& ctrl,
                                            InverseDynamicsSolver& feedforward, Simulator& plant,
@@ -19,26 +26,26 @@ PathStability analyse_stability_along_path(InverseDynamicsSolver& ctrl,
   const double dt = ctrl.dt();
   const long steps = std::lround((t_end - t0) / dt);
   PathStability out;
+  // whether a step failed; its failure ends the analysis, with its reason kept
+  auto failed = [&](InverseDynamicsSolver& c, Status s) {
+    if (s == Status::Ok) return false;
+    out.status = s;
+    out.reason = describe_failure(c, s);
+    return true;
+  };
   feedforward.initialise(t0);
   SampledLoop L;
   L.dt = dt;
   L.n = model.n();
   L.l = model.l();
   L.d = model.n() - model.m();
-  const int d = L.d, m = model.m();
-  Eigen::MatrixXd J(m, L.n);
-  Eigen::VectorXd v_ref;
-  Eigen::VectorXd qm(L.n), vm(L.n);
+  Eigen::VectorXd v_ref, qm(L.n), vm(L.n);
   for (long k = 1; k <= steps; ++k) {
     // the nominal motion: the feedforward, measured at its own desired state
     const ControllerState before = feedforward.state();
     qm = feedforward.q_desired();
     vm = feedforward.v_desired();
-    if (const Status s = feedforward.step(qm, vm); s != Status::Ok) {
-      out.status = s;
-      out.reason = describe_failure(feedforward, s);
-      break;
-    }
+    if (failed(feedforward, feedforward.step(qm, vm))) break;
     if (k % every != 0) continue;
     // the controller's step from the same state, measured where the feedforward arrived: the
     // gains' terms vanish and its solution is the feedforward's (its own Newton matrix, with
@@ -48,11 +55,7 @@ PathStability analyse_stability_along_path(InverseDynamicsSolver& ctrl,
     ctrl.restore(from);
     qm = feedforward.q_desired();
     vm = feedforward.v_desired();
-    if (const Status s = ctrl.step(qm, vm); s != Status::Ok) {
-      out.status = s;
-      out.reason = describe_failure(ctrl, s);
-      break;
-    }
+    if (failed(ctrl, ctrl.step(qm, vm))) break;
     const double t = ctrl.t();
     // the controller's step at t_k, linearised in its measurement and the memory it started from
     controller_linearisation(ctrl, L.Cq, L.Cv, L.Cm);
@@ -61,29 +64,19 @@ PathStability analyse_stability_along_path(InverseDynamicsSolver& ctrl,
     v_ref = ctrl.v_desired();
     L.mem_ref = before.memory;
     L.memory = static_cast<int>(L.mem_ref.size());
-    L.N = Eigen::MatrixXd::Identity(L.n, L.n);
-    if (m > 0) {
-      model.constraint_jacobian(L.q_ref, t, J);
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
-      L.N = svd.matrixV().rightCols(d);
-    }
+    L.N = tangent_basis(model, L.q_ref, t);
     // the plant over [t_k, t_k + dt] from the desired state moved in the tangent coordinates of
     // t_k (frozen: the next instant's coordinates differ by O(dt)), under u_k + du
-    const bool plant_ok = linearise_plant(plant, L, v_ref, t, eps) == Status::Ok;
-    if (!plant_ok) {
-      out.status = Status::SlackCable;
-      out.reason = "the plant's integration failed about the motion at t = " + number_text(t) +
-                   " s (a cable at or below zero tension)";
+    if (const Status ps = linearise_plant(plant, L, v_ref, t, eps); ps != Status::Ok) {
+      out.status = ps;
+      out.reason = std::string("the plant's integration failed (") + name_of(ps) +
+                   ") about the motion at t = " + number_text(t) + " s";
       break;
     }
     const StabilityResult r = stability_of(L, model, delay);
     out.state_dimension = r.state_dimension;
     out.points.push_back(
         {t, r.spectral_radius, r.growth_rate, r.frequency, describe_mode(r.dominant_mode)});
-    if (!(r.spectral_radius <= out.radius_max)) {
-      out.radius_max = r.spectral_radius;
-      out.radius_max_t = t;
-    }
     if (progress) progress(t);
   }
   return out;

@@ -1,9 +1,9 @@
 #include "underact/control/sampled_loop.hpp"
 
 #include <Eigen/LU>
-#include <Eigen/SVD>
 
 #include "underact/core/error.hpp"
+#include "underact/dynamics/analysis.hpp"
 
 namespace underact {
 namespace {
@@ -118,13 +118,7 @@ SampledLoop linearise_sampled_loop(InverseDynamicsSolver& ctrl, Simulator& plant
   L.u_ref = ctrl.u();
   L.mem_ref = ctrl.memory();
   L.memory = static_cast<int>(L.mem_ref.size());
-  L.N = Eigen::MatrixXd::Identity(L.n, L.n);
-  if (m > 0) {
-    Eigen::MatrixXd J(m, L.n);
-    model.constraint_jacobian(L.q_ref, t0, J);
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
-    L.N = svd.matrixV().rightCols(L.n - m);
-  }
+  L.N = tangent_basis(model, L.q_ref, t0);
   L.d = L.n - m;
   if (const Status ps = linearise_plant(plant, L, Eigen::VectorXd::Zero(L.n), t0, eps);
       ps != Status::Ok)

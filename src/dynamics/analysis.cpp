@@ -1,10 +1,10 @@
 #include "underact/dynamics/analysis.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <algorithm>
-#include <limits>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <algorithm>
+#include <limits>
 
 #include "underact/dynamics/simulator.hpp"
 
@@ -44,18 +44,20 @@ int Linearisation::dominant() const {
   return k;
 }
 
+Eigen::MatrixXd tangent_basis(const Model& model, const VecIn& q, double t) {
+  const int n = model.n(), m = model.m();
+  if (m == 0) return Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd J(m, n);
+  model.constraint_jacobian(q, t, J);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+  return svd.matrixV().rightCols(n - m);
+}
+
 Linearisation linearise(const Model& model, const VecIn& q0, const VecIn& u0,
                         const VecIn& lambda0) {
   const int n = model.n(), m = model.m();
   Linearisation L;
-  Eigen::MatrixXd J(m, n);
-  model.constraint_jacobian(q0, 0.0, J);
-  if (m > 0) {
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
-    L.N = svd.matrixV().rightCols(n - m);
-  } else {
-    L.N = Eigen::MatrixXd::Identity(n, n);
-  }
+  L.N = tangent_basis(model, q0, 0.0);
   Eigen::MatrixXd K1(n, n), K2(n, n);
   model.dPhiT_lambda_dq(q0, 0.0, lambda0, K1);
   model.dHu_dq(q0, u0, K2);

@@ -135,9 +135,11 @@ Record path_stability_record(const ControlScenario& s, const PathStability& r, i
   if (r.status != Status::Ok) j.text("reason", r.reason);
   j.integer("state_dimension", r.state_dimension);
   j.integer("instants", static_cast<long>(r.points.size()));
-  j.number("spectral_radius_max", r.radius_max);
-  j.number("spectral_radius_max_t", r.radius_max_t);
-  j.flag("stable_along_path", r.status == Status::Ok && r.radius_max < 1.0);
+  const PathStabilityPoint* worst = r.worst();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  j.number("spectral_radius_max", worst ? worst->spectral_radius : nan);
+  j.number("spectral_radius_max_t", worst ? worst->t : nan);
+  j.flag("stable_along_path", r.status == Status::Ok && worst && worst->spectral_radius < 1.0);
   // the intervals where the frozen loop is unstable, [from, to] in s
   std::vector<std::vector<double>> above;
   for (size_t k = 0; k < r.points.size(); ++k) {

@@ -13,7 +13,6 @@
 
 #include <Eigen/Core>
 #include <functional>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,13 +31,12 @@ struct PathStabilityPoint {
 
 struct PathStability {
   std::vector<PathStabilityPoint> points;
-  /// the largest frozen radius and where (NaN without points)
-  double radius_max = std::numeric_limits<double>::quiet_NaN();
-  double radius_max_t = std::numeric_limits<double>::quiet_NaN();
   int state_dimension = 0;
-  /// Ok, or the controller step that failed along the way (then the points before it)
+  /// Ok, or the step that failed along the way (then the points before it)
   Status status = Status::Ok;
   std::string reason;
+  /// The point of the largest frozen radius (the first of equals), or nullptr without points.
+  const PathStabilityPoint* worst() const;
 };
 
 /// The loop of `controller` (built for the task to follow, with its gains) and `plant`, with

@@ -28,6 +28,10 @@ struct Equilibrium {
 /// at rest (Equilibrium::holds).
 Equilibrium static_equilibrium(const Model& model, const VecIn& q);
 
+/// An orthonormal basis of ker Phi_q(q) at t (n x (n - m), from the SVD; the identity without
+/// constraints): the tangent coordinates of the constraint manifold at q.
+Eigen::MatrixXd tangent_basis(const Model& model, const VecIn& q, double t);
+
 /// Linearisation of (6)-(7) about a configuration q0 with inputs held at u0 and multipliers
 /// lambda0: on the constraint manifold, with dq = N eta (N an orthonormal basis of
 /// ker Phi_q), N^T M N eta'' + N^T K N eta = 0, K = d(Phi_q^T lambda0)/dq - d(H u0)/dq.
