@@ -49,6 +49,7 @@ task:
     x3: x - L34/2
     z3: z + tilt/2
     z4: z - tilt/2
+    x4: x + L34/2       # (48) with tilt 0: the SU fixed whole, none of it differenced
 controller:
   formulation: partitioned       # the paper's (40)-(45); or full
   dt: 0.01                       # s, sampling period

@@ -16,6 +16,7 @@ task:
     x3: x - L34/2
     z3: z + tilt/2
     z4: z - tilt/2
+    x4: x + L34/2
 controller:
   formulation: partitioned
   dt: 0.01

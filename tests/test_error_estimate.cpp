@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "helpers.hpp"
+#include "partition.hpp"
 #include "rows.hpp"
 #include "underact/control/error_estimate.hpp"
 #include "underact/control/runs.hpp"
@@ -85,18 +86,22 @@ TEST(ErrorEstimate, TracksTheErrorAgainstAFinerRun) {
 }
 
 TEST(ErrorEstimate, NoRowClaimsOkWhenTheInputsAreWrong) {
-  // BDF2 at 1 ms on the planar ACROBOTER: the partitioned formulation's climber force grows
-  // to tens of newtons where the exact peak is 3.0 N (10 ms: 3.02 N). Every row whose F_L is
-  // off by more than a newton from the 10 ms run there must be flagged, and the run is
-  // Inaccurate.
-  const auto s = example_scenario("acroboter_planar.yaml", 0.001, DiscretisationKind::Bdf2);
+  // BDF2 at 1 ms on the planar ACROBOTER as the paper partitions it (x4 uncontrolled, its
+  // acceleration differenced): the climber force grows to tens of newtons where the exact peak
+  // is 3.0 N (10 ms: 3.02 N). Every row whose F_L is off by more than a newton from the 10 ms
+  // run there must be flagged, and the run is Inaccurate.
+  auto paper = [](double dt) {
+    auto s = example_scenario("acroboter_planar.yaml", dt, DiscretisationKind::Bdf2);
+    s.task = test::without_controlled(s.task, s.model->coordinate_index("x4"));
+    return s;
+  };
+  const auto s = paper(0.001);
   Rows rows;
   const RunSummary r = scenario::run_inverse(s, &rows).summary;
   EXPECT_EQ(r.status, Status::Inaccurate);
   EXPECT_NE(r.reason.find("not vouched for"), std::string::npos) << r.reason;
   EXPECT_GT(r.error_estimate.rows_over, 0);
-  const std::vector<double> coarse =
-      feedforward_FL(example_scenario("acroboter_planar.yaml", 0.01, DiscretisationKind::Bdf2));
+  const std::vector<double> coarse = feedforward_FL(paper(0.01));
   int wrong = 0;
   for (size_t k = 0; k < rows.rows.size(); k += 10) {
     const double f = rows.rows[k][rows.col("u:F_L")];
@@ -105,6 +110,40 @@ TEST(ErrorEstimate, NoRowClaimsOkWhenTheInputsAreWrong) {
     EXPECT_EQ(rows.status[k], Status::Inaccurate) << "t = " << rows.rows[k][0] << " F_L " << f;
   }
   EXPECT_GT(wrong, 10);  // the case is one where rows are wrong
+}
+
+TEST(ErrorEstimate, ThePlanarClimberForceHoldsDownToOneMillisecond) {
+  // The shipped planar partition fixes the whole swinging unit (x4 with x3, z3, z4), so no
+  // coordinate the outputs determine is differenced: at every period from 10 ms down to 1 ms,
+  // with both schemes, every row is vouched for and the peak |F_L| (start-up included) is
+  // within 5 % of the 10 ms run's. The paper's partition, x4 differenced, for contrast: its
+  // 1 ms peak is off by more than 5 % with both.
+  for (auto kind : {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2}) {
+    auto peak = [&](double dt, bool paper) {
+      auto s = example_scenario("acroboter_planar.yaml", dt, kind);
+      if (paper) s.task = test::without_controlled(s.task, s.model->coordinate_index("x4"));
+      Rows rows;
+      const RunSummary r = scenario::run_inverse(s, &rows).summary;
+      if (!paper) {
+        EXPECT_EQ(r.status, Status::Ok) << "dt " << dt << ": " << r.reason;
+        EXPECT_EQ(r.error_estimate.rows_over, 0) << "dt " << dt;
+      }
+      double p = 0.0;
+      for (const auto& row : rows.rows) p = std::max(p, std::abs(row[rows.col("u:F_L")]));
+      return p;
+    };
+    const double ref = peak(0.01, false);
+    for (double dt : {0.005, 0.0025, 0.001}) {
+      const double p = peak(dt, false);
+      std::cout << "[ figures  ] " << name_of(kind) << " dt " << dt << ": peak |F_L| " << p
+                << " N (10 ms: " << ref << " N)\n";
+      EXPECT_NEAR(p, ref, 0.05 * ref) << name_of(kind) << " dt " << dt;
+    }
+    const double paper_ref = peak(0.01, true), paper_1ms = peak(0.001, true);
+    std::cout << "[ figures  ] " << name_of(kind) << " paper's partition: peak |F_L| "
+              << paper_1ms << " N at 1 ms, " << paper_ref << " N at 10 ms\n";
+    EXPECT_GT(std::abs(paper_1ms - paper_ref), 0.05 * paper_ref) << name_of(kind);
+  }
 }
 
 TEST(ErrorEstimate, AFailedHalfStepRunVouchesForNothingAfterIt) {

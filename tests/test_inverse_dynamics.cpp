@@ -38,9 +38,11 @@ struct FeedforwardRun {
 };
 
 FeedforwardRun feedforward(const scenario::ControlScenario& s, const std::string& formulation,
-                           double dt) {
+                           double dt,
+                           ServoConstraints servo = ServoConstraints::Position) {
   scenario::ControlScenario sc = s;
   sc.controller.formulation = parse_name<Formulation>(formulation, "formulation");
+  sc.controller.servo_constraints = servo;
   const Gains g = zero_gains(s.model->n());
   auto ctrl = scenario::make_controller(sc, s.task, g, dt);
   ctrl->initialise(0.0);
@@ -224,25 +226,36 @@ TEST(InverseDynamics, WorksFromDt0002To005) {
 }
 
 TEST(InverseDynamics, PartitionedAndFullFormulationsAgreeToFirstOrder) {
+  // Against the full formulation at position level, which differences the swinging unit's
+  // coordinates, the shipped partition (the unit fixed by the task) differs at first order;
+  // against the minimal extension, which prescribes the unit's z2, z3, z4 and one of x3, x4
+  // from p, p', p'' too and differences only the other's velocity, to far less.
   const auto s = example_scenario("acroboter_planar.yaml");
-  double du[2], dq[2];
+  double du[2], dq[2], du_me[2], dq_me[2];
   const double dts[] = {0.01, 0.005};
   for (int i = 0; i < 2; ++i) {
     const auto a = feedforward(s, "partitioned", dts[i]);
     const auto b = feedforward(s, "full", dts[i]);
-    ASSERT_TRUE(a.ok && b.ok);
-    // Inputs compared from t = 0.12 s on: the two quasi-static starts differ by O(dt) in the
+    const auto c = feedforward(s, "full", dts[i], ServoConstraints::MinimalExtension);
+    ASSERT_TRUE(a.ok && b.ok && c.ok);
+    // Inputs compared from t = 0.12 s on: the position-level start differs by O(dt) in the
     // controller memory, which the second differences turn into a start-up wiggle of a few
-    // steps (|F_L| <= 3.3 N at dt = 0.005) before it dies out.
+    // steps before it dies out.
     const Eigen::Index r0 = 3, rows = a.u.rows() - r0;
     du[i] = (a.u.bottomRows(rows) - b.u.bottomRows(rows)).cwiseAbs().maxCoeff();
     dq[i] = (a.qd - b.qd).cwiseAbs().maxCoeff();
+    du_me[i] = (a.u - c.u).cwiseAbs().maxCoeff();
+    dq_me[i] = (a.qd - c.qd).cwiseAbs().maxCoeff();
   }
   std::cout << "[ figures  ] partitioned vs full: max |du| " << du[0] << " N, " << du[1]
-            << " N; max |dq| " << dq[0] << " m, " << dq[1] << " m (dt 0.01, 0.005)\n";
-  EXPECT_LT(dq[0], 5e-3);
+            << " N; max |dq| " << dq[0] << " m, " << dq[1] << " m (dt 0.01, 0.005); vs the "
+            << "minimal extension: " << du_me[0] << " N, " << du_me[1] << " N; " << dq_me[0]
+            << " m, " << dq_me[1] << " m\n";
   EXPECT_GT(dq[0] / dq[1], 1.6);  // O(dt)
   EXPECT_GT(du[0] / du[1], 1.6);
+  // a hundredth of the first-order difference at 10 ms (measured: 5e-10 m, 1.6e-5 N)
+  EXPECT_LT(dq_me[0], 1e-2 * dq[0]);
+  EXPECT_LT(du_me[0], 1e-2 * du[0]);
 }
 
 TEST(InverseDynamics, ConsistentInitialisationAvoidsTheStartUpSpike) {
@@ -259,11 +272,10 @@ TEST(InverseDynamics, ConsistentInitialisationAvoidsTheStartUpSpike) {
     ASSERT_EQ(c.step(qd, vd), Status::Ok);
     fl_good = std::max(fl_good, std::abs(c.u()[0]));
   }
-  Eigen::VectorXd mem_naive = Eigen::VectorXd::Zero(6);  // [x1, x2, x4] at H0, at rest
-  mem_naive << 0.0, 0.0, 0.25, 0.0, 0.0, 0.0;
+  const Eigen::VectorXd mem_naive = Eigen::VectorXd::Zero(4);  // [x1, x2] at H0, at rest
   ControllerState naive = start;  // the same start, its memory replaced (zero gains: the
   naive.memory = mem_naive;       // measurement plays no part)
-  naive.z.head(6) = mem_naive;
+  naive.z.head(4) = mem_naive;
   c.restore(naive);
   for (int k = 0; k < 20; ++k) {
     const Eigen::VectorXd qd = c.q_desired(), vd = c.v_desired();

@@ -50,16 +50,19 @@ int main() {
     b.set_initial_position(c, q);
   const Model model = b.build();
 
-  // The task (50): the outputs' trajectories, and q_c = C p + c0 for z2, x3, z3, z4.
+  // The task (50): the outputs' trajectories, and q_c = C p + c0 for z2, x3, z3, z4 and, by
+  // (48) with tilt 0, x4: the whole swinging unit, which then fixes the constraint L34 alone.
   Task task;
   task.outputs = {atan_step(0.25, 2.5, 6.0), ramp(-1.5, 0.02), constant(0.5), constant(0.0)};
-  task.controlled = {2, 3, 4, 6};
-  task.C.resize(4, 4);
+  task.controlled = {2, 3, 4, 6, 5};
+  task.C.resize(5, 4);
   task.C << 0, 1, 1, 0,  // z2 = z + h_cc
       1, 0, 0, 0,        // x3 = x - L34/2
       0, 1, 0, 0.5,      // z3 = z + tilt/2
-      0, 1, 0, -0.5;     // z4 = z - tilt/2
-  task.c0 = Eigen::Vector4d(0, -L34 / 2, 0, 0);
+      0, 1, 0, -0.5,     // z4 = z - tilt/2
+      1, 0, 0, 0;        // x4 = x + L34/2
+  task.c0.resize(5);
+  task.c0 << 0, -L34 / 2, 0, 0, L34 / 2;
 
   // The default gains: K_P = H0 diag(P) Ktilde, K_D = H0 diag(D) Ktilde, (52).
   Eigen::MatrixXd Kt(4, 7);

@@ -88,8 +88,9 @@ def test_section6_feedforward_gives_the_cli_summary(tmp_path):
 
 
 def test_the_feedforward_estimates_its_error_as_the_cli_does(tmp_path):
-    # At 10 ms every row is vouched for; at 1 ms the half-step run's round-off leaves none
-    # that can be: status inaccurate on the rows and on the run, as the CLI's (exit 1).
+    # At 10 ms every row is vouched for; at 0.1 ms with BDF2 the round-off of the
+    # differenced climber leaves almost none that can be: status inaccurate on the rows and on
+    # the run, as the CLI's (exit 1).
     run = underact.inverse(SECTION6)
     cli = json.load(open(run_cli(tmp_path, "inverse", SECTION6) / "summary.json"))
     e, c = run.summary["error_estimate"], cli["error_estimate"]
@@ -98,7 +99,7 @@ def test_the_feedforward_estimates_its_error_as_the_cli_does(tmp_path):
     for name in c["input_max"]:
         same(e["input_max"][name], c["input_max"][name], name)
     assert "uerr:F_L" in run.columns and run.ok
-    fine = underact.inverse(SECTION6, dt=0.001, t_end=1.0)
+    fine = underact.inverse(SECTION6, dt=1e-4, t_end=0.3, discretisation="bdf2")
     assert fine.summary["status"] == "inaccurate" and not fine.ok
     assert fine.summary["error_estimate"]["rows_over"] > 0
     assert "inaccurate" in fine.status

@@ -71,6 +71,7 @@ InverseDynamicsSolver::InverseDynamicsSolver(const Model& model, const Task& tas
 bool InverseDynamicsSolver::begin_step(const VecIn& q_measured, const VecIn& v_measured) {
   state_.report.slack_input = -1;
   state_.report.unmet_output = -1;
+  state_.report.unmet_constraint = -1;
   if (q_measured.size() != n_ || v_measured.size() != n_) {
     state_.report.status = Status::InvalidArgument;
     return false;
@@ -186,6 +187,10 @@ std::string describe_failure(const InverseDynamicsSolver& c, Status status) {
     return "the controlled coordinates (task.controlled) do not meet servo output '" +
            c.model().outputs()[r.unmet_output].name + "'" + at +
            ": q_c must solve the servo constraints with phi = 0";
+  if (status == Status::OutputMismatch && r.unmet_constraint >= 0)
+    return "the controlled coordinates (task.controlled) do not satisfy geometric constraint '" +
+           c.model().constraint_names()[r.unmet_constraint] + "'" + at +
+           ", which they fix on their own";
   return std::string("controller step failed (") + name_of(status) + ", residual " +
          num(r.residual) + " after " + std::to_string(r.iterations) + " iterations)" + at;
 }

@@ -3,7 +3,9 @@
 #include "underact/control/partitioned_inverse_dynamics.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "consistent_start.hpp"
 #include "underact/core/error.hpp"
@@ -23,9 +25,35 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
         "newton.linear_solver");
   nc_ = static_cast<int>(task.controlled.size());
   nu_ = n_ - nc_;
-  N_ = 2 * nu_ + nc_ + m_;
   ic_ = task.controlled;
   iu_ = task.uncontrolled(n_);
+  // Which constraints involve an uncontrolled coordinate: the union of Phi_q's uncontrolled
+  // entries over a few random configurations near the initial one (an entry zero at all of them
+  // is zero generically; the rest configuration itself may have exact zeros).
+  {
+    std::mt19937 rng(20111);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    Eigen::MatrixXd Pq(m_, n_), P = Eigen::MatrixXd::Zero(m_, n_);
+    Eigen::VectorXd q(n_);
+    for (int probe = 0; probe < 3; ++probe) {
+      for (int i = 0; i < n_; ++i) q[i] = model.initial_positions()[i] + 0.05 * U(rng);
+      model.constraint_jacobian(q, 0.0, Pq);
+      P += Pq.cwiseAbs();
+    }
+    for (int r = 0; r < m_; ++r) {
+      bool open = false;
+      for (int j : iu_) open = open || P(r, j) != 0.0;
+      (open ? open_rows_ : closed_rows_).push_back(r);
+    }
+  }
+  const int k = static_cast<int>(closed_rows_.size());
+  if (nc_ != l_ + k)
+    throw Error("the partitioned formulation needs as many controlled coordinates as inputs (" +
+                    std::to_string(l_) + ") plus the geometric constraints they fix on their own (" +
+                    std::to_string(k) + "): " + std::to_string(l_ + k) + ", got " +
+                    std::to_string(nc_),
+                "task.controlled");
+  N_ = 2 * nu_ + nc_ + static_cast<int>(open_rows_.size());
   Eigen::FullPivLU<Eigen::MatrixXd> mlu(model.mass_matrix());
   if (!mlu.isInvertible())
     throw Error(
@@ -121,7 +149,8 @@ void PartitionedInverseDynamics::residual(const VecIn& z, VecOut F) {
     F[nu_ + j] = z[nu_ + j] - yu_hist_[j] - hb_ * AR_[iu_[j]];  // (41)
   }
   for (int i = 0; i < nc_; ++i) F[2 * nu_ + i] = ac_[i] - AR_[ic_[i]];  // (42), S_c
-  F.segment(2 * nu_ + nc_, m_) = phi_;                                  // (43)
+  for (size_t r = 0; r < open_rows_.size(); ++r)                        // (43)
+    F[2 * nu_ + nc_ + static_cast<int>(r)] = phi_[open_rows_[r]];
 }
 
 void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
@@ -160,8 +189,9 @@ void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
     for (int c = 0; c < l_; ++c) J(r, cu + c) = -MH_(a, c);
     for (int c = 0; c < m_; ++c) J(r, cl + c) = MPt_(a, c);
   }
-  for (int r = 0; r < m_; ++r)
-    for (int k = 0; k < nu_; ++k) J(2 * nu_ + nc_ + r, k) = Phi_q_(r, iu_[k]);
+  for (size_t r = 0; r < open_rows_.size(); ++r)
+    for (int k = 0; k < nu_; ++k)
+      J(2 * nu_ + nc_ + static_cast<int>(r), k) = Phi_q_(open_rows_[r], iu_[k]);
 }
 
 void PartitionedInverseDynamics::start_at(double t0) {
@@ -215,14 +245,15 @@ void PartitionedInverseDynamics::start_at(double t0) {
           model_.phi(q, t, ph);
           model_.dPhiT_lambda_dq(q, t, lam, K1);
           model_.dHu_dq(q, u, K2);
-          F.resize(n_ + m_);
+          const int mo = static_cast<int>(open_rows_.size());
+          F.resize(n_ + mo);
           F.head(n_) = Ma + Pq.transpose() * lam - model_.gravity_force() - H * u;
-          F.tail(m_) = ph;
-          J = Eigen::MatrixXd::Zero(n_ + m_, nu_ + l_ + m_);
+          for (int r = 0; r < mo; ++r) F[n_ + r] = ph[open_rows_[r]];
+          J = Eigen::MatrixXd::Zero(n_ + mo, nu_ + l_ + m_);
           const Eigen::MatrixXd K = K1 - K2;
           for (int j = 0; j < nu_; ++j) {
             J.block(0, j, n_, 1) = K.col(iu_[j]);
-            J.block(n_, j, m_, 1) = Pq.col(iu_[j]);
+            for (int r = 0; r < mo; ++r) J(n_ + r, j) = Pq(open_rows_[r], iu_[j]);
           }
           J.block(0, nu_, n_, l_) = -H;
           J.block(0, nu_ + l_, n_, m_) = Pq.transpose();
@@ -248,6 +279,12 @@ void PartitionedInverseDynamics::start_at(double t0) {
                     " s: h(q^d) - p = " + std::to_string(h_check_[k] - p_check_[k]) +
                     " (q_c must solve the servo constraints together with phi = 0)",
                 "task.controlled");
+  if (const int r = unmet_constraint(); r >= 0)
+    throw Error("the controlled coordinates do not satisfy geometric constraint '" +
+                    model_.constraint_names()[r] + "' at t = " + std::to_string(t0) +
+                    " s, which they fix on their own (q_c must solve the servo constraints "
+                    "together with phi = 0)",
+                "task.controlled");
   check_tensions();
 }
 
@@ -260,9 +297,22 @@ void PartitionedInverseDynamics::take_solution() {
   assemble(s.z, s.q_desired, s.v_desired, s.u, s.lambda);
 }
 
+int PartitionedInverseDynamics::unmet_constraint() {
+  // The closed rows depend on q_c alone. A consistent q_c map meets them to round-off, a wrong
+  // one misses by a motion's size; phi is in m or m^2, hence the scale of the positions.
+  if (closed_rows_.empty()) return -1;
+  model_.phi(state_.q_desired, state_.t, tmp_m_);
+  const double scale = std::max(1.0, state_.q_desired.cwiseAbs().maxCoeff());
+  for (int r : closed_rows_)
+    if (!(std::abs(tmp_m_[r]) <= 1e-9 * scale * scale)) return r;
+  return -1;
+}
+
 bool PartitionedInverseDynamics::solution_holds() {
   ControllerState& s = state_;
-  if ((s.report.unmet_output = unmet_output()) < 0) return true;
+  s.report.unmet_output = unmet_output();
+  if (s.report.unmet_output < 0) s.report.unmet_constraint = unmet_constraint();
+  if (s.report.unmet_output < 0 && s.report.unmet_constraint < 0) return true;
   s.report.status = Status::OutputMismatch;
   s.have_previous = false;
   return false;

@@ -268,7 +268,7 @@ case("output_equal_in_crane", K, ["inverse", "c.yaml", "-o", "out"],
      where=("c.yaml", "  z_load: 2*x_L", "outputs.z_load"), words="fixed by the constraints and the outputs")
 case("controlled_map_wrong_at_start", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "    x3: x - L34/2", "    x3: x - L34")},
-     where=("m.yaml", "  controlled:", "task.controlled"), words="do not meet servo output 'x'.*-0.25")
+     where=("m.yaml", "  controlled:", "task.controlled"), words="do not meet servo output 'x'.*-0.125")
 case("controlled_map_wrong_later", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(edit(SHORT, "    tilt: 0\n", "    tilt: {kind: ramp, value: 0, slope: 0.01}\n"),
                      "    z3: z + tilt/2", "    z3: z + tilt")},
@@ -394,8 +394,12 @@ case("cli_max_rows_negative", K, ["--max-rows", "-3", "check", "m.yaml"], {"m.ya
      words="max-rows")
 case("cli_help", K, ["--help"], rc=0, words="Subcommands")
 case("initialisation_fails_located", K, ["simulate", "m.yaml", "-o", "out"],
-     {"m.yaml": edit(ACRO, "    tilt: 0\n", "    tilt: 5\n")},
+     {"m.yaml": edit(edit(ACRO, "    tilt: 0\n", "    tilt: 5\n"), "    x4: x + L34/2", "")},
      where=("m.yaml", "task:", "task"), words="consistent initialisation did not converge")
+case("controlled_map_breaks_a_constraint", K, ["inverse", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "    tilt: 0\n", "    tilt: 0.1\n")},
+     where=("m.yaml", "  controlled:", "task.controlled"),
+     words="do not satisfy geometric constraint 'L34' at t = 0.0+ s, which they fix on their own")
 case("stability_plant_fails_located", K, ["stability", "m.yaml"],
      {"m.yaml": edit(ACRO, "  integrator: rk4", "  integrator: dopri45\n  rtol: 1e-300\n  atol: 1e-300")},
      where=("m.yaml", "plant:", "plant"), words="the plant's integration failed \\(non_finite\\)")

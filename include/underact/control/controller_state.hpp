@@ -17,6 +17,9 @@ struct InverseDynamicsReport : NewtonReport {
   Status status = Status::Ok;
   int slack_input = -1;   ///< index of a tension input <= 0 (Status::SlackCable)
   int unmet_output = -1;  ///< index of the servo output missed (Status::OutputMismatch)
+  /// index of a geometric constraint the controlled coordinates fix alone and miss
+  /// (Status::OutputMismatch, partitioned formulation)
+  int unmet_constraint = -1;
 };
 
 /// A controller's state between steps.

@@ -2,6 +2,11 @@
 /// \file control/partitioned_inverse_dynamics.hpp
 /// The paper's partitioned formulation (40)-(45) of the inverse dynamics: q = S_c q_c + S_u q_u,
 /// q_c^d from the task in closed form; unknowns z = [q_u, y_u, u, lambda] (2n - l + m).
+/// The controlled coordinates may also fix some geometric constraints on their own (every
+/// coordinate of such a constraint controlled, as x4 with x3, z3, z4 of the planar swinging
+/// unit): there are then l + k of them for k such constraints, whose rows leave (43) and are
+/// checked at q_c instead, so that no coordinate they fix is differenced (docs/control.md,
+/// "Constraints the task fixes").
 
 #include <vector>
 
@@ -36,8 +41,14 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   // q^d, y^d, u, lambda from z and the current q_c
   void assemble(const VecIn& z, Eigen::VectorXd& q, Eigen::VectorXd& v, Eigen::VectorXd& u,
                 Eigen::VectorXd& lambda) const;
+  /// The first geometric constraint the controlled coordinates fix alone and miss at the
+  /// current q^d (|phi| above 1e-9 max(1, max |q^d|)^2), or -1.
+  int unmet_constraint();
   int nc_, nu_, N_;
   std::vector<int> ic_, iu_;
+  /// rows of phi that involve uncontrolled coordinates (solved by (43)), and those that the
+  /// controlled coordinates fix on their own (checked)
+  std::vector<int> open_rows_, closed_rows_;
   // history terms of (40), (41) and the controlled coordinates at the current time
   Eigen::VectorXd qu_hist_, yu_hist_, qc_, yc_, ac_;
   // workspace
