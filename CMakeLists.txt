@@ -78,6 +78,7 @@ add_library(underact
   src/control/discretisation.cpp
   src/control/error_estimate.cpp
   src/control/full_inverse_dynamics.cpp
+  src/control/gains.cpp
   src/control/inverse_dynamics.cpp
   src/control/newton.cpp
   src/control/partitioned_inverse_dynamics.cpp

@@ -31,6 +31,8 @@ task:
 controller:
   formulation: full
   dt: 0.01
+  servo_constraints: full_extension   # phi's derivatives too: nothing the outputs fix is differenced
+  gain_schedule: desired  # K_P = H(q^d) A, K_D = H(q^d) B: the gains turn with the links
   gains: lqr            # designed from the model when read (design: below)
 plant:
   integrator: rk4

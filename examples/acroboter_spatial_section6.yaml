@@ -29,6 +29,8 @@ task:
 controller:
   formulation: full      # the SU's points are not affine in the outputs (its orientation)
   dt: 0.01
+  servo_constraints: full_extension   # phi's derivatives too: nothing the outputs fix is differenced
+  gain_schedule: desired # K_P = H(q^d) A, K_D = H(q^d) B: the gains turn with the links
   gains: lqr             # designed from the model when read: the LQR of the sampled plant
                          # at rest (design: below; docs/control.md, "LQR on the sampled plant")
 plant:

@@ -147,11 +147,13 @@ TEST(ErrorEstimate, ThePlanarClimberForceHoldsDownToOneMillisecond) {
 }
 
 TEST(ErrorEstimate, AFailedHalfStepRunVouchesForNothingAfterIt) {
-  // The spatial Section 6 feedforward runs at 2 ms with backward Euler, but not at 1 ms (its
+  // The spatial Section 6 feedforward with the servo constraints at position level (the
+  // shipped full extension runs at 1 ms) runs at 2 ms with backward Euler, but not at 1 ms (its
   // Newton stalls at 0.015 s): from where the half-step run fails, no row is vouched for, and
   // the reason says why.
   auto s =
       example_scenario("acroboter_spatial_section6.yaml", 0.002, DiscretisationKind::BackwardEuler);
+  s.controller.servo_constraints = ServoConstraints::Position;
   s.loop.t_end = 1.0;
   Rows rows;
   const RunSummary r = scenario::run_inverse(s, &rows).summary;
@@ -217,13 +219,16 @@ TEST(InverseDynamics, TheStartHoldsAtSmallSteps) {
 }
 
 TEST(InverseDynamics, NewtonAtRoundOffStopsInsteadOfFailing) {
-  // The spatial Section 6 feedforward at 5 ms: steps whose row-scaled residual has reached
-  // round-off (1e-16 .. 7e-14) while the updates of the ill-conditioned unknowns no longer
-  // shrink used to iterate to max_iterations and fail the run (backward Euler at 4.78 s, BDF2
-  // at 0.005 s at 2.5 ms). They are accepted and counted, and the run, which reaches its end,
-  // is vouched for by its error estimate throughout.
+  // The spatial Section 6 feedforward at 5 ms, with the servo constraints of the
+  // discretisation's default (position level for backward Euler, the minimal extension for
+  // BDF2; the shipped full extension has no such steps): steps whose row-scaled residual has
+  // reached round-off (1e-16 .. 7e-14) while the updates of the ill-conditioned unknowns no
+  // longer shrink used to iterate to max_iterations and fail the run (backward Euler at 4.78 s,
+  // BDF2 at 0.005 s at 2.5 ms). They are accepted and counted, and the run, which reaches its
+  // end, is vouched for by its error estimate throughout.
   for (DiscretisationKind kind : {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2}) {
-    const auto s = example_scenario("acroboter_spatial_section6.yaml", 0.005, kind);
+    auto s = example_scenario("acroboter_spatial_section6.yaml", 0.005, kind);
+    s.controller.servo_constraints.reset();
     const RunSummary r = scenario::run_inverse(s).summary;
     EXPECT_EQ(r.status, Status::Ok) << name_of(kind) << ": " << r.reason;
     EXPECT_NEAR(r.t_end, 12.0, 1e-9);

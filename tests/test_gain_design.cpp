@@ -29,6 +29,7 @@ struct Design {
   GainDesigner designer;
   Design(const scenario::ControlScenario& s, const Gains& g)
       : designer(scenario::closed_loop_problem(s), scenario::resting_task(s), s.gain_configuration,
+                 s.gain_schedule,
                  g, s.design) {}
 };
 

@@ -123,9 +123,13 @@ std::vector<Variant> variants(const std::string& formulation) {
       {"backward_euler", DiscretisationKind::BackwardEuler, ServoConstraints::Position},
       {"bdf2", DiscretisationKind::Bdf2, ServoConstraints::MinimalExtension},
       {"bdf3", DiscretisationKind::Bdf3, ServoConstraints::MinimalExtension}};
-  if (formulation == "full")
+  if (formulation == "full") {
     v.push_back({"backward_euler+minimal_extension", DiscretisationKind::BackwardEuler,
                  ServoConstraints::MinimalExtension});
+    v.push_back({"backward_euler+full_extension", DiscretisationKind::BackwardEuler,
+                 ServoConstraints::FullExtension});
+    v.push_back({"bdf2+full_extension", DiscretisationKind::Bdf2, ServoConstraints::FullExtension});
+  }
   return v;
 }
 
@@ -156,7 +160,8 @@ TEST(InverseDynamics, AnalyticJacobianMatchesFiniteDifferences) {
   };
   for (const Case& k :
        {Case{"acroboter_planar.yaml", "partitioned"}, Case{"acroboter_planar.yaml", "full"},
-        Case{"overhead_crane.yaml", "partitioned"}, Case{"overhead_crane.yaml", "full"}})
+        Case{"overhead_crane.yaml", "partitioned"}, Case{"overhead_crane.yaml", "full"},
+        Case{"acroboter_spatial_section6.yaml", "full"}})
     for (const Variant& v : variants(k.formulation)) {
       scenario::ControlScenario s = example_scenario(k.file);
       s.controller.formulation = parse_name<Formulation>(k.formulation, "formulation");

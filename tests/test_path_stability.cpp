@@ -12,38 +12,61 @@
 using namespace underact;
 
 TEST(PathStability, PredictsTheSpatialFailureAtFiveMilliseconds) {
-  // The spatial Section 6 closed loop with `gains: lqr` designed at 5 ms loses a cable (T1 at
-  // 5.775 s) after its climber inputs alternate in sign and grow by about 1.65 a step;
-  // at rest the loop is stable (radius 0.979). Linearised along the task the frozen loop must
-  // show it before the run: a radius above 1 (a negative real eigenvalue, frequency pi/dt)
-  // between 5.5 and 5.9 s, of the climber's end point; and at 10 ms, none. (From t = 5 s to 6 s,
-  // every 5th instant: the start settles there as anywhere.)
-  for (double dt : {0.005, 0.01}) {
+  // The spatial Section 6 closed loop with `gains: lqr` designed at 5 ms and fixed at H0
+  // (K_P = H0 A, the paper's mapping) loses a cable (T1 at 5.775 s) after its climber inputs
+  // alternate in sign and grow by about 1.65 a step; at rest the loop is stable (radius 0.979).
+  // Linearised along the task the frozen loop must show it before the run: a radius above 1 (a
+  // negative real eigenvalue, frequency pi/dt) between 5.5 and 5.9 s, of the climber's end
+  // point. With the gains scheduled (K_P = H(q^d) A, as shipped), and with the fixed gains at
+  // 10 ms, none; and the closed loop then runs through. (From t = 5 s to 6 s, every 5th
+  // instant: the start settles there as anywhere.)
+  struct Case {
+    double dt;
+    GainSchedule schedule;
+  };
+  double tau2_peak[3] = {0, 0, 0};
+  int i = 0;
+  for (const Case& k : {Case{0.005, GainSchedule::Fixed}, Case{0.005, GainSchedule::Desired},
+                        Case{0.01, GainSchedule::Fixed}}) {
     scenario::ControlScenario s =
         scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
+    s.gain_schedule = k.schedule;
     scenario::RunOptions o;
-    o.dt = dt;
-    s = scenario::with_options(s, o);  // the gains designed again for dt
-    s.t_start = 5.0;
-    s.loop.t_end = 6.0;
-    const PathStability r = scenario::stability_along_path(s, 5);
+    o.dt = k.dt;
+    s = scenario::with_options(s, o);  // the gains designed again for dt and the schedule
+    scenario::ControlScenario path = s;
+    path.t_start = 5.0;
+    path.loop.t_end = 6.0;
+    const PathStability r = scenario::stability_along_path(path, 5);
     ASSERT_EQ(r.status, Status::Ok) << r.reason;
     ASSERT_NE(r.worst(), nullptr);
     const PathStabilityPoint& worst = *r.worst();
-    std::cout << "[ figures  ] spatial Section 6 at " << dt << " s along the path: largest radius "
-              << worst.spectral_radius << " at t = " << worst.t << " s\n";
-    if (dt == 0.01) {
+    s.loop.t_end = 6.5;
+    const RunSummary run = scenario::run_simulate(s).summary;
+    tau2_peak[i++] = run.input_abs_max[s.model->input_index("tau2")];
+    std::cout << "[ figures  ] spatial Section 6 at " << k.dt << " s, gains "
+              << name_of(k.schedule) << ": largest radius along the path "
+              << worst.spectral_radius << " at t = " << worst.t << " s; the closed loop to 6.5 s: "
+              << name_of(run.status) << " at " << run.t_end << " s, peak |tau2| "
+              << tau2_peak[i - 1] << " N m\n";
+    if (k.dt == 0.01 || k.schedule == GainSchedule::Desired) {
       EXPECT_LT(worst.spectral_radius, 1.0);
+      EXPECT_EQ(run.status, Status::Ok) << run.reason;
       continue;
     }
     EXPECT_GT(worst.spectral_radius, 1.3);
     EXPECT_GT(worst.t, 5.5);
     EXPECT_LT(worst.t, 5.9);
-    EXPECT_NEAR(worst.frequency, M_PI / dt, 1e-6 / dt);  // sign-alternating
+    EXPECT_NEAR(worst.frequency, M_PI / k.dt, 1e-6 / k.dt);  // sign-alternating
     EXPECT_EQ(worst.dominant_mode.rfind("xE", 0), 0u) << worst.dominant_mode;
     // before the motion the frozen loop is the rest's
     EXPECT_LT(r.points.front().spectral_radius, 1.0);
   }
+  // The growth the fixed gains' radius predicts: the climber's torque swings to a thousand
+  // N m (the cables hold, barely, at this decay rate; at 2.5 ms and with BDF2 one goes slack),
+  // where the scheduled gains keep it to the feedforward's few N m.
+  EXPECT_GT(tau2_peak[0], 100.0 * tau2_peak[1]);
+  EXPECT_LT(tau2_peak[1], 2.0 * tau2_peak[2]);
 }
 
 TEST(PathStability, TheGainsMappedAtTheMovingConfigurationHoldThere) {
@@ -54,6 +77,7 @@ TEST(PathStability, TheGainsMappedAtTheMovingConfigurationHoldThere) {
   // initial H0 it is 1.60.
   scenario::ControlScenario s =
       scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
+  s.gain_schedule = GainSchedule::Fixed;  // the mapping whose configuration is in question
   scenario::RunOptions o;
   o.dt = 0.005;
   s = scenario::with_options(s, o);

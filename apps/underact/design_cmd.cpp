@@ -110,9 +110,11 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
   try {
     const scenario::ControlScenario s = with_overrides(scenario::load_control_scenario(file), over);
     const bool lqr = s.design.method == GainMethod::Lqr;
+    const bool scheduled = s.gain_schedule == GainSchedule::Desired;
     const Model& model = *s.model;
     Gains start;  // read first: a bad file fails before any work
-    if (over.start) start = io::load_gains_file(*over.start, model.n());
+    if (over.start)
+      start = io::load_gains_file(*over.start, model.n(), model.l(), s.gain_schedule);
     std::string family;
     if (s.design.robust && s.design.noise_runs > 0) {
       SweepSettings w = s.sweep;
@@ -144,8 +146,9 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     if (tty) std::fprintf(stderr, "\n");
-    std::printf("gains designed for '%s' (dt = %g s): K_P = H0 A, K_D = H0 B, A and B %d x %d\n",
-                s.name.c_str(), s.dt, model.l(), model.n());
+    std::printf("gains designed for '%s' (dt = %g s): K_P = %s A, K_D = %s B, A and B %d x %d\n",
+                s.name.c_str(), s.dt, scheduled ? "H(q^d)" : "H0", scheduled ? "H(q^d)" : "H0",
+                model.l(), model.n());
     if (lqr)
       std::printf(
           "  method lqr: the LQR of the sampled plant at rest, outputs weighted by W_y (rates "
@@ -170,8 +173,11 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
             << ", delay margin " << d.figures.delay_margin << " samples.\n"
             << "Use it in a scenario as  controller: {gains: {file: <this file>}}  (K_P, K_D: n x "
                "n,\n"
-            << "N/m and N s/m in the coordinates' order; A, B: l x n with K_P = H0 A, K_D = H0 B).";
-    const std::string text = io::gains_file_text(d.gains, d.A, d.B, comment.str());
+            << "N/m and N s/m in the coordinates' order; A, B: l x n with K_P = H0 A, K_D = H0 B;\n"
+            << "with controller.gain_schedule: desired, A and B are read: K_P = H(q^d) A, K_D = "
+               "H(q^d) B).";
+    const std::string text =
+        io::gains_file_text(designer.fixed_gains_of(d.A, d.B), d.A, d.B, comment.str());
     if (out_file.empty()) {
       std::cout << text;
     } else {

@@ -51,7 +51,8 @@ int cmd_sweep(const std::string& file, const std::string& out_dir, int runs, int
           label += '_';
           label += std::to_string(sets.size());
         }
-      sets.push_back({label, io::load_gains_file(f, model.n()), {}, {}});
+      sets.push_back(
+          {label, io::load_gains_file(f, model.n(), model.l(), s.gain_schedule), {}, {}});
     }
     const Sweep sweep = [&] {
       try {

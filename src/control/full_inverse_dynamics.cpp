@@ -4,6 +4,8 @@
 #include "underact/control/full_inverse_dynamics.hpp"
 
 #include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "consistent_start.hpp"
@@ -18,21 +20,40 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
     : InverseDynamicsSolver(model, task, gains, dt, settings, disc), servo_(servo) {
   validate_task(model, false);
   free_.assign(n_, 1);
-  if (servo_ == ServoConstraints::MinimalExtension && l_ > 0) {
-    // The prescribed coordinates: l columns of A chosen by column-pivoted QR (the best
-    // conditioned A_c it finds greedily); A_c must be invertible, which independent outputs
-    // guarantee for some choice.
-    const Eigen::MatrixXd& A = model.output_matrix();
+  if (servo_ == ServoConstraints::FullExtension) {
+    me_ = m_;
+    if (settings.linear_solver == LinearSolver::Sparse)
+      throw Error("servo_constraints: full_extension works with the dense linear solver only",
+                  "newton.linear_solver");
+  }
+  if (servo_ != ServoConstraints::Position && l_ + me_ > 0) {
+    // The prescribed coordinates: l (+ m) columns of A (of [Phi_q; A] at the initial positions)
+    // chosen by column-pivoted QR (the best conditioned block it finds greedily); the block
+    // must be invertible, which independent outputs (and constraints) guarantee for some choice.
+    Eigen::MatrixXd A(me_ + l_, n_);
+    A.bottomRows(l_) = model.output_matrix();
+    if (me_ > 0) {
+      Eigen::MatrixXd Pq(m_, n_);
+      model.constraint_jacobian(model.initial_positions(), 0.0, Pq);
+      A.topRows(m_) = Pq;
+    }
     Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
-    if (qr.rank() < l_)
-      throw Error("the minimal extension needs independent servo outputs (rank of A " +
-                      std::to_string(qr.rank()) + " < l = " + std::to_string(l_) + ")",
+    if (qr.rank() < me_ + l_)
+      throw Error(me_ > 0 ? "the full extension needs servo outputs independent of each other and "
+                            "of the geometric constraints (rank of [Phi_q; A] " +
+                                std::to_string(qr.rank()) + " < m + l = " +
+                                std::to_string(me_ + l_) + " at the initial positions)"
+                          : "the minimal extension needs independent servo outputs (rank of A " +
+                                std::to_string(qr.rank()) + " < l = " + std::to_string(l_) + ")",
                   "servo_constraints");
-    for (int c = 0; c < l_; ++c) {
+    for (int c = 0; c < me_ + l_; ++c) {
       ic_.push_back(qr.colsPermutation().indices()[c]);
       free_[ic_.back()] = 0;
     }
   }
+  Pr_ = Pd_ = Vq_ = Aq_ = Gy_ = Eigen::MatrixXd::Zero(me_, n_);
+  pt_ = gam_ = vm_ = vp_ = Eigen::VectorXd::Zero(me_);
+  qd_ = yd_ = Eigen::VectorXd::Zero(me_ > 0 ? n_ : 0);
   const int ne = static_cast<int>(ic_.size());
   N_ = 2 * n_ + l_ + m_ + ne;
   q_hist_ = y_hist_ = tmp_n_ = acc_ = Eigen::VectorXd::Zero(n_);
@@ -175,12 +196,17 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   F.segment(0, n_) = q - q_hist_ - hb_ * y;
   acc_ = (y - y_hist_) / hb_;
   if (ne > 0) {
-    // the minimal extension: A y = p' replaces the prescribed coordinates' difference equation
-    // (40); their accelerations are the unknowns a_c
+    // the minimal extension: A y = p' (and Phi_q y = -phi_t) replaces the prescribed
+    // coordinates' difference equation (40); their accelerations are the unknowns a_c
     tmp_l_.noalias() = model_.output_matrix().lazyProduct(y);
-    for (int c = 0; c < ne; ++c) {
-      F[ic_[c]] = tmp_l_[c] - pd_[c];
-      acc_[ic_[c]] = z[ca + c];
+    if (me_ > 0) {
+      model_.constraint_jacobian(wq_, t, Pr_);
+      model_.phi_t(wq_, t, pt_);
+      vm_.noalias() = Pr_.lazyProduct(y);
+    }
+    for (int e = 0; e < ne; ++e) {
+      F[ic_[e]] = e < me_ ? vm_[e] + pt_[e] : tmp_l_[e - me_] - pd_[e - me_];
+      acc_[ic_[e]] = z[ca + e];
     }
   }
   auto G2 = F.segment(n_, n_);
@@ -208,7 +234,52 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   F.segment(2 * n_ + m_, l_) = hq_ - p_;
   if (ne > 0) {
     tmp_l_.noalias() = model_.output_matrix().lazyProduct(acc_);
-    F.segment(ca, ne) = tmp_l_ - pdd_;
+    F.segment(ca + me_, l_) = tmp_l_ - pdd_;
+    if (me_ > 0) {
+      model_.gamma(wq_, y, t, gam_);
+      F.segment(ca, me_).noalias() = Pr_.lazyProduct(acc_);
+      F.segment(ca, me_) += gam_;
+    }
+  }
+}
+
+void FullInverseDynamics::extension_derivatives(const VecIn& z) {
+  // Central differences, the step relative to each coordinate's size: Phi_q is linear in q for
+  // the quadratic constraints of natural coordinates (and gamma quadratic in y), so the
+  // differences are exact there up to round-off, eps / delta.
+  const double t = state_.t;
+  const auto q = z.segment(0, n_), y = z.segment(n_, n_);
+  const int ca = 2 * n_ + l_ + m_;
+  acc_ = (y - y_hist_) / hb_;
+  for (size_t e = 0; e < ic_.size(); ++e) acc_[ic_[e]] = z[ca + static_cast<int>(e)];
+  for (int j = 0; j < n_; ++j) {
+    const double d = 1e-3 * std::max(1.0, std::abs(q[j]));
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side == 0 ? 1.0 : -1.0;
+      qd_ = q;
+      qd_[j] += sign * d;
+      model_.constraint_jacobian(qd_, t, Pd_);
+      model_.phi_t(qd_, t, pt_);
+      model_.gamma(qd_, y, t, gam_);
+      vp_.noalias() = Pd_.lazyProduct(y);
+      vp_ += pt_;
+      vm_.noalias() = Pd_.lazyProduct(acc_);
+      vm_ += gam_;
+      if (side == 0) {
+        Vq_.col(j) = vp_;
+        Aq_.col(j) = vm_;
+      } else {
+        Vq_.col(j) = (Vq_.col(j) - vp_) / (2 * d);
+        Aq_.col(j) = (Aq_.col(j) - vm_) / (2 * d);
+      }
+    }
+    const double dy = 1e-3 * std::max(1.0, std::abs(y[j]));
+    yd_ = y;
+    yd_[j] += dy;
+    model_.gamma(q, yd_, t, vp_);
+    yd_[j] -= 2 * dy;
+    model_.gamma(q, yd_, t, vm_);
+    Gy_.col(j) = (vp_ - vm_) / (2 * dy);
   }
 }
 
@@ -225,17 +296,29 @@ void FullInverseDynamics::jacobian(const VecIn& z, MatOut J) {
   J.block(n_, 2 * n_ + l_, n_, m_) = Phi_q_.transpose();
   J.block(2 * n_, 0, m_, n_) = Phi_q_;
   J.block(2 * n_ + m_, 0, l_, n_) = A;
+  if (me_ > 0) extension_derivatives(z);
   for (int c = 0; c < ne; ++c) {
     const int i = ic_[c];
     J.row(i).setZero();
-    J.block(i, n_, 1, n_) = A.row(c);
+    if (c < me_) {
+      J.block(i, 0, 1, n_) = Vq_.row(c);
+      J.block(i, n_, 1, n_) = Phi_q_.row(c);
+    } else {
+      J.block(i, n_, 1, n_) = A.row(c - me_);
+    }
     J.block(n_, n_ + i, n_, 1) = gains_.K_D.col(i);
     J.block(n_, ca + c, n_, 1) = M.col(i);
   }
   for (int r = 0; r < ne; ++r) {
+    const bool phi_row = r < me_;
+    if (phi_row) {
+      J.block(ca + r, 0, 1, n_) = Aq_.row(r);
+      J.block(ca + r, n_, 1, n_) = Gy_.row(r);
+    }
     for (int j = 0; j < n_; ++j)
-      if (free_[j]) J(ca + r, n_ + j) = A(r, j) / hb_;
-    for (int c = 0; c < ne; ++c) J(ca + r, ca + c) = A(r, ic_[c]);
+      if (free_[j]) J(ca + r, n_ + j) += (phi_row ? Phi_q_(r, j) : A(r - me_, j)) / hb_;
+    for (int c = 0; c < ne; ++c)
+      J(ca + r, ca + c) = phi_row ? Phi_q_(r, ic_[c]) : A(r - me_, ic_[c]);
   }
 }
 
@@ -307,8 +390,9 @@ void FullInverseDynamics::start_at(double t0) {
     Eigen::VectorXd pdd(l_);
     task_.desired_outputs(t0, 2, pdd);
     const Eigen::MatrixXd& A = model_.output_matrix();
-    for (size_t c = 0; c < ic_.size(); ++c)
-      if (A(c, ic_[c]) != 0.0) s.z[2 * n_ + l_ + m_ + c] = pdd[c] / A(c, ic_[c]);
+    for (int c = me_; c < static_cast<int>(ic_.size()); ++c)
+      if (A(c - me_, ic_[c]) != 0.0)
+        s.z[2 * n_ + l_ + m_ + c] = pdd[c - me_] / A(c - me_, ic_[c]);
   }
   s.q_desired = s.z.head(n_);
   s.v_desired = s.z.segment(n_, n_);
@@ -349,15 +433,25 @@ void FullInverseDynamics::input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem
   F_mem.setZero();
   F_q.middleRows(n_, n_) = -gains_.K_P;
   F_v.middleRows(n_, n_) = -gains_.K_D;
+  Eigen::MatrixXd Pq(me_, n_);  // the full extension's Phi_q a rows, at the step's solution
+  if (me_ > 0) model_.constraint_jacobian(state_.z.head(n_), state_.t, Pq);
   for (int b = 0; b < disc_.steps; ++b) {
     const double a = disc_.a[b];
     for (int j = 0; j < n_; ++j) {
       if (!free_[j]) continue;
       F_mem(j, b * block_ + j) = -a;
       F_mem.block(n_, b * block_ + n_ + j, n_, 1) = -a / hb_ * M.col(j);
-      if (ne > 0) F_mem.block(ca, b * block_ + n_ + j, ne, 1) = -a / hb_ * A.col(j);
+      if (me_ > 0) F_mem.block(ca, b * block_ + n_ + j, me_, 1) = -a / hb_ * Pq.col(j);
+      if (ne > 0) F_mem.block(ca + me_, b * block_ + n_ + j, l_, 1) = -a / hb_ * A.col(j);
     }
   }
+}
+
+void FullInverseDynamics::desired_selection(MatOut Sq, MatOut Sv) const {
+  Sq.setZero();
+  Sv.setZero();
+  Sq.leftCols(n_).setIdentity();
+  Sv.middleCols(n_, n_).setIdentity();
 }
 
 }  // namespace underact

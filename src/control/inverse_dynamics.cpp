@@ -11,30 +11,6 @@
 
 namespace underact {
 
-Gains zero_gains(const Model& model) {
-  const int n = model.n();
-  return {Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
-}
-
-Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::VectorXd& P,
-                        const Eigen::VectorXd& D, const Eigen::MatrixXd& Kt) {
-  const int n = model.n(), l = model.l();
-  if (Kt.rows() != l || Kt.cols() != n)
-    throw Error("Ktilde must be l x n = " + std::to_string(l) + " x " + std::to_string(n),
-                "K_tilde");
-  auto diag = [&](const Eigen::VectorXd& v, const char* f) {
-    if (v.size() == 1) return Eigen::VectorXd(Eigen::VectorXd::Constant(l, v[0]));
-    if (v.size() != l) throw Error("needs 1 or l = " + std::to_string(l) + " entries", f);
-    return v;
-  };
-  Eigen::MatrixXd H0(n, l);
-  model.input_matrix(q0, H0);
-  Gains g;
-  g.K_P = H0 * diag(P, "P").asDiagonal() * Kt;
-  g.K_D = H0 * diag(D, "D").asDiagonal() * Kt;
-  return g;
-}
-
 ServoConstraints default_servo_constraints(const Discretisation& d) {
   return d.kind == DiscretisationKind::BackwardEuler ? ServoConstraints::Position
                                                      : ServoConstraints::MinimalExtension;
@@ -58,6 +34,10 @@ InverseDynamicsSolver::InverseDynamicsSolver(const Model& model, const Task& tas
   if (gains.K_P.rows() != n_ || gains.K_P.cols() != n_ || gains.K_D.rows() != n_ ||
       gains.K_D.cols() != n_)
     throw Error("gain matrices must be n x n", "gains");
+  if (gains.A.size() > 0 || gains.B.size() > 0)
+    if (gains.A.rows() != l_ || gains.A.cols() != n_ || gains.B.rows() != l_ ||
+        gains.B.cols() != n_)
+      throw Error("the scheduled gains' A and B must be l x n", "gains");
   state_.q_measured = state_.v_measured = state_.q_desired = state_.v_desired =
       Eigen::VectorXd::Zero(n_);
   state_.u = Eigen::VectorXd::Zero(l_);
@@ -96,6 +76,7 @@ Status InverseDynamicsSolver::step(const VecIn& q_measured, const VecIn& v_measu
   warm_start_positions();
   solve();
   take_solution();
+  add_scheduled_feedback();
   if (s.report.status == Status::Ok) {
     if (!solution_holds()) return s.report.status;
     check_tensions();
@@ -143,6 +124,19 @@ void InverseDynamicsSolver::initialise(double t0) {
   state_.steps = 0;
   state_.report = InverseDynamicsReport{};
   refresh_step();
+}
+
+void InverseDynamicsSolver::add_scheduled_feedback() {
+  // K_P = H(q^d) A, K_D = H(q^d) B: (33) reads H(q^d) (u - A e - B e') = ..., so the unknowns'
+  // inputs w are the feedforward's and the applied ones u = w + A e + B e' (docs/control.md).
+  if (!gains_.scheduled()) return;
+  ControllerState& s = state_;
+  wq_ = s.q_desired - s.q_measured;
+  wu_.noalias() = gains_.A.lazyProduct(wq_);
+  s.u += wu_;
+  wq_ = s.v_desired - s.v_measured;
+  wu_.noalias() = gains_.B.lazyProduct(wq_);
+  s.u += wu_;
 }
 
 void InverseDynamicsSolver::begin_run() {

@@ -347,4 +347,14 @@ void PartitionedInverseDynamics::refresh_history() {
   history(nu_, yu_hist_);
 }
 
+void PartitionedInverseDynamics::desired_selection(MatOut Sq, MatOut Sv) const {
+  // q_c^d, y_c^d come from the task, not from z
+  Sq.setZero();
+  Sv.setZero();
+  for (int j = 0; j < nu_; ++j) {
+    Sq(iu_[j], j) = 1.0;
+    Sv(iu_[j], nu_ + j) = 1.0;
+  }
+}
+
 }  // namespace underact

@@ -204,6 +204,14 @@ void controller_linearisation(InverseDynamicsSolver& ctrl, Eigen::MatrixXd& Cq, 
   const int block = ctrl.memory_block();
   Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(l + mem, 2 * n + mem);
   rows.topRows(l) = dz.middleRows(ctrl.input_offset(), l);
+  if (const Gains& g = ctrl.gains(); g.scheduled()) {
+    // u = w + A (q^d - q) + B (q'^d - q'): q^d, q'^d through z, q, q' measured
+    Eigen::MatrixXd Sq(n, N), Sv(n, N);
+    ctrl.desired_selection(Sq, Sv);
+    rows.topRows(l) += (g.A * Sq + g.B * Sv) * dz;
+    rows.block(0, 0, l, n) -= g.A;
+    rows.block(0, n, l, n) -= g.B;
+  }
   rows.middleRows(l, block) = dz.middleRows(ctrl.memory_offset(), block);
   for (int i = 0; i < mem - block; ++i) rows(l + block + i, 2 * n + i) = 1.0;
   Cq = rows.leftCols(n);

@@ -104,12 +104,14 @@ struct GainDesigner::RunFigures {
 };
 
 GainDesigner::GainDesigner(const ClosedLoopProblem& problem, const Task& rest, const VecIn& q_h0,
-                           const Gains& initial_gains, const GainDesignSettings& settings,
+                           GainSchedule schedule, const Gains& initial_gains,
+                           const GainDesignSettings& settings,
                            std::vector<std::shared_ptr<const Model>> noisy_plants)
     : p_(problem),
       model_(*p_.model),
       rest_(rest),
       s_(settings),
+      schedule_(schedule),
       noisy_plants_(std::move(noisy_plants)) {
   const double dt = p_.dt, t0 = p_.t_start;
   s_.validate();
@@ -197,11 +199,19 @@ double GainDesigner::run_cost(const Gains& g, unsigned seed, RunFigures* f) cons
 }
 
 std::pair<Eigen::MatrixXd, Eigen::MatrixXd> GainDesigner::structure_of(const Gains& g) const {
-  return {H0pinv_ * g.K_P, H0pinv_ * g.K_D};
+  // scheduled gains carry their structure; fixed ones are mapped back through H0
+  Eigen::MatrixXd A = H0pinv_ * g.K_P, B = H0pinv_ * g.K_D;
+  if (g.scheduled()) {
+    A += g.A;
+    B += g.B;
+  }
+  return {A, B};
 }
 
 Gains GainDesigner::gains_of(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const {
-  return {H0_ * A, H0_ * B};
+  if (schedule_ == GainSchedule::Desired)
+    return gains_of_structure(model_, A, B, schedule_, model_.initial_positions());
+  return {H0_ * A, H0_ * B, {}, {}};
 }
 
 SampledLoop GainDesigner::with(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const {

@@ -129,7 +129,7 @@ void read_gains(const YamlReader& r, const YAML::Node& root, const YAML::Node& g
                                  r.string(g["file"], "controller.gains.file"))
                                     .string();
       try {
-        s.gains = load_gains_file(other, n);
+        s.gains = load_gains_file(other, n, model.l(), s.gain_schedule);
       } catch (const Error& e) {
         if (e.line() > 0) throw;  // a problem inside the gains file
         r.fail(g["file"], "controller.gains.file",
@@ -140,6 +140,10 @@ void read_gains(const YamlReader& r, const YAML::Node& root, const YAML::Node& g
         if (g[k].IsDefined())
           r.fail(g[k], std::string("controller.gains.") + k,
                  "give either K_P and K_D, or P, D and K_tilde, not both");
+      if (s.gain_schedule == GainSchedule::Desired)
+        r.fail(g["K_P"].IsDefined() ? g["K_P"] : g["K_D"], "controller.gains",
+               "gain_schedule: desired needs the gains' structure (P, D and K_tilde, lqr, or a "
+               "gains file with A and B), not K_P and K_D");
       s.gains.K_P = r.matrix(r.require(g, "K_P", "controller.gains"), "controller.gains.K_P", n, n);
       s.gains.K_D = r.matrix(r.require(g, "K_D", "controller.gains"), "controller.gains.K_D", n, n);
     } else {
@@ -150,7 +154,13 @@ void read_gains(const YamlReader& r, const YAML::Node& root, const YAML::Node& g
       const Eigen::VectorXd D =
           read_vector(r, r.require(g, "D", "controller.gains"), "controller.gains.D");
       try {
-        s.gains = gains_from_ktilde(model, s.gain_configuration, P, D, Kt);
+        if (s.gain_schedule == GainSchedule::Desired) {
+          Eigen::MatrixXd A, B;
+          ktilde_structure(model, P, D, Kt, A, B);
+          s.gains = gains_of_structure(model, A, B, s.gain_schedule, s.gain_configuration);
+        } else {
+          s.gains = gains_from_ktilde(model, s.gain_configuration, P, D, Kt);
+        }
       } catch (const Error& e) {
         if (!e.file().empty()) throw;
         r.fail_at(root, "controller.gains." + e.field(), e.description());
@@ -162,8 +172,12 @@ void read_gains(const YamlReader& r, const YAML::Node& root, const YAML::Node& g
 void read_controller(const YamlReader& r, const YAML::Node& root, const Model& model,
                      ControlScenario& s) {
   const YAML::Node ctl = r.require(root, "controller", "");
-  r.check_keys(ctl, {"formulation", "dt", "gains", "newton", "discretisation", "servo_constraints"},
+  r.check_keys(ctl,
+               {"formulation", "dt", "gains", "newton", "discretisation", "servo_constraints",
+                "gain_schedule"},
                "controller");
+  if (ctl["gain_schedule"].IsDefined())
+    s.gain_schedule = r.choice<GainSchedule>(ctl["gain_schedule"], "controller.gain_schedule");
   if (ctl["formulation"].IsDefined())
     s.controller.formulation = r.choice<Formulation>(ctl["formulation"], "controller.formulation");
   if (s.controller.formulation == Formulation::Partitioned && s.task.controlled.empty())

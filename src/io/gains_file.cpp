@@ -7,13 +7,20 @@
 
 namespace underact::io {
 
-Gains load_gains_file(const std::string& path, int n) {
+Gains load_gains_file(const std::string& path, int n, int l, GainSchedule schedule) {
   const std::string text = read_text_file(path);
   YamlReader gr(path);
   const YAML::Node root = gr.parse(text);
   if (!root.IsMap()) gr.fail(root, "", "expected a mapping with K_P and K_D");
   gr.check_keys(root, {"K_P", "K_D", "A", "B", "figures"}, "");
   Gains g;
+  if (schedule == GainSchedule::Desired) {
+    // scheduled: the structure itself, K_P = H(q^d) A, K_D = H(q^d) B at every step
+    g.K_P = g.K_D = Eigen::MatrixXd::Zero(n, n);
+    g.A = gr.matrix(gr.require(root, "A", ""), "A", l, n);
+    g.B = gr.matrix(gr.require(root, "B", ""), "B", l, n);
+    return g;
+  }
   g.K_P = gr.matrix(gr.require(root, "K_P", ""), "K_P", n, n);
   g.K_D = gr.matrix(gr.require(root, "K_D", ""), "K_D", n, n);
   return g;

@@ -98,9 +98,11 @@ Gains lqr_gains(const ControlScenario& s) {
   Eigen::MatrixXd A, B;
   lqr_structure(loop, model.output_matrix(), s.design.lqr_weights(model.output_count(), model.l()),
                 s.design.spectral_radius, A, B);
+  if (s.gain_schedule == GainSchedule::Desired)
+    return gains_of_structure(model, A, B, s.gain_schedule, s.gain_configuration);
   Eigen::MatrixXd H0(n, model.l());
   model.input_matrix(s.gain_configuration, H0);
-  return {H0 * A, H0 * B};
+  return {H0 * A, H0 * B, {}, {}};
 }
 
 StabilityResult stability(const ControlScenario& s) {
@@ -193,10 +195,9 @@ RunOptions run_options(std::optional<double> dt, std::optional<double> t_end,
 
 ControlScenario with_options(const ControlScenario& base, const RunOptions& o) {
   ControlScenario s = base;
-  if (o.discretisation) {
-    s.controller.discretisation = Discretisation::of(*o.discretisation);
-    s.controller.servo_constraints.reset();  // the new discretisation's default
-  }
+  // the scenario's servo constraints stay when it names them, else the new discretisation's
+  // default applies
+  if (o.discretisation) s.controller.discretisation = Discretisation::of(*o.discretisation);
   if (o.servo_constraints) {
     if (s.controller.formulation != Formulation::Full)
       throw Error("applies to formulation: full only (the scenario's is " +
@@ -204,7 +205,13 @@ ControlScenario with_options(const ControlScenario& base, const RunOptions& o) {
                   "servo_constraints");
     s.controller.servo_constraints = *o.servo_constraints;
   }
-  if (o.dt) s.dt = *o.dt;
+  if (o.dt) {
+    // The design's bound on the spectral radius is a decay rate per period: kept as a rate,
+    // rho^(dt'/dt), so that `gains: lqr` designed again at another period asks for the same
+    // decay in 1/s (0.99 at 10 ms, 1.0 1/s, is 0.999 at 1 ms), not for a faster one.
+    s.design.spectral_radius = std::pow(s.design.spectral_radius, *o.dt / s.dt);
+    s.dt = *o.dt;
+  }
   if (o.t_end) s.loop.t_end = *o.t_end;
   if (o.dt || o.t_end)  // the new grid, blamed on what was given
     grid_steps(s.t_start, s.loop.t_end, s.dt, o.t_end ? "t_end" : "run.t_end",
@@ -344,7 +351,8 @@ GainDesigner gain_designer(const ControlScenario& s, const Budget& budget) {
     for (const SweepSample& x : sample_sweep(w)) plants.push_back(plant_model_with(s, x.factors));
   }
   return in(io::ScenarioPart::Design, [&] {
-    return GainDesigner(closed_loop_problem(s), resting_task(s), s.gain_configuration, s.gains,
+    return GainDesigner(closed_loop_problem(s), resting_task(s), s.gain_configuration,
+                        s.gain_schedule, s.gains,
                         s.design, plants);
   });
 }

@@ -18,7 +18,11 @@ namespace underact {
 ///   phi(q) = 0,   h(q) - p(t) = 0;
 /// with ServoConstraints::MinimalExtension the first rows of the l prescribed coordinates
 /// become A y - p'(t) = 0, their accelerations in the second are a_c, and A a - p''(t) = 0
-/// is added.
+/// is added. With ServoConstraints::FullExtension the geometric constraints join them: m + l
+/// prescribed coordinates, whose first rows are Phi_q y + phi_t = 0 and A y - p' = 0, and
+/// Phi_q a + gamma(q, y) = 0 with A a - p'' = 0 added (the Jacobian's blocks of Phi_q y, Phi_q a
+/// and gamma by central differences in q and y, exact to round-off for the quadratic constraints
+/// of natural coordinates).
 class FullInverseDynamics final : public InverseDynamicsSolver {
  public:
   FullInverseDynamics(const Model& model, const Task& task, const Gains& gains, double dt,
@@ -33,9 +37,11 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   void input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const override;
   int input_offset() const override { return 2 * n_; }
   int memory_offset() const override { return 0; }
+  void desired_selection(MatOut Sq, MatOut Sv) const override;
   ServoConstraints servo_constraints() const { return servo_; }
   /// The coordinates whose difference equations the minimal extension replaces (empty with
-  /// ServoConstraints::Position).
+  /// ServoConstraints::Position; l of them with MinimalExtension, m + l with FullExtension:
+  /// first one per row of phi, then one per servo output).
   const std::vector<int>& prescribed_coordinates() const { return ic_; }
 
  private:
@@ -50,11 +56,19 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   void build_sparse_pattern();
   ServoConstraints servo_;
   int N_;
+  /// The central differences of the extension's constraint rows in q and y: Vq_ of
+  /// Phi_q y + phi_t, Aq_ of Phi_q a + gamma(q, y) (q at fixed y, a), Gy_ of gamma in y.
+  void extension_derivatives(const VecIn& z);
   std::vector<int> ic_;     ///< prescribed coordinates (minimal extension)
+  int me_ = 0;              ///< rows of phi in the extension (m with FullExtension, else 0)
   std::vector<char> free_;  ///< per coordinate: 1 if its difference equations hold
   Eigen::VectorXd q_hist_, y_hist_, p_, pd_, pdd_, acc_;
   Eigen::MatrixXd Phi_q_, H_, K1_, K2_;
   Eigen::VectorXd phi_, hq_, tmp_n_, tmp_l_;
+  // the extension's constraint rows: Phi_q and its perturbations, phi_t, gamma, their
+  // derivatives, perturbed states
+  Eigen::MatrixXd Pr_, Pd_, Vq_, Aq_, Gy_;
+  Eigen::VectorXd pt_, gam_, vm_, vp_, qd_, yd_;
 };
 
 }  // namespace underact

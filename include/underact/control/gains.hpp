@@ -1,20 +1,51 @@
 #pragma once
 /// \file control/gains.hpp
-/// The PD gains of the control law (33): K_P and K_D, and the paper's way of making them from
-/// the input matrix at a configuration.
+/// The PD gains of the control law (33): K_P and K_D, fixed, or scheduled with the desired
+/// configuration, K_P = H(q^d) A, K_D = H(q^d) B (docs/control.md, "Gains scheduled with the
+/// configuration"); and the paper's way of making them from the input matrix at a configuration.
 
+#include "underact/core/names.hpp"
 #include "underact/model/model.hpp"
 
 namespace underact {
 
-/// PD gains of (33), n x n each (units N/m and N s/m on position coordinates).
-struct Gains {
-  Eigen::MatrixXd K_P, K_D;
+/// How the gains' structure A, B (l x n, input per coordinate error) becomes the law's K_P, K_D.
+enum class GainSchedule {
+  /// K_P = H0 A, K_D = H0 B with H0 = H at one configuration (the paper, after (51)).
+  Fixed,
+  /// K_P = H(q^d) A, K_D = H(q^d) B at each step's desired configuration: the inputs are then
+  /// the feedforward's plus A (q^d - q) + B (q'^d - q').
+  Desired
 };
 
+template <>
+struct NameTable<GainSchedule> {
+  static constexpr std::pair<GainSchedule, const char*> entries[] = {
+      {GainSchedule::Fixed, "fixed"}, {GainSchedule::Desired, "desired"}};
+};
+
+/// PD gains of (33): fixed K_P, K_D (n x n each; units N/m and N s/m on position
+/// coordinates), plus, when scheduled, A and B (l x n each, input units per m and per m/s):
+/// the law -K_P e - K_D e' + H(q^d) (A e + B e'), e = q^d - q. Scheduled gains leave K_P and
+/// K_D zero; fixed ones leave A and B empty.
+struct Gains {
+  Eigen::MatrixXd K_P, K_D;
+  Eigen::MatrixXd A, B;
+  bool scheduled() const { return A.size() > 0; }
+};
+
+/// The gains of the structure A, B (l x n): K_P = H(q0) A, K_D = H(q0) B when fixed, A and B
+/// themselves (K_P = K_D = 0) when scheduled. Throws underact::Error on wrong sizes.
+Gains gains_of_structure(const Model& model, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                         GainSchedule schedule, const VecIn& q0);
+
+/// The paper's structure: A = diag(P) Ktilde, B = diag(D) Ktilde; P, D have l entries (a single
+/// entry is broadcast), Ktilde is l x n. Throws underact::Error naming the field.
+void ktilde_structure(const Model& model, const Eigen::VectorXd& P, const Eigen::VectorXd& D,
+                      const Eigen::MatrixXd& Ktilde, Eigen::MatrixXd& A, Eigen::MatrixXd& B);
+
 /// K_P = H0 diag(P) Ktilde, K_D = H0 diag(D) Ktilde (the paper, after (51)), H0 the
-/// input matrix at the configuration q0. P, D have l entries (a single entry is broadcast),
-/// Ktilde is l x n.
+/// input matrix at the configuration q0.
 Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::VectorXd& P,
                         const Eigen::VectorXd& D, const Eigen::MatrixXd& Ktilde);
 

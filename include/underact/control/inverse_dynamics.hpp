@@ -38,14 +38,19 @@ enum class ServoConstraints {
   /// Minimal extension (docs/control.md, "No round-off floor"): also A y = p' and A a = p''
   /// with the task's exact derivatives, on l coordinates (a well-conditioned column set of A)
   /// whose difference equations they replace; their accelerations become unknowns.
-  MinimalExtension
+  MinimalExtension,
+  /// The minimal extension of the servo and the geometric constraints together
+  /// (docs/control.md, "No round-off floor"): also Phi_q y + phi_t = 0 and Phi_q a + gamma = 0,
+  /// on m + l coordinates, so that no coordinate the outputs and phi determine is differenced.
+  FullExtension
 };
 
 template <>
 struct NameTable<ServoConstraints> {
   static constexpr std::pair<ServoConstraints, const char*> entries[] = {
       {ServoConstraints::Position, "position"},
-      {ServoConstraints::MinimalExtension, "minimal_extension"}};
+      {ServoConstraints::MinimalExtension, "minimal_extension"},
+      {ServoConstraints::FullExtension, "full_extension"}};
 };
 
 /// The default servo-constraint treatment of a discretisation: Position for backward Euler
@@ -100,6 +105,9 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// blocks shift down by one.
   virtual int input_offset() const = 0;
   virtual int memory_offset() const = 0;
+  /// The desired positions' and velocities' derivatives by z (n x N each; constant 0/1
+  /// selections): with scheduled gains the applied inputs depend on them (sampled_loop.hpp).
+  virtual void desired_selection(MatOut Sq, MatOut Sv) const = 0;
 
   /// Desired positions and velocities (n), inputs (l), multipliers (m) at t().
   const Eigen::VectorXd& q_desired() const { return state_.q_desired; }
@@ -116,6 +124,8 @@ class InverseDynamicsSolver : public NewtonSystem {
   const Model& model() const { return model_; }
   /// The controller's own copy of its task.
   const Task& task() const { return task_; }
+  /// The controller's own copy of its gains.
+  const Gains& gains() const { return gains_; }
   /// Replaces the Newton settings (validated; throws underact::Error) and forgets the held
   /// Newton matrix.
   void set_newton_settings(const NewtonSettings& settings);
@@ -141,6 +151,8 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// 1e-6 max(1, |p|), p the desired outputs at t in p_check_), or -1: the partitioned
   /// formulation's check of its q_c map.
   int unmet_output();
+  /// Scheduled gains (Gains::scheduled): u += A (q^d - q) + B (q'^d - q') after the solve.
+  void add_scheduled_feedback();
   /// Sets the report's status to SlackCable (and slack_input) when u asks a cable to push.
   void check_tensions();
   /// The start of a run: the report cleared, no Newton matrix and no previous solution.

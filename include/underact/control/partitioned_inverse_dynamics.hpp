@@ -30,6 +30,7 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   void input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const override;
   int input_offset() const override { return 2 * nu_; }
   int memory_offset() const override { return 0; }
+  void desired_selection(MatOut Sq, MatOut Sv) const override;
 
  private:
   void start_at(double t0) override;

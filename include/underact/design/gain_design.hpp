@@ -115,17 +115,23 @@ class GainDesigner {
   /// The problem's controller model, with its plant settings, is the plant of the runs and of
   /// the linearisation (the design knows no other); its task, period, start, run bounds and
   /// initial offset make the runs. `rest` is the task with constant outputs about which the
-  /// loop is linearised at t_start (with `initial_gains`); H0 = H(q_h0). `noisy_plants`, if not
+  /// loop is linearised at t_start (with `initial_gains`); H0 = H(q_h0), or H(q^d) at every step
+  /// when `schedule` is GainSchedule::Desired. `noisy_plants`, if not
   /// empty, are the plants of the noisy runs (one per run: the robust design), else the model
   /// itself. It copies the problem and the task.
   GainDesigner(const ClosedLoopProblem& problem, const Task& rest, const VecIn& q_h0,
-               const Gains& initial_gains, const GainDesignSettings& settings,
+               GainSchedule schedule, const Gains& initial_gains,
+               const GainDesignSettings& settings,
                std::vector<std::shared_ptr<const Model>> noisy_plants = {});
 
   /// A and B of the gains `g` in the structure (least squares for gains not of that form).
   std::pair<Eigen::MatrixXd, Eigen::MatrixXd> structure_of(const Gains& g) const;
-  /// The gains of A, B.
+  /// The gains of A, B (scheduled, or mapped through H0).
   Gains gains_of(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const;
+  /// K_P = H0 A, K_D = H0 B whatever the schedule (what a gains file holds beside A and B).
+  Gains fixed_gains_of(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const {
+    return {H0_ * A, H0_ * B, {}, {}};
+  }
   /// Figures of A, B (margins included when `margins`).
   GainFigures figures(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, bool margins) const;
   /// The spectral radius at rest of A, B.
@@ -157,6 +163,7 @@ class GainDesigner {
   GainDesignSettings s_;
   int threads_ = 1;
   Eigen::MatrixXd H0_, H0pinv_;
+  GainSchedule schedule_;
   SampledLoop loop_;
   std::vector<Eigen::VectorXd> feedforward_;  // the task's inputs at each step
   std::vector<std::shared_ptr<const Model>> noisy_plants_;

@@ -48,6 +48,8 @@ struct ControlScenario {
   GainsSource gains_source = GainsSource::Given;
   /// The configuration of H0 in K_P = H0 A, K_D = H0 B (`gains.configuration`; n), m.
   Eigen::VectorXd gain_configuration;
+  /// `controller.gain_schedule`: fixed (H0, the paper's) or desired (H(q^d) every step).
+  GainSchedule gain_schedule = GainSchedule::Fixed;
   SimulatorSettings plant;
   Eigen::VectorXd initial_offset;  ///< added to the plant's initial positions (n), m
   ClosedLoopSettings loop;

@@ -9,9 +9,11 @@
 
 namespace underact::io {
 
-/// Reads K_P and K_D, n x n (A, B and figures are allowed and not read). Throws
-/// underact::Error naming the file, line and field.
-Gains load_gains_file(const std::string& path, int n);
+/// Reads K_P and K_D, n x n (A, B and figures are allowed and not read); with
+/// GainSchedule::Desired, A and B (l x n) instead, the gains scheduled. Throws underact::Error
+/// naming the file, line and field.
+Gains load_gains_file(const std::string& path, int n, int l = 0,
+                      GainSchedule schedule = GainSchedule::Fixed);
 
 /// The text of a gains file: `comment` (lines, each written after "# "), then K_P, K_D, A and B
 /// with 10 significant digits.
