@@ -33,6 +33,16 @@ target_compile_definitions(underact_tests PRIVATE
   UNDERACT_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 gtest_discover_tests(underact_tests DISCOVERY_TIMEOUT 60)
 
+# The spatial robot from 10 ms to 1 ms: long runs, a binary of its own labelled slow (the
+# default build runs it, the sanitizer build leaves it out).
+add_executable(underact_kilohertz_tests test_kilohertz.cpp)
+target_link_libraries(underact_kilohertz_tests PRIVATE underact::underact GTest::gtest_main)
+target_compile_options(underact_kilohertz_tests PRIVATE ${UNDERACT_WARNINGS})
+target_compile_definitions(underact_kilohertz_tests PRIVATE
+  UNDERACT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  UNDERACT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(underact_kilohertz_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow)
+
 # The allocation fence (a separate binary: it interposes malloc). It counts allocations with
 # its own malloc where there are no sanitizers (which bring their own allocator), and uses
 # Eigen's EIGEN_RUNTIME_NO_MALLOC assertion where UNDERACT_EIGEN_MALLOC_CHECK is on (the dev and

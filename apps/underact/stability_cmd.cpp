@@ -49,6 +49,11 @@ int at_rest(const scenario::ControlScenario& s, const std::string& out_dir) {
                 stable ? "asymptotically stable" : "UNSTABLE");
     std::cout << "  dominant mode (growth " << r.growth_rate << " 1/s, frequency " << r.frequency
               << " rad/s) moves most: " << describe_mode(r.dominant_mode) << "\n";
+    if (std::isfinite(r.feedforward_radius))
+      std::printf(
+          "  (gains scheduled: the desired motion does not read the measurement; the "
+          "feedforward's own recursion, which no disturbance reaches, has radius %.6f)\n",
+          r.feedforward_radius);
     if (!out_dir.empty()) {
       io::make_output_directory(out_dir);
       json j;
@@ -88,6 +93,11 @@ int along_path(const scenario::ControlScenario& s, const std::string& out_dir, i
                 worst->spectral_radius < 1.0 ? "stable along the path" : "UNSTABLE there");
     std::printf("  its dominant mode (growth %.3f 1/s, frequency %.3f rad/s) moves most: %s\n",
                 worst->growth_rate, worst->frequency, worst->dominant_mode.c_str());
+    if (const Record::Entry* e = rec.find("feedforward_radius_max"))
+      std::printf(
+          "  (gains scheduled: the desired motion does not read the measurement; the "
+          "feedforward's own recursion, which no disturbance reaches, has radius up to %.6f)\n",
+          e->value);
     long above = 0;
     for (const auto& p : r.points) above += p.spectral_radius >= 1.0;
     if (above > 0) {
@@ -104,9 +114,10 @@ int along_path(const scenario::ControlScenario& s, const std::string& out_dir, i
     cli::add_record(j, rec);
     cli::write_json((fs::path(out_dir) / "stability_path.json").string(), j);
     io::CsvRowSink rows((fs::path(out_dir) / "stability_path.csv").string(), false);
-    rows.begin({"t", "spectral_radius", "growth_rate", "frequency"});
+    rows.begin({"t", "spectral_radius", "growth_rate", "frequency", "feedforward_radius"});
     for (const auto& p : r.points)
-      rows.row({p.t, p.spectral_radius, p.growth_rate, p.frequency}, Status::Ok);
+      rows.row({p.t, p.spectral_radius, p.growth_rate, p.frequency, p.feedforward_radius},
+               Status::Ok);
     std::cout << "wrote " << rows.path() << " (" << rows.rows() << " rows)\n";
     cli::run_plot_script("plot_path_stability.py", {rows.path()});
   }

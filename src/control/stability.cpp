@@ -12,12 +12,33 @@
 namespace underact {
 
 StabilityResult stability_of(const SampledLoop& loop, const Model& model, int delay) {
-  const Eigen::MatrixXd A = loop.map(delay);
-  Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+  const Eigen::MatrixXd full = loop.map(delay);
   StabilityResult r;
-  r.state_dimension = static_cast<int>(A.rows());
+  r.state_dimension = static_cast<int>(full.rows());
+  // Decoupled when the memory's rows do not depend on the measurement (exactly: scheduled gains
+  // leave the residual free of it): the state [plant, memory, buffer] then has the memory's
+  // block on its own, A = [X, Y; 0, Z] after reordering, whose eigenvalues are X's and Z's.
+  const int m0 = 2 * loop.d, mem = loop.memory;
+  const bool decoupled =
+      mem > 0 && loop.Cq.bottomRows(mem).isZero(0.0) && loop.Cv.bottomRows(mem).isZero(0.0);
+  Eigen::MatrixXd A = full;
+  if (decoupled) {
+    const int rest = r.state_dimension - mem;
+    std::vector<int> keep;
+    for (int i = 0; i < r.state_dimension; ++i)
+      if (i < m0 || i >= m0 + mem) keep.push_back(i);
+    A.resize(rest, rest);
+    for (int i = 0; i < rest; ++i)
+      for (int j = 0; j < rest; ++j) A(i, j) = full(keep[i], keep[j]);
+    const Eigen::MatrixXd Z = full.block(m0, m0, mem, mem);
+    r.feedforward_radius = Eigen::EigenSolver<Eigen::MatrixXd>(Z, false)
+                               .eigenvalues()
+                               .cwiseAbs()
+                               .maxCoeff();
+  }
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A);
   r.eigenvalues = es.eigenvalues();
-  for (int i = 0; i < r.state_dimension; ++i)
+  for (int i = 0; i < static_cast<int>(A.rows()); ++i)
     if (std::abs(r.eigenvalues[i]) > std::abs(r.eigenvalues[r.dominant])) r.dominant = i;
   const std::complex<double> mu = r.eigenvalues[r.dominant];
   r.spectral_radius = std::abs(mu);

@@ -142,6 +142,10 @@ Record path_stability_record(const ControlScenario& s, const PathStability& r, i
   j.number("spectral_radius_max", worst ? worst->spectral_radius : nan);
   j.number("spectral_radius_max_t", worst ? worst->t : nan);
   j.flag("stable_along_path", r.status == Status::Ok && worst && worst->spectral_radius < 1.0);
+  double ff = -1.0;  // the feedforward's own recursion, where decoupled (scheduled gains)
+  for (const PathStabilityPoint& p : r.points)
+    if (std::isfinite(p.feedforward_radius)) ff = std::max(ff, p.feedforward_radius);
+  if (ff >= 0.0) j.number("feedforward_radius_max", ff);
   // the intervals where the frozen loop is unstable, [from, to] in s
   std::vector<std::vector<double>> above;
   for (size_t k = 0; k < r.points.size(); ++k) {
@@ -161,6 +165,7 @@ Record stability_record(const ControlScenario& s, const StabilityResult& r) {
   j.text("discretisation", s.controller.discretisation.name());
   j.number("spectral_radius", r.spectral_radius);
   j.flag("stable", r.spectral_radius < 1.0);
+  if (std::isfinite(r.feedforward_radius)) j.number("feedforward_radius", r.feedforward_radius);
   j.number("dominant_growth_rate", r.growth_rate);
   j.number("dominant_frequency", r.frequency);
   for (const auto& c : r.dominant_mode)

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,8 @@ struct PathStabilityPoint {
   double spectral_radius = 0.0;
   double growth_rate = 0.0, frequency = 0.0;  ///< of the dominant mode, 1/s and rad/s
   std::string dominant_mode;                  ///< describe_mode of it
+  /// the feedforward's own recursion, decoupled under scheduled gains (StabilityResult)
+  double feedforward_radius = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct PathStability {

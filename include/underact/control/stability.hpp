@@ -5,6 +5,7 @@
 /// x = [plant positions and velocities on the constraint manifold, controller memory], is
 /// linearised about a resting reference by central differences and its eigenvalues computed.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,12 @@ struct StabilityResult {
   /// The dominant mode's plant positions, coordinates sorted by magnitude.
   std::vector<ModeComponent> dominant_mode;
   int state_dimension = 0;
+  /// When the controller's memory does not depend on the measurement (scheduled gains: the
+  /// desired motion is the feedforward's), the map is block triangular and the memory's block
+  /// is the feedforward's own recursion, which no disturbance of the plant or noise reaches: its
+  /// radius is reported here, and the figures above are those of the rest of the loop
+  /// (docs/control.md, "Gains scheduled with the configuration"). NaN when coupled.
+  double feedforward_radius = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Linearises about the reference: the controller (already constructed for a task whose
