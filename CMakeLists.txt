@@ -77,6 +77,7 @@ add_library(underact
   src/control/controller.cpp
   src/control/discretisation.cpp
   src/control/error_estimate.cpp
+  src/control/feedforward_recursion.cpp
   src/control/full_inverse_dynamics.cpp
   src/control/gains.cpp
   src/control/inverse_dynamics.cpp

@@ -23,6 +23,7 @@ add_executable(underact_tests
   test_budget.cpp
   test_error_estimate.cpp
   test_path_stability.cpp
+  test_feedforward_recursion.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})
@@ -85,6 +86,8 @@ endfunction()
 
 cli_test(check_acroboter 0 "n \\(coordinates\\) +7.*m \\(constraints\\) +1.*l \\(inputs\\) +4.*degrees of freedom +6.*under-actuation +2" check ${EX}/acroboter_planar.yaml)
 cli_test(check_crane 0 "under-actuation +1" check ${EX}/overhead_crane.yaml)
+cli_test(check_cart_pole_served 0 "largest: radius 0.92.*stable: the feedforward" check ${EX}/cart_pole_hanging.yaml)
+cli_test(check_cart_pole_not_served 1 "UNSTABLE: the feedforward amplifies its own errors.*not served at dt = 0.001 s" check ${EX}/cart_pole_inverted.yaml --dt 0.001)
 cli_test(malformed_yaml 2 "malformed.yaml:5: .*malformed YAML" check ${DATA}/bad/malformed.yaml)
 cli_test(unknown_kind 2 "unknown_kind.yaml:9: field 'elements\\[1\\].kind': unknown element kind 'spring'" check ${DATA}/bad/unknown_kind.yaml)
 cli_test(missing_field 2 "missing_field.yaml:5: field 'elements\\[0\\].coordinates': missing required field" check ${DATA}/bad/missing_field.yaml)

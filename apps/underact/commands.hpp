@@ -4,8 +4,6 @@
 #include <string>
 #include <vector>
 
-/// `underact check MODEL`.
-int cmd_check(const std::string& model);
 /// `underact equilibrium MODEL [-o CSV --t-end T --dt DT]`.
 int cmd_equilibrium(const std::string& model, const std::string& out_csv, double t_end, double dt);
 /// Options of `simulate-open`.
@@ -25,9 +23,12 @@ int cmd_closed_form(const std::string& scenario, const std::string& out_dir);
 /// given replaces the scenario's (and is checked).
 struct RunOverrides {
   std::optional<double> dt, t_end;
-  std::optional<std::string> discretisation;  ///< with its default servo constraints
+  std::optional<std::string> discretisation;  ///< the scenario's servo constraints, or its default
   std::optional<std::string> servo;           ///< full formulation only
 };
+/// `underact check MODEL`: the model's figures; on a control scenario also its servo problem
+/// (the feedforward's own recursion along the task), with the run overrides applied.
+int cmd_check(const std::string& model, const RunOverrides& over);
 /// `underact simulate SCENARIO -o DIR` (closed loop).
 int cmd_simulate(const std::string& scenario, const std::string& out_dir, const RunOverrides& over);
 /// `underact inverse SCENARIO -o DIR` (feedforward only).

@@ -101,7 +101,9 @@ int main(int argc, char** argv) {
   std::string model_path;
   auto* check = app.add_subcommand("check",
                                    "Validate a model file and print n, m, l, the "
-                                   "degrees of freedom and the degree of under-actuation");
+                                   "degrees of freedom and the degree of under-actuation; on a "
+                                   "control scenario, also whether its servo problem is served "
+                                   "(the feedforward's own recursion along the task)");
   check->add_option("MODEL", model_path, "model file (YAML)")->required();
 
   std::string eq_csv;
@@ -166,7 +168,7 @@ int main(int argc, char** argv) {
       "stability",
       "Eigenvalues of the sampled closed loop linearised about a resting reference, the "
       "spectral radius and the dominant mode; or, with --along-path, along the task");
-  for (CLI::App* c : {simc, inv, stab}) {
+  for (CLI::App* c : {simc, inv, stab, check}) {
     o_dts.push_back(c->add_option("--dt", o_dt, "override the controller's sampling period, s")
                         ->check(finite_in(1e-9, 1e6)));
     o_t_ends.push_back(c->add_option("--t-end", o_t_end, "override the end time, s")
@@ -287,7 +289,7 @@ int main(int argc, char** argv) {
   dover.start = given(d_start_opt, d_start);
 
   try {
-    if (check->parsed()) return cmd_check(model_path);
+    if (check->parsed()) return cmd_check(model_path, over);
     if (equil->parsed()) return cmd_equilibrium(model_path, eq_csv, eq_t_end, eq_dt);
     if (sim->parsed()) return cmd_simulate_open(ol);
     if (cf->parsed()) return cmd_closed_form(cf_scenario, cf_out);

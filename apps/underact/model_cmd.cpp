@@ -4,9 +4,13 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <unistd.h>
+#include <algorithm>
+#include <cstdio>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "run_overrides.hpp"
 #include "underact/control/runs.hpp"
 #include "underact/core/error.hpp"
 #include "underact/core/resource_limits.hpp"
@@ -15,6 +19,8 @@
 #include "underact/io/csv.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
+#include "underact/io/control_scenario.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 namespace fs = std::filesystem;
 using underact::Error;
@@ -31,9 +37,63 @@ std::string list(const std::vector<std::string>& v, size_t count = 16) {
          ", ... (" + std::to_string(v.size()) + " in all)";
 }
 
+// A control scenario's servo problem: the feedforward's own recursion along the task, every
+// 50 ms (at least every step), from its start.
+int check_servo_problem(const std::string& path, const RunOverrides& over) {
+  underact::scenario::ControlScenario base = underact::io::read_control_scenario(path);
+  base.gains_source = underact::io::GainsSource::Given;  // the feedforward: no gains designed
+  const underact::scenario::ControlScenario s = with_run_overrides(base, over);
+  const int every = std::max(1, static_cast<int>(std::lround(0.05 / s.dt)));
+  const bool tty = isatty(2);
+  const double span = s.loop.t_end - s.t_start;
+  const underact::FeedforwardRecursion r =
+      underact::scenario::feedforward_recursion(s, every, cli::budget(), [&](double t) {
+        if (tty) std::fprintf(stderr, "\r  the feedforward: t = %.3f s (%d %%)", t,
+                              static_cast<int>(100.0 * (t - s.t_start) / span));
+      });
+  if (tty) std::fprintf(stderr, "\n");
+  std::printf("servo problem of the task (dt = %g s, %s), the feedforward's own recursion every %d "
+              "steps:\n",
+              s.dt, s.controller.discretisation.name(), every);
+  const underact::RecursionPoint* worst = r.worst();
+  if (worst) {
+    std::printf("  at the start (t = %.4f s): radius %.6f\n", r.points.front().t,
+                r.points.front().radius);
+    std::printf("  largest: radius %.6f at t = %.4f s, its mode moves most: %s\n", worst->radius,
+                worst->t, worst->mode.c_str());
+    std::printf("  along the task an error of the feedforward grows by at most x%.4g (the product "
+                "of the radii above 1)\n",
+                r.amplification());
+  }
+  if (r.status != underact::Status::Ok)
+    std::printf("  the feedforward stopped: %s\n", r.reason.c_str());
+  // Tenfold: an error that grows less along the whole task stays at the size the error
+  // estimate measures; one that grows more (unbounded where the radius stays above 1) is not.
+  if (worst && !(r.amplification() <= 10.0)) {
+    std::printf(
+        "  UNSTABLE: the feedforward amplifies its own errors, by %.4g a step (%.3g 1/s) at the "
+        "worst: the servo problem is singular or ill-conditioned at this period, and its inputs "
+        "are not the exact ones (docs/control.md, \"Servo outputs the method can serve\")\n",
+        worst->radius, std::log(worst->radius) / s.dt);
+    std::cerr << "underact: the servo outputs of '" << path << "' are not served at dt = " << s.dt
+              << " s: the feedforward's own recursion is unstable at t = " << worst->t << " s\n";
+    return cli::kRunFailed;
+  }
+  if (r.status != underact::Status::Ok) {
+    std::cerr << "underact: the servo problem of '" << path
+              << "' could not be followed to its end\n";
+    return cli::kRunFailed;
+  }
+  if (r.amplification() > 1.0)
+    std::printf("  served: the feedforward's errors grow by less than tenfold along the task\n");
+  else
+    std::printf("  stable: the feedforward carries its errors forward without growth\n");
+  return 0;
+}
+
 }  // namespace
 
-int cmd_check(const std::string& path) {
+int cmd_check(const std::string& path, const RunOverrides& over) {
   const Model model = underact::io::load_model_file(path);
   std::cout << "model '" << model.name() << "' (" << path << "): valid\n"
             << "  dimension           " << model.dim()
@@ -61,7 +121,12 @@ int cmd_check(const std::string& path) {
   if (model.output_count() != model.l())
     std::cout << "  note: " << model.output_count() << " servo outputs for " << model.l()
               << " inputs; computed-torque control needs as many outputs as inputs\n";
-  return 0;
+  if (!underact::io::is_control_scenario(path)) return 0;
+  try {  // an error of the scenario's sections is placed at its field's line
+    return check_servo_problem(path, over);
+  } catch (...) {
+    cli::rethrow_located(path);
+  }
 }
 
 int cmd_equilibrium(const std::string& path, const std::string& out_csv, double t_end, double dt) {

@@ -227,6 +227,10 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
         s.controller.formulation != Formulation::Full)
       r.fail(nw["linear_solver"], np + ".linear_solver",
              "the sparse linear solver needs formulation: full");
+    if (s.controller.newton.linear_solver == LinearSolver::Sparse &&
+        s.controller.servo() == ServoConstraints::FullExtension)
+      r.fail(nw["linear_solver"], np + ".linear_solver",
+             "servo_constraints: full_extension works with the dense linear solver only");
   }
   try {
     s.controller.newton.validate();
@@ -400,6 +404,11 @@ ControlScenario read_control_scenario(const std::string& file) {
 
 ControlScenario read_control_scenario_text(const std::string& text, const std::string& source) {
   return read_scenario(load_model_text(text, source), source);
+}
+
+bool is_control_scenario(const std::string& path) {
+  const LoadedModel d = load_model_document(path);
+  return d.root.IsMap() && d.root["task"].IsDefined() && d.root["controller"].IsDefined();
 }
 
 }  // namespace underact::io

@@ -127,6 +127,17 @@ PathStability stability_along_path(const ControlScenario& s, int every, const Bu
                                       s.loop.delay_samples, progress);
 }
 
+FeedforwardRecursion feedforward_recursion(const ControlScenario& s, int every,
+                                           const Budget& budget,
+                                           const std::function<void(double)>& progress) {
+  // a step each row, and at every `every`-th one the Newton matrix factorised once more
+  budget.check(run_rows(s), 1.0 + 2.0 / every, "the feedforward's recursion", "run.t_end");
+  auto ff = make_controller(s, s.task, zero_gains(*s.model), s.dt);
+  return in(io::ScenarioPart::Controller, [&] {
+    return analyse_feedforward_recursion(*ff, s.t_start, s.loop.t_end, every, progress);
+  });
+}
+
 Record path_stability_record(const ControlScenario& s, const PathStability& r, int every) {
   Record j;
   j.text("scenario", s.name);

@@ -160,6 +160,23 @@ case("inverse_t_end_1e9", K, ["inverse", "m.yaml", "-o", "out", "--t-end", "1e9"
      {"m.yaml": ACRO}, field="--t-end", words="would write 1e\\+11 rows")
 case("inverse_dt_1e-9", K, ["inverse", "m.yaml", "-o", "out", "--dt", "1e-9"],
      {"m.yaml": ACRO}, field="--dt", words="would write 1.2e\\+10 rows")
+case("check_dt_1e-9", K, ["check", "m.yaml", "--dt", "1e-9"],
+     {"m.yaml": ACRO}, field="--dt", words="would write 1.2e\\+10 rows")
+case("check_beyond_the_budget", K, ["--max-rows", "100", "check", "m.yaml"],
+     {"m.yaml": ACRO}, where=("m.yaml", "  t_end: 12", "run.t_end"), words="budget allows 100 rows")
+case("gain_schedule_unknown", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "  dt: 0.01 ", "  gain_schedule: sometimes\n  dt: 0.01 ")},
+     where=("m.yaml", "  gain_schedule: sometimes", "controller.gain_schedule"),
+     words="must be fixed or desired \\(got 'sometimes'\\)")
+case("gain_schedule_desired_with_K_P", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(SPATIAL6, "  gains: lqr ", "  gains: {K_P: [[1]], K_D: [[1]]}\n  #"),
+      "acroboter_spatial.yaml": SPATIAL},
+     where=("m.yaml", "  gains: {K_P", "controller.gains"), words="gain_schedule: desired needs the gains' structure")
+case("full_extension_sparse", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(SPATIAL6, "  dt: 0.01\n", "  dt: 0.01\n  newton: {linear_solver: sparse}\n"),
+      "acroboter_spatial.yaml": SPATIAL},
+     where=("m.yaml", "  newton: {linear_solver", "controller.newton.linear_solver"),
+     words="full_extension works with the dense linear solver only")
 case("max_rows_lowered", K, ["--max-rows", "100", "inverse", "m.yaml", "-o", "out"],
      {"m.yaml": ACRO}, where=("m.yaml", "  t_end: 12", "run.t_end"), words="1.2e\\+03 rows.*budget allows 100 rows")
 case("max_rows_raised", K, ["inverse", "m.yaml", "-o", "out", "--t-end", "2", "--max-rows", "1e6"],
@@ -185,8 +202,8 @@ case("dev_zero_as_inputs", K, ["simulate-open", "m.yaml", "--inputs", "/dev/zero
 case("dev_zero_as_plant_model", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "  integrator: rk4", "  model: /dev/zero\n  integrator: rk4")},
      where=("m.yaml", "  model: /dev/zero", "plant.model"), words="not a regular file")
-case("check_1000_extra_points", K, ["check", "m.yaml"],
-     {"m.yaml": ACRO.replace("outputs:", "".join(
+case("check_1000_extra_points", K, ["check", "m.yaml"],  # the model alone (no task: no servo check)
+     {"m.yaml": ACRO[:ACRO.index("\ntask:")].replace("outputs:", "".join(
          f"  - {{kind: point, name: E{i}, coordinates: [ex{i}, ez{i}], mass: 1}}\n"
          for i in range(1000)) + "outputs:", 1)},
      rc=0, words="n \\(coordinates\\) +2007")

@@ -73,6 +73,9 @@ ControlScenario read_control_scenario(const std::string& path);
 /// The same from the text of a file named `source` (`model:` and `plant.model` references are
 /// resolved relative to it).
 ControlScenario read_control_scenario_text(const std::string& text, const std::string& source);
+/// Whether the file (a valid model file) is a control scenario too: it has `task` and
+/// `controller` sections. Throws underact::Error as the model reader does.
+bool is_control_scenario(const std::string& path);
 
 /// Which settings of a scenario an error of the library names a field of.
 enum class ScenarioPart { Controller, Plant, Loop, Design, Sweep };

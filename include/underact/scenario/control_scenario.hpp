@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "underact/control/closed_loop_problem.hpp"
+#include "underact/control/feedforward_recursion.hpp"
 #include "underact/control/path_stability.hpp"
 #include "underact/control/runs.hpp"
 #include "underact/control/sampled_loop.hpp"
@@ -65,6 +66,11 @@ PathStability stability_along_path(const ControlScenario& s, int every, const Bu
                                    const std::function<void(double)>& progress = {});
 /// Its figures: the largest frozen radius and where, the intervals above 1 and the points.
 Record path_stability_record(const ControlScenario& s, const PathStability& r, int every);
+/// The feedforward's own recursion along the scenario's task (zero gains), every `every`-th
+/// step (`underact check` on a scenario); within the budget.
+FeedforwardRecursion feedforward_recursion(const ControlScenario& s, int every,
+                                           const Budget& budget = {},
+                                           const std::function<void(double)>& progress = {});
 
 /// What `inverse` and `simulate` may change of a scenario (each unset: the scenario's). A new dt
 /// re-designs `gains: lqr` for it (the LQR's sampled plant is the one of that period).
