@@ -22,11 +22,17 @@ struct Recording {
   std::vector<Eigen::VectorXd> q, v, u;  // measured states at t_1 .. t_N and applied inputs
 };
 
+// `dt` > 0: at that period (`gains: lqr` designed again for it, at the scenario's decay rate).
 Recording record(const std::string& formulation,
-                 const std::string& file = "acroboter_planar.yaml") {
+                 const std::string& file = "acroboter_planar.yaml", double dt = 0.0) {
   Recording r{
       scenario::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/" + file), {}, {}, {}};
   r.s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
+  if (dt > 0.0) {
+    scenario::RunOptions o;
+    o.dt = dt;
+    r.s = scenario::with_options(r.s, o);
+  }
   auto ctrl = scenario::make_controller(r.s, r.s.task, r.s.gains, r.s.dt);
   ctrl->initialise(r.s.t_start);
   Simulator plant(*r.s.plant_model, r.s.plant);
@@ -64,9 +70,8 @@ void replay(benchmark::State& state, const Recording& r, bool fd, bool reuse,
   scenario::ControlScenario s = r.s;
   s.controller.newton.finite_difference_jacobian = fd;
   s.controller.newton.reuse_jacobian = reuse;
-  s.controller.discretisation = Discretisation::of(kind);
-  if (s.controller.formulation == Formulation::Full)
-    s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
+  s.controller.discretisation = Discretisation::of(kind);  // servo constraints: the scenario's,
+                                                           // or the discretisation's default
   auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
   std::vector<double> us;
   us.reserve(r.q.size() * 64);
@@ -127,11 +132,20 @@ void BM_FullFormulationStepBdf2(benchmark::State& state) {
 }
 
 // The spatial ACROBOTER, Section 6 in space (examples/acroboter_spatial_section6.yaml: n = 19,
-// 8 inputs, full formulation, the LQR gains designed when the scenario is read): the measured
-// states of one closed-loop run replayed, as for the planar benchmarks.
-void spatial_steps(benchmark::State& state, DiscretisationKind kind) {
-  static const Recording r = record("full", "acroboter_spatial_section6.yaml");
-  replay(state, r, false, true, kind);
+// 8 inputs, full formulation with the full extension, the LQR gains scheduled and designed when
+// the scenario is read): the measured states of one closed-loop run replayed, as for the planar
+// benchmarks; at 10 ms, and at 1 ms (the gains designed again for it).
+void spatial_steps(benchmark::State& state, DiscretisationKind kind, double dt = 0.01) {
+  static const Recording r10 = record("full", "acroboter_spatial_section6.yaml");
+  if (dt == 0.01) return replay(state, r10, false, true, kind);
+  static const Recording r1 = record("full", "acroboter_spatial_section6.yaml", 0.001);
+  replay(state, r1, false, true, kind);
+}
+void BM_SpatialControllerStep1ms(benchmark::State& state) {
+  spatial_steps(state, DiscretisationKind::BackwardEuler, 0.001);
+}
+void BM_SpatialControllerStepBdf2At1ms(benchmark::State& state) {
+  spatial_steps(state, DiscretisationKind::Bdf2, 0.001);
 }
 void BM_SpatialControllerStep(benchmark::State& state) {
   spatial_steps(state, DiscretisationKind::BackwardEuler);
@@ -233,6 +247,8 @@ BENCHMARK(BM_ControllerStepBdf3)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_FullFormulationStepBdf2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_SpatialControllerStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_SpatialControllerStepBdf2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_SpatialControllerStep1ms)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_SpatialControllerStepBdf2At1ms)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_NewtonMatrixAnalytic)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_NewtonMatrixFiniteDifference)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_PlantStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);

@@ -47,7 +47,7 @@ ratio("BM_ControllerStepFiniteDifference", "BM_ControllerStepAnalyticFullNewton"
 ratio("BM_ControllerStepFiniteDifferenceReuse", "BM_ControllerStepAnalytic",
       "same Newton strategy (reused matrix): finite differences / analytic (45)")
 ratio("BM_NewtonMatrixFiniteDifference", "BM_NewtonMatrixAnalytic",
-      "one Newton matrix: finite differences (22 residuals) / analytic (45)")
+      "one Newton matrix: finite differences (2N residuals) / analytic (45)")
 ratio("BM_ControllerStepAnalyticFullNewton", "BM_ControllerStepAnalytic",
       "full Newton / reused matrix, both analytic")
 ratio("BM_ControllerStepBdf2", "BM_ControllerStepAnalytic",
@@ -56,6 +56,10 @@ ratio("BM_ControllerStepBdf3", "BM_ControllerStepAnalytic",
       "BDF3 / backward Euler (partitioned, production setting)")
 ratio("BM_FullFormulationStepBdf2", "BM_FullFormulationStep",
       "BDF2 with the minimal extension / backward Euler (full formulation)")
+ratio("BM_SpatialControllerStep1ms", "BM_SpatialControllerStep",
+      "spatial step at 1 ms / at 10 ms (backward Euler, the full extension, scheduled gains)")
+ratio("BM_SpatialControllerStepBdf2At1ms", "BM_SpatialControllerStepBdf2",
+      "spatial step at 1 ms / at 10 ms (BDF2)")
 
 scal = [x for x in runs if x["name"].startswith("BM_Scaling")]
 if scal:

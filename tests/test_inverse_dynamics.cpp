@@ -691,19 +691,29 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
                         : s.task;
         for (int k = 0; k < s.model->output_count(); ++k)
           rest.outputs[k] = constant(s.stability_outputs[k]);
-        const Gains g = random_gains(s.model->n(), 4);
-        auto c = scenario::make_controller(s, rest, g, s.dt);
-        Simulator plant(*s.plant_model, s.plant);
-        const SampledLoop L =
-            linearise_sampled_loop(*c, plant, s.dt, 0.0, 5e-9, LinearisationMethod::Differences);
-        SampledLoop A = L;
-        relinearise_controller(A, *c, 0.0, LinearisationMethod::Analytic);
-        const Eigen::MatrixXd &Cq = A.Cq, &Cv = A.Cv, &Cm = A.Cm;
-        const double scale = std::max(
-            {L.Cq.cwiseAbs().maxCoeff(), L.Cv.cwiseAbs().maxCoeff(), L.Cm.cwiseAbs().maxCoeff()});
-        EXPECT_LT((Cq - L.Cq).cwiseAbs().maxCoeff(), 1e-6 * scale);
-        EXPECT_LT((Cv - L.Cv).cwiseAbs().maxCoeff(), 1e-6 * scale);
-        EXPECT_LT((Cm - L.Cm).cwiseAbs().maxCoeff(), 1e-6 * scale);
+        // fixed random gains, and scheduled ones (random A, B: u = w + A e + B e')
+        Gains scheduled = zero_gains(s.model->n());
+        {
+          std::mt19937 rng(5);
+          const int l = s.model->l(), n = s.model->n();
+          scheduled.A = 50.0 * test::random_vector(rng, l * n, 1.0).reshaped(l, n);
+          scheduled.B = 50.0 * test::random_vector(rng, l * n, 1.0).reshaped(l, n);
+        }
+        for (const Gains& g : {random_gains(s.model->n(), 4), scheduled}) {
+          SCOPED_TRACE(g.scheduled() ? "scheduled gains" : "fixed gains");
+          auto c = scenario::make_controller(s, rest, g, s.dt);
+          Simulator plant(*s.plant_model, s.plant);
+          const SampledLoop L =
+              linearise_sampled_loop(*c, plant, s.dt, 0.0, 5e-9, LinearisationMethod::Differences);
+          SampledLoop A = L;
+          relinearise_controller(A, *c, 0.0, LinearisationMethod::Analytic);
+          const Eigen::MatrixXd &Cq = A.Cq, &Cv = A.Cv, &Cm = A.Cm;
+          const double scale = std::max({L.Cq.cwiseAbs().maxCoeff(), L.Cv.cwiseAbs().maxCoeff(),
+                                         L.Cm.cwiseAbs().maxCoeff()});
+          EXPECT_LT((Cq - L.Cq).cwiseAbs().maxCoeff(), 1e-6 * scale);
+          EXPECT_LT((Cv - L.Cv).cwiseAbs().maxCoeff(), 1e-6 * scale);
+          EXPECT_LT((Cm - L.Cm).cwiseAbs().maxCoeff(), 1e-6 * scale);
+        }
       }
 }
 
