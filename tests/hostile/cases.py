@@ -168,13 +168,16 @@ case("gain_schedule_unknown", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "  dt: 0.01 ", "  gain_schedule: sometimes\n  dt: 0.01 ")},
      where=("m.yaml", "  gain_schedule: sometimes", "controller.gain_schedule"),
      words="must be fixed or desired \\(got 'sometimes'\\)")
+def spatial6_edited(old, new):
+    """The spatial Section 6 scenario with one edit, beside the model file it names."""
+    return {"m.yaml": edit(SPATIAL6, old, new), "acroboter_spatial.yaml": SPATIAL}
+
+
 case("gain_schedule_desired_with_K_P", K, ["simulate", "m.yaml", "-o", "out"],
-     {"m.yaml": edit(SPATIAL6, "  gains: lqr ", "  gains: {K_P: [[1]], K_D: [[1]]}\n  #"),
-      "acroboter_spatial.yaml": SPATIAL},
+     spatial6_edited("  gains: lqr ", "  gains: {K_P: [[1]], K_D: [[1]]}\n  #"),
      where=("m.yaml", "  gains: {K_P", "controller.gains"), words="gain_schedule: desired needs the gains' structure")
 case("full_extension_sparse", K, ["simulate", "m.yaml", "-o", "out"],
-     {"m.yaml": edit(SPATIAL6, "  dt: 0.01\n", "  dt: 0.01\n  newton: {linear_solver: sparse}\n"),
-      "acroboter_spatial.yaml": SPATIAL},
+     spatial6_edited("  dt: 0.01\n", "  dt: 0.01\n  newton: {linear_solver: sparse}\n"),
      where=("m.yaml", "  newton: {linear_solver", "controller.newton.linear_solver"),
      words="full_extension works with the dense linear solver only")
 case("max_rows_lowered", K, ["--max-rows", "100", "inverse", "m.yaml", "-o", "out"],
