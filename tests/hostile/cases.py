@@ -416,6 +416,11 @@ case("cli_help", K, ["--help"], rc=0, words="Subcommands")
 case("initialisation_fails_located", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(edit(ACRO, "    tilt: 0\n", "    tilt: 5\n"), "    x4: x + L34/2", "")},
      where=("m.yaml", "task:", "task"), words="consistent initialisation did not converge")
+case("controlled_one_too_many", K, ["inverse", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "    x4: x + L34/2", "    x4: x + L34/2\n    x2: x")},
+     where=("m.yaml", "  controlled:", "task.controlled"),
+     words="as many controlled coordinates as inputs \\(4\\) plus the geometric constraints they fix "
+           "on their own \\(1\\): 5, got 6")
 case("controlled_map_breaks_a_constraint", K, ["inverse", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "    tilt: 0\n", "    tilt: 0.1\n")},
      where=("m.yaml", "  controlled:", "task.controlled"),
