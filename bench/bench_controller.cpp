@@ -23,8 +23,8 @@ struct Recording {
 };
 
 // `dt` > 0: at that period (`gains: lqr` designed again for it, at the scenario's decay rate).
-Recording record(const std::string& formulation,
-                 const std::string& file = "acroboter_planar.yaml", double dt = 0.0) {
+Recording record(const std::string& formulation, const std::string& file = "acroboter_planar.yaml",
+                 double dt = 0.0) {
   Recording r{
       scenario::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/" + file), {}, {}, {}};
   r.s.controller.formulation = parse_name<Formulation>(formulation, "formulation");

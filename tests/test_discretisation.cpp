@@ -29,8 +29,7 @@ scenario::ControlScenario with(const char* file, DiscretisationKind kind) {
 }
 
 FeedforwardRun feedforward(const scenario::ControlScenario& s, double dt) {
-  const int n = s.model->n();
-  const Gains zero{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
+  const Gains zero = zero_gains(*s.model);
   auto c = scenario::make_controller(s, s.task, zero, dt);
   return run_feedforward(*c, s.t_start, s.loop.t_end);
 }

@@ -140,8 +140,8 @@ TEST(ErrorEstimate, ThePlanarClimberForceHoldsDownToOneMillisecond) {
       EXPECT_NEAR(p, ref, 0.05 * ref) << name_of(kind) << " dt " << dt;
     }
     const double paper_ref = peak(0.01, true), paper_1ms = peak(0.001, true);
-    std::cout << "[ figures  ] " << name_of(kind) << " paper's partition: peak |F_L| "
-              << paper_1ms << " N at 1 ms, " << paper_ref << " N at 10 ms\n";
+    std::cout << "[ figures  ] " << name_of(kind) << " paper's partition: peak |F_L| " << paper_1ms
+              << " N at 1 ms, " << paper_ref << " N at 10 ms\n";
     EXPECT_GT(std::abs(paper_1ms - paper_ref), 0.05 * paper_ref) << name_of(kind);
   }
 }

@@ -84,10 +84,9 @@ TEST(FeedforwardRecursion, TheCartPoleIsServedWhereItsRunsAreRight) {
 }
 
 TEST(FeedforwardRecursion, EveryShippedControlScenarioIsServedAtItsPeriod) {
-  for (const char* file :
-       {"acroboter_planar.yaml", "acroboter_spatial_section6.yaml",
-        "acroboter_spatial_rectangle.yaml", "overhead_crane.yaml", "cart_pole_hanging.yaml",
-        "cart_pole_inverted.yaml"}) {
+  for (const char* file : {"acroboter_planar.yaml", "acroboter_spatial_section6.yaml",
+                           "acroboter_spatial_rectangle.yaml", "overhead_crane.yaml",
+                           "cart_pole_hanging.yaml", "cart_pole_inverted.yaml"}) {
     scenario::ControlScenario s = io::read_control_scenario(test::example(file));
     s.gains_source = io::GainsSource::Given;
     const FeedforwardRecursion r =

@@ -29,8 +29,7 @@ struct Design {
   GainDesigner designer;
   Design(const scenario::ControlScenario& s, const Gains& g)
       : designer(scenario::closed_loop_problem(s), scenario::resting_task(s), s.gain_configuration,
-                 s.gain_schedule,
-                 g, s.design) {}
+                 s.gain_schedule, g, s.design) {}
 };
 
 }  // namespace
@@ -98,7 +97,7 @@ TEST(GainDesign, UnstableStartingGainsAreStabilisedFirst) {
   scenario::ControlScenario s = planar();
   s.design.iterations = 1;
   s.design.noise_runs = 1;
-  const Gains wild{4.0 * s.gains.K_P, s.gains.K_D};
+  const Gains wild{4.0 * s.gains.K_P, s.gains.K_D, {}, {}};
   Design D(s, wild);
   const GainDesigner& designer = D.designer;
   const auto [A0, B0] = designer.structure_of(wild);

@@ -26,10 +26,6 @@ scenario::ControlScenario example_scenario(const char* name) {
   return scenario::load_control_scenario(test::example(name));
 }
 
-Gains zero_gains(int n) {
-  return {Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
-}
-
 // Max |x1^d - x1 of the double-pendulum closed form| of a feedforward run over [0, 12] s.
 struct FeedforwardRun {
   double climber_error = 0.0;
@@ -38,12 +34,11 @@ struct FeedforwardRun {
 };
 
 FeedforwardRun feedforward(const scenario::ControlScenario& s, const std::string& formulation,
-                           double dt,
-                           ServoConstraints servo = ServoConstraints::Position) {
+                           double dt, ServoConstraints servo = ServoConstraints::Position) {
   scenario::ControlScenario sc = s;
   sc.controller.formulation = parse_name<Formulation>(formulation, "formulation");
   sc.controller.servo_constraints = servo;
-  const Gains g = zero_gains(s.model->n());
+  const Gains g = zero_gains(*s.model);
   auto ctrl = scenario::make_controller(sc, s.task, g, dt);
   ctrl->initialise(0.0);
   FeedforwardRun r;
@@ -138,7 +133,9 @@ std::vector<Variant> variants(const std::string& formulation) {
 Gains random_gains(int n, unsigned seed) {
   std::mt19937 rng(seed);
   return {50.0 * test::random_vector(rng, n * n, 1.0).reshaped(n, n),
-          50.0 * test::random_vector(rng, n * n, 1.0).reshaped(n, n)};
+          50.0 * test::random_vector(rng, n * n, 1.0).reshaped(n, n),
+          {},
+          {}};
 }
 
 // The crane with the partitioned formulation: the load coordinates are the outputs themselves.
@@ -267,7 +264,7 @@ TEST(InverseDynamics, ConsistentInitialisationAvoidsTheStartUpSpike) {
   // A naive start, the controller's memory at H0 at rest while the task starts at
   // x^d(0) = -0.239 m, against the consistent quasi-static start.
   const auto s = example_scenario("acroboter_planar.yaml");
-  const Gains g = zero_gains(7);
+  const Gains g = zero_gains(*s.model);
   PartitionedInverseDynamics c(*s.model, s.task, g, 0.01, s.controller.newton);
   c.initialise(0.0);
   const ControllerState start = c.state();
@@ -323,7 +320,7 @@ TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
                                 s.controller.formulation == Formulation::Partitioned
                             ? crane_partitioned_task(s)
                             : s.task;
-      const Gains g = zero_gains(s.model->n());
+      const Gains g = zero_gains(*s.model);
       double diff[2];
       const double hs[] = {0.01, 0.005};
       for (int i = 0; i < 2; ++i) {
@@ -692,7 +689,7 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
         for (int k = 0; k < s.model->output_count(); ++k)
           rest.outputs[k] = constant(s.stability_outputs[k]);
         // fixed random gains, and scheduled ones (random A, B: u = w + A e + B e')
-        Gains scheduled = zero_gains(s.model->n());
+        Gains scheduled = zero_gains(*s.model);
         {
           std::mt19937 rng(5);
           const int l = s.model->l(), n = s.model->n();
@@ -708,8 +705,8 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
           SampledLoop A = L;
           relinearise_controller(A, *c, 0.0, LinearisationMethod::Analytic);
           const Eigen::MatrixXd &Cq = A.Cq, &Cv = A.Cv, &Cm = A.Cm;
-          const double scale = std::max({L.Cq.cwiseAbs().maxCoeff(), L.Cv.cwiseAbs().maxCoeff(),
-                                         L.Cm.cwiseAbs().maxCoeff()});
+          const double scale = std::max(
+              {L.Cq.cwiseAbs().maxCoeff(), L.Cv.cwiseAbs().maxCoeff(), L.Cm.cwiseAbs().maxCoeff()});
           EXPECT_LT((Cq - L.Cq).cwiseAbs().maxCoeff(), 1e-6 * scale);
           EXPECT_LT((Cv - L.Cv).cwiseAbs().maxCoeff(), 1e-6 * scale);
           EXPECT_LT((Cm - L.Cm).cwiseAbs().maxCoeff(), 1e-6 * scale);

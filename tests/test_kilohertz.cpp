@@ -91,10 +91,9 @@ TEST(Kilohertz, TheSpatialClosedLoopsHoldFromTenMillisecondsToOne) {
         for (const PathStabilityPoint& x : p.points) ff = std::max(ff, x.feedforward_radius);
         std::cout << "[ figures  ] " << label << ": closed loop " << name_of(r.status)
                   << ", least tension " << r.cable_tension_min << " N, max |phi| after 1 s "
-                  << r.constraint_violation_max << ", last-second error " << last
-                  << ", CG error " << cg << " m, largest radius along the path "
-                  << p.worst()->spectral_radius << " at " << p.worst()->t
-                  << " s, the feedforward's own recursion " << ff << "\n";
+                  << r.constraint_violation_max << ", last-second error " << last << ", CG error "
+                  << cg << " m, largest radius along the path " << p.worst()->spectral_radius
+                  << " at " << p.worst()->t << " s, the feedforward's own recursion " << ff << "\n";
       }
 }
 
@@ -125,9 +124,9 @@ TEST(Kilohertz, TheSpatialFeedforwardsHoldFromTenMillisecondsToOne) {
                      ? figure(r.reference_figures, "climber_vs_double_pendulum_closed_form_abs_max")
                      : NAN;
         std::cout << "[ figures  ] " << label << ": feedforward " << name_of(r.status)
-                  << ", worst estimate ratio " << r.error_estimate.worst_ratio
-                  << ", least tension " << r.cable_tension_min << " N, max |phi(q^d)| after 1 s "
-                  << phi << ", climber vs the double pendulum " << err[i] << " m\n";
+                  << ", worst estimate ratio " << r.error_estimate.worst_ratio << ", least tension "
+                  << r.cable_tension_min << " N, max |phi(q^d)| after 1 s " << phi
+                  << ", climber vs the double pendulum " << err[i] << " m\n";
       }
       if (std::string(file) != "acroboter_spatial_section6.yaml") continue;
       const double p = kind == DiscretisationKind::BackwardEuler ? 1.0 : 2.0;

@@ -44,11 +44,10 @@ TEST(PathStability, PredictsTheSpatialFailureAtFiveMilliseconds) {
     s.loop.t_end = 6.5;
     const RunSummary run = scenario::run_simulate(s).summary;
     tau2_peak[i++] = run.input_abs_max[s.model->input_index("tau2")];
-    std::cout << "[ figures  ] spatial Section 6 at " << k.dt << " s, gains "
-              << name_of(k.schedule) << ": largest radius along the path "
-              << worst.spectral_radius << " at t = " << worst.t << " s; the closed loop to 6.5 s: "
-              << name_of(run.status) << " at " << run.t_end << " s, peak |tau2| "
-              << tau2_peak[i - 1] << " N m\n";
+    std::cout << "[ figures  ] spatial Section 6 at " << k.dt << " s, gains " << name_of(k.schedule)
+              << ": largest radius along the path " << worst.spectral_radius
+              << " at t = " << worst.t << " s; the closed loop to 6.5 s: " << name_of(run.status)
+              << " at " << run.t_end << " s, peak |tau2| " << tau2_peak[i - 1] << " N m\n";
     if (k.dt == 0.01 || k.schedule == GainSchedule::Desired) {
       EXPECT_LT(worst.spectral_radius, 1.0);
       EXPECT_EQ(run.status, Status::Ok) << run.reason;

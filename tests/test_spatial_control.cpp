@@ -32,8 +32,7 @@ struct Figures {
 };
 
 Figures feedforward_figures(const scenario::ControlScenario& s, double dt) {
-  const int n = s.model->n();
-  const Gains zero{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
+  const Gains zero = zero_gains(*s.model);
   auto c = scenario::make_controller(s, s.task, zero, dt);
   const FeedforwardRun r = run_feedforward(*c, s.t_start, s.loop.t_end);
   EXPECT_EQ(r.status, Status::Ok) << "dt " << dt;

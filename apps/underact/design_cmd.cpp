@@ -113,8 +113,7 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
     const bool scheduled = s.gain_schedule == GainSchedule::Desired;
     const Model& model = *s.model;
     Gains start;  // read first: a bad file fails before any work
-    if (over.start)
-      start = io::load_gains_file(*over.start, model.n(), model.l(), s.gain_schedule);
+    if (over.start) start = io::load_gains_file(*over.start, model.n(), model.l(), s.gain_schedule);
     std::string family;
     if (s.design.robust && s.design.noise_runs > 0) {
       SweepSettings w = s.sweep;

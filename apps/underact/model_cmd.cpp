@@ -1,12 +1,13 @@
 // underact check / equilibrium / simulate-open: a model on its own, without a scenario.
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <unistd.h>
-#include <algorithm>
-#include <cstdio>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -16,10 +17,10 @@
 #include "underact/core/resource_limits.hpp"
 #include "underact/dynamics/analysis.hpp"
 #include "underact/dynamics/simulator.hpp"
+#include "underact/io/control_scenario.hpp"
 #include "underact/io/csv.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
-#include "underact/io/control_scenario.hpp"
 #include "underact/scenario/control_scenario.hpp"
 
 namespace fs = std::filesystem;
@@ -48,22 +49,25 @@ int check_servo_problem(const std::string& path, const RunOverrides& over) {
   const double span = s.loop.t_end - s.t_start;
   const underact::FeedforwardRecursion r =
       underact::scenario::feedforward_recursion(s, every, cli::budget(), [&](double t) {
-        if (tty) std::fprintf(stderr, "\r  the feedforward: t = %.3f s (%d %%)", t,
-                              static_cast<int>(100.0 * (t - s.t_start) / span));
+        if (tty)
+          std::fprintf(stderr, "\r  the feedforward: t = %.3f s (%d %%)", t,
+                       static_cast<int>(100.0 * (t - s.t_start) / span));
       });
   if (tty) std::fprintf(stderr, "\n");
-  std::printf("servo problem of the task (dt = %g s, %s), the feedforward's own recursion every %d "
-              "steps:\n",
-              s.dt, s.controller.discretisation.name(), every);
+  std::printf(
+      "servo problem of the task (dt = %g s, %s), the feedforward's own recursion every %d "
+      "steps:\n",
+      s.dt, s.controller.discretisation.name(), every);
   const underact::RecursionPoint* worst = r.worst();
   if (worst) {
     std::printf("  at the start (t = %.4f s): radius %.6f\n", r.points.front().t,
                 r.points.front().radius);
     std::printf("  largest: radius %.6f at t = %.4f s, its mode moves most: %s\n", worst->radius,
                 worst->t, worst->mode.c_str());
-    std::printf("  along the task an error of the feedforward grows by at most x%.4g (the product "
-                "of the radii above 1)\n",
-                r.amplification());
+    std::printf(
+        "  along the task an error of the feedforward grows by at most x%.4g (the product "
+        "of the radii above 1)\n",
+        r.amplification());
   }
   if (r.status != underact::Status::Ok)
     std::printf("  the feedforward stopped: %s\n", r.reason.c_str());

@@ -1,7 +1,6 @@
 #include "underact/control/feedforward_recursion.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <algorithm>
 #include <cmath>
 
 #include "underact/control/sampled_loop.hpp"
@@ -69,18 +68,9 @@ FeedforwardRecursion analyse_feedforward_recursion(InverseDynamicsSolver& ff, do
     p.t = ff.t();
     p.radius = std::abs(es.eigenvalues()[dom]);
     // the dominant mode's positions in the newest memory block
-    const Eigen::VectorXcd shape = es.eigenvectors().col(dom).head(static_cast<Eigen::Index>(names.size()));
-    std::vector<ModeComponent> mode;
-    Eigen::Index imax = 0;
-    shape.cwiseAbs().maxCoeff(&imax);
-    for (size_t i = 0; i < names.size(); ++i) {
-      const std::complex<double> c = shape[imax] != 0.0 ? shape[i] / shape[imax] : 0.0;
-      mode.push_back({names[i], std::abs(c), std::arg(c) * 180.0 / M_PI});
-    }
-    std::sort(mode.begin(), mode.end(), [](const ModeComponent& a, const ModeComponent& b) {
-      return a.magnitude > b.magnitude;
-    });
-    p.mode = describe_mode(mode);
+    const Eigen::VectorXcd shape =
+        es.eigenvectors().col(dom).head(static_cast<Eigen::Index>(names.size()));
+    p.mode = describe_mode(mode_components(shape, names));
     out.points.push_back(p);
     if (progress) progress(p.t);
   }

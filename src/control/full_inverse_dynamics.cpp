@@ -194,7 +194,7 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   model_.phi(wq_, t, phi_);
   model_.output_values(wq_, hq_);
   F.segment(0, n_) = q - q_hist_ - hb_ * y;
-  acc_ = (y - y_hist_) / hb_;
+  accelerations(z);
   if (ne > 0) {
     // the minimal extension: A y = p' (and Phi_q y = -phi_t) replaces the prescribed
     // coordinates' difference equation (40); their accelerations are the unknowns a_c
@@ -204,10 +204,8 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
       model_.phi_t(wq_, t, pt_);
       vm_.noalias() = Pr_.lazyProduct(y);
     }
-    for (int e = 0; e < ne; ++e) {
+    for (int e = 0; e < ne; ++e)
       F[ic_[e]] = e < me_ ? vm_[e] + pt_[e] : tmp_l_[e - me_] - pd_[e - me_];
-      acc_[ic_[e]] = z[ca + e];
-    }
   }
   auto G2 = F.segment(n_, n_);
   const SparseNewton* sp = ws_.sparse.get();  // sparse products for large models
@@ -243,15 +241,20 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   }
 }
 
+void FullInverseDynamics::accelerations(const VecIn& z) {
+  // the free coordinates' by the difference equation, the prescribed ones' unknowns a_c
+  const int ca = 2 * n_ + l_ + m_;
+  acc_ = (z.segment(n_, n_) - y_hist_) / hb_;
+  for (size_t e = 0; e < ic_.size(); ++e) acc_[ic_[e]] = z[ca + static_cast<int>(e)];
+}
+
 void FullInverseDynamics::extension_derivatives(const VecIn& z) {
   // Central differences, the step relative to each coordinate's size: Phi_q is linear in q for
   // the quadratic constraints of natural coordinates (and gamma quadratic in y), so the
   // differences are exact there up to round-off, eps / delta.
   const double t = state_.t;
   const auto q = z.segment(0, n_), y = z.segment(n_, n_);
-  const int ca = 2 * n_ + l_ + m_;
-  acc_ = (y - y_hist_) / hb_;
-  for (size_t e = 0; e < ic_.size(); ++e) acc_[ic_[e]] = z[ca + static_cast<int>(e)];
+  accelerations(z);
   for (int j = 0; j < n_; ++j) {
     const double d = 1e-3 * std::max(1.0, std::abs(q[j]));
     for (int side = 0; side < 2; ++side) {
@@ -391,8 +394,7 @@ void FullInverseDynamics::start_at(double t0) {
     task_.desired_outputs(t0, 2, pdd);
     const Eigen::MatrixXd& A = model_.output_matrix();
     for (int c = me_; c < static_cast<int>(ic_.size()); ++c)
-      if (A(c - me_, ic_[c]) != 0.0)
-        s.z[2 * n_ + l_ + m_ + c] = pdd[c - me_] / A(c - me_, ic_[c]);
+      if (A(c - me_, ic_[c]) != 0.0) s.z[2 * n_ + l_ + m_ + c] = pdd[c - me_] / A(c - me_, ic_[c]);
   }
   s.q_desired = s.z.head(n_);
   s.v_desired = s.z.segment(n_, n_);

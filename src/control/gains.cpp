@@ -8,6 +8,17 @@
 
 namespace underact {
 
+namespace {
+
+// P or D per input: l entries, or one broadcast to all (underact::Error naming `field`).
+Eigen::VectorXd per_input(const Eigen::VectorXd& v, int l, const char* field) {
+  if (v.size() == 1) return Eigen::VectorXd::Constant(l, v[0]);
+  if (v.size() != l) throw Error("needs 1 or l = " + std::to_string(l) + " entries", field);
+  return v;
+}
+
+}  // namespace
+
 Gains zero_gains(const Model& model) {
   const int n = model.n();
   return {Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n), {}, {}};
@@ -39,13 +50,8 @@ void ktilde_structure(const Model& model, const Eigen::VectorXd& P, const Eigen:
   if (Kt.rows() != l || Kt.cols() != n)
     throw Error("Ktilde must be l x n = " + std::to_string(l) + " x " + std::to_string(n),
                 "K_tilde");
-  auto diag = [&](const Eigen::VectorXd& v, const char* f) {
-    if (v.size() == 1) return Eigen::VectorXd(Eigen::VectorXd::Constant(l, v[0]));
-    if (v.size() != l) throw Error("needs 1 or l = " + std::to_string(l) + " entries", f);
-    return v;
-  };
-  A = diag(P, "P").asDiagonal() * Kt;
-  B = diag(D, "D").asDiagonal() * Kt;
+  A = per_input(P, l, "P").asDiagonal() * Kt;
+  B = per_input(D, l, "D").asDiagonal() * Kt;
 }
 
 Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::VectorXd& P,
@@ -55,11 +61,10 @@ Gains gains_from_ktilde(const Model& model, const VecIn& q0, const Eigen::Vector
   const int n = model.n(), l = model.l();
   Eigen::MatrixXd H0(n, l);
   model.input_matrix(q0, H0);
-  const Eigen::VectorXd p = P.size() == 1 ? Eigen::VectorXd::Constant(l, P[0]) : P;
-  const Eigen::VectorXd d = D.size() == 1 ? Eigen::VectorXd::Constant(l, D[0]) : D;
   Gains g = zero_gains(model);
-  g.K_P = H0 * p.asDiagonal() * Kt;  // (H0 diag(P)) Ktilde, as the paper writes it
-  g.K_D = H0 * d.asDiagonal() * Kt;
+  // (H0 diag(P)) Ktilde, as the paper writes it (not H0 A: the products round differently)
+  g.K_P = H0 * per_input(P, l, "P").asDiagonal() * Kt;
+  g.K_D = H0 * per_input(D, l, "D").asDiagonal() * Kt;
   return g;
 }
 

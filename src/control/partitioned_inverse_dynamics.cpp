@@ -49,9 +49,9 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
   const int k = static_cast<int>(closed_rows_.size());
   if (nc_ != l_ + k)
     throw Error("the partitioned formulation needs as many controlled coordinates as inputs (" +
-                    std::to_string(l_) + ") plus the geometric constraints they fix on their own (" +
-                    std::to_string(k) + "): " + std::to_string(l_ + k) + ", got " +
-                    std::to_string(nc_),
+                    std::to_string(l_) +
+                    ") plus the geometric constraints they fix on their own (" + std::to_string(k) +
+                    "): " + std::to_string(l_ + k) + ", got " + std::to_string(nc_),
                 "task.controlled");
   N_ = 2 * nu_ + nc_ + static_cast<int>(open_rows_.size());
   Eigen::FullPivLU<Eigen::MatrixXd> mlu(model.mass_matrix());

@@ -75,9 +75,8 @@ PathStability analyse_stability_along_path(InverseDynamicsSolver& ctrl,
     }
     const StabilityResult r = stability_of(L, model, delay);
     out.state_dimension = r.state_dimension;
-    out.points.push_back(
-        {t, r.spectral_radius, r.growth_rate, r.frequency, describe_mode(r.dominant_mode),
-         r.feedforward_radius});
+    out.points.push_back({t, r.spectral_radius, r.growth_rate, r.frequency,
+                          describe_mode(r.dominant_mode), r.feedforward_radius});
     if (progress) progress(t);
   }
   return out;

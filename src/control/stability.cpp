@@ -31,10 +31,8 @@ StabilityResult stability_of(const SampledLoop& loop, const Model& model, int de
     for (int i = 0; i < rest; ++i)
       for (int j = 0; j < rest; ++j) A(i, j) = full(keep[i], keep[j]);
     const Eigen::MatrixXd Z = full.block(m0, m0, mem, mem);
-    r.feedforward_radius = Eigen::EigenSolver<Eigen::MatrixXd>(Z, false)
-                               .eigenvalues()
-                               .cwiseAbs()
-                               .maxCoeff();
+    r.feedforward_radius =
+        Eigen::EigenSolver<Eigen::MatrixXd>(Z, false).eigenvalues().cwiseAbs().maxCoeff();
   }
   Eigen::EigenSolver<Eigen::MatrixXd> es(A);
   r.eigenvalues = es.eigenvalues();
@@ -46,23 +44,30 @@ StabilityResult stability_of(const SampledLoop& loop, const Model& model, int de
   r.frequency = std::abs(std::arg(mu)) / loop.dt;
   const Eigen::VectorXcd shape =
       loop.N.cast<std::complex<double>>() * es.eigenvectors().col(r.dominant).head(loop.d);
-  Eigen::Index imax = 0;
-  shape.cwiseAbs().maxCoeff(&imax);
-  const std::complex<double> ref = shape[imax];
-  for (int i = 0; i < loop.n; ++i) {
-    const std::complex<double> c = ref != 0.0 ? shape[i] / ref : 0.0;
-    r.dominant_mode.push_back(
-        {model.coordinate_names()[i], std::abs(c), std::arg(c) * 180.0 / std::numbers::pi});
-  }
-  std::sort(
-      r.dominant_mode.begin(), r.dominant_mode.end(),
-      [](const ModeComponent& a, const ModeComponent& b) { return a.magnitude > b.magnitude; });
+  r.dominant_mode = mode_components(shape, model.coordinate_names());
   return r;
 }
 
 StabilityResult analyse_stability(InverseDynamicsSolver& ctrl, Simulator& plant, double dt,
                                   double t0, double eps) {
   return stability_of(linearise_sampled_loop(ctrl, plant, dt, t0, eps), plant.model(), 0);
+}
+
+std::vector<ModeComponent> mode_components(const Eigen::VectorXcd& shape,
+                                           const std::vector<std::string>& names) {
+  Eigen::Index imax = 0;
+  shape.cwiseAbs().maxCoeff(&imax);
+  const std::complex<double> ref = shape[imax];
+  std::vector<ModeComponent> mode;
+  for (Eigen::Index i = 0; i < shape.size(); ++i) {
+    const std::complex<double> c = ref != 0.0 ? shape[i] / ref : 0.0;
+    mode.push_back(
+        {names[static_cast<size_t>(i)], std::abs(c), std::arg(c) * 180.0 / std::numbers::pi});
+  }
+  std::sort(mode.begin(), mode.end(), [](const ModeComponent& a, const ModeComponent& b) {
+    return a.magnitude > b.magnitude;
+  });
+  return mode;
 }
 
 std::string describe_mode(const std::vector<ModeComponent>& mode, int count) {

@@ -92,10 +92,11 @@ void Task::validate(const Model& model, bool partitioned) const {
   // l of them, plus one per geometric constraint they fix on their own (the partitioned
   // formulation counts those)
   if (static_cast<int>(controlled.size()) < model.l())
-    throw Error("the partitioned formulation needs at least as many controlled coordinates as "
-                "inputs (" +
-                    std::to_string(model.l()) + "), got " + std::to_string(controlled.size()),
-                "controlled");
+    throw Error(
+        "the partitioned formulation needs at least as many controlled coordinates as "
+        "inputs (" +
+            std::to_string(model.l()) + "), got " + std::to_string(controlled.size()),
+        "controlled");
   for (size_t i = 0; i < controlled.size(); ++i) {
     if (controlled[i] < 0 || controlled[i] >= model.n())
       throw Error("coordinate index out of range", "controlled");

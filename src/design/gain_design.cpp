@@ -132,7 +132,7 @@ GainDesigner::GainDesigner(const ClosedLoopProblem& problem, const Task& rest, c
   if (Wy_.size() != no) throw Error("needs one weight per servo output", "output_weights");
   if (Wu_.size() != l) throw Error("needs one weight per input", "input_weights");
   // The task's feedforward (measured = desired: no gain changes it), the inputs' reference.
-  const Gains zero{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
+  const Gains zero = zero_gains(model_);
   auto ff = p_.make_controller(p_.task, zero);
   ff->initialise(t0);
   const long K = std::lround((p_.loop.t_end - t0) / dt);

@@ -407,8 +407,10 @@ ControlScenario read_control_scenario_text(const std::string& text, const std::s
 }
 
 bool is_control_scenario(const std::string& path) {
-  const LoadedModel d = load_model_document(path);
-  return d.root.IsMap() && d.root["task"].IsDefined() && d.root["controller"].IsDefined();
+  // the top-level keys only: the model is not built again
+  YamlReader r(path);
+  const YAML::Node root = r.parse(read_text_file(path));
+  return root.IsMap() && root["task"].IsDefined() && root["controller"].IsDefined();
 }
 
 }  // namespace underact::io

@@ -93,16 +93,11 @@ SampledLoop resting_plant_loop(const ControlScenario& s) {
 
 Gains lqr_gains(const ControlScenario& s) {
   const Model& model = *s.model;
-  const int n = model.n();
   const SampledLoop loop = resting_plant_loop(s);
   Eigen::MatrixXd A, B;
   lqr_structure(loop, model.output_matrix(), s.design.lqr_weights(model.output_count(), model.l()),
                 s.design.spectral_radius, A, B);
-  if (s.gain_schedule == GainSchedule::Desired)
-    return gains_of_structure(model, A, B, s.gain_schedule, s.gain_configuration);
-  Eigen::MatrixXd H0(n, model.l());
-  model.input_matrix(s.gain_configuration, H0);
-  return {H0 * A, H0 * B, {}, {}};
+  return gains_of_structure(model, A, B, s.gain_schedule, s.gain_configuration);
 }
 
 StabilityResult stability(const ControlScenario& s) {
@@ -368,8 +363,7 @@ GainDesigner gain_designer(const ControlScenario& s, const Budget& budget) {
   }
   return in(io::ScenarioPart::Design, [&] {
     return GainDesigner(closed_loop_problem(s), resting_task(s), s.gain_configuration,
-                        s.gain_schedule, s.gains,
-                        s.design, plants);
+                        s.gain_schedule, s.gains, s.design, plants);
   });
 }
 

@@ -24,7 +24,7 @@ struct InverseDynamicsReport : NewtonReport {
 
 /// A controller's state between steps.
 struct ControllerState {
-  double t = 0.0;              ///< time of the last step (or of the start), s
+  double t = 0.0;  ///< time of the last step (or of the start), s
   /// The start's time and the steps since: t = t_start + steps h exactly (a grid of whole
   /// steps, no sum of rounded increments).
   double t_start = 0.0;

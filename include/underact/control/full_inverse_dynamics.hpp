@@ -59,6 +59,8 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   /// The central differences of the extension's constraint rows in q and y: Vq_ of
   /// Phi_q y + phi_t, Aq_ of Phi_q a + gamma(q, y) (q at fixed y, a), Gy_ of gamma in y.
   void extension_derivatives(const VecIn& z);
+  /// acc_ at z: (y - history)/(beta h) on the free coordinates, a_c on the prescribed ones.
+  void accelerations(const VecIn& z);
   std::vector<int> ic_;     ///< prescribed coordinates (minimal extension)
   int me_ = 0;              ///< rows of phi in the extension (m with FullExtension, else 0)
   std::vector<char> free_;  ///< per coordinate: 1 if its difference equations hold

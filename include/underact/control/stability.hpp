@@ -55,4 +55,9 @@ StabilityResult stability_of(const SampledLoop& loop, const Model& model, int de
 /// "z3 (1.00), z4 (1.00, 180 deg)".
 std::string describe_mode(const std::vector<ModeComponent>& mode, int count = 3);
 
+/// A mode's shape as components named `names` (one per entry of `shape`), relative to its
+/// largest component, sorted by magnitude, largest first.
+std::vector<ModeComponent> mode_components(const Eigen::VectorXcd& shape,
+                                           const std::vector<std::string>& names);
+
 }  // namespace underact
