@@ -24,10 +24,12 @@ add_executable(underact_tests
   test_error_estimate.cpp
   test_path_stability.cpp
   test_feedforward_recursion.cpp
+  test_plant.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})
-target_include_directories(underact_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)  # fleet.hpp
+target_include_directories(underact_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench  # fleet.hpp
+  ${PROJECT_SOURCE_DIR}/examples/cpp)  # own_plant.hpp
 target_compile_definitions(underact_tests PRIVATE
   UNDERACT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
   UNDERACT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -226,3 +228,12 @@ add_test(NAME examples.cpp_section6
           ${PROJECT_SOURCE_DIR}/examples/acroboter_planar.yaml ${CMAKE_CURRENT_BINARY_DIR}/cpp_example_out)
 set_tests_properties(examples.cpp_section6 PROPERTIES
   PASS_REGULAR_EXPRESSION "the C\\+\\+ example equals the CLI's summary")
+
+# A plant of one's own (examples/cpp/own_plant.hpp) in the library's loop and sweep.
+add_executable(underact_example_own_plant ${PROJECT_SOURCE_DIR}/examples/cpp/own_plant.cpp)
+target_link_libraries(underact_example_own_plant PRIVATE underact::underact)
+target_compile_options(underact_example_own_plant PRIVATE ${UNDERACT_WARNINGS})
+add_test(NAME examples.cpp_own_plant
+  COMMAND underact_example_own_plant ${PROJECT_SOURCE_DIR}/examples/acroboter_planar.yaml)
+set_tests_properties(examples.cpp_own_plant PROPERTIES
+  PASS_REGULAR_EXPRESSION "sweep of 10 draws .* 10 reach the end")

@@ -28,7 +28,7 @@ std::string num(double v) {
 }
 }  // namespace
 
-ClosedLoop::ClosedLoop(InverseDynamicsSolver& ctrl, Simulator& plant, const Task& task, double dt,
+ClosedLoop::ClosedLoop(InverseDynamicsSolver& ctrl, Plant& plant, const Task& task, double dt,
                        const ClosedLoopSettings& s)
     : ctrl_(ctrl), plant_(plant), task_(task), dt_(dt), s_(s), rng_(s.seed) {
   s.validate();
@@ -42,13 +42,13 @@ ClosedLoop::ClosedLoop(InverseDynamicsSolver& ctrl, Simulator& plant, const Task
   u_prev_.resize(model.l());
 }
 
-void start_closed_loop(InverseDynamicsSolver& ctrl, Simulator& plant, double t0,
+void start_closed_loop(InverseDynamicsSolver& ctrl, Plant& plant, double t0,
                        const VecIn& offset) {
   ctrl.initialise(t0);
   plant.reset(ctrl.q_desired() + offset, ctrl.v_desired(), t0, true);
 }
 
-ClosedLoopOutcome run_closed_loop(InverseDynamicsSolver& ctrl, Simulator& plant, const Task& task,
+ClosedLoopOutcome run_closed_loop(InverseDynamicsSolver& ctrl, Plant& plant, const Task& task,
                                   double dt, const ClosedLoopSettings& s,
                                   const std::function<void(const ClosedLoopSample&)>& sink) {
   return ClosedLoop(ctrl, plant, task, dt, s).run(sink);
@@ -56,7 +56,7 @@ ClosedLoopOutcome run_closed_loop(InverseDynamicsSolver& ctrl, Simulator& plant,
 
 ClosedLoopOutcome ClosedLoop::run(const std::function<void(const ClosedLoopSample&)>& sink) {
   InverseDynamicsSolver& ctrl = ctrl_;
-  Simulator& plant = plant_;
+  Plant& plant = plant_;
   const Task& task = task_;
   const double dt = dt_;
   const ClosedLoopSettings& s = s_;

@@ -147,10 +147,10 @@ double GainDesigner::run_cost(const Gains& g, unsigned seed, RunFigures* f) cons
   const int l = model_.l(), no = model_.output_count();
   auto c = p_.make_controller(p_.task, g);
   const Model& pm = seed == 0 || noisy_plants_.empty() ? model_ : *noisy_plants_[seed - 1];
-  Simulator plant(pm, p_.plant);
+  const std::unique_ptr<Plant> plant = p_.make_plant(pm);
   const double t0 = p_.t_start;
   start_closed_loop(
-      *c, plant, t0,
+      *c, *plant, t0,
       seed == 0 ? p_.initial_offset : Eigen::VectorXd::Zero(p_.initial_offset.size()).eval());
   ClosedLoopSettings L = p_.loop;
   if (seed != 0) {
@@ -173,7 +173,7 @@ double GainDesigner::run_cost(const Gains& g, unsigned seed, RunFigures* f) cons
   size_t k = 0;
   Eigen::VectorXd e(no), du(l);
   const ClosedLoopOutcome out =
-      run_closed_loop(*c, plant, p_.task, p_.dt, L, [&](const ClosedLoopSample& x) {
+      run_closed_loop(*c, *plant, p_.task, p_.dt, L, [&](const ClosedLoopSample& x) {
         e = x.h - x.p;
         du = x.u - feedforward_[std::min(k, feedforward_.size() - 1)];
         J += e.dot(Wy_.cwiseProduct(e)) + du.dot(Wu_.cwiseProduct(du));

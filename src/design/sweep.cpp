@@ -93,9 +93,9 @@ SweepRun Sweep::one(const Gains& gains, const SweepSample& x) const {
   SweepRun r;
   const std::shared_ptr<const Model> model = plant_of(x);
   auto c = p_.make_controller(p_.task, gains);
-  Simulator plant(*model, p_.plant);
+  const std::unique_ptr<Plant> plant = p_.make_plant(*model);
   const double t0 = p_.t_start;
-  start_closed_loop(*c, plant, t0, p_.initial_offset);
+  start_closed_loop(*c, *plant, t0, p_.initial_offset);
   ClosedLoopSettings L = p_.loop;
   L.position_noise = s_.position_noise;
   L.velocity_noise = s_.velocity_noise;
@@ -109,7 +109,7 @@ SweepRun Sweep::one(const Gains& gains, const SweepSample& x) const {
   for (int k = 0; k < l; ++k)
     if (model->inputs()[k]->tension_only()) tension.push_back(k);
   const ClosedLoopOutcome out =
-      run_closed_loop(*c, plant, p_.task, p_.dt, L, [&](const ClosedLoopSample& s) {
+      run_closed_loop(*c, *plant, p_.task, p_.dt, L, [&](const ClosedLoopSample& s) {
         if (s.t >= t0 + s_.settle_time - 1e-9) settled.observe(s.h - s.p);
         r.input_peak = r.input_peak.cwiseMax(s.u.cwiseAbs());
         for (int k : tension) r.tension_min = std::min(r.tension_min, s.u[k]);

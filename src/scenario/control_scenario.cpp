@@ -72,6 +72,7 @@ ClosedLoopProblem closed_loop_problem(const ControlScenario& s) {
   p.plant = s.plant;
   p.loop = s.loop;
   p.initial_offset = s.initial_offset;
+  p.plant_factory = s.plant_factory;
   return p;
 }
 
@@ -262,11 +263,11 @@ ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows, const Budget& 
   if (rows)
     rows = &sized.emplace(*rows, budget, run_rows(s), "the closed loop's table", "run.t_end");
   auto ctrl = make_controller(s, s.task, s.gains, s.dt);
-  Simulator plant(*s.plant_model, s.plant);
+  const std::unique_ptr<Plant> plant = closed_loop_problem(s).make_plant(*s.plant_model);
   std::optional<ClimberClosedForms> ref;
   if (s.reference.enabled) ref.emplace(s.reference, s.task, *s.model);
   ScenarioRun r;
-  r.summary = underact::run_simulate(*ctrl, plant, s.t_start, s.initial_offset, s.loop,
+  r.summary = underact::run_simulate(*ctrl, *plant, s.t_start, s.initial_offset, s.loop,
                                      {ref ? &*ref : nullptr, s.input_limits, rows});
   return r;
 }

@@ -56,7 +56,7 @@ struct ClosedLoopOutcome {
 /// (the controller and the plant must outlive it; the task is copied).
 class ClosedLoop {
  public:
-  ClosedLoop(InverseDynamicsSolver& controller, Simulator& plant, const Task& task, double dt,
+  ClosedLoop(InverseDynamicsSolver& controller, Plant& plant, const Task& task, double dt,
              const ClosedLoopSettings& settings);
   /// Runs from the controller's current time (call initialise() and plant.reset() first) to
   /// settings.t_end, calling `sink` at every sampling instant (including the first). Stops at
@@ -66,7 +66,7 @@ class ClosedLoop {
 
  private:
   InverseDynamicsSolver& ctrl_;
-  Simulator& plant_;
+  Plant& plant_;
   const Task task_;
   double dt_;
   ClosedLoopSettings s_;
@@ -76,11 +76,11 @@ class ClosedLoop {
 
 /// The start of a run at t0: the controller initialised there, the plant at its desired state
 /// with the positions moved by `offset` (n, m) and then onto the plant's own constraints.
-void start_closed_loop(InverseDynamicsSolver& controller, Simulator& plant, double t0,
+void start_closed_loop(InverseDynamicsSolver& controller, Plant& plant, double t0,
                        const VecIn& offset);
 
 /// ClosedLoop(controller, plant, task, dt, settings).run(sink).
-ClosedLoopOutcome run_closed_loop(InverseDynamicsSolver& controller, Simulator& plant,
+ClosedLoopOutcome run_closed_loop(InverseDynamicsSolver& controller, Plant& plant,
                                   const Task& task, double dt, const ClosedLoopSettings& settings,
                                   const std::function<void(const ClosedLoopSample&)>& sink);
 

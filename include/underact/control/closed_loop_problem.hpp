@@ -5,6 +5,7 @@
 /// (design/gain_design.hpp, design/sweep.hpp); a scenario file gives one
 /// (scenario::closed_loop_problem).
 
+#include <functional>
 #include <memory>
 
 #include "underact/control/closed_loop.hpp"
@@ -12,6 +13,11 @@
 #include "underact/dynamics/simulator.hpp"
 
 namespace underact {
+
+/// Makes the plant of one run from that run's plant model (the problem's plant_model, or a
+/// sweep draw's) and the plant settings; the model outlives the plant.
+using PlantFactory =
+    std::function<std::unique_ptr<Plant>(const Model& plant_model, const SimulatorSettings&)>;
 
 struct ClosedLoopProblem {
   /// The controller's model and the nominal plant's (often the same); shared, so that the
@@ -24,12 +30,20 @@ struct ClosedLoopProblem {
   SimulatorSettings plant;         ///< the plant's integration
   ClosedLoopSettings loop;         ///< the end of the run, its divergence limit, noise, delay
   Eigen::VectorXd initial_offset;  ///< the plant's initial position error (n), m
+  /// The plants of the runs (a user's own simulator or driver); empty: the library's Simulator.
+  PlantFactory plant_factory;
 
   /// A controller of the problem's model and settings for `task` and `gains` at dt (it copies
   /// both; the problem's model must outlive it). Throws underact::Error naming the field.
   std::unique_ptr<InverseDynamicsSolver> make_controller(const Task& task,
                                                          const Gains& gains) const {
     return underact::make_controller(*model, task, gains, dt, controller);
+  }
+  /// The plant of a run whose plant model is `plant_model` (it must outlive the plant):
+  /// plant_factory's, or a Simulator with the settings `plant`.
+  std::unique_ptr<Plant> make_plant(const Model& plant_model) const {
+    if (plant_factory) return plant_factory(plant_model, plant);
+    return std::make_unique<Simulator>(plant_model, plant);
   }
 };
 

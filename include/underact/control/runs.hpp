@@ -107,7 +107,7 @@ RunSummary run_inverse(InverseDynamicsSolver& controller, double t0, double t_en
 /// The closed loop: the controller initialised at t0 and the plant started at its desired state
 /// moved by `offset` (start_closed_loop), then ClosedLoop to loop.t_end. Columns: t, q:*, v:*,
 /// qd:*, vd:*, u:*, lambda:*, phi:*, h:*, p:*, [cf:*], newton_iterations, step_time_us.
-RunSummary run_simulate(InverseDynamicsSolver& controller, Simulator& plant, double t0,
+RunSummary run_simulate(InverseDynamicsSolver& controller, Plant& plant, double t0,
                         const VecIn& offset, const ClosedLoopSettings& loop,
                         const RunOptions& options = {});
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "underact/core/status.hpp"
+#include "underact/dynamics/plant.hpp"
 #include "underact/model/model.hpp"
 
 namespace underact {
@@ -58,8 +59,8 @@ double project_onto_constraints(const Model& model, double t, Eigen::VectorXd& q
                                 Eigen::VectorXd& v, double tolerance = 1e-13,
                                 int max_iterations = 50);
 
-/// Forward simulator of one Model; owns its workspace (one per thread).
-class Simulator {
+/// Forward simulator of one Model, the library's plant; owns its workspace (one per thread).
+class Simulator final : public Plant {
  public:
   /// The model must outlive the simulator.
   explicit Simulator(const Model& model, const SimulatorSettings& settings = {});
@@ -68,7 +69,7 @@ class Simulator {
 
   /// Sets the state at time t; with `project`, positions and velocities are first projected
   /// onto the constraint manifold (project_onto_constraints).
-  void reset(const VecIn& q, const VecIn& v, double t = 0.0, bool project = true);
+  void reset(const VecIn& q, const VecIn& v, double t = 0.0, bool project = true) override;
 
   /// Integrates over [t, t + dt] with u (l) held constant. Tension-only inputs must be > 0
   /// (else Status::SlackCable and the state is left unchanged); u of another size is
@@ -78,7 +79,7 @@ class Simulator {
   Status advance(const VecIn& u, double dt);
   /// The same to the time t_next (> t): the plant's time is t_next exactly afterwards, so that
   /// a run's times are its grid's t0 + k dt, not sums of rounded increments.
-  Status advance_to(const VecIn& u, double t_next);
+  Status advance_to(const VecIn& u, double t_next) override;
 
   /// Recomputes qdd() and lambda() at the current state under the input u (l), e.g. to report
   /// the multipliers at the initial instant. No allocation.
@@ -89,9 +90,9 @@ class Simulator {
   bool accelerations(double t, const VecIn& q, const VecIn& v, const VecIn& u, VecOut qdd,
                      VecOut lambda);
 
-  const Eigen::VectorXd& q() const { return q_; }
-  const Eigen::VectorXd& v() const { return v_; }
-  double t() const { return t_; }
+  const Eigen::VectorXd& q() const override { return q_; }
+  const Eigen::VectorXd& v() const override { return v_; }
+  double t() const override { return t_; }
   /// Multipliers lambda (m) at the current state under the input of the last advance()
   /// (zero input before the first).
   const Eigen::VectorXd& lambda() const { return lambda_; }
@@ -99,7 +100,7 @@ class Simulator {
   const Eigen::VectorXd& qdd() const { return qdd_; }
   const SimulatorReport& report() const { return report_; }
   const SimulatorSettings& settings() const { return settings_; }
-  const Model& model() const { return model_; }
+  const Model& model() const override { return model_; }
 
  private:
   bool rhs(double t, const Eigen::VectorXd& y, const VecIn& u, Eigen::VectorXd& dy);

@@ -11,6 +11,7 @@
 
 #include "underact/control/actuator_limits.hpp"
 #include "underact/control/closed_loop.hpp"
+#include "underact/control/closed_loop_problem.hpp"
 #include "underact/control/controller.hpp"
 #include "underact/control/error_estimate.hpp"
 #include "underact/control/task.hpp"
@@ -51,6 +52,10 @@ struct ControlScenario {
   /// `controller.gain_schedule`: fixed (H0, the paper's) or desired (H(q^d) every step).
   GainSchedule gain_schedule = GainSchedule::Fixed;
   SimulatorSettings plant;
+  /// The plant of the closed-loop runs (simulate, sweep, the design's runs), made from the plant
+  /// model: empty, the library's Simulator with the settings above; set in code to drive a
+  /// plant of one's own (examples/cpp/own_plant.cpp).
+  PlantFactory plant_factory;
   Eigen::VectorXd initial_offset;  ///< added to the plant's initial positions (n), m
   ClosedLoopSettings loop;
   /// `run.input_limits`: |u| bounds checked and reported at every step (the run goes on).
