@@ -25,6 +25,7 @@ add_executable(underact_tests
   test_path_stability.cpp
   test_feedforward_recursion.cpp
   test_plant.cpp
+  test_integral.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})

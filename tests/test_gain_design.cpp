@@ -97,7 +97,7 @@ TEST(GainDesign, UnstableStartingGainsAreStabilisedFirst) {
   scenario::ControlScenario s = planar();
   s.design.iterations = 1;
   s.design.noise_runs = 1;
-  const Gains wild{4.0 * s.gains.K_P, s.gains.K_D, {}, {}};
+  const Gains wild = fixed_gains(4.0 * s.gains.K_P, s.gains.K_D);
   Design D(s, wild);
   const GainDesigner& designer = D.designer;
   const auto [A0, B0] = designer.structure_of(wild);

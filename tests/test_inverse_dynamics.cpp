@@ -132,10 +132,8 @@ std::vector<Variant> variants(const std::string& formulation) {
 // the M^-1 K_D rows of (41)-(42) included (the shipped gains leave some exactly zero).
 Gains random_gains(int n, unsigned seed) {
   std::mt19937 rng(seed);
-  return {50.0 * test::random_vector(rng, n * n, 1.0).reshaped(n, n),
-          50.0 * test::random_vector(rng, n * n, 1.0).reshaped(n, n),
-          {},
-          {}};
+  const Eigen::MatrixXd K_P = 50.0 * test::random_vector(rng, n * n, 1.0).reshaped(n, n);
+  return fixed_gains(K_P, 50.0 * test::random_vector(rng, n * n, 1.0).reshaped(n, n));
 }
 
 // The crane with the partitioned formulation: the load coordinates are the outputs themselves.
@@ -696,8 +694,18 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
           scheduled.A = 50.0 * test::random_vector(rng, l * n, 1.0).reshaped(l, n);
           scheduled.B = 50.0 * test::random_vector(rng, l * n, 1.0).reshaped(l, n);
         }
-        for (const Gains& g : {random_gains(s.model->n(), 4), scheduled}) {
-          SCOPED_TRACE(g.scheduled() ? "scheduled gains" : "fixed gains");
+        // and both with integral action (random K_I: u += K_I zeta, zeta advanced by the step)
+        Gains fixed_integral = random_gains(s.model->n(), 4), scheduled_integral = scheduled;
+        {
+          std::mt19937 rng(6);
+          const int l = s.model->l(), no = s.model->output_count();
+          fixed_integral.K_I = 50.0 * test::random_vector(rng, l * no, 1.0).reshaped(l, no);
+          scheduled_integral.K_I = fixed_integral.K_I;
+        }
+        for (const Gains& g :
+             {random_gains(s.model->n(), 4), scheduled, fixed_integral, scheduled_integral}) {
+          SCOPED_TRACE(std::string(g.scheduled() ? "scheduled gains" : "fixed gains") +
+                       (g.integral() ? " with integral action" : ""));
           auto c = scenario::make_controller(s, rest, g, s.dt);
           Simulator plant(*s.plant_model, s.plant);
           const SampledLoop L =

@@ -109,7 +109,7 @@ TEST(Lqr, StructuredGainRealisesTheStateFeedbackInTheWholeLoop) {
     EXPECT_LT(ideal, 0.99) << file;
     Eigen::MatrixXd H0(s.model->n(), s.model->l());
     s.model->input_matrix(s.gain_configuration, H0);
-    const double whole = loop_radius(s, Gains{H0 * A, H0 * B, {}, {}});
+    const double whole = loop_radius(s, fixed_gains(H0 * A, H0 * B));
     EXPECT_NEAR(whole, ideal, 1e-6) << file;
     std::printf("%s: LQR radius %.6f, whole loop %.6f\n", file, ideal, whole);
   }

@@ -125,7 +125,7 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
     const auto [A0, B0] = designer.structure_of(s.gains);
     const bool tty = isatty(2);
     if (tty) std::fprintf(stderr, "  evaluating the scenario's gains ...");
-    const GainFigures before = designer.figures(A0, B0, true);
+    const GainFigures before = designer.figures(A0, B0, true, s.gains.K_I);
     // the start: the scenario's gains, or a gains file (a continuation from another design)
     Eigen::MatrixXd As = A0, Bs = B0;
     if (over.start) {
@@ -155,6 +155,11 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
           s.design.rate_time * s.design.rate_time,
           per_input(scenario::design_input_weights(s), model.input_names(), 3).c_str(),
           s.design.spectral_radius);
+    if (lqr && d.K_I.size() > 0)
+      std::printf(
+          "  integral action: the outputs' integrated errors weighted by W_y / %g s^2, K_I %d x "
+          "%d\n",
+          s.design.integral_time * s.design.integral_time, model.l(), model.output_count());
     else
       std::printf(
           "  objective: J_run + %g x J_run(noise %g m, %g m/s, delay %d, %d runs%s), spectral "
@@ -175,8 +180,9 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
             << "N/m and N s/m in the coordinates' order; A, B: l x n with K_P = H0 A, K_D = H0 B;\n"
             << "with controller.gain_schedule: desired, A and B are read: K_P = H(q^d) A, K_D = "
                "H(q^d) B).";
-    const std::string text =
-        io::gains_file_text(designer.fixed_gains_of(d.A, d.B), d.A, d.B, comment.str());
+    Gains written = designer.fixed_gains_of(d.A, d.B);
+    written.K_I = d.K_I;
+    const std::string text = io::gains_file_text(written, d.A, d.B, comment.str());
     if (out_file.empty()) {
       std::cout << text;
     } else {

@@ -226,7 +226,7 @@ py::dict design_gains(const ScenarioPtr& s, std::optional<std::string> method,
     py::gil_scoped_release free;
     const GainDesigner designer = scenario::gain_designer(sc, budget());
     const auto [A0, B0] = designer.structure_of(sc.gains);
-    const GainFigures before = designer.figures(A0, B0, true);
+    const GainFigures before = designer.figures(A0, B0, true, sc.gains.K_I);
     const auto [As, Bs] = designer.structure_of(start);
     const GainDesign g =
         sc.design.method == GainMethod::Lqr ? designer.design_lqr() : designer.design(As, Bs);
@@ -235,6 +235,7 @@ py::dict design_gains(const ScenarioPtr& s, std::optional<std::string> method,
     d["K_D"] = g.gains.K_D;
     d["A"] = g.A;
     d["B"] = g.B;
+    d["K_I"] = g.K_I;
     d["report"] = to_dict(scenario::design_record(sc, before, g, NAN));
     d["file_text"] = io::gains_file_text(g.gains, g.A, g.B, "PD gains designed from Python");
   }

@@ -19,9 +19,16 @@ Eigen::VectorXd per_input(const Eigen::VectorXd& v, int l, const char* field) {
 
 }  // namespace
 
+Gains fixed_gains(const Eigen::MatrixXd& K_P, const Eigen::MatrixXd& K_D) {
+  Gains g;
+  g.K_P = K_P;
+  g.K_D = K_D;
+  return g;
+}
+
 Gains zero_gains(const Model& model) {
   const int n = model.n();
-  return {Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n), {}, {}};
+  return fixed_gains(Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n));
 }
 
 Gains gains_of_structure(const Model& model, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,

@@ -2,6 +2,7 @@
 // Newton), the discretisation's memory and its start, and the failure messages.
 #include "underact/control/inverse_dynamics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -38,6 +39,18 @@ InverseDynamicsSolver::InverseDynamicsSolver(const Model& model, const Task& tas
     if (gains.A.rows() != l_ || gains.A.cols() != n_ || gains.B.rows() != l_ ||
         gains.B.cols() != n_)
       throw Error("the scheduled gains' A and B must be l x n", "gains");
+  const int no = model.output_count();
+  if (gains.integral()) {
+    if (gains.K_I.rows() != l_ || gains.K_I.cols() != no)
+      throw Error("the integral gain K_I must be l x outputs = " + std::to_string(l_) + " x " +
+                      std::to_string(no),
+                  "gains.K_I");
+    if (gains.integral_limit.size() != 0 &&
+        (gains.integral_limit.size() != no || !(gains.integral_limit.array() > 0.0).all()))
+      throw Error("needs one positive bound (m s) per servo output", "gains.integral_limit");
+  }
+  state_.integral = Eigen::VectorXd::Zero(gains.integral() ? no : 0);
+  p_integral_ = Eigen::VectorXd::Zero(no);
   state_.q_measured = state_.v_measured = state_.q_desired = state_.v_desired =
       Eigen::VectorXd::Zero(n_);
   state_.u = Eigen::VectorXd::Zero(l_);
@@ -77,6 +90,7 @@ Status InverseDynamicsSolver::step(const VecIn& q_measured, const VecIn& v_measu
   solve();
   take_solution();
   add_scheduled_feedback();
+  add_integral_action();
   if (s.report.status == Status::Ok) {
     if (!solution_holds()) return s.report.status;
     check_tensions();
@@ -115,6 +129,7 @@ void InverseDynamicsSolver::initialise(double t0) {
     }
     settled = settled && step(qm, vm) == Status::Ok;
   }
+  state_.integral.setZero();  // the integral action starts at the run's start
   if (!settled) {
     start_at(t0);  // the quasi-static start, transient and all (throws if it fails)
     return;
@@ -136,6 +151,21 @@ void InverseDynamicsSolver::add_scheduled_feedback() {
   s.u += wu_;
   wq_ = s.v_desired - s.v_measured;
   wu_.noalias() = gains_.B.lazyProduct(wq_);
+  s.u += wu_;
+}
+
+void InverseDynamicsSolver::add_integral_action() {
+  if (!gains_.integral()) return;
+  ControllerState& s = state_;
+  model_.output_values(s.q_measured, h_check_);
+  task_.desired_outputs(s.t, 0, p_integral_);
+  const Eigen::VectorXd& bound = gains_.integral_limit;
+  for (Eigen::Index k = 0; k < s.integral.size(); ++k) {
+    double& z = s.integral[k];
+    z += h_ * (p_integral_[k] - h_check_[k]);
+    if (bound.size() > 0) z = std::clamp(z, -bound[k], bound[k]);  // anti-windup
+  }
+  wu_.noalias() = gains_.K_I.lazyProduct(s.integral);
   s.u += wu_;
 }
 
@@ -217,8 +247,8 @@ void InverseDynamicsSolver::restore(const ControllerState& s) {
   if (!sized(s.z, c.z) || !sized(s.z_previous, c.z_previous) || !sized(s.memory, c.memory) ||
       !sized(s.q_measured, c.q_measured) || !sized(s.v_measured, c.v_measured) ||
       !sized(s.q_desired, c.q_desired) || !sized(s.v_desired, c.v_desired) || !sized(s.u, c.u) ||
-      !sized(s.lambda, c.lambda) || !sized(s.newton.rs, c.newton.rs) ||
-      s.newton.Js.rows() != c.newton.Js.rows() ||
+      !sized(s.lambda, c.lambda) || !sized(s.integral, c.integral) ||
+      !sized(s.newton.rs, c.newton.rs) || s.newton.Js.rows() != c.newton.Js.rows() ||
       !sized(s.newton.sparse_values, c.newton.sparse_values))
     throw Error("the state is not one of this controller (its sizes differ)", "state");
   state_ = s;

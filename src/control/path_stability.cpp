@@ -62,8 +62,9 @@ PathStability analyse_stability_along_path(InverseDynamicsSolver& ctrl,
     L.q_ref = ctrl.q_desired();
     L.u_ref = ctrl.u();
     v_ref = ctrl.v_desired();
-    L.mem_ref = before.memory;
+    L.mem_ref = loop_memory(before);
     L.memory = static_cast<int>(L.mem_ref.size());
+    L.integral = static_cast<int>(before.integral.size());
     L.N = tangent_basis(model, L.q_ref, t);
     // the plant over [t_k, t_k + dt] from the desired state moved in the tangent coordinates of
     // t_k (frozen: the next instant's coordinates differ by O(dt)), under u_k + du

@@ -24,6 +24,12 @@ struct FullNewton {
 
 }  // namespace
 
+Eigen::VectorXd loop_memory(const ControllerState& s) {
+  Eigen::VectorXd m(s.memory.size() + s.integral.size());
+  m << s.memory, s.integral;
+  return m;
+}
+
 Eigen::MatrixXd SampledLoop::map(int delay) const {
   const int D = state_size(delay), s = 2 * d + memory;
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(D, D);
@@ -116,8 +122,9 @@ SampledLoop linearise_sampled_loop(InverseDynamicsSolver& ctrl, Simulator& plant
   }
   L.q_ref = ctrl.q_desired();
   L.u_ref = ctrl.u();
-  L.mem_ref = ctrl.memory();
+  L.mem_ref = loop_memory(ctrl.state());
   L.memory = static_cast<int>(L.mem_ref.size());
+  L.integral = static_cast<int>(ctrl.state().integral.size());
   L.N = tangent_basis(model, L.q_ref, t0);
   L.d = L.n - m;
   if (const Status ps = linearise_plant(plant, L, Eigen::VectorXd::Zero(L.n), t0, eps);
@@ -134,8 +141,13 @@ void relinearise_controller(SampledLoop& L, InverseDynamicsSolver& ctrl, double 
                             LinearisationMethod how, double eps) {
   FullNewton full(ctrl);
   ctrl.initialise(t0);
-  if ((ctrl.q_desired() - L.q_ref).cwiseAbs().maxCoeff() > 1e-9 || ctrl.memory().size() != L.memory)
+  if ((ctrl.q_desired() - L.q_ref).cwiseAbs().maxCoeff() > 1e-9 ||
+      ctrl.memory().size() != L.memory - L.integral)
     throw Error("the controller rests elsewhere than the loop it is to be part of", "stability");
+  // the integral action's states, if any, are this controller's (other gains may have none)
+  L.mem_ref = loop_memory(ctrl.state());
+  L.memory = static_cast<int>(L.mem_ref.size());
+  L.integral = static_cast<int>(ctrl.state().integral.size());
   // the state at the reference: every step below starts from it (with its memory moved)
   const ControllerState reference = ctrl.state();
   if (how == LinearisationMethod::Analytic) {
@@ -154,7 +166,9 @@ void relinearise_controller(SampledLoop& L, InverseDynamicsSolver& ctrl, double 
   ControllerState moved = reference;
   auto step = [&](const Eigen::VectorXd& dq, const Eigen::VectorXd& dv,
                   const Eigen::VectorXd& dmem) {
-    moved.memory = L.mem_ref + dmem;
+    const Eigen::VectorXd mem = L.mem_ref + dmem;
+    moved.memory = mem.head(moved.memory.size());
+    moved.integral = mem.tail(moved.integral.size());
     ctrl.restore(moved);
     const Status s = ctrl.step(L.q_ref + dq, dv);
     if (s != Status::Ok && s != Status::SlackCable)
@@ -162,7 +176,7 @@ void relinearise_controller(SampledLoop& L, InverseDynamicsSolver& ctrl, double 
                       ") while linearising the closed loop about the resting reference",
                   "stability");
     Eigen::VectorXd out(rows);
-    out << ctrl.u() - L.u_ref, ctrl.memory() - L.mem_ref;
+    out << ctrl.u() - L.u_ref, loop_memory(ctrl.state()) - L.mem_ref;
     return out;
   };
   Eigen::VectorXd zq = Eigen::VectorXd::Zero(n), zv = zq, zm = Eigen::VectorXd::Zero(L.memory);
@@ -214,9 +228,24 @@ void controller_linearisation(InverseDynamicsSolver& ctrl, Eigen::MatrixXd& Cq, 
   }
   rows.middleRows(l, block) = dz.middleRows(ctrl.memory_offset(), block);
   for (int i = 0; i < mem - block; ++i) rows(l + block + i, 2 * n + i) = 1.0;
-  Cq = rows.leftCols(n);
-  Cv = rows.middleCols(n, n);
-  Cm = rows.rightCols(mem);
+  const Gains& g = ctrl.gains();
+  const int ni = static_cast<int>(ctrl.state().integral.size());
+  Cq.resize(l + mem + ni, n);
+  Cv.resize(l + mem + ni, n);
+  Cm.resize(l + mem + ni, mem + ni);
+  Cq.topRows(l + mem) = rows.leftCols(n);
+  Cv.topRows(l + mem) = rows.middleCols(n, n);
+  Cm.topLeftCorner(l + mem, mem) = rows.rightCols(mem);
+  Cm.topRightCorner(l + mem, ni).setZero();
+  if (ni == 0) return;
+  // zeta+ = zeta + h (p - A_h q): its rows; u += K_I zeta+ (the bounds inactive at the reference)
+  const Eigen::MatrixXd dzeta_dq = -ctrl.dt() * ctrl.model().output_matrix();
+  Cq.bottomRows(ni) = dzeta_dq;
+  Cv.bottomRows(ni).setZero();
+  Cm.bottomLeftCorner(ni, mem).setZero();
+  Cm.bottomRightCorner(ni, ni).setIdentity();
+  Cq.topRows(l) += g.K_I * dzeta_dq;
+  Cm.block(0, mem, l, ni) = g.K_I;
 }
 
 }  // namespace underact

@@ -18,9 +18,11 @@ StabilityResult stability_of(const SampledLoop& loop, const Model& model, int de
   // Decoupled when the memory's rows do not depend on the measurement (exactly: scheduled gains
   // leave the residual free of it): the state [plant, memory, buffer] then has the memory's
   // block on its own, A = [X, Y; 0, Z] after reordering, whose eigenvalues are X's and Z's.
-  const int m0 = 2 * loop.d, mem = loop.memory;
-  const bool decoupled =
-      mem > 0 && loop.Cq.bottomRows(mem).isZero(0.0) && loop.Cv.bottomRows(mem).isZero(0.0);
+  // The integral action's states (the memory's last) depend on the measurement: they stay in X.
+  const int m0 = 2 * loop.d, mem = loop.memory - loop.integral;
+  const bool decoupled = mem > 0 && loop.Cq.middleRows(loop.l, mem).isZero(0.0) &&
+                         loop.Cv.middleRows(loop.l, mem).isZero(0.0) &&
+                         loop.Cm.block(loop.l, mem, mem, loop.integral).isZero(0.0);
   Eigen::MatrixXd A = full;
   if (decoupled) {
     const int rest = r.state_dimension - mem;

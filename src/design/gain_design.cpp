@@ -48,6 +48,8 @@ void GainDesignSettings::validate() const {
     throw Error("must be finite and not negative", "rate_time");
   if (!(regularisation > 0.0) || !(regularisation <= 1.0))
     throw Error("must be in (0, 1]", "regularisation");
+  if (!(integral_time >= 0.0) || !(integral_time <= 1e6))
+    throw Error("must be in [0, 1e6] s (0: no integral action)", "integral_time");
   for (int i = 0; i < lqr_output_weights.size(); ++i)
     if (!(lqr_output_weights[i] > 0.0) || !std::isfinite(lqr_output_weights[i]))
       throw Error("weights must be positive and finite", "lqr_output_weights");
@@ -70,15 +72,19 @@ LqrWeights GainDesignSettings::lqr_weights(int outputs, int inputs) const {
   w.inputs = lqr_input_weights.size() ? lqr_input_weights : run_input_weights(inputs);
   w.rate_time = rate_time;
   w.regularisation = regularisation;
+  w.integral_time = integral_time;
   return w;
 }
 
 GainDesign GainDesigner::design_lqr() const {
   const LqrWeights w = s_.lqr_weights(model_.output_count(), model_.l());
   GainDesign d;
-  lqr_structure(loop_, model_.output_matrix(), w, s_.spectral_radius, d.A, d.B);
-  d.gains = gains_of(d.A, d.B);
-  d.figures = figures(d.A, d.B, true);
+  if (w.integral_time > 0.0)
+    lqr_structure(loop_, model_.output_matrix(), w, s_.spectral_radius, d.A, d.B, d.K_I);
+  else
+    lqr_structure(loop_, model_.output_matrix(), w, s_.spectral_radius, d.A, d.B);
+  d.gains = gains_of(d.A, d.B, d.K_I);
+  d.figures = figures(d.A, d.B, true, d.K_I);
   d.evaluations = 1;
   return d;
 }
@@ -208,23 +214,26 @@ std::pair<Eigen::MatrixXd, Eigen::MatrixXd> GainDesigner::structure_of(const Gai
   return {A, B};
 }
 
-Gains GainDesigner::gains_of(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const {
-  if (schedule_ == GainSchedule::Desired)
-    return gains_of_structure(model_, A, B, schedule_, model_.initial_positions());
-  return {H0_ * A, H0_ * B, {}, {}};
+Gains GainDesigner::gains_of(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                             const Eigen::MatrixXd& K_I) const {
+  Gains g = schedule_ == GainSchedule::Desired
+                ? gains_of_structure(model_, A, B, schedule_, model_.initial_positions())
+                : fixed_gains(H0_ * A, H0_ * B);
+  g.K_I = K_I;
+  return g;
 }
 
-SampledLoop GainDesigner::with(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const {
+SampledLoop GainDesigner::with(const Gains& g) const {
   SampledLoop L = loop_;
-  const Gains g = gains_of(A, B);  // outlives the controller, which keeps a reference
   auto c = p_.make_controller(rest_, g);
   relinearise_controller(L, *c, p_.t_start);
   return L;
 }
 
-double GainDesigner::spectral_radius(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const {
+double GainDesigner::spectral_radius(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                     const Eigen::MatrixXd& K_I) const {
   try {
-    return radius_of(with(A, B).map(0));
+    return radius_of(with(gains_of(A, B, K_I)).map(0));
   } catch (const Error&) {
     return kInf;  // the controller step fails for these gains
   }
@@ -247,13 +256,14 @@ double GainDesigner::cost(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, do
   return J[0] + s_.noise_weight * noise;
 }
 
-GainFigures GainDesigner::figures(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                  bool margins) const {
+GainFigures GainDesigner::figures(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, bool margins,
+                                  const Eigen::MatrixXd& K_I) const {
   GainFigures f;
   const int l = model_.l();
+  const Gains g = gains_of(A, B, K_I);
   SampledLoop L;
   try {
-    L = with(A, B);
+    L = with(g);
   } catch (const Error& e) {
     f.spectral_radius = kInf;
     f.run_failure = e.what();
@@ -278,7 +288,6 @@ GainFigures GainDesigner::figures(const Eigen::MatrixXd& A, const Eigen::MatrixX
                               .cwiseSqrt();
   }
   // the runs
-  const Gains g = gains_of(A, B);
   const int R = s_.noise_runs;
   std::vector<RunFigures> rf(static_cast<size_t>(R + 1));
   std::vector<double> J(static_cast<size_t>(R + 1));
@@ -305,7 +314,9 @@ GainFigures GainDesigner::figures(const Eigen::MatrixXd& A, const Eigen::MatrixX
   }
   f.noisy_input_rms = steps ? Eigen::VectorXd((sq / steps).cwiseSqrt()) : Eigen::VectorXd::Zero(l);
   if (!margins || !(f.spectral_radius < 1.0)) return f;
-  auto stable = [&](double kappa) { return spectral_radius(kappa * A, kappa * B) < 1.0; };
+  auto stable = [&](double kappa) {
+    return spectral_radius(kappa * A, kappa * B, kappa * K_I) < 1.0;
+  };
   // upper: doubling until unstable (at most 64x), then bisection; lower: bisection in [0, 1]
   double hi = 1.0;
   while (hi < 64.0 && stable(2.0 * hi)) hi *= 2.0;

@@ -58,22 +58,65 @@ Eigen::MatrixXd lqr_feedback(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   return F;
 }
 
-void lqr_structure(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const LqrWeights& w,
-                   double rho, Eigen::MatrixXd& A, Eigen::MatrixXd& B) {
-  const int d = loop.d, l = loop.l;
-  if (w.outputs.size() != A_h.rows() || w.inputs.size() != l)
-    throw Error("one weight per servo output and per input", "design");
-  const Eigen::MatrixXd E = A_h * loop.N;  // output errors per tangent coordinate
+namespace {
+
+// the LQR's state weight on [eta, zeta] (docs/control.md, "LQR on the sampled plant")
+Eigen::MatrixXd state_weight(const SampledLoop& loop, const Eigen::MatrixXd& E,
+                             const LqrWeights& w) {
+  const int d = loop.d;
   const double wmax = w.outputs.size() ? w.outputs.maxCoeff() : 1.0;
   const Eigen::MatrixXd Qo = E.transpose() * w.outputs.asDiagonal() * E +
                              (w.regularisation * wmax) * Eigen::MatrixXd::Identity(d, d);
   Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(2 * d, 2 * d);
   Q.topLeftCorner(d, d) = Qo;
   Q.bottomRightCorner(d, d) = (w.rate_time * w.rate_time) * Qo;
+  return Q;
+}
+
+void check_weights(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const LqrWeights& w) {
+  if (w.outputs.size() != A_h.rows() || w.inputs.size() != loop.l)
+    throw Error("one weight per servo output and per input", "design");
+}
+
+}  // namespace
+
+void lqr_structure(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const LqrWeights& w,
+                   double rho, Eigen::MatrixXd& A, Eigen::MatrixXd& B) {
+  check_weights(loop, A_h, w);
+  const int d = loop.d;
+  const Eigen::MatrixXd E = A_h * loop.N;  // output errors per tangent coordinate
+  const Eigen::MatrixXd Q = state_weight(loop, E, w);
   const Eigen::MatrixXd R = w.inputs.asDiagonal();
   const Eigen::MatrixXd F = lqr_feedback(loop.Px, loop.Pu, Q, R, rho);
   A = F.leftCols(d) * loop.N.transpose();
   B = F.rightCols(d) * loop.N.transpose();
+}
+
+void lqr_structure(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const LqrWeights& w,
+                   double rho, Eigen::MatrixXd& A, Eigen::MatrixXd& B, Eigen::MatrixXd& K_I) {
+  check_weights(loop, A_h, w);
+  if (!(w.integral_time > 0.0) || !std::isfinite(w.integral_time))
+    throw Error("must be positive for integral action", "design.lqr.integral_time");
+  const int d = loop.d, no = static_cast<int>(A_h.rows()), l = loop.l;
+  const Eigen::MatrixXd E = A_h * loop.N;
+  // x = [eta, zeta, zeta_I]: zeta_I+ = zeta_I - h E eta (the controller's update at the step
+  // that measures eta), the plant as before
+  Eigen::MatrixXd Aa = Eigen::MatrixXd::Zero(2 * d + no, 2 * d + no);
+  Aa.topLeftCorner(2 * d, 2 * d) = loop.Px;
+  Aa.block(2 * d, 0, no, d) = -loop.dt * E;
+  Aa.bottomRightCorner(no, no).setIdentity();
+  Eigen::MatrixXd Ba = Eigen::MatrixXd::Zero(2 * d + no, l);
+  Ba.topRows(2 * d) = loop.Pu;
+  Eigen::MatrixXd Qa = Eigen::MatrixXd::Zero(2 * d + no, 2 * d + no);
+  Qa.topLeftCorner(2 * d, 2 * d) = state_weight(loop, E, w);
+  Qa.bottomRightCorner(no, no) =
+      (w.outputs / (w.integral_time * w.integral_time)).asDiagonal().toDenseMatrix();
+  const Eigen::MatrixXd R = w.inputs.asDiagonal();
+  const Eigen::MatrixXd F = lqr_feedback(Aa, Ba, Qa, R, rho);
+  const Eigen::MatrixXd FI = F.rightCols(no);
+  K_I = -FI;
+  A = (F.leftCols(d) + loop.dt * FI * E) * loop.N.transpose();
+  B = F.middleCols(d, d) * loop.N.transpose();
 }
 
 }  // namespace underact

@@ -129,7 +129,7 @@ void read_gains(const YamlReader& r, const YAML::Node& root, const YAML::Node& g
                                  r.string(g["file"], "controller.gains.file"))
                                     .string();
       try {
-        s.gains = load_gains_file(other, n, model.l(), s.gain_schedule);
+        s.gains = load_gains_file(other, n, model.l(), s.gain_schedule, model.output_count());
       } catch (const Error& e) {
         if (e.line() > 0) throw;  // a problem inside the gains file
         r.fail(g["file"], "controller.gains.file",
@@ -169,13 +169,42 @@ void read_gains(const YamlReader& r, const YAML::Node& root, const YAML::Node& g
   }
 }
 
+// `controller.integral_limit`: one bound for every servo output, or a mapping by output, m s
+// (the outputs left out unbounded).
+Eigen::VectorXd integral_limit(const YamlReader& r, const YAML::Node& node, const Model& model) {
+  const std::string f = "controller.integral_limit";
+  const int no = model.output_count();
+  auto bound = [&](const YAML::Node& v, const std::string& at) {
+    const double b = r.number(v, at);
+    if (!(b > 0.0) || !(b <= limits::kMaxNumber))
+      r.fail(v, at, "must be a positive bound on the integrated error, m s");
+    return b;
+  };
+  if (node.IsScalar()) return Eigen::VectorXd::Constant(no, bound(node, f));
+  r.require_map(node, f);
+  Eigen::VectorXd out = Eigen::VectorXd::Constant(no, limits::kMaxNumber);
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    const auto& names = model.output_names();
+    const auto at = std::find(names.begin(), names.end(), key);
+    if (at == names.end())
+      r.fail(it->first, f + "." + excerpt(key),
+             "not a servo output of the model (its outputs: " + excerpt(detail::join_names(names)) +
+                 ")");
+    out[at - names.begin()] = bound(it->second, f + "." + key);
+  }
+  return out;
+}
+
 void read_controller(const YamlReader& r, const YAML::Node& root, const Model& model,
                      ControlScenario& s) {
   const YAML::Node ctl = r.require(root, "controller", "");
   r.check_keys(ctl,
                {"formulation", "dt", "gains", "newton", "discretisation", "servo_constraints",
-                "gain_schedule"},
+                "gain_schedule", "integral_limit"},
                "controller");
+  if (const YAML::Node lim = ctl["integral_limit"]; lim.IsDefined())
+    s.integral_limit = integral_limit(r, lim, model);
   if (ctl["gain_schedule"].IsDefined())
     s.gain_schedule = r.choice<GainSchedule>(ctl["gain_schedule"], "controller.gain_schedule");
   if (ctl["formulation"].IsDefined())
@@ -198,6 +227,7 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
              "coordinates' derivatives from the task already)");
   }
   read_gains(r, root, r.require(ctl, "gains", "controller"), model, s);
+  if (s.gains.integral()) s.gains.integral_limit = s.integral_limit;
   const YAML::Node nw = ctl["newton"];
   if (!nw.IsDefined()) return;
   const std::string np = "controller.newton";

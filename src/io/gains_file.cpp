@@ -7,13 +7,17 @@
 
 namespace underact::io {
 
-Gains load_gains_file(const std::string& path, int n, int l, GainSchedule schedule) {
+Gains load_gains_file(const std::string& path, int n, int l, GainSchedule schedule, int outputs) {
   const std::string text = read_text_file(path);
   YamlReader gr(path);
   const YAML::Node root = gr.parse(text);
   if (!root.IsMap()) gr.fail(root, "", "expected a mapping with K_P and K_D");
-  gr.check_keys(root, {"K_P", "K_D", "A", "B", "figures"}, "");
+  gr.check_keys(root, {"K_P", "K_D", "A", "B", "K_I", "figures"}, "");
   Gains g;
+  if (root["K_I"].IsDefined()) {
+    if (outputs <= 0) gr.fail(root["K_I"], "K_I", "integral gains need the model's servo outputs");
+    g.K_I = gr.matrix(root["K_I"], "K_I", l, outputs);
+  }
   if (schedule == GainSchedule::Desired) {
     // scheduled: the structure itself, K_P = H(q^d) A, K_D = H(q^d) B at every step
     g.K_P = g.K_D = Eigen::MatrixXd::Zero(n, n);
@@ -51,6 +55,7 @@ std::string gains_file_text(const Gains& g, const Eigen::MatrixXd& A, const Eige
     << matrix_yaml(g.K_D) << "A:\n"
     << matrix_yaml(A) << "B:\n"
     << matrix_yaml(B);
+  if (g.integral()) y << "K_I:\n" << matrix_yaml(g.K_I);
   return y.str();
 }
 

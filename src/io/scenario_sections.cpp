@@ -115,7 +115,9 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   if (const YAML::Node lq = node["lqr"]; lq.IsDefined()) {
     // the LQR's own weights (per sampling step, unlike the runs' mean cost), else the above
     const std::string at = base + ".lqr";
-    r.check_keys(lq, {"output_weights", "input_weights", "rate_time", "regularisation"}, at);
+    r.check_keys(
+        lq, {"output_weights", "input_weights", "rate_time", "regularisation", "integral_time"},
+        at);
     if (lq["output_weights"].IsDefined())
       d.lqr_output_weights = weights(lq, at, "output_weights", model.output_names(),
                                      "a servo output", "servo outputs", 1e6);
@@ -124,6 +126,7 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
           weights(lq, at, "input_weights", model.input_names(), "an input", "inputs", 1.0);
     d.rate_time = r.number(lq, "rate_time", at, d.rate_time);
     d.regularisation = r.number(lq, "regularisation", at, d.regularisation);
+    d.integral_time = r.number(lq, "integral_time", at, d.integral_time);
   }
   if (const YAML::Node nz = node["noise"]; nz.IsDefined()) {
     r.check_keys(nz, {"position", "velocity", "weight", "delay_samples", "runs"}, base + ".noise");
@@ -228,6 +231,7 @@ Error in_scenario(const Error& e, ScenarioPart part) {
         {"noise_runs", "design.noise.runs"},
         {"rate_time", "design.lqr.rate_time"},
         {"regularisation", "design.lqr.regularisation"},
+        {"integral_time", "design.lqr.integral_time"},
         {"lqr_output_weights", "design.lqr.output_weights"},
         {"lqr_input_weights", "design.lqr.input_weights"},
         {"gains", "controller.gains"}}},

@@ -95,10 +95,16 @@ SampledLoop resting_plant_loop(const ControlScenario& s) {
 Gains lqr_gains(const ControlScenario& s) {
   const Model& model = *s.model;
   const SampledLoop loop = resting_plant_loop(s);
-  Eigen::MatrixXd A, B;
-  lqr_structure(loop, model.output_matrix(), s.design.lqr_weights(model.output_count(), model.l()),
-                s.design.spectral_radius, A, B);
-  return gains_of_structure(model, A, B, s.gain_schedule, s.gain_configuration);
+  const LqrWeights w = s.design.lqr_weights(model.output_count(), model.l());
+  Eigen::MatrixXd A, B, K_I;
+  if (w.integral_time > 0.0)
+    lqr_structure(loop, model.output_matrix(), w, s.design.spectral_radius, A, B, K_I);
+  else
+    lqr_structure(loop, model.output_matrix(), w, s.design.spectral_radius, A, B);
+  Gains g = gains_of_structure(model, A, B, s.gain_schedule, s.gain_configuration);
+  g.K_I = K_I;
+  if (g.integral()) g.integral_limit = s.integral_limit;
+  return g;
 }
 
 StabilityResult stability(const ControlScenario& s) {

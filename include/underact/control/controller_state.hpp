@@ -35,6 +35,10 @@ struct ControllerState {
   /// The discretisation's memory: its k last [positions, velocities] blocks, newest first.
   Eigen::VectorXd memory;
   Eigen::VectorXd q_measured, v_measured;  ///< the last step's measurement (n each)
+  /// The servo outputs' integrated errors of the integral action (Gains::K_I; empty without
+  /// it): sum of h (p - h(q_measured)) over the steps since the start, each within its limit,
+  /// m s.
+  Eigen::VectorXd integral;
   /// The last step's result: desired positions and velocities (n), inputs (l), multipliers (m).
   Eigen::VectorXd q_desired, v_desired, u, lambda;
   InverseDynamicsReport report;  ///< what the last step did

@@ -28,11 +28,22 @@ struct NameTable<GainSchedule> {
 /// coordinates), plus, when scheduled, A and B (l x n each, input units per m and per m/s):
 /// the law -K_P e - K_D e' + H(q^d) (A e + B e'), e = q^d - q. Scheduled gains leave K_P and
 /// K_D zero; fixed ones leave A and B empty.
+///
+/// Integral action (docs/control.md, "Integral action"), either schedule: K_I (l x outputs,
+/// input units per m s) on the servo outputs' integrated errors, zeta_k = zeta_(k-1) +
+/// h (p(t_k) - h(q_k)) at each step's measurement, each held within +-integral_limit (m s;
+/// the anti-windup), adds K_I zeta_k to the step's inputs. Empty K_I: none, the paper's law.
 struct Gains {
   Eigen::MatrixXd K_P, K_D;
   Eigen::MatrixXd A, B;
+  Eigen::MatrixXd K_I;
+  Eigen::VectorXd integral_limit;  ///< per output, m s; empty: no bound
   bool scheduled() const { return A.size() > 0; }
+  bool integral() const { return K_I.size() > 0; }
 };
+
+/// Fixed gains K_P, K_D without integral action.
+Gains fixed_gains(const Eigen::MatrixXd& K_P, const Eigen::MatrixXd& K_D);
 
 /// The gains of the structure A, B (l x n): K_P = H(q0) A, K_D = H(q0) B when fixed, A and B
 /// themselves (K_P = K_D = 0) when scheduled. Throws underact::Error on wrong sizes.

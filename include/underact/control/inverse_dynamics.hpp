@@ -153,6 +153,9 @@ class InverseDynamicsSolver : public NewtonSystem {
   int unmet_output();
   /// Scheduled gains (Gains::scheduled): u += A (q^d - q) + B (q'^d - q') after the solve.
   void add_scheduled_feedback();
+  /// Integral action (Gains::integral): the integrated output errors advanced by the step's
+  /// measurement and held within their limits, then u += K_I zeta.
+  void add_integral_action();
   /// Sets the report's status to SlackCable (and slack_input) when u asks a cable to push.
   void check_tensions();
   /// The start of a run: the report cleared, no Newton matrix and no previous solution.
@@ -207,6 +210,7 @@ class InverseDynamicsSolver : public NewtonSystem {
   // ---- workspace ---------------------------------------------------------------------------
   Eigen::VectorXd z_tmp_;
   Eigen::VectorXd h_check_, p_check_;  ///< h(q^d), and p(t) as set by the formulation
+  Eigen::VectorXd p_integral_;         ///< p(t) of the integral action
   /// the desired state, inputs and multipliers of the unknowns a residual or Jacobian is at
   Eigen::VectorXd wq_, wv_, wu_, wl_;
   NewtonWorkspace ws_;

@@ -18,7 +18,10 @@ namespace underact {
 struct SampledLoop {
   double dt = 0.0;                      ///< sampling period, s
   int n = 0, d = 0, memory = 0, l = 0;  ///< coordinates, n - m, controller memory, inputs
-  Eigen::MatrixXd N;                    ///< n x d
+  /// Of the controller's memory, the last `integral` values are the integral action's
+  /// integrated output errors (ControllerState::integral), the others the discretisation's.
+  int integral = 0;
+  Eigen::MatrixXd N;  ///< n x d
   Eigen::VectorXd q_ref, u_ref, mem_ref;
   /// Plant over one period: [eta; zeta]+ = Px [eta; zeta] + Pu du (2d x 2d, 2d x l).
   Eigen::MatrixXd Px, Pu;
@@ -37,6 +40,10 @@ struct SampledLoop {
   Eigen::MatrixXd input_of_state(int delay = 0) const;
   Eigen::MatrixXd input_of_noise() const;
 };
+
+/// The controller's memory as the loop sees it: the discretisation's, then the integral
+/// action's integrated errors.
+Eigen::VectorXd loop_memory(const ControllerState& state);
 
 /// How the controller's part is linearised: from its Newton matrix and the residual's
 /// derivatives (one factorisation), or by central differences of whole steps (2 (2n + memory)
@@ -59,17 +66,19 @@ SampledLoop linearise_sampled_loop(InverseDynamicsSolver& controller, Simulator&
 Status linearise_plant(Simulator& plant, SampledLoop& loop, const VecIn& v_ref, double t,
                        double eps);
 
-/// The controller's part again, for another controller of the same model and task (other gains)
-/// about the same reference; the plant's part of `loop` is kept.
+/// The controller's part again, for another controller of the same model and task (other gains,
+/// with or without integral action) about the same reference; the plant's part of `loop` is
+/// kept.
 void relinearise_controller(SampledLoop& loop, InverseDynamicsSolver& controller, double t0,
                             LinearisationMethod how = LinearisationMethod::Analytic,
                             double eps = 1e-6);
 
 /// The controller's linearisation at its last step, from its Newton matrix and the residual's
 /// derivatives (InverseDynamicsSolver::input_derivatives): [du; dmem+] = Cq dq + Cv dv + Cm dmem
-/// (rows l + memory). It equals the differences of whole steps to their accuracy (test
-/// SampledLoop.AnalyticEqualsDifferences). It evaluates the Newton matrix in the controller's
-/// workspace; the controller's state is left as it is.
+/// (rows l + memory, the memory as loop_memory orders it: with integral action its integrated
+/// errors zeta+ = zeta + h (p - A_h q) last, the bounds inactive). It equals the differences of
+/// whole steps to their accuracy (test SampledLoop.AnalyticEqualsDifferences). It evaluates the
+/// Newton matrix in the controller's workspace; the controller's state is left as it is.
 void controller_linearisation(InverseDynamicsSolver& controller, Eigen::MatrixXd& Cq,
                               Eigen::MatrixXd& Cv, Eigen::MatrixXd& Cm);
 

@@ -57,7 +57,10 @@ struct GainDesignSettings {
   double noise_weight = 1.0;  ///< w_n
   /// The LQR's own weights (`design.lqr`; empty: output_weights and input_weights above).
   Eigen::VectorXd lqr_output_weights, lqr_input_weights;
-  double rate_time = 0.1;        ///< LQR: the outputs' rates weighted as W_y T^2, T in s
+  double rate_time = 0.1;  ///< LQR: the outputs' rates weighted as W_y T^2, T in s
+  /// LQR: T_I, s; positive, the design has integral action (K_I) and weighs the outputs'
+  /// integrated errors as W_y / T_I^2 (lqr.hpp)
+  double integral_time = 0.0;
   double regularisation = 1e-4;  ///< LQR: the internal coordinates' weight relative to W_y
   int iterations = 40;           ///< bound on quasi-Newton iterations
   double settle_time = 3.0;      ///< s: the figures' output error peak counts from t0 + this
@@ -99,7 +102,8 @@ struct GainFigures {
 /// A designed gain with its figures.
 struct GainDesign {
   Eigen::MatrixXd A, B;  ///< l x n
-  Gains gains;           ///< K_P = H0 A, K_D = H0 B (n x n)
+  Eigen::MatrixXd K_I;   ///< l x outputs with integral action, else empty
+  Gains gains;           ///< K_P = H0 A, K_D = H0 B (n x n), and K_I
   GainFigures figures;
   int evaluations = 0;  ///< gains evaluated
 };
@@ -126,19 +130,24 @@ class GainDesigner {
 
   /// A and B of the gains `g` in the structure (least squares for gains not of that form).
   std::pair<Eigen::MatrixXd, Eigen::MatrixXd> structure_of(const Gains& g) const;
-  /// The gains of A, B (scheduled, or mapped through H0).
-  Gains gains_of(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const;
+  /// The gains of A, B (scheduled, or mapped through H0), with the integral gain K_I (l x
+  /// outputs; empty: none).
+  Gains gains_of(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                 const Eigen::MatrixXd& K_I = {}) const;
   /// K_P = H0 A, K_D = H0 B whatever the schedule (what a gains file holds beside A and B).
   Gains fixed_gains_of(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const {
-    return {H0_ * A, H0_ * B, {}, {}};
+    return fixed_gains(H0_ * A, H0_ * B);
   }
-  /// Figures of A, B (margins included when `margins`).
-  GainFigures figures(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, bool margins) const;
-  /// The spectral radius at rest of A, B.
-  double spectral_radius(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const;
+  /// Figures of A, B and the integral gain K_I (margins included when `margins`; the gain
+  /// margin scales all three).
+  GainFigures figures(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, bool margins,
+                      const Eigen::MatrixXd& K_I = {}) const;
+  /// The spectral radius at rest of A, B (and K_I).
+  double spectral_radius(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                         const Eigen::MatrixXd& K_I = {}) const;
   /// The LQR design (method Lqr): the gain of the sampled plant at rest for the weights W_y,
   /// W_u with every mode inside the spectral radius bound, in the controller's structure
-  /// (lqr_structure), with its figures.
+  /// (lqr_structure), with its figures; with integral_time, the integral action's too.
   GainDesign design_lqr() const;
   /// The design from A0, B0 (if they do not stabilise the loop at rest, the radius alone is
   /// lowered first). `progress`, if set, gets (iteration, J, rho) after each iteration
@@ -155,7 +164,7 @@ class GainDesigner {
   double run_cost(const Gains& g, unsigned seed, RunFigures* f) const;
   // J of A, B and its spectral radius (the runs in parallel when `parallel`)
   double cost(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double* rho, bool parallel) const;
-  SampledLoop with(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const;
+  SampledLoop with(const Gains& gains) const;
 
   ClosedLoopProblem p_;
   const Model& model_;  ///< *p_.model

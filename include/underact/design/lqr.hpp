@@ -36,6 +36,9 @@ struct LqrWeights {
   Eigen::VectorXd inputs;        ///< W_u per input, 1/N^2
   double rate_time = 0.1;        ///< T, s
   double regularisation = 1e-4;  ///< relative weight of the internal coordinates
+  /// T_I, s: when positive, the design has integral action and weighs the outputs' integrated
+  /// errors with W_y / T_I^2 (lqr_structure with K_I).
+  double integral_time = 0.0;
 };
 
 /// The LQR gain of the sampled plant `loop` (its Px, Pu and N) for the weights, with every
@@ -45,5 +48,14 @@ struct LqrWeights {
 /// (N orthonormal). `A_h` is the model's output matrix (outputs x n).
 void lqr_structure(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const LqrWeights& w,
                    double rho, Eigen::MatrixXd& A, Eigen::MatrixXd& B);
+
+/// The same with integral action (docs/control.md, "Integral action"): the sampled plant
+/// augmented with the outputs' integrated errors zeta_(k-1), which the controller advances by
+/// zeta_k = zeta_(k-1) - h A_h N eta_k before it applies u_k. The LQR gain
+/// du = -F_eta eta - F_zeta zeta - F_I zeta_(k-1) of the augmented plant is the controller's
+/// u = A e + B e' + K_I zeta_k at rest for K_I = -F_I, A = (F_eta + h F_I A_h N) N^T,
+/// B = F_zeta N^T. Requires w.integral_time > 0; K_I is l x outputs.
+void lqr_structure(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const LqrWeights& w,
+                   double rho, Eigen::MatrixXd& A, Eigen::MatrixXd& B, Eigen::MatrixXd& K_I);
 
 }  // namespace underact

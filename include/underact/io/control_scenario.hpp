@@ -51,6 +51,8 @@ struct ControlScenario {
   Eigen::VectorXd gain_configuration;
   /// `controller.gain_schedule`: fixed (H0, the paper's) or desired (H(q^d) every step).
   GainSchedule gain_schedule = GainSchedule::Fixed;
+  /// `controller.integral_limit`: the integral action's bound per output, m s (empty: none).
+  Eigen::VectorXd integral_limit;
   SimulatorSettings plant;
   /// The plant of the closed-loop runs (simulate, sweep, the design's runs), made from the plant
   /// model: empty, the library's Simulator with the settings above; set in code to drive a
