@@ -59,7 +59,7 @@ controller:
   dt: 0.01                       # s, sampling period
   gain_schedule: desired         # u = w + A (q^d - q) + B (q'^d - q') + K_I zeta (docs/control.md)
   gains: lqr                     # A, B and K_I from the LQR of the sampled plant (the design section)
-  integral_limit: 0.02           # m s: each integrated error bounded (anti-windup): K_I zeta <= 29 N
+  integral_limit: 0.05           # m s: each integrated error bounded (anti-windup): K_I zeta <= 71 N
   newton: {max_iterations: 20, tolerance: 1.0e-10}
 plant:
   integrator: rk4
@@ -78,8 +78,8 @@ stability:
 design:                          # the robust LQR (docs/control.md, "Integral action")
   spectral_radius: 0.99          # every mode at rest inside 0.99 (decay >= 1.0 1/s)
   lqr:
-    output_weights: {x: 1.0e8, z: 1.0e8}   # 1/m^2: x and z as 1/(0.1 mm)^2, h_cc and tilt 1/(1 mm)^2
-    input_weights: {F_L: 1000, F1: 100, F2: 100, F3: 100}   # 1/N^2: stiff cables, a soft drive
+    output_weights: {x: 3.0e8, z: 1.0e8}   # 1/m^2: x as 1/(0.058 mm)^2, z 1/(0.1 mm)^2, h_cc, tilt 1/(1 mm)^2
+    input_weights: {F_L: 2000, F1: 100, F2: 100, F3: 100}   # 1/N^2: stiff cables, a softer drive
     integral_time: 1.0           # s: integrated errors weighted W_y / (1 s)^2: integral action
 sweep:                           # `underact sweep`: the plant's parameters off the model's
   runs: 500

@@ -148,7 +148,7 @@ TEST(IntegralAction, ScenarioKeysAndGainsFiles) {
     }
     return std::string();
   };
-  const std::string limit = "integral_limit: 0.02";
+  const std::string limit = "integral_limit: 0.05";
   const auto s = scenario::load_control_scenario_text(
       with(limit, "integral_limit: {z: 0.01, tilt: 0.5}"), test::example(kRobust));
   EXPECT_EQ(s.gains.integral_limit[1], 0.01);
@@ -181,5 +181,33 @@ TEST(IntegralAction, ScenarioKeysAndGainsFiles) {
     ADD_FAILURE() << "accepted";
   } catch (const Error& e) {
     EXPECT_NE(e.field().find("K_I"), std::string::npos) << e.field();
+  }
+}
+
+// The spatial Section 6 scenario with integral action, the swinging unit 20 % lighter or
+// heavier than the model, no noise: the unit's CG holds its height after 3 s to within 1 mm
+// (0.02 mm measured), where the same A, B without K_I let it sag or rise by the weight error
+// over the z stiffness (8.8 mm measured).
+TEST(IntegralAction, HoldsTheSpatialUnitLighterOrHeavier) {
+  scenario::ControlScenario s =
+      scenario::load_control_scenario(test::example("acroboter_spatial_section6_robust.yaml"));
+  ASSERT_TRUE(s.gains.integral());
+  s.sweep.position_noise = s.sweep.velocity_noise = 0.0;
+  std::vector<SweepSample> draws(2);
+  draws[0].factors = {0.8};
+  draws[1].factors = {1.2};
+  const int z = 2;
+  ASSERT_EQ(s.model->output_names()[z], "z");
+  const auto with = scenario::sweep(s).run(s.gains, draws);
+  scenario::ControlScenario without = s;
+  without.gains.K_I.resize(0, 0);
+  const auto none = scenario::sweep(without).run(without.gains, draws);
+  for (size_t k = 0; k < draws.size(); ++k) {
+    SCOPED_TRACE("m_SU x" + std::to_string(draws[k].factors[0]));
+    ASSERT_EQ(with[k].status, Status::Ok) << with[k].reason;
+    ASSERT_EQ(none[k].status, Status::Ok) << none[k].reason;
+    EXPECT_LT(with[k].output_error_peak[z], 1e-3);
+    EXPECT_GT(none[k].output_error_peak[z], 5e-3);
+    EXPECT_GT(with[k].tension_min, 5.0);
   }
 }

@@ -2,6 +2,7 @@
 // (io::load_model_family) and from code.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -87,4 +88,35 @@ TEST(ParametricModel, AModelBuiltInCode) {
   EXPECT_EQ(pendulum.build({{"L", 0.5}}).initial_positions()[1], -0.5);
   EXPECT_THROW(pendulum.build({{"g", 9.81}}), Error);
   EXPECT_THROW(ParametricModel().build(), Error);
+}
+
+TEST(ParametricModel, AVariantOfAnotherFileIsAFamilyToo) {
+  // `model: {file: acroboter_spatial.yaml, without: [...], outputs: {...}}`: the variant's
+  // family varies the other file's parameters, keeps the variant's inputs and outputs, and every
+  // build of it (it once read the variant's own text for the other file's the second time:
+  // "a variant of a file that is itself a variant") agrees with the first.
+  const std::string file = test::example("acroboter_spatial_section6.yaml");
+  const ParametricModel family = io::load_model_family(file);
+  const Model nominal = io::load_model_file(file);
+  EXPECT_EQ(family.build().mass_matrix(), nominal.mass_matrix());
+  EXPECT_EQ(family.build().mass_matrix(), nominal.mass_matrix());  // and again
+  const Model heavy = family.scaled({{"m_SU", 1.2}});
+  EXPECT_EQ(heavy.l(), nominal.l());  // still without the fans
+  EXPECT_EQ(heavy.output_names(), nominal.output_names());
+  // the SU's four points carry its mass: a uniform translation of them along x has kinetic
+  // energy m_SU v^2 / 2, so the sum of their x block of M is m_SU (5 kg, then 6 kg); the entries
+  // of the other coordinates stay
+  const auto& c = nominal.coordinate_names();
+  auto su = [&](int i) { return std::isdigit(static_cast<unsigned char>(c[i].back())) != 0; };
+  double m0 = 0.0, m1 = 0.0;
+  for (int i = 0; i < nominal.n(); ++i)
+    for (int j = 0; j < nominal.n(); ++j) {
+      if (su(i) && su(j) && c[i][0] == 'x' && c[j][0] == 'x') {
+        m0 += nominal.mass_matrix()(i, j);
+        m1 += heavy.mass_matrix()(i, j);
+      }
+      if (!su(i) && !su(j)) EXPECT_EQ(heavy.mass_matrix()(i, j), nominal.mass_matrix()(i, j));
+    }
+  EXPECT_NEAR(m0, 5.0, 1e-12);
+  EXPECT_NEAR(m1, 6.0, 1e-12);
 }

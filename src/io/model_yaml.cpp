@@ -483,7 +483,7 @@ LoadedModel load_document(const std::string& path, std::vector<std::string>& cha
     for (const auto& [name, value] : inner.reader.parameters()) r.set_parameter(name, value);
     if (root["parameters"].IsDefined()) r.read_parameters(root["parameters"], "parameters");
     inner.reader = std::move(r);
-    inner.root = root;
+    inner.root.reset(root);  // rebinds: assigning would overwrite the parsed file held in `files`
     return inner;
   }
   if (!m.IsMap()) r.fail(m, "model", "expected a model file name or a model mapping");
