@@ -57,9 +57,9 @@ task:
 controller:
   formulation: partitioned       # the paper's (40)-(45)
   dt: 0.01                       # s, sampling period
-  gain_schedule: desired         # u = w + A (q^d - q) + B (q'^d - q') + K_I zeta (docs/control.md)
+  gain_schedule: desired         # u = w + A (q^d - q) + B (q'^d - q') + K_I iota (docs/control.md)
   gains: lqr                     # A, B and K_I from the LQR of the sampled plant (the design section)
-  integral_limit: 0.05           # m s: each integrated error bounded (anti-windup): K_I zeta <= 71 N
+  integral_limit: 0.05           # m s: each integrated error bounded (anti-windup): K_I iota <= 71 N
   newton: {max_iterations: 20, tolerance: 1.0e-10}
 plant:
   integrator: rk4

@@ -39,7 +39,7 @@ scenario::ControlScenario heavier(scenario::ControlScenario s, double factor) {
 }  // namespace
 
 // The augmented LQR (docs/control.md, "Integral action"), built here from the sampled plant,
-// the update zeta_k = zeta_(k-1) + h (p - A_h q_k) and the weights: its optimal feedback F
+// the update iota_k = iota_(k-1) + h (p - A_h q_k) and the weights: its optimal feedback F
 // realised by the whole loop (the controller with its memory and integral states, the hold, the
 // plant) with the gains mapped as lqr.hpp derives. The gains in the loop give the feedback F
 // back at rest, and the loop's radius is that of the augmented plant under F: a wrong mapping of
@@ -53,7 +53,7 @@ TEST(IntegralAction, TheAugmentedLqrIsRealisedByTheWholeLoop) {
     w.integral_time = 1.0;
     const int d = L.d, no = s.model->output_count();
     const Eigen::MatrixXd E = s.model->output_matrix() * L.N;
-    // the augmented problem: x = [eta, zeta, zeta_(k-1)]
+    // the augmented problem: x = [eta, zeta, iota_(k-1)]
     Eigen::MatrixXd Aa = Eigen::MatrixXd::Zero(2 * d + no, 2 * d + no), Ba(2 * d + no, L.l);
     Aa.topLeftCorner(2 * d, 2 * d) = L.Px;
     Aa.block(2 * d, 0, no, d) = -s.dt * E;
@@ -70,7 +70,7 @@ TEST(IntegralAction, TheAugmentedLqrIsRealisedByTheWholeLoop) {
         lqr_feedback(Aa, Ba, Qa, Eigen::MatrixXd(w.inputs.asDiagonal()), 0.99);
     const double ideal = radius(Aa - Ba * F);
     EXPECT_LT(ideal, 0.99);
-    // the library's mapping; at rest u_k = A e + B e' + K_I (zeta_(k-1) - h E eta_k)
+    // the library's mapping; at rest u_k = A e + B e' + K_I (iota_(k-1) - h E eta_k)
     Eigen::MatrixXd A, B, K_I;
     lqr_structure(L, s.model->output_matrix(), w, 0.99, A, B, K_I);
     Eigen::MatrixXd realised(L.l, 2 * d + no);
@@ -107,10 +107,10 @@ TEST(IntegralAction, RemovesTheSagOfAHeavierUnit) {
 }
 
 // The anti-windup bound: each integrated error stays within it at every step, and a bound below
-// what the weight error needs (K_I zeta short of the missing force) leaves part of the sag.
+// what the weight error needs (K_I iota short of the missing force) leaves part of the sag.
 TEST(IntegralAction, TheBoundHoldsEachIntegratedError) {
   scenario::ControlScenario s = heavier(robust(), 1.2);
-  const double bound = 2e-3;  // m s: K_I zeta <= about 3 N on z, the unit lacks 9.8 N
+  const double bound = 2e-3;  // m s: K_I iota <= about 3 N on z, the unit lacks 9.8 N
   s.gains.integral_limit = Eigen::VectorXd::Constant(s.model->output_count(), bound);
   auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
   Simulator plant(*s.plant_model, s.plant);

@@ -238,13 +238,13 @@ void controller_linearisation(InverseDynamicsSolver& ctrl, Eigen::MatrixXd& Cq, 
   Cm.topLeftCorner(l + mem, mem) = rows.rightCols(mem);
   Cm.topRightCorner(l + mem, ni).setZero();
   if (ni == 0) return;
-  // zeta+ = zeta + h (p - A_h q): its rows; u += K_I zeta+ (the bounds inactive at the reference)
-  const Eigen::MatrixXd dzeta_dq = -ctrl.dt() * ctrl.model().output_matrix();
-  Cq.bottomRows(ni) = dzeta_dq;
+  // iota+ = iota + h (p - A_h q): its rows; u += K_I iota+ (the bounds inactive at the reference)
+  const Eigen::MatrixXd diota_dq = -ctrl.dt() * ctrl.model().output_matrix();
+  Cq.bottomRows(ni) = diota_dq;
   Cv.bottomRows(ni).setZero();
   Cm.bottomLeftCorner(ni, mem).setZero();
   Cm.bottomRightCorner(ni, ni).setIdentity();
-  Cq.topRows(l) += g.K_I * dzeta_dq;
+  Cq.topRows(l) += g.K_I * diota_dq;
   Cm.block(0, mem, l, ni) = g.K_I;
 }
 

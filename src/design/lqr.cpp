@@ -99,7 +99,7 @@ void lqr_structure(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const Lq
     throw Error("must be positive for integral action", "design.lqr.integral_time");
   const int d = loop.d, no = static_cast<int>(A_h.rows()), l = loop.l;
   const Eigen::MatrixXd E = A_h * loop.N;
-  // x = [eta, zeta, zeta_I]: zeta_I+ = zeta_I - h E eta (the controller's update at the step
+  // x = [eta, zeta, iota]: iota+ = iota - h E eta (the controller's update at the step
   // that measures eta), the plant as before
   Eigen::MatrixXd Aa = Eigen::MatrixXd::Zero(2 * d + no, 2 * d + no);
   Aa.topLeftCorner(2 * d, 2 * d) = loop.Px;

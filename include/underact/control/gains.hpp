@@ -30,9 +30,9 @@ struct NameTable<GainSchedule> {
 /// K_D zero; fixed ones leave A and B empty.
 ///
 /// Integral action (docs/control.md, "Integral action"), either schedule: K_I (l x outputs,
-/// input units per m s) on the servo outputs' integrated errors, zeta_k = zeta_(k-1) +
+/// input units per m s) on the servo outputs' integrated errors, iota_k = iota_(k-1) +
 /// h (p(t_k) - h(q_k)) at each step's measurement, each held within +-integral_limit (m s;
-/// the anti-windup), adds K_I zeta_k to the step's inputs. Empty K_I: none, the paper's law.
+/// the anti-windup), adds K_I iota_k to the step's inputs. Empty K_I: none, the paper's law.
 struct Gains {
   Eigen::MatrixXd K_P, K_D;
   Eigen::MatrixXd A, B;

@@ -154,7 +154,7 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// Scheduled gains (Gains::scheduled): u += A (q^d - q) + B (q'^d - q') after the solve.
   void add_scheduled_feedback();
   /// Integral action (Gains::integral): the integrated output errors advanced by the step's
-  /// measurement and held within their limits, then u += K_I zeta.
+  /// measurement and held within their limits, then u += K_I iota.
   void add_integral_action();
   /// Sets the report's status to SlackCable (and slack_input) when u asks a cable to push.
   void check_tensions();

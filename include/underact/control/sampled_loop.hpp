@@ -76,7 +76,7 @@ void relinearise_controller(SampledLoop& loop, InverseDynamicsSolver& controller
 /// The controller's linearisation at its last step, from its Newton matrix and the residual's
 /// derivatives (InverseDynamicsSolver::input_derivatives): [du; dmem+] = Cq dq + Cv dv + Cm dmem
 /// (rows l + memory, the memory as loop_memory orders it: with integral action its integrated
-/// errors zeta+ = zeta + h (p - A_h q) last, the bounds inactive). It equals the differences of
+/// errors iota+ = iota + h (p - A_h q) last, the bounds inactive). It equals the differences of
 /// whole steps to their accuracy (test SampledLoop.AnalyticEqualsDifferences). It evaluates the
 /// Newton matrix in the controller's workspace; the controller's state is left as it is.
 void controller_linearisation(InverseDynamicsSolver& controller, Eigen::MatrixXd& Cq,

@@ -50,10 +50,10 @@ void lqr_structure(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const Lq
                    double rho, Eigen::MatrixXd& A, Eigen::MatrixXd& B);
 
 /// The same with integral action (docs/control.md, "Integral action"): the sampled plant
-/// augmented with the outputs' integrated errors zeta_(k-1), which the controller advances by
-/// zeta_k = zeta_(k-1) - h A_h N eta_k before it applies u_k. The LQR gain
-/// du = -F_eta eta - F_zeta zeta - F_I zeta_(k-1) of the augmented plant is the controller's
-/// u = A e + B e' + K_I zeta_k at rest for K_I = -F_I, A = (F_eta + h F_I A_h N) N^T,
+/// augmented with the outputs' integrated errors iota_(k-1), which the controller advances by
+/// iota_k = iota_(k-1) - h A_h N eta_k before it applies u_k. The LQR gain
+/// du = -F_eta eta - F_zeta zeta - F_I iota_(k-1) of the augmented plant is the controller's
+/// u = A e + B e' + K_I iota_k at rest for K_I = -F_I, A = (F_eta + h F_I A_h N) N^T,
 /// B = F_zeta N^T. Requires w.integral_time > 0; K_I is l x outputs.
 void lqr_structure(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const LqrWeights& w,
                    double rho, Eigen::MatrixXd& A, Eigen::MatrixXd& B, Eigen::MatrixXd& K_I);
