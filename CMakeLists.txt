@@ -71,6 +71,7 @@ add_library(underact
   src/model/trajectory.cpp
   src/model/two_point_length.cpp
   src/dynamics/analysis.cpp
+  src/dynamics/mujoco_plant.cpp
   src/dynamics/simulator.cpp
   src/control/closed_loop.cpp
   src/control/consistent_start.cpp
@@ -116,6 +117,24 @@ target_include_directories(underact PUBLIC
 target_link_libraries(underact PUBLIC Eigen3::Eigen Threads::Threads PRIVATE yaml-cpp)
 target_compile_options(underact PRIVATE ${UNDERACT_WARNINGS})
 target_compile_features(underact PUBLIC cxx_std_20)
+# MuJoCo as a plant (dynamics/mujoco_plant.hpp), when Debian's libmujoco-dev is installed. Its
+# CMake package names an include directory Debian does not ship: the header and library found
+# directly.
+option(UNDERACT_MUJOCO "Build the MuJoCo plant adapter when libmujoco-dev is present" ON)
+if(UNDERACT_MUJOCO)
+  find_path(UNDERACT_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+  find_library(UNDERACT_MUJOCO_LIBRARY mujoco)
+endif()
+if(UNDERACT_MUJOCO AND UNDERACT_MUJOCO_INCLUDE_DIR AND UNDERACT_MUJOCO_LIBRARY)
+  message(STATUS "underact: MuJoCo plant adapter on (${UNDERACT_MUJOCO_LIBRARY})")
+  target_include_directories(underact SYSTEM PRIVATE ${UNDERACT_MUJOCO_INCLUDE_DIR})
+  target_link_libraries(underact PRIVATE ${UNDERACT_MUJOCO_LIBRARY})
+  target_compile_definitions(underact PUBLIC UNDERACT_HAVE_MUJOCO)
+  set(UNDERACT_HAVE_MUJOCO ON)
+else()
+  message(STATUS "underact: MuJoCo plant adapter off (libmujoco-dev not found)")
+  set(UNDERACT_HAVE_MUJOCO OFF)
+endif()
 if(UNDERACT_EIGEN_MALLOC_CHECK)
   # PUBLIC: the library and every target using it must agree on Eigen's allocation hooks.
   target_compile_definitions(underact PUBLIC EIGEN_RUNTIME_NO_MALLOC)

@@ -37,6 +37,11 @@ target_compile_definitions(underact_tests PRIVATE
   UNDERACT_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 gtest_discover_tests(underact_tests DISCOVERY_TIMEOUT 60)
 
+# MuJoCo as a plant: only in a build that has it.
+if(UNDERACT_HAVE_MUJOCO)
+  target_sources(underact_tests PRIVATE test_mujoco.cpp)
+endif()
+
 # The spatial robot from 10 ms to 1 ms: long runs, a binary of its own labelled slow (the
 # default build runs it, the sanitizer build leaves it out).
 add_executable(underact_kilohertz_tests test_kilohertz.cpp)

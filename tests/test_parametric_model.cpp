@@ -115,7 +115,9 @@ TEST(ParametricModel, AVariantOfAnotherFileIsAFamilyToo) {
         m0 += nominal.mass_matrix()(i, j);
         m1 += heavy.mass_matrix()(i, j);
       }
-      if (!su(i) && !su(j)) EXPECT_EQ(heavy.mass_matrix()(i, j), nominal.mass_matrix()(i, j));
+      if (!su(i) && !su(j)) {
+        EXPECT_EQ(heavy.mass_matrix()(i, j), nominal.mass_matrix()(i, j));
+      }
     }
   EXPECT_NEAR(m0, 5.0, 1e-12);
   EXPECT_NEAR(m1, 6.0, 1e-12);

@@ -30,8 +30,18 @@ double quantile(std::vector<double> v, double q) {
 
 }  // namespace
 
+int SweepSettings::corner_runs() const {
+  long count = static_cast<long>(delays.size());
+  for (size_t k = 0; k < parameters.size() && count <= 1000000; ++k) count *= 3;
+  return static_cast<int>(std::min(count, 1000001L));
+}
+
 void SweepSettings::validate() const {
   if (runs < 1 || runs > 1000000) throw Error("must be in [1, 1000000]", "runs");
+  if (corners && runs != corner_runs())
+    throw Error("with corners the runs are every corner with every delay (" +
+                    std::to_string(corner_runs()) + ")",
+                "runs");
   for (const auto& [name, w] : parameters)
     if (!(w >= 0.0 && w < 1.0))
       throw Error("a relative error must be in [0, 1) (the plant's value stays positive)",
@@ -66,6 +76,20 @@ std::vector<SweepSample> sample_sweep(const SweepSettings& s) {
   std::uniform_int_distribution<size_t> pick(0, s.delays.size() - 1);
   std::uniform_int_distribution<unsigned> seed(1, 0x7fffffffu);
   std::vector<SweepSample> out(static_cast<size_t>(s.runs));
+  if (s.corners) {
+    const size_t D = s.delays.size();
+    for (size_t i = 0; i < out.size(); ++i) {
+      SweepSample& x = out[i];
+      size_t plant = i / D;
+      for (const auto& p : s.parameters) {
+        x.factors.push_back(1.0 + p.second * (static_cast<double>(plant % 3) - 1.0));
+        plant /= 3;
+      }
+      x.noise_seed = seed(rng);
+      x.delay = s.delays[i % D];
+    }
+    return out;
+  }
   for (SweepSample& x : out) {
     for (const auto& p : s.parameters) x.factors.push_back(1.0 + p.second * unit(rng));
     x.noise_seed = seed(rng);

@@ -8,6 +8,7 @@
 #include "scenario_reader.hpp"
 #include "trajectory_yaml.hpp"
 #include "underact/core/resource_limits.hpp"
+#include "underact/dynamics/mujoco_plant.hpp"
 #include "underact/io/gains_file.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
@@ -269,6 +270,56 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
   }
 }
 
+// `plant.mujoco`: the MuJoCo model that is the plant, and what maps onto it. One plant is made
+// here, so that a missing site, actuator or body, or a geometry that is not the model's, is
+// reported at the line that names it.
+void read_mujoco(const YamlReader& r, const YAML::Node& mj, ControlScenario& s) {
+  const std::string f = "plant.mujoco";
+  r.require_map(mj, f);
+  r.check_keys(mj, {"file", "points", "inputs", "bodies"}, f);
+  MujocoPlantSpec& spec = s.mujoco;
+  spec.file = (std::filesystem::path(s.file).parent_path() /
+               r.string(r.require(mj, "file", f), f + ".file"))
+                  .string();
+  auto names = [&](const char* key) {
+    std::vector<std::pair<std::string, std::string>> out;
+    const YAML::Node m = r.require(mj, key, f);
+    r.require_map(m, f + "." + key);
+    for (auto it = m.begin(); it != m.end(); ++it)
+      out.emplace_back(it->first.Scalar(),
+                       r.string(it->second, f + "." + key + "." + excerpt(it->first.Scalar())));
+    return out;
+  };
+  spec.points = names("points");
+  spec.inputs = names("inputs");
+  if (const YAML::Node b = mj["bodies"]; b.IsDefined()) {
+    r.require_map(b, f + ".bodies");
+    for (auto it = b.begin(); it != b.end(); ++it)
+      spec.bodies.emplace_back(
+          it->first.Scalar(),
+          r.strings(it->second, f + ".bodies." + excerpt(it->first.Scalar()), -1));
+  }
+  try {
+    s.plant_factory = mujoco_plant_factory(spec);
+    s.plant_factory(*s.plant_model, s.plant);  // the mapping checked on the nominal plant
+  } catch (const Error& e) {
+    if (!e.file().empty()) throw;
+    // the node the error names, else the section (rebound with reset: assigning a YAML::Node
+    // overwrites the node it refers to)
+    YAML::Node at;
+    at.reset(mj);
+    const std::string field = e.field();
+    for (const char* key : {"file", "points", "inputs", "bodies"}) {
+      const std::string prefix = f + "." + key;
+      if (field.rfind(prefix, 0) != 0) continue;
+      at.reset(mj[key]);
+      const std::string rest = field.size() > prefix.size() ? field.substr(prefix.size() + 1) : "";
+      if (!rest.empty() && at.IsMap() && at[rest].IsDefined()) at.reset(at[rest]);
+    }
+    r.fail(at, field.empty() ? f : field, e.description());
+  }
+}
+
 void read_plant(const YamlReader& r, const YAML::Node& root, const Model& model,
                 ControlScenario& s) {
   s.initial_offset = Eigen::VectorXd::Zero(model.n());
@@ -278,7 +329,7 @@ void read_plant(const YamlReader& r, const YAML::Node& root, const Model& model,
   if (!pl.IsDefined()) return;
   r.check_keys(pl,
                {"model", "integrator", "substeps", "rtol", "atol", "alpha", "beta",
-                "initial_offset", "measurement_noise", "delay_samples"},
+                "initial_offset", "measurement_noise", "delay_samples", "mujoco"},
                "plant");
   if (pl["model"].IsDefined()) {
     const auto other =
@@ -312,6 +363,7 @@ void read_plant(const YamlReader& r, const YAML::Node& root, const Model& model,
   } catch (const Error& e) {
     r.fail_at(root, in_scenario(e, ScenarioPart::Plant).field(), e.description());
   }
+  if (const YAML::Node mj = pl["mujoco"]; mj.IsDefined()) read_mujoco(r, mj, s);
   if (const YAML::Node off = pl["initial_offset"]; off.IsDefined()) {
     r.require_map(off, "plant.initial_offset");
     for (auto it = off.begin(); it != off.end(); ++it) {

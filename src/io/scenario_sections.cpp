@@ -161,9 +161,10 @@ void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s)
   if (!node.IsDefined()) return;
   const std::string base = "sweep";
   SweepSettings& w = s.sweep;
-  r.check_keys(node,
-               {"runs", "seed", "parameters", "noise", "delay_samples", "settle_time", "threads"},
-               base);
+  r.check_keys(
+      node,
+      {"runs", "seed", "parameters", "noise", "delay_samples", "settle_time", "threads", "corners"},
+      base);
   if (node["runs"].IsDefined()) w.runs = r.integer(node["runs"], base + ".runs", 1, 1000000);
   if (node["seed"].IsDefined())
     w.seed = static_cast<unsigned>(r.integer(node["seed"], base + ".seed", 0, 2147483647));
@@ -201,6 +202,17 @@ void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s)
   w.settle_time = r.number(node, "settle_time", base, w.settle_time);
   if (node["threads"].IsDefined())
     w.threads = r.integer(node["threads"], base + ".threads", 0, 1024);
+  if (const YAML::Node c = node["corners"]; c.IsDefined()) {
+    w.corners = r.boolean(c, base + ".corners");
+    if (w.corners && node["runs"].IsDefined())
+      r.fail(node["runs"], base + ".runs",
+             "corners: true makes the runs (every corner with every delay): leave runs out");
+    if (w.corners) {
+      if (w.parameters.empty() || w.parameters.size() > 12)
+        r.fail(c, base + ".corners", "corners need 1 to 12 parameters (3^k plants)");
+      w.runs = w.corner_runs();
+    }
+  }
   try {
     w.validate();
   } catch (const Error& e) {

@@ -366,6 +366,7 @@ GainDesigner gain_designer(const ControlScenario& s, const Budget& budget) {
   if (s.design.robust && s.design.noise_runs > 0) {
     SweepSettings w = s.sweep;
     w.runs = s.design.noise_runs;
+    w.corners = false;  // the design's plants are random draws of the family
     for (const SweepSample& x : sample_sweep(w)) plants.push_back(plant_model_with(s, x.factors));
   }
   return in(io::ScenarioPart::Design, [&] {

@@ -14,11 +14,6 @@
 
 namespace underact {
 
-/// Makes the plant of one run from that run's plant model (the problem's plant_model, or a
-/// sweep draw's) and the plant settings; the model outlives the plant.
-using PlantFactory =
-    std::function<std::unique_ptr<Plant>(const Model& plant_model, const SimulatorSettings&)>;
-
 struct ClosedLoopProblem {
   /// The controller's model and the nominal plant's (often the same); shared, so that the
   /// problem and whatever copies it keep them alive.

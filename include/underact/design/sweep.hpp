@@ -31,6 +31,10 @@ struct SweepSettings {
   std::vector<int> delays = {0, 1};  ///< input delay in samples, drawn uniformly from these
   double settle_time = 3.0;          ///< s: output error peaks count from t_start + this
   int threads = 0;                   ///< 0: all cores
+  /// The corners instead of random draws: every parameter at 1 - w, 1 and 1 + w (3^k plants),
+  /// each with every delay; runs must then be corner_runs().
+  bool corners = false;
+  int corner_runs() const;
   void validate() const;
 };
 
@@ -44,7 +48,8 @@ struct SweepSample {
 /// The parameter errors in words, e.g. "m_SU +-20 %, L34 +-5 %" ("none").
 std::string describe_parameter_errors(const SweepSettings& settings);
 
-/// The draws of a sweep: deterministic in settings.seed.
+/// The draws of a sweep: deterministic in settings.seed (with corners, the corners in order, the
+/// first parameter fastest, each plant with every delay; noise seeds drawn as for random draws).
 std::vector<SweepSample> sample_sweep(const SweepSettings& settings);
 
 /// One run's outcome.

@@ -6,6 +6,8 @@
 /// others. The closed loop (ClosedLoop, run_simulate), the sweeps and the gain design's runs
 /// take any of them (examples/cpp/own_plant.cpp).
 
+#include <functional>
+#include <memory>
 #include <string>
 
 #include "underact/core/status.hpp"
@@ -32,5 +34,12 @@ class Plant {
   virtual const Eigen::VectorXd& v() const = 0;
   virtual double t() const = 0;
 };
+
+struct SimulatorSettings;
+
+/// Makes the plant of one run from that run's plant model (a scenario's plant model, or a sweep
+/// draw's) and the plant settings; the model outlives the plant.
+using PlantFactory =
+    std::function<std::unique_ptr<Plant>(const Model& plant_model, const SimulatorSettings&)>;
 
 }  // namespace underact

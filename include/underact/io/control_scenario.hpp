@@ -18,6 +18,7 @@
 #include "underact/core/error.hpp"
 #include "underact/design/gain_design.hpp"
 #include "underact/design/sweep.hpp"
+#include "underact/dynamics/mujoco_plant.hpp"
 #include "underact/dynamics/simulator.hpp"
 #include "underact/model/parametric_model.hpp"
 #include "underact/studies/climber_reference.hpp"
@@ -58,6 +59,8 @@ struct ControlScenario {
   /// model: empty, the library's Simulator with the settings above; set in code to drive a
   /// plant of one's own (examples/cpp/own_plant.cpp).
   PlantFactory plant_factory;
+  /// `plant.mujoco`: a MuJoCo model as the plant (its factory is then plant_factory).
+  MujocoPlantSpec mujoco;
   Eigen::VectorXd initial_offset;  ///< added to the plant's initial positions (n), m
   ClosedLoopSettings loop;
   /// `run.input_limits`: |u| bounds checked and reported at every step (the run goes on).

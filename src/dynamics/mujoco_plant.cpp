@@ -1,0 +1,261 @@
+// The MuJoCo plant: an independent MuJoCo model of the robot behind the Plant interface.
+#include "underact/dynamics/mujoco_plant.hpp"
+
+#include "underact/core/error.hpp"
+
+#ifdef UNDERACT_HAVE_MUJOCO
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "underact/core/resource_limits.hpp"
+#include "underact/dynamics/simulator.hpp"
+#endif
+
+namespace underact {
+
+#ifndef UNDERACT_HAVE_MUJOCO
+
+bool mujoco_available() {
+  return false;
+}
+
+PlantFactory mujoco_plant_factory(const MujocoPlantSpec&) {
+  throw Error(
+      "this build of underact has no MuJoCo (install Debian's libmujoco-dev and build again)",
+      "plant.mujoco");
+}
+
+#else
+
+bool mujoco_available() {
+  return true;
+}
+
+namespace {
+
+using ModelPtr = std::shared_ptr<const mjModel>;
+
+// The components of a model-space vector (dim 2: x and z; dim 3: x, y, z) among a site's world
+// coordinates.
+std::vector<int> world_rows(int dim) {
+  return dim == 2 ? std::vector<int>{0, 2} : std::vector<int>{0, 1, 2};
+}
+
+// The mapped sites and their point maps, stacked: s = o + A q for the sites' model-space
+// components s.
+struct SiteMap {
+  std::vector<int> sites;             // MuJoCo site ids
+  std::vector<const PointMap*> maps;  // the underact points
+  Eigen::MatrixXd A;                  // rows: dim per site; n columns
+  Eigen::VectorXd o;
+  Eigen::MatrixXd A_pinv;  // q = A^+ (s - o)
+};
+
+int id_of(const mjModel* m, int type, const std::string& name, const std::string& field,
+          const char* what) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0)
+    throw Error("the MuJoCo model has no " + std::string(what) + " '" + name + "'", field);
+  return id;
+}
+
+class MujocoPlant final : public Plant {
+ public:
+  MujocoPlant(const Model& model, const ModelPtr& base, const MujocoPlantSpec& spec,
+              const SimulatorSettings& settings)
+      : model_(model), substeps_(settings.integrator == Integrator::RK4 ? settings.substeps : 10) {
+    m_ = mj_copyModel(nullptr, base.get());
+    d_ = mj_makeData(m_);
+    if (!m_ || !d_) throw Error("MuJoCo could not copy the model", "plant.mujoco.file");
+    const int n = model.n(), dim = model.dim();
+    rows_ = world_rows(dim);
+    if (m_->nq != m_->nv)
+      throw Error(
+          "the MuJoCo model has free or ball joints (nq != nv): only hinges and slides are "
+          "mapped",
+          "plant.mujoco.file");
+    // the sites
+    for (const auto& [point, site] : spec.points) {
+      const PointMap* pm = model.point(point);
+      if (!pm) throw Error("not a point of the model", "plant.mujoco.points." + point);
+      map_.maps.push_back(pm);
+      map_.sites.push_back(id_of(m_, mjOBJ_SITE, site, "plant.mujoco.points." + point, "site"));
+    }
+    const int rows = dim * static_cast<int>(map_.sites.size());
+    map_.A = Eigen::MatrixXd::Zero(rows, n);
+    map_.o = Eigen::VectorXd::Zero(rows);
+    for (size_t k = 0; k < map_.maps.size(); ++k) {
+      map_.A.middleRows(dim * static_cast<Eigen::Index>(k), dim) = map_.maps[k]->matrix(n);
+      map_.o.segment(dim * static_cast<Eigen::Index>(k), dim) = map_.maps[k]->offset;
+    }
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(map_.A);
+    if (qr.rank() < n)
+      throw Error("the points mapped to sites leave coordinates undetermined (rank " +
+                      std::to_string(qr.rank()) + " of n = " + std::to_string(n) + ")",
+                  "plant.mujoco.points");
+    map_.A_pinv = map_.A.completeOrthogonalDecomposition().pseudoInverse();
+    // the inputs: every one mapped
+    actuator_.assign(static_cast<size_t>(model.l()), -1);
+    for (const auto& [input, act] : spec.inputs) {
+      const auto& names = model.input_names();
+      const auto at = std::find(names.begin(), names.end(), input);
+      if (at == names.end())
+        throw Error("not an input of the model", "plant.mujoco.inputs." + input);
+      actuator_[static_cast<size_t>(at - names.begin())] =
+          id_of(m_, mjOBJ_ACTUATOR, act, "plant.mujoco.inputs." + input, "actuator");
+    }
+    for (int k = 0; k < model.l(); ++k)
+      if (actuator_[static_cast<size_t>(k)] < 0)
+        throw Error(
+            "input '" + model.input_names()[static_cast<size_t>(k)] + "' has no MuJoCo actuator",
+            "plant.mujoco.inputs");
+    // the bodies' masses from the plant model: m = t^T M t, t the coordinates' motion of a uniform
+    // translation of the body's points along x
+    for (const auto& [body, points] : spec.bodies) {
+      const int b = id_of(m_, mjOBJ_BODY, body, "plant.mujoco.bodies." + body, "body");
+      std::vector<const PointMap*> pts;
+      for (const std::string& p : points) {
+        const PointMap* pm = model.point(p);
+        if (!pm) throw Error("not a point of the model", "plant.mujoco.bodies." + body);
+        pts.push_back(pm);
+      }
+      Eigen::MatrixXd Ab(dim * static_cast<Eigen::Index>(pts.size()), n);
+      Eigen::VectorXd ex = Eigen::VectorXd::Zero(Ab.rows());
+      for (size_t k = 0; k < pts.size(); ++k) {
+        Ab.middleRows(dim * static_cast<Eigen::Index>(k), dim) = pts[k]->matrix(n);
+        ex[dim * static_cast<Eigen::Index>(k)] = 1.0;
+      }
+      const Eigen::VectorXd t = Ab.completeOrthogonalDecomposition().solve(ex);
+      const double mass = t.dot(model.mass_matrix() * t);
+      if (!(mass > 0.0) || !std::isfinite(mass) || !(m_->body_mass[b] > 0.0))
+        throw Error("no mass to carry over to the body", "plant.mujoco.bodies." + body);
+      const double ratio = mass / m_->body_mass[b];
+      m_->body_mass[b] = mass;
+      for (int i = 0; i < 3; ++i) m_->body_inertia[3 * b + i] *= ratio;
+    }
+    if (!spec.bodies.empty()) mj_setConst(m_, d_);  // the constants derived from the masses
+    q_ = v_ = Eigen::VectorXd::Zero(n);
+    s_ = sv_ = Eigen::VectorXd::Zero(rows);
+    jac_ = Eigen::Matrix<mjtNum, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>::Zero(3, m_->nv);
+    J_ = Eigen::MatrixXd::Zero(rows, m_->nv);
+    refresh();
+  }
+  ~MujocoPlant() override {
+    mj_deleteData(d_);
+    mj_deleteModel(m_);
+  }
+  MujocoPlant(const MujocoPlant&) = delete;
+  MujocoPlant& operator=(const MujocoPlant&) = delete;
+
+  const Model& model() const override { return model_; }
+  const Eigen::VectorXd& q() const override { return q_; }
+  const Eigen::VectorXd& v() const override { return v_; }
+  double t() const override { return t_; }
+
+  void reset(const VecIn& q, const VecIn& v, double t, bool project) override {
+    if (q.size() != model_.n() || v.size() != model_.n())
+      throw Error("state has the wrong size (expected n = " + std::to_string(model_.n()) + ")",
+                  "initial");
+    Eigen::VectorXd qq = q, vv = v;
+    if (project) project_onto_constraints(model_, t, qq, vv);
+    const Eigen::VectorXd target = map_.o + map_.A * qq, vtarget = map_.A * vv;
+    // the joints that put the sites there: Gauss-Newton from where the plant is
+    double miss = 0.0;
+    for (int it = 0; it < 100; ++it) {
+      sites();
+      const Eigen::VectorXd r = s_ - target;
+      miss = r.cwiseAbs().maxCoeff();
+      if (miss <= 1e-13) break;
+      const Eigen::VectorXd dq = J_.completeOrthogonalDecomposition().solve(r);
+      for (int i = 0; i < m_->nq; ++i) d_->qpos[i] -= dq[i];
+    }
+    if (!(miss <= 1e-10))
+      throw Error("the MuJoCo model cannot take the configuration (its sites miss the points by " +
+                      std::to_string(miss) + " m): its geometry is not the model's",
+                  "plant.mujoco.points");
+    sites();
+    const Eigen::VectorXd w = J_.completeOrthogonalDecomposition().solve(vtarget);
+    for (int i = 0; i < m_->nv; ++i) d_->qvel[i] = w[i];
+    for (int i = 0; i < m_->nu; ++i) d_->ctrl[i] = 0.0;
+    d_->time = t;
+    t_ = t;
+    refresh();
+  }
+
+  Status advance_to(const VecIn& u, double t_next) override {
+    if (u.size() != model_.l()) return Status::InvalidArgument;
+    if (!u.allFinite() || !std::isfinite(t_next) || !(t_next > t_)) return Status::NonFinite;
+    if (model_.slack_input(u) >= 0) return Status::SlackCable;  // a cable cannot push
+    for (int k = 0; k < model_.l(); ++k) d_->ctrl[actuator_[static_cast<size_t>(k)]] = u[k];
+    m_->opt.timestep = (t_next - t_) / substeps_;
+    const int bad = d_->warning[mjWARN_BADQACC].number;
+    for (int k = 0; k < substeps_; ++k) mj_step(m_, d_);
+    if (d_->warning[mjWARN_BADQACC].number != bad) return Status::NonFinite;  // MuJoCo reset it
+    t_ = t_next;
+    d_->time = t_next;
+    refresh();
+    if (!q_.allFinite() || !v_.allFinite()) return Status::NonFinite;
+    if (!(q_.cwiseAbs().maxCoeff() <= limits::kMaxPosition) ||
+        !(v_.cwiseAbs().maxCoeff() <= limits::kMaxPosition))
+      return Status::Diverged;
+    return Status::Ok;
+  }
+
+ private:
+  // the sites' model-space positions (s_) and their Jacobian by the joints (J_) at d_->qpos
+  void sites() {
+    mj_kinematics(m_, d_);
+    mj_comPos(m_, d_);
+    const int dim = static_cast<int>(rows_.size());
+    for (size_t k = 0; k < map_.sites.size(); ++k) {
+      const int id = map_.sites[k];
+      mj_jacSite(m_, d_, jac_.data(), nullptr, id);
+      for (int i = 0; i < dim; ++i) {
+        const auto r = static_cast<Eigen::Index>(dim * static_cast<int>(k) + i);
+        s_[r] = d_->site_xpos[3 * id + rows_[static_cast<size_t>(i)]];
+        J_.row(r) = jac_.row(rows_[static_cast<size_t>(i)]);
+      }
+    }
+  }
+  // q and q' from the sites
+  void refresh() {
+    sites();
+    const Eigen::Map<const Eigen::VectorXd> qvel(d_->qvel, m_->nv);
+    sv_.noalias() = J_ * qvel;
+    s_ -= map_.o;
+    q_.noalias() = map_.A_pinv * s_;
+    v_.noalias() = map_.A_pinv * sv_;
+  }
+
+  const Model& model_;
+  int substeps_;
+  mjModel* m_ = nullptr;
+  mjData* d_ = nullptr;
+  SiteMap map_;
+  std::vector<int> rows_, actuator_;
+  double t_ = 0.0;
+  Eigen::VectorXd q_, v_, s_, sv_;
+  Eigen::Matrix<mjtNum, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac_;
+  Eigen::MatrixXd J_;
+};
+
+}  // namespace
+
+PlantFactory mujoco_plant_factory(const MujocoPlantSpec& spec) {
+  char error[1000] = "";
+  mjModel* loaded = mj_loadXML(spec.file.c_str(), nullptr, error, sizeof error);
+  if (!loaded)
+    throw Error("MuJoCo could not read '" + spec.file + "': " + std::string(error),
+                "plant.mujoco.file");
+  const ModelPtr base(loaded, [](const mjModel* m) { mj_deleteModel(const_cast<mjModel*>(m)); });
+  return [base, spec](const Model& model, const SimulatorSettings& settings) {
+    return std::make_unique<MujocoPlant>(model, base, spec, settings);
+  };
+}
+
+#endif
+
+}  // namespace underact

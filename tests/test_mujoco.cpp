@@ -1,0 +1,141 @@
+// MuJoCo as a plant (dynamics/mujoco_plant.hpp): an independent model of the planar ACROBOTER in
+// MuJoCo's minimal coordinates (examples/mujoco/acroboter_planar.xml) against the library's
+// plant, open loop, closed loop and at the corners of the mass family; and its errors. Built only
+// with libmujoco-dev.
+#include <gtest/gtest.h>
+
+#include "helpers.hpp"
+#include "underact/core/error.hpp"
+#include "underact/dynamics/mujoco_plant.hpp"
+#include "underact/io/text_file.hpp"
+#include "underact/scenario/control_scenario.hpp"
+
+using namespace underact;
+
+namespace {
+
+scenario::ControlScenario mujoco_scenario() {
+  return scenario::load_control_scenario(test::example("acroboter_planar_mujoco.yaml"));
+}
+
+// The same scenario on the library's plant (RK4, the same substeps).
+scenario::ControlScenario library_scenario() {
+  scenario::ControlScenario s = mujoco_scenario();
+  s.plant_factory = {};
+  s.plant.integrator = Integrator::RK4;
+  return s;
+}
+
+struct Rows final : RowSink {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  void begin(const std::vector<std::string>& c) override { columns = c; }
+  void row(const std::vector<double>& v, Status) override { rows.push_back(v); }
+};
+
+}  // namespace
+
+// The feedforward's inputs replayed open loop for 1 s on both plants, at nominal masses and at
+// two corners (the MuJoCo bodies' masses set from the plant model): the states agree to 1e-10 m.
+// Both integrate the same motion by RK4 with 1 ms steps in different coordinates; their
+// truncation errors differ by O(h^4) times the motion's fifth derivatives, about 1e-13 m over
+// the second (measured 9e-14 .. 6e-13), and the open loop (a pendulum) amplifies them little
+// within 1 s.
+TEST(MujocoPlant, OpenLoopReplayAgreesWithTheLibrarysPlant) {
+  const scenario::ControlScenario s = mujoco_scenario();
+  for (const std::vector<double>& f : {std::vector<double>{1.0, 1.0}, {0.8, 1.5}, {1.2, 0.5}}) {
+    SCOPED_TRACE("m_SU x" + std::to_string(f[0]) + ", m_CC x" + std::to_string(f[1]));
+    const auto model = scenario::plant_model_with(s, f);
+    const auto mj = s.plant_factory(*model, s.plant);
+    Simulator lib(*model, s.plant);
+    auto ff = scenario::make_controller(s, s.task, zero_gains(*s.model), s.dt);
+    ff->initialise(0.0);
+    lib.reset(ff->q_desired(), ff->v_desired(), 0.0, true);
+    mj->reset(ff->q_desired(), ff->v_desired(), 0.0, true);
+    EXPECT_LT((lib.q() - mj->q()).cwiseAbs().maxCoeff(), 1e-12);
+    double worst = 0.0;
+    for (int k = 1; k <= 100; ++k) {
+      ASSERT_EQ(lib.advance_to(ff->u(), k * s.dt), Status::Ok);
+      ASSERT_EQ(mj->advance_to(ff->u(), k * s.dt), Status::Ok);
+      EXPECT_EQ(mj->t(), k * s.dt);
+      ASSERT_EQ(ff->step(ff->q_desired(), ff->v_desired()), Status::Ok);
+      worst = std::max(worst, (lib.q() - mj->q()).cwiseAbs().maxCoeff());
+    }
+    EXPECT_LT(worst, 1e-10);
+  }
+}
+
+// The robust controller's 12 s closed loop on MuJoCo and on the library's plant, row by row:
+// positions within 1e-10 m, inputs within 1e-8 N (measured 1.0e-13 m, 2.6e-12 N).
+TEST(MujocoPlant, ClosedLoopAgreesWithTheLibrarysPlant) {
+  Rows a, b;
+  const RunSummary lib = scenario::run_simulate(library_scenario(), &a).summary;
+  const RunSummary mj = scenario::run_simulate(mujoco_scenario(), &b).summary;
+  ASSERT_EQ(lib.status, Status::Ok) << lib.reason;
+  ASSERT_EQ(mj.status, Status::Ok) << mj.reason;
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  double dq = 0.0, du = 0.0;
+  for (size_t k = 0; k < a.rows.size(); ++k)
+    for (size_t j = 0; j < a.columns.size(); ++j) {
+      const double d = std::abs(a.rows[k][j] - b.rows[k][j]);
+      if (a.columns[j].rfind("q:", 0) == 0) dq = std::max(dq, d);
+      if (a.columns[j].rfind("u:", 0) == 0) du = std::max(du, d);
+    }
+  EXPECT_LT(dq, 1e-10);
+  EXPECT_LT(du, 1e-8);
+}
+
+// The nine corners m_SU x {0.8, 1, 1.2}, m_CC x {0.5, 1, 1.5}, each with delay 0 and 1 and the
+// sweep's noise: every run reaches the end on MuJoCo with the cables above 5 N and the unit's
+// height within 1 mm, and each run's figures are the library plant's to 1e-9.
+TEST(MujocoPlant, TheNineCornersRunAsOnTheLibrarysPlant) {
+  const scenario::ControlScenario s = mujoco_scenario(), l = library_scenario();
+  ASSERT_TRUE(s.sweep.corners);
+  const std::vector<SweepSample> draws = sample_sweep(s.sweep);
+  ASSERT_EQ(draws.size(), 18u);
+  const auto a = scenario::sweep(s).run(s.gains, draws);
+  const auto b = scenario::sweep(l).run(l.gains, draws);
+  for (size_t k = 0; k < draws.size(); ++k) {
+    SCOPED_TRACE("corner " + std::to_string(k));
+    ASSERT_EQ(a[k].status, Status::Ok) << a[k].reason;
+    EXPECT_GT(a[k].tension_min, 5.0);
+    EXPECT_LT(a[k].output_error_peak[1], 1e-3);  // z
+    EXPECT_LT((a[k].output_error_peak - b[k].output_error_peak).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_NEAR(a[k].tension_min, b[k].tension_min, 1e-9);
+  }
+}
+
+// A missing site or actuator is reported at its line; a plant model whose geometry the MuJoCo
+// model does not have (a longer plate) is refused when the plant is set to a state.
+TEST(MujocoPlant, MappingErrorsNameTheFieldAndTheGeometryIsChecked) {
+  const std::string file = test::example("acroboter_planar_mujoco.yaml");
+  const std::string text = io::read_text_file(file);
+  auto error_of = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), to);
+    try {
+      scenario::load_control_scenario_text(t, file);
+    } catch (const Error& e) {
+      return std::pair<std::string, int>(e.field(), e.line());
+    }
+    return std::pair<std::string, int>("", 0);
+  };
+  const auto site = error_of("P3: P3,", "P3: P9,");
+  EXPECT_EQ(site.first, "plant.mujoco.points.P3");
+  EXPECT_GT(site.second, 0);
+  EXPECT_EQ(error_of("F2: F2,", "F2: F7,").first, "plant.mujoco.inputs.F2");
+  EXPECT_EQ(error_of("SU: [P3, P4]", "SX: [P3, P4]").first, "plant.mujoco.bodies.SX");
+  EXPECT_EQ(error_of("file: mujoco/acroboter_planar.xml", "file: mujoco/none.xml").first,
+            "plant.mujoco.file");
+  const scenario::ControlScenario s = mujoco_scenario();
+  scenario::ControlScenario wide = s;
+  wide.sweep.parameters = {{"L34", 0.05}};
+  const auto longer = scenario::plant_model_with(wide, {1.05});
+  const auto mj = s.plant_factory(*longer, s.plant);
+  try {
+    mj->reset(longer->initial_positions(), Eigen::VectorXd::Zero(longer->n()), 0.0, true);
+    ADD_FAILURE() << "a plate 5 % longer than the MuJoCo model's was taken";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("geometry"), std::string::npos) << e.what();
+  }
+}
