@@ -97,7 +97,8 @@ long fenced_run(const char* file, const std::string& formulation, bool fd_jacobi
   s.controller.newton.reuse_jacobian = reuse;
   if (svd_rcond >= 0.0) s.controller.newton.svd_rcond = svd_rcond;
   auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
-  Simulator plant(*s.plant_model, s.plant);
+  const std::unique_ptr<Plant> made = scenario::closed_loop_problem(s).make_plant(*s.plant_model);
+  Plant& plant = *made;  // the scenario's: the library's Simulator, or MuJoCo
   start_closed_loop(*ctrl, plant, s.t_start, s.initial_offset);
   long samples = 0, svd = 0;
   const std::function<void(const ClosedLoopSample&)> sink = [&](const ClosedLoopSample&) {
@@ -188,6 +189,17 @@ TEST(Allocation, SvdFallbackAllocatesNothing) {
 // torques, joint torques, plane points) in closed loop with their LQR gains: Section 6 in space
 // (backward Euler; with BDF2 these gains slacken cable T3 at 6.28 s) and the rectangle with the
 // fans (backward Euler and BDF2 with the minimal extension).
+// Integral action (its state, the output errors, K_I iota) adds nothing to the step's
+// allocations: the robust planar and spatial scenarios; and the MuJoCo plant's period none.
+TEST(Allocation, IntegralActionAndTheMujocoPlantAllocateNothing) {
+  EXPECT_EQ(fenced_run("acroboter_planar_robust.yaml", "", false), 0);
+  EXPECT_EQ(fenced_run("acroboter_spatial_section6_robust.yaml", "", false), 0);
+#ifdef UNDERACT_HAVE_MUJOCO
+  EXPECT_EQ(fenced_run("acroboter_planar_mujoco.yaml", "", false), 0);
+#endif
+  UNDERACT_COUNTER_OR_SKIP();
+}
+
 TEST(Allocation, SpatialClosedLoopsAllocateNothing) {
   EXPECT_EQ(fenced_run("acroboter_spatial_section6.yaml", "", false), 0);
   for (const char* d : {"backward_euler", "bdf2"})
