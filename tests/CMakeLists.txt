@@ -207,7 +207,13 @@ check_test(scenario.acroboter_inverse_summary acroboter_inverse ${CHECK} ${OUT}/
 # listed when CMake configures.
 set(HOSTILE ${CMAKE_CURRENT_SOURCE_DIR}/hostile)
 if(EXISTS /usr/bin/python3)
-  execute_process(COMMAND /usr/bin/python3 ${HOSTILE}/run.py ${CLI} --list
+  # the MuJoCo plant's cases only where the build has it
+  set(hostile_env UNDERACT_HOSTILE_MUJOCO=0)
+  if(UNDERACT_HAVE_MUJOCO)
+    set(hostile_env UNDERACT_HOSTILE_MUJOCO=1)
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env ${hostile_env}
+    /usr/bin/python3 ${HOSTILE}/run.py ${CLI} --list
     OUTPUT_VARIABLE hostile_cases RESULT_VARIABLE hostile_rc OUTPUT_STRIP_TRAILING_WHITESPACE)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${HOSTILE}/cases.py ${HOSTILE}/run.py)
   if(NOT hostile_rc EQUAL 0)
@@ -215,7 +221,8 @@ if(EXISTS /usr/bin/python3)
   endif()
   string(REPLACE "\n" ";" hostile_cases "${hostile_cases}")
   foreach(c IN LISTS hostile_cases)
-    add_test(NAME hostile.${c} COMMAND /usr/bin/python3 ${HOSTILE}/run.py ${CLI} --case ${c})
+    add_test(NAME hostile.${c} COMMAND ${CMAKE_COMMAND} -E env ${hostile_env}
+      /usr/bin/python3 ${HOSTILE}/run.py ${CLI} --case ${c})
     set_tests_properties(hostile.${c} PROPERTIES LABELS "hostile;bad_input" TIMEOUT 300)
     if(UNDERACT_SANITIZE)
       set_tests_properties(hostile.${c} PROPERTIES ENVIRONMENT UNDERACT_SANITIZED=1)

@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "underact/core/resource_limits.hpp"
 #include "underact/dynamics/simulator.hpp"
@@ -245,6 +246,14 @@ class MujocoPlant final : public Plant {
 }  // namespace
 
 PlantFactory mujoco_plant_factory(const MujocoPlantSpec& spec) {
+  // MuJoCo's own handlers print (and on an error exit): the library does neither. Its warnings
+  // are read from the data's counters (a bad acceleration ends a period with NonFinite); an error
+  // (a broken model, its arena exhausted) becomes an exception.
+  static std::once_flag handlers;
+  std::call_once(handlers, [] {
+    mju_user_warning = [](const char*) {};
+    mju_user_error = [](const char* msg) { throw Error(std::string("MuJoCo: ") + msg, "plant"); };
+  });
   char error[1000] = "";
   mjModel* loaded = mj_loadXML(spec.file.c_str(), nullptr, error, sizeof error);
   if (!loaded)

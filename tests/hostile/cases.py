@@ -649,3 +649,65 @@ case("equilibrium_of_directory", K, ["equilibrium", "d"], setup=lambda w: os.mkd
 case("unknown_element_kind_long", K, ["check", "m.yaml"],
      {"m.yaml": TINY + "  - {kind: " + "s" * 100000 + "}\n"},
      where=("m.yaml", "kind: sss", "elements[1].kind"), words="characters\\)", max_stderr=800)
+
+# the robust controller's keys, the MuJoCo plant and the corners of a sweep
+ROBUST = example("acroboter_planar_robust.yaml")
+MUJOCO = example("acroboter_planar_mujoco.yaml")
+MUJOCO_XML = example("mujoco/acroboter_planar.xml")
+
+
+# the MuJoCo cases where the build has the adapter (CMake says so; by hand: set
+# UNDERACT_HOSTILE_MUJOCO=0 for a build without libmujoco-dev)
+HAVE_MUJOCO = os.environ.get("UNDERACT_HOSTILE_MUJOCO", "1") == "1"
+
+
+def mujoco_case(*a, **k):
+    if HAVE_MUJOCO:
+        case(*a, **k)
+
+
+def mujoco_edited(old, new, xml=MUJOCO_XML):
+    """The MuJoCo scenario with one edit, beside its MuJoCo model."""
+    return {"m.yaml": edit(MUJOCO, old, new), "mujoco/acroboter_planar.xml": xml}
+
+
+case("integral_limit_negative", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ROBUST, "  integral_limit: 0.05 ", "  integral_limit: -0.05 ")},
+     where=("m.yaml", "  integral_limit: -0.05", "controller.integral_limit"),
+     words="must be a positive bound")
+case("integral_limit_unknown_output", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ROBUST, "  integral_limit: 0.05 ", "  integral_limit: {zz: 0.05} ")},
+     where=("m.yaml", "  integral_limit: {zz", "controller.integral_limit.zz"),
+     words="not a servo output")
+case("integral_time_nan", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ROBUST, "    integral_time: 1.0 ", "    integral_time: .nan ")},
+     where=("m.yaml", "    integral_time: .nan", "design.lqr.integral_time"))
+case("integral_gain_wrong_shape_in_file", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(edit(ROBUST, "  gains: lqr ", "  gains: {file: g.yaml}\n  #"),
+                     "  integral_limit: 0.05 ", "  #"),
+      "g.yaml": "A: " + str([[0.0] * 7] * 4) + "\nB: " + str([[0.0] * 7] * 4) +
+                "\nK_I: [[1, 2], [3, 4]]\n"},
+     where=("g.yaml", "K_I:", "K_I"), words="expected 4 rows of 4")
+case("sweep_corners_with_runs", K, ["sweep", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ROBUST, "  runs: 500\n", "  runs: 500\n  corners: true\n")},
+     where=("m.yaml", "  runs: 500", "sweep.runs"), words="leave runs out")
+mujoco_case("mujoco_site_missing", K, ["simulate", "m.yaml", "-o", "out"],
+     mujoco_edited("P4: P4}", "P4: P9}"),
+     where=("m.yaml", "    points: {CU", "plant.mujoco.points.P4"), words="no site 'P9'")
+mujoco_case("mujoco_actuator_missing", K, ["simulate", "m.yaml", "-o", "out"],
+     mujoco_edited("F3: F3}", "F3: F9}"),
+     where=("m.yaml", "    inputs: {F_L", "plant.mujoco.inputs.F3"), words="no actuator 'F9'")
+mujoco_case("mujoco_input_unmapped", K, ["simulate", "m.yaml", "-o", "out"],
+     mujoco_edited(", F3: F3}", "}"),
+     where=("m.yaml", "    inputs: {F_L", "plant.mujoco.inputs"), words="input 'F3' has no MuJoCo actuator")
+mujoco_case("mujoco_xml_missing", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": MUJOCO},
+     where=("m.yaml", "    file: mujoco/", "plant.mujoco.file"), words="could not read")
+mujoco_case("mujoco_xml_malformed", K, ["simulate", "m.yaml", "-o", "out"],
+     mujoco_edited("P4: P4}", "P4: P4}", xml="<mujoco><worldbody><body></mujoco>"),
+     where=("m.yaml", "    file: mujoco/", "plant.mujoco.file"), words="could not read")
+mujoco_case("mujoco_geometry_differs", K, ["simulate", "m.yaml", "-o", "out"],
+     mujoco_edited("P4: P4}", "P4: P4}",
+                   xml=edit(MUJOCO_XML, '<site name="P4" pos="0.25 0 0"/>',
+                            '<site name="P4" pos="0.3 0 0"/>')),
+     where=("m.yaml", "    points: {CU", "plant.mujoco.points"), words="geometry is not the model's")
