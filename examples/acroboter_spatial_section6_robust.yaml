@@ -53,6 +53,9 @@ design:
   spectral_radius: 0.99  # every mode of the loop at rest decays at least 1 %/step (1.0 1/s)
   lqr:
     integral_time: 1.0   # s: the outputs' integrated errors weighted W_y / (1 s)^2
+    input_weights: {tau1: 10, tau2: 10, F3: 10, T0: 10, T1: 10, T2: 10, T3: 10, M_zeta: 10}
+                         # 1/N^2 (1/(N m)^2): softer than the default 1, so that a one-sample
+                         # input delay keeps the cables taut (with 1 they slacken within 1.5 s)
 sweep:                   # `underact sweep`: the swinging unit's mass off the model's
   runs: 100
   parameters: {m_SU: 0.2}                      # uniform in +-20 %

@@ -186,8 +186,8 @@ TEST(IntegralAction, ScenarioKeysAndGainsFiles) {
 
 // The spatial Section 6 scenario with integral action, the swinging unit 20 % lighter or
 // heavier than the model, no noise: the unit's CG holds its height after 3 s to within 1 mm
-// (0.02 mm measured), where the same A, B without K_I let it sag or rise by the weight error
-// over the z stiffness (8.8 mm measured).
+// (0.042 mm measured), where the same A, B without K_I let it sag or rise by the weight error
+// over the z stiffness (21.4 mm measured).
 TEST(IntegralAction, HoldsTheSpatialUnitLighterOrHeavier) {
   scenario::ControlScenario s =
       scenario::load_control_scenario(test::example("acroboter_spatial_section6_robust.yaml"));

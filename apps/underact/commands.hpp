@@ -53,6 +53,8 @@ struct DesignOverrides {
 /// `underact design-gains SCENARIO [-o FILE]`.
 int cmd_design_gains(const std::string& scenario, const std::string& out_file,
                      const DesignOverrides& over);
-/// `underact sweep SCENARIO [--runs N] [--threads K] [--gains FILE]... -o DIR`.
+/// `underact sweep SCENARIO [--runs N] [--threads K] [--gains FILE]... [--vary NAME=W]...
+/// [--corners] -o DIR`.
 int cmd_sweep(const std::string& scenario, const std::string& out_dir, int runs, int threads,
-              const std::vector<std::string>& gains_files);
+              const std::vector<std::string>& gains_files, const std::vector<std::string>& vary,
+              bool corners);

@@ -234,7 +234,8 @@ int main(int argc, char** argv) {
 
   std::string sw_out = "out/sweep";
   int sw_runs = 0, sw_threads = 0;
-  std::vector<std::string> sw_gains;
+  std::vector<std::string> sw_gains, sw_vary;
+  bool sw_corners = false;
   auto* swc = app.add_subcommand(
       "sweep",
       "Robustness: closed-loop runs with sampled plant parameter errors, noise seeds and delays "
@@ -247,6 +248,11 @@ int main(int argc, char** argv) {
   swc->add_option("--threads", sw_threads, "threads (default: sweep.threads, 0 = all cores)")
       ->check(CLI::Range(1, 1024));
   swc->add_option("--gains", sw_gains, "a gains file (design-gains -o) to compare; repeatable");
+  swc->add_option("--vary", sw_vary,
+                  "NAME=W: vary the plant parameter NAME by +-W (relative, in [0, 1)) instead of "
+                  "the sweep: section's parameters; repeatable");
+  swc->add_flag("--corners", sw_corners,
+                "the parameters' corners (1 - W, 1, 1 + W each) with every delay, not random draws");
 
   try {
     app.parse(argc, argv);
@@ -297,7 +303,7 @@ int main(int argc, char** argv) {
     if (inv->parsed()) return cmd_inverse(sc, sc_out, over);
     if (stab->parsed()) return cmd_stability(sc, st_out, st_opts, over);
     if (dgain->parsed()) return cmd_design_gains(sc, dg_out, dover);
-    if (swc->parsed()) return cmd_sweep(sc, sw_out, sw_runs, sw_threads, sw_gains);
+    if (swc->parsed()) return cmd_sweep(sc, sw_out, sw_runs, sw_threads, sw_gains, sw_vary, sw_corners);
   } catch (const underact::io::OutputError& e) {
     std::cerr << "underact: error: cannot write the results: " << shortened(e.what()) << "\n";
     return cli::kOutputError;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -34,12 +35,51 @@ std::string num(double v, int prec = 4) {
   return o.str();
 }
 
+// `--vary NAME=W ...`: the plant parameters to vary and their relative half-widths.
+std::vector<std::pair<std::string, double>> varied_parameters(const std::vector<std::string>& vary,
+                                                              const scenario::ControlScenario& s) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const std::string& v : vary) {
+    const size_t eq = v.find('=');
+    const std::string name = v.substr(0, eq);
+    if (eq == std::string::npos || name.empty())
+      throw Error("expected NAME=W (e.g. m_SU=0.2), got '" + v + "'", "--vary");
+    char* end = nullptr;
+    const std::string w_text = v.substr(eq + 1);
+    const double w = std::strtod(w_text.c_str(), &end);
+    if (w_text.empty() || *end != '\0' || !(w >= 0.0 && w < 1.0))
+      throw Error("the relative error of '" + name + "' must be a number in [0, 1), got '" +
+                      w_text + "'",
+                  "--vary");
+    if (!s.plant_family.has(name)) {
+      try {
+        s.plant_family.nominal(name);  // its message names the parameters there are
+      } catch (const Error& e) {
+        throw Error(e.description(), "--vary");
+      }
+    }
+    for (const auto& [other, _] : out)
+      if (other == name) throw Error("'" + name + "' given twice", "--vary");
+    out.emplace_back(name, w);
+  }
+  return out;
+}
+
 }  // namespace
 
 int cmd_sweep(const std::string& file, const std::string& out_dir, int runs, int threads,
-              const std::vector<std::string>& gains_files) {
+              const std::vector<std::string>& gains_files, const std::vector<std::string>& vary,
+              bool corners) {
   try {
     scenario::ControlScenario s = scenario::load_control_scenario(file);
+    if (!vary.empty()) s.sweep.parameters = varied_parameters(vary, s);
+    if (corners) {
+      if (runs > 0) throw Error("--corners makes the runs (every corner with every delay)", "--runs");
+      s.sweep.corners = true;
+      s.sweep.runs = s.sweep.corner_runs();
+    } else if (!vary.empty() && s.sweep.corners) {
+      s.sweep.runs = s.sweep.corner_runs();
+    }
     if (runs > 0) s.sweep.runs = runs;
     if (threads > 0) s.sweep.threads = threads;
     const Model& model = *s.model;
@@ -51,8 +91,11 @@ int cmd_sweep(const std::string& file, const std::string& out_dir, int runs, int
           label += '_';
           label += std::to_string(sets.size());
         }
-      sets.push_back(
-          {label, io::load_gains_file(f, model.n(), model.l(), s.gain_schedule), {}, {}});
+      sets.push_back({label,
+                      io::load_gains_file(f, model.n(), model.l(), s.gain_schedule,
+                                          model.output_count()),
+                      {},
+                      {}});
     }
     const Sweep sweep = [&] {
       try {
