@@ -711,3 +711,9 @@ mujoco_case("mujoco_geometry_differs", K, ["simulate", "m.yaml", "-o", "out"],
                    xml=edit(MUJOCO_XML, '<site name="P4" pos="0.25 0 0"/>',
                             '<site name="P4" pos="0.3 0 0"/>')),
      where=("m.yaml", "    points: {CU", "plant.mujoco.points"), words="geometry is not the model's")
+case("sweep_vary_unknown_parameter", K, ["sweep", "m.yaml", "-o", "out", "--vary", "m_XX=0.2"],
+     {"m.yaml": ROBUST}, field="--vary", words="'m_XX' is not a parameter of the model")
+case("sweep_vary_out_of_range", K, ["sweep", "m.yaml", "-o", "out", "--vary", "m_SU=1.5"],
+     {"m.yaml": ROBUST}, field="--vary", words="must be a number in \\[0, 1\\)")
+case("sweep_vary_malformed", K, ["sweep", "m.yaml", "-o", "out", "--vary", "m_SU"],
+     {"m.yaml": ROBUST}, field="--vary", words="expected NAME=W")
