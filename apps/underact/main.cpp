@@ -251,8 +251,9 @@ int main(int argc, char** argv) {
   swc->add_option("--vary", sw_vary,
                   "NAME=W: vary the plant parameter NAME by +-W (relative, in [0, 1)) instead of "
                   "the sweep: section's parameters; repeatable");
-  swc->add_flag("--corners", sw_corners,
-                "the parameters' corners (1 - W, 1, 1 + W each) with every delay, not random draws");
+  swc->add_flag(
+      "--corners", sw_corners,
+      "the parameters' corners (1 - W, 1, 1 + W each) with every delay, not random draws");
 
   try {
     app.parse(argc, argv);
@@ -303,7 +304,8 @@ int main(int argc, char** argv) {
     if (inv->parsed()) return cmd_inverse(sc, sc_out, over);
     if (stab->parsed()) return cmd_stability(sc, st_out, st_opts, over);
     if (dgain->parsed()) return cmd_design_gains(sc, dg_out, dover);
-    if (swc->parsed()) return cmd_sweep(sc, sw_out, sw_runs, sw_threads, sw_gains, sw_vary, sw_corners);
+    if (swc->parsed())
+      return cmd_sweep(sc, sw_out, sw_runs, sw_threads, sw_gains, sw_vary, sw_corners);
   } catch (const underact::io::OutputError& e) {
     std::cerr << "underact: error: cannot write the results: " << shortened(e.what()) << "\n";
     return cli::kOutputError;

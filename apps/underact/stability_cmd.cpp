@@ -30,9 +30,10 @@ int at_rest(const scenario::ControlScenario& s, const std::string& out_dir) {
               << s.controller.discretisation.name() << "), linearised about the rest at";
     for (int k = 0; k < model.output_count(); ++k)
       std::cout << " " << model.outputs()[k].name << " = " << s.stability_outputs[k];
-    std::cout
-        << "\n  state dimension " << r.state_dimension
-        << " (plant positions and velocities on the constraint manifold, controller memory)\n";
+    std::cout << "\n  state dimension " << r.state_dimension
+              << " (plant positions and velocities on the constraint manifold, controller memory"
+              << (s.gains.integral() ? ", the integral action's integrated output errors" : "")
+              << ")\n";
     std::vector<int> order(r.eigenvalues.size());
     for (int i = 0; i < static_cast<int>(order.size()); ++i) order[i] = i;
     std::sort(order.begin(), order.end(), [&](int a, int b) {

@@ -48,9 +48,9 @@ std::vector<std::pair<std::string, double>> varied_parameters(const std::vector<
     const std::string w_text = v.substr(eq + 1);
     const double w = std::strtod(w_text.c_str(), &end);
     if (w_text.empty() || *end != '\0' || !(w >= 0.0 && w < 1.0))
-      throw Error("the relative error of '" + name + "' must be a number in [0, 1), got '" +
-                      w_text + "'",
-                  "--vary");
+      throw Error(
+          "the relative error of '" + name + "' must be a number in [0, 1), got '" + w_text + "'",
+          "--vary");
     if (!s.plant_family.has(name)) {
       try {
         s.plant_family.nominal(name);  // its message names the parameters there are
@@ -74,7 +74,8 @@ int cmd_sweep(const std::string& file, const std::string& out_dir, int runs, int
     scenario::ControlScenario s = scenario::load_control_scenario(file);
     if (!vary.empty()) s.sweep.parameters = varied_parameters(vary, s);
     if (corners) {
-      if (runs > 0) throw Error("--corners makes the runs (every corner with every delay)", "--runs");
+      if (runs > 0)
+        throw Error("--corners makes the runs (every corner with every delay)", "--runs");
       s.sweep.corners = true;
       s.sweep.runs = s.sweep.corner_runs();
     } else if (!vary.empty() && s.sweep.corners) {
@@ -91,11 +92,11 @@ int cmd_sweep(const std::string& file, const std::string& out_dir, int runs, int
           label += '_';
           label += std::to_string(sets.size());
         }
-      sets.push_back({label,
-                      io::load_gains_file(f, model.n(), model.l(), s.gain_schedule,
-                                          model.output_count()),
-                      {},
-                      {}});
+      sets.push_back(
+          {label,
+           io::load_gains_file(f, model.n(), model.l(), s.gain_schedule, model.output_count()),
+           {},
+           {}});
     }
     const Sweep sweep = [&] {
       try {
