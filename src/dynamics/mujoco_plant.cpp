@@ -68,9 +68,13 @@ class MujocoPlant final : public Plant {
   MujocoPlant(const Model& model, const ModelPtr& base, const MujocoPlantSpec& spec,
               const SimulatorSettings& settings)
       : model_(model), substeps_(settings.integrator == Integrator::RK4 ? settings.substeps : 10) {
-    m_ = mj_copyModel(nullptr, base.get());
-    d_ = mj_makeData(m_);
-    if (!m_ || !d_) throw Error("MuJoCo could not copy the model", "plant.mujoco.file");
+    // owned from here on: a constructor that throws below frees them too
+    model_copy_.reset(mj_copyModel(nullptr, base.get()));
+    m_ = model_copy_.get();
+    if (!m_) throw Error("MuJoCo could not copy the model", "plant.mujoco.file");
+    data_.reset(mj_makeData(m_));
+    d_ = data_.get();
+    if (!d_) throw Error("MuJoCo could not make the model's data", "plant.mujoco.file");
     const int n = model.n(), dim = model.dim();
     rows_ = world_rows(dim);
     if (m_->nq != m_->nv)
@@ -143,10 +147,6 @@ class MujocoPlant final : public Plant {
     jac_ = Eigen::Matrix<mjtNum, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>::Zero(3, m_->nv);
     J_ = Eigen::MatrixXd::Zero(rows, m_->nv);
     refresh();
-  }
-  ~MujocoPlant() override {
-    mj_deleteData(d_);
-    mj_deleteModel(m_);
   }
   MujocoPlant(const MujocoPlant&) = delete;
   MujocoPlant& operator=(const MujocoPlant&) = delete;
@@ -231,8 +231,16 @@ class MujocoPlant final : public Plant {
     v_.noalias() = map_.A_pinv * sv_;
   }
 
+  struct FreeModel {
+    void operator()(mjModel* m) const { mj_deleteModel(m); }
+  };
+  struct FreeData {
+    void operator()(mjData* d) const { mj_deleteData(d); }
+  };
   const Model& model_;
   int substeps_;
+  std::unique_ptr<mjModel, FreeModel> model_copy_;
+  std::unique_ptr<mjData, FreeData> data_;  // after the model: freed first
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
   SiteMap map_;
