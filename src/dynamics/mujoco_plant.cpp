@@ -255,8 +255,9 @@ class MujocoPlant final : public Plant {
 
 PlantFactory mujoco_plant_factory(const MujocoPlantSpec& spec) {
   // MuJoCo's own handlers print (and on an error exit): the library does neither. Its warnings
-  // are read from the data's counters (a bad acceleration ends a period with NonFinite); an error
-  // (a broken model, its arena exhausted) becomes an exception.
+  // are read from the data's counters (a bad acceleration ends a period with NonFinite). An error
+  // (a broken model, its arena exhausted) cannot be gone on from; the handler throws, which ends
+  // the process if MuJoCo's C frames cannot pass the exception on, but never silently.
   static std::once_flag handlers;
   std::call_once(handlers, [] {
     mju_user_warning = [](const char*) {};
