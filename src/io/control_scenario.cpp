@@ -300,6 +300,13 @@ void read_mujoco(const YamlReader& r, const YAML::Node& mj, ControlScenario& s) 
           r.strings(it->second, f + ".bodies." + excerpt(it->first.Scalar()), -1));
   }
   try {
+    // the file checked as every file the tool reads (a regular file within the size bound)
+    // before MuJoCo's own reader sees it: /dev/zero would never end
+    read_text_file(spec.file);
+  } catch (const Error& e) {
+    r.fail(mj["file"], f + ".file", "the MuJoCo model '" + spec.file + "': " + e.description());
+  }
+  try {
     s.plant_factory = mujoco_plant_factory(spec);
     s.plant_factory(*s.plant_model, s.plant);  // the mapping checked on the nominal plant
   } catch (const Error& e) {

@@ -702,7 +702,7 @@ mujoco_case("mujoco_input_unmapped", K, ["simulate", "m.yaml", "-o", "out"],
      where=("m.yaml", "    inputs: {F_L", "plant.mujoco.inputs"), words="input 'F3' has no MuJoCo actuator")
 mujoco_case("mujoco_xml_missing", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": MUJOCO},
-     where=("m.yaml", "    file: mujoco/", "plant.mujoco.file"), words="could not read")
+     where=("m.yaml", "    file: mujoco/", "plant.mujoco.file"), words="cannot open file")
 mujoco_case("mujoco_xml_malformed", K, ["simulate", "m.yaml", "-o", "out"],
      mujoco_edited("P4: P4}", "P4: P4}", xml="<mujoco><worldbody><body></mujoco>"),
      where=("m.yaml", "    file: mujoco/", "plant.mujoco.file"), words="could not read")
@@ -717,3 +717,6 @@ case("sweep_vary_out_of_range", K, ["sweep", "m.yaml", "-o", "out", "--vary", "m
      {"m.yaml": ROBUST}, field="--vary", words="must be a number in \\[0, 1\\)")
 case("sweep_vary_malformed", K, ["sweep", "m.yaml", "-o", "out", "--vary", "m_SU"],
      {"m.yaml": ROBUST}, field="--vary", words="expected NAME=W")
+mujoco_case("mujoco_xml_is_dev_zero", K, ["simulate", "m.yaml", "-o", "out"],
+            {"m.yaml": edit(MUJOCO, "file: mujoco/acroboter_planar.xml", "file: /dev/zero")},
+            where=("m.yaml", "    file: /dev/zero", "plant.mujoco.file"), words="not a regular file")
