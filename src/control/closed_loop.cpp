@@ -42,8 +42,7 @@ ClosedLoop::ClosedLoop(InverseDynamicsSolver& ctrl, Plant& plant, const Task& ta
   u_prev_.resize(model.l());
 }
 
-void start_closed_loop(InverseDynamicsSolver& ctrl, Plant& plant, double t0,
-                       const VecIn& offset) {
+void start_closed_loop(InverseDynamicsSolver& ctrl, Plant& plant, double t0, const VecIn& offset) {
   ctrl.initialise(t0);
   plant.reset(ctrl.q_desired() + offset, ctrl.v_desired(), t0, true);
 }

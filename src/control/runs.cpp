@@ -276,8 +276,8 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
   return s;
 }
 
-RunSummary run_simulate(InverseDynamicsSolver& ctrl, Plant& plant, double t0,
-                        const VecIn& offset, const ClosedLoopSettings& loop, const RunOptions& o) {
+RunSummary run_simulate(InverseDynamicsSolver& ctrl, Plant& plant, double t0, const VecIn& offset,
+                        const ClosedLoopSettings& loop, const RunOptions& o) {
   const Model& model = ctrl.model();
   const Task& task = ctrl.task();
   RunReference* R = o.reference;

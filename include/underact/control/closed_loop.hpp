@@ -1,8 +1,8 @@
 #pragma once
 /// \file control/closed_loop.hpp
-/// Controller (sampling period dt, zero-order hold) and plant (the forward simulator, whose
-/// model may differ from the controller's) side by side; the measured q, q' enter the PD
-/// compensator of (33).
+/// Controller (sampling period dt, zero-order hold) and plant (any Plant: the library's forward
+/// simulator, whose model may differ from the controller's, or another) side by side; the
+/// measured q, q' enter the PD compensator of (33).
 
 #include <functional>
 #include <random>
@@ -80,8 +80,8 @@ void start_closed_loop(InverseDynamicsSolver& controller, Plant& plant, double t
                        const VecIn& offset);
 
 /// ClosedLoop(controller, plant, task, dt, settings).run(sink).
-ClosedLoopOutcome run_closed_loop(InverseDynamicsSolver& controller, Plant& plant,
-                                  const Task& task, double dt, const ClosedLoopSettings& settings,
+ClosedLoopOutcome run_closed_loop(InverseDynamicsSolver& controller, Plant& plant, const Task& task,
+                                  double dt, const ClosedLoopSettings& settings,
                                   const std::function<void(const ClosedLoopSample&)>& sink);
 
 }  // namespace underact
