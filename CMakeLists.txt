@@ -89,6 +89,7 @@ add_library(underact
   src/control/sampled_loop.cpp
   src/control/stability.cpp
   src/control/task.cpp
+  src/design/family_lqr.cpp
   src/design/gain_design.cpp
   src/design/lqr.cpp
   src/design/sweep.cpp

@@ -75,11 +75,15 @@ reference:                       # closed-form climber trajectories for Fig. 5a
   closed_form: {climber: x1, x: x, z: z, h_cc: h_cc, m_su: m_SU, m_cc: m_CC}
 stability:
   outputs: {x: 0, z: -1.5, h_cc: 0.5, tilt: 0}   # linearise about the rest at H0
-design:                          # the robust LQR (docs/control.md, "Integral action")
-  spectral_radius: 0.99          # every mode at rest inside 0.99 (decay >= 1.0 1/s)
+design:                          # the robust LQR (docs/control.md, "Integral action", "Robust LQR")
+  spectral_radius: 0.99          # every mode at rest inside 0.99 (decay >= 1.0 1/s), on every plant below
+  robust: true                   # one gain for the family's plants, not the model's alone
+  family:                        # every corner: m_SU x {0.8, 1, 1.2}, m_CC x {0.5, 1, 1.5}, L34 x {0.95, 1, 1.05}
+    parameters: {m_SU: 0.2, m_CC: 0.5, L34: 0.05}
+    delay_samples: [0, 1]        # each plant with and without a one-sample input delay: 54 loops
   lqr:
-    output_weights: {x: 3.0e8, z: 1.0e8}   # 1/m^2: x as 1/(0.058 mm)^2, z 1/(0.1 mm)^2, h_cc, tilt 1/(1 mm)^2
-    input_weights: {F_L: 2000, F1: 100, F2: 100, F3: 100}   # 1/N^2: stiff cables, a softer drive
+    output_weights: {x: 1.0e9, z: 1.0e8}   # 1/m^2: x as 1/(0.032 mm)^2, z 1/(0.1 mm)^2, h_cc, tilt 1/(1 mm)^2
+    input_weights: {F_L: 500, F1: 100, F2: 100, F3: 100}   # 1/N^2: stiff cables, a softer drive
     integral_time: 1.0           # s: integrated errors weighted W_y / (1 s)^2: integral action
 sweep:                           # `underact sweep`: the plant's parameters off the model's
   runs: 500

@@ -26,6 +26,7 @@ add_executable(underact_tests
   test_feedforward_recursion.cpp
   test_plant.cpp
   test_integral.cpp
+  test_family_lqr.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})

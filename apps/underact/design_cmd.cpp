@@ -2,6 +2,7 @@
 // scenario's own, and a gains file the scenario can use (`gains: {file: ...}`).
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -116,7 +117,7 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
     if (over.start) start = io::load_gains_file(*over.start, model.n(), model.l(), s.gain_schedule);
     std::string family;
     if (s.design.robust && s.design.noise_runs > 0) {
-      SweepSettings w = s.sweep;
+      SweepSettings w = scenario::design_family(s);
       w.runs = s.design.noise_runs;
       family =
           ", plants of the sweep's draws (parameter errors " + describe_parameter_errors(w) + ")";
@@ -135,13 +136,14 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
     const auto t_start = std::chrono::steady_clock::now();
     if (tty && lqr) std::fprintf(stderr, "\r  the LQR design and its figures ...      ");
     const GainDesign d =
-        lqr ? designer.design_lqr() : designer.design(As, Bs, [&](int it, double J, double rho) {
-          if (tty && it < 0)
-            std::fprintf(stderr, "\r  stabilising first: rho = %.6f   ", rho);
-          else if (tty)
-            std::fprintf(stderr, "\r  iteration %3d of at most %d: J = %.6g, rho = %.6f   ", it + 1,
-                         s.design.iterations, J, rho);
-        });
+        lqr ? designer.design_lqr(scenario::lqr_family(s, designer.loop()))
+            : designer.design(As, Bs, [&](int it, double J, double rho) {
+                if (tty && it < 0)
+                  std::fprintf(stderr, "\r  stabilising first: rho = %.6f   ", rho);
+                else if (tty)
+                  std::fprintf(stderr, "\r  iteration %3d of at most %d: J = %.6g, rho = %.6f   ",
+                               it + 1, s.design.iterations, J, rho);
+              });
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     if (tty) std::fprintf(stderr, "\n");
@@ -155,6 +157,21 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
           s.design.rate_time * s.design.rate_time,
           per_input(scenario::design_input_weights(s), model.input_names(), 3).c_str(),
           s.design.spectral_radius);
+    if (lqr && !d.family_labels.empty()) {
+      const SweepSettings fam = scenario::design_family(s);
+      const auto worst = [](const std::vector<double>& r) {
+        return *std::max_element(r.begin(), r.end());
+      };
+      std::string delays;
+      for (int k : fam.delays) delays += (delays.empty() ? "" : ", ") + std::to_string(k);
+      std::printf(
+          "  over a family of %zu plants (every corner of %s, input delays %s): worst spectral "
+          "radius at rest %.6f with the model's LQR, %.6f designed; family cost %.6g -> %.6g "
+          "(%d iterations%s)\n",
+          d.family_labels.size(), describe_parameter_errors(fam).c_str(), delays.c_str(),
+          worst(d.family.radii_start), worst(d.family.radii), d.family.cost_start, d.family.cost,
+          d.family.iterations, d.family.staged ? ", the bound approached in stages" : "");
+    }
     if (lqr && d.K_I.size() > 0)
       std::printf(
           "  integral action: the outputs' integrated errors weighted by W_y / %g s^2, K_I %d x "

@@ -228,8 +228,9 @@ py::dict design_gains(const ScenarioPtr& s, std::optional<std::string> method,
     const auto [A0, B0] = designer.structure_of(sc.gains);
     const GainFigures before = designer.figures(A0, B0, true, sc.gains.K_I);
     const auto [As, Bs] = designer.structure_of(start);
-    const GainDesign g =
-        sc.design.method == GainMethod::Lqr ? designer.design_lqr() : designer.design(As, Bs);
+    const GainDesign g = sc.design.method == GainMethod::Lqr
+                             ? designer.design_lqr(scenario::lqr_family(sc, designer.loop()))
+                             : designer.design(As, Bs);
     py::gil_scoped_acquire hold;
     d["K_P"] = g.gains.K_P;
     d["K_D"] = g.gains.K_D;

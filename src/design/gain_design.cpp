@@ -56,6 +56,15 @@ void GainDesignSettings::validate() const {
   for (int i = 0; i < lqr_input_weights.size(); ++i)
     if (!(lqr_input_weights[i] > 0.0) || !std::isfinite(lqr_input_weights[i]))
       throw Error("weights must be positive and finite", "lqr_input_weights");
+  if (family_parameters.size() > 8)
+    throw Error("at most 8 parameters (3^8 corner plants)", "family.parameters");
+  for (const auto& [name, w] : family_parameters)
+    if (!(w >= 0.0 && w < 1.0))
+      throw Error("a relative error must be in [0, 1) (the plant's value stays positive)",
+                  "family.parameters." + name);
+  if (family_delays.empty()) throw Error("needs at least one delay", "family.delay_samples");
+  for (int d : family_delays)
+    if (d < 0 || d > 1) throw Error("each delay must be 0 or 1", "family.delay_samples");
 }
 
 Eigen::VectorXd GainDesignSettings::run_output_weights(int outputs) const {
@@ -76,13 +85,12 @@ LqrWeights GainDesignSettings::lqr_weights(int outputs, int inputs) const {
   return w;
 }
 
-GainDesign GainDesigner::design_lqr() const {
+GainDesign GainDesigner::design_lqr(const std::vector<LqrMember>& family) const {
   const LqrWeights w = s_.lqr_weights(model_.output_count(), model_.l());
   GainDesign d;
-  if (w.integral_time > 0.0)
-    lqr_structure(loop_, model_.output_matrix(), w, s_.spectral_radius, d.A, d.B, d.K_I);
-  else
-    lqr_structure(loop_, model_.output_matrix(), w, s_.spectral_radius, d.A, d.B);
+  lqr_design(loop_, model_.output_matrix(), w, s_.spectral_radius, family, d.A, d.B, d.K_I,
+             &d.family);
+  for (const LqrMember& m : family) d.family_labels.push_back(m.label);
   d.gains = gains_of(d.A, d.B, d.K_I);
   d.figures = figures(d.A, d.B, true, d.K_I);
   d.evaluations = 1;

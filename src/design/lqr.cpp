@@ -80,43 +80,68 @@ void check_weights(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const Lq
 
 }  // namespace
 
+LqrProblem lqr_problem(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const LqrWeights& w) {
+  check_weights(loop, A_h, w);
+  LqrProblem p;
+  const int d = loop.d, no = static_cast<int>(A_h.rows()), l = loop.l;
+  p.d = d;
+  p.outputs = no;
+  p.E = A_h * loop.N;  // output errors per tangent coordinate
+  p.R = w.inputs.asDiagonal();
+  p.integral = w.integral_time > 0.0;
+  if (!p.integral) {
+    p.A = loop.Px;
+    p.B = loop.Pu;
+    p.Q = state_weight(loop, p.E, w);
+    return p;
+  }
+  if (!std::isfinite(w.integral_time))
+    throw Error("must be positive for integral action", "design.lqr.integral_time");
+  // x = [eta, zeta, iota]: iota+ = iota - h E eta (the controller's update at the step
+  // that measures eta), the plant as before
+  p.A = Eigen::MatrixXd::Zero(2 * d + no, 2 * d + no);
+  p.A.topLeftCorner(2 * d, 2 * d) = loop.Px;
+  p.A.block(2 * d, 0, no, d) = -loop.dt * p.E;
+  p.A.bottomRightCorner(no, no).setIdentity();
+  p.B = Eigen::MatrixXd::Zero(2 * d + no, l);
+  p.B.topRows(2 * d) = loop.Pu;
+  p.Q = Eigen::MatrixXd::Zero(2 * d + no, 2 * d + no);
+  p.Q.topLeftCorner(2 * d, 2 * d) = state_weight(loop, p.E, w);
+  p.Q.bottomRightCorner(no, no) =
+      (w.outputs / (w.integral_time * w.integral_time)).asDiagonal().toDenseMatrix();
+  return p;
+}
+
+void feedback_structure(const SampledLoop& loop, const LqrProblem& p, const Eigen::MatrixXd& F,
+                        Eigen::MatrixXd& A, Eigen::MatrixXd& B, Eigen::MatrixXd& K_I) {
+  const int d = p.d;
+  if (!p.integral) {
+    A = F.leftCols(d) * loop.N.transpose();
+    B = F.rightCols(d) * loop.N.transpose();
+    K_I.resize(0, 0);
+    return;
+  }
+  const Eigen::MatrixXd FI = F.rightCols(p.outputs);
+  K_I = -FI;
+  A = (F.leftCols(d) + loop.dt * FI * p.E) * loop.N.transpose();
+  B = F.middleCols(d, d) * loop.N.transpose();
+}
+
 void lqr_structure(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const LqrWeights& w,
                    double rho, Eigen::MatrixXd& A, Eigen::MatrixXd& B) {
-  check_weights(loop, A_h, w);
-  const int d = loop.d;
-  const Eigen::MatrixXd E = A_h * loop.N;  // output errors per tangent coordinate
-  const Eigen::MatrixXd Q = state_weight(loop, E, w);
-  const Eigen::MatrixXd R = w.inputs.asDiagonal();
-  const Eigen::MatrixXd F = lqr_feedback(loop.Px, loop.Pu, Q, R, rho);
-  A = F.leftCols(d) * loop.N.transpose();
-  B = F.rightCols(d) * loop.N.transpose();
+  LqrWeights plain = w;
+  plain.integral_time = 0.0;
+  const LqrProblem p = lqr_problem(loop, A_h, plain);
+  Eigen::MatrixXd K_I;
+  feedback_structure(loop, p, lqr_feedback(p.A, p.B, p.Q, p.R, rho), A, B, K_I);
 }
 
 void lqr_structure(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const LqrWeights& w,
                    double rho, Eigen::MatrixXd& A, Eigen::MatrixXd& B, Eigen::MatrixXd& K_I) {
-  check_weights(loop, A_h, w);
   if (!(w.integral_time > 0.0) || !std::isfinite(w.integral_time))
     throw Error("must be positive for integral action", "design.lqr.integral_time");
-  const int d = loop.d, no = static_cast<int>(A_h.rows()), l = loop.l;
-  const Eigen::MatrixXd E = A_h * loop.N;
-  // x = [eta, zeta, iota]: iota+ = iota - h E eta (the controller's update at the step
-  // that measures eta), the plant as before
-  Eigen::MatrixXd Aa = Eigen::MatrixXd::Zero(2 * d + no, 2 * d + no);
-  Aa.topLeftCorner(2 * d, 2 * d) = loop.Px;
-  Aa.block(2 * d, 0, no, d) = -loop.dt * E;
-  Aa.bottomRightCorner(no, no).setIdentity();
-  Eigen::MatrixXd Ba = Eigen::MatrixXd::Zero(2 * d + no, l);
-  Ba.topRows(2 * d) = loop.Pu;
-  Eigen::MatrixXd Qa = Eigen::MatrixXd::Zero(2 * d + no, 2 * d + no);
-  Qa.topLeftCorner(2 * d, 2 * d) = state_weight(loop, E, w);
-  Qa.bottomRightCorner(no, no) =
-      (w.outputs / (w.integral_time * w.integral_time)).asDiagonal().toDenseMatrix();
-  const Eigen::MatrixXd R = w.inputs.asDiagonal();
-  const Eigen::MatrixXd F = lqr_feedback(Aa, Ba, Qa, R, rho);
-  const Eigen::MatrixXd FI = F.rightCols(no);
-  K_I = -FI;
-  A = (F.leftCols(d) + loop.dt * FI * E) * loop.N.transpose();
-  B = F.middleCols(d, d) * loop.N.transpose();
+  const LqrProblem p = lqr_problem(loop, A_h, w);
+  feedback_structure(loop, p, lqr_feedback(p.A, p.B, p.Q, p.R, rho), A, B, K_I);
 }
 
 }  // namespace underact

@@ -473,7 +473,7 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
       }
     }
   }
-  detail::read_design(r, root, model, s.design);
+  detail::read_design(r, root, model, s.plant_family, s.design);
   detail::read_sweep(r, root, s);
   try {
     s.task.validate(model, s.controller.formulation == Formulation::Partitioned);

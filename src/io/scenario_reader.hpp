@@ -24,7 +24,7 @@ void read_reference(const YamlReader& r, const YAML::Node& root, const Model& mo
                     ControlScenario& s);
 /// The `design:` section: what `design-gains` optimises (design/gain_design.hpp).
 void read_design(const YamlReader& r, const YAML::Node& root, const Model& model,
-                 GainDesignSettings& d);
+                 const ParametricModel& plant_family, GainDesignSettings& d);
 /// The `sweep:` section: what `underact sweep` samples (design/sweep.hpp); its parameters must
 /// be the plant model's.
 void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s);

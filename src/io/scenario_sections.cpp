@@ -77,14 +77,53 @@ void read_reference(const YamlReader& r, const YAML::Node& root, const Model& mo
   R.g = cf["g"].IsDefined() ? positive(cf["g"], base + ".g") : 9.81;
 }
 
+namespace {
+
+// A map of the plant's parameters to relative errors (`sweep.parameters`, `design.family`),
+// each a parameter of the file that defines the plant model.
+std::vector<std::pair<std::string, double>> read_parameter_errors(const YamlReader& r,
+                                                                  const YAML::Node& p,
+                                                                  const std::string& at,
+                                                                  const ParametricModel& family) {
+  r.require_map(p, at);
+  std::vector<std::pair<std::string, double>> out;
+  for (auto it = p.begin(); it != p.end(); ++it) {
+    const std::string name = it->first.Scalar();
+    out.emplace_back(name, r.number(it->second, at + "." + excerpt(name)));
+  }
+  for (auto it = p.begin(); it != p.end(); ++it)
+    if (!family.has(it->first.Scalar())) {
+      try {
+        family.nominal(it->first.Scalar());
+      } catch (const Error& e) {
+        r.fail(it->first, at + "." + excerpt(it->first.Scalar()), e.description());
+      }
+    }
+  return out;
+}
+
+// Input delays in samples, 0 or 1: one, or a list of them.
+std::vector<int> read_delays(const YamlReader& r, const YAML::Node& d, const std::string& at) {
+  std::vector<int> out;
+  if (d.IsSequence()) {
+    for (size_t i = 0; i < d.size(); ++i)
+      out.push_back(r.integer(d[i], YamlReader::index(at, i), 0, 1));
+  } else {
+    out.push_back(r.integer(d, at, 0, 1));
+  }
+  return out;
+}
+
+}  // namespace
+
 void read_design(const YamlReader& r, const YAML::Node& root, const Model& model,
-                 GainDesignSettings& d) {
+                 const ParametricModel& plant_family, GainDesignSettings& d) {
   const YAML::Node node = root["design"];
   if (!node.IsDefined()) return;
   const std::string base = "design";
   r.check_keys(node,
                {"method", "spectral_radius", "output_weights", "input_weights", "noise",
-                "iterations", "settle_time", "threads", "robust", "lqr"},
+                "iterations", "settle_time", "threads", "robust", "lqr", "family"},
                base);
   d.spectral_radius = r.number(node, "spectral_radius", base, d.spectral_radius);
   // `a_kind` says what one name is ("an input"), `kinds` what they are ("inputs")
@@ -145,10 +184,22 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   }
   if (node["threads"].IsDefined())
     d.threads = r.integer(node["threads"], base + ".threads", 0, 1024);
+  if (const YAML::Node f = node["family"]; f.IsDefined()) {
+    const std::string at = base + ".family";
+    r.require_map(f, at);
+    r.check_keys(f, {"parameters", "delay_samples"}, at);
+    d.family_parameters =
+        read_parameter_errors(r, r.require(f, "parameters", at), at + ".parameters", plant_family);
+    if (d.family_parameters.empty())
+      r.fail(f["parameters"], at + ".parameters", "names at least one parameter of the plant");
+    if (const YAML::Node dl = f["delay_samples"]; dl.IsDefined())
+      d.family_delays = read_delays(r, dl, at + ".delay_samples");
+  }
   if (node["robust"].IsDefined()) d.robust = r.boolean(node["robust"], base + ".robust");
-  if (d.robust && !root["sweep"].IsDefined())
+  if (d.robust && !root["sweep"].IsDefined() && d.family_parameters.empty())
     r.fail(node["robust"], base + ".robust",
-           "the robust design draws its plants from the sweep: section, which is missing");
+           "the robust design draws its plants from design.family or the sweep: section, and "
+           "neither is given");
   try {
     d.validate();
   } catch (const Error& e) {
@@ -168,37 +219,15 @@ void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s)
   if (node["runs"].IsDefined()) w.runs = r.integer(node["runs"], base + ".runs", 1, 1000000);
   if (node["seed"].IsDefined())
     w.seed = static_cast<unsigned>(r.integer(node["seed"], base + ".seed", 0, 2147483647));
-  if (const YAML::Node p = node["parameters"]; p.IsDefined()) {
-    r.require_map(p, base + ".parameters");
-    for (auto it = p.begin(); it != p.end(); ++it) {
-      const std::string name = it->first.Scalar();
-      const std::string field = base + ".parameters." + excerpt(name);
-      w.parameters.emplace_back(name, r.number(it->second, field));
-    }
-    // the plant model's parameters (of the file that defines it)
-    for (auto it = p.begin(); it != p.end(); ++it)
-      if (!s.plant_family.has(it->first.Scalar())) {
-        try {
-          s.plant_family.nominal(it->first.Scalar());
-        } catch (const Error& e) {
-          r.fail(it->first, base + ".parameters." + excerpt(it->first.Scalar()), e.description());
-        }
-      }
-  }
+  if (const YAML::Node p = node["parameters"]; p.IsDefined())
+    w.parameters = read_parameter_errors(r, p, base + ".parameters", s.plant_family);
   if (const YAML::Node nz = node["noise"]; nz.IsDefined()) {
     r.check_keys(nz, {"position", "velocity"}, base + ".noise");
     w.position_noise = r.number(nz, "position", base + ".noise", w.position_noise);
     w.velocity_noise = r.number(nz, "velocity", base + ".noise", w.velocity_noise);
   }
-  if (const YAML::Node d = node["delay_samples"]; d.IsDefined()) {
-    w.delays.clear();
-    if (d.IsSequence()) {
-      for (size_t i = 0; i < d.size(); ++i)
-        w.delays.push_back(r.integer(d[i], YamlReader::index(base + ".delay_samples", i), 0, 1));
-    } else {
-      w.delays.push_back(r.integer(d, base + ".delay_samples", 0, 1));
-    }
-  }
+  if (const YAML::Node d = node["delay_samples"]; d.IsDefined())
+    w.delays = read_delays(r, d, base + ".delay_samples");
   w.settle_time = r.number(node, "settle_time", base, w.settle_time);
   if (node["threads"].IsDefined())
     w.threads = r.integer(node["threads"], base + ".threads", 0, 1024);

@@ -1,7 +1,9 @@
 #include "underact/scenario/control_scenario.hpp"
 
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "underact/control/controller.hpp"
 #include "underact/core/time_grid.hpp"
@@ -39,7 +41,9 @@ void resolve(ControlScenario& s) {
   try {
     s.gains = lqr_gains(s);
   } catch (const Error& e) {
-    throw Error(e.description(), "controller.gains");
+    // the robust design's own failures are its section's; the others the gains'
+    throw Error(e.description(),
+                e.field().rfind("design.", 0) == 0 ? e.field() : "controller.gains");
   }
 }
 
@@ -92,15 +96,73 @@ SampledLoop resting_plant_loop(const ControlScenario& s) {
   return linearise_sampled_loop(*ctrl, plant, s.dt, s.t_start);
 }
 
+std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& model_loop) {
+  std::vector<LqrMember> family;
+  if (!s.design.robust) return family;
+  const Model& model = *s.model;
+  const LqrWeights w = s.design.lqr_weights(model.output_count(), model.l());
+  const LqrProblem nominal = lqr_problem(model_loop, model.output_matrix(), w);
+  SweepSettings corners = design_family(s);
+  corners.corners = true;
+  corners.runs = corners.corner_runs();
+  const std::vector<SweepSample> draws = sample_sweep(corners);
+  const Task rest = resting_task(s);
+  const size_t delays = corners.delays.size();
+  for (size_t i = 0; i < draws.size(); i += delays) {  // each plant, then its delays
+    const std::shared_ptr<const Model> plant = plant_model_with(s, corners, draws[i].factors);
+    if (plant->n() != model.n() || plant->l() != model.l() || plant->m() != model.m())
+      throw Error(
+          "the robust LQR designs for plants of the controller's coordinates and inputs; the "
+          "plant model has others",
+          "design.robust");
+    std::string label;
+    for (size_t k = 0; k < draws[i].factors.size(); ++k) {
+      std::ostringstream o;
+      o << (k ? ", " : "") << corners.parameters[k].first << " x" << draws[i].factors[k];
+      label += o.str();
+    }
+    // the plant at its own rest: its model's controller holds the outputs there, its
+    // controlled coordinates those of the model's rest moved least onto the plant's
+    // constraints (another length moves them), the outputs held
+    Task plant_rest = rest;
+    {
+      Eigen::VectorXd q = model_loop.q_ref, phi(plant->m()), r(plant->m() + model.output_count());
+      Eigen::MatrixXd J(plant->m() + model.output_count(), plant->n());
+      for (int it = 0; it < 20; ++it) {
+        plant->phi(q, s.t_start, phi);
+        if (!(phi.cwiseAbs().maxCoeff() > 1e-14)) break;
+        plant->constraint_jacobian(q, s.t_start, J.topRows(plant->m()));
+        J.bottomRows(model.output_count()) = model.output_matrix();
+        r << phi, Eigen::VectorXd::Zero(model.output_count());
+        q -= J.completeOrthogonalDecomposition().solve(r);
+      }
+      Eigen::VectorXd p(model.output_count());
+      rest.desired_outputs(s.t_start, 0, p);
+      for (size_t k = 0; k < rest.controlled.size(); ++k)
+        plant_rest.c0[static_cast<Eigen::Index>(k)] =
+            q[rest.controlled[k]] - rest.C.row(static_cast<Eigen::Index>(k)).dot(p);
+    }
+    auto ctrl = in(io::ScenarioPart::Controller, [&] {
+      return underact::make_controller(*plant, plant_rest, zero_gains(*plant), s.dt, s.controller);
+    });
+    Simulator sim(*plant, s.plant);
+    const SampledLoop loop = linearise_sampled_loop(*ctrl, sim, s.dt, s.t_start);
+    for (size_t j = 0; j < delays; ++j) {
+      const int delay = draws[i + j].delay;
+      family.push_back(lqr_member(model_loop, nominal, loop, model.output_matrix(), w, delay,
+                                  label + ", delay " + std::to_string(delay)));
+    }
+  }
+  return family;
+}
+
 Gains lqr_gains(const ControlScenario& s) {
   const Model& model = *s.model;
   const SampledLoop loop = resting_plant_loop(s);
   const LqrWeights w = s.design.lqr_weights(model.output_count(), model.l());
   Eigen::MatrixXd A, B, K_I;
-  if (w.integral_time > 0.0)
-    lqr_structure(loop, model.output_matrix(), w, s.design.spectral_radius, A, B, K_I);
-  else
-    lqr_structure(loop, model.output_matrix(), w, s.design.spectral_radius, A, B);
+  lqr_design(loop, model.output_matrix(), w, s.design.spectral_radius, lqr_family(s, loop), A, B,
+             K_I);
   Gains g = gains_of_structure(model, A, B, s.gain_schedule, s.gain_configuration);
   g.K_I = K_I;
   if (g.integral()) g.integral_limit = s.integral_limit;
@@ -309,10 +371,10 @@ ControlScenario with_options(const ControlScenario& base, const DesignOptions& o
   if (d.method == GainMethod::Lqr && o.start)
     throw Error("a start applies to method runs (the LQR needs none)", "start");
   if (o.robust) {
-    if (s.sweep.parameters.empty())
+    if (design_family(s).parameters.empty())
       throw Error(
-          "the robust design draws its plants from the sweep: section's parameters, which has "
-          "none",
+          "the robust design draws its plants from design.family or the sweep: section's "
+          "parameters, and neither has any",
           "robust");
     d.robust = true;
   }
@@ -347,6 +409,16 @@ Record design_record(const ControlScenario& s, const GainFigures& before, const 
       .flag("robust", s.design.robust);
   j.nested("scenario_gains") = gain_figures_record(before, *s.model);
   j.nested("designed") = gain_figures_record(d.figures, *s.model);
+  if (!d.family_labels.empty()) {
+    // the robust LQR: each plant of the family with its radius at rest, the model's LQR's and
+    // the designed gains'
+    Record& f = j.nested("family");
+    f.number("cost_start", d.family.cost_start).number("cost", d.family.cost);
+    f.integer("iterations", d.family.iterations);
+    Record& plants = f.nested("spectral_radius");
+    for (size_t i = 0; i < d.family_labels.size(); ++i)
+      plants.numbers(d.family_labels[i], {d.family.radii_start[i], d.family.radii[i]});
+  }
   j.integer("evaluations", d.evaluations);
   j.number("seconds", seconds);
   j.text("units", "SI: m, N, 1/s; output error peaks from t_start + settle_time");
@@ -364,10 +436,10 @@ GainDesigner gain_designer(const ControlScenario& s, const Budget& budget) {
                evaluations * (1.0 + d.noise_runs));
   std::vector<std::shared_ptr<const Model>> plants;
   if (s.design.robust && s.design.noise_runs > 0) {
-    SweepSettings w = s.sweep;
-    w.runs = s.design.noise_runs;
-    w.corners = false;  // the design's plants are random draws of the family
-    for (const SweepSample& x : sample_sweep(w)) plants.push_back(plant_model_with(s, x.factors));
+    SweepSettings w = design_family(s);
+    w.runs = s.design.noise_runs;  // the design's plants are random draws of the family
+    for (const SweepSample& x : sample_sweep(w))
+      plants.push_back(plant_model_with(s, w, x.factors));
   }
   return in(io::ScenarioPart::Design, [&] {
     return GainDesigner(closed_loop_problem(s), resting_task(s), s.gain_configuration,
@@ -401,13 +473,28 @@ Record sweep_summary(const ControlScenario& s, const std::vector<SweepGains>& se
 
 std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
                                               const std::vector<double>& factors) {
-  if (s.sweep.parameters.empty()) return s.plant_model;
-  if (factors.size() != s.sweep.parameters.size())
+  return plant_model_with(s, s.sweep, factors);
+}
+
+std::shared_ptr<const Model> plant_model_with(const ControlScenario& s, const SweepSettings& family,
+                                              const std::vector<double>& factors) {
+  if (family.parameters.empty()) return s.plant_model;
+  if (factors.size() != family.parameters.size())
     throw Error("needs one factor per parameter of the sweep", "sweep.parameters");
   std::vector<std::pair<std::string, double>> f;
   for (size_t i = 0; i < factors.size(); ++i)
-    f.emplace_back(s.sweep.parameters[i].first, factors[i]);
+    f.emplace_back(family.parameters[i].first, factors[i]);
   return std::make_shared<Model>(s.plant_family.scaled(f));
+}
+
+SweepSettings design_family(const ControlScenario& s) {
+  SweepSettings w = s.sweep;
+  w.corners = false;
+  if (!s.design.family_parameters.empty()) {
+    w.parameters = s.design.family_parameters;
+    w.delays = s.design.family_delays;
+  }
+  return w;
 }
 
 }  // namespace underact::scenario

@@ -26,6 +26,7 @@
 #include "underact/control/inverse_dynamics.hpp"
 #include "underact/control/sampled_loop.hpp"
 #include "underact/core/record.hpp"
+#include "underact/design/family_lqr.hpp"
 #include "underact/design/lqr.hpp"
 #include "underact/dynamics/simulator.hpp"
 
@@ -51,9 +52,15 @@ struct GainDesignSettings {
   double velocity_noise = 1e-3;    ///< m/s
   int delay_samples = 1;           ///< input delay of the noisy runs (0 or 1)
   int noise_runs = 4;              ///< noisy runs per evaluation (seeds 1 .. noise_runs)
-  /// The noisy runs' plants carry the parameter errors of the scenario's `sweep:` draws (the
-  /// first noise_runs of them): gains designed for a family of plants, not one.
+  /// Gains designed for a family of plants, not one: for method runs the noisy runs' plants
+  /// carry the parameter errors of random draws of the family (the first noise_runs of them);
+  /// the LQR weighs the family's corners (lqr_family). The family: family_parameters, else the
+  /// scenario's `sweep:` parameters and delays.
   bool robust = false;
+  /// `design.family`: parameters of the plant with their relative errors, and the input delays
+  /// (0 or 1 sample) each plant of the family is taken with
+  std::vector<std::pair<std::string, double>> family_parameters;
+  std::vector<int> family_delays = {0, 1};
   double noise_weight = 1.0;  ///< w_n
   /// The LQR's own weights (`design.lqr`; empty: output_weights and input_weights above).
   Eigen::VectorXd lqr_output_weights, lqr_input_weights;
@@ -106,6 +113,10 @@ struct GainDesign {
   Gains gains;           ///< K_P = H0 A, K_D = H0 B (n x n), and K_I
   GainFigures figures;
   int evaluations = 0;  ///< gains evaluated
+  /// The LQR over a family of plants (design.robust): its figures and the plants' labels
+  /// (empty labels: the LQR of the model's plant alone).
+  FamilyLqr family;
+  std::vector<std::string> family_labels;
 };
 
 /// A gain's figures under their names (the CLI's JSON, the Python module's dict); `model` names
@@ -147,8 +158,9 @@ class GainDesigner {
                          const Eigen::MatrixXd& K_I = {}) const;
   /// The LQR design (method Lqr): the gain of the sampled plant at rest for the weights W_y,
   /// W_u with every mode inside the spectral radius bound, in the controller's structure
-  /// (lqr_structure), with its figures; with integral_time, the integral action's too.
-  GainDesign design_lqr() const;
+  /// (lqr_structure), with its figures; with integral_time, the integral action's too. Over the
+  /// plants of `family` when it is not empty (lqr_design).
+  GainDesign design_lqr(const std::vector<LqrMember>& family = {}) const;
   /// The design from A0, B0 (if they do not stabilise the loop at rest, the radius alone is
   /// lowered first). `progress`, if set, gets (iteration, J, rho) after each iteration
   /// (iteration -1, J infinite: the stabilising stage).

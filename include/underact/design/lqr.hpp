@@ -41,6 +41,25 @@ struct LqrWeights {
   double integral_time = 0.0;
 };
 
+/// The LQR problem of the sampled plant `loop` (docs/control.md): x+ = A x + B du with the
+/// stage cost x^T Q x + du^T R du, x = [eta, zeta] (d each), or [eta, zeta, iota] with the
+/// outputs' integrated errors iota (`outputs` of them) when w.integral_time > 0. `A_h` is the
+/// model's output matrix (outputs x n). Throws underact::Error (field "design") when the
+/// weights do not fit.
+struct LqrProblem {
+  Eigen::MatrixXd A, B, Q, R;
+  int d = 0, outputs = 0;
+  bool integral = false;
+  Eigen::MatrixXd E;  ///< A_h N: the output errors per tangent coordinate
+};
+LqrProblem lqr_problem(const SampledLoop& loop, const Eigen::MatrixXd& A_h, const LqrWeights& w);
+
+/// The controller's A, B (and K_I, when the problem has integral action) of the feedback
+/// du = -F x of `problem`, the problem of `loop` (the mappings below).
+void feedback_structure(const SampledLoop& loop, const LqrProblem& problem,
+                        const Eigen::MatrixXd& F, Eigen::MatrixXd& A, Eigen::MatrixXd& B,
+                        Eigen::MatrixXd& K_I);
+
 /// The LQR gain of the sampled plant `loop` (its Px, Pu and N) for the weights, with every
 /// closed-loop eigenvalue inside `rho`, mapped onto the controller's structure: the feedback
 /// du = -F_eta eta - F_zeta zeta equals du = A (q^d - q) + B (y^d - q') at rest when

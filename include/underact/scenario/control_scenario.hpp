@@ -49,8 +49,14 @@ Task resting_task(const ControlScenario& s);
 /// The sampled loop linearised about the resting reference with zero gains: its plant part
 /// Px, Pu, N is what the LQR designs on.
 SampledLoop resting_plant_loop(const ControlScenario& s);
+/// The plants the robust LQR weighs (`design.robust` with method lqr): the plant with the sweep's
+/// parameters at every corner (each at 1 - w, 1, 1 + w: 3^p plants), each linearised about its
+/// own rest and taken with every delay of the sweep, as members of the family the controller
+/// of `model_loop` (resting_plant_loop) is designed for; empty when the design is not robust.
+std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& model_loop);
 /// The LQR gains of the scenario: the sampled plant at rest, the design: section's weights and
-/// spectral radius bound, mapped onto K_P = H0 A, K_D = H0 B (design/lqr.hpp).
+/// spectral radius bound, mapped onto K_P = H0 A, K_D = H0 B (design/lqr.hpp); over the
+/// plants of lqr_family when the design is robust (design/family_lqr.hpp).
 Gains lqr_gains(const ControlScenario& s);
 /// The sampled closed loop linearised about its resting reference with the scenario's gains
 /// (`underact stability`).
@@ -153,5 +159,11 @@ Record sweep_summary(const ControlScenario& s, const std::vector<SweepGains>& se
 /// The scenario's plant model with the sweep's parameters multiplied by `factors` (a draw).
 std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
                                               const std::vector<double>& factors);
+/// The same for the parameters of `family` (design_family's, or another sweep's).
+std::shared_ptr<const Model> plant_model_with(const ControlScenario& s, const SweepSettings& family,
+                                              const std::vector<double>& factors);
+/// The family of plants the robust design weighs (`design.robust`): design.family's parameters
+/// and delays, else the sweep's (the draws' count and seed are the sweep's).
+SweepSettings design_family(const ControlScenario& s);
 
 }  // namespace underact::scenario
