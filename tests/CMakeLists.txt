@@ -204,6 +204,21 @@ cli_test(acroboter_inverse 0 "wrote" inverse ${EX}/acroboter_planar.yaml -o ${OU
 check_test(scenario.acroboter_inverse_summary acroboter_inverse ${CHECK} ${OUT}/acroboter_inverse/summary.json "s['status'] == 'ok'"
   "s['climber_vs_double_pendulum_closed_form_abs_max'] < 2.5e-3" "s['input_abs_max']['F_L'] < 10")
 
+# The robust controller on the planar Section 6 family (docs/control.md, "Robust LQR over a family
+# of plants"): 500 draws of m_SU +-20 %, m_CC +-50 %, L34 +-5 %, noise and a 0/1-sample delay;
+# the targets it is held to (docs/assumptions.md, "The robust scenarios"): every run to the end,
+# x and z errors after 3 s at most 1 mm at the median and 3 mm at the 95th percentile, peak
+# |F_L| at most 60 N at the median, every cable at 5 N or more throughout. Long: skipped under
+# the sanitizers.
+cli_test(robust_sweep 0 "wrote" sweep ${EX}/acroboter_planar_robust.yaml -o ${OUT}/robust_sweep)
+check_test(scenario.robust_sweep_targets robust_sweep ${CHECK} ${OUT}/robust_sweep/summary.json
+  "s['runs'] == 500" "s['gains']['scenario']['succeeded'] == 500"
+  "max(s['gains']['scenario']['output_error_peak'][k]['median'] for k in ('x', 'z')) <= 1e-3"
+  "max(s['gains']['scenario']['output_error_peak'][k]['p95'] for k in ('x', 'z')) <= 3e-3"
+  "s['gains']['scenario']['input_peak']['F_L']['median'] <= 60"
+  "s['gains']['scenario']['tension_min']['min'] >= 5")
+set_tests_properties(cli.robust_sweep scenario.robust_sweep_targets PROPERTIES LABELS slow)
+
 # The hostile-input suite (tests/hostile/cases.py, docs/reliability.md): one CTest test per case,
 # listed when CMake configures.
 set(HOSTILE ${CMAKE_CURRENT_SOURCE_DIR}/hostile)

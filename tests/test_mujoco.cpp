@@ -4,6 +4,9 @@
 // with libmujoco-dev.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "helpers.hpp"
 #include "underact/core/error.hpp"
 #include "underact/dynamics/mujoco_plant.hpp"
@@ -66,7 +69,7 @@ TEST(MujocoPlant, OpenLoopReplayAgreesWithTheLibrarysPlant) {
 }
 
 // The robust controller's 12 s closed loop on MuJoCo and on the library's plant, row by row:
-// positions within 1e-10 m, inputs within 1e-8 N (measured 1.0e-13 m, 2.6e-12 N).
+// positions within 1e-10 m, inputs within 1e-8 N (measured 2.3e-13 m, 8.0e-12 N).
 TEST(MujocoPlant, ClosedLoopAgreesWithTheLibrarysPlant) {
   Rows a, b;
   const RunSummary lib = scenario::run_simulate(library_scenario(), &a).summary;
@@ -87,7 +90,10 @@ TEST(MujocoPlant, ClosedLoopAgreesWithTheLibrarysPlant) {
 
 // The nine corners m_SU x {0.8, 1, 1.2}, m_CC x {0.5, 1, 1.5}, each with delay 0 and 1 and the
 // sweep's noise: every run reaches the end on MuJoCo with the cables above 5 N and the unit's
-// height within 1 mm, and each run's figures are the library plant's to 1e-9.
+// height within 1 mm, and each run's figures are the library plant's to 1e-9. Over the 18 runs
+// the robust controller's targets hold: x and z errors after 3 s at most 1 mm at the median and
+// 3 mm at the 95th percentile (the 18th of 18: the largest), peak |F_L| at most 60 N at the
+// median.
 TEST(MujocoPlant, TheNineCornersRunAsOnTheLibrarysPlant) {
   const scenario::ControlScenario s = mujoco_scenario(), l = library_scenario();
   ASSERT_TRUE(s.sweep.corners);
@@ -103,6 +109,19 @@ TEST(MujocoPlant, TheNineCornersRunAsOnTheLibrarysPlant) {
     EXPECT_LT((a[k].output_error_peak - b[k].output_error_peak).cwiseAbs().maxCoeff(), 1e-9);
     EXPECT_NEAR(a[k].tension_min, b[k].tension_min, 1e-9);
   }
+  const auto median_and_largest = [&](auto figure) {
+    std::vector<double> v;
+    for (const auto& r : a) v.push_back(figure(r));
+    std::sort(v.begin(), v.end());
+    return std::pair{0.5 * (v[8] + v[9]), v.back()};
+  };
+  for (int output : {0, 1}) {  // x, z
+    const auto [median, largest] =
+        median_and_largest([&](const auto& r) { return r.output_error_peak[output]; });
+    EXPECT_LE(median, 1e-3) << output;
+    EXPECT_LE(largest, 3e-3) << output;
+  }
+  EXPECT_LE(median_and_largest([](const auto& r) { return r.input_peak[0]; }).first, 60.0);
 }
 
 // A missing site or actuator is reported at its line; a plant model whose geometry the MuJoCo
