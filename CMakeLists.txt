@@ -110,6 +110,7 @@ add_library(underact
   src/io/yaml_reader.cpp
   src/scenario/closed_form_study.cpp
   src/scenario/control_scenario.cpp
+  src/scenario/feasibility.cpp
 )
 add_library(underact::underact ALIAS underact)
 target_include_directories(underact PUBLIC

@@ -27,6 +27,7 @@ add_executable(underact_tests
   test_plant.cpp
   test_integral.cpp
   test_family_lqr.cpp
+  test_feasibility.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})
@@ -218,6 +219,16 @@ check_test(scenario.robust_sweep_targets robust_sweep ${CHECK} ${OUT}/robust_swe
   "s['gains']['scenario']['input_peak']['F_L']['median'] <= 60"
   "s['gains']['scenario']['tension_min']['min'] >= 5")
 set_tests_properties(cli.robust_sweep scenario.robust_sweep_targets PROPERTIES LABELS slow)
+
+# Feasibility before the run: the fast planar task leaves |F_L| <= 20 N (exit 1, the results
+# written), and the fastest uniform time scaling found is slower than the task as written.
+cli_test(feasibility_planar 1 "NOT feasible.*fastest uniform time scaling that keeps every input inside its bounds: x0\\.[0-9]+" feasibility ${EX}/acroboter_planar_fast.yaml -o ${OUT}/feasibility_planar)
+check_test(scenario.feasibility_planar_summary feasibility_planar ${CHECK} ${OUT}/feasibility_planar/feasibility.json
+  "s['feasible'] == False" "s['limits']['F_L']['steps_outside'] > 0"
+  "s['limits']['F1']['steps_outside'] == 0" "0 < s['time_scaling']['speed'] < 1"
+  "s['time_scaling']['faster_infeasible'] <= 1.001 * s['time_scaling']['speed']"
+  "sum(1 for _ in open('${OUT}/feasibility_planar/feedforward_fastest.csv')) > 1201")
+cli_test(feasibility_without_limits 2 "field 'limits': bounds no input" feasibility ${EX}/acroboter_planar.yaml -o ${OUT}/feasibility_without_limits)
 
 # The hostile-input suite (tests/hostile/cases.py, docs/reliability.md): one CTest test per case,
 # listed when CMake configures.

@@ -111,22 +111,28 @@ TEST(FamilyLqr, TheMapReadsTheControllerInThePlantsCoordinates) {
   const Model& model = *s.model;
   const SampledLoop loop = scenario::resting_plant_loop(s);
   const LqrWeights w = s.design.lqr_weights(model.output_count(), model.l());
-  const LqrProblem p = lqr_problem(loop, model.output_matrix(), w);
-  ASSERT_TRUE(p.integral);
   std::mt19937 rng(11);
+  // the ACROBOTER's outputs have no component along its constraint's normal, so that
+  // E T - E_p = A_h (N N^T - I) N_p vanishes for them: outputs turned off them make the integral
+  // block of C count
+  const Eigen::MatrixXd Ah =
+      model.output_matrix() + 0.1 * random(rng, model.output_count(), model.n());
+  const LqrProblem p = lqr_problem(loop, Ah, w);
+  ASSERT_TRUE(p.integral);
   SampledLoop other = loop;
   other.N = Eigen::HouseholderQR<Eigen::MatrixXd>(loop.N + 0.05 * random(rng, loop.n, loop.d))
                 .householderQ() *
             Eigen::MatrixXd::Identity(loop.n, loop.d);
-  const LqrMember m = lqr_member(loop, p, other, model.output_matrix(), w, 0, "turned");
+  const LqrMember m = lqr_member(loop, p, other, Ah, w, 0, "turned");
   const Eigen::MatrixXd F = lqr_feedback(p.A, p.B, p.Q, p.R, 0.99);
   Eigen::MatrixXd A, B, K_I;
   feedback_structure(loop, p, F, A, B, K_I);
-  const Eigen::MatrixXd Ep = model.output_matrix() * other.N;
+  const Eigen::MatrixXd Ep = Ah * other.N;
   Eigen::MatrixXd realised(F.rows(), F.cols());
   realised << A * other.N + s.dt * K_I * Ep, B * other.N, -K_I;
   EXPECT_LT((F * m.C - realised).cwiseAbs().maxCoeff(), 1e-10 * F.cwiseAbs().maxCoeff());
   EXPECT_GT((m.C - Eigen::MatrixXd::Identity(m.C.rows(), m.C.cols())).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_GT(m.C.bottomLeftCorner(p.outputs, p.d).cwiseAbs().maxCoeff(), 1e-6);
 }
 
 // Each member is the loop its plant makes with the controller of the designed gains: the

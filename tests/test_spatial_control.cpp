@@ -184,16 +184,16 @@ TEST(SpatialControl, RectangleWithFansStaysWithinAMillimetre) {
   EXPECT_LE(phi, 1e-10);
   for (const auto& r : limits.reports()) {
     EXPECT_EQ(r.steps_over, 0) << m.input_names()[r.bound.input];
-    EXPECT_LT(r.peak, 0.1 * r.bound.limit) << m.input_names()[r.bound.input];
+    EXPECT_LT(r.peak, 0.1 * r.bound.upper) << m.input_names()[r.bound.input];
     std::printf("%s: peak %.3g (limit %g) at t = %.2f s\n", m.input_names()[r.bound.input].c_str(),
-                r.peak, r.bound.limit, r.peak_t);
+                r.peak, r.bound.upper, r.peak_t);
   }
   std::printf("rectangle: largest CG deviation from the path %.3f mm, least tension %.2f N\n",
               1e3 * deviation, tension);
 }
 
 TEST(InputLimits, MonitorReportsWhenWhatAndHowMuch) {
-  InputLimitMonitor mon({{1, 2.0}});
+  InputLimitMonitor mon({InputLimit::symmetric(1, 2.0)});
   Eigen::VectorXd u(2);
   const double us[][2] = {{9, 1}, {9, -2.5}, {9, 1.5}, {9, 3.0}};
   for (int k = 0; k < 4; ++k) {

@@ -1,7 +1,7 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(underact_cli main.cpp cli_support.cpp model_cmd.cpp closed_form_cmd.cpp control_cmd.cpp stability_cmd.cpp
-  design_cmd.cpp sweep_cmd.cpp)
+  design_cmd.cpp sweep_cmd.cpp feasibility_cmd.cpp)
 set_target_properties(underact_cli PROPERTIES OUTPUT_NAME underact RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(underact_cli PRIVATE underact::underact CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(underact_cli PRIVATE ${UNDERACT_WARNINGS})

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "underact/core/error.hpp"
@@ -173,6 +174,18 @@ std::string join(const std::vector<std::string>& v) {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
   return s;
+}
+
+std::string bounds_text(const underact::InputLimit& l) {
+  std::ostringstream o;
+  o.precision(6);
+  if (std::isinf(l.upper))
+    o << ">= " << l.lower;
+  else if (std::isinf(l.lower))
+    o << "<= " << l.upper;
+  else
+    o << "[" << l.lower << ", " << l.upper << "]";
+  return o.str();
 }
 
 }  // namespace cli

@@ -51,6 +51,9 @@ double parse_number(const std::string& text, const std::string& option);
 /// "a, b, c"
 std::string join(const std::vector<std::string>& v);
 
+/// An input's bounds in words: "[-2, 2]", ">= 5", "<= 3".
+std::string bounds_text(const underact::InputLimit& l);
+
 /// Called in a `catch (...)`: rethrows the exception being handled, an underact::Error placed at
 /// its field's line of `file` (io::locate_in_file; a BudgetExceeded stays one), an
 /// io::OutputError and any other exception as they are.

@@ -41,6 +41,11 @@ struct StabilityOptions {
 /// `underact stability SCENARIO [-o DIR] [--along-path [--every N]]`.
 int cmd_stability(const std::string& scenario, const std::string& out_dir,
                   const StabilityOptions& options, const RunOverrides& over);
+/// underact feasibility SCENARIO: the task's feedforward at `speed` x its pace against the
+/// scenario's limits, and the fastest uniform time scaling that keeps them (exit 1: not
+/// feasible at `speed`; the results are written either way).
+int cmd_feasibility(const std::string& scenario, const std::string& out_dir, double speed,
+                    const RunOverrides& over);
 /// Command-line overrides of the scenario's design: section (each unset: the scenario's).
 struct DesignOverrides {
   std::optional<double> noise_weight, spectral_radius;

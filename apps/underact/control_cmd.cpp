@@ -19,15 +19,21 @@ using nlohmann::json;
 
 namespace {
 
-// A note on stderr for each input that exceeded its limit (which, when first, how often, the peak
-// and when); the figures are in the summary (run_figures).
+// A note on stderr for each input that left its bounds (which, when first, how often, the worst
+// excess and when); the figures are in the summary (run_figures).
 void report_input_limits(const RunSummary& run, const Model& model) {
   for (const auto& r : run.input_limits) {
     const std::string& name = model.input_names()[r.bound.input];
-    if (r.steps_over)
-      std::cerr << "underact: note: input '" << name << "' exceeded its limit " << r.bound.limit
-                << " at " << r.steps_over << " instants from t = " << r.first_over_t
-                << " s; its peak |" << name << "| = " << r.peak << " at t = " << r.peak_t << " s\n";
+    if (!r.steps_over) continue;
+    std::cerr << "underact: note: input '" << name << "' ";
+    if (r.bound.is_symmetric())
+      std::cerr << "exceeded its limit " << r.bound.upper;
+    else
+      std::cerr << "left its bounds " << cli::bounds_text(r.bound);
+    std::cerr << " at " << r.steps_over << " instants from t = " << r.first_over_t
+              << " s; its peak |" << name << "| = " << r.peak << " at t = " << r.peak_t
+              << " s, the worst " << -r.least_margin << " beyond at t = " << r.least_margin_t
+              << " s\n";
   }
 }
 

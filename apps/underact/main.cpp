@@ -168,7 +168,19 @@ int main(int argc, char** argv) {
       "stability",
       "Eigenvalues of the sampled closed loop linearised about a resting reference, the "
       "spectral radius and the dominant mode; or, with --along-path, along the task");
-  for (CLI::App* c : {simc, inv, stab, check}) {
+  std::string fe_out = "out/feasibility";
+  double fe_speed = 1.0;
+  auto* feas = app.add_subcommand(
+      "feasibility",
+      "The task's feedforward against the inputs' bounds (limits:): where, when and by how much "
+      "each is left, and the fastest uniform time scaling of the task that keeps every input "
+      "inside them; feasibility.json, the feedforwards' rows and a plot");
+  feas->add_option("SCENARIO", sc, "scenario file (YAML)")->required();
+  feas->add_option("-o,--output", fe_out, "output directory")->capture_default_str();
+  feas->add_option("--speed", fe_speed,
+                   "check the task played this many times as fast (default 1: as written)")
+      ->check(finite_in(1e-6, 1e6));
+  for (CLI::App* c : {simc, inv, stab, check, feas}) {
     o_dts.push_back(c->add_option("--dt", o_dt, "override the controller's sampling period, s")
                         ->check(finite_in(1e-9, 1e6)));
     o_t_ends.push_back(c->add_option("--t-end", o_t_end, "override the end time, s")
@@ -230,7 +242,8 @@ int main(int argc, char** argv) {
                        "(the method runs; implied)")
           ->check(kNotEmpty);
   dgain->add_flag("--robust", dover.robust,
-                  "design for the plants of the sweep: section's draws (design.robust)");
+                  "design for a family of plants (design.robust): the LQR for every corner of "
+                  "design.family (else the sweep's parameters), method runs on its random draws");
 
   std::string sw_out = "out/sweep";
   int sw_runs = 0, sw_threads = 0;
@@ -303,6 +316,7 @@ int main(int argc, char** argv) {
     if (simc->parsed()) return cmd_simulate(sc, sc_out, over);
     if (inv->parsed()) return cmd_inverse(sc, sc_out, over);
     if (stab->parsed()) return cmd_stability(sc, st_out, st_opts, over);
+    if (feas->parsed()) return cmd_feasibility(sc, fe_out, fe_speed, over);
     if (dgain->parsed()) return cmd_design_gains(sc, dg_out, dover);
     if (swc->parsed())
       return cmd_sweep(sc, sw_out, sw_runs, sw_threads, sw_gains, sw_vary, sw_corners);

@@ -120,13 +120,19 @@ Record run_figures(const RunSummary& r, const Model& model) {
   f.number("cable_tension_min", r.cable_tension_min);
   if (!r.input_limits.empty()) {
     Record& limits = f.nested("input_limits");
-    for (const InputLimitReport& l : r.input_limits)
-      limits.nested(model.input_names()[size_t(l.bound.input)])
-          .number("limit", l.bound.limit)
+    for (const InputLimitReport& l : r.input_limits) {
+      Record& x = limits.nested(model.input_names()[size_t(l.bound.input)]);
+      if (l.bound.is_symmetric()) x.number("limit", l.bound.upper);
+      x.number("lower", l.bound.lower)
+          .number("upper", l.bound.upper)
           .number("peak", l.peak)
           .number("peak_t", l.peak_t)
+          .number("least_margin", l.least_margin)
+          .number("least_margin_t", l.least_margin_t)
           .integer("steps_over", l.steps_over)
-          .number("first_over_t", l.first_over_t);
+          .number("first_over_t", l.first_over_t)
+          .number("last_over_t", l.last_over_t);
+    }
   }
   if (r.kind == RunKind::OpenLoop) {
     f.number("constraint_violation_max", r.constraint_violation_max);

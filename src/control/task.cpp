@@ -46,6 +46,12 @@ void Task::controlled_state(double t, Eigen::VectorXd& q, Eigen::VectorXd& v, Ei
   }
 }
 
+Task time_scaled(const Task& task, double speed, double t0) {
+  Task t = task;
+  for (TrajectoryPtr& p : t.outputs) p = time_scaled(p, speed, t0);
+  return t;
+}
+
 void check_outputs_independent(const Model& model) {
   // rank [Phi_q(q0); A_h] = m + outputs: each output moves a degree of freedom the constraints
   // leave and the other outputs do not. The first output that adds no rank is named.

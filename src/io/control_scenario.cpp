@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "model_document.hpp"
 #include "scenario_reader.hpp"
@@ -327,6 +328,72 @@ void read_mujoco(const YamlReader& r, const YAML::Node& mj, ControlScenario& s) 
   }
 }
 
+// `limits:`: each input's bounds, one place for them (docs/scenario_format.md): a number b
+// (|u| <= b), [lower, upper], or {min: lower, max: upper} (either); `cables: {min: T}` bounds
+// every tension-only input not named on its own. Appended to s.input_limits (run.input_limits,
+// read before, may not name an input again).
+void read_limits(const YamlReader& r, const YAML::Node& root, const Model& model,
+                 ControlScenario& s) {
+  const YAML::Node node = root["limits"];
+  if (!node.IsDefined()) return;
+  r.require_map(node, "limits");
+  const double inf = std::numeric_limits<double>::infinity();
+  auto bounds = [&](const YAML::Node& v, const std::string& key) {
+    double lo = -inf, hi = inf;
+    if (v.IsScalar()) {
+      const double b = r.number(v, key);
+      if (!(b > 0.0)) r.fail(v, key, "a bound |u| <= b must be positive");
+      lo = -b;
+      hi = b;
+    } else if (v.IsSequence()) {
+      if (v.size() != 2) r.fail(v, key, "expected [lower, upper]");
+      lo = r.number(v[0], YamlReader::index(key, 0));
+      hi = r.number(v[1], YamlReader::index(key, 1));
+    } else {
+      r.require_map(v, key);
+      r.check_keys(v, {"min", "max"}, key);
+      if (!v["min"].IsDefined() && !v["max"].IsDefined())
+        r.fail(v, key, "expected min:, max: or both");
+      if (v["min"].IsDefined()) lo = r.number(v["min"], key + ".min");
+      if (v["max"].IsDefined()) hi = r.number(v["max"], key + ".max");
+    }
+    if (!(lo < hi)) r.fail(v, key, "the lower bound must be below the upper bound");
+    return std::pair{lo, hi};
+  };
+  auto add = [&](int k, const YAML::Node& at, const std::string& key, std::pair<double, double> b) {
+    for (const InputLimit& l : s.input_limits)
+      if (l.input == k)
+        r.fail(at, key,
+               "input '" + model.input_names()[size_t(k)] +
+                   "' is bounded twice (run.input_limits and limits: are one list)");
+    s.input_limits.push_back({k, b.first, b.second});
+  };
+  YAML::Node cables;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string name = it->first.Scalar(), key = "limits." + excerpt(name);
+    const int k = model.input_index(name);
+    if (k < 0 && name == "cables") {
+      cables.reset(it->second);
+      continue;
+    }
+    if (k < 0)
+      r.fail(it->first, key,
+             "not an input of the model (its inputs: " + excerpt(detail::join_names(model.input_names())) +
+                 "; or cables: for every cable)");
+    add(k, it->first, key, bounds(it->second, key));
+  }
+  if (cables.IsDefined()) {
+    const auto b = bounds(cables, "limits.cables");
+    bool any = false;
+    for (int k = 0; k < model.l(); ++k) {
+      if (!model.inputs()[size_t(k)]->tension_only()) continue;
+      any = true;
+      if (!node[model.input_names()[size_t(k)]].IsDefined()) add(k, cables, "limits.cables", b);
+    }
+    if (!any) r.fail(cables, "limits.cables", "the model has no cable (tension-only input)");
+  }
+}
+
 void read_plant(const YamlReader& r, const YAML::Node& root, const Model& model,
                 ControlScenario& s) {
   s.initial_offset = Eigen::VectorXd::Zero(model.n());
@@ -401,7 +468,7 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
   if (root["model"].IsDefined())
     r.check_keys(root,
                  {"name", "description", "units", "parameters", "model", "task", "controller",
-                  "plant", "run", "reference", "stability", "design", "sweep"},
+                  "plant", "run", "reference", "stability", "design", "sweep", "limits"},
                  "");
   s.model = std::make_shared<Model>(std::move(doc.model));
   s.model_family = std::move(doc.family);
@@ -438,12 +505,13 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
         if (k < 0) r.fail(it->first, key, "not an input of the model");
         const double v = r.number(it->second, key);
         if (!(v > 0.0)) r.fail(it->second, key, "a limit must be positive");
-        s.input_limits.push_back({k, v});
+        s.input_limits.push_back(InputLimit::symmetric(k, v));
       }
     }
     s.loop.t_end = r.number(run, "t_end", "run", s.loop.t_end);
     s.loop.divergence_limit = r.number(run, "divergence_limit", "run", s.loop.divergence_limit);
   }
+  read_limits(r, root, model, s);
   if (!(s.loop.t_end > s.t_start))
     r.fail_at(root, "run.t_end",
               "the end time (" + std::to_string(s.loop.t_end) + " s) must be after t_start (" +

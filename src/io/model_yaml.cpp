@@ -246,7 +246,7 @@ void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std
   "name", "dimension", "gravity", "parameters", "elements", "outputs", "initial", "description", \
       "units"
 #define UNDERACT_SCENARIO_KEYS \
-  "task", "controller", "plant", "run", "reference", "stability", "design", "sweep"
+  "task", "controller", "plant", "run", "reference", "stability", "design", "sweep", "limits"
 
 // A variant of a model file made by the file that refers to it (`model: {file, without,
 // outputs}`): elements left out by name, and servo outputs that replace the file's. Its nodes

@@ -110,6 +110,11 @@ class Sum final : public Trajectory {
     std::vector<TrajectoryPtr> v(terms_.begin(), terms_.end());
     return merged_breakpoints(v);
   }
+  TrajectoryPtr rebuilt_at_speed(double speed, double t0) const override {
+    std::vector<TrajectoryPtr> t;
+    for (const auto& p : terms_) t.push_back(time_scaled(p, speed, t0));
+    return std::make_shared<Sum>(std::move(t));
+  }
 
  private:
   std::vector<TrajectoryPtr> terms_;
@@ -121,10 +126,39 @@ class Affine final : public Trajectory {
   Taylor expand(double t) const override { return p_->expand(t) * s_ + o_; }
   Taylor expand_left(double t) const override { return p_->expand_left(t) * s_ + o_; }
   std::vector<double> breakpoints() const override { return p_->breakpoints(); }
+  TrajectoryPtr rebuilt_at_speed(double speed, double t0) const override {
+    return std::make_shared<Affine>(time_scaled(p_, speed, t0), s_, o_);
+  }
 
  private:
   TrajectoryPtr p_;
   double s_, o_;
+};
+
+// p(t0 + speed (t - t0)): each Taylor coefficient c_k times speed^k
+class TimeScaled final : public Trajectory {
+ public:
+  TimeScaled(TrajectoryPtr p, double speed, double t0) : p_(std::move(p)), v_(speed), t0_(t0) {}
+  Taylor expand(double t) const override { return scaled(p_->expand(path_time(t))); }
+  Taylor expand_left(double t) const override { return scaled(p_->expand_left(path_time(t))); }
+  std::vector<double> breakpoints() const override {
+    std::vector<double> b = p_->breakpoints();
+    for (double& x : b) x = t0_ + (x - t0_) / v_;
+    return b;
+  }
+
+ private:
+  double path_time(double t) const { return t0_ + v_ * (t - t0_); }
+  Taylor scaled(Taylor a) const {
+    double f = 1.0;
+    for (double& c : a.c) {
+      c *= f;
+      f *= v_;
+    }
+    return a;
+  }
+  TrajectoryPtr p_;
+  double v_, t0_;
 };
 
 void require_finite(double v, const char* field) {
@@ -132,6 +166,14 @@ void require_finite(double v, const char* field) {
 }
 
 }  // namespace
+
+TrajectoryPtr time_scaled(TrajectoryPtr p, double speed, double t0) {
+  if (!p) throw Error("null trajectory", "trajectory");
+  if (!(speed > 0.0) || !std::isfinite(speed)) throw Error("must be positive and finite", "speed");
+  require_finite(t0, "t0");
+  if (TrajectoryPtr r = p->rebuilt_at_speed(speed, t0)) return r;
+  return std::make_shared<TimeScaled>(std::move(p), speed, t0);
+}
 
 std::vector<double> rest_to_rest_coefficients(int k) {
   if (k < 1 || k > kMaxDerivative)
@@ -277,6 +319,16 @@ std::vector<double> Piecewise::breakpoints() const {
 
 int Trajectory::continuity_at(double t, double tolerance) const {
   return continuity_order(expand_left(t), expand(t), tolerance);
+}
+
+TrajectoryPtr Piecewise::rebuilt_at_speed(double speed, double t0) const {
+  std::vector<double> starts;
+  std::vector<TrajectoryPtr> pieces;
+  for (size_t i = 0; i < pieces_.size(); ++i) {
+    starts.push_back(t0 + (starts_[i] - t0) / speed);
+    pieces.push_back(time_scaled(pieces_[i], speed, t0));
+  }
+  return std::make_shared<Piecewise>(std::move(starts), std::move(pieces));
 }
 
 std::vector<double> Piecewise::joins() const {

@@ -114,6 +114,12 @@ class DoublePendulumClimber final : public Trajectory {
   Taylor expand(double t) const override { return of(t, false); }
   Taylor expand_left(double t) const override { return of(t, true); }
   std::vector<double> breakpoints() const override { return merged_breakpoints(path_); }
+  // the climber balances the path's accelerations: rebuilt from the path played at the speed
+  TrajectoryPtr rebuilt_at_speed(double speed, double t0) const override {
+    std::vector<TrajectoryPtr> path;
+    for (const auto& p : path_) path.push_back(time_scaled(p, speed, t0));
+    return std::make_shared<DoublePendulumClimber>(std::move(path), m_su_, m_cc_, g_, component_);
+  }
 
  private:
   Taylor of(double t, bool left) const {

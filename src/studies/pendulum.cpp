@@ -4,6 +4,7 @@
 #include <functional>
 #include <limits>
 
+#include "underact/core/error.hpp"
 #include "underact/model/builder.hpp"
 
 namespace underact {
@@ -15,6 +16,11 @@ class Computed final : public Trajectory {
   explicit Computed(std::function<Taylor(double, bool)> f) : f_(std::move(f)) {}
   Taylor expand(double t) const override { return f_(t, false); }
   Taylor expand_left(double t) const override { return f_(t, true); }
+  // a closed form of the path's derivatives, the path not kept: it cannot be played faster
+  TrajectoryPtr rebuilt_at_speed(double, double) const override {
+    throw Error("a pendulum's closed-form feedforward cannot be time-scaled: scale its path",
+                "speed");
+  }
 
  private:
   std::function<Taylor(double, bool)> f_;

@@ -720,3 +720,51 @@ case("sweep_vary_malformed", K, ["sweep", "m.yaml", "-o", "out", "--vary", "m_SU
 mujoco_case("mujoco_xml_is_dev_zero", K, ["simulate", "m.yaml", "-o", "out"],
             {"m.yaml": edit(MUJOCO, "file: mujoco/acroboter_planar.xml", "file: /dev/zero")},
             where=("m.yaml", "    file: /dev/zero", "plant.mujoco.file"), words="not a regular file")
+# the robust LQR's family (design.family) and a bound no gain meets on every plant
+FAMILY = "    parameters: {m_SU: 0.2, m_CC: 0.5, L34: 0.05}\n"
+case("family_unknown_parameter", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ROBUST, FAMILY, "    parameters: {m_XX: 0.2}\n")},
+     where=("m.yaml", "    parameters: {m_XX", "design.family.parameters.m_XX"))
+case("family_relative_error_too_large", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ROBUST, FAMILY, "    parameters: {m_SU: 1.5}\n")},
+     where=("m.yaml", "    parameters: {m_SU: 1.5", "design.family.parameters.m_SU"),
+     words="must be in \\[0, 1\\)")
+case("family_delay_two", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ROBUST, "    delay_samples: [0, 1] ", "    delay_samples: [0, 2] ")},
+     where=("m.yaml", "    delay_samples: [0, 2]", "design.family.delay_samples[1]"))
+case("family_not_a_map", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(edit(edit(ROBUST, FAMILY, ""), "  family: ", "  family: 3 "),
+                     "    delay_samples: [0, 1] ", "  # ")},
+     where=("m.yaml", "  family: 3", "design.family"))
+case("family_without_parameters", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ROBUST, FAMILY, "    parameters: {}\n")},
+     where=("m.yaml", "    parameters: {}", "design.family.parameters"),
+     words="names at least one parameter")
+case("family_unknown_key", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ROBUST, "    delay_samples: [0, 1] ", "    delays: [0, 1] ")},
+     where=("m.yaml", "    delays: [0, 1]", "design.family.delays"))
+case("family_bound_unreachable", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ROBUST, "  spectral_radius: 0.99 ", "  spectral_radius: 0.9 ")},
+     where=("m.yaml", "  robust: true", "design.robust"), words="no feedback found")
+# the inputs' bounds (limits:) and the feasibility check
+FAST = example("acroboter_planar_fast.yaml")
+case("limits_unknown_input", K, ["feasibility", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(FAST, "  F_L: 20 ", "  F_X: 20 ")},
+     where=("m.yaml", "  F_X: 20", "limits.F_X"), words="not an input of the model")
+case("limits_reversed", K, ["feasibility", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(FAST, "  F_L: 20 ", "  F_L: [20, -20] ")},
+     where=("m.yaml", "  F_L: [20, -20]", "limits.F_L"), words="lower bound must be below")
+case("limits_nan", K, ["feasibility", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(FAST, "  F_L: 20 ", "  F_L: [.nan, 20] ")},
+     where=("m.yaml", "  F_L: [.nan", "limits.F_L[0]"))
+case("limits_twice", K, ["feasibility", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(FAST, "  divergence_limit: 0.5 ", "  input_limits: {F_L: 30}\n  divergence_limit: 0.5 ")},
+     where=("m.yaml", "  F_L: 20", "limits.F_L"), words="bounded twice")
+case("limits_cables_without_cables", K, ["feasibility", "m.yaml", "-o", "out"],
+     {"m.yaml": example("overhead_crane.yaml") + "limits:\n  cables: {min: 5}\n"},
+     where=("m.yaml", "  cables: {min: 5}", "limits.cables"), words="has no cable")
+case("feasibility_speed_zero", K, ["feasibility", "m.yaml", "-o", "out", "--speed", "0"],
+     {"m.yaml": FAST}, field="--speed")
+case("feasibility_without_limits", K, ["feasibility", "m.yaml", "-o", "out"],
+     {"m.yaml": example("acroboter_planar.yaml")}, where=("m.yaml", "name: acroboter_planar", "limits"),
+     words="bounds no input", check=absent("out"))

@@ -39,6 +39,10 @@ struct Task {
   void validate(const Model& model, bool partitioned) const;
 };
 
+/// The task played `speed` times as fast from t0 (time_scaled on each output; the controlled
+/// coordinates' map is the same): the same path, its timing uniformly scaled.
+Task time_scaled(const Task& task, double speed, double t0);
+
 /// Throws underact::Error (field `outputs.<name>`) unless the servo outputs are independent of
 /// each other and of the geometric constraints at the model's initial configuration,
 /// rank [Phi_q(q0); A_h] = m + outputs: an output that is constant, or that the constraints and

@@ -63,7 +63,8 @@ struct ControlScenario {
   MujocoPlantSpec mujoco;
   Eigen::VectorXd initial_offset;  ///< added to the plant's initial positions (n), m
   ClosedLoopSettings loop;
-  /// `run.input_limits`: |u| bounds checked and reported at every step (the run goes on).
+  /// Each input's bounds (`limits:`, and `run.input_limits`' |u| bounds), checked and reported
+  /// at every step (the run goes on), and what `feasibility` checks the task against.
   std::vector<InputLimit> input_limits;
   /// `run.error_estimate`, `run.error_tolerance`: the feedforward's half-step error estimate.
   ErrorEstimateSettings error_estimate;

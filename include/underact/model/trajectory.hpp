@@ -29,6 +29,15 @@ class Trajectory {
   double derivative(double t, int k) const { return expand(t).derivative(k); }
   /// p(t).
   double value(double t) const { return expand(t).c[0]; }
+  /// This trajectory played `speed` times as fast from t0, for trajectories built from others
+  /// (time_scaled below): rebuilt from the others' scaled, which a closed form of their
+  /// derivatives (a climber that balances the path's accelerations) needs; nullptr, the
+  /// default: p(t0 + speed (t - t0)) is it.
+  virtual std::shared_ptr<const Trajectory> rebuilt_at_speed(double speed, double t0) const {
+    (void)speed;
+    (void)t0;
+    return nullptr;
+  }
 };
 
 using TrajectoryPtr = std::shared_ptr<const Trajectory>;
@@ -65,6 +74,10 @@ TrajectoryPtr sixth_degree_fit(double t0, double t1, double p0, double p1,
 TrajectoryPtr sum(std::vector<TrajectoryPtr> terms);
 /// scale * p(t) + offset.
 TrajectoryPtr affine(TrajectoryPtr p, double scale, double offset);
+/// p played `speed` times as fast from t0: p(t0 + speed (t - t0)), its k-th derivative
+/// speed^k p^(k) (speed > 0; 2: the same path in half the time); a trajectory built from
+/// others is rebuilt from them scaled (Trajectory::rebuilt_at_speed).
+TrajectoryPtr time_scaled(TrajectoryPtr p, double speed, double t0);
 
 /// A piecewise sequence: piece i is used for t in [starts[i], starts[i+1]); the first piece
 /// also before starts[0], the last one after its start. Pieces are evaluated in absolute time.
@@ -75,6 +88,7 @@ class Piecewise final : public Trajectory {
   Taylor expand(double t) const override;
   Taylor expand_left(double t) const override;
   std::vector<double> breakpoints() const override;
+  std::shared_ptr<const Trajectory> rebuilt_at_speed(double speed, double t0) const override;
   /// Join times (starts[1..]).
   std::vector<double> joins() const;
   /// Continuity order at join j (between pieces j and j+1): the largest k <= 6 such that the
