@@ -28,6 +28,7 @@ add_executable(underact_tests
   test_integral.cpp
   test_family_lqr.cpp
   test_feasibility.cpp
+  test_saturation.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})

@@ -6,6 +6,8 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <functional>
+#include <limits>
 
 #include "helpers.hpp"
 #include "underact/control/closed_loop.hpp"
@@ -84,8 +86,10 @@ struct Fence {
 // allocations the counter saw and, in `svd_steps`, the steps that used the SVD fallback.
 long fenced_run(const char* file, const std::string& formulation, bool fd_jacobian,
                 bool reuse = true, double svd_rcond = -1.0, long* svd_steps = nullptr,
-                const char* discretisation = "backward_euler") {
+                const char* discretisation = "backward_euler",
+                const std::function<void(scenario::ControlScenario&)>& edit = {}) {
   scenario::ControlScenario s = scenario::load_control_scenario(test::example(file));
+  if (edit) edit(s);
   if (!formulation.empty())
     s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
   s.controller.discretisation =
@@ -193,6 +197,18 @@ TEST(Allocation, SvdFallbackAllocatesNothing) {
 // allocations: the robust planar and spatial scenarios; and the MuJoCo plant's period none.
 TEST(Allocation, IntegralActionAndTheMujocoPlantAllocateNothing) {
   EXPECT_EQ(fenced_run("acroboter_planar_robust.yaml", "", false), 0);
+  // the inputs held within bounds that bind (F_L within 10 N: the start from the offset asks
+  // for 19.6 N), the integral frozen while they do
+  const auto bounded = [](scenario::ControlScenario& s) {
+    const double inf = std::numeric_limits<double>::infinity();
+    s.controller.input_lower = Eigen::VectorXd::Constant(s.model->l(), -inf);
+    s.controller.input_upper = Eigen::VectorXd::Constant(s.model->l(), inf);
+    s.controller.input_lower[0] = -10.0;
+    s.controller.input_upper[0] = 10.0;
+  };
+  EXPECT_EQ(fenced_run("acroboter_planar_robust.yaml", "", false, true, -1.0, nullptr,
+                       "backward_euler", bounded),
+            0);
   EXPECT_EQ(fenced_run("acroboter_spatial_section6_robust.yaml", "", false), 0);
 #ifdef UNDERACT_HAVE_MUJOCO
   EXPECT_EQ(fenced_run("acroboter_planar_mujoco.yaml", "", false), 0);

@@ -97,8 +97,8 @@ TEST(InputLimits, ScenarioKeys) {
     t.replace(t.find(block), block.size(), to);
     return t;
   };
-  const auto one = scenario::load_control_scenario_text(with("  F1: {min: 8}\n  F_L: [-3, 9] "),
-                                                        "limits.yaml");
+  const auto one =
+      scenario::load_control_scenario_text(with("  F1: {min: 8}\n  F_L: [-3, 9] "), "limits.yaml");
   ASSERT_EQ(one.input_limits.size(), 4u);  // F1 its own, F2 and F3 from cables:
   EXPECT_EQ(one.input_limits[0].upper, std::numeric_limits<double>::infinity());
   EXPECT_EQ(one.input_limits[0].lower, 8.0);
@@ -109,8 +109,7 @@ TEST(InputLimits, ScenarioKeys) {
       scenario::load_control_scenario_text(text, "limits.yaml");
       ADD_FAILURE() << "accepted; expected " << field;
     } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("field '" + field + "'"), std::string::npos)
-          << e.what();
+      EXPECT_NE(std::string(e.what()).find("field '" + field + "'"), std::string::npos) << e.what();
     }
   };
   fails(with("  F_X: 20 "), "limits.F_X");
@@ -128,8 +127,8 @@ TEST(InputLimits, ScenarioKeys) {
 // The monitor with one-sided and two-sided bounds: the least margin and when, the instants
 // outside, the first and the last.
 TEST(InputLimits, TheMonitorReportsMarginsAndExcesses) {
-  InputLimitMonitor mon({{0, 5.0, std::numeric_limits<double>::infinity()},
-                         InputLimit::symmetric(1, 2.0)});
+  InputLimitMonitor mon(
+      {{0, 5.0, std::numeric_limits<double>::infinity()}, InputLimit::symmetric(1, 2.0)});
   const double us[][2] = {{10, 0}, {6, 1.5}, {4, -2.5}, {3, 1}, {7, 3}};
   for (int k = 0; k < 5; ++k) mon.observe(0.1 * k, Eigen::Vector2d(us[k][0], us[k][1]));
   const auto& r = mon.reports();

@@ -35,13 +35,12 @@ void print_limits(const scenario::FeasibilityRun& r, const Model& m, double dt) 
               "outside: first .. last instant, time outside");
   for (const InputLimitReport& l : r.summary.input_limits) {
     const std::string at = num(l.least_margin) + " at " + num(l.least_margin_t) + " s";
-    const std::string outside =
-        l.steps_over == 0
-            ? "never"
-            : num(l.first_over_t) + " .. " + num(l.last_over_t) + " s, " +
-                  num(static_cast<double>(l.steps_over) * dt) + " s (" +
-                  std::to_string(l.steps_over) + " steps), worst " + num(-l.least_margin) +
-                  " beyond";
+    const std::string outside = l.steps_over == 0
+                                    ? "never"
+                                    : num(l.first_over_t) + " .. " + num(l.last_over_t) + " s, " +
+                                          num(static_cast<double>(l.steps_over) * dt) + " s (" +
+                                          std::to_string(l.steps_over) + " steps), worst " +
+                                          num(-l.least_margin) + " beyond";
     std::printf("  %-10s %-18s %-24s %s\n", m.input_names()[size_t(l.bound.input)].c_str(),
                 cli::bounds_text(l.bound).c_str(), at.c_str(), outside.c_str());
   }
@@ -68,10 +67,11 @@ int cmd_feasibility(const std::string& file, const std::string& out_dir, double 
       at = scenario::feasibility(s, speed, &rows, cli::budget());
       std::cout << "wrote " << rows.path() << " (" << rows.rows() << " rows)\n";
     }
-    std::printf("feasibility of '%s': the feedforward of its task at %s x its speed (dt = %g s, "
-                "t = %g .. %g s) against its inputs' bounds (units of the inputs)\n",
-                s.name.c_str(), num(speed).c_str(), s.dt, s.t_start,
-                scenario::time_scaled(s, speed).loop.t_end);
+    std::printf(
+        "feasibility of '%s': the feedforward of its task at %s x its speed (dt = %g s, "
+        "t = %g .. %g s) against its inputs' bounds (units of the inputs)\n",
+        s.name.c_str(), num(speed).c_str(), s.dt, s.t_start,
+        scenario::time_scaled(s, speed).loop.t_end);
     print_limits(at, m, s.dt);
     std::printf("  %s\n", at.feasible() ? "feasible: every input inside its bounds at every step"
                                         : "NOT feasible");
@@ -86,18 +86,21 @@ int cmd_feasibility(const std::string& file, const std::string& out_dir, double 
     if (tty) std::fprintf(stderr, "\n");
     const double duration = s.loop.t_end - s.t_start;
     if (std::isnan(ts.speed))
-      std::printf("no uniform time scaling in [1/16, 16] makes the task feasible (x%s is not): "
-                  "its bounds are left at rest or at any pace\n",
-                  num(ts.faster).c_str());
+      std::printf(
+          "no uniform time scaling in [1/16, 16] makes the task feasible (x%s is not): "
+          "its bounds are left at rest or at any pace\n",
+          num(ts.faster).c_str());
     else if (std::isinf(ts.faster))
-      std::printf("the task stays feasible up to 16 x its speed (the fastest tried; %s s instead "
-                  "of %s s)\n",
-                  num(duration / ts.speed).c_str(), num(duration).c_str());
+      std::printf(
+          "the task stays feasible up to 16 x its speed (the fastest tried; %s s instead "
+          "of %s s)\n",
+          num(duration / ts.speed).c_str(), num(duration).c_str());
     else
-      std::printf("fastest uniform time scaling that keeps every input inside its bounds: x%s "
-                  "(the task in %s s instead of %s s; x%s is not feasible; %d feedforward runs)\n",
-                  num(ts.speed, 5).c_str(), num(duration / ts.speed).c_str(),
-                  num(duration).c_str(), num(ts.faster, 5).c_str(), ts.runs);
+      std::printf(
+          "fastest uniform time scaling that keeps every input inside its bounds: x%s "
+          "(the task in %s s instead of %s s; x%s is not feasible; %d feedforward runs)\n",
+          num(ts.speed, 5).c_str(), num(duration / ts.speed).c_str(), num(duration).c_str(),
+          num(ts.faster, 5).c_str(), ts.runs);
     std::string fastest_csv;
     if (!std::isnan(ts.speed)) {
       io::CsvRowSink rows((fs::path(out_dir) / "feedforward_fastest.csv").string());

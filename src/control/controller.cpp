@@ -7,11 +7,16 @@ namespace underact {
 std::unique_ptr<InverseDynamicsSolver> make_controller(const Model& model, const Task& task,
                                                        const Gains& gains, double dt,
                                                        const ControllerSettings& s) {
+  std::unique_ptr<InverseDynamicsSolver> c;
   if (s.formulation == Formulation::Full)
-    return std::make_unique<FullInverseDynamics>(model, task, gains, dt, s.newton, s.discretisation,
-                                                 s.servo());
-  return std::make_unique<PartitionedInverseDynamics>(model, task, gains, dt, s.newton,
-                                                      s.discretisation);
+    c = std::make_unique<FullInverseDynamics>(model, task, gains, dt, s.newton, s.discretisation,
+                                              s.servo());
+  else
+    c = std::make_unique<PartitionedInverseDynamics>(model, task, gains, dt, s.newton,
+                                                     s.discretisation);
+  if (s.input_lower.size() || s.input_upper.size())
+    c->set_input_bounds(s.input_lower, s.input_upper);
+  return c;
 }
 
 }  // namespace underact

@@ -91,6 +91,7 @@ Status InverseDynamicsSolver::step(const VecIn& q_measured, const VecIn& v_measu
   take_solution();
   add_scheduled_feedback();
   add_integral_action();
+  hold_inputs();
   if (s.report.status == Status::Ok) {
     if (!solution_holds()) return s.report.status;
     check_tensions();
@@ -160,6 +161,7 @@ void InverseDynamicsSolver::add_integral_action() {
   model_.output_values(s.q_measured, h_check_);
   task_.desired_outputs(s.t, 0, p_integral_);
   const Eigen::VectorXd& bound = gains_.integral_limit;
+  if (input_lower_.size() > 0) integral_before_ = s.integral;
   for (Eigen::Index k = 0; k < s.integral.size(); ++k) {
     double& z = s.integral[k];
     z += h_ * (p_integral_[k] - h_check_[k]);
@@ -167,6 +169,43 @@ void InverseDynamicsSolver::add_integral_action() {
   }
   wu_.noalias() = gains_.K_I.lazyProduct(s.integral);
   s.u += wu_;
+}
+
+void InverseDynamicsSolver::hold_inputs() {
+  if (input_lower_.size() == 0) return;
+  ControllerState& s = state_;
+  int held = 0;
+  for (int k = 0; k < l_; ++k)
+    if (s.u[k] < input_lower_[k] || s.u[k] > input_upper_[k]) ++held;
+  if (held > 0 && gains_.integral()) {
+    // conditional integration: a step whose inputs the bounds hold leaves the integral where
+    // it was, and its inputs without this step's increment
+    integral_step_ = s.integral - integral_before_;
+    wu_.noalias() = gains_.K_I.lazyProduct(integral_step_);
+    s.u -= wu_;
+    s.integral = integral_before_;
+  }
+  for (int k = 0; k < l_; ++k) s.u[k] = std::clamp(s.u[k], input_lower_[k], input_upper_[k]);
+  s.report.inputs_held = held;
+}
+
+void InverseDynamicsSolver::set_input_bounds(const Eigen::VectorXd& lower,
+                                             const Eigen::VectorXd& upper) {
+  if (lower.size() == 0 && upper.size() == 0) {
+    input_lower_.resize(0);
+    input_upper_.resize(0);
+    return;
+  }
+  if (lower.size() != l_ || upper.size() != l_)
+    throw Error("needs a lower and an upper bound per input (" + std::to_string(l_) + ")",
+                "input_bounds");
+  for (int k = 0; k < l_; ++k)
+    if (!(lower[k] < upper[k]))
+      throw Error("each lower bound must be below its upper bound", "input_bounds");
+  input_lower_ = lower;
+  input_upper_ = upper;
+  integral_before_ = state_.integral;
+  integral_step_ = state_.integral;
 }
 
 void InverseDynamicsSolver::begin_run() {

@@ -130,6 +130,7 @@ Record run_figures(const RunSummary& r, const Model& model) {
           .number("least_margin", l.least_margin)
           .number("least_margin_t", l.least_margin_t)
           .integer("steps_over", l.steps_over)
+          .integer("steps_active", l.steps_active)
           .number("first_over_t", l.first_over_t)
           .number("last_over_t", l.last_over_t);
     }

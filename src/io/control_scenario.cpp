@@ -203,7 +203,7 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
   const YAML::Node ctl = r.require(root, "controller", "");
   r.check_keys(ctl,
                {"formulation", "dt", "gains", "newton", "discretisation", "servo_constraints",
-                "gain_schedule", "integral_limit"},
+                "gain_schedule", "integral_limit", "saturate"},
                "controller");
   if (const YAML::Node lim = ctl["integral_limit"]; lim.IsDefined())
     s.integral_limit = integral_limit(r, lim, model);
@@ -378,7 +378,8 @@ void read_limits(const YamlReader& r, const YAML::Node& root, const Model& model
     }
     if (k < 0)
       r.fail(it->first, key,
-             "not an input of the model (its inputs: " + excerpt(detail::join_names(model.input_names())) +
+             "not an input of the model (its inputs: " +
+                 excerpt(detail::join_names(model.input_names())) +
                  "; or cables: for every cable)");
     add(k, it->first, key, bounds(it->second, key));
   }
@@ -512,6 +513,19 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
     s.loop.divergence_limit = r.number(run, "divergence_limit", "run", s.loop.divergence_limit);
   }
   read_limits(r, root, model, s);
+  if (const YAML::Node sat = root["controller"]["saturate"];
+      sat.IsDefined() && r.boolean(sat, "controller.saturate")) {
+    // the applied inputs held within limits: (the integral frozen while they are)
+    if (s.input_limits.empty())
+      r.fail(sat, "controller.saturate", "holds the inputs within limits:, which bounds none");
+    const double inf = std::numeric_limits<double>::infinity();
+    s.controller.input_lower = Eigen::VectorXd::Constant(model.l(), -inf);
+    s.controller.input_upper = Eigen::VectorXd::Constant(model.l(), inf);
+    for (const InputLimit& l : s.input_limits) {
+      s.controller.input_lower[l.input] = l.lower;
+      s.controller.input_upper[l.input] = l.upper;
+    }
+  }
   if (!(s.loop.t_end > s.t_start))
     r.fail_at(root, "run.t_end",
               "the end time (" + std::to_string(s.loop.t_end) + " s) must be after t_start (" +

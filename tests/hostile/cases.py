@@ -768,3 +768,7 @@ case("feasibility_speed_zero", K, ["feasibility", "m.yaml", "-o", "out", "--spee
 case("feasibility_without_limits", K, ["feasibility", "m.yaml", "-o", "out"],
      {"m.yaml": example("acroboter_planar.yaml")}, where=("m.yaml", "name: acroboter_planar", "limits"),
      words="bounds no input", check=absent("out"))
+case("saturate_without_limits", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(example("acroboter_planar.yaml"), "  formulation: partitioned ",
+                     "  saturate: true\n  formulation: partitioned ")},
+     where=("m.yaml", "  saturate: true", "controller.saturate"), words="bounds none")

@@ -33,7 +33,9 @@ struct InputLimitReport {
   /// The least margin (InputLimit::margin) over the run and when: negative, the worst excess.
   double least_margin = std::numeric_limits<double>::infinity();
   double least_margin_t = std::numeric_limits<double>::quiet_NaN();
-  long steps_over = 0;                                             ///< instants outside
+  long steps_over = 0;  ///< instants outside
+  /// instants at or outside (margin <= 0): a bound active, as when the controller holds it
+  long steps_active = 0;
   double first_over_t = std::numeric_limits<double>::quiet_NaN();  ///< the first such instant
   double last_over_t = std::numeric_limits<double>::quiet_NaN();   ///< the last
 };
@@ -55,6 +57,7 @@ class InputLimitMonitor {
         r.least_margin = m;
         r.least_margin_t = t;
       }
+      if (m <= 0.0) ++r.steps_active;
       if (m < 0.0) {
         if (r.steps_over++ == 0) r.first_over_t = t;
         r.last_over_t = t;

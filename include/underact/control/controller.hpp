@@ -34,6 +34,9 @@ struct ControllerSettings {
   /// default (default_servo_constraints).
   std::optional<ServoConstraints> servo_constraints;
   NewtonSettings newton;
+  /// Bounds on the applied inputs (InverseDynamicsSolver::set_input_bounds; l each, infinite
+  /// where a side has none); empty: none, the paper's law unchanged.
+  Eigen::VectorXd input_lower, input_upper;
   /// The servo-constraint treatment that applies (the set one, else the default).
   ServoConstraints servo() const {
     return servo_constraints ? *servo_constraints : default_servo_constraints(discretisation);

@@ -20,6 +20,8 @@ struct InverseDynamicsReport : NewtonReport {
   /// index of a geometric constraint the controlled coordinates fix alone and miss
   /// (Status::OutputMismatch, partitioned formulation)
   int unmet_constraint = -1;
+  /// inputs the controller's bounds held this step (set_input_bounds; 0 without bounds)
+  int inputs_held = 0;
 };
 
 /// A controller's state between steps.

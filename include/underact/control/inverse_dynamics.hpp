@@ -129,6 +129,12 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// Replaces the Newton settings (validated; throws underact::Error) and forgets the held
   /// Newton matrix.
   void set_newton_settings(const NewtonSettings& settings);
+  /// Bounds on the applied inputs (docs/control.md, "Saturation and anti-windup"): each step's
+  /// u held within [lower, upper] (l each; infinite for a side without a bound), and with
+  /// integral action a step whose inputs are held does not advance the integral (conditional
+  /// integration). Empty vectors: none (the default, the step unchanged). Throws
+  /// underact::Error (field "input_bounds") on wrong sizes or a lower bound not below its upper.
+  void set_input_bounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
   /// Size of the Newton system, and its current unknowns.
   int unknowns() const { return static_cast<int>(state_.z.size()); }
   const Eigen::VectorXd& z() const { return state_.z; }
@@ -156,6 +162,7 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// Integral action (Gains::integral): the integrated output errors advanced by the step's
   /// measurement and held within their limits, then u += K_I iota.
   void add_integral_action();
+  void hold_inputs();  // the inputs' bounds, with conditional integration
   /// Sets the report's status to SlackCable (and slack_input) when u asks a cable to push.
   void check_tensions();
   /// The start of a run: the report cleared, no Newton matrix and no previous solution.
@@ -211,6 +218,8 @@ class InverseDynamicsSolver : public NewtonSystem {
   Eigen::VectorXd z_tmp_;
   Eigen::VectorXd h_check_, p_check_;  ///< h(q^d), and p(t) as set by the formulation
   Eigen::VectorXd p_integral_;         ///< p(t) of the integral action
+  /// the inputs' bounds (set_input_bounds; empty: none), the integral before the step's update
+  Eigen::VectorXd input_lower_, input_upper_, integral_before_, integral_step_;
   /// the desired state, inputs and multipliers of the unknowns a residual or Jacobian is at
   Eigen::VectorXd wq_, wv_, wu_, wl_;
   NewtonWorkspace ws_;
