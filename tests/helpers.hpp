@@ -29,4 +29,13 @@ inline std::string data(const std::string& name) {
   return std::string(UNDERACT_TEST_DATA_DIR) + "/" + name;
 }
 
+/// `text` with its first `from` replaced by `to`; an empty string when `from` is not there (a
+/// test then fails on the file that is no longer the one it edits).
+inline std::string edited(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  if (at == std::string::npos) return std::string();
+  text.replace(at, from.size(), to);
+  return text;
+}
+
 }  // namespace test

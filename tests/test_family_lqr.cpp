@@ -216,10 +216,8 @@ TEST(FamilyLqr, HoldsEveryPlantOfTheShippedFamily) {
 TEST(FamilyLqr, ScenarioKeys) {
   const std::string base = io::read_text_file(test::example(kRobust));
   auto with = [&](const std::string& from, const std::string& to) {
-    std::string t = base;
-    const size_t at = t.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    t.replace(at, from.size(), to);
+    const std::string t = test::edited(base, from, to);
+    EXPECT_FALSE(t.empty()) << from;
     return t;
   };
   auto fails = [&](const std::string& text, const std::string& field) {
