@@ -14,7 +14,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string source = "/nonexistent-fuzz-dir/scenario.yaml";
   try {
     if (data[0] % 2 == 0) {
-      const auto s = underact::scenario::load_control_scenario_text(text, source);
+      // read, then resolved (gains: lqr designed) unless the design is the robust LQR over a
+      // family: its work at load, a fraction of a second in a release build, is tens of
+      // seconds under the sanitizers and bounded by its own caps (at most 162 loops and 400
+      // steps; FamilyLqr tests, the hostile case family_bound_unreachable)
+      auto s = underact::io::read_control_scenario_text(text, source);
+      if (!s.design.robust) underact::scenario::resolve(s);
       (void)s.dt;
     } else {
       const auto s = underact::io::load_closed_form_scenario_text(text, source);

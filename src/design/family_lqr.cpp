@@ -171,7 +171,10 @@ FamilyLqr family_lqr(const std::vector<LqrMember>& members, const Eigen::MatrixX
   // relative decrease below `tolerance` per step. A stage (inside: true) ends once every member
   // is inside rho, or when the worst member's radius has not fallen for 10 steps (out.F then
   // the feedback where it was least).
-  auto minimise = [&](double bound, int iterations, double tolerance, bool inside) {
+  // every stage and the last minimisation share max_iterations steps (a bound on the work a
+  // scenario file can ask for at load)
+  auto minimise = [&](double bound, double tol, bool inside) {
+    const int iterations = max_iterations - it_total;
     Eigen::MatrixXd G, E, Y, Gn, En, Yn;
     double J = evaluate(members, S0, bound, out.F, &G, &E, &Y);
     Eigen::MatrixXd H = hewer(E, Y), best = out.F;
@@ -222,15 +225,15 @@ FamilyLqr family_lqr(const std::vector<LqrMember>& members, const Eigen::MatrixX
         }
         if (r < rho) break;
       }
-      if (rel < tolerance) break;
+      if (rel < tol) break;
     }
   };
   // the stages: the bound just beyond the worst member, so that its cost's growth there pushes
   // that member in, until every member is inside rho
   double r = worst(out.radii_start);
-  for (int stage = 0; stage < 20 && !(r < rho); ++stage) {
+  for (int stage = 0; stage < 20 && !(r < rho) && it_total < max_iterations; ++stage) {
     out.staged = true;
-    minimise(r * (1.0 + 1e-4), max_iterations, 1e-12, true);
+    minimise(r * (1.0 + 1e-4), 1e-12, true);
     const double rn = worst(family_radii(members, out.F));
     if (!(rn < r - 0.02 * (r - rho)) && !(rn < rho))  // a stage that gains little: stuck
       throw Error(
@@ -248,7 +251,7 @@ FamilyLqr family_lqr(const std::vector<LqrMember>& members, const Eigen::MatrixX
             std::to_string(rho) + " (the worst at " + std::to_string(r) + ")",
         "design.robust");
   // then the cost within rho itself
-  minimise(rho, max_iterations, tolerance, false);
+  minimise(rho, tolerance, false);
   out.iterations = it_total;
   out.radii = family_radii(members, out.F);
   out.cost = evaluate(members, S0, rho, out.F, nullptr, nullptr, nullptr);

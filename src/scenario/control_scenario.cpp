@@ -105,6 +105,13 @@ std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& m
   SweepSettings corners = design_family(s);
   corners.corners = true;
   corners.runs = corners.corner_runs();
+  // a bound on the work a file can ask for at load: 3^4 plants with two delays
+  constexpr int kMostMembers = 162;
+  if (corners.corner_runs() > kMostMembers)
+    throw Error("the family has " + std::to_string(corners.corner_runs()) +
+                    " plants with their delays; the robust LQR takes at most " +
+                    std::to_string(kMostMembers) + " (4 parameters with two delays)",
+                "design.robust");
   const std::vector<SweepSample> draws = sample_sweep(corners);
   const Task rest = resting_task(s);
   const size_t delays = corners.delays.size();

@@ -65,9 +65,10 @@ struct FamilyLqr {
 /// spread over the family). When F0 leaves a member outside rho, the bound is first
 /// approached from above, each stage scaled just beyond the worst member's radius. Throws
 /// underact::Error (field "design.robust") when no feedback holding every member inside rho is
-/// found. `progress`, if set, gets (iteration, cost, worst radius).
+/// found; max_iterations bounds the steps of all stages together. `progress`, if set, gets
+/// (iteration, cost, worst radius).
 FamilyLqr family_lqr(const std::vector<LqrMember>& members, const Eigen::MatrixXd& S0, double rho,
-                     const Eigen::MatrixXd& F0, int max_iterations = 200, double tolerance = 1e-4,
+                     const Eigen::MatrixXd& F0, int max_iterations = 400, double tolerance = 1e-4,
                      const std::function<void(int, double, double)>& progress = {});
 
 /// The LQR design of the controller's A, B (and K_I with integral action): lqr_structure on the
