@@ -84,6 +84,7 @@ add_library(underact
   src/control/inverse_dynamics.cpp
   src/control/newton.cpp
   src/control/partitioned_inverse_dynamics.cpp
+  src/control/path_governor.cpp
   src/control/path_stability.cpp
   src/control/runs.cpp
   src/control/sampled_loop.cpp
@@ -111,6 +112,7 @@ add_library(underact
   src/scenario/closed_form_study.cpp
   src/scenario/control_scenario.cpp
   src/scenario/feasibility.cpp
+  src/scenario/governor.cpp
 )
 add_library(underact::underact ALIAS underact)
 target_include_directories(underact PUBLIC

@@ -1,8 +1,11 @@
 # The planar Section 6 scenario of acroboter_planar.yaml with its transition 3 x faster (the atan
-# step's rate 7.5 1/s instead of 2.5), and the inputs' bounds: too fast for the robot.
+# step's rate 7.5 1/s instead of 2.5), and the inputs' bounds: too fast for the robot as written.
 # `underact feasibility` says where and by how much the feedforward leaves them, and the fastest
-# uniform time scaling that keeps them (docs/control.md, "Feasibility before the run").
+# uniform time scaling that keeps them (docs/control.md, "Feasibility before the run"); the
+# governor (controller.governor) slows the path where it must and no more (docs/control.md,
+# "A governed path"), and the run reports the time it lost.
 #   underact feasibility examples/acroboter_planar_fast.yaml -o out/feasibility_planar
+#   underact simulate examples/acroboter_planar_fast.yaml -o out/planar_fast
 # q = [x1, x2, z2, x3, z3, x4, z4], z up, ceiling rail at z = 0; u = [F_L, F1, F2, F3].
 # SI units throughout (m, kg, s, N).
 name: acroboter_planar_fast
@@ -57,16 +60,10 @@ task:
 controller:
   formulation: partitioned       # the paper's (40)-(45); or full
   dt: 0.01                       # s, sampling period
-  gains:                         # K_P = H0 diag(P) Ktilde, K_D = H0 diag(D) Ktilde (paper, after (51))
-    configuration: initial       # H0 = H(q) at the initial positions above
-    P: [0.25, 10, 10, 10]        # N/m per input (the default gains, docs/assumptions.md)
-    D: [0.2, 1, 0.3, 0.3]        # N s/m per input
-    K_tilde:                     # (52)
-      - [120, -30, 0, 5, 0, 5, 0]
-      - [0, 0, 20, 0, 0, 0, 0]
-      - [0, 0, 0, 0, 10, 0, 0]
-      - [0, 0, 0, 0, 0, 0, 10]
+  gains: lqr                     # designed when read (design: below): the default gains leave
+                                 # the SU 3 mm off the path at this speed
   newton: {max_iterations: 20, tolerance: 1.0e-10}
+  governor: true                 # the path slowed where the limits need it (rate down to 1/16)
 plant:
   integrator: rk4
   substeps: 10                   # RK4 steps per sampling period
@@ -80,8 +77,6 @@ run:
 limits:                          # the inputs' bounds (assumed), checked at every step and by `feasibility`
   F_L: 20                        # N: |F_L| <= 20, the climber's linear drive
   cables: {min: 5, max: 200}     # N: every cable between its least tension and 200 N
-reference:                       # closed-form climber trajectories for Fig. 5a
-  closed_form: {climber: x1, x: x, z: z, h_cc: h_cc, m_su: m_SU, m_cc: m_CC}
 stability:
   outputs: {x: 0, z: -1.5, h_cc: 0.5, tilt: 0}   # linearise about the rest at H0
 design:                          # `underact design-gains` (docs/control.md, "LQR on the sampled plant")

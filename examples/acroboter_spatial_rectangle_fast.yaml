@@ -37,6 +37,7 @@ controller:
   dt: 0.01
   servo_constraints: full_extension   # phi's derivatives too: nothing the outputs fix is differenced
   gain_schedule: desired  # K_P = H(q^d) A, K_D = H(q^d) B: the gains turn with the links
+  governor: true        # the path slowed where the limits need it (docs/control.md)
   gains: lqr            # designed from the model when read (design: below)
 plant:
   integrator: rk4
@@ -53,3 +54,6 @@ stability:
   outputs: {x: x_a, y: y_a, z: z_a, n_x: 0, n_y: 0, yaw: 0, h_cc: 0.5, xJ: -0.4, xE: x_a, yE: y_a}
 design:
   spectral_radius: 0.99
+  lqr:
+    output_weights: {x: 1.0e7, y: 1.0e7}   # 1/m^2: x, y as 1/(0.3 mm)^2, so that the CG keeps
+                                           # within 1 mm of its path at this speed

@@ -15,11 +15,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     if (data[0] % 2 == 0) {
       // read, then resolved (gains: lqr designed) unless the design is the robust LQR over a
-      // family: its work at load, a fraction of a second in a release build, is tens of
-      // seconds under the sanitizers and bounded by its own caps (at most 162 loops and 400
-      // steps; FamilyLqr tests, the hostile case family_bound_unreachable)
+      // family or the path is governed: their work at load, a fraction of a second in a
+      // release build, is tens of seconds under the sanitizers and bounded by its own caps
+      // (the family: at most 162 loops and 400 steps, FamilyLqr tests and the hostile case
+      // family_bound_unreachable; the governor's table: limits::kMaxGovernorSteps, the hostile
+      // case governor_table_beyond_its_limit)
       auto s = underact::io::read_control_scenario_text(text, source);
-      if (!s.design.robust) underact::scenario::resolve(s);
+      if (!s.design.robust && !s.governor.enabled) underact::scenario::resolve(s);
       (void)s.dt;
     } else {
       const auto s = underact::io::load_closed_form_scenario_text(text, source);

@@ -29,6 +29,7 @@ add_executable(underact_tests
   test_family_lqr.cpp
   test_feasibility.cpp
   test_saturation.cpp
+  test_path_governor.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})
@@ -223,6 +224,7 @@ set_tests_properties(cli.robust_sweep scenario.robust_sweep_targets PROPERTIES L
 
 # Feasibility before the run: the fast planar task leaves |F_L| <= 20 N (exit 1, the results
 # written), and the fastest uniform time scaling found is slower than the task as written.
+cli_test(governed_planar 0 "governed path: completed at t = [0-9.]+ s .*time lost [0-9.]+ s" simulate ${EX}/acroboter_planar_fast.yaml -o ${OUT}/governed_planar)
 cli_test(feasibility_planar 1 "NOT feasible.*fastest uniform time scaling that keeps every input inside its bounds: x0\\.[0-9]+" feasibility ${EX}/acroboter_planar_fast.yaml -o ${OUT}/feasibility_planar)
 check_test(scenario.feasibility_planar_summary feasibility_planar ${CHECK} ${OUT}/feasibility_planar/feasibility.json
   "s['feasible'] == False" "s['limits']['F_L']['steps_outside'] > 0"

@@ -223,3 +223,11 @@ TEST(Allocation, SpatialClosedLoopsAllocateNothing) {
         << d;
   UNDERACT_COUNTER_OR_SKIP();
 }
+
+// A governed path: the governor's step (its lags, the look-ahead table) and the task followed
+// along its clock, in both formulations.
+TEST(Allocation, GovernedPathsAllocateNothing) {
+  EXPECT_EQ(fenced_run("acroboter_planar_fast.yaml", "", false), 0);
+  EXPECT_EQ(fenced_run("acroboter_spatial_rectangle_fast.yaml", "", false), 0);
+  UNDERACT_COUNTER_OR_SKIP();
+}

@@ -104,6 +104,11 @@ TEST(InputLimits, ScenarioKeys) {
   EXPECT_EQ(one.input_limits[0].lower, 8.0);
   EXPECT_EQ(one.input_limits[1].lower, -3.0);
   EXPECT_EQ(one.input_limits[1].upper, 9.0);
+  // bounds without cables: (yaml-cpp's default node is a null node, not the key's absence)
+  const auto no_cables = scenario::load_control_scenario_text(
+      test::edited(base, "  cables: {min: 5, max: 200}", ""), "limits.yaml");
+  ASSERT_EQ(no_cables.input_limits.size(), 1u);
+  EXPECT_EQ(no_cables.input_limits[0].upper, 20.0);
   auto fails = [&](const std::string& text, const std::string& field) {
     try {
       scenario::load_control_scenario_text(text, "limits.yaml");
@@ -158,7 +163,7 @@ TEST(Feasibility, TheFastestTimeScalingIsFeasibleAndFivePercentMoreIsNot) {
     EXPECT_LE(ts.faster / ts.speed, 1.0 + 1.01e-3);
     const scenario::FeasibilityRun at = scenario::feasibility(s, ts.speed);
     EXPECT_TRUE(at.feasible());
-    EXPECT_NEAR(at.summary.t_end, s.t_start + (s.loop.t_end - s.t_start) / ts.speed, s.dt);
+    EXPECT_NEAR(at.summary.t_end, s.t_start + (s.task_end() - s.t_start) / ts.speed, s.dt);
     for (const InputLimitReport& r : at.summary.input_limits) EXPECT_GE(r.least_margin, 0.0);
     EXPECT_FALSE(scenario::feasibility(s, 1.05 * ts.speed).feasible());
   }

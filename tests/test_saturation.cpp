@@ -68,6 +68,8 @@ TEST(Saturation, HoldsTheInputsAndFreezesTheIntegral) {
 TEST(Saturation, ScenarioKey) {
   const std::string base = io::read_text_file(test::example("acroboter_planar_fast.yaml"));
   std::string t = base;
+  const std::string governed = "  governor: true";  // the governor needs the limits too
+  t.erase(t.find(governed), governed.size());
   const std::string at = "  formulation: partitioned ";
   t.replace(t.find(at), at.size(), "  saturate: true\n" + at);
   const auto s = scenario::load_control_scenario_text(t, "saturate.yaml");
@@ -77,7 +79,7 @@ TEST(Saturation, ScenarioKey) {
   EXPECT_EQ(s.controller.input_lower[1], 5.0);
   EXPECT_EQ(s.controller.input_upper[3], 200.0);
   std::string none = t;  // the limits: section cut out
-  const size_t from = none.find("\nlimits:"), to = none.find("\nreference:");
+  const size_t from = none.find("\nlimits:"), to = none.find("\nstability:");
   none.erase(from, to - from);
   try {
     scenario::load_control_scenario_text(none, "saturate.yaml");

@@ -37,10 +37,21 @@ void report_input_limits(const RunSummary& run, const Model& model) {
   }
 }
 
+// The governed path's line: the path's end reached when, the time lost, the least rate.
+void report_governor(const RunSummary& run, const scenario::ControlScenario& s) {
+  if (!run.governor.governed) return;
+  std::cout << "governed path: "
+            << (run.governor.path_time_end >= s.task_end() - 1e-9 ? "completed" : "not completed")
+            << " at t = " << run.t_end << " s (path time " << run.governor.path_time_end << " s of "
+            << s.task_end() << " s), time lost " << run.governor.time_lost << " s, least rate "
+            << run.governor.least_rate << "\n";
+}
+
 // summary.json and the line on stdout.
 void finish(const std::string& dir, const io::CsvRowSink& rows, const scenario::ControlScenario& s,
             const RunSummary& r) {
   report_input_limits(r, *s.model);
+  report_governor(r, s);
   json j;
   cli::add_record(j, scenario::run_record(s, r));
   cli::write_json((fs::path(dir) / "summary.json").string(), j);

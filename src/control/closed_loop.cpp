@@ -74,7 +74,10 @@ ClosedLoopOutcome ClosedLoop::run(const std::function<void(const ClosedLoopSampl
   auto emit = [&]() {
     model.phi(plant.q(), plant.t(), phi);
     model.output_values(plant.q(), h);
-    task.desired_outputs(plant.t(), 0, p);
+    if (ctrl.governor())
+      ctrl.desired_outputs(p);  // along the governed path, at the controller's time (the plant's)
+    else
+      task.desired_outputs(plant.t(), 0, p);
     sink({plant.t(), plant.q(), plant.v(), ctrl.q_desired(), ctrl.v_desired(), u_applied,
           ctrl.lambda(), phi, h, p, iterations, status, step_us});
   };

@@ -16,6 +16,7 @@ std::unique_ptr<InverseDynamicsSolver> make_controller(const Model& model, const
                                                      s.discretisation);
   if (s.input_lower.size() || s.input_upper.size())
     c->set_input_bounds(s.input_lower, s.input_upper);
+  if (s.governor) c->set_governor(s.governor);
   return c;
 }
 

@@ -417,6 +417,14 @@ void FullInverseDynamics::take_solution() {
 }
 
 void FullInverseDynamics::refresh_step() {
+  if (off_schedule()) {
+    task_.desired_outputs_along(clock_, 0, p_);
+    if (!ic_.empty()) {
+      task_.desired_outputs_along(clock_, 1, pd_);
+      task_.desired_outputs_along(clock_, 2, pdd_);
+    }
+    return;
+  }
   task_.desired_outputs(state_.t, 0, p_);
   if (!ic_.empty()) {
     task_.desired_outputs(state_.t, 1, pd_);

@@ -75,9 +75,36 @@ bool InverseDynamicsSolver::begin_step(const VecIn& q_measured, const VecIn& v_m
   }
   state_.q_measured = q_measured;
   state_.v_measured = v_measured;
+  const double t_before = state_.t;
   ++state_.steps;
   state_.t = state_.t_start + static_cast<double>(state_.steps) * h_;
+  if (state_.governor.active) {
+    governor_->advance(state_.governor, t_before);
+    update_clock();
+  }
   return true;
+}
+
+void InverseDynamicsSolver::update_clock() {
+  off_schedule_ = state_.governor.active && !state_.governor.on_schedule();
+  if (off_schedule_) clock_ = governor_->clock(state_.governor, state_.t);
+}
+
+void InverseDynamicsSolver::set_governor(std::shared_ptr<const PathGovernor> governor) {
+  if (governor && !(std::abs(governor->period() - h_) <= 1e-12 * h_))
+    throw Error("the governor's period (" + std::to_string(governor->period()) +
+                    " s) is not the controller's (" + std::to_string(h_) + " s)",
+                "governor");
+  governor_ = std::move(governor);
+  state_.governor = GovernorState{};
+  off_schedule_ = false;
+}
+
+void InverseDynamicsSolver::desired_outputs(Eigen::VectorXd& p) const {
+  if (off_schedule_)
+    task_.desired_outputs_along(clock_, 0, p);
+  else
+    task_.desired_outputs(state_.t, 0, p);
 }
 
 Status InverseDynamicsSolver::step(const VecIn& q_measured, const VecIn& v_measured) {
@@ -107,6 +134,8 @@ void InverseDynamicsSolver::initialise(double t0) {
   // 10 ms, 206 N at 1 ms, on the planar ACROBOTER). Started K steps early, the transient dies
   // before t0, where the scheme's own memory is left.
   const int K = settling_steps();
+  state_.governor = GovernorState{};  // the settling runs the task as written
+  update_clock();
   const bool gains = !gains_.K_P.isZero(0.0) || !gains_.K_D.isZero(0.0);
   bool settled = true;
   try {
@@ -133,6 +162,7 @@ void InverseDynamicsSolver::initialise(double t0) {
   state_.integral.setZero();  // the integral action starts at the run's start
   if (!settled) {
     start_at(t0);  // the quasi-static start, transient and all (throws if it fails)
+    start_governor();
     return;
   }
   // The grid restarts at t0: t = t0 + k h from here, as after a start there.
@@ -140,6 +170,14 @@ void InverseDynamicsSolver::initialise(double t0) {
   state_.steps = 0;
   state_.report = InverseDynamicsReport{};
   refresh_step();
+  start_governor();
+}
+
+void InverseDynamicsSolver::start_governor() {
+  // the path governed from t0, on schedule there: the settling before it ran the task as written
+  state_.governor = GovernorState{};
+  if (governor_) governor_->start(state_.governor);
+  update_clock();
 }
 
 void InverseDynamicsSolver::add_scheduled_feedback() {
@@ -159,7 +197,7 @@ void InverseDynamicsSolver::add_integral_action() {
   if (!gains_.integral()) return;
   ControllerState& s = state_;
   model_.output_values(s.q_measured, h_check_);
-  task_.desired_outputs(s.t, 0, p_integral_);
+  desired_outputs(p_integral_);
   const Eigen::VectorXd& bound = gains_.integral_limit;
   if (input_lower_.size() > 0) integral_before_ = s.integral;
   for (Eigen::Index k = 0; k < s.integral.size(); ++k) {
@@ -290,8 +328,11 @@ void InverseDynamicsSolver::restore(const ControllerState& s) {
       !sized(s.newton.rs, c.newton.rs) || s.newton.Js.rows() != c.newton.Js.rows() ||
       !sized(s.newton.sparse_values, c.newton.sparse_values))
     throw Error("the state is not one of this controller (its sizes differ)", "state");
+  if (s.governor.active && !governor_)
+    throw Error("the state follows a governed path and this controller has no governor", "state");
   state_ = s;
   ws_.factors_current = false;  // the factors are those of the held matrix again, if any
+  update_clock();
   refresh_history();
   refresh_step();
 }

@@ -319,7 +319,10 @@ bool PartitionedInverseDynamics::solution_holds() {
 }
 
 void PartitionedInverseDynamics::refresh_step() {
-  task_.controlled_state(state_.t, qc_, yc_, ac_, &p_check_);
+  if (off_schedule())
+    task_.controlled_state_along(clock_, qc_, yc_, ac_, &p_check_);
+  else
+    task_.controlled_state(state_.t, qc_, yc_, ac_, &p_check_);
   refresh_step_constants();
 }
 

@@ -109,6 +109,15 @@ std::string describe_inaccuracy(const ErrorEstimateReport& e, const Model& model
 
 }  // namespace
 
+// the governed path's figures at the run's end
+void governor_figures(const InverseDynamicsSolver& c, RunSummary& s) {
+  if (!c.governor()) return;
+  s.governor.governed = true;
+  s.governor.path_time_end = c.path_time();
+  s.governor.time_lost = c.t() - c.path_time();
+  s.governor.least_rate = c.state().governor.least_rate;
+}
+
 Record run_figures(const RunSummary& r, const Model& model) {
   Record f;
   f.text("status", name_of(r.status));
@@ -135,6 +144,11 @@ Record run_figures(const RunSummary& r, const Model& model) {
           .number("last_over_t", l.last_over_t);
     }
   }
+  if (r.governor.governed)
+    f.nested("governor")
+        .number("path_time_end", r.governor.path_time_end)
+        .number("time_lost", r.governor.time_lost)
+        .number("least_rate", r.governor.least_rate);
   if (r.kind == RunKind::OpenLoop) {
     f.number("constraint_violation_max", r.constraint_violation_max);
     return f;
@@ -188,7 +202,6 @@ Record open_loop_record(const RunSummary& r, const Model& model, const Simulator
 
 RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, const RunOptions& o) {
   const Model& model = ctrl.model();
-  const Task& task = ctrl.task();
   RunReference* R = o.reference;
   HalfStepEstimate* E = o.error_estimate;
   const long steps = std::lround((t_end - t0) / ctrl.dt());
@@ -203,6 +216,7 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
     append(c, "p:", model.output_names());
     reference_columns(R, c);
     if (E) append(c, "uerr:", model.input_names());
+    if (ctrl.governor()) c.push_back("path_time");
     c.insert(c.end(), {"newton_iterations", "condition", "step_time_us"});
     o.rows->begin(c);
   }
@@ -224,7 +238,7 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
       reference_values(R, t, ctrl.q_desired(), true, nullptr);
       return;
     }
-    task.desired_outputs(t, 0, p);
+    ctrl.desired_outputs(p);
     row.assign(1, t);
     append(row, ctrl.q_desired());
     append(row, ctrl.v_desired());
@@ -233,6 +247,7 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
     append(row, p);
     reference_values(R, t, ctrl.q_desired(), true, &row);
     if (E) append(row, E->estimate());
+    if (ctrl.governor()) row.push_back(ctrl.path_time());
     row.insert(row.end(), {double(ctrl.report().iterations), ctrl.report().condition, us});
     if (!E) {
       o.rows->row(row, ctrl.report().status);
@@ -263,6 +278,7 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
   newton.into(s);
   // the sparse LU gives no estimate
   s.condition_max = ctrl.newton_settings().linear_solver == LinearSolver::Sparse ? kNaN : cond_max;
+  governor_figures(ctrl, s);
   if (R) R->add_figures(s.reference_figures);
   if (E) {
     const std::vector<bool> vouched = E->finish();
@@ -299,6 +315,7 @@ RunSummary run_simulate(InverseDynamicsSolver& ctrl, Plant& plant, double t0, co
     append(c, "h:", model.output_names());
     append(c, "p:", model.output_names());
     reference_columns(R, c);
+    if (ctrl.governor()) c.push_back("path_time");
     c.insert(c.end(), {"newton_iterations", "step_time_us"});
     o.rows->begin(c);
   }
@@ -328,6 +345,7 @@ RunSummary run_simulate(InverseDynamicsSolver& ctrl, Plant& plant, double t0, co
              &x.q, &x.v, &x.qd, &x.vd, &x.u, &x.lambda, &x.phi, &x.h, &x.p})
       append(row, *v);
     reference_values(R, x.t, x.qd, false, &row);
+    if (ctrl.governor()) row.push_back(ctrl.path_time());
     row.insert(row.end(), {double(x.iterations), x.step_time_us});
     o.rows->row(row, x.status);
   };
@@ -338,6 +356,7 @@ RunSummary run_simulate(InverseDynamicsSolver& ctrl, Plant& plant, double t0, co
   s.steps = out.steps;
   s.output_error_abs_max = e_max;
   s.output_error_abs_max_last_1s = e_last;
+  governor_figures(ctrl, s);
   if (!(out.t >= t0 + 1.0 - 1e-9))  // the run ended within its first second: no figure
     s.constraint_violation_max = std::numeric_limits<double>::quiet_NaN();
   inputs.into(s);

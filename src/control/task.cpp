@@ -28,13 +28,23 @@ void Task::controlled_coordinates(double t, int k, Eigen::VectorXd& out) const {
   if (k == 0) out += c0;
 }
 
-void Task::controlled_state(double t, Eigen::VectorXd& q, Eigen::VectorXd& v, Eigen::VectorXd& a,
-                            Eigen::VectorXd* p_out) const {
-  q = c0;
+void Task::desired_outputs_along(const Taylor& s, int k, Eigen::VectorXd& out) const {
+  for (size_t i = 0; i < outputs.size(); ++i)
+    out[static_cast<Eigen::Index>(i)] = outputs[i]->along(s).derivative(k);
+}
+
+namespace {
+// q_c^d = C p + c0 and its first two derivatives from one expansion of each output
+template <class Expansion>
+void controlled_state_of(const Task& task, const Expansion& expansion, Eigen::VectorXd& q,
+                         Eigen::VectorXd& v, Eigen::VectorXd& a, Eigen::VectorXd* p_out) {
+  const auto& outputs = task.outputs;
+  const Eigen::MatrixXd& C = task.C;
+  q = task.c0;
   v.setZero();
   a.setZero();
   for (size_t j = 0; j < outputs.size(); ++j) {
-    const Taylor p = outputs[j]->expand(t);
+    const Taylor p = expansion(*outputs[j]);
     const double p0 = p.derivative(0), p1 = p.derivative(1), p2 = p.derivative(2);
     if (p_out) (*p_out)[static_cast<Eigen::Index>(j)] = p0;
     const auto col = C.col(static_cast<Eigen::Index>(j));
@@ -44,6 +54,19 @@ void Task::controlled_state(double t, Eigen::VectorXd& q, Eigen::VectorXd& v, Ei
       a[i] += col[i] * p2;
     }
   }
+}
+}  // namespace
+
+void Task::controlled_state(double t, Eigen::VectorXd& q, Eigen::VectorXd& v, Eigen::VectorXd& a,
+                            Eigen::VectorXd* p_out) const {
+  controlled_state_of(
+      *this, [&](const Trajectory& p) { return p.expand(t); }, q, v, a, p_out);
+}
+
+void Task::controlled_state_along(const Taylor& s, Eigen::VectorXd& q, Eigen::VectorXd& v,
+                                  Eigen::VectorXd& a, Eigen::VectorXd* p_out) const {
+  controlled_state_of(
+      *this, [&](const Trajectory& p) { return p.along(s); }, q, v, a, p_out);
 }
 
 Task time_scaled(const Task& task, double speed, double t0) {

@@ -198,12 +198,47 @@ Eigen::VectorXd integral_limit(const YamlReader& r, const YAML::Node& node, cons
   return out;
 }
 
+// controller.governor: true, or {bandwidth, preview, margin, min_rate, max_rate}
+void read_governor(const YamlReader& r, const YAML::Node& root, ControlScenario& s) {
+  const YAML::Node g = root["controller"]["governor"];
+  if (!g.IsDefined()) return;
+  const std::string f = "controller.governor";
+  GovernorSettings& gs = s.governor;
+  if (g.IsMap()) {
+    r.check_keys(g, {"bandwidth", "preview", "margin", "min_rate", "max_rate"}, f);
+    gs.enabled = true;
+    gs.bandwidth = r.number(g, "bandwidth", f, gs.bandwidth);
+    gs.preview = r.number(g, "preview", f, gs.preview);
+    gs.margin = r.number(g, "margin", f, gs.margin);
+    gs.min_rate = r.number(g, "min_rate", f, gs.min_rate);
+    gs.max_rate = r.number(g, "max_rate", f, gs.max_rate);
+    try {
+      gs.validate();
+    } catch (const Error& e) {
+      const YAML::Node at = g[e.field()];
+      r.fail(at.IsDefined() ? at : g, f + "." + e.field(), e.description());
+    }
+  } else {
+    gs.enabled = r.boolean(g, f);
+  }
+  if (!gs.enabled) return;
+  if (s.input_limits.empty())
+    r.fail(g, f, "governs the path within limits:, which bounds no input");
+  // the feedforward's error estimate runs the task as written at half the period: off on a
+  // governed path, and refused when asked for
+  if (s.error_estimate.enabled && root["run"]["error_estimate"].IsDefined())
+    r.fail(g, f,
+           "the error estimate (run.error_estimate) runs the task as written at half the "
+           "period, not a governed path: remove one of them");
+  s.error_estimate.enabled = false;
+}
+
 void read_controller(const YamlReader& r, const YAML::Node& root, const Model& model,
                      ControlScenario& s) {
   const YAML::Node ctl = r.require(root, "controller", "");
   r.check_keys(ctl,
                {"formulation", "dt", "gains", "newton", "discretisation", "servo_constraints",
-                "gain_schedule", "integral_limit", "saturate"},
+                "gain_schedule", "integral_limit", "saturate", "governor"},
                "controller");
   if (const YAML::Node lim = ctl["integral_limit"]; lim.IsDefined())
     s.integral_limit = integral_limit(r, lim, model);
@@ -368,12 +403,14 @@ void read_limits(const YamlReader& r, const YAML::Node& root, const Model& model
                    "' is bounded twice (run.input_limits and limits: are one list)");
     s.input_limits.push_back({k, b.first, b.second});
   };
-  YAML::Node cables;
+  YAML::Node cables;  // a default node is a null one, defined: `has_cables` says whether given
+  bool has_cables = false;
   for (auto it = node.begin(); it != node.end(); ++it) {
     const std::string name = it->first.Scalar(), key = "limits." + excerpt(name);
     const int k = model.input_index(name);
     if (k < 0 && name == "cables") {
       cables.reset(it->second);
+      has_cables = true;
       continue;
     }
     if (k < 0)
@@ -383,7 +420,7 @@ void read_limits(const YamlReader& r, const YAML::Node& root, const Model& model
                  "; or cables: for every cable)");
     add(k, it->first, key, bounds(it->second, key));
   }
-  if (cables.IsDefined()) {
+  if (has_cables) {
     const auto b = bounds(cables, "limits.cables");
     bool any = false;
     for (int k = 0; k < model.l(); ++k) {
@@ -526,6 +563,7 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
       s.controller.input_upper[l.input] = l.upper;
     }
   }
+  read_governor(r, root, s);
   if (!(s.loop.t_end > s.t_start))
     r.fail_at(root, "run.t_end",
               "the end time (" + std::to_string(s.loop.t_end) + " s) must be after t_start (" +
@@ -540,6 +578,10 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
     r.fail_at(root, in_scenario(e, ScenarioPart::Loop).field(), e.description());
   }
   detail::read_reference(r, root, model, s);
+  if (s.governor.enabled && s.reference.enabled)
+    r.fail(root["controller"]["governor"], "controller.governor",
+           "the closed-form reference (reference:) follows the task as written, not a governed "
+           "path: remove one of them");
   // ---- stability reference
   s.stability_outputs.resize(model.output_count());
   s.task.desired_outputs(s.t_start, 0, s.stability_outputs);

@@ -106,6 +106,11 @@ class Sum final : public Trajectory {
     for (const auto& p : terms_) r += p->expand_left(t);
     return r;
   }
+  Taylor along(const Taylor& s) const override {
+    Taylor r;
+    for (const auto& p : terms_) r += p->along(s);
+    return r;
+  }
   std::vector<double> breakpoints() const override {
     std::vector<TrajectoryPtr> v(terms_.begin(), terms_.end());
     return merged_breakpoints(v);
@@ -125,6 +130,7 @@ class Affine final : public Trajectory {
   Affine(TrajectoryPtr p, double s, double o) : p_(std::move(p)), s_(s), o_(o) {}
   Taylor expand(double t) const override { return p_->expand(t) * s_ + o_; }
   Taylor expand_left(double t) const override { return p_->expand_left(t) * s_ + o_; }
+  Taylor along(const Taylor& s) const override { return p_->along(s) * s_ + o_; }
   std::vector<double> breakpoints() const override { return p_->breakpoints(); }
   TrajectoryPtr rebuilt_at_speed(double speed, double t0) const override {
     return std::make_shared<Affine>(time_scaled(p_, speed, t0), s_, o_);
@@ -141,6 +147,7 @@ class TimeScaled final : public Trajectory {
   TimeScaled(TrajectoryPtr p, double speed, double t0) : p_(std::move(p)), v_(speed), t0_(t0) {}
   Taylor expand(double t) const override { return scaled(p_->expand(path_time(t))); }
   Taylor expand_left(double t) const override { return scaled(p_->expand_left(path_time(t))); }
+  Taylor along(const Taylor& s) const override { return p_->along((s - t0_) * v_ + t0_); }
   std::vector<double> breakpoints() const override {
     std::vector<double> b = p_->breakpoints();
     for (double& x : b) x = t0_ + (x - t0_) / v_;
@@ -301,6 +308,12 @@ Taylor Piecewise::expand_left(double t) const {
   const auto it = std::lower_bound(starts_.begin(), starts_.end(), t);
   const size_t i = it == starts_.begin() ? 0 : static_cast<size_t>(it - starts_.begin()) - 1;
   return pieces_[i]->expand_left(t);
+}
+
+Taylor Piecewise::along(const Taylor& s) const {
+  const auto it = std::upper_bound(starts_.begin(), starts_.end(), s.c[0]);
+  const size_t i = it == starts_.begin() ? 0 : static_cast<size_t>(it - starts_.begin()) - 1;
+  return pieces_[i]->along(s);
 }
 
 std::vector<double> Piecewise::breakpoints() const {

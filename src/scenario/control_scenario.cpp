@@ -8,6 +8,7 @@
 #include "underact/control/controller.hpp"
 #include "underact/core/time_grid.hpp"
 #include "underact/design/lqr.hpp"
+#include "underact/scenario/governor.hpp"
 #include "underact/studies/climber_reference.hpp"
 
 namespace underact::scenario {
@@ -37,6 +38,7 @@ double closed_loop_row(const ControlScenario& s) {
 }  // namespace
 
 void resolve(ControlScenario& s) {
+  govern(s);  // the governed path's table, for this period and these limits (no gains in it)
   if (s.gains_source != io::GainsSource::Lqr) return;
   try {
     s.gains = lqr_gains(s);
@@ -299,11 +301,12 @@ ControlScenario with_options(const ControlScenario& base, const RunOptions& o) {
     s.design.spectral_radius = std::pow(s.design.spectral_radius, *o.dt / s.dt);
     s.dt = *o.dt;
   }
-  if (o.t_end) s.loop.t_end = *o.t_end;
+  if (o.t_end) s.loop.t_end = s.path_end = *o.t_end;
   if (o.dt || o.t_end)  // the new grid, blamed on what was given
     grid_steps(s.t_start, s.loop.t_end, s.dt, o.t_end ? "t_end" : "run.t_end",
                o.dt ? "dt" : "controller.dt");
-  if (o.dt || o.discretisation || o.servo_constraints) resolve(s);  // lqr: for this loop
+  if (o.dt || o.discretisation || o.servo_constraints || (o.t_end && s.governor.enabled))
+    resolve(s);  // lqr and the governor: for this loop
   return s;
 }
 

@@ -10,10 +10,12 @@ ControlScenario time_scaled(const ControlScenario& s, double speed) {
   if (!(speed > 0.0) || !std::isfinite(speed)) throw Error("must be positive and finite", "speed");
   ControlScenario c = s;
   c.task = time_scaled(s.task, speed, s.t_start);
-  // the scaled task's end on the sampling grid, at or after it
-  const double periods = (s.loop.t_end - s.t_start) / (speed * s.dt);
+  // the scaled task's end on the sampling grid, at or after it; played uniformly, ungoverned
+  const double periods = (s.task_end() - s.t_start) / (speed * s.dt);
   const double K = std::max(1.0, std::ceil(periods - 1e-9));
-  c.loop.t_end = s.t_start + K * s.dt;
+  c.loop.t_end = c.path_end = s.t_start + K * s.dt;
+  c.controller.governor = nullptr;
+  c.governor.enabled = false;
   // what refers to the task's own timing: the climber's closed form, the error estimate
   c.reference.enabled = false;
   c.error_estimate.enabled = false;

@@ -113,6 +113,11 @@ class DoublePendulumClimber final : public Trajectory {
       : path_(std::move(path)), m_su_(m_su), m_cc_(m_cc), g_(g), component_(component) {}
   Taylor expand(double t) const override { return of(t, false); }
   Taylor expand_left(double t) const override { return of(t, true); }
+  // the climber balances the governed path's accelerations
+  Taylor along(const Taylor& s) const override {
+    return of_path(
+        {path_[0]->along(s), path_[1]->along(s), path_[2]->along(s), path_[3]->along(s)});
+  }
   std::vector<double> breakpoints() const override { return merged_breakpoints(path_); }
   // the climber balances the path's accelerations: rebuilt from the path played at the speed
   TrajectoryPtr rebuilt_at_speed(double speed, double t0) const override {
@@ -124,10 +129,13 @@ class DoublePendulumClimber final : public Trajectory {
  private:
   Taylor of(double t, bool left) const {
     auto e = [&](int i) { return left ? path_[i]->expand_left(t) : path_[i]->expand(t); };
+    return of_path({e(0), e(1), e(2), e(3)});
+  }
+  Taylor of_path(const PendulumPath& path) const {
     DoublePendulumSolution d;
     Taylor r;
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    if (solve_double_pendulum({e(0), e(1), e(2), e(3)}, m_su_, m_cc_, g_, d) != Status::Ok) {
+    if (solve_double_pendulum(path, m_su_, m_cc_, g_, d) != Status::Ok) {
       r.c.fill(nan);
       return r;
     }

@@ -10,12 +10,20 @@
 namespace underact {
 namespace {
 
+Taylor nan_taylor() {
+  Taylor r;
+  r.c.fill(std::numeric_limits<double>::quiet_NaN());
+  return r;
+}
+
 // A trajectory computed pointwise from the closed form (exact to derivative order 2).
 class Computed final : public Trajectory {
  public:
   explicit Computed(std::function<Taylor(double, bool)> f) : f_(std::move(f)) {}
   Taylor expand(double t) const override { return f_(t, false); }
   Taylor expand_left(double t) const override { return f_(t, true); }
+  // its path not kept, it cannot follow a governed one: not a number
+  Taylor along(const Taylor&) const override { return nan_taylor(); }
   // a closed form of the path's derivatives, the path not kept: it cannot be played faster
   TrajectoryPtr rebuilt_at_speed(double, double) const override {
     throw Error("a pendulum's closed-form feedforward cannot be time-scaled: scale its path",
@@ -25,12 +33,6 @@ class Computed final : public Trajectory {
  private:
   std::function<Taylor(double, bool)> f_;
 };
-
-Taylor nan_taylor() {
-  Taylor r;
-  r.c.fill(std::numeric_limits<double>::quiet_NaN());
-  return r;
-}
 
 }  // namespace
 

@@ -768,6 +768,31 @@ case("feasibility_speed_zero", K, ["feasibility", "m.yaml", "-o", "out", "--spee
 case("feasibility_without_limits", K, ["feasibility", "m.yaml", "-o", "out"],
      {"m.yaml": example("acroboter_planar.yaml")}, where=("m.yaml", "name: acroboter_planar", "limits"),
      words="bounds no input", check=absent("out"))
+# the governed path (controller.governor)
+GOVERNED = "  governor: true "
+case("governor_without_limits", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(example("acroboter_planar.yaml"), "  formulation: partitioned ",
+                     "  governor: true\n  formulation: partitioned ")},
+     where=("m.yaml", "  governor: true", "controller.governor"), words="bounds no input")
+case("governor_bandwidth_negative", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(FAST, GOVERNED, "  governor: {bandwidth: -1} ")},
+     where=("m.yaml", "  governor: {bandwidth: -1}", "controller.governor.bandwidth"),
+     words="positive")
+case("governor_unknown_key", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(FAST, GOVERNED, "  governor: {rate: 2} ")},
+     where=("m.yaml", "  governor: {rate: 2}", "controller.governor.rate"))
+case("governor_path_out_of_reach", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(FAST, GOVERNED, "  governor: {min_rate: 0.9} ")},
+     where=("m.yaml", "  governor: {min_rate: 0.9}", "controller.governor.min_rate"),
+     words="cannot be followed within the limits", check=absent("out"))
+case("governor_table_beyond_its_limit", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(edit(FAST, GOVERNED, "  governor: {min_rate: 0.001} "),
+                     "  dt: 0.01 ", "  dt: 0.0001 ")},
+     where=("m.yaml", "  governor: {min_rate: 0.001}", "controller.governor.min_rate"),
+     words="feedforward steps, more than")
+case("governor_with_reference", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": FAST + "reference:\n  closed_form: {climber: x1, x: x, z: z, h_cc: h_cc, m_su: m_SU, m_cc: m_CC}\n"},
+     where=("m.yaml", "  governor: true", "controller.governor"), words="closed-form reference")
 case("saturate_without_limits", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(example("acroboter_planar.yaml"), "  formulation: partitioned ",
                      "  saturate: true\n  formulation: partitioned ")},

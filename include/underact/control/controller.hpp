@@ -37,6 +37,8 @@ struct ControllerSettings {
   /// Bounds on the applied inputs (InverseDynamicsSolver::set_input_bounds; l each, infinite
   /// where a side has none); empty: none, the paper's law unchanged.
   Eigen::VectorXd input_lower, input_upper;
+  /// The governed path (InverseDynamicsSolver::set_governor); null: the task as written.
+  std::shared_ptr<const PathGovernor> governor;
   /// The servo-constraint treatment that applies (the set one, else the default).
   ServoConstraints servo() const {
     return servo_constraints ? *servo_constraints : default_servo_constraints(discretisation);

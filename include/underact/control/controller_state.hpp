@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "underact/control/newton.hpp"
+#include "underact/control/path_governor.hpp"
 #include "underact/core/status.hpp"
 
 namespace underact {
@@ -43,6 +44,8 @@ struct ControllerState {
   Eigen::VectorXd integral;
   /// The last step's result: desired positions and velocities (n), inputs (l), multipliers (m).
   Eigen::VectorXd q_desired, v_desired, u, lambda;
+  /// The governed path's state (InverseDynamicsSolver::set_governor; inactive without one).
+  GovernorState governor;
   InverseDynamicsReport report;  ///< what the last step did
   NewtonMatrix newton;           ///< the Newton matrix the simplified Newton reuses
 };

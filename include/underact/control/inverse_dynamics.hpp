@@ -13,6 +13,7 @@
 /// the model's element derivatives, and a warm start. step() never throws and never allocates.
 /// Their difference equations, memory and start-up come from one Discretisation.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -135,6 +136,18 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// integration). Empty vectors: none (the default, the step unchanged). Throws
   /// underact::Error (field "input_bounds") on wrong sizes or a lower bound not below its upper.
   void set_input_bounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
+  /// Follows the task along a governed path from the next initialise() on (docs/control.md,
+  /// "A governed path"): each step the governor advances the path time s, and the task is
+  /// evaluated at s(t) (Task::controlled_state_along); null: the task as written. Throws
+  /// underact::Error (field "governor") when its period is not the controller's.
+  void set_governor(std::shared_ptr<const PathGovernor> governor);
+  const PathGovernor* governor() const { return governor_.get(); }
+  /// The path time reached at t(): t itself without a governor, s(t) with one.
+  double path_time() const {
+    return state_.governor.active ? state_.t + state_.governor.x[0] : state_.t;
+  }
+  /// The desired servo outputs at t() (l): p(t), or p(s(t)) on a governed path.
+  void desired_outputs(Eigen::VectorXd& p) const;
   /// Size of the Newton system, and its current unknowns.
   int unknowns() const { return static_cast<int>(state_.z.size()); }
   const Eigen::VectorXd& z() const { return state_.z; }
@@ -167,6 +180,14 @@ class InverseDynamicsSolver : public NewtonSystem {
   void check_tensions();
   /// The start of a run: the report cleared, no Newton matrix and no previous solution.
   void begin_run();
+  /// After the governor's state changed: its clock at the state's time, and whether the path
+  /// is off schedule (then the task is evaluated along the clock; on schedule, as written, bit
+  /// for bit).
+  void update_clock();
+  /// The governor's start at the state's time (initialise()).
+  void start_governor();
+  /// Whether this step's task is evaluated along the governed clock (clock_).
+  bool off_schedule() const { return off_schedule_; }
 
   // ---- the discretisation's memory -------------------------------------------------------
   /// Sizes the memory for blocks of `block` values ([positions, velocities], half each).
@@ -223,6 +244,9 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// the desired state, inputs and multipliers of the unknowns a residual or Jacobian is at
   Eigen::VectorXd wq_, wv_, wu_, wl_;
   NewtonWorkspace ws_;
+  std::shared_ptr<const PathGovernor> governor_;  ///< a setting; its state is state_.governor
+  Taylor clock_;               ///< s(t + tau) about the state's time (governed, off schedule)
+  bool off_schedule_ = false;  ///< clock_ differs from t itself
 };
 
 /// Why the controller's last step (or its start) ended with `status`, in words, at its time t():

@@ -82,6 +82,15 @@ struct RunSummary {
   std::vector<InputLimitReport> input_limits;
   /// the feedforward with an error estimate: what it found (rows == 0 without one)
   ErrorEstimateReport error_estimate;
+  /// A governed path (InverseDynamicsSolver::set_governor): the path time reached at t_end,
+  /// the time lost to the governor (t_end - path time), the least rate; governed false and
+  /// the figures NaN without a governor.
+  struct Governed {
+    bool governed = false;
+    double path_time_end = std::numeric_limits<double>::quiet_NaN();
+    double time_lost = std::numeric_limits<double>::quiet_NaN();
+    double least_rate = std::numeric_limits<double>::quiet_NaN();
+  } governor;
 };
 
 /// The figures a run of its kind measures, named as the CLI's summary.json and the Python
@@ -96,7 +105,8 @@ Record open_loop_record(const RunSummary& summary, const Model& model,
 /// The feedforward from t0 to t_end (steps: round((t_end - t0) / dt)): the controller
 /// initialised at t0 (throws underact::Error if that fails) and stepped with the measurement
 /// equal to its desired state, so that its gains play no part. Columns: t, qd:*, vd:*, u:*,
-/// lambda:*, p:*, [cf:*], [uerr:*], newton_iterations, condition, step_time_us. With an error
+/// lambda:*, p:*, [cf:*], [uerr:*], [path_time], newton_iterations, condition, step_time_us
+/// (path_time with a governor, and p then the outputs along the governed path). With an error
 /// estimate (options.error_estimate), a converged row it cannot vouch for has status
 /// Inaccurate, and so has the run that reaches its end with such rows (its reason says where);
 /// its rows are then handed on when the run ends, failed or not, since the verdicts need the
@@ -106,7 +116,8 @@ RunSummary run_inverse(InverseDynamicsSolver& controller, double t0, double t_en
 
 /// The closed loop: the controller initialised at t0 and the plant started at its desired state
 /// moved by `offset` (start_closed_loop), then ClosedLoop to loop.t_end. Columns: t, q:*, v:*,
-/// qd:*, vd:*, u:*, lambda:*, phi:*, h:*, p:*, [cf:*], newton_iterations, step_time_us.
+/// qd:*, vd:*, u:*, lambda:*, phi:*, h:*, p:*, [cf:*], [path_time], newton_iterations,
+/// step_time_us.
 RunSummary run_simulate(InverseDynamicsSolver& controller, Plant& plant, double t0,
                         const VecIn& offset, const ClosedLoopSettings& loop,
                         const RunOptions& options = {});

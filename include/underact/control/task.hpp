@@ -33,6 +33,11 @@ struct Task {
   /// `p`, also the outputs p(t) themselves.
   void controlled_state(double t, Eigen::VectorXd& q, Eigen::VectorXd& v, Eigen::VectorXd& a,
                         Eigen::VectorXd* p = nullptr) const;
+  /// The same along a governed path (control/path_governor.hpp): each output followed through
+  /// the path time s(t) whose coefficients about t are `s` (Trajectory::along).
+  void desired_outputs_along(const Taylor& s, int k, Eigen::VectorXd& out) const;
+  void controlled_state_along(const Taylor& s, Eigen::VectorXd& q, Eigen::VectorXd& v,
+                              Eigen::VectorXd& a, Eigen::VectorXd* p = nullptr) const;
   /// Checks dimensions against the model (throws underact::Error): one trajectory per output,
   /// as many outputs as inputs, independent outputs (check_outputs_independent), n_c = l
   /// distinct coordinates.

@@ -53,6 +53,10 @@ inline constexpr double kDefaultMaxWork = 2e9;
 /// hold 5.8e4 (planar, 48 columns) and 1.5e5 (spatial, 122 columns) at 10 ms, the spatial one
 /// 1.5e6 at 1 kHz.
 inline constexpr double kDefaultMaxValues = 5e6;
+/// Most feedforward steps the governed path's table may take when a scenario is read
+/// (`controller.governor`: the task at each rate down to min_rate), some 10 to 60 s of one
+/// core: the planar task at 1 ms needs 2.2e6 at most.
+inline constexpr double kMaxGovernorSteps = 2e7;
 /// Largest dense workspace a solver may allocate, bytes.
 inline constexpr std::size_t kMaxWorkspaceBytes = std::size_t{2} << 30;
 /// Longest piece of the input echoed in an error message, characters.

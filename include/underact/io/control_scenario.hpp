@@ -5,6 +5,8 @@
 /// ControlScenario as they are written. Resolving what they ask for (`gains: lqr`: gains
 /// designed) is the scenario layer's (scenario/control_scenario.hpp).
 
+#include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -66,6 +68,13 @@ struct ControlScenario {
   /// Each input's bounds (`limits:`, and `run.input_limits`' |u| bounds), checked and reported
   /// at every step (the run goes on), and what `feasibility` checks the task against.
   std::vector<InputLimit> input_limits;
+  /// `controller.governor`: the path governed within the limits (scenario::resolve makes its
+  /// table into controller.governor and lengthens loop.t_end to the governed path's end).
+  GovernorSettings governor;
+  /// The task's end as written (run.t_end), which a governed run reaches later; NaN: loop.t_end
+  /// (task_end()).
+  double path_end = std::numeric_limits<double>::quiet_NaN();
+  double task_end() const { return std::isnan(path_end) ? loop.t_end : path_end; }
   /// `run.error_estimate`, `run.error_tolerance`: the feedforward's half-step error estimate.
   ErrorEstimateSettings error_estimate;
   /// Closed-form reference of the climber coordinate (paper Fig. 5a), `reference:`.

@@ -135,4 +135,15 @@ inline Taylor sqrt(const Taylor& u) {
   return s;
 }
 
+/// f(s(t)) about t from f's coefficients about s0 = s.c[0] and s's about t: the sum of
+/// f.c[j] (s - s0)^j by Horner's rule, exact to the truncation order since s - s0 starts at
+/// order 1. A path followed at a varying rate (Trajectory::along).
+inline Taylor compose(const Taylor& f, const Taylor& s) {
+  Taylor d = s;
+  d.c[0] = 0.0;
+  Taylor r = Taylor::constant(f.c[kMaxDerivative]);
+  for (int j = kMaxDerivative - 1; j >= 0; --j) r = r * d + f.c[j];
+  return r;
+}
+
 }  // namespace underact

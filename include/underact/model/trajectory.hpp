@@ -21,6 +21,12 @@ class Trajectory {
   virtual Taylor expand(double t) const = 0;
   /// The left limit at t (differs from expand(t) only at break points of piecewise forms).
   virtual Taylor expand_left(double t) const { return expand(t); }
+  /// p(s(t)) about t, for a path time s(t) given by its coefficients about t (s.c[0] the path
+  /// time reached, s.c[1] the rate it advances at): the trajectory followed along a governed
+  /// path (control/path_governor.hpp). The default composes expand(s.c[0]) with s (compose);
+  /// a trajectory built from others follows them along s, so that a closed form of the path's
+  /// derivatives is evaluated on the governed path's.
+  virtual Taylor along(const Taylor& s) const { return compose(expand(s.c[0]), s); }
   /// Times where the definition changes (joins of pieces, ends of rest-to-rest moves), sorted.
   virtual std::vector<double> breakpoints() const { return {}; }
   /// Continuity order at time t: continuity_order(expand_left(t), expand(t)).
@@ -87,6 +93,7 @@ class Piecewise final : public Trajectory {
   Piecewise(std::vector<double> starts, std::vector<TrajectoryPtr> pieces);
   Taylor expand(double t) const override;
   Taylor expand_left(double t) const override;
+  Taylor along(const Taylor& s) const override;
   std::vector<double> breakpoints() const override;
   std::shared_ptr<const Trajectory> rebuilt_at_speed(double speed, double t0) const override;
   /// Join times (starts[1..]).
