@@ -122,6 +122,9 @@ int cmd_simulate(const std::string& file, const std::string& out_dir, const RunO
       cli::run_plot_script("plot_spatial.py", {out_dir, "--no-animation"});
     else
       cli::run_plot_script("plot_fig5.py", {rows.path()});
+    if (r.governor.governed)  // the rate, the time lost and the bounded inputs
+      cli::run_plot_script("plot_governor.py",
+                           {(fs::path(out_dir) / "summary.json").string(), rows.path()});
     return stopped(r);
   });
 }

@@ -16,10 +16,10 @@ void GovernorSettings::validate() const {
   if (!(preview >= 0.0) || !std::isfinite(preview))
     throw Error("must be finite and not negative, s (0: 12 / bandwidth)", "preview");
   if (!(margin >= 0.0) || !(margin < 1.0)) throw Error("must be in [0, 1)", "margin");
-  if (!(min_rate > 0.0) || !(min_rate <= 1.0))
-    throw Error("must be in (0, 1]: the path slowed to this rate at most", "min_rate");
-  if (!(max_rate >= 1.0) || !std::isfinite(max_rate))
-    throw Error("must be finite and at least 1", "max_rate");
+  if (!(min_rate >= 1.0 / 64.0) || !(min_rate <= 1.0))
+    throw Error("must be in [1/64, 1]: the path slowed to this rate at most", "min_rate");
+  if (!(max_rate >= 1.0) || !(max_rate <= 16.0))
+    throw Error("must be in [1, 16]: the path sped up to this rate at most", "max_rate");
 }
 
 namespace {

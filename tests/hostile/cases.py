@@ -778,6 +778,10 @@ case("governor_bandwidth_negative", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(FAST, GOVERNED, "  governor: {bandwidth: -1} ")},
      where=("m.yaml", "  governor: {bandwidth: -1}", "controller.governor.bandwidth"),
      words="positive")
+case("governor_min_rate_zero", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(FAST, GOVERNED, "  governor: {min_rate: 0} ")},
+     where=("m.yaml", "  governor: {min_rate: 0}", "controller.governor.min_rate"),
+     words="[1/64, 1]")
 case("governor_unknown_key", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(FAST, GOVERNED, "  governor: {rate: 2} ")},
      where=("m.yaml", "  governor: {rate: 2}", "controller.governor.rate"))
@@ -786,9 +790,9 @@ case("governor_path_out_of_reach", K, ["simulate", "m.yaml", "-o", "out"],
      where=("m.yaml", "  governor: {min_rate: 0.9}", "controller.governor.min_rate"),
      words="cannot be followed within the limits", check=absent("out"))
 case("governor_table_beyond_its_limit", K, ["simulate", "m.yaml", "-o", "out"],
-     {"m.yaml": edit(edit(FAST, GOVERNED, "  governor: {min_rate: 0.001} "),
+     {"m.yaml": edit(edit(FAST, GOVERNED, "  governor: {min_rate: 0.02} "),
                      "  dt: 0.01 ", "  dt: 0.0001 ")},
-     where=("m.yaml", "  governor: {min_rate: 0.001}", "controller.governor.min_rate"),
+     where=("m.yaml", "  governor: {min_rate: 0.02}", "controller.governor.min_rate"),
      words="feedforward steps, more than")
 case("governor_with_reference", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": FAST + "reference:\n  closed_form: {climber: x1, x: x, z: z, h_cc: h_cc, m_su: m_SU, m_cc: m_CC}\n"},

@@ -26,8 +26,8 @@ struct GovernorSettings {
   /// Fraction of each bound kept clear when the table is made (a bound b is taken as
   /// b - margin |b| inside), for the feedback's share of the inputs.
   double margin = 0.05;
-  double min_rate = 1.0 / 16.0;  ///< the slowest rate the table may hold
-  double max_rate = 1.0;         ///< the fastest (above 1: the path may catch up)
+  double min_rate = 1.0 / 16.0;  ///< the slowest rate the table may hold, 1/64 .. 1
+  double max_rate = 1.0;         ///< the fastest, 1 .. 16 (above 1: the path may catch up)
   /// Throws underact::Error naming the field (bandwidth, preview, margin, min_rate, max_rate).
   void validate() const;
   /// The preview in effect, s.
