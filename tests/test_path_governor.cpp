@@ -5,6 +5,7 @@
 // reached, the runs are the ungoverned runs bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -346,4 +347,33 @@ TEST(GovernedPath, ScenarioKeys) {
                      "\nreference:\n  closed_form: {climber: x1, x: x, z: z, h_cc: h_cc, m_su: "
                      "m_SU, m_cc: m_CC}\nstability:"),
         "controller.governor", "reference");
+}
+
+// The table holds, where the path is hardest, the fastest of its rates at which the feedforward
+// keeps every input inside its bounds moved in by the margin: against the feasibility check of
+// the task played uniformly at that rate (inside the moved bounds) and at the next rate up (not),
+// for a lower and an upper bound of F_L on its own, with a margin of 60 %.
+TEST(GovernedPath, TheTableHoldsTheFastestRateInsideTheMovedBounds) {
+  const std::string base = io::read_text_file(test::example("acroboter_planar_fast.yaml"));
+  for (const char* bound : {"[-20, 1000]", "[-1000, 20]"}) {
+    SCOPED_TRACE(bound);
+    std::string text = test::edited(base, "  F_L: 20 ", std::string("  F_L: ") + bound + " ");
+    text = test::edited(text, "  cables: {min: 5, max: 200}", "");
+    // a margin wide enough to move the rate by more than the table's step of 2^(1/8) (F_L
+    // grows like the rate's fifth power here: 5 % of the bound is within one step)
+    text = test::edited(text, "  governor: true ", "  governor: {margin: 0.6} ");
+    ASSERT_FALSE(text.empty());
+    const auto s = scenario::load_control_scenario_text(text, test::example("fast.yaml"));
+    ASSERT_EQ(s.input_limits.size(), 1u);
+    const std::vector<double>& rates = s.controller.governor->rates();
+    const double slowest = *std::min_element(rates.begin(), rates.end());
+    ASSERT_LT(slowest, 1.0);
+    auto moved = s;  // the bounds the table was made against
+    InputLimit& b = moved.input_limits[0];
+    const double m = s.governor.margin;
+    b.lower += m * std::abs(b.lower);
+    b.upper -= m * std::abs(b.upper);
+    EXPECT_TRUE(scenario::feasibility(moved, slowest).feasible());
+    EXPECT_FALSE(scenario::feasibility(moved, slowest * std::pow(2.0, 0.125)).feasible());
+  }
 }
