@@ -4,10 +4,12 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <random>
 
 #include "helpers.hpp"
 #include "underact/core/error.hpp"
 #include "underact/dynamics/simulator.hpp"
+#include "underact/io/model_yaml.hpp"
 #include "underact/model/builder.hpp"
 
 using namespace underact;
@@ -196,5 +198,52 @@ TEST(Simulator, BaumgarteStabilisationDecaysAsItsGainsSay) {
     std::cout << "[ figures  ] Baumgarte alpha " << g.alpha << ", beta " << g.beta
               << ": max |phi/phi0 - closed form| over 1 s " << err << "\n";
     EXPECT_LT(err, 1e-11);
+  }
+}
+
+// With a positive definite mass matrix the simulator solves the constraint forces from the
+// Schur complement S = Phi_q M^-1 Phi_q^T (docs/performance.md, "The plant"): the same
+// accelerations and multipliers as the (n + m) x (n + m) KKT system of (51), solved here densely
+// by full-pivot LU, at states off the constraints (the Baumgarte terms count) and random inputs.
+// Tolerance 1e-11 of the solution's size: round-off of eps times the KKT matrix's condition (a
+// few hundred here). One constraint (the planar ACROBOTER: S a number) and two (the double
+// pendulum: S by Cholesky).
+TEST(Simulator, TheSchurComplementSolvesTheKktSystem) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  const Model acro = io::load_model_file(test::example("acroboter_planar.yaml"));
+  const Model pend = double_pendulum(0.3, -0.5);
+  for (const Model* model : {&acro, &pend}) {
+    const int n = model->n(), m = model->m(), l = model->l();
+    SimulatorSettings settings;
+    settings.alpha = 10.0;
+    settings.beta = 10.0;
+    Simulator sim(*model, settings);
+    for (int trial = 0; trial < 5; ++trial) {
+      Eigen::VectorXd q = model->initial_positions(), v(n), u(l);
+      for (int i = 0; i < n; ++i) {
+        q[i] += 0.05 * d(rng);
+        v[i] = 0.5 * d(rng);
+      }
+      for (int k = 0; k < l; ++k) u[k] = 20.0 + 10.0 * d(rng);  // cables pull
+      Eigen::VectorXd a(n), lam(m);
+      ASSERT_TRUE(sim.accelerations(0.3, q, v, u, a, lam));
+      Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m), Pq(m, n);
+      Eigen::VectorXd rhs(n + m), f(n), phi(m), pt(m), gam(m);
+      model->constraint_jacobian(q, 0.3, Pq);
+      model->phi(q, 0.3, phi);
+      model->phi_t(q, 0.3, pt);
+      model->gamma(q, v, 0.3, gam);
+      model->input_forces(q, u, f);
+      K.topLeftCorner(n, n) = model->mass_matrix();
+      K.topRightCorner(n, m) = Pq.transpose();
+      K.bottomLeftCorner(m, n) = Pq;
+      rhs.head(n) = f + model->gravity_force();
+      rhs.tail(m) = -(gam + 20.0 * (pt + Pq * v) + 100.0 * phi);
+      const Eigen::VectorXd x = K.fullPivLu().solve(rhs);
+      const double scale = std::max(1.0, x.cwiseAbs().maxCoeff());
+      EXPECT_LT((a - x.head(n)).cwiseAbs().maxCoeff(), 1e-11 * scale);
+      EXPECT_LT((lam - x.tail(m)).cwiseAbs().maxCoeff(), 1e-11 * scale);
+    }
   }
 }

@@ -79,6 +79,23 @@ Simulator::Simulator(const Model& model, const SimulatorSettings& settings)
   lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(n_ + m_);
   y_ = y_new_ = y_tmp_ = err_ = Eigen::VectorXd::Zero(2 * n_);
   for (auto& k : k_) k = Eigen::VectorXd::Zero(2 * n_);
+  // M constant and positive definite (every coordinate carries mass): its inverse once, well
+  // conditioned enough that M^-1 f loses no more than the KKT solve would (a massless point
+  // leaves M singular, and the KKT system with the constraint rows is solved instead)
+  const Eigen::MatrixXd& M = model.mass_matrix();
+  Eigen::LLT<Eigen::MatrixXd> llt(M);
+  if (llt.info() == Eigen::Success) {
+    const Eigen::VectorXd d = Eigen::MatrixXd(llt.matrixL()).diagonal();
+    if (d.minCoeff() > 1e-6 * d.maxCoeff()) {  // condition of M below 1e12
+      schur_ = true;
+      Minv_ = llt.solve(Eigen::MatrixXd::Identity(n_, n_));
+      W_ = Eigen::MatrixXd::Zero(n_, m_);
+      S_ = Eigen::MatrixXd::Zero(m_, m_);
+      a0_ = Eigen::VectorXd::Zero(n_);
+      r_ = Eigen::VectorXd::Zero(m_);
+      llt_S_ = Eigen::LLT<Eigen::MatrixXd>(m_);
+    }
+  }
 }
 
 void Simulator::reset(const VecIn& q, const VecIn& v, double t, bool project) {
@@ -99,6 +116,7 @@ void Simulator::reset(const VecIn& q, const VecIn& v, double t, bool project) {
 
 bool Simulator::accelerations(double t, const VecIn& q, const VecIn& v, const VecIn& u, VecOut qdd,
                               VecOut lambda) {
+  if (schur_) return accelerations_schur(t, q, v, u, qdd, lambda);
   kkt_.topLeftCorner(n_, n_) = model_.mass_matrix();
   model_.input_forces(q, u, Hu_);  // H(q) u without forming H
   rhs_.head(n_) = model_.gravity_force() + Hu_;
@@ -119,6 +137,43 @@ bool Simulator::accelerations(double t, const VecIn& q, const VecIn& v, const Ve
   if (!sol_.allFinite()) return false;
   qdd = sol_.head(n_);
   lambda = sol_.tail(m_);
+  return true;
+}
+
+bool Simulator::accelerations_schur(double t, const VecIn& q, const VecIn& v, const VecIn& u,
+                                    VecOut qdd, VecOut lambda) {
+  // M a + Phi_q^T lambda = f, Phi_q a = -g with g = gamma + 2 alpha (phi_t + Phi_q v)
+  // + beta^2 phi (51): a = a0 - W lambda with a0 = M^-1 f, W = M^-1 Phi_q^T, and
+  // S lambda = Phi_q a0 + g with S = Phi_q W (docs/performance.md, "The plant")
+  // the sizes are a few dozen: coefficient-wise products (lazyProduct), no BLAS-style kernels
+  model_.input_forces(q, u, Hu_);
+  Hu_ += model_.gravity_force();
+  a0_.noalias() = Minv_.lazyProduct(Hu_);
+  if (m_ > 0) {
+    model_.constraint_jacobian(q, t, Phi_q_);
+    model_.phi(q, t, phi_);
+    model_.phi_t(q, t, phit_);
+    model_.gamma(q, v, t, gam_);
+    const double a = settings_.alpha, b = settings_.beta;
+    gam_ += 2.0 * a * phit_ + b * b * phi_;
+    gam_.noalias() += (2.0 * a) * Phi_q_.lazyProduct(v);
+    W_.noalias() = Minv_.lazyProduct(Phi_q_.transpose());
+    S_.noalias() = Phi_q_.lazyProduct(W_);
+    r_ = gam_;
+    r_.noalias() += Phi_q_.lazyProduct(a0_);
+    if (m_ == 1) {  // one constraint: S is a number
+      if (!(S_(0, 0) > 0.0)) return false;
+      r_[0] /= S_(0, 0);
+    } else {
+      llt_S_.compute(S_);
+      if (llt_S_.info() != Eigen::Success) return false;
+      llt_S_.solveInPlace(r_);
+    }
+    a0_.noalias() -= W_.lazyProduct(r_);
+  }
+  if (!a0_.allFinite() || !r_.allFinite()) return false;
+  qdd = a0_;
+  lambda = r_;
   return true;
 }
 

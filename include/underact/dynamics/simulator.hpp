@@ -6,6 +6,7 @@
 /// integrated with fixed-step RK4 or adaptive Dormand-Prince 5(4), inputs held constant over
 /// each call to advance() (zero-order hold over one sampling period).
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <string>
 
@@ -104,6 +105,8 @@ class Simulator final : public Plant {
 
  private:
   bool rhs(double t, const Eigen::VectorXd& y, const VecIn& u, Eigen::VectorXd& dy);
+  bool accelerations_schur(double t, const VecIn& q, const VecIn& v, const VecIn& u, VecOut qdd,
+                           VecOut lambda);
   // [t, t_end] of length dt (t_end - t as given, or dt as given: advance() integrates by its dt)
   Status integrate(const VecIn& u, double dt, double t_end);
   Status rk4(const VecIn& u, double dt, double t_end);
@@ -119,6 +122,13 @@ class Simulator final : public Plant {
   Eigen::MatrixXd kkt_, Phi_q_;
   Eigen::VectorXd rhs_, sol_, phi_, phit_, gam_, Hu_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  // With a positive definite mass matrix (constant in natural coordinates) its inverse is
+  // formed once and each evaluation solves the constraint forces from the m x m Schur
+  // complement S = Phi_q M^-1 Phi_q^T instead of the (n + m) x (n + m) KKT system.
+  bool schur_ = false;
+  Eigen::MatrixXd Minv_, W_, S_;  // M^-1, M^-1 Phi_q^T (n x m), S (m x m)
+  Eigen::VectorXd a0_, r_;        // M^-1 f, S lambda's right-hand side
+  Eigen::LLT<Eigen::MatrixXd> llt_S_;
   Eigen::VectorXd y_, y_new_, y_tmp_, err_;
   Eigen::VectorXd k_[7];
   double h_ = 0.0;  // adaptive step carried across periods
