@@ -89,6 +89,11 @@ Simulator::Simulator(const Model& model, const SimulatorSettings& settings)
     if (d.minCoeff() > 1e-6 * d.maxCoeff()) {  // condition of M below 1e12
       schur_ = true;
       Minv_ = llt.solve(Eigen::MatrixXd::Identity(n_, n_));
+      // its nonzeros: M is block diagonal by body, and so is its inverse, exactly (the
+      // factorisation and the substitutions of a zero block give zeros)
+      for (int j = 0; j < n_; ++j)
+        for (int i = 0; i < n_; ++i)
+          if (Minv_(i, j) != 0.0) minv_nz_.push_back({i, j, Minv_(i, j)});
       W_ = Eigen::MatrixXd::Zero(n_, m_);
       S_ = Eigen::MatrixXd::Zero(m_, m_);
       a0_ = Eigen::VectorXd::Zero(n_);
@@ -145,10 +150,11 @@ bool Simulator::accelerations_schur(double t, const VecIn& q, const VecIn& v, co
   // M a + Phi_q^T lambda = f, Phi_q a = -g with g = gamma + 2 alpha (phi_t + Phi_q v)
   // + beta^2 phi (51): a = a0 - W lambda with a0 = M^-1 f, W = M^-1 Phi_q^T, and
   // S lambda = Phi_q a0 + g with S = Phi_q W (docs/performance.md, "The plant")
-  // the sizes are a few dozen: coefficient-wise products (lazyProduct), no BLAS-style kernels
+  // the sizes are a few dozen: M^-1 over its nonzeros, coefficient-wise products (lazyProduct)
   model_.input_forces(q, u, Hu_);
   Hu_ += model_.gravity_force();
-  a0_.noalias() = Minv_.lazyProduct(Hu_);
+  a0_.setZero();
+  for (const Nonzero& e : minv_nz_) a0_[e.row] += e.value * Hu_[e.col];
   if (m_ > 0) {
     model_.constraint_jacobian(q, t, Phi_q_);
     model_.phi(q, t, phi_);
@@ -157,7 +163,9 @@ bool Simulator::accelerations_schur(double t, const VecIn& q, const VecIn& v, co
     const double a = settings_.alpha, b = settings_.beta;
     gam_ += 2.0 * a * phit_ + b * b * phi_;
     gam_.noalias() += (2.0 * a) * Phi_q_.lazyProduct(v);
-    W_.noalias() = Minv_.lazyProduct(Phi_q_.transpose());
+    W_.setZero();
+    for (int c = 0; c < m_; ++c)
+      for (const Nonzero& e : minv_nz_) W_(e.row, c) += e.value * Phi_q_(c, e.col);
     S_.noalias() = Phi_q_.lazyProduct(W_);
     r_ = gam_;
     r_.noalias() += Phi_q_.lazyProduct(a0_);

@@ -9,6 +9,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <string>
+#include <vector>
 
 #include "underact/core/status.hpp"
 #include "underact/dynamics/plant.hpp"
@@ -129,6 +130,11 @@ class Simulator final : public Plant {
   Eigen::MatrixXd Minv_, W_, S_;  // M^-1, M^-1 Phi_q^T (n x m), S (m x m)
   Eigen::VectorXd a0_, r_;        // M^-1 f, S lambda's right-hand side
   Eigen::LLT<Eigen::MatrixXd> llt_S_;
+  struct Nonzero {
+    int row, col;
+    double value;
+  };
+  std::vector<Nonzero> minv_nz_;  // M^-1's nonzero entries
   Eigen::VectorXd y_, y_new_, y_tmp_, err_;
   Eigen::VectorXd k_[7];
   double h_ = 0.0;  // adaptive step carried across periods
