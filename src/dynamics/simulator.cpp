@@ -98,7 +98,6 @@ Simulator::Simulator(const Model& model, const SimulatorSettings& settings)
       S_ = Eigen::MatrixXd::Zero(m_, m_);
       a0_ = Eigen::VectorXd::Zero(n_);
       r_ = Eigen::VectorXd::Zero(m_);
-      llt_S_ = Eigen::LLT<Eigen::MatrixXd>(m_);
     }
   }
 }
@@ -172,10 +171,10 @@ bool Simulator::accelerations_schur(double t, const VecIn& q, const VecIn& v, co
     if (m_ == 1) {  // one constraint: S is a number
       if (!(S_(0, 0) > 0.0)) return false;
       r_[0] /= S_(0, 0);
-    } else {
-      llt_S_.compute(S_);
-      if (llt_S_.info() != Eigen::Success) return false;
-      llt_S_.solveInPlace(r_);
+    } else {  // Cholesky in place on S's own storage: no allocation, no factor kept
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(S_);
+      if (llt.info() != Eigen::Success) return false;
+      llt.solveInPlace(r_);
     }
     a0_.noalias() -= W_.lazyProduct(r_);
   }

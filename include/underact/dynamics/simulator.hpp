@@ -129,7 +129,6 @@ class Simulator final : public Plant {
   bool schur_ = false;
   Eigen::MatrixXd Minv_, W_, S_;  // M^-1, M^-1 Phi_q^T (n x m), S (m x m)
   Eigen::VectorXd a0_, r_;        // M^-1 f, S lambda's right-hand side
-  Eigen::LLT<Eigen::MatrixXd> llt_S_;
   struct Nonzero {
     int row, col;
     double value;
