@@ -20,14 +20,6 @@ void ClosedLoopSettings::validate() const {
     throw Error("must be 0 or 1 (got " + std::to_string(delay_samples) + ")", "delay_samples");
 }
 
-namespace {
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-}  // namespace
-
 ClosedLoop::ClosedLoop(InverseDynamicsSolver& ctrl, Plant& plant, const Task& task, double dt,
                        const ClosedLoopSettings& s)
     : ctrl_(ctrl), plant_(plant), task_(task), dt_(dt), s_(s), rng_(s.seed) {
@@ -95,8 +87,8 @@ ClosedLoopOutcome ClosedLoop::run(const std::function<void(const ClosedLoopSampl
   if (!(span <= s.max_steps)) {
     emit();
     return fail(Status::LimitExceeded,
-                "the run would take " + num(span) +
-                    " sampling periods, more than max_steps = " + num(s.max_steps));
+                "the run would take " + number_text(span) +
+                    " sampling periods, more than max_steps = " + number_text(s.max_steps));
   }
   emit();
   const long steps = std::lround(span);
@@ -106,7 +98,7 @@ ClosedLoopOutcome ClosedLoop::run(const std::function<void(const ClosedLoopSampl
     if (ps != Status::Ok) {
       emit();
       return fail(ps, std::string("plant integration failed (") + name_of(ps) +
-                          ") at t = " + num(plant.t()) + " s");
+                          ") at t = " + number_text(plant.t()) + " s");
     }
     qm = plant.q();
     vm = plant.v();
@@ -130,9 +122,10 @@ ClosedLoopOutcome ClosedLoop::run(const std::function<void(const ClosedLoopSampl
     if (status != Status::Ok) return fail(status, describe_failure(ctrl, status));
     const double err = (plant.q() - ctrl.q_desired()).cwiseAbs().maxCoeff();
     if (!(err <= s.divergence_limit))
-      return fail(Status::Diverged, "diverged at t = " + num(plant.t()) +
-                                        " s: max |q - q^d| = " + num(err) +
-                                        " m exceeds the limit " + num(s.divergence_limit) + " m");
+      return fail(Status::Diverged, "diverged at t = " + number_text(plant.t()) +
+                                        " s: max |q - q^d| = " + number_text(err) +
+                                        " m exceeds the limit " + number_text(s.divergence_limit) +
+                                        " m");
   }
   out.t = plant.t();
   return out;

@@ -11,12 +11,6 @@
 namespace underact::scenario {
 namespace {
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
 // One uniform rate's feedforward: the path's cells it leaves (a bound moved in by the margin
 // passed within one period of the cell's path time, or the run stopped before it), and the first
 // such instant, in words.
@@ -45,8 +39,9 @@ class RateSink final : public RowSink {
       if (u >= b.lower && u <= b.upper) continue;
       mark(s - ds_, s + ds_);
       if (run_.first.empty())
-        run_.first = "'" + model_.input_names()[size_t(b.input)] + "' at " + num(u) + " outside [" +
-                     num(b.lower) + ", " + num(b.upper) + "] at path time " + num(s) + " s";
+        run_.first = "'" + model_.input_names()[size_t(b.input)] + "' at " + number_text(u) +
+                     " outside [" + number_text(b.lower) + ", " + number_text(b.upper) +
+                     "] at path time " + number_text(s) + " s";
     }
   }
   // a run that stopped: every cell from its last instant on
@@ -101,8 +96,8 @@ std::shared_ptr<const PathGovernor> make_governor(const ControlScenario& s, cons
   for (double r : rates) work += 1.0 / r;
   const double steps = cells_d * work;  // at most, if every rate down to min_rate is needed
   if (!(steps <= limits::kMaxGovernorSteps))
-    throw Error("the table would take up to " + num(steps) + " feedforward steps, more than " +
-                    num(limits::kMaxGovernorSteps) +
+    throw Error("the table would take up to " + number_text(steps) +
+                    " feedforward steps, more than " + number_text(limits::kMaxGovernorSteps) +
                     ": raise min_rate, shorten the run or lengthen the period",
                 "controller.governor.min_rate");
   budget.check(steps, 1.0, "the governor's table (the feedforward at each rate)",
@@ -129,8 +124,8 @@ std::shared_ptr<const PathGovernor> make_governor(const ControlScenario& s, cons
     size_t i = 0;
     while (!std::isnan(table[i])) ++i;
     throw Error("the path cannot be followed within the limits at path time " +
-                    num(s.t_start + static_cast<double>(i) * s.dt) + " s, even at rate " +
-                    num(g.min_rate) + ": " + last.first,
+                    number_text(s.t_start + static_cast<double>(i) * s.dt) + " s, even at rate " +
+                    number_text(g.min_rate) + ": " + last.first,
                 "controller.governor.min_rate");
   }
   return std::make_shared<const PathGovernor>(s.t_start, s.dt, std::move(table), s.dt, g);
@@ -143,8 +138,8 @@ void govern(ControlScenario& s, const Budget& budget) {
   auto g = make_governor(s, budget);
   const double end = g->completion(s.t_start, s.path_end, s.loop.max_steps);
   if (std::isnan(end))
-    throw Error("the governed path would take more than run.max_steps = " + num(s.loop.max_steps) +
-                    " periods to reach its end",
+    throw Error("the governed path would take more than run.max_steps = " +
+                    number_text(s.loop.max_steps) + " periods to reach its end",
                 "controller.governor");
   s.loop.t_end = std::max(s.path_end, end);
   s.controller.governor = std::move(g);
