@@ -418,11 +418,9 @@ void FullInverseDynamics::take_solution() {
 
 void FullInverseDynamics::refresh_step() {
   if (off_schedule()) {
-    task_.desired_outputs_along(clock_, 0, p_);
-    if (!ic_.empty()) {
-      task_.desired_outputs_along(clock_, 1, pd_);
-      task_.desired_outputs_along(clock_, 2, pdd_);
-    }
+    // one composition per output for p, p' and p''
+    task_.desired_outputs_along(clock_, p_, ic_.empty() ? nullptr : &pd_,
+                                ic_.empty() ? nullptr : &pdd_);
     return;
   }
   task_.desired_outputs(state_.t, 0, p_);

@@ -102,7 +102,7 @@ void InverseDynamicsSolver::set_governor(std::shared_ptr<const PathGovernor> gov
 
 void InverseDynamicsSolver::desired_outputs(Eigen::VectorXd& p) const {
   if (off_schedule_)
-    task_.desired_outputs_along(clock_, 0, p);
+    task_.desired_outputs_along(clock_, p);
   else
     task_.desired_outputs(state_.t, 0, p);
 }

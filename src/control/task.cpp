@@ -28,9 +28,15 @@ void Task::controlled_coordinates(double t, int k, Eigen::VectorXd& out) const {
   if (k == 0) out += c0;
 }
 
-void Task::desired_outputs_along(const Taylor& s, int k, Eigen::VectorXd& out) const {
-  for (size_t i = 0; i < outputs.size(); ++i)
-    out[static_cast<Eigen::Index>(i)] = outputs[i]->along(s).derivative(k);
+void Task::desired_outputs_along(const Taylor& s, Eigen::VectorXd& p, Eigen::VectorXd* pd,
+                                 Eigen::VectorXd* pdd) const {
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    const Taylor e = outputs[i]->along(s);
+    const auto k = static_cast<Eigen::Index>(i);
+    p[k] = e.derivative(0);
+    if (pd) (*pd)[k] = e.derivative(1);
+    if (pdd) (*pdd)[k] = e.derivative(2);
+  }
 }
 
 namespace {

@@ -35,7 +35,9 @@ struct Task {
                         Eigen::VectorXd* p = nullptr) const;
   /// The same along a governed path (control/path_governor.hpp): each output followed through
   /// the path time s(t) whose coefficients about t are `s` (Trajectory::along).
-  void desired_outputs_along(const Taylor& s, int k, Eigen::VectorXd& out) const;
+  /// p (and, when given, p' and p'') from one expansion of each output along s.
+  void desired_outputs_along(const Taylor& s, Eigen::VectorXd& p, Eigen::VectorXd* pd = nullptr,
+                             Eigen::VectorXd* pdd = nullptr) const;
   void controlled_state_along(const Taylor& s, Eigen::VectorXd& q, Eigen::VectorXd& v,
                               Eigen::VectorXd& a, Eigen::VectorXd* p = nullptr) const;
   /// Checks dimensions against the model (throws underact::Error): one trajectory per output,
