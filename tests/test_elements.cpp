@@ -245,3 +245,56 @@ TEST(TwoPointLength, DerivativesAgainstCentralDifferences) {
   line.add_along(q, 2.5, f);
   EXPECT_LT((f - 2.5 * J.row(0).transpose()).cwiseAbs().maxCoeff(), 1e-14);
 }
+
+TEST(TwoPointLength, EvaluationsAgreeWithThePointMapsIn2DAnd3D) {
+  // The line keeps d's terms padded to three components; in either dimension its difference,
+  // squared length and rate equal the points' maps, and the forces it adds equal the
+  // gradients (against central differences: truncation O(h^2) ~ 1e-10 at h = 1e-5).
+  for (const int dim : {2, 3}) {
+    PointMap pi{"i", SpatialVector::Zero(dim), {}}, pj{"j", SpatialVector::Zero(dim), {}};
+    for (int k = 0; k < dim; ++k) {
+      SpatialVector e = SpatialVector::Zero(dim);
+      e[k] = 1.0;
+      pi.terms.push_back({k, e});
+      pj.terms.push_back({dim + k, 0.5 * e});
+      pi.offset[k] = 0.1 * (k + 1);
+    }
+    SpatialVector w = SpatialVector::Constant(dim, 0.3);
+    w[0] = -0.7;
+    pj.terms.push_back({2 * dim, w});
+    const int n = 2 * dim + 1;
+    const TwoPointLength line(pi, pj);
+    Eigen::VectorXd q(n), v(n);
+    for (int i = 0; i < n; ++i) {
+      q[i] = 0.4 * std::sin(1.0 + i) + (i >= dim ? 0.8 : 0.0);
+      v[i] = std::cos(2.0 * i);
+    }
+    const SpatialVector d = pj.position(q) - pi.position(q);
+    const SpatialVector rate = pj.velocity(v) - pi.velocity(v);
+    ASSERT_EQ(line.difference(q).size(), dim);
+    EXPECT_LT((line.difference(q) - d).cwiseAbs().maxCoeff(), 1e-15) << dim;
+    EXPECT_NEAR(line.squared_length(q), d.squaredNorm(), 1e-15) << dim;
+    EXPECT_NEAR(line.length(q), d.norm(), 1e-15) << dim;
+    EXPECT_NEAR(line.squared_rate(v), rate.squaredNorm(), 1e-14) << dim;
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(1, n), J2 = Eigen::MatrixXd::Zero(1, n);
+    line.add_gradient(q, J);
+    line.add_squared_gradient(q, J2);
+    Eigen::VectorXd up = Eigen::VectorXd::Zero(n), down = up, scaled = up;
+    line.add_direction(q, 1.0, up);
+    line.add_direction(q, -1.0, down);
+    line.add_scaled_difference(q, 3.0, scaled);
+    const double h = 1e-5;
+    for (int j = 0; j < n; ++j) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[j] += h;
+      qm[j] -= h;
+      const double dl = (line.length(qp) - line.length(qm)) / (2 * h);
+      const double dl2 = (line.squared_length(qp) - line.squared_length(qm)) / (2 * h);
+      EXPECT_NEAR(J(0, j), dl, 1e-9) << dim << ", " << j;
+      EXPECT_NEAR(J2(0, j), dl2, 1e-9) << dim << ", " << j;
+      EXPECT_NEAR(up[j], dl, 1e-9) << dim << ", " << j;
+      EXPECT_NEAR(down[j], -dl, 1e-9) << dim << ", " << j;
+      EXPECT_NEAR(scaled[j], 1.5 * dl2, 1e-9) << dim << ", " << j;
+    }
+  }
+}

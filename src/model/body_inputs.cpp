@@ -99,8 +99,7 @@ LinkForceInput::LinkForceInput(std::string name, const PointMap& pi, const Point
 
 void LinkForceInput::column(const VecIn& q, VecOut col) const {
   col.setZero();
-  const SpatialVector d = line_.difference(q);
-  line_.add_transpose_times(d / d.norm(), col);
+  line_.add_direction(q, 1.0, col);
 }
 
 void LinkForceInput::add_column_times(const VecIn& q, double u, VecOut f) const {

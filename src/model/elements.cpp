@@ -17,7 +17,7 @@ DistanceConstraint::DistanceConstraint(std::string name, const PointMap& pi, con
     : name_(std::move(name)), line_(pi, pj), length_(length) {}
 
 void DistanceConstraint::phi(const VecIn& q, double, VecOut out) const {
-  out[0] = line_.difference(q).squaredNorm() - length_ * length_;
+  out[0] = line_.squared_length(q) - length_ * length_;
 }
 
 void DistanceConstraint::add_jacobian(const VecIn& q, double, MatOut J) const {
@@ -26,11 +26,11 @@ void DistanceConstraint::add_jacobian(const VecIn& q, double, MatOut J) const {
 
 void DistanceConstraint::add_jacobian_transpose_times(const VecIn& q, double, const VecIn& lambda,
                                                       VecOut f) const {
-  line_.add_transpose_times((2.0 * lambda[0]) * line_.difference(q), f);
+  line_.add_scaled_difference(q, 2.0 * lambda[0], f);
 }
 
 void DistanceConstraint::gamma(const VecIn&, const VecIn& v, double, VecOut out) const {
-  out[0] = 2.0 * line_.rate(v).squaredNorm();
+  out[0] = 2.0 * line_.squared_rate(v);
 }
 
 void DistanceConstraint::add_dPhiT_lambda_dq(const VecIn&, double, const VecIn& lambda,
@@ -79,8 +79,7 @@ double CableInput::length(const VecIn& q) const {
 
 void CableInput::column(const VecIn& q, VecOut col) const {
   col.setZero();
-  const SpatialVector d = line_.difference(q);
-  line_.add_transpose_times(-d / d.norm(), col);
+  line_.add_direction(q, -1.0, col);
 }
 
 void CableInput::add_column_times(const VecIn& q, double u, VecOut f) const {

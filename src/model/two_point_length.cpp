@@ -1,57 +1,135 @@
 #include "underact/model/two_point_length.hpp"
 
+#include <cmath>
+
 namespace underact {
 
-namespace {
-
-// dir_a . dir_b over all term pairs of d (row-major, terms x terms): constant per element.
-std::vector<double> term_gram(const PointMap& d) {
-  std::vector<double> g;
-  for (const auto& ta : d.terms)
-    for (const auto& tb : d.terms) g.push_back(ta.direction.dot(tb.direction));
-  return g;
+TwoPointLength::TwoPointLength(const PointMap& pi, const PointMap& pj) {
+  const PointMap d = PointMap::difference(pj, pi);
+  dim_ = static_cast<int>(d.offset.size());
+  for (int k = 0; k < 3; ++k) offset_[k] = k < dim_ ? d.offset[k] : 0.0;
+  for (const PointTerm& t : d.terms) {
+    Term e{t.index, {0.0, 0.0, 0.0}};
+    for (int k = 0; k < dim_; ++k) e.dir[k] = t.direction[k];
+    terms_.push_back(e);
+  }
+  for (const Term& a : terms_)
+    for (const Term& b : terms_) gram_.push_back(along(a, b.dir));
 }
 
+void TwoPointLength::evaluate(const double* q, double* d) const {
+  d[0] = offset_[0];
+  d[1] = offset_[1];
+  d[2] = offset_[2];
+  for (const Term& t : terms_) {
+    const double x = q[t.index];
+    d[0] += t.dir[0] * x;
+    d[1] += t.dir[1] * x;
+    d[2] += t.dir[2] * x;
+  }
+}
+
+namespace {
+double squared(const double* d) {
+  return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+}
 }  // namespace
 
-TwoPointLength::TwoPointLength(const PointMap& pi, const PointMap& pj)
-    : d_(PointMap::difference(pj, pi)), gram_(term_gram(d_)) {}
+SpatialVector TwoPointLength::difference(const VecIn& q) const {
+  double d[3];
+  evaluate(q.data(), d);
+  SpatialVector r(dim_);
+  for (int k = 0; k < dim_; ++k) r[k] = d[k];
+  return r;
+}
+
+double TwoPointLength::squared_length(const VecIn& q) const {
+  double d[3];
+  evaluate(q.data(), d);
+  return squared(d);
+}
+
+double TwoPointLength::length(const VecIn& q) const {
+  return std::sqrt(squared_length(q));
+}
+
+double TwoPointLength::squared_rate(const VecIn& v) const {
+  double w[3] = {0.0, 0.0, 0.0};
+  for (const Term& t : terms_) {
+    const double x = v[t.index];
+    w[0] += t.dir[0] * x;
+    w[1] += t.dir[1] * x;
+    w[2] += t.dir[2] * x;
+  }
+  return squared(w);
+}
 
 void TwoPointLength::add_along(const VecIn& q, double c, VecOut f) const {
-  const SpatialVector d = d_.position(q);
-  d_.add_transpose_times((c / d.norm()) * d, f);
+  double d[3];
+  evaluate(q.data(), d);
+  const double s = c / std::sqrt(squared(d));
+  const double x[3] = {s * d[0], s * d[1], s * d[2]};
+  double* out = f.data();
+  for (const Term& t : terms_) out[t.index] += along(t, x);
+}
+
+void TwoPointLength::add_direction(const VecIn& q, double sign, VecOut f) const {
+  double d[3];
+  evaluate(q.data(), d);
+  const double len = std::sqrt(squared(d));
+  const double x[3] = {sign * (d[0] / len), sign * (d[1] / len), sign * (d[2] / len)};
+  double* out = f.data();
+  for (const Term& t : terms_) out[t.index] += along(t, x);
+}
+
+void TwoPointLength::add_scaled_difference(const VecIn& q, double c, VecOut f) const {
+  double d[3];
+  evaluate(q.data(), d);
+  const double x[3] = {c * d[0], c * d[1], c * d[2]};
+  double* out = f.data();
+  for (const Term& t : terms_) out[t.index] += along(t, x);
 }
 
 void TwoPointLength::add_gradient(const VecIn& q, MatOut J, int row) const {
-  const SpatialVector d = d_.position(q);
-  const SpatialVector nu = d / d.norm();
-  for (const auto& t : d_.terms) J(row, t.index) += nu.dot(t.direction);
+  double d[3];
+  evaluate(q.data(), d);
+  const double len = std::sqrt(squared(d));
+  const double nu[3] = {d[0] / len, d[1] / len, d[2] / len};
+  for (const Term& t : terms_) J(row, t.index) += along(t, nu);
 }
 
 void TwoPointLength::add_squared_gradient(const VecIn& q, MatOut J, int row) const {
-  const SpatialVector d = d_.position(q);
-  for (const auto& t : d_.terms) J(row, t.index) += 2.0 * d.dot(t.direction);
+  double d[3];
+  evaluate(q.data(), d);
+  for (const Term& t : terms_) J(row, t.index) += 2.0 * along(t, d);
 }
 
 double TwoPointLength::curvature_term(const VecIn& q, const VecIn& v) const {
-  const SpatialVector d = d_.position(q);
-  const double len = d.norm();
-  const SpatialVector w = d_.velocity(v);
-  const double wn = w.dot(d) / len;
-  return (w.squaredNorm() - wn * wn) / len;
+  double d[3], w[3] = {0.0, 0.0, 0.0};
+  evaluate(q.data(), d);
+  for (const Term& t : terms_) {
+    const double x = v[t.index];
+    w[0] += t.dir[0] * x;
+    w[1] += t.dir[1] * x;
+    w[2] += t.dir[2] * x;
+  }
+  const double len = std::sqrt(squared(d));
+  const double wn = (w[0] * d[0] + w[1] * d[1] + w[2] * d[2]) / len;
+  return (squared(w) - wn * wn) / len;
 }
 
 void TwoPointLength::add_gram(double c, MatOut K) const {
-  const size_t T = d_.terms.size();
+  const size_t T = terms_.size();
   for (size_t a = 0; a < T; ++a)
-    for (size_t b = 0; b < T; ++b) K(d_.terms[a].index, d_.terms[b].index) += c * gram_[a * T + b];
+    for (size_t b = 0; b < T; ++b) K(terms_[a].index, terms_[b].index) += c * gram_[a * T + b];
 }
 
 void TwoPointLength::add_hessian(const VecIn& q, double c, MatOut K) const {
-  const SpatialVector d = d_.position(q);
-  const double len = d.norm();
-  const SpatialVector nu = d / len;
-  const size_t T = d_.terms.size();
+  double d[3];
+  evaluate(q.data(), d);
+  const double len = std::sqrt(squared(d));
+  const double nu[3] = {d[0] / len, d[1] / len, d[2] / len};
+  const size_t T = terms_.size();
   // dir_a . nu; two points with their own coordinates give 4 (2D) or 6 (3D) terms, two points
   // fixed on different planar bodies 8; only maps of more than 16 terms touch the heap
   double s[16];
@@ -61,11 +139,11 @@ void TwoPointLength::add_hessian(const VecIn& q, double c, MatOut K) const {
     heap.resize(T);
     sp = heap.data();
   }
-  for (size_t a = 0; a < T; ++a) sp[a] = d_.terms[a].direction.dot(nu);
+  for (size_t a = 0; a < T; ++a) sp[a] = along(terms_[a], nu);
   const double f = c / len;
   for (size_t a = 0; a < T; ++a)
     for (size_t b = 0; b < T; ++b)
-      K(d_.terms[a].index, d_.terms[b].index) += f * (gram_[a * T + b] - sp[a] * sp[b]);
+      K(terms_[a].index, terms_[b].index) += f * (gram_[a * T + b] - sp[a] * sp[b]);
 }
 
 }  // namespace underact

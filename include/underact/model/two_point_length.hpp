@@ -18,17 +18,21 @@ class TwoPointLength {
   TwoPointLength(const PointMap& pi, const PointMap& pj);
 
   /// d = p_j - p_i (dim), m.
-  SpatialVector difference(const VecIn& q) const { return d_.position(q); }
-  /// d' = D v (dim), m/s.
-  SpatialVector rate(const VecIn& v) const { return d_.velocity(v); }
+  SpatialVector difference(const VecIn& q) const;
+  /// |d|^2, m^2.
+  double squared_length(const VecIn& q) const;
+  /// |d'|^2 = |D v|^2, m^2/s^2.
+  double squared_rate(const VecIn& v) const;
   /// L = |d|, m.
-  double length(const VecIn& q) const { return d_.position(q).norm(); }
+  double length(const VecIn& q) const;
 
   /// f += c D^T d / |d| = c (dL/dq)^T: a force c along the line, pulling p_j towards p_i for
   /// c < 0 (n entries).
   void add_along(const VecIn& q, double c, VecOut f) const;
-  /// f += D^T x for a spatial vector x.
-  void add_transpose_times(const SpatialVector& x, VecOut f) const { d_.add_transpose_times(x, f); }
+  /// f += D^T (sign d / |d|) for sign = 1 or -1: the unit force along the line (n entries).
+  void add_direction(const VecIn& q, double sign, VecOut f) const;
+  /// f += c D^T d (n entries): c/2 times the gradient of |d|^2.
+  void add_scaled_difference(const VecIn& q, double c, VecOut f) const;
   /// J(row, :) += dL/dq = nu^T D.
   void add_gradient(const VecIn& q, MatOut J, int row = 0) const;
   /// J(row, :) += 2 d^T D = d|d|^2/dq.
@@ -41,8 +45,22 @@ class TwoPointLength {
   void add_gram(double c, MatOut K) const;
 
  private:
-  PointMap d_;                // p_j - p_i
-  std::vector<double> gram_;  // dir_a . dir_b over the term pairs of d_ (constant)
+  // d's terms with their directions padded to three components (zeros beyond the model's
+  // dimension), so that every evaluation runs fixed-length loops over plain arrays
+  struct Term {
+    int index;
+    double dir[3];
+  };
+  void evaluate(const double* q, double* d) const;  // d = D q + d0 (3 components)
+  // dir_t . x for a spatial vector x (3 components)
+  static double along(const Term& t, const double* x) {
+    return t.dir[0] * x[0] + t.dir[1] * x[1] + t.dir[2] * x[2];
+  }
+
+  int dim_;
+  double offset_[3];
+  std::vector<Term> terms_;
+  std::vector<double> gram_;  // dir_a . dir_b over the term pairs (constant)
 };
 
 }  // namespace underact
