@@ -21,8 +21,15 @@ print()
 print("| benchmark | median per step [us] | p99 [us] | worst [us] | Newton matrices / step "
       "| iterations / step | pass [ms] |")
 print("|---|---|---|---|---|---|---|")
+UNIT_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
+
+
+def pass_ms(x):
+    return x["real_time"] * UNIT_MS[x.get("time_unit", "ns")]
+
+
 for name, x in rows.items():
-    ms = x["real_time"] if x.get("time_unit") == "ms" else x["real_time"] / 1e6
+    ms = pass_ms(x)
     if "median_us" in x:
         jac = f"{x['jacobians_per_step']:.3f}" if "jacobians_per_step" in x else ""
         it = f"{x['iterations_per_step']:.2f}" if "iterations_per_step" in x else ""
@@ -30,13 +37,21 @@ for name, x in rows.items():
               f"| {jac} | {it} | {ms:.2f} |")
     else:
         print(f"| {name} | | | | | | {ms:.2f} |")
+print()
+if "BM_SweepPlanar" in rows:
+    x = rows["BM_SweepPlanar"]
+    print(f"- sweep (acroboter_planar.yaml, {int(x['runs'])} closed loops of 12 s, all cores): "
+          f"{x['runs_per_s']:.1f} runs/s ({pass_ms(x) / 1e3:.2f} s)")
+for name, what in (("BM_SpatialLqrDesign", "10 ms"), ("BM_SpatialLqrDesign1ms", "1 ms")):
+    if name in rows:
+        print(f"- LQR design of the spatial ACROBOTER at {what}: {pass_ms(rows[name]):.1f} ms")
 
 
 def ratio(num, den, what):
     a, c = rows.get(num), rows.get(den)
     if a and c:
         print(f"- {what}: {a['median_us'] / c['median_us']:.1f}x (median step {a['median_us']:.2f} "
-              f"/ {c['median_us']:.2f} us; per pass {a['real_time'] / c['real_time']:.1f}x)")
+              f"/ {c['median_us']:.2f} us; per pass {pass_ms(a) / pass_ms(c):.1f}x)")
 
 
 print()
@@ -56,6 +71,8 @@ ratio("BM_ControllerStepBdf3", "BM_ControllerStepAnalytic",
       "BDF3 / backward Euler (partitioned, production setting)")
 ratio("BM_FullFormulationStepBdf2", "BM_FullFormulationStep",
       "BDF2 with the minimal extension / backward Euler (full formulation)")
+ratio("BM_PlantStepMujoco", "BM_PlantStepMujocoJobLibrary",
+      "plant per period, the same job (RK4, 10 x 1 ms): MuJoCo / the library's")
 ratio("BM_SpatialControllerStep1ms", "BM_SpatialControllerStep",
       "spatial step at 1 ms / at 10 ms (backward Euler, the full extension, scheduled gains)")
 ratio("BM_SpatialControllerStepBdf2At1ms", "BM_SpatialControllerStepBdf2",
@@ -96,6 +113,6 @@ if check:
     print("| elements | n | load + check [ms] | per element [us] |")
     print("|---|---|---|---|")
     for x in sorted(check, key=lambda x: x["elements"]):
-        ms = x["real_time"] if x.get("time_unit") == "ms" else x["real_time"] / 1e6
+        ms = pass_ms(x)
         per = 1000.0 * ms / x["elements"]
         print(f"| {int(x['elements'])} | {int(x['n'])} | {ms:.2f} | {per:.1f} |")
