@@ -101,6 +101,23 @@ void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::Vecto
   }
 }
 
+// X = A^-1 from PA = LU: the substitutions of lu_solve for the N columns of the identity at once,
+// pivot by pivot, so that the columns' independent chains of products and divisions overlap.
+// Each column undergoes lu_solve's operations in lu_solve's order: the same inverse to the bit.
+void lu_inverse(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, Eigen::MatrixXd& X) {
+  const Eigen::MatrixXd& LU = lu.matrixLU();
+  const int* perm = lu.permutationP().indices().data();
+  const Eigen::Index N = LU.rows();
+  X.setZero();
+  for (Eigen::Index c = 0; c < N; ++c) X(perm[c], c) = 1.0;  // X = P I
+  for (Eigen::Index j = 0; j + 1 < N; ++j)                   // L (unit diagonal)
+    X.bottomRows(N - j - 1).noalias() -= LU.col(j).tail(N - j - 1) * X.row(j);
+  for (Eigen::Index j = N - 1; j >= 0; --j) {  // U
+    X.row(j) /= LU(j, j);
+    X.topRows(j).noalias() -= LU.col(j).head(j) * X.row(j);
+  }
+}
+
 // The factors of the held matrix in the workspace: the sparse LU (pattern analysed once); or the
 // dense LU, and then the SVD where the matrix is ill-conditioned or the explicit inverse where
 // the simplified Newton will reuse it. Sets held.use_svd and the condition estimate.
@@ -138,12 +155,7 @@ bool factor_held(NewtonMatrix& h, NewtonWorkspace& w, const NewtonSettings& s, d
     // factorisation for many corrections, each then a single product. Its forward error is of
     // the LU solve's order (cond * eps), and it only shapes the corrections: convergence is
     // judged on the true residual. (Full Newton solves once per factorisation: LU solve.)
-    for (Eigen::Index j = 0; j < N; ++j) {
-      w.fp.setZero();
-      w.fp[j] = 1.0;
-      lu_solve(w.lu, w.fp, w.fm);
-      w.Jinv.col(j) = w.fm;
-    }
+    lu_inverse(w.lu, w.Jinv);
   }
   w.factors_current = true;
   return true;
