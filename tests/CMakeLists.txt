@@ -30,6 +30,7 @@ add_executable(underact_tests
   test_feasibility.cpp
   test_saturation.cpp
   test_path_governor.cpp
+  test_sparse_rows.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})

@@ -67,6 +67,10 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
   ws_.resize(N_, settings.linear_solver == LinearSolver::Dense);
   state_.newton.resize(N_, settings.linear_solver == LinearSolver::Dense);
   state_.z_previous = z_tmp_ = Eigen::VectorXd::Zero(N_);
+  M_rows_ = SparseRows(model.mass_matrix());
+  KP_rows_ = SparseRows(gains.K_P);
+  KD_rows_ = SparseRows(gains.K_D);
+  Ah_rows_ = SparseRows(model.output_matrix());
   if (settings.linear_solver == LinearSolver::Sparse) build_sparse_pattern();
 }
 
@@ -198,7 +202,7 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   if (ne > 0) {
     // the minimal extension: A y = p' (and Phi_q y = -phi_t) replaces the prescribed
     // coordinates' difference equation (40); their accelerations are the unknowns a_c
-    tmp_l_.noalias() = model_.output_matrix().lazyProduct(y);
+    Ah_rows_.product(y, tmp_l_);
     if (me_ > 0) {
       model_.constraint_jacobian(wq_, t, Pr_);
       model_.phi_t(wq_, t, pt_);
@@ -212,7 +216,7 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   if (sp)
     G2.noalias() = sp->M * acc_;
   else
-    G2.noalias() = model_.mass_matrix().lazyProduct(acc_);
+    M_rows_.product(acc_, G2);
   model_.constraint_forces(wq_, t, wl_, tmp_n_);
   G2 += tmp_n_;
   G2 -= model_.gravity_force();
@@ -222,16 +226,16 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   if (sp)
     G2.noalias() += sp->KP * tmp_n_;
   else
-    G2.noalias() += gains_.K_P.lazyProduct(tmp_n_);
+    KP_rows_.add_product(tmp_n_, G2);
   tmp_n_ = y - state_.v_measured;
   if (sp)
     G2.noalias() += sp->KD * tmp_n_;
   else
-    G2.noalias() += gains_.K_D.lazyProduct(tmp_n_);
+    KD_rows_.add_product(tmp_n_, G2);
   F.segment(2 * n_, m_) = phi_;
   F.segment(2 * n_ + m_, l_) = hq_ - p_;
   if (ne > 0) {
-    tmp_l_.noalias() = model_.output_matrix().lazyProduct(acc_);
+    Ah_rows_.product(acc_, tmp_l_);
     F.segment(ca + me_, l_) = tmp_l_ - pdd_;
     if (me_ > 0) {
       model_.gamma(wq_, y, t, gam_);

@@ -83,11 +83,15 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
   MH_ = Eigen::MatrixXd::Zero(n_, l_);
   MPt_ = Pt_ = Eigen::MatrixXd::Zero(n_, m_);
   MKD_ = Minv * gains.K_D;
-  KPu_ = KDu_ = Eigen::MatrixXd::Zero(n_, nu_);
+  Eigen::MatrixXd KPu(n_, nu_), KDu(n_, nu_);
   for (int j = 0; j < nu_; ++j) {
-    KPu_.col(j) = gains.K_P.col(iu_[j]);
-    KDu_.col(j) = gains.K_D.col(iu_[j]);
+    KPu.col(j) = gains.K_P.col(iu_[j]);
+    KDu.col(j) = gains.K_D.col(iu_[j]);
   }
+  KPu_ = SparseRows(KPu);
+  KDu_ = SparseRows(KDu);
+  KP_ = SparseRows(gains.K_P);
+  KD_ = SparseRows(gains.K_D);
   c_step_ = Eigen::VectorXd::Zero(n_);
 }
 
@@ -110,10 +114,10 @@ void PartitionedInverseDynamics::refresh_step_constants() {
   c_step_ = model_.gravity_force();
   tmp_n_ = state_.q_measured;
   for (int i = 0; i < nc_; ++i) tmp_n_[ic_[i]] -= qc_[i];
-  c_step_.noalias() += gains_.K_P.lazyProduct(tmp_n_);
+  KP_.add_product(tmp_n_, c_step_);
   tmp_n_ = state_.v_measured;
   for (int i = 0; i < nc_; ++i) tmp_n_[ic_[i]] -= yc_[i];
-  c_step_.noalias() += gains_.K_D.lazyProduct(tmp_n_);
+  KD_.add_product(tmp_n_, c_step_);
 }
 
 void PartitionedInverseDynamics::assemble(const VecIn& z, Eigen::VectorXd& q, Eigen::VectorXd& v,
@@ -135,14 +139,14 @@ void PartitionedInverseDynamics::residual(const VecIn& z, VecOut F) {
   const double t = state_.t;
   model_.phi(wq_, t, phi_);
   // R = -Phi_q^T lambda + Q_g + H u - K_P (q^d - q) - K_D (y^d - q')    (41), (42)
-  // matrix-free force products; coefficient-based products at these sizes (no GEMV dispatch)
+  // matrix-free force products; the gains by their nonzeros
   R_ = c_step_;
   model_.constraint_forces(wq_, t, wl_, tmp_n_);
   R_ -= tmp_n_;
   model_.input_forces(wq_, wu_, tmp_n_);
   R_ += tmp_n_;
-  R_.noalias() -= KPu_.lazyProduct(z.head(nu_));
-  R_.noalias() -= KDu_.lazyProduct(z.segment(nu_, nu_));
+  KPu_.subtract_product(z.head(nu_), R_);
+  KDu_.subtract_product(z.segment(nu_, nu_), R_);
   minv_times(R_, AR_);
   for (int j = 0; j < nu_; ++j) {
     F[j] = z[j] - qu_hist_[j] - hb_ * z[nu_ + j];               // (40)

@@ -18,15 +18,18 @@ TwoPointLength::TwoPointLength(const PointMap& pi, const PointMap& pj) {
 }
 
 void TwoPointLength::evaluate(const double* q, double* d) const {
-  d[0] = offset_[0];
-  d[1] = offset_[1];
-  d[2] = offset_[2];
+  // sums in locals: d might alias q as far as the compiler knows, which would make it store and
+  // reload d at every term
+  double d0 = offset_[0], d1 = offset_[1], d2 = offset_[2];
   for (const Term& t : terms_) {
     const double x = q[t.index];
-    d[0] += t.dir[0] * x;
-    d[1] += t.dir[1] * x;
-    d[2] += t.dir[2] * x;
+    d0 += t.dir[0] * x;
+    d1 += t.dir[1] * x;
+    d2 += t.dir[2] * x;
   }
+  d[0] = d0;
+  d[1] = d1;
+  d[2] = d2;
 }
 
 namespace {

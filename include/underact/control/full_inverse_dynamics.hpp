@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "underact/control/inverse_dynamics.hpp"
+#include "underact/core/sparse_rows.hpp"
 
 namespace underact {
 
@@ -71,6 +72,8 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   // derivatives, perturbed states
   Eigen::MatrixXd Pr_, Pd_, Vq_, Aq_, Gy_;
   Eigen::VectorXd pt_, gam_, vm_, vp_, qd_, yd_;
+  // the residual's constant matrices by their nonzeros: M, K_P, K_D, A_h
+  SparseRows M_rows_, KP_rows_, KD_rows_, Ah_rows_;
 };
 
 }  // namespace underact

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "underact/control/inverse_dynamics.hpp"
+#include "underact/core/sparse_rows.hpp"
 
 namespace underact {
 
@@ -56,8 +57,8 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   Eigen::MatrixXd Phi_q_, Pt_, H_, K1_, K2_, G_, AG_, MH_, MPt_, MKD_;
   Eigen::VectorXd R_, AR_, phi_, tmp_n_, tmp_m_;
   // the residual's parts that are constant within a step: K_P S_u, K_D S_u, and
-  // Q_g + K_P (q - S_c q_c^d) + K_D (q' - S_c y_c^d)
-  Eigen::MatrixXd KPu_, KDu_;
+  // Q_g + K_P (q - S_c q_c^d) + K_D (q' - S_c y_c^d); the gains by their nonzeros
+  SparseRows KPu_, KDu_, KP_, KD_;
   Eigen::VectorXd c_step_;
   void refresh_step_constants();
   // the nonzeros of M^-1 (block diagonal by body): products by them cost O(nonzeros)
