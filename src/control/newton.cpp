@@ -327,8 +327,10 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     const double previous = last_step;
     step_before = previous;
     last_step = 0.0;
-    for (Eigen::Index i = 0; i < N; ++i)
-      last_step = std::max(last_step, std::abs(dz[i]) / std::max(1.0, std::abs(z[i])));
+    for (Eigen::Index i = 0; i < N; ++i) {  // |dz_i| / max(1, |z_i|): no division by 1
+      const double a = std::abs(dz[i]), b = std::abs(z[i]);
+      last_step = std::max(last_step, b > 1.0 ? a / b : a);
+    }
     z += dz;
     // Full Newton: a new matrix at the next iterate. Simplified: only if this update shrank by
     // less than the contraction bound (the held matrix is too far from the current one).

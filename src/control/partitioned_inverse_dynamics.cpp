@@ -135,9 +135,14 @@ void PartitionedInverseDynamics::assemble(const VecIn& z, Eigen::VectorXd& q, Ei
 }
 
 void PartitionedInverseDynamics::residual(const VecIn& z, VecOut F) {
-  assemble(z, wq_, wv_, wu_, wl_);
+  // the configuration, inputs and multipliers of z (the residual needs no velocities: they
+  // enter through the step's constants and K_D S_u)
+  for (int i = 0; i < nc_; ++i) wq_[ic_[i]] = qc_[i];
+  for (int j = 0; j < nu_; ++j) wq_[iu_[j]] = z[j];
+  wu_ = z.segment(2 * nu_, l_);
+  wl_ = z.segment(2 * nu_ + l_, m_);
   const double t = state_.t;
-  model_.phi(wq_, t, phi_);
+  if (!open_rows_.empty()) model_.phi(wq_, t, phi_);  // (43) only
   // R = -Phi_q^T lambda + Q_g + H u - K_P (q^d - q) - K_D (y^d - q')    (41), (42)
   // matrix-free force products; the gains by their nonzeros
   R_ = c_step_;

@@ -17,7 +17,7 @@ TwoPointLength::TwoPointLength(const PointMap& pi, const PointMap& pj) {
     for (const Term& b : terms_) gram_.push_back(along(a, b.dir));
 }
 
-void TwoPointLength::evaluate(const double* q, double* d) const {
+inline void TwoPointLength::evaluate(const double* q, double* d) const {
   // sums in locals: d might alias q as far as the compiler knows, which would make it store and
   // reload d at every term
   double d0 = offset_[0], d1 = offset_[1], d2 = offset_[2];
