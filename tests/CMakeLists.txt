@@ -129,6 +129,11 @@ check_test(cli.sweep_small_rows sweep_small bash -c "test $(wc -l < ${OUT}/sweep
 add_test(NAME architecture.layers
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py ${PROJECT_SOURCE_DIR})
 
+# Every mutation patch still applies to the sources (a stale one is a check lost).
+add_test(NAME mutations.apply
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_mutations_apply.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(mutations.apply PROPERTIES SKIP_RETURN_CODE 77)
+
 # A downstream project builds against the installed package with find_package(underact).
 add_test(NAME install.find_package_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
