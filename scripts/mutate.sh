@@ -2,7 +2,8 @@
 # Usage: scripts/mutate.sh [PATTERN...]
 # The mutation check (docs/testing.md): applies each patch of tests/mutations/ (those whose name
 # contains one of the PATTERNs; all without one) one at a time to a scratch copy of the tree in build/mutate/src, rebuilds it
-# incrementally, runs the whole test suite (all of CTest but the install test), and prints
+# incrementally, runs the whole test suite (all of CTest but the install test and the check that
+# the patches apply, which a patch applied to the copy fails by construction), and prints
 # "caught" with the first tests that failed, or NOT CAUGHT. A mutation that no longer applies or
 # does not compile is reported as such. Exits 1 if any mutation was not caught.
 # Run by hand: about two hours on 2 cores (a baseline build and suite of some 10 minutes, then
@@ -30,7 +31,7 @@ done
 cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUNDERACT_BUILD_TESTS=ON \
   -DUNDERACT_EIGEN_MALLOC_CHECK=ON >"$log/configure.txt"
 run_suite() {  # $1: log file, [$2: more ctest arguments]; prints the names of failed tests
-  ctest --test-dir "$build" -j2 -E '^install\.' --timeout 300 ${2:-} >"$1" 2>&1 || true
+  ctest --test-dir "$build" -j2 -E '^(install|mutations)\.' --timeout 300 ${2:-} >"$1" 2>&1 || true
   grep -E '^\s+[0-9]+ - ' "$1" | sed -E 's/^\s+[0-9]+ - ([^ ]+).*/\1/' || true
 }
 # A mutant is first run against the suite without the input-checking tests (labels hostile and
