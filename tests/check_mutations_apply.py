@@ -20,9 +20,12 @@ else:
     print("neither git nor patch is installed")
     sys.exit(77)
 patches = sorted(glob.glob(os.path.join(root, "tests", "mutations", "*.patch")))
+# git apply in a subdirectory of another repository ignores the paths outside it (and would pass
+# for nothing, as in scripts/mutate.sh's copy under build/): no repository above the tree
+env = dict(os.environ, GIT_CEILING_DIRECTORIES=os.path.dirname(os.path.abspath(root)))
 stale = []
 for p in patches:
-    r = subprocess.run(command + [p], cwd=root, capture_output=True, text=True)
+    r = subprocess.run(command + [p], cwd=root, capture_output=True, text=True, env=env)
     if r.returncode != 0:
         stale.append(os.path.basename(p))
         print(f"{os.path.basename(p)} does not apply: {(r.stderr or r.stdout).strip()}")
