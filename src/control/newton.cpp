@@ -104,17 +104,31 @@ void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::Vecto
 // X = A^-1 from PA = LU: the substitutions of lu_solve for the N columns of the identity at once,
 // pivot by pivot, so that the columns' independent chains of products and divisions overlap.
 // Each column undergoes lu_solve's operations in lu_solve's order: the same inverse to the bit.
-void lu_inverse(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, Eigen::MatrixXd& X) {
-  const Eigen::MatrixXd& LU = lu.matrixLU();
+// Plain loops, as in lu_solve: Eigen's block expressions cost more than they do here, and far
+// more in an unoptimised (sanitizer) build.
+[[gnu::noinline]] void lu_inverse(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, Eigen::MatrixXd& X) {
+  const double* LU = lu.matrixLU().data();  // column-major, N x N
   const int* perm = lu.permutationP().indices().data();
-  const Eigen::Index N = LU.rows();
+  const Eigen::Index N = X.rows();
   X.setZero();
-  for (Eigen::Index c = 0; c < N; ++c) X(perm[c], c) = 1.0;  // X = P I
-  for (Eigen::Index j = 0; j + 1 < N; ++j)                   // L (unit diagonal)
-    X.bottomRows(N - j - 1).noalias() -= LU.col(j).tail(N - j - 1) * X.row(j);
+  double* x = X.data();
+  for (Eigen::Index c = 0; c < N; ++c) x[c * N + perm[c]] = 1.0;  // X = P I
+  for (Eigen::Index j = 0; j + 1 < N; ++j) {                       // L (unit diagonal)
+    const double* col = LU + j * N;
+    for (Eigen::Index c = 0; c < N; ++c) {
+      double* xc = x + c * N;
+      const double xj = xc[j];
+      for (Eigen::Index i = j + 1; i < N; ++i) xc[i] -= col[i] * xj;
+    }
+  }
   for (Eigen::Index j = N - 1; j >= 0; --j) {  // U
-    X.row(j) /= LU(j, j);
-    X.topRows(j).noalias() -= LU.col(j).head(j) * X.row(j);
+    const double* col = LU + j * N;
+    for (Eigen::Index c = 0; c < N; ++c) {
+      double* xc = x + c * N;
+      xc[j] /= col[j];
+      const double xj = xc[j];
+      for (Eigen::Index i = 0; i < j; ++i) xc[i] -= col[i] * xj;
+    }
   }
 }
 
