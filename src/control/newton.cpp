@@ -106,14 +106,15 @@ void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::Vecto
 // Each column undergoes lu_solve's operations in lu_solve's order: the same inverse to the bit.
 // Plain loops, as in lu_solve: Eigen's block expressions cost more than they do here, and far
 // more in an unoptimised (sanitizer) build.
-[[gnu::noinline]] void lu_inverse(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, Eigen::MatrixXd& X) {
+[[gnu::noinline]] void lu_inverse(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+                                  Eigen::MatrixXd& X) {
   const double* LU = lu.matrixLU().data();  // column-major, N x N
   const int* perm = lu.permutationP().indices().data();
   const Eigen::Index N = X.rows();
   X.setZero();
   double* x = X.data();
   for (Eigen::Index c = 0; c < N; ++c) x[c * N + perm[c]] = 1.0;  // X = P I
-  for (Eigen::Index j = 0; j + 1 < N; ++j) {                       // L (unit diagonal)
+  for (Eigen::Index j = 0; j + 1 < N; ++j) {                      // L (unit diagonal)
     const double* col = LU + j * N;
     for (Eigen::Index c = 0; c < N; ++c) {
       double* xc = x + c * N;
