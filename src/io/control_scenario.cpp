@@ -226,7 +226,11 @@ void read_governor(const YamlReader& r, const YAML::Node& root, ControlScenario&
     r.fail(g, f, "governs the path within limits:, which bounds no input");
   // the feedforward's error estimate runs the task as written at half the period: off on a
   // governed path, and refused when asked for
-  if (s.error_estimate.enabled && root["run"]["error_estimate"].IsDefined())
+  // (run: may be absent: yaml-cpp answers a missing key with an invalid node, and indexing or
+  // typing that node throws)
+  const YAML::Node run = root["run"];
+  if (s.error_estimate.enabled && run.IsDefined() && run.IsMap() &&
+      run["error_estimate"].IsDefined())
     r.fail(g, f,
            "the error estimate (run.error_estimate) runs the task as written at half the "
            "period, not a governed path: remove one of them");

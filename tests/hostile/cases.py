@@ -797,6 +797,12 @@ case("governor_table_beyond_its_limit", K, ["simulate", "m.yaml", "-o", "out"],
 case("governor_with_reference", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": FAST + "reference:\n  closed_form: {climber: x1, x: x, z: z, h_cc: h_cc, m_su: m_SU, m_cc: m_CC}\n"},
      where=("m.yaml", "  governor: true", "controller.governor"), words="closed-form reference")
+# a governed path in a scenario without run: (every run setting at its default) loads and runs
+# (a crash found by the scenario fuzzer: the governor looked up run.error_estimate in a map that
+# is not there)
+FAST_NO_RUN = FAST[:FAST.index("run:\n")] + FAST[FAST.index("limits:", FAST.index("run:\n")):]
+case("governor_without_run_section", K, ["simulate", "m.yaml", "-o", "out", "--t-end", "0.3"],
+     {"m.yaml": FAST_NO_RUN}, rc=0, check=rows_kept("out/timeseries.csv", 30))
 case("saturate_without_limits", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(example("acroboter_planar.yaml"), "  formulation: partitioned ",
                      "  saturate: true\n  formulation: partitioned ")},
