@@ -57,6 +57,7 @@ add_library(underact
   src/core/error.cpp
   src/core/parallel.cpp
   src/core/record.cpp
+  src/core/lu_substitution.cpp
   src/core/sparse_rows.cpp
   src/core/time_grid.cpp
   src/model/body_inputs.cpp

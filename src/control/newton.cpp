@@ -1,6 +1,7 @@
 #include <cmath>
 #include <limits>
 
+#include "underact/core/lu_substitution.hpp"
 #include "sparse_newton.hpp"
 #include "underact/core/error.hpp"
 #include "underact/core/resource_limits.hpp"
@@ -78,60 +79,6 @@ constexpr Eigen::Index kExplicitInverseMax = 64;
 // unknowns' size, and the failures this admits stalled at 1e-16 to 7e-14 (300 eps). 1024 eps
 // (2.3e-13) is still 400 times below the default tolerance.
 constexpr double kResidualAtRoundOff = 1024.0 * std::numeric_limits<double>::epsilon();
-
-// x = A^-1 b from PA = LU by plain substitution loops: at these sizes Eigen's blocked
-// triangular solves spend more on dispatch than on arithmetic. x and b must not alias.
-void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& b,
-              Eigen::VectorXd& x) {
-  const double* LU = lu.matrixLU().data();  // column-major, N x N
-  const int* perm = lu.permutationP().indices().data();
-  const Eigen::Index N = b.size();
-  double* xp = x.data();
-  for (Eigen::Index i = 0; i < N; ++i) xp[perm[i]] = b[i];  // x = P b
-  for (Eigen::Index j = 0; j < N; ++j) {                    // L (unit diagonal), by columns
-    const double xj = xp[j];
-    const double* col = LU + j * N;
-    for (Eigen::Index i = j + 1; i < N; ++i) xp[i] -= col[i] * xj;
-  }
-  for (Eigen::Index j = N - 1; j >= 0; --j) {  // U, by columns
-    const double* col = LU + j * N;
-    xp[j] /= col[j];
-    const double xj = xp[j];
-    for (Eigen::Index i = 0; i < j; ++i) xp[i] -= col[i] * xj;
-  }
-}
-
-// X = A^-1 from PA = LU: the substitutions of lu_solve for the N columns of the identity at once,
-// pivot by pivot, so that the columns' independent chains of products and divisions overlap.
-// Each column undergoes lu_solve's operations in lu_solve's order: the same inverse to the bit.
-// Plain loops, as in lu_solve: Eigen's block expressions cost more than they do here, and far
-// more in an unoptimised (sanitizer) build.
-[[gnu::noinline]] void lu_inverse(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
-                                  Eigen::MatrixXd& X) {
-  const double* LU = lu.matrixLU().data();  // column-major, N x N
-  const int* perm = lu.permutationP().indices().data();
-  const Eigen::Index N = X.rows();
-  X.setZero();
-  double* x = X.data();
-  for (Eigen::Index c = 0; c < N; ++c) x[c * N + perm[c]] = 1.0;  // X = P I
-  for (Eigen::Index j = 0; j + 1 < N; ++j) {                      // L (unit diagonal)
-    const double* col = LU + j * N;
-    for (Eigen::Index c = 0; c < N; ++c) {
-      double* xc = x + c * N;
-      const double xj = xc[j];
-      for (Eigen::Index i = j + 1; i < N; ++i) xc[i] -= col[i] * xj;
-    }
-  }
-  for (Eigen::Index j = N - 1; j >= 0; --j) {  // U
-    const double* col = LU + j * N;
-    for (Eigen::Index c = 0; c < N; ++c) {
-      double* xc = x + c * N;
-      xc[j] /= col[j];
-      const double xj = xc[j];
-      for (Eigen::Index i = 0; i < j; ++i) xc[i] -= col[i] * xj;
-    }
-  }
-}
 
 // The factors of the held matrix in the workspace: the sparse LU (pattern analysed once); or the
 // dense LU, and then the SVD where the matrix is ill-conditioned or the explicit inverse where

@@ -1,0 +1,23 @@
+#pragma once
+/// \file core/lu_substitution.hpp
+/// Substitution with the dense LU of the Newton matrix (PA = LU, Eigen's PartialPivLU storage:
+/// L unit lower and U upper in one column-major N x N array, P as a permutation of rows).
+#include <Eigen/LU>
+
+namespace underact {
+
+/// x = A^-1 b. Plain loops: at the Newton systems' sizes (tens of unknowns) Eigen's blocked
+/// triangular solves spend more on dispatch than on arithmetic. Each element of x undergoes the
+/// textbook column-oriented substitution's operations in its order (unit-lower columns
+/// 0..N-1, then upper columns N-1..0, x_j divided by its pivot before its column is
+/// subtracted): the same result to the bit, however the loops are blocked. x and b must not
+/// alias.
+void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& b,
+              Eigen::VectorXd& x);
+
+/// X = A^-1: lu_solve's operations for the N columns of the identity, pivot by pivot across
+/// the columns, so that their independent chains of products and divisions overlap. Each
+/// column gets lu_solve's result to the bit.
+void lu_inverse(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, Eigen::MatrixXd& X);
+
+}  // namespace underact

@@ -1,0 +1,98 @@
+// The substitution loops of lu_substitution.hpp. A step of the simplified Newton solve is
+// mostly these loops (three substitutions per step of the spatial robot's 68 unknowns), and
+// their time is the latency of the chain from one unknown to the next, not their arithmetic:
+// each x_j waits for its column's predecessor to be subtracted (and, in U, for its division).
+// Blocking by four columns keeps the four unknowns of a block in registers while each other
+// element is updated once per block instead of once per column, which shortens that chain.
+#include "underact/core/lu_substitution.hpp"
+
+// The loops also in an AVX2 version, chosen at load time where the processor has it (GCC's
+// function multiversioning). Without FMA, so each element gets the same multiply and subtract
+// as in the baseline version: the same results to the bit, twice the lanes.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define UNDERACT_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define UNDERACT_SIMD_CLONES
+#endif
+
+namespace underact {
+
+UNDERACT_SIMD_CLONES void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+                                   const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  const double* LU = lu.matrixLU().data();  // column-major, N x N
+  const int* perm = lu.permutationP().indices().data();
+  const Eigen::Index N = b.size();
+  double* xp = x.data();
+  for (Eigen::Index i = 0; i < N; ++i) xp[perm[i]] = b[i];  // x = P b
+  // L (unit diagonal), columns j..j+3 at a time: x_j..x_j+3 from the block's own rows, then
+  // each later row less its four columns' terms, in column order
+  Eigen::Index j = 0;
+  for (; j + 4 <= N; j += 4) {
+    const double *c0 = LU + j * N, *c1 = c0 + N, *c2 = c1 + N, *c3 = c2 + N;
+    const double x0 = xp[j];
+    const double x1 = xp[j + 1] - c0[j + 1] * x0;
+    const double x2 = (xp[j + 2] - c0[j + 2] * x0) - c1[j + 2] * x1;
+    const double x3 = ((xp[j + 3] - c0[j + 3] * x0) - c1[j + 3] * x1) - c2[j + 3] * x2;
+    xp[j + 1] = x1;
+    xp[j + 2] = x2;
+    xp[j + 3] = x3;
+    for (Eigen::Index i = j + 4; i < N; ++i)
+      xp[i] = (((xp[i] - c0[i] * x0) - c1[i] * x1) - c2[i] * x2) - c3[i] * x3;
+  }
+  for (; j < N; ++j) {
+    const double xj = xp[j];
+    const double* col = LU + j * N;
+    for (Eigen::Index i = j + 1; i < N; ++i) xp[i] -= col[i] * xj;
+  }
+  // U, columns j..j-3 at a time (j from N - 1 down): the block's unknowns by division, then each
+  // earlier row less their terms, in the same column order
+  j = N - 1;
+  for (; j >= 3; j -= 4) {
+    const double *c0 = LU + j * N, *c1 = c0 - N, *c2 = c1 - N, *c3 = c2 - N;
+    const double x0 = xp[j] / c0[j];
+    const double x1 = (xp[j - 1] - c0[j - 1] * x0) / c1[j - 1];
+    const double x2 = ((xp[j - 2] - c0[j - 2] * x0) - c1[j - 2] * x1) / c2[j - 2];
+    const double x3 = (((xp[j - 3] - c0[j - 3] * x0) - c1[j - 3] * x1) - c2[j - 3] * x2) / c3[j - 3];
+    xp[j] = x0;
+    xp[j - 1] = x1;
+    xp[j - 2] = x2;
+    xp[j - 3] = x3;
+    for (Eigen::Index i = 0; i < j - 3; ++i)
+      xp[i] = (((xp[i] - c0[i] * x0) - c1[i] * x1) - c2[i] * x2) - c3[i] * x3;
+  }
+  for (; j >= 0; --j) {
+    const double* col = LU + j * N;
+    xp[j] /= col[j];
+    const double xj = xp[j];
+    for (Eigen::Index i = 0; i < j; ++i) xp[i] -= col[i] * xj;
+  }
+}
+
+UNDERACT_SIMD_CLONES void lu_inverse(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+                                     Eigen::MatrixXd& X) {
+  const double* LU = lu.matrixLU().data();  // column-major, N x N
+  const int* perm = lu.permutationP().indices().data();
+  const Eigen::Index N = X.rows();
+  X.setZero();
+  double* x = X.data();
+  for (Eigen::Index c = 0; c < N; ++c) x[c * N + perm[c]] = 1.0;  // X = P I
+  for (Eigen::Index j = 0; j + 1 < N; ++j) {                      // L (unit diagonal)
+    const double* col = LU + j * N;
+    for (Eigen::Index c = 0; c < N; ++c) {
+      double* xc = x + c * N;
+      const double xj = xc[j];
+      for (Eigen::Index i = j + 1; i < N; ++i) xc[i] -= col[i] * xj;
+    }
+  }
+  for (Eigen::Index j = N - 1; j >= 0; --j) {  // U
+    const double* col = LU + j * N;
+    for (Eigen::Index c = 0; c < N; ++c) {
+      double* xc = x + c * N;
+      xc[j] /= col[j];
+      const double xj = xc[j];
+      for (Eigen::Index i = 0; i < j; ++i) xc[i] -= col[i] * xj;
+    }
+  }
+}
+
+}  // namespace underact

@@ -1,0 +1,73 @@
+// The substitution loops of the Newton solve against the textbook column-oriented substitution
+// (to the bit: the shipped scenarios are compared bit for bit across optimisations with
+// scripts/identity.py) and against Eigen's own solve (to round-off).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include <Eigen/SVD>
+
+#include "underact/core/lu_substitution.hpp"
+
+using namespace underact;
+
+namespace {
+
+// The reference: P b, then unit-lower columns 0..N-1, then upper columns N-1..0, each x_j
+// divided by its pivot before its column is subtracted from the rows above.
+Eigen::VectorXd textbook_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+                               const Eigen::VectorXd& b) {
+  const Eigen::MatrixXd& LU = lu.matrixLU();
+  const auto& perm = lu.permutationP().indices();
+  const Eigen::Index N = b.size();
+  Eigen::VectorXd x(N);
+  for (Eigen::Index i = 0; i < N; ++i) x[perm[i]] = b[i];
+  for (Eigen::Index j = 0; j < N; ++j)
+    for (Eigen::Index i = j + 1; i < N; ++i) x[i] -= LU(i, j) * x[j];
+  for (Eigen::Index j = N - 1; j >= 0; --j) {
+    x[j] /= LU(j, j);
+    for (Eigen::Index i = 0; i < j; ++i) x[i] -= LU(i, j) * x[j];
+  }
+  return x;
+}
+
+bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+}  // namespace
+
+TEST(LuSubstitution, SolveAndInverseEqualTheTextbookSubstitutionToTheBit) {
+  // Sizes with every remainder of the four-column blocks, the planar systems' and the spatial
+  // robot's 68 unknowns; matrices with rows of very different scales, as the Newton matrices.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int N : {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 13, 19, 68}) {
+    for (int trial = 0; trial < 5; ++trial) {
+      Eigen::MatrixXd A(N, N);
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j) A(i, j) = U(rng) * std::pow(10.0, (i * 7 + trial) % 9 - 4);
+      const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
+      Eigen::VectorXd b(N), x(N);
+      for (int i = 0; i < N; ++i) b[i] = U(rng);
+      lu_solve(lu, b, x);
+      const Eigen::VectorXd ref = textbook_solve(lu, b);
+      ASSERT_TRUE(same_bits(x, ref)) << "N = " << N << ", trial " << trial;
+      // and the solve itself: Eigen's solve from the same factors differs only in the order of
+      // its sums, a backward error of N eps in each factor, so a forward difference below
+      // N cond(A) eps relative to x (the factor 4 for the two factors and their product)
+      const Eigen::VectorXd eig = lu.solve(b);
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+      const double cond = svd.singularValues()[0] / svd.singularValues()[N - 1];
+      EXPECT_LE((x - eig).norm(), 4.0 * N * cond * 2.2e-16 * eig.norm()) << "N = " << N;
+      Eigen::MatrixXd X(N, N);
+      lu_inverse(lu, X);
+      for (int c = 0; c < N; ++c) {
+        const Eigen::VectorXd e = Eigen::VectorXd::Unit(N, c);
+        ASSERT_TRUE(same_bits(X.col(c), textbook_solve(lu, e))) << "N = " << N << ", column " << c;
+      }
+    }
+  }
+}
