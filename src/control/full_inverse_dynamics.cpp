@@ -427,11 +427,8 @@ void FullInverseDynamics::refresh_step() {
                                 ic_.empty() ? nullptr : &pdd_);
     return;
   }
-  task_.desired_outputs(state_.t, 0, p_);
-  if (!ic_.empty()) {
-    task_.desired_outputs(state_.t, 1, pd_);
-    task_.desired_outputs(state_.t, 2, pdd_);
-  }
+  // one expansion per output, as along the path
+  task_.desired_outputs(state_.t, p_, ic_.empty() ? nullptr : &pd_, ic_.empty() ? nullptr : &pdd_);
 }
 
 void FullInverseDynamics::input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const {

@@ -19,6 +19,17 @@ void Task::desired_outputs(double t, int k, Eigen::VectorXd& out) const {
     out[static_cast<Eigen::Index>(i)] = outputs[i]->derivative(t, k);
 }
 
+void Task::desired_outputs(double t, Eigen::VectorXd& p, Eigen::VectorXd* pd,
+                           Eigen::VectorXd* pdd) const {
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    const Taylor e = outputs[i]->expand(t);
+    const auto k = static_cast<Eigen::Index>(i);
+    p[k] = e.derivative(0);
+    if (pd) (*pd)[k] = e.derivative(1);
+    if (pdd) (*pdd)[k] = e.derivative(2);
+  }
+}
+
 void Task::controlled_coordinates(double t, int k, Eigen::VectorXd& out) const {
   out.setZero();
   for (size_t j = 0; j < outputs.size(); ++j) {

@@ -27,6 +27,10 @@ struct Task {
   std::vector<int> uncontrolled(int n) const;
   /// p^(k)(t) for every output, k = 0..6.
   void desired_outputs(double t, int k, Eigen::VectorXd& out) const;
+  /// p(t) (and, when given, p' and p'') from one expansion of each output: the values of
+  /// desired_outputs(t, k) for k = 0, 1, 2 to the bit, for a third of the work.
+  void desired_outputs(double t, Eigen::VectorXd& p, Eigen::VectorXd* pd,
+                       Eigen::VectorXd* pdd) const;
   /// k-th time derivative of q_c^d at t (k = 0: positions; the offset only enters k = 0).
   void controlled_coordinates(double t, int k, Eigen::VectorXd& out) const;
   /// q_c^d, its first and second derivatives at t from one expansion of each output; with
