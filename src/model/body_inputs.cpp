@@ -63,11 +63,34 @@ void JointTorqueInput::column(const VecIn& q, VecOut col) const {
   add_column_times(q, 1.0, col);
 }
 
+namespace {
+// y = A x for the dim x dim matrix A, each entry summed from the first column on, as Eigen's
+// coefficient-based product of these small matrices sums it
+void small_product(const SpatialMatrix& A, const SpatialVector& x, double* y) {
+  const Eigen::Index dim = x.size();
+  for (Eigen::Index i = 0; i < dim; ++i) {
+    double v = A(i, 0) * x[0];
+    for (Eigen::Index k = 1; k < dim; ++k) v += A(i, k) * x[k];
+    y[i] = v;
+  }
+}
+}  // namespace
+
 void JointTorqueInput::add_column_times(const VecIn& q, double u, VecOut f) const {
+  // g = K d / (d^T P d) by plain loops over the dimension (the step's residual calls this for
+  // every joint torque): the values of the matrix expressions to the bit
   for (const auto& link : links_) {
     const SpatialVector d = link.d.position(q);
-    const double s = d.dot(projector_ * d);
-    link.d.add_transpose_times((link.sign * u / s) * (cross_ * d), f);
+    const Eigen::Index dim = d.size();
+    double Pd[3], Kd[3];
+    small_product(projector_, d, Pd);
+    small_product(cross_, d, Kd);
+    double s = d[0] * Pd[0];
+    for (Eigen::Index k = 1; k < dim; ++k) s += d[k] * Pd[k];
+    const double c = link.sign * u / s;
+    SpatialVector g(dim);
+    for (Eigen::Index k = 0; k < dim; ++k) g[k] = c * Kd[k];
+    link.d.add_transpose_times(g, f);
   }
 }
 

@@ -57,8 +57,11 @@ void Model::constraint_forces(const VecIn& q, double t, const VecIn& lambda, Vec
 }
 
 void Model::phi_t(const VecIn& q, double t, VecOut out) const {
+  // zero but for the rheonomic elements (the element's own phi_t would write the zeros)
+  out.setZero();
   for (size_t e = 0; e < constraints_.size(); ++e)
-    constraints_[e]->phi_t(q, t, out.segment(constraint_rows_[e], constraints_[e]->rows()));
+    if (constraints_[e]->rheonomic())
+      constraints_[e]->phi_t(q, t, out.segment(constraint_rows_[e], constraints_[e]->rows()));
 }
 
 void Model::gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const {

@@ -38,6 +38,9 @@ class ConstraintElement {
                                             VecOut f) const = 0;
   /// Partial time derivative phi_t (rows()); zero for scleronomic constraints.
   virtual void phi_t(const VecIn& q, double t, VecOut out) const;
+  /// Whether phi depends on t explicitly. An element that overrides phi_t with a nonzero
+  /// derivative overrides this too: Model::phi_t takes phi_t = 0 for the others, unasked.
+  virtual bool rheonomic() const { return false; }
   /// gamma = d/dt(Phi_q) q' + 2 Phi_qt q' + phi_tt (rows()), so that the second time
   /// derivative of phi is Phi_q q'' + gamma; (51) uses -gamma on its right-hand side.
   virtual void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const = 0;
@@ -155,6 +158,7 @@ class LinearDrive final : public ConstraintElement {
   void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
                                     VecOut f) const override;
   void phi_t(const VecIn& q, double t, VecOut out) const override;
+  bool rheonomic() const override { return true; }
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn&, double, const VecIn&, MatOut) const override {}
 
@@ -175,6 +179,7 @@ class LengthDrive final : public ConstraintElement {
   void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
                                     VecOut f) const override;
   void phi_t(const VecIn& q, double t, VecOut out) const override;
+  bool rheonomic() const override { return true; }
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
 
