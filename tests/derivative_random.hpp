@@ -39,6 +39,12 @@ inline void check_random(const underact::Model& m, unsigned seed, int trials = 2
     m.input_matrix(q, H);
     m.constraint_forces(q, 0.3, lambda, fc);
     m.input_forces(q, u, fu);
+    Eigen::VectorXd pv(m.m());
+    m.constraint_jacobian_times(q, 0.3, v, pv);
+    const Eigen::VectorXd pv_ref = Pq * v;
+    EXPECT_LE((pv - pv_ref).lpNorm<Eigen::Infinity>(),
+              1e-12 * std::max(1.0, (Pq.cwiseAbs() * v.cwiseAbs()).maxCoeff()))
+        << "trial " << k;
     const Eigen::VectorXd fc_ref = Pq.transpose() * lambda, fu_ref = H * u;
     EXPECT_LE((fc - fc_ref).lpNorm<Eigen::Infinity>(),
               1e-12 * std::max(1.0, (Pq.cwiseAbs().transpose() * lambda.cwiseAbs()).maxCoeff()))

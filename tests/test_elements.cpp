@@ -130,6 +130,9 @@ class WrongConstraint final : public ConstraintElement {
   const std::string& name() const override { return name_; }
   void phi(const VecIn& q, double, VecOut out) const override { out[0] = q[0] * q[0] - 1.0; }
   void add_jacobian(const VecIn& q, double, MatOut J) const override { J(0, 0) += q[0]; }
+  void jacobian_times(const VecIn& q, double, const VecIn& v, VecOut out) const override {
+    out[0] = q[0] * v[0];
+  }
   void add_jacobian_transpose_times(const VecIn& q, double, const VecIn& l,
                                     VecOut f) const override {
     f[0] += q[0] * l[0];
@@ -296,5 +299,24 @@ TEST(TwoPointLength, EvaluationsAgreeWithThePointMapsIn2DAnd3D) {
       EXPECT_NEAR(down[j], -dl, 1e-9) << dim << ", " << j;
       EXPECT_NEAR(scaled[j], 1.5 * dl2, 1e-9) << dim << ", " << j;
     }
+  }
+}
+
+// Phi_q v of distance constraints without Phi_q, against the product with the assembled
+// Phi_q that it replaces in the full extension's residual: the same terms in the same order, so
+// equal to the bit (but the sign of an exactly zero sum), which the shipped scenarios' bit-for-bit
+// comparison across optimisations relies on.
+TEST(ElementDerivatives, DistanceJacobianTimesEqualsTheAssembledProductToTheBit) {
+  const Model m = io::load_model_file(test::example("acroboter_spatial.yaml"));
+  std::mt19937 rng(21);
+  Eigen::MatrixXd Pq(m.m(), m.n());
+  Eigen::VectorXd pv(m.m());
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::VectorXd q = m.initial_positions() + test::random_vector(rng, m.n(), 0.3);
+    const Eigen::VectorXd v = test::random_vector(rng, m.n(), 2.0);
+    m.constraint_jacobian(q, 0.0, Pq);
+    const Eigen::VectorXd ref = Pq.lazyProduct(v);
+    m.constraint_jacobian_times(q, 0.0, v, pv);
+    for (Eigen::Index i = 0; i < m.m(); ++i) EXPECT_EQ(pv[i], ref[i]) << "trial " << k;
   }
 }

@@ -51,7 +51,7 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
       free_[ic_.back()] = 0;
     }
   }
-  Pr_ = Pd_ = Vq_ = Aq_ = Gy_ = Eigen::MatrixXd::Zero(me_, n_);
+  Vq_ = Aq_ = Gy_ = Eigen::MatrixXd::Zero(me_, n_);
   pt_ = gam_ = vm_ = vp_ = Eigen::VectorXd::Zero(me_);
   qd_ = yd_ = Eigen::VectorXd::Zero(me_ > 0 ? n_ : 0);
   const int ne = static_cast<int>(ic_.size());
@@ -204,9 +204,8 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
     // coordinates' difference equation (40); their accelerations are the unknowns a_c
     Ah_rows_.product(y, tmp_l_);
     if (me_ > 0) {
-      model_.constraint_jacobian(wq_, t, Pr_);
+      model_.constraint_jacobian_times(wq_, t, y, vm_);
       model_.phi_t(wq_, t, pt_);
-      vm_.noalias() = Pr_.lazyProduct(y);
     }
     for (int e = 0; e < ne; ++e)
       F[ic_[e]] = e < me_ ? vm_[e] + pt_[e] : tmp_l_[e - me_] - pd_[e - me_];
@@ -239,7 +238,7 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
     F.segment(ca + me_, l_) = tmp_l_ - pdd_;
     if (me_ > 0) {
       model_.gamma(wq_, y, t, gam_);
-      F.segment(ca, me_).noalias() = Pr_.lazyProduct(acc_);
+      model_.constraint_jacobian_times(wq_, t, acc_, F.segment(ca, me_));
       F.segment(ca, me_) += gam_;
     }
   }
@@ -265,12 +264,11 @@ void FullInverseDynamics::extension_derivatives(const VecIn& z) {
       const double sign = side == 0 ? 1.0 : -1.0;
       qd_ = q;
       qd_[j] += sign * d;
-      model_.constraint_jacobian(qd_, t, Pd_);
       model_.phi_t(qd_, t, pt_);
       model_.gamma(qd_, y, t, gam_);
-      vp_.noalias() = Pd_.lazyProduct(y);
+      model_.constraint_jacobian_times(qd_, t, y, vp_);
       vp_ += pt_;
-      vm_.noalias() = Pd_.lazyProduct(acc_);
+      model_.constraint_jacobian_times(qd_, t, acc_, vm_);
       vm_ += gam_;
       if (side == 0) {
         Vq_.col(j) = vp_;

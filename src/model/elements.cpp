@@ -29,6 +29,10 @@ void DistanceConstraint::add_jacobian_transpose_times(const VecIn& q, double, co
   line_.add_scaled_difference(q, 2.0 * lambda[0], f);
 }
 
+void DistanceConstraint::jacobian_times(const VecIn& q, double, const VecIn& v, VecOut out) const {
+  out[0] = line_.squared_gradient_times(q, v);
+}
+
 void DistanceConstraint::gamma(const VecIn&, const VecIn& v, double, VecOut out) const {
   out[0] = 2.0 * line_.squared_rate(v);
 }
@@ -57,6 +61,10 @@ void RopeConstraint::add_jacobian_transpose_times(const VecIn& q, double, const 
                                                   VecOut f) const {
   line_.add_along(q, lambda[0], f);
   f[drum_] -= radius_ * lambda[0];
+}
+
+void RopeConstraint::jacobian_times(const VecIn& q, double, const VecIn& v, VecOut out) const {
+  out[0] = line_.gradient_times(q, v) - radius_ * v[drum_];
 }
 
 void RopeConstraint::gamma(const VecIn& q, const VecIn& v, double, VecOut out) const {
@@ -134,6 +142,12 @@ void LinearDrive::add_jacobian_transpose_times(const VecIn&, double, const VecIn
   for (const auto& [i, c] : c_) f[i] += c * lambda[0];
 }
 
+void LinearDrive::jacobian_times(const VecIn&, double, const VecIn& v, VecOut out) const {
+  double s = 0.0;
+  for (const auto& [i, c] : c_) s += c * v[i];
+  out[0] = s;
+}
+
 void LinearDrive::phi_t(const VecIn&, double t, VecOut out) const {
   out[0] = -p_->derivative(t, 1);
 }
@@ -159,6 +173,10 @@ void LengthDrive::add_jacobian(const VecIn& q, double, MatOut J) const {
 void LengthDrive::add_jacobian_transpose_times(const VecIn& q, double, const VecIn& lambda,
                                                VecOut f) const {
   line_.add_along(q, lambda[0], f);
+}
+
+void LengthDrive::jacobian_times(const VecIn& q, double, const VecIn& v, VecOut out) const {
+  out[0] = line_.gradient_times(q, v);
 }
 
 void LengthDrive::phi_t(const VecIn&, double t, VecOut out) const {

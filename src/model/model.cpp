@@ -49,6 +49,12 @@ void Model::constraint_jacobian(const VecIn& q, double t, MatOut out) const {
                                   out.middleRows(constraint_rows_[e], constraints_[e]->rows()));
 }
 
+void Model::constraint_jacobian_times(const VecIn& q, double t, const VecIn& v, VecOut out) const {
+  for (size_t e = 0; e < constraints_.size(); ++e)
+    constraints_[e]->jacobian_times(q, t, v,
+                                    out.segment(constraint_rows_[e], constraints_[e]->rows()));
+}
+
 void Model::constraint_forces(const VecIn& q, double t, const VecIn& lambda, VecOut out) const {
   out.setZero();
   for (size_t e = 0; e < constraints_.size(); ++e)

@@ -1,5 +1,6 @@
 #include "underact/model/two_point_length.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace underact {
@@ -15,6 +16,9 @@ TwoPointLength::TwoPointLength(const PointMap& pi, const PointMap& pj) {
   }
   for (const Term& a : terms_)
     for (const Term& b : terms_) gram_.push_back(along(a, b.dir));
+  for (int k = 0; k < static_cast<int>(terms_.size()); ++k) by_column_.push_back(k);
+  std::sort(by_column_.begin(), by_column_.end(),
+            [&](int a, int b) { return terms_[a].index < terms_[b].index; });
 }
 
 inline void TwoPointLength::evaluate(const double* q, double* d) const {
@@ -105,6 +109,31 @@ void TwoPointLength::add_squared_gradient(const VecIn& q, MatOut J, int row) con
   double d[3];
   evaluate(q.data(), d);
   for (const Term& t : terms_) J(row, t.index) += 2.0 * along(t, d);
+}
+
+double TwoPointLength::squared_gradient_times(const VecIn& q, const VecIn& v) const {
+  double d[3];
+  evaluate(q.data(), d);
+  // -0 + x = x for every x, as the row's product starts from its first term; the row's zero
+  // entries add nothing (but the sign of an exactly zero sum)
+  double s = -0.0;
+  for (const int k : by_column_) {
+    const Term& t = terms_[k];
+    s += (2.0 * along(t, d)) * v[t.index];
+  }
+  return s;
+}
+
+double TwoPointLength::gradient_times(const VecIn& q, const VecIn& v) const {
+  double d[3], w[3] = {0.0, 0.0, 0.0};
+  evaluate(q.data(), d);
+  for (const Term& t : terms_) {
+    const double x = v[t.index];
+    w[0] += t.dir[0] * x;
+    w[1] += t.dir[1] * x;
+    w[2] += t.dir[2] * x;
+  }
+  return (w[0] * d[0] + w[1] * d[1] + w[2] * d[2]) / std::sqrt(squared(d));
 }
 
 double TwoPointLength::curvature_term(const VecIn& q, const VecIn& v) const {

@@ -68,9 +68,9 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   Eigen::VectorXd q_hist_, y_hist_, p_, pd_, pdd_, acc_;
   Eigen::MatrixXd Phi_q_, H_, K1_, K2_;
   Eigen::VectorXd phi_, hq_, tmp_n_, tmp_l_;
-  // the extension's constraint rows: Phi_q and its perturbations, phi_t, gamma, their
-  // derivatives, perturbed states
-  Eigen::MatrixXd Pr_, Pd_, Vq_, Aq_, Gy_;
+  // the extension's constraint rows: phi_t, gamma, the derivatives of Phi_q y + phi_t and
+  // Phi_q a + gamma, perturbed states
+  Eigen::MatrixXd Vq_, Aq_, Gy_;
   Eigen::VectorXd pt_, gam_, vm_, vp_, qd_, yd_;
   // the residual's constant matrices by their nonzeros: M, K_P, K_D, A_h
   SparseRows M_rows_, KP_rows_, KD_rows_, Ah_rows_;

@@ -36,6 +36,9 @@ class ConstraintElement {
   /// constraint force without forming Phi_q.
   virtual void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
                                             VecOut f) const = 0;
+  /// out = (the element's rows of Phi_q) v (rows()), without forming the rows: the velocity
+  /// term Phi_q v of the servo constraints' derivatives.
+  virtual void jacobian_times(const VecIn& q, double t, const VecIn& v, VecOut out) const = 0;
   /// Partial time derivative phi_t (rows()); zero for scleronomic constraints.
   virtual void phi_t(const VecIn& q, double t, VecOut out) const;
   /// Whether phi depends on t explicitly. An element that overrides phi_t with a nonzero
@@ -76,6 +79,7 @@ class DistanceConstraint final : public ConstraintElement {
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
   void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
                                     VecOut f) const override;
+  void jacobian_times(const VecIn& q, double t, const VecIn& v, VecOut out) const override;
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
   double length() const { return length_; }
@@ -98,6 +102,7 @@ class RopeConstraint final : public ConstraintElement {
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
   void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
                                     VecOut f) const override;
+  void jacobian_times(const VecIn& q, double t, const VecIn& v, VecOut out) const override;
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
 
@@ -157,6 +162,7 @@ class LinearDrive final : public ConstraintElement {
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
   void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
                                     VecOut f) const override;
+  void jacobian_times(const VecIn& q, double t, const VecIn& v, VecOut out) const override;
   void phi_t(const VecIn& q, double t, VecOut out) const override;
   bool rheonomic() const override { return true; }
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
@@ -178,6 +184,7 @@ class LengthDrive final : public ConstraintElement {
   void add_jacobian(const VecIn& q, double t, MatOut J) const override;
   void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
                                     VecOut f) const override;
+  void jacobian_times(const VecIn& q, double t, const VecIn& v, VecOut out) const override;
   void phi_t(const VecIn& q, double t, VecOut out) const override;
   bool rheonomic() const override { return true; }
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;

@@ -111,6 +111,8 @@ class Model {
   void phi(const VecIn& q, double t, VecOut out) const;
   /// Phi_q(q, t) (m x n).
   void constraint_jacobian(const VecIn& q, double t, MatOut out) const;
+  /// out = Phi_q(q, t) v (m), without forming Phi_q.
+  void constraint_jacobian_times(const VecIn& q, double t, const VecIn& v, VecOut out) const;
   /// Phi_q(q, t)^T lambda (n, overwritten), without forming Phi_q.
   void constraint_forces(const VecIn& q, double t, const VecIn& lambda, VecOut out) const;
   /// phi_t(q, t) (m).

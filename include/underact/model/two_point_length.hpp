@@ -37,6 +37,11 @@ class TwoPointLength {
   void add_gradient(const VecIn& q, MatOut J, int row = 0) const;
   /// J(row, :) += 2 d^T D = d|d|^2/dq.
   void add_squared_gradient(const VecIn& q, MatOut J, int row = 0) const;
+  /// (d|d|^2/dq) v = 2 d^T D v: the row of add_squared_gradient times v, its entries summed
+  /// in the order of their columns, as the product of the assembled row with v sums them.
+  double squared_gradient_times(const VecIn& q, const VecIn& v) const;
+  /// (dL/dq) v = nu^T D v, m/s for a velocity v.
+  double gradient_times(const VecIn& q, const VecIn& v) const;
   /// d2L/dt2 - (dL/dq) q'' = (|d'|^2 - (d' . nu)^2) / L, m/s^2.
   double curvature_term(const VecIn& q, const VecIn& v) const;
   /// K += c d2L/dq2 = c D^T (I - nu nu^T) D / L (n x n).
@@ -60,7 +65,8 @@ class TwoPointLength {
   int dim_;
   double offset_[3];
   std::vector<Term> terms_;
-  std::vector<double> gram_;  // dir_a . dir_b over the term pairs (constant)
+  std::vector<int> by_column_;  // terms_'s positions in increasing order of their coordinate
+  std::vector<double> gram_;    // dir_a . dir_b over the term pairs (constant)
 };
 
 }  // namespace underact
