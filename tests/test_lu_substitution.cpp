@@ -3,11 +3,10 @@
 // scripts/identity.py) and against Eigen's own solve (to round-off).
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
 #include <cmath>
 #include <cstring>
 #include <random>
-
-#include <Eigen/SVD>
 
 #include "underact/core/lu_substitution.hpp"
 

@@ -1,9 +1,9 @@
 #include <cmath>
 #include <limits>
 
-#include "underact/core/lu_substitution.hpp"
 #include "sparse_newton.hpp"
 #include "underact/core/error.hpp"
+#include "underact/core/lu_substitution.hpp"
 #include "underact/core/resource_limits.hpp"
 
 namespace underact {

@@ -52,7 +52,8 @@ UNDERACT_SIMD_CLONES void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& l
     const double x0 = xp[j] / c0[j];
     const double x1 = (xp[j - 1] - c0[j - 1] * x0) / c1[j - 1];
     const double x2 = ((xp[j - 2] - c0[j - 2] * x0) - c1[j - 2] * x1) / c2[j - 2];
-    const double x3 = (((xp[j - 3] - c0[j - 3] * x0) - c1[j - 3] * x1) - c2[j - 3] * x2) / c3[j - 3];
+    const double x3 =
+        (((xp[j - 3] - c0[j - 3] * x0) - c1[j - 3] * x1) - c2[j - 3] * x2) / c3[j - 3];
     xp[j] = x0;
     xp[j - 1] = x1;
     xp[j - 2] = x2;
