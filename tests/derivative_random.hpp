@@ -45,6 +45,25 @@ inline void check_random(const underact::Model& m, unsigned seed, int trials = 2
     EXPECT_LE((pv - pv_ref).lpNorm<Eigen::Infinity>(),
               1e-12 * std::max(1.0, (Pq.cwiseAbs() * v.cwiseAbs()).maxCoeff()))
         << "trial " << k;
+    // the full extension's terms at once: each the value of its own call, to the bit
+    {
+      const Eigen::VectorXd a = test::random_vector(rng, m.n(), 5.0);
+      Eigen::VectorXd ph(m.m()), jv(m.m()), ja(m.m()), g(m.m()), f(m.n());
+      Eigen::VectorXd ph1(m.m()), jv1(m.m()), ja1(m.m()), g1(m.m()), f1(m.n());
+      m.constraint_residual_terms(q, 0.3, v, a, lambda, ph, jv, ja, g, f);
+      m.phi(q, 0.3, ph1);
+      m.constraint_jacobian_times(q, 0.3, v, jv1);
+      m.constraint_jacobian_times(q, 0.3, a, ja1);
+      m.gamma(q, v, 0.3, g1);
+      m.constraint_forces(q, 0.3, lambda, f1);
+      for (Eigen::Index i = 0; i < m.m(); ++i) {
+        EXPECT_EQ(ph[i], ph1[i]) << "trial " << k;
+        EXPECT_EQ(jv[i], jv1[i]) << "trial " << k;
+        EXPECT_EQ(ja[i], ja1[i]) << "trial " << k;
+        EXPECT_EQ(g[i], g1[i]) << "trial " << k;
+      }
+      for (Eigen::Index i = 0; i < m.n(); ++i) EXPECT_EQ(f[i], f1[i]) << "trial " << k;
+    }
     const Eigen::VectorXd fc_ref = Pq.transpose() * lambda, fu_ref = H * u;
     EXPECT_LE((fc - fc_ref).lpNorm<Eigen::Infinity>(),
               1e-12 * std::max(1.0, (Pq.cwiseAbs().transpose() * lambda.cwiseAbs()).maxCoeff()))

@@ -56,7 +56,7 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
   qd_ = yd_ = Eigen::VectorXd::Zero(me_ > 0 ? n_ : 0);
   const int ne = static_cast<int>(ic_.size());
   N_ = 2 * n_ + l_ + m_ + ne;
-  q_hist_ = y_hist_ = tmp_n_ = acc_ = Eigen::VectorXd::Zero(n_);
+  q_hist_ = y_hist_ = tmp_n_ = fc_ = acc_ = Eigen::VectorXd::Zero(n_);
   state_.z = Eigen::VectorXd::Zero(N_);
   p_ = pd_ = pdd_ = hq_ = tmp_l_ = Eigen::VectorXd::Zero(l_);
   phi_ = Eigen::VectorXd::Zero(m_);
@@ -195,18 +195,23 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   wq_ = q;
   wu_ = u;
   wl_ = lam;
-  model_.phi(wq_, t, phi_);
   model_.output_values(wq_, hq_);
   F.segment(0, n_) = q - q_hist_ - hb_ * y;
   accelerations(z);
+  if (me_ > 0) {
+    // the full extension: phi, Phi_q y, Phi_q a, gamma and Phi_q^T lambda from one call per
+    // constraint
+    model_.constraint_residual_terms(wq_, t, y, acc_, wl_, phi_, vm_, F.segment(ca, me_), gam_,
+                                     fc_);
+    model_.phi_t(wq_, t, pt_);
+  } else {
+    model_.phi(wq_, t, phi_);
+    model_.constraint_forces(wq_, t, wl_, fc_);
+  }
   if (ne > 0) {
     // the minimal extension: A y = p' (and Phi_q y = -phi_t) replaces the prescribed
     // coordinates' difference equation (40); their accelerations are the unknowns a_c
     Ah_rows_.product(y, tmp_l_);
-    if (me_ > 0) {
-      model_.constraint_jacobian_times(wq_, t, y, vm_);
-      model_.phi_t(wq_, t, pt_);
-    }
     for (int e = 0; e < ne; ++e)
       F[ic_[e]] = e < me_ ? vm_[e] + pt_[e] : tmp_l_[e - me_] - pd_[e - me_];
   }
@@ -216,8 +221,7 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
     G2.noalias() = sp->M * acc_;
   else
     M_rows_.product(acc_, G2);
-  model_.constraint_forces(wq_, t, wl_, tmp_n_);
-  G2 += tmp_n_;
+  G2 += fc_;
   G2 -= model_.gravity_force();
   model_.input_forces(wq_, wu_, tmp_n_);
   G2 -= tmp_n_;
@@ -236,11 +240,7 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   if (ne > 0) {
     Ah_rows_.product(acc_, tmp_l_);
     F.segment(ca + me_, l_) = tmp_l_ - pdd_;
-    if (me_ > 0) {
-      model_.gamma(wq_, y, t, gam_);
-      model_.constraint_jacobian_times(wq_, t, acc_, F.segment(ca, me_));
-      F.segment(ca, me_) += gam_;
-    }
+    if (me_ > 0) F.segment(ca, me_) += gam_;  // Phi_q a + gamma
   }
 }
 

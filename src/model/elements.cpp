@@ -10,6 +10,16 @@ void ConstraintElement::phi_t(const VecIn&, double, VecOut out) const {
   out.setZero();
 }
 
+void ConstraintElement::residual_terms(const VecIn& q, double t, const VecIn& v, const VecIn& a,
+                                       const VecIn& lambda, VecOut phi_out, VecOut jv, VecOut ja,
+                                       VecOut gamma_out, VecOut f) const {
+  phi(q, t, phi_out);
+  jacobian_times(q, t, v, jv);
+  jacobian_times(q, t, a, ja);
+  gamma(q, v, t, gamma_out);
+  add_jacobian_transpose_times(q, t, lambda, f);
+}
+
 // ---- DistanceConstraint ---------------------------------------------------------------------
 
 DistanceConstraint::DistanceConstraint(std::string name, const PointMap& pi, const PointMap& pj,
@@ -31,6 +41,19 @@ void DistanceConstraint::add_jacobian_transpose_times(const VecIn& q, double, co
 
 void DistanceConstraint::jacobian_times(const VecIn& q, double, const VecIn& v, VecOut out) const {
   out[0] = line_.squared_gradient_times(q, v);
+}
+
+void DistanceConstraint::residual_terms(const VecIn& q, double, const VecIn& v, const VecIn& a,
+                                        const VecIn& lambda, VecOut phi_out, VecOut jv, VecOut ja,
+                                        VecOut gamma_out, VecOut f) const {
+  // one evaluation of d for the five: the expressions of phi, jacobian_times, gamma and
+  // add_jacobian_transpose_times above
+  double r[4];
+  line_.residual_terms(q, v, a, 2.0 * lambda[0], r, f);
+  phi_out[0] = r[0] - length_ * length_;
+  jv[0] = r[1];
+  ja[0] = r[2];
+  gamma_out[0] = 2.0 * r[3];
 }
 
 void DistanceConstraint::gamma(const VecIn&, const VecIn& v, double, VecOut out) const {

@@ -55,6 +55,17 @@ void Model::constraint_jacobian_times(const VecIn& q, double t, const VecIn& v, 
                                     out.segment(constraint_rows_[e], constraints_[e]->rows()));
 }
 
+void Model::constraint_residual_terms(const VecIn& q, double t, const VecIn& v, const VecIn& a,
+                                      const VecIn& lambda, VecOut phi_out, VecOut jv, VecOut ja,
+                                      VecOut gamma_out, VecOut f) const {
+  f.setZero();
+  for (size_t e = 0; e < constraints_.size(); ++e) {
+    const int r = constraint_rows_[e], k = constraints_[e]->rows();
+    constraints_[e]->residual_terms(q, t, v, a, lambda.segment(r, k), phi_out.segment(r, k),
+                                    jv.segment(r, k), ja.segment(r, k), gamma_out.segment(r, k), f);
+  }
+}
+
 void Model::constraint_forces(const VecIn& q, double t, const VecIn& lambda, VecOut out) const {
   out.setZero();
   for (size_t e = 0; e < constraints_.size(); ++e)

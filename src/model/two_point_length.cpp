@@ -124,6 +124,32 @@ double TwoPointLength::squared_gradient_times(const VecIn& q, const VecIn& v) co
   return s;
 }
 
+void TwoPointLength::residual_terms(const VecIn& q, const VecIn& v, const VecIn& a, double c,
+                                    double out[4], VecOut f) const {
+  double d[3], w[3] = {0.0, 0.0, 0.0};
+  evaluate(q.data(), d);
+  out[0] = squared(d);
+  double sv = -0.0, sa = -0.0;  // as squared_gradient_times
+  for (const int k : by_column_) {
+    const Term& t = terms_[k];
+    const double g = 2.0 * along(t, d);
+    sv += g * v[t.index];
+    sa += g * a[t.index];
+  }
+  out[1] = sv;
+  out[2] = sa;
+  for (const Term& t : terms_) {  // as squared_rate
+    const double x = v[t.index];
+    w[0] += t.dir[0] * x;
+    w[1] += t.dir[1] * x;
+    w[2] += t.dir[2] * x;
+  }
+  out[3] = squared(w);
+  const double x[3] = {c * d[0], c * d[1], c * d[2]};  // as add_scaled_difference
+  double* o = f.data();
+  for (const Term& t : terms_) o[t.index] += along(t, x);
+}
+
 double TwoPointLength::gradient_times(const VecIn& q, const VecIn& v) const {
   double d[3], w[3] = {0.0, 0.0, 0.0};
   evaluate(q.data(), d);

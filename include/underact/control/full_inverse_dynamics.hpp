@@ -67,7 +67,7 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   std::vector<char> free_;  ///< per coordinate: 1 if its difference equations hold
   Eigen::VectorXd q_hist_, y_hist_, p_, pd_, pdd_, acc_;
   Eigen::MatrixXd Phi_q_, H_, K1_, K2_;
-  Eigen::VectorXd phi_, hq_, tmp_n_, tmp_l_;
+  Eigen::VectorXd phi_, hq_, tmp_n_, tmp_l_, fc_;  // fc_: the constraint forces
   // the extension's constraint rows: phi_t, gamma, the derivatives of Phi_q y + phi_t and
   // Phi_q a + gamma, perturbed states
   Eigen::MatrixXd Vq_, Aq_, Gy_;

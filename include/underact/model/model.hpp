@@ -113,6 +113,12 @@ class Model {
   void constraint_jacobian(const VecIn& q, double t, MatOut out) const;
   /// out = Phi_q(q, t) v (m), without forming Phi_q.
   void constraint_jacobian_times(const VecIn& q, double t, const VecIn& v, VecOut out) const;
+  /// The constraint terms of the full extension's residual at once: phi (m), Phi_q v and
+  /// Phi_q a (m), gamma(q, v) (m) and f = Phi_q^T lambda (n, overwritten), each the value of its
+  /// own call (phi, constraint_jacobian_times, gamma, constraint_forces) to the bit.
+  void constraint_residual_terms(const VecIn& q, double t, const VecIn& v, const VecIn& a,
+                                 const VecIn& lambda, VecOut phi, VecOut jv, VecOut ja,
+                                 VecOut gamma, VecOut f) const;
   /// Phi_q(q, t)^T lambda (n, overwritten), without forming Phi_q.
   void constraint_forces(const VecIn& q, double t, const VecIn& lambda, VecOut out) const;
   /// phi_t(q, t) (m).

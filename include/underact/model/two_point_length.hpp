@@ -40,6 +40,11 @@ class TwoPointLength {
   /// (d|d|^2/dq) v = 2 d^T D v: the row of add_squared_gradient times v, its entries summed
   /// in the order of their columns, as the product of the assembled row with v sums them.
   double squared_gradient_times(const VecIn& q, const VecIn& v) const;
+  /// From one evaluation of d: out = {|d|^2, squared_gradient_times(q, v),
+  /// squared_gradient_times(q, a), squared_rate(v)} and f += c D^T d (add_scaled_difference),
+  /// each to the bit the separate call's value.
+  void residual_terms(const VecIn& q, const VecIn& v, const VecIn& a, double c, double out[4],
+                      VecOut f) const;
   /// (dL/dq) v = nu^T D v, m/s for a velocity v.
   double gradient_times(const VecIn& q, const VecIn& v) const;
   /// d2L/dt2 - (dL/dq) q'' = (|d'|^2 - (d' . nu)^2) / L, m/s^2.
