@@ -19,15 +19,25 @@ void Task::desired_outputs(double t, int k, Eigen::VectorXd& out) const {
     out[static_cast<Eigen::Index>(i)] = outputs[i]->derivative(t, k);
 }
 
-void Task::desired_outputs(double t, Eigen::VectorXd& p, Eigen::VectorXd* pd,
-                           Eigen::VectorXd* pdd) const {
-  for (size_t i = 0; i < outputs.size(); ++i) {
-    const Taylor e = outputs[i]->expand(t);
+namespace {
+// p (and p', p'') from one expansion of each output
+template <class Expansion>
+void outputs_of(const Task& task, const Expansion& expansion, Eigen::VectorXd& p,
+                Eigen::VectorXd* pd, Eigen::VectorXd* pdd) {
+  for (size_t i = 0; i < task.outputs.size(); ++i) {
+    const Taylor e = expansion(*task.outputs[i]);
     const auto k = static_cast<Eigen::Index>(i);
     p[k] = e.derivative(0);
     if (pd) (*pd)[k] = e.derivative(1);
     if (pdd) (*pdd)[k] = e.derivative(2);
   }
+}
+}  // namespace
+
+void Task::desired_outputs(double t, Eigen::VectorXd& p, Eigen::VectorXd* pd,
+                           Eigen::VectorXd* pdd) const {
+  outputs_of(
+      *this, [t](const Trajectory& o) { return o.expand(t); }, p, pd, pdd);
 }
 
 void Task::controlled_coordinates(double t, int k, Eigen::VectorXd& out) const {
@@ -41,13 +51,8 @@ void Task::controlled_coordinates(double t, int k, Eigen::VectorXd& out) const {
 
 void Task::desired_outputs_along(const Taylor& s, Eigen::VectorXd& p, Eigen::VectorXd* pd,
                                  Eigen::VectorXd* pdd) const {
-  for (size_t i = 0; i < outputs.size(); ++i) {
-    const Taylor e = outputs[i]->along(s);
-    const auto k = static_cast<Eigen::Index>(i);
-    p[k] = e.derivative(0);
-    if (pd) (*pd)[k] = e.derivative(1);
-    if (pdd) (*pdd)[k] = e.derivative(2);
-  }
+  outputs_of(
+      *this, [&s](const Trajectory& o) { return o.along(s); }, p, pd, pdd);
 }
 
 namespace {

@@ -36,6 +36,19 @@ inline void TwoPointLength::evaluate(const double* q, double* d) const {
   d[2] = d2;
 }
 
+inline void TwoPointLength::rate(const double* v, double* w) const {
+  double w0 = 0.0, w1 = 0.0, w2 = 0.0;
+  for (const Term& t : terms_) {
+    const double x = v[t.index];
+    w0 += t.dir[0] * x;
+    w1 += t.dir[1] * x;
+    w2 += t.dir[2] * x;
+  }
+  w[0] = w0;
+  w[1] = w1;
+  w[2] = w2;
+}
+
 namespace {
 double squared(const double* d) {
   return d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
@@ -61,13 +74,8 @@ double TwoPointLength::length(const VecIn& q) const {
 }
 
 double TwoPointLength::squared_rate(const VecIn& v) const {
-  double w[3] = {0.0, 0.0, 0.0};
-  for (const Term& t : terms_) {
-    const double x = v[t.index];
-    w[0] += t.dir[0] * x;
-    w[1] += t.dir[1] * x;
-    w[2] += t.dir[2] * x;
-  }
+  double w[3];
+  rate(v.data(), w);
   return squared(w);
 }
 
@@ -126,7 +134,7 @@ double TwoPointLength::squared_gradient_times(const VecIn& q, const VecIn& v) co
 
 void TwoPointLength::residual_terms(const VecIn& q, const VecIn& v, const VecIn& a, double c,
                                     double out[4], VecOut f) const {
-  double d[3], w[3] = {0.0, 0.0, 0.0};
+  double d[3], w[3];
   evaluate(q.data(), d);
   out[0] = squared(d);
   double sv = -0.0, sa = -0.0;  // as squared_gradient_times
@@ -138,12 +146,7 @@ void TwoPointLength::residual_terms(const VecIn& q, const VecIn& v, const VecIn&
   }
   out[1] = sv;
   out[2] = sa;
-  for (const Term& t : terms_) {  // as squared_rate
-    const double x = v[t.index];
-    w[0] += t.dir[0] * x;
-    w[1] += t.dir[1] * x;
-    w[2] += t.dir[2] * x;
-  }
+  rate(v.data(), w);  // as squared_rate
   out[3] = squared(w);
   const double x[3] = {c * d[0], c * d[1], c * d[2]};  // as add_scaled_difference
   double* o = f.data();
@@ -151,26 +154,16 @@ void TwoPointLength::residual_terms(const VecIn& q, const VecIn& v, const VecIn&
 }
 
 double TwoPointLength::gradient_times(const VecIn& q, const VecIn& v) const {
-  double d[3], w[3] = {0.0, 0.0, 0.0};
+  double d[3], w[3];
   evaluate(q.data(), d);
-  for (const Term& t : terms_) {
-    const double x = v[t.index];
-    w[0] += t.dir[0] * x;
-    w[1] += t.dir[1] * x;
-    w[2] += t.dir[2] * x;
-  }
+  rate(v.data(), w);
   return (w[0] * d[0] + w[1] * d[1] + w[2] * d[2]) / std::sqrt(squared(d));
 }
 
 double TwoPointLength::curvature_term(const VecIn& q, const VecIn& v) const {
-  double d[3], w[3] = {0.0, 0.0, 0.0};
+  double d[3], w[3];
   evaluate(q.data(), d);
-  for (const Term& t : terms_) {
-    const double x = v[t.index];
-    w[0] += t.dir[0] * x;
-    w[1] += t.dir[1] * x;
-    w[2] += t.dir[2] * x;
-  }
+  rate(v.data(), w);
   const double len = std::sqrt(squared(d));
   const double wn = (w[0] * d[0] + w[1] * d[1] + w[2] * d[2]) / len;
   return (squared(w) - wn * wn) / len;

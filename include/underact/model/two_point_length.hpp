@@ -62,6 +62,7 @@ class TwoPointLength {
     double dir[3];
   };
   void evaluate(const double* q, double* d) const;  // d = D q + d0 (3 components)
+  void rate(const double* v, double* w) const;      // w = D v (3 components)
   // dir_t . x for a spatial vector x (3 components)
   static double along(const Term& t, const double* x) {
     return t.dir[0] * x[0] + t.dir[1] * x[1] + t.dir[2] * x[2];
