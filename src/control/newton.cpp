@@ -123,6 +123,23 @@ bool factor_held(NewtonMatrix& h, NewtonWorkspace& w, const NewtonSettings& s, d
   return true;
 }
 
+// Fs = rs .* F in one pass, with the largest |Fs_i| returned and whether every F_i is finite
+// (f - f is zero for a finite f and NaN otherwise, so the sum of them is zero exactly when all
+// are).
+double scale_rows(const Eigen::VectorXd& rs, const Eigen::VectorXd& F, Eigen::VectorXd& Fs,
+                  bool& finite) {
+  const Eigen::Index N = F.size();
+  double largest = 0.0, check = 0.0;
+  for (Eigen::Index i = 0; i < N; ++i) {
+    const double f = F[i];
+    check += f - f;
+    Fs[i] = rs[i] * f;
+    largest = std::max(largest, std::abs(Fs[i]));
+  }
+  finite = check == 0.0;
+  return largest;
+}
+
 // A new Newton matrix at z, equilibrated into the held matrix and factorised.
 bool factorise(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& s,
                NewtonMatrix& h, NewtonWorkspace& w, NewtonReport& rep) {
@@ -213,14 +230,20 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
   for (int it = 0;; ++it) {
     sys.residual(z, F);
     rep.iterations = it;
-    if (!F.allFinite()) {
+    if (!held.scaled) {
+      if (!F.allFinite()) {
+        held.forget();
+        return Status::NonFinite;
+      }
+      if (!factorise(z, sys, s, held, w, rep)) return Status::SingularJacobian;
+    }
+    // The residual is measured with the row scales of the latest Newton matrix.
+    bool finite = false;
+    rep.residual = scale_rows(held.rs, F, Fs, finite);
+    if (!finite) {
       held.forget();
       return Status::NonFinite;
     }
-    if (!held.scaled && !factorise(z, sys, s, held, w, rep)) return Status::SingularJacobian;
-    // The residual is measured with the row scales of the latest Newton matrix.
-    Fs = held.rs.cwiseProduct(F);
-    rep.residual = Fs.cwiseAbs().maxCoeff();
     // Converged when the residual is small AND the last update was: the Newton matrix is badly
     // conditioned (about dt^-6), so a small residual alone leaves errors of cond * residual in
     // the most sensitive unknowns (the climber force); after a full Newton step of relative
@@ -257,13 +280,14 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     const bool fresh = !held.factored;  // this update uses a matrix evaluated at z
     if (fresh) {
       if (!factorise(z, sys, s, held, w, rep)) return Status::SingularJacobian;
-      Fs = held.rs.cwiseProduct(F);
+      scale_rows(held.rs, F, Fs, finite);
     }
     fresh_before = fresh_last;
     fresh_last = fresh;
+    double sign = 1.0;  // -1: dz holds the solution of J dz = Fs, the update its negative
     if (w.sparse) {
       dz = w.sparse->lu.solve(Fs);
-      dz = -dz;
+      sign = -1.0;
     } else if (held.use_svd) {
       // Truncated SVD: drop singular values below svd_truncation * sigma_max.
       const auto& sv = w.svd.singularValues();
@@ -274,7 +298,7 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
       dz = Fs;
     } else if (!s.reuse_jacobian || N > kExplicitInverseMax) {
       lu_solve(w.lu, Fs, dz);
-      dz = -dz;
+      sign = -1.0;
     } else {
       // dz = -Jinv Fs, by columns (coefficient loops beat GEMV dispatch at these sizes)
       dz.setZero();
@@ -285,15 +309,15 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
         for (Eigen::Index i = 0; i < N; ++i) dz[i] += col[i] * f;
       }
     }
-    dz = held.cs.cwiseProduct(dz);
     const double previous = last_step;
     step_before = previous;
     last_step = 0.0;
-    for (Eigen::Index i = 0; i < N; ++i) {  // |dz_i| / max(1, |z_i|): no division by 1
+    for (Eigen::Index i = 0; i < N; ++i) {  // unscaled; |dz_i| / max(1, |z_i|): no division by 1
+      dz[i] = held.cs[i] * (sign * dz[i]);
       const double a = std::abs(dz[i]), b = std::abs(z[i]);
       last_step = std::max(last_step, b > 1.0 ? a / b : a);
+      z[i] += dz[i];
     }
-    z += dz;
     // Full Newton: a new matrix at the next iterate. Simplified: only if this update shrank by
     // less than the contraction bound (the held matrix is too far from the current one).
     if (!s.reuse_jacobian || (it > 0 && last_step > s.reuse_contraction * previous))
