@@ -51,6 +51,8 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
       free_[ic_.back()] = 0;
     }
   }
+  for (int i = 0; i < n_; ++i)
+    if (free_[i]) free_list_.push_back(i);
   Vq_ = Aq_ = Gy_ = Eigen::MatrixXd::Zero(me_, n_);
   pt_ = gam_ = vm_ = vp_ = Eigen::VectorXd::Zero(me_);
   qd_ = yd_ = Eigen::VectorXd::Zero(me_ > 0 ? n_ : 0);
@@ -192,21 +194,17 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   const auto u = z.segment(2 * n_, l_), lam = z.segment(2 * n_ + l_, m_);
   const int ne = static_cast<int>(ic_.size()), ca = 2 * n_ + l_ + m_;
   const double t = state_.t;
-  wq_ = q;
-  wu_ = u;
-  wl_ = lam;
-  model_.output_values(wq_, hq_);
+  model_.output_values(q, hq_);
   F.segment(0, n_) = q - q_hist_ - hb_ * y;
   accelerations(z);
   if (me_ > 0) {
     // the full extension: phi, Phi_q y, Phi_q a, gamma and Phi_q^T lambda from one call per
     // constraint
-    model_.constraint_residual_terms(wq_, t, y, acc_, wl_, phi_, vm_, F.segment(ca, me_), gam_,
-                                     fc_);
-    model_.phi_t(wq_, t, pt_);
+    model_.constraint_residual_terms(q, t, y, acc_, lam, phi_, vm_, F.segment(ca, me_), gam_, fc_);
+    model_.phi_t(q, t, pt_);
   } else {
-    model_.phi(wq_, t, phi_);
-    model_.constraint_forces(wq_, t, wl_, fc_);
+    model_.phi(q, t, phi_);
+    model_.constraint_forces(q, t, lam, fc_);
   }
   if (ne > 0) {
     // the minimal extension: A y = p' (and Phi_q y = -phi_t) replaces the prescribed
@@ -223,18 +221,24 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
     M_rows_.product(acc_, G2);
   G2 += fc_;
   G2 -= model_.gravity_force();
-  model_.input_forces(wq_, wu_, tmp_n_);
+  model_.input_forces(q, u, tmp_n_);
   G2 -= tmp_n_;
-  tmp_n_ = q - state_.q_measured;
-  if (sp)
-    G2.noalias() += sp->KP * tmp_n_;
-  else
-    KP_rows_.add_product(tmp_n_, G2);
-  tmp_n_ = y - state_.v_measured;
-  if (sp)
-    G2.noalias() += sp->KD * tmp_n_;
-  else
-    KD_rows_.add_product(tmp_n_, G2);
+  // the feedback terms, unless the gains are zero here (scheduled gains act on the step's
+  // right-hand side instead): a product of zeros adds nothing
+  if (sp || KP_rows_.nonzeros() > 0) {
+    tmp_n_ = q - state_.q_measured;
+    if (sp)
+      G2.noalias() += sp->KP * tmp_n_;
+    else
+      KP_rows_.add_product(tmp_n_, G2);
+  }
+  if (sp || KD_rows_.nonzeros() > 0) {
+    tmp_n_ = y - state_.v_measured;
+    if (sp)
+      G2.noalias() += sp->KD * tmp_n_;
+    else
+      KD_rows_.add_product(tmp_n_, G2);
+  }
   F.segment(2 * n_, m_) = phi_;
   F.segment(2 * n_ + m_, l_) = hq_ - p_;
   if (ne > 0) {
@@ -247,7 +251,8 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
 void FullInverseDynamics::accelerations(const VecIn& z) {
   // the free coordinates' by the difference equation, the prescribed ones' unknowns a_c
   const int ca = 2 * n_ + l_ + m_;
-  acc_ = (z.segment(n_, n_) - y_hist_) / hb_;
+  const double* y = z.data() + n_;
+  for (const int i : free_list_) acc_[i] = (y[i] - y_hist_[i]) / hb_;
   for (size_t e = 0; e < ic_.size(); ++e) acc_[ic_[e]] = z[ca + static_cast<int>(e)];
 }
 

@@ -62,9 +62,10 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   void extension_derivatives(const VecIn& z);
   /// acc_ at z: (y - history)/(beta h) on the free coordinates, a_c on the prescribed ones.
   void accelerations(const VecIn& z);
-  std::vector<int> ic_;     ///< prescribed coordinates (minimal extension)
-  int me_ = 0;              ///< rows of phi in the extension (m with FullExtension, else 0)
-  std::vector<char> free_;  ///< per coordinate: 1 if its difference equations hold
+  std::vector<int> ic_;         ///< prescribed coordinates (minimal extension)
+  int me_ = 0;                  ///< rows of phi in the extension (m with FullExtension, else 0)
+  std::vector<char> free_;      ///< per coordinate: 1 if its difference equations hold
+  std::vector<int> free_list_;  ///< ... the coordinates with 1, in order
   Eigen::VectorXd q_hist_, y_hist_, p_, pd_, pdd_, acc_;
   Eigen::MatrixXd Phi_q_, H_, K1_, K2_;
   Eigen::VectorXd phi_, hq_, tmp_n_, tmp_l_, fc_;  // fc_: the constraint forces
