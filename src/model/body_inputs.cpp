@@ -40,8 +40,17 @@ void BodyTorqueInput::column(const VecIn& q, VecOut col) const {
 }
 
 void BodyTorqueInput::add_column_times(const VecIn& q, double u, VecOut f) const {
-  e1_.add_transpose_times((0.5 * u) * e2_.position(q), f);
-  e2_.add_transpose_times((-0.5 * u) * e1_.position(q), f);
+  // the expressions' operations on plain arrays
+  const Eigen::Index dim = e1_.offset.size();
+  double a[3], b[3];
+  e2_.position(q.data(), a);
+  e1_.position(q.data(), b);
+  for (Eigen::Index k = 0; k < dim; ++k) {
+    a[k] *= 0.5 * u;
+    b[k] *= -0.5 * u;
+  }
+  e1_.add_transpose_times(a, f.data());
+  e2_.add_transpose_times(b, f.data());
 }
 
 void BodyTorqueInput::add_dHu_dq(const VecIn&, double u, MatOut K) const {
@@ -64,33 +73,44 @@ void JointTorqueInput::column(const VecIn& q, VecOut col) const {
 }
 
 namespace {
-// y = A x for the dim x dim matrix A, each entry summed from the first column on, as Eigen's
+// y = A x for the D x D matrix A, each entry summed from the first column on, as Eigen's
 // coefficient-based product of these small matrices sums it
-void small_product(const SpatialMatrix& A, const SpatialVector& x, double* y) {
-  const Eigen::Index dim = x.size();
-  for (Eigen::Index i = 0; i < dim; ++i) {
-    double v = A(i, 0) * x[0];
-    for (Eigen::Index k = 1; k < dim; ++k) v += A(i, k) * x[k];
+template <int D>
+void small_product(const SpatialMatrix& A, const double* x, double* y) {
+  const double* a = A.data();  // column-major
+  const Eigen::Index ld = A.rows();
+  for (int i = 0; i < D; ++i) {
+    double v = a[i] * x[0];
+    for (int k = 1; k < D; ++k) v += a[i + k * ld] * x[k];
     y[i] = v;
   }
+}
+
+// g = c K d / (d^T P d) for one link, the dimension D fixed so that the loops unroll
+template <int D>
+void add_joint_torque(const PointMap& link, const SpatialMatrix& cross,
+                      const SpatialMatrix& projector, double c, const double* q, double* f) {
+  double d[3], Pd[3], Kd[3], g[3];
+  link.position(q, d);
+  small_product<D>(projector, d, Pd);
+  small_product<D>(cross, d, Kd);
+  double s = d[0] * Pd[0];
+  for (int k = 1; k < D; ++k) s += d[k] * Pd[k];
+  const double cs = c / s;
+  for (int k = 0; k < D; ++k) g[k] = cs * Kd[k];
+  link.add_transpose_times(g, f);
 }
 }  // namespace
 
 void JointTorqueInput::add_column_times(const VecIn& q, double u, VecOut f) const {
-  // g = K d / (d^T P d) by plain loops over the dimension (the step's residual calls this for
-  // every joint torque): the values of the matrix expressions to the bit
+  // by plain loops over the dimension (the step's residual calls this for every joint
+  // torque): the values of the matrix expressions to the bit
   for (const auto& link : links_) {
-    const SpatialVector d = link.d.position(q);
-    const Eigen::Index dim = d.size();
-    double Pd[3], Kd[3];
-    small_product(projector_, d, Pd);
-    small_product(cross_, d, Kd);
-    double s = d[0] * Pd[0];
-    for (Eigen::Index k = 1; k < dim; ++k) s += d[k] * Pd[k];
-    const double c = link.sign * u / s;
-    SpatialVector g(dim);
-    for (Eigen::Index k = 0; k < dim; ++k) g[k] = c * Kd[k];
-    link.d.add_transpose_times(g, f);
+    const double c = link.sign * u;
+    if (link.d.offset.size() == 3)  // models are planar or spatial (the builder checks)
+      add_joint_torque<3>(link.d, cross_, projector_, c, q.data(), f.data());
+    else
+      add_joint_torque<2>(link.d, cross_, projector_, c, q.data(), f.data());
   }
 }
 

@@ -57,6 +57,17 @@ void PointMap::add_transpose_times(const SpatialVector& f, VecOut out) const {
                  [&](auto D) { transpose_times<decltype(D)::value>(terms, f.data(), out.data()); });
 }
 
+void PointMap::position(const double* q, double* p) const {
+  const Eigen::Index dim = offset.size();
+  for (Eigen::Index k = 0; k < dim; ++k) p[k] = offset[k];
+  with_dimension(dim, [&](auto D) { accumulate<decltype(D)::value>(terms, q, p); });
+}
+
+void PointMap::add_transpose_times(const double* f, double* out) const {
+  with_dimension(offset.size(),
+                 [&](auto D) { transpose_times<decltype(D)::value>(terms, f, out); });
+}
+
 Eigen::MatrixXd PointMap::matrix(int n) const {
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(offset.size(), n);
   for (const auto& t : terms) A.col(t.index) += t.direction;

@@ -29,6 +29,11 @@ struct PointMap {
   SpatialVector velocity(const VecIn& v) const;
   /// out += A^T f for a spatial force f: the generalized force of f applied at the point.
   void add_transpose_times(const SpatialVector& f, VecOut out) const;
+  /// position() into p[0..dim) from the coordinates q[0..n), without a vector object: the same
+  /// operations, for the residuals' inner loops.
+  void position(const double* q, double* p) const;
+  /// add_transpose_times() from f[0..dim) into out[0..n).
+  void add_transpose_times(const double* f, double* out) const;
   /// Dense A (dim x n).
   Eigen::MatrixXd matrix(int n) const;
 
