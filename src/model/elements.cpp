@@ -11,13 +11,15 @@ void ConstraintElement::phi_t(const VecIn&, double, VecOut out) const {
 }
 
 void ConstraintElement::residual_terms(const VecIn& q, double t, const VecIn& v, const VecIn& a,
-                                       const VecIn& lambda, VecOut phi_out, VecOut jv, VecOut ja,
-                                       VecOut gamma_out, VecOut f) const {
-  phi(q, t, phi_out);
-  jacobian_times(q, t, v, jv);
-  jacobian_times(q, t, a, ja);
-  gamma(q, v, t, gamma_out);
-  add_jacobian_transpose_times(q, t, lambda, f);
+                                       const double* lambda, const ConstraintTerms& out,
+                                       VecOut f) const {
+  using Rows = Eigen::Map<Eigen::VectorXd>;
+  const int k = rows();
+  phi(q, t, Rows(out.phi, k));
+  jacobian_times(q, t, v, Rows(out.jv, k));
+  jacobian_times(q, t, a, Rows(out.ja, k));
+  gamma(q, v, t, Rows(out.gamma, k));
+  add_jacobian_transpose_times(q, t, Eigen::Map<const Eigen::VectorXd>(lambda, k), f);
 }
 
 // ---- DistanceConstraint ---------------------------------------------------------------------
@@ -44,16 +46,16 @@ void DistanceConstraint::jacobian_times(const VecIn& q, double, const VecIn& v, 
 }
 
 void DistanceConstraint::residual_terms(const VecIn& q, double, const VecIn& v, const VecIn& a,
-                                        const VecIn& lambda, VecOut phi_out, VecOut jv, VecOut ja,
-                                        VecOut gamma_out, VecOut f) const {
+                                        const double* lambda, const ConstraintTerms& out,
+                                        VecOut f) const {
   // one evaluation of d for the five: the expressions of phi, jacobian_times, gamma and
   // add_jacobian_transpose_times above
   double r[4];
   line_.residual_terms(q, v, a, 2.0 * lambda[0], r, f);
-  phi_out[0] = r[0] - length_ * length_;
-  jv[0] = r[1];
-  ja[0] = r[2];
-  gamma_out[0] = 2.0 * r[3];
+  out.phi[0] = r[0] - length_ * length_;
+  out.jv[0] = r[1];
+  out.ja[0] = r[2];
+  out.gamma[0] = 2.0 * r[3];
 }
 
 void DistanceConstraint::gamma(const VecIn&, const VecIn& v, double, VecOut out) const {

@@ -60,9 +60,10 @@ void Model::constraint_residual_terms(const VecIn& q, double t, const VecIn& v, 
                                       VecOut gamma_out, VecOut f) const {
   f.setZero();
   for (size_t e = 0; e < constraints_.size(); ++e) {
-    const int r = constraint_rows_[e], k = constraints_[e]->rows();
-    constraints_[e]->residual_terms(q, t, v, a, lambda.segment(r, k), phi_out.segment(r, k),
-                                    jv.segment(r, k), ja.segment(r, k), gamma_out.segment(r, k), f);
+    const int r = constraint_rows_[e];
+    const ConstraintTerms rows{phi_out.data() + r, jv.data() + r, ja.data() + r,
+                               gamma_out.data() + r};
+    constraints_[e]->residual_terms(q, t, v, a, lambda.data() + r, rows, f);
   }
 }
 

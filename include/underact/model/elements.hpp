@@ -19,6 +19,14 @@
 
 namespace underact {
 
+/// Where ConstraintElement::residual_terms writes its rows of phi, Phi_q v, Phi_q a and gamma.
+struct ConstraintTerms {
+  double* phi;
+  double* jv;
+  double* ja;
+  double* gamma;
+};
+
 /// A geometric constraint contributing `rows()` equations phi(q, t) = 0.
 class ConstraintElement {
  public:
@@ -39,12 +47,12 @@ class ConstraintElement {
   /// out = (the element's rows of Phi_q) v (rows()), without forming the rows: the velocity
   /// term Phi_q v of the servo constraints' derivatives.
   virtual void jacobian_times(const VecIn& q, double t, const VecIn& v, VecOut out) const = 0;
-  /// The constraint terms of the full extension's residual at once (rows() each): phi,
-  /// Phi_q v, Phi_q a and gamma(q, v), and f += Phi_q^T lambda, each the value of its own call
-  /// (which this default makes; an element may share their work).
+  /// The constraint terms of the full extension's residual at once (rows() each, at the
+  /// pointers, which point at the element's rows of the model's vectors): phi, Phi_q v,
+  /// Phi_q a and gamma(q, v), and f += Phi_q^T lambda, each the value of its own call (which
+  /// this default makes; an element may share their work).
   virtual void residual_terms(const VecIn& q, double t, const VecIn& v, const VecIn& a,
-                              const VecIn& lambda, VecOut phi, VecOut jv, VecOut ja, VecOut gamma,
-                              VecOut f) const;
+                              const double* lambda, const ConstraintTerms& out, VecOut f) const;
   /// Partial time derivative phi_t (rows()); zero for scleronomic constraints.
   virtual void phi_t(const VecIn& q, double t, VecOut out) const;
   /// Whether phi depends on t explicitly. An element that overrides phi_t with a nonzero
@@ -86,8 +94,8 @@ class DistanceConstraint final : public ConstraintElement {
   void add_jacobian_transpose_times(const VecIn& q, double t, const VecIn& lambda,
                                     VecOut f) const override;
   void jacobian_times(const VecIn& q, double t, const VecIn& v, VecOut out) const override;
-  void residual_terms(const VecIn& q, double t, const VecIn& v, const VecIn& a, const VecIn& lambda,
-                      VecOut phi, VecOut jv, VecOut ja, VecOut gamma, VecOut f) const override;
+  void residual_terms(const VecIn& q, double t, const VecIn& v, const VecIn& a,
+                      const double* lambda, const ConstraintTerms& out, VecOut f) const override;
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
   double length() const { return length_; }
