@@ -194,7 +194,6 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   const auto u = z.segment(2 * n_, l_), lam = z.segment(2 * n_ + l_, m_);
   const int ne = static_cast<int>(ic_.size()), ca = 2 * n_ + l_ + m_;
   const double t = state_.t;
-  model_.output_values(q, hq_);
   F.segment(0, n_) = q - q_hist_ - hb_ * y;
   accelerations(z);
   if (me_ > 0) {
@@ -240,7 +239,10 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
       KD_rows_.add_product(tmp_n_, G2);
   }
   F.segment(2 * n_, m_) = phi_;
-  F.segment(2 * n_ + m_, l_) = hq_ - p_;
+  // h(q) - p: A_h q by its nonzeros (as the coefficient-based product sums it), then + b_h
+  Ah_rows_.product(q, hq_);
+  const Eigen::VectorXd& b_h = model_.output_offset();
+  for (int k = 0; k < l_; ++k) F[2 * n_ + m_ + k] = (hq_[k] + b_h[k]) - p_[k];
   if (ne > 0) {
     Ah_rows_.product(acc_, tmp_l_);
     F.segment(ca + me_, l_) = tmp_l_ - pdd_;
