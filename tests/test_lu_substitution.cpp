@@ -15,9 +15,10 @@ using namespace underact;
 namespace {
 
 // The reference: P b, then unit-lower columns 0..N-1, then upper columns N-1..0, each x_j
-// divided by its pivot before its column is subtracted from the rows above.
+// divided by its pivot (or multiplied by the pivot's reciprocal, 1 / u_jj rounded) before its
+// column is subtracted from the rows above.
 Eigen::VectorXd textbook_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
-                               const Eigen::VectorXd& b) {
+                               const Eigen::VectorXd& b, bool reciprocal = false) {
   const Eigen::MatrixXd& LU = lu.matrixLU();
   const auto& perm = lu.permutationP().indices();
   const Eigen::Index N = b.size();
@@ -26,7 +27,10 @@ Eigen::VectorXd textbook_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
   for (Eigen::Index j = 0; j < N; ++j)
     for (Eigen::Index i = j + 1; i < N; ++i) x[i] -= LU(i, j) * x[j];
   for (Eigen::Index j = N - 1; j >= 0; --j) {
-    x[j] /= LU(j, j);
+    if (reciprocal)
+      x[j] *= 1.0 / LU(j, j);
+    else
+      x[j] /= LU(j, j);
     for (Eigen::Index i = 0; i < j; ++i) x[i] -= LU(i, j) * x[j];
   }
   return x;
@@ -69,4 +73,38 @@ TEST(LuSubstitution, SolveAndInverseEqualTheTextbookSubstitutionToTheBit) {
       }
     }
   }
+}
+
+TEST(LuSubstitution, TheReciprocalPivotsSolveIsTheTextbookOneWithReciprocalsToTheBit) {
+  // The reused factorisation's solve multiplies by the pivots' reciprocals. It is the textbook
+  // substitution with x_j * (1 / u_jj) to the bit, and lu_solve's to round-off: each unknown of
+  // U gets one rounding more (of the reciprocal), a relative perturbation of eps in its pivot,
+  // which the back substitution carries as it carries the factors' own backward error (the
+  // bound of the test above).
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int differing = 0, compared = 0;
+  for (int N : {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 13, 19, 68}) {
+    for (int trial = 0; trial < 5; ++trial) {
+      Eigen::MatrixXd A(N, N);
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j) A(i, j) = U(rng) * std::pow(10.0, (i * 5 + trial) % 9 - 4);
+      const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
+      Eigen::VectorXd b(N), x(N), xd(N), r(N);
+      for (int i = 0; i < N; ++i) b[i] = U(rng);
+      lu_reciprocal_pivots(lu, r);
+      for (int j = 0; j < N; ++j) ASSERT_EQ(r[j], 1.0 / lu.matrixLU()(j, j));
+      lu_solve(lu, r, b, x);
+      ASSERT_TRUE(same_bits(x, textbook_solve(lu, b, true))) << "N = " << N << ", trial " << trial;
+      lu_solve(lu, b, xd);
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+      const double cond = svd.singularValues()[0] / svd.singularValues()[N - 1];
+      EXPECT_LE((x - xd).norm(), 4.0 * N * cond * 2.2e-16 * xd.norm()) << "N = " << N;
+      differing += !same_bits(x, xd);
+      ++compared;
+    }
+  }
+  // the two are different computations: most systems of more than a few unknowns differ in
+  // some bit (else this test could not tell the one from the other)
+  EXPECT_GT(differing, compared / 2);
 }

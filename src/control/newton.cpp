@@ -48,6 +48,7 @@ void NewtonWorkspace::resize(int N, bool dense) {
   const int D = dense ? N : 0;
   J = Jinv = Eigen::MatrixXd::Zero(D, D);
   F = Fs = dz = fp = fm = zt = Eigen::VectorXd::Zero(N);
+  pivot_inverse = Eigen::VectorXd::Zero(D);
   lu = Eigen::PartialPivLU<Eigen::MatrixXd>(D);
   svd = Eigen::JacobiSVD<Eigen::MatrixXd>(D, D, Eigen::ComputeFullU | Eigen::ComputeFullV);
   factors_current = false;
@@ -118,6 +119,10 @@ bool factor_held(NewtonMatrix& h, NewtonWorkspace& w, const NewtonSettings& s, d
     // the LU solve's order (cond * eps), and it only shapes the corrections: convergence is
     // judged on the true residual. (Full Newton solves once per factorisation: LU solve.)
     lu_inverse(w.lu, w.Jinv);
+  } else if (s.reuse_jacobian) {
+    // Too large to invert at every refresh: the reused LU's substitutions multiply by the
+    // pivots' reciprocals, formed once here, instead of dividing by the pivots.
+    lu_reciprocal_pivots(w.lu, w.pivot_inverse);
   }
   w.factors_current = true;
   return true;
@@ -296,8 +301,11 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
         dz[i] = sv[i] > s.svd_truncation * sv[0] ? -dz[i] / sv[i] : 0.0;
       Fs.noalias() = w.svd.matrixV() * dz;  // reuse Fs as the scaled step
       dz = Fs;
-    } else if (!s.reuse_jacobian || N > kExplicitInverseMax) {
+    } else if (!s.reuse_jacobian) {
       lu_solve(w.lu, Fs, dz);
+      sign = -1.0;
+    } else if (N > kExplicitInverseMax) {
+      lu_solve(w.lu, w.pivot_inverse, Fs, dz);
       sign = -1.0;
     } else {
       // dz = -Jinv Fs, by columns (coefficient loops beat GEMV dispatch at these sizes)

@@ -17,11 +17,30 @@
 
 namespace underact {
 
-UNDERACT_SIMD_CLONES void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
-                                   const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+namespace {
+
+// U's pivots: x / u_jj (Reciprocal false) or x * (1 / u_jj) with the reciprocals given
+template <bool Reciprocal>
+struct Pivots {
+  const double* LU;
+  const double* inverse;
+  Eigen::Index N;
+  double divide(double x, Eigen::Index j) const {
+    if constexpr (Reciprocal)
+      return x * inverse[j];
+    else
+      return x / LU[j * N + j];
+  }
+};
+
+template <bool Reciprocal>
+[[gnu::always_inline]] inline void substitute(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+                                              const double* inverse, const Eigen::VectorXd& b,
+                                              Eigen::VectorXd& x) {
   const double* LU = lu.matrixLU().data();  // column-major, N x N
   const int* perm = lu.permutationP().indices().data();
   const Eigen::Index N = b.size();
+  const Pivots<Reciprocal> pv{LU, inverse, N};
   double* xp = x.data();
   for (Eigen::Index i = 0; i < N; ++i) xp[perm[i]] = b[i];  // x = P b
   // L (unit diagonal), columns j..j+3 at a time: x_j..x_j+3 from the block's own rows, then
@@ -44,16 +63,16 @@ UNDERACT_SIMD_CLONES void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& l
     const double* col = LU + j * N;
     for (Eigen::Index i = j + 1; i < N; ++i) xp[i] -= col[i] * xj;
   }
-  // U, columns j..j-3 at a time (j from N - 1 down): the block's unknowns by division, then each
-  // earlier row less their terms, in the same column order
+  // U, columns j..j-3 at a time (j from N - 1 down): the block's unknowns by their pivots, then
+  // each earlier row less their terms, in the same column order
   j = N - 1;
   for (; j >= 3; j -= 4) {
     const double *c0 = LU + j * N, *c1 = c0 - N, *c2 = c1 - N, *c3 = c2 - N;
-    const double x0 = xp[j] / c0[j];
-    const double x1 = (xp[j - 1] - c0[j - 1] * x0) / c1[j - 1];
-    const double x2 = ((xp[j - 2] - c0[j - 2] * x0) - c1[j - 2] * x1) / c2[j - 2];
+    const double x0 = pv.divide(xp[j], j);
+    const double x1 = pv.divide(xp[j - 1] - c0[j - 1] * x0, j - 1);
+    const double x2 = pv.divide((xp[j - 2] - c0[j - 2] * x0) - c1[j - 2] * x1, j - 2);
     const double x3 =
-        (((xp[j - 3] - c0[j - 3] * x0) - c1[j - 3] * x1) - c2[j - 3] * x2) / c3[j - 3];
+        pv.divide((((xp[j - 3] - c0[j - 3] * x0) - c1[j - 3] * x1) - c2[j - 3] * x2), j - 3);
     xp[j] = x0;
     xp[j - 1] = x1;
     xp[j - 2] = x2;
@@ -63,10 +82,29 @@ UNDERACT_SIMD_CLONES void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& l
   }
   for (; j >= 0; --j) {
     const double* col = LU + j * N;
-    xp[j] /= col[j];
+    xp[j] = pv.divide(xp[j], j);
     const double xj = xp[j];
     for (Eigen::Index i = 0; i < j; ++i) xp[i] -= col[i] * xj;
   }
+}
+
+}  // namespace
+
+UNDERACT_SIMD_CLONES void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+                                   const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  substitute<false>(lu, nullptr, b, x);
+}
+
+void lu_reciprocal_pivots(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+                          Eigen::VectorXd& inverse) {
+  const auto& LU = lu.matrixLU();
+  for (Eigen::Index j = 0; j < LU.rows(); ++j) inverse[j] = 1.0 / LU(j, j);
+}
+
+UNDERACT_SIMD_CLONES void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+                                   const Eigen::VectorXd& inverse, const Eigen::VectorXd& b,
+                                   Eigen::VectorXd& x) {
+  substitute<true>(lu, inverse.data(), b, x);
 }
 
 UNDERACT_SIMD_CLONES void lu_inverse(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,

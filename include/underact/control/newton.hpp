@@ -100,6 +100,9 @@ struct NewtonWorkspace {
   ~NewtonWorkspace();
   Eigen::MatrixXd J;     ///< the Newton matrix as evaluated
   Eigen::MatrixXd Jinv;  ///< inverse of the held matrix from its LU: every reuse is one product
+  /// Above the explicit inverse's size: the reciprocals of the held LU's pivots, so that every
+  /// reuse multiplies by them instead of dividing.
+  Eigen::VectorXd pivot_inverse;
   Eigen::VectorXd F, Fs, dz, fp, fm, zt;  ///< residuals, step, FD scratch
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd;

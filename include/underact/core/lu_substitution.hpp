@@ -15,6 +15,17 @@ namespace underact {
 void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& b,
               Eigen::VectorXd& x);
 
+/// The reciprocals of U's pivots, 1 / u_jj (N), for the substitutions below that reuse one
+/// factorisation many times.
+void lu_reciprocal_pivots(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, Eigen::VectorXd& inverse);
+
+/// x = A^-1 b as lu_solve, but each of U's unknowns multiplied by its pivot's reciprocal (from
+/// lu_reciprocal_pivots) instead of divided by the pivot: the divisions leave the chain from
+/// one unknown to the next. A product with a rounded reciprocal may differ from the quotient
+/// in the last bit, so x is lu_solve's to round-off, not to the bit.
+void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& inverse,
+              const Eigen::VectorXd& b, Eigen::VectorXd& x);
+
 /// X = A^-1: lu_solve's operations for the N columns of the identity, pivot by pivot across
 /// the columns, so that their independent chains of products and divisions overlap. Each
 /// column gets lu_solve's result to the bit.
