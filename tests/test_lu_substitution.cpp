@@ -36,6 +36,16 @@ Eigen::VectorXd textbook_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
   return x;
 }
 
+// An N x N matrix with rows of very different scales, as the Newton matrices (row i scaled by
+// 10^((i * stride + trial) % 9 - 4)).
+Eigen::MatrixXd scaled_random(int N, int trial, int stride, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Eigen::MatrixXd A(N, N);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) A(i, j) = U(rng) * std::pow(10.0, (i * stride + trial) % 9 - 4);
+  return A;
+}
+
 bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
 }
@@ -49,9 +59,7 @@ TEST(LuSubstitution, SolveAndInverseEqualTheTextbookSubstitutionToTheBit) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   for (int N : {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 13, 19, 68}) {
     for (int trial = 0; trial < 5; ++trial) {
-      Eigen::MatrixXd A(N, N);
-      for (int i = 0; i < N; ++i)
-        for (int j = 0; j < N; ++j) A(i, j) = U(rng) * std::pow(10.0, (i * 7 + trial) % 9 - 4);
+      const Eigen::MatrixXd A = scaled_random(N, trial, 7, rng);
       const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
       Eigen::VectorXd b(N), x(N);
       for (int i = 0; i < N; ++i) b[i] = U(rng);
@@ -86,9 +94,7 @@ TEST(LuSubstitution, TheReciprocalPivotsSolveIsTheTextbookOneWithReciprocalsToTh
   int differing = 0, compared = 0;
   for (int N : {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 13, 19, 68}) {
     for (int trial = 0; trial < 5; ++trial) {
-      Eigen::MatrixXd A(N, N);
-      for (int i = 0; i < N; ++i)
-        for (int j = 0; j < N; ++j) A(i, j) = U(rng) * std::pow(10.0, (i * 5 + trial) % 9 - 4);
+      const Eigen::MatrixXd A = scaled_random(N, trial, 5, rng);
       const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
       Eigen::VectorXd b(N), x(N), xd(N), r(N);
       for (int i = 0; i < N; ++i) b[i] = U(rng);

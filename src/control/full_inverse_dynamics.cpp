@@ -222,22 +222,19 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   G2 -= model_.gravity_force();
   model_.input_forces(q, u, tmp_n_);
   G2 -= tmp_n_;
-  // the feedback terms, unless the gains are zero here (scheduled gains act on the step's
-  // right-hand side instead): a product of zeros adds nothing
-  if (sp || KP_rows_.nonzeros() > 0) {
-    tmp_n_ = q - state_.q_measured;
-    if (sp)
-      G2.noalias() += sp->KP * tmp_n_;
+  // the feedback terms K (x - x_measured), unless the gains are zero here (scheduled gains act
+  // on the step's right-hand side instead): a product of zeros adds nothing
+  const auto feedback = [&](const SparseRows& K, const Eigen::SparseMatrix<double>* K_sparse,
+                            const auto& x, const Eigen::VectorXd& measured) {
+    if (!K_sparse && K.nonzeros() == 0) return;
+    tmp_n_ = x - measured;
+    if (K_sparse)
+      G2.noalias() += *K_sparse * tmp_n_;
     else
-      KP_rows_.add_product(tmp_n_, G2);
-  }
-  if (sp || KD_rows_.nonzeros() > 0) {
-    tmp_n_ = y - state_.v_measured;
-    if (sp)
-      G2.noalias() += sp->KD * tmp_n_;
-    else
-      KD_rows_.add_product(tmp_n_, G2);
-  }
+      K.add_product(tmp_n_, G2);
+  };
+  feedback(KP_rows_, sp ? &sp->KP : nullptr, q, state_.q_measured);
+  feedback(KD_rows_, sp ? &sp->KD : nullptr, y, state_.v_measured);
   F.segment(2 * n_, m_) = phi_;
   // h(q) - p: A_h q by its nonzeros (as the coefficient-based product sums it), then + b_h
   Ah_rows_.product(q, hq_);
