@@ -320,3 +320,29 @@ TEST(ElementDerivatives, DistanceJacobianTimesEqualsTheAssembledProductToTheBit)
     for (Eigen::Index i = 0; i < m.m(); ++i) EXPECT_EQ(pv[i], ref[i]) << "trial " << k;
   }
 }
+
+TEST(PointMap, ArrayFormsEqualTheVectorFormsToTheBit) {
+  // position(const double*, double*) and add_transpose_times(const double*, double*), used by
+  // the torques in every residual, make the operations of the vector forms in their order
+  for (const int dim : {2, 3}) {
+    PointMap p{"p", SpatialVector::Zero(dim), {}};
+    for (int k = 0; k < dim; ++k) p.offset[k] = 0.1 * (k + 1) - 0.25;
+    for (int t = 0; t < 5; ++t) {
+      SpatialVector e(dim);
+      for (int k = 0; k < dim; ++k) e[k] = std::sin(1.0 + 3 * t + k);
+      p.terms.push_back({(2 * t + 1) % 7, e});
+    }
+    Eigen::VectorXd q(7);
+    for (int i = 0; i < 7; ++i) q[i] = std::cos(0.7 * i) - 0.2;
+    const SpatialVector x = p.position(q);
+    double a[3];
+    p.position(q.data(), a);
+    for (int k = 0; k < dim; ++k) EXPECT_EQ(a[k], x[k]) << dim << ", " << k;
+    const SpatialVector f = SpatialVector::Constant(dim, -1.3) + x;
+    Eigen::VectorXd out1 = Eigen::VectorXd::Constant(7, 0.5), out2 = out1;
+    p.add_transpose_times(f, out1);
+    p.add_transpose_times(f.data(), out2.data());
+    for (int i = 0; i < 7; ++i) EXPECT_EQ(out1[i], out2[i]) << dim << ", " << i;
+    EXPECT_NE(out1, Eigen::VectorXd::Constant(7, 0.5));  // the terms did add something
+  }
+}
