@@ -323,7 +323,8 @@ TEST(ElementDerivatives, DistanceJacobianTimesEqualsTheAssembledProductToTheBit)
 
 TEST(PointMap, ArrayFormsEqualTheVectorFormsToTheBit) {
   // position(const double*, double*) and add_transpose_times(const double*, double*), used by
-  // the torques in every residual, make the operations of the vector forms in their order
+  // the torques in every residual (the vector forms call them), against the map's definition
+  // p = offset + sum_t dir_t q[index_t] summed term by term in order
   for (const int dim : {2, 3}) {
     PointMap p{"p", SpatialVector::Zero(dim), {}};
     for (int k = 0; k < dim; ++k) p.offset[k] = 0.1 * (k + 1) - 0.25;
@@ -334,15 +335,24 @@ TEST(PointMap, ArrayFormsEqualTheVectorFormsToTheBit) {
     }
     Eigen::VectorXd q(7);
     for (int i = 0; i < 7; ++i) q[i] = std::cos(0.7 * i) - 0.2;
-    const SpatialVector x = p.position(q);
+    SpatialVector x = p.offset;
+    for (const auto& t : p.terms)
+      for (int k = 0; k < dim; ++k) x[k] += t.direction[k] * q[t.index];
     double a[3];
     p.position(q.data(), a);
     for (int k = 0; k < dim; ++k) EXPECT_EQ(a[k], x[k]) << dim << ", " << k;
+    for (int k = 0; k < dim; ++k) EXPECT_EQ(p.position(q)[k], x[k]) << dim << ", " << k;
     const SpatialVector f = SpatialVector::Constant(dim, -1.3) + x;
-    Eigen::VectorXd out1 = Eigen::VectorXd::Constant(7, 0.5), out2 = out1;
+    Eigen::VectorXd out1 = Eigen::VectorXd::Constant(7, 0.5), out2 = out1, ref = out1;
     p.add_transpose_times(f, out1);
     p.add_transpose_times(f.data(), out2.data());
-    for (int i = 0; i < 7; ++i) EXPECT_EQ(out1[i], out2[i]) << dim << ", " << i;
+    for (const auto& t : p.terms) {  // out[index_t] += dir_t . f, the dot from 0
+      double s = 0.0;
+      for (int k = 0; k < dim; ++k) s += t.direction[k] * f[k];
+      ref[t.index] += s;
+    }
+    for (int i = 0; i < 7; ++i) EXPECT_EQ(out2[i], ref[i]) << dim << ", " << i;
+    for (int i = 0; i < 7; ++i) EXPECT_EQ(out1[i], ref[i]) << dim << ", " << i;
     EXPECT_NE(out1, Eigen::VectorXd::Constant(7, 0.5));  // the terms did add something
   }
 }

@@ -41,8 +41,8 @@ void accumulate(const std::vector<PointTerm>& terms, const VecIn& x, SpatialVect
 }  // namespace
 
 SpatialVector PointMap::position(const VecIn& q) const {
-  SpatialVector p = offset;
-  accumulate(terms, q, p);
+  SpatialVector p(offset.size());
+  position(q.data(), p.data());
   return p;
 }
 
@@ -53,8 +53,7 @@ SpatialVector PointMap::velocity(const VecIn& v) const {
 }
 
 void PointMap::add_transpose_times(const SpatialVector& f, VecOut out) const {
-  with_dimension(f.size(),
-                 [&](auto D) { transpose_times<decltype(D)::value>(terms, f.data(), out.data()); });
+  add_transpose_times(f.data(), out.data());
 }
 
 void PointMap::position(const double* q, double* p) const {
