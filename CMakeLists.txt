@@ -63,8 +63,12 @@ add_library(underact
   src/model/body_inputs.cpp
   src/model/builder.cpp
   src/model/builder_3d.cpp
+  src/model/builder_joints.cpp
+  src/model/dot_constraint.cpp
   src/model/derivative_check.cpp
   src/model/elements.cpp
+  src/model/force_elements.cpp
+  src/model/builder_forces.cpp
   src/model/linear_expr.cpp
   src/model/model.cpp
   src/model/model_checks.cpp
@@ -77,6 +81,8 @@ add_library(underact
   src/dynamics/simulator.cpp
   src/control/closed_loop.cpp
   src/control/consistent_start.cpp
+  src/control/constraint_rates.cpp
+  src/control/projected_inverse_dynamics.cpp
   src/control/controller.cpp
   src/control/discretisation.cpp
   src/control/error_estimate.cpp
@@ -106,6 +112,7 @@ add_library(underact
   src/io/csv.cpp
   src/io/gains_file.cpp
   src/io/locate.cpp
+  src/io/element_readers.cpp
   src/io/model_yaml.cpp
   src/io/scenario_sections.cpp
   src/io/text_file.cpp

@@ -3,6 +3,9 @@ include(GoogleTest)
 
 add_executable(underact_tests
   test_elements.cpp
+  test_forces.cpp
+  test_joints.cpp
+  test_layout.cpp
   test_spatial.cpp
   test_spatial_control.cpp
   test_linear_expr.cpp
@@ -103,7 +106,7 @@ cli_test(check_crane 0 "under-actuation +1" check ${EX}/overhead_crane.yaml)
 cli_test(check_cart_pole_served 0 "largest: radius 0.92.*stable: the feedforward" check ${EX}/cart_pole_hanging.yaml)
 cli_test(check_cart_pole_not_served 1 "UNSTABLE: the feedforward amplifies its own errors.*not served at dt = 0.001 s" check ${EX}/cart_pole_inverted.yaml --dt 0.001)
 cli_test(malformed_yaml 2 "malformed.yaml:5: .*malformed YAML" check ${DATA}/bad/malformed.yaml)
-cli_test(unknown_kind 2 "unknown_kind.yaml:9: field 'elements\\[1\\].kind': unknown element kind 'spring'" check ${DATA}/bad/unknown_kind.yaml)
+cli_test(unknown_kind 2 "unknown_kind.yaml:9: field 'elements\\[1\\].kind': unknown element kind 'bungee'" check ${DATA}/bad/unknown_kind.yaml)
 cli_test(missing_field 2 "missing_field.yaml:5: field 'elements\\[0\\].coordinates': missing required field" check ${DATA}/bad/missing_field.yaml)
 cli_test(mistyped_field 2 "mistyped_field.yaml:6: field 'elements\\[0\\].mass': not a number" check ${DATA}/bad/mistyped_field.yaml)
 cli_test(negative_mass 2 "negative_mass.yaml:6: field 'elements\\[0\\].mass': mass must not be negative" check ${DATA}/bad/negative_mass.yaml)

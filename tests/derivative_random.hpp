@@ -18,6 +18,11 @@ namespace test {
 inline constexpr double kStep = 1e-6;
 inline constexpr double kTol = 1e-7;
 
+// The largest entry of a vector, 0 for an empty one (a model without constraints or inputs).
+inline double largest(const Eigen::VectorXd& x) {
+  return x.size() ? x.maxCoeff() : 0.0;
+}
+
 inline void check_random(const underact::Model& m, unsigned seed, int trials = 25,
                          double spread = 0.3) {
   std::mt19937 rng(seed);
@@ -29,7 +34,8 @@ inline void check_random(const underact::Model& m, unsigned seed, int trials = 2
     const underact::DerivativeErrors e = check_derivatives(m, q, v, lambda, u, 0.3, kStep);
     EXPECT_LT(e.worst_relative(), kTol)
         << "trial " << k << ": Phi_q " << e.phi_q << ", phi_t " << e.phi_t << ", gamma " << e.gamma
-        << ", dPhiT_lambda " << e.dPhiT_lambda << ", dHu " << e.dHu;
+        << ", dPhiT_lambda " << e.dPhiT_lambda << ", dHu " << e.dHu << ", dQe/dq " << e.dQe_dq
+        << ", dQe/dv " << e.dQe_dv;
     EXPECT_EQ(e.step, kStep);
     // The matrix-free products equal the products with the assembled matrices: the same sums
     // in another order, so they agree to round-off (1e-12 relative to the largest term).
@@ -43,7 +49,7 @@ inline void check_random(const underact::Model& m, unsigned seed, int trials = 2
     m.constraint_jacobian_times(q, 0.3, v, pv);
     const Eigen::VectorXd pv_ref = Pq * v;
     EXPECT_LE((pv - pv_ref).lpNorm<Eigen::Infinity>(),
-              1e-12 * std::max(1.0, (Pq.cwiseAbs() * v.cwiseAbs()).maxCoeff()))
+              1e-12 * std::max(1.0, largest(Pq.cwiseAbs() * v.cwiseAbs())))
         << "trial " << k;
     // the full extension's terms at once: each the value of its own call, to the bit
     {
@@ -66,10 +72,10 @@ inline void check_random(const underact::Model& m, unsigned seed, int trials = 2
     }
     const Eigen::VectorXd fc_ref = Pq.transpose() * lambda, fu_ref = H * u;
     EXPECT_LE((fc - fc_ref).lpNorm<Eigen::Infinity>(),
-              1e-12 * std::max(1.0, (Pq.cwiseAbs().transpose() * lambda.cwiseAbs()).maxCoeff()))
+              1e-12 * std::max(1.0, largest(Pq.cwiseAbs().transpose() * lambda.cwiseAbs())))
         << "trial " << k;
     EXPECT_LE((fu - fu_ref).lpNorm<Eigen::Infinity>(),
-              1e-12 * std::max(1.0, (H.cwiseAbs() * u.cwiseAbs()).maxCoeff()))
+              1e-12 * std::max(1.0, largest(H.cwiseAbs() * u.cwiseAbs())))
         << "trial " << k;
   }
 }

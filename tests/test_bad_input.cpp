@@ -63,7 +63,7 @@ TEST(BadInput, MalformedYaml) {
 }
 TEST(BadInput, UnknownElementKind) {
   expect_located(load_error("unknown_kind.yaml"), "unknown_kind.yaml", 9, "elements[1].kind",
-                 "unknown element kind 'spring'");
+                 "unknown element kind 'bungee'");
 }
 TEST(BadInput, MissingField) {
   expect_located(load_error("missing_field.yaml"), "missing_field.yaml", 5,

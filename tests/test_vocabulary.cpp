@@ -88,13 +88,13 @@ TEST(Vocabulary, EveryNameTableRoundTrips) {
   expect_round_trip<Status>(12);
   expect_round_trip<Formulation>(2);
   expect_round_trip<DiscretisationKind>(3);
-  expect_round_trip<ServoConstraints>(3);
+  expect_round_trip<ServoConstraints>(4);
   expect_round_trip<GainSchedule>(2);
   expect_round_trip<LinearSolver>(2);
   expect_round_trip<Integrator>(2);
   expect_round_trip<GainMethod>(2);
   expect_round_trip<PendulumModel>(2);
-  expect_round_trip<ElementKind>(19);
+  expect_round_trip<ElementKind>(31);
 }
 
 TEST(Vocabulary, TheReaderReadsEveryElementKind) {

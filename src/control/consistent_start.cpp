@@ -2,9 +2,77 @@
 
 #include <Eigen/QR>
 
+#include "underact/control/task.hpp"
 #include "underact/core/error.hpp"
 
 namespace underact::detail {
+
+void subtract_passive_forces(const Model& model, const Eigen::VectorXd& q,
+                             const Eigen::VectorXd& v, Eigen::VectorXd& F, Eigen::MatrixXd& K2) {
+  if (!model.has_passive_forces()) return;
+  const int n = model.n();
+  Eigen::VectorXd Qe(n);
+  Eigen::MatrixXd Kq(n, n), Kv(n, n);
+  model.passive_forces(q, v, Qe);
+  model.passive_force_derivatives(q, v, Kq, Kv);
+  F.head(n) -= Qe;
+  K2 += Kq;
+}
+
+StartProblem full_start_problem(const Model& model, const Task& task) {
+  const int n = model.n(), m = model.m(), l = model.l();
+  StartProblem problem;
+  problem.positions = [n](double, const Eigen::VectorXd& w) { return Eigen::VectorXd(w.head(n)); };
+  problem.consistent = [n, m, l, &model, &task](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v_est,
+                           const Eigen::VectorXd& a_est) {
+    // the least change of the estimates with [Phi_q; A_h] v = [-phi_t; p'] and
+    // [Phi_q; A_h] a = [-gamma; p'']
+    Eigen::MatrixXd Pq(m, n), A(m + l, n);
+    Eigen::VectorXd pt(m), pd(l), pdd(l), gam(m), rhs(m + l);
+    model.constraint_jacobian(q, t, Pq);
+    model.phi_t(q, t, pt);
+    task.desired_outputs(t, 1, pd);
+    task.desired_outputs(t, 2, pdd);
+    A << Pq, model.output_matrix();
+    rhs << -pt, pd;
+    const Eigen::VectorXd v = v_est + min_norm_correction(A, rhs - A * v_est);
+    model.gamma(q, v, t, gam);
+    rhs << -gam, pdd;
+    return Motion{v, a_est + min_norm_correction(A, rhs - A * a_est)};
+  };
+  problem.solve = [n, m, l, &model, &task](double t, const Eigen::VectorXd& w,
+                                            const Motion& motion) {
+    Eigen::VectorXd p(l);
+    task.desired_outputs(t, 0, p);
+    const Eigen::VectorXd Ma = model.mass_matrix() * motion.a;
+    return solve_start_system(
+        w,
+        [&](const Eigen::VectorXd& ww, Eigen::VectorXd& F, Eigen::MatrixXd& J) {
+          const Eigen::VectorXd q = ww.head(n), u = ww.segment(n, l), lam = ww.tail(m);
+          Eigen::MatrixXd Pq(m, n), H(n, l), K1(n, n), K2(n, n);
+          Eigen::VectorXd ph(m), hq(l);
+          model.constraint_jacobian(q, t, Pq);
+          model.input_matrix(q, H);
+          model.phi(q, t, ph);
+          model.output_values(q, hq);
+          model.dPhiT_lambda_dq(q, t, lam, K1);
+          model.dHu_dq(q, u, K2);
+          F.resize(n + m + l);
+          F.head(n) = Ma + Pq.transpose() * lam - model.gravity_force() - H * u;
+          subtract_passive_forces(model, q, motion.v, F, K2);
+          F.segment(n, m) = ph;
+          F.tail(l) = hq - p;
+          J = Eigen::MatrixXd::Zero(n + m + l, n + l + m);
+          J.block(0, 0, n, n) = K1 - K2;
+          J.block(0, n, n, l) = -H;
+          J.block(0, n + l, n, m) = Pq.transpose();
+          J.block(n, 0, m, n) = Pq;
+          J.block(n + m, 0, l, n) = model.output_matrix();
+        },
+        "full");
+  };
+  return problem;
+}
 
 Eigen::VectorXd min_norm_correction(const Eigen::MatrixXd& A, const Eigen::VectorXd& r) {
   if (A.rows() == 0) return Eigen::VectorXd::Zero(A.cols());

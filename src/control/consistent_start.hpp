@@ -8,24 +8,41 @@
 #include <string>
 #include <vector>
 
+#include "underact/model/model.hpp"
+
+namespace underact {
+class Task;
+}
+
 namespace underact::detail {
+
+/// The velocities and accelerations (n each) a quasi-static solution is taken with.
+struct Motion {
+  Eigen::VectorXd v, a;
+};
 
 /// One formulation's quasi-static problem.
 struct StartProblem {
-  /// Solves the quasi-static equations at t with the accelerations `acc` (n), from the start
-  /// `w`; returns the solution (throws underact::Error if it does not converge).
-  std::function<Eigen::VectorXd(double t, const Eigen::VectorXd& w, const Eigen::VectorXd& acc)>
-      solve;
+  /// Solves the quasi-static equations at t with the velocities and accelerations `motion`
+  /// (the velocities enter through the force elements' dampers), from the start `w`; returns
+  /// the solution (throws underact::Error if it does not converge).
+  std::function<Eigen::VectorXd(double t, const Eigen::VectorXd& w, const Motion& motion)> solve;
   /// The positions q (n) of a solution w at t.
   std::function<Eigen::VectorXd(double t, const Eigen::VectorXd& w)> positions;
   /// Velocity and acceleration estimates (n each) made consistent at t with the positions q:
   /// the prescribed components (controlled coordinates, or the outputs' directions) set from
   /// the task, the rest corrected by the least change that keeps the constraints at velocity
-  /// and acceleration level. Returns the accelerations.
-  std::function<Eigen::VectorXd(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                                const Eigen::VectorXd& a)>
+  /// and acceleration level. Returns the corrected velocities and accelerations.
+  std::function<Motion(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                       const Eigen::VectorXd& a)>
       consistent;
 };
+
+/// The full formulation's quasi-static problem: w = (q, u, lambda) from the equations of
+/// motion with the given velocities and accelerations, phi = 0 and h(q) = p(t) (n + m + l
+/// equations and unknowns); the estimates made consistent with [Phi_q; A_h] v = [-phi_t; p'] and
+/// [Phi_q; A_h] a = [-gamma; p''] by the least change. `model` and `task` must outlive it.
+StartProblem full_start_problem(const Model& model, const Task& task);
 
 /// Quasi-static solutions at t0 + j h, j = -back .. 2 (index `back` is t0; back >= 2), each with
 /// accelerations from the second differences of the stencil's own positions (one-sided
@@ -44,6 +61,11 @@ Eigen::VectorXd solve_start_system(
     Eigen::VectorXd w,
     const std::function<void(const Eigen::VectorXd&, Eigen::VectorXd&, Eigen::MatrixXd&)>& sys,
     const std::string& what);
+
+/// F.head(n) -= Q_e(q, v) and K2 += dQ_e/dq, where the quasi-static equations have
+/// - Q_g - H u and their derivative d(H u)/dq: the force elements at the motion's velocities.
+void subtract_passive_forces(const Model& model, const Eigen::VectorXd& q,
+                             const Eigen::VectorXd& v, Eigen::VectorXd& F, Eigen::MatrixXd& K2);
 
 /// The least-squares correction dx of minimum norm with A dx = r (zero when A has no rows).
 Eigen::VectorXd min_norm_correction(const Eigen::MatrixXd& A, const Eigen::VectorXd& r);

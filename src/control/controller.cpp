@@ -8,7 +8,10 @@ std::unique_ptr<InverseDynamicsSolver> make_controller(const Model& model, const
                                                        const Gains& gains, double dt,
                                                        const ControllerSettings& s) {
   std::unique_ptr<InverseDynamicsSolver> c;
-  if (s.formulation == Formulation::Full)
+  if (s.formulation == Formulation::Full && s.servo() == ServoConstraints::Projected)
+    c = std::make_unique<ProjectedInverseDynamics>(model, task, gains, dt, s.newton,
+                                                   s.discretisation);
+  else if (s.formulation == Formulation::Full)
     c = std::make_unique<FullInverseDynamics>(model, task, gains, dt, s.newton, s.discretisation,
                                               s.servo());
   else

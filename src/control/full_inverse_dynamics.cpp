@@ -55,7 +55,7 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
     if (free_[i]) free_list_.push_back(i);
   Vq_ = Aq_ = Gy_ = Eigen::MatrixXd::Zero(me_, n_);
   pt_ = gam_ = vm_ = vp_ = Eigen::VectorXd::Zero(me_);
-  qd_ = yd_ = Eigen::VectorXd::Zero(me_ > 0 ? n_ : 0);
+  rates_.resize(me_ > 0 ? n_ : 0, me_);
   const int ne = static_cast<int>(ic_.size());
   N_ = 2 * n_ + l_ + m_ + ne;
   q_hist_ = y_hist_ = tmp_n_ = fc_ = acc_ = Eigen::VectorXd::Zero(n_);
@@ -65,6 +65,8 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
   Phi_q_ = Eigen::MatrixXd::Zero(m_, n_);
   H_ = Eigen::MatrixXd::Zero(n_, l_);
   K1_ = K2_ = Eigen::MatrixXd::Zero(n_, n_);
+  passive_ = model.has_passive_forces();
+  if (passive_) Kq_ = Kv_ = Eigen::MatrixXd::Zero(n_, n_);
   size_memory(2 * n_);
   ws_.resize(N_, settings.linear_solver == LinearSolver::Dense);
   state_.newton.resize(N_, settings.linear_solver == LinearSolver::Dense);
@@ -87,7 +89,7 @@ void FullInverseDynamics::build_sparse_pattern() {
   // that vanishes at all of them is zero generically; the exact rest configuration is avoided,
   // where e.g. a vertical cable's projector has exact zeros).
   Eigen::MatrixXd P = Eigen::MatrixXd::Zero(m_, n_), H = Eigen::MatrixXd::Zero(n_, l_),
-                  K = Eigen::MatrixXd::Zero(n_, n_);
+                  K = Eigen::MatrixXd::Zero(n_, n_), KV = Eigen::MatrixXd::Zero(n_, n_);
   {
     std::mt19937 rng(12345);
     std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -104,6 +106,7 @@ void FullInverseDynamics::build_sparse_pattern() {
       P += Pq.cwiseAbs();
       H += Hq.cwiseAbs();
       K += K1.cwiseAbs() + K2.cwiseAbs();
+      if (passive_) model_.add_passive_force_pattern(q, K, KV);  // a slack cable's too
     }
   }
   const Eigen::MatrixXd& M = model_.mass_matrix();
@@ -130,7 +133,10 @@ void FullInverseDynamics::build_sparse_pattern() {
       if (K(i, j) != 0.0 || gains_.K_P(i, j) != 0.0)
         add(r, j, {gains_.K_P(i, j), K1_.data() + i + j * n_, 1.0, K2_.data() + i + j * n_, -1.0});
       const double c = (free_[j] ? M(i, j) / hb_ : 0.0) + gains_.K_D(i, j);  // M / (beta h) + K_D
-      if (c != 0.0) add(r, n_ + j, {c});
+      if (KV(i, j) != 0.0)
+        add(r, n_ + j, {c, Kv_.data() + i + j * n_, -1.0});  // - dQ_e/dy
+      else if (c != 0.0)
+        add(r, n_ + j, {c});
     }
     for (int c = 0; c < l_; ++c)
       if (H(i, c) != 0.0) add(r, 2 * n_ + c, {0.0, H_.data() + i + c * n_, -1.0});
@@ -175,6 +181,12 @@ void FullInverseDynamics::derivative_blocks(const VecIn& z) {
   model_.input_matrix(wq_, H_);
   model_.dPhiT_lambda_dq(wq_, t, wl_, K1_);
   model_.dHu_dq(wq_, wu_, K2_);
+  if (passive_) {
+    // the force elements' dQ_e/dq joins d(H u)/dq (both enter with a minus sign); dQ_e/dy is
+    // Kv_
+    model_.passive_force_derivatives(wq_, z.segment(n_, n_), Kq_, Kv_);
+    K2_ += Kq_;
+  }
 }
 
 void FullInverseDynamics::jacobian_values(const VecIn& z, double* values) {
@@ -222,6 +234,10 @@ void FullInverseDynamics::residual(const VecIn& z, VecOut F) {
   G2 -= model_.gravity_force();
   model_.input_forces(q, u, tmp_n_);
   G2 -= tmp_n_;
+  if (passive_) {  // the force elements at the desired state
+    model_.passive_forces(q, y, tmp_n_);
+    G2 -= tmp_n_;
+  }
   // the feedback terms K (x - x_measured), unless the gains are zero here (scheduled gains act
   // on the step's right-hand side instead): a product of zeros adds nothing
   const auto feedback = [&](const SparseRows& K, const Eigen::SparseMatrix<double>* K_sparse,
@@ -256,40 +272,9 @@ void FullInverseDynamics::accelerations(const VecIn& z) {
 }
 
 void FullInverseDynamics::extension_derivatives(const VecIn& z) {
-  // Central differences, the step relative to each coordinate's size: Phi_q is linear in q for
-  // the quadratic constraints of natural coordinates (and gamma quadratic in y), so the
-  // differences are exact there up to round-off, eps / delta.
-  const double t = state_.t;
-  const auto q = z.segment(0, n_), y = z.segment(n_, n_);
   accelerations(z);
-  for (int j = 0; j < n_; ++j) {
-    const double d = 1e-3 * std::max(1.0, std::abs(q[j]));
-    for (int side = 0; side < 2; ++side) {
-      const double sign = side == 0 ? 1.0 : -1.0;
-      qd_ = q;
-      qd_[j] += sign * d;
-      model_.phi_t(qd_, t, pt_);
-      model_.gamma(qd_, y, t, gam_);
-      model_.constraint_jacobian_times(qd_, t, y, vp_);
-      vp_ += pt_;
-      model_.constraint_jacobian_times(qd_, t, acc_, vm_);
-      vm_ += gam_;
-      if (side == 0) {
-        Vq_.col(j) = vp_;
-        Aq_.col(j) = vm_;
-      } else {
-        Vq_.col(j) = (Vq_.col(j) - vp_) / (2 * d);
-        Aq_.col(j) = (Aq_.col(j) - vm_) / (2 * d);
-      }
-    }
-    const double dy = 1e-3 * std::max(1.0, std::abs(y[j]));
-    yd_ = y;
-    yd_[j] += dy;
-    model_.gamma(q, yd_, t, vp_);
-    yd_[j] -= 2 * dy;
-    model_.gamma(q, yd_, t, vm_);
-    Gy_.col(j) = (vp_ - vm_) / (2 * dy);
-  }
+  constraint_rate_derivatives(model_, state_.t, z.segment(0, n_), z.segment(n_, n_), acc_,
+                                      Vq_, Aq_, Gy_, rates_);
 }
 
 void FullInverseDynamics::jacobian(const VecIn& z, MatOut J) {
@@ -301,6 +286,7 @@ void FullInverseDynamics::jacobian(const VecIn& z, MatOut J) {
   J.block(0, n_, n_, n_).diagonal().setConstant(-hb_);
   J.block(n_, 0, n_, n_) = K1_ - K2_ + gains_.K_P;
   J.block(n_, n_, n_, n_) = M / hb_ + gains_.K_D;
+  if (passive_) J.block(n_, n_, n_, n_) -= Kv_;
   J.block(n_, 2 * n_, n_, l_) = -H_;
   J.block(n_, 2 * n_ + l_, n_, m_) = Phi_q_.transpose();
   J.block(2 * n_, 0, m_, n_) = Phi_q_;
@@ -316,6 +302,7 @@ void FullInverseDynamics::jacobian(const VecIn& z, MatOut J) {
       J.block(i, n_, 1, n_) = A.row(c - me_);
     }
     J.block(n_, n_ + i, n_, 1) = gains_.K_D.col(i);
+    if (passive_) J.block(n_, n_ + i, n_, 1) -= Kv_.col(i);
     J.block(n_, ca + c, n_, 1) = M.col(i);
   }
   for (int r = 0; r < ne; ++r) {
@@ -334,54 +321,7 @@ void FullInverseDynamics::jacobian(const VecIn& z, MatOut J) {
 void FullInverseDynamics::start_at(double t0) {
   // Quasi-static start (consistent_start.hpp): w = (q, u, lambda) from the equations of motion
   // with the accelerations given, phi = 0 and h(q) = p(t); n + m + l equations and unknowns.
-  detail::StartProblem problem;
-  problem.positions = [&](double, const Eigen::VectorXd& w) { return Eigen::VectorXd(w.head(n_)); };
-  problem.consistent = [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v_est,
-                           const Eigen::VectorXd& a_est) {
-    // the least change of the estimates with [Phi_q; A_h] v = [-phi_t; p'] and
-    // [Phi_q; A_h] a = [-gamma; p'']
-    Eigen::MatrixXd Pq(m_, n_), A(m_ + l_, n_);
-    Eigen::VectorXd pt(m_), pd(l_), pdd(l_), gam(m_), rhs(m_ + l_);
-    model_.constraint_jacobian(q, t, Pq);
-    model_.phi_t(q, t, pt);
-    task_.desired_outputs(t, 1, pd);
-    task_.desired_outputs(t, 2, pdd);
-    A << Pq, model_.output_matrix();
-    rhs << -pt, pd;
-    const Eigen::VectorXd v = v_est + detail::min_norm_correction(A, rhs - A * v_est);
-    model_.gamma(q, v, t, gam);
-    rhs << -gam, pdd;
-    return Eigen::VectorXd(a_est + detail::min_norm_correction(A, rhs - A * a_est));
-  };
-  problem.solve = [&](double t, const Eigen::VectorXd& w, const Eigen::VectorXd& acc) {
-    Eigen::VectorXd p(l_);
-    task_.desired_outputs(t, 0, p);
-    const Eigen::VectorXd Ma = model_.mass_matrix() * acc;
-    return detail::solve_start_system(
-        w,
-        [&](const Eigen::VectorXd& ww, Eigen::VectorXd& F, Eigen::MatrixXd& J) {
-          const Eigen::VectorXd q = ww.head(n_), u = ww.segment(n_, l_), lam = ww.tail(m_);
-          Eigen::MatrixXd Pq(m_, n_), H(n_, l_), K1(n_, n_), K2(n_, n_);
-          Eigen::VectorXd ph(m_), hq(l_);
-          model_.constraint_jacobian(q, t, Pq);
-          model_.input_matrix(q, H);
-          model_.phi(q, t, ph);
-          model_.output_values(q, hq);
-          model_.dPhiT_lambda_dq(q, t, lam, K1);
-          model_.dHu_dq(q, u, K2);
-          F.resize(n_ + m_ + l_);
-          F.head(n_) = Ma + Pq.transpose() * lam - model_.gravity_force() - H * u;
-          F.segment(n_, m_) = ph;
-          F.tail(l_) = hq - p;
-          J = Eigen::MatrixXd::Zero(n_ + m_ + l_, n_ + l_ + m_);
-          J.block(0, 0, n_, n_) = K1 - K2;
-          J.block(0, n_, n_, l_) = -H;
-          J.block(0, n_ + l_, n_, m_) = Pq.transpose();
-          J.block(n_, 0, m_, n_) = Pq;
-          J.block(n_ + m_, 0, l_, n_) = model_.output_matrix();
-        },
-        "full");
-  };
+  const detail::StartProblem problem = detail::full_start_problem(model_, task_);
   Eigen::VectorXd guess = Eigen::VectorXd::Zero(n_ + l_ + m_);
   guess.head(n_) = model_.initial_positions();
   const Eigen::VectorXd w = start_from(problem, t0, guess, n_);

@@ -93,6 +93,12 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
   KP_ = SparseRows(gains.K_P);
   KD_ = SparseRows(gains.K_D);
   c_step_ = Eigen::VectorXd::Zero(n_);
+  passive_ = model.has_passive_forces();
+  velocity_forces_ = model.has_velocity_forces();
+  if (passive_) {
+    Kq_ = Kv_ = Eigen::MatrixXd::Zero(n_, n_);
+    Gv_ = AGv_ = Eigen::MatrixXd::Zero(n_, nu_);
+  }
 }
 
 void PartitionedInverseDynamics::minv_times(const Eigen::MatrixXd& in, Eigen::MatrixXd& out) const {
@@ -150,6 +156,12 @@ void PartitionedInverseDynamics::residual(const VecIn& z, VecOut F) {
   R_ -= tmp_n_;
   model_.input_forces(wq_, wu_, tmp_n_);
   R_ += tmp_n_;
+  if (passive_) {
+    // the force elements at the desired state: q^d, and y^d from the task and z
+    for (int i = 0; i < nc_; ++i) wv_[ic_[i]] = yc_[i];
+    for (int j = 0; j < nu_; ++j) wv_[iu_[j]] = z[nu_ + j];
+    model_.add_passive_forces(wq_, wv_, R_);
+  }
   KPu_.subtract_product(z.head(nu_), R_);
   KDu_.subtract_product(z.segment(nu_, nu_), R_);
   minv_times(R_, AR_);
@@ -169,6 +181,13 @@ void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
   model_.input_matrix(wq_, H_);
   model_.dPhiT_lambda_dq(wq_, t, wl_, K1_);
   model_.dHu_dq(wq_, wu_, K2_);
+  if (passive_) {
+    // dQ_e/dq joins d(H u)/dq (both enter R with a plus sign); dQ_e/dy acts like -K_D
+    model_.passive_force_derivatives(wq_, wv_, Kq_, Kv_);
+    K2_ += Kq_;
+    for (int k = 0; k < nu_; ++k) Gv_.col(k) = Kv_.col(iu_[k]);
+    minv_times(Gv_, AGv_);
+  }
   // G = (d(Phi_q^T lambda - H u)/dq + K_P) S_u: (45) needs only the uncontrolled columns
   for (int k = 0; k < nu_; ++k)
     G_.col(k) = K1_.col(iu_[k]) - K2_.col(iu_[k]) + gains_.K_P.col(iu_[k]);
@@ -185,6 +204,7 @@ void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
     for (int k = 0; k < nu_; ++k) {
       J(r, k) = hb_ * AG_(a, k);
       J(r, nu_ + k) = (j == k ? 1.0 : 0.0) + hb_ * MKD_(a, iu_[k]);
+      if (velocity_forces_) J(r, nu_ + k) -= hb_ * AGv_(a, k);
     }
     for (int c = 0; c < l_; ++c) J(r, cu + c) = -hb_ * MH_(a, c);
     for (int c = 0; c < m_; ++c) J(r, cl + c) = hb_ * MPt_(a, c);
@@ -194,6 +214,7 @@ void PartitionedInverseDynamics::jacobian(const VecIn& z, MatOut J) {
     for (int k = 0; k < nu_; ++k) {
       J(r, k) = AG_(a, k);
       J(r, nu_ + k) = MKD_(a, iu_[k]);
+      if (velocity_forces_) J(r, nu_ + k) -= AGv_(a, k);
     }
     for (int c = 0; c < l_; ++c) J(r, cu + c) = -MH_(a, c);
     for (int c = 0; c < m_; ++c) J(r, cl + c) = MPt_(a, c);
@@ -238,10 +259,10 @@ void PartitionedInverseDynamics::start_at(double t0) {
     for (int i = 0; i < nc_; ++i) a[ic_[i]] = ac[i];
     const Eigen::VectorXd da = detail::min_norm_correction(Au, -gam - Pq * a);
     for (int j = 0; j < nu_; ++j) a[iu_[j]] += da[j];
-    return a;
+    return detail::Motion{v, a};
   };
-  problem.solve = [&](double t, const Eigen::VectorXd& w, const Eigen::VectorXd& acc) {
-    const Eigen::VectorXd Ma = model_.mass_matrix() * acc;
+  problem.solve = [&](double t, const Eigen::VectorXd& w, const detail::Motion& motion) {
+    const Eigen::VectorXd Ma = model_.mass_matrix() * motion.a;
     return detail::solve_start_system(
         w,
         [&](const Eigen::VectorXd& ww, Eigen::VectorXd& F, Eigen::MatrixXd& J) {
@@ -257,6 +278,7 @@ void PartitionedInverseDynamics::start_at(double t0) {
           const int mo = static_cast<int>(open_rows_.size());
           F.resize(n_ + mo);
           F.head(n_) = Ma + Pq.transpose() * lam - model_.gravity_force() - H * u;
+          detail::subtract_passive_forces(model_, q, motion.v, F, K2);
           for (int r = 0; r < mo; ++r) F[n_ + r] = ph[open_rows_[r]];
           J = Eigen::MatrixXd::Zero(n_ + mo, nu_ + l_ + m_);
           const Eigen::MatrixXd K = K1 - K2;

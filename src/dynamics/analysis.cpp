@@ -20,15 +20,20 @@ Equilibrium static_equilibrium(const Model& model, const VecIn& q) {
     model.input_matrix(q, H);
     model.constraint_jacobian(q, 0.0, J);
     B << H, -J.transpose();
+  }
+  // the forces at rest: gravity and the force elements' (springs) at zero velocity
+  Eigen::VectorXd Q = model.gravity_force();
+  if (model.has_passive_forces()) model.add_passive_forces(q, Eigen::VectorXd::Zero(n), Q);
+  if (l + m > 0) {
     Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(B);
-    x = cod.solve(-model.gravity_force());
+    x = cod.solve(-Q);
     e.rank = static_cast<int>(cod.rank());
   }
   e.u = x.head(l);
   e.lambda = x.tail(m);
-  e.residual = (model.gravity_force() + B * x).norm();
+  e.residual = (Q + B * x).norm();
   e.slack_input = model.slack_input(e.u);
-  e.holds = e.residual <= 1e-9 * std::max(1.0, model.gravity_force().norm()) && e.slack_input < 0;
+  e.holds = e.residual <= 1e-9 * std::max(1.0, Q.norm()) && e.slack_input < 0;
   return e;
 }
 
@@ -61,13 +66,22 @@ Linearisation linearise(const Model& model, const VecIn& q0, const VecIn& u0,
   Eigen::MatrixXd K1(n, n), K2(n, n);
   model.dPhiT_lambda_dq(q0, 0.0, lambda0, K1);
   model.dHu_dq(q0, u0, K2);
-  const Eigen::MatrixXd K = K1 - K2;
+  Eigen::MatrixXd K = K1 - K2;
+  const int d = n - m;
+  L.damping = Eigen::MatrixXd::Zero(d, d);
+  if (model.has_passive_forces()) {
+    Eigen::MatrixXd Kq(n, n), Kv(n, n);
+    model.passive_force_derivatives(q0, Eigen::VectorXd::Zero(n), Kq, Kv);
+    K -= Kq;
+    L.damping = -(L.N.transpose() * Kv * L.N);
+  }
   L.mass = L.N.transpose() * model.mass_matrix() * L.N;
   L.stiffness = L.N.transpose() * K * L.N;
-  const int d = n - m;
   L.A = Eigen::MatrixXd::Zero(2 * d, 2 * d);
   L.A.topRightCorner(d, d).setIdentity();
-  L.A.bottomLeftCorner(d, d) = -L.mass.ldlt().solve(L.stiffness);
+  const auto mass_ldlt = L.mass.ldlt();
+  L.A.bottomLeftCorner(d, d) = -mass_ldlt.solve(L.stiffness);
+  if (model.has_passive_forces()) L.A.bottomRightCorner(d, d) = -mass_ldlt.solve(L.damping);
   Eigen::EigenSolver<Eigen::MatrixXd> es(L.A);
   L.eigenvalues = es.eigenvalues();
   L.mode_shapes = L.N.cast<std::complex<double>>() * es.eigenvectors().topRows(d);

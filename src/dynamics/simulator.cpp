@@ -76,6 +76,7 @@ Simulator::Simulator(const Model& model, const SimulatorSettings& settings)
   sol_ = rhs_;
   phi_ = phit_ = gam_ = Eigen::VectorXd::Zero(m_);
   Hu_ = Eigen::VectorXd::Zero(n_);
+  passive_ = model.has_passive_forces();
   lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(n_ + m_);
   y_ = y_new_ = y_tmp_ = err_ = Eigen::VectorXd::Zero(2 * n_);
   for (auto& k : k_) k = Eigen::VectorXd::Zero(2 * n_);
@@ -123,6 +124,7 @@ bool Simulator::accelerations(double t, const VecIn& q, const VecIn& v, const Ve
   if (schur_) return accelerations_schur(t, q, v, u, qdd, lambda);
   kkt_.topLeftCorner(n_, n_) = model_.mass_matrix();
   model_.input_forces(q, u, Hu_);  // H(q) u without forming H
+  if (passive_) model_.add_passive_forces(q, v, Hu_);  // Q_e(q, q')
   rhs_.head(n_) = model_.gravity_force() + Hu_;
   if (m_ > 0) {
     model_.constraint_jacobian(q, t, Phi_q_);
@@ -151,6 +153,7 @@ bool Simulator::accelerations_schur(double t, const VecIn& q, const VecIn& v, co
   // S lambda = Phi_q a0 + g with S = Phi_q W (docs/performance.md, "The plant")
   // the sizes are a few dozen: M^-1 over its nonzeros, coefficient-wise products (lazyProduct)
   model_.input_forces(q, u, Hu_);
+  if (passive_) model_.add_passive_forces(q, v, Hu_);  // Q_e(q, q')
   Hu_ += model_.gravity_force();
   a0_.setZero();
   for (const Nonzero& e : minv_nz_) a0_[e.row] += e.value * Hu_[e.col];

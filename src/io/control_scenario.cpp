@@ -299,9 +299,11 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
       r.fail(nw["linear_solver"], np + ".linear_solver",
              "the sparse linear solver needs formulation: full");
     if (s.controller.newton.linear_solver == LinearSolver::Sparse &&
-        s.controller.servo() == ServoConstraints::FullExtension)
+        (s.controller.servo() == ServoConstraints::FullExtension ||
+         s.controller.servo() == ServoConstraints::Projected))
       r.fail(nw["linear_solver"], np + ".linear_solver",
-             "servo_constraints: full_extension works with the dense linear solver only");
+             std::string("servo_constraints: ") + name_of(s.controller.servo()) +
+                 " works with the dense linear solver only");
   }
   try {
     s.controller.newton.validate();

@@ -180,9 +180,7 @@ ModelBuilder& ModelBuilder::add_rope(const std::string& name, const std::string&
   require_length(radius, "radius", "drum radius");
   require_position(offset, "offset");
   const int d = I.coordinate(drum, "drum");
-  bool is_drum = false;
-  for (const auto& [idx, inertia] : I.drums) is_drum |= (idx == d);
-  if (!is_drum) throw Error("coordinate '" + drum + "' is not a drum", "drum");
+  if (!I.is_drum(d)) throw Error("coordinate '" + drum + "' is not a drum", "drum");
   I.push(std::make_unique<RopeConstraint>(name, I.point(a, "points"), I.point(b, "points"), d,
                                           radius, offset));
   I.line_ends.push_back({name, {a, b}});
@@ -240,6 +238,46 @@ ModelBuilder& ModelBuilder::add_length_drive(const std::string& name, const std:
   I.push(std::make_unique<LengthDrive>(name, I.point(a, "points"), I.point(b, "points"), length));
   I.line_ends.push_back({name, {a, b}});
   return *this;
+}
+
+JointAxis ModelBuilder::Impl::joint_axis(const SpatialVector& axis, const char* field) const {
+  JointAxis j;
+  if (dim == 2) {
+    if (axis.size() != 0)
+      throw Error("a planar model's joints turn about the plane's normal: give no axis", field);
+    j.cross = planar_rotation();
+    j.projector = SpatialMatrix::Identity(2, 2);
+    j.e1 = SpatialVector::Unit(2, 0);
+    j.e2 = SpatialVector::Unit(2, 1);
+    return j;
+  }
+  const SpatialVector k = spatial(axis, field);
+  if (k.norm() < 1e-12) throw Error("axis must not be zero", field);
+  const Eigen::Vector3d n = Eigen::Vector3d(k[0], k[1], k[2]).normalized();
+  Eigen::Matrix3d K;
+  K << 0, -n.z(), n.y(), n.z(), 0, -n.x(), -n.y(), n.x(), 0;
+  j.cross = K;
+  j.projector = Eigen::Matrix3d::Identity() - n * n.transpose();
+  // e1: the world axis least aligned with k, made normal to it
+  Eigen::Index least;
+  n.cwiseAbs().minCoeff(&least);
+  Eigen::Vector3d e1 = Eigen::Vector3d::Unit(least);
+  e1 = (e1 - n * n.dot(e1)).normalized();
+  j.e1 = e1;
+  j.e2 = n.cross(e1);
+  return j;
+}
+
+PointMap ModelBuilder::Impl::joint_link(const std::string& pivot, const std::string& tip,
+                                        const char* field) const {
+  const std::string f(field);
+  if (pivot == tip)
+    throw Error("the " + std::string(f == "link" ? "link" : "reaction link") +
+                    "'s two points are the same point '" + pivot + "'",
+                field);
+  const PointMap& t = point(tip, (f + "[1]").c_str());  // the tip first, as before
+  const PointMap& p = point(pivot, (f + "[0]").c_str());
+  return PointMap::difference(t, p);
 }
 
 ModelBuilder& ModelBuilder::add_constraint(std::unique_ptr<ConstraintElement> e) {

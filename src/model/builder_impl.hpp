@@ -4,6 +4,7 @@
 // body and the body-fixed and joint inputs.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <map>
 #include <set>
@@ -48,6 +49,37 @@ inline SpatialMatrix planar_rotation() {
   return R;
 }
 
+// The geometry of a revolute joint's axis k: the matrices of d -> k x d and of d -> d less its
+// part along k, and two directions e1, e2 = k x e1 of the plane normal to k (planar: k the
+// plane's normal, e1 = x, e2 = z).
+struct JointAxis {
+  SpatialMatrix cross, projector;
+  SpatialVector e1, e2;
+};
+
+// A finite 3-vector (m) from a spatial argument.
+inline Eigen::Vector3d body_vector3(const SpatialVector& v, const std::string& field) {
+  if (v.size() != 3)
+    throw Error("expected 3 body-frame components, got " + std::to_string(v.size()), field);
+  for (int k = 0; k < 3; ++k) require_position(v[k], field);
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+inline Eigen::Vector3d unit(const Eigen::Vector3d& v, const char* field, const char* what) {
+  const double len = v.norm();
+  if (!(len > 1e-12)) throw Error(std::string(what) + " must not be zero", field);
+  return v / len;
+}
+
+// Two unit vectors n1, n2 = d x n1 normal to the unit vector d (n1 from the axis least aligned
+// with d).
+inline std::pair<Eigen::Vector3d, Eigen::Vector3d> normals_of(const Eigen::Vector3d& d) {
+  Eigen::Index least;
+  d.cwiseAbs().minCoeff(&least);
+  const Eigen::Vector3d n1 = d.cross(Eigen::Vector3d::Unit(least)).normalized();
+  return {n1, d.cross(n1)};
+}
+
 }  // namespace builder_detail
 
 // A mass-carrying element: kinetic energy 1/2 s'^T Mb s' of the stacked basic-point
@@ -65,13 +97,31 @@ struct BodyRecord {
   const PointMap* pj;
 };
 
-// A spatial rigid body on four basic points: a material point at body-frame position rho is
-// sum_k w_k(rho) P_k with the affine weights w(rho) = w0 + W rho (sum_k w_k = 1), and a
-// body-fixed vector v is sum_k (W v)_k P_k.
+// A spatial rigid body on four basic elements s_k (its points, then its vectors): a material
+// point at body-frame position rho is sum_k w_k(rho) s_k with the affine weights
+// w(rho) = w0 + W rho (the points' weights sum to 1), and a body-fixed vector v is
+// sum_k (W v)_k s_k.
 struct Body3DRecord {
-  std::vector<const PointMap*> basic;  // the four basic points
+  std::vector<PointMap> basic;  // the four basic elements' maps
   Eigen::Vector4d w0;
   Eigen::Matrix<double, 4, 3> W;
+  // The combination sum_k w_k s_k of the basic elements.
+  PointMap weighted(const Eigen::Vector4d& w) const {
+    std::vector<std::pair<double, const PointMap*>> parts;
+    for (int k = 0; k < 4; ++k) parts.push_back({w[k], &basic[k]});
+    return PointMap::combination(parts, 3);
+  }
+  // The body-fixed point at body-frame position rho, and the body-fixed vector v.
+  PointMap point_at(const Eigen::Vector3d& rho) const { return weighted(w0 + W * rho); }
+  PointMap vector_along(const Eigen::Vector3d& v) const { return weighted(W * v); }
+};
+
+// The body a named vector is fixed on and its direction there (a body vector, or a vector with
+// coordinates that a body took as a basic vector): what a joint needs to find the vector's
+// body-fixed normals.
+struct VectorFrame {
+  std::string body;
+  Eigen::Vector3d direction;
 };
 
 struct ModelBuilder::Impl {
@@ -83,6 +133,10 @@ struct ModelBuilder::Impl {
   std::map<std::string, Body3DRecord> bodies_3d;
   // Named body-fixed vectors (usable in outputs as name.x, ...).
   std::map<std::string, PointMap> vector_by_name;
+  std::map<std::string, VectorFrame> vector_frames;
+  // The rigid pairs (and point pair and vector triples) the bodies have constrained so far, by
+  // their sorted names: a second body that shares them adds no second constraint.
+  std::set<std::string> rigid_keys;
   std::vector<std::pair<std::string, std::string>> outputs;  // name, expression
   std::vector<double> q0, v0;
   // Points in definition order; std::map node addresses are stable.
@@ -94,7 +148,7 @@ struct ModelBuilder::Impl {
   // Name lookups in constant time, so that building is linear in the model's size.
   std::unordered_map<std::string, int> coordinate_index;
   std::vector<std::string> coordinate_owner;  // the element that introduced each coordinate
-  std::set<std::string> constraint_names, input_names, output_names;
+  std::set<std::string> constraint_names, input_names, output_names, force_names;
 
   // A point mass on the point map p: M += m A^T A, Q_g += m A^T g.
   void add_point_mass(const PointMap& p, double mass, ElementKind kind) {
@@ -154,6 +208,36 @@ struct ModelBuilder::Impl {
   void push(std::unique_ptr<InputElement> e) {
     input_names.insert(e->name());
     model.inputs_.push_back(std::move(e));
+  }
+  void push(std::unique_ptr<ForceElement> e) {
+    force_names.insert(e->name());
+    model.forces_.push_back(std::move(e));
+  }
+  void check_unique_force(const std::string& name) const {
+    if (force_names.count(name)) throw Error("force element '" + name + "' is defined twice", "name");
+  }
+  // The axis of a joint (3 numbers in space; none in the plane), as `field`.
+  builder_detail::JointAxis joint_axis(const SpatialVector& axis, const char* field) const;
+  // tip - pivot of a joint's link as a map (the messages name `field`: link or reaction)
+  PointMap joint_link(const std::string& pivot, const std::string& tip, const char* field) const;
+  // The relative angle of a joint's links about its axis, as a force element's measure.
+  std::unique_ptr<ScalarMeasure> joint_measure(const JointLinks& joint) const;
+  // A vector reference as a map: a named vector, or a fixed direction (normalised), as `field`.
+  PointMap vector_map(const VectorRef& v, const char* field) const;
+  // Two maps of unit vectors normal to the vector `v` and fixed with it (on its body, or fixed
+  // in space for a fixed direction); throws when `v` is on no body.
+  std::pair<PointMap, PointMap> normal_maps(const VectorRef& v, const char* field) const;
+  // The spatial body `body`, or an error naming `field`.
+  const Body3DRecord& spatial_body(const std::string& body, const char* field = "body") const {
+    const auto it = bodies_3d.find(body);
+    if (it == bodies_3d.end()) throw Error("unknown spatial rigid body '" + body + "'", field);
+    return it->second;
+  }
+  // Whether coordinate index `d` is a drum's.
+  bool is_drum(int d) const {
+    for (const auto& [idx, inertia] : drums)
+      if (idx == d) return true;
+    return false;
   }
   void check_two_points(const std::string& a, const std::string& b) const {
     point(a, "points[0]");

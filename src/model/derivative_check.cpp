@@ -24,7 +24,8 @@ void central_columns(const VecIn& q, double h, Eigen::MatrixXd& out, F f) {
 double DerivativeErrors::worst_relative() const {
   auto rel = [](double e, double s) { return e / std::max(1.0, s); };
   return std::max({rel(phi_q, phi_q_scale), rel(phi_t, phi_t_scale), rel(gamma, gamma_scale),
-                   rel(dPhiT_lambda, dPhiT_lambda_scale), rel(dHu, dHu_scale)});
+                   rel(dPhiT_lambda, dPhiT_lambda_scale), rel(dHu, dHu_scale),
+                   rel(dQe_dq, dQe_dq_scale), rel(dQe_dv, dQe_dv_scale)});
 }
 
 DerivativeErrors check_derivatives(const Model& model, const VecIn& q, const VecIn& v,
@@ -82,6 +83,20 @@ DerivativeErrors check_derivatives(const Model& model, const VecIn& q, const Vec
     });
     r.dHu = (K - Kfd).cwiseAbs().maxCoeff();
     r.dHu_scale = K.cwiseAbs().maxCoeff();
+  }
+  if (model.has_passive_forces()) {
+    Eigen::MatrixXd Kv(n, n), Kvfd(n, n);
+    model.passive_force_derivatives(q, v, K, Kv);
+    central_columns(q, h, Kfd, [&](const Eigen::VectorXd& x, Eigen::VectorXd& f) {
+      model.passive_forces(x, v, f);
+    });
+    central_columns(v, h, Kvfd, [&](const Eigen::VectorXd& x, Eigen::VectorXd& f) {
+      model.passive_forces(q, x, f);
+    });
+    r.dQe_dq = (K - Kfd).cwiseAbs().maxCoeff();
+    r.dQe_dq_scale = K.cwiseAbs().maxCoeff();
+    r.dQe_dv = (Kv - Kvfd).cwiseAbs().maxCoeff();
+    r.dQe_dv_scale = Kv.cwiseAbs().maxCoeff();
   }
   return r;
 }

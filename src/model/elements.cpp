@@ -125,7 +125,8 @@ void CableInput::add_dHu_dq(const VecIn& q, double u, MatOut K) const {
 
 // ---- ForceInput ------------------------------------------------------------------------------
 
-ForceInput::ForceInput(std::string name, int index) : name_(std::move(name)), index_(index) {}
+ForceInput::ForceInput(std::string name, int index, double scale)
+    : name_(std::move(name)), index_(index), scale_(scale) {}
 
 ForceInput::ForceInput(std::string name, const PointMap& p, const SpatialVector& direction)
     : name_(std::move(name)), map_(p), direction_(direction) {}
@@ -133,7 +134,7 @@ ForceInput::ForceInput(std::string name, const PointMap& p, const SpatialVector&
 void ForceInput::column(const VecIn&, VecOut col) const {
   col.setZero();
   if (index_ >= 0) {
-    col[index_] = 1.0;
+    col[index_] = scale_;
   } else {
     map_.add_transpose_times(direction_, col);
   }
@@ -141,7 +142,7 @@ void ForceInput::column(const VecIn&, VecOut col) const {
 
 void ForceInput::add_column_times(const VecIn&, double u, VecOut f) const {
   if (index_ >= 0)
-    f[index_] += u;
+    f[index_] += scale_ * u;  // scale 1: u to the bit
   else
     map_.add_transpose_times(u * direction_, f);
 }

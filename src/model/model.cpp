@@ -34,7 +34,47 @@ const PointMap* Model::point(const std::string& name) const {
 }
 
 double Model::energy(const VecIn& q, const VecIn& v) const {
-  return 0.5 * v.dot(M_ * v) - Qg_.dot(q);
+  double e = 0.5 * v.dot(M_ * v) - Qg_.dot(q);
+  for (const auto& f : forces_) e += f->potential(q);
+  return e;
+}
+
+double Model::nonconservative_power(const VecIn& q, const VecIn& v) const {
+  double p = 0.0;
+  for (const auto& f : forces_) p += f->nonconservative_power(q, v);
+  return p;
+}
+
+std::vector<std::string> Model::force_names() const {
+  std::vector<std::string> v;
+  for (const auto& f : forces_) v.push_back(f->name());
+  return v;
+}
+
+bool Model::has_velocity_forces() const {
+  for (const auto& f : forces_)
+    if (f->velocity_dependent()) return true;
+  return false;
+}
+
+void Model::add_passive_force_pattern(const VecIn& q, MatOut Kq, MatOut Kv) const {
+  for (const auto& e : forces_) e->add_pattern(q, Kq, Kv);
+}
+
+void Model::passive_forces(const VecIn& q, const VecIn& v, VecOut out) const {
+  out.setZero();
+  add_passive_forces(q, v, out);
+}
+
+void Model::add_passive_forces(const VecIn& q, const VecIn& v, VecOut f) const {
+  for (const auto& e : forces_) e->add_force(q, v, f);
+}
+
+void Model::passive_force_derivatives(const VecIn& q, const VecIn& v, MatOut Kq,
+                                      MatOut Kv) const {
+  Kq.setZero();
+  Kv.setZero();
+  for (const auto& e : forces_) e->add_derivatives(q, v, Kq, Kv);
 }
 
 void Model::phi(const VecIn& q, double t, VecOut out) const {

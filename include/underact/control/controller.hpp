@@ -11,6 +11,7 @@
 
 #include "underact/control/full_inverse_dynamics.hpp"
 #include "underact/control/partitioned_inverse_dynamics.hpp"
+#include "underact/control/projected_inverse_dynamics.hpp"
 
 namespace underact {
 

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "underact/control/constraint_rates.hpp"
 #include "underact/control/inverse_dynamics.hpp"
 #include "underact/core/sparse_rows.hpp"
 
@@ -68,11 +69,14 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   std::vector<int> free_list_;  ///< ... the coordinates with 1, in order
   Eigen::VectorXd q_hist_, y_hist_, p_, pd_, pdd_, acc_;
   Eigen::MatrixXd Phi_q_, H_, K1_, K2_;
+  Eigen::MatrixXd Kq_, Kv_;  ///< the force elements' dQ_e/dq and dQ_e/dy (with force elements)
+  bool passive_ = false;     ///< the model has force elements
   Eigen::VectorXd phi_, hq_, tmp_n_, tmp_l_, fc_;  // fc_: the constraint forces
   // the extension's constraint rows: phi_t, gamma, the derivatives of Phi_q y + phi_t and
   // Phi_q a + gamma, perturbed states
   Eigen::MatrixXd Vq_, Aq_, Gy_;
-  Eigen::VectorXd pt_, gam_, vm_, vp_, qd_, yd_;
+  Eigen::VectorXd pt_, gam_, vm_, vp_;
+  ConstraintRateWorkspace rates_;
   // the residual's constant matrices by their nonzeros: M, K_P, K_D, A_h
   SparseRows M_rows_, KP_rows_, KD_rows_, Ah_rows_;
 };

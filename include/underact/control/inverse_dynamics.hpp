@@ -43,7 +43,12 @@ enum class ServoConstraints {
   /// The minimal extension of the servo and the geometric constraints together
   /// (docs/control.md, "No round-off floor"): also Phi_q y + phi_t = 0 and Phi_q a + gamma = 0,
   /// on m + l coordinates, so that no coordinate the outputs and phi determine is differenced.
-  FullExtension
+  FullExtension,
+  /// The constraints at position, velocity and acceleration level as with the full extension,
+  /// the difference equations projected onto the directions the kinetic energy makes normal to
+  /// the constraints (ProjectedInverseDynamics, docs/control.md): no coordinates chosen, the
+  /// same inputs for any layout of the robot's points.
+  Projected
 };
 
 template <>
@@ -51,7 +56,8 @@ struct NameTable<ServoConstraints> {
   static constexpr std::pair<ServoConstraints, const char*> entries[] = {
       {ServoConstraints::Position, "position"},
       {ServoConstraints::MinimalExtension, "minimal_extension"},
-      {ServoConstraints::FullExtension, "full_extension"}};
+      {ServoConstraints::FullExtension, "full_extension"},
+      {ServoConstraints::Projected, "projected"}};
 };
 
 /// The default servo-constraint treatment of a discretisation: Position for backward Euler

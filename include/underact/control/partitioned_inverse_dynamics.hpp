@@ -55,6 +55,10 @@ class PartitionedInverseDynamics final : public InverseDynamicsSolver {
   Eigen::VectorXd qu_hist_, yu_hist_, qc_, yc_, ac_;
   // workspace
   Eigen::MatrixXd Phi_q_, Pt_, H_, K1_, K2_, G_, AG_, MH_, MPt_, MKD_;
+  /// the force elements (if any): dQ_e/dq, dQ_e/dy, dQ_e/dy's uncontrolled columns and M^-1 of
+  /// them
+  Eigen::MatrixXd Kq_, Kv_, Gv_, AGv_;
+  bool passive_ = false, velocity_forces_ = false;
   Eigen::VectorXd R_, AR_, phi_, tmp_n_, tmp_m_;
   // the residual's parts that are constant within a step: K_P S_u, K_D S_u, and
   // Q_g + K_P (q - S_c q_c^d) + K_D (q' - S_c y_c^d); the gains by their nonzeros

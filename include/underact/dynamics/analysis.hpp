@@ -32,12 +32,13 @@ Equilibrium static_equilibrium(const Model& model, const VecIn& q);
 /// constraints): the tangent coordinates of the constraint manifold at q.
 Eigen::MatrixXd tangent_basis(const Model& model, const VecIn& q, double t);
 
-/// Linearisation of (6)-(7) about a configuration q0 with inputs held at u0 and multipliers
-/// lambda0: on the constraint manifold, with dq = N eta (N an orthonormal basis of
-/// ker Phi_q), N^T M N eta'' + N^T K N eta = 0, K = d(Phi_q^T lambda0)/dq - d(H u0)/dq.
+/// Linearisation of (6)-(7) about a configuration q0 at rest with inputs held at u0 and
+/// multipliers lambda0: on the constraint manifold, with dq = N eta (N an orthonormal basis of
+/// ker Phi_q), N^T M N eta'' + N^T C N eta' + N^T K N eta = 0, K = d(Phi_q^T lambda0)/dq -
+/// d(H u0)/dq - dQ_e/dq and C = -dQ_e/dq' (the force elements' stiffness and damping).
 struct Linearisation {
-  Eigen::MatrixXd N;                ///< n x (n - m) null-space basis
-  Eigen::MatrixXd mass, stiffness;  ///< reduced N^T M N and N^T K N
+  Eigen::MatrixXd N;                         ///< n x (n - m) null-space basis
+  Eigen::MatrixXd mass, stiffness, damping;  ///< reduced N^T M N, N^T K N and N^T C N
   Eigen::MatrixXd A;                ///< first-order state matrix (2(n-m) square)
   Eigen::VectorXcd eigenvalues;     ///< eigenvalues of A (1/s)
   Eigen::MatrixXcd mode_shapes;     ///< n x 2(n-m): each eigenvector mapped back to dq

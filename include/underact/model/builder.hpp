@@ -26,18 +26,51 @@ struct RigidBody2DSpec {
   std::string constraint;        ///< name of the length constraint; defaults to `name`
 };
 
-/// A spatial rigid body on four non-coplanar basic points (natural coordinates, de Jalon &
-/// Bayo). The body frame is the user's: `positions` gives each basic point's coordinates in it,
-/// and `cg` and `inertia` are in the same frame. The body adds its constant mass matrix, its
-/// gravity, the six distance constraints that keep the four points rigid (named
-/// `<name>.<point>-<point>`) and a point `<name>.cg`.
+/// A vector of a model: a named one (a `vector` with its own coordinates, or a body vector), or,
+/// with an empty name, the fixed direction `fixed` (dim numbers, normalised).
+struct VectorRef {
+  std::string name;
+  SpatialVector fixed = SpatialVector(0);
+};
+
+/// A spatial rigid body on basic points and unit vectors (natural coordinates, de Jalon & Bayo
+/// 1994): 1 to 4 points and 4 - points vectors that span space (four non-coplanar points; three
+/// points and a vector off their plane; two points and two vectors; one point and three
+/// vectors). The points and vectors may be fixed (anchors, fixed directions: a body turning
+/// about a fixed axis) or shared with other bodies (a revolute joint). The body frame is the
+/// user's: `positions` gives each basic point's coordinates in it and `directions` each basic
+/// vector's, and `cg` and `inertia` are in the same frame. The body adds its constant mass
+/// matrix, its gravity, the constraints that keep its basic elements rigid (the distances
+/// `<name>.<Pi>-<Pj>`, the vectors' dot products `<name>.<u>.<v>` and `<name>.<P1>-<Pk>.<v>`;
+/// none between fixed elements, none another body has already) and a point `<name>.cg`.
 struct RigidBody3DSpec {
   std::string name;
-  std::vector<std::string> points;       ///< the four basic points (already defined)
-  std::vector<SpatialVector> positions;  ///< their body-frame coordinates (4 x 3), m
+  std::vector<std::string> points;       ///< the basic points (already defined)
+  std::vector<SpatialVector> positions;  ///< their body-frame coordinates (3 each), m
+  std::vector<VectorRef> vectors;        ///< the basic unit vectors (already defined, or fixed)
+  std::vector<SpatialVector> directions; ///< their body-frame directions (3 each)
   double mass = 0.0;                     ///< kg, > 0
   SpatialVector cg;                      ///< centre of gravity in the body frame (3), m
   SpatialMatrix inertia;  ///< inertia tensor about the CG in body axes (3 x 3), kg m^2
+};
+
+/// The links of a revolute joint, as `joint_torque` names them: the link pivot -> tip, turned
+/// by the joint, and optionally a reaction link (empty names: a joint on the ground); `axis` the
+/// joint's fixed axis (3D; empty in a planar model, whose joints turn about the plane's normal).
+struct JointLinks {
+  std::string pivot, tip;
+  std::string reaction_pivot, reaction_tip;
+  SpatialVector axis = SpatialVector(0);
+};
+
+/// A spring-damper's force law along its measure (docs/model.md, "Force elements"):
+/// f = k (s - s0) + c s' + F_c tanh(s' / v_c), opposing the extension.
+struct SpringLaw {
+  double stiffness = 0.0;      ///< k >= 0: N/m, N m/rad at a joint
+  double damping = 0.0;        ///< c >= 0: N s/m, N m s/rad at a joint
+  double rest = 0.0;           ///< s0: m (a rest length or position), rad at a joint
+  double coulomb = 0.0;        ///< F_c >= 0: N, N m at a joint (friction only)
+  double coulomb_speed = 0.0;  ///< v_c > 0 when F_c > 0: m/s, rad/s
 };
 
 /// Builds a Model element by element. Names of coordinates, points, constraints and inputs must
@@ -87,6 +120,50 @@ class ModelBuilder {
   /// outputs as `<name>.x`, `<name>.y`, `<name>.z`: its components are linear in q.
   ModelBuilder& add_body_vector(const std::string& name, const std::string& body,
                                 const SpatialVector& direction);
+  // ---- joints and constraints (docs/model_format.md, "Joints and constraints") -------------
+  /// A unit vector with its own `dim` coordinates (natural coordinates' basic vector), and its
+  /// unit-length constraint `name`; `direction` (dim numbers, normalised) sets the coordinates'
+  /// initial values. Usable in outputs as `<name>.x`, ... and as a body's basic vector.
+  ModelBuilder& add_vector(const std::string& name, const std::vector<std::string>& coordinates,
+                           const SpatialVector& direction);
+  /// A point on the line through two points (planar: (p - a) . R (b - a) = 0, one row; the
+  /// points may move: a slider on a planar link).
+  ModelBuilder& add_point_on_line(const std::string& name, const std::string& point,
+                                  const std::string& line_a, const std::string& line_b);
+  /// A point on a line fixed on a spatial body (`body` empty: fixed in space), through `origin`
+  /// along `direction` (body frame): a prismatic joint's slider, two rows (p - o) . n_k = 0 with
+  /// n_1, n_2 body-fixed normals of the line.
+  ModelBuilder& add_point_on_body_line(const std::string& name, const std::string& point,
+                                       const std::string& body, const SpatialVector& origin,
+                                       const SpatialVector& direction);
+  /// A point on a plane fixed on a spatial body (`body` empty: fixed in space), through `origin`
+  /// with `normal` (body frame): (p - o) . n = 0.
+  ModelBuilder& add_point_on_plane(const std::string& name, const std::string& point,
+                                   const std::string& body, const SpatialVector& origin,
+                                   const SpatialVector& normal);
+  /// A constant angle (rad) between two vectors. Spatial: two unit vectors (named or fixed),
+  /// u . v = cos(angle) (singular at 0 and pi: keep vectors parallel with a revolute joint).
+  /// Planar: two point pairs [a1, b1], [a2, b2], the angle from b2 - a2 to b1 - a1, as
+  /// (b1 - a1) . R(angle + pi/2) (b2 - a2) = 0 (regular at every angle).
+  ModelBuilder& add_angle(const std::string& name, const VectorRef& u, const VectorRef& v,
+                          double angle);
+  ModelBuilder& add_planar_angle(const std::string& name, const std::string& a1,
+                                 const std::string& b1, const std::string& a2,
+                                 const std::string& b2, double angle);
+  /// A revolute joint: the points p_a (on one body) and p_b (on the other, or an anchor)
+  /// coincide, and in space the axes u_a, u_b (unit vectors on the bodies, or fixed) stay
+  /// parallel: dim + 2 rows (planar: dim rows, no axes).
+  ModelBuilder& add_revolute_joint(const std::string& name, const std::string& point_a,
+                                   const std::string& point_b, const VectorRef& axis_a,
+                                   const VectorRef& axis_b);
+  /// A prismatic joint between spatial bodies: the axes u_a, u_b parallel (2 rows), p_a on the
+  /// line through p_b along u_b (2 rows), and the reference vectors w_a, w_b (normal to the axis)
+  /// kept perpendicular (1 row): the bodies slide along the axis and do not turn about it.
+  ModelBuilder& add_prismatic_joint(const std::string& name, const std::string& point_a,
+                                    const std::string& point_b, const VectorRef& axis_a,
+                                    const VectorRef& axis_b, const VectorRef& reference_a,
+                                    const VectorRef& reference_b);
+
   /// Fixed distance |p_j - p_i| = length (m, > 0).
   ModelBuilder& add_distance(const std::string& name, const std::string& point_i,
                              const std::string& point_j, double length);
@@ -127,6 +204,38 @@ class ModelBuilder {
   /// Prescribed motion: |p_j - p_i| follows l(t) (a position-controlled winch).
   ModelBuilder& add_length_drive(const std::string& name, const std::string& point_i,
                                  const std::string& point_j, TrajectoryPtr length);
+  // ---- force elements (docs/model_format.md, "Force elements") ----------------------------
+  /// A spring-damper between two points: tension k (|p_j - p_i| - rest) + c d|p_j - p_i|/dt
+  /// (N), pulling the points together when positive and pushing them apart when negative.
+  ModelBuilder& add_spring(const std::string& name, const std::string& point_i,
+                           const std::string& point_j, const SpringLaw& law);
+  /// An elastic cable: the spring-damper of add_spring that only pulls, slack at or below its
+  /// rest length. With a drum (`drum` a drum coordinate theta, `radius` > 0) the rest length is
+  /// law.rest + radius * theta: the cable a winch pays out.
+  ModelBuilder& add_elastic_cable(const std::string& name, const std::string& point_i,
+                                  const std::string& point_j, const SpringLaw& law,
+                                  const std::string& drum = "", double radius = 0.0);
+  /// A spring-damper on a scalar coordinate (a carriage, a drum): force -k (s - rest) - c s'.
+  ModelBuilder& add_coordinate_spring(const std::string& name, const std::string& coordinate,
+                                      const SpringLaw& law);
+  /// A torsion spring-damper at a revolute joint: torque -k (theta - rest) - c theta' on the
+  /// link, the opposite on its reaction link, theta the angle from the reaction link (or from
+  /// the ground's reference direction) to the link about the axis.
+  ModelBuilder& add_torsion_spring(const std::string& name, const JointLinks& joint,
+                                   const SpringLaw& law);
+  /// Viscous and regularised Coulomb friction on a scalar coordinate: -c s' - F_c tanh(s'/v_c)
+  /// (law.stiffness must be 0).
+  ModelBuilder& add_friction(const std::string& name, const std::string& coordinate,
+                             const SpringLaw& law);
+  /// The same friction at a revolute joint, on its relative angle.
+  ModelBuilder& add_joint_friction(const std::string& name, const JointLinks& joint,
+                                   const SpringLaw& law);
+  /// A user-defined force element.
+  ModelBuilder& add_force_element(std::unique_ptr<ForceElement> element);
+  /// A winch motor on a drum coordinate: an input u (N), the rope tension the motor pulls with,
+  /// applied as the torque -radius * u on the drum (it winds the rope in).
+  ModelBuilder& add_winch(const std::string& name, const std::string& drum, double radius);
+
   /// A user-defined constraint element (coordinates are referred to by index).
   ModelBuilder& add_constraint(std::unique_ptr<ConstraintElement> element);
   /// A user-defined input element.

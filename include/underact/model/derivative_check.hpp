@@ -16,6 +16,8 @@ struct DerivativeErrors {
   double gamma = 0.0, gamma_scale = 0.0;  ///< gamma vs d/de [Phi_q v + phi_t](q + e v, t + e)
   double dPhiT_lambda = 0.0, dPhiT_lambda_scale = 0.0;  ///< vs d(Phi_q^T lambda)/dq
   double dHu = 0.0, dHu_scale = 0.0;                    ///< vs d(H u)/dq
+  double dQe_dq = 0.0, dQe_dq_scale = 0.0;  ///< the force elements' dQ_e/dq vs differences
+  double dQe_dv = 0.0, dQe_dv_scale = 0.0;  ///< dQ_e/dv vs differences
   /// Largest of the errors, each divided by max(1, its scale).
   double worst_relative() const;
 };

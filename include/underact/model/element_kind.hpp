@@ -30,6 +30,18 @@ enum class ElementKind {
   BodyTorque,       ///< an input: a torque about a body-fixed axis (3D)
   JointTorque,      ///< an input: a revolute joint's torque
   LinkForce,        ///< an input: a signed force along the line of two points
+  Vector,           ///< a unit vector with its own coordinates
+  Spring,           ///< a force element: a spring-damper between two points
+  ElasticCable,     ///< a force element: a tension-only spring-damper between two points
+  CoordinateSpring, ///< a force element: a spring-damper on a scalar coordinate
+  TorsionSpring,    ///< a force element: a torsion spring-damper at a revolute joint
+  Friction,         ///< a force element: viscous and Coulomb friction on a coordinate or joint
+  Winch,            ///< an input: a winch motor's rope tension, a torque on its drum
+  PointOnLine,      ///< a point on a line through two points or fixed on a body
+  PointOnPlane,     ///< a point on a plane fixed on a body (3D)
+  Angle,            ///< a constant angle between two vectors
+  RevoluteJoint,    ///< two points coincide (and, in space, two axes stay parallel)
+  PrismaticJoint,   ///< a slider between two spatial bodies along parallel axes (3D)
 };
 
 template <>
@@ -53,7 +65,19 @@ struct NameTable<ElementKind> {
       {ElementKind::BodyForce, "body_force"},
       {ElementKind::BodyTorque, "body_torque"},
       {ElementKind::JointTorque, "joint_torque"},
-      {ElementKind::LinkForce, "link_force"}};
+      {ElementKind::LinkForce, "link_force"},
+      {ElementKind::Vector, "vector"},
+      {ElementKind::Spring, "spring"},
+      {ElementKind::ElasticCable, "elastic_cable"},
+      {ElementKind::CoordinateSpring, "coordinate_spring"},
+      {ElementKind::TorsionSpring, "torsion_spring"},
+      {ElementKind::Friction, "friction"},
+      {ElementKind::Winch, "winch"},
+      {ElementKind::PointOnLine, "point_on_line"},
+      {ElementKind::PointOnPlane, "point_on_plane"},
+      {ElementKind::Angle, "angle"},
+      {ElementKind::RevoluteJoint, "revolute_joint"},
+      {ElementKind::PrismaticJoint, "prismatic_joint"}};
 };
 
 }  // namespace underact

@@ -148,11 +148,12 @@ class CableInput final : public InputElement {
 };
 
 /// A generalized force on a scalar coordinate (drive force in N on a carriage, torque in N m
-/// on a drum), or a force along a fixed direction applied at a point. H_k is constant.
+/// on a drum, or a winch's rope tension u as the torque scale * u on its drum), or a force along
+/// a fixed direction applied at a point. H_k is constant.
 class ForceInput final : public InputElement {
  public:
-  /// Force on coordinate `index`.
-  ForceInput(std::string name, int index);
+  /// Generalized force scale * u on coordinate `index`.
+  ForceInput(std::string name, int index, double scale = 1.0);
   /// Force along the unit vector `direction` applied at the point `p`.
   ForceInput(std::string name, const PointMap& p, const SpatialVector& direction);
   const std::string& name() const override { return name_; }
@@ -165,6 +166,7 @@ class ForceInput final : public InputElement {
   PointMap map_;  // the force's line of action as a map of one "point"
   SpatialVector direction_;
   int index_ = -1;
+  double scale_ = 1.0;
 };
 
 /// Driving constraint (prescribed motion): a linear function of q follows a trajectory,

@@ -1,7 +1,7 @@
 #pragma once
 /// \file model/model.hpp
 /// The immutable multibody model in natural coordinates:
-///   M q'' + Phi_q(q)^T lambda = Q_g + H(q) u      (6)
+///   M q'' + Phi_q(q)^T lambda = Q_g + Q_e(q, q') + H(q) u      (6), with the passive forces Q_e
 ///   phi(q) = 0                                    (7)
 ///   h(q) = A_h q + b_h  (servo outputs, (9))
 /// Built by ModelBuilder (builder.hpp) or loaded from YAML (io/model_yaml.hpp); validated once.
@@ -15,6 +15,7 @@
 #include "underact/core/types.hpp"
 #include "underact/model/element_kind.hpp"
 #include "underact/model/elements.hpp"
+#include "underact/model/force_elements.hpp"
 #include "underact/model/point_map.hpp"
 
 namespace underact {
@@ -86,6 +87,14 @@ class Model {
     return constraints_;
   }
   const std::vector<std::unique_ptr<InputElement>>& inputs() const { return inputs_; }
+  /// The passive force elements (springs, dampers, elastic cables, friction).
+  const std::vector<std::unique_ptr<ForceElement>>& forces() const { return forces_; }
+  /// Names of the force elements, in their order.
+  std::vector<std::string> force_names() const;
+  /// Whether Q_e is not identically zero (the model has force elements).
+  bool has_passive_forces() const { return !forces_.empty(); }
+  /// Whether Q_e depends on the velocities (a damper or friction).
+  bool has_velocity_forces() const;
   const std::vector<BodyInfo>& bodies() const { return bodies_; }
   /// First row of each constraint element within phi.
   int constraint_row(int element) const { return constraint_rows_[element]; }
@@ -103,8 +112,12 @@ class Model {
   /// Nominal initial velocities (n).
   const Eigen::VectorXd& initial_velocities() const { return v0_; }
 
-  /// Mechanical energy T + V = 1/2 v^T M v - Q_g^T q (J); Q_g is constant, so V = -Q_g^T q.
+  /// Mechanical energy T + V = 1/2 v^T M v - Q_g^T q + sum V_e(q) (J): Q_g is constant, so its
+  /// potential is -Q_g^T q; V_e are the springs' potentials.
   double energy(const VecIn& q, const VecIn& v) const;
+  /// The power of the force elements' non-conservative parts (dampers, friction, a cable's
+  /// one-sidedness), W: d(energy)/dt = this + (H u - Phi_q^T lambda) . v.
+  double nonconservative_power(const VecIn& q, const VecIn& v) const;
 
   // ---- evaluation (no allocation) -------------------------------------------------------
   /// phi(q, t) (m).
@@ -133,6 +146,15 @@ class Model {
   void input_forces(const VecIn& q, const VecIn& u, VecOut out) const;
   /// d(H(q) u)/dq (n x n, overwritten).
   void dHu_dq(const VecIn& q, const VecIn& u, MatOut out) const;
+  /// Q_e(q, v) (n, overwritten): the force elements' generalized force.
+  void passive_forces(const VecIn& q, const VecIn& v, VecOut out) const;
+  /// f += Q_e(q, v) (n).
+  void add_passive_forces(const VecIn& q, const VecIn& v, VecOut f) const;
+  /// Kq = dQ_e/dq and Kv = dQ_e/dv (n x n each, overwritten).
+  void passive_force_derivatives(const VecIn& q, const VecIn& v, MatOut Kq, MatOut Kv) const;
+  /// Kq, Kv += the magnitudes of the entries dQ_e/dq and dQ_e/dv may have near q (the sparse
+  /// Newton matrix's pattern; allocates).
+  void add_passive_force_pattern(const VecIn& q, MatOut Kq, MatOut Kv) const;
   /// Servo outputs h(q) (output_count()).
   void output_values(const VecIn& q, VecOut out) const;
   /// The first tension-only input (a cable) whose value in u (l) is not positive, -1 if none:
@@ -154,6 +176,7 @@ class Model {
   std::vector<std::unique_ptr<ConstraintElement>> constraints_;
   std::vector<int> constraint_rows_;
   std::vector<std::unique_ptr<InputElement>> inputs_;
+  std::vector<std::unique_ptr<ForceElement>> forces_;
   std::vector<BodyInfo> bodies_;
   std::vector<OutputDefinition> outputs_;
   Eigen::MatrixXd A_h_;

@@ -6,5 +6,5 @@ elements:
     name: A
     coordinates: [xa, za]
     mass: 1
-  - kind: spring
+  - kind: bungee
     name: S
