@@ -102,6 +102,7 @@ add_library(underact
   src/design/gain_design.cpp
   src/design/lqr.cpp
   src/design/sweep.cpp
+  src/studies/benchmarks.cpp
   src/studies/climber_reference.cpp
   src/studies/closed_form.cpp
   src/studies/closed_form_table.cpp

@@ -6,6 +6,7 @@ add_executable(underact_tests
   test_forces.cpp
   test_joints.cpp
   test_layout.cpp
+  test_benchmarks.cpp
   test_spatial.cpp
   test_spatial_control.cpp
   test_linear_expr.cpp

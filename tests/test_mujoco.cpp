@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "helpers.hpp"
 #include "underact/core/error.hpp"
 #include "underact/dynamics/mujoco_plant.hpp"
+#include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
 #include "underact/scenario/control_scenario.hpp"
 
@@ -157,4 +159,79 @@ TEST(MujocoPlant, MappingErrorsNameTheFieldAndTheGeometryIsChecked) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("geometry"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+
+// The double pendulum of tests/data/mujoco/springs.xml in natural coordinates, with torsion
+// springs and dampers at its joints and a spring-damper tendon.
+Model spring_pendulum() {
+  return io::load_model_string(R"(
+dimension: 2
+elements:
+  - {kind: anchor, name: O, position: [0, 0]}
+  - {kind: anchor, name: O2, position: [0.5, 0]}
+  - {kind: point, name: P1, coordinates: [x1, z1], mass: 1}
+  - {kind: point, name: P2, coordinates: [x2, z2], mass: 0.5}
+  - {kind: distance, name: L1, points: [O, P1], length: 0.5}
+  - {kind: distance, name: L2, points: [P1, P2], length: 0.4}
+  - {kind: joint_torque, name: tau1, link: [O, P1]}
+  - {kind: torsion_spring, name: k1, link: [O, P1], stiffness: 2, damping: 0.1, rest_angle: -1.37}
+  - {kind: torsion_spring, name: k2, link: [P1, P2], reaction: [O, P1], stiffness: 1,
+     damping: 0.05, rest_angle: 0.1}
+  - {kind: spring, name: s, points: [O2, P2], stiffness: 30, damping: 0.2, rest_length: 0.9}
+initial:
+  positions: {z1: -0.5, z2: -0.9}
+)",
+                               "springs.yaml");
+}
+
+}  // namespace
+
+// The force elements carried onto MuJoCo's joints and tendon (plant.mujoco.forces): 1 s from a
+// swung-out start under a constant torque, both plants RK4 at 1 ms, agree to 1e-9 m (measured
+// 3.9e-11 m over a motion of 0.35 m: their truncation errors differ by O(h^4) in different
+// coordinates; the links' 1e-12 kg m^2 of rotary inertia MuJoCo needs are 4e-12 of the motion's).
+TEST(MujocoPlant, SpringsDampersAndTendonsAgreeWithTheLibrarysPlant) {
+  const Model m = spring_pendulum();
+  MujocoPlantSpec spec;
+  spec.file = test::data("mujoco/springs.xml");
+  spec.points = {{"P1", "P1"}, {"P2", "P2"}};
+  spec.inputs = {{"tau1", "tau1"}};
+  spec.forces = {{"k1", "j1"}, {"k2", "j2"}, {"s", "s"}};
+  SimulatorSettings settings;
+  const auto mj = mujoco_plant_factory(spec)(m, settings);
+  Simulator lib(m, settings);
+  // swung out: the first link at -60 degrees from x, the second 30 degrees further
+  const double a1 = -std::acos(-1.0) / 3, a2 = a1 + 0.5;
+  Eigen::VectorXd q(4), v = Eigen::VectorXd::Zero(4);
+  q << 0.5 * std::cos(a1), 0.5 * std::sin(a1), 0.5 * std::cos(a1) + 0.4 * std::cos(a2),
+      0.5 * std::sin(a1) + 0.4 * std::sin(a2);
+  lib.reset(q, v, 0.0, true);
+  mj->reset(q, v, 0.0, true);
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, 0.3);
+  double worst = 0.0;
+  for (int k = 1; k <= 100; ++k) {
+    ASSERT_EQ(lib.advance_to(u, 0.01 * k), Status::Ok);
+    ASSERT_EQ(mj->advance_to(u, 0.01 * k), Status::Ok);
+    worst = std::max(worst, (lib.q() - mj->q()).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT((lib.q() - q).cwiseAbs().maxCoeff(), 0.05);  // it moved
+  // an elastic cable, a missing joint, a joint that is not one for one are refused by name
+  auto refused = [&](std::vector<std::pair<std::string, std::string>> forces, const char* words) {
+    MujocoPlantSpec bad = spec;
+    bad.forces = forces;
+    try {
+      mujoco_plant_factory(bad)(m, settings)->reset(q, v, 0.0, true);
+      ADD_FAILURE() << "accepted: " << words;
+    } catch (const Error& e) {
+      EXPECT_NE(e.what() + std::string(), std::string()) << e.what();
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      EXPECT_EQ(e.field().rfind("plant.mujoco.forces.", 0), 0u) << e.what();
+    }
+  };
+  refused({{"k1", "nowhere"}}, "no joint or tendon");
+  refused({{"nothing", "j1"}}, "not a force element");
+  refused({{"s", "j2"}}, "one for one");
 }

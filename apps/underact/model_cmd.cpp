@@ -69,6 +69,43 @@ int check_servo_problem(const std::string& path, const RunOverrides& over) {
         "of the radii above 1)\n",
         r.amplification());
   }
+  // what the method differences, and how well the split holds along the task
+  double cond_start = NAN, cond_worst = NAN, cond_t = NAN;
+  for (const underact::RecursionPoint& p : r.points) {
+    if (std::isnan(p.split_condition)) continue;
+    if (std::isnan(cond_start)) cond_start = p.split_condition;
+    if (!(p.split_condition <= cond_worst)) {
+      cond_worst = p.split_condition;
+      cond_t = p.t;
+    }
+  }
+  const underact::ServoConstraints servo = s.controller.servo();
+  if (s.controller.formulation == underact::Formulation::Partitioned) {
+    std::printf("  differenced: the coordinates the task does not control (task.controlled)\n");
+  } else if (servo == underact::ServoConstraints::Projected) {
+    std::printf(
+        "  differenced: no coordinates chosen (projected: the directions the kinetic energy makes "
+        "normal to the constraints)\n");
+    if (!std::isnan(cond_start))
+      std::printf("  the constraints' rows [Phi_q; A_h]: condition %.3g at the start, largest "
+                  "%.3g at t = %.4f s\n",
+                  cond_start, cond_worst, cond_t);
+  } else if (!r.prescribed.empty()) {
+    std::printf("  differenced: all but the prescribed %s (%s; controller.prescribed sets them)\n",
+                join(r.prescribed).c_str(),
+                s.controller.prescribed.empty() ? "chosen at the initial positions" : "the scenario's");
+    if (!std::isnan(cond_start)) {
+      std::printf("  their block of %s: condition %.3g at the start, largest %.3g at t = %.4f s\n",
+                  servo == underact::ServoConstraints::FullExtension ? "[Phi_q; A_h]" : "A_h",
+                  cond_start, cond_worst, cond_t);
+      if (cond_worst > 1e4 * std::max(1.0, cond_start))
+        std::printf(
+            "  the choice degrades along the task (its condition grew %.3g-fold): choose other "
+            "coordinates (controller.prescribed) or servo_constraints: projected, which chooses "
+            "none\n",
+            cond_worst / cond_start);
+    }
+  }
   if (r.status != underact::Status::Ok)
     std::printf("  the feedforward stopped: %s\n", r.reason.c_str());
   // Tenfold: an error that grows less along the whole task stays at the size the error
@@ -79,6 +116,10 @@ int check_servo_problem(const std::string& path, const RunOverrides& over) {
         "worst: the servo problem is singular or ill-conditioned at this period, and its inputs "
         "are not the exact ones (docs/control.md, \"Servo outputs the method can serve\")\n",
         worst->radius, std::log(worst->radius) / s.dt);
+    if (!r.prescribed.empty())
+      std::printf(
+          "  the coordinates the method differences are a choice (above), and the recursion's "
+          "stability depends on it: servo_constraints: projected chooses none\n");
     std::cerr << "underact: the servo outputs of '" << path << "' are not served at dt = " << s.dt
               << " s: the feedforward's own recursion is unstable at t = " << worst->t << " s\n";
     return cli::kRunFailed;
@@ -122,6 +163,9 @@ int cmd_check(const std::string& path, const RunOverrides& over) {
     bodies.push_back(t.str());
   }
   std::cout << "\n  bodies              " << list(bodies, 8) << "\n";
+  if (model.has_passive_forces())
+    std::cout << "  force elements      " << model.forces().size() << ": "
+              << list(model.force_names()) << "\n";
   if (model.output_count() != model.l())
     std::cout << "  note: " << model.output_count() << " servo outputs for " << model.l()
               << " inputs; computed-torque control needs as many outputs as inputs\n";

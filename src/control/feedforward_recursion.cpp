@@ -48,6 +48,8 @@ FeedforwardRecursion analyse_feedforward_recursion(InverseDynamicsSolver& ff, do
   out.every = every;
   ff.initialise(t0);
   const std::vector<std::string> names = memory_coordinates(ff);
+  for (const int i : ff.prescribed())
+    out.prescribed.push_back(ff.model().coordinate_names()[static_cast<size_t>(i)]);
   const long steps = std::lround((t_end - t0) / ff.dt());
   Eigen::MatrixXd Cq, Cv, Cm;
   for (long k = 0; k < steps; ++k) {
@@ -71,6 +73,7 @@ FeedforwardRecursion analyse_feedforward_recursion(InverseDynamicsSolver& ff, do
     const Eigen::VectorXcd shape =
         es.eigenvectors().col(dom).head(static_cast<Eigen::Index>(names.size()));
     p.mode = describe_mode(mode_components(shape, names));
+    p.split_condition = ff.split_condition();
     out.points.push_back(p);
     if (progress) progress(p.t);
   }

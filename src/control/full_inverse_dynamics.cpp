@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "consistent_start.hpp"
@@ -16,7 +17,8 @@ namespace underact {
 
 FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, const Gains& gains,
                                          double dt, const NewtonSettings& settings,
-                                         const Discretisation& disc, ServoConstraints servo)
+                                         const Discretisation& disc, ServoConstraints servo,
+                                         const std::vector<int>& prescribed)
     : InverseDynamicsSolver(model, task, gains, dt, settings, disc), servo_(servo) {
   validate_task(model, false);
   free_.assign(n_, 1);
@@ -37,18 +39,47 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
       model.constraint_jacobian(model.initial_positions(), 0.0, Pq);
       A.topRows(m_) = Pq;
     }
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
-    if (qr.rank() < me_ + l_)
-      throw Error(me_ > 0 ? "the full extension needs servo outputs independent of each other and "
-                            "of the geometric constraints (rank of [Phi_q; A] " +
-                                std::to_string(qr.rank()) + " < m + l = " +
-                                std::to_string(me_ + l_) + " at the initial positions)"
-                          : "the minimal extension needs independent servo outputs (rank of A " +
-                                std::to_string(qr.rank()) + " < l = " + std::to_string(l_) + ")",
-                  "servo_constraints");
-    for (int c = 0; c < me_ + l_; ++c) {
-      ic_.push_back(qr.colsPermutation().indices()[c]);
-      free_[ic_.back()] = 0;
+    if (!prescribed.empty()) {
+      // the scenario's choice: m + l (or l) distinct coordinates whose block is invertible
+      if (static_cast<int>(prescribed.size()) != me_ + l_)
+        throw Error("the " + std::string(name_of(servo_)) + " prescribes " +
+                        std::to_string(me_ + l_) + " coordinates (" +
+                        (me_ > 0 ? "m + l" : "l") + "), " + std::to_string(prescribed.size()) +
+                        " given",
+                    "prescribed");
+      Eigen::MatrixXd block(me_ + l_, me_ + l_);
+      for (int c = 0; c < me_ + l_; ++c) {
+        const int i = prescribed[static_cast<size_t>(c)];
+        if (i < 0 || i >= n_) throw Error("coordinate index out of range", "prescribed");
+        if (!free_[i])
+          throw Error("coordinate '" + model.coordinate_names()[i] + "' is given twice",
+                      "prescribed");
+        free_[i] = 0;
+        ic_.push_back(i);
+        block.col(c) = A.col(i);
+      }
+      const double cond = condition_number(block);
+      if (!(cond < 1e12))
+        throw Error("the prescribed coordinates' block of " +
+                        std::string(me_ > 0 ? "[Phi_q; A_h]" : "A_h") +
+                        " is singular at the initial positions (condition " + number_text(cond) +
+                        "): the constraints and outputs do not fix these coordinates",
+                    "prescribed");
+    } else {
+      Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+      if (qr.rank() < me_ + l_)
+        throw Error(me_ > 0 ? "the full extension needs servo outputs independent of each other "
+                              "and of the geometric constraints (rank of [Phi_q; A] " +
+                                  std::to_string(qr.rank()) + " < m + l = " +
+                                  std::to_string(me_ + l_) + " at the initial positions)"
+                            : "the minimal extension needs independent servo outputs (rank of A " +
+                                  std::to_string(qr.rank()) + " < l = " + std::to_string(l_) +
+                                  ")",
+                    "servo_constraints");
+      for (int c = 0; c < me_ + l_; ++c) {
+        ic_.push_back(qr.colsPermutation().indices()[c]);
+        free_[ic_.back()] = 0;
+      }
     }
   }
   for (int i = 0; i < n_; ++i)
@@ -76,6 +107,20 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
   KD_rows_ = SparseRows(gains.K_D);
   Ah_rows_ = SparseRows(model.output_matrix());
   if (settings.linear_solver == LinearSolver::Sparse) build_sparse_pattern();
+}
+
+double FullInverseDynamics::split_condition() const {
+  if (ic_.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const int r = static_cast<int>(ic_.size());
+  Eigen::MatrixXd rows(r, n_), block(r, r);
+  rows.bottomRows(l_) = model_.output_matrix();
+  if (me_ > 0) {
+    Eigen::MatrixXd Pq(m_, n_);
+    model_.constraint_jacobian(state_.q_desired, state_.t, Pq);
+    rows.topRows(m_) = Pq;
+  }
+  for (int c = 0; c < r; ++c) block.col(c) = rows.col(ic_[static_cast<size_t>(c)]);
+  return condition_number(block);
 }
 
 void FullInverseDynamics::refresh_history() {

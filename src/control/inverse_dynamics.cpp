@@ -6,11 +6,25 @@
 #include <cmath>
 #include <cstdio>
 
+#include <Eigen/SVD>
+#include <limits>
+
 #include "consistent_start.hpp"
 #include "sparse_newton.hpp"
 #include "underact/core/error.hpp"
 
 namespace underact {
+
+double InverseDynamicsSolver::split_condition() const {
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+double condition_number(const Eigen::MatrixXd& A) {
+  if (A.size() == 0) return std::numeric_limits<double>::quiet_NaN();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+  const Eigen::VectorXd& s = svd.singularValues();
+  return s[s.size() - 1] > 0.0 ? s[0] / s[s.size() - 1] : std::numeric_limits<double>::infinity();
+}
 
 ServoConstraints default_servo_constraints(const Discretisation& d) {
   return d.kind == DiscretisationKind::BackwardEuler ? ServoConstraints::Position

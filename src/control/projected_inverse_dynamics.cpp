@@ -206,6 +206,13 @@ void ProjectedInverseDynamics::input_derivatives(MatOut F_q, MatOut F_v, MatOut 
   }
 }
 
+double ProjectedInverseDynamics::split_condition() const {
+  Eigen::MatrixXd rows(r_, n_), Pq(m_, n_);
+  model_.constraint_jacobian(state_.q_desired, state_.t, Pq);
+  rows << Pq, model_.output_matrix();
+  return condition_number(rows);
+}
+
 void ProjectedInverseDynamics::desired_selection(MatOut Sq, MatOut Sv) const {
   Sq.setZero();
   Sv.setZero();

@@ -141,7 +141,9 @@ class MujocoPlant final : public Plant {
       m_->body_mass[b] = mass;
       for (int i = 0; i < 3; ++i) m_->body_inertia[3 * b + i] *= ratio;
     }
-    if (!spec.bodies.empty()) mj_setConst(m_, d_);  // the constants derived from the masses
+    map_forces(model, spec);
+    if (!spec.bodies.empty() || !forces_.empty())
+      mj_setConst(m_, d_);  // the constants derived from the masses and springs
     q_ = v_ = Eigen::VectorXd::Zero(n);
     s_ = sv_ = Eigen::VectorXd::Zero(rows);
     jac_ = Eigen::Matrix<mjtNum, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>::Zero(3, m_->nv);
@@ -178,6 +180,7 @@ class MujocoPlant final : public Plant {
                       std::to_string(miss) + " m): its geometry is not the model's",
                   "plant.mujoco.points");
     sites();
+    spring_references(qq);
     const Eigen::VectorXd w = J_.completeOrthogonalDecomposition().solve(vtarget);
     for (int i = 0; i < m_->nv; ++i) d_->qvel[i] = w[i];
     for (int i = 0; i < m_->nu; ++i) d_->ctrl[i] = 0.0;
@@ -206,6 +209,79 @@ class MujocoPlant final : public Plant {
   }
 
  private:
+  // A force element mapped onto a MuJoCo joint (its qpos and dof addresses) or tendon.
+  struct MappedForce {
+    const MeasureForce* element;
+    std::string field;
+    int joint = -1, tendon = -1;
+  };
+  // The force elements' laws onto their joints and tendons (plant.mujoco.forces).
+  void map_forces(const Model& model, const MujocoPlantSpec& spec) {
+    for (const auto& [name, target] : spec.forces) {
+      const std::string field = "plant.mujoco.forces." + name;
+      const MeasureForce* e = nullptr;
+      for (const auto& f : model.forces())
+        if (f->name() == name) e = dynamic_cast<const MeasureForce*>(f.get());
+      if (!e) throw Error("not a force element of the model", field);
+      const ForceLaw& law = e->law();
+      if (law.tension_only)
+        throw Error("an elastic cable only pulls, and MuJoCo's tendon springs pull and push: "
+                    "it has no counterpart there (use the library's plant)",
+                    field);
+      MappedForce mf{e, field};
+      if ((mf.joint = mj_name2id(m_, mjOBJ_JOINT, target.c_str())) >= 0) {
+        const int type = m_->jnt_type[mf.joint];
+        if (type != mjJNT_SLIDE && type != mjJNT_HINGE)
+          throw Error("MuJoCo joint '" + target + "' is neither a slide nor a hinge", field);
+        const int dof = m_->jnt_dofadr[mf.joint];
+        m_->jnt_stiffness[mf.joint] = law.stiffness;
+        m_->dof_damping[dof] = law.damping;
+        m_->dof_frictionloss[dof] = law.coulomb;
+      } else if ((mf.tendon = mj_name2id(m_, mjOBJ_TENDON, target.c_str())) >= 0) {
+        if (e->measure().angular())
+          throw Error("a joint's spring maps onto a MuJoCo hinge, not tendon '" + target + "'",
+                      field);
+        m_->tendon_stiffness[mf.tendon] = law.stiffness;
+        m_->tendon_damping[mf.tendon] = law.damping;
+        m_->tendon_frictionloss[mf.tendon] = law.coulomb;
+        m_->tendon_lengthspring[mf.tendon] = law.rest;
+      } else {
+        throw Error("the MuJoCo model has no joint or tendon '" + target + "'", field);
+      }
+      forces_.push_back(mf);
+    }
+  }
+  // Each mapped joint's spring reference where the element's measure is at its rest, from the
+  // configuration q the joints were just set to (MuJoCo measures a joint from its own zero, and
+  // may turn it the other way: sigma = ds/dqpos, which must be 1 or -1); a tendon's length
+  // checked against the element's measure (it must run between its points). Needs sites() at q.
+  void spring_references(const VecIn& q) {
+    if (forces_.empty()) return;
+    mj_fwdPosition(m_, d_);
+    const Eigen::MatrixXd dq = map_.A_pinv * J_;  // dq/dqpos (n x nv)
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(q.size());
+    for (const MappedForce& f : forces_) {
+      const double s = f.element->measure().value(q), rest = f.element->law().rest;
+      if (f.joint >= 0) {
+        double e = s - rest;
+        if (f.element->measure().angular()) e = std::remainder(e, 2.0 * 3.14159265358979323846);
+        g.setZero();
+        f.element->measure().add_gradient(q, 1.0, g);
+        const double sigma = g.dot(dq.col(m_->jnt_dofadr[f.joint]));
+        if (!(std::abs(std::abs(sigma) - 1.0) < 1e-6))
+          throw Error("the MuJoCo joint does not move the element's measure one for one (ds/dqpos " +
+                          std::to_string(sigma) + " at the initial configuration)",
+                      f.field);
+        const int adr = m_->jnt_qposadr[f.joint];
+        m_->qpos_spring[adr] = d_->qpos[adr] - (sigma > 0 ? e : -e);
+      } else if (std::abs(d_->ten_length[f.tendon] - s) > 1e-9 * std::max(1.0, std::abs(s))) {
+        throw Error("MuJoCo tendon's length " + std::to_string(d_->ten_length[f.tendon]) +
+                        " m is not the element's " + std::to_string(s) +
+                        " m: it does not run between the element's points",
+                    f.field);
+      }
+    }
+  }
   // the sites' model-space positions (s_) and their Jacobian by the joints (J_) at d_->qpos
   void sites() {
     mj_kinematics(m_, d_);
@@ -244,6 +320,7 @@ class MujocoPlant final : public Plant {
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
   SiteMap map_;
+  std::vector<MappedForce> forces_;
   std::vector<int> rows_, actuator_;
   double t_ = 0.0;
   Eigen::VectorXd q_, v_, s_, sv_;

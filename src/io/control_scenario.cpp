@@ -242,6 +242,7 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
   const YAML::Node ctl = r.require(root, "controller", "");
   r.check_keys(ctl,
                {"formulation", "dt", "gains", "newton", "discretisation", "servo_constraints",
+                "prescribed",
                 "gain_schedule", "integral_limit", "saturate", "governor"},
                "controller");
   if (const YAML::Node lim = ctl["integral_limit"]; lim.IsDefined())
@@ -266,6 +267,23 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
       r.fail(ctl["servo_constraints"], f,
              "applies to formulation: full (the partitioned formulation takes the controlled "
              "coordinates' derivatives from the task already)");
+  }
+  if (ctl["prescribed"].IsDefined()) {
+    const std::string f = "controller.prescribed";
+    if (s.controller.formulation != Formulation::Full ||
+        (s.controller.servo() != ServoConstraints::MinimalExtension &&
+         s.controller.servo() != ServoConstraints::FullExtension))
+      r.fail(ctl["prescribed"], f,
+             "the prescribed coordinates are the minimal or full extension's (formulation: full, "
+             "servo_constraints: minimal_extension or full_extension)");
+    const auto names = r.strings(ctl["prescribed"], f, -1);
+    for (size_t i = 0; i < names.size(); ++i) {
+      const int c = model.coordinate_index(names[i]);
+      if (c < 0)
+        r.fail(ctl["prescribed"][i], YamlReader::index(f, i),
+               "not a coordinate of the model: '" + excerpt(names[i]) + "'");
+      s.controller.prescribed.push_back(c);
+    }
   }
   read_gains(r, root, r.require(ctl, "gains", "controller"), model, s);
   if (s.gains.integral()) s.gains.integral_limit = s.integral_limit;
@@ -318,7 +336,7 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
 void read_mujoco(const YamlReader& r, const YAML::Node& mj, ControlScenario& s) {
   const std::string f = "plant.mujoco";
   r.require_map(mj, f);
-  r.check_keys(mj, {"file", "points", "inputs", "bodies"}, f);
+  r.check_keys(mj, {"file", "points", "inputs", "bodies", "forces"}, f);
   MujocoPlantSpec& spec = s.mujoco;
   spec.file = (std::filesystem::path(s.file).parent_path() /
                r.string(r.require(mj, "file", f), f + ".file"))
@@ -334,6 +352,7 @@ void read_mujoco(const YamlReader& r, const YAML::Node& mj, ControlScenario& s) 
   };
   spec.points = names("points");
   spec.inputs = names("inputs");
+  if (mj["forces"].IsDefined()) spec.forces = names("forces");
   if (const YAML::Node b = mj["bodies"]; b.IsDefined()) {
     r.require_map(b, f + ".bodies");
     for (auto it = b.begin(); it != b.end(); ++it)
@@ -358,7 +377,7 @@ void read_mujoco(const YamlReader& r, const YAML::Node& mj, ControlScenario& s) 
     YAML::Node at;
     at.reset(mj);
     const std::string field = e.field();
-    for (const char* key : {"file", "points", "inputs", "bodies"}) {
+    for (const char* key : {"file", "points", "inputs", "bodies", "forces"}) {
       const std::string prefix = f + "." + key;
       if (field.rfind(prefix, 0) != 0) continue;
       at.reset(mj[key]);

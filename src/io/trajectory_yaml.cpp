@@ -15,7 +15,7 @@ TrajectoryPtr segment(const YamlReader& r, const YAML::Node& node, const std::st
                       const std::vector<std::pair<double, double>>& crosses) {
   try {
     if (shape == "sixth_degree") return sixth_degree_fit(t0, t1, p0, p1, crosses);
-    if (shape.size() == 2 && shape[0] == 'c' && shape[1] >= '1' && shape[1] <= '6')
+    if (shape.size() == 2 && shape[0] == 'c' && shape[1] >= '1' && shape[1] <= '8')
       return rest_to_rest(t0, t1, p0, p1, shape[1] - '0');
   } catch (const Error& e) {
     const bool keyed = node.IsMap() && !e.field().empty() && node[e.field()].IsDefined();
@@ -24,7 +24,7 @@ TrajectoryPtr segment(const YamlReader& r, const YAML::Node& node, const std::st
   }
   r.fail(node, YamlReader::join(path, "shape"),
          "unknown shape '" + excerpt(shape) +
-             "' (known: c1 .. c6, c2 = quintic, c4 = degree 9, sixth_degree)");
+             "' (known: c1 .. c8, c2 = quintic, c4 = degree 9, sixth_degree)");
 }
 
 std::vector<std::pair<double, double>> read_crosses(const YamlReader& r, const YAML::Node& n,

@@ -58,7 +58,7 @@ class AtanStep final : public Trajectory {
 
 class RestToRest final : public Trajectory {
  public:
-  /// `symmetric`: the shape satisfies sigma(1 - s) = 1 - sigma(s) (the c1 .. c6 shapes).
+  /// `symmetric`: the shape satisfies sigma(1 - s) = 1 - sigma(s) (the c1 .. c8 shapes).
   RestToRest(double t0, double t1, double p0, double p1, std::vector<double> a, bool symmetric)
       : t0_(t0), t1_(t1), p0_(p0), p1_(p1), a_(std::move(a)), symmetric_(symmetric) {}
   Taylor expand(double t) const override {
@@ -183,8 +183,8 @@ TrajectoryPtr time_scaled(TrajectoryPtr p, double speed, double t0) {
 }
 
 std::vector<double> rest_to_rest_coefficients(int k) {
-  if (k < 1 || k > kMaxDerivative)
-    throw Error("continuity order must be 1..6 (got " + std::to_string(k) + ")", "order");
+  if (k < 1 || k > kMaxRestToRestOrder)
+    throw Error("continuity order must be 1..8 (got " + std::to_string(k) + ")", "order");
   // p(s) = (2k+1)!/(k!)^2 * integral_0^s u^k (1-u)^k du: zero derivatives 1..k at both ends,
   // p(1) = 1 (the regularised incomplete beta function). Expanding (1-u)^k gives
   // a_{k+1+j} = (2k+1)!/(k!)^2 * C(k, j) (-1)^j / (k+1+j).

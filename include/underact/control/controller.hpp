@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "underact/control/full_inverse_dynamics.hpp"
 #include "underact/control/partitioned_inverse_dynamics.hpp"
@@ -34,6 +35,9 @@ struct ControllerSettings {
   /// Full formulation only: how the servo constraints are imposed; unset, the discretisation's
   /// default (default_servo_constraints).
   std::optional<ServoConstraints> servo_constraints;
+  /// The minimal or full extension's prescribed coordinates (indices into q: l, or m + l), in
+  /// place of the column-pivoted QR's choice at the initial positions; empty: that choice.
+  std::vector<int> prescribed;
   NewtonSettings newton;
   /// Bounds on the applied inputs (InverseDynamicsSolver::set_input_bounds; l each, infinite
   /// where a side has none); empty: none, the paper's law unchanged.

@@ -20,6 +20,9 @@ struct RecursionPoint {
   double t = 0.0;
   double radius = 0.0;  ///< spectral radius of the memory's map over one step
   std::string mode;     ///< the coordinates its dominant mode moves most (describe_mode)
+  /// InverseDynamicsSolver::split_condition at the instant: the condition of the block that
+  /// splits the coordinates into differenced and prescribed ones (NaN: no split)
+  double split_condition = 0.0;
 };
 
 struct FeedforwardRecursion {
@@ -27,6 +30,9 @@ struct FeedforwardRecursion {
   Status status = Status::Ok;  ///< a feedforward step that failed ends the analysis
   std::string reason;
   int every = 1;  ///< steps between the instants analysed
+  /// The coordinates the formulation prescribes in place of differencing them
+  /// (InverseDynamicsSolver::prescribed), by name; empty when it chooses none.
+  std::vector<std::string> prescribed;
   /// The instant of the largest radius (a NaN shows), or nullptr when there is none.
   const RecursionPoint* worst() const;
   /// How much the recursion can amplify an error along the task: the product of the radii

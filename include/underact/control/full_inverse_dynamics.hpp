@@ -27,13 +27,18 @@ namespace underact {
 /// of natural coordinates).
 class FullInverseDynamics final : public InverseDynamicsSolver {
  public:
+  /// `prescribed`: the extension's prescribed coordinates (l, or m + l indices into q whose
+  /// block of A_h, or of [Phi_q; A_h] at the initial positions, is invertible); empty: the
+  /// column-pivoted QR's choice. Throws underact::Error (field "prescribed") otherwise.
   FullInverseDynamics(const Model& model, const Task& task, const Gains& gains, double dt,
                       const NewtonSettings& settings = {}, const Discretisation& disc = {},
-                      ServoConstraints servo = ServoConstraints::Position);
+                      ServoConstraints servo = ServoConstraints::Position,
+                      const std::vector<int>& prescribed = {});
   /// A temporary model would dangle: refused at compile time.
   FullInverseDynamics(const Model&& model, const Task& task, const Gains& gains, double dt,
                       const NewtonSettings& settings = {}, const Discretisation& disc = {},
-                      ServoConstraints servo = ServoConstraints::Position) = delete;
+                      ServoConstraints servo = ServoConstraints::Position,
+                      const std::vector<int>& prescribed = {}) = delete;
   void residual(const VecIn& z, VecOut F) override;
   void jacobian(const VecIn& z, MatOut J) override;
   void input_derivatives(MatOut F_q, MatOut F_v, MatOut F_mem) const override;
@@ -45,6 +50,8 @@ class FullInverseDynamics final : public InverseDynamicsSolver {
   /// ServoConstraints::Position; l of them with MinimalExtension, m + l with FullExtension:
   /// first one per row of phi, then one per servo output).
   const std::vector<int>& prescribed_coordinates() const { return ic_; }
+  std::vector<int> prescribed() const override { return ic_; }
+  double split_condition() const override;
 
  private:
   void start_at(double t0) override;

@@ -115,6 +115,16 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// The desired positions' and velocities' derivatives by z (n x N each; constant 0/1
   /// selections): with scheduled gains the applied inputs depend on them (sampled_loop.hpp).
   virtual void desired_selection(MatOut Sq, MatOut Sv) const = 0;
+  /// The coordinates whose difference equations the formulation replaces by the constraints'
+  /// derivatives, chosen once (the minimal and full extensions' prescribed coordinates); empty
+  /// when it chooses none (position level, the projected servo constraints, the partitioned
+  /// formulation, whose controlled coordinates are the task's).
+  virtual std::vector<int> prescribed() const { return {}; }
+  /// The condition number (2-norm) at the desired positions of what splits the coordinates into
+  /// the differenced and the prescribed: the extension's chosen block of A_h or [Phi_q; A_h];
+  /// for the projected servo constraints, [Phi_q; A_h] itself (no choice: only the constraints'
+  /// own conditioning); NaN where nothing is split. Allocates: for analyses, not for the step.
+  virtual double split_condition() const;
 
   /// Desired positions and velocities (n), inputs (l), multipliers (m) at t().
   const Eigen::VectorXd& q_desired() const { return state_.q_desired; }
@@ -254,6 +264,9 @@ class InverseDynamicsSolver : public NewtonSystem {
   Taylor clock_;               ///< s(t + tau) about the state's time (governed, off schedule)
   bool off_schedule_ = false;  ///< clock_ differs from t itself
 };
+
+/// sigma_max / sigma_min of A (2-norm; infinite when singular, NaN when empty).
+double condition_number(const Eigen::MatrixXd& A);
 
 /// Why the controller's last step (or its start) ended with `status`, in words, at its time t():
 /// the cable that would have to push and the tension asked of it, the servo output its

@@ -43,6 +43,7 @@ class ProjectedInverseDynamics final : public InverseDynamicsSolver {
   int input_offset() const override { return 2 * n_; }
   int memory_offset() const override { return 0; }
   void desired_selection(MatOut Sq, MatOut Sv) const override;
+  double split_condition() const override;
 
  private:
   void start_at(double t0) override;

@@ -27,6 +27,14 @@ struct MujocoPlantSpec {
   /// from the plant model (its mass matrix along a uniform translation of the points) and its
   /// inertia scaled with it, so that a sweep's draw of a mass reaches the MuJoCo model too.
   std::vector<std::pair<std::string, std::vector<std::string>>> bodies;
+  /// underact force element -> MuJoCo joint (a slide or hinge) or spatial tendon: the element's
+  /// stiffness, damping and Coulomb friction become the joint's stiffness, damping and
+  /// frictionloss (the tendon's), its rest its spring reference (qpos_spring, from the
+  /// configuration at each reset; a tendon's lengthspring), so that a sweep's draw of a spring
+  /// reaches the MuJoCo model too. MuJoCo's frictionloss is a dry friction of its solver, not the
+  /// element's regularised tanh: the plants differ where the motion reverses. An elastic cable
+  /// (tension only) has no MuJoCo 2.2 counterpart and is refused.
+  std::vector<std::pair<std::string, std::string>> forces;
   bool empty() const { return file.empty(); }
 };
 

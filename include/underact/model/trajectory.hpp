@@ -61,10 +61,15 @@ TrajectoryPtr atan_step(double amplitude, double rate, double centre);
 /// p = sum_i coefficients[i] (t - t0)^i.
 TrajectoryPtr polynomial(std::vector<double> coefficients, double t0 = 0.0);
 
+/// The highest continuity order of a rest-to-rest move (its expansions carry derivatives up to
+/// kMaxDerivative; the orders above it make the derivatives beyond continuous too, which a
+/// second-order scheme needs of a model whose inputs take the sixth: docs/closed_forms.md).
+inline constexpr int kMaxRestToRestOrder = 8;
+
 /// Rest-to-rest move from p0 at t0 to p1 at t1 with derivatives 1..k zero at both ends:
 /// p0 for t <= t0, p1 for t >= t1, and between them the unique polynomial of degree 2k + 1
 /// in s = (t - t0)/(t1 - t0) (k = 2: the quintic 10 s^3 - 15 s^4 + 6 s^5, continuity C2;
-/// k = 4: degree 9, continuity C4). Requires t1 > t0 and 1 <= k <= 6.
+/// k = 4: degree 9, continuity C4). Requires t1 > t0 and 1 <= k <= kMaxRestToRestOrder.
 TrajectoryPtr rest_to_rest(double t0, double t1, double p0, double p1, int order);
 
 /// The paper's sixth-degree rest-to-rest segment (Section 7, Fig. 3): a polynomial of degree 6
