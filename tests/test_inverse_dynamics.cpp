@@ -22,8 +22,22 @@ using namespace underact;
 
 namespace {
 
+// A shipped scenario; "damped_chain" is examples/mass_spring_chain.yaml with its springs damped
+// and friction on the first and last masses (velocity-dependent forces in the residual).
 scenario::ControlScenario example_scenario(const char* name) {
-  return scenario::load_control_scenario(test::example(name));
+  if (std::string(name) != "damped_chain")
+    return scenario::load_control_scenario(test::example(name));
+  std::ifstream in(test::example("mass_spring_chain.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = test::edited(text.str(), "stiffness: k, rest_length: L0}",
+                                  "stiffness: k, damping: 0.7, rest_length: L0}");
+  yaml = test::edited(yaml, "  - {kind: force, name: F, coordinate: x1}",
+                      "  - {kind: friction, name: f1, coordinate: x1, viscous: 0.2, coulomb: 0.4, "
+                      "speed: 0.05}\n  - {kind: friction, name: f3, coordinate: x3, coulomb: 0.3, "
+                      "speed: 0.1}\n  - {kind: force, name: F, coordinate: x1}");
+  EXPECT_FALSE(yaml.empty());
+  return scenario::load_control_scenario_text(yaml, test::example("mass_spring_chain.yaml"));
 }
 
 // Max |x1^d - x1 of the double-pendulum closed form| of a feedforward run over [0, 12] s.
@@ -124,6 +138,9 @@ std::vector<Variant> variants(const std::string& formulation) {
     v.push_back({"backward_euler+full_extension", DiscretisationKind::BackwardEuler,
                  ServoConstraints::FullExtension});
     v.push_back({"bdf2+full_extension", DiscretisationKind::Bdf2, ServoConstraints::FullExtension});
+    v.push_back({"backward_euler+projected", DiscretisationKind::BackwardEuler,
+                 ServoConstraints::Projected});
+    v.push_back({"bdf2+projected", DiscretisationKind::Bdf2, ServoConstraints::Projected});
   }
   return v;
 }
@@ -145,6 +162,21 @@ Task crane_partitioned_task(const scenario::ControlScenario& s) {
   return t;
 }
 
+// The task of a scenario for its formulation: the crane's and the chains' partitioned ones
+// control their outputs' coordinates (the shipped files give the full formulation).
+Task task_for(const char* file, const scenario::ControlScenario& s) {
+  if (s.controller.formulation != Formulation::Partitioned) return s.task;
+  if (std::string(file) == "overhead_crane.yaml") return crane_partitioned_task(s);
+  if (std::string(file) == "mass_spring_chain.yaml" || std::string(file) == "damped_chain") {
+    Task t = s.task;
+    t.controlled = {s.model->coordinate_index("x3")};
+    t.C = Eigen::MatrixXd::Identity(1, 1);
+    t.c0 = Eigen::VectorXd::Zero(1);
+    return t;
+  }
+  return s.task;
+}
+
 TEST(InverseDynamics, AnalyticJacobianMatchesFiniteDifferences) {
   // Every shipped control model with every formulation, dense random gains, and several
   // configurations: a few steps from a randomly perturbed measurement, then five random
@@ -156,15 +188,14 @@ TEST(InverseDynamics, AnalyticJacobianMatchesFiniteDifferences) {
   for (const Case& k :
        {Case{"acroboter_planar.yaml", "partitioned"}, Case{"acroboter_planar.yaml", "full"},
         Case{"overhead_crane.yaml", "partitioned"}, Case{"overhead_crane.yaml", "full"},
-        Case{"acroboter_spatial_section6.yaml", "full"}})
+        Case{"acroboter_spatial_section6.yaml", "full"}, Case{"tower_crane.yaml", "full"},
+        Case{"mass_spring_chain.yaml", "partitioned"}, Case{"mass_spring_chain.yaml", "full"},
+        Case{"damped_chain", "partitioned"}, Case{"damped_chain", "full"}})
     for (const Variant& v : variants(k.formulation)) {
       scenario::ControlScenario s = example_scenario(k.file);
       s.controller.formulation = parse_name<Formulation>(k.formulation, "formulation");
       v.apply(s);
-      const Task task = std::string(k.file) == "overhead_crane.yaml" &&
-                                s.controller.formulation == Formulation::Partitioned
-                            ? crane_partitioned_task(s)
-                            : s.task;
+      const Task task = task_for(k.file, s);
       for (unsigned seed : {1u, 2u, 3u}) {
         SCOPED_TRACE(std::string(k.file) + " " + k.formulation + " " + v.name + " seed " +
                      std::to_string(seed));
@@ -673,17 +704,24 @@ TEST(SampledLoop, AnalyticEqualsDifferences) {
   // differences' truncation error, O(step^2), measured 2.2e4, 2.0e3 and 2.2e2 at steps 1e-6,
   // 3e-7 and 1e-7 against the tolerance 7: at 5e-9 it is ~0.5. Round-off adds
   // ~|u| 1e-16 / 5e-9 ~ 1e-6 N.
-  for (const char* file : {"acroboter_planar.yaml", "overhead_crane.yaml"})
+  for (const char* file :
+       {"acroboter_planar.yaml", "overhead_crane.yaml", "tower_crane.yaml", "damped_chain"})
     for (const char* f : {"partitioned", "full"})
       for (const Variant& v : variants(f)) {
+        if (std::string(file) == "tower_crane.yaml" && std::string(f) == "partitioned") continue;
+        // The chain at position level (the full formulation's backward Euler default): F is the
+        // fourth difference of x3 there, its sensitivity to the memory 1e8 N/m (Cm's largest
+        // entry), and whole steps solved at that conditioning carry round-off that central
+        // differences of step 5e-9 turn into errors of 6e-5 of it, above the 1e-6 asked (the
+        // analytic blocks are checked by AnalyticJacobianMatchesFiniteDifferences there)
+        if (std::string(file) == "damped_chain" && std::string(f) == "full" &&
+            v.servo == ServoConstraints::Position)
+          continue;
         SCOPED_TRACE(std::string(file) + " " + f + " " + v.name);
         scenario::ControlScenario s = example_scenario(file);
         s.controller.formulation = parse_name<Formulation>(f, "formulation");
         v.apply(s);
-        Task rest = std::string(file) == "overhead_crane.yaml" &&
-                            s.controller.formulation == Formulation::Partitioned
-                        ? crane_partitioned_task(s)
-                        : s.task;
+        Task rest = task_for(file, s);
         for (int k = 0; k < s.model->output_count(); ++k)
           rest.outputs[k] = constant(s.stability_outputs[k]);
         // fixed random gains, and scheduled ones (random A, B: u = w + A e + B e')
