@@ -77,6 +77,7 @@ add_library(underact
   src/model/trajectory.cpp
   src/model/two_point_length.cpp
   src/dynamics/analysis.cpp
+  src/dynamics/hidden_state_plant.cpp
   src/dynamics/mujoco_plant.cpp
   src/dynamics/simulator.cpp
   src/control/closed_loop.cpp

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "own_plant.hpp"
+#include "underact/dynamics/hidden_state_plant.hpp"
 #include "underact/scenario/control_scenario.hpp"
 
 using namespace underact;
@@ -141,4 +142,54 @@ TEST(OwnPlant, AFailingPlantStopsTheRunSayingSo) {
   EXPECT_NE(r.reason.find("plant"), std::string::npos) << r.reason;
   EXPECT_EQ(rows.rows.size(), 52u);  // the start, 50 periods, and the instant it failed
   EXPECT_NEAR(r.t_end, 0.5, 1e-12);
+}
+
+// A plant with states the controller does not know of (dynamics/hidden_state_plant.hpp): the
+// planar ACROBOTER on stretching ropes paid out by winch drums.
+TEST(HiddenStatePlant, TheDrumsStartWhereTheRopesHoldTheirTensions) {
+  const scenario::ControlScenario s =
+      scenario::load_control_scenario(kExamples + "/acroboter_planar_elastic.yaml");
+  ASSERT_EQ(s.plant_model->n(), s.model->n() + 3);  // the three drums
+  const ClosedLoopProblem p = scenario::closed_loop_problem(s);
+  const std::unique_ptr<Plant> plant = p.make_plant(*s.plant_model);
+  ASSERT_EQ(&plant->model(), s.model.get());  // seen through the controller's coordinates
+  const auto& inner = dynamic_cast<const HiddenStatePlant&>(*plant).inner();
+  const Model& full = inner.model();
+  // at H0, at rest: the ropes' tensions the plant file's drums give (its static ones), and the
+  // winches pulling with them hold the plant still
+  const Eigen::VectorXd q0 = s.model->initial_positions(), v0 = Eigen::VectorXd::Zero(s.model->n());
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(full.n());
+  plant->reset(q0, v0, 0.0, true);
+  Eigen::VectorXd T(3);
+  for (int k = 0; k < 3; ++k) T[k] = full.forces()[k]->force(inner.q(), inner.v());
+  EXPECT_NEAR(T[0], 5.5 * 9.81, 1e-9);  // (m_CC + m_SU) g
+  EXPECT_NEAR(T[1], T[2], 1e-9);
+  for (int k = 1; k <= 100; ++k)
+    ASSERT_EQ(plant->advance_to(Eigen::Vector4d(0.0, T[0], T[1], T[2]), 0.01 * k), Status::Ok);
+  EXPECT_LT((plant->q() - q0).cwiseAbs().maxCoeff(), 1e-9);  // measured 0
+  // started 1 cm off (the scenario's offset), the drums pay out so that the ropes keep those
+  // tensions at the first instant instead of stretching by the offset
+  plant->reset(q0 + s.initial_offset, v0, 0.0, true);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(full.forces()[k]->force(inner.q(), zero), T[k], 1e-8 * T[k]) << "rope " << k;
+  EXPECT_LT((plant->q() - (q0 + s.initial_offset)).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(HiddenStatePlant, TheRobustControllerMeetsItsTargetsOnStretchingRopes) {
+  // docs/control.md, "Elastic cables": on the steel wire ropes of the example the runs that reach
+  // the end keep x and z after 3 s within 1 mm at the median (measured 0.55 and 0.074 mm over
+  // 500 runs, 75.8 % of which reach the end); here 100 runs of the same draws
+  scenario::ControlScenario s =
+      scenario::load_control_scenario(kExamples + "/acroboter_planar_elastic.yaml");
+  const RunSummary nominal = scenario::run_simulate(s).summary;
+  ASSERT_EQ(nominal.status, Status::Ok) << nominal.reason;
+  EXPECT_LT(nominal.output_error_abs_max_last_1s.cwiseAbs().maxCoeff(), 1e-3);
+  s.sweep.runs = 100;
+  const Sweep sw = scenario::sweep(s);
+  const std::vector<SweepRun> runs = sw.run(s.gains, sample_sweep(sw.settings()));
+  const SweepStatistics st = sweep_statistics(runs);
+  EXPECT_GT(st.succeeded, 60);
+  const int x = 0, z = 1;  // the outputs x, z
+  EXPECT_LT(st.output_error_peak[x].median, 1e-3);  // after sweep.settle_time (3 s)
+  EXPECT_LT(st.output_error_peak[z].median, 1e-3);
 }

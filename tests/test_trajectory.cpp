@@ -77,16 +77,24 @@ TEST(Trajectory, RestToRestCoefficientsAreTheKnownPolynomials) {
   EXPECT_EQ(rest_to_rest_coefficients(2), c2);
   EXPECT_EQ(rest_to_rest_coefficients(4), c4);
   EXPECT_THROW(rest_to_rest_coefficients(0), Error);
-  EXPECT_THROW(rest_to_rest_coefficients(7), Error);
+  EXPECT_THROW(rest_to_rest_coefficients(9), Error);  // c1 .. c8
+  // c8: p(s) = (17!/(8!)^2) int_0^s u^8 (1 - u)^8 du, its leading coefficient 218790 / 9 times
+  // s^9 and its values at the ends 0 and 1
+  const std::vector<double> c8 = rest_to_rest_coefficients(8);
+  ASSERT_EQ(c8.size(), 18u);
+  EXPECT_NEAR(c8[9], 218790.0 / 9.0, 1e-9);
+  double one = 0.0;
+  for (double a : c8) one += a;
+  EXPECT_NEAR(one, 1.0, 1e-9);
 }
 
 TEST(Trajectory, RestToRestMoves) {
-  for (int k : {1, 2, 3, 4, 5, 6}) {
+  for (int k : {1, 2, 3, 4, 5, 6, 7, 8}) {
     const auto p = rest_to_rest(1.0, 3.0, 0.2, -0.1, k);
     EXPECT_DOUBLE_EQ(p->value(0.0), 0.2);
     EXPECT_DOUBLE_EQ(p->value(5.0), -0.1);
     EXPECT_NEAR(p->value(2.0), 0.05, 1e-15);  // symmetric about the midpoint
-    for (int i = 1; i <= k; ++i) {
+    for (int i = 1; i <= std::min(k, kMaxDerivative); ++i) {  // the orders carried
       EXPECT_NEAR(p->derivative(1.0, i), 0.0, 1e-12) << "k " << k << " order " << i;
       EXPECT_NEAR(p->expand_left(3.0).derivative(i), 0.0, 1e-10) << "k " << k << " order " << i;
     }

@@ -200,6 +200,13 @@ Record open_loop_record(const RunSummary& r, const Model& model, const Simulator
   return f;
 }
 
+namespace {
+// The force elements' forces (`f:<name>`, ForceElement::force) at (q, v), appended to a row.
+void append_forces(std::vector<double>& row, const Model& model, const VecIn& q, const VecIn& v) {
+  for (const auto& f : model.forces()) row.push_back(f->force(q, v));
+}
+}  // namespace
+
 RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, const RunOptions& o) {
   const Model& model = ctrl.model();
   RunReference* R = o.reference;
@@ -214,6 +221,7 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
     append(c, "u:", model.input_names());
     append(c, "lambda:", model.constraint_names());
     append(c, "p:", model.output_names());
+    append(c, "f:", model.force_names());
     reference_columns(R, c);
     if (E) append(c, "uerr:", model.input_names());
     if (ctrl.governor()) c.push_back("path_time");
@@ -245,6 +253,7 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
     append(row, ctrl.u());
     append(row, ctrl.lambda());
     append(row, p);
+    append_forces(row, model, ctrl.q_desired(), ctrl.v_desired());
     reference_values(R, t, ctrl.q_desired(), true, &row);
     if (E) append(row, E->estimate());
     if (ctrl.governor()) row.push_back(ctrl.path_time());
@@ -314,6 +323,7 @@ RunSummary run_simulate(InverseDynamicsSolver& ctrl, Plant& plant, double t0, co
     append(c, "phi:", model.constraint_names());
     append(c, "h:", model.output_names());
     append(c, "p:", model.output_names());
+    append(c, "f:", plant.model().force_names());  // the plant's (its cables may stretch)
     reference_columns(R, c);
     if (ctrl.governor()) c.push_back("path_time");
     c.insert(c.end(), {"newton_iterations", "step_time_us"});
@@ -344,6 +354,7 @@ RunSummary run_simulate(InverseDynamicsSolver& ctrl, Plant& plant, double t0, co
     for (const Eigen::VectorXd* v : std::initializer_list<const Eigen::VectorXd*>{
              &x.q, &x.v, &x.qd, &x.vd, &x.u, &x.lambda, &x.phi, &x.h, &x.p})
       append(row, *v);
+    append_forces(row, plant.model(), x.q, x.v);
     reference_values(R, x.t, x.qd, false, &row);
     if (ctrl.governor()) row.push_back(ctrl.path_time());
     row.insert(row.end(), {double(x.iterations), x.step_time_us});
@@ -375,6 +386,7 @@ RunSummary run_open_loop(Simulator& sim, const InputSeries& series, const RunOpt
     append(c, "lambda:", model.constraint_names());
     append(c, "phi:", model.constraint_names());
     append(c, "h:", model.output_names());
+    append(c, "f:", model.force_names());
     o.rows->begin(c);
   }
   RunSummary s;
@@ -396,6 +408,7 @@ RunSummary run_open_loop(Simulator& sim, const InputSeries& series, const RunOpt
     for (const Eigen::VectorXd* v : std::initializer_list<const Eigen::VectorXd*>{
              &sim.q(), &sim.v(), &u, &sim.lambda(), &phi, &h})
       append(row, *v);
+    append_forces(row, model, sim.q(), sim.v());
     o.rows->row(row, Status::Ok);
   };
   const size_t N = series.t.size();

@@ -481,10 +481,17 @@ void read_plant(const YamlReader& r, const YAML::Node& root, const Model& model,
       r.fail(pl["model"], "plant.model",
              "the plant model file '" + other + "': " + e.description());
     }
-    if (s.plant_model->coordinate_names() != model.coordinate_names() ||
-        s.plant_model->input_names() != model.input_names())
-      r.fail(pl["model"], "plant.model",
-             "the plant model must have the controller model's coordinates and inputs");
+    // the controller's coordinates and inputs, and perhaps hidden states of its own
+    for (const std::string& c : model.coordinate_names())
+      if (s.plant_model->coordinate_index(c) < 0)
+        r.fail(pl["model"], "plant.model",
+               "the plant model has no coordinate '" + excerpt(c) +
+                   "' of the controller's model (a plant may add coordinates, not leave any out)");
+    std::vector<std::string> a = s.plant_model->input_names(), b = model.input_names();
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    if (a != b)
+      r.fail(pl["model"], "plant.model", "the plant model must have the controller model's inputs");
   }
   if (pl["integrator"].IsDefined()) {
     s.plant.integrator = r.choice<Integrator>(pl["integrator"], "plant.integrator");

@@ -89,6 +89,20 @@ Task resting_task(const ControlScenario& s) {
   return rest;
 }
 
+namespace {
+// The member of a model family at `factors` of the family's parameters.
+std::shared_ptr<const Model> family_member(const ParametricModel& models,
+                                           const SweepSettings& family,
+                                           const std::vector<double>& factors) {
+  if (factors.size() != family.parameters.size())
+    throw Error("needs one factor per parameter of the sweep", "sweep.parameters");
+  std::vector<std::pair<std::string, double>> f;
+  for (size_t i = 0; i < factors.size(); ++i)
+    f.emplace_back(family.parameters[i].first, factors[i]);
+  return std::make_shared<Model>(models.scaled(f));
+}
+}  // namespace
+
 SampledLoop resting_plant_loop(const ControlScenario& s) {
   // the controller's model as the plant: the design knows no other; any gains give the same
   // plant part, zero ones the cheapest controller part
@@ -118,7 +132,11 @@ std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& m
   const Task rest = resting_task(s);
   const size_t delays = corners.delays.size();
   for (size_t i = 0; i < draws.size(); i += delays) {  // each plant, then its delays
-    const std::shared_ptr<const Model> plant = plant_model_with(s, corners, draws[i].factors);
+    // the plant family's member, or the controller model's where the plant has hidden states
+    const std::shared_ptr<const Model> plant =
+        same_coordinates(*s.plant_model, model)
+            ? plant_model_with(s, corners, draws[i].factors)
+            : family_member(s.model_family, corners, draws[i].factors);
     if (plant->n() != model.n() || plant->l() != model.l() || plant->m() != model.m())
       throw Error(
           "the robust LQR designs for plants of the controller's coordinates and inputs; the "
@@ -178,9 +196,15 @@ Gains lqr_gains(const ControlScenario& s) {
   return g;
 }
 
+// The plant the linearisations take: the plant model, unless it has coordinates the controller's
+// model has not (hidden states), whose sampled loop they cannot map: then the controller's.
+const Model& analysis_plant(const ControlScenario& s) {
+  return same_coordinates(*s.plant_model, *s.model) ? *s.plant_model : *s.model;
+}
+
 StabilityResult stability(const ControlScenario& s) {
   auto ctrl = make_controller(s, resting_task(s), s.gains, s.dt);
-  Simulator plant(*s.plant_model, s.plant);
+  Simulator plant(analysis_plant(s), s.plant);
   return analyse_stability(*ctrl, plant, s.dt, s.t_start);
 }
 
@@ -189,12 +213,12 @@ PathStability stability_along_path(const ControlScenario& s, int every, const Bu
                                    const std::function<void(double)>& progress) {
   if (every < 1) throw Error("must be a whole number of sampling periods, at least 1", every_field);
   // an instant: two controller steps, and the plant over one period 2 (2 (n - m) + l) times
-  const Model& m = *s.plant_model;
+  const Model& m = analysis_plant(s);
   const double per_instant =
       2.0 + 2.0 * (2.0 * (m.n() - m.m()) + m.l()) * (1.0 + s.plant.work_per_period());
   budget.check(run_rows(s) / every, per_instant, "the stability along the path", every_field);
   auto ctrl = make_controller(s, s.task, s.gains, s.dt);
-  Simulator plant(*s.plant_model, s.plant);
+  Simulator plant(m, s.plant);
   auto feedforward = make_controller(s, s.task, zero_gains(*s.model), s.dt);
   return analyse_stability_along_path(*ctrl, *feedforward, plant, s.t_start, s.loop.t_end, every,
                                       s.loop.delay_samples, progress);
@@ -489,12 +513,7 @@ std::shared_ptr<const Model> plant_model_with(const ControlScenario& s,
 std::shared_ptr<const Model> plant_model_with(const ControlScenario& s, const SweepSettings& family,
                                               const std::vector<double>& factors) {
   if (family.parameters.empty()) return s.plant_model;
-  if (factors.size() != family.parameters.size())
-    throw Error("needs one factor per parameter of the sweep", "sweep.parameters");
-  std::vector<std::pair<std::string, double>> f;
-  for (size_t i = 0; i < factors.size(); ++i)
-    f.emplace_back(family.parameters[i].first, factors[i]);
-  return std::make_shared<Model>(s.plant_family.scaled(f));
+  return family_member(s.plant_family, family, factors);
 }
 
 SweepSettings design_family(const ControlScenario& s) {

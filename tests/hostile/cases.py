@@ -464,7 +464,7 @@ case("missing_plant_model_located", K, ["simulate", "m.yaml", "-o", "out"],
      where=("m.yaml", "  model: nowhere", "plant.model"), words="cannot open file")
 case("plant_model_other_coordinates", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "  integrator: rk4", "  model: t.yaml\n  integrator: rk4"), "t.yaml": TINY},
-     where=("m.yaml", "  model: t.yaml", "plant.model"), words="the controller model's coordinates")
+     where=("m.yaml", "  model: t.yaml", "plant.model"), words="has no coordinate 'x1' of the controller's model")
 case("missing_file_named", K, ["check", "nowhere.yaml"], where=("nowhere.yaml", None, None),
      words="cannot open file \\(No such file or directory\\)")
 case("directory_as_model", K, ["check", "d"], setup=lambda w: os.mkdir(os.path.join(w, "d")),

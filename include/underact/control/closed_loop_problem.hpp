@@ -10,6 +10,7 @@
 
 #include "underact/control/closed_loop.hpp"
 #include "underact/control/controller.hpp"
+#include "underact/dynamics/hidden_state_plant.hpp"
 #include "underact/dynamics/simulator.hpp"
 
 namespace underact {
@@ -35,10 +36,14 @@ struct ClosedLoopProblem {
     return underact::make_controller(*model, task, gains, dt, controller);
   }
   /// The plant of a run whose plant model is `plant_model` (it must outlive the plant):
-  /// plant_factory's, or a Simulator with the settings `plant`.
+  /// plant_factory's, or a Simulator with the settings `plant`; seen through the controller
+  /// model's coordinates (HiddenStatePlant) when the plant model has more.
   std::unique_ptr<Plant> make_plant(const Model& plant_model) const {
-    if (plant_factory) return plant_factory(plant_model, plant);
-    return std::make_unique<Simulator>(plant_model, plant);
+    std::unique_ptr<Plant> p = plant_factory ? plant_factory(plant_model, plant)
+                                             : std::make_unique<Simulator>(plant_model, plant);
+    if (model && !same_coordinates(plant_model, *model))
+      return std::make_unique<HiddenStatePlant>(std::move(p), *model);
+    return p;
   }
 };
 
