@@ -422,3 +422,34 @@ TEST(Layout, TheSpatialAcroboterWithItsSwingingUnitsPointsMovedGivesTheShippedIn
     }
   }
 }
+
+TEST(Layout, AScenarioCanFixTheExtensionsChoiceOfCoordinates) {
+  // controller.prescribed: the full extension's own choice given back runs the same steps to the
+  // bit; a set whose block of [Phi_q; A_h] is singular (the climber's and the connector's
+  // coordinates, which no output and no constraint fixes) is refused, naming the field
+  scenario::ControlScenario s =
+      scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
+  const Gains zero = zero_gains(*s.model);
+  auto chosen = scenario::make_controller(s, s.task, zero, s.dt);
+  const std::vector<int> ic = chosen->prescribed();
+  ASSERT_EQ(ic.size(), static_cast<size_t>(s.model->m() + s.model->l()));
+  const FeedforwardRun a = run_feedforward(*chosen, s.t_start, 2.0);
+  s.controller.prescribed = ic;
+  auto fixed = scenario::make_controller(s, s.task, zero, s.dt);
+  EXPECT_EQ(fixed->prescribed(), ic);
+  const FeedforwardRun b = run_feedforward(*fixed, s.t_start, 2.0);
+  ASSERT_EQ(a.status, Status::Ok);
+  EXPECT_EQ((a.u - b.u).cwiseAbs().maxCoeff(), 0.0);
+  std::vector<int> bad;
+  for (const char* c : {"xE", "yE", "xC", "yC"}) bad.push_back(s.model->coordinate_index(c));
+  for (int i = 0; static_cast<int>(bad.size()) < s.model->m() + s.model->l(); ++i)
+    if (std::find(bad.begin(), bad.end(), ic[static_cast<size_t>(i)]) == bad.end())
+      bad.push_back(ic[static_cast<size_t>(i)]);
+  s.controller.prescribed = bad;
+  try {
+    scenario::make_controller(s, s.task, zero, s.dt);
+    ADD_FAILURE() << "a singular choice was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(e.description().find("singular"), std::string::npos) << e.what();
+  }
+}

@@ -177,8 +177,8 @@ TEST(HiddenStatePlant, TheDrumsStartWhereTheRopesHoldTheirTensions) {
 
 TEST(HiddenStatePlant, TheRobustControllerMeetsItsTargetsOnStretchingRopes) {
   // docs/control.md, "Elastic cables": on the steel wire ropes of the example the runs that reach
-  // the end keep x and z after 3 s within 1 mm at the median (measured 0.55 and 0.074 mm over
-  // 500 runs, 75.8 % of which reach the end); here 100 runs of the same draws
+  // the end keep x and z after 3 s within 1 mm at the median (measured 0.553 and 0.074 mm over
+  // 500 runs, 77.8 % of which reach the end); here the first 100 of the same draws
   scenario::ControlScenario s =
       scenario::load_control_scenario(kExamples + "/acroboter_planar_elastic.yaml");
   const RunSummary nominal = scenario::run_simulate(s).summary;

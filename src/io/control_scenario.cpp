@@ -277,6 +277,13 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
              "the prescribed coordinates are the minimal or full extension's (formulation: full, "
              "servo_constraints: minimal_extension or full_extension)");
     const auto names = r.strings(ctl["prescribed"], f, -1);
+    const bool full = s.controller.servo() == ServoConstraints::FullExtension;
+    const size_t count = static_cast<size_t>(model.l() + (full ? model.m() : 0));
+    if (names.size() != count)
+      r.fail(ctl["prescribed"], f,
+             std::string("the ") + name_of(s.controller.servo()) + " prescribes " +
+                 std::to_string(count) + " coordinates (" + (full ? "m + l" : "l") + "), " +
+                 std::to_string(names.size()) + " given");
     for (size_t i = 0; i < names.size(); ++i) {
       const int c = model.coordinate_index(names[i]);
       if (c < 0)

@@ -807,3 +807,43 @@ case("saturate_without_limits", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(example("acroboter_planar.yaml"), "  formulation: partitioned ",
                      "  saturate: true\n  formulation: partitioned ")},
      where=("m.yaml", "  saturate: true", "controller.saturate"), words="bounds none")
+
+K = "malformed: force elements, joints and the projected servo constraints"
+CHAIN = example("mass_spring_chain.yaml")
+TOWER = example("tower_crane.yaml")
+case("spring_negative_stiffness", K, ["check", "m.yaml"],
+     {"m.yaml": edit(CHAIN, "points: [M1, M2], stiffness: k,", "points: [M1, M2], stiffness: -k,")},
+     where=("m.yaml", "name: k12", "elements[3].stiffness"), words="must not be negative")
+case("spring_rest_length_missing", K, ["check", "m.yaml"],
+     {"m.yaml": edit(CHAIN, "points: [M1, M2], stiffness: k, rest_length: L0}", "points: [M1, M2], stiffness: k}")},
+     where=("m.yaml", "name: k12", "elements[3].rest_length"), words="missing required field")
+case("friction_without_speed", K, ["check", "m.yaml"],
+     {"m.yaml": edit(CHAIN, "  - {kind: force, name: F, coordinate: x1}",
+                     "  - {kind: friction, name: f, coordinate: x1, coulomb: 0.5}\n  - {kind: force, name: F, coordinate: x1}")},
+     where=("m.yaml", "name: f,", "elements[5].speed"), words="regularisation speed must be positive")
+case("elastic_cable_on_a_coordinate_not_a_drum", K, ["check", "m.yaml"],
+     {"m.yaml": edit(CHAIN, "  - {kind: force, name: F, coordinate: x1}",
+                     "  - {kind: elastic_cable, name: c, points: [M1, M3], stiffness: 10, drum: x2, radius: 0.1}\n  - {kind: force, name: F, coordinate: x1}")},
+     where=("m.yaml", "name: c,", "elements[5].drum"), words="is not a drum")
+case("jib_vector_unknown", K, ["check", "m.yaml"],
+     {"m.yaml": edit(TOWER, "vectors: [[0, 0, 1], u, w]", "vectors: [[0, 0, 1], u, v]")},
+     where=("m.yaml", "vectors: [[0, 0, 1], u, v]", "elements[3].vectors[2]"), words="unknown vector 'v'")
+case("jib_vectors_coplanar", K, ["check", "m.yaml"],
+     {"m.yaml": edit(TOWER, "directions: [[0, 0, 1], [1, 0, 0], [0, 1, 0]]", "directions: [[0, 0, 1], [1, 0, 0], [1, 0, 1]]")},
+     where=("m.yaml", "directions: [[0, 0, 1], [1, 0, 0], [1, 0, 1]]", "elements[3].directions"), words="do not span space")
+case("rail_on_a_planar_line_field", K, ["check", "m.yaml"],
+     {"m.yaml": edit(TOWER, "point: T, body: jib, origin: [0, 0, 0], direction: [1, 0, 0]}", "point: T, line: [O, L]}")},
+     where=("m.yaml", "name: rail", "elements[5].line"), words="takes 'origin' and 'direction'")
+case("prescribed_unknown_coordinate", K, ["inverse", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(TOWER, "  servo_constraints: projected ",
+                     "  servo_constraints: full_extension\n  prescribed: [ux, uy, uz, wx, wy, nope, xT, yT, zT, theta, xL] ")},
+     where=("m.yaml", "  prescribed: [ux", "controller.prescribed[5]"), words="not a coordinate of the model: 'nope'")
+case("prescribed_with_projected", K, ["inverse", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(TOWER, "  servo_constraints: projected ", "  prescribed: [xL, yL, zL]\n  servo_constraints: projected ")},
+     where=("m.yaml", "  prescribed: [xL, yL, zL]", "controller.prescribed"), words="minimal or full extension's")
+case("prescribed_wrong_count", K, ["inverse", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(TOWER, "  servo_constraints: projected ", "  servo_constraints: minimal_extension\n  prescribed: [xL, yL] ")},
+     where=("m.yaml", "  prescribed: [xL, yL]", "controller.prescribed"), words="prescribes 3 coordinates")
+case("projected_sparse", K, ["inverse", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(TOWER, "  servo_constraints: projected ", "  servo_constraints: projected\n  newton: {linear_solver: sparse}\n ")},
+     where=("m.yaml", "linear_solver: sparse", "controller.newton.linear_solver"), words="projected works with the dense linear solver only")
