@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
+#include <optional>
 
 #include "helpers.hpp"
 #include "underact/control/closed_loop.hpp"
@@ -87,7 +88,8 @@ struct Fence {
 long fenced_run(const char* file, const std::string& formulation, bool fd_jacobian,
                 bool reuse = true, double svd_rcond = -1.0, long* svd_steps = nullptr,
                 const char* discretisation = "backward_euler",
-                const std::function<void(scenario::ControlScenario&)>& edit = {}) {
+                const std::function<void(scenario::ControlScenario&)>& edit = {},
+                std::optional<ServoConstraints> servo = std::nullopt) {
   scenario::ControlScenario s = scenario::load_control_scenario(test::example(file));
   if (edit) edit(s);
   if (!formulation.empty())
@@ -97,6 +99,7 @@ long fenced_run(const char* file, const std::string& formulation, bool fd_jacobi
   s.controller.servo_constraints = s.controller.formulation == Formulation::Full
                                        ? default_servo_constraints(s.controller.discretisation)
                                        : ServoConstraints::Position;
+  if (servo) s.controller.servo_constraints = *servo;
   s.controller.newton.finite_difference_jacobian = fd_jacobian;
   s.controller.newton.reuse_jacobian = reuse;
   if (svd_rcond >= 0.0) s.controller.newton.svd_rcond = svd_rcond;
@@ -221,6 +224,23 @@ TEST(Allocation, SpatialClosedLoopsAllocateNothing) {
   for (const char* d : {"backward_euler", "bdf2"})
     EXPECT_EQ(fenced_run("acroboter_spatial_rectangle.yaml", "", false, true, -1.0, nullptr, d), 0)
         << d;
+  UNDERACT_COUNTER_OR_SKIP();
+}
+
+// The force elements (the chain's springs, a damped chain's friction), the projected servo
+// constraints (the tower crane's), a plant with hidden states (the elastic ropes' drums).
+TEST(Allocation, ForceElementsProjectionAndHiddenStatesAllocateNothing) {
+  for (const char* d : {"backward_euler", "bdf2"}) {
+    EXPECT_EQ(fenced_run("tower_crane.yaml", "", false, true, -1.0, nullptr, d, {},
+                         ServoConstraints::Projected),
+              0)
+        << d;
+    EXPECT_EQ(fenced_run("mass_spring_chain.yaml", "", false, true, -1.0, nullptr, d, {},
+                         ServoConstraints::Projected),
+              0)
+        << d;
+  }
+  EXPECT_EQ(fenced_run("acroboter_planar_elastic.yaml", "", false), 0);
   UNDERACT_COUNTER_OR_SKIP();
 }
 

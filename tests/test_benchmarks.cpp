@@ -69,8 +69,8 @@ void report(const char* what, const char* kind, const Eigen::MatrixXd& e) {
 TEST(Benchmarks, TheTowerCranesFeedforwardConvergesToItsClosedForm) {
   // the projected servo constraints (the example's): backward Euler first order, BDF2 second,
   // down to 1 ms, every input (measured: tau 3.9e-2 .. 3.9e-3 and 8.6e-4 .. 8.6e-6)
-  const Eigen::MatrixXd be = errors("tower_crane.yaml", DiscretisationKind::BackwardEuler,
-                                    crane_exact);
+  const Eigen::MatrixXd be =
+      errors("tower_crane.yaml", DiscretisationKind::BackwardEuler, crane_exact);
   const Eigen::MatrixXd bdf2 = errors("tower_crane.yaml", DiscretisationKind::Bdf2, crane_exact);
   report("tower crane [tau, F_r, tau_d]", "backward_euler", be);
   report("tower crane [tau, F_r, tau_d]", "bdf2", bdf2);
@@ -90,8 +90,8 @@ TEST(Benchmarks, TheMassSpringChainsFeedforwardConvergesToItsClosedForm) {
   // not have: first order there; a c8 move gives second order from 10 to 5 ms, then a floor,
   // the round-off of the path's own evaluation (a jump of 1e-12 m at the move's middle, where
   // its evaluation changes ends) amplified by the four differences, h^-4 (docs/closed_forms.md).
-  const Eigen::MatrixXd be = errors("mass_spring_chain.yaml", DiscretisationKind::BackwardEuler,
-                                    chain_exact);
+  const Eigen::MatrixXd be =
+      errors("mass_spring_chain.yaml", DiscretisationKind::BackwardEuler, chain_exact);
   const Eigen::MatrixXd bdf2 =
       errors("mass_spring_chain.yaml", DiscretisationKind::Bdf2, chain_exact);
   const Eigen::MatrixXd c8 =

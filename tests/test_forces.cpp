@@ -78,10 +78,8 @@ Model spatial_forces() {
   b.set_initial_position("yq", -0.2).set_initial_position("zq", -1.3);
   b.add_spring("upper", "O", "P", spring(80, 1.5, 0.575));
   b.add_elastic_cable("lower", "P", "Q", spring(30, 0.5, 0.578));
-  b.add_torsion_spring("hinge", {"O", "P", "", "", vec({1.0, 0.0, 0.3})},
-                       spring(2.0, 0.1, 0.4));
-  b.add_torsion_spring("knee", {"P", "Q", "O", "P", vec({-0.2, 1.0, 0.1})},
-                       spring(1.5, 0.05, 0.2));
+  b.add_torsion_spring("hinge", {"O", "P", "", "", vec({1.0, 0.0, 0.3})}, spring(2.0, 0.1, 0.4));
+  b.add_torsion_spring("knee", {"P", "Q", "O", "P", vec({-0.2, 1.0, 0.1})}, spring(1.5, 0.05, 0.2));
   b.add_joint_friction("knee_friction", {"P", "Q", "O", "P", vec({1, 0.1, 0})},
                        friction(0.05, 0.1, 0.5));
   b.add_coordinate_spring("level", "zq", spring(5.0, 0.2, -1.0));
@@ -186,7 +184,7 @@ TEST(Forces, AnElasticCableIsSlackBelowItsRestLengthAndNeverPushes) {
   q[1] = -1.01;
   m.passive_forces(q, v, Q);
   EXPECT_NEAR(Q[1], 10.0, 1e-9);  // 1000 N/m x 0.01 m, pulling P up
-  v[1] = 2.0;  // moving up fast: k e + c e' = 10 - 20 < 0: slack, not pushing
+  v[1] = 2.0;                     // moving up fast: k e + c e' = 10 - 20 < 0: slack, not pushing
   m.passive_forces(q, v, Q);
   EXPECT_EQ(Q.cwiseAbs().maxCoeff(), 0.0);
   // a drum paying out the cable: rest length offset + r theta
@@ -225,7 +223,8 @@ TEST(Forces, TheEnergyBudgetClosesAtTheIntegratorsOrder) {
   w0[0] = 0.1;
   w0[4] = -0.1;
   least = 1e300;
-  const double sc = test::budget_miss(s, s.initial_positions(), w0, Eigen::VectorXd(0), 2.0, 400, &least);
+  const double sc =
+      test::budget_miss(s, s.initial_positions(), w0, Eigen::VectorXd(0), 2.0, 400, &least);
   const double sf = test::budget_miss(s, s.initial_positions(), w0, Eigen::VectorXd(0), 2.0, 800);
   EXPECT_GT(least, 0.0) << "the cable went slack";
   EXPECT_LT(sf, 1e-7);
@@ -251,9 +250,8 @@ initial:
   positions: {s: 0.1, xp: 0.15, zp: -0.7, th: 2}
 )";
   const Model m = io::load_model_string(yaml, "forces.yaml");
-  EXPECT_EQ(m.force_names(),
-            (std::vector<std::string>{"rail", "bearing", "upper", "hoist", "hinge",
-                                      "hinge_friction"}));
+  EXPECT_EQ(m.force_names(), (std::vector<std::string>{"rail", "bearing", "upper", "hoist", "hinge",
+                                                       "hinge_friction"}));
   EXPECT_EQ(m.input_names(), std::vector<std::string>{"motor"});
   check_random(m, 103);
   // a typo'd or contradictory element is refused at its line, naming the field

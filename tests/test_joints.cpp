@@ -94,7 +94,8 @@ void place(const Body& B, int points, const Eigen::Matrix3d& R, const Eigen::Vec
   q.resize(12);
   qd.resize(12);
   for (int k = 0; k < 4; ++k) {
-    const Eigen::Vector3d x = k < points ? Eigen::Vector3d(R * B.b[k]) : Eigen::Vector3d(R * B.d[k - points]);
+    const Eigen::Vector3d x =
+        k < points ? Eigen::Vector3d(R * B.b[k]) : Eigen::Vector3d(R * B.d[k - points]);
     q.segment<3>(3 * k) = k < points ? Eigen::Vector3d(r + x) : x;
     qd.segment<3>(3 * k) = (k < points ? v : Eigen::Vector3d::Zero()) + w.cross(x);
   }
@@ -164,8 +165,8 @@ TEST(Jib, TurnsAboutItsFixedAxisAtTheTorqueOverItsInertia) {
   check_random(m, 60, 10, 0.05);
   // psi'' = tau / J: 10 N m on 50 kg m^2 for 1 s turns the jib by 0.1 rad
   Simulator sim(m);
-  for (int k = 0; k < 100; ++k) ASSERT_EQ(sim.advance(Eigen::VectorXd::Constant(1, 10.0), 0.01),
-                                          Status::Ok);
+  for (int k = 0; k < 100; ++k)
+    ASSERT_EQ(sim.advance(Eigen::VectorXd::Constant(1, 10.0), 0.01), Status::Ok);
   const Eigen::Vector3d tip = e3(m.point("tip")->position(sim.q()));
   EXPECT_NEAR(std::atan2(tip.y(), tip.x()), 0.1, 1e-9);
   EXPECT_NEAR(tip.z(), 0.0, 1e-12);
@@ -240,8 +241,8 @@ Model double_pendulum(bool joints) {
     for (const std::string body : {"1", "2"}) {
       RigidBody3DSpec s;
       s.name = "L" + body;
-      s.points = body == "1" ? std::vector<std::string>{"O", "P"}
-                             : std::vector<std::string>{"P", "Q"};
+      s.points =
+          body == "1" ? std::vector<std::string>{"O", "P"} : std::vector<std::string>{"P", "Q"};
       s.positions = {vec({0, 0, 0}), vec({0, 0, -a})};
       s.vectors = {{"", vec({1, 0, 0})}, {"w" + body}};
       s.directions = {vec({1, 0, 0}), vec({0, 1, 0})};
@@ -298,7 +299,7 @@ TEST(RevoluteJoint, ElementsAndSharedElementsGiveOneMotion) {
   // different constraint sets, which act on drifts of O(h^5) (measured 1.2e-15 m at 0.25, 0.5
   // and 0.125 ms)
   EXPECT_LT((a - b).norm(), 1e-10) << a.transpose() << " vs " << b.transpose();
-  EXPECT_NEAR(a.x(), 0.02, 1e-9);  // the motion stays in the plane x = const
+  EXPECT_NEAR(a.x(), 0.02, 1e-9);                    // the motion stays in the plane x = const
   EXPECT_GT((a - swing(joints, 0.0)).norm(), 0.05);  // and it did swing
 }
 
@@ -336,8 +337,8 @@ TEST(PrismaticJoint, ASliderRunsDownItsRailAtGSinAlpha) {
   const double t = 0.5;
   for (int k = 0; k < 50; ++k) ASSERT_EQ(sim.advance(Eigen::VectorXd::Zero(0), 0.01), Status::Ok);
   const Eigen::Vector3d p = e3(m.point("block.cg")->position(sim.q()));
-  const Eigen::Vector3d expected = Eigen::Vector3d(0.02, 0.03, 0.01) +
-                                   0.5 * 9.81 * std::sin(alpha) * t * t * axis;
+  const Eigen::Vector3d expected =
+      Eigen::Vector3d(0.02, 0.03, 0.01) + 0.5 * 9.81 * std::sin(alpha) * t * t * axis;
   EXPECT_LT((p - expected).norm(), 1e-10) << p.transpose();
 }
 
@@ -467,22 +468,27 @@ TEST(Joints, TheModelFileRefusesWhatCannotBeAJoint) {
       EXPECT_GT(e.line(), 0) << e.what();
     }
   };
-  const std::string head = "dimension: 3\nelements:\n  - {kind: anchor, name: O, position: [0, 0, 0]}\n";
-  refuse(head + "  - {kind: point, name: P, coordinates: [x, y, z]}\n"
-                "  - {kind: revolute_joint, name: j, points: [P, O], axes: [v, [1, 0, 0]]}\n",
+  const std::string head =
+      "dimension: 3\nelements:\n  - {kind: anchor, name: O, position: [0, 0, 0]}\n";
+  refuse(head +
+             "  - {kind: point, name: P, coordinates: [x, y, z]}\n"
+             "  - {kind: revolute_joint, name: j, points: [P, O], axes: [v, [1, 0, 0]]}\n",
          "axes", "unknown vector");
   refuse(head + "  - {kind: vector, name: v, coordinates: [a, b, c], direction: [0, 0, 0]}\n",
          "direction", "zero");
-  refuse(head + "  - {kind: vector, name: v, coordinates: [a, b, c], direction: [1, 0, 0]}\n"
-                "  - {kind: point, name: P, coordinates: [x, y, z]}\n"
-                "  - {kind: revolute_joint, name: j, points: [P, O], axes: [[1, 0, 0], v]}\n",
+  refuse(head +
+             "  - {kind: vector, name: v, coordinates: [a, b, c], direction: [1, 0, 0]}\n"
+             "  - {kind: point, name: P, coordinates: [x, y, z]}\n"
+             "  - {kind: revolute_joint, name: j, points: [P, O], axes: [[1, 0, 0], v]}\n",
          "axes", "on no rigid body");
-  refuse(head + "  - {kind: point, name: P, coordinates: [x, y, z]}\n"
-                "  - {kind: point_on_line, name: l, point: P, line: [O, P]}\n",
+  refuse(head +
+             "  - {kind: point, name: P, coordinates: [x, y, z]}\n"
+             "  - {kind: point_on_line, name: l, point: P, line: [O, P]}\n",
          "line", "origin");
-  refuse(head + "  - {kind: vector, name: v, coordinates: [a, b, c], direction: [1, 0, 0]}\n"
-                "  - {kind: rigid_body_3d, name: B, points: [O], positions: [[0, 0, 0]], "
-                "vectors: [v], directions: [[1, 0, 0]], mass: 1, cg: [0, 0, 0], "
-                "inertia: [1, 1, 1]}\n",
+  refuse(head +
+             "  - {kind: vector, name: v, coordinates: [a, b, c], direction: [1, 0, 0]}\n"
+             "  - {kind: rigid_body_3d, name: B, points: [O], positions: [[0, 0, 0]], "
+             "vectors: [v], directions: [[1, 0, 0]], mass: 1, cg: [0, 0, 0], "
+             "inertia: [1, 1, 1]}\n",
          "vectors", "4 basic elements");
 }

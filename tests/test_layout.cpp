@@ -39,11 +39,16 @@ const Layout kLayouts[] = {Layout::Axes, Layout::Frame, Layout::FrameReversed,
                            Layout::PointAndVectors, Layout::TwoAndTwo};
 const char* name_of_layout(Layout l) {
   switch (l) {
-    case Layout::Axes: return "four points on its axes";
-    case Layout::Frame: return "four points of its frame";
-    case Layout::FrameReversed: return "the four in reverse order, other names";
-    case Layout::PointAndVectors: return "a point and three vectors";
-    case Layout::TwoAndTwo: return "two points and two vectors";
+    case Layout::Axes:
+      return "four points on its axes";
+    case Layout::Frame:
+      return "four points of its frame";
+    case Layout::FrameReversed:
+      return "the four in reverse order, other names";
+    case Layout::PointAndVectors:
+      return "a point and three vectors";
+    case Layout::TwoAndTwo:
+      return "two points and two vectors";
   }
   return "";
 }
@@ -133,9 +138,10 @@ Model hoisted(Layout layout) {
   b.set_initial_position("zC", -1.0);
   b.add_cable("T0", "A", "C");
   const double R = 0.25;
-  const std::vector<Eigen::Vector3d> outlets{
-      {R, 0, 0}, {-R / 2, R * std::sqrt(3) / 2, 0}, {-R / 2, -R * std::sqrt(3) / 2, 0},
-      {0, 0, -0.2}};
+  const std::vector<Eigen::Vector3d> outlets{{R, 0, 0},
+                                             {-R / 2, R * std::sqrt(3) / 2, 0},
+                                             {-R / 2, -R * std::sqrt(3) / 2, 0},
+                                             {0, 0, -0.2}};
   add_body(b, "SU", layout, outlets, {0, 0, -1.45}, 5.0, {0, 0, -0.1}, {0.129, 0.129, 0.225});
   b.add_body_vector("n", "SU", vec({0, 0, 1}));
   b.add_body_vector("e1", "SU", vec({1, 0, 0}));
@@ -190,7 +196,8 @@ TEST(Layout, AHoistedBodysInputsDoNotDependOnItsLayout) {
   EXPECT_GT(std::asin(0.8), kPi / 4);
   EXPECT_GT(std::atan2(0.5, nz), kPi / 4);
   for (const double dt : {0.01, 0.001}) {
-    for (const DiscretisationKind d : {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2}) {
+    for (const DiscretisationKind d :
+         {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2}) {
       const Model ref_model = hoisted(Layout::Frame);
       const FeedforwardRun ref = feedforward(ref_model, hoisted_task(), dt, d, 7.0);
       ASSERT_EQ(ref.status, Status::Ok) << "dt " << dt << " " << name_of(d);
@@ -201,8 +208,8 @@ TEST(Layout, AHoistedBodysInputsDoNotDependOnItsLayout) {
         ASSERT_EQ(run.status, Status::Ok) << name_of_layout(layout) << ", dt " << dt;
         const Eigen::VectorXd rel = input_differences(ref, run);
         for (int k = 0; k < m.l(); ++k)
-          EXPECT_LT(rel[k], 1e-8) << name_of_layout(layout) << ", dt " << dt << " "
-                                  << name_of(d) << ", " << m.input_names()[k];
+          EXPECT_LT(rel[k], 1e-8) << name_of_layout(layout) << ", dt " << dt << " " << name_of(d)
+                                  << ", " << m.input_names()[k];
       }
     }
   }
@@ -331,8 +338,8 @@ std::pair<double, double> tilts(const FeedforwardRun& run) {
   for (Eigen::Index i = 0; i < run.q.rows(); ++i) {
     Eigen::Matrix3d W;
     for (int k = 0; k < 3; ++k)
-      W.col(k) = run.q.row(i).segment<3>(3 * (k + 1)).transpose() -
-                 run.q.row(i).segment<3>(0).transpose();
+      W.col(k) =
+          run.q.row(i).segment<3>(3 * (k + 1)).transpose() - run.q.row(i).segment<3>(0).transpose();
     const Eigen::Vector3d up = W * B.inverse() * Eigen::Vector3d::UnitZ();
     tx = std::max(tx, std::abs(std::atan2(up.x(), up.z())));
     ty = std::max(ty, std::abs(std::atan2(up.y(), up.z())));

@@ -189,7 +189,7 @@ TEST(HiddenStatePlant, TheRobustControllerMeetsItsTargetsOnStretchingRopes) {
   const std::vector<SweepRun> runs = sw.run(s.gains, sample_sweep(sw.settings()));
   const SweepStatistics st = sweep_statistics(runs);
   EXPECT_GT(st.succeeded, 60);
-  const int x = 0, z = 1;  // the outputs x, z
+  const int x = 0, z = 1;                           // the outputs x, z
   EXPECT_LT(st.output_error_peak[x].median, 1e-3);  // after sweep.settle_time (3 s)
   EXPECT_LT(st.output_error_peak[z].median, 1e-3);
 }

@@ -93,7 +93,7 @@ TEST(Trajectory, RestToRestMoves) {
     const auto p = rest_to_rest(1.0, 3.0, 0.2, -0.1, k);
     EXPECT_DOUBLE_EQ(p->value(0.0), 0.2);
     EXPECT_DOUBLE_EQ(p->value(5.0), -0.1);
-    EXPECT_NEAR(p->value(2.0), 0.05, 1e-15);  // symmetric about the midpoint
+    EXPECT_NEAR(p->value(2.0), 0.05, 1e-15);                  // symmetric about the midpoint
     for (int i = 1; i <= std::min(k, kMaxDerivative); ++i) {  // the orders carried
       EXPECT_NEAR(p->derivative(1.0, i), 0.0, 1e-12) << "k " << k << " order " << i;
       EXPECT_NEAR(p->expand_left(3.0).derivative(i), 0.0, 1e-10) << "k " << k << " order " << i;

@@ -87,13 +87,15 @@ int check_servo_problem(const std::string& path, const RunOverrides& over) {
         "  differenced: no coordinates chosen (projected: the directions the kinetic energy makes "
         "normal to the constraints)\n");
     if (!std::isnan(cond_start))
-      std::printf("  the constraints' rows [Phi_q; A_h]: condition %.3g at the start, largest "
-                  "%.3g at t = %.4f s\n",
-                  cond_start, cond_worst, cond_t);
+      std::printf(
+          "  the constraints' rows [Phi_q; A_h]: condition %.3g at the start, largest "
+          "%.3g at t = %.4f s\n",
+          cond_start, cond_worst, cond_t);
   } else if (!r.prescribed.empty()) {
-    std::printf("  differenced: all but the prescribed %s (%s; controller.prescribed sets them)\n",
-                join(r.prescribed).c_str(),
-                s.controller.prescribed.empty() ? "chosen at the initial positions" : "the scenario's");
+    std::printf(
+        "  differenced: all but the prescribed %s (%s; controller.prescribed sets them)\n",
+        join(r.prescribed).c_str(),
+        s.controller.prescribed.empty() ? "chosen at the initial positions" : "the scenario's");
     if (!std::isnan(cond_start)) {
       std::printf("  their block of %s: condition %.3g at the start, largest %.3g at t = %.4f s\n",
                   servo == underact::ServoConstraints::FullExtension ? "[Phi_q; A_h]" : "A_h",

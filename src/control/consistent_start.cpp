@@ -7,8 +7,8 @@
 
 namespace underact::detail {
 
-void subtract_passive_forces(const Model& model, const Eigen::VectorXd& q,
-                             const Eigen::VectorXd& v, Eigen::VectorXd& F, Eigen::MatrixXd& K2) {
+void subtract_passive_forces(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                             Eigen::VectorXd& F, Eigen::MatrixXd& K2) {
   if (!model.has_passive_forces()) return;
   const int n = model.n();
   Eigen::VectorXd Qe(n);
@@ -23,8 +23,9 @@ StartProblem full_start_problem(const Model& model, const Task& task) {
   const int n = model.n(), m = model.m(), l = model.l();
   StartProblem problem;
   problem.positions = [n](double, const Eigen::VectorXd& w) { return Eigen::VectorXd(w.head(n)); };
-  problem.consistent = [n, m, l, &model, &task](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v_est,
-                           const Eigen::VectorXd& a_est) {
+  problem.consistent = [n, m, l, &model, &task](double t, const Eigen::VectorXd& q,
+                                                const Eigen::VectorXd& v_est,
+                                                const Eigen::VectorXd& a_est) {
     // the least change of the estimates with [Phi_q; A_h] v = [-phi_t; p'] and
     // [Phi_q; A_h] a = [-gamma; p'']
     Eigen::MatrixXd Pq(m, n), A(m + l, n);
@@ -41,7 +42,7 @@ StartProblem full_start_problem(const Model& model, const Task& task) {
     return Motion{v, a_est + min_norm_correction(A, rhs - A * a_est)};
   };
   problem.solve = [n, m, l, &model, &task](double t, const Eigen::VectorXd& w,
-                                            const Motion& motion) {
+                                           const Motion& motion) {
     Eigen::VectorXd p(l);
     task.desired_outputs(t, 0, p);
     const Eigen::VectorXd Ma = model.mass_matrix() * motion.a;

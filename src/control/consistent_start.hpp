@@ -64,8 +64,8 @@ Eigen::VectorXd solve_start_system(
 
 /// F.head(n) -= Q_e(q, v) and K2 += dQ_e/dq, where the quasi-static equations have
 /// - Q_g - H u and their derivative d(H u)/dq: the force elements at the motion's velocities.
-void subtract_passive_forces(const Model& model, const Eigen::VectorXd& q,
-                             const Eigen::VectorXd& v, Eigen::VectorXd& F, Eigen::MatrixXd& K2);
+void subtract_passive_forces(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                             Eigen::VectorXd& F, Eigen::MatrixXd& K2);
 
 /// The least-squares correction dx of minimum norm with A dx = r (zero when A has no rows).
 Eigen::VectorXd min_norm_correction(const Eigen::MatrixXd& A, const Eigen::VectorXd& r);

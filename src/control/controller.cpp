@@ -8,15 +8,16 @@ std::unique_ptr<InverseDynamicsSolver> make_controller(const Model& model, const
                                                        const Gains& gains, double dt,
                                                        const ControllerSettings& s) {
   std::unique_ptr<InverseDynamicsSolver> c;
-  if (!s.prescribed.empty() && (s.formulation != Formulation::Full ||
-                                 (s.servo() != ServoConstraints::MinimalExtension &&
-                                  s.servo() != ServoConstraints::FullExtension)))
-    throw Error("the prescribed coordinates are the minimal or full extension's (formulation: "
-                "full): the " +
-                    std::string(s.formulation == Formulation::Full ? name_of(s.servo())
-                                                                   : "partitioned formulation") +
-                    " chooses none",
-                "prescribed");
+  if (!s.prescribed.empty() &&
+      (s.formulation != Formulation::Full || (s.servo() != ServoConstraints::MinimalExtension &&
+                                              s.servo() != ServoConstraints::FullExtension)))
+    throw Error(
+        "the prescribed coordinates are the minimal or full extension's (formulation: "
+        "full): the " +
+            std::string(s.formulation == Formulation::Full ? name_of(s.servo())
+                                                           : "partitioned formulation") +
+            " chooses none",
+        "prescribed");
   if (s.formulation == Formulation::Full && s.servo() == ServoConstraints::Projected)
     c = std::make_unique<ProjectedInverseDynamics>(model, task, gains, dt, s.newton,
                                                    s.discretisation);

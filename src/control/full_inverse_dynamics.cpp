@@ -43,9 +43,8 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
       // the scenario's choice: m + l (or l) distinct coordinates whose block is invertible
       if (static_cast<int>(prescribed.size()) != me_ + l_)
         throw Error("the " + std::string(name_of(servo_)) + " prescribes " +
-                        std::to_string(me_ + l_) + " coordinates (" +
-                        (me_ > 0 ? "m + l" : "l") + "), " + std::to_string(prescribed.size()) +
-                        " given",
+                        std::to_string(me_ + l_) + " coordinates (" + (me_ > 0 ? "m + l" : "l") +
+                        "), " + std::to_string(prescribed.size()) + " given",
                     "prescribed");
       Eigen::MatrixXd block(me_ + l_, me_ + l_);
       for (int c = 0; c < me_ + l_; ++c) {
@@ -73,8 +72,7 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
                                   std::to_string(qr.rank()) + " < m + l = " +
                                   std::to_string(me_ + l_) + " at the initial positions)"
                             : "the minimal extension needs independent servo outputs (rank of A " +
-                                  std::to_string(qr.rank()) + " < l = " + std::to_string(l_) +
-                                  ")",
+                                  std::to_string(qr.rank()) + " < l = " + std::to_string(l_) + ")",
                     "servo_constraints");
       for (int c = 0; c < me_ + l_; ++c) {
         ic_.push_back(qr.colsPermutation().indices()[c]);
@@ -318,8 +316,8 @@ void FullInverseDynamics::accelerations(const VecIn& z) {
 
 void FullInverseDynamics::extension_derivatives(const VecIn& z) {
   accelerations(z);
-  constraint_rate_derivatives(model_, state_.t, z.segment(0, n_), z.segment(n_, n_), acc_,
-                                      Vq_, Aq_, Gy_, rates_);
+  constraint_rate_derivatives(model_, state_.t, z.segment(0, n_), z.segment(n_, n_), acc_, Vq_, Aq_,
+                              Gy_, rates_);
 }
 
 void FullInverseDynamics::jacobian(const VecIn& z, MatOut J) {

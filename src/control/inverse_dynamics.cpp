@@ -2,11 +2,10 @@
 // Newton), the discretisation's memory and its start, and the failure messages.
 #include "underact/control/inverse_dynamics.hpp"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
-#include <Eigen/SVD>
 #include <limits>
 
 #include "consistent_start.hpp"

@@ -71,7 +71,8 @@ HiddenStatePlant::HiddenStatePlant(std::unique_ptr<Plant> inner, const Model& vi
   for (size_t k = 0; k < forces_.size(); ++k) {
     const ForceElement& e = *full.forces()[static_cast<size_t>(forces_[k])];
     const auto* m = dynamic_cast<const MeasureForce*>(&e);
-    target_[static_cast<Eigen::Index>(k)] = m ? m->measure().value(q_full_) : e.force(q_full_, zero);
+    target_[static_cast<Eigen::Index>(k)] =
+        m ? m->measure().value(q_full_) : e.force(q_full_, zero);
   }
   gather();
 }

@@ -225,9 +225,10 @@ class MujocoPlant final : public Plant {
       if (!e) throw Error("not a force element of the model", field);
       const ForceLaw& law = e->law();
       if (law.tension_only)
-        throw Error("an elastic cable only pulls, and MuJoCo's tendon springs pull and push: "
-                    "it has no counterpart there (use the library's plant)",
-                    field);
+        throw Error(
+            "an elastic cable only pulls, and MuJoCo's tendon springs pull and push: "
+            "it has no counterpart there (use the library's plant)",
+            field);
       MappedForce mf{e, field};
       if ((mf.joint = mj_name2id(m_, mjOBJ_JOINT, target.c_str())) >= 0) {
         const int type = m_->jnt_type[mf.joint];
@@ -269,9 +270,10 @@ class MujocoPlant final : public Plant {
         f.element->measure().add_gradient(q, 1.0, g);
         const double sigma = g.dot(dq.col(m_->jnt_dofadr[f.joint]));
         if (!(std::abs(std::abs(sigma) - 1.0) < 1e-6))
-          throw Error("the MuJoCo joint does not move the element's measure one for one (ds/dqpos " +
-                          std::to_string(sigma) + " at the initial configuration)",
-                      f.field);
+          throw Error(
+              "the MuJoCo joint does not move the element's measure one for one (ds/dqpos " +
+                  std::to_string(sigma) + " at the initial configuration)",
+              f.field);
         const int adr = m_->jnt_qposadr[f.joint];
         m_->qpos_spring[adr] = d_->qpos[adr] - (sigma > 0 ? e : -e);
       } else if (std::abs(d_->ten_length[f.tendon] - s) > 1e-9 * std::max(1.0, std::abs(s))) {

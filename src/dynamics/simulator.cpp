@@ -123,7 +123,7 @@ bool Simulator::accelerations(double t, const VecIn& q, const VecIn& v, const Ve
                               VecOut lambda) {
   if (schur_) return accelerations_schur(t, q, v, u, qdd, lambda);
   kkt_.topLeftCorner(n_, n_) = model_.mass_matrix();
-  model_.input_forces(q, u, Hu_);  // H(q) u without forming H
+  model_.input_forces(q, u, Hu_);                      // H(q) u without forming H
   if (passive_) model_.add_passive_forces(q, v, Hu_);  // Q_e(q, q')
   rhs_.head(n_) = model_.gravity_force() + Hu_;
   if (m_ > 0) {

@@ -72,10 +72,12 @@ struct ElementFields {
   std::vector<VectorRef> vector_refs(const char* key, size_t count) const {
     const YAML::Node node = need(key);
     if (!node.IsSequence() || node.size() != count)
-      r.fail(node, at(key), "expected a list of " + std::to_string(count) +
-                                " vectors (names, or lists of numbers for fixed directions)");
+      r.fail(node, at(key),
+             "expected a list of " + std::to_string(count) +
+                 " vectors (names, or lists of numbers for fixed directions)");
     std::vector<VectorRef> out;
-    for (size_t k = 0; k < count; ++k) out.push_back(vector_ref(node[k], YamlReader::index(at(key), k)));
+    for (size_t k = 0; k < count; ++k)
+      out.push_back(vector_ref(node[k], YamlReader::index(at(key), k)));
     return out;
   }
   /// A spring's law: stiffness, damping and the rest value under `rest_key` (default 0 unless
@@ -108,7 +110,8 @@ struct ElementFields {
     if (dim == 3)
       j.axis = vec("axis");
     else if (has("axis"))
-      r.fail(e["axis"], at("axis"), "a planar model's joints turn about the plane's normal: give no axis");
+      r.fail(e["axis"], at("axis"),
+             "a planar model's joints turn about the plane's normal: give no axis");
     return j;
   }
 
@@ -162,7 +165,8 @@ void read_elastic_cable(const ElementFields& f, ModelBuilder& b) {
   const auto p = f.two_points();
   if (f.has("drum")) {
     if (f.has("rest_length"))
-      f.r.fail(f.e, f.path, "give either 'rest_length' or 'drum' with 'radius' (and 'offset'), not both");
+      f.r.fail(f.e, f.path,
+               "give either 'rest_length' or 'drum' with 'radius' (and 'offset'), not both");
     b.add_elastic_cable(f.str("name"), p[0], p[1], f.law("offset", false), f.str("drum"),
                         f.num("radius"));
   } else {
@@ -187,7 +191,8 @@ void read_point_on_line(const ElementFields& f, ModelBuilder& b) {
   if (f.dim == 2) {
     for (const char* k : {"body", "origin", "direction"})
       if (f.has(k))
-        f.r.fail(f.e[k], f.at(k), "a planar point_on_line takes the line's two points: line: [a, b]");
+        f.r.fail(f.e[k], f.at(k),
+                 "a planar point_on_line takes the line's two points: line: [a, b]");
     const auto line = f.names("line", 2);
     b.add_point_on_line(f.str("name"), f.str("point"), line[0], line[1]);
     return;
@@ -217,7 +222,8 @@ void read_revolute_joint(const ElementFields& f, ModelBuilder& b) {
   const auto p = f.two_points();
   if (f.dim == 2) {
     if (f.has("axes"))
-      f.r.fail(f.e["axes"], f.at("axes"), "a planar revolute joint turns about the plane's normal: give no axes");
+      f.r.fail(f.e["axes"], f.at("axes"),
+               "a planar revolute joint turns about the plane's normal: give no axes");
     b.add_revolute_joint(f.str("name"), p[0], p[1], {}, {});
     return;
   }
@@ -339,7 +345,9 @@ const std::vector<ElementReader>& element_readers() {
        }},
       {ElementKind::Vector,
        {"name", "coordinates", "direction"},
-       [](F f, B b) { b.add_vector(f.str("name"), f.names("coordinates", f.dim), f.vec("direction")); }},
+       [](F f, B b) {
+         b.add_vector(f.str("name"), f.names("coordinates", f.dim), f.vec("direction"));
+       }},
       {ElementKind::Spring,
        {"name", "points", "stiffness", "damping", "rest_length"},
        [](F f, B b) {
@@ -351,10 +359,14 @@ const std::vector<ElementReader>& element_readers() {
        read_elastic_cable},
       {ElementKind::CoordinateSpring,
        {"name", "coordinate", "stiffness", "damping", "rest"},
-       [](F f, B b) { b.add_coordinate_spring(f.str("name"), f.str("coordinate"), f.law("rest", false)); }},
+       [](F f, B b) {
+         b.add_coordinate_spring(f.str("name"), f.str("coordinate"), f.law("rest", false));
+       }},
       {ElementKind::TorsionSpring,
        {"name", "link", "reaction", "axis", "stiffness", "damping", "rest_angle"},
-       [](F f, B b) { b.add_torsion_spring(f.str("name"), f.joint(), f.law("rest_angle", false)); }},
+       [](F f, B b) {
+         b.add_torsion_spring(f.str("name"), f.joint(), f.law("rest_angle", false));
+       }},
       {ElementKind::Friction,
        {"name", "coordinate", "link", "reaction", "axis", "viscous", "coulomb", "speed"},
        read_friction},
@@ -396,7 +408,6 @@ void read_element(YamlReader& r, ModelBuilder& b, const YAML::Node& e, const std
   r.fail(e["kind"], YamlReader::join(path, "kind"),
          "unknown element kind '" + excerpt(kind) + "' (known: " + known + ")");
 }
-
 
 const std::vector<ElementSchema>& element_schemas() {
   static const std::vector<ElementSchema> schemas = [] {

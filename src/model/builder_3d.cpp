@@ -1,6 +1,6 @@
 // The spatial vocabulary of ModelBuilder: points moving in a plane, the rigid body on basic
-// points and vectors with its body-fixed points, vectors, forces and torques, joint torques between links
-// and signed link forces. The derivations are in docs/model.md, "Spatial rigid bodies".
+// points and vectors with its body-fixed points, vectors, forces and torques, joint torques between
+// links and signed link forces. The derivations are in docs/model.md, "Spatial rigid bodies".
 #include <Eigen/Dense>
 #include <algorithm>
 #include <optional>
@@ -73,8 +73,8 @@ ModelBuilder& ModelBuilder::add_rigid_body_3d(const RigidBody3DSpec& s) {
                              std::to_string(P) + " points and " + std::to_string(V) + " vectors",
                 V == 0 ? "points" : "vectors");
   if (static_cast<int>(s.positions.size()) != P)
-    throw Error("give the body-frame positions of the " + std::to_string(P) + " basic points, got " +
-                    std::to_string(s.positions.size()),
+    throw Error("give the body-frame positions of the " + std::to_string(P) +
+                    " basic points, got " + std::to_string(s.positions.size()),
                 "positions");
   if (static_cast<int>(s.directions.size()) != V)
     throw Error("give the body-frame directions of the " + std::to_string(V) +
@@ -127,8 +127,8 @@ ModelBuilder& ModelBuilder::add_rigid_body_3d(const RigidBody3DSpec& s) {
   // The basic elements must span space: B = [b_2 - b_1, ..., b_P - b_1, d_1, ..., d_V]
   // invertible.
   Eigen::Matrix3d B;
-  for (int k = 0; k < 3; ++k) B.col(k) = k + 1 < P ? Eigen::Vector3d(b.col(k + 1) - b.col(0))
-                                                   : Eigen::Vector3d(b.col(k + 1));
+  for (int k = 0; k < 3; ++k)
+    B.col(k) = k + 1 < P ? Eigen::Vector3d(b.col(k + 1) - b.col(0)) : Eigen::Vector3d(b.col(k + 1));
   const double bscale = B.colwise().norm().maxCoeff();
   if (!(bscale > 0.0) || std::abs(B.determinant()) < 1e-9 * bscale * bscale * bscale)
     throw Error(P == 4 ? "the four basic points are coplanar in the body frame: they do not fix "
@@ -152,9 +152,9 @@ ModelBuilder& ModelBuilder::add_rigid_body_3d(const RigidBody3DSpec& s) {
   // elements (their values checked), none a body has already.
   struct Rigid {
     std::string name, key;
-    int i, j;              // basic elements (a distance: points i, j; else a . b below)
-    PointMap a, b;         // the dot product's vectors
-    double value;          // the distance, or the dot product's value
+    int i, j;       // basic elements (a distance: points i, j; else a . b below)
+    PointMap a, b;  // the dot product's vectors
+    double value;   // the distance, or the dot product's value
     bool distance;
   };
   std::vector<Rigid> rigid;
@@ -166,13 +166,19 @@ ModelBuilder& ModelBuilder::add_rigid_body_3d(const RigidBody3DSpec& s) {
   };
   for (int i = 0; i < P; ++i)
     for (int j = i + 1; j < P; ++j)
-      rigid.push_back({s.name + "." + names[i] + "-" + names[j], key_of({keys[i], keys[j]}), i,
-                       j, {}, {}, (b.col(j) - b.col(i)).norm(), true});
+      rigid.push_back({s.name + "." + names[i] + "-" + names[j],
+                       key_of({keys[i], keys[j]}),
+                       i,
+                       j,
+                       {},
+                       {},
+                       (b.col(j) - b.col(i)).norm(),
+                       true});
   for (int v = P; v < 4; ++v) {
     for (int k = 1; k < P; ++k)
       rigid.push_back({s.name + "." + names[0] + "-" + names[k] + "." + names[v],
-                       "pair and vector\n" + key_of({keys[0], keys[k]}) + keys[v],
-                       k, v, PointMap::difference(basic[k], basic[0]), basic[v],
+                       "pair and vector\n" + key_of({keys[0], keys[k]}) + keys[v], k, v,
+                       PointMap::difference(basic[k], basic[0]), basic[v],
                        (b.col(k) - b.col(0)).dot(b.col(v)), false});
     for (int w = v + 1; w < 4; ++w)
       rigid.push_back({s.name + "." + names[v] + "." + names[w], key_of({keys[v], keys[w]}), v, w,
@@ -180,15 +186,15 @@ ModelBuilder& ModelBuilder::add_rigid_body_3d(const RigidBody3DSpec& s) {
   }
   std::vector<Rigid> kept;
   for (Rigid& r : rigid) {
-    const bool still = r.distance ? fixed(basic[r.i]) && fixed(basic[r.j])
-                                  : fixed(r.a) && fixed(r.b);
+    const bool still =
+        r.distance ? fixed(basic[r.i]) && fixed(basic[r.j]) : fixed(r.a) && fixed(r.b);
     if (still) {
       // between fixed elements: the frame must agree with where they are
       const double actual =
           r.distance ? (basic[r.j].offset - basic[r.i].offset).norm() : r.a.offset.dot(r.b.offset);
       if (std::abs(actual - r.value) > 1e-9 * std::max(1.0, std::abs(r.value)))
-        throw Error("the body frame puts its fixed elements " + names[r.i] + " and " +
-                        names[r.j] + " apart by " + number_text(r.value) + " (" +
+        throw Error("the body frame puts its fixed elements " + names[r.i] + " and " + names[r.j] +
+                        " apart by " + number_text(r.value) + " (" +
                         (r.distance ? "m" : "dot product") + ") but they are fixed at " +
                         number_text(actual),
                     "positions");
@@ -280,8 +286,7 @@ ModelBuilder& ModelBuilder::add_body_force(const std::string& name, const std::s
   const Body3DRecord& rec = I.spatial_body(body);
   const Eigen::Vector3d rho = body_vector3(position, "position");
   const Eigen::Vector3d d = unit(body_vector3(direction, "direction"), "direction", "direction");
-  I.push(std::make_unique<BodyForceInput>(name, rec.point_at(rho),
-                                          rec.vector_along(d)));
+  I.push(std::make_unique<BodyForceInput>(name, rec.point_at(rho), rec.vector_along(d)));
   return *this;
 }
 
@@ -297,8 +302,7 @@ ModelBuilder& ModelBuilder::add_body_torque(const std::string& name, const std::
   a.cwiseAbs().minCoeff(&least);
   const Eigen::Vector3d e1 = a.cross(Eigen::Vector3d::Unit(least)).normalized();
   const Eigen::Vector3d e2 = a.cross(e1);
-  I.push(std::make_unique<BodyTorqueInput>(name, rec.vector_along(e1),
-                                           rec.vector_along(e2)));
+  I.push(std::make_unique<BodyTorqueInput>(name, rec.vector_along(e1), rec.vector_along(e2)));
   return *this;
 }
 

@@ -214,7 +214,8 @@ struct ModelBuilder::Impl {
     model.forces_.push_back(std::move(e));
   }
   void check_unique_force(const std::string& name) const {
-    if (force_names.count(name)) throw Error("force element '" + name + "' is defined twice", "name");
+    if (force_names.count(name))
+      throw Error("force element '" + name + "' is defined twice", "name");
   }
   // The axis of a joint (3 numbers in space; none in the plane), as `field`.
   builder_detail::JointAxis joint_axis(const SpatialVector& axis, const char* field) const;

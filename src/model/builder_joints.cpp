@@ -108,8 +108,7 @@ ModelBuilder& ModelBuilder::add_point_on_body_line(const std::string& name,
                                                    const SpatialVector& origin,
                                                    const SpatialVector& direction) {
   auto& I = *impl_;
-  if (I.dim != 3)
-    throw Error("a planar point_on_line takes two points: line: [a, b]", "body");
+  if (I.dim != 3) throw Error("a planar point_on_line takes two points: line: [a, b]", "body");
   I.check_new_name(name, "name");
   I.check_unique_constraint(name);
   const PointMap& p = I.point(point, "point");
@@ -128,14 +127,13 @@ ModelBuilder& ModelBuilder::add_point_on_body_line(const std::string& name,
     m2 = rec.vector_along(n2);
   }
   const PointMap rel = PointMap::difference(p, po);
-  I.push(std::make_unique<DotConstraint>(name,
-                                         std::vector<DotRow>{{rel, m1, 0.0}, {rel, m2, 0.0}}));
+  I.push(
+      std::make_unique<DotConstraint>(name, std::vector<DotRow>{{rel, m1, 0.0}, {rel, m2, 0.0}}));
   return *this;
 }
 
 ModelBuilder& ModelBuilder::add_point_on_plane(const std::string& name, const std::string& point,
-                                               const std::string& body,
-                                               const SpatialVector& origin,
+                                               const std::string& body, const SpatialVector& origin,
                                                const SpatialVector& normal) {
   auto& I = *impl_;
   if (I.dim != 3) throw Error("point_on_plane needs a spatial (dimension 3) model", "kind");
@@ -194,8 +192,7 @@ ModelBuilder& ModelBuilder::add_planar_angle(const std::string& name, const std:
                s = std::sin(angle + 0.5 * 3.14159265358979323846);
   SpatialMatrix R(2, 2);
   R << c, -s, s, c;
-  I.push(std::make_unique<DotConstraint>(name,
-                                         std::vector<DotRow>{{d1, d2.transformed(R), 0.0}}));
+  I.push(std::make_unique<DotConstraint>(name, std::vector<DotRow>{{d1, d2.transformed(R), 0.0}}));
   I.line_ends.push_back({name, {a1, b1}});
   I.line_ends.push_back({name, {a2, b2}});
   return *this;

@@ -85,8 +85,7 @@ void DotConstraint::gamma(const VecIn&, const VecIn& v, double, VecOut out) cons
   }
 }
 
-void DotConstraint::add_dPhiT_lambda_dq(const VecIn&, double, const VecIn& lambda,
-                                        MatOut K) const {
+void DotConstraint::add_dPhiT_lambda_dq(const VecIn&, double, const VecIn& lambda, MatOut K) const {
   for (size_t r = 0; r < rows_.size(); ++r) {
     const DotRow& row = rows_[r];
     const double l = lambda[static_cast<Eigen::Index>(r)];

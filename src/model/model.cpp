@@ -70,8 +70,7 @@ void Model::add_passive_forces(const VecIn& q, const VecIn& v, VecOut f) const {
   for (const auto& e : forces_) e->add_force(q, v, f);
 }
 
-void Model::passive_force_derivatives(const VecIn& q, const VecIn& v, MatOut Kq,
-                                      MatOut Kv) const {
+void Model::passive_force_derivatives(const VecIn& q, const VecIn& v, MatOut Kq, MatOut Kv) const {
   Kq.setZero();
   Kv.setZero();
   for (const auto& e : forces_) e->add_derivatives(q, v, Kq, Kv);

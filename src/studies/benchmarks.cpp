@@ -61,8 +61,8 @@ Eigen::VectorXd relative_input_errors(const FeedforwardRun& run, const Eigen::Ma
   return e;
 }
 
-Eigen::MatrixXd tower_crane_inputs(const FeedforwardRun& run, const Task& task, int x, int y,
-                                   int z, const TowerCraneParameters& p) {
+Eigen::MatrixXd tower_crane_inputs(const FeedforwardRun& run, const Task& task, int x, int y, int z,
+                                   const TowerCraneParameters& p) {
   const Eigen::Index K = static_cast<Eigen::Index>(run.t.size());
   Eigen::MatrixXd u(K, 3);
   for (Eigen::Index k = 0; k < K; ++k) {

@@ -51,7 +51,7 @@ class ProjectedInverseDynamics final : public InverseDynamicsSolver {
   void refresh_step() override;
   void warm_start_positions() override;
   void take_solution() override;
-  int r_;              ///< constraint rows, m + l
+  int r_;               ///< constraint rows, m + l
   int ca_, cmu_, cnu_;  ///< where a, mu and nu start in z
   Eigen::VectorXd q_hist_, y_hist_, p_, pd_, pdd_;
   Eigen::MatrixXd Phi_q_, H_, K1_, K2_, Kmu_, Knu_, Kq_, Kv_, Vq_, Aq_, Gy_;

@@ -39,9 +39,9 @@ Eigen::MatrixXd tangent_basis(const Model& model, const VecIn& q, double t);
 struct Linearisation {
   Eigen::MatrixXd N;                         ///< n x (n - m) null-space basis
   Eigen::MatrixXd mass, stiffness, damping;  ///< reduced N^T M N, N^T K N and N^T C N
-  Eigen::MatrixXd A;                ///< first-order state matrix (2(n-m) square)
-  Eigen::VectorXcd eigenvalues;     ///< eigenvalues of A (1/s)
-  Eigen::MatrixXcd mode_shapes;     ///< n x 2(n-m): each eigenvector mapped back to dq
+  Eigen::MatrixXd A;                         ///< first-order state matrix (2(n-m) square)
+  Eigen::VectorXcd eigenvalues;              ///< eigenvalues of A (1/s)
+  Eigen::MatrixXcd mode_shapes;              ///< n x 2(n-m): each eigenvector mapped back to dq
   /// Largest real part of the eigenvalues (1/s): positive means exponential growth (NaN without
   /// eigenvalues).
   double max_real_part() const;

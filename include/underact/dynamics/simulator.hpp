@@ -127,7 +127,7 @@ class Simulator final : public Plant {
   // formed once and each evaluation solves the constraint forces from the m x m Schur
   // complement S = Phi_q M^-1 Phi_q^T instead of the (n + m) x (n + m) KKT system.
   bool schur_ = false;
-  bool passive_ = false;  // the model has force elements (Q_e added to the right-hand side)
+  bool passive_ = false;          // the model has force elements (Q_e added to the right-hand side)
   Eigen::MatrixXd Minv_, W_, S_;  // M^-1, M^-1 Phi_q^T (n x m), S (m x m)
   Eigen::VectorXd a0_, r_;        // M^-1 f, S lambda's right-hand side
   struct Nonzero {

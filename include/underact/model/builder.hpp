@@ -45,12 +45,12 @@ struct VectorRef {
 /// none between fixed elements, none another body has already) and a point `<name>.cg`.
 struct RigidBody3DSpec {
   std::string name;
-  std::vector<std::string> points;       ///< the basic points (already defined)
-  std::vector<SpatialVector> positions;  ///< their body-frame coordinates (3 each), m
-  std::vector<VectorRef> vectors;        ///< the basic unit vectors (already defined, or fixed)
-  std::vector<SpatialVector> directions; ///< their body-frame directions (3 each)
-  double mass = 0.0;                     ///< kg, > 0
-  SpatialVector cg;                      ///< centre of gravity in the body frame (3), m
+  std::vector<std::string> points;        ///< the basic points (already defined)
+  std::vector<SpatialVector> positions;   ///< their body-frame coordinates (3 each), m
+  std::vector<VectorRef> vectors;         ///< the basic unit vectors (already defined, or fixed)
+  std::vector<SpatialVector> directions;  ///< their body-frame directions (3 each)
+  double mass = 0.0;                      ///< kg, > 0
+  SpatialVector cg;                       ///< centre of gravity in the body frame (3), m
   SpatialMatrix inertia;  ///< inertia tensor about the CG in body axes (3 x 3), kg m^2
 };
 

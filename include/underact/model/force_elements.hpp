@@ -147,12 +147,12 @@ class JointAngleMeasure final : public ScalarMeasure {
 /// (slack at or below its rest length). Units: k in N/m (N m/rad), c in N s/m (N m s/rad),
 /// F_c in N (N m), v_c in m/s (rad/s).
 struct ForceLaw {
-  double stiffness = 0.0;     ///< k >= 0
-  double damping = 0.0;       ///< c >= 0
-  double rest = 0.0;          ///< s0
-  double coulomb = 0.0;       ///< F_c >= 0
-  double coulomb_speed = 0.0; ///< v_c > 0 when F_c > 0: the speed at which friction reaches 76 %
-  bool tension_only = false;  ///< an elastic cable: only pulls, slack at or below its rest
+  double stiffness = 0.0;      ///< k >= 0
+  double damping = 0.0;        ///< c >= 0
+  double rest = 0.0;           ///< s0
+  double coulomb = 0.0;        ///< F_c >= 0
+  double coulomb_speed = 0.0;  ///< v_c > 0 when F_c > 0: the speed at which friction reaches 76 %
+  bool tension_only = false;   ///< an elastic cable: only pulls, slack at or below its rest
 };
 
 /// A force element along a measure with a force law (the spring-dampers, elastic cables,
@@ -166,9 +166,7 @@ class MeasureForce final : public ForceElement {
   double potential(const VecIn& q) const override;
   double nonconservative_power(const VecIn& q, const VecIn& v) const override;
   double force(const VecIn& q, const VecIn& v) const override;
-  bool velocity_dependent() const override {
-    return law_.damping > 0.0 || law_.coulomb > 0.0;
-  }
+  bool velocity_dependent() const override { return law_.damping > 0.0 || law_.coulomb > 0.0; }
   void add_pattern(const VecIn& q, MatOut Kq, MatOut Kv) const override;
   const ScalarMeasure& measure() const { return *measure_; }
   const ForceLaw& law() const { return law_; }

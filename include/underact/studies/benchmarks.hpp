@@ -22,12 +22,12 @@ struct TowerCraneParameters {
 
 /// The tower crane's exact inputs and what they follow from, at one time.
 struct TowerCraneSolution {
-  double tau = 0.0;    ///< slew torque about the mast, N m
-  double F_r = 0.0;    ///< trolley drive along the jib, N
-  double tau_d = 0.0;  ///< hoist drum torque, N m
+  double tau = 0.0;                             ///< slew torque about the mast, N m
+  double F_r = 0.0;                             ///< trolley drive along the jib, N
+  double tau_d = 0.0;                           ///< hoist drum torque, N m
   double radius = 0.0, slew = 0.0, rope = 0.0;  ///< the trolley's radius (m), the jib's angle
-                                               ///< (rad), the rope's length (m)
-  double tension = 0.0;                        ///< N
+                                                ///< (rad), the rope's length (m)
+  double tension = 0.0;                         ///< N
 };
 
 /// The inputs that move the load along (x, y, z)(t) (each a Taylor series about t, m): the rope
@@ -54,8 +54,8 @@ Eigen::VectorXd relative_input_errors(const FeedforwardRun& run, const Eigen::Ma
 
 /// The exact inputs of the tower crane along `task` (its outputs x_L, y_L, z_L at indices x, y, z)
 /// at the run's times, [tau, F_r, tau_d] per row; NaN rows where the closed form fails.
-Eigen::MatrixXd tower_crane_inputs(const FeedforwardRun& run, const Task& task, int x, int y,
-                                   int z, const TowerCraneParameters& p);
+Eigen::MatrixXd tower_crane_inputs(const FeedforwardRun& run, const Task& task, int x, int y, int z,
+                                   const TowerCraneParameters& p);
 /// The exact force of the chain along `task` (its output x3 at index x3) at the run's times.
 Eigen::MatrixXd spring_chain_inputs(const FeedforwardRun& run, const Task& task, int x3,
                                     const SpringChainParameters& p);
