@@ -44,7 +44,13 @@ run_mutant() {  # $1: log file stem
   echo "$failed"
 }
 echo "baseline: building and testing the unmutated copy"
-cmake --build "$build" -j2 >"$log/baseline_build.txt" 2>&1
+if ! cmake --build "$build" -j2 >"$log/baseline_build.txt" 2>&1; then
+  # A run killed mid-build can leave a truncated archive behind; a clean rebuild is the cure.
+  echo "the unmutated copy does not build; see $log/baseline_build.txt" \
+    "(after an interrupted run, delete $build and try again)" >&2
+  tail -5 "$log/baseline_build.txt" >&2
+  exit 2
+fi
 failed=$(run_suite "$log/baseline_tests.txt")
 if [ -n "$failed" ]; then
   echo "the unmutated tree fails its own tests: $failed" >&2
