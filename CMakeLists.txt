@@ -74,6 +74,7 @@ add_library(underact
   src/model/model_checks.cpp
   src/model/parametric_model.cpp
   src/model/point_map.cpp
+  src/model/sketch.cpp
   src/model/trajectory.cpp
   src/model/two_point_length.cpp
   src/dynamics/analysis.cpp
@@ -157,6 +158,28 @@ endif()
 set_target_properties(underact PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(UNDERACT_BUILD_CLI)
+  # The replay page's script (web/): bundled by esbuild from the Node.js packages that
+  # scripts/install_deps.sh installs (web/package-lock.json); without them the tool writes no
+  # view.html and says so.
+  set(UNDERACT_VIEW_BUNDLE ${PROJECT_BINARY_DIR}/web/view.js)
+  find_program(UNDERACT_NODE node)
+  set(UNDERACT_HAVE_VIEW OFF)
+  if(UNDERACT_NODE AND EXISTS ${PROJECT_SOURCE_DIR}/web/node_modules/esbuild)
+    set(UNDERACT_HAVE_VIEW ON)
+    file(GLOB UNDERACT_VIEW_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/src/*.js)
+    add_custom_command(
+      OUTPUT ${UNDERACT_VIEW_BUNDLE}
+      COMMAND ${UNDERACT_NODE} ${PROJECT_SOURCE_DIR}/web/build.mjs ${UNDERACT_VIEW_BUNDLE}
+      DEPENDS ${UNDERACT_VIEW_SOURCES} ${PROJECT_SOURCE_DIR}/web/build.mjs
+              ${PROJECT_SOURCE_DIR}/web/package-lock.json
+      COMMENT "Bundling the replay page's script")
+    add_custom_target(underact_view_bundle ALL DEPENDS ${UNDERACT_VIEW_BUNDLE})
+    install(FILES ${UNDERACT_VIEW_BUNDLE} DESTINATION ${CMAKE_INSTALL_DATADIR}/underact)
+    message(STATUS "underact: replay page on (${UNDERACT_NODE})")
+  else()
+    message(STATUS "underact: replay page off (no node, or web/node_modules not installed: "
+                   "scripts/install_deps.sh)")
+  endif()
   add_subdirectory(apps/underact)
   add_subdirectory(apps/accuracy)
 endif()

@@ -1,5 +1,6 @@
 #include "cli_support.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -90,6 +91,9 @@ void add_record(nlohmann::json& j, const underact::Record& r) {
       case Kind::Integers:
         x = e.counts;
         break;
+      case Kind::Texts:
+        x = e.texts;
+        break;
       case Kind::Rows:
         x = json::array();
         for (const auto& row : e.rows) x.push_back(numbers(row));
@@ -115,6 +119,21 @@ void write_json(const std::string& path, const nlohmann::json& j) {
   std::cout << "wrote " << path << "\n";
 }
 
+namespace {
+// The last n lines of text, each indented, or a line saying there were none.
+std::string last_lines(const std::string& text, int n) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) lines.push_back(l);
+  if (lines.empty()) return "  (nothing on stderr)\n";
+  std::string out;
+  for (size_t k = lines.size() > size_t(n) ? lines.size() - size_t(n) : 0; k < lines.size(); ++k)
+    out += "  " + lines[k] + "\n";
+  return out;
+}
+}  // namespace
+
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args) {
   if (const char* e = std::getenv("UNDERACT_NO_PLOTS"); e && std::string(e) == "1") return false;
   fs::path p = fs::path(UNDERACT_SCRIPTS_DIR) / script;
@@ -131,8 +150,29 @@ bool run_plot_script(const std::string& script, const std::vector<std::string>& 
   for (auto& a : argv_s) argv.push_back(a.data());
   argv.push_back(nullptr);
   std::cout.flush();
+  // the script's stderr goes to a scratch file: on a failure its last lines are the cause
+  char err_path[] = "/tmp/underact-plot-XXXXXX";
+  const int err_fd = mkstemp(err_path);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (err_fd >= 0) posix_spawn_file_actions_adddup2(&actions, err_fd, 2);
   pid_t pid = 0;
-  if (posix_spawn(&pid, py.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
+  const int spawned = posix_spawn(&pid, py.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  auto script_errors = [&] {
+    std::string text;
+    if (err_fd >= 0) {
+      close(err_fd);
+      try {
+        text = underact::io::read_text_file(err_path, std::size_t{1} << 20);
+      } catch (const underact::Error&) {
+      }
+      unlink(err_path);
+    }
+    return text;
+  };
+  if (spawned != 0) {
+    script_errors();
     std::cerr << "underact: note: plots skipped (could not start " << py << ")\n";
     return false;
   }
@@ -142,21 +182,30 @@ bool run_plot_script(const std::string& script, const std::vector<std::string>& 
   for (;;) {
     const pid_t r = waitpid(pid, &status, WNOHANG);
     if (r == pid) break;
-    if (r < 0 && errno != EINTR) return false;
+    if (r < 0 && errno != EINTR) {
+      script_errors();
+      return false;
+    }
     if (std::chrono::steady_clock::now() > deadline) {
       kill(pid, SIGKILL);
       waitpid(pid, &status, 0);
+      script_errors();
       std::cerr << "underact: note: plotting took longer than " << kPlotTimeoutSeconds
                 << " s and was stopped; the CSV results are complete\n";
       return false;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  const std::string errors = script_errors();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::cerr << "underact: note: plotting failed (is python3-matplotlib installed?); the CSV "
-                 "results are complete\n";
+    std::cerr << "underact: note: plotting failed: " << script << " "
+              << (WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
+                                    : "was killed by signal " + std::to_string(WTERMSIG(status)))
+              << ", saying:\n"
+              << last_lines(errors, 6) << "the CSV results are complete\n";
     return false;
   }
+  if (!errors.empty()) std::cerr << errors;  // its warnings, as it wrote them
   return true;
 }
 

@@ -16,6 +16,9 @@ struct OpenLoopOptions {
 /// `underact simulate-open MODEL --inputs CSV -o DIR`.
 int cmd_simulate_open(const OpenLoopOptions& o);
 
+/// `underact view RUN_DIR [--model FILE]`: view.html for a run folder.
+int cmd_view(const std::string& dir, const std::string& model_file);
+
 /// `underact closed-form SCENARIO -o DIR`.
 int cmd_closed_form(const std::string& scenario, const std::string& out_dir);
 

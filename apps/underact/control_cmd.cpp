@@ -7,6 +7,7 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "replay_page.hpp"
 #include "run_overrides.hpp"
 #include "underact/io/csv.hpp"
 #include "underact/io/locate.hpp"
@@ -116,6 +117,7 @@ int cmd_simulate(const std::string& file, const std::string& out_dir, const RunO
     io::CsvRowSink rows((fs::path(out_dir) / "timeseries.csv").string());
     const RunSummary r = scenario::run_simulate(s, &rows, cli::budget()).summary;
     finish(out_dir, rows, s, r);
+    cli::write_replay_files(out_dir, *s.model, s.input_limits, file);  // the plots read scene.json
     // the plane: the paper's Fig. 5 layout; space: the 3-D paths and the inputs and errors
     // (scripts/spatial.sh adds the animation)
     if (s.model->dim() == 3)
@@ -142,6 +144,7 @@ int cmd_inverse(const std::string& file, const std::string& out_dir, const RunOv
                 << run.reference_undefined_rows << " of " << rows.rows()
                 << " instants (a slack cable or an impossible geometry); its columns are empty "
                    "there\n";
+    cli::write_replay_files(out_dir, *s.model, s.input_limits, file);
     return stopped(run.summary);
   });
 }

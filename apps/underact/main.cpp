@@ -136,6 +136,15 @@ int main(int argc, char** argv) {
   sim->add_option("--perturb", ol.perturb,
                   "COORD=DELTA added to the initial position before projection (repeatable)");
 
+  std::string view_dir, view_model;
+  auto* view = app.add_subcommand(
+      "view",
+      "Write view.html, the 3-D replay page, for a run folder (of simulate, inverse or "
+      "simulate-open; those write it themselves); open it in a browser, offline");
+  view->add_option("RUN_DIR", view_dir, "the run's output directory")->required();
+  view->add_option("--model", view_model,
+                   "the run's model or scenario file (only for a folder without scene.json)");
+
   std::string cf_scenario, cf_out = "out/closed_form";
   auto* cf = app.add_subcommand(
       "closed-form",
@@ -313,6 +322,7 @@ int main(int argc, char** argv) {
     if (equil->parsed()) return cmd_equilibrium(model_path, eq_csv, eq_t_end, eq_dt);
     if (sim->parsed()) return cmd_simulate_open(ol);
     if (cf->parsed()) return cmd_closed_form(cf_scenario, cf_out);
+    if (view->parsed()) return cmd_view(view_dir, view_model);
     if (simc->parsed()) return cmd_simulate(sc, sc_out, over);
     if (inv->parsed()) return cmd_inverse(sc, sc_out, over);
     if (stab->parsed()) return cmd_stability(sc, st_out, st_opts, over);

@@ -11,6 +11,7 @@
 
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "replay_page.hpp"
 #include "run_overrides.hpp"
 #include "underact/control/runs.hpp"
 #include "underact/core/error.hpp"
@@ -279,6 +280,7 @@ int cmd_simulate_open(const OpenLoopOptions& o) {
   cli::write_json((fs::path(o.out_dir) / "summary.json").string(), j);
   std::cout << "wrote " << rows.path() << " (" << rows.rows() << " rows)\n"
             << "  t_end = " << r.t_end << " s, max |phi| = " << r.constraint_violation_max << "\n";
+  cli::write_replay_files(o.out_dir, model, {}, o.model);
   if (!ok) {
     std::cerr << "underact: run stopped: " << r.reason << "\n";
     return 1;

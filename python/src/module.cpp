@@ -56,6 +56,9 @@ py::dict to_dict(const Record& r) {
       case Kind::Integers:
         d[key] = e.counts;
         break;
+      case Kind::Texts:
+        d[key] = e.texts;
+        break;
       case Kind::Rows: {
         py::list l;
         for (const auto& row : e.rows) l.append(numbers(row));

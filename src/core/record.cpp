@@ -59,6 +59,11 @@ Record& Record::integers(const std::string& name, std::vector<long> values) {
   return *this;
 }
 
+Record& Record::texts(const std::string& name, std::vector<std::string> values) {
+  slot(name, Kind::Texts).texts = std::move(values);
+  return *this;
+}
+
 Record& Record::rows(const std::string& name, std::vector<std::vector<double>> rows) {
   slot(name, Kind::Rows).rows = std::move(rows);
   return *this;

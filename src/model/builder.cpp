@@ -134,6 +134,7 @@ ModelBuilder& ModelBuilder::add_rigid_body_2d(const RigidBody2DSpec& s) {
   I.masses.push_back({{pi, pj}, Mb, s.mass * Cg.transpose(), s.name});
   I.model.bodies_.push_back({s.name, ElementKind::RigidBody2D, s.mass});
   I.bodies.emplace(s.name, BodyRecord{s, &pi, &pj});
+  I.model.sketch_.bodies.push_back({s.name, ElementKind::RigidBody2D, {s.point_i, s.point_j}, {}});
 
   I.push(std::make_unique<DistanceConstraint>(cname, pi, pj, L));
   // The centre of gravity as a named point, usable in outputs (e.g. SU.cg.x).
@@ -155,6 +156,7 @@ ModelBuilder& ModelBuilder::add_body_point(const std::string& name, const std::s
       {{1.0 - xi / L, it->second.pi}, {xi / L, it->second.pj}, {eta / L, &perp}}, 2);
   p.name = name;
   I.new_point(std::move(p), "name");
+  I.sketch_body_point(body, name);
   return *this;
 }
 
@@ -167,6 +169,7 @@ ModelBuilder& ModelBuilder::add_distance(const std::string& name, const std::str
   require_length(length, "length", "link length");
   I.push(std::make_unique<DistanceConstraint>(name, I.point(a, "points"), I.point(b, "points"),
                                               length));
+  I.model.sketch_.lines.push_back({name, ElementKind::Distance, a, b});
   return *this;
 }
 
@@ -184,6 +187,7 @@ ModelBuilder& ModelBuilder::add_rope(const std::string& name, const std::string&
   I.push(std::make_unique<RopeConstraint>(name, I.point(a, "points"), I.point(b, "points"), d,
                                           radius, offset));
   I.line_ends.push_back({name, {a, b}});
+  I.model.sketch_.lines.push_back({name, ElementKind::Rope, a, b});
   return *this;
 }
 
@@ -195,6 +199,7 @@ ModelBuilder& ModelBuilder::add_cable(const std::string& name, const std::string
   I.check_two_points(a, b);
   I.push(std::make_unique<CableInput>(name, I.point(a, "points"), I.point(b, "points")));
   I.line_ends.push_back({name, {a, b}});
+  I.model.sketch_.lines.push_back({name, ElementKind::Cable, a, b});
   return *this;
 }
 
@@ -202,7 +207,14 @@ ModelBuilder& ModelBuilder::add_force(const std::string& name, const std::string
   auto& I = *impl_;
   I.check_new_name(name, "name");
   I.check_unique_input(name);
-  I.push(std::make_unique<ForceInput>(name, I.coordinate(coordinate, "coordinate")));
+  const int idx = I.coordinate(coordinate, "coordinate");
+  I.push(std::make_unique<ForceInput>(name, idx));
+  // drawn at the point that this coordinate moves alone (a carriage on its rail), if any
+  for (const auto& [pname, p] : I.point_by_name)
+    if (p.terms.size() == 1 && p.terms[0].index == idx) {
+      I.model.sketch_.arrows.push_back({name, ElementKind::Force, p, I.fixed_direction(p.terms[0].direction)});
+      break;
+    }
   return *this;
 }
 
@@ -214,6 +226,8 @@ ModelBuilder& ModelBuilder::add_point_force(const std::string& name, const std::
   SpatialVector d = I.spatial(direction, "direction");
   if (d.norm() < 1e-12) throw Error("force direction must not be zero", "direction");
   I.push(std::make_unique<ForceInput>(name, I.point(point, "point"), d.normalized()));
+  I.model.sketch_.arrows.push_back(
+      {name, ElementKind::Force, I.point(point, "point"), I.fixed_direction(d.normalized())});
   return *this;
 }
 
@@ -237,6 +251,7 @@ ModelBuilder& ModelBuilder::add_length_drive(const std::string& name, const std:
   if (!length) throw Error("missing trajectory", "trajectory");
   I.push(std::make_unique<LengthDrive>(name, I.point(a, "points"), I.point(b, "points"), length));
   I.line_ends.push_back({name, {a, b}});
+  I.model.sketch_.lines.push_back({name, ElementKind::LengthDrive, a, b});
   return *this;
 }
 

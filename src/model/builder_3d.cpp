@@ -228,6 +228,11 @@ ModelBuilder& ModelBuilder::add_rigid_body_3d(const RigidBody3DSpec& s) {
   I.masses.push_back({basic, Mb, G, s.name});
   I.model.bodies_.push_back({s.name, ElementKind::RigidBody3D, s.mass});
   I.bodies_3d.emplace(s.name, rec);
+  // drawn as its points' frame and its axes at the CG
+  SketchBody sb{s.name, ElementKind::RigidBody3D, {s.points.begin(), s.points.end()}, {}};
+  sb.frame.push_back(rec.point_at(cg));
+  for (int k = 0; k < 3; ++k) sb.frame.push_back(rec.vector_along(Eigen::Vector3d::Unit(k)));
+  I.model.sketch_.bodies.push_back(std::move(sb));
   for (int k = 0; k < V; ++k)
     if (!s.vectors[k].name.empty() && !I.vector_frames.count(s.vectors[k].name))
       I.vector_frames.emplace(s.vectors[k].name, VectorFrame{s.name, b.col(P + k)});
@@ -259,6 +264,7 @@ ModelBuilder& ModelBuilder::add_body_point(const std::string& name, const std::s
   PointMap p = it->second.point_at(rho);
   p.name = name;
   I.new_point(std::move(p), "name");
+  I.sketch_body_point(body, name);
   return *this;
 }
 
@@ -287,6 +293,7 @@ ModelBuilder& ModelBuilder::add_body_force(const std::string& name, const std::s
   const Eigen::Vector3d rho = body_vector3(position, "position");
   const Eigen::Vector3d d = unit(body_vector3(direction, "direction"), "direction", "direction");
   I.push(std::make_unique<BodyForceInput>(name, rec.point_at(rho), rec.vector_along(d)));
+  I.model.sketch_.arrows.push_back({name, ElementKind::BodyForce, rec.point_at(rho), rec.vector_along(d)});
   return *this;
 }
 
@@ -303,6 +310,8 @@ ModelBuilder& ModelBuilder::add_body_torque(const std::string& name, const std::
   const Eigen::Vector3d e1 = a.cross(Eigen::Vector3d::Unit(least)).normalized();
   const Eigen::Vector3d e2 = a.cross(e1);
   I.push(std::make_unique<BodyTorqueInput>(name, rec.vector_along(e1), rec.vector_along(e2)));
+  if (const auto cg = I.point_by_name.find(body + ".cg"); cg != I.point_by_name.end())
+    I.model.sketch_.arrows.push_back({name, ElementKind::BodyTorque, cg->second, rec.vector_along(a)});
   return *this;
 }
 
@@ -333,6 +342,7 @@ ModelBuilder& ModelBuilder::add_link_force(const std::string& name, const std::s
   I.check_two_points(a, b);
   I.push(std::make_unique<LinkForceInput>(name, I.point(a, "points"), I.point(b, "points")));
   I.line_ends.push_back({name, {a, b}});
+  I.model.sketch_.lines.push_back({name, ElementKind::LinkForce, a, b});
   return *this;
 }
 

@@ -47,6 +47,7 @@ ModelBuilder& ModelBuilder::add_spring(const std::string& name, const std::strin
   I.push(std::make_unique<MeasureForce>(
       name, std::make_unique<LengthMeasure>(I.point(a, "points"), I.point(b, "points")), law));
   I.line_ends.push_back({name, {a, b}});
+  I.model.sketch_.lines.push_back({name, ElementKind::Spring, a, b});
   return *this;
 }
 
@@ -74,6 +75,7 @@ ModelBuilder& ModelBuilder::add_elastic_cable(const std::string& name, const std
                                       d >= 0 ? radius : 0.0),
       law));
   I.line_ends.push_back({name, {a, b}});
+  I.model.sketch_.lines.push_back({name, ElementKind::ElasticCable, a, b});
   return *this;
 }
 

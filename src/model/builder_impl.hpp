@@ -150,6 +150,18 @@ struct ModelBuilder::Impl {
   std::vector<std::string> coordinate_owner;  // the element that introduced each coordinate
   std::set<std::string> constraint_names, input_names, output_names, force_names;
 
+  // A body point joins its body's picture (but not the CG, drawn on its own).
+  void sketch_body_point(const std::string& body, const std::string& point) {
+    if (point == body + ".cg") return;
+    for (auto& b : model.sketch_.bodies)
+      if (b.name == body) b.points.push_back(point);
+  }
+  // A fixed direction as a map: the vector in the offset, no terms.
+  static PointMap fixed_direction(const SpatialVector& d) {
+    PointMap p;
+    p.offset = d;
+    return p;
+  }
   // A point mass on the point map p: M += m A^T A, Q_g += m A^T g.
   void add_point_mass(const PointMap& p, double mass, ElementKind kind) {
     const Eigen::MatrixXd mI = mass * Eigen::MatrixXd::Identity(dim, dim);

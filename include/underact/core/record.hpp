@@ -12,12 +12,12 @@
 namespace underact {
 
 /// An ordered list of named values. A value is a number (NaN where it is undefined: null in
-/// JSON, None in Python), an integer, a flag, a text, a list of numbers or of integers, a list
+/// JSON, None in Python), an integer, a flag, a text, a list of numbers, of integers or of texts, a list
 /// of lists of numbers, a nested record, or a list of records. Setting a name again replaces
 /// its value (a record is a mapping).
 class Record {
  public:
-  enum class Kind { Number, Integer, Flag, Text, Numbers, Integers, Rows, Nested, List };
+  enum class Kind { Number, Integer, Flag, Text, Numbers, Integers, Texts, Rows, Nested, List };
   struct Entry;
 
   Record();
@@ -33,6 +33,7 @@ class Record {
   Record& text(const std::string& name, std::string value);
   Record& numbers(const std::string& name, std::vector<double> values);
   Record& integers(const std::string& name, std::vector<long> values);
+  Record& texts(const std::string& name, std::vector<std::string> values);
   /// A list of lists of numbers (e.g. complex numbers as [real, imaginary]).
   Record& rows(const std::string& name, std::vector<std::vector<double>> rows);
   /// One number per name, as a nested record `name: {names[k]: values[k]}`.
@@ -65,6 +66,7 @@ struct Record::Entry {
   std::string text;                       ///< Text
   std::vector<double> values;             ///< Numbers
   std::vector<long> counts;               ///< Integers
+  std::vector<std::string> texts;         ///< Texts
   std::vector<std::vector<double>> rows;  ///< Rows
   std::vector<Record> records;            ///< Nested (one), List (any number)
 };

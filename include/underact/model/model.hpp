@@ -17,6 +17,7 @@
 #include "underact/model/elements.hpp"
 #include "underact/model/force_elements.hpp"
 #include "underact/model/point_map.hpp"
+#include "underact/model/sketch.hpp"
 
 namespace underact {
 
@@ -96,6 +97,8 @@ class Model {
   /// Whether Q_e depends on the velocities (a damper or friction).
   bool has_velocity_forces() const;
   const std::vector<BodyInfo>& bodies() const { return bodies_; }
+  /// Which elements join which points, for pictures of the model (model/sketch.hpp).
+  const ModelSketch& sketch() const { return sketch_; }
   /// First row of each constraint element within phi.
   int constraint_row(int element) const { return constraint_rows_[element]; }
 
@@ -178,6 +181,7 @@ class Model {
   std::vector<std::unique_ptr<InputElement>> inputs_;
   std::vector<std::unique_ptr<ForceElement>> forces_;
   std::vector<BodyInfo> bodies_;
+  ModelSketch sketch_;
   std::vector<OutputDefinition> outputs_;
   Eigen::MatrixXd A_h_;
   Eigen::VectorXd b_h_;
