@@ -41,7 +41,10 @@ def read_scene(run):
         sys.exit("plot_spatial.py: %s not found (written by underact's runs; for an older run "
                  "folder: underact view RUN_DIR --model FILE)" % path)
     with open(path) as f:
-        return json.load(f)
+        scene = json.load(f)
+    for k in ("points", "bodies", "lines", "arrows", "output_points"):
+        scene.setdefault(k, [])  # a list the model has no element of is absent
+    return scene
 
 
 class Points:

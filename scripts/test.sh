@@ -14,7 +14,7 @@ bash scripts/install_deps.sh
 # ccache (CMakeLists.txt) keys on paths relative to the tree and ignores the directory the
 # compiler runs in, so that a clone elsewhere reuses what this tree compiled.
 export CCACHE_BASEDIR="$(pwd)" CCACHE_NOHASHDIR=1
-cmake -S . -B build/default
+cmake -S . -B build/default -DUNDERACT_REQUIRE_BROWSER_TESTS=ON
 cmake --build build/default -j2
 ctest --test-dir build/default -j2 --output-on-failure
 if [ "${UNDERACT_SKIP_ASAN:-0}" != "1" ]; then

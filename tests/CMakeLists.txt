@@ -5,6 +5,7 @@ add_executable(underact_tests
   test_elements.cpp
   test_forces.cpp
   test_joints.cpp
+  test_sketch.cpp
   test_layout.cpp
   test_benchmarks.cpp
   test_spatial.cpp
@@ -297,3 +298,17 @@ add_test(NAME examples.cpp_own_plant
   COMMAND underact_example_own_plant ${PROJECT_SOURCE_DIR}/examples/acroboter_planar.yaml)
 set_tests_properties(examples.cpp_own_plant PROPERTIES
   PASS_REGULAR_EXPRESSION "sweep of 10 draws .* 10 reach the end")
+
+# The replay pages in headless Chromium: needs the page's script (node and web/node_modules,
+# scripts/install_deps.sh) and Debian's chromium.
+find_program(UNDERACT_CHROMIUM NAMES chromium chromium-browser)
+option(UNDERACT_REQUIRE_BROWSER_TESTS "Fail to configure when the browser tests cannot run" OFF)
+if(UNDERACT_BUILD_CLI AND UNDERACT_HAVE_VIEW AND UNDERACT_CHROMIUM
+   AND EXISTS ${PROJECT_SOURCE_DIR}/web/node_modules/puppeteer-core)
+  add_subdirectory(view)
+elseif(UNDERACT_REQUIRE_BROWSER_TESTS)
+  message(FATAL_ERROR "underact: the browser tests need node, chromium and web/node_modules "
+                      "(bash scripts/install_deps.sh installs them)")
+else()
+  message(STATUS "underact: browser tests off (no chromium, node or web/node_modules)")
+endif()

@@ -28,6 +28,9 @@ export function parseCsv(text) {
 /** The scene and the run from the page's own elements. */
 export function readPage(doc) {
   const scene = JSON.parse(unescape(doc.getElementById("underact-scene").textContent));
+  // a list the model has no element of is absent from the description
+  for (const k of ["coordinates", "points", "bodies", "lines", "arrows", "output_points", "outputs", "inputs", "limits"])
+    scene[k] ??= [];
   const run = parseCsv(unescape(doc.getElementById("underact-csv").textContent));
   return { scene, run };
 }

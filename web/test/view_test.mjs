@@ -40,6 +40,7 @@ function readCsv(path) {
 }
 const csv = readCsv(`${runDir}/timeseries.csv`);
 const scene = JSON.parse(readFileSync(`${runDir}/scene.json`, "utf8"));
+scene.points ??= [];
 const t = csv.t;
 const coord = (c, r) => (csv["q:" + c] ?? csv["qd:" + c] ?? [])[r] ?? 0;
 function expected(point, r) {
@@ -70,7 +71,15 @@ try {
   });
   const t0 = Date.now();
   await page.goto(pageUrl, { waitUntil: "load", timeout: 60000 });
-  await page.waitForFunction(() => window.underact && window.underact.ready, { timeout: 60000 }).catch(() => fail("the page never became ready (window.underact.ready)"));
+  // ready, or stopped by an error (which would otherwise leave us waiting out the minute)
+  for (let waited = 0; ; waited += 100) {
+    if (await page.evaluate(() => !!(window.underact && window.underact.ready))) break;
+    if (failures.length || waited > 60000) {
+      fail("the page never became ready (window.underact.ready)");
+      break;
+    }
+    await new Promise((r) => setTimeout(r, 100));
+  }
   result.load_ms = Date.now() - t0;
   if (failures.length) throw new Error("stopped");
 
