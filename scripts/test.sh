@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The README's test command: installs what is missing, then
 #  1. the plain CMake build with default options (Release, the tests, the CLI and the Python
-#     module, as a new user gets from `cmake -S . -B build`) and its whole test suite: the
-#     GoogleTest suites, the allocation fence (malloc counter), the CLI and hostile-input
-#     checks, pytest on the Python module, the install and add_subdirectory consumers;
+#     module, as a new user gets from `cmake -S . -B build`; only the browser tests required)
+#     and its whole test suite: the GoogleTest suites, the allocation fence (malloc counter),
+#     the CLI and hostile-input checks, pytest on the Python module, the replay pages in
+#     headless Chromium (label browser), the install and add_subdirectory consumers;
 #  2. the asan preset (AddressSanitizer + UBSan, Eigen's allocation assertion on) and the suite
 #     again (all but the install test, the long scenarios labelled slow, and Python);
 #  3. the libFuzzer targets, 60 s each (scripts/fuzz.sh; UNDERACT_FUZZ_SECONDS=0 skips them).

@@ -127,6 +127,17 @@ cli_test(sparse_needs_full 2 "sparse_partitioned.yaml:13: field .controller.newt
 cli_test(missing_file 2 "bad/no_such_file.yaml: cannot open file \\(No such file or directory\\)" check ${DATA}/bad/no_such_file.yaml)
 cli_test(slack_cable_keeps_results 1 "cable 'F2' is given tension -1.* at t = 0.03" simulate-open ${EX}/acroboter_planar.yaml --inputs ${DATA}/slack_inputs.csv -o ${OUT}/slack_cable_keeps_results)
 check_test(cli.slack_cable_partial_csv slack_cable_keeps_results bash -c "test $(wc -l < ${OUT}/slack_cable_keeps_results/timeseries.csv) -eq 5 && grep -q '\"status\": \"slack_cable\"' ${OUT}/slack_cable_keeps_results/summary.json")
+# the replay page: written for a stopped run too; `view` writes it again for a run folder, names
+# what is missing, and takes the model from --model for a folder without scene.json
+check_test(cli.slack_cable_scene slack_cable_keeps_results bash -c "grep -q '\"model\":\"acroboter_planar\"' ${OUT}/slack_cable_keeps_results/scene.json")
+cli_test(view_not_a_folder 2 "field 'RUN_DIR': not a run folder .*no_such_dir" view ${DATA}/bad/no_such_dir)
+cli_test(view_no_csv 2 "field 'RUN_DIR': .*holds no timeseries.csv" view ${DATA}/bad)
+set(VIEW_COPY ${OUT}/view_copy)
+check_test(cli.view_without_scene slack_cable_keeps_results bash -c "rm -rf ${VIEW_COPY} && cp -r ${OUT}/slack_cable_keeps_results ${VIEW_COPY} && rm ${VIEW_COPY}/scene.json && ${CLI} view ${VIEW_COPY} 2>&1 | grep -q 'holds no scene.json.*give the run.s model or scenario file with --model' && test ! -e ${VIEW_COPY}/scene.json")
+check_test(cli.view_bad_scene slack_cable_keeps_results bash -c "rm -rf ${VIEW_COPY}_bad && cp -r ${OUT}/slack_cable_keeps_results ${VIEW_COPY}_bad && echo '{' > ${VIEW_COPY}_bad/scene.json; ${CLI} view ${VIEW_COPY}_bad; test $? -eq 2 && ${CLI} view ${VIEW_COPY}_bad 2>&1 | grep -q 'scene.json: not a scene description'")
+if(UNDERACT_HAVE_VIEW)  # the page's script built
+check_test(cli.view_with_model slack_cable_keeps_results bash -c "rm -rf ${VIEW_COPY}_model && cp -r ${OUT}/slack_cable_keeps_results ${VIEW_COPY}_model && rm ${VIEW_COPY}_model/scene.json ${VIEW_COPY}_model/view.html && ${CLI} view ${VIEW_COPY}_model --model ${EX}/acroboter_planar.yaml | grep -q 'wrote .*view.html' && test -s ${VIEW_COPY}_model/scene.json")
+endif()
 
 # A small robustness sweep end to end: both gain sets on the same 8 draws; the scenario's gains
 # survive every draw of the example's section (500 of 500 in docs/control.md).

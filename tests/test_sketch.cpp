@@ -139,7 +139,8 @@ TEST(Sketch, TheSceneListsEveryPointMapWithItsCoordinatesByName) {
   for (size_t k = 0; k < points.size(); ++k) {
     const auto& names = entry(points[k], "coordinates").texts;
     const auto& dirs = entry(points[k], "directions").rows;
-    Eigen::VectorXd p = Eigen::Map<const Eigen::VectorXd>(entry(points[k], "offset").values.data(), 2);
+    Eigen::VectorXd p =
+        Eigen::Map<const Eigen::VectorXd>(entry(points[k], "offset").values.data(), 2);
     for (size_t j = 0; j < names.size(); ++j)
       p += Eigen::Map<const Eigen::VectorXd>(dirs[j].data(), 2) * q0[m.coordinate_index(names[j])];
     EXPECT_LT((p - m.points()[k].position(q0)).norm(), 1e-15) << m.points()[k].name;

@@ -65,26 +65,28 @@ void write_scene(const std::string& dir, const underact::Model& model,
 }
 
 bool write_replay_page(const std::string& dir) {
-  const std::string bundle = bundle_path();
-  if (bundle.empty()) {
-    std::cerr << "underact: note: no replay page: its script (" << UNDERACT_VIEW_BUNDLE
-              << ") is not built; scripts/install_deps.sh installs the Node.js packages it is built "
-                 "from, then build again\n";
-    return false;
-  }
   const fs::path d(dir);
   const std::string scene = underact::io::read_text_file((d / "scene.json").string());
   const std::string csv =
       underact::io::read_text_file((d / "timeseries.csv").string(), std::size_t{512} << 20);
-  const std::string script = underact::io::read_text_file(bundle, std::size_t{64} << 20);
-  if (script.find("</script") != std::string::npos)
-    throw underact::Error("the page's script " + bundle + " holds '</script' and cannot be inlined");
   std::string title = "underact replay";
   try {
     title += ": " + nlohmann::json::parse(scene).value("model", std::string());
   } catch (const nlohmann::json::exception&) {
     throw underact::Error((d / "scene.json").string() + ": not a scene description (invalid JSON)");
   }
+  const std::string bundle = bundle_path();
+  if (bundle.empty()) {
+    std::cerr
+        << "underact: note: no replay page: its script (" << UNDERACT_VIEW_BUNDLE
+        << ") is not built; scripts/install_deps.sh installs the Node.js packages it is built "
+           "from, then build again\n";
+    return false;
+  }
+  const std::string script = underact::io::read_text_file(bundle, std::size_t{64} << 20);
+  if (script.find("</script") != std::string::npos)
+    throw underact::Error("the page's script " + bundle +
+                          " holds '</script' and cannot be inlined");
   std::string page;
   page.reserve(scene.size() + csv.size() + script.size() + 1024);
   page += "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>";
@@ -103,12 +105,14 @@ bool write_replay_page(const std::string& dir) {
 }
 
 void write_replay_files(const std::string& dir, const underact::Model& model,
-                        const std::vector<underact::InputLimit>& limits, const std::string& source) {
+                        const std::vector<underact::InputLimit>& limits,
+                        const std::string& source) {
   try {
     write_scene(dir, model, limits, source);
     write_replay_page(dir);
   } catch (const std::exception& e) {
-    std::cerr << "underact: note: no replay page: " << e.what() << "; the CSV results are complete\n";
+    std::cerr << "underact: note: no replay page: " << e.what()
+              << "; the CSV results are complete\n";
   }
 }
 

@@ -212,7 +212,8 @@ ModelBuilder& ModelBuilder::add_force(const std::string& name, const std::string
   // drawn at the point that this coordinate moves alone (a carriage on its rail), if any
   for (const auto& [pname, p] : I.point_by_name)
     if (p.terms.size() == 1 && p.terms[0].index == idx) {
-      I.model.sketch_.arrows.push_back({name, ElementKind::Force, p, I.fixed_direction(p.terms[0].direction)});
+      I.model.sketch_.arrows.push_back(
+          {name, ElementKind::Force, p, I.fixed_direction(p.terms[0].direction)});
       break;
     }
   return *this;

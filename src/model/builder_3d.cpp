@@ -293,7 +293,8 @@ ModelBuilder& ModelBuilder::add_body_force(const std::string& name, const std::s
   const Eigen::Vector3d rho = body_vector3(position, "position");
   const Eigen::Vector3d d = unit(body_vector3(direction, "direction"), "direction", "direction");
   I.push(std::make_unique<BodyForceInput>(name, rec.point_at(rho), rec.vector_along(d)));
-  I.model.sketch_.arrows.push_back({name, ElementKind::BodyForce, rec.point_at(rho), rec.vector_along(d)});
+  I.model.sketch_.arrows.push_back(
+      {name, ElementKind::BodyForce, rec.point_at(rho), rec.vector_along(d)});
   return *this;
 }
 
@@ -311,7 +312,8 @@ ModelBuilder& ModelBuilder::add_body_torque(const std::string& name, const std::
   const Eigen::Vector3d e2 = a.cross(e1);
   I.push(std::make_unique<BodyTorqueInput>(name, rec.vector_along(e1), rec.vector_along(e2)));
   if (const auto cg = I.point_by_name.find(body + ".cg"); cg != I.point_by_name.end())
-    I.model.sketch_.arrows.push_back({name, ElementKind::BodyTorque, cg->second, rec.vector_along(a)});
+    I.model.sketch_.arrows.push_back(
+        {name, ElementKind::BodyTorque, cg->second, rec.vector_along(a)});
   return *this;
 }
 

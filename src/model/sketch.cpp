@@ -86,7 +86,8 @@ std::vector<OutputPoint> output_points(const Model& model) {
     std::vector<int> by_axis(size_t(dim), -1);
     by_axis[size_t(candidates[i].axis)] = int(i);
     for (size_t j = i + 1; j < candidates.size(); ++j)
-      if (!used[j] && by_axis[size_t(candidates[j].axis)] < 0 && alike(candidates[i], candidates[j]))
+      if (!used[j] && by_axis[size_t(candidates[j].axis)] < 0 &&
+          alike(candidates[i], candidates[j]))
         by_axis[size_t(candidates[j].axis)] = int(j);
     bool complete = true;
     for (int j : by_axis) complete = complete && j >= 0;

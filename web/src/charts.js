@@ -10,8 +10,15 @@ const PALETTE = ["#2563eb", "#dc2626", "#16a34a", "#9333ea", "#ea580c", "#0891b2
 
 export function installStyle(doc) {
   const s = doc.createElement("style");
-  s.textContent = css;
+  s.textContent = css + ".u-title { font-size: 13px; font-weight: 600; } .u-legend { font-size: 11px; }";
   doc.head.appendChild(s);
+}
+
+// A tick label that keeps small values readable (an error of 2e-4 m is not "0").
+export function tick(v) {
+  if (v === 0) return "0";
+  const a = Math.abs(v);
+  return a >= 1e-2 && a < 1e4 ? String(Number(v.toPrecision(3))) : v.toExponential(1);
 }
 
 function chart(target, title, t, series, width, onSeek) {
@@ -21,7 +28,7 @@ function chart(target, title, t, series, width, onSeek) {
     height: 210,
     cursor: { drag: { x: false, y: false } },
     scales: { x: { time: false } },
-    axes: [{ label: "t, s" }, { size: 60 }],
+    axes: [{ label: "t, s" }, { size: 62, values: (u, splits) => splits.map(tick) }],
     series: [{ label: "t, s" }, ...series.map((s) => s.opts)],
     legend: { live: true },
   };

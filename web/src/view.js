@@ -150,6 +150,8 @@ function main() {
 
   window.underact = {
     ready: true,
+    /** ms from the start of navigation to the page ready (parsing the CSV, building the scene) */
+    startup_ms: performance.now(),
     scene,
     rows: run.rows,
     times: () => Array.from(t),

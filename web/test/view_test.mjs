@@ -8,8 +8,9 @@
 //    (rows times, and times between rows, which show the row before);
 //  - a screenshot of the 3-D view is not blank;
 // and measures the load time and the frames per second while playing.
-// Usage: node view_test.mjs RUN_DIR [--bodies A,B] [--lines C,D] [--screenshot PNG]
-//        [--page FILE (default RUN_DIR/view.html)]
+// Usage: node view_test.mjs RUN_DIR [--bodies A,B] [--lines C,D] [--screenshot PNG (the 3-D view)]
+//        [--page-screenshot PNG (the whole page)] [--page FILE (default RUN_DIR/view.html)]
+//        [--size WIDTHxHEIGHT (the window, default 1280x800)]
 // Exits 1 with the reasons when a check fails. CHROMIUM names the browser (/usr/bin/chromium).
 import { readFileSync, writeFileSync } from "node:fs";
 import { resolve } from "node:path";
@@ -51,11 +52,12 @@ function expected(point, r) {
   return p;
 }
 
+const [width, height] = opt("--size", "1280x800").split("x").map(Number);
 const browser = await puppeteer.launch({
   executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
   headless: true,
-  args: ["--no-sandbox", "--enable-unsafe-swiftshader", "--use-angle=swiftshader", "--window-size=1280,800"],
-  defaultViewport: { width: 1280, height: 800 },
+  args: ["--no-sandbox", "--enable-unsafe-swiftshader", "--use-angle=swiftshader", `--window-size=${width},${height}`],
+  defaultViewport: { width, height },
 });
 const result = { page: pagePath };
 try {
@@ -81,6 +83,7 @@ try {
     await new Promise((r) => setTimeout(r, 100));
   }
   result.load_ms = Date.now() - t0;
+  result.startup_ms = await page.evaluate(() => window.underact?.startup_ms ?? null);
   if (failures.length) throw new Error("stopped");
 
   // the model's elements in the scene
@@ -122,6 +125,7 @@ try {
   const canvas = await page.$("#ua-view canvas");
   const png = await canvas.screenshot({ type: "png" });
   if (opt("--screenshot")) writeFileSync(opt("--screenshot"), png);
+  if (opt("--page-screenshot")) writeFileSync(opt("--page-screenshot"), await page.screenshot({ type: "png" }));
   const stats = await page.evaluate(async (b64) => {
     const img = new Image();
     img.src = "data:image/png;base64," + b64;

@@ -12,8 +12,8 @@
 namespace underact {
 
 /// An ordered list of named values. A value is a number (NaN where it is undefined: null in
-/// JSON, None in Python), an integer, a flag, a text, a list of numbers, of integers or of texts, a list
-/// of lists of numbers, a nested record, or a list of records. Setting a name again replaces
+/// JSON, None in Python), an integer, a flag, a text, a list of numbers, of integers or of texts, a
+/// list of lists of numbers, a nested record, or a list of records. Setting a name again replaces
 /// its value (a record is a mapping).
 class Record {
  public:
