@@ -4,5 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
+# ccache keys on paths relative to the tree (as in scripts/test.sh): a clone elsewhere reuses what
+# this tree compiled
+export CCACHE_BASEDIR="$(pwd)" CCACHE_NOHASHDIR=1
 cmake --preset release
 cmake --build --preset release
