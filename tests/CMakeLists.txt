@@ -127,6 +127,12 @@ cli_test(sparse_needs_full 2 "sparse_partitioned.yaml:13: field .controller.newt
 cli_test(missing_file 2 "bad/no_such_file.yaml: cannot open file \\(No such file or directory\\)" check ${DATA}/bad/no_such_file.yaml)
 cli_test(slack_cable_keeps_results 1 "cable 'F2' is given tension -1.* at t = 0.03" simulate-open ${EX}/acroboter_planar.yaml --inputs ${DATA}/slack_inputs.csv -o ${OUT}/slack_cable_keeps_results)
 check_test(cli.slack_cable_partial_csv slack_cable_keeps_results bash -c "test $(wc -l < ${OUT}/slack_cable_keeps_results/timeseries.csv) -eq 5 && grep -q '\"status\": \"slack_cable\"' ${OUT}/slack_cable_keeps_results/summary.json")
+# plots for any model, and a plotting failure's own cause: the quadrotor's paths and time series
+# (names from the run); a script that fails prints its error, not a guess
+cli_test(plots_any_model 0 "wrote .*paths.png.*wrote .*timeseries.png" simulate ${EX}/quadrotor_slung_load.yaml -o ${OUT}/plots_any_model)
+set_tests_properties(cli.plots_any_model PROPERTIES ENVIRONMENT UNDERACT_NO_PLOTS=0)
+cli_test(plot_failure_says_why 0 "plotting failed: plot_spatial.py exited with status 1, saying:.*looking for p:x.*KeyError: 'p:x'.*the CSV results are complete" simulate ${EX}/quadrotor_slung_load.yaml -o ${OUT}/plot_failure_says_why)
+set_tests_properties(cli.plot_failure_says_why PROPERTIES ENVIRONMENT "UNDERACT_NO_PLOTS=0;UNDERACT_SCRIPTS_DIR=${DATA}/failing_scripts")
 # the replay page: written for a stopped run too; `view` writes it again for a run folder, names
 # what is missing, and takes the model from --model for a folder without scene.json
 check_test(cli.slack_cable_scene slack_cable_keeps_results bash -c "grep -q '\"model\":\"acroboter_planar\"' ${OUT}/slack_cable_keeps_results/scene.json")

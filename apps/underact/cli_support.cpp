@@ -136,8 +136,10 @@ std::string last_lines(const std::string& text, int n) {
 
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args) {
   if (const char* e = std::getenv("UNDERACT_NO_PLOTS"); e && std::string(e) == "1") return false;
-  fs::path p = fs::path(UNDERACT_SCRIPTS_DIR) / script;
-  if (!fs::exists(p)) p = fs::path(UNDERACT_INSTALLED_SCRIPTS_DIR) / script;
+  // UNDERACT_SCRIPTS_DIR: a folder of one's own plotting scripts, by the same names
+  const char* own = std::getenv("UNDERACT_SCRIPTS_DIR");
+  fs::path p = fs::path(own && *own ? own : UNDERACT_SCRIPTS_DIR) / script;
+  if (!fs::exists(p) && !(own && *own)) p = fs::path(UNDERACT_INSTALLED_SCRIPTS_DIR) / script;
   const std::string py = "/usr/bin/python3";
   if (!fs::exists(py) || !fs::exists(p)) {
     std::cerr << "underact: note: plots skipped (" << py << " or " << p << " not found)\n";

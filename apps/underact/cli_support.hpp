@@ -39,8 +39,9 @@ void write_json(const std::string& path, const nlohmann::json& j);
 /// Runs a plotting script from scripts/ with /usr/bin/python3 and these arguments, as a child
 /// process started without a shell (no argument is ever interpreted) and stopped after
 /// kPlotTimeoutSeconds. A missing interpreter or matplotlib, a failure or a timeout cost the
-/// pictures, never the results: a note is printed and false returned. UNDERACT_NO_PLOTS=1
-/// skips them.
+/// pictures, never the results: a note is printed (a failure's with the last lines the script
+/// wrote on stderr, its own words) and false returned. UNDERACT_NO_PLOTS=1 skips them;
+/// UNDERACT_SCRIPTS_DIR takes the scripts from another folder.
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args);
 inline constexpr int kPlotTimeoutSeconds = 300;
 

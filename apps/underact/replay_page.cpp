@@ -22,14 +22,17 @@ std::string bundle_path() {
   return {};
 }
 
-// Text that goes inside a <script> element, which ends at the first "</": written "<\/", which
-// JSON reads as "</" and the page's CSV reader turns back (web/src/data.js).
+// Text that goes inside a <script> element, which the HTML parser ends at "</script" (and
+// treats differently after "<!--"): every '<' written as the JSON escape \u003c, which JSON
+// reads as '<' and the page's CSV reader turns back (web/src/data.js).
 std::string script_safe(const std::string& s) {
   std::string out;
   out.reserve(s.size());
-  for (size_t i = 0; i < s.size(); ++i) {
-    out += s[i];
-    if (s[i] == '<' && i + 1 < s.size() && s[i + 1] == '/') out += '\\';
+  for (char c : s) {
+    if (c == '<')
+      out += "\\u003c";
+    else
+      out += c;
   }
   return out;
 }
@@ -84,9 +87,10 @@ bool write_replay_page(const std::string& dir) {
     return false;
   }
   const std::string script = underact::io::read_text_file(bundle, std::size_t{64} << 20);
-  if (script.find("</script") != std::string::npos)
-    throw underact::Error("the page's script " + bundle +
-                          " holds '</script' and cannot be inlined");
+  for (const char* bad : {"</script", "<!--"})
+    if (script.find(bad) != std::string::npos)
+      throw underact::Error("the page's script " + bundle + " holds '" + bad +
+                            "' and cannot be inlined");
   std::string page;
   page.reserve(scene.size() + csv.size() + script.size() + 1024);
   page += "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>";

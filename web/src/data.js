@@ -1,8 +1,9 @@
 // The run a page carries: the scene description (the model as a picture) and the CSV rows,
 // both inlined by `underact` in <script> elements of their own (see docs/replay.md).
 
-// "</" cannot appear inside a <script> element; the writer escapes it as "<\/".
-const unescape = (text) => text.replaceAll("<\\/", "</");
+// "<" cannot appear freely inside a <script> element; the writer escapes it as \u003c (which
+// JSON reads as "<" by itself).
+const unescape = (text) => text.replaceAll("\\u003c", "<");
 
 /** The CSV text as columns of numbers (an empty field is NaN). */
 export function parseCsv(text) {
