@@ -362,7 +362,7 @@ void bind_control(py::module_& m) {
              return make_plant(model,
                                plant_settings(integrator, substeps, alpha, beta, rtol, atol));
            }),
-           py::arg("model"), py::arg("integrator") = "rk4", py::arg("substeps") = 10,
+           py::arg("model").none(false), py::arg("integrator") = "rk4", py::arg("substeps") = 10,
            py::arg("alpha") = 10.0, py::arg("beta") = 10.0, py::arg("rtol") = 1e-9,
            py::arg("atol") = 1e-12)
       .def(
@@ -396,7 +396,7 @@ void bind_control(py::module_& m) {
       [](Controller& c, Plant& p, double t0, const Eigen::VectorXd& offset) {
         start(c, p, t0, offset);
       },
-      py::arg("controller"), py::arg("plant"), py::arg("t0"), py::arg("offset"),
+      py::arg("controller").none(false), py::arg("plant").none(false), py::arg("t0"), py::arg("offset"),
       "The controller initialised at t0, the plant at its desired state moved by offset");
   using Run = py::dict (*)(const ScenarioPtr&, const Overrides&);
   for (const auto& [name, run] : {std::pair<const char*, Run>{"_inverse", &inverse},
@@ -408,7 +408,7 @@ void bind_control(py::module_& m) {
                     std::optional<std::string> servo_constraints) {
           return run(s, Overrides{dt, t_end, discretisation, servo_constraints});
         },
-        py::arg("scenario"), py::arg("dt") = py::none(), py::arg("t_end") = py::none(),
+        py::arg("scenario").none(false), py::arg("dt") = py::none(), py::arg("t_end") = py::none(),
         py::arg("discretisation") = py::none(), py::arg("servo_constraints") = py::none());
   m.def(
       "_simulate_open",
@@ -419,7 +419,7 @@ void bind_control(py::module_& m) {
         return simulate_open(model, t, u, q0, v0,
                              plant_settings(integrator, substeps, alpha, beta, rtol, atol));
       },
-      py::arg("model"), py::arg("t"), py::arg("u"), py::arg("q0") = py::none(),
+      py::arg("model").none(false), py::arg("t"), py::arg("u"), py::arg("q0") = py::none(),
       py::arg("v0") = py::none(), py::arg("integrator") = "rk4", py::arg("substeps") = 10,
       py::arg("alpha") = 10.0, py::arg("beta") = 10.0, py::arg("rtol") = 1e-9,
       py::arg("atol") = 1e-12);
@@ -433,19 +433,19 @@ void bind_control(py::module_& m) {
         }
         return to_dict(scenario::stability_record(*s, r));
       },
-      py::arg("scenario"),
+      py::arg("scenario").none(false),
       "The sampled closed loop linearised about the scenario's resting reference (the figures "
       "of `underact stability`'s stability.json)");
   m.def("_closed_form", &closed_form, py::arg("path"));
-  m.def("sweep_samples", &sweep_samples, py::arg("scenario"), py::arg("runs") = py::none(),
+  m.def("sweep_samples", &sweep_samples, py::arg("scenario").none(false), py::arg("runs") = py::none(),
         "The draws of the scenario's sweep: section (deterministic in its seed)");
-  m.def("sweep_run", &sweep_run, py::arg("scenario"), py::arg("factors"), py::arg("noise_seed"),
+  m.def("sweep_run", &sweep_run, py::arg("scenario").none(false), py::arg("factors"), py::arg("noise_seed"),
         py::arg("delay"), py::arg("K_P") = py::none(), py::arg("K_D") = py::none(),
         "One closed-loop run of a sweep draw (the scenario's gains, or K_P and K_D)");
-  m.def("_sweep", &sweep, py::arg("scenario"), py::arg("runs") = py::none(),
+  m.def("_sweep", &sweep, py::arg("scenario").none(false), py::arg("runs") = py::none(),
         py::arg("threads") = py::none(),
         py::arg("gains") = std::map<std::string, std::pair<Eigen::MatrixXd, Eigen::MatrixXd>>{});
-  m.def("design_gains", &design_gains, py::arg("scenario"), py::arg("method") = py::none(),
+  m.def("design_gains", &design_gains, py::arg("scenario").none(false), py::arg("method") = py::none(),
         py::arg("input_weight") = py::none(), py::arg("noise_weight") = py::none(),
         py::arg("spectral_radius") = py::none(), py::arg("iterations") = py::none(),
         py::arg("robust") = false, py::arg("start_K_P") = py::none(),

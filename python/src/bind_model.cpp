@@ -89,10 +89,10 @@ void bind_model(py::module_& m) {
       },
       py::arg("text"), py::arg("source") = "<string>", "Loads a model from YAML text");
   m.def(
-      "check", [](const M& x) { return check(*x); }, py::arg("model"),
+      "check", [](const M& x) { return check(*x); }, py::arg("model").none(false),
       "n, m, l, degrees of freedom, under-actuation, names and outputs of a model");
   m.def(
-      "equilibrium", [](const M& x) { return equilibrium(*x); }, py::arg("model"),
+      "equilibrium", [](const M& x) { return equilibrium(*x); }, py::arg("model").none(false),
       "Inputs holding the initial configuration at rest, and the open-loop eigenvalues");
 
   using B = ModelBuilder;

@@ -204,3 +204,85 @@ def test_messages_name_the_argument_and_its_expected_length(scenario):
     text = str(info.value)
     assert "q" in text and "3" in text and str(n) in text, text
     assert "plant." not in text and "controller." not in text, text  # no YAML paths
+
+
+# ------------------------------------------------ crash: None, a wrong type, an object outliving its scenario
+
+# The child below calls every public function of the module and every public method of its
+# objects with None in each of its first one to three arguments, printing each call before it
+# makes it: a call that ends the process with a signal is the last one printed.
+_NONE_CHILD = r'''
+import sys, underact
+skip = set(sys.argv[2:])
+sc = underact.load_scenario(sys.argv[1])
+objects = {"module": underact, "Scenario": sc, "Model": sc.model, "Controller": sc.controller(False),
+           "Plant": sc.plant(), "ModelBuilder": underact.ModelBuilder(2)}
+for kind, obj in objects.items():
+    names = underact.__all__ if kind == "module" else [m for m in dir(obj) if not m.startswith("_")]
+    for name in names:
+        f = getattr(obj, name)
+        if not callable(f) or isinstance(f, type):
+            continue
+        for n in (1, 2, 3):
+            call = "%s.%s/%d" % (kind, name, n)
+            if call in skip:
+                continue
+            print("call " + call, flush=True)
+            try:
+                f(*([None] * n))
+                print("ended returned", flush=True)
+            except (TypeError, ValueError, underact.Error) as e:
+                print("ended " + type(e).__name__, flush=True)
+            except Exception as e:
+                print("ended OTHER %s: %s" % (type(e).__name__, e), flush=True)
+'''
+
+
+def test_none_in_any_argument_raises_and_never_ends_the_process():
+    """Every public call given None where it expects a Scenario, Model, Controller, Plant or a
+    number: TypeError, ValueError or underact.Error (or an answer where None is a valid default),
+    never a signal. Before the fix, inverse, simulate, stability, sweep, sweep_samples and
+    design_gains given None ended Python with a segmentation fault."""
+    import subprocess
+    import sys
+    done, crashed, other = [], [], []
+    for _ in range(200):  # one child per crash at most
+        r = subprocess.run([sys.executable, "-c", _NONE_CHILD, SECTION6, *done],
+                           capture_output=True, text=True, timeout=300)
+        last = None
+        for line in r.stdout.splitlines():
+            if line.startswith("call "):
+                last = line[5:]
+            elif line.startswith("ended"):
+                done.append(last)
+                if line.startswith("ended OTHER"):
+                    other.append((last, line))
+                last = None
+        if r.returncode == 0:
+            break
+        assert last is not None, r.stderr[-2000:]
+        crashed.append((last, r.returncode))
+        done.append(last)
+    assert len(done) > 60, done  # the calls were made
+    assert crashed == [], crashed
+    assert other == [], other
+
+
+def test_a_wrong_type_raises_type_error():
+    for call in (lambda: underact.simulate(5), lambda: underact.stability("not a scenario object"),
+                 lambda: underact.check(3.0), lambda: underact.design_gains([1, 2])):
+        with pytest.raises((TypeError, underact.Error)):
+            call()
+
+
+def test_a_controller_and_a_plant_outlive_their_scenario():
+    """The objects a scenario made keep what they need: the scenario dropped and collected, they
+    still step (the model they share is held by each of them)."""
+    import gc
+    s = underact.load_scenario(SECTION6)
+    c, p = s.controller(False), s.plant()
+    del s
+    gc.collect()
+    underact.start(c, p, 0.0, np.zeros(7))
+    c.step(p.q, p.v)
+    assert np.all(np.isfinite(c.u))
