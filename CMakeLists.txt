@@ -115,6 +115,7 @@ add_library(underact
   src/io/csv.cpp
   src/io/gains_file.cpp
   src/io/locate.cpp
+  src/io/mujoco_files.cpp
   src/io/element_readers.cpp
   src/io/model_yaml.cpp
   src/io/scenario_sections.cpp

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "model_document.hpp"
+#include "mujoco_files.hpp"
 #include "scenario_reader.hpp"
 #include "trajectory_yaml.hpp"
 #include "underact/core/resource_limits.hpp"
@@ -367,11 +368,16 @@ void read_mujoco(const YamlReader& r, const YAML::Node& mj, ControlScenario& s) 
           r.strings(it->second, f + ".bodies." + excerpt(it->first.Scalar()), -1));
   }
   try {
-    // the file checked as every file the tool reads (a regular file within the size bound)
-    // before MuJoCo's own reader sees it: /dev/zero would never end
-    read_text_file(spec.file);
+    // the file and every file it pulls in checked as every file the tool reads (regular files
+    // within the size bound) before MuJoCo's own reader sees any: /dev/zero or a FIFO would
+    // never end
+    check_mujoco_files(spec.file);
   } catch (const Error& e) {
-    r.fail(mj["file"], f + ".file", "the MuJoCo model '" + spec.file + "': " + e.description());
+    const bool inner = e.line() > 0 || (!e.file().empty() && e.file() != spec.file);
+    r.fail(mj["file"], f + ".file",
+           "the MuJoCo model '" + spec.file +
+               "': " + (inner ? e.file() + ":" + std::to_string(e.line()) + ": " : std::string()) +
+               e.description());
   }
   try {
     s.plant_factory = mujoco_plant_factory(spec);

@@ -28,6 +28,15 @@ const char* file_type(mode_t mode) {
   return "not a regular file";
 }
 
+// A path that holds a NUL byte names another file to the system (it ends there): refused, the
+// byte shown as \0.
+void refuse_nul(const std::string& path) {
+  if (path.find('\0') == std::string::npos) return;
+  std::string shown;
+  for (char c : path) shown += c == '\0' ? std::string("\\0") : std::string(1, c);
+  throw Error("the file name holds a NUL byte (the system would read another file)", "", shown, 0);
+}
+
 // Closes a descriptor when it goes.
 struct Descriptor {
   int fd;
@@ -41,6 +50,7 @@ struct Descriptor {
 std::string read_text_file(const std::string& path, std::size_t max_bytes) {
   // Opened without blocking: a FIFO where a file is expected would otherwise wait forever for
   // a writer. Only a regular file is read.
+  refuse_nul(path);
   errno = 0;
   const Descriptor f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
   if (f.fd < 0) {
@@ -81,6 +91,7 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes) {
 }
 
 void refuse_pipe(const std::string& path) {
+  refuse_nul(path);
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0 && S_ISFIFO(st.st_mode))
     throw OutputError("is a FIFO (named pipe), not a file to write results to", "", path, 0);

@@ -6,7 +6,8 @@ are python/tests/test_hostile.py.
 import json
 import os
 
-from cases import (ACRO, FIG3, SPATIAL, SPATIAL6, TINY, absent, case, edit, example, file_check)
+from cases import (ACRO, FIG3, MUJOCO, MUJOCO_XML, SPATIAL, SPATIAL6, TINY, absent, case, edit, example,
+                   file_check, mujoco_case, mujoco_edited)
 
 RECT_EXP = example("rectangle_experiment.yaml")
 INPUTS = "t,F_L,F1,F2,F3\n0,0,53.955,27.42,27.42\n0.01,0,53.955,27.42,27.42\n"
@@ -196,3 +197,32 @@ DEEP_DIR = "d" * 200
 case("deep_path_named_whole", K, ["check", DEEP_DIR + "/m.yaml"],
      {DEEP_DIR + "/m.yaml": edit(SPATIAL, "    mass: m_SU\n", "    mass: 0\n")},
      where=(DEEP_DIR + "/m.yaml", "    mass: 0", "elements[13].mass"))
+
+
+# ---------------------------------------------------------------- hang: what MuJoCo reads besides its XML
+K = "hang: special files, work"
+HEAD = '<mujoco model="acroboter_planar">'
+for tag, xml, where_file, words in [
+        ("include_fifo", edit(MUJOCO_XML, HEAD, HEAD + '\n  <include file="parts.xml"/>'), "parts.xml",
+         "includes 'parts.xml', which is a FIFO"),
+        ("include_dev_zero", edit(MUJOCO_XML, HEAD, HEAD + '\n  <include file="/dev/zero"/>'), None,
+         "includes '/dev/zero', which is a character device"),
+        ("asset_fifo", edit(MUJOCO_XML, HEAD, HEAD + '\n  <asset><mesh name="m" file="m.stl"/></asset>'),
+         "m.stl", 'names a FIFO'),
+        ("asset_in_meshdir_fifo",
+         edit(MUJOCO_XML, HEAD, HEAD + '\n  <compiler meshdir="meshes"/>\n  <asset><mesh name="m" file="m.stl"/></asset>'),
+         "meshes/m.stl", 'names a FIFO')]:
+    def setup(work, name=where_file):
+        if name:
+            os.makedirs(os.path.dirname(os.path.join(work, "mujoco", name)), exist_ok=True)
+            os.mkfifo(os.path.join(work, "mujoco", name))
+    mujoco_case(f"mujoco_{tag}", K, ["simulate", "m.yaml", "-o", "out"],
+                mujoco_edited("P4: P4}", "P4: P4}", xml=xml), setup=setup,
+                where=("m.yaml", "    file: mujoco/", "plant.mujoco.file"), words=words,
+                check=absent("out"))
+# a file name with a NUL byte names another file to the system: refused, not cut
+mujoco_case("mujoco_file_name_nul", K, ["simulate", "m.yaml", "-o", "out"],
+            {"m.yaml": edit(MUJOCO, "file: mujoco/acroboter_planar.xml",
+                            'file: "mujoco/acroboter_planar.xml\\0.evil"'),
+             "mujoco/acroboter_planar.xml": MUJOCO_XML},
+            where=("m.yaml", "    file: ", "plant.mujoco.file"), words="NUL byte")
