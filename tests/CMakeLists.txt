@@ -111,6 +111,8 @@ cli_test(check_cart_pole_not_served 1 "UNSTABLE: the feedforward amplifies its o
 cli_test(check_choice_unstable 1 "differenced: all but the prescribed .*chosen at the initial positions.*UNSTABLE.*servo_constraints: projected chooses none" check ${DATA}/layouts/quadrotor_axes.yaml)
 cli_test(check_projected_served 0 "differenced: no coordinates chosen.*the constraints' rows \\[Phi_q; A_h\\]: condition.*stable: the feedforward" check ${DATA}/layouts/quadrotor_axes.yaml --servo-constraints projected)
 cli_test(inverse_projected_holds 0 "wrote" inverse ${DATA}/layouts/quadrotor_axes.yaml --servo-constraints projected -o ${OUT}/inverse_projected_holds)
+cli_test(check_model_refuses_dt 2 "field '--dt': .*acroboter_spatial.yaml' has no task: .*check uses --dt on a scenario's servo problem only" check ${EX}/acroboter_spatial.yaml --dt 0.001)
+cli_test(stability_every_needs_along_path 2 "--every requires --along-path" stability ${EX}/acroboter_planar.yaml --every 5)
 cli_test(check_benchmarks_forces 0 "force elements +2: k12, k23" check ${EX}/mass_spring_chain.yaml)
 cli_test(check_tower_crane 0 "m \\(constraints\\) +8.*degrees of freedom +5.*stable: the feedforward" check ${EX}/tower_crane.yaml)
 cli_test(malformed_yaml 2 "malformed.yaml:5: .*malformed YAML" check ${DATA}/bad/malformed.yaml)

@@ -208,12 +208,14 @@ int main(int argc, char** argv) {
                    "also write stability.json here (along the path: stability_path.json, "
                    "stability_path.csv and its plot)");
   StabilityOptions st_opts;
-  stab->add_flag("--along-path", st_opts.along_path,
-                 "linearise the loop at instants along the task (its motion, the scenario's "
-                 "gains), not about a rest: the frozen spectral radius at each instant");
+  auto* along =
+      stab->add_flag("--along-path", st_opts.along_path,
+                     "linearise the loop at instants along the task (its motion, the scenario's "
+                     "gains), not about a rest: the frozen spectral radius at each instant");
   stab->add_option("--every", st_opts.every,
                    "with --along-path: analyse every N-th sampling instant (default 1)")
-      ->check(CLI::Range(1, 1000000));
+      ->check(CLI::Range(1, 1000000))
+      ->needs(along);  // about a rest there are no instants to skip: refused, not dropped
 
   std::string dg_out;
   auto* dgain = app.add_subcommand(

@@ -143,6 +143,18 @@ int check_servo_problem(const std::string& path, const RunOverrides& over) {
 
 int cmd_check(const std::string& path, const RunOverrides& over) {
   const Model model = underact::io::load_model_file(path);
+  const bool scenario = underact::io::is_control_scenario(path);
+  if (!scenario) {
+    // the overrides act on a scenario's servo problem: on a model alone they would be dropped
+    for (const auto& [given, option] : {std::pair{over.dt.has_value(), "--dt"},
+                                        {over.t_end.has_value(), "--t-end"},
+                                        {over.discretisation.has_value(), "--discretisation"},
+                                        {over.servo.has_value(), "--servo-constraints"}})
+      if (given)
+        throw Error("'" + path + "' has no task: (a model, not a control scenario): check uses " +
+                        option + " on a scenario's servo problem only",
+                    option);
+  }
   std::cout << "model '" << model.name() << "' (" << path << "): valid\n"
             << "  dimension           " << model.dim()
             << (model.dim() == 2 ? " (x, z)" : " (x, y, z)") << "\n"
@@ -172,7 +184,7 @@ int cmd_check(const std::string& path, const RunOverrides& over) {
   if (model.output_count() != model.l())
     std::cout << "  note: " << model.output_count() << " servo outputs for " << model.l()
               << " inputs; computed-torque control needs as many outputs as inputs\n";
-  if (!underact::io::is_control_scenario(path)) return 0;
+  if (!scenario) return 0;
   try {  // an error of the scenario's sections is placed at its field's line
     return check_servo_problem(path, over);
   } catch (...) {
