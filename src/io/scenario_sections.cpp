@@ -55,6 +55,10 @@ void read_reference(const YamlReader& r, const YAML::Node& root, const Model& mo
       r.fail(cl, spatial ? YamlReader::index(cpath, i) : cpath, "not a coordinate of the model");
     (i == 0 ? R.climber : R.climber_y) = c;
   }
+  // the spatial climber's position in the ceiling: two coordinates, not one twice
+  if (spatial && R.climber == R.climber_y)
+    r.fail(cl, YamlReader::index(cpath, 1),
+           "the climber's x and y are the same coordinate '" + cnames[1] + "'");
   auto out = [&](const char* key) {
     const int k = output_index(model, r.string(r.require(cf, key, base), base + "." + key));
     if (k < 0) r.fail(cf[key], base + "." + key, "not a servo output of the model");
@@ -67,6 +71,14 @@ void read_reference(const YamlReader& r, const YAML::Node& root, const Model& mo
     r.fail(cf["y"], base + ".y", "a planar model's reference has no y");
   R.z = out("z");
   R.h_cc = out("h_cc");
+  // the unit's position: x, (y,) z and h_cc four outputs, not one output twice
+  const std::vector<std::pair<const char*, int>> named{
+      {"x", R.x}, {"y", spatial ? R.y : -1}, {"z", R.z}, {"h_cc", R.h_cc}};
+  for (size_t i = 0; i < named.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (named[i].second >= 0 && named[i].second == named[j].second)
+        r.fail(cf[named[i].first], base + "." + named[i].first,
+               std::string("the same servo output as ") + named[j].first);
   auto positive = [&](const YAML::Node& n, const std::string& path) {
     const double v = r.number(n, path);
     if (!(v > 0.0)) r.fail(n, path, "must be positive (got " + excerpt(n.Scalar()) + ")");

@@ -226,3 +226,18 @@ mujoco_case("mujoco_file_name_nul", K, ["simulate", "m.yaml", "-o", "out"],
                             'file: "mujoco/acroboter_planar.xml\\0.evil"'),
              "mujoco/acroboter_planar.xml": MUJOCO_XML},
             where=("m.yaml", "    file: ", "plant.mujoco.file"), words="NUL byte")
+
+
+# ---------------------------------------------------------------- wrong: a reference that names one thing twice
+K = "silently wrong: options, grids, statistics, equilibria, inputs"
+REF = "  closed_form: {climber: [xE, yE], x: x, y: y, z: z, h_cc: h_cc, m_su: 5.0, m_cc: 0.5}"
+case("reference_climber_twice", K, ["inverse", "s.yaml", "-o", "out"],
+     {"s.yaml": edit(SPATIAL6, REF, REF.replace("[xE, yE]", "[xE, xE]")),
+      "acroboter_spatial.yaml": SPATIAL},
+     where=("s.yaml", "  closed_form:", "reference.closed_form.climber[1]"),
+     words="the climber's x and y are the same coordinate 'xE'", check=absent("out"))
+case("reference_output_twice", K, ["inverse", "s.yaml", "-o", "out"],
+     {"s.yaml": edit(SPATIAL6, REF, REF.replace("y: y,", "y: x,")),
+      "acroboter_spatial.yaml": SPATIAL},
+     where=("s.yaml", "  closed_form:", "reference.closed_form.y"),
+     words="the same servo output as x", check=absent("out"))
