@@ -113,6 +113,10 @@ cli_test(check_projected_served 0 "differenced: no coordinates chosen.*the const
 cli_test(inverse_projected_holds 0 "wrote" inverse ${DATA}/layouts/quadrotor_axes.yaml --servo-constraints projected -o ${OUT}/inverse_projected_holds)
 cli_test(check_model_refuses_dt 2 "field '--dt': .*acroboter_spatial.yaml' has no task: .*check uses --dt on a scenario's servo problem only" check ${EX}/acroboter_spatial.yaml --dt 0.001)
 cli_test(stability_every_needs_along_path 2 "--every requires --along-path" stability ${EX}/acroboter_planar.yaml --every 5)
+# a governed scenario's feasibility scales the task (12 s), not the governed run's allowance (13.2 s)
+cli_test(feasibility_governed_task_duration 1 "x0.5866.*\\(the task in 20.46 s instead of 12 s" feasibility ${EX}/acroboter_planar_fast.yaml -o ${OUT}/feasibility_governed_task_duration)
+check_test(scenario.feasibility_governed_summary feasibility_governed_task_duration ${CHECK} ${OUT}/feasibility_governed_task_duration/feasibility.json
+  "s['time_scaling']['scenario_duration'] == 12" "abs(s['time_scaling']['duration'] - 12 / s['time_scaling']['speed']) < 1e-9")
 cli_test(check_benchmarks_forces 0 "force elements +2: k12, k23" check ${EX}/mass_spring_chain.yaml)
 cli_test(check_tower_crane 0 "m \\(constraints\\) +8.*degrees of freedom +5.*stable: the feedforward" check ${EX}/tower_crane.yaml)
 cli_test(malformed_yaml 2 "malformed.yaml:5: .*malformed YAML" check ${DATA}/bad/malformed.yaml)

@@ -84,7 +84,7 @@ int cmd_feasibility(const std::string& file, const std::string& out_dir, double 
                          ok ? "feasible" : "not feasible");
         });
     if (tty) std::fprintf(stderr, "\n");
-    const double duration = s.loop.t_end - s.t_start;
+    const double duration = s.task_end() - s.t_start;  // the task's, not a governed run's
     if (std::isnan(ts.speed))
       std::printf(
           "no uniform time scaling in [1/16, 16] makes the task feasible (x%s is not): "

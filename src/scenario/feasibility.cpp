@@ -115,7 +115,8 @@ Record feasibility_record(const ControlScenario& s, const FeasibilityRun& at,
         .number("last_outside_t", r.last_over_t)
         .number("peak", r.peak)
         .number("peak_t", r.peak_t);
-  const double duration = s.loop.t_end - s.t_start;
+  // the task's own duration: a governed scenario's run is longer (its allowance to slow down)
+  const double duration = s.task_end() - s.t_start;
   j.nested("time_scaling")
       .number("speed", scaling.speed)
       .number("faster_infeasible", scaling.faster)
