@@ -117,6 +117,7 @@ cli_test(stability_every_needs_along_path 2 "--every requires --along-path" stab
 cli_test(feasibility_governed_task_duration 1 "x0.5866.*\\(the task in 20.46 s instead of 12 s" feasibility ${EX}/acroboter_planar_fast.yaml -o ${OUT}/feasibility_governed_task_duration)
 check_test(scenario.feasibility_governed_summary feasibility_governed_task_duration ${CHECK} ${OUT}/feasibility_governed_task_duration/feasibility.json
   "s['time_scaling']['scenario_duration'] == 12" "abs(s['time_scaling']['duration'] - 12 / s['time_scaling']['speed']) < 1e-9")
+cli_test(feasibility_slow_speed_blames_the_option 2 "field '--speed': at --speed 1e-06, the feedforward would write 1.2e\\+09 rows" feasibility ${EX}/acroboter_planar_fast.yaml --speed 1e-6 -o ${OUT}/feasibility_slow_speed_blames_the_option)
 cli_test(check_benchmarks_forces 0 "force elements +2: k12, k23" check ${EX}/mass_spring_chain.yaml)
 cli_test(check_tower_crane 0 "m \\(constraints\\) +8.*degrees of freedom +5.*stable: the feedforward" check ${EX}/tower_crane.yaml)
 cli_test(malformed_yaml 2 "malformed.yaml:5: .*malformed YAML" check ${DATA}/bad/malformed.yaml)

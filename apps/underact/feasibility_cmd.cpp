@@ -64,7 +64,15 @@ int cmd_feasibility(const std::string& file, const std::string& out_dir, double 
     scenario::FeasibilityRun at;
     {
       io::CsvRowSink rows((fs::path(out_dir) / "feedforward.csv").string());
-      at = scenario::feasibility(s, speed, &rows, cli::budget());
+      try {
+        at = scenario::feasibility(s, speed, &rows, cli::budget());
+      } catch (const BudgetExceeded& e) {
+        // the rows are the task's at --speed: the option made them many, not run.t_end
+        if (speed < 1.0)
+          throw BudgetExceeded(
+              Error("at --speed " + num(speed) + ", " + e.description(), "--speed"));
+        throw;
+      }
       std::cout << "wrote " << rows.path() << " (" << rows.rows() << " rows)\n";
     }
     std::printf(
