@@ -286,3 +286,15 @@ def test_a_controller_and_a_plant_outlive_their_scenario():
     underact.start(c, p, 0.0, np.zeros(7))
     c.step(p.q, p.v)
     assert np.all(np.isfinite(c.u))
+
+
+# ------------------------------------------------ silently wrong: Python accepting what the CLI refuses
+
+@pytest.mark.parametrize("argument,value", [("input_weight", 1e13), ("input_weight", 1e-13),
+                                            ("noise_weight", -1.0), ("spectral_radius", 2.0),
+                                            ("spectral_radius", 0.0), ("iterations", 0)])
+def test_design_options_have_the_command_lines_ranges(scenario, argument, value):
+    """design_gains' arguments within the ranges of design-gains' options (the library checks
+    them for both): input_weight=1e13 was accepted."""
+    with raises_naming(argument, "must be"):
+        underact.design_gains(scenario, **{argument: value})

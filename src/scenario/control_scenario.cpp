@@ -389,6 +389,19 @@ Record run_record(const ControlScenario& s, const RunSummary& r) {
 }
 
 ControlScenario with_options(const ControlScenario& base, const DesignOptions& o) {
+  // the options' ranges, the same for every front end (the CLI's options, Python's arguments)
+  auto within = [](const std::optional<double>& v, double lo, double hi, const char* field) {
+    if (v && !(*v >= lo && *v <= hi))
+      throw Error("must be a finite number in [" + number_text(lo) + ", " + number_text(hi) +
+                      "] (got " + number_text(*v) + ")",
+                  field);
+  };
+  within(o.input_weight, 1e-12, 1e12, "input_weight");
+  within(o.noise_weight, 0.0, 1e12, "noise_weight");
+  within(o.spectral_radius, 1e-6, 1.0, "spectral_radius");
+  if (o.iterations && (*o.iterations < 1 || *o.iterations > 10000))
+    throw Error("must be a whole number in [1, 10000] (got " + std::to_string(*o.iterations) + ")",
+                "iterations");
   ControlScenario s = base;
   GainDesignSettings& d = s.design;
   if (o.noise_weight) d.noise_weight = *o.noise_weight;
