@@ -178,6 +178,12 @@ py::dict sweep(const ScenarioPtr& s, std::optional<int> runs, std::optional<int>
   std::vector<scenario::SweepGains> sets{{"scenario", sc.gains, {}, {}}};
   for (const auto& [label, k] : others) {
     const std::string arg = "gains['" + excerpt(label) + "']";
+    // every set comes back under its label: one named as the scenario's own would hide one
+    if (label == "scenario" || label.empty())
+      throw Error(label.empty() ? "a gain set needs a label"
+                                : "'scenario' labels the scenario's own gains: give this set "
+                                  "another label",
+                  arg);
     sets.push_back(
         {label,
          gains_or_scenario(sc, k.first, k.second, (arg + "[0]").c_str(), (arg + "[1]").c_str()),

@@ -298,3 +298,9 @@ def test_design_options_have_the_command_lines_ranges(scenario, argument, value)
     them for both): input_weight=1e13 was accepted."""
     with raises_naming(argument, "must be"):
         underact.design_gains(scenario, **{argument: value})
+
+
+def test_a_gain_set_labelled_as_the_scenarios_own_is_refused(scenario):
+    """sweep(gains={'scenario': ...}) lost one of the two sets labelled 'scenario'."""
+    with raises_naming("gains['scenario']", "labels the scenario's own gains"):
+        underact.sweep(scenario, runs=2, gains={"scenario": (scenario.K_P, scenario.K_D)})
