@@ -97,3 +97,28 @@ TEST(ControllerState, AStateOfAnotherControllerIsRefused) {
     EXPECT_EQ(e.field(), "state");
   }
 }
+
+TEST(ControllerState, AStateOfAnotherPeriodIsRefused) {
+  // the same scenario at 5 ms and 10 ms: every size agrees, the steps do not (the memory and the
+  // solutions are of a 5 ms step); this was accepted and went on wrong
+  const auto s = scenario::load_control_scenario(test::example("acroboter_planar.yaml"));
+  auto fine = scenario::make_controller(s, s.task, s.gains, 0.005);
+  auto coarse = scenario::make_controller(s, s.task, s.gains, 0.01);
+  fine->initialise(s.t_start);
+  coarse->initialise(s.t_start);
+  ASSERT_EQ(fine->state().z.size(), coarse->state().z.size());
+  try {
+    coarse->restore(fine->state());
+    FAIL() << "a state of a 5 ms controller was accepted by a 10 ms one";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.field(), "state");
+    EXPECT_NE(std::string(e.what()).find("sampling period of 0.005 s, this one's is 0.01 s"),
+              std::string::npos)
+        << e.what();
+  }
+  // and a controller of the same period takes it
+  auto other = scenario::make_controller(s, s.task, s.gains, 0.005);
+  other->initialise(s.t_start);
+  other->restore(fine->state());
+  EXPECT_EQ(other->t(), fine->t());
+}

@@ -402,7 +402,8 @@ void bind_control(py::module_& m) {
       [](Controller& c, Plant& p, double t0, const Eigen::VectorXd& offset) {
         start(c, p, t0, offset);
       },
-      py::arg("controller").none(false), py::arg("plant").none(false), py::arg("t0"), py::arg("offset"),
+      py::arg("controller").none(false), py::arg("plant").none(false), py::arg("t0"),
+      py::arg("offset"),
       "The controller initialised at t0, the plant at its desired state moved by offset");
   using Run = py::dict (*)(const ScenarioPtr&, const Overrides&);
   for (const auto& [name, run] : {std::pair<const char*, Run>{"_inverse", &inverse},
@@ -443,19 +444,21 @@ void bind_control(py::module_& m) {
       "The sampled closed loop linearised about the scenario's resting reference (the figures "
       "of `underact stability`'s stability.json)");
   m.def("_closed_form", &closed_form, py::arg("path"));
-  m.def("sweep_samples", &sweep_samples, py::arg("scenario").none(false), py::arg("runs") = py::none(),
+  m.def("sweep_samples", &sweep_samples, py::arg("scenario").none(false),
+        py::arg("runs") = py::none(),
         "The draws of the scenario's sweep: section (deterministic in its seed)");
-  m.def("sweep_run", &sweep_run, py::arg("scenario").none(false), py::arg("factors"), py::arg("noise_seed"),
-        py::arg("delay"), py::arg("K_P") = py::none(), py::arg("K_D") = py::none(),
+  m.def("sweep_run", &sweep_run, py::arg("scenario").none(false), py::arg("factors"),
+        py::arg("noise_seed"), py::arg("delay"), py::arg("K_P") = py::none(),
+        py::arg("K_D") = py::none(),
         "One closed-loop run of a sweep draw (the scenario's gains, or K_P and K_D)");
   m.def("_sweep", &sweep, py::arg("scenario").none(false), py::arg("runs") = py::none(),
         py::arg("threads") = py::none(),
         py::arg("gains") = std::map<std::string, std::pair<Eigen::MatrixXd, Eigen::MatrixXd>>{});
-  m.def("design_gains", &design_gains, py::arg("scenario").none(false), py::arg("method") = py::none(),
-        py::arg("input_weight") = py::none(), py::arg("noise_weight") = py::none(),
-        py::arg("spectral_radius") = py::none(), py::arg("iterations") = py::none(),
-        py::arg("robust") = false, py::arg("start_K_P") = py::none(),
-        py::arg("start_K_D") = py::none(),
+  m.def("design_gains", &design_gains, py::arg("scenario").none(false),
+        py::arg("method") = py::none(), py::arg("input_weight") = py::none(),
+        py::arg("noise_weight") = py::none(), py::arg("spectral_radius") = py::none(),
+        py::arg("iterations") = py::none(), py::arg("robust") = false,
+        py::arg("start_K_P") = py::none(), py::arg("start_K_D") = py::none(),
         "The gains of the scenario's design: section (`underact design-gains`): K_P, K_D, A, B, "
         "the report of design-gains' JSON, and the text of a gains file");
 }

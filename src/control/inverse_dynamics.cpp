@@ -42,6 +42,7 @@ InverseDynamicsSolver::InverseDynamicsSolver(const Model& model, const Task& tas
   }
   if (!(dt > 0.0) || !std::isfinite(dt)) throw Error("must be positive", "dt");
   hb_ = disc_.beta * h_;
+  state_.h = h_;  // a state taken before the start is of this period too
   n_ = model.n();
   m_ = model.m();
   l_ = model.l();
@@ -181,6 +182,7 @@ void InverseDynamicsSolver::initialise(double t0) {
   // The grid restarts at t0: t = t0 + k h from here, as after a start there.
   state_.t = state_.t_start = t0;
   state_.steps = 0;
+  state_.h = h_;
   state_.report = InverseDynamicsReport{};
   refresh_step();
   start_governor();
@@ -341,6 +343,10 @@ void InverseDynamicsSolver::restore(const ControllerState& s) {
       !sized(s.newton.rs, c.newton.rs) || s.newton.Js.rows() != c.newton.Js.rows() ||
       !sized(s.newton.sparse_values, c.newton.sparse_values))
     throw Error("the state is not one of this controller (its sizes differ)", "state");
+  if (s.h != h_)
+    throw Error("the state is of a controller with a sampling period of " + number_text(s.h) +
+                    " s, this one's is " + number_text(h_) + " s",
+                "state");
   if (s.governor.active && !governor_)
     throw Error("the state follows a governed path and this controller has no governor", "state");
   state_ = s;

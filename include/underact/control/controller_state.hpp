@@ -32,6 +32,9 @@ struct ControllerState {
   /// steps, no sum of rounded increments).
   double t_start = 0.0;
   long steps = 0;
+  /// The sampling period of the controller that made the state, s: a state goes on only in a
+  /// controller of the same period (its memory and solutions are of that step).
+  double h = 0.0;
   Eigen::VectorXd z;           ///< the last step's unknowns: its solution
   Eigen::VectorXd z_previous;  ///< the step's before: the warm start extrapolates from both
   bool have_previous = false;  ///< z_previous holds a converged step's solution
