@@ -309,7 +309,12 @@ void bind_control(py::module_& m) {
           "The scenario's controller (its gains, or zero gains with feedforward=True)")
       .def(
           "plant",
-          [](const ScenarioPtr& s) { return make_plant(SharedModel{s->plant_model}, s->plant); },
+          [](const ScenarioPtr& s) {
+            // the scenario's own plant: its MuJoCo model where it has one
+            return s->plant_factory
+                       ? make_plant(SharedModel{s->plant_model}, s->plant_factory, s->plant)
+                       : make_plant(SharedModel{s->plant_model}, s->plant);
+          },
           "The scenario's plant (its own model and integrator settings)")
       .def("__repr__", [](const Scenario& s) {
         return "<underact.Scenario '" + s.name + "' " + name_of(s.controller.formulation) +
@@ -362,7 +367,9 @@ void bind_control(py::module_& m) {
           },
           "Why the last step failed, in words (after step() returned something other than 'ok')");
 
-  py::class_<Plant>(m, "Plant", "The forward simulator of a model (Baumgarte-stabilised (51))")
+  py::class_<Plant>(m, "Plant",
+                    "A plant: the forward simulator of a model (Baumgarte-stabilised (51)), or "
+                    "a scenario's MuJoCo model (Scenario.plant())")
       .def(py::init([](const SharedModel& model, const std::string& integrator, int substeps,
                        double alpha, double beta, double rtol, double atol) {
              return make_plant(model,
@@ -391,10 +398,22 @@ void bind_control(py::module_& m) {
           },
           py::arg("u"), py::arg("t"),
           "Integrates to the time t with u held (a run's grid t0 + k dt, as simulate steps)")
-      .def_property_readonly("q", [](const Plant& p) { return p.sim->q(); })
-      .def_property_readonly("v", [](const Plant& p) { return p.sim->v(); })
-      .def_property_readonly("t", [](const Plant& p) { return p.sim->t(); })
-      .def_property_readonly("multipliers", [](const Plant& p) { return p.sim->lambda(); })
+      .def_property_readonly("q", [](const Plant& p) { return p.plant->q(); })
+      .def_property_readonly("v", [](const Plant& p) { return p.plant->v(); })
+      .def_property_readonly("t", [](const Plant& p) { return p.plant->t(); })
+      .def_property_readonly("multipliers",
+                             [](const Plant& p) {
+                               if (!p.sim)
+                                 throw Error(
+                                     "a plant that is not the library's simulator (a "
+                                     "MuJoCo model) has no multipliers",
+                                     "multipliers");
+                               return p.sim->lambda();
+                             })
+      .def_property_readonly(
+          "is_simulator", [](const Plant& p) { return p.sim != nullptr; },
+          "Whether the plant is the library's simulator (else a scenario's "
+          "MuJoCo model)")
       .def_property_readonly("model", [](const Plant& p) { return p.model; });
 
   m.def(

@@ -45,8 +45,17 @@ Controller make_controller(const ScenarioPtr& s, bool feedforward) {
 }
 
 Plant make_plant(SharedModel model, const SimulatorSettings& s) {
-  Plant p{std::move(model), nullptr};
-  p.sim = std::make_unique<Simulator>(*p.model, s);
+  Plant p{std::move(model), nullptr, nullptr};
+  auto sim = std::make_unique<Simulator>(*p.model, s);
+  p.sim = sim.get();
+  p.plant = std::move(sim);
+  return p;
+}
+
+Plant make_plant(SharedModel model, const PlantFactory& factory, const SimulatorSettings& s) {
+  Plant p{std::move(model), nullptr, nullptr};
+  p.plant = factory(*p.model, s);
+  p.sim = dynamic_cast<Simulator*>(p.plant.get());
   return p;
 }
 
@@ -95,22 +104,23 @@ void plant_reset(Plant& p, const Eigen::VectorXd& q, const Eigen::VectorXd& v, d
   expect_length(q, p.model->n(), "q", "one per coordinate");
   expect_length(v, p.model->n(), "v", "one per coordinate");
   expect_time(t, "t");
-  p.sim->reset(q, v, t, project);
+  p.plant->reset(q, v, t, project);
 }
 
 Status plant_advance(Plant& p, const Eigen::VectorXd& u, double dt) {
   expect_length(u, p.model->l(), "u", "one per input");
   if (!(dt > 0.0 && dt <= limits::kMaxNumber))
     throw Error("must be a positive, finite step, s (got " + number_text(dt) + ")", "dt");
-  return p.sim->advance(u, dt);
+  // the simulator's own step; another plant's to the time one step on
+  return p.sim ? p.sim->advance(u, dt) : p.plant->advance_to(u, p.plant->t() + dt);
 }
 
 Status plant_advance_to(Plant& p, const Eigen::VectorXd& u, double t) {
   expect_length(u, p.model->l(), "u", "one per input");
   expect_time(t, "t");
-  if (!(t > p.sim->t()))
-    throw Error("must be after the plant's time " + number_text(p.sim->t()) + " s", "t");
-  return p.sim->advance_to(u, t);
+  if (!(t > p.plant->t()))
+    throw Error("must be after the plant's time " + number_text(p.plant->t()) + " s", "t");
+  return p.plant->advance_to(u, t);
 }
 
 void start(Controller& c, Plant& p, double t0, const Eigen::VectorXd& offset) {
@@ -121,7 +131,7 @@ void start(Controller& c, Plant& p, double t0, const Eigen::VectorXd& offset) {
                 "plant");
   expect_time(t0, "t0");
   expect_length(offset, n, "offset", "one per coordinate");
-  start_closed_loop(*c.solver, *p.sim, t0, offset);
+  start_closed_loop(*c.solver, *p.plant, t0, offset);
 }
 
 RunSummary simulate_open_run(const Model& model, const std::vector<double>& t,

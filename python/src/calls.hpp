@@ -35,9 +35,12 @@ struct Controller {
 };
 
 /// A plant: the simulator with its model.
+/// A plant: the library's simulator, or the one a scenario's plant factory makes (a MuJoCo
+/// model); `sim` is the simulator when it is one (its multipliers), else null.
 struct Plant {
   SharedModel model;
-  std::unique_ptr<Simulator> sim;
+  std::unique_ptr<underact::Plant> plant;
+  Simulator* sim = nullptr;
 };
 
 /// The checks at the module's boundary: an argument of the wrong length or shape, or not finite,
@@ -54,6 +57,8 @@ void expect_time(double t, const char* arg);
 Controller make_controller(const ScenarioPtr& s, bool feedforward);
 /// A plant of `model` with validated settings.
 Plant make_plant(SharedModel model, const SimulatorSettings& s);
+/// The plant a factory makes (a scenario's MuJoCo plant) of the model.
+Plant make_plant(SharedModel model, const PlantFactory& factory, const SimulatorSettings& s);
 SimulatorSettings plant_settings(const std::string& integrator, int substeps, double alpha,
                                  double beta, double rtol, double atol);
 

@@ -304,3 +304,37 @@ def test_a_gain_set_labelled_as_the_scenarios_own_is_refused(scenario):
     """sweep(gains={'scenario': ...}) lost one of the two sets labelled 'scenario'."""
     with raises_naming("gains['scenario']", "labels the scenario's own gains"):
         underact.sweep(scenario, runs=2, gains={"scenario": (scenario.K_P, scenario.K_D)})
+
+
+MUJOCO = os.path.join(ROOT, "examples", "acroboter_planar_mujoco.yaml")
+
+
+def test_a_mujoco_scenarios_plant_is_its_mujoco_model():
+    """Scenario.plant() of a MuJoCo scenario was the library's simulator: stepped from Python it
+    gave other numbers than simulate. Now it is the scenario's MuJoCo plant, and the loop written
+    in Python repeats simulate's rows to the last bit."""
+    try:
+        sc = underact.load_scenario(MUJOCO)
+    except underact.Error as e:
+        if "MuJoCo" in str(e) and "without" in str(e):
+            pytest.skip("a build without libmujoco-dev")
+        raise
+    plant = sc.plant()
+    assert not plant.is_simulator
+    with raises_naming("multipliers", "no multipliers"):
+        plant.multipliers
+    ref = underact.simulate(sc, t_end=sc.t_start + 50 * sc.dt)
+    ctrl = sc.controller()
+    underact.start(ctrl, plant, sc.t_start, sc.initial_offset)
+    q_cols = [ref.columns.index("q:" + c) for c in sc.model.coordinates]
+    u_cols = [ref.columns.index("u:" + c) for c in sc.model.inputs]
+    u = ctrl.u
+    worst = 0.0
+    for k in range(1, len(ref)):
+        assert plant.advance_to(u, sc.t_start + k * sc.dt) == "ok"
+        assert ctrl.step(plant.q, plant.v) == "ok"
+        u = ctrl.u
+        worst = max(worst, np.max(np.abs(plant.q - ref.data[k, q_cols])),
+                    np.max(np.abs(u - ref.data[k, u_cols])))
+    assert worst == 0.0
+    assert underact.load_scenario(SECTION6).plant().is_simulator
