@@ -452,12 +452,14 @@ void bind_control(py::module_& m) {
   m.def(
       "stability",
       [](const ScenarioPtr& s) {
+        // a copy taken under the GIL: another thread may set the scenario's dt meanwhile
+        const Scenario sc = *s;
         StabilityResult r;
         {
           py::gil_scoped_release free;
-          r = scenario::stability(*s);
+          r = scenario::stability(sc);
         }
-        return to_dict(scenario::stability_record(*s, r));
+        return to_dict(scenario::stability_record(sc, r));
       },
       py::arg("scenario").none(false),
       "The sampled closed loop linearised about the scenario's resting reference (the figures "

@@ -338,3 +338,37 @@ def test_a_mujoco_scenarios_plant_is_its_mujoco_model():
                     np.max(np.abs(u - ref.data[k, u_cols])))
     assert worst == 0.0
     assert underact.load_scenario(SECTION6).plant().is_simulator
+
+
+def test_setters_in_another_thread_do_not_reach_a_running_call():
+    """stability() ran without the GIL on the scenario itself while another thread set its dt
+    (a spurious "coordinate index out of range"); every call that lets go of the GIL works on
+    its own copy, so each answer is that of one dt or the other."""
+    import threading
+    import time
+    allowed = set()
+    for dt in (0.01, 0.005):
+        other = underact.load_scenario(SECTION6)
+        other.dt = dt
+        allowed.add(underact.stability(other)["spectral_radius"])
+    sc = underact.load_scenario(SECTION6)
+    errors, answers = [], []
+    stop = threading.Event()
+
+    def run():
+        while not stop.is_set():
+            try:
+                answers.append(underact.stability(sc)["spectral_radius"])
+            except Exception as e:  # noqa: BLE001 (any error is the failure)
+                errors.append(repr(e))
+    t = threading.Thread(target=run)
+    t.start()
+    end, k = time.monotonic() + 1.0, 0
+    while time.monotonic() < end:
+        sc.dt = 0.005 if k % 2 else 0.01
+        k += 1
+    stop.set()
+    t.join()
+    assert errors == []
+    assert len(answers) > 3 and k > 100, (len(answers), k)
+    assert set(answers) <= allowed, (set(answers), allowed)
