@@ -109,8 +109,14 @@ class MujocoPlant final : public Plant {
       const auto at = std::find(names.begin(), names.end(), input);
       if (at == names.end())
         throw Error("not an input of the model", "plant.mujoco.inputs." + input);
-      actuator_[static_cast<size_t>(at - names.begin())] =
-          id_of(m_, mjOBJ_ACTUATOR, act, "plant.mujoco.inputs." + input, "actuator");
+      const int id = id_of(m_, mjOBJ_ACTUATOR, act, "plant.mujoco.inputs." + input, "actuator");
+      // one actuator per input: a second would overwrite the first's command every period
+      for (size_t k = 0; k < actuator_.size(); ++k)
+        if (actuator_[k] == id)
+          throw Error("actuator '" + act + "' already drives input '" + model.input_names()[k] +
+                          "': each input needs an actuator of its own",
+                      "plant.mujoco.inputs." + input);
+      actuator_[static_cast<size_t>(at - names.begin())] = id;
     }
     for (int k = 0; k < model.l(); ++k)
       if (actuator_[static_cast<size_t>(k)] < 0)

@@ -241,3 +241,9 @@ case("reference_output_twice", K, ["inverse", "s.yaml", "-o", "out"],
       "acroboter_spatial.yaml": SPATIAL},
      where=("s.yaml", "  closed_form:", "reference.closed_form.y"),
      words="the same servo output as x", check=absent("out"))
+
+# two inputs on one actuator: the second's command overwrote the first's every period
+mujoco_case("mujoco_two_inputs_one_actuator", K, ["simulate", "m.yaml", "-o", "out"],
+            mujoco_edited("F3: F3}", "F3: F2}"),
+            where=("m.yaml", "    inputs: {F_L", "plant.mujoco.inputs.F3"),
+            words="actuator 'F2' already drives input 'F2'", check=absent("out"))
