@@ -374,8 +374,7 @@ std::string YamlReader::string(const YAML::Node& node, const std::string& path) 
   if (!node.IsScalar()) fail(node, path, "expected a name (text)");
   // a NUL byte (YAML's "\0") would end the text for the system: a file name would name another
   // file, a name print cut short
-  if (node.Scalar().find('\0') != std::string::npos)
-    fail(node, path, "the text holds a NUL byte");
+  if (node.Scalar().find('\0') != std::string::npos) fail(node, path, "the text holds a NUL byte");
   return node.Scalar();
 }
 
