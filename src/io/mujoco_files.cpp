@@ -1,8 +1,6 @@
 // The files a MuJoCo model pulls in (mujoco_files.hpp).
 #include "mujoco_files.hpp"
 
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <set>
@@ -87,18 +85,6 @@ std::vector<Attribute> attributes(const std::string& text) {
   return out;
 }
 
-// What a path that exists but is not a regular file is, or nullptr.
-const char* not_regular(const fs::path& p) {
-  struct stat st {};
-  if (::stat(p.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return nullptr;
-  if (S_ISDIR(st.st_mode)) return "a directory";
-  if (S_ISFIFO(st.st_mode)) return "a FIFO (named pipe)";
-  if (S_ISCHR(st.st_mode)) return "a character device";
-  if (S_ISBLK(st.st_mode)) return "a block device";
-  if (S_ISSOCK(st.st_mode)) return "a socket";
-  return "not a regular file";
-}
-
 struct Xml {
   fs::path path;
   std::vector<Attribute> attributes;
@@ -110,31 +96,36 @@ void check_mujoco_files(const std::string& file) {
   const fs::path top = fs::path(file).parent_path();
   std::vector<Xml> xmls;
   std::set<fs::path> seen;
-  // the top-level file and its includes, depth first
-  std::vector<fs::path> todo{fs::path(file)};
+  // the top-level file and its includes, depth first, each read once: what is still to read,
+  // with the file and line that include it (none for the top one)
+  struct Pending {
+    fs::path path, from;
+    int line;
+    std::string name;  // as the include wrote it
+  };
+  std::vector<Pending> todo{{fs::path(file), {}, 0, {}}};
   while (!todo.empty()) {
-    const fs::path p = todo.back();
+    const Pending p = todo.back();
     todo.pop_back();
-    if (!seen.insert(fs::weakly_canonical(p)).second) continue;
+    if (!seen.insert(fs::weakly_canonical(p.path)).second) continue;
     if (static_cast<int>(seen.size()) > kMaxIncludes)
       throw Error("includes more than " + std::to_string(kMaxIncludes) + " files", "", file, 0);
-    xmls.push_back({p, attributes(read_text_file(p.string()))});
+    std::string text;
+    try {  // read as every file the tool reads; an included one's error names the include's line
+      text = read_text_file(p.path.string());
+    } catch (const Error& e) {
+      if (p.from.empty()) throw;
+      throw Error("includes '" + p.name + "': " + e.description(), "", p.from.string(), p.line);
+    }
+    xmls.push_back({p.path, attributes(text)});
     for (const Attribute& a : xmls.back().attributes) {
       if (a.tag != "include" || a.name != "file") continue;
-      if (a.value.find('\0') != std::string::npos)
-        throw Error("includes a file name with a NUL byte", "", p.string(), a.line);
-      for (const fs::path& c : {p.parent_path() / a.value, top / a.value}) {
-        if (const char* what = not_regular(c))
+      for (const fs::path& c : {p.path.parent_path() / a.value, top / a.value}) {
+        if (const char* what = not_regular_file(c.string()))
           throw Error("includes '" + a.value + "', which is " + what + ", not a regular file", "",
-                      p.string(), a.line);
+                      p.path.string(), a.line);
         if (fs::exists(c)) {
-          // read as every file the tool reads: the error names the include's line
-          try {
-            read_text_file(c.string());
-          } catch (const Error& e) {
-            throw Error("includes '" + a.value + "': " + e.description(), "", p.string(), a.line);
-          }
-          todo.push_back(c);
+          todo.push_back({c, p.path, a.line, a.value});
           break;
         }
       }
@@ -153,7 +144,7 @@ void check_mujoco_files(const std::string& file) {
       std::vector<fs::path> candidates{x.path.parent_path() / a.value};
       for (const fs::path& d : dirs) candidates.push_back(d / a.value);
       for (const fs::path& c : candidates)
-        if (const char* what = not_regular(c))
+        if (const char* what = not_regular_file(c.string()))
           throw Error("<" + a.tag + " " + a.name + "=\"" + a.value + "\"> names " + what +
                           ", not a regular file",
                       "", x.path.string(), a.line);

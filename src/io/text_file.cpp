@@ -90,6 +90,12 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes) {
   return text;
 }
 
+const char* not_regular_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return nullptr;
+  return file_type(st.st_mode);
+}
+
 void refuse_pipe(const std::string& path) {
   refuse_nul(path);
   struct stat st {};

@@ -26,6 +26,9 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes = limi
 /// Throws OutputError when `path` is a FIFO (named pipe): opening it to write would wait for a
 /// reader forever. Other paths pass (a device such as /dev/full fails when written).
 void refuse_pipe(const std::string& path);
+/// What `path` is when it exists and is not a regular file ("a FIFO (named pipe)", "a
+/// directory" ...), or nullptr (a regular file, or nothing there).
+const char* not_regular_file(const std::string& path);
 
 /// Writes `text` to `path`, replacing it. Throws OutputError naming the file and the system's
 /// reason when it cannot be written completely (a full disk, /dev/full, a directory, no
