@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "underact/control/discretisation.hpp"
 #include "underact/core/error.hpp"
+#include "underact/core/resource_limits.hpp"
 #include "underact/design/gain_design.hpp"
 #include "underact/io/text_file.hpp"
 
@@ -234,18 +235,19 @@ int main(int argc, char** argv) {
   int d_iterations = 0;
   auto* d_method_opt = dgain->add_option("--method", d_method, "override design.method")
                            ->check(CLI::IsMember(underact::names_of<underact::GainMethod>()));
-  auto* d_input_opt = dgain
-                          ->add_option("--input-weight", d_input_weight,
-                                       "override design.input_weights: W_u for every input, 1/N^2")
-                          ->check(finite_in(1e-12, 1e12));
+  auto* d_input_opt =
+      dgain
+          ->add_option("--input-weight", d_input_weight,
+                       "override design.input_weights: W_u for every input, 1/N^2")
+          ->check(finite_in(underact::limits::kMinInputWeight, underact::limits::kMaxInputWeight));
   auto* d_noise_opt =
       dgain->add_option("--noise-weight", d_noise_weight, "override design.noise.weight")
-          ->check(finite_in(0.0, 1e12));
+          ->check(finite_in(0.0, underact::limits::kMaxNoiseWeight));
   auto* d_radius_opt =
       dgain->add_option("--spectral-radius", d_radius, "override design.spectral_radius")
-          ->check(finite_in(1e-6, 1.0));
+          ->check(finite_in(underact::limits::kMinSpectralRadius, 1.0));
   auto* d_iter_opt = dgain->add_option("--iterations", d_iterations, "override design.iterations")
-                         ->check(CLI::Range(1, 10000));
+                         ->check(CLI::Range(1, underact::limits::kMaxDesignIterations));
   auto* d_start_opt =
       dgain
           ->add_option("--start", d_start,

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "underact/control/controller.hpp"
+#include "underact/core/resource_limits.hpp"
 #include "underact/core/time_grid.hpp"
 #include "underact/design/lqr.hpp"
 #include "underact/scenario/governor.hpp"
@@ -396,11 +397,12 @@ ControlScenario with_options(const ControlScenario& base, const DesignOptions& o
                       "] (got " + number_text(*v) + ")",
                   field);
   };
-  within(o.input_weight, 1e-12, 1e12, "input_weight");
-  within(o.noise_weight, 0.0, 1e12, "noise_weight");
-  within(o.spectral_radius, 1e-6, 1.0, "spectral_radius");
-  if (o.iterations && (*o.iterations < 1 || *o.iterations > 10000))
-    throw Error("must be a whole number in [1, 10000] (got " + std::to_string(*o.iterations) + ")",
+  within(o.input_weight, limits::kMinInputWeight, limits::kMaxInputWeight, "input_weight");
+  within(o.noise_weight, 0.0, limits::kMaxNoiseWeight, "noise_weight");
+  within(o.spectral_radius, limits::kMinSpectralRadius, 1.0, "spectral_radius");
+  if (o.iterations && (*o.iterations < 1 || *o.iterations > limits::kMaxDesignIterations))
+    throw Error("must be a whole number in [1, " + std::to_string(limits::kMaxDesignIterations) +
+                    "] (got " + std::to_string(*o.iterations) + ")",
                 "iterations");
   ControlScenario s = base;
   GainDesignSettings& d = s.design;

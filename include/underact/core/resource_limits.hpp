@@ -61,5 +61,12 @@ inline constexpr double kMaxGovernorSteps = 2e7;
 inline constexpr std::size_t kMaxWorkspaceBytes = std::size_t{2} << 30;
 /// Longest piece of the input echoed in an error message, characters.
 inline constexpr std::size_t kMaxEcho = 60;
+/// The ranges of the gain design's options, for every front end (the CLI's design-gains options,
+/// Python's design_gains arguments): every input's weight W_u (1/N^2), the noise weight, the
+/// spectral radius bound's least value, the most iterations.
+inline constexpr double kMinInputWeight = 1e-12, kMaxInputWeight = 1e12;
+inline constexpr double kMaxNoiseWeight = 1e12;
+inline constexpr double kMinSpectralRadius = 1e-6;
+inline constexpr int kMaxDesignIterations = 10000;
 
 }  // namespace underact::limits
