@@ -186,8 +186,7 @@ ModelBuilder& ModelBuilder::add_rope(const std::string& name, const std::string&
   if (!I.is_drum(d)) throw Error("coordinate '" + drum + "' is not a drum", "drum");
   I.push(std::make_unique<RopeConstraint>(name, I.point(a, "points"), I.point(b, "points"), d,
                                           radius, offset));
-  I.line_ends.push_back({name, {a, b}});
-  I.model.sketch_.lines.push_back({name, ElementKind::Rope, a, b});
+  I.line_element(name, ElementKind::Rope, a, b);
   return *this;
 }
 
@@ -198,8 +197,7 @@ ModelBuilder& ModelBuilder::add_cable(const std::string& name, const std::string
   I.check_unique_input(name);
   I.check_two_points(a, b);
   I.push(std::make_unique<CableInput>(name, I.point(a, "points"), I.point(b, "points")));
-  I.line_ends.push_back({name, {a, b}});
-  I.model.sketch_.lines.push_back({name, ElementKind::Cable, a, b});
+  I.line_element(name, ElementKind::Cable, a, b);
   return *this;
 }
 
@@ -251,8 +249,7 @@ ModelBuilder& ModelBuilder::add_length_drive(const std::string& name, const std:
   I.check_two_points(a, b);
   if (!length) throw Error("missing trajectory", "trajectory");
   I.push(std::make_unique<LengthDrive>(name, I.point(a, "points"), I.point(b, "points"), length));
-  I.line_ends.push_back({name, {a, b}});
-  I.model.sketch_.lines.push_back({name, ElementKind::LengthDrive, a, b});
+  I.line_element(name, ElementKind::LengthDrive, a, b);
   return *this;
 }
 

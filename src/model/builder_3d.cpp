@@ -343,8 +343,7 @@ ModelBuilder& ModelBuilder::add_link_force(const std::string& name, const std::s
   I.check_unique_input(name);
   I.check_two_points(a, b);
   I.push(std::make_unique<LinkForceInput>(name, I.point(a, "points"), I.point(b, "points")));
-  I.line_ends.push_back({name, {a, b}});
-  I.model.sketch_.lines.push_back({name, ElementKind::LinkForce, a, b});
+  I.line_element(name, ElementKind::LinkForce, a, b);
   return *this;
 }
 

@@ -46,8 +46,7 @@ ModelBuilder& ModelBuilder::add_spring(const std::string& name, const std::strin
   require_nonnegative(s.rest, "rest_length", "rest length");
   I.push(std::make_unique<MeasureForce>(
       name, std::make_unique<LengthMeasure>(I.point(a, "points"), I.point(b, "points")), law));
-  I.line_ends.push_back({name, {a, b}});
-  I.model.sketch_.lines.push_back({name, ElementKind::Spring, a, b});
+  I.line_element(name, ElementKind::Spring, a, b);
   return *this;
 }
 
@@ -74,8 +73,7 @@ ModelBuilder& ModelBuilder::add_elastic_cable(const std::string& name, const std
       std::make_unique<LengthMeasure>(I.point(a, "points"), I.point(b, "points"), d,
                                       d >= 0 ? radius : 0.0),
       law));
-  I.line_ends.push_back({name, {a, b}});
-  I.model.sketch_.lines.push_back({name, ElementKind::ElasticCable, a, b});
+  I.line_element(name, ElementKind::ElasticCable, a, b);
   return *this;
 }
 

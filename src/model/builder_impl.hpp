@@ -150,6 +150,13 @@ struct ModelBuilder::Impl {
   std::vector<std::string> coordinate_owner;  // the element that introduced each coordinate
   std::set<std::string> constraint_names, input_names, output_names, force_names;
 
+  // An element along the line of two points that must be apart at the start (line_ends), drawn
+  // as that line.
+  void line_element(const std::string& name, ElementKind kind, const std::string& a,
+                    const std::string& b) {
+    line_ends.push_back({name, {a, b}});
+    model.sketch_.lines.push_back({name, kind, a, b});
+  }
   // A body point joins its body's picture (but not the CG, drawn on its own).
   void sketch_body_point(const std::string& body, const std::string& point) {
     if (point == body + ".cg") return;
