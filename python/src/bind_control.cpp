@@ -403,15 +403,15 @@ void bind_control(py::module_& m) {
       .def_property_readonly("t", [](const Plant& p) { return p.plant->t(); })
       .def_property_readonly("multipliers",
                              [](const Plant& p) {
-                               if (!p.sim)
+                               if (!p.sim())
                                  throw Error(
                                      "a plant that is not the library's simulator (a "
                                      "MuJoCo model) has no multipliers",
                                      "multipliers");
-                               return p.sim->lambda();
+                               return p.sim()->lambda();
                              })
       .def_property_readonly(
-          "is_simulator", [](const Plant& p) { return p.sim != nullptr; },
+          "is_simulator", [](const Plant& p) { return p.sim() != nullptr; },
           "Whether the plant is the library's simulator (else a scenario's "
           "MuJoCo model)")
       .def_property_readonly("model", [](const Plant& p) { return p.model; });

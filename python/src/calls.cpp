@@ -45,17 +45,14 @@ Controller make_controller(const ScenarioPtr& s, bool feedforward) {
 }
 
 Plant make_plant(SharedModel model, const SimulatorSettings& s) {
-  Plant p{std::move(model), nullptr, nullptr};
-  auto sim = std::make_unique<Simulator>(*p.model, s);
-  p.sim = sim.get();
-  p.plant = std::move(sim);
+  Plant p{std::move(model), nullptr};
+  p.plant = std::make_unique<Simulator>(*p.model, s);
   return p;
 }
 
 Plant make_plant(SharedModel model, const PlantFactory& factory, const SimulatorSettings& s) {
-  Plant p{std::move(model), nullptr, nullptr};
+  Plant p{std::move(model), nullptr};
   p.plant = factory(*p.model, s);
-  p.sim = dynamic_cast<Simulator*>(p.plant.get());
   return p;
 }
 
@@ -112,7 +109,8 @@ Status plant_advance(Plant& p, const Eigen::VectorXd& u, double dt) {
   if (!(dt > 0.0 && dt <= limits::kMaxNumber))
     throw Error("must be a positive, finite step, s (got " + number_text(dt) + ")", "dt");
   // the simulator's own step; another plant's to the time one step on
-  return p.sim ? p.sim->advance(u, dt) : p.plant->advance_to(u, p.plant->t() + dt);
+  Simulator* sim = p.sim();
+  return sim ? sim->advance(u, dt) : p.plant->advance_to(u, p.plant->t() + dt);
 }
 
 Status plant_advance_to(Plant& p, const Eigen::VectorXd& u, double t) {

@@ -36,11 +36,12 @@ struct Controller {
 
 /// A plant: the simulator with its model.
 /// A plant: the library's simulator, or the one a scenario's plant factory makes (a MuJoCo
-/// model); `sim` is the simulator when it is one (its multipliers), else null.
+/// model).
 struct Plant {
   SharedModel model;
   std::unique_ptr<underact::Plant> plant;
-  Simulator* sim = nullptr;
+  /// The simulator when the plant is one (its multipliers, its own step), else null.
+  Simulator* sim() const { return dynamic_cast<Simulator*>(plant.get()); }
 };
 
 /// The checks at the module's boundary: an argument of the wrong length or shape, or not finite,
