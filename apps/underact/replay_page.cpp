@@ -52,8 +52,9 @@ std::string html_text(const std::string& s) {
 
 }  // namespace
 
-void write_scene(const std::string& dir, const underact::Model& model,
-                 const std::vector<underact::InputLimit>& limits, const std::string& source) {
+std::string write_scene(const std::string& dir, const underact::Model& model,
+                        const std::vector<underact::InputLimit>& limits,
+                        const std::string& source) {
   underact::Record r = underact::scene_record(model);
   r.text("source", source);
   for (const auto& l : limits) {
@@ -64,20 +65,17 @@ void write_scene(const std::string& dir, const underact::Model& model,
   }
   nlohmann::json j;
   add_record(j, r);
-  underact::io::write_text_file((fs::path(dir) / "scene.json").string(), j.dump() + "\n");
+  const std::string text = j.dump() + "\n";
+  underact::io::write_text_file((fs::path(dir) / "scene.json").string(), text);
+  return text;
 }
 
-bool write_replay_page(const std::string& dir) {
-  const fs::path d(dir);
-  const std::string scene = underact::io::read_text_file((d / "scene.json").string());
+namespace {
+
+// view.html from the scene's text (and its model's name, the page's title) and DIR/timeseries.csv.
+bool write_page(const fs::path& d, const std::string& scene, const std::string& model_name) {
   const std::string csv =
       underact::io::read_text_file((d / "timeseries.csv").string(), std::size_t{512} << 20);
-  std::string title = "underact replay";
-  try {
-    title += ": " + nlohmann::json::parse(scene).value("model", std::string());
-  } catch (const nlohmann::json::exception&) {
-    throw underact::Error((d / "scene.json").string() + ": not a scene description (invalid JSON)");
-  }
   const std::string bundle = bundle_path();
   if (bundle.empty()) {
     std::cerr
@@ -94,7 +92,7 @@ bool write_replay_page(const std::string& dir) {
   std::string page;
   page.reserve(scene.size() + csv.size() + script.size() + 1024);
   page += "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>";
-  page += html_text(title);
+  page += html_text("underact replay: " + model_name);
   page += "</title>\n</head>\n<body>\n<script type=\"application/json\" id=\"underact-scene\">";
   page += script_safe(scene);
   page += "</script>\n<script type=\"text/csv\" id=\"underact-csv\">\n";
@@ -108,12 +106,26 @@ bool write_replay_page(const std::string& dir) {
   return true;
 }
 
+}  // namespace
+
+bool write_replay_page(const std::string& dir) {
+  const fs::path d(dir);
+  const std::string scene = underact::io::read_text_file((d / "scene.json").string());
+  std::string model_name;
+  try {
+    model_name = nlohmann::json::parse(scene).value("model", std::string());
+  } catch (const nlohmann::json::exception&) {
+    throw underact::Error((d / "scene.json").string() + ": not a scene description (invalid JSON)");
+  }
+  return write_page(d, scene, model_name);
+}
+
 void write_replay_files(const std::string& dir, const underact::Model& model,
                         const std::vector<underact::InputLimit>& limits,
                         const std::string& source) {
   try {
-    write_scene(dir, model, limits, source);
-    write_replay_page(dir);
+    // the scene as written, not read back
+    write_page(fs::path(dir), write_scene(dir, model, limits, source), model.name());
   } catch (const std::exception& e) {
     std::cerr << "underact: note: no replay page: " << e.what()
               << "; the CSV results are complete\n";

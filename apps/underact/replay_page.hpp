@@ -11,9 +11,9 @@
 namespace cli {
 
 /// DIR/scene.json: the model's sketch and point maps, each bounded input's limits, and the file
-/// the model came from.
-void write_scene(const std::string& dir, const underact::Model& model,
-                 const std::vector<underact::InputLimit>& limits, const std::string& source);
+/// the model came from; returns the text written.
+std::string write_scene(const std::string& dir, const underact::Model& model,
+                        const std::vector<underact::InputLimit>& limits, const std::string& source);
 
 /// DIR/view.html from DIR/scene.json and DIR/timeseries.csv. Without the page's script (not
 /// built: no Node.js packages) a note says so and nothing is written: false. A missing or
