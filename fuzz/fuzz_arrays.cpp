@@ -99,7 +99,7 @@ void call(Reader& in, const ScenarioPtr& s) {
           (void)underact::python::plant_advance(p, in.vector(held_inputs(model)), in.number(0.01));
         else
           (void)underact::python::plant_advance_to(p, in.vector(held_inputs(model)),
-                                                   in.number(p.sim->t() + 0.01));
+                                                   in.number(p.plant->t() + 0.01));
       }
       break;
     }
@@ -107,7 +107,7 @@ void call(Reader& in, const ScenarioPtr& s) {
       Controller c = underact::python::make_controller(s, false);
       Plant p = underact::python::make_plant({s->plant_model}, s->plant);
       underact::python::start(c, p, in.number(0.0), in.vector(Eigen::VectorXd::Zero(model.n())));
-      (void)underact::python::controller_step(c, p.sim->q(), p.sim->v());
+      (void)underact::python::controller_step(c, p.plant->q(), p.plant->v());
       break;
     }
     case 5: {  // an open-loop run of a few samples
