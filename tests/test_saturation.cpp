@@ -12,6 +12,7 @@
 #include "underact/core/error.hpp"
 #include "underact/io/text_file.hpp"
 #include "underact/scenario/control_scenario.hpp"
+#include "underact/scenario/feasibility.hpp"
 
 using namespace underact;
 
@@ -92,4 +93,37 @@ TEST(Saturation, ScenarioKey) {
   auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
   EXPECT_THROW(c->set_input_bounds(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Ones(2)), Error);
   EXPECT_THROW(c->set_input_bounds(Eigen::VectorXd::Ones(4), Eigen::VectorXd::Ones(4)), Error);
+}
+
+// The saturated scenario at three times its speed, F_L held within 10 N where its task asks for
+// more: the scenario's feedforward is never held (the inputs the task needs, so that feasibility
+// finds the bound left, exactly as without saturation), and the library's feedforward of a
+// controller with bounds flags every row whose inputs it held (they do not realise the task).
+TEST(Saturation, TheFeedforwardIsNeverHeldAndHeldRowsAreFlagged) {
+  scenario::ControlScenario s =
+      scenario::load_control_scenario(test::example("acroboter_planar_robust.yaml"));
+  const double inf = std::numeric_limits<double>::infinity(), bound = 10.0;
+  s.input_limits = {InputLimit::symmetric(0, bound)};
+  scenario::ControlScenario saturated = s;
+  saturated.controller.input_lower = Eigen::VectorXd::Constant(s.model->l(), -inf);
+  saturated.controller.input_upper = Eigen::VectorXd::Constant(s.model->l(), inf);
+  saturated.controller.input_lower[0] = -bound;
+  saturated.controller.input_upper[0] = bound;
+  const scenario::FeasibilityRun free = scenario::feasibility(s, 3.0);
+  const scenario::FeasibilityRun held = scenario::feasibility(saturated, 3.0);
+  ASSERT_FALSE(free.feasible());
+  EXPECT_FALSE(held.feasible());
+  ASSERT_EQ(held.summary.input_limits.size(), 1u);
+  EXPECT_EQ(held.summary.input_limits[0].steps_over, free.summary.input_limits[0].steps_over);
+  EXPECT_GT(held.summary.input_limits[0].steps_over, 0);
+  EXPECT_EQ(held.summary.input_abs_max[0], free.summary.input_abs_max[0]);
+  EXPECT_EQ(held.summary.inputs_held_rows, 0);
+  // the library's feedforward of the bounded controller
+  const scenario::ControlScenario fast = scenario::time_scaled(saturated, 3.0);
+  auto c = scenario::make_controller(fast, fast.task, zero_gains(*fast.model), fast.dt);
+  const RunSummary r = underact::run_inverse(*c, fast.t_start, fast.loop.t_end);
+  EXPECT_EQ(r.status, Status::Inaccurate);
+  EXPECT_EQ(r.inputs_held_rows, free.summary.input_limits[0].steps_over);
+  EXPECT_NE(r.reason.find("do not realise the task"), std::string::npos) << r.reason;
+  EXPECT_LE(r.input_abs_max[0], bound);
 }

@@ -92,7 +92,7 @@ scenario::ControlScenario with_run_overrides(const scenario::ControlScenario& ba
                             "--discretisation", "--servo-constraints");
   scenario::ControlScenario s;
   try {
-    s = scenario::with_options(base, o);
+    s = scenario::with_options(base, o, cli::budget());
   } catch (const Error& e) {
     for (const auto& [field, option] : {std::pair{"dt", "--dt"},
                                         {"t_end", "--t-end"},
@@ -112,7 +112,7 @@ scenario::ControlScenario with_run_overrides(const scenario::ControlScenario& ba
 int cmd_simulate(const std::string& file, const std::string& out_dir, const RunOverrides& over) {
   return located(file, [&] {
     const scenario::ControlScenario s =
-        with_run_overrides(scenario::load_control_scenario(file), over);
+        with_run_overrides(scenario::load_control_scenario(file, cli::budget()), over);
     io::make_output_directory(out_dir);
     io::CsvRowSink rows((fs::path(out_dir) / "timeseries.csv").string());
     const RunSummary r = scenario::run_simulate(s, &rows, cli::budget()).summary;
@@ -134,7 +134,7 @@ int cmd_simulate(const std::string& file, const std::string& out_dir, const RunO
 int cmd_inverse(const std::string& file, const std::string& out_dir, const RunOverrides& over) {
   return located(file, [&] {
     const scenario::ControlScenario s =
-        with_run_overrides(scenario::load_control_scenario(file), over);
+        with_run_overrides(scenario::load_control_scenario(file, cli::budget()), over);
     io::make_output_directory(out_dir);
     io::CsvRowSink rows((fs::path(out_dir) / "timeseries.csv").string());
     const scenario::ScenarioRun run = scenario::run_inverse(s, &rows, cli::budget());

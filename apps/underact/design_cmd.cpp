@@ -109,7 +109,7 @@ scenario::ControlScenario with_overrides(const scenario::ControlScenario& base,
 int cmd_design_gains(const std::string& file, const std::string& out_file,
                      const DesignOverrides& over) {
   try {
-    const scenario::ControlScenario s = with_overrides(scenario::load_control_scenario(file), over);
+    const scenario::ControlScenario s = with_overrides(scenario::load_control_scenario(file, cli::budget()), over);
     const bool lqr = s.design.method == GainMethod::Lqr;
     const bool scheduled = s.gain_schedule == GainSchedule::Desired;
     const Model& model = *s.model;
@@ -136,7 +136,7 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
     const auto t_start = std::chrono::steady_clock::now();
     if (tty && lqr) std::fprintf(stderr, "\r  the LQR design and its figures ...      ");
     const GainDesign d =
-        lqr ? designer.design_lqr(scenario::lqr_family(s, designer.loop()))
+        lqr ? designer.design_lqr(scenario::lqr_family(s, designer.loop(), cli::budget()))
             : designer.design(As, Bs, [&](int it, double J, double rho) {
                 if (tty && it < 0)
                   std::fprintf(stderr, "\r  stabilising first: rho = %.6f   ", rho);

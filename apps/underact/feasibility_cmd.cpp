@@ -55,7 +55,7 @@ int cmd_feasibility(const std::string& file, const std::string& out_dir, double 
                     const RunOverrides& over) {
   try {
     const scenario::ControlScenario s =
-        with_run_overrides(scenario::load_control_scenario(file), over);
+        with_run_overrides(scenario::load_control_scenario(file, cli::budget()), over);
     const Model& m = *s.model;
     scenario::require_limits(s);
     if (!(speed > 0.0)) throw Error("must be positive", "--speed");

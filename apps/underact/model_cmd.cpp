@@ -39,12 +39,38 @@ std::string list(const std::vector<std::string>& v, size_t count = 16) {
          ", ... (" + std::to_string(v.size()) + " in all)";
 }
 
-// A control scenario's servo problem: the feedforward's own recursion along the task, every
-// 50 ms (at least every step), from its start.
+// What the running commands build before their first step and do at it: the governed path's
+// table, the designed gains, the controllers, the plant (a MuJoCo model loaded) and the
+// reference, within the budget. A line for each run's first period; false when one stopped.
+bool check_first_steps(const underact::scenario::ControlScenario& s) {
+  if (s.controller.governor) std::printf("  governed path: its table built\n");
+  if (s.gains_source == underact::io::GainsSource::Lqr)
+    std::printf("  gains: lqr designed (every mode at rest inside %g)\n",
+                s.design.spectral_radius);
+  const underact::scenario::FirstSteps f = underact::scenario::first_steps(s, cli::budget());
+  bool ok = true;
+  for (const auto& [what, r] : {std::pair{"the feedforward (inverse)", &f.inverse},
+                                {"the closed loop (simulate)", &f.simulate}}) {
+    if (r->status == underact::Status::Ok) {
+      std::printf("  first period of %s: ok\n", what);
+    } else {
+      std::printf("  first period of %s: stopped: %s\n", what, r->reason.c_str());
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+// A control scenario: what its runs do before their first step, then its servo problem: the
+// feedforward's own recursion along the task, every 50 ms (at least every step), from its start.
 int check_servo_problem(const std::string& path, const RunOverrides& over) {
-  underact::scenario::ControlScenario base = underact::io::read_control_scenario(path);
-  base.gains_source = underact::io::GainsSource::Given;  // the feedforward: no gains designed
-  const underact::scenario::ControlScenario s = with_run_overrides(base, over);
+  const underact::scenario::ControlScenario s = with_run_overrides(
+      underact::scenario::load_control_scenario(path, cli::budget()), over);
+  std::printf("scenario '%s': its runs' first period (dt = %g s):\n", s.name.c_str(), s.dt);
+  if (!check_first_steps(s)) {
+    std::cerr << "underact: a run of '" << path << "' stops at its first period\n";
+    return cli::kRunFailed;
+  }
   const int every = std::max(1, static_cast<int>(std::lround(0.05 / s.dt)));
   const bool tty = isatty(2);
   const double span = s.loop.t_end - s.t_start;
@@ -224,8 +250,13 @@ int cmd_equilibrium(const std::string& path, const std::string& out_csv, double 
     std::cout << "  " << lin.eigenvalues[i].real()
               << (lin.eigenvalues[i].imag() < 0 ? " - " : " + ")
               << std::abs(lin.eigenvalues[i].imag()) << "i\n";
-  std::cout << "  largest real part " << lin.max_real_part()
-            << (lin.max_real_part() > 1e-6 ? " (unstable)" : "") << "\n";
+  if (const int zeros = lin.round_off_zeros(); zeros > 0)
+    std::cout << "  " << zeros << " of them zero within round-off (a repeated zero eigenvalue "
+              << "split by round-off: a free motion, which drifts but does not grow "
+                 "exponentially)\n";
+  std::cout << "  largest real part " << lin.growth_rate()
+            << (lin.growth_rate() > 1e-6 ? " (unstable)" : "")
+            << (lin.round_off_zeros() > 0 ? " apart from those" : "") << "\n";
   if (!out_csv.empty()) {
     const long steps = cli::checked_steps(0.0, t_end, dt, "--t-end", "--dt");
     cli::budget().check_values(static_cast<double>(steps + 1), 1.0 + model.l(), "the input table",

@@ -131,7 +131,7 @@ int cmd_stability(const std::string& file, const std::string& out_dir,
                   const StabilityOptions& options, const RunOverrides& over) {
   try {
     const scenario::ControlScenario s =
-        with_run_overrides(scenario::load_control_scenario(file), over);
+        with_run_overrides(scenario::load_control_scenario(file, cli::budget()), over);
     return options.along_path ? along_path(s, out_dir, options.every) : at_rest(s, out_dir);
   } catch (...) {
     cli::rethrow_located(file);

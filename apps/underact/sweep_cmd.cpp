@@ -71,7 +71,7 @@ int cmd_sweep(const std::string& file, const std::string& out_dir, int runs, int
               const std::vector<std::string>& gains_files, const std::vector<std::string>& vary,
               bool corners) {
   try {
-    scenario::ControlScenario s = scenario::load_control_scenario(file);
+    scenario::ControlScenario s = scenario::load_control_scenario(file, cli::budget());
     if (!vary.empty()) s.sweep.parameters = varied_parameters(vary, s);
     if (corners) {
       if (runs > 0)

@@ -34,7 +34,7 @@ struct Overrides {
 };
 Scenario with_overrides(const Scenario& s, const Overrides& v) {
   return scenario::with_options(
-      s, scenario::run_options(v.dt, v.t_end, v.discretisation, v.servo_constraints));
+      s, scenario::run_options(v.dt, v.t_end, v.discretisation, v.servo_constraints), budget());
 }
 
 py::dict inverse(const ScenarioPtr& s, const Overrides& v) {
@@ -235,7 +235,7 @@ py::dict design_gains(const ScenarioPtr& s, std::optional<std::string> method,
     const GainFigures before = designer.figures(A0, B0, true, sc.gains.K_I);
     const auto [As, Bs] = designer.structure_of(start);
     const GainDesign g = sc.design.method == GainMethod::Lqr
-                             ? designer.design_lqr(scenario::lqr_family(sc, designer.loop()))
+                             ? designer.design_lqr(scenario::lqr_family(sc, designer.loop(), budget()))
                              : designer.design(As, Bs);
     py::gil_scoped_acquire hold;
     d["K_P"] = g.gains.K_P;
@@ -268,7 +268,7 @@ void bind_control(py::module_& m) {
           [](Scenario& s, const std::string& name) {
             scenario::RunOptions o;
             o.discretisation = parse_name<DiscretisationKind>(name, "discretisation");
-            s = scenario::with_options(s, o);  // its default servo constraints; lqr re-designed
+            s = scenario::with_options(s, o, budget());  // its default servo constraints; lqr re-designed
           },
           "the controller's discretisation (backward_euler, bdf2, bdf3)")
       .def_property(
@@ -276,7 +276,7 @@ void bind_control(py::module_& m) {
           [](Scenario& s, double dt) {
             scenario::RunOptions o;
             o.dt = dt;
-            s = scenario::with_options(s, o);  // checked as the reader checks; lqr re-designed
+            s = scenario::with_options(s, o, budget());  // checked as the reader checks; lqr re-designed
           },
           "sampling period of the controller, s")
       .def_readonly("t_start", &Scenario::t_start)
@@ -285,7 +285,7 @@ void bind_control(py::module_& m) {
           [](Scenario& s, double t) {
             scenario::RunOptions o;
             o.t_end = t;
-            s = scenario::with_options(s, o);
+            s = scenario::with_options(s, o, budget());
           },
           "end of the run, s")
       .def_property_readonly("K_P", [](const Scenario& s) { return s.gains.K_P; })
@@ -324,13 +324,13 @@ void bind_control(py::module_& m) {
   m.def(
       "load_scenario",
       [](const std::string& path) {
-        return std::make_shared<Scenario>(scenario::load_control_scenario(path));
+        return std::make_shared<Scenario>(scenario::load_control_scenario(path, budget()));
       },
       py::arg("path"), "Loads a control scenario file (YAML)");
   m.def(
       "load_scenario_text",
       [](const std::string& text, const std::string& source) {
-        return std::make_shared<Scenario>(scenario::load_control_scenario_text(text, source));
+        return std::make_shared<Scenario>(scenario::load_control_scenario_text(text, source, budget()));
       },
       py::arg("text"), py::arg("source") = "<string>",
       "Loads a control scenario from YAML text (model files relative to `source`)");

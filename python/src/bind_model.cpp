@@ -44,6 +44,9 @@ py::dict equilibrium(const Model& m) {
   d["unique"] = r.equilibrium.rank == m.l() + m.m();
   d["eigenvalues"] = Eigen::VectorXcd(r.linearisation.eigenvalues);
   d["max_real_part"] = number_or_none(r.linearisation.max_real_part());
+  // the largest real part apart from the eigenvalues zero within round-off, and how many are
+  d["growth_rate"] = number_or_none(r.linearisation.growth_rate());
+  d["round_off_zeros"] = r.linearisation.round_off_zeros();
   return d;
 }
 
@@ -93,7 +96,9 @@ void bind_model(py::module_& m) {
       "n, m, l, degrees of freedom, under-actuation, names and outputs of a model");
   m.def(
       "equilibrium", [](const M& x) { return equilibrium(*x); }, py::arg("model").none(false),
-      "Inputs holding the initial configuration at rest, and the open-loop eigenvalues");
+      "Inputs holding the initial configuration at rest, and the open-loop eigenvalues: "
+      "max_real_part as computed, growth_rate apart from the round_off_zeros eigenvalues that "
+      "are zero within round-off (a free motion's repeated zero)");
 
   using B = ModelBuilder;
   constexpr auto self = py::return_value_policy::reference;

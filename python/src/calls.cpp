@@ -39,8 +39,8 @@ void expect_time(double t, const char* arg) {
 
 Controller make_controller(const ScenarioPtr& s, bool feedforward) {
   Controller c{s, nullptr};
-  c.solver =
-      scenario::make_controller(*s, s->task, feedforward ? zero_gains(*s->model) : s->gains, s->dt);
+  c.solver = feedforward ? scenario::feedforward_controller(*s, s->task, s->dt)
+                         : scenario::make_controller(*s, s->task, s->gains, s->dt);
   return c;
 }
 

@@ -278,3 +278,12 @@ def test_dask_example_runs_the_sweep_on_a_local_cluster():
         runs, seconds = example.sweep_on(client, text, SECTION6, draws, chunk=2)
     assert runs == serial and seconds > 0
     assert example.statistics(runs)["runs"] == 6
+
+
+def test_equilibrium_of_a_free_flying_body_has_no_growth_from_round_off():
+    # the hovering quadrotor's tilt chains are split by round-off (docs/model.md)
+    m = underact.load_model(os.path.join(ROOT, "examples", "quadrotor_slung_load.yaml"))
+    eq = underact.equilibrium(m)
+    assert eq["max_real_part"] > 1e-5
+    assert eq["round_off_zeros"] == len(eq["eigenvalues"]) - 4
+    assert eq["growth_rate"] <= 1e-12

@@ -162,6 +162,10 @@ Record run_figures(const RunSummary& r, const Model& model) {
   f.number("newton_iterations_max", r.newton_iterations_max);
   f.number("newton_matrices_per_step", r.newton_matrices_per_step);
   f.integer("newton_round_off_floor_steps", r.round_off_floor_steps);
+  if (r.kind == RunKind::Inverse && r.inputs_held_rows > 0) {
+    f.integer("inputs_held_rows", r.inputs_held_rows);
+    f.number("inputs_held_first_t", r.inputs_held_first_t);
+  }
   f.number("step_time_median_us", r.step_time_median_us);
   f.number("step_time_worst_us", r.step_time_worst_us);
   if (r.kind == RunKind::Inverse) {
@@ -239,6 +243,12 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
   double cond_max = 0.0;
   auto emit = [&](double us) {
     const double t = ctrl.t();
+    // inputs held at the controller's bounds are not those the task needs
+    const bool held_at_bounds = ctrl.report().inputs_held > 0;
+    if (held_at_bounds && s.inputs_held_rows++ == 0) s.inputs_held_first_t = t;
+    const Status row_status =
+        held_at_bounds && ctrl.report().status == Status::Ok ? Status::Inaccurate
+                                                              : ctrl.report().status;
     inputs.observe(t, ctrl.u());
     s.t_end = t;
     if (E) E->observe(t, ctrl.u());
@@ -259,12 +269,12 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
     if (ctrl.governor()) row.push_back(ctrl.path_time());
     row.insert(row.end(), {double(ctrl.report().iterations), ctrl.report().condition, us});
     if (!E) {
-      o.rows->row(row, ctrl.report().status);
+      o.rows->row(row, row_status);
       return;
     }
     // held until the estimate can judge them (it needs the inputs' sizes over the run)
     held.insert(held.end(), row.begin(), row.end());
-    held_status.push_back(ctrl.report().status);
+    held_status.push_back(row_status);
   };
   emit(0.0);
   Status code = ctrl.report().status;
@@ -304,6 +314,12 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
       s.status = Status::Inaccurate;
       s.reason = describe_inaccuracy(s.error_estimate, model);
     }
+  }
+  if (s.status == Status::Ok && s.inputs_held_rows > 0) {
+    s.status = Status::Inaccurate;
+    s.reason = std::to_string(s.inputs_held_rows) + " rows have inputs held at the controller's " +
+               "bounds (set_input_bounds), the first at t = " + number_text(s.inputs_held_first_t) +
+               " s: held inputs do not realise the task";
   }
   return s;
 }

@@ -4,6 +4,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "underact/dynamics/simulator.hpp"
@@ -49,6 +50,42 @@ int Linearisation::dominant() const {
   return k;
 }
 
+double Linearisation::growth_rate() const {
+  if (!eigenvalues.size()) return std::numeric_limits<double>::quiet_NaN();
+  if (round_off_zeros() == eigenvalues.size()) return 0.0;
+  double largest = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < eigenvalues.size(); ++i)
+    if (!zero_within_round_off[size_t(i)]) largest = std::max(largest, eigenvalues[i].real());
+  return largest;
+}
+
+int Linearisation::round_off_zeros() const {
+  return static_cast<int>(
+      std::count(zero_within_round_off.begin(), zero_within_round_off.end(), true));
+}
+
+std::vector<bool> round_off_zero_eigenvalues(const Eigen::VectorXcd& ev, double scale) {
+  // groups by modulus (equal to 1e-3 relative, the spread within a split group being far less)
+  const int k = static_cast<int>(ev.size());
+  std::vector<int> order(static_cast<size_t>(k));
+  for (int i = 0; i < k; ++i) order[size_t(i)] = i;
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return std::abs(ev[a]) < std::abs(ev[b]); });
+  std::vector<bool> zero(static_cast<size_t>(k), false);
+  const double delta = 1e4 * std::numeric_limits<double>::epsilon();
+  for (int from = 0; from < k;) {
+    const double rho = std::abs(ev[order[size_t(from)]]);
+    int to = from + 1;
+    while (to < k && std::abs(ev[order[size_t(to)]]) <= rho * (1.0 + 1e-3) + 1e-300) ++to;
+    const int p = to - from;
+    const double largest = std::abs(ev[order[size_t(to - 1)]]);
+    if (largest <= std::pow(delta, 1.0 / p) * scale)
+      for (int i = from; i < to; ++i) zero[size_t(order[size_t(i)])] = true;
+    from = to;
+  }
+  return zero;
+}
+
 Eigen::MatrixXd tangent_basis(const Model& model, const VecIn& q, double t) {
   const int n = model.n(), m = model.m();
   if (m == 0) return Eigen::MatrixXd::Identity(n, n);
@@ -84,6 +121,8 @@ Linearisation linearise(const Model& model, const VecIn& q0, const VecIn& u0,
   if (model.has_passive_forces()) L.A.bottomRightCorner(d, d) = -mass_ldlt.solve(L.damping);
   Eigen::EigenSolver<Eigen::MatrixXd> es(L.A);
   L.eigenvalues = es.eigenvalues();
+  L.zero_within_round_off =
+      round_off_zero_eigenvalues(L.eigenvalues, std::max(1.0, L.A.cwiseAbs().colwise().sum().maxCoeff()));
   L.mode_shapes = L.N.cast<std::complex<double>>() * es.eigenvectors().topRows(d);
   return L;
 }

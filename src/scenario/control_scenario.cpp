@@ -38,11 +38,11 @@ double closed_loop_row(const ControlScenario& s) {
 
 }  // namespace
 
-void resolve(ControlScenario& s) {
-  govern(s);  // the governed path's table, for this period and these limits (no gains in it)
+void resolve(ControlScenario& s, const Budget& budget) {
+  govern(s, budget);  // the governed path's table, for this period and these limits (no gains in it)
   if (s.gains_source != io::GainsSource::Lqr) return;
   try {
-    s.gains = lqr_gains(s);
+    s.gains = lqr_gains(s, budget);
   } catch (const Error& e) {
     // the robust design's own failures are its section's; the others the gains'
     throw Error(e.description(),
@@ -50,15 +50,16 @@ void resolve(ControlScenario& s) {
   }
 }
 
-ControlScenario load_control_scenario(const std::string& path) {
+ControlScenario load_control_scenario(const std::string& path, const Budget& budget) {
   ControlScenario s = io::read_control_scenario(path);
-  resolve(s);
+  resolve(s, budget);
   return s;
 }
 
-ControlScenario load_control_scenario_text(const std::string& text, const std::string& source) {
+ControlScenario load_control_scenario_text(const std::string& text, const std::string& source,
+                                           const Budget& budget) {
   ControlScenario s = io::read_control_scenario_text(text, source);
-  resolve(s);
+  resolve(s, budget);
   return s;
 }
 
@@ -66,6 +67,16 @@ std::unique_ptr<InverseDynamicsSolver> make_controller(const ControlScenario& s,
                                                        const Gains& gains, double dt) {
   return in(io::ScenarioPart::Controller,
             [&] { return underact::make_controller(*s.model, task, gains, dt, s.controller); });
+}
+
+std::unique_ptr<InverseDynamicsSolver> feedforward_controller(const ControlScenario& s,
+                                                              const Task& task, double dt) {
+  ControllerSettings settings = s.controller;
+  settings.input_lower.resize(0);
+  settings.input_upper.resize(0);
+  return in(io::ScenarioPart::Controller, [&] {
+    return underact::make_controller(*s.model, task, zero_gains(*s.model), dt, settings);
+  });
 }
 
 ClosedLoopProblem closed_loop_problem(const ControlScenario& s) {
@@ -108,12 +119,13 @@ SampledLoop resting_plant_loop(const ControlScenario& s) {
   // the controller's model as the plant: the design knows no other; any gains give the same
   // plant part, zero ones the cheapest controller part
   const Model& model = *s.model;
-  auto ctrl = make_controller(s, resting_task(s), zero_gains(model), s.dt);
+  auto ctrl = feedforward_controller(s, resting_task(s), s.dt);
   Simulator plant(model, s.plant);
   return linearise_sampled_loop(*ctrl, plant, s.dt, s.t_start);
 }
 
-std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& model_loop) {
+std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& model_loop,
+                                  const Budget& budget) {
   std::vector<LqrMember> family;
   if (!s.design.robust) return family;
   const Model& model = *s.model;
@@ -129,6 +141,11 @@ std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& m
                     " plants with their delays; the robust LQR takes at most " +
                     std::to_string(kMostMembers) + " (4 parameters with two delays)",
                 "design.robust");
+  // each plant: its linearisation, 2 (2 (n - m) + l) plant periods and controller steps
+  const double per_plant =
+      2.0 + 2.0 * (2.0 * (model.n() - model.m()) + model.l()) * (1.0 + s.plant.work_per_period());
+  budget.check(static_cast<double>(corners.corner_runs()) / corners.delays.size(), per_plant,
+               "the robust LQR's plants (each linearised at its rest)", "design.robust");
   const std::vector<SweepSample> draws = sample_sweep(corners);
   const Task rest = resting_task(s);
   const size_t delays = corners.delays.size();
@@ -184,12 +201,12 @@ std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& m
   return family;
 }
 
-Gains lqr_gains(const ControlScenario& s) {
+Gains lqr_gains(const ControlScenario& s, const Budget& budget) {
   const Model& model = *s.model;
   const SampledLoop loop = resting_plant_loop(s);
   const LqrWeights w = s.design.lqr_weights(model.output_count(), model.l());
   Eigen::MatrixXd A, B, K_I;
-  lqr_design(loop, model.output_matrix(), w, s.design.spectral_radius, lqr_family(s, loop), A, B,
+  lqr_design(loop, model.output_matrix(), w, s.design.spectral_radius, lqr_family(s, loop, budget), A, B,
              K_I);
   Gains g = gains_of_structure(model, A, B, s.gain_schedule, s.gain_configuration);
   g.K_I = K_I;
@@ -220,7 +237,7 @@ PathStability stability_along_path(const ControlScenario& s, int every, const Bu
   budget.check(run_rows(s) / every, per_instant, "the stability along the path", every_field);
   auto ctrl = make_controller(s, s.task, s.gains, s.dt);
   Simulator plant(m, s.plant);
-  auto feedforward = make_controller(s, s.task, zero_gains(*s.model), s.dt);
+  auto feedforward = feedforward_controller(s, s.task, s.dt);
   return analyse_stability_along_path(*ctrl, *feedforward, plant, s.t_start, s.loop.t_end, every,
                                       s.loop.delay_samples, progress);
 }
@@ -230,7 +247,7 @@ FeedforwardRecursion feedforward_recursion(const ControlScenario& s, int every,
                                            const std::function<void(double)>& progress) {
   // a step each row, and at every `every`-th one the Newton matrix factorised once more
   budget.check(run_rows(s), 1.0 + 2.0 / every, "the feedforward's recursion", "run.t_end");
-  auto ff = make_controller(s, s.task, zero_gains(*s.model), s.dt);
+  auto ff = feedforward_controller(s, s.task, s.dt);
   return in(io::ScenarioPart::Controller, [&] {
     return analyse_feedforward_recursion(*ff, s.t_start, s.loop.t_end, every, progress);
   });
@@ -307,7 +324,8 @@ RunOptions run_options(std::optional<double> dt, std::optional<double> t_end,
   return o;
 }
 
-ControlScenario with_options(const ControlScenario& base, const RunOptions& o) {
+ControlScenario with_options(const ControlScenario& base, const RunOptions& o,
+                             const Budget& budget) {
   ControlScenario s = base;
   // the scenario's servo constraints stay when it names them, else the new discretisation's
   // default applies
@@ -331,25 +349,46 @@ ControlScenario with_options(const ControlScenario& base, const RunOptions& o) {
     grid_steps(s.t_start, s.loop.t_end, s.dt, o.t_end ? "t_end" : "run.t_end",
                o.dt ? "dt" : "controller.dt");
   if (o.dt || o.discretisation || o.servo_constraints || (o.t_end && s.governor.enabled))
-    resolve(s);  // lqr and the governor: for this loop
+    resolve(s, budget);  // lqr and the governor: for this loop
   return s;
 }
 
-ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows, const Budget& budget) {
+namespace {
+
+// The budget of the scenario's runs: their work checked at once, their tables' values when
+// their columns are known (BudgetedRows).
+constexpr const char* kInverseTable = "the feedforward's table";
+constexpr const char* kLoopTable = "the closed loop's table";
+void check_inverse_work(const ControlScenario& s, const Budget& budget) {
   // a row costs one step, and two more of the half-step run that estimates its error
+  budget.check(run_rows(s), s.error_estimate.enabled ? 3.0 : 1.0, "the feedforward", "run.t_end");
+}
+void check_loop_work(const ControlScenario& s, const Budget& budget) {
+  budget.check(run_rows(s), closed_loop_row(s), "the closed loop", "run.t_end");
+}
+
+// Rows not kept.
+class DroppedRows final : public RowSink {
+ public:
+  void begin(const std::vector<std::string>&) override {}
+  void row(const std::vector<double>&, Status) override {}
+};
+
+}  // namespace
+
+ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows, const Budget& budget) {
+  check_inverse_work(s, budget);
   const bool estimated = s.error_estimate.enabled;
-  budget.check(run_rows(s), estimated ? 3.0 : 1.0, "the feedforward", "run.t_end");
   std::optional<BudgetedRows> sized;  // its width checked when known
-  if (rows)
-    rows = &sized.emplace(*rows, budget, run_rows(s), "the feedforward's table", "run.t_end");
+  if (rows) rows = &sized.emplace(*rows, budget, run_rows(s), kInverseTable, "run.t_end");
   // feedforward only: measured = desired, so the PD terms of (33) vanish
-  auto ctrl = make_controller(s, s.task, zero_gains(*s.model), s.dt);
+  auto ctrl = feedforward_controller(s, s.task, s.dt);
   std::optional<ClimberClosedForms> ref;
   if (s.reference.enabled) ref.emplace(s.reference, s.task, *s.model);
   std::unique_ptr<InverseDynamicsSolver> half;
   std::optional<HalfStepEstimate> estimate;
   if (estimated) {
-    half = make_controller(s, s.task, zero_gains(*s.model), 0.5 * s.dt);
+    half = feedforward_controller(s, s.task, 0.5 * s.dt);
     estimate.emplace(*half, s.error_estimate.tolerance);
   }
   ScenarioRun r;
@@ -361,10 +400,9 @@ ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows, const Budget& b
 }
 
 ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows, const Budget& budget) {
-  budget.check(run_rows(s), closed_loop_row(s), "the closed loop", "run.t_end");
+  check_loop_work(s, budget);
   std::optional<BudgetedRows> sized;
-  if (rows)
-    rows = &sized.emplace(*rows, budget, run_rows(s), "the closed loop's table", "run.t_end");
+  if (rows) rows = &sized.emplace(*rows, budget, run_rows(s), kLoopTable, "run.t_end");
   auto ctrl = make_controller(s, s.task, s.gains, s.dt);
   const std::unique_ptr<Plant> plant = closed_loop_problem(s).make_plant(*s.plant_model);
   std::optional<ClimberClosedForms> ref;
@@ -373,6 +411,23 @@ ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows, const Budget& 
   r.summary = underact::run_simulate(*ctrl, *plant, s.t_start, s.initial_offset, s.loop,
                                      {ref ? &*ref : nullptr, s.input_limits, rows});
   return r;
+}
+
+FirstSteps first_steps(const ControlScenario& s, const Budget& budget) {
+  // the whole runs' work and tables within the budget, as the runs check them
+  check_inverse_work(s, budget);
+  check_loop_work(s, budget);
+  DroppedRows dropped;
+  BudgetedRows inverse_rows(dropped, budget, run_rows(s), kInverseTable, "run.t_end");
+  BudgetedRows loop_rows(dropped, budget, run_rows(s), kLoopTable, "run.t_end");
+  // the run's grid shortened to one period, what the runs build left as it is (the governed
+  // path's table and the gains are the scenario's, not made again for the shorter run)
+  ControlScenario one = s;
+  one.loop.t_end = std::min(s.loop.t_end, s.t_start + s.dt);
+  FirstSteps f;
+  f.inverse = run_inverse(one, &inverse_rows, budget).summary;
+  f.simulate = run_simulate(one, &loop_rows, budget).summary;
+  return f;
 }
 
 Record run_record(const ControlScenario& s, const RunSummary& r) {

@@ -110,7 +110,7 @@ std::shared_ptr<const PathGovernor> make_governor(const ControlScenario& s, cons
     RateSink sink(*s.model, bounds, s.t_start, s.dt, r, cells);
     const ControlScenario scaled = time_scaled(c, r);
     // the feedforward (measured = desired), its rows read as they come and not kept
-    auto ctrl = make_controller(scaled, scaled.task, zero_gains(*s.model), s.dt);
+    auto ctrl = feedforward_controller(scaled, scaled.task, s.dt);
     last = sink.finish(underact::run_inverse(*ctrl, scaled.t_start, scaled.loop.t_end,
                                              {nullptr, {}, &sink, nullptr}));
     for (size_t i = 0; i < cells; ++i)

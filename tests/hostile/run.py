@@ -5,6 +5,8 @@ Usage:
   run.py UNDERACT --list             the case names, one per line (CTest registers each)
   run.py UNDERACT --case NAME        run one case; exit 0 when it passes
   run.py UNDERACT --all [--table]    run every case; with --table, the class table
+  run.py UNDERACT --agree            `check` against `inverse` and `simulate` on every case's
+                                     scenario: check refuses a file exactly when a run does
 
 Each case runs the command-line tool in a fresh directory holding the files the case writes,
 with a wall-clock timeout and bounds on file size and (outside the sanitizers) memory, and
@@ -45,27 +47,40 @@ def line_of(path, marker):
     raise AssertionError(f"case error: marker {marker!r} not in {path}")
 
 
+def prepare(case):
+    """A fresh directory holding the case's files, its setup done."""
+    work = tempfile.mkdtemp(prefix="hostile_")
+    for name, text in case.files.items():
+        path = os.path.join(work, name)
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        mode = "wb" if isinstance(text, bytes) else "w"
+        with open(path, mode) as f:
+            f.write(text)
+    if case.setup:
+        case.setup(work)
+    return work
+
+
+def run_in(exe, args, work, plots=False):
+    """The tool run in `work`: the CompletedProcess, or None on a timeout."""
+    env = dict(os.environ)
+    env.pop("UNDERACT_NO_PLOTS", None)
+    if not plots:
+        env["UNDERACT_NO_PLOTS"] = "1"
+    try:
+        return subprocess.run([exe] + args, cwd=work, env=env, capture_output=True,
+                              timeout=TIMEOUT_S, preexec_fn=limit_resources)
+    except subprocess.TimeoutExpired:
+        return None
+
+
 def run_case(exe, case):
     """Returns (ok, detail)."""
-    work = tempfile.mkdtemp(prefix="hostile_")
+    work = prepare(case)
     try:
-        for name, text in case.files.items():
-            path = os.path.join(work, name)
-            os.makedirs(os.path.dirname(path), exist_ok=True)
-            mode = "wb" if isinstance(text, bytes) else "w"
-            with open(path, mode) as f:
-                f.write(text)
-        if case.setup:
-            case.setup(work)
-        env = dict(os.environ)
-        env.pop("UNDERACT_NO_PLOTS", None)
-        if not case.plots:
-            env["UNDERACT_NO_PLOTS"] = "1"
         t0 = time.monotonic()
-        try:
-            p = subprocess.run([exe] + case.args, cwd=work, env=env, capture_output=True,
-                               timeout=TIMEOUT_S, preexec_fn=limit_resources)
-        except subprocess.TimeoutExpired:
+        p = run_in(exe, case.args, work, case.plots)
+        if p is None:
             return False, f"no answer within {TIMEOUT_S} s (a hang)"
         seconds = time.monotonic() - t0
         out = (p.stdout + p.stderr).decode("utf-8", errors="replace")
@@ -100,6 +115,49 @@ def run_case(exe, case):
         shutil.rmtree(work, ignore_errors=True)
 
 
+# The options `check` shares with the running commands (a value follows each), and the budget's.
+SHARED_OPTIONS = {"--dt", "--t-end", "--discretisation", "--servo-constraints",
+                  "--max-rows", "--max-work", "--max-values"}
+RUNS = ("inverse", "simulate")
+
+
+def agreement(exe, case):
+    """None when the case runs no scenario; else (ok, detail): `check` of the case's scenario
+    refuses it (exit 2) exactly when `inverse` or `simulate` of it, with the same shared options,
+    refuses it."""
+    cmd = next((i for i, a in enumerate(case.args) if a in RUNS), None)
+    if cmd is None:
+        return None
+    rest = case.args[cmd + 1:]
+    files = [a for i, a in enumerate(rest) if not a.startswith("-")
+             and (i == 0 or rest[i - 1] not in SHARED_OPTIONS | {"-o", "--output"})]
+    if not files:
+        return None
+    shared = []
+    for i, a in enumerate(case.args):
+        if a in SHARED_OPTIONS and i + 1 < len(case.args):
+            shared += [a, case.args[i + 1]]
+    verdicts = {}
+    work = prepare(case)
+    try:
+        for command in ("check",) + RUNS:
+            args = [command, files[0]] + shared + ([] if command == "check" else ["-o", "out_" + command])
+            p = run_in(exe, args, work)
+            if p is None:
+                return False, f"{command}: no answer within {TIMEOUT_S} s"
+            verdicts[command] = (p.returncode, (p.stdout + p.stderr).decode("utf-8", "replace"))
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    check_refuses = verdicts["check"][0] == 2
+    runs_refuse = [c for c in RUNS if verdicts[c][0] == 2]
+    ok = check_refuses == bool(runs_refuse)
+    codes = ", ".join(f"{c} {verdicts[c][0]}" for c in verdicts)
+    if ok:
+        return True, codes
+    shown = "\n".join(f"--- {c} (exit {rc}):\n{out[-1200:]}" for c, (rc, out) in verdicts.items())
+    return False, codes + "\n" + shown
+
+
 def main(argv):
     exe = os.path.abspath(argv[1])
     all_cases = cases.CASES
@@ -113,6 +171,17 @@ def main(argv):
         ok, detail = run_case(exe, case)
         print(("PASS " if ok else "FAIL ") + case.name + ": " + detail)
         return 0 if ok else 1
+    if argv[2] == "--agree":
+        failed = checked = 0
+        for c in all_cases:
+            r = agreement(exe, c)
+            if r is None:
+                continue
+            checked += 1
+            failed += not r[0]
+            print(("AGREE " if r[0] else "DISAGREE ") + c.name + ": " + r[1])
+        print(f"{checked} scenarios: check and the runs agree on {checked - failed}")
+        return 1 if failed else 0
     if argv[2] == "--all":
         by_class = {}
         failed = 0

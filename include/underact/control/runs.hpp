@@ -75,6 +75,10 @@ struct RunSummary {
   double newton_iterations_median = 0.0, newton_iterations_max = 0.0;
   double newton_matrices_per_step = 0.0;
   long round_off_floor_steps = 0;
+  /// the feedforward of a controller with input bounds: the rows whose inputs the bounds held
+  /// (they do not realise the task: the run is Inaccurate) and the first one's time
+  long inputs_held_rows = 0;
+  double inputs_held_first_t = std::numeric_limits<double>::quiet_NaN();
   double condition_max = std::numeric_limits<double>::quiet_NaN();
   double step_time_median_us = 0.0, step_time_worst_us = 0.0;
   /// the feedforward with a reference: the reference's figures (RunReference::add_figures)

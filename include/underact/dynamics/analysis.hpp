@@ -3,6 +3,7 @@
 /// Static equilibrium and linearisation of a Model about a configuration.
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "underact/model/model.hpp"
 
@@ -42,12 +43,27 @@ struct Linearisation {
   Eigen::MatrixXd A;                         ///< first-order state matrix (2(n-m) square)
   Eigen::VectorXcd eigenvalues;              ///< eigenvalues of A (1/s)
   Eigen::MatrixXcd mode_shapes;              ///< n x 2(n-m): each eigenvector mapped back to dq
-  /// Largest real part of the eigenvalues (1/s): positive means exponential growth (NaN without
-  /// eigenvalues).
+  /// Per eigenvalue: zero within round-off. A p-fold zero eigenvalue of a defective A (a free
+  /// motion: a free-flying body's drift, a tilt that turns its thrust) is computed as p values
+  /// of equal modulus delta^(1/p) |A|, delta the relative round-off of A; a group of p
+  /// eigenvalues of one modulus rho is taken as zero when rho <= (1e4 eps)^(1/p) |A|_1
+  /// (docs/model.md, "Zero eigenvalues split by round-off").
+  std::vector<bool> zero_within_round_off;
+  /// Largest real part of the eigenvalues (1/s), as computed (NaN without eigenvalues).
   double max_real_part() const;
   /// Index of the eigenvalue with the largest real part.
   int dominant() const;
+  /// The largest real part of the eigenvalues that are not zero within round-off (1/s; 0 when
+  /// all are, NaN without eigenvalues): positive means exponential growth.
+  double growth_rate() const;
+  /// How many eigenvalues are zero within round-off.
+  int round_off_zeros() const;
 };
+
+/// Which of the eigenvalues `ev` are zero within round-off (Linearisation::zero_within_round_off)
+/// for a matrix of norm `scale`: each group of p of one modulus rho (equal to 1e-3 relative)
+/// with rho <= (1e4 eps)^(1/p) scale.
+std::vector<bool> round_off_zero_eigenvalues(const Eigen::VectorXcd& ev, double scale);
 
 Linearisation linearise(const Model& model, const VecIn& q0, const VecIn& u0, const VecIn& lambda0);
 

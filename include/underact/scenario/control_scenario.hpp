@@ -29,17 +29,26 @@ namespace underact::scenario {
 using io::ControlScenario;
 
 /// Reads a control scenario file and resolves it (resolve()): the scenario as the tool runs it.
-/// Throws underact::Error naming the file, line and field.
-ControlScenario load_control_scenario(const std::string& path);
+/// Throws underact::Error naming the file, line and field; BudgetExceeded when what resolving
+/// takes (the governor's table, the robust LQR's family) exceeds the budget.
+ControlScenario load_control_scenario(const std::string& path, const Budget& budget = {});
 /// The same from the text of a file named `source`.
-ControlScenario load_control_scenario_text(const std::string& text, const std::string& source);
-/// Designs the gains of a scenario that asks for them (`gains: lqr`: lqr_gains). Throws
-/// underact::Error naming `controller.gains` when no such gain exists.
-void resolve(ControlScenario& s);
+ControlScenario load_control_scenario_text(const std::string& text, const std::string& source,
+                                           const Budget& budget = {});
+/// Builds what a scenario's runs take before their first step, within the budget: the governed
+/// path's table (`controller.governor`) and the gains a scenario asks to be designed (`gains:
+/// lqr`: lqr_gains). Throws underact::Error naming `controller.gains` when no such gain exists.
+void resolve(ControlScenario& s, const Budget& budget = {});
 
 /// A controller of the scenario's model and settings for a task and gains at dt.
 std::unique_ptr<InverseDynamicsSolver> make_controller(const ControlScenario& s, const Task& task,
                                                        const Gains& gains, double dt);
+/// The feedforward's controller (zero gains, measured = desired) for a task at dt: the inputs
+/// the task needs, never held at the inputs' bounds (`controller.saturate` acts in the closed
+/// loop only: a held input would not realise the task, and the limits' figures, feasibility and
+/// the governor would see it inside its bounds).
+std::unique_ptr<InverseDynamicsSolver> feedforward_controller(const ControlScenario& s,
+                                                              const Task& task, double dt);
 /// The scenario's closed-loop problem: its models, task, controller settings, period, start,
 /// plant, run and initial offset.
 ClosedLoopProblem closed_loop_problem(const ControlScenario& s);
@@ -53,11 +62,13 @@ SampledLoop resting_plant_loop(const ControlScenario& s);
 /// parameters at every corner (each at 1 - w, 1, 1 + w: 3^p plants), each linearised about its
 /// own rest and taken with every delay of the sweep, as members of the family the controller
 /// of `model_loop` (resting_plant_loop) is designed for; empty when the design is not robust.
-std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& model_loop);
+/// Within the budget: BudgetExceeded naming design.robust.
+std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& model_loop,
+                                  const Budget& budget = {});
 /// The LQR gains of the scenario: the sampled plant at rest, the design: section's weights and
 /// spectral radius bound, mapped onto K_P = H0 A, K_D = H0 B (design/lqr.hpp); over the
 /// plants of lqr_family when the design is robust (design/family_lqr.hpp).
-Gains lqr_gains(const ControlScenario& s);
+Gains lqr_gains(const ControlScenario& s, const Budget& budget = {});
 /// The sampled closed loop linearised about its resting reference with the scenario's gains
 /// (`underact stability`).
 StabilityResult stability(const ControlScenario& s);
@@ -87,8 +98,9 @@ struct RunOptions {
 };
 /// The scenario with the options applied (checked: throws underact::Error naming the option by
 /// its field here, dt, t_end or servo_constraints, or the scenario's field the new grid
-/// conflicts with).
-ControlScenario with_options(const ControlScenario& s, const RunOptions& o);
+/// conflicts with). What it resolves again (resolve) is within the budget.
+ControlScenario with_options(const ControlScenario& s, const RunOptions& o,
+                             const Budget& budget = {});
 /// The options as a front end takes them, the discretisation and the servo constraints by
 /// name (`bdf2`, `minimal_extension`); a name that is neither throws underact::Error naming
 /// `discretisation_field` or `servo_field`.
@@ -111,6 +123,15 @@ ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows = nullptr,
 /// The closed loop of the scenario (run_simulate), rows to `rows` if set, within the budget.
 ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows = nullptr,
                          const Budget& budget = {});
+/// What the runs of a scenario do before and at their first sampling instant: the feedforward
+/// (with its half-step estimate and the closed-form reference) and the closed loop (with its
+/// plant: a MuJoCo model is loaded) built and taken over one period, no rows kept (`underact
+/// check`). Throws what run_inverse and run_simulate would throw there, and BudgetExceeded when
+/// the whole runs' work or tables would exceed the budget.
+struct FirstSteps {
+  RunSummary inverse, simulate;
+};
+FirstSteps first_steps(const ControlScenario& s, const Budget& budget = {});
 /// A run's summary as summary.json and Python's summary dict hold it: status ("ok" or the
 /// status's name), reason (when it stopped), the scenario's name, formulation, discretisation,
 /// servo constraints (full formulation), dt, linear solver, and the run's figures.
