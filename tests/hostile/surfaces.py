@@ -247,3 +247,49 @@ mujoco_case("mujoco_two_inputs_one_actuator", K, ["simulate", "m.yaml", "-o", "o
             mujoco_edited("F3: F3}", "F3: F2}"),
             where=("m.yaml", "    inputs: {F_L", "plant.mujoco.inputs.F3"),
             words="actuator 'F2' already drives input 'F2'", check=absent("out"))
+
+# ---------------------------------------------------------------- wrong: check does less than the runs
+K = "silently wrong: check vouches for what the runs refuse"
+from cases import ROBUST, FAST, RECT3  # noqa: E402
+case("check_robust_design_fails", K, ["check", "s.yaml"],
+     {"s.yaml": edit(ROBUST, "  spectral_radius: 0.99", "  spectral_radius: 0.5")},
+     where=("s.yaml", "  robust:", "design.robust"), words="no feedback found")
+case("check_within_the_runs_budget", K, ["--max-values", "100", "check", "s.yaml"],
+     {"s.yaml": ACRO}, where=("s.yaml", "  t_end:", "run.t_end"),
+     words="the budget allows 100 values")
+case("check_builds_the_governor_within_the_budget", K, ["--max-work", "1e4", "check", "s.yaml"],
+     {"s.yaml": FAST}, where=("s.yaml", "  governor: true", "controller.governor"),
+     words="the governor's table")
+case("inverse_loads_within_the_budget", K, ["--max-work", "1e4", "inverse", "s.yaml", "-o", "out"],
+     {"s.yaml": FAST}, where=("s.yaml", "  governor: true", "controller.governor"),
+     words="the governor's table", check=absent("out"))
+
+# ---------------------------------------------------------------- wrong: saturation fools the feedforward
+K = "silently wrong: saturation fools feasibility and the feedforward"
+SATURATED_RECT = edit(RECT3, "controller:\n", "controller:\n  saturate: true\n")
+case("feasibility_saturated_is_not_feasible", K,
+     ["feasibility", "s.yaml", "--speed", "3", "-o", "out"],
+     {"s.yaml": SATURATED_RECT, "acroboter_spatial.yaml": SPATIAL}, rc=1,
+     words="NOT feasible")
+
+
+def inputs_beyond(file, name, bound):
+    """The summary's largest |u| of `name` is beyond `bound`: the rows hold what the task needs."""
+    def problem(p):
+        with open(p) as f:
+            peak = json.load(f)["input_abs_max"][name]
+        return None if peak > bound else f"|{name}| peaks at {peak} <= {bound}: held, not needed"
+    return file_check(file, problem)
+
+
+case("inverse_saturated_holds_no_row", K, ["inverse", "s.yaml", "-o", "out"],
+     {"s.yaml": edit(edit(FAST, "  governor: true", "  saturate: true"), "  t_end: 12",
+                     "  t_end: 12\n  error_estimate: false")},
+     rc=0, words="input 'F_L' exceeded its limit 20", check=inputs_beyond("out/summary.json", "F_L", 20))
+
+# ---------------------------------------------------------------- wrong: round-off verdicts
+K = "silently wrong: verdicts from round-off"
+case("equilibrium_free_flying_round_off_zeros", K, ["equilibrium", "m.yaml"],
+     {"m.yaml": example("quadrotor_slung_load.yaml")}, rc=0,
+     words=r"12 of them zero within round-off.*largest real part \S+ apart from those\n",
+     check=lambda work, out: "called unstable" if "(unstable)" in out else None)
