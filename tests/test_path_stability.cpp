@@ -101,3 +101,24 @@ TEST(PathStability, TheGainsMappedAtTheMovingConfigurationHoldThere) {
   EXPECT_GT(initial.worst()->spectral_radius, 1.3);
   EXPECT_LT(moving.worst()->spectral_radius, 1.0);
 }
+
+// With integral action (the robust example: K_I on every output) the analysis along the path
+// carries the integral's states, zero along the nominal motion. About a task held at the rest
+// the frozen loop at every instant is the resting one: the same state dimension, and the same
+// radius as `stability` to the differencing's error (both linearise the plant by central
+// differences of step 1e-6: truncation O(1e-12) and round-off O(1e-10) in the map, which a simple
+// eigenvalue's modulus follows linearly; 1e-8 leaves a hundredfold margin).
+TEST(PathStability, WithIntegralActionAboutTheRestItIsTheRestsLoop) {
+  scenario::ControlScenario s =
+      scenario::load_control_scenario(test::example("acroboter_planar_robust.yaml"));
+  ASSERT_TRUE(s.gains.integral());
+  s.task = scenario::resting_task(s);
+  s.loop.t_end = s.t_start + 0.5;
+  const StabilityResult rest = scenario::stability(s);
+  const PathStability path = scenario::stability_along_path(s, 10);
+  ASSERT_EQ(path.status, Status::Ok) << path.reason;
+  ASSERT_EQ(path.points.size(), 5u);
+  EXPECT_EQ(path.state_dimension, rest.state_dimension);
+  for (const PathStabilityPoint& p : path.points)
+    EXPECT_NEAR(p.spectral_radius, rest.spectral_radius, 1e-8) << "t = " << p.t;
+}

@@ -121,6 +121,12 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
       w.runs = s.design.noise_runs;
       family =
           ", plants of the sweep's draws (parameter errors " + describe_parameter_errors(w) + ")";
+      if (!lqr)
+        for (const std::string& p : scenario::parameters_the_plant_ignores(s, w))
+          std::cerr << "underact: note: the design's runs keep '" << p
+                    << "' at the plant's own value: the plant does not follow the model's (a "
+                       "MuJoCo plant's geometry is its XML's, its masses follow "
+                       "plant.mujoco.bodies)\n";
     }
     const GainDesigner designer = scenario::gain_designer(s, cli::budget());
     const auto [A0, B0] = designer.structure_of(s.gains);

@@ -175,6 +175,13 @@ int cmd_sweep(const std::string& file, const std::string& out_dir, int runs, int
     for (const auto& g : sets)
       std::printf(" %-26s",
                   g.statistics.succeeded ? triple(g.statistics.tension_min, 1).c_str() : "-");
+    if (!s.input_limits.empty()) {
+      std::printf("\n  %-40s", "runs with an input outside its limits");
+      for (const auto& g : sets)
+        std::printf(" %-26s", (std::to_string(g.statistics.outside_limits) + " of " +
+                               std::to_string(g.statistics.runs))
+                                  .c_str());
+    }
     std::printf("\n\n");
     json j;
     cli::add_record(j, scenario::sweep_summary(s, sets));

@@ -52,6 +52,9 @@ PathStability analyse_stability_along_path(InverseDynamicsSolver& ctrl,
     // the gains' terms: the feedforward's held one lacks them)
     ControllerState from = before;
     from.newton.forget();
+    // the controller's integral action, if any (the feedforward has none): along the nominal
+    // motion the outputs meet the task, so the integrated error is zero
+    from.integral = Eigen::VectorXd::Zero(ctrl.state().integral.size());
     ctrl.restore(from);
     qm = feedforward.q_desired();
     vm = feedforward.v_desired();
@@ -62,9 +65,9 @@ PathStability analyse_stability_along_path(InverseDynamicsSolver& ctrl,
     L.q_ref = ctrl.q_desired();
     L.u_ref = ctrl.u();
     v_ref = ctrl.v_desired();
-    L.mem_ref = loop_memory(before);
+    L.mem_ref = loop_memory(from);
     L.memory = static_cast<int>(L.mem_ref.size());
-    L.integral = static_cast<int>(before.integral.size());
+    L.integral = static_cast<int>(from.integral.size());
     L.N = tangent_basis(model, L.q_ref, t);
     // the plant over [t_k, t_k + dt] from the desired state moved in the tangent coordinates of
     // t_k (frozen: the next instant's coordinates differ by O(dt)), under u_k + du

@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "underact/control/actuator_limits.hpp"
 #include "underact/core/error.hpp"
 #include "underact/core/parallel.hpp"
 #include "underact/core/window_peak.hpp"
@@ -132,12 +133,18 @@ SweepRun Sweep::one(const Gains& gains, const SweepSample& x) const {
   std::vector<int> tension;
   for (int k = 0; k < l; ++k)
     if (model->inputs()[k]->tension_only()) tension.push_back(k);
+  InputLimitMonitor limits(p_.input_limits);
   const ClosedLoopOutcome out =
       run_closed_loop(*c, *plant, p_.task, p_.dt, L, [&](const ClosedLoopSample& s) {
         if (s.t >= t0 + s_.settle_time - 1e-9) settled.observe(s.h - s.p);
         r.input_peak = r.input_peak.cwiseMax(s.u.cwiseAbs());
         for (int k : tension) r.tension_min = std::min(r.tension_min, s.u[k]);
+        limits.observe(s.t, s.u);
       });
+  for (const InputLimitReport& b : limits.reports()) {
+    r.limit_steps_over += b.steps_over;
+    if (!(b.least_margin >= r.limit_least_margin)) r.limit_least_margin = b.least_margin;
+  }
   r.output_error_peak = settled.value();
   r.status = out.status;
   r.t = out.t;
@@ -173,6 +180,7 @@ SweepStatistics sweep_statistics(const std::vector<SweepRun>& runs) {
   for (const SweepRun& r : runs)
     if (r.status == Status::Ok) ok.push_back(&r);
   st.succeeded = static_cast<int>(ok.size());
+  for (const SweepRun& r : runs) st.outside_limits += r.limit_steps_over > 0;
   if (ok.empty()) return st;
   auto quantiles = [&](auto get) {  // over the runs where the figure is defined, else absent
     std::vector<double> v;
@@ -192,15 +200,19 @@ SweepStatistics sweep_statistics(const std::vector<SweepRun>& runs) {
   return st;
 }
 
-void sweep_table(const SweepSettings& settings, const std::vector<SweepSample>& samples,
-                 const std::vector<SweepRun>& runs, const Model& m, RowSink& rows) {
+std::vector<std::string> sweep_table_columns(const SweepSettings& settings, const Model& m) {
   std::vector<std::string> h{"run"};
   for (const auto& p : settings.parameters) h.push_back("factor:" + p.first);
   h.insert(h.end(), {"noise_seed", "delay_samples", "ok", "t"});
   for (const auto& name : m.output_names()) h.push_back("error_peak:" + name);
   for (const auto& u : m.input_names()) h.push_back("input_peak:" + u);
-  h.push_back("tension_min");
-  rows.begin(h);
+  h.insert(h.end(), {"tension_min", "limit_steps_over", "limit_least_margin"});
+  return h;
+}
+
+void sweep_table(const SweepSettings& settings, const std::vector<SweepSample>& samples,
+                 const std::vector<SweepRun>& runs, const Model& m, RowSink& rows) {
+  rows.begin(sweep_table_columns(settings, m));
   std::vector<double> row;
   for (size_t i = 0; i < runs.size(); ++i) {
     const SweepRun& r = runs[i];
@@ -212,6 +224,7 @@ void sweep_table(const SweepSettings& settings, const std::vector<SweepSample>& 
       row.push_back(r.output_error_peak[k]);
     for (Eigen::Index k = 0; k < r.input_peak.size(); ++k) row.push_back(r.input_peak[k]);
     row.push_back(std::isfinite(r.tension_min) ? r.tension_min : std::nan(""));
+    row.insert(row.end(), {double(r.limit_steps_over), r.limit_least_margin});
     rows.row(row, r.status);
   }
 }
@@ -235,6 +248,9 @@ Record sweep_record(const SweepStatistics& st, const std::vector<SweepRun>& runs
   for (const auto& r : runs)
     if (r.status != Status::Ok) ++count[name_of(r.status)];
   for (const auto& [name, c] : count) failures.integer(name, c);
+  if (std::any_of(runs.begin(), runs.end(),
+                  [](const SweepRun& r) { return !std::isnan(r.limit_least_margin); }))
+    x.integer("runs_outside_limits", st.outside_limits);
   return x;
 }
 

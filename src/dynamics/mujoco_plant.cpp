@@ -126,13 +126,35 @@ class MujocoPlant final : public Plant {
     // the bodies' masses from the plant model: m = t^T M t, t the coordinates' motion of a uniform
     // translation of the body's points along x
     for (const auto& [body, points] : spec.bodies) {
-      const int b = id_of(m_, mjOBJ_BODY, body, "plant.mujoco.bodies." + body, "body");
+      const std::string field = "plant.mujoco.bodies." + body;
+      const int b = id_of(m_, mjOBJ_BODY, body, field, "body");
       std::vector<const PointMap*> pts;
       for (const std::string& p : points) {
         const PointMap* pm = model.point(p);
-        if (!pm) throw Error("not a point of the model", "plant.mujoco.bodies." + body);
+        if (!pm) throw Error("'" + p + "' is not a point of the model", field);
+        // the point's site must ride on this body: another body's points carry another mass
+        const auto site = std::find_if(spec.points.begin(), spec.points.end(),
+                                       [&](const auto& ps) { return ps.first == p; });
+        if (site == spec.points.end())
+          throw Error("point '" + p + "' has no site (plant.mujoco.points)", field);
+        const int sid = mj_name2id(m_, mjOBJ_SITE, site->second.c_str());
+        if (m_->site_bodyid[sid] != b) {
+          const char* other = mj_id2name(m_, mjOBJ_BODY, m_->site_bodyid[sid]);
+          throw Error("point '" + p + "' is on MuJoCo body '" + (other ? other : "(unnamed)") +
+                          "' (its site '" + site->second + "'), not on '" + body + "'",
+                      field);
+        }
+        if (std::find(pts.begin(), pts.end(), pm) != pts.end())
+          throw Error("point '" + p + "' listed twice", field);
         pts.push_back(pm);
       }
+      // and every mapped point on the body listed: half of them would carry another mass
+      for (size_t k = 0; k < map_.sites.size(); ++k)
+        if (m_->site_bodyid[map_.sites[k]] == b &&
+            std::find(pts.begin(), pts.end(), map_.maps[k]) == pts.end())
+          throw Error("the body carries the site of point '" + spec.points[k].first +
+                          "' too: list every point on it",
+                      field);
       Eigen::MatrixXd Ab(dim * static_cast<Eigen::Index>(pts.size()), n);
       Eigen::VectorXd ex = Eigen::VectorXd::Zero(Ab.rows());
       for (size_t k = 0; k < pts.size(); ++k) {

@@ -5,6 +5,7 @@
 #include "scenario_reader.hpp"
 #include "trajectory_yaml.hpp"
 #include "underact/core/resource_limits.hpp"
+#include "underact/dynamics/plant.hpp"
 
 namespace underact::io {
 namespace detail {
@@ -231,8 +232,19 @@ void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s)
   if (node["runs"].IsDefined()) w.runs = r.integer(node["runs"], base + ".runs", 1, 1000000);
   if (node["seed"].IsDefined())
     w.seed = static_cast<unsigned>(r.integer(node["seed"], base + ".seed", 0, 2147483647));
-  if (const YAML::Node p = node["parameters"]; p.IsDefined())
+  if (const YAML::Node p = node["parameters"]; p.IsDefined()) {
     w.parameters = read_parameter_errors(r, p, base + ".parameters", s.plant_family);
+    // a parameter the plant does not follow would leave every draw's plant the same while the
+    // table lists the drawn factors
+    if (s.plant_factory)
+      for (const auto& [name, e] : w.parameters)
+        if (!plant_follows(s.plant_factory, *s.plant_model, s.plant_family.scaled({{name, 1.0 + e}}),
+                           s.plant, s.dt))
+          r.fail(p[name], base + ".parameters." + excerpt(name),
+                 "the plant does not follow it (a MuJoCo plant's geometry is its XML's, and its "
+                 "masses follow the model's only through plant.mujoco.bodies): every run would "
+                 "have the same plant");
+  }
   if (const YAML::Node nz = node["noise"]; nz.IsDefined()) {
     r.check_keys(nz, {"position", "velocity"}, base + ".noise");
     w.position_noise = r.number(nz, "position", base + ".noise", w.position_noise);

@@ -91,6 +91,7 @@ ClosedLoopProblem closed_loop_problem(const ControlScenario& s) {
   p.loop = s.loop;
   p.initial_offset = s.initial_offset;
   p.plant_factory = s.plant_factory;
+  p.input_limits = s.input_limits;
   return p;
 }
 
@@ -511,6 +512,9 @@ Record design_record(const ControlScenario& s, const GainFigures& before, const 
       .number("velocity_noise", s.design.velocity_noise)
       .integer("delay_samples", s.design.delay_samples)
       .flag("robust", s.design.robust);
+  if (s.design.robust && s.design.method == GainMethod::Runs && s.design.noise_runs > 0)
+    if (const auto ignored = parameters_the_plant_ignores(s, design_family(s)); !ignored.empty())
+      j.nested("settings").texts("runs_plant_ignores", ignored);
   j.nested("scenario_gains") = gain_figures_record(before, *s.model);
   j.nested("designed") = gain_figures_record(d.figures, *s.model);
   if (!d.family_labels.empty()) {
@@ -541,6 +545,12 @@ GainDesigner gain_designer(const ControlScenario& s, const Budget& budget) {
   std::vector<std::shared_ptr<const Model>> plants;
   if (s.design.robust && s.design.noise_runs > 0) {
     SweepSettings w = design_family(s);
+    // the runs on the scenario's plant vary what it follows (design_record names the others,
+    // which the robust LQR's models still vary)
+    const std::vector<std::string> ignored = parameters_the_plant_ignores(s, w);
+    std::erase_if(w.parameters, [&](const auto& p) {
+      return std::find(ignored.begin(), ignored.end(), p.first) != ignored.end();
+    });
     w.runs = s.design.noise_runs;  // the design's plants are random draws of the family
     for (const SweepSample& x : sample_sweep(w))
       plants.push_back(plant_model_with(s, w, x.factors));
@@ -553,6 +563,9 @@ GainDesigner gain_designer(const ControlScenario& s, const Budget& budget) {
 
 Sweep sweep(const ControlScenario& s, const Budget& budget, int gain_sets) {
   budget.check(s.sweep.runs, 1.0, "the sweep's table of runs", "sweep.runs");
+  budget.check_values(s.sweep.runs,
+                      static_cast<double>(sweep_table_columns(s.sweep, *s.model).size()),
+                      "the sweep's table of runs", "sweep.runs");
   budget.check(run_rows(s), closed_loop_row(s), "the sweep", "sweep.runs",
                static_cast<double>(s.sweep.runs) * gain_sets);
   return in(io::ScenarioPart::Sweep,
@@ -584,6 +597,17 @@ std::shared_ptr<const Model> plant_model_with(const ControlScenario& s, const Sw
                                               const std::vector<double>& factors) {
   if (family.parameters.empty()) return s.plant_model;
   return family_member(s.plant_family, family, factors);
+}
+
+std::vector<std::string> parameters_the_plant_ignores(const ControlScenario& s,
+                                                      const SweepSettings& family) {
+  std::vector<std::string> ignored;
+  if (!s.plant_factory) return ignored;
+  for (const auto& [name, w] : family.parameters)
+    if (!plant_follows(s.plant_factory, *s.plant_model, s.plant_family.scaled({{name, 1.0 + w}}),
+                       s.plant, s.dt))
+      ignored.push_back(name);
+  return ignored;
 }
 
 SweepSettings design_family(const ControlScenario& s) {

@@ -293,3 +293,28 @@ case("equilibrium_free_flying_round_off_zeros", K, ["equilibrium", "m.yaml"],
      {"m.yaml": example("quadrotor_slung_load.yaml")}, rc=0,
      words=r"12 of them zero within round-off.*largest real part \S+ apart from those\n",
      check=lambda work, out: "called unstable" if "(unstable)" in out else None)
+
+# ---------------------------------------------------------------- wrong: the MuJoCo mapping of the bodies
+K = "silently wrong: the MuJoCo mapping accepted when it cannot be right"
+BODIES = "bodies: {CU: [CU], CC: [P2], SU: [P3, P4]}"
+for tag, bodies, body, words in [
+        ("bodies_swapped", "bodies: {CU: [CU], CC: [P3, P4], SU: [P2]}", "CC",
+         "point 'P3' is on MuJoCo body 'SU'"),
+        ("bodies_half", "bodies: {CU: [CU], CC: [P2], SU: [P3]}", "SU",
+         "carries the site of point 'P4' too"),
+        ("bodies_point_twice", "bodies: {CU: [CU], CC: [P2], SU: [P3, P4, P2]}", "SU",
+         "point 'P2' is on MuJoCo body 'CC'")]:
+    mujoco_case(f"mujoco_{tag}", K, ["simulate", "m.yaml", "-o", "out"],
+                mujoco_edited(BODIES, bodies),
+                where=("m.yaml", "    bodies:", f"plant.mujoco.bodies.{body}"), words=words,
+                check=absent("out"))
+# without bodies: the XML's masses in every draw, while the table listed the drawn factors
+mujoco_case("mujoco_sweep_without_bodies", K, ["sweep", "m.yaml", "-o", "out"],
+            mujoco_edited("    " + BODIES + "      # MuJoCo body: the points carrying its mass\n", ""),
+            where=("m.yaml", "parameters: {m_SU: 0.2, m_CC: 0.5}", "sweep.parameters.m_SU"),
+            words="the plant does not follow it", check=absent("out"))
+# the design's runs on MuJoCo vary the masses it follows and say which parameter they keep
+mujoco_case("mujoco_design_runs_keep_the_geometry", K,
+            ["design-gains", "m.yaml", "--method", "runs", "--iterations", "1", "-o", "g.yaml"],
+            mujoco_edited(BODIES, BODIES), rc=0,
+            words="the design's runs keep 'L34' at the plant's own value")

@@ -7,7 +7,9 @@
 
 #include <functional>
 #include <memory>
+#include <vector>
 
+#include "underact/control/actuator_limits.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/control/controller.hpp"
 #include "underact/dynamics/hidden_state_plant.hpp"
@@ -28,6 +30,9 @@ struct ClosedLoopProblem {
   Eigen::VectorXd initial_offset;  ///< the plant's initial position error (n), m
   /// The plants of the runs (a user's own simulator or driver); empty: the library's Simulator.
   PlantFactory plant_factory;
+  /// The inputs' bounds the runs are checked against (reported, not enforced; the controller's
+  /// own bounds, controller.input_lower/upper, hold the inputs).
+  std::vector<InputLimit> input_limits;
 
   /// A controller of the problem's model and settings for `task` and `gains` at dt (it copies
   /// both; the problem's model must outlive it). Throws underact::Error naming the field.

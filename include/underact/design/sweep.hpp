@@ -61,6 +61,11 @@ struct SweepRun {
   /// the smallest tension of the tension-only inputs, N (infinite without any).
   Eigen::VectorXd output_error_peak, input_peak;
   double tension_min = 0.0;
+  /// Against the problem's input limits: the instants an input was outside its bounds (summed
+  /// over the bounds) and the least margin over them all (NaN without limits; negative: the
+  /// worst excess).
+  long limit_steps_over = 0;
+  double limit_least_margin = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The runs of one sweep of a closed-loop problem: each draw's plant is `plants` built with the
@@ -87,7 +92,10 @@ class Sweep {
 
 /// The runs as a table, one row per draw: run, factor:<parameter>..., noise_seed,
 /// delay_samples, ok, t, error_peak:<output>..., input_peak:<input>..., tension_min (NaN without
-/// a tension-only input), and each run's status.
+/// a tension-only input), limit_steps_over, limit_least_margin (SweepRun's), and each run's
+/// status.
+/// Its columns.
+std::vector<std::string> sweep_table_columns(const SweepSettings& settings, const Model& model);
 void sweep_table(const SweepSettings& settings, const std::vector<SweepSample>& samples,
                  const std::vector<SweepRun>& runs, const Model& model, RowSink& rows);
 
@@ -100,11 +108,13 @@ struct SweepStatistics {
   };
   std::vector<Quantiles> output_error_peak, input_peak;
   Quantiles tension_min;  ///< the lower quantiles: median, 5th percentile (in p95), minimum
+  int outside_limits = 0;  ///< runs (all, ended or not) with an input outside its bounds
 };
 SweepStatistics sweep_statistics(const std::vector<SweepRun>& runs);
 /// A sweep's figures for one set of gains under their names: succeeded, success_rate, the
 /// quantiles of each output's error peak and each input's peak ({median, p95, max}), of the
-/// least tension ({median, p5, min}) and the failures counted by status.
+/// least tension ({median, p5, min}), the failures counted by status, and with input limits the
+/// runs that left them (runs_outside_limits).
 Record sweep_record(const SweepStatistics& statistics, const std::vector<SweepRun>& runs,
                     const Model& model);
 

@@ -42,4 +42,14 @@ struct SimulatorSettings;
 using PlantFactory =
     std::function<std::unique_ptr<Plant>(const Model& plant_model, const SimulatorSettings&)>;
 
+/// Whether the factory's plant of `changed` (a plant model with a parameter changed) differs
+/// from its plant of `nominal`: both put at the nominal model's initial positions at rest, then
+/// advanced one period `dt` with the inputs one unit above those that hold the nominal start at
+/// rest; false when their states agree to 1e-6 of the period's motion (round-off), or when the
+/// changed model's plant cannot take the nominal state (a plant whose geometry is its own, such
+/// as a MuJoCo model's, does not follow the model's lengths). Throws what the factory throws for
+/// the nominal model.
+bool plant_follows(const PlantFactory& factory, const Model& nominal, const Model& changed,
+                   const SimulatorSettings& settings, double dt);
+
 }  // namespace underact
