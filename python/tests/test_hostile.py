@@ -132,6 +132,18 @@ def test_open_loop_and_closed_form_tables_respect_the_budget(scenario, budget, t
     assert underact.closed_form(FIG3).ok  # the shipped study fits the default budget
 
 
+def test_a_sweeps_table_respects_the_values_budget(scenario, budget):
+    underact.set_budget(values=10)
+    with pytest.raises(underact.Error, match="the sweep's table of runs.*values"):
+        underact.sweep(scenario, runs=50)  # a 50 x 16 table before
+
+
+def test_loading_a_governed_scenario_respects_the_work_budget(budget):
+    underact.set_budget(work=1e4)
+    with pytest.raises(underact.Error, match="the governor's table"):
+        underact.load_scenario(os.path.join(ROOT, "examples", "acroboter_planar_fast.yaml"))
+
+
 def test_the_budget_is_validated():
     with pytest.raises(underact.Error):
         underact.set_budget(rows=-1)

@@ -563,11 +563,11 @@ GainDesigner gain_designer(const ControlScenario& s, const Budget& budget) {
 
 Sweep sweep(const ControlScenario& s, const Budget& budget, int gain_sets) {
   budget.check(s.sweep.runs, 1.0, "the sweep's table of runs", "sweep.runs");
+  budget.check(run_rows(s), closed_loop_row(s), "the sweep", "sweep.runs",
+               static_cast<double>(s.sweep.runs) * gain_sets);
   budget.check_values(s.sweep.runs,
                       static_cast<double>(sweep_table_columns(s.sweep, *s.model).size()),
                       "the sweep's table of runs", "sweep.runs");
-  budget.check(run_rows(s), closed_loop_row(s), "the sweep", "sweep.runs",
-               static_cast<double>(s.sweep.runs) * gain_sets);
   return in(io::ScenarioPart::Sweep,
             [&] { return Sweep(closed_loop_problem(s), s.plant_family, s.sweep); });
 }

@@ -5,6 +5,7 @@ are python/tests/test_hostile.py.
 """
 import json
 import os
+import re
 
 from cases import (ACRO, FIG3, MUJOCO, MUJOCO_XML, SPATIAL, SPATIAL6, TINY, absent, case, edit, example,
                    file_check, mujoco_case, mujoco_edited)
@@ -318,3 +319,32 @@ mujoco_case("mujoco_design_runs_keep_the_geometry", K,
             ["design-gains", "m.yaml", "--method", "runs", "--iterations", "1", "-o", "g.yaml"],
             mujoco_edited(BODIES, BODIES), rc=0,
             words="the design's runs keep 'L34' at the plant's own value")
+
+# ---------------------------------------------------------------- wrong: budget and limits everywhere
+K = "silently wrong: the budget and the limits not applied everywhere"
+case("sweep_table_values_budget", K, ["--max-values", "100", "sweep", "s.yaml", "--runs", "50",
+                                      "-o", "out"],
+     {"s.yaml": ROBUST}, field="--runs", words="the sweep's table of runs would hold",
+     check=absent("out"))
+
+
+def sweep_limits_reported(work, out):
+    with open(os.path.join(work, "out", "runs_scenario.csv")) as f:
+        header = f.readline().strip().split(",")
+        rows = [line.strip().split(",") for line in f if line.strip()]
+    k = header.index("limit_steps_over")
+    over = sum(float(r[k]) > 0 for r in rows)
+    if over == 0:
+        return "no run left its limits"
+    if not re.search(rf"runs with an input outside its limits\s+{over} of {len(rows)}", out):
+        return f"the table does not report {over} of {len(rows)} runs outside their limits"
+    return None
+
+
+# the robust runs all reach the end; F_L bounded at 2 N, which the start from the offset exceeds
+case("sweep_checks_the_limits", K, ["sweep", "s.yaml", "--runs", "4", "-o", "out"],
+     {"s.yaml": edit(ROBUST, "  t_end: 12", "  t_end: 4") + "limits:\n  F_L: 2\n"}, rc=0,
+     words=r"runs to the end \(success rate\)\s+4 ", check=sweep_limits_reported)
+case("stability_along_path_with_integral_action", K,
+     ["stability", "s.yaml", "--along-path", "--every", "100", "-o", "out"], {"s.yaml": ROBUST},
+     rc=0, words="stable along the path")
