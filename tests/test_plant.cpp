@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "own_plant.hpp"
+#include "rows.hpp"
 #include "underact/dynamics/hidden_state_plant.hpp"
 #include "underact/scenario/control_scenario.hpp"
 
@@ -192,4 +193,42 @@ TEST(HiddenStatePlant, TheRobustControllerMeetsItsTargetsOnStretchingRopes) {
   const int x = 0, z = 1;                           // the outputs x, z
   EXPECT_LT(st.output_error_peak[x].median, 1e-3);  // after sweep.settle_time (3 s)
   EXPECT_LT(st.output_error_peak[z].median, 1e-3);
+}
+
+// A sweep whose plant cannot be built for some draws (its factory throws): those runs fail with
+// the factory's reason, and the table keeps every run at its full width (NaN figures), where the
+// table's own sink used to blame itself ("CSV row has the wrong number of values").
+TEST(OwnPlant, ASweepRunThatThrowsKeepsItsReasonAndItsRow) {
+  scenario::ControlScenario s =
+      scenario::load_control_scenario(kExamples + "/acroboter_planar_robust.yaml");
+  s.loop.t_end = s.t_start + 0.5;
+  s.sweep.threads = 1;
+  const auto su_mass = [](const Model& m) {
+    for (const auto& b : m.bodies())
+      if (b.name == "SU") return b.mass;
+    return 0.0;
+  };
+  s.plant_factory = [&](const Model& m, const SimulatorSettings& settings) -> std::unique_ptr<Plant> {
+    if (su_mass(m) > 5.0) throw Error("no plant heavier than 5 kg", "plant");
+    return std::make_unique<Simulator>(m, settings);
+  };
+  const Sweep sw = scenario::sweep(s);
+  std::vector<SweepSample> draws = sample_sweep(s.sweep);
+  draws.resize(6);
+  const std::vector<SweepRun> runs = sw.run(s.gains, draws);
+  test::Rows table;
+  sweep_table(s.sweep, draws, runs, *s.model, table);
+  ASSERT_EQ(table.rows.size(), draws.size());
+  int thrown = 0;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const bool heavy = su_mass(*sw.plant_of(draws[i])) > 5.0;
+    thrown += heavy;
+    EXPECT_EQ(runs[i].status == Status::Ok, !heavy) << i;
+    if (heavy) {
+      EXPECT_NE(runs[i].reason.find("no plant heavier than 5 kg"), std::string::npos);
+      EXPECT_TRUE(std::isnan(table.at(i, "input_peak:F_L")));
+    }
+  }
+  EXPECT_GT(thrown, 0);
+  EXPECT_LT(thrown, 6);
 }

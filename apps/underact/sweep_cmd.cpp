@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -122,6 +123,13 @@ int cmd_sweep(const std::string& file, const std::string& out_dir, int runs, int
       std::printf("%s gains: %d runs in %.1f s on %d threads\n", g.label.c_str(), s.sweep.runs,
                   secs, nthreads);
       g.statistics = sweep_statistics(g.runs);
+      // the first stopped run's reason (the table holds each run's status, not its reason)
+      for (size_t i = 0; i < g.runs.size(); ++i)
+        if (g.runs[i].status != Status::Ok) {
+          std::cerr << "underact: note: " << g.statistics.runs - g.statistics.succeeded
+                    << " runs stopped; the first, run " << i << ": " << g.runs[i].reason << "\n";
+          break;
+        }
       const std::string csv = (fs::path(out_dir) / ("runs_" + g.label + ".csv")).string();
       io::CsvRowSink table(csv);
       sweep_table(s.sweep, samples, g.runs, model, table);

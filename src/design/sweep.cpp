@@ -220,9 +220,12 @@ void sweep_table(const SweepSettings& settings, const std::vector<SweepSample>& 
     for (double f : samples[i].factors) row.push_back(f);
     row.insert(row.end(), {double(samples[i].noise_seed), double(samples[i].delay),
                            r.status == Status::Ok ? 1.0 : 0.0, r.t});
-    for (Eigen::Index k = 0; k < r.output_error_peak.size(); ++k)
-      row.push_back(r.output_error_peak[k]);
-    for (Eigen::Index k = 0; k < r.input_peak.size(); ++k) row.push_back(r.input_peak[k]);
+    // a run that threw before its first step has no figures: NaN in their columns
+    auto figures = [&](const Eigen::VectorXd& v, int count) {
+      for (Eigen::Index k = 0; k < count; ++k) row.push_back(k < v.size() ? v[k] : std::nan(""));
+    };
+    figures(r.output_error_peak, m.output_count());
+    figures(r.input_peak, m.l());
     row.push_back(std::isfinite(r.tension_min) ? r.tension_min : std::nan(""));
     row.insert(row.end(), {double(r.limit_steps_over), r.limit_least_margin});
     rows.row(row, r.status);

@@ -138,7 +138,8 @@ Model read_model(YamlReader& r, const YAML::Node& root, bool scenario_root,
     // element that defines that name when we can find it.
     int line = YamlReader::line(root);
     for (size_t i = 0; i < elements.size(); ++i) {
-      for (const char* key : {"name", "coordinate"}) {  // a drum is known by its coordinate
+      // a drum is known by its coordinate, a rigid body's constraint by its own name
+      for (const char* key : {"name", "coordinate", "constraint"}) {
         const YAML::Node nm = elements[i][key];
         if (nm.IsDefined() && nm.IsScalar() && nm.Scalar() == e.field())
           throw Error(e.description(), YamlReader::index("elements", i), r.file(),

@@ -107,10 +107,15 @@ void check_initial_configuration(const Model& model, const std::vector<std::stri
       if (lu.rank() < mr) {
         std::vector<std::string> names;
         for (int r : R) names.push_back(model.constraint_names()[r]);
-        throw Error("the constraints " + largest(lu.kernel().cwiseAbs().rowwise().sum(), names) +
+        // named by the last constraint of the dependent ones: the one that adds nothing
+        const Eigen::VectorXd weight = lu.kernel().cwiseAbs().rowwise().sum();
+        int last = 0;
+        for (int a = 0; a < mr; ++a)
+          if (weight[a] > 1e-12 * weight.maxCoeff() && R[a] >= R[last]) last = a;
+        throw Error("the constraints " + largest(weight, names) +
                         " are dependent at the initial configuration (rank of Phi_q " +
                         std::to_string(lu.rank()) + " < " + std::to_string(mr) + ")",
-                    "initial");
+                    model.constraint_names()[R[last]]);
       }
     }
     Eigen::FullPivLU<Eigen::MatrixXd> lu(K);

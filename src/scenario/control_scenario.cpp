@@ -151,52 +151,58 @@ std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& m
   const Task rest = resting_task(s);
   const size_t delays = corners.delays.size();
   for (size_t i = 0; i < draws.size(); i += delays) {  // each plant, then its delays
-    // the plant family's member, or the controller model's where the plant has hidden states
-    const std::shared_ptr<const Model> plant =
-        same_coordinates(*s.plant_model, model)
-            ? plant_model_with(s, corners, draws[i].factors)
-            : family_member(s.model_family, corners, draws[i].factors);
-    if (plant->n() != model.n() || plant->l() != model.l() || plant->m() != model.m())
-      throw Error(
-          "the robust LQR designs for plants of the controller's coordinates and inputs; the "
-          "plant model has others",
-          "design.robust");
     std::string label;
     for (size_t k = 0; k < draws[i].factors.size(); ++k) {
       std::ostringstream o;
       o << (k ? ", " : "") << corners.parameters[k].first << " x" << draws[i].factors[k];
       label += o.str();
     }
-    // the plant at its own rest: its model's controller holds the outputs there, its
-    // controlled coordinates those of the model's rest moved least onto the plant's
-    // constraints (another length moves them), the outputs held
-    Task plant_rest = rest;
-    {
-      Eigen::VectorXd q = model_loop.q_ref, phi(plant->m()), r(plant->m() + model.output_count());
-      Eigen::MatrixXd J(plant->m() + model.output_count(), plant->n());
-      for (int it = 0; it < 20; ++it) {
-        plant->phi(q, s.t_start, phi);
-        if (!(phi.cwiseAbs().maxCoeff() > 1e-14)) break;
-        plant->constraint_jacobian(q, s.t_start, J.topRows(plant->m()));
-        J.bottomRows(model.output_count()) = model.output_matrix();
-        r << phi, Eigen::VectorXd::Zero(model.output_count());
-        q -= J.completeOrthogonalDecomposition().solve(r);
+    // a corner whose plant cannot be built or linearised is the family's, named by its factors
+    try {
+      // the plant family's member, or the controller model's where the plant has hidden states
+      const std::shared_ptr<const Model> plant =
+          same_coordinates(*s.plant_model, model)
+              ? plant_model_with(s, corners, draws[i].factors)
+              : family_member(s.model_family, corners, draws[i].factors);
+      if (plant->n() != model.n() || plant->l() != model.l() || plant->m() != model.m())
+        throw Error(
+            "the robust LQR designs for plants of the controller's coordinates and inputs; the "
+            "plant model has others",
+            "design.robust");
+      // the plant at its own rest: its model's controller holds the outputs there, its
+      // controlled coordinates those of the model's rest moved least onto the plant's
+      // constraints (another length moves them), the outputs held
+      Task plant_rest = rest;
+      {
+        Eigen::VectorXd q = model_loop.q_ref, phi(plant->m()), r(plant->m() + model.output_count());
+        Eigen::MatrixXd J(plant->m() + model.output_count(), plant->n());
+        for (int it = 0; it < 20; ++it) {
+          plant->phi(q, s.t_start, phi);
+          if (!(phi.cwiseAbs().maxCoeff() > 1e-14)) break;
+          plant->constraint_jacobian(q, s.t_start, J.topRows(plant->m()));
+          J.bottomRows(model.output_count()) = model.output_matrix();
+          r << phi, Eigen::VectorXd::Zero(model.output_count());
+          q -= J.completeOrthogonalDecomposition().solve(r);
+        }
+        Eigen::VectorXd p(model.output_count());
+        rest.desired_outputs(s.t_start, 0, p);
+        for (size_t k = 0; k < rest.controlled.size(); ++k)
+          plant_rest.c0[static_cast<Eigen::Index>(k)] =
+              q[rest.controlled[k]] - rest.C.row(static_cast<Eigen::Index>(k)).dot(p);
       }
-      Eigen::VectorXd p(model.output_count());
-      rest.desired_outputs(s.t_start, 0, p);
-      for (size_t k = 0; k < rest.controlled.size(); ++k)
-        plant_rest.c0[static_cast<Eigen::Index>(k)] =
-            q[rest.controlled[k]] - rest.C.row(static_cast<Eigen::Index>(k)).dot(p);
-    }
-    auto ctrl = in(io::ScenarioPart::Controller, [&] {
-      return underact::make_controller(*plant, plant_rest, zero_gains(*plant), s.dt, s.controller);
-    });
-    Simulator sim(*plant, s.plant);
-    const SampledLoop loop = linearise_sampled_loop(*ctrl, sim, s.dt, s.t_start);
-    for (size_t j = 0; j < delays; ++j) {
-      const int delay = draws[i + j].delay;
-      family.push_back(lqr_member(model_loop, nominal, loop, model.output_matrix(), w, delay,
-                                  label + ", delay " + std::to_string(delay)));
+      auto ctrl = in(io::ScenarioPart::Controller, [&] {
+        return underact::make_controller(*plant, plant_rest, zero_gains(*plant), s.dt, s.controller);
+      });
+      Simulator sim(*plant, s.plant);
+      const SampledLoop loop = linearise_sampled_loop(*ctrl, sim, s.dt, s.t_start);
+      for (size_t j = 0; j < delays; ++j) {
+        const int delay = draws[i + j].delay;
+        family.push_back(lqr_member(model_loop, nominal, loop, model.output_matrix(), w, delay,
+                                    label + ", delay " + std::to_string(delay)));
+      }
+    } catch (const Error& e) {
+      if (e.field().rfind("design.", 0) == 0) throw;
+      throw Error("the family's plant at " + label + ": " + e.description(), "design.robust");
     }
   }
   return family;

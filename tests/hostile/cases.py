@@ -446,7 +446,7 @@ case("dependent_constraints_named", K, ["check", "m.yaml"],
       "  - {kind: distance, name: rod_a, points: [O, A], length: 1}\n"
       "  - {kind: distance, name: rod_b, points: [O, A], length: 1}\n"
       "initial: {positions: {z: -1}}\n"},
-     where=("m.yaml", "initial:", "initial"), words="'rod_a' and 'rod_b' are dependent")
+     where=("m.yaml", "name: rod_b", "elements[3]"), words="'rod_a' and 'rod_b' are dependent")
 case("negative_noise_located", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "  alpha: 10 ", "  measurement_noise: {position: -1, velocity: 0}\n  alpha: 10 ")},
      where=("m.yaml", "position: -1", "plant.measurement_noise.position"), words="not negative")

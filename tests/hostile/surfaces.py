@@ -348,3 +348,11 @@ case("sweep_checks_the_limits", K, ["sweep", "s.yaml", "--runs", "4", "-o", "out
 case("stability_along_path_with_integral_action", K,
      ["stability", "s.yaml", "--along-path", "--every", "100", "-o", "out"], {"s.yaml": ROBUST},
      rc=0, words="stable along the path")
+
+# ---------------------------------------------------------------- unclear: errors after parsing placed at the element
+K = "unclear: the message blames the wrong thing"
+case("dependent_body_constraint_at_its_element", K, ["check", "m.yaml"],
+     {"m.yaml": edit(ACRO, "  - {kind: cable, name: F3, points: [P2, P4]}",
+                     "  - {kind: cable, name: F3, points: [P2, P4]}\n"
+                     "  - {kind: distance, name: D2, points: [P3, P4], length: L34}")},
+     where=("m.yaml", "name: D2", "elements[9]"), words="'L34' and 'D2' are dependent")
