@@ -1,7 +1,7 @@
 # libFuzzer targets (clang only; docs/reliability.md). The library itself is compiled with
 # -fsanitize=fuzzer-no-link,address,undefined by the top-level CMakeLists when
 # UNDERACT_BUILD_FUZZERS is on; each target adds the libFuzzer main.
-foreach(t model scenario expression csv arrays)
+foreach(t model scenario expression csv arrays mujoco_files)
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE underact::underact yaml-cpp)
   target_include_directories(fuzz_${t} PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -1,7 +1,14 @@
-// Fuzz target: the scenario loaders. The first byte picks the control scenario loader (even) or
-// the closed-form one (odd); the rest is the file's text. `model:` references resolve inside a
-// directory that does not exist.
+// Fuzz target: the scenario loaders. The first byte's lowest bit picks the control scenario
+// loader (0) or the closed-form one (1); its next bit where the file sits: in a directory that
+// does not exist (0), or among the shipped examples (1), so that `model:` references and
+// `plant.mujoco.file` reach the shipped models and MuJoCo XML. The rest is the file's text. A
+// control scenario is then resolved and taken through its runs' first period (`underact
+// check`: the governor's table, the LQR over a family, the controllers, the plant), its run cut
+// to 50 periods, within a small budget, which bounds the work any input can ask for.
+#include <algorithm>
+
 #include "fuzz_common.hpp"
+#include "underact/core/budget.hpp"
 #include "underact/core/error.hpp"
 #include "underact/io/closed_form_scenario.hpp"
 #include "underact/io/control_scenario.hpp"
@@ -11,18 +18,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
   const std::string text = fuzz::text(data + 1, size - 1);
   if (fuzz::names_system_files(text)) return 0;
-  const std::string source = "/nonexistent-fuzz-dir/scenario.yaml";
+  const std::string source = (data[0] & 2) ? std::string(UNDERACT_EXAMPLES_DIR) + "/scenario.yaml"
+                                           : "/nonexistent-fuzz-dir/scenario.yaml";
+  underact::Budget budget;
+  budget.rows = 10000;
+  budget.values = 1e5;
+  budget.work = 2e4;  // some 20 ms of a release build, well under a second with the sanitizers
   try {
     if (data[0] % 2 == 0) {
-      // read, then resolved (gains: lqr designed) unless the design is the robust LQR over a
-      // family or the path is governed: their work at load, a fraction of a second in a
-      // release build, is tens of seconds under the sanitizers and bounded by its own caps
-      // (the family: at most 162 loops and 400 steps, FamilyLqr tests and the hostile case
-      // family_bound_unreachable; the governor's table: limits::kMaxGovernorSteps, the hostile
-      // case governor_table_beyond_its_limit)
       auto s = underact::io::read_control_scenario_text(text, source);
-      if (!s.design.robust && !s.governor.enabled) underact::scenario::resolve(s);
-      (void)s.dt;
+      // the run cut to 50 periods, so that its first period fits the budget (a governed path
+      // is governed to its task's end: the budget bounds its table)
+      s.loop.t_end = std::min(s.loop.t_end, s.t_start + 50.0 * s.dt);
+      underact::scenario::resolve(s, budget);
+      (void)underact::scenario::first_steps(s, budget);
     } else {
       const auto s = underact::io::load_closed_form_scenario_text(text, source);
       (void)s.dt;

@@ -21,7 +21,7 @@ bin=${UNDERACT_FUZZ_BIN:-build/fuzz/fuzz}
 work=${UNDERACT_FUZZ_WORK:-build/fuzz/run}
 findings=$work/findings
 mkdir -p "$work" "$findings"
-targets=(model scenario expression csv arrays)
+targets=(model scenario expression csv arrays mujoco_files)
 
 # seed corpora (regenerated each run; the corpora the fuzzers grow are kept between runs)
 seed() { mkdir -p "$work/seed_$1" "$work/corpus_$1"; }
@@ -32,6 +32,7 @@ for f in "${yamls[@]}"; do
   cp "$f" "$work/seed_model/$b.yaml"
   { printf '\000'; cat "$f"; } > "$work/seed_scenario/c_$b"
   { printf '\001'; cat "$f"; } > "$work/seed_scenario/f_$b"
+  { printf '\002'; cat "$f"; } > "$work/seed_scenario/e_$b"
 done
 i=0
 for e in "m*L^2/12" "-L/2" "sqrt(2)*pi - 3e-2" "(m + L)^-2" "2^3^2"; do
@@ -41,6 +42,12 @@ for e in "(x + z)/2" "P.z - 2*x" "-(x - 3*(z + 1))/4" "x*2 - P.x/0.5"; do
   printf '\001%s' "$e" > "$work/seed_expression/l$i"; i=$((i + 1))
 done
 for f in tests/data/*.csv tests/data/bad/*.csv; do cp "$f" "$work/seed_csv/"; done
+# MuJoCo files: the shipped XML, and one that includes a part and names an asset in a meshdir
+for f in examples/mujoco/*.xml; do cp "$f" "$work/seed_mujoco_files/"; done
+printf '%s\n--part--\n%s' \
+  '<mujoco><compiler meshdir="m"/><include file="part.xml"/><asset><mesh name="a" file="a.stl"/></asset></mujoco>' \
+  '<mujocoinclude><worldbody><body name="b"><site name="s"/></body></worldbody></mujocoinclude>' \
+  > "$work/seed_mujoco_files/included"
 # arrays: scenario byte, call byte, then lengths and numbers (fuzz/fuzz_arrays.cpp); one seed per
 # call and scenario, every array at its length and near the initial state
 for sc in 0 1; do

@@ -107,7 +107,11 @@ void check_mujoco_files(const std::string& file) {
   while (!todo.empty()) {
     const Pending p = todo.back();
     todo.pop_back();
-    if (!seen.insert(fs::weakly_canonical(p.path)).second) continue;
+    // the filesystem's calls without exceptions: a name too long or a component that is no
+    // directory is a file that is not there (read_text_file then says so)
+    std::error_code ec;
+    const fs::path canonical = fs::weakly_canonical(p.path, ec);
+    if (!seen.insert(ec ? p.path : canonical).second) continue;
     if (static_cast<int>(seen.size()) > kMaxIncludes)
       throw Error("includes more than " + std::to_string(kMaxIncludes) + " files", "", file, 0);
     std::string text;
@@ -124,7 +128,7 @@ void check_mujoco_files(const std::string& file) {
         if (const char* what = not_regular_file(c.string()))
           throw Error("includes '" + a.value + "', which is " + what + ", not a regular file", "",
                       p.path.string(), a.line);
-        if (fs::exists(c)) {
+        if (std::error_code exists_ec; fs::exists(c, exists_ec)) {
           todo.push_back({c, p.path, a.line, a.value});
           break;
         }

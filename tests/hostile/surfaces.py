@@ -356,3 +356,11 @@ case("dependent_body_constraint_at_its_element", K, ["check", "m.yaml"],
                      "  - {kind: cable, name: F3, points: [P2, P4]}\n"
                      "  - {kind: distance, name: D2, points: [P3, P4], length: L34}")},
      where=("m.yaml", "name: D2", "elements[9]"), words="'L34' and 'D2' are dependent")
+
+# an include whose name the system refuses (longer than a file name may be): std::filesystem
+# threw past the reader (found by fuzz_mujoco_files); now a file that is not there
+mujoco_case("mujoco_include_name_too_long", "hang: special files, work",
+            ["simulate", "m.yaml", "-o", "out"],
+            mujoco_edited("P4: P4}", "P4: P4}",
+                          xml=edit(MUJOCO_XML, HEAD, HEAD + '\n  <include file="' + "a" * 5000 + '"/>')),
+            where=("m.yaml", "    file: mujoco/", "plant.mujoco.file"), check=absent("out"))
