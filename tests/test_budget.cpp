@@ -11,6 +11,8 @@
 #include "underact/core/time_grid.hpp"
 #include "underact/core/window_peak.hpp"
 #include "underact/io/model_yaml.hpp"
+#include "underact/scenario/control_scenario.hpp"
+#include "helpers.hpp"
 
 using namespace underact;
 
@@ -83,6 +85,24 @@ TEST(Budget, BudgetedRowsRefusesAWideTableBeforeItsFirstRow) {
   BudgetedRows wide(sink, b, 10, "the table", "run.t_end");
   EXPECT_THROW(wide.begin({"t", "a", "b", "c"}), BudgetExceeded);
   EXPECT_EQ(sink.begun, 1);  // the sink never saw the wide table
+}
+
+// What loading builds is held to the budget, and its refusal stays the budget's own kind (a
+// front end says how to raise it): the robust LQR's 27 plants, each linearised at its rest, and
+// the governed path's table.
+TEST(Budget, LoadingAScenarioIsWithinTheBudget) {
+  Budget small;
+  small.work = 1e4;
+  for (const char* file : {"acroboter_planar_robust.yaml", "acroboter_planar_fast.yaml"}) {
+    try {
+      (void)scenario::load_control_scenario(test::example(file), small);
+      ADD_FAILURE() << file << ": loaded within 1e4 work units";
+    } catch (const BudgetExceeded& e) {
+      const std::string field = e.field();
+      EXPECT_TRUE(field == "design.robust" || field == "controller.governor") << e.what();
+    }
+    EXPECT_NO_THROW((void)scenario::load_control_scenario(test::example(file)));
+  }
 }
 
 TEST(TimeGrid, StepsAreWholeAndCheckedAtTheGridsLargestTime) {

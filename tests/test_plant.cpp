@@ -208,7 +208,8 @@ TEST(OwnPlant, ASweepRunThatThrowsKeepsItsReasonAndItsRow) {
       if (b.name == "SU") return b.mass;
     return 0.0;
   };
-  s.plant_factory = [&](const Model& m, const SimulatorSettings& settings) -> std::unique_ptr<Plant> {
+  s.plant_factory = [&](const Model& m,
+                        const SimulatorSettings& settings) -> std::unique_ptr<Plant> {
     if (su_mass(m) > 5.0) throw Error("no plant heavier than 5 kg", "plant");
     return std::make_unique<Simulator>(m, settings);
   };

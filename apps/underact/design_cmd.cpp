@@ -109,7 +109,8 @@ scenario::ControlScenario with_overrides(const scenario::ControlScenario& base,
 int cmd_design_gains(const std::string& file, const std::string& out_file,
                      const DesignOverrides& over) {
   try {
-    const scenario::ControlScenario s = with_overrides(scenario::load_control_scenario(file, cli::budget()), over);
+    const scenario::ControlScenario s =
+        with_overrides(scenario::load_control_scenario(file, cli::budget()), over);
     const bool lqr = s.design.method == GainMethod::Lqr;
     const bool scheduled = s.gain_schedule == GainSchedule::Desired;
     const Model& model = *s.model;

@@ -45,8 +45,7 @@ std::string list(const std::vector<std::string>& v, size_t count = 16) {
 bool check_first_steps(const underact::scenario::ControlScenario& s) {
   if (s.controller.governor) std::printf("  governed path: its table built\n");
   if (s.gains_source == underact::io::GainsSource::Lqr)
-    std::printf("  gains: lqr designed (every mode at rest inside %g)\n",
-                s.design.spectral_radius);
+    std::printf("  gains: lqr designed (every mode at rest inside %g)\n", s.design.spectral_radius);
   const underact::scenario::FirstSteps f = underact::scenario::first_steps(s, cli::budget());
   bool ok = true;
   for (const auto& [what, r] : {std::pair{"the feedforward (inverse)", &f.inverse},
@@ -64,8 +63,8 @@ bool check_first_steps(const underact::scenario::ControlScenario& s) {
 // A control scenario: what its runs do before their first step, then its servo problem: the
 // feedforward's own recursion along the task, every 50 ms (at least every step), from its start.
 int check_servo_problem(const std::string& path, const RunOverrides& over) {
-  const underact::scenario::ControlScenario s = with_run_overrides(
-      underact::scenario::load_control_scenario(path, cli::budget()), over);
+  const underact::scenario::ControlScenario s =
+      with_run_overrides(underact::scenario::load_control_scenario(path, cli::budget()), over);
   std::printf("scenario '%s': its runs' first period (dt = %g s):\n", s.name.c_str(), s.dt);
   if (!check_first_steps(s)) {
     std::cerr << "underact: a run of '" << path << "' stops at its first period\n";

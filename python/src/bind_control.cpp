@@ -234,9 +234,10 @@ py::dict design_gains(const ScenarioPtr& s, std::optional<std::string> method,
     const auto [A0, B0] = designer.structure_of(sc.gains);
     const GainFigures before = designer.figures(A0, B0, true, sc.gains.K_I);
     const auto [As, Bs] = designer.structure_of(start);
-    const GainDesign g = sc.design.method == GainMethod::Lqr
-                             ? designer.design_lqr(scenario::lqr_family(sc, designer.loop(), budget()))
-                             : designer.design(As, Bs);
+    const GainDesign g =
+        sc.design.method == GainMethod::Lqr
+            ? designer.design_lqr(scenario::lqr_family(sc, designer.loop(), budget()))
+            : designer.design(As, Bs);
     py::gil_scoped_acquire hold;
     d["K_P"] = g.gains.K_P;
     d["K_D"] = g.gains.K_D;
@@ -268,7 +269,8 @@ void bind_control(py::module_& m) {
           [](Scenario& s, const std::string& name) {
             scenario::RunOptions o;
             o.discretisation = parse_name<DiscretisationKind>(name, "discretisation");
-            s = scenario::with_options(s, o, budget());  // its default servo constraints; lqr re-designed
+            s = scenario::with_options(s, o,
+                                       budget());  // its default servo constraints; lqr re-designed
           },
           "the controller's discretisation (backward_euler, bdf2, bdf3)")
       .def_property(
@@ -276,7 +278,8 @@ void bind_control(py::module_& m) {
           [](Scenario& s, double dt) {
             scenario::RunOptions o;
             o.dt = dt;
-            s = scenario::with_options(s, o, budget());  // checked as the reader checks; lqr re-designed
+            s = scenario::with_options(s, o,
+                                       budget());  // checked as the reader checks; lqr re-designed
           },
           "sampling period of the controller, s")
       .def_readonly("t_start", &Scenario::t_start)
@@ -330,7 +333,8 @@ void bind_control(py::module_& m) {
   m.def(
       "load_scenario_text",
       [](const std::string& text, const std::string& source) {
-        return std::make_shared<Scenario>(scenario::load_control_scenario_text(text, source, budget()));
+        return std::make_shared<Scenario>(
+            scenario::load_control_scenario_text(text, source, budget()));
       },
       py::arg("text"), py::arg("source") = "<string>",
       "Loads a control scenario from YAML text (model files relative to `source`)");

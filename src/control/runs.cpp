@@ -246,9 +246,9 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
     // inputs held at the controller's bounds are not those the task needs
     const bool held_at_bounds = ctrl.report().inputs_held > 0;
     if (held_at_bounds && s.inputs_held_rows++ == 0) s.inputs_held_first_t = t;
-    const Status row_status =
-        held_at_bounds && ctrl.report().status == Status::Ok ? Status::Inaccurate
-                                                              : ctrl.report().status;
+    const Status row_status = held_at_bounds && ctrl.report().status == Status::Ok
+                                  ? Status::Inaccurate
+                                  : ctrl.report().status;
     inputs.observe(t, ctrl.u());
     s.t_end = t;
     if (E) E->observe(t, ctrl.u());

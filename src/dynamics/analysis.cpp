@@ -121,8 +121,8 @@ Linearisation linearise(const Model& model, const VecIn& q0, const VecIn& u0,
   if (model.has_passive_forces()) L.A.bottomRightCorner(d, d) = -mass_ldlt.solve(L.damping);
   Eigen::EigenSolver<Eigen::MatrixXd> es(L.A);
   L.eigenvalues = es.eigenvalues();
-  L.zero_within_round_off =
-      round_off_zero_eigenvalues(L.eigenvalues, std::max(1.0, L.A.cwiseAbs().colwise().sum().maxCoeff()));
+  L.zero_within_round_off = round_off_zero_eigenvalues(
+      L.eigenvalues, std::max(1.0, L.A.cwiseAbs().colwise().sum().maxCoeff()));
   L.mode_shapes = L.N.cast<std::complex<double>>() * es.eigenvectors().topRows(d);
   return L;
 }

@@ -1,8 +1,7 @@
 // Whether a plant factory's plants follow a change of their plant model (dynamics/plant.hpp).
-#include "underact/dynamics/plant.hpp"
-
 #include "underact/core/error.hpp"
 #include "underact/dynamics/analysis.hpp"
+#include "underact/dynamics/plant.hpp"
 #include "underact/model/model.hpp"
 
 namespace underact {
@@ -12,8 +11,7 @@ bool plant_follows(const PlantFactory& factory, const Model& nominal, const Mode
   const Eigen::VectorXd q = nominal.initial_positions(), v = Eigen::VectorXd::Zero(nominal.n());
   // inputs one unit above those holding the nominal start, so that a mass changes the motion
   // (under gravity alone every mass falls alike)
-  const Eigen::VectorXd u =
-      static_equilibrium(nominal, q).u + Eigen::VectorXd::Ones(nominal.l());
+  const Eigen::VectorXd u = static_equilibrium(nominal, q).u + Eigen::VectorXd::Ones(nominal.l());
   std::unique_ptr<Plant> a = factory(nominal, settings);
   a->reset(q, v, 0.0, true);
   const Eigen::VectorXd q0 = a->q();  // the nominal plant's own projection of the start

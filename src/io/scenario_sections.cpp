@@ -238,8 +238,8 @@ void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s)
     // table lists the drawn factors
     if (s.plant_factory)
       for (const auto& [name, e] : w.parameters)
-        if (!plant_follows(s.plant_factory, *s.plant_model, s.plant_family.scaled({{name, 1.0 + e}}),
-                           s.plant, s.dt))
+        if (!plant_follows(s.plant_factory, *s.plant_model,
+                           s.plant_family.scaled({{name, 1.0 + e}}), s.plant, s.dt))
           r.fail(p[name], base + ".parameters." + excerpt(name),
                  "the plant does not follow it (a MuJoCo plant's geometry is its XML's, and its "
                  "masses follow the model's only through plant.mujoco.bodies): every run would "

@@ -39,10 +39,13 @@ double closed_loop_row(const ControlScenario& s) {
 }  // namespace
 
 void resolve(ControlScenario& s, const Budget& budget) {
-  govern(s, budget);  // the governed path's table, for this period and these limits (no gains in it)
+  govern(s,
+         budget);  // the governed path's table, for this period and these limits (no gains in it)
   if (s.gains_source != io::GainsSource::Lqr) return;
   try {
     s.gains = lqr_gains(s, budget);
+  } catch (const BudgetExceeded&) {
+    throw;  // the budget's own kind, for the front ends to say how to raise it
   } catch (const Error& e) {
     // the robust design's own failures are its section's; the others the gains'
     throw Error(e.description(),
@@ -191,7 +194,8 @@ std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& m
               q[rest.controlled[k]] - rest.C.row(static_cast<Eigen::Index>(k)).dot(p);
       }
       auto ctrl = in(io::ScenarioPart::Controller, [&] {
-        return underact::make_controller(*plant, plant_rest, zero_gains(*plant), s.dt, s.controller);
+        return underact::make_controller(*plant, plant_rest, zero_gains(*plant), s.dt,
+                                         s.controller);
       });
       Simulator sim(*plant, s.plant);
       const SampledLoop loop = linearise_sampled_loop(*ctrl, sim, s.dt, s.t_start);
@@ -213,8 +217,8 @@ Gains lqr_gains(const ControlScenario& s, const Budget& budget) {
   const SampledLoop loop = resting_plant_loop(s);
   const LqrWeights w = s.design.lqr_weights(model.output_count(), model.l());
   Eigen::MatrixXd A, B, K_I;
-  lqr_design(loop, model.output_matrix(), w, s.design.spectral_radius, lqr_family(s, loop, budget), A, B,
-             K_I);
+  lqr_design(loop, model.output_matrix(), w, s.design.spectral_radius, lqr_family(s, loop, budget),
+             A, B, K_I);
   Gains g = gains_of_structure(model, A, B, s.gain_schedule, s.gain_configuration);
   g.K_I = K_I;
   if (g.integral()) g.integral_limit = s.integral_limit;

@@ -107,7 +107,7 @@ struct SweepStatistics {
     double median = 0.0, p95 = 0.0, max = 0.0;
   };
   std::vector<Quantiles> output_error_peak, input_peak;
-  Quantiles tension_min;  ///< the lower quantiles: median, 5th percentile (in p95), minimum
+  Quantiles tension_min;   ///< the lower quantiles: median, 5th percentile (in p95), minimum
   int outside_limits = 0;  ///< runs (all, ended or not) with an input outside its bounds
 };
 SweepStatistics sweep_statistics(const std::vector<SweepRun>& runs);
