@@ -301,13 +301,12 @@ if(EXISTS /usr/bin/python3)
       set_tests_properties(hostile.${c} PROPERTIES ENVIRONMENT UNDERACT_SANITIZED=1)
     endif()
   endforeach()
-  # `check` refuses a case's scenario exactly when `inverse` or `simulate` refuses it
+  # `check` refuses a case's scenario exactly when `inverse` or `simulate` refuses it: a
+  # property of the logic, run outside the sanitizers (label slow), where the 400 whole runs
+  # take some 20 s (under ASan, tens of minutes)
   add_test(NAME hostile_agreement COMMAND ${CMAKE_COMMAND} -E env ${hostile_env}
     /usr/bin/python3 ${HOSTILE}/run.py ${CLI} --agree)
-  set_tests_properties(hostile_agreement PROPERTIES LABELS "hostile;bad_input" TIMEOUT 900)
-  if(UNDERACT_SANITIZE)
-    set_tests_properties(hostile_agreement PROPERTIES ENVIRONMENT UNDERACT_SANITIZED=1)
-  endif()
+  set_tests_properties(hostile_agreement PROPERTIES LABELS "hostile;bad_input;slow" TIMEOUT 900)
 endif()
 
 # The README's C++ example: Section 6 built in code (no YAML), compared with the CLI's run of the
