@@ -81,6 +81,7 @@ add_library(underact
   src/dynamics/hidden_state_plant.cpp
   src/dynamics/mujoco_plant.cpp
   src/dynamics/plant_follows.cpp
+  src/dynamics/zero_dynamics.cpp
   src/dynamics/simulator.cpp
   src/control/closed_loop.cpp
   src/control/consistent_start.cpp

@@ -7,12 +7,12 @@
 #include <limits>
 #include <vector>
 
+#include "helpers.hpp"
 #include "underact/core/budget.hpp"
 #include "underact/core/time_grid.hpp"
 #include "underact/core/window_peak.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/scenario/control_scenario.hpp"
-#include "helpers.hpp"
 
 using namespace underact;
 
