@@ -123,7 +123,7 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
       family =
           ", plants of the sweep's draws (parameter errors " + describe_parameter_errors(w) + ")";
       if (!lqr)
-        for (const std::string& p : scenario::parameters_the_plant_ignores(s, w))
+        for (const std::string& p : scenario::parameters_the_plant_ignores(s, w.parameters))
           std::cerr << "underact: note: the design's runs keep '" << p
                     << "' at the plant's own value: the plant does not follow the model's (a "
                        "MuJoCo plant's geometry is its XML's, its masses follow "

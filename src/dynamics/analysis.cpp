@@ -52,11 +52,10 @@ int Linearisation::dominant() const {
 
 double Linearisation::growth_rate() const {
   if (!eigenvalues.size()) return std::numeric_limits<double>::quiet_NaN();
-  if (round_off_zeros() == eigenvalues.size()) return 0.0;
   double largest = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < eigenvalues.size(); ++i)
     if (!zero_within_round_off[size_t(i)]) largest = std::max(largest, eigenvalues[i].real());
-  return largest;
+  return std::isinf(largest) ? 0.0 : largest;  // all zero within round-off: 0
 }
 
 int Linearisation::round_off_zeros() const {

@@ -132,16 +132,16 @@ class MujocoPlant final : public Plant {
       for (const std::string& p : points) {
         const PointMap* pm = model.point(p);
         if (!pm) throw Error("'" + p + "' is not a point of the model", field);
-        // the point's site must ride on this body: another body's points carry another mass
-        const auto site = std::find_if(spec.points.begin(), spec.points.end(),
-                                       [&](const auto& ps) { return ps.first == p; });
-        if (site == spec.points.end())
+        // the point's site (mapped above) must ride on this body: another body's points carry
+        // another mass
+        const auto k = static_cast<size_t>(std::find(map_.maps.begin(), map_.maps.end(), pm) -
+                                           map_.maps.begin());
+        if (k == map_.maps.size())
           throw Error("point '" + p + "' has no site (plant.mujoco.points)", field);
-        const int sid = mj_name2id(m_, mjOBJ_SITE, site->second.c_str());
-        if (m_->site_bodyid[sid] != b) {
-          const char* other = mj_id2name(m_, mjOBJ_BODY, m_->site_bodyid[sid]);
+        if (const int on = m_->site_bodyid[map_.sites[k]]; on != b) {
+          const char* other = mj_id2name(m_, mjOBJ_BODY, on);
           throw Error("point '" + p + "' is on MuJoCo body '" + (other ? other : "(unnamed)") +
-                          "' (its site '" + site->second + "'), not on '" + body + "'",
+                          "' (its site '" + spec.points[k].second + "'), not on '" + body + "'",
                       field);
         }
         if (std::find(pts.begin(), pts.end(), pm) != pts.end())

@@ -52,14 +52,14 @@ Eigen::MatrixXd null_space(const Eigen::MatrixXd& A, int expected, const char* w
 ZeroDynamics zero_dynamics(const Model& model, const VecIn& q0, const VecIn& u0,
                            const VecIn& lambda0, double tolerance) {
   const int n = model.n(), l = model.l();
-  const Linearisation L = linearise(model, q0, u0, lambda0);
-  const int d = static_cast<int>(L.N.cols()), r = d - l;
-  ZeroDynamics z;
-  z.free_motions = std::max(0, r);
   if (model.output_count() != l)
     throw Error("the internal dynamics need as many servo outputs as inputs (" +
                     std::to_string(model.output_count()) + " for " + std::to_string(l) + ")",
                 "outputs");
+  const Linearisation L = linearise(model, q0, u0, lambda0);
+  const int d = static_cast<int>(L.N.cols()), r = d - l;
+  ZeroDynamics z;
+  z.free_motions = std::max(0, r);
   if (r <= 0) return z;  // fully actuated on the tangent space: nothing left to move
   Eigen::MatrixXd H(n, l);
   model.input_matrix(q0, H);
@@ -79,7 +79,6 @@ ZeroDynamics zero_dynamics(const Model& model, const VecIn& q0, const VecIn& u0,
   const Eigen::JacobiSVD<Eigen::MatrixXd> a2(A2);
   const double scale = std::max({A2.norm(), A1.norm(), A0.norm(), 1e-300});
   const bool regular = a2.singularValues()[r - 1] > 1e-9 * scale;
-  std::vector<std::complex<double>> ev;
   if (regular) {
     Eigen::MatrixXd C = B;
     C.bottomRows(r) = A2.partialPivLu().solve(B.bottomRows(r));
@@ -93,6 +92,7 @@ ZeroDynamics zero_dynamics(const Model& model, const VecIn& q0, const VecIn& u0,
     }
   } else {
     Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> qz(B / scale, E, false);
+    std::vector<std::complex<double>> ev;
     for (Eigen::Index i = 0; i < qz.betas().size(); ++i)
       if (std::abs(qz.betas()[i]) > 1e-9 * std::abs(qz.alphas()[i]))
         ev.push_back(qz.alphas()[i] / qz.betas()[i] * scale);

@@ -8,6 +8,18 @@
 #include "underact/dynamics/plant.hpp"
 
 namespace underact::io {
+
+std::vector<std::string> parameters_the_plant_ignores(
+    const ControlScenario& s, const std::vector<std::pair<std::string, double>>& parameters) {
+  std::vector<std::string> ignored;
+  if (!s.plant_factory) return ignored;
+  for (const auto& [name, w] : parameters)
+    if (!plant_follows(s.plant_factory, *s.plant_model, s.plant_family.scaled({{name, 1.0 + w}}),
+                       s.plant, s.dt))
+      ignored.push_back(name);
+  return ignored;
+}
+
 namespace detail {
 
 Eigen::VectorXd read_vector(const YamlReader& r, const YAML::Node& n, const std::string& path) {
@@ -236,14 +248,11 @@ void read_sweep(const YamlReader& r, const YAML::Node& root, ControlScenario& s)
     w.parameters = read_parameter_errors(r, p, base + ".parameters", s.plant_family);
     // a parameter the plant does not follow would leave every draw's plant the same while the
     // table lists the drawn factors
-    if (s.plant_factory)
-      for (const auto& [name, e] : w.parameters)
-        if (!plant_follows(s.plant_factory, *s.plant_model,
-                           s.plant_family.scaled({{name, 1.0 + e}}), s.plant, s.dt))
-          r.fail(p[name], base + ".parameters." + excerpt(name),
-                 "the plant does not follow it (a MuJoCo plant's geometry is its XML's, and its "
-                 "masses follow the model's only through plant.mujoco.bodies): every run would "
-                 "have the same plant");
+    if (const auto ignored = parameters_the_plant_ignores(s, w.parameters); !ignored.empty())
+      r.fail(p[ignored.front()], base + ".parameters." + excerpt(ignored.front()),
+             "the plant does not follow it (a MuJoCo plant's geometry is its XML's, and its "
+             "masses follow the model's only through plant.mujoco.bodies): every run would "
+             "have the same plant");
   }
   if (const YAML::Node nz = node["noise"]; nz.IsDefined()) {
     r.check_keys(nz, {"position", "velocity"}, base + ".noise");

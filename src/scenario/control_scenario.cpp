@@ -523,7 +523,8 @@ Record design_record(const ControlScenario& s, const GainFigures& before, const 
       .integer("delay_samples", s.design.delay_samples)
       .flag("robust", s.design.robust);
   if (s.design.robust && s.design.method == GainMethod::Runs && s.design.noise_runs > 0)
-    if (const auto ignored = parameters_the_plant_ignores(s, design_family(s)); !ignored.empty())
+    if (const auto ignored = parameters_the_plant_ignores(s, design_family(s).parameters);
+        !ignored.empty())
       j.nested("settings").texts("runs_plant_ignores", ignored);
   j.nested("scenario_gains") = gain_figures_record(before, *s.model);
   j.nested("designed") = gain_figures_record(d.figures, *s.model);
@@ -557,7 +558,7 @@ GainDesigner gain_designer(const ControlScenario& s, const Budget& budget) {
     SweepSettings w = design_family(s);
     // the runs on the scenario's plant vary what it follows (design_record names the others,
     // which the robust LQR's models still vary)
-    const std::vector<std::string> ignored = parameters_the_plant_ignores(s, w);
+    const std::vector<std::string> ignored = parameters_the_plant_ignores(s, w.parameters);
     std::erase_if(w.parameters, [&](const auto& p) {
       return std::find(ignored.begin(), ignored.end(), p.first) != ignored.end();
     });
@@ -607,17 +608,6 @@ std::shared_ptr<const Model> plant_model_with(const ControlScenario& s, const Sw
                                               const std::vector<double>& factors) {
   if (family.parameters.empty()) return s.plant_model;
   return family_member(s.plant_family, family, factors);
-}
-
-std::vector<std::string> parameters_the_plant_ignores(const ControlScenario& s,
-                                                      const SweepSettings& family) {
-  std::vector<std::string> ignored;
-  if (!s.plant_factory) return ignored;
-  for (const auto& [name, w] : family.parameters)
-    if (!plant_follows(s.plant_factory, *s.plant_model, s.plant_family.scaled({{name, 1.0 + w}}),
-                       s.plant, s.dt))
-      ignored.push_back(name);
-  return ignored;
 }
 
 SweepSettings design_family(const ControlScenario& s) {

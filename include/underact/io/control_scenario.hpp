@@ -93,6 +93,12 @@ ControlScenario read_control_scenario(const std::string& path);
 /// The same from the text of a file named `source` (`model:` and `plant.model` references are
 /// resolved relative to it).
 ControlScenario read_control_scenario_text(const std::string& text, const std::string& source);
+/// Of the plant parameters with their relative errors (a sweep's or a design family's), those
+/// the scenario's plant does not follow (plant_follows, over one period from its start; a
+/// MuJoCo plant takes its geometry from its XML, and its masses only through
+/// plant.mujoco.bodies): none for the library's own plant. The reader refuses a sweep of them.
+std::vector<std::string> parameters_the_plant_ignores(
+    const ControlScenario& s, const std::vector<std::pair<std::string, double>>& parameters);
 /// Whether the file (a valid model file) is a control scenario too: it has `task` and
 /// `controller` sections. Throws underact::Error as the model reader does.
 bool is_control_scenario(const std::string& path);

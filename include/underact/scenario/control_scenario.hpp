@@ -186,10 +186,7 @@ std::shared_ptr<const Model> plant_model_with(const ControlScenario& s, const Sw
 /// The family of plants the robust design weighs (`design.robust`): design.family's parameters
 /// and delays, else the sweep's (the draws' count and seed are the sweep's).
 SweepSettings design_family(const ControlScenario& s);
-/// The parameters of `family` that the scenario's plant does not follow (plant_follows; a
-/// MuJoCo plant takes its geometry from its XML, and its masses only through
-/// plant.mujoco.bodies): none for the library's own plant.
-std::vector<std::string> parameters_the_plant_ignores(const ControlScenario& s,
-                                                      const SweepSettings& family);
+/// The parameters a scenario's plant does not follow (io/control_scenario.hpp).
+using io::parameters_the_plant_ignores;
 
 }  // namespace underact::scenario
