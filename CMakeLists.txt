@@ -83,6 +83,9 @@ add_library(underact
   src/dynamics/plant_follows.cpp
   src/dynamics/zero_dynamics.cpp
   src/dynamics/simulator.cpp
+  src/control/bounded_inverse.cpp
+  src/control/bounded_runs.cpp
+  src/control/internal_dynamics.cpp
   src/control/closed_loop.cpp
   src/control/consistent_start.cpp
   src/control/constraint_rates.cpp

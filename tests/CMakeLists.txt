@@ -36,6 +36,7 @@ add_executable(underact_tests
   test_saturation.cpp
   test_equilibrium.cpp
   test_zero_dynamics.cpp
+  test_bounded_inverse.cpp
   test_path_governor.cpp
   test_sparse_rows.cpp
   test_lu_substitution.cpp

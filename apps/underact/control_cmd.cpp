@@ -48,11 +48,26 @@ void report_governor(const RunSummary& run, const scenario::ControlScenario& s) 
             << run.governor.least_rate << "\n";
 }
 
+// The bounded inverse's line: its horizon and its pre- and post-actuation.
+void report_bounded(const RunSummary& run) {
+  const RunSummary::Bounded& b = run.bounded;
+  if (!b.used) return;
+  double rate = 0.0;
+  for (Eigen::Index i = 0; i < b.eigenvalues.size(); ++i)
+    rate = std::max(rate, b.eigenvalues[i].real());
+  std::cout << "bounded inverse (non-minimum-phase outputs, internal dynamics growing at " << rate
+            << " 1/s): over t = " << b.horizon_start << " .. " << b.horizon_end
+            << " s; the robot moves from t = " << b.moves_from << " s, "
+            << b.outputs_from - b.moves_from << " s before the outputs, and settles at t = "
+            << b.moves_until << " s, " << b.moves_until - b.outputs_until << " s after them\n";
+}
+
 // summary.json and the line on stdout.
 void finish(const std::string& dir, const io::CsvRowSink& rows, const scenario::ControlScenario& s,
             const RunSummary& r) {
   report_input_limits(r, *s.model);
   report_governor(r, s);
+  report_bounded(r);
   json j;
   cli::add_record(j, scenario::run_record(s, r));
   cli::write_json((fs::path(dir) / "summary.json").string(), j);

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "replay_page.hpp"
 #include "run_overrides.hpp"
+#include "underact/control/internal_dynamics.hpp"
 #include "underact/control/runs.hpp"
 #include "underact/core/error.hpp"
 #include "underact/core/resource_limits.hpp"
@@ -60,6 +61,74 @@ bool check_first_steps(const underact::scenario::ControlScenario& s) {
   return ok;
 }
 
+// The internal dynamics of the servo outputs along the task (the model's, apart from the
+// period): the worst kind at 9 rests, its eigenvalues and the coordinates their modes move.
+void print_internal_dynamics(const underact::scenario::ControlScenario& s) {
+  using namespace underact;
+  InternalDynamicsAlong a;
+  try {
+    a = internal_dynamics_along(*s.model, s.task, s.t_start, s.loop.t_end, 9);
+  } catch (const Error& e) {
+    std::printf("internal dynamics of the servo outputs: not classified (%s)\n", e.what());
+    return;
+  }
+  const ZeroDynamics& z = a.at[size_t(a.worst)];
+  std::printf(
+      "internal dynamics of the servo outputs along the task (their rests at %zu instants, "
+      "t = %g .. %g s): %s\n",
+      a.t.size(), a.t.front(), a.t.back(), internal_dynamics_name(a.kind));
+  if (z.eigenvalues.size() == 0) {
+    std::printf("  %d motions left by the held outputs, none dynamic: the inverse is algebraic\n",
+                z.free_motions);
+    return;
+  }
+  std::string ev, moves;
+  for (Eigen::Index i = 0; i < z.eigenvalues.size(); ++i) {
+    char buf[64];
+    const std::complex<double> e = z.eigenvalues[i];
+    if (std::abs(e.imag()) > 1e-9 * std::abs(e))
+      std::snprintf(buf, sizeof buf, "%s%.4g%+.4gi", i ? ", " : "", e.real(), e.imag());
+    else
+      std::snprintf(buf, sizeof buf, "%s%.4g", i ? ", " : "", e.real());
+    ev += buf;
+  }
+  // the coordinates the modes move (a tenth of the largest entry or more)
+  for (int j = 0; j < s.model->n(); ++j) {
+    double most = 0.0;
+    for (Eigen::Index i = 0; i < z.modes.cols(); ++i) most = std::max(most, std::abs(z.modes(j, i)));
+    if (z.modes.cols() && most >= 0.1) moves += (moves.empty() ? "" : ", ") + s.model->coordinate_names()[size_t(j)];
+  }
+  std::printf("  eigenvalues at t = %g s: %s 1/s (largest real part %.4g 1/s)%s%s\n",
+              a.t[size_t(a.worst)], ev.c_str(), z.growth_rate(), moves.empty() ? "" : "; they move ",
+              moves.c_str());
+  if (a.kind == InternalDynamics::NonMinimumPhase)
+    std::printf(
+        "  the causal inverse diverges on these outputs; %s (docs/control.md, \"The bounded "
+        "inverse\")\n",
+        s.bounded ? "the runs use the bounded inverse"
+                  : "controller.inverse: bounded (or auto) gives the bounded inverse");
+}
+
+// The bounded inverse the runs use: its horizon and when the robot moves before and after the
+// outputs do.
+int check_bounded_inverse(const underact::scenario::ControlScenario& s) {
+  const underact::BoundedInverse b = underact::scenario::bounded_inverse(s, cli::budget());
+  std::printf(
+      "bounded inverse (dt = %g s, central differences over t = %g .. %g s, %d Newton "
+      "iterations):\n",
+      s.dt, b.t[0], b.t[b.t.size() - 1], b.iterations);
+  std::printf("  the robot moves from t = %g s, %g s before the outputs (from t = %g s)\n",
+              b.moves_from, b.pre_actuation(), b.outputs_from);
+  std::printf("  and settles at t = %g s, %g s after them (until t = %g s)\n", b.moves_until,
+              b.post_actuation(), b.outputs_until);
+  std::printf("  its inputs' peaks:");
+  for (int i = 0; i < s.model->l(); ++i)
+    std::printf(" |%s| %.4g", s.model->input_names()[size_t(i)].c_str(),
+                b.u.col(i).cwiseAbs().maxCoeff());
+  std::printf("\n");
+  return 0;
+}
+
 // A control scenario: what its runs do before their first step, then its servo problem: the
 // feedforward's own recursion along the task, every 50 ms (at least every step), from its start.
 int check_servo_problem(const std::string& path, const RunOverrides& over) {
@@ -70,6 +139,8 @@ int check_servo_problem(const std::string& path, const RunOverrides& over) {
     std::cerr << "underact: a run of '" << path << "' stops at its first period\n";
     return cli::kRunFailed;
   }
+  print_internal_dynamics(s);
+  if (s.bounded) return check_bounded_inverse(s);
   const int every = std::max(1, static_cast<int>(std::lround(0.05 / s.dt)));
   const bool tty = isatty(2);
   const double span = s.loop.t_end - s.t_start;

@@ -5,7 +5,13 @@
 #include <cmath>
 #include <initializer_list>
 
+#include "run_rows.hpp"
+
 namespace underact {
+
+using detail::append;
+using detail::append_forces;
+using detail::InputStatistics;
 
 namespace {
 
@@ -19,13 +25,6 @@ double median(std::vector<double> v) {
 }
 double largest(const std::vector<double>& v) {
   return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
-}
-
-void append(std::vector<std::string>& a, const char* prefix, const std::vector<std::string>& b) {
-  for (const auto& s : b) a.push_back(prefix + s);
-}
-void append(std::vector<double>& a, const Eigen::VectorXd& b) {
-  a.insert(a.end(), b.data(), b.data() + b.size());
 }
 
 // The reference's columns after the run's own.
@@ -47,28 +46,6 @@ void reference_values(RunReference* r, double t, const Eigen::VectorXd& qd, bool
   row->resize(at + r->columns().size());
   r->observe(t, qd, compare, row->data() + at);
 }
-
-// The statistics every run keeps: input peaks, least tension, input limits.
-struct InputStatistics {
-  InputStatistics(const Model& m, const std::vector<InputLimit>& limits)
-      : model(m), u_max(Eigen::VectorXd::Zero(m.l())), monitor(limits) {}
-  void observe(double t, const Eigen::VectorXd& u) {
-    monitor.observe(t, u);
-    for (int k = 0; k < model.l(); ++k) {
-      u_max[k] = std::max(u_max[k], std::abs(u[k]));
-      if (model.inputs()[k]->tension_only()) tension_min = std::min(tension_min, u[k]);
-    }
-  }
-  void into(RunSummary& s) const {
-    s.input_abs_max = u_max;
-    s.cable_tension_min = std::isfinite(tension_min) ? tension_min : kNaN;
-    s.input_limits = monitor.reports();
-  }
-  const Model& model;
-  Eigen::VectorXd u_max;
-  double tension_min = INFINITY;
-  InputLimitMonitor monitor;
-};
 
 // Newton's figures over the steps of a controller run.
 struct NewtonStatistics {
@@ -149,6 +126,21 @@ Record run_figures(const RunSummary& r, const Model& model) {
         .number("path_time_end", r.governor.path_time_end)
         .number("time_lost", r.governor.time_lost)
         .number("least_rate", r.governor.least_rate);
+  if (const RunSummary::Bounded& b = r.bounded; b.used) {
+    Record& x = f.nested("bounded_inverse");
+    x.number("horizon_start", b.horizon_start)
+        .number("horizon_end", b.horizon_end)
+        .number("moves_from", b.moves_from)
+        .number("outputs_from", b.outputs_from)
+        .number("outputs_until", b.outputs_until)
+        .number("moves_until", b.moves_until)
+        .number("pre_actuation", b.outputs_from - b.moves_from)
+        .number("post_actuation", b.moves_until - b.outputs_until);
+    std::vector<std::vector<double>> ev;
+    for (Eigen::Index i = 0; i < b.eigenvalues.size(); ++i)
+      ev.push_back({b.eigenvalues[i].real(), b.eigenvalues[i].imag()});
+    x.rows("internal_eigenvalues", ev);  // 1/s, [real, imaginary]
+  }
   if (r.kind == RunKind::OpenLoop) {
     f.number("constraint_violation_max", r.constraint_violation_max);
     return f;
@@ -204,12 +196,6 @@ Record open_loop_record(const RunSummary& r, const Model& model, const Simulator
   return f;
 }
 
-namespace {
-// The force elements' forces (`f:<name>`, ForceElement::force) at (q, v), appended to a row.
-void append_forces(std::vector<double>& row, const Model& model, const VecIn& q, const VecIn& v) {
-  for (const auto& f : model.forces()) row.push_back(f->force(q, v));
-}
-}  // namespace
 
 RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, const RunOptions& o) {
   const Model& model = ctrl.model();

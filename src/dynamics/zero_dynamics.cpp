@@ -77,6 +77,7 @@ ZeroDynamics zero_dynamics(const Model& model, const VecIn& q0, const VecIn& u0,
   B.bottomRightCorner(r, r) = -A1;
   E.bottomRightCorner(r, r) = A2;
   const Eigen::JacobiSVD<Eigen::MatrixXd> a2(A2);
+  z.motions = L.N * Z;
   const double scale = std::max({A2.norm(), A1.norm(), A0.norm(), 1e-300});
   const bool regular = a2.singularValues()[r - 1] > 1e-9 * scale;
   if (regular) {
@@ -84,11 +85,16 @@ ZeroDynamics zero_dynamics(const Model& model, const VecIn& q0, const VecIn& u0,
     C.bottomRows(r) = A2.partialPivLu().solve(B.bottomRows(r));
     Eigen::EigenSolver<Eigen::MatrixXd> es(C);
     z.eigenvalues = es.eigenvalues();
-    z.modes = (L.N * Z).cast<std::complex<double>>() * es.eigenvectors().topRows(r);
+    z.mode_states = es.eigenvectors();
+    z.modes = z.motions.cast<std::complex<double>>() * z.mode_states.topRows(r);
     for (Eigen::Index k = 0; k < z.modes.cols(); ++k) {
       Eigen::Index at = 0;
       z.modes.col(k).cwiseAbs().maxCoeff(&at);
-      if (std::abs(z.modes(at, k)) > 0) z.modes.col(k) /= z.modes(at, k);
+      if (std::abs(z.modes(at, k)) > 0) {
+        const std::complex<double> c = z.modes(at, k);
+        z.modes.col(k) /= c;
+        z.mode_states.col(k) /= c;
+      }
     }
   } else {
     Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> qz(B / scale, E, false);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "underact/control/bounded_runs.hpp"
+#include "underact/control/internal_dynamics.hpp"
 #include "underact/control/controller.hpp"
 #include "underact/core/resource_limits.hpp"
 #include "underact/core/time_grid.hpp"
@@ -38,9 +40,35 @@ double closed_loop_row(const ControlScenario& s) {
 
 }  // namespace
 
+namespace {
+// controller.inverse: bounded when asked, or (auto) when the outputs are not minimum phase at
+// the task's start, where the causal inverse diverges
+void choose_inverse(ControlScenario& s) {
+  s.bounded = false;
+  if (s.inverse == InverseMethod::Causal) return;
+  if (s.inverse == InverseMethod::Bounded) {
+    if (s.governor.enabled)
+      throw Error("the bounded inverse follows the task as written, not a governed path "
+                  "(controller.governor)",
+                  "controller.inverse");
+    s.bounded = true;
+    return;
+  }
+  if (s.governor.enabled) return;
+  try {
+    const InternalDynamicsAlong a = internal_dynamics_along(*s.model, s.task, s.t_start, s.t_start, 1);
+    s.bounded = a.kind == InternalDynamics::NonMinimumPhase;
+  } catch (const Error&) {
+    // outputs the classification cannot take (fewer inputs than outputs, no rest): the causal
+    // inverse, which reports what it finds
+  }
+}
+}  // namespace
+
 void resolve(ControlScenario& s, const Budget& budget) {
   govern(s,
          budget);  // the governed path's table, for this period and these limits (no gains in it)
+  choose_inverse(s);
   if (s.gains_source != io::GainsSource::Lqr) return;
   try {
     s.gains = lqr_gains(s, budget);
@@ -387,7 +415,25 @@ class DroppedRows final : public RowSink {
 
 }  // namespace
 
+BoundedInverse bounded_inverse(const ControlScenario& s, const Budget& budget) {
+  return in(io::ScenarioPart::Controller, [&] {
+    return underact::bounded_inverse(
+        *s.model, s.task, s.t_start, s.loop.t_end, s.dt, {}, [&](long instants) {
+          // a row costs a Newton block of every iteration: about ten steps' work
+          budget.check(double(instants), 10.0, "the bounded inverse", "run.t_end");
+        });
+  });
+}
+
 ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows, const Budget& budget) {
+  if (s.bounded) {
+    const BoundedInverse b = bounded_inverse(s, budget);
+    std::optional<BudgetedRows> sized;
+    if (rows) rows = &sized.emplace(*rows, budget, double(b.t.size()), kInverseTable, "run.t_end");
+    ScenarioRun r;
+    r.summary = run_bounded_inverse(*s.model, b, {nullptr, s.input_limits, rows, nullptr});
+    return r;
+  }
   check_inverse_work(s, budget);
   const bool estimated = s.error_estimate.enabled;
   std::optional<BudgetedRows> sized;  // its width checked when known
@@ -411,6 +457,17 @@ ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows, const Budget& b
 }
 
 ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows, const Budget& budget) {
+  if (s.bounded) {
+    const BoundedInverse b = bounded_inverse(s, budget);
+    budget.check(double(b.t.size()), closed_loop_row(s), "the closed loop", "run.t_end");
+    std::optional<BudgetedRows> sized;
+    if (rows) rows = &sized.emplace(*rows, budget, double(b.t.size()), kLoopTable, "run.t_end");
+    const std::unique_ptr<Plant> plant = closed_loop_problem(s).make_plant(*s.plant_model);
+    ScenarioRun r;
+    r.summary = run_tracking(*s.model, b, s.gains, *plant, s.initial_offset, s.loop,
+                             {nullptr, s.input_limits, rows, nullptr});
+    return r;
+  }
   check_loop_work(s, budget);
   std::optional<BudgetedRows> sized;
   if (rows) rows = &sized.emplace(*rows, budget, run_rows(s), kLoopTable, "run.t_end");

@@ -95,6 +95,19 @@ struct RunSummary {
     double time_lost = std::numeric_limits<double>::quiet_NaN();
     double least_rate = std::numeric_limits<double>::quiet_NaN();
   } governor;
+  /// A run on a bounded inverse (bounded_runs.hpp): its horizon, from when to when the robot
+  /// moves and the outputs do (s; the pre-actuation is outputs_from - moves_from), and the
+  /// internal dynamics' eigenvalues at the starting rest (1/s); used false without one.
+  struct Bounded {
+    bool used = false;
+    double horizon_start = std::numeric_limits<double>::quiet_NaN();
+    double horizon_end = std::numeric_limits<double>::quiet_NaN();
+    double moves_from = std::numeric_limits<double>::quiet_NaN();
+    double outputs_from = std::numeric_limits<double>::quiet_NaN();
+    double outputs_until = std::numeric_limits<double>::quiet_NaN();
+    double moves_until = std::numeric_limits<double>::quiet_NaN();
+    Eigen::VectorXcd eigenvalues;
+  } bounded;
 };
 
 /// The figures a run of its kind measures, named as the CLI's summary.json and the Python

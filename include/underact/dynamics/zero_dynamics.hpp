@@ -32,6 +32,11 @@ struct ZeroDynamics {
   /// Each eigenvalue's motion in dq (n x eigenvalues, unit largest entry); empty where the
   /// internal dynamics have algebraic parts (a singular mass of the internal motions).
   Eigen::MatrixXcd modes;
+  /// The motions that hold the outputs, orthonormal (n x free_motions): dq = motions zeta.
+  Eigen::MatrixXd motions;
+  /// Each eigenvalue's internal state [zeta; zeta'] (2 free_motions x eigenvalues, scaled as its
+  /// mode); empty with the modes.
+  Eigen::MatrixXcd mode_states;
   InternalDynamics kind = InternalDynamics::Flat;
   /// The largest real part of the eigenvalues, 1/s (0 when flat).
   double growth_rate() const;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "underact/control/actuator_limits.hpp"
+#include "underact/control/bounded_inverse.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/control/closed_loop_problem.hpp"
 #include "underact/control/controller.hpp"
@@ -46,6 +47,10 @@ struct ControlScenario {
   Task task;
   /// `controller`: the formulation, the discretisation, the servo constraints and Newton
   ControllerSettings controller;
+  /// `controller.inverse`: how the runs invert the outputs (auto: bounded when they are not
+  /// minimum phase at the task's start); `bounded` what scenario::resolve decided.
+  InverseMethod inverse = InverseMethod::Auto;
+  bool bounded = false;
   double dt = 0.01, t_start = 0.0;
   Gains gains;
   /// Where the gains come from; with Lqr they are zero until scenario::resolve designs them.

@@ -116,11 +116,17 @@ struct ScenarioRun {
   /// the reference's figures: instants where its closed forms were undefined
   long reference_undefined_rows = 0;
 };
+/// The bounded inverse of the scenario's task (control/bounded_inverse.hpp) from t_start to
+/// run.t_end at its period, within the budget (BudgetExceeded naming run.t_end); errors name
+/// the controller's fields.
+BoundedInverse bounded_inverse(const ControlScenario& s, const Budget& budget = {});
 /// The feedforward of the scenario (run_inverse), rows to `rows` if set; within the budget
-/// (checked first: BudgetExceeded naming run.t_end).
+/// (checked first: BudgetExceeded naming run.t_end). With the bounded inverse (s.bounded), its
+/// rows (run_bounded_inverse) over its whole horizon.
 ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows = nullptr,
                         const Budget& budget = {});
-/// The closed loop of the scenario (run_simulate), rows to `rows` if set, within the budget.
+/// The closed loop of the scenario (run_simulate), rows to `rows` if set, within the budget;
+/// with the bounded inverse, the loop that follows it (run_tracking) over its horizon.
 ScenarioRun run_simulate(const ControlScenario& s, RowSink* rows = nullptr,
                          const Budget& budget = {});
 /// What the runs of a scenario do before and at their first sampling instant: the feedforward

@@ -1,0 +1,53 @@
+#pragma once
+// Private: what the runs (runs.cpp, bounded_runs.cpp) share to build their rows and figures.
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "underact/control/actuator_limits.hpp"
+#include "underact/control/runs.hpp"
+#include "underact/model/model.hpp"
+
+namespace underact::detail {
+
+inline void append(std::vector<std::string>& a, const char* prefix,
+                   const std::vector<std::string>& b) {
+  for (const auto& s : b) a.push_back(prefix + s);
+}
+inline void append(std::vector<double>& a, const Eigen::VectorXd& b) {
+  a.insert(a.end(), b.data(), b.data() + b.size());
+}
+
+// The force elements' forces (`f:<name>`, ForceElement::force) at (q, v), appended to a row.
+inline void append_forces(std::vector<double>& row, const Model& model, const VecIn& q,
+                          const VecIn& v) {
+  for (const auto& f : model.forces()) row.push_back(f->force(q, v));
+}
+
+// The statistics every run keeps: input peaks, least tension, input limits.
+struct InputStatistics {
+  InputStatistics(const Model& m, const std::vector<InputLimit>& limits)
+      : model(m), u_max(Eigen::VectorXd::Zero(m.l())), monitor(limits) {}
+  void observe(double t, const Eigen::VectorXd& u) {
+    monitor.observe(t, u);
+    for (int k = 0; k < model.l(); ++k) {
+      u_max[k] = std::max(u_max[k], std::abs(u[k]));
+      if (model.inputs()[k]->tension_only()) tension_min = std::min(tension_min, u[k]);
+    }
+  }
+  void into(RunSummary& s) const {
+    s.input_abs_max = u_max;
+    s.cable_tension_min =
+        std::isfinite(tension_min) ? tension_min : std::numeric_limits<double>::quiet_NaN();
+    s.input_limits = monitor.reports();
+  }
+  const Model& model;
+  Eigen::VectorXd u_max;
+  double tension_min = INFINITY;
+  InputLimitMonitor monitor;
+};
+
+}  // namespace underact::detail
