@@ -10,6 +10,7 @@
 
 #include "helpers.hpp"
 #include "underact/control/bounded_inverse.hpp"
+#include "underact/control/internal_dynamics.hpp"
 #include "underact/control/task.hpp"
 #include "underact/scenario/control_scenario.hpp"
 
@@ -120,4 +121,137 @@ TEST(BoundedInverse, EqualsTheTwoMassExactSolutionToSecondOrder) {
   }
   // and small: at 1 ms the inputs within 1e-4 of their peak
   EXPECT_LT(e.back().force, 1e-4 * e.back().force_peak);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The inverted cart-pole with the cart's position as its output (examples/cart_pole_cart_output
+// .yaml): with the cart held the bob falls, L theta'' = g theta, so the internal dynamics are
+// +-sqrt(g/L) (tests/test_zero_dynamics.cpp derives it) and the causal inverse diverges.
+
+namespace {
+
+constexpr double kG = 9.81, kL = 0.5;
+
+struct Rows final : RowSink {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> values;
+  void begin(const std::vector<std::string>& c) override { columns = c; }
+  void row(const std::vector<double>& v, Status) override { values.push_back(v); }
+  int column(const std::string& name) const {
+    for (std::size_t i = 0; i < columns.size(); ++i)
+      if (columns[i] == name) return static_cast<int>(i);
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+scenario::ControlScenario cart_pole() {
+  return scenario::load_control_scenario(test::example("cart_pole_cart_output.yaml"));
+}
+
+// The largest deviation of the cart from the inverse's over windows of `window` seconds, each
+// started from the inverse's state at its start and driven by its inputs, linearly interpolated
+// (the plant's RK4 on ten sub-periods per period).
+double forward_deviation(const scenario::ControlScenario& s, const BoundedInverse& b,
+                         double from, double to, double window) {
+  const int ic = s.model->coordinate_index("x_c");
+  const auto plant = scenario::closed_loop_problem(s).make_plant(*s.plant_model);
+  const long per_window = std::lround(window / b.dt);
+  double worst = 0.0;
+  Eigen::VectorXd u(1);
+  for (long k0 = std::lround((from - b.t[0]) / b.dt); b.t[k0] < to; k0 += per_window) {
+    plant->reset(b.q.row(k0).transpose(), b.v.row(k0).transpose(), b.t[k0], true);
+    for (long k = k0; k < k0 + per_window && k + 1 < b.t.size(); ++k) {
+      for (int j = 0; j < 10; ++j) {
+        const double a = (j + 0.5) / 10.0;
+        u[0] = (1.0 - a) * b.u(k, 0) + a * b.u(k + 1, 0);
+        if (plant->advance_to(u, b.t[k] + (j + 1) * b.dt / 10.0) != Status::Ok) return INFINITY;
+      }
+      worst = std::max(worst, std::abs(plant->q()[ic] - b.q(k + 1, ic)));
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST(BoundedInverse, TheCartPoleWithTheCartAsOutputIsNonMinimumPhaseAlongItsTask) {
+  const auto s = cart_pole();
+  EXPECT_TRUE(s.bounded);  // controller.inverse: auto chose it
+  const InternalDynamicsAlong a =
+      internal_dynamics_along(*s.model, s.task, s.t_start, s.loop.t_end, 5);
+  EXPECT_EQ(a.kind, InternalDynamics::NonMinimumPhase);
+  for (const ZeroDynamics& z : a.at) {
+    ASSERT_EQ(z.eigenvalues.size(), 2);
+    // the rest at every cart position is the same pendulum: +-sqrt(g/L) to round-off
+    EXPECT_NEAR(z.growth_rate(), std::sqrt(kG / kL), 1e-9 * std::sqrt(kG / kL));
+    EXPECT_NEAR(std::abs(z.eigenvalues[0].real()), std::sqrt(kG / kL), 1e-9 * std::sqrt(kG / kL));
+    EXPECT_NEAR(z.eigenvalues[0].real() + z.eigenvalues[1].real(), 0.0, 1e-9);
+  }
+}
+
+// The bounded inverse's force, fed to the plant, reproduces the cart's motion. The plant is
+// unstable (an error grows like exp(sqrt(g/L) t)), so each forward run starts from the
+// inverse's state and lasts 0.5 s (growth x9.2 at most); the windows cover the whole motion
+// and its pre- and post-actuation. The deviation falls as h^2 (the inverse's central
+// differences) and is below 0.1 mm at 10 ms.
+TEST(BoundedInverse, TheCartPoleForceReproducesTheCartsMotionOnThePlant) {
+  const auto s = cart_pole();
+  std::vector<double> dev;
+  for (double dt : {0.01, 0.005, 0.0025}) {
+    const BoundedInverse b = bounded_inverse(*s.model, s.task, s.t_start, s.loop.t_end, dt);
+    // the pre-actuation: the pendulum leans before the cart moves, by about ln(1e3)/sqrt(g/L)
+    EXPECT_GT(b.pre_actuation(), 0.3);
+    EXPECT_LT(b.pre_actuation(), 1.0);
+    EXPECT_GT(b.post_actuation(), 0.3);
+    // bounded, at rest at the horizon's ends
+    EXPECT_LT(b.u.cwiseAbs().maxCoeff(), 5.0);
+    EXPECT_LT(std::abs(b.u(0, 0)), 1e-6);
+    EXPECT_LT(std::abs(b.u(b.u.rows() - 1, 0)), 1e-6);
+    dev.push_back(forward_deviation(s, b, b.moves_from - 0.5, b.moves_until + 0.5, 0.5));
+    std::printf("dt %.4f: the cart's largest deviation on the plant %.3e m\n", dt, dev.back());
+  }
+  EXPECT_LT(dev[0], 1e-4);
+  for (std::size_t i = 1; i < dev.size(); ++i) EXPECT_NEAR(dev[i - 1] / dev[i], 4.0, 0.8);
+}
+
+// The closed loop follows the bounded inverse with the LQR gains of the upright rest: the cart
+// within 1 mm of its path with the pendulum up, from the plant's start at the horizon's first
+// instant to its end. On a plant whose bob is 10 % heavier than the controller's model (the
+// feedforward then wrong by the bob's share of the force), pushed 2 mm at the start, the loop
+// still holds the pendulum up to the end (the cart's error is then the gains' matter: 3.4 mm
+// with the default LQR weights, docs/control.md).
+TEST(BoundedInverse, TheCartPoleClosedLoopTracksTheCartWithThePendulumUp) {
+  auto s = cart_pole();
+  for (const bool off_model : {false, true}) {
+    s.initial_offset = Eigen::VectorXd::Zero(s.model->n());
+    if (off_model) {
+      s.plant_model = std::make_shared<const Model>(s.plant_family.build({{"m_b", 0.22}}));
+      s.initial_offset[s.model->coordinate_index("x_b")] = 0.002;
+    }
+    Rows rows;
+    const RunSummary r = scenario::run_simulate(s, &rows).summary;
+    ASSERT_EQ(r.status, Status::Ok) << r.reason;
+    EXPECT_TRUE(r.bounded.used);
+    const int zb = rows.column("q:z_b"), hc = rows.column("h:x_cart"), pc = rows.column("p:x_cart");
+    double z_min = INFINITY, e_max = 0.0;
+    for (const auto& v : rows.values) {
+      z_min = std::min(z_min, v[zb]);
+      e_max = std::max(e_max, std::abs(v[hc] - v[pc]));
+    }
+    std::printf("%s: the cart's largest error %.3e m, the bob at least %.4f m high\n",
+                off_model ? "bob 10 % heavier, pushed 2 mm" : "on the model", e_max, z_min);
+    if (!off_model) EXPECT_LT(e_max, 1e-3);
+    EXPECT_GT(z_min, 0.45);  // upright: within 25 degrees
+  }
+}
+
+// The causal inverse on the same outputs diverges (what the bounded one is for).
+TEST(BoundedInverse, TheCausalInverseOfTheCartPoleDiverges) {
+  auto s = cart_pole();
+  s.bounded = false;
+  const RunSummary r = scenario::run_inverse(s).summary;
+  const double bounded_peak = scenario::bounded_inverse(s).u.cwiseAbs().maxCoeff();
+  EXPECT_TRUE(r.status != Status::Ok || r.input_abs_max[0] > 5.0 * bounded_peak)
+      << name_of(r.status) << " " << r.input_abs_max[0] << " vs " << bounded_peak;
 }

@@ -5,7 +5,10 @@
 #include <map>
 
 #include "bindings.hpp"
+#include <pybind11/complex.h>
+
 #include "underact/control/controller.hpp"
+#include "underact/control/internal_dynamics.hpp"
 #include "underact/core/error.hpp"
 #include "underact/core/resource_limits.hpp"
 #include "underact/io/closed_form_scenario.hpp"
@@ -319,6 +322,42 @@ void bind_control(py::module_& m) {
                        : make_plant(SharedModel{s->plant_model}, s->plant);
           },
           "The scenario's plant (its own model and integrator settings)")
+      .def_property_readonly(
+          "inverse", [](const Scenario& s) { return s.bounded ? "bounded" : "causal"; },
+          "How the runs invert the outputs: 'bounded' (non-minimum-phase outputs, or "
+          "controller.inverse: bounded) or 'causal'")
+      .def(
+          "internal_dynamics",
+          [](const Scenario& s, int samples) {
+            if (samples < 1 || samples > 10000)
+              throw Error("must be a whole number in [1, 10000] (got " +
+                              std::to_string(samples) + ")",
+                          "samples");
+            const InternalDynamicsAlong a =
+                internal_dynamics_along(*s.model, s.task, s.t_start, s.loop.t_end, samples);
+            py::list kinds, eigenvalues;
+            for (const ZeroDynamics& z : a.at) {
+              kinds.append(internal_dynamics_name(z.kind));
+              std::vector<std::complex<double>> ev(z.eigenvalues.data(),
+                                                   z.eigenvalues.data() + z.eigenvalues.size());
+              eigenvalues.append(ev);
+            }
+            py::dict d;
+            d["kind"] = internal_dynamics_name(a.kind);
+            d["t"] = a.t;
+            d["kinds"] = kinds;
+            d["eigenvalues"] = eigenvalues;
+            d["worst"] = a.worst;
+            d["growth_rate"] = a.at[size_t(a.worst)].growth_rate();
+            d["free_motions"] = a.at.front().free_motions;
+            return d;
+          },
+          py::arg("samples") = 9,
+          "The servo outputs' internal dynamics along the task (docs/control.md): at the rests "
+          "of the outputs held at p(t) for `samples` instants from t_start to t_end. A dict: "
+          "kind (the worst: 'non-minimum phase', 'marginal', 'minimum phase' or 'flat'), t, "
+          "kinds and eigenvalues (1/s, complex) per instant, worst (the instant of the largest "
+          "growth rate), growth_rate (1/s), free_motions (n - m - l)")
       .def("__repr__", [](const Scenario& s) {
         return "<underact.Scenario '" + s.name + "' " + name_of(s.controller.formulation) +
                ", dt=" + std::to_string(s.dt) + " s>";

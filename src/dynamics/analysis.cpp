@@ -63,7 +63,8 @@ int Linearisation::round_off_zeros() const {
       std::count(zero_within_round_off.begin(), zero_within_round_off.end(), true));
 }
 
-std::vector<bool> round_off_zero_eigenvalues(const Eigen::VectorXcd& ev, double scale) {
+std::vector<bool> round_off_zero_eigenvalues(const Eigen::VectorXcd& ev, double scale,
+                                             double relative) {
   // groups by modulus (equal to 1e-3 relative, the spread within a split group being far less)
   const int k = static_cast<int>(ev.size());
   std::vector<int> order(static_cast<size_t>(k));
@@ -71,7 +72,7 @@ std::vector<bool> round_off_zero_eigenvalues(const Eigen::VectorXcd& ev, double 
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return std::abs(ev[a]) < std::abs(ev[b]); });
   std::vector<bool> zero(static_cast<size_t>(k), false);
-  const double delta = 1e4 * std::numeric_limits<double>::epsilon();
+  const double delta = relative;
   for (int from = 0; from < k;) {
     const double rho = std::abs(ev[order[size_t(from)]]);
     int to = from + 1;

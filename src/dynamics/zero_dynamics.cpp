@@ -6,6 +6,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "underact/core/error.hpp"
 #include "underact/dynamics/analysis.hpp"
@@ -99,8 +100,20 @@ ZeroDynamics zero_dynamics(const Model& model, const VecIn& q0, const VecIn& u0,
   } else {
     Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> qz(B / scale, E, false);
     std::vector<std::complex<double>> ev;
-    for (Eigen::Index i = 0; i < qz.betas().size(); ++i)
-      if (std::abs(qz.betas()[i]) > 1e-9 * std::abs(qz.alphas()[i]))
+    // the infinite eigenvalues are the zeros of beta / alpha; a p-fold one (a Jordan block at
+    // infinity) is computed as p values of beta / alpha of modulus about (c eps)^(1/p), so they
+    // are told apart from large finite ones as zero eigenvalues are (round_off_zero_eigenvalues),
+    // with c up to 1e8: measured 2e-7 (p = 2, the quadrotor) and 3.3e-3 (p = 4, the spatial
+    // ACROBOTER's Section 6 outputs at their final rest), i.e. c = 2e2 and 5e5; a single finite
+    // eigenvalue is taken as infinite only beyond 4.5e7 times the pencil's scale
+    const Eigen::Index count = qz.betas().size();
+    Eigen::VectorXcd mu(count);
+    for (Eigen::Index i = 0; i < count; ++i)
+      mu[i] = std::abs(qz.alphas()[i]) > 0 ? qz.betas()[i] / qz.alphas()[i]
+                                           : std::complex<double>(1.0, 0.0);
+    const std::vector<bool> infinite = round_off_zero_eigenvalues(mu, 1.0, 1e8 * std::numeric_limits<double>::epsilon());
+    for (Eigen::Index i = 0; i < count; ++i)
+      if (!infinite[size_t(i)])
         ev.push_back(qz.alphas()[i] / qz.betas()[i] * scale);
     // B / scale with E unscaled: the eigenvalues of (B, E) are scale times those of (B/scale, E)
     z.eigenvalues = Eigen::Map<Eigen::VectorXcd>(ev.data(), static_cast<Eigen::Index>(ev.size()));

@@ -3,6 +3,7 @@
 /// Static equilibrium and linearisation of a Model about a configuration.
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "underact/model/model.hpp"
@@ -62,8 +63,10 @@ struct Linearisation {
 
 /// Which of the eigenvalues `ev` are zero within round-off (Linearisation::zero_within_round_off)
 /// for a matrix of norm `scale`: each group of p of one modulus rho (equal to 1e-3 relative)
-/// with rho <= (1e4 eps)^(1/p) scale.
-std::vector<bool> round_off_zero_eigenvalues(const Eigen::VectorXcd& ev, double scale);
+/// with rho <= (relative)^(1/p) scale, relative = 1e4 eps unless given.
+std::vector<bool> round_off_zero_eigenvalues(
+    const Eigen::VectorXcd& ev, double scale,
+    double relative = 1e4 * std::numeric_limits<double>::epsilon());
 
 Linearisation linearise(const Model& model, const VecIn& q0, const VecIn& u0, const VecIn& lambda0);
 
