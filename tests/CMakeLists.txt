@@ -121,6 +121,11 @@ cli_test(feasibility_governed_task_duration 1 "x0.5866.*\\(the task in 20.46 s i
 check_test(scenario.feasibility_governed_summary feasibility_governed_task_duration ${CHECK} ${OUT}/feasibility_governed_task_duration/feasibility.json
   "s['time_scaling']['scenario_duration'] == 12" "abs(s['time_scaling']['duration'] - 12 / s['time_scaling']['speed']) < 1e-9")
 cli_test(feasibility_slow_speed_blames_the_option 2 "field '--speed': at --speed 1e-06, the feedforward would write 1.2e\\+09 rows" feasibility ${EX}/acroboter_planar_fast.yaml --speed 1e-6 -o ${OUT}/feasibility_slow_speed_blames_the_option)
+# non-minimum-phase outputs: check names them and the bounded inverse the runs use; inverse
+# and simulate report its pre-actuation; the flat bob output of the same cart-pole stays causal
+cli_test(check_cart_output_nonminimum_phase 0 "along the task.*: non-minimum phase.*eigenvalues at t = 0 s: 4.429, -4.429 1/s.*they move x_b.*the runs use the bounded inverse.*the robot moves from t = 0.46 s, 0.55 s before the outputs" check ${EX}/cart_pole_cart_output.yaml)
+cli_test(inverse_cart_output_bounded 0 "bounded inverse \\(non-minimum-phase outputs, internal dynamics growing at 4.429.* 1/s\\): over t = -3.67 .. 7.67 s; the robot moves from t = 0.46 s" inverse ${EX}/cart_pole_cart_output.yaml -o ${OUT}/inverse_cart_output_bounded)
+cli_test(check_bob_output_flat 0 "along the task.*: flat" check ${EX}/cart_pole_inverted.yaml)
 cli_test(check_benchmarks_forces 0 "force elements +2: k12, k23" check ${EX}/mass_spring_chain.yaml)
 cli_test(check_tower_crane 0 "m \\(constraints\\) +8.*degrees of freedom +5.*stable: the feedforward" check ${EX}/tower_crane.yaml)
 cli_test(malformed_yaml 2 "malformed.yaml:5: .*malformed YAML" check ${DATA}/bad/malformed.yaml)

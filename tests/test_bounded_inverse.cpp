@@ -34,8 +34,7 @@ double integrate(F&& f, double a, double b, int panels) {
   const double w = (b - a) / panels;
   for (int i = 0; i < panels; ++i) {
     const double c = a + (i + 0.5) * w, r = 0.5 * w;
-    for (int j = 0; j < 4; ++j)
-      sum += kWeight[j] * r * (f(c - r * kNode[j]) + f(c + r * kNode[j]));
+    for (int j = 0; j < 4; ++j) sum += kWeight[j] * r * (f(c - r * kNode[j]) + f(c + r * kNode[j]));
   }
   return sum;
 }
@@ -52,8 +51,10 @@ struct ClosedForm {
   double x2(double t) const {
     const double g0 = y(t0, 0) - kL0, g1 = y(t1, 0) - kL0;
     // the constant parts: int_{-inf}^{t0} and int_{t1}^{inf} of (w/2) exp(-w |t - s|)
-    const double before = t >= t0 ? 0.5 * std::exp(-kW * (t - t0)) : 1.0 - 0.5 * std::exp(-kW * (t0 - t));
-    const double after = t <= t1 ? 0.5 * std::exp(-kW * (t1 - t)) : 1.0 - 0.5 * std::exp(-kW * (t - t1));
+    const double before =
+        t >= t0 ? 0.5 * std::exp(-kW * (t - t0)) : 1.0 - 0.5 * std::exp(-kW * (t0 - t));
+    const double after =
+        t <= t1 ? 0.5 * std::exp(-kW * (t1 - t)) : 1.0 - 0.5 * std::exp(-kW * (t - t1));
     auto f = [&](double s) { return 0.5 * kW * std::exp(-kW * std::abs(t - s)) * (y(s, 0) - kL0); };
     double mid = 0.0;
     if (t <= t0 || t >= t1)
@@ -112,8 +113,8 @@ TEST(BoundedInverse, EqualsTheTwoMassExactSolutionToSecondOrder) {
   std::vector<Errors> e;
   for (double dt : dts) e.push_back(errors_at(s, dt));
   for (std::size_t i = 0; i < dts.size(); ++i)
-    std::printf("dt %.3f: |x2 - exact| %.3e m, |F - exact| %.3e N (peak %.3f N)\n", dts[i],
-                e[i].x2, e[i].force, e[i].force_peak);
+    std::printf("dt %.3f: |x2 - exact| %.3e m, |F - exact| %.3e N (peak %.3f N)\n", dts[i], e[i].x2,
+                e[i].force, e[i].force_peak);
   for (std::size_t i = 1; i < dts.size(); ++i) {
     const double expected = std::pow(dts[i - 1] / dts[i], 2);
     EXPECT_NEAR(e[i - 1].x2 / e[i].x2, expected, 0.1 * expected) << dts[i];
@@ -152,8 +153,8 @@ scenario::ControlScenario cart_pole() {
 // The largest deviation of the cart from the inverse's over windows of `window` seconds, each
 // started from the inverse's state at its start and driven by its inputs, linearly interpolated
 // (the plant's RK4 on ten sub-periods per period).
-double forward_deviation(const scenario::ControlScenario& s, const BoundedInverse& b,
-                         double from, double to, double window) {
+double forward_deviation(const scenario::ControlScenario& s, const BoundedInverse& b, double from,
+                         double to, double window) {
   const int ic = s.model->coordinate_index("x_c");
   const auto plant = scenario::closed_loop_problem(s).make_plant(*s.plant_model);
   const long per_window = std::lround(window / b.dt);
@@ -241,7 +242,9 @@ TEST(BoundedInverse, TheCartPoleClosedLoopTracksTheCartWithThePendulumUp) {
     }
     std::printf("%s: the cart's largest error %.3e m, the bob at least %.4f m high\n",
                 off_model ? "bob 10 % heavier, pushed 2 mm" : "on the model", e_max, z_min);
-    if (!off_model) EXPECT_LT(e_max, 1e-3);
+    if (!off_model) {
+      EXPECT_LT(e_max, 1e-3);
+    }
     EXPECT_GT(z_min, 0.45);  // upright: within 25 degrees
   }
 }

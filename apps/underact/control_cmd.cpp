@@ -58,8 +58,9 @@ void report_bounded(const RunSummary& run) {
   std::cout << "bounded inverse (non-minimum-phase outputs, internal dynamics growing at " << rate
             << " 1/s): over t = " << b.horizon_start << " .. " << b.horizon_end
             << " s; the robot moves from t = " << b.moves_from << " s, "
-            << b.outputs_from - b.moves_from << " s before the outputs, and settles at t = "
-            << b.moves_until << " s, " << b.moves_until - b.outputs_until << " s after them\n";
+            << b.outputs_from - b.moves_from
+            << " s before the outputs, and settles at t = " << b.moves_until << " s, "
+            << b.moves_until - b.outputs_until << " s after them\n";
 }
 
 // summary.json and the line on stdout.

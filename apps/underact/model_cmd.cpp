@@ -95,12 +95,14 @@ void print_internal_dynamics(const underact::scenario::ControlScenario& s) {
   // the coordinates the modes move (a tenth of the largest entry or more)
   for (int j = 0; j < s.model->n(); ++j) {
     double most = 0.0;
-    for (Eigen::Index i = 0; i < z.modes.cols(); ++i) most = std::max(most, std::abs(z.modes(j, i)));
-    if (z.modes.cols() && most >= 0.1) moves += (moves.empty() ? "" : ", ") + s.model->coordinate_names()[size_t(j)];
+    for (Eigen::Index i = 0; i < z.modes.cols(); ++i)
+      most = std::max(most, std::abs(z.modes(j, i)));
+    if (z.modes.cols() && most >= 0.1)
+      moves += (moves.empty() ? "" : ", ") + s.model->coordinate_names()[size_t(j)];
   }
   std::printf("  eigenvalues at t = %g s: %s 1/s (largest real part %.4g 1/s)%s%s\n",
-              a.t[size_t(a.worst)], ev.c_str(), z.growth_rate(), moves.empty() ? "" : "; they move ",
-              moves.c_str());
+              a.t[size_t(a.worst)], ev.c_str(), z.growth_rate(),
+              moves.empty() ? "" : "; they move ", moves.c_str());
   if (a.kind == InternalDynamics::NonMinimumPhase)
     std::printf(
         "  the causal inverse diverges on these outputs; %s (docs/control.md, \"The bounded "

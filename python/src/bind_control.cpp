@@ -1,12 +1,12 @@
 // Scenarios, controllers and plants to step from Python, and the studies of the tool through the
 // scenario layer (inverse, simulate, simulate_open, stability, closed_form, design_gains, sweep):
 // the figures are the library's records, as the CLI writes them.
+#include <pybind11/complex.h>
+
 #include <cmath>
 #include <map>
 
 #include "bindings.hpp"
-#include <pybind11/complex.h>
-
 #include "underact/control/controller.hpp"
 #include "underact/control/internal_dynamics.hpp"
 #include "underact/core/error.hpp"
@@ -330,9 +330,9 @@ void bind_control(py::module_& m) {
           "internal_dynamics",
           [](const Scenario& s, int samples) {
             if (samples < 1 || samples > 10000)
-              throw Error("must be a whole number in [1, 10000] (got " +
-                              std::to_string(samples) + ")",
-                          "samples");
+              throw Error(
+                  "must be a whole number in [1, 10000] (got " + std::to_string(samples) + ")",
+                  "samples");
             const InternalDynamicsAlong a =
                 internal_dynamics_along(*s.model, s.task, s.t_start, s.loop.t_end, samples);
             py::list kinds, eigenvalues;

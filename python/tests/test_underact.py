@@ -287,3 +287,25 @@ def test_equilibrium_of_a_free_flying_body_has_no_growth_from_round_off():
     assert eq["max_real_part"] > 1e-5
     assert eq["round_off_zeros"] == len(eq["eigenvalues"]) - 4
     assert eq["growth_rate"] <= 1e-12
+
+
+def test_internal_dynamics_classify_the_outputs_and_choose_the_inverse():
+    # the cart's position of the inverted cart-pole: +-sqrt(g/L), non-minimum phase
+    s = underact.load_scenario(os.path.join(ROOT, "examples", "cart_pole_cart_output.yaml"))
+    d = s.internal_dynamics(samples=3)
+    assert d["kind"] == "non-minimum phase" and d["kinds"] == ["non-minimum phase"] * 3
+    assert d["free_motions"] == 1 and len(d["t"]) == 3
+    rate = (9.81 / 0.5) ** 0.5
+    assert abs(d["growth_rate"] - rate) < 1e-9 * rate
+    assert sorted(e.real for e in d["eigenvalues"][0]) == pytest.approx([-rate, rate], rel=1e-9)
+    assert s.inverse == "bounded"
+    # its rows start before the task, the robot at rest there
+    run = underact.inverse(s)
+    assert run.ok
+    b = run.summary["bounded_inverse"]
+    assert b["pre_actuation"] > 0.3 and run["t"][0] < 0.0
+    # the Section 6 outputs are flat and keep the causal inverse
+    flat = underact.load_scenario(SECTION6)
+    assert flat.internal_dynamics()["kind"] == "flat" and flat.inverse == "causal"
+    with pytest.raises(underact.Error, match="samples"):
+        s.internal_dynamics(samples=0)

@@ -61,7 +61,8 @@ Eigen::MatrixXd conditions(const ZeroDynamics& z, bool keep_unstable, double tol
   Eigen::MatrixXd C(complement.cols(), 2 * n);
   C.leftCols(n) = complement.topRows(r).transpose() * z.motions.transpose();
   C.rightCols(n) = complement.bottomRows(r).transpose() * z.motions.transpose();
-  for (Eigen::Index i = 0; i < C.rows(); ++i) C.row(i) /= std::max(C.row(i).cwiseAbs().maxCoeff(), 1e-300);
+  for (Eigen::Index i = 0; i < C.rows(); ++i)
+    C.row(i) /= std::max(C.row(i).cwiseAbs().maxCoeff(), 1e-300);
   return C;
 }
 
@@ -84,7 +85,7 @@ ZeroDynamics internal_dynamics_at(const Model& model, const Rest& rest, const ch
                     " rest have algebraic parts (their mass is singular): the bounded inverse "
                     "needs 2 x " +
                     std::to_string(z.free_motions) + " modes to split",
-                "outputs");
+                "inverse");
   return z;
 }
 
@@ -134,8 +135,8 @@ BoundedInverse bounded_inverse(const Model& model, const Task& task, double t0, 
   const double pre = su > 0 ? std::min(logs / su, settings.max_extension) : 0.0;
   const double post = ss > 0 ? std::min(logs / ss, settings.max_extension) : 0.0;
   const long before = std::max(0L, static_cast<long>(std::ceil((pre - (b.outputs_from - t0)) / h)));
-  const long after = std::max(
-      0L, static_cast<long>(std::ceil((post - (t0 + steps * h - b.outputs_until)) / h)));
+  const long after =
+      std::max(0L, static_cast<long>(std::ceil((post - (t0 + steps * h - b.outputs_until)) / h)));
   const long N = before + steps + after;
   if (horizon) horizon(N + 1);
   if (N < 3) throw Error("the bounded inverse needs at least 3 periods", "t_end");
@@ -152,7 +153,7 @@ BoundedInverse bounded_inverse(const Model& model, const Task& task, double t0, 
                     std::to_string(b.start.free_motions) + " and " +
                     std::to_string(b.end.free_motions) +
                     " motions): the boundary conditions do not close",
-                "outputs");
+                "inverse");
 
   // unknowns: q_0, then [q_k, lambda_k, u_k] for k = 1 .. N-1, then q_N
   const int blk = n + m + l;
@@ -274,10 +275,9 @@ BoundedInverse bounded_inverse(const Model& model, const Task& task, double t0, 
     if (lu.info() != Eigen::Success)
       throw Error("the bounded inverse's Newton matrix is singular at iteration " +
                       std::to_string(b.iterations) + " (" + lu.lastErrorMessage() + ")",
-                  "outputs");
+                  "inverse");
     const Eigen::VectorXd dx = lu.solve(F);
-    if (!dx.allFinite())
-      throw Error("the bounded inverse's Newton step is not finite", "outputs");
+    if (!dx.allFinite()) throw Error("the bounded inverse's Newton step is not finite", "inverse");
     // the natural monotonicity test (Deuflhard, Newton Methods for Nonlinear Problems, 2004,
     // Section 3.3): the simplified Newton step at the trial point, with the same factors, must
     // shrink; unlike the residual's norm it does not depend on how the rows are scaled
@@ -303,7 +303,7 @@ BoundedInverse bounded_inverse(const Model& model, const Task& task, double t0, 
     throw Error("the bounded inverse did not converge in " +
                     std::to_string(settings.max_iterations) + " Newton iterations (last change " +
                     number_text(b.last_change) + " m)",
-                "outputs");
+                "inverse");
 
   // the rows: positions, velocities and the inputs and multipliers at every instant
   b.t.resize(N + 1);

@@ -32,17 +32,10 @@ void bounded_figures(const BoundedInverse& b, RunSummary& s) {
 }
 }  // namespace
 
-RunSummary run_bounded_inverse(const Model& model, const BoundedInverse& b,
-                               const RunOptions& o) {
+RunSummary run_bounded_inverse(const Model& model, const BoundedInverse& b, const RunOptions& o) {
   const long N = static_cast<long>(b.t.size());
   if (o.rows) {
-    std::vector<std::string> c{"t"};
-    append(c, "qd:", model.coordinate_names());
-    append(c, "vd:", model.coordinate_names());
-    append(c, "u:", model.input_names());
-    append(c, "lambda:", model.constraint_names());
-    append(c, "p:", model.output_names());
-    append(c, "f:", model.force_names());
+    std::vector<std::string> c = detail::inverse_columns(model);
     c.insert(c.end(), {"newton_iterations", "condition", "step_time_us"});
     o.rows->begin(c);
   }
@@ -106,7 +99,9 @@ TrackingController::TrackingController(const Model& model, const BoundedInverse&
   iota_ = Eigen::VectorXd::Zero(no);
 }
 
-void TrackingController::reset() { iota_.setZero(); }
+void TrackingController::reset() {
+  iota_.setZero();
+}
 
 void TrackingController::inputs(long k, const VecIn& q, const VecIn& v, VecOut u) {
   e_ = b_.q.row(k).transpose() - q;
@@ -143,15 +138,7 @@ RunSummary run_tracking(const Model& model, const BoundedInverse& b, const Gains
   const double t0 = b.t[0];
   plant.reset(b.q.row(0).transpose() + offset, b.v.row(0).transpose(), t0, true);
   if (o.rows) {
-    const auto& cn = model.coordinate_names();
-    std::vector<std::string> c{"t"};
-    for (const char* prefix : {"q:", "v:", "qd:", "vd:"}) append(c, prefix, cn);
-    append(c, "u:", model.input_names());
-    append(c, "lambda:", model.constraint_names());
-    append(c, "phi:", model.constraint_names());
-    append(c, "h:", model.output_names());
-    append(c, "p:", model.output_names());
-    append(c, "f:", pm.force_names());
+    std::vector<std::string> c = detail::loop_columns(model, pm);
     c.insert(c.end(), {"newton_iterations", "step_time_us"});
     o.rows->begin(c);
   }
@@ -159,8 +146,8 @@ RunSummary run_tracking(const Model& model, const BoundedInverse& b, const Gains
   s.kind = RunKind::Simulate;
   InputStatistics inputs(model, o.input_limits);
   Eigen::VectorXd e_max = Eigen::VectorXd::Zero(no), e_last = Eigen::VectorXd::Zero(no);
-  Eigen::VectorXd phi(pm.m()), h(no), u(model.l()), u_next(model.l()), qm(n), vm(n), qd(n),
-      vd(n), lam(model.m()), p(no);
+  Eigen::VectorXd phi(pm.m()), h(no), u(model.l()), u_next(model.l()), qm(n), vm(n), qd(n), vd(n),
+      lam(model.m()), p(no);
   std::mt19937 rng(loop.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   const double t_last = b.t[N - 1] - 1.0 - 1e-9;
@@ -206,7 +193,8 @@ RunSummary run_tracking(const Model& model, const BoundedInverse& b, const Gains
       for (int i = 0; i < n; ++i) vm[i] += loop.velocity_noise * gauss(rng);
     const auto start = std::chrono::steady_clock::now();
     ctrl.inputs(k, qm, vm, u_next);
-    us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     times.push_back(us);  // reserved: the loop keeps one per step
     if (loop.delay_samples == 0) u = u_next;
     emit(k, Status::Ok);
@@ -220,8 +208,8 @@ RunSummary run_tracking(const Model& model, const BoundedInverse& b, const Gains
     if (loop.delay_samples > 0) u = u_next;
     if (st != Status::Ok) {
       status = st;
-      s.reason = std::string("the plant stopped (") + name_of(st) + ") on [" +
-                 number_text(b.t[k]) + ", " + number_text(b.t[k + 1]) + "] s";
+      s.reason = std::string("the plant stopped (") + name_of(st) + ") on [" + number_text(b.t[k]) +
+                 ", " + number_text(b.t[k + 1]) + "] s";
       break;
     }
     ++s.steps;

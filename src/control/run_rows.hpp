@@ -27,6 +27,33 @@ inline void append_forces(std::vector<double>& row, const Model& model, const Ve
   for (const auto& f : model.forces()) row.push_back(f->force(q, v));
 }
 
+// The feedforward's first columns: t, qd:*, vd:*, u:*, lambda:*, p:*, f:*.
+inline std::vector<std::string> inverse_columns(const Model& model) {
+  std::vector<std::string> c{"t"};
+  append(c, "qd:", model.coordinate_names());
+  append(c, "vd:", model.coordinate_names());
+  append(c, "u:", model.input_names());
+  append(c, "lambda:", model.constraint_names());
+  append(c, "p:", model.output_names());
+  append(c, "f:", model.force_names());
+  return c;
+}
+
+// The closed loop's first columns: t, q:*, v:*, qd:*, vd:*, u:*, lambda:*, phi:*, h:*, p:*, and
+// the plant model's forces f:* (its cables may stretch).
+inline std::vector<std::string> loop_columns(const Model& model, const Model& plant_model) {
+  const auto& cn = model.coordinate_names();
+  std::vector<std::string> c{"t"};
+  for (const char* prefix : {"q:", "v:", "qd:", "vd:"}) append(c, prefix, cn);
+  append(c, "u:", model.input_names());
+  append(c, "lambda:", model.constraint_names());
+  append(c, "phi:", model.constraint_names());
+  append(c, "h:", model.output_names());
+  append(c, "p:", model.output_names());
+  append(c, "f:", plant_model.force_names());
+  return c;
+}
+
 // The statistics every run keeps: input peaks, least tension, input limits.
 struct InputStatistics {
   InputStatistics(const Model& m, const std::vector<InputLimit>& limits)

@@ -196,7 +196,6 @@ Record open_loop_record(const RunSummary& r, const Model& model, const Simulator
   return f;
 }
 
-
 RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, const RunOptions& o) {
   const Model& model = ctrl.model();
   RunReference* R = o.reference;
@@ -205,13 +204,7 @@ RunSummary run_inverse(InverseDynamicsSolver& ctrl, double t0, double t_end, con
   ctrl.initialise(t0);
   if (E) E->initialise(t0);
   if (o.rows) {
-    std::vector<std::string> c{"t"};
-    append(c, "qd:", model.coordinate_names());
-    append(c, "vd:", model.coordinate_names());
-    append(c, "u:", model.input_names());
-    append(c, "lambda:", model.constraint_names());
-    append(c, "p:", model.output_names());
-    append(c, "f:", model.force_names());
+    std::vector<std::string> c = detail::inverse_columns(model);
     reference_columns(R, c);
     if (E) append(c, "uerr:", model.input_names());
     if (ctrl.governor()) c.push_back("path_time");
@@ -317,15 +310,7 @@ RunSummary run_simulate(InverseDynamicsSolver& ctrl, Plant& plant, double t0, co
   RunReference* R = o.reference;
   start_closed_loop(ctrl, plant, t0, offset);
   if (o.rows) {
-    const auto& cn = model.coordinate_names();
-    std::vector<std::string> c{"t"};
-    for (const char* prefix : {"q:", "v:", "qd:", "vd:"}) append(c, prefix, cn);
-    append(c, "u:", model.input_names());
-    append(c, "lambda:", model.constraint_names());
-    append(c, "phi:", model.constraint_names());
-    append(c, "h:", model.output_names());
-    append(c, "p:", model.output_names());
-    append(c, "f:", plant.model().force_names());  // the plant's (its cables may stretch)
+    std::vector<std::string> c = detail::loop_columns(model, plant.model());
     reference_columns(R, c);
     if (ctrl.governor()) c.push_back("path_time");
     c.insert(c.end(), {"newton_iterations", "step_time_us"});

@@ -111,10 +111,10 @@ ZeroDynamics zero_dynamics(const Model& model, const VecIn& q0, const VecIn& u0,
     for (Eigen::Index i = 0; i < count; ++i)
       mu[i] = std::abs(qz.alphas()[i]) > 0 ? qz.betas()[i] / qz.alphas()[i]
                                            : std::complex<double>(1.0, 0.0);
-    const std::vector<bool> infinite = round_off_zero_eigenvalues(mu, 1.0, 1e8 * std::numeric_limits<double>::epsilon());
+    const std::vector<bool> infinite =
+        round_off_zero_eigenvalues(mu, 1.0, 1e8 * std::numeric_limits<double>::epsilon());
     for (Eigen::Index i = 0; i < count; ++i)
-      if (!infinite[size_t(i)])
-        ev.push_back(qz.alphas()[i] / qz.betas()[i] * scale);
+      if (!infinite[size_t(i)]) ev.push_back(qz.alphas()[i] / qz.betas()[i] * scale);
     // B / scale with E unscaled: the eigenvalues of (B, E) are scale times those of (B/scale, E)
     z.eigenvalues = Eigen::Map<Eigen::VectorXcd>(ev.data(), static_cast<Eigen::Index>(ev.size()));
   }

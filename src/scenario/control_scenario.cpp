@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "underact/control/bounded_runs.hpp"
-#include "underact/control/internal_dynamics.hpp"
 #include "underact/control/controller.hpp"
+#include "underact/control/internal_dynamics.hpp"
 #include "underact/core/resource_limits.hpp"
 #include "underact/core/time_grid.hpp"
 #include "underact/design/lqr.hpp"
@@ -48,15 +48,17 @@ void choose_inverse(ControlScenario& s) {
   if (s.inverse == InverseMethod::Causal) return;
   if (s.inverse == InverseMethod::Bounded) {
     if (s.governor.enabled)
-      throw Error("the bounded inverse follows the task as written, not a governed path "
-                  "(controller.governor)",
-                  "controller.inverse");
+      throw Error(
+          "the bounded inverse follows the task as written, not a governed path "
+          "(controller.governor)",
+          "controller.inverse");
     s.bounded = true;
     return;
   }
   if (s.governor.enabled) return;
   try {
-    const InternalDynamicsAlong a = internal_dynamics_along(*s.model, s.task, s.t_start, s.t_start, 1);
+    const InternalDynamicsAlong a =
+        internal_dynamics_along(*s.model, s.task, s.t_start, s.t_start, 1);
     s.bounded = a.kind == InternalDynamics::NonMinimumPhase;
   } catch (const Error&) {
     // outputs the classification cannot take (fewer inputs than outputs, no rest): the causal

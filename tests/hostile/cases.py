@@ -847,3 +847,20 @@ case("prescribed_wrong_count", K, ["inverse", "m.yaml", "-o", "out"],
 case("projected_sparse", K, ["inverse", "m.yaml", "-o", "out"],
      {"m.yaml": edit(TOWER, "  servo_constraints: projected ", "  servo_constraints: projected\n  newton: {linear_solver: sparse}\n ")},
      where=("m.yaml", "linear_solver: sparse", "controller.newton.linear_solver"), words="projected works with the dense linear solver only")
+
+# how the outputs are inverted (controller.inverse)
+K = "malformed: model and scenario files"
+CART_OUTPUT = example("cart_pole_cart_output.yaml")
+case("inverse_method_unknown", K, ["inverse", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(CART_OUTPUT, "  dt: 0.01\n", "  dt: 0.01\n  inverse: backwards\n")},
+     where=("m.yaml", "  inverse: backwards", "controller.inverse"),
+     words="must be auto, causal or bounded \\(got 'backwards'\\)")
+case("inverse_bounded_with_governor", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(FAST, GOVERNED, "  inverse: bounded\n  governor: true ")},
+     where=("m.yaml", "  inverse: bounded", "controller.inverse"), words="not a governed path")
+# the bob's position leaves no internal motion with mass: nothing for the boundary conditions
+case("inverse_bounded_without_internal_mass", K, ["inverse", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(example("cart_pole_inverted.yaml"), "  dt: 0.01\n",
+                     "  dt: 0.01\n  inverse: bounded\n")},
+     where=("m.yaml", "  inverse: bounded", "controller.inverse"),
+     words="algebraic parts .* the bounded inverse needs 2 x 1 modes", check=absent("out/timeseries.csv"))

@@ -17,7 +17,6 @@
 #include <functional>
 
 #include "underact/core/names.hpp"
-
 #include "underact/dynamics/zero_dynamics.hpp"
 #include "underact/model/model.hpp"
 
@@ -58,8 +57,8 @@ struct BoundedInverse {
   /// The boundary conditions: at the start (the stable and marginal modes held at rest) and
   /// at the end (the unstable ones).
   int start_conditions = 0, end_conditions = 0;
-  int iterations = 0;          ///< Newton's iterations
-  double last_change = 0.0;    ///< the largest position change of the last iteration, m
+  int iterations = 0;        ///< Newton's iterations
+  double last_change = 0.0;  ///< the largest position change of the last iteration, m
   double pre_actuation() const { return outputs_from - moves_from; }
   double post_actuation() const { return moves_until - outputs_until; }
 };
@@ -67,7 +66,7 @@ struct BoundedInverse {
 /// The bounded inverse of `task` for `model` from t0 to t_end at period dt, the outputs held at
 /// p(t0) before t0 and at p(t_end) after t_end (the task is evaluated on [t0, t_end] only): the
 /// horizon begins at t0, or earlier by whole periods when the pre-actuation needs it, and ends at
-/// t_end or later. Throws underact::Error (field "task" or "outputs") when a rest of the outputs
+/// t_end or later. Throws underact::Error (field "task" or "inverse") when a rest of the outputs
 /// cannot be found, when the internal dynamics have algebraic parts (no modes to split) or
 /// when Newton does not converge. `horizon`, when set, is told the horizon's instants before
 /// the solve (a budget's check may throw there).

@@ -15,8 +15,8 @@ namespace underact {
 class Task;
 
 struct InternalDynamicsAlong {
-  std::vector<double> t;          ///< the instants, s
-  std::vector<ZeroDynamics> at;   ///< the internal dynamics at the outputs' rest there
+  std::vector<double> t;         ///< the instants, s
+  std::vector<ZeroDynamics> at;  ///< the internal dynamics at the outputs' rest there
   /// The worst kind along the task (non-minimum phase, then marginal, then minimum phase, then
   /// flat) and the instant with the largest growth rate.
   InternalDynamics kind = InternalDynamics::Flat;
