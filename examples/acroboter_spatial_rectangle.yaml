@@ -41,6 +41,10 @@ run:
   t_end: 12.5
   divergence_limit: 0.5
   input_limits: {F_xi: 2, F_eta: 2, M_zeta: 0.5}   # N, N, N m: reported at every step
+  # the fans are near zero along this task (peaks 6-9 mN, 1.7e-6 N m) and what they show is
+  # mostly the scheme's error: their error estimate is judged against their range instead of
+  # their own peaks (docs/control.md, "Error estimate")
+  error_scale: {F_xi: 2, F_eta: 2, M_zeta: 0.5}
 stability:
   outputs: {x: x_a, y: y_a, z: z_a, n_x: 0, n_y: 0, yaw: 0, h_cc: 0.5, xJ: -0.4, xE: x_a, yE: y_a}
 design:

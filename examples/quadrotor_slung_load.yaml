@@ -30,7 +30,11 @@ task:
     yaw: 0
 # gains: none, the feedforward alone on the model as plant (with LQR gains designed at the
 # hover, the controller's Newton iteration stops at t = 1.32 s as the body rolls: a known limit)
-controller: {formulation: full, dt: 0.01, servo_constraints: projected, gains: none}
+# BDF2: the body torques need the load's 6th derivative, and with backward Euler their error
+# estimate is 33 % of their own peak at 10 ms and 12 % at 1 ms (not vouched for); with BDF2
+# 8 % at 10 ms, 5 % at 2 ms (docs/control.md, "Error estimate")
+controller: {formulation: full, dt: 0.01, discretisation: bdf2, servo_constraints: projected,
+             gains: none}
 run: {t_end: 7}
 limits:                          # assumed: the rotors' thrust and the body torques they give
   thrust: {min: 0, max: 15}      # N

@@ -258,3 +258,18 @@ TEST(BoundedInverse, TheCausalInverseOfTheCartPoleDiverges) {
   EXPECT_TRUE(r.status != Status::Ok || r.input_abs_max[0] > 5.0 * bounded_peak)
       << name_of(r.status) << " " << r.input_abs_max[0] << " vs " << bounded_peak;
 }
+
+// The bounded inverse's error estimate (the same inverse at half the period on the same
+// horizon, Richardson's factor 4/3 of a second-order scheme) is its error: at 10 ms the two
+// masses' largest estimate of F is within 5 % of its largest error against the closed form.
+TEST(BoundedInverse, ItsErrorEstimateIsItsErrorAgainstTheClosedForm) {
+  const auto s = scenario::load_control_scenario(test::example("two_mass_nonminimum_phase.yaml"));
+  ASSERT_TRUE(s.error_estimate.enabled);
+  const RunSummary r = scenario::run_inverse(s).summary;
+  ASSERT_EQ(r.status, Status::Ok) << r.reason;
+  ASSERT_EQ(r.error_estimate.rows, r.steps + 1);
+  const double error = errors_at(s, s.dt).force;
+  std::printf("largest estimate of F %.4e N, largest error %.4e N\n",
+              r.error_estimate.estimate_max[0], error);
+  EXPECT_NEAR(r.error_estimate.estimate_max[0] / error, 1.0, 0.05);
+}

@@ -41,6 +41,12 @@ std::vector<double> feedforward_FL(const scenario::ControlScenario& s) {
   return f;
 }
 
+// The name of the input with the worst ratio of estimate to size.
+std::string worst_input(const RunSummary& r, const Model& model) {
+  const int i = r.error_estimate.worst_input;
+  return i >= 0 ? model.input_names()[size_t(i)] : "";
+}
+
 }  // namespace
 
 TEST(ErrorEstimate, RichardsonFactorsOfTheOrders) {
@@ -237,5 +243,44 @@ TEST(InverseDynamics, NewtonAtRoundOffStopsInsteadOfFailing) {
               << r.round_off_floor_steps << " of " << r.steps
               << " steps accepted at round-off; worst estimate ratio "
               << r.error_estimate.worst_ratio << "\n";
+  }
+}
+
+// Each input in its own units: the quadrotor's body torques (N m, a hundredth of the thrust in
+// N) need the load's 6th derivative, and below 2 ms their round-off grows (eps / h^4). Judged
+// against 5 % of the thrust, as earlier versions did, the BDF3 run at 1 ms was vouched for with
+// a torque peak 1.5 times the accurate one; judged against their own peaks, its rows and the
+// BDF2 run's at 1 ms are not, and the worst input is a torque. The accurate torques: the BDF2
+// run at 5 ms, vouched for (its estimate 4 % of the torques' peak).
+TEST(ErrorEstimate, EachInputIsJudgedInItsOwnUnits) {
+  const char* file = "quadrotor_slung_load.yaml";
+  const auto model = example_scenario(file, 0.01, DiscretisationKind::Bdf2).model;
+  auto run = [&](double dt, DiscretisationKind kind, Rows* rows) {
+    return scenario::run_inverse(example_scenario(file, dt, kind), rows).summary;
+  };
+  Rows accurate;
+  const RunSummary ref = run(0.005, DiscretisationKind::Bdf2, &accurate);
+  ASSERT_EQ(ref.status, Status::Ok) << ref.reason;
+  const int my = accurate.col("u:M_y");
+  double peak = 0.0;
+  for (const auto& r : accurate.rows) peak = std::max(peak, std::abs(r[my]));
+  for (const DiscretisationKind kind : {DiscretisationKind::Bdf2, DiscretisationKind::Bdf3}) {
+    Rows rows;
+    const RunSummary r = run(0.001, kind, &rows);
+    EXPECT_EQ(r.status, Status::Inaccurate) << r.reason;
+    const std::string worst = worst_input(r, *model);
+    EXPECT_TRUE(worst == "M_x" || worst == "M_y") << worst;
+    // a row whose torque is off the accurate one by more than the tolerance of its peak is
+    // flagged (the accurate run's rows every 5 ms are rows of the 1 ms run every fifth)
+    int wrong = 0;
+    for (size_t k = 0; k < accurate.rows.size(); ++k) {
+      const size_t j = 5 * k;
+      if (std::abs(rows.rows[j][my] - accurate.rows[k][my]) <= 0.1 * peak) continue;
+      ++wrong;
+      EXPECT_EQ(rows.status[j], Status::Inaccurate) << "t = " << rows.rows[j][0];
+    }
+    if (kind == DiscretisationKind::Bdf3) {
+      EXPECT_GT(wrong, 10);  // its torques are wrong
+    }
   }
 }

@@ -134,9 +134,14 @@ BoundedInverse bounded_inverse(const Model& model, const Task& task, double t0, 
   const double su = slowest_rate(b.start, true, axis), ss = slowest_rate(b.end, false, axis);
   const double pre = su > 0 ? std::min(logs / su, settings.max_extension) : 0.0;
   const double post = ss > 0 ? std::min(logs / ss, settings.max_extension) : 0.0;
-  const long before = std::max(0L, static_cast<long>(std::ceil((pre - (b.outputs_from - t0)) / h)));
-  const long after =
+  long before = std::max(0L, static_cast<long>(std::ceil((pre - (b.outputs_from - t0)) / h)));
+  long after =
       std::max(0L, static_cast<long>(std::ceil((post - (t0 + steps * h - b.outputs_until)) / h)));
+  if (std::isfinite(settings.horizon_start))
+    before = std::max(before, static_cast<long>(std::ceil((t0 - settings.horizon_start) / h - 1e-6)));
+  if (std::isfinite(settings.horizon_end))
+    after = std::max(after, static_cast<long>(
+                                std::ceil((settings.horizon_end - (t0 + steps * h)) / h - 1e-6)));
   const long N = before + steps + after;
   if (horizon) horizon(N + 1);
   if (N < 3) throw Error("the bounded inverse needs at least 3 periods", "t_end");

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "run_rows.hpp"
+#include "underact/control/error_estimate.hpp"
 #include "underact/core/error.hpp"
 #include "underact/core/names.hpp"
 
@@ -15,6 +16,7 @@ namespace underact {
 
 using detail::append;
 using detail::append_forces;
+using detail::describe_inaccuracy;
 using detail::InputStatistics;
 
 namespace {
@@ -32,23 +34,49 @@ void bounded_figures(const BoundedInverse& b, RunSummary& s) {
 }
 }  // namespace
 
-RunSummary run_bounded_inverse(const Model& model, const BoundedInverse& b, const RunOptions& o) {
+RunSummary run_bounded_inverse(const Model& model, const BoundedInverse& b, const RunOptions& o,
+                               const BoundedErrorEstimate& est) {
   const long N = static_cast<long>(b.t.size());
+  const int l = model.l();
+  // the estimates at every row, then the verdicts (the inverse is whole before its rows are)
+  const BoundedInverse* half = est.half;
+  std::vector<double> times, inputs, estimates;
+  std::vector<bool> vouched(static_cast<size_t>(N), true);
+  RunSummary s;
+  if (half) {
+    const double hh = half->dt;
+    for (long k = 0; k < N; ++k) {
+      const long j = std::lround((b.t[k] - half->t[0]) / hh);
+      if (j < 0 || j >= half->t.size() || std::abs(half->t[j] - b.t[k]) > 1e-6 * hh)
+        throw Error("the error estimate's bounded inverse has no instant at t = " +
+                        number_text(b.t[k]) + " s",
+                    "run.error_estimate");
+      times.push_back(b.t[k]);
+      for (int i = 0; i < l; ++i) {
+        inputs.push_back(b.u(k, i));
+        estimates.push_back(4.0 / 3.0 * std::abs(b.u(k, i) - half->u(j, i)));
+      }
+    }
+    s.error_estimate.tolerance = est.tolerance;
+    const Eigen::VectorXd scale = est.scale.size() ? est.scale : Eigen::VectorXd::Zero(l);
+    vouched = judge_error_estimates(times, inputs, estimates, scale, input_column_norms(model),
+                                    est.tolerance, s.error_estimate);
+  }
   if (o.rows) {
     std::vector<std::string> c = detail::inverse_columns(model);
+    if (half) append(c, "uerr:", model.input_names());
     c.insert(c.end(), {"newton_iterations", "condition", "step_time_us"});
     o.rows->begin(c);
   }
-  RunSummary s;
   s.kind = RunKind::Inverse;
-  InputStatistics inputs(model, o.input_limits);
+  InputStatistics inputs_seen(model, o.input_limits);
   std::vector<double> row;
-  Eigen::VectorXd q(model.n()), v(model.n()), u(model.l());
+  Eigen::VectorXd q(model.n()), v(model.n()), u(l);
   for (long k = 0; k < N; ++k) {
     q = b.q.row(k).transpose();
     v = b.v.row(k).transpose();
     u = b.u.row(k).transpose();
-    inputs.observe(b.t[k], u);
+    inputs_seen.observe(b.t[k], u);
     if (!o.rows) continue;
     row.assign(1, b.t[k]);
     append(row, q);
@@ -57,14 +85,19 @@ RunSummary run_bounded_inverse(const Model& model, const BoundedInverse& b, cons
     append(row, b.lambda.row(k).transpose());
     append(row, b.p.row(k).transpose());
     append_forces(row, model, q, v);
+    if (half) row.insert(row.end(), estimates.begin() + k * l, estimates.begin() + (k + 1) * l);
     row.insert(row.end(), {double(b.iterations), kNaN, kNaN});
-    o.rows->row(row, Status::Ok);
+    o.rows->row(row, vouched[size_t(k)] ? Status::Ok : Status::Inaccurate);
   }
   s.t_end = b.t[N - 1];
   s.steps = N - 1;
   s.newton_iterations_median = s.newton_iterations_max = b.iterations;
-  inputs.into(s);
+  inputs_seen.into(s);
   bounded_figures(b, s);
+  if (half && s.error_estimate.rows_over > 0) {
+    s.status = Status::Inaccurate;
+    s.reason = describe_inaccuracy(s.error_estimate, model);
+  }
   return s;
 }
 

@@ -7,18 +7,33 @@
 
 namespace underact {
 
+Eigen::VectorXd input_column_norms(const Model& model) {
+  Eigen::MatrixXd H(model.n(), model.l());
+  model.input_matrix(model.initial_positions(), H);
+  return H.cwiseAbs().colwise().maxCoeff().transpose();
+}
+
 double HalfStepEstimate::factor(int order) {
   const double two_p = std::ldexp(1.0, order);
   return two_p / (two_p - 1.0);
 }
 
-HalfStepEstimate::HalfStepEstimate(InverseDynamicsSolver& half, double tolerance)
+HalfStepEstimate::HalfStepEstimate(InverseDynamicsSolver& half, double tolerance,
+                                   const Eigen::VectorXd& scale)
     : half_(half), tolerance_(tolerance), factor_(factor(half.discretisation().order())) {
   if (!(tolerance > 0.0) || !std::isfinite(tolerance))
     throw Error(
         "the error estimate's tolerance must be a positive number, got " + number_text(tolerance),
         "run.error_tolerance");
   const int l = half.model().l(), n = half.model().n();
+  if (scale.size() != 0 && scale.size() != l)
+    throw Error("has " + std::to_string(scale.size()) + " sizes for " + std::to_string(l) +
+                    " inputs",
+                "run.error_scale");
+  if (scale.size() && !(scale.array() >= 0.0).all())
+    throw Error("the sizes must be finite and not negative", "run.error_scale");
+  scale_ = scale.size() ? scale : Eigen::VectorXd::Zero(l);
+  column_ = input_column_norms(half.model());
   estimate_ = Eigen::VectorXd::Constant(l, std::numeric_limits<double>::quiet_NaN());
   qd_.resize(n);
   vd_.resize(n);
@@ -64,36 +79,51 @@ void HalfStepEstimate::observe(double t, const VecIn& u) {
   e_.insert(e_.end(), estimate_.data(), estimate_.data() + estimate_.size());
 }
 
-std::vector<bool> HalfStepEstimate::finish() {
-  const size_t rows = t_.size(), l = static_cast<size_t>(estimate_.size());
+std::vector<bool> judge_error_estimates(const std::vector<double>& times, const std::vector<double>& inputs,
+                                        const std::vector<double>& estimates, const Eigen::VectorXd& given,
+                                        const Eigen::VectorXd& column, double tolerance,
+                                        ErrorEstimateReport& report) {
+  constexpr size_t kWindow = HalfStepEstimate::kWindow;
+  constexpr double kRoundOffFloor = HalfStepEstimate::kRoundOffFloor;
+  const size_t rows = times.size(), l = static_cast<size_t>(column.size());
   std::vector<bool> vouched(rows, true);
   std::vector<double> size(l, 0.0);
   // The verdicts use each estimate's envelope, its largest over the row and kWindow rows on
   // each side: two runs that are both wrong (ringing, round-off) agree by chance at single rows
   // where their curves cross, and a smooth error is changed by O(kWindow h) only.
-  std::vector<double> env(e_.size());
+  std::vector<double> env(estimates.size());
   for (size_t k = 0; k < rows; ++k)
     for (size_t i = 0; i < l; ++i) {
       double m = 0.0;
       const size_t lo = k >= kWindow ? k - kWindow : 0, hi = std::min(rows - 1, k + kWindow);
       for (size_t j = lo; j <= hi; ++j) {
-        const double e = e_[j * l + i];
+        const double e = estimates[j * l + i];
         m = std::isnan(e) || std::isnan(m) ? std::numeric_limits<double>::quiet_NaN()
                                            : std::max(m, e);
       }
       env[k * l + i] = m;
     }
-  // the inputs' sizes over the rows vouched for (or all rows), and the floor they set
-  double floor = 0.0;
+  // the inputs' sizes over the rows vouched for (or all rows): each its given scale, else its own
+  // peak, at least its round-off floor (the input whose generalised force is kRoundOffFloor of
+  // the largest input's)
   auto measure = [&](bool all_rows) {
     std::fill(size.begin(), size.end(), 0.0);
     for (size_t k = 0; k < rows; ++k)
       if (all_rows || vouched[k])
-        for (size_t i = 0; i < l; ++i) size[i] = std::max(size[i], std::abs(u_[k * l + i]));
-    floor = l > 0 ? kSizeFloor * *std::max_element(size.begin(), size.end()) : 0.0;
+        for (size_t i = 0; i < l; ++i) size[i] = std::max(size[i], std::abs(inputs[k * l + i]));
+    double force = 0.0;
+    for (size_t i = 0; i < l; ++i)
+      force = std::max(force, column[Eigen::Index(i)] * size[i]);
+    for (size_t i = 0; i < l; ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      if (given[ii] > 0.0)
+        size[i] = given[ii];
+      else if (column[ii] > 0.0)
+        size[i] = std::max(size[i], kRoundOffFloor * force / column[ii]);
+    }
   };
   auto ratio = [&](size_t k, size_t i) {
-    const double scale = std::max(size[i], floor), e = env[k * l + i];
+    const double scale = size[i], e = env[k * l + i];
     if (std::isnan(e)) return std::numeric_limits<double>::quiet_NaN();
     return scale > 0.0 ? e / scale : (e > 0.0 ? INFINITY : 0.0);
   };
@@ -111,7 +141,7 @@ std::vector<bool> HalfStepEstimate::finish() {
       for (size_t k = 0; k < rows; ++k) {
         if (!vouched[k]) continue;
         for (size_t i = 0; i < l; ++i)
-          if (!(ratio(k, i) <= tolerance_)) {
+          if (!(ratio(k, i) <= tolerance)) {
             vouched[k] = false;
             changed = true;
             break;
@@ -122,22 +152,26 @@ std::vector<bool> HalfStepEstimate::finish() {
   }
   // With no row vouched for the sizes are all zero: the report measures against all rows.
   if (std::all_of(vouched.begin(), vouched.end(), [](bool v) { return !v; })) measure(true);
-  report_.rows = static_cast<long>(rows);
-  report_.estimate_max = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(l));
+  report.rows = static_cast<long>(rows);
+  report.estimate_max = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(l));
   for (size_t k = 0; k < rows; ++k) {
-    if (!vouched[k] && report_.rows_over++ == 0) report_.first_over_t = t_[k];
+    if (!vouched[k] && report.rows_over++ == 0) report.first_over_t = times[k];
     for (size_t i = 0; i < l; ++i) {
-      const double e = e_[k * l + i], r = ratio(k, i);
+      const double e = estimates[k * l + i], r = ratio(k, i);
       const auto ii = static_cast<Eigen::Index>(i);
-      if (e > report_.estimate_max[ii]) report_.estimate_max[ii] = e;
-      if (r > report_.worst_ratio) {
-        report_.worst_ratio = r;
-        report_.worst_t = t_[k];
-        report_.worst_input = static_cast<int>(i);
+      if (e > report.estimate_max[ii]) report.estimate_max[ii] = e;
+      if (r > report.worst_ratio) {
+        report.worst_ratio = r;
+        report.worst_t = times[k];
+        report.worst_input = static_cast<int>(i);
       }
     }
   }
   return vouched;
+}
+
+std::vector<bool> HalfStepEstimate::finish() {
+  return judge_error_estimates(t_, u_, e_, scale_, column_, tolerance_, report_);
 }
 
 }  // namespace underact

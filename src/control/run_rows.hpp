@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "underact/control/actuator_limits.hpp"
+#include "underact/control/error_estimate.hpp"
+#include "underact/core/error.hpp"
 #include "underact/control/runs.hpp"
 #include "underact/model/model.hpp"
 
@@ -52,6 +54,22 @@ inline std::vector<std::string> loop_columns(const Model& model, const Model& pl
   append(c, "p:", model.output_names());
   append(c, "f:", plant_model.force_names());
   return c;
+}
+
+// Why a feedforward that reached its end is not vouched for, in words.
+inline std::string describe_inaccuracy(const ErrorEstimateReport& e, const Model& model) {
+  std::string r = std::to_string(e.rows_over) + " of " + std::to_string(e.rows) +
+                  " rows are not vouched for by the error estimate (the same run at half the "
+                  "step), the first at t = " +
+                  number_text(e.first_over_t) + " s";
+  if (e.worst_input >= 0)
+    r += "; the largest estimate is " + number_text(e.worst_ratio) + " times the size of '" +
+         model.input_names()[size_t(e.worst_input)] + "' at t = " + number_text(e.worst_t) +
+         " s (tolerance " + number_text(e.tolerance) + ")";
+  if (e.half_step_status != Status::Ok)
+    r += "; the half-step run failed at t = " + number_text(e.half_step_failed_t) +
+         " s: " + e.half_step_reason;
+  return r;
 }
 
 // The statistics every run keeps: input peaks, least tension, input limits.

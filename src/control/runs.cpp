@@ -11,6 +11,7 @@ namespace underact {
 
 using detail::append;
 using detail::append_forces;
+using detail::describe_inaccuracy;
 using detail::InputStatistics;
 
 namespace {
@@ -67,22 +68,6 @@ struct NewtonStatistics {
   double jacobians = 0.0;
   long floor_steps = 0;
 };
-
-// Why a feedforward that reached its end is not vouched for, in words.
-std::string describe_inaccuracy(const ErrorEstimateReport& e, const Model& model) {
-  std::string r = std::to_string(e.rows_over) + " of " + std::to_string(e.rows) +
-                  " rows are not vouched for by the error estimate (the same run at half the "
-                  "step), the first at t = " +
-                  number_text(e.first_over_t) + " s";
-  if (e.worst_input >= 0)
-    r += "; the largest estimate is " + number_text(e.worst_ratio) + " times the size of '" +
-         model.input_names()[size_t(e.worst_input)] + "' at t = " + number_text(e.worst_t) +
-         " s (tolerance " + number_text(e.tolerance) + ")";
-  if (e.half_step_status != Status::Ok)
-    r += "; the half-step run failed at t = " + number_text(e.half_step_failed_t) +
-         " s: " + e.half_step_reason;
-  return r;
-}
 
 }  // namespace
 

@@ -572,8 +572,22 @@ ControlScenario read_scenario(LoadedModel doc, const std::string& file) {
   if (const YAML::Node run = root["run"]; run.IsDefined()) {
     r.check_keys(run,
                  {"t_start", "t_end", "divergence_limit", "input_limits", "error_estimate",
-                  "error_tolerance"},
+                  "error_tolerance", "error_scale"},
                  "run");
+    if (const YAML::Node sc = run["error_scale"]; sc.IsDefined()) {
+      // per input, its units: the size its error estimate is judged against
+      r.require_map(sc, "run.error_scale");
+      s.error_estimate.scale = Eigen::VectorXd::Zero(model.l());
+      for (auto it = sc.begin(); it != sc.end(); ++it) {
+        const std::string key = "run.error_scale." + excerpt(it->first.Scalar());
+        const int k = model.input_index(it->first.Scalar());
+        if (k < 0) r.fail(it->first, key, "not an input of the model");
+        const double v = r.number(it->second, key);
+        if (!(v > 0.0) || !std::isfinite(v))
+          r.fail(it->second, key, "a size must be a positive number (units of the input)");
+        s.error_estimate.scale[k] = v;
+      }
+    }
     if (const YAML::Node e = run["error_estimate"]; e.IsDefined())
       s.error_estimate.enabled = r.boolean(e, "run.error_estimate");
     if (const YAML::Node e = run["error_tolerance"]; e.IsDefined()) {

@@ -417,23 +417,40 @@ class DroppedRows final : public RowSink {
 
 }  // namespace
 
-BoundedInverse bounded_inverse(const ControlScenario& s, const Budget& budget) {
+namespace {
+BoundedInverse bounded_at(const ControlScenario& s, double dt, const BoundedInverseSettings& bs,
+                          const Budget& budget) {
   return in(io::ScenarioPart::Controller, [&] {
     return underact::bounded_inverse(
-        *s.model, s.task, s.t_start, s.loop.t_end, s.dt, {}, [&](long instants) {
+        *s.model, s.task, s.t_start, s.loop.t_end, dt, bs, [&](long instants) {
           // a row costs a Newton block of every iteration: about ten steps' work
           budget.check(double(instants), 10.0, "the bounded inverse", "run.t_end");
         });
   });
 }
+}  // namespace
+
+BoundedInverse bounded_inverse(const ControlScenario& s, const Budget& budget) {
+  return bounded_at(s, s.dt, {}, budget);
+}
 
 ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows, const Budget& budget) {
   if (s.bounded) {
     const BoundedInverse b = bounded_inverse(s, budget);
+    // the error estimate: the same inverse at half the period on the same horizon
+    std::optional<BoundedInverse> half;
+    if (s.error_estimate.enabled) {
+      BoundedInverseSettings bs;
+      bs.horizon_start = b.t[0];
+      bs.horizon_end = b.t[b.t.size() - 1];
+      half.emplace(bounded_at(s, 0.5 * s.dt, bs, budget));
+    }
     std::optional<BudgetedRows> sized;
     if (rows) rows = &sized.emplace(*rows, budget, double(b.t.size()), kInverseTable, "run.t_end");
     ScenarioRun r;
-    r.summary = run_bounded_inverse(*s.model, b, {nullptr, s.input_limits, rows, nullptr});
+    r.summary = run_bounded_inverse(
+        *s.model, b, {nullptr, s.input_limits, rows, nullptr},
+        {half ? &*half : nullptr, s.error_estimate.tolerance, s.error_estimate.scale});
     return r;
   }
   check_inverse_work(s, budget);
@@ -448,7 +465,7 @@ ScenarioRun run_inverse(const ControlScenario& s, RowSink* rows, const Budget& b
   std::optional<HalfStepEstimate> estimate;
   if (estimated) {
     half = feedforward_controller(s, s.task, 0.5 * s.dt);
-    estimate.emplace(*half, s.error_estimate.tolerance);
+    estimate.emplace(*half, s.error_estimate.tolerance, s.error_estimate.scale);
   }
   ScenarioRun r;
   r.summary = underact::run_inverse(

@@ -864,3 +864,10 @@ case("inverse_bounded_without_internal_mass", K, ["inverse", "m.yaml", "-o", "ou
                      "  dt: 0.01\n  inverse: bounded\n")},
      where=("m.yaml", "  inverse: bounded", "controller.inverse"),
      words="algebraic parts .* the bounded inverse needs 2 x 1 modes", check=absent("out/timeseries.csv"))
+# each input's error judged against a size the scenario gives (run.error_scale)
+case("error_scale_unknown_input", K, ["inverse", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "  t_end: 12", "  t_end: 12\n  error_scale: {F_nowhere: 1}")},
+     where=("m.yaml", "F_nowhere", "run.error_scale.F_nowhere"), words="not an input of the model")
+case("error_scale_negative", K, ["inverse", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "  t_end: 12", "  t_end: 12\n  error_scale: {F_L: -1}")},
+     where=("m.yaml", "F_L: -1", "run.error_scale.F_L"), words="must be a positive number")

@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 
 #include "underact/core/names.hpp"
 #include "underact/dynamics/zero_dynamics.hpp"
@@ -35,6 +36,10 @@ struct BoundedInverseSettings {
   /// changes by more than `tolerance` (relative to 1 m or the largest position).
   int max_iterations = 30;
   double tolerance = 1e-12;
+  /// The horizon reaches at least back to this time and on to this one, s (NaN: as the decay
+  /// needs): a second inverse at another period on the same horizon (its error estimate).
+  double horizon_start = std::numeric_limits<double>::quiet_NaN();
+  double horizon_end = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct BoundedInverse {

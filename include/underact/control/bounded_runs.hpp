@@ -16,11 +16,24 @@
 
 namespace underact {
 
+/// The error estimate of a bounded inverse: the same inverse at half the period on the same
+/// horizon (BoundedInverseSettings::horizon_start, horizon_end), Richardson's e_i = |u_i(h) -
+/// u_i(h/2)| 4/3 at the common instants (central differences: order 2), judged as the causal
+/// feedforward's (judge_error_estimates: each input against its own size, or `scale`).
+struct BoundedErrorEstimate {
+  const BoundedInverse* half = nullptr;  ///< not owned
+  double tolerance = 0.1;
+  Eigen::VectorXd scale;  ///< per input, 0 or empty: its own peak
+};
+
 /// The feedforward's rows and figures from a bounded inverse: columns t, qd:*, vd:*, u:*,
-/// lambda:*, p:*, f:*, newton_iterations (the whole trajectory's), condition (NaN),
-/// step_time_us (NaN: it is not stepped). Its input limits are checked at every instant.
+/// lambda:*, p:*, f:*, [uerr:*], newton_iterations (the whole trajectory's), condition (NaN),
+/// step_time_us (NaN: it is not stepped). Its input limits are checked at every instant. With
+/// an estimate, a row it does not vouch for has status Inaccurate, and so has the run. Throws
+/// underact::Error when the estimate's inverse is not on the same horizon at half the period.
 RunSummary run_bounded_inverse(const Model& model, const BoundedInverse& b,
-                               const RunOptions& options = {});
+                               const RunOptions& options = {},
+                               const BoundedErrorEstimate& estimate = {});
 
 /// Follows a bounded inverse: at instant k with the measured q, q' (n each), the inputs
 /// u = (u_k + u_(k+1)) / 2 + A e + B e' (scheduled gains) or + H(q^d_k)^+ (K_P e + K_D e')

@@ -6,10 +6,11 @@
 ///   e_i = |u_i(h) - u_i(h/2)| 2^p / (2^p - 1),   p the discretisation's order.
 /// A row is vouched for when every input's estimate, at the row and the two rows on each side
 /// (two wrong runs agree by chance where their curves cross), is within `tolerance` times the
-/// input's size, and the size is measured on the rows vouched for: the largest |u_i| over them, at
-/// least 5 % of the largest input's (the smallest such sizes, found by removing unvouched rows
-/// until none is left to remove), so that a run that blows up cannot lend its wrong peaks as the
-/// measure of its errors. Where the half-step run has failed, nothing is vouched for. No exact
+/// input's size. Each input is judged in its own units: its size is the scale the scenario gives
+/// it, else its own largest |u_i| over the rows vouched for (the smallest such sizes, found by
+/// removing unvouched rows until none is left to remove, so that a run that blows up cannot lend
+/// its wrong peaks as the measure of its errors), at least its round-off floor: the input whose
+/// generalised force is 1e-9 of the largest input's (an input that is zero but for round-off). Where the half-step run has failed, nothing is vouched for. No exact
 /// solution is needed, and round-off, a start-up transient or a discrete instability, which do
 /// not shrink like h^p, make the two runs disagree and are flagged.
 
@@ -27,6 +28,9 @@ struct ErrorEstimateSettings {
   bool enabled = true;
   /// a row is vouched for when every input's estimate is at most this fraction of its size
   double tolerance = 0.1;
+  /// per input (l, units of the input; `run.error_scale`): the size its errors are judged
+  /// against; 0 or empty: its own peak over the rows vouched for
+  Eigen::VectorXd scale;
 };
 
 /// What the estimate found over a run.
@@ -52,8 +56,11 @@ struct ErrorEstimateReport {
 class HalfStepEstimate {
  public:
   /// `half`: a controller of the run's model, task and settings at half its step (not owned).
-  /// Throws underact::Error (field run.error_tolerance) unless 0 < tolerance < infinity.
-  HalfStepEstimate(InverseDynamicsSolver& half, double tolerance);
+  /// `scale`: ErrorEstimateSettings::scale. Throws underact::Error (field run.error_tolerance)
+  /// unless 0 < tolerance < infinity, or (run.error_scale) on a scale of the wrong size or not
+  /// finite and non-negative.
+  HalfStepEstimate(InverseDynamicsSolver& half, double tolerance,
+                   const Eigen::VectorXd& scale = {});
   /// Starts the half-step run at t0 (a failed start leaves every row unvouched) and forgets the
   /// rows of an earlier run.
   void initialise(double t0);
@@ -68,8 +75,9 @@ class HalfStepEstimate {
   const ErrorEstimateReport& report() const { return report_; }
   /// Richardson's factor 2^p / (2^p - 1) of an order p.
   static double factor(int order);
-  /// An input's size is at least this fraction of the largest input's.
-  static constexpr double kSizeFloor = 0.05;
+  /// An input's size is at least the input whose generalised force (|H_i(q0)| |u_i|, the column's
+  /// largest entry) is this fraction of the largest input's: its round-off floor.
+  static constexpr double kRoundOffFloor = 1e-9;
   /// A row's verdict takes each estimate's largest over this many rows on each side.
   static constexpr size_t kWindow = 2;
 
@@ -79,8 +87,22 @@ class HalfStepEstimate {
   double tolerance_, factor_;
   bool running_ = false;
   Eigen::VectorXd estimate_, qd_, vd_;
+  Eigen::VectorXd scale_;   ///< the given sizes (0: own peak)
+  Eigen::VectorXd column_;  ///< each input's column norm of H at the initial positions
   std::vector<double> t_, u_, e_;  ///< the rows' times, inputs and estimates (l per row)
   ErrorEstimateReport report_;
 };
+
+/// The verdicts of HalfStepEstimate::finish on any rows: times t (rows), inputs u and estimates e
+/// (rows x l each, row-major), each input's given size `scale` (0: its own peak) and its column
+/// norm of H (l); fills `report` (whose tolerance it keeps) and returns whether each row is
+/// vouched for.
+std::vector<bool> judge_error_estimates(const std::vector<double>& t, const std::vector<double>& u,
+                                        const std::vector<double>& e, const Eigen::VectorXd& scale,
+                                        const Eigen::VectorXd& column, double tolerance,
+                                        ErrorEstimateReport& report);
+/// Each input's column norm of H at the model's initial positions (the round-off floor's
+/// measure of an input's generalised force).
+Eigen::VectorXd input_column_norms(const Model& model);
 
 }  // namespace underact
