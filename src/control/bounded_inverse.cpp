@@ -138,10 +138,11 @@ BoundedInverse bounded_inverse(const Model& model, const Task& task, double t0, 
   long after =
       std::max(0L, static_cast<long>(std::ceil((post - (t0 + steps * h - b.outputs_until)) / h)));
   if (std::isfinite(settings.horizon_start))
-    before = std::max(before, static_cast<long>(std::ceil((t0 - settings.horizon_start) / h - 1e-6)));
+    before =
+        std::max(before, static_cast<long>(std::ceil((t0 - settings.horizon_start) / h - 1e-6)));
   if (std::isfinite(settings.horizon_end))
-    after = std::max(after, static_cast<long>(
-                                std::ceil((settings.horizon_end - (t0 + steps * h)) / h - 1e-6)));
+    after = std::max(
+        after, static_cast<long>(std::ceil((settings.horizon_end - (t0 + steps * h)) / h - 1e-6)));
   const long N = before + steps + after;
   if (horizon) horizon(N + 1);
   if (N < 3) throw Error("the bounded inverse needs at least 3 periods", "t_end");

@@ -27,9 +27,9 @@ HalfStepEstimate::HalfStepEstimate(InverseDynamicsSolver& half, double tolerance
         "run.error_tolerance");
   const int l = half.model().l(), n = half.model().n();
   if (scale.size() != 0 && scale.size() != l)
-    throw Error("has " + std::to_string(scale.size()) + " sizes for " + std::to_string(l) +
-                    " inputs",
-                "run.error_scale");
+    throw Error(
+        "has " + std::to_string(scale.size()) + " sizes for " + std::to_string(l) + " inputs",
+        "run.error_scale");
   if (scale.size() && !(scale.array() >= 0.0).all())
     throw Error("the sizes must be finite and not negative", "run.error_scale");
   scale_ = scale.size() ? scale : Eigen::VectorXd::Zero(l);
@@ -79,10 +79,11 @@ void HalfStepEstimate::observe(double t, const VecIn& u) {
   e_.insert(e_.end(), estimate_.data(), estimate_.data() + estimate_.size());
 }
 
-std::vector<bool> judge_error_estimates(const std::vector<double>& times, const std::vector<double>& inputs,
-                                        const std::vector<double>& estimates, const Eigen::VectorXd& given,
-                                        const Eigen::VectorXd& column, double tolerance,
-                                        ErrorEstimateReport& report) {
+std::vector<bool> judge_error_estimates(const std::vector<double>& times,
+                                        const std::vector<double>& inputs,
+                                        const std::vector<double>& estimates,
+                                        const Eigen::VectorXd& given, const Eigen::VectorXd& column,
+                                        double tolerance, ErrorEstimateReport& report) {
   constexpr size_t kWindow = HalfStepEstimate::kWindow;
   constexpr double kRoundOffFloor = HalfStepEstimate::kRoundOffFloor;
   const size_t rows = times.size(), l = static_cast<size_t>(column.size());
@@ -112,8 +113,7 @@ std::vector<bool> judge_error_estimates(const std::vector<double>& times, const 
       if (all_rows || vouched[k])
         for (size_t i = 0; i < l; ++i) size[i] = std::max(size[i], std::abs(inputs[k * l + i]));
     double force = 0.0;
-    for (size_t i = 0; i < l; ++i)
-      force = std::max(force, column[Eigen::Index(i)] * size[i]);
+    for (size_t i = 0; i < l; ++i) force = std::max(force, column[Eigen::Index(i)] * size[i]);
     for (size_t i = 0; i < l; ++i) {
       const auto ii = static_cast<Eigen::Index>(i);
       if (given[ii] > 0.0)

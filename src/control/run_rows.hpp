@@ -9,8 +9,8 @@
 
 #include "underact/control/actuator_limits.hpp"
 #include "underact/control/error_estimate.hpp"
-#include "underact/core/error.hpp"
 #include "underact/control/runs.hpp"
+#include "underact/core/error.hpp"
 #include "underact/model/model.hpp"
 
 namespace underact::detail {

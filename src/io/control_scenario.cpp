@@ -243,8 +243,7 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
   const YAML::Node ctl = r.require(root, "controller", "");
   r.check_keys(ctl,
                {"formulation", "dt", "gains", "newton", "discretisation", "servo_constraints",
-                "prescribed", "gain_schedule", "integral_limit", "saturate", "governor",
-                "inverse"},
+                "prescribed", "gain_schedule", "integral_limit", "saturate", "governor", "inverse"},
                "controller");
   if (ctl["inverse"].IsDefined())
     s.inverse = r.choice<InverseMethod>(ctl["inverse"], "controller.inverse");

@@ -10,9 +10,10 @@
 /// it, else its own largest |u_i| over the rows vouched for (the smallest such sizes, found by
 /// removing unvouched rows until none is left to remove, so that a run that blows up cannot lend
 /// its wrong peaks as the measure of its errors), at least its round-off floor: the input whose
-/// generalised force is 1e-9 of the largest input's (an input that is zero but for round-off). Where the half-step run has failed, nothing is vouched for. No exact
-/// solution is needed, and round-off, a start-up transient or a discrete instability, which do
-/// not shrink like h^p, make the two runs disagree and are flagged.
+/// generalised force is 1e-9 of the largest input's (an input that is zero but for round-off).
+/// Where the half-step run has failed, nothing is vouched for. No exact solution is needed, and
+/// round-off, a start-up transient or a discrete instability, which do not shrink like h^p, make
+/// the two runs disagree and are flagged.
 
 #include <Eigen/Core>
 #include <limits>
@@ -87,8 +88,8 @@ class HalfStepEstimate {
   double tolerance_, factor_;
   bool running_ = false;
   Eigen::VectorXd estimate_, qd_, vd_;
-  Eigen::VectorXd scale_;   ///< the given sizes (0: own peak)
-  Eigen::VectorXd column_;  ///< each input's column norm of H at the initial positions
+  Eigen::VectorXd scale_;          ///< the given sizes (0: own peak)
+  Eigen::VectorXd column_;         ///< each input's column norm of H at the initial positions
   std::vector<double> t_, u_, e_;  ///< the rows' times, inputs and estimates (l per row)
   ErrorEstimateReport report_;
 };
