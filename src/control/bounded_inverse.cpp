@@ -324,7 +324,7 @@ BoundedInverse bounded_inverse(const Model& model, const Task& task, double t0, 
     task.desired_outputs(clamp(time(k)), 0, p);
     b.p.row(k) = p.transpose();
     if (k > 0 && k < N) {
-      b.lambda.row(k) = x.segment(qi(k) + n, m).transpose();
+      if (m > 0) b.lambda.row(k) = x.segment(qi(k) + n, m).transpose();  // (a row of none: UB)
       b.u.row(k) = x.segment(qi(k) + n + m, l).transpose();
     }
   }
@@ -350,7 +350,7 @@ BoundedInverse bounded_inverse(const Model& model, const Task& task, double t0, 
     const Eigen::VectorXd ul =
         G.completeOrthogonalDecomposition().solve(M * a - model.gravity_force() - Qe);
     b.u.row(k) = ul.head(l).transpose();
-    b.lambda.row(k) = ul.tail(m).transpose();
+    if (m > 0) b.lambda.row(k) = ul.tail(m).transpose();
   }
 
   // when the robot moves: 1e-3 of each coordinate's largest excursion from either rest

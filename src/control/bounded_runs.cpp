@@ -82,7 +82,7 @@ RunSummary run_bounded_inverse(const Model& model, const BoundedInverse& b, cons
     append(row, q);
     append(row, v);
     append(row, u);
-    append(row, b.lambda.row(k).transpose());
+    if (model.m() > 0) append(row, b.lambda.row(k).transpose());  // (a row of none: UB)
     append(row, b.p.row(k).transpose());
     append_forces(row, model, q, v);
     if (half) row.insert(row.end(), estimates.begin() + k * l, estimates.begin() + (k + 1) * l);
@@ -206,7 +206,7 @@ RunSummary run_tracking(const Model& model, const BoundedInverse& b, const Gains
     if (!o.rows) return;
     qd = b.q.row(k).transpose();
     vd = b.v.row(k).transpose();
-    lam = b.lambda.row(k).transpose();
+    if (model.m() > 0) lam = b.lambda.row(k).transpose();
     row.assign(1, t);
     for (const Eigen::VectorXd* x : std::initializer_list<const Eigen::VectorXd*>{
              &plant.q(), &plant.v(), &qd, &vd, &u, &lam, &phi, &h, &p})

@@ -11,7 +11,7 @@
 #include "underact/model/model.hpp"
 
 namespace underact {
-class Task;
+struct Task;
 }
 
 namespace underact::detail {

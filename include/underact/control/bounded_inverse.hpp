@@ -23,7 +23,7 @@
 
 namespace underact {
 
-class Task;
+struct Task;
 
 struct BoundedInverseSettings {
   /// How much of the internal motion the horizon's ends may leave (relative): the horizon is

@@ -12,7 +12,7 @@
 
 namespace underact {
 
-class Task;
+struct Task;
 
 struct InternalDynamicsAlong {
   std::vector<double> t;         ///< the instants, s
