@@ -112,8 +112,10 @@ cli_test(check_cart_pole_served 0 "largest: radius 0.92.*stable: the feedforward
 cli_test(check_cart_pole_not_served 1 "UNSTABLE: the feedforward amplifies its own errors.*not served at dt = 0.001 s" check ${EX}/cart_pole_inverted.yaml --dt 0.001)
 # what the method differences, and the layout that defeats a choice of coordinates
 cli_test(check_choice_unstable 1 "differenced: all but the prescribed .*chosen at the initial positions.*UNSTABLE.*servo_constraints: projected chooses none" check ${DATA}/layouts/quadrotor_axes.yaml)
-cli_test(check_projected_served 0 "differenced: no coordinates chosen.*the constraints' rows \\[Phi_q; A_h\\]: condition.*stable: the feedforward" check ${DATA}/layouts/quadrotor_axes.yaml --servo-constraints projected)
-cli_test(inverse_projected_holds 0 "wrote" inverse ${DATA}/layouts/quadrotor_axes.yaml --servo-constraints projected -o ${OUT}/inverse_projected_holds)
+cli_test(check_projected_served 0 "differenced: no coordinates chosen.*the constraints' rows \\[Phi_q; A_h\\]: condition.*stable: the feedforward.*error estimate: every row vouched for" check ${DATA}/layouts/quadrotor_axes.yaml --servo-constraints projected --discretisation bdf2)
+cli_test(inverse_projected_holds 0 "wrote" inverse ${DATA}/layouts/quadrotor_axes.yaml --servo-constraints projected --discretisation bdf2 -o ${OUT}/inverse_projected_holds)
+# check says what inverse says at the same options: backward Euler's torques are not vouched for
+cli_test(check_projected_backward_euler_not_vouched 1 "stable: the feedforward.*error estimate: NOT VOUCHED FOR: .* the size of 'M_[xy]'" check ${DATA}/layouts/quadrotor_axes.yaml --servo-constraints projected)
 cli_test(check_model_refuses_dt 2 "field '--dt': .*acroboter_spatial.yaml' has no task: .*check uses --dt on a scenario's servo problem only" check ${EX}/acroboter_spatial.yaml --dt 0.001)
 cli_test(stability_every_needs_along_path 2 "--every requires --along-path" stability ${EX}/acroboter_planar.yaml --every 5)
 # a governed scenario's feasibility scales the task (12 s), not the governed run's allowance (13.2 s)

@@ -111,6 +111,25 @@ void print_internal_dynamics(const underact::scenario::ControlScenario& s) {
                   : "controller.inverse: bounded (or auto) gives the bounded inverse");
 }
 
+// The feedforward's own error estimate over the whole run, as `inverse` judges it (each input
+// against its own size): a line, and whether every row is vouched for.
+bool check_error_estimate(const underact::scenario::ControlScenario& s) {
+  using namespace underact;
+  if (!s.error_estimate.enabled) return true;
+  const RunSummary r = scenario::run_inverse(s, nullptr, cli::budget()).summary;
+  const ErrorEstimateReport& e = r.error_estimate;
+  if (r.status == Status::Ok) {
+    std::printf("  error estimate: every row vouched for (the largest estimate %.3g of %s's size, "
+                "at t = %g s; tolerance %g)\n",
+                e.worst_ratio,
+                e.worst_input >= 0 ? s.model->input_names()[size_t(e.worst_input)].c_str() : "-",
+                e.worst_t, e.tolerance);
+    return true;
+  }
+  std::printf("  error estimate: NOT VOUCHED FOR: %s\n", r.reason.c_str());
+  return false;
+}
+
 // The bounded inverse the runs use: its horizon and when the robot moves before and after the
 // outputs do.
 int check_bounded_inverse(const underact::scenario::ControlScenario& s) {
@@ -128,7 +147,7 @@ int check_bounded_inverse(const underact::scenario::ControlScenario& s) {
     std::printf(" |%s| %.4g", s.model->input_names()[size_t(i)].c_str(),
                 b.u.col(i).cwiseAbs().maxCoeff());
   std::printf("\n");
-  return 0;
+  return check_error_estimate(s) ? 0 : int(cli::kRunFailed);
 }
 
 // A control scenario: what its runs do before their first step, then its servo problem: the
@@ -234,6 +253,12 @@ int check_servo_problem(const std::string& path, const RunOverrides& over) {
     std::printf("  served: the feedforward's errors grow by less than tenfold along the task\n");
   else
     std::printf("  stable: the feedforward carries its errors forward without growth\n");
+  // what `inverse` says at the same options: its error estimate's verdict over the whole run
+  if (!check_error_estimate(s)) {
+    std::cerr << "underact: the feedforward of '" << path << "' at dt = " << s.dt
+              << " s is not vouched for by its error estimate (as `inverse` finds it)\n";
+    return cli::kRunFailed;
+  }
   return 0;
 }
 
