@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "helpers.hpp"
+#include "underact/control/bounded_runs.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/io/scenario.hpp"
 #include "underact/scenario/control_scenario.hpp"
@@ -249,5 +250,32 @@ TEST(Allocation, ForceElementsProjectionAndHiddenStatesAllocateNothing) {
 TEST(Allocation, GovernedPathsAllocateNothing) {
   EXPECT_EQ(fenced_run("acroboter_planar_fast.yaml", "", false), 0);
   EXPECT_EQ(fenced_run("acroboter_spatial_rectangle_fast.yaml", "", false), 0);
+  UNDERACT_COUNTER_OR_SKIP();
+}
+
+// The step of the closed loop on a bounded inverse (TrackingController::inputs: the mean
+// feedforward of the period and the gains on the errors from the precomputed trajectory) does
+// not allocate either: the inverted cart-pole with its cart as output, its LQR gains.
+TEST(Allocation, TheBoundedInversesTrackingStepAllocatesNothing) {
+  const scenario::ControlScenario s =
+      scenario::load_control_scenario(test::example("cart_pole_cart_output.yaml"));
+  const BoundedInverse b = scenario::bounded_inverse(s);
+  TrackingController ctrl(*s.model, b, s.gains);
+  Eigen::VectorXd q(s.model->n()), v(s.model->n()), u(s.model->l());
+  double sum = 0.0;
+  long allocations = 0;
+  {
+    Fence f;
+    for (long k = 0; k + 1 < ctrl.instants(); ++k) {
+      q = b.q.row(k).transpose();
+      q[0] += 1e-3;  // measured off the trajectory, so that the gains act
+      v = b.v.row(k).transpose();
+      ctrl.inputs(k, q, v, u);
+      sum += u[0];
+    }
+    allocations = g_allocations;
+  }
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_EQ(allocations, 0);
   UNDERACT_COUNTER_OR_SKIP();
 }
