@@ -111,43 +111,49 @@ void print_internal_dynamics(const underact::scenario::ControlScenario& s) {
                   : "controller.inverse: bounded (or auto) gives the bounded inverse");
 }
 
-// The feedforward's own error estimate over the whole run, as `inverse` judges it (each input
-// against its own size): a line, and whether every row is vouched for.
-bool check_error_estimate(const underact::scenario::ControlScenario& s) {
+// The verdict of the feedforward's error estimate over the whole run `r` (what `inverse`
+// finds: each input against its own size): a line, and whether every row is vouched for.
+bool report_error_estimate(const underact::scenario::ControlScenario& s,
+                           const underact::RunSummary& r) {
   using namespace underact;
   if (!s.error_estimate.enabled) return true;
-  const RunSummary r = scenario::run_inverse(s, nullptr, cli::budget()).summary;
   const ErrorEstimateReport& e = r.error_estimate;
   if (r.status == Status::Ok) {
-    std::printf("  error estimate: every row vouched for (the largest estimate %.3g of %s's size, "
-                "at t = %g s; tolerance %g)\n",
-                e.worst_ratio,
-                e.worst_input >= 0 ? s.model->input_names()[size_t(e.worst_input)].c_str() : "-",
-                e.worst_t, e.tolerance);
+    const char* worst =
+        e.worst_input >= 0 ? s.model->input_names()[size_t(e.worst_input)].c_str() : "-";
+    std::printf(
+        "  error estimate: every row vouched for (the largest estimate %.3g of %s's size, at t "
+        "= %g s; tolerance %g)\n",
+        e.worst_ratio, worst, e.worst_t, e.tolerance);
     return true;
   }
   std::printf("  error estimate: NOT VOUCHED FOR: %s\n", r.reason.c_str());
   return false;
 }
 
-// The bounded inverse the runs use: its horizon and when the robot moves before and after the
-// outputs do.
+// The feedforward over the whole run with its error estimate, as `inverse` runs it.
+underact::RunSummary whole_feedforward(const underact::scenario::ControlScenario& s) {
+  return underact::scenario::run_inverse(s, nullptr, cli::budget()).summary;
+}
+
+// The bounded inverse the runs use (one run of it, its estimate's beside): its horizon, when
+// the robot moves before and after the outputs do, its inputs' peaks and its error estimate.
 int check_bounded_inverse(const underact::scenario::ControlScenario& s) {
-  const underact::BoundedInverse b = underact::scenario::bounded_inverse(s, cli::budget());
+  const underact::RunSummary r = whole_feedforward(s);
+  const underact::RunSummary::Bounded& b = r.bounded;
   std::printf(
       "bounded inverse (dt = %g s, central differences over t = %g .. %g s, %d Newton "
       "iterations):\n",
-      s.dt, b.t[0], b.t[b.t.size() - 1], b.iterations);
+      s.dt, b.horizon_start, b.horizon_end, static_cast<int>(r.newton_iterations_max));
   std::printf("  the robot moves from t = %g s, %g s before the outputs (from t = %g s)\n",
-              b.moves_from, b.pre_actuation(), b.outputs_from);
+              b.moves_from, b.outputs_from - b.moves_from, b.outputs_from);
   std::printf("  and settles at t = %g s, %g s after them (until t = %g s)\n", b.moves_until,
-              b.post_actuation(), b.outputs_until);
+              b.moves_until - b.outputs_until, b.outputs_until);
   std::printf("  its inputs' peaks:");
   for (int i = 0; i < s.model->l(); ++i)
-    std::printf(" |%s| %.4g", s.model->input_names()[size_t(i)].c_str(),
-                b.u.col(i).cwiseAbs().maxCoeff());
+    std::printf(" |%s| %.4g", s.model->input_names()[size_t(i)].c_str(), r.input_abs_max[i]);
   std::printf("\n");
-  return check_error_estimate(s) ? 0 : int(cli::kRunFailed);
+  return report_error_estimate(s, r) ? 0 : int(cli::kRunFailed);
 }
 
 // A control scenario: what its runs do before their first step, then its servo problem: the
@@ -254,7 +260,7 @@ int check_servo_problem(const std::string& path, const RunOverrides& over) {
   else
     std::printf("  stable: the feedforward carries its errors forward without growth\n");
   // what `inverse` says at the same options: its error estimate's verdict over the whole run
-  if (!check_error_estimate(s)) {
+  if (s.error_estimate.enabled && !report_error_estimate(s, whole_feedforward(s))) {
     std::cerr << "underact: the feedforward of '" << path << "' at dt = " << s.dt
               << " s is not vouched for by its error estimate (as `inverse` finds it)\n";
     return cli::kRunFailed;

@@ -45,6 +45,7 @@ RunSummary run_bounded_inverse(const Model& model, const BoundedInverse& b, cons
   RunSummary s;
   if (half) {
     const double hh = half->dt;
+    const double factor = HalfStepEstimate::factor(2);  // Richardson's, central differences
     for (long k = 0; k < N; ++k) {
       const long j = std::lround((b.t[k] - half->t[0]) / hh);
       if (j < 0 || j >= half->t.size() || std::abs(half->t[j] - b.t[k]) > 1e-6 * hh)
@@ -54,7 +55,7 @@ RunSummary run_bounded_inverse(const Model& model, const BoundedInverse& b, cons
       times.push_back(b.t[k]);
       for (int i = 0; i < l; ++i) {
         inputs.push_back(b.u(k, i));
-        estimates.push_back(4.0 / 3.0 * std::abs(b.u(k, i) - half->u(j, i)));
+        estimates.push_back(factor * std::abs(b.u(k, i) - half->u(j, i)));
       }
     }
     s.error_estimate.tolerance = est.tolerance;
@@ -253,11 +254,8 @@ RunSummary run_tracking(const Model& model, const BoundedInverse& b, const Gains
   s.output_error_abs_max = e_max;
   s.output_error_abs_max_last_1s = e_last;
   if (!(s.t_end >= t0 + 1.0 - 1e-9)) s.constraint_violation_max = kNaN;
-  if (!times.empty()) {
-    std::sort(times.begin(), times.end());
-    s.step_time_median_us = times[times.size() / 2];
-    s.step_time_worst_us = times.back();
-  }
+  s.step_time_median_us = detail::median(times);
+  s.step_time_worst_us = detail::largest(times);
   inputs.into(s);
   bounded_figures(b, s);
   return s;

@@ -15,6 +15,16 @@
 
 namespace underact::detail {
 
+inline double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t k = v.size() / 2;
+  return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
+}
+inline double largest(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+}
+
 inline void append(std::vector<std::string>& a, const char* prefix,
                    const std::vector<std::string>& b) {
   for (const auto& s : b) a.push_back(prefix + s);

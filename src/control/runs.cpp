@@ -13,20 +13,12 @@ using detail::append;
 using detail::append_forces;
 using detail::describe_inaccuracy;
 using detail::InputStatistics;
+using detail::largest;
+using detail::median;
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t k = v.size() / 2;
-  return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
-}
-double largest(const std::vector<double>& v) {
-  return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
-}
 
 // The reference's columns after the run's own.
 void reference_columns(const RunReference* r, std::vector<std::string>& c) {
