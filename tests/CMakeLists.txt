@@ -242,7 +242,11 @@ cli_test(simulate_slack_cable 1 "cable 'F[123]' would need tension -[0-9.e-]+ N 
 check_test(cli.simulate_slack_partial_results simulate_slack_cable ${CHECK} ${OUT}/simulate_slack_cable/summary.json
   "s['status'] == 'slack_cable'" "s['steps'] == 40"
   "sum(1 for _ in open('${OUT}/simulate_slack_cable/timeseries.csv')) == 42")
-cli_test(crane_inverse 0 "wrote" inverse ${EX}/overhead_crane.yaml -o ${OUT}/crane_inverse)
+# the position-level servo constraints (43), whose difference equations the check below writes out
+cli_test(crane_inverse 0 "wrote" inverse ${EX}/overhead_crane.yaml --servo-constraints position -o ${OUT}/crane_inverse)
+cli_test(crane_inverse_default 0 "wrote" inverse ${EX}/overhead_crane.yaml -o ${OUT}/crane_inverse_default)
+check_test(scenario.crane_inverse_default_projected crane_inverse_default ${CHECK} ${OUT}/crane_inverse_default/summary.json
+  "s['status'] == 'ok'" "s['servo_constraints'] == 'projected'")
 # Simplified Newton from the extrapolated warm start: a correct Newton matrix contracts each
 # update by at least reuse_contraction = 0.2 or is refreshed, so the 1e-6 step tolerance is met
 # within a handful of updates (a wrong block or sign of the matrix slows or stops that).
@@ -252,7 +256,7 @@ check_test(scenario.crane_inverse_summary crane_inverse ${CHECK} ${OUT}/crane_in
 # the discretisation chosen on the command line, with its default servo-constraint treatment
 cli_test(crane_inverse_bdf2 0 "wrote" inverse ${EX}/overhead_crane.yaml --discretisation bdf2 --dt 0.005 -o ${OUT}/crane_inverse_bdf2)
 check_test(scenario.crane_inverse_bdf2_summary crane_inverse_bdf2 ${CHECK} ${OUT}/crane_inverse_bdf2/summary.json
-  "s['status'] == 'ok'" "s['discretisation'] == 'bdf2'" "s['servo_constraints'] == 'minimal_extension'"
+  "s['status'] == 'ok'" "s['discretisation'] == 'bdf2'" "s['servo_constraints'] == 'projected'"
   "s['steps'] == 1200")
 cli_test(inverse_bad_discretisation 2 "field '--discretisation': must be backward_euler, bdf2 or bdf3" inverse ${EX}/overhead_crane.yaml --discretisation rk4 -o ${OUT}/inverse_bad_discretisation)
 # the equations of motion of the crane, written out independently (examples/overhead_crane.yaml:

@@ -97,9 +97,10 @@ long fenced_run(const char* file, const std::string& formulation, bool fd_jacobi
     s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
   s.controller.discretisation =
       Discretisation::of(parse_name<DiscretisationKind>(discretisation, "test"));
-  s.controller.servo_constraints = s.controller.formulation == Formulation::Full
-                                       ? default_servo_constraints(s.controller.discretisation)
-                                       : ServoConstraints::Position;
+  s.controller.servo_constraints =
+      s.controller.formulation == Formulation::Full
+          ? default_servo_constraints(s.controller.newton.linear_solver)
+          : ServoConstraints::Position;
   if (servo) s.controller.servo_constraints = *servo;
   s.controller.newton.finite_difference_jacobian = fd_jacobian;
   s.controller.newton.reuse_jacobian = reuse;

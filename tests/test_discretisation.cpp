@@ -24,7 +24,7 @@ namespace {
 scenario::ControlScenario with(const char* file, DiscretisationKind kind) {
   scenario::ControlScenario s = scenario::load_control_scenario(test::example(file));
   s.controller.discretisation = Discretisation::of(kind);
-  s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
+  s.controller.servo_constraints = default_servo_constraints(s.controller.newton.linear_solver);
   return s;
 }
 
@@ -73,25 +73,32 @@ TEST(Discretisation, NamesParseAndOthersAreRejectedWithTheField) {
   } catch (const Error& e) {
     EXPECT_EQ(e.field(), "controller.discretisation");
   }
-  // the shipped scenarios keep backward Euler with the position-level servo constraints
+  // the default treatment is the projected one for every discretisation (the minimal
+  // extension with the sparse solver, which serves no other extension)
   const auto s = scenario::load_control_scenario(test::example("overhead_crane.yaml"));
   EXPECT_EQ(s.controller.discretisation.kind, DiscretisationKind::BackwardEuler);
-  EXPECT_EQ(s.controller.servo(), ServoConstraints::Position);
-  EXPECT_EQ(default_servo_constraints(Discretisation::of(DiscretisationKind::Bdf2)),
-            ServoConstraints::MinimalExtension);
-  // as written in a scenario: formulation full and discretisation bdf2 run the extension
+  EXPECT_EQ(s.controller.servo(), ServoConstraints::Projected);
+  EXPECT_EQ(default_servo_constraints(LinearSolver::Sparse), ServoConstraints::MinimalExtension);
+  // as written in a scenario: formulation full and discretisation bdf2 run the projected
+  // treatment; with minimal_extension named, the load's coordinates x_L, z_L are the ones the
+  // outputs prescribe
   std::string text = io::read_text_file(test::example("overhead_crane.yaml"));
   const std::string key = "  formulation: full\n";
   ASSERT_NE(text.find(key), std::string::npos);
   text.replace(text.find(key), key.size(), key + "  discretisation: bdf2\n");
-  const auto b = scenario::load_control_scenario_text(text, test::example("overhead_crane.yaml"));
+  auto b = scenario::load_control_scenario_text(text, test::example("overhead_crane.yaml"));
   EXPECT_EQ(b.controller.discretisation.kind, DiscretisationKind::Bdf2);
-  EXPECT_EQ(b.controller.servo(), ServoConstraints::MinimalExtension);
+  EXPECT_EQ(b.controller.servo(), ServoConstraints::Projected);
+  {
+    auto c = scenario::make_controller(b, b.task, b.gains, b.dt);
+    EXPECT_EQ(dynamic_cast<const FullInverseDynamics*>(c.get()), nullptr);
+    EXPECT_EQ(c->prescribed(), std::vector<int>{});
+  }
+  b.controller.servo_constraints = ServoConstraints::MinimalExtension;
   auto c = scenario::make_controller(b, b.task, b.gains, b.dt);
   const auto* full = dynamic_cast<const FullInverseDynamics*>(c.get());
   ASSERT_NE(full, nullptr);
   EXPECT_EQ(full->servo_constraints(), ServoConstraints::MinimalExtension);
-  // the load's coordinates x_L, z_L are the ones the outputs prescribe
   std::vector<int> pc = full->prescribed_coordinates();
   std::sort(pc.begin(), pc.end());
   EXPECT_EQ(pc, (std::vector<int>{2, 3}));
@@ -106,7 +113,7 @@ TEST(Discretisation, Bdf2ClimberMeetsTheClosedFormAtSecondOrder) {
     for (DiscretisationKind kind : {DiscretisationKind::Bdf2, DiscretisationKind::Bdf3}) {
       scenario::ControlScenario s = with("acroboter_planar.yaml", kind);
       s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
-      s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
+      s.controller.servo_constraints = default_servo_constraints(s.controller.newton.linear_solver);
       double err[4];
       for (int i = 0; i < 4; ++i) err[i] = climber_error(s, dts[i]);
       std::cout << "[ figures  ] climber vs closed form, " << formulation << " "

@@ -225,16 +225,18 @@ TEST(InverseDynamics, TheStartHoldsAtSmallSteps) {
 }
 
 TEST(InverseDynamics, NewtonAtRoundOffStopsInsteadOfFailing) {
-  // The spatial Section 6 feedforward at 5 ms, with the servo constraints of the
-  // discretisation's default (position level for backward Euler, the minimal extension for
-  // BDF2; the shipped full extension has no such steps): steps whose row-scaled residual has
+  // The spatial Section 6 feedforward at 5 ms, with the position-level servo constraints for
+  // backward Euler and the minimal extension for BDF2 (the shipped full extension and the
+  // default projected treatment have no such steps): steps whose row-scaled residual has
   // reached round-off (1e-16 .. 7e-14) while the updates of the ill-conditioned unknowns no
   // longer shrink used to iterate to max_iterations and fail the run (backward Euler at 4.78 s,
   // BDF2 at 0.005 s at 2.5 ms). They are accepted and counted, and the run, which reaches its
   // end, is vouched for by its error estimate throughout.
   for (DiscretisationKind kind : {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2}) {
     auto s = example_scenario("acroboter_spatial_section6.yaml", 0.005, kind);
-    s.controller.servo_constraints.reset();
+    s.controller.servo_constraints = kind == DiscretisationKind::BackwardEuler
+                                         ? ServoConstraints::Position
+                                         : ServoConstraints::MinimalExtension;
     const RunSummary r = scenario::run_inverse(s).summary;
     EXPECT_EQ(r.status, Status::Ok) << name_of(kind) << ": " << r.reason;
     EXPECT_NEAR(r.t_end, 12.0, 1e-9);
@@ -247,7 +249,8 @@ TEST(InverseDynamics, NewtonAtRoundOffStopsInsteadOfFailing) {
 }
 
 // Each input in its own units: the quadrotor's body torques (N m, a hundredth of the thrust in
-// N) need the load's 6th derivative, and below 2 ms their round-off grows (eps / h^4). Judged
+// N) need the load's 6th derivative, and below 2 ms the multistep recursion amplifies its own
+// errors while the body turns (docs/control.md, "The quadrotor's torques below 2 ms"). Judged
 // against 5 % of the thrust, as earlier versions did, the BDF3 run at 1 ms was vouched for with
 // a torque peak 1.5 times the accurate one; judged against their own peaks, its rows and the
 // BDF2 run's at 1 ms are not, and the worst input is a torque. The accurate torques: the BDF2

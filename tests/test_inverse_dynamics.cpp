@@ -344,7 +344,8 @@ TEST(InverseDynamics, ConsistentStartInTheMiddleOfAMotion) {
       s.controller.formulation = parse_name<Formulation>(k.formulation, "formulation");
       s.controller.discretisation = Discretisation::of(kind);
       if (s.controller.formulation == Formulation::Full)
-        s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
+        s.controller.servo_constraints =
+            default_servo_constraints(s.controller.newton.linear_solver);
       const Task task = std::string(k.file) == "overhead_crane.yaml" &&
                                 s.controller.formulation == Formulation::Partitioned
                             ? crane_partitioned_task(s)

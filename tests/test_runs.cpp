@@ -9,6 +9,7 @@
 #include "helpers.hpp"
 #include "rows.hpp"
 #include "underact/control/controller.hpp"
+#include "underact/control/projected_inverse_dynamics.hpp"
 #include "underact/control/runs.hpp"
 #include "underact/core/error.hpp"
 #include "underact/io/control_scenario.hpp"
@@ -79,9 +80,9 @@ TEST(Api, FactoryBuildsTheFormulationAndDiscretisationAsked) {
   c.formulation = Formulation::Full;
   c.discretisation = Discretisation::of(parse_name<DiscretisationKind>("bdf2", "test"));
   auto f = make_controller(*s.model, s.task, s.gains, 0.005, c);
-  auto* full = dynamic_cast<FullInverseDynamics*>(f.get());
-  ASSERT_NE(full, nullptr);
-  EXPECT_EQ(full->servo_constraints(), ServoConstraints::MinimalExtension);  // BDF2's default
+  // the default treatment, for every discretisation
+  EXPECT_NE(dynamic_cast<ProjectedInverseDynamics*>(f.get()), nullptr);
+  EXPECT_STREQ(f->discretisation().name(), "bdf2");
   EXPECT_EQ(f->dt(), 0.005);
   c.servo_constraints = ServoConstraints::Position;
   auto fp = make_controller(*s.model, s.task, s.gains, s.dt, c);

@@ -21,7 +21,7 @@ scenario::ControlScenario section6(DiscretisationKind kind) {
   scenario::ControlScenario s =
       scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
   s.controller.discretisation = Discretisation::of(kind);
-  s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
+  s.controller.servo_constraints = default_servo_constraints(s.controller.newton.linear_solver);
   return s;
 }
 

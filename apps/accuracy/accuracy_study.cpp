@@ -67,7 +67,8 @@ int main(int argc, char** argv) {
             scenario::ControlScenario s = base;
             s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
             s.controller.discretisation = Discretisation::of(kind);
-            s.controller.servo_constraints = default_servo_constraints(s.controller.discretisation);
+            s.controller.servo_constraints =
+                default_servo_constraints(s.controller.newton.linear_solver);
             if (progress)
               std::fprintf(stderr, "\racroboter %s %s dt %g s      ", formulation,
                            s.controller.discretisation.name(), dt);
@@ -91,7 +92,8 @@ int main(int argc, char** argv) {
       const int x = 0, z = 1;  // the outputs x_load, z_load
       for (DiscretisationKind kind : kinds)
         for (ServoConstraints servo :
-             {ServoConstraints::Position, ServoConstraints::MinimalExtension})
+             {ServoConstraints::Position, ServoConstraints::MinimalExtension,
+              ServoConstraints::Projected})
           for (double dt : {0.01, 0.005, 0.0025, 0.00125, 0.001}) {
             scenario::ControlScenario s = base;
             s.controller.discretisation = Discretisation::of(kind);

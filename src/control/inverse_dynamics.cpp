@@ -25,9 +25,13 @@ double condition_number(const Eigen::MatrixXd& A) {
   return s[s.size() - 1] > 0.0 ? s[0] / s[s.size() - 1] : std::numeric_limits<double>::infinity();
 }
 
-ServoConstraints default_servo_constraints(const Discretisation& d) {
-  return d.kind == DiscretisationKind::BackwardEuler ? ServoConstraints::Position
-                                                     : ServoConstraints::MinimalExtension;
+ServoConstraints default_servo_constraints(LinearSolver solver) {
+  // measured on every full-formulation example (docs/control.md, "Which servo constraints are
+  // best, measured"): the projected treatment is vouched for wherever any treatment is, for
+  // every discretisation; the sparse solver serves only the position level and the minimal
+  // extension, and the latter is the better of the two at every period measured
+  return solver == LinearSolver::Dense ? ServoConstraints::Projected
+                                       : ServoConstraints::MinimalExtension;
 }
 
 InverseDynamicsSolver::InverseDynamicsSolver(const Model& model, const Task& task,

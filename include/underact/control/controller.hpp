@@ -32,8 +32,8 @@ struct NameTable<Formulation> {
 struct ControllerSettings {
   Formulation formulation = Formulation::Partitioned;
   Discretisation discretisation;  ///< backward Euler (the paper's) by default
-  /// Full formulation only: how the servo constraints are imposed; unset, the discretisation's
-  /// default (default_servo_constraints).
+  /// Full formulation only: how the servo constraints are imposed; unset, the default of the
+  /// linear solver (default_servo_constraints).
   std::optional<ServoConstraints> servo_constraints;
   /// The minimal or full extension's prescribed coordinates (indices into q: l, or m + l), in
   /// place of the column-pivoted QR's choice at the initial positions; empty: that choice.
@@ -46,7 +46,7 @@ struct ControllerSettings {
   std::shared_ptr<const PathGovernor> governor;
   /// The servo-constraint treatment that applies (the set one, else the default).
   ServoConstraints servo() const {
-    return servo_constraints ? *servo_constraints : default_servo_constraints(discretisation);
+    return servo_constraints ? *servo_constraints : default_servo_constraints(newton.linear_solver);
   }
 };
 

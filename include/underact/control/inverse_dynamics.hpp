@@ -60,10 +60,12 @@ struct NameTable<ServoConstraints> {
       {ServoConstraints::Projected, "projected"}};
 };
 
-/// The default servo-constraint treatment of a discretisation: Position for backward Euler
-/// (the position-level (43), as before the discretisations existed), MinimalExtension for BDF2
-/// and BDF3.
-ServoConstraints default_servo_constraints(const Discretisation& d);
+/// The default servo-constraint treatment, the same for every discretisation: Projected with the
+/// dense linear solver (measured the best or within a few per cent of it on every
+/// full-formulation example, and vouched for wherever any treatment is; docs/control.md, "Which
+/// servo constraints are best, measured"), MinimalExtension with the sparse one (which serves
+/// neither the projected treatment nor the full extension).
+ServoConstraints default_servo_constraints(LinearSolver solver = LinearSolver::Dense);
 
 /// Common interface of the two formulations, as used by the closed loop. Each is made of its
 /// settings (the model, referred to and never changed; its own copies of the task and the gains;
