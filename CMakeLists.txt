@@ -76,6 +76,8 @@ add_library(underact
   src/model/point_map.cpp
   src/model/sketch.cpp
   src/model/trajectory.cpp
+  src/model/periodic_trajectory.cpp
+  src/model/spline_trajectory.cpp
   src/model/two_point_length.cpp
   src/dynamics/analysis.cpp
   src/dynamics/hidden_state_plant.cpp
@@ -112,6 +114,7 @@ add_library(underact
   src/studies/benchmarks.cpp
   src/studies/climber_reference.cpp
   src/studies/closed_form.cpp
+  src/studies/slung_load_quadrotor.cpp
   src/studies/closed_form_table.cpp
   src/studies/feedforward.cpp
   src/studies/pendulum.cpp

@@ -37,6 +37,8 @@ add_executable(underact_tests
   test_equilibrium.cpp
   test_zero_dynamics.cpp
   test_bounded_inverse.cpp
+  test_slung_load_quadrotor.cpp
+  test_trajectory_kinds.cpp
   test_path_governor.cpp
   test_sparse_rows.cpp
   test_lu_substitution.cpp

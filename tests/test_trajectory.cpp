@@ -6,34 +6,11 @@
 #include <numbers>
 #include <random>
 
+#include "trajectory_fd.hpp"
 #include "underact/core/error.hpp"
 #include "underact/model/trajectory.hpp"
 
 using namespace underact;
-
-namespace {
-
-// Fourth-order central difference of derivative k-1, compared with derivative k, for
-// k = 1..6 at seeded random times in [a, b]. Step h = 1e-3: truncation h^4/30 |p^(k+4)| and
-// round-off ~ 1e-16 |p^(k-1)| / h; the tolerance 1e-6 relative to max(1, |p^(k)|) covers
-// both for the slopes used here (rates <= 2.5 1/s, moves over >= 1 s), and a wrong coefficient
-// anywhere shows up as an O(1) relative error.
-void check_fd(const Trajectory& p, double a, double b, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(a, b);
-  const double h = 1e-3;
-  for (int trial = 0; trial < 30; ++trial) {
-    const double t = U(rng);
-    for (int k = 1; k <= kMaxDerivative; ++k) {
-      auto f = [&](double s) { return p.derivative(s, k - 1); };
-      const double fd = (f(t - 2 * h) - 8 * f(t - h) + 8 * f(t + h) - f(t + 2 * h)) / (12 * h);
-      const double an = p.derivative(t, k);
-      EXPECT_NEAR(an, fd, 1e-6 * std::max(1.0, std::abs(an))) << "order " << k << " at t = " << t;
-    }
-  }
-}
-
-}  // namespace
 
 TEST(Trajectory, AtanStepMatchesHandDerivatives) {
   // The paper's x^d = 0.25 (2/pi) atan(2.5 (t - 6)). At t = 6.4, x = r (t - c) = 1:
@@ -51,7 +28,7 @@ TEST(Trajectory, AtanStepMatchesHandDerivatives) {
   EXPECT_NEAR(p->derivative(6.0, 5), A * std::pow(r, 5) * 24.0, 1e-10);
   EXPECT_NEAR(p->derivative(6.0, 2), 0.0, 1e-14);
   EXPECT_NEAR(p->derivative(6.0, 6), 0.0, 1e-10);
-  check_fd(*p, 0.0, 12.0, 1);
+  test::check_fd(*p, 0.0, 12.0, 1);
 }
 
 TEST(Trajectory, PolynomialRampConstant) {
@@ -62,7 +39,7 @@ TEST(Trajectory, PolynomialRampConstant) {
     EXPECT_DOUBLE_EQ(p->derivative(0.5, k), f * (k + 1));  // k! c_k at t0
   }
   EXPECT_DOUBLE_EQ(p->derivative(3.0, 6), 720.0 * 7);  // 6! * 7 everywhere
-  check_fd(*polynomial({0.3, -1, 0.5, 0.2, -0.1, 0.05, 0.01, -0.002}), -2.0, 2.0, 2);
+  test::check_fd(*polynomial({0.3, -1, 0.5, 0.2, -0.1, 0.05, 0.01, -0.002}), -2.0, 2.0, 2);
   const auto r = ramp(-1.5, 0.02);
   EXPECT_DOUBLE_EQ(r->value(10.0), -1.3);
   EXPECT_DOUBLE_EQ(r->derivative(10.0, 1), 0.02);
@@ -101,7 +78,7 @@ TEST(Trajectory, RestToRestMoves) {
     if (k < kMaxDerivative) {
       EXPECT_GT(std::abs(p->derivative(1.0, k + 1)), 1e-3);
     }
-    check_fd(*p, 1.05, 2.95, 3 + k);
+    test::check_fd(*p, 1.05, 2.95, 3 + k);
   }
   EXPECT_THROW(rest_to_rest(1.0, 1.0, 0, 1, 2), Error);
 }
@@ -136,11 +113,11 @@ TEST(Trajectory, SumsAndOffsetsBuildSequences) {
   const auto x = sum({rest_to_rest(0, 2, 0, 0.3, 4), rest_to_rest(3, 5, 0, -0.2, 4)});
   EXPECT_DOUBLE_EQ(x->value(2.5), 0.3);
   EXPECT_NEAR(x->value(6.0), 0.1, 1e-15);
-  check_fd(*x, 0.05, 1.95, 20);
+  test::check_fd(*x, 0.05, 1.95, 20);
   const auto y = affine(atan_step(0.25, 2.5, 6), 2.0, -1.0);
   EXPECT_NEAR(y->value(6.0), -1.0, 1e-15);
   EXPECT_NEAR(y->derivative(6.0, 1), 2.0 * 0.25 * 2 / std::numbers::pi * 2.5, 1e-14);
-  check_fd(*y, 0.0, 12.0, 21);
+  test::check_fd(*y, 0.0, 12.0, 21);
 }
 
 TEST(Taylor, ArithmeticMatchesKnownSeries) {

@@ -32,6 +32,18 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
+// A field as a finite number, else an error naming the file, the line and the column.
+double parse_field(const std::string& field, const std::string& column, const std::string& path,
+                   int line) {
+  const char* b = field.c_str();
+  char* e = nullptr;
+  errno = 0;
+  const double v = std::strtod(b, &e);
+  if (e == b || *e != '\0' || errno == ERANGE || !std::isfinite(v))
+    throw Error("not a finite number: '" + excerpt(field) + "'", excerpt(column), path, line);
+  return v;
+}
+
 }  // namespace
 
 InputSeries read_input_csv(const std::string& path, const Model& model) {
@@ -89,13 +101,7 @@ InputSeries read_input_csv_text(const std::string& text, const std::string& path
     std::vector<double> u(l);
     double t = 0.0;
     for (size_t c = 0; c < f.size(); ++c) {
-      const char* b = f[c].c_str();
-      char* e = nullptr;
-      errno = 0;
-      const double v = std::strtod(b, &e);
-      if (e == b || *e != '\0' || errno == ERANGE || !std::isfinite(v))
-        throw Error("not a finite number: '" + excerpt(f[c]) + "'", excerpt(header[c]), path,
-                    lineno);
+      const double v = parse_field(f[c], header[c], path, lineno);
       if (c == 0)
         t = v;
       else
@@ -112,6 +118,49 @@ InputSeries read_input_csv_text(const std::string& text, const std::string& path
   s.u.resize(static_cast<Eigen::Index>(rows.size()), l);
   for (size_t i = 0; i < rows.size(); ++i)
     for (int k = 0; k < l; ++k) s.u(static_cast<Eigen::Index>(i), k) = rows[i][k];
+  return s;
+}
+
+CsvSamples read_csv_samples(const std::string& path, const std::string& time_column,
+                            const std::string& column) {
+  std::istringstream in(read_text_file(path, limits::kMaxCsvBytes));
+  std::string line;
+  int lineno = 0;
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#' || line == "\r") continue;
+    header = split(line);
+    break;
+  }
+  if (header.empty()) throw Error("empty file: expected a header naming the columns", "", path, 0);
+  auto find = [&](const std::string& name) {
+    for (size_t c = 0; c < header.size(); ++c)
+      if (header[c] == name) return c;
+    std::string list;
+    for (const auto& h : header) list += (list.empty() ? "" : ", ") + excerpt(h);
+    throw Error("no column '" + excerpt(name) + "' (the header has: " + list + ")", excerpt(name),
+                path, lineno);
+  };
+  const size_t ct = find(time_column), cy = find(column);
+  CsvSamples s;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#' || line == "\r") continue;
+    const auto f = split(line);
+    if (f.size() != header.size())
+      throw Error(
+          "expected " + std::to_string(header.size()) + " fields, got " + std::to_string(f.size()),
+          "", path, lineno);
+    const double v[2] = {parse_field(f[ct], header[ct], path, lineno),
+                         parse_field(f[cy], header[cy], path, lineno)};
+    if (!s.t.empty() && !(v[0] > s.t.back()))
+      throw Error("time must increase strictly (previous " + std::to_string(s.t.back()) + ")",
+                  excerpt(time_column), path, lineno);
+    s.t.push_back(v[0]);
+    s.y.push_back(v[1]);
+  }
+  if (s.t.size() < 2) throw Error("need at least two rows of samples", "", path, lineno);
   return s;
 }
 

@@ -1,6 +1,13 @@
 #include "trajectory_yaml.hpp"
 
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
 #include "underact/core/resource_limits.hpp"
+#include "underact/io/csv.hpp"
+#include "underact/model/periodic_trajectory.hpp"
+#include "underact/model/spline_trajectory.hpp"
 #include "underact/studies/closed_form.hpp"
 
 namespace underact::io {
@@ -37,6 +44,34 @@ std::vector<std::pair<double, double>> read_crosses(const YamlReader& r, const Y
     out.push_back({v[0], v[1]});
   }
   return out;
+}
+
+// The continuity order of a shape name c1 .. c8.
+int shape_order(const YamlReader& r, const YAML::Node& node, const std::string& path,
+                const std::string& fallback) {
+  const std::string shape = node["shape"].IsDefined()
+                                ? r.string(node["shape"], YamlReader::join(path, "shape"))
+                                : fallback;
+  if (shape.size() == 2 && shape[0] == 'c' && shape[1] >= '1' && shape[1] <= '8')
+    return shape[1] - '0';
+  r.fail(node["shape"].IsDefined() ? node["shape"] : node, YamlReader::join(path, "shape"),
+         "unknown blend shape '" + excerpt(shape) + "' (known: c1 .. c8)");
+}
+
+// A periodic motion blended in from rest at t0 and out to rest at t1 (model/periodic_trajectory).
+TrajectoryPtr periodic(const YamlReader& r, const YAML::Node& node, const std::string& path,
+                       TrajectoryPtr motion, const std::string& default_shape) {
+  const double t0 = r.number(node, "t0", path, 0.0), blend = r.number(node, "blend", path, 0.0);
+  const double offset = r.number(node, "offset", path, 0.0);
+  if (blend == 0.0 && node["t1"].IsDefined())
+    r.fail(node["t1"], YamlReader::join(path, "t1"),
+           "an end needs a blend (s) to come to rest in: give 'blend'");
+  const double t1 = node["t1"].IsDefined() ? r.number(node["t1"], YamlReader::join(path, "t1"))
+                                           : std::numeric_limits<double>::infinity();
+  if (blend != 0.0 && !node["t0"].IsDefined())
+    r.fail(node, YamlReader::join(path, "t0"), "a blend needs the start time 't0' (s)");
+  return blended(std::move(motion), offset, t0, t1, blend,
+                 shape_order(r, node, path, default_shape));
 }
 
 }  // namespace
@@ -112,6 +147,115 @@ TrajectoryPtr read_trajectory(const YamlReader& r, const YAML::Node& node, const
       }
       return std::make_shared<Piecewise>(std::move(starts), std::move(pieces));
     }
+    if (kind == "sine") {
+      // offset + amplitude sin(2 pi frequency (t - t0) + phase), blended
+      r.check_keys(
+          node, {"kind", "amplitude", "frequency", "phase", "offset", "t0", "t1", "blend", "shape"},
+          path);
+      const double a = num("amplitude"), phase = opt("phase", 0.0);
+      if (!std::isfinite(phase))
+        r.fail(node["phase"], YamlReader::join(path, "phase"), "must be finite");
+      return periodic(r, node, path,
+                      fourier_series(num("frequency"), {a * std::sin(phase)}, {a * std::cos(phase)},
+                                     opt("t0", 0.0)),
+                      default_shape);
+    }
+    if (kind == "fourier") {
+      r.check_keys(
+          node, {"kind", "frequency", "cos", "sin", "offset", "t0", "t1", "blend", "shape"}, path);
+      auto list = [&](const char* key) {
+        const YAML::Node c = node[key];
+        if (!c.IsDefined()) return std::vector<double>{};
+        if (c.IsSequence() && c.size() > static_cast<size_t>(limits::kMaxTrajectoryParts))
+          r.fail(c, YamlReader::join(path, key),
+                 "more than " + std::to_string(limits::kMaxTrajectoryParts) + " harmonics");
+        return r.numbers(c, YamlReader::join(path, key), -1);
+      };
+      if (!node["cos"].IsDefined() && !node["sin"].IsDefined())
+        r.fail(node, YamlReader::join(path, "sin"),
+               "give the harmonics' amplitudes: 'cos' and/or 'sin' (lists, k = 1, 2, ...)");
+      return periodic(r, node, path,
+                      fourier_series(num("frequency"), list("cos"), list("sin"), opt("t0", 0.0)),
+                      default_shape);
+    }
+    if (kind == "waypoints") {
+      r.check_keys(node, {"kind", "times", "values", "speed", "t0", "continuity"}, path);
+      const YAML::Node v = r.require(node, "values", path);
+      if (v.IsSequence() && v.size() > static_cast<size_t>(limits::kMaxTrajectoryParts))
+        r.fail(v, YamlReader::join(path, "values"),
+               "more than " + std::to_string(limits::kMaxTrajectoryParts) + " waypoints");
+      const std::vector<double> values = r.numbers(v, YamlReader::join(path, "values"), -1);
+      if (node["times"].IsDefined() == node["speed"].IsDefined())
+        r.fail(node, YamlReader::join(path, "times"),
+               "give either 'times' (s, one per value) or a mean 'speed' (units/s, with 't0')");
+      std::vector<double> times;
+      if (node["times"].IsDefined()) {
+        if (node["t0"].IsDefined())
+          r.fail(node["t0"], YamlReader::join(path, "t0"), "'t0' goes with 'speed', not 'times'");
+        times = r.numbers(node["times"], YamlReader::join(path, "times"), -1);
+      } else {
+        times = waypoint_times(values, num("speed"), opt("t0", 0.0));
+      }
+      const double c = opt("continuity", 6.0);
+      if (c != std::floor(c) || c < 0 || c > 100)
+        r.fail(node["continuity"], YamlReader::join(path, "continuity"), "must be an even integer");
+      return waypoint_spline(times, values, static_cast<int>(c));
+    }
+    if (kind == "sampled") {
+      // a reference sampled in a CSV, fitted by a spline of the given continuity
+      r.check_keys(node,
+                   {"kind", "file", "column", "time_column", "continuity", "knot_spacing", "ends"},
+                   path);
+      const std::string file =
+          r.string(r.require(node, "file", path), YamlReader::join(path, "file"));
+      const std::string column =
+          r.string(r.require(node, "column", path), YamlReader::join(path, "column"));
+      const std::string time_column =
+          node["time_column"].IsDefined()
+              ? r.string(node["time_column"], YamlReader::join(path, "time_column"))
+              : std::string("t");
+      const std::string other =
+          (std::filesystem::path(r.file()).parent_path() / file).lexically_normal().string();
+      CsvSamples samples;
+      try {
+        samples = read_csv_samples(other, time_column, column);
+      } catch (const Error& e) {
+        if (e.line() > 0) throw;  // a problem inside the CSV, placed there
+        r.fail(node["file"], YamlReader::join(path, "file"),
+               "the samples file '" + other + "': " + e.description());
+      }
+      const double c = opt("continuity", 6.0);
+      if (c != std::floor(c) || c < 1 || c > kMaxSplineContinuity)
+        r.fail(node["continuity"], YamlReader::join(path, "continuity"),
+               "must be an integer 1 .. " + std::to_string(kMaxSplineContinuity));
+      const double span = samples.t.back() - samples.t.front();
+      const double spacing =
+          opt("knot_spacing", 10.0 * span / static_cast<double>(samples.t.size() - 1));
+      if (!(spacing > 0.0) || !std::isfinite(spacing))
+        r.fail(node["knot_spacing"], YamlReader::join(path, "knot_spacing"), "must be positive, s");
+      const double segments = std::max(1.0, std::round(span / spacing));
+      if (segments > limits::kMaxTrajectoryParts)
+        r.fail(node["knot_spacing"].IsDefined() ? node["knot_spacing"] : node,
+               YamlReader::join(path, "knot_spacing"),
+               "more than " + std::to_string(limits::kMaxTrajectoryParts) + " knot intervals");
+      std::vector<double> knots;
+      for (int i = 0; i <= static_cast<int>(segments); ++i)
+        knots.push_back(samples.t.front() + span * i / segments);
+      knots.back() = samples.t.back();
+      const std::string ends = node["ends"].IsDefined()
+                                   ? r.string(node["ends"], YamlReader::join(path, "ends"))
+                                   : std::string("free");
+      if (ends != "free" && ends != "rest")
+        r.fail(node["ends"], YamlReader::join(path, "ends"), "must be free or rest");
+      try {
+        return fit_spline(samples.t, samples.y, knots, static_cast<int>(c),
+                          ends == "rest" ? static_cast<int>(c) : 0, file + ", column " + column);
+      } catch (const Error& e) {
+        r.fail(node["knot_spacing"].IsDefined() ? node["knot_spacing"] : node["file"],
+               YamlReader::join(path, node["knot_spacing"].IsDefined() ? "knot_spacing" : "file"),
+               e.description());
+      }
+    }
     if (kind == "sum") {
       r.check_keys(node, {"kind", "terms"}, path);
       const YAML::Node t = r.require(node, "terms", path);
@@ -147,8 +291,8 @@ TrajectoryPtr read_trajectory(const YamlReader& r, const YAML::Node& node, const
   }
   r.fail(node["kind"], YamlReader::join(path, "kind"),
          "unknown trajectory kind '" + kind +
-             "' (known: constant, ramp, atan_step, polynomial, rest_to_rest, moves, sum, "
-             "double_pendulum_climber)");
+             "' (known: constant, ramp, atan_step, polynomial, rest_to_rest, moves, sine, fourier, "
+             "waypoints, sampled, sum, double_pendulum_climber)");
 }
 
 }  // namespace underact::io

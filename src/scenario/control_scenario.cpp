@@ -513,6 +513,14 @@ FirstSteps first_steps(const ControlScenario& s, const Budget& budget) {
   one.loop.t_end = std::min(s.loop.t_end, s.t_start + s.dt);
   FirstSteps f;
   f.inverse = run_inverse(one, &inverse_rows, budget).summary;
+  // the error estimate judges each input against its own size over the whole run, which one
+  // period does not show (a motion from rest has inputs at round-off there): its verdict is the
+  // whole feedforward's, which `check` runs beside this; here only that the half step runs
+  if (f.inverse.status == Status::Inaccurate && f.inverse.inputs_held_rows == 0 &&
+      f.inverse.error_estimate.rows_over > 0) {
+    f.inverse.status = Status::Ok;
+    f.inverse.reason.clear();
+  }
   f.simulate = run_simulate(one, &loop_rows, budget).summary;
   return f;
 }

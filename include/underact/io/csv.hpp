@@ -25,6 +25,16 @@ InputSeries read_input_csv(const std::string& path, const Model& model);
 InputSeries read_input_csv_text(const std::string& text, const std::string& source,
                                 const Model& model);
 
+/// Two columns of a CSV of numbers with a header (a sampled reference: a planner's output):
+/// `time_column` and `column`, named in the header. Throws underact::Error naming the file, the
+/// line and the column on a missing column, a non-numeric field, a short row or a time that does
+/// not increase strictly; at least two rows. The file is read up to limits::kMaxCsvBytes.
+struct CsvSamples {
+  std::vector<double> t, y;
+};
+CsvSamples read_csv_samples(const std::string& path, const std::string& time_column,
+                            const std::string& column);
+
 /// Writes a CSV row by row, flushing every row so that a run that stops early keeps what it
 /// computed. Numbers are written with 17 significant digits. A row that cannot be written (a
 /// full disk) throws io::OutputError.

@@ -1,0 +1,160 @@
+// The quadrotor with a slung load (examples/quadrotor_slung_load.yaml) against its inverse
+// dynamics in closed form from the flat outputs (docs/closed_forms.md, "A quadrotor with a
+// slung load"), written independently of the solver: the feedforward converges to it at the
+// scheme's order where the tool vouches for it, and no run the tool vouches for has an input
+// off it by more than the error estimate's tolerance (0.1) of that input's own peak.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+#include "helpers.hpp"
+#include "rows.hpp"
+#include "underact/control/runs.hpp"
+#include "underact/io/control_scenario.hpp"
+#include "underact/io/text_file.hpp"
+#include "underact/scenario/control_scenario.hpp"
+#include "underact/studies/slung_load_quadrotor.hpp"
+
+using namespace underact;
+
+namespace {
+
+const char* kFile = "quadrotor_slung_load.yaml";
+const char* kFigureEight = "quadrotor_figure_eight.yaml";
+const char* kInputs[] = {"thrust", "M_x", "M_y", "M_z"};
+
+// The example at another period and discretisation; `shape` replaces the moves' c6.
+scenario::ControlScenario quadrotor(double dt, DiscretisationKind kind, const char* shape = "c6",
+                                    const char* file = kFile) {
+  scenario::RunOptions o;
+  o.dt = dt;
+  o.discretisation = kind;
+  std::string text = io::read_text_file(test::example(file));
+  for (size_t at = 0; (at = text.find("shape: c6", at)) != std::string::npos; at += 9)
+    text.replace(at + 7, 2, shape);
+  scenario::ControlScenario s = io::read_control_scenario_text(text, test::example(file));
+  s.gains_source = io::GainsSource::Given;
+  return scenario::with_options(s, o);
+}
+
+// The closed form's inputs at time t along the scenario's task (outputs x_L, y_L, z_L first).
+std::array<double, 4> exact_inputs(const scenario::ControlScenario& s, double t) {
+  std::array<Taylor, 3> x;
+  for (int i = 0; i < 3; ++i) x[static_cast<size_t>(i)] = s.task.outputs[i]->expand(t);
+  SlungLoadQuadrotor p;  // the example's parameters: m_Q 0.5, m_L 0.087, link 1 m, J, g 9.81
+  SlungLoadSolution out;
+  EXPECT_EQ(solve_slung_load_quadrotor(x, p, out), Status::Ok) << "t = " << t;
+  return {out.thrust.c[0], out.M[0], out.M[1], out.M[2]};
+}
+
+struct Judged {
+  RunSummary summary;
+  std::array<double, 4> error{};  // max |u - u_exact| / max |u_exact| per input
+  std::array<double, 4> peak{};
+};
+
+Judged judge(double dt, DiscretisationKind kind, const char* shape = "c6",
+             const char* file = kFile) {
+  const auto s = quadrotor(dt, kind, shape, file);
+  test::Rows rows;
+  Judged j;
+  j.summary = scenario::run_inverse(s, &rows).summary;
+  std::array<double, 4> worst{};
+  for (size_t r = 0; r < rows.rows.size(); ++r) {
+    const auto u = exact_inputs(s, rows.at(r, "t"));
+    for (size_t i = 0; i < 4; ++i) {
+      j.peak[i] = std::max(j.peak[i], std::abs(u[i]));
+      worst[i] = std::max(worst[i], std::abs(rows.at(r, std::string("u:") + kInputs[i]) - u[i]));
+    }
+  }
+  for (size_t i = 0; i < 4; ++i) j.error[i] = worst[i] / j.peak[i];
+  return j;
+}
+
+}  // namespace
+
+TEST(SlungLoadQuadrotor, HoverNeedsTheWeightOfBothAndNoTorque) {
+  const std::array<Taylor, 3> x = {Taylor::constant(0.3), Taylor::constant(-0.2),
+                                   Taylor::constant(-1.0)};
+  SlungLoadQuadrotor p;
+  SlungLoadSolution out;
+  ASSERT_EQ(solve_slung_load_quadrotor(x, p, out), Status::Ok);
+  EXPECT_NEAR(out.thrust.c[0], (p.m_Q + p.m_L) * p.g, 1e-12);
+  EXPECT_NEAR(out.tension.c[0], p.m_L * p.g, 1e-12);
+  EXPECT_NEAR(out.C[2].c[0], 0.0, 1e-15);
+  for (double m : out.M) EXPECT_EQ(m, 0.0);
+}
+
+TEST(SlungLoadQuadrotor, FeedforwardConvergesToTheClosedForm) {
+  // BDF2 at 10 and 5 ms, where the tool vouches for it: every input within 10 % of its peak.
+  // The thrust falls at second order (by 2^2, at least 0.8 of it). The torques take the load's
+  // 6th derivative, and the c6 moves' 7th jumps where a move starts or ends: there (measured at
+  // t = 1.01, 4.02, 6.02 s) they fall at first order only (2, at least 0.8 of it). With c8
+  // moves the torques too fall at second order, from 5 to 2.5 ms.
+  const Judged a = judge(0.01, DiscretisationKind::Bdf2),
+               b = judge(0.005, DiscretisationKind::Bdf2);
+  ASSERT_EQ(a.summary.status, Status::Ok) << a.summary.reason;
+  ASSERT_EQ(b.summary.status, Status::Ok) << b.summary.reason;
+  const Judged c = judge(0.005, DiscretisationKind::Bdf2, "c8"),
+               d = judge(0.0025, DiscretisationKind::Bdf2, "c8");
+  ASSERT_EQ(c.summary.status, Status::Ok) << c.summary.reason;
+  ASSERT_EQ(d.summary.status, Status::Ok) << d.summary.reason;
+  for (size_t i = 0; i < 4; ++i) {
+    std::cout << "[ figures  ] " << kInputs[i] << " (peak " << a.peak[i]
+              << "): BDF2 error, c6 moves: " << a.error[i] << " at 10 ms, " << b.error[i]
+              << " at 5 ms (ratio " << a.error[i] / b.error[i] << "); c8 moves: " << c.error[i]
+              << " at 5 ms, " << d.error[i] << " at 2.5 ms (ratio " << c.error[i] / d.error[i]
+              << ")\n";
+    EXPECT_LT(a.error[i], 0.1) << kInputs[i];
+    EXPECT_GT(a.error[i] / b.error[i], i == 0 ? 3.2 : 1.6) << kInputs[i];
+    EXPECT_GT(c.error[i] / d.error[i], 3.2) << kInputs[i];
+  }
+}
+
+TEST(SlungLoadQuadrotor, NoRunVouchedForHasAWrongInput) {
+  // every discretisation at 10, 5, 2, 1 ms: a run the tool says ok has every input within the
+  // error estimate's tolerance (0.1) of its own peak of the closed form
+  int vouched = 0;
+  for (const DiscretisationKind kind :
+       {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2, DiscretisationKind::Bdf3})
+    for (const double dt : {0.01, 0.005, 0.002, 0.001}) {
+      const Judged j = judge(dt, kind);
+      const double worst = *std::max_element(j.error.begin(), j.error.end());
+      std::cout << "[ figures  ] " << name_of(kind) << " " << dt * 1e3
+                << " ms: " << name_of(j.summary.status)
+                << ", the worst input off the closed form by " << worst
+                << " of its peak (the estimate's worst ratio "
+                << j.summary.error_estimate.worst_ratio << ")\n";
+      if (j.summary.status == Status::Ok) {
+        ++vouched;
+        EXPECT_LE(worst, 0.1) << name_of(kind) << " at " << dt << " s vouched for";
+      }
+    }
+  EXPECT_GE(vouched, 4);  // not a test that a tool vouching for nothing would pass
+}
+
+TEST(SlungLoadQuadrotor, FigureEightFromHoverAndBackMeetsTheClosedFormAtSecondOrder) {
+  // the sine-based task: at hover (every derivative of the load zero) before 1 s and after 21 s
+  const auto s = quadrotor(0.01, DiscretisationKind::Bdf2, "c6", kFigureEight);
+  for (double t : {0.5, 1.0, 21.0, 22.0})
+    for (int i = 0; i < 3; ++i)
+      for (int k = 1; k <= kMaxDerivative; ++k)
+        EXPECT_NEAR(s.task.outputs[i]->derivative(t, k), 0.0, 1e-12)
+            << i << " t " << t << " k " << k;
+  EXPECT_GT(std::abs(s.task.outputs[0]->value(11.0 - 2.5)), 0.99);  // the loop's full width
+  // BDF2 at 10 and 5 ms, both vouched for, every input within 10 % of its peak and falling at
+  // second order (the c8 blend: no kink in the load's derivatives up to the 8th)
+  const Judged a = judge(0.01, DiscretisationKind::Bdf2, "c6", kFigureEight),
+               b = judge(0.005, DiscretisationKind::Bdf2, "c6", kFigureEight);
+  ASSERT_EQ(a.summary.status, Status::Ok) << a.summary.reason;
+  ASSERT_EQ(b.summary.status, Status::Ok) << b.summary.reason;
+  for (size_t i = 0; i < 4; ++i) {
+    std::cout << "[ figures  ] figure-eight " << kInputs[i] << " (peak " << a.peak[i]
+              << "): BDF2 error " << a.error[i] << " at 10 ms, " << b.error[i] << " at 5 ms (ratio "
+              << a.error[i] / b.error[i] << ")\n";
+    EXPECT_LT(a.error[i], 0.1) << kInputs[i];
+    EXPECT_GT(a.error[i] / b.error[i], 3.2) << kInputs[i];
+  }
+}
