@@ -113,6 +113,15 @@ cli_test(check_crane 0 "under-actuation +1" check ${EX}/overhead_crane.yaml)
 cli_test(check_cart_pole_served 0 "largest: radius 0.92.*stable: the feedforward" check ${EX}/cart_pole_hanging.yaml)
 cli_test(check_cart_pole_not_served 1 "UNSTABLE: the feedforward amplifies its own errors.*not served at dt = 0.001 s" check ${EX}/cart_pole_inverted.yaml --dt 0.001)
 # what the method differences, and the layout that defeats a choice of coordinates
+# The trajectories users have (docs/trajectories.md): a figure-eight from hover (sine-based), a
+# waypoint path for the spatial ACROBOTER (its climber against the double pendulum's closed form
+# along the same splines), a planner's samples fitted with the fit's residual reported
+cli_test(check_figure_eight 0 "stable: the feedforward.*error estimate: every row vouched for" check ${EX}/quadrotor_figure_eight.yaml)
+cli_test(check_spatial_waypoints 0 "task output 'x': a spline of degree 7 \\(C6\\) on 10 knot intervals through 5 waypoints.*error estimate: every row vouched for" check ${EX}/acroboter_spatial_waypoints.yaml)
+cli_test(inverse_spatial_waypoints 0 "wrote" inverse ${EX}/acroboter_spatial_waypoints.yaml -o ${OUT}/inverse_spatial_waypoints)
+check_test(scenario.spatial_waypoints_climber inverse_spatial_waypoints ${CHECK} ${OUT}/inverse_spatial_waypoints/summary.json
+  "s['status'] == 'ok'" "s['climber_vs_double_pendulum_closed_form_abs_max'] < 1e-4")
+cli_test(check_sampled_reference 0 "task output 'x_load': a spline of degree 7 \\(C6\\) on 30 knot intervals fitted to 301 samples of crane_plan.csv, column x_load: the largest residual [0-9.]+e-0[78] at t = [0-9.]+ s.*error estimate: every row vouched for" check ${DATA}/sampled/crane_sampled.yaml)
 cli_test(check_choice_unstable 1 "differenced: all but the prescribed .*chosen at the initial positions.*UNSTABLE.*servo_constraints: projected chooses none" check ${DATA}/layouts/quadrotor_axes.yaml)
 cli_test(check_projected_served 0 "differenced: no coordinates chosen.*the constraints' rows \\[Phi_q; A_h\\]: condition.*stable: the feedforward.*error estimate: every row vouched for" check ${DATA}/layouts/quadrotor_axes.yaml --servo-constraints projected --discretisation bdf2)
 cli_test(inverse_projected_holds 0 "wrote" inverse ${DATA}/layouts/quadrotor_axes.yaml --servo-constraints projected --discretisation bdf2 -o ${OUT}/inverse_projected_holds)

@@ -23,6 +23,7 @@
 #include "underact/io/csv.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
+#include "underact/model/spline_trajectory.hpp"
 #include "underact/scenario/control_scenario.hpp"
 
 namespace fs = std::filesystem;
@@ -156,6 +157,24 @@ int check_bounded_inverse(const underact::scenario::ControlScenario& s) {
   return report_error_estimate(s, r) ? 0 : int(cli::kRunFailed);
 }
 
+// The task's splines: through how many waypoints, or fitted to which samples and how well.
+void print_task_fits(const underact::scenario::ControlScenario& s) {
+  const std::vector<std::string> names = s.model->output_names();
+  for (size_t i = 0; i < s.task.outputs.size() && i < names.size(); ++i) {
+    const auto* p = dynamic_cast<const underact::SplineTrajectory*>(s.task.outputs[i].get());
+    if (!p) continue;
+    const underact::SplineFit& f = p->fit();
+    std::printf("task output '%s': a spline of degree %d (C%d) on %d knot intervals", names[i].c_str(),
+                f.continuity + 1, f.continuity, f.segments);
+    if (f.source.empty())
+      std::printf(" through %d waypoints (largest residual %.3g)\n", f.samples, f.max_residual);
+    else
+      std::printf(" fitted to %d samples of %s: the largest residual %.3g at t = %g s, rms %.3g "
+                  "(the output's units)\n",
+                  f.samples, f.source.c_str(), f.max_residual, f.max_residual_t, f.rms_residual);
+  }
+}
+
 // A control scenario: what its runs do before their first step, then its servo problem: the
 // feedforward's own recursion along the task, every 50 ms (at least every step), from its start.
 int check_servo_problem(const std::string& path, const RunOverrides& over) {
@@ -166,6 +185,7 @@ int check_servo_problem(const std::string& path, const RunOverrides& over) {
     std::cerr << "underact: a run of '" << path << "' stops at its first period\n";
     return cli::kRunFailed;
   }
+  print_task_fits(s);
   print_internal_dynamics(s);
   if (s.bounded) return check_bounded_inverse(s);
   const int every = std::max(1, static_cast<int>(std::lround(0.05 / s.dt)));

@@ -224,6 +224,10 @@ TrajectoryPtr read_trajectory(const YamlReader& r, const YAML::Node& node, const
         r.fail(node["file"], YamlReader::join(path, "file"),
                "the samples file '" + other + "': " + e.description());
       }
+      if (samples.t.size() > limits::kMaxReferenceSamples)
+        r.fail(node["file"], YamlReader::join(path, "file"),
+               std::to_string(samples.t.size()) + " samples: at most " +
+                   std::to_string(limits::kMaxReferenceSamples));
       const double c = opt("continuity", 6.0);
       if (c != std::floor(c) || c < 1 || c > kMaxSplineContinuity)
         r.fail(node["continuity"], YamlReader::join(path, "continuity"),

@@ -39,6 +39,8 @@ inline constexpr double kMaxPosition = 1e6;
 inline constexpr int kMaxPolynomialCoefficients = 64;
 /// Most pieces of a `moves` trajectory or terms of a `sum`.
 inline constexpr int kMaxTrajectoryParts = 10000;
+/// Samples of a sampled reference (a spline fitted by least squares to them).
+inline constexpr std::size_t kMaxReferenceSamples = 1000000;
 /// RK4 substeps per sampling period.
 inline constexpr int kMaxSubsteps = 10000;
 /// Default bound on the rows one command writes to one table (`--max-rows`).
