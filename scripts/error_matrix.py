@@ -38,7 +38,8 @@ EXAMPLES = ["acroboter_planar", "acroboter_planar_elastic", "acroboter_planar_fa
             "acroboter_spatial_section6", "acroboter_spatial_rectangle",
             "acroboter_spatial_rectangle_fast", "cart_pole_cart_output", "cart_pole_hanging",
             "cart_pole_inverted", "mass_spring_chain", "overhead_crane", "quadrotor_slung_load",
-            "tower_crane", "two_mass_nonminimum_phase"]
+            "tower_crane", "two_mass_nonminimum_phase", "quadrotor_figure_eight",
+            "acroboter_spatial_waypoints"]
 
 
 def run(binary, example, scheme, dt, out):

@@ -122,6 +122,9 @@ cli_test(inverse_spatial_waypoints 0 "wrote" inverse ${EX}/acroboter_spatial_way
 check_test(scenario.spatial_waypoints_climber inverse_spatial_waypoints ${CHECK} ${OUT}/inverse_spatial_waypoints/summary.json
   "s['status'] == 'ok'" "s['climber_vs_double_pendulum_closed_form_abs_max'] < 1e-4")
 cli_test(check_sampled_reference 0 "task output 'x_load': a spline of degree 7 \\(C6\\) on 30 knot intervals fitted to 301 samples of crane_plan.csv, column x_load: the largest residual [0-9.]+e-0[78] at t = [0-9.]+ s.*error estimate: every row vouched for" check ${DATA}/sampled/crane_sampled.yaml)
+cli_test(inverse_figure_eight_governed 0 "wrote" inverse ${DATA}/figure_eight_governed.yaml -o ${OUT}/inverse_figure_eight_governed)
+check_test(scenario.figure_eight_governed inverse_figure_eight_governed ${CHECK} ${OUT}/inverse_figure_eight_governed/summary.json
+  "s['status'] == 'ok'" "s['governor']['time_lost'] > 0.5" "s['input_abs_max']['thrust'] <= 6.2")
 cli_test(check_choice_unstable 1 "differenced: all but the prescribed .*chosen at the initial positions.*UNSTABLE.*servo_constraints: projected chooses none" check ${DATA}/layouts/quadrotor_axes.yaml)
 cli_test(check_projected_served 0 "differenced: no coordinates chosen.*the constraints' rows \\[Phi_q; A_h\\]: condition.*stable: the feedforward.*error estimate: every row vouched for" check ${DATA}/layouts/quadrotor_axes.yaml --servo-constraints projected --discretisation bdf2)
 cli_test(inverse_projected_holds 0 "wrote" inverse ${DATA}/layouts/quadrotor_axes.yaml --servo-constraints projected --discretisation bdf2 -o ${OUT}/inverse_projected_holds)

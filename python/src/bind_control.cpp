@@ -13,6 +13,7 @@
 #include "underact/core/resource_limits.hpp"
 #include "underact/io/closed_form_scenario.hpp"
 #include "underact/io/gains_file.hpp"
+#include "underact/model/spline_trajectory.hpp"
 #include "underact/scenario/closed_form_study.hpp"
 #include "underact/scenario/control_scenario.hpp"
 
@@ -358,6 +359,53 @@ void bind_control(py::module_& m) {
           "kind (the worst: 'non-minimum phase', 'marginal', 'minimum phase' or 'flat'), t, "
           "kinds and eigenvalues (1/s, complex) per instant, worst (the instant of the largest "
           "growth rate), growth_rate (1/s), free_motions (n - m - l)")
+      .def(
+          "task",
+          [](const Scenario& s, const std::vector<double>& times, int derivative) {
+            if (derivative < 0 || derivative > kMaxDerivative)
+              throw Error("must be a whole number in [0, " + std::to_string(kMaxDerivative) +
+                              "] (got " + std::to_string(derivative) + ")",
+                          "derivative");
+            if (times.size() > limits::kMaxReferenceSamples)
+              throw Error("at most " + std::to_string(limits::kMaxReferenceSamples) + " times",
+                          "times");
+            Eigen::MatrixXd out(static_cast<Eigen::Index>(times.size()),
+                                static_cast<Eigen::Index>(s.task.outputs.size()));
+            for (size_t k = 0; k < times.size(); ++k)
+              for (size_t i = 0; i < s.task.outputs.size(); ++i)
+                out(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i)) =
+                    s.task.outputs[i]->derivative(times[k], derivative);
+            return out;
+          },
+          py::arg("times"), py::arg("derivative") = 0,
+          "The task's outputs (a row per time, a column per output, in the model's order) or "
+          "their exact derivative of order `derivative` (0 .. 6), units of the output per s^k")
+      .def_property_readonly(
+          "task_fits",
+          [](const Scenario& s) {
+            py::list fits;
+            const std::vector<std::string> names = s.model->output_names();
+            for (size_t i = 0; i < s.task.outputs.size() && i < names.size(); ++i) {
+              const auto* p = dynamic_cast<const SplineTrajectory*>(s.task.outputs[i].get());
+              if (!p) continue;
+              const SplineFit& f = p->fit();
+              py::dict d;
+              d["output"] = names[i];
+              d["continuity"] = f.continuity;
+              d["degree"] = f.continuity + 1;
+              d["segments"] = f.segments;
+              d["samples"] = f.samples;
+              d["source"] = f.source;
+              d["max_residual"] = f.max_residual;
+              d["max_residual_t"] = f.max_residual_t;
+              d["rms_residual"] = f.rms_residual;
+              fits.append(d);
+            }
+            return fits;
+          },
+          "The task's splines (waypoints, sampled references): one dict per such output with "
+          "its degree, continuity, knot intervals, samples, source and the fit's residuals "
+          "(largest, where, rms; units of the output)")
       .def("__repr__", [](const Scenario& s) {
         return "<underact.Scenario '" + s.name + "' " + name_of(s.controller.formulation) +
                ", dt=" + std::to_string(s.dt) + " s>";

@@ -309,3 +309,28 @@ def test_internal_dynamics_classify_the_outputs_and_choose_the_inverse():
     assert flat.internal_dynamics()["kind"] == "flat" and flat.inverse == "causal"
     with pytest.raises(underact.Error, match="samples"):
         s.internal_dynamics(samples=0)
+
+
+def test_trajectories_users_have_with_their_exact_derivatives():
+    # the figure-eight: at hover before 1 s and after 21 s, a 1 m by 0.5 m loop between; the
+    # derivatives are the task's exact ones (checked here against differences of the values)
+    s = underact.load_scenario(os.path.join(ROOT, "examples", "quadrotor_figure_eight.yaml"))
+    t = np.linspace(0.0, 23.0, 2301)
+    p = s.task(t)
+    assert p.shape == (2301, 4)
+    assert np.max(np.abs(p[t <= 1.0, :2])) == 0.0 and np.max(np.abs(p[t >= 21.0, :2])) < 1e-12
+    assert 0.99 < np.max(np.abs(p[:, 0])) <= 1.0 and 0.49 < np.max(np.abs(p[:, 1])) <= 0.5
+    h = 1e-4
+    for k in (1, 2, 3):
+        d = s.task([8.3], derivative=k)[0]
+        fd = (s.task([8.3 + h], derivative=k - 1)[0] - s.task([8.3 - h], derivative=k - 1)[0]) / (2 * h)
+        assert d == pytest.approx(fd, rel=1e-6, abs=1e-9)
+    assert s.task_fits == []
+    with pytest.raises(underact.Error, match="derivative"):
+        s.task([1.0], derivative=7)
+    # the spatial waypoints: splines through their points, reported
+    w = underact.load_scenario(os.path.join(ROOT, "examples", "acroboter_spatial_waypoints.yaml"))
+    fits = {f["output"]: f for f in w.task_fits}
+    assert set(fits) == {"x", "y"} and fits["x"]["samples"] == 5 and fits["x"]["degree"] == 7
+    assert w.task([6.0])[0][0] == pytest.approx(0.25, abs=1e-12)
+    assert fits["x"]["max_residual"] < 1e-12
