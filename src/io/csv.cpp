@@ -44,6 +44,24 @@ double parse_field(const std::string& field, const std::string& column, const st
   return v;
 }
 
+// The next row that is not blank or a comment, split into its fields, or false at the end; a
+// row of another width than `width` (0: any) is an error naming the file and the line.
+bool next_fields(std::istream& in, int& lineno, const std::string& path, size_t width,
+                 std::vector<std::string>& fields) {
+  std::string line;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#' || line == "\r") continue;
+    fields = split(line);
+    if (width > 0 && fields.size() != width)
+      throw Error(
+          "expected " + std::to_string(width) + " fields, got " + std::to_string(fields.size()), "",
+          path, lineno);
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 InputSeries read_input_csv(const std::string& path, const Model& model) {
@@ -53,16 +71,9 @@ InputSeries read_input_csv(const std::string& path, const Model& model) {
 InputSeries read_input_csv_text(const std::string& text, const std::string& path,
                                 const Model& model) {
   std::istringstream in(text);
-  std::string line;
   int lineno = 0;
-  // header (skip blank and comment lines)
-  std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    header = split(line);
-    break;
-  }
+  std::vector<std::string> header;  // the first row that is not blank or a comment
+  next_fields(in, lineno, path, 0, header);
   if (header.empty()) throw Error("empty file: expected a header 't,<input>,...'", "", path, 0);
   if (header[0] != "t")
     throw Error("first column must be 't' (time, s), got '" + excerpt(header[0]) + "'", "t", path,
@@ -90,14 +101,8 @@ InputSeries read_input_csv_text(const std::string& text, const std::string& path
   InputSeries s;
   s.source = path;
   std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty() || line[0] == '#' || line == "\r") continue;
-    const auto f = split(line);
-    if (f.size() != header.size())
-      throw Error(
-          "expected " + std::to_string(header.size()) + " fields, got " + std::to_string(f.size()),
-          "", path, lineno);
+  std::vector<std::string> f;
+  while (next_fields(in, lineno, path, header.size(), f)) {
     std::vector<double> u(l);
     double t = 0.0;
     for (size_t c = 0; c < f.size(); ++c) {
@@ -124,15 +129,9 @@ InputSeries read_input_csv_text(const std::string& text, const std::string& path
 CsvSamples read_csv_samples(const std::string& path, const std::string& time_column,
                             const std::string& column) {
   std::istringstream in(read_text_file(path, limits::kMaxCsvBytes));
-  std::string line;
   int lineno = 0;
   std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty() || line[0] == '#' || line == "\r") continue;
-    header = split(line);
-    break;
-  }
+  next_fields(in, lineno, path, 0, header);
   if (header.empty()) throw Error("empty file: expected a header naming the columns", "", path, 0);
   auto find = [&](const std::string& name) {
     for (size_t c = 0; c < header.size(); ++c)
@@ -144,14 +143,8 @@ CsvSamples read_csv_samples(const std::string& path, const std::string& time_col
   };
   const size_t ct = find(time_column), cy = find(column);
   CsvSamples s;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty() || line[0] == '#' || line == "\r") continue;
-    const auto f = split(line);
-    if (f.size() != header.size())
-      throw Error(
-          "expected " + std::to_string(header.size()) + " fields, got " + std::to_string(f.size()),
-          "", path, lineno);
+  std::vector<std::string> f;
+  while (next_fields(in, lineno, path, header.size(), f)) {
     const double v[2] = {parse_field(f[ct], header[ct], path, lineno),
                          parse_field(f[cy], header[cy], path, lineno)};
     if (!s.t.empty() && !(v[0] > s.t.back()))

@@ -74,6 +74,95 @@ TrajectoryPtr periodic(const YamlReader& r, const YAML::Node& node, const std::s
                  shape_order(r, node, path, default_shape));
 }
 
+// A spline through waypoints (model/spline_trajectory.hpp).
+TrajectoryPtr read_waypoints(const YamlReader& r, const YAML::Node& node, const std::string& path) {
+  auto num = [&](const char* key) {
+    return r.number(r.require(node, key, path), YamlReader::join(path, key));
+  };
+  auto opt = [&](const char* key, double fallback) { return r.number(node, key, path, fallback); };
+  r.check_keys(node, {"kind", "times", "values", "speed", "t0", "continuity"}, path);
+  const YAML::Node v = r.require(node, "values", path);
+  if (v.IsSequence() && v.size() > static_cast<size_t>(limits::kMaxTrajectoryParts))
+    r.fail(v, YamlReader::join(path, "values"),
+           "more than " + std::to_string(limits::kMaxTrajectoryParts) + " waypoints");
+  const std::vector<double> values = r.numbers(v, YamlReader::join(path, "values"), -1);
+  if (node["times"].IsDefined() == node["speed"].IsDefined())
+    r.fail(node, YamlReader::join(path, "times"),
+           "give either 'times' (s, one per value) or a mean 'speed' (units/s, with 't0')");
+  std::vector<double> times;
+  if (node["times"].IsDefined()) {
+    if (node["t0"].IsDefined())
+      r.fail(node["t0"], YamlReader::join(path, "t0"), "'t0' goes with 'speed', not 'times'");
+    times = r.numbers(node["times"], YamlReader::join(path, "times"), -1);
+  } else {
+    times = waypoint_times(values, num("speed"), opt("t0", 0.0));
+  }
+  const double c = opt("continuity", 6.0);
+  if (c != std::floor(c) || c < 0 || c > 100)
+    r.fail(node["continuity"], YamlReader::join(path, "continuity"), "must be an even integer");
+  return waypoint_spline(times, values, static_cast<int>(c));
+}
+
+// A spline fitted to a reference sampled in a CSV (model/spline_trajectory.hpp).
+TrajectoryPtr read_sampled(const YamlReader& r, const YAML::Node& node, const std::string& path) {
+  auto opt = [&](const char* key, double fallback) { return r.number(node, key, path, fallback); };
+  // a reference sampled in a CSV, fitted by a spline of the given continuity
+  r.check_keys(
+      node, {"kind", "file", "column", "time_column", "continuity", "knot_spacing", "ends"}, path);
+  const std::string file = r.string(r.require(node, "file", path), YamlReader::join(path, "file"));
+  const std::string column =
+      r.string(r.require(node, "column", path), YamlReader::join(path, "column"));
+  const std::string time_column =
+      node["time_column"].IsDefined()
+          ? r.string(node["time_column"], YamlReader::join(path, "time_column"))
+          : std::string("t");
+  const std::string other =
+      (std::filesystem::path(r.file()).parent_path() / file).lexically_normal().string();
+  CsvSamples samples;
+  try {
+    samples = read_csv_samples(other, time_column, column);
+  } catch (const Error& e) {
+    if (e.line() > 0) throw;  // a problem inside the CSV, placed there
+    r.fail(node["file"], YamlReader::join(path, "file"),
+           "the samples file '" + other + "': " + e.description());
+  }
+  if (samples.t.size() > limits::kMaxReferenceSamples)
+    r.fail(node["file"], YamlReader::join(path, "file"),
+           std::to_string(samples.t.size()) + " samples: at most " +
+               std::to_string(limits::kMaxReferenceSamples));
+  const double c = opt("continuity", 6.0);
+  if (c != std::floor(c) || c < 1 || c > kMaxSplineContinuity)
+    r.fail(node["continuity"], YamlReader::join(path, "continuity"),
+           "must be an integer 1 .. " + std::to_string(kMaxSplineContinuity));
+  const double span = samples.t.back() - samples.t.front();
+  const double spacing =
+      opt("knot_spacing", 10.0 * span / static_cast<double>(samples.t.size() - 1));
+  if (!(spacing > 0.0) || !std::isfinite(spacing))
+    r.fail(node["knot_spacing"], YamlReader::join(path, "knot_spacing"), "must be positive, s");
+  const double segments = std::max(1.0, std::round(span / spacing));
+  if (segments > limits::kMaxTrajectoryParts)
+    r.fail(node["knot_spacing"].IsDefined() ? node["knot_spacing"] : node,
+           YamlReader::join(path, "knot_spacing"),
+           "more than " + std::to_string(limits::kMaxTrajectoryParts) + " knot intervals");
+  std::vector<double> knots;
+  for (int i = 0; i <= static_cast<int>(segments); ++i)
+    knots.push_back(samples.t.front() + span * i / segments);
+  knots.back() = samples.t.back();
+  const std::string ends = node["ends"].IsDefined()
+                               ? r.string(node["ends"], YamlReader::join(path, "ends"))
+                               : std::string("free");
+  if (ends != "free" && ends != "rest")
+    r.fail(node["ends"], YamlReader::join(path, "ends"), "must be free or rest");
+  try {
+    return fit_spline(samples.t, samples.y, knots, static_cast<int>(c),
+                      ends == "rest" ? static_cast<int>(c) : 0, file + ", column " + column);
+  } catch (const Error& e) {
+    r.fail(node["knot_spacing"].IsDefined() ? node["knot_spacing"] : node["file"],
+           YamlReader::join(path, node["knot_spacing"].IsDefined() ? "knot_spacing" : "file"),
+           e.description());
+  }
+}
+
 }  // namespace
 
 TrajectoryPtr read_trajectory(const YamlReader& r, const YAML::Node& node, const std::string& path,
@@ -178,88 +267,8 @@ TrajectoryPtr read_trajectory(const YamlReader& r, const YAML::Node& node, const
                       fourier_series(num("frequency"), list("cos"), list("sin"), opt("t0", 0.0)),
                       default_shape);
     }
-    if (kind == "waypoints") {
-      r.check_keys(node, {"kind", "times", "values", "speed", "t0", "continuity"}, path);
-      const YAML::Node v = r.require(node, "values", path);
-      if (v.IsSequence() && v.size() > static_cast<size_t>(limits::kMaxTrajectoryParts))
-        r.fail(v, YamlReader::join(path, "values"),
-               "more than " + std::to_string(limits::kMaxTrajectoryParts) + " waypoints");
-      const std::vector<double> values = r.numbers(v, YamlReader::join(path, "values"), -1);
-      if (node["times"].IsDefined() == node["speed"].IsDefined())
-        r.fail(node, YamlReader::join(path, "times"),
-               "give either 'times' (s, one per value) or a mean 'speed' (units/s, with 't0')");
-      std::vector<double> times;
-      if (node["times"].IsDefined()) {
-        if (node["t0"].IsDefined())
-          r.fail(node["t0"], YamlReader::join(path, "t0"), "'t0' goes with 'speed', not 'times'");
-        times = r.numbers(node["times"], YamlReader::join(path, "times"), -1);
-      } else {
-        times = waypoint_times(values, num("speed"), opt("t0", 0.0));
-      }
-      const double c = opt("continuity", 6.0);
-      if (c != std::floor(c) || c < 0 || c > 100)
-        r.fail(node["continuity"], YamlReader::join(path, "continuity"), "must be an even integer");
-      return waypoint_spline(times, values, static_cast<int>(c));
-    }
-    if (kind == "sampled") {
-      // a reference sampled in a CSV, fitted by a spline of the given continuity
-      r.check_keys(node,
-                   {"kind", "file", "column", "time_column", "continuity", "knot_spacing", "ends"},
-                   path);
-      const std::string file =
-          r.string(r.require(node, "file", path), YamlReader::join(path, "file"));
-      const std::string column =
-          r.string(r.require(node, "column", path), YamlReader::join(path, "column"));
-      const std::string time_column =
-          node["time_column"].IsDefined()
-              ? r.string(node["time_column"], YamlReader::join(path, "time_column"))
-              : std::string("t");
-      const std::string other =
-          (std::filesystem::path(r.file()).parent_path() / file).lexically_normal().string();
-      CsvSamples samples;
-      try {
-        samples = read_csv_samples(other, time_column, column);
-      } catch (const Error& e) {
-        if (e.line() > 0) throw;  // a problem inside the CSV, placed there
-        r.fail(node["file"], YamlReader::join(path, "file"),
-               "the samples file '" + other + "': " + e.description());
-      }
-      if (samples.t.size() > limits::kMaxReferenceSamples)
-        r.fail(node["file"], YamlReader::join(path, "file"),
-               std::to_string(samples.t.size()) + " samples: at most " +
-                   std::to_string(limits::kMaxReferenceSamples));
-      const double c = opt("continuity", 6.0);
-      if (c != std::floor(c) || c < 1 || c > kMaxSplineContinuity)
-        r.fail(node["continuity"], YamlReader::join(path, "continuity"),
-               "must be an integer 1 .. " + std::to_string(kMaxSplineContinuity));
-      const double span = samples.t.back() - samples.t.front();
-      const double spacing =
-          opt("knot_spacing", 10.0 * span / static_cast<double>(samples.t.size() - 1));
-      if (!(spacing > 0.0) || !std::isfinite(spacing))
-        r.fail(node["knot_spacing"], YamlReader::join(path, "knot_spacing"), "must be positive, s");
-      const double segments = std::max(1.0, std::round(span / spacing));
-      if (segments > limits::kMaxTrajectoryParts)
-        r.fail(node["knot_spacing"].IsDefined() ? node["knot_spacing"] : node,
-               YamlReader::join(path, "knot_spacing"),
-               "more than " + std::to_string(limits::kMaxTrajectoryParts) + " knot intervals");
-      std::vector<double> knots;
-      for (int i = 0; i <= static_cast<int>(segments); ++i)
-        knots.push_back(samples.t.front() + span * i / segments);
-      knots.back() = samples.t.back();
-      const std::string ends = node["ends"].IsDefined()
-                                   ? r.string(node["ends"], YamlReader::join(path, "ends"))
-                                   : std::string("free");
-      if (ends != "free" && ends != "rest")
-        r.fail(node["ends"], YamlReader::join(path, "ends"), "must be free or rest");
-      try {
-        return fit_spline(samples.t, samples.y, knots, static_cast<int>(c),
-                          ends == "rest" ? static_cast<int>(c) : 0, file + ", column " + column);
-      } catch (const Error& e) {
-        r.fail(node["knot_spacing"].IsDefined() ? node["knot_spacing"] : node["file"],
-               YamlReader::join(path, node["knot_spacing"].IsDefined() ? "knot_spacing" : "file"),
-               e.description());
-      }
-    }
+    if (kind == "waypoints") return read_waypoints(r, node, path);
+    if (kind == "sampled") return read_sampled(r, node, path);
     if (kind == "sum") {
       r.check_keys(node, {"kind", "terms"}, path);
       const YAML::Node t = r.require(node, "terms", path);
