@@ -11,10 +11,12 @@
 #include <string>
 
 #include "helpers.hpp"
+#include "underact/control/internal_dynamics.hpp"
 #include "underact/dynamics/analysis.hpp"
 #include "underact/dynamics/zero_dynamics.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/io/text_file.hpp"
+#include "underact/scenario/control_scenario.hpp"
 
 using namespace underact;
 
@@ -85,5 +87,21 @@ TEST(ZeroDynamics, TheFieldsFlatBenchmarksAreFlat) {
     const ZeroDynamics z = at_rest(io::load_model_file(test::example(file)));
     EXPECT_GT(z.free_motions, 0) << file;  // under-actuated: there are motions to pin down
     EXPECT_EQ(z.kind, InternalDynamics::Flat) << file << ": " << z.eigenvalues.transpose();
+  }
+}
+
+TEST(ZeroDynamics, TheRestsAreFollowedAlongTheTaskOnOneBranch) {
+  // The spatial ACROBOTER's waypoint path: with 9 instants, each rest once warm-started from the
+  // one 1.5 s of task earlier, Newton landed at t = 7.5 s on another configuration of the robot
+  // and read its outputs as non-minimum phase (eigenvalues 207.5, 133.9, 50.1, 44.7 1/s); the rests
+  // are followed in steps of 50 ms now, and 9 instants agree with 25 (flat at every one, as the
+  // Section 6 outputs are).
+  const auto s = scenario::load_control_scenario(test::example("acroboter_spatial_waypoints.yaml"));
+  for (const int samples : {9, 25}) {
+    const InternalDynamicsAlong a =
+        internal_dynamics_along(*s.model, s.task, s.t_start, s.loop.t_end, samples);
+    for (size_t i = 0; i < a.at.size(); ++i)
+      EXPECT_EQ(a.at[i].kind, InternalDynamics::Flat)
+          << samples << " instants, t = " << a.t[i] << ": " << a.at[i].eigenvalues.transpose();
   }
 }

@@ -1,12 +1,16 @@
 // The servo outputs classified along a task (control/internal_dynamics.hpp).
 #include "underact/control/internal_dynamics.hpp"
 
+#include <cmath>
+
 #include "consistent_start.hpp"
 #include "underact/control/task.hpp"
 
 namespace underact {
 
 namespace {
+constexpr double kStep = 0.05;  // s of task time between the rests followed
+
 int severity(InternalDynamics k) {
   switch (k) {
     case InternalDynamics::Flat:
@@ -31,9 +35,16 @@ InternalDynamicsAlong internal_dynamics_along(const Model& model, const Task& ta
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
   InternalDynamicsAlong r;
   double worst_growth = -INFINITY;
+  double t_prev = t0;
   for (int i = 0; i < std::max(1, samples); ++i) {
     const double t = samples > 1 ? t0 + (t_end - t0) * i / (samples - 1) : t0;
-    w = problem.solve(t, w, detail::Motion{zero, zero});
+    // the rest followed along the task from the last instant in steps of at most kStep of task
+    // time, each warm-starting the next: one jump of a whole interval can land Newton on another
+    // branch of the rests (a robot's other configuration, with other internal dynamics)
+    const int steps = std::max(1, static_cast<int>(std::ceil((t - t_prev) / kStep)));
+    for (int k = 1; k <= steps; ++k)
+      w = problem.solve(t_prev + (t - t_prev) * k / steps, w, detail::Motion{zero, zero});
+    t_prev = t;
     r.t.push_back(t);
     r.at.push_back(zero_dynamics(model, w.head(n), w.segment(n, l), w.tail(m)));
     const ZeroDynamics& z = r.at.back();
