@@ -117,7 +117,7 @@ cli_test(check_cart_pole_not_served 1 "UNSTABLE: the feedforward amplifies its o
 # waypoint path for the spatial ACROBOTER (its climber against the double pendulum's closed form
 # along the same splines), a planner's samples fitted with the fit's residual reported
 cli_test(check_figure_eight 0 "stable: the feedforward.*error estimate: every row vouched for" check ${EX}/quadrotor_figure_eight.yaml)
-cli_test(check_spatial_waypoints 0 "task output 'x': a spline of degree 7 \\(C6\\) on 10 knot intervals through 5 waypoints.*error estimate: every row vouched for" check ${EX}/acroboter_spatial_waypoints.yaml)
+cli_test(check_spatial_waypoints 0 "task output 'x': a spline of degree 7 \\(C6\\) on 10 knot intervals through 5 waypoints.*along the task \\(their rests at 9 instants, t = 0 .. 12 s\\): flat.*error estimate: every row vouched for" check ${EX}/acroboter_spatial_waypoints.yaml)
 cli_test(inverse_spatial_waypoints 0 "wrote" inverse ${EX}/acroboter_spatial_waypoints.yaml -o ${OUT}/inverse_spatial_waypoints)
 check_test(scenario.spatial_waypoints_climber inverse_spatial_waypoints ${CHECK} ${OUT}/inverse_spatial_waypoints/summary.json
   "s['status'] == 'ok'" "s['climber_vs_double_pendulum_closed_form_abs_max'] < 1e-4")

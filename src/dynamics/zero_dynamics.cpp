@@ -85,6 +85,9 @@ ZeroDynamics zero_dynamics(const Model& model, const VecIn& q0, const VecIn& u0,
     Eigen::MatrixXd C = B;
     C.bottomRows(r) = A2.partialPivLu().solve(B.bottomRows(r));
     Eigen::EigenSolver<Eigen::MatrixXd> es(C);
+    if (es.info() != Eigen::Success)
+      throw Error("the eigenvalue iteration on the internal dynamics did not converge at this rest",
+                  "outputs");
     z.eigenvalues = es.eigenvalues();
     z.mode_states = es.eigenvectors();
     z.modes = z.motions.cast<std::complex<double>>() * z.mode_states.topRows(r);
@@ -99,6 +102,9 @@ ZeroDynamics zero_dynamics(const Model& model, const VecIn& q0, const VecIn& u0,
     }
   } else {
     Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> qz(B / scale, E, false);
+    if (qz.info() != Eigen::Success)
+      throw Error("the QZ iteration on the internal dynamics' pencil did not converge at this rest",
+                  "outputs");
     std::vector<std::complex<double>> ev;
     // the infinite eigenvalues are the zeros of beta / alpha; a p-fold one (a Jordan block at
     // infinity) is computed as p values of beta / alpha of modulus about (c eps)^(1/p), so they
