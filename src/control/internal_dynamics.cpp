@@ -1,6 +1,7 @@
 // The servo outputs classified along a task (control/internal_dynamics.hpp).
 #include "underact/control/internal_dynamics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "consistent_start.hpp"
@@ -9,7 +10,8 @@
 namespace underact {
 
 namespace {
-constexpr double kStep = 0.05;  // s of task time between the rests followed
+constexpr double kStep = 0.05;      // s of task time between the rests followed ...
+constexpr double kMostSteps = 1e4;  // ... unless the task is longer than 500 s
 
 int severity(InternalDynamics k) {
   switch (k) {
@@ -36,12 +38,13 @@ InternalDynamicsAlong internal_dynamics_along(const Model& model, const Task& ta
   InternalDynamicsAlong r;
   double worst_growth = -INFINITY;
   double t_prev = t0;
+  const double step = std::max(kStep, (t_end - t0) / kMostSteps);
   for (int i = 0; i < std::max(1, samples); ++i) {
     const double t = samples > 1 ? t0 + (t_end - t0) * i / (samples - 1) : t0;
-    // the rest followed along the task from the last instant in steps of at most kStep of task
+    // the rest followed along the task from the last instant in steps of at most `step` of task
     // time, each warm-starting the next: one jump of a whole interval can land Newton on another
     // branch of the rests (a robot's other configuration, with other internal dynamics)
-    const int steps = std::max(1, static_cast<int>(std::ceil((t - t_prev) / kStep)));
+    const int steps = std::max(1, static_cast<int>(std::ceil((t - t_prev) / step)));
     for (int k = 1; k <= steps; ++k)
       w = problem.solve(t_prev + (t - t_prev) * k / steps, w, detail::Motion{zero, zero});
     t_prev = t;

@@ -25,8 +25,9 @@ struct InternalDynamicsAlong {
 
 /// The internal dynamics at `samples` instants evenly from t0 to t_end (both included; samples
 /// >= 1: t0 only), each at the outputs' rest followed from the initial positions along the task
-/// in steps of at most 50 ms (so that the rests stay on one branch). Throws underact::Error (field "task" or "outputs") when a rest of the outputs
-/// cannot be found or the outputs are not l independent ones.
+/// in steps of at most 50 ms (so that the rests stay on one branch; 1e4 steps over a task
+/// longer than 500 s). Throws underact::Error (field "task" or "outputs") when a rest of the
+/// outputs cannot be found or the outputs are not l independent ones.
 InternalDynamicsAlong internal_dynamics_along(const Model& model, const Task& task, double t0,
                                               double t_end, int samples = 9);
 
