@@ -129,7 +129,9 @@ TEST(Trajectory, FittedSplineReproducesWhatItCanAndReportsItsResiduals) {
   EXPECT_LT(worst, 2e-3);  // the noise (1e-3) and the fit of a sine on 1 s intervals
   EXPECT_GT(worst, 1e-4);  // not interpolated: noise is left in the residuals
   for (double b : q->breakpoints())
-    if (b > 0.0 && b < 10.0) EXPECT_GE(q->continuity_at(b, 1e-7), 6);
+    if (b > 0.0 && b < 10.0) {
+      EXPECT_GE(q->continuity_at(b, 1e-7), 6);
+    }
   check_fd_between(*q, q->breakpoints(), 41);
   // fewer samples than the spline's coefficients need
   EXPECT_THROW(fit_spline({0.0, 5.0, 10.0}, {0.0, 1.0, 0.0}, knots, 6, 0), Error);

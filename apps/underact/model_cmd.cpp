@@ -164,14 +164,15 @@ void print_task_fits(const underact::scenario::ControlScenario& s) {
     const auto* p = dynamic_cast<const underact::SplineTrajectory*>(s.task.outputs[i].get());
     if (!p) continue;
     const underact::SplineFit& f = p->fit();
-    std::printf("task output '%s': a spline of degree %d (C%d) on %d knot intervals", names[i].c_str(),
-                f.continuity + 1, f.continuity, f.segments);
+    std::printf("task output '%s': a spline of degree %d (C%d) on %d knot intervals",
+                names[i].c_str(), f.continuity + 1, f.continuity, f.segments);
     if (f.source.empty())
       std::printf(" through %d waypoints (largest residual %.3g)\n", f.samples, f.max_residual);
     else
-      std::printf(" fitted to %d samples of %s: the largest residual %.3g at t = %g s, rms %.3g "
-                  "(the output's units)\n",
-                  f.samples, f.source.c_str(), f.max_residual, f.max_residual_t, f.rms_residual);
+      std::printf(
+          " fitted to %d samples of %s: the largest residual %.3g at t = %g s, rms %.3g "
+          "(the output's units)\n",
+          f.samples, f.source.c_str(), f.max_residual, f.max_residual_t, f.rms_residual);
   }
 }
 

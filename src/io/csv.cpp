@@ -44,6 +44,16 @@ double parse_field(const std::string& field, const std::string& column, const st
   return v;
 }
 
+// Appends a sample's time, which must be later than the one before (an error naming the file,
+// the line and the time's column otherwise).
+void append_time(std::vector<double>& times, double t, const std::string& column,
+                 const std::string& path, int line) {
+  if (!times.empty() && !(t > times.back()))
+    throw Error("time must increase strictly (previous " + std::to_string(times.back()) + ")",
+                excerpt(column), path, line);
+  times.push_back(t);
+}
+
 // The next row that is not blank or a comment, split into its fields, or false at the end; a
 // row of another width than `width` (0: any) is an error naming the file and the line.
 bool next_fields(std::istream& in, int& lineno, const std::string& path, size_t width,
@@ -112,10 +122,7 @@ InputSeries read_input_csv_text(const std::string& text, const std::string& path
       else
         u[column_of[c]] = v;
     }
-    if (!s.t.empty() && !(t > s.t.back()))
-      throw Error("time must increase strictly (previous " + std::to_string(s.t.back()) + ")", "t",
-                  path, lineno);
-    s.t.push_back(t);
+    append_time(s.t, t, "t", path, lineno);
     rows.push_back(std::move(u));
   }
   if (s.t.size() < 2)
@@ -147,10 +154,7 @@ CsvSamples read_csv_samples(const std::string& path, const std::string& time_col
   while (next_fields(in, lineno, path, header.size(), f)) {
     const double v[2] = {parse_field(f[ct], header[ct], path, lineno),
                          parse_field(f[cy], header[cy], path, lineno)};
-    if (!s.t.empty() && !(v[0] > s.t.back()))
-      throw Error("time must increase strictly (previous " + std::to_string(s.t.back()) + ")",
-                  excerpt(time_column), path, lineno);
-    s.t.push_back(v[0]);
+    append_time(s.t, v[0], time_column, path, lineno);
     s.y.push_back(v[1]);
   }
   if (s.t.size() < 2) throw Error("need at least two rows of samples", "", path, lineno);

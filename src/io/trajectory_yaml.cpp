@@ -17,13 +17,18 @@ namespace {
 // the midpoint, (s, f) = (0, 0), (1/2, 1/2), (1, 1) (symmetric: the fit is the C2 quintic).
 const std::vector<std::pair<double, double>> kDefaultCrosses = {{0, 0}, {0.5, 0.5}, {1, 1}};
 
+// k of a rest-to-rest shape name c1 .. c8, 0 for any other name.
+int rest_to_rest_order(const std::string& shape) {
+  return shape.size() == 2 && shape[0] == 'c' && shape[1] >= '1' && shape[1] <= '8' ? shape[1] - '0'
+                                                                                    : 0;
+}
+
 TrajectoryPtr segment(const YamlReader& r, const YAML::Node& node, const std::string& path,
                       const std::string& shape, double t0, double t1, double p0, double p1,
                       const std::vector<std::pair<double, double>>& crosses) {
   try {
     if (shape == "sixth_degree") return sixth_degree_fit(t0, t1, p0, p1, crosses);
-    if (shape.size() == 2 && shape[0] == 'c' && shape[1] >= '1' && shape[1] <= '8')
-      return rest_to_rest(t0, t1, p0, p1, shape[1] - '0');
+    if (const int k = rest_to_rest_order(shape)) return rest_to_rest(t0, t1, p0, p1, k);
   } catch (const Error& e) {
     const bool keyed = node.IsMap() && !e.field().empty() && node[e.field()].IsDefined();
     r.fail(keyed ? node[e.field()] : node, keyed ? YamlReader::join(path, e.field()) : path,
@@ -52,8 +57,7 @@ int shape_order(const YamlReader& r, const YAML::Node& node, const std::string& 
   const std::string shape = node["shape"].IsDefined()
                                 ? r.string(node["shape"], YamlReader::join(path, "shape"))
                                 : fallback;
-  if (shape.size() == 2 && shape[0] == 'c' && shape[1] >= '1' && shape[1] <= '8')
-    return shape[1] - '0';
+  if (const int k = rest_to_rest_order(shape)) return k;
   r.fail(node["shape"].IsDefined() ? node["shape"] : node, YamlReader::join(path, "shape"),
          "unknown blend shape '" + excerpt(shape) + "' (known: c1 .. c8)");
 }

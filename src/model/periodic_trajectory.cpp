@@ -4,10 +4,13 @@
 #include <limits>
 #include <numbers>
 
+#include "require_finite.hpp"
 #include "underact/core/error.hpp"
 #include "underact/core/resource_limits.hpp"
 
 namespace underact {
+
+using detail::require_finite;
 namespace {
 
 class Fourier final : public Trajectory {
@@ -56,10 +59,6 @@ class Product final : public Trajectory {
  private:
   TrajectoryPtr a_, b_;
 };
-
-void require_finite(double v, const char* field) {
-  if (!std::isfinite(v)) throw Error("must be finite", field);
-}
 
 }  // namespace
 

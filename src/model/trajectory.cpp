@@ -4,9 +4,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "require_finite.hpp"
 #include "underact/core/error.hpp"
 
 namespace underact {
+
+using detail::require_finite;
 
 std::vector<double> merged_breakpoints(const std::vector<TrajectoryPtr>& parts) {
   std::vector<double> b;
@@ -167,10 +170,6 @@ class TimeScaled final : public Trajectory {
   TrajectoryPtr p_;
   double v_, t0_;
 };
-
-void require_finite(double v, const char* field) {
-  if (!std::isfinite(v)) throw Error("must be finite", field);
-}
 
 }  // namespace
 

@@ -876,53 +876,32 @@ case("error_scale_negative", K, ["inverse", "m.yaml", "-o", "out"],
 K = "malformed: trajectories"
 X_LOAD = "    x_load: {kind: rest_to_rest, t0: 0.5, t1: 4.5, from: 0, to: 1.0, shape: c6}"
 PLAN = "t,x_load\n0,0\n0.5,0.1\n1,0.3\n1.5,0.6\n2,0.8\n2.5,0.9\n3,1\n"
-case("sine_end_without_blend", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: sine, amplitude: 0.2, frequency: 0.5, t0: 1, t1: 4}")},
-     where=("c.yaml", "kind: sine", "task.outputs.x_load.t1"), words="an end needs a blend")
-case("sine_blends_overlap", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: sine, amplitude: 0.2, frequency: 0.5, t0: 1, t1: 4, blend: 2}")},
-     where=("c.yaml", "kind: sine", "task.outputs.x_load.blend"), words="overlap")
-case("sine_zero_frequency", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: sine, amplitude: 0.2, frequency: 0}")},
-     where=("c.yaml", "kind: sine", "task.outputs.x_load.frequency"), words="must be positive")
-case("fourier_without_harmonics", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: fourier, frequency: 0.5}")},
-     where=("c.yaml", "kind: fourier", "task.outputs.x_load.sin"), words="give the harmonics")
-case("waypoints_times_and_speed", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: waypoints, times: [0, 2], values: [0, 1], speed: 1}")},
-     where=("c.yaml", "kind: waypoints", "task.outputs.x_load.times"), words="either 'times'")
-case("waypoints_odd_continuity", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: waypoints, times: [0, 2, 3], values: [0, 1, 0.5], continuity: 5}")},
-     where=("c.yaml", "kind: waypoints", "task.outputs.x_load.continuity"), words="must be even")
-case("waypoints_times_not_increasing", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: waypoints, times: [0, 2, 1], values: [0, 1, 0.5]}")},
-     where=("c.yaml", "kind: waypoints", "task.outputs.x_load.knots"), words="increase strictly")
-case("waypoints_count_mismatch", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: waypoints, times: [0, 2, 3], values: [0, 1]}")},
-     where=("c.yaml", "kind: waypoints", "task.outputs.x_load.values"), words="as many values")
-case("waypoints_speed_repeated_value", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: waypoints, values: [0, 1, 1], speed: 0.5, t0: 0.5}")},
-     where=("c.yaml", "kind: waypoints", "task.outputs.x_load.values"), words="are equal")
-case("sampled_missing_file", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: sampled, file: nowhere.csv, column: x_load}")},
-     where=("c.yaml", "kind: sampled", "task.outputs.x_load.file"), words="nowhere.csv")
-case("sampled_unknown_column", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: sampled, file: plan.csv, column: x}"),
-      "plan.csv": PLAN},
-     where=("plan.csv", 1, "x"), words="no column 'x'")
-case("sampled_not_a_number", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: sampled, file: plan.csv, column: x_load, knot_spacing: 1}"),
-      "plan.csv": PLAN.replace("1.5,0.6", "1.5,O.6")},
-     where=("plan.csv", "O.6", "x_load"), words="not a finite number")
-case("sampled_time_not_increasing", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: sampled, file: plan.csv, column: x_load, knot_spacing: 1}"),
-      "plan.csv": PLAN.replace("2,0.8", "1.2,0.8")},
-     where=("plan.csv", "1.2,0.8", "t"), words="time must increase strictly")
-case("sampled_too_few_samples", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: sampled, file: plan.csv, column: x_load, knot_spacing: 0.5}"),
-      "plan.csv": PLAN},
-     where=("c.yaml", "kind: sampled", "task.outputs.x_load.knot_spacing"), words="undetermined")
-case("sampled_bad_ends", K, ["inverse", "c.yaml", "-o", "out"],
-     {"c.yaml": edit(CRANE, X_LOAD, "    x_load: {kind: sampled, file: plan.csv, column: x_load, ends: clamped}"),
-      "plan.csv": PLAN},
-     where=("c.yaml", "kind: sampled", "task.outputs.x_load.ends"), words="must be free or rest")
+
+def x_load_case(name, spec, where, words, csv=None):
+    """The crane's load x given the trajectory `spec`; `where` is the field under
+    task.outputs.x_load on its line in c.yaml, or a whole (file, line, field); a CSV of samples
+    `csv` is written as plan.csv."""
+    files = {"c.yaml": edit(CRANE, X_LOAD, "    x_load: " + spec)}
+    if csv is not None:
+        files["plan.csv"] = csv
+    if isinstance(where, str):
+        kind = spec.split("kind: ")[1].split(",")[0].rstrip("}")
+        where = ("c.yaml", "kind: " + kind, "task.outputs.x_load." + where)
+    case(name, K, ["inverse", "c.yaml", "-o", "out"], files, where=where, words=words)
+
+
+x_load_case("sine_end_without_blend", "{kind: sine, amplitude: 0.2, frequency: 0.5, t0: 1, t1: 4}", "t1", "an end needs a blend")
+x_load_case("sine_blends_overlap", "{kind: sine, amplitude: 0.2, frequency: 0.5, t0: 1, t1: 4, blend: 2}", "blend", "overlap")
+x_load_case("sine_zero_frequency", "{kind: sine, amplitude: 0.2, frequency: 0}", "frequency", "must be positive")
+x_load_case("fourier_without_harmonics", "{kind: fourier, frequency: 0.5}", "sin", "give the harmonics")
+x_load_case("waypoints_times_and_speed", "{kind: waypoints, times: [0, 2], values: [0, 1], speed: 1}", "times", "either 'times'")
+x_load_case("waypoints_odd_continuity", "{kind: waypoints, times: [0, 2, 3], values: [0, 1, 0.5], continuity: 5}", "continuity", "must be even")
+x_load_case("waypoints_times_not_increasing", "{kind: waypoints, times: [0, 2, 1], values: [0, 1, 0.5]}", "knots", "increase strictly")
+x_load_case("waypoints_count_mismatch", "{kind: waypoints, times: [0, 2, 3], values: [0, 1]}", "values", "as many values")
+x_load_case("waypoints_speed_repeated_value", "{kind: waypoints, values: [0, 1, 1], speed: 0.5, t0: 0.5}", "values", "are equal")
+x_load_case("sampled_missing_file", "{kind: sampled, file: nowhere.csv, column: x_load}", "file", "nowhere.csv")
+x_load_case("sampled_unknown_column", "{kind: sampled, file: plan.csv, column: x}", ("plan.csv", 1, "x"), "no column 'x'", csv=PLAN)
+x_load_case("sampled_not_a_number", "{kind: sampled, file: plan.csv, column: x_load, knot_spacing: 1}", ("plan.csv", "O.6", "x_load"), "not a finite number", csv=PLAN.replace("1.5,0.6", "1.5,O.6"))
+x_load_case("sampled_time_not_increasing", "{kind: sampled, file: plan.csv, column: x_load, knot_spacing: 1}", ("plan.csv", "1.2,0.8", "t"), "time must increase strictly", csv=PLAN.replace("2,0.8", "1.2,0.8"))
+x_load_case("sampled_too_few_samples", "{kind: sampled, file: plan.csv, column: x_load, knot_spacing: 0.5}", "knot_spacing", "undetermined", csv=PLAN)
+x_load_case("sampled_bad_ends", "{kind: sampled, file: plan.csv, column: x_load, ends: clamped}", "ends", "must be free or rest", csv=PLAN)

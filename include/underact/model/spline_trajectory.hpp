@@ -20,7 +20,7 @@ struct SplineFit {
   int samples = 0;            ///< data points (waypoints or samples)
   int segments = 0;           ///< knot intervals
   int continuity = 0;         ///< C^continuity at every knot; degree continuity + 1
-  int rest_order = 0;  ///< derivatives 1 .. rest_order zero at the first and the last knot
+  int rest_order = 0;         ///< derivatives 1 .. rest_order zero at the first and the last knot
   double max_residual = 0.0;  ///< max |p(t_i) - y_i| (0 to round-off through waypoints)
   double max_residual_t = 0.0;
   double rms_residual = 0.0;
