@@ -103,6 +103,7 @@ add_library(underact
   src/control/partitioned_inverse_dynamics.cpp
   src/control/path_governor.cpp
   src/control/path_stability.cpp
+  src/control/plant_along_path.cpp
   src/control/runs.cpp
   src/control/sampled_loop.cpp
   src/control/stability.cpp
@@ -110,6 +111,7 @@ add_library(underact
   src/design/family_lqr.cpp
   src/design/gain_design.cpp
   src/design/lqr.cpp
+  src/design/path_lqr.cpp
   src/design/sweep.cpp
   src/studies/benchmarks.cpp
   src/studies/climber_reference.cpp

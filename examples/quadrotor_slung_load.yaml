@@ -28,8 +28,8 @@ task:
     y_L: {kind: moves, shape: c6, from: 0, moves: [[3, 6, 3]]}
     z_L: -1
     yaw: 0
-# gains: none, the feedforward alone on the model as plant (with LQR gains designed at the
-# hover, the controller's Newton iteration stops at t = 1.32 s as the body rolls: a known limit)
+# gains: none, the feedforward alone on the model as plant (in closed loop with LQR gains:
+# quadrotor_slung_load_lqr.yaml)
 # BDF2: the body torques need the load's 6th derivative, and with backward Euler their error
 # estimate is 33 % of their own peak at 10 ms and 12 % at 1 ms (not vouched for); with BDF2
 # 8 % at 10 ms, 5 % at 2 ms (docs/control.md, "Error estimate")

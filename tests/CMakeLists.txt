@@ -28,6 +28,7 @@ add_executable(underact_tests
   test_budget.cpp
   test_error_estimate.cpp
   test_path_stability.cpp
+  test_path_lqr.cpp
   test_feedforward_recursion.cpp
   test_plant.cpp
   test_integral.cpp

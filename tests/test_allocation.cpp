@@ -280,3 +280,17 @@ TEST(Allocation, TheBoundedInversesTrackingStepAllocatesNothing) {
   EXPECT_EQ(allocations, 0);
   UNDERACT_COUNTER_OR_SKIP();
 }
+
+// The LQR along the path: the step takes the products of its two neighbouring instants' gains
+// in place (the tower crane's slew), with integral action too.
+TEST(Allocation, ThePathGainsStepAllocatesNothing) {
+  const auto along = [](scenario::ControlScenario& s) { ASSERT_TRUE(s.gains.along_path()); };
+  EXPECT_EQ(fenced_run("tower_crane.yaml", "", false, true, -1.0, nullptr, "bdf2", along), 0);
+  const auto integral = [](scenario::ControlScenario& s) {
+    s.design.integral_time = 1.0;
+    s.gains = scenario::lqr_gains(s);
+    ASSERT_TRUE(s.gains.along_path() && s.gains.integral());
+  };
+  EXPECT_EQ(fenced_run("tower_crane.yaml", "", false, true, -1.0, nullptr, "bdf2", integral), 0);
+  UNDERACT_COUNTER_OR_SKIP();
+}

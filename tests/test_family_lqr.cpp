@@ -198,6 +198,7 @@ TEST(FamilyLqr, HoldsEveryPlantOfTheShippedFamily) {
   // the model's LQR and the family's on the corner m_SU x0.8, m_CC x1.5, delay 1
   scenario::ControlScenario nominal = s;
   nominal.design.robust = false;
+  nominal.design.along_path = false;  // the model's LQR at the same rest
   nominal.gains = scenario::lqr_gains(nominal);
   auto corner = [&](scenario::ControlScenario c) {
     c.plant_model = std::make_shared<Model>(c.plant_family.scaled({{"m_SU", 0.8}, {"m_CC", 1.5}}));

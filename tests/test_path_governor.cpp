@@ -258,6 +258,9 @@ TEST(GovernedPath, UnreachedLimitsChangeNothing) {
     plain.error_estimate.enabled = false;  // off on a governed path (it runs at half the period)
     const auto gov = scenario::load_control_scenario_text(governed, test::example(c.file));
     ASSERT_TRUE(gov.controller.governor);
+    // the same gains for both: a governed path's LQR is the rest's, the plain task's is designed
+    // along the path (docs/control.md, "LQR along the path")
+    plain.gains = gov.gains;
     for (double r : gov.controller.governor->rates()) EXPECT_EQ(r, 1.0);
     EXPECT_EQ(gov.loop.t_end, plain.loop.t_end);
     for (bool closed : {false, true}) {

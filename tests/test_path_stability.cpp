@@ -31,6 +31,10 @@ TEST(PathStability, PredictsTheSpatialFailureAtFiveMilliseconds) {
     scenario::ControlScenario s =
         scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
     s.gain_schedule = k.schedule;
+    s.design.along_path = false;  // the gains of the start rest, mapped by the schedule
+    // weighed 1/(1 unit)^2 per input, as before Bryson's rule (whose softer cable gains hold
+    // here even mapped with H0: radius 0.986 at 5 ms)
+    s.design.input_weights = Eigen::VectorXd::Ones(s.model->l());
     scenario::RunOptions o;
     o.dt = k.dt;
     s = scenario::with_options(s, o);  // the gains designed again for dt and the schedule
@@ -61,8 +65,8 @@ TEST(PathStability, PredictsTheSpatialFailureAtFiveMilliseconds) {
     // before the motion the frozen loop is the rest's
     EXPECT_LT(r.points.front().spectral_radius, 1.0);
   }
-  // The growth the fixed gains' radius predicts: the climber's torque swings to a thousand
-  // N m (the cables hold, barely, at this decay rate; at 2.5 ms and with BDF2 one goes slack),
+  // The growth the fixed gains' radius predicts: the climber's torque swings to thousands of
+  // N m (the run diverges at 6.4 s; at 2.5 ms and with BDF2 a cable goes slack first),
   // where the scheduled gains keep it to the feedforward's few N m.
   EXPECT_GT(tau2_peak[0], 100.0 * tau2_peak[1]);
   EXPECT_LT(tau2_peak[1], 2.0 * tau2_peak[2]);
@@ -77,6 +81,8 @@ TEST(PathStability, TheGainsMappedAtTheMovingConfigurationHoldThere) {
   scenario::ControlScenario s =
       scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
   s.gain_schedule = GainSchedule::Fixed;  // the mapping whose configuration is in question
+  s.design.along_path = false;            // of the gains of one rest
+  s.design.input_weights = Eigen::VectorXd::Ones(s.model->l());  // 1/(1 unit)^2, as before
   scenario::RunOptions o;
   o.dt = 0.005;
   s = scenario::with_options(s, o);

@@ -119,9 +119,9 @@ scenario::ControlScenario with_run_overrides(const scenario::ControlScenario& ba
   cli::checked_steps(s.t_start, s.loop.t_end, s.dt, over.t_end ? "--t-end" : "run.t_end",
                      over.dt ? "--dt" : "controller.dt");
   if (over.dt && base.gains_source == io::GainsSource::Lqr)
-    std::cout << "gains: lqr designed for dt = " << s.dt << " s (every mode at rest inside "
+    std::cout << "gains: lqr designed for dt = " << s.dt << " s (radius bound "
               << s.design.spectral_radius << ", the scenario's decay rate "
-              << -std::log(s.design.spectral_radius) / s.dt << " 1/s)\n";
+              << -std::log(s.design.spectral_radius) / s.dt << " 1/s): " << s.gains_design << "\n";
   return s;
 }
 

@@ -91,7 +91,7 @@ scenario::ControlScenario with_overrides(const scenario::ControlScenario& base,
   o.robust = over.robust;
   o.start = over.start.has_value();
   try {
-    return scenario::with_options(base, o);
+    return scenario::with_options(base, o, cli::budget());
   } catch (const Error& e) {
     for (const auto& [field, option] : {std::pair{"input_weight", "--input-weight"},
                                         {"noise_weight", "--noise-weight"},
@@ -159,11 +159,15 @@ int cmd_design_gains(const std::string& file, const std::string& out_file,
                 model.l(), model.n());
     if (lqr)
       std::printf(
-          "  method lqr: the LQR of the sampled plant at rest, outputs weighted by W_y (rates "
-          "W_y x %g s^2), inputs by W_u (%s), every mode inside %g\n",
-          s.design.rate_time * s.design.rate_time,
-          per_input(scenario::design_input_weights(s), model.input_names(), 3).c_str(),
-          s.design.spectral_radius);
+          "  method lqr: the LQR of the sampled plant at rest (the design point: stability.outputs "
+          "at t = %g s), outputs weighted by W_y (rates W_y x %g s^2), inputs by W_u, every mode "
+          "inside %g\n",
+          s.t_start, s.design.rate_time * s.design.rate_time, s.design.spectral_radius);
+    std::printf("  weights: %s\n", scenario::weights_text(s).c_str());
+    if (lqr && scenario::lqr_along_path(s))
+      std::printf(
+          "  (a gains file holds one rest's gains; the scenario's own `gains: lqr` is designed "
+          "along the whole task instead: docs/control.md, \"LQR along the path\")\n");
     if (lqr && !d.family_labels.empty()) {
       const SweepSettings fam = scenario::design_family(s);
       const auto worst = [](const std::vector<double>& r) {

@@ -47,7 +47,8 @@ std::string list(const std::vector<std::string>& v, size_t count = 16) {
 bool check_first_steps(const underact::scenario::ControlScenario& s) {
   if (s.controller.governor) std::printf("  governed path: its table built\n");
   if (s.gains_source == underact::io::GainsSource::Lqr)
-    std::printf("  gains: lqr designed (every mode at rest inside %g)\n", s.design.spectral_radius);
+    std::printf("  gains: lqr designed (radius bound %g): %s\n", s.design.spectral_radius,
+                s.gains_design.c_str());
   const underact::scenario::FirstSteps f = underact::scenario::first_steps(s, cli::budget());
   bool ok = true;
   for (const auto& [what, r] : {std::pair{"the feedforward (inverse)", &f.inverse},

@@ -229,7 +229,7 @@ py::dict design_gains(const ScenarioPtr& s, std::optional<std::string> method,
   o.iterations = iterations;
   o.robust = robust;
   o.start = start_K_P.has_value() || start_K_D.has_value();
-  const Scenario sc = scenario::with_options(*s, o);
+  const Scenario sc = scenario::with_options(*s, o, budget());
   const Gains start = gains_or_scenario(sc, start_K_P, start_K_D, "start_K_P", "start_K_D");
   py::dict d;
   {

@@ -118,6 +118,11 @@ TrackingController::TrackingController(const Model& model, const BoundedInverse&
   sized(gains.A, l, n, "A");
   sized(gains.B, l, n, "B");
   sized(gains.K_I, l, no, "K_I");
+  if (gains.along_path())
+    throw Error(
+        "gains along the path are designed about the causal inverse's motion; the bounded "
+        "inverse's tracking takes gains of one rest",
+        "gains");
   if (!gains.scheduled() && (gains.K_P.size() || gains.K_D.size())) {
     Eigen::MatrixXd H(n, l);
     pinv_.resize(b.t.size());

@@ -2,6 +2,8 @@
 // scheduled with the desired one.
 #include "underact/control/gains.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "underact/core/error.hpp"
@@ -18,6 +20,65 @@ Eigen::VectorXd per_input(const Eigen::VectorXd& v, int l, const char* field) {
 }
 
 }  // namespace
+
+std::pair<int, double> GainPath::locate(double t) const {
+  const int K = samples();
+  if (K < 2 || !(t > times[0])) return {0, 0.0};
+  if (!(t < times[K - 1])) return {K - 1, 0.0};
+  // nearly uniform instants: a guess from the mean spacing, then the neighbours
+  const double spacing = (times[K - 1] - times[0]) / (K - 1);
+  int j = std::clamp(static_cast<int>((t - times[0]) / spacing), 0, K - 2);
+  while (j > 0 && times[j] > t) --j;
+  while (j < K - 2 && times[j + 1] <= t) ++j;
+  return {j, (t - times[j]) / (times[j + 1] - times[j])};
+}
+
+namespace {
+// the block of sample j of a path matrix whose samples are `width` columns wide
+auto sample_block(const Eigen::MatrixXd& M, int j, Eigen::Index width) {
+  return M.middleCols(j * width, width);
+}
+}  // namespace
+
+void Gains::add_product(GainTerm term, double t, const Eigen::VectorXd& x, Eigen::VectorXd& out,
+                        Eigen::VectorXd& tmp) const {
+  const Eigen::MatrixXd& fixed = term == GainTerm::A ? A : term == GainTerm::B ? B : K_I;
+  if (!along_path()) {
+    tmp.noalias() = fixed.lazyProduct(x);
+    out += tmp;
+    return;
+  }
+  const Eigen::MatrixXd& M = term == GainTerm::A ? path.A : term == GainTerm::B ? path.B : path.K_I;
+  const auto [j, a] = path.locate(t);
+  tmp.noalias() = sample_block(M, j, x.size()).lazyProduct(x);
+  out += (1.0 - a) * tmp;
+  if (a > 0.0) {
+    tmp.noalias() = sample_block(M, j + 1, x.size()).lazyProduct(x);
+    out += a * tmp;
+  }
+}
+
+void Gains::structure_at(double t, Eigen::MatrixXd& A_t, Eigen::MatrixXd& B_t,
+                         Eigen::MatrixXd& K_I_t) const {
+  if (!along_path()) {
+    A_t = A;
+    B_t = B;
+    K_I_t = K_I;
+    return;
+  }
+  const auto [j, a] = path.locate(t);
+  auto at = [&, j = j, a = a](const Eigen::MatrixXd& M, Eigen::Index width, Eigen::MatrixXd& out) {
+    if (M.size() == 0) {
+      out.resize(0, 0);
+      return;
+    }
+    out = (1.0 - a) * sample_block(M, j, width);
+    if (a > 0.0) out += a * sample_block(M, j + 1, width);
+  };
+  at(path.A, A.cols(), A_t);
+  at(path.B, B.cols(), B_t);
+  at(path.K_I, K_I.cols(), K_I_t);
+}
 
 Gains fixed_gains(const Eigen::MatrixXd& K_P, const Eigen::MatrixXd& K_D) {
   Gains g;

@@ -205,11 +205,9 @@ void InverseDynamicsSolver::add_scheduled_feedback() {
   if (!gains_.scheduled()) return;
   ControllerState& s = state_;
   wq_ = s.q_desired - s.q_measured;
-  wu_.noalias() = gains_.A.lazyProduct(wq_);
-  s.u += wu_;
+  gains_.add_product(GainTerm::A, s.t, wq_, s.u, wu_);
   wq_ = s.v_desired - s.v_measured;
-  wu_.noalias() = gains_.B.lazyProduct(wq_);
-  s.u += wu_;
+  gains_.add_product(GainTerm::B, s.t, wq_, s.u, wu_);
 }
 
 void InverseDynamicsSolver::add_integral_action() {
@@ -224,8 +222,7 @@ void InverseDynamicsSolver::add_integral_action() {
     z += h_ * (p_integral_[k] - h_check_[k]);
     if (bound.size() > 0) z = std::clamp(z, -bound[k], bound[k]);  // anti-windup
   }
-  wu_.noalias() = gains_.K_I.lazyProduct(s.integral);
-  s.u += wu_;
+  gains_.add_product(GainTerm::K_I, s.t, s.integral, s.u, wu_);
 }
 
 void InverseDynamicsSolver::hold_inputs() {
@@ -237,9 +234,8 @@ void InverseDynamicsSolver::hold_inputs() {
   if (held > 0 && gains_.integral()) {
     // conditional integration: a step whose inputs the bounds hold leaves the integral where
     // it was, and its inputs without this step's increment
-    integral_step_ = s.integral - integral_before_;
-    wu_.noalias() = gains_.K_I.lazyProduct(integral_step_);
-    s.u -= wu_;
+    integral_step_ = integral_before_ - s.integral;  // the increment, taken back
+    gains_.add_product(GainTerm::K_I, s.t, integral_step_, s.u, wu_);
     s.integral = integral_before_;
   }
   for (int k = 0; k < l_; ++k) s.u[k] = std::clamp(s.u[k], input_lower_[k], input_upper_[k]);

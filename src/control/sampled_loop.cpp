@@ -218,17 +218,19 @@ void controller_linearisation(InverseDynamicsSolver& ctrl, Eigen::MatrixXd& Cq, 
   const int block = ctrl.memory_block();
   Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(l + mem, 2 * n + mem);
   rows.topRows(l) = dz.middleRows(ctrl.input_offset(), l);
-  if (const Gains& g = ctrl.gains(); g.scheduled()) {
+  // the structure at the step's time (along the path, the instant's own)
+  Eigen::MatrixXd A, B, K_I;
+  ctrl.gains().structure_at(ctrl.t(), A, B, K_I);
+  if (ctrl.gains().scheduled()) {
     // u = w + A (q^d - q) + B (q'^d - q'): q^d, q'^d through z, q, q' measured
     Eigen::MatrixXd Sq(n, N), Sv(n, N);
     ctrl.desired_selection(Sq, Sv);
-    rows.topRows(l) += (g.A * Sq + g.B * Sv) * dz;
-    rows.block(0, 0, l, n) -= g.A;
-    rows.block(0, n, l, n) -= g.B;
+    rows.topRows(l) += (A * Sq + B * Sv) * dz;
+    rows.block(0, 0, l, n) -= A;
+    rows.block(0, n, l, n) -= B;
   }
   rows.middleRows(l, block) = dz.middleRows(ctrl.memory_offset(), block);
   for (int i = 0; i < mem - block; ++i) rows(l + block + i, 2 * n + i) = 1.0;
-  const Gains& g = ctrl.gains();
   const int ni = static_cast<int>(ctrl.state().integral.size());
   Cq.resize(l + mem + ni, n);
   Cv.resize(l + mem + ni, n);
@@ -244,8 +246,8 @@ void controller_linearisation(InverseDynamicsSolver& ctrl, Eigen::MatrixXd& Cq, 
   Cv.bottomRows(ni).setZero();
   Cm.bottomLeftCorner(ni, mem).setZero();
   Cm.bottomRightCorner(ni, ni).setIdentity();
-  Cq.topRows(l) += g.K_I * diota_dq;
-  Cm.block(0, mem, l, ni) = g.K_I;
+  Cq.topRows(l) += K_I * diota_dq;
+  Cm.block(0, mem, l, ni) = K_I;
 }
 
 }  // namespace underact

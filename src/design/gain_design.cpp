@@ -26,12 +26,20 @@ double radius_of(const Eigen::MatrixXd& A) {
 void GainDesignSettings::validate() const {
   if (!(spectral_radius > 0.0 && spectral_radius <= 1.0))
     throw Error("must be in (0, 1]", "spectral_radius");
+  // a NaN entry is a weight not given (Bryson's rule)
   for (int i = 0; i < output_weights.size(); ++i)
-    if (!(output_weights[i] >= 0.0) || !std::isfinite(output_weights[i]))
+    if (!std::isnan(output_weights[i]) &&
+        (!(output_weights[i] >= 0.0) || !std::isfinite(output_weights[i])))
       throw Error("weights must be finite and not negative", "output_weights");
   for (int i = 0; i < input_weights.size(); ++i)
-    if (!(input_weights[i] > 0.0) || !std::isfinite(input_weights[i]))
+    if (!std::isnan(input_weights[i]) &&
+        (!(input_weights[i] > 0.0) || !std::isfinite(input_weights[i])))
       throw Error("weights must be positive and finite", "input_weights");
+  if (!(output_tolerance > 0.0) || !std::isfinite(output_tolerance))
+    throw Error("must be positive and finite, m", "output_tolerance");
+  for (int i = 0; i < input_scale.size(); ++i)
+    if (!(input_scale[i] > 0.0) || !std::isfinite(input_scale[i]))
+      throw Error("an input's scale must be positive and finite", "input_scale");
   if (!(position_noise >= 0.0) || !std::isfinite(position_noise))
     throw Error("a standard deviation must be finite and not negative", "position_noise");
   if (!(velocity_noise >= 0.0) || !std::isfinite(velocity_noise))
@@ -48,13 +56,17 @@ void GainDesignSettings::validate() const {
     throw Error("must be finite and not negative", "rate_time");
   if (!(regularisation > 0.0) || !(regularisation <= 1.0))
     throw Error("must be in (0, 1]", "regularisation");
+  if (!(path_spacing > 0.0) || !(path_spacing <= 1e3))
+    throw Error("must be in (0, 1000] s", "path_spacing");
   if (!(integral_time >= 0.0) || !(integral_time <= 1e6))
     throw Error("must be in [0, 1e6] s (0: no integral action)", "integral_time");
   for (int i = 0; i < lqr_output_weights.size(); ++i)
-    if (!(lqr_output_weights[i] > 0.0) || !std::isfinite(lqr_output_weights[i]))
+    if (!std::isnan(lqr_output_weights[i]) &&
+        (!(lqr_output_weights[i] > 0.0) || !std::isfinite(lqr_output_weights[i])))
       throw Error("weights must be positive and finite", "lqr_output_weights");
   for (int i = 0; i < lqr_input_weights.size(); ++i)
-    if (!(lqr_input_weights[i] > 0.0) || !std::isfinite(lqr_input_weights[i]))
+    if (!std::isnan(lqr_input_weights[i]) &&
+        (!(lqr_input_weights[i] > 0.0) || !std::isfinite(lqr_input_weights[i])))
       throw Error("weights must be positive and finite", "lqr_input_weights");
   if (family_parameters.size() > 8)
     throw Error("at most 8 parameters (3^8 corner plants)", "family.parameters");
@@ -67,18 +79,33 @@ void GainDesignSettings::validate() const {
     if (d < 0 || d > 1) throw Error("each delay must be 0 or 1", "family.delay_samples");
 }
 
+namespace {
+// `defaults` with the entries of `given` that are given (not NaN) in their place; a `given` of
+// another size than the defaults' replaces them whole (the caller's sizes are checked later)
+Eigen::VectorXd given_or(const Eigen::VectorXd& given, Eigen::VectorXd defaults) {
+  if (given.size() == 0) return defaults;
+  if (given.size() != defaults.size()) return given;
+  for (Eigen::Index i = 0; i < given.size(); ++i)
+    if (!std::isnan(given[i])) defaults[i] = given[i];
+  return defaults;
+}
+}  // namespace
+
 Eigen::VectorXd GainDesignSettings::run_output_weights(int outputs) const {
-  return output_weights.size() ? output_weights : Eigen::VectorXd::Constant(outputs, 1e6);
+  return given_or(output_weights,
+                  Eigen::VectorXd::Constant(outputs, 1.0 / (output_tolerance * output_tolerance)));
 }
 
 Eigen::VectorXd GainDesignSettings::run_input_weights(int inputs) const {
-  return input_weights.size() ? input_weights : Eigen::VectorXd::Ones(inputs);
+  Eigen::VectorXd bryson = Eigen::VectorXd::Ones(inputs);
+  if (input_scale.size() == inputs) bryson = input_scale.array().square().inverse();
+  return given_or(input_weights, bryson);
 }
 
 LqrWeights GainDesignSettings::lqr_weights(int outputs, int inputs) const {
   LqrWeights w;
-  w.outputs = lqr_output_weights.size() ? lqr_output_weights : run_output_weights(outputs);
-  w.inputs = lqr_input_weights.size() ? lqr_input_weights : run_input_weights(inputs);
+  w.outputs = given_or(lqr_output_weights, run_output_weights(outputs));
+  w.inputs = given_or(lqr_input_weights, run_input_weights(inputs));
   w.rate_time = rate_time;
   w.regularisation = regularisation;
   w.integral_time = integral_time;

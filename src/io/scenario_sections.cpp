@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "scenario_reader.hpp"
@@ -147,8 +148,8 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
   if (!node.IsDefined()) return;
   const std::string base = "design";
   r.check_keys(node,
-               {"method", "spectral_radius", "output_weights", "input_weights", "noise",
-                "iterations", "settle_time", "threads", "robust", "lqr", "family"},
+               {"method", "spectral_radius", "output_weights", "input_weights", "output_tolerance",
+                "noise", "iterations", "settle_time", "threads", "robust", "lqr", "family"},
                base);
   d.spectral_radius = r.number(node, "spectral_radius", base, d.spectral_radius);
   // `a_kind` says what one name is ("an input"), `kinds` what they are ("inputs")
@@ -172,25 +173,34 @@ void read_design(const YamlReader& r, const YAML::Node& root, const Model& model
     }
     return w;
   };
-  d.output_weights = weights(node, base, "output_weights", model.output_names(), "a servo output",
-                             "servo outputs", 1e6);
-  d.input_weights =
-      weights(node, base, "input_weights", model.input_names(), "an input", "inputs", 1.0);
+  // a weight not given is NaN: Bryson's rule decides it (GainDesignSettings)
+  constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
+  if (node["output_weights"].IsDefined())
+    d.output_weights = weights(node, base, "output_weights", model.output_names(), "a servo output",
+                               "servo outputs", kNotGiven);
+  if (node["input_weights"].IsDefined())
+    d.input_weights =
+        weights(node, base, "input_weights", model.input_names(), "an input", "inputs", kNotGiven);
+  d.output_tolerance = r.number(node, "output_tolerance", base, d.output_tolerance);
   if (const YAML::Node lq = node["lqr"]; lq.IsDefined()) {
     // the LQR's own weights (per sampling step, unlike the runs' mean cost), else the above
     const std::string at = base + ".lqr";
-    r.check_keys(
-        lq, {"output_weights", "input_weights", "rate_time", "regularisation", "integral_time"},
-        at);
+    r.check_keys(lq,
+                 {"output_weights", "input_weights", "rate_time", "regularisation", "integral_time",
+                  "along_path", "path_spacing"},
+                 at);
     if (lq["output_weights"].IsDefined())
       d.lqr_output_weights = weights(lq, at, "output_weights", model.output_names(),
-                                     "a servo output", "servo outputs", 1e6);
+                                     "a servo output", "servo outputs", kNotGiven);
     if (lq["input_weights"].IsDefined())
       d.lqr_input_weights =
-          weights(lq, at, "input_weights", model.input_names(), "an input", "inputs", 1.0);
+          weights(lq, at, "input_weights", model.input_names(), "an input", "inputs", kNotGiven);
     d.rate_time = r.number(lq, "rate_time", at, d.rate_time);
     d.regularisation = r.number(lq, "regularisation", at, d.regularisation);
     d.integral_time = r.number(lq, "integral_time", at, d.integral_time);
+    if (lq["along_path"].IsDefined())
+      d.along_path = r.boolean(lq["along_path"], at + ".along_path");
+    d.path_spacing = r.number(lq, "path_spacing", at, d.path_spacing);
   }
   if (const YAML::Node nz = node["noise"]; nz.IsDefined()) {
     r.check_keys(nz, {"position", "velocity", "weight", "delay_samples", "runs"}, base + ".noise");
@@ -306,6 +316,7 @@ Error in_scenario(const Error& e, ScenarioPart part) {
         {"rate_time", "design.lqr.rate_time"},
         {"regularisation", "design.lqr.regularisation"},
         {"integral_time", "design.lqr.integral_time"},
+        {"path_spacing", "design.lqr.path_spacing"},
         {"lqr_output_weights", "design.lqr.output_weights"},
         {"lqr_input_weights", "design.lqr.input_weights"},
         {"gains", "controller.gains"}}},

@@ -8,9 +8,11 @@
 #include "underact/control/bounded_runs.hpp"
 #include "underact/control/controller.hpp"
 #include "underact/control/internal_dynamics.hpp"
+#include "underact/control/plant_along_path.hpp"
 #include "underact/core/resource_limits.hpp"
 #include "underact/core/time_grid.hpp"
 #include "underact/design/lqr.hpp"
+#include "underact/design/path_lqr.hpp"
 #include "underact/scenario/governor.hpp"
 #include "underact/studies/climber_reference.hpp"
 
@@ -67,13 +69,96 @@ void choose_inverse(ControlScenario& s) {
 }
 }  // namespace
 
+void resolve_weight_scales(ControlScenario& s, const Budget& budget) {
+  const Model& model = *s.model;
+  const int l = model.l();
+  GainDesignSettings& d = s.design;
+  if (d.input_scale.size() == l) return;
+  Eigen::VectorXd scale = Eigen::VectorXd::Constant(l, std::numeric_limits<double>::quiet_NaN());
+  std::vector<std::string> source(static_cast<size_t>(l));
+  for (const InputLimit& lim : s.input_limits) {
+    double u = 0.0;
+    for (double b : {lim.lower, lim.upper})
+      if (std::isfinite(b)) u = std::max(u, std::abs(b));
+    if (u > 0.0 && !(u <= scale[lim.input])) {  // the tighter of two limits of one input
+      scale[lim.input] = u;
+      source[static_cast<size_t>(lim.input)] = "limit";
+    }
+  }
+  if (scale.array().isNaN().any()) {
+    // the feedforward's peak over the task, for the inputs no limit scales (the rows it ran,
+    // should it stop)
+    budget.check(run_rows(s), 1.0, "the feedforward's peaks (the weights' scales)", "run.t_end");
+    auto ff = feedforward_controller(s, s.task, s.dt);
+    Eigen::VectorXd peak = Eigen::VectorXd::Zero(l);
+    try {
+      ff->initialise(s.t_start);
+      peak = ff->u().cwiseAbs();
+      const long steps = grid_steps(s.t_start, s.loop.t_end, s.dt, "run.t_end", "controller.dt");
+      Eigen::VectorXd qm, vm;
+      for (long k = 1; k <= steps; ++k) {
+        qm = ff->q_desired();
+        vm = ff->v_desired();
+        if (ff->step(qm, vm) != Status::Ok) break;
+        peak = peak.cwiseMax(ff->u().cwiseAbs());
+      }
+    } catch (const Error&) {
+      // a start that fails: the runs report it; the weights fall back to one unit
+    }
+    for (int i = 0; i < l; ++i) {
+      if (!std::isnan(scale[i])) continue;
+      // an input the task leaves at round-off has no scale of its own: one unit
+      const bool used = std::isfinite(peak[i]) && peak[i] > 1e-9;
+      scale[i] = used ? peak[i] : 1.0;
+      source[static_cast<size_t>(i)] = used ? "feedforward peak" : "one unit (unused by the task)";
+    }
+  }
+  d.input_scale = scale;
+  d.input_scale_source = source;
+}
+
+std::string weights_text(const ControlScenario& s) {
+  const Model& model = *s.model;
+  const GainDesignSettings& d = s.design;
+  const bool lqr = d.method == GainMethod::Lqr;
+  const LqrWeights w = d.lqr_weights(model.output_count(), model.l());
+  const Eigen::VectorXd Wu = lqr ? w.inputs : d.run_input_weights(model.l());
+  const Eigen::VectorXd Wy = lqr ? w.outputs : d.run_output_weights(model.output_count());
+  auto given = [](const Eigen::VectorXd& v, int i) { return v.size() > i && !std::isnan(v[i]); };
+  std::ostringstream o;
+  o.precision(4);
+  o << "W_u";
+  for (int i = 0; i < model.l(); ++i) {
+    o << (i ? ", " : " ") << model.input_names()[static_cast<size_t>(i)] << " " << Wu[i];
+    if ((lqr && given(d.lqr_input_weights, i)) || given(d.input_weights, i))
+      o << " (given)";
+    else if (d.input_scale.size() == model.l())
+      o << " = 1/" << d.input_scale[i] << "^2 (" << d.input_scale_source[static_cast<size_t>(i)]
+        << ")";
+    else
+      o << " (one unit)";
+  }
+  o << "; W_y";
+  const std::vector<std::string> outs = model.output_names();
+  for (int i = 0; i < model.output_count(); ++i) {
+    o << (i ? ", " : " ") << outs[static_cast<size_t>(i)] << " " << Wy[i];
+    if ((lqr && given(d.lqr_output_weights, i)) || given(d.output_weights, i))
+      o << " (given)";
+    else
+      o << " = 1/(" << d.output_tolerance << ")^2 (tolerance)";
+  }
+  return o.str();
+}
+
 void resolve(ControlScenario& s, const Budget& budget) {
   govern(s,
          budget);  // the governed path's table, for this period and these limits (no gains in it)
   choose_inverse(s);
   if (s.gains_source != io::GainsSource::Lqr) return;
   try {
-    s.gains = lqr_gains(s, budget);
+    resolve_weight_scales(s, budget);
+    s.gains = lqr_gains(s, budget, &s.gains_design);
+    s.gains_design += "; weights " + weights_text(s);
   } catch (const BudgetExceeded&) {
     throw;  // the budget's own kind, for the front ends to say how to raise it
   } catch (const Error& e) {
@@ -242,8 +327,63 @@ std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& m
   return family;
 }
 
-Gains lqr_gains(const ControlScenario& s, const Budget& budget) {
+bool lqr_along_path(const ControlScenario& s, std::string* why) {
+  auto no = [&](const char* reason) {
+    if (why) *why = reason;
+    return false;
+  };
+  if (!s.design.along_path) return no("design.lqr.along_path is false");
+  if (s.design.robust)
+    return no("the robust design weighs its family's plants at their rests (design.robust)");
+  if (s.bounded) return no("the bounded inverse's tracking takes the gains of one rest");
+  if (s.governor.enabled)
+    return no("the governed path's timing is decided while it runs (controller.governor)");
+  return true;
+}
+
+namespace {
+// The LQR along the scenario's task: the plant (the controller's model) linearised along the
+// feedforward's motion from t_start to run.t_end every design.lqr.path_spacing.
+Gains path_lqr_gains(const ControlScenario& s, const Budget& budget, const LqrWeights& w,
+                     std::string* how) {
   const Model& model = *s.model;
+  const int every = std::max(1, static_cast<int>(std::lround(s.design.path_spacing / s.dt)));
+  const double instants = run_rows(s) / every + 1.0;
+  // an instant: its steps, and the plant over one period 2 (2 (n - m) + l) times
+  const double per_instant =
+      every + 2.0 * (2.0 * (model.n() - model.m()) + model.l()) * (1.0 + s.plant.work_per_period());
+  budget.check(instants, per_instant, "the LQR along the path", "design.lqr.path_spacing");
+  auto ff = feedforward_controller(s, s.task, s.dt);
+  Simulator plant(model, s.plant);
+  const PlantAlongPath along = in(io::ScenarioPart::Controller, [&] {
+    return linearise_plant_along_path(*ff, plant, s.t_start, s.loop.t_end, every);
+  });
+  PathLqrReport r;
+  const GainPath path = path_lqr(along, model.output_matrix(), w, s.design.spectral_radius, &r);
+  if (how) {
+    std::ostringstream o;
+    o << "LQR along the path: " << r.instants << " instants every " << every * s.dt << " s from "
+      << s.t_start << " s to " << along.t0 + along.steps.back() * s.dt << " s";
+    if (along.status != Status::Ok)
+      o << " (the feedforward stops there: " << along.reason << "; the last gains held after it)";
+    o << ", the gains changing by at most " << 100.0 * r.largest_relative_change
+      << " % between instants (t = " << r.largest_change_t << " s)";
+    *how = o.str();
+  }
+  Gains g = gains_along(path, model.n());
+  if (g.integral()) g.integral_limit = s.integral_limit;
+  return g;
+}
+}  // namespace
+
+Gains lqr_gains(const ControlScenario& s, const Budget& budget, std::string* how) {
+  const Model& model = *s.model;
+  if (std::string why; lqr_along_path(s, &why)) {
+    return path_lqr_gains(s, budget, s.design.lqr_weights(model.output_count(), model.l()), how);
+  } else if (how) {
+    *how = "LQR about the rest of stability.outputs at t = " + number_text(s.t_start) +
+           " s (not along the path: " + why + ")";
+  }
   const SampledLoop loop = resting_plant_loop(s);
   const LqrWeights w = s.design.lqr_weights(model.output_count(), model.l());
   Eigen::MatrixXd A, B, K_I;
@@ -539,7 +679,8 @@ Record run_record(const ControlScenario& s, const RunSummary& r) {
   return j;
 }
 
-ControlScenario with_options(const ControlScenario& base, const DesignOptions& o) {
+ControlScenario with_options(const ControlScenario& base, const DesignOptions& o,
+                             const Budget& budget) {
   // the options' ranges, the same for every front end (the CLI's options, Python's arguments)
   auto within = [](const std::optional<double>& v, double lo, double hi, const char* field) {
     if (v && !(*v >= lo && *v <= hi))
@@ -583,6 +724,7 @@ ControlScenario with_options(const ControlScenario& base, const DesignOptions& o
     const bool weight = e.field() == "input_weights" || e.field() == "lqr_input_weights";
     throw Error(e.description(), weight ? "input_weight" : e.field());
   }
+  resolve_weight_scales(s, budget);  // Bryson's rule for the weights not given
   return s;
 }
 
@@ -599,6 +741,7 @@ Record design_record(const ControlScenario& s, const GainFigures& before, const 
   j.nested("settings")
       .text("method", name_of(s.design.method))
       .number("input_weight_first", design_input_weights(s)[0])
+      .text("weights", weights_text(s))
       .number("spectral_radius", s.design.spectral_radius)
       .number("noise_weight", s.design.noise_weight)
       .integer("noise_runs", s.design.noise_runs)

@@ -24,6 +24,23 @@ struct NameTable<GainSchedule> {
       {GainSchedule::Fixed, "fixed"}, {GainSchedule::Desired, "desired"}};
 };
 
+/// Gains along the task: the structure A_j, B_j (l x n) and, with integral action, K_I_j
+/// (l x outputs) designed at the instants times[j] of the task (the LQR along the path,
+/// design/path_lqr.hpp), side by side: sample j's A is A.middleCols(j n, n). Between two
+/// instants the law takes their linear interpolation, before the first and after the last it
+/// holds the end's (docs/control.md, "LQR along the path").
+struct GainPath {
+  Eigen::VectorXd times;  ///< s, increasing
+  Eigen::MatrixXd A, B;   ///< l x (n samples)
+  Eigen::MatrixXd K_I;    ///< l x (outputs samples), or empty
+  int samples() const { return static_cast<int>(times.size()); }
+  /// The sample j and the weight a of sample j + 1 at time t (a = 0 at and beyond the ends).
+  std::pair<int, double> locate(double t) const;
+};
+
+/// Which of the gains' structure matrices a product takes.
+enum class GainTerm { A, B, K_I };
+
 /// PD gains of (33): fixed K_P, K_D (n x n each; units N/m and N s/m on position
 /// coordinates), plus, when scheduled, A and B (l x n each, input units per m and per m/s):
 /// the law -K_P e - K_D e' + H(q^d) (A e + B e'), e = q^d - q. Scheduled gains leave K_P and
@@ -38,8 +55,19 @@ struct Gains {
   Eigen::MatrixXd A, B;
   Eigen::MatrixXd K_I;
   Eigen::VectorXd integral_limit;  ///< per output, m s; empty: no bound
+  /// Gains along the task (scheduled with time as well as with H(q^d)); A, B and K_I above
+  /// are then its first sample's.
+  GainPath path;
   bool scheduled() const { return A.size() > 0; }
   bool integral() const { return K_I.size() > 0; }
+  bool along_path() const { return path.samples() > 0; }
+  /// out += M(t) x for M the structure's `term` at time t (along the path, interpolated; else
+  /// the fixed matrix), with `tmp` of out's size as workspace: allocates nothing.
+  void add_product(GainTerm term, double t, const Eigen::VectorXd& x, Eigen::VectorXd& out,
+                   Eigen::VectorXd& tmp) const;
+  /// The structure at time t (allocates; for the analyses): A, B and K_I there.
+  void structure_at(double t, Eigen::MatrixXd& A_t, Eigen::MatrixXd& B_t,
+                    Eigen::MatrixXd& K_I_t) const;
 };
 
 /// Fixed gains K_P, K_D without integral action.

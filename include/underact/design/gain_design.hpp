@@ -45,13 +45,23 @@ struct NameTable<GainMethod> {
 /// underact::Error naming the field).
 struct GainDesignSettings {
   GainMethod method = GainMethod::Lqr;
-  double spectral_radius = 0.99;   ///< the designed loop's spectral radius at rest stays below
-  Eigen::VectorXd output_weights;  ///< W_y per servo output, 1/m^2 (empty: 1/(1 mm)^2 each)
-  Eigen::VectorXd input_weights;   ///< W_u per input, 1/N^2 (empty: 1/(1 N)^2 each)
-  double position_noise = 1e-4;    ///< measurement noise std of the noisy runs, m
-  double velocity_noise = 1e-3;    ///< m/s
-  int delay_samples = 1;           ///< input delay of the noisy runs (0 or 1)
-  int noise_runs = 4;              ///< noisy runs per evaluation (seeds 1 .. noise_runs)
+  double spectral_radius = 0.99;  ///< the designed loop's spectral radius at rest stays below
+  /// W_y per servo output, 1/m^2; an entry NaN (or none at all): Bryson's 1/tol^2, tol the
+  /// output_tolerance below
+  Eigen::VectorXd output_weights;
+  /// W_u per input, in 1/(the input's unit)^2; an entry NaN (or none at all): Bryson's
+  /// 1/u_max^2, u_max the input's scale below
+  Eigen::VectorXd input_weights;
+  double output_tolerance = 1e-3;  ///< m: the output error worth one unit of cost (Bryson)
+  /// Each input's scale u_max for Bryson's rule, in its own unit (N, N m), with where it came
+  /// from ("limit", "feedforward peak", ...): the scenario sets them (its limits, else the
+  /// feedforward's peak over the task); empty: 1 each.
+  Eigen::VectorXd input_scale;
+  std::vector<std::string> input_scale_source;
+  double position_noise = 1e-4;  ///< measurement noise std of the noisy runs, m
+  double velocity_noise = 1e-3;  ///< m/s
+  int delay_samples = 1;         ///< input delay of the noisy runs (0 or 1)
+  int noise_runs = 4;            ///< noisy runs per evaluation (seeds 1 .. noise_runs)
   /// Gains designed for a family of plants, not one: for method runs the noisy runs' plants
   /// carry the parameter errors of random draws of the family (the first noise_runs of them);
   /// the LQR weighs the family's corners (lqr_family). The family: family_parameters, else the
@@ -69,15 +79,19 @@ struct GainDesignSettings {
   /// integrated errors as W_y / T_I^2 (lqr.hpp)
   double integral_time = 0.0;
   double regularisation = 1e-4;  ///< LQR: the internal coordinates' weight relative to W_y
-  int iterations = 40;           ///< bound on quasi-Newton iterations
-  double settle_time = 3.0;      ///< s: the figures' output error peak counts from t0 + this
-  int threads = 0;               ///< runs in parallel (0: all cores)
+  /// LQR: designed along the whole task (the finite-horizon recursion on the plant linearised
+  /// along the nominal motion, design/path_lqr.hpp), else about one rest (stability.outputs)
+  bool along_path = true;
+  double path_spacing = 0.01;  ///< LQR along the path: s between the instants linearised
+  int iterations = 40;         ///< bound on quasi-Newton iterations
+  double settle_time = 3.0;    ///< s: the figures' output error peak counts from t0 + this
+  int threads = 0;             ///< runs in parallel (0: all cores)
   void validate() const;
-  /// The runs' W_y for a model of `outputs` servo outputs (default 1/(1 mm)^2 each) and W_u for
-  /// `inputs` inputs (default 1/(1 N)^2 each).
+  /// The runs' W_y for a model of `outputs` servo outputs and W_u for `inputs` inputs: the
+  /// given weights, Bryson's rule for those not given (1/output_tolerance^2, 1/input_scale^2).
   Eigen::VectorXd run_output_weights(int outputs) const;
   Eigen::VectorXd run_input_weights(int inputs) const;
-  /// The LQR's weights: design.lqr's where given, else the runs' above; rate_time,
+  /// The LQR's weights: design.lqr's where given, else the runs' above (per entry); rate_time,
   /// regularisation.
   LqrWeights lqr_weights(int outputs, int inputs) const;
 };

@@ -88,6 +88,9 @@ struct ControlScenario {
   Eigen::VectorXd stability_outputs;
   /// What `design-gains` asks for (the `design:` section).
   GainDesignSettings design;
+  /// How scenario::resolve designed `gains: lqr`, in words (where, about what, the weights'
+  /// sources); empty for other gains.
+  std::string gains_design;
   /// What `sweep` samples (the `sweep:` section).
   SweepSettings sweep;
 };

@@ -39,6 +39,13 @@ ControlScenario load_control_scenario_text(const std::string& text, const std::s
 /// path's table (`controller.governor`) and the gains a scenario asks to be designed (`gains:
 /// lqr`: lqr_gains). Throws underact::Error naming `controller.gains` when no such gain exists.
 void resolve(ControlScenario& s, const Budget& budget = {});
+/// Each input's scale for Bryson's rule (design.input_scale, once): the largest |bound| of its
+/// limits, else the feedforward's peak |u| over the task (one unit for an input the task
+/// leaves at round-off). Within the budget.
+void resolve_weight_scales(ControlScenario& s, const Budget& budget = {});
+/// The design's weights in words, each with where it came from (given, limit, feedforward
+/// peak, tolerance): what design-gains and check report.
+std::string weights_text(const ControlScenario& s);
 
 /// A controller of the scenario's model and settings for a task and gains at dt.
 std::unique_ptr<InverseDynamicsSolver> make_controller(const ControlScenario& s, const Task& task,
@@ -65,10 +72,16 @@ SampledLoop resting_plant_loop(const ControlScenario& s);
 /// Within the budget: BudgetExceeded naming design.robust.
 std::vector<LqrMember> lqr_family(const ControlScenario& s, const SampledLoop& model_loop,
                                   const Budget& budget = {});
-/// The LQR gains of the scenario: the sampled plant at rest, the design: section's weights and
-/// spectral radius bound, mapped onto K_P = H0 A, K_D = H0 B (design/lqr.hpp); over the
-/// plants of lqr_family when the design is robust (design/family_lqr.hpp).
-Gains lqr_gains(const ControlScenario& s, const Budget& budget = {});
+/// The LQR gains of the scenario. Along the whole task (design/path_lqr.hpp) when
+/// design.lqr.along_path (the default) and the runs follow the task as written with the causal
+/// inverse and one plant: the plant linearised along the feedforward's motion every
+/// design.lqr.path_spacing; else the sampled plant at rest, mapped onto K_P = H0 A, K_D = H0 B
+/// (design/lqr.hpp), over the plants of lqr_family when the design is robust
+/// (design/family_lqr.hpp). The design: section's weights and spectral radius bound either way.
+/// `how`, if given, gets the design in words (ControlScenario::gains_design).
+Gains lqr_gains(const ControlScenario& s, const Budget& budget = {}, std::string* how = nullptr);
+/// Whether lqr_gains designs the scenario's gains along the path, and if not, why (`why`).
+bool lqr_along_path(const ControlScenario& s, std::string* why = nullptr);
 /// The sampled closed loop linearised about its resting reference with the scenario's gains
 /// (`underact stability`).
 StabilityResult stability(const ControlScenario& s);
@@ -155,8 +168,10 @@ struct DesignOptions {
   bool start = false;  ///< the design starts from other gains (then method runs, unless set)
 };
 /// The scenario with the options applied (checked: throws underact::Error naming the option by
-/// its field here: input_weight, noise_weight, spectral_radius, iterations, start, robust).
-ControlScenario with_options(const ControlScenario& s, const DesignOptions& o);
+/// its field here: input_weight, noise_weight, spectral_radius, iterations, start, robust), the
+/// inputs' scales for Bryson's rule resolved (resolve_weight_scales, within the budget).
+ControlScenario with_options(const ControlScenario& s, const DesignOptions& o,
+                             const Budget& budget = {});
 
 /// The gain designer of the scenario (its design: section; the robust design's noisy runs on
 /// the plants of the sweep's first draws), about its resting reference from its gains.
