@@ -107,13 +107,15 @@ void BM_SweepPlanar(benchmark::State& state) {
 }
 
 // The LQR design of the spatial ACROBOTER (examples/acroboter_spatial_section6.yaml: n = 19,
-// 8 inputs, the scheduled gains' A and B), at its 10 ms and at 1 ms.
-void spatial_design(benchmark::State& state, double dt) {
+// 8 inputs, the scheduled gains' A and B), at its 10 ms and at 1 ms: along the whole task (the
+// default: 1201 instants linearised, the recursion over every step), and about the start rest.
+void spatial_design(benchmark::State& state, double dt, bool along_path = true) {
   static const scenario::ControlScenario s10 =
       scenario::load_control_scenario(example("acroboter_spatial_section6.yaml"));
   scenario::RunOptions o;
   o.dt = dt;
-  const scenario::ControlScenario s = dt == s10.dt ? s10 : scenario::with_options(s10, o);
+  scenario::ControlScenario s = dt == s10.dt ? s10 : scenario::with_options(s10, o);
+  s.design.along_path = along_path;
   for (auto _ : state) {
     const Gains g = scenario::lqr_gains(s);
     benchmark::DoNotOptimize(g.K_P.data());
@@ -125,6 +127,9 @@ void BM_SpatialLqrDesign(benchmark::State& state) {
 void BM_SpatialLqrDesign1ms(benchmark::State& state) {
   spatial_design(state, 0.001);
 }
+void BM_SpatialLqrDesignAtRest(benchmark::State& state) {
+  spatial_design(state, 0.01, false);
+}
 
 }  // namespace
 
@@ -133,3 +138,4 @@ BENCHMARK(BM_PlantStepMujoco)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_SweepPlanar)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_SpatialLqrDesign)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_SpatialLqrDesign1ms)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_SpatialLqrDesignAtRest)->Unit(benchmark::kMillisecond)->MinTime(1.0);

@@ -300,6 +300,28 @@ void bind_control(py::module_& m) {
       .def_property_readonly(
           "gains_designed",
           [](const Scenario& s) { return s.gains_source == io::GainsSource::Lqr; })
+      .def_readonly("gains_design", &Scenario::gains_design,
+                    "how gains: lqr was designed, in words (along the path or about a rest, "
+                    "each weight's source)")
+      .def_property_readonly(
+          "gain_path",
+          [](const Scenario& s) {
+            // the gains along the path: the instants' times and their A, B (l x n each)
+            py::dict d;
+            const GainPath& p = s.gains.path;
+            d["times"] = p.times;
+            py::list A, B;
+            const Eigen::Index n = s.model->n();
+            for (int i = 0; i < p.samples(); ++i) {
+              A.append(Eigen::MatrixXd(p.A.middleCols(i * n, n)));
+              B.append(Eigen::MatrixXd(p.B.middleCols(i * n, n)));
+            }
+            d["A"] = A;
+            d["B"] = B;
+            return d;
+          },
+          "the LQR along the path: times (s) and each instant's A, B (l x n); empty for gains "
+          "of one rest")
       .def_readonly("initial_offset", &Scenario::initial_offset)
       .def_property_readonly(
           "parameters",

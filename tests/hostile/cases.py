@@ -682,6 +682,15 @@ case("integral_limit_unknown_output", K, ["simulate", "m.yaml", "-o", "out"],
 case("integral_time_nan", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ROBUST, "    integral_time: 1.0 ", "    integral_time: .nan ")},
      where=("m.yaml", "    integral_time: .nan", "design.lqr.integral_time"))
+case("path_spacing_negative", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ROBUST, "    integral_time: 1.0 ", "    path_spacing: -0.01\n    integral_time: 1.0 ")},
+     where=("m.yaml", "    path_spacing: -0.01", "design.lqr.path_spacing"), words="must be in .0, 1000. s")
+case("along_path_not_a_boolean", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ROBUST, "    integral_time: 1.0 ", "    along_path: sometimes\n    integral_time: 1.0 ")},
+     where=("m.yaml", "    along_path: sometimes", "design.lqr.along_path"))
+case("output_tolerance_zero", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ROBUST, "\ndesign:", "\ndesign:\n  output_tolerance: 0  #")},
+     where=("m.yaml", "  output_tolerance: 0", "design.output_tolerance"), words="must be positive")
 case("integral_gain_wrong_shape_in_file", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(edit(ROBUST, "  gains: lqr ", "  gains: {file: g.yaml}\n  #"),
                      "  integral_limit: 0.05 ", "  #"),
