@@ -52,7 +52,6 @@ task:
 controller:
   formulation: full
   servo_constraints: projected   # no coordinate chosen to difference (docs/control.md)
-  discretisation: bdf2           # backward Euler's own error, 1.9 mm, would be the loop's
   dt: 0.01
   gains: lqr                     # designed along the slew (docs/control.md, "LQR along the path")
 plant:

@@ -219,8 +219,8 @@ double error_during(const test::Rows& rows, const Model& model, double t0, doubl
 
 // The tower crane slewing its load 90 degrees (examples/tower_crane.yaml: gains: lqr, no
 // stability: section): designed along the path, the frozen loop stays inside the unit circle at
-// every instant and the load stays within 1 mm of its path during the move (BDF2 as shipped;
-// with backward Euler its feedforward's own error is 1.9 mm). Designed about the start rest
+// every instant and the load stays within 1 mm of its path during the move (0.11 mm with
+// backward Euler as shipped). Designed about the start rest
 // and scheduled with H(q^d), the frozen loop leaves the circle once the jib has turned.
 TEST(PathLqr, TheTowerCraneSlewHoldsItsPath) {
   const std::string text = io::read_text_file(test::example("tower_crane.yaml"));

@@ -337,19 +337,19 @@ def test_trajectories_users_have_with_their_exact_derivatives():
 
 
 def test_lqr_along_the_path_is_what_check_reports(tmp_path):
-    """gains: lqr on the tower crane: the gains along the path, their instants every 10 ms
+    """gains: lqr on the tower crane: the gains along the path, their instants every 50 ms
     over the run, the design in the words check prints, and the gains changing along the slew
     (a rest's gains would be one matrix)."""
     sc = underact.load_scenario(os.path.join(ROOT, "examples", "tower_crane.yaml"))
     assert sc.gains_designed
     path = sc.gain_path
     times = np.asarray(path["times"])
-    assert len(times) == 701 and times[0] == 0.0 and abs(times[-1] - 7.0) < 1e-12
-    assert np.allclose(np.diff(times), 0.01)
-    A0, Amid = path["A"][0], path["A"][300]
+    assert len(times) == 141 and times[0] == 0.0 and abs(times[-1] - 7.0) < 1e-12
+    assert np.allclose(np.diff(times), 0.05)
+    A0, Amid = path["A"][0], path["A"][60]
     assert A0.shape == (3, 13)
     assert np.linalg.norm(Amid - A0) > 0.1 * np.linalg.norm(A0)
-    assert sc.gains_design.startswith("LQR along the path: 701 instants")
+    assert sc.gains_design.startswith("LQR along the path: 141 instants")
     env = dict(os.environ, UNDERACT_NO_PLOTS="1")
     p = subprocess.run([CLI, "check", os.path.join(ROOT, "examples", "tower_crane.yaml")],
                        env=env, capture_output=True, text=True)

@@ -9,7 +9,8 @@ namespace underact {
 
 PlantAlongPath linearise_plant_along_path(InverseDynamicsSolver& ff, Simulator& plant, double t0,
                                           double t_end, int every,
-                                          const std::function<void(double)>& progress, double eps) {
+                                          const std::function<void(double)>& progress, double eps,
+                                          PlantDifferences how) {
   if (every < 1) throw Error("every must be at least 1", "stability.every");
   const Model& model = plant.model();
   const double dt = ff.dt();
@@ -39,7 +40,8 @@ PlantAlongPath linearise_plant_along_path(InverseDynamicsSolver& ff, Simulator& 
     L.q_ref = ff.q_desired();
     L.u_ref = ff.u();
     L.N = tangent_basis(model, L.q_ref, t);
-    if (const Status ps = linearise_plant(plant, L, ff.v_desired(), t, eps); ps != Status::Ok) {
+    if (const Status ps = linearise_plant(plant, L, ff.v_desired(), t, eps, how);
+        ps != Status::Ok) {
       out.status = ps;
       out.reason = std::string("the plant's integration failed (") + name_of(ps) +
                    ") about the motion at t = " + number_text(t) + " s";

@@ -73,7 +73,8 @@ Eigen::MatrixXd SampledLoop::input_of_noise() const {
   return E;
 }
 
-Status linearise_plant(Simulator& plant, SampledLoop& L, const VecIn& v_ref, double t, double eps) {
+Status linearise_plant(Simulator& plant, SampledLoop& L, const VecIn& v_ref, double t, double eps,
+                       PlantDifferences how) {
   const int d = L.d;
   Status failed = Status::Ok;
   // the plant over one period from (eta, zeta) under u_ref + du, positions projected onto the
@@ -90,21 +91,24 @@ Status linearise_plant(Simulator& plant, SampledLoop& L, const VecIn& v_ref, dou
   L.Px.resize(2 * d, 2 * d);
   L.Pu.resize(2 * d, L.l);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * d), du = Eigen::VectorXd::Zero(L.l);
-  for (int j = 0; j < 2 * d; ++j) {
-    x[j] = eps;
+  const bool central = how == PlantDifferences::Central;
+  const Eigen::VectorXd f0 = central ? Eigen::VectorXd() : plant_map(x, du);
+  // the difference quotient of the map in one direction, `v` moved by eps there
+  auto quotient = [&](double& v) -> Eigen::VectorXd {
+    v = eps;
     const Eigen::VectorXd fp = plant_map(x, du);
-    x[j] = -eps;
-    L.Px.col(j) = (fp - plant_map(x, du)) / (2 * eps);
-    x[j] = 0.0;
-  }
+    if (!central) {
+      v = 0.0;
+      return (fp - f0) / eps;
+    }
+    v = -eps;
+    const Eigen::VectorXd fm = plant_map(x, du);
+    v = 0.0;
+    return (fp - fm) / (2 * eps);
+  };
+  for (int j = 0; j < 2 * d; ++j) L.Px.col(j) = quotient(x[j]);
   // inputs are of order 10 N: a step of eps N resolves them as well as eps m does positions
-  for (int k = 0; k < L.l; ++k) {
-    du[k] = eps;
-    const Eigen::VectorXd fp = plant_map(x, du);
-    du[k] = -eps;
-    L.Pu.col(k) = (fp - plant_map(x, du)) / (2 * eps);
-    du[k] = 0.0;
-  }
+  for (int k = 0; k < L.l; ++k) L.Pu.col(k) = quotient(du[k]);
   return failed;
 }
 

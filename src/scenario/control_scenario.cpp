@@ -349,14 +349,17 @@ Gains path_lqr_gains(const ControlScenario& s, const Budget& budget, const LqrWe
   const Model& model = *s.model;
   const int every = std::max(1, static_cast<int>(std::lround(s.design.path_spacing / s.dt)));
   const double instants = run_rows(s) / every + 1.0;
-  // an instant: its steps, and the plant over one period 2 (2 (n - m) + l) times
+  // an instant: its steps, and the plant over one period 2 (n - m) + l + 1 times
   const double per_instant =
-      every + 2.0 * (2.0 * (model.n() - model.m()) + model.l()) * (1.0 + s.plant.work_per_period());
+      every + (2.0 * (model.n() - model.m()) + model.l() + 1.0) * (1.0 + s.plant.work_per_period());
   budget.check(instants, per_instant, "the LQR along the path", "design.lqr.path_spacing");
   auto ff = feedforward_controller(s, s.task, s.dt);
   Simulator plant(model, s.plant);
   const PlantAlongPath along = in(io::ScenarioPart::Controller, [&] {
-    return linearise_plant_along_path(*ff, plant, s.t_start, s.loop.t_end, every);
+    // forward differences of step 1e-7: truncation 5e-8 of the map's second derivative,
+    // round-off 1e-9, far below what moves a gain; half the central differences' periods
+    return linearise_plant_along_path(*ff, plant, s.t_start, s.loop.t_end, every, {}, 1e-7,
+                                      PlantDifferences::Forward);
   });
   PathLqrReport r;
   const GainPath path = path_lqr(along, model.output_matrix(), w, s.design.spectral_radius, &r);

@@ -27,12 +27,13 @@ struct PlantAlongPath {
 /// Runs `feedforward` (a controller without gains for the task, at its period) from t0 to
 /// t_end, measured at its own desired state, and linearises `plant` over one period about the
 /// desired state under the step's inputs at steps 0, every, 2 every, ... and at the last step,
-/// in the tangent coordinates of each instant (linearise_plant, central differences of step
+/// in the tangent coordinates of each instant (linearise_plant: differences `how` of step
 /// eps). `progress`, if set, gets the time of each instant. Throws underact::Error when the
 /// start fails (field "stability.every" for every < 1).
 PlantAlongPath linearise_plant_along_path(InverseDynamicsSolver& feedforward, Simulator& plant,
                                           double t0, double t_end, int every,
                                           const std::function<void(double)>& progress = {},
-                                          double eps = 1e-6);
+                                          double eps = 1e-6,
+                                          PlantDifferences how = PlantDifferences::Central);
 
 }  // namespace underact

@@ -59,12 +59,17 @@ SampledLoop linearise_sampled_loop(InverseDynamicsSolver& controller, Simulator&
                                    double t0, double eps = 1e-6,
                                    LinearisationMethod how = LinearisationMethod::Analytic);
 
+/// How the plant's part is differenced: central differences (2 (2d + l) periods of the plant,
+/// error O(eps^2)), or forward differences (2d + l + 1 periods, error O(eps): what a design,
+/// not an eigenvalue to 1e-8, needs).
+enum class PlantDifferences { Central, Forward };
+
 /// The plant's part of `loop` (Px, Pu) about the state (loop.q_ref, v_ref) at t under
 /// loop.u_ref, over loop.dt, in the tangent coordinates loop.N (loop.d of them; q from q_ref +
-/// N eta projected onto the manifold, q' = v_ref + N zeta), by central differences of step eps.
+/// N eta projected onto the manifold, q' = v_ref + N zeta), by differences of step eps.
 /// Returns the status of the first integration that failed (Ok when none did).
 Status linearise_plant(Simulator& plant, SampledLoop& loop, const VecIn& v_ref, double t,
-                       double eps);
+                       double eps, PlantDifferences how = PlantDifferences::Central);
 
 /// The controller's part again, for another controller of the same model and task (other gains,
 /// with or without integral action) about the same reference; the plant's part of `loop` is

@@ -82,7 +82,7 @@ struct GainDesignSettings {
   /// LQR: designed along the whole task (the finite-horizon recursion on the plant linearised
   /// along the nominal motion, design/path_lqr.hpp), else about one rest (stability.outputs)
   bool along_path = true;
-  double path_spacing = 0.01;  ///< LQR along the path: s between the instants linearised
+  double path_spacing = 0.05;  ///< LQR along the path: s between the instants linearised
   int iterations = 40;         ///< bound on quasi-Newton iterations
   double settle_time = 3.0;    ///< s: the figures' output error peak counts from t0 + this
   int threads = 0;             ///< runs in parallel (0: all cores)
