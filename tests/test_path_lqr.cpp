@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "helpers.hpp"
@@ -318,4 +319,27 @@ TEST(PathLqr, WeightsNotGivenFollowBrysonsRule) {
   EXPECT_DOUBLE_EQ(v.outputs[2], 1.0 / 4e-6);
   EXPECT_NE(scenario::weights_text(s).find("(given)"), std::string::npos);
   EXPECT_NE(scenario::weights_text(s).find("(feedforward peak)"), std::string::npos);
+}
+
+// Gains along a path built in code are checked when a controller takes them: a missing column
+// or instants out of order are refused, naming the field.
+TEST(PathLqr, AMalformedGainPathIsRefused) {
+  const scenario::ControlScenario s =
+      scenario::load_control_scenario(test::example("tower_crane.yaml"));
+  ASSERT_TRUE(s.gains.along_path());
+  auto field = [&](const std::function<void(Gains&)>& edit) {
+    Gains g = s.gains;
+    edit(g);
+    try {
+      scenario::make_controller(s, s.task, g, s.dt);
+    } catch (const Error& e) {
+      return e.field();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(field([](Gains&) {}), "accepted");
+  EXPECT_EQ(field([](Gains& g) { g.path.A = g.path.A.leftCols(g.path.A.cols() - 1).eval(); }),
+            "controller.gains.path");
+  EXPECT_EQ(field([](Gains& g) { g.path.times[3] = g.path.times[2]; }),
+            "controller.gains.path.times");
 }

@@ -58,6 +58,20 @@ InverseDynamicsSolver::InverseDynamicsSolver(const Model& model, const Task& tas
         gains.B.cols() != n_)
       throw Error("the scheduled gains' A and B must be l x n", "gains");
   const int no = model.output_count();
+  if (const GainPath& p = gains.path; gains.along_path()) {
+    const Eigen::Index K = p.samples();
+    if (p.A.rows() != l_ || p.A.cols() != n_ * K || p.B.rows() != l_ || p.B.cols() != n_ * K ||
+        (p.K_I.size() > 0 && (p.K_I.rows() != l_ || p.K_I.cols() != no * K)) ||
+        (p.K_I.size() > 0) != gains.integral() || !gains.scheduled())
+      throw Error(
+          "the gains along the path must hold an l x n A and B (and an l x outputs K_I "
+          "with integral action) for each of their " +
+              std::to_string(K) + " instants",
+          "gains.path");
+    for (Eigen::Index i = 1; i < K; ++i)
+      if (!(p.times[i] > p.times[i - 1]))
+        throw Error("the instants' times must increase", "gains.path.times");
+  }
   if (gains.integral()) {
     if (gains.K_I.rows() != l_ || gains.K_I.cols() != no)
       throw Error("the integral gain K_I must be l x outputs = " + std::to_string(l_) + " x " +

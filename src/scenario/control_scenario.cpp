@@ -3,6 +3,7 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "underact/control/bounded_runs.hpp"
@@ -343,9 +344,11 @@ bool lqr_along_path(const ControlScenario& s, std::string* why) {
 
 namespace {
 // The LQR along the scenario's task: the plant (the controller's model) linearised along the
-// feedforward's motion from t_start to run.t_end every design.lqr.path_spacing.
-Gains path_lqr_gains(const ControlScenario& s, const Budget& budget, const LqrWeights& w,
-                     std::string* how) {
+// feedforward's motion from t_start to run.t_end every design.lqr.path_spacing. Nothing (and
+// `why`) when the feedforward stops before the end and no design holds on the instants before
+// it: the runs then report where it stops.
+std::optional<Gains> path_lqr_gains(const ControlScenario& s, const Budget& budget,
+                                    const LqrWeights& w, std::string* how, std::string& why) {
   const Model& model = *s.model;
   const int every = std::max(1, static_cast<int>(std::lround(s.design.path_spacing / s.dt)));
   const double instants = run_rows(s) / every + 1.0;
@@ -362,7 +365,15 @@ Gains path_lqr_gains(const ControlScenario& s, const Budget& budget, const LqrWe
                                       PlantDifferences::Forward);
   });
   PathLqrReport r;
-  const GainPath path = path_lqr(along, model.output_matrix(), w, s.design.spectral_radius, &r);
+  GainPath path;
+  try {
+    if (along.samples.empty()) throw Error("no instant", "design");
+    path = path_lqr(along, model.output_matrix(), w, s.design.spectral_radius, &r);
+  } catch (const Error&) {
+    if (along.status == Status::Ok) throw;
+    why = "the feedforward stops before the task's end (" + along.reason + ")";
+    return std::nullopt;
+  }
   if (how) {
     std::ostringstream o;
     o << "LQR along the path: " << r.instants << " instants every " << every * s.dt << " s from "
@@ -381,12 +392,14 @@ Gains path_lqr_gains(const ControlScenario& s, const Budget& budget, const LqrWe
 
 Gains lqr_gains(const ControlScenario& s, const Budget& budget, std::string* how) {
   const Model& model = *s.model;
-  if (std::string why; lqr_along_path(s, &why)) {
-    return path_lqr_gains(s, budget, s.design.lqr_weights(model.output_count(), model.l()), how);
-  } else if (how) {
+  std::string why;
+  if (lqr_along_path(s, &why))
+    if (std::optional<Gains> g = path_lqr_gains(
+            s, budget, s.design.lqr_weights(model.output_count(), model.l()), how, why))
+      return *g;
+  if (how)
     *how = "LQR about the rest of stability.outputs at t = " + number_text(s.t_start) +
            " s (not along the path: " + why + ")";
-  }
   const SampledLoop loop = resting_plant_loop(s);
   const LqrWeights w = s.design.lqr_weights(model.output_count(), model.l());
   Eigen::MatrixXd A, B, K_I;
