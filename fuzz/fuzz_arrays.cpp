@@ -57,9 +57,14 @@ struct NullSink final : underact::RowSink {
   void row(const std::vector<double>&, underact::Status) override {}
 };
 
+// The scenario with the LQR of its start rest: the arrays' entry points are the target, and the
+// design along the path (tested elsewhere) takes longer than a unit's time under this build.
 ScenarioPtr load(const char* file) {
-  return std::make_shared<underact::scenario::ControlScenario>(
-      underact::scenario::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/" + file));
+  underact::io::ControlScenario s =
+      underact::io::read_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/" + file);
+  s.design.along_path = false;
+  underact::scenario::resolve(s);
+  return std::make_shared<underact::scenario::ControlScenario>(std::move(s));
 }
 
 const ScenarioPtr& scenario(bool spatial) {
