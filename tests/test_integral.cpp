@@ -97,6 +97,7 @@ TEST(IntegralAction, RemovesTheSagOfAHeavierUnit) {
   const RunSummary with = scenario::run_simulate(s).summary;
   scenario::ControlScenario without = s;
   without.gains.K_I.resize(0, 0);
+  without.gains.path.K_I.resize(0, 0);  // along the path too
   const RunSummary none = scenario::run_simulate(without).summary;
   ASSERT_EQ(with.status, Status::Ok) << with.reason;
   ASSERT_EQ(none.status, Status::Ok) << none.reason;
@@ -199,6 +200,7 @@ TEST(IntegralAction, HoldsTheSpatialUnitLighterOrHeavier) {
   const auto with = scenario::sweep(s).run(s.gains, draws);
   scenario::ControlScenario without = s;
   without.gains.K_I.resize(0, 0);
+  without.gains.path.K_I.resize(0, 0);  // along the path too
   const auto none = scenario::sweep(without).run(without.gains, draws);
   for (size_t k = 0; k < draws.size(); ++k) {
     SCOPED_TRACE("m_SU x" + std::to_string(draws[k].factors[0]));
