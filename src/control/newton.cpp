@@ -232,6 +232,7 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
   bool fresh_last = false, fresh_before = false;  // ... made with a matrix evaluated there
   double smallest_at_floor = INFINITY;            // the smallest full update made at round-off
   int stalls = 0;                                 // full updates at round-off that did not halve it
+  bool from_round_off = false;  // the last update was computed from a residual at round-off
   for (int it = 0;; ++it) {
     sys.residual(z, F);
     rep.iterations = it;
@@ -278,6 +279,18 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
         break;
       }
     }
+    // Noise with the held matrix: an update computed from a residual at round-off that leaves
+    // it there and did not halve the update before it, within 100 step_tolerance (the bound of
+    // the floor above). It moved z only along what the residual cannot resolve at working
+    // precision: the ill-conditioned unknowns' noise (cond * eps, near the step tolerance for
+    // the spatial robot at 1 ms, where the condition reaches 1e11). The floor above proves
+    // the same with two updates from new matrices, each a refresh; here the held one suffices,
+    // since the update's size came from noise and not from the matrix.
+    if (rep.residual <= kResidualAtRoundOff && from_round_off &&
+        last_step <= 100.0 * s.step_tolerance && last_step >= 0.5 * step_before) {
+      rep.round_off_floor = true;
+      break;
+    }
     if (it >= s.max_iterations) {
       held.factored = false;  // start the next step from a fresh matrix
       return Status::MaxIterations;
@@ -317,6 +330,7 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
         for (Eigen::Index i = 0; i < N; ++i) dz[i] += col[i] * f;
       }
     }
+    from_round_off = rep.residual <= kResidualAtRoundOff;
     const double previous = last_step;
     step_before = previous;
     last_step = 0.0;
@@ -327,8 +341,11 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
       z[i] += dz[i];
     }
     // Full Newton: a new matrix at the next iterate. Simplified: only if this update shrank by
-    // less than the contraction bound (the held matrix is too far from the current one).
-    if (!s.reuse_jacobian || (it > 0 && last_step > s.reuse_contraction * previous))
+    // less than the contraction bound (the held matrix is too far from the current one), unless
+    // it came from a residual at round-off and is within the floor's bound: its size is noise,
+    // not a sign of the matrix (the test above judges it at the next iterate).
+    const bool noise = from_round_off && last_step <= 100.0 * s.step_tolerance;
+    if (!s.reuse_jacobian || (it > 0 && last_step > s.reuse_contraction * previous && !noise))
       held.factored = false;
   }
   rep.used_svd = held.factored && held.use_svd;
