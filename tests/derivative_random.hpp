@@ -6,6 +6,7 @@
 #include <random>
 
 #include "helpers.hpp"
+#include "underact/control/constraint_rates.hpp"
 #include "underact/model/derivative_check.hpp"
 
 namespace test {
@@ -69,6 +70,54 @@ inline void check_random(const underact::Model& m, unsigned seed, int trials = 2
         EXPECT_EQ(g[i], g1[i]) << "trial " << k;
       }
       for (Eigen::Index i = 0; i < m.n(); ++i) EXPECT_EQ(f[i], f1[i]) << "trial " << k;
+    }
+    // the constraints' rate derivatives (the full extension's and the projected servo
+    // constraints' Newton matrix blocks: closed forms, or the element's differenced rows)
+    // against central differences of the model's rows, at the step and tolerance above
+    {
+      const double t = 0.3;
+      const Eigen::VectorXd a = test::random_vector(rng, m.n(), 5.0);
+      const int mm = m.m(), n = m.n();
+      Eigen::MatrixXd Vq(mm, n), Aq(mm, n), Gv(mm, n);
+      underact::ConstraintRateWorkspace w;
+      w.resize(n, mm);
+      underact::constraint_rate_derivatives(m, t, q, v, a, Vq, Aq, Gv, w);
+      Eigen::MatrixXd Vd(mm, n), Ad(mm, n), Gd(mm, n);
+      Eigen::VectorXd pt(mm), g(mm), jv(mm), ja(mm), plus_v(mm), plus_a(mm), plus_g(mm);
+      const auto rows = [&](const Eigen::VectorXd& qq, const Eigen::VectorXd& vv,
+                            Eigen::VectorXd& ov, Eigen::VectorXd& oa, Eigen::VectorXd& og) {
+        m.phi_t(qq, t, pt);
+        m.gamma(qq, vv, t, g);
+        m.constraint_jacobian_times(qq, t, vv, jv);
+        m.constraint_jacobian_times(qq, t, a, ja);
+        ov = jv + pt;
+        oa = ja + g;
+        og = g;
+      };
+      for (int j = 0; j < n; ++j) {
+        Eigen::VectorXd qp = q, qm = q, vp = v, vm = v;
+        qp[j] += kStep;
+        qm[j] -= kStep;
+        vp[j] += kStep;
+        vm[j] -= kStep;
+        Eigen::VectorXd ov, oa, og, ov2, oa2, og2;
+        rows(qp, v, ov, oa, og);
+        rows(qm, v, ov2, oa2, og2);
+        Vd.col(j) = (ov - ov2) / (2 * kStep);
+        Ad.col(j) = (oa - oa2) / (2 * kStep);
+        rows(q, vp, ov, oa, og);
+        rows(q, vm, ov2, oa2, og2);
+        Gd.col(j) = (og - og2) / (2 * kStep);
+      }
+      const auto rel = [](const Eigen::MatrixXd& x, const Eigen::MatrixXd& ref) {
+        double worst = 0.0;
+        for (Eigen::Index i = 0; i < x.size(); ++i)
+          worst = std::max(worst, std::abs(x(i) - ref(i)) / std::max(1.0, std::abs(x(i))));
+        return worst;
+      };
+      EXPECT_LT(rel(Vq, Vd), kTol) << "trial " << k << ": d(Phi_q v + phi_t)/dq";
+      EXPECT_LT(rel(Aq, Ad), kTol) << "trial " << k << ": d(Phi_q a + gamma)/dq";
+      EXPECT_LT(rel(Gv, Gd), kTol) << "trial " << k << ": d gamma/dv";
     }
     const Eigen::VectorXd fc_ref = Pq.transpose() * lambda, fu_ref = H * u;
     EXPECT_LE((fc - fc_ref).lpNorm<Eigen::Infinity>(),

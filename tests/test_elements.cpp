@@ -6,6 +6,7 @@
 
 #include "derivative_random.hpp"
 #include "helpers.hpp"
+#include "underact/control/constraint_rates.hpp"
 #include "underact/io/model_yaml.hpp"
 #include "underact/model/builder.hpp"
 #include "underact/model/derivative_check.hpp"
@@ -119,9 +120,30 @@ TEST(ElementDerivatives, RopeCarriageDrumCable3D) {
 TEST(ElementDerivatives, RigidBody2DBodyPointsCablesPointForce) {
   check_random(body_with_cables(), 15);
 }
+TEST(ElementDerivatives, EveryConstraintKindHasItsRateDerivativesInClosedForm) {
+  // Distances, dot products (rigid bodies, joints), linear drives, ropes and length drives give
+  // their rate derivatives in closed form (an element without them would be differenced: a
+  // test element below). The values are checked against differences in check_random.
+  const auto closed = [](const Model& m) {
+    int n = 0;
+    const Eigen::VectorXd q = m.initial_positions(), v = Eigen::VectorXd::Ones(m.n());
+    for (const auto& c : m.constraints()) {
+      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(c->rows(), m.n()), B = A, C = A;
+      EXPECT_TRUE(c->add_rate_derivatives(q, 0.1, v, v, A, B, C)) << c->name();
+      ++n;
+    }
+    return n;
+  };
+  EXPECT_GT(closed(driven(3)), 1);  // a linear drive and a length drive
+  EXPECT_GT(closed(crane(3)), 0);   // a rope
+  EXPECT_GT(closed(chain(3)), 0);   // distances
+  EXPECT_GT(closed(io::load_model_file(test::example("acroboter_spatial.yaml"))), 0);
+}
+
 TEST(ElementDerivatives, ShippedExampleModels) {
   check_random(io::load_model_file(test::example("acroboter_planar.yaml")), 16, 25, 0.1);
   check_random(io::load_model_file(test::example("overhead_crane.yaml")), 17, 25, 0.1);
+  check_random(io::load_model_file(test::example("acroboter_spatial.yaml")), 20, 25, 0.05);
 }
 
 // A constraint with a deliberately wrong Jacobian: the checker must flag it (it can fail).
@@ -158,6 +180,67 @@ TEST(ElementDerivatives, CheckerDetectsAWrongJacobian) {
                   lam = Eigen::VectorXd::Ones(1);
   const auto e = check_derivatives(m, q, v, lam, Eigen::VectorXd(0), 0.0, kStep);
   EXPECT_GT(e.phi_q, 0.5);  // analytic q0 = 1 against the true 2 q0 = 2
+}
+
+// A correct constraint without closed-form rate derivatives (the default): its rows are
+// differenced. phi = x^4 + z^2 - 1, Phi_q = (4 x^3, 2 z), gamma = 12 x^2 x'^2 + 2 z'^2.
+class QuarticConstraint final : public ConstraintElement {
+ public:
+  const std::string& name() const override { return name_; }
+  void phi(const VecIn& q, double, VecOut out) const override {
+    out[0] = std::pow(q[0], 4) + q[1] * q[1] - 1.0;
+  }
+  void add_jacobian(const VecIn& q, double, MatOut J) const override {
+    J(0, 0) += 4.0 * std::pow(q[0], 3);
+    J(0, 1) += 2.0 * q[1];
+  }
+  void jacobian_times(const VecIn& q, double, const VecIn& v, VecOut out) const override {
+    out[0] = 4.0 * std::pow(q[0], 3) * v[0] + 2.0 * q[1] * v[1];
+  }
+  void add_jacobian_transpose_times(const VecIn& q, double, const VecIn& l,
+                                    VecOut f) const override {
+    f[0] += 4.0 * std::pow(q[0], 3) * l[0];
+    f[1] += 2.0 * q[1] * l[0];
+  }
+  void gamma(const VecIn& q, const VecIn& v, double, VecOut out) const override {
+    out[0] = 12.0 * q[0] * q[0] * v[0] * v[0] + 2.0 * v[1] * v[1];
+  }
+  void add_dPhiT_lambda_dq(const VecIn& q, double, const VecIn& l, MatOut K) const override {
+    K(0, 0) += 12.0 * q[0] * q[0] * l[0];
+    K(1, 1) += 2.0 * l[0];
+  }
+
+ private:
+  std::string name_ = "quartic";
+};
+
+TEST(ElementDerivatives, AnElementWithoutClosedFormRatesIsDifferenced) {
+  ModelBuilder b(2, "quartic");
+  b.add_point("A", {"x", "z"}, 1.0);
+  b.set_initial_position("x", 0.8);
+  b.add_constraint(std::make_unique<QuarticConstraint>());
+  const Model m = b.build();
+  const Eigen::VectorXd q = m.initial_positions(), v = Eigen::VectorXd::Ones(2);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(1, 2), B = A, C = A;
+  EXPECT_FALSE(m.constraints()[0]->add_rate_derivatives(q, 0.0, v, v, A, B, C));
+  EXPECT_EQ(A.norm() + B.norm() + C.norm(), 0.0);  // and writes nothing
+  // d(Phi_q v)/dq = (12 x^2 v_x, 2 v_z) and d(Phi_q a + gamma)/dq adds (24 x v_x^2, 0);
+  // d gamma/dv = (24 x^2 v_x, 4 v_z): the library's step (1e-3) leaves O(1e-6) truncation in
+  // the quartic's rows, which check_random's tolerance (1e-7) would not admit
+  const double x = 0.8;
+  Eigen::Vector2d a(0.3, -0.7);
+  Eigen::VectorXd qq(2);
+  qq << x, 0.4;
+  Eigen::MatrixXd Vq(1, 2), Aq(1, 2), Gv(1, 2);
+  ConstraintRateWorkspace w;
+  w.resize(2, 1);
+  constraint_rate_derivatives(m, 0.0, qq, v, a, Vq, Aq, Gv, w);
+  EXPECT_NEAR(Vq(0, 0), 12.0 * x * x, 1e-5);
+  EXPECT_NEAR(Vq(0, 1), 2.0, 1e-9);
+  EXPECT_NEAR(Aq(0, 0), 12.0 * x * x * a[0] + 24.0 * x, 1e-5);
+  EXPECT_NEAR(Aq(0, 1), 2.0 * a[1], 1e-9);
+  EXPECT_NEAR(Gv(0, 0), 24.0 * x * x, 1e-9);  // gamma is quadratic in v: exact differences
+  EXPECT_NEAR(Gv(0, 1), 4.0, 1e-9);
 }
 
 // Mass matrix and gravity of the planar rigid body against T = 1/2 m |v_cg|^2 + 1/2 J w^2 and

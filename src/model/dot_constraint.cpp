@@ -85,6 +85,33 @@ void DotConstraint::gamma(const VecIn&, const VecIn& v, double, VecOut out) cons
   }
 }
 
+bool DotConstraint::add_rate_derivatives(const VecIn&, double, const VecIn& v, const VecIn& a,
+                                         MatOut Vq, MatOut Aq, MatOut Gv) const {
+  // d/dq [(B v) . a(q) + (A v) . b(q)] = (B v)^T A + (A v)^T B, and gamma = 2 (A v) . (B v)
+  for (size_t r = 0; r < rows_.size(); ++r) {
+    const DotRow& row = rows_[r];
+    const auto i = static_cast<Eigen::Index>(r);
+    double va[3], vb[3], aa[3], ab[3];
+    rate(row.a, v, va);
+    rate(row.b, v, vb);
+    rate(row.a, a, aa);
+    rate(row.b, a, ab);
+    for (const PointTerm& t : row.a.terms) {
+      const double x = along(t.direction, vb);
+      Vq(i, t.index) += x;
+      Gv(i, t.index) += 2.0 * x;
+      Aq(i, t.index) += along(t.direction, ab);
+    }
+    for (const PointTerm& t : row.b.terms) {
+      const double x = along(t.direction, va);
+      Vq(i, t.index) += x;
+      Gv(i, t.index) += 2.0 * x;
+      Aq(i, t.index) += along(t.direction, aa);
+    }
+  }
+  return true;
+}
+
 void DotConstraint::add_dPhiT_lambda_dq(const VecIn&, double, const VecIn& lambda, MatOut K) const {
   for (size_t r = 0; r < rows_.size(); ++r) {
     const DotRow& row = rows_[r];

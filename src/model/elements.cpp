@@ -22,6 +22,11 @@ void ConstraintElement::residual_terms(const VecIn& q, double t, const VecIn& v,
   add_jacobian_transpose_times(q, t, Eigen::Map<const Eigen::VectorXd>(lambda, k), f);
 }
 
+bool ConstraintElement::add_rate_derivatives(const VecIn&, double, const VecIn&, const VecIn&,
+                                             MatOut, MatOut, MatOut) const {
+  return false;
+}
+
 // ---- DistanceConstraint ---------------------------------------------------------------------
 
 DistanceConstraint::DistanceConstraint(std::string name, const PointMap& pi, const PointMap& pj,
@@ -67,6 +72,16 @@ void DistanceConstraint::add_dPhiT_lambda_dq(const VecIn&, double, const VecIn& 
   line_.add_gram(2.0 * lambda[0], K);
 }
 
+bool DistanceConstraint::add_rate_derivatives(const VecIn&, double, const VecIn& v, const VecIn& a,
+                                              MatOut Vq, MatOut Aq, MatOut Gv) const {
+  // Phi_q v = 2 d^T D v with d = D q + d0; gamma = 2 |D v|^2 (docs/control.md, "The rate
+  // derivatives in closed form")
+  line_.add_rate_gradient(v, 2.0, Vq);
+  line_.add_rate_gradient(a, 2.0, Aq);
+  line_.add_rate_gradient(v, 4.0, Gv);
+  return true;
+}
+
 // ---- RopeConstraint --------------------------------------------------------------------------
 
 RopeConstraint::RopeConstraint(std::string name, const PointMap& pi, const PointMap& pj,
@@ -99,6 +114,12 @@ void RopeConstraint::gamma(const VecIn& q, const VecIn& v, double, VecOut out) c
 void RopeConstraint::add_dPhiT_lambda_dq(const VecIn& q, double, const VecIn& lambda,
                                          MatOut K) const {
   line_.add_hessian(q, lambda[0], K);
+}
+
+bool RopeConstraint::add_rate_derivatives(const VecIn& q, double, const VecIn& v, const VecIn& a,
+                                          MatOut Vq, MatOut Aq, MatOut Gv) const {
+  line_.add_length_rate_derivatives(q, v, a, Vq, Aq, Gv);
+  return true;
 }
 
 // ---- CableInput ------------------------------------------------------------------------------
@@ -215,6 +236,12 @@ void LengthDrive::gamma(const VecIn& q, const VecIn& v, double t, VecOut out) co
 
 void LengthDrive::add_dPhiT_lambda_dq(const VecIn& q, double, const VecIn& lambda, MatOut K) const {
   line_.add_hessian(q, lambda[0], K);
+}
+
+bool LengthDrive::add_rate_derivatives(const VecIn& q, double, const VecIn& v, const VecIn& a,
+                                       MatOut Vq, MatOut Aq, MatOut Gv) const {
+  line_.add_length_rate_derivatives(q, v, a, Vq, Aq, Gv);
+  return true;
 }
 
 }  // namespace underact

@@ -119,6 +119,36 @@ void TwoPointLength::add_squared_gradient(const VecIn& q, MatOut J, int row) con
   for (const Term& t : terms_) J(row, t.index) += 2.0 * along(t, d);
 }
 
+void TwoPointLength::add_rate_gradient(const VecIn& v, double c, MatOut J, int row) const {
+  double w[3];
+  rate(v.data(), w);
+  for (const Term& t : terms_) J(row, t.index) += c * along(t, w);
+}
+
+void TwoPointLength::add_length_rate_derivatives(const VecIn& q, const VecIn& v, const VecIn& a,
+                                                 MatOut Vq, MatOut Aq, MatOut Gv) const {
+  double d[3], w[3], b[3];
+  evaluate(q.data(), d);
+  rate(v.data(), w);
+  rate(a.data(), b);
+  const double L = std::sqrt(squared(d));
+  const double nu[3] = {d[0] / L, d[1] / L, d[2] / L};
+  const double s = nu[0] * w[0] + nu[1] * w[1] + nu[2] * w[2];   // nu . D v
+  const double sb = nu[0] * b[0] + nu[1] * b[1] + nu[2] * b[2];  // nu . D a
+  const double c2 = (squared(w) - s * s) / (L * L);              // curvature_term / L
+  double x[3], z[3];
+  for (int k = 0; k < 3; ++k) {
+    x[k] = (w[k] - s * nu[k]) / L;  // P D v / L
+    z[k] = (b[k] - sb * nu[k]) / L - (2.0 * s / L) * x[k] - c2 * nu[k];
+  }
+  for (const Term& t : terms_) {
+    const double xv = along(t, x);
+    Vq(0, t.index) += xv;
+    Gv(0, t.index) += 2.0 * xv;
+    Aq(0, t.index) += along(t, z);
+  }
+}
+
 double TwoPointLength::squared_gradient_times(const VecIn& q, const VecIn& v) const {
   double d[3];
   evaluate(q.data(), d);

@@ -1,10 +1,10 @@
 #pragma once
 /// \file control/constraint_rates.hpp
-/// The derivatives of the constraints' velocity and acceleration rows by central
-// differences, for the formulations that impose them (the full extension, the projected servo
-// constraints): Phi_q is linear in q for the quadratic constraints of natural coordinates and
-// gamma quadratic in y, so the differences are exact there up to round-off (docs/control.md,
-// "No round-off floor").
+/// The derivatives of the constraints' velocity and acceleration rows, for the formulations that
+/// impose them (the full extension, the projected servo constraints). In closed form for the
+/// elements that have one (distances, dot products, linear drives: Phi_q affine in q and gamma
+/// free of q, docs/control.md, "The rate derivatives in closed form"); by central differences of
+/// the element's own rows for the others (ropes, length drives).
 #include <Eigen/Core>
 
 #include "underact/model/model.hpp"
@@ -21,8 +21,9 @@ struct ConstraintRateWorkspace {
 };
 
 /// Vq = d(Phi_q y + phi_t)/dq and Aq = d(Phi_q a + gamma(q, y))/dq at fixed y, a, and
-/// Gy = d gamma/dy (m x n each), by central differences with the step 1e-3 max(1, |x|) of each
-/// coordinate. No allocation.
+/// Gy = d gamma/dy (m x n each): each element's rows in closed form
+/// (ConstraintElement::add_rate_derivatives) or else by central differences with the step
+/// 1e-3 max(1, |x|) of each coordinate. No allocation.
 void constraint_rate_derivatives(const Model& model, double t, const VecIn& q, const VecIn& y,
                                  const VecIn& a, MatOut Vq, MatOut Aq, MatOut Gy,
                                  ConstraintRateWorkspace& w);

@@ -38,6 +38,10 @@ class DotConstraint final : public ConstraintElement {
   void jacobian_times(const VecIn& q, double t, const VecIn& v, VecOut out) const override;
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
+  /// Phi_q = b^T A + a^T B is affine in q and gamma = 2 (A v) . (B v) does not depend on q:
+  /// Vq = (B v)^T A + (A v)^T B, Aq = (B a)^T A + (A a)^T B, Gv = 2 Vq.
+  bool add_rate_derivatives(const VecIn& q, double t, const VecIn& v, const VecIn& a, MatOut Vq,
+                            MatOut Aq, MatOut Gv) const override;
 
  private:
   std::string name_;

@@ -64,6 +64,12 @@ class ConstraintElement {
   /// K += d(Phi_q^T lambda)/dq for this element's multipliers `lambda` (rows()); K is n x n.
   virtual void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda,
                                    MatOut K) const = 0;
+  /// The derivatives of the element's velocity and acceleration rows in closed form, for the
+  /// servo constraints' extension: Vq += d(Phi_q v + phi_t)/dq, Aq += d(Phi_q a + gamma(q, v))/dq
+  /// and Gv += d gamma/dv (rows() x n each, the element's rows). False, writing nothing, where
+  /// the element has none (this default): the caller differences its rows.
+  virtual bool add_rate_derivatives(const VecIn& q, double t, const VecIn& v, const VecIn& a,
+                                    MatOut Vq, MatOut Aq, MatOut Gv) const;
 };
 
 /// A control input u_k contributing one column of H(q).
@@ -98,6 +104,9 @@ class DistanceConstraint final : public ConstraintElement {
                       const double* lambda, const ConstraintTerms& out, VecOut f) const override;
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
+  /// Phi_q = 2 d^T D with d affine in q: Vq = 2 (D v)^T D, Aq = 2 (D a)^T D, Gv = 4 (D v)^T D.
+  bool add_rate_derivatives(const VecIn& q, double t, const VecIn& v, const VecIn& a, MatOut Vq,
+                            MatOut Aq, MatOut Gv) const override;
   double length() const { return length_; }
 
  private:
@@ -121,6 +130,9 @@ class RopeConstraint final : public ConstraintElement {
   void jacobian_times(const VecIn& q, double t, const VecIn& v, VecOut out) const override;
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
+  /// Those of L = |d| (the drum's term of Phi_q is constant).
+  bool add_rate_derivatives(const VecIn& q, double t, const VecIn& v, const VecIn& a, MatOut Vq,
+                            MatOut Aq, MatOut Gv) const override;
 
  private:
   std::string name_;
@@ -185,6 +197,11 @@ class LinearDrive final : public ConstraintElement {
   bool rheonomic() const override { return true; }
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn&, double, const VecIn&, MatOut) const override {}
+  /// Phi_q is constant, phi_t and gamma do not depend on q or v: all three are zero.
+  bool add_rate_derivatives(const VecIn&, double, const VecIn&, const VecIn&, MatOut, MatOut,
+                            MatOut) const override {
+    return true;
+  }
 
  private:
   std::string name_;
@@ -207,6 +224,9 @@ class LengthDrive final : public ConstraintElement {
   bool rheonomic() const override { return true; }
   void gamma(const VecIn& q, const VecIn& v, double t, VecOut out) const override;
   void add_dPhiT_lambda_dq(const VecIn& q, double t, const VecIn& lambda, MatOut K) const override;
+  /// Those of L = |d| (phi_t = -l' and the -l'' of gamma depend on t only).
+  bool add_rate_derivatives(const VecIn& q, double t, const VecIn& v, const VecIn& a, MatOut Vq,
+                            MatOut Aq, MatOut Gv) const override;
 
  private:
   std::string name_;

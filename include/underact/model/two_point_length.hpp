@@ -37,6 +37,14 @@ class TwoPointLength {
   void add_gradient(const VecIn& q, MatOut J, int row = 0) const;
   /// J(row, :) += 2 d^T D = d|d|^2/dq.
   void add_squared_gradient(const VecIn& q, MatOut J, int row = 0) const;
+  /// J(row, :) += c (D v)^T D: c/2 times d(d|d|^2/dq v)/dq, which does not depend on q.
+  void add_rate_gradient(const VecIn& v, double c, MatOut J, int row = 0) const;
+  /// The rate derivatives of L (row 0 of each): Vq += d((dL/dq) v)/dq = x^T D,
+  /// Gv += d(curvature_term)/dv = 2 x^T D with x = P D v / L (P = I - nu nu^T), and
+  /// Aq += d((dL/dq) a + curvature_term(q, v))/dq (docs/control.md, "The rate derivatives in
+  /// closed form").
+  void add_length_rate_derivatives(const VecIn& q, const VecIn& v, const VecIn& a, MatOut Vq,
+                                   MatOut Aq, MatOut Gv) const;
   /// (d|d|^2/dq) v = 2 d^T D v: the row of add_squared_gradient times v, its entries summed
   /// in the order of their columns, as the product of the assembled row with v sums them.
   double squared_gradient_times(const VecIn& q, const VecIn& v) const;
