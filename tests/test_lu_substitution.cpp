@@ -6,9 +6,11 @@
 #include <Eigen/SVD>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include "underact/core/lu_substitution.hpp"
+#include "underact/core/pivoted_lu.hpp"
 
 using namespace underact;
 
@@ -113,4 +115,47 @@ TEST(LuSubstitution, TheReciprocalPivotsSolveIsTheTextbookOneWithReciprocalsToTh
   // the two are different computations: most systems of more than a few unknowns differ in
   // some bit (else this test could not tell the one from the other)
   EXPECT_GT(differing, compared / 2);
+}
+
+TEST(PivotedLu, FactorsWithPartialPivotingAndSolvesAsEigensLu) {
+  // PA = LU to the backward error of Gaussian elimination (|PA - LU| <= c N eps |L| |U|, with
+  // c = 2 for the rounding of each product and subtraction), |L_ij| <= 1 (partial pivoting),
+  // and the solve against Eigen's to the forward-error bound 4 N cond eps |x| (the same bound as
+  // above). Dense rows of very different scales, and the same with three quarters of the
+  // entries exact zeros in blocks (as the Newton matrices, whose zero columns the update skips).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (int N : {1, 5, 65, 68, 100, 128}) {
+    for (int trial = 0; trial < 4; ++trial) {
+      Eigen::MatrixXd A = scaled_random(N, trial, 3, rng);
+      if (trial >= 2)  // block-sparse: keep the diagonal and a quarter of the 4 x 4 blocks
+        for (int i = 0; i < N; ++i)
+          for (int j = 0; j < N; ++j)
+            if (i != j && ((i / 4) * 7 + (j / 4) * 3 + trial) % 4 != 0) A(i, j) = 0.0;
+      PivotedLu lu;
+      lu.resize(N);
+      lu.compute(A);
+      const LuFactors f = lu.factors();
+      const Eigen::MatrixXd& LU = lu.matrixLU();
+      Eigen::MatrixXd L = Eigen::MatrixXd::Identity(N, N), Uf = Eigen::MatrixXd::Zero(N, N);
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j) (i > j ? L(i, j) : Uf(i, j)) = LU(i, j);
+      EXPECT_LE(L.cwiseAbs().maxCoeff(), 1.0) << "N = " << N;
+      Eigen::MatrixXd PA(N, N);
+      for (int i = 0; i < N; ++i) PA.row(f.perm[i]) = A.row(i);
+      const Eigen::MatrixXd bound = 2.0 * N * eps * (L.cwiseAbs() * Uf.cwiseAbs());
+      const Eigen::MatrixXd err = (PA - L * Uf).cwiseAbs();
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j)
+          ASSERT_LE(err(i, j), bound(i, j)) << "N = " << N << ", trial " << trial;
+      Eigen::VectorXd b(N), x(N);
+      for (int i = 0; i < N; ++i) b[i] = U(rng);
+      lu_solve(f, b, x);
+      const Eigen::VectorXd xe = A.partialPivLu().solve(b);
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+      const double cond = svd.singularValues()[0] / svd.singularValues()[N - 1];
+      EXPECT_LE((x - xe).norm(), 4.0 * N * cond * eps * xe.norm()) << "N = " << N;
+    }
+  }
 }

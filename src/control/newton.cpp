@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -7,6 +8,17 @@
 #include "underact/core/resource_limits.hpp"
 
 namespace underact {
+
+namespace {
+// Up to this many unknowns the reused factorisation is kept as an explicit inverse (N LU
+// solves once, then one product per correction); above, the N^3 inversion would cost more than
+// the substitutions it saves.
+constexpr Eigen::Index kExplicitInverseMax = 64;
+// Above the explicit inverse's size and up to this one, the dense matrix is factorised by
+// PivotedLu (core/pivoted_lu.hpp), about three times faster than Eigen's blocked LU at 68
+// unknowns (docs/performance.md); larger matrices go to Eigen's, whose blocking pays there.
+constexpr Eigen::Index kPivotedLuMax = 128;
+}  // namespace
 
 void NewtonSettings::validate() const {
   if (max_iterations < 1) throw Error("must be >= 1", "max_iterations");
@@ -49,7 +61,9 @@ void NewtonWorkspace::resize(int N, bool dense) {
   J = Jinv = Eigen::MatrixXd::Zero(D, D);
   F = Fs = dz = fp = fm = zt = Eigen::VectorXd::Zero(N);
   pivot_inverse = Eigen::VectorXd::Zero(D);
-  lu = Eigen::PartialPivLU<Eigen::MatrixXd>(D);
+  const bool mid = D > kExplicitInverseMax && D <= kPivotedLuMax;
+  lu = Eigen::PartialPivLU<Eigen::MatrixXd>(mid ? 0 : D);
+  pivoted.resize(mid ? D : 0);
   svd = Eigen::JacobiSVD<Eigen::MatrixXd>(D, D, Eigen::ComputeFullU | Eigen::ComputeFullV);
   factors_current = false;
 }
@@ -72,14 +86,15 @@ void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, NewtonSystem& sys
   }
 }
 
-// Up to this many unknowns the reused factorisation is kept as an explicit inverse (N LU
-// solves once, then one product per correction); above, the N^3 inversion would cost more than
-// the substitutions it saves.
-constexpr Eigen::Index kExplicitInverseMax = 64;
 // A row-scaled residual this small is at round-off: each scaled row sums terms of up to the
 // unknowns' size, and the failures this admits stalled at 1e-16 to 7e-14 (300 eps). 1024 eps
 // (2.3e-13) is still 400 times below the default tolerance.
 constexpr double kResidualAtRoundOff = 1024.0 * std::numeric_limits<double>::epsilon();
+
+// The dense LU's storage: PivotedLu's for the mid-sized matrices, else Eigen's.
+LuFactors dense_factors(const NewtonWorkspace& w) {
+  return w.pivoted.matrixLU().rows() > 0 ? w.pivoted.factors() : factors_of(w.lu);
+}
 
 // The factors of the held matrix in the workspace: the sparse LU (pattern analysed once); or the
 // dense LU, and then the SVD where the matrix is ill-conditioned or the explicit inverse where
@@ -101,11 +116,19 @@ bool factor_held(NewtonMatrix& h, NewtonWorkspace& w, const NewtonSettings& s, d
     return true;
   }
   const Eigen::Index N = h.Js.rows();
-  w.lu.compute(h.Js);
+  if (w.pivoted.matrixLU().rows() == N)
+    w.pivoted.compute(h.Js);
+  else
+    w.lu.compute(h.Js);
   // Condition estimate: ratio of the largest to the smallest pivot (a lower bound of the
   // 2-norm condition number, allocation-free).
-  const auto piv = w.lu.matrixLU().diagonal().cwiseAbs();
-  const double pmax = piv.maxCoeff(), pmin = piv.minCoeff();
+  const LuFactors f = dense_factors(w);
+  double pmax = 0.0, pmin = INFINITY;
+  for (Eigen::Index j = 0; j < N; ++j) {
+    const double p = std::abs(f.LU[j * N + j]);
+    pmax = std::max(pmax, p);
+    pmin = std::min(pmin, p);
+  }
   condition = pmin > 0.0 ? pmax / pmin : INFINITY;
   h.use_svd = !(pmin > s.svd_rcond * pmax);
   if (h.use_svd) {
@@ -118,11 +141,11 @@ bool factor_held(NewtonMatrix& h, NewtonWorkspace& w, const NewtonSettings& s, d
     // factorisation for many corrections, each then a single product. Its forward error is of
     // the LU solve's order (cond * eps), and it only shapes the corrections: convergence is
     // judged on the true residual. (Full Newton solves once per factorisation: LU solve.)
-    lu_inverse(w.lu, w.Jinv);
+    lu_inverse(f, w.Jinv);
   } else if (s.reuse_jacobian) {
     // Too large to invert at every refresh: the reused LU's substitutions multiply by the
     // pivots' reciprocals, formed once here, instead of dividing by the pivots.
-    lu_reciprocal_pivots(w.lu, w.pivot_inverse);
+    lu_reciprocal_pivots(f, w.pivot_inverse);
   }
   w.factors_current = true;
   return true;
@@ -315,10 +338,10 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
       Fs.noalias() = w.svd.matrixV() * dz;  // reuse Fs as the scaled step
       dz = Fs;
     } else if (!s.reuse_jacobian) {
-      lu_solve(w.lu, Fs, dz);
+      lu_solve(dense_factors(w), Fs, dz);
       sign = -1.0;
     } else if (N > kExplicitInverseMax) {
-      lu_solve(w.lu, w.pivot_inverse, Fs, dz);
+      lu_solve(dense_factors(w), w.pivot_inverse, Fs, dz);
       sign = -1.0;
     } else {
       // dz = -Jinv Fs, by columns (coefficient loops beat GEMV dispatch at these sizes)

@@ -34,11 +34,10 @@ struct Pivots {
 };
 
 template <bool Reciprocal>
-[[gnu::always_inline]] inline void substitute(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
-                                              const double* inverse, const Eigen::VectorXd& b,
-                                              Eigen::VectorXd& x) {
-  const double* LU = lu.matrixLU().data();  // column-major, N x N
-  const int* perm = lu.permutationP().indices().data();
+[[gnu::always_inline]] inline void substitute(const LuFactors& lu, const double* inverse,
+                                              const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  const double* LU = lu.LU;  // column-major, N x N
+  const int* perm = lu.perm;
   const Eigen::Index N = b.size();
   const Pivots<Reciprocal> pv{LU, inverse, N};
   double* xp = x.data();
@@ -90,27 +89,27 @@ template <bool Reciprocal>
 
 }  // namespace
 
-UNDERACT_SIMD_CLONES void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
-                                   const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+LuFactors factors_of(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu) {
+  return {lu.matrixLU().data(), lu.permutationP().indices().data(), lu.matrixLU().rows()};
+}
+
+UNDERACT_SIMD_CLONES void lu_solve(const LuFactors& lu, const Eigen::VectorXd& b,
+                                   Eigen::VectorXd& x) {
   substitute<false>(lu, nullptr, b, x);
 }
 
-void lu_reciprocal_pivots(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
-                          Eigen::VectorXd& inverse) {
-  const auto& LU = lu.matrixLU();
-  for (Eigen::Index j = 0; j < LU.rows(); ++j) inverse[j] = 1.0 / LU(j, j);
+void lu_reciprocal_pivots(const LuFactors& lu, Eigen::VectorXd& inverse) {
+  for (Eigen::Index j = 0; j < lu.N; ++j) inverse[j] = 1.0 / lu.LU[j * lu.N + j];
 }
 
-UNDERACT_SIMD_CLONES void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
-                                   const Eigen::VectorXd& inverse, const Eigen::VectorXd& b,
-                                   Eigen::VectorXd& x) {
+UNDERACT_SIMD_CLONES void lu_solve(const LuFactors& lu, const Eigen::VectorXd& inverse,
+                                   const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   substitute<true>(lu, inverse.data(), b, x);
 }
 
-UNDERACT_SIMD_CLONES void lu_inverse(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
-                                     Eigen::MatrixXd& X) {
-  const double* LU = lu.matrixLU().data();  // column-major, N x N
-  const int* perm = lu.permutationP().indices().data();
+UNDERACT_SIMD_CLONES void lu_inverse(const LuFactors& lu, Eigen::MatrixXd& X) {
+  const double* LU = lu.LU;  // column-major, N x N
+  const int* perm = lu.perm;
   const Eigen::Index N = X.rows();
   X.setZero();
   double* x = X.data();
@@ -132,6 +131,22 @@ UNDERACT_SIMD_CLONES void lu_inverse(const Eigen::PartialPivLU<Eigen::MatrixXd>&
       for (Eigen::Index i = 0; i < j; ++i) xc[i] -= col[i] * xj;
     }
   }
+}
+
+void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& b,
+              Eigen::VectorXd& x) {
+  lu_solve(factors_of(lu), b, x);
+}
+void lu_reciprocal_pivots(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu,
+                          Eigen::VectorXd& inverse) {
+  lu_reciprocal_pivots(factors_of(lu), inverse);
+}
+void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& inverse,
+              const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  lu_solve(factors_of(lu), inverse, b, x);
+}
+void lu_inverse(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, Eigen::MatrixXd& X) {
+  lu_inverse(factors_of(lu), X);
 }
 
 }  // namespace underact

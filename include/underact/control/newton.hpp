@@ -9,6 +9,7 @@
 #include <Eigen/SVD>
 #include <memory>
 
+#include "underact/core/pivoted_lu.hpp"
 #include "underact/core/status.hpp"
 #include "underact/core/types.hpp"
 
@@ -105,6 +106,9 @@ struct NewtonWorkspace {
   Eigen::VectorXd pivot_inverse;
   Eigen::VectorXd F, Fs, dz, fp, fm, zt;  ///< residuals, step, FD scratch
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  /// The LU of mid-sized matrices (above the explicit inverse's size, up to
+  /// kPivotedLuMax unknowns), in place of `lu`.
+  PivotedLu pivoted;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd;
   /// lu, Jinv and svd (or the sparse LU) are the factors of the held NewtonMatrix; false after
   /// a state was restored, when they are computed again from it.

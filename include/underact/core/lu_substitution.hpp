@@ -6,6 +6,23 @@
 
 namespace underact {
 
+/// A dense LU's storage: PA = LU with L unit lower and U upper in one column-major N x N array
+/// and P as the row positions `perm` (x = P b is x[perm[i]] = b[i]): Eigen's PartialPivLU's
+/// (factors_of) or PivotedLu's (core/pivoted_lu.hpp).
+struct LuFactors {
+  const double* LU;
+  const int* perm;
+  Eigen::Index N;
+};
+LuFactors factors_of(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu);
+
+/// The functions below on either storage.
+void lu_solve(const LuFactors& lu, const Eigen::VectorXd& b, Eigen::VectorXd& x);
+void lu_reciprocal_pivots(const LuFactors& lu, Eigen::VectorXd& inverse);
+void lu_solve(const LuFactors& lu, const Eigen::VectorXd& inverse, const Eigen::VectorXd& b,
+              Eigen::VectorXd& x);
+void lu_inverse(const LuFactors& lu, Eigen::MatrixXd& X);
+
 /// x = A^-1 b. Plain loops: at the Newton systems' sizes (tens of unknowns) Eigen's blocked
 /// triangular solves spend more on dispatch than on arithmetic. Each element of x undergoes the
 /// textbook column-oriented substitution's operations in its order (unit-lower columns
