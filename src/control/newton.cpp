@@ -208,16 +208,25 @@ bool factorise(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings
       sys.jacobian(z, J);
     ++rep.jacobians;
     if (s.scaling) {
-      for (Eigen::Index i = 0; i < N; ++i) {
-        const double mx = J.row(i).cwiseAbs().maxCoeff();
-        rs[i] = mx > 0.0 ? 1.0 / mx : 1.0;
-      }
-      Js = rs.asDiagonal() * J;
+      // rows, then columns, scaled by their largest magnitudes: two passes down the columns
+      // (the storage's order), each entry rounded as (rs_i J_ij) cs_j
+      const double* Jp = J.data();
+      double* Sp = Js.data();
+      rs.setZero();
+      for (Eigen::Index j = 0; j < N; ++j)
+        for (Eigen::Index i = 0; i < N; ++i) rs[i] = std::max(rs[i], std::abs(Jp[j * N + i]));
+      for (Eigen::Index i = 0; i < N; ++i) rs[i] = rs[i] > 0.0 ? 1.0 / rs[i] : 1.0;
       for (Eigen::Index j = 0; j < N; ++j) {
-        const double mx = Js.col(j).cwiseAbs().maxCoeff();
+        const double* Jc = Jp + j * N;
+        double* Sc = Sp + j * N;
+        double mx = 0.0;
+        for (Eigen::Index i = 0; i < N; ++i) {
+          Sc[i] = rs[i] * Jc[i];
+          mx = std::max(mx, std::abs(Sc[i]));
+        }
         cs[j] = mx > 0.0 ? 1.0 / mx : 1.0;
+        for (Eigen::Index i = 0; i < N; ++i) Sc[i] *= cs[j];
       }
-      Js = Js * cs.asDiagonal();
     } else {
       rs.setOnes();
       cs.setOnes();
