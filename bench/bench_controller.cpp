@@ -6,10 +6,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "underact/control/closed_loop.hpp"
+#include "underact/core/pivoted_lu.hpp"
 #include "underact/io/scenario.hpp"
 #include "underact/scenario/control_scenario.hpp"
 
@@ -27,7 +29,8 @@ Recording record(const std::string& formulation, const std::string& file = "acro
                  double dt = 0.0) {
   Recording r{
       scenario::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/" + file), {}, {}, {}};
-  r.s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
+  if (!formulation.empty())  // else the scenario's own
+    r.s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
   if (dt > 0.0) {
     scenario::RunOptions o;
     o.dt = dt;
@@ -59,6 +62,7 @@ void report(benchmark::State& state, std::vector<double>& us) {
   std::sort(us.begin(), us.end());
   state.counters["median_us"] = us[us.size() / 2];
   state.counters["p99_us"] = us[us.size() * 99 / 100];
+  state.counters["p999_us"] = us[us.size() * 999 / 1000];
   state.counters["worst_us"] = us.back();
   state.counters["steps"] = static_cast<double>(us.size());
 }
@@ -135,12 +139,35 @@ void BM_FullFormulationStepBdf2(benchmark::State& state) {
 // 8 inputs, full formulation with the full extension, the LQR gains scheduled and designed when
 // the scenario is read): the measured states of one closed-loop run replayed, as for the planar
 // benchmarks; at 10 ms, and at 1 ms (the gains designed again for it).
+const Recording& spatial_recording() {
+  static const Recording r = record("full", "acroboter_spatial_section6.yaml");
+  return r;
+}
 void spatial_steps(benchmark::State& state, DiscretisationKind kind, double dt = 0.01) {
-  static const Recording r10 = record("full", "acroboter_spatial_section6.yaml");
-  if (dt == 0.01) return replay(state, r10, false, true, kind);
+  if (dt == 0.01) return replay(state, spatial_recording(), false, true, kind);
   static const Recording r1 = record("full", "acroboter_spatial_section6.yaml", 0.001);
   replay(state, r1, false, true, kind);
 }
+// The servo-constraint literature's other benchmarks, as shipped (each scenario's own period,
+// discretisation and gains): the tower crane slewing (backward Euler, the LQR along the path),
+// the quadrotor carrying a slung load (BDF2, the LQR along the path), the mass-spring chain.
+void example_steps(benchmark::State& state, const char* file) {
+  static std::map<std::string, Recording> recordings;
+  auto it = recordings.find(file);
+  if (it == recordings.end()) it = recordings.emplace(file, record("", file)).first;
+  const Recording& r = it->second;
+  replay(state, r, false, true, r.s.controller.discretisation.kind);
+}
+void BM_TowerCraneStep(benchmark::State& state) {
+  example_steps(state, "tower_crane.yaml");
+}
+void BM_QuadrotorSlungLoadStep(benchmark::State& state) {
+  example_steps(state, "quadrotor_slung_load_lqr.yaml");
+}
+void BM_MassSpringChainStep(benchmark::State& state) {
+  example_steps(state, "mass_spring_chain.yaml");
+}
+
 void BM_SpatialControllerStep1ms(benchmark::State& state) {
   spatial_steps(state, DiscretisationKind::BackwardEuler, 0.001);
 }
@@ -156,12 +183,15 @@ void BM_SpatialControllerStepBdf2(benchmark::State& state) {
 
 // One Newton matrix at the solution of every step of the run: analytic (45) against central
 // differences of the residual (2N residuals, step 1e-7 max(1, |z_j|), as the library's
-// finite-difference option).
-void newton_matrix(benchmark::State& state, bool fd) {
-  const Recording& r = recording("partitioned");
+// finite-difference option). `factorise`: the matrix's LU (what a refresh adds to the matrix),
+// Eigen's (1) or PivotedLu's (2).
+void newton_matrix(benchmark::State& state, const Recording& r, bool fd, int factorise = 0) {
   auto ctrl = scenario::make_controller(r.s, r.s.task, r.s.gains, r.s.dt);
   const int N = ctrl->unknowns();
   Eigen::MatrixXd J(N, N);
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu(N);
+  PivotedLu plu;
+  plu.resize(N);
   Eigen::VectorXd zt(N), fp(N), fm(N);
   std::vector<double> us;
   for (auto _ : state) {
@@ -172,9 +202,14 @@ void newton_matrix(benchmark::State& state, bool fd) {
       state.PauseTiming();
       ctrl->step(r.q[k], r.v[k]);
       const Eigen::VectorXd z = ctrl->z();
+      if (factorise) ctrl->jacobian(z, J);
       state.ResumeTiming();
       const auto t0 = std::chrono::steady_clock::now();
-      if (fd) {
+      if (factorise == 1) {
+        lu.compute(J);
+      } else if (factorise == 2) {
+        plu.compute(J);
+      } else if (fd) {
         zt = z;
         for (int j = 0; j < N; ++j) {
           const double h = 1e-7 * std::max(1.0, std::abs(z[j]));
@@ -191,15 +226,28 @@ void newton_matrix(benchmark::State& state, bool fd) {
       us.push_back(
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
       benchmark::DoNotOptimize(J.data());
+      benchmark::DoNotOptimize(lu.matrixLU().data());
+      benchmark::DoNotOptimize(plu.matrixLU().data());
     }
   }
   report(state, us);
 }
 void BM_NewtonMatrixAnalytic(benchmark::State& state) {
-  newton_matrix(state, false);
+  newton_matrix(state, recording("partitioned"), false);
 }
 void BM_NewtonMatrixFiniteDifference(benchmark::State& state) {
-  newton_matrix(state, true);
+  newton_matrix(state, recording("partitioned"), true);
+}
+// The two parts of a refresh of the spatial step at 10 ms (68 unknowns): the Newton matrix and
+// its LU.
+void BM_SpatialNewtonMatrix(benchmark::State& state) {
+  newton_matrix(state, spatial_recording(), false);
+}
+void BM_SpatialNewtonFactorisation(benchmark::State& state) {
+  newton_matrix(state, spatial_recording(), false, 1);
+}
+void BM_SpatialNewtonPivotedLu(benchmark::State& state) {
+  newton_matrix(state, spatial_recording(), false, 2);
 }
 
 void BM_PlantStep(benchmark::State& state) {
@@ -249,8 +297,14 @@ BENCHMARK(BM_SpatialControllerStep)->Unit(benchmark::kMillisecond)->MinTime(1.0)
 BENCHMARK(BM_SpatialControllerStepBdf2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_SpatialControllerStep1ms)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_SpatialControllerStepBdf2At1ms)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_TowerCraneStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_QuadrotorSlungLoadStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_MassSpringChainStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_NewtonMatrixAnalytic)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_NewtonMatrixFiniteDifference)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_SpatialNewtonMatrix)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_SpatialNewtonFactorisation)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_SpatialNewtonPivotedLu)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_PlantStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ClosedLoopRun12s)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_MAIN();

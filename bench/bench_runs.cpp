@@ -69,6 +69,7 @@ void replay_inputs(benchmark::State& state, Plant& plant, const InputRecording& 
   std::sort(us.begin(), us.end());
   state.counters["median_us"] = us[us.size() / 2];
   state.counters["p99_us"] = us[us.size() * 99 / 100];
+  state.counters["p999_us"] = us[us.size() * 999 / 1000];
   state.counters["worst_us"] = us.back();
   state.counters["steps"] = static_cast<double>(us.size());
 }

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Prints the benchmark JSON of scripts/bench.sh as Markdown: the controller table (per-step
-median, p99 and worst in microseconds, Newton matrices and iterations per step), the ratios of
+median, p99, p99.9 and worst in microseconds, Newton matrices (refreshes) and iterations per
+step), the ratios of
 benchmarks run side by side in this one process, and the scaling table (median and worst step
 against n, dense and sparse LU, with the crossover), and the cost of loading and checking a
 model against its number of elements."""
@@ -18,9 +19,9 @@ rows = {x["name"].split("/")[0]: x for x in runs
 ctx = b["context"]
 print(f"host {ctx.get('host_name', '?')}, {ctx.get('num_cpus', '?')} cpus, {ctx.get('date', '')}")
 print()
-print("| benchmark | median per step [us] | p99 [us] | worst [us] | Newton matrices / step "
-      "| iterations / step | pass [ms] |")
-print("|---|---|---|---|---|---|---|")
+print("| benchmark | median per step [us] | p99 [us] | p99.9 [us] | worst [us] "
+      "| Newton matrices / step | iterations / step | pass [ms] |")
+print("|---|---|---|---|---|---|---|---|")
 UNIT_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 
 
@@ -33,10 +34,11 @@ for name, x in rows.items():
     if "median_us" in x:
         jac = f"{x['jacobians_per_step']:.3f}" if "jacobians_per_step" in x else ""
         it = f"{x['iterations_per_step']:.2f}" if "iterations_per_step" in x else ""
-        print(f"| {name} | {x['median_us']:.2f} | {x['p99_us']:.2f} | {x['worst_us']:.1f} "
-              f"| {jac} | {it} | {ms:.2f} |")
+        p999 = f"{x['p999_us']:.2f}" if "p999_us" in x else ""
+        print(f"| {name} | {x['median_us']:.2f} | {x['p99_us']:.2f} | {p999} "
+              f"| {x['worst_us']:.1f} | {jac} | {it} | {ms:.2f} |")
     else:
-        print(f"| {name} | | | | | | {ms:.2f} |")
+        print(f"| {name} | | | | | | | {ms:.2f} |")
 print()
 if "BM_SweepPlanar" in rows:
     x = rows["BM_SweepPlanar"]
