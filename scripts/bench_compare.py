@@ -2,7 +2,8 @@
 """Two builds' benchmarks side by side: runs the benchmark binaries BASE and NEW alternately
 (BASE, NEW, BASE, NEW, ...) ROUNDS times on the same machine in one session, so that a change of
 load hits both alike, and prints for each benchmark the median over the rounds of its median
-step (or of its pass time, where it has no per-step figure) and the ratio NEW / BASE.
+step, of its 99th percentile and of its Newton matrices per step (or of its pass time, where it
+has no per-step figure) and the ratio NEW / BASE.
 
 Usage: bench_compare.py BASE_BENCH NEW_BENCH [ROUNDS] [--benchmark_filter=REGEX]
 (default: 5 rounds, every benchmark but the scaling study and the model check)."""
@@ -31,6 +32,10 @@ def run(binary, flt):
         name = x["name"].split("/")[0]
         if "median_us" in x:
             figures[name] = ("median step [us]", x["median_us"])
+            if "p99_us" in x:
+                figures[name + " p99"] = ("p99 step [us]", x["p99_us"])
+            if "jacobians_per_step" in x:
+                figures[name + " matrices"] = ("Newton matrices / step", x["jacobians_per_step"])
         else:
             ms = x["real_time"] if x.get("time_unit") == "ms" else x["real_time"] / 1e6
             figures[name] = ("pass [ms]", ms)
