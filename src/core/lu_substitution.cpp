@@ -6,14 +6,7 @@
 // element is updated once per block instead of once per column, which shortens that chain.
 #include "underact/core/lu_substitution.hpp"
 
-// The loops also in an AVX2 version, chosen at load time where the processor has it (GCC's
-// function multiversioning). Without FMA, so each element gets the same multiply and subtract
-// as in the baseline version: the same results to the bit, twice the lanes.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-#define UNDERACT_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define UNDERACT_SIMD_CLONES
-#endif
+#include "simd_clones.hpp"  // the loops also in an AVX2 version
 
 namespace underact {
 

@@ -3,12 +3,7 @@
 #include <cmath>
 #include <utility>
 
-// The update loops also in an AVX2 version (as the substitutions'), without FMA.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-#define UNDERACT_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define UNDERACT_SIMD_CLONES
-#endif
+#include "simd_clones.hpp"  // the update loops also in an AVX2 version, without FMA
 
 namespace underact {
 
