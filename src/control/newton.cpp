@@ -91,9 +91,13 @@ void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, NewtonSystem& sys
 // (2.3e-13) is still 400 times below the default tolerance.
 constexpr double kResidualAtRoundOff = 1024.0 * std::numeric_limits<double>::epsilon();
 
-// The dense LU's storage: PivotedLu's for the mid-sized matrices, else Eigen's.
+// The mid-sized matrices are factorised by PivotedLu (sized by resize), the others by Eigen's.
+bool uses_pivoted_lu(const NewtonWorkspace& w) {
+  return w.pivoted.matrixLU().rows() > 0;
+}
+// The dense LU's storage.
 LuFactors dense_factors(const NewtonWorkspace& w) {
-  return w.pivoted.matrixLU().rows() > 0 ? w.pivoted.factors() : factors_of(w.lu);
+  return uses_pivoted_lu(w) ? w.pivoted.factors() : factors_of(w.lu);
 }
 
 // The factors of the held matrix in the workspace: the sparse LU (pattern analysed once); or the
@@ -116,7 +120,7 @@ bool factor_held(NewtonMatrix& h, NewtonWorkspace& w, const NewtonSettings& s, d
     return true;
   }
   const Eigen::Index N = h.Js.rows();
-  if (w.pivoted.matrixLU().rows() == N)
+  if (uses_pivoted_lu(w))
     w.pivoted.compute(h.Js);
   else
     w.lu.compute(h.Js);
@@ -287,12 +291,20 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     // the most sensitive unknowns (the climber force); after a full Newton step of relative
     // size d the error is O(d^2), after a simplified one O(theta d), theta < reuse_contraction.
     if (rep.residual <= s.tolerance && last_step <= s.step_tolerance) break;
-    // Round-off floor: the residual is within tolerance, but two successive full Newton updates
-    // (each with a matrix evaluated at its own iterate, so quadratic near the solution) have
-    // stopped shrinking. What is left is noise of the ill-conditioned unknowns (cond * eps:
-    // the climber forces of large models), which more iterations cannot reduce.
-    if (rep.residual <= s.tolerance && fresh_last && fresh_before &&
-        last_step <= 100.0 * s.step_tolerance && last_step >= 0.5 * step_before) {
+    // Round-off floor: the last two updates stopped shrinking (ratio >= 0.5, within 100
+    // step_tolerance) and are shown to be noise of the ill-conditioned unknowns (cond * eps: the
+    // climber forces of large models), which more iterations cannot reduce, in either of two
+    // ways. (a) The residual is within tolerance and both updates were full Newton updates, each
+    // with a matrix evaluated at its own iterate, so quadratic near the solution. (b) Noise with
+    // the held matrix: the last update was computed from a residual at round-off and left it
+    // there, so it moved z only along what the residual cannot resolve at working precision
+    // (cond * eps near the step tolerance for the spatial robot at 1 ms, where the condition
+    // reaches 1e11); (a) proves the same with two new matrices, each a refresh, while here the
+    // update's size came from noise and not from the matrix.
+    const double floor_step = 100.0 * s.step_tolerance;
+    if (last_step <= floor_step && last_step >= 0.5 * step_before &&
+        ((rep.residual <= s.tolerance && fresh_last && fresh_before) ||
+         (rep.residual <= kResidualAtRoundOff && from_round_off))) {
       rep.round_off_floor = true;
       break;
     }
@@ -310,18 +322,6 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
         rep.round_off_floor = true;
         break;
       }
-    }
-    // Noise with the held matrix: an update computed from a residual at round-off that leaves
-    // it there and did not halve the update before it, within 100 step_tolerance (the bound of
-    // the floor above). It moved z only along what the residual cannot resolve at working
-    // precision: the ill-conditioned unknowns' noise (cond * eps, near the step tolerance for
-    // the spatial robot at 1 ms, where the condition reaches 1e11). The floor above proves
-    // the same with two updates from new matrices, each a refresh; here the held one suffices,
-    // since the update's size came from noise and not from the matrix.
-    if (rep.residual <= kResidualAtRoundOff && from_round_off &&
-        last_step <= 100.0 * s.step_tolerance && last_step >= 0.5 * step_before) {
-      rep.round_off_floor = true;
-      break;
     }
     if (it >= s.max_iterations) {
       held.factored = false;  // start the next step from a fresh matrix
@@ -376,7 +376,7 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     // less than the contraction bound (the held matrix is too far from the current one), unless
     // it came from a residual at round-off and is within the floor's bound: its size is noise,
     // not a sign of the matrix (the test above judges it at the next iterate).
-    const bool noise = from_round_off && last_step <= 100.0 * s.step_tolerance;
+    const bool noise = from_round_off && last_step <= floor_step;
     if (!s.reuse_jacobian || (it > 0 && last_step > s.reuse_contraction * previous && !noise))
       held.factored = false;
   }
