@@ -68,7 +68,8 @@ def main(argv):
             continue
         b = statistics.median(values)
         n = statistics.median(seen["new"][name][1])
-        print(f"| {name} | {unit} | {b:.3f} | {n:.3f} | {n / b:.3f} |")
+        ratio = f"{n / b:.3f}" if b != 0 else "-"
+    print(f"| {name} | {unit} | {b:.3f} | {n:.3f} | {ratio} |")
     return 0
 
 

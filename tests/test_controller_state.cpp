@@ -71,6 +71,40 @@ TEST(ControllerState, RestoredPartitionedControllerRepeatsItsStepsExactly) {
       scenario::load_control_scenario(test::example("acroboter_planar.yaml")), 300, 120);
 }
 
+// The planar controller's 11 unknowns keep the held matrix also as its explicit inverse, formed
+// in the step after the refresh (the refresh's own updates substitute with the LU): never in
+// the step that evaluated the matrix, always in the next step that reuses it. A state taken
+// between the two forms the same inverse when restored, so its run repeats to the bit.
+TEST(ControllerState, TheSmallHeldMatrixIsInvertedInTheStepAfterItsRefresh) {
+  const auto s = scenario::load_control_scenario(test::example("acroboter_planar.yaml"));
+  const int steps = 1200;  // the whole run: 12 s
+  const auto m = measurements(s, steps);
+  auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
+  c->initialise(s.t_start);
+  std::vector<int> matrices, inverses;
+  for (int k = 0; k < steps; ++k) {
+    ASSERT_EQ(c->step(m[k].first, m[k].second), Status::Ok);
+    matrices.push_back(c->report().jacobians);
+    inverses.push_back(c->report().inverses);
+  }
+  int refreshed_then_reused = 0, snapshot_at = -1;
+  for (int k = 1; k < steps; ++k) {
+    EXPECT_LE(inverses[size_t(k)], 1) << k;
+    // an inverse only of the matrix the step before evaluated
+    if (inverses[size_t(k)] > 0) EXPECT_GT(matrices[size_t(k - 1)], 0) << k;
+    // and every matrix that the next step reuses is inverted there
+    if (matrices[size_t(k - 1)] > 0 && matrices[size_t(k)] == 0) {
+      EXPECT_EQ(inverses[size_t(k)], 1) << k;
+      ++refreshed_then_reused;
+      if (k > 100 && snapshot_at < 0) snapshot_at = k;
+    }
+  }
+  EXPECT_GT(refreshed_then_reused, 20);
+  ASSERT_GT(snapshot_at, 0);
+  // the snapshot between the refresh and the inverse
+  expect_restored_run_repeats(s, steps, snapshot_at);
+}
+
 TEST(ControllerState, RestoredFullControllerRepeatsItsStepsExactly) {
   auto s = scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
   s.controller.discretisation = Discretisation::of(DiscretisationKind::Bdf2);  // the extension

@@ -10,13 +10,16 @@
 namespace underact {
 
 namespace {
-// Up to this many unknowns the reused factorisation is kept as an explicit inverse (N LU
-// solves once, then one product per correction); above, the N^3 inversion would cost more than
-// the substitutions it saves.
-constexpr Eigen::Index kExplicitInverseMax = 64;
-// Above the explicit inverse's size and up to this one, the dense matrix is factorised by
-// PivotedLu (core/pivoted_lu.hpp), about three times faster than Eigen's blocked LU at 68
-// unknowns (docs/performance.md); larger matrices go to Eigen's, whose blocking pays there.
+// Up to this many unknowns the reused factorisation is also kept as an explicit inverse (N LU
+// solves once, then one product per correction), formed in the step after the refresh; above,
+// the N^3 inversion costs more than the substitutions it saves (docs/performance.md: at the
+// planar full formulation's 36 unknowns it made the refresh step's 99th percentile 18 us
+// instead of 7, and the median step gained nothing; at 11 the product saves 4 % of the median).
+constexpr Eigen::Index kExplicitInverseMax = 16;
+// Up to this many unknowns the dense matrix is factorised by PivotedLu (core/pivoted_lu.hpp),
+// about three times faster than Eigen's blocked LU at 68 unknowns and a fifth of its
+// instructions at 11 (docs/performance.md); larger matrices go to Eigen's, whose blocking pays
+// there.
 constexpr Eigen::Index kPivotedLuMax = 128;
 }  // namespace
 
@@ -61,11 +64,11 @@ void NewtonWorkspace::resize(int N, bool dense) {
   J = Jinv = Eigen::MatrixXd::Zero(D, D);
   F = Fs = dz = fp = fm = zt = Eigen::VectorXd::Zero(N);
   pivot_inverse = Eigen::VectorXd::Zero(D);
-  const bool mid = D > kExplicitInverseMax && D <= kPivotedLuMax;
-  lu = Eigen::PartialPivLU<Eigen::MatrixXd>(mid ? 0 : D);
-  pivoted.resize(mid ? D : 0);
+  const bool pivoted_lu = D > 0 && D <= kPivotedLuMax;
+  lu = Eigen::PartialPivLU<Eigen::MatrixXd>(pivoted_lu ? 0 : D);
+  pivoted.resize(pivoted_lu ? D : 0);
   svd = Eigen::JacobiSVD<Eigen::MatrixXd>(D, D, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  factors_current = false;
+  factors_current = inverse_current = false;
 }
 
 namespace {
@@ -91,7 +94,8 @@ void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, NewtonSystem& sys
 // (2.3e-13) is still 400 times below the default tolerance.
 constexpr double kResidualAtRoundOff = 1024.0 * std::numeric_limits<double>::epsilon();
 
-// The mid-sized matrices are factorised by PivotedLu (sized by resize), the others by Eigen's.
+// The dense matrices up to kPivotedLuMax are factorised by PivotedLu (sized by resize), the
+// larger by Eigen's.
 bool uses_pivoted_lu(const NewtonWorkspace& w) {
   return w.pivoted.matrixLU().rows() > 0;
 }
@@ -101,10 +105,11 @@ LuFactors dense_factors(const NewtonWorkspace& w) {
 }
 
 // The factors of the held matrix in the workspace: the sparse LU (pattern analysed once); or the
-// dense LU, and then the SVD where the matrix is ill-conditioned or the explicit inverse where
-// the simplified Newton will reuse it. Sets held.use_svd and the condition estimate.
+// dense LU, and then the SVD where the matrix is ill-conditioned or the pivots' reciprocals
+// where the simplified Newton will reuse it (with the explicit inverse still to form, for the
+// small matrices). Sets held.use_svd and the condition estimate.
 bool factor_held(NewtonMatrix& h, NewtonWorkspace& w, const NewtonSettings& s, double& condition) {
-  w.factors_current = false;
+  w.factors_current = w.inverse_current = false;
   if (w.sparse) {
     SparseNewton& sp = *w.sparse;
     std::copy(h.sparse_values.data(), h.sparse_values.data() + h.sparse_values.size(),
@@ -140,15 +145,9 @@ bool factor_held(NewtonMatrix& h, NewtonWorkspace& w, const NewtonSettings& s, d
     const auto& sv = w.svd.singularValues();
     if (!(sv[0] > 0.0) || !std::isfinite(sv[0])) return false;
     condition = sv[N - 1] > 0.0 ? sv[0] / sv[N - 1] : INFINITY;
-  } else if (s.reuse_jacobian && N <= kExplicitInverseMax) {
-    // The explicit inverse, column by column from the LU: the simplified Newton reuses the
-    // factorisation for many corrections, each then a single product. Its forward error is of
-    // the LU solve's order (cond * eps), and it only shapes the corrections: convergence is
-    // judged on the true residual. (Full Newton solves once per factorisation: LU solve.)
-    lu_inverse(f, w.Jinv);
   } else if (s.reuse_jacobian) {
-    // Too large to invert at every refresh: the reused LU's substitutions multiply by the
-    // pivots' reciprocals, formed once here, instead of dividing by the pivots.
+    // The reused LU's substitutions multiply by the pivots' reciprocals, formed once here,
+    // instead of dividing by the pivots. (Full Newton solves once per factorisation.)
     lu_reciprocal_pivots(f, w.pivot_inverse);
   }
   w.factors_current = true;
@@ -260,6 +259,18 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     double ignored = 0.0;
     if (!factor_held(held, w, s, ignored)) held.forget();
   }
+  rep.inverses = 0;
+  if (held.factored && !held.use_svd && !w.inverse_current && s.reuse_jacobian && !w.sparse &&
+      N <= kExplicitInverseMax) {
+    // The explicit inverse of a small held matrix, column by column from its LU, formed in the
+    // step after its refresh (whose own updates substituted), so that no step pays for both:
+    // every later correction is a single product. Its forward error is of the LU solve's
+    // order (cond * eps), and it only shapes the corrections: convergence is judged on the true
+    // residual. A function of the factors alone, so a restored state forms the same.
+    lu_inverse(dense_factors(w), w.Jinv);
+    w.inverse_current = true;
+    ++rep.inverses;
+  }
   rep.jacobians = 0;
   rep.round_off_floor = false;
   rep.used_svd = false;
@@ -349,7 +360,7 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     } else if (!s.reuse_jacobian) {
       lu_solve(dense_factors(w), Fs, dz);
       sign = -1.0;
-    } else if (N > kExplicitInverseMax) {
+    } else if (!w.inverse_current) {
       lu_solve(dense_factors(w), w.pivot_inverse, Fs, dz);
       sign = -1.0;
     } else {

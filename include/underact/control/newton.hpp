@@ -54,8 +54,11 @@ struct NewtonSettings {
 
 /// What the last Newton solve did.
 struct NewtonReport {
-  int iterations = 0;      ///< Newton iterations (updates) of the last step
-  int jacobians = 0;       ///< Newton matrices evaluated and factorised in the last step
+  int iterations = 0;  ///< Newton iterations (updates) of the last step
+  int jacobians = 0;   ///< Newton matrices evaluated and factorised in the last step
+  /// Explicit inverses of the held matrix formed in the last step (up to 16 unknowns: in the
+  /// step after the matrix's refresh, before its first update)
+  int inverses = 0;
   double residual = 0.0;   ///< final row-scaled residual max norm
   double condition = 0.0;  ///< 1/rcond estimate of the (scaled) Newton matrix
   bool used_svd = false;   ///< the SVD fallback was used in the last step
@@ -99,15 +102,18 @@ struct NewtonMatrix {
 struct NewtonWorkspace {
   NewtonWorkspace();
   ~NewtonWorkspace();
-  Eigen::MatrixXd J;     ///< the Newton matrix as evaluated
-  Eigen::MatrixXd Jinv;  ///< inverse of the held matrix from its LU: every reuse is one product
-  /// Above the explicit inverse's size: the reciprocals of the held LU's pivots, so that every
-  /// reuse multiplies by them instead of dividing.
+  Eigen::MatrixXd J;  ///< the Newton matrix as evaluated
+  /// The inverse of a small held matrix from its LU (up to 16 unknowns): every reuse in the
+  /// steps after a refresh is one product. It is formed at the start of the step after the
+  /// refresh, not in the refresh's own step, whose updates substitute.
+  Eigen::MatrixXd Jinv;
+  bool inverse_current = false;  ///< Jinv is the inverse of the held matrix's factors
+  /// The reciprocals of the held LU's pivots, so that every substitution multiplies by them
+  /// instead of dividing.
   Eigen::VectorXd pivot_inverse;
   Eigen::VectorXd F, Fs, dz, fp, fm, zt;  ///< residuals, step, FD scratch
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  /// The LU of mid-sized matrices (above the explicit inverse's size, up to
-  /// kPivotedLuMax unknowns), in place of `lu`.
+  /// The LU of the dense matrices up to 128 unknowns, in place of `lu` (larger ones).
   PivotedLu pivoted;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd;
   /// lu, Jinv and svd (or the sparse LU) are the factors of the held NewtonMatrix; false after
