@@ -77,7 +77,7 @@ void replay(benchmark::State& state, const Recording& r, bool fd, bool reuse,
   s.controller.discretisation = Discretisation::of(kind);  // servo constraints: the scenario's,
                                                            // or the discretisation's default
   auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
-  std::vector<double> us;
+  std::vector<double> us, refreshing, reusing;  // all steps; those with a new matrix; the others
   us.reserve(r.q.size() * 64);
   double jacobians = 0.0, iterations = 0.0;
   for (auto _ : state) {
@@ -92,9 +92,17 @@ void replay(benchmark::State& state, const Recording& r, bool fd, bool reuse,
       if (st != Status::Ok) state.SkipWithError("controller step failed");
       jacobians += ctrl->report().jacobians;
       iterations += ctrl->report().iterations;
+      (ctrl->report().jacobians > 0 ? refreshing : reusing).push_back(us.back());
     }
   }
   report(state, us);
+  // the two kinds of step apart: the tail is the refresh steps' (median and share)
+  for (auto [v, key] : {std::pair{&refreshing, "refresh_median_us"}, {&reusing, "reuse_median_us"}})
+    if (!v->empty()) {
+      std::nth_element(v->begin(), v->begin() + long(v->size() / 2), v->end());
+      state.counters[key] = (*v)[v->size() / 2];
+    }
+  state.counters["refresh_share"] = double(refreshing.size()) / double(us.size());
   state.counters["jacobians_per_step"] = jacobians / static_cast<double>(us.size());
   state.counters["iterations_per_step"] = iterations / static_cast<double>(us.size());
 }
