@@ -17,9 +17,8 @@ namespace {
 // instead of 7, and the median step gained nothing; at 11 the product saves 4 % of the median).
 constexpr Eigen::Index kExplicitInverseMax = 16;
 // Up to this many unknowns the dense matrix is factorised by PivotedLu (core/pivoted_lu.hpp),
-// about three times faster than Eigen's blocked LU at 68 unknowns and a fifth of its
-// instructions at 11 (docs/performance.md); larger matrices go to Eigen's, whose blocking pays
-// there.
+// about three times faster than Eigen's blocked LU at 68 unknowns and half its instructions
+// at 11 (docs/performance.md); larger matrices go to Eigen's, whose blocking pays there.
 constexpr Eigen::Index kPivotedLuMax = 128;
 }  // namespace
 
