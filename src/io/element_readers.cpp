@@ -47,9 +47,16 @@ struct ElementFields {
   SpatialVector vec(const char* key) const {
     return spatial_vector(r.numbers(need(key), at(key), dim));
   }
-  /// Numbers of any length (a body-frame position: 2 on a planar body, 3 in space).
+  /// 2 or 3 numbers (a body-frame position: 2 on a planar body, 3 in space; the builder checks
+  /// which the body needs).
   SpatialVector free_vec(const char* key) const {
-    return spatial_vector(r.numbers(need(key), at(key), -1));
+    const YAML::Node node = need(key);
+    const std::vector<double> v = r.numbers(node, at(key), -1);
+    if (v.size() < 2 || v.size() > 3)
+      r.fail(node, at(key),
+             "expected 2 numbers (on a planar body) or 3 (in space), got " +
+                 std::to_string(v.size()));
+    return spatial_vector(v);
   }
   /// `count` rows of 3 numbers (body-frame positions, directions).
   std::vector<SpatialVector> rows(const char* key, size_t count) const {

@@ -594,6 +594,9 @@ case("rigid_body_3d_three_positions", K, ["check", "m.yaml"],
 case("rigid_body_3d_in_a_planar_model", K, ["check", "m.yaml"],
      {"m.yaml": "dimension: 2\nelements:\n  - {kind: rigid_body_3d, name: B, points: [a, b, c, d], positions: [[0,0,0],[1,0,0],[0,1,0],[0,0,1]], mass: 1, cg: [0,0,0], inertia: [1,1,1]}\n"},
      where=("m.yaml", 3, "elements[0].kind"), words="needs a spatial")
+case("body_vector_four_components", K, ["check", "m.yaml"],
+     {"m.yaml": edit(SPATIAL, "name: n, body: SU, direction: [0, 0, 1]", "name: n, body: SU, direction: [0, 0, 1, 4]")},
+     where=("m.yaml", "direction: [0, 0, 1, 4]", "elements[15].direction"), words="expected 2 numbers .* or 3 .*, got 4")
 case("body_force_unknown_body", K, ["check", "m.yaml"],
      {"m.yaml": edit(SPATIAL, "name: F_xi, body: SU,", "name: F_xi, body: SV,")},
      where=("m.yaml", "name: F_xi, body: SV", "elements[20].body"), words="unknown spatial rigid body 'SV'")
