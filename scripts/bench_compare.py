@@ -69,7 +69,7 @@ def main(argv):
         b = statistics.median(values)
         n = statistics.median(seen["new"][name][1])
         ratio = f"{n / b:.3f}" if b != 0 else "-"
-    print(f"| {name} | {unit} | {b:.3f} | {n:.3f} | {ratio} |")
+        print(f"| {name} | {unit} | {b:.3f} | {n:.3f} | {ratio} |")
     return 0
 
 
