@@ -13,13 +13,14 @@ using namespace underact;
 
 namespace {
 
+using Measurements = std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>>;
+
 // The measurements of a closed-loop run of the scenario (the plant's q, q' at each instant).
-std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> measurements(
-    const scenario::ControlScenario& s, int steps) {
+Measurements measurements(const scenario::ControlScenario& s, int steps) {
   auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
   Simulator plant(*s.plant_model, s.plant);
   start_closed_loop(*c, plant, s.t_start, s.initial_offset);
-  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> m;
+  Measurements m;
   for (int k = 0; k < steps; ++k) {
     EXPECT_EQ(plant.advance(c->u(), s.dt), Status::Ok);
     m.emplace_back(plant.q(), plant.v());
@@ -28,8 +29,11 @@ std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> measurements(
   return m;
 }
 
-void expect_restored_run_repeats(scenario::ControlScenario s, int steps, int snapshot_at) {
-  const auto m = measurements(s, steps);
+// The controller fed the measurements m restored from a snapshot taken before step snapshot_at
+// repeats its inputs to the bit, on itself and on a second controller built alike.
+void expect_restored_run_repeats(const scenario::ControlScenario& s, const Measurements& m,
+                                 int snapshot_at) {
+  const int steps = static_cast<int>(m.size());
   auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
   c->initialise(s.t_start);
   ControllerState snapshot;
@@ -64,6 +68,10 @@ void expect_restored_run_repeats(scenario::ControlScenario s, int steps, int sna
   }
 }
 
+void expect_restored_run_repeats(const scenario::ControlScenario& s, int steps, int snapshot_at) {
+  expect_restored_run_repeats(s, measurements(s, steps), snapshot_at);
+}
+
 }  // namespace
 
 TEST(ControllerState, RestoredPartitionedControllerRepeatsItsStepsExactly) {
@@ -91,7 +99,9 @@ TEST(ControllerState, TheSmallHeldMatrixIsInvertedInTheStepAfterItsRefresh) {
   for (int k = 1; k < steps; ++k) {
     EXPECT_LE(inverses[size_t(k)], 1) << k;
     // an inverse only of the matrix the step before evaluated
-    if (inverses[size_t(k)] > 0) EXPECT_GT(matrices[size_t(k - 1)], 0) << k;
+    if (inverses[size_t(k)] > 0) {
+      EXPECT_GT(matrices[size_t(k - 1)], 0) << k;
+    }
     // and every matrix that the next step reuses is inverted there
     if (matrices[size_t(k - 1)] > 0 && matrices[size_t(k)] == 0) {
       EXPECT_EQ(inverses[size_t(k)], 1) << k;
@@ -102,7 +112,7 @@ TEST(ControllerState, TheSmallHeldMatrixIsInvertedInTheStepAfterItsRefresh) {
   EXPECT_GT(refreshed_then_reused, 20);
   ASSERT_GT(snapshot_at, 0);
   // the snapshot between the refresh and the inverse
-  expect_restored_run_repeats(s, steps, snapshot_at);
+  expect_restored_run_repeats(s, m, snapshot_at);
 }
 
 TEST(ControllerState, RestoredFullControllerRepeatsItsStepsExactly) {

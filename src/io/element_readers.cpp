@@ -53,9 +53,9 @@ struct ElementFields {
     const YAML::Node node = need(key);
     const std::vector<double> v = r.numbers(node, at(key), -1);
     if (v.size() < 2 || v.size() > 3)
-      r.fail(node, at(key),
-             "expected 2 numbers (on a planar body) or 3 (in space), got " +
-                 std::to_string(v.size()));
+      r.fail(
+          node, at(key),
+          "expected 2 numbers (on a planar body) or 3 (in space), got " + std::to_string(v.size()));
     return spatial_vector(v);
   }
   /// `count` rows of 3 numbers (body-frame positions, directions).
