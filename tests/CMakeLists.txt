@@ -143,10 +143,13 @@ cli_test(feasibility_slow_speed_blames_the_option 2 "field '--speed': at --speed
 cli_test(check_cart_output_nonminimum_phase 0 "along the task.*: non-minimum phase.*eigenvalues at t = 0 s: 4.429, -4.429 1/s.*they move x_b.*the runs use the bounded inverse.*the robot moves from t = 0.46 s, 0.55 s before the outputs" check ${EX}/cart_pole_cart_output.yaml)
 cli_test(inverse_cart_output_bounded 0 "bounded inverse \\(non-minimum-phase outputs, internal dynamics growing at 4.429.* 1/s\\): over t = -3.67 .. 7.67 s; the robot moves from t = 0.46 s" inverse ${EX}/cart_pole_cart_output.yaml -o ${OUT}/inverse_cart_output_bounded)
 cli_test(check_bob_output_flat 0 "along the task.*: flat" check ${EX}/cart_pole_inverted.yaml)
-# each input in its own units: the quadrotor's torques at 1 ms with BDF2 are wrong (round-off of
-# their 6th-derivative content); check and inverse both say so at the same options (exit 1)
-cli_test(check_quadrotor_1ms_bdf2_unstable 1 "UNSTABLE" check ${EX}/quadrotor_slung_load.yaml --dt 0.001 --discretisation bdf2)
-cli_test(inverse_quadrotor_1ms_bdf2_flagged 1 "not vouched for .* the size of 'M_[xy]'" inverse ${EX}/quadrotor_slung_load.yaml --dt 0.001 --discretisation bdf2 -o ${OUT}/inverse_quadrotor_1ms_bdf2_flagged)
+# check says what inverse says at the same options: the quadrotor's torques with BDF2 at 1 ms are
+# vouched for (the frozen radius above 1 bounds the growth from above only; the run measures
+# it), at 0.5 ms the recursion's growth makes them wrong, and both say so (exit 1)
+cli_test(check_quadrotor_1ms_bdf2_served 0 "the bound exceeds tenfold.*vouches for every row.*served: .*error estimate: every row vouched for" check ${EX}/quadrotor_slung_load.yaml --dt 0.001 --discretisation bdf2)
+cli_test(inverse_quadrotor_1ms_bdf2_vouched 0 "wrote" inverse ${EX}/quadrotor_slung_load.yaml --dt 0.001 --discretisation bdf2 -o ${OUT}/inverse_quadrotor_1ms_bdf2_vouched)
+cli_test(check_quadrotor_half_ms_bdf2_unstable 1 "UNSTABLE" check ${EX}/quadrotor_slung_load.yaml --dt 0.0005 --discretisation bdf2)
+cli_test(inverse_quadrotor_half_ms_bdf2_flagged 1 "not vouched for .* the size of 'M_[xyz]'" inverse ${EX}/quadrotor_slung_load.yaml --dt 0.0005 --discretisation bdf2 -o ${OUT}/inverse_quadrotor_half_ms_bdf2_flagged)
 cli_test(check_benchmarks_forces 0 "force elements +2: k12, k23" check ${EX}/mass_spring_chain.yaml)
 cli_test(check_tower_crane 0 "m \\(constraints\\) +8.*degrees of freedom +5.*stable: the feedforward" check ${EX}/tower_crane.yaml)
 cli_test(malformed_yaml 2 "malformed.yaml:5: .*malformed YAML" check ${DATA}/bad/malformed.yaml)

@@ -87,9 +87,11 @@ TEST(Benchmarks, TheMassSpringChainsFeedforwardConvergesToItsClosedForm) {
   // F needs the path's sixth derivative, through four differences (x2 from the path, x1 from
   // x2'', F from x1''). Backward Euler: first order down to 1 ms. BDF2 errs by h^2 times the
   // path's eighth derivative, which a c6 move (its seventh jumps where it starts and ends) does
-  // not have: first order there; a c8 move gives second order from 10 to 5 ms, then a floor,
-  // the round-off of the path's own evaluation (a jump of 1e-12 m at the move's middle, where
-  // its evaluation changes ends) amplified by the four differences, h^-4 (docs/closed_forms.md).
+  // not have: first order there; a c8 move gives second order from 10 to 2 ms. At 1 ms a floor:
+  // the round-off of the step's own solve (a few ulp of the positions) amplified by the four
+  // differences, h^-4, measured 6.4e-5 of the peak. Before the moves were summed about their
+  // middle in long double (docs/closed_forms.md, "Rest-to-rest moves in round-off") the path's
+  // own round-off made that floor 5.5e-4 at 2 ms and 8.3e-3 at 1 ms.
   const Eigen::MatrixXd be =
       errors("mass_spring_chain.yaml", DiscretisationKind::BackwardEuler, chain_exact);
   const Eigen::MatrixXd bdf2 =
@@ -102,6 +104,8 @@ TEST(Benchmarks, TheMassSpringChainsFeedforwardConvergesToItsClosedForm) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(order(be, i, 0), 1.0, 0.1) << kSteps[i] << " s";
   EXPECT_NEAR(order(bdf2, 0, 0), 1.0, 0.1);  // c6: the move's ends
   EXPECT_NEAR(order(c8, 0, 0), 2.0, 0.1);
+  EXPECT_NEAR(order(c8, 1, 0), 2.0, 0.1);
   EXPECT_LT(bdf2(1, 0), 0.01);  // BDF2 at 5 ms within 1 % of the peak (c6 as shipped)
   EXPECT_LT(c8(1, 0), 0.001);
+  EXPECT_LT(c8(3, 0), 3e-4);  // the floor at 1 ms, a 28th of the path's round-off's before
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "helpers.hpp"
@@ -12,6 +13,7 @@
 #include "underact/control/runs.hpp"
 #include "underact/io/control_scenario.hpp"
 #include "underact/scenario/control_scenario.hpp"
+#include "underact/studies/slung_load_quadrotor.hpp"
 
 using namespace underact;
 
@@ -249,41 +251,42 @@ TEST(InverseDynamics, NewtonAtRoundOffStopsInsteadOfFailing) {
 }
 
 // Each input in its own units: the quadrotor's body torques (N m, a hundredth of the thrust in
-// N) need the load's 6th derivative, and below 2 ms the multistep recursion amplifies its own
-// errors while the body turns (docs/control.md, "The quadrotor's torques below 2 ms"). Judged
-// against 5 % of the thrust, as earlier versions did, the BDF3 run at 1 ms was vouched for with
-// a torque peak 1.5 times the accurate one; judged against their own peaks, its rows and the
-// BDF2 run's at 1 ms are not, and the worst input is a torque. The accurate torques: the BDF2
-// run at 5 ms, vouched for (its estimate 4 % of the torques' peak).
+// N) need the load's 6th derivative, and at 0.5 ms and below the multistep recursion amplifies its
+// round-off while the body turns (docs/control.md, "The quadrotor's torques at small steps"). With
+// BDF3 at 0.5 ms a torque is wrong by more than the tolerance of its own peak at many rows, yet by
+// less than 5 % of the thrust's peak there: judged against 5 % of the thrust, as earlier versions
+// did, the run would be vouched for. Judged against their own peaks, every such row is flagged
+// and the worst input is a torque. The exact inputs: the closed form from the flat outputs
+// (docs/closed_forms.md, "A quadrotor with a slung load").
 TEST(ErrorEstimate, EachInputIsJudgedInItsOwnUnits) {
-  const char* file = "quadrotor_slung_load.yaml";
-  const auto model = example_scenario(file, 0.01, DiscretisationKind::Bdf2).model;
-  auto run = [&](double dt, DiscretisationKind kind, Rows* rows) {
-    return scenario::run_inverse(example_scenario(file, dt, kind), rows).summary;
-  };
-  Rows accurate;
-  const RunSummary ref = run(0.005, DiscretisationKind::Bdf2, &accurate);
-  ASSERT_EQ(ref.status, Status::Ok) << ref.reason;
-  const int my = accurate.col("u:M_y");
-  double peak = 0.0;
-  for (const auto& r : accurate.rows) peak = std::max(peak, std::abs(r[my]));
-  for (const DiscretisationKind kind : {DiscretisationKind::Bdf2, DiscretisationKind::Bdf3}) {
-    Rows rows;
-    const RunSummary r = run(0.001, kind, &rows);
-    EXPECT_EQ(r.status, Status::Inaccurate) << r.reason;
-    const std::string worst = worst_input(r, *model);
-    EXPECT_TRUE(worst == "M_x" || worst == "M_y") << worst;
-    // a row whose torque is off the accurate one by more than the tolerance of its peak is
-    // flagged (the accurate run's rows every 5 ms are rows of the 1 ms run every fifth)
-    int wrong = 0;
-    for (size_t k = 0; k < accurate.rows.size(); ++k) {
-      const size_t j = 5 * k;
-      if (std::abs(rows.rows[j][my] - accurate.rows[k][my]) <= 0.1 * peak) continue;
-      ++wrong;
-      EXPECT_EQ(rows.status[j], Status::Inaccurate) << "t = " << rows.rows[j][0];
-    }
-    if (kind == DiscretisationKind::Bdf3) {
-      EXPECT_GT(wrong, 10);  // its torques are wrong
-    }
+  const auto s = example_scenario("quadrotor_slung_load.yaml", 0.0005, DiscretisationKind::Bdf3);
+  Rows rows;
+  const RunSummary r = scenario::run_inverse(s, &rows).summary;
+  EXPECT_EQ(r.status, Status::Inaccurate) << r.reason;
+  const std::string worst = worst_input(r, *s.model);
+  EXPECT_TRUE(worst == "M_x" || worst == "M_y" || worst == "M_z") << worst;
+  const char* names[] = {"thrust", "M_x", "M_y", "M_z"};
+  std::vector<std::array<double, 4>> exact;
+  std::array<double, 4> peak{};
+  for (size_t k = 0; k < rows.rows.size(); ++k) {
+    std::array<Taylor, 3> x;
+    for (size_t i = 0; i < 3; ++i) x[i] = s.task.outputs[i]->expand(rows.at(k, "t"));
+    SlungLoadSolution out;
+    ASSERT_EQ(solve_slung_load_quadrotor(x, SlungLoadQuadrotor{}, out), Status::Ok);
+    exact.push_back({out.thrust.c[0], out.M[0], out.M[1], out.M[2]});
+    for (size_t i = 0; i < 4; ++i) peak[i] = std::max(peak[i], std::abs(exact.back()[i]));
   }
+  int wrong = 0;
+  for (size_t k = 0; k < rows.rows.size(); ++k)
+    for (size_t i = 1; i < 4; ++i) {
+      const double e = std::abs(rows.at(k, std::string("u:") + names[i]) - exact[k][i]);
+      if (e <= 0.1 * peak[i]) continue;
+      ++wrong;
+      EXPECT_LT(e, 0.05 * peak[0]);  // what the cross-unit floor let through
+      EXPECT_EQ(rows.status[k], Status::Inaccurate) << names[i] << " at t = " << rows.at(k, "t");
+    }
+  std::cout << "[ figures  ] quadrotor BDF3 at 0.5 ms: " << wrong
+            << " torque values off the closed form by more than 0.1 of their peak; " << r.reason
+            << "\n";
+  EXPECT_GT(wrong, 0);  // the premise: its torques are wrong somewhere (measured: 8 values)
 }

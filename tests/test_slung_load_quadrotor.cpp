@@ -113,6 +113,28 @@ TEST(SlungLoadQuadrotor, FeedforwardConvergesToTheClosedForm) {
   }
 }
 
+TEST(SlungLoadQuadrotor, TheTorquesKeepBdf2sOrderDownTo1ms) {
+  // c8 moves, BDF2 at 2 and 1 ms, both vouched for. The thrust and the two tilting torques fall
+  // at second order (by 2^2, at least 0.8 of it). Before the moves were summed about their middle
+  // in long double (docs/closed_forms.md, "Rest-to-rest moves in round-off") the path's round-off
+  // seeded the recursion's growth while the body turns, and the 1 ms torques were 4 % off their
+  // peaks (c6) and not vouched for. The yaw torque (peak 0.0065 N m) keeps a floor of that
+  // growth, alternating from sample to sample: at 1 ms within 1 % of its peak (measured 8.5e-4).
+  const Judged a = judge(0.002, DiscretisationKind::Bdf2, "c8"),
+               b = judge(0.001, DiscretisationKind::Bdf2, "c8");
+  ASSERT_EQ(a.summary.status, Status::Ok) << a.summary.reason;
+  ASSERT_EQ(b.summary.status, Status::Ok) << b.summary.reason;
+  for (size_t i = 0; i < 4; ++i) {
+    std::cout << "[ figures  ] " << kInputs[i] << ": BDF2 error, c8 moves: " << a.error[i]
+              << " at 2 ms, " << b.error[i] << " at 1 ms (ratio " << a.error[i] / b.error[i]
+              << ")\n";
+    EXPECT_LT(b.error[i], 0.01) << kInputs[i];
+    if (i < 3) {
+      EXPECT_GT(a.error[i] / b.error[i], 3.2) << kInputs[i];
+    }
+  }
+}
+
 TEST(SlungLoadQuadrotor, NoRunVouchedForHasAWrongInput) {
   // every discretisation at 10, 5, 2, 1 ms: a run the tool says ok has every input within the
   // error estimate's tolerance (0.1) of its own peak of the closed form

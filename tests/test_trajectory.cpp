@@ -2,7 +2,10 @@
 // differences of the next lower derivative; continuity at joins.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -81,6 +84,61 @@ TEST(Trajectory, RestToRestMoves) {
     test::check_fd(*p, 1.05, 2.95, 3 + k);
   }
   EXPECT_THROW(rest_to_rest(1.0, 1.0, 0, 1, 2), Error);
+}
+
+namespace {
+// sigma(s) of continuity order k and its Taylor coefficients in t, in quad precision from the
+// monomial coefficients a_{k+1+j} = (2k+1)!/(k!)^2 C(k, j) (-1)^j / (k+1+j), summed by Horner
+// from s = 0: another representation than the library's, 34 digits.
+std::array<__float128, kMaxDerivative + 1> quad_move(int k, double t0, double t1, double t) {
+  using Q = __float128;
+  Q lead = 1;
+  for (int i = k + 1; i <= 2 * k + 1; ++i) lead *= i;
+  for (int i = 2; i <= k; ++i) lead /= i;
+  std::vector<Q> a(static_cast<size_t>(2 * k + 2), 0);
+  Q binom = 1;
+  for (int j = 0; j <= k; ++j) {
+    a[static_cast<size_t>(k + 1 + j)] = lead * binom * (j % 2 ? -1 : 1) / (k + 1 + j);
+    binom = binom * (k - j) / (j + 1);
+  }
+  const Q T = Q(t1) - Q(t0), s0 = (Q(t) - Q(t0)) / T, s1 = 1 / T;
+  std::array<Q, kMaxDerivative + 1> r{};
+  for (auto it = a.rbegin(); it != a.rend(); ++it) {
+    for (int i = kMaxDerivative; i >= 1; --i)
+      r[size_t(i)] = r[size_t(i)] * s0 + r[size_t(i - 1)] * s1;
+    r[0] = r[0] * s0 + *it;
+  }
+  return r;
+}
+}  // namespace
+
+TEST(Trajectory, RestToRestMovesAreRoundedOnceEverywhere) {
+  // Every Taylor coefficient of a move within 4 ulp of that coefficient's largest magnitude over
+  // the move: its double rounding (half an ulp) and the long-double sum's own (a few ulp of
+  // long double). The servo constraints difference the path's derivatives up to four times, so
+  // noise in them reaches a relative-degree-6 input as eps / h^4 (docs/closed_forms.md,
+  // "Rest-to-rest moves in round-off"); monomials in s summed in double from either end miss
+  // this by up to 10^4 at c8.
+  std::mt19937 rng(7);
+  for (int k : {2, 4, 6, 8}) {
+    const double t0 = 1.0, t1 = 4.0;
+    const auto p = rest_to_rest(t0, t1, 0.0, 3.0, k);
+    std::array<double, kMaxDerivative + 1> peak{}, worst{};
+    std::uniform_real_distribution<double> at(t0, t1);
+    for (int i = 0; i < 2000; ++i) {
+      const double t = at(rng);
+      const Taylor got = p->expand(t);
+      const auto exact = quad_move(k, t0, t1, t);
+      for (size_t d = 0; d <= size_t(kMaxDerivative); ++d) {
+        const double e = 3.0 * double(exact[d]);
+        peak[d] = std::max(peak[d], std::abs(e));
+        worst[d] = std::max(worst[d], std::abs(got.c[d] - e));
+      }
+    }
+    for (size_t d = 0; d <= size_t(kMaxDerivative); ++d)
+      EXPECT_LE(worst[d], 4 * std::numeric_limits<double>::epsilon() * peak[d])
+          << "c" << k << " coefficient " << d << ": " << worst[d] / peak[d] << " of its peak";
+  }
 }
 
 TEST(Trajectory, ContinuityAtJoins) {

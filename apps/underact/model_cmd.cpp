@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "cli_support.hpp"
@@ -257,8 +258,23 @@ int check_servo_problem(const std::string& path, const RunOverrides& over) {
   if (r.status != underact::Status::Ok)
     std::printf("  the feedforward stopped: %s\n", r.reason.c_str());
   // Tenfold: an error that grows less along the whole task stays at the size the error
-  // estimate measures; one that grows more (unbounded where the radius stays above 1) is not.
-  if (worst && !(r.amplification() <= 10.0)) {
+  // estimate measures; one that grows more (unbounded where the radius stays above 1) is not,
+  // unless the whole run shows that it did not: the product of frozen radii bounds the growth of
+  // a time-varying recursion from above only, and `inverse` judges the run by its error
+  // estimate, so `check` gives that verdict (its line below) when the estimate vouches for every
+  // row.
+  const bool bound_exceeded = worst && !(r.amplification() <= 10.0);
+  std::optional<underact::RunSummary> whole;
+  if (bound_exceeded && s.error_estimate.enabled && r.status == underact::Status::Ok) {
+    whole = whole_feedforward(s);
+    if (whole->status == underact::Status::Ok)
+      std::printf(
+          "  the bound exceeds tenfold (a radius above 1 at %.4g s: %.4g a step), but the run's "
+          "own error estimate vouches for every row: along this task the errors stay below the "
+          "tolerance (measured, not bounded)\n",
+          worst->t, worst->radius);
+  }
+  if (bound_exceeded && !(whole && whole->status == underact::Status::Ok)) {
     std::printf(
         "  UNSTABLE: the feedforward amplifies its own errors, by %.4g a step (%.3g 1/s) at the "
         "worst: the servo problem is singular or ill-conditioned at this period, and its inputs "
@@ -277,12 +293,15 @@ int check_servo_problem(const std::string& path, const RunOverrides& over) {
               << "' could not be followed to its end\n";
     return cli::kRunFailed;
   }
-  if (r.amplification() > 1.0)
+  if (bound_exceeded)
+    std::printf("  served: the feedforward's errors stay within its error estimate's tolerance\n");
+  else if (r.amplification() > 1.0)
     std::printf("  served: the feedforward's errors grow by less than tenfold along the task\n");
   else
     std::printf("  stable: the feedforward carries its errors forward without growth\n");
   // what `inverse` says at the same options: its error estimate's verdict over the whole run
-  if (s.error_estimate.enabled && !report_error_estimate(s, whole_feedforward(s))) {
+  if (s.error_estimate.enabled &&
+      !report_error_estimate(s, whole ? *whole : whole_feedforward(s))) {
     std::cerr << "underact: the feedforward of '" << path << "' at dt = " << s.dt
               << " s is not vouched for by its error estimate (as `inverse` finds it)\n";
     return cli::kRunFailed;

@@ -1,6 +1,7 @@
 #include "underact/model/trajectory.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -23,6 +24,11 @@ std::vector<double> merged_breakpoints(const std::vector<TrajectoryPtr>& parts) 
 }
 
 namespace {
+
+void require_order(int k) {
+  if (k < 1 || k > kMaxRestToRestOrder)
+    throw Error("continuity order must be 1..8 (got " + std::to_string(k) + ")", "order");
+}
 
 class Constant final : public Trajectory {
  public:
@@ -59,11 +65,10 @@ class AtanStep final : public Trajectory {
   double a_, r_, c_;
 };
 
-class RestToRest final : public Trajectory {
+// Held at p0 before t0 and at p1 after t1, a move of its own between.
+class HeldMove : public Trajectory {
  public:
-  /// `symmetric`: the shape satisfies sigma(1 - s) = 1 - sigma(s) (the c1 .. c8 shapes).
-  RestToRest(double t0, double t1, double p0, double p1, std::vector<double> a, bool symmetric)
-      : t0_(t0), t1_(t1), p0_(p0), p1_(p1), a_(std::move(a)), symmetric_(symmetric) {}
+  HeldMove(double t0, double t1, double p0, double p1) : t0_(t0), t1_(t1), p0_(p0), p1_(p1) {}
   Taylor expand(double t) const override {
     if (t < t0_) return Taylor::constant(p0_);
     if (t >= t1_) return Taylor::constant(p1_);
@@ -76,24 +81,85 @@ class RestToRest final : public Trajectory {
   }
   std::vector<double> breakpoints() const override { return {t0_, t1_}; }
 
+ protected:
+  virtual Taylor move(double t) const = 0;
+  double t0_, t1_, p0_, p1_;
+};
+
+// A polynomial in s = (t - t0)/(t1 - t0), by Horner from s = 0 (the paper's sixth-degree fit).
+class MonomialMove final : public HeldMove {
+ public:
+  MonomialMove(double t0, double t1, double p0, double p1, std::vector<double> a)
+      : HeldMove(t0, t1, p0, p1), a_(std::move(a)) {}
+
  private:
-  Taylor move(double t) const {
+  Taylor move(double t) const override {
     const double T = t1_ - t0_;
-    // The monomials a_k s^k, k > order, are all small near s = 0, so Horner's sum is accurate
-    // there; near s = 1 they cancel to the last digits (sum |a_k| ~ 1e4 for c6), and the
-    // servo constraints' differences would amplify that noise like eps / h^k. A symmetric
-    // shape is evaluated there from the other end: sigma(s) = 1 - sigma(1 - s).
-    const bool from_end = symmetric_ && t - t0_ > t1_ - t;
     Taylor s;
-    s.c[0] = from_end ? (t1_ - t) / T : (t - t0_) / T;
-    s.c[1] = from_end ? -1.0 / T : 1.0 / T;
+    s.c[0] = (t - t0_) / T;
+    s.c[1] = 1.0 / T;
     Taylor r;
     for (auto it = a_.rbegin(); it != a_.rend(); ++it) r = r * s + *it;
-    return from_end ? p1_ - r * (p1_ - p0_) : r * (p1_ - p0_) + p0_;
+    return r * (p1_ - p0_) + p0_;
   }
-  double t0_, t1_, p0_, p1_;
   std::vector<double> a_;
-  bool symmetric_;
+};
+
+// The rest-to-rest move of continuity order k (rest_to_rest).
+class RestToRest final : public HeldMove {
+ public:
+  RestToRest(double t0, double t1, double p0, double p1, int k)
+      : HeldMove(t0, t1, p0, p1), b_(centred_coefficients(k)) {}
+
+ private:
+  using Real = long double;
+  // sigma(s) = 1/2 + sum_j b_j u^(2j+1) about the middle, u = s - 1/2 (docs/closed_forms.md,
+  // "Rest-to-rest moves in round-off"): b_j = lead C(k, j) (-1)^j (1/4)^(k-j) / (2j + 1).
+  static std::vector<Real> centred_coefficients(int k) {
+    require_order(k);
+    Real lead = 1.0L;  // (2k+1)! / (k!)^2
+    for (int i = k + 1; i <= 2 * k + 1; ++i) lead *= i;
+    for (int i = 2; i <= k; ++i) lead /= i;
+    std::vector<Real> b(static_cast<size_t>(k) + 1);
+    Real binom = 1.0L;
+    for (int j = 0; j <= k; ++j) {
+      Real quarter = 1.0L;
+      for (int i = j; i < k; ++i) quarter *= 0.25L;
+      b[static_cast<size_t>(j)] = lead * binom * (j % 2 ? -1.0L : 1.0L) * quarter / (2 * j + 1);
+      binom = binom * (k - j) / (j + 1);
+    }
+    return b;
+  }
+  Taylor move(double t) const override {
+    // Monomials in s cancel to the last digits near the end they are not expanded about (sum
+    // |a_k| ~ 1e4 for c6), and the servo constraints' differences amplify that noise like
+    // eps / h^k; a shape evaluated from the nearer end jumped by the coefficients' rounding
+    // where it changed ends. Odd powers of u stay below (1/2)^(2j+1) on the move, and the sum in
+    // long double rounds each derivative to within a few ulp of its double.
+    constexpr int K = kMaxDerivative;
+    const Real T = static_cast<Real>(t1_) - t0_;
+    const Real u0 = (static_cast<Real>(t) - t0_) / T - 0.5L, u1 = 1.0L / T;
+    const Real w[3] = {u0 * u0, 2.0L * u0 * u1, u1 * u1};  // u^2
+    std::array<Real, K + 1> r{};
+    for (auto it = b_.rbegin(); it != b_.rend(); ++it) {  // Horner in u^2
+      for (int k = K; k >= 0; --k) {
+        Real v = r[static_cast<size_t>(k)] * w[0];
+        if (k >= 1) v += r[static_cast<size_t>(k - 1)] * w[1];
+        if (k >= 2) v += r[static_cast<size_t>(k - 2)] * w[2];
+        r[static_cast<size_t>(k)] = v;
+      }
+      r[0] += *it;
+    }
+    const Real d = static_cast<Real>(p1_) - p0_;
+    Taylor out;
+    for (int k = K; k >= 0; --k) {  // p0 + d (1/2 + u r)
+      Real v = u0 * r[static_cast<size_t>(k)];
+      if (k >= 1) v += u1 * r[static_cast<size_t>(k - 1)];
+      out.c[static_cast<size_t>(k)] = static_cast<double>(k == 0 ? p0_ + d * (0.5L + v) : d * v);
+    }
+    return out;
+  }
+  std::vector<Real> b_;
 };
 
 class Sum final : public Trajectory {
@@ -182,8 +248,7 @@ TrajectoryPtr time_scaled(TrajectoryPtr p, double speed, double t0) {
 }
 
 std::vector<double> rest_to_rest_coefficients(int k) {
-  if (k < 1 || k > kMaxRestToRestOrder)
-    throw Error("continuity order must be 1..8 (got " + std::to_string(k) + ")", "order");
+  require_order(k);
   // p(s) = (2k+1)!/(k!)^2 * integral_0^s u^k (1-u)^k du: zero derivatives 1..k at both ends,
   // p(1) = 1 (the regularised incomplete beta function). Expanding (1-u)^k gives
   // a_{k+1+j} = (2k+1)!/(k!)^2 * C(k, j) (-1)^j / (k+1+j).
@@ -233,7 +298,7 @@ TrajectoryPtr rest_to_rest(double t0, double t1, double p0, double p1, int order
   require_finite(p0, "from");
   require_finite(p1, "to");
   if (!(t1 > t0)) throw Error("end time must be after the start time", "t1");
-  return std::make_shared<RestToRest>(t0, t1, p0, p1, rest_to_rest_coefficients(order), true);
+  return std::make_shared<RestToRest>(t0, t1, p0, p1, order);
 }
 
 TrajectoryPtr sixth_degree_fit(double t0, double t1, double p0, double p1,
@@ -267,7 +332,7 @@ TrajectoryPtr sixth_degree_fit(double t0, double t1, double p0, double p1,
   a[4] -= 3 * c;
   a[5] += 3 * c;
   a[6] -= c;
-  return std::make_shared<RestToRest>(t0, t1, p0, p1, std::move(a), false);
+  return std::make_shared<MonomialMove>(t0, t1, p0, p1, std::move(a));
 }
 
 TrajectoryPtr sum(std::vector<TrajectoryPtr> terms) {
