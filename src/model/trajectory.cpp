@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <type_traits>
 
 #include "require_finite.hpp"
 #include "underact/core/error.hpp"
@@ -112,7 +114,11 @@ class RestToRest final : public HeldMove {
       : HeldMove(t0, t1, p0, p1), b_(centred_coefficients(k)) {}
 
  private:
-  using Real = long double;
+  // x86's 80-bit long double (64-bit mantissa, in hardware); where long double is double, or
+  // a 128-bit type done in software (slow for a real-time step), the sum is in double, which
+  // the centred form keeps within a few hundred ulp (docs/closed_forms.md)
+  using Real =
+      std::conditional_t<std::numeric_limits<long double>::digits == 64, long double, double>;
   // sigma(s) = 1/2 + sum_j b_j u^(2j+1) about the middle, u = s - 1/2 (docs/closed_forms.md,
   // "Rest-to-rest moves in round-off"): b_j = lead C(k, j) (-1)^j (1/4)^(k-j) / (2j + 1).
   static std::vector<Real> centred_coefficients(int k) {
