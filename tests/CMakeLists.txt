@@ -145,7 +145,8 @@ cli_test(inverse_cart_output_bounded 0 "bounded inverse \\(non-minimum-phase out
 cli_test(check_bob_output_flat 0 "along the task.*: flat" check ${EX}/cart_pole_inverted.yaml)
 # check says what inverse says at the same options: the quadrotor's torques with BDF2 at 1 ms are
 # vouched for (the frozen radius above 1 bounds the growth from above only; the run measures
-# it), at 0.5 ms the recursion's growth makes them wrong, and both say so (exit 1)
+# it), at 0.5 ms the positions' round-off through four differences makes them wrong, and both say
+# so (exit 1)
 cli_test(check_quadrotor_1ms_bdf2_served 0 "the bound exceeds tenfold.*vouches for every row.*served: .*error estimate: every row vouched for" check ${EX}/quadrotor_slung_load.yaml --dt 0.001 --discretisation bdf2)
 cli_test(inverse_quadrotor_1ms_bdf2_vouched 0 "wrote" inverse ${EX}/quadrotor_slung_load.yaml --dt 0.001 --discretisation bdf2 -o ${OUT}/inverse_quadrotor_1ms_bdf2_vouched)
 cli_test(check_quadrotor_half_ms_bdf2_unstable 1 "UNSTABLE" check ${EX}/quadrotor_slung_load.yaml --dt 0.0005 --discretisation bdf2)

@@ -251,13 +251,13 @@ TEST(InverseDynamics, NewtonAtRoundOffStopsInsteadOfFailing) {
 }
 
 // Each input in its own units: the quadrotor's body torques (N m, a hundredth of the thrust in
-// N) need the load's 6th derivative, and at 0.5 ms and below the multistep recursion amplifies its
-// round-off while the body turns (docs/control.md, "The quadrotor's torques at small steps"). With
-// BDF3 at 0.5 ms a torque is wrong by more than the tolerance of its own peak at many rows, yet by
-// less than 5 % of the thrust's peak there: judged against 5 % of the thrust, as earlier versions
-// did, the run would be vouched for. Judged against their own peaks, every such row is flagged
-// and the worst input is a torque. The exact inputs: the closed form from the flat outputs
-// (docs/closed_forms.md, "A quadrotor with a slung load").
+// N) need the load's 6th derivative, and at 0.5 ms the positions' round-off through the four
+// differences that takes is no longer small (docs/control.md, "The quadrotor's torques at small
+// steps"). With BDF3 at 0.5 ms a torque is wrong by more than the tolerance of its own peak at
+// some rows (8 measured), yet by less than 5 % of the thrust's peak there: judged against 5 % of
+// the thrust, as earlier versions did, the run would be vouched for. Judged against their own
+// peaks, every such row is flagged and the worst input is a torque. The exact inputs: the closed
+// form from the flat outputs (docs/closed_forms.md, "A quadrotor with a slung load").
 TEST(ErrorEstimate, EachInputIsJudgedInItsOwnUnits) {
   const auto s = example_scenario("quadrotor_slung_load.yaml", 0.0005, DiscretisationKind::Bdf3);
   Rows rows;

@@ -117,9 +117,10 @@ TEST(SlungLoadQuadrotor, TheTorquesKeepBdf2sOrderDownTo1ms) {
   // c8 moves, BDF2 at 2 and 1 ms, both vouched for. The thrust and the two tilting torques fall
   // at second order (by 2^2, at least 0.8 of it). Before the moves were summed about their middle
   // in long double (docs/closed_forms.md, "Rest-to-rest moves in round-off") the path's round-off
-  // seeded the recursion's growth while the body turns, and the 1 ms torques were 4 % off their
-  // peaks (c6) and not vouched for. The yaw torque (peak 0.0065 N m) keeps a floor of that
-  // growth, alternating from sample to sample: at 1 ms within 1 % of its peak (measured 8.5e-4).
+  // went through the torques' four differences, and the 1 ms torques were 4 % off their peaks
+  // (c6) and not vouched for. The yaw torque (peak 0.0065 N m) keeps the floor of the positions'
+  // own round-off through those differences (docs/control.md, "The quadrotor's torques at small
+  // steps"): at 1 ms within 1 % of its peak (measured 8.5e-4).
   const Judged a = judge(0.002, DiscretisationKind::Bdf2, "c8"),
                b = judge(0.001, DiscretisationKind::Bdf2, "c8");
   ASSERT_EQ(a.summary.status, Status::Ok) << a.summary.reason;
