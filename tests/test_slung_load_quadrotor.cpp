@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <utility>
 
 #include "helpers.hpp"
 #include "rows.hpp"
@@ -25,13 +26,25 @@ const char* kFile = "quadrotor_slung_load.yaml";
 const char* kFigureEight = "quadrotor_figure_eight.yaml";
 const char* kInputs[] = {"thrust", "M_x", "M_y", "M_z"};
 
-// The example at another period and discretisation; `shape` replaces the moves' c6.
+// The example at another period and discretisation; `shape` replaces the moves' c6, and
+// `far` moves the whole task and the robot 64 m along x and y (the example's file only).
 scenario::ControlScenario quadrotor(double dt, DiscretisationKind kind, const char* shape = "c6",
-                                    const char* file = kFile) {
+                                    const char* file = kFile, bool far = false) {
   scenario::RunOptions o;
   o.dt = dt;
   o.discretisation = kind;
   std::string text = io::read_text_file(test::example(file));
+  if (far) {
+    for (const auto& [from, to] :
+         {std::pair{"from: 0, moves: [[1, 4, 3]]", "from: 64, moves: [[1, 4, 67]]"},
+          std::pair{"from: 0, moves: [[3, 6, 3]]", "from: 64, moves: [[3, 6, 67]]"},
+          std::pair{"positions: {xX: a, yY: a, zZ: a, zL: -1}",
+                    "positions: {xC: 64, yC: 64, xX: 64 + a, yX: 64, xY: 64, yY: 64 + a, xZ: 64, "
+                    "yZ: 64, zZ: a, xL: 64, yL: 64, zL: -1}"}}) {
+      text = test::edited(text, from, to);
+      EXPECT_FALSE(text.empty()) << from;
+    }
+  }
   for (size_t at = 0; (at = text.find("shape: c6", at)) != std::string::npos; at += 9)
     text.replace(at + 7, 2, shape);
   scenario::ControlScenario s = io::read_control_scenario_text(text, test::example(file));
@@ -55,9 +68,9 @@ struct Judged {
   std::array<double, 4> peak{};
 };
 
-Judged judge(double dt, DiscretisationKind kind, const char* shape = "c6",
-             const char* file = kFile) {
-  const auto s = quadrotor(dt, kind, shape, file);
+Judged judge(double dt, DiscretisationKind kind, const char* shape = "c6", const char* file = kFile,
+             bool far = false) {
+  const auto s = quadrotor(dt, kind, shape, file, far);
   test::Rows rows;
   Judged j;
   j.summary = scenario::run_inverse(s, &rows).summary;
@@ -134,6 +147,28 @@ TEST(SlungLoadQuadrotor, TheTorquesKeepBdf2sOrderDownTo1ms) {
       EXPECT_GT(a.error[i] / b.error[i], 3.2) << kInputs[i];
     }
   }
+}
+
+TEST(SlungLoadQuadrotor, TheYawTorquesFloorIsThePositionsRoundOff) {
+  // The floor of the yaw torque at 1 ms (c8 moves) is the positions' own round-off, half an ulp
+  // of |q|, through the four differences the torques take: about eps |q| (G/h)^4, with a
+  // difference's noise gain G = (1 + sum |a_j|) / beta, 4 for BDF2 and 6.7 for BDF3
+  // (docs/control.md, "The quadrotor's torques at small steps"). So the same task 64 m from the
+  // origin, whose coordinates' ulp is 32 times the 3 m task's, has a floor about 32 times higher,
+  // and BDF3's is about (6.7/4)^4 = 7.7 times BDF2's. (Measured 29 and 9.8; the floor is the
+  // largest of a noise, so within a factor 3 of either.)
+  const Judged near = judge(0.001, DiscretisationKind::Bdf2, "c8"),
+               far = judge(0.001, DiscretisationKind::Bdf2, "c8", kFile, true),
+               bdf3 = judge(0.001, DiscretisationKind::Bdf3, "c8");
+  std::cout << "[ figures  ] M_z error at 1 ms, c8 moves: BDF2 " << near.error[3] << ", 64 m away "
+            << far.error[3] << " (x" << far.error[3] / near.error[3] << "); BDF3 " << bdf3.error[3]
+            << " (x" << bdf3.error[3] / near.error[3] << ")\n";
+  EXPECT_GT(far.error[3] / near.error[3], 32.0 / 3.0);
+  EXPECT_LT(far.error[3] / near.error[3], 32.0 * 3.0);
+  EXPECT_GT(bdf3.error[3] / near.error[3], 7.7 / 3.0);
+  EXPECT_LT(bdf3.error[3] / near.error[3], 7.7 * 3.0);
+  // the thrust, two derivatives lower, is far from any floor: the same at either place
+  EXPECT_NEAR(far.error[0] / near.error[0], 1.0, 0.05);
 }
 
 TEST(SlungLoadQuadrotor, NoRunVouchedForHasAWrongInput) {
