@@ -77,6 +77,7 @@ add_library(underact
   src/model/point_map.cpp
   src/model/sketch.cpp
   src/model/trajectory.cpp
+  src/model/rest_to_rest.cpp
   src/model/periodic_trajectory.cpp
   src/model/spline_trajectory.cpp
   src/model/two_point_length.cpp
