@@ -79,15 +79,15 @@ class RestToRest final : public HeldMove {
   // "Rest-to-rest moves in round-off"): b_j = lead C(k, j) (-1)^j (1/4)^(k-j) / (2j + 1).
   static std::vector<Real> centred_coefficients(int k) {
     require_order(k);
-    Real lead = 1.0L;  // (2k+1)! / (k!)^2
+    Real lead = 1;  // (2k+1)! / (k!)^2
     for (int i = k + 1; i <= 2 * k + 1; ++i) lead *= i;
     for (int i = 2; i <= k; ++i) lead /= i;
     std::vector<Real> b(static_cast<size_t>(k) + 1);
-    Real binom = 1.0L;
+    Real binom = 1;
     for (int j = 0; j <= k; ++j) {
-      Real quarter = 1.0L;
-      for (int i = j; i < k; ++i) quarter *= 0.25L;
-      b[static_cast<size_t>(j)] = lead * binom * (j % 2 ? -1.0L : 1.0L) * quarter / (2 * j + 1);
+      Real quarter = 1;
+      for (int i = j; i < k; ++i) quarter *= Real(0.25);
+      b[static_cast<size_t>(j)] = lead * binom * Real(j % 2 ? -1 : 1) * quarter / (2 * j + 1);
       binom = binom * (k - j) / (j + 1);
     }
     return b;
@@ -100,8 +100,8 @@ class RestToRest final : public HeldMove {
     // long double rounds each derivative to within a few ulp of its double.
     constexpr int K = kMaxDerivative;
     const Real T = static_cast<Real>(t1_) - t0_;
-    const Real u0 = (static_cast<Real>(t) - t0_) / T - 0.5L, u1 = 1.0L / T;
-    const Real w[3] = {u0 * u0, 2.0L * u0 * u1, u1 * u1};  // u^2
+    const Real u0 = (static_cast<Real>(t) - t0_) / T - Real(0.5), u1 = 1 / T;
+    const Real w[3] = {u0 * u0, 2 * u0 * u1, u1 * u1};  // u^2
     std::array<Real, K + 1> r{};
     for (auto it = b_.rbegin(); it != b_.rend(); ++it) {  // Horner in u^2
       for (int k = K; k >= 0; --k) {
@@ -117,7 +117,8 @@ class RestToRest final : public HeldMove {
     for (int k = K; k >= 0; --k) {  // p0 + d (1/2 + u r)
       Real v = u0 * r[static_cast<size_t>(k)];
       if (k >= 1) v += u1 * r[static_cast<size_t>(k - 1)];
-      out.c[static_cast<size_t>(k)] = static_cast<double>(k == 0 ? p0_ + d * (0.5L + v) : d * v);
+      out.c[static_cast<size_t>(k)] =
+          static_cast<double>(k == 0 ? p0_ + d * (Real(0.5) + v) : d * v);
     }
     return out;
   }
