@@ -4,7 +4,7 @@
 // `plant.mujoco.file` reach the shipped models and MuJoCo XML. The rest is the file's text. A
 // control scenario is then resolved and taken through its runs' first period (`underact
 // check`: the governor's table, the LQR over a family, the controllers, the plant), its run cut
-// to 50 periods, within a small budget, which bounds the work any input can ask for.
+// to 20 periods, within a small budget, which bounds the work any input can ask for.
 #include <algorithm>
 
 #include "fuzz_common.hpp"
@@ -23,13 +23,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   underact::Budget budget;
   budget.rows = 10000;
   budget.values = 1e5;
-  budget.work = 2e4;  // some 20 ms of a release build, well under a second with the sanitizers
+  // A unit of work is a controller step of the input's model: for the quadrotor with its slung
+  // load some 30 us of a release build and 3 ms under this build's sanitizers (its LQR along
+  // 50 periods, 2600 units, took 3.1 s, and a seed corpus run on a loaded machine timed out on
+  // it). 5e3 units, 20 periods: the shipped seeds run in about a second each.
+  budget.work = 5e3;
   try {
     if (data[0] % 2 == 0) {
       auto s = underact::io::read_control_scenario_text(text, source);
-      // the run cut to 50 periods, so that its first period fits the budget (a governed path
+      // the run cut to 20 periods, so that its first period fits the budget (a governed path
       // is governed to its task's end: the budget bounds its table)
-      s.loop.t_end = std::min(s.loop.t_end, s.t_start + 50.0 * s.dt);
+      s.loop.t_end = std::min(s.loop.t_end, s.t_start + 20.0 * s.dt);
       underact::scenario::resolve(s, budget);
       (void)underact::scenario::first_steps(s, budget);
     } else {
