@@ -26,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // A unit of work is a controller step of the input's model: for the quadrotor with its slung
   // load some 30 us of a release build and 3 ms under this build's sanitizers (its LQR along
   // 50 periods, 2600 units, took 3.1 s, and a seed corpus run on a loaded machine timed out on
-  // it). 5e3 units, 20 periods: the shipped seeds run in about a second each.
+  // it). 5e3 units, 20 periods: that seed, the slowest, takes 1.2 s of CPU.
   budget.work = 5e3;
   try {
     if (data[0] % 2 == 0) {

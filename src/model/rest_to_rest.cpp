@@ -93,11 +93,11 @@ class RestToRest final : public HeldMove {
     return b;
   }
   Taylor move(double t) const override {
-    // Monomials in s cancel to the last digits near the end they are not expanded about (sum
-    // |a_k| ~ 1e4 for c6), and the servo constraints' differences amplify that noise like
-    // eps / h^k; a shape evaluated from the nearer end jumped by the coefficients' rounding
-    // where it changed ends. Odd powers of u stay below (1/2)^(2j+1) on the move, and the sum in
-    // long double rounds each derivative to within a few ulp of its double.
+    // Monomials in s cancel to the last digits away from s = 0 (sum |a_k| 7.8e4 for c6, 4.4e6 for
+    // c8), and the servo constraints' differences amplify that noise like eps / h^k; evaluated
+    // from the nearer end, the two sums disagreed where they met. The terms b_j u^(2j+1) add up
+    // to at most 16 (c6) and 55 (c8) on the move, and the sum in long double rounds each
+    // derivative to within half an ulp of its double.
     constexpr int K = kMaxDerivative;
     const Real T = static_cast<Real>(t1_) - t0_;
     const Real u0 = (static_cast<Real>(t) - t0_) / T - Real(0.5), u1 = 1 / T;
