@@ -59,6 +59,7 @@ add_library(underact
   src/core/record.cpp
   src/core/lu_substitution.cpp
   src/core/pivoted_lu.cpp
+  src/core/sparse_lu.cpp
   src/core/sparse_rows.cpp
   src/core/time_grid.cpp
   src/model/body_inputs.cpp

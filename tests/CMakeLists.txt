@@ -43,6 +43,7 @@ add_executable(underact_tests
   test_path_governor.cpp
   test_sparse_rows.cpp
   test_lu_substitution.cpp
+  test_sparse_lu.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})

@@ -17,9 +17,12 @@ namespace {
 // instead of 7, and the median step gained nothing; at 11 the product saves 4 % of the median).
 constexpr Eigen::Index kExplicitInverseMax = 16;
 // Up to this many unknowns the dense matrix is factorised by PivotedLu (core/pivoted_lu.hpp),
-// about three times faster than Eigen's blocked LU at 68 unknowns and half its instructions
-// at 11 (docs/performance.md); larger matrices go to Eigen's, whose blocking pays there.
-constexpr Eigen::Index kPivotedLuMax = 128;
+// half the instructions of Eigen's blocked LU at 11 unknowns (docs/performance.md).
+constexpr Eigen::Index kPivotedLuMax = 64;
+// From there up to this many by SparseLu (core/sparse_lu.hpp), with its fill-reducing column
+// order: 4.3 us against PivotedLu's 9.2 and Eigen's 23 at the spatial robot's 68 unknowns (500
+// nonzeros). Larger matrices go to Eigen's LU, whose blocking pays on dense ones.
+constexpr Eigen::Index kSparseLuMax = 128;
 }  // namespace
 
 void NewtonSettings::validate() const {
@@ -64,8 +67,10 @@ void NewtonWorkspace::resize(int N, bool dense) {
   F = Fs = dz = fp = fm = zt = Eigen::VectorXd::Zero(N);
   pivot_inverse = Eigen::VectorXd::Zero(D);
   const bool pivoted_lu = D > 0 && D <= kPivotedLuMax;
-  lu = Eigen::PartialPivLU<Eigen::MatrixXd>(pivoted_lu ? 0 : D);
+  const bool sparse_dense = D > kPivotedLuMax && D <= kSparseLuMax;
+  lu = Eigen::PartialPivLU<Eigen::MatrixXd>(pivoted_lu || sparse_dense ? 0 : D);
   pivoted.resize(pivoted_lu ? D : 0);
+  sparse_lu.resize(sparse_dense ? D : 0);
   svd = Eigen::JacobiSVD<Eigen::MatrixXd>(D, D, Eigen::ComputeFullU | Eigen::ComputeFullV);
   factors_current = inverse_current = false;
 }
@@ -93,14 +98,32 @@ void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, NewtonSystem& sys
 // (2.3e-13) is still 400 times below the default tolerance.
 constexpr double kResidualAtRoundOff = 1024.0 * std::numeric_limits<double>::epsilon();
 
-// The dense matrices up to kPivotedLuMax are factorised by PivotedLu (sized by resize), the
-// larger by Eigen's.
+// The dense matrices up to kPivotedLuMax are factorised by PivotedLu, those up to kSparseLuMax
+// by SparseLu, the larger by Eigen's (each sized by resize).
 bool uses_pivoted_lu(const NewtonWorkspace& w) {
   return w.pivoted.matrixLU().rows() > 0;
 }
-// The dense LU's storage.
+bool uses_sparse_lu(const NewtonWorkspace& w) {
+  return w.sparse_lu.size() > 0;
+}
+// The dense LU's storage (of P A Q with SparseLu's column order Q).
 LuFactors dense_factors(const NewtonWorkspace& w) {
+  if (uses_sparse_lu(w)) return w.sparse_lu.factors();
   return uses_pivoted_lu(w) ? w.pivoted.factors() : factors_of(w.lu);
+}
+// x = A^-1 b with the dense LU's storage, dividing by the pivots or (reciprocals) multiplying by
+// w.pivot_inverse; with SparseLu's column order, through zt.
+void dense_solve(NewtonWorkspace& w, bool reciprocals, const Eigen::VectorXd& b,
+                 Eigen::VectorXd& x) {
+  const bool ordered = uses_sparse_lu(w);
+  Eigen::VectorXd& y = ordered ? w.zt : x;
+  if (reciprocals)
+    lu_solve(dense_factors(w), w.pivot_inverse, b, y);
+  else
+    lu_solve(dense_factors(w), b, y);
+  if (!ordered) return;
+  const int* q = w.sparse_lu.columns();
+  for (Eigen::Index k = 0; k < x.size(); ++k) x[q[k]] = y[k];
 }
 
 // The factors of the held matrix in the workspace: the sparse LU (pattern analysed once); or the
@@ -124,10 +147,14 @@ bool factor_held(NewtonMatrix& h, NewtonWorkspace& w, const NewtonSettings& s, d
     return true;
   }
   const Eigen::Index N = h.Js.rows();
-  if (uses_pivoted_lu(w))
+  if (uses_sparse_lu(w)) {
+    // an equilibrated matrix's rows each have 1 as their largest magnitude
+    if (!w.sparse_lu.compute(h.Js, s.scaling ? 1.0 : 0.0)) return false;
+  } else if (uses_pivoted_lu(w)) {
     w.pivoted.compute(h.Js);
-  else
+  } else {
     w.lu.compute(h.Js);
+  }
   // Condition estimate: ratio of the largest to the smallest pivot (a lower bound of the
   // 2-norm condition number, allocation-free).
   const LuFactors f = dense_factors(w);
@@ -357,10 +384,10 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
       Fs.noalias() = w.svd.matrixV() * dz;  // reuse Fs as the scaled step
       dz = Fs;
     } else if (!s.reuse_jacobian) {
-      lu_solve(dense_factors(w), Fs, dz);
+      dense_solve(w, false, Fs, dz);
       sign = -1.0;
     } else if (!w.inverse_current) {
-      lu_solve(dense_factors(w), w.pivot_inverse, Fs, dz);
+      dense_solve(w, true, Fs, dz);
       sign = -1.0;
     } else {
       // dz = -Jinv Fs, by columns (coefficient loops beat GEMV dispatch at these sizes)

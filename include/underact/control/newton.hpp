@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "underact/core/pivoted_lu.hpp"
+#include "underact/core/sparse_lu.hpp"
 #include "underact/core/status.hpp"
 #include "underact/core/types.hpp"
 
@@ -113,8 +114,10 @@ struct NewtonWorkspace {
   Eigen::VectorXd pivot_inverse;
   Eigen::VectorXd F, Fs, dz, fp, fm, zt;  ///< residuals, step, FD scratch
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  /// The LU of the dense matrices up to 128 unknowns, in place of `lu` (larger ones).
+  /// The LU of the dense matrices up to 64 unknowns, in place of `lu` (above 128).
   PivotedLu pivoted;
+  /// The LU of the dense matrices of 65 to 128 unknowns: sparse, with its column order.
+  SparseLu sparse_lu;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd;
   /// lu, Jinv and svd (or the sparse LU) are the factors of the held NewtonMatrix; false after
   /// a state was restored, when they are computed again from it.

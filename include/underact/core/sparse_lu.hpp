@@ -1,0 +1,93 @@
+#pragma once
+/// \file core/sparse_lu.hpp
+/// A sparse LU for the mid-sized Newton matrices held in dense storage (the spatial robot's 68
+/// unknowns, about 500 nonzeros of 4624): P A Q = L U with a fill-reducing column order Q and
+/// threshold partial pivoting, its pattern found symbolically (Gilbert and Peierls'
+/// left-looking elimination: each column's reach in the graph of L by a depth-first search),
+/// and the same structure used again for the next matrix whose pattern and pivots are the same
+/// (a refactorisation: no search). The factors are also written into dense storage, for
+/// core/lu_substitution.hpp's blocked substitutions. No allocation after resize.
+///
+/// The factors are a function of the matrix alone, not of the matrices factorised before:
+/// - A is factorised with its entries of magnitude at most kDropped times its row's largest
+///   set to zero (the round-off left where terms of the Newton matrix cancel exactly: those are
+///   1e-15 to 1e-20 of their row in the spatial robot's matrices, the smallest others 1e-9).
+/// - Q is the greedy minimum-degree order of the columns of A^T A's pattern, ties to the lowest
+///   column, recomputed only when the pattern differs from the last one's.
+/// - The pivot of each column is the lowest row, in A's numbering, among the candidates of
+///   magnitude at least kThreshold times their largest. A refactorisation checks this rule at
+///   every column and, where another row would be chosen, goes on by the search from that
+///   column: its result is the search's, to the bit.
+/// docs/performance.md ("A sparse LU for the refresh") has the derivation and measurements.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "underact/core/lu_substitution.hpp"
+
+namespace underact {
+
+class SparseLu {
+ public:
+  /// An entry is dropped at or below this fraction of its row's largest magnitude: 64 eps.
+  static constexpr double kDropped = 64.0 * 2.220446049250313e-16;
+  /// Threshold partial pivoting's bound (a pivot at least half its column's largest candidate:
+  /// each elimination grows an entry by at most 1 + 1 / kThreshold = 3).
+  static constexpr double kThreshold = 0.5;
+
+  /// Storage for N x N matrices.
+  void resize(Eigen::Index N);
+  Eigen::Index size() const { return N_; }
+  /// P A Q = L U of the N x N matrix A (column-major). A column without a nonzero candidate
+  /// gets a zero pivot and a zero column of L, as PivotedLu's. False if the factors are not
+  /// finite (an entry of A is not, or they overflowed). `row_largest` > 0 says that every row's
+  /// largest magnitude is that (an equilibrated matrix: 1), which saves a pass to find them.
+  bool compute(const Eigen::MatrixXd& A, double row_largest = 0.0);
+  /// The factors in dense storage: L unit lower and U upper of P A Q, P as in LuFactors.
+  LuFactors factors() const { return {dense_.data(), pinv_.data(), N_}; }
+  /// Q: the column of A at each position (x = Q y is x[columns()[k]] = y[k]).
+  const int* columns() const { return q_.data(); }
+  /// U's pivots (N).
+  const Eigen::VectorXd& pivots() const { return diag_; }
+  /// The nonzeros of L (below the diagonal) and of U (above it), as stored.
+  int lower_entries() const { return Lp_[N_]; }
+  int upper_entries() const { return Up_[N_]; }
+
+  /// How often compute took each way since resize: a new column order (a new pattern), the
+  /// search from some column on (new pivots), and the refactorisations all the way.
+  struct Counts {
+    long orderings = 0, searches = 0, refactorisations = 0;
+  };
+  const Counts& counts() const { return counts_; }
+
+ private:
+  void scan(const double* a, double row_largest);  // the drop bounds, the kept per column
+  bool same_pattern(const double* a) const;        // the kept entries are the structure's
+  void compress(const double* a);                  // A's kept entries by column
+  void order();                                    // q_ from them
+  bool refactor(const double* a, int& k);          // false at the first column k whose pivot moves
+  void search(const double* a, int k0);            // Gilbert-Peierls from column k0 on
+  int pivot_row(int extra, const int* rows, int n) const;
+  void finish_column(int k, int r, const int* rows, int n, int& ln);
+  bool write_dense(bool moved);  // false if a factor is not finite
+
+  int N_ = 0, W_ = 0;            // W_: 64-bit words per set of columns (the order's bit sets)
+  bool structured_ = false;      // a structure is stored, for the pattern in Ap_, Ai_
+  std::vector<double> row_max_;  // the rows' drop bounds
+  std::vector<int> counts_of_;   // each column's count of kept entries
+  std::vector<int> Ap_, Ai_;     // A's kept entries by column (their rows)
+  std::vector<int> q_;
+  std::vector<int> Lp_, Li_, Up_, Ui_;  // L by step (rows of A), U by step (its steps, in order)
+  std::vector<double> Lx_, Ux_;
+  Eigen::VectorXd diag_;
+  std::vector<int> pinv_, prow_;  // row -> its step (-1 while none), step -> its row
+  Eigen::MatrixXd dense_;
+  // the search's and the order's workspace
+  std::vector<double> x_;
+  std::vector<int> stack_, head_, topo_, rows_;
+  std::vector<char> step_mark_, row_mark_;
+  std::vector<uint64_t> adj_, colsets_, alive_;
+  Counts counts_;
+};
+
+}  // namespace underact

@@ -1,0 +1,217 @@
+// The sparse LU of the mid-sized Newton matrices (core/sparse_lu.hpp): its factors against
+// the backward error of Gaussian elimination, its solve against Eigen's, its column order on a
+// matrix whose fill is known, and its factors as a function of the matrix alone (a
+// refactorisation gives a fresh factorisation's bits, whatever came before).
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "underact/core/sparse_lu.hpp"
+
+using namespace underact;
+
+namespace {
+
+const double kEps = std::numeric_limits<double>::epsilon();
+
+// Rows of very different scales (as the unscaled Newton matrices), and, if `sparse`, only the
+// diagonal and a quarter of the 4 x 4 blocks kept (as their block pattern).
+Eigen::MatrixXd test_matrix(int N, int trial, bool sparse, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Eigen::MatrixXd A(N, N);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) {
+      const bool kept = !sparse || i == j || ((i / 4) * 7 + (j / 4) * 3 + trial) % 4 == 0;
+      A(i, j) = kept ? U(rng) * std::pow(10.0, (i * 3 + trial) % 9 - 4) : 0.0;
+    }
+  return A;
+}
+
+// L (unit lower) and U of the factors' dense storage.
+void split(const SparseLu& lu, Eigen::MatrixXd& L, Eigen::MatrixXd& Uf) {
+  const Eigen::Index N = lu.size();
+  const Eigen::Map<const Eigen::MatrixXd> LU(lu.factors().LU, N, N);
+  L = Eigen::MatrixXd::Identity(N, N);
+  Uf = Eigen::MatrixXd::Zero(N, N);
+  for (Eigen::Index i = 0; i < N; ++i)
+    for (Eigen::Index j = 0; j < N; ++j) (i > j ? L(i, j) : Uf(i, j)) = LU(i, j);
+}
+
+// P A Q of the factors' permutations.
+Eigen::MatrixXd permuted(const SparseLu& lu, const Eigen::MatrixXd& A) {
+  const Eigen::Index N = A.rows();
+  Eigen::MatrixXd PAQ(N, N);
+  for (Eigen::Index i = 0; i < N; ++i)
+    for (Eigen::Index k = 0; k < N; ++k) PAQ(lu.factors().perm[i], k) = A(i, lu.columns()[k]);
+  return PAQ;
+}
+
+// x = A^-1 b from the factors: the dense substitution, then x = Q y.
+Eigen::VectorXd solve(const SparseLu& lu, const Eigen::VectorXd& b) {
+  Eigen::VectorXd y(b.size()), x(b.size());
+  lu_solve(lu.factors(), b, y);
+  for (Eigen::Index k = 0; k < b.size(); ++k) x[lu.columns()[k]] = y[k];
+  return x;
+}
+
+bool same_factors(const SparseLu& a, const SparseLu& b) {
+  const Eigen::Index N = a.size();
+  return N == b.size() &&
+         std::memcmp(a.factors().LU, b.factors().LU, sizeof(double) * N * N) == 0 &&
+         std::memcmp(a.factors().perm, b.factors().perm, sizeof(int) * N) == 0 &&
+         std::memcmp(a.columns(), b.columns(), sizeof(int) * N) == 0;
+}
+
+}  // namespace
+
+TEST(SparseLu, FactorsPAQToTheBackwardErrorAndSolvesAsEigensLu) {
+  // P A Q = L U to the backward error of Gaussian elimination, |PAQ - LU| <= 2 N eps |L| |U|
+  // (c = 2 for the rounding of each product and subtraction, as PivotedLu's), |L_ij| <= 1 /
+  // kThreshold (the threshold rule), and the solve against Eigen's partial pivoting to the
+  // forward-error bound 4 N cond eps |x|. Sizes 1 to 128, dense and block-sparse.
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int N : {1, 5, 65, 68, 100, 128}) {
+    for (int trial = 0; trial < 4; ++trial) {
+      const Eigen::MatrixXd A = test_matrix(N, trial, trial >= 2, rng);
+      SparseLu lu;
+      lu.resize(N);
+      ASSERT_TRUE(lu.compute(A));
+      Eigen::MatrixXd L, Uf;
+      split(lu, L, Uf);
+      EXPECT_LE(L.cwiseAbs().maxCoeff(), 1.0 / SparseLu::kThreshold) << "N = " << N;
+      const Eigen::MatrixXd bound = 2.0 * N * kEps * (L.cwiseAbs() * Uf.cwiseAbs());
+      const Eigen::MatrixXd err = (permuted(lu, A) - L * Uf).cwiseAbs();
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j)
+          ASSERT_LE(err(i, j), bound(i, j)) << "N = " << N << ", trial " << trial;
+      Eigen::VectorXd b(N);
+      for (int i = 0; i < N; ++i) b[i] = U(rng);
+      const Eigen::VectorXd x = solve(lu, b), xe = A.partialPivLu().solve(b);
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+      const double cond = svd.singularValues()[0] / svd.singularValues()[N - 1];
+      EXPECT_LE((x - xe).norm(), 4.0 * N * cond * kEps * xe.norm()) << "N = " << N;
+      // the stored entries are what the factors need: at most the dense triangles
+      EXPECT_LE(lu.lower_entries() + lu.upper_entries(), N * (N - 1));
+    }
+  }
+}
+
+TEST(SparseLu, TheFactorsAreTheMatrixsAloneNotTheHistorys) {
+  // A sequence of block-sparse matrices of one pattern whose entries drift, so that the pivot
+  // rule picks other rows at some of them, then an entry set to zero (another pattern) and
+  // back: after each, the one object that has factorised all before (its refactorisations,
+  // searches from a column on, new orders) holds the bits of a fresh object's factors.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const int N = 68;
+  const Eigen::MatrixXd A0 = test_matrix(N, 2, true, rng);
+  Eigen::MatrixXd drift = A0;
+  for (int i = 0; i < N * N; ++i)
+    if (A0.data()[i] != 0.0) drift.data()[i] = U(rng) * std::abs(A0.data()[i]);
+  SparseLu held;
+  held.resize(N);
+  for (int t = 0; t <= 40; ++t) {
+    Eigen::MatrixXd A = A0 + (0.002 * t) * drift;
+    if (t == 30) A(7, 7) = 0.0;  // a pattern of its own
+    ASSERT_TRUE(held.compute(A));
+    SparseLu fresh;
+    fresh.resize(N);
+    fresh.compute(A);
+    ASSERT_TRUE(same_factors(held, fresh)) << "t = " << t;
+  }
+  // every way was taken: the structure kept, a search for moved pivots, three orders (the
+  // first, t = 30 and t = 31)
+  const SparseLu::Counts& c = held.counts();
+  std::printf("%ld refactorisations, %ld searches, %ld orders\n", c.refactorisations, c.searches,
+              c.orderings);
+  EXPECT_GT(c.refactorisations, 10);
+  EXPECT_GT(c.searches, 3);
+  EXPECT_EQ(c.orderings, 3);
+}
+
+TEST(SparseLu, EntriesAtRoundOffOfTheirRowAreDropped) {
+  // Entries at or below kDropped of their row's largest (the round-off of terms that cancel)
+  // are factorised as zeros: the factors of A with such entries added are A's to the bit, and
+  // an entry of 1e-13 of its row is kept. An equilibrated matrix (every row's largest 1) gets
+  // the same factors when it says so.
+  std::mt19937 rng(8);
+  const int N = 68;
+  Eigen::MatrixXd A = test_matrix(N, 3, true, rng);
+  const Eigen::VectorXd rows = A.cwiseAbs().rowwise().maxCoeff();
+  Eigen::MatrixXd noisy = A;
+  for (int i = 0; i < N; ++i) noisy(i, (i * 5 + 3) % N) += 1e-17 * rows[i] * (i % 2 ? 1 : -1);
+  ASSERT_NE(noisy, A);
+  SparseLu a, b;
+  a.resize(N);
+  b.resize(N);
+  a.compute(A);
+  b.compute(noisy);
+  EXPECT_TRUE(same_factors(a, b));
+  Eigen::MatrixXd kept = A;
+  const int col = (3 * 5 + 3) % N;  // row 3's added entry, on a zero of A
+  ASSERT_EQ(A(3, col), 0.0);
+  kept(3, col) = 1e-13 * rows[3];
+  b.compute(kept);
+  EXPECT_FALSE(same_factors(a, b));
+  // equilibrated: rows, then columns, by their largest magnitudes
+  Eigen::MatrixXd S = rows.cwiseInverse().asDiagonal() * A;
+  S = S * S.cwiseAbs().colwise().maxCoeff().cwiseInverse().asDiagonal();
+  a.compute(S);
+  b.compute(S, 1.0);
+  EXPECT_TRUE(same_factors(a, b));
+}
+
+TEST(SparseLu, TheColumnOrderFindsATridiagonalMatrixsBand) {
+  // A diagonally dominant tridiagonal matrix with its rows and columns shuffled (the same
+  // permutation): eliminated in its columns' order it fills (PivotedLu's factors), while the
+  // minimum degree of A^T A's graph (a path's square) eliminates along the path from an end,
+  // and the factors keep A's pattern: N - 1 entries in L, N - 1 in U, no fill.
+  const int N = 100;
+  std::mt19937 rng(4);
+  std::vector<int> p(N);
+  for (int i = 0; i < N; ++i) p[i] = i;
+  std::shuffle(p.begin(), p.end(), rng);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(N, N);
+  for (int i = 0; i < N; ++i) {
+    A(p[i], p[i]) = 4.0 + 0.01 * i;
+    if (i + 1 < N) A(p[i], p[i + 1]) = A(p[i + 1], p[i]) = 1.0 - 0.003 * i;
+  }
+  SparseLu lu;
+  lu.resize(N);
+  ASSERT_TRUE(lu.compute(A));
+  const Eigen::MatrixXd dense = A.partialPivLu().matrixLU();
+  int dense_entries = 0;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) dense_entries += i != j && dense(i, j) != 0.0;
+  std::printf("tridiagonal, shuffled: L %d and U %d entries; %d in the columns' order\n",
+              lu.lower_entries(), lu.upper_entries(), dense_entries);
+  EXPECT_EQ(lu.lower_entries(), N - 1);
+  EXPECT_EQ(lu.upper_entries(), N - 1);
+  EXPECT_GT(dense_entries, 3 * (N - 1));  // 378 with this shuffle
+  Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(N, -1.0, 1.0);
+  EXPECT_LE((A * solve(lu, b) - b).norm(), 10.0 * N * kEps * b.norm());
+}
+
+TEST(SparseLu, AZeroColumnGivesAZeroPivotAndANonFiniteEntryIsReported) {
+  std::mt19937 rng(9);
+  const int N = 70;
+  Eigen::MatrixXd A = test_matrix(N, 1, true, rng);
+  A.col(20).setZero();
+  SparseLu lu;
+  lu.resize(N);
+  ASSERT_TRUE(lu.compute(A));  // finite, singular
+  EXPECT_EQ(lu.pivots().cwiseAbs().minCoeff(), 0.0);
+  A(3, 3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(lu.compute(A));
+  A(3, 3) = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(lu.compute(A));
+}
