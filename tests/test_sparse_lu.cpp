@@ -14,6 +14,7 @@
 #include <random>
 #include <vector>
 
+#include "underact/core/pivoted_lu.hpp"
 #include "underact/core/sparse_lu.hpp"
 
 using namespace underact;
@@ -23,13 +24,14 @@ namespace {
 const double kEps = std::numeric_limits<double>::epsilon();
 
 // Rows of very different scales (as the unscaled Newton matrices), and, if `sparse`, only the
-// diagonal and a quarter of the 4 x 4 blocks kept (as their block pattern).
+// diagonal and an eighth of the 4 x 4 blocks kept (as their block pattern; its column order's
+// bound is 0.11 to 0.23 N^2, below kDenseFill, where a quarter's reaches 0.26).
 Eigen::MatrixXd test_matrix(int N, int trial, bool sparse, std::mt19937& rng) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   Eigen::MatrixXd A(N, N);
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) {
-      const bool kept = !sparse || i == j || ((i / 4) * 7 + (j / 4) * 3 + trial) % 4 == 0;
+      const bool kept = !sparse || i == j || ((i / 4) * 7 + (j / 4) * 3 + trial) % 8 == 0;
       A(i, j) = kept ? U(rng) * std::pow(10.0, (i * 3 + trial) % 9 - 4) : 0.0;
     }
   return A;
@@ -76,7 +78,8 @@ TEST(SparseLu, FactorsPAQToTheBackwardErrorAndSolvesAsEigensLu) {
   // P A Q = L U to the backward error of Gaussian elimination, |PAQ - LU| <= 2 N eps |L| |U|
   // (c = 2 for the rounding of each product and subtraction, as PivotedLu's), |L_ij| <= 1 /
   // kThreshold (the threshold rule), and the solve against Eigen's partial pivoting to the
-  // forward-error bound 4 N cond eps |x|. Sizes 1 to 128, dense and block-sparse.
+  // forward-error bound 4 N cond eps |x|. Sizes 1 to 128, full (eliminated densely) and
+  // block-sparse (by the search).
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   for (int N : {1, 5, 65, 68, 100, 128}) {
@@ -85,6 +88,7 @@ TEST(SparseLu, FactorsPAQToTheBackwardErrorAndSolvesAsEigensLu) {
       SparseLu lu;
       lu.resize(N);
       ASSERT_TRUE(lu.compute(A));
+      if (N >= 65) EXPECT_EQ(lu.counts().dense, trial < 2 ? 1 : 0) << "N = " << N;  // full: dense
       Eigen::MatrixXd L, Uf;
       split(lu, L, Uf);
       EXPECT_LE(L.cwiseAbs().maxCoeff(), 1.0 / SparseLu::kThreshold) << "N = " << N;
@@ -105,11 +109,12 @@ TEST(SparseLu, FactorsPAQToTheBackwardErrorAndSolvesAsEigensLu) {
   }
 }
 
-TEST(SparseLu, TheFactorsAreTheMatrixsAloneNotTheHistorys) {
-  // A sequence of block-sparse matrices of one pattern whose entries drift, so that the pivot
-  // rule picks other rows at some of them, then an entry set to zero (another pattern) and
-  // back: after each, the one object that has factorised all before (its refactorisations,
-  // searches from a column on, new orders) holds the bits of a fresh object's factors.
+TEST(SparseLu, TheFactorsAreThoseOfTheMatrixAndItsPatternNotOfTheHistory) {
+  // A sequence of block-sparse matrices whose entries drift, so that the pivot rule picks other
+  // rows at some of them; at t = 20 an entry of the pattern is zero, at t = 30 an entry appears
+  // outside it (and is gone again after). After each, the one object that has factorised all
+  // before (its refactorisations, searches from a column on, new orders) holds the bits of a
+  // fresh object's factors on a copy of the same pattern; the pattern grew once, at t = 30.
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   const int N = 68;
@@ -117,25 +122,34 @@ TEST(SparseLu, TheFactorsAreTheMatrixsAloneNotTheHistorys) {
   Eigen::MatrixXd drift = A0;
   for (int i = 0; i < N * N; ++i)
     if (A0.data()[i] != 0.0) drift.data()[i] = U(rng) * std::abs(A0.data()[i]);
+  int outside = 0;  // (outside, 40) is not in A0's pattern
+  while (A0(outside, 40) != 0.0) ++outside;
   SparseLu held;
   held.resize(N);
+  SparseLu::Pattern pattern;
+  pattern.resize(N);
   for (int t = 0; t <= 40; ++t) {
     Eigen::MatrixXd A = A0 + (0.002 * t) * drift;
-    if (t == 30) A(7, 7) = 0.0;  // a pattern of its own
-    ASSERT_TRUE(held.compute(A));
+    if (t == 20) A(7, 7) = 0.0;
+    if (t == 30) A(outside, 40) = 0.3;
+    const SparseLu::Pattern before = pattern;
+    ASSERT_TRUE(held.compute(A, 0.0, pattern));
+    EXPECT_EQ(pattern == before, t != 0 && t != 30) << "t = " << t;
     SparseLu fresh;
     fresh.resize(N);
-    fresh.compute(A);
+    SparseLu::Pattern copy = pattern;
+    fresh.compute(A, 0.0, copy);
     ASSERT_TRUE(same_factors(held, fresh)) << "t = " << t;
   }
-  // every way was taken: the structure kept, a search for moved pivots, three orders (the
-  // first, t = 30 and t = 31)
+  // every way was taken: the structure kept, a search for moved pivots, two orders (the first
+  // pattern's and the grown one's)
   const SparseLu::Counts& c = held.counts();
   std::printf("%ld refactorisations, %ld searches, %ld orders\n", c.refactorisations, c.searches,
               c.orderings);
   EXPECT_GT(c.refactorisations, 10);
   EXPECT_GT(c.searches, 3);
-  EXPECT_EQ(c.orderings, 3);
+  EXPECT_EQ(c.orderings, 2);
+  EXPECT_EQ(pattern.extensions, 2);
 }
 
 TEST(SparseLu, EntriesAtRoundOffOfTheirRowAreDropped) {
@@ -148,8 +162,14 @@ TEST(SparseLu, EntriesAtRoundOffOfTheirRowAreDropped) {
   Eigen::MatrixXd A = test_matrix(N, 3, true, rng);
   const Eigen::VectorXd rows = A.cwiseAbs().rowwise().maxCoeff();
   Eigen::MatrixXd noisy = A;
-  for (int i = 0; i < N; ++i) noisy(i, (i * 5 + 3) % N) += 1e-17 * rows[i] * (i % 2 ? 1 : -1);
-  ASSERT_NE(noisy, A);
+  int added = 0;
+  for (int i = 0; i < N; ++i)
+    for (int j : {(i * 5 + 3) % N, (i * 11 + 7) % N})
+      if (A(i, j) == 0.0) {
+        noisy(i, j) = 1e-17 * rows[i] * (i % 2 ? 1 : -1);
+        ++added;
+      }
+  ASSERT_GT(added, N);
   SparseLu a, b;
   a.resize(N);
   b.resize(N);
@@ -214,4 +234,42 @@ TEST(SparseLu, AZeroColumnGivesAZeroPivotAndANonFiniteEntryIsReported) {
   EXPECT_FALSE(lu.compute(A));
   A(3, 3) = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(lu.compute(A));
+}
+
+TEST(SparseLu, ADensePatternIsEliminatedByPivotedLuForGood) {
+  // A full matrix: its A^T A is full, the bound N^2 is above kDenseFill N^2, and the pattern is
+  // marked dense; its factors are PivotedLu's of A to the bit, in the columns' own order, and a
+  // later matrix of few entries on that pattern is eliminated densely too.
+  std::mt19937 rng(21);
+  const int N = 80;
+  const Eigen::MatrixXd A = test_matrix(N, 0, false, rng);
+  SparseLu lu;
+  lu.resize(N);
+  SparseLu::Pattern p;
+  p.resize(N);
+  ASSERT_TRUE(lu.compute(A, 0.0, p));
+  EXPECT_TRUE(p.dense);
+  PivotedLu reference;
+  reference.resize(N);
+  reference.compute(A);
+  EXPECT_EQ(std::memcmp(lu.factors().LU, reference.factors().LU, sizeof(double) * N * N), 0);
+  EXPECT_EQ(std::memcmp(lu.factors().perm, reference.factors().perm, sizeof(int) * N), 0);
+  for (int k = 0; k < N; ++k) ASSERT_EQ(lu.columns()[k], k);
+  const Eigen::MatrixXd B = test_matrix(N, 2, true, rng);
+  ASSERT_TRUE(lu.compute(B, 0.0, p));
+  EXPECT_EQ(lu.counts().dense, 2);
+  EXPECT_EQ(lu.counts().searches, 0);
+  // a new pattern (a held matrix forgotten) that is found dense again: ordered (its last two
+  // columns, a 2 x 2 block of their own, first), then eliminated in the columns' own order
+  Eigen::MatrixXd C = A;
+  C.bottomLeftCorner(2, N - 2).setZero();
+  C.topRightCorner(N - 2, 2).setZero();
+  SparseLu::Pattern fresh;
+  fresh.resize(N);
+  ASSERT_TRUE(lu.compute(C, 0.0, fresh));
+  EXPECT_TRUE(fresh.dense);
+  EXPECT_EQ(lu.counts().orderings, 2);
+  for (int k = 0; k < N; ++k) ASSERT_EQ(lu.columns()[k], k);
+  reference.compute(C);
+  EXPECT_EQ(std::memcmp(lu.factors().LU, reference.factors().LU, sizeof(double) * N * N), 0);
 }

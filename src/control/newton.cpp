@@ -48,6 +48,7 @@ void NewtonMatrix::resize(int N, bool dense) {
   const int D = dense ? N : 0;
   Js = Eigen::MatrixXd::Zero(D, D);
   rs = cs = Eigen::VectorXd::Zero(N);
+  lu_pattern.resize(D > kPivotedLuMax && D <= kSparseLuMax ? D : 0);
   forget();
   use_svd = false;
 }
@@ -149,7 +150,7 @@ bool factor_held(NewtonMatrix& h, NewtonWorkspace& w, const NewtonSettings& s, d
   const Eigen::Index N = h.Js.rows();
   if (uses_sparse_lu(w)) {
     // an equilibrated matrix's rows each have 1 as their largest magnitude
-    if (!w.sparse_lu.compute(h.Js, s.scaling ? 1.0 : 0.0)) return false;
+    if (!w.sparse_lu.compute(h.Js, s.scaling ? 1.0 : 0.0, h.lu_pattern)) return false;
   } else if (uses_pivoted_lu(w)) {
     w.pivoted.compute(h.Js);
   } else {

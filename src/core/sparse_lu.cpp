@@ -14,6 +14,11 @@ void SparseLu::resize(Eigen::Index N) {
   const size_t NN = size_t(N_) * size_t(N_), NW = size_t(N_) * size_t(W_);
   counts_of_.assign(N_, 0);
   structured_ = false;
+  structure_of_.resize(N_);
+  own_.resize(N_);
+  scratch_.resize(N_);
+  ordered_ = dense_elimination_ = false;
+  pivoted_.resize(N_);
   row_max_.assign(N_, 0.0);
   Ap_.assign(N_ + 1, 0);
   Ai_.assign(NN, 0);
@@ -69,31 +74,56 @@ UNDERACT_SIMD_CLONES void SparseLu::scan(const double* a, double row_largest) {
   }
 }
 
-// Whether the entries kept are those of the stored structure: as many in each column, and each
-// of the structure's kept.
-bool SparseLu::same_pattern(const double* a) const {
-  if (!structured_) return false;
+// Whether every entry kept lies in the pattern p: as many of each column's kept entries
+// among p's as in the whole column.
+bool SparseLu::covers(const double* a, const Pattern& p) const {
+  if (p.start[N_] == 0) return false;  // a pattern never extended
   const int N = N_;
-  for (int j = 0; j < N; ++j)
-    if (counts_of_[j] != Ap_[j + 1] - Ap_[j]) return false;
-  bool kept = true;
   for (int j = 0; j < N; ++j) {
     const double* c = a + size_t(j) * N;
-    for (int p = Ap_[j]; p < Ap_[j + 1]; ++p) kept &= !(std::abs(c[Ai_[p]]) <= row_max_[Ai_[p]]);
+    int inside = 0;
+    for (int q = p.start[j]; q < p.start[j + 1]; ++q) {
+      const int r = p.rows[q];
+      inside += !(std::abs(c[r]) <= row_max_[r]);
+    }
+    if (inside != counts_of_[j]) return false;
   }
-  return kept;
+  return true;
 }
 
-// A's kept entries by column.
-void SparseLu::compress(const double* a) {
+// p joined with the entries kept, each column's rows in order (through row_mark_, which is
+// zero between factorisations).
+void SparseLu::extend(const double* a, Pattern& p) {
+  const int N = N_;
+  Pattern& old = scratch_;  // not Ap_, Ai_: they are the stored structure's
+  std::copy(p.start.begin(), p.start.end(), old.start.begin());
+  std::copy(p.rows.begin(), p.rows.begin() + p.start[N], old.rows.begin());
   int nz = 0;
-  for (int j = 0; j < N_; ++j) {
-    Ap_[j] = nz;
-    const double* c = a + size_t(j) * N_;
-    for (int i = 0; i < N_; ++i)
-      if (!(std::abs(c[i]) <= row_max_[i])) Ai_[nz++] = i;
+  for (int j = 0; j < N; ++j) {
+    const double* c = a + size_t(j) * N;
+    for (int q = old.start[j]; q < old.start[j + 1]; ++q) row_mark_[old.rows[q]] = 1;
+    p.start[j] = nz;
+    for (int i = 0; i < N; ++i)
+      if (row_mark_[i] || !(std::abs(c[i]) <= row_max_[i])) {
+        p.rows[nz++] = i;
+        row_mark_[i] = 0;
+      }
   }
-  Ap_[N_] = nz;
+  p.start[N] = nz;
+  ++p.extensions;
+}
+
+void SparseLu::Pattern::resize(Eigen::Index N) {
+  start.assign(N + 1, 0);
+  rows.assign(size_t(N) * size_t(N), 0);
+  extensions = 0;
+  dense = false;
+}
+
+bool SparseLu::Pattern::operator==(const Pattern& o) const {
+  if (dense != o.dense || start != o.start) return false;
+  const int n = start.empty() ? 0 : start.back();
+  return std::equal(rows.begin(), rows.begin() + n, o.rows.begin());
 }
 
 // Greedy minimum degree on the graph of A^T A (columns adjacent where they share a row): the
@@ -116,6 +146,7 @@ void SparseLu::order() {
   }
   std::fill(alive_.begin(), alive_.end(), 0);
   for (int j = 0; j < N; ++j) alive_[j / 64] |= uint64_t(1) << (j & 63);
+  fill_bound_ = 0;
   for (int k = 0; k < N; ++k) {
     int best = -1, degree = INT_MAX;
     for (int w = 0; w < W; ++w)
@@ -130,6 +161,7 @@ void SparseLu::order() {
         }
       }
     q_[k] = best;
+    fill_bound_ += degree;
     alive_[best / 64] &= ~(uint64_t(1) << (best & 63));
     const uint64_t* ab = adj_.data() + size_t(best) * W;
     for (int w = 0; w < W; ++w)
@@ -320,14 +352,29 @@ bool SparseLu::write_dense(bool moved) {
   return check == 0.0;
 }
 
-bool SparseLu::compute(const Eigen::MatrixXd& A, double row_largest) {
+bool SparseLu::compute(const Eigen::MatrixXd& A, double row_largest, Pattern& p) {
+  if (p.dense) return eliminate_densely(A);
   const double* a = A.data();
   scan(a, row_largest);
+  if (!covers(a, p)) extend(a, p);
   bool moved = true;  // the structure moved: the dense storage is written afresh
-  if (!same_pattern(a)) {
-    compress(a);
+  const bool new_pattern = !ordered_ || !(p == structure_of_);
+  if (new_pattern) {
+    structure_of_.start = p.start;
+    std::copy(p.rows.begin(), p.rows.begin() + p.start[N_], structure_of_.rows.begin());
+    std::copy(p.start.begin(), p.start.end(), Ap_.begin());
+    std::copy(p.rows.begin(), p.rows.begin() + p.start[N_], Ai_.begin());
     order();
+    ordered_ = true;
     structured_ = false;
+    if (fill_bound_ > kDenseFill * N_ * N_) {
+      p.dense = true;  // for good: the pattern is not scanned again
+      ordered_ = false;
+      return eliminate_densely(A);
+    }
+  }
+  dense_elimination_ = false;
+  if (new_pattern) {
     search(a, 0);
   } else {
     int k = 0;
@@ -339,6 +386,22 @@ bool SparseLu::compute(const Eigen::MatrixXd& A, double row_largest) {
     }
   }
   return write_dense(moved);
+}
+
+// PivotedLu's factors of A itself, in the columns' own order; its pivots checked.
+bool SparseLu::eliminate_densely(const Eigen::MatrixXd& A) {
+  for (int k = 0; k < N_; ++k) q_[k] = k;  // (order() may have written it since)
+  dense_elimination_ = true;
+  ++counts_.dense;
+  pivoted_.compute(A);
+  diag_ = pivoted_.matrixLU().diagonal();
+  return diag_.allFinite();
+}
+
+bool SparseLu::compute(const Eigen::MatrixXd& A, double row_largest) {
+  own_.dense = false;
+  std::fill(own_.start.begin(), own_.start.end(), 0);
+  return compute(A, row_largest, own_);
 }
 
 }  // namespace underact

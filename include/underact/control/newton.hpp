@@ -92,6 +92,9 @@ struct NewtonMatrix {
   Eigen::VectorXd rs, cs;         ///< row and column scales
   Eigen::MatrixXd Js;             ///< the equilibrated matrix (dense solver)
   Eigen::VectorXd sparse_values;  ///< its values in the pattern's order (sparse solver)
+  /// The entries SparseLu factorises (dense matrices of 65 to 128 unknowns): every entry above
+  /// its drop bound in the matrices held so far. Its factors are a function of Js and this.
+  SparseLu::Pattern lu_pattern;
   /// Sizes it for N unknowns (the dense matrix only if `dense`) and forgets any matrix.
   void resize(int N, bool dense);
   /// Forgets the matrix: the next solve evaluates a new one.

@@ -8,12 +8,16 @@
 /// (a refactorisation: no search). The factors are also written into dense storage, for
 /// core/lu_substitution.hpp's blocked substitutions. No allocation after resize.
 ///
-/// The factors are a function of the matrix alone, not of the matrices factorised before:
-/// - A is factorised with its entries of magnitude at most kDropped times its row's largest
-///   set to zero (the round-off left where terms of the Newton matrix cancel exactly: those are
-///   1e-15 to 1e-20 of their row in the spatial robot's matrices, the smallest others 1e-9).
-/// - Q is the greedy minimum-degree order of the columns of A^T A's pattern, ties to the lowest
-///   column, recomputed only when the pattern differs from the last one's.
+/// The factors are a function of the matrix and of a pattern the caller keeps with it (the
+/// Newton matrix's, in the controller's state), not of the matrices factorised before:
+/// - The pattern holds every entry of magnitude above kDropped times its row's largest in the
+///   matrices factorised with it (it grows where a new one appears, and never shrinks), and A is
+///   factorised on it: its entries outside are set to zero. Those are the round-off left where
+///   terms of the Newton matrix cancel exactly (1e-15 to 1e-20 of their row in the spatial
+///   robot's matrices, the smallest others 1e-9); a pattern that only grows stops changing
+///   where small entries come and go (the quadrotor's, which range down to 1e-24).
+/// - Q is the greedy minimum-degree order of the columns of the pattern's A^T A, ties to the
+///   lowest column.
 /// - The pivot of each column is the lowest row, in A's numbering, among the candidates of
 ///   magnitude at least kThreshold times their largest. A refactorisation checks this rule at
 ///   every column and, where another row would be chosen, goes on by the search from that
@@ -24,6 +28,7 @@
 #include <vector>
 
 #include "underact/core/lu_substitution.hpp"
+#include "underact/core/pivoted_lu.hpp"
 
 namespace underact {
 
@@ -35,48 +40,80 @@ class SparseLu {
   /// each elimination grows an entry by at most 1 + 1 / kThreshold = 3).
   static constexpr double kThreshold = 0.5;
 
+  /// A pattern whose column order bounds the factors' entries (the Cholesky factor of its
+  /// A^T A) above this fraction of N^2 is marked dense, and its matrices are eliminated by
+  /// PivotedLu in the columns' own order, their factors A's alone (only their pivots checked for
+  /// being finite): the quadrotor with its slung load (78 unknowns, bound 0.29 N^2, factors of
+  /// 2,100 entries, a new pivot order at two refreshes in five) takes 16 us by the search and the
+  /// refactorisations against PivotedLu's 15, the spatial robot (0.20 N^2) 4.4 against 9.2.
+  static constexpr double kDenseFill = 0.25;
+
   /// Storage for N x N matrices.
   void resize(Eigen::Index N);
   Eigen::Index size() const { return N_; }
-  /// P A Q = L U of the N x N matrix A (column-major). A column without a nonzero candidate
+  /// The entries factorised, by column (rows in order), sized for N x N.
+  struct Pattern {
+    std::vector<int> start;  ///< N + 1: column j's rows are rows[start[j] .. start[j + 1])
+    std::vector<int> rows;   ///< capacity N^2
+    long extensions = 0;     ///< how often compute extended it
+    /// Too dense to pay (kDenseFill): its matrices are eliminated densely, not scanned again.
+    bool dense = false;
+    void resize(Eigen::Index N);
+    bool operator==(const Pattern& other) const;
+  };
+
+  /// P A Q = L U of the N x N matrix A (column-major) on the pattern p, extended first by the
+  /// entries of A above their drop bound that it lacks. A column without a nonzero candidate
   /// gets a zero pivot and a zero column of L, as PivotedLu's. False if the factors are not
   /// finite (an entry of A is not, or they overflowed). `row_largest` > 0 says that every row's
   /// largest magnitude is that (an equilibrated matrix: 1), which saves a pass to find them.
+  bool compute(const Eigen::MatrixXd& A, double row_largest, Pattern& p);
+  /// The same on a pattern of A's own entries above their drop bound (a function of A alone).
   bool compute(const Eigen::MatrixXd& A, double row_largest = 0.0);
   /// The factors in dense storage: L unit lower and U upper of P A Q, P as in LuFactors.
-  LuFactors factors() const { return {dense_.data(), pinv_.data(), N_}; }
+  LuFactors factors() const {
+    return dense_elimination_ ? pivoted_.factors() : LuFactors{dense_.data(), pinv_.data(), N_};
+  }
   /// Q: the column of A at each position (x = Q y is x[columns()[k]] = y[k]).
   const int* columns() const { return q_.data(); }
   /// U's pivots (N).
   const Eigen::VectorXd& pivots() const { return diag_; }
   /// The nonzeros of L (below the diagonal) and of U (above it), as stored.
   int lower_entries() const { return Lp_[N_]; }
+  long fill_bound() const { return fill_bound_; }
   int upper_entries() const { return Up_[N_]; }
 
   /// How often compute took each way since resize: a new column order (a new pattern), the
   /// search from some column on (new pivots), and the refactorisations all the way.
   struct Counts {
     long orderings = 0, searches = 0, refactorisations = 0;
+    long dense = 0;  ///< dense eliminations (kDenseFill)
   };
   const Counts& counts() const { return counts_; }
 
  private:
-  void scan(const double* a, double row_largest);  // the drop bounds, the kept per column
-  bool same_pattern(const double* a) const;        // the kept entries are the structure's
-  void compress(const double* a);                  // A's kept entries by column
-  void order();                                    // q_ from them
-  bool refactor(const double* a, int& k);          // false at the first column k whose pivot moves
-  void search(const double* a, int k0);            // Gilbert-Peierls from column k0 on
+  void scan(const double* a, double row_largest);        // the drop bounds, the kept per column
+  bool covers(const double* a, const Pattern& p) const;  // every kept entry is in p
+  void extend(const double* a, Pattern& p);              // p joined with the kept entries
+  void order();                                          // q_ from them
+  bool refactor(const double* a, int& k);  // false at the first column k whose pivot moves
+  void search(const double* a, int k0);    // Gilbert-Peierls from column k0 on
   int pivot_row(int extra, const int* rows, int n) const;
   void finish_column(int k, int r, const int* rows, int n, int& ln);
   bool write_dense(bool moved);  // false if a factor is not finite
+  bool eliminate_densely(const Eigen::MatrixXd& A);
 
-  int N_ = 0, W_ = 0;            // W_: 64-bit words per set of columns (the order's bit sets)
-  bool structured_ = false;      // a structure is stored, for the pattern in Ap_, Ai_
+  int N_ = 0, W_ = 0;        // W_: 64-bit words per set of columns (the order's bit sets)
+  bool structured_ = false;  // a structure is stored, for the pattern structure_of_ (in Ap_, Ai_)
+  Pattern structure_of_, own_, scratch_;
+  bool ordered_ = false;            // q_ is the order of structure_of_
+  bool dense_elimination_ = false;  // ... which is eliminated densely (kDenseFill)
+  PivotedLu pivoted_;
   std::vector<double> row_max_;  // the rows' drop bounds
   std::vector<int> counts_of_;   // each column's count of kept entries
   std::vector<int> Ap_, Ai_;     // A's kept entries by column (their rows)
   std::vector<int> q_;
+  long fill_bound_ = 0;  // the entries of the Cholesky factor of the pattern's A^T A in order q_
   std::vector<int> Lp_, Li_, Up_, Ui_;  // L by step (rows of A), U by step (its steps, in order)
   std::vector<double> Lx_, Ux_;
   Eigen::VectorXd diag_;
