@@ -166,3 +166,12 @@ TEST(ControllerState, AStateOfAnotherPeriodIsRefused) {
   other->restore(fine->state());
   EXPECT_EQ(other->t(), fine->t());
 }
+
+TEST(ControllerState, RestoredOrderedControllerRepeatsItsStepsExactly) {
+  // the sparse LU's pattern and pivots are part of the held matrix: a restored state (on the
+  // controller itself and on a second one, whose LU has seen nothing) factorises as before
+  auto s = scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
+  s.controller.discretisation = Discretisation::of(DiscretisationKind::Bdf2);
+  s.controller.newton.linear_solver = LinearSolver::Ordered;
+  expect_restored_run_repeats(s, 200, 80);
+}

@@ -76,10 +76,10 @@ bool same_factors(const SparseLu& a, const SparseLu& b) {
 
 TEST(SparseLu, FactorsPAQToTheBackwardErrorAndSolvesAsEigensLu) {
   // P A Q = L U to the backward error of Gaussian elimination, |PAQ - LU| <= 2 N eps |L| |U|
-  // (c = 2 for the rounding of each product and subtraction, as PivotedLu's), |L_ij| <= 1 /
-  // kThreshold (the threshold rule), and the solve against Eigen's partial pivoting to the
-  // forward-error bound 4 N cond eps |x|. Sizes 1 to 128, full (eliminated densely) and
-  // block-sparse (by the search).
+  // (c = 2 for the rounding of each product and subtraction, as PivotedLu's), |L_ij| <= 1 (a
+  // first factorisation pivots on the largest candidates), and the solve against Eigen's partial
+  // pivoting to the forward-error bound 4 N cond eps |x|. Sizes 1 to 128, full (eliminated densely)
+  // and block-sparse (by the search).
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   for (int N : {1, 5, 65, 68, 100, 128}) {
@@ -91,7 +91,7 @@ TEST(SparseLu, FactorsPAQToTheBackwardErrorAndSolvesAsEigensLu) {
       if (N >= 65) EXPECT_EQ(lu.counts().dense, trial < 2 ? 1 : 0) << "N = " << N;  // full: dense
       Eigen::MatrixXd L, Uf;
       split(lu, L, Uf);
-      EXPECT_LE(L.cwiseAbs().maxCoeff(), 1.0 / SparseLu::kThreshold) << "N = " << N;
+      EXPECT_LE(L.cwiseAbs().maxCoeff(), 1.0) << "N = " << N;  // a first factorisation: partial
       const Eigen::MatrixXd bound = 2.0 * N * kEps * (L.cwiseAbs() * Uf.cwiseAbs());
       const Eigen::MatrixXd err = (permuted(lu, A) - L * Uf).cwiseAbs();
       for (int i = 0; i < N; ++i)
@@ -110,11 +110,12 @@ TEST(SparseLu, FactorsPAQToTheBackwardErrorAndSolvesAsEigensLu) {
 }
 
 TEST(SparseLu, TheFactorsAreThoseOfTheMatrixAndItsPatternNotOfTheHistory) {
-  // A sequence of block-sparse matrices whose entries drift, so that the pivot rule picks other
-  // rows at some of them; at t = 20 an entry of the pattern is zero, at t = 30 an entry appears
-  // outside it (and is gone again after). After each, the one object that has factorised all
-  // before (its refactorisations, searches from a column on, new orders) holds the bits of a
-  // fresh object's factors on a copy of the same pattern; the pattern grew once, at t = 30.
+  // A sequence of block-sparse matrices whose entries drift, so that pivots lose their place at
+  // some of them; at t = 20 an entry of the pattern is zero, at t = 30 an entry appears outside
+  // it (and is gone again after). After each, the one object that has factorised all before
+  // (its refactorisations, searches from a column on, new orders) holds the bits of a fresh
+  // object's factors given a copy of the pattern as it was (with its pivots: the search forced
+  // along them); the pattern grew once, at t = 30.
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   const int N = 68;
@@ -135,11 +136,12 @@ TEST(SparseLu, TheFactorsAreThoseOfTheMatrixAndItsPatternNotOfTheHistory) {
     const SparseLu::Pattern before = pattern;
     ASSERT_TRUE(held.compute(A, 0.0, pattern));
     EXPECT_EQ(pattern == before, t != 0 && t != 30) << "t = " << t;
-    SparseLu fresh;
+    SparseLu fresh;  // given the pattern as it was, with its pivots
     fresh.resize(N);
-    SparseLu::Pattern copy = pattern;
+    SparseLu::Pattern copy = before;
     fresh.compute(A, 0.0, copy);
     ASSERT_TRUE(same_factors(held, fresh)) << "t = " << t;
+    ASSERT_EQ(copy.pivots, pattern.pivots);
   }
   // every way was taken: the structure kept, a search for moved pivots, two orders (the first
   // pattern's and the grown one's)

@@ -30,8 +30,8 @@ ServoConstraints default_servo_constraints(LinearSolver solver) {
   // best, measured"): the projected treatment is vouched for wherever any treatment is, for
   // every discretisation; the sparse solver serves only the position level and the minimal
   // extension, and the latter is the better of the two at every period measured
-  return solver == LinearSolver::Dense ? ServoConstraints::Projected
-                                       : ServoConstraints::MinimalExtension;
+  return solver != LinearSolver::Sparse ? ServoConstraints::Projected
+                                        : ServoConstraints::MinimalExtension;
 }
 
 InverseDynamicsSolver::InverseDynamicsSolver(const Model& model, const Task& task,

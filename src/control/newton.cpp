@@ -17,12 +17,10 @@ namespace {
 // instead of 7, and the median step gained nothing; at 11 the product saves 4 % of the median).
 constexpr Eigen::Index kExplicitInverseMax = 16;
 // Up to this many unknowns the dense matrix is factorised by PivotedLu (core/pivoted_lu.hpp),
-// half the instructions of Eigen's blocked LU at 11 unknowns (docs/performance.md).
-constexpr Eigen::Index kPivotedLuMax = 64;
-// From there up to this many by SparseLu (core/sparse_lu.hpp), with its fill-reducing column
-// order: 4.3 us against PivotedLu's 9.2 and Eigen's 23 at the spatial robot's 68 unknowns (500
-// nonzeros). Larger matrices go to Eigen's LU, whose blocking pays on dense ones.
-constexpr Eigen::Index kSparseLuMax = 128;
+// about three times faster than Eigen's blocked LU at 68 unknowns and half its instructions
+// at 11 (docs/performance.md); larger matrices go to Eigen's, whose blocking pays there.
+// LinearSolver::Ordered factorises every dense matrix by SparseLu instead.
+constexpr Eigen::Index kPivotedLuMax = 128;
 }  // namespace
 
 void NewtonSettings::validate() const {
@@ -44,16 +42,16 @@ void NewtonSystem::jacobian_values(const VecIn&, double*) {
 NewtonWorkspace::NewtonWorkspace() = default;
 NewtonWorkspace::~NewtonWorkspace() = default;
 
-void NewtonMatrix::resize(int N, bool dense) {
+void NewtonMatrix::resize(int N, bool dense, bool ordered) {
   const int D = dense ? N : 0;
   Js = Eigen::MatrixXd::Zero(D, D);
   rs = cs = Eigen::VectorXd::Zero(N);
-  lu_pattern.resize(D > kPivotedLuMax && D <= kSparseLuMax ? D : 0);
+  lu_pattern.resize(ordered ? D : 0);
   forget();
   use_svd = false;
 }
 
-void NewtonWorkspace::resize(int N, bool dense) {
+void NewtonWorkspace::resize(int N, bool dense, bool ordered) {
   // about eight dense N x N matrices: J, Js, Jinv, the LU and the SVD's U, V and work copies
   const double bytes = dense ? 8.0 * 8.0 * double(N) * double(N) : 0.0;
   if (bytes > double(limits::kMaxWorkspaceBytes))
@@ -67,11 +65,10 @@ void NewtonWorkspace::resize(int N, bool dense) {
   J = Jinv = Eigen::MatrixXd::Zero(D, D);
   F = Fs = dz = fp = fm = zt = Eigen::VectorXd::Zero(N);
   pivot_inverse = Eigen::VectorXd::Zero(D);
-  const bool pivoted_lu = D > 0 && D <= kPivotedLuMax;
-  const bool sparse_dense = D > kPivotedLuMax && D <= kSparseLuMax;
-  lu = Eigen::PartialPivLU<Eigen::MatrixXd>(pivoted_lu || sparse_dense ? 0 : D);
+  const bool pivoted_lu = D > 0 && D <= kPivotedLuMax && !ordered;
+  lu = Eigen::PartialPivLU<Eigen::MatrixXd>(pivoted_lu || ordered ? 0 : D);
   pivoted.resize(pivoted_lu ? D : 0);
-  sparse_lu.resize(sparse_dense ? D : 0);
+  sparse_lu.resize(ordered ? D : 0);
   svd = Eigen::JacobiSVD<Eigen::MatrixXd>(D, D, Eigen::ComputeFullU | Eigen::ComputeFullV);
   factors_current = inverse_current = false;
 }
@@ -99,8 +96,8 @@ void fd_jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J, NewtonSystem& sys
 // (2.3e-13) is still 400 times below the default tolerance.
 constexpr double kResidualAtRoundOff = 1024.0 * std::numeric_limits<double>::epsilon();
 
-// The dense matrices up to kPivotedLuMax are factorised by PivotedLu, those up to kSparseLuMax
-// by SparseLu, the larger by Eigen's (each sized by resize).
+// The dense matrices up to kPivotedLuMax are factorised by PivotedLu, the larger by Eigen's, and
+// with LinearSolver::Ordered every one by SparseLu (each sized by resize).
 bool uses_pivoted_lu(const NewtonWorkspace& w) {
   return w.pivoted.matrixLU().rows() > 0;
 }

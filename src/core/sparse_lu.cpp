@@ -111,13 +111,15 @@ void SparseLu::extend(const double* a, Pattern& p) {
   }
   p.start[N] = nz;
   ++p.extensions;
+  p.pivoted = false;  // its pivots were another pattern's
 }
 
 void SparseLu::Pattern::resize(Eigen::Index N) {
   start.assign(N + 1, 0);
   rows.assign(size_t(N) * size_t(N), 0);
+  pivots.assign(N, 0);
   extensions = 0;
-  dense = false;
+  dense = pivoted = false;
 }
 
 bool SparseLu::Pattern::operator==(const Pattern& o) const {
@@ -127,14 +129,11 @@ bool SparseLu::Pattern::operator==(const Pattern& o) const {
 }
 
 // Greedy minimum degree on the graph of A^T A (columns adjacent where they share a row): the
-// column of fewest uneliminated neighbours next, ties to the lowest, its neighbours then joined
-// into a clique (the fill of eliminating it).
-void SparseLu::order() {
+// column of fewest uneliminated neighbours next, its neighbours then joined into a clique (the
+// fill of eliminating it), ties to the lowest column. The order is written to `order`, and its
+// bound on the factors' entries (the Cholesky factor's) returned.
+long SparseLu::min_degree(int* order) {
   const int N = N_, W = W_;
-  std::fill(colsets_.begin(), colsets_.end(), 0);  // per row: the columns having it
-  for (int j = 0; j < N; ++j)
-    for (int p = Ap_[j]; p < Ap_[j + 1]; ++p)
-      colsets_[size_t(Ai_[p]) * W + j / 64] |= uint64_t(1) << (j & 63);
   std::fill(adj_.begin(), adj_.end(), 0);
   for (int j = 0; j < N; ++j) {
     uint64_t* aj = adj_.data() + size_t(j) * W;
@@ -146,7 +145,7 @@ void SparseLu::order() {
   }
   std::fill(alive_.begin(), alive_.end(), 0);
   for (int j = 0; j < N; ++j) alive_[j / 64] |= uint64_t(1) << (j & 63);
-  fill_bound_ = 0;
+  long bound = 0;
   for (int k = 0; k < N; ++k) {
     int best = -1, degree = INT_MAX;
     for (int w = 0; w < W; ++w)
@@ -160,8 +159,8 @@ void SparseLu::order() {
           best = j;
         }
       }
-    q_[k] = best;
-    fill_bound_ += degree;
+    order[k] = best;
+    bound += degree;
     alive_[best / 64] &= ~(uint64_t(1) << (best & 63));
     const uint64_t* ab = adj_.data() + size_t(best) * W;
     for (int w = 0; w < W; ++w)
@@ -170,23 +169,43 @@ void SparseLu::order() {
         for (int v = 0; v < W; ++v) aj[v] |= ab[v];
       }
   }
+  return bound;
+}
+
+// The column order, from the columns of each row.
+void SparseLu::order() {
+  const int N = N_, W = W_;
+  std::fill(colsets_.begin(), colsets_.end(), 0);  // per row: the columns having it
+  for (int j = 0; j < N; ++j)
+    for (int p = Ap_[j]; p < Ap_[j + 1]; ++p)
+      colsets_[size_t(Ai_[p]) * W + j / 64] |= uint64_t(1) << (j & 63);
+  fill_bound_ = min_degree(q_.data());
   ++counts_.orderings;
 }
 
-// The pivot rule on the candidates `extra` (if >= 0) and rows[0..n): the lowest row whose
-// magnitude is at least kThreshold times the largest; the lowest candidate if none is (NaNs).
-int SparseLu::pivot_row(int extra, const int* rows, int n) const {
-  double big = extra >= 0 ? std::abs(x_[extra]) : 0.0;
-  for (int i = 0; i < n; ++i) big = std::max(big, std::abs(x_[rows[i]]));
-  const double bound = kThreshold * big;
-  int best = INT_MAX, lowest = extra >= 0 ? extra : INT_MAX;
-  if (extra >= 0 && std::abs(x_[extra]) >= bound) best = extra;
+// The pivot rule on the candidates rows[0..n), n > 0: the largest magnitude, the lowest row among
+// equal ones; the lowest candidate if none compares (NaNs).
+int SparseLu::pivot_row(const int* rows, int n) const {
+  int best = -1, lowest = INT_MAX;
+  double big = -1.0;
   for (int i = 0; i < n; ++i) {
     const int r = rows[i];
+    const double v = std::abs(x_[r]);
     lowest = std::min(lowest, r);
-    if (r < best && std::abs(x_[r]) >= bound) best = r;
+    if (v > big || (v == big && r < best)) {
+      big = v;
+      best = r;
+    }
   }
-  return best != INT_MAX ? best : lowest;
+  return best >= 0 ? best : lowest;
+}
+
+// Whether row r keeps its place as the pivot among the candidates r and rows[0..n): at least
+// kThreshold times their largest magnitude (a zero column keeps it; a NaN does not).
+bool SparseLu::acceptable(int r, const int* rows, int n) const {
+  double big = std::abs(x_[r]);
+  for (int i = 0; i < n; ++i) big = std::max(big, std::abs(x_[rows[i]]));
+  return std::abs(x_[r]) >= kThreshold * big;
 }
 
 // Column k's pivot on row r and its column of L from the candidates rows[0..n) other than r
@@ -208,7 +227,7 @@ void SparseLu::finish_column(int k, int r, const int* rows, int n, int& ln) {
 }
 
 // The stored structure again: each column's reach in its stored (topological) order, and its
-// pivot checked against the rule. False at the first column whose rule picks another row.
+// pivot checked. False at the first column whose stored pivot is no longer acceptable.
 bool SparseLu::refactor(const double* a, int& k) {
   const int N = N_;
   for (k = 0; k < N; ++k) {
@@ -225,7 +244,7 @@ bool SparseLu::refactor(const double* a, int& k) {
     }
     const int* rows = Li_.data() + Lp_[k];
     const int n = Lp_[k + 1] - Lp_[k];
-    if (pivot_row(prow_[k], rows, n) != prow_[k]) {
+    if (!acceptable(prow_[k], rows, n)) {
       x_[prow_[k]] = 0.0;
       for (int i = 0; i < n; ++i) x_[rows[i]] = 0.0;
       return false;
@@ -244,8 +263,9 @@ bool SparseLu::refactor(const double* a, int& k) {
 // Gilbert-Peierls from column k0 on, the columns before it kept: for each column, the steps its
 // entries reach through L's columns (a depth-first search; their reverse postorder is an order
 // in which each step's multiplier is final before it is used), the eliminations in that order,
-// and the pivot by the rule among the rows not yet a pivot's.
-void SparseLu::search(const double* a, int k0) {
+// and the pivot among the rows not yet a pivot's: forced[k] while it is acceptable (a pivot
+// sequence given), and from the first column where it is not, by the rule.
+void SparseLu::search(const double* a, int k0, const int* forced) {
   const int N = N_;
   for (int k = k0; k < N; ++k)
     if (structured_) pinv_[prow_[k]] = -1;
@@ -313,8 +333,17 @@ void SparseLu::search(const double* a, int k0) {
         if (u != 0.0) x_[r2] -= Lx_[l] * u;
       }
     }
-    int r = pivot_row(-1, rows_.data(), n);
-    if (n == 0) {  // no candidate at all: a zero pivot on the lowest row without a step
+    int r = -1;
+    if (forced) {
+      const int f = forced[k];  // a candidate (or, without any, a row without a step) that holds
+      const bool ok = n == 0 ? pinv_[f] < 0 : row_mark_[f] && acceptable(f, rows_.data(), n);
+      if (ok)
+        r = f;
+      else
+        forced = nullptr;
+    }
+    if (r < 0 && n > 0) r = pivot_row(rows_.data(), n);
+    if (r < 0) {  // no candidate at all: a zero pivot on the lowest row without a step
       r = 0;
       while (pinv_[r] >= 0) ++r;
     }
@@ -374,17 +403,21 @@ bool SparseLu::compute(const Eigen::MatrixXd& A, double row_largest, Pattern& p)
     }
   }
   dense_elimination_ = false;
-  if (new_pattern) {
-    search(a, 0);
-  } else {
-    int k = 0;
-    if (refactor(a, k)) {
+  const int* pivots = p.pivoted ? p.pivots.data() : nullptr;
+  int k = 0;
+  if (!new_pattern && structured_ && pivots && std::equal(prow_.begin(), prow_.end(), pivots)) {
+    if (refactor(a, k)) {  // the structure stored is the pattern's and its pivots'
       moved = false;
       ++counts_.refactorisations;
     } else {
-      search(a, k);
+      search(a, k, nullptr);
     }
+  } else {
+    structured_ = false;
+    search(a, 0, pivots);
   }
+  std::copy(prow_.begin(), prow_.end(), p.pivots.begin());
+  p.pivoted = true;
   return write_dense(moved);
 }
 
@@ -399,7 +432,7 @@ bool SparseLu::eliminate_densely(const Eigen::MatrixXd& A) {
 }
 
 bool SparseLu::compute(const Eigen::MatrixXd& A, double row_largest) {
-  own_.dense = false;
+  own_.dense = own_.pivoted = false;
   std::fill(own_.start.begin(), own_.start.end(), 0);
   return compute(A, row_largest, own_);
 }

@@ -22,12 +22,19 @@ enum class LinearSolver {
   /// Eigen's SparseLU (COLAMD ordering) on the full formulation's Newton matrix, whose pattern
   /// is fixed when the solver is built: for large models. No SVD fallback and no condition
   /// estimate; Eigen's factorisation and solve allocate.
-  Sparse
+  Sparse,
+  /// The dense Newton matrix factorised by a sparse LU with a fill-reducing column order
+  /// (core/sparse_lu.hpp), its structure reused from one refresh to the next: for sparse
+  /// matrices of some 70 to 130 unknowns, whose refresh it shortens (the tower crane's by a
+  /// quarter). Allocation-free, with the dense solver's SVD fallback and condition estimate.
+  Ordered
 };
 template <>
 struct NameTable<LinearSolver> {
   static constexpr std::pair<LinearSolver, const char*> entries[] = {
-      {LinearSolver::Dense, "dense"}, {LinearSolver::Sparse, "sparse"}};
+      {LinearSolver::Dense, "dense"},
+      {LinearSolver::Sparse, "sparse"},
+      {LinearSolver::Ordered, "ordered"}};
 };
 
 /// Newton-Raphson settings (validate() throws underact::Error).
@@ -92,11 +99,13 @@ struct NewtonMatrix {
   Eigen::VectorXd rs, cs;         ///< row and column scales
   Eigen::MatrixXd Js;             ///< the equilibrated matrix (dense solver)
   Eigen::VectorXd sparse_values;  ///< its values in the pattern's order (sparse solver)
-  /// The entries SparseLu factorises (dense matrices of 65 to 128 unknowns): every entry above
-  /// its drop bound in the matrices held so far. Its factors are a function of Js and this.
+  /// The entries SparseLu factorises (LinearSolver::Ordered): every entry above its drop bound
+  /// in the matrices held so far, with the last pivots. Its factors are a function of Js and
+  /// this.
   SparseLu::Pattern lu_pattern;
-  /// Sizes it for N unknowns (the dense matrix only if `dense`) and forgets any matrix.
-  void resize(int N, bool dense);
+  /// Sizes it for N unknowns (the dense matrix only if `dense`, its pattern if `ordered`) and
+  /// forgets any matrix.
+  void resize(int N, bool dense, bool ordered = false);
   /// Forgets the matrix: the next solve evaluates a new one.
   void forget() { scaled = factored = false; }
 };
@@ -117,18 +126,19 @@ struct NewtonWorkspace {
   Eigen::VectorXd pivot_inverse;
   Eigen::VectorXd F, Fs, dz, fp, fm, zt;  ///< residuals, step, FD scratch
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  /// The LU of the dense matrices up to 64 unknowns, in place of `lu` (above 128).
+  /// The LU of the dense matrices up to 128 unknowns, in place of `lu` (larger ones).
   PivotedLu pivoted;
-  /// The LU of the dense matrices of 65 to 128 unknowns: sparse, with its column order.
+  /// The LU of every dense matrix with LinearSolver::Ordered, in place of both.
   SparseLu sparse_lu;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd;
   /// lu, Jinv and svd (or the sparse LU) are the factors of the held NewtonMatrix; false after
   /// a state was restored, when they are computed again from it.
   bool factors_current = false;
   std::unique_ptr<SparseNewton> sparse;  ///< set for LinearSolver::Sparse
-  /// Sizes everything for N unknowns (the dense matrices only if `dense`). Throws
-  /// underact::Error when the dense matrices would exceed limits::kMaxWorkspaceBytes.
-  void resize(int N, bool dense);
+  /// Sizes everything for N unknowns (the dense matrices only if `dense`; `ordered`:
+  /// LinearSolver::Ordered). Throws underact::Error when the dense matrices would exceed
+  /// limits::kMaxWorkspaceBytes.
+  void resize(int N, bool dense, bool ordered = false);
 };
 
 /// Newton-Raphson on sys(z) = 0 from z, with the Newton matrix held in `held` (kept across calls

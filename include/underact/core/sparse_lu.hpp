@@ -18,10 +18,12 @@
 ///   where small entries come and go (the quadrotor's, which range down to 1e-24).
 /// - Q is the greedy minimum-degree order of the columns of the pattern's A^T A, ties to the
 ///   lowest column.
-/// - The pivot of each column is the lowest row, in A's numbering, among the candidates of
-///   magnitude at least kThreshold times their largest. A refactorisation checks this rule at
-///   every column and, where another row would be chosen, goes on by the search from that
-///   column: its result is the search's, to the bit.
+/// - The pattern also keeps the pivot rows of the last factorisation on it, and each column
+///   keeps its pivot while that stays acceptable: at least kThreshold times the magnitude of the
+///   column's largest candidate. From the first column where it is not, the pivots are the
+///   largest candidates (threshold partial pivoting with the last pivots preferred, so that they
+///   stay put from one matrix to the next). A refactorisation is that rule on the stored
+///   structure, and a search forced along the pattern's pivots gives its result to the bit.
 /// docs/performance.md ("A sparse LU for the refresh") has the derivation and measurements.
 #include <Eigen/Core>
 #include <cstdint>
@@ -58,6 +60,9 @@ class SparseLu {
     long extensions = 0;     ///< how often compute extended it
     /// Too dense to pay (kDenseFill): its matrices are eliminated densely, not scanned again.
     bool dense = false;
+    /// The pivot rows of the last factorisation on it (N), kept while they stay acceptable.
+    std::vector<int> pivots;
+    bool pivoted = false;
     void resize(Eigen::Index N);
     bool operator==(const Pattern& other) const;
   };
@@ -96,9 +101,11 @@ class SparseLu {
   bool covers(const double* a, const Pattern& p) const;  // every kept entry is in p
   void extend(const double* a, Pattern& p);              // p joined with the kept entries
   void order();                                          // q_ from them
+  long min_degree(int* order);                           // its fill bound
   bool refactor(const double* a, int& k);  // false at the first column k whose pivot moves
-  void search(const double* a, int k0);    // Gilbert-Peierls from column k0 on
-  int pivot_row(int extra, const int* rows, int n) const;
+  void search(const double* a, int k0, const int* forced);  // Gilbert-Peierls from column k0
+  int pivot_row(const int* rows, int n) const;
+  bool acceptable(int r, const int* rows, int n) const;
   void finish_column(int k, int r, const int* rows, int n, int& ln);
   bool write_dense(bool moved);  // false if a factor is not finite
   bool eliminate_densely(const Eigen::MatrixXd& A);
