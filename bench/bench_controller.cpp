@@ -151,23 +151,37 @@ const Recording& spatial_recording() {
   static const Recording r = record("full", "acroboter_spatial_section6.yaml");
   return r;
 }
-void spatial_steps(benchmark::State& state, DiscretisationKind kind, double dt = 0.01) {
-  if (dt == 0.01) return replay(state, spatial_recording(), false, true, kind);
+void spatial_steps(benchmark::State& state, DiscretisationKind kind, double dt = 0.01,
+                   LinearSolver solver = LinearSolver::Dense) {
   static const Recording r1 = record("full", "acroboter_spatial_section6.yaml", 0.001);
-  replay(state, r1, false, true, kind);
+  Recording r = dt == 0.01 ? spatial_recording() : r1;
+  r.s.controller.newton.linear_solver = solver;
+  replay(state, r, false, true, kind);
 }
 // The servo-constraint literature's other benchmarks, as shipped (each scenario's own period,
 // discretisation and gains): the tower crane slewing (backward Euler, the LQR along the path),
 // the quadrotor carrying a slung load (BDF2, the LQR along the path), the mass-spring chain.
-void example_steps(benchmark::State& state, const char* file) {
+void example_steps(benchmark::State& state, const char* file,
+                   LinearSolver solver = LinearSolver::Dense) {
   static std::map<std::string, Recording> recordings;
   auto it = recordings.find(file);
   if (it == recordings.end()) it = recordings.emplace(file, record("", file)).first;
-  const Recording& r = it->second;
+  Recording r = it->second;
+  r.s.controller.newton.linear_solver = solver;
   replay(state, r, false, true, r.s.controller.discretisation.kind);
 }
 void BM_TowerCraneStep(benchmark::State& state) {
   example_steps(state, "tower_crane.yaml");
+}
+// The same replays with the sparse LU (linear_solver: ordered) factorising the dense matrix.
+void BM_TowerCraneStepOrdered(benchmark::State& state) {
+  example_steps(state, "tower_crane.yaml", LinearSolver::Ordered);
+}
+void BM_SpatialControllerStepOrdered(benchmark::State& state) {
+  spatial_steps(state, DiscretisationKind::BackwardEuler, 0.01, LinearSolver::Ordered);
+}
+void BM_SpatialControllerStepBdf2At1msOrdered(benchmark::State& state) {
+  spatial_steps(state, DiscretisationKind::Bdf2, 0.001, LinearSolver::Ordered);
 }
 void BM_QuadrotorSlungLoadStep(benchmark::State& state) {
   example_steps(state, "quadrotor_slung_load_lqr.yaml");
@@ -306,6 +320,9 @@ BENCHMARK(BM_SpatialControllerStepBdf2)->Unit(benchmark::kMillisecond)->MinTime(
 BENCHMARK(BM_SpatialControllerStep1ms)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_SpatialControllerStepBdf2At1ms)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_TowerCraneStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_TowerCraneStepOrdered)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_SpatialControllerStepOrdered)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_SpatialControllerStepBdf2At1msOrdered)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_QuadrotorSlungLoadStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_MassSpringChainStep)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_NewtonMatrixAnalytic)->Unit(benchmark::kMillisecond)->MinTime(0.5);

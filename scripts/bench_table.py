@@ -83,6 +83,10 @@ ratio("BM_SpatialControllerStep1ms", "BM_SpatialControllerStep",
       "spatial step at 1 ms / at 10 ms (backward Euler, the full extension, scheduled gains)")
 ratio("BM_SpatialControllerStepBdf2At1ms", "BM_SpatialControllerStepBdf2",
       "spatial step at 1 ms / at 10 ms (BDF2)")
+for name, what in (("BM_TowerCraneStep", "tower crane"), ("BM_SpatialControllerStep",
+                   "spatial step at 10 ms"), ("BM_SpatialControllerStepBdf2At1ms",
+                   "spatial step, BDF2 at 1 ms")):
+    ratio(name + "Ordered", name, f"linear_solver: ordered / dense ({what})")
 
 scal = [x for x in runs if x["name"].startswith("BM_Scaling")]
 if scal:

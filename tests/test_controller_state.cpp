@@ -2,6 +2,9 @@
 // on bit for bit as it would have, the Newton matrix it was reusing included.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+
 #include "helpers.hpp"
 #include "underact/control/closed_loop.hpp"
 #include "underact/control/controller.hpp"
@@ -174,4 +177,30 @@ TEST(ControllerState, RestoredOrderedControllerRepeatsItsStepsExactly) {
   s.controller.discretisation = Discretisation::of(DiscretisationKind::Bdf2);
   s.controller.newton.linear_solver = LinearSolver::Ordered;
   expect_restored_run_repeats(s, 200, 80);
+}
+
+TEST(ControllerState, TheOrderedLinearSolverAgreesWithTheDenseWithinTheNewtonTolerances) {
+  // The tower crane's closed loop, its measurements fed to a controller with each linear
+  // solver: another LU (another column order and pivots) changes each step's iterates, and each
+  // solution still meets the Newton tolerances: an update of at most step_tolerance of an
+  // unknown's size, or 100 times that at the round-off floor. So the inputs agree within
+  // 100 step_tolerance of their largest magnitude.
+  const auto s = scenario::load_control_scenario(test::example("tower_crane.yaml"));
+  const Measurements m = measurements(s, 300);
+  scenario::ControlScenario o = s;
+  o.controller.newton.linear_solver = LinearSolver::Ordered;
+  auto dense = scenario::make_controller(s, s.task, s.gains, s.dt);
+  auto ordered = scenario::make_controller(o, o.task, o.gains, o.dt);
+  dense->initialise(s.t_start);
+  ordered->initialise(s.t_start);
+  double largest = 0.0, worst = 0.0;
+  for (const auto& [q, v] : m) {
+    ASSERT_EQ(dense->step(q, v), Status::Ok);
+    ASSERT_EQ(ordered->step(q, v), Status::Ok);
+    largest = std::max(largest, dense->u().cwiseAbs().maxCoeff());
+    worst = std::max(worst, (dense->u() - ordered->u()).cwiseAbs().maxCoeff());
+  }
+  std::printf("tower crane: inputs differ by %.3g of %.3g\n", worst, largest);
+  EXPECT_GT(worst, 0.0);  // another LU indeed
+  EXPECT_LE(worst, 100.0 * s.controller.newton.step_tolerance * largest);
 }

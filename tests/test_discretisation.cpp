@@ -79,6 +79,7 @@ TEST(Discretisation, NamesParseAndOthersAreRejectedWithTheField) {
   EXPECT_EQ(s.controller.discretisation.kind, DiscretisationKind::BackwardEuler);
   EXPECT_EQ(s.controller.servo(), ServoConstraints::Projected);
   EXPECT_EQ(default_servo_constraints(LinearSolver::Sparse), ServoConstraints::MinimalExtension);
+  EXPECT_EQ(default_servo_constraints(LinearSolver::Ordered), ServoConstraints::Projected);
   // as written in a scenario: formulation full and discretisation bdf2 run the projected
   // treatment; with minimal_extension named, the load's coordinates x_L, z_L are the ones the
   // outputs prescribe

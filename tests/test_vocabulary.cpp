@@ -90,7 +90,7 @@ TEST(Vocabulary, EveryNameTableRoundTrips) {
   expect_round_trip<DiscretisationKind>(3);
   expect_round_trip<ServoConstraints>(4);
   expect_round_trip<GainSchedule>(2);
-  expect_round_trip<LinearSolver>(2);
+  expect_round_trip<LinearSolver>(3);
   expect_round_trip<Integrator>(2);
   expect_round_trip<GainMethod>(2);
   expect_round_trip<PendulumModel>(2);
