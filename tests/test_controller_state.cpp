@@ -179,13 +179,14 @@ TEST(ControllerState, RestoredOrderedControllerRepeatsItsStepsExactly) {
   expect_restored_run_repeats(s, 200, 80);
 }
 
-TEST(ControllerState, TheOrderedLinearSolverAgreesWithTheDenseWithinTheNewtonTolerances) {
-  // The tower crane's closed loop, its measurements fed to a controller with each linear
-  // solver: another LU (another column order and pivots) changes each step's iterates, and each
-  // solution still meets the Newton tolerances: an update of at most step_tolerance of an
-  // unknown's size, or 100 times that at the round-off floor. So the inputs agree within
-  // 100 step_tolerance of their largest magnitude.
-  const auto s = scenario::load_control_scenario(test::example("tower_crane.yaml"));
+namespace {
+
+// The scenario's closed loop, its measurements fed to a controller with each linear solver:
+// another LU (another column order and pivots) changes each step's iterates, and each solution
+// still meets the Newton tolerances: an update of at most step_tolerance of an unknown's size,
+// or 100 times that at the round-off floor. So the inputs agree within 100 step_tolerance of
+// their largest magnitude.
+void expect_ordered_agrees(const scenario::ControlScenario& s) {
   const Measurements m = measurements(s, 300);
   scenario::ControlScenario o = s;
   o.controller.newton.linear_solver = LinearSolver::Ordered;
@@ -200,7 +201,16 @@ TEST(ControllerState, TheOrderedLinearSolverAgreesWithTheDenseWithinTheNewtonTol
     largest = std::max(largest, dense->u().cwiseAbs().maxCoeff());
     worst = std::max(worst, (dense->u() - ordered->u()).cwiseAbs().maxCoeff());
   }
-  std::printf("tower crane: inputs differ by %.3g of %.3g\n", worst, largest);
+  std::printf("inputs differ by %.3g of %.3g\n", worst, largest);
   EXPECT_GT(worst, 0.0);  // another LU indeed
   EXPECT_LE(worst, 100.0 * s.controller.newton.step_tolerance * largest);
+}
+
+}  // namespace
+
+TEST(ControllerState, TheOrderedLinearSolverAgreesWithTheDenseWithinTheNewtonTolerances) {
+  // the tower crane (its refresh a quarter shorter with it), and the mass-spring chain's 12
+  // unknowns, whose dense held matrix is also kept as its explicit inverse (not so the ordered)
+  expect_ordered_agrees(scenario::load_control_scenario(test::example("tower_crane.yaml")));
+  expect_ordered_agrees(scenario::load_control_scenario(test::example("mass_spring_chain.yaml")));
 }

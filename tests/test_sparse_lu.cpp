@@ -14,6 +14,7 @@
 #include <random>
 #include <vector>
 
+#include "underact/control/newton.hpp"
 #include "underact/core/pivoted_lu.hpp"
 #include "underact/core/sparse_lu.hpp"
 
@@ -274,4 +275,60 @@ TEST(SparseLu, ADensePatternIsEliminatedByPivotedLuForGood) {
   for (int k = 0; k < N; ++k) ASSERT_EQ(lu.columns()[k], k);
   reference.compute(C);
   EXPECT_EQ(std::memcmp(lu.factors().LU, reference.factors().LU, sizeof(double) * N * N), 0);
+}
+
+namespace {
+
+// F(z) = T z + 0.01 sin(z) - b with T a diagonally dominant tridiagonal matrix whose rows and
+// columns are shuffled: a small sparse system whose ordered LU has a column order of its own.
+struct ShuffledTridiagonal final : NewtonSystem {
+  Eigen::MatrixXd T;
+  Eigen::VectorXd b;
+  explicit ShuffledTridiagonal(int N) : T(Eigen::MatrixXd::Zero(N, N)), b(N) {
+    std::mt19937 rng(6);
+    std::vector<int> p(N);
+    for (int i = 0; i < N; ++i) p[i] = i;
+    std::shuffle(p.begin(), p.end(), rng);
+    for (int i = 0; i < N; ++i) {
+      T(p[i], p[i]) = 4.0 + 0.1 * i;
+      if (i + 1 < N) T(p[i], p[i + 1]) = T(p[i + 1], p[i]) = 1.0;
+      b[i] = std::cos(i);
+    }
+  }
+  void residual(const VecIn& z, VecOut F) override {
+    F = T * z + 0.01 * z.array().sin().matrix() - b;
+  }
+  void jacobian(const VecIn& z, MatOut J) override {
+    J = T;
+    J.diagonal() += 0.01 * z.array().cos().matrix();
+  }
+};
+
+}  // namespace
+
+TEST(SparseLu, TheNewtonSolveWithTheOrderedLuReusesItsMatrix) {
+  // Up to 16 unknowns the dense solver keeps the held matrix as its explicit inverse; the
+  // ordered LU's factors are those of P A Q, so it substitutes instead. Two solves of a small
+  // shuffled tridiagonal system, the second after a small change of b: the first forms the
+  // matrix, the second converges with it held (no new matrix), and both to the tolerance.
+  const int N = 12;
+  ShuffledTridiagonal sys(N);
+  NewtonSettings settings;
+  settings.linear_solver = LinearSolver::Ordered;
+  NewtonMatrix held;
+  held.resize(N, true, true);
+  NewtonWorkspace w;
+  w.resize(N, true, true);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(N), F(N);
+  NewtonReport rep;
+  ASSERT_EQ(solve_newton(z, sys, settings, held, w, rep), Status::Ok);
+  EXPECT_EQ(rep.jacobians, 1);
+  bool identity = true;  // the column order is not the identity (else this tests nothing)
+  for (int k = 0; k < N; ++k) identity = identity && w.sparse_lu.columns()[k] == k;
+  EXPECT_FALSE(identity);
+  sys.b *= 1.001;
+  ASSERT_EQ(solve_newton(z, sys, settings, held, w, rep), Status::Ok);
+  EXPECT_EQ(rep.jacobians, 0);
+  sys.residual(z, F);
+  EXPECT_LE(F.cwiseAbs().maxCoeff(), 1e-9);
 }

@@ -285,7 +285,7 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
   }
   rep.inverses = 0;
   if (held.factored && !held.use_svd && !w.inverse_current && s.reuse_jacobian && !w.sparse &&
-      N <= kExplicitInverseMax) {
+      !uses_sparse_lu(w) && N <= kExplicitInverseMax) {
     // The explicit inverse of a small held matrix, column by column from its LU, formed in the
     // step after its refresh (whose own updates substituted), so that no step pays for both:
     // every later correction is a single product. Its forward error is of the LU solve's
