@@ -229,6 +229,21 @@ TEST(Allocation, SpatialClosedLoopsAllocateNothing) {
   UNDERACT_COUNTER_OR_SKIP();
 }
 
+// The sparse LU of linear_solver: ordered (its searches, refactorisations, pattern extensions
+// and the dense eliminations of dense patterns), on the tower crane and the spatial robot.
+TEST(Allocation, TheOrderedLinearSolverAllocatesNothing) {
+  const auto ordered = [](scenario::ControlScenario& s) {
+    s.controller.newton.linear_solver = LinearSolver::Ordered;
+  };
+  EXPECT_EQ(fenced_run("tower_crane.yaml", "", false, true, -1.0, nullptr, "backward_euler",
+                       ordered, ServoConstraints::Projected),
+            0);
+  EXPECT_EQ(fenced_run("acroboter_spatial_section6.yaml", "", false, true, -1.0, nullptr, "bdf2",
+                       ordered),
+            0);
+  UNDERACT_COUNTER_OR_SKIP();
+}
+
 // The force elements (the chain's springs, a damped chain's friction), the projected servo
 // constraints (the tower crane's), a plant with hidden states (the elastic ropes' drums).
 TEST(Allocation, ForceElementsProjectionAndHiddenStatesAllocateNothing) {

@@ -52,8 +52,10 @@ void NewtonMatrix::resize(int N, bool dense, bool ordered) {
 }
 
 void NewtonWorkspace::resize(int N, bool dense, bool ordered) {
-  // about eight dense N x N matrices: J, Js, Jinv, the LU and the SVD's U, V and work copies
-  const double bytes = dense ? 8.0 * 8.0 * double(N) * double(N) : 0.0;
+  // about eight dense N x N matrices: J, Js, Jinv, the LU and the SVD's U, V and work copies;
+  // the ordered LU's arrays about seven more (its factors' values and rows, its dense copy,
+  // PivotedLu's for dense patterns, the held and the LU's own patterns)
+  const double bytes = dense ? (ordered ? 15.0 : 8.0) * 8.0 * double(N) * double(N) : 0.0;
   if (bytes > double(limits::kMaxWorkspaceBytes))
     throw Error("the dense Newton workspace of " + std::to_string(N) + " unknowns would take " +
                     std::to_string(long(bytes / double(1 << 20))) +
