@@ -45,9 +45,9 @@ class SparseLu {
   /// A pattern whose column order bounds the factors' entries (the Cholesky factor of its
   /// A^T A) above this fraction of N^2 is marked dense, and its matrices are eliminated by
   /// PivotedLu in the columns' own order, their factors A's alone (only their pivots checked for
-  /// being finite): the quadrotor with its slung load (78 unknowns, bound 0.29 N^2, factors of
-  /// 2,100 entries, a new pivot order at two refreshes in five) takes 16 us by the search and the
-  /// refactorisations against PivotedLu's 15, the spatial robot (0.20 N^2) 4.4 against 9.2.
+  /// being finite). Measured in a warm loop: the quadrotor with its slung load (78 unknowns,
+  /// bound 0.25 to 0.29 N^2, factors of 2,100 entries) took 16 us sparse against PivotedLu's 15,
+  /// the spatial robot (0.20 to 0.25 N^2) 4.4 to 5.7 against 9.2.
   static constexpr double kDenseFill = 0.25;
 
   /// Storage for N x N matrices.
