@@ -14,7 +14,6 @@ void SparseLu::resize(Eigen::Index N) {
   const size_t NN = size_t(N_) * size_t(N_), NW = size_t(N_) * size_t(W_);
   counts_of_.assign(N_, 0);
   structured_ = false;
-  structure_of_.resize(N_);
   own_.resize(N_);
   scratch_.resize(N_);
   ordered_ = dense_elimination_ = false;
@@ -267,8 +266,8 @@ bool SparseLu::refactor(const double* a, int& k) {
 // sequence given), and from the first column where it is not, by the rule.
 void SparseLu::search(const double* a, int k0, const int* forced) {
   const int N = N_;
-  for (int k = k0; k < N; ++k)
-    if (structured_) pinv_[prow_[k]] = -1;
+  if (structured_)  // the rows of the steps to be found again have none
+    for (int k = k0; k < N; ++k) pinv_[prow_[k]] = -1;
   if (k0 == 0) std::fill(pinv_.begin(), pinv_.end(), -1);
   int ln = Lp_[k0], un = Up_[k0];
   for (int k = k0; k < N; ++k) {
@@ -387,10 +386,10 @@ bool SparseLu::compute(const Eigen::MatrixXd& A, double row_largest, Pattern& p)
   scan(a, row_largest);
   if (!covers(a, p)) extend(a, p);
   bool moved = true;  // the structure moved: the dense storage is written afresh
-  const bool new_pattern = !ordered_ || !(p == structure_of_);
+  // Ap_, Ai_ hold the pattern that q_ was ordered for (p.dense returned above)
+  const bool new_pattern = !ordered_ || !std::equal(p.start.begin(), p.start.end(), Ap_.begin()) ||
+                           !std::equal(p.rows.begin(), p.rows.begin() + p.start[N_], Ai_.begin());
   if (new_pattern) {
-    structure_of_.start = p.start;
-    std::copy(p.rows.begin(), p.rows.begin() + p.start[N_], structure_of_.rows.begin());
     std::copy(p.start.begin(), p.start.end(), Ap_.begin());
     std::copy(p.rows.begin(), p.rows.begin() + p.start[N_], Ai_.begin());
     order();

@@ -111,9 +111,9 @@ class SparseLu {
   bool eliminate_densely(const Eigen::MatrixXd& A);
 
   int N_ = 0, W_ = 0;        // W_: 64-bit words per set of columns (the order's bit sets)
-  bool structured_ = false;  // a structure is stored, for the pattern structure_of_ (in Ap_, Ai_)
-  Pattern structure_of_, own_, scratch_;
-  bool ordered_ = false;            // q_ is the order of structure_of_
+  bool structured_ = false;  // a structure is stored, for the pattern in Ap_, Ai_
+  Pattern own_, scratch_;
+  bool ordered_ = false;            // q_ is the order of the pattern in Ap_, Ai_
   bool dense_elimination_ = false;  // ... which is eliminated densely (kDenseFill)
   PivotedLu pivoted_;
   std::vector<double> row_max_;  // the rows' drop bounds
