@@ -54,6 +54,7 @@ endif()
 
 add_library(underact
   src/core/budget.cpp
+  src/core/equilibration.cpp
   src/core/error.cpp
   src/core/parallel.cpp
   src/core/record.cpp

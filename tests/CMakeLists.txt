@@ -42,6 +42,7 @@ add_executable(underact_tests
   test_trajectory_kinds.cpp
   test_path_governor.cpp
   test_sparse_rows.cpp
+  test_equilibration.cpp
   test_lu_substitution.cpp
   test_sparse_lu.cpp
 )

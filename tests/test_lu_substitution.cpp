@@ -117,6 +117,33 @@ TEST(LuSubstitution, TheReciprocalPivotsSolveIsTheTextbookOneWithReciprocalsToTh
   EXPECT_GT(differing, compared / 2);
 }
 
+TEST(LuSubstitution, TheInverseProductIsTheColumnByColumnProductToTheBit) {
+  // The reused small matrix's correction -Jinv F: the product column by column (x = 0, then
+  // x += X.col(j) * (-b_j) for j = 0..N-1) is the reference, at sizes with every remainder of
+  // the four-row blocks; entries of very different scales, so that another order of the sums
+  // would round differently.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int reordered_differs = 0;
+  for (int N : {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 13, 16, 19, 36}) {
+    for (int trial = 0; trial < 5; ++trial) {
+      const Eigen::MatrixXd X = scaled_random(N, trial, 5, rng).transpose();
+      Eigen::VectorXd b(N), x(N), ref = Eigen::VectorXd::Zero(N), rev = Eigen::VectorXd::Zero(N);
+      for (int i = 0; i < N; ++i) b[i] = U(rng) * std::pow(10.0, i % 5 - 2);
+      for (int j = 0; j < N; ++j) {
+        const double f = -b[j];
+        for (int i = 0; i < N; ++i) ref[i] += X(i, j) * f;
+      }
+      for (int j = N - 1; j >= 0; --j)  // the sums in the other order: not the same bits
+        for (int i = 0; i < N; ++i) rev[i] += X(i, j) * -b[j];
+      inverse_times_negated(X, b, x);
+      ASSERT_TRUE(same_bits(x, ref)) << "N = " << N << ", trial " << trial;
+      reordered_differs += !same_bits(rev, ref);
+    }
+  }
+  EXPECT_GT(reordered_differs, 0);  // the comparison can tell the order of the sums
+}
+
 TEST(PivotedLu, FactorsWithPartialPivotingAndSolvesAsEigensLu) {
   // PA = LU to the backward error of Gaussian elimination (|PA - LU| <= c N eps |L| |U|, with
   // c = 2 for the rounding of each product and subtraction), |L_ij| <= 1 (partial pivoting),

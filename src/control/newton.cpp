@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "sparse_newton.hpp"
+#include "underact/core/equilibration.hpp"
 #include "underact/core/error.hpp"
 #include "underact/core/lu_substitution.hpp"
 #include "underact/core/resource_limits.hpp"
@@ -237,25 +238,9 @@ bool factorise(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings
       sys.jacobian(z, J);
     ++rep.jacobians;
     if (s.scaling) {
-      // rows, then columns, scaled by their largest magnitudes: two passes down the columns
-      // (the storage's order), each entry rounded as (rs_i J_ij) cs_j
-      const double* Jp = J.data();
-      double* Sp = Js.data();
-      rs.setZero();
-      for (Eigen::Index j = 0; j < N; ++j)
-        for (Eigen::Index i = 0; i < N; ++i) rs[i] = std::max(rs[i], std::abs(Jp[j * N + i]));
-      for (Eigen::Index i = 0; i < N; ++i) rs[i] = rs[i] > 0.0 ? 1.0 / rs[i] : 1.0;
-      for (Eigen::Index j = 0; j < N; ++j) {
-        const double* Jc = Jp + j * N;
-        double* Sc = Sp + j * N;
-        double mx = 0.0;
-        for (Eigen::Index i = 0; i < N; ++i) {
-          Sc[i] = rs[i] * Jc[i];
-          mx = std::max(mx, std::abs(Sc[i]));
-        }
-        cs[j] = mx > 0.0 ? 1.0 / mx : 1.0;
-        for (Eigen::Index i = 0; i < N; ++i) Sc[i] *= cs[j];
-      }
+      // rows, then columns, scaled by their largest magnitudes, each entry rounded as
+      // (rs_i J_ij) cs_j
+      equilibrate(J, rs, cs, Js);
     } else {
       rs.setOnes();
       cs.setOnes();
@@ -391,13 +376,7 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
       sign = -1.0;
     } else {
       // dz = -Jinv Fs, by columns (coefficient loops beat GEMV dispatch at these sizes)
-      dz.setZero();
-      const double* Ji = w.Jinv.data();
-      for (Eigen::Index j = 0; j < N; ++j) {
-        const double f = -Fs[j];
-        const double* col = Ji + j * N;
-        for (Eigen::Index i = 0; i < N; ++i) dz[i] += col[i] * f;
-      }
+      inverse_times_negated(w.Jinv, Fs, dz);
     }
     from_round_off = rep.residual <= kResidualAtRoundOff;
     const double previous = last_step;

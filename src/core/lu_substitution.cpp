@@ -126,6 +126,29 @@ UNDERACT_SIMD_CLONES void lu_inverse(const LuFactors& lu, Eigen::MatrixXd& X) {
   }
 }
 
+UNDERACT_SIMD_CLONES void inverse_times_negated(const Eigen::MatrixXd& X, const Eigen::VectorXd& b,
+                                                Eigen::VectorXd& x) {
+  const Eigen::Index N = X.rows();
+  const double* __restrict A = X.data();
+  const double* __restrict bp = b.data();
+  double* __restrict xp = x.data();
+  Eigen::Index i = 0;
+  for (; i + 4 <= N; i += 4) {
+    double s[4] = {0.0, 0.0, 0.0, 0.0};
+    for (Eigen::Index j = 0; j < N; ++j) {
+      const double f = -bp[j];
+      const double* col = A + j * N + i;
+      for (int k = 0; k < 4; ++k) s[k] += col[k] * f;
+    }
+    for (int k = 0; k < 4; ++k) xp[i + k] = s[k];
+  }
+  for (; i < N; ++i) {
+    double s = 0.0;
+    for (Eigen::Index j = 0; j < N; ++j) s += A[j * N + i] * -bp[j];
+    xp[i] = s;
+  }
+}
+
 void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& b,
               Eigen::VectorXd& x) {
   lu_solve(factors_of(lu), b, x);

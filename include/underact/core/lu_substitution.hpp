@@ -48,4 +48,10 @@ void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::Vecto
 /// column gets lu_solve's result to the bit.
 void lu_inverse(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, Eigen::MatrixXd& X);
 
+/// x = X (-b) for a square column-major X (the held matrix's explicit inverse): each x_i sums
+/// X_ij (-b_j) over j = 0..N-1 in that order, starting from zero, as the column-by-column
+/// product "x = 0; x += X.col(j) * (-b_j)" does, so the result is that loop's to the bit. Rows
+/// are taken four at a time with their sums in registers. x and b must not alias.
+void inverse_times_negated(const Eigen::MatrixXd& X, const Eigen::VectorXd& b, Eigen::VectorXd& x);
+
 }  // namespace underact
