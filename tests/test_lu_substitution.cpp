@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "underact/core/lu_substitution.hpp"
 #include "underact/core/pivoted_lu.hpp"
@@ -183,6 +184,67 @@ TEST(PivotedLu, FactorsWithPartialPivotingAndSolvesAsEigensLu) {
       const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
       const double cond = svd.singularValues()[0] / svd.singularValues()[N - 1];
       EXPECT_LE((x - xe).norm(), 4.0 * N * cond * eps * xe.norm()) << "N = " << N;
+    }
+  }
+}
+
+namespace {
+
+// The unblocked right-looking elimination: for each pivot (the first entry of largest
+// magnitude at or below the diagonal, its row swapped across the matrix), the multipliers
+// divided by it and every later column with a nonzero entry in the pivot row updated at once.
+Eigen::MatrixXd unblocked_lu(Eigen::MatrixXd a, std::vector<int>& rows) {
+  const int N = static_cast<int>(a.rows());
+  rows.resize(N);
+  for (int i = 0; i < N; ++i) rows[i] = i;
+  for (int j = 0; j < N; ++j) {
+    int p = j;
+    for (int i = j + 1; i < N; ++i)
+      if (std::abs(a(i, j)) > std::abs(a(p, j))) p = i;
+    if (p != j) {
+      a.row(j).swap(a.row(p));
+      std::swap(rows[j], rows[p]);
+    }
+    if (a(j, j) == 0.0) continue;
+    for (int i = j + 1; i < N; ++i) a(i, j) /= a(j, j);
+    for (int k = j + 1; k < N; ++k) {
+      if (a(j, k) == 0.0) continue;
+      for (int i = j + 1; i < N; ++i) a(i, k) -= a(i, j) * a(j, k);
+    }
+  }
+  return a;
+}
+
+}  // namespace
+
+TEST(PivotedLu, IsTheTextbookEliminationToTheBit) {
+  // The factors and the row order of the unblocked right-looking elimination, bit for bit (any
+  // reordering of an entry's subtractions, as a blocked or delayed update might make, shows
+  // here); dense, block-sparse (exact zeros in the pivot rows, whose columns both leave alone),
+  // with zero columns (zero pivots), and with ties of magnitude (entries +-1, +-2) for the
+  // pivot search.
+  std::mt19937 rng(23);
+  std::uniform_int_distribution<int> small(-2, 2);
+  for (int N : {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 13, 36, 68, 71}) {
+    for (int trial = 0; trial < 8; ++trial) {
+      Eigen::MatrixXd A = scaled_random(N, trial, 3, rng);
+      if (trial % 4 >= 1)
+        for (int i = 0; i < N; ++i)
+          for (int j = 0; j < N; ++j)
+            if (i != j && ((i / 4) * 7 + (j / 4) * 3 + trial) % 4 != 0) A(i, j) = 0.0;
+      if (trial % 4 == 2 && N > 2) A.col(trial % N).setZero();
+      if (trial % 4 == 3)
+        for (int i = 0; i < N; ++i)
+          for (int j = 0; j < N; ++j)
+            if (A(i, j) != 0.0) A(i, j) = small(rng);
+      PivotedLu lu;
+      lu.resize(N);
+      lu.compute(A);
+      std::vector<int> rows;
+      const Eigen::MatrixXd ref = unblocked_lu(A, rows);
+      ASSERT_EQ(std::memcmp(lu.matrixLU().data(), ref.data(), sizeof(double) * N * N), 0)
+          << "N = " << N << ", trial " << trial;
+      for (int i = 0; i < N; ++i) ASSERT_EQ(lu.factors().perm[rows[i]], i) << "N = " << N;
     }
   }
 }
