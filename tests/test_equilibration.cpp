@@ -64,7 +64,9 @@ TEST(Equilibration, EqualsThePlainTwoPassesToTheBit) {
       ASSERT_TRUE(same_bits(S, S_ref)) << "N = " << N << ", trial " << trial;
       for (int j = 0; j < N; ++j) {
         const double mx = S.col(j).cwiseAbs().maxCoeff();
-        if (J.col(j).cwiseAbs().maxCoeff() > 0.0) EXPECT_NEAR(mx, 1.0, 4e-16) << "column " << j;
+        if (J.col(j).cwiseAbs().maxCoeff() > 0.0) {
+          EXPECT_NEAR(mx, 1.0, 4e-16) << "column " << j;
+        }
       }
     }
   }

@@ -89,7 +89,9 @@ TEST(SparseLu, FactorsPAQToTheBackwardErrorAndSolvesAsEigensLu) {
       SparseLu lu;
       lu.resize(N);
       ASSERT_TRUE(lu.compute(A));
-      if (N >= 65) EXPECT_EQ(lu.counts().dense, trial < 2 ? 1 : 0) << "N = " << N;  // full: dense
+      if (N >= 65) {  // full: dense
+        EXPECT_EQ(lu.counts().dense, trial < 2 ? 1 : 0) << "N = " << N;
+      }
       Eigen::MatrixXd L, Uf;
       split(lu, L, Uf);
       EXPECT_LE(L.cwiseAbs().maxCoeff(), 1.0) << "N = " << N;  // a first factorisation: partial
