@@ -1,5 +1,7 @@
 #pragma once
 // Small helpers shared by the tests.
+#include <bit>
+#include <cstdint>
 #include <initializer_list>
 #include <random>
 #include <string>
@@ -20,6 +22,19 @@ inline Eigen::VectorXd random_vector(std::mt19937& rng, int n, double scale) {
   Eigen::VectorXd v(n);
   for (int i = 0; i < n; ++i) v[i] = U(rng);
   return v;
+}
+
+/// Whether a and b have the same shape and every entry the same bits (the sign of a zero
+/// included): results "to the bit".
+template <class A, class B>
+bool same_bits(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols()) return false;
+  for (Eigen::Index j = 0; j < a.cols(); ++j)
+    for (Eigen::Index i = 0; i < a.rows(); ++i)
+      if (std::bit_cast<std::uint64_t>(double(a(i, j))) !=
+          std::bit_cast<std::uint64_t>(double(b(i, j))))
+        return false;
+  return true;
 }
 
 inline std::string example(const std::string& name) {

@@ -4,12 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <random>
 
+#include "helpers.hpp"
 #include "underact/core/equilibration.hpp"
 
 using namespace underact;
+using test::same_bits;
 
 namespace {
 
@@ -30,11 +31,6 @@ void plain(const Eigen::MatrixXd& J, Eigen::VectorXd& rs, Eigen::VectorXd& cs, E
     cs[j] = mx > 0.0 ? 1.0 / mx : 1.0;
     for (Eigen::Index i = 0; i < N; ++i) S(i, j) *= cs[j];
   }
-}
-
-template <class A>
-bool same_bits(const A& a, const A& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
 }
 
 }  // namespace

@@ -5,15 +5,16 @@
 
 #include <Eigen/SVD>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
 
+#include "helpers.hpp"
 #include "underact/core/lu_substitution.hpp"
 #include "underact/core/pivoted_lu.hpp"
 
 using namespace underact;
+using test::same_bits;
 
 namespace {
 
@@ -47,10 +48,6 @@ Eigen::MatrixXd scaled_random(int N, int trial, int stride, std::mt19937& rng) {
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) A(i, j) = U(rng) * std::pow(10.0, (i * stride + trial) % 9 - 4);
   return A;
-}
-
-bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
 }
 
 }  // namespace
@@ -242,8 +239,7 @@ TEST(PivotedLu, IsTheTextbookEliminationToTheBit) {
       lu.compute(A);
       std::vector<int> rows;
       const Eigen::MatrixXd ref = unblocked_lu(A, rows);
-      ASSERT_EQ(std::memcmp(lu.matrixLU().data(), ref.data(), sizeof(double) * N * N), 0)
-          << "N = " << N << ", trial " << trial;
+      ASSERT_TRUE(same_bits(lu.matrixLU(), ref)) << "N = " << N << ", trial " << trial;
       for (int i = 0; i < N; ++i) ASSERT_EQ(lu.factors().perm[rows[i]], i) << "N = " << N;
     }
   }
