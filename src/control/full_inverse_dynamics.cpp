@@ -97,10 +97,7 @@ FullInverseDynamics::FullInverseDynamics(const Model& model, const Task& task, c
   passive_ = model.has_passive_forces();
   if (passive_) Kq_ = Kv_ = Eigen::MatrixXd::Zero(n_, n_);
   size_memory(2 * n_);
-  const bool dense = settings.linear_solver != LinearSolver::Sparse;
-  const bool ordered = settings.linear_solver == LinearSolver::Ordered;
-  ws_.resize(N_, dense, ordered);
-  state_.newton.resize(N_, dense, ordered);
+  size_newton(N_);
   state_.z_previous = z_tmp_ = Eigen::VectorXd::Zero(N_);
   M_rows_ = SparseRows(model.mass_matrix());
   KP_rows_ = SparseRows(gains.K_P);

@@ -400,6 +400,13 @@ Status InverseDynamicsSolver::solve() {
 
 // ---- the discretisation's memory ----------------------------------------------------------
 
+void InverseDynamicsSolver::size_newton(int N) {
+  const bool dense = settings_.linear_solver != LinearSolver::Sparse;
+  const bool ordered = settings_.linear_solver == LinearSolver::Ordered;
+  ws_.resize(N, dense, ordered);
+  state_.newton.resize(N, dense, ordered);
+}
+
 void InverseDynamicsSolver::size_memory(int block) {
   block_ = block;
   state_.memory = Eigen::VectorXd::Zero(disc_.steps * block);

@@ -375,7 +375,7 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
       dense_solve(w, true, Fs, dz);
       sign = -1.0;
     } else {
-      // dz = -Jinv Fs, by columns (coefficient loops beat GEMV dispatch at these sizes)
+      // dz = -Jinv Fs, summed in the columns' order (plain loops beat GEMV dispatch here)
       inverse_times_negated(w.Jinv, Fs, dz);
     }
     from_round_off = rep.residual <= kResidualAtRoundOff;

@@ -77,8 +77,7 @@ PartitionedInverseDynamics::PartitionedInverseDynamics(const Model& model, const
   G_ = AG_ = Eigen::MatrixXd::Zero(n_, nu_);
   R_ = AR_ = tmp_n_ = Eigen::VectorXd::Zero(n_);
   phi_ = tmp_m_ = Eigen::VectorXd::Zero(m_);
-  ws_.resize(N_, true, settings.linear_solver == LinearSolver::Ordered);
-  state_.newton.resize(N_, true, settings.linear_solver == LinearSolver::Ordered);
+  size_newton(N_);
   state_.z_previous = z_tmp_ = Eigen::VectorXd::Zero(N_);
   MH_ = Eigen::MatrixXd::Zero(n_, l_);
   MPt_ = Pt_ = Eigen::MatrixXd::Zero(n_, m_);

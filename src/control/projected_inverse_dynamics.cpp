@@ -33,8 +33,7 @@ ProjectedInverseDynamics::ProjectedInverseDynamics(const Model& model, const Tas
   rates_.resize(n_, m_);
   size_memory(2 * n_);
   state_.z = Eigen::VectorXd::Zero(N);
-  ws_.resize(N, true, settings.linear_solver == LinearSolver::Ordered);
-  state_.newton.resize(N, true, settings.linear_solver == LinearSolver::Ordered);
+  size_newton(N);
   state_.z_previous = z_tmp_ = Eigen::VectorXd::Zero(N);
   M_rows_ = SparseRows(model.mass_matrix());
   KP_rows_ = SparseRows(gains.K_P);

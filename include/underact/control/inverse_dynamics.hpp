@@ -207,6 +207,10 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// Whether this step's task is evaluated along the governed clock (clock_).
   bool off_schedule() const { return off_schedule_; }
 
+  /// Sizes the Newton workspace and the held matrix for N unknowns and the settings' linear
+  /// solver: dense storage unless LinearSolver::Sparse, the sparse LU's pattern with Ordered.
+  void size_newton(int N);
+
   // ---- the discretisation's memory -------------------------------------------------------
   /// Sizes the memory for blocks of `block` values ([positions, velocities], half each).
   void size_memory(int block);
