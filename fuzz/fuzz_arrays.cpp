@@ -138,9 +138,13 @@ void call(Reader& in, const ScenarioPtr& s) {
       const int edges[] = {0, -1, 10001, INT_MIN, INT_MAX, 1};
       const uint8_t sb = in.byte();
       const int substeps = sb < 200 ? 1 + sb % 20 : edges[sb % 6];
-      const auto settings =
+      auto settings =
           underact::python::plant_settings(names[in.byte() % 4], substeps, in.number(10.0),
                                            in.number(10.0), in.number(1e-9), in.number(1e-12));
+      // the adaptive integrator's step budget, small for the same reason: stiff gains or
+      // tolerances near round-off spend all of it (the default's 1e5 steps of the spatial robot
+      // take minutes under the sanitizers)
+      settings.max_steps = 2000;
       Plant p = underact::python::make_plant({s->plant_model}, settings);
       (void)underact::python::plant_advance(p, in.vector(held_inputs(model)), 0.01);
     }

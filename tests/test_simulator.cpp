@@ -159,6 +159,48 @@ TEST(Simulator, RejectsBadSettingsAndNonPositiveTension) {
   EXPECT_LT((sim.q() - m.initial_positions()).norm(), 1e-12);  // held exactly by m g
 }
 
+// The adaptive integrator's tolerances stop at round-off, and one advance stops at its step
+// budget: Baumgarte gains of 1e7 1/s put eigenvalues near -1e7 in the stabilised dynamics, so
+// an explicit step must be below about 3e-7 s and the 10 ms period needs some 3e4 of them.
+TEST(Simulator, AdaptiveToleranceFloorsAndStepBudget) {
+  SimulatorSettings s;
+  s.integrator = Integrator::DormandPrince45;
+  const auto field_of = [](const SimulatorSettings& bad) {
+    try {
+      bad.validate();
+    } catch (const Error& e) {
+      return e.field();
+    }
+    return std::string("accepted");
+  };
+  SimulatorSettings t = s;
+  t.rtol = limits::kMinRelativeTolerance;
+  t.atol = limits::kMinAbsoluteTolerance;
+  EXPECT_EQ(field_of(t), "accepted");
+  t.rtol = std::nextafter(limits::kMinRelativeTolerance, 0.0);
+  EXPECT_EQ(field_of(t), "rtol");
+  t.rtol = 1e-9;
+  t.atol = std::nextafter(limits::kMinAbsoluteTolerance, 0.0);
+  EXPECT_EQ(field_of(t), "atol");
+  t.atol = 4e-315;  // subnormal
+  EXPECT_EQ(field_of(t), "atol");
+
+  const Model m = double_pendulum(1.0, 2.0);
+  s.alpha = s.beta = 1e7;
+  s.max_steps = 300;
+  Simulator sim(m, s);
+  sim.reset(m.initial_positions(), m.initial_velocities());
+  EXPECT_EQ(sim.advance(Eigen::VectorXd(0), 0.01), Status::StepSizeTooSmall);
+  EXPECT_EQ(sim.report().steps + sim.report().rejected, 300);
+  EXPECT_EQ(sim.t(), 0.0);  // state untouched
+  // the same plant with gains of 10 1/s takes a few steps
+  s.alpha = s.beta = 10.0;
+  Simulator soft(m, s);
+  soft.reset(m.initial_positions(), m.initial_velocities());
+  EXPECT_EQ(soft.advance(Eigen::VectorXd(0), 0.01), Status::Ok);
+  EXPECT_LT(soft.report().steps, 30);
+}
+
 TEST(Simulator, BaumgarteStabilisationDecaysAsItsGainsSay) {
   // (51) imposes phi'' + 2 alpha phi' + beta^2 phi = 0 on the constraint residual exactly (the
   // acceleration-level equation is linear in q''). A pendulum started off its constraint, at

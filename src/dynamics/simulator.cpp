@@ -13,10 +13,15 @@ void SimulatorSettings::validate() const {
     throw Error("must be in [1, " + std::to_string(limits::kMaxSubsteps) + "] (got " +
                     std::to_string(substeps) + "); for finer steps use integrator: dopri45",
                 "substeps");
-  if (!(rtol > 0.0) || !std::isfinite(rtol))
-    throw Error("tolerances must be positive and finite", "rtol");
-  if (!(atol > 0.0) || !std::isfinite(atol))
-    throw Error("tolerances must be positive and finite", "atol");
+  // below round-off the error estimate cannot be met and the step shrinks without end
+  if (!(rtol >= limits::kMinRelativeTolerance) || !std::isfinite(rtol))
+    throw Error("must be finite and >= " + number_text(limits::kMinRelativeTolerance) +
+                    ", near the round-off of the solution (got " + number_text(rtol) + ")",
+                "rtol");
+  if (!(atol >= limits::kMinAbsoluteTolerance) || !std::isfinite(atol))
+    throw Error("must be finite and >= " + number_text(limits::kMinAbsoluteTolerance) +
+                    " (m, m/s), near the round-off of the solution (got " + number_text(atol) + ")",
+                "atol");
   if (!(min_step > 0.0) || !std::isfinite(min_step))
     throw Error("must be positive and finite", "min_step");
   if (max_steps < 1) throw Error("must be >= 1", "max_steps");
@@ -282,7 +287,11 @@ Status Simulator::dopri(const VecIn& u, double dt, double t_end) {
   if (!rhs(t, y_, u, k_[0])) return Status::SingularJacobian;
   int steps = 0, rejected = 0;
   while (t < t_end) {
-    if (steps + rejected >= settings_.max_steps) return Status::StepSizeTooSmall;
+    if (steps + rejected >= settings_.max_steps) {  // the budget spent: stiff, or asked too much
+      report_.steps = steps;
+      report_.rejected = rejected;
+      return Status::StepSizeTooSmall;
+    }
     bool last = false;
     if (t + h >= t_end - 1e-14 * std::max(1.0, std::abs(t_end))) {
       h = t_end - t;
@@ -325,7 +334,11 @@ Status Simulator::dopri(const VecIn& u, double dt, double t_end) {
     } else {
       ++rejected;
       h *= std::max(factor, 0.2);
-      if (h < settings_.min_step) return Status::StepSizeTooSmall;
+      if (h < settings_.min_step) {
+        report_.steps = steps;
+        report_.rejected = rejected;
+        return Status::StepSizeTooSmall;
+      }
     }
   }
   q_ = y_.head(n_);

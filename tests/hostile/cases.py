@@ -425,13 +425,26 @@ case("controlled_map_breaks_a_constraint", K, ["inverse", "m.yaml", "-o", "out"]
      {"m.yaml": edit(ACRO, "    tilt: 0\n", "    tilt: 0.1\n")},
      where=("m.yaml", "  controlled:", "task.controlled"),
      words="do not satisfy geometric constraint 'L34' at t = 0.0+ s, which they fix on their own")
+
+
+# Baumgarte gains of 1e12 1/s make the plant stiff: the adaptive integrator spends its step budget
+# on the first period
+def stiff(text):
+    return edit(edit(text, "  integrator: rk4", "  integrator: dopri45"), "  beta: 10\n",
+                "  beta: 1e12\n")
+
+
 case("stability_plant_fails_located", K, ["stability", "m.yaml"],
-     {"m.yaml": edit(ACRO, "  integrator: rk4", "  integrator: dopri45\n  rtol: 1e-300\n  atol: 1e-300")},
-     where=("m.yaml", "plant:", "plant"), words="the plant's integration failed \\(non_finite\\)")
+     {"m.yaml": edit(stiff(ACRO), "  alpha: 10 ", "  alpha: 1e12 ")},
+     where=("m.yaml", "plant:", "plant"),
+     words="the plant's integration failed \\(step_size_too_small\\)")
 case("simulate_plant_fails_keeps_rows", K, ["simulate", "m.yaml", "-o", "out"],
-     {"m.yaml": edit(SHORT, "  integrator: rk4", "  integrator: dopri45\n  rtol: 1e-300\n  atol: 1e-300")},
-     rc=1, words="plant integration failed \\(non_finite\\) at t = 0 s",
+     {"m.yaml": edit(stiff(SHORT), "  alpha: 10 ", "  alpha: 1e12 ")},
+     rc=1, words="plant integration failed \\(step_size_too_small\\) at t = 0 s",
      check=rows_kept("out/timeseries.csv", 0))
+case("plant_tolerance_below_round_off", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "  integrator: rk4", "  integrator: dopri45\n  rtol: 1e-300")},
+     where=("m.yaml", "  rtol: 1e-300", "plant.rtol"), words="must be finite and >= 1e-14")
 case("massless_point_located", K, ["check", "m.yaml"],
      {"m.yaml": TINY + "  - {kind: point, name: B, coordinates: [u, w]}\n"},
      where=("m.yaml", "name: B", "elements[1]"), words="'u' and 'w'.*carries no inertia")

@@ -164,7 +164,7 @@ case("constraint_between_anchors", K, ["check", "m.yaml"],
 # ---------------------------------------------------------------- misleading messages
 K = "unclear: messages in the user's terms"
 case("rtol_named_as_typed", K, ["simulate-open", "m.yaml", "--inputs", "u.csv", "--rtol", "-1", "-o", "out"],
-     {"m.yaml": ACRO, "u.csv": INPUTS}, field="--rtol", words="positive and finite",
+     {"m.yaml": ACRO, "u.csv": INPUTS}, field="--rtol", words="must be finite and >= 1e-14",
      check=lambda w, out: "plant.rtol" in out and "the message names plant.rtol" or None)
 case("unknown_output_weight_is_not_an_input", K, ["design-gains", "s.yaml", "-o", "out"],
      {"s.yaml": edit(ACRO, "output_weights: {x: 1.0e8}", "output_weights: {w: 1.0e8}")},

@@ -43,6 +43,14 @@ inline constexpr int kMaxTrajectoryParts = 10000;
 inline constexpr std::size_t kMaxReferenceSamples = 1000000;
 /// RK4 substeps per sampling period.
 inline constexpr int kMaxSubsteps = 10000;
+/// Smallest tolerances of the adaptive integrator: relative (45 round-off units) and absolute
+/// (m, m/s; ten decades below the solvers' constraint tolerance). Below them the 5(4) error
+/// estimate is the round-off of its own stage sums and the step shrinks without end.
+inline constexpr double kMinRelativeTolerance = 1e-14;
+inline constexpr double kMinAbsoluteTolerance = 1e-20;
+/// Default step budget of one advance of the adaptive integrator (accepted and rejected steps):
+/// a mean step of 0.1 us over a 10 ms period, 1.7 s of one core for the spatial ACROBOTER.
+inline constexpr int kDefaultMaxAdaptiveSteps = 100000;
 /// Default bound on the rows one command writes to one table (`--max-rows`).
 inline constexpr long kDefaultMaxRows = 1000000;
 /// Default bound on the work one command does, in work units (`--max-work`; core/budget.hpp):

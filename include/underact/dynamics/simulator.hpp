@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "underact/core/resource_limits.hpp"
 #include "underact/core/status.hpp"
 #include "underact/dynamics/plant.hpp"
 #include "underact/model/model.hpp"
@@ -32,12 +33,13 @@ struct NameTable<Integrator> {
 struct SimulatorSettings {
   Integrator integrator = Integrator::RK4;
   int substeps = 10;        ///< RK4 steps per sampling period, >= 1
-  double rtol = 1e-9;       ///< adaptive: relative tolerance
-  double atol = 1e-12;      ///< adaptive: absolute tolerance (m, m/s)
+  double rtol = 1e-9;       ///< adaptive: relative tolerance, >= limits::kMinRelativeTolerance
+  double atol = 1e-12;      ///< adaptive: absolute tolerance (m, m/s), >= kMinAbsoluteTolerance
   double min_step = 1e-12;  ///< adaptive: smallest step before StepSizeTooSmall, s
-  int max_steps = 1000000;  ///< adaptive: step budget of one advance() call
-  double alpha = 10.0;      ///< Baumgarte velocity gain of (51), 1/s
-  double beta = 10.0;       ///< Baumgarte position gain of (51), 1/s
+  /// adaptive: step budget of one advance() call (StepSizeTooSmall beyond it)
+  int max_steps = limits::kDefaultMaxAdaptiveSteps;
+  double alpha = 10.0;  ///< Baumgarte velocity gain of (51), 1/s
+  double beta = 10.0;   ///< Baumgarte position gain of (51), 1/s
   void validate() const;
   /// The work of one sampling period in the units of core/budget.hpp (evaluations of the
   /// dynamics): four per RK4 substep; 60 for the adaptive integrator (ten steps of six, what
