@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,12 +26,17 @@ struct Recording {
 };
 
 // `dt` > 0: at that period (`gains: lqr` designed again for it, at the scenario's decay rate).
+// `kind`: the controller of the loop discretises so, unless it is the scenario's own: the loop
+// whose states a controller replays is that controller's own (a BDF2 controller replaying the
+// states of a backward-Euler loop starts each step from a history that loop did not have).
 Recording record(const std::string& formulation, const std::string& file = "acroboter_planar.yaml",
-                 double dt = 0.0) {
+                 double dt = 0.0, std::optional<DiscretisationKind> kind = std::nullopt) {
   Recording r{
       scenario::load_control_scenario(std::string(UNDERACT_EXAMPLES_DIR) + "/" + file), {}, {}, {}};
   if (!formulation.empty())  // else the scenario's own
     r.s.controller.formulation = parse_name<Formulation>(formulation, "formulation");
+  if (kind && *kind != r.s.controller.discretisation.kind)
+    r.s.controller.discretisation = Discretisation::of(*kind);  // as the replay sets it
   if (dt > 0.0) {
     scenario::RunOptions o;
     o.dt = dt;
@@ -52,10 +58,20 @@ Recording record(const std::string& formulation, const std::string& file = "acro
   return r;
 }
 
-const Recording& recording(const std::string& formulation) {
-  static const Recording part = record("partitioned");
-  static const Recording full = record("full");
-  return formulation == "full" ? full : part;
+// One recording per loop, made on first use.
+const Recording& recorded(const std::string& formulation, const std::string& file, double dt,
+                          std::optional<DiscretisationKind> kind) {
+  static std::map<std::string, Recording> cache;
+  const std::string key = formulation + "|" + file + "|" + std::to_string(dt) + "|" +
+                          (kind ? std::string(name_of(*kind)) : std::string("own"));
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, record(formulation, file, dt, kind)).first;
+  return it->second;
+}
+
+const Recording& recording(const std::string& formulation,
+                           DiscretisationKind kind = DiscretisationKind::BackwardEuler) {
+  return recorded(formulation, "acroboter_planar.yaml", 0.0, kind);
 }
 
 void report(benchmark::State& state, std::vector<double>& us) {
@@ -109,7 +125,7 @@ void replay(benchmark::State& state, const Recording& r, bool fd, bool reuse,
 
 void controller_steps(benchmark::State& state, const std::string& formulation, bool fd, bool reuse,
                       DiscretisationKind kind = DiscretisationKind::BackwardEuler) {
-  replay(state, recording(formulation), fd, reuse, kind);
+  replay(state, recording(formulation, kind), fd, reuse, kind);
 }
 
 // The production setting: analytic (45), Newton matrix reused across iterations and steps.
@@ -147,14 +163,13 @@ void BM_FullFormulationStepBdf2(benchmark::State& state) {
 // 8 inputs, full formulation with the full extension, the LQR gains scheduled and designed when
 // the scenario is read): the measured states of one closed-loop run replayed, as for the planar
 // benchmarks; at 10 ms, and at 1 ms (the gains designed again for it).
-const Recording& spatial_recording() {
-  static const Recording r = record("full", "acroboter_spatial_section6.yaml");
-  return r;
+const Recording& spatial_recording(DiscretisationKind kind = DiscretisationKind::BackwardEuler,
+                                   double dt = 0.01) {
+  return recorded("full", "acroboter_spatial_section6.yaml", dt == 0.01 ? 0.0 : dt, kind);
 }
 void spatial_steps(benchmark::State& state, DiscretisationKind kind, double dt = 0.01,
                    LinearSolver solver = LinearSolver::Dense) {
-  static const Recording r1 = record("full", "acroboter_spatial_section6.yaml", 0.001);
-  Recording r = dt == 0.01 ? spatial_recording() : r1;
+  Recording r = spatial_recording(kind, dt);
   r.s.controller.newton.linear_solver = solver;
   replay(state, r, false, true, kind);
 }
@@ -163,10 +178,7 @@ void spatial_steps(benchmark::State& state, DiscretisationKind kind, double dt =
 // the quadrotor carrying a slung load (BDF2, the LQR along the path), the mass-spring chain.
 void example_steps(benchmark::State& state, const char* file,
                    LinearSolver solver = LinearSolver::Dense) {
-  static std::map<std::string, Recording> recordings;
-  auto it = recordings.find(file);
-  if (it == recordings.end()) it = recordings.emplace(file, record("", file)).first;
-  Recording r = it->second;
+  Recording r = recorded("", file, 0.0, std::nullopt);
   r.s.controller.newton.linear_solver = solver;
   replay(state, r, false, true, r.s.controller.discretisation.kind);
 }

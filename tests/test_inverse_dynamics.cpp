@@ -468,8 +468,9 @@ TEST(ClosedLoop, MeasurementNoiseAndOneSampleDelayForRobustnessStudies) {
 TEST(InverseDynamics, ReusedNewtonMatrixGivesTheFullNewtonInputsWithFewerFactorisations) {
   // The default closed-loop run, once with full Newton (a new Newton matrix every iteration)
   // and once with the Newton matrix kept across iterations and steps. Both stop on the same
-  // tests (scaled residual 1e-10 and last update 1e-6 relative), so each step's solution
-  // differs by at most about theta/(1-theta) * 1e-6 * max(1, |z|) < 2e-5 N for theta <= 0.2 and
+  // tests (scaled residual 1e-10 and an error left in z of 1e-6 relative: after full Newton's
+  // last update d the error is O(d^2); after simplified updates their estimate theta/(1-theta)
+  // d), so each step's solution differs by at most about 1e-6 * max(1, |z|) < 6e-5 N for
   // |u| < 60 N; the stable loop (spectral radius 0.995) carries such differences along without
   // growth beyond that order. A broken reuse (a stale matrix accepted without convergence,
   // a wrong scale) shows as differences of mN and more.
@@ -502,7 +503,7 @@ TEST(InverseDynamics, ReusedNewtonMatrixGivesTheFullNewtonInputsWithFewerFactori
   double du = 0.0;
   for (size_t k = 0; k < full.u.size(); ++k)
     du = std::max(du, (full.u[k] - reuse.u[k]).cwiseAbs().maxCoeff());
-  EXPECT_LT(du, 2e-5);
+  EXPECT_LT(du, 6e-5);
   // Full Newton factorises once per update; reuse at most once every few steps.
   EXPECT_EQ(full.jacobians, full.iterations);
   EXPECT_LT(reuse.jacobians * 4, reuse.steps);

@@ -118,9 +118,9 @@ FeedforwardRun feedforward(const Model& m, const Task& task, double dt, Discreti
   cs.formulation = Formulation::Full;
   cs.servo_constraints = ServoConstraints::Projected;
   cs.discretisation = Discretisation::of(d);
-  // Newton to a relative update of 1e-9: the layouts' iterates differ (their scaling does),
-  // their limits do not
-  cs.newton.step_tolerance = 1e-9;
+  // Newton to a relative error of 1e-11 left in z (the last update, or its estimate after it):
+  // the layouts' iterates differ (their scaling does), their limits do not
+  cs.newton.step_tolerance = 1e-11;
   const auto c = make_controller(m, task, zero_gains(m), dt, cs);
   return run_feedforward(*c, 0.0, t_end);
 }
@@ -399,7 +399,7 @@ FeedforwardRun acroboter(const std::string& scenario, const std::string& model, 
   }
   scenario::ControlScenario s = scenario::load_control_scenario_text(yaml, source);
   s.controller.servo_constraints = ServoConstraints::Projected;
-  s.controller.newton.step_tolerance = 1e-9;  // Newton's limit, not its iterates
+  s.controller.newton.step_tolerance = 1e-11;  // Newton's limit, not its iterates
   const Gains zero = zero_gains(*s.model);
   auto c = scenario::make_controller(s, s.task, zero, dt);
   return run_feedforward(*c, s.t_start, s.loop.t_end);

@@ -313,6 +313,17 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     // the most sensitive unknowns (the climber force); after a full Newton step of relative
     // size d the error is O(d^2), after a simplified one O(theta d), theta < reuse_contraction.
     if (rep.residual <= s.tolerance && last_step <= s.step_tolerance) break;
+    // ... or when the error left after a simplified update is: the last two updates made with
+    // the same held matrix (the last not from a matrix of its own) contract by theta = d_k /
+    // d_{k-1}, and while theta < 1 the updates still to come sum to at most theta / (1 - theta)
+    // d_k (a geometric series; Hairer and Wanner, Solving ODEs II, section IV.8). The iteration
+    // stops one update early, so z differs by that update, below step_tolerance. At 1 ms the
+    // spatial robot's sensitive unknowns carry noise near step_tolerance itself, and waiting for
+    // an update below it made a refresh out of noise at most steps.
+    if (rep.residual <= s.tolerance && !fresh_last && step_before < INFINITY &&
+        last_step < step_before &&
+        last_step * last_step / (step_before - last_step) <= s.step_tolerance)
+      break;
     // Round-off floor: the last two updates stopped shrinking (ratio >= 0.5, within 100
     // step_tolerance) and are shown to be noise of the ill-conditioned unknowns (cond * eps: the
     // climber forces of large models), which more iterations cannot reduce, in either of two

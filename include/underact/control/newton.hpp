@@ -41,7 +41,9 @@ struct NameTable<LinearSolver> {
 struct NewtonSettings {
   int max_iterations = 20;   ///< bound on iterations per step (worst-case time)
   double tolerance = 1e-10;  ///< on the row-scaled residual's max norm
-  /// ... and on the last update, max |dz_i| / max(1, |z_i|): at least one update per step.
+  /// ... and on the error left in z, max |dz_i| / max(1, |z_i|): the last update, or after two
+  /// updates with the same held matrix the estimate theta / (1 - theta) times the last, theta
+  /// their ratio (the updates still to come). At least one update per step.
   double step_tolerance = 1e-6;
   /// Switch to the SVD when the scaled matrix's reciprocal condition estimate falls below this.
   double svd_rcond = 1e-14;

@@ -1,0 +1,66 @@
+// The simplified Newton iteration's stopping test (control/newton.hpp) on a system whose
+// contraction is known exactly. F(z) = a (z - 1) with a Newton matrix a / (1 - theta): every
+// update made with that matrix shrinks the error by theta, d_k = (1 - theta) theta^k from z = 0,
+// and the error left after update k is theta^(k+1) = theta / (1 - theta) d_k, the test's
+// estimate (docs/performance.md, "The error left after a simplified update").
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "underact/control/newton.hpp"
+
+using namespace underact;
+
+namespace {
+
+struct KnownContraction final : NewtonSystem {
+  double a = 3.0, theta;
+  explicit KnownContraction(double th) : theta(th) {}
+  void residual(const VecIn& z, VecOut F) override { F[0] = a * (z[0] - 1.0); }
+  void jacobian(const VecIn&, MatOut J) override { J(0, 0) = a / (1.0 - theta); }
+};
+
+struct Solve {
+  Status status;
+  int updates;
+  double error;
+};
+
+Solve solve(double theta, double step_tolerance) {
+  KnownContraction sys(theta);
+  NewtonSettings s;
+  s.tolerance = 1e-2;  // the residual test passes early: the update test decides
+  s.step_tolerance = step_tolerance;
+  s.reuse_contraction = 0.9;  // above theta: the matrix is kept
+  s.max_iterations = 60;
+  NewtonMatrix held;
+  held.resize(1, true);
+  NewtonWorkspace w;
+  w.resize(1, true);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(1);
+  NewtonReport rep;
+  const Status st = solve_newton(z, sys, s, held, w, rep);
+  EXPECT_EQ(rep.jacobians, 1);
+  return {st, rep.iterations, std::abs(z[0] - 1.0)};
+}
+
+}  // namespace
+
+TEST(NewtonConvergence, StopsWhenTheErrorLeftIsWithinTheStepTolerance) {
+  // theta = 0.1, tolerance 2e-6: the estimate theta^(k+1) meets it after update k = 5 (six
+  // updates, error 1e-6); a test on the update itself, d_k <= 2e-6, would wait for k = 6.
+  const Solve fast = solve(0.1, 2e-6);
+  ASSERT_EQ(fast.status, Status::Ok);
+  EXPECT_EQ(fast.updates, 6);
+  EXPECT_NEAR(fast.error, 1e-6, 1e-14);  // theta^6, to the round-off of six updates of z ~ 1
+  // theta = 0.3, tolerance 5e-6: the estimate meets it after update k = 10 (11 updates, error
+  // 0.3^11 = 1.8e-6), as the update test does; a bound without the 1 - theta (theta d_k) would
+  // stop after 10 with 0.3^10 = 5.9e-6 left, above the tolerance. (Beyond theta = 0.5 the
+  // update test is the weaker one and stops first; the refresh bound, reuse_contraction = 0.2
+  // by default, keeps theta below it.)
+  const Solve slow = solve(0.3, 5e-6);
+  ASSERT_EQ(slow.status, Status::Ok);
+  EXPECT_EQ(slow.updates, 11);
+  EXPECT_LE(slow.error, 5e-6);
+  EXPECT_NEAR(slow.error, std::pow(0.3, 11), 1e-14);
+}
