@@ -64,3 +64,37 @@ TEST(NewtonConvergence, StopsWhenTheErrorLeftIsWithinTheStepTolerance) {
   EXPECT_LE(slow.error, 5e-6);
   EXPECT_NEAR(slow.error, std::pow(0.3, 11), 1e-14);
 }
+
+namespace {
+
+// F(z) = a (z - c) with its exact Newton matrix a, for a and c changed between solves.
+struct Line final : NewtonSystem {
+  double a = 3.0, c = 1.0;
+  void residual(const VecIn& z, VecOut F) override { F[0] = a * (z[0] - c); }
+  void jacobian(const VecIn&, MatOut J) override { J(0, 0) = a; }
+};
+
+}  // namespace
+
+TEST(NewtonConvergence, AnUpdateWithANewMatrixIsNotJudgedAgainstTheOld) {
+  // The held matrix a = 3 from a first solve; then a = 0.3, c = 2: the held matrix is ten times
+  // the true one, so the simplified updates contract by theta = 0.9 (0.1 and 0.09 from z = 1)
+  // and the second asks for a new matrix. Its update, exact, is 0.81, nine times the one before,
+  // a ratio of two matrices' updates that says nothing of the new one: judged, it would ask for
+  // a third matrix; with the new one held, the next update (round-off) shows it converged.
+  Line sys;
+  NewtonSettings s;
+  NewtonMatrix held;
+  held.resize(1, true);
+  NewtonWorkspace w;
+  w.resize(1, true);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(1);
+  NewtonReport rep;
+  ASSERT_EQ(solve_newton(z, sys, s, held, w, rep), Status::Ok);
+  EXPECT_EQ(rep.jacobians, 1);
+  sys.a = 0.3;
+  sys.c = 2.0;
+  ASSERT_EQ(solve_newton(z, sys, s, held, w, rep), Status::Ok);
+  EXPECT_EQ(rep.jacobians, 1);
+  EXPECT_NEAR(z[0], 2.0, 1e-12);
+}

@@ -402,9 +402,12 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     // Full Newton: a new matrix at the next iterate. Simplified: only if this update shrank by
     // less than the contraction bound (the held matrix is too far from the current one), unless
     // it came from a residual at round-off and is within the floor's bound: its size is noise,
-    // not a sign of the matrix (the test above judges it at the next iterate).
+    // not a sign of the matrix (the test above judges it at the next iterate). An update with a
+    // new matrix is not judged against one made with the old: their ratio says nothing of
+    // either, and the next update, with the new matrix held, judges it.
     const bool noise = from_round_off && last_step <= floor_step;
-    if (!s.reuse_jacobian || (it > 0 && last_step > s.reuse_contraction * previous && !noise))
+    if (!s.reuse_jacobian ||
+        (it > 0 && !fresh && last_step > s.reuse_contraction * previous && !noise))
       held.factored = false;
   }
   rep.used_svd = held.factored && held.use_svd;
