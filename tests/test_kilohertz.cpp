@@ -145,14 +145,15 @@ TEST(Kilohertz, TheBdf2StepAt1msDoesNotRefreshItsMatrixForNoise) {
   // residual at round-off that leaves it there is not judged so, and two that do not shrink end
   // the step (docs/control.md, "Newton"). Over the first 3 s, with the simplified Newton's
   // stop on its error estimate and a new matrix's first update not judged against the old
-  // matrix's, 0.079 matrices a step (measured; 0.84 without those two rules, 1.44 without the
-  // noise rule as well): fewer than 0.2, every step converged.
+  // matrix's, 0.079 matrices a step (measured; 0.132 with noise judged as contraction again,
+  // mutation 104; 0.84 without the two rules, 1.44 without the noise rule as well): fewer than
+  // 0.1, every step converged.
   scenario::ControlScenario s =
       at("acroboter_spatial_section6.yaml", 0.001, DiscretisationKind::Bdf2);
   s.loop.t_end = 3.0;
   const RunSummary r = scenario::run_simulate(s, nullptr).summary;
   ASSERT_EQ(r.status, Status::Ok) << r.reason;
-  EXPECT_LT(r.newton_matrices_per_step, 0.2);
+  EXPECT_LT(r.newton_matrices_per_step, 0.1);
   std::cout << "[ figures  ] spatial Section 6, BDF2 at 1 ms, first 3 s: "
             << r.newton_matrices_per_step << " Newton matrices per step, "
             << r.round_off_floor_steps << " of " << r.steps << " steps at the round-off floor\n";
