@@ -49,7 +49,7 @@ inline constexpr int kMaxSubsteps = 10000;
 inline constexpr double kMinRelativeTolerance = 1e-14;
 inline constexpr double kMinAbsoluteTolerance = 1e-20;
 /// Default step budget of one advance of the adaptive integrator (accepted and rejected steps):
-/// a mean step of 0.1 us over a 10 ms period, 1.7 s of one core for the spatial ACROBOTER.
+/// a mean step of 0.1 us over a 10 ms period, 0.9 s of one core for the spatial ACROBOTER.
 inline constexpr int kDefaultMaxAdaptiveSteps = 100000;
 /// Default bound on the rows one command writes to one table (`--max-rows`).
 inline constexpr long kDefaultMaxRows = 1000000;
