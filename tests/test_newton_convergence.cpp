@@ -20,6 +20,21 @@ struct KnownContraction final : NewtonSystem {
   void jacobian(const VecIn&, MatOut J) override { J(0, 0) = a / (1.0 - theta); }
 };
 
+// A one-unknown Newton solver: its held matrix and workspace kept across solves.
+struct OneUnknown {
+  NewtonMatrix held;
+  NewtonWorkspace w;
+  NewtonReport rep;
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(1);
+  OneUnknown() {
+    held.resize(1, true);
+    w.resize(1, true);
+  }
+  Status solve(NewtonSystem& sys, const NewtonSettings& s) {
+    return solve_newton(z, sys, s, held, w, rep);
+  }
+};
+
 struct Solve {
   Status status;
   int updates;
@@ -33,15 +48,10 @@ Solve solve(double theta, double step_tolerance) {
   s.step_tolerance = step_tolerance;
   s.reuse_contraction = 0.9;  // above theta: the matrix is kept
   s.max_iterations = 60;
-  NewtonMatrix held;
-  held.resize(1, true);
-  NewtonWorkspace w;
-  w.resize(1, true);
-  Eigen::VectorXd z = Eigen::VectorXd::Zero(1);
-  NewtonReport rep;
-  const Status st = solve_newton(z, sys, s, held, w, rep);
-  EXPECT_EQ(rep.jacobians, 1);
-  return {st, rep.iterations, std::abs(z[0] - 1.0)};
+  OneUnknown n;
+  const Status st = n.solve(sys, s);
+  EXPECT_EQ(n.rep.jacobians, 1);
+  return {st, n.rep.iterations, std::abs(n.z[0] - 1.0)};
 }
 
 }  // namespace
@@ -83,18 +93,13 @@ TEST(NewtonConvergence, AnUpdateWithANewMatrixIsNotJudgedAgainstTheOld) {
   // a ratio of two matrices' updates that says nothing of the new one: judged, it would ask for
   // a third matrix; with the new one held, the next update (round-off) shows it converged.
   Line sys;
-  NewtonSettings s;
-  NewtonMatrix held;
-  held.resize(1, true);
-  NewtonWorkspace w;
-  w.resize(1, true);
-  Eigen::VectorXd z = Eigen::VectorXd::Zero(1);
-  NewtonReport rep;
-  ASSERT_EQ(solve_newton(z, sys, s, held, w, rep), Status::Ok);
-  EXPECT_EQ(rep.jacobians, 1);
+  const NewtonSettings s;
+  OneUnknown n;
+  ASSERT_EQ(n.solve(sys, s), Status::Ok);
+  EXPECT_EQ(n.rep.jacobians, 1);
   sys.a = 0.3;
   sys.c = 2.0;
-  ASSERT_EQ(solve_newton(z, sys, s, held, w, rep), Status::Ok);
-  EXPECT_EQ(rep.jacobians, 1);
-  EXPECT_NEAR(z[0], 2.0, 1e-12);
+  ASSERT_EQ(n.solve(sys, s), Status::Ok);
+  EXPECT_EQ(n.rep.jacobians, 1);
+  EXPECT_NEAR(n.z[0], 2.0, 1e-12);
 }
