@@ -6,6 +6,7 @@
 #include <random>
 #include <string>
 
+#include "underact/core/error.hpp"
 #include "underact/core/types.hpp"
 
 namespace test {
@@ -35,6 +36,18 @@ bool same_bits(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
           std::bit_cast<std::uint64_t>(double(b(i, j))))
         return false;
   return true;
+}
+
+/// The field the underact::Error of a call names ("(none)" when it names none), or "" when the
+/// call does not throw.
+template <class F>
+std::string field_of(F&& f) {
+  try {
+    f();
+  } catch (const underact::Error& e) {
+    return e.field().empty() ? "(none)" : e.field();
+  }
+  return "";
 }
 
 inline std::string example(const std::string& name) {

@@ -15,19 +15,9 @@
 #include "underact/scenario/control_scenario.hpp"
 
 using namespace underact;
+using test::field_of;
 
 namespace {
-
-// The field a call's error names, or "" when it does not throw.
-template <class F>
-std::string field_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.field().empty() ? "(none)" : e.field();
-  }
-  return "";
-}
 
 struct CountingSink final : RowSink {
   int begun = 0, rows = 0;

@@ -165,25 +165,18 @@ TEST(Simulator, RejectsBadSettingsAndNonPositiveTension) {
 TEST(Simulator, AdaptiveToleranceFloorsAndStepBudget) {
   SimulatorSettings s;
   s.integrator = Integrator::DormandPrince45;
-  const auto field_of = [](const SimulatorSettings& bad) {
-    try {
-      bad.validate();
-    } catch (const Error& e) {
-      return e.field();
-    }
-    return std::string("accepted");
-  };
   SimulatorSettings t = s;
+  const auto validate = [&t] { t.validate(); };
   t.rtol = limits::kMinRelativeTolerance;
   t.atol = limits::kMinAbsoluteTolerance;
-  EXPECT_EQ(field_of(t), "accepted");
+  EXPECT_EQ(test::field_of(validate), "");  // accepted
   t.rtol = std::nextafter(limits::kMinRelativeTolerance, 0.0);
-  EXPECT_EQ(field_of(t), "rtol");
+  EXPECT_EQ(test::field_of(validate), "rtol");
   t.rtol = 1e-9;
   t.atol = std::nextafter(limits::kMinAbsoluteTolerance, 0.0);
-  EXPECT_EQ(field_of(t), "atol");
+  EXPECT_EQ(test::field_of(validate), "atol");
   t.atol = 4e-315;  // subnormal
-  EXPECT_EQ(field_of(t), "atol");
+  EXPECT_EQ(test::field_of(validate), "atol");
 
   const Model m = double_pendulum(1.0, 2.0);
   s.alpha = s.beta = 1e7;

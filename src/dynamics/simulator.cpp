@@ -286,12 +286,14 @@ Status Simulator::dopri(const VecIn& u, double dt, double t_end) {
   double h = h_ > 0.0 ? std::min(h_, dt) : std::min(dt, 1e-3);
   if (!rhs(t, y_, u, k_[0])) return Status::SingularJacobian;
   int steps = 0, rejected = 0;
+  const auto too_small = [&] {  // the steps taken, reported
+    report_.steps = steps;
+    report_.rejected = rejected;
+    return Status::StepSizeTooSmall;
+  };
   while (t < t_end) {
-    if (steps + rejected >= settings_.max_steps) {  // the budget spent: stiff, or asked too much
-      report_.steps = steps;
-      report_.rejected = rejected;
-      return Status::StepSizeTooSmall;
-    }
+    // the budget spent: stiff, or asked for tolerances it cannot meet
+    if (steps + rejected >= settings_.max_steps) return too_small();
     bool last = false;
     if (t + h >= t_end - 1e-14 * std::max(1.0, std::abs(t_end))) {
       h = t_end - t;
@@ -334,11 +336,7 @@ Status Simulator::dopri(const VecIn& u, double dt, double t_end) {
     } else {
       ++rejected;
       h *= std::max(factor, 0.2);
-      if (h < settings_.min_step) {
-        report_.steps = steps;
-        report_.rejected = rejected;
-        return Status::StepSizeTooSmall;
-      }
+      if (h < settings_.min_step) return too_small();
     }
   }
   q_ = y_.head(n_);

@@ -430,16 +430,16 @@ case("controlled_map_breaks_a_constraint", K, ["inverse", "m.yaml", "-o", "out"]
 # Baumgarte gains of 1e12 1/s make the plant stiff: the adaptive integrator spends its step budget
 # on the first period
 def stiff(text):
-    return edit(edit(text, "  integrator: rk4", "  integrator: dopri45"), "  beta: 10\n",
-                "  beta: 1e12\n")
+    text = edit(text, "  integrator: rk4", "  integrator: dopri45")
+    return edit(edit(text, "  alpha: 10 ", "  alpha: 1e12 "), "  beta: 10\n", "  beta: 1e12\n")
 
 
 case("stability_plant_fails_located", K, ["stability", "m.yaml"],
-     {"m.yaml": edit(stiff(ACRO), "  alpha: 10 ", "  alpha: 1e12 ")},
+     {"m.yaml": stiff(ACRO)},
      where=("m.yaml", "plant:", "plant"),
      words="the plant's integration failed \\(step_size_too_small\\)")
 case("simulate_plant_fails_keeps_rows", K, ["simulate", "m.yaml", "-o", "out"],
-     {"m.yaml": edit(stiff(SHORT), "  alpha: 10 ", "  alpha: 1e12 ")},
+     {"m.yaml": stiff(SHORT)},
      rc=1, words="plant integration failed \\(step_size_too_small\\) at t = 0 s",
      check=rows_kept("out/timeseries.csv", 0))
 case("plant_tolerance_below_round_off", K, ["simulate", "m.yaml", "-o", "out"],
