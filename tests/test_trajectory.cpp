@@ -192,3 +192,28 @@ TEST(Taylor, ArithmeticMatchesKnownSeries) {
   for (int k = 2; k <= kMaxDerivative; ++k) EXPECT_NEAR(s2.c[k], 0.0, 1e-15);
   EXPECT_DOUBLE_EQ(s.c[2], -1.0 / 8.0);  // sqrt(1+t) = 1 + t/2 - t^2/8 + ...
 }
+
+// The O(K) forms for a linear argument leave out only products by the argument's zero
+// coefficients, so they must give the general arithmetic's coefficients exactly (== also
+// equates the two signs of an exact zero, the one difference they allow). Checked on random
+// arguments over the atan step's and the polynomials' ranges, and at u0 = 0, x0 = 0.
+TEST(Taylor, LinearArgumentFormsEqualTheGeneralArithmeticBitForBit) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> big(-60.0, 60.0), rate(-20.0, 20.0), co(-5.0, 5.0);
+  auto general_atan = [](double u0, double u1) {
+    Taylor u = Taylor::variable(u0);
+    u = u * u1;  // u0 u1 + u1 eps: take c[0] apart so that it is u0 exactly
+    u.c[0] = u0;
+    return atan(u);
+  };
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double u0 = trial == 0 ? 0.0 : big(rng), u1 = rate(rng);
+    const Taylor a = atan_of_linear(u0, u1), b = general_atan(u0, u1);
+    for (int k = 0; k <= kMaxDerivative; ++k) ASSERT_EQ(a.c[k], b.c[k]) << u0 << " " << u1 << k;
+    Taylor p;
+    for (double& c : p.c) c = co(rng);
+    const double x0 = trial == 0 ? 0.0 : big(rng);
+    const Taylor s = times_variable(p, x0), g = p * Taylor::variable(x0);
+    for (int k = 0; k <= kMaxDerivative; ++k) ASSERT_EQ(s.c[k], g.c[k]) << x0 << " " << k;
+  }
+}

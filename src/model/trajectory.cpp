@@ -37,9 +37,9 @@ class Polynomial final : public Trajectory {
  public:
   Polynomial(std::vector<double> c, double t0) : c_(std::move(c)), t0_(t0) {}
   Taylor expand(double t) const override {
-    const Taylor x = Taylor::variable(t - t0_);
+    const double x0 = t - t0_;
     Taylor r;
-    for (auto it = c_.rbegin(); it != c_.rend(); ++it) r = r * x + *it;  // Horner
+    for (auto it = c_.rbegin(); it != c_.rend(); ++it) r = times_variable(r, x0) + *it;  // Horner
     return r;
   }
 
@@ -52,7 +52,8 @@ class AtanStep final : public Trajectory {
  public:
   AtanStep(double a, double r, double c) : a_(a), r_(r), c_(c) {}
   Taylor expand(double t) const override {
-    return (a_ * 2.0 / std::numbers::pi) * atan(r_ * (Taylor::variable(t) - c_));
+    // atan(r (t - c + eps)): the argument's coefficients r (t - c) and r * 1 (the others zero)
+    return (a_ * 2.0 / std::numbers::pi) * atan_of_linear(r_ * (t - c_), r_);
   }
 
  private:

@@ -123,6 +123,39 @@ inline Taylor atan(const Taylor& u) {
   return integrate(differentiate(u) / (Taylor::constant(1.0) + u * u), std::atan(u.c[0]));
 }
 
+/// a (x0 + eps), the Cauchy product with the variable about x0 (Horner's rule on a polynomial):
+/// operator*'s sums in its order without the products by the variable's zero coefficients,
+/// which add exact zeros to a sum that starts at +0. The same coefficients bit for bit (an exact
+/// zero may differ in its sign), in O(K) instead of O(K^2) operations.
+inline Taylor times_variable(const Taylor& a, double x0) {
+  Taylor r;
+  r.c[0] = 0.0 + a.c[0] * x0;
+  for (int k = 1; k <= kMaxDerivative; ++k) r.c[k] = (0.0 + a.c[k - 1]) + a.c[k] * x0;
+  return r;
+}
+
+/// atan(u0 + u1 eps), a linear argument: atan's series as above (u' = u1 over 1 + u^2 =
+/// b0 + b1 eps + b2 eps^2, then integrated), the division by the quadratic a three-term
+/// recurrence. The sums are atan's in its order without the terms of the argument's zero
+/// coefficients (each an exact zero), so the coefficients are atan(u)'s bit for bit but for the
+/// sign of an exact zero (u0 = 0 or u1 = 0), in O(K) operations instead of O(K^2).
+inline Taylor atan_of_linear(double u0, double u1) {
+  const double b0 = 1.0 + (0.0 + u0 * u0);
+  const double b1 = (0.0 + u0 * u1) + u1 * u0;
+  const double b2 = u1 * u1;
+  std::array<double, kMaxDerivative> q{};  // u' / (1 + u^2)
+  q[0] = u1 / b0;
+  for (int k = 1; k < kMaxDerivative; ++k) {
+    double s = 0.0 - b1 * q[k - 1];
+    if (k >= 2) s -= b2 * q[k - 2];
+    q[k] = s / b0;
+  }
+  Taylor r;
+  r.c[0] = std::atan(u0);
+  for (int k = 1; k <= kMaxDerivative; ++k) r.c[k] = q[k - 1] / k;
+  return r;
+}
+
 /// sqrt(u), u0 > 0: s0 = sqrt(u0), s_k = (u_k - sum_{i=1}^{k-1} s_i s_{k-i}) / (2 s0).
 inline Taylor sqrt(const Taylor& u) {
   Taylor s;
