@@ -83,10 +83,14 @@ TEST(ControllerState, RestoredPartitionedControllerRepeatsItsStepsExactly) {
 }
 
 // The planar controller's 11 unknowns keep the held matrix also as its explicit inverse, formed
-// in the step after the refresh (the refresh's own updates substitute with the LU): never in
-// the step that evaluated the matrix, always in the next step that reuses it. A state taken
-// between the two forms the same inverse when restored, so its run repeats to the bit.
-TEST(ControllerState, TheSmallHeldMatrixIsInvertedInTheStepAfterItsRefresh) {
+// when the matrix has shown that it is kept: at its first update, in a step after its own, that
+// passes the contraction test. So never in the step that evaluated the matrix, at most once per
+// matrix, never for a matrix that the very next step replaces (where the motion is fast, every
+// step refreshes: the rule formed an inverse at the start of each of those steps, for nothing),
+// and for every matrix that a later step reuses to its end. A state taken between the refresh
+// and the inverse, and one taken after it (the inverse formed again at once from `reused`),
+// both repeat the run to the bit when restored.
+TEST(ControllerState, TheSmallHeldMatrixIsInvertedOnceItIsKept) {
   const auto s = scenario::load_control_scenario(test::example("acroboter_planar.yaml"));
   const int steps = 1200;  // the whole run: 12 s
   const auto m = measurements(s, steps);
@@ -98,24 +102,35 @@ TEST(ControllerState, TheSmallHeldMatrixIsInvertedInTheStepAfterItsRefresh) {
     matrices.push_back(c->report().jacobians);
     inverses.push_back(c->report().inverses);
   }
-  int refreshed_then_reused = 0, snapshot_at = -1;
+  int replaced_at_once = 0, kept = 0, before_inverse = -1, after_inverse = -1;
+  bool inverted = false;  // the held matrix has its inverse
   for (int k = 1; k < steps; ++k) {
-    EXPECT_LE(inverses[size_t(k)], 1) << k;
-    // an inverse only of the matrix the step before evaluated
-    if (inverses[size_t(k)] > 0) {
-      EXPECT_GT(matrices[size_t(k - 1)], 0) << k;
+    const auto i = size_t(k);
+    EXPECT_LE(inverses[i], 1) << k;
+    if (inverses[i] > 0) {
+      EXPECT_FALSE(inverted) << "a second inverse of one matrix, step " << k;
+      EXPECT_EQ(matrices[i], 0) << k;  // not in a step that evaluates a matrix
     }
-    // and every matrix that the next step reuses is inverted there
-    if (matrices[size_t(k - 1)] > 0 && matrices[size_t(k)] == 0) {
-      EXPECT_EQ(inverses[size_t(k)], 1) << k;
-      ++refreshed_then_reused;
-      if (k > 100 && snapshot_at < 0) snapshot_at = k;
+    if (matrices[i - 1] > 0 && matrices[i] > 0) {
+      EXPECT_EQ(inverses[i], 0) << "a matrix replaced by the next step inverted, step " << k;
+      ++replaced_at_once;
     }
+    if (matrices[i - 1] > 0 && matrices[i] == 0) {
+      EXPECT_EQ(inverses[i], 1) << "a matrix reused by the next step not inverted, step " << k;
+      ++kept;
+      if (k > 100 && before_inverse < 0) {
+        before_inverse = k;     // the state after the refresh, before the inverse
+        after_inverse = k + 1;  // ... and after it
+      }
+    }
+    if (matrices[i] > 0) inverted = false;
+    if (inverses[i] > 0) inverted = true;
   }
-  EXPECT_GT(refreshed_then_reused, 20);
-  ASSERT_GT(snapshot_at, 0);
-  // the snapshot between the refresh and the inverse
-  expect_restored_run_repeats(s, m, snapshot_at);
+  EXPECT_GT(kept, 20);
+  EXPECT_GT(replaced_at_once, 20);  // the run has fast stretches
+  ASSERT_GT(before_inverse, 0);
+  expect_restored_run_repeats(s, m, before_inverse);
+  expect_restored_run_repeats(s, m, after_inverse);
 }
 
 TEST(ControllerState, RestoredFullControllerRepeatsItsStepsExactly) {

@@ -12,7 +12,7 @@ namespace underact {
 
 namespace {
 // Up to this many unknowns the reused factorisation is also kept as an explicit inverse (N LU
-// solves once, then one product per correction), formed in the step after the refresh; above,
+// solves once, then one product per correction), formed once a step has reused it; above,
 // the N^3 inversion costs more than the substitutions it saves (docs/performance.md: at the
 // planar full formulation's 36 unknowns it made the refresh step's 99th percentile 18 us
 // instead of 7, and the median step gained nothing; at 11 the product saves 4 % of the median).
@@ -248,7 +248,7 @@ bool factorise(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings
     }
   }
   h.scaled = true;
-  h.factored = false;
+  h.factored = h.reused = false;
   if (!factor_held(h, w, s, rep.condition)) return false;
   h.factored = true;
   return true;
@@ -271,17 +271,24 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     if (!factor_held(held, w, s, ignored)) held.forget();
   }
   rep.inverses = 0;
-  if (held.factored && !held.use_svd && !w.inverse_current && s.reuse_jacobian && !w.sparse &&
-      !uses_sparse_lu(w) && N <= kExplicitInverseMax) {
-    // The explicit inverse of a small held matrix, column by column from its LU, formed in the
-    // step after its refresh (whose own updates substituted), so that no step pays for both:
-    // every later correction is a single product. Its forward error is of the LU solve's
-    // order (cond * eps), and it only shapes the corrections: convergence is judged on the true
-    // residual. A function of the factors alone, so a restored state forms the same.
+  // The explicit inverse of a small held matrix, column by column from its LU: every correction
+  // after it is a single product. It is formed when the matrix has shown that it is kept: at the
+  // first update with it, in a step after its own, that passes the contraction test, or at the
+  // start of the step after one that reused it to its end without such a test (a linear system
+  // converges in one update). The updates before substitute with the LU. A matrix that the next
+  // step replaces is never inverted: where the motion is fast every step refreshes, and an
+  // inverse for each would cost more than its products save. Its forward error is of the LU
+  // solve's order (cond * eps), and it only shapes the corrections: convergence is judged on the
+  // true residual. A function of the factors alone, formed where `reused` (state) says, so that a
+  // restored state forms it at once.
+  const bool small =
+      s.reuse_jacobian && !w.sparse && !uses_sparse_lu(w) && N <= kExplicitInverseMax;
+  auto invert = [&] {
     lu_inverse(dense_factors(w), w.Jinv);
-    w.inverse_current = true;
+    w.inverse_current = held.reused = true;
     ++rep.inverses;
-  }
+  };
+  if (small && held.factored && held.reused && !held.use_svd && !w.inverse_current) invert();
   rep.jacobians = 0;
   rep.round_off_floor = false;
   rep.used_svd = false;
@@ -406,11 +413,14 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     // new matrix is not judged against one made with the old: their ratio says nothing of
     // either, and the next update, with the new matrix held, judges it.
     const bool noise = from_round_off && last_step <= floor_step;
-    if (!s.reuse_jacobian ||
-        (it > 0 && !fresh && last_step > s.reuse_contraction * previous && !noise))
+    const bool judged = it > 0 && !fresh && !noise;  // an update against one with the same matrix
+    if (!s.reuse_jacobian || (judged && last_step > s.reuse_contraction * previous))
       held.factored = false;
+    else if (judged && small && rep.jacobians == 0 && !held.use_svd && !w.inverse_current)
+      invert();  // a matrix of an earlier step passed: kept
   }
   rep.used_svd = held.factored && held.use_svd;
+  if (held.factored && rep.jacobians == 0) held.reused = true;  // reused to the end: kept
   return Status::Ok;
 }
 

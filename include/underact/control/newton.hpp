@@ -66,8 +66,8 @@ struct NewtonSettings {
 struct NewtonReport {
   int iterations = 0;  ///< Newton iterations (updates) of the last step
   int jacobians = 0;   ///< Newton matrices evaluated and factorised in the last step
-  /// Explicit inverses of the held matrix formed in the last step (up to 16 unknowns: in the
-  /// step after the matrix's refresh, before its first update)
+  /// Explicit inverses of the held matrix formed in the last step (up to 16 unknowns: once a
+  /// step after the matrix's own has shown that it is kept, NewtonMatrix::reused)
   int inverses = 0;
   double residual = 0.0;   ///< final row-scaled residual max norm
   double condition = 0.0;  ///< 1/rcond estimate of the (scaled) Newton matrix
@@ -95,9 +95,13 @@ struct SparseNewton;  // the sparse Newton matrix, its LU and assembly map (src/
 /// (a copy of it continues bit for bit), while its factors are workspace, computed again from it
 /// where they are missing (NewtonWorkspace::factors_current).
 struct NewtonMatrix {
-  bool scaled = false;            ///< rs, cs hold the scales of an evaluated Newton matrix
-  bool factored = false;          ///< Js is the matrix to reuse (its factors in the workspace)
-  bool use_svd = false;           ///< ... and it is factorised by the SVD (ill-conditioned)
+  bool scaled = false;    ///< rs, cs hold the scales of an evaluated Newton matrix
+  bool factored = false;  ///< Js is the matrix to reuse (its factors in the workspace)
+  bool use_svd = false;   ///< ... and it is factorised by the SVD (ill-conditioned)
+  /// ... and it is kept: an update with it in a later step than its own passed the contraction
+  /// test, or a later step reused it to its end. A small matrix is then also kept as its
+  /// explicit inverse (NewtonWorkspace::Jinv).
+  bool reused = false;
   Eigen::VectorXd rs, cs;         ///< row and column scales
   Eigen::MatrixXd Js;             ///< the equilibrated matrix (dense solver)
   Eigen::VectorXd sparse_values;  ///< its values in the pattern's order (sparse solver)
@@ -109,7 +113,7 @@ struct NewtonMatrix {
   /// forgets any matrix.
   void resize(int N, bool dense, bool ordered = false);
   /// Forgets the matrix: the next solve evaluates a new one.
-  void forget() { scaled = factored = false; }
+  void forget() { scaled = factored = reused = false; }
 };
 
 /// Scratch of the Newton-Raphson iteration and the factors of the held matrix (sized once,
@@ -118,9 +122,9 @@ struct NewtonWorkspace {
   NewtonWorkspace();
   ~NewtonWorkspace();
   Eigen::MatrixXd J;  ///< the Newton matrix as evaluated
-  /// The inverse of a small held matrix from its LU (up to 16 unknowns): every reuse in the
-  /// steps after a refresh is one product. It is formed at the start of the step after the
-  /// refresh, not in the refresh's own step, whose updates substitute.
+  /// The inverse of a small held matrix from its LU (up to 16 unknowns): every correction is then
+  /// one product. It is formed once the matrix is kept (NewtonMatrix::reused); the updates before
+  /// substitute with the LU.
   Eigen::MatrixXd Jinv;
   bool inverse_current = false;  ///< Jinv is the inverse of the held matrix's factors
   /// The reciprocals of the held LU's pivots, so that every substitution multiplies by them
