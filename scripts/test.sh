@@ -15,6 +15,9 @@ bash scripts/install_deps.sh
 # ccache (CMakeLists.txt) keys on paths relative to the tree and ignores the directory the
 # compiler runs in, so that a clone elsewhere reuses what this tree compiled.
 export CCACHE_BASEDIR="$(pwd)" CCACHE_NOHASHDIR=1
+# The default, sanitizer, fuzz and release builds together take about 4.5 GB of cache, which
+# ccache's default limit of 5 GB evicts from (a clean clone then compiled half its files again).
+export CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-12G}"
 cmake -S . -B build/default -DUNDERACT_REQUIRE_BROWSER_TESTS=ON
 cmake --build build/default -j2
 ctest --test-dir build/default -j2 --output-on-failure
