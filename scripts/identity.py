@@ -32,6 +32,8 @@ MODELS = ["acroboter_planar", "acroboter_spatial", "overhead_crane"]
 CONTROL = ["acroboter_planar", "acroboter_planar_paper_gains", "acroboter_spatial_section6",
            "acroboter_spatial_rectangle", "overhead_crane"]
 CLOSED_FORM = ["pendulum_fig3", "rectangle_experiment"]
+# the servo-constraint literature's other benchmarks, each closed loop as shipped
+OTHER_LOOPS = ["tower_crane", "quadrotor_slung_load_lqr", "mass_spring_chain"]
 
 WALL_CLOCK_COLUMNS = {"step_time_us"}
 WALL_CLOCK_KEYS = {"step_time_median_us", "step_time_worst_us", "seconds"}
@@ -56,6 +58,8 @@ def commands(out):
                                            "bdf2", "-o", f"{out}/inverse_bdf2_{s}"]))
         runs.append((f"stability_{s}", ["stability", f"{EX}/{s}.yaml", "-o",
                                         f"{out}/stability_{s}"]))
+    for s in OTHER_LOOPS:
+        runs.append((f"simulate_{s}", ["simulate", f"{EX}/{s}.yaml", "-o", f"{out}/simulate_{s}"]))
     runs.append(("design_planar", ["design-gains", f"{EX}/acroboter_planar.yaml", "-o",
                                    f"{out}/design_planar/lqr.yaml"]))
     runs.append(("sweep_planar", ["sweep", f"{EX}/acroboter_planar.yaml", "--runs", "16",
