@@ -84,12 +84,13 @@ TEST(ControllerState, RestoredPartitionedControllerRepeatsItsStepsExactly) {
 
 // The planar controller's 11 unknowns keep the held matrix also as its explicit inverse, formed
 // when the matrix has shown that it is kept: at its first update, in a step after its own, that
-// passes the contraction test. So never in the step that evaluated the matrix, at most once per
-// matrix, never for a matrix that the very next step replaces (where the motion is fast, every
-// step refreshes: the rule formed an inverse at the start of each of those steps, for nothing),
-// and for every matrix that a later step reuses to its end. A state taken between the refresh
-// and the inverse, and one taken after it (the inverse formed again at once from `reused`),
-// both repeat the run to the bit when restored.
+// passes the contraction test (or at the start of the step after one that reused it to its end
+// untested, as a linear model's single update is). So never in the step that evaluated it, at
+// most once per matrix, never for a matrix that the very next step replaces (where the motion is
+// fast, every step refreshes: the rule formed an inverse at the start of each of those steps,
+// for nothing), and for every matrix that a later step reuses to its end. A state taken between
+// the refresh and the inverse, and one taken after it (the inverse formed again at once from
+// `reused`), both repeat the run to the bit when restored.
 TEST(ControllerState, TheSmallHeldMatrixIsInvertedOnceItIsKept) {
   const auto s = scenario::load_control_scenario(test::example("acroboter_planar.yaml"));
   const int steps = 1200;  // the whole run: 12 s
