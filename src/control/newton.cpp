@@ -283,12 +283,13 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
   // restored state forms it at once.
   const bool small =
       s.reuse_jacobian && !w.sparse && !uses_sparse_lu(w) && N <= kExplicitInverseMax;
-  auto invert = [&] {
+  auto invert_if_kept = [&](bool kept) {
+    if (!kept || !small || !held.factored || held.use_svd || w.inverse_current) return;
     lu_inverse(dense_factors(w), w.Jinv);
-    w.inverse_current = held.reused = true;
+    w.inverse_current = true;
     ++rep.inverses;
   };
-  if (small && held.factored && held.reused && !held.use_svd && !w.inverse_current) invert();
+  invert_if_kept(held.reused);
   rep.jacobians = 0;
   rep.round_off_floor = false;
   rep.used_svd = false;
@@ -416,8 +417,8 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     const bool judged = it > 0 && !fresh && !noise;  // an update against one with the same matrix
     if (!s.reuse_jacobian || (judged && last_step > s.reuse_contraction * previous))
       held.factored = false;
-    else if (judged && small && rep.jacobians == 0 && !held.use_svd && !w.inverse_current)
-      invert();  // a matrix of an earlier step passed: kept
+    else
+      invert_if_kept(judged && rep.jacobians == 0);  // a matrix of an earlier step passed
   }
   rep.used_svd = held.factored && held.use_svd;
   if (held.factored && rep.jacobians == 0) held.reused = true;  // reused to the end: kept
