@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(underact_tests
   test_elements.cpp
+  test_error_left.cpp
   test_forces.cpp
   test_joints.cpp
   test_sketch.cpp

@@ -86,8 +86,10 @@ class InverseDynamicsSolver : public NewtonSystem {
   /// One step to t + dt with the measured q, q' (n each): the task at the new time, the warm
   /// start, Newton, and the solution checked and taken into the state. No allocation.
   Status step(const VecIn& q_measured, const VecIn& v_measured);
-  /// Residual and Jacobian at any unknowns z, as used in the last step (same time, previous
-  /// values and measurements); they write the workspace only.
+  /// Residual and Jacobian at any unknowns z, at the last step's time and measurements; they
+  /// write the workspace only. The memory has taken the last step's solution by then, so the
+  /// residual's history terms are the next step's: to evaluate the last step's problem itself,
+  /// restore the state it started from (state()) and step again.
   void residual(const VecIn& z, VecOut F) override = 0;
   void jacobian(const VecIn& z, MatOut J) override = 0;
   /// The Newton matrix at z as a sparse matrix (LinearSolver::Sparse only; else throws
