@@ -233,7 +233,9 @@ TEST(InverseDynamics, NewtonAtRoundOffStopsInsteadOfFailing) {
   // reached round-off (1e-16 .. 7e-14) while the updates of the ill-conditioned unknowns no
   // longer shrink used to iterate to max_iterations and fail the run (backward Euler at 4.78 s,
   // BDF2 at 0.005 s at 2.5 ms). They are accepted and counted, and the run, which reaches its
-  // end, is vouched for by its error estimate throughout.
+  // end, is vouched for by its error estimate throughout. Backward Euler's run had 3 such steps
+  // until the stop on the error estimate took theta at least reuse_contraction; it has none
+  // since, and BDF2's run has hundreds.
   for (DiscretisationKind kind : {DiscretisationKind::BackwardEuler, DiscretisationKind::Bdf2}) {
     auto s = example_scenario("acroboter_spatial_section6.yaml", 0.005, kind);
     s.controller.servo_constraints = kind == DiscretisationKind::BackwardEuler
@@ -242,7 +244,7 @@ TEST(InverseDynamics, NewtonAtRoundOffStopsInsteadOfFailing) {
     const RunSummary r = scenario::run_inverse(s).summary;
     EXPECT_EQ(r.status, Status::Ok) << name_of(kind) << ": " << r.reason;
     EXPECT_NEAR(r.t_end, 12.0, 1e-9);
-    EXPECT_GT(r.round_off_floor_steps, 0) << name_of(kind);
+    if (kind == DiscretisationKind::Bdf2) EXPECT_GT(r.round_off_floor_steps, 0);
     std::cout << "[ figures  ] spatial Section 6 at 5 ms, " << name_of(kind) << ": "
               << r.round_off_floor_steps << " of " << r.steps
               << " steps accepted at round-off; worst estimate ratio "

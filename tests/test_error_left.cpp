@@ -28,9 +28,11 @@ struct ErrorLeft {
   double tolerance = 0.0;
 };
 
-ErrorLeft error_left(const std::string& file, double t_end) {
+// `step_tolerance` > 0: the controller's, instead of the scenario's
+ErrorLeft error_left(const std::string& file, double t_end, double step_tolerance = 0.0) {
   scenario::ControlScenario s = scenario::load_control_scenario(test::example(file));
   s.loop.t_end = std::min(s.loop.t_end, t_end);
+  if (step_tolerance > 0.0) s.controller.newton.step_tolerance = step_tolerance;
   auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
   // the reference: full Newton, a new matrix at every iterate, stopped 1e4 times tighter
   scenario::ControlScenario r = s;
@@ -84,13 +86,17 @@ TEST(ErrorLeft, TheSimplifiedNewtonStepsLeaveLessThanTheirTolerance) {
   }
 }
 
-TEST(ErrorLeft, ThePlanarRobotsOneRatioEstimateIsMeasuredNotBounded) {
-  // Not a bound here: the held matrix's error propagator is far from normal (the climber force
-  // F_L), so one ratio of two updates can read 0.07 where the next update shrinks by 0.4 only,
-  // and a step stops on an estimate of 1e-6 with 5.7e-6 left. Measured over the 12 s: 87 of
-  // 1200 steps above the tolerance, the largest 5.75e-6 (docs/control.md, "Convergence"). What
-  // is checked is the claim the docs make of it: it misses by less than an order of magnitude.
-  const ErrorLeft e = error_left("acroboter_planar.yaml", 12.0);
-  EXPECT_GT(e.steps, 1000);
-  EXPECT_LE(e.largest, 10.0 * e.tolerance);
+TEST(ErrorLeft, ThePlanarRobotsErrorLeftFollowsItsTolerance) {
+  // The planar robot's held matrix has an error propagator far from normal (the climber force
+  // F_L): one ratio of two updates can read 0.003 where the next update shrinks by 0.3 only.
+  // The stop on the estimate takes theta at least reuse_contraction c = 0.2, so the last update
+  // it stops on is at most (1 - c) / c = 4 times the step tolerance, and the error left is
+  // checked within that: measured 2.44e-6 at the shipped 1e-6 (48 of 1200 steps above 1e-6)
+  // and 1.40e-8 at 1e-8. With the ratio alone it was 5.75e-6 and 9.0e-7, 90 times a tolerance
+  // of 1e-8: a tighter tolerance did not tighten the steps (docs/control.md, "Convergence").
+  for (const double tolerance : {0.0, 1e-8}) {
+    const ErrorLeft e = error_left("acroboter_planar.yaml", 12.0, tolerance);
+    EXPECT_GT(e.steps, 1000);
+    EXPECT_LE(e.largest, 4.0 * e.tolerance) << "step tolerance " << e.tolerance;
+  }
 }

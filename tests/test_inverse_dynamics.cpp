@@ -403,10 +403,15 @@ TEST(Stability, DefaultGainsStablePaperGainsUnstableInTheTilt) {
 
 TEST(InverseDynamics, CraneFullFormulationFollowsTheSinglePendulumClosedForm) {
   // The crane's load hangs from the trolley on one rope: the trolley position and the rope
-  // tension of the full formulation must approach (13) and (17) at first order in dt.
+  // tension of the full formulation against (13) and (17). Its minimal extension (the default)
+  // takes the load's acceleration p'' itself, and (13) and (17) are algebraic in p and p'', so
+  // every step meets them but for Newton's error left, at both periods: checked within the step
+  // tolerance (1e-6 relative: of max(1, |x|) for the trolley, of the largest tension for the
+  // rope); measured 1e-13 m and 1e-12 N. (They were once checked to converge at first order in
+  // dt, before the extension: since, their ratio is the ratio of two round-off errors.)
   const auto s = example_scenario("overhead_crane.yaml");
   ASSERT_EQ(s.controller.formulation, Formulation::Full);
-  double ex[2], ef[2];
+  double ex[2], ef[2], x_max = 0.0, F_max = 0.0;
   const double dts[] = {0.01, 0.005};
   for (int i = 0; i < 2; ++i) {
     auto c = scenario::make_controller(s, s.task, s.gains, dts[i]);
@@ -423,13 +428,17 @@ TEST(InverseDynamics, CraneFullFormulationFollowsTheSinglePendulumClosedForm) {
       ASSERT_EQ(solve_single_pendulum(p, 2.0, 9.81, a), Status::Ok);
       ex[i] = std::max(ex[i], std::abs(c->q_desired()[0] - a.x_cu.c[0]));
       ef[i] = std::max(ef[i], std::abs(c->lambda()[0] - a.F_c.c[0]));
+      x_max = std::max(x_max, std::abs(a.x_cu.c[0]));
+      F_max = std::max(F_max, std::abs(a.F_c.c[0]));
     }
   }
   std::cout << "[ figures  ] crane (full formulation): trolley vs (13) " << ex[0] << " m, " << ex[1]
             << " m; rope tension vs (17) " << ef[0] << " N, " << ef[1] << " N (dt 0.01, 0.005)\n";
-  EXPECT_LT(ex[0], 5e-3);
-  EXPECT_GT(ex[0] / ex[1], 1.7);
-  EXPECT_GT(ef[0] / ef[1], 1.7);
+  const double tol = s.controller.newton.step_tolerance;
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LT(ex[i], tol * std::max(1.0, x_max)) << "dt " << dts[i];
+    EXPECT_LT(ef[i], tol * F_max) << "dt " << dts[i];
+  }
 }
 
 TEST(ClosedLoop, MeasurementNoiseAndOneSampleDelayForRobustnessStudies) {

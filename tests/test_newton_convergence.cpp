@@ -41,12 +41,14 @@ struct Solve {
   double error;
 };
 
+// reuse_contraction just above theta: the matrix is kept, and the estimate's theta (at least
+// reuse_contraction) is about the true one
 Solve solve(double theta, double step_tolerance) {
   KnownContraction sys(theta);
   NewtonSettings s;
   s.tolerance = 1e-2;  // the residual test passes early: the update test decides
   s.step_tolerance = step_tolerance;
-  s.reuse_contraction = 0.9;  // above theta: the matrix is kept
+  s.reuse_contraction = theta + 0.05;
   s.max_iterations = 60;
   OneUnknown n;
   const Status st = n.solve(sys, s);
@@ -57,17 +59,18 @@ Solve solve(double theta, double step_tolerance) {
 }  // namespace
 
 TEST(NewtonConvergence, StopsWhenTheErrorLeftIsWithinTheStepTolerance) {
-  // theta = 0.1, tolerance 2e-6: the estimate theta^(k+1) meets it after update k = 5 (six
-  // updates, error 1e-6); a test on the update itself, d_k <= 2e-6, would wait for k = 6.
+  // theta = 0.1, tolerance 2e-6: the estimate, 0.15 / 0.85 d_k with the refresh bound 0.15 for
+  // theta, meets it after update k = 5 (six updates, error theta^6 = 1e-6); a test on the
+  // update itself, d_k <= 2e-6, would wait for k = 6.
   const Solve fast = solve(0.1, 2e-6);
   ASSERT_EQ(fast.status, Status::Ok);
   EXPECT_EQ(fast.updates, 6);
   EXPECT_NEAR(fast.error, 1e-6, 1e-14);  // theta^6, to the round-off of six updates of z ~ 1
-  // theta = 0.3, tolerance 5e-6: the estimate meets it after update k = 10 (11 updates, error
-  // 0.3^11 = 1.8e-6), as the update test does; a bound without the 1 - theta (theta d_k) would
-  // stop after 10 with 0.3^10 = 5.9e-6 left, above the tolerance. (Beyond theta = 0.5 the
-  // update test is the weaker one and stops first; the refresh bound, reuse_contraction = 0.2
-  // by default, keeps theta below it.)
+  // theta = 0.3, tolerance 5e-6: the estimate (0.35 / 0.65 d_k) meets it after update k = 10
+  // (11 updates, error 0.3^11 = 1.8e-6), as the update test does; a bound without the 1 - theta
+  // (0.35 d_k) would stop after 9 with 0.3^10 = 5.9e-6 left, above the tolerance. (Beyond
+  // theta = 0.5 the update test is the weaker one and stops first; the refresh bound,
+  // reuse_contraction = 0.2 by default, keeps theta below it.)
   const Solve slow = solve(0.3, 5e-6);
   ASSERT_EQ(slow.status, Status::Ok);
   EXPECT_EQ(slow.updates, 11);
@@ -102,4 +105,52 @@ TEST(NewtonConvergence, AnUpdateWithANewMatrixIsNotJudgedAgainstTheOld) {
   ASSERT_EQ(n.solve(sys, s), Status::Ok);
   EXPECT_EQ(n.rep.jacobians, 1);
   EXPECT_NEAR(n.z[0], 2.0, 1e-12);
+}
+
+namespace {
+
+// F(z) = z - c (two unknowns), its Newton matrix J; c and J set between solves.
+struct Plane final : NewtonSystem {
+  Eigen::Matrix2d A = Eigen::Matrix2d::Identity(), J = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  void residual(const VecIn& z, VecOut F) override { F = A * (z - c); }
+  void jacobian(const VecIn&, MatOut M) override { M = J; }
+};
+
+}  // namespace
+
+TEST(NewtonConvergence, OneSmallRatioDoesNotShowAFasterContraction) {
+  // A held matrix B whose error propagator E = I - B^-1 is far from normal, as the ACROBOTER's
+  // (docs/performance.md, "The held matrix's error propagator"): E = [[0, a], [b, 0]] turns each
+  // update into the other unknown, scaled by b = 0.003 and a = 0.3 in turn, so the ratios of
+  // the updates alternate. From an update (s, 0), s = 1e-3: d_1 = 3e-6 after d_0 = 1e-3, a ratio
+  // of 0.003, with E^2 (e_0) = 9e-7 still to come. Read as the contraction, that ratio gave an
+  // estimate of 9e-9 and stopped the step within its step tolerance of 1e-8, leaving 90 times
+  // it. Taken at least reuse_contraction (0.2), it asks for the next update, whose ratio of 0.3
+  // refreshes the matrix, and the step ends at the solution.
+  const double a = 0.3, b = 0.003, s_0 = 1e-3;
+  Eigen::Matrix2d E;
+  E << 0.0, a, b, 0.0;
+  const Eigen::Matrix2d B = (Eigen::Matrix2d::Identity() - E).inverse();
+  Plane sys;
+  NewtonSettings s;
+  s.tolerance = 1e-2;  // the update tests decide
+  s.step_tolerance = 1e-8;
+  NewtonMatrix held;
+  NewtonWorkspace w;
+  NewtonReport rep;
+  held.resize(2, true);
+  w.resize(2, true);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(2);
+  sys.A = sys.J = B;  // the first solve holds B
+  sys.c << 0.5, 0.5;
+  ASSERT_EQ(solve_newton(z, sys, s, held, w, rep), Status::Ok);
+  ASSERT_EQ(rep.jacobians, 1);
+  // the second: F = z - c with the error e_0 = -B (s_0, 0), so that B's first update is (s_0, 0)
+  sys.A = sys.J = Eigen::Matrix2d::Identity();
+  sys.c -= -B * Eigen::Vector2d(s_0, 0.0);
+  ASSERT_EQ(solve_newton(z, sys, s, held, w, rep), Status::Ok);
+  const double left = (z - Eigen::VectorXd(sys.c)).cwiseAbs().maxCoeff();
+  EXPECT_LE(left, s.step_tolerance);
+  EXPECT_EQ(rep.jacobians, 1);  // the ratio of 0.3 refreshed the matrix
 }

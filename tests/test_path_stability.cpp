@@ -65,10 +65,12 @@ TEST(PathStability, PredictsTheSpatialFailureAtFiveMilliseconds) {
     // before the motion the frozen loop is the rest's
     EXPECT_LT(r.points.front().spectral_radius, 1.0);
   }
-  // The growth the fixed gains' radius predicts: the climber's torque swings to thousands of
-  // N m (the run diverges at 6.4 s; at 2.5 ms and with BDF2 a cable goes slack first),
-  // where the scheduled gains keep it to the feedforward's few N m.
-  EXPECT_GT(tau2_peak[0], 100.0 * tau2_peak[1]);
+  // The growth the fixed gains' radius predicts: the climber's torque swings by an order of
+  // magnitude and more beyond the feedforward's few N m, to which the scheduled gains keep it.
+  // How far depends on what seeds the sign-alternating mode (at 2.5 ms and with BDF2 a cable
+  // goes slack first): 300 N m (55 times) with Newton's stop taking theta at least
+  // reuse_contraction, thousands of N m and a divergence at 6.4 s before.
+  EXPECT_GT(tau2_peak[0], 10.0 * tau2_peak[1]);
   EXPECT_LT(tau2_peak[1], 2.0 * tau2_peak[2]);
 }
 

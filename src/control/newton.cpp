@@ -327,10 +327,17 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     // d_k (a geometric series; Hairer and Wanner, Solving ODEs II, section IV.8). The iteration
     // stops one update early, so z differs by that update, below step_tolerance. At 1 ms the
     // spatial robot's sensitive unknowns carry noise near step_tolerance itself, and waiting for
-    // an update below it made a refresh out of noise at most steps.
+    // an update below it made a refresh out of noise at most steps. theta is taken at least
+    // reuse_contraction c, the contraction the held matrix is kept for: one ratio below it does
+    // not show a faster one, as the matrix's error propagator is far from normal (the planar
+    // robot's at a step tolerance of 1e-8: a ratio of 0.003, then 0.3), and with the ratio
+    // alone such a step stopped on an update of 300 times the tolerance and left 90 times it
+    // (docs/performance.md, "The held matrix's error propagator"). So a step stops on the
+    // estimate with d_k <= (1 - c) / c step_tolerance (4 times it at c = 0.2) at the most.
+    const double theta_before = std::max(last_step, s.reuse_contraction * step_before);
     if (rep.residual <= s.tolerance && !fresh_last && step_before < INFINITY &&
         last_step < step_before &&
-        last_step * last_step / (step_before - last_step) <= s.step_tolerance)
+        theta_before * last_step / (step_before - theta_before) <= s.step_tolerance)
       break;
     // Round-off floor: the last two updates stopped shrinking (ratio >= 0.5, within 100
     // step_tolerance) and are shown to be noise of the ill-conditioned unknowns (cond * eps: the
