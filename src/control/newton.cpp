@@ -334,6 +334,7 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     // alone such a step stopped on an update of 300 times the tolerance and left 90 times it
     // (docs/performance.md, "The held matrix's error propagator"). So a step stops on the
     // estimate with d_k <= (1 - c) / c step_tolerance (4 times it at c = 0.2) at the most.
+    // theta_before: theta d_(k-1).
     const double theta_before = std::max(last_step, s.reuse_contraction * step_before);
     if (rep.residual <= s.tolerance && !fresh_last && step_before < INFINITY &&
         last_step < step_before &&

@@ -43,7 +43,9 @@ struct NewtonSettings {
   double tolerance = 1e-10;  ///< on the row-scaled residual's max norm
   /// ... and on the error left in z, max |dz_i| / max(1, |z_i|): the last update, or after two
   /// updates with the same held matrix the estimate theta / (1 - theta) times the last, theta
-  /// their ratio (the updates still to come). At least one update per step.
+  /// their ratio but at least reuse_contraction (the updates still to come). At least one update
+  /// per step. An estimate, not a bound: the ACROBOTER's planar steps leave up to 2.4 times it
+  /// (docs/control.md, "Convergence").
   double step_tolerance = 1e-6;
   /// Switch to the SVD when the scaled matrix's reciprocal condition estimate falls below this.
   double svd_rcond = 1e-14;
