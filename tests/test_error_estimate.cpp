@@ -244,7 +244,9 @@ TEST(InverseDynamics, NewtonAtRoundOffStopsInsteadOfFailing) {
     const RunSummary r = scenario::run_inverse(s).summary;
     EXPECT_EQ(r.status, Status::Ok) << name_of(kind) << ": " << r.reason;
     EXPECT_NEAR(r.t_end, 12.0, 1e-9);
-    if (kind == DiscretisationKind::Bdf2) EXPECT_GT(r.round_off_floor_steps, 0);
+    if (kind == DiscretisationKind::Bdf2) {
+      EXPECT_GT(r.round_off_floor_steps, 0);
+    }
     std::cout << "[ figures  ] spatial Section 6 at 5 ms, " << name_of(kind) << ": "
               << r.round_off_floor_steps << " of " << r.steps
               << " steps accepted at round-off; worst estimate ratio "
