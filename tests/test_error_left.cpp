@@ -34,7 +34,8 @@ ErrorLeft error_left(const std::string& file, double t_end, double step_toleranc
   s.loop.t_end = std::min(s.loop.t_end, t_end);
   if (step_tolerance > 0.0) s.controller.newton.step_tolerance = step_tolerance;
   auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
-  // the reference: full Newton, a new matrix at every iterate, stopped 1e4 times tighter
+  // the reference: full Newton, a new matrix at every iterate, to 1e-10 (1e4 times tighter
+  // than the shipped tolerance, 100 times the tightest checked)
   scenario::ControlScenario r = s;
   r.controller.newton.reuse_jacobian = false;
   r.controller.newton.step_tolerance = 1e-10;
