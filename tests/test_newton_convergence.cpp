@@ -109,12 +109,12 @@ TEST(NewtonConvergence, AnUpdateWithANewMatrixIsNotJudgedAgainstTheOld) {
 
 namespace {
 
-// F(z) = z - c (two unknowns), its Newton matrix J; c and J set between solves.
+// F(z) = A (z - c) (two unknowns) with its exact Newton matrix A; A and c set between solves.
 struct Plane final : NewtonSystem {
-  Eigen::Matrix2d A = Eigen::Matrix2d::Identity(), J = Eigen::Matrix2d::Identity();
+  Eigen::Matrix2d A = Eigen::Matrix2d::Identity();
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   void residual(const VecIn& z, VecOut F) override { F = A * (z - c); }
-  void jacobian(const VecIn&, MatOut M) override { M = J; }
+  void jacobian(const VecIn&, MatOut M) override { M = A; }
 };
 
 }  // namespace
@@ -142,12 +142,12 @@ TEST(NewtonConvergence, OneSmallRatioDoesNotShowAFasterContraction) {
   held.resize(2, true);
   w.resize(2, true);
   Eigen::VectorXd z = Eigen::VectorXd::Zero(2);
-  sys.A = sys.J = B;  // the first solve holds B
+  sys.A = B;  // the first solve holds B
   sys.c << 0.5, 0.5;
   ASSERT_EQ(solve_newton(z, sys, s, held, w, rep), Status::Ok);
   ASSERT_EQ(rep.jacobians, 1);
   // the second: F = z - c with the error e_0 = -B (s_0, 0), so that B's first update is (s_0, 0)
-  sys.A = sys.J = Eigen::Matrix2d::Identity();
+  sys.A = Eigen::Matrix2d::Identity();
   sys.c -= -B * Eigen::Vector2d(s_0, 0.0);
   ASSERT_EQ(solve_newton(z, sys, s, held, w, rep), Status::Ok);
   const double left = (z - Eigen::VectorXd(sys.c)).cwiseAbs().maxCoeff();
