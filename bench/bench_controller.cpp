@@ -93,9 +93,10 @@ void replay(benchmark::State& state, const Recording& r, bool fd, bool reuse,
   s.controller.discretisation = Discretisation::of(kind);  // servo constraints: the scenario's,
                                                            // or the discretisation's default
   auto ctrl = scenario::make_controller(s, s.task, s.gains, s.dt);
-  std::vector<double> us, refreshing, reusing;  // all steps; those with a new matrix; the others
+  // all steps; those with a new matrix; the others; those with a piece of a spread refresh
+  std::vector<double> us, refreshing, reusing, spreading;
   us.reserve(r.q.size() * 64);
-  double jacobians = 0.0, iterations = 0.0;
+  double jacobians = 0.0, iterations = 0.0, spread_matrices = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
     ctrl->initialise(s.t_start);
@@ -109,17 +110,24 @@ void replay(benchmark::State& state, const Recording& r, bool fd, bool reuse,
       jacobians += ctrl->report().jacobians;
       iterations += ctrl->report().iterations;
       (ctrl->report().jacobians > 0 ? refreshing : reusing).push_back(us.back());
+      if (ctrl->report().spread_piece > 0) spreading.push_back(us.back());
+      spread_matrices += ctrl->report().spread_piece == 1;
     }
   }
   report(state, us);
   // the two kinds of step apart: the tail is the refresh steps' (median and share)
-  for (auto [v, key] : {std::pair{&refreshing, "refresh_median_us"}, {&reusing, "reuse_median_us"}})
+  for (auto [v, key] : {std::pair{&refreshing, "refresh_median_us"},
+                        {&reusing, "reuse_median_us"},
+                        {&spreading, "spread_median_us"}})
     if (!v->empty()) {
       std::nth_element(v->begin(), v->begin() + long(v->size() / 2), v->end());
       state.counters[key] = (*v)[v->size() / 2];
     }
   state.counters["refresh_share"] = double(refreshing.size()) / double(us.size());
   state.counters["jacobians_per_step"] = jacobians / static_cast<double>(us.size());
+  // a spread refresh's matrices (evaluated at a step's end, factorised over the next steps)
+  state.counters["spread_matrices_per_step"] = spread_matrices / static_cast<double>(us.size());
+  state.counters["spread_share"] = double(spreading.size()) / double(us.size());
   state.counters["iterations_per_step"] = iterations / static_cast<double>(us.size());
 }
 

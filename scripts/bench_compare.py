@@ -36,6 +36,9 @@ def run(binary, flt):
                 figures[name + " p99"] = ("p99 step [us]", x["p99_us"])
             if "jacobians_per_step" in x:
                 figures[name + " matrices"] = ("Newton matrices / step", x["jacobians_per_step"])
+            if "spread_matrices_per_step" in x:
+                figures[name + " spread"] = ("spread refreshes / step",
+                                             x["spread_matrices_per_step"])
         else:
             ms = x["real_time"] if x.get("time_unit") == "ms" else x["real_time"] / 1e6
             figures[name] = ("pass [ms]", ms)

@@ -20,9 +20,10 @@ ctx = b["context"]
 print(f"host {ctx.get('host_name', '?')}, {ctx.get('num_cpus', '?')} cpus, {ctx.get('date', '')}")
 print()
 print("| benchmark | median per step [us] | p99 [us] | p99.9 [us] | worst [us] "
-      "| Newton matrices / step | iterations / step | median with a new matrix / without [us] "
+      "| Newton matrices / step (at once + spread) | iterations / step "
+      "| median with a new matrix / without [us] | median with a spread piece [us] (share) "
       "| pass [ms] |")
-print("|---|---|---|---|---|---|---|---|---|")
+print("|---|---|---|---|---|---|---|---|---|---|")
 UNIT_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 
 
@@ -34,15 +35,19 @@ for name, x in rows.items():
     ms = pass_ms(x)
     if "median_us" in x:
         jac = f"{x['jacobians_per_step']:.3f}" if "jacobians_per_step" in x else ""
+        if x.get("spread_matrices_per_step", 0.0) > 0.0:
+            jac += f" + {x['spread_matrices_per_step']:.3f}"
+        spread = (f"{x['spread_median_us']:.2f} ({x['spread_share']:.3f})"
+                  if "spread_median_us" in x else "")
         it = f"{x['iterations_per_step']:.2f}" if "iterations_per_step" in x else ""
         p999 = f"{x['p999_us']:.2f}" if "p999_us" in x else ""
         kinds = " / ".join(f"{x[k]:.2f}" if k in x else "-"
                            for k in ("refresh_median_us", "reuse_median_us"))
         kinds = kinds if "refresh_share" in x else ""
         print(f"| {name} | {x['median_us']:.2f} | {x['p99_us']:.2f} | {p999} "
-              f"| {x['worst_us']:.1f} | {jac} | {it} | {kinds} | {ms:.2f} |")
+              f"| {x['worst_us']:.1f} | {jac} | {it} | {kinds} | {spread} | {ms:.2f} |")
     else:
-        print(f"| {name} | | | | | | | | {ms:.2f} |")
+        print(f"| {name} | | | | | | | | | {ms:.2f} |")
 print()
 if "BM_SweepPlanar" in rows:
     x = rows["BM_SweepPlanar"]

@@ -47,6 +47,7 @@ add_executable(underact_tests
   test_lu_substitution.cpp
   test_sparse_lu.cpp
   test_newton_convergence.cpp
+  test_spread_refresh.cpp
 )
 target_link_libraries(underact_tests PRIVATE underact::underact GTest::gtest_main)
 target_compile_options(underact_tests PRIVATE ${UNDERACT_WARNINGS})

@@ -186,6 +186,30 @@ TEST(ControllerState, AStateOfAnotherPeriodIsRefused) {
   EXPECT_EQ(other->t(), fine->t());
 }
 
+TEST(ControllerState, ASnapshotTakenDuringASpreadRefreshRepeatsExactly) {
+  // A spread refresh's matrix and how far its LU has come are part of the state, its partial
+  // factors workspace: restored between two pieces (its matrix not yet equilibrated; its LU
+  // part way), on the controller itself and on a second one whose workspace has seen nothing,
+  // the run goes on to the bit.
+  const auto s = scenario::load_control_scenario(test::example("acroboter_spatial_section6.yaml"));
+  ASSERT_GE(s.controller.newton.refresh_spread, 4);  // the shipped scenario spreads its refreshes
+  const int steps = 700;
+  const auto m = measurements(s, steps);
+  auto c = scenario::make_controller(s, s.task, s.gains, s.dt);
+  c->initialise(s.t_start);
+  int raw = -1, part_way = -1;  // the first snapshots of each kind
+  for (int k = 0; k < steps && (raw < 0 || part_way < 0); ++k) {
+    const NewtonMatrix& h = c->state().newton;
+    if (raw < 0 && h.next == 2) raw = k;
+    if (part_way < 0 && h.next >= 4 && h.next_columns > 0) part_way = k;
+    ASSERT_EQ(c->step(m[k].first, m[k].second), Status::Ok);
+  }
+  ASSERT_GE(raw, 0);
+  ASSERT_GE(part_way, 0);
+  expect_restored_run_repeats(s, m, raw);
+  expect_restored_run_repeats(s, m, part_way);
+}
+
 TEST(ControllerState, RestoredOrderedControllerRepeatsItsStepsExactly) {
   // the sparse LU's pattern and pivots are part of the held matrix: a restored state (on the
   // controller itself and on a second one, whose LU has seen nothing) factorises as before

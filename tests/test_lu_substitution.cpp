@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -241,6 +242,60 @@ TEST(PivotedLu, IsTheTextbookEliminationToTheBit) {
       const Eigen::MatrixXd ref = unblocked_lu(A, rows);
       ASSERT_TRUE(same_bits(lu.matrixLU(), ref)) << "N = " << N << ", trial " << trial;
       for (int i = 0; i < N; ++i) ASSERT_EQ(lu.factors().perm[rows[i]], i) << "N = " << N;
+    }
+  }
+}
+
+TEST(PivotedLu, AFactorisationInPiecesIsTheWholeOnesToTheBit) {
+  // start / eliminate / eliminate_for / finish, split anywhere (a spread refresh's LU), gives
+  // compute()'s factors and row order to the bit, and counts the same work; a budget stops the
+  // piece at the first column at which the work done reaches it.
+  std::mt19937 rng(5);
+  for (int N : {1, 2, 17, 36, 68}) {
+    for (int trial = 0; trial < 4; ++trial) {
+      Eigen::MatrixXd A = scaled_random(N, trial, 3, rng);
+      if (trial % 2 == 1)  // block-sparse: exact zeros in the pivot rows
+        for (int i = 0; i < N; ++i)
+          for (int j = 0; j < N; ++j)
+            if (i != j && ((i / 4) * 7 + (j / 4) * 3 + trial) % 4 != 0) A(i, j) = 0.0;
+      PivotedLu whole, pieces;
+      whole.resize(N);
+      pieces.resize(N);
+      whole.compute(A);
+      for (int cut : {0, 1, N / 3, N - 1, N}) {
+        pieces.start(A);
+        pieces.eliminate(0, cut);
+        pieces.eliminate(cut, N);
+        pieces.finish();
+        ASSERT_TRUE(same_bits(pieces.matrixLU(), whole.matrixLU())) << N << " cut " << cut;
+        for (int i = 0; i < N; ++i) ASSERT_EQ(pieces.factors().perm[i], whole.factors().perm[i]);
+        EXPECT_EQ(pieces.work(), whole.work());
+      }
+      // by budget: three pieces of a third of the work each, then the rest
+      pieces.start(A);
+      Eigen::Index j = 0;
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Index end = pieces.eliminate_for(j, whole.work() / 3.0);
+        EXPECT_GE(end, std::min<Eigen::Index>(j + 1, N));  // at least a column where one is left
+        // the first third of the work ends before the last column (the work of the columns
+        // left after column j falls as (N - j)^3)
+        if (k == 0 && N >= 17) {
+          EXPECT_LT(end, N - 1) << N;
+        }
+        j = end;
+      }
+      pieces.eliminate(j, N);
+      pieces.finish();
+      ASSERT_TRUE(same_bits(pieces.matrixLU(), whole.matrixLU())) << N << " by budget";
+      EXPECT_EQ(pieces.work(), whole.work());
+      // the work is the entries updated: at least the N (N - 1) / 2 divisions of a matrix with
+      // no zero pivot, at most those and the dense trailing updates, sum of (N - j - 1)^2
+      double dense = 0.0;
+      for (int c = 0; c < N; ++c) dense += double(N - c) * double(N - c - 1);
+      EXPECT_LE(whole.work(), dense);
+      if (trial % 2 == 0) {
+        EXPECT_GE(whole.work(), double(N) * double(N - 1) / 2.0);
+      }
     }
   }
 }

@@ -22,6 +22,35 @@ constexpr Eigen::Index kExplicitInverseMax = 16;
 // at 11 (docs/performance.md); larger matrices go to Eigen's, whose blocking pays there.
 // LinearSolver::Ordered factorises every dense matrix by SparseLu instead.
 constexpr Eigen::Index kPivotedLuMax = 128;
+// A refresh is spread over at most this many steps (the matrix, then its LU in pieces).
+constexpr int kMaxRefreshSpread = 16;
+// With a refresh spread over steps, a held matrix that fails the contraction test is still kept
+// for the step unless one of the following shows that it will not finish it soon. Two updates in
+// a row that do not together shrink by half (the product of their ratios above this): the
+// propagator of a matrix a few steps old is far from normal, and one ratio says little (the
+// spatial robot's alternate between 0.4 and 0.004, and an update that grows eightfold can be
+// followed by one a thousand times smaller), while two together say how fast the error shrinks
+// (Hairer and Wanner, Solving ODEs II, section IV.8, judge simplified Newton so).
+constexpr double kSpreadTwoUpdates = 0.5;
+// ... one update that grows tenfold (a second might leave the region where the residual can be
+// evaluated; the spatial robot's grow by up to 8.2 and then shrink);
+constexpr double kSpreadGrowth = 10.0;
+// ... far from the solution (an update larger than the unknowns themselves), an update made from
+// a residual that the update before raised: there the model's nonlinearity, not the matrix's
+// age, is what the updates see (a quadrotor's servo problem where its feedforward turns
+// unstable, whose steps failed a step earlier with the matrix kept). Nearer, residuals that rise
+// for an update are common with a kept matrix (the slung-load quadrotor's: 0.51 matrices a step
+// at once with this bound at a tenth, 0.41 at one);
+constexpr double kSpreadFar = 1.0;
+// ... or more updates than this in the step, those made and those still to come at the
+// contraction of the last two (until the estimate's stop): a tight step tolerance (the
+// quadrotor layouts' 1e-11, whose steps take up to 17 updates) is then met with a new matrix.
+constexpr int kSpreadUpdates = 10;
+// The matrices a refresh can be spread for: those PivotedLu factorises that are not kept as
+// explicit inverses.
+bool spreadable(Eigen::Index N, bool ordered) {
+  return N > kExplicitInverseMax && N <= kPivotedLuMax && !ordered;
+}
 }  // namespace
 
 void NewtonSettings::validate() const {
@@ -34,6 +63,10 @@ void NewtonSettings::validate() const {
     throw Error("the sparse linear solver needs the analytic Newton matrix", "linear_solver");
   if (!(reuse_contraction > 0.0 && reuse_contraction < 1.0))
     throw Error("must be in (0, 1)", "reuse_contraction");
+  if (refresh_spread < 0 || refresh_spread == 1 || refresh_spread == 2 ||
+      refresh_spread > kMaxRefreshSpread)
+    throw Error("must be 0 (off) or from 3 to " + std::to_string(kMaxRefreshSpread) + " steps",
+                "refresh_spread");
 }
 
 void NewtonSystem::jacobian_values(const VecIn&, double*) {
@@ -48,6 +81,10 @@ void NewtonMatrix::resize(int N, bool dense, bool ordered) {
   Js = Eigen::MatrixXd::Zero(D, D);
   rs = cs = Eigen::VectorXd::Zero(N);
   lu_pattern.resize(ordered ? D : 0);
+  const int S = spreadable(D, ordered) ? D : 0;
+  next_Js = Eigen::MatrixXd::Zero(S, S);
+  next_rs = next_cs = Eigen::VectorXd::Zero(S);
+  next_columns = 0;
   forget();
   use_svd = false;
 }
@@ -71,6 +108,7 @@ void NewtonWorkspace::resize(int N, bool dense, bool ordered) {
   const bool pivoted_lu = D > 0 && D <= kPivotedLuMax && !ordered;
   lu = Eigen::PartialPivLU<Eigen::MatrixXd>(pivoted_lu || ordered ? 0 : D);
   pivoted.resize(pivoted_lu ? D : 0);
+  next_lu.resize(spreadable(D, ordered) ? D : 0);
   sparse_lu.resize(ordered ? D : 0);
   svd = Eigen::JacobiSVD<Eigen::MatrixXd>(D, D, Eigen::ComputeFullU | Eigen::ComputeFullV);
   factors_current = inverse_current = false;
@@ -198,6 +236,95 @@ double scale_rows(const Eigen::VectorXd& rs, const Eigen::VectorXd& F, Eigen::Ve
   return largest;
 }
 
+// The dense Newton matrix at z into w.J, equilibrated into Js with its scales rs, cs.
+void evaluate_dense(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& s,
+                    NewtonWorkspace& w, Eigen::VectorXd& rs, Eigen::VectorXd& cs,
+                    Eigen::MatrixXd& Js) {
+  Eigen::MatrixXd& J = w.J;
+  if (s.finite_difference_jacobian)
+    fd_jacobian(z, J, sys, w.fp, w.fm, w.zt);
+  else
+    sys.jacobian(z, J);
+  if (s.scaling) {
+    // rows, then columns, scaled by their largest magnitudes, each entry rounded as
+    // (rs_i J_ij) cs_j
+    equilibrate(J, rs, cs, Js);
+  } else {
+    rs.setOnes();
+    cs.setOnes();
+    Js = J;
+  }
+}
+
+// The partial LU of a spread refresh again, from its matrix (a restored state).
+void refactor_next(const NewtonMatrix& h, NewtonWorkspace& w) {
+  if (h.next < 3) return;
+  w.next_lu.start(h.next_Js);
+  w.next_lu.eliminate(0, h.next_columns);
+}
+
+// One piece of a spread refresh, at the end of a step that converged at z: the new matrix
+// (piece 1), its equilibration (2), then its LU in refresh_spread - 2 pieces of about equal
+// work (the held matrix's LU's over their number); the last one puts the new matrix and its
+// factors in the held one's place. A matrix that needs the SVD is not put there: the held
+// matrix is refreshed at once instead, at the next step. The factors are those of a refresh's
+// LU to the bit, however they are split.
+void spread_piece(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& s,
+                  NewtonMatrix& h, NewtonWorkspace& w, NewtonReport& rep) {
+  const Eigen::Index N = z.size();
+  const int pieces = s.refresh_spread - 2;
+  rep.spread_piece = h.next;
+  if (h.next == 1) {
+    sys.jacobian(z, h.next_Js);  // as evaluated; equilibrated by the next piece
+    h.next = 2;
+    return;
+  }
+  if (h.next == 2) {
+    if (s.scaling) {
+      equilibrate(h.next_Js, h.next_rs, h.next_cs, w.J);
+      h.next_Js.swap(w.J);
+    } else {
+      h.next_rs.setOnes();
+      h.next_cs.setOnes();
+    }
+    w.next_lu.start(h.next_Js);
+    h.next_columns = 0;
+    h.next = 3;
+    return;
+  }
+  const int k = h.next - 2;  // the LU's piece, 1 .. pieces
+  if (k < pieces) {
+    const double budget = w.pivoted.work() / double(pieces);
+    h.next_columns = static_cast<int>(w.next_lu.eliminate_for(h.next_columns, budget));
+    ++h.next;
+    return;
+  }
+  w.next_lu.eliminate(h.next_columns, N);
+  w.next_lu.finish();
+  h.next = 0;
+  const LuFactors f = w.next_lu.factors();
+  double pmax = 0.0, pmin = INFINITY;
+  for (Eigen::Index j = 0; j < N; ++j) {
+    const double p = std::abs(f.LU[j * N + j]);
+    pmax = std::max(pmax, p);
+    pmin = std::min(pmin, p);
+  }
+  if (!(pmin > s.svd_rcond * pmax)) {
+    h.factored = false;  // ill-conditioned: a refresh at once, with the SVD
+    return;
+  }
+  h.Js.swap(h.next_Js);
+  h.rs.swap(h.next_rs);
+  h.cs.swap(h.next_cs);
+  w.pivoted.swap(w.next_lu);
+  lu_reciprocal_pivots(w.pivoted.factors(), w.pivot_inverse);
+  rep.condition = pmax / pmin;
+  h.scaled = h.factored = true;
+  h.reused = h.use_svd = false;
+  w.factors_current = true;
+  w.inverse_current = false;
+}
+
 // A new Newton matrix at z, equilibrated into the held matrix and factorised.
 bool factorise(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& s,
                NewtonMatrix& h, NewtonWorkspace& w, NewtonReport& rep) {
@@ -231,24 +358,12 @@ bool factorise(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings
       std::copy(v, v + sp.J.nonZeros(), vs);
     }
   } else {
-    Eigen::MatrixXd &J = w.J, &Js = h.Js;
-    if (s.finite_difference_jacobian)
-      fd_jacobian(z, J, sys, w.fp, w.fm, w.zt);
-    else
-      sys.jacobian(z, J);
+    evaluate_dense(z, sys, s, w, rs, cs, h.Js);
     ++rep.jacobians;
-    if (s.scaling) {
-      // rows, then columns, scaled by their largest magnitudes, each entry rounded as
-      // (rs_i J_ij) cs_j
-      equilibrate(J, rs, cs, Js);
-    } else {
-      rs.setOnes();
-      cs.setOnes();
-      Js = J;
-    }
   }
   h.scaled = true;
   h.factored = h.reused = false;
+  h.next = 0;  // a spread refresh under way would bring an older matrix
   if (!factor_held(h, w, s, rep.condition)) return false;
   h.factored = true;
   return true;
@@ -265,10 +380,12 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
                     NewtonMatrix& held, NewtonWorkspace& w, NewtonReport& rep) {
   Eigen::VectorXd &F = w.F, &Fs = w.Fs, &dz = w.dz;
   const Eigen::Index N = z.size();
-  if (held.factored && !w.factors_current) {
-    // a restored state: the factors of its matrix again (the same matrix, the same factors)
+  if (!w.factors_current) {
+    // a restored state: the factors of its matrix again (the same matrix, the same factors),
+    // and those of a spread refresh's as far as they had come
+    refactor_next(held, w);
     double ignored = 0.0;
-    if (!factor_held(held, w, s, ignored)) held.forget();
+    if (held.factored && !factor_held(held, w, s, ignored)) held.forget();
   }
   rep.inverses = 0;
   // The explicit inverse of a small held matrix, column by column from its LU: every correction
@@ -291,7 +408,14 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
   };
   invert_if_kept(held.reused);
   rep.jacobians = 0;
+  rep.spread_piece = 0;
   rep.round_off_floor = false;
+  // a refresh spread over steps where it pays: a matrix PivotedLu factorises, not kept as an
+  // inverse, from the analytic Newton matrix
+  const bool spread = s.reuse_jacobian && s.refresh_spread >= 3 && !s.finite_difference_jacobian &&
+                      uses_pivoted_lu(w) && held.next_Js.rows() == N;
+  double ratio_before = INFINITY;     // the last judged update's ratio to the one before
+  double residual_before = INFINITY;  // the residual the last update was made from
   rep.used_svd = false;
   double last_step = INFINITY;                    // relative size of the last update
   double step_before = INFINITY;                  // ... and of the one before
@@ -423,13 +547,40 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
     // either, and the next update, with the new matrix held, judges it.
     const bool noise = from_round_off && last_step <= floor_step;
     const bool judged = it > 0 && !fresh && !noise;  // an update against one with the same matrix
-    if (!s.reuse_jacobian || (judged && last_step > s.reuse_contraction * previous))
+    const double ratio = judged ? last_step / previous : INFINITY;
+    if (!s.reuse_jacobian) {
       held.factored = false;
-    else
+    } else if (judged && ratio > s.reuse_contraction) {
+      // The held matrix fails the contraction test. Without a spread refresh it is refreshed at
+      // once. With one, the test asks for a spread refresh (if none is under way), and the held
+      // matrix is kept unless the rules above (kSpreadTwoUpdates to kSpreadUpdates) say
+      // otherwise. The first judged update of a step is judged by the next one.
+      if (spread && held.next == 0) held.next = 1;
+      const bool two = ratio_before < INFINITY;  // this update and the one before both judged
+      // the updates still to come at the last two's contraction theta, until the estimate's
+      // stop d <= (1 - theta) / theta step_tolerance
+      double to_come = 0.0;
+      if (const double theta = two ? std::sqrt(ratio * ratio_before) : 0.0;
+          theta > 0.0 && theta < 1.0) {
+        const double stop_at = s.step_tolerance * (1.0 - theta) / theta;
+        if (last_step > stop_at) to_come = std::log(stop_at / last_step) / std::log(theta);
+      }
+      const bool keep =
+          spread && ratio <= kSpreadGrowth && !(two && ratio * ratio_before > kSpreadTwoUpdates) &&
+          !(!fresh_before && rep.residual > residual_before && last_step > kSpreadFar) &&
+          double(it + 1) + to_come <= double(kSpreadUpdates);
+      if (!keep) held.factored = false;
+    } else {
       invert_if_kept(judged && rep.jacobians == 0);  // a matrix of an earlier step passed
+    }
+    ratio_before = ratio;
+    residual_before = rep.residual;
   }
   rep.used_svd = held.factored && held.use_svd;
   if (held.factored && rep.jacobians == 0) held.reused = true;  // reused to the end: kept
+  // the next piece of a spread refresh, in a step that kept its matrix
+  if (spread && held.next > 0 && held.factored && rep.jacobians == 0)
+    spread_piece(z, sys, s, held, w, rep);
   return Status::Ok;
 }
 

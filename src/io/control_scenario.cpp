@@ -299,10 +299,11 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
   const YAML::Node nw = ctl["newton"];
   if (!nw.IsDefined()) return;
   const std::string np = "controller.newton";
-  r.check_keys(nw,
-               {"max_iterations", "tolerance", "step_tolerance", "svd_rcond", "svd_truncation",
-                "scaling", "reuse_jacobian", "reuse_contraction", "linear_solver"},
-               np);
+  r.check_keys(
+      nw,
+      {"max_iterations", "tolerance", "step_tolerance", "svd_rcond", "svd_truncation", "scaling",
+       "reuse_jacobian", "reuse_contraction", "refresh_spread", "linear_solver"},
+      np);
   if (nw["max_iterations"].IsDefined())
     s.controller.newton.max_iterations =
         r.integer(nw["max_iterations"], np + ".max_iterations", 1, 1000);
@@ -318,6 +319,13 @@ void read_controller(const YamlReader& r, const YAML::Node& root, const Model& m
     s.controller.newton.reuse_jacobian = r.boolean(nw["reuse_jacobian"], np + ".reuse_jacobian");
   s.controller.newton.reuse_contraction =
       r.number(nw, "reuse_contraction", np, s.controller.newton.reuse_contraction);
+  if (nw["refresh_spread"].IsDefined()) {
+    s.controller.newton.refresh_spread =
+        r.integer(nw["refresh_spread"], np + ".refresh_spread", 0, 16);
+    if (s.controller.newton.refresh_spread == 1 || s.controller.newton.refresh_spread == 2)
+      r.fail(nw["refresh_spread"], np + ".refresh_spread",
+             "must be 0 (a refresh at once) or from 3 to 16 steps");
+  }
   if (nw["linear_solver"].IsDefined()) {
     s.controller.newton.linear_solver =
         r.choice<LinearSolver>(nw["linear_solver"], np + ".linear_solver");

@@ -60,6 +60,13 @@ struct NewtonSettings {
   /// reuse_contraction times the one before (off: full Newton, a new matrix every iteration).
   bool reuse_jacobian = true;
   double reuse_contraction = 0.2;  ///< in (0, 1)
+  /// A held matrix that fails the contraction test while it still converges is replaced by a
+  /// refresh spread over this many steps, at their ends: the new matrix at one step's solution,
+  /// then its LU in refresh_spread - 1 pieces; the iteration goes on with the held matrix
+  /// meanwhile, and refreshes at once only when two updates together do not contract by
+  /// reuse_contraction (docs/control.md, "The refresh spread over steps"). 0 or 1: at once, as
+  /// every refresh of a small matrix (up to 16 unknowns) or of another linear solver.
+  int refresh_spread = 5;
   LinearSolver linear_solver = LinearSolver::Dense;
   void validate() const;
 };
@@ -71,6 +78,9 @@ struct NewtonReport {
   /// Explicit inverses of the held matrix formed in the last step (up to 16 unknowns: once a
   /// step after the matrix's own has shown that it is kept, NewtonMatrix::reused)
   int inverses = 0;
+  /// The piece of a spread refresh done at the end of the last step: 0 none, 1 the new matrix,
+  /// 2 to refresh_spread its LU's pieces (the last one puts it in the held matrix's place).
+  int spread_piece = 0;
   double residual = 0.0;   ///< final row-scaled residual max norm
   double condition = 0.0;  ///< 1/rcond estimate of the (scaled) Newton matrix
   bool used_svd = false;   ///< the SVD fallback was used in the last step
@@ -111,11 +121,22 @@ struct NewtonMatrix {
   /// in the matrices held so far, with the last pivots. Its factors are a function of Js and
   /// this.
   SparseLu::Pattern lu_pattern;
+  /// A refresh spread over steps (NewtonSettings::refresh_spread): 0 none; 1 asked for; p >= 2
+  /// the new matrix is next_Js (its scales next_rs, next_cs) and its LU's first next_columns
+  /// columns are eliminated, p - 2 pieces of it done. Its partial factors are workspace, a
+  /// function of next_Js and next_columns (NewtonWorkspace::next_lu).
+  int next = 0;
+  int next_columns = 0;
+  Eigen::VectorXd next_rs, next_cs;
+  Eigen::MatrixXd next_Js;
   /// Sizes it for N unknowns (the dense matrix only if `dense`, its pattern if `ordered`) and
   /// forgets any matrix.
   void resize(int N, bool dense, bool ordered = false);
   /// Forgets the matrix: the next solve evaluates a new one.
-  void forget() { scaled = factored = reused = false; }
+  void forget() {
+    scaled = factored = reused = false;
+    next = 0;
+  }
 };
 
 /// Scratch of the Newton-Raphson iteration and the factors of the held matrix (sized once,
@@ -136,6 +157,9 @@ struct NewtonWorkspace {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   /// The LU of the dense matrices up to 128 unknowns, in place of `lu` (larger ones).
   PivotedLu pivoted;
+  /// The partial LU of a spread refresh's matrix (NewtonMatrix::next), current with `pivoted`'s
+  /// factors (factors_current).
+  PivotedLu next_lu;
   /// The LU of every dense matrix with LinearSolver::Ordered, in place of both.
   SparseLu sparse_lu;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd;

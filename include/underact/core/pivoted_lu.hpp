@@ -20,14 +20,31 @@ class PivotedLu {
   /// PA = LU of the N x N matrix A, the pivot of each column the first entry of largest
   /// magnitude at or below the diagonal (a zero column leaves a zero pivot, as Eigen's).
   void compute(const Eigen::MatrixXd& A);
+  /// compute() in pieces, so that a factorisation can be spread over several calls: start(A),
+  /// then eliminate() the columns [begin, end) in order until N, then finish(). The factors are
+  /// compute()'s to the bit, however the columns are split.
+  void start(const Eigen::MatrixXd& A);
+  void eliminate(Eigen::Index begin, Eigen::Index end);
+  /// ... or from column `begin` until the updates done reach `budget` (entries updated, as
+  /// work() counts them) or the last column, at least one column where one is left: returns
+  /// the column it stopped before.
+  Eigen::Index eliminate_for(Eigen::Index begin, double budget);
+  void finish();
+  /// The entries updated (divisions and trailing updates) by the last complete factorisation.
+  double work() const { return work_; }
+  /// Exchanges the factors with another's (no allocation).
+  void swap(PivotedLu& other);
   LuFactors factors() const { return {lu_.data(), perm_.data(), lu_.rows()}; }
   /// L and U in one array, as Eigen's PartialPivLU::matrixLU().
   const Eigen::MatrixXd& matrixLU() const { return lu_; }
 
  private:
   Eigen::MatrixXd lu_;
-  Eigen::VectorXi perm_;  // x = P b is x[perm_[i]] = b[i]
-  Eigen::VectorXi rows_;  // the original row at each position during the elimination
+  Eigen::VectorXi perm_;               // x = P b is x[perm_[i]] = b[i]
+  Eigen::VectorXi rows_;               // the original row at each position during the elimination
+  double work_ = 0.0, counted_ = 0.0;  // the last complete factorisation's work; this one's
+  // eliminates column j, returns the entries it updated
+  Eigen::Index eliminate_column(Eigen::Index j);
 };
 
 }  // namespace underact
