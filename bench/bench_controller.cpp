@@ -114,6 +114,20 @@ void replay(benchmark::State& state, const Recording& r, bool fd, bool reuse,
       spread_matrices += ctrl->report().spread_piece == 1;
     }
   }
+  // The tail of the steps themselves, apart from the machine's: each step's median over the
+  // passes, and the p99 of those over the run's steps (a step that is slow in every pass shows
+  // here; a pass preempted at some step does not).
+  {
+    const size_t n = r.q.size(), passes = n > 0 ? us.size() / n : 0;
+    std::vector<double> per_step(n), times(passes);
+    for (size_t k = 0; k < n && passes > 0; ++k) {
+      for (size_t p = 0; p < passes; ++p) times[p] = us[p * n + k];
+      std::nth_element(times.begin(), times.begin() + long(passes / 2), times.end());
+      per_step[k] = times[passes / 2];
+    }
+    std::sort(per_step.begin(), per_step.end());
+    if (n > 0) state.counters["step_median_p99_us"] = per_step[n * 99 / 100];
+  }
   report(state, us);
   // the two kinds of step apart: the tail is the refresh steps' (median and share)
   for (auto [v, key] : {std::pair{&refreshing, "refresh_median_us"},

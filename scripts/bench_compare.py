@@ -34,6 +34,9 @@ def run(binary, flt):
             figures[name] = ("median step [us]", x["median_us"])
             if "p99_us" in x:
                 figures[name + " p99"] = ("p99 step [us]", x["p99_us"])
+            if "step_median_p99_us" in x:
+                figures[name + " p99 of step medians"] = ("p99 of each step's median [us]",
+                                                          x["step_median_p99_us"])
             if "jacobians_per_step" in x:
                 figures[name + " matrices"] = ("Newton matrices / step", x["jacobians_per_step"])
             if "spread_matrices_per_step" in x:

@@ -19,11 +19,12 @@ rows = {x["name"].split("/")[0]: x for x in runs
 ctx = b["context"]
 print(f"host {ctx.get('host_name', '?')}, {ctx.get('num_cpus', '?')} cpus, {ctx.get('date', '')}")
 print()
-print("| benchmark | median per step [us] | p99 [us] | p99.9 [us] | worst [us] "
+print("| benchmark | median per step [us] | p99 [us] | p99 of each step's median [us] "
+      "| p99.9 [us] | worst [us] "
       "| Newton matrices / step (at once + spread) | iterations / step "
       "| median with a new matrix / without [us] | median with a spread piece [us] (share) "
       "| pass [ms] |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 UNIT_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 
 
@@ -41,13 +42,14 @@ for name, x in rows.items():
                   if "spread_median_us" in x else "")
         it = f"{x['iterations_per_step']:.2f}" if "iterations_per_step" in x else ""
         p999 = f"{x['p999_us']:.2f}" if "p999_us" in x else ""
+        structural = f"{x['step_median_p99_us']:.2f}" if "step_median_p99_us" in x else ""
         kinds = " / ".join(f"{x[k]:.2f}" if k in x else "-"
                            for k in ("refresh_median_us", "reuse_median_us"))
         kinds = kinds if "refresh_share" in x else ""
-        print(f"| {name} | {x['median_us']:.2f} | {x['p99_us']:.2f} | {p999} "
+        print(f"| {name} | {x['median_us']:.2f} | {x['p99_us']:.2f} | {structural} | {p999} "
               f"| {x['worst_us']:.1f} | {jac} | {it} | {kinds} | {spread} | {ms:.2f} |")
     else:
-        print(f"| {name} | | | | | | | | | {ms:.2f} |")
+        print(f"| {name} | | | | | | | | | | {ms:.2f} |")
 print()
 if "BM_SweepPlanar" in rows:
     x = rows["BM_SweepPlanar"]

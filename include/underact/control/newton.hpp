@@ -60,13 +60,13 @@ struct NewtonSettings {
   /// reuse_contraction times the one before (off: full Newton, a new matrix every iteration).
   bool reuse_jacobian = true;
   double reuse_contraction = 0.2;  ///< in (0, 1)
-  /// A held matrix that fails the contraction test while it still converges is replaced by a
-  /// refresh spread over this many steps, at their ends: the new matrix at one step's solution,
-  /// then its LU in refresh_spread - 1 pieces; the iteration goes on with the held matrix
-  /// meanwhile, and refreshes at once only when two updates together do not contract by
-  /// reuse_contraction (docs/control.md, "The refresh spread over steps"). 0 or 1: at once, as
-  /// every refresh of a small matrix (up to 16 unknowns) or of another linear solver.
-  int refresh_spread = 5;
+  /// A held matrix that fails the contraction test is replaced by a refresh spread over this
+  /// many steps, at their ends: the new matrix at one step's solution, its equilibration, then
+  /// its LU in refresh_spread - 2 pieces; the iteration goes on with the held matrix meanwhile,
+  /// and refreshes at once only where it will not finish the step soon (docs/control.md, "The
+  /// refresh spread over steps"). 0: at once, as every refresh of a small matrix (up to 16
+  /// unknowns), of the sparse and ordered solvers and of the finite-difference matrix.
+  int refresh_spread = 4;
   LinearSolver linear_solver = LinearSolver::Dense;
   void validate() const;
 };
