@@ -586,6 +586,13 @@ case("newton_iterations_zero", K, ["simulate", "m.yaml", "-o", "out"],
 case("newton_contraction_out_of_range", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "tolerance: 1.0e-10}", "tolerance: 1.0e-10, reuse_contraction: 1.5}")},
      where=("m.yaml", "reuse_contraction: 1.5", "controller.newton.reuse_contraction"), words="in \\(0, 1\\)")
+case("newton_refresh_spread_two_steps", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "tolerance: 1.0e-10}", "tolerance: 1.0e-10, refresh_spread: 2}")},
+     where=("m.yaml", "refresh_spread: 2", "controller.newton.refresh_spread"),
+     words="must be 0 \\(a refresh at once\\) or from 3 to 16 steps")
+case("newton_refresh_spread_too_many", K, ["simulate", "m.yaml", "-o", "out"],
+     {"m.yaml": edit(ACRO, "tolerance: 1.0e-10}", "tolerance: 1.0e-10, refresh_spread: 17}")},
+     where=("m.yaml", "refresh_spread: 17", "controller.newton.refresh_spread"), words="must be in \\[0, 16\\]")
 case("newton_tolerance_negative", K, ["simulate", "m.yaml", "-o", "out"],
      {"m.yaml": edit(ACRO, "tolerance: 1.0e-10}", "tolerance: -1}")},
      where=("m.yaml", "tolerance: -1", "controller.newton.tolerance"), words="must be positive")
