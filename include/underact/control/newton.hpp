@@ -79,7 +79,8 @@ struct NewtonReport {
   /// step after the matrix's own has shown that it is kept, NewtonMatrix::reused)
   int inverses = 0;
   /// The piece of a spread refresh done at the end of the last step: 0 none, 1 the new matrix,
-  /// 2 to refresh_spread its LU's pieces (the last one puts it in the held matrix's place).
+  /// 2 its equilibration, 3 to refresh_spread its LU's pieces (the last one puts it in the held
+  /// matrix's place).
   int spread_piece = 0;
   double residual = 0.0;   ///< final row-scaled residual max norm
   double condition = 0.0;  ///< 1/rcond estimate of the (scaled) Newton matrix
@@ -121,10 +122,11 @@ struct NewtonMatrix {
   /// in the matrices held so far, with the last pivots. Its factors are a function of Js and
   /// this.
   SparseLu::Pattern lu_pattern;
-  /// A refresh spread over steps (NewtonSettings::refresh_spread): 0 none; 1 asked for; p >= 2
-  /// the new matrix is next_Js (its scales next_rs, next_cs) and its LU's first next_columns
-  /// columns are eliminated, p - 2 pieces of it done. Its partial factors are workspace, a
-  /// function of next_Js and next_columns (NewtonWorkspace::next_lu).
+  /// A refresh spread over steps (NewtonSettings::refresh_spread): 0 none; 1 asked for; 2 the
+  /// new matrix is next_Js, as evaluated; p >= 3 next_Js is it equilibrated (its scales
+  /// next_rs, next_cs) and its LU's first next_columns columns are eliminated, p - 3 pieces of
+  /// it done. Its partial factors are workspace, a function of next_Js and next_columns
+  /// (NewtonWorkspace::next_lu).
   int next = 0;
   int next_columns = 0;
   Eigen::VectorXd next_rs, next_cs;
