@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "sparse_newton.hpp"
 #include "underact/core/equilibration.hpp"
@@ -165,6 +166,18 @@ void dense_solve(NewtonWorkspace& w, bool reciprocals, const Eigen::VectorXd& b,
   for (Eigen::Index k = 0; k < x.size(); ++k) x[q[k]] = y[k];
 }
 
+// The largest and the smallest magnitude of a dense LU's pivots (their ratio: a lower bound of
+// the 2-norm condition number, allocation-free).
+std::pair<double, double> pivot_extremes(const LuFactors& f) {
+  double pmax = 0.0, pmin = INFINITY;
+  for (Eigen::Index j = 0; j < f.N; ++j) {
+    const double p = std::abs(f.LU[j * f.N + j]);
+    pmax = std::max(pmax, p);
+    pmin = std::min(pmin, p);
+  }
+  return {pmax, pmin};
+}
+
 // The factors of the held matrix in the workspace: the sparse LU (pattern analysed once); or the
 // dense LU, and then the SVD where the matrix is ill-conditioned or the pivots' reciprocals
 // where the simplified Newton will reuse it (with the explicit inverse still to form, for the
@@ -197,12 +210,7 @@ bool factor_held(NewtonMatrix& h, NewtonWorkspace& w, const NewtonSettings& s, d
   // Condition estimate: ratio of the largest to the smallest pivot (a lower bound of the
   // 2-norm condition number, allocation-free).
   const LuFactors f = dense_factors(w);
-  double pmax = 0.0, pmin = INFINITY;
-  for (Eigen::Index j = 0; j < N; ++j) {
-    const double p = std::abs(f.LU[j * N + j]);
-    pmax = std::max(pmax, p);
-    pmin = std::min(pmin, p);
-  }
+  const auto [pmax, pmin] = pivot_extremes(f);
   condition = pmin > 0.0 ? pmax / pmin : INFINITY;
   h.use_svd = !(pmin > s.svd_rcond * pmax);
   if (h.use_svd) {
@@ -303,12 +311,7 @@ void spread_piece(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSetti
   w.next_lu.finish();
   h.next = 0;
   const LuFactors f = w.next_lu.factors();
-  double pmax = 0.0, pmin = INFINITY;
-  for (Eigen::Index j = 0; j < N; ++j) {
-    const double p = std::abs(f.LU[j * N + j]);
-    pmax = std::max(pmax, p);
-    pmin = std::min(pmin, p);
-  }
+  const auto [pmax, pmin] = pivot_extremes(f);
   if (!(pmin > s.svd_rcond * pmax)) {
     h.factored = false;  // ill-conditioned: a refresh at once, with the SVD
     return;
