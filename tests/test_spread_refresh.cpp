@@ -156,6 +156,82 @@ TEST(SpreadRefresh, AHeldMatrixThatNoLongerContractsIsRefreshedAtOnce) {
   EXPECT_EQ(n.rep.iterations, 4);  // the first update, the one that grew, two with the new one
 }
 
+namespace {
+
+// F_k(z) = s_k A (z - x_k): the solution x_k is the test's, the matrix drifts as DriftingLinear's
+// (so that spread refreshes come every few steps), and every point where the matrix is evaluated
+// is recorded.
+struct Targeted final : NewtonSystem {
+  DriftingLinear drift{0.06, 0.0};
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(kN);
+  std::vector<Eigen::VectorXd> at;
+  void residual(const VecIn& z, VecOut F) override { F = drift.matrix() * (z - x); }
+  void jacobian(const VecIn& z, MatOut J) override {
+    at.emplace_back(z);
+    J = drift.matrix();
+  }
+};
+
+}  // namespace
+
+TEST(SpreadRefresh, ItsMatrixIsEvaluatedWhereTheSolutionWillBeAtTheFirstStepThatUsesIt) {
+  // The solution moves on a line, x_k = x_0 + k v with |v| = 1e-3: a spread refresh's matrix,
+  // evaluated at the end of step k and first used at step k + S, is evaluated at z_k + S (z_k -
+  // z_(k-1)), which is x_(k+S) to within the two solutions' errors (each within 4 step
+  // tolerances of its x), not at z_k, S |v| away.
+  const int S = 4, steps = 60;
+  Targeted sys;
+  const Eigen::VectorXd x0 = sys.drift.b,
+                        v = 1e-3 * sys.drift.c / sys.drift.c.cwiseAbs().maxCoeff();
+  Solver n(S);
+  Eigen::VectorXd z_before;
+  int evaluated_ahead = 0;
+  for (int k = 0; k < steps; ++k) {
+    sys.drift.k = k;
+    sys.x = x0 + double(k) * v;
+    sys.at.clear();
+    ASSERT_EQ(n.solve(sys), Status::Ok) << k;
+    if (n.rep.spread_piece == 1) {
+      ASSERT_EQ(sys.at.size(), 1u) << k;  // only the spread refresh's matrix in this step
+      const Eigen::VectorXd& p = sys.at.back();
+      const Eigen::VectorXd ahead = n.z + double(S) * (n.z - z_before);
+      const Eigen::VectorXd x_first_use = x0 + double(k + S) * v;
+      EXPECT_LE((p - ahead).cwiseAbs().maxCoeff(), 1e-15) << k;
+      EXPECT_LE((p - x_first_use).cwiseAbs().maxCoeff(), (2 * S + 1) * 4.0 * n.s.step_tolerance)
+          << k;
+      EXPECT_GE((p - n.z).cwiseAbs().maxCoeff(), 0.5 * S * v.cwiseAbs().maxCoeff()) << k;
+      ++evaluated_ahead;
+    }
+    z_before = n.z;
+  }
+  EXPECT_GE(evaluated_ahead, 5);
+}
+
+TEST(SpreadRefresh, ItsMatrixIsEvaluatedAtTheSolutionWhereTheMotionIsAsLargeAsTheUnknowns) {
+  // The solution alternates, x_k = x_0 + (-1)^k w with |w| = 0.5 where |x_0| <= 1: the line
+  // through two steps' solutions says nothing of the next, and S times the motion exceeds the
+  // unknowns' size; the matrix is evaluated at the step's own solution. Each step starts within
+  // 1e-4 of its solution (the warm start is the caller's).
+  const int S = 4, steps = 60;
+  Targeted sys;
+  const Eigen::VectorXd x0 = sys.drift.b, w = 0.5 * sys.drift.c / sys.drift.c.cwiseAbs().maxCoeff();
+  Solver n(S);
+  int evaluated_there = 0;
+  for (int k = 0; k < steps; ++k) {
+    sys.drift.k = k;
+    sys.x = x0 + (k % 2 == 0 ? 1.0 : -1.0) * w;
+    n.z = sys.x + 1e-4 * sys.drift.b;
+    sys.at.clear();
+    ASSERT_EQ(n.solve(sys), Status::Ok) << k;
+    if (n.rep.spread_piece == 1) {
+      ASSERT_EQ(sys.at.size(), 1u) << k;
+      EXPECT_TRUE(sys.at.back() == n.z) << k;
+      ++evaluated_there;
+    }
+  }
+  EXPECT_GE(evaluated_there, 5);
+}
+
 TEST(SpreadRefresh, SettingsOutsideTheirRangeAreRefused) {
   for (int bad : {-1, 1, 2, 17}) {
     NewtonSettings s;

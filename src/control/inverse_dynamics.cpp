@@ -356,6 +356,7 @@ void InverseDynamicsSolver::restore(const ControllerState& s) {
       !sized(s.lambda, c.lambda) || !sized(s.integral, c.integral) ||
       !sized(s.newton.rs, c.newton.rs) || s.newton.Js.rows() != c.newton.Js.rows() ||
       s.newton.next_Js.rows() != c.newton.next_Js.rows() ||
+      !sized(s.newton.z_solved, c.newton.z_solved) ||
       !sized(s.newton.sparse_values, c.newton.sparse_values) ||
       s.newton.lu_pattern.start.size() != c.newton.lu_pattern.start.size())
     throw Error("the state is not one of this controller (its sizes differ)", "state");

@@ -41,7 +41,8 @@ constexpr double kSpreadGrowth = 10.0;
 // age, is what the updates see (a quadrotor's servo problem where its feedforward turns
 // unstable, whose steps failed a step earlier with the matrix kept). Nearer, residuals that rise
 // for an update are common with a kept matrix (the slung-load quadrotor's: 0.51 matrices a step
-// at once with this bound at a tenth, 0.41 at one);
+// at once with this bound at a tenth, 0.41 at one). (The same bound keeps a spread refresh's
+// matrix at the solution where the motion extrapolated to its first step is that far.)
 constexpr double kSpreadFar = 1.0;
 // ... or more updates than this in the step, those made and those still to come at the
 // contraction of the last two (until the estimate's stop): a tight step tolerance (the
@@ -84,7 +85,7 @@ void NewtonMatrix::resize(int N, bool dense, bool ordered) {
   lu_pattern.resize(ordered ? D : 0);
   const int S = spreadable(D, ordered) ? D : 0;
   next_Js = Eigen::MatrixXd::Zero(S, S);
-  next_rs = next_cs = Eigen::VectorXd::Zero(S);
+  next_rs = next_cs = z_solved = Eigen::VectorXd::Zero(S);
   next_columns = 0;
   forget();
   use_svd = false;
@@ -277,13 +278,28 @@ void refactor_next(const NewtonMatrix& h, NewtonWorkspace& w) {
 // factors in the held one's place. A matrix that needs the SVD is not put there: the held
 // matrix is refreshed at once instead, at the next step. The factors are those of a refresh's
 // LU to the bit, however they are split.
-void spread_piece(const Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings& s,
-                  NewtonMatrix& h, NewtonWorkspace& w, NewtonReport& rep) {
+void spread_piece(const Eigen::VectorXd& z, const Eigen::VectorXd* before, NewtonSystem& sys,
+                  const NewtonSettings& s, NewtonMatrix& h, NewtonWorkspace& w, NewtonReport& rep) {
   const Eigen::Index N = z.size();
   const int pieces = s.refresh_spread - 2;
   rep.spread_piece = h.next;
   if (h.next == 1) {
-    sys.jacobian(z, h.next_Js);  // as evaluated; equilibrated by the next piece
+    // as evaluated (equilibrated by the next piece), where the solution will be at the first
+    // step that uses it, refresh_spread steps on: z + S (z - z_before), this step's motion
+    // continued; at z itself when that motion is unknown (no converged step before) or takes
+    // an unknown by more than its own size (kSpreadFar), where a line says little
+    const Eigen::VectorXd* at = &z;
+    if (before) {
+      const double S = s.refresh_spread;
+      double far = 0.0;
+      for (Eigen::Index i = 0; i < N; ++i) {
+        const double d = S * (z[i] - (*before)[i]);
+        w.zt[i] = z[i] + d;
+        far = std::max(far, std::abs(d) / std::max(1.0, std::abs(z[i])));
+      }
+      if (far <= kSpreadFar) at = &w.zt;
+    }
+    sys.jacobian(*at, h.next_Js);
     h.next = 2;
     return;
   }
@@ -417,6 +433,9 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
   // inverse, from the analytic Newton matrix
   const bool spread = s.reuse_jacobian && s.refresh_spread >= 3 && !s.finite_difference_jacobian &&
                       uses_pivoted_lu(w) && held.next_Js.rows() == N;
+  // the last step's solution, if it converged (kept below for the next step)
+  const bool motion = spread && held.solved;
+  held.solved = false;
   double ratio_before = INFINITY;     // the last judged update's ratio to the one before
   double residual_before = INFINITY;  // the residual the last update was made from
   rep.used_svd = false;
@@ -583,7 +602,11 @@ Status solve_newton(Eigen::VectorXd& z, NewtonSystem& sys, const NewtonSettings&
   if (held.factored && rep.jacobians == 0) held.reused = true;  // reused to the end: kept
   // the next piece of a spread refresh, in a step that kept its matrix
   if (spread && held.next > 0 && held.factored && rep.jacobians == 0)
-    spread_piece(z, sys, s, held, w, rep);
+    spread_piece(z, motion ? &held.z_solved : nullptr, sys, s, held, w, rep);
+  if (spread) {
+    held.z_solved = z;
+    held.solved = true;
+  }
   return Status::Ok;
 }
 

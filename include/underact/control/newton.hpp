@@ -95,6 +95,8 @@ class NewtonSystem {
  public:
   virtual ~NewtonSystem() = default;
   virtual void residual(const VecIn& z, VecOut F) = 0;
+  /// The Newton matrix at z, a function of z alone within a step (not of the last residual's
+  /// point: a spread refresh evaluates it at a point of its own).
   virtual void jacobian(const VecIn& z, MatOut J) = 0;
   /// The Newton matrix's values at z in the CSC order of the pattern held by the workspace's
   /// sparse matrix (LinearSolver::Sparse only).
@@ -131,12 +133,17 @@ struct NewtonMatrix {
   int next_columns = 0;
   Eigen::VectorXd next_rs, next_cs;
   Eigen::MatrixXd next_Js;
+  /// The last step's solution, when that step converged (`solved`; kept where a refresh can be
+  /// spread): a spread refresh evaluates its matrix where this step's motion, continued, takes
+  /// the solution by the step that first uses the matrix.
+  Eigen::VectorXd z_solved;
+  bool solved = false;
   /// Sizes it for N unknowns (the dense matrix only if `dense`, its pattern if `ordered`) and
   /// forgets any matrix.
   void resize(int N, bool dense, bool ordered = false);
   /// Forgets the matrix: the next solve evaluates a new one.
   void forget() {
-    scaled = factored = reused = false;
+    scaled = factored = reused = solved = false;
     next = 0;
   }
 };
