@@ -288,13 +288,15 @@ TEST(PivotedLu, AFactorisationInPiecesIsTheWholeOnesToTheBit) {
       pieces.finish();
       ASSERT_TRUE(same_bits(pieces.matrixLU(), whole.matrixLU())) << N << " by budget";
       EXPECT_EQ(pieces.work(), whole.work());
-      // the work is the entries updated: at least the N (N - 1) / 2 divisions of a matrix with
-      // no zero pivot, at most those and the dense trailing updates, sum of (N - j - 1)^2
+      // the work is N a column for the pivot's search and row exchange and the entries
+      // updated: at least the N (N - 1) / 2 divisions of a matrix with no zero pivot, at most
+      // those and the dense trailing updates, sum of (N - j - 1)^2
       double dense = 0.0;
-      for (int c = 0; c < N; ++c) dense += double(N - c) * double(N - c - 1);
+      for (int c = 0; c < N; ++c) dense += double(N) + double(N - c) * double(N - c - 1);
       EXPECT_LE(whole.work(), dense);
+      EXPECT_GE(whole.work(), double(N) * double(N));
       if (trial % 2 == 0) {
-        EXPECT_GE(whole.work(), double(N) * double(N - 1) / 2.0);
+        EXPECT_GE(whole.work(), double(N) * double(N) + double(N) * double(N - 1) / 2.0);
       }
     }
   }

@@ -273,15 +273,19 @@ void refactor_next(const NewtonMatrix& h, NewtonWorkspace& w) {
 }
 
 // One piece of a spread refresh, at the end of a step that converged at z: the new matrix
-// (piece 1), its equilibration (2), then its LU in refresh_spread - 2 pieces of about equal
-// work (the held matrix's LU's over their number); the last one puts the new matrix and its
+// (piece 1), its equilibration and its LU's first columns (2), then the rest of its LU (3 to
+// refresh_spread), pieces 2 on of about equal work; the last one puts the new matrix and its
 // factors in the held one's place. A matrix that needs the SVD is not put there: the held
 // matrix is refreshed at once instead, at the next step. The factors are those of a refresh's
 // LU to the bit, however they are split.
 void spread_piece(const Eigen::VectorXd& z, const Eigen::VectorXd* before, NewtonSystem& sys,
                   const NewtonSettings& s, NewtonMatrix& h, NewtonWorkspace& w, NewtonReport& rep) {
   const Eigen::Index N = z.size();
-  const int pieces = s.refresh_spread - 2;
+  // pieces 2 to S share the equilibration and the LU alike: the equilibration counted as its
+  // four passes over the matrix (the rows' maxima, the scaled copy, the columns' maxima, their
+  // scaling), the LU as the held one's work (PivotedLu::work)
+  const double equilibration = s.scaling ? 4.0 * double(N) * double(N) : 0.0;
+  const double share = (w.pivoted.work() + equilibration) / double(s.refresh_spread - 1);
   rep.spread_piece = h.next;
   if (h.next == 1) {
     // as evaluated (equilibrated by the next piece), where the solution will be at the first
@@ -313,13 +317,13 @@ void spread_piece(const Eigen::VectorXd& z, const Eigen::VectorXd* before, Newto
     }
     w.next_lu.start(h.next_Js);
     h.next_columns = 0;
+    if (share > equilibration)  // the LU's first columns, to the piece's share
+      h.next_columns = static_cast<int>(w.next_lu.eliminate_for(0, share - equilibration));
     h.next = 3;
     return;
   }
-  const int k = h.next - 2;  // the LU's piece, 1 .. pieces
-  if (k < pieces) {
-    const double budget = w.pivoted.work() / double(pieces);
-    h.next_columns = static_cast<int>(w.next_lu.eliminate_for(h.next_columns, budget));
+  if (h.next < s.refresh_spread) {  // pieces 3 to S - 1: the LU to their share
+    h.next_columns = static_cast<int>(w.next_lu.eliminate_for(h.next_columns, share));
     ++h.next;
     return;
   }

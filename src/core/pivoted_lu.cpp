@@ -39,8 +39,10 @@ UNDERACT_SIMD_CLONES Eigen::Index PivotedLu::eliminate_column(Eigen::Index j) {
     for (Eigen::Index k = 0; k < N; ++k) std::swap(a[j + k * N], a[p + k * N]);
     std::swap(rows_[j], rows_[p]);
   }
+  // the work counted: N for the pivot's search and its row's exchange (strided, one entry of
+  // every column), then the entries the elimination updates
   const double pivot = cj[j];
-  if (pivot == 0.0) return 0;  // a zero column below the diagonal: nothing to eliminate
+  if (pivot == 0.0) return N;  // a zero column below the diagonal: nothing to eliminate
   for (Eigen::Index i = j + 1; i < N; ++i) cj[i] /= pivot;
   Eigen::Index columns = 1;
   for (Eigen::Index k = j + 1; k < N; ++k) {
@@ -50,7 +52,7 @@ UNDERACT_SIMD_CLONES Eigen::Index PivotedLu::eliminate_column(Eigen::Index j) {
     for (Eigen::Index i = j + 1; i < N; ++i) ck[i] -= cj[i] * u;
     ++columns;
   }
-  return columns * (N - j - 1);
+  return N + columns * (N - j - 1);
 }
 
 void PivotedLu::eliminate(Eigen::Index begin, Eigen::Index end) {

@@ -61,8 +61,9 @@ struct NewtonSettings {
   bool reuse_jacobian = true;
   double reuse_contraction = 0.2;  ///< in (0, 1)
   /// A held matrix that fails the contraction test is replaced by a refresh spread over this
-  /// many steps, at their ends: the new matrix at one step's solution, its equilibration, then
-  /// its LU in refresh_spread - 2 pieces; the iteration goes on with the held matrix meanwhile,
+  /// many steps, at their ends: the new matrix (where the solution will be when it is first
+  /// used), then its equilibration and its LU in refresh_spread - 1 pieces of about equal work;
+  /// the iteration goes on with the held matrix meanwhile,
   /// and refreshes at once only where it will not finish the step soon (docs/control.md, "The
   /// refresh spread over steps"). 0: at once, as every refresh of a small matrix (up to 16
   /// unknowns), of the sparse and ordered solvers and of the finite-difference matrix.
@@ -79,8 +80,8 @@ struct NewtonReport {
   /// step after the matrix's own has shown that it is kept, NewtonMatrix::reused)
   int inverses = 0;
   /// The piece of a spread refresh done at the end of the last step: 0 none, 1 the new matrix,
-  /// 2 its equilibration, 3 to refresh_spread its LU's pieces (the last one puts it in the held
-  /// matrix's place).
+  /// 2 its equilibration and its LU's first columns, 3 to refresh_spread the rest of its LU (the
+  /// last one puts it in the held matrix's place).
   int spread_piece = 0;
   double residual = 0.0;   ///< final row-scaled residual max norm
   double condition = 0.0;  ///< 1/rcond estimate of the (scaled) Newton matrix
@@ -126,8 +127,8 @@ struct NewtonMatrix {
   SparseLu::Pattern lu_pattern;
   /// A refresh spread over steps (NewtonSettings::refresh_spread): 0 none; 1 asked for; 2 the
   /// new matrix is next_Js, as evaluated; p >= 3 next_Js is it equilibrated (its scales
-  /// next_rs, next_cs) and its LU's first next_columns columns are eliminated, p - 3 pieces of
-  /// it done. Its partial factors are workspace, a function of next_Js and next_columns
+  /// next_rs, next_cs) and its LU's first next_columns columns are eliminated, by p - 2
+  /// pieces. Its partial factors are workspace, a function of next_Js and next_columns
   /// (NewtonWorkspace::next_lu).
   int next = 0;
   int next_columns = 0;

@@ -25,12 +25,13 @@ class PivotedLu {
   /// compute()'s to the bit, however the columns are split.
   void start(const Eigen::MatrixXd& A);
   void eliminate(Eigen::Index begin, Eigen::Index end);
-  /// ... or from column `begin` until the updates done reach `budget` (entries updated, as
-  /// work() counts them) or the last column, at least one column where one is left: returns
-  /// the column it stopped before.
+  /// ... or from column `begin` until the work done reaches `budget` (as work() counts it) or
+  /// the last column, at least one column where one is left: returns the column it stopped
+  /// before.
   Eigen::Index eliminate_for(Eigen::Index begin, double budget);
   void finish();
-  /// The entries updated (divisions and trailing updates) by the last complete factorisation.
+  /// The work of the last complete factorisation: the entries it updated (divisions and
+  /// trailing updates) and N for each column's pivot search and row exchange.
   double work() const { return work_; }
   /// Exchanges the factors with another's (no allocation).
   void swap(PivotedLu& other);
